@@ -1,0 +1,143 @@
+"""The paper's design checks, and the figures they are judged on.
+
+The criteria (paper, "The design for the basic rack tooth profile", a-f, and the optimisation loop):
+
+* FS tip thickness (arc thickness on the FS tip circle) >= 0.2 m;
+* meshing area > 30 %: the meshing start over 90 deg (paper-notes, "Meshing area");
+* the CS addendum enveloped by the FS addendum (E_A) contains the one enveloped by the FS dedendum
+  (E_D), and the largest gap between them is within a limit: the paper prints 0.001 m, which its own
+  example (0.0027 mm = 0.0075 m) breaks, so the limit is a setting read as 0.01 m by default
+  (paper-notes, misprint 5);
+* no interference and no edge contact (the FS tip corner forming part of the CS tooth);
+* transition (round) radii R_a, R_f > 0.4 m;
+* no undercut of the generated FS tooth.
+
+The paper's recommended parameter ranges are warnings, never failures (paper-notes: they are a
+starting box, not a law). The double-envelope gap is ill-conditioned, so it is reported with its
+sensitivity to the neutral radius r and the deformation w_0 (+-0.1 %).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .circular_spline import candidates_from_branch, reach
+
+
+@dataclass(frozen=True)
+class Check:
+    """One design criterion: its figure, its limit as text, and whether it holds."""
+
+    name: str
+    value: object
+    limit: str
+    passed: bool
+    note: str = ""
+
+    def as_dict(self) -> dict:
+        return {"name": self.name, "value": self.value, "limit": self.limit, "passed": self.passed,
+                "note": self.note}
+
+
+ADDENDUM_SOURCES = ("FS addendum", "FS tip corner")
+DEDENDUM_SOURCES = ("FS dedendum",)
+
+
+@dataclass(frozen=True)
+class EnvelopeGap:
+    """Signed normal distances between E_A and E_D on the CS addendum zone (mm, R in mm)."""
+
+    addendum_outside: float        # largest distance of E_A outside E_D (>= 0)
+    addendum_outside_radius: float
+    dedendum_outside: float        # largest distance of E_D outside E_A (>= 0): 0 when E_A contains E_D
+    dedendum_outside_radius: float
+    radius_range: tuple            # R range (mm) over which both envelopes exist in the zone
+    theta: np.ndarray              # sample polar angles (rad)
+    radius_a: np.ndarray
+    radius_d: np.ndarray
+    distance: np.ndarray           # signed normal distance E_A - E_D at each theta (mm)
+
+
+def envelope_gap(branches, r_low: float, r_high: float, count: int = 801) -> EnvelopeGap:
+    """Compare E_A (FS addendum and its tip corner) with E_D (FS dedendum) for R in [r_low, r_high].
+
+    "Outside" means further into the CS material (larger R along the ray). The distance is the radial
+    difference times the radial component of E_D's unit normal, sharpened at the extremes by a parabola.
+    """
+    cand_a = [c for b in branches if b.source in ADDENDUM_SOURCES for c in candidates_from_branch(b)]
+    cand_d = [c for b in branches if b.source in DEDENDUM_SOURCES for c in candidates_from_branch(b)]
+    if not cand_a or not cand_d:
+        nan = float("nan")
+        e = np.empty(0)
+        return EnvelopeGap(nan, nan, nan, nan, (nan, nan), e, e, e, e)
+    lo = max(0.0, min(c.theta_min for c in cand_a + cand_d))
+    hi = max(c.theta_max for c in cand_a + cand_d)
+    theta = np.linspace(lo, hi, count * 4)
+    ra, _ = reach(cand_a, theta)
+    rd, wd = reach(cand_d, theta)
+    zone = np.isfinite(ra) & np.isfinite(rd) & (np.maximum(ra, rd) >= r_low) & (np.minimum(ra, rd) <= r_high)
+    if not np.any(zone):
+        nan = float("nan")
+        e = np.empty(0)
+        return EnvelopeGap(nan, nan, nan, nan, (nan, nan), e, e, e, e)
+    # Resample the zone finely.
+    t = theta[zone]
+    theta = np.linspace(t.min(), t.max(), count)
+    ra, _ = reach(cand_a, theta)
+    rd, wd = reach(cand_d, theta)
+    ok = np.isfinite(ra) & np.isfinite(rd)
+    theta, ra, rd, wd = theta[ok], ra[ok], rd[ok], wd[ok]
+    slope = np.array([cand_d[k].radius(x, 1) for k, x in zip(wd, theta)])
+    n_r = rd / np.sqrt(rd**2 + slope**2)
+    dist = (ra - rd) * n_r
+
+    def extreme(values):
+        k = int(np.argmax(values))
+        v = values[k]
+        if 0 < k < len(values) - 1:
+            c = values[k - 1] - 2 * v + values[k + 1]
+            if c < 0:
+                v = v - (values[k + 1] - values[k - 1]) ** 2 / (8 * c)
+        return max(0.0, float(v)), float(0.5 * (ra[k] + rd[k]))
+
+    a_out, a_r = extreme(dist)
+    d_out, d_r = extreme(-dist)
+    rr = np.concatenate([ra, rd])
+    return EnvelopeGap(a_out, a_r, d_out, d_r, (float(rr.min()), float(rr.max())), theta, ra, rd, dist)
+
+
+def recommended_ranges(design) -> list[str]:
+    """The paper's recommended ranges ("The selection of the main tooth profile parameters"), as warnings."""
+    out = []
+    d, rack = design.drive, design.rack
+    m = d.module
+
+    def check(label, value, lo, hi, unit, why):
+        if not (lo - 1e-12 <= value <= hi + 1e-12):
+            out.append(f"{label} = {value:.4g}{unit} is outside the paper's recommended {lo:.4g}-{hi:.4g}{unit} ({why})")
+
+    check("h_n / m", d.working_depth / m, 1.4, 1.6, "", "working depth")
+    ratio = d.ratio
+    a0 = math.degrees(rack.pressure_angle)
+    if 100 <= ratio <= 150:
+        check("a_0", a0, 15, 17, " deg", f"ratio {ratio:.0f} in 100-150")
+    elif 50 <= ratio < 100:
+        check("a_0", a0, 17, 20, " deg", f"ratio {ratio:.0f} in 50-100")
+    else:
+        out.append(f"ratio {ratio:.0f} is outside the paper's 50-150; it recommends no pressure angle there")
+    if getattr(rack, "type", "") == "double-circular-arc":
+        check("rho_a / m", rack.convex_radius / m, 1.4, 1.6, "", "convex radius")
+        check("rho_f / rho_a", rack.concave_radius / rack.convex_radius, 1.0, 1.05, "", "concave radius")
+        from .rack import build_rack
+        built = build_rack(rack).derived
+        check("l_a / m", built["convex_center_offset_exact_mm"] / m, 0.70, 0.75, "", "convex centre offset")
+        lf = built["concave_center_offset_exact_mm"] / m
+        if not 0.70 <= lf <= 0.75:
+            out.append(f"l_f / m = {lf:.4g} is outside the paper's 0.70-0.75 (the range fits l_a, not l_f as "
+                       "the paper's own example measures it: paper-notes, misprint 6)")
+        check("e_a / m", rack.convex_center_shift / m, 0.1, 0.3, "", "convex centre shift")
+        check("e_f / m", rack.concave_center_shift / m, 0.1, 0.3, "", "concave centre shift")
+    return out

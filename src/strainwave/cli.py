@@ -1,0 +1,191 @@
+"""Command line: ``strainwave design|plot|report|suggest|optimise|export``.
+
+Every user error (bad design file, existing output) is one line on stderr and exit code 2.
+Each subcommand other than ``design`` lives in its own module with a ``register(subparsers)``
+function that adds its parser and sets ``func``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import json
+import math
+import sys
+from pathlib import Path
+
+from .design import example_path, load_design
+from .errors import DesignError, GeometryError
+
+#: Modules that add further subcommands (each has ``register(subparsers)``).
+COMMAND_MODULES: tuple[str, ...] = ()
+
+
+class UsageError(Exception):
+    """A command-line problem the user can fix (an output that exists, a bad option)."""
+
+
+def check_writable(path: Path, force: bool) -> None:
+    """Refuse to overwrite a user's file unless ``--force`` was given."""
+    if path.exists() and not force:
+        raise UsageError(f"{path} exists; pass --force to overwrite it")
+
+
+def design_argument(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("file", nargs="?", type=Path, default=None,
+                        help="design file (TOML); default: the paper's example, examples/paper-90.toml")
+
+
+def load_from_args(args):
+    return load_design(args.file if args.file is not None else example_path())
+
+
+def _fmt(value) -> str:
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, float):
+        if value != value:
+            return "n/a"
+        return f"{value:.6g}"
+    return str(value)
+
+
+def summary(ev) -> str:
+    """The readable summary of an evaluation."""
+    d = ev.design
+    dr = d.drive
+    rk = ev.rack
+    f = ev.figures
+    lines = [f"strainwave design: {d.name}", ""]
+    lines.append("Drive")
+    lines.append(f"  Z_R = {dr.flexspline_teeth}, Z_G = {dr.circular_spline_teeth}, m = {dr.module} mm, "
+                 f"ratio {dr.ratio:.1f}")
+    lines.append(f"  neutral radius r = {dr.neutral_radius} mm, w_0 = {dr.max_radial_deformation} mm "
+                 f"(m (Z_G - Z_R)/2 = {dr.nominal_deformation:.4g}), h_n = {dr.working_depth} mm")
+    wg = d.wave_generator
+    lines.append(f"  wave generator: {wg.type}" + (f", beta = {math.degrees(wg.beta):.4g} deg" if wg.type == "four-force" else ""))
+    lines.append(f"  r2 = {dr.fs_pitch_radius:.4f}, r_aR = {dr.fs_tip_radius:.4f}, r_G = {dr.cs_pitch_radius:.4f}, "
+                 f"r_aG = {dr.cs_tip_radius:.4f} mm")
+    lines.append("")
+    lines.append(f"Rack ({rk.params.type})")
+    for key, value in rk.derived.items():
+        if value is None:
+            continue
+        if isinstance(value, tuple):
+            value = "(" + ", ".join(f"{v:.6f}" for v in value) + ")"
+        lines.append(f"  {key:34s} {_fmt(value)}")
+    lines.append("")
+    lines.append("Flexspline tooth (right flank, root to tip)")
+    for seg in ev.fs.flank:
+        lines.append(f"  {seg.name:16s} from rack {seg.rack_segment.name}")
+    lines.append(f"  tip thickness on r_aR: {f['fs_tip_thickness_mm']:.5f} mm; undercut: {', '.join(ev.fs.undercut) or 'none'}")
+    lines.append("")
+    lines.append("Circular spline tooth: which FS part forms which zone (R from the centre, mm)")
+    lines.append(f"  {'R from':>9s} {'R to':>9s}  {'phi (deg)':>15s}  formed by")
+    for row in sorted(ev.composition, key=lambda r: -r["r_max_mm"]):
+        lines.append(f"  {row['r_min_mm']:9.4f} {row['r_max_mm']:9.4f}  "
+                     f"{row['phi_min_deg']:6.2f} .. {row['phi_max_deg']:6.2f}  {row['source']}")
+    lines.append("")
+    lines.append("Figures")
+    lines.append(f"  meshing start {f['meshing_start_deg']:.2f} deg, meshing area {f['meshing_area_percent']:.1f} % (start / 90 deg)")
+    lines.append(f"  contact {f['contact_percent']:.1f} % of the quarter wave, intervals " +
+                 ", ".join(f"{a:.2f}-{b:.2f}" for a, b in f["contact_intervals_deg"]) + " deg")
+    lines.append(f"  double envelopes on R {f['gap_zone_radius_mm'][0]:.4f}-{f['gap_zone_radius_mm'][1]:.4f}: "
+                 f"E_A outside E_D by up to {f['gap_addendum_outside_mm'] * 1e3:.3f} um (R {f['gap_addendum_outside_radius_mm']:.4f}), "
+                 f"E_D outside E_A by up to {f['gap_dedendum_outside_mm'] * 1e3:.3f} um (R {f['gap_dedendum_outside_radius_mm']:.4f})")
+    for key, g in f["gap_sensitivity"].items():
+        lines.append(f"    with {key:26s} {g['gap_addendum_outside_mm'] * 1e3:7.3f} um / {g['gap_dedendum_outside_mm'] * 1e3:7.3f} um")
+    lines.append(f"  min clearance {f['min_clearance_mm'] * 1e3:.4f} um at phi {f['min_clearance_phi_deg']:.2f} deg "
+                 f"({f['min_clearance_part']}); largest clearance while meshing {f['max_clearance_in_meshing_zone_mm'] * 1e3:.3f} um")
+    lines.append("")
+    lines.append("Checks")
+    for c in ev.checks:
+        lines.append(f"  [{'pass' if c.passed else 'FAIL'}] {c.name:22s} {_fmt(c.value):>14s}   {c.limit}")
+    if ev.warnings:
+        lines.append("")
+        lines.append("Warnings")
+        for w in ev.warnings:
+            lines.append(f"  - {w}")
+    return "\n".join(lines)
+
+
+def _jsonable(value):
+    if isinstance(value, float) and value != value:
+        return None
+    if isinstance(value, dict):
+        return {k: _jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_jsonable(v) for v in value]
+    if hasattr(value, "item"):
+        return _jsonable(value.item())
+    return value
+
+
+def evaluation_dict(ev) -> dict:
+    """Everything machine-readable about an evaluation."""
+    d = ev.design
+    return _jsonable({
+        "name": d.name,
+        "drive": {k: getattr(d.drive, k) for k in d.drive.__dataclass_fields__},
+        "wave_generator": {"type": d.wave_generator.type, "beta_deg": math.degrees(d.wave_generator.beta)},
+        "rack": {"type": d.rack.type, **ev.rack.derived},
+        "fs_segments": [s.name for s in ev.fs.flank],
+        "cs_composition": ev.composition,
+        "figures": ev.figures,
+        "checks": [c.as_dict() for c in ev.checks],
+        "passed": ev.passed,
+        "warnings": ev.warnings,
+    })
+
+
+def _cmd_design(args) -> int:
+    from .pipeline import evaluate
+    from .exports_csv import write_profiles
+    design = load_from_args(args)
+    if args.json is not None:
+        check_writable(args.json, args.force)
+    if args.out is not None and args.out.exists() and any(args.out.iterdir()) and not args.force:
+        raise UsageError(f"{args.out} exists and is not empty; pass --force to write into it")
+    ev = evaluate(design)
+    print(summary(ev))
+    if args.json is not None:
+        args.json.write_text(json.dumps(evaluation_dict(ev), indent=2) + "\n", encoding="utf-8")
+        print(f"\nwrote {args.json}")
+    if args.out is not None:
+        for path in write_profiles(ev, args.out, args.force):
+            print(f"wrote {path}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="strainwave", description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="command", required=True)
+    p = sub.add_parser("design", help="compute rack, FS, CS and every check; print a summary")
+    design_argument(p)
+    p.add_argument("--json", type=Path, help="write every figure and check as JSON to this file")
+    p.add_argument("--out", type=Path, help="write rack, FS and CS profiles as CSV into this folder")
+    p.add_argument("--force", action="store_true", help="overwrite existing output files")
+    p.set_defaults(func=_cmd_design)
+    for name in COMMAND_MODULES:
+        importlib.import_module(f".{name}", __package__).register(sub)
+    return parser
+
+
+def main(argv=None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except (DesignError, UsageError) as exc:
+        print(f"strainwave: error: {exc}", file=sys.stderr)
+        return 2
+    except GeometryError as exc:
+        print(f"strainwave: error: the geometry cannot be built: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("strainwave: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

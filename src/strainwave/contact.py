@@ -1,0 +1,210 @@
+"""Contact and clearance between the moving FS tooth and a CS profile, over the motion.
+
+For a motion parameter phi (rad) every sampled point of the FS right flank and tip land is placed in
+the CS frame (Eq. 5). The CS solid is R > B(theta) with B = max(R_wall(|theta|), r_aG): the wall of the
+space and, beyond it, the CS tip circle. A point's *clearance* is its distance to that boundary,
+taken as the radial gap times the radial component of the boundary's unit normal (exact to first
+order in the gap, which is what matters near contact). Only points at R >= r_aG can meet CS
+material; at a phi where none is, the clearance is the radial gap below the CS tip circle.
+
+The clearance at phi is the smallest over the points, sharpened by a parabola through the smallest
+sample and its neighbours. Readings (paper-notes, "What the results mean"):
+
+* contact at phi: clearance <= the contact tolerance;
+* meshing start: the largest phi in [0, 90 deg] with contact (the paper's "about 62 deg"), and the
+  meshing area its ratio to 90 deg (the paper's 69 %);
+* contact measure: the share of [0, 90 deg] with contact, and the contact intervals;
+* interference: some point inside the CS material by more than a tolerance, at any phi.
+
+A quarter of the wave meshes both flanks: the FS right flank at phi and, by symmetry, the left flank
+at -phi. The tooth's clearance at phi in [0, 90 deg] is the smaller of the right flank's at +phi and -phi.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import brentq
+
+from .circular_spline import CSWall
+from .curves import segment_length
+from .kinematics import to_cs
+
+
+@dataclass(frozen=True)
+class FlankSamples:
+    """Points of the FS right flank (root to tip corner) and tip land, with their part names."""
+
+    points: np.ndarray      # (n, 2) tooth frame
+    part: np.ndarray        # (n,) index into names
+    names: tuple
+    corner_index: int
+
+
+def flank_samples(fs, spacing: float) -> FlankSamples:
+    """Sample the FS outline at about ``spacing`` mm; the tip corner is one sample of its own."""
+    pts, part, names = [], [], []
+    for k, seg in enumerate(fs.flank):
+        n = max(3, int(math.ceil(segment_length(seg, 64) / spacing)) + 1)
+        u = np.linspace(seg.u_start, seg.u_end, n)
+        keep = slice(None) if k == len(fs.flank) - 1 else slice(0, -1)
+        pts.append(seg.point(u)[keep])
+        part.append(np.full(len(u[keep]), k))
+        names.append(seg.name)
+    corner_index = sum(len(p) for p in pts) - 1
+    land = fs.tip_land
+    n = max(3, int(math.ceil(land.radius * (land.u_end - land.u_start) / 2 / spacing)) + 1)
+    u = np.linspace(land.u_start, 0.5 * (land.u_start + land.u_end), n)[1:]
+    pts.append(land.point(u))
+    part.append(np.full(len(u), len(names)))
+    names.append(land.name)
+    return FlankSamples(np.concatenate(pts), np.concatenate(part), tuple(names), corner_index)
+
+
+@dataclass(frozen=True)
+class Clearance:
+    """Clearance of the FS right flank against the CS boundary at each phi of ``phi`` (rad)."""
+
+    phi: np.ndarray
+    clearance: np.ndarray   # mm, negative = penetration
+    part: np.ndarray        # name of the FS part with the smallest clearance
+    radius: np.ndarray      # R (mm) of that point in the CS frame
+    at_corner: np.ndarray   # bool: the smallest clearance is at the FS tip corner
+    reaches: np.ndarray     # bool: some FS point is at R >= r_aG (inside the CS tooth's radial zone)
+
+
+def solid_clearance(wall: CSWall, tip_theta: float, half_pitch_angle: float, theta, radius):
+    """Clearance (mm) of points (theta, R) in the CS frame to the CS solid; negative inside it.
+
+    The CS is periodic with pitch angle 2 * ``half_pitch_angle`` and symmetric about each space axis,
+    so theta is folded into [0, half_pitch_angle]. Above the tip circle r_aG the clearance is the
+    radial gap to the wall (or to the tip circle beyond the CS tip corner at ``tip_theta``) times the
+    radial component of the wall's normal; below it, the distance to the CS tip corner for points over
+    the space, and the radial gap to the tip circle for points under a CS tooth.
+    """
+    th = np.abs(np.mod(np.asarray(theta, dtype=float) + half_pitch_angle, 2 * half_pitch_angle)
+                - half_pitch_angle)
+    R = np.asarray(radius, dtype=float)
+    r_tip = wall.tip_radius
+    out = np.empty(th.shape)
+    over_space = th < tip_theta
+    high = R >= r_tip
+    sel = high & over_space
+    if np.any(sel):
+        Rw = wall.radius(th[sel])
+        dR = wall.radius(th[sel], 1)
+        out[sel] = (Rw - R[sel]) * Rw / np.sqrt(Rw**2 + dR**2)
+    sel = ~over_space
+    out[sel] = r_tip - R[sel]
+    sel = ~high & over_space
+    if np.any(sel):
+        # Distance to the tip corner (r_aG at tip_theta) in the plane.
+        dx = R[sel] * np.sin(th[sel]) - r_tip * math.sin(tip_theta)
+        dy = R[sel] * np.cos(th[sel]) - r_tip * math.cos(tip_theta)
+        out[sel] = np.hypot(dx, dy)
+    return out
+
+
+def clearance(fs_samples: FlankSamples, motion, wall: CSWall, phi, tip_theta: float,
+              half_pitch_angle: float) -> Clearance:
+    """Clearance of the FS right flank at every phi (rad) against the CS (wall, tip circle, corners)."""
+    phi = np.asarray(phi, dtype=float)
+    state = motion.state(phi)
+    st = type(state)(state.turn[:, None], state.turn_rate[:, None], state.origin[:, None, :],
+                     state.origin_rate[:, None, :])
+    P = to_cs(fs_samples.points[None, :, :], st)            # (nphi, npts, 2)
+    R = np.hypot(P[..., 0], P[..., 1])
+    theta = np.arctan2(P[..., 0], P[..., 1])
+    gap = solid_clearance(wall, tip_theta, half_pitch_angle, theta, R)
+    k = np.argmin(gap, axis=1)
+    rows = np.arange(len(phi))
+    best = gap[rows, k]
+    # Parabolic sharpening through the smallest sample and its neighbours, only where all three lie
+    # on one FS part and face one smooth stretch of the CS (no wall kink between them).
+    n = gap.shape[1]
+    km, kp = np.clip(k - 1, 0, n - 1), np.clip(k + 1, 0, n - 1)
+    part = fs_samples.part
+    th = np.abs(theta[rows[:, None], np.stack([km, k, kp], axis=1)])
+    piece = wall.piece_index(np.minimum(th, wall.theta_end))
+    smooth = (piece[:, 0] == piece[:, 1]) & (piece[:, 1] == piece[:, 2]) & \
+        np.all(th < tip_theta, axis=1) & np.all(R[rows[:, None], np.stack([km, k, kp], axis=1)] >= wall.tip_radius, axis=1)
+    same = (part[km] == part[k]) & (part[kp] == part[k]) & (km != k) & (kp != k) & smooth
+    g0, g1, g2 = gap[rows, km], best, gap[rows, kp]
+    curv = g0 - 2 * g1 + g2
+    ok = same & (curv > 0)
+    sharpened = g1 - (g2 - g0) ** 2 / (8 * np.where(ok, curv, 1.0))
+    best = np.where(ok, np.minimum(best, sharpened), best)
+    reaches = R.max(axis=1) >= wall.tip_radius
+    names = np.array(fs_samples.names)
+    return Clearance(phi, best, names[part[k]], R[rows, k], k == fs_samples.corner_index, reaches)
+
+
+def intervals(mask: np.ndarray, phi: np.ndarray) -> list[tuple[float, float]]:
+    """Contiguous runs of True in ``mask`` as (phi_start, phi_end) pairs (rad)."""
+    out = []
+    start = None
+    for i, m in enumerate(mask):
+        if m and start is None:
+            start = phi[i]
+        if not m and start is not None:
+            out.append((start, phi[i - 1]))
+            start = None
+    if start is not None:
+        out.append((start, phi[-1]))
+    return out
+
+
+@dataclass(frozen=True)
+class Meshing:
+    """Contact over the quarter wave phi in [0, 90 deg] (angles in rad, lengths in mm)."""
+
+    phi: np.ndarray             # quarter-wave grid
+    clearance: np.ndarray       # tooth clearance: min of right flank at +phi and -phi
+    right: Clearance
+    left: Clearance             # right flank at -phi, i.e. the left flank at +phi by symmetry
+    meshing_start: float        # largest phi with contact (rad), nan if none
+    contact_intervals: list
+    contact_share: float        # share of [0, pi/2] in contact
+    min_clearance: float
+    min_clearance_phi: float
+    min_clearance_part: str
+    min_clearance_radius: float
+    max_clearance_in_meshing: float
+
+
+def meshing(fs_samples, motion, wall, tip_theta: float, half_pitch_angle: float, phi_step: float,
+            tolerance: float) -> Meshing:
+    """Clearance over the quarter wave on a grid of ``phi_step`` (rad), the meshing start refined."""
+    n = int(round((math.pi / 2) / phi_step)) + 1
+    phi = np.linspace(0.0, math.pi / 2, n)
+    both = clearance(fs_samples, motion, wall, np.concatenate([phi, -phi]), tip_theta, half_pitch_angle)
+    right = Clearance(*(getattr(both, f)[:n] for f in Clearance.__dataclass_fields__))
+    left = Clearance(*(getattr(both, f)[n:] for f in Clearance.__dataclass_fields__))
+    tooth = np.minimum(right.clearance, left.clearance)
+    contact = tooth <= tolerance
+    idx = np.nonzero(contact)[0]
+    if idx.size:
+        j = idx.max()
+        start = float(phi[j])
+        if j + 1 < n:
+            def g(x):
+                c = clearance(fs_samples, motion, wall, np.array([x, -x]), tip_theta, half_pitch_angle).clearance
+                return float(min(c[0], c[1]) - tolerance)
+            try:
+                start = brentq(g, phi[j], phi[j + 1], xtol=1e-7)
+            except ValueError:
+                pass
+    else:
+        start = float("nan")
+    runs = intervals(contact, phi)
+    share = sum(b - a for a, b in runs) / (math.pi / 2)
+    # Interference and the smallest clearance over the whole motion (both flanks, both halves).
+    all_c = both.clearance
+    k = int(np.argmin(all_c))
+    phis = both.phi
+    in_mesh = (phi <= start) if idx.size else np.zeros(n, bool)
+    max_in = float(np.max(tooth[in_mesh])) if np.any(in_mesh) else float("nan")
+    return Meshing(phi, tooth, right, left, start, runs, share, float(all_c[k]), float(phis[k]),
+                   str(both.part[k]), float(both.radius[k]), max_in)

@@ -1,0 +1,129 @@
+"""Exact planar curve segments: the pieces profiles are composed of.
+
+Each segment is a small frozen dataclass over a parameter ``u`` in ``[u_start, u_end]``; all methods
+take NumPy arrays of ``u`` and return arrays with a trailing axis of length 2 (x, y) in mm.
+
+Attributes shared by every segment:
+
+``name``
+    What the segment is, in the vocabulary of the paper (``"convex arc"``, ``"tip round"`` ...).
+``u_start``, ``u_end``
+    Parameter range. For :class:`Line` the parameter is the arc length from ``start``; for
+    :class:`Arc` it is the polar angle (rad, measured from the +x axis towards +y) about ``center``.
+``normal(u)``
+    Unit normal pointing *out of the material* the profile bounds (out of the rack tooth, out of
+    the FS tooth). The sense is fixed by ``material_side`` when the segment is made.
+
+``tangent(u)`` is the unit tangent in the sense of increasing ``u``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+Array = np.ndarray
+
+
+def _stack(x: Array, y: Array) -> Array:
+    return np.stack(np.broadcast_arrays(x, y), axis=-1)
+
+
+def rotate(points: Array, angle: Array | float) -> Array:
+    """Rotate vectors by ``angle`` (rad) *from the y axis towards the x axis* (clockwise).
+
+    This is the sense of the paper's Eq. 1 and Eq. 5: (x, y) -> (x cos a + y sin a, -x sin a + y cos a).
+    """
+    c, s = np.cos(angle), np.sin(angle)
+    x, y = points[..., 0], points[..., 1]
+    return _stack(x * c + y * s, -x * s + y * c)
+
+
+def polar_angle(points: Array) -> Array:
+    """Polar angle (rad) measured from the +y axis towards +x, the sense of the paper's Eq. 5."""
+    return np.arctan2(points[..., 0], points[..., 1])
+
+
+@dataclass(frozen=True)
+class Line:
+    """Straight segment from ``start`` along the unit vector ``direction`` for ``length`` mm.
+
+    ``normal_sign`` +1 puts the outward normal at the direction turned +90 deg (counter-clockwise),
+    -1 at -90 deg.
+    """
+
+    name: str
+    start: tuple[float, float]
+    direction: tuple[float, float]
+    length: float
+    normal_sign: float
+
+    @property
+    def u_start(self) -> float:
+        return 0.0
+
+    @property
+    def u_end(self) -> float:
+        return self.length
+
+    def point(self, u: Array) -> Array:
+        u = np.asarray(u, dtype=float)
+        return _stack(self.start[0] + u * self.direction[0], self.start[1] + u * self.direction[1])
+
+    def tangent(self, u: Array) -> Array:
+        u = np.asarray(u, dtype=float)
+        return _stack(np.full_like(u, self.direction[0]), np.full_like(u, self.direction[1]))
+
+    def normal(self, u: Array) -> Array:
+        t = self.tangent(u)
+        return self.normal_sign * _stack(-t[..., 1], t[..., 0])
+
+    def curvature(self, u: Array) -> Array:
+        """Signed curvature (1/mm), positive when the curve bends away from its normal (convex)."""
+        return np.zeros_like(np.asarray(u, dtype=float))
+
+
+@dataclass(frozen=True)
+class Arc:
+    """Circular arc about ``center`` of ``radius``; ``u`` is the polar angle (rad, from +x to +y).
+
+    ``convex`` True: the material is inside the circle, the outward normal points away from the
+    centre; False: the material is outside (a concave flank), the normal points to the centre.
+    """
+
+    name: str
+    center: tuple[float, float]
+    radius: float
+    u_start: float
+    u_end: float
+    convex: bool
+
+    def point(self, u: Array) -> Array:
+        u = np.asarray(u, dtype=float)
+        return _stack(self.center[0] + self.radius * np.cos(u), self.center[1] + self.radius * np.sin(u))
+
+    def tangent(self, u: Array) -> Array:
+        u = np.asarray(u, dtype=float)
+        sense = 1.0 if self.u_end >= self.u_start else -1.0
+        return sense * _stack(-np.sin(u), np.cos(u))
+
+    def normal(self, u: Array) -> Array:
+        u = np.asarray(u, dtype=float)
+        radial = _stack(np.cos(u), np.sin(u))
+        return radial if self.convex else -radial
+
+    def curvature(self, u: Array) -> Array:
+        u = np.asarray(u, dtype=float)
+        return np.full_like(u, (1.0 if self.convex else -1.0) / self.radius)
+
+
+def sample(segment, count: int) -> Array:
+    """``count`` parameter values evenly spread over the segment, ends included."""
+    return np.linspace(segment.u_start, segment.u_end, count)
+
+
+def segment_length(segment, count: int = 2001) -> float:
+    """Arc length (mm) of any segment, by the trapezoidal rule on its points (exact for lines)."""
+    p = segment.point(sample(segment, count))
+    return float(np.sum(np.hypot(*np.diff(p, axis=0).T)))

@@ -1,0 +1,265 @@
+"""The design file: a drive, its wave generator and its rack, read from TOML and validated.
+
+Lengths are mm and angles degrees in the file (``*_deg`` keys); inside, angles are radians. Every
+problem is one :class:`~strainwave.errors.DesignError` naming the key and the rule. The paper's worked
+example ("90 type") ships as ``examples/paper-90.toml`` and is :func:`paper_example`.
+
+Readings of the paper used here (paper-notes): ``working_depth`` h_n is the working depth of the
+gear pair, so the FS tip circle is r2 + h_n/2 and the CS tip circle r_G - h_n/2 with
+r2 = m Z_R / 2 and r_G = m Z_G / 2; the neutral radius r (45 mm in the example) is the FS neutral
+curve's and is not r2.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+from .errors import DesignError
+from .rack import DoubleArcRackParams, StraightRackParams
+
+#: Relative disagreement of w_0 with m (Z_G - Z_R)/2 above which a warning is given.
+DEFORMATION_WARN_FRACTION = 0.05
+
+
+@dataclass(frozen=True)
+class Drive:
+    """Tooth numbers and sizes of the drive (mm)."""
+
+    flexspline_teeth: int           #: Z_R
+    circular_spline_teeth: int      #: Z_G
+    module: float                   #: m
+    neutral_radius: float           #: r, undeformed FS neutral curve
+    max_radial_deformation: float   #: w_0
+    working_depth: float            #: h_n
+
+    @property
+    def fs_pitch_radius(self) -> float:
+        """r2 = m Z_R / 2 (mm)."""
+        return self.module * self.flexspline_teeth / 2.0
+
+    @property
+    def cs_pitch_radius(self) -> float:
+        """r_G = m Z_G / 2 (mm)."""
+        return self.module * self.circular_spline_teeth / 2.0
+
+    @property
+    def fs_tip_radius(self) -> float:
+        """r_aR = r2 + h_n / 2 (mm)."""
+        return self.fs_pitch_radius + self.working_depth / 2.0
+
+    @property
+    def cs_tip_radius(self) -> float:
+        """r_aG = r_G - h_n / 2 (mm)."""
+        return self.cs_pitch_radius - self.working_depth / 2.0
+
+    @property
+    def ratio(self) -> float:
+        """Reduction ratio with the CS fixed, Z_R / (Z_G - Z_R)."""
+        return self.flexspline_teeth / (self.circular_spline_teeth - self.flexspline_teeth)
+
+    @property
+    def nominal_deformation(self) -> float:
+        """m (Z_G - Z_R) / 2 (mm): the w_0 that puts the FS pitch point on the CS pitch circle."""
+        return self.module * (self.circular_spline_teeth - self.flexspline_teeth) / 2.0
+
+
+@dataclass(frozen=True)
+class WaveGeneratorSpec:
+    type: str = "four-force"        #: "four-force" or "cosine"
+    beta: float = math.radians(25.0)  #: force angle (rad), four-force only
+
+
+@dataclass(frozen=True)
+class AnalysisSettings:
+    """Limits and tolerances of the checks (mm unless named otherwise)."""
+
+    gap_limit_modules: float = 0.01         #: largest E_A/E_D gap, in modules (paper-notes, misprint 5)
+    contact_tolerance: float = 1e-3         #: clearance at or below which flanks count as in contact
+    interference_tolerance: float = 1e-4    #: penetration beyond which it is interference
+    exact_normal: bool = False              #: exact deformed normal instead of mu = -w'/r
+
+
+@dataclass(frozen=True)
+class Design:
+    name: str
+    drive: Drive
+    wave_generator: WaveGeneratorSpec
+    rack: DoubleArcRackParams | StraightRackParams
+    analysis: AnalysisSettings = field(default_factory=AnalysisSettings)
+    warnings: tuple = ()
+
+    def with_rack(self, **changes) -> "Design":
+        return replace(self, rack=replace(self.rack, **changes))
+
+
+_DRIVE_KEYS = {
+    "flexspline_teeth": int, "circular_spline_teeth": int, "module": float, "neutral_radius": float,
+    "max_radial_deformation": float, "working_depth": float,
+}
+_DRIVE_OPTIONAL = {"max_radial_deformation"}
+_WG_KEYS = {"type": str, "beta_deg": float}
+_RACK_ARC = {
+    "type": str, "pressure_angle_deg": float, "addendum": float, "dedendum": float,
+    "convex_radius": float, "concave_radius": float, "convex_center_shift": float,
+    "concave_center_shift": float, "convex_center_offset": float, "concave_center_offset": float,
+    "tip_fillet_radius": float, "root_fillet_radius": float,
+}
+_RACK_ARC_OPTIONAL = {"convex_center_offset", "concave_center_offset", "tip_fillet_radius",
+                      "root_fillet_radius"}
+_RACK_STRAIGHT = {"type": str, "pressure_angle_deg": float, "addendum": float, "dedendum": float,
+                  "tip_fillet_radius": float, "root_fillet_radius": float}
+_RACK_STRAIGHT_OPTIONAL = {"tip_fillet_radius", "root_fillet_radius"}
+_ANALYSIS_KEYS = {"gap_limit_modules": float, "contact_tolerance": float,
+                  "interference_tolerance": float, "normal": str}
+
+
+def _table(data: dict, section: str, keys: dict, optional: set, required: bool = True) -> dict:
+    if section not in data:
+        if required:
+            raise DesignError(section, f"the [{section}] table is missing")
+        return {}
+    table = data[section]
+    if not isinstance(table, dict):
+        raise DesignError(section, f"[{section}] must be a table")
+    for key in table:
+        if key not in keys:
+            raise DesignError(f"{section}.{key}",
+                              f"unknown key; [{section}] takes {', '.join(sorted(keys))}")
+    out = {}
+    for key, kind in keys.items():
+        if key not in table:
+            if key not in optional and key != "type":
+                raise DesignError(f"{section}.{key}", "missing required key")
+            continue
+        value = table[key]
+        if kind is int:
+            if isinstance(value, bool) or not isinstance(value, int):
+                raise DesignError(f"{section}.{key}", f"must be an integer, got {value!r}")
+        elif kind is float:
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise DesignError(f"{section}.{key}", f"must be a number, got {value!r}")
+            value = float(value)
+            if not math.isfinite(value):
+                raise DesignError(f"{section}.{key}", f"must be finite, got {value}")
+        elif kind is str and not isinstance(value, str):
+            raise DesignError(f"{section}.{key}", f"must be a string, got {value!r}")
+        out[key] = value
+    return out
+
+
+def _positive(section: str, values: dict, keys) -> None:
+    for key in keys:
+        if key in values and not values[key] > 0:
+            raise DesignError(f"{section}.{key}", f"must be positive, got {values[key]}")
+
+
+def design_from_dict(data: dict, name_default: str = "design") -> Design:
+    """Validate a parsed design file; raise :class:`DesignError` on the first problem."""
+    for key in data:
+        if key not in ("name", "drive", "wave_generator", "rack", "analysis"):
+            raise DesignError(key, "unknown top-level key; a design file has name, [drive], "
+                                   "[wave_generator], [rack] and optionally [analysis]")
+    name = data.get("name", name_default)
+    if not isinstance(name, str):
+        raise DesignError("name", f"must be a string, got {name!r}")
+    warnings = []
+
+    d = _table(data, "drive", _DRIVE_KEYS, _DRIVE_OPTIONAL)
+    _positive("drive", d, ["flexspline_teeth", "circular_spline_teeth", "module", "neutral_radius",
+                           "max_radial_deformation", "working_depth"])
+    zr, zg = d["flexspline_teeth"], d["circular_spline_teeth"]
+    diff = zg - zr
+    if diff <= 0 or diff % 2:
+        raise DesignError("drive.circular_spline_teeth",
+                          f"Z_G - Z_R = {diff} must be a positive even number (two waves take an even "
+                          "tooth difference, usually 2)")
+    nominal = d["module"] * diff / 2.0
+    w0 = d.get("max_radial_deformation", nominal)
+    if abs(w0 - nominal) > DEFORMATION_WARN_FRACTION * nominal:
+        warnings.append(
+            f"drive.max_radial_deformation: w_0 = {w0} mm differs from m (Z_G - Z_R)/2 = {nominal:.4g} mm "
+            f"by {100 * (w0 / nominal - 1):+.1f} % (more than {100 * DEFORMATION_WARN_FRACTION:.0f} %): the FS "
+            "pitch point does not reach the CS pitch circle at the major axis")
+    drive = Drive(zr, zg, d["module"], d["neutral_radius"], w0, d["working_depth"])
+    if drive.neutral_radius >= drive.fs_pitch_radius:
+        raise DesignError("drive.neutral_radius",
+                          f"r = {drive.neutral_radius} mm must lie inside the FS pitch circle "
+                          f"r2 = m Z_R/2 = {drive.fs_pitch_radius:.4f} mm (it is the rim's neutral curve)")
+
+    wg = _table(data, "wave_generator", _WG_KEYS, {"beta_deg"})
+    wg_type = wg.get("type", "four-force")
+    if wg_type not in ("four-force", "cosine"):
+        raise DesignError("wave_generator.type", f"must be \"four-force\" or \"cosine\", got {wg_type!r}")
+    if wg_type == "four-force":
+        beta_deg = wg.get("beta_deg")
+        if beta_deg is None:
+            raise DesignError("wave_generator.beta_deg", "missing: the four-force ring needs beta")
+        if not 0 < beta_deg < 90:
+            raise DesignError("wave_generator.beta_deg", f"must lie between 0 and 90 deg, got {beta_deg}")
+        spec = WaveGeneratorSpec("four-force", math.radians(beta_deg))
+    else:
+        if "beta_deg" in wg:
+            raise DesignError("wave_generator.beta_deg", "only the four-force ring takes beta")
+        spec = WaveGeneratorSpec("cosine", 0.0)
+
+    if "rack" not in data or not isinstance(data["rack"], dict):
+        raise DesignError("rack", "the [rack] table is missing")
+    rack_type = data["rack"].get("type", "double-circular-arc")
+    if rack_type == "double-circular-arc":
+        r = _table(data, "rack", _RACK_ARC, _RACK_ARC_OPTIONAL)
+        _positive("rack", r, ["addendum", "dedendum", "convex_radius", "concave_radius",
+                              "convex_center_offset", "concave_center_offset", "tip_fillet_radius",
+                              "root_fillet_radius"])
+        rack = DoubleArcRackParams(
+            drive.module, math.radians(r["pressure_angle_deg"]), r["addendum"], r["dedendum"],
+            r["convex_radius"], r["concave_radius"], r["convex_center_shift"], r["concave_center_shift"],
+            r.get("convex_center_offset"), r.get("concave_center_offset"), r.get("tip_fillet_radius"),
+            r.get("root_fillet_radius"))
+    elif rack_type == "involute":
+        r = _table(data, "rack", _RACK_STRAIGHT, _RACK_STRAIGHT_OPTIONAL)
+        _positive("rack", r, ["addendum", "dedendum", "tip_fillet_radius", "root_fillet_radius"])
+        rack = StraightRackParams(drive.module, math.radians(r["pressure_angle_deg"]), r["addendum"],
+                                  r["dedendum"], r.get("tip_fillet_radius"), r.get("root_fillet_radius"))
+    else:
+        raise DesignError("rack.type", f"must be \"double-circular-arc\" or \"involute\", got {rack_type!r}")
+
+    a = _table(data, "analysis", _ANALYSIS_KEYS, set(_ANALYSIS_KEYS), required=False)
+    _positive("analysis", a, ["gap_limit_modules", "contact_tolerance", "interference_tolerance"])
+    normal = a.get("normal", "linear")
+    if normal not in ("linear", "exact"):
+        raise DesignError("analysis.normal", f"must be \"linear\" (the paper's mu = -w'/r) or \"exact\", got {normal!r}")
+    defaults = AnalysisSettings()
+    settings = AnalysisSettings(
+        a.get("gap_limit_modules", defaults.gap_limit_modules),
+        a.get("contact_tolerance", defaults.contact_tolerance),
+        a.get("interference_tolerance", defaults.interference_tolerance),
+        normal == "exact")
+    return Design(name, drive, spec, rack, settings, tuple(warnings))
+
+
+def load_design(path: str | Path) -> Design:
+    """Read and validate a design file."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise DesignError("", f"design file {path} does not exist") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise DesignError("", f"cannot read design file {path}: {exc}") from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise DesignError("", f"{path} is not valid TOML: {exc}") from None
+    return design_from_dict(data, name_default=path.stem)
+
+
+def example_path() -> Path:
+    """Path of the shipped paper example (``examples/paper-90.toml``, packaged with strainwave)."""
+    return Path(__file__).with_name("data") / "paper-90.toml"
+
+
+def paper_example() -> Design:
+    return load_design(example_path())

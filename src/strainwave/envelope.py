@@ -1,0 +1,180 @@
+"""Envelope of a moving profile: the conjugate profile of Eq. 5, for any planar motion.
+
+Symbols, frames, signs and units
+--------------------------------
+* A profile segment is given in the moving (tooth) frame r by its point p(u) and unit normal n(u)
+  pointing out of the moving body's material, u its parameter (see :mod:`strainwave.curves`).
+* A motion (:mod:`strainwave.kinematics`) places frame r in the fixed frame g at parameter phi (rad):
+  P(u, phi) = Rot(Phi) p(u) + o(phi), Rot turning from the y axis towards x (the sense of Eq. 5).
+* Lengths are mm, angles rad. Points returned are in frame g.
+
+The envelope condition
+----------------------
+Eq. 5's Jacobian condition dP/du x dP/dphi = 0 says that the velocity of the profile point is
+tangent to the profile. With dRot/dPhi = Rot J, J = [[0, 1], [-1, 0]], it reads
+
+    f(u, phi) = Phi'(phi) c(u) + n_x(u) a(phi) + n_y(u) b(phi) = 0,
+    c = n_x p_y - n_y p_x,    (a, b) = Rot(Phi)^T o'(phi).
+
+f is a sum of three products of a function of u and a function of phi, so it is evaluated on a whole
+(u, phi) grid as one small matrix product. Its zero set has several branches per segment (one FS point
+meets the CS at several phi, and the FS involute is conjugate almost all at once at one phi), so the
+solver does not run one Newton iteration per point: it traces every branch of f = 0 on the grid by
+marching squares (contourpy) and then moves every vertex exactly onto f = 0 along the grid edge it
+lies on (a bracketed root solve in phi at fixed u, or in u at fixed phi) to machine precision. Each
+branch comes back with the exact points, the envelope's unit tangent (the profile's tangent turned
+by Phi: the envelope touches the profile) and normal, and the (u, phi) that made every point.
+
+The path of a sharp corner of the moving profile (the FS tip corner) is returned by
+:func:`corner_path`; with the envelopes it bounds the swept region.
+
+The closed form beside it: an involute moved by :class:`strainwave.kinematics.GearPairMotion`
+envelopes the involute of the mating gear (tests/test_envelope.py checks that to 1e-9 mm).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import contourpy
+
+from .kinematics import MotionState, to_cs, vectors_to_cs
+
+
+@dataclass(frozen=True)
+class Branch:
+    """One traced branch of an envelope, or a corner path, in the fixed frame g.
+
+    ``source`` names the moving segment (``"FS addendum"``) or ``"FS tip corner"``; ``u`` and ``phi``
+    are the profile parameter and motion parameter of each point (u is NaN on a corner path);
+    ``point``, ``tangent`` and ``normal`` are (n, 2) arrays, the normal pointing out of the moving
+    body (into the enveloped body's material).
+    """
+
+    source: str
+    u: np.ndarray
+    phi: np.ndarray
+    point: np.ndarray
+    tangent: np.ndarray
+    normal: np.ndarray
+
+
+def _illinois(func, lo, hi, f_lo, f_hi, iterations: int = 60, xtol: float = 1e-15):
+    """Vectorised Illinois (modified regula falsi) on brackets [lo, hi] with f_lo f_hi <= 0."""
+    a, b, fa, fb = lo.copy(), hi.copy(), f_lo.copy(), f_hi.copy()
+    for _ in range(iterations):
+        denom = fb - fa
+        c = np.where(denom != 0, (a * fb - b * fa) / np.where(denom != 0, denom, 1.0), 0.5 * (a + b))
+        fc = func(c)
+        flip = np.signbit(fc) != np.signbit(fb)
+        a = np.where(flip, b, a)
+        fa = np.where(flip, fb, 0.5 * fa)
+        step = np.abs(c - b)
+        b, fb = c, fc
+        if np.all((step <= xtol * (1.0 + np.abs(c))) | (fc == 0)):
+            break
+    return b
+
+
+def _condition_terms(state: MotionState):
+    """(Phi', a, b) of the envelope condition at each motion state."""
+    c, s = np.cos(state.turn), np.sin(state.turn)
+    ox, oy = state.origin_rate[..., 0], state.origin_rate[..., 1]
+    return state.turn_rate, c * ox - s * oy, s * ox + c * oy
+
+
+def _profile_terms(segment, u):
+    p = segment.point(u)
+    n = segment.normal(u)
+    return n[..., 0] * p[..., 1] - n[..., 1] * p[..., 0], n[..., 0], n[..., 1]
+
+
+def condition(segment, motion, u, phi):
+    """f(u, phi) of the envelope condition on the grid u x phi (array of shape (len(u), len(phi)))."""
+    c, nx, ny = _profile_terms(segment, np.asarray(u, dtype=float))
+    k, a, b = _condition_terms(motion.state(np.asarray(phi, dtype=float)))
+    return np.outer(c, k) + np.outer(nx, a) + np.outer(ny, b)
+
+
+def envelope(segment, motion, phi_grid, u_count: int) -> list[Branch]:
+    """All branches of the envelope of ``segment`` moved by ``motion`` over ``phi_grid`` (rad).
+
+    ``u_count`` rows of u span the segment; ``phi_grid`` must be increasing. Branches shorter than two
+    points are dropped.
+    """
+    u = np.linspace(segment.u_start, segment.u_end, u_count)
+    phi = np.asarray(phi_grid, dtype=float)
+    c_u, nx_u, ny_u = _profile_terms(segment, u)
+    k_phi, a_phi, b_phi = _condition_terms(motion.state(phi))
+    grid = np.outer(c_u, k_phi) + np.outer(nx_u, a_phi) + np.outer(ny_u, b_phi)
+    gen = contourpy.contour_generator(np.arange(phi.size, dtype=float), np.arange(u.size, dtype=float),
+                                      grid, name="serial", line_type="Separate")
+    lines = [ln for ln in gen.lines(0.0) if len(ln) >= 2]
+    if not lines:
+        return []
+    verts = np.concatenate(lines)
+    sizes = [len(ln) for ln in lines]
+    col, row = verts[:, 0], verts[:, 1]
+    on_row = np.abs(row - np.round(row)) < 1e-9         # vertex on an edge of fixed u: solve in phi
+    u_out = np.empty(len(verts))
+    phi_out = np.empty(len(verts))
+
+    # Vertices on a fixed-u edge: bracket [phi_j, phi_j+1].
+    i = np.round(row[on_row]).astype(int)
+    j = np.minimum(np.floor(col[on_row]).astype(int), phi.size - 2)
+    if i.size:
+        ci, xi, yi = c_u[i], nx_u[i], ny_u[i]
+
+        def f_phi(z):
+            kk, aa, bb = _condition_terms(motion.state(z))
+            return ci * kk + xi * aa + yi * bb
+
+        phi_out[on_row] = _illinois(f_phi, phi[j], phi[j + 1], grid[i, j], grid[i, j + 1])
+        u_out[on_row] = u[i]
+    # Vertices on a fixed-phi edge: bracket [u_i, u_i+1].
+    off = ~on_row
+    j = np.round(col[off]).astype(int)
+    i = np.minimum(np.floor(row[off]).astype(int), u.size - 2)
+    if i.size:
+        kj, aj, bj = k_phi[j], a_phi[j], b_phi[j]
+
+        def f_u(z):
+            cc, xx, yy = _profile_terms(segment, z)
+            return cc * kj + xx * aj + yy * bj
+
+        u_out[off] = _illinois(f_u, u[i], u[i + 1], grid[i, j], grid[i + 1, j])
+        phi_out[off] = phi[j]
+
+    state = motion.state(phi_out)
+    point = to_cs(segment.point(u_out), state)
+    tangent = vectors_to_cs(segment.tangent(u_out), state)
+    normal = vectors_to_cs(segment.normal(u_out), state)
+    branches = []
+    start = 0
+    for size in sizes:
+        sl = slice(start, start + size)
+        start += size
+        branches.append(Branch(segment.name, u_out[sl], phi_out[sl], point[sl], tangent[sl], normal[sl]))
+    return branches
+
+
+def corner_path(corner, normals, motion, phi_grid, source: str = "FS tip corner") -> Branch:
+    """Path of a sharp corner ``corner`` (tooth frame) over ``phi_grid``.
+
+    ``normals`` is the pair of outward normals of the two segments that meet at the corner; the
+    returned normal is their bisector (the corner has no normal of its own), the tangent is the
+    direction of the corner's velocity.
+    """
+    phi = np.asarray(phi_grid, dtype=float)
+    state = motion.state(phi)
+    p = np.broadcast_to(np.asarray(corner, dtype=float), phi.shape + (2,))
+    point = to_cs(p, state)
+    # Velocity: Phi' Rot J p + o'.
+    jp = np.array([corner[1], -corner[0]])
+    vel = state.turn_rate[:, None] * vectors_to_cs(np.broadcast_to(jp, p.shape), state) + state.origin_rate
+    tangent = vel / np.linalg.norm(vel, axis=-1, keepdims=True)
+    bis = np.asarray(normals[0], dtype=float) + np.asarray(normals[1], dtype=float)
+    bis = bis / np.linalg.norm(bis)
+    normal = vectors_to_cs(np.broadcast_to(bis, p.shape), state)
+    return Branch(source, np.full(phi.shape, np.nan), phi, point, tangent, normal)

@@ -1,0 +1,94 @@
+"""CSV point lists of the rack, FS and CS profiles (x_mm, y_mm, nx, ny, segment).
+
+Frames (README, "Frames"): the rack in frame K (pitch line Y = 0, tooth axis X = 0, one full tooth
+from space axis to space axis); the FS tooth in its tooth frame r but with the origin at the FS centre
+(frame 2: y along the tooth axis), root to root; the CS space in frame g (origin at the CS centre,
+y along the space axis), from the left CS tooth's axis through the space to the right tooth's axis.
+Normals are unit and point out of the part's material. ``segment`` names the part of the profile.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from pathlib import Path
+
+import numpy as np
+
+from .curves import segment_length
+
+
+def _sample(seg, spacing):
+    n = max(3, int(math.ceil(segment_length(seg, 64) / spacing)) + 1)
+    u = np.linspace(seg.u_start, seg.u_end, n)
+    return seg.point(u), seg.normal(u)
+
+
+def rack_points(rack, spacing: float = 0.002):
+    """One rack tooth, left space axis to right space axis, frame K."""
+    rows = []
+    right = [(*_sample(s, spacing), s.name) for s in rack.segments]
+    for p, n, name in reversed(right):
+        rows.append((p[::-1] * [-1, 1], n[::-1] * [-1, 1], name))
+    rows += right
+    return rows
+
+
+def fs_points(fs, spacing: float = 0.002):
+    """One FS tooth in frame 2 (origin at the FS centre), left root to right root."""
+    shift = np.array([0.0, fs.neutral_radius])
+    right = [(*_sample(s, spacing), s.name) for s in fs.flank]
+    land_p, land_n = _sample(fs.tip_land, spacing)
+    rows = [(p[::-1] * [-1, 1] + shift, n[::-1] * [-1, 1], name) for p, n, name in reversed(right)]
+    rows.append((land_p[::-1] + shift, land_n[::-1], fs.tip_land.name))
+    rows += [(p + shift, n, name) for p, n, name in right]
+    return rows
+
+
+def cs_points(ev, spacing: float = 0.002):
+    """One CS space (frame g), root centre outwards on both walls, to the CS tooth axes.
+
+    The CS material is outside the space; normals point into it. Points below the CS tip circle
+    follow the tip circle r_aG.
+    """
+    wall = ev.wall
+    r_tip = wall.tip_radius
+    tip_theta = ev.cs_tip_theta
+    half = math.pi / ev.design.drive.circular_spline_teeth
+    rows = []
+    for piece in wall.pieces:
+        a, b = piece.theta_start, min(piece.theta_end, tip_theta)
+        if b <= a:
+            continue
+        n = max(3, int(math.ceil(float(piece.radius(a)) * (b - a) * 4 / spacing)) + 1)
+        t = np.linspace(a, b, n)
+        p, nrm = wall.points(t)
+        rows.append((p, nrm, piece.source))
+    n = max(3, int(math.ceil(r_tip * (half - tip_theta) / spacing)) + 1)
+    t = np.linspace(tip_theta, half, n)
+    rows.append((r_tip * np.stack([np.sin(t), np.cos(t)], -1), -np.stack([np.sin(t), np.cos(t)], -1),
+                 "CS tip land"))
+    left = [(p[::-1] * [-1, 1], nn[::-1] * [-1, 1], name) for p, nn, name in reversed(rows)]
+    return left + rows
+
+
+def write_csv(path: Path, rows) -> None:
+    with path.open("w", newline="", encoding="utf-8") as fh:
+        w = csv.writer(fh)
+        w.writerow(["x_mm", "y_mm", "nx", "ny", "segment"])
+        for p, n, name in rows:
+            for (x, y), (nx, ny) in zip(p, n):
+                w.writerow([f"{x:.9f}", f"{y:.9f}", f"{nx:.9f}", f"{ny:.9f}", name])
+
+
+def write_profiles(ev, folder: Path, force: bool = False) -> list[Path]:
+    """Write rack.csv, fs.csv and cs.csv into ``folder``; refuse to overwrite without ``force``."""
+    from .cli import check_writable
+    folder.mkdir(parents=True, exist_ok=True)
+    out = []
+    for name, rows in (("rack.csv", rack_points(ev.rack)), ("fs.csv", fs_points(ev.fs)), ("cs.csv", cs_points(ev))):
+        path = folder / name
+        check_writable(path, force)
+        write_csv(path, rows)
+        out.append(path)
+    return out

@@ -1,0 +1,114 @@
+"""Planar motions of the FS tooth frame in the CS frame (paper, Eq. 4, and an ordinary gear pair).
+
+A motion maps the FS tooth frame r onto the CS frame g at a motion parameter phi (rad):
+
+    P_g = Rot(Phi(phi)) p_r + o(phi)
+
+with ``Rot`` the rotation from the y axis towards the x axis (:func:`strainwave.curves.rotate`, the
+sense of Eq. 5) and o the position of the tooth frame's origin in the CS frame. The envelope solver
+(:mod:`strainwave.envelope`) only needs Phi, dPhi/dphi, o and do/dphi, so it is generic over
+motions: :class:`HarmonicMotion` is the strain wave gear's, :class:`GearPairMotion` the ordinary
+internal gear pair's that gives the closed-form involute check and drives the shaper cutter.
+
+Harmonic motion (Eq. 4, as corrected in paper-notes, misprint 4), the wave generator held fixed:
+
+    rho = r + w                     polar radius of the tooth frame's origin (deformed neutral curve)
+    beta_1 = phi + v / r            its polar angle in the wave-generator frame ("v/R" reads v/r)
+    beta_2 = (Z_R / Z_G) phi        the CS's turn in the wave-generator frame
+    gamma = beta_1 - beta_2         polar angle of the tooth origin in the CS frame
+    mu = -(dw/dphi) / r             tilt of the tooth axis from the radius (see wave_generator)
+    Phi = gamma + mu                turn of the tooth frame in the CS frame
+    o = rho (sin gamma, cos gamma)
+
+At phi = 0 the FS tooth axis is the axis of a CS tooth space (y_g).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .wave_generator import normal_rotation
+
+
+@dataclass(frozen=True)
+class MotionState:
+    """Phi, dPhi/dphi (rad, rad/rad), o and do/dphi ((..., 2) mm, mm/rad) at an array of phi."""
+
+    turn: np.ndarray
+    turn_rate: np.ndarray
+    origin: np.ndarray
+    origin_rate: np.ndarray
+
+
+@dataclass(frozen=True)
+class HarmonicMotion:
+    """FS tooth moving in the CS frame of a strain wave gear (Eq. 4-5)."""
+
+    wave_generator: object      #: FourForceRing or CosineCam
+    neutral_radius: float       #: r (mm)
+    flexspline_teeth: int       #: Z_R
+    circular_spline_teeth: int  #: Z_G
+    exact_normal: bool = False  #: True: exact deformed normal instead of mu = -w'/r
+
+    def state(self, phi) -> MotionState:
+        phi = np.asarray(phi, dtype=float)
+        r = self.neutral_radius
+        d = self.wave_generator.deformation(phi)
+        ratio = self.flexspline_teeth / self.circular_spline_teeth
+        gamma = phi * (1.0 - ratio) + d.v / r
+        dgamma = (1.0 - ratio) - d.w / r          # dv/dphi = -w (inextensible)
+        mu, dmu = normal_rotation(d, r, self.exact_normal)
+        rho = r + d.w
+        sg, cg = np.sin(gamma), np.cos(gamma)
+        origin = np.stack([rho * sg, rho * cg], axis=-1)
+        origin_rate = np.stack([d.dw * sg + rho * dgamma * cg, d.dw * cg - rho * dgamma * sg], axis=-1)
+        return MotionState(gamma + mu, dgamma + dmu, origin, origin_rate)
+
+    def polar(self, phi):
+        """(rho, gamma) of the tooth frame's origin: for plots and checks."""
+        d = self.wave_generator.deformation(phi)
+        ratio = self.flexspline_teeth / self.circular_spline_teeth
+        return self.neutral_radius + d.w, np.asarray(phi) * (1 - ratio) + d.v / self.neutral_radius
+
+
+@dataclass(frozen=True)
+class GearPairMotion:
+    """Pinion tooth frame moving in the frame of an internal (or external) gear, constant ratio.
+
+    The pinion's centre is at distance ``center_distance`` from the gear's centre, on the gear's +y
+    axis at phi = 0; the tooth frame's origin is the pinion centre and its y axis the pinion tooth's
+    axis. The pinion turns by phi, the gear by ``ratio * phi`` (``ratio = Z_pinion / Z_gear``), both in
+    the same sense for an internal pair. ``external=True`` makes the gear turn the other way.
+    """
+
+    center_distance: float
+    ratio: float
+    external: bool = False
+
+    def state(self, phi) -> MotionState:
+        phi = np.asarray(phi, dtype=float)
+        k = -self.ratio if self.external else self.ratio
+        g = k * phi                       # gear's turn
+        a = self.center_distance
+        sign = -1.0 if self.external else 1.0
+        origin = sign * a * np.stack([-np.sin(g), np.cos(g)], axis=-1)
+        origin_rate = sign * a * k * np.stack([-np.cos(g), -np.sin(g)], axis=-1)
+        return MotionState(phi - g, np.full_like(phi, 1.0 - k), origin, origin_rate)
+
+
+def to_cs(points, state: MotionState):
+    """Map tooth-frame points (..., 2) to the CS frame with a broadcastable MotionState."""
+    c, s = np.cos(state.turn), np.sin(state.turn)
+    x, y = points[..., 0], points[..., 1]
+    return np.stack([x * c + y * s + state.origin[..., 0], -x * s + y * c + state.origin[..., 1]], axis=-1)
+
+
+def vectors_to_cs(vectors, state: MotionState):
+    """Turn tooth-frame vectors (normals, tangents) into the CS frame."""
+    c, s = np.cos(state.turn), np.sin(state.turn)
+    x, y = vectors[..., 0], vectors[..., 1]
+    return np.stack([x * c + y * s, -x * s + y * c], axis=-1)
+
+

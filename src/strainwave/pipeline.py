@@ -1,0 +1,203 @@
+"""The whole method on one design: rack -> FS (Eq. 1) -> motion (Eq. 2-4) -> CS (Eq. 5) -> checks.
+
+:func:`evaluate` runs every stage and returns an :class:`Evaluation` holding each stage's result
+(the arrays the figures, reports and exports are made from) and the key ``figures`` and ``checks``.
+Accuracy is set by :class:`Accuracy`; :meth:`Accuracy.refined` divides every grid step by a factor
+for convergence studies.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from .checks import Check, EnvelopeGap, envelope_gap, recommended_ranges
+from .circular_spline import CSWall, assemble_wall, wall_composition
+from .contact import Meshing, flank_samples, meshing
+from .design import Design
+from .envelope import Branch, corner_path, envelope
+from .generation import FSTooth, generate_fs
+from .kinematics import HarmonicMotion
+from .rack import Rack, build_rack
+from .wave_generator import CosineCam, FourForceRing
+
+
+@dataclass(frozen=True)
+class Accuracy:
+    """Grid steps of every stage. The defaults keep key figures within 1e-6 mm / 0.01 deg of 4x finer."""
+
+    envelope_phi_step_deg: float = 0.1      #: phi grid of the envelope condition
+    envelope_u_spacing: float = 0.004       #: mm between u rows on each FS segment
+    wall_theta_count: int = 2048            #: theta samples when assembling the CS wall
+    contact_phi_step_deg: float = 0.25      #: phi grid of the clearance analysis
+    contact_spacing: float = 0.004          #: mm between FS samples in the clearance analysis
+    gap_count: int = 801                    #: samples of the double-envelope comparison
+
+    def refined(self, factor: float) -> "Accuracy":
+        return Accuracy(self.envelope_phi_step_deg / factor, self.envelope_u_spacing / factor,
+                        int(self.wall_theta_count * factor), self.contact_phi_step_deg / factor,
+                        self.contact_spacing / factor, int(self.gap_count * factor))
+
+
+def wave_generator_of(design: Design, w0: float | None = None):
+    w0 = design.drive.max_radial_deformation if w0 is None else w0
+    if design.wave_generator.type == "four-force":
+        return FourForceRing(w0, design.wave_generator.beta)
+    return CosineCam(w0)
+
+
+def motion_of(design: Design, neutral_radius: float | None = None, w0: float | None = None) -> HarmonicMotion:
+    d = design.drive
+    return HarmonicMotion(wave_generator_of(design, w0), d.neutral_radius if neutral_radius is None else neutral_radius,
+                          d.flexspline_teeth, d.circular_spline_teeth, design.analysis.exact_normal)
+
+
+def generate_flexspline(design: Design, rack: Rack | None = None,
+                        neutral_radius: float | None = None) -> FSTooth:
+    d = design.drive
+    rack = build_rack(design.rack) if rack is None else rack
+    return generate_fs(rack, d.flexspline_teeth, d.neutral_radius if neutral_radius is None else neutral_radius,
+                       d.fs_tip_radius)
+
+
+def envelopes(fs: FSTooth, motion, accuracy: Accuracy, sources=None) -> list[Branch]:
+    """Every envelope branch of the FS outline and the tip corner's path over phi in [-90, 90] deg."""
+    n_phi = int(round(180.0 / accuracy.envelope_phi_step_deg)) + 1
+    phi = np.linspace(-math.pi / 2, math.pi / 2, n_phi)
+    from .curves import segment_length
+    out = []
+    for seg in fs.segments:
+        if sources is not None and seg.name not in sources:
+            continue
+        n_u = max(8, int(math.ceil(segment_length(seg, 64) / accuracy.envelope_u_spacing)) + 1)
+        out += envelope(seg, motion, phi, n_u)
+    if sources is None or "FS tip corner" in sources:
+        last = fs.flank[-1]
+        normals = (last.normal(last.u_end), fs.tip_land.normal(fs.tip_land.u_start))
+        out.append(corner_path(fs.corner, normals, motion, phi))
+    return out
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """Everything computed for one design (see module doc)."""
+
+    design: Design
+    accuracy: Accuracy
+    rack: Rack
+    fs: FSTooth
+    motion: HarmonicMotion
+    branches: list
+    wall: CSWall
+    cs_tip_theta: float
+    composition: list
+    gap: EnvelopeGap
+    gap_sensitivity: dict
+    meshing: Meshing
+    edge_contact: dict
+    figures: dict
+    checks: list
+    warnings: list = field(default_factory=list)
+
+    @property
+    def passed(self) -> bool:
+        return all(c.passed for c in self.checks)
+
+
+def _gap_of(design, accuracy, neutral_radius=None, w0=None) -> EnvelopeGap:
+    fs = generate_flexspline(design, neutral_radius=neutral_radius)
+    mot = motion_of(design, neutral_radius, w0)
+    br = envelopes(fs, mot, accuracy, sources=("FS addendum", "FS dedendum", "FS tip corner"))
+    d = design.drive
+    return envelope_gap(br, d.cs_tip_radius, d.cs_pitch_radius, accuracy.gap_count)
+
+
+def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool = True) -> Evaluation:
+    """Run every stage on ``design``; raise DesignError / GeometryError when it cannot be built."""
+    d = design.drive
+    rack = build_rack(design.rack)
+    fs = generate_flexspline(design, rack)
+    motion = motion_of(design)
+    branches = envelopes(fs, motion, accuracy)
+    wall = assemble_wall(branches, d.cs_tip_radius, math.pi / d.circular_spline_teeth, accuracy.wall_theta_count)
+    try:
+        tip_theta = wall.theta_at_radius(d.cs_tip_radius)
+    except ValueError:
+        tip_theta = float("nan")
+    composition = wall_composition(wall, d.cs_tip_radius)
+    gap = envelope_gap(branches, d.cs_tip_radius, d.cs_pitch_radius, accuracy.gap_count)
+    sens = {}
+    if sensitivity:
+        for label, kw in (("neutral_radius", "neutral_radius"), ("max_radial_deformation", "w0")):
+            base = d.neutral_radius if kw == "neutral_radius" else d.max_radial_deformation
+            for sign in (-1, 1):
+                g = _gap_of(design, accuracy, **{kw: base * (1 + sign * 1e-3)})
+                sens[f"{label}{'+' if sign > 0 else '-'}0.1%"] = {
+                    "gap_addendum_outside_mm": g.addendum_outside,
+                    "gap_dedendum_outside_mm": g.dedendum_outside,
+                }
+    samples = flank_samples(fs, accuracy.contact_spacing)
+    mesh = meshing(samples, motion, wall, tip_theta, math.pi / d.circular_spline_teeth,
+                   math.radians(accuracy.contact_phi_step_deg), design.analysis.contact_tolerance)
+    corner_rows = [r for r in composition if r["source"] == "FS tip corner"]
+    # Edge contact only counts on the CS tooth's flank, not at its root (where the FS tip land and the
+    # corner meet the CS root at phi ~ 0 and no flank is involved).
+    flank_rows = [r for r in corner_rows if r["r_max_mm"] < d.cs_pitch_radius]
+    edge = {
+        "edge_contact": bool(flank_rows),
+        "zones": corner_rows,
+    }
+    interference = mesh.min_clearance < -design.analysis.interference_tolerance
+    m = d.module
+    figures = {
+        "fs_tip_thickness_mm": fs.tip_thickness,
+        "meshing_start_deg": math.degrees(mesh.meshing_start),
+        "meshing_area_percent": 100 * mesh.meshing_start / (math.pi / 2),
+        "contact_percent": 100 * mesh.contact_share,
+        "contact_intervals_deg": [[math.degrees(a), math.degrees(b)] for a, b in mesh.contact_intervals],
+        "gap_addendum_outside_mm": gap.addendum_outside,
+        "gap_addendum_outside_radius_mm": gap.addendum_outside_radius,
+        "gap_dedendum_outside_mm": gap.dedendum_outside,
+        "gap_dedendum_outside_radius_mm": gap.dedendum_outside_radius,
+        "gap_zone_radius_mm": list(gap.radius_range),
+        "gap_sensitivity": sens,
+        "interference": bool(interference),
+        "min_clearance_mm": mesh.min_clearance,
+        "min_clearance_phi_deg": math.degrees(mesh.min_clearance_phi),
+        "min_clearance_part": mesh.min_clearance_part,
+        "min_clearance_radius_mm": mesh.min_clearance_radius,
+        "max_clearance_in_meshing_zone_mm": mesh.max_clearance_in_meshing,
+        "edge_contact": edge["edge_contact"],
+        "cs_tip_radius_mm": d.cs_tip_radius,
+        "fs_tip_radius_mm": d.fs_tip_radius,
+        "cs_root_radius_mm": float(wall.radius(0.0)),
+        "cs_tip_half_space_deg": math.degrees(tip_theta),
+        "undercut": list(fs.undercut),
+    }
+    gap_limit = design.analysis.gap_limit_modules * m
+    round_min = 0.4 * m
+    r_tip = rack.derived["tip_fillet_radius_mm"]
+    r_root = rack.derived["root_fillet_radius_mm"]
+    checks = [
+        Check("FS tip thickness", fs.tip_thickness, f">= 0.2 m = {0.2 * m:.4f} mm", fs.tip_thickness >= 0.2 * m),
+        Check("meshing area", figures["meshing_area_percent"], "> 30 %", figures["meshing_area_percent"] > 30),
+        Check("E_A contains E_D", gap.dedendum_outside, f"<= {design.analysis.contact_tolerance} mm (E_D outside E_A)",
+              bool(gap.dedendum_outside <= design.analysis.contact_tolerance)),
+        Check("double-envelope gap", gap.addendum_outside, f"<= {design.analysis.gap_limit_modules} m = {gap_limit:.4f} mm",
+              bool(gap.addendum_outside <= gap_limit)),
+        Check("no interference", mesh.min_clearance, f">= -{design.analysis.interference_tolerance} mm (min clearance)",
+              not interference),
+        Check("no edge contact", edge["edge_contact"], "FS tip corner forms no CS flank", not edge["edge_contact"]),
+        Check("tip round R_a", r_tip, f"> 0.4 m = {round_min:.4f} mm", r_tip > round_min),
+        Check("root round R_f", r_root, f"> 0.4 m = {round_min:.4f} mm", r_root > round_min),
+        Check("no undercut", ", ".join(fs.undercut) or "none", "generated FS profile does not fold", not fs.undercut),
+    ]
+    warnings = list(design.warnings) + recommended_ranges(design)
+    if wall.overhang:
+        warnings.append("the CS wall has a radial or overhanging stretch: its polar description is unreliable there")
+    if wall.largest_jump > 1e-6:
+        warnings.append(f"the CS wall has a step of {wall.largest_jump * 1e3:.3f} um on the CS tooth")
+    return Evaluation(design, accuracy, rack, fs, motion, branches, wall, tip_theta, composition, gap, sens,
+                      mesh, edge, figures, checks, warnings)
