@@ -18,7 +18,7 @@ from .design import example_path, load_design
 from .errors import DesignError, GeometryError
 
 #: Modules that add further subcommands (each has ``register(subparsers)``).
-COMMAND_MODULES: tuple[str, ...] = ()
+COMMAND_MODULES: tuple[str, ...] = ("cmd_plot", "cmd_optimise", "cmd_export")
 
 
 class UsageError(Exception):
