@@ -23,6 +23,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.optimize import minimize_scalar
 
 from .circular_spline import candidates_from_branch, reach
 
@@ -65,7 +66,8 @@ def envelope_gap(branches, r_low: float, r_high: float, count: int = 801) -> Env
     """Compare E_A (FS addendum and its tip corner) with E_D (FS dedendum) for R in [r_low, r_high].
 
     "Outside" means further into the CS material (larger R along the ray). The distance is the radial
-    difference times the radial component of E_D's unit normal, sharpened at the extremes by a parabola.
+    difference times the radial component of E_D's unit normal; each extreme is polished on the exact
+    splines by a bounded scalar search.
     """
     cand_a = [c for b in branches if b.source in ADDENDUM_SOURCES for c in candidates_from_branch(b)]
     cand_d = [c for b in branches if b.source in DEDENDUM_SOURCES for c in candidates_from_branch(b)]
@@ -83,28 +85,47 @@ def envelope_gap(branches, r_low: float, r_high: float, count: int = 801) -> Env
         nan = float("nan")
         e = np.empty(0)
         return EnvelopeGap(nan, nan, nan, nan, (nan, nan), e, e, e, e)
-    # Resample the zone finely.
-    t = theta[zone]
-    theta = np.linspace(t.min(), t.max(), count)
-    ra, _ = reach(cand_a, theta)
+    # Resample the zone, with every candidate's ends in it (an extreme often sits at a branch end).
+    # The coarse zone is widened by one step and clipped again on the fine samples.
+    step = theta[1] - theta[0]
+    t_lo, t_hi = theta[zone].min() - step, theta[zone].max() + step
+    ends = np.array([e for c in cand_a + cand_d for e in (c.theta_min, c.theta_max)])
+    theta = np.unique(np.concatenate([np.linspace(t_lo, t_hi, count), ends[(ends >= t_lo) & (ends <= t_hi)]]))
+    ra, wa = reach(cand_a, theta)
     rd, wd = reach(cand_d, theta)
     ok = np.isfinite(ra) & np.isfinite(rd)
-    theta, ra, rd, wd = theta[ok], ra[ok], rd[ok], wd[ok]
-    slope = np.array([cand_d[k].radius(x, 1) for k, x in zip(wd, theta)])
-    n_r = rd / np.sqrt(rd**2 + slope**2)
-    dist = (ra - rd) * n_r
+    ok[ok] &= (np.maximum(ra[ok], rd[ok]) >= r_low) & (np.minimum(ra[ok], rd[ok]) <= r_high)
+    theta, ra, rd, wa, wd = theta[ok], ra[ok], rd[ok], wa[ok], wd[ok]
 
-    def extreme(values):
+    def signed(th, ia, idd):
+        """Signed normal distance E_A - E_D at theta from the given candidates (exact splines)."""
+        r_a = max(float(cand_a[i].radius(th)) for i in ia if cand_a[i].theta_min <= th <= cand_a[i].theta_max)
+        r_d, k = max((float(cand_d[i].radius(th)), i) for i in idd if cand_d[i].theta_min <= th <= cand_d[i].theta_max)
+        sl = float(cand_d[k].radius(th, 1))
+        return (r_a - r_d) * r_d / math.hypot(r_d, sl), 0.5 * (r_a + r_d)
+
+    slope = np.empty(theta.shape)
+    for k in np.unique(wd):
+        sel = wd == k
+        slope[sel] = cand_d[k].radius(theta[sel], 1)
+    dist = (ra - rd) * rd / np.sqrt(rd**2 + slope**2)
+
+    def extreme(sign):
+        """Largest of sign * distance: the best sample, then Brent's bounded search between its neighbours."""
+        values = sign * dist
         k = int(np.argmax(values))
-        v = values[k]
-        if 0 < k < len(values) - 1:
-            c = values[k - 1] - 2 * v + values[k + 1]
-            if c < 0:
-                v = v - (values[k + 1] - values[k - 1]) ** 2 / (8 * c)
-        return max(0.0, float(v)), float(0.5 * (ra[k] + rd[k]))
+        lo, hi = max(k - 1, 0), min(k + 1, len(theta) - 1)
+        ia, idd = set(wa[lo:hi + 1]), set(wd[lo:hi + 1])
+        best, where = float(values[k]), float(0.5 * (ra[k] + rd[k]))
+        if hi > lo:
+            res = minimize_scalar(lambda x: -sign * signed(x, ia, idd)[0], bounds=(theta[lo], theta[hi]),
+                                  method="bounded", options={"xatol": 1e-14})
+            if -res.fun > best:
+                best, where = float(-res.fun), signed(res.x, ia, idd)[1]
+        return max(0.0, best), where
 
-    a_out, a_r = extreme(dist)
-    d_out, d_r = extreme(-dist)
+    a_out, a_r = extreme(1.0)
+    d_out, d_r = extreme(-1.0)
     rr = np.concatenate([ra, rd])
     return EnvelopeGap(a_out, a_r, d_out, d_r, (float(rr.min()), float(rr.max())), theta, ra, rd, dist)
 

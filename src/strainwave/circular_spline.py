@@ -254,23 +254,26 @@ def assemble_wall(branches: list[Branch], tip_radius: float, theta_limit: float 
     return CSWall(tuple(merged), tip_radius, bool(overhang), jump)
 
 
-def wall_composition(wall: CSWall, r_min: float) -> list[dict]:
-    """Which FS part forms which stretch of the CS wall, for R >= r_min (mm): a list of rows."""
+def wall_composition(wall: CSWall, tip_theta: float) -> list[dict]:
+    """Which FS part forms which stretch of the CS tooth (theta from 0 to the CS tip corner ``tip_theta``).
+
+    One row per wall piece, with its R range (mm, exact at the ends), polar-angle range and the range of
+    the wave-generator angle phi (deg) at which that stretch is formed.
+    """
     rows = []
     for p in wall.pieces:
-        t = np.linspace(p.theta_start, p.theta_end, 33)
-        R = p.radius(t)
-        if R.max() < r_min:
+        a, b = p.theta_start, min(p.theta_end, tip_theta)
+        if b <= a:
             continue
-        sel = R >= r_min
-        t_sel, R_sel = t[sel], R[sel]
-        ph = p.phi(t_sel)
+        t = np.linspace(a, b, 33)
+        R = p.radius(t)
+        ph = p.phi(t)
         rows.append({
             "source": p.source,
-            "r_min_mm": float(R_sel.min()),
-            "r_max_mm": float(R_sel.max()),
-            "theta_min_deg": math.degrees(float(t_sel.min())),
-            "theta_max_deg": math.degrees(float(t_sel.max())),
+            "r_min_mm": float(R.min()),
+            "r_max_mm": float(R.max()),
+            "theta_min_deg": math.degrees(a),
+            "theta_max_deg": math.degrees(b),
             "phi_min_deg": math.degrees(float(ph.min())),
             "phi_max_deg": math.degrees(float(ph.max())),
         })

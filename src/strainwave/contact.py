@@ -26,10 +26,10 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
 
 from .circular_spline import CSWall
 from .curves import segment_length
+from .envelope import solve_bracketed
 from .kinematics import to_cs
 
 
@@ -141,21 +141,6 @@ def clearance(fs_samples: FlankSamples, motion, wall: CSWall, phi, tip_theta: fl
     return Clearance(phi, best, names[part[k]], R[rows, k], k == fs_samples.corner_index, reaches)
 
 
-def intervals(mask: np.ndarray, phi: np.ndarray) -> list[tuple[float, float]]:
-    """Contiguous runs of True in ``mask`` as (phi_start, phi_end) pairs (rad)."""
-    out = []
-    start = None
-    for i, m in enumerate(mask):
-        if m and start is None:
-            start = phi[i]
-        if not m and start is not None:
-            out.append((start, phi[i - 1]))
-            start = None
-    if start is not None:
-        out.append((start, phi[-1]))
-    return out
-
-
 @dataclass(frozen=True)
 class Meshing:
     """Contact over the quarter wave phi in [0, 90 deg] (angles in rad, lengths in mm)."""
@@ -176,7 +161,11 @@ class Meshing:
 
 def meshing(fs_samples, motion, wall, tip_theta: float, half_pitch_angle: float, phi_step: float,
             tolerance: float) -> Meshing:
-    """Clearance over the quarter wave on a grid of ``phi_step`` (rad), the meshing start refined."""
+    """Clearance over the quarter wave on a grid of ``phi_step`` (rad); contact limits solved exactly.
+
+    Every boundary of a contact interval (where the tooth clearance crosses ``tolerance``) is solved
+    for between its grid neighbours, all at once; the meshing start is the end of the last interval.
+    """
     n = int(round((math.pi / 2) / phi_step)) + 1
     phi = np.linspace(0.0, math.pi / 2, n)
     both = clearance(fs_samples, motion, wall, np.concatenate([phi, -phi]), tip_theta, half_pitch_angle)
@@ -184,27 +173,33 @@ def meshing(fs_samples, motion, wall, tip_theta: float, half_pitch_angle: float,
     left = Clearance(*(getattr(both, f)[n:] for f in Clearance.__dataclass_fields__))
     tooth = np.minimum(right.clearance, left.clearance)
     contact = tooth <= tolerance
-    idx = np.nonzero(contact)[0]
-    if idx.size:
-        j = idx.max()
-        start = float(phi[j])
-        if j + 1 < n:
-            def g(x):
-                c = clearance(fs_samples, motion, wall, np.array([x, -x]), tip_theta, half_pitch_angle).clearance
-                return float(min(c[0], c[1]) - tolerance)
-            try:
-                start = brentq(g, phi[j], phi[j + 1], xtol=1e-7)
-            except ValueError:
-                pass
-    else:
-        start = float("nan")
-    runs = intervals(contact, phi)
+    flips = np.nonzero(contact[1:] != contact[:-1])[0]
+    edges = {}
+    if flips.size:
+        def excess(x):
+            c = clearance(fs_samples, motion, wall, np.concatenate([x, -x]), tip_theta, half_pitch_angle).clearance
+            return np.minimum(c[: x.size], c[x.size:]) - tolerance
+
+        roots = solve_bracketed(excess, phi[flips], phi[flips + 1], tooth[flips] - tolerance,
+                                tooth[flips + 1] - tolerance, iterations=30, xtol=1e-9)
+        edges = dict(zip(flips.tolist(), roots.tolist()))
+    runs = []
+    start = 0.0 if contact[0] else None
+    for j in range(n - 1):
+        if j in edges:
+            if contact[j]:
+                runs.append((start, edges[j]))
+                start = None
+            else:
+                start = edges[j]
+    if start is not None:
+        runs.append((start, float(phi[-1])))
+    meshing_start = runs[-1][1] if runs else float("nan")
     share = sum(b - a for a, b in runs) / (math.pi / 2)
     # Interference and the smallest clearance over the whole motion (both flanks, both halves).
     all_c = both.clearance
     k = int(np.argmin(all_c))
-    phis = both.phi
-    in_mesh = (phi <= start) if idx.size else np.zeros(n, bool)
+    in_mesh = phi <= meshing_start if runs else np.zeros(n, bool)
     max_in = float(np.max(tooth[in_mesh])) if np.any(in_mesh) else float("nan")
-    return Meshing(phi, tooth, right, left, start, runs, share, float(all_c[k]), float(phis[k]),
+    return Meshing(phi, tooth, right, left, meshing_start, runs, share, float(all_c[k]), float(both.phi[k]),
                    str(both.part[k]), float(both.radius[k]), max_in)

@@ -14,7 +14,8 @@ Attributes shared by every segment:
     Unit normal pointing *out of the material* the profile bounds (out of the rack tooth, out of
     the FS tooth). The sense is fixed by ``material_side`` when the segment is made.
 
-``tangent(u)`` is the unit tangent in the sense of increasing ``u``.
+``tangent(u)`` is the unit tangent in the sense of increasing ``u``; ``point_normal(u)`` gives point and
+normal in one call (generated segments compute both at once).
 """
 
 from __future__ import annotations
@@ -27,7 +28,11 @@ Array = np.ndarray
 
 
 def _stack(x: Array, y: Array) -> Array:
-    return np.stack(np.broadcast_arrays(x, y), axis=-1)
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    out = np.empty(np.broadcast_shapes(x.shape, y.shape) + (2,))
+    out[..., 0] = x
+    out[..., 1] = y
+    return out
 
 
 def rotate(points: Array, angle: Array | float) -> Array:
@@ -83,6 +88,9 @@ class Line:
         """Signed curvature (1/mm), positive when the curve bends away from its normal (convex)."""
         return np.zeros_like(np.asarray(u, dtype=float))
 
+    def point_normal(self, u: Array) -> tuple[Array, Array]:
+        return self.point(u), self.normal(u)
+
 
 @dataclass(frozen=True)
 class Arc:
@@ -116,6 +124,9 @@ class Arc:
     def curvature(self, u: Array) -> Array:
         u = np.asarray(u, dtype=float)
         return np.full_like(u, (1.0 if self.convex else -1.0) / self.radius)
+
+    def point_normal(self, u: Array) -> tuple[Array, Array]:
+        return self.point(u), self.normal(u)
 
 
 def sample(segment, count: int) -> Array:

@@ -60,8 +60,12 @@ class Branch:
     normal: np.ndarray
 
 
-def _illinois(func, lo, hi, f_lo, f_hi, iterations: int = 60, xtol: float = 1e-15):
-    """Vectorised Illinois (modified regula falsi) on brackets [lo, hi] with f_lo f_hi <= 0."""
+def solve_bracketed(func, lo, hi, f_lo, f_hi, iterations: int = 60, xtol: float = 1e-13):
+    """Roots of ``func`` in every bracket [lo, hi] (arrays, f_lo f_hi <= 0) at once.
+
+    Vectorised Illinois (modified regula falsi): superlinear, never leaves its bracket, and needs no
+    derivative (the four-force ring's d3w jumps at beta, so f's phi-derivative does too).
+    """
     a, b, fa, fb = lo.copy(), hi.copy(), f_lo.copy(), f_hi.copy()
     for _ in range(iterations):
         denom = fb - fa
@@ -85,8 +89,7 @@ def _condition_terms(state: MotionState):
 
 
 def _profile_terms(segment, u):
-    p = segment.point(u)
-    n = segment.normal(u)
+    p, n = segment.point_normal(u)
     return n[..., 0] * p[..., 1] - n[..., 1] * p[..., 0], n[..., 0], n[..., 1]
 
 
@@ -130,7 +133,7 @@ def envelope(segment, motion, phi_grid, u_count: int) -> list[Branch]:
             kk, aa, bb = _condition_terms(motion.state(z))
             return ci * kk + xi * aa + yi * bb
 
-        phi_out[on_row] = _illinois(f_phi, phi[j], phi[j + 1], grid[i, j], grid[i, j + 1])
+        phi_out[on_row] = solve_bracketed(f_phi, phi[j], phi[j + 1], grid[i, j], grid[i, j + 1])
         u_out[on_row] = u[i]
     # Vertices on a fixed-phi edge: bracket [u_i, u_i+1].
     off = ~on_row
@@ -143,13 +146,15 @@ def envelope(segment, motion, phi_grid, u_count: int) -> list[Branch]:
             cc, xx, yy = _profile_terms(segment, z)
             return cc * kj + xx * aj + yy * bj
 
-        u_out[off] = _illinois(f_u, u[i], u[i + 1], grid[i, j], grid[i + 1, j])
+        u_out[off] = solve_bracketed(f_u, u[i], u[i + 1], grid[i, j], grid[i + 1, j])
         phi_out[off] = phi[j]
 
     state = motion.state(phi_out)
-    point = to_cs(segment.point(u_out), state)
-    tangent = vectors_to_cs(segment.tangent(u_out), state)
-    normal = vectors_to_cs(segment.normal(u_out), state)
+    p_out, n_out = segment.point_normal(u_out)
+    point = to_cs(p_out, state)
+    normal = vectors_to_cs(n_out, state)
+    # The envelope touches the moving profile: its tangent is the profile's, turned by Phi.
+    tangent = vectors_to_cs(np.stack([-n_out[:, 1], n_out[:, 0]], axis=-1), state)
     branches = []
     start = 0
     for size in sizes:

@@ -66,33 +66,39 @@ class GeneratedSegment:
     neutral_radius: float
 
     def _frame1(self, u):
-        p = self.rack_segment.point(u)
-        n = self.rack_segment.normal(u)
+        p, n = self.rack_segment.point_normal(u)
         # Half turn K -> 1: points (t/2 - X, -Y). The FS material is the complement of the rack's,
         # so the FS outward normal is minus the turned rack normal, i.e. the rack normal unchanged.
-        p1 = np.stack([self.half_pitch - p[..., 0], -p[..., 1]], axis=-1)
-        return p1, n
+        return self.half_pitch - p[..., 0], -p[..., 1], n
 
     def roll_angle(self, u) -> np.ndarray:
         """phi_2 = L / r2 (rad) at which the rack point at ``u`` is the contact point."""
-        p1, n = self._frame1(np.asarray(u, dtype=float))
+        x1, y1, n = self._frame1(np.asarray(u, dtype=float))
         with np.errstate(divide="ignore", invalid="ignore"):
-            move = p1[..., 0] - p1[..., 1] * n[..., 0] / n[..., 1]
-        return move / self.pitch_radius
+            return (x1 - y1 * n[..., 0] / n[..., 1]) / self.pitch_radius
 
     def _generate(self, u):
         u = np.asarray(u, dtype=float)
-        p1, n1 = self._frame1(u)
-        phi = self.roll_angle(u)
+        x1, y1, n = self._frame1(u)
+        nx, ny = n[..., 0], n[..., 1]
         r2 = self.pitch_radius
-        p2 = rotate(p1, phi)
-        p2[..., 0] += r2 * (np.sin(phi) - phi * np.cos(phi))
-        p2[..., 1] += r2 * (np.cos(phi) + phi * np.sin(phi))
-        p2[..., 1] -= self.neutral_radius
-        return p2, rotate(n1, phi)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            phi = (x1 - y1 * nx / ny) / r2
+        c, s = np.cos(phi), np.sin(phi)
+        p2 = np.empty(u.shape + (2,))
+        p2[..., 0] = x1 * c + y1 * s + r2 * (s - phi * c)
+        p2[..., 1] = -x1 * s + y1 * c + r2 * (c + phi * s) - self.neutral_radius
+        n2 = np.empty(u.shape + (2,))
+        n2[..., 0] = nx * c + ny * s
+        n2[..., 1] = -nx * s + ny * c
+        return p2, n2
 
     def point(self, u) -> np.ndarray:
         return self._generate(u)[0]
+
+    def point_normal(self, u) -> tuple[np.ndarray, np.ndarray]:
+        """Point and outward normal together (one evaluation of Eq. 1)."""
+        return self._generate(u)
 
     def normal(self, u) -> np.ndarray:
         return self._generate(u)[1]

@@ -98,17 +98,20 @@ class GearPairMotion:
         return MotionState(phi - g, np.full_like(phi, 1.0 - k), origin, origin_rate)
 
 
-def to_cs(points, state: MotionState):
-    """Map tooth-frame points (..., 2) to the CS frame with a broadcastable MotionState."""
-    c, s = np.cos(state.turn), np.sin(state.turn)
-    x, y = points[..., 0], points[..., 1]
-    return np.stack([x * c + y * s + state.origin[..., 0], -x * s + y * c + state.origin[..., 1]], axis=-1)
-
-
 def vectors_to_cs(vectors, state: MotionState):
-    """Turn tooth-frame vectors (normals, tangents) into the CS frame."""
+    """Turn tooth-frame vectors (normals, tangents) into the CS frame by Phi."""
     c, s = np.cos(state.turn), np.sin(state.turn)
     x, y = vectors[..., 0], vectors[..., 1]
-    return np.stack([x * c + y * s, -x * s + y * c], axis=-1)
+    out = np.empty(np.broadcast_shapes(x.shape, c.shape) + (2,))
+    out[..., 0] = x * c + y * s
+    out[..., 1] = -x * s + y * c
+    return out
+
+
+def to_cs(points, state: MotionState):
+    """Map tooth-frame points (..., 2) to the CS frame with a broadcastable MotionState."""
+    out = vectors_to_cs(points, state)
+    out += state.origin
+    return out
 
 

@@ -62,10 +62,16 @@ def generate_flexspline(design: Design, rack: Rack | None = None,
                        d.fs_tip_radius)
 
 
-def envelopes(fs: FSTooth, motion, accuracy: Accuracy, sources=None) -> list[Branch]:
-    """Every envelope branch of the FS outline and the tip corner's path over phi in [-90, 90] deg."""
-    n_phi = int(round(180.0 / accuracy.envelope_phi_step_deg)) + 1
-    phi = np.linspace(-math.pi / 2, math.pi / 2, n_phi)
+def envelopes(fs: FSTooth, motion, accuracy: Accuracy, sources=None,
+              phi_range: tuple[float, float] = (-math.pi / 2, math.pi / 2)) -> list[Branch]:
+    """Every envelope branch of the FS outline and the tip corner's path over ``phi_range`` (rad).
+
+    The full range [-90, 90] deg is the FS tooth's passage through one CS space; ``sources`` limits
+    the FS parts (by name, ``"FS tip corner"`` for the corner's path).
+    """
+    lo, hi = phi_range
+    n_phi = int(round(math.degrees(hi - lo) / accuracy.envelope_phi_step_deg)) + 1
+    phi = np.linspace(lo, hi, n_phi)
     from .curves import segment_length
     out = []
     for seg in fs.segments:
@@ -106,10 +112,27 @@ class Evaluation:
         return all(c.passed for c in self.checks)
 
 
-def _gap_of(design, accuracy, neutral_radius=None, w0=None) -> EnvelopeGap:
+GAP_SOURCES = ("FS addendum", "FS dedendum", "FS tip corner")
+
+
+def _gap_window(branches, r_low: float, r_high: float, margin: float = math.radians(5.0)):
+    """phi range (rad) of the E_A / E_D branches that reach the gap zone, widened by ``margin``.
+
+    A 0.1 % change of r or w_0 moves these branches by far less than the margin, so the sensitivity
+    runs solve the envelope on this window only.
+    """
+    phis = [b.phi for b in branches if b.source in GAP_SOURCES[:2]
+            and np.any((np.hypot(*b.point.T) >= r_low - 0.05) & (np.hypot(*b.point.T) <= r_high + 0.05))]
+    if not phis:
+        return (-math.pi / 2, math.pi / 2)
+    allphi = np.concatenate(phis)
+    return (max(-math.pi / 2, float(allphi.min()) - margin), min(math.pi / 2, float(allphi.max()) + margin))
+
+
+def _gap_of(design, accuracy, phi_range, neutral_radius=None, w0=None) -> EnvelopeGap:
     fs = generate_flexspline(design, neutral_radius=neutral_radius)
     mot = motion_of(design, neutral_radius, w0)
-    br = envelopes(fs, mot, accuracy, sources=("FS addendum", "FS dedendum", "FS tip corner"))
+    br = envelopes(fs, mot, accuracy, sources=GAP_SOURCES, phi_range=phi_range)
     d = design.drive
     return envelope_gap(br, d.cs_tip_radius, d.cs_pitch_radius, accuracy.gap_count)
 
@@ -126,14 +149,15 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
         tip_theta = wall.theta_at_radius(d.cs_tip_radius)
     except ValueError:
         tip_theta = float("nan")
-    composition = wall_composition(wall, d.cs_tip_radius)
+    composition = wall_composition(wall, tip_theta)
     gap = envelope_gap(branches, d.cs_tip_radius, d.cs_pitch_radius, accuracy.gap_count)
     sens = {}
     if sensitivity:
+        window = _gap_window(branches, d.cs_tip_radius, d.cs_pitch_radius)
         for label, kw in (("neutral_radius", "neutral_radius"), ("max_radial_deformation", "w0")):
             base = d.neutral_radius if kw == "neutral_radius" else d.max_radial_deformation
             for sign in (-1, 1):
-                g = _gap_of(design, accuracy, **{kw: base * (1 + sign * 1e-3)})
+                g = _gap_of(design, accuracy, window, **{kw: base * (1 + sign * 1e-3)})
                 sens[f"{label}{'+' if sign > 0 else '-'}0.1%"] = {
                     "gap_addendum_outside_mm": g.addendum_outside,
                     "gap_dedendum_outside_mm": g.dedendum_outside,
@@ -172,7 +196,7 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
         "edge_contact": edge["edge_contact"],
         "cs_tip_radius_mm": d.cs_tip_radius,
         "fs_tip_radius_mm": d.fs_tip_radius,
-        "cs_root_radius_mm": float(wall.radius(0.0)),
+        "cs_root_radius_mm": float(np.max(wall.radius(np.linspace(0.0, tip_theta, 2001)))),
         "cs_tip_half_space_deg": math.degrees(tip_theta),
         "undercut": list(fs.undercut),
     }

@@ -1,0 +1,16 @@
+"""Shared fixtures: the paper's example evaluated once per test session."""
+
+import pytest
+
+from strainwave.design import paper_example
+from strainwave.pipeline import evaluate
+
+
+@pytest.fixture(scope="session")
+def example_design():
+    return paper_example()
+
+
+@pytest.fixture(scope="session")
+def example(example_design):
+    return evaluate(example_design)

@@ -1,0 +1,52 @@
+"""The CS wall: envelope-built against brute force, and which FS part forms which CS zone."""
+
+import math
+
+import numpy as np
+
+from strainwave.sweep import swept_wall
+
+
+def test_envelope_wall_agrees_with_brute_force_sweep(example):
+    # The sweep places the exact FS outline at 7201 positions and polishes each ray's maximum by a
+    # golden-section search on exact crossings; it never uses the envelope condition.
+    theta = np.linspace(0.0, example.cs_tip_theta, 90)
+    brute = swept_wall(example.fs, example.motion, theta)
+    built = example.wall.radius(theta)
+    assert np.max(np.abs(built - brute)) < 1e-6
+
+
+def test_cs_composition_matches_the_paper(example):
+    rows = example.composition
+    r_g = example.design.drive.cs_pitch_radius
+    # "the CS addendum and dedendum formed by the FS addendum, the middle by the FS involute"
+    addendum = [r for r in rows if r["source"] == "FS addendum"]
+    assert any(r["r_min_mm"] > r_g for r in addendum)      # CS dedendum zone (R > r_G)
+    assert any(r["r_max_mm"] < r_g for r in addendum)      # CS addendum zone (R < r_G)
+    middle = [r for r in rows if r["source"] == "FS involute"]
+    assert middle and all(abs(0.5 * (r["r_min_mm"] + r["r_max_mm"]) - r_g) < 0.1 for r in middle)
+    # Rows tile the CS tooth from its tip circle to its root without gaps.
+    spans = sorted((r["r_min_mm"], r["r_max_mm"]) for r in rows)
+    assert spans[0][0] <= example.design.drive.cs_tip_radius + 1e-3
+    for (a0, a1), (b0, b1) in zip(spans, spans[1:]):
+        assert b0 <= a1 + 1e-9
+
+
+def test_cs_root_is_the_fs_tip_at_the_major_axis(example):
+    d = example.design.drive
+    # At phi = 0 the FS tip apex is at r + w_0 + (r_aR - r) from the centre.
+    assert float(example.wall.radius(0.0)) == np.float64(d.max_radial_deformation + d.fs_tip_radius)
+    # Slightly off the axis the tip land, tilted by the motion at phi < 0, reaches a few nanometres
+    # deeper: the CS root is the wall's deepest point, not its value on the axis.
+    deepest = example.figures["cs_root_radius_mm"]
+    assert 0 <= deepest - float(example.wall.radius(0.0)) < 1e-5
+
+
+def test_wall_is_continuous_on_the_cs_tooth(example):
+    theta = np.linspace(0.0, example.cs_tip_theta, 20001)
+    R = example.wall.radius(theta)
+    assert np.max(np.abs(np.diff(R))) < 1e-4           # no steps: 2.6e-5 rad steps on a ~3 rad/mm slope
+    assert example.wall.largest_jump < 1e-6
+    assert not example.wall.overhang
+    k = int(np.argmax(R))
+    assert np.all(np.diff(R[k:]) <= 0)                    # from its deepest point the wall falls to the tip

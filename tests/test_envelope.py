@@ -1,0 +1,65 @@
+"""The envelope solver against closed forms: involute gear pairs."""
+
+import math
+
+import numpy as np
+import pytest
+
+from strainwave.envelope import envelope
+from strainwave.generation import generate_fs
+from strainwave.kinematics import GearPairMotion
+from strainwave.rack import StraightRackParams, build_rack
+
+
+def involute(a):
+    return np.tan(a) - a
+
+
+@pytest.mark.parametrize("z1, z2", [(30, 32), (40, 100), (259, 262)])
+def test_involute_moved_as_an_internal_pair_envelopes_the_internal_involute(z1, z2):
+    m, a0 = 1.0, math.radians(20)
+    rack = build_rack(StraightRackParams(m, a0, 0.9, 1.25, 0.2, 0.3))
+    r1, r2 = m * z1 / 2, m * z2 / 2
+    pinion = generate_fs(rack, z1, 0.0, r1 + 0.9)      # tooth frame = pinion frame (centre at origin)
+    seg = pinion.part("FS involute")
+    motion = GearPairMotion(center_distance=r2 - r1, ratio=z1 / z2)
+    phi = np.linspace(-0.6, 0.6, 2401) * 30 / z1
+    branches = envelope(seg, motion, phi, 120)
+    # The conjugate branch passes the pitch point at phi = 0; an internal pair has a second solution of
+    # the envelope condition as well (the secondary envelope), which is not the mating flank.
+    branches = [b for b in branches if np.min(np.abs(b.phi)) < 1e-9 or np.any(np.diff(np.sign(b.phi)) != 0)]
+    assert len(branches) == 1
+    pts = np.concatenate([b.point for b in branches])
+    R = np.hypot(pts[:, 0], pts[:, 1])
+    th = np.arctan2(pts[:, 0], pts[:, 1])
+    # Internal involute of base radius r2 cos a0, space half-width pi m / 4 on the pitch circle. The
+    # internal gear's space has the shape of an external tooth (it narrows outwards):
+    # theta(R) = (pi m / 4) / r2 + inv(a0) - inv(alpha_R).
+    alpha = np.arccos(r2 * math.cos(a0) / R)
+    expected = (math.pi * m / 4) / r2 + involute(a0) - involute(alpha)
+    assert np.max(np.abs(R * (th - expected))) < 1e-9
+    # The envelope normals are the involute's too (at alpha_R to the radius vector).
+    nrm = np.concatenate([b.normal for b in branches])
+    cos_r = np.einsum("ij,ij->i", nrm, pts / R[:, None])
+    assert np.max(np.abs(np.abs(cos_r) - np.sin(alpha))) < 1e-9
+    # The flank the pinion's involute spans is covered: from near its base to the pinion tip.
+    assert R.max() - R.min() > 1.0
+
+
+def test_external_pair_envelopes_the_mating_involute():
+    m, a0, z1, z2 = 1.0, math.radians(20), 20, 35
+    rack = build_rack(StraightRackParams(m, a0, 1.0, 1.25, 0.2, 0.3))
+    r1, r2 = m * z1 / 2, m * z2 / 2
+    seg = generate_fs(rack, z1, 0.0, r1 + 1.0).part("FS involute")
+    motion = GearPairMotion(center_distance=r1 + r2, ratio=z1 / z2, external=True)
+    branches = envelope(seg, motion, np.linspace(-0.5, 0.5, 2001), 120)
+    branches = [b for b in branches if np.min(np.abs(b.phi)) < 1e-9 or np.any(np.diff(np.sign(b.phi)) != 0)]
+    assert len(branches) == 1
+    pts = np.concatenate([b.point for b in branches])
+    # In the gear's frame the pinion sits at -y: the mating tooth space opens towards -y.
+    R = np.hypot(pts[:, 0], pts[:, 1])
+    th = np.arctan2(pts[:, 0], -pts[:, 1])
+    alpha = np.arccos(r2 * math.cos(a0) / R)
+    # Space half-width on the gear's pitch circle is pi m / 4; it widens outwards for an external gear.
+    expected = (math.pi * m / 4) / r2 - involute(a0) + involute(alpha)
+    assert np.max(np.abs(R * (np.abs(th) - expected))) < 1e-9
