@@ -23,9 +23,8 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import minimize_scalar
 
-from .circular_spline import candidates_from_branch, reach
+from .circular_spline import reach
 
 
 @dataclass(frozen=True)
@@ -62,15 +61,15 @@ class EnvelopeGap:
     distance: np.ndarray           # signed normal distance E_A - E_D at each theta (mm)
 
 
-def envelope_gap(branches, r_low: float, r_high: float, count: int = 801) -> EnvelopeGap:
+def envelope_gap(cands, r_low: float, r_high: float, count: int = 801) -> EnvelopeGap:
     """Compare E_A (FS addendum and its tip corner) with E_D (FS dedendum) for R in [r_low, r_high].
 
     "Outside" means further into the CS material (larger R along the ray). The distance is the radial
     difference times the radial component of E_D's unit normal; each extreme is polished on the exact
-    splines by a bounded scalar search.
+    interpolants by a fine local resample.
     """
-    cand_a = [c for b in branches if b.source in ADDENDUM_SOURCES for c in candidates_from_branch(b)]
-    cand_d = [c for b in branches if b.source in DEDENDUM_SOURCES for c in candidates_from_branch(b)]
+    cand_a = [c for c in cands if c.source in ADDENDUM_SOURCES]
+    cand_d = [c for c in cands if c.source in DEDENDUM_SOURCES]
     if not cand_a or not cand_d:
         nan = float("nan")
         e = np.empty(0)
@@ -97,32 +96,31 @@ def envelope_gap(branches, r_low: float, r_high: float, count: int = 801) -> Env
     ok[ok] &= (np.maximum(ra[ok], rd[ok]) >= r_low) & (np.minimum(ra[ok], rd[ok]) <= r_high)
     theta, ra, rd, wa, wd = theta[ok], ra[ok], rd[ok], wa[ok], wd[ok]
 
-    def signed(th, ia, idd):
-        """Signed normal distance E_A - E_D at theta from the given candidates (exact splines)."""
-        r_a = max(float(cand_a[i].radius(th)) for i in ia if cand_a[i].theta_min <= th <= cand_a[i].theta_max)
-        r_d, k = max((float(cand_d[i].radius(th)), i) for i in idd if cand_d[i].theta_min <= th <= cand_d[i].theta_max)
-        sl = float(cand_d[k].radius(th, 1))
-        return (r_a - r_d) * r_d / math.hypot(r_d, sl), 0.5 * (r_a + r_d)
+    def signed(th):
+        """Signed normal distance E_A - E_D and the mean R at thetas ``th``."""
+        r_a, _ = reach(cand_a, th)
+        r_d, w = reach(cand_d, th)
+        sl = np.empty(th.shape)
+        for k in np.unique(w):
+            sel = w == k
+            sl[sel] = cand_d[k].radius(th[sel], 1)
+        return (r_a - r_d) * r_d / np.sqrt(r_d**2 + sl**2), 0.5 * (r_a + r_d)
 
-    slope = np.empty(theta.shape)
-    for k in np.unique(wd):
-        sel = wd == k
-        slope[sel] = cand_d[k].radius(theta[sel], 1)
-    dist = (ra - rd) * rd / np.sqrt(rd**2 + slope**2)
+    dist, _ = signed(theta)
 
     def extreme(sign):
-        """Largest of sign * distance: the best sample, then Brent's bounded search between its neighbours."""
-        values = sign * dist
-        k = int(np.argmax(values))
-        lo, hi = max(k - 1, 0), min(k + 1, len(theta) - 1)
-        ia, idd = set(wa[lo:hi + 1]), set(wd[lo:hi + 1])
-        best, where = float(values[k]), float(0.5 * (ra[k] + rd[k]))
-        if hi > lo:
-            res = minimize_scalar(lambda x: -sign * signed(x, ia, idd)[0], bounds=(theta[lo], theta[hi]),
-                                  method="bounded", options={"xatol": 1e-14})
-            if -res.fun > best:
-                best, where = float(-res.fun), signed(res.x, ia, idd)[1]
-        return max(0.0, best), where
+        """Largest of sign * distance: the best sample, then a 256-fold resample between its neighbours.
+
+        The extreme may sit on a kink of E_A or E_D (where their winning branch changes), so no
+        smoothness is assumed; the resample brings the error to ~1e-11 mm on the example.
+        """
+        k = int(np.argmax(sign * dist))
+        lo, hi = theta[max(k - 1, 0)], theta[min(k + 1, len(theta) - 1)]
+        local = np.linspace(lo, hi, 257)
+        d_loc, r_loc = signed(local)
+        ok = np.isfinite(d_loc)
+        j = int(np.argmax(np.where(ok, sign * d_loc, -np.inf)))
+        return max(0.0, float(sign * d_loc[j])), float(r_loc[j])
 
     a_out, a_r = extreme(1.0)
     d_out, d_r = extreme(-1.0)

@@ -9,7 +9,7 @@ swept FS material reaches out to R_wall(theta) and the CS material begins there.
 Every envelope point and every point on the FS tip corner's path lies in the swept region, and its
 boundary is made of such points, so R_wall(theta) is the largest R among all candidate curves (every
 branch of every FS segment's envelope, and the corner path) at theta. Each candidate is cut into
-pieces on which theta is monotone and interpolated as a cubic Hermite spline R(theta) through its
+pieces on which theta is monotone and interpolated as a cubic Hermite R(theta) through its
 exact points with their exact slopes dR/dtheta (from the envelope tangent), so that the wall is known
 between points to far better than a nanometre; where the winning candidate changes the crossing is
 solved for exactly. The result is a :class:`CSWall`: a list of :class:`WallPiece`, each saying which
@@ -25,10 +25,40 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.interpolate import CubicHermiteSpline
 from scipy.optimize import brentq
 
 from .envelope import Branch
+
+
+class Hermite:
+    """Piecewise cubic Hermite y(x) through knots ``x`` (increasing) with values ``y`` and slopes ``dy``.
+
+    The same interpolant as SciPy's CubicHermiteSpline, evaluated with a little less overhead per call
+    (the wall is evaluated piece by piece, many times per design). Outside the knots it extrapolates
+    the end cubics.
+    """
+
+    __slots__ = ("x", "c")
+
+    def __init__(self, x, y, dy):
+        x = np.asarray(x, dtype=float)
+        h = np.diff(x)
+        y0, y1, d0, d1 = y[:-1], y[1:], dy[:-1], dy[1:]
+        slope = (y1 - y0) / h
+        self.x = x
+        # y = c0 + c1 t + c2 t^2 + c3 t^3 with t = x - x_k on interval k.
+        self.c = np.stack([y0, d0, (3 * slope - 2 * d0 - d1) / h, (d0 + d1 - 2 * slope) / h**2])
+
+    def __call__(self, t, derivative: int = 0):
+        t = np.asarray(t, dtype=float)
+        k = np.clip(np.searchsorted(self.x, t, side="right") - 1, 0, self.x.size - 2)
+        dt = t - self.x[k]
+        c0, c1, c2, c3 = self.c[:, k]
+        if derivative == 0:
+            return c0 + dt * (c1 + dt * (c2 + dt * c3))
+        if derivative == 1:
+            return c1 + dt * (2 * c2 + 3 * dt * c3)
+        return 2 * c2 + 6 * dt * c3
 
 
 @dataclass(frozen=True)
@@ -42,7 +72,7 @@ class WallPiece:
     source: str
     theta_start: float
     theta_end: float
-    radius: CubicHermiteSpline
+    radius: Hermite
     phi_theta: np.ndarray = field(repr=False)   # exact sample thetas of the candidate (sorted)
     phi_values: np.ndarray = field(repr=False)  # phi at those thetas
 
@@ -57,7 +87,7 @@ class Candidate:
     source: str
     theta_min: float
     theta_max: float
-    radius: CubicHermiteSpline
+    radius: Hermite
     theta: np.ndarray
     phi: np.ndarray
 
@@ -103,7 +133,7 @@ def candidates_from_branch(branch: Branch) -> list[Candidate]:
             chord = np.gradient(R[idx], t)
             slope = np.where(np.isfinite(slope), slope, chord)
         out.append(Candidate(branch.source, float(t[0]), float(t[-1]),
-                             CubicHermiteSpline(t, R[idx], slope), t, branch.phi[idx]))
+                             Hermite(t, R[idx], slope), t, branch.phi[idx]))
     return out
 
 
@@ -191,13 +221,19 @@ def reach(cands: list[Candidate], theta: np.ndarray) -> tuple[np.ndarray, np.nda
     return table[winner, np.arange(theta.size)], winner
 
 
-def assemble_wall(branches: list[Branch], tip_radius: float, theta_limit: float | None = None,
-                  theta_count: int = 2048) -> CSWall:
-    """Outer boundary R_wall(theta) of all candidate ``branches`` for theta in [0, theta_limit].
+def candidates(branches: list[Branch]) -> list[Candidate]:
+    """Every theta-monotone run of every branch, splined (see :func:`candidates_from_branch`)."""
+    return [c for b in branches for c in candidates_from_branch(b)]
 
+
+def assemble_wall(curves: list, tip_radius: float, theta_limit: float | None = None,
+                  theta_count: int = 2048) -> CSWall:
+    """Outer boundary R_wall(theta) of all ``curves`` for theta in [0, theta_limit].
+
+    ``curves`` are candidates (from :func:`candidates`, when the caller reuses them) or branches.
     ``theta_limit`` is the CS tooth's axis, pi / Z_G: beyond it lies the next space's mirror image.
     """
-    cands = [c for b in branches for c in candidates_from_branch(b)]
+    cands = [c for x in curves for c in (candidates_from_branch(x) if isinstance(x, Branch) else (x,))]
     cands = [c for c in cands if c.theta_max > 0]
     if not cands:
         raise ValueError("no envelope reaches the CS space")

@@ -63,7 +63,7 @@ class Branch:
 def solve_bracketed(func, lo, hi, f_lo, f_hi, iterations: int = 60, xtol: float = 1e-13):
     """Roots of ``func`` in every bracket [lo, hi] (arrays, f_lo f_hi <= 0) at once.
 
-    Vectorised Illinois (modified regula falsi): superlinear, never leaves its bracket, and needs no
+    Vectorised Anderson-Bjorck regula falsi: superlinear, never leaves its bracket, and needs no
     derivative (the four-force ring's d3w jumps at beta, so f's phi-derivative does too).
     """
     a, b, fa, fb = lo.copy(), hi.copy(), f_lo.copy(), f_hi.copy()
@@ -72,8 +72,12 @@ def solve_bracketed(func, lo, hi, f_lo, f_hi, iterations: int = 60, xtol: float 
         c = np.where(denom != 0, (a * fb - b * fa) / np.where(denom != 0, denom, 1.0), 0.5 * (a + b))
         fc = func(c)
         flip = np.signbit(fc) != np.signbit(fb)
+        # Anderson-Bjorck: shrink the retained end's value by 1 - f(c)/f(b) (Illinois would halve it).
+        with np.errstate(divide="ignore", invalid="ignore"):
+            shrink = 1.0 - fc / fb
+        shrink = np.where((shrink > 0) & np.isfinite(shrink), shrink, 0.5)
         a = np.where(flip, b, a)
-        fa = np.where(flip, fb, 0.5 * fa)
+        fa = np.where(flip, fb, shrink * fa)
         step = np.abs(c - b)
         b, fb = c, fc
         if np.all((step <= xtol * (1.0 + np.abs(c))) | (fc == 0)):

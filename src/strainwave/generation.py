@@ -162,10 +162,12 @@ def _folds_back(seg: GeneratedSegment, count: int = 400) -> bool:
     return bool(np.any(step <= 0.0))
 
 
-def generate_fs(rack: Rack, flexspline_teeth: int, neutral_radius: float, tip_radius: float) -> FSTooth:
+def generate_fs(rack: Rack, flexspline_teeth: int, neutral_radius: float, tip_radius: float,
+                check_undercut: bool = True) -> FSTooth:
     """Generate the FS tooth from ``rack`` (Eq. 1) and truncate it at the tip circle ``tip_radius``.
 
     ``tip_radius`` is r_aR = r2 + h_n/2 (paper-notes: h_n is the working depth of the pair).
+    ``check_undercut`` False skips the undercut test (for re-generations of a tooth already tested).
     """
     m = rack.module
     r2 = m * flexspline_teeth / 2.0
@@ -211,5 +213,5 @@ def generate_fs(rack: Rack, flexspline_teeth: int, neutral_radius: float, tip_ra
     # In the Arc's own angle convention (from +x towards +y) the corner sits at pi/2 - alpha.
     tip_land = Arc("FS tip land", (0.0, -neutral_radius), tip_radius,
                    math.pi / 2 - alpha, math.pi / 2 + alpha, True)
-    undercut = tuple(s.name for s in flank if _folds_back(s))
+    undercut = tuple(s.name for s in flank if _folds_back(s)) if check_undercut else ()
     return FSTooth(tuple(flank), tip_land, corner, r2, neutral_radius, tip_radius, root_radius, undercut)

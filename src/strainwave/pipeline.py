@@ -14,7 +14,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from .checks import Check, EnvelopeGap, envelope_gap, recommended_ranges
-from .circular_spline import CSWall, assemble_wall, wall_composition
+from .circular_spline import CSWall, assemble_wall, candidates, wall_composition
 from .contact import Meshing, flank_samples, meshing
 from .design import Design
 from .envelope import Branch, corner_path, envelope
@@ -26,14 +26,19 @@ from .wave_generator import CosineCam, FourForceRing
 
 @dataclass(frozen=True)
 class Accuracy:
-    """Grid steps of every stage. The defaults keep key figures within 1e-6 mm / 0.01 deg of 4x finer."""
+    """Grid steps of every stage. The defaults keep key figures within 1e-6 mm / 0.01 deg of 4x finer.
 
-    envelope_phi_step_deg: float = 0.1      #: phi grid of the envelope condition
-    envelope_u_spacing: float = 0.004       #: mm between u rows on each FS segment
-    wall_theta_count: int = 2048            #: theta samples when assembling the CS wall
-    contact_phi_step_deg: float = 0.25      #: phi grid of the clearance analysis
+    The grids only decide where the exact solvers start and how densely exact points are placed:
+    every envelope point is solved to machine precision and every contact limit is root-solved, so
+    the figures converge far faster than the grid steps suggest (benchmarks/bench_evaluate.py).
+    """
+
+    envelope_phi_step_deg: float = 0.2      #: phi grid of the envelope condition
+    envelope_u_spacing: float = 0.008       #: mm between u rows on each FS segment
+    wall_theta_count: int = 1024            #: theta samples when assembling the CS wall
+    contact_phi_step_deg: float = 0.5       #: phi grid of the clearance analysis
     contact_spacing: float = 0.004          #: mm between FS samples in the clearance analysis
-    gap_count: int = 801                    #: samples of the double-envelope comparison
+    gap_count: int = 401                    #: samples of the double-envelope comparison
 
     def refined(self, factor: float) -> "Accuracy":
         return Accuracy(self.envelope_phi_step_deg / factor, self.envelope_u_spacing / factor,
@@ -54,12 +59,12 @@ def motion_of(design: Design, neutral_radius: float | None = None, w0: float | N
                           d.flexspline_teeth, d.circular_spline_teeth, design.analysis.exact_normal)
 
 
-def generate_flexspline(design: Design, rack: Rack | None = None,
-                        neutral_radius: float | None = None) -> FSTooth:
+def generate_flexspline(design: Design, rack: Rack | None = None, neutral_radius: float | None = None,
+                        check_undercut: bool = True) -> FSTooth:
     d = design.drive
     rack = build_rack(design.rack) if rack is None else rack
     return generate_fs(rack, d.flexspline_teeth, d.neutral_radius if neutral_radius is None else neutral_radius,
-                       d.fs_tip_radius)
+                       d.fs_tip_radius, check_undercut)
 
 
 def envelopes(fs: FSTooth, motion, accuracy: Accuracy, sources=None,
@@ -129,12 +134,13 @@ def _gap_window(branches, r_low: float, r_high: float, margin: float = math.radi
     return (max(-math.pi / 2, float(allphi.min()) - margin), min(math.pi / 2, float(allphi.max()) + margin))
 
 
-def _gap_of(design, accuracy, phi_range, neutral_radius=None, w0=None) -> EnvelopeGap:
-    fs = generate_flexspline(design, neutral_radius=neutral_radius)
+def _gap_of(design, accuracy, phi_range, rack, fs, neutral_radius=None, w0=None) -> EnvelopeGap:
+    if neutral_radius is not None:
+        fs = generate_flexspline(design, rack, neutral_radius, check_undercut=False)
     mot = motion_of(design, neutral_radius, w0)
     br = envelopes(fs, mot, accuracy, sources=GAP_SOURCES, phi_range=phi_range)
     d = design.drive
-    return envelope_gap(br, d.cs_tip_radius, d.cs_pitch_radius, accuracy.gap_count)
+    return envelope_gap(candidates(br), d.cs_tip_radius, d.cs_pitch_radius, accuracy.gap_count)
 
 
 def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool = True) -> Evaluation:
@@ -144,20 +150,21 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
     fs = generate_flexspline(design, rack)
     motion = motion_of(design)
     branches = envelopes(fs, motion, accuracy)
-    wall = assemble_wall(branches, d.cs_tip_radius, math.pi / d.circular_spline_teeth, accuracy.wall_theta_count)
+    cands = candidates(branches)
+    wall = assemble_wall(cands, d.cs_tip_radius, math.pi / d.circular_spline_teeth, accuracy.wall_theta_count)
     try:
         tip_theta = wall.theta_at_radius(d.cs_tip_radius)
     except ValueError:
         tip_theta = float("nan")
     composition = wall_composition(wall, tip_theta)
-    gap = envelope_gap(branches, d.cs_tip_radius, d.cs_pitch_radius, accuracy.gap_count)
+    gap = envelope_gap(cands, d.cs_tip_radius, d.cs_pitch_radius, accuracy.gap_count)
     sens = {}
     if sensitivity:
         window = _gap_window(branches, d.cs_tip_radius, d.cs_pitch_radius)
         for label, kw in (("neutral_radius", "neutral_radius"), ("max_radial_deformation", "w0")):
             base = d.neutral_radius if kw == "neutral_radius" else d.max_radial_deformation
             for sign in (-1, 1):
-                g = _gap_of(design, accuracy, window, **{kw: base * (1 + sign * 1e-3)})
+                g = _gap_of(design, accuracy, window, rack, fs, **{kw: base * (1 + sign * 1e-3)})
                 sens[f"{label}{'+' if sign > 0 else '-'}0.1%"] = {
                     "gap_addendum_outside_mm": g.addendum_outside,
                     "gap_dedendum_outside_mm": g.dedendum_outside,
