@@ -104,7 +104,10 @@ def envelope_gap(cands, r_low: float, r_high: float, count: int = 801) -> Envelo
         for k in np.unique(w):
             sel = w == k
             sl[sel] = cand_d[k].radius(th[sel], 1)
-        return (r_a - r_d) * r_d / np.sqrt(r_d**2 + sl**2), 0.5 * (r_a + r_d)
+        both = np.isfinite(r_a) & np.isfinite(r_d)          # -inf where an envelope does not reach
+        dist = np.full(th.shape, np.nan)
+        dist[both] = (r_a[both] - r_d[both]) * r_d[both] / np.sqrt(r_d[both] ** 2 + sl[both] ** 2)
+        return dist, 0.5 * (r_a + r_d)
 
     dist, _ = signed(theta)
 

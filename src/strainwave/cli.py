@@ -41,6 +41,8 @@ def load_from_args(args):
 
 
 def _fmt(value) -> str:
+    if value is None:
+        return "n/a"
     if isinstance(value, bool):
         return "yes" if value else "no"
     if isinstance(value, float):
@@ -90,11 +92,15 @@ def summary(ev) -> str:
     lines.append(f"  meshing start {f['meshing_start_deg']:.2f} deg, meshing area {f['meshing_area_percent']:.1f} % (start / 90 deg)")
     lines.append(f"  contact {f['contact_percent']:.1f} % of the quarter wave, intervals " +
                  ", ".join(f"{a:.2f}-{b:.2f}" for a, b in f["contact_intervals_deg"]) + " deg")
-    lines.append(f"  double envelopes on R {f['gap_zone_radius_mm'][0]:.4f}-{f['gap_zone_radius_mm'][1]:.4f}: "
-                 f"E_A outside E_D by up to {f['gap_addendum_outside_mm'] * 1e3:.3f} um (R {f['gap_addendum_outside_radius_mm']:.4f}), "
-                 f"E_D outside E_A by up to {f['gap_dedendum_outside_mm'] * 1e3:.3f} um (R {f['gap_dedendum_outside_radius_mm']:.4f})")
-    for key, g in f["gap_sensitivity"].items():
-        lines.append(f"    with {key:26s} {g['gap_addendum_outside_mm'] * 1e3:7.3f} um / {g['gap_dedendum_outside_mm'] * 1e3:7.3f} um")
+    if f["gap_addendum_outside_mm"] == f["gap_addendum_outside_mm"]:
+        lines.append(f"  double envelopes on R {f['gap_zone_radius_mm'][0]:.4f}-{f['gap_zone_radius_mm'][1]:.4f}: "
+                     f"E_A outside E_D by up to {f['gap_addendum_outside_mm'] * 1e3:.3f} um (R {f['gap_addendum_outside_radius_mm']:.4f}), "
+                     f"E_D outside E_A by up to {f['gap_dedendum_outside_mm'] * 1e3:.3f} um (R {f['gap_dedendum_outside_radius_mm']:.4f})")
+        lines.append("    sensitivity (E_A outside / E_D outside):")
+        for key, g in f["gap_sensitivity"].items():
+            lines.append(f"      {key:28s} {g['gap_addendum_outside_mm'] * 1e3:7.3f} um / {g['gap_dedendum_outside_mm'] * 1e3:7.3f} um")
+    else:
+        lines.append("  double envelopes: not applicable (no FS addendum and dedendum arcs)")
     lines.append(f"  min clearance {f['min_clearance_mm'] * 1e3:.4f} um at phi {f['min_clearance_phi_deg']:.2f} deg "
                  f"({f['min_clearance_part']}); largest clearance while meshing {f['max_clearance_in_meshing_zone_mm'] * 1e3:.3f} um")
     lines.append("")

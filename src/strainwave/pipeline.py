@@ -143,6 +143,20 @@ def _gap_of(design, accuracy, phi_range, rack, fs, neutral_radius=None, w0=None)
     return envelope_gap(candidates(br), d.cs_tip_radius, d.cs_pitch_radius, accuracy.gap_count)
 
 
+def _gap_checks(gap: EnvelopeGap, tolerance: float, limit_modules: float, limit: float) -> list[Check]:
+    """The double-envelope checks; not applicable to a profile without FS addendum and dedendum arcs."""
+    if gap.addendum_outside != gap.addendum_outside:       # NaN: no E_A or no E_D in the addendum zone
+        note = "not applicable: the FS has no addendum and dedendum arcs enveloping the CS addendum"
+        return [Check("E_A contains E_D", None, "n/a", True, note),
+                Check("double-envelope gap", None, "n/a", True, note)]
+    return [
+        Check("E_A contains E_D", gap.dedendum_outside, f"<= {tolerance} mm (E_D outside E_A)",
+              bool(gap.dedendum_outside <= tolerance)),
+        Check("double-envelope gap", gap.addendum_outside, f"<= {limit_modules} m = {limit:.4f} mm",
+              bool(gap.addendum_outside <= limit)),
+    ]
+
+
 def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool = True) -> Evaluation:
     """Run every stage on ``design``; raise DesignError / GeometryError when it cannot be built."""
     d = design.drive
@@ -214,10 +228,7 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
     checks = [
         Check("FS tip thickness", fs.tip_thickness, f">= 0.2 m = {0.2 * m:.4f} mm", fs.tip_thickness >= 0.2 * m),
         Check("meshing area", figures["meshing_area_percent"], "> 30 %", figures["meshing_area_percent"] > 30),
-        Check("E_A contains E_D", gap.dedendum_outside, f"<= {design.analysis.contact_tolerance} mm (E_D outside E_A)",
-              bool(gap.dedendum_outside <= design.analysis.contact_tolerance)),
-        Check("double-envelope gap", gap.addendum_outside, f"<= {design.analysis.gap_limit_modules} m = {gap_limit:.4f} mm",
-              bool(gap.addendum_outside <= gap_limit)),
+        *_gap_checks(gap, design.analysis.contact_tolerance, design.analysis.gap_limit_modules, gap_limit),
         Check("no interference", mesh.min_clearance, f">= -{design.analysis.interference_tolerance} mm (min clearance)",
               not interference),
         Check("no edge contact", edge["edge_contact"], "FS tip corner forms no CS flank", not edge["edge_contact"]),

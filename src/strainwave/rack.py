@@ -197,13 +197,19 @@ def _build_double_arc(p: DoubleArcRackParams) -> Rack:
     full_tip = _full_round_tip(ha, l_a, e_a, rho_a)
     full_root = _full_round_root(hf, l_f, e_f, rho_f, half_pitch)
     if not (0 < full_tip < rho_a) or ha + e_a >= rho_a:
-        raise DesignError("rack.convex_radius",
-                          f"rho_a = {rho_a} mm with l_a = {l_a:.4f}, e_a = {e_a} does not reach the tip "
-                          f"line Y = h_a = {ha}: no tip round can join them")
+        # Where the convex arcs of the two flanks meet on the tooth axis (if they reach it).
+        meet = -e_a + math.sqrt(max(rho_a**2 - l_a**2, 0.0))
+        raise DesignError("rack.addendum",
+                          f"the convex arcs (rho_a = {rho_a} mm, l_a = {l_a:.4f}, e_a = {e_a}) of the two flanks "
+                          f"meet on the tooth axis at Y = {meet:.4f} mm, below the tip line h_a = {ha} mm: the "
+                          "rack tooth is pointed and no tip round can join them; lower h_a, or raise rho_a or e_a")
     if not (0 < full_root < rho_f) or hf + e_f >= rho_f:
-        raise DesignError("rack.concave_radius",
-                          f"rho_f = {rho_f} mm with l_f = {l_f:.4f}, e_f = {e_f} does not reach the root "
-                          f"line Y = -h_f = {-hf}: no root round can join them")
+        dx = l_f - half_pitch
+        meet = e_f - math.sqrt(max(rho_f**2 - dx**2, 0.0))
+        raise DesignError("rack.dedendum",
+                          f"the concave arcs (rho_f = {rho_f} mm, l_f = {l_f:.4f}, e_f = {e_f}) of the two flanks "
+                          f"meet on the space axis at Y = {meet:.4f} mm, above the root line -h_f = {-hf} mm: "
+                          "the rack space is pointed and no root round can join them; lower h_f, or raise rho_f or e_f")
     r_tip = full_tip if p.tip_fillet_radius is None else p.tip_fillet_radius
     r_root = full_root if p.root_fillet_radius is None else p.root_fillet_radius
     if r_tip > full_tip * (1 + 1e-9):

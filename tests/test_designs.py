@@ -1,0 +1,113 @@
+"""Other designs: regression cases kept as JSON, and a seeded stability sweep over wide ranges.
+
+Regression files in tests/regression/ hold the key figures of a few designs as computed and checked
+when they were written (the paper example against its published figures, the others against the
+brute-force sweep); a change of the method that moves them by more than the convergence tolerances
+fails here. Regenerate one deliberately with ``python tests/test_designs.py NAME``.
+"""
+
+import json
+import math
+import sys
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from strainwave.design import WaveGeneratorSpec, design_from_dict, paper_example
+from strainwave.errors import DesignError, GeometryError
+from strainwave.pipeline import evaluate
+from strainwave.rack import StraightRackParams
+from strainwave.sweep import swept_wall
+
+HERE = Path(__file__).resolve().parent / "regression"
+KEYS_MM = ["fs_tip_thickness_mm", "gap_addendum_outside_mm", "gap_dedendum_outside_mm",
+           "max_clearance_in_meshing_zone_mm", "cs_root_radius_mm"]
+KEYS_DEG = ["meshing_start_deg"]
+
+
+def cases():
+    base = paper_example()
+    return {
+        "paper-90": base,
+        "paper-90-cosine": replace(base, name="paper-90-cosine", wave_generator=WaveGeneratorSpec("cosine", 0.0)),
+        "paper-90-involute": replace(base, name="paper-90-involute",
+                                     rack=StraightRackParams(0.36, math.radians(20), 0.3675, 0.3925)),
+    }
+
+
+def figures_of(design):
+    f = evaluate(design, sensitivity=False).figures
+    return {k: f[k] for k in KEYS_MM + KEYS_DEG + ["contact_percent", "edge_contact", "interference"]}
+
+
+@pytest.mark.parametrize("name", sorted(cases()))
+def test_regression_case(name):
+    stored = json.loads((HERE / f"{name}.json").read_text())
+    now = figures_of(cases()[name])
+    for k in KEYS_MM:
+        if stored[k] is None:
+            assert now[k] != now[k], k
+        else:
+            assert abs(now[k] - stored[k]) <= 1e-6, k
+    for k in KEYS_DEG:
+        assert abs(now[k] - stored[k]) <= 0.01, k
+    assert abs(now["contact_percent"] - stored["contact_percent"]) <= 0.05
+    assert now["edge_contact"] == stored["edge_contact"] and now["interference"] == stored["interference"]
+
+
+def test_cosine_wall_agrees_with_brute_force():
+    ev = evaluate(cases()["paper-90-cosine"], sensitivity=False)
+    theta = np.linspace(0.0, ev.cs_tip_theta, 40)
+    assert np.max(np.abs(ev.wall.radius(theta) - swept_wall(ev.fs, ev.motion, theta))) < 1e-6
+
+
+def random_design(rng):
+    """A drive and rack drawn over ranges wider than the paper's recommendations."""
+    m = float(rng.uniform(0.2, 0.6))
+    zr = int(rng.integers(80, 400)) // 2 * 2
+    zg = zr + 2
+    r2 = m * zr / 2
+    rho_a = float(rng.uniform(1.2, 1.8)) * m
+    return {
+        "name": "random",
+        "drive": {"flexspline_teeth": zr, "circular_spline_teeth": zg, "module": m,
+                  "neutral_radius": r2 - float(rng.uniform(2.5, 8)) * m,
+                  "max_radial_deformation": m * float(rng.uniform(0.9, 1.15)),
+                  "working_depth": float(rng.uniform(1.3, 1.7)) * m},
+        "wave_generator": {"type": "four-force", "beta_deg": float(rng.uniform(15, 40))} if rng.random() < 0.7
+        else {"type": "cosine"},
+        "rack": {"type": "double-circular-arc", "pressure_angle_deg": float(rng.uniform(12, 22)),
+                 "addendum": float(rng.uniform(0.9, 1.1)) * m, "dedendum": float(rng.uniform(1.0, 1.2)) * m,
+                 "convex_radius": rho_a, "concave_radius": rho_a * float(rng.uniform(1.0, 1.06)),
+                 "convex_center_shift": float(rng.uniform(0.05, 0.35)) * m,
+                 "concave_center_shift": float(rng.uniform(0.05, 0.35)) * m},
+    }
+
+
+def test_stability_sweep_never_crashes():
+    rng = np.random.default_rng(20261214)
+    outcomes = {"ok": 0, "rejected": 0}
+    for _ in range(24):
+        data = random_design(rng)
+        try:
+            ev = evaluate(design_from_dict(data), sensitivity=False)
+        except (DesignError, GeometryError) as exc:
+            assert str(exc)                       # a reason a user can read
+            outcomes["rejected"] += 1
+            continue
+        f = ev.figures
+        assert 0 < f["fs_tip_thickness_mm"] < 2 * data["drive"]["module"]
+        assert f["min_clearance_mm"] > -1e-5       # the zero-backlash envelope never interferes
+        assert not ev.wall.overhang
+        outcomes["ok"] += 1
+    assert outcomes["ok"] >= 12, outcomes
+
+
+if __name__ == "__main__":
+    for name in sys.argv[1:] or sorted(cases()):
+        f = figures_of(cases()[name])
+        clean = {k: (None if isinstance(v, float) and v != v else v) for k, v in f.items()}
+        (HERE / f"{name}.json").write_text(json.dumps(clean, indent=2) + "\n")
+        print("wrote", name)
