@@ -97,13 +97,6 @@ def _profile_terms(segment, u):
     return n[..., 0] * p[..., 1] - n[..., 1] * p[..., 0], n[..., 0], n[..., 1]
 
 
-def condition(segment, motion, u, phi):
-    """f(u, phi) of the envelope condition on the grid u x phi (array of shape (len(u), len(phi)))."""
-    c, nx, ny = _profile_terms(segment, np.asarray(u, dtype=float))
-    k, a, b = _condition_terms(motion.state(np.asarray(phi, dtype=float)))
-    return np.outer(c, k) + np.outer(nx, a) + np.outer(ny, b)
-
-
 def envelope(segment, motion, phi_grid, u_count: int) -> list[Branch]:
     """All branches of the envelope of ``segment`` moved by ``motion`` over ``phi_grid`` (rad).
 

@@ -16,6 +16,7 @@ import numpy as np
 from .checks import Check, EnvelopeGap, envelope_gap, recommended_ranges
 from .circular_spline import CSWall, assemble_wall, candidates, wall_composition
 from .contact import Meshing, flank_samples, meshing
+from .curves import segment_length
 from .design import Design
 from .envelope import Branch, corner_path, envelope
 from .generation import FSTooth, generate_fs
@@ -77,7 +78,6 @@ def envelopes(fs: FSTooth, motion, accuracy: Accuracy, sources=None,
     lo, hi = phi_range
     n_phi = int(round(math.degrees(hi - lo) / accuracy.envelope_phi_step_deg)) + 1
     phi = np.linspace(lo, hi, n_phi)
-    from .curves import segment_length
     out = []
     for seg in fs.segments:
         if sources is not None and seg.name not in sources:

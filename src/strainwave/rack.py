@@ -119,6 +119,18 @@ def _full_round_root(h_f, l_f, e_f, rho_f, half_pitch):
     return (rho_f**2 - (l_f - half_pitch) ** 2 - (e_f + h_f) ** 2) / (2.0 * (rho_f - e_f - h_f))
 
 
+def _round_radii(p, full_tip: float, full_root: float) -> tuple[float, float]:
+    """The tip and root round radii: the given ones, or the full rounds; a round above its full round cannot fit."""
+    radii = []
+    for key, given, full in (("rack.tip_fillet_radius", p.tip_fillet_radius, full_tip),
+                             ("rack.root_fillet_radius", p.root_fillet_radius, full_root)):
+        radius = full if given is None else given
+        if radius > full * (1 + 1e-9):
+            raise DesignError(key, f"{radius} mm is larger than the full round {full:.6f} mm: it cannot fit")
+        radii.append(radius)
+    return radii[0], radii[1]
+
+
 def build_rack(params) -> Rack:
     """Build the exact right-flank profile of the rack; raise :class:`DesignError` if impossible."""
     if isinstance(params, DoubleArcRackParams):
@@ -210,14 +222,7 @@ def _build_double_arc(p: DoubleArcRackParams) -> Rack:
                           f"the concave arcs (rho_f = {rho_f} mm, l_f = {l_f:.4f}, e_f = {e_f}) of the two flanks "
                           f"meet on the space axis at Y = {meet:.4f} mm, above the root line -h_f = {-hf} mm: "
                           "the rack space is pointed and no root round can join them; lower h_f, or raise rho_f or e_f")
-    r_tip = full_tip if p.tip_fillet_radius is None else p.tip_fillet_radius
-    r_root = full_root if p.root_fillet_radius is None else p.root_fillet_radius
-    if r_tip > full_tip * (1 + 1e-9):
-        raise DesignError("rack.tip_fillet_radius",
-                          f"{r_tip} mm is larger than the full round {full_tip:.6f} mm: it cannot fit")
-    if r_root > full_root * (1 + 1e-9):
-        raise DesignError("rack.root_fillet_radius",
-                          f"{r_root} mm is larger than the full round {full_root:.6f} mm: it cannot fit")
+    r_tip, r_root = _round_radii(p, full_tip, full_root)
 
     # Tip round: tangent to Y = h_a, internally tangent to the convex circle.
     x_tc = max(0.0, math.sqrt((rho_a - r_tip) ** 2 - (ha - r_tip + e_a) ** 2) - l_a)
@@ -292,14 +297,7 @@ def _build_straight(p: StraightRackParams) -> Rack:
     full_root = (half_pitch - x_line(-hf)) / (1.0 / ca - sa / ca)
     if x_line(ha) <= 0:
         raise DesignError("rack.addendum", f"h_a = {ha} mm: the flanks meet below the tip line")
-    r_tip = p.tip_fillet_radius if p.tip_fillet_radius is not None else full_tip
-    r_root = p.root_fillet_radius if p.root_fillet_radius is not None else full_root
-    if r_tip > full_tip * (1 + 1e-9):
-        raise DesignError("rack.tip_fillet_radius",
-                          f"{r_tip} mm is larger than the full round {full_tip:.6f} mm: it cannot fit")
-    if r_root > full_root * (1 + 1e-9):
-        raise DesignError("rack.root_fillet_radius",
-                          f"{r_root} mm is larger than the full round {full_root:.6f} mm: it cannot fit")
+    r_tip, r_root = _round_radii(p, full_tip, full_root)
     normal = np.array([ca, sa])
     c_tip = np.array([max(0.0, x_line(ha - r_tip) - r_tip / ca), ha - r_tip])
     c_root = np.array([min(half_pitch, x_line(-hf + r_root) + r_root / ca), -hf + r_root])
