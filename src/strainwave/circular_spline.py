@@ -226,14 +226,12 @@ def candidates(branches: list[Branch]) -> list[Candidate]:
     return [c for b in branches for c in candidates_from_branch(b)]
 
 
-def assemble_wall(curves: list, tip_radius: float, theta_limit: float | None = None,
+def assemble_wall(cands: list[Candidate], tip_radius: float, theta_limit: float | None = None,
                   theta_count: int = 2048) -> CSWall:
-    """Outer boundary R_wall(theta) of all ``curves`` for theta in [0, theta_limit].
+    """Outer boundary R_wall(theta) of all ``cands`` (from :func:`candidates`) for theta in [0, theta_limit].
 
-    ``curves`` are candidates (from :func:`candidates`, when the caller reuses them) or branches.
     ``theta_limit`` is the CS tooth's axis, pi / Z_G: beyond it lies the next space's mirror image.
     """
-    cands = [c for x in curves for c in (candidates_from_branch(x) if isinstance(x, Branch) else (x,))]
     cands = [c for c in cands if c.theta_max > 0]
     if not cands:
         raise ValueError("no envelope reaches the CS space")

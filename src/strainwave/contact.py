@@ -8,7 +8,9 @@ order in the gap, which is what matters near contact). Only points at R >= r_aG 
 material; at a phi where none is, the clearance is the radial gap below the CS tip circle.
 
 The clearance at phi is the smallest over the points, sharpened by a parabola through the smallest
-sample and its neighbours. Readings (paper-notes, "What the results mean"):
+sample and its neighbours. Near contact (up to a few micrometres) it is the normal distance to first
+order; far from contact it is an estimate that can step where the CS wall has a kink (the wall's
+normal changes there), which no contact figure depends on. Readings (paper-notes, "What the results mean"):
 
 * contact at phi: clearance <= the contact tolerance;
 * meshing start: the largest phi in [0, 90 deg] with contact (the paper's "about 62 deg"), and the
@@ -81,29 +83,29 @@ def solid_clearance(wall: CSWall, tip_theta: float, half_pitch_angle: float, the
     The CS is periodic with pitch angle 2 * ``half_pitch_angle`` and symmetric about each space axis,
     so theta is folded into [0, half_pitch_angle]. Above the tip circle r_aG the clearance is the
     radial gap to the wall (or to the tip circle beyond the CS tip corner at ``tip_theta``) times the
-    radial component of the wall's normal; below it, the distance to the CS tip corner for points over
-    the space, and the radial gap to the tip circle for points under a CS tooth.
+    radial component of the wall's normal or the distance to the CS tip corner, whichever is smaller;
+    below it, the distance to the CS tip corner for points over the space, and the radial gap to the
+    tip circle for points under a CS tooth.
     """
     th = np.abs(np.mod(np.asarray(theta, dtype=float) + half_pitch_angle, 2 * half_pitch_angle)
                 - half_pitch_angle)
     R = np.asarray(radius, dtype=float)
     r_tip = wall.tip_radius
-    out = np.empty(th.shape)
     over_space = th < tip_theta
-    high = R >= r_tip
-    sel = high & over_space
-    if np.any(sel):
-        Rw = wall.radius(th[sel])
-        dR = wall.radius(th[sel], 1)
-        out[sel] = (Rw - R[sel]) * Rw / np.sqrt(Rw**2 + dR**2)
-    sel = ~over_space
-    out[sel] = r_tip - R[sel]
-    sel = ~high & over_space
-    if np.any(sel):
-        # Distance to the tip corner (r_aG at tip_theta) in the plane.
-        dx = R[sel] * np.sin(th[sel]) - r_tip * math.sin(tip_theta)
-        dy = R[sel] * np.cos(th[sel]) - r_tip * math.cos(tip_theta)
-        out[sel] = np.hypot(dx, dy)
+    # Under a CS tooth: the radial gap to its tip land (negative inside the tooth).
+    out = r_tip - R
+    if np.any(over_space):
+        # Over the space: the exact distance to the CS tip corner, and above the tip circle the
+        # smaller of that and the radial gap to the wall times its normal's radial component (the
+        # normal distance to first order), so the clearance is continuous across r_aG and the corner.
+        ts, Rs = th[over_space], R[over_space]
+        corner = np.hypot(Rs * np.sin(ts) - r_tip * math.sin(tip_theta), Rs * np.cos(ts) - r_tip * math.cos(tip_theta))
+        high = Rs >= r_tip
+        if np.any(high):
+            Rw = wall.radius(ts[high])
+            dR = wall.radius(ts[high], 1)
+            corner[high] = np.minimum(corner[high], (Rw - Rs[high]) * Rw / np.sqrt(Rw**2 + dR**2))
+        out[over_space] = corner
     return out
 
 
@@ -139,6 +141,16 @@ def clearance(fs_samples: FlankSamples, motion, wall: CSWall, phi, tip_theta: fl
     reaches = R.max(axis=1) >= wall.tip_radius
     names = np.array(fs_samples.names)
     return Clearance(phi, best, names[part[k]], R[rows, k], k == fs_samples.corner_index, reaches)
+
+
+def tooth_clearance(fs_samples, motion, wall, tip_theta: float, half_pitch_angle: float, phi) -> np.ndarray:
+    """The tooth's clearance at each phi (rad): the smaller of the right flank's at +phi and at -phi.
+
+    By symmetry the right flank at -phi is the left flank at +phi, so this is both flanks at once.
+    """
+    phi = np.atleast_1d(np.asarray(phi, dtype=float))
+    c = clearance(fs_samples, motion, wall, np.concatenate([phi, -phi]), tip_theta, half_pitch_angle).clearance
+    return np.minimum(c[: phi.size], c[phi.size:])
 
 
 @dataclass(frozen=True)
@@ -177,8 +189,7 @@ def meshing(fs_samples, motion, wall, tip_theta: float, half_pitch_angle: float,
     edges = {}
     if flips.size:
         def excess(x):
-            c = clearance(fs_samples, motion, wall, np.concatenate([x, -x]), tip_theta, half_pitch_angle).clearance
-            return np.minimum(c[: x.size], c[x.size:]) - tolerance
+            return tooth_clearance(fs_samples, motion, wall, tip_theta, half_pitch_angle, x) - tolerance
 
         roots = solve_bracketed(excess, phi[flips], phi[flips + 1], tooth[flips] - tolerance,
                                 tooth[flips + 1] - tolerance, iterations=30, xtol=1e-9)

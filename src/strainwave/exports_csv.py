@@ -39,9 +39,11 @@ def fs_points(fs, spacing: float = 0.002):
     shift = np.array([0.0, fs.neutral_radius])
     right = [(*_sample(s, spacing), s.name) for s in fs.flank]
     land_p, land_n = _sample(fs.tip_land, spacing)
-    rows = [(p[::-1] * [-1, 1] + shift, n[::-1] * [-1, 1], name) for p, n, name in reversed(right)]
+    # Left flank root -> tip (the mirror of the right flank, which runs root -> tip), the tip land from
+    # the left corner to the right one, then the right flank tip -> root.
+    rows = [(p * [-1, 1] + shift, n * [-1, 1], name) for p, n, name in right]
     rows.append((land_p[::-1] + shift, land_n[::-1], fs.tip_land.name))
-    rows += [(p + shift, n, name) for p, n, name in right]
+    rows += [(p[::-1] + shift, n[::-1], name) for p, n, name in reversed(right)]
     return rows
 
 

@@ -15,7 +15,7 @@ import numpy as np
 
 from .checks import Check, EnvelopeGap, envelope_gap, recommended_ranges
 from .circular_spline import CSWall, assemble_wall, candidates, wall_composition
-from .contact import Meshing, flank_samples, meshing
+from .contact import Meshing, flank_samples, meshing, tooth_clearance
 from .curves import segment_length
 from .design import Design
 from .envelope import Branch, corner_path, envelope
@@ -115,6 +115,12 @@ class Evaluation:
     @property
     def passed(self) -> bool:
         return all(c.passed for c in self.checks)
+
+    def tooth_clearance(self, phi) -> np.ndarray:
+        """Clearance (mm) of the FS tooth, both flanks, against the CS at wave-generator angles phi (rad)."""
+        samples = flank_samples(self.fs, self.accuracy.contact_spacing)
+        return tooth_clearance(samples, self.motion, self.wall, self.cs_tip_theta,
+                               math.pi / self.design.drive.circular_spline_teeth, phi)
 
 
 GAP_SOURCES = ("FS addendum", "FS dedendum", "FS tip corner")

@@ -63,8 +63,7 @@ class FourForceRing:
         k = self.max_radial_deformation / (A - 4 / math.pi)
         # Fold phi into [0, pi/2] by the ring's symmetries and remember the signs.
         x = np.mod(phi + math.pi / 2, math.pi) - math.pi / 2     # even/odd about 0 with period pi
-        s_odd = np.sign(x)
-        s_odd[s_odd == 0] = 1.0
+        s_odd = np.where(x < 0, -1.0, 1.0)
         x = np.abs(x)
         s, c = np.sin(x), np.cos(x)
         first = x <= b

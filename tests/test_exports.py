@@ -1,0 +1,343 @@
+"""Manufacturing outputs: DXF / SVG read back against the computed profiles, CMM lists, hob, cutter."""
+
+import csv
+import math
+import re
+import xml.etree.ElementTree as ET
+
+import ezdxf
+import numpy as np
+import pytest
+from matplotlib.path import Path as PolygonPath
+from scipy.interpolate import CubicHermiteSpline
+from scipy.spatial import cKDTree
+
+from strainwave import exports as X
+from strainwave.circular_spline import CSWall, WallPiece
+from strainwave.cli import main
+from strainwave.design import paper_example
+from strainwave.curves import rotate
+from strainwave.kinematics import to_cs
+from strainwave.pipeline import evaluate
+
+TOL = X.DrawingOptions().chord_tolerance
+
+
+@pytest.fixture(scope="module")
+def ev():
+    return evaluate(paper_example(), sensitivity=False)
+
+
+@pytest.fixture(scope="module")
+def cutter(ev):
+    d = ev.design.drive
+    return X.shaper_cutter(ev.wall, ev.cs_tip_theta, d.circular_spline_teeth, d.module)
+
+
+@pytest.fixture(scope="module")
+def outlines(ev, cutter):
+    return {
+        "fs": X.fs_outline(ev.fs, ev.design.drive.flexspline_teeth),
+        "cs": X.cs_outline(ev),
+        "rack": X.rack_outline(ev.rack),
+        "hob-axial": X.hob_axial_outline(ev.rack, math.radians(4.0)),
+        "cutter": X.cutter_outline(cutter),
+    }
+
+
+@pytest.fixture(scope="module")
+def contours(outlines):
+    return {k: X.trace(o) for k, o in outlines.items()}
+
+
+@pytest.fixture(scope="module")
+def dxf_files(tmp_path_factory, contours, ev):
+    folder = tmp_path_factory.mktemp("dxf")
+    paths = {}
+    for part, c in contours.items():
+        paths[part] = folder / f"{part}.dxf"
+        X.write_dxf(paths[part], [c], ev.rack)
+    return paths
+
+
+def exact_points(outline, k=0, spacing=2e-5):
+    """The computed profile of period k, densely: chords of 2e-5 mm deviate from it by < 1e-9 mm."""
+    p = X.cmm_points(outline, spacing, "one").points            # period 0, placed in the part frame
+    return rotate(p, k * outline.turn) + [k * outline.step * outline.stretch, 0.0]
+
+
+def distance_to_polyline(points, poly):
+    """Distance of each point to the polyline through ``poly`` (nearest vertex's two spans)."""
+    keep = np.concatenate([[True], np.linalg.norm(np.diff(poly, axis=0), axis=1) > 1e-12])
+    poly = poly[keep]                                       # joints of periods are listed twice
+    tree = cKDTree(poly)
+    _, i = tree.query(points)
+    best = np.full(len(points), np.inf)
+    for j0 in (i - 1, i):
+        j0 = np.clip(j0, 0, len(poly) - 2)
+        a, b = poly[j0], poly[j0 + 1]
+        d = b - a
+        t = np.clip(np.sum((points - a) * d, axis=1) / np.maximum(np.sum(d * d, axis=1), 1e-300), 0, 1)
+        best = np.minimum(best, np.linalg.norm(points - a - t[:, None] * d, axis=1))
+    return best
+
+
+def sample_spans(spans, step=2e-4):
+    """Points along (start, end, bulge) spans, arcs sampled exactly."""
+    out = []
+    for p0, p1, bulge in spans:
+        p0, p1 = np.asarray(p0, float), np.asarray(p1, float)
+        n = max(2, int(np.linalg.norm(p1 - p0) / step) + 2)
+        if bulge == 0:
+            s = np.linspace(0, 1, n)[:, None]
+            out.append(p0 + s * (p1 - p0))
+            continue
+        c, a0, a1, r = ezdxf.math.bulge_to_arc(tuple(p0), tuple(p1), bulge)
+        if a1 < a0:
+            a1 += 2 * math.pi
+        a = np.linspace(a0, a1, n)
+        out.append(np.column_stack([c.x + r * np.cos(a), c.y + r * np.sin(a)]))
+    return np.concatenate(out)
+
+
+def lwpolyline_spans(entity):
+    pts = np.array([(x, y) for x, y, *_ in entity.get_points("xy")])
+    bulges = [b for *_, b in entity.get_points("xyb")]
+    n = len(pts)
+    return [(pts[i], pts[(i + 1) % n], bulges[i]) for i in range(n)]
+
+
+def near(points, centre_angle, half_width):
+    """Points within ``half_width`` rad of polar angle ``centre_angle`` (from +y towards +x)."""
+    a = np.arctan2(points[:, 0], points[:, 1]) - centre_angle
+    return points[np.abs((a + math.pi) % (2 * math.pi) - math.pi) < half_width]
+
+
+@pytest.mark.parametrize("part", X.PARTS)
+def test_dxf_reads_back_and_audits_clean(dxf_files, part):
+    doc = ezdxf.readfile(dxf_files[part])
+    auditor = doc.audit()
+    assert not auditor.has_errors, [e.message for e in auditor.errors]
+    assert doc.header["$INSUNITS"] == 4                      # millimetres
+    assert X.layer_name(part) in doc.layers
+    kinds = {e.dxftype() for e in doc.modelspace().query(f'*[layer=="{X.layer_name(part)}"]')}
+    expected = {"fs": {"LWPOLYLINE"}, "cs": {"LWPOLYLINE"}, "cutter": {"LWPOLYLINE"},
+                "rack": {"LINE", "ARC"}, "hob-axial": {"LINE", "ELLIPSE"}}[part]
+    assert kinds == expected
+
+
+@pytest.mark.parametrize("part", ["fs", "cs", "cutter"])
+def test_dxf_contour_within_chord_tolerance(dxf_files, outlines, contours, part):
+    outline, contour = outlines[part], contours[part]
+    assert 0 < contour.deviation <= TOL
+    (poly,) = ezdxf.readfile(dxf_files[part]).modelspace().query("LWPOLYLINE")
+    assert poly.closed and len(poly) == len(contour.vertices)
+    drawn = sample_spans(lwpolyline_spans(poly))
+    vertices = np.array([(x, y) for x, y, *_ in poly.get_points("xy")])
+    for k in (0, 1, outline.count - 1):                     # tooth 0, its neighbours (frame, period)
+        exact = exact_points(outline, k)
+        around = np.concatenate([exact_points(outline, k - 1), exact, exact_points(outline, k + 1)])
+        angle = k * outline.turn
+        local = near(drawn, angle, 0.8 * outline.turn / 2)
+        # Drawing -> profile and profile -> drawing both within the tolerance (+ float round-off).
+        assert distance_to_polyline(local, around).max() <= TOL + 1e-9
+        poly_local = near(vertices, angle, outline.turn)
+        order = np.argsort(np.arctan2(poly_local[:, 0], poly_local[:, 1]))
+        assert distance_to_polyline(exact, poly_local[order]).max() <= TOL + 1e-9
+
+
+def test_rack_dxf_is_exact_lines_and_arcs(dxf_files, outlines):
+    msp = ezdxf.readfile(dxf_files["rack"]).modelspace()
+    pts = []
+    for e in msp.query('LINE ARC[layer=="RACK"]'):
+        if e.dxftype() == "LINE":
+            s = np.linspace(0, 1, 50)[:, None]
+            a, b = np.array(e.dxf.start)[:2], np.array(e.dxf.end)[:2]
+            pts.append(a + s * (b - a))
+        else:
+            pts.append(np.array([tuple(v)[:2] for v in e.flattening(1e-6)]))
+    pts = np.concatenate(pts)
+    outline = outlines["rack"]
+    exact = np.concatenate([exact_points(outline, k) for k in range(outline.first, outline.first + outline.count)])
+    assert distance_to_polyline(pts, exact).max() < 1e-8
+    dims = msp.query('DIMENSION[layer=="RACK_DIMENSIONS"]')
+    measured = sorted(round(d.get_measurement(), 6) for d in dims if d.dimtype in (0, 32, 160))
+    assert round(math.pi * 0.36, 6) in measured and 0.3675 in measured and 0.3925 in measured
+
+
+def test_hob_axial_section_is_the_stretched_rack(dxf_files, outlines, ev):
+    lead = math.radians(4.0)
+    msp = ezdxf.readfile(dxf_files["hob-axial"]).modelspace()
+    pts = np.concatenate([np.array([tuple(v)[:2] for v in e.flattening(1e-7)])
+                          for e in msp.query('ELLIPSE LINE[layer=="HOB_AXIAL"]') if e.dxftype() == "ELLIPSE"])
+    rack = outlines["rack"]
+    exact = np.concatenate([exact_points(rack, k) for k in range(rack.first, rack.first + rack.count)])
+    exact = exact * [1 / math.cos(lead), 1.0]
+    assert distance_to_polyline(pts, exact).max() < 1e-7
+    # Axial pitch and axial pressure angle.
+    c = X.trace(outlines["hob-axial"])
+    assert outlines["hob-axial"].step * outlines["hob-axial"].stretch == pytest.approx(ev.rack.pitch / math.cos(lead))
+    flank = ev.rack.segment("flank line")
+    d = np.array(flank.direction) * [1 / math.cos(lead), 1.0]
+    a0 = ev.rack.params.pressure_angle
+    assert math.atan2(abs(d[0]), abs(d[1])) == pytest.approx(math.atan(math.tan(a0) / math.cos(lead)), abs=1e-12)
+    assert c.deviation == 0.0
+
+
+def parse_svg_path(d):
+    """(start, end, rx, ry, large, sweep) spans of an M/L/A/Z path as written by svg_path_data."""
+    tokens = re.findall(r"[MLAZ]|-?\d+\.\d+|\d", d)
+    spans, i, cur, start = [], 0, None, None
+    while i < len(tokens):
+        t = tokens[i]
+        if t == "M":
+            cur = start = np.array([float(tokens[i + 1]), float(tokens[i + 2])]); i += 3
+        elif t == "L":
+            nxt = np.array([float(tokens[i + 1]), float(tokens[i + 2])])
+            spans.append((cur, nxt, 0.0)); cur = nxt; i += 3
+        elif t == "A":
+            rx, ry, _, large, sweep = (float(tokens[i + k]) for k in range(1, 6))
+            nxt = np.array([float(tokens[i + 6]), float(tokens[i + 7])])
+            assert rx == pytest.approx(ry, rel=1e-6)
+            half = np.linalg.norm(nxt - cur) / 2
+            theta = 2 * math.asin(min(1.0, half / rx))            # swept angle of the arc
+            theta = 2 * math.pi - theta if large else theta
+            spans.append((cur, nxt, math.tan(theta / 4) * (1 if sweep else -1))); cur = nxt; i += 8
+        else:
+            spans.append((cur, start, 0.0)); i += 1
+    return spans
+
+
+@pytest.mark.parametrize("part", ["fs", "cs", "rack"])
+def test_svg_is_valid_and_reproduces_the_profile(tmp_path, outlines, contours, part):
+    path = tmp_path / f"{part}.svg"
+    X.write_svg(path, [contours[part]])
+    root = ET.parse(path).getroot()
+    assert root.tag.endswith("svg") and root.get("width").endswith("mm")
+    (p,) = root.iter("{http://www.w3.org/2000/svg}path")
+    assert p.get("id") == part
+    drawn = sample_spans(parse_svg_path(p.get("d")))
+    outline = outlines[part]
+    exact = np.concatenate([exact_points(outline, k) for k in (-1, 0, 1)])
+    if outline.turn:
+        drawn = near(drawn, 0.0, 0.8 * outline.turn / 2)
+    else:
+        drawn = drawn[np.abs(drawn[:, 0]) < outline.step / 2]
+    # Coordinates are written to 1 nm.
+    assert distance_to_polyline(drawn, exact).max() <= TOL + 2e-6
+
+
+@pytest.mark.parametrize("part", ["fs", "cs", "cutter"])
+def test_cmm_points_unit_outward_normals_at_spacing(tmp_path, outlines, contours, part):
+    outline = outlines[part]
+    spacing = 0.005
+    path = tmp_path / f"{part}.csv"
+    X.write_cmm_csv(path, X.cmm_points(outline, spacing, "all" if part == "cutter" else "one"))
+    with path.open() as fh:
+        rows = list(csv.DictReader(fh))
+    p = np.array([[float(r["x_mm"]), float(r["y_mm"])] for r in rows])
+    n = np.array([[float(r["nx"]), float(r["ny"])] for r in rows])
+    assert np.allclose(np.linalg.norm(n, axis=1), 1.0, atol=1e-11)
+    assert {r["flank"] for r in rows} == ({"left", "right"} if part == "cutter" else {"left", "right", "tip"})
+    assert {int(r["index"]) for r in rows} == (set(range(outline.count)) if part == "cutter" else {0})
+    # Outward: a step along the normal leaves the material. The FS and cutter material is inside their
+    # closed contour, the CS material outside it.
+    polygon = PolygonPath(contours[part].vertices)
+    eps = 5e-4
+    inside_out = polygon.contains_points(p + eps * n)
+    inside_in = polygon.contains_points(p - eps * n)
+    material_outside = part == "cs"
+    assert np.all(inside_out == material_outside) and np.all(inside_in != material_outside)
+    # Spacing along each segment, and the points lie on the profile.
+    same = [a["segment"] == b["segment"] and a["index"] == b["index"] for a, b in zip(rows[:-1], rows[1:])]
+    steps = np.linalg.norm(np.diff(p, axis=0), axis=1)[np.array(same)]
+    assert steps.max() <= spacing + 1e-9
+    first = p[[int(r["index"]) == 0 for r in rows]]
+    assert distance_to_polyline(first, exact_points(outline, 0)).max() < 1e-8
+
+
+def test_cmm_frames_agree_with_the_profile_csv(ev, outlines):
+    """The CMM FS / CS frames are the documented ones of exports_csv (same origin and axes)."""
+    from strainwave.exports_csv import cs_points, fs_points
+    for part, rows in (("fs", fs_points(ev.fs, 0.001)), ("cs", cs_points(ev, 0.001))):
+        ref = np.concatenate([r[0] for r in rows])
+        pts = X.cmm_points(outlines[part], 0.01).points
+        near_ref = pts[np.abs(np.arctan2(pts[:, 0], pts[:, 1])) < math.pi / ev.design.drive.circular_spline_teeth]
+        assert distance_to_polyline(near_ref, ref).max() < 2e-5
+
+
+def test_motions_of_cutter_and_cs_are_inverse():
+    inverse, forward = X.cutter_motion(262, 60, 0.36), X.shaping_motion(262, 60, 0.36)
+    psi = np.linspace(-0.3, 0.3, 7)
+    p = np.array([0.3, 47.1])
+    in_cutter = to_cs(np.broadcast_to(p, psi.shape + (2,)), inverse.state(psi))
+    back = to_cs(in_cutter, forward.state(psi * 262 / 60))
+    assert np.allclose(back, p, atol=1e-12)
+    # Rates: d/dpsi of the mapped point by finite differences.
+    h = 1e-6
+    st = inverse.state(np.array([0.1 - h, 0.1 + h]))
+    assert np.allclose(np.diff(st.origin, axis=0)[0] / (2 * h), inverse.state(np.array([0.1])).origin_rate[0], atol=1e-6)
+
+
+def test_cutter_round_trip_within_a_micrometre(ev, cutter):
+    trip = X.regenerate(cutter, ev.wall, ev.cs_tip_theta)
+    assert abs(trip.deviation) <= 1e-4                       # 0.1 um on the working flank
+    assert abs(trip.wall_deviation) <= 1e-3                  # 1 um everywhere, root groove included
+    assert trip.flank_range[0] == pytest.approx(ev.design.drive.cs_tip_radius)
+    d = ev.design.drive
+    assert cutter.tip_radius == pytest.approx(cutter.pitch_radius + d.working_depth / 2, abs=1e-9)
+    assert cutter.root_radius == pytest.approx(cutter.pitch_radius - d.working_depth / 2, abs=1e-9)
+
+
+def involute_internal_gear(teeth, module, alpha, addendum, dedendum):
+    """The right wall of space 0 of a standard internal involute gear as a CSWall, and its tip theta."""
+    rp = module * teeth / 2
+    rb = rp * math.cos(alpha)
+    inv = lambda a: np.tan(a) - a                                           # noqa: E731
+    theta_of = lambda R: math.pi / (2 * teeth) + inv(alpha) - inv(np.arccos(rb / R))  # noqa: E731
+    r_tip, r_root = rp - addendum, rp + dedendum
+    R = np.linspace(r_root, r_tip, 600)
+    a = np.arccos(rb / R)
+    dtheta_dR = -np.tan(a) ** 2 * rb / (R**2 * np.sin(a))
+    th = theta_of(R)
+    flank = CubicHermiteSpline(th, R, 1 / dtheta_dR)
+    th0 = float(th[0])
+    land = CubicHermiteSpline([0.0, th0], [r_root, r_root], [0.0, 0.0])
+    pieces = (WallPiece("root land", 0.0, th0, land, np.array([0.0, th0]), np.zeros(2)),
+              WallPiece("involute", th0, float(th[-1]), flank, th, np.zeros_like(th)))
+    return CSWall(pieces, r_tip, False, 0.0), float(th[-1])
+
+
+def test_cutter_of_an_involute_internal_gear_is_an_involute_pinion():
+    teeth, m, alpha, z = 100, 1.0, math.radians(20), 30
+    wall, tip_theta = involute_internal_gear(teeth, m, alpha, 1.0, 1.25)
+    options = X.CutterOptions(teeth=z, u_spacing=0.01)
+    cutter = X.shaper_cutter(wall, tip_theta, teeth, m, options)
+    flank = [s for s in cutter.segments if s.name == "cutter (CS wall (involute))"]
+    assert len(flank) == 1
+    s = flank[0]
+    theta = np.linspace(s.u_start, s.u_end, 200)
+    R = s.radius(theta)
+    rb = m * z / 2 * math.cos(alpha)
+    expected = math.pi / (2 * z) + (math.tan(alpha) - alpha) - (np.tan(np.arccos(rb / R)) - np.arccos(rb / R))
+    assert np.max(np.abs(theta - expected) * R) < 1e-7
+    # The involute flank spans the working depth around the pitch circle: tooth thickness pi m / 2.
+    assert R.min() < m * z / 2 < R.max()
+    # Generated back, the involute flank is reproduced; the designed gear's sharp root corner is not
+    # (the cutter's tip corner rounds it with a trochoid), so the comparison stops 0.3 m short of it.
+    trip = X.regenerate(cutter, wall, tip_theta, options, root_zone=0.3)
+    assert abs(trip.deviation) < 1e-6
+    assert trip.wall_deviation < -1e-3
+
+
+def test_export_command(tmp_path, capsys):
+    out = tmp_path / "cs.dxf"
+    assert main(["export", "--part", "cs", "--out", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "largest chord deviation" in text and "KiB" in text
+    assert main(["export", "--part", "cs", "--out", str(out)]) == 2
+    assert "--force" in capsys.readouterr().err
+    assert main(["export", "--part", "cs", "--out", str(out), "--force", "--chord-tolerance", "0.002"]) == 0
+    assert main(["export", "--format", "svg", "--out", str(tmp_path / "x.svg")]) == 2
+    assert main(["export", "--format", "csv", "--part", "rack", "--teeth", "all", "--out", str(tmp_path / "csv")]) == 0
+    assert (tmp_path / "csv" / "rack.csv").exists()

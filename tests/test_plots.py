@@ -1,0 +1,174 @@
+"""Figures and animation: every figure renders without a warning, and draws the computed profiles.
+
+The data tests compare the lines a figure carries (found by their ``gid``) with the arrays of the
+evaluation and of the CSV export, so a figure cannot drift from what the numbers say.
+"""
+
+import dataclasses
+import io
+import logging
+import math
+import warnings
+
+import numpy as np
+import pytest
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+
+from strainwave import plots
+from strainwave.cli import main
+from strainwave.design import WaveGeneratorSpec, paper_example
+from strainwave.exports_csv import cs_points, fs_points, rack_points
+from strainwave.kinematics import to_cs
+from strainwave.pipeline import evaluate
+
+
+@pytest.fixture(scope="module")
+def evaluations():
+    design = paper_example()
+    cosine = dataclasses.replace(design, name="paper-90 cosine", wave_generator=WaveGeneratorSpec("cosine", 0.0))
+    return {"four-force": evaluate(design), "cosine": evaluate(cosine, sensitivity=False)}
+
+
+@pytest.fixture(scope="module")
+def ev(evaluations):
+    return evaluations["four-force"]
+
+
+def lines(fig, gid):
+    return [ln for ln in fig.findobj(Line2D) if ln.get_gid() == gid]
+
+
+def drawn(fig, gid):
+    return [np.asarray(ln.get_xydata()) for ln in lines(fig, gid)]
+
+
+def assert_rows_drawn(fig, rows, prefix):
+    """Every (points, normals, name) row is one line of the figure, with exactly its points."""
+    for points, _n, name in rows:
+        candidates = [xy for xy in drawn(fig, f"{prefix}:{name}") if xy.shape == points.shape]
+        assert any(np.array_equal(xy, points) for xy in candidates), f"{prefix}:{name} not drawn as computed"
+
+
+@pytest.mark.parametrize("kind", ["four-force", "cosine"])
+@pytest.mark.parametrize("name, function", plots.FIGURES, ids=[n for n, _f in plots.FIGURES])
+def test_figure_renders_without_warnings(evaluations, kind, name, function, caplog):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with caplog.at_level(logging.WARNING, logger="matplotlib"):
+            fig = function(evaluations[kind])
+            assert isinstance(fig, Figure)
+            fig.savefig(io.BytesIO(), format="png", dpi=60)
+    assert not caplog.records, [r.getMessage() for r in caplog.records]
+    assert fig.axes and all(ax.get_xlabel() or ax.get_ylabel() for ax in fig.axes if ax.axison)
+    assert any(ax.get_legend() for ax in fig.axes) or fig.legends
+
+
+def test_rack_figure_draws_the_rack(ev):
+    assert_rows_drawn(plots.rack_figure(ev), rack_points(ev.rack), "rack")
+
+
+def test_generation_figure_draws_the_fs_and_a_rack_that_touches_it(ev):
+    assert_rows_drawn(plots.generation_figure(ev), fs_points(ev.fs), "fs")
+    # The rack placed by Eq. 1 at a point's roll angle touches the FS tooth at that point.
+    for seg in ev.fs.flank:
+        u = np.linspace(seg.u_start, seg.u_end, 7)[1:-1]
+        for ui in u:
+            roll = float(seg.roll_angle(np.array([ui]))[0])
+            rack_point = plots.rack_in_fs_frame(seg.rack_segment.point(np.array([ui])), roll, seg.half_pitch,
+                                                seg.pitch_radius)
+            fs_point = seg.point(np.array([ui])) + [0.0, seg.neutral_radius]
+            np.testing.assert_allclose(rack_point, fs_point, atol=1e-9)
+
+
+def test_envelope_figure_draws_every_branch_and_the_cs(ev):
+    fig = plots.envelope_figure(ev)
+    for b in ev.branches:
+        assert any(np.array_equal(xy, b.point) for xy in drawn(fig, f"branch:{b.source}"))
+    assert_rows_drawn(fig, cs_points(ev), "cs")
+
+
+def test_double_envelope_figure_draws_the_gap_arrays(ev):
+    fig = plots.double_envelope_figure(ev)
+    g = ev.gap
+    (e_a,) = drawn(fig, "E_A")
+    np.testing.assert_array_equal(e_a, np.stack([g.radius_a * np.sin(g.theta), g.radius_a * np.cos(g.theta)], -1))
+    (e_d,) = drawn(fig, "E_D")
+    np.testing.assert_array_equal(e_d, np.stack([g.radius_d * np.sin(g.theta), g.radius_d * np.cos(g.theta)], -1))
+    (gap,) = drawn(fig, "gap")
+    np.testing.assert_array_equal(gap[:, 1], g.distance * 1e3)
+
+
+def test_relative_position_figure_places_the_fs_tooth_by_the_motion(ev):
+    fig = plots.relative_position_figure(ev)
+    assert_rows_drawn(fig, cs_points(ev), "cs")
+    tooth = plots.tooth_frame_rows(fs_points(ev.fs), ev.fs.neutral_radius)
+    for phi in (0.0, ev.meshing.meshing_start):
+        state = plots.states_at(ev.motion, [phi])[0]
+        placed = [(to_cs(p, state), None, name) for p, _n, name in tooth]
+        for (p, _n, name) in placed:
+            assert any(np.allclose(xy, p, atol=1e-12) for xy in drawn(fig, f"fs:{name}") if xy.shape == p.shape)
+
+
+def test_quarter_figure_places_tooth_k_at_its_space(ev):
+    fig = plots.quarter_meshing_figure(ev)
+    d = ev.design.drive
+    tooth = plots.tooth_frame_rows(fs_points(ev.fs), ev.fs.neutral_radius)
+    k = 10
+    state = plots.states_at(ev.motion, [2 * math.pi * k / d.flexspline_teeth])[0]
+    outline = plots.chain_outline([(to_cs(p, state), None, n) for p, _n, n in tooth])
+    from strainwave.curves import rotate
+    outline = rotate(outline, 2 * math.pi * k / d.circular_spline_teeth)
+    (xy,) = drawn(fig, f"fs tooth {k}")
+    np.testing.assert_allclose(xy[:, 0], np.degrees(np.arctan2(outline[:, 0], outline[:, 1])), atol=1e-12)
+    np.testing.assert_allclose(xy[:, 1], np.hypot(outline[:, 0], outline[:, 1]), atol=1e-12)
+
+
+def test_clearance_and_composition_figures_draw_the_computed_arrays(ev):
+    fig = plots.clearance_figure(ev)
+    curves = drawn(fig, "clearance")
+    assert len(curves) == 2   # mm and micrometre panels
+    np.testing.assert_array_equal(curves[0][:, 0], np.degrees(ev.meshing.phi))
+    np.testing.assert_array_equal(curves[0][:, 1], ev.meshing.clearance)
+    np.testing.assert_array_equal(curves[1][:, 1], ev.meshing.clearance * 1e3)
+    assert_rows_drawn(plots.composition_figure(ev), cs_points(ev), "cs")
+
+
+def test_wave_generator_figure_draws_w_v_mu(evaluations):
+    for ev in evaluations.values():
+        fig = plots.wave_generator_figure(ev)
+        (w,) = drawn(fig, "w")
+        d = ev.motion.wave_generator.deformation(np.radians(w[:, 0]))
+        np.testing.assert_allclose(w[:, 1], d.w, atol=1e-15)
+        (v,) = drawn(fig, "v")
+        np.testing.assert_allclose(v[:, 1], d.v, atol=1e-15)
+
+
+def test_chained_outline_has_no_chords(ev):
+    outline = plots.chain_outline(fs_points(ev.fs))
+    assert np.hypot(*np.diff(outline, axis=0).T).max() < 0.01
+    assert outline[0][0] * outline[-1][0] < 0   # runs root to root, across the tooth
+
+
+def test_animation_writes_a_gif(ev, tmp_path):
+    from PIL import Image
+    from strainwave.animation import meshing_animation
+    seen = []
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        path = meshing_animation(ev, tmp_path / "mesh.gif", frames=3, dpi=40, progress=lambda i, n: seen.append(i))
+    with Image.open(path) as im:
+        assert im.format == "GIF" and im.n_frames == 3
+    assert seen == [1, 2, 3]
+
+
+def test_plot_command_writes_png_and_svg_and_never_overwrites(tmp_path, capsys):
+    out = tmp_path / "figs"
+    assert main(["plot", "--out", str(out), "--dpi", "40"]) == 0
+    for name, _f in plots.FIGURES:
+        assert (out / f"{name}.png").stat().st_size > 1000
+        assert (out / f"{name}.svg").read_text(encoding="utf-8").lstrip().startswith("<?xml")
+    err = capsys.readouterr().err
+    assert "figure 9/9" in err
+    assert main(["plot", "--out", str(out)]) == 2
+    assert "--force" in capsys.readouterr().err
