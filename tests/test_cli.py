@@ -100,3 +100,28 @@ def test_deformation_off_the_tooth_difference_warns(tmp_path, capsys):
     path.write_text(_patched("[drive]\nmax_radial_deformation = 0.40\n"))
     assert main(["design", str(path)]) == 0
     assert "w_0 = 0.4 mm differs from m (Z_G - Z_R)/2" in capsys.readouterr().out
+
+
+def test_csv_normals_point_out_of_each_part(example):
+    from strainwave.exports_csv import cs_points, fs_points, rack_points
+    rack = np.concatenate([p for p, _, _ in rack_points(example.rack)])
+    rack_n = np.concatenate([n for _, n, _ in rack_points(example.rack)])
+    # The rack tooth's tip (top point) has its normal up, out of the tooth.
+    k = np.argmax(rack[:, 1])
+    assert rack_n[k] == pytest.approx([0.0, 1.0], abs=1e-9)
+    land = [(p, n) for p, n, name in fs_points(example.fs) if name == "FS tip land"]
+    p, n = land[0]
+    # FS frame 2 has its origin at the FS centre: the tip land's normal is radial, outwards.
+    assert np.allclose(n, p / np.hypot(p[:, 0], p[:, 1])[:, None], atol=1e-12)
+    fs = np.concatenate([p for p, _, _ in fs_points(example.fs)])
+    rows = cs_points(example)
+    cs = np.concatenate([p for p, _, _ in rows])
+    cs_n = np.concatenate([n for _, n, _ in rows])
+    k = np.argmin(np.abs(cs[:, 0]))
+    assert cs_n[k] @ (-cs[k] / np.hypot(*cs[k])) > 0.9999                # CS root: into the space, to the centre
+    tips = [(p, n) for p, n, name in rows if name == "CS tip land"]
+    for p, n in tips:
+        assert np.allclose(n, -p / np.hypot(p[:, 0], p[:, 1])[:, None], atol=1e-12)
+    # The outlines are continuous polylines from one end to the other (no jumps across the tooth).
+    for pts in (rack, fs, cs):
+        assert np.max(np.hypot(*np.diff(pts, axis=0).T)) < 0.01

@@ -131,7 +131,7 @@ def envelope_gap(cands, r_low: float, r_high: float, count: int = 801) -> Envelo
     return EnvelopeGap(a_out, a_r, d_out, d_r, (float(rr.min()), float(rr.max())), theta, ra, rd, dist)
 
 
-def recommended_ranges(design) -> list[str]:
+def recommended_ranges(design, rack_derived: dict) -> list[str]:
     """The paper's recommended ranges ("The selection of the main tooth profile parameters"), as warnings."""
     out = []
     d, rack = design.drive, design.rack
@@ -153,10 +153,8 @@ def recommended_ranges(design) -> list[str]:
     if getattr(rack, "type", "") == "double-circular-arc":
         check("rho_a / m", rack.convex_radius / m, 1.4, 1.6, "", "convex radius")
         check("rho_f / rho_a", rack.concave_radius / rack.convex_radius, 1.0, 1.05, "", "concave radius")
-        from .rack import build_rack
-        built = build_rack(rack).derived
-        check("l_a / m", built["convex_center_offset_exact_mm"] / m, 0.70, 0.75, "", "convex centre offset")
-        lf = built["concave_center_offset_exact_mm"] / m
+        check("l_a / m", rack_derived["convex_center_offset_exact_mm"] / m, 0.70, 0.75, "", "convex centre offset")
+        lf = rack_derived["concave_center_offset_exact_mm"] / m
         if not 0.70 <= lf <= 0.75:
             out.append(f"l_f / m = {lf:.4g} is outside the paper's 0.70-0.75 (the range fits l_a, not l_f as "
                        "the paper's own example measures it: paper-notes, misprint 6)")

@@ -78,6 +78,7 @@ class AnalysisSettings:
 
     gap_limit_modules: float = 0.01         #: largest E_A/E_D gap, in modules (paper-notes, misprint 5)
     contact_tolerance: float = 1e-3         #: clearance at or below which flanks count as in contact
+    containment_tolerance: float = 1e-3     #: how far E_D may stand outside E_A and E_A still "contain" it
     interference_tolerance: float = 1e-4    #: penetration beyond which it is interference
     exact_normal: bool = False              #: exact deformed normal instead of mu = -w'/r
 
@@ -112,7 +113,7 @@ _RACK_ARC_OPTIONAL = {"convex_center_offset", "concave_center_offset", "tip_fill
 _RACK_STRAIGHT = {"type": str, "pressure_angle_deg": float, "addendum": float, "dedendum": float,
                   "tip_fillet_radius": float, "root_fillet_radius": float}
 _RACK_STRAIGHT_OPTIONAL = {"tip_fillet_radius", "root_fillet_radius"}
-_ANALYSIS_KEYS = {"gap_limit_modules": float, "contact_tolerance": float,
+_ANALYSIS_KEYS = {"gap_limit_modules": float, "contact_tolerance": float, "containment_tolerance": float,
                   "interference_tolerance": float, "normal": str}
 
 
@@ -227,7 +228,8 @@ def design_from_dict(data: dict, name_default: str = "design") -> Design:
         raise DesignError("rack.type", f"must be \"double-circular-arc\" or \"involute\", got {rack_type!r}")
 
     a = _table(data, "analysis", _ANALYSIS_KEYS, set(_ANALYSIS_KEYS), required=False)
-    _positive("analysis", a, ["gap_limit_modules", "contact_tolerance", "interference_tolerance"])
+    _positive("analysis", a, ["gap_limit_modules", "contact_tolerance", "containment_tolerance",
+                              "interference_tolerance"])
     normal = a.get("normal", "linear")
     if normal not in ("linear", "exact"):
         raise DesignError("analysis.normal", f"must be \"linear\" (the paper's mu = -w'/r) or \"exact\", got {normal!r}")
@@ -235,6 +237,7 @@ def design_from_dict(data: dict, name_default: str = "design") -> Design:
     settings = AnalysisSettings(
         a.get("gap_limit_modules", defaults.gap_limit_modules),
         a.get("contact_tolerance", defaults.contact_tolerance),
+        a.get("containment_tolerance", defaults.containment_tolerance),
         a.get("interference_tolerance", defaults.interference_tolerance),
         normal == "exact")
     return Design(name, drive, spec, rack, settings, tuple(warnings))

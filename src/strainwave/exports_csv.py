@@ -48,10 +48,12 @@ def fs_points(fs, spacing: float = 0.002):
 
 
 def cs_points(ev, spacing: float = 0.002):
-    """One CS space (frame g), root centre outwards on both walls, to the CS tooth axes.
+    """One CS space (frame g): from the left CS tooth's axis over its tip land, down the left wall,
+    across the root and up the right wall to the right tooth's axis.
 
-    The CS material is outside the space; normals point into it. Points below the CS tip circle
-    follow the tip circle r_aG.
+    The CS material is outside the space (at larger R on the walls, beyond r_aG on the tip lands);
+    normals point out of it, into the space, like every other part's. ``segment`` names the FS part
+    that formed each stretch of the wall.
     """
     wall = ev.wall
     r_tip = wall.tip_radius
@@ -62,14 +64,15 @@ def cs_points(ev, spacing: float = 0.002):
         a, b = piece.theta_start, min(piece.theta_end, tip_theta)
         if b <= a:
             continue
-        n = max(3, int(math.ceil(float(piece.radius(a)) * (b - a) * 4 / spacing)) + 1)
-        t = np.linspace(a, b, n)
-        p, nrm = wall.points(t)
-        rows.append((p, nrm, piece.source))
+        probe = wall.points(np.linspace(a, b, 65))[0]
+        length = float(np.sum(np.hypot(*np.diff(probe, axis=0).T)))
+        t = np.linspace(a, b, max(3, int(math.ceil(length / spacing)) + 1))
+        p, into_cs = wall.points(t)
+        rows.append((p, -into_cs, piece.source))
     n = max(3, int(math.ceil(r_tip * (half - tip_theta) / spacing)) + 1)
     t = np.linspace(tip_theta, half, n)
-    rows.append((r_tip * np.stack([np.sin(t), np.cos(t)], -1), -np.stack([np.sin(t), np.cos(t)], -1),
-                 "CS tip land"))
+    radial = np.stack([np.sin(t), np.cos(t)], -1)
+    rows.append((r_tip * radial, -radial, "CS tip land"))
     left = [(p[::-1] * [-1, 1], nn[::-1] * [-1, 1], name) for p, nn, name in reversed(rows)]
     return left + rows
 

@@ -81,6 +81,10 @@ class GearPairMotion:
     axis at phi = 0; the tooth frame's origin is the pinion centre and its y axis the pinion tooth's
     axis. The pinion turns by phi, the gear by ``ratio * phi`` (``ratio = Z_pinion / Z_gear``), both in
     the same sense for an internal pair. ``external=True`` makes the gear turn the other way.
+
+    A negative ``center_distance`` puts the pinion's centre on the gear's -y axis. That is the inverse
+    view of an internal pair: the gear's frame moving in the pinion's, centre distance -a and ratio
+    Z_gear / Z_pinion (the shaper cutter's computation uses it, see :mod:`strainwave.exports`).
     """
 
     center_distance: float

@@ -153,25 +153,18 @@ class Outcome:
         return ",".join(CHECK_CODES.get(c.name, c.name) for c in self.checks if not c.passed) or "all pass"
 
 
-def edge_length(ev) -> float:
-    """Radial extent (mm) of the CS flank formed by the FS tip corner (0 without edge contact)."""
-    r_g = ev.design.drive.cs_pitch_radius
-    rows = [z for z in ev.edge_contact["zones"] if z["r_max_mm"] < r_g]
-    return float(sum(z["r_max_mm"] - z["r_min_mm"] for z in rows))
-
-
 def violations(ev, round_margin: float = 0.0) -> dict:
     """Each design check as a normalised violation >= 0 (0 where it holds), for the optimisers."""
     f, d, a = ev.figures, ev.design.drive, ev.design.analysis
     m = d.module
     rk = ev.rack.derived
     round_min = 0.4 * m * (1 + round_margin)
-    edge = edge_length(ev)
+    edge = f["edge_contact_radial_extent_mm"]
     return {
         "FS tip thickness": max(0.0, 0.2 * m - f["fs_tip_thickness_mm"]) / (0.2 * m),
         # "> 30 %" is strict; a tenth of a percent keeps the optimum off the boundary.
         "meshing area": max(0.0, 30.1 - f["meshing_area_percent"]) / 30.0,
-        "E_A contains E_D": max(0.0, f["gap_dedendum_outside_mm"] - a.contact_tolerance) / a.contact_tolerance,
+        "E_A contains E_D": max(0.0, f["gap_dedendum_outside_mm"] - a.containment_tolerance) / a.containment_tolerance,
         "double-envelope gap": max(0.0, f["gap_addendum_outside_mm"] - a.gap_limit_modules * m) / (a.gap_limit_modules * m),
         "no interference": max(0.0, -f["min_clearance_mm"] - a.interference_tolerance) / a.interference_tolerance,
         # The corner's stretch of CS flank measured in 0.01 m, plus a floor so that any edge contact counts.
@@ -199,7 +192,7 @@ def assess(design: Design, accuracy: Accuracy = SEARCH_ACCURACY, objective: Obje
     except (DesignError, GeometryError, ValueError) as exc:
         return Outcome(design, None, (), math.inf, {}, math.inf, f"{type(exc).__name__}: {exc}")
     v = violations(ev, round_margin)
-    figures = dict(ev.figures, edge_length_mm=edge_length(ev))
+    figures = ev.figures
     score = score_of(figures, design.drive.module, objective)
     if not math.isfinite(score):
         return Outcome(design, None, (), math.inf, {}, math.inf, "non-finite figures")
@@ -272,7 +265,7 @@ def describe(o: Outcome) -> str:
     f = o.figures
     return (f"{rack} | area {f['meshing_area_percent']:.1f}% contact {f['contact_percent']:.1f}% "
             f"E_D out {f['gap_dedendum_outside_mm'] * 1e3:.2f}um E_A out {f['gap_addendum_outside_mm'] * 1e3:.2f}um "
-            f"edge {f['edge_length_mm'] * 1e3:.1f}um | fails: {o.failed_codes}")
+            f"edge {f['edge_contact_radial_extent_mm'] * 1e3:.1f}um | fails: {o.failed_codes}")
 
 
 # ------------------------------------------------------------------------------------ band search

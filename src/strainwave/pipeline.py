@@ -199,6 +199,8 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
     edge = {
         "edge_contact": bool(flank_rows),
         "zones": corner_rows,
+        # A continuous measure for optimisers: how much of the CS flank (radially) the corner forms.
+        "radial_extent_mm": float(sum(r["r_max_mm"] - r["r_min_mm"] for r in flank_rows)),
     }
     interference = mesh.min_clearance < -design.analysis.interference_tolerance
     m = d.module
@@ -221,6 +223,7 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
         "min_clearance_radius_mm": mesh.min_clearance_radius,
         "max_clearance_in_meshing_zone_mm": mesh.max_clearance_in_meshing,
         "edge_contact": edge["edge_contact"],
+        "edge_contact_radial_extent_mm": edge["radial_extent_mm"],
         "cs_tip_radius_mm": d.cs_tip_radius,
         "fs_tip_radius_mm": d.fs_tip_radius,
         "cs_root_radius_mm": float(np.max(wall.radius(np.linspace(0.0, tip_theta, 2001)))),
@@ -234,7 +237,7 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
     checks = [
         Check("FS tip thickness", fs.tip_thickness, f">= 0.2 m = {0.2 * m:.4f} mm", fs.tip_thickness >= 0.2 * m),
         Check("meshing area", figures["meshing_area_percent"], "> 30 %", figures["meshing_area_percent"] > 30),
-        *_gap_checks(gap, design.analysis.contact_tolerance, design.analysis.gap_limit_modules, gap_limit),
+        *_gap_checks(gap, design.analysis.containment_tolerance, design.analysis.gap_limit_modules, gap_limit),
         Check("no interference", mesh.min_clearance, f">= -{design.analysis.interference_tolerance} mm (min clearance)",
               not interference),
         Check("no edge contact", edge["edge_contact"], "FS tip corner forms no CS flank", not edge["edge_contact"]),
@@ -242,7 +245,7 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
         Check("root round R_f", r_root, f"> 0.4 m = {round_min:.4f} mm", r_root > round_min),
         Check("no undercut", ", ".join(fs.undercut) or "none", "generated FS profile does not fold", not fs.undercut),
     ]
-    warnings = list(design.warnings) + recommended_ranges(design)
+    warnings = list(design.warnings) + recommended_ranges(design, rack.derived)
     if wall.overhang:
         warnings.append("the CS wall has a radial or overhanging stretch: its polar description is unreliable there")
     if wall.largest_jump > 1e-6:

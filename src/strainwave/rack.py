@@ -111,11 +111,16 @@ def _check_positive(value: float, key: str) -> None:
         raise DesignError(key, f"must be a positive length in mm, got {value}")
 
 
-def _full_round_tip(h_a, l_a, e_a, rho_a):
+def full_round_tip(h_a: float, l_a: float, e_a: float, rho_a: float) -> float:
+    """Radius (mm) of the tip round centred on the tooth axis, tangent to Y = h_a and inside the convex circle.
+
+    From l_a^2 + (h_a + e_a - R)^2 = (rho_a - R)^2.
+    """
     return (rho_a**2 - l_a**2 - (h_a + e_a) ** 2) / (2.0 * (rho_a - h_a - e_a))
 
 
-def _full_round_root(h_f, l_f, e_f, rho_f, half_pitch):
+def full_round_root(h_f: float, l_f: float, e_f: float, rho_f: float, half_pitch: float) -> float:
+    """Radius (mm) of the root round centred on the space axis X = t/2, tangent to Y = -h_f and inside the concave circle."""
     return (rho_f**2 - (l_f - half_pitch) ** 2 - (e_f + h_f) ** 2) / (2.0 * (rho_f - e_f - h_f))
 
 
@@ -206,8 +211,8 @@ def _build_double_arc(p: DoubleArcRackParams) -> Rack:
                           f"the concave arc meets the flank line at Y = {t_f[1]:.4f} mm, below the "
                           f"dedendum -h_f = {-hf} mm")
 
-    full_tip = _full_round_tip(ha, l_a, e_a, rho_a)
-    full_root = _full_round_root(hf, l_f, e_f, rho_f, half_pitch)
+    full_tip = full_round_tip(ha, l_a, e_a, rho_a)
+    full_root = full_round_root(hf, l_f, e_f, rho_f, half_pitch)
     if not (0 < full_tip < rho_a) or ha + e_a >= rho_a:
         # Where the convex arcs of the two flanks meet on the tooth axis (if they reach it).
         meet = -e_a + math.sqrt(max(rho_a**2 - l_a**2, 0.0))

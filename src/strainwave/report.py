@@ -192,6 +192,7 @@ def _inputs(ev) -> str:
     a = d.analysis
     analysis_rows = [
         ("gap limit", _fmt(a.gap_limit_modules, "m")), ("contact tolerance", _fmt(a.contact_tolerance, "mm")),
+        ("containment tolerance", _fmt(a.containment_tolerance, "mm")),
         ("interference tolerance", _fmt(a.interference_tolerance, "mm")),
         ("normal rotation μ", "exact deformed normal" if a.exact_normal else "μ = -(dw/dφ)/r"),
     ]

@@ -42,7 +42,7 @@ from scipy.optimize import brentq
 
 from .design import AnalysisSettings, Design, design_from_dict
 from .errors import DesignError
-from .rack import DoubleArcRackParams, _full_round_root
+from .rack import DoubleArcRackParams, full_round_root
 
 #: Rack addendum and dedendum beyond h_n/2, in modules (see the module docstring).
 ADDENDUM_CLEARANCE_MODULES = 0.2
@@ -81,7 +81,7 @@ def _concave_shift(m, a0, h_f, rho_f) -> tuple[float, str]:
 
     def full_root(e_f):
         l_f = (rho_f - e_f * math.sin(a0)) / math.cos(a0) + half_thickness
-        return _full_round_root(h_f, l_f, e_f, rho_f, half_pitch)
+        return full_round_root(h_f, l_f, e_f, rho_f, half_pitch)
 
     if full_root(0.2 * m) >= target:
         return 0.2 * m, "middle of the paper's 0.1-0.3 m; its full root round keeps 10 % over 0.4 m"
@@ -209,6 +209,7 @@ def design_to_dict(design: Design) -> dict:
     out["rack"] = rack
     if a != AnalysisSettings():
         out["analysis"] = {"gap_limit_modules": a.gap_limit_modules, "contact_tolerance": a.contact_tolerance,
+                           "containment_tolerance": a.containment_tolerance,
                            "interference_tolerance": a.interference_tolerance,
                            "normal": "exact" if a.exact_normal else "linear"}
     return out
