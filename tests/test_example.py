@@ -27,7 +27,7 @@ def test_figures_the_paper_does_not_give(example):
     assert f["contact_intervals_deg"][-1][1] == pytest.approx(f["meshing_start_deg"], abs=1e-9)
     assert 40 < f["contact_percent"] < 50
     # The double-envelope gap is micrometre-level both ways, and moves by tenths of a micrometre for a
-    # 0.1 % change of r or w_0 (paper-notes: ill-conditioned).
+    # 0.1 % change of r or w_0 (docs/readings.md: ill-conditioned).
     assert 1e-4 < f["gap_addendum_outside_mm"] < 0.0036
     sens = [g["gap_addendum_outside_mm"] for g in f["gap_sensitivity"].values()]
     assert len(sens) == 4 and max(abs(s - f["gap_addendum_outside_mm"]) for s in sens) > 1e-4

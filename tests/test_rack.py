@@ -46,7 +46,7 @@ def test_flank_line_passes_the_pitch_point_at_the_pressure_angle():
 
 def test_derived_values_of_the_example():
     d = build_rack(DoubleArcRackParams(**PAPER)).derived
-    # Tangency: l_a = (rho_a - e_a sin a0)/cos a0 - S_a/2 and l_f likewise (paper-notes).
+    # Tangency: l_a = (rho_a - e_a sin a0)/cos a0 - S_a/2 and l_f likewise (docs/readings.md, "The rack").
     assert d["convex_center_offset_exact_mm"] == pytest.approx(0.261034, abs=1e-6)
     assert d["concave_center_offset_exact_mm"] == pytest.approx(0.848179, abs=1e-6)
     assert d["tip_full_round_mm"] == pytest.approx(0.153065, abs=1e-6)

@@ -3,16 +3,16 @@
 The criteria (paper, "The design for the basic rack tooth profile", a-f, and the optimisation loop):
 
 * FS tip thickness (arc thickness on the FS tip circle) >= 0.2 m;
-* meshing area > 30 %: the meshing start over 90 deg (paper-notes, "Meshing area");
+* meshing area > 30 %: the meshing start over 90 deg (docs/readings.md, "Meshing area");
 * the CS addendum enveloped by the FS addendum (E_A) contains the one enveloped by the FS dedendum
   (E_D), and the largest gap between them is within a limit: the paper prints 0.001 m, which its own
   example (0.0027 mm = 0.0075 m) breaks, so the limit is a setting read as 0.01 m by default
-  (paper-notes, misprint 5);
+  (docs/readings.md, misprint 5);
 * no interference and no edge contact (the FS tip corner forming part of the CS tooth);
 * transition (round) radii R_a, R_f > 0.4 m;
 * no undercut of the generated FS tooth.
 
-The paper's recommended parameter ranges are warnings, never failures (paper-notes: they are a
+The paper's recommended parameter ranges are warnings, never failures (docs/readings.md: they are a
 starting box, not a law). The double-envelope gap is ill-conditioned, so it is reported with its
 sensitivity to the neutral radius r and the deformation w_0 (+-0.1 %).
 """
@@ -157,7 +157,7 @@ def recommended_ranges(design, rack_derived: dict) -> list[str]:
         lf = rack_derived["concave_center_offset_exact_mm"] / m
         if not 0.70 <= lf <= 0.75:
             out.append(f"l_f / m = {lf:.4g} is outside the paper's 0.70-0.75 (the range fits l_a, not l_f as "
-                       "the paper's own example measures it: paper-notes, misprint 6)")
+                       "the paper's own example measures it: docs/readings.md, misprint 6)")
         check("e_a / m", rack.convex_center_shift / m, 0.1, 0.3, "", "convex centre shift")
         check("e_f / m", rack.concave_center_shift / m, 0.1, 0.3, "", "concave centre shift")
     return out

@@ -4,7 +4,7 @@ CS frame g (x_g, y_g): origin at the common centre, y_g along the axis of a CS t
 space's right wall is at x_g > 0. The wall is described in polar form, R_wall(theta), theta the polar
 angle from y_g towards x_g (rad) and R the distance from the centre (mm): along a ray at theta the
 swept FS material reaches out to R_wall(theta) and the CS material begins there. That is the paper's
-"outside envelope" (paper-notes, "CS profile"); the CS tooth is the part at R >= r_aG (its tip circle).
+"outside envelope" (docs/readings.md, "CS profile"); the CS tooth is the part at R >= r_aG (its tip circle).
 
 Every envelope point and every point on the FS tip corner's path lies in the swept region, and its
 boundary is made of such points, so R_wall(theta) is the largest R among all candidate curves (every

@@ -10,7 +10,7 @@ material; at a phi where none is, the clearance is the radial gap below the CS t
 The clearance at phi is the smallest over the points, sharpened by a parabola through the smallest
 sample and its neighbours. Near contact (up to a few micrometres) it is the normal distance to first
 order; far from contact it is an estimate that can step where the CS wall has a kink (the wall's
-normal changes there), which no contact figure depends on. Readings (paper-notes, "What the results mean"):
+normal changes there), which no contact figure depends on. Readings (docs/readings.md, "What the results mean"):
 
 * contact at phi: clearance <= the contact tolerance;
 * meshing start: the largest phi in [0, 90 deg] with contact (the paper's "about 62 deg"), and the

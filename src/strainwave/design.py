@@ -4,7 +4,7 @@ Lengths are mm and angles degrees in the file (``*_deg`` keys); inside, angles a
 problem is one :class:`~strainwave.errors.DesignError` naming the key and the rule. The paper's worked
 example ("90 type") ships as ``examples/paper-90.toml`` and is :func:`paper_example`.
 
-Readings of the paper used here (paper-notes): ``working_depth`` h_n is the working depth of the
+Readings of the paper used here (docs/readings.md): ``working_depth`` h_n is the working depth of the
 gear pair, so the FS tip circle is r2 + h_n/2 and the CS tip circle r_G - h_n/2 with
 r2 = m Z_R / 2 and r_G = m Z_G / 2; the neutral radius r (45 mm in the example) is the FS neutral
 curve's and is not r2.
@@ -76,7 +76,7 @@ class WaveGeneratorSpec:
 class AnalysisSettings:
     """Limits and tolerances of the checks (mm unless named otherwise)."""
 
-    gap_limit_modules: float = 0.01         #: largest E_A/E_D gap, in modules (paper-notes, misprint 5)
+    gap_limit_modules: float = 0.01         #: largest E_A/E_D gap, in modules (docs/readings.md, misprint 5)
     contact_tolerance: float = 1e-3         #: clearance at or below which flanks count as in contact
     containment_tolerance: float = 1e-3     #: how far E_D may stand outside E_A and E_A still "contain" it
     interference_tolerance: float = 1e-4    #: penetration beyond which it is interference

@@ -10,7 +10,7 @@ sense of Eq. 5) and o the position of the tooth frame's origin in the CS frame. 
 motions: :class:`HarmonicMotion` is the strain wave gear's, :class:`GearPairMotion` the ordinary
 internal gear pair's that gives the closed-form involute check and drives the shaper cutter.
 
-Harmonic motion (Eq. 4, as corrected in paper-notes, misprint 4), the wave generator held fixed:
+Harmonic motion (Eq. 4, as corrected in docs/readings.md, misprint 4), the wave generator held fixed:
 
     rho = r + w                     polar radius of the tooth frame's origin (deformed neutral curve)
     beta_1 = phi + v / r            its polar angle in the wave-generator frame ("v/R" reads v/r)

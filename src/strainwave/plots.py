@@ -24,7 +24,7 @@ The figures (paper numbers where the paper has one):
 
 :data:`FIGURES` lists them in report order as (file stem, function).
 
-Frames and angles are those of the core (paper-notes, "Frames and senses"): polar angles theta and
+Frames and angles are those of the core (docs/readings.md, "Frames and senses"): polar angles theta and
 phi are measured from the y axis towards x; CS space k's axis sits at theta = 2 pi k / Z_G and the FS
 tooth k meshing with it is at phi + 2 pi k / Z_R.
 """
@@ -311,7 +311,7 @@ def generation_figure(ev, positions: int = 9) -> Figure:
 def envelope_figure(ev, position_step_deg: float = 3.0) -> Figure:
     """Fig. 5: FS positions in the CS frame (Eq. 5), every envelope branch, and the CS profile.
 
-    The CS profile is the outer boundary of the swept region (paper-notes, "CS profile"); branches
+    The CS profile is the outer boundary of the swept region (docs/readings.md, "CS profile"); branches
     inside it are the inside envelopes, cut away.
     """
     fs_tooth = tooth_frame_rows(fs_points(ev.fs), ev.fs.neutral_radius)

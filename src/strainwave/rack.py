@@ -1,6 +1,6 @@
 """The basic rack: the normal section of the hob (paper, Fig. 1).
 
-Frame K (X, Y), in mm, as in Fig. 1 (paper-notes, "Frames and senses"): the pitch line is Y = 0, one
+Frame K (X, Y), in mm, as in Fig. 1 (docs/readings.md, "Frames and senses"): the pitch line is Y = 0, one
 rack tooth is centred on X = 0 with its addendum at Y > 0, and its right flank lies at X > 0. The
 profile of one right flank is built from the rack tooth's axis (X = 0, tip) to the space axis
 (X = t/2, root), as exact segments:
@@ -11,7 +11,7 @@ Symbols (paper, Fig. 1): a_0 pressure angle (between the flank line and the Y ax
 h_f dedendum, rho_a / rho_f convex / concave arc radius, e_a / e_f centre shifts, l_a / l_f centre
 offsets, R_a / R_f tip / root round radius, m module, t = pi m pitch, S_a = pi m / 2 tooth thickness.
 
-Readings of the paper used here (paper-notes, "The rack"):
+Readings of the paper used here (docs/readings.md, "The rack"):
 
 * The common tangent runs through the pitch point (S_a/2, 0) at a_0.
 * The convex-arc centre is at (-l_a, -e_a) (beyond the tooth axis, below the pitch line), the
@@ -175,7 +175,7 @@ def _build_double_arc(p: DoubleArcRackParams) -> Rack:
     rho_a, rho_f = p.convex_radius, p.concave_radius
     e_a, e_f = p.convex_center_shift, p.concave_center_shift
 
-    # Tangency of each arc to the flank line through the pitch point at a_0 (paper-notes, "The rack").
+    # Tangency of each arc to the flank line through the pitch point at a_0 (docs/readings.md, "The rack").
     l_a = (rho_a - e_a * sa) / ca - half_thickness
     l_f = (rho_f - e_f * sa) / ca + half_thickness
     for key, given, exact, rule in (

@@ -7,7 +7,7 @@ deformation. Every generator here is inextensible, dv/dphi = -w, which the tests
 
 The *normal rotation* mu(phi) is the angle (rad) between the deformed curve's normal and its radius
 vector, measured in the sense of Eq. 5 (from y towards x). The paper's Eq. 4 prints
-``mu = (dw/dbeta)/r``; the reading that meshes (paper-notes, misprint 4) is ``mu = -(dw/dphi)/r``,
+``mu = (dw/dbeta)/r``; the reading that meshes (docs/readings.md, misprint 4) is ``mu = -(dw/dphi)/r``,
 the small-deformation normal. ``exact`` gives the normal of the deformed curve
 rho(phi) = r + w at polar angle phi + v/r exactly; the two agree to micrometres on the example.
 
@@ -19,7 +19,7 @@ Four-force ring (Eq. 2-3), with k = w_0 / (A - 4/pi), A = sin b + (pi/2 - b) cos
                       v = -k [-B cos phi + (pi/2 - phi) cos b sin phi - cos b cos phi - (4/pi) phi + 2]
 
 Eq. 3 as printed has ``-cos b (cos phi + phi sin phi)`` in v: v then jumps at phi = b, is not zero
-at 90 deg and breaks dv/dphi = -w; ``-cos b cos phi`` (paper-notes, misprint 2) fixes all three. The
+at 90 deg and breaks dv/dphi = -w; ``-cos b cos phi`` (docs/readings.md, misprint 2) fixes all three. The
 printed theta of Eq. 3 has the wrong overall sign (misprint 3); here theta = (v - dw/dphi)/r in both
 ranges, as in Eq. 2. Outside [0, pi/2] the ring is continued by its symmetry: w and v are even and
 odd about phi = 0, even and odd about phi = pi/2 (w(pi - phi) = w(phi), v(pi - phi) = -v(phi)).
