@@ -10,7 +10,7 @@ and the value :func:`suggest_design` takes from it:
 * convex radius rho_a = (1.4-1.6) m: **1.5 m**; concave radius rho_f = (1.00-1.05) rho_a:
   **1.025 rho_a** (the middles);
 * centre offset l_a = (0.70-0.75) m: **0.725 m**. l_a, rho_a, e_a and a_0 are tied by the tangency of
-  the convex arc to the flank line (paper-notes, "The rack"), so e_a is *derived*:
+  the convex arc to the flank line (docs/readings.md, "The rack"), so e_a is *derived*:
   ``e_a = (rho_a - (l_a + S_a/2) cos a_0) / sin a_0``, and checked against its range 0.1-0.3 m;
   l_a itself is left out of the file (derived on loading);
 * centre shift e_f = (0.1-0.3) m with rounds R_a, R_f > 0.4 m: the value **nearest the middle
