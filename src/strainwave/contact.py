@@ -77,19 +77,28 @@ class Clearance:
     reaches: np.ndarray     # bool: some FS point is at R >= r_aG (inside the CS tooth's radial zone)
 
 
-def solid_clearance(wall: CSWall, tip_theta: float, half_pitch_angle: float, theta, radius):
-    """Clearance (mm) of points (theta, R) in the CS frame to the CS solid; negative inside it.
+def solid_clearance(wall: CSWall, tip_theta: float, half_pitch_angle: float, points, theta=None, radius=None):
+    """Clearance (mm) of CS-frame ``points`` (..., 2) to the CS solid; negative inside it.
 
     The CS is periodic with pitch angle 2 * ``half_pitch_angle`` and symmetric about each space axis,
-    so theta is folded into [0, half_pitch_angle]. Above the tip circle r_aG the clearance is the
-    radial gap to the wall (or to the tip circle beyond the CS tip corner at ``tip_theta``) times the
-    radial component of the wall's normal or the distance to the CS tip corner, whichever is smaller;
-    below it, the distance to the CS tip corner for points over the space, and the radial gap to the
-    tip circle for points under a CS tooth.
+    so every point is folded into the sector [0, half_pitch_angle] of space 0's right half. Above the
+    tip circle r_aG the clearance is the radial gap to the wall (or to the tip circle beyond the CS tip
+    corner at ``tip_theta``) times the radial component of the wall's normal, or the distance to the CS
+    tip corner, whichever is smaller; below it, the distance to the CS tip corner for points over the
+    space, and the radial gap to the tip circle for points under a CS tooth. ``theta`` and ``radius``
+    (the points' polar angle and radius) may be passed when the caller has them.
     """
-    th = np.abs(np.mod(np.asarray(theta, dtype=float) + half_pitch_angle, 2 * half_pitch_angle)
-                - half_pitch_angle)
-    R = np.asarray(radius, dtype=float)
+    x, y = points[..., 0], points[..., 1]
+    th = np.arctan2(x, y) if theta is None else theta
+    R = np.hypot(x, y) if radius is None else radius
+    # Fold: points beyond half a CS pitch are turned back by whole pitches (rarely needed), then mirrored.
+    pitch = 2 * half_pitch_angle
+    k = np.round(th / pitch)
+    if np.any(k):
+        c, s = np.cos(k * pitch), np.sin(k * pitch)
+        x, y, th = x * c - y * s, x * s + y * c, th - k * pitch
+    xf = np.abs(x)
+    th = np.abs(th)
     r_tip = wall.tip_radius
     over_space = th < tip_theta
     # Under a CS tooth: the radial gap to its tip land (negative inside the tooth).
@@ -99,7 +108,7 @@ def solid_clearance(wall: CSWall, tip_theta: float, half_pitch_angle: float, the
         # smaller of that and the radial gap to the wall times its normal's radial component (the
         # normal distance to first order), so the clearance is continuous across r_aG and the corner.
         ts, Rs = th[over_space], R[over_space]
-        corner = np.hypot(Rs * np.sin(ts) - r_tip * math.sin(tip_theta), Rs * np.cos(ts) - r_tip * math.cos(tip_theta))
+        corner = np.hypot(xf[over_space] - r_tip * math.sin(tip_theta), y[over_space] - r_tip * math.cos(tip_theta))
         high = Rs >= r_tip
         if np.any(high):
             Rw = wall.radius(ts[high])
@@ -119,7 +128,7 @@ def clearance(fs_samples: FlankSamples, motion, wall: CSWall, phi, tip_theta: fl
     P = to_cs(fs_samples.points[None, :, :], st)            # (nphi, npts, 2)
     R = np.hypot(P[..., 0], P[..., 1])
     theta = np.arctan2(P[..., 0], P[..., 1])
-    gap = solid_clearance(wall, tip_theta, half_pitch_angle, theta, R)
+    gap = solid_clearance(wall, tip_theta, half_pitch_angle, P, theta, R)
     k = np.argmin(gap, axis=1)
     rows = np.arange(len(phi))
     best = gap[rows, k]
