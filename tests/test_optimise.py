@@ -17,8 +17,6 @@ from strainwave.suggest import suggest_design, write_design
 
 PAPER = paper_example()
 PAPER_FIGURES = evaluate(PAPER, sensitivity=False).figures
-#: The meshing start is resolved to 0.01 deg (Accuracy), i.e. 0.011 % of meshing area.
-AREA_RESOLUTION = 0.011
 
 
 def drive(zr, zg, m):
@@ -65,16 +63,24 @@ def test_paper_loop_from_suggest_passes_every_check(tmp_path):
     assert result.steps[-1].action.startswith("all checks pass")
 
 
-def test_global_on_the_paper_drive_beats_the_example(tmp_path):
-    start = suggest_design(260, 262, 0.36, neutral_radius=45.0).design
-    result = optimise_global(start, Settings(max_evaluations=800, progress=False))
+@pytest.mark.parametrize("start", [PAPER, suggest_design(260, 262, 0.36, neutral_radius=45.0).design],
+                         ids=["from-example", "from-suggest"])
+def test_global_on_the_paper_drive_beats_the_example(start):
+    """At the default budget and seed: a passing design with the example's meshing area and contact or more."""
+    result = optimise_global(start, Settings(progress=False))
     f = result.confirmed.figures
-    assert result.confirmed.passed
+    assert result.confirmed.passed, [(c.name, c.value) for c in result.confirmed.checks if not c.passed]
+    assert f["meshing_area_percent"] >= PAPER_FIGURES["meshing_area_percent"]
     assert f["contact_percent"] >= PAPER_FIGURES["contact_percent"]
-    assert f["meshing_area_percent"] >= PAPER_FIGURES["meshing_area_percent"] - AREA_RESOLUTION
-    again = optimise_global(start, Settings(max_evaluations=800, progress=False))
-    assert again.best.design == result.best.design          # seeded: reproducible
     assert len(result.margins) == 10
+
+
+def test_global_is_seeded_and_confirms_what_it_returns():
+    start = suggest_design(260, 262, 0.36, neutral_radius=45.0).design
+    first = optimise_global(start, Settings(max_evaluations=400, progress=False))
+    again = optimise_global(start, Settings(max_evaluations=400, progress=False))
+    assert again.best.design == first.best.design
+    assert first.confirmed.design == first.best.design
 
 
 @pytest.mark.parametrize("zr, zg, m, budget", [(100, 102, 0.5, 800), (160, 162, 0.4, 1000), (320, 322, 0.25, 400)])

@@ -34,12 +34,12 @@ def register(subparsers) -> None:
     p.add_argument("-o", "--output", type=Path, required=True, help="optimised design file to write")
     p.add_argument("--method", choices=("global", "paper"), default="global")
     p.add_argument("--seed", type=int, default=0, help="random seed of the global method (default 0)")
-    p.add_argument("--max-evaluations", type=int, default=1200, help="evaluation budget of the global method")
+    p.add_argument("--max-evaluations", type=int, default=2000, help="evaluation budget of the global method")
     p.add_argument("--box", choices=("auto", "recommended", "wide"), default="auto",
                    help="parameter box of the global method: the paper's ranges, a wide one, or "
                         "the paper's then the wide one if nothing passes (default)")
     p.add_argument("--robust", action="store_true", help="prefer the design whose perturbations fare best")
-    for name, default, what in (("contact", 1.0, "contact measure"), ("area", 10.0, "meshing area"),
+    for name, default, what in (("contact", 1.0, "contact measure"), ("area", 1000.0, "meshing area"),
                                 ("clearance", 0.05, "largest clearance while meshing (per 0.01 m)"),
                                 ("gap", 0.01, "E_A/E_D gap (per 0.01 m)")):
         p.add_argument(f"--weight-{name}", type=float, default=default, help=f"objective weight of the {what}")

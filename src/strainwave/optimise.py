@@ -21,6 +21,22 @@ collapses to a few degrees). The designs that pass every check lie in the narrow
 where E_D is outside E_A by a fraction of a micrometre, so that the FS dedendum's envelope carries
 the CS flank where the corner would otherwise touch. Both methods therefore bisect e_a for that band
 (:func:`band_search`); the global method does so on its best candidates after the evolutionary search.
+At the top of the band the meshing area is set by where the FS tip corner leaves the CS tip corner,
+so it grows as the FS tip thins (about -0.7 % per mm of tip thickness on the paper's drive, e.g. by
+a larger e_f or a smaller rho_f/rho_a), which R_f resists; the passing designs of the paper's drive
+span only ~0.02 % of area (69.64-69.66 %) against contact measures of 45-64 %.
+
+Default objective of the global method (:class:`Objective`): the meshing area first (weight 1000: a
+thousandth of a percent of area is worth a percent of contact), the contact measure second, the
+largest clearance while meshing and the E_A/E_D gap as tie-breakers.
+
+Safeguards of the global method. During the search (never in the checks themselves) the rounds
+must exceed 0.4 m by ``round_margin`` and the containment, gap and interference figures must sit
+``limit_margin`` of their limits inside them; a candidate passing the bare checks but not a margin
+is still kept as a fallback. After the search the best passing candidates are walked along the band
+(:func:`polish`), and up to ``confirm`` of them, best first, are re-evaluated at the default
+accuracy: the first that passes there is returned, so a failing design is written only when no
+confirmed candidate passed (and a note says so).
 """
 
 from __future__ import annotations
@@ -43,6 +59,11 @@ from .suggest import LENGTH_DIGITS, design_to_dict
 #: tried); every final design is confirmed at the default accuracy.
 SEARCH_ACCURACY = Accuracy().refined(0.5)
 
+#: Shares of the evaluation budget: the evolutionary stage stops at DE_SHARE of it, the band searches
+#: at BAND_END of it; what is left walks along the band (:func:`polish`).
+DE_SHARE = 0.7
+BAND_END = 1.0
+
 #: Check names in the order the pipeline reports them, with a short code for progress lines.
 CHECK_CODES = {"FS tip thickness": "T", "meshing area": "M", "E_A contains E_D": "C",
                "double-envelope gap": "G", "no interference": "I", "no edge contact": "E",
@@ -57,9 +78,10 @@ class Objective:
     ``score = - contact * contact_percent/100 - area * meshing_area_percent/100
     + clearance * max_clearance_in_meshing_zone / (0.01 m) + gap * gap_addendum_outside / (0.01 m)``
 
-    The default rewards the meshing area (the paper's headline figure, which the working depth caps at
-    about 70 %) ten times as much as the contact measure: a tenth of a percent of area is worth one
-    percent of contact, so the search does not give up area near its ceiling for contact; the largest
+    The default puts the meshing area (the paper's headline figure, which the working depth caps at
+    about 70 %) first: weight 1000, a thousandth of a percent of area worth one percent of contact,
+    because among passing designs the area spans only hundredths of a percent (module doc) and a
+    weight comparable to the contact's left it to chance whether the area reached the example's; the largest
     clearance while meshing and the E_A/E_D gap only break ties (0.05 and 0.01 per 0.01 m): the gap is
     ill-conditioned (micrometres, moved by a 0.1 % change of r or w_0, paper-notes), and inside the
     passing band a larger weight on it trades away meshing area (the area grows towards the E_A side
@@ -67,7 +89,7 @@ class Objective:
     """
 
     contact: float = 1.0
-    area: float = 10.0
+    area: float = 1000.0
     clearance: float = 0.05
     gap: float = 0.01
 
@@ -113,14 +135,19 @@ class Settings:
     """Everything the global method takes besides the design."""
 
     seed: int = 0
-    max_evaluations: int = 1200
+    max_evaluations: int = 2000
     free: tuple = DEFAULT_FREE
     box: str = "auto"                   #: "recommended" (the paper's ranges), "wide", or "auto": recommended
                                         #: with half the budget, then wide if nothing passed
     objective: Objective = Objective()
     robust: bool = False                #: rank the final candidates by their worst perturbed score
     perturbation: float = 0.002         #: relative size (in m, or deg for a_0 x 10) of the robustness steps
-    round_margin: float = 0.02          #: rounds must exceed 0.4 m by this fraction
+    round_margin: float = 0.02          #: rounds must exceed 0.4 m by this fraction during the search
+    limit_margin: float = 0.1           #: containment, gap, interference figures this fraction inside
+                                        #: their limits during the search
+    pool: int = 6                       #: distinct candidates the band search starts from
+    polish: int = 2                     #: best passing candidates walked along the band (:func:`polish`)
+    confirm: int = 6                    #: passing candidates confirmed at the default accuracy
     accuracy: Accuracy = SEARCH_ACCURACY
     progress: bool = True
 
@@ -153,26 +180,46 @@ class Outcome:
         return ",".join(CHECK_CODES.get(c.name, c.name) for c in self.checks if not c.passed) or "all pass"
 
 
-def violations(ev, round_margin: float = 0.0) -> dict:
-    """Each design check as a normalised violation >= 0 (0 where it holds), for the optimisers."""
+def violations(ev, round_margin: float = 0.0, limit_margin: float = 0.0) -> dict:
+    """Each design check as a normalised violation >= 0 (0 where it holds), for the optimisers.
+
+    ``round_margin`` and ``limit_margin`` are the search's safety margins: R_a, R_f must exceed 0.4 m
+    by ``round_margin`` of it, and the containment, gap and interference figures must sit
+    ``limit_margin`` of their limits inside them.
+    """
     f, d, a = ev.figures, ev.design.drive, ev.design.analysis
     m = d.module
     rk = ev.rack.derived
     round_min = 0.4 * m * (1 + round_margin)
+    inside = 1.0 - limit_margin
     edge = f["edge_contact_radial_extent_mm"]
     return {
         "FS tip thickness": max(0.0, 0.2 * m - f["fs_tip_thickness_mm"]) / (0.2 * m),
         # "> 30 %" is strict; a tenth of a percent keeps the optimum off the boundary.
         "meshing area": max(0.0, 30.1 - f["meshing_area_percent"]) / 30.0,
-        "E_A contains E_D": max(0.0, f["gap_dedendum_outside_mm"] - a.containment_tolerance) / a.containment_tolerance,
-        "double-envelope gap": max(0.0, f["gap_addendum_outside_mm"] - a.gap_limit_modules * m) / (a.gap_limit_modules * m),
-        "no interference": max(0.0, -f["min_clearance_mm"] - a.interference_tolerance) / a.interference_tolerance,
+        "E_A contains E_D": max(0.0, f["gap_dedendum_outside_mm"] - inside * a.containment_tolerance)
+        / a.containment_tolerance,
+        "double-envelope gap": max(0.0, f["gap_addendum_outside_mm"] - inside * a.gap_limit_modules * m)
+        / (a.gap_limit_modules * m),
+        "no interference": max(0.0, -f["min_clearance_mm"] - inside * a.interference_tolerance)
+        / a.interference_tolerance,
         # The corner's stretch of CS flank measured in 0.01 m, plus a floor so that any edge contact counts.
         "no edge contact": (edge / (0.01 * m) + 0.1) if f["edge_contact"] else 0.0,
         "tip round R_a": max(0.0, round_min - rk["tip_fillet_radius_mm"]) / (0.4 * m),
         "root round R_f": max(0.0, round_min - rk["root_fillet_radius_mm"]) / (0.4 * m),
         "no undercut": float(len(f["undercut"])),
     }
+
+
+#: The checks a move of e_a (at fixed l_a) trades against each other (:func:`side`); a candidate
+#: failing only these is worth a band search, one failing any other is not.
+BAND_CHECKS = frozenset({"meshing area", "E_A contains E_D", "double-envelope gap", "no interference",
+                         "no edge contact"})
+
+
+def band_fixable(o: "Outcome") -> bool:
+    """Whether every check outside :data:`BAND_CHECKS` holds (with the search's margins)."""
+    return o.built and all(v == 0 for k, v in o.violations.items() if k not in BAND_CHECKS)
 
 
 def score_of(figures: dict, module: float, objective: Objective) -> float:
@@ -185,18 +232,18 @@ def score_of(figures: dict, module: float, objective: Objective) -> float:
 
 
 def assess(design: Design, accuracy: Accuracy = SEARCH_ACCURACY, objective: Objective = Objective(),
-           round_margin: float = 0.0) -> Outcome:
+           round_margin: float = 0.0, limit_margin: float = 0.0) -> Outcome:
     """Evaluate one candidate (no sensitivity reruns); a design that cannot be built is a failed Outcome."""
     try:
         ev = evaluate(design, accuracy, sensitivity=False)
     except (DesignError, GeometryError, ValueError) as exc:
         return Outcome(design, None, (), math.inf, {}, math.inf, f"{type(exc).__name__}: {exc}")
-    v = violations(ev, round_margin)
+    v = violations(ev, round_margin, limit_margin)
     figures = ev.figures
     score = score_of(figures, design.drive.module, objective)
     if not math.isfinite(score):
         return Outcome(design, None, (), math.inf, {}, math.inf, "non-finite figures")
-    # The optimiser's round margin is stricter than the check; a design passing every check but the
+    # The optimiser's margins are stricter than the checks; a design passing every check but a
     # margin still counts as passing (checks) but not as feasible for the search.
     return Outcome(design, figures, tuple(ev.checks), float(sum(v.values())), v, score)
 
@@ -478,6 +525,63 @@ def perturbations(design: Design, settings: Settings) -> list[tuple[str, Design]
     return out
 
 
+#: First steps of :func:`polish` (a_0 in deg, l_a and e_f in m, rho_f/rho_a as is).
+POLISH_STEPS = {"pressure_angle": 0.1, "convex_offset": 0.005, "concave_ratio": 0.004, "concave_center_shift": 0.005}
+
+
+def _moved(design: Design, moves: dict) -> Design:
+    """``design`` with a_0, l_a, rho_f/rho_a, e_f moved by ``moves`` (units of POLISH_STEPS), e_a kept."""
+    r, m = design.rack, design.rack.module
+    values = {}
+    if "pressure_angle" in moves:
+        values["pressure_angle_deg"] = math.degrees(r.pressure_angle) + moves["pressure_angle"]
+    if "concave_ratio" in moves:
+        values["concave_radius"] = r.concave_radius + moves["concave_ratio"] * r.convex_radius
+    if "concave_center_shift" in moves:
+        values["concave_center_shift"] = r.concave_center_shift + moves["concave_center_shift"] * m
+    d = with_rack_values(design, **values) if values else design
+    return from_offset_and_shift(d, convex_offset(design) + moves.get("convex_offset", 0.0) * m,
+                                 r.convex_center_shift)
+
+
+def polish(found: Outcome, run, record, free: tuple, budget: int, count) -> Outcome:
+    """Compass search along the passing band from a passing candidate, e_a re-solved at every move.
+
+    The band is a thin shell in the rack parameters (E_D outside E_A by a fraction of a micrometre),
+    so a move of the evolutionary stage almost always leaves it and that stage cannot walk along it.
+    Here each free variable but e_a (l_a standing for rho_a, which follows by tangency) moves by +-its
+    step, and e_f with rho_f/rho_a together: at the top of the band the meshing area is set by where
+    the FS tip corner leaves the CS tip corner, so it grows as the FS tip thins, and the tip thins
+    with a larger e_f or a smaller rho_f/rho_a, both of which shrink R_f; moving the two against
+    each other thins the tip at about the same R_f. A move that leaves the band is brought back by a
+    fine :func:`band_search` on e_a; it is kept when it passes with the search's margins and scores
+    better. The steps halve when no move helps, down to 1/16, or until ``count()`` reaches ``budget``.
+    """
+    axes = [{n: s} for n in ("pressure_angle", "concave_ratio", "concave_center_shift") if n in free
+            for s in (1, -1)]
+    if "convex_radius" in free:
+        axes += [{"convex_offset": 1}, {"convex_offset": -1}]
+    if {"concave_ratio", "concave_center_shift"} <= set(free):
+        axes += [{"concave_ratio": s, "concave_center_shift": t} for s in (1, -1) for t in (1, -1)]
+    best, scale = found, 1.0
+    while scale >= 1 / 16 and count() < budget:
+        improved = False
+        for axis in axes:
+            if count() >= budget:
+                return best
+            moves = {n: s * scale * POLISH_STEPS[n] for n, s in axis.items()}
+            o = run(_moved(best.design, moves))
+            if not (o.passed and o.violation == 0) and band_fixable(o):
+                o = band_search(o.design, convex_offset(o.design), o.design.rack.convex_center_shift, run,
+                                record, step=0.002, resolution=5e-5, refine=3) or o
+            if o.passed and o.violation == 0 and o.score < best.score:
+                best, improved = o, True
+                record("polish", o, "move " + ", ".join(f"{n} {v:+.4g}" for n, v in moves.items()) + ": better, kept")
+        if not improved:
+            scale *= 0.5
+    return best
+
+
 def optimise_global(design: Design, settings: Settings = Settings()) -> Result:
     """The global method (:func:`optimise_in_box`); ``box="auto"`` tries the paper's box with half the
     budget and, if no candidate passed every check there, the wide box with the rest."""
@@ -485,7 +589,7 @@ def optimise_global(design: Design, settings: Settings = Settings()) -> Result:
         return optimise_in_box(design, settings)
     half = replace(settings, box="recommended", max_evaluations=settings.max_evaluations // 2)
     first = optimise_in_box(design, half)
-    if first.best.passed:
+    if first.confirmed.passed:
         return first
     second = optimise_in_box(design, replace(settings, box="wide",
                                              max_evaluations=settings.max_evaluations - first.evaluations))
@@ -502,13 +606,16 @@ def optimise_in_box(design: Design, settings: Settings) -> Result:
        initial population a Latin hypercube plus the start design; the checks are one
        NonlinearConstraint (feasible candidates beat infeasible ones, infeasible ones are ranked by
        their summed normalised violation, :func:`violations`); l_a's range is a further constraint.
-       It gets about 70 % of ``max_evaluations``.
-    2. The best few candidates (by violation, then score) are moved into the E_A/E_D band by
-       :func:`band_search` on e_a; the best passing design wins.
-    3. ``settings.robust``: the passing candidates are ranked by the worst score over the
+       It gets DE_SHARE of ``max_evaluations``.
+    2. The best few distinct candidates (by violation, then score) are moved into the E_A/E_D band
+       by :func:`band_search` on e_a (the stage ends at the budget).
+    3. The ``polish`` best passing candidates are walked along the band (:func:`polish`) with what
+       is left of the budget.
+    4. ``settings.robust``: the passing candidates are ranked by the worst score over the
        perturbations (:func:`perturbations`), a perturbation that fails a check counting as a
        violation; the final design's margins are reported either way.
-    The winner is confirmed at the default accuracy.
+    5. Up to ``confirm`` passing candidates (those keeping the search's margins first, each group by
+       score) are re-evaluated at the default accuracy; the first that passes there is the result.
     """
     _require_arc_rack(design)
     t0 = time.perf_counter()
@@ -522,7 +629,8 @@ def optimise_in_box(design: Design, settings: Settings) -> Result:
     def run(d: Design) -> Outcome:
         key = design_to_dict(d)["rack"].__repr__()
         if key not in cache:
-            cache[key] = assess(d, settings.accuracy, settings.objective, settings.round_margin)
+            cache[key] = assess(d, settings.accuracy, settings.objective, settings.round_margin,
+                                settings.limit_margin)
             o = cache[key]
             b = best_holder.get("best")
             if b is None or (o.violation, o.score) < (b.violation, b.score):
@@ -557,7 +665,7 @@ def optimise_in_box(design: Design, settings: Settings) -> Result:
     dim = len(free)
     popsize = max(5, min(12, settings.max_evaluations // (20 * dim)))
     pop = popsize * dim
-    generations = max(1, int(0.7 * settings.max_evaluations) // pop - 1)
+    generations = max(1, int(DE_SHARE * settings.max_evaluations) // pop - 1)
     rng = np.random.default_rng(settings.seed)
     lows, highs = np.array([b[0] for b in bounds]), np.array([b[1] for b in bounds])
     # Latin hypercube rows (one per stratum per dimension), the start design as the first member.
@@ -569,7 +677,7 @@ def optimise_in_box(design: Design, settings: Settings) -> Result:
 
     def callback(*_args, **_kw):
         # Stop at the evaluation budget (DE counts whole generations).
-        if len(cache) >= 0.7 * settings.max_evaluations:
+        if len(cache) >= DE_SHARE * settings.max_evaluations:
             budget_stop["hit"] = True
             return True
         return False
@@ -581,43 +689,49 @@ def optimise_in_box(design: Design, settings: Settings) -> Result:
             tol=0.0, atol=0.0, mutation=(0.5, 0.9), recombination=0.8, updating="deferred",
             callback=callback)
 
-    # Stage 2: the band search on the best distinct candidates.
+    # Stage 2: the band search on the best distinct candidates that only a move of e_a separates from
+    # passing (a candidate failing a round or the tip thickness stays failing at every e_a).
     ranked = sorted((o for o in cache.values() if o.built), key=lambda o: (o.violation, o.score))
     pool: list[Outcome] = []
     for o in ranked:
-        if len(pool) >= 6:
+        if len(pool) >= settings.pool:
             break
         if all(abs(o.design.rack.pressure_angle - p.design.rack.pressure_angle) > 1e-4
                or abs(o.design.rack.concave_center_shift - p.design.rack.concave_center_shift) > 1e-3 * m
                for p in pool):
             pool.append(o)
-    passing = [o for o in cache.values() if o.passed and o.violation == 0]
     for o in pool:
-        if len(cache) >= settings.max_evaluations:
+        if len(cache) >= BAND_END * settings.max_evaluations:
             break
-        if o.passed and o.violation == 0:
+        if o.violation == 0:
             continue
-        found = band_search(o.design, convex_offset(o.design), o.design.rack.convex_center_shift, run, record,
-                            refine=6, centre=settings.robust)
-        if found is not None and found.violation == 0:
-            passing.append(found)
-    unique = {design_to_dict(o.design)["rack"].__repr__(): o for o in passing}
-    passing = sorted(unique.values(), key=lambda o: o.score)
-    margins: tuple = ()
+        band_search(o.design, convex_offset(o.design), o.design.rack.convex_center_shift, run, record,
+                    refine=6, centre=settings.robust)
+    passing = sorted((o for o in cache.values() if o.passed and o.violation == 0), key=lambda o: o.score)
+    # Stage 3: walk along the band from the best few passing candidates with what is left.
+    for k, o in enumerate(passing[:settings.polish]):
+        share = len(cache) + (settings.max_evaluations - len(cache)) // (settings.polish - k)
+        polish(o, run, record, free, share, lambda: len(cache))
+    # Every candidate seen that passes with the search's margins, best score first (the band searches'
+    # finds are in the cache too), then those passing only the bare checks.
+    passing = sorted((o for o in cache.values() if o.passed), key=lambda o: (o.violation > 0, o.score))
     notes = []
+    if passing and passing[0].violation > 0:
+        notes.append("no candidate kept the search's margins; the best passing the bare checks are confirmed")
     if settings.robust and passing:
         def worst(o):
             outs = [run(d) for _, d in perturbations(o.design, settings)]
             return max(p.violation for p in outs), max(p.score for p in outs)
-        ranked_robust = sorted(passing[:5], key=lambda o: worst(o))
-        best = ranked_robust[0]
-        notes.append("robust: the best of the 5 top passing designs by their worst perturbed (violation, score)")
-    elif passing:
-        best = passing[0]
-    else:
+        passing = sorted(passing[:5], key=worst) + passing[5:]
+        notes.append("robust: the 5 top passing designs ranked by their worst perturbed (violation, score)")
+    # Stage 4: confirm the leading candidates at the default accuracy; the first that passes wins.
+    best = next((o for o in passing[:settings.confirm] if evaluate(o.design, sensitivity=False).passed), None)
+    if best is None:
         best = min((o for o in cache.values() if o.built), key=lambda o: (o.violation, o.score), default=start)
-        notes.append("no candidate passed every check; the least violating one is written")
+        notes.append(f"no candidate passed every check at the default accuracy ({min(len(passing), settings.confirm)}"
+                     " confirmed); the least violating one is written")
     margins = tuple((label, run(d)) for label, d in perturbations(best.design, settings))
+    # The full evaluation (with the gap's sensitivity) of the winner; its checks are those confirmed.
     confirmed = evaluate(best.design)
     if budget_stop["hit"]:
         notes.append("the evolutionary stage stopped at its share of the evaluation budget")
