@@ -89,16 +89,20 @@ def solid_clearance(wall: CSWall, tip_theta: float, half_pitch_angle: float, poi
     (the points' polar angle and radius) may be passed when the caller has them.
     """
     x, y = points[..., 0], points[..., 1]
-    th = np.arctan2(x, y) if theta is None else theta
+    th = np.arctan2(x, y) if theta is None else np.asarray(theta, dtype=float)
     R = np.hypot(x, y) if radius is None else radius
-    # Fold: points beyond half a CS pitch are turned back by whole pitches (rarely needed), then mirrored.
     pitch = 2 * half_pitch_angle
-    k = np.round(th / pitch)
-    if np.any(k):
+    far = np.abs(th) > half_pitch_angle
+    if np.any(far):
+        # The few points beyond half a CS pitch are turned back by whole pitches into space 0
+        # (polar angle theta - k pitch: (x c - y s, x s + y c) with c, s of k pitch).
+        k = np.round(th[far] / pitch)
         c, s = np.cos(k * pitch), np.sin(k * pitch)
-        x, y, th = x * c - y * s, x * s + y * c, th - k * pitch
-    xf = np.abs(x)
-    th = np.abs(th)
+        x, y, th = x.copy(), y.copy(), th.copy()
+        x[far], y[far] = x[far] * c - y[far] * s, x[far] * s + y[far] * c
+        th[far] -= k * pitch
+    # Mirror into the space's right half.
+    xf, th = np.abs(x), np.abs(th)
     r_tip = wall.tip_radius
     over_space = th < tip_theta
     # Under a CS tooth: the radial gap to its tip land (negative inside the tooth).

@@ -181,10 +181,13 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
     sens = {}
     if sensitivity:
         window = _gap_window(branches, d.cs_tip_radius, d.cs_pitch_radius)
+        # Half the grids: the gap figures stay within 0.3 nm of the 4x-refined run (benchmarks), far
+        # inside the 0.3-0.5 um a 0.1 % change of r or w_0 moves them by.
+        coarse = accuracy.refined(0.5)
         for label, kw in (("neutral_radius", "neutral_radius"), ("max_radial_deformation", "w0")):
             base = d.neutral_radius if kw == "neutral_radius" else d.max_radial_deformation
             for sign in (-1, 1):
-                g = _gap_of(design, accuracy, window, rack, fs, **{kw: base * (1 + sign * 1e-3)})
+                g = _gap_of(design, coarse, window, rack, fs, **{kw: base * (1 + sign * 1e-3)})
                 sens[f"{label}{'+' if sign > 0 else '-'}0.1%"] = {
                     "gap_addendum_outside_mm": g.addendum_outside,
                     "gap_dedendum_outside_mm": g.dedendum_outside,
