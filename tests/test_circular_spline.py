@@ -13,7 +13,8 @@ def test_envelope_wall_agrees_with_brute_force_sweep(example):
     theta = np.linspace(0.0, example.cs_tip_theta, 90)
     brute = swept_wall(example.fs, example.motion, theta)
     built = example.wall.radius(theta)
-    assert np.max(np.abs(built - brute)) < 1e-6
+    # The issue asks for 1e-6 mm; the two agree to ~6e-9 mm at the default grids.
+    assert np.max(np.abs(built - brute)) < 2e-8
 
 
 def test_cs_composition_matches_the_paper(example):

@@ -56,6 +56,8 @@ BAD = [
     ("[wave_generator]\ntype = \"elliptic\"\n", "wave_generator.type", "four-force"),
     ("[rack]\npressure_angle_deg = \"16.5\"\n", "rack.pressure_angle_deg", "number"),
     ("[drive]\nneutral_radius = 50.0\n", "drive.neutral_radius", "inside"),
+    ("[drive]\nneutral_radius = 46.5\n", "drive.neutral_radius", "root circle"),
+    ("[wave_generator]\nbeta_deg = 43.9\n", "wave_generator.beta_deg", "major axis"),
 ]
 
 
@@ -125,3 +127,18 @@ def test_csv_normals_point_out_of_each_part(example):
     # The outlines are continuous polylines from one end to the other (no jumps across the tooth).
     for pts in (rack, fs, cs):
         assert np.max(np.hypot(*np.diff(pts, axis=0).T)) < 0.01
+
+
+@pytest.mark.parametrize("args, word", [
+    (["--json", "{tmp}/no/such/folder/out.json"], "no such file"),
+    (["--json", "{tmp}"], "is a folder"),
+    (["--out", "{tmp}/file.txt"], "is a file"),
+])
+def test_output_paths_that_cannot_be_written_give_one_line(tmp_path, args, word):
+    (tmp_path / "file.txt").write_text("mine")
+    args = [a.format(tmp=tmp_path) for a in args]
+    proc = subprocess.run([sys.executable, "-m", "strainwave.cli", "design", *args],
+                          capture_output=True, text=True)
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr
+    assert word in proc.stderr.lower() and len(proc.stderr.strip().splitlines()) == 1, proc.stderr
+    assert (tmp_path / "file.txt").read_text() == "mine"

@@ -60,23 +60,61 @@ def test_regression_case(name):
 def test_cosine_wall_agrees_with_brute_force():
     ev = evaluate(cases()["paper-90-cosine"], sensitivity=False)
     theta = np.linspace(0.0, ev.cs_tip_theta, 40)
-    assert np.max(np.abs(ev.wall.radius(theta) - swept_wall(ev.fs, ev.motion, theta))) < 1e-6
+    assert np.max(np.abs(ev.wall.radius(theta) - swept_wall(ev.fs, ev.motion, theta))) < 2e-8
+
+
+CASES = Path(__file__).resolve().parent / "cases"
+
+
+def test_corner_formed_cs_is_edge_contact():
+    # A drive (found by the review's random sweep) whose CS tooth is formed from its tip circle almost
+    # to its root by the FS tip corner: the clearest edge contact there is.
+    from strainwave.design import load_design
+    ev = evaluate(load_design(CASES / "corner-formed-cs.toml"), sensitivity=False)
+    corner = [r for r in ev.composition if r["source"] == "FS tip corner"]
+    assert max(r["r_max_mm"] - r["r_min_mm"] for r in corner) > 0.3
+    assert ev.figures["edge_contact"] is True and ev.figures["edge_contact_radial_extent_mm"] > 0.3
+    assert not {c.name: c for c in ev.checks}["no edge contact"].passed
+
+
+def test_a_cs_that_never_reaches_its_tip_circle_is_refused():
+    from strainwave.design import load_design
+    with pytest.raises(DesignError) as err:
+        evaluate(load_design(CASES / "pointed-cs.toml"), sensitivity=False)
+    assert err.value.key == "drive.working_depth" and "pointed" in str(err.value)
+
+
+def test_a_ring_beyond_its_equations_is_refused():
+    base = paper_example()
+    data = {"name": "b", "drive": {k: getattr(base.drive, k) for k in base.drive.__dataclass_fields__},
+            "wave_generator": {"type": "four-force", "beta_deg": 43.9},
+            "rack": {"type": "involute", "pressure_angle_deg": 20.0, "addendum": 0.3675, "dedendum": 0.3925}}
+    with pytest.raises(DesignError) as err:
+        design_from_dict(data)
+    assert err.value.key == "wave_generator.beta_deg"
+    data["wave_generator"]["beta_deg"] = 40.0
+    assert design_from_dict(data).wave_generator.beta == pytest.approx(math.radians(40.0))
+    data["drive"]["neutral_radius"] = 46.5                 # inside the FS teeth (root at 46.4325)
+    with pytest.raises(DesignError) as err:
+        design_from_dict(data)
+    assert err.value.key == "drive.neutral_radius"
 
 
 def random_design(rng):
     """A drive and rack drawn over ranges wider than the paper's recommendations."""
     m = float(rng.uniform(0.2, 0.6))
     zr = int(rng.integers(80, 400)) // 2 * 2
-    zg = zr + 2
+    diff = 2 if rng.random() < 0.75 else 4
+    zg = zr + diff
     r2 = m * zr / 2
     rho_a = float(rng.uniform(1.2, 1.8)) * m
     return {
         "name": "random",
         "drive": {"flexspline_teeth": zr, "circular_spline_teeth": zg, "module": m,
                   "neutral_radius": r2 - float(rng.uniform(2.5, 8)) * m,
-                  "max_radial_deformation": m * float(rng.uniform(0.9, 1.15)),
+                  "max_radial_deformation": m * diff / 2 * float(rng.uniform(0.9, 1.15)),
                   "working_depth": float(rng.uniform(1.3, 1.7)) * m},
-        "wave_generator": {"type": "four-force", "beta_deg": float(rng.uniform(15, 40))} if rng.random() < 0.7
+        "wave_generator": {"type": "four-force", "beta_deg": float(rng.uniform(15, 40.5))} if rng.random() < 0.7
         else {"type": "cosine"},
         "rack": {"type": "double-circular-arc", "pressure_angle_deg": float(rng.uniform(12, 22)),
                  "addendum": float(rng.uniform(0.9, 1.1)) * m, "dedendum": float(rng.uniform(1.0, 1.2)) * m,
@@ -101,6 +139,12 @@ def test_stability_sweep_never_crashes():
         assert 0 < f["fs_tip_thickness_mm"] < 2 * data["drive"]["module"]
         assert f["min_clearance_mm"] > -1e-5       # the zero-backlash envelope never interferes
         assert not ev.wall.overhang
+        # A CS stretch of more than 0.01 m formed by the FS tip corner below the root zone is edge contact.
+        m = data["drive"]["module"]
+        deep = f["cs_root_radius_mm"] - 0.01 * m
+        corner = [r for r in ev.composition if r["source"] == "FS tip corner" and r["r_min_mm"] < deep - 0.01 * m]
+        if corner:
+            assert f["edge_contact"], corner
         outcomes["ok"] += 1
     assert outcomes["ok"] >= 12, outcomes
 

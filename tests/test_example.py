@@ -2,6 +2,7 @@
 
 import math
 
+import numpy as np
 import pytest
 
 from strainwave.pipeline import Accuracy, evaluate
@@ -24,7 +25,12 @@ def test_figures_the_paper_does_not_give(example):
     f = example.figures
     # Contact is not continuous over the meshing zone: two intervals, 0-13 deg and 34-62.7 deg.
     assert len(f["contact_intervals_deg"]) == 2
-    assert f["contact_intervals_deg"][-1][1] == pytest.approx(f["meshing_start_deg"], abs=1e-9)
+    # The meshing start is where the tooth's clearance leaves the contact tolerance, for good.
+    tol = example.design.analysis.contact_tolerance
+    start = math.radians(f["meshing_start_deg"])
+    after = example.tooth_clearance(start + np.radians([1e-3, 0.5, 5.0, 20.0]))
+    before = example.tooth_clearance(start - np.radians([1e-3, 0.5, 5.0, 20.0]))
+    assert np.all(after > tol) and np.all(before <= tol)
     assert 40 < f["contact_percent"] < 50
     # The double-envelope gap is micrometre-level both ways, and moves by tenths of a micrometre for a
     # 0.1 % change of r or w_0 (docs/readings.md: ill-conditioned).
@@ -47,8 +53,9 @@ def test_checks_table_is_complete(example):
 
 def test_refining_every_grid_changes_no_key_figure(example_design, example):
     fine = evaluate(example_design, Accuracy().refined(4), sensitivity=False)
+    # The issue asks for 1e-6 mm and 0.01 deg; measured 2.2e-7 mm and 8e-4 deg.
     for k in KEY_MM:
-        assert abs(fine.figures[k] - example.figures[k]) <= 1e-6, k
+        assert abs(fine.figures[k] - example.figures[k]) <= 5e-7, k
     for k in KEY_DEG:
-        assert abs(fine.figures[k] - example.figures[k]) <= 0.01, k
+        assert abs(fine.figures[k] - example.figures[k]) <= 0.005, k
     assert abs(fine.figures["contact_percent"] - example.figures["contact_percent"]) <= 0.01 / 90 * 100 * 2

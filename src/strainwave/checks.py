@@ -23,6 +23,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.optimize import brentq
 
 from .circular_spline import reach
 
@@ -61,10 +62,25 @@ class EnvelopeGap:
     distance: np.ndarray           # signed normal distance E_A - E_D at each theta (mm)
 
 
+def _crossings(cand, radii) -> list[float]:
+    """Polar angles (rad) at which a candidate's R(theta) crosses each of ``radii`` (mm)."""
+    R = cand.radius(cand.theta)
+    out = []
+    for r in radii:
+        for k in np.nonzero(np.diff(np.sign(R - r)) != 0)[0]:
+            out.append(brentq(lambda t: float(cand.radius(t)) - r, cand.theta[k], cand.theta[k + 1],
+                              xtol=1e-16, rtol=1e-15))
+    return out
+
+
 def envelope_gap(cands, r_low: float, r_high: float, count: int = 801) -> EnvelopeGap:
     """Compare E_A (FS addendum and its tip corner) with E_D (FS dedendum) for R in [r_low, r_high].
 
-    "Outside" means further into the CS material (larger R along the ray). The distance is the radial
+    Rays are compared where the outer of the two envelopes (the CS profile there) lies in the zone
+    [r_low, r_high], the CS addendum from r_aG to r_G; the inner one may lie below r_aG, and how far
+    is then the gap. The radius reported with each extreme is the outer envelope's
+    (docs/readings.md, "E_A and E_D"). "Outside" means further into the CS material (larger R along
+    the ray). The distance is the radial
     difference times the radial component of E_D's unit normal; each extreme is polished on the exact
     interpolants by a fine local resample.
     """
@@ -79,7 +95,8 @@ def envelope_gap(cands, r_low: float, r_high: float, count: int = 801) -> Envelo
     theta = np.linspace(lo, hi, count * 4)
     ra, _ = reach(cand_a, theta)
     rd, wd = reach(cand_d, theta)
-    zone = np.isfinite(ra) & np.isfinite(rd) & (np.maximum(ra, rd) >= r_low) & (np.minimum(ra, rd) <= r_high)
+    outer = np.maximum(ra, rd)
+    zone = np.isfinite(ra) & np.isfinite(rd) & (outer >= r_low) & (outer <= r_high)
     if not np.any(zone):
         nan = float("nan")
         e = np.empty(0)
@@ -88,16 +105,18 @@ def envelope_gap(cands, r_low: float, r_high: float, count: int = 801) -> Envelo
     # The coarse zone is widened by one step and clipped again on the fine samples.
     step = theta[1] - theta[0]
     t_lo, t_hi = theta[zone].min() - step, theta[zone].max() + step
-    ends = np.array([e for c in cand_a + cand_d for e in (c.theta_min, c.theta_max)])
+    # Exact samples where an extreme may sit: candidates' ends and their crossings of the zone's edges.
+    ends = np.array([e for c in cand_a + cand_d for e in (c.theta_min, c.theta_max)]
+                    + [t for c in cand_a + cand_d for t in _crossings(c, (r_low, r_high))])
     theta = np.unique(np.concatenate([np.linspace(t_lo, t_hi, count), ends[(ends >= t_lo) & (ends <= t_hi)]]))
     ra, wa = reach(cand_a, theta)
     rd, wd = reach(cand_d, theta)
     ok = np.isfinite(ra) & np.isfinite(rd)
-    ok[ok] &= (np.maximum(ra[ok], rd[ok]) >= r_low) & (np.minimum(ra[ok], rd[ok]) <= r_high)
+    ok[ok] &= (np.maximum(ra[ok], rd[ok]) >= r_low) & (np.maximum(ra[ok], rd[ok]) <= r_high)
     theta, ra, rd, wa, wd = theta[ok], ra[ok], rd[ok], wa[ok], wd[ok]
 
     def signed(th):
-        """Signed normal distance E_A - E_D and the mean R at thetas ``th``."""
+        """Signed normal distance E_A - E_D (NaN where the outer one is outside the zone) and the outer R."""
         r_a, _ = reach(cand_a, th)
         r_d, w = reach(cand_d, th)
         sl = np.empty(th.shape)
@@ -105,9 +124,11 @@ def envelope_gap(cands, r_low: float, r_high: float, count: int = 801) -> Envelo
             sel = w == k
             sl[sel] = cand_d[k].radius(th[sel], 1)
         both = np.isfinite(r_a) & np.isfinite(r_d)          # -inf where an envelope does not reach
+        outer = np.maximum(r_a, r_d)
+        both[both] &= (outer[both] >= r_low) & (outer[both] <= r_high)
         dist = np.full(th.shape, np.nan)
         dist[both] = (r_a[both] - r_d[both]) * r_d[both] / np.sqrt(r_d[both] ** 2 + sl[both] ** 2)
-        return dist, 0.5 * (r_a + r_d)
+        return dist, np.maximum(r_a, r_d)
 
     dist, _ = signed(theta)
 
@@ -119,7 +140,7 @@ def envelope_gap(cands, r_low: float, r_high: float, count: int = 801) -> Envelo
         """
         k = int(np.argmax(sign * dist))
         lo, hi = theta[max(k - 1, 0)], theta[min(k + 1, len(theta) - 1)]
-        local = np.linspace(lo, hi, 257)
+        local = np.unique(np.concatenate([np.linspace(lo, hi, 257), theta[max(k - 1, 0):k + 2]]))
         d_loc, r_loc = signed(local)
         ok = np.isfinite(d_loc)
         j = int(np.argmax(np.where(ok, sign * d_loc, -np.inf)))

@@ -28,6 +28,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from .envelope import Branch
+from .errors import GeometryError
 
 
 class Hermite:
@@ -234,7 +235,7 @@ def assemble_wall(cands: list[Candidate], tip_radius: float, theta_limit: float 
     """
     cands = [c for c in cands if c.theta_max > 0]
     if not cands:
-        raise ValueError("no envelope reaches the CS space")
+        raise GeometryError("no envelope of the FS tooth reaches the CS space")
     # The wall is needed from the space axis to beyond the CS tip circle.
     theta_hi = max(c.theta_max for c in cands)
     if theta_limit is not None:
@@ -243,7 +244,7 @@ def assemble_wall(cands: list[Candidate], tip_radius: float, theta_limit: float 
     best, winner = reach(cands, grid)
     valid = np.isfinite(best)
     if not valid[0]:
-        raise ValueError("the envelopes do not reach the CS space axis")
+        raise GeometryError("the envelopes of the FS tooth do not reach the CS space axis")
     last = np.nonzero(valid)[0].max()
     grid, winner = grid[: last + 1], winner[: last + 1]
     pieces = []

@@ -26,9 +26,22 @@ class UsageError(Exception):
 
 
 def check_writable(path: Path, force: bool) -> None:
-    """Refuse to overwrite a user's file unless ``--force`` was given."""
+    """Refuse to overwrite a user's file unless ``--force`` was given, and never write over a folder."""
+    if path.is_dir():
+        raise UsageError(f"{path} is a folder; give a file name")
     if path.exists() and not force:
         raise UsageError(f"{path} exists; pass --force to overwrite it")
+
+
+def positive_int(text: str) -> int:
+    """argparse type: an integer >= 1."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
+    return value
 
 
 def design_argument(parser: argparse.ArgumentParser) -> None:
@@ -150,8 +163,11 @@ def _cmd_design(args) -> int:
     design = load_from_args(args)
     if args.json is not None:
         check_writable(args.json, args.force)
-    if args.out is not None and args.out.exists() and any(args.out.iterdir()) and not args.force:
-        raise UsageError(f"{args.out} exists and is not empty; pass --force to write into it")
+    if args.out is not None and args.out.exists():
+        if not args.out.is_dir():
+            raise UsageError(f"--out {args.out} is a file; give a folder for the CSV profiles")
+        if any(args.out.iterdir()) and not args.force:
+            raise UsageError(f"{args.out} exists and is not empty; pass --force to write into it")
     ev = evaluate(design)
     print(summary(ev))
     if args.json is not None:
@@ -187,6 +203,10 @@ def main(argv=None) -> int:
         return 2
     except GeometryError as exc:
         print(f"strainwave: error: the geometry cannot be built: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:
+        # A file or folder the user named cannot be read or written (permissions, a full disk...).
+        print(f"strainwave: error: {exc.strerror or exc}: {exc.filename or ''}".rstrip(": "), file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("strainwave: interrupted", file=sys.stderr)

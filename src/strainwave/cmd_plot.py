@@ -10,7 +10,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from .cli import UsageError, check_writable, design_argument, load_from_args
+from .cli import UsageError, check_writable, design_argument, load_from_args, positive_int
 
 
 def _progress(message: str) -> None:
@@ -68,8 +68,9 @@ def register(subparsers) -> None:
     p.add_argument("--force", action="store_true", help="overwrite existing files")
     p.add_argument("--animate", action="store_true",
                    help="also write the meshing animation over one wave-generator turn (MP4 with ffmpeg, else GIF)")
-    p.add_argument("--frames", type=int, default=DEFAULT_FRAMES, help=f"animation frames (default {DEFAULT_FRAMES})")
-    p.add_argument("--dpi", type=int, default=150, help="PNG resolution (default 150)")
+    p.add_argument("--frames", type=positive_int, default=DEFAULT_FRAMES,
+                   help=f"animation frames (default {DEFAULT_FRAMES})")
+    p.add_argument("--dpi", type=positive_int, default=150, help="PNG resolution (default 150)")
     p.set_defaults(func=_cmd_plot)
     p = subparsers.add_parser("report", help="write a self-contained HTML design report")
     design_argument(p)

@@ -17,8 +17,11 @@ import tomllib
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
+import numpy as np
+
 from .errors import DesignError
 from .rack import DoubleArcRackParams, StraightRackParams
+from .wave_generator import FourForceRing
 
 #: Relative disagreement of w_0 with m (Z_G - Z_R)/2 above which a warning is given.
 DEFORMATION_WARN_FRACTION = 0.05
@@ -157,6 +160,20 @@ def _positive(section: str, values: dict, keys) -> None:
             raise DesignError(f"{section}.{key}", f"must be positive, got {values[key]}")
 
 
+def _check_ring(w0: float, beta: float) -> None:
+    """Eq. 2-3 describe a ring whose largest radial deformation is on the major axis; for beta above
+    about 40.8 deg the ring's w(phi) peaks elsewhere (and its factor w_0 / (A - 4/pi) is singular near
+    43.9 deg), so such a beta is refused rather than computed into a wrong shape."""
+    phi = np.linspace(0.0, math.pi / 2, 2001)
+    w = FourForceRing(w0, beta).deformation(phi).w
+    k = int(np.argmax(w))
+    if not np.all(np.isfinite(w)) or w[k] > w0 * (1 + 1e-9):
+        raise DesignError("wave_generator.beta_deg",
+                          f"beta = {math.degrees(beta):.4g} deg: the four-force ring's radial deformation "
+                          f"then peaks at phi = {math.degrees(phi[k]):.1f} deg, not on the major axis "
+                          "(Eq. 2-3 hold for beta up to about 40.8 deg)")
+
+
 def design_from_dict(data: dict, name_default: str = "design") -> Design:
     """Validate a parsed design file; raise :class:`DesignError` on the first problem."""
     for key in data:
@@ -201,6 +218,7 @@ def design_from_dict(data: dict, name_default: str = "design") -> Design:
         if not 0 < beta_deg < 90:
             raise DesignError("wave_generator.beta_deg", f"must lie between 0 and 90 deg, got {beta_deg}")
         spec = WaveGeneratorSpec("four-force", math.radians(beta_deg))
+        _check_ring(w0, spec.beta)
     else:
         if "beta_deg" in wg:
             raise DesignError("wave_generator.beta_deg", "only the four-force ring takes beta")
@@ -226,6 +244,12 @@ def design_from_dict(data: dict, name_default: str = "design") -> Design:
                                   r["dedendum"], r.get("tip_fillet_radius"), r.get("root_fillet_radius"))
     else:
         raise DesignError("rack.type", f"must be \"double-circular-arc\" or \"involute\", got {rack_type!r}")
+
+    root = drive.fs_pitch_radius - rack.addendum
+    if drive.neutral_radius >= root:
+        raise DesignError("drive.neutral_radius",
+                          f"r = {drive.neutral_radius} mm must lie inside the FS rim, below the FS root circle "
+                          f"r2 - h_a = {root:.4f} mm (the rack's addendum cuts the FS root)")
 
     a = _table(data, "analysis", _ANALYSIS_KEYS, set(_ANALYSIS_KEYS), required=False)
     _positive("analysis", a, ["gap_limit_modules", "contact_tolerance", "containment_tolerance",

@@ -18,6 +18,7 @@ from .circular_spline import CSWall, assemble_wall, candidates, wall_composition
 from .contact import Meshing, flank_samples, meshing, tooth_clearance
 from .curves import segment_length
 from .design import Design
+from .errors import DesignError
 from .envelope import Branch, corner_path, envelope
 from .generation import FSTooth, generate_fs
 from .kinematics import HarmonicMotion
@@ -127,16 +128,19 @@ GAP_SOURCES = ("FS addendum", "FS dedendum", "FS tip corner")
 
 
 def _gap_window(branches, r_low: float, r_high: float, margin: float = math.radians(5.0)):
-    """phi range (rad) of the E_A / E_D branches that reach the gap zone, widened by ``margin``.
+    """phi range (rad) of the points of E_A (FS addendum, tip corner) and E_D near the gap zone, widened.
 
     A 0.1 % change of r or w_0 moves these branches by far less than the margin, so the sensitivity
     runs solve the envelope on this window only.
     """
-    phis = [b.phi for b in branches if b.source in GAP_SOURCES[:2]
-            and np.any((np.hypot(*b.point.T) >= r_low - 0.05) & (np.hypot(*b.point.T) <= r_high + 0.05))]
-    if not phis:
+    phis = []
+    for b in branches:
+        if b.source in GAP_SOURCES:
+            R = np.hypot(b.point[:, 0], b.point[:, 1])
+            phis.append(b.phi[(R >= r_low - 0.05) & (R <= r_high + 0.05)])
+    allphi = np.concatenate(phis) if phis else np.empty(0)
+    if not allphi.size:
         return (-math.pi / 2, math.pi / 2)
-    allphi = np.concatenate(phis)
     return (max(-math.pi / 2, float(allphi.min()) - margin), min(math.pi / 2, float(allphi.max()) + margin))
 
 
@@ -149,18 +153,62 @@ def _gap_of(design, accuracy, phi_range, rack, fs, neutral_radius=None, w0=None)
     return envelope_gap(candidates(br), d.cs_tip_radius, d.cs_pitch_radius, accuracy.gap_count)
 
 
-def _gap_checks(gap: EnvelopeGap, tolerance: float, limit_modules: float, limit: float) -> list[Check]:
+def _gap_checks(gap: EnvelopeGap, double_arc: bool, tolerance: float, limit_modules: float,
+                limit: float) -> list[Check]:
     """The double-envelope checks; not applicable to a profile without FS addendum and dedendum arcs."""
-    if gap.addendum_outside != gap.addendum_outside:       # NaN: no E_A or no E_D in the addendum zone
+    if not double_arc:
         note = "not applicable: the FS has no addendum and dedendum arcs enveloping the CS addendum"
         return [Check("E_A contains E_D", None, "n/a", True, note),
                 Check("double-envelope gap", None, "n/a", True, note)]
+    if gap.addendum_outside != gap.addendum_outside:       # NaN: E_A and E_D never both in the zone
+        note = "E_A and E_D do not both reach the CS addendum zone [r_aG, r_G]: no double conjugacy"
+        return [Check("E_A contains E_D", None, "both envelopes in [r_aG, r_G]", False, note),
+                Check("double-envelope gap", None, "both envelopes in [r_aG, r_G]", False, note)]
     return [
         Check("E_A contains E_D", gap.dedendum_outside, f"<= {tolerance} mm (E_D outside E_A)",
               bool(gap.dedendum_outside <= tolerance)),
         Check("double-envelope gap", gap.addendum_outside, f"<= {limit_modules} m = {limit:.4f} mm",
               bool(gap.addendum_outside <= limit)),
     ]
+
+
+#: Depth (in modules) of the CS root zone in which the FS tip corner meeting the CS is tip-to-root
+#: contact at the major axis, not edge contact on a flank.
+ROOT_ZONE_MODULES = 0.01
+
+
+def _cs_tip_theta(wall: CSWall, drive) -> float:
+    """Polar angle (rad) of the CS tip corner: where the wall comes down to the CS tip circle r_aG."""
+    try:
+        return wall.theta_at_radius(drive.cs_tip_radius)
+    except ValueError:
+        lowest = float(wall.radius(wall.theta_end))
+        raise DesignError(
+            "drive.working_depth",
+            f"the CS wall never comes down to its tip circle r_aG = r_G - h_n/2 = {drive.cs_tip_radius:.4f} mm "
+            f"within the CS tooth (it is at {lowest:.4f} mm on the tooth's axis): the CS tooth would be "
+            "pointed; reduce h_n or w_0") from None
+
+
+def _edge_contact(wall: CSWall, tip_theta: float, composition: list, module: float) -> dict:
+    """Where the FS tip corner forms the CS flank: between r_aG and the root zone (see ROOT_ZONE_MODULES).
+
+    Each corner-formed wall piece is clipped to that band; ``radial_extent_mm`` (how much of the flank,
+    radially, the corner forms) is the continuous measure the optimisers use.
+    """
+    root = float(np.max(wall.radius(np.linspace(0.0, tip_theta, 2001))))
+    top = root - ROOT_ZONE_MODULES * module
+    extent = 0.0
+    for p in wall.pieces:
+        if p.source != "FS tip corner" or p.theta_start >= tip_theta:
+            continue
+        R = p.radius(np.linspace(p.theta_start, min(p.theta_end, tip_theta), 65))
+        band = R[R <= top]
+        if band.size:
+            extent += float(band.max() - band.min())
+    corner_rows = [r for r in composition if r["source"] == "FS tip corner"]
+    return {"edge_contact": extent > 0.0, "zones": corner_rows, "radial_extent_mm": extent,
+            "root_radius_mm": root}
 
 
 def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool = True) -> Evaluation:
@@ -172,17 +220,14 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
     branches = envelopes(fs, motion, accuracy)
     cands = candidates(branches)
     wall = assemble_wall(cands, d.cs_tip_radius, math.pi / d.circular_spline_teeth, accuracy.wall_theta_count)
-    try:
-        tip_theta = wall.theta_at_radius(d.cs_tip_radius)
-    except ValueError:
-        tip_theta = float("nan")
+    tip_theta = _cs_tip_theta(wall, d)
     composition = wall_composition(wall, tip_theta)
     gap = envelope_gap(cands, d.cs_tip_radius, d.cs_pitch_radius, accuracy.gap_count)
     sens = {}
     if sensitivity:
         window = _gap_window(branches, d.cs_tip_radius, d.cs_pitch_radius)
-        # Half the grids: the gap figures stay within 0.3 nm of the 4x-refined run (benchmarks), far
-        # inside the 0.3-0.5 um a 0.1 % change of r or w_0 moves them by.
+        # Half the grids: the gap figures stay within about 1 nm of the 4x-refined run, far inside the
+        # 0.3-0.5 um a 0.1 % change of r or w_0 moves them by on the example.
         coarse = accuracy.refined(0.5)
         for label, kw in (("neutral_radius", "neutral_radius"), ("max_radial_deformation", "w0")):
             base = d.neutral_radius if kw == "neutral_radius" else d.max_radial_deformation
@@ -195,16 +240,7 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
     samples = flank_samples(fs, accuracy.contact_spacing)
     mesh = meshing(samples, motion, wall, tip_theta, math.pi / d.circular_spline_teeth,
                    math.radians(accuracy.contact_phi_step_deg), design.analysis.contact_tolerance)
-    corner_rows = [r for r in composition if r["source"] == "FS tip corner"]
-    # Edge contact only counts on the CS tooth's flank, not at its root (where the FS tip land and the
-    # corner meet the CS root at phi ~ 0 and no flank is involved).
-    flank_rows = [r for r in corner_rows if r["r_max_mm"] < d.cs_pitch_radius]
-    edge = {
-        "edge_contact": bool(flank_rows),
-        "zones": corner_rows,
-        # A continuous measure for optimisers: how much of the CS flank (radially) the corner forms.
-        "radial_extent_mm": float(sum(r["r_max_mm"] - r["r_min_mm"] for r in flank_rows)),
-    }
+    edge = _edge_contact(wall, tip_theta, composition, d.module)
     interference = mesh.min_clearance < -design.analysis.interference_tolerance
     m = d.module
     figures = {
@@ -229,7 +265,7 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
         "edge_contact_radial_extent_mm": edge["radial_extent_mm"],
         "cs_tip_radius_mm": d.cs_tip_radius,
         "fs_tip_radius_mm": d.fs_tip_radius,
-        "cs_root_radius_mm": float(np.max(wall.radius(np.linspace(0.0, tip_theta, 2001)))),
+        "cs_root_radius_mm": edge["root_radius_mm"],
         "cs_tip_half_space_deg": math.degrees(tip_theta),
         "undercut": list(fs.undercut),
     }
@@ -240,7 +276,8 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
     checks = [
         Check("FS tip thickness", fs.tip_thickness, f">= 0.2 m = {0.2 * m:.4f} mm", fs.tip_thickness >= 0.2 * m),
         Check("meshing area", figures["meshing_area_percent"], "> 30 %", figures["meshing_area_percent"] > 30),
-        *_gap_checks(gap, design.analysis.containment_tolerance, design.analysis.gap_limit_modules, gap_limit),
+        *_gap_checks(gap, design.rack.type == "double-circular-arc", design.analysis.containment_tolerance,
+                     design.analysis.gap_limit_modules, gap_limit),
         Check("no interference", mesh.min_clearance, f">= -{design.analysis.interference_tolerance} mm (min clearance)",
               not interference),
         Check("no edge contact", edge["edge_contact"], "FS tip corner forms no CS flank", not edge["edge_contact"]),
