@@ -1,7 +1,5 @@
 """The CS wall: envelope-built against brute force, and which FS part forms which CS zone."""
 
-import math
-
 import numpy as np
 
 from strainwave.sweep import swept_wall

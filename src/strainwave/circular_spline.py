@@ -105,16 +105,19 @@ def candidates_from_branch(branch: Branch) -> list[Candidate]:
     if len(th) < 2:
         return out
     step = np.diff(th)
-    keep = np.abs(step) > 1e-13
-    # Split where theta reverses (a fold of the branch in theta).
-    sign = np.sign(step)
+    # Split where theta reverses (a fold of the branch in theta), comparing each step with the last
+    # step that moved at all, so that a reversal across a vanishing step is not missed.
     start = 0
     n = len(th)
     runs = []
-    for k in range(1, n - 1):
-        if keep[k - 1] and keep[k] and sign[k] != sign[k - 1]:
+    last = 0.0
+    for k in range(n - 1):
+        if abs(step[k]) <= 1e-13:
+            continue
+        if last and np.sign(step[k]) != last:
             runs.append((start, k + 1))
             start = k
+        last = np.sign(step[k])
     runs.append((start, n))
     for a, b in runs:
         idx = np.arange(a, b)

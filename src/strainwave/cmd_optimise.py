@@ -3,8 +3,6 @@ paper's loop or the global optimiser). Neither overwrites a file without ``--for
 
 from __future__ import annotations
 
-import argparse
-import math
 from pathlib import Path
 
 from .cli import UsageError, _fmt, check_writable

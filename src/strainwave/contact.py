@@ -30,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .circular_spline import CSWall
-from .curves import segment_length
+from .curves import sample_count
 from .envelope import solve_bracketed
 from .kinematics import to_cs
 
@@ -49,7 +49,7 @@ def flank_samples(fs, spacing: float) -> FlankSamples:
     """Sample the FS outline at about ``spacing`` mm; the tip corner is one sample of its own."""
     pts, part, names = [], [], []
     for k, seg in enumerate(fs.flank):
-        n = max(3, int(math.ceil(segment_length(seg, 64) / spacing)) + 1)
+        n = sample_count(seg, spacing)
         u = np.linspace(seg.u_start, seg.u_end, n)
         keep = slice(None) if k == len(fs.flank) - 1 else slice(0, -1)
         pts.append(seg.point(u)[keep])
@@ -127,8 +127,7 @@ def clearance(fs_samples: FlankSamples, motion, wall: CSWall, phi, tip_theta: fl
     """Clearance of the FS right flank at every phi (rad) against the CS (wall, tip circle, corners)."""
     phi = np.asarray(phi, dtype=float)
     state = motion.state(phi)
-    st = type(state)(state.turn[:, None], state.turn_rate[:, None], state.origin[:, None, :],
-                     state.origin_rate[:, None, :])
+    st = state.per_point()
     P = to_cs(fs_samples.points[None, :, :], st)            # (nphi, npts, 2)
     R = np.hypot(P[..., 0], P[..., 1])
     theta = np.arctan2(P[..., 0], P[..., 1])

@@ -20,6 +20,7 @@ normal in one call (generated segments compute both at once).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -132,6 +133,11 @@ class Arc:
 def sample(segment, count: int) -> Array:
     """``count`` parameter values evenly spread over the segment, ends included."""
     return np.linspace(segment.u_start, segment.u_end, count)
+
+
+def sample_count(segment, spacing: float, minimum: int = 3) -> int:
+    """Points (ends included) that place samples at most about ``spacing`` mm apart along ``segment``."""
+    return max(minimum, int(math.ceil(segment_length(segment, 64) / spacing)) + 1)
 
 
 def segment_length(segment, count: int = 2001) -> float:

@@ -39,7 +39,7 @@ from pathlib import Path
 import numpy as np
 
 from .circular_spline import CSWall, assemble_wall, candidates
-from .curves import Arc, Line, rotate, segment_length
+from .curves import Arc, Line, rotate, sample_count
 from .envelope import Branch, corner_path, envelope
 from .errors import DesignError, GeometryError
 from .kinematics import GearPairMotion
@@ -478,7 +478,7 @@ def _envelopes(segments, motion, phi, u_spacing, closing=None) -> list[Branch]:
         segments = [replace(first, u_start=-first.u_end)] + list(segments[1:])
     out = []
     for seg in list(segments) + ([closing] if closing is not None else []):
-        n_u = max(8, int(math.ceil(segment_length(seg, 64) / u_spacing)) + 1)
+        n_u = sample_count(seg, u_spacing, minimum=8)
         out += envelope(seg, motion, phi, n_u)
     return out + _kink_paths(segments, motion, phi, closing)
 

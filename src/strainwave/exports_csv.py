@@ -15,11 +15,11 @@ from pathlib import Path
 
 import numpy as np
 
-from .curves import segment_length
+from .curves import sample_count
 
 
 def _sample(seg, spacing):
-    n = max(3, int(math.ceil(segment_length(seg, 64) / spacing)) + 1)
+    n = sample_count(seg, spacing)
     u = np.linspace(seg.u_start, seg.u_end, n)
     return seg.point(u), seg.normal(u)
 

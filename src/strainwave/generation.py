@@ -44,7 +44,7 @@ FS_PART = {
     "flank line": "FS involute",
     "concave arc": "FS addendum",
     "root round": "FS tip round",
-    "root land": "FS tip round",
+    "root land": "FS top land",
 }
 
 

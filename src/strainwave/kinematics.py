@@ -41,6 +41,11 @@ class MotionState:
     origin: np.ndarray
     origin_rate: np.ndarray
 
+    def per_point(self) -> "MotionState":
+        """The states of a 1-D phi array with an axis added, to map (phi, point) grids at once."""
+        return MotionState(self.turn[:, None], self.turn_rate[:, None], self.origin[:, None, :],
+                           self.origin_rate[:, None, :])
+
 
 @dataclass(frozen=True)
 class HarmonicMotion:
@@ -67,10 +72,10 @@ class HarmonicMotion:
         return MotionState(gamma + mu, dgamma + dmu, origin, origin_rate)
 
     def polar(self, phi):
-        """(rho, gamma) of the tooth frame's origin: for plots and checks."""
-        d = self.wave_generator.deformation(phi)
-        ratio = self.flexspline_teeth / self.circular_spline_teeth
-        return self.neutral_radius + d.w, np.asarray(phi) * (1 - ratio) + d.v / self.neutral_radius
+        """(rho, gamma) of the tooth frame's origin: its distance from the centre and polar angle."""
+        state = self.state(np.asarray(phi, dtype=float))
+        o = state.origin
+        return np.hypot(o[..., 0], o[..., 1]), np.arctan2(o[..., 0], o[..., 1])
 
 
 @dataclass(frozen=True)

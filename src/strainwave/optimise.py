@@ -44,7 +44,7 @@ from __future__ import annotations
 import math
 import sys
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy.optimize import NonlinearConstraint, differential_evolution
@@ -52,7 +52,7 @@ from scipy.optimize import NonlinearConstraint, differential_evolution
 from .design import Design, design_from_dict
 from .errors import DesignError, GeometryError
 from .pipeline import Accuracy, evaluate
-from .rack import DoubleArcRackParams
+from .rack import DoubleArcRackParams, tangent_offsets
 from .suggest import LENGTH_DIGITS, design_to_dict
 
 #: Search accuracy: half the default grids (key figures agree to ~0.1 um / 0.01 deg on the designs
@@ -261,10 +261,9 @@ def with_rack_values(design: Design, **values) -> Design:
 
 
 def convex_offset(design: Design) -> float:
-    """l_a (mm) from tangency."""
+    """l_a (mm) from tangency (:func:`strainwave.rack.tangent_offsets`)."""
     r = design.rack
-    return ((r.convex_radius - r.convex_center_shift * math.sin(r.pressure_angle)) / math.cos(r.pressure_angle)
-            - math.pi * r.module / 4)
+    return tangent_offsets(r)[0]
 
 
 def from_offset_and_shift(design: Design, l_a: float, e_a: float, e_f: float | None = None) -> Design:

@@ -9,14 +9,14 @@ for convergence studies.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from .checks import Check, EnvelopeGap, envelope_gap, recommended_ranges
 from .circular_spline import CSWall, assemble_wall, candidates, wall_composition
-from .contact import Meshing, flank_samples, meshing, tooth_clearance
-from .curves import segment_length
+from .contact import FlankSamples, Meshing, flank_samples, meshing, tooth_clearance
+from .curves import sample_count
 from .design import Design
 from .errors import DesignError
 from .envelope import Branch, corner_path, envelope
@@ -83,7 +83,7 @@ def envelopes(fs: FSTooth, motion, accuracy: Accuracy, sources=None,
     for seg in fs.segments:
         if sources is not None and seg.name not in sources:
             continue
-        n_u = max(8, int(math.ceil(segment_length(seg, 64) / accuracy.envelope_u_spacing)) + 1)
+        n_u = sample_count(seg, accuracy.envelope_u_spacing, minimum=8)
         out += envelope(seg, motion, phi, n_u)
     if sources is None or "FS tip corner" in sources:
         last = fs.flank[-1]
@@ -108,6 +108,7 @@ class Evaluation:
     gap: EnvelopeGap
     gap_sensitivity: dict
     meshing: Meshing
+    samples: FlankSamples          #: the FS outline points the clearance analysis uses
     edge_contact: dict
     figures: dict
     checks: list
@@ -119,8 +120,7 @@ class Evaluation:
 
     def tooth_clearance(self, phi) -> np.ndarray:
         """Clearance (mm) of the FS tooth, both flanks, against the CS at wave-generator angles phi (rad)."""
-        samples = flank_samples(self.fs, self.accuracy.contact_spacing)
-        return tooth_clearance(samples, self.motion, self.wall, self.cs_tip_theta,
+        return tooth_clearance(self.samples, self.motion, self.wall, self.cs_tip_theta,
                                math.pi / self.design.drive.circular_spline_teeth, phi)
 
 
@@ -291,4 +291,4 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
     if wall.largest_jump > 1e-6:
         warnings.append(f"the CS wall has a step of {wall.largest_jump * 1e3:.3f} um on the CS tooth")
     return Evaluation(design, accuracy, rack, fs, motion, branches, wall, tip_theta, composition, gap, sens,
-                      mesh, edge, figures, checks, warnings)
+                      mesh, samples, edge, figures, checks, warnings)

@@ -124,6 +124,18 @@ def full_round_root(h_f: float, l_f: float, e_f: float, rho_f: float, half_pitch
     return (rho_f**2 - (l_f - half_pitch) ** 2 - (e_f + h_f) ** 2) / (2.0 * (rho_f - e_f - h_f))
 
 
+def tangent_offsets(p: DoubleArcRackParams) -> tuple[float, float]:
+    """(l_a, l_f) (mm) that make both arcs tangent to the flank line through the pitch point at a_0.
+
+    l_a = (rho_a - e_a sin a_0)/cos a_0 - S_a/2 and l_f = (rho_f - e_f sin a_0)/cos a_0 + S_a/2
+    (docs/readings.md, "The rack").
+    """
+    ca, sa = math.cos(p.pressure_angle), math.sin(p.pressure_angle)
+    half_thickness = math.pi * p.module / 4.0
+    return ((p.convex_radius - p.convex_center_shift * sa) / ca - half_thickness,
+            (p.concave_radius - p.concave_center_shift * sa) / ca + half_thickness)
+
+
 def _round_radii(p, full_tip: float, full_root: float) -> tuple[float, float]:
     """The tip and root round radii: the given ones, or the full rounds; a round above its full round cannot fit."""
     radii = []
@@ -175,9 +187,7 @@ def _build_double_arc(p: DoubleArcRackParams) -> Rack:
     rho_a, rho_f = p.convex_radius, p.concave_radius
     e_a, e_f = p.convex_center_shift, p.concave_center_shift
 
-    # Tangency of each arc to the flank line through the pitch point at a_0 (docs/readings.md, "The rack").
-    l_a = (rho_a - e_a * sa) / ca - half_thickness
-    l_f = (rho_f - e_f * sa) / ca + half_thickness
+    l_a, l_f = tangent_offsets(p)
     for key, given, exact, rule in (
         ("rack.convex_center_offset", p.convex_center_offset, l_a,
          "l_a = (rho_a - e_a sin a_0)/cos a_0 - S_a/2"),

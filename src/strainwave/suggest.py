@@ -129,8 +129,12 @@ def suggest_design(flexspline_teeth: int, circular_spline_teeth: int, module: fl
     h_f = working_depth / 2 + DEDENDUM_CLEARANCE_MODULES * m
     if neutral_radius is None:
         if not rim_thickness > 0:
-            raise DesignError("drive.neutral_radius", f"the rim thickness must be positive, got {rim_thickness}")
+            raise DesignError("--rim-thickness", f"the rim thickness must be positive, got {rim_thickness}")
         neutral_radius = neutral_radius_from_rim(flexspline_teeth, m, h_a, rim_thickness)
+        if not neutral_radius > 0:
+            raise DesignError("--rim-thickness", f"s = {rim_thickness:g} mm is thicker than the FS itself: "
+                              f"r = r2 - h_a - s/2 = {neutral_radius:.4g} mm; give a rim under "
+                              f"{2 * (m * flexspline_teeth / 2 - h_a):.4g} mm")
         c["drive.neutral_radius"] = (f"r = r2 - h_a - s/2 with rim thickness s = {rim_thickness:g} mm: "
                                      "middle of the rim under the FS roots")
     else:

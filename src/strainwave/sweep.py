@@ -35,8 +35,7 @@ def _outline(fs):
 def _crossing_radius(segments, motion, phi, theta, samples: int) -> np.ndarray:
     """Largest R where the FS outline at phi[j] crosses the ray theta[j] (exact), -inf if none."""
     state = motion.state(phi)
-    st = MotionState(state.turn[:, None], state.turn_rate[:, None], state.origin[:, None, :],
-                     state.origin_rate[:, None, :])
+    st = state.per_point()
     best = np.full(phi.shape, -np.inf)
     for seg in segments:
         u = np.linspace(seg.u_start, seg.u_end, samples)
@@ -71,8 +70,7 @@ def swept_wall(fs, motion, theta, phi_count: int = 7201, samples: int = 600,
     for a in range(0, phi.size, chunk):
         ph = phi[a:a + chunk]
         state = motion.state(ph)
-        st = MotionState(state.turn[:, None], state.turn_rate[:, None], state.origin[:, None, :],
-                         state.origin_rate[:, None, :])
+        st = state.per_point()
         for seg in segments:
             u = np.linspace(seg.u_start, seg.u_end, samples)
             P = to_cs(seg.point(u)[None, :, :], st)
