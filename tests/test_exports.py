@@ -9,11 +9,10 @@ import ezdxf
 import numpy as np
 import pytest
 from matplotlib.path import Path as PolygonPath
-from scipy.interpolate import CubicHermiteSpline
 from scipy.spatial import cKDTree
 
 from strainwave import exports as X
-from strainwave.circular_spline import CSWall, WallPiece
+from strainwave.circular_spline import CSWall, Hermite, WallPiece
 from strainwave.cli import main
 from strainwave.design import paper_example
 from strainwave.curves import rotate
@@ -300,9 +299,9 @@ def involute_internal_gear(teeth, module, alpha, addendum, dedendum):
     a = np.arccos(rb / R)
     dtheta_dR = -np.tan(a) ** 2 * rb / (R**2 * np.sin(a))
     th = theta_of(R)
-    flank = CubicHermiteSpline(th, R, 1 / dtheta_dR)
+    flank = Hermite(th, R, 1 / dtheta_dR)
     th0 = float(th[0])
-    land = CubicHermiteSpline([0.0, th0], [r_root, r_root], [0.0, 0.0])
+    land = Hermite(np.array([0.0, th0]), np.array([r_root, r_root]), np.zeros(2))
     pieces = (WallPiece("root land", 0.0, th0, land, np.array([0.0, th0]), np.zeros(2)),
               WallPiece("involute", th0, float(th[-1]), flank, th, np.zeros_like(th)))
     return CSWall(pieces, r_tip, False, 0.0), float(th[-1])

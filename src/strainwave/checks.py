@@ -23,7 +23,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
 
 from .circular_spline import reach
 
@@ -62,14 +61,24 @@ class EnvelopeGap:
     distance: np.ndarray           # signed normal distance E_A - E_D at each theta (mm)
 
 
-def _crossings(cand, radii) -> list[float]:
-    """Polar angles (rad) at which a candidate's R(theta) crosses each of ``radii`` (mm)."""
-    R = cand.radius(cand.theta)
+def _crossings(cand, radii, t_lo: float, t_hi: float) -> list[float]:
+    """Polar angles (rad) in [t_lo, t_hi] at which a candidate's R(theta) crosses each of ``radii`` (mm).
+
+    Between two knots R(theta) is one cubic: from the chord's guess, Newton's steps on it (kept inside
+    the interval) converge to machine precision in a few iterations, for every crossing at once.
+    """
+    t = cand.radius.x
+    R = np.append(cand.radius.c[0], cand.radius(t[-1]))     # values at the knots
     out = []
     for r in radii:
-        for k in np.nonzero(np.diff(np.sign(R - r)) != 0)[0]:
-            out.append(brentq(lambda t: float(cand.radius(t)) - r, cand.theta[k], cand.theta[k + 1],
-                              xtol=1e-16, rtol=1e-15))
+        k = np.nonzero((np.diff(np.sign(R - r)) != 0) & (t[1:] >= t_lo) & (t[:-1] <= t_hi))[0]
+        if not k.size:
+            continue
+        a, b = t[k], t[k + 1]
+        x = a + (r - R[k]) * (b - a) / (R[k + 1] - R[k])
+        for _ in range(6):
+            x = np.minimum(np.maximum(x - (cand.radius(x) - r) / cand.radius(x, 1), a), b)
+        out.extend(x.tolist())
     return out
 
 
@@ -107,7 +116,7 @@ def envelope_gap(cands, r_low: float, r_high: float, count: int = 801) -> Envelo
     t_lo, t_hi = theta[zone].min() - step, theta[zone].max() + step
     # Exact samples where an extreme may sit: candidates' ends and their crossings of the zone's edges.
     ends = np.array([e for c in cand_a + cand_d for e in (c.theta_min, c.theta_max)]
-                    + [t for c in cand_a + cand_d for t in _crossings(c, (r_low, r_high))])
+                    + [t for c in cand_a + cand_d for t in _crossings(c, (r_low, r_high), t_lo, t_hi)])
     theta = np.unique(np.concatenate([np.linspace(t_lo, t_hi, count), ends[(ends >= t_lo) & (ends <= t_hi)]]))
     ra, wa = reach(cand_a, theta)
     rd, wd = reach(cand_d, theta)

@@ -50,9 +50,31 @@ class Hermite:
         # y = c0 + c1 t + c2 t^2 + c3 t^3 with t = x - x_k on interval k.
         self.c = np.stack([y0, d0, (3 * slope - 2 * d0 - d1) / h, (d0 + d1 - 2 * slope) / h**2])
 
+    @classmethod
+    def joined(cls, parts) -> "Hermite":
+        """One piecewise cubic made of ``parts``: (Hermite, a, b) stretches in increasing order of x.
+
+        Each stretch keeps its own cubics, re-expanded about the new knots (a Taylor shift), so the
+        result evaluates exactly as the parts do, with one search instead of one per part.
+        """
+        xs, cs = [], []
+        for h, a, b in parts:
+            inner = h.x[(h.x > a) & (h.x < b)]
+            knots = np.concatenate([[a], inner])
+            k = np.clip(np.searchsorted(h.x, knots, side="right") - 1, 0, h.x.size - 2)
+            d = knots - h.x[k]
+            c0, c1, c2, c3 = h.c[:, k]
+            cs.append(np.stack([c0 + d * (c1 + d * (c2 + d * c3)), c1 + d * (2 * c2 + 3 * d * c3),
+                                c2 + 3 * d * c3, c3]))
+            xs.append(knots)
+        out = cls.__new__(cls)
+        out.x = np.concatenate(xs + [[parts[-1][2]]])
+        out.c = np.concatenate(cs, axis=1)
+        return out
+
     def __call__(self, t, derivative: int = 0):
         t = np.asarray(t, dtype=float)
-        k = np.clip(np.searchsorted(self.x, t, side="right") - 1, 0, self.x.size - 2)
+        k = np.minimum(np.maximum(np.searchsorted(self.x, t, side="right") - 1, 0), self.x.size - 2)
         dt = t - self.x[k]
         c0, c1, c2, c3 = self.c[:, k]
         if derivative == 0:
@@ -107,18 +129,11 @@ def candidates_from_branch(branch: Branch) -> list[Candidate]:
     step = np.diff(th)
     # Split where theta reverses (a fold of the branch in theta), comparing each step with the last
     # step that moved at all, so that a reversal across a vanishing step is not missed.
-    start = 0
     n = len(th)
-    runs = []
-    last = 0.0
-    for k in range(n - 1):
-        if abs(step[k]) <= 1e-13:
-            continue
-        if last and np.sign(step[k]) != last:
-            runs.append((start, k + 1))
-            start = k
-        last = np.sign(step[k])
-    runs.append((start, n))
+    moving = np.nonzero(np.abs(step) > 1e-13)[0]
+    turns = moving[1:][np.sign(step[moving[1:]]) != np.sign(step[moving[:-1]])]
+    bounds = [0, *turns.tolist(), n - 1]
+    runs = [(a, b + 1) for a, b in zip(bounds[:-1], bounds[1:])]
     for a, b in runs:
         idx = np.arange(a, b)
         t = th[idx]
@@ -149,6 +164,11 @@ class CSWall:
     tip_radius: float          #: r_aG (mm)
     overhang: bool             #: True if some stretch of the wall is not a graph over theta
     largest_jump: float        #: largest radial step (mm) where a winning candidate ends abruptly
+    curve: Hermite = field(init=False, repr=False, compare=False)   #: the pieces as one piecewise cubic
+
+    def __post_init__(self):
+        object.__setattr__(self, "curve", Hermite.joined([(p.radius, p.theta_start, p.theta_end)
+                                                          for p in self.pieces]))
 
     @property
     def theta_end(self) -> float:
@@ -161,12 +181,7 @@ class CSWall:
     def radius(self, theta, derivative: int = 0) -> np.ndarray:
         """R_wall(theta) (or its derivative) for theta in [0, theta_end] (mirrored for theta < 0)."""
         theta = np.asarray(theta, dtype=float)
-        th = np.abs(theta)
-        idx = self.piece_index(th)
-        out = np.empty(th.shape)
-        for k in np.unique(idx):
-            sel = idx == k
-            out[sel] = self.pieces[k].radius(th[sel], derivative)
+        out = self.curve(np.abs(theta), derivative)
         if derivative % 2 == 1:
             out *= np.where(theta < 0, -1.0, 1.0)
         return out

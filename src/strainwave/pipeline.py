@@ -127,17 +127,24 @@ class Evaluation:
 GAP_SOURCES = ("FS addendum", "FS dedendum", "FS tip corner")
 
 
-def _gap_window(branches, r_low: float, r_high: float, margin: float = math.radians(5.0)):
+def _gap_window(branches, gap: EnvelopeGap, r_low: float, r_high: float, margin: float = math.radians(5.0)):
     """phi range (rad) of the points of E_A (FS addendum, tip corner) and E_D near the gap zone, widened.
 
     A 0.1 % change of r or w_0 moves these branches by far less than the margin, so the sensitivity
     runs solve the envelope on this window only.
     """
+    if not gap.theta.size:
+        return (-math.pi / 2, math.pi / 2)
+    # Points on (or near) the rays the gap compares: the polar-angle range of the comparison, widened.
+    t_lo, t_hi = gap.theta.min(), gap.theta.max()
+    widen = 0.5 * (t_hi - t_lo) + 1e-4
     phis = []
     for b in branches:
         if b.source in GAP_SOURCES:
             R = np.hypot(b.point[:, 0], b.point[:, 1])
-            phis.append(b.phi[(R >= r_low - 0.05) & (R <= r_high + 0.05)])
+            th = np.arctan2(b.point[:, 0], b.point[:, 1])
+            near = (R >= r_low - 0.05) & (R <= r_high + 0.05) & (th >= t_lo - widen) & (th <= t_hi + widen)
+            phis.append(b.phi[near])
     allphi = np.concatenate(phis) if phis else np.empty(0)
     if not allphi.size:
         return (-math.pi / 2, math.pi / 2)
@@ -225,7 +232,7 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
     gap = envelope_gap(cands, d.cs_tip_radius, d.cs_pitch_radius, accuracy.gap_count)
     sens = {}
     if sensitivity:
-        window = _gap_window(branches, d.cs_tip_radius, d.cs_pitch_radius)
+        window = _gap_window(branches, gap, d.cs_tip_radius, d.cs_pitch_radius)
         # Half the grids: the gap figures stay within about 1 nm of the 4x-refined run, far inside the
         # 0.3-0.5 um a 0.1 % change of r or w_0 moves them by on the example.
         coarse = accuracy.refined(0.5)
