@@ -582,8 +582,34 @@ def polish(found: Outcome, run, record, free: tuple, budget: int, count) -> Outc
 
 
 def optimise_global(design: Design, settings: Settings = Settings()) -> Result:
-    """The global method (:func:`optimise_in_box`); ``box="auto"`` tries the paper's box with half the
-    budget and, if no candidate passed every check there, the wide box with the rest."""
+    """The global method (:func:`optimise_in_box`), started from the paper's loop.
+
+    The paper's loop (:func:`paper_loop`, a few dozen evaluations beyond ``max_evaluations``) runs
+    first; when it ends on a design that passes every check, that design starts the global search (it
+    is a member of the first population) and is the answer should the search confirm nothing better. The search is chaotic on
+    this design space (a small change of a setting can flip whether a drive's search finds the narrow
+    passing band), so this keeps a passing answer whenever the deterministic loop finds one.
+    ``box="auto"`` then tries the paper's box with half the budget and, if no candidate passed every
+    check there, the wide box with the rest.
+    """
+    loop = paper_loop(design, settings.accuracy, progress=False)
+    # The loop's few dozen evaluations come on top of the budget, so that where it finds nothing the
+    # global search runs exactly as it would alone.
+    seed = loop.best.design if loop.confirmed.passed else design
+    found = _optimise_boxes(seed, settings)
+    found = replace(found, start=loop.start, steps=loop.steps + found.steps,
+                    evaluations=loop.evaluations + found.evaluations, seconds=loop.seconds + found.seconds)
+    if found.confirmed.passed or not loop.confirmed.passed:
+        return found
+    note = "the global search confirmed no passing design; the paper's loop's result is kept"
+    margins = tuple((label, assess(d, settings.accuracy, settings.objective))
+                    for label, d in perturbations(loop.best.design, settings))
+    return replace(found, best=loop.best, confirmed=loop.confirmed, margins=margins,
+                   notes=found.notes + (note,))
+
+
+def _optimise_boxes(design: Design, settings: Settings) -> Result:
+    """``box="auto"``: the paper's box with half the budget, then the wide box if nothing passed."""
     if settings.box != "auto":
         return optimise_in_box(design, settings)
     half = replace(settings, box="recommended", max_evaluations=settings.max_evaluations // 2)
