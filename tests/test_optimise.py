@@ -83,7 +83,8 @@ def test_global_is_seeded_and_confirms_what_it_returns():
     assert first.confirmed.design == first.best.design
 
 
-@pytest.mark.parametrize("zr, zg, m, budget", [(100, 102, 0.5, 800), (160, 162, 0.4, 1000), (320, 322, 0.25, 400)])
+@pytest.mark.parametrize("zr, zg, m, budget", [(100, 102, 0.5, 800), (160, 162, 0.4, 1000), (320, 322, 0.25, 400),
+                                                (200, 202, 0.5, 2000)])   # the last: the README's workflow
 def test_global_on_other_drives_passes_every_check(zr, zg, m, budget):
     result = optimise_global(drive(zr, zg, m), Settings(max_evaluations=budget, progress=False))
     assert result.confirmed.passed, [(c.name, c.value) for c in result.confirmed.checks if not c.passed]
