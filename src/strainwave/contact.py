@@ -183,20 +183,6 @@ class Meshing:
     max_clearance_in_meshing: float
 
 
-def _peak(values: np.ndarray, mask: np.ndarray) -> float:
-    """Largest of ``values`` where ``mask``, sharpened by a parabola through the best sample and its
-    neighbours (the clearance is smooth in phi there), so that it does not depend on the grid step."""
-    if not np.any(mask):
-        return float("nan")
-    k = int(np.argmax(np.where(mask, values, -np.inf)))
-    best = float(values[k])
-    if 0 < k < values.size - 1 and mask[k - 1] and mask[k + 1]:
-        c = values[k - 1] - 2 * values[k] + values[k + 1]
-        if c < 0:
-            best -= (values[k + 1] - values[k - 1]) ** 2 / (8 * c)
-    return best
-
-
 def meshing(fs_samples, motion, wall, tip_theta: float, half_pitch_angle: float, phi_step: float,
             tolerance: float) -> Meshing:
     """Clearance over the quarter wave on a grid of ``phi_step`` (rad); contact limits solved exactly.
@@ -237,6 +223,14 @@ def meshing(fs_samples, motion, wall, tip_theta: float, half_pitch_angle: float,
     all_c = both.clearance
     k = int(np.argmin(all_c))
     in_mesh = phi <= meshing_start if runs else np.zeros(n, bool)
-    max_in = _peak(tooth, in_mesh)
+    max_in = float("nan")
+    if np.any(in_mesh):
+        # The largest clearance while meshing: the best grid sample, then a fine resample between its
+        # neighbours (the peak may sit on a kink, where the closest FS point changes).
+        k = int(np.argmax(np.where(in_mesh, tooth, -np.inf)))
+        lo, hi = phi[max(k - 1, 0)], min(phi[min(k + 1, n - 1)], meshing_start)
+        local = np.linspace(lo, hi, 33)
+        max_in = float(max(tooth[k], np.max(tooth_clearance(fs_samples, motion, wall, tip_theta,
+                                                             half_pitch_angle, local))))
     return Meshing(phi, tooth, right, left, meshing_start, runs, share, float(all_c[k]), float(both.phi[k]),
                    str(both.part[k]), float(both.radius[k]), max_in)
