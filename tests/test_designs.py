@@ -23,7 +23,7 @@ from strainwave.sweep import swept_wall
 
 HERE = Path(__file__).resolve().parent / "regression"
 KEYS_MM = ["fs_tip_thickness_mm", "gap_addendum_outside_mm", "gap_dedendum_outside_mm",
-           "max_clearance_in_meshing_zone_mm", "cs_root_radius_mm"]
+           "max_clearance_in_meshing_zone_mm", "min_clearance_mm", "cs_root_radius_mm"]
 KEYS_DEG = ["meshing_start_deg"]
 
 
@@ -137,7 +137,7 @@ def test_stability_sweep_never_crashes():
             continue
         f = ev.figures
         assert 0 < f["fs_tip_thickness_mm"] < 2 * data["drive"]["module"]
-        assert f["min_clearance_mm"] > -1e-5       # the zero-backlash envelope never interferes
+        assert abs(f["min_clearance_mm"]) < 1e-5   # the zero-backlash envelope touches, never interferes
         assert not ev.wall.overhang
         # A CS stretch of more than 0.01 m formed by the FS tip corner below the root zone is edge contact.
         m = data["drive"]["module"]

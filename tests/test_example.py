@@ -18,7 +18,9 @@ def test_published_figures(example):
     assert f["meshing_start_deg"] == pytest.approx(62.6, abs=0.2)          # paper: about 62 deg
     assert f["meshing_area_percent"] == pytest.approx(69.6, abs=0.3)       # paper: 69 %
     assert f["interference"] is False                                      # paper: no interference
-    assert f["min_clearance_mm"] > -1e-6
+    # The zero-backlash envelope touches the FS tooth: its smallest clearance is zero to numerical precision.
+    assert abs(f["min_clearance_mm"]) < 1e-6
+    assert 1e-3 < f["max_clearance_in_meshing_zone_mm"] < 1e-2
 
 
 def test_figures_the_paper_does_not_give(example):

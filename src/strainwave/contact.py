@@ -227,10 +227,10 @@ def meshing(fs_samples, motion, wall, tip_theta: float, half_pitch_angle: float,
     if np.any(in_mesh):
         # The largest clearance while meshing: the best grid sample, then a fine resample between its
         # neighbours (the peak may sit on a kink, where the closest FS point changes).
-        k = int(np.argmax(np.where(in_mesh, tooth, -np.inf)))
-        lo, hi = phi[max(k - 1, 0)], min(phi[min(k + 1, n - 1)], meshing_start)
+        j = int(np.argmax(np.where(in_mesh, tooth, -np.inf)))
+        lo, hi = phi[max(j - 1, 0)], min(phi[min(j + 1, n - 1)], meshing_start)
         local = np.linspace(lo, hi, 33)
-        max_in = float(max(tooth[k], np.max(tooth_clearance(fs_samples, motion, wall, tip_theta,
+        max_in = float(max(tooth[j], np.max(tooth_clearance(fs_samples, motion, wall, tip_theta,
                                                              half_pitch_angle, local))))
     return Meshing(phi, tooth, right, left, meshing_start, runs, share, float(all_c[k]), float(both.phi[k]),
                    str(both.part[k]), float(both.radius[k]), max_in)
