@@ -46,11 +46,6 @@ def rotate(points: Array, angle: Array | float) -> Array:
     return _stack(x * c + y * s, -x * s + y * c)
 
 
-def polar_angle(points: Array) -> Array:
-    """Polar angle (rad) measured from the +y axis towards +x, the sense of the paper's Eq. 5."""
-    return np.arctan2(points[..., 0], points[..., 1])
-
-
 @dataclass(frozen=True)
 class Line:
     """Straight segment from ``start`` along the unit vector ``direction`` for ``length`` mm.

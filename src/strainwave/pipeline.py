@@ -13,7 +13,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .checks import Check, EnvelopeGap, envelope_gap, recommended_ranges
+from .checks import (ADDENDUM_SOURCES, DEDENDUM_SOURCES, Check, EnvelopeGap, envelope_gap,
+                     recommended_ranges)
 from .circular_spline import CSWall, assemble_wall, candidates, wall_composition
 from .contact import FlankSamples, Meshing, flank_samples, meshing, tooth_clearance
 from .curves import sample_count
@@ -124,7 +125,8 @@ class Evaluation:
                                math.pi / self.design.drive.circular_spline_teeth, phi)
 
 
-GAP_SOURCES = ("FS addendum", "FS dedendum", "FS tip corner")
+#: The FS parts whose envelopes the double-envelope gap compares (E_A and E_D, see checks).
+GAP_SOURCES = ADDENDUM_SOURCES + DEDENDUM_SOURCES
 
 
 def _gap_window(branches, gap: EnvelopeGap, r_low: float, r_high: float, margin: float = math.radians(5.0)):
