@@ -120,6 +120,10 @@ def summary(ev) -> str:
     lines.append("Checks")
     for c in ev.checks:
         lines.append(f"  [{'pass' if c.passed else 'FAIL'}] {c.name:22s} {_fmt(c.value):>14s}   {c.limit}")
+    failed = sum(not c.passed for c in ev.checks)
+    if failed:
+        lines.append(f"  {failed} of {len(ev.checks)} checks fail: docs/readings.md says how each figure is read "
+                     "(the paper's own example fails two); `strainwave optimise` adjusts the rack until all pass")
     if ev.warnings:
         lines.append("")
         lines.append("Warnings")
