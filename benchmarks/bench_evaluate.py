@@ -14,8 +14,8 @@ import json
 import statistics
 import time
 
-from strainwave.design import paper_example
-from strainwave.pipeline import Accuracy, evaluate
+from strainwave.design.files import paper_example
+from strainwave.design.pipeline import Accuracy, evaluate
 
 KEY_MM = ["fs_tip_thickness_mm", "gap_addendum_outside_mm", "gap_dedendum_outside_mm", "min_clearance_mm",
           "max_clearance_in_meshing_zone_mm", "cs_root_radius_mm"]

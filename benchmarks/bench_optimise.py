@@ -5,8 +5,8 @@ The last line printed is one JSON object."""
 import json
 import time
 
-from strainwave.optimise import Settings, optimise_global
-from strainwave.suggest import suggest_design
+from strainwave.design.optimise import Settings, optimise_global
+from strainwave.design.suggest import suggest_design
 
 
 def main() -> None:

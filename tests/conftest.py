@@ -2,8 +2,8 @@
 
 import pytest
 
-from strainwave.design import paper_example
-from strainwave.pipeline import evaluate
+from strainwave.design.files import paper_example
+from strainwave.design.pipeline import evaluate
 
 
 @pytest.fixture(scope="session")

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from strainwave.sweep import swept_wall
+from strainwave.meshing.swept_boundary import swept_wall
 
 
 def test_envelope_wall_agrees_with_brute_force_sweep(example):

@@ -9,8 +9,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from strainwave.cli import main
-from strainwave.design import example_path
+from strainwave.cli.main import main
+from strainwave.design.files import example_path
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "paper-90.toml"
 
@@ -81,7 +81,7 @@ def _patched(change: str) -> str:
 def test_bad_design_files_name_the_key_and_exit_2(tmp_path, change, key, word):
     path = tmp_path / "bad.toml"
     path.write_text(_patched(change))
-    proc = subprocess.run([sys.executable, "-m", "strainwave.cli", "design", str(path)],
+    proc = subprocess.run([sys.executable, "-m", "strainwave.cli.main", "design", str(path)],
                           capture_output=True, text=True)
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr
@@ -105,7 +105,7 @@ def test_deformation_off_the_tooth_difference_warns(tmp_path, capsys):
 
 
 def test_csv_normals_point_out_of_each_part(example):
-    from strainwave.exports_csv import cs_points, fs_points, rack_points
+    from strainwave.outputs.exports_csv import cs_points, fs_points, rack_points
     rack = np.concatenate([p for p, _, _ in rack_points(example.rack)])
     rack_n = np.concatenate([n for _, n, _ in rack_points(example.rack)])
     # The rack tooth's tip (top point) has its normal up, out of the tooth.
@@ -137,7 +137,7 @@ def test_csv_normals_point_out_of_each_part(example):
 def test_output_paths_that_cannot_be_written_give_one_line(tmp_path, args, word):
     (tmp_path / "file.txt").write_text("mine")
     args = [a.format(tmp=tmp_path) for a in args]
-    proc = subprocess.run([sys.executable, "-m", "strainwave.cli", "design", *args],
+    proc = subprocess.run([sys.executable, "-m", "strainwave.cli.main", "design", *args],
                           capture_output=True, text=True)
     assert proc.returncode == 2 and "Traceback" not in proc.stderr
     assert word in proc.stderr.lower() and len(proc.stderr.strip().splitlines()) == 1, proc.stderr

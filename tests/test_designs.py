@@ -15,11 +15,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from strainwave.design import WaveGeneratorSpec, design_from_dict, paper_example
+from strainwave.design.files import WaveGeneratorSpec, design_from_dict, paper_example
 from strainwave.errors import DesignError, GeometryError
-from strainwave.pipeline import evaluate
-from strainwave.rack import StraightRackParams
-from strainwave.sweep import swept_wall
+from strainwave.design.pipeline import evaluate
+from strainwave.geometry.rack import StraightRackParams
+from strainwave.meshing.swept_boundary import swept_wall
 
 HERE = Path(__file__).resolve().parent / "regression"
 KEYS_MM = ["fs_tip_thickness_mm", "gap_addendum_outside_mm", "gap_dedendum_outside_mm",
@@ -69,7 +69,7 @@ CASES = Path(__file__).resolve().parent / "cases"
 def test_corner_formed_cs_is_edge_contact():
     # A drive (found by the review's random sweep) whose CS tooth is formed from its tip circle almost
     # to its root by the FS tip corner: the clearest edge contact there is.
-    from strainwave.design import load_design
+    from strainwave.design.files import load_design
     ev = evaluate(load_design(CASES / "corner-formed-cs.toml"), sensitivity=False)
     corner = [r for r in ev.composition if r["source"] == "FS tip corner"]
     assert max(r["r_max_mm"] - r["r_min_mm"] for r in corner) > 0.3
@@ -78,7 +78,7 @@ def test_corner_formed_cs_is_edge_contact():
 
 
 def test_a_cs_that_never_reaches_its_tip_circle_is_refused():
-    from strainwave.design import load_design
+    from strainwave.design.files import load_design
     with pytest.raises(DesignError) as err:
         evaluate(load_design(CASES / "pointed-cs.toml"), sensitivity=False)
     assert err.value.key == "drive.working_depth" and "pointed" in str(err.value)

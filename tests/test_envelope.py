@@ -5,10 +5,10 @@ import math
 import numpy as np
 import pytest
 
-from strainwave.envelope import envelope
-from strainwave.generation import generate_fs
-from strainwave.kinematics import GearPairMotion
-from strainwave.rack import StraightRackParams, build_rack
+from strainwave.meshing.envelope import envelope
+from strainwave.geometry.generation import generate_fs
+from strainwave.drive.kinematics import GearPairMotion
+from strainwave.geometry.rack import StraightRackParams, build_rack
 
 
 def involute(a):

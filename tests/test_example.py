@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from strainwave.pipeline import Accuracy, evaluate
+from strainwave.design.pipeline import Accuracy, evaluate
 
 KEY_MM = ["fs_tip_thickness_mm", "gap_addendum_outside_mm", "gap_dedendum_outside_mm", "min_clearance_mm",
           "max_clearance_in_meshing_zone_mm", "cs_root_radius_mm"]

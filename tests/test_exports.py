@@ -11,13 +11,13 @@ import pytest
 from matplotlib.path import Path as PolygonPath
 from scipy.spatial import cKDTree
 
-from strainwave import exports as X
-from strainwave.circular_spline import CSWall, Hermite, WallPiece
-from strainwave.cli import main
-from strainwave.design import paper_example
-from strainwave.curves import rotate
-from strainwave.kinematics import to_cs
-from strainwave.pipeline import evaluate
+from strainwave.outputs import exports as X
+from strainwave.meshing.circular_spline import CSWall, Hermite, WallPiece
+from strainwave.cli.main import main
+from strainwave.design.files import paper_example
+from strainwave.geometry.curves import rotate
+from strainwave.drive.kinematics import to_cs
+from strainwave.design.pipeline import evaluate
 
 TOL = X.DrawingOptions().chord_tolerance
 
@@ -257,7 +257,7 @@ def test_cmm_points_unit_outward_normals_at_spacing(tmp_path, outlines, contours
 
 def test_cmm_frames_agree_with_the_profile_csv(ev, outlines):
     """The CMM FS / CS frames are the documented ones of exports_csv (same origin and axes)."""
-    from strainwave.exports_csv import cs_points, fs_points
+    from strainwave.outputs.exports_csv import cs_points, fs_points
     for part, rows in (("fs", fs_points(ev.fs, 0.001)), ("cs", cs_points(ev, 0.001))):
         ref = np.concatenate([r[0] for r in rows])
         pts = X.cmm_points(outlines[part], 0.01).points

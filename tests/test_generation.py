@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from strainwave.generation import generate_fs
-from strainwave.rack import StraightRackParams, build_rack
+from strainwave.geometry.generation import generate_fs
+from strainwave.geometry.rack import StraightRackParams, build_rack
 
 
 def involute(a):

@@ -9,11 +9,11 @@ import math
 
 import pytest
 
-from strainwave.cli import main
-from strainwave.design import load_design, paper_example
-from strainwave.optimise import Settings, assess, optimise_global, paper_loop
-from strainwave.pipeline import evaluate
-from strainwave.suggest import suggest_design, write_design
+from strainwave.cli.main import main
+from strainwave.design.files import load_design, paper_example
+from strainwave.design.optimise import Settings, assess, optimise_global, paper_loop
+from strainwave.design.pipeline import evaluate
+from strainwave.design.suggest import suggest_design, write_design
 
 PAPER = paper_example()
 PAPER_FIGURES = evaluate(PAPER, sensitivity=False).figures

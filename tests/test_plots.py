@@ -15,12 +15,12 @@ import pytest
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
-from strainwave import plots
-from strainwave.cli import main
-from strainwave.design import WaveGeneratorSpec, paper_example
-from strainwave.exports_csv import cs_points, fs_points, rack_points
-from strainwave.kinematics import to_cs
-from strainwave.pipeline import evaluate
+from strainwave.outputs import plots
+from strainwave.cli.main import main
+from strainwave.design.files import WaveGeneratorSpec, paper_example
+from strainwave.outputs.exports_csv import cs_points, fs_points, rack_points
+from strainwave.drive.kinematics import to_cs
+from strainwave.design.pipeline import evaluate
 
 
 @pytest.fixture(scope="module")
@@ -117,7 +117,7 @@ def test_quarter_figure_places_tooth_k_at_its_space(ev):
     k = 10
     state = plots.states_at(ev.motion, [2 * math.pi * k / d.flexspline_teeth])[0]
     outline = plots.chain_outline([(to_cs(p, state), None, n) for p, _n, n in tooth])
-    from strainwave.curves import rotate
+    from strainwave.geometry.curves import rotate
     outline = rotate(outline, 2 * math.pi * k / d.circular_spline_teeth)
     (xy,) = drawn(fig, f"fs tooth {k}")
     np.testing.assert_allclose(xy[:, 0], np.degrees(np.arctan2(outline[:, 0], outline[:, 1])), atol=1e-12)
@@ -152,7 +152,7 @@ def test_chained_outline_has_no_chords(ev):
 
 def test_animation_writes_a_gif(ev, tmp_path):
     from PIL import Image
-    from strainwave.animation import meshing_animation
+    from strainwave.outputs.animation import meshing_animation
     seen = []
     with warnings.catch_warnings():
         warnings.simplefilter("error")

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from strainwave.errors import DesignError
-from strainwave.rack import DoubleArcRackParams, StraightRackParams, build_rack
+from strainwave.geometry.rack import DoubleArcRackParams, StraightRackParams, build_rack
 
 PAPER = dict(module=0.36, pressure_angle=math.radians(16.5), addendum=0.3675, dedendum=0.3925,
              convex_radius=0.5426, concave_radius=0.5555, convex_center_shift=0.0747,

@@ -11,11 +11,11 @@ import subprocess
 import numpy as np
 import pytest
 
-from strainwave.cli import main
-from strainwave.pipeline import evaluate
-from strainwave.design import paper_example
-from strainwave.plots import FIGURES
-from strainwave.report import report_html
+from strainwave.cli.main import main
+from strainwave.design.pipeline import evaluate
+from strainwave.design.files import paper_example
+from strainwave.outputs.plots import FIGURES
+from strainwave.outputs.report import report_html
 
 CHROMIUM = shutil.which("chromium")
 

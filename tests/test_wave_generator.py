@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from strainwave.wave_generator import CosineCam, FourForceRing, normal_rotation, theta
+from strainwave.drive.wave_generator import CosineCam, FourForceRing, normal_rotation, theta
 
 GENERATORS = [FourForceRing(0.36, math.radians(25)), FourForceRing(0.5, math.radians(40)), CosineCam(0.36)]
 

@@ -20,3 +20,7 @@ class GeometryError(RuntimeError):
 
     The optimiser treats it as a failed candidate with this message as the reason.
     """
+
+
+class UsageError(Exception):
+    """A command-line or output problem the user can fix (an output that exists, a bad option)."""

@@ -20,15 +20,15 @@ and the value :func:`suggest_design` takes from it:
   (h_f = 0.3925 mm with h_n = 0.576 mm, m = 0.36 mm), so the concave arc covers the FS working flank.
   h_a = h_n/2 + 0.2 m, the clearance of the FS root below the CS tip: a little less than the
   example's 0.2208 m, because on the paper's drive the double-conjugate band (see
-  :mod:`strainwave.optimise`) then keeps the full tip round above 0.4 m, and with 0.2208 m it does not;
+  :mod:`strainwave.design.optimise`) then keeps the full tip round above 0.4 m, and with 0.2208 m it does not;
 * w_0 = m (Z_G - Z_R)/2 by default (the FS pitch point reaches the CS pitch circle);
 * neutral radius r, if a rim thickness s is given instead: the middle of the rim under the teeth,
   ``r = r2 - h_a - s/2`` (the FS root circle is r2 - h_a).
 
-:func:`write_design` writes any :class:`~strainwave.design.Design` as a design file, with an
-optional comment on each key; the file loads back with :func:`~strainwave.design.load_design` to an
+:func:`write_design` writes any :class:`~strainwave.design.files.Design` as a design file, with an
+optional comment on each key; the file loads back with :func:`~strainwave.design.files.load_design` to an
 equal design (angles are stored in degrees; every design this module or the optimiser makes is
-itself built from degrees, through :func:`~strainwave.design.design_from_dict`).
+itself built from degrees, through :func:`~strainwave.design.files.design_from_dict`).
 """
 
 from __future__ import annotations
@@ -40,9 +40,9 @@ from pathlib import Path
 import tomlkit
 from scipy.optimize import brentq
 
-from .design import AnalysisSettings, Design, design_from_dict
-from .errors import DesignError
-from .rack import DoubleArcRackParams, full_round_root
+from strainwave.design.files import AnalysisSettings, Design, design_from_dict
+from strainwave.errors import DesignError
+from strainwave.geometry.rack import DoubleArcRackParams, full_round_root
 
 #: Rack addendum and dedendum beyond h_n/2, in modules (see the module docstring).
 ADDENDUM_CLEARANCE_MODULES = 0.2
@@ -194,7 +194,7 @@ def _degrees(angle: float) -> float:
 
 
 def design_to_dict(design: Design) -> dict:
-    """The design-file dict of ``design`` (the inverse of :func:`~strainwave.design.design_from_dict`)."""
+    """The design-file dict of ``design`` (the inverse of :func:`~strainwave.design.files.design_from_dict`)."""
     d, wg, r, a = design.drive, design.wave_generator, design.rack, design.analysis
     out = {"name": design.name,
            "drive": {k: getattr(d, k) for k in ("flexspline_teeth", "circular_spline_teeth", "module",

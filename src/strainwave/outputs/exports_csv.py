@@ -15,7 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .curves import sample_count
+from strainwave.geometry.curves import sample_count
+from strainwave.outputs.paths import check_writable
 
 
 def _sample(seg, spacing):
@@ -88,7 +89,6 @@ def write_csv(path: Path, rows) -> None:
 
 def write_profiles(ev, folder: Path, force: bool = False) -> list[Path]:
     """Write rack.csv, fs.csv and cs.csv into ``folder``; refuse to overwrite without ``force``."""
-    from .cli import check_writable
     folder.mkdir(parents=True, exist_ok=True)
     out = []
     for name, rows in (("rack.csv", rack_points(ev.rack)), ("fs.csv", fs_points(ev.fs)), ("cs.csv", cs_points(ev))):

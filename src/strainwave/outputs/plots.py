@@ -1,8 +1,8 @@
-"""Figures of every stage of the method, drawn from one :class:`~strainwave.pipeline.Evaluation`.
+"""Figures of every stage of the method, drawn from one :class:`~strainwave.design.pipeline.Evaluation`.
 
 One pure function per figure; each takes the evaluation (and options) and returns a
 :class:`matplotlib.figure.Figure` on the Agg canvas, without touching pyplot's global state. Every
-profile is drawn from the arrays the evaluation (or the CSV export, :mod:`strainwave.exports_csv`)
+profile is drawn from the arrays the evaluation (or the CSV export, :mod:`strainwave.outputs.exports_csv`)
 holds, never from a grid of its own, so tests can compare the plotted data with the computed
 profiles; each such line carries a ``gid`` (``"rack:<segment>"``, ``"fs:<part>"``, ``"cs:<part>"``,
 ``"branch:<part>"``, ``"E_A"``, ``"E_D"``, ``"gap"``, ``"clearance"`` ...) that names what it shows.
@@ -37,11 +37,11 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from .curves import rotate
-from .exports_csv import cs_points, fs_points, rack_points
-from .generation import FS_PART
-from .kinematics import to_cs
-from .wave_generator import normal_rotation
+from strainwave.geometry.curves import rotate
+from strainwave.outputs.exports_csv import cs_points, fs_points, rack_points
+from strainwave.geometry.generation import FS_PART
+from strainwave.drive.kinematics import to_cs
+from strainwave.drive.wave_generator import normal_rotation
 
 #: One colour per FS part; a rack segment takes the colour of the FS part it generates (FS_PART),
 #: a CS stretch that of the FS part that forms it, so one colour follows a profile part through

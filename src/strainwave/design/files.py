@@ -19,9 +19,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import DesignError
-from .rack import DoubleArcRackParams, StraightRackParams
-from .wave_generator import FourForceRing
+from strainwave.errors import DesignError
+from strainwave.geometry.rack import DoubleArcRackParams, StraightRackParams
+from strainwave.drive.wave_generator import FourForceRing
 
 #: Relative disagreement of w_0 with m (Z_G - Z_R)/2 above which a warning is given.
 DEFORMATION_WARN_FRACTION = 0.05
@@ -285,7 +285,7 @@ def load_design(path: str | Path) -> Design:
 
 def example_path() -> Path:
     """Path of the shipped paper example (``examples/paper-90.toml``, packaged with strainwave)."""
-    return Path(__file__).with_name("data") / "paper-90.toml"
+    return Path(__file__).resolve().parent.parent / "data" / "paper-90.toml"
 
 
 def paper_example() -> Design:

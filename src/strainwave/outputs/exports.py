@@ -38,11 +38,11 @@ from pathlib import Path
 
 import numpy as np
 
-from .circular_spline import CSWall, assemble_wall, candidates
-from .curves import Arc, Line, rotate, sample_count
-from .envelope import Branch, corner_path, envelope
-from .errors import DesignError, GeometryError
-from .kinematics import GearPairMotion
+from strainwave.meshing.circular_spline import CSWall, assemble_wall, candidates
+from strainwave.geometry.curves import Arc, Line, rotate, sample_count
+from strainwave.meshing.envelope import Branch, corner_path, envelope
+from strainwave.errors import DesignError, GeometryError
+from strainwave.drive.kinematics import GearPairMotion
 
 #: Parts that can be exported, in the order ``--part all`` writes them.
 PARTS = ("fs", "cs", "rack", "hob-axial", "cutter")
@@ -517,7 +517,7 @@ def shaper_cutter(wall: CSWall, tip_theta: float, gear_teeth: int, module: float
     boundary is made of the envelopes of the CS wall pieces (theta in [0, tip_theta], the space's root
     land continued across its axis), of the CS tip land, and the paths of the wall's kinks and of the
     CS tip corner. Inverting them in the cutter's pitch circle turns the nearest into the farthest, so
-    :func:`strainwave.circular_spline.assemble_wall` assembles it exactly (crossings solved, pieces
+    :func:`strainwave.meshing.circular_spline.assemble_wall` assembles it exactly (crossings solved, pieces
     named); :class:`InvertedRadius` turns each piece back. The CS material is outside the wall, so the
     envelope normals point into the cutter and the cutter's outward normal is their opposite; its
     material is inside (smaller R).

@@ -14,55 +14,11 @@ import math
 import sys
 from pathlib import Path
 
-from .design import example_path, load_design
-from .errors import DesignError, GeometryError
+from strainwave.cli.common import _fmt, check_writable, design_argument, load_from_args
+from strainwave.errors import DesignError, GeometryError, UsageError
 
 #: Modules that add further subcommands (each has ``register(subparsers)``).
-COMMAND_MODULES: tuple[str, ...] = ("cmd_plot", "cmd_optimise", "cmd_export")
-
-
-class UsageError(Exception):
-    """A command-line problem the user can fix (an output that exists, a bad option)."""
-
-
-def check_writable(path: Path, force: bool) -> None:
-    """Refuse to overwrite a user's file unless ``--force`` was given, and never write over a folder."""
-    if path.is_dir():
-        raise UsageError(f"{path} is a folder; give a file name")
-    if path.exists() and not force:
-        raise UsageError(f"{path} exists; pass --force to overwrite it")
-
-
-def positive_int(text: str) -> int:
-    """argparse type: an integer >= 1."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
-    return value
-
-
-def design_argument(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("file", nargs="?", type=Path, default=None,
-                        help="design file (TOML); default: the paper's example, examples/paper-90.toml")
-
-
-def load_from_args(args):
-    return load_design(args.file if args.file is not None else example_path())
-
-
-def _fmt(value) -> str:
-    if value is None:
-        return "n/a"
-    if isinstance(value, bool):
-        return "yes" if value else "no"
-    if isinstance(value, float):
-        if value != value:
-            return "n/a"
-        return f"{value:.6g}"
-    return str(value)
+COMMAND_MODULES: tuple[str, ...] = ("plot", "optimise", "export")
 
 
 def summary(ev) -> str:
@@ -162,8 +118,8 @@ def evaluation_dict(ev) -> dict:
 
 
 def _cmd_design(args) -> int:
-    from .pipeline import evaluate
-    from .exports_csv import write_profiles
+    from strainwave.design.pipeline import evaluate
+    from strainwave.outputs.exports_csv import write_profiles
     design = load_from_args(args)
     if args.json is not None:
         check_writable(args.json, args.force)
@@ -193,7 +149,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--force", action="store_true", help="overwrite existing output files")
     p.set_defaults(func=_cmd_design)
     for name in COMMAND_MODULES:
-        importlib.import_module(f".{name}", __package__).register(sub)
+        importlib.import_module(f"strainwave.cli.{name}").register(sub)
     return parser
 
 

@@ -2,7 +2,7 @@
 
 Both work on the double-circular-arc rack of a design and leave the drive (Z_R, Z_G, m, r, w_0, h_n)
 and the wave generator alone. Every candidate is built through the design-file dict
-(:func:`~strainwave.suggest.design_to_dict` -> :func:`~strainwave.design.design_from_dict`), with
+(:func:`~strainwave.design.suggest.design_to_dict` -> :func:`~strainwave.design.files.design_from_dict`), with
 lengths rounded to 1 nm, so the design that was evaluated is exactly the one written to the file.
 A candidate whose geometry cannot be built (DesignError, GeometryError, or a ValueError from the
 envelope stage) is a failed candidate with its reason, never a crash.
@@ -49,11 +49,11 @@ from dataclasses import dataclass, replace
 import numpy as np
 from scipy.optimize import NonlinearConstraint, differential_evolution
 
-from .design import Design, design_from_dict
-from .errors import DesignError, GeometryError
-from .pipeline import Accuracy, evaluate
-from .rack import DoubleArcRackParams, tangent_offsets
-from .suggest import LENGTH_DIGITS, design_to_dict
+from strainwave.design.files import Design, design_from_dict
+from strainwave.errors import DesignError, GeometryError
+from strainwave.design.pipeline import Accuracy, evaluate
+from strainwave.geometry.rack import DoubleArcRackParams, tangent_offsets
+from strainwave.design.suggest import LENGTH_DIGITS, design_to_dict
 
 #: Search accuracy: half the default grids (key figures agree to ~0.1 um / 0.01 deg on the designs
 #: tried); every final design is confirmed at the default accuracy.
@@ -261,7 +261,7 @@ def with_rack_values(design: Design, **values) -> Design:
 
 
 def convex_offset(design: Design) -> float:
-    """l_a (mm) from tangency (:func:`strainwave.rack.tangent_offsets`)."""
+    """l_a (mm) from tangency (:func:`strainwave.geometry.rack.tangent_offsets`)."""
     r = design.rack
     return tangent_offsets(r)[0]
 

@@ -3,8 +3,8 @@
 Symbols, frames, signs and units
 --------------------------------
 * A profile segment is given in the moving (tooth) frame r by its point p(u) and unit normal n(u)
-  pointing out of the moving body's material, u its parameter (see :mod:`strainwave.curves`).
-* A motion (:mod:`strainwave.kinematics`) places frame r in the fixed frame g at parameter phi (rad):
+  pointing out of the moving body's material, u its parameter (see :mod:`strainwave.geometry.curves`).
+* A motion (:mod:`strainwave.drive.kinematics`) places frame r in the fixed frame g at parameter phi (rad):
   P(u, phi) = Rot(Phi) p(u) + o(phi), Rot turning from the y axis towards x (the sense of Eq. 5).
 * Lengths are mm, angles rad. Points returned are in frame g.
 
@@ -28,7 +28,7 @@ by Phi: the envelope touches the profile) and normal, and the (u, phi) that made
 The path of a sharp corner of the moving profile (the FS tip corner) is returned by
 :func:`corner_path`; with the envelopes it bounds the swept region.
 
-The closed form beside it: an involute moved by :class:`strainwave.kinematics.GearPairMotion`
+The closed form beside it: an involute moved by :class:`strainwave.drive.kinematics.GearPairMotion`
 envelopes the involute of the mating gear (tests/test_envelope.py checks that to 1e-9 mm).
 """
 
@@ -39,7 +39,7 @@ from dataclasses import dataclass
 import numpy as np
 import contourpy
 
-from .kinematics import MotionState, to_cs, vectors_to_cs
+from strainwave.drive.kinematics import MotionState, to_cs, vectors_to_cs
 
 
 @dataclass(frozen=True)

@@ -4,9 +4,9 @@ A motion maps the FS tooth frame r onto the CS frame g at a motion parameter phi
 
     P_g = Rot(Phi(phi)) p_r + o(phi)
 
-with ``Rot`` the rotation from the y axis towards the x axis (:func:`strainwave.curves.rotate`, the
+with ``Rot`` the rotation from the y axis towards the x axis (:func:`strainwave.geometry.curves.rotate`, the
 sense of Eq. 5) and o the position of the tooth frame's origin in the CS frame. The envelope solver
-(:mod:`strainwave.envelope`) only needs Phi, dPhi/dphi, o and do/dphi, so it is generic over
+(:mod:`strainwave.meshing.envelope`) only needs Phi, dPhi/dphi, o and do/dphi, so it is generic over
 motions: :class:`HarmonicMotion` is the strain wave gear's, :class:`GearPairMotion` the ordinary
 internal gear pair's that gives the closed-form involute check and drives the shaper cutter.
 
@@ -29,7 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .wave_generator import normal_rotation
+from strainwave.drive.wave_generator import normal_rotation
 
 
 @dataclass(frozen=True)
@@ -89,7 +89,7 @@ class GearPairMotion:
 
     A negative ``center_distance`` puts the pinion's centre on the gear's -y axis. That is the inverse
     view of an internal pair: the gear's frame moving in the pinion's, centre distance -a and ratio
-    Z_gear / Z_pinion (the shaper cutter's computation uses it, see :mod:`strainwave.exports`).
+    Z_gear / Z_pinion (the shaper cutter's computation uses it, see :mod:`strainwave.outputs.exports`).
     """
 
     center_distance: float

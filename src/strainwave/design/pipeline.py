@@ -13,18 +13,18 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .checks import (ADDENDUM_SOURCES, DEDENDUM_SOURCES, Check, EnvelopeGap, envelope_gap,
+from strainwave.meshing.checks import (ADDENDUM_SOURCES, DEDENDUM_SOURCES, Check, EnvelopeGap, envelope_gap,
                      recommended_ranges)
-from .circular_spline import CSWall, assemble_wall, candidates, wall_composition
-from .contact import FlankSamples, Meshing, flank_samples, meshing, tooth_clearance
-from .curves import sample_count
-from .design import Design
-from .errors import DesignError
-from .envelope import Branch, corner_path, envelope
-from .generation import FSTooth, generate_fs
-from .kinematics import HarmonicMotion
-from .rack import Rack, build_rack
-from .wave_generator import CosineCam, FourForceRing
+from strainwave.meshing.circular_spline import CSWall, assemble_wall, candidates, wall_composition
+from strainwave.meshing.contact import FlankSamples, Meshing, flank_samples, meshing, tooth_clearance
+from strainwave.geometry.curves import sample_count
+from strainwave.design.files import Design
+from strainwave.errors import DesignError
+from strainwave.meshing.envelope import Branch, corner_path, envelope
+from strainwave.geometry.generation import FSTooth, generate_fs
+from strainwave.drive.kinematics import HarmonicMotion
+from strainwave.geometry.rack import Rack, build_rack
+from strainwave.drive.wave_generator import CosineCam, FourForceRing
 
 
 @dataclass(frozen=True)

@@ -29,10 +29,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .circular_spline import CSWall
-from .curves import sample_count
-from .envelope import solve_bracketed
-from .kinematics import to_cs
+from strainwave.meshing.circular_spline import CSWall
+from strainwave.geometry.curves import sample_count
+from strainwave.meshing.envelope import solve_bracketed
+from strainwave.drive.kinematics import to_cs
 
 
 @dataclass(frozen=True)

@@ -5,8 +5,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .cli import UsageError, _fmt, check_writable
-from .design import load_design
+from strainwave.cli.common import UsageError, _fmt, check_writable
+from strainwave.design.files import load_design
 
 
 def register(subparsers) -> None:
@@ -47,7 +47,7 @@ def register(subparsers) -> None:
 
 
 def _cmd_suggest(args) -> int:
-    from .suggest import suggest_design, write_design
+    from strainwave.design.suggest import suggest_design, write_design
     check_writable(args.output, args.force)
     s = suggest_design(args.flexspline_teeth, args.circular_spline_teeth, args.module,
                        neutral_radius=args.neutral_radius, rim_thickness=args.rim_thickness,
@@ -73,9 +73,9 @@ def checks_table(before, after) -> str:
 
 
 def _cmd_optimise(args) -> int:
-    from .optimise import Objective, Settings, describe, optimise_global, paper_loop
-    from .pipeline import evaluate
-    from .suggest import write_design
+    from strainwave.design.optimise import Objective, Settings, describe, optimise_global, paper_loop
+    from strainwave.design.pipeline import evaluate
+    from strainwave.design.suggest import write_design
     if args.output.resolve() == args.file.resolve() and not args.force:
         raise UsageError(f"{args.output} is the input; pass --force to overwrite it")
     check_writable(args.output, args.force)

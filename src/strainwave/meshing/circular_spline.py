@@ -27,8 +27,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import brentq
 
-from .envelope import Branch
-from .errors import GeometryError
+from strainwave.meshing.envelope import Branch
+from strainwave.errors import GeometryError
 
 
 class Hermite:

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .circular_spline import reach
+from strainwave.meshing.circular_spline import reach
 
 
 @dataclass(frozen=True)

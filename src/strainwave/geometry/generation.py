@@ -2,7 +2,7 @@
 
 Frames (docs/readings.md, "Frames and senses"):
 
-* Rack frame K (X, Y): see :mod:`strainwave.rack`.
+* Rack frame K (X, Y): see :mod:`strainwave.geometry.rack`.
 * Generating frame 1 (x1, y1): origin on the pitch line in the middle of a rack *space* (where the
   FS tooth sits), y1 pointing away from the FS centre: ``x1 = t/2 - X, y1 = -Y``, a half turn about
   (t/4, 0). So the rack's convex arc (Y > 0) generates the FS dedendum and the concave arc the FS
@@ -32,9 +32,9 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import brentq
 
-from .curves import Arc, rotate
-from .errors import DesignError, GeometryError
-from .rack import Rack
+from strainwave.geometry.curves import Arc, rotate
+from strainwave.errors import DesignError, GeometryError
+from strainwave.geometry.rack import Rack
 
 #: FS part names, keyed by the rack segment that generates them (the paper's vocabulary).
 FS_PART = {

@@ -1,6 +1,6 @@
 """Brute-force swept boundary: the CS wall computed without the envelope equation.
 
-This is the independent check of :mod:`strainwave.envelope` and :mod:`strainwave.circular_spline`.
+This is the independent check of :mod:`strainwave.meshing.envelope` and :mod:`strainwave.meshing.circular_spline`.
 Along each ray at polar angle theta (CS frame g, rad from y_g towards x_g) it finds how far out the
 moving FS tooth reaches, over every position phi, by plain geometry:
 
@@ -22,8 +22,8 @@ import math
 
 import numpy as np
 
-from .envelope import solve_bracketed
-from .kinematics import MotionState, to_cs
+from strainwave.meshing.envelope import solve_bracketed
+from strainwave.drive.kinematics import MotionState, to_cs
 
 _GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
 

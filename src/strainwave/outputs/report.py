@@ -1,8 +1,8 @@
 """The design report: one self-contained HTML file a designer can hand on.
 
-:func:`report_html` gathers, for one :class:`~strainwave.pipeline.Evaluation`, the inputs, the derived
+:func:`report_html` gathers, for one :class:`~strainwave.design.pipeline.Evaluation`, the inputs, the derived
 values, the key figures, the checks table (pass / fail marked), the warnings and every figure of
-:data:`strainwave.plots.FIGURES` embedded as inline SVG, each with a one-line caption saying what to
+:data:`strainwave.outputs.plots.FIGURES` embedded as inline SVG, each with a one-line caption saying what to
 look for. The page has no scripts, no external files and no web fonts (SVG text is drawn as paths), so
 it opens the same anywhere, offline.
 """
@@ -17,7 +17,7 @@ import re
 
 import matplotlib
 
-from .plots import FIGURES
+from strainwave.outputs.plots import FIGURES
 
 #: The one-line caption of each figure: what it shows and what to look for.
 CAPTIONS = {

@@ -2,7 +2,7 @@
 
 ``--out`` ending in ``.dxf`` / ``.svg`` / ``.csv`` is one file (with ``--part all`` only a DXF can hold
 every part, a layer each); otherwise it is a folder that gets one ``<part>.<format>`` per part. Frames,
-tolerances and normals: :mod:`strainwave.exports`.
+tolerances and normals: :mod:`strainwave.outputs.exports`.
 """
 
 from __future__ import annotations
@@ -10,14 +10,14 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from .cli import UsageError, check_writable, design_argument, load_from_args
+from strainwave.cli.common import UsageError, check_writable, design_argument, load_from_args
 
 FORMATS = ("dxf", "svg", "csv")
 
 
 def register(subparsers) -> None:
     """Add ``export`` to the ``strainwave`` parser."""
-    from .exports import PARTS, CutterOptions, DrawingOptions
+    from strainwave.outputs.exports import PARTS, CutterOptions, DrawingOptions
     p = subparsers.add_parser("export", help="write DXF / SVG drawings or CMM point lists (CSV)")
     design_argument(p)
     p.add_argument("--format", choices=FORMATS, default="dxf")
@@ -50,8 +50,8 @@ def _targets(args, parts) -> list[tuple[Path, tuple]]:
 
 
 def _cmd_export(args) -> int:
-    from . import exports as X
-    from .pipeline import evaluate
+    from strainwave.outputs import exports as X
+    from strainwave.design.pipeline import evaluate
     if not args.chord_tolerance > 0:
         raise UsageError("--chord-tolerance must be a positive length in mm")
     if args.pitches < 1:

@@ -10,7 +10,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from .cli import UsageError, check_writable, design_argument, load_from_args, positive_int
+from strainwave.cli.common import UsageError, check_writable, design_argument, load_from_args, positive_int
 
 
 def _progress(message: str) -> None:
@@ -18,15 +18,15 @@ def _progress(message: str) -> None:
 
 
 def _evaluate(args):
-    from .pipeline import evaluate
+    from strainwave.design.pipeline import evaluate
     design = load_from_args(args)
     _progress(f"evaluating {design.name} ...")
     return evaluate(design)
 
 
 def _cmd_plot(args) -> int:
-    from .animation import default_suffix, meshing_animation, stderr_progress
-    from .plots import FIGURES
+    from strainwave.outputs.animation import default_suffix, meshing_animation, stderr_progress
+    from strainwave.outputs.plots import FIGURES
     out = args.out
     if out.exists() and not out.is_dir():
         raise UsageError(f"{out} exists and is not a folder")
@@ -50,7 +50,7 @@ def _cmd_plot(args) -> int:
 
 
 def _cmd_report(args) -> int:
-    from .report import report_html
+    from strainwave.outputs.report import report_html
     check_writable(args.output, args.force)
     ev = _evaluate(args)
     text = report_html(ev, progress=lambda i, n, name: _progress(f"figure {i}/{n}: {name}"))
@@ -61,7 +61,7 @@ def _cmd_report(args) -> int:
 
 def register(subparsers) -> None:
     """Add ``plot`` and ``report`` to the ``strainwave`` parser."""
-    from .animation import DEFAULT_FRAMES
+    from strainwave.outputs.animation import DEFAULT_FRAMES
     p = subparsers.add_parser("plot", help="draw every figure of the design as PNG and SVG")
     design_argument(p)
     p.add_argument("--out", type=Path, required=True, help="folder to write the figures into")

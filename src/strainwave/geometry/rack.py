@@ -36,8 +36,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .curves import Arc, Line
-from .errors import DesignError
+from strainwave.geometry.curves import Arc, Line
+from strainwave.errors import DesignError
 
 #: Largest accepted disagreement (mm) between a given centre offset and the one tangency requires.
 OFFSET_TOLERANCE = 1e-4
@@ -81,7 +81,7 @@ class StraightRackParams:
 class Rack:
     """A built rack: its right-flank segments (tip to root) and the values derived on the way.
 
-    ``segments`` are exact :mod:`strainwave.curves` segments in frame K, ordered from the tooth axis
+    ``segments`` are exact :mod:`strainwave.geometry.curves` segments in frame K, ordered from the tooth axis
     (tip) to the space axis (root), tangent-continuous. ``derived`` holds every derived value in mm
     (and deg where the key says so) for reports.
     """

@@ -1,0 +1,7 @@
+"""``python -m strainwave``: the command line."""
+
+import sys
+
+from strainwave.cli.main import main
+
+sys.exit(main())

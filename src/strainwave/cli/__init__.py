@@ -1,0 +1,1 @@
+"""The command line: ``strainwave design|plot|report|suggest|optimise|export`` (see :mod:`.main`)."""

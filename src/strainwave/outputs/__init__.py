@@ -1,0 +1,2 @@
+"""Outputs: figures, the animation, the HTML report, CAD drawings (DXF, SVG), CMM point lists and the
+shaper cutter."""
