@@ -70,14 +70,15 @@ def distance_to_polyline(points, poly):
     keep = np.concatenate([[True], np.linalg.norm(np.diff(poly, axis=0), axis=1) > 1e-12])
     poly = poly[keep]                                       # joints of periods are listed twice
     tree = cKDTree(poly)
-    _, i = tree.query(points)
+    _, nearest = tree.query(points, k=min(4, len(poly)))    # a few: spacing along the polyline varies
     best = np.full(len(points), np.inf)
-    for j0 in (i - 1, i):
-        j0 = np.clip(j0, 0, len(poly) - 2)
-        a, b = poly[j0], poly[j0 + 1]
-        d = b - a
-        t = np.clip(np.sum((points - a) * d, axis=1) / np.maximum(np.sum(d * d, axis=1), 1e-300), 0, 1)
-        best = np.minimum(best, np.linalg.norm(points - a - t[:, None] * d, axis=1))
+    for i in np.atleast_2d(nearest.T):
+        for j0 in (i - 1, i):
+            j0 = np.clip(j0, 0, len(poly) - 2)
+            a, b = poly[j0], poly[j0 + 1]
+            d = b - a
+            t = np.clip(np.sum((points - a) * d, axis=1) / np.maximum(np.sum(d * d, axis=1), 1e-300), 0, 1)
+            best = np.minimum(best, np.linalg.norm(points - a - t[:, None] * d, axis=1))
     return best
 
 
@@ -95,7 +96,8 @@ def sample_spans(spans, step=2e-4):
         if a1 < a0:
             a1 += 2 * math.pi
         a = np.linspace(a0, a1, n)
-        out.append(np.column_stack([c.x + r * np.cos(a), c.y + r * np.sin(a)]))
+        arc = np.column_stack([c.x + r * np.cos(a), c.y + r * np.sin(a)])
+        out.append(arc if bulge > 0 else arc[::-1])           # bulge_to_arc runs counter-clockwise
     return np.concatenate(out)
 
 
@@ -126,23 +128,11 @@ def test_dxf_reads_back_and_audits_clean(dxf_files, part):
 
 
 @pytest.mark.parametrize("part", ["fs", "cs", "cutter"])
-def test_dxf_contour_within_chord_tolerance(dxf_files, outlines, contours, part):
-    outline, contour = outlines[part], contours[part]
+def test_dxf_gear_is_one_closed_polyline(dxf_files, contours, part):
+    contour = contours[part]
     assert 0 < contour.deviation <= TOL
-    (poly,) = ezdxf.readfile(dxf_files[part]).modelspace().query("LWPOLYLINE")
+    (poly,) = ezdxf.readfile(dxf_files[part]).modelspace().query(f'LWPOLYLINE[layer=="{X.layer_name(part)}"]')
     assert poly.closed and len(poly) == len(contour.vertices)
-    drawn = sample_spans(lwpolyline_spans(poly))
-    vertices = np.array([(x, y) for x, y, *_ in poly.get_points("xy")])
-    for k in (0, 1, outline.count - 1):                     # tooth 0, its neighbours (frame, period)
-        exact = exact_points(outline, k)
-        around = np.concatenate([exact_points(outline, k - 1), exact, exact_points(outline, k + 1)])
-        angle = k * outline.turn
-        local = near(drawn, angle, 0.8 * outline.turn / 2)
-        # Drawing -> profile and profile -> drawing both within the tolerance (+ float round-off).
-        assert distance_to_polyline(local, around).max() <= TOL + 1e-9
-        poly_local = near(vertices, angle, outline.turn)
-        order = np.argsort(np.arctan2(poly_local[:, 0], poly_local[:, 1]))
-        assert distance_to_polyline(exact, poly_local[order]).max() <= TOL + 1e-9
 
 
 def test_rack_dxf_is_exact_lines_and_arcs(dxf_files, outlines):
@@ -180,7 +170,7 @@ def test_hob_axial_section_is_the_stretched_rack(dxf_files, outlines, ev):
     d = np.array(flank.direction) * [1 / math.cos(lead), 1.0]
     a0 = ev.rack.params.pressure_angle
     assert math.atan2(abs(d[0]), abs(d[1])) == pytest.approx(math.atan(math.tan(a0) / math.cos(lead)), abs=1e-12)
-    assert c.deviation == 0.0
+    assert c.deviation < 1e-7             # only the 31 nm root land merged into the rounds
 
 
 def parse_svg_path(d):
@@ -233,7 +223,7 @@ def test_cmm_points_unit_outward_normals_at_spacing(tmp_path, outlines, contours
     path = tmp_path / f"{part}.csv"
     X.write_cmm_csv(path, X.cmm_points(outline, spacing, "all" if part == "cutter" else "one"))
     with path.open() as fh:
-        rows = list(csv.DictReader(fh))
+        rows = list(csv.DictReader(line for line in fh if not line.startswith("#")))
     p = np.array([[float(r["x_mm"]), float(r["y_mm"])] for r in rows])
     n = np.array([[float(r["nx"]), float(r["ny"])] for r in rows])
     assert np.allclose(np.linalg.norm(n, axis=1), 1.0, atol=1e-11)
@@ -340,3 +330,176 @@ def test_export_command(tmp_path, capsys):
     assert main(["export", "--format", "svg", "--out", str(tmp_path / "x.svg")]) == 2
     assert main(["export", "--format", "csv", "--part", "rack", "--teeth", "all", "--out", str(tmp_path / "csv")]) == 0
     assert (tmp_path / "csv" / "rack.csv").exists()
+
+
+# --------------------------------------------------------------------------------------------------
+# Every exported entity of every tooth against the computed profile (DXF and SVG)
+# --------------------------------------------------------------------------------------------------
+
+def entity_runs(entities, sagitta=1e-7):
+    """Ordered point runs along the drawn entities (chords subdivided, curves flattened to
+    ``sagitta``); a run breaks where consecutive entities do not join."""
+    runs, cur = [], []
+    for e in entities:
+        kind = e.dxftype()
+        if kind == "LWPOLYLINE":
+            pts = sample_spans(lwpolyline_spans(e) if e.closed else lwpolyline_spans(e)[:-1], step=2e-3)
+        elif kind == "LINE":
+            a, b = np.array(e.dxf.start)[:2], np.array(e.dxf.end)[:2]
+            pts = a + np.linspace(0, 1, 33)[:, None] * (b - a)
+        else:
+            pts = np.array([tuple(v)[:2] for v in e.flattening(sagitta)])
+        if cur and np.linalg.norm(cur[-1][-1] - pts[0]) > 1e-6:
+            runs.append(np.concatenate(cur))
+            cur = []
+        cur.append(pts)
+    runs.append(np.concatenate(cur))
+    return runs
+
+
+def fold(points, outline):
+    """Each point moved from its period (the nearest period axis) to period 0, and that period."""
+    if outline.turn:
+        k = np.round(np.arctan2(points[:, 0], points[:, 1]) / outline.turn).astype(int)
+        a = -k * outline.turn                               # rotate(p, a) turns from +y towards +x
+        c, s = np.cos(a), np.sin(a)
+        x, y = points[:, 0], points[:, 1]
+        return np.column_stack([c * x + s * y, -s * x + c * y]), k % outline.count
+    k = np.round(points[:, 0] / (outline.step * outline.stretch)).astype(int)
+    return points - np.column_stack([k * outline.step * outline.stretch, 0 * k]), k
+
+
+def check_every_period(runs, outline, tolerance):
+    """Largest distance drawing -> profile (every drawn point folded into period 0) and profile ->
+    drawing (the profile of every period against the whole drawing)."""
+    fine, coarse = exact_points(outline, 0, spacing=1e-4), exact_points(outline, 0, spacing=5e-4)
+
+    def placed(points, k):
+        return rotate(points, k * outline.turn) + [k * outline.step * outline.stretch, 0.0]
+
+    exact = np.concatenate([placed(fine, k) for k in (-1, 0, 1)])
+    drawn = np.concatenate(runs)
+    folded, k = fold(drawn, outline)
+    periods = range(outline.first, outline.first + outline.count)
+    assert set(np.unique(k)) == {p % outline.count if outline.turn else p for p in periods}
+    worst_drawn = distance_to_polyline(folded, exact).max()
+    profile = np.concatenate([placed(coarse, p) for p in periods])
+    # A closed run also wraps around its start (the nearest-vertex search sees both spans there).
+    runs = [np.concatenate([r[-50:], r, r[:50]]) if np.linalg.norm(r[0] - r[-1]) < 1e-9 else r for r in runs]
+    worst_profile = np.min([distance_to_polyline(profile, run) for run in runs], axis=0).max()
+    assert worst_drawn <= tolerance + 2e-7, worst_drawn
+    assert worst_profile <= tolerance + 2e-7, worst_profile
+    return worst_drawn, worst_profile
+
+
+@pytest.mark.parametrize("part", X.PARTS)
+def test_every_dxf_entity_of_every_tooth_on_the_profile(dxf_files, outlines, part):
+    msp = ezdxf.readfile(dxf_files[part]).modelspace()
+    entities = list(msp.query(f'*[layer=="{X.layer_name(part)}"]'))
+    check_every_period(entity_runs(entities), outlines[part], TOL)
+
+
+@pytest.mark.parametrize("part", X.PARTS)
+def test_every_svg_span_of_every_tooth_on_the_profile(tmp_path, outlines, contours, part):
+    path = tmp_path / f"{part}.svg"
+    X.write_svg(path, [contours[part]])
+    outline = outlines[part]
+    if outline.stretch != 1.0:
+        pytest.skip("the SVG writes the hob's ellipses as A commands with rx != ry; the DXF test covers them")
+    (p,) = ET.parse(path).getroot().iter("{http://www.w3.org/2000/svg}path")
+    spans = parse_svg_path(p.get("d"))
+    # Coordinates are written to 1 nm.
+    check_every_period([sample_spans(spans, step=2e-3)], outline, TOL + 2e-6)
+
+
+def test_rack_root_rounds_are_arcs_on_every_tooth(contours, ev):
+    """The rack's full-round roots: every tooth writes both halves of its root round as arcs."""
+    c = contours["rack"]
+    r = ev.rack.segment("root round").radius
+    arcs = [abs(b) for b in c.bulges if b != 0.0]
+    # Per tooth: two tip rounds, two convex, two concave arcs and one root round (both halves merged
+    # with the 31 nm root land between them into one arc), on every tooth.
+    assert len(arcs) >= 7 * X.rack_outline(ev.rack).count - 1
+    root = [i for i, (p0, p1, b) in enumerate(c.spans()) if b != 0 and min(p0[1], p1[1]) < -ev.rack.params.dedendum + 0.05]
+    assert len(root) >= 2 * X.rack_outline(ev.rack).count - 2
+    assert r > 0
+
+
+@pytest.fixture(scope="module")
+def spline_files(tmp_path_factory, outlines, ev):
+    from strainwave.outputs.drawings.splines import spline_contour
+    folder = tmp_path_factory.mktemp("splines")
+    out = {}
+    for part in ("fs", "cs"):
+        out[part] = folder / f"{part}.dxf"
+        X.write_dxf(out[part], [spline_contour(outlines[part])], ev.rack)
+    return out
+
+
+@pytest.mark.parametrize("part", ["fs", "cs"])
+def test_spline_entities_of_every_tooth_on_the_profile(spline_files, outlines, part):
+    msp = ezdxf.readfile(spline_files[part]).modelspace()
+    entities = list(msp.query(f'*[layer=="{X.layer_name(part)}"]'))
+    assert {e.dxftype() for e in entities} >= {"SPLINE"}
+    check_every_period(entity_runs(entities, sagitta=1e-7), outlines[part], TOL)
+
+
+def test_drawing_extents_title_block_and_linetype_scale(dxf_files, ev):
+    doc = ezdxf.readfile(dxf_files["fs"])
+    lo, hi = np.array(doc.header["$EXTMIN"])[:2], np.array(doc.header["$EXTMAX"])[:2]
+    (circle,) = doc.modelspace().query('CIRCLE[layer=="FS_PITCH"]')
+    assert np.all(lo <= -circle.dxf.radius) and hi[1] >= circle.dxf.radius and hi[0] >= circle.dxf.radius
+    texts = [e.dxf.text for e in doc.modelspace().query('TEXT[layer=="TITLE"]')]
+    assert any("flexspline" in t for t in texts) and any("units mm" in t and "print at" in t for t in texts)
+    assert any(t.startswith("frame: origin FS centre") for t in texts)
+    for e in doc.modelspace().query("TEXT"):                    # the title block lies inside the extents
+        assert np.all(np.array(e.dxf.insert)[:2] >= lo) and np.all(np.array(e.dxf.insert)[:2] <= hi)
+    # About 12 mm of CENTER pattern on the print (1:1 for the FS): 5.08 mm * ltscale.
+    assert 5.08 * circle.dxf.ltscale == pytest.approx(12.0)
+    rack = ezdxf.readfile(dxf_files["rack"])
+    (pitch,) = rack.modelspace().query('LINE[layer=="RACK_PITCH"]')
+    assert 5.08 * pitch.dxf.ltscale == pytest.approx(12.0 / 20.0)            # printed at 20:1
+
+
+@pytest.mark.parametrize("part", ["rack", "hob-axial"])
+def test_angle_dimension_reads_the_pressure_angle(dxf_files, ev, part):
+    (dim,) = [d for d in ezdxf.readfile(dxf_files[part]).modelspace().query("DIMENSION") if d.dimtype % 32 == 5]
+    a0 = ev.rack.params.pressure_angle
+    expected = a0 if part == "rack" else math.atan(math.tan(a0) / math.cos(math.radians(4.0)))
+    assert dim.get_measurement() == pytest.approx(math.degrees(expected), abs=1e-9)
+
+
+def test_no_span_shorter_than_the_tolerance_allows(contours):
+    """Spans shorter than the chord tolerance remain only where merging would leave the tolerance
+    (kinks of the CS wall); the rack's 31 nm root land is gone into its rounds."""
+    for part, c in contours.items():
+        shortest = min(float(np.linalg.norm(b - a)) for a, b, _ in c.spans())
+        assert shortest >= (TOL if part in ("rack", "hob-axial", "fs") else 0.5 * TOL), (part, shortest)
+
+
+def test_all_parts_in_one_dxf_lie_apart(tmp_path, contours, ev):
+    path = tmp_path / "all.dxf"
+    X.write_dxf(path, [contours[p] for p in X.PARTS], ev.rack)
+    doc = ezdxf.readfile(path)
+    boxes = []
+    for ref in doc.modelspace().query("INSERT"):
+        pts = np.array([tuple(v)[:2] for e in ref.virtual_entities() if e.dxftype() == "LWPOLYLINE"
+                        for v in e.vertices_in_wcs()] + [tuple(e.dxf.start)[:2] for e in ref.virtual_entities()
+                                                        if e.dxftype() == "LINE"])
+        boxes.append((pts.min(axis=0), pts.max(axis=0)))
+    assert len(boxes) == len(X.PARTS)
+    for (lo1, hi1), (lo2, hi2) in zip(boxes[:-1], boxes[1:]):
+        assert hi1[0] < lo2[0]                                       # side by side, apart
+    lo, hi = np.array(doc.header["$EXTMIN"])[:2], np.array(doc.header["$EXTMAX"])[:2]
+    assert all(np.all(b[0] >= lo - 1e-9) and np.all(b[1] <= hi + 1e-9) for b in boxes)
+
+
+def test_cmm_csv_header_block(tmp_path, capsys):
+    out = tmp_path / "csv"
+    assert main(["export", "--format", "csv", "--part", "fs", "--out", str(out), "--spacing", "0.02"]) == 0
+    lines = (out / "fs.csv").read_text().splitlines()
+    header = dict(line[2:].split(": ", 1) for line in lines if line.startswith("# "))
+    assert header["design"] == "paper-90" and header["part"].startswith("fs")
+    assert header["frame"].startswith("origin FS centre") and header["units"].startswith("mm")
+    assert header["spacing"].startswith("<= 0.02 mm")
+    assert lines[len(header)].startswith("point,index,flank")

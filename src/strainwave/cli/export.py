@@ -1,8 +1,8 @@
 """``strainwave export``: DXF / SVG drawings and CMM point lists of the FS, CS, rack, hob and cutter.
 
 ``--out`` ending in ``.dxf`` / ``.svg`` / ``.csv`` is one file (with ``--part all`` only a DXF can hold
-every part, a layer each); otherwise it is a folder that gets one ``<part>.<format>`` per part. Frames,
-tolerances and normals: :mod:`strainwave.outputs.exports`.
+every part: a layer and a block each, laid out side by side); otherwise it is a folder that gets one
+``<part>.<format>`` per part. Frames, tolerances and normals: :mod:`strainwave.outputs.exports`.
 """
 
 from __future__ import annotations
@@ -34,6 +34,9 @@ def register(subparsers) -> None:
     p.add_argument("--teeth", choices=("one", "all"), default="one", help="CMM points of tooth 0 or of all teeth")
     p.add_argument("--pitches", type=int, default=DrawingOptions.rack_pitches, metavar="N",
                    help="rack / hob teeth drawn")
+    p.add_argument("--splines", action="store_true",
+                   help="DXF: draw the FS, CS and cutter as cubic SPLINE entities within the chord tolerance "
+                        "(default: LWPOLYLINE chords)")
     p.add_argument("--force", action="store_true", help="overwrite existing output files")
     p.set_defaults(func=_cmd_export)
 
@@ -50,12 +53,18 @@ def _targets(args, parts) -> list[tuple[Path, tuple]]:
 
 
 def _cmd_export(args) -> int:
+    import datetime
+    from strainwave import __version__
     from strainwave.outputs import exports as X
+    from strainwave.outputs.drawings.dxf import TitleInfo
+    from strainwave.outputs.drawings.splines import spline_contour
     from strainwave.design.pipeline import evaluate
     if not args.chord_tolerance > 0:
         raise UsageError("--chord-tolerance must be a positive length in mm")
     if args.pitches < 1:
         raise UsageError("--pitches must be at least 1")
+    if args.splines and args.format != "dxf":
+        raise UsageError("--splines applies to --format dxf only")
     parts = X.PARTS if args.part == "all" else (args.part,)
     targets = _targets(args, parts)
     for path, _ in targets:
@@ -86,20 +95,38 @@ def _cmd_export(args) -> int:
                   f"at most on the working flank (R {trip.flank_range[0]:.4f}-{trip.flank_range[1]:.4f} mm, "
                   f"largest at R {trip.radius_at:.4f}); {trip.wall_deviation * 1e3:+.4f} um over the whole "
                   f"wall with the root zone (at R {trip.wall_radius_at:.4f})")
+    today = datetime.datetime.now(datetime.timezone.utc).date().isoformat()
+    title = TitleInfo(design.name, __version__, today)
     for path, names in targets:
         path.parent.mkdir(parents=True, exist_ok=True)
         if args.format == "csv":
-            pts = X.cmm_points(outlines[names[0]], args.spacing, args.teeth)
-            X.write_cmm_csv(path, pts)
-            detail = f"{len(pts.points)} points at <= {args.spacing} mm, {outlines[names[0]].frame}; normals out of the material"
+            outline = outlines[names[0]]
+            pts = X.cmm_points(outline, args.spacing, args.teeth)
+            header = {"design": design.name, "part": f"{outline.part} ({outline.title})", "frame": outline.frame,
+                      "units": "mm; normals are unit vectors out of the material; z = 0 is the measuring plane",
+                      "spacing": f"<= {args.spacing:g} mm along the profile, equal steps per segment",
+                      "teeth": "tooth 0" if args.teeth == "one" else "all", "points": len(pts.points),
+                      "written by": f"strainwave {__version__}, {today}"}
+            X.write_cmm_csv(path, pts, header)
+            detail = f"{len(pts.points)} points at <= {args.spacing} mm, {outline.frame}; normals out of the material"
         else:
-            contours = [X.trace(outlines[n], drawing) for n in names]
+            contours = [spline_contour(outlines[n], drawing) if args.splines and outlines[n].closed
+                        else X.trace(outlines[n], drawing) for n in names]
             if args.format == "dxf":
-                X.write_dxf(path, contours, ev.rack, drawing)
+                X.write_dxf(path, contours, ev.rack, drawing, title)
             else:
                 X.write_svg(path, contours)
-            detail = "; ".join(
-                f"{c.part}: {len(c.vertices)} vertices, largest chord deviation {c.deviation * 1e3:.4f} um"
-                + ("" if c.chords else " (exact lines and arcs)") for c in contours)
+            detail = "; ".join(_describe(c) for c in contours)
         print(f"wrote {path} ({path.stat().st_size / 1024:.0f} KiB): {detail}")
     return 0
+
+
+def _describe(contour) -> str:
+    """One line per drawn part: entities, the largest deviation and the shortest span."""
+    import numpy as np
+    if not hasattr(contour, "vertices"):
+        count = sum(len(p) for p in contour.periods)
+        return f"{contour.part}: {count} SPLINE / LINE / ARC entities, largest deviation {contour.deviation * 1e3:.4f} um"
+    shortest = min(float(np.linalg.norm(b - a)) for a, b, _ in contour.spans())
+    return (f"{contour.part}: {len(contour.vertices)} vertices, largest chord deviation {contour.deviation * 1e3:.4f} um"
+            + ("" if contour.chords else " (lines and arcs)") + f", shortest span {shortest * 1e3:.2f} um")

@@ -1,0 +1,1 @@
+"""Drawings and point lists of the FS, CS, rack, hob and shaper cutter (DXF, SVG, CMM CSV)."""
