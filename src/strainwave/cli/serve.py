@@ -1,0 +1,47 @@
+"""``strainwave serve``: the browser designer (:mod:`strainwave.web`) on a local web server.
+
+Bound to 127.0.0.1 unless ``--host`` says otherwise; it prints its address and serves until
+interrupted. Starlette and uvicorn are imported here only, when the command runs.
+"""
+
+from __future__ import annotations
+
+import socket
+from pathlib import Path
+
+from strainwave.cli.common import UsageError, design_argument
+from strainwave.design.files import load_design
+
+
+def register(subparsers) -> None:
+    """Add ``serve`` to the ``strainwave`` parser."""
+    p = subparsers.add_parser("serve", help="open the design in the browser designer (a local web page)")
+    design_argument(p)
+    p.add_argument("--port", type=int, default=8765, help="TCP port (default 8765; 0 picks a free one)")
+    p.add_argument("--host", default="127.0.0.1",
+                   help="address to bind (default 127.0.0.1: this machine only)")
+    p.add_argument("--out", type=Path, help="folder the page may save designs, reports and exports into")
+    p.set_defaults(func=_cmd_serve)
+
+
+def _cmd_serve(args) -> int:
+    if not 0 <= args.port <= 65535:
+        raise UsageError(f"--port must be 0-65535, got {args.port}")
+    if args.out is not None and args.out.exists() and not args.out.is_dir():
+        raise UsageError(f"--out {args.out} is a file; give a folder")
+    if args.file is not None:
+        load_design(args.file)          # a bad file is one line and exit 2, before the server starts
+    import uvicorn
+    from strainwave.web.app import create_app
+    app = create_app(args.file, args.out)
+    try:
+        sock = socket.create_server((args.host, args.port))
+    except OSError as exc:
+        raise UsageError(f"cannot listen on {args.host}:{args.port}: {exc.strerror or exc}") from None
+    host, port = sock.getsockname()[:2]
+    shown = f"[{host}]" if ":" in host else host
+    print(f"strainwave serve: designing {args.file or 'the paper example (examples/paper-90.toml)'} at "
+          f"http://{shown}:{port}/  (Ctrl-C stops)", flush=True)
+    server = uvicorn.Server(uvicorn.Config(app, log_level="warning", lifespan="on"))
+    server.run(sockets=[sock])
+    return 0

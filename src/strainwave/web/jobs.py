@@ -1,0 +1,179 @@
+"""Slow work started from the page (optimise, report, exports), each as ``strainwave`` commands in
+processes of their own.
+
+Processes, not threads, so that a slow optimisation never holds the server's interpreter while
+other clients edit. A job's files live in a private temporary folder the browser never names (it
+only knows the job's random id): the design it started from and what the commands wrote. Progress
+is read from the commands' own progress lines on stderr: the optimiser's ``[count/budget time,
+~left] ...`` and the report's ``figure i/n``. The commands are the command line's own, so the page's
+report and exports are exactly what ``strainwave report`` and ``strainwave export`` write.
+"""
+
+from __future__ import annotations
+
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import threading
+import uuid
+import zipfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from strainwave.design.files import Design, load_design
+from strainwave.design.suggest import design_to_dict
+from strainwave.errors import DesignError
+from strainwave.web.service import safe_stem, toml_text
+
+#: Jobs that may run at once (each takes a core).
+MAX_RUNNING = 2
+#: Evaluation budgets the page may ask the global optimiser for.
+BUDGET_RANGE = (20, 5000)
+OPTIMISER_LINE = re.compile(r"^\[\s*(\d+)/(\d+)\s+([\d.]+) s(?:, ~(\d+) s left)?\]")
+FIGURE_LINE = re.compile(r"figure (\d+)/(\d+)")
+KINDS = ("optimise", "report", "exports")
+
+
+def _commands(kind: str, start: Path, out: Path, method: str, budget: int) -> list[list[str]]:
+    if kind == "optimise":
+        return [["optimise", str(start), "-o", str(out / "optimised.toml"), "--method", method,
+                 "--max-evaluations", str(budget)]]
+    if kind == "report":
+        return [["report", str(start), "-o", str(out / "report.html")]]
+    return [["design", str(start), "--json", str(out / "figures.json"), "--out", str(out / "profiles")],
+            ["export", str(start), "--format", "dxf", "--out", str(out / "drawings.dxf")],
+            ["export", str(start), "--format", "svg", "--out", str(out / "svg")],
+            ["export", str(start), "--format", "csv", "--out", str(out / "cmm")]]
+
+
+@dataclass
+class Job:
+    id: str
+    kind: str
+    name: str                       #: stem of the files handed back (the design's name, made safe)
+    folder: Path
+    commands: list
+    budget: int = 0
+    lines: list = field(default_factory=list)
+    done_share: float = 0.0         #: 0..1
+    process: subprocess.Popen | None = None
+    state: str = "running"          #: running, done, failed, cancelled
+    cancelled: bool = False
+    thread: threading.Thread | None = None
+
+    def run(self) -> None:
+        out = self.folder / "out"
+        for i, args in enumerate(self.commands):
+            if self.cancelled:
+                break
+            log = (self.folder / f"stdout-{i}.txt").open("w", encoding="utf-8")
+            self.process = subprocess.Popen([sys.executable, "-m", "strainwave", *args], stdout=log,
+                                            stderr=subprocess.PIPE, stdin=subprocess.DEVNULL, text=True,
+                                            cwd=self.folder)
+            log.close()
+            for line in self.process.stderr:
+                self._progress(line.rstrip("\n"), i)
+            code = self.process.wait()
+            if self.cancelled:
+                break
+            # optimise exits 1 when its result still fails a check: a result all the same.
+            if code not in (0, 1) or (code == 1 and self.kind != "optimise"):
+                self.state = "failed"
+                return
+            self.done_share = (i + 1) / len(self.commands)
+        if self.cancelled:
+            self.state = "cancelled"
+            return
+        if self.kind == "exports":
+            with zipfile.ZipFile(self.folder / "exports.zip", "w", zipfile.ZIP_DEFLATED) as z:
+                for path in sorted(out.rglob("*")):
+                    if path.is_file():
+                        z.write(path, f"{self.name}/{path.relative_to(out)}")
+        self.state = "done"
+
+    def _progress(self, line: str, step: int) -> None:
+        self.lines.append(line)
+        del self.lines[:-200]
+        m = OPTIMISER_LINE.match(line) or FIGURE_LINE.search(line)
+        if m:
+            share = int(m.group(1)) / max(int(m.group(2)), 1)
+            self.done_share = (step + min(share, 1.0)) / len(self.commands)
+
+    def artefact(self) -> tuple[Path, str, str]:
+        """(file, download name, media type) of a finished job."""
+        if self.kind == "report":
+            return self.folder / "out" / "report.html", f"{self.name}-report.html", "text/html"
+        if self.kind == "exports":
+            return self.folder / "exports.zip", f"{self.name}-exports.zip", "application/zip"
+        return self.folder / "out" / "optimised.toml", f"{self.name}-optimised.toml", "application/toml"
+
+    def status(self) -> dict:
+        out = {"id": self.id, "kind": self.kind, "state": self.state, "share": self.done_share,
+               "last": self.lines[-1] if self.lines else "starting"}
+        if self.state == "failed":
+            out["error"] = self.lines[-1] if self.lines else "the command stopped without a result"
+        if self.state == "done" and self.kind == "optimise":
+            out["summary"] = (self.folder / "stdout-0.txt").read_text(encoding="utf-8", errors="replace")
+            out["design"] = design_to_dict(load_design(self.artefact()[0]))
+        return out
+
+
+class Jobs:
+    """The server's jobs, by id (uuid4 hex: nothing a client can guess or turn into a path)."""
+
+    def __init__(self):
+        self._jobs: dict[str, Job] = {}
+        self._lock = threading.Lock()
+
+    def start(self, kind, design: Design, method="global", budget=400) -> Job:
+        if kind not in KINDS:
+            raise DesignError("kind", f"must be one of {', '.join(KINDS)}, got {kind!r}")
+        if kind == "optimise":
+            if method not in ("global", "paper"):
+                raise DesignError("method", f"must be \"global\" or \"paper\", got {method!r}")
+            if (isinstance(budget, bool) or not isinstance(budget, int)
+                    or not BUDGET_RANGE[0] <= budget <= BUDGET_RANGE[1]):
+                raise DesignError("max_evaluations",
+                                  f"must be an integer in {BUDGET_RANGE[0]}-{BUDGET_RANGE[1]}, got {budget!r}")
+            if design.rack.type != "double-circular-arc":
+                raise DesignError("rack.type", "the optimiser works on the double-circular-arc rack only")
+        with self._lock:
+            running = sum(j.state == "running" for j in self._jobs.values())
+            if running >= MAX_RUNNING:
+                raise DesignError("", f"{running} jobs are running; wait for one or cancel it")
+            folder = Path(tempfile.mkdtemp(prefix=f"strainwave-{kind}-"))
+            start = folder / "start.toml"
+            start.write_text(toml_text(design), encoding="utf-8")
+            (folder / "out").mkdir()
+            job = Job(uuid.uuid4().hex, kind, safe_stem(design.name), folder,
+                      _commands(kind, start, folder / "out", method, budget if isinstance(budget, int) else 0),
+                      budget if kind == "optimise" else 0)
+            job.thread = threading.Thread(target=job.run, daemon=True)
+            job.thread.start()
+            self._jobs[job.id] = job
+            return job
+
+    def get(self, job_id) -> Job:
+        job = self._jobs.get(job_id) if isinstance(job_id, str) else None
+        if job is None:
+            raise DesignError("job", "no such job")
+        return job
+
+    def cancel(self, job_id) -> dict:
+        job = self.get(job_id)
+        job.cancelled = True
+        if job.process is not None and job.process.poll() is None:
+            job.process.terminate()
+        if job.thread is not None:
+            job.thread.join(timeout=10)
+        return job.status()
+
+    def close(self) -> None:
+        """Stop every job and remove its folder (the server is shutting down)."""
+        for job in list(self._jobs.values()):
+            if job.state == "running":
+                self.cancel(job.id)
+            shutil.rmtree(job.folder, ignore_errors=True)
+        self._jobs.clear()

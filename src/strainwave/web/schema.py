@@ -1,0 +1,174 @@
+"""What the browser's form is built from: the design file's sections, keys, symbols, units and ranges.
+
+The keys and their kinds come from the design-file parser (:mod:`strainwave.design.files`), so a key
+added there appears in the page with a generic label before anyone describes it here. ``PARAMS``
+adds the symbol (docs/glossary.md), the unit, the rule the parser enforces (the allowed range, as
+text) and a slider range for the keys where a range makes sense. Slider ranges are typical design
+ranges, not limits: the field accepts any value and the parser alone decides what is allowed.
+Lengths are mm, angles degrees (the ``*_deg`` keys), like the design file.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+from strainwave.design import files
+
+
+@dataclass(frozen=True)
+class Param:
+    label: str
+    symbol: str = ""
+    unit: str = ""
+    rule: str = ""                     #: the allowed range as the parser enforces it
+    slider: tuple | None = None        #: (low, high, step) in units of ``basis``
+    basis: str = ""                    #: "" absolute; "module": times m; "fs_root": r2 - h_a plus
+                                       #: multiples of m; "nominal": times m (Z_G - Z_R)/2;
+                                       #: "fs_teeth": Z_R plus
+    optional_note: str = ""            #: what happens when the key is left out
+    choices: tuple = ()                #: allowed strings of a text key
+    derived: str = ""                  #: rack.derived entry shown when the key is left out
+    prefer_derived: bool = False       #: the page leaves the key out of a loaded design (it only
+                                       #: restates what the other keys fix)
+
+
+#: Sections in design-file order, with the heading the page shows.
+SECTIONS = (("drive", "Drive"), ("wave_generator", "Wave generator"),
+            ("rack", "Tooth definition (basic rack)"), ("analysis", "Analysis"))
+
+PARAMS: dict[str, Param] = {
+    "drive.flexspline_teeth": Param("FS teeth", "Z_R", "", "integer >= 1", (60, 600, 2)),
+    "drive.circular_spline_teeth": Param("CS teeth", "Z_G", "", "Z_G - Z_R positive and even", (2, 8, 2),
+                                         "fs_teeth"),
+    "drive.module": Param("module", "m", "mm", "> 0", (0.1, 2.0, 0.01)),
+    "drive.neutral_radius": Param("neutral radius", "r", "mm", "0 < r < r2 - h_a (inside the FS root)",
+                                  (-8.0, -0.3, 0.01), "fs_root"),
+    "drive.max_radial_deformation": Param("max radial deformation", "w_0", "mm", "> 0",
+                                          (0.7, 1.3, 0.005), "nominal", "m (Z_G - Z_R)/2 when left out"),
+    "drive.working_depth": Param("working depth", "h_n", "mm", "> 0 (paper: 1.4-1.6 m)", (1.2, 2.0, 0.01), "module"),
+    "wave_generator.type": Param("wave generator", choices=("four-force", "cosine")),
+    "wave_generator.beta_deg": Param("force angle", "β", "deg", "0 < β < 90, ring valid up to about 40.8",
+                                     (10.0, 40.0, 0.1)),
+    "rack.type": Param("tooth family", choices=("double-circular-arc", "involute")),
+    "rack.pressure_angle_deg": Param("pressure angle", "a_0", "deg", "paper: 15-20 by ratio",
+                                     (10.0, 25.0, 0.1)),
+    "rack.addendum": Param("addendum", "h_a", "mm", "> 0", (0.6, 1.4, 0.005), "module"),
+    "rack.dedendum": Param("dedendum", "h_f", "mm", "> 0", (0.6, 1.5, 0.005), "module"),
+    "rack.convex_radius": Param("convex arc radius", "ρ_a", "mm", "> 0", (0.8, 2.5, 0.005), "module"),
+    "rack.concave_radius": Param("concave arc radius", "ρ_f", "mm", "> 0", (0.8, 2.5, 0.005), "module"),
+    "rack.convex_center_shift": Param("convex centre shift", "e_a", "mm", "any", (0.0, 0.5, 0.002), "module"),
+    "rack.concave_center_shift": Param("concave centre shift", "e_f", "mm", "any", (0.0, 0.5, 0.002), "module"),
+    "rack.convex_center_offset": Param("convex centre offset", "l_a", "mm", "> 0, tangent to the flank line",
+                                       (0.3, 3.0, 0.005), "module", "derived from tangency when left out",
+                                       derived="convex_center_offset_exact_mm", prefer_derived=True),
+    "rack.concave_center_offset": Param("concave centre offset", "l_f", "mm", "> 0, tangent to the flank line",
+                                        (0.3, 4.0, 0.005), "module", "derived from tangency when left out",
+                                        derived="concave_center_offset_exact_mm", prefer_derived=True),
+    "rack.tip_fillet_radius": Param("tip round radius", "R_a", "mm", "> 0, at most the full round",
+                                    (0.2, 0.8, 0.005), "module", "full round when left out",
+                                    derived="tip_full_round_mm"),
+    "rack.root_fillet_radius": Param("root round radius", "R_f", "mm", "> 0, at most the full round",
+                                     (0.2, 0.8, 0.005), "module", "full round when left out",
+                                     derived="root_full_round_mm"),
+    "analysis.gap_limit_modules": Param("double-envelope gap limit", "", "m", "> 0 (default 0.01 m)",
+                                        optional_note="0.01 m when left out"),
+    "analysis.contact_tolerance": Param("contact tolerance", "", "mm", "> 0",
+                                        optional_note="0.001 mm when left out"),
+    "analysis.containment_tolerance": Param("containment tolerance", "", "mm", "> 0",
+                                            optional_note="0.001 mm when left out"),
+    "analysis.interference_tolerance": Param("interference tolerance", "", "mm", "> 0",
+                                             optional_note="0.0001 mm when left out"),
+    "analysis.normal": Param("FS normal", choices=("linear", "exact"),
+                             optional_note="linear (the paper's μ = -w'/r) when left out"),
+}
+
+#: Keys of each variant of a section with a ``type`` key, as the parser reads them.
+VARIANT_KEYS = {
+    "wave_generator": {"four-force": ("type", "beta_deg"), "cosine": ("type",)},
+    "rack": {"double-circular-arc": tuple(files._RACK_ARC), "involute": tuple(files._RACK_STRAIGHT)},
+}
+
+
+def _kinds() -> dict[str, tuple[dict, set]]:
+    """Every section's keys with their kinds and optional keys, from the parser's tables."""
+    rack = {**files._RACK_ARC, **files._RACK_STRAIGHT}
+    rack_optional = set(files._RACK_ARC_OPTIONAL) | set(files._RACK_STRAIGHT_OPTIONAL)
+    return {"drive": (files._DRIVE_KEYS, set(files._DRIVE_OPTIONAL)),
+            "wave_generator": (files._WG_KEYS, set()),
+            "rack": (rack, rack_optional),
+            "analysis": (files._ANALYSIS_KEYS, set(files._ANALYSIS_KEYS))}
+
+
+def _generic(key: str, kind) -> Param:
+    """A key the parser knows but PARAMS does not describe yet."""
+    unit = "deg" if key.endswith("_deg") else ("mm" if kind is float else "")
+    return Param(key.removesuffix("_deg").replace("_", " "), unit=unit)
+
+
+def describe() -> dict:
+    """The form's description: sections in order, each with its keys (kind, optional, Param fields)."""
+    out = []
+    for section, heading in SECTIONS:
+        kinds, optional = _kinds()[section]
+        keys = []
+        for key, kind in kinds.items():
+            name = f"{section}.{key}"
+            param = PARAMS.get(name) or _generic(key, kind)
+            keys.append({"key": key, "kind": {int: "int", float: "float", str: "str"}[kind],
+                         "optional": key in optional, **asdict(param)})
+        out.append({"section": section, "heading": heading, "keys": keys,
+                    "variants": {t: list(k) for t, k in VARIANT_KEYS.get(section, {}).items()}})
+    return {"sections": out}
+
+
+def _number(section: dict, key: str) -> float | None:
+    value = section.get(key) if isinstance(section, dict) else None
+    return float(value) if isinstance(value, (int, float)) and not isinstance(value, bool) else None
+
+
+def sliders(data: dict) -> dict[str, list]:
+    """Concrete slider ranges [low, high, step] for ``data`` (a design-file dict, perhaps invalid).
+
+    A range that needs a value ``data`` lacks (the module, say) is left out; the page keeps its last.
+    """
+    drive, rack = data.get("drive", {}), data.get("rack", {})
+    m = _number(drive, "module")
+    zr, zg = _number(drive, "flexspline_teeth"), _number(drive, "circular_spline_teeth")
+    h_a = _number(rack, "addendum")
+    out = {}
+    for name, p in PARAMS.items():
+        if p.slider is None:
+            continue
+        lo, hi, step = p.slider
+        if p.basis == "":
+            scale, offset = 1.0, 0.0
+        elif p.basis == "fs_teeth":
+            if zr is None:
+                continue
+            scale, offset = 1.0, zr
+        elif m is None:
+            continue
+        elif p.basis == "module":
+            scale, offset = m, 0.0
+        elif p.basis == "fs_root":
+            if zr is None or h_a is None:
+                continue
+            scale, offset = m, m * zr / 2 - h_a
+        else:
+            if zr is None or zg is None or zg <= zr:
+                continue
+            scale, offset = m * (zg - zr) / 2, 0.0
+        step = _nice(step * scale)
+        out[name] = [_on_grid(offset + lo * scale, step), _on_grid(offset + hi * scale, step), step]
+    return out
+
+
+def _nice(step: float) -> float:
+    """The 1-2-5 step nearest below ``step`` (so slider values read as short decimals)."""
+    power = 10.0 ** math.floor(math.log10(step))
+    return max(f for f in (1.0, 2.0, 5.0) if f * power <= step * (1 + 1e-9)) * power
+
+
+def _on_grid(value: float, step: float) -> float:
+    return round(round(value / step) * step, 12)
