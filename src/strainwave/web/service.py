@@ -82,13 +82,13 @@ def _check_row(check) -> dict:
 
 def live_view(data) -> dict:
     """The page's update for a design dict: checks, key figures, warnings, derived radii, plot data."""
-    design = design_of(data)
     t0 = time.perf_counter()
+    design = design_of(data)
     ev = evaluate(design, sensitivity=False)
     seconds = time.perf_counter() - t0
     d = design.drive
     figures = ev.figures
-    return _jsonable({
+    out = _jsonable({
         "name": design.name,
         "passed": ev.passed,
         "checks": [_check_row(c) for c in ev.checks],
@@ -105,6 +105,8 @@ def live_view(data) -> dict:
         "sliders": sliders(data),
         "evaluate_ms": 1e3 * seconds,
     })
+    out["server_ms"] = 1e3 * (time.perf_counter() - t0)
+    return out
 
 
 def error_view(exc: Exception) -> dict:

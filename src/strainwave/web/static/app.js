@@ -6,7 +6,7 @@
 const $ = (sel, root = document) => root.querySelector(sel);
 const state = {
   schema: null, design: null, view: null, pinned: null, error: null,
-  inflight: false, pending: false, seq: 0, changedAt: null, latency: [],
+  inflight: false, pending: false, seq: 0, changedAt: null, latency: [], timing: [],
 };
 window.designer = state;   // the browser test reads latencies here
 
@@ -223,14 +223,18 @@ async function evaluateNow() {
   const seq = state.seq, t0 = state.changedAt;
   setStatus("busy", "evaluating …");
   let r;
+  const sent = performance.now();
   try { r = await api("/api/evaluate", {design: state.design}); }
   catch (e) { r = {ok: false, data: {error: {key: "", line: "the server does not answer: " + e}}}; }
+  const answered = performance.now();
   if (r.ok) showView(r.data); else showError(r.data.error || {key: "", line: "unexpected answer " + r.status});
   if (seq === state.seq) {
-    const ms = performance.now() - t0;
+    const done = performance.now(), ms = done - t0;
     state.latency.push(ms);
-    const server = r.ok ? `, evaluation ${r.data.evaluate_ms.toFixed(0)} ms` : "";
-    if (r.ok) setStatus(r.data.passed ? "pass" : "fail", `updated in ${ms.toFixed(0)} ms${server}`);
+    state.timing.push({total: ms, waited: sent - t0, request: answered - sent, page: done - answered,
+                       evaluate: r.ok ? r.data.evaluate_ms : null, server: r.ok ? r.data.server_ms : null});
+    if (r.ok) setStatus(r.data.passed ? "pass" : "fail",
+      `updated in ${ms.toFixed(0)} ms (evaluation ${r.data.evaluate_ms.toFixed(0)} ms, server ${r.data.server_ms.toFixed(0)} ms)`);
   }
   state.inflight = false;
   if (state.pending) evaluateNow();

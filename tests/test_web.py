@@ -1,0 +1,247 @@
+"""``strainwave serve``: the JSON API (validation, safety, save round trip) and the page in a real browser.
+
+The browser test drives headless Chromium (Debian's ``chromium``, as the report test uses) through
+Playwright's Python package pointed at the system browser; it is skipped, saying so, where either
+is missing. It prints the measured update latency of a parameter change (no timed assertion:
+speed is benchmarked, not tested).
+"""
+
+import json
+import math
+import re
+import shutil
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+import pytest
+from starlette.testclient import TestClient
+
+from strainwave.cli.main import main
+from strainwave.design.files import _RACK_ARC, _RACK_STRAIGHT, example_path, design_from_dict
+from strainwave.design.pipeline import evaluate
+from strainwave.web.app import create_app
+
+CHROMIUM = shutil.which("chromium") or next((p for p in ("/usr/bin/chromium",) if Path(p).exists()), None)
+
+
+def example_dict() -> dict:
+    return tomllib.loads(example_path().read_text(encoding="utf-8"))
+
+
+@pytest.fixture()
+def served(tmp_path):
+    """A design file of the user's (a copy of the example), an output folder, and the app's client."""
+    file = tmp_path / "mine.toml"
+    shutil.copyfile(example_path(), file)
+    out = tmp_path / "out"
+    with TestClient(create_app(file, out)) as client:
+        yield client, file, out
+
+
+def test_schema_describes_every_key_the_parser_takes(served):
+    client, _file, _out = served
+    schema = client.get("/api/schema").json()
+    sections = {s["section"]: s for s in schema["sections"]}
+    assert list(sections) == ["drive", "wave_generator", "rack", "analysis"]
+    rack_keys = {k["key"] for k in sections["rack"]["keys"]}
+    assert set(_RACK_ARC) | set(_RACK_STRAIGHT) <= rack_keys
+    a0 = next(k for k in sections["rack"]["keys"] if k["key"] == "pressure_angle_deg")
+    assert (a0["symbol"], a0["unit"], a0["kind"]) == ("a_0", "deg", "float")
+    assert set(sections["rack"]["variants"]) == {"double-circular-arc", "involute"}
+    assert schema["design"]["rack"]["pressure_angle_deg"] == 16.5
+
+
+def test_evaluate_gives_the_figures_and_checks_of_the_pipeline(served, example):
+    client, _file, _out = served
+    r = client.post("/api/evaluate", json={"design": example_dict()})
+    assert r.status_code == 200
+    view = r.json()
+    assert [c["name"] for c in view["checks"]] == [c.name for c in example.checks]
+    assert [c["passed"] for c in view["checks"]] == [c.passed for c in example.checks]
+    figures = {f["key"]: f["value"] for f in view["key_figures"]}
+    for key, value in figures.items():
+        assert value == pytest.approx(example.figures[key], rel=1e-12, abs=1e-15), key
+    clearance = view["plots"]["clearance"]
+    assert len(clearance["phi_deg"]) == len(example.meshing.phi)
+    assert min(clearance["tooth"]) == pytest.approx(example.meshing.clearance.min() * 1e3, abs=1e-4)
+    # The tooth's poses are the motion's (placed by the page as Rot(Phi) p + o).
+    poses = view["plots"]["teeth"]["poses"]
+    st = example.motion.state(math.radians(poses["phi_deg"][30]))
+    assert poses["x"][30] == pytest.approx(float(st.origin[0]), abs=1e-6)
+    assert poses["turn"][30] == pytest.approx(float(st.turn), abs=1e-11)
+
+
+@pytest.mark.parametrize("change, key, words", [
+    (("rack", "addendum", -0.1), "rack.addendum", "must be positive"),
+    (("rack", "pressure_angle_deg", "sixteen"), "rack.pressure_angle_deg", "must be a number"),
+    (("rack", "colour", 1), "rack.colour", "unknown key"),
+    (("drive", "circular_spline_teeth", 261), "drive.circular_spline_teeth", "even"),
+])
+def test_a_bad_design_names_its_key_and_rule(served, change, key, words):
+    client, _file, _out = served
+    data = example_dict()
+    section, name, value = change
+    data[section][name] = value
+    r = client.post("/api/evaluate", json={"design": data})
+    assert r.status_code == 422
+    err = r.json()["error"]
+    assert err["key"] == key and words in err["message"] and err["line"].startswith(key)
+
+
+@pytest.mark.parametrize("body", [b"{not json", b"[1, 2]", b'"text"'])
+def test_a_malformed_request_is_a_clear_error_not_a_traceback(served, body):
+    client, _file, _out = served
+    r = client.post("/api/evaluate", content=body, headers={"Content-Type": "application/json"})
+    assert r.status_code == 400
+    assert "Traceback" not in r.text and r.json()["error"]["message"].startswith("the request body")
+
+
+def test_oversized_request_and_unknown_route_answer_json(served):
+    client, _file, _out = served
+    r = client.post("/api/evaluate", content=b" " * 300_000, headers={"Content-Type": "application/json"})
+    assert r.status_code == 400 and "larger than" in r.json()["error"]["message"]
+    assert client.get("/api/nothing").json()["error"]["message"] == "Not Found"
+    assert client.get("/static/../../pyproject.toml").status_code == 404
+
+
+def test_save_writes_only_the_given_file_or_the_output_folder(served, tmp_path):
+    client, file, out = served
+    data = example_dict()
+    data["name"] = "../../escape/me"
+    data["rack"]["pressure_angle_deg"] = 16.0
+    del data["rack"]["convex_center_offset"], data["rack"]["concave_center_offset"]
+    r = client.post("/api/save", json={"design": data, "target": "out"})
+    assert r.status_code == 200
+    saved = out / "escape-me.toml"
+    assert r.json()["path"] == str(saved) and saved.exists()
+    assert sorted(p.name for p in tmp_path.rglob("*.toml")) == ["escape-me.toml", "mine.toml"]
+    # Never overwritten unless the page says so.
+    assert client.post("/api/save", json={"design": data, "target": "out"}).status_code == 409
+    assert client.post("/api/save", json={"design": data, "target": "out", "overwrite": True}).status_code == 200
+    for target in ("/tmp/x.toml", "../x", None):
+        assert client.post("/api/save", json={"design": data, "target": target}).status_code == 422
+    # The design file named on the command line, after the page asked.
+    assert client.post("/api/save", json={"design": data, "target": "file"}).status_code == 409
+    assert client.post("/api/save", json={"design": data, "target": "file", "overwrite": True}).status_code == 200
+    text = file.read_text(encoding="utf-8")
+    assert "# a_0: pressure angle (deg)" in text
+    assert design_from_dict(tomllib.loads(text)) == design_from_dict(data)
+
+
+def test_download_and_upload_round_trip(served):
+    client, _file, _out = served
+    r = client.post("/api/toml", json={"design": example_dict()})
+    assert r.status_code == 200 and 'filename="paper-90.toml"' in r.headers["content-disposition"]
+    back = client.post("/api/parse", json={"text": r.text}).json()["design"]
+    assert design_from_dict(back) == design_from_dict(example_dict())
+    bad = client.post("/api/parse", json={"text": "[drive\nmodule = 1"})
+    assert bad.status_code == 422 and "not valid TOML" in bad.json()["error"]["message"]
+
+
+def test_jobs_are_validated_and_cancellable(served):
+    client, _file, _out = served
+    data = example_dict()
+    for body, key in (({"kind": "format-disk"}, "kind"), ({"kind": "optimise", "max_evaluations": 5}, "max_evaluations"),
+                      ({"kind": "optimise", "method": "magic"}, "method")):
+        r = client.post("/api/jobs", json={"design": data, **body})
+        assert r.status_code == 422 and r.json()["error"]["key"] == key
+    involute = {**data, "rack": {"type": "involute", "pressure_angle_deg": 20.0, "addendum": 0.36, "dedendum": 0.45}}
+    assert client.post("/api/jobs", json={"design": involute, "kind": "optimise"}).json()["error"]["key"] == "rack.type"
+    job = client.post("/api/jobs", json={"design": data, "kind": "optimise", "max_evaluations": 20}).json()
+    assert job["state"] == "running" and re.fullmatch(r"[0-9a-f]{32}", job["id"])
+    assert client.delete(f"/api/jobs/{job['id']}").json()["state"] == "cancelled"
+    assert client.get(f"/api/jobs/{job['id']}/file").status_code == 422
+    assert client.get("/api/jobs/../../etc").status_code == 404
+
+
+def test_serve_refuses_bad_input_in_one_line(tmp_path, capsys):
+    assert main(["serve", str(tmp_path / "missing.toml")]) == 2
+    assert main(["serve", "--port", "70000"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 2 and "does not exist" in err[0] and "--port" in err[1]
+
+
+# ------------------------------------------------------------------------------------- browser
+
+
+@pytest.fixture()
+def server(tmp_path):
+    """``strainwave serve`` in its own process on a free port; yields (url, design file, out folder)."""
+    file = tmp_path / "mine.toml"
+    shutil.copyfile(example_path(), file)
+    out = tmp_path / "out"
+    proc = subprocess.Popen([sys.executable, "-m", "strainwave", "serve", str(file), "--port", "0", "--out", str(out)],
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    line = proc.stdout.readline()
+    match = re.search(r"http://127\.0\.0\.1:\d+/", line)
+    try:
+        assert match, line
+        yield match.group(0), file, out
+    finally:
+        proc.terminate()
+        proc.wait(timeout=10)
+
+
+def _table(page, selector):
+    return page.locator(selector).inner_text()
+
+
+def test_page_follows_a_change_shows_a_bad_value_and_saves(server, tmp_path):
+    playwright = pytest.importorskip("playwright.sync_api", reason="the browser test needs Playwright (pip install playwright)")
+    if CHROMIUM is None:
+        pytest.skip("the browser test needs Debian's chromium (apt-get install -y chromium)")
+    url, _file, out = server
+    with playwright.sync_playwright() as pw:
+        browser = pw.chromium.launch(executable_path=CHROMIUM, args=["--no-sandbox"])
+        page = browser.new_page(viewport={"width": 1500, "height": 1000})
+        errors = []
+        page.on("pageerror", lambda e: errors.append(str(e)))
+        page.goto(url)
+        page.wait_for_function("window.designer.view !== null", timeout=20_000)
+        before_checks = _table(page, "#checks")
+        before_curve = page.locator('#plot-clearance path[data-name="right flank"]').get_attribute("d")
+        page.screenshot(path=str(tmp_path / "loaded.png"))
+
+        # a_0 16.5 -> 16.0: the checks table and the clearance plot follow, without a reload.
+        n = page.evaluate("window.designer.latency.length")
+        page.locator('input[name="rack.pressure_angle_deg"]').fill("16.0")
+        page.wait_for_function(f"window.designer.latency.length > {n} && !window.designer.inflight", timeout=20_000)
+        latency = page.evaluate("window.designer.latency.slice(-1)[0]")
+        server_ms = page.evaluate("window.designer.view.evaluate_ms")
+        print(f"\nupdate latency after a change of a_0: {latency:.0f} ms (server evaluation {server_ms:.0f} ms)")
+        assert page.evaluate("window.designer.design.rack.pressure_angle_deg") == 16.0
+        after_checks = _table(page, "#checks")
+        after_curve = page.locator('#plot-clearance path[data-name="right flank"]').get_attribute("d")
+        assert after_checks != before_checks and after_curve != before_curve
+        page.screenshot(path=str(tmp_path / "changed.png"))
+
+        # A bad value: its one-line reason beside its field, the last good plots stay.
+        page.locator('input[name="rack.addendum"]').fill("-0.1")
+        message = page.locator('.error[data-key="rack.addendum"]')
+        message.wait_for(state="visible", timeout=20_000)
+        page.wait_for_function("!window.designer.inflight")
+        assert "must be positive" in message.inner_text()
+        assert page.locator("#design-error").is_visible()
+        assert page.locator('#plot-clearance path[data-name="right flank"]').get_attribute("d") == after_curve
+        page.screenshot(path=str(tmp_path / "bad.png"))
+        page.locator('input[name="rack.addendum"]').fill("0.3675")
+        page.wait_for_function("window.designer.error === null && !window.designer.inflight", timeout=20_000)
+        assert message.inner_text() == ""
+        shown = {f["key"]: f["value"] for f in page.evaluate("window.designer.view.key_figures")}
+
+        # Save into the output folder; the file reads back and `strainwave design` gives the same figures.
+        page.locator("#save-out").click()
+        page.locator("#note.good").wait_for(timeout=20_000)
+        saved = out / "paper-90.toml"
+        assert saved.exists() and str(saved) in page.locator("#note").inner_text()
+        assert not errors, errors
+        browser.close()
+    data = tomllib.loads(saved.read_text(encoding="utf-8"))
+    assert data["rack"]["pressure_angle_deg"] == 16.0
+    assert main(["design", str(saved), "--json", str(tmp_path / "saved.json")]) == 0
+    figures = json.loads((tmp_path / "saved.json").read_text(encoding="utf-8"))["figures"]
+    for key, value in shown.items():
+        assert figures[key] == pytest.approx(value, rel=1e-12, abs=1e-15), key
+    assert evaluate(design_from_dict(data)).figures["meshing_start_deg"] == pytest.approx(shown["meshing_start_deg"], abs=1e-12)
