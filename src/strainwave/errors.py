@@ -24,3 +24,7 @@ class GeometryError(RuntimeError):
 
 class UsageError(Exception):
     """A command-line or output problem the user can fix (an output that exists, a bad option)."""
+
+
+class ConvergenceError(GeometryError):
+    """A numerical solver did not reach its stated tolerance (it never returns an unconverged value)."""

@@ -31,7 +31,7 @@ import numpy as np
 
 from strainwave.meshing.circular_spline import CSWall
 from strainwave.geometry.curves import sample_count
-from strainwave.meshing.envelope import solve_bracketed
+from strainwave.meshing.roots import solve_bracketed
 from strainwave.drive.kinematics import to_cs
 
 
@@ -204,7 +204,7 @@ def meshing(fs_samples, motion, wall, tip_theta: float, half_pitch_angle: float,
             return tooth_clearance(fs_samples, motion, wall, tip_theta, half_pitch_angle, x) - tolerance
 
         roots = solve_bracketed(excess, phi[flips], phi[flips + 1], tooth[flips] - tolerance,
-                                tooth[flips + 1] - tolerance, iterations=30, xtol=1e-9)
+                                tooth[flips + 1] - tolerance, xtol=1e-9)
         edges = dict(zip(flips.tolist(), roots.tolist()))
     runs = []
     start = 0.0 if contact[0] else None

@@ -21,7 +21,8 @@ f is a sum of three products of a function of u and a function of phi, so it is 
 meets the CS at several phi, and the FS involute is conjugate almost all at once at one phi), so the
 solver does not run one Newton iteration per point: it traces every branch of f = 0 on the grid by
 marching squares (contourpy) and then moves every vertex exactly onto f = 0 along the grid edge it
-lies on (a bracketed root solve in phi at fixed u, or in u at fixed phi) to machine precision. Each
+lies on (a safeguarded bracketed root solve, :mod:`strainwave.meshing.roots`, in phi at fixed u, or in u
+at fixed phi) to machine precision. Each
 branch comes back with the exact points, the envelope's unit tangent (the profile's tangent turned
 by Phi: the envelope touches the profile) and normal, and the (u, phi) that made every point.
 
@@ -40,6 +41,8 @@ import numpy as np
 import contourpy
 
 from strainwave.drive.kinematics import MotionState, to_cs, vectors_to_cs
+from strainwave.errors import ConvergenceError
+from strainwave.meshing.roots import solve_bracketed
 
 
 @dataclass(frozen=True)
@@ -60,31 +63,6 @@ class Branch:
     normal: np.ndarray
 
 
-def solve_bracketed(func, lo, hi, f_lo, f_hi, iterations: int = 60, xtol: float = 1e-13):
-    """Roots of ``func`` in every bracket [lo, hi] (arrays, f_lo f_hi <= 0) at once.
-
-    Vectorised Anderson-Bjorck regula falsi: superlinear, never leaves its bracket, and needs no
-    derivative (the four-force ring's d3w jumps at beta, so f's phi-derivative does too).
-    """
-    a, b, fa, fb = lo.copy(), hi.copy(), f_lo.copy(), f_hi.copy()
-    for _ in range(iterations):
-        denom = fb - fa
-        c = np.where(denom != 0, (a * fb - b * fa) / np.where(denom != 0, denom, 1.0), 0.5 * (a + b))
-        fc = func(c)
-        flip = np.signbit(fc) != np.signbit(fb)
-        # Anderson-Bjorck: shrink the retained end's value by 1 - f(c)/f(b) (Illinois would halve it).
-        with np.errstate(divide="ignore", invalid="ignore"):
-            shrink = 1.0 - fc / fb
-        shrink = np.where((shrink > 0) & np.isfinite(shrink), shrink, 0.5)
-        a = np.where(flip, b, a)
-        fa = np.where(flip, fb, shrink * fa)
-        step = np.abs(c - b)
-        b, fb = c, fc
-        if np.all((step <= xtol * (1.0 + np.abs(c))) | (fc == 0)):
-            break
-    return b
-
-
 def _condition_terms(state: MotionState):
     """(Phi', a, b) of the envelope condition at each motion state."""
     c, s = np.cos(state.turn), np.sin(state.turn)
@@ -95,6 +73,24 @@ def _condition_terms(state: MotionState):
 def _profile_terms(segment, u):
     p, n = segment.point_normal(u)
     return n[..., 0] * p[..., 1] - n[..., 1] * p[..., 0], n[..., 0], n[..., 1]
+
+
+def _node_roots(f_lo, f_hi, scale: float):
+    """End values of the brackets contourpy found, a rounding-level value at a grid node read as its zero.
+
+    A contour through a grid node comes with a bracket whose ends may share a sign by rounding
+    (|f| ~ 1e-17); that node is the root. Anything larger without a sign change is an error.
+    """
+    f_lo, f_hi = f_lo.copy(), f_hi.copy()
+    same = np.sign(f_lo) * np.sign(f_hi) > 0
+    if np.any(same):
+        lo_small = np.abs(f_lo) <= np.abs(f_hi)
+        small = np.where(lo_small, np.abs(f_lo), np.abs(f_hi))
+        if np.any(small[same] > 1e-12 * scale):
+            raise ConvergenceError("envelope: a traced contour vertex lies on a grid edge without a sign change")
+        f_lo[same & lo_small] = 0.0
+        f_hi[same & ~lo_small] = 0.0
+    return f_lo, f_hi
 
 
 def envelope(segment, motion, phi_grid, u_count: int) -> list[Branch]:
@@ -116,6 +112,7 @@ def envelope(segment, motion, phi_grid, u_count: int) -> list[Branch]:
     verts = np.concatenate(lines)
     sizes = [len(ln) for ln in lines]
     col, row = verts[:, 0], verts[:, 1]
+    scale = float(np.max(np.abs(grid)))
     on_row = np.abs(row - np.round(row)) < 1e-9         # vertex on an edge of fixed u: solve in phi
     u_out = np.empty(len(verts))
     phi_out = np.empty(len(verts))
@@ -130,7 +127,7 @@ def envelope(segment, motion, phi_grid, u_count: int) -> list[Branch]:
             kk, aa, bb = _condition_terms(motion.state(z))
             return ci * kk + xi * aa + yi * bb
 
-        phi_out[on_row] = solve_bracketed(f_phi, phi[j], phi[j + 1], grid[i, j], grid[i, j + 1])
+        phi_out[on_row] = solve_bracketed(f_phi, phi[j], phi[j + 1], *_node_roots(grid[i, j], grid[i, j + 1], scale))
         u_out[on_row] = u[i]
     # Vertices on a fixed-phi edge: bracket [u_i, u_i+1].
     off = ~on_row
@@ -143,7 +140,7 @@ def envelope(segment, motion, phi_grid, u_count: int) -> list[Branch]:
             cc, xx, yy = _profile_terms(segment, z)
             return cc * kj + xx * aj + yy * bj
 
-        u_out[off] = solve_bracketed(f_u, u[i], u[i + 1], grid[i, j], grid[i + 1, j])
+        u_out[off] = solve_bracketed(f_u, u[i], u[i + 1], *_node_roots(grid[i, j], grid[i + 1, j], scale))
         phi_out[off] = phi[j]
 
     state = motion.state(phi_out)

@@ -22,7 +22,7 @@ import math
 
 import numpy as np
 
-from strainwave.meshing.envelope import solve_bracketed
+from strainwave.meshing.roots import solve_bracketed
 from strainwave.drive.kinematics import MotionState, to_cs
 
 _GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
@@ -50,7 +50,7 @@ def _crossing_radius(segments, motion, phi, theta, samples: int) -> np.ndarray:
             Q = to_cs(seg.point(z), sj)
             return np.arctan2(Q[:, 0], Q[:, 1]) - theta[j]
 
-        root = solve_bracketed(g, u[k], u[k + 1], d[j, k], d[j, k + 1], iterations=80)
+        root = solve_bracketed(g, u[k], u[k + 1], d[j, k], d[j, k + 1])
         Q = to_cs(seg.point(root), sj)
         np.maximum.at(best, j, np.hypot(Q[:, 0], Q[:, 1]))
     return best

@@ -1,0 +1,139 @@
+"""Safeguarded root solvers used by every exact figure (no equations of the paper; numerics only).
+
+:func:`solve_bracketed` finds a root of a scalar function in each of many brackets at once: the
+Anderson-Bjorck variant of regula falsi (superlinear on smooth functions, no derivative needed: the
+four-force ring's d3w jumps at beta) with a bisection step whenever the last two steps failed to halve
+the bracket, so the bracket shrinks by at least half every two evaluations whatever the function
+(flat then linear, kinked, noisy). It returns a point of a bracket no wider than
+``xtol * (1 + |x|)`` around a sign change, or raises :class:`ConvergenceError`; it never returns an
+unconverged iterate.
+
+:func:`maximise_bracketed` is a golden-section search for the largest value of a function that is
+unimodal on each bracket; it is used to refine sampled extremes (smallest clearance, fold of an
+envelope) to the exact one.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from strainwave.errors import ConvergenceError
+
+_GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
+
+
+def bisection_budget(width, xtol: float) -> int:
+    """Iterations that guarantee convergence: at most two per halving (three allowed) from ``width`` down to ``xtol``, plus slack."""
+    w = float(np.max(width)) if np.size(width) else 0.0
+    return 3 * max(1, int(math.ceil(math.log2(max(w, xtol) / xtol)))) + 10
+
+
+def solve_bracketed(func, lo, hi, f_lo, f_hi, xtol: float = 1e-13, iterations: int | None = None):
+    """Roots of ``func`` in every bracket [lo, hi] (arrays, f_lo * f_hi <= 0) at once.
+
+    ``func`` maps an array of abscissae (one per bracket) to the function values there. Converged when
+    each bracket is no wider than ``xtol * (1 + |x|)`` or the function is exactly zero. Raises
+    :class:`ConvergenceError` if a bracket holds no sign change, the function returns NaN, or the
+    iteration budget (by default enough for pure bisection, see :func:`bisection_budget`) runs out.
+    """
+    a = np.array(lo, dtype=float, copy=True)
+    b = np.array(hi, dtype=float, copy=True)
+    fa = np.array(f_lo, dtype=float, copy=True)
+    fb = np.array(f_hi, dtype=float, copy=True)
+    if a.size == 0:
+        return a
+    if np.any(np.isnan(fa) | np.isnan(fb)):
+        raise ConvergenceError("solve_bracketed: NaN function value at a bracket end")
+    if np.any((np.sign(fa) * np.sign(fb)) > 0):
+        raise ConvergenceError("solve_bracketed: a bracket holds no sign change")
+    # A root at a bracket end is kept there.
+    root = np.where(fa == 0, a, b)
+    exact = (fa == 0) | (fb == 0)
+    done = exact.copy()
+    # Anderson-Bjorck moves on modified end values (ga, gb); the true ones (fa, fb) keep the bracket.
+    ga, gb = fa.copy(), fb.copy()
+    width = np.abs(b - a)
+    if iterations is None:
+        iterations = bisection_budget(width, xtol)
+    back1, back2 = width.copy(), np.full(width.shape, np.inf)      # widths one and two steps ago
+    for _ in range(iterations + 1):
+        width = np.abs(b - a)
+        done |= width <= xtol * (1.0 + np.abs(0.5 * (a + b)))
+        if np.all(done):
+            break
+        if _ == iterations:
+            worst = float(np.max(np.where(done, 0.0, width)))
+            raise ConvergenceError(f"solve_bracketed: {int(np.sum(~done))} brackets not converged after "
+                                   f"{iterations} iterations (widest {worst:.3g})")
+        with np.errstate(divide="ignore", invalid="ignore"):
+            c = (a * gb - b * ga) / (gb - ga)
+        # Bisect where the secant step is undefined or the last two steps did not halve the bracket.
+        # A secant step closer than the tolerance to an end (or past it, by rounding) is moved to the
+        # tolerance inside (as in Brent's method): next to the root it lands just across it and closes
+        # the bracket instead of creeping up on one side.
+        lo_e, hi_e = np.minimum(a, b), np.maximum(a, b)
+        tol_x = 0.5 * xtol * (1.0 + np.abs(b))
+        bisect = ~np.isfinite(c) | (width > 0.5 * back2) | (width <= 2 * tol_x)
+        c = np.where(bisect, 0.5 * (a + b), np.clip(c, lo_e + tol_x, hi_e - tol_x))
+        c = np.where(done, root, c)
+        fc = np.asarray(func(c), dtype=float)
+        active = ~done
+        if np.any(np.isnan(fc) & active):
+            raise ConvergenceError("solve_bracketed: the function returned NaN inside a bracket")
+        hit = (fc == 0) & active
+        root = np.where(hit, c, root)
+        exact |= hit
+        done |= hit
+        active &= ~hit
+        # The new bracket is (kept end, c). If c is on b's side, a is kept and its modified value is
+        # shrunk by 1 - f(c)/f(b) (Anderson-Bjorck; Illinois would halve it); otherwise b is kept.
+        keep_a = np.signbit(fc) == np.signbit(fb)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            m = 1.0 - fc / fb
+        m = np.where((m > 0) & np.isfinite(m), m, 0.5)
+        a_new = np.where(keep_a, a, b)
+        fa_new = np.where(keep_a, fa, fb)
+        ga_new = np.where(keep_a & ~bisect, m * ga, np.where(keep_a, ga, gb))
+        a, fa, ga = (np.where(active, n, o) for n, o in ((a_new, a), (fa_new, fa), (ga_new, ga)))
+        b, fb, gb = (np.where(active, n, o) for n, o in ((c, b), (fc, fb), (fc, gb)))
+        back2, back1 = back1, width
+    # Converged: an exact zero where one was hit, else the bracket end with the smaller |f|.
+    best = np.where(np.abs(fa) < np.abs(fb), a, b)
+    return np.where(exact, root, best)
+
+
+def maximise_bracketed(func, lo, hi, xtol: float = 1e-12, iterations: int | None = None):
+    """Golden-section search for the largest ``func`` on every bracket [lo, hi] at once: (x, f(x)).
+
+    ``func`` must be unimodal on each bracket (it is used between the neighbours of a best sample).
+    Converges when each bracket is no wider than ``xtol * (1 + |x|)``; the budget is fixed by the
+    golden ratio, so it cannot fail to converge. The best of the bracket ends and the last interior
+    points is returned, so a maximum at an end is found too.
+    """
+    a = np.array(lo, dtype=float, copy=True)
+    b = np.array(hi, dtype=float, copy=True)
+    if iterations is None:
+        w = float(np.max(np.abs(b - a))) if a.size else 0.0
+        iterations = max(1, int(math.ceil(math.log(max(w, xtol) / xtol) / -math.log(_GOLDEN)))) + 2
+    x1 = b - _GOLDEN * (b - a)
+    x2 = a + _GOLDEN * (b - a)
+    f1, f2 = np.asarray(func(x1), dtype=float), np.asarray(func(x2), dtype=float)
+    for _ in range(iterations):
+        if np.all(np.abs(b - a) <= xtol * (1.0 + np.abs(a))):
+            break
+        left = f1 >= f2                     # the maximum lies in [a, x2]: x1 becomes the new x2
+        a = np.where(left, a, x1)
+        b = np.where(left, x2, b)
+        x_new = np.where(left, b - _GOLDEN * (b - a), a + _GOLDEN * (b - a))
+        f_new = np.asarray(func(x_new), dtype=float)
+        x1, x2, f1, f2 = (np.where(left, x_new, x2), np.where(left, x1, x_new),
+                          np.where(left, f_new, f2), np.where(left, f1, f_new))
+    xs = np.stack([np.asarray(lo, float), np.asarray(hi, float), x1, x2])
+    fs = np.stack([np.asarray(func(xs[0]), float), np.asarray(func(xs[1]), float), f1, f2])
+    k = np.argmax(np.where(np.isnan(fs), -np.inf, fs), axis=0)
+    cols = np.arange(xs.shape[1]) if xs.ndim > 1 else None
+    if cols is None:
+        return float(xs[k]), float(fs[k])
+    return xs[k, cols], fs[k, cols]

@@ -1,0 +1,72 @@
+"""The safeguarded solvers on functions that defeat plain regula falsi: flat then linear, kinked, noisy."""
+
+import math
+
+import numpy as np
+import pytest
+
+from strainwave.errors import ConvergenceError
+from strainwave.meshing.roots import maximise_bracketed, solve_bracketed
+
+
+def _solve(f, lo, hi, xtol=1e-12):
+    lo, hi = np.asarray(lo, float), np.asarray(hi, float)
+    return solve_bracketed(f, lo, hi, f(lo), f(hi), xtol=xtol)
+
+
+def flat_then_linear(x):
+    # The issue's failure shape: a clearance flat at -1e-3 that turns linear at 0.7.
+    return np.where(x < 0.7, -1e-3, -1e-3 + 5.0 * (x - 0.7))
+
+
+def kinked(x):
+    return np.where(x < 0.3, 1e3 * (x - 0.3) - 1e-9, 1e-6 * (x - 0.3) - 1e-9)
+
+
+def noisy(x):
+    # A root at 0.4 under deterministic noise of 1e-12 (rounding-like; the sign flips only near 0.4).
+    return (x - 0.4) * 1e-3 + 1e-12 * np.sin(1e7 * x)
+
+
+@pytest.mark.parametrize("f, root, tol", [
+    (flat_then_linear, 0.7 + 1e-3 / 5.0, 1e-11),
+    (kinked, 0.3 + 1e-9 / 1e-6, 1e-11),
+    (noisy, 0.4, 2e-9),            # the noise moves the sign change by up to 1e-12 / 1e-3
+    (lambda x: np.sign(x - 0.123456789), 0.123456789, 1e-11),   # a jump: only the bracket can find it
+    (lambda x: (x - 0.25) ** 3, 0.25, 1e-11),                    # a triple root, flat at the root
+])
+def test_converges_to_the_stated_tolerance_on_hard_functions(f, root, tol):
+    # Many brackets at once, the root at different places within them.
+    lo = np.array([0.0, -1.0, root - 1e-6, 0.1 * root, root - 0.5])
+    hi = np.array([1.0, 2.0, root + 1e-3, root + 1e-9, root + 0.5])
+    x = _solve(f, lo, hi)
+    assert np.all(np.abs(x - root) <= tol)
+
+
+def test_the_issue_case_regula_falsi_stalled_on():
+    # Anderson-Bjorck alone, 30 iterations, returned its last iterate near 0.63 on this kind of shape.
+    x = _solve(lambda z: np.where(z < 0.62, -2e-5, -2e-5 + 0.03 * (z - 0.62)), [0.0], [1.0])
+    assert x[0] == pytest.approx(0.62 + 2e-5 / 0.03, abs=1e-11)
+
+
+def test_raises_instead_of_returning_an_unconverged_value():
+    with pytest.raises(ConvergenceError):
+        solve_bracketed(lambda z: np.exp(z) - 1.5, np.array([0.0]), np.array([1.0]), np.array([-0.5]),
+                        np.array([math.e - 1.5]), xtol=1e-14, iterations=2)
+    with pytest.raises(ConvergenceError):       # no sign change
+        _solve(lambda z: z + 2.0, [0.0], [1.0])
+    with pytest.raises(ConvergenceError):       # NaN inside the bracket
+        _solve(lambda z: np.where(np.abs(z - 0.5) < 0.3, np.nan, z - 0.5), [0.0], [1.0])
+
+
+def test_root_at_an_end_is_kept():
+    x = _solve(lambda z: z - 1.0, [0.0, 1.0], [1.0, 2.0])
+    assert np.all(x == 1.0)
+
+
+def test_golden_section_finds_the_maximum_in_the_bracket_or_at_its_end():
+    x, f = maximise_bracketed(lambda z: -np.abs(z - 0.3) - (z - 0.3) ** 2, np.array([0.0, 0.5]),
+                              np.array([1.0, 0.9]))
+    assert x[0] == pytest.approx(0.3, abs=1e-9) and f[0] == pytest.approx(0.0, abs=1e-9)
+    assert x[1] == 0.5                          # monotone on [0.5, 0.9]: the end
+    assert math.isfinite(f[1])
