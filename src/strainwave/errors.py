@@ -2,8 +2,31 @@
 
 Every problem with the user's input is raised as :class:`DesignError`, whose message names the
 offending parameter (the design-file key where there is one) and the rule it breaks. The command
-line turns it into one line on stderr and exit code 2, never a traceback.
+line turns it into one line on stderr and exit code 2, never a traceback. The exit codes of every
+command are :data:`EXIT_CODES`.
 """
+
+EXIT_OK = 0
+EXIT_INTERNAL = 1
+EXIT_BAD_INPUT = 2
+EXIT_NO_PASSING_DESIGN = 3
+EXIT_INTERRUPTED = 130
+
+#: Exit code -> meaning, for every command (printed by ``strainwave --help``; README, "Exit codes").
+EXIT_CODES = {
+    EXIT_OK: "success (for design: it ran; whether the checks pass is in its output)",
+    EXIT_INTERNAL: "an internal error (a bug: a Python traceback; please report it)",
+    EXIT_BAD_INPUT: "bad input or an output that cannot be written: one line names the parameter and the "
+                    "rule, and nothing was written",
+    EXIT_NO_PASSING_DESIGN: "optimise found no design that passes every check (the best one found is "
+                            "still written, headed with the checks it fails)",
+    EXIT_INTERRUPTED: "interrupted (Ctrl-C)",
+}
+
+
+def exit_codes_text() -> str:
+    """The exit codes as help text."""
+    return "exit codes:\n" + "\n".join(f"  {code:<4d}{meaning}" for code, meaning in EXIT_CODES.items())
 
 
 class DesignError(ValueError):

@@ -26,8 +26,20 @@ def design_argument(parser: argparse.ArgumentParser) -> None:
                         help="design file (TOML); default: the paper's example, examples/paper-90.toml")
 
 
+def design_path(args) -> Path:
+    """The design file a command reads: its ``file`` argument, else the shipped example."""
+    return args.file if args.file is not None else example_path()
+
+
 def load_from_args(args):
-    return load_design(args.file if args.file is not None else example_path())
+    """The validated design of the command's ``file`` argument (default: the paper's example)."""
+    return load_design(design_path(args))
+
+
+def design_source(args):
+    """Where the command's design came from (path and SHA-256 of its bytes), for the JSON's provenance."""
+    from strainwave.design.results import file_source
+    return file_source(design_path(args))
 
 
 def _fmt(value) -> str:

@@ -13,6 +13,18 @@ from pathlib import Path
 from strainwave.cli.common import UsageError, check_writable, design_argument, load_from_args
 
 FORMATS = ("dxf", "svg", "csv")
+#: Defaults of the options that have no home in :mod:`strainwave.outputs.exports`.
+DEFAULT_SPACING = 0.01
+DEFAULT_LEAD_ANGLE_DEG = 3.0
+
+
+def check_export_options(chord_tolerance: float, spacing: float, pitches: int, lead_angle_deg: float,
+                         cutter_teeth: int) -> None:
+    """Refuse export options that cannot be drawn (UsageError naming the option), before any work."""
+    if not chord_tolerance > 0:
+        raise UsageError("--chord-tolerance must be a positive length in mm")
+    if pitches < 1:
+        raise UsageError("--pitches must be at least 1")
 
 
 def register(subparsers) -> None:
@@ -25,11 +37,11 @@ def register(subparsers) -> None:
     p.add_argument("--out", type=Path, required=True, help="output file, or folder for one file per part")
     p.add_argument("--chord-tolerance", type=float, default=DrawingOptions.chord_tolerance, metavar="MM",
                    help="largest distance of the computed profile from the drawn chords (default 0.0005 mm)")
-    p.add_argument("--spacing", type=float, default=0.01, metavar="MM",
+    p.add_argument("--spacing", type=float, default=DEFAULT_SPACING, metavar="MM",
                    help="largest step between CMM points along the profile (default 0.01 mm)")
     p.add_argument("--cutter-teeth", type=int, default=CutterOptions.teeth, metavar="N",
                    help=f"teeth of the CS shaper cutter (default {CutterOptions.teeth})")
-    p.add_argument("--lead-angle-deg", type=float, default=3.0, metavar="X",
+    p.add_argument("--lead-angle-deg", type=float, default=DEFAULT_LEAD_ANGLE_DEG, metavar="X",
                    help="hob lead angle for the axial section (default 3 deg)")
     p.add_argument("--teeth", choices=("one", "all"), default="one", help="CMM points of tooth 0 or of all teeth")
     p.add_argument("--pitches", type=int, default=DrawingOptions.rack_pitches, metavar="N",
@@ -49,21 +61,11 @@ def _targets(args, parts) -> list[tuple[Path, tuple]]:
     return [(args.out / f"{part}.{args.format}", (part,)) for part in parts]
 
 
-def _cmd_export(args) -> int:
+def part_outlines(ev, parts, pitches: int, lead_angle_deg: float, cutter_teeth: int,
+                  report=print) -> dict:
+    """The outline of every part in ``parts``; ``report`` receives the cutter's data lines."""
     from strainwave.outputs import exports as X
-    from strainwave.design.pipeline import evaluate
-    if not args.chord_tolerance > 0:
-        raise UsageError("--chord-tolerance must be a positive length in mm")
-    if args.pitches < 1:
-        raise UsageError("--pitches must be at least 1")
-    parts = X.PARTS if args.part == "all" else (args.part,)
-    targets = _targets(args, parts)
-    for path, _ in targets:
-        check_writable(path, args.force)
-    design = load_from_args(args)
-    ev = evaluate(design, sensitivity=False)
-    d = design.drive
-    drawing = X.DrawingOptions(chord_tolerance=args.chord_tolerance, rack_pitches=args.pitches)
+    d = ev.design.drive
     outlines = {}
     for part in parts:
         if part == "fs":
@@ -71,35 +73,73 @@ def _cmd_export(args) -> int:
         elif part == "cs":
             outlines[part] = X.cs_outline(ev)
         elif part == "rack":
-            outlines[part] = X.rack_outline(ev.rack, args.pitches)
+            outlines[part] = X.rack_outline(ev.rack, pitches)
         elif part == "hob-axial":
-            outlines[part] = X.hob_axial_outline(ev.rack, math.radians(args.lead_angle_deg), args.pitches)
+            outlines[part] = X.hob_axial_outline(ev.rack, math.radians(lead_angle_deg), pitches)
         else:
-            options = X.CutterOptions(teeth=args.cutter_teeth)
+            options = X.CutterOptions(teeth=cutter_teeth)
             cutter = X.shaper_cutter(ev.wall, ev.cs_tip_theta, d.circular_spline_teeth, d.module, options)
             trip = X.regenerate(cutter, ev.wall, ev.cs_tip_theta, options)
             outlines[part] = X.cutter_outline(cutter)
-            print(f"cutter: {cutter.teeth} teeth, pitch radius {cutter.pitch_radius:.4f} mm, tip radius "
-                  f"{cutter.tip_radius:.4f} mm, root radius {cutter.root_radius:.4f} mm, centre distance "
-                  f"{cutter.center_distance:.4f} mm")
-            print(f"cutter round trip: CS regenerated from the cutter deviates by {trip.deviation * 1e3:+.4f} um "
-                  f"at most on the working flank (R {trip.flank_range[0]:.4f}-{trip.flank_range[1]:.4f} mm, "
-                  f"largest at R {trip.radius_at:.4f}); {trip.wall_deviation * 1e3:+.4f} um over the whole "
-                  f"wall with the root zone (at R {trip.wall_radius_at:.4f})")
+            report(f"cutter: {cutter.teeth} teeth, pitch radius {cutter.pitch_radius:.4f} mm, tip radius "
+                   f"{cutter.tip_radius:.4f} mm, root radius {cutter.root_radius:.4f} mm, centre distance "
+                   f"{cutter.center_distance:.4f} mm")
+            report(f"cutter round trip: CS regenerated from the cutter deviates by {trip.deviation * 1e3:+.4f} um "
+                   f"at most on the working flank (R {trip.flank_range[0]:.4f}-{trip.flank_range[1]:.4f} mm, "
+                   f"largest at R {trip.radius_at:.4f}); {trip.wall_deviation * 1e3:+.4f} um over the whole "
+                   f"wall with the root zone (at R {trip.wall_radius_at:.4f})")
+    return outlines
+
+
+def write_outlines(path: Path, format: str, outlines: dict, names, ev, chord_tolerance: float, pitches: int,
+                   spacing: float, teeth: str) -> str:
+    """Write the parts ``names`` of ``outlines`` to ``path`` in ``format``; return what was written."""
+    from strainwave.outputs import exports as X
+    if format == "csv":
+        pts = X.cmm_points(outlines[names[0]], spacing, teeth)
+        X.write_cmm_csv(path, pts)
+        return f"{len(pts.points)} points at <= {spacing} mm, {outlines[names[0]].frame}; normals out of the material"
+    drawing = X.DrawingOptions(chord_tolerance=chord_tolerance, rack_pitches=pitches)
+    contours = [X.trace(outlines[n], drawing) for n in names]
+    if format == "dxf":
+        X.write_dxf(path, contours, ev.rack, drawing)
+    else:
+        X.write_svg(path, contours)
+    return "; ".join(f"{c.part}: {len(c.vertices)} vertices, largest chord deviation {c.deviation * 1e3:.4f} um"
+                     + ("" if c.chords else " (exact lines and arcs)") for c in contours)
+
+
+def write_part(ev, path: Path, part: str, format: str, chord_tolerance: float | None = None,
+               spacing: float = DEFAULT_SPACING, teeth: str = "one", pitches: int | None = None,
+               lead_angle_deg: float = DEFAULT_LEAD_ANGLE_DEG, cutter_teeth: int | None = None) -> str:
+    """Export one part of an evaluation to ``path`` (the Python API's route; defaults as the command's)."""
+    from strainwave.outputs.exports import PARTS, CutterOptions, DrawingOptions
+    if part not in PARTS:
+        raise UsageError(f"part must be one of {', '.join(PARTS)}, got {part!r}")
+    if format not in FORMATS:
+        raise UsageError(f"format must be one of {', '.join(FORMATS)}, got {format!r}")
+    chord_tolerance = DrawingOptions.chord_tolerance if chord_tolerance is None else chord_tolerance
+    pitches = DrawingOptions.rack_pitches if pitches is None else pitches
+    cutter_teeth = CutterOptions.teeth if cutter_teeth is None else cutter_teeth
+    check_export_options(chord_tolerance, spacing, pitches, lead_angle_deg, cutter_teeth)
+    outlines = part_outlines(ev, (part,), pitches, lead_angle_deg, cutter_teeth, report=lambda line: None)
+    return write_outlines(path, format, outlines, (part,), ev, chord_tolerance, pitches, spacing, teeth)
+
+
+def _cmd_export(args) -> int:
+    from strainwave.outputs.exports import PARTS
+    from strainwave.design.pipeline import evaluate
+    check_export_options(args.chord_tolerance, args.spacing, args.pitches, args.lead_angle_deg, args.cutter_teeth)
+    parts = PARTS if args.part == "all" else (args.part,)
+    targets = _targets(args, parts)
+    for path, _ in targets:
+        check_writable(path, args.force)
+    design = load_from_args(args)
+    ev = evaluate(design, sensitivity=False)
+    outlines = part_outlines(ev, parts, args.pitches, args.lead_angle_deg, args.cutter_teeth)
     for path, names in targets:
         path.parent.mkdir(parents=True, exist_ok=True)
-        if args.format == "csv":
-            pts = X.cmm_points(outlines[names[0]], args.spacing, args.teeth)
-            X.write_cmm_csv(path, pts)
-            detail = f"{len(pts.points)} points at <= {args.spacing} mm, {outlines[names[0]].frame}; normals out of the material"
-        else:
-            contours = [X.trace(outlines[n], drawing) for n in names]
-            if args.format == "dxf":
-                X.write_dxf(path, contours, ev.rack, drawing)
-            else:
-                X.write_svg(path, contours)
-            detail = "; ".join(
-                f"{c.part}: {len(c.vertices)} vertices, largest chord deviation {c.deviation * 1e3:.4f} um"
-                + ("" if c.chords else " (exact lines and arcs)") for c in contours)
+        detail = write_outlines(path, args.format, outlines, names, ev, args.chord_tolerance, args.pitches,
+                                args.spacing, args.teeth)
         print(f"wrote {path} ({path.stat().st_size / 1024:.0f} KiB): {detail}")
     return 0

@@ -14,8 +14,11 @@ import math
 import sys
 from pathlib import Path
 
-from strainwave.cli.common import _fmt, check_writable, design_argument, load_from_args
-from strainwave.errors import DesignError, GeometryError, UsageError
+from strainwave import __version__
+from strainwave.cli.common import _fmt, check_writable, design_argument, design_source, load_from_args
+from strainwave.design.results import evaluation_dict
+from strainwave.errors import (EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_OK, DesignError, GeometryError,
+                               UsageError, exit_codes_text)
 
 #: Modules that add further subcommands (each has ``register(subparsers)``).
 COMMAND_MODULES: tuple[str, ...] = ("plot", "optimise", "export")
@@ -88,40 +91,13 @@ def summary(ev) -> str:
     return "\n".join(lines)
 
 
-def _jsonable(value):
-    if isinstance(value, float) and value != value:
-        return None
-    if isinstance(value, dict):
-        return {k: _jsonable(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_jsonable(v) for v in value]
-    if hasattr(value, "item"):
-        return _jsonable(value.item())
-    return value
-
-
-def evaluation_dict(ev) -> dict:
-    """Everything machine-readable about an evaluation."""
-    d = ev.design
-    return _jsonable({
-        "name": d.name,
-        "drive": {k: getattr(d.drive, k) for k in d.drive.__dataclass_fields__},
-        "wave_generator": {"type": d.wave_generator.type, "beta_deg": math.degrees(d.wave_generator.beta)},
-        "rack": {"type": d.rack.type, **ev.rack.derived},
-        "fs_segments": [s.name for s in ev.fs.flank],
-        "cs_composition": ev.composition,
-        "figures": ev.figures,
-        "checks": [c.as_dict() for c in ev.checks],
-        "passed": ev.passed,
-        "warnings": ev.warnings,
-    })
-
-
 def _cmd_design(args) -> int:
     from strainwave.design.pipeline import evaluate
     from strainwave.outputs.exports_csv import write_profiles
     design = load_from_args(args)
-    if args.json is not None:
+    source = design_source(args)
+    to_stdout = args.json is not None and str(args.json) == "-"
+    if args.json is not None and not to_stdout:
         check_writable(args.json, args.force)
     if args.out is not None and args.out.exists():
         if not args.out.is_dir():
@@ -129,22 +105,32 @@ def _cmd_design(args) -> int:
         if any(args.out.iterdir()) and not args.force:
             raise UsageError(f"{args.out} exists and is not empty; pass --force to write into it")
     ev = evaluate(design)
-    print(summary(ev))
+    # With --json - the JSON is standard output's only content; the summary goes to stderr.
+    print(summary(ev), file=sys.stderr if to_stdout else sys.stdout)
     if args.json is not None:
-        args.json.write_text(json.dumps(evaluation_dict(ev), indent=2) + "\n", encoding="utf-8")
-        print(f"\nwrote {args.json}")
+        text = json.dumps(evaluation_dict(ev, source, args.command_line), indent=2) + "\n"
+        if to_stdout:
+            sys.stdout.write(text)
+        else:
+            args.json.write_text(text, encoding="utf-8")
+            print(f"\nwrote {args.json}")
     if args.out is not None:
         for path in write_profiles(ev, args.out, args.force):
-            print(f"wrote {path}")
-    return 0
+            print(f"wrote {path}", file=sys.stderr if to_stdout else sys.stdout)
+    return EXIT_OK
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="strainwave", description=__doc__.splitlines()[0])
-    sub = parser.add_subparsers(dest="command", required=True)
+    parser = argparse.ArgumentParser(prog="strainwave", description=__doc__.splitlines()[0],
+                                     epilog=exit_codes_text(),
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--version", action="version", version=f"strainwave {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     p = sub.add_parser("design", help="compute rack, FS, CS and every check; print a summary")
     design_argument(p)
-    p.add_argument("--json", type=Path, help="write every figure and check as JSON to this file")
+    p.add_argument("--json", type=Path, metavar="FILE",
+                   help="write every figure and check as JSON (layout: strainwave/data/result.schema.json) "
+                        "to FILE; '-' writes it to standard output and the summary to standard error")
     p.add_argument("--out", type=Path, help="write rack, FS and CS profiles as CSV into this folder")
     p.add_argument("--force", action="store_true", help="overwrite existing output files")
     p.set_defaults(func=_cmd_design)
@@ -153,24 +139,27 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def main(argv=None) -> int:
+def main(argv: list[str] | None = None) -> int:
+    """Run the command line on ``argv`` (default: ``sys.argv[1:]``); return the exit code (EXIT_CODES)."""
+    argv = sys.argv[1:] if argv is None else list(argv)
     parser = build_parser()
     args = parser.parse_args(argv)
+    args.command_line = ["strainwave", *argv]
     try:
         return args.func(args)
     except (DesignError, UsageError) as exc:
         print(f"strainwave: error: {exc}", file=sys.stderr)
-        return 2
+        return EXIT_BAD_INPUT
     except GeometryError as exc:
         print(f"strainwave: error: the geometry cannot be built: {exc}", file=sys.stderr)
-        return 2
+        return EXIT_BAD_INPUT
     except OSError as exc:
         # A file or folder the user named cannot be read or written (permissions, a full disk...).
         print(f"strainwave: error: {exc.strerror or exc}: {exc.filename or ''}".rstrip(": "), file=sys.stderr)
-        return 2
+        return EXIT_BAD_INPUT
     except KeyboardInterrupt:
         print("strainwave: interrupted", file=sys.stderr)
-        return 130
+        return EXIT_INTERRUPTED
 
 
 if __name__ == "__main__":

@@ -7,6 +7,7 @@ from pathlib import Path
 
 from strainwave.cli.common import UsageError, _fmt, check_writable
 from strainwave.design.files import load_design
+from strainwave.errors import EXIT_NO_PASSING_DESIGN, EXIT_OK
 
 
 def register(subparsers) -> None:
@@ -114,4 +115,4 @@ def _cmd_optimise(args) -> int:
               "NOT all checks pass: " + ", ".join(c.name for c in after.checks if not c.passed))
     write_design(result.best.design, args.output, header=header)
     print(f"\nwrote {args.output}")
-    return 0 if after.passed else 1
+    return EXIT_OK if after.passed else EXIT_NO_PASSING_DESIGN

@@ -267,15 +267,23 @@ def design_from_dict(data: dict, name_default: str = "design") -> Design:
     return Design(name, drive, spec, rack, settings, tuple(warnings))
 
 
+def read_design_text(path: str | Path) -> str:
+    """The text of a design file (UTF-8, with or without a byte-order mark); DesignError if unreadable."""
+    path = Path(path)
+    try:
+        return path.read_text(encoding="utf-8-sig")
+    except FileNotFoundError:
+        raise DesignError("", f"design file {path} does not exist") from None
+    except IsADirectoryError:
+        raise DesignError("", f"design file {path} is a folder") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise DesignError("", f"cannot read design file {path}: {exc}") from None
+
+
 def load_design(path: str | Path) -> Design:
     """Read and validate a design file."""
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise DesignError("", f"design file {path} does not exist") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise DesignError("", f"cannot read design file {path}: {exc}") from None
+    text = read_design_text(path)
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
