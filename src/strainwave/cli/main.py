@@ -14,6 +14,7 @@ import math
 import sys
 from pathlib import Path
 
+from strainwave import __version__
 from strainwave.cli.common import _fmt, check_writable, design_argument, load_from_args
 from strainwave.errors import DesignError, GeometryError, UsageError
 
@@ -141,6 +142,7 @@ def _cmd_design(args) -> int:
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="strainwave", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version", version=f"strainwave {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
     p = sub.add_parser("design", help="compute rack, FS, CS and every check; print a summary")
     design_argument(p)

@@ -25,7 +25,7 @@ def _evaluate(args):
 
 
 def _cmd_plot(args) -> int:
-    from strainwave.outputs.animation import default_suffix, meshing_animation, stderr_progress
+    from strainwave.outputs.animation import DEFAULT_FRAMES, default_suffix, meshing_animation, stderr_progress
     from strainwave.outputs.plots import FIGURES
     out = args.out
     if out.exists() and not out.is_dir():
@@ -44,7 +44,7 @@ def _cmd_plot(args) -> int:
             fig.savefig(path, dpi=args.dpi) if ext == "png" else fig.savefig(path)
             print(f"wrote {path}")
     if movie:
-        meshing_animation(ev, movie, frames=args.frames, progress=stderr_progress("strainwave: animation"))
+        meshing_animation(ev, movie, frames=args.frames or DEFAULT_FRAMES, progress=stderr_progress("strainwave: animation"))
         print(f"wrote {movie}")
     return 0
 
@@ -61,15 +61,16 @@ def _cmd_report(args) -> int:
 
 def register(subparsers) -> None:
     """Add ``plot`` and ``report`` to the ``strainwave`` parser."""
-    from strainwave.outputs.animation import DEFAULT_FRAMES
     p = subparsers.add_parser("plot", help="draw every figure of the design as PNG and SVG")
     design_argument(p)
     p.add_argument("--out", type=Path, required=True, help="folder to write the figures into")
     p.add_argument("--force", action="store_true", help="overwrite existing files")
     p.add_argument("--animate", action="store_true",
                    help="also write the meshing animation over one wave-generator turn (MP4 with ffmpeg, else GIF)")
-    p.add_argument("--frames", type=positive_int, default=DEFAULT_FRAMES,
-                   help=f"animation frames (default {DEFAULT_FRAMES})")
+    # The default is the animation module's, read when it runs: importing it here would load matplotlib
+    # for every command's start-up.
+    p.add_argument("--frames", type=positive_int, default=None,
+                   help="animation frames (default: 4 deg steps over one turn, 90 frames)")
     p.add_argument("--dpi", type=positive_int, default=150, help="PNG resolution (default 150)")
     p.set_defaults(func=_cmd_plot)
     p = subparsers.add_parser("report", help="write a self-contained HTML design report")

@@ -38,8 +38,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import tomlkit
-from scipy.optimize import brentq
 
+from strainwave.geometry.roots import brent_root
 from strainwave.design.files import AnalysisSettings, Design, design_from_dict
 from strainwave.errors import DesignError
 from strainwave.geometry.rack import DoubleArcRackParams, full_round_root
@@ -88,7 +88,7 @@ def _concave_shift(m, a0, h_f, rho_f) -> tuple[float, str]:
     if full_root(0.1 * m) < target:
         return 0.1 * m, ("low end of the paper's 0.1-0.3 m; even here the full root round is below "
                          "1.1 x 0.4 m")
-    e_f = brentq(lambda e: full_root(e) - target, 0.1 * m, 0.2 * m, xtol=1e-12)
+    e_f = brent_root(lambda e: full_root(e) - target, 0.1 * m, 0.2 * m, xtol=1e-12)
     return e_f, (f"{e_f / m:.4f} m: nearest the middle of the paper's 0.1-0.3 m at which the full root round "
                  "keeps 10 % over the rule R_f > 0.4 m")
 

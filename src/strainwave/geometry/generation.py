@@ -30,8 +30,8 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.optimize import brentq
 
+from strainwave.geometry.roots import brent_root
 from strainwave.geometry.curves import Arc, rotate
 from strainwave.errors import DesignError, GeometryError
 from strainwave.geometry.rack import Rack
@@ -194,8 +194,8 @@ def generate_fs(rack: Rack, flexspline_teeth: int, neutral_radius: float, tip_ra
         r_start = float(_radius(seg, seg.u_start))
         if r_start >= tip_radius:
             break
-        u_cut = brentq(lambda u: float(_radius(seg, u)) - tip_radius, seg.u_start, seg.u_end,
-                       xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200)
+        u_cut = brent_root(lambda u: float(_radius(seg, u)) - tip_radius, seg.u_start, seg.u_end,
+                           xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200)
         cut = GeneratedSegment(seg.name, seg.rack_segment, seg.u_start, u_cut, seg.half_pitch,
                                seg.pitch_radius, seg.neutral_radius)
         flank.append(cut)

@@ -25,8 +25,8 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.optimize import brentq
 
+from strainwave.geometry.roots import brent_root
 from strainwave.meshing.envelope import Branch
 from strainwave.errors import GeometryError
 
@@ -205,8 +205,8 @@ class CSWall:
         for p in reversed(self.pieces):
             r0, r1 = float(p.radius(p.theta_start)), float(p.radius(p.theta_end))
             if min(r0, r1) <= radius <= max(r0, r1):
-                return brentq(lambda t: float(p.radius(t)) - radius, p.theta_start, p.theta_end,
-                              xtol=1e-15, rtol=1e-15)
+                return brent_root(lambda t: float(p.radius(t)) - radius, p.theta_start, p.theta_end,
+                                  xtol=1e-15, rtol=1e-15)
         raise ValueError(f"the wall never reaches R = {radius}")
 
     def points(self, theta) -> tuple[np.ndarray, np.ndarray]:
@@ -280,7 +280,7 @@ def assemble_wall(cands: list[Candidate], tip_radius: float, theta_limit: float 
             g_lo = float(ca.radius(lo2) - cb.radius(lo2))
             g_hi = float(ca.radius(hi2) - cb.radius(hi2))
             if g_lo >= 0 >= g_hi:
-                cross = brentq(lambda t: float(ca.radius(t) - cb.radius(t)), lo2, hi2, xtol=1e-16, rtol=1e-15)
+                cross = brent_root(lambda t: float(ca.radius(t) - cb.radius(t)), lo2, hi2, xtol=1e-16, rtol=1e-15)
         if cross is None:
             # The winner ends (or starts) inside the step: switch where it stops being defined.
             cross = min(ca.theta_max, hi) if ca.theta_max < hi else max(cb.theta_min, lo)
