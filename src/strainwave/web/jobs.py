@@ -24,7 +24,7 @@ from pathlib import Path
 
 from strainwave.design.files import Design, load_design
 from strainwave.design.suggest import design_to_dict
-from strainwave.errors import DesignError
+from strainwave.errors import EXIT_NO_PASSING_DESIGN, EXIT_OK, DesignError
 from strainwave.web.service import safe_stem, toml_text
 
 #: Jobs that may run at once (each takes a core).
@@ -78,8 +78,9 @@ class Job:
             code = self.process.wait()
             if self.cancelled:
                 break
-            # optimise exits 1 when its result still fails a check: a result all the same.
-            if code not in (0, 1) or (code == 1 and self.kind != "optimise"):
+            # optimise exits EXIT_NO_PASSING_DESIGN when its best design still fails a check: a result
+            # all the same, which the page shows with its failing checks.
+            if code != EXIT_OK and not (self.kind == "optimise" and code == EXIT_NO_PASSING_DESIGN):
                 self.state = "failed"
                 return
             self.done_share = (i + 1) / len(self.commands)
