@@ -15,8 +15,14 @@ import sys
 import tomllib
 from pathlib import Path
 
+import warnings
+
 import pytest
-from starlette.testclient import TestClient
+
+with warnings.catch_warnings():
+    # Starlette 1.x prefers httpx2 for its test client; httpx (which older Starlette needs) still works.
+    warnings.simplefilter("ignore", DeprecationWarning)
+    from starlette.testclient import TestClient
 
 from strainwave.cli.main import main
 from strainwave.design.files import _RACK_ARC, _RACK_STRAIGHT, example_path, design_from_dict
