@@ -242,6 +242,16 @@ def test_page_follows_a_change_shows_a_bad_value_and_saves(server, tmp_path):
         page.locator("#note.good").wait_for(timeout=20_000)
         saved = out / "paper-90.toml"
         assert saved.exists() and str(saved) in page.locator("#note").inner_text()
+
+        # Pin this design, open another file (the example, a_0 = 16.5): both side by side.
+        page.locator("#pin").click()
+        n = page.evaluate("window.designer.latency.length")
+        page.locator("#open").set_input_files(str(example_path()))
+        page.wait_for_function(f"window.designer.latency.length > {n} && !window.designer.inflight", timeout=20_000)
+        assert page.locator('input[name="rack.pressure_angle_deg"]').input_value() == "16.5"
+        assert page.locator("#checks th.pin").count() == 2
+        assert page.locator('#plot-clearance path[data-name="pinned tooth"]').count() == 1
+        page.screenshot(path=str(tmp_path / "pinned.png"))
         assert not errors, errors
         browser.close()
     data = tomllib.loads(saved.read_text(encoding="utf-8"))

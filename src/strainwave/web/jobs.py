@@ -60,6 +60,7 @@ class Job:
     done_share: float = 0.0         #: 0..1
     process: subprocess.Popen | None = None
     state: str = "running"          #: running, done, failed, cancelled
+    exit_code: int | None = None
     cancelled: bool = False
     thread: threading.Thread | None = None
 
@@ -75,7 +76,7 @@ class Job:
             log.close()
             for line in self.process.stderr:
                 self._progress(line.rstrip("\n"), i)
-            code = self.process.wait()
+            code = self.exit_code = self.process.wait()
             if self.cancelled:
                 break
             # optimise exits EXIT_NO_PASSING_DESIGN when its best design still fails a check: a result
@@ -118,6 +119,7 @@ class Job:
         if self.state == "done" and self.kind == "optimise":
             out["summary"] = (self.folder / "stdout-0.txt").read_text(encoding="utf-8", errors="replace")
             out["design"] = design_to_dict(load_design(self.artefact()[0]))
+            out["passed"] = self.exit_code == EXIT_OK
         return out
 
 

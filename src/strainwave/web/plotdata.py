@@ -82,8 +82,10 @@ def wave_generator(ev, step_deg: float = 2.0) -> dict:
     phi = np.radians(np.arange(0.0, 360.0 + step_deg / 2, step_deg))
     d = motion.wave_generator.deformation(phi)
     mu, _ = normal_rotation(d, motion.neutral_radius, motion.exact_normal)
+    wg = ev.design.wave_generator
     return {"phi_deg": _round(np.degrees(phi), 3), "w": _round(d.w, 7), "v": _round(d.v, 7),
-            "mu_arcmin": _round(np.degrees(mu) * 60, 5)}
+            "mu_arcmin": _round(np.degrees(mu) * 60, 5),
+            "beta_deg": round(math.degrees(wg.beta), 6) if wg.type == "four-force" else None}
 
 
 def plot_data(ev) -> dict:

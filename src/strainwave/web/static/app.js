@@ -136,7 +136,7 @@ function fieldRow(sec, k) {
       row.classList.add("bad");
       return;
     }
-    table[k.key] = v;
+    setValue(table, k.key, v);
     if (slider.max !== "" && (v < +slider.min || v > +slider.max)) {
       slider.min = Math.min(v, +slider.min); slider.max = Math.max(v, +slider.max);
     }
@@ -145,7 +145,7 @@ function fieldRow(sec, k) {
   });
   slider.addEventListener("input", () => {
     const v = Number(Number(slider.value).toFixed(decimalsOf(+slider.step || 1)));
-    table[k.key] = v;
+    setValue(table, k.key, v);
     input.value = v;
     changed();
   });
@@ -154,6 +154,18 @@ function fieldRow(sec, k) {
   row.input = input;
   row.param = k;
   return row;
+}
+
+// A new FS tooth count keeps the tooth difference Z_G - Z_R (two waves, usually 2): the CS count
+// follows, so that moving Z_R alone gives a buildable drive.
+function setValue(table, key, v) {
+  if (table === state.design.drive && key === "flexspline_teeth" && Number.isInteger(table.flexspline_teeth)) {
+    const diff = table.circular_spline_teeth - table.flexspline_teeth;
+    table.circular_spline_teeth = v + diff;
+    const zg = document.querySelector('.field[data-key="drive.circular_spline_teeth"]');
+    if (zg) { zg.input.value = v + diff; zg.slider.value = v + diff; }
+  }
+  table[key] = v;
 }
 
 function derivedValue(k) {
@@ -353,12 +365,14 @@ function teethLayers(t, pinned) {
       out.push({xy: rot(row.xy, k * t.space_angle), color: pinned ? PIN : "#111", width: pinned ? 1.2 : 2,
                 dash: pinned ? "4 3" : "", name: pinned ? "pinned CS / FS" : (k === 0 ? "CS" : ""), noFit: pinned});
   const i = poseIndex(t), P = t.poses;
-  if ($("#ghosts").checked && !pinned)
-    for (let j = 0; j < P.phi_deg.length; j += 3) {
-      if (j === i) continue;
-      const xy = [].concat(...t.fs.map(r => r.xy));
-      out.push({xy: place(xy, P.turn[j], P.x[j], P.y[j]), color: "#c9c9c9", width: 0.7, noFit: true});
-    }
+  if ($("#ghosts").checked && !pinned) {
+    // The swept positions every 5 deg, each outline thinned to every 4th point (context only).
+    const outline = [].concat(...t.fs.map(r => r.xy)), thin = [];
+    for (let q = 0; q < outline.length; q += 8) thin.push(outline[q], outline[q + 1]);
+    thin.push(outline[outline.length - 2], outline[outline.length - 1]);
+    for (let j = 0; j < P.phi_deg.length; j += 5)
+      if (j !== i) out.push({xy: place(thin, P.turn[j], P.x[j], P.y[j]), color: "#c9c9c9", width: 0.7, noFit: true});
+  }
   for (const row of t.fs)
     out.push({xy: place(row.xy, P.turn[i], P.x[i], P.y[i]), color: pinned ? PIN : (t.colours[row.part] || "#d62728"),
               width: pinned ? 1.2 : 1.8, dash: pinned ? "4 3" : "", name: pinned ? "pinned CS / FS" : row.part, noFit: true});
@@ -396,7 +410,9 @@ function drawPlots() {
   const wl = [{xy: zip(w.phi_deg, w.w), color: "#1f77b4", width: 1.6, name: "w radial"},
               {xy: zip(w.phi_deg, w.v), color: "#2ca02c", width: 1.6, name: "v tangential"}];
   if (p) wl.unshift({xy: zip(p.plots.wave.phi_deg, p.plots.wave.w), color: PIN, width: 1.4, dash: "5 3", name: "pinned w"});
-  charts.wave.draw(wl, {hlines: [[0, "#999", ""]], vlines: [90, 180, 270].map(x => [x, "#ddd", ""])});
+  const forces = w.beta_deg === null ? [] : [w.beta_deg, 180 - w.beta_deg, 180 + w.beta_deg, 360 - w.beta_deg]
+    .map((x, i) => [x, "#ff7f0e", "5 3", i ? "" : `forces at ±β = ${w.beta_deg}°`]);
+  charts.wave.draw(wl, {hlines: [[0, "#999", ""]], vlines: [...[90, 180, 270].map(x => [x, "#ddd", ""]), ...forces]});
 }
 
 function makeCharts() {
@@ -482,7 +498,9 @@ async function startJob(kind) {
   const poll = async () => {
     const s = (await api(`/api/jobs/${id}`)).data;
     $("progress", box).value = s.share;
-    $(".job-state", box).textContent = s.state + (s.state === "running" ? ` ${(100 * s.share).toFixed(0)} %` : "");
+    const verdict = s.state === "done" && kind === "optimise"
+      ? (s.passed ? ": the result passes every check" : ": no design found passes every check; the best one is kept") : "";
+    $(".job-state", box).textContent = s.state + (s.state === "running" ? ` ${(100 * s.share).toFixed(0)} %` : verdict);
     $(".job-line", box).textContent = s.error || s.last;
     if (s.state === "running") return setTimeout(poll, 500);
     $(".cancel", box).remove();
