@@ -1,4 +1,4 @@
-"""Command line: ``strainwave design|plot|report|suggest|optimise|export``.
+"""Command line: ``strainwave design|plot|report|suggest|optimise|export|serve``.
 
 Every user error (bad design file, existing output) is one line on stderr and exit code 2.
 Each subcommand other than ``design`` lives in its own module with a ``register(subparsers)``
