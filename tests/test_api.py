@@ -119,7 +119,7 @@ def test_profiles_figures_and_exports(result, tmp_path):
     result.export(svg, part="fs", format="svg")
     assert svg.getvalue() == (tmp_path / "fs.svg").read_bytes()
     text = io.StringIO()
-    result.export(text, part="rack", format="csv", spacing=0.05)
+    result.export(text, part="rack", format="csv", spacing=0.02)
     assert text.getvalue().splitlines()[0].startswith("point,index,flank")
     out = io.StringIO()
     result.write_json(out)

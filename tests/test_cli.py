@@ -130,7 +130,7 @@ def test_csv_normals_point_out_of_each_part(example):
 
 
 @pytest.mark.parametrize("args, word", [
-    (["--json", "{tmp}/no/such/folder/out.json"], "no such file"),
+    (["--json", "{tmp}/no/such/folder/out.json"], "does not exist"),
     (["--json", "{tmp}"], "is a folder"),
     (["--out", "{tmp}/file.txt"], "is a file"),
 ])

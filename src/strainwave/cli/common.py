@@ -7,7 +7,39 @@ from pathlib import Path
 
 from strainwave.design.files import example_path, load_design
 from strainwave.errors import UsageError  # noqa: F401  (re-exported for the command modules)
-from strainwave.outputs.paths import check_writable  # noqa: F401
+from strainwave.outputs.paths import check_folder_writable, check_writable  # noqa: F401
+
+
+def int_in(low: int, high: int, why: str = ""):
+    """argparse type: an integer in [low, high]; ``why`` says why the bound is there."""
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+        if not low <= value <= high:
+            raise argparse.ArgumentTypeError(f"must lie between {low} and {high}, got {value}"
+                                             + (f" ({why})" if why else ""))
+        return value
+    parse.__name__ = "integer"
+    return parse
+
+
+def float_in(low: float, high: float, why: str = "", low_open: bool = False):
+    """argparse type: a finite number in [low, high] (``(low, high]`` with ``low_open``)."""
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+        inside = (low < value if low_open else low <= value) and value <= high
+        if not inside:     # NaN fails every comparison, so it lands here too
+            raise argparse.ArgumentTypeError(
+                f"must be a number {'above' if low_open else 'from'} {low:g} {'up ' if low_open else ''}to "
+                f"{high:g}, got {text}" + (f" ({why})" if why else ""))
+        return value
+    parse.__name__ = "number"
+    return parse
 
 
 def positive_int(text: str) -> int:
@@ -19,6 +51,13 @@ def positive_int(text: str) -> int:
     if value < 1:
         raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
     return value
+
+
+class Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors are one line (the rule broken) and exit code 2."""
+
+    def error(self, message: str):
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 
 def design_argument(parser: argparse.ArgumentParser) -> None:

@@ -18,13 +18,52 @@ DEFAULT_SPACING = 0.01
 DEFAULT_LEAD_ANGLE_DEG = 3.0
 
 
-def check_export_options(chord_tolerance: float, spacing: float, pitches: int, lead_angle_deg: float,
-                         cutter_teeth: int) -> None:
-    """Refuse export options that cannot be drawn (UsageError naming the option), before any work."""
-    if not chord_tolerance > 0:
-        raise UsageError("--chord-tolerance must be a positive length in mm")
-    if pitches < 1:
-        raise UsageError("--pitches must be at least 1")
+#: Bounds of the options: more rack teeth than MAX_PITCHES is no drawing, more CSV points than
+#: MAX_POINTS (about 100 MB) no CMM program reads, and chords or points finer than 10 nm / 0.1 um lie
+#: below what the profiles are computed to.
+MAX_PITCHES = 500
+MAX_POINTS = 2_000_000
+MIN_CHORD_TOLERANCE = 1e-5
+MIN_SPACING = 1e-4
+#: Coarsest chord tolerance and spacing, in modules: beyond them a drawing or point list is no tooth.
+MAX_COARSE_MODULES = 0.1
+MAX_LEAD_ANGLE_DEG = 30.0
+
+
+def estimated_points(design, part: str, spacing: float, teeth: str, pitches: int, cutter_teeth: int) -> int:
+    """An upper estimate of the CMM points of ``part``: a tooth's outline is shorter than a pitch plus
+    four whole depths."""
+    d, r = design.drive, design.rack
+    per_tooth = math.pi * d.module + 4 * (r.addendum + r.dedendum)
+    count = 1 if teeth == "one" else {"fs": d.flexspline_teeth, "cs": d.circular_spline_teeth,
+                                      "cutter": cutter_teeth}.get(part, pitches)
+    return int(count * per_tooth / spacing)
+
+
+def check_export_options(design, parts, format: str, chord_tolerance: float, spacing: float, teeth: str,
+                         pitches: int, lead_angle_deg: float, cutter_teeth: int) -> None:
+    """Refuse export options that cannot be drawn, or not in sane size, naming the option (before any work)."""
+    m = design.drive.module
+    coarse = MAX_COARSE_MODULES * m
+    if not MIN_CHORD_TOLERANCE <= chord_tolerance <= coarse:
+        raise UsageError(f"--chord-tolerance must lie between {MIN_CHORD_TOLERANCE:g} mm and "
+                         f"{MAX_COARSE_MODULES:g} m_n = {coarse:.4g} mm, got {chord_tolerance:g}")
+    if not MIN_SPACING <= spacing <= coarse:
+        raise UsageError(f"--spacing must lie between {MIN_SPACING:g} mm and {MAX_COARSE_MODULES:g} m_n = "
+                         f"{coarse:.4g} mm, got {spacing:g}")
+    if not 1 <= pitches <= MAX_PITCHES:
+        raise UsageError(f"--pitches must lie between 1 and {MAX_PITCHES}, got {pitches}")
+    if not 0 <= lead_angle_deg <= MAX_LEAD_ANGLE_DEG:
+        raise UsageError(f"--lead-angle-deg must lie between 0 and {MAX_LEAD_ANGLE_DEG:g} deg, got {lead_angle_deg:g}")
+    if "cutter" in parts and not 3 <= cutter_teeth < design.drive.circular_spline_teeth:
+        raise UsageError(f"--cutter-teeth must lie between 3 and Z_G - 1 = {design.drive.circular_spline_teeth - 1}, "
+                         f"got {cutter_teeth}")
+    if format == "csv":
+        for part in parts:
+            n = estimated_points(design, part, spacing, teeth, pitches, cutter_teeth)
+            if n > MAX_POINTS:
+                raise UsageError(f"--spacing {spacing:g} mm would give about {n:.3g} CMM points for {part} "
+                                 f"(--teeth {teeth}), more than {MAX_POINTS:.0e}: use a larger spacing")
 
 
 def register(subparsers) -> None:
@@ -32,21 +71,32 @@ def register(subparsers) -> None:
     from strainwave.outputs.exports import PARTS, CutterOptions, DrawingOptions
     p = subparsers.add_parser("export", help="write DXF / SVG drawings or CMM point lists (CSV)")
     design_argument(p)
-    p.add_argument("--format", choices=FORMATS, default="dxf")
-    p.add_argument("--part", choices=PARTS + ("all",), default="all")
-    p.add_argument("--out", type=Path, required=True, help="output file, or folder for one file per part")
+    p.add_argument("--format", choices=FORMATS, default="dxf",
+                   help="dxf: CAD drawing of exact lines and arcs or chords, a layer per part; svg: the same "
+                        "as a vector image; csv: CMM points with unit normals out of the material "
+                        "(default dxf)")
+    p.add_argument("--part", choices=PARTS + ("all",), default="all",
+                   help="fs: flexspline, cs: circular spline, rack: the basic rack, hob-axial: the hob's "
+                        "axial section, cutter: the CS shaper cutter, all: every part (default all)")
+    p.add_argument("--out", type=Path, required=True, metavar="PATH",
+                   help="output file (ending in .dxf, .svg or .csv), or folder for one file per part")
     p.add_argument("--chord-tolerance", type=float, default=DrawingOptions.chord_tolerance, metavar="MM",
-                   help="largest distance of the computed profile from the drawn chords (default 0.0005 mm)")
+                   help="largest distance (mm) of the computed profile from the drawn chords, "
+                        f"{MIN_CHORD_TOLERANCE:g} mm to {MAX_COARSE_MODULES:g} m_n (default "
+                        f"{DrawingOptions.chord_tolerance:g} mm)")
     p.add_argument("--spacing", type=float, default=DEFAULT_SPACING, metavar="MM",
-                   help="largest step between CMM points along the profile (default 0.01 mm)")
+                   help=f"largest step (mm) between CMM points along the profile, {MIN_SPACING:g} mm to "
+                        f"{MAX_COARSE_MODULES:g} m_n (default {DEFAULT_SPACING:g} mm)")
     p.add_argument("--cutter-teeth", type=int, default=CutterOptions.teeth, metavar="N",
-                   help=f"teeth of the CS shaper cutter (default {CutterOptions.teeth})")
-    p.add_argument("--lead-angle-deg", type=float, default=DEFAULT_LEAD_ANGLE_DEG, metavar="X",
-                   help="hob lead angle for the axial section (default 3 deg)")
-    p.add_argument("--teeth", choices=("one", "all"), default="one", help="CMM points of tooth 0 or of all teeth")
+                   help=f"teeth of the CS shaper cutter, 3 to Z_G - 1 (default {CutterOptions.teeth})")
+    p.add_argument("--lead-angle-deg", type=float, default=DEFAULT_LEAD_ANGLE_DEG, metavar="DEG",
+                   help=f"hob lead angle (deg) of the axial section, 0 to {MAX_LEAD_ANGLE_DEG:g} "
+                        f"(default {DEFAULT_LEAD_ANGLE_DEG:g} deg)")
+    p.add_argument("--teeth", choices=("one", "all"), default="one",
+                   help="CMM points of tooth (space) 0 only, or of every tooth (default one)")
     p.add_argument("--pitches", type=int, default=DrawingOptions.rack_pitches, metavar="N",
-                   help="rack / hob teeth drawn")
-    p.add_argument("--force", action="store_true", help="overwrite existing output files")
+                   help=f"rack and hob teeth drawn, 1 to {MAX_PITCHES} (default {DrawingOptions.rack_pitches})")
+    p.add_argument("--force", action="store_true", help="overwrite existing output files (default: refuse)")
     p.set_defaults(func=_cmd_export)
 
 
@@ -121,7 +171,10 @@ def write_part(ev, path: Path, part: str, format: str, chord_tolerance: float | 
     chord_tolerance = DrawingOptions.chord_tolerance if chord_tolerance is None else chord_tolerance
     pitches = DrawingOptions.rack_pitches if pitches is None else pitches
     cutter_teeth = CutterOptions.teeth if cutter_teeth is None else cutter_teeth
-    check_export_options(chord_tolerance, spacing, pitches, lead_angle_deg, cutter_teeth)
+    if teeth not in ("one", "all"):
+        raise UsageError(f"teeth must be 'one' or 'all', got {teeth!r}")
+    check_export_options(ev.design, (part,), format, chord_tolerance, spacing, teeth, pitches, lead_angle_deg,
+                         cutter_teeth)
     outlines = part_outlines(ev, (part,), pitches, lead_angle_deg, cutter_teeth, report=lambda line: None)
     return write_outlines(path, format, outlines, (part,), ev, chord_tolerance, pitches, spacing, teeth)
 
@@ -129,12 +182,13 @@ def write_part(ev, path: Path, part: str, format: str, chord_tolerance: float | 
 def _cmd_export(args) -> int:
     from strainwave.outputs.exports import PARTS
     from strainwave.design.pipeline import evaluate
-    check_export_options(args.chord_tolerance, args.spacing, args.pitches, args.lead_angle_deg, args.cutter_teeth)
     parts = PARTS if args.part == "all" else (args.part,)
+    design = load_from_args(args)
+    check_export_options(design, parts, args.format, args.chord_tolerance, args.spacing, args.teeth, args.pitches,
+                         args.lead_angle_deg, args.cutter_teeth)
     targets = _targets(args, parts)
     for path, _ in targets:
-        check_writable(path, args.force)
-    design = load_from_args(args)
+        check_writable(path, args.force, create_folder=True)
     ev = evaluate(design, sensitivity=False)
     outlines = part_outlines(ev, parts, args.pitches, args.lead_angle_deg, args.cutter_teeth)
     for path, names in targets:

@@ -15,7 +15,7 @@ import sys
 from pathlib import Path
 
 from strainwave import __version__
-from strainwave.cli.common import _fmt, check_writable, design_argument, design_source, load_from_args
+from strainwave.cli.common import Parser, _fmt, check_folder_writable, check_writable, design_argument, design_source, load_from_args
 from strainwave.design.results import evaluation_dict
 from strainwave.errors import (EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_OK, DesignError, GeometryError,
                                UsageError, exit_codes_text)
@@ -104,6 +104,8 @@ def _cmd_design(args) -> int:
             raise UsageError(f"--out {args.out} is a file; give a folder for the CSV profiles")
         if any(args.out.iterdir()) and not args.force:
             raise UsageError(f"{args.out} exists and is not empty; pass --force to write into it")
+    if args.out is not None:
+        check_folder_writable(args.out)
     ev = evaluate(design)
     # With --json - the JSON is standard output's only content; the summary goes to stderr.
     print(summary(ev), file=sys.stderr if to_stdout else sys.stdout)
@@ -121,7 +123,7 @@ def _cmd_design(args) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="strainwave", description=__doc__.splitlines()[0],
+    parser = Parser(prog="strainwave", description=__doc__.splitlines()[0],
                                      epilog=exit_codes_text(),
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--version", action="version", version=f"strainwave {__version__}")
@@ -131,8 +133,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", type=Path, metavar="FILE",
                    help="write every figure and check as JSON (layout: strainwave/data/result.schema.json) "
                         "to FILE; '-' writes it to standard output and the summary to standard error")
-    p.add_argument("--out", type=Path, help="write rack, FS and CS profiles as CSV into this folder")
-    p.add_argument("--force", action="store_true", help="overwrite existing output files")
+    p.add_argument("--out", type=Path, metavar="FOLDER",
+                   help="write the rack, FS and CS profiles as CSV (x_mm, y_mm, unit normal, segment) into "
+                        "FOLDER (created if missing)")
+    p.add_argument("--force", action="store_true", help="overwrite existing output files (default: refuse)")
     p.set_defaults(func=_cmd_design)
     for name in COMMAND_MODULES:
         importlib.import_module(f"strainwave.cli.{name}").register(sub)

@@ -5,45 +5,70 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from strainwave.cli.common import UsageError, _fmt, check_writable
+from strainwave.cli.common import UsageError, _fmt, check_writable, float_in, int_in
 from strainwave.design.files import load_design
 from strainwave.errors import EXIT_NO_PASSING_DESIGN, EXIT_OK
+
+
+#: Bounds of the optimiser's options: NumPy seeds are 32-bit here (SciPy's differential evolution
+#: takes them as they are), and a budget past MAX_EVALUATIONS runs for hours.
+MAX_SEED = 2 ** 32 - 1
+MIN_EVALUATIONS, MAX_EVALUATIONS = 20, 100_000
+MAX_WEIGHT = 1e6
 
 
 def register(subparsers) -> None:
     """Add ``suggest`` and ``optimise`` to the ``strainwave`` parser."""
     p = subparsers.add_parser("suggest", help="write a starting design file from the drive data (paper's rules)")
-    p.add_argument("--flexspline-teeth", type=int, required=True, help="Z_R")
-    p.add_argument("--circular-spline-teeth", type=int, required=True, help="Z_G")
-    p.add_argument("--module", type=float, required=True, help="m (mm)")
+    p.add_argument("--flexspline-teeth", type=int, required=True, metavar="Z_R", help="FS teeth Z_R")
+    p.add_argument("--circular-spline-teeth", type=int, required=True, metavar="Z_G",
+                   help="CS teeth Z_G (Z_G - Z_R even and positive, usually 2)")
+    p.add_argument("--module", type=float, required=True, metavar="MM", help="module m (mm)")
     g = p.add_mutually_exclusive_group(required=True)
-    g.add_argument("--neutral-radius", type=float, help="r, the undeformed FS neutral curve (mm)")
-    g.add_argument("--rim-thickness", type=float, help="FS rim thickness s under the teeth (mm): r = r2 - h_a - s/2")
-    p.add_argument("--max-radial-deformation", type=float, help="w_0 (mm); default m (Z_G - Z_R)/2")
-    p.add_argument("--working-depth", type=float, help="h_n (mm); default 1.6 m")
-    p.add_argument("--wave-generator", choices=("four-force", "cosine"), default="four-force")
-    p.add_argument("--beta-deg", type=float, help="four-force ring angle beta (deg); default 25")
-    p.add_argument("--name", help="design name; default suggest-ZR-ZG-mM")
-    p.add_argument("-o", "--output", type=Path, required=True, help="design file to write")
-    p.add_argument("--force", action="store_true", help="overwrite the output")
+    g.add_argument("--neutral-radius", type=float, metavar="MM",
+                   help="r, the undeformed FS neutral curve (mm); or give --rim-thickness")
+    g.add_argument("--rim-thickness", type=float, metavar="MM",
+                   help="FS rim thickness s under the teeth (mm): r = r2 - h_a - s/2")
+    p.add_argument("--max-radial-deformation", type=float, metavar="MM",
+                   help="w_0 (mm) (default m (Z_G - Z_R)/2)")
+    p.add_argument("--working-depth", type=float, metavar="MM", help="h_n (mm) (default 1.6 modules)")
+    p.add_argument("--wave-generator", choices=("four-force", "cosine"), default="four-force",
+                   help="four-force: the ring of Eq. 2-3 pushed by four forces at +-beta; cosine: a cam "
+                        "giving w = w_0 cos 2 phi (default four-force)")
+    p.add_argument("--beta-deg", type=float, metavar="DEG",
+                   help="four-force ring angle beta (deg), up to about 40.8 (default 25)")
+    p.add_argument("--name", help="design name (default suggest-ZR-ZG-mM)")
+    p.add_argument("-o", "--output", type=Path, required=True, metavar="FILE", help="design file (TOML) to write")
+    p.add_argument("--force", action="store_true", help="overwrite the output (default: refuse)")
     p.set_defaults(func=_cmd_suggest)
 
     p = subparsers.add_parser("optimise", help="optimise the rack of a design file (paper loop or global)")
-    p.add_argument("file", type=Path, help="design file to start from")
-    p.add_argument("-o", "--output", type=Path, required=True, help="optimised design file to write")
-    p.add_argument("--method", choices=("global", "paper"), default="global")
-    p.add_argument("--seed", type=int, default=0, help="random seed of the global method (default 0)")
-    p.add_argument("--max-evaluations", type=int, default=2000, help="evaluation budget of the global method")
+    p.add_argument("file", type=Path, help="design file (TOML) to start from")
+    p.add_argument("-o", "--output", type=Path, required=True, metavar="FILE",
+                   help="optimised design file to write (its folder must exist)")
+    p.add_argument("--method", choices=("global", "paper"), default="global",
+                   help="paper: the paper's loop (Fig. 2), step by step; global: that loop, then a seeded "
+                        "differential evolution with every check as a constraint and a search along the "
+                        "passing band (default global)")
+    p.add_argument("--seed", type=int_in(0, MAX_SEED), default=0, metavar="N",
+                   help=f"random seed of the global method, 0 to {MAX_SEED} (default 0)")
+    p.add_argument("--max-evaluations", type=int_in(MIN_EVALUATIONS, MAX_EVALUATIONS), default=2000, metavar="N",
+                   help=f"evaluations the global method may make at most, paper loop included, "
+                        f"{MIN_EVALUATIONS} to {MAX_EVALUATIONS} (default 2000); the final checks at the "
+                        "default accuracy come on top")
     p.add_argument("--box", choices=("auto", "recommended", "wide"), default="auto",
-                   help="parameter box of the global method: the paper's ranges, a wide one, or "
-                        "the paper's then the wide one if nothing passes (default)")
-    p.add_argument("--robust", action="store_true", help="prefer the design whose perturbations fare best")
-    for name, default, what in (("contact", 1.0, "contact measure"), ("area", 1000.0, "meshing area"),
-                                ("clearance", 0.05, "largest clearance while meshing (per 0.01 m)"),
-                                ("gap", 0.01, "E_A/E_D gap (per 0.01 m)")):
-        p.add_argument(f"--weight-{name}", type=float, default=default, help=f"objective weight of the {what}")
+                   help="parameter box of the global method: recommended: the paper's ranges; wide: a wider "
+                        "one; auto: the paper's, then the wide one if nothing passes (default auto)")
+    p.add_argument("--robust", action="store_true",
+                   help="prefer the passing design whose perturbed neighbours fare best (default: the best score)")
+    for name, default, what in (("contact", 1.0, "contact share of the quarter wave (per 100 %%)"),
+                                ("area", 1000.0, "meshing area (per 100 %%)"),
+                                ("clearance", 0.05, "largest clearance while meshing (per 0.01 m_n)"),
+                                ("gap", 0.01, "E_A/E_D gap (per 0.01 m_n)")):
+        p.add_argument(f"--weight-{name}", type=float_in(0.0, MAX_WEIGHT), default=default, metavar="W",
+                       help=f"objective weight of the {what}, 0 to {MAX_WEIGHT:g} (default {default:g})")
     p.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
-    p.add_argument("--force", action="store_true", help="overwrite the output")
+    p.add_argument("--force", action="store_true", help="overwrite the output (default: refuse)")
     p.set_defaults(func=_cmd_optimise)
 
 
@@ -80,8 +105,6 @@ def _cmd_optimise(args) -> int:
     if args.output.resolve() == args.file.resolve() and not args.force:
         raise UsageError(f"{args.output} is the input; pass --force to overwrite it")
     check_writable(args.output, args.force)
-    if args.max_evaluations < 20:
-        raise UsageError("--max-evaluations must be at least 20")
     design = load_design(args.file)
     if args.method == "paper":
         result = paper_loop(design, progress=not args.quiet)

@@ -10,7 +10,12 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from strainwave.cli.common import UsageError, check_writable, design_argument, load_from_args, positive_int
+from strainwave.cli.common import UsageError, check_folder_writable, check_writable, design_argument, int_in, load_from_args
+
+#: Bounds of --frames and --dpi: finer than a frame per 0.1 deg helps no one, and a figure (up to
+#: 13 x 7.5 in) at more than 600 dpi is a PNG of hundreds of megabytes.
+MAX_FRAMES = 3600
+MIN_DPI, MAX_DPI = 20, 600
 
 
 def _progress(message: str) -> None:
@@ -30,10 +35,11 @@ def _cmd_plot(args) -> int:
     out = args.out
     if out.exists() and not out.is_dir():
         raise UsageError(f"{out} exists and is not a folder")
+    check_folder_writable(out)
     targets = [out / f"{name}.{ext}" for name, _f in FIGURES for ext in ("png", "svg")]
     movie = out / f"meshing{default_suffix()}" if args.animate else None
     for path in targets + ([movie] if movie else []):
-        check_writable(path, args.force)
+        check_writable(path, args.force, create_folder=True)
     ev = _evaluate(args)
     out.mkdir(parents=True, exist_ok=True)
     for i, (name, function) in enumerate(FIGURES, 1):
@@ -63,19 +69,25 @@ def register(subparsers) -> None:
     """Add ``plot`` and ``report`` to the ``strainwave`` parser."""
     p = subparsers.add_parser("plot", help="draw every figure of the design as PNG and SVG")
     design_argument(p)
-    p.add_argument("--out", type=Path, required=True, help="folder to write the figures into")
-    p.add_argument("--force", action="store_true", help="overwrite existing files")
+    p.add_argument("--out", type=Path, required=True, metavar="FOLDER",
+                   help="folder to write the figures into (created if missing: its parent must exist)")
+    p.add_argument("--force", action="store_true", help="overwrite existing files (default: refuse)")
     p.add_argument("--animate", action="store_true",
-                   help="also write the meshing animation over one wave-generator turn (MP4 with ffmpeg, else GIF)")
+                   help="also write the meshing animation over one wave-generator turn (MP4 with ffmpeg, "
+                        "else GIF)")
     # The default is the animation module's, read when it runs: importing it here would load matplotlib
     # for every command's start-up.
-    p.add_argument("--frames", type=positive_int, default=None,
-                   help="animation frames (default: 4 deg steps over one turn, 90 frames)")
-    p.add_argument("--dpi", type=positive_int, default=150, help="PNG resolution (default 150)")
+    p.add_argument("--frames", type=int_in(1, MAX_FRAMES, "a frame every 0.1 deg is the finest that helps"),
+                   default=None, metavar="N",
+                   help=f"animation frames over one turn, 1 to {MAX_FRAMES} (default: 4 deg steps over one "
+                        "turn, 90 frames)")
+    p.add_argument("--dpi", type=int_in(MIN_DPI, MAX_DPI, "a larger PNG would take gigabytes"), default=150,
+                   metavar="N", help=f"PNG resolution in dots per inch, {MIN_DPI} to {MAX_DPI} (default 150); "
+                                     "the SVGs are vector drawings")
     p.set_defaults(func=_cmd_plot)
     p = subparsers.add_parser("report", help="write a self-contained HTML design report")
     design_argument(p)
-    p.add_argument("-o", "--output", type=Path, default=Path("report.html"),
-                   help="HTML file to write (default report.html)")
-    p.add_argument("--force", action="store_true", help="overwrite an existing file")
+    p.add_argument("-o", "--output", type=Path, default=Path("report.html"), metavar="FILE",
+                   help="HTML file to write (default report.html in the current folder)")
+    p.add_argument("--force", action="store_true", help="overwrite an existing file (default: refuse)")
     p.set_defaults(func=_cmd_report)

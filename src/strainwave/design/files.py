@@ -19,6 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
+from strainwave.design import limits
 from strainwave.errors import DesignError
 from strainwave.geometry.rack import DoubleArcRackParams, StraightRackParams
 from strainwave.drive.wave_generator import FourForceRing
@@ -145,6 +146,9 @@ def _table(data: dict, section: str, keys: dict, optional: set, required: bool =
         elif kind is float:
             if isinstance(value, bool) or not isinstance(value, (int, float)):
                 raise DesignError(f"{section}.{key}", f"must be a number, got {value!r}")
+            if isinstance(value, int) and abs(value) > 2 ** 1000:
+                raise DesignError(f"{section}.{key}", f"must be a number of sane size, got an integer of "
+                                                      f"{len(str(abs(value)))} digits")
             value = float(value)
             if not math.isfinite(value):
                 raise DesignError(f"{section}.{key}", f"must be finite, got {value}")
@@ -172,6 +176,13 @@ def _check_ring(w0: float, beta: float) -> None:
                           f"beta = {math.degrees(beta):.4g} deg: the four-force ring's radial deformation "
                           f"then peaks at phi = {math.degrees(phi[k]):.1f} deg, not on the major axis "
                           "(Eq. 2-3 hold for beta up to about 40.8 deg)")
+    force_term = math.sin(beta) + (math.pi / 2 - beta) * math.cos(beta) - 4 / math.pi
+    if force_term <= 0:
+        # k = w_0 / (A - 4/pi) changes sign near 43.9 deg: beyond it Eq. 2-3 give w_0 on the major axis
+        # only with the forces pulling the ring inwards, which no wave generator does.
+        raise DesignError("wave_generator.beta_deg",
+                          f"beta = {math.degrees(beta):.4g} deg: Eq. 2-3 then need the four forces to pull the ring "
+                          f"inwards (A - 4/pi = {force_term:.3g} <= 0); they hold for beta up to about 40.8 deg")
 
 
 def design_from_dict(data: dict, name_default: str = "design") -> Design:
@@ -188,6 +199,7 @@ def design_from_dict(data: dict, name_default: str = "design") -> Design:
     d = _table(data, "drive", _DRIVE_KEYS, _DRIVE_OPTIONAL)
     _positive("drive", d, ["flexspline_teeth", "circular_spline_teeth", "module", "neutral_radius",
                            "max_radial_deformation", "working_depth"])
+    limits.check_drive(d)
     zr, zg = d["flexspline_teeth"], d["circular_spline_teeth"]
     diff = zg - zr
     if diff <= 0 or diff % 2:
@@ -232,6 +244,8 @@ def design_from_dict(data: dict, name_default: str = "design") -> Design:
         _positive("rack", r, ["addendum", "dedendum", "convex_radius", "concave_radius",
                               "convex_center_offset", "concave_center_offset", "tip_fillet_radius",
                               "root_fillet_radius"])
+        limits.check_lengths("rack", {k: abs(v) for k, v in r.items() if isinstance(v, float)}, drive.module,
+                             [k for k, kind in _RACK_ARC.items() if kind is float and not k.endswith("_deg")])
         rack = DoubleArcRackParams(
             drive.module, math.radians(r["pressure_angle_deg"]), r["addendum"], r["dedendum"],
             r["convex_radius"], r["concave_radius"], r["convex_center_shift"], r["concave_center_shift"],
@@ -240,6 +254,8 @@ def design_from_dict(data: dict, name_default: str = "design") -> Design:
     elif rack_type == "involute":
         r = _table(data, "rack", _RACK_STRAIGHT, _RACK_STRAIGHT_OPTIONAL)
         _positive("rack", r, ["addendum", "dedendum", "tip_fillet_radius", "root_fillet_radius"])
+        limits.check_lengths("rack", r, drive.module,
+                             [k for k, kind in _RACK_STRAIGHT.items() if kind is float and not k.endswith("_deg")])
         rack = StraightRackParams(drive.module, math.radians(r["pressure_angle_deg"]), r["addendum"],
                                   r["dedendum"], r.get("tip_fillet_radius"), r.get("root_fillet_radius"))
     else:
@@ -254,6 +270,7 @@ def design_from_dict(data: dict, name_default: str = "design") -> Design:
     a = _table(data, "analysis", _ANALYSIS_KEYS, set(_ANALYSIS_KEYS), required=False)
     _positive("analysis", a, ["gap_limit_modules", "contact_tolerance", "containment_tolerance",
                               "interference_tolerance"])
+    limits.check_analysis(a, drive.module)
     normal = a.get("normal", "linear")
     if normal not in ("linear", "exact"):
         raise DesignError("analysis.normal", f"must be \"linear\" (the paper's mu = -w'/r) or \"exact\", got {normal!r}")
