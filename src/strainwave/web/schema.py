@@ -14,6 +14,7 @@ import math
 from dataclasses import asdict, dataclass
 
 from strainwave.design import files
+from strainwave.design import limits as L
 
 
 @dataclass(frozen=True)
@@ -33,25 +34,28 @@ class Param:
                                        #: restates what the other keys fix)
 
 
+LENGTH = f"> 0, at most {L.MAX_LENGTH_MODULES:g} m"
+TOLERANCE = f"{L.MIN_TOLERANCE_MM:g} mm to {L.MAX_TOLERANCE_MODULES:g} m"
+
 #: Sections in design-file order, with the heading the page shows.
 SECTIONS = (("drive", "Drive"), ("wave_generator", "Wave generator"),
             ("rack", "Tooth definition (basic rack)"), ("analysis", "Analysis"))
 
 PARAMS: dict[str, Param] = {
-    "drive.flexspline_teeth": Param("FS teeth", "Z_R", "", "integer >= 1", (60, 600, 2)),
-    "drive.circular_spline_teeth": Param("CS teeth", "Z_G", "", "Z_G - Z_R positive and even", (2, 8, 2),
+    "drive.flexspline_teeth": Param("FS teeth", "Z_R", "", f"integer, 1 to {L.MAX_TEETH}", (60, 600, 2)),
+    "drive.circular_spline_teeth": Param("CS teeth", "Z_G", "", f"Z_G - Z_R positive and even, Z_G <= {L.MAX_TEETH}", (2, 8, 2),
                                          "fs_teeth"),
-    "drive.module": Param("module", "m", "mm", "> 0", (0.1, 2.0, 0.01)),
+    "drive.module": Param("module", "m", "mm", f"0 < m <= {L.MAX_MODULE_MM:g}", (0.1, 2.0, 0.01)),
     "drive.neutral_radius": Param("neutral radius", "r", "mm", "0 < r < r2 - h_a (inside the FS root)",
                                   (-8.0, -0.3, 0.01), "fs_root"),
-    "drive.max_radial_deformation": Param("max radial deformation", "w_0", "mm", "> 0",
+    "drive.max_radial_deformation": Param("max radial deformation", "w_0", "mm", LENGTH,
                                           (0.7, 1.3, 0.005), "nominal", "m (Z_G - Z_R)/2 when left out"),
-    "drive.working_depth": Param("working depth", "h_n", "mm", "> 0 (paper: 1.4-1.6 m)", (1.2, 2.0, 0.01), "module"),
+    "drive.working_depth": Param("working depth", "h_n", "mm", LENGTH + " (paper: 1.4-1.6 m)", (1.2, 2.0, 0.01), "module"),
     "wave_generator.type": Param("wave generator", choices=("four-force", "cosine")),
     "wave_generator.beta_deg": Param("force angle", "β", "deg", "0 < β < 90, ring valid up to about 40.8",
                                      (10.0, 40.0, 0.1)),
     "rack.type": Param("tooth family", choices=("double-circular-arc", "involute")),
-    "rack.pressure_angle_deg": Param("pressure angle", "a_0", "deg", "paper: 15-20 by ratio",
+    "rack.pressure_angle_deg": Param("pressure angle", "a_0", "deg", "0 < a_0 < 45 (paper: 15-20 by ratio)",
                                      (10.0, 25.0, 0.1)),
     "rack.addendum": Param("addendum", "h_a", "mm", "> 0", (0.6, 1.4, 0.005), "module"),
     "rack.dedendum": Param("dedendum", "h_f", "mm", "> 0", (0.6, 1.5, 0.005), "module"),
@@ -71,13 +75,13 @@ PARAMS: dict[str, Param] = {
     "rack.root_fillet_radius": Param("root round radius", "R_f", "mm", "> 0, at most the full round",
                                      (0.2, 0.8, 0.005), "module", "full round when left out",
                                      derived="root_full_round_mm"),
-    "analysis.gap_limit_modules": Param("double-envelope gap limit", "", "m", "> 0 (default 0.01 m)",
+    "analysis.gap_limit_modules": Param("double-envelope gap limit", "", "m", f"0 < limit <= {L.MAX_GAP_LIMIT_MODULES:g} m",
                                         optional_note="0.01 m when left out"),
-    "analysis.contact_tolerance": Param("contact tolerance", "", "mm", "> 0",
+    "analysis.contact_tolerance": Param("contact tolerance", "", "mm", TOLERANCE,
                                         optional_note="0.001 mm when left out"),
-    "analysis.containment_tolerance": Param("containment tolerance", "", "mm", "> 0",
+    "analysis.containment_tolerance": Param("containment tolerance", "", "mm", TOLERANCE,
                                             optional_note="0.001 mm when left out"),
-    "analysis.interference_tolerance": Param("interference tolerance", "", "mm", "> 0",
+    "analysis.interference_tolerance": Param("interference tolerance", "", "mm", TOLERANCE,
                                              optional_note="0.0001 mm when left out"),
     "analysis.normal": Param("FS normal", choices=("linear", "exact"),
                              optional_note="linear (the paper's μ = -w'/r) when left out"),
