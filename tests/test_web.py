@@ -79,6 +79,16 @@ def test_evaluate_gives_the_figures_and_checks_of_the_pipeline(served, example):
     assert poses["turn"][30] == pytest.approx(float(st.turn), abs=1e-11)
 
 
+def test_gap_sensitivity_is_the_full_evaluations(served, example):
+    client, _file, _out = served
+    r = client.post("/api/sensitivity", json={"design": example_dict()}).json()
+    expected = example.figures["gap_sensitivity"]
+    assert set(r["sensitivity"]) == set(expected) and len(expected) == 4
+    for key, gap in expected.items():
+        assert r["sensitivity"][key] == pytest.approx(gap, rel=1e-12, abs=1e-15), key
+    assert r["gap_addendum_outside_mm"] == example.figures["gap_addendum_outside_mm"]
+
+
 @pytest.mark.parametrize("change, key, words", [
     (("rack", "addendum", -0.1), "rack.addendum", "must be positive"),
     (("rack", "pressure_angle_deg", "sixteen"), "rack.pressure_angle_deg", "must be a number"),
@@ -206,6 +216,9 @@ def test_page_follows_a_change_shows_a_bad_value_and_saves(server, tmp_path):
         page.on("pageerror", lambda e: errors.append(str(e)))
         page.goto(url)
         page.wait_for_function("window.designer.view !== null", timeout=20_000)
+        # Once the edits pause the page asks for the gap's sensitivity (and the test measures the
+        # next update without it running alongside).
+        page.wait_for_function("document.querySelector('#sensitivity').textContent.includes(' now ')", timeout=30_000)
         before_checks = _table(page, "#checks")
         before_curve = page.locator('#plot-clearance path[data-name="right flank"]').get_attribute("d")
         page.screenshot(path=str(tmp_path / "loaded.png"))

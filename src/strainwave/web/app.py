@@ -10,6 +10,7 @@ or 422 (a design or value that breaks a rule); an unexpected failure gets status
 never a traceback.
 
 API (all JSON unless said): ``GET /api/schema``; ``POST /api/evaluate {design}``;
+``POST /api/sensitivity {design}`` (the gap with r and w_0 moved by -+0.1 %);
 ``POST /api/parse {text}`` (an uploaded design file); ``POST /api/toml {design}`` (the TOML text,
 as a download); ``POST /api/save {design, target: "file"|"out", overwrite}``;
 ``POST /api/jobs {kind: optimise|report|exports, design, method, max_evaluations}``;
@@ -101,6 +102,10 @@ def create_app(file: Path | None = None, out: Path | None = None) -> Starlette:
         body = await _body(request)
         return JSONResponse(await run_in_threadpool(service.live_view, body.get("design")))
 
+    async def sensitivity(request):
+        body = await _body(request)
+        return JSONResponse(await run_in_threadpool(service.gap_sensitivity, body.get("design")))
+
     async def parse(request):
         body = await _body(request)
         return JSONResponse({"design": service.parse_design_text(body.get("text"))})
@@ -180,6 +185,7 @@ def create_app(file: Path | None = None, out: Path | None = None) -> Starlette:
         Route("/", index),
         Route("/api/schema", schema),
         Route("/api/evaluate", evaluate, methods=["POST"]),
+        Route("/api/sensitivity", sensitivity, methods=["POST"]),
         Route("/api/parse", parse, methods=["POST"]),
         Route("/api/toml", toml, methods=["POST"]),
         Route("/api/save", save, methods=["POST"]),

@@ -109,6 +109,18 @@ def live_view(data) -> dict:
     return out
 
 
+def gap_sensitivity(data) -> dict:
+    """The double-envelope gap with r and w_0 moved by -+0.1 % (the full evaluation's sensitivity runs).
+
+    Asked for by the page once the edits pause: the gap is ill-conditioned, and these say how far to
+    trust its verdict, but they double an evaluation's time and change no check.
+    """
+    ev = evaluate(design_of(data))
+    return _jsonable({"gap_addendum_outside_mm": ev.figures["gap_addendum_outside_mm"],
+                      "gap_dedendum_outside_mm": ev.figures["gap_dedendum_outside_mm"],
+                      "sensitivity": ev.figures["gap_sensitivity"]})
+
+
 def error_view(exc: Exception) -> dict:
     """The one-line reason a design cannot be built, with the design-file key it names ('' if none)."""
     if isinstance(exc, DesignError):

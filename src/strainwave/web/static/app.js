@@ -250,6 +250,27 @@ async function evaluateNow() {
   }
   state.inflight = false;
   if (state.pending) evaluateNow();
+  else if (r.ok) scheduleSensitivity(seq);
+}
+
+// The gap's sensitivity (four more envelope runs) once the edits have paused: it says how far the
+// ill-conditioned gap's verdict can be trusted, and is not worth slowing every update for.
+let sensitivityTimer = null;
+function scheduleSensitivity(seq) {
+  clearTimeout(sensitivityTimer);
+  $("#sensitivity").textContent = "";
+  if (!state.view || !state.view.plots.gap.R.length) return;
+  sensitivityTimer = setTimeout(async () => {
+    if (seq !== state.seq || state.inflight) return;
+    $("#sensitivity").textContent = "gap sensitivity: computing …";
+    const r = await api("/api/sensitivity", {design: state.design});
+    if (seq !== state.seq) return;
+    if (!r.ok) { $("#sensitivity").textContent = ""; return; }
+    const um = v => v === null ? "n/a" : (v * 1e3).toFixed(3);
+    const parts = Object.entries(r.data.sensitivity).map(([k, g]) =>
+      `${k.replace("max_radial_deformation", "w_0").replace("neutral_radius", "r")}: ${um(g.gap_addendum_outside_mm)} / ${um(g.gap_dedendum_outside_mm)}`);
+    $("#sensitivity").textContent = `E_A outside / E_D outside (µm) now ${um(r.data.gap_addendum_outside_mm)} / ${um(r.data.gap_dedendum_outside_mm)}; with ${parts.join(" · ")}`;
+  }, 400);
 }
 
 function setStatus(kind, text) {
