@@ -106,6 +106,17 @@ def test_a_bad_design_names_its_key_and_rule(served, change, key, words):
     assert err["key"] == key and words in err["message"] and err["line"].startswith(key)
 
 
+def test_no_design_from_the_page_names_a_file(served):
+    client, _file, _out = served
+    data = example_dict()
+    data["wave_generator"] = {"type": "measured", "file": "/etc/passwd"}
+    for path in ("/api/evaluate", "/api/save", "/api/jobs"):
+        r = client.post(path, json={"design": data, "target": "out", "kind": "report"})
+        assert r.status_code == 422 and r.json()["error"]["key"] == "wave_generator.file", path
+    text = "\n".join(f"{k} = {v!r}" for k, v in [("name", "x")]) + "\n[wave_generator]\nfile = '/etc/passwd'\n"
+    assert client.post("/api/parse", json={"text": text}).json()["error"]["key"] == "wave_generator.file"
+
+
 @pytest.mark.parametrize("body", [b"{not json", b"[1, 2]", b'"text"'])
 def test_a_malformed_request_is_a_clear_error_not_a_traceback(served, body):
     client, _file, _out = served

@@ -21,9 +21,11 @@ as a download); ``POST /api/save {design, target: "file"|"out", overwrite}``;
 from __future__ import annotations
 
 import contextlib
+import functools
 import json
 import shutil
 import sys
+import tomllib
 from pathlib import Path
 
 from starlette.applications import Starlette
@@ -88,6 +90,9 @@ def create_app(file: Path | None = None, out: Path | None = None) -> Starlette:
     from strainwave.design.files import example_path
     source = Path(file) if file is not None else example_path()
     initial = design_to_dict(load_design(source))
+    rule = service.FileRule(source.resolve().parent,
+                            service.file_keys(tomllib.loads(source.read_text(encoding="utf-8-sig"))))
+    design_of = functools.partial(service.design_of, files=rule)
     jobs = Jobs()
 
     async def index(request):
@@ -100,11 +105,11 @@ def create_app(file: Path | None = None, out: Path | None = None) -> Starlette:
 
     async def evaluate(request):
         body = await _body(request)
-        return JSONResponse(await run_in_threadpool(service.live_view, body.get("design")))
+        return JSONResponse(await run_in_threadpool(service.live_view, body.get("design"), rule))
 
     async def sensitivity(request):
         body = await _body(request)
-        return JSONResponse(await run_in_threadpool(service.gap_sensitivity, body.get("design")))
+        return JSONResponse(await run_in_threadpool(service.gap_sensitivity, body.get("design"), rule))
 
     async def parse(request):
         body = await _body(request)
@@ -112,7 +117,7 @@ def create_app(file: Path | None = None, out: Path | None = None) -> Starlette:
 
     async def toml(request):
         body = await _body(request)
-        design = service.design_of(body.get("design"))
+        design = design_of(body.get("design"))
         text = await run_in_threadpool(service.toml_text, design)
         name = service.safe_stem(design.name) + ".toml"
         return Response(text, media_type="application/toml",
@@ -120,7 +125,7 @@ def create_app(file: Path | None = None, out: Path | None = None) -> Starlette:
 
     async def save(request):
         body = await _body(request)
-        design = service.design_of(body.get("design"))
+        design = design_of(body.get("design"))
         target, overwrite = body.get("target"), body.get("overwrite", False) is True
         if target == "file":
             if file is None:
@@ -141,7 +146,7 @@ def create_app(file: Path | None = None, out: Path | None = None) -> Starlette:
 
     async def job_start(request):
         body = await _body(request)
-        design = service.design_of(body.get("design"))
+        design = design_of(body.get("design"))
         job = await run_in_threadpool(jobs.start, body.get("kind"), design, body.get("method", "global"),
                                       body.get("max_evaluations", 400))
         return JSONResponse(job.status())

@@ -85,7 +85,7 @@ def wave_generator(ev, step_deg: float = 2.0) -> dict:
     wg = ev.design.wave_generator
     return {"phi_deg": _round(np.degrees(phi), 3), "w": _round(d.w, 7), "v": _round(d.v, 7),
             "mu_arcmin": _round(np.degrees(mu) * 60, 5),
-            "beta_deg": round(math.degrees(wg.beta), 6) if wg.type == "four-force" else None}
+            "beta_deg": round(math.degrees(wg.beta), 6) if wg.type == "four-force" and hasattr(wg, "beta") else None}
 
 
 def plot_data(ev) -> dict:

@@ -87,19 +87,34 @@ PARAMS: dict[str, Param] = {
                              optional_note="linear (the paper's μ = -w'/r) when left out"),
 }
 
-#: Keys of each variant of a section with a ``type`` key, as the parser reads them.
-VARIANT_KEYS = {
-    "wave_generator": {"four-force": ("type", "beta_deg"), "cosine": ("type",)},
-    "rack": {"double-circular-arc": tuple(files._RACK_ARC), "involute": tuple(files._RACK_STRAIGHT)},
-}
+def _wave_generators() -> tuple[dict, dict, set]:
+    """{type: keys} of every wave generator, their kinds, and the keys some generator may leave out."""
+    try:
+        from strainwave.drive.generators import registry    # wave generators as plug-ins
+    except ImportError:                                     # the parser's own two generators
+        return ({"four-force": ("type", "beta_deg"), "cosine": ("type",)}, {"type": str, **files._WG_KEYS},
+                set())
+    modules = registry()
+    kinds = {"type": str}
+    for m in modules.values():
+        kinds.update(m.KEYS)
+    optional = {k for m in modules.values() for k in m.KEYS if k not in m.REQUIRED}
+    return {t: ("type", *m.KEYS) for t, m in modules.items()}, kinds, optional
+
+
+def variant_keys() -> dict:
+    """Keys of each variant of a section with a ``type`` key, as the parser reads them."""
+    return {"wave_generator": _wave_generators()[0],
+            "rack": {"double-circular-arc": tuple(files._RACK_ARC), "involute": tuple(files._RACK_STRAIGHT)}}
 
 
 def _kinds() -> dict[str, tuple[dict, set]]:
     """Every section's keys with their kinds and optional keys, from the parser's tables."""
     rack = {**files._RACK_ARC, **files._RACK_STRAIGHT}
     rack_optional = set(files._RACK_ARC_OPTIONAL) | set(files._RACK_STRAIGHT_OPTIONAL)
+    _types, wg_kinds, wg_optional = _wave_generators()
     return {"drive": (files._DRIVE_KEYS, set(files._DRIVE_OPTIONAL)),
-            "wave_generator": (files._WG_KEYS, set()),
+            "wave_generator": (wg_kinds, wg_optional),
             "rack": (rack, rack_optional),
             "analysis": (files._ANALYSIS_KEYS, set(files._ANALYSIS_KEYS))}
 
@@ -113,16 +128,19 @@ def _generic(key: str, kind) -> Param:
 def describe() -> dict:
     """The form's description: sections in order, each with its keys (kind, optional, Param fields)."""
     out = []
+    all_kinds, variants = _kinds(), variant_keys()
     for section, heading in SECTIONS:
-        kinds, optional = _kinds()[section]
+        kinds, optional = all_kinds[section]
         keys = []
         for key, kind in kinds.items():
             name = f"{section}.{key}"
             param = PARAMS.get(name) or _generic(key, kind)
-            keys.append({"key": key, "kind": {int: "int", float: "float", str: "str"}[kind],
+            if key == "type" and section in variants:
+                param = Param(param.label, choices=tuple(variants[section]))
+            keys.append({"key": key, "kind": {int: "int", float: "float", str: "str", list: "list"}[kind],
                          "optional": key in optional, **asdict(param)})
         out.append({"section": section, "heading": heading, "keys": keys,
-                    "variants": {t: list(k) for t, k in VARIANT_KEYS.get(section, {}).items()}})
+                    "variants": {t: list(k) for t, k in variants.get(section, {}).items()}})
     return {"sections": out}
 
 

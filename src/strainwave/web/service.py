@@ -14,6 +14,7 @@ import re
 import tempfile
 import time
 import tomllib
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from strainwave.design.files import Design, design_from_dict
@@ -42,10 +43,36 @@ KEY_FIGURES = (
 )
 
 
-def design_of(data) -> Design:
+def file_keys(data) -> dict[str, str]:
+    """{"section.key": value} of the keys that name a file (``file``, ``*_file``) in a design dict."""
+    if not isinstance(data, dict):
+        return {}
+    return {f"{section}.{key}": value for section, table in data.items() if isinstance(table, dict)
+            for key, value in table.items() if key == "file" or key.endswith("_file")}
+
+
+@dataclass(frozen=True)
+class FileRule:
+    """The only files a design from the page may name: those the server's own design file names,
+    found relative to that file's folder (the page never reaches any other path)."""
+
+    base_dir: Path
+    allowed: dict = field(default_factory=dict)
+
+
+def design_of(data, files: FileRule | None = None) -> Design:
     """A design from a design-file dict sent by the page; DesignError names the first bad key."""
     if not isinstance(data, dict):
         raise DesignError("", "the design must be a table of sections (a JSON object)")
+    named = file_keys(data)
+    allowed = files.allowed if files is not None else {}
+    for key, value in named.items():
+        if allowed.get(key) != value:
+            shown = f" ({allowed[key]!r}, as the server's design file says)" if key in allowed else ""
+            raise DesignError(key, "the page cannot name files: only the one the design file given to "
+                                   f"strainwave serve names{shown}")
+    if named:
+        return design_from_dict(data, base_dir=files.base_dir)
     return design_from_dict(data)
 
 
@@ -80,10 +107,10 @@ def _check_row(check) -> dict:
     return row
 
 
-def live_view(data) -> dict:
+def live_view(data, files: FileRule | None = None) -> dict:
     """The page's update for a design dict: checks, key figures, warnings, derived radii, plot data."""
     t0 = time.perf_counter()
-    design = design_of(data)
+    design = design_of(data, files)
     ev = evaluate(design, sensitivity=False)
     seconds = time.perf_counter() - t0
     d = design.drive
@@ -109,13 +136,13 @@ def live_view(data) -> dict:
     return out
 
 
-def gap_sensitivity(data) -> dict:
+def gap_sensitivity(data, files: FileRule | None = None) -> dict:
     """The double-envelope gap with r and w_0 moved by -+0.1 % (the full evaluation's sensitivity runs).
 
     Asked for by the page once the edits pause: the gap is ill-conditioned, and these say how far to
     trust its verdict, but they double an evaluation's time and change no check.
     """
-    ev = evaluate(design_of(data))
+    ev = evaluate(design_of(data, files))
     return _jsonable({"gap_addendum_outside_mm": ev.figures["gap_addendum_outside_mm"],
                       "gap_dedendum_outside_mm": ev.figures["gap_dedendum_outside_mm"],
                       "sensitivity": ev.figures["gap_sensitivity"]})

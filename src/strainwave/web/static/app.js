@@ -125,12 +125,23 @@ function fieldRow(sec, k) {
     input.placeholder = on ? "" : `auto: ${k.optional_note}`;
     if (!on) input.value = "";
   };
-  input.value = table[k.key] ?? "";
+  const isList = k.kind === "list";
+  if (isList) { slider.hidden = true; input.classList.add("list"); input.placeholder = "numbers, comma separated"; }
+  input.value = isList ? (table[k.key] || []).join(", ") : (table[k.key] ?? "");
   syncEnabled();
   input.addEventListener("input", () => {
     const text = input.value.trim();
-    const v = Number(text);
     const err = $(".error", row);
+    if (isList) {
+      const values = text.split(/[\s,;]+/).filter(Boolean).map(Number);
+      if (!values.length || values.some(x => !isFinite(x))) {
+        err.textContent = "numbers, separated by commas"; row.classList.add("bad"); return;
+      }
+      table[k.key] = values;
+      changed();
+      return;
+    }
+    const v = Number(text);
     if (text === "" || !isFinite(v) || (k.kind === "int" && !Number.isInteger(v))) {
       err.textContent = text === "" ? "enter a value" : (k.kind === "int" ? "must be an integer" : "must be a number");
       row.classList.add("bad");
@@ -500,8 +511,8 @@ async function openFile(file) {
 function jobBox(kind) {
   const box = document.createElement("div");
   box.className = "job";
-  box.innerHTML = `<div class="job-head"><b>${kind}</b> <span class="job-state">starting</span>
-    <button class="cancel">cancel</button></div><progress max="1" value="0"></progress><div class="job-line"></div>`;
+  box.innerHTML = `<b>${kind}</b><progress max="1" value="0"></progress><span class="job-state">starting</span>
+    <span class="job-line"></span><button class="cancel">cancel</button>`;
   $("#jobs").prepend(box);
   return box;
 }
