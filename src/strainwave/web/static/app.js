@@ -599,6 +599,10 @@ async function main() {
   $("#optimise").onclick = () => startJob("optimise");
   $("#pin").onclick = togglePin;
   $("#phi").addEventListener("input", drawPlots);
+  $("#phi-start").onclick = () => {
+    const start = state.view && state.view.plots.clearance.meshing_start_deg;
+    if (start !== null && start !== undefined) { $("#phi").value = Math.round(start); drawPlots(); }
+  };
   $("#ghosts").addEventListener("change", drawPlots);
   $("#clear-full").addEventListener("change", () => { charts.clearance.view = null; drawPlots(); });
   loadDesign(r.data.design);
