@@ -98,7 +98,10 @@ class Design:
 
 
 def _design_of(data: dict, source: InputSource, name_default: str) -> Design:
-    return Design(data, files.design_from_dict(data, name_default=name_default), source)
+    from strainwave.geometry.rack import build_rack
+    spec = files.design_from_dict(data, name_default=name_default)
+    build_rack(spec.rack)       # the rack's own rules (tangency, full rounds) now, not at evaluate()
+    return Design(data, spec, source)
 
 
 def load(path_or_dict: str | Path | Mapping[str, Any]) -> Design:
