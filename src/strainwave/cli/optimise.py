@@ -6,6 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from strainwave.cli.common import UsageError, _fmt, check_writable, float_in, int_in
+from strainwave.design import limits
 from strainwave.design.files import load_design
 from strainwave.errors import EXIT_NO_PASSING_DESIGN, EXIT_OK
 
@@ -15,27 +16,30 @@ from strainwave.errors import EXIT_NO_PASSING_DESIGN, EXIT_OK
 MAX_SEED = 2 ** 32 - 1
 MIN_EVALUATIONS, MAX_EVALUATIONS = 20, 100_000
 MAX_WEIGHT = 1e6
+#: A length option of suggest (mm): positive and finite; the design file's bounds then apply.
+LENGTH = float_in(0.0, 1e6, low_open=True)
 
 
 def register(subparsers) -> None:
     """Add ``suggest`` and ``optimise`` to the ``strainwave`` parser."""
     p = subparsers.add_parser("suggest", help="write a starting design file from the drive data (paper's rules)")
-    p.add_argument("--flexspline-teeth", type=int, required=True, metavar="Z_R", help="FS teeth Z_R")
-    p.add_argument("--circular-spline-teeth", type=int, required=True, metavar="Z_G",
+    p.add_argument("--flexspline-teeth", type=int_in(1, limits.MAX_TEETH), required=True, metavar="Z_R", help="FS teeth Z_R")
+    p.add_argument("--circular-spline-teeth", type=int_in(1, limits.MAX_TEETH), required=True, metavar="Z_G",
                    help="CS teeth Z_G (Z_G - Z_R even and positive, usually 2)")
-    p.add_argument("--module", type=float, required=True, metavar="MM", help="module m (mm)")
+    p.add_argument("--module", type=float_in(0, limits.MAX_MODULE_MM, low_open=True), required=True, metavar="MM",
+                   help=f"module m (mm), up to {limits.MAX_MODULE_MM:g}")
     g = p.add_mutually_exclusive_group(required=True)
-    g.add_argument("--neutral-radius", type=float, metavar="MM",
+    g.add_argument("--neutral-radius", type=LENGTH, metavar="MM",
                    help="r, the undeformed FS neutral curve (mm); or give --rim-thickness")
-    g.add_argument("--rim-thickness", type=float, metavar="MM",
+    g.add_argument("--rim-thickness", type=LENGTH, metavar="MM",
                    help="FS rim thickness s under the teeth (mm): r = r2 - h_a - s/2")
-    p.add_argument("--max-radial-deformation", type=float, metavar="MM",
+    p.add_argument("--max-radial-deformation", type=LENGTH, metavar="MM",
                    help="w_0 (mm) (default m (Z_G - Z_R)/2)")
-    p.add_argument("--working-depth", type=float, metavar="MM", help="h_n (mm) (default 1.6 modules)")
+    p.add_argument("--working-depth", type=LENGTH, metavar="MM", help="h_n (mm) (default 1.6 modules)")
     p.add_argument("--wave-generator", choices=("four-force", "cosine"), default="four-force",
                    help="four-force: the ring of Eq. 2-3 pushed by four forces at +-beta; cosine: a cam "
                         "giving w = w_0 cos 2 phi (default four-force)")
-    p.add_argument("--beta-deg", type=float, metavar="DEG",
+    p.add_argument("--beta-deg", type=float_in(0, 90, low_open=True), metavar="DEG",
                    help="four-force ring angle beta (deg), up to about 40.8 (default 25)")
     p.add_argument("--name", help="design name (default suggest-ZR-ZG-mM)")
     p.add_argument("-o", "--output", type=Path, required=True, metavar="FILE", help="design file (TOML) to write")

@@ -1,0 +1,106 @@
+"""The bad-input corpus (tests/bad_inputs.py): one clear line naming the parameter and the rule,
+exit code 2, nothing written, and no work started."""
+
+import copy
+import tomllib
+from pathlib import Path
+
+import pytest
+import tomlkit
+
+from bad_inputs import CLI_CASES, DESIGN_CASES, DESIGN_KEYS, GENERIC_BAD, GENERIC_GOOD
+from strainwave.api import load
+from strainwave.cli.main import main
+from strainwave.errors import DesignError
+
+EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "paper-90.toml"
+
+
+def _base() -> dict:
+    data = tomllib.loads(EXAMPLE.read_text())
+    data["analysis"] = {}
+    return data
+
+
+def _changed(changes: dict) -> dict:
+    data = _base()
+    for key, value in changes.items():
+        section, _, name = key.rpartition(".")
+        table = data.setdefault(section, {}) if section else data
+        if value is None:
+            table.pop(name, None)
+        else:
+            table[name] = value
+    return data
+
+
+def test_every_key_of_the_example_is_in_the_corpus():
+    data = _base()
+    keys = {f"{s}.{k}" for s, t in data.items() if isinstance(t, dict) for k in t} | {"name"}
+    assert keys <= set(DESIGN_KEYS)
+    load(_changed(DESIGN_KEYS))            # the corpus's good values are good
+
+
+@pytest.mark.parametrize("key", sorted(DESIGN_KEYS))
+def test_every_key_refuses_its_generic_bad_values(key):
+    kind = type(DESIGN_KEYS[key])
+    for value, wrong_type in GENERIC_BAD[kind]:
+        if (key, repr(value)) in GENERIC_GOOD:
+            continue
+        with pytest.raises(DesignError) as err:
+            load(_changed({**DESIGN_KEYS, key: value}))
+        if wrong_type:
+            assert err.value.key == key, (key, value, str(err.value))
+
+
+@pytest.mark.parametrize("changes, key, word", [c[1:] for c in DESIGN_CASES], ids=[c[0] for c in DESIGN_CASES])
+def test_design_cases(changes, key, word):
+    with pytest.raises(DesignError) as err:
+        load(_changed(changes))
+    assert err.value.key == key and word.lower() in str(err.value).lower(), str(err.value)
+
+
+@pytest.mark.parametrize("changes, key, word", [c[1:] for c in DESIGN_CASES[:4]], ids=[c[0] for c in DESIGN_CASES[:4]])
+def test_design_cases_from_the_command_line(tmp_path, capsys, monkeypatch, changes, key, word):
+    path = tmp_path / "bad.toml"
+    path.write_text(tomlkit.dumps(_changed(changes)))
+    _no_work(monkeypatch)
+    assert main(["design", str(path), "--json", str(tmp_path / "out.json")]) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and key in err and "Traceback" not in err
+    assert not (tmp_path / "out.json").exists()
+
+
+def _no_work(monkeypatch):
+    """Make any evaluation or optimisation fail the test: the refusal must come first."""
+    def refuse(*args, **kwargs):
+        raise AssertionError("work started before the input was checked")
+    import strainwave.design.optimise as optimise
+    import strainwave.design.pipeline as pipeline
+    monkeypatch.setattr(pipeline, "evaluate", refuse)
+    monkeypatch.setattr(optimise, "optimise_global", refuse)
+    monkeypatch.setattr(optimise, "paper_loop", refuse)
+
+
+@pytest.mark.parametrize("argv, word", [c[1:] for c in CLI_CASES], ids=[c[0] for c in CLI_CASES])
+def test_cli_cases(tmp_path, capsys, monkeypatch, argv, word):
+    mine = tmp_path / "mine.toml"
+    mine.write_text(EXAMPLE.read_text())
+    before = sorted(p.name for p in tmp_path.iterdir())
+    _no_work(monkeypatch)
+    argv = [a.format(ex=EXAMPLE, tmp=tmp_path) for a in argv]
+    try:
+        code = main(argv)
+    except SystemExit as exc:          # argparse refuses an option's value itself
+        code = exc.code
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert len(err.strip().splitlines()) == 1 and "Traceback" not in err, err
+    assert word.lower() in err.lower(), err
+    assert sorted(p.name for p in tmp_path.iterdir()) == before and mine.read_text() == EXAMPLE.read_text()
+
+
+def test_design_file_with_a_byte_order_mark_is_read(tmp_path):
+    path = tmp_path / "bom.toml"
+    path.write_bytes(b"\xef\xbb\xbf" + EXAMPLE.read_bytes())
+    assert load(path).spec == load(EXAMPLE).spec
