@@ -87,7 +87,12 @@ def test_every_figure_has_its_unit(cli_json):
 
 def test_with_values_changes_design_file_keys(result):
     base = strainwave.load(EXAMPLE)
-    changed = base.with_values({"rack.pressure_angle_deg": 17.0, "name": "study"})
+    # The example's l_a, l_f and rounds fit its pressure angle only: changing a_0 alone is refused at once.
+    with pytest.raises(DesignError, match="rack.convex_center_offset"):
+        base.with_values({"rack.pressure_angle_deg": 17.0})
+    derived = {k: None for k in ("rack.convex_center_offset", "rack.concave_center_offset",
+                                 "rack.tip_fillet_radius", "rack.root_fillet_radius")}
+    changed = base.with_values({**derived, "rack.pressure_angle_deg": 17.0, "name": "study"})
     assert changed.value("rack.pressure_angle_deg") == 17.0 and changed.name == "study"
     assert changed.spec.rack.pressure_angle == pytest.approx(np.radians(17.0), abs=1e-15)
     assert base.value("rack.pressure_angle_deg") == 16.5           # the original is unchanged
