@@ -18,7 +18,7 @@ from strainwave.cli.common import _fmt, check_writable, design_argument, load_fr
 from strainwave.errors import DesignError, GeometryError, UsageError
 
 #: Modules that add further subcommands (each has ``register(subparsers)``).
-COMMAND_MODULES: tuple[str, ...] = ("plot", "optimise", "export")
+COMMAND_MODULES: tuple[str, ...] = ("plot", "optimise", "export", "analyse")
 
 
 def summary(ev) -> str:

@@ -19,6 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
+from strainwave.design.asbuilt_files import Errors, Face, LoadSettings, Modification, parse_asbuilt
 from strainwave.errors import DesignError
 from strainwave.geometry.rack import DoubleArcRackParams, StraightRackParams
 from strainwave.drive.wave_generator import FourForceRing
@@ -94,6 +95,10 @@ class Design:
     rack: DoubleArcRackParams | StraightRackParams
     analysis: AnalysisSettings = field(default_factory=AnalysisSettings)
     warnings: tuple = ()
+    modification: Modification = field(default_factory=Modification)   #: [modification] (as built)
+    errors: Errors = field(default_factory=Errors)                     #: [errors] (as built)
+    load: LoadSettings = field(default_factory=LoadSettings)           #: [load] (as built)
+    face: Face = field(default_factory=Face)                           #: [drive] face width (coning)
 
     def with_rack(self, **changes) -> "Design":
         return replace(self, rack=replace(self.rack, **changes))
@@ -102,8 +107,9 @@ class Design:
 _DRIVE_KEYS = {
     "flexspline_teeth": int, "circular_spline_teeth": int, "module": float, "neutral_radius": float,
     "max_radial_deformation": float, "working_depth": float,
+    "face_width": float, "cup_length": float, "main_section": float,
 }
-_DRIVE_OPTIONAL = {"max_radial_deformation"}
+_DRIVE_OPTIONAL = {"max_radial_deformation", "face_width", "cup_length", "main_section"}
 _WG_KEYS = {"type": str, "beta_deg": float}
 _RACK_ARC = {
     "type": str, "pressure_angle_deg": float, "addendum": float, "dedendum": float,
@@ -177,9 +183,10 @@ def _check_ring(w0: float, beta: float) -> None:
 def design_from_dict(data: dict, name_default: str = "design") -> Design:
     """Validate a parsed design file; raise :class:`DesignError` on the first problem."""
     for key in data:
-        if key not in ("name", "drive", "wave_generator", "rack", "analysis"):
+        if key not in ("name", "drive", "wave_generator", "rack", "analysis", "modification", "errors", "load"):
             raise DesignError(key, "unknown top-level key; a design file has name, [drive], "
-                                   "[wave_generator], [rack] and optionally [analysis]")
+                                   "[wave_generator], [rack] and optionally [analysis], [modification], "
+                                   "[errors] and [load]")
     name = data.get("name", name_default)
     if not isinstance(name, str):
         raise DesignError("name", f"must be a string, got {name!r}")
@@ -264,7 +271,7 @@ def design_from_dict(data: dict, name_default: str = "design") -> Design:
         a.get("containment_tolerance", defaults.containment_tolerance),
         a.get("interference_tolerance", defaults.interference_tolerance),
         normal == "exact")
-    return Design(name, drive, spec, rack, settings, tuple(warnings))
+    return Design(name, drive, spec, rack, settings, tuple(warnings), *parse_asbuilt(data, drive, d))
 
 
 def load_design(path: str | Path) -> Design:

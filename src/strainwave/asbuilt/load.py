@@ -1,0 +1,123 @@
+"""Load sharing under an output torque, the FS tooth's stiffness, root and contact stress.
+
+Load sharing (the force negotiation of references 3b/3d): tooth j closes at delta_j (rad, from the
+fixed-CS solver) with lever arm L_j (mm/rad); turned on by Delta, it carries the normal force
+f_j = k_j max(0, L_j (Delta - delta_j)), and T = sum f_j L_j. T(Delta) is piecewise linear and
+increasing, so Delta is found exactly; the mesh's torsional stiffness is dT/dDelta = sum k_j L_j^2
+over the loaded teeth. With k_j = k0 max(0, cos 2 theta_j), L = R cos(alpha) and no clearance this
+is the twin's model: K = R^2 cos^2(alpha) k0 sum max(0, cos 2 theta) and f_peak = T / (L sum cos 2 theta),
+the uniform estimate W = pi T / (R z) being its continuous limit (tests check both).
+
+Tooth stiffness (when [load] tooth_stiffness is left out): the FS tooth as a cantilever of its
+actual half-thickness x(y), built in at the root circle, loaded by a unit normal force at the contact
+height y_L with the normal at beta to the tooth's transverse axis (Timoshenko beam, plane strain
+E' = E / (1 - nu^2), shear factor 1.2; Weber 1949, Cornell 1981 J. Mech. Des. 103:447):
+
+    C = cos^2 beta / (E' b) int [12 (y_L - y)^2 / s^3 + 2.4 (1 + nu) / s] dy
+        + sin^2 beta / (E' b) int dy / s + cos^2 beta 16.67 h^2 / (pi E' b s_0^2)
+
+with s = 2 x the thickness; the last term is the rotation of the tooth's foundation (O'Donnell 1960,
+J. Appl. Mech. 27:461, a tooth on a half-plane: for the thin FS rim it is a lower bound of the rim's
+local compliance). k = 1 / C (N/mm).
+
+Root stress: Lewis sigma = 6 W h_F / (b s_F^2) at the weakest section (largest h / s^2 below the
+contact), W the bending component f cos(beta), times the Dolan-Broghamer factor
+K_t = H + (s_F / rho_F)^L (s_F / h_F)^M ((H, L, M) of the pressure angle, interpolated between 14.5,
+20 and 25 deg; Dolan and Broghamer 1942, Univ. Illinois Bull. 335), rho_F the FS root round.
+Contact: Hertz line contact p_max = sqrt(w E* / (pi R_x)), w = f / b, E* = E / (2 (1 - nu^2)),
+1/R_x = kappa_FS - kappa_CS (convex FS on the concave CS; Johnson, Contact Mechanics, 1985, 4.2).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+_DOLAN = ((math.radians(14.5), 0.22, 0.20, 0.40), (math.radians(20.0), 0.18, 0.15, 0.45),
+          (math.radians(25.0), 0.14, 0.11, 0.50))
+
+
+@dataclass(frozen=True)
+class Sharing:
+    turn: float                 #: Delta (rad), the output's turn past the ideal position under T
+    force: np.ndarray           #: normal force on each tooth (N)
+    stiffness: float            #: dT/dDelta (N mm / rad)
+
+    @property
+    def loaded(self) -> int:
+        return int(np.count_nonzero(self.force > 0))
+
+    @property
+    def peak(self) -> float:
+        return float(np.max(self.force)) if self.force.size else 0.0
+
+
+def share(delta, lever, stiffness, torque_nmm: float) -> Sharing:
+    """Exact load sharing of ``torque_nmm`` (N mm) over teeth closing at ``delta`` (NaN: open)."""
+    delta, lever = np.asarray(delta, float), np.asarray(lever, float)
+    k = np.broadcast_to(np.asarray(stiffness, float), delta.shape)
+    ok = np.isfinite(delta) & np.isfinite(lever) & (k > 0)
+    order = np.argsort(np.where(ok, delta, np.inf))[: int(ok.sum())]
+    d, a = delta[order], k[order] * lever[order] ** 2
+    A, B = np.cumsum(a), np.cumsum(a * d)
+    # T at each closing angle with the teeth before it loaded; the torque lies in the segment above.
+    t_at = A * d - B
+    n = int(np.searchsorted(np.append(t_at[1:], np.inf), torque_nmm, side="left"))
+    turn = (torque_nmm + B[n]) / A[n]
+    force = np.zeros(delta.shape)
+    force[ok] = np.maximum(0.0, k[ok] * lever[ok] * (turn - delta[ok]))
+    return Sharing(float(turn), force, float(A[n]))
+
+
+def _section(points, y_max):
+    """Tooth thickness s(y) = 2 x(y) below ``y_max`` from the right flank's points (root to tip)."""
+    x, y = points[:, 0], points[:, 1]
+    keep = (y <= y_max) & (x > 0)
+    y, x = y[keep], x[keep]
+    order = np.argsort(y)
+    return y[order], 2 * x[order]
+
+
+def tooth_compliance(flank_points, contact, normal, face_width, youngs, poisson) -> float:
+    """Normal compliance (mm/N) of the FS tooth at ``contact`` (tooth frame), see module doc."""
+    y, s = _section(flank_points, contact[1])
+    e1 = youngs / (1 - poisson**2)
+    c2 = normal[0] ** 2 / float(np.dot(normal, normal))
+    h = contact[1] - y
+    bend = np.trapezoid(12 * h**2 / s**3 + 2.4 * (1 + poisson) / s, y)
+    comp = np.trapezoid(1 / s, y)
+    found = 16.67 * (contact[1] - y[0]) ** 2 / (math.pi * s[0] ** 2)
+    return float((c2 * (bend + found) + (1 - c2) * comp) / (e1 * face_width))
+
+
+def dolan_broghamer(pressure_angle: float) -> tuple[float, float, float]:
+    angles = [r[0] for r in _DOLAN]
+    return tuple(float(np.interp(pressure_angle, angles, [r[i] for r in _DOLAN])) for i in (1, 2, 3))
+
+
+def root_stress(flank_points, contact, normal, force, face_width, root_round, pressure_angle) -> dict:
+    """Lewis stress at the weakest section with the Dolan-Broghamer factor (MPa), see module doc."""
+    y, s = _section(flank_points, contact[1])
+    h = contact[1] - y
+    k = int(np.argmax(h / s**2))
+    w = force * abs(normal[0]) / math.hypot(*normal)
+    nominal = 6 * w * h[k] / (face_width * s[k] ** 2)
+    H, L, M = dolan_broghamer(pressure_angle)
+    kt = H + (s[k] / root_round) ** L * (s[k] / h[k]) ** M
+    return {"lewis_mpa": float(nominal), "stress_concentration": float(kt), "root_stress_mpa": float(kt * nominal),
+            "section_thickness_mm": float(s[k]), "section_height_mm": float(h[k])}
+
+
+def hertz(force, face_width, curvature_fs, curvature_cs, youngs, poisson) -> dict:
+    """Hertz line contact of the convex FS flank on the CS (curvatures 1/mm; CS concave > 0)."""
+    rel = curvature_fs - curvature_cs
+    if rel <= 0:
+        return {"contact_stress_mpa": float("nan"), "relative_radius_mm": float("inf"),
+                "half_width_mm": float("nan")}
+    rx = 1 / rel
+    e_star = youngs / (2 * (1 - poisson**2))
+    w = force / face_width
+    return {"contact_stress_mpa": math.sqrt(w * e_star / (math.pi * rx)), "relative_radius_mm": rx,
+            "half_width_mm": math.sqrt(4 * w * rx / (math.pi * e_star))}

@@ -1,0 +1,266 @@
+"""The fixed-CS solver: where each FS tooth's flanks close on the CS as the output turns.
+
+Frames and symbols (docs/asbuilt.md): the CS is fixed, its frame g as in
+:mod:`strainwave.meshing.circular_spline`. The wave generator's major axis is at polar angle psi
+(from y_g towards x_g); FS tooth j sits at body angle a_j = 2 pi j / Z_R + theta_out, theta_out the
+output (FS) turn, and at angle phi = a_j - psi from the major axis, where the generator deforms the
+FS neutral curve by w(phi), v(phi) and tilts the tooth by mu(phi) (:mod:`strainwave.drive`). The
+tooth frame's origin is then at
+
+    gamma = a_j + v(phi) / r,   o = (r + w(phi)) (sin gamma, cos gamma) + d(psi),   Phi = gamma + mu(phi)
+
+with d the offset of the FS ring (centred on the generator) from the CS axis. The ideal output
+turn is theta_0(psi) = -psi (Z_G - Z_R) / Z_R; with theta_out = theta_0 this is the paper's motion
+(Eq. 4) and the ideal CS touches the tooth where it was enveloped from it. Turning the output by
+delta from theta_0 (the FS material sliding through the generator's shape, so phi changes too)
+closes the tooth's right flank on the CS at delta+ > 0 and its left flank at delta- < 0; the
+*closing angles* are found by a bracketed root solve of the flank's clearance
+(:func:`strainwave.meshing.contact.solid_clearance`, parabola-sharpened) to 1e-13 rad.
+
+The left flank is solved as the right flank of the mirrored configuration (x -> -x; the CS is
+symmetric about its space axes), where it closes at -delta- > 0.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from strainwave.drive.kinematics import MotionState, to_cs
+from strainwave.drive.wave_generator import normal_rotation
+from strainwave.errors import GeometryError
+from strainwave.meshing.contact import solid_clearance
+from strainwave.meshing.envelope import solve_bracketed
+
+#: Largest output turn (rad) searched for a flank to close; beyond it the tooth is "open".
+SEARCH_LIMIT = 0.01
+#: Clearance (mm) at which a secant step counts as closed, and the most secant steps tried.
+CONVERGED_MM = 1e-11
+SECANT_STEPS = 6
+#: Pairs are evaluated in chunks of about this many FS points at a time (memory).
+CHUNK_POINTS = 1_500_000
+
+
+@dataclass(frozen=True)
+class Gear:
+    """What the solver needs of the drive as built."""
+
+    wave_generator: object      #: deformation w, v of the FS neutral curve (cam error included)
+    neutral_radius: float       #: r (mm)
+    exact_normal: bool
+    pair: object                #: :class:`strainwave.asbuilt.modify.Pair`
+
+
+def tooth_state(gear: Gear, body, psi, offset, mirror: bool) -> MotionState:
+    """Tooth-frame poses at body angles ``body`` with the major axis at ``psi`` (arrays, rad)."""
+    r = gear.neutral_radius
+    d = gear.wave_generator.deformation(body - psi)
+    mu, _ = normal_rotation(d, r, gear.exact_normal)
+    gamma = body + d.v / r
+    rho = r + d.w
+    origin = np.stack([rho * np.sin(gamma), rho * np.cos(gamma)], axis=-1) + offset
+    turn = gamma + mu
+    if mirror:
+        turn = -turn
+        origin[..., 0] *= -1
+    zero = np.zeros_like(turn)
+    return MotionState(turn, zero, origin, np.zeros_like(origin))
+
+
+def flank_clearance(gear: Gear, body, psi, offset, mirror: bool, delta, window=None):
+    """Clearance (mm) of the right flank (left if ``mirror``) with the output turned by ``delta``.
+
+    Returns (clearance, index of the closest FS sample). ``window``, an (n, k) array of sample
+    indices per pair, limits the samples looked at (all when None).
+    """
+    s = gear.pair.samples
+    sign = -1.0 if mirror else 1.0
+    state = tooth_state(gear, body + sign * delta, psi, offset, mirror).per_point()
+    idx = np.broadcast_to(np.arange(len(s.points)), (len(delta), len(s.points))) if window is None else window
+    P = to_cs(s.points[idx], state)
+    p = gear.pair
+    gap = solid_clearance(p.wall, p.tip_theta, p.half_pitch, P)
+    k = np.argmin(gap, axis=1)
+    rows = np.arange(len(delta))
+    best = gap[rows, k]
+    # A parabola through the closest sample and its neighbours on the same FS part (the contact
+    # point lies between samples): the continuous minimum to O(spacing^4).
+    n = gap.shape[1]
+    km, kp = np.clip(k - 1, 0, n - 1), np.clip(k + 1, 0, n - 1)
+    part = s.part[idx[rows, k]]
+    same = (km != k) & (kp != k) & (s.part[idx[rows, km]] == part) & (s.part[idx[rows, kp]] == part)
+    g0, g2 = gap[rows, km], gap[rows, kp]
+    curv = g0 - 2 * best + g2
+    ok = same & (curv > 0)
+    sharp = best - (g2 - g0) ** 2 / (8 * np.where(ok, curv, 1.0))
+    return np.where(ok, np.minimum(best, sharp), best), idx[rows, k]
+
+
+def _chunks(n_pairs: int, n_points: int):
+    step = max(1, CHUNK_POINTS // max(n_points, 1))
+    for a in range(0, n_pairs, step):
+        yield slice(a, min(a + step, n_pairs))
+
+
+def closing_angles(gear: Gear, body, psi, offset, mirror: bool, start, slope, window=None):
+    """Closing angle (rad, > 0 on the flank's closing side) of every pair, NaN where it stays open.
+
+    ``start`` is a first guess and ``slope`` an estimate of -d(clearance)/d(delta) (mm/rad, the
+    lever arm of the contact normal). Secant steps from the guess settle most pairs to
+    CONVERGED_MM; the rest are bracketed (the step widened until the clearance changes sign, up to
+    SEARCH_LIMIT) and closed by the bracketed solve. ``window`` (sample indices per pair) speeds the
+    search; the result is then checked on every sample, and pairs whose closest sample lies outside
+    the window are solved again on all of them. Returns (delta, index of the closest sample).
+    """
+    n = len(body)
+    out = np.full(n, np.nan)
+    closest = np.zeros(n, dtype=int)
+    width = len(gear.pair.samples.points) if window is None else window.shape[1]
+    for sl in _chunks(n, width):
+        b, p, o = body[sl], psi[sl], offset[sl]
+        w = None if window is None else window[sl]
+
+        def f(x, sel=slice(None)):
+            return flank_clearance(gear, b[sel], p[sel], o[sel], mirror, x,
+                                   None if w is None else w[sel])[0]
+
+        x0 = start[sl].copy()
+        f0 = f(x0)
+        x1 = x0 + f0 / slope[sl]
+        f1 = f(x1)
+        for _ in range(SECANT_STEPS):
+            live = np.nonzero((np.abs(f1) > CONVERGED_MM) & (f1 != f0) & (np.abs(x1) <= SEARCH_LIMIT))[0]
+            if not live.size:
+                break
+            x2 = x1[live] - f1[live] * (x1[live] - x0[live]) / (f1[live] - f0[live])
+            x0[live], f0[live] = x1[live], f1[live]
+            x1[live] = x2
+            f1[live] = f(x2, live)
+        done = (np.abs(f1) <= CONVERGED_MM) & (np.abs(x1) <= SEARCH_LIMIT)
+        sel_out = np.arange(n)[sl]
+        out[sel_out[done]] = x1[done]
+        rest = np.nonzero(~done)[0]
+        if rest.size:
+            out[sel_out[rest]] = _bracketed(f, x1[rest], f1[rest], slope[sl][rest], rest)
+    ok = np.nonzero(np.isfinite(out))[0]
+    for sl in _chunks(ok.size, len(gear.pair.samples.points)):
+        sel = ok[sl]
+        g, k = flank_clearance(gear, body[sel], psi[sel], offset[sel], mirror, out[sel])
+        closest[sel] = k
+        bad = np.abs(g) > 1e-9
+        if not np.any(bad):
+            continue
+        redo = sel[bad]
+        if window is not None:
+            out[redo], closest[redo] = closing_angles(gear, body[redo], psi[redo], offset[redo], mirror,
+                                                      out[redo] - 2 * g[bad] / slope[redo], slope[redo])
+            continue
+        # The clearance jumps at the root (a kink of the CS at its tip corner, the closest FS point
+        # changing): bisect to the sign change itself.
+
+        def f_all(x, sub):
+            return flank_clearance(gear, body[redo][sub], psi[redo][sub], offset[redo][sub], mirror, x)[0]
+
+        out[redo] = _bracketed(f_all, out[redo] - 2 * g[bad] / slope[redo], None, slope[redo],
+                               np.arange(redo.size), bisect=True)
+        g2, closest[redo] = flank_clearance(gear, body[redo], psi[redo], offset[redo], mirror, out[redo])
+        if np.any(~np.isfinite(out[redo])):
+            raise GeometryError("the closing-angle solve found no sign change of the clearance within "
+                                f"{SEARCH_LIMIT} rad where a root had been found")
+    return out, closest
+
+
+def _bracketed(f, a, fa, slope, sel, bisect: bool = False):
+    """Bracket each root from (a, f(a)) by widening steps, then close it (NaN beyond SEARCH_LIMIT).
+
+    ``bisect`` closes the bracket by bisection to 1e-13 rad (for a clearance that jumps at its root).
+    """
+    out = np.full(a.size, np.nan)
+    a = a.copy()
+    fa = f(a, sel) if fa is None else fa.copy()
+    step = np.where(fa == 0, 1e-12, fa / slope)
+    c = a + 1.2 * step
+    fc = f(c, sel)
+    todo = np.nonzero(np.signbit(fa) == np.signbit(fc))[0]
+    for _ in range(14):
+        if not todo.size:
+            break
+        step[todo] *= 2.0
+        a[todo], fa[todo] = c[todo], fc[todo]
+        c[todo] = a[todo] + step[todo]
+        live = todo[np.abs(c[todo]) <= SEARCH_LIMIT]
+        if live.size:
+            fc[live] = f(c[live], sel[live])
+        todo = live[np.signbit(fa[live]) == np.signbit(fc[live])]
+    ok = np.nonzero((np.signbit(fa) != np.signbit(fc)) & (np.abs(c) <= SEARCH_LIMIT))[0]
+    if ok.size:
+        lo, hi = np.minimum(a[ok], c[ok]), np.maximum(a[ok], c[ok])
+        flo = np.where(a[ok] < c[ok], fa[ok], fc[ok])
+        fhi = np.where(a[ok] < c[ok], fc[ok], fa[ok])
+        if not bisect:
+            out[ok] = solve_bracketed(lambda x: f(x, sel[ok]), lo, hi, flo, fhi, iterations=100, xtol=1e-14)
+            return out
+        for _ in range(200):
+            if np.all(hi - lo <= 1e-13):
+                break
+            mid = 0.5 * (lo + hi)
+            fm = f(mid, sel[ok])
+            left = np.signbit(fm) == np.signbit(flo)
+            lo, flo = np.where(left, mid, lo), np.where(left, fm, flo)
+            hi = np.where(left, hi, mid)
+        out[ok] = np.where(flo > 0, hi, lo)      # the closed end of the bracket
+    return out
+
+
+def lever_arm(gear: Gear, body, psi, offset, mirror: bool, delta, h: float = 1e-7):
+    """-d(clearance)/d(delta) at ``delta`` (mm/rad): the moment arm of the contact normal."""
+    out = np.full(len(body), np.nan)
+    ok = np.isfinite(delta)
+    for sl in _chunks(len(body), len(gear.pair.samples.points)):
+        m = ok[sl]
+        if not np.any(m):
+            continue
+        b, p, o, d = body[sl][m], psi[sl][m], offset[sl][m], delta[sl][m]
+        up = flank_clearance(gear, b, p, o, mirror, d + h)[0]
+        down = flank_clearance(gear, b, p, o, mirror, d - h)[0]
+        out[np.arange(len(body))[sl][m]] = (down - up) / (2 * h)
+    return out
+
+
+def offset_gradient(gear: Gear, body, psi, mirror: bool, delta, h: float = 1e-6):
+    """d(clearance)/d(offset) (n, 2) at the closure ``delta``: how a shift of the FS ring opens the flank."""
+    out = np.full((len(body), 2), np.nan)
+    ok = np.nonzero(np.isfinite(delta))[0]
+    for sl in _chunks(ok.size, len(gear.pair.samples.points)):
+        sel = ok[sl]
+        for axis in (0, 1):
+            step = np.zeros((sel.size, 2))
+            step[:, axis] = h
+            up = flank_clearance(gear, body[sel], psi[sel], step, mirror, delta[sel])[0]
+            down = flank_clearance(gear, body[sel], psi[sel], -step, mirror, delta[sel])[0]
+            out[sel, axis] = (up - down) / (2 * h)
+    return out
+
+
+def cs_offset(errors, psi) -> np.ndarray:
+    """d(psi) (mm, (n, 2)): the generator's centre (where the FS ring is centred) from the CS axis."""
+    psi = np.asarray(psi, dtype=float)
+
+    def vec(e, angle):
+        return e * np.stack([np.sin(angle), np.cos(angle)], axis=-1)
+
+    return (vec(errors.wg_runout, psi + errors.wg_runout_phase) + vec(errors.misalignment, errors.misalignment_phase
+                                                                      + 0 * psi)
+            - vec(errors.cs_runout, errors.cs_runout_phase + 0 * psi))
+
+
+def ideal_output(psi, drive):
+    """theta_0(psi) = -psi (Z_G - Z_R) / Z_R (rad): the output turn of the ideal drive, CS fixed."""
+    return -np.asarray(psi) * (drive.circular_spline_teeth - drive.flexspline_teeth) / drive.flexspline_teeth
+
+
+def lever_estimate(drive, pressure_angle: float) -> float:
+    """r_G cos(alpha): a first guess of the lever arm of a flank contact (mm/rad)."""
+    return drive.cs_pitch_radius * math.cos(pressure_angle)

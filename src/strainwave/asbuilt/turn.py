@@ -1,0 +1,166 @@
+"""Backlash, engaged teeth, transmission error and lost motion over a turn of the wave generator.
+
+The wave generator turns through one revolution in ``steps`` x Z_G equal steps (``steps`` per CS
+pitch of it); at every step every FS tooth's closing angles delta+ (right flank, the drive side) and
+delta- (left flank) are solved (:mod:`strainwave.asbuilt.solver`). Then, at each angle psi:
+
+* the *tooth backlash* of tooth j is delta+_j - delta-_j (an output angle), and along the line of
+  action delta+_j L+_j - delta-_j L-_j, L the lever arms of the contact normals (mm/rad);
+* the output, turned forward until its first pair closes, stands at theta_0 + min_j delta+_j: the
+  *transmission error* (drive side) is TE+ = min_j delta+_j, TE- = max_j delta-_j the reverse side;
+* the drive's *backlash* (the dead band between the two directions) is TE+ - TE-;
+* the *engaged teeth* are those whose drive flank lies within ``engaged_clearance`` of contact
+  along the line of action once the first pair has closed, (delta+_j - TE+) L+_j <= c_e.
+
+None of the modelled errors is bound to a tooth or to the output, so the drive repeats itself after
+each turn of the generator (the FS teeth move on by Z_G - Z_R identical teeth): one output turn is
+Z_R / (Z_G - Z_R) generator turns of the same curve, and the harmonics are reported in orders of the
+generator's turn (order Z_G is the tooth-mesh order). The *lost motion* is the mean dead band over
+the turn, the backlash range its smallest and largest value.
+
+Without offsets of the FS ring (runout, misalignment) the drive repeats every CS pitch of the
+generator's turn, and tooth j at step k is the tooth of the table at phi = 2 pi (N j - k)/(N Z_R)
+exactly, so the table of one FS pitch (solved once) is the whole turn.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from strainwave.asbuilt.solver import (Gear, closing_angles, cs_offset, flank_clearance, ideal_output,
+                                       lever_arm, lever_estimate, offset_gradient)
+
+#: A contact whose normal's lever arm about the axis is below this fraction of r_G (the normal within
+#: about 11.5 deg of the radius: the FS tip on the CS root) carries no torque and closes nothing.
+RADIAL_LEVER_FRACTION = 0.2
+#: Samples each side of the table's closest sample searched when the FS ring is offset.
+WINDOW = 12
+
+
+@dataclass(frozen=True)
+class Table:
+    """Closing angles of one FS pitch of tooth positions phi (ideal kinematics, no offsets)."""
+
+    phi: np.ndarray             #: tooth position from the major axis (rad), [-pi/2, pi/2)
+    plus: np.ndarray            #: delta+ (rad), NaN where the right flank stays open
+    minus: np.ndarray           #: delta- (rad, <= 0 normally)
+    lever_plus: np.ndarray      #: mm/rad
+    lever_minus: np.ndarray
+    closest_plus: np.ndarray    #: index of the FS sample closing first
+    closest_minus: np.ndarray
+    clearance_plus: np.ndarray  #: flank clearance at the ideal position (mm)
+    clearance_minus: np.ndarray
+    gradient_plus: np.ndarray   #: (n, 2) d(clearance at closure)/d(FS ring offset), table frame
+    gradient_minus: np.ndarray  #: the same for the left flank, in the mirrored frame
+    body: np.ndarray            #: body angle of the table's tooth (rad)
+
+
+@dataclass(frozen=True)
+class Turn:
+    psi: np.ndarray             #: (K,) generator angles (rad) over one turn
+    plus: np.ndarray            #: (K, Z_R) delta+ of every tooth (rad)
+    minus: np.ndarray           #: (K, Z_R) delta-
+    lever_plus: np.ndarray
+    lever_minus: np.ndarray
+    drive: np.ndarray           #: TE+ (rad)
+    reverse: np.ndarray         #: TE- (rad)
+    engaged_plus: np.ndarray    #: (K,) engaged teeth, drive side
+    engaged_minus: np.ndarray
+    engaged_clearance: float
+    table: Table
+
+    @property
+    def backlash(self) -> np.ndarray:
+        return self.drive - self.reverse
+
+    @property
+    def tooth_backlash(self) -> np.ndarray:
+        return self.plus - self.minus
+
+    @property
+    def tooth_backlash_linear(self) -> np.ndarray:
+        return self.plus * self.lever_plus - self.minus * self.lever_minus
+
+
+def table_phi(flexspline_teeth: int, steps: int) -> np.ndarray:
+    m = np.arange(steps * flexspline_teeth // 2)
+    return np.mod(m * 2 * math.pi / (steps * flexspline_teeth) + math.pi / 2, math.pi) - math.pi / 2
+
+
+def solve_table(gear: Gear, drive, pressure_angle: float, steps: int, screen: float) -> Table:
+    """Closing angles of every tooth position of the ``steps``-per-pitch grid (ideal kinematics).
+
+    Positions whose flank clearance at the ideal position exceeds ``screen`` (mm) are left open.
+    """
+    phi = table_phi(drive.flexspline_teeth, steps)
+    ratio = drive.flexspline_teeth / drive.circular_spline_teeth
+    psi = -phi * ratio
+    body = phi + psi
+    offset = np.zeros((phi.size, 2))
+    guess = lever_estimate(drive, pressure_angle)
+    out = []
+    for mirror in (False, True):
+        c0, k0 = flank_clearance(gear, body, psi, offset, mirror, np.zeros(phi.size))
+        near = np.nonzero(c0 <= screen)[0]
+        # Radial contacts (the FS tip over the CS root) neither close under a turn nor carry torque.
+        lever0 = lever_arm(gear, body[near], psi[near], offset[near], mirror, np.zeros(near.size))
+        near = near[lever0 >= RADIAL_LEVER_FRACTION * drive.cs_pitch_radius]
+        window = np.clip(k0[near, None] + np.arange(-2 * WINDOW, 2 * WINDOW + 1)[None, :], 0,
+                         len(gear.pair.samples.points) - 1)
+        delta = np.full(phi.size, np.nan)
+        closest = np.zeros(phi.size, dtype=int)
+        lever = np.full(phi.size, np.nan)
+        grad = np.full((phi.size, 2), np.nan)
+        if near.size:
+            d, k = closing_angles(gear, body[near], psi[near], offset[near], mirror, np.zeros(near.size),
+                                  np.full(near.size, guess), window)
+            delta[near], closest[near] = d, k
+            lever[near] = lever_arm(gear, body[near], psi[near], offset[near], mirror, d)
+            radial = lever < RADIAL_LEVER_FRACTION * drive.cs_pitch_radius
+            delta[radial], lever[radial] = np.nan, np.nan
+            grad[near] = offset_gradient(gear, body[near], psi[near], mirror, delta[near])
+        sign = -1.0 if mirror else 1.0
+        out.append((sign * delta, lever, closest, c0, grad))
+    (p, lp, kp, cp, gp), (m, lm, km, cm, gm) = out
+    return Table(phi, p, m, lp, lm, kp, km, cp, cm, gp, gm, body)
+
+
+def solve_turn(gear: Gear, drive, errors, table: Table, steps: int, engaged_clearance: float) -> Turn:
+    zr, zg = drive.flexspline_teeth, drive.circular_spline_teeth
+    k = np.arange(steps * zg)
+    psi = 2 * math.pi * k / (steps * zg)
+    j = np.arange(zr)
+    index = np.mod(steps * j[None, :] - k[:, None], steps * zr // 2)     # (K, Z_R) into the table
+    plus, minus = table.plus[index], table.minus[index]
+    lever_p, lever_m = table.lever_plus[index], table.lever_minus[index]
+    if errors.offsets:
+        # First order in the offset d (docs/asbuilt.md): the flank closes where
+        # f_0 - L (delta - delta_0) + grad f . d = 0, with grad f turned from the table's tooth to
+        # this one (the same configuration turned by their body-angle difference).
+        body = 2 * math.pi * j[None, :] / zr + ideal_output(psi, drive)[:, None]
+        turn = body - table.body[index]
+        d = cs_offset(errors, psi)[:, None, :]
+        c, s = np.cos(turn), np.sin(turn)
+        # The offset in the table tooth's frame: d turned back by -turn (y towards x positive).
+        dx = d[..., 0] * c - d[..., 1] * s
+        dy = d[..., 0] * s + d[..., 1] * c
+        gp, gm = table.gradient_plus[index], table.gradient_minus[index]
+        plus = plus + (gp[..., 0] * dx + gp[..., 1] * dy) / lever_p
+        minus = minus - (-gm[..., 0] * dx + gm[..., 1] * dy) / lever_m
+    drive_te = np.nanmin(plus, axis=1)
+    reverse_te = np.nanmax(minus, axis=1)
+    eng_p = np.sum((plus - drive_te[:, None]) * lever_p <= engaged_clearance, axis=1)
+    eng_m = np.sum((reverse_te[:, None] - minus) * lever_m <= engaged_clearance, axis=1)
+    return Turn(psi, plus, minus, lever_p, lever_m, drive_te, reverse_te, eng_p, eng_m, engaged_clearance, table)
+
+
+def harmonics(curve: np.ndarray, orders: int = 8) -> list[dict]:
+    """Amplitudes (rad) and phases (deg) of the largest Fourier orders of a curve over one turn."""
+    spec = np.fft.rfft(curve - curve.mean()) / curve.size
+    amp = 2 * np.abs(spec)
+    top = np.argsort(amp[1:])[::-1][:orders] + 1
+    return [{"order": int(o), "amplitude_rad": float(amp[o]), "phase_deg": math.degrees(float(np.angle(spec[o])))}
+            for o in sorted(top)]

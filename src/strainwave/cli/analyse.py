@@ -1,0 +1,110 @@
+"""``strainwave analyse``: the drive as built, over a turn, across the face width and under load."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+from strainwave.cli.common import check_writable, design_argument, load_from_args, positive_int
+
+
+def _non_negative(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not value >= 0:
+        raise argparse.ArgumentTypeError(f"must be zero or positive, got {value}")
+    return value
+
+
+def summary(result) -> str:
+    f = result.figures
+    d = result.evaluation.design
+    e = d.errors
+    lines = [f"strainwave analyse: {d.name} (the drive as built; angles at the output, arcsec)", ""]
+    m = d.modification
+    lines.append(f"Modifications: root clearance {m.root_clearance * 1e3:g} um, thickness allowance FS "
+                 f"{m.fs_thickness_allowance * 1e3:g} / CS {m.cs_thickness_allowance * 1e3:g} um, tip relief "
+                 f"{m.tip_relief * 1e3:g} um")
+    lines.append(f"Errors: cam {e.cam_amplitude * 1e3:g} um, WG runout {e.wg_runout * 1e3:g} um, CS runout "
+                 f"{e.cs_runout * 1e3:g} um, misalignment {e.misalignment * 1e3:g} um, thickness FS "
+                 f"{e.fs_thickness * 1e3:g} / CS {e.cs_thickness * 1e3:g} um")
+    lines.append(f"  clearance at the major axis: root (FS tip to CS root) {f['root_clearance_um']:.3f} um, "
+                 f"tip (CS tip to FS root) {f['tip_clearance_um']:.3f} um")
+    lines.append("")
+    lines.append(f"Over one wave-generator turn ({f['wg_steps_per_cs_pitch']} steps per CS pitch; it repeats "
+                 f"{d.drive.ratio:g} times per output turn)")
+    lines.append(f"  backlash (dead band)        {f['backlash_min_arcsec']:.3f} .. {f['backlash_max_arcsec']:.3f}"
+                 + ("   (negative: the flanks overlap, the drive is preloaded)" if f['backlash_min_arcsec'] < 0 else ""))
+    lines.append(f"  lost motion (mean band)     {f['lost_motion_arcsec']:.3f}")
+    lines.append(f"  transmission error p-p      {f['transmission_error_pp_arcsec']:.4f} (drive), "
+                 f"{f['transmission_error_reverse_pp_arcsec']:.4f} (reverse)")
+    top = sorted(f["transmission_error_harmonics"], key=lambda h: -h["amplitude_arcsec"])[:4]
+    lines.append("  TE harmonics (order per WG turn: amplitude) " +
+                 ", ".join(f"{h['order_per_wg_turn']}: {h['amplitude_arcsec']:.4f}" for h in top))
+    lines.append(f"  engaged teeth (within {f['engaged_clearance_um']:g} um) {f['engaged_teeth_min']} .. "
+                 f"{f['engaged_teeth_max']} (drive), {f['engaged_teeth_reverse_min']} .. {f['engaged_teeth_reverse_max']} (reverse)")
+    if f["offsets_first_order"]:
+        lines.append("  runout and misalignment enter to first order (docs/asbuilt.md)")
+    if result.sections:
+        lines.append("")
+        lines.append("Sections across the face width (z from the diaphragm)")
+        lines.append(f"  {'z mm':>6s} {'w0 mm':>8s} {'start deg':>9s} {'contact %':>9s} {'min cl um':>9s} "
+                     f"{'backlash arcsec':>19s} {'TE pp':>7s} {'relief um':>9s}")
+        for s in result.sections:
+            flag = " interference" if s["interference"] else ""
+            flag += " contact lost" if s["contact_lost"] else ""
+            lines.append(f"  {s['z_mm']:6.2f} {s['w0_mm']:8.5f} {s['meshing_start_deg']:9.2f} {s['contact_percent']:9.1f} "
+                         f"{s['min_clearance_um']:9.3f} {s['backlash_min_arcsec']:9.2f}..{s['backlash_max_arcsec']:8.2f} "
+                         f"{s['transmission_error_pp_arcsec']:7.3f} {s['suggested_relief_um']:9.3f}"
+                         + (" (main)" if s["main"] else "") + flag)
+        r = f["relief"]
+        lines.append(f"  suggested FS relief towards the front: {r['linear_um_per_mm']:.3f} um/mm linear or "
+                     f"{r['parabolic_um_per_mm2']:.4f} um/mm^2 parabolic from z_main")
+    ld = result.load
+    if ld:
+        lines.append("")
+        if "note" in ld:
+            lines.append(f"Load: {ld['note']}")
+        else:
+            lines.append(f"Load sharing at T = {ld['torque_nm']:g} N m (tooth stiffness {ld['tooth_stiffness_n_per_mm']:.4g} "
+                         f"N/mm: {ld['tooth_stiffness_source']})")
+            lines.append(f"  loaded teeth {ld['loaded_teeth_min']} .. {ld['loaded_teeth_max']}; peak tooth load "
+                         f"{ld['peak_tooth_load_n']:.2f} N (tangential {ld['peak_tangential_load_n']:.2f} N; uniform "
+                         f"estimate pi T/(r_G Z_R) = {ld['uniform_estimate_n']:.2f} N)")
+            lines.append(f"  mesh stiffness {ld['mesh_stiffness_nm_per_arcmin']:.1f} N m/arcmin; wind-up past first "
+                         f"contact {ld['windup_arcsec']:.3f} arcsec")
+            lines.append(f"  root stress {ld['root_stress_mpa']:.1f} MPa (Lewis {ld['lewis_mpa']:.1f} x K_t "
+                         f"{ld['stress_concentration']:.3f}); Hertz contact {ld['contact_stress_mpa']:.1f} MPa "
+                         f"(R_x {ld['relative_radius_mm']:.3f} mm)")
+    return "\n".join(lines)
+
+
+def _cmd(args) -> int:
+    from strainwave.asbuilt.analysis import analyse
+    from strainwave.cli.main import _jsonable
+    design = load_from_args(args)
+    if args.json is not None:
+        check_writable(args.json, args.force)
+    result = analyse(design, args.torque, args.sections, args.steps)
+    print(summary(result))
+    if args.json is not None:
+        data = {"name": design.name, "figures": result.figures,
+                "load_per_tooth_at_psi0_n": result.load.get("forces_at_psi0_n", [])}
+        args.json.write_text(json.dumps(_jsonable(data), indent=2) + "\n", encoding="utf-8")
+        print(f"\nwrote {args.json}")
+    return 0
+
+
+def register(sub) -> None:
+    p = sub.add_parser("analyse", help="the drive as built: backlash, transmission error, sections, load")
+    design_argument(p)
+    p.add_argument("--torque", type=_non_negative, default=None, metavar="N_M",
+                   help="output torque for the load sharing (N m); default [load] torque_nm")
+    p.add_argument("--sections", type=positive_int, default=3, help="face-width sections (default 3)")
+    p.add_argument("--steps", type=positive_int, default=4, help="wave-generator steps per CS pitch (default 4)")
+    p.add_argument("--json", type=Path, help="write the figures as JSON to this file")
+    p.add_argument("--force", action="store_true", help="overwrite an existing JSON file")
+    p.set_defaults(func=_cmd)

@@ -1,0 +1,156 @@
+"""The as-built sections of a design file: ``[modification]``, ``[errors]`` and ``[load]``.
+
+Lengths are mm, angles degrees in the file (``*_deg``), radians inside; every key is optional and
+defaults to the ideal, unloaded drive (all zero). The analysis that uses them is
+:mod:`strainwave.asbuilt`; docs/asbuilt.md states what each means and its first-order effect.
+
+``[modification]`` (intended departures from the ideal pair, applied to the CS wall and FS outline):
+  root_clearance           radial gap between the FS tip and the CS root at the major axis (the CS
+                           root deepened by this much)
+  fs_thickness_allowance   FS tooth thinned by this arc length on its pitch circle r2 = m Z_R / 2
+  cs_thickness_allowance   CS tooth thinned by this arc length on its pitch circle r_G = m Z_G / 2
+  tip_relief               material removed normal to the FS flank at the tip corner, falling
+                           parabolically to zero ``tip_relief_height`` (radially) below the FS tip circle
+  tip_relief_height        default: h_n / 4
+
+``[errors]`` (manufacturing and assembly errors, each signed or with a phase):
+  cam_amplitude            error of w_0 (the cam's radial deformation), mm
+  wg_runout, wg_runout_phase_deg   eccentricity of the wave generator's cam, turning with it; the
+                           phase is measured from the major axis
+  cs_runout, cs_runout_phase_deg   eccentricity of the CS teeth about the drive axis (fixed)
+  misalignment, misalignment_phase_deg   offset of the wave generator's axis from the CS's (fixed)
+  fs_thickness, cs_thickness       tooth-thickness errors on the pitch circles (+ = thicker)
+
+``[load]``:
+  torque_nm                output torque for the load sharing (N m); 0 = unloaded
+  engaged_clearance        teeth within this clearance (along the line of action) count as engaged
+  youngs_modulus (MPa), poisson_ratio    of the flexspline
+  tooth_stiffness          per-tooth mesh stiffness (N/mm); left out: computed from the FS tooth
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields
+
+from strainwave.errors import DesignError
+
+
+@dataclass(frozen=True)
+class Face:
+    """The teeth across the face ([drive] keys, mm): z is measured from the diaphragm."""
+
+    face_width: float | None = None     #: b, axial length of the teeth
+    cup_length: float | None = None     #: diaphragm to the teeth's rear face
+    main_section: float | None = None   #: z_main, the section the profile is designed at (mid-face)
+
+
+@dataclass(frozen=True)
+class Modification:
+    root_clearance: float = 0.0
+    fs_thickness_allowance: float = 0.0
+    cs_thickness_allowance: float = 0.0
+    tip_relief: float = 0.0
+    tip_relief_height: float | None = None
+
+    @property
+    def any(self) -> bool:
+        return any((self.root_clearance, self.fs_thickness_allowance, self.cs_thickness_allowance,
+                    self.tip_relief))
+
+
+@dataclass(frozen=True)
+class Errors:
+    cam_amplitude: float = 0.0
+    wg_runout: float = 0.0
+    wg_runout_phase: float = 0.0
+    cs_runout: float = 0.0
+    cs_runout_phase: float = 0.0
+    misalignment: float = 0.0
+    misalignment_phase: float = 0.0
+    fs_thickness: float = 0.0
+    cs_thickness: float = 0.0
+
+    @property
+    def offsets(self) -> bool:
+        """True when the FS ring is off the CS axis somewhere in the turn (the turn loses its tooth period)."""
+        return bool(self.wg_runout or self.cs_runout or self.misalignment)
+
+
+@dataclass(frozen=True)
+class LoadSettings:
+    torque_nm: float = 0.0
+    engaged_clearance: float = 0.002
+    youngs_modulus: float = 2.06e5
+    poisson_ratio: float = 0.3
+    tooth_stiffness: float | None = None
+
+
+_NON_NEGATIVE = {"root_clearance", "fs_thickness_allowance", "cs_thickness_allowance", "tip_relief",
+                 "wg_runout", "cs_runout", "misalignment", "torque_nm"}
+_POSITIVE = {"tip_relief_height", "engaged_clearance", "youngs_modulus", "tooth_stiffness"}
+
+
+def _section(data: dict, name: str, cls):
+    table = data.get(name, {})
+    if not isinstance(table, dict):
+        raise DesignError(name, f"[{name}] must be a table")
+    keys = {}
+    for f in fields(cls):
+        keys[f.name + "_deg" if f.name.endswith("_phase") else f.name] = f.name
+    values = {}
+    for key, value in table.items():
+        if key not in keys:
+            raise DesignError(f"{name}.{key}", f"unknown key; [{name}] takes {', '.join(sorted(keys))}")
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            raise DesignError(f"{name}.{key}", f"must be a finite number, got {value!r}")
+        attr = keys[key]
+        if attr in _NON_NEGATIVE and value < 0:
+            raise DesignError(f"{name}.{key}", f"must be zero or positive, got {value}")
+        if attr in _POSITIVE and not value > 0:
+            raise DesignError(f"{name}.{key}", f"must be positive, got {value}")
+        values[attr] = math.radians(value) if key.endswith("_deg") else float(value)
+    return cls(**values)
+
+
+def parse_asbuilt(data: dict, drive, drive_table: dict) -> tuple[Modification, Errors, LoadSettings, Face]:
+    """The three sections of ``data`` (a parsed design file) checked against ``drive``, and the face
+    keys of ``drive_table`` (the checked [drive] values)."""
+    mod = _section(data, "modification", Modification)
+    err = _section(data, "errors", Errors)
+    load = _section(data, "load", LoadSettings)
+    if not 0 <= load.poisson_ratio < 0.5:
+        raise DesignError("load.poisson_ratio", f"must lie in [0, 0.5), got {load.poisson_ratio}")
+    if abs(err.cam_amplitude) >= 0.5 * drive.max_radial_deformation:
+        raise DesignError("errors.cam_amplitude", f"|{err.cam_amplitude}| mm must stay below half of "
+                                                  f"w_0 = {drive.max_radial_deformation} mm")
+    pitch = math.pi * drive.module
+    for key, value in (("modification.fs_thickness_allowance", mod.fs_thickness_allowance - err.fs_thickness),
+                       ("modification.cs_thickness_allowance", mod.cs_thickness_allowance - err.cs_thickness)):
+        if abs(value) >= 0.25 * pitch:
+            raise DesignError(key, f"thinning (allowance minus error) {value} mm must stay below a quarter "
+                                   f"pitch, pi m / 4 = {0.25 * pitch:.4f} mm")
+    if mod.tip_relief_height is not None and mod.tip_relief_height >= drive.working_depth:
+        raise DesignError("modification.tip_relief_height",
+                          f"must be below the working depth h_n = {drive.working_depth} mm")
+    if mod.tip_relief > 0.1 * drive.module:
+        raise DesignError("modification.tip_relief", f"{mod.tip_relief} mm exceeds 0.1 m = {0.1 * drive.module:.4f} mm")
+    if mod.root_clearance > 0.1 * drive.module:
+        raise DesignError("modification.root_clearance",
+                          f"{mod.root_clearance} mm exceeds 0.1 m = {0.1 * drive.module:.4f} mm")
+    return mod, err, load, _face(drive_table)
+
+
+def _face(d: dict) -> Face:
+    """The [drive] face-width keys: positive, both or neither, main section inside the face."""
+    fw, cup, main = d.get("face_width"), d.get("cup_length"), d.get("main_section")
+    for key, value in (("face_width", fw), ("cup_length", cup)):
+        if value is not None and not value > 0:
+            raise DesignError(f"drive.{key}", f"must be positive, got {value}")
+    if (fw is None) != (cup is None):
+        raise DesignError("drive.face_width" if fw is None else "drive.cup_length",
+                          "face_width and cup_length go together (coning needs both)")
+    if main is not None and (fw is None or not cup <= main <= cup + fw):
+        raise DesignError("drive.main_section", "must lie on the face, between cup_length and "
+                                                "cup_length + face_width (mm from the diaphragm)")
+    return Face(fw, cup, main)

@@ -1,0 +1,121 @@
+"""The drive as built: closed forms of docs/asbuilt.md and the references' load-sharing oracle."""
+
+import json
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from strainwave.asbuilt.analysis import ARCSEC, analyse, run_turn
+from strainwave.asbuilt.load import share
+from strainwave.asbuilt.modify import modified_pair
+from strainwave.cli.main import main
+from strainwave.design.files import design_from_dict, paper_example
+from strainwave.design.pipeline import evaluate
+from strainwave.errors import DesignError
+
+
+@pytest.fixture(scope="module")
+def ideal():
+    d = paper_example()
+    return d, evaluate(d, sensitivity=False)
+
+
+def _turn(ideal, steps=1, **changes):
+    d, ev = ideal
+    mod = {k: v for k, v in changes.items() if k in d.modification.__dataclass_fields__}
+    err = {k: v for k, v in changes.items() if k in d.errors.__dataclass_fields__}
+    d = replace(d, modification=replace(d.modification, **mod), errors=replace(d.errors, **err))
+    pair = modified_pair(replace(ev, design=d))
+    return run_turn(d, pair, d.drive.max_radial_deformation + d.errors.cam_amplitude, steps)
+
+
+def test_perfect_drive_has_no_transmission_error_and_no_backlash(ideal):
+    t = _turn(ideal)
+    # The ideal CS is the FS tooth's envelope: the wall's interpolation (sub-nanometre) is the only error.
+    assert np.ptp(t.drive) < 5e-9 and np.max(np.abs(t.drive)) < 1e-8
+    assert np.max(np.abs(t.backlash)) < 2e-8
+    assert t.engaged_plus.min() > 10
+
+
+@pytest.mark.parametrize("which", ["cs_thickness_allowance", "fs_thickness_allowance"])
+def test_uniform_thickness_allowance_gives_play_t_over_r(ideal, which):
+    t_mm = 0.004
+    t = _turn(ideal, **{which: t_mm})
+    dr = ideal[0].drive
+    radius = dr.cs_pitch_radius if which.startswith("cs") else dr.fs_pitch_radius
+    # t / r on the pitch circle; the CS case is (t / r_G) / (1 - w/r) to first order: the FS material
+    # slides through the generator's shape, its tooth turning by (1 - w/r) of the output's turn.
+    tol = 0.01 if which.startswith("cs") else 0.002
+    assert t.backlash.min() == pytest.approx(t_mm / radius, rel=tol)
+    assert t.backlash.max() == pytest.approx(t_mm / radius, rel=tol)
+
+
+def test_root_clearance_opens_the_major_axis_and_keeps_the_flanks(ideal):
+    d, ev = ideal
+    d2 = replace(d, modification=replace(d.modification, root_clearance=0.01))
+    pair = modified_pair(replace(ev, design=d2))
+    assert float(pair.wall.radius(0.0)) - float(ev.wall.radius(0.0)) == pytest.approx(0.01, abs=1e-12)
+    theta = np.linspace(0.0, ev.cs_tip_theta, 400)
+    below = ev.wall.radius(theta) < ev.figures["cs_root_radius_mm"] - (0.01 + 0.05) * d.drive.module
+    assert np.count_nonzero(below) > 200            # the working flank, below the ramp: untouched
+    assert np.max(np.abs(pair.wall.radius(theta[below]) - ev.wall.radius(theta[below]))) < 1e-9
+
+
+def test_load_sharing_reproduces_the_twin_oracle():
+    # references 3b/3d: k_i = k0 max(0, cos 2 theta_i), L = R cos(alpha), no clearance.
+    z, R, alpha, k0, T = 200, 20.0, math.radians(20.0), 6.85e4, 30e3
+    theta = 2 * math.pi * np.arange(z) / z
+    k = k0 * np.maximum(0.0, np.cos(2 * theta))
+    s = share(np.zeros(z), np.full(z, R * math.cos(alpha)), k, T)
+    assert s.stiffness == pytest.approx(1.5403e9, rel=1e-3)
+    assert s.peak == pytest.approx(25.06, rel=2e-3)
+    assert s.peak == pytest.approx(math.pi * T / (R * z), rel=0.07)      # the uniform estimate, ~6 %
+    assert sum(s.force * R * math.cos(alpha)) == pytest.approx(T, rel=1e-12)
+
+
+def test_load_sharing_with_clearances_loads_the_closest_first():
+    s = share(np.array([0.0, 1e-5, 2e-5, np.nan]), np.full(4, 40.0), 1e5, 40 * 1e5 * 40 * 1e-5 * 0.5)
+    assert s.loaded == 1 and s.turn == pytest.approx(0.5e-5)
+
+
+def test_main_section_reproduces_the_plane_analysis(ideal):
+    d, ev = ideal
+    d = replace(d, face=replace(d.face, face_width=10.0, cup_length=40.0))
+    result = analyse(d, torque_nm=0.0, sections=3, steps=1, ev=ev)
+    main_sec = next(s for s in result.sections if s["main"])
+    assert main_sec["z_mm"] == 45.0
+    assert main_sec["min_clearance_um"] * 1e-3 == pytest.approx(ev.figures["min_clearance_mm"], abs=1e-9)
+    assert main_sec["meshing_start_deg"] == pytest.approx(ev.figures["meshing_start_deg"], abs=1e-9)
+    rear, front = result.sections[0], result.sections[-1]
+    assert rear["w0_mm"] < main_sec["w0_mm"] < front["w0_mm"]
+    assert front["w0_mm"] / main_sec["w0_mm"] == pytest.approx(50.0 / 45.0, rel=1e-12)
+
+
+def test_analyse_prints_and_writes_the_figures(tmp_path, capsys):
+    path = tmp_path / "d.toml"
+    text = open("examples/paper-90-as-built.toml").read()
+    path.write_text(text)
+    out = tmp_path / "a.json"
+    assert main(["analyse", str(path), "--steps", "1", "--sections", "3", "--json", str(out)]) == 0
+    f = json.loads(out.read_text())["figures"]
+    for key in ("backlash_min_arcsec", "backlash_max_arcsec", "engaged_teeth_min", "engaged_teeth_max",
+                "transmission_error_pp_arcsec", "lost_motion_arcsec"):
+        assert key in f
+    assert [s["z_mm"] for s in f["sections"]] == [40.0, 45.0, 50.0]
+    assert f["root_clearance_um"] == pytest.approx(12.0, abs=1e-6)      # 10 um + the cam's 2 um short
+    assert f["load"]["peak_tooth_load_n"] > f["load"]["uniform_estimate_n"]
+    assert "backlash (dead band)" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("table, message", [
+    ({"errors": {"runout": 0.1}}, "errors.runout"),
+    ({"modification": {"root_clearance": -0.01}}, "modification.root_clearance"),
+    ({"load": {"poisson_ratio": 0.7}}, "load.poisson_ratio"),
+])
+def test_bad_asbuilt_input_names_the_key(table, message):
+    data = __import__("tomllib").loads(open("examples/paper-90.toml").read())
+    data.update(table)
+    with pytest.raises(DesignError, match=message):
+        design_from_dict(data)
