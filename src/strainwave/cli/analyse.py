@@ -2,21 +2,10 @@
 
 from __future__ import annotations
 
-import argparse
 import json
 from pathlib import Path
 
-from strainwave.cli.common import check_writable, design_argument, load_from_args, positive_int
-
-
-def _non_negative(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-    if not value >= 0:
-        raise argparse.ArgumentTypeError(f"must be zero or positive, got {value}")
-    return value
+from strainwave.cli.common import check_writable, design_argument, float_in, int_in, load_from_args
 
 
 def summary(result) -> str:
@@ -84,7 +73,7 @@ def summary(result) -> str:
 
 def _cmd(args) -> int:
     from strainwave.asbuilt.analysis import analyse
-    from strainwave.cli.main import _jsonable
+    from strainwave.design.results import jsonable
     design = load_from_args(args)
     if args.json is not None:
         check_writable(args.json, args.force)
@@ -93,7 +82,7 @@ def _cmd(args) -> int:
     if args.json is not None:
         data = {"name": design.name, "figures": result.figures,
                 "load_per_tooth_at_psi0_n": result.load.get("forces_at_psi0_n", [])}
-        args.json.write_text(json.dumps(_jsonable(data), indent=2) + "\n", encoding="utf-8")
+        args.json.write_text(json.dumps(jsonable(data), indent=2) + "\n", encoding="utf-8")
         print(f"\nwrote {args.json}")
     return 0
 
@@ -101,10 +90,10 @@ def _cmd(args) -> int:
 def register(sub) -> None:
     p = sub.add_parser("analyse", help="the drive as built: backlash, transmission error, sections, load")
     design_argument(p)
-    p.add_argument("--torque", type=_non_negative, default=None, metavar="N_M",
+    p.add_argument("--torque", type=float_in(0.0, 1e6), default=None, metavar="N_M",
                    help="output torque for the load sharing (N m); default [load] torque_nm")
-    p.add_argument("--sections", type=positive_int, default=3, help="face-width sections (default 3)")
-    p.add_argument("--steps", type=positive_int, default=4, help="wave-generator steps per CS pitch (default 4)")
+    p.add_argument("--sections", type=int_in(1, 41, "face-width sections"), default=3, help="face-width sections (default 3)")
+    p.add_argument("--steps", type=int_in(1, 64, "a finer step only refines the curves"), default=4, help="wave-generator steps per CS pitch (default 4)")
     p.add_argument("--json", type=Path, help="write the figures as JSON to this file")
     p.add_argument("--force", action="store_true", help="overwrite an existing JSON file")
     p.set_defaults(func=_cmd)
