@@ -98,5 +98,9 @@ def test_optimise_cli_writes_a_passing_design(tmp_path, capsys):
     assert main(["optimise", str(start), "-o", str(out), "--method", "paper", "--quiet"]) == 0
     text = capsys.readouterr().out
     assert "before" in text and "after" in text and "no edge contact" in text
-    assert evaluate(load_design(out), sensitivity=False).passed
+    written = load_design(out)
+    assert evaluate(written, sensitivity=False).passed
+    # A new name, and the file says where it came from.
+    assert written.name == f"{s.design.name}-optimised"
+    assert f"Derived from design {s.design.name!r}: {start}, SHA-256 " in out.read_text(encoding="utf-8")
     assert main(["optimise", str(start), "-o", str(out), "--method", "paper", "--quiet"]) == 2

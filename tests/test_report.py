@@ -28,7 +28,10 @@ def ev():
 @pytest.fixture(scope="module")
 def report(ev, tmp_path_factory):
     path = tmp_path_factory.mktemp("report") / "report.html"
-    path.write_text(report_html(ev), encoding="utf-8")
+    from strainwave.design.results import file_source
+    from strainwave.design.files import example_path
+    path.write_text(report_html(ev, source=file_source(example_path()), command=["strainwave", "report"],
+                                date="2026-01-02 03:04 UTC"), encoding="utf-8")
     return path
 
 
@@ -77,3 +80,38 @@ def test_report_opens_in_headless_chromium(report, tmp_path):
     assert pixels.shape == (2000, 1200)
     # Not blank: a good share of the page is ink, and it is not one flat colour.
     assert (pixels < 200).mean() > 0.01 and pixels.std() > 20
+
+
+def test_report_provenance_units_inspection_scope_and_warnings(ev, report):
+    from strainwave.design.files import example_path
+    import hashlib
+    text = report.read_text(encoding="utf-8")
+    head = text[:text.index("<h2>")]
+    assert hashlib.sha256(example_path().read_bytes()).hexdigest() in head
+    assert "strainwave report" in head and "2026-01-02 03:04 UTC" in head and "envelope_phi_step_deg" in head
+    # Every value table has a unit column.
+    for tab in re.findall(r"<table class='(?!provenance)[^']*'>.*?</table>", text, flags=re.S):
+        header = re.search(r"<thead>(.*?)</thead>", tab).group(1)
+        if ">check<" in header or ">quantity<" in header or ">figure<" in header or ">input<" in header:
+            assert ">unit<" in header, header
+    for label in ("dimension over two balls M_d", "dimension between two balls M_i", "axial pitch",
+                  "centre distance to the CS", "round trip on the working flank", "tooth thickness on the reference"):
+        assert label in text, label
+    assert "Scope: what is and is not computed" in text
+    # The example's CS root is the FS tip's reach at the major axis: zero root clearance is a warning.
+    assert "Root clearance" in text and "no room for errors" in text
+    # Print styles: A4, the design's name in the running header, page numbers.
+    assert "size: A4" in text and "strainwave design report: paper-90" in text and "counter(pages)" in text
+
+
+@pytest.mark.skipif(CHROMIUM is None, reason="chromium is not installed (apt-get install -y chromium)")
+def test_report_prints_to_a4_pages(report, tmp_path):
+    pdf = tmp_path / "report.pdf"
+    cmd = [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run", "--no-pdf-header-footer",
+           f"--user-data-dir={tmp_path / 'profile'}", f"--print-to-pdf={pdf}", report.as_uri()]
+    run = subprocess.run(cmd, capture_output=True, text=True, timeout=180)
+    assert run.returncode == 0, run.stderr[-2000:]
+    data = pdf.read_bytes()
+    boxes = re.findall(rb"/MediaBox\s*\[\s*0 0 ([\d.]+) ([\d.]+)\s*\]", data)
+    assert len(boxes) >= 8                                         # many pages, not one long one
+    assert all(abs(float(w) - 595.3) < 1.5 and abs(float(h) - 841.9) < 1.5 for w, h in boxes)   # A4 in pt

@@ -136,10 +136,15 @@ def _cmd_optimise(args) -> int:
         print("\nRecommendations of the paper the result breaks")
         for w in warnings:
             print(f"  - {w}")
+    from dataclasses import replace
+    from strainwave.design.results import file_source
+    source = file_source(args.file)
     header = (f"Optimised by strainwave optimise --method {args.method} from {args.file.name}"
               + (f" (seed {args.seed}, {result.evaluations} evaluations)" if args.method == "global" else "") + ".",
+              f"Derived from design {design.name!r}: {source.path}, SHA-256 {source.sha256}.",
               "all checks pass" if after.passed else
               "NOT all checks pass: " + ", ".join(c.name for c in after.checks if not c.passed))
-    write_design(result.best.design, args.output, header=header)
+    # A new name, so that the result is never mistaken for the design it came from.
+    write_design(replace(result.best.design, name=f"{design.name}-optimised"), args.output, header=header)
     print(f"\nwrote {args.output}")
     return EXIT_OK if after.passed else EXIT_NO_PASSING_DESIGN

@@ -50,7 +50,8 @@ def _cmd_plot(args) -> int:
             fig.savefig(path, dpi=args.dpi) if ext == "png" else fig.savefig(path)
             print(f"wrote {path}")
     if movie:
-        meshing_animation(ev, movie, frames=args.frames or DEFAULT_FRAMES, progress=stderr_progress("strainwave: animation"))
+        meshing_animation(ev, movie, frames=args.frames or DEFAULT_FRAMES, dpi=args.dpi,
+                          progress=stderr_progress("strainwave: animation"))
         print(f"wrote {movie}")
     return 0
 
@@ -59,7 +60,9 @@ def _cmd_report(args) -> int:
     from strainwave.outputs.report import report_html
     check_writable(args.output, args.force)
     ev = _evaluate(args)
-    text = report_html(ev, progress=lambda i, n, name: _progress(f"figure {i}/{n}: {name}"))
+    from strainwave.cli.common import design_source
+    text = report_html(ev, progress=lambda i, n, name: _progress(f"figure {i}/{n}: {name}"),
+                       source=design_source(args), command=getattr(args, "command_line", None))
     args.output.write_text(text, encoding="utf-8")
     print(f"wrote {args.output}")
     return 0

@@ -4,8 +4,10 @@ The CS is held still, as in a drive with the CS fixed to the housing. FS tooth k
 tooth 0) is at wave-generator angle phi_k = psi + 2 pi k / Z_R against CS space k, whose axis is turned
 by 2 pi k / Z_G (the placing of Fig. 7, :func:`strainwave.outputs.plots.quarter_meshing_figure`). Over one turn
 psi = 0..360 deg the major axis passes the window at space 0 twice (psi = 0 and 180 deg, the two waves),
-and tooth 0 moves on by Z_G - Z_R CS pitches. The left panel shows where the wave generator stands (its
-deformation exaggerated), the right panel zooms on the teeth around space 0, the major-axis region.
+and the FS drifts by Z_G - Z_R CS pitches against the CS, so the teeth drawn are those of the window
+widened by that drift on both sides: every FS tooth in view is drawn in every frame. The left panel
+shows where the wave generator stands (its deformation exaggerated), the right panel zooms on the teeth
+around space 0, the major-axis region.
 """
 
 from __future__ import annotations
@@ -51,6 +53,8 @@ def meshing_animation(ev, path: Path, frames: int = DEFAULT_FRAMES, neighbours: 
     fs_tooth = tooth_frame_rows(fs_points(ev.fs), ev.fs.neutral_radius)
     cs = cs_points(ev)
     ks = np.arange(-neighbours, neighbours + 1)
+    drift = zg - zr
+    fs_ks = np.arange(-neighbours - drift - 1, neighbours + drift + 2)     # every FS tooth that enters the view
     fig = new_figure(11.0, 4.0)
     ax_wg, ax = fig.subplots(1, 2, width_ratios=[1, 2.4])
     # Still parts: the CS spaces of the window and the CS pitch circle of the overview.
@@ -64,7 +68,7 @@ def meshing_animation(ev, path: Path, frames: int = DEFAULT_FRAMES, neighbours: 
     ax.set_aspect("equal")
     ax.set_xlabel("$x_g$ (mm)")
     ax.set_ylabel("$y_g$ (mm)")
-    fs_lines = [ax.plot([], [], color=PART_COLOURS["FS addendum"], lw=1.4)[0] for _ in ks]
+    fs_lines = [ax.plot([], [], color=PART_COLOURS["FS addendum"], lw=1.4)[0] for _ in fs_ks]
     title = ax.set_title("")
     # Overview: the deformed neutral curve, deformation exaggerated so that its shape shows.
     t = np.linspace(0.0, 2 * math.pi, 361)
@@ -84,8 +88,8 @@ def meshing_animation(ev, path: Path, frames: int = DEFAULT_FRAMES, neighbours: 
     writer = writer_for(path, fps)
     with writer.saving(fig, str(path), dpi):
         for i, psi in enumerate(psis):
-            phi_k = psi + 2 * math.pi * ks / zr
-            for line, k, state in zip(fs_lines, ks, states_at(ev.motion, phi_k)):
+            phi_k = psi + 2 * math.pi * fs_ks / zr
+            for line, k, state in zip(fs_lines, fs_ks, states_at(ev.motion, phi_k)):
                 outline = chain_outline(place_rows(fs_tooth, state, 2 * math.pi * k / zg))
                 line.set_data(outline[:, 0], outline[:, 1])
             # Major axis in the CS frame: tooth 0 sits at gamma(psi) there and at phi = psi from the axis.

@@ -58,6 +58,7 @@ PART_COLOURS = {
     "CS tip land": "#7f7f7f",
 }
 POSITION_COLOUR = "#b0b0b0"   # FS / rack positions drawn for context
+LABEL_BOX = dict(boxstyle="round,pad=0.15", facecolor="white", edgecolor="none", alpha=0.85)  # text over lines
 CS_COLOUR = "black"
 UM = 1e3                      # mm -> micrometre
 
@@ -339,7 +340,8 @@ def envelope_figure(ev, position_step_deg: float = 3.0) -> Figure:
     d = ev.design.drive
     half = math.pi / d.circular_spline_teeth
     for a in (ax, ax_zoom):
-        _circle_arc(a, d.cs_tip_radius, -2 * half, 2 * half, "_nolegend_", color="0.4", lw=0.6, ls=":")
+        # r_aG across the space only: beyond the tip corners it would lie on the CS tip land.
+        _circle_arc(a, d.cs_tip_radius, -ev.cs_tip_theta, ev.cs_tip_theta, "_nolegend_", color="0.4", lw=0.6, ls=":")
         _circle_arc(a, d.cs_pitch_radius, -2 * half, 2 * half, "_nolegend_", color="k", lw=0.6, ls="-.")
         a.set_xlabel("$x_g$ (mm)")
         a.set_ylabel("$y_g$ (mm), from the common centre")
@@ -356,7 +358,12 @@ def envelope_figure(ev, position_step_deg: float = 3.0) -> Figure:
     span = 0.6 * max(zr[1] - zr[0], 0.1) + 0.05
     ax_zoom.set_xlim(cx - span, cx + span)
     ax_zoom.set_ylim(cy - span, cy + span)
-    ax.text(0.0, d.cs_tip_radius, "$r_{aG}$", fontsize=8, ha="center", va="top", color="0.3")
+    ax.text(0.0, d.cs_tip_radius, "$r_{aG}$", fontsize=8, ha="center", va="top", color="0.3", bbox=LABEL_BOX)
+    ax.text(0.96 * w, d.cs_pitch_radius, f"pitch circle $r_G$ = {d.cs_pitch_radius:g}", fontsize=8, ha="right",
+            va="bottom", bbox=LABEL_BOX)
+    handles, labels = _merged_handles(ax)
+    near = [(h, lab) for h, lab in zip(handles, labels) if any(k in lab for k in ("addendum", "dedendum", "tip corner", "CS profile", "FS tooth"))]
+    ax_zoom.legend(*zip(*near), loc="lower left", fontsize=7, framealpha=0.9)
     fig.legend(*_merged_handles(ax), loc="outside lower center", fontsize=8, ncols=5)
     ax.set_title("FS tooth moving through the CS space, φ in [-90°, 90°]")
     ax_zoom.set_title("zoom on the CS addendum (right wall)")
@@ -394,7 +401,7 @@ def double_envelope_figure(ev) -> Figure:
     for radius, name in ((d.cs_tip_radius, "$r_{aG}$"), (d.cs_pitch_radius, "$r_G$")):
         ax.plot(radius * np.sin(th), radius * np.cos(th), color="0.5", lw=0.6, ls=":")
         ax.text(radius * math.sin(th[-1]), radius * math.cos(th[-1]), f" {name}", fontsize=8, va="center",
-                clip_on=True)
+                clip_on=True, bbox=LABEL_BOX)
     pad = 0.03
     ax.set_xlim(min(gap.radius_a.min() * s.min(), gap.radius_d.min() * s.min()) - pad,
                 max(gap.radius_a.max() * s.max(), gap.radius_d.max() * s.max()) + pad)
@@ -411,22 +418,34 @@ def double_envelope_figure(ev) -> Figure:
                         alpha=0.25, label="$E_A$ outside $E_D$")
     ax_gap.fill_between(R, 0, gap.distance * UM, where=gap.distance < 0, color=PART_COLOURS["FS dedendum"],
                         alpha=0.25, label="$E_D$ outside $E_A$")
+    # The limits: E_A may lie outside E_D by the gap limit, E_D outside E_A by the containment
+    # tolerance; beyond either the check fails, and that side is drawn as a violation.
+    analysis = ev.design.analysis
+    upper, lower = analysis.gap_limit_modules * d.module * UM, -analysis.containment_tolerance * UM
+    ax_gap.axhline(upper, color="#ff7f0e", lw=1.0, ls="--", gid="gap limit",
+                   label=f"gap limit {analysis.gap_limit_modules:g} m = {upper:.2f} µm")
+    ax_gap.axhline(lower, color="#b22222", lw=1.0, ls="--", gid="containment limit",
+                   label=f"containment tolerance {-lower:g} µm")
+    over = gap.distance * UM
+    ax_gap.fill_between(R, lower, over, where=over < lower, color="#b22222", alpha=0.6, gid="violation",
+                        label="violation (check fails)")
+    ax_gap.fill_between(R, upper, over, where=over > upper, color="#b22222", alpha=0.6)
     ax_gap.plot([gap.addendum_outside_radius], [gap.addendum_outside * UM], "v",
                 color=PART_COLOURS["FS addendum"], label=f"max {gap.addendum_outside * UM:.3f} µm")
     ax_gap.plot([gap.dedendum_outside_radius], [-gap.dedendum_outside * UM], "^",
                 color=PART_COLOURS["FS dedendum"], label=f"max {gap.dedendum_outside * UM:.3f} µm")
     ax_gap.axvline(d.cs_tip_radius, color="0.5", lw=0.6, ls=":")
-    ax_gap.text(d.cs_tip_radius, ax_gap.get_ylim()[1], " $r_{aG}$", fontsize=8, va="top")
-    lines = [f"limit for $E_A$ outside: {ev.design.analysis.gap_limit_modules:g} m = "
-             f"{ev.design.analysis.gap_limit_modules * d.module * UM:.2f} µm",
-             "ill-conditioned; with +-0.1 % of (out / in, µm):"]
+    ax_gap.set_ylim(min(ax_gap.get_ylim()[0], 1.3 * lower), max(ax_gap.get_ylim()[1], 1.15 * upper))
+    ax_gap.text(d.cs_tip_radius, ax_gap.get_ylim()[1], " $r_{aG}$", fontsize=8, va="top", bbox=LABEL_BOX)
+    lines = ["ill-conditioned; with ±0.1 % of (out / in, µm):"]
     for key, g in ev.gap_sensitivity.items():
         lines.append(f"  {key}: {g['gap_addendum_outside_mm'] * UM:.3f} / {g['gap_dedendum_outside_mm'] * UM:.3f}")
-    ax_gap.text(0.02, 0.02, "\n".join(lines), transform=ax_gap.transAxes, fontsize=7, va="bottom",
-                bbox=dict(facecolor="white", edgecolor="0.7", alpha=0.9))
     ax_gap.set_xlabel("R (mm), distance from the common centre")
     ax_gap.set_ylabel("signed gap (µm)")
-    ax_gap.legend(loc="upper right", fontsize=7)
+    # Legend and sensitivity box below the panel, off the curve and its markers.
+    ax_gap.legend(loc="upper left", bbox_to_anchor=(0.0, -0.16), fontsize=7, ncols=2, borderaxespad=0.0)
+    ax.text(0.0, -0.16, "\n".join(lines), transform=ax.transAxes, fontsize=7, va="top", ha="left",
+            bbox=dict(facecolor="white", edgecolor="0.7", alpha=0.9))
     ax_gap.set_title("signed gap along the CS addendum")
     fig.suptitle("Fig. 6  Double envelopes on the CS addendum: $E_A$ should contain $E_D$")
     return fig
@@ -651,6 +670,12 @@ def wave_generator_figure(ev) -> Figure:
 
 
 #: Every figure in report order: (file stem, function of the evaluation).
+def _deviation_view(ev) -> Figure:
+    """The exaggerated-deviation view (:mod:`strainwave.outputs.deviation_figure`, which draws with this module)."""
+    from strainwave.outputs.deviation_figure import deviation_figure
+    return deviation_figure(ev)
+
+
 FIGURES = (
     ("fig1_rack", rack_figure),
     ("fig4_generation", generation_figure),
@@ -660,5 +685,6 @@ FIGURES = (
     ("fig8_relative_position", relative_position_figure),
     ("clearance", clearance_figure),
     ("cs_composition", composition_figure),
+    ("deviations", _deviation_view),
     ("wave_generator", wave_generator_figure),
 )

@@ -1,10 +1,16 @@
-"""The design report: one self-contained HTML file a designer can hand on.
+"""The design report: one self-contained HTML file a designer can hand on, and print.
 
-:func:`report_html` gathers, for one :class:`~strainwave.design.pipeline.Evaluation`, the inputs, the derived
-values, the key figures, the checks table (pass / fail marked), the warnings and every figure of
-:data:`strainwave.outputs.plots.FIGURES` embedded as inline SVG, each with a one-line caption saying what to
-look for. The page has no scripts, no external files and no web fonts (SVG text is drawn as paths), so
-it opens the same anywhere, offline.
+:func:`report_html` gathers, for one :class:`~strainwave.design.pipeline.Evaluation`: provenance (strainwave
+version, date, input file and its SHA-256, command line, accuracy), the verdict, the checks with their
+margins, the warnings that matter (knife-edge passes, zero root clearance), the robustness table, key
+figures, inputs and derived values (a unit column throughout), manufacturing and inspection data
+(:mod:`strainwave.outputs.inspection`), a scope statement, every figure of
+:data:`strainwave.outputs.plots.FIGURES` as inline SVG with a caption saying what to look for, and the
+terms. The tables are in :mod:`strainwave.outputs.report_sections`.
+
+The page has no scripts, no external files and no web fonts (SVG text is drawn as paths), so it opens
+the same anywhere, offline. Printed (A4), a running header names the design, the footer numbers the
+pages, headings stay with their tables and figures are not split.
 """
 
 from __future__ import annotations
@@ -12,11 +18,11 @@ from __future__ import annotations
 import html
 import io
 import itertools
-import math
 import re
 
 import matplotlib
 
+from strainwave.outputs import report_sections as S
 from strainwave.outputs.plots import FIGURES
 
 #: The one-line caption of each figure: what it shows and what to look for.
@@ -53,38 +59,15 @@ CAPTIONS = {
         "Which FS part forms which stretch of the CS tooth profile (left) and at which φ of the motion "
         "(right). A stretch formed by the FS tip corner is edge contact: a sharp corner, not a flank, "
         "shapes the CS there."),
+    "deviations": lambda ev: (
+        "Micrometres drawn on the true profile: left, E_D off E_A by their normal distance times the stated "
+        "factor, with the containment tolerance and the gap limit at the same scale (E_D beyond either "
+        "fails); right, the FS tooth's closest approach to the CS right wall over the quarter wave, the "
+        "clearance times the stated factor off the wall, coloured by φ."),
     "wave_generator": lambda ev: (
         "The wave generator's radial deformation w, tangential displacement v and the tilt μ of the FS "
         "tooth axis over one turn (Eq. 2-4). Look for smooth curves, w = w0 at the major axis and v = 0 at "
         "0°, 90°, 180°."),
-}
-
-#: Labels and units of the key figures in Evaluation.figures, in report order.
-FIGURE_LABELS = (
-    ("fs_tip_thickness_mm", "FS tip thickness (arc, on r_aR)", "mm"),
-    ("meshing_start_deg", "meshing start φ", "deg"),
-    ("meshing_area_percent", "meshing area (start / 90°)", "%"),
-    ("contact_percent", "share of the quarter wave in contact", "%"),
-    ("contact_intervals_deg", "contact intervals", "deg"),
-    ("gap_addendum_outside_mm", "E_A outside E_D, largest", "mm"),
-    ("gap_addendum_outside_radius_mm", "  … at R", "mm"),
-    ("gap_dedendum_outside_mm", "E_D outside E_A, largest", "mm"),
-    ("gap_dedendum_outside_radius_mm", "  … at R", "mm"),
-    ("min_clearance_mm", "smallest clearance over the motion", "mm"),
-    ("min_clearance_phi_deg", "  … at φ", "deg"),
-    ("min_clearance_part", "  … on FS part", ""),
-    ("max_clearance_in_meshing_zone_mm", "largest clearance while meshing", "mm"),
-    ("interference", "interference", ""),
-    ("edge_contact", "edge contact (FS tip corner forms a CS flank)", ""),
-    ("cs_root_radius_mm", "CS root radius", "mm"),
-    ("cs_tip_half_space_deg", "CS space half-angle at r_aG", "deg"),
-)
-
-#: The paper's symbol (Fig. 1) of each rack parameter.
-RACK_SYMBOLS = {
-    "addendum": "h_a", "dedendum": "h_f", "convex_radius": "ρ_a", "concave_radius": "ρ_f",
-    "convex_center_shift": "e_a", "concave_center_shift": "e_f", "convex_center_offset": "l_a",
-    "concave_center_offset": "l_f", "tip_fillet_radius": "R_a", "root_fillet_radius": "R_f",
 }
 
 GLOSSARY = (
@@ -100,45 +83,40 @@ GLOSSARY = (
 )
 
 STYLE = """
-body { font-family: system-ui, -apple-system, "Segoe UI", sans-serif; margin: 2em auto; max-width: 1100px;
-       color: #222; line-height: 1.45; padding: 0 1em; }
-h1 { margin-bottom: 0.2em; } h2 { border-bottom: 1px solid #ccc; padding-bottom: 0.2em; margin-top: 2em; }
+body { font-family: "DejaVu Sans", system-ui, -apple-system, "Segoe UI", sans-serif; margin: 2em auto;
+       max-width: 1100px; color: #222; line-height: 1.4; padding: 0 1em; }
+h1 { margin-bottom: 0.2em; } h2 { border-bottom: 1px solid #ccc; padding-bottom: 0.2em; margin-top: 1.6em; }
 table { border-collapse: collapse; margin: 0.5em 0 1em; }
-th, td { border: 1px solid #ccc; padding: 0.25em 0.6em; text-align: left; vertical-align: top; }
-th { background: #f2f2f2; } td.num { text-align: right; font-variant-numeric: tabular-nums; }
+th, td { border: 1px solid #ccc; padding: 0.2em 0.5em; text-align: left; vertical-align: top; }
+th { background: #f2f2f2; } td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
+table.provenance th { width: 9em; } table.provenance td { word-break: break-all; }
 .pass { color: #14632b; background: #e3f4e7; font-weight: bold; }
 .fail { color: #8a1111; background: #fbe3e3; font-weight: bold; }
 .verdict { font-size: 1.15em; padding: 0.6em 1em; border-radius: 6px; display: inline-block; }
 .warn { background: #fff6dc; border-left: 4px solid #e0a800; padding: 0.4em 0.8em; margin: 0.3em 0; }
+.small { font-size: 0.85em; color: #555; }
 figure { margin: 1.5em 0; } figcaption { margin-top: 0.4em; color: #333; }
 figure svg { width: 100%; height: auto; display: block; }
 .cols { display: flex; gap: 2em; flex-wrap: wrap; } .cols > div { flex: 1 1 320px; }
+@media print {
+  body { max-width: none; margin: 0; padding: 0; font-size: 9.5pt; }
+  h1 { font-size: 16pt; }
+  h2 { break-after: avoid; page-break-after: avoid; margin-top: 1em; }
+  h3 { break-after: avoid; page-break-after: avoid; }
+  section.keep > h2 + *, .keep > h3 + table { break-before: avoid; page-break-before: avoid; }
+  table, figure, .keep, .warn { break-inside: avoid; page-break-inside: avoid; }
+  section.figures { break-before: page; page-break-before: always; }
+  figure svg { max-height: 215mm; }
+  .cols { display: block; }
+  th, td { padding: 0.12em 0.4em; }
+}
 """
 
 
-def _fmt(value, unit: str = "") -> str:
-    if isinstance(value, bool):
-        return "yes" if value else "no"
-    if isinstance(value, float):
-        if not math.isfinite(value):
-            return "n/a"
-        text = f"{value:.6g}"
-    elif isinstance(value, (list, tuple)):
-        if value and isinstance(value[0], (list, tuple)):
-            return ", ".join("–".join(f"{v:.2f}" for v in pair) for pair in value) + (f" {unit}" if unit else "")
-        text = "(" + ", ".join(_fmt(v) for v in value) + ")"
-    elif value is None:
-        return "—"
-    else:
-        text = str(value)
-    return f"{text} {unit}".strip()
-
-
-def _table(header, rows) -> str:
-    head = "".join(f"<th>{html.escape(h)}</th>" for h in header)
-    body = "".join("<tr>" + "".join(cell if cell.startswith("<td") else f"<td>{html.escape(cell)}</td>"
-                                    for cell in row) + "</tr>" for row in rows)
-    return f"<table><tr>{head}</tr>{body}</table>"
+#: Font sizes (pt) of the report's figures: a 12 in wide figure is printed about 7 in wide on A4, so
+#: these print at 6.5-8 pt.
+PRINT_FONTS = {"font.size": 12.5, "axes.titlesize": 13, "axes.labelsize": 12.5, "xtick.labelsize": 11.5,
+               "ytick.labelsize": 11.5, "legend.fontsize": 11, "figure.titlesize": 14}
 
 
 def _unique_ids(svg: str, prefix: str) -> str:
@@ -169,126 +147,86 @@ def figure_svg(fig, prefix: str) -> str:
     return _unique_ids(text[text.index("<svg"):], prefix)
 
 
-def _inputs(ev) -> str:
+def _css_string(text: str) -> str:
+    """``text`` as a CSS string literal (quotes and backslashes escaped, no line breaks)."""
+    return '"' + text.replace("\\", "\\\\").replace('"', '\\"').replace("\n", " ").replace("<", "\\3c ") + '"'
+
+
+def _page_style(name: str, date: str) -> str:
+    """A4 pages with the design's name in a running header, the date beside it, numbered pages."""
+    return ("@page { size: A4; margin: 16mm 13mm 16mm 13mm; "
+            f"@top-left {{ content: {_css_string('strainwave design report: ' + name)}; font-size: 8pt; color: #555; }} "
+            f"@top-right {{ content: {_css_string(date)}; font-size: 8pt; color: #555; }} "
+            '@bottom-right { content: "page " counter(page) " of " counter(pages); font-size: 8pt; color: #555; } }')
+
+
+def report_html(ev, progress=None, source=None, command=None, date: str | None = None, cutter_teeth: int | None = 60,
+                extra_sections=()) -> str:
+    """The whole report of ``ev`` as one HTML document.
+
+    ``progress(i, n, name)`` is called per figure; ``source`` (an :class:`~strainwave.design.results.InputSource`)
+    and ``command`` (the command line as a list) go into the provenance, ``date`` too (default: now, UTC);
+    ``cutter_teeth`` None leaves the shaper cutter out of the inspection data; every callable in
+    ``extra_sections`` takes ``ev`` and returns (heading, HTML) or None, placed after the inspection data.
+    """
+    import datetime
+    from strainwave.outputs.inspection import inspection_data
     d = ev.design
-    dr = d.drive
-    wg = d.wave_generator
-    drive_rows = [
-        ("FS teeth Z_R", _fmt(dr.flexspline_teeth)), ("CS teeth Z_G", _fmt(dr.circular_spline_teeth)),
-        ("module m", _fmt(dr.module, "mm")), ("neutral radius r", _fmt(dr.neutral_radius, "mm")),
-        ("max. radial deformation w0", _fmt(dr.max_radial_deformation, "mm")),
-        ("working depth h_n", _fmt(dr.working_depth, "mm")),
-        ("wave generator", wg.type + (f", β = {math.degrees(wg.beta):.4g}°" if wg.type == "four-force" else "")),
-    ]
-    rack = d.rack
-    rack_rows = []
-    for name in rack.__dataclass_fields__:
-        value = getattr(rack, name)
-        if name == "pressure_angle":
-            rack_rows.append(("pressure angle α0", _fmt(math.degrees(value), "deg")))
-        elif name != "module":
-            label = f"{name.replace('_', ' ')} {RACK_SYMBOLS.get(name, '')}".strip()
-            rack_rows.append((label, _fmt(value, "mm") if value is not None else "derived"))
-    a = d.analysis
-    analysis_rows = [
-        ("gap limit", _fmt(a.gap_limit_modules, "m")), ("contact tolerance", _fmt(a.contact_tolerance, "mm")),
-        ("containment tolerance", _fmt(a.containment_tolerance, "mm")),
-        ("interference tolerance", _fmt(a.interference_tolerance, "mm")),
-        ("normal rotation μ", "exact deformed normal" if a.exact_normal else "μ = -(dw/dφ)/r"),
-    ]
-    return ("<div class='cols'>"
-            f"<div><h3>Drive</h3>{_table(('input', 'value'), drive_rows)}"
-            f"<h3>Analysis settings</h3>{_table(('setting', 'value'), analysis_rows)}</div>"
-            f"<div><h3>Rack ({html.escape(rack.type)})</h3>{_table(('input', 'value'), rack_rows)}</div></div>")
-
-
-def _derived(ev) -> str:
-    dr = ev.design.drive
-    radii = [("FS reference radius r2 = m Z_R / 2", _fmt(dr.fs_pitch_radius, "mm")),
-             ("FS tip radius r_aR = r2 + h_n / 2", _fmt(dr.fs_tip_radius, "mm")),
-             ("CS reference radius r_G = m Z_G / 2", _fmt(dr.cs_pitch_radius, "mm")),
-             ("CS tip radius r_aG = r_G - h_n / 2", _fmt(dr.cs_tip_radius, "mm")),
-             ("reduction ratio Z_R / (Z_G - Z_R)", _fmt(dr.ratio))]
-    rack_rows = [(k.replace("_mm", "").replace("_", " "), _fmt(v, "mm")) for k, v in ev.rack.derived.items()
-                 if v is not None]
-    comp = [(_fmt(r["r_min_mm"]), _fmt(r["r_max_mm"]), f"{r['phi_min_deg']:.2f} … {r['phi_max_deg']:.2f}", r["source"])
-            for r in sorted(ev.composition, key=lambda r: -r["r_max_mm"])]
-    return ("<div class='cols'>"
-            f"<div><h3>Radii</h3>{_table(('value', ''), radii)}"
-            f"<h3>CS tooth: which FS part forms which zone</h3>"
-            f"{_table(('R from (mm)', 'R to (mm)', 'φ (deg)', 'formed by'), comp)}</div>"
-            f"<div><h3>Rack, derived (mm)</h3>{_table(('value', ''), rack_rows)}</div></div>")
-
-
-def _key_figures(ev) -> str:
-    f = ev.figures
-    rows = [(label, _fmt(f[key], unit)) for key, label, unit in FIGURE_LABELS if key in f]
-    for key, g in ev.gap_sensitivity.items():
-        rows.append((f"gap with {key} (E_A out / E_D out)",
-                     f"{g['gap_addendum_outside_mm'] * 1e3:.3f} / {g['gap_dedendum_outside_mm'] * 1e3:.3f} µm"))
-    return _table(("figure", "value"), rows)
-
-
-def _checks(ev) -> str:
-    rows = []
-    for c in ev.checks:
-        mark = "<td class='pass'>pass</td>" if c.passed else "<td class='fail'>FAIL</td>"
-        rows.append((mark, c.name, f"<td class='num'>{html.escape(_fmt(c.value))}</td>", c.limit, c.note))
-    return _table(("", "check", "value", "limit", "note"), rows)
-
-
-def report_html(ev, progress=None) -> str:
-    """The whole report of ``ev`` as one HTML document. ``progress(i, n, name)`` is called per figure."""
-    d = ev.design
+    date = date or datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     failed = [c.name for c in ev.checks if not c.passed]
     verdict = ("<p class='verdict pass'>All checks pass.</p>" if not failed else
                f"<p class='verdict fail'>{len(failed)} of {len(ev.checks)} checks fail: "
                f"{html.escape(', '.join(failed))}.</p>")
-    warnings = "".join(f"<div class='warn'>{html.escape(w)}</div>" for w in ev.warnings) or "<p>None.</p>"
-    glossary = _table(("term", "meaning"), GLOSSARY)
+    warnings = "".join(f"<div class='warn'>{html.escape(w)}</div>" for w in S.warnings_that_matter(ev)) or "<p>None.</p>"
     figures = []
     for i, (name, function) in enumerate(FIGURES):
-        fig = function(ev)
-        caption = CAPTIONS[name](ev)
+        with matplotlib.rc_context(PRINT_FONTS):
+            fig = function(ev)
+        caption = CAPTIONS[name](ev) if name in CAPTIONS else ""
         figures.append(f"<figure id='{name}'>{figure_svg(fig, name)}"
                        f"<figcaption>{html.escape(caption)}</figcaption></figure>")
         if progress is not None:
             progress(i + 1, len(FIGURES), name)
+    extra = []
+    for hook in extra_sections:
+        part = hook(ev)
+        if part:
+            extra.append(S.section(part[0], part[1]))
     f = ev.figures
     headline = (f"FS tip thickness {f['fs_tip_thickness_mm']:.4f} mm · meshing starts at "
                 f"φ = {f['meshing_start_deg']:.2f}° (meshing area {f['meshing_area_percent']:.1f} %) · "
                 f"contact on {f['contact_percent']:.1f} % of the quarter wave")
+    data = inspection_data(ev, cutter_teeth=cutter_teeth)
     return f"""<!DOCTYPE html>
 <html lang="en">
 <head>
 <meta charset="utf-8">
 <meta name="viewport" content="width=device-width, initial-scale=1">
 <title>strainwave report: {html.escape(d.name)}</title>
-<style>{STYLE}</style>
+<style>{STYLE}{_page_style(d.name, date)}</style>
 </head>
 <body>
 <h1>Strain wave gear design report: {html.escape(d.name)}</h1>
+{S.provenance(ev, source, command, date)}
 <p>Tooth profiles of a harmonic drive with a double-circular-arc basic rack, designed and verified by
 strainwave after Zheng et al., <em>The design for the basic rack tooth profile of the harmonic gear
 drive with double-circular-arc</em>. The rack cuts the flexspline (FS); the circular spline (CS) is the
 envelope of the FS tooth moving with the wave generator; the checks are the paper's design criteria.</p>
 {verdict}
 <p>{html.escape(headline)}</p>
-<h2>Checks</h2>
-{_checks(ev)}
-<h2>Warnings</h2>
-{warnings}
-<h2>Key figures</h2>
-{_key_figures(ev)}
-<h2>Inputs</h2>
-{_inputs(ev)}
-<h2>Derived values</h2>
-{_derived(ev)}
-<h2>Figures</h2>
+{S.section("Checks", S.checks_table(ev), "checks")}
+{S.section("Warnings that matter", warnings, "warnings")}
+{S.section("Robustness: the E_A / E_D gap when r and w0 change by 0.1 %", S.robustness_table(ev), "robustness")}
+{S.section("Key figures", S.key_figures(ev), "figures")}
+{S.section("Inputs", S.inputs(ev), "inputs")}
+{S.section("Derived values", S.derived(ev), "derived")}
+{S.section("Manufacturing and inspection data", S.inspection(data), "inspection")}
+{''.join(extra)}
+{S.section("Scope: what is and is not computed", S.scope(), "scope")}
+<section class='figures'><h2>Figures</h2>
 {''.join(figures)}
-<h2>Terms</h2>
-{glossary}
+</section>
+{S.section("Terms", S.table(("term", "meaning"), GLOSSARY), "terms")}
 </body>
 </html>
 """
-

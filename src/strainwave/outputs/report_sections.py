@@ -1,0 +1,252 @@
+"""The tables of the design report (:mod:`strainwave.outputs.report`): provenance, checks with their
+margins, robustness, warnings that matter, key figures, inputs, derived values, manufacturing and
+inspection data, and the scope statement. Every value has its unit in a column of its own.
+
+No equations here, except the root clearance at the major axis: the CS root radius less the FS tip's
+largest radial reach, r_aR + w0 (the tip is farthest out on the major axis, Eq. 2).
+"""
+
+from __future__ import annotations
+
+import html
+import math
+
+#: Labels and units of the key figures in Evaluation.figures, in report order.
+FIGURE_LABELS = (
+    ("fs_tip_thickness_mm", "FS tip thickness (arc, on r_aR)", "mm"),
+    ("meshing_start_deg", "meshing start φ", "deg"),
+    ("meshing_area_percent", "meshing area (start / 90°)", "%"),
+    ("contact_percent", "share of the quarter wave in contact", "%"),
+    ("contact_intervals_deg", "contact intervals", "deg"),
+    ("gap_addendum_outside_mm", "E_A outside E_D, largest", "mm"),
+    ("gap_addendum_outside_radius_mm", "  … at R", "mm"),
+    ("gap_dedendum_outside_mm", "E_D outside E_A, largest", "mm"),
+    ("gap_dedendum_outside_radius_mm", "  … at R", "mm"),
+    ("min_clearance_mm", "smallest clearance over the motion", "mm"),
+    ("min_clearance_phi_deg", "  … at φ", "deg"),
+    ("min_clearance_part", "  … on FS part", ""),
+    ("max_clearance_in_meshing_zone_mm", "largest clearance while meshing", "mm"),
+    ("interference", "interference", ""),
+    ("edge_contact", "edge contact (FS tip corner forms a CS flank)", ""),
+    ("cs_root_radius_mm", "CS root radius", "mm"),
+    ("cs_tip_half_space_deg", "CS space half-angle at r_aG", "deg"),
+)
+
+#: The paper's symbol (Fig. 1) of each rack parameter.
+RACK_SYMBOLS = {
+    "addendum": "h_a", "dedendum": "h_f", "convex_radius": "ρ_a", "concave_radius": "ρ_f",
+    "convex_center_shift": "e_a", "concave_center_shift": "e_f", "convex_center_offset": "l_a",
+    "concave_center_offset": "l_f", "tip_fillet_radius": "R_a", "root_fillet_radius": "R_f",
+}
+
+#: A check passes on a knife edge when its margin is below this share of its limit.
+KNIFE_EDGE_SHARE = 0.1
+#: Root clearance below this many modules is reported (ISO 53 basic racks give 0.25 m).
+ROOT_CLEARANCE_MODULES = 0.05
+
+SCOPE = (
+    ("computed", "the nominal tooth geometry in the mid section of the face width: the basic rack, the FS "
+                 "tooth it generates, the FS deformed by the wave generator (inextensible neutral curve, "
+                 "Eq. 2-4), the CS as the envelope of the moving FS tooth (Eq. 5), clearance, contact, "
+                 "meshing start and the paper's criteria over the quarter wave; the drawings, point lists, "
+                 "cutter data and ball dimensions of that geometry"),
+    ("not computed", "loads, tooth and rim deflection under torque, stresses and strength, wear, lubrication, "
+                     "temperature, coning along the face width and manufacturing or assembly errors (some of "
+                     "these by `strainwave analyse`, reported apart), dynamics and the wave generator's bearing"),
+    ("accuracy", "every figure converges under the grid refinement of the tests (changes below 1e-6 mm); "
+                 "micrometre-scale figures (the E_A/E_D gap) are sensitive to r and w0: see the robustness table"),
+)
+
+
+def fmt(value, digits: int = 6) -> str:
+    """A value as text (no unit): booleans as yes / no, NaN as n/a, intervals as a-b."""
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, float):
+        return f"{value:.{digits}g}" if math.isfinite(value) else "n/a"
+    if isinstance(value, (list, tuple)):
+        if value and isinstance(value[0], (list, tuple)):
+            return ", ".join("–".join(f"{v:.2f}" for v in pair) for pair in value)
+        return "(" + ", ".join(fmt(v, digits) for v in value) + ")"
+    if value is None:
+        return "—"
+    return str(value)
+
+
+def num(value, digits: int = 6) -> str:
+    """A right-aligned numeric table cell."""
+    return f"<td class='num'>{html.escape(fmt(value, digits))}</td>"
+
+
+def table(header, rows, cls: str = "") -> str:
+    """An HTML table; a cell starting with ``<td`` is inserted as is, anything else escaped."""
+    head = "".join(f"<th>{html.escape(h)}</th>" for h in header)
+    body = "".join("<tr>" + "".join(cell if str(cell).startswith("<td") else f"<td>{html.escape(str(cell))}</td>"
+                                    for cell in row) + "</tr>" for row in rows)
+    return f"<table class='{cls}'><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
+
+
+def section(title: str, body: str, anchor: str = "") -> str:
+    """A heading kept on the page of what follows it (see the print styles)."""
+    ident = f" id='{anchor}'" if anchor else ""
+    return f"<section class='keep'{ident}><h2>{html.escape(title)}</h2>{body}</section>"
+
+
+def provenance(ev, source=None, command=None, date: str = "") -> str:
+    from strainwave.design.results import settings_dict, strainwave_version
+    settings = settings_dict(ev)
+    accuracy = ", ".join(f"{k} {fmt(v)}" for k, v in settings["accuracy"].items())
+    origin = getattr(ev.design, "origin", None)
+    rows = [("design", ev.design.name), ("strainwave", strainwave_version()), ("written", date or "—"),
+            ("input", "—" if source is None or source.path is None else source.path),
+            ("input SHA-256", "—" if source is None else f"{source.sha256} ({source.hashed})"),
+            ("command", "— (from Python)" if not command else " ".join(command)),
+            ("accuracy", accuracy)]
+    if origin:
+        rows.insert(1, ("derived from", origin))
+    return "<table class='provenance'><tbody>" + "".join(
+        f"<tr><th>{html.escape(k)}</th><td>{html.escape(str(v))}</td></tr>" for k, v in rows) + "</tbody></table>"
+
+
+def _margin(check):
+    margin = getattr(check, "margin", None)
+    return margin if isinstance(margin, (int, float)) and not isinstance(margin, bool) else None
+
+
+def checks_table(ev) -> str:
+    rows = []
+    has_margin = any(_margin(c) is not None for c in ev.checks)
+    for c in ev.checks:
+        mark = "<td class='pass'>pass</td>" if c.passed else "<td class='fail'>FAIL</td>"
+        value = c.value if not isinstance(c.value, bool) else ("yes" if c.value else "no")
+        row = [mark, getattr(c, "id", None) or c.name, num(value) if isinstance(value, float) else str(value),
+               getattr(c, "unit", "") or "", str(c.limit)]
+        if has_margin:
+            row.append(num(_margin(c)))
+        rows.append(row + [c.note])
+    header = ["", "check", "value", "unit", "limit"] + (["margin"] if has_margin else []) + ["note"]
+    note = "" if has_margin else ("<p class='small'>Check margins (value against limit) appear here when the "
+                                  "checks carry them.</p>")
+    return table(header, rows, "checks") + note
+
+
+def robustness_table(ev) -> str:
+    """How the micrometre figures move when r and w0 change by 0.1 %, and any robustness rows the
+    evaluation carries (``ev.robustness``: dicts of id / value / limit / margin)."""
+    rows = [(key, num(g["gap_addendum_outside_mm"] * 1e3, 4), num(g["gap_dedendum_outside_mm"] * 1e3, 4), "µm")
+            for key, g in ev.gap_sensitivity.items()]
+    out = ""
+    if rows:
+        out += table(("change", "E_A outside E_D", "E_D outside E_A", "unit"),
+                     [("as designed", num(ev.gap.addendum_outside * 1e3, 4), num(ev.gap.dedendum_outside * 1e3, 4),
+                       "µm")] + rows, "robust")
+    extra = getattr(ev, "robustness", None)
+    if extra:
+        keys = list(extra[0].keys())
+        out += table(keys, [[num(r[k]) if isinstance(r[k], float) else str(r[k]) for k in keys] for r in extra])
+    return out or "<p>No sensitivity runs in this evaluation.</p>"
+
+
+def root_clearance(ev) -> float:
+    d = ev.design.drive
+    return ev.figures["cs_root_radius_mm"] - (d.fs_tip_radius + d.max_radial_deformation)
+
+
+def warnings_that_matter(ev) -> list[str]:
+    """Knife-edge passes, zero root clearance, then the evaluation's own warnings."""
+    out = []
+    for c in ev.checks:
+        margin, limit = _margin(c), getattr(c, "limit_value", None)
+        if limit is None and isinstance(getattr(c, "limit", None), (int, float)):
+            limit = c.limit
+        if c.passed and margin is not None and isinstance(limit, (int, float)) and limit and \
+                abs(margin) < KNIFE_EDGE_SHARE * abs(limit):
+            out.append(f"{getattr(c, 'id', None) or c.name} passes on a knife edge: margin {fmt(margin, 3)} against "
+                       f"a limit of {fmt(limit, 3)} (under {KNIFE_EDGE_SHARE:.0%}).")
+    m = ev.design.drive.module
+    c = root_clearance(ev)
+    if c < ROOT_CLEARANCE_MODULES * m:
+        out.append(f"Root clearance {c * 1e3:.3f} µm ({c / m:.3f} m) at the major axis: the CS root is where the "
+                   f"FS tip reaches (r_aR + w0 = {ev.design.drive.fs_tip_radius + ev.design.drive.max_radial_deformation:.4f}"
+                   f" mm), so the FS tip touches the CS root with no room for errors or lubricant; a root clearance "
+                   f"of about {0.25 * m:.3f} mm (0.25 m) is usual.")
+    return out + list(ev.warnings)
+
+
+def key_figures(ev) -> str:
+    f = ev.figures
+    rows = []
+    for key, label, unit in FIGURE_LABELS:
+        if key in f:
+            value = f[key]
+            rows.append((label, num(value) if isinstance(value, float) else fmt(value), unit))
+    rows.append(("root clearance at the major axis", num(root_clearance(ev)), "mm"))
+    return table(("figure", "value", "unit"), rows)
+
+
+def inputs(ev) -> str:
+    d = ev.design
+    dr, wg = d.drive, d.wave_generator
+    drive_rows = [("FS teeth Z_R", num(dr.flexspline_teeth), ""), ("CS teeth Z_G", num(dr.circular_spline_teeth), ""),
+                  ("module m", num(dr.module), "mm"), ("neutral radius r", num(dr.neutral_radius), "mm"),
+                  ("max. radial deformation w0", num(dr.max_radial_deformation), "mm"),
+                  ("working depth h_n", num(dr.working_depth), "mm"), ("wave generator", wg.type, "")]
+    if getattr(wg, "beta", None) is not None and wg.type == "four-force":
+        drive_rows.append(("β", num(math.degrees(wg.beta)), "deg"))
+    rack = d.rack
+    rack_rows = []
+    for name in rack.__dataclass_fields__:
+        value = getattr(rack, name)
+        if name == "pressure_angle":
+            rack_rows.append(("pressure angle α0", num(math.degrees(value)), "deg"))
+        elif name not in ("module", "type") and isinstance(value, (int, float, type(None))):
+            label = f"{name.replace('_', ' ')} {RACK_SYMBOLS.get(name, '')}".strip()
+            rack_rows.append((label, num(value) if value is not None else "derived", "mm" if value is not None else ""))
+    a = d.analysis
+    analysis_rows = [("gap limit", num(a.gap_limit_modules), "m"),
+                     ("contact tolerance", num(a.contact_tolerance), "mm"),
+                     ("containment tolerance", num(a.containment_tolerance), "mm"),
+                     ("interference tolerance", num(a.interference_tolerance), "mm"),
+                     ("normal rotation μ", "exact deformed normal" if a.exact_normal else "μ = -(dw/dφ)/r", "")]
+    head = ("input", "value", "unit")
+    return ("<div class='cols'>"
+            f"<div><h3>Drive</h3>{table(head, drive_rows)}"
+            f"<h3>Analysis settings</h3>{table(('setting', 'value', 'unit'), analysis_rows)}</div>"
+            f"<div><h3>Rack ({html.escape(str(rack.type))})</h3>{table(head, rack_rows)}</div></div>")
+
+
+def derived(ev) -> str:
+    dr = ev.design.drive
+    radii = [("FS reference radius r2 = m Z_R / 2", num(dr.fs_pitch_radius), "mm"),
+             ("FS tip radius r_aR = r2 + h_n / 2", num(dr.fs_tip_radius), "mm"),
+             ("CS reference radius r_G = m Z_G / 2", num(dr.cs_pitch_radius), "mm"),
+             ("CS tip radius r_aG = r_G - h_n / 2", num(dr.cs_tip_radius), "mm"),
+             ("reduction ratio Z_R / (Z_G - Z_R)", num(dr.ratio), "")]
+    rack_rows = []
+    for k, v in ev.rack.derived.items():
+        if v is None:
+            continue
+        label = k.replace("_mm", "").replace("_", " ")
+        rack_rows.append((label, num(v) if isinstance(v, float) else fmt(v), "mm"))
+    comp = [(num(r["r_min_mm"]), num(r["r_max_mm"]), f"{r['phi_min_deg']:.2f} … {r['phi_max_deg']:.2f}", r["source"])
+            for r in sorted(ev.composition, key=lambda r: -r["r_max_mm"])]
+    return ("<div class='cols'>"
+            f"<div><h3>Radii</h3>{table(('value', '', 'unit'), radii)}"
+            f"<h3>CS tooth: which FS part forms which zone</h3>"
+            f"{table(('R from (mm)', 'R to (mm)', 'φ (deg)', 'formed by'), comp)}</div>"
+            f"<div><h3>Rack, derived</h3>{table(('value', '', 'unit'), rack_rows)}</div></div>")
+
+
+def inspection(data: dict) -> str:
+    """The tables of :func:`strainwave.outputs.inspection.inspection_data`."""
+    parts = []
+    for title, rows in data.items():
+        cells = [(label, num(value, 7) if isinstance(value, float) else fmt(value), unit, note)
+                 for label, value, unit, note in rows]
+        parts.append(f"<div class='keep'><h3>{html.escape(title)}</h3>"
+                     f"{table(('quantity', 'value', 'unit', 'note'), cells)}</div>")
+    return "".join(parts)
+
+
+def scope() -> str:
+    return table(("", ""), SCOPE)
