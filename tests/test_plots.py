@@ -162,6 +162,36 @@ def test_animation_writes_a_gif(ev, tmp_path):
     assert seen == [1, 2, 3]
 
 
+def test_animation_draws_every_fs_tooth_in_view_over_the_turn(ev):
+    """The FS drifts by Z_G - Z_R pitches a turn: at every turn of the wave generator the window
+    (3 CS pitches either side of space 0) is covered by FS teeth, none missing at either edge."""
+    from strainwave.outputs.animation import drawn_teeth, fs_outlines
+    d = ev.design.drive
+    pitch = 2 * math.pi / d.circular_spline_teeth * float(ev.wall.radius(0.0))
+    half_window = 2.4 * pitch
+    fs_tooth = plots.tooth_frame_rows(fs_points(ev.fs), ev.fs.neutral_radius)
+    for psi in np.radians([0.0, 45.0, 90.0, 135.0, 180.0, 270.0, 359.0]):
+        centres = sorted(float(np.mean(o[:, 0])) for o in fs_outlines(ev, psi, drawn_teeth(ev, 3), fs_tooth))
+        inside = [c for c in centres if abs(c) <= half_window + pitch]
+        assert min(centres) < -half_window and max(centres) > half_window, math.degrees(psi)
+        assert np.max(np.diff(inside)) < 1.2 * pitch, math.degrees(psi)       # no tooth missing
+
+
+def test_deviation_view_draws_e_d_off_e_a_by_the_stated_factor(ev):
+    from strainwave.outputs.deviation_figure import deviation_figure, nice_factor
+    fig = deviation_figure(ev)
+    (e_a,), (e_d,) = drawn(fig, "E_A"), drawn(fig, "E_D exaggerated")
+    gap = ev.gap
+    k = nice_factor(float(np.ptp(gap.radius_a)), float(np.max(np.abs(gap.distance))))
+    assert f"× {k:g}" in fig.axes[0].get_title()
+    assert np.allclose(np.linalg.norm(e_d - e_a, axis=1), k * np.abs(gap.distance), rtol=1e-9, atol=1e-12)
+    # Fig. 6 draws both limits.
+    fig6 = plots.double_envelope_figure(ev)
+    limit = ev.design.analysis.gap_limit_modules * ev.design.drive.module * 1e3
+    assert np.allclose(drawn(fig6, "gap limit")[0][:, 1], limit)
+    assert np.allclose(drawn(fig6, "containment limit")[0][:, 1], -ev.design.analysis.containment_tolerance * 1e3)
+
+
 def test_plot_command_writes_png_and_svg_and_never_overwrites(tmp_path, capsys):
     out = tmp_path / "figs"
     assert main(["plot", "--out", str(out), "--dpi", "40"]) == 0
@@ -169,6 +199,6 @@ def test_plot_command_writes_png_and_svg_and_never_overwrites(tmp_path, capsys):
         assert (out / f"{name}.png").stat().st_size > 1000
         assert (out / f"{name}.svg").read_text(encoding="utf-8").lstrip().startswith("<?xml")
     err = capsys.readouterr().err
-    assert "figure 9/9" in err
+    assert f"figure {len(plots.FIGURES)}/{len(plots.FIGURES)}" in err
     assert main(["plot", "--out", str(out)]) == 2
     assert "--force" in capsys.readouterr().err

@@ -41,6 +41,21 @@ def default_suffix() -> str:
     return ".mp4" if shutil.which("ffmpeg") else ".gif"
 
 
+def drawn_teeth(ev, neighbours: int) -> np.ndarray:
+    """The FS teeth k drawn in every frame: the window's 2 ``neighbours`` + 1 teeth widened on both
+    sides by the Z_G - Z_R pitches the FS drifts over a turn (and one more for the teeth half in view)."""
+    drift = ev.design.drive.circular_spline_teeth - ev.design.drive.flexspline_teeth
+    return np.arange(-neighbours - drift - 1, neighbours + drift + 2)
+
+
+def fs_outlines(ev, psi: float, teeth, fs_tooth) -> list[np.ndarray]:
+    """Outlines (CS frame, mm) of the FS ``teeth`` k at wave-generator turn ``psi`` (rad)."""
+    d = ev.design.drive
+    phi_k = psi + 2 * math.pi * np.asarray(teeth) / d.flexspline_teeth
+    return [chain_outline(place_rows(fs_tooth, state, 2 * math.pi * k / d.circular_spline_teeth))
+            for k, state in zip(teeth, states_at(ev.motion, phi_k))]
+
+
 def meshing_animation(ev, path: Path, frames: int = DEFAULT_FRAMES, neighbours: int = 3, fps: int = 15,
                       dpi: int = 80, progress=None) -> Path:
     """Write the animation of ``ev`` to ``path`` (.gif or .mp4) and return the path.
@@ -49,12 +64,11 @@ def meshing_animation(ev, path: Path, frames: int = DEFAULT_FRAMES, neighbours: 
     after each frame.
     """
     d = ev.design.drive
-    zr, zg = d.flexspline_teeth, d.circular_spline_teeth
+    zg = d.circular_spline_teeth
     fs_tooth = tooth_frame_rows(fs_points(ev.fs), ev.fs.neutral_radius)
     cs = cs_points(ev)
     ks = np.arange(-neighbours, neighbours + 1)
-    drift = zg - zr
-    fs_ks = np.arange(-neighbours - drift - 1, neighbours + drift + 2)     # every FS tooth that enters the view
+    fs_ks = drawn_teeth(ev, neighbours)
     fig = new_figure(11.0, 4.0)
     ax_wg, ax = fig.subplots(1, 2, width_ratios=[1, 2.4])
     # Still parts: the CS spaces of the window and the CS pitch circle of the overview.
@@ -88,9 +102,7 @@ def meshing_animation(ev, path: Path, frames: int = DEFAULT_FRAMES, neighbours: 
     writer = writer_for(path, fps)
     with writer.saving(fig, str(path), dpi):
         for i, psi in enumerate(psis):
-            phi_k = psi + 2 * math.pi * fs_ks / zr
-            for line, k, state in zip(fs_lines, fs_ks, states_at(ev.motion, phi_k)):
-                outline = chain_outline(place_rows(fs_tooth, state, 2 * math.pi * k / zg))
+            for line, outline in zip(fs_lines, fs_outlines(ev, psi, fs_ks, fs_tooth)):
                 line.set_data(outline[:, 0], outline[:, 1])
             # Major axis in the CS frame: tooth 0 sits at gamma(psi) there and at phi = psi from the axis.
             gamma = float(ev.motion.polar(np.array([psi]))[1][0])

@@ -57,6 +57,8 @@ PART_COLOURS = {
     "FS tip corner": "#17becf",
     "CS tip land": "#7f7f7f",
 }
+#: One name per part in every figure: the FS top the rack's root land generates is the FS tip land.
+DISPLAY_NAMES = {"FS top land": "FS tip land"}
 POSITION_COLOUR = "#b0b0b0"   # FS / rack positions drawn for context
 LABEL_BOX = dict(boxstyle="round,pad=0.15", facecolor="white", edgecolor="none", alpha=0.85)  # text over lines
 CS_COLOUR = "black"
@@ -70,7 +72,8 @@ def new_figure(width: float, height: float) -> Figure:
 
 
 def _colour(part: str) -> str:
-    return PART_COLOURS.get(part, PART_COLOURS.get(FS_PART.get(part, ""), "black"))
+    fs_part = FS_PART.get(part, part)
+    return PART_COLOURS.get(part, PART_COLOURS.get(DISPLAY_NAMES.get(fs_part, fs_part), "black"))
 
 
 def _plot_rows(ax, rows, prefix: str, width: float = 2.0, label: bool = True, labels=None, **kw) -> None:
@@ -166,22 +169,23 @@ def rack_figure(ev) -> Figure:
     # Right half first, so that the legend runs from tip to root like the rack's segments.
     half = len(rows) // 2
     _plot_rows(ax, rows[half:] + rows[:half], "rack",
-               labels={s.name: f"{s.name} \u2192 {FS_PART[s.name]}" for s in rack.segments})
+               labels={s.name: f"{s.name} \u2192 {DISPLAY_NAMES.get(FS_PART[s.name], FS_PART[s.name])}"
+                       for s in rack.segments})
     ha, hf = p.addendum, p.dedendum
     x_lo, x_hi = -0.75 * t, 0.9 * t
     ax.axhline(0.0, color="k", lw=0.8, ls="-.")
-    ax.text(0.6 * t, 0.005, "pitch line Y = 0", va="bottom", fontsize=8)
+    ax.text(0.6 * t, 0.005, "pitch line Y = 0", va="bottom", fontsize=8, bbox=LABEL_BOX)
     for y, name in ((ha, "h_a"), (-hf, "h_f")):
         ax.axhline(y, color="0.5", lw=0.6, ls=":")
     xa = -0.62 * t
     ax.annotate("", (xa, ha), (xa, 0), arrowprops=dict(arrowstyle="<->", lw=0.8))
-    ax.text(xa, ha / 2, f" $h_a$ = {ha:.4g}", fontsize=8, va="center")
+    ax.text(xa, ha / 2, f" $h_a$ = {ha:.4g}", fontsize=8, va="center", bbox=LABEL_BOX)
     ax.annotate("", (xa, -hf), (xa, 0), arrowprops=dict(arrowstyle="<->", lw=0.8))
-    ax.text(xa, -hf / 2, f" $h_f$ = {hf:.4g}", fontsize=8, va="center")
+    ax.text(xa, -hf / 2, f" $h_f$ = {hf:.4g}", fontsize=8, va="center", bbox=LABEL_BOX)
     # S_a on the pitch line and t below the root.
     sa = der["tooth_thickness_mm"]
     ax.annotate("", (-sa / 2, 0.0), (sa / 2, 0.0), arrowprops=dict(arrowstyle="<->", lw=0.8, color="0.3"))
-    ax.text(0.0, -0.03, f"$S_a$ = π m / 2 = {sa:.4f}", ha="center", va="top", fontsize=8)
+    ax.text(0.0, -0.03, f"$S_a$ = π m / 2 = {sa:.4f}", ha="center", va="top", fontsize=8, bbox=LABEL_BOX)
     y_t = -hf - 0.06
     ax.annotate("", (-t / 2, y_t), (t / 2, y_t), arrowprops=dict(arrowstyle="<->", lw=0.8, color="0.3"))
     ax.text(0.0, y_t - 0.01, f"t = π m = {t:.4f}", ha="center", va="top", fontsize=8)
@@ -206,13 +210,14 @@ def rack_figure(ev) -> Figure:
         ax.plot([cx], [cy], "+", color=colour, ms=8, mew=1.5)
         ax.plot([cx, ex], [cy, ey], color=colour, lw=0.7, ls="--")
         symbol = {"convex arc": "ρ_a", "concave arc": "ρ_f", "tip round": "R_a", "root round": "R_f"}[seg.name]
-        ax.text(0.5 * (cx + ex), 0.5 * (cy + ey), f" ${symbol}$ = {seg.radius:.4g}", fontsize=8, color=colour)
+        ax.text(0.5 * (cx + ex), 0.5 * (cy + ey), f" ${symbol}$ = {seg.radius:.4g}", fontsize=8, color=colour,
+                bbox=LABEL_BOX)
         if seg.name == "convex arc":
             ax.text(cx, cy - 0.02, f"$(-l_a, -e_a)$ = ({cx:.4f}, {cy:.4f})", fontsize=8, ha="center",
-                    va="top", color=colour)
+                    va="top", color=colour, bbox=LABEL_BOX)
         elif seg.name == "concave arc":
             ax.text(cx, cy + 0.02, f"$(l_f, e_f)$ = ({cx:.4f}, {cy:.4f})", fontsize=8, ha="center",
-                    va="bottom", color=colour)
+                    va="bottom", color=colour, bbox=LABEL_BOX)
             x_hi = max(x_hi, cx + 0.1)
     ax.axvline(0.0, color="0.6", lw=0.6, ls=":")
     ax.axvline(t / 2, color="0.6", lw=0.6, ls=":")
@@ -269,12 +274,18 @@ def generation_figure(ev, positions: int = 9) -> Figure:
     rack_outline = chain_outline(rack_rows)
     rolls = np.concatenate([seg.roll_angle(np.array([seg.u_start, seg.u_end])) for seg in fs.flank])
     roll_max = float(np.nanmax(np.abs(rolls)))
-    # Rack teeth either side of the FS tooth (X = 0 and t), and the next ones the rolling brings in.
-    for roll in np.linspace(-roll_max, roll_max, positions):
-        for shift in (-t, 0.0, t, 2 * t):
+    # The two rack teeth either side of the FS tooth (X = 0 and t), each position in its own shade
+    # (light to dark as phi_2 grows) so that the positions stand apart.
+    from matplotlib import colormaps
+    shades = colormaps["Greys"](np.linspace(0.3, 0.85, positions))
+    # A roll three times the generating one, so that the positions stand apart (stated in the title).
+    wide = 3.0 * roll_max
+    for roll, shade in zip(np.linspace(-wide, wide, positions), shades):
+        for shift in (0.0, t):
             pts = rack_in_fs_frame(rack_outline + np.array([shift, 0.0]), roll, t / 2, r2)
-            ax_roll.plot(pts[:, 0], pts[:, 1], color=POSITION_COLOUR, lw=0.7, gid="rack position")
-    made_by = {seg.name: f"{seg.name} \u2190 rack {seg.rack_segment.name}" for seg in fs.flank}
+            ax_roll.plot(pts[:, 0], pts[:, 1], color=shade, lw=0.8, gid="rack position")
+    made_by = {seg.name: f"{DISPLAY_NAMES.get(seg.name, seg.name)} \u2190 rack {seg.rack_segment.name}"
+               for seg in fs.flank}
     for ax in (ax_roll, ax_curve):
         _plot_rows(ax, fs_rows, "fs", width=2.2, labels=made_by)
     # Right: rack at phi_2 = 0 and the path of contact, right and left flank.
@@ -298,7 +309,9 @@ def generation_figure(ev, positions: int = 9) -> Figure:
         ax.set_aspect("equal")
         ax.set_xlabel("$x_2$ (mm)")
         ax.set_ylabel("$y_2$ (mm), from the FS centre")
-    ax_roll.set_title(f"rack positions rolling on $r_2$ ($φ_2$ within ±{math.degrees(roll_max):.2f}°)")
+    step = 2 * math.degrees(wide) / max(positions - 1, 1)
+    ax_roll.set_title(f"rack rolling on $r_2$: $φ_2$ within ±{math.degrees(wide):.2f}° (3× the generating "
+                      f"±{math.degrees(roll_max):.2f}°), {step:.2f}° apart", fontsize=10)
     ax_curve.set_title("meshing curve: contact points in the fixed frame")
     ax_roll.plot([], [], color=POSITION_COLOUR, lw=0.7, label=f"rack, {positions} positions")
     fig.legend(*_merged_handles(ax_roll, ax_curve), loc="outside lower center", fontsize=8, ncols=5)
