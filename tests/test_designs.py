@@ -33,7 +33,7 @@ def cases():
         "paper-90": base,
         "paper-90-cosine": replace(base, name="paper-90-cosine", wave_generator=WaveGeneratorSpec("cosine", 0.0)),
         "paper-90-involute": replace(base, name="paper-90-involute",
-                                     rack=StraightRackParams(0.36, math.radians(20), 0.3675, 0.3925)),
+                                     tooth=StraightRackParams(0.36, math.radians(20), 0.3675, 0.3925)),
     }
 
 

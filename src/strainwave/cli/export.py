@@ -56,11 +56,16 @@ def _cmd_export(args) -> int:
         raise UsageError("--chord-tolerance must be a positive length in mm")
     if args.pitches < 1:
         raise UsageError("--pitches must be at least 1")
-    parts = X.PARTS if args.part == "all" else (args.part,)
+    design = load_from_args(args)
+    rack_parts = ("rack", "hob-axial")
+    if design.rack is None and args.part in rack_parts:
+        raise UsageError(f"--part {args.part}: {design.name}'s FS tooth is given directly "
+                         f"([flexspline_tooth] {design.tooth.type}), no rack or hob generates it")
+    parts = tuple(p for p in X.PARTS if design.rack is not None or p not in rack_parts) \
+        if args.part == "all" else (args.part,)
     targets = _targets(args, parts)
     for path, _ in targets:
         check_writable(path, args.force)
-    design = load_from_args(args)
     ev = evaluate(design, sensitivity=False)
     d = design.drive
     drawing = X.DrawingOptions(chord_tolerance=args.chord_tolerance, rack_pitches=args.pitches)

@@ -25,7 +25,6 @@ def summary(ev) -> str:
     """The readable summary of an evaluation."""
     d = ev.design
     dr = d.drive
-    rk = ev.rack
     f = ev.figures
     lines = [f"strainwave design: {d.name}", ""]
     lines.append("Drive")
@@ -38,8 +37,10 @@ def summary(ev) -> str:
     lines.append(f"  r2 = {dr.fs_pitch_radius:.4f}, r_aR = {dr.fs_tip_radius:.4f}, r_G = {dr.cs_pitch_radius:.4f}, "
                  f"r_aG = {dr.cs_tip_radius:.4f} mm")
     lines.append("")
-    lines.append(f"Rack ({rk.params.type})")
-    for key, value in rk.derived.items():
+    family = d.family
+    lines.append(f"{'Rack' if family.section == 'rack' else 'Flexspline tooth given directly'} ({family.type}): "
+                 f"{family.summary}")
+    for key, value in ev.tooth.derived.items():
         if value is None:
             continue
         if isinstance(value, tuple):
@@ -48,7 +49,8 @@ def summary(ev) -> str:
     lines.append("")
     lines.append("Flexspline tooth (right flank, root to tip)")
     for seg in ev.fs.flank:
-        lines.append(f"  {seg.name:16s} from rack {seg.rack_segment.name}")
+        made = f"from rack {seg.rack_segment.name}" if hasattr(seg, "rack_segment") else "as given"
+        lines.append(f"  {seg.name:16s} {made}")
     lines.append(f"  tip thickness on r_aR: {f['fs_tip_thickness_mm']:.5f} mm; undercut: {', '.join(ev.fs.undercut) or 'none'}")
     lines.append("")
     lines.append("Circular spline tooth: which FS part forms which zone (R from the centre, mm)")
@@ -107,7 +109,7 @@ def evaluation_dict(ev) -> dict:
         "name": d.name,
         "drive": {k: getattr(d.drive, k) for k in d.drive.__dataclass_fields__},
         "wave_generator": {"type": d.wave_generator.type, "beta_deg": math.degrees(d.wave_generator.beta)},
-        "rack": {"type": d.rack.type, **ev.rack.derived},
+        d.family.section: {"type": d.tooth.type, **ev.tooth.derived},
         "fs_segments": [s.name for s in ev.fs.flank],
         "cs_composition": ev.composition,
         "figures": ev.figures,

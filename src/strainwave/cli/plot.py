@@ -26,18 +26,20 @@ def _evaluate(args):
 
 def _cmd_plot(args) -> int:
     from strainwave.outputs.animation import default_suffix, meshing_animation, stderr_progress
-    from strainwave.outputs.plots import FIGURES
+    from strainwave.outputs.plots import figures_for
     out = args.out
     if out.exists() and not out.is_dir():
         raise UsageError(f"{out} exists and is not a folder")
-    targets = [out / f"{name}.{ext}" for name, _f in FIGURES for ext in ("png", "svg")]
+    design = load_from_args(args)
+    drawn = figures_for(design.rack is not None)
+    targets = [out / f"{name}.{ext}" for name, _f in drawn for ext in ("png", "svg")]
     movie = out / f"meshing{default_suffix()}" if args.animate else None
     for path in targets + ([movie] if movie else []):
         check_writable(path, args.force)
     ev = _evaluate(args)
     out.mkdir(parents=True, exist_ok=True)
-    for i, (name, function) in enumerate(FIGURES, 1):
-        _progress(f"figure {i}/{len(FIGURES)}: {name}")
+    for i, (name, function) in enumerate(drawn, 1):
+        _progress(f"figure {i}/{len(drawn)}: {name}")
         fig = function(ev)
         for ext in ("png", "svg"):
             path = out / f"{name}.{ext}"

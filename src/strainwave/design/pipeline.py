@@ -1,4 +1,4 @@
-"""The whole method on one design: rack -> FS (Eq. 1) -> motion (Eq. 2-4) -> CS (Eq. 5) -> checks.
+"""The whole method on one design: tooth family (rack -> FS by Eq. 1, or the FS given) -> motion (Eq. 2-4) -> CS (Eq. 5) -> checks.
 
 :func:`evaluate` runs every stage and returns an :class:`Evaluation` holding each stage's result
 (the arrays the figures, reports and exports are made from) and the key ``figures`` and ``checks``.
@@ -19,11 +19,13 @@ from strainwave.meshing.circular_spline import CSWall, assemble_wall, candidates
 from strainwave.meshing.contact import FlankSamples, Meshing, flank_samples, meshing, tooth_clearance
 from strainwave.geometry.curves import sample_count
 from strainwave.design.files import Design
+from strainwave.design.tooth_checks import tooth_checks
 from strainwave.errors import DesignError
 from strainwave.meshing.envelope import Branch, corner_path, envelope
-from strainwave.geometry.generation import FSTooth, generate_fs
+from strainwave.geometry.families import ToothShape
+from strainwave.geometry.generation import FSTooth
 from strainwave.drive.kinematics import HarmonicMotion
-from strainwave.geometry.rack import Rack, build_rack
+from strainwave.geometry.rack import Rack
 from strainwave.drive.wave_generator import CosineCam, FourForceRing
 
 
@@ -62,12 +64,22 @@ def motion_of(design: Design, neutral_radius: float | None = None, w0: float | N
                           d.flexspline_teeth, d.circular_spline_teeth, design.analysis.exact_normal)
 
 
+def build_tooth(design: Design, neutral_radius: float | None = None, check_undercut: bool = True,
+                rack: Rack | None = None) -> ToothShape:
+    """The design's tooth family builds the FS tooth (and its rack, where a rack generates it).
+
+    ``rack`` reuses a rack already built for this design (a rack family only).
+    """
+    d = design.drive
+    r = d.neutral_radius if neutral_radius is None else neutral_radius
+    if rack is not None:
+        return design.family.build(design.tooth, d, r, check_undercut, rack=rack)
+    return design.family.build(design.tooth, d, r, check_undercut)
+
+
 def generate_flexspline(design: Design, rack: Rack | None = None, neutral_radius: float | None = None,
                         check_undercut: bool = True) -> FSTooth:
-    d = design.drive
-    rack = build_rack(design.rack) if rack is None else rack
-    return generate_fs(rack, d.flexspline_teeth, d.neutral_radius if neutral_radius is None else neutral_radius,
-                       d.fs_tip_radius, check_undercut)
+    return build_tooth(design, neutral_radius, check_undercut, rack).fs
 
 
 def envelopes(fs: FSTooth, motion, accuracy: Accuracy, sources=None,
@@ -99,7 +111,7 @@ class Evaluation:
 
     design: Design
     accuracy: Accuracy
-    rack: Rack
+    rack: Rack | None              #: the generating rack; None for a tooth given directly
     fs: FSTooth
     motion: HarmonicMotion
     branches: list
@@ -114,6 +126,7 @@ class Evaluation:
     figures: dict
     checks: list
     warnings: list = field(default_factory=list)
+    tooth: ToothShape | None = None   #: what the tooth family built (FS, rack, derived values)
 
     @property
     def passed(self) -> bool:
@@ -181,6 +194,14 @@ def _gap_checks(gap: EnvelopeGap, double_arc: bool, tolerance: float, limit_modu
     ]
 
 
+def _round_checks(shape: ToothShape, round_min: float) -> list[Check]:
+    """The transition-radius checks (> 0.4 m); not applicable to a family without rounds."""
+    if not shape.rounds:
+        note = "not applicable: the tooth family has no tip and root rounds"
+        return [Check(name, None, "n/a", True, note) for name in ("tip round R_a", "root round R_f")]
+    return [Check(name, radius, f"> 0.4 m = {round_min:.4f} mm", radius > round_min) for name, radius in shape.rounds]
+
+
 #: Depth (in modules) of the CS root zone in which the FS tip corner meeting the CS is tip-to-root
 #: contact at the major axis, not edge contact on a flank.
 ROOT_ZONE_MODULES = 0.01
@@ -223,8 +244,8 @@ def _edge_contact(wall: CSWall, tip_theta: float, composition: list, module: flo
 def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool = True) -> Evaluation:
     """Run every stage on ``design``; raise DesignError / GeometryError when it cannot be built."""
     d = design.drive
-    rack = build_rack(design.rack)
-    fs = generate_flexspline(design, rack)
+    shape = build_tooth(design)
+    rack, fs = shape.rack, shape.fs
     motion = motion_of(design)
     branches = envelopes(fs, motion, accuracy)
     cands = candidates(branches)
@@ -280,24 +301,26 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
     }
     gap_limit = design.analysis.gap_limit_modules * m
     round_min = 0.4 * m
-    r_tip = rack.derived["tip_fillet_radius_mm"]
-    r_root = rack.derived["root_fillet_radius_mm"]
     checks = [
         Check("FS tip thickness", fs.tip_thickness, f">= 0.2 m = {0.2 * m:.4f} mm", fs.tip_thickness >= 0.2 * m),
         Check("meshing area", figures["meshing_area_percent"], "> 30 %", figures["meshing_area_percent"] > 30),
-        *_gap_checks(gap, design.rack.type == "double-circular-arc", design.analysis.containment_tolerance,
+        *_gap_checks(gap, shape.double_envelope, design.analysis.containment_tolerance,
                      design.analysis.gap_limit_modules, gap_limit),
         Check("no interference", mesh.min_clearance, f">= -{design.analysis.interference_tolerance} mm (min clearance)",
               not interference),
         Check("no edge contact", edge["edge_contact"], "FS tip corner forms no CS flank", not edge["edge_contact"]),
-        Check("tip round R_a", r_tip, f"> 0.4 m = {round_min:.4f} mm", r_tip > round_min),
-        Check("root round R_f", r_root, f"> 0.4 m = {round_min:.4f} mm", r_root > round_min),
-        Check("no undercut", ", ".join(fs.undercut) or "none", "generated FS profile does not fold", not fs.undercut),
+        *_round_checks(shape, round_min),
+        Check("no undercut", ", ".join(fs.undercut) or "none", "generated FS profile does not fold", not fs.undercut)
+        if rack is not None else
+        Check("no undercut", None, "n/a", True, "not applicable: the FS tooth is given, not generated"),
     ]
-    warnings = list(design.warnings) + recommended_ranges(design, rack.derived)
+    family_figures, family_checks, family_warnings = tooth_checks(design, motion.wave_generator)
+    figures.update(family_figures)
+    checks += family_checks
+    warnings = list(design.warnings) + recommended_ranges(design, shape.derived) + family_warnings
     if wall.overhang:
         warnings.append("the CS wall has a radial or overhanging stretch: its polar description is unreliable there")
     if wall.largest_jump > 1e-6:
         warnings.append(f"the CS wall has a step of {wall.largest_jump * 1e3:.3f} um on the CS tooth")
     return Evaluation(design, accuracy, rack, fs, motion, branches, wall, tip_theta, composition, gap, sens,
-                      mesh, samples, edge, figures, checks, warnings)
+                      mesh, samples, edge, figures, checks, warnings, shape)

@@ -42,7 +42,8 @@ from scipy.optimize import brentq
 
 from strainwave.design.files import AnalysisSettings, Design, design_from_dict
 from strainwave.errors import DesignError
-from strainwave.geometry.rack import DoubleArcRackParams, full_round_root
+from strainwave.geometry.families.base import degrees
+from strainwave.geometry.rack import full_round_root
 
 #: Rack addendum and dedendum beyond h_n/2, in modules (see the module docstring).
 ADDENDUM_CLEARANCE_MODULES = 0.2
@@ -183,34 +184,16 @@ def suggest_design(flexspline_teeth: int, circular_spline_teeth: int, module: fl
     return Suggestion(design_from_dict(data), c)
 
 
-def _degrees(angle: float) -> float:
-    """Degrees of ``angle`` (rad), as short as still converts back to exactly ``angle``."""
-    exact = math.degrees(angle)
-    for digits in (6, 9, 12):
-        short = round(exact, digits)
-        if math.radians(short) == angle:
-            return short
-    return exact
-
-
 def design_to_dict(design: Design) -> dict:
     """The design-file dict of ``design`` (the inverse of :func:`~strainwave.design.files.design_from_dict`)."""
-    d, wg, r, a = design.drive, design.wave_generator, design.rack, design.analysis
+    d, wg, r, a = design.drive, design.wave_generator, design.tooth, design.analysis
     out = {"name": design.name,
            "drive": {k: getattr(d, k) for k in ("flexspline_teeth", "circular_spline_teeth", "module",
                                                 "neutral_radius", "max_radial_deformation", "working_depth")},
            "wave_generator": {"type": wg.type}}
     if wg.type == "four-force":
-        out["wave_generator"]["beta_deg"] = _degrees(wg.beta)
-    rack = {"type": r.type, "pressure_angle_deg": _degrees(r.pressure_angle), "addendum": r.addendum,
-            "dedendum": r.dedendum}
-    if isinstance(r, DoubleArcRackParams):
-        keys = ("convex_radius", "concave_radius", "convex_center_shift", "concave_center_shift",
-                "convex_center_offset", "concave_center_offset", "tip_fillet_radius", "root_fillet_radius")
-    else:
-        keys = ("tip_fillet_radius", "root_fillet_radius")
-    rack.update({k: getattr(r, k) for k in keys if getattr(r, k) is not None})
-    out["rack"] = rack
+        out["wave_generator"]["beta_deg"] = degrees(wg.beta)
+    out[design.family.section] = design.family.to_table(r)
     if a != AnalysisSettings():
         out["analysis"] = {"gap_limit_modules": a.gap_limit_modules, "contact_tolerance": a.contact_tolerance,
                            "containment_tolerance": a.containment_tolerance,
@@ -232,7 +215,7 @@ def write_design(design: Design, path: str | Path, comments: dict | None = None,
     for line in header:
         doc.add(tomlkit.comment(line))
     doc.add("name", data["name"])
-    for section in ("drive", "wave_generator", "rack", "analysis"):
+    for section in ("drive", "wave_generator", "rack", "flexspline_tooth", "analysis"):
         if section not in data:
             continue
         table = tomlkit.table()
@@ -246,7 +229,7 @@ def write_design(design: Design, path: str | Path, comments: dict | None = None,
         doc.add(section, table)
     path = Path(path)
     text = tomlkit.dumps(doc)
-    back = design_from_dict(tomlkit.parse(text).unwrap(), name_default=path.stem)
+    back = design_from_dict(tomlkit.parse(text).unwrap(), name_default=path.stem, base_dir=path.parent)
     if back != design:
         raise AssertionError(f"the design file writer does not round-trip {design.name}")
     path.write_text(text, encoding="utf-8")

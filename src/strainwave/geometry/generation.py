@@ -27,12 +27,12 @@ exactly at any parameter, so later stages (envelope, exports) never interpolate 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from scipy.optimize import brentq
 
-from strainwave.geometry.curves import Arc, rotate
+from strainwave.geometry.curves import Arc, Line, rotate
 from strainwave.errors import DesignError, GeometryError
 from strainwave.geometry.rack import Rack
 
@@ -43,6 +43,8 @@ FS_PART = {
     "convex arc": "FS dedendum",
     "flank line": "FS involute",
     "concave arc": "FS addendum",
+    "S addendum": "FS dedendum",
+    "S dedendum": "FS addendum",
     "root round": "FS tip round",
     "root land": "FS top land",
 }
@@ -148,18 +150,78 @@ class FSTooth:
         return 2.0 * self.tip_radius * math.atan2(self.corner[0], self.corner[1] + self.neutral_radius)
 
 
-def _radius(seg: GeneratedSegment, u) -> np.ndarray:
-    p = seg.point(u)
-    return np.hypot(p[..., 0], p[..., 1] + seg.neutral_radius)
-
-
-def _folds_back(seg: GeneratedSegment, count: int = 400) -> bool:
+def _folds_back(seg, count: int = 400) -> bool:
     """True when the generated profile reverses (undercut): its points stop advancing along its tangent."""
     u = np.linspace(seg.u_start, seg.u_end, count)
     p = seg.point(u)
     t = seg.tangent(0.5 * (u[1:] + u[:-1]))
     step = np.einsum("ij,ij->i", np.diff(p, axis=0), t)
     return bool(np.any(step <= 0.0))
+
+
+def truncate(segment, u_end: float):
+    """``segment`` ending at parameter ``u_end`` instead (a :class:`~strainwave.geometry.curves.Line`
+    is parametrised by arc length, so its length is what changes)."""
+    if isinstance(segment, Line):
+        return replace(segment, length=u_end)
+    return replace(segment, u_end=u_end)
+
+
+def _radius(seg, u, neutral_radius: float) -> np.ndarray:
+    p = seg.point(u)
+    return np.hypot(p[..., 0], p[..., 1] + neutral_radius)
+
+
+def finish_tooth(segments, pitch_radius: float, neutral_radius: float, tip_radius: float,
+                 check_undercut: bool = True, pointed_key: str = "drive.working_depth",
+                 source: str = "the rack") -> FSTooth:
+    """The FS tooth from its right-flank outline ``segments`` (tooth frame r, root to tip): cut at the
+    tip circle ``tip_radius`` (r_aR, about the FS centre (0, -r)), closed by the tip land on it.
+
+    Every tooth family ends here, so the tip corner, tip land and tip thickness mean the same for
+    all of them. ``pointed_key`` is the design-file key blamed when no tip land is left, ``source``
+    says in messages what made the outline.
+    """
+    segments = list(segments)
+    root_radius = float(_radius(segments[0], segments[0].u_start, neutral_radius))
+    top = float(np.max(_radius(segments[-1], np.linspace(segments[-1].u_start, segments[-1].u_end, 33),
+                               neutral_radius)))
+    if tip_radius >= top:
+        raise DesignError("drive.working_depth",
+                          f"the FS tip circle r2 + h_n/2 = {tip_radius:.4f} mm lies beyond the tooth {source} "
+                          f"makes (top at {top:.4f} mm): reduce h_n")
+    if tip_radius <= root_radius:
+        raise DesignError("drive.working_depth",
+                          f"the FS tip circle {tip_radius:.4f} mm lies below the FS root {root_radius:.4f} mm")
+    flank = []
+    corner = None
+    for seg in segments:
+        r_end = float(_radius(seg, seg.u_end, neutral_radius))
+        if r_end < tip_radius:
+            flank.append(seg)
+            continue
+        r_start = float(_radius(seg, seg.u_start, neutral_radius))
+        if r_start >= tip_radius:
+            break
+        u_cut = brentq(lambda u: float(_radius(seg, u, neutral_radius)) - tip_radius, seg.u_start, seg.u_end,
+                       xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200)
+        cut = truncate(seg, u_cut)
+        flank.append(cut)
+        corner = tuple(float(c) for c in cut.point(u_cut))
+        break
+    if corner is None:
+        raise GeometryError("the FS tip circle was not reached")
+    # Drop degenerate segments (a land of a few nanometres left by a nearly full round).
+    flank = [s for s in flank if abs(s.u_end - s.u_start) > 1e-9]
+    alpha = math.atan2(corner[0], corner[1] + neutral_radius)
+    if alpha <= 0:
+        raise DesignError(pointed_key, "the FS tooth is pointed below its tip circle: no tip land is left")
+    # Tip land: arc of r_aR about the FS centre (0, -r), from the right corner to the left corner.
+    # In the Arc's own angle convention (from +x towards +y) the corner sits at pi/2 - alpha.
+    tip_land = Arc("FS tip land", (0.0, -neutral_radius), tip_radius,
+                   math.pi / 2 - alpha, math.pi / 2 + alpha, True)
+    undercut = tuple(s.name for s in flank if _folds_back(s)) if check_undercut else ()
+    return FSTooth(tuple(flank), tip_land, corner, pitch_radius, neutral_radius, tip_radius, root_radius, undercut)
 
 
 def generate_fs(rack: Rack, flexspline_teeth: int, neutral_radius: float, tip_radius: float,
@@ -174,44 +236,5 @@ def generate_fs(rack: Rack, flexspline_teeth: int, neutral_radius: float, tip_ra
     half_pitch = math.pi * m / 2.0
     segments = [GeneratedSegment(FS_PART[s.name], s, s.u_start, s.u_end, half_pitch, r2, neutral_radius)
                 for s in rack.segments]
-    # Merge the names of tip/root lands into their rounds' parts; drop lands that have no length.
-    root_radius = float(_radius(segments[0], segments[0].u_start))
-    top = _radius(segments[-1], segments[-1].u_end)
-    if tip_radius >= top:
-        raise DesignError("drive.working_depth",
-                          f"the FS tip circle r2 + h_n/2 = {tip_radius:.4f} mm lies beyond the tooth the "
-                          f"rack generates (top at {float(top):.4f} mm): reduce h_n or raise h_f")
-    if tip_radius <= root_radius:
-        raise DesignError("drive.working_depth",
-                          f"the FS tip circle {tip_radius:.4f} mm lies below the FS root {root_radius:.4f} mm")
-    flank = []
-    corner = None
-    for seg in segments:
-        r_end = float(_radius(seg, seg.u_end))
-        if r_end < tip_radius:
-            flank.append(seg)
-            continue
-        r_start = float(_radius(seg, seg.u_start))
-        if r_start >= tip_radius:
-            break
-        u_cut = brentq(lambda u: float(_radius(seg, u)) - tip_radius, seg.u_start, seg.u_end,
-                       xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200)
-        cut = GeneratedSegment(seg.name, seg.rack_segment, seg.u_start, u_cut, seg.half_pitch,
-                               seg.pitch_radius, seg.neutral_radius)
-        flank.append(cut)
-        corner = tuple(float(c) for c in cut.point(u_cut))
-        break
-    if corner is None:
-        raise GeometryError("the FS tip circle was not reached")
-    # Drop degenerate segments (a land of a few nanometres left by a nearly full round).
-    flank = [s for s in flank if abs(s.u_end - s.u_start) > 1e-9]
-    alpha = math.atan2(corner[0], corner[1] + neutral_radius)
-    if alpha <= 0:
-        raise DesignError("rack.concave_center_shift",
-                          "the FS tooth is pointed below its tip circle: no tip land is left")
-    # Tip land: arc of r_aR about the FS centre (0, -r), from the right corner to the left corner.
-    # In the Arc's own angle convention (from +x towards +y) the corner sits at pi/2 - alpha.
-    tip_land = Arc("FS tip land", (0.0, -neutral_radius), tip_radius,
-                   math.pi / 2 - alpha, math.pi / 2 + alpha, True)
-    undercut = tuple(s.name for s in flank if _folds_back(s)) if check_undercut else ()
-    return FSTooth(tuple(flank), tip_land, corner, r2, neutral_radius, tip_radius, root_radius, undercut)
+    return finish_tooth(segments, r2, neutral_radius, tip_radius, check_undercut, "rack.concave_center_shift",
+                        "the rack generates")

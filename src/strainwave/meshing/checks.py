@@ -164,7 +164,7 @@ def envelope_gap(cands, r_low: float, r_high: float, count: int = 801) -> Envelo
 def recommended_ranges(design, rack_derived: dict) -> list[str]:
     """The paper's recommended ranges ("The selection of the main tooth profile parameters"), as warnings."""
     out = []
-    d, rack = design.drive, design.rack
+    d, rack = design.drive, design.tooth
     m = d.module
 
     def check(label, value, lo, hi, unit, why):
@@ -173,6 +173,8 @@ def recommended_ranges(design, rack_derived: dict) -> list[str]:
 
     check("h_n / m", d.working_depth / m, 1.4, 1.6, "", "working depth")
     ratio = d.ratio
+    if not hasattr(rack, "pressure_angle"):       # a tooth without a rack: the paper's ranges are the rack's
+        return out
     a0 = math.degrees(rack.pressure_angle)
     if 100 <= ratio <= 150:
         check("a_0", a0, 15, 17, " deg", f"ratio {ratio:.0f} in 100-150")

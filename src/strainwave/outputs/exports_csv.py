@@ -88,10 +88,12 @@ def write_csv(path: Path, rows) -> None:
 
 
 def write_profiles(ev, folder: Path, force: bool = False) -> list[Path]:
-    """Write rack.csv, fs.csv and cs.csv into ``folder``; refuse to overwrite without ``force``."""
+    """Write rack.csv (where a rack generates the FS), fs.csv and cs.csv into ``folder``; refuse to overwrite without ``force``."""
     folder.mkdir(parents=True, exist_ok=True)
     out = []
-    for name, rows in (("rack.csv", rack_points(ev.rack)), ("fs.csv", fs_points(ev.fs)), ("cs.csv", cs_points(ev))):
+    parts = ([("rack.csv", rack_points(ev.rack))] if ev.rack is not None else []) + \
+        [("fs.csv", fs_points(ev.fs)), ("cs.csv", cs_points(ev))]
+    for name, rows in parts:
         path = folder / name
         check_writable(path, force)
         write_csv(path, rows)

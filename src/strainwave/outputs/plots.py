@@ -184,16 +184,17 @@ def rack_figure(ev) -> Figure:
     y_t = -hf - 0.06
     ax.annotate("", (-t / 2, y_t), (t / 2, y_t), arrowprops=dict(arrowstyle="<->", lw=0.8, color="0.3"))
     ax.text(0.0, y_t - 0.01, f"t = π m = {t:.4f}", ha="center", va="top", fontsize=8)
-    # Pressure angle a_0 at the pitch point, between the flank line and the Y axis.
-    a0 = p.pressure_angle
-    px, py = der.get("pitch_point_mm", (sa / 2, 0.0))
-    d = 0.22
-    ax.plot([px - d * math.sin(a0), px + d * math.sin(a0)], [py + d * math.cos(a0), py - d * math.cos(a0)],
-            color="0.3", lw=0.8, ls="--")
-    ax.plot([px, px], [py - d, py + d], color="0.3", lw=0.8, ls="--")
-    arc_t = np.linspace(math.pi / 2, math.pi / 2 + a0, 30)
-    ax.plot(px + 0.15 * np.cos(arc_t), py + 0.15 * np.sin(arc_t), color="0.3", lw=0.8)
-    ax.text(px + 0.01, py + 0.17, f"$α_0$ = {math.degrees(a0):.4g}°", fontsize=8, ha="left")
+    # Pressure angle a_0 at the pitch point, between the flank line and the Y axis (racks with a flank line).
+    a0 = getattr(p, "pressure_angle", None)
+    if a0 is not None:
+        px, py = der.get("pitch_point_mm", (sa / 2, 0.0))
+        d = 0.22
+        ax.plot([px - d * math.sin(a0), px + d * math.sin(a0)], [py + d * math.cos(a0), py - d * math.cos(a0)],
+                color="0.3", lw=0.8, ls="--")
+        ax.plot([px, px], [py - d, py + d], color="0.3", lw=0.8, ls="--")
+        arc_t = np.linspace(math.pi / 2, math.pi / 2 + a0, 30)
+        ax.plot(px + 0.15 * np.cos(arc_t), py + 0.15 * np.sin(arc_t), color="0.3", lw=0.8)
+        ax.text(px + 0.01, py + 0.17, f"$α_0$ = {math.degrees(a0):.4g}°", fontsize=8, ha="left")
     # Arc centres and radii (double-circular-arc rack only).
     for seg in rack.segments:
         if not hasattr(seg, "center") or seg.name not in ("convex arc", "concave arc", "tip round", "root round"):
@@ -662,3 +663,11 @@ FIGURES = (
     ("cs_composition", composition_figure),
     ("wave_generator", wave_generator_figure),
 )
+
+#: Figures that draw the generating rack: a tooth given directly (no rack) has none.
+RACK_FIGURES = ("fig1_rack", "fig4_generation")
+
+
+def figures_for(has_rack: bool) -> tuple:
+    """The (name, function) pairs of FIGURES that apply: the rack's only where a rack generates the FS."""
+    return tuple((name, f) for name, f in FIGURES if has_rack or name not in RACK_FIGURES)

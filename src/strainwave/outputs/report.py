@@ -17,7 +17,7 @@ import re
 
 import matplotlib
 
-from strainwave.outputs.plots import FIGURES
+from strainwave.outputs.plots import figures_for
 
 #: The one-line caption of each figure: what it shows and what to look for.
 CAPTIONS = {
@@ -180,7 +180,7 @@ def _inputs(ev) -> str:
         ("working depth h_n", _fmt(dr.working_depth, "mm")),
         ("wave generator", wg.type + (f", β = {math.degrees(wg.beta):.4g}°" if wg.type == "four-force" else "")),
     ]
-    rack = d.rack
+    rack = d.tooth
     rack_rows = []
     for name in rack.__dataclass_fields__:
         value = getattr(rack, name)
@@ -199,7 +199,8 @@ def _inputs(ev) -> str:
     return ("<div class='cols'>"
             f"<div><h3>Drive</h3>{_table(('input', 'value'), drive_rows)}"
             f"<h3>Analysis settings</h3>{_table(('setting', 'value'), analysis_rows)}</div>"
-            f"<div><h3>Rack ({html.escape(rack.type)})</h3>{_table(('input', 'value'), rack_rows)}</div></div>")
+            f"<div><h3>{'Rack' if d.rack is not None else 'FS tooth'} ({html.escape(rack.type)})</h3>"
+            f"{_table(('input', 'value'), rack_rows)}</div></div>")
 
 
 def _derived(ev) -> str:
@@ -209,7 +210,7 @@ def _derived(ev) -> str:
              ("CS reference radius r_G = m Z_G / 2", _fmt(dr.cs_pitch_radius, "mm")),
              ("CS tip radius r_aG = r_G - h_n / 2", _fmt(dr.cs_tip_radius, "mm")),
              ("reduction ratio Z_R / (Z_G - Z_R)", _fmt(dr.ratio))]
-    rack_rows = [(k.replace("_mm", "").replace("_", " "), _fmt(v, "mm")) for k, v in ev.rack.derived.items()
+    rack_rows = [(k.replace("_mm", "").replace("_", " "), _fmt(v, "mm")) for k, v in ev.tooth.derived.items()
                  if v is not None]
     comp = [(_fmt(r["r_min_mm"]), _fmt(r["r_max_mm"]), f"{r['phi_min_deg']:.2f} … {r['phi_max_deg']:.2f}", r["source"])
             for r in sorted(ev.composition, key=lambda r: -r["r_max_mm"])]
@@ -217,7 +218,7 @@ def _derived(ev) -> str:
             f"<div><h3>Radii</h3>{_table(('value', ''), radii)}"
             f"<h3>CS tooth: which FS part forms which zone</h3>"
             f"{_table(('R from (mm)', 'R to (mm)', 'φ (deg)', 'formed by'), comp)}</div>"
-            f"<div><h3>Rack, derived (mm)</h3>{_table(('value', ''), rack_rows)}</div></div>")
+            f"<div><h3>{'Rack' if ev.rack is not None else 'FS tooth'}, derived (mm)</h3>{_table(('value', ''), rack_rows)}</div></div>")
 
 
 def _key_figures(ev) -> str:
@@ -247,13 +248,14 @@ def report_html(ev, progress=None) -> str:
     warnings = "".join(f"<div class='warn'>{html.escape(w)}</div>" for w in ev.warnings) or "<p>None.</p>"
     glossary = _table(("term", "meaning"), GLOSSARY)
     figures = []
-    for i, (name, function) in enumerate(FIGURES):
+    drawn = figures_for(ev.rack is not None)
+    for i, (name, function) in enumerate(drawn):
         fig = function(ev)
         caption = CAPTIONS[name](ev)
         figures.append(f"<figure id='{name}'>{figure_svg(fig, name)}"
                        f"<figcaption>{html.escape(caption)}</figcaption></figure>")
         if progress is not None:
-            progress(i + 1, len(FIGURES), name)
+            progress(i + 1, len(drawn), name)
     f = ev.figures
     headline = (f"FS tip thickness {f['fs_tip_thickness_mm']:.4f} mm · meshing starts at "
                 f"φ = {f['meshing_start_deg']:.2f}° (meshing area {f['meshing_area_percent']:.1f} %) · "

@@ -1,0 +1,130 @@
+"""Tooth families: the FS-defined common-tangent tooth against Liu et al.'s Table 2, bad geometry
+named by key, and every family through the design file round trip."""
+
+import math
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pytest
+import tomlkit
+
+from strainwave.design.files import design_from_dict, load_design
+from strainwave.design.pipeline import build_tooth
+from strainwave.design.suggest import design_to_dict
+from strainwave.geometry.families import FAMILIES
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+LIU = EXAMPLES / "liu-2025-common-tangent.toml"
+
+
+def test_common_tangent_reproduces_liu_table_2():
+    shape = build_tooth(load_design(LIU))
+    d = shape.derived
+    # Liu et al. 2025 Table 2, as recomputed by two independent implementations (references 2.4).
+    for key, value, tol in (("pressure_angle_deg", 16.4479, 1e-4), ("arc_angle_alpha_deg", 40.8893, 1e-4),
+                            ("arc_angle_beta_deg", 38.5078, 1e-4), ("h1_mm", 0.126478, 1e-6),
+                            ("l1_mm", 0.292285, 1e-6), ("l2_mm", 0.424159, 1e-6), ("l3_mm", 0.726331, 1e-6),
+                            ("pitch_line_thickness_mm", 0.673413, 1e-6)):
+        assert d[key] == pytest.approx(value, abs=tol), key
+    assert d["point_A_mm"][0] == pytest.approx(0.18614, abs=1e-5)
+    assert d["point_D_mm"][0] == pytest.approx(0.50120, abs=1e-5)
+    # The outline is what the numbers say: A on the tip line, D on the root line, arc lengths l1..l3.
+    yp = d["pitch_line_mm"]
+    assert d["point_A_mm"][1] == pytest.approx(yp + 0.29316387, abs=1e-12)
+    assert d["point_D_mm"][1] == pytest.approx(yp - 0.35425825, abs=1e-12)
+    fs = shape.fs
+    lengths = {s.name: abs(s.u_end - s.u_start) * getattr(s, "radius", 1.0) for s in fs.flank}
+    assert lengths["FS flank line"] == pytest.approx(d["l2_mm"] - d["l1_mm"], abs=1e-12)
+    assert lengths["FS dedendum"] == pytest.approx(d["l3_mm"] - d["l2_mm"], abs=1e-12)
+    # Cut at the tip circle r2 + h_a, a hair below A (x_A^2 / (2 r_aR) = 0.7 um in radius).
+    assert lengths["FS addendum"] == pytest.approx(d["l1_mm"], abs=1.5e-3)
+    assert lengths["FS addendum"] < d["l1_mm"]
+
+
+def test_common_tangent_outline_is_tangent_continuous():
+    fs = build_tooth(load_design(LIU)).fs
+    for a, b in zip(fs.flank[1:], fs.flank[2:]):      # the root land meets CD at a corner (Liu's D)
+        pa, na = a.point_normal(np.array([a.u_end]))
+        pb, nb = b.point_normal(np.array([b.u_start]))
+        assert np.allclose(pa, pb, atol=1e-12) and np.allclose(na, nb, atol=1e-12)
+
+
+BAD = [
+    ("convex_radius = 0.4\n", "flexspline_tooth.convex_radius", "tip line"),
+    ("concave_radius = 0.45\n", "flexspline_tooth.concave_radius", "root line"),
+    ("concave_center_offset = -0.6\n", "flexspline_tooth.concave_center_offset", "common tangent"),
+    ("addendum = 0.02\n", "flexspline_tooth.addendum", "tip line"),
+    ("dedendum = 0.03\n", "flexspline_tooth.dedendum", "root line"),
+    ("pressure_angle_deg = 20.0\n", "flexspline_tooth.pressure_angle_deg", "unknown key"),
+    ("type = \"involute\"\n", "flexspline_tooth.type", "double-circular-arc-common-tangent"),
+]
+
+
+@pytest.mark.parametrize("change, key, word", BAD)
+def test_bad_common_tangent_names_the_key(tmp_path, change, key, word):
+    data = tomllib.loads(LIU.read_text())
+    data["flexspline_tooth"].update(tomllib.loads(change))
+    path = tmp_path / "bad.toml"
+    path.write_text(tomlkit.dumps(data))
+    proc = subprocess.run([sys.executable, "-m", "strainwave.cli.main", "design", str(path)],
+                          capture_output=True, text=True)
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr
+    assert key in proc.stderr and word in proc.stderr, proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1
+
+
+def test_rack_and_flexspline_tooth_are_exclusive():
+    data = tomllib.loads(LIU.read_text())
+    data["rack"] = tomllib.loads((EXAMPLES / "paper-90.toml").read_text())["rack"]
+    with pytest.raises(ValueError, match="exactly one of"):
+        design_from_dict(data)
+
+
+@pytest.mark.parametrize("path", sorted(EXAMPLES.glob("*.toml")), ids=lambda p: p.stem)
+def test_every_example_round_trips_and_builds(path):
+    design = load_design(path)
+    assert design_from_dict(design_to_dict(design), path.stem, path.parent) == design
+    shape = build_tooth(design)
+    assert shape.fs.tip_thickness > 0
+    assert (shape.rack is None) == (design.family.section == "flexspline_tooth")
+
+
+def test_registry_knows_every_family_module():
+    names = {p.stem for p in (Path(__file__).resolve().parents[1] / "src/strainwave/geometry/families").glob("*.py")}
+    assert len(FAMILIES) == len(names - {"__init__", "base"})
+    assert all(f.section in ("rack", "flexspline_tooth") for f in FAMILIES.values())
+
+
+def test_s_tooth_at_kappa_one_is_yaos_cycloid():
+    from strainwave.geometry.families.s_tooth import build_s_rack
+    design = load_design(EXAMPLES / "paper-90-s-tooth.toml")
+    m = design.drive.module
+    rack = build_s_rack(design.tooth)
+    assert design.tooth.shape_factor == 1.0
+    add, ded = rack.segment("S addendum"), rack.segment("S dedendum")
+    t = np.linspace(add.u_start, add.u_end, 201)
+    # Yao et al., Actuators 2025, Eq. 11: x = m (t - sin t)/4, y = m (1 + cos t)/2.
+    assert np.allclose(add.point(t), np.stack([m * (t - np.sin(t)) / 4, m * (1 + np.cos(t)) / 2], -1), atol=1e-15)
+    # The dedendum is the addendum's point mirror about the pitch point (pi m/4, 0).
+    assert np.allclose(ded.point(t) + add.point(t), [math.pi * m / 2, 0.0], atol=1e-15)
+    # Normals are unit, out of the tooth, and perpendicular to the chord of close points.
+    n = add.normal(t)
+    chord = add.point(t + 1e-7) - add.point(t - 1e-7)
+    assert np.allclose(np.einsum("ij,ij->i", n, chord) / np.linalg.norm(chord, axis=1), 0.0, atol=1e-6)
+    assert np.all(n[:, 0] > 0)
+
+
+def test_s_tooth_rack_is_tangent_continuous_with_rounds_on_the_lands():
+    from strainwave.geometry.families.s_tooth import build_s_rack
+    design = load_design(EXAMPLES / "paper-90-s-tooth.toml")
+    rack = build_s_rack(design.tooth.__class__(0.36, 0.9, 0.25, 0.25, 0.02, 0.025))
+    segs = rack.segments
+    for a, b in zip(segs, segs[1:]):
+        pa, na = a.point_normal(np.array([a.u_end]))
+        pb, nb = b.point_normal(np.array([b.u_start]))
+        assert np.allclose(pa, pb, atol=1e-12) and np.allclose(na, nb, atol=1e-9), (a.name, b.name)
+    assert rack.segment("tip land").point(0.0)[1] == pytest.approx(0.25)
+    assert rack.segment("root land").point(0.0)[1] == pytest.approx(-0.25)
