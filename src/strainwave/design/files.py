@@ -20,6 +20,8 @@ from pathlib import Path
 
 import numpy as np
 
+from strainwave.design import limits
+from strainwave.design.asbuilt_files import Errors, Face, LoadSettings, Modification, parse_asbuilt
 from strainwave.errors import DesignError
 from strainwave.geometry.families import SECTIONS, family_named, family_of
 from strainwave.geometry.families.base import require_positive as _positive
@@ -96,6 +98,10 @@ class Design:
     tooth: object                   #: the tooth family's parameters (strainwave.geometry.families)
     analysis: AnalysisSettings = field(default_factory=AnalysisSettings)
     warnings: tuple = ()
+    modification: Modification = field(default_factory=Modification)   #: [modification] (as built)
+    errors: Errors = field(default_factory=Errors)                     #: [errors] (as built)
+    load: LoadSettings = field(default_factory=LoadSettings)           #: [load] (as built)
+    face: Face = field(default_factory=Face)                           #: [drive] face width (coning)
 
     @property
     def family(self):
@@ -116,8 +122,9 @@ class Design:
 _DRIVE_KEYS = {
     "flexspline_teeth": int, "circular_spline_teeth": int, "module": float, "neutral_radius": float,
     "max_radial_deformation": float, "working_depth": float,
+    "face_width": float, "cup_length": float, "main_section": float,
 }
-_DRIVE_OPTIONAL = {"max_radial_deformation"}
+_DRIVE_OPTIONAL = {"max_radial_deformation", "face_width", "cup_length", "main_section"}
 _WG_KEYS = {"type": str, "beta_deg": float}
 _ANALYSIS_KEYS = {"gap_limit_modules": float, "contact_tolerance": float, "containment_tolerance": float,
                   "interference_tolerance": float, "normal": str}
@@ -148,6 +155,9 @@ def _table(data: dict, section: str, keys: dict, optional: set, required: bool =
         elif kind is float:
             if isinstance(value, bool) or not isinstance(value, (int, float)):
                 raise DesignError(f"{section}.{key}", f"must be a number, got {value!r}")
+            if isinstance(value, int) and abs(value) > 2 ** 1000:
+                raise DesignError(f"{section}.{key}", f"must be a number of sane size, got an integer of "
+                                                      f"{len(str(abs(value)))} digits")
             value = float(value)
             if not math.isfinite(value):
                 raise DesignError(f"{section}.{key}", f"must be finite, got {value}")
@@ -169,6 +179,13 @@ def _check_ring(w0: float, beta: float) -> None:
                           f"beta = {math.degrees(beta):.4g} deg: the four-force ring's radial deformation "
                           f"then peaks at phi = {math.degrees(phi[k]):.1f} deg, not on the major axis "
                           "(Eq. 2-3 hold for beta up to about 40.8 deg)")
+    force_term = math.sin(beta) + (math.pi / 2 - beta) * math.cos(beta) - 4 / math.pi
+    if force_term <= 0:
+        # k = w_0 / (A - 4/pi) changes sign near 43.9 deg: beyond it Eq. 2-3 give w_0 on the major axis
+        # only with the forces pulling the ring inwards, which no wave generator does.
+        raise DesignError("wave_generator.beta_deg",
+                          f"beta = {math.degrees(beta):.4g} deg: Eq. 2-3 then need the four forces to pull the ring "
+                          f"inwards (A - 4/pi = {force_term:.3g} <= 0); they hold for beta up to about 40.8 deg")
 
 
 def design_from_dict(data: dict, name_default: str = "design", base_dir: Path | None = None) -> Design:
@@ -177,9 +194,11 @@ def design_from_dict(data: dict, name_default: str = "design", base_dir: Path | 
     ``base_dir`` is the folder relative file names in the file (an imported profile) are read from.
     """
     for key in data:
-        if key not in ("name", "drive", "wave_generator", "rack", "flexspline_tooth", "analysis"):
+        if key not in ("name", "drive", "wave_generator", "rack", "flexspline_tooth", "analysis", "modification",
+                       "errors", "load"):
             raise DesignError(key, "unknown top-level key; a design file has name, [drive], "
-                                   "[wave_generator], [rack] or [flexspline_tooth], and optionally [analysis]")
+                                   "[wave_generator], [rack] or [flexspline_tooth], and optionally [analysis], "
+                                   "[modification], [errors] and [load]")
     name = data.get("name", name_default)
     if not isinstance(name, str):
         raise DesignError("name", f"must be a string, got {name!r}")
@@ -188,6 +207,7 @@ def design_from_dict(data: dict, name_default: str = "design", base_dir: Path | 
     d = _table(data, "drive", _DRIVE_KEYS, _DRIVE_OPTIONAL)
     _positive("drive", d, ["flexspline_teeth", "circular_spline_teeth", "module", "neutral_radius",
                            "max_radial_deformation", "working_depth"])
+    limits.check_drive(d)
     zr, zg = d["flexspline_teeth"], d["circular_spline_teeth"]
     diff = zg - zr
     if diff <= 0 or diff % 2:
@@ -229,6 +249,7 @@ def design_from_dict(data: dict, name_default: str = "design", base_dir: Path | 
     a = _table(data, "analysis", _ANALYSIS_KEYS, set(_ANALYSIS_KEYS), required=False)
     _positive("analysis", a, ["gap_limit_modules", "contact_tolerance", "containment_tolerance",
                               "interference_tolerance"])
+    limits.check_analysis(a, drive.module)
     normal = a.get("normal", "linear")
     if normal not in ("linear", "exact"):
         raise DesignError("analysis.normal", f"must be \"linear\" (the paper's mu = -w'/r) or \"exact\", got {normal!r}")
@@ -239,16 +260,17 @@ def design_from_dict(data: dict, name_default: str = "design", base_dir: Path | 
         a.get("containment_tolerance", defaults.containment_tolerance),
         a.get("interference_tolerance", defaults.interference_tolerance),
         normal == "exact")
-    return Design(name, drive, spec, tooth, settings, tuple(warnings))
+    return Design(name, drive, spec, tooth, settings, tuple(warnings), *parse_asbuilt(data, drive, d))
 
 
 def _tooth(data: dict, drive: Drive, base_dir: Path | None):
     """The tooth family's parameters from the one [rack] or [flexspline_tooth] table."""
     given = [s for s in SECTIONS if s in data]
-    if len(given) != 1:
+    if not given:
+        raise DesignError("rack", "the [rack] table is missing (or give the FS tooth directly in [flexspline_tooth])")
+    if len(given) > 1:
         raise DesignError("rack", "a design file has exactly one of [rack] (a rack generates the FS tooth) "
-                                  "and [flexspline_tooth] (the FS tooth given directly)"
-                          + (f"; it has {' and '.join(f'[{s}]' for s in given)}" if given else ""))
+                                  "and [flexspline_tooth] (the FS tooth given directly), not both")
     section = given[0]
     if not isinstance(data[section], dict):
         raise DesignError(section, f"[{section}] must be a table")
@@ -258,18 +280,28 @@ def _tooth(data: dict, drive: Drive, base_dir: Path | None):
         raise DesignError(f"{section}.type", "missing required key")
     family = family_named(type_name, section)
     values = _table(data, section, family.keys, set(family.optional))
+    limits.check_lengths(section, {k: abs(v) for k, v in values.items() if isinstance(v, float)}, drive.module,
+                         [k for k, kind in family.keys.items() if kind is float and not k.endswith("_deg")])
     return family.parse(values, drive, base_dir)
+
+
+def read_design_text(path: str | Path) -> str:
+    """The text of a design file (UTF-8, with or without a byte-order mark); DesignError if unreadable."""
+    path = Path(path)
+    try:
+        return path.read_text(encoding="utf-8-sig")
+    except FileNotFoundError:
+        raise DesignError("", f"design file {path} does not exist") from None
+    except IsADirectoryError:
+        raise DesignError("", f"design file {path} is a folder") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise DesignError("", f"cannot read design file {path}: {exc}") from None
 
 
 def load_design(path: str | Path) -> Design:
     """Read and validate a design file."""
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise DesignError("", f"design file {path} does not exist") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise DesignError("", f"cannot read design file {path}: {exc}") from None
+    text = read_design_text(path)
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:

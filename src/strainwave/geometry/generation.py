@@ -30,9 +30,9 @@ import math
 from dataclasses import dataclass, field, replace
 
 import numpy as np
-from scipy.optimize import brentq
 
 from strainwave.geometry.curves import Arc, Line, rotate
+from strainwave.geometry.roots import brent_root
 from strainwave.errors import DesignError, GeometryError
 from strainwave.geometry.rack import Rack
 
@@ -203,8 +203,8 @@ def finish_tooth(segments, pitch_radius: float, neutral_radius: float, tip_radiu
         r_start = float(_radius(seg, seg.u_start, neutral_radius))
         if r_start >= tip_radius:
             break
-        u_cut = brentq(lambda u: float(_radius(seg, u, neutral_radius)) - tip_radius, seg.u_start, seg.u_end,
-                       xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200)
+        u_cut = brent_root(lambda u: float(_radius(seg, u, neutral_radius)) - tip_radius, seg.u_start, seg.u_end,
+                           xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200)
         cut = truncate(seg, u_cut)
         flank.append(cut)
         corner = tuple(float(c) for c in cut.point(u_cut))
