@@ -3,6 +3,9 @@ paper's loop or the global optimiser). Neither overwrites a file without ``--for
 
 from __future__ import annotations
 
+import re
+import textwrap
+
 from pathlib import Path
 
 from strainwave.cli.common import UsageError, _fmt, check_writable, float_in, int_in
@@ -90,16 +93,55 @@ def _cmd_suggest(args) -> int:
     return 0
 
 
+#: Longest line the optimise report prints.
+LINE_WIDTH = 100
+
+
+def in_modules(text: str) -> str:
+    """``text`` with lengths in modules written "0.295 m_n", never a bare "m" that reads as metres."""
+    text = re.sub(r"(?<![\w.])(-?\d+(?:\.\d+)?(?:e[-+]?\d+)?) ?m(?![\w/])", r"\1 m_n", text)
+    return re.sub(r"\] m(?![\w/])", "] m_n", text)
+
+
+def wrapped(text: str, indent: str = "  ", bullet: str = "") -> str:
+    """``text`` in lines of at most LINE_WIDTH characters, indented, the first after ``bullet``."""
+    return textwrap.fill(in_modules(text), LINE_WIDTH, initial_indent=indent + bullet,
+                         subsequent_indent=indent + " " * len(bullet), break_on_hyphens=False)
+
+
 def checks_table(before, after) -> str:
-    """The checks of two evaluations side by side."""
-    lines = [f"  {'check':22s} {'before':>14s} {'':4s} {'after':>14s} {'':4s}  limit"]
+    """The checks of two evaluations side by side (limits in modules written as m_n)."""
+    lines = [f"  {'check':22s} {'before':>13s} {'':4s} {'after':>13s} {'':4s} limit"]
     for b, a in zip(before.checks, after.checks):
-        lines.append(f"  {b.name:22s} {_fmt(b.value):>14s} {'ok' if b.passed else 'FAIL':4s} "
-                     f"{_fmt(a.value):>14s} {'ok' if a.passed else 'FAIL':4s}  {a.limit}")
+        lines.append(f"  {b.name:22s} {_fmt(b.value):>13s} {'ok' if b.passed else 'FAIL':4s} "
+                     f"{_fmt(a.value):>13s} {'ok' if a.passed else 'FAIL':4s} {in_modules(str(a.limit))}")
     for key, label in (("meshing_area_percent", "meshing area %"), ("contact_percent", "contact %"),
                        ("max_clearance_in_meshing_zone_mm", "max clearance mm")):
-        lines.append(f"  {label:22s} {_fmt(float(before.figures[key])):>14s} {'':4s} {_fmt(float(after.figures[key])):>14s}")
+        lines.append(f"  {label:22s} {_fmt(float(before.figures[key])):>13s} {'':4s} "
+                     f"{_fmt(float(after.figures[key])):>13s}")
+    return "\n".join(line[:LINE_WIDTH] if len(line) > LINE_WIDTH else line for line in lines)
+
+
+def margins_table(margins) -> str:
+    """The perturbed designs' figures: one row per move, failing checks by their codes."""
+    lines = [f"  {'move':18s} {'area %':>7s} {'contact %':>9s} {'E_D out um':>10s} {'E_A out um':>10s} "
+             f"{'edge um':>8s}  fails"]
+    for label, o in margins:
+        if not o.built:
+            lines.append(wrapped(f"{label:18s} not built: {o.reason}"))
+            continue
+        f = o.figures
+        lines.append(f"  {in_modules(label):18s} {f['meshing_area_percent']:7.2f} {f['contact_percent']:9.2f} "
+                     f"{f['gap_dedendum_outside_mm'] * 1e3:10.3f} {f['gap_addendum_outside_mm'] * 1e3:10.3f} "
+                     f"{f['edge_contact_radial_extent_mm'] * 1e3:8.1f}  {o.failed_codes}")
     return "\n".join(lines)
+
+
+def codes_legend() -> str:
+    """What the failure codes of the progress lines and tables mean."""
+    from strainwave.design.optimise import CHECK_CODES
+    return wrapped("failure codes: " + ", ".join(f"{code} = {name}" for name, code in CHECK_CODES.items())
+                   + "; \"all pass\": none fails")
 
 
 def _cmd_optimise(args) -> int:
@@ -112,34 +154,36 @@ def _cmd_optimise(args) -> int:
     design = load_design(args.file)
     if args.method == "paper":
         result = paper_loop(design, progress=not args.quiet)
-        print(f"paper loop: {len(result.steps)} iterations")
+        print(f"paper loop: {len(result.steps)} iterations, {result.evaluations} evaluations")
         for s in result.steps:
-            print(f"  {s.iteration:3d} [{s.stage}] {describe(s.outcome)} -> {s.action}")
+            print(wrapped(f"{s.iteration:3d} [{s.stage}] {describe(s.outcome)} -> {s.action}", bullet=""))
     else:
         settings = Settings(seed=args.seed, max_evaluations=args.max_evaluations, box=args.box, robust=args.robust,
                             objective=Objective(args.weight_contact, args.weight_area, args.weight_clearance,
                                                 args.weight_gap), progress=not args.quiet)
         result = optimise_global(design, settings)
-        print(f"global: {result.evaluations} evaluations in {result.seconds:.1f} s (seed {args.seed})")
+        print(f"global: {result.evaluations} evaluations (budget {args.max_evaluations}) in {result.seconds:.1f} s "
+              f"(seed {args.seed})")
         for note in result.notes:
-            print(f"  note: {note}")
+            print(wrapped(note, bullet="note: "))
     before = evaluate(design, sensitivity=False)
     after = result.confirmed
     print("\nChecks (default accuracy)")
     print(checks_table(before, after))
     if result.margins:
         print("\nMargins of the optimised design (each free parameter moved a little)")
-        for label, o in result.margins:
-            print(f"  {label:18s} {describe(o).split(' | ', 1)[1]}")
+        print(margins_table(result.margins))
+    print(codes_legend())
     warnings = [w for w in after.warnings if "recommended" in w or "outside" in w]
     if warnings:
         print("\nRecommendations of the paper the result breaks")
         for w in warnings:
-            print(f"  - {w}")
+            print(wrapped(w, bullet="- "))
+    failing = [c.name for c in after.checks if not c.passed]
+    verdict = "all checks pass" if not failing else "NOT all checks pass: " + ", ".join(failing)
     header = (f"Optimised by strainwave optimise --method {args.method} from {args.file.name}"
               + (f" (seed {args.seed}, {result.evaluations} evaluations)" if args.method == "global" else "") + ".",
-              "all checks pass" if after.passed else
-              "NOT all checks pass: " + ", ".join(c.name for c in after.checks if not c.passed))
+              verdict + " (at the default accuracy).")
     write_design(result.best.design, args.output, header=header)
-    print(f"\nwrote {args.output}")
+    print(f"\n{verdict}\nwrote {args.output}")
     return EXIT_OK if after.passed else EXIT_NO_PASSING_DESIGN
