@@ -34,10 +34,26 @@ def _changed(changes: dict) -> dict:
     return data
 
 
-def test_every_key_of_the_example_is_in_the_corpus():
-    data = _base()
-    keys = {f"{s}.{k}" for s, t in data.items() if isinstance(t, dict) for k in t} | {"name"}
-    assert keys <= set(DESIGN_KEYS)
+def _parser_keys() -> set[str]:
+    """Every key the design-file parser takes, from its key tables and its section dataclasses."""
+    from dataclasses import fields, is_dataclass
+
+    from strainwave.design import asbuilt_files, files
+    keys = {"name"}
+    for module in (files, asbuilt_files):
+        for table in vars(module).values():
+            if isinstance(table, dict) and table and all(v in (int, float, str) for v in table.values()):
+                keys |= set(table)
+    for cls in vars(asbuilt_files).values():
+        if is_dataclass(cls) and isinstance(cls, type) and cls.__module__ == asbuilt_files.__name__:
+            keys |= {f.name + "_deg" if f.name.endswith("_phase") else f.name for f in fields(cls)}
+    return keys
+
+
+def test_every_key_is_in_the_corpus():
+    corpus = {key.rpartition(".")[2] for key in DESIGN_KEYS}
+    missing = _parser_keys() - corpus
+    assert not missing, f"add these design-file keys to tests/bad_inputs.py DESIGN_KEYS: {sorted(missing)}"
     load(_changed(DESIGN_KEYS))            # the corpus's good values are good
 
 

@@ -93,7 +93,7 @@ def register(subparsers) -> None:
                    help=f"hob lead angle (deg) of the axial section, 0 to {MAX_LEAD_ANGLE_DEG:g} "
                         f"(default {DEFAULT_LEAD_ANGLE_DEG:g} deg)")
     p.add_argument("--teeth", choices=("one", "all"), default="one",
-                   help="CMM points of tooth (space) 0 only, or of every tooth (default one)")
+                   help="one: CMM points of tooth (space) 0 only; all: of every tooth (default one)")
     p.add_argument("--pitches", type=int, default=DrawingOptions.rack_pitches, metavar="N",
                    help=f"rack and hob teeth drawn, 1 to {MAX_PITCHES} (default {DrawingOptions.rack_pitches})")
     p.add_argument("--force", action="store_true", help="overwrite existing output files (default: refuse)")

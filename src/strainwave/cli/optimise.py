@@ -103,10 +103,11 @@ def in_modules(text: str) -> str:
     return re.sub(r"\] m(?![\w/])", "] m_n", text)
 
 
-def wrapped(text: str, indent: str = "  ", bullet: str = "") -> str:
-    """``text`` in lines of at most LINE_WIDTH characters, indented, the first after ``bullet``."""
+def wrapped(text: str, indent: str = "  ", bullet: str = "", hang: int = 0) -> str:
+    """``text`` in lines of at most LINE_WIDTH characters, indented, the first after ``bullet``, the
+    others ``hang`` spaces further in."""
     return textwrap.fill(in_modules(text), LINE_WIDTH, initial_indent=indent + bullet,
-                         subsequent_indent=indent + " " * len(bullet), break_on_hyphens=False)
+                         subsequent_indent=indent + " " * (len(bullet) + hang), break_on_hyphens=False)
 
 
 def checks_table(before, after) -> str:
@@ -156,7 +157,7 @@ def _cmd_optimise(args) -> int:
         result = paper_loop(design, progress=not args.quiet)
         print(f"paper loop: {len(result.steps)} iterations, {result.evaluations} evaluations")
         for s in result.steps:
-            print(wrapped(f"{s.iteration:3d} [{s.stage}] {describe(s.outcome)} -> {s.action}", bullet=""))
+            print(wrapped(f"{s.iteration:3d} [{s.stage}] {describe(s.outcome)} -> {s.action}", hang=6))
     else:
         settings = Settings(seed=args.seed, max_evaluations=args.max_evaluations, box=args.box, robust=args.robust,
                             objective=Objective(args.weight_contact, args.weight_area, args.weight_clearance,

@@ -33,6 +33,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, fields
 
+from strainwave.design import limits
 from strainwave.errors import DesignError
 
 
@@ -102,7 +103,7 @@ def _section(data: dict, name: str, cls):
     for key, value in table.items():
         if key not in keys:
             raise DesignError(f"{name}.{key}", f"unknown key; [{name}] takes {', '.join(sorted(keys))}")
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not limits.finite(value):
             raise DesignError(f"{name}.{key}", f"must be a finite number, got {value!r}")
         attr = keys[key]
         if attr in _NON_NEGATIVE and value < 0:
@@ -119,6 +120,7 @@ def parse_asbuilt(data: dict, drive, drive_table: dict) -> tuple[Modification, E
     mod = _section(data, "modification", Modification)
     err = _section(data, "errors", Errors)
     load = _section(data, "load", LoadSettings)
+    limits.check_asbuilt(data, drive, drive_table)
     if not 0 <= load.poisson_ratio < 0.5:
         raise DesignError("load.poisson_ratio", f"must lie in [0, 0.5), got {load.poisson_ratio}")
     if abs(err.cam_amplitude) >= 0.5 * drive.max_radial_deformation:

@@ -23,6 +23,8 @@ Why these numbers:
 
 from __future__ import annotations
 
+import math
+
 from strainwave.errors import DesignError
 
 MAX_TEETH = 10_000
@@ -32,6 +34,42 @@ MAX_LENGTH_MODULES = 100.0
 MAX_TOLERANCE_MODULES = 0.01
 MIN_TOLERANCE_MM = 1e-6
 MAX_GAP_LIMIT_MODULES = 0.1
+#: As-built sections ([modification], [errors], [load]) and the face keys of [drive]: the largest
+#: phase (deg), face length (in FS pitch radii) and load figures a drive can have.
+MAX_PHASE_DEG = 360.0
+MAX_FACE_RADII = 10.0
+LOAD_BOUNDS = {"torque_nm": (0.0, 1e7, "N m"), "youngs_modulus": (0.0, 1e7, "MPa"),
+               "tooth_stiffness": (0.0, 1e9, "N/mm")}
+
+
+def finite(value: int | float) -> bool:
+    """A number is finite and of sane size (an integer of hundreds of digits overflows any float)."""
+    if isinstance(value, int):
+        return abs(value) < 2 ** 1000
+    return math.isfinite(value)
+
+
+def check_asbuilt(data: dict, drive, drive_table: dict) -> None:
+    """Bounds of the as-built sections (already checked to be finite numbers) and the face keys."""
+    for section in ("modification", "errors"):
+        for key, value in data.get(section, {}).items():
+            if key.endswith("_deg"):
+                if abs(value) > MAX_PHASE_DEG:
+                    raise DesignError(f"{section}.{key}", f"must lie between -{MAX_PHASE_DEG:g} and "
+                                                          f"{MAX_PHASE_DEG:g} deg, got {value:.6g}")
+            else:
+                check_lengths(section, {key: abs(value)}, drive.module, (key,))
+    load = data.get("load", {})
+    check_lengths("load", load, drive.module, ("engaged_clearance",))
+    for key, (_low, high, unit) in LOAD_BOUNDS.items():
+        if key in load and load[key] > high:
+            raise DesignError(f"load.{key}", f"must be at most {high:g} {unit}, got {load[key]:.6g} {unit}")
+    longest = MAX_FACE_RADII * drive.fs_pitch_radius
+    for key in ("face_width", "cup_length", "main_section"):
+        value = drive_table.get(key)
+        if value is not None and abs(value) > longest:
+            raise DesignError(f"drive.{key}", f"must be at most {MAX_FACE_RADII:g} FS pitch radii = {longest:.6g} mm, "
+                                              f"got {value:.6g} mm")
 
 
 def _shown(number: int) -> str:
