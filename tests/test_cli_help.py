@@ -19,7 +19,8 @@ def _subcommands():
 
 def test_top_level_help_lists_exit_codes_and_version():
     text = build_parser().format_help()
-    assert "--version" in text and "exit codes:" in text
+    assert "--version" in text and "exit codes:" in text and not MARKUP.search(text)
+    assert max(len(line) for line in text.splitlines()) <= 100
     assert re.search(r"^\s+3\s+optimise found no design", text, re.M)
 
 

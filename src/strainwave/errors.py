@@ -26,7 +26,9 @@ EXIT_CODES = {
 
 def exit_codes_text() -> str:
     """The exit codes as help text."""
-    return "exit codes:\n" + "\n".join(f"  {code:<4d}{meaning}" for code, meaning in EXIT_CODES.items())
+    import textwrap
+    return "exit codes:\n" + "\n".join(textwrap.fill(meaning, 79, initial_indent=f"  {code:<4d}", subsequent_indent=" " * 6)
+                                        for code, meaning in EXIT_CODES.items())
 
 
 class DesignError(ValueError):

@@ -123,7 +123,8 @@ def _cmd_design(args) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = Parser(prog="strainwave", description=__doc__.splitlines()[0],
+    parser = Parser(prog="strainwave", description="Design and verify the tooth profiles of strain wave gears "
+                                                   "(harmonic drives).\n'strainwave COMMAND --help' describes a command.",
                                      epilog=exit_codes_text(),
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--version", action="version", version=f"strainwave {__version__}")
