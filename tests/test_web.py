@@ -178,6 +178,9 @@ def test_jobs_are_validated_and_cancellable(served):
     assert client.post("/api/jobs", json={"design": involute, "kind": "optimise"}).json()["error"]["key"] == "rack.type"
     job = client.post("/api/jobs", json={"design": data, "kind": "optimise", "max_evaluations": 20}).json()
     assert job["state"] == "running" and re.fullmatch(r"[0-9a-f]{32}", job["id"])
+    # The optimisation runs in a process of its own: edits are answered meanwhile.
+    assert client.post("/api/evaluate", json={"design": data}).status_code == 200
+    assert client.get(f"/api/jobs/{job['id']}").json()["state"] == "running"
     assert client.delete(f"/api/jobs/{job['id']}").json()["state"] == "cancelled"
     assert client.get(f"/api/jobs/{job['id']}/file").status_code == 422
     assert client.get("/api/jobs/../../etc").status_code == 404

@@ -154,6 +154,16 @@ function fieldRow(sec, k) {
     slider.value = v;
     changed();
   });
+  input.addEventListener("keydown", ev => {
+    // Up / down step the value by the slider's step (ten steps with Shift).
+    if ((ev.key !== "ArrowUp" && ev.key !== "ArrowDown") || !slider.step || input.disabled) return;
+    ev.preventDefault();
+    const step = +slider.step * (ev.shiftKey ? 10 : 1) * (ev.key === "ArrowUp" ? 1 : -1);
+    const next = Number((Number(input.value) + step).toFixed(decimalsOf(+slider.step)));
+    if (!isFinite(next)) return;
+    input.value = next;
+    input.dispatchEvent(new Event("input"));
+  });
   slider.addEventListener("input", () => {
     const v = Number(Number(slider.value).toFixed(decimalsOf(+slider.step || 1)));
     setValue(table, k.key, v);
@@ -411,6 +421,14 @@ function teethLayers(t, pinned) {
   return out;
 }
 
+// A chart is redrawn only when what it shows changed (a rack change leaves the wave generator's).
+const drawn = {};
+function drawIfChanged(name, key, draw) {
+  if (drawn[name] === key) return;
+  drawn[name] = key;
+  draw();
+}
+
 function drawPlots() {
   const v = state.view, p = state.pinned;
   if (!v) return;
@@ -444,7 +462,8 @@ function drawPlots() {
   if (p) wl.unshift({xy: zip(p.plots.wave.phi_deg, p.plots.wave.w), color: PIN, width: 1.4, dash: "5 3", name: "pinned w"});
   const forces = w.beta_deg === null ? [] : [w.beta_deg, 180 - w.beta_deg, 180 + w.beta_deg, 360 - w.beta_deg]
     .map((x, i) => [x, "#ff7f0e", "5 3", i ? "" : `forces at ±β = ${w.beta_deg}°`]);
-  charts.wave.draw(wl, {hlines: [[0, "#999", ""]], vlines: [...[90, 180, 270].map(x => [x, "#ddd", ""]), ...forces]});
+  drawIfChanged("wave", JSON.stringify([w, p && p.plots.wave.w]), () =>
+    charts.wave.draw(wl, {hlines: [[0, "#999", ""]], vlines: [...[90, 180, 270].map(x => [x, "#ddd", ""]), ...forces]}));
 }
 
 function makeCharts() {
