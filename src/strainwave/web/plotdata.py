@@ -18,9 +18,9 @@ from strainwave.drive.wave_generator import normal_rotation
 from strainwave.outputs.exports_csv import cs_points, fs_points
 from strainwave.outputs.plots import PART_COLOURS
 
-#: Sample spacing (mm) of the profiles sent to the page: 400 nm of chord error at the smallest
-#: radius of the example's profiles, far below a pixel of any view but the closest zoom.
-PROFILE_SPACING = 0.004
+#: Sample spacing (mm) of the profiles sent to the page: about 30 nm of chord error on the example's
+#: smallest radius (the 0.15 mm rounds, s^2 / 8R), far below a pixel of any view but the closest zoom.
+PROFILE_SPACING = 0.006
 #: Wave-generator angles (deg) at which the FS tooth's pose is sent.
 POSE_STEP_DEG = 1.0
 UM = 1e3

@@ -127,11 +127,11 @@ def live_view(data, files: FileRule | None = None) -> dict:
                     "nominal_w0": d.nominal_deformation},
         "rack_derived": {k: v for k, v in ev.rack.derived.items() if isinstance(v, float)},
         "warnings": ev.warnings,
-        "plots": plot_data(ev),
         "design": design_to_dict(design),
         "sliders": sliders(data),
         "evaluate_ms": 1e3 * seconds,
     })
+    out["plots"] = plot_data(ev)            # already plain lists of rounded numbers (None for NaN)
     out["server_ms"] = 1e3 * (time.perf_counter() - t0)
     return out
 
