@@ -157,6 +157,24 @@ def test_save_writes_only_the_given_file_or_the_output_folder(served, tmp_path):
     assert design_from_dict(tomllib.loads(text)) == design_from_dict(data)
 
 
+def test_sections_the_form_does_not_show_are_kept(tmp_path):
+    """An as-built design file keeps its [modification], [errors] and [load] through the page."""
+    file = tmp_path / "as-built.toml"
+    shutil.copyfile(Path(__file__).resolve().parent.parent / "examples" / "paper-90-as-built.toml", file)
+    before = tomllib.loads(file.read_text(encoding="utf-8"))
+    assert {"modification", "errors", "load"} <= set(before)
+    with TestClient(create_app(file, None)) as client:
+        data = client.get("/api/schema").json()["design"]
+        assert data == before
+        data["rack"]["pressure_angle_deg"] = 16.0
+        del data["rack"]["convex_center_offset"], data["rack"]["concave_center_offset"]
+        assert client.post("/api/evaluate", json={"design": data}).status_code == 200
+        assert client.post("/api/save", json={"design": data, "target": "file", "overwrite": True}).status_code == 200
+    after = tomllib.loads(file.read_text(encoding="utf-8"))
+    assert {k: after[k] for k in ("modification", "errors", "load")} == {k: before[k] for k in ("modification", "errors", "load")}
+    assert design_from_dict(after) == design_from_dict(data)
+
+
 def test_download_and_upload_round_trip(served):
     client, _file, _out = served
     r = client.post("/api/toml", json={"design": example_dict()})

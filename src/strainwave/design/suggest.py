@@ -220,21 +220,21 @@ def design_to_dict(design: Design) -> dict:
 
 
 def write_design(design: Design, path: str | Path, comments: dict | None = None,
-                 header: tuple[str, ...] = ()) -> Path:
+                 header: tuple[str, ...] = (), data: dict | None = None) -> Path:
     """Write ``design`` as a TOML design file; ``comments`` maps ``"section.key"`` to a trailing comment.
 
-    Lengths in mm, angles in degrees. The file loads back to an equal design (checked here, so a
-    writer bug can never silently hand the user a different design).
+    ``data`` is the design-file dict to write when the caller has one (the browser designer's, with
+    every section the user gave, as-built ones included); default :func:`design_to_dict`. Lengths in
+    mm, angles in degrees. The file loads back to an equal design (checked here, so a writer bug can
+    never silently hand the user a different design).
     """
     comments = comments or {}
-    data = design_to_dict(design)
+    data = design_to_dict(design) if data is None else data
     doc = tomlkit.document()
     for line in header:
         doc.add(tomlkit.comment(line))
-    doc.add("name", data["name"])
-    for section in ("drive", "wave_generator", "rack", "analysis"):
-        if section not in data:
-            continue
+    doc.add("name", data.get("name", design.name))
+    for section in [s for s, table in data.items() if isinstance(table, dict)]:
         table = tomlkit.table()
         for key, value in data[section].items():
             item = tomlkit.item(value)

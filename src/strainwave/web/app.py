@@ -36,8 +36,7 @@ from starlette.responses import FileResponse, JSONResponse, Response
 from starlette.routing import Mount, Route
 from starlette.staticfiles import StaticFiles
 
-from strainwave.design.files import load_design
-from strainwave.design.suggest import design_to_dict
+from strainwave.design.files import load_design, read_design_text
 from strainwave.errors import DesignError, GeometryError
 from strainwave.web import service
 from strainwave.web.jobs import Jobs
@@ -89,9 +88,10 @@ def create_app(file: Path | None = None, out: Path | None = None) -> Starlette:
     output folder ``out`` (None: saving on the server is off; downloads still work)."""
     from strainwave.design.files import example_path
     source = Path(file) if file is not None else example_path()
-    initial = design_to_dict(load_design(source))
-    rule = service.FileRule(source.resolve().parent,
-                            service.file_keys(tomllib.loads(source.read_text(encoding="utf-8-sig"))))
+    load_design(source)
+    # The page edits the file as the user wrote it (every section, optional keys left out stay out).
+    initial = tomllib.loads(read_design_text(source))
+    rule = service.FileRule(source.resolve().parent, service.file_keys(initial))
     design_of = functools.partial(service.design_of, files=rule)
     jobs = Jobs()
 
@@ -118,7 +118,7 @@ def create_app(file: Path | None = None, out: Path | None = None) -> Starlette:
     async def toml(request):
         body = await _body(request)
         design = design_of(body.get("design"))
-        text = await run_in_threadpool(service.toml_text, design)
+        text = await run_in_threadpool(service.toml_text, design, body["design"])
         name = service.safe_stem(design.name) + ".toml"
         return Response(text, media_type="application/toml",
                         headers={"Content-Disposition": f'attachment; filename="{name}"'})
@@ -140,15 +140,15 @@ def create_app(file: Path | None = None, out: Path | None = None) -> Starlette:
             raise DesignError("target", f"must be \"file\" or \"out\", got {target!r}")
         if path.exists() and not overwrite:
             return JSONResponse({"exists": str(path)}, status_code=409)
-        text = await run_in_threadpool(service.toml_text, design)
+        text = await run_in_threadpool(service.toml_text, design, body["design"])
         path.write_text(text, encoding="utf-8")
         return JSONResponse({"path": str(path)})
 
     async def job_start(request):
         body = await _body(request)
         design = design_of(body.get("design"))
-        job = await run_in_threadpool(jobs.start, body.get("kind"), design, body.get("method", "global"),
-                                      body.get("max_evaluations", 400))
+        job = await run_in_threadpool(jobs.start, body.get("kind"), design, body["design"],
+                                      body.get("method", "global"), body.get("max_evaluations", 400))
         return JSONResponse(job.status())
 
     async def job_status(request):

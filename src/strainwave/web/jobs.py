@@ -17,13 +17,13 @@ import subprocess
 import sys
 import tempfile
 import threading
+import tomllib
 import uuid
 import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from strainwave.design.files import Design, load_design
-from strainwave.design.suggest import design_to_dict
 from strainwave.errors import EXIT_NO_PASSING_DESIGN, EXIT_OK, DesignError
 from strainwave.web.service import safe_stem, toml_text
 
@@ -118,7 +118,9 @@ class Job:
             out["error"] = self.lines[-1] if self.lines else "the command stopped without a result"
         if self.state == "done" and self.kind == "optimise":
             out["summary"] = (self.folder / "stdout-0.txt").read_text(encoding="utf-8", errors="replace")
-            out["design"] = design_to_dict(load_design(self.artefact()[0]))
+            path = self.artefact()[0]
+            load_design(path)
+            out["design"] = tomllib.loads(path.read_text(encoding="utf-8"))
             out["passed"] = self.exit_code == EXIT_OK
         return out
 
@@ -130,7 +132,8 @@ class Jobs:
         self._jobs: dict[str, Job] = {}
         self._lock = threading.Lock()
 
-    def start(self, kind, design: Design, method="global", budget=400) -> Job:
+    def start(self, kind, design: Design, data: dict, method="global", budget=400) -> Job:
+        """Start ``kind`` on ``design`` (validated from the page's design dict ``data``)."""
         if kind not in KINDS:
             raise DesignError("kind", f"must be one of {', '.join(KINDS)}, got {kind!r}")
         if kind == "optimise":
@@ -148,7 +151,7 @@ class Jobs:
                 raise DesignError("", f"{running} jobs are running; wait for one or cancel it")
             folder = Path(tempfile.mkdtemp(prefix=f"strainwave-{kind}-"))
             start = folder / "start.toml"
-            start.write_text(toml_text(design), encoding="utf-8")
+            start.write_text(toml_text(design, data), encoding="utf-8")
             (folder / "out").mkdir()
             job = Job(uuid.uuid4().hex, kind, safe_stem(design.name), folder,
                       _commands(kind, start, folder / "out", method, budget if isinstance(budget, int) else 0),

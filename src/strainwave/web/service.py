@@ -19,7 +19,7 @@ from pathlib import Path
 
 from strainwave.design.files import Design, design_from_dict
 from strainwave.design.pipeline import evaluate
-from strainwave.design.suggest import design_to_dict, write_design
+from strainwave.design.suggest import write_design
 from strainwave.errors import DesignError, GeometryError
 from strainwave.web.plotdata import plot_data
 from strainwave.web.schema import PARAMS, sliders
@@ -86,7 +86,8 @@ def parse_design_text(text) -> dict:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise DesignError("", f"not valid TOML: {exc}") from None
-    return design_to_dict(design_of(data))
+    design_of(data)
+    return data
 
 
 def _jsonable(value):
@@ -127,7 +128,6 @@ def live_view(data, files: FileRule | None = None) -> dict:
                     "nominal_w0": d.nominal_deformation},
         "rack_derived": {k: v for k, v in ev.rack.derived.items() if isinstance(v, float)},
         "warnings": ev.warnings,
-        "design": design_to_dict(design),
         "sliders": sliders(data),
         "evaluate_ms": 1e3 * seconds,
     })
@@ -168,11 +168,14 @@ def key_comments() -> dict[str, str]:
     return out
 
 
-def toml_text(design: Design, header: tuple[str, ...] = ()) -> str:
-    """The design as a commented TOML design file (the writer checks that it reads back equal)."""
+def toml_text(design: Design, data: dict | None = None, header: tuple[str, ...] = ()) -> str:
+    """The design as a commented TOML design file, written from the page's design dict ``data`` when
+    given (so every section the user has, as-built ones too, is kept); the writer checks that it
+    reads back to an equal design."""
     with tempfile.TemporaryDirectory(prefix="strainwave-web-") as tmp:
         path = write_design(design, Path(tmp) / "design.toml", key_comments(),
-                            header=header or ("Saved by strainwave serve. Lengths in mm, angles in degrees.",))
+                            header=header or ("Saved by strainwave serve. Lengths in mm, angles in degrees.",),
+                            data=data)
         return path.read_text(encoding="utf-8")
 
 
