@@ -129,3 +129,59 @@ def test_s_tooth_rack_is_tangent_continuous_with_rounds_on_the_lands():
         assert np.allclose(pa, pb, atol=1e-12) and np.allclose(na, nb, atol=1e-9), (a.name, b.name)
     assert rack.segment("tip land").point(0.0)[1] == pytest.approx(0.25)
     assert rack.segment("root land").point(0.0)[1] == pytest.approx(-0.25)
+
+
+@pytest.fixture(scope="module")
+def liu():
+    from strainwave.design.pipeline import evaluate
+    return evaluate(load_design(LIU), sensitivity=False)
+
+
+def test_cs_formed_by_a_circular_arc_is_the_centre_path_offset(liu):
+    # Oracle: the envelope of a circle of radius r1 about O1 is O1's path offset by r1 (references 2.5).
+    from strainwave.meshing.envelope import corner_path
+    arc = liu.fs.part("FS addendum")
+    pieces = [p for p in liu.wall.pieces if p.source == "FS addendum"]
+    assert pieces
+    phi = np.linspace(-0.2, 0.2, 4001)
+    path = corner_path(arc.center, ((1.0, 0.0), (1.0, 0.0)), liu.motion, phi)
+    normal = np.stack([path.tangent[:, 1], -path.tangent[:, 0]], -1)
+    normal *= np.sign(np.einsum("ij,ij->i", normal, path.point))[:, None]     # outwards, into the CS
+    offset = path.point + arc.radius * normal
+    theta = np.arctan2(offset[:, 0], offset[:, 1])
+    checked = 0
+    for p in pieces:
+        inside = (theta > p.theta_start + 1e-6) & (theta < p.theta_end - 1e-6)
+        R = np.hypot(offset[inside, 0], offset[inside, 1])
+        assert np.max(np.abs(liu.wall.radius(theta[inside]) - R), initial=0.0) < 1e-7   # wall interpolation
+        checked += inside.sum()
+    assert checked > 50
+
+
+def test_imported_cs_round_trip_gives_the_same_figures(example, tmp_path):
+    from strainwave.design.pipeline import evaluate
+    from strainwave.outputs.exports_csv import write_profiles
+    write_profiles(example, tmp_path)
+    data = tomllib.loads((EXAMPLES / "paper-90.toml").read_text())
+    data["circular_spline"] = {"type": "imported", "file": "cs.csv"}
+    ev = evaluate(design_from_dict(data, "imported", tmp_path), sensitivity=False)
+    a, b = example.figures, ev.figures
+    for key in ("min_clearance_mm", "max_clearance_in_meshing_zone_mm", "edge_contact_radial_extent_mm",
+                "cs_root_radius_mm"):
+        assert b[key] == pytest.approx(a[key], abs=1e-6), key
+    for key in ("meshing_start_deg", "contact_percent", "cs_tip_half_space_deg"):
+        assert b[key] == pytest.approx(a[key], abs=1e-4), key
+    assert b["interference"] == a["interference"] and b["edge_contact"] == a["edge_contact"]
+    assert 0 < b["cs_import_fit_error_estimate_mm"] < 1e-4
+    assert [c.note for c in ev.checks if c.name == "double-envelope gap"] == ["not applicable: the CS is imported, not enveloped"]
+
+
+def test_bad_imported_cs_names_the_key(tmp_path):
+    data = tomllib.loads((EXAMPLES / "paper-90.toml").read_text())
+    data["circular_spline"] = {"type": "imported", "file": "missing.csv"}
+    with pytest.raises(ValueError, match="circular_spline.file: the profile file .* does not exist"):
+        design_from_dict(data, "x", tmp_path)
+    (tmp_path / "bad.csv").write_text("x_mm,y_mm\n0,1\n1,x\n")
+    data["circular_spline"]["file"] = "bad.csv"
+    with pytest.raises(ValueError, match="circular_spline.file: .*line 3: not a number"):
+        design_from_dict(data, "x", tmp_path)

@@ -25,6 +25,7 @@ from strainwave.design.asbuilt_files import Errors, Face, LoadSettings, Modifica
 from strainwave.errors import DesignError
 from strainwave.geometry.families import SECTIONS, family_named, family_of
 from strainwave.geometry.families.base import require_positive as _positive
+from strainwave.geometry.profile_csv import ProfilePoints, read_profile
 from strainwave.drive.wave_generator import FourForceRing
 
 #: Relative disagreement of w_0 with m (Z_G - Z_R)/2 above which a warning is given.
@@ -102,6 +103,7 @@ class Design:
     errors: Errors = field(default_factory=Errors)                     #: [errors] (as built)
     load: LoadSettings = field(default_factory=LoadSettings)           #: [load] (as built)
     face: Face = field(default_factory=Face)                           #: [drive] face width (coning)
+    circular_spline: ProfilePoints | None = None   #: [circular_spline] imported CS; None: the envelope
 
     @property
     def family(self):
@@ -194,11 +196,11 @@ def design_from_dict(data: dict, name_default: str = "design", base_dir: Path | 
     ``base_dir`` is the folder relative file names in the file (an imported profile) are read from.
     """
     for key in data:
-        if key not in ("name", "drive", "wave_generator", "rack", "flexspline_tooth", "analysis", "modification",
-                       "errors", "load"):
+        if key not in ("name", "drive", "wave_generator", "rack", "flexspline_tooth", "circular_spline", "analysis",
+                       "modification", "errors", "load"):
             raise DesignError(key, "unknown top-level key; a design file has name, [drive], "
-                                   "[wave_generator], [rack] or [flexspline_tooth], and optionally [analysis], "
-                                   "[modification], [errors] and [load]")
+                                   "[wave_generator], [rack] or [flexspline_tooth], and optionally "
+                                   "[circular_spline], [analysis], [modification], [errors] and [load]")
     name = data.get("name", name_default)
     if not isinstance(name, str):
         raise DesignError("name", f"must be a string, got {name!r}")
@@ -260,7 +262,19 @@ def design_from_dict(data: dict, name_default: str = "design", base_dir: Path | 
         a.get("containment_tolerance", defaults.containment_tolerance),
         a.get("interference_tolerance", defaults.interference_tolerance),
         normal == "exact")
-    return Design(name, drive, spec, tooth, settings, tuple(warnings), *parse_asbuilt(data, drive, d))
+    cs = _circular_spline(data, base_dir)
+    return Design(name, drive, spec, tooth, settings, tuple(warnings), *parse_asbuilt(data, drive, d), cs)
+
+
+def _circular_spline(data: dict, base_dir: Path | None) -> ProfilePoints | None:
+    """An imported CS profile ([circular_spline] type = "imported", file = CSV), or None (the envelope)."""
+    c = _table(data, "circular_spline", {"type": str, "file": str}, set(), required=False)
+    if not c:
+        return None
+    if c.get("type") != "imported":
+        raise DesignError("circular_spline.type", f"must be \"imported\" (leave the table out for the "
+                                                  f"envelope of the FS), got {c.get('type')!r}")
+    return read_profile(c["file"], base_dir, "circular_spline.file")
 
 
 def _tooth(data: dict, drive: Drive, base_dir: Path | None):

@@ -20,6 +20,7 @@ from strainwave.meshing.contact import FlankSamples, Meshing, flank_samples, mes
 from strainwave.geometry.curves import sample_count
 from strainwave.design.files import Design
 from strainwave.design.tooth_checks import tooth_checks
+from strainwave.meshing.imported_cs import imported_wall
 from strainwave.errors import DesignError
 from strainwave.meshing.envelope import Branch, corner_path, envelope
 from strainwave.geometry.families import ToothShape
@@ -176,10 +177,11 @@ def _gap_of(design, accuracy, phi_range, rack, fs, neutral_radius=None, w0=None)
 
 
 def _gap_checks(gap: EnvelopeGap, double_arc: bool, tolerance: float, limit_modules: float,
-                limit: float) -> list[Check]:
-    """The double-envelope checks; not applicable to a profile without FS addendum and dedendum arcs."""
+                limit: float, note: str = "") -> list[Check]:
+    """The double-envelope checks; not applicable (``note`` says why) to a profile without FS addendum
+    and dedendum arcs, or to a CS that is given rather than enveloped."""
     if not double_arc:
-        note = "not applicable: the FS has no addendum and dedendum arcs enveloping the CS addendum"
+        note = note or "not applicable: the FS has no addendum and dedendum arcs enveloping the CS addendum"
         return [Check("E_A contains E_D", None, "n/a", True, note),
                 Check("double-envelope gap", None, "n/a", True, note)]
     if gap.addendum_outside != gap.addendum_outside:       # NaN: E_A and E_D never both in the zone
@@ -247,14 +249,20 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
     shape = build_tooth(design)
     rack, fs = shape.rack, shape.fs
     motion = motion_of(design)
-    branches = envelopes(fs, motion, accuracy)
-    cands = candidates(branches)
-    wall = assemble_wall(cands, d.cs_tip_radius, math.pi / d.circular_spline_teeth, accuracy.wall_theta_count)
-    tip_theta = _cs_tip_theta(wall, d)
+    imported = design.circular_spline is not None
+    if imported:
+        # The CS is given: no envelope; clearance, contact and interference against the given wall.
+        branches, cands = [], []
+        wall, tip_theta, cs_fit_error = imported_wall(design.circular_spline, d.cs_tip_radius, d.circular_spline_teeth)
+    else:
+        branches = envelopes(fs, motion, accuracy)
+        cands = candidates(branches)
+        wall = assemble_wall(cands, d.cs_tip_radius, math.pi / d.circular_spline_teeth, accuracy.wall_theta_count)
+        tip_theta = _cs_tip_theta(wall, d)
     composition = wall_composition(wall, tip_theta)
     gap = envelope_gap(cands, d.cs_tip_radius, d.cs_pitch_radius, accuracy.gap_count)
     sens = {}
-    if sensitivity:
+    if sensitivity and not imported:
         window = _gap_window(branches, gap, d.cs_tip_radius, d.cs_pitch_radius)
         # Half the grids: the gap figures stay within about 1 nm of the 4x-refined run, far inside the
         # 0.3-0.5 um a 0.1 % change of r or w_0 moves them by on the example.
@@ -304,8 +312,9 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
     checks = [
         Check("FS tip thickness", fs.tip_thickness, f">= 0.2 m = {0.2 * m:.4f} mm", fs.tip_thickness >= 0.2 * m),
         Check("meshing area", figures["meshing_area_percent"], "> 30 %", figures["meshing_area_percent"] > 30),
-        *_gap_checks(gap, shape.double_envelope, design.analysis.containment_tolerance,
-                     design.analysis.gap_limit_modules, gap_limit),
+        *_gap_checks(gap, shape.double_envelope and not imported, design.analysis.containment_tolerance,
+                     design.analysis.gap_limit_modules, gap_limit,
+                     "not applicable: the CS is imported, not enveloped" if imported else ""),
         Check("no interference", mesh.min_clearance, f">= -{design.analysis.interference_tolerance} mm (min clearance)",
               not interference),
         Check("no edge contact", edge["edge_contact"], "FS tip corner forms no CS flank", not edge["edge_contact"]),
@@ -316,6 +325,8 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
     ]
     family_figures, family_checks, family_warnings = tooth_checks(design, motion.wave_generator)
     figures.update(family_figures)
+    if imported:
+        figures["cs_import_fit_error_estimate_mm"] = cs_fit_error
     checks += family_checks
     warnings = list(design.warnings) + recommended_ranges(design, shape.derived) + family_warnings
     if wall.overhang:

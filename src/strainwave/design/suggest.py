@@ -194,6 +194,8 @@ def design_to_dict(design: Design) -> dict:
     if wg.type == "four-force":
         out["wave_generator"]["beta_deg"] = degrees(wg.beta)
     out[design.family.section] = design.family.to_table(r)
+    if design.circular_spline is not None:
+        out["circular_spline"] = {"type": "imported", "file": design.circular_spline.path}
     if a != AnalysisSettings():
         out["analysis"] = {"gap_limit_modules": a.gap_limit_modules, "contact_tolerance": a.contact_tolerance,
                            "containment_tolerance": a.containment_tolerance,

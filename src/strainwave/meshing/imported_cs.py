@@ -1,0 +1,96 @@
+"""A circular spline given as points (``[circular_spline] type = "imported"``), in place of the envelope.
+
+The points are one CS space in the CS frame g (origin at the CS centre, y along the space axis), as
+``strainwave design --out`` writes ``cs.csv``. The right half (x >= 0) is the wall R(theta) from the
+space axis up to the CS tip circle r_aG; what lies beyond (the tip land) is the tip circle anyway.
+Each run of points with one ``segment`` name becomes one wall piece (so the wall's kinks, where the
+FS part forming it changes, stay knots): a cubic Hermite R(theta) through the points with the slopes
+dR/dtheta their normals give, or, without normals, the interpolating cubic spline (not-a-knot) through
+them. Clearance, contact and interference are then computed against this wall exactly as against a
+generated one (:mod:`strainwave.meshing.contact`); there is no envelope, so no double-envelope check.
+
+The fit error reported is an estimate of the interpolation error: each piece is refitted through
+every other point and the largest radial distance of the left-out points from it is taken (for a
+cubic Hermite that overstates the error of the full fit about sixteen-fold).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.interpolate import CubicSpline
+
+from strainwave.errors import DesignError
+from strainwave.meshing.circular_spline import CSWall, Hermite, WallPiece
+
+KEY = "circular_spline.file"
+#: How far (mm) the wall's last point may sit from r_aG and still end on the tip circle.
+TIP_TOLERANCE = 1e-6
+
+
+def _fit(theta, radius, normals, points):
+    """Hermite R(theta) through the points, slopes from the normals (or from a cubic spline)."""
+    if normals is None:
+        if theta.size < 4:
+            return Hermite(theta, radius, np.gradient(radius, theta))
+        spline = CubicSpline(theta, radius)
+        return Hermite(theta, radius, spline(theta, 1))
+    x, y = points[:, 0], points[:, 1]
+    tx, ty = -normals[:, 1], normals[:, 0]
+    dth = (y * tx - x * ty) / radius**2
+    dR = (x * tx + y * ty) / radius
+    with np.errstate(divide="ignore", invalid="ignore"):
+        slope = dR / dth
+    if not np.all(np.isfinite(slope)):
+        raise DesignError(KEY, "the imported CS wall has a radial stretch: it is not a graph R(theta)")
+    return Hermite(theta, radius, slope)
+
+
+def imported_wall(profile, tip_radius: float, teeth: int) -> tuple[CSWall, float, float]:
+    """(wall, CS tip corner's polar angle theta (rad), fit-error estimate in mm) of an imported CS."""
+    points, normals = profile.arrays()
+    names = np.array(profile.segments if profile.segments is not None else [""] * len(points))
+    theta = np.arctan2(points[:, 0], points[:, 1])
+    R = np.hypot(points[:, 0], points[:, 1])
+    right = (points[:, 0] >= 0) & (theta <= math.pi / teeth + 1e-12) & (names != "CS tip land")
+    if not np.any(right):
+        raise DesignError(KEY, "no point of the imported CS lies right of its space axis (x >= 0)")
+    idx = np.nonzero(right)[0]
+    idx = idx[np.argsort(theta[idx], kind="stable")]
+    # Up to where the wall first comes down to the tip circle.
+    down = np.nonzero(R[idx] <= tip_radius + TIP_TOLERANCE)[0]
+    if not down.size:
+        raise DesignError(KEY, f"the imported CS never comes down to its tip circle r_aG = r_G - h_n/2 = "
+                               f"{tip_radius:.6f} mm (lowest point at {R[idx].min():.6f} mm)")
+    idx = idx[: down[0] + 1]
+    if theta[idx[0]] > 1e-9:
+        raise DesignError(KEY, f"the imported CS starts at theta = {math.degrees(theta[idx[0]]):.4g} deg, "
+                               "not on the space axis")
+    pieces, errors, jump = [], [0.0], 0.0
+    bounds = [0] + [k for k in range(1, len(idx)) if names[idx[k]] != names[idx[k - 1]]] + [len(idx)]
+    prev_end = None
+    for a, b in zip(bounds[:-1], bounds[1:]):
+        sel = idx[a:b]
+        keep = np.concatenate([[True], np.diff(theta[sel]) > 1e-13])
+        sel = sel[keep]
+        if sel.size < 2:
+            continue
+        t = theta[sel]
+        fit = _fit(t, R[sel], None if normals is None else normals[sel], points[sel])
+        if sel.size >= 5:
+            half = sel[::2]
+            coarse = _fit(theta[half], R[half], None if normals is None else normals[half], points[half])
+            errors.append(float(np.max(np.abs(coarse(theta[sel[1::2]]) - R[sel[1::2]]))))
+        start = 0.0 if prev_end is None else prev_end
+        if prev_end is not None:
+            jump = max(jump, abs(float(fit(start)) - float(pieces[-1].radius(start))))
+        pieces.append(WallPiece(str(names[sel[0]]) or "imported CS", start, float(t[-1]), fit, t,
+                                np.full(t.shape, np.nan)))
+        prev_end = float(t[-1])
+    wall = CSWall(tuple(pieces), tip_radius, False, jump)
+    try:
+        tip_theta = wall.theta_at_radius(tip_radius)
+    except ValueError:
+        tip_theta = wall.theta_end         # the last point lies on r_aG to within TIP_TOLERANCE
+    return wall, tip_theta, max(errors)
