@@ -25,9 +25,10 @@ with warnings.catch_warnings():
     from starlette.testclient import TestClient
 
 from strainwave.cli.main import main
-from strainwave.design.files import _RACK_ARC, _RACK_STRAIGHT, example_path, design_from_dict
+from strainwave.design.files import example_path, design_from_dict
 from strainwave.design.pipeline import evaluate
 from strainwave.web.app import create_app
+from strainwave.web.schema import _tooth_families
 
 CHROMIUM = shutil.which("chromium") or next((p for p in ("/usr/bin/chromium",) if Path(p).exists()), None)
 
@@ -51,11 +52,16 @@ def test_schema_describes_every_key_the_parser_takes(served):
     schema = client.get("/api/schema").json()
     sections = {s["section"]: s for s in schema["sections"]}
     assert list(sections) == ["drive", "wave_generator", "rack", "analysis"]
-    rack_keys = {k["key"] for k in sections["rack"]["keys"]}
-    assert set(_RACK_ARC) | set(_RACK_STRAIGHT) <= rack_keys
-    a0 = next(k for k in sections["rack"]["keys"] if k["key"] == "pressure_angle_deg")
+    tooth = sections["rack"]
+    keys = {(k["section"], k["key"]) for k in tooth["keys"]}
+    for family, (section, kinds, _optional) in _tooth_families().items():
+        assert {(section, key) for key in kinds} <= keys, family
+        assert tooth["type_sections"][family] == section
+    assert {"double-circular-arc", "involute"} <= set(tooth["variants"])
+    assert {("drive", k) for k in ("flexspline_teeth", "module", "working_depth")} <= {
+        ("drive", k["key"]) for k in sections["drive"]["keys"]}
+    a0 = next(k for k in tooth["keys"] if k["key"] == "pressure_angle_deg" and k["section"] == "rack")
     assert (a0["symbol"], a0["unit"], a0["kind"]) == ("a_0", "deg", "float")
-    assert set(sections["rack"]["variants"]) == {"double-circular-arc", "involute"}
     assert schema["design"]["rack"]["pressure_angle_deg"] == 16.5
 
 
@@ -192,8 +198,6 @@ def test_jobs_are_validated_and_cancellable(served):
                       ({"kind": "optimise", "method": "magic"}, "method")):
         r = client.post("/api/jobs", json={"design": data, **body})
         assert r.status_code == 422 and r.json()["error"]["key"] == key
-    involute = {**data, "rack": {"type": "involute", "pressure_angle_deg": 20.0, "addendum": 0.36, "dedendum": 0.45}}
-    assert client.post("/api/jobs", json={"design": involute, "kind": "optimise"}).json()["error"]["key"] == "rack.type"
     job = client.post("/api/jobs", json={"design": data, "kind": "optimise", "max_evaluations": 20}).json()
     assert job["state"] == "running" and re.fullmatch(r"[0-9a-f]{32}", job["id"])
     # The optimisation runs in a process of its own: edits are answered meanwhile.

@@ -143,8 +143,6 @@ class Jobs:
                     or not BUDGET_RANGE[0] <= budget <= BUDGET_RANGE[1]):
                 raise DesignError("max_evaluations",
                                   f"must be an integer in {BUDGET_RANGE[0]}-{BUDGET_RANGE[1]}, got {budget!r}")
-            if design.rack.type != "double-circular-arc":
-                raise DesignError("rack.type", "the optimiser works on the double-circular-arc rack only")
         with self._lock:
             running = sum(j.state == "running" for j in self._jobs.values())
             if running >= MAX_RUNNING:

@@ -102,21 +102,26 @@ def _wave_generators() -> tuple[dict, dict, set]:
     return {t: ("type", *m.KEYS) for t, m in modules.items()}, kinds, optional
 
 
-def variant_keys() -> dict:
-    """Keys of each variant of a section with a ``type`` key, as the parser reads them."""
-    return {"wave_generator": _wave_generators()[0],
-            "rack": {"double-circular-arc": tuple(files._RACK_ARC), "involute": tuple(files._RACK_STRAIGHT)}}
+def _tooth_families() -> dict[str, tuple[str, dict, set]]:
+    """{type: (section, {key: kind}, optional keys)} of every tooth family."""
+    try:
+        from strainwave.geometry.families import FAMILIES    # tooth families as plug-ins
+    except ImportError:                                     # the parser's own two racks
+        return {"double-circular-arc": ("rack", files._RACK_ARC, set(files._RACK_ARC_OPTIONAL)),
+                "involute": ("rack", files._RACK_STRAIGHT, set(files._RACK_STRAIGHT_OPTIONAL))}
+    return {t: (f.section, {"type": str, **f.keys}, set(f.optional)) for t, f in FAMILIES.items()}
 
 
 def _kinds() -> dict[str, tuple[dict, set]]:
     """Every section's keys with their kinds and optional keys, from the parser's tables."""
-    rack = {**files._RACK_ARC, **files._RACK_STRAIGHT}
-    rack_optional = set(files._RACK_ARC_OPTIONAL) | set(files._RACK_STRAIGHT_OPTIONAL)
     _types, wg_kinds, wg_optional = _wave_generators()
-    return {"drive": (files._DRIVE_KEYS, set(files._DRIVE_OPTIONAL)),
-            "wave_generator": (wg_kinds, wg_optional),
-            "rack": (rack, rack_optional),
-            "analysis": (files._ANALYSIS_KEYS, set(files._ANALYSIS_KEYS))}
+    out = {"drive": (files._DRIVE_KEYS, set(files._DRIVE_OPTIONAL)),
+           "wave_generator": (wg_kinds, wg_optional),
+           "analysis": (files._ANALYSIS_KEYS, set(files._ANALYSIS_KEYS))}
+    for section, kinds, optional in _tooth_families().values():
+        known, known_optional = out.get(section, ({}, set()))
+        out[section] = ({**known, **kinds}, known_optional | optional)
+    return out
 
 
 def _generic(key: str, kind) -> Param:
@@ -125,22 +130,40 @@ def _generic(key: str, kind) -> Param:
     return Param(key.removesuffix("_deg").replace("_", " "), unit=unit)
 
 
+def _keys(section: str, kinds: dict, optional: set, choices: tuple = ()) -> list[dict]:
+    keys = []
+    for key, kind in kinds.items():
+        param = PARAMS.get(f"{section}.{key}") or _generic(key, kind)
+        if key == "type" and choices:
+            param = Param(param.label, choices=choices)
+        keys.append({"key": key, "kind": {int: "int", float: "float", str: "str", list: "list"}[kind],
+                     "optional": key in optional, "section": section, **asdict(param)})
+    return keys
+
+
 def describe() -> dict:
-    """The form's description: sections in order, each with its keys (kind, optional, Param fields)."""
+    """The form's description: groups in design-file order, each with its keys (kind, optional, the
+    Param fields) and, where a ``type`` picks the keys, the keys of each type (``variants``) and the
+    section each type's table sits in (``type_sections``: a tooth family is a [rack] or a
+    [flexspline_tooth]) and the type the parser takes when the table names none (``type_default``)."""
+    kinds = _kinds()
+    wg_variants = _wave_generators()[0]
+    families = _tooth_families()
     out = []
-    all_kinds, variants = _kinds(), variant_keys()
-    for section, heading in SECTIONS:
-        kinds, optional = all_kinds[section]
-        keys = []
-        for key, kind in kinds.items():
-            name = f"{section}.{key}"
-            param = PARAMS.get(name) or _generic(key, kind)
-            if key == "type" and section in variants:
-                param = Param(param.label, choices=tuple(variants[section]))
-            keys.append({"key": key, "kind": {int: "int", float: "float", str: "str", list: "list"}[kind],
-                         "optional": key in optional, **asdict(param)})
-        out.append({"section": section, "heading": heading, "keys": keys,
-                    "variants": {t: list(k) for t, k in variants.get(section, {}).items()}})
+    for group, heading in SECTIONS:
+        if group == "rack":
+            sections = list(dict.fromkeys(sec for sec, _k, _o in families.values()))
+            keys = [k for sec in sections for k in _keys(sec, *kinds[sec], tuple(families))]
+            out.append({"section": group, "heading": heading, "keys": keys,
+                        "variants": {t: list(k) for t, (_s, k, _o) in families.items()},
+                        "type_sections": {t: sec for t, (sec, _k, _o) in families.items()},
+                        "type_default": "double-circular-arc"})
+            continue
+        variants = wg_variants if group == "wave_generator" else {}
+        out.append({"section": group, "heading": heading, "keys": _keys(group, *kinds[group], tuple(variants)),
+                    "variants": {t: list(k) for t, k in variants.items()},
+                    "type_sections": {t: group for t in variants},
+                    "type_default": "four-force" if variants else None})
     return {"sections": out}
 
 

@@ -31,11 +31,22 @@ function decimalsOf(step) { return Math.max(0, Math.min(8, -Math.floor(Math.log1
 
 // ------------------------------------------------------------------------------------ the form
 
+// The design-file section a group's table sits in: a tooth family is a [rack] or a [flexspline_tooth].
+function groupSection(sec) {
+  const sections = [...new Set(Object.values(sec.type_sections || {}))];
+  return sections.find(s => state.design[s] && typeof state.design[s] === "object") || sections[0] || sec.section;
+}
+
+function groupType(sec) {
+  const table = state.design[groupSection(sec)] || {};
+  return table.type ?? sec.type_default;
+}
+
 function sectionKeys(sec) {
-  const variants = sec.variants || {};
-  const type = (state.design[sec.section] || {}).type;
-  if (type && variants[type]) return sec.keys.filter(k => variants[type].includes(k.key));
-  return sec.keys;
+  const variants = sec.variants || {}, section = groupSection(sec), type = groupType(sec);
+  const keys = sec.keys.filter(k => k.section === section);
+  if (type && variants[type]) return keys.filter(k => variants[type].includes(k.key));
+  return keys;
 }
 
 function buildForm() {
@@ -53,7 +64,7 @@ function buildForm() {
     box.className = "section";
     box.open = sec.section !== "analysis";
     box.dataset.section = sec.section;
-    box.innerHTML = `<summary>${sec.heading}</summary><div class="section-error error" data-key="${sec.section}"></div>`;
+    box.innerHTML = `<summary>${sec.heading}</summary><div class="section-error error" data-key="${groupSection(sec)}"></div>`;
     form.appendChild(box);
     for (const k of sectionKeys(sec)) box.appendChild(fieldRow(sec, k));
   }
@@ -62,8 +73,8 @@ function buildForm() {
 }
 
 function fieldRow(sec, k) {
-  const full = `${sec.section}.${k.key}`;
-  const table = state.design[sec.section] || (state.design[sec.section] = {});
+  const full = `${k.section}.${k.key}`;
+  const table = state.design[k.section] || (state.design[k.section] = {});
   const row = document.createElement("div");
   row.className = "field";
   row.dataset.key = full;
@@ -79,10 +90,16 @@ function fieldRow(sec, k) {
     sel.name = full;
     if (k.optional) sel.append(new Option(`(default) ${k.optional_note}`, ""));
     for (const c of k.choices) sel.append(new Option(c, c));
-    sel.value = table[k.key] ?? (k.optional ? "" : k.choices[0]);
+    sel.value = table[k.key] ?? (k.key === "type" ? sec.type_default : (k.optional ? "" : k.choices[0]));
     sel.addEventListener("change", () => {
-      if (sel.value === "") delete table[k.key]; else table[k.key] = sel.value;
-      if (k.key === "type") { fillVariant(sec); buildForm(); }
+      if (k.key === "type") {
+        // A family of another section moves the table ([rack] <-> [flexspline_tooth]).
+        const section = (sec.type_sections || {})[sel.value] || k.section;
+        if (section !== k.section) { delete state.design[k.section]; state.design[section] = {}; }
+        state.design[section].type = sel.value;
+        fillVariant(sec, section);
+        buildForm();
+      } else if (sel.value === "") delete table[k.key]; else table[k.key] = sel.value;
       changed();
     });
     inputs.appendChild(sel);
@@ -219,12 +236,12 @@ function applySliders(ranges) {
 
 // A new variant (tooth family, wave generator) keeps the keys both share and takes the rest from
 // the server's loaded design where it has them.
-function fillVariant(sec) {
-  const table = state.design[sec.section];
+function fillVariant(sec, section) {
+  const table = state.design[section];
   const keys = sec.variants[table.type] || [];
   for (const k of Object.keys(table)) if (!keys.includes(k)) delete table[k];
-  const initial = state.schema.design[sec.section] || {};
-  for (const k of sec.keys) {
+  const initial = state.schema.design[section] || {};
+  for (const k of sec.keys.filter(k => k.section === section)) {
     if (!keys.includes(k.key) || table[k.key] !== undefined || k.optional) continue;
     if (initial[k.key] !== undefined) table[k.key] = initial[k.key];
     else if (k.key === "beta_deg") table[k.key] = 25.0;
@@ -236,7 +253,7 @@ function loadDesign(design) {
   // Keys that only restate what the others fix (the arc centre offsets) start derived.
   for (const sec of state.schema.sections)
     for (const k of sec.keys)
-      if (k.prefer_derived && state.design[sec.section]) delete state.design[sec.section][k.key];
+      if (k.prefer_derived && state.design[k.section]) delete state.design[k.section][k.key];
   buildForm();
   changed();
 }
@@ -313,7 +330,9 @@ function showError(err) {
   let target = key && document.querySelector(`.error[data-key="${CSS.escape(key)}"]`);
   if (!target && key.includes(".")) target = document.querySelector(`.error[data-key="${CSS.escape(key.split(".")[0])}"]`);
   if (target) {
-    target.textContent = err.message || err.line;
+    const row = target.closest(".field");
+    const optional = row && row.param && row.param.optional && row.param.optional_note;
+    target.textContent = (err.message || err.line) + (optional ? ` (or untick “set”: ${row.param.optional_note})` : "");
     target.closest(".field, .section")?.classList.add("bad");
     const sec = target.closest("details");
     if (sec) sec.open = true;
