@@ -139,7 +139,7 @@ function fieldRow(sec, k) {
   const syncEnabled = () => {
     const on = !auto || auto.checked;
     input.disabled = slider.disabled = !on;
-    input.placeholder = on ? "" : `auto: ${k.optional_note}`;
+    input.placeholder = on ? "" : (k.optional_note ? `auto: ${k.optional_note}` : "left out");
     if (!on) input.value = "";
   };
   const isList = k.kind === "list";
@@ -215,7 +215,7 @@ function showDerived() {
   for (const row of document.querySelectorAll(".field")) {
     if (!row.param || !row.input.disabled) continue;
     const v = derivedValue(row.param);
-    row.input.placeholder = v !== null ? `auto: ${v}` : `auto: ${row.param.optional_note}`;
+    row.input.placeholder = v !== null ? `auto: ${v}` : (row.param.optional_note ? `auto: ${row.param.optional_note}` : "left out");
   }
 }
 
