@@ -1,0 +1,232 @@
+// The form of the browser designer: built from the server's description of the design file
+// (groups, keys, symbols, units, ranges, optional keys, types that pick keys). Uses app.js's state.
+"use strict";
+
+// ------------------------------------------------------------------------------------ the form
+
+// The design-file section a group's table sits in: a tooth family is a [rack] or a [flexspline_tooth].
+function groupSection(sec) {
+  const sections = [...new Set(Object.values(sec.type_sections || {}))];
+  return sections.find(s => state.design[s] && typeof state.design[s] === "object") || sections[0] || sec.section;
+}
+
+function groupType(sec) {
+  const table = state.design[groupSection(sec)] || {};
+  return table.type ?? sec.type_default;
+}
+
+function sectionKeys(sec) {
+  const variants = sec.variants || {}, section = groupSection(sec), type = groupType(sec);
+  const keys = sec.keys.filter(k => k.section === section);
+  if (type && variants[type]) return keys.filter(k => variants[type].includes(k.key));
+  return keys;
+}
+
+function buildForm() {
+  const form = $("#form");
+  form.replaceChildren();
+  const name = document.createElement("label");
+  name.className = "name";
+  name.innerHTML = `<span>design name</span><input id="f-name" type="text" spellcheck="false">`;
+  form.appendChild(name);
+  const nameInput = $("input", name);
+  nameInput.value = state.design.name || "";
+  nameInput.addEventListener("input", () => { state.design.name = nameInput.value; changed(); });
+  for (const sec of state.schema.sections) {
+    const box = document.createElement("details");
+    box.className = "section";
+    box.open = sec.section !== "analysis";
+    box.dataset.section = sec.section;
+    box.innerHTML = `<summary>${sec.heading}</summary><div class="section-error error" data-key="${groupSection(sec)}"></div>`;
+    form.appendChild(box);
+    for (const k of sectionKeys(sec)) box.appendChild(fieldRow(sec, k));
+  }
+  applySliders(state.view ? state.view.sliders : {});
+  showDerived();
+}
+
+function fieldRow(sec, k) {
+  const full = `${k.section}.${k.key}`;
+  const table = state.design[k.section] || (state.design[k.section] = {});
+  const row = document.createElement("div");
+  row.className = "field";
+  row.dataset.key = full;
+  const sym = k.symbol ? `<span class="sym">${k.symbol.replace(/_(\w+)/, "<sub>$1</sub>")}</span>` : "";
+  const unit = k.unit ? `<span class="unit">${k.unit}</span>` : "";
+  const title = [k.rule && `allowed: ${k.rule}`, k.optional_note && `left out: ${k.optional_note}`].filter(Boolean).join("; ");
+  row.innerHTML = `<div class="head"><span class="lab" title="${title}">${sym}${k.label}</span>${unit}</div>
+    <div class="inputs"></div><div class="rule">${k.rule ? "allowed: " + k.rule : ""}</div>
+    <div class="error" data-key="${full}"></div>`;
+  const inputs = $(".inputs", row);
+  if (k.choices && k.choices.length) {
+    const sel = document.createElement("select");
+    sel.name = full;
+    if (k.optional) sel.append(new Option(`(default) ${k.optional_note}`, ""));
+    for (const c of k.choices) sel.append(new Option(c, c));
+    sel.value = table[k.key] ?? (k.key === "type" ? sec.type_default : (k.optional ? "" : k.choices[0]));
+    sel.addEventListener("change", () => {
+      if (k.key === "type") {
+        // A family of another section moves the table ([rack] <-> [flexspline_tooth]).
+        const section = (sec.type_sections || {})[sel.value] || k.section;
+        if (section !== k.section) { delete state.design[k.section]; state.design[section] = {}; }
+        state.design[section].type = sel.value;
+        fillVariant(sec, section);
+        buildForm();
+      } else if (sel.value === "") delete table[k.key]; else table[k.key] = sel.value;
+      changed();
+    });
+    inputs.appendChild(sel);
+    return row;
+  }
+  const input = document.createElement("input");
+  input.type = "text";
+  input.inputMode = "decimal";
+  input.name = full;
+  input.spellcheck = false;
+  input.className = "num";
+  const slider = document.createElement("input");
+  slider.type = "range";
+  slider.className = "slider";
+  slider.tabIndex = -1;
+  let auto = null;
+  if (k.optional) {
+    auto = document.createElement("input");
+    auto.type = "checkbox";
+    auto.className = "set";
+    auto.title = `ticked: the value is given; unticked: ${k.optional_note}`;
+    auto.checked = table[k.key] !== undefined;
+    const l = document.createElement("label");
+    l.className = "setbox";
+    l.append(auto, "set");
+    inputs.appendChild(l);
+    auto.addEventListener("change", () => {
+      if (auto.checked) {
+        const guess = derivedValue(k);
+        table[k.key] = guess ?? Number(input.value) ?? 0;
+        input.value = table[k.key];
+      } else delete table[k.key];
+      syncEnabled();
+      changed();
+    });
+  }
+  const syncEnabled = () => {
+    const on = !auto || auto.checked;
+    input.disabled = slider.disabled = !on;
+    input.placeholder = on ? "" : (k.optional_note ? `auto: ${k.optional_note}` : "left out");
+    if (!on) input.value = "";
+  };
+  const isList = k.kind === "list";
+  if (isList) { slider.hidden = true; input.classList.add("list"); input.placeholder = "numbers, comma separated"; }
+  input.value = isList ? (table[k.key] || []).join(", ") : (table[k.key] ?? "");
+  syncEnabled();
+  input.addEventListener("input", () => {
+    const text = input.value.trim();
+    const err = $(".error", row);
+    if (isList) {
+      const values = text.split(/[\s,;]+/).filter(Boolean).map(Number);
+      if (!values.length || values.some(x => !isFinite(x))) {
+        err.textContent = "numbers, separated by commas"; row.classList.add("bad"); return;
+      }
+      table[k.key] = values;
+      changed();
+      return;
+    }
+    const v = Number(text);
+    if (text === "" || !isFinite(v) || (k.kind === "int" && !Number.isInteger(v))) {
+      err.textContent = text === "" ? "enter a value" : (k.kind === "int" ? "must be an integer" : "must be a number");
+      row.classList.add("bad");
+      return;
+    }
+    setValue(table, k.key, v);
+    if (slider.max !== "" && (v < +slider.min || v > +slider.max)) {
+      slider.min = Math.min(v, +slider.min); slider.max = Math.max(v, +slider.max);
+    }
+    slider.value = v;
+    changed();
+  });
+  input.addEventListener("keydown", ev => {
+    // Up / down step the value by the slider's step (ten steps with Shift).
+    if ((ev.key !== "ArrowUp" && ev.key !== "ArrowDown") || !slider.step || input.disabled) return;
+    ev.preventDefault();
+    const step = +slider.step * (ev.shiftKey ? 10 : 1) * (ev.key === "ArrowUp" ? 1 : -1);
+    const next = Number((Number(input.value) + step).toFixed(decimalsOf(+slider.step)));
+    if (!isFinite(next)) return;
+    input.value = next;
+    input.dispatchEvent(new Event("input"));
+  });
+  slider.addEventListener("input", () => {
+    const v = Number(Number(slider.value).toFixed(decimalsOf(+slider.step || 1)));
+    setValue(table, k.key, v);
+    input.value = v;
+    changed();
+  });
+  inputs.append(input, slider);
+  row.slider = slider;
+  row.input = input;
+  row.param = k;
+  return row;
+}
+
+// A new FS tooth count keeps the tooth difference Z_G - Z_R (two waves, usually 2): the CS count
+// follows, so that moving Z_R alone gives a buildable drive.
+function setValue(table, key, v) {
+  if (table === state.design.drive && key === "flexspline_teeth" && Number.isInteger(table.flexspline_teeth)) {
+    const diff = table.circular_spline_teeth - table.flexspline_teeth;
+    table.circular_spline_teeth = v + diff;
+    const zg = document.querySelector('.field[data-key="drive.circular_spline_teeth"]');
+    if (zg) { zg.input.value = v + diff; zg.slider.value = v + diff; }
+  }
+  table[key] = v;
+}
+
+function derivedValue(k) {
+  const d = state.view && state.view.rack_derived;
+  return k.derived && d && d[k.derived] !== undefined ? Number(d[k.derived].toFixed(6)) : null;
+}
+
+function showDerived() {
+  for (const row of document.querySelectorAll(".field")) {
+    if (!row.param || !row.input.disabled) continue;
+    const v = derivedValue(row.param);
+    row.input.placeholder = v !== null ? `auto: ${v}` : (row.param.optional_note ? `auto: ${row.param.optional_note}` : "left out");
+  }
+}
+
+function applySliders(ranges) {
+  for (const row of document.querySelectorAll(".field")) {
+    if (!row.slider) continue;
+    const r = ranges[row.dataset.key];
+    if (!r) { if (row.slider.max === "") row.slider.hidden = true; continue; }
+    const [section, key] = row.dataset.key.split(".");
+    const v = (state.design[section] || {})[key];
+    row.slider.hidden = false;
+    row.slider.min = v !== undefined ? Math.min(r[0], v) : r[0];
+    row.slider.max = v !== undefined ? Math.max(r[1], v) : r[1];
+    row.slider.step = r[2];
+    if (v !== undefined && document.activeElement !== row.slider) row.slider.value = v;
+  }
+}
+
+// A new variant (tooth family, wave generator) keeps the keys both share and takes the rest from
+// the server's loaded design where it has them.
+function fillVariant(sec, section) {
+  const table = state.design[section];
+  const keys = sec.variants[table.type] || [];
+  for (const k of Object.keys(table)) if (!keys.includes(k)) delete table[k];
+  const initial = state.schema.design[section] || {};
+  for (const k of sec.keys.filter(k => k.section === section)) {
+    if (!keys.includes(k.key) || table[k.key] !== undefined || k.optional) continue;
+    if (initial[k.key] !== undefined) table[k.key] = initial[k.key];
+    else if (k.key === "beta_deg") table[k.key] = 25.0;
+  }
+}
+
+function loadDesign(design) {
+  state.design = JSON.parse(JSON.stringify(design));
+  // Keys that only restate what the others fix (the arc centre offsets) start derived.
+  for (const sec of state.schema.sections)
+    for (const k of sec.keys)
+      if (k.prefer_derived && state.design[k.section]) delete state.design[k.section][k.key];
+  buildForm();
+  changed();
+}
