@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from strainwave.geometry.roots import brent_root
+from strainwave.geometry.brent import brent_root
 
 HEAVY = ("scipy", "matplotlib", "ezdxf", "tomlkit", "dask", "distributed", "pyarrow")
 

@@ -1,4 +1,4 @@
-"""Command line: ``strainwave design|plot|report|suggest|optimise|export``.
+"""Command line: ``strainwave design|plot|report|suggest|optimise|export|sweep|sweep-plot``.
 
 Every user error (bad design file, existing output) is one line on stderr and exit code 2.
 Each subcommand other than ``design`` lives in its own module with a ``register(subparsers)``
@@ -19,7 +19,7 @@ from strainwave.cli.common import _fmt, check_writable, design_argument, load_fr
 from strainwave.errors import DesignError, GeometryError, UsageError
 
 #: Modules that add further subcommands (each has ``register(subparsers)``).
-COMMAND_MODULES: tuple[str, ...] = ("plot", "optimise", "export")
+COMMAND_MODULES: tuple[str, ...] = ("plot", "optimise", "export", "sweep")
 
 
 def summary(ev) -> str:

@@ -269,6 +269,11 @@ def design_from_dict(data: dict, name_default: str = "design") -> Design:
 
 def load_design(path: str | Path) -> Design:
     """Read and validate a design file."""
+    return design_from_dict(read_design_table(path), name_default=Path(path).stem)
+
+
+def read_design_table(path: str | Path) -> dict:
+    """The parsed, not yet validated, table of a design file (what :func:`design_from_dict` takes)."""
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8")
@@ -280,7 +285,7 @@ def load_design(path: str | Path) -> Design:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise DesignError("", f"{path} is not valid TOML: {exc}") from None
-    return design_from_dict(data, name_default=path.stem)
+    return data
 
 
 def example_path() -> Path:

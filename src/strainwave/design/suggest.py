@@ -39,7 +39,7 @@ from pathlib import Path
 
 import tomlkit
 
-from strainwave.geometry.roots import brent_root
+from strainwave.geometry.brent import brent_root
 from strainwave.design.files import AnalysisSettings, Design, design_from_dict
 from strainwave.errors import DesignError
 from strainwave.geometry.rack import DoubleArcRackParams, full_round_root

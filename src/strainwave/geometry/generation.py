@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from strainwave.geometry.roots import brent_root
+from strainwave.geometry.brent import brent_root
 from strainwave.geometry.curves import Arc, rotate
 from strainwave.errors import DesignError, GeometryError
 from strainwave.geometry.rack import Rack

@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from strainwave.geometry.roots import brent_root
+from strainwave.geometry.brent import brent_root
 from strainwave.meshing.envelope import Branch
 from strainwave.errors import GeometryError
 

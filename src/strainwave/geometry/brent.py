@@ -2,7 +2,7 @@
 
 The same steps as SciPy's ``scipy.optimize.brentq`` (Brent 1973, "Algorithms for Minimization without
 Derivatives", ch. 4, in SciPy's C form), so the roots agree with it to the last bit
-(tests/test_roots.py). It lives here because importing ``scipy.optimize`` costs most of the command
+(tests/test_startup.py). It lives here because importing ``scipy.optimize`` costs most of the command
 line's start-up, and the design path needs nothing else from it.
 """
 

@@ -1,0 +1,155 @@
+"""``strainwave sweep``: evaluate a design space on Dask and write it as Parquet; ``strainwave sweep-plot``:
+maps and Pareto fronts of a finished (or partly finished) sweep.
+
+Every option is checked before a worker starts: a bad range is one line and exit code 2. A sweep
+stopped (Ctrl-C, a lost machine) resumes when the same command is run again. Progress goes to
+stderr, results to stdout. Formats and storage: :mod:`strainwave.design.sweep`,
+:mod:`strainwave.design.sweep_store`.
+"""
+
+from __future__ import annotations
+
+import os
+from collections import Counter
+import sys
+import time
+from pathlib import Path
+
+from strainwave.cli.common import UsageError, check_writable, design_argument, positive_int
+
+
+def _duration(seconds: float) -> str:
+    if seconds != seconds or seconds == float("inf"):
+        return "--:--"
+    seconds = int(round(seconds))
+    h, rest = divmod(seconds, 3600)
+    return f"{h}:{rest // 60:02d}:{rest % 60:02d}" if h else f"{rest // 60:02d}:{rest % 60:02d}"
+
+
+def progress_bar(stream=None, width: int = 30):
+    """A progress callback drawing ``[#####     ] done/total designs, designs/s, time left`` on ``stream``
+    (stderr by default): redrawn in place on a terminal, a line every few seconds elsewhere."""
+    stream = sys.stderr if stream is None else stream
+    tty = stream.isatty()
+    last = [0.0]
+
+    def show(p) -> None:
+        now = time.monotonic()
+        if not tty and p.done < p.total and now - last[0] < 5.0:
+            return                                  # a log file gets a line every few seconds
+        last[0] = now
+        filled = int(width * p.done / p.total) if p.total else width
+        line = (f"[{'#' * filled}{' ' * (width - filled)}] {p.done}/{p.total} designs, "
+                f"{p.rate:.1f} designs/s, {_duration(p.remaining_seconds)} left")
+        stream.write(("\r" + line + ("\n" if p.done >= p.total else "")) if tty else line + "\n")
+        stream.flush()
+    return show
+
+
+def _client(args):
+    """A Dask client: the cluster at --scheduler, or a local one with --workers processes."""
+    import logging
+
+    from dask.distributed import Client, LocalCluster
+    if args.scheduler:
+        return Client(args.scheduler, timeout="30s"), None
+    cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True,
+                           host="127.0.0.1", dashboard_address=":0", silence_logs=logging.ERROR)
+    return Client(cluster), cluster
+
+
+def _cmd_sweep(args) -> int:
+    from strainwave.design.files import example_path, read_design_table
+    from strainwave.design.sweep import end_warnings, make_spec
+    from strainwave.design.sweep_store import run_sweep
+    path = args.file if args.file is not None else example_path()
+    base = read_design_table(path)
+    base.setdefault("name", path.stem)
+    method = args.method or ("sobol" if args.samples is not None else "grid")
+    spec = make_spec(base, args.vary, method, args.samples, args.seed, args.batch_size)
+    if args.workers is not None and args.scheduler:
+        raise UsageError("--workers sizes the local cluster; an existing one (--scheduler) has its own workers")
+    for warning in end_warnings(spec):
+        print(f"strainwave: warning: {warning}", file=sys.stderr)
+    print(f"sweep {spec.digest()}: {spec.size} designs of {base['name']} in {spec.batches} batches of "
+          f"up to {spec.batch_size}, varying " + ", ".join(a.text for a in spec.axes), file=sys.stderr)
+    args.workers = args.workers or os.cpu_count() or 1
+    client, cluster = _client(args)
+    try:
+        run = run_sweep(spec, args.output, client, force=args.force,
+                        progress=None if args.quiet else progress_bar())
+    except KeyboardInterrupt:
+        print(f"strainwave: sweep stopped; the finished batches are kept in {args.output}: run the same "
+              "command again to resume", file=sys.stderr)
+        return 130
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+    from strainwave.design.sweep_store import read_sweep
+    table = read_sweep(args.output)
+    status = table.column("status").to_pylist()
+    passed = table.column("passed").to_pylist() if "passed" in table.column_names else []
+    rate = run.evaluated / run.seconds if run.seconds > 0 else 0.0
+    print(f"{args.output}: {table.num_rows} designs ({run.skipped} from an earlier run, {run.evaluated} evaluated "
+          f"now in {run.seconds:.1f} s on {run.workers} workers, {rate:.1f} designs/s)")
+    print(f"  {sum(p is True for p in passed)} pass every check, {status.count('invalid')} cannot be built, "
+          f"{status.count('error')} raised an unexpected error (column 'reason' says why)")
+    # Grouped by the key the message names (its numbers differ from design to design).
+    reasons = [r for r in table.column("reason").to_pylist() if r]
+    by_key = Counter(r.split(": ", 1)[0] for r in reasons)
+    for key, n in by_key.most_common(3):
+        example = next(r for r in reasons if r.startswith(key + ": "))
+        print(f"  {n} on {key}, e.g. {example}")
+    return 0
+
+
+def _cmd_sweep_plot(args) -> int:
+    from strainwave.design.sweep_store import read_sweep
+    from strainwave.outputs.sweep_plots import plot_sweep
+    if not args.sweep.is_dir():
+        raise UsageError(f"{args.sweep} is not a sweep folder (strainwave sweep -o writes one)")
+    table = read_sweep(args.sweep)
+    out = args.out
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"{out} exists and is not a folder")
+    check_writable(out / "sweep.html", args.force)
+    for path in plot_sweep(table, out, force=args.force, dpi=args.dpi):
+        print(f"wrote {path}")
+    return 0
+
+
+def register(subparsers) -> None:
+    """Add ``sweep`` and ``sweep-plot`` to the ``strainwave`` parser."""
+    from strainwave.design.sweep import DEFAULT_BATCH_SIZE
+    p = subparsers.add_parser("sweep", help="evaluate a design space in batches on Dask; write Parquet",
+                              description="Vary design-file keys (section.key, the file's units; degrees for "
+                                          "*_deg keys) over a grid or a sampled box and evaluate every design.")
+    design_argument(p)
+    p.add_argument("--vary", action="append", default=[], metavar="KEY=LOW:HIGH[:COUNT]",
+                   help="a varied key: low:high:count for a grid (every combination), low:high for a box "
+                        "sampled with --samples (repeat for each key)")
+    p.add_argument("--samples", type=positive_int, help="designs drawn from the --vary boxes")
+    p.add_argument("--method", choices=("grid", "sobol", "random"),
+                   help="grid (default), or sobol / random sampling of the boxes (sobol when --samples is given)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the sampling (default 0)")
+    p.add_argument("-o", "--output", type=Path, required=True,
+                   help="Parquet dataset folder to write (one part per batch); an unfinished one is resumed")
+    p.add_argument("--batch-size", type=positive_int, default=DEFAULT_BATCH_SIZE,
+                   help=f"designs per Dask task (default {DEFAULT_BATCH_SIZE})")
+    p.add_argument("--workers", type=positive_int, help="processes of the local cluster (default: one per core)")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="use an existing Dask cluster, e.g. tcp://host:8786 "
+                                                           "(strainwave must be installed on its workers)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--force", action="store_true", help="start over in a folder that holds another sweep")
+    p.set_defaults(func=_cmd_sweep)
+
+    p = subparsers.add_parser("sweep-plot", help="maps of a sweep's checks and feasible region, Pareto fronts",
+                              description="PNG and SVG maps of each check's pass region and margin over pairs of "
+                                          "varied inputs, the feasible region with its cliffs, the Pareto front, "
+                                          "and one self-contained HTML page with all of them.")
+    p.add_argument("sweep", type=Path, help="the folder strainwave sweep wrote")
+    p.add_argument("-o", "--out", type=Path, default=Path("sweep-plots"), help="folder to write into (default sweep-plots)")
+    p.add_argument("--dpi", type=positive_int, default=120, help="PNG resolution (default 120)")
+    p.add_argument("--force", action="store_true", help="overwrite existing files")
+    p.set_defaults(func=_cmd_sweep_plot)

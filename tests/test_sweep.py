@@ -1,0 +1,161 @@
+"""Design-space sweeps: a small sweep on a local Dask cluster against direct evaluations, resuming
+after a stop, and bad ranges refused before any work."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from strainwave.cli.main import main
+from strainwave.design.files import example_path, read_design_table
+from strainwave.design.sweep import evaluate_batch, evaluate_design, make_spec, parse_vary
+from strainwave.design.sweep_store import MANIFEST, part_path, read_sweep, run_sweep
+from strainwave.errors import UsageError
+
+pytest.importorskip("dask.distributed")
+pytest.importorskip("pyarrow")
+
+
+@pytest.fixture(scope="module")
+def base() -> dict:
+    """The paper's drive with l_a, l_f, R_a, R_f derived, so a_0 and e_a can vary."""
+    data = read_design_table(example_path())
+    for key in ("convex_center_offset", "concave_center_offset", "tip_fillet_radius", "root_fillet_radius"):
+        del data["rack"][key]
+    return data
+
+
+@pytest.fixture(scope="module")
+def client():
+    from dask.distributed import Client, LocalCluster
+    with LocalCluster(n_workers=1, threads_per_worker=2, processes=False, dashboard_address=":0") as cluster, \
+            Client(cluster) as c:
+        yield c
+
+
+def _same(a, b) -> bool:
+    if isinstance(a, float) and isinstance(b, float):
+        return a == b or (math.isnan(a) and math.isnan(b))
+    return a == b
+
+
+def test_small_sweep_on_dask_matches_direct_evaluation(base, client, tmp_path):
+    # 12 designs in 2 batches; e_a = 0.12 makes a pointed rack at some a_0: rows with a reason.
+    spec = make_spec(base, ["rack.pressure_angle_deg=15:18:3", "rack.convex_center_shift=0.06:0.12:4"],
+                     batch_size=6)
+    assert (spec.size, spec.batches) == (12, 2)
+    out = tmp_path / "sweep.parquet"
+    run = run_sweep(spec, out, client)
+    assert (run.evaluated, run.skipped) == (12, 0)
+    rows = read_sweep(out).to_pylist()
+    assert [r["design_index"] for r in rows] == list(range(12))
+    a0 = np.repeat([15.0, 16.5, 18.0], 4)
+    ea = np.tile(np.linspace(0.06, 0.12, 4), 3)
+    statuses = set()
+    for r, x, y in zip(rows, a0, ea):
+        assert (r["rack.pressure_angle_deg"], r["rack.convex_center_shift"]) == (x, y)
+        values = {"rack.pressure_angle_deg": x, "rack.convex_center_shift": y}
+        direct = {"design_index": r["design_index"], **values, **evaluate_design(base, values)}
+        for key in set(direct) | set(r):
+            if key != "seconds":
+                assert _same(r.get(key), direct.get(key)), (r["design_index"], key, r.get(key), direct.get(key))
+        statuses.add(r["status"])
+    assert statuses == {"ok", "invalid"}
+    ok = next(r for r in rows if r["status"] == "ok")
+    assert ok["check.meshing_area.passed"] == (ok["meshing_area_percent"] > 30)
+    assert isinstance(ok["contact_percent"], float) and ok["reason"] is None
+
+
+def test_stopped_sweep_resumes_without_recomputing(base, client, tmp_path):
+    spec = make_spec(base, ["rack.convex_center_shift=0.06:0.09:4"], batch_size=2)
+    out = tmp_path / "s.parquet"
+
+    def stop_after_first_batch(progress):
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run_sweep(spec, out, client, progress=stop_after_first_batch)
+    finished = sorted(out.glob("part-*.parquet"))
+    assert len(finished) == 1 and not list(out.glob(".*.tmp"))
+    kept = finished[0].read_bytes()
+    run = run_sweep(spec, out, client)
+    assert (run.evaluated, run.skipped) == (2, 2)
+    assert finished[0].read_bytes() == kept                    # the finished batch was not redone
+    assert read_sweep(out).column("design_index").to_pylist() == [0, 1, 2, 3]
+    again = run_sweep(spec, out, client)
+    assert (again.evaluated, again.skipped) == (0, 4)
+    assert json.loads((out / MANIFEST).read_text())["digest"] == spec.digest()
+
+    other = make_spec(base, ["rack.convex_center_shift=0.06:0.09:5"], batch_size=2)
+    with pytest.raises(UsageError, match="different sweep"):
+        run_sweep(other, out, client)
+    assert part_path(out, 1).exists()
+    restart = run_sweep(other, out, client, force=True)
+    assert (restart.evaluated, restart.skipped) == (5, 0)
+
+
+def test_evaluate_batch_records_each_design_with_its_index(base):
+    rows = [(7, {"rack.convex_center_shift": 0.2})]              # far too large: a pointed rack
+    (record,) = evaluate_batch(base, rows)
+    assert record["design_index"] == 7 and record["status"] == "invalid"
+    assert record["reason"].startswith("rack.addendum: ")
+
+
+def test_points_grid_order_sobol_box_and_whole_numbers(base):
+    grid = make_spec(base, ["rack.pressure_angle_deg=14:20:3", "rack.convex_center_shift=0.05:0.06:2"])
+    assert grid.points().tolist() == [[14, 0.05], [14, 0.06], [17, 0.05], [17, 0.06], [20, 0.05], [20, 0.06]]
+    sob = make_spec(base, ["rack.pressure_angle_deg=14:20", "drive.flexspline_teeth=254:260"],
+                    method="sobol", samples=64, seed=3)
+    p = sob.points()
+    assert p.shape == (64, 2) and p[:, 0].min() >= 14 and p[:, 0].max() <= 20
+    assert np.all(p[:, 1] == np.round(p[:, 1])) and len(set(p[:, 1])) > 5
+    assert np.array_equal(p, make_spec(base, ["rack.pressure_angle_deg=14:20", "drive.flexspline_teeth=254:260"],
+                                       method="sobol", samples=64, seed=3).points())
+    assert sob.batch_rows(0)[0][1]["drive.flexspline_teeth"] == int(p[0, 1])
+    rnd = make_spec(base, ["rack.pressure_angle_deg=14:20"], method="random", samples=5, seed=1)
+    assert rnd.digest() != make_spec(base, ["rack.pressure_angle_deg=14:20"], method="random", samples=5,
+                                     seed=2).digest()
+
+
+@pytest.mark.parametrize("vary, extra, message", [
+    ("rack.pressure_angle_deg=20:14:5", [], "low 20 is above high 14"),
+    ("rack.pressure_angle_deg=14:20", [], "a grid needs a count"),
+    ("rack.pressure_angle_deg=14:20:0", [], "at least 1"),
+    ("rack.pressure_angle_deg=14:20:2.5", [], "whole number"),
+    ("rack.pressure_angle_deg=a:20:3", [], "must be numbers"),
+    ("rack.pressure_angle_deg=14:20:1", [], "one point cannot span"),
+    ("pressure_angle_deg=14:20:3", [], "section.key=low:high:count"),
+    ("rack.pressure_angle=14:20:3", [], "rack.pressure_angle: unknown key"),
+    ("rack.type=1:2:2", [], "not a number"),
+    ("rack.convex_radius=-1:1:3", [], "at rack.convex_radius = -1, rack.convex_radius: must be positive"),
+    ("drive.flexspline_teeth=250.5:258:3", [], "whole-number ends"),
+    ("drive.flexspline_teeth=254:260:5", [], "do not fall on whole numbers"),
+    ("rack.pressure_angle_deg=14:20:3", ["--samples", "8"], "without a count"),
+    ("rack.pressure_angle_deg=14:20", ["--method", "random"], "needs --samples"),
+])
+def test_bad_range_is_one_line_and_exit_2_before_any_work(vary, extra, message, tmp_path, capsys):
+    out = tmp_path / "s.parquet"
+    assert main(["sweep", "--vary", vary, *extra, "-o", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("strainwave: error: ") and message in err[0], err
+    assert not out.exists()
+
+
+def test_a_key_varied_twice_is_refused(base):
+    with pytest.raises(UsageError, match="varied twice"):
+        make_spec(base, ["rack.addendum=0.3:0.4:2", "rack.addendum=0.3:0.5:2"])
+    assert parse_vary(" rack.addendum=0.3:0.3:1 ").count == 1
+
+
+def test_sweep_command_on_a_local_process_cluster(tmp_path, capsys):
+    # Two designs that cannot be built (pointed racks) keep the worker's share of the test short.
+    out = tmp_path / "s.parquet"
+    assert main(["sweep", "--vary", "rack.addendum=0.5:0.6:2", "--workers", "1", "--quiet", "-o", str(out)]) == 0
+    captured = capsys.readouterr()
+    assert "2 designs (0 from an earlier run, 2 evaluated now" in captured.out
+    assert "2 cannot be built" in captured.out
+    assert main(["sweep", "--vary", "rack.addendum=0.5:0.6:2", "--workers", "1", "--quiet", "-o", str(out)]) == 0
+    assert "(2 from an earlier run, 0 evaluated now" in capsys.readouterr().out
