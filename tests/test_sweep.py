@@ -159,3 +159,60 @@ def test_sweep_command_on_a_local_process_cluster(tmp_path, capsys):
     assert "2 cannot be built" in captured.out
     assert main(["sweep", "--vary", "rack.addendum=0.5:0.6:2", "--workers", "1", "--quiet", "-o", str(out)]) == 0
     assert "(2 from an earlier run, 0 evaluated now" in capsys.readouterr().out
+
+
+def test_pareto_front_keeps_exactly_the_non_dominated_points():
+    from strainwave.outputs.sweep_plots import pareto_front
+    x = np.array([1.0, 2.0, 3.0, 2.0, 1.5, 3.0])
+    y = np.array([5.0, 4.0, 1.0, 3.0, 5.0, 0.5])
+    front = pareto_front(x, y)
+    assert front.tolist() == [4, 1, 2]             # (1.5, 5), (2, 4), (3, 1); (1, 5) is beaten by (1.5, 5)
+    rng = np.random.default_rng(0)
+    x, y = rng.random(200), rng.random(200)
+    front = set(pareto_front(x, y).tolist())
+    for k in range(200):
+        dominated = np.any((x >= x[k]) & (y >= y[k]) & ((x > x[k]) | (y > y[k])))
+        assert (k not in front) == dominated
+
+
+def test_cliffs_mark_the_jump_between_neighbours_only():
+    from strainwave.outputs.sweep_plots import cliffs
+    xs, ys = np.meshgrid(np.linspace(0, 1, 8), np.linspace(0, 1, 6), indexing="ij")
+    z = xs + 0.5 * ys + np.where(xs > 0.5, 3.0, 0.0)       # a step of 3 between x = 4/7 and x = 3/7
+    jx, jy = cliffs(z)
+    assert np.nonzero(jx.any(axis=1))[0].tolist() == [3] and jx[3].all() and not jy.any()
+
+
+def test_sweep_plot_writes_maps_and_a_self_contained_page(tmp_path, capsys):
+    from strainwave.design.sweep_store import write_batch
+    from strainwave.design.sweep import SweepSpec, Axis
+    # A synthetic finished sweep (the figures' shapes are what matters here, not the gear).
+    xs, ys = np.meshgrid(np.linspace(14, 20, 6), np.linspace(0.03, 0.12, 5), indexing="ij")
+    records = []
+    for k, (a, e) in enumerate(zip(xs.ravel(), ys.ravel())):
+        built = e < 0.11
+        r = {"design_index": k, "rack.pressure_angle_deg": a, "rack.convex_center_shift": e,
+             "status": "ok" if built else "invalid", "reason": None if built else "rack.addendum: pointed"}
+        if built:
+            r.update({"passed": bool(a > 15 and e > 0.05), "meshing_area_percent": 30 + a + (5 if a > 17 else 0),
+                      "contact_percent": 40 - 100 * e, "check.meshing_area.value": 30 + a,
+                      "check.meshing_area.margin": a - 15, "check.meshing_area.passed": bool(a > 15),
+                      "check.no_edge_contact.value": bool(e <= 0.05), "check.no_edge_contact.passed": bool(e > 0.05)})
+        records.append(r)
+    spec = SweepSpec({"name": "synthetic"}, (Axis("rack.pressure_angle_deg", 14, 20, 6),
+                                              Axis("rack.convex_center_shift", 0.03, 0.12, 5)), batch_size=30)
+    sweep = tmp_path / "s.parquet"
+    sweep.mkdir()
+    (sweep / "_sweep.json").write_text(json.dumps({"digest": spec.digest(), "designs": 30, "batches": 1,
+                                                    "spec": spec.as_dict()}))
+    write_batch(sweep, 0, records)
+    out = tmp_path / "maps"
+    assert main(["sweep-plot", str(sweep), "-o", str(out)]) == 0
+    written = capsys.readouterr().out
+    name = "rack_pressure_angle_deg__rack_convex_center_shift"
+    for f in (f"feasible_{name}.png", f"checks_{name}.svg", "pareto.png", "sweep.html"):
+        assert (out / f).stat().st_size > 1000 and f in written
+    page = (out / "sweep.html").read_text()
+    assert page.count("<svg") == 3 and "src=" not in page and "<script" not in page
+    assert "15 pass every check" in page and "6 cannot be built" in page
+    assert main(["sweep-plot", str(sweep), "-o", str(out)]) == 2          # nothing overwritten without --force

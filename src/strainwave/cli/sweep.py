@@ -105,16 +105,18 @@ def _cmd_sweep(args) -> int:
 
 
 def _cmd_sweep_plot(args) -> int:
-    from strainwave.design.sweep_store import read_sweep
-    from strainwave.outputs.sweep_plots import plot_sweep
-    if not args.sweep.is_dir():
-        raise UsageError(f"{args.sweep} is not a sweep folder (strainwave sweep -o writes one)")
+    from strainwave.design.sweep_store import read_manifest, read_sweep
+    manifest = read_manifest(args.sweep)
     table = read_sweep(args.sweep)
     out = args.out
     if out.exists() and not out.is_dir():
         raise UsageError(f"{out} exists and is not a folder")
-    check_writable(out / "sweep.html", args.force)
-    for path in plot_sweep(table, out, force=args.force, dpi=args.dpi):
+    from strainwave.outputs.sweep_plots import plot_sweep
+    inputs = [a["key"] for a in manifest["spec"]["axes"]]
+    if table.num_rows < manifest["designs"]:
+        print(f"strainwave: the sweep is unfinished: {table.num_rows} of {manifest['designs']} designs are mapped",
+              file=sys.stderr)
+    for path in plot_sweep(table, inputs, out, force=args.force, dpi=args.dpi):
         print(f"wrote {path}")
     return 0
 

@@ -73,6 +73,14 @@ def write_batch(out: Path, batch: int, records: list[dict]) -> Path:
     return path
 
 
+def read_manifest(out: Path) -> dict:
+    """The manifest of a sweep folder (its spec, digest, size)."""
+    path = out / MANIFEST
+    if not path.exists():
+        raise UsageError(f"{out} is not a sweep folder (no {MANIFEST}; strainwave sweep -o writes one)")
+    return json.loads(path.read_text(encoding="utf-8"))
+
+
 def read_sweep(out: Path):
     """Every row of a sweep folder as one ``pyarrow.Table``, sorted by design index.
 
