@@ -178,9 +178,10 @@ def test_pareto_front_keeps_exactly_the_non_dominated_points():
 def test_cliffs_mark_the_jump_between_neighbours_only():
     from strainwave.outputs.sweep_plots import cliffs
     xs, ys = np.meshgrid(np.linspace(0, 1, 8), np.linspace(0, 1, 6), indexing="ij")
-    z = xs + 0.5 * ys + np.where(xs > 0.5, 3.0, 0.0)       # a step of 3 between x = 4/7 and x = 3/7
+    z = xs + 0.5 * ys + np.where(xs > 0.5, 3.0, 0.0)       # a step of 3 between x = 3/7 and x = 4/7
     jx, jy = cliffs(z)
     assert np.nonzero(jx.any(axis=1))[0].tolist() == [3] and jx[3].all() and not jy.any()
+    assert not any(m.any() for m in cliffs(xs ** 2 + ys))      # a steepening slope has no cliff
 
 
 def test_sweep_plot_writes_maps_and_a_self_contained_page(tmp_path, capsys):

@@ -7,8 +7,8 @@ For each pair of varied inputs:
   value), with the pass boundary drawn;
 * ``feasible_<x>__<y>``: designs that pass every check, fail one, or cannot be built, and the
   **cliffs**: neighbouring grid designs between which the meshing area or the contact share jumps by
-  more than :data:`CLIFF_FACTOR` times that figure's median neighbour step (a branch of the contact
-  changing, a check flipping), marked on the cell edge between them.
+  more than :data:`CLIFF_FACTOR` times the steps beside it on the same grid line (a contact branch
+  appearing, the meshing start switching FS part), marked on the cell edge between them.
 
 ``pareto``: meshing area against contact share (both to maximise) for the designs that pass every
 check, the non-dominated ones joined, coloured by the smallest check margin where the checks have
@@ -30,8 +30,8 @@ import numpy as np
 
 from strainwave.outputs.paths import check_writable
 
-#: A jump between neighbouring designs larger than this many median neighbour steps is a cliff.
-CLIFF_FACTOR = 10.0
+#: A step between neighbouring designs larger than this many times the steps beside it is a cliff.
+CLIFF_FACTOR = 5.0
 #: Pairs of varied inputs mapped at most (the first inputs given).
 MAX_PAIRS = 6
 CLIFF_FIGURES = ("meshing_area_percent", "contact_percent")
@@ -84,16 +84,12 @@ class SweepData:
 
 
 def _grid(data: SweepData, a: str, b: str):
-    """(xs, ys, index) where index[k] = (i, j) cell of design k, if the designs lie on a grid in (a, b)."""
+    """(xs, ys, i, j): the grid values of a and b and each design's cell, if the designs lie on a grid
+    in (a, b) (an unfinished grid sweep leaves cells empty); None for scattered samples."""
     xs, ys = np.unique(data.x[a]), np.unique(data.x[b])
     if xs.size * ys.size > data.n or xs.size < 2 or ys.size < 2:
         return None
-    i, j = np.searchsorted(xs, data.x[a]), np.searchsorted(ys, data.x[b])
-    cells = np.zeros((xs.size, ys.size), int)
-    np.add.at(cells, (i, j), 1)
-    if cells.min() == 0:                            # not every combination present: not a grid
-        return None
-    return xs, ys, i, j
+    return xs, ys, np.searchsorted(xs, data.x[a]), np.searchsorted(ys, data.x[b])
 
 
 def _cells(values: np.ndarray, i, j, shape, how: str) -> np.ndarray:
@@ -114,17 +110,27 @@ def _edges(v: np.ndarray) -> np.ndarray:
     return np.concatenate([[v[0] - (mid[0] - v[0])], mid, [v[-1] + (v[-1] - mid[-1])]])
 
 
-def cliffs(values: np.ndarray, factor: float = CLIFF_FACTOR) -> tuple[np.ndarray, np.ndarray]:
-    """Boolean masks of the jumps along the first axis (shape (n-1, m)) and along the second
-    ((n, m-1)) of a gridded figure: steps larger than ``factor`` times the median step."""
-    dx, dy = np.abs(np.diff(values, axis=0)), np.abs(np.diff(values, axis=1))
-    steps = np.concatenate([dx[np.isfinite(dx)], dy[np.isfinite(dy)]])
-    steps = steps[steps > 0]
-    if not steps.size:
-        return np.zeros(dx.shape, bool), np.zeros(dy.shape, bool)
-    limit = factor * float(np.median(steps))
+def _jumps(steps: np.ndarray, factor: float, floor: float) -> np.ndarray:
+    """Steps (along axis 0) larger than ``factor`` times both neighbouring steps on the same line, and
+    than ``floor``: a smooth slope has steps like its neighbours, a jump stands out from them."""
+    pad = np.full((1,) + steps.shape[1:], np.nan)
+    before, after = np.concatenate([pad, steps[:-1]]), np.concatenate([steps[1:], pad])
+    near = np.fmax(before, after)                   # NaN only where the line has a single step
     with np.errstate(invalid="ignore"):
-        return dx > limit, dy > limit
+        return (steps > floor) & ~(steps <= factor * near)
+
+
+def cliffs(values: np.ndarray, factor: float = CLIFF_FACTOR, floor_share: float = 0.02) -> tuple[np.ndarray, np.ndarray]:
+    """Boolean masks of the jumps of a gridded figure along the first axis (shape (n-1, m)) and along
+    the second ((n, m-1)): steps ``factor`` times larger than the neighbouring steps on their grid
+    line and larger than ``floor_share`` of the figure's range."""
+    finite = values[np.isfinite(values)]
+    if finite.size < 3:
+        return np.zeros((values.shape[0] - 1, values.shape[1]), bool), np.zeros((values.shape[0], values.shape[1] - 1), bool)
+    floor = floor_share * float(finite.max() - finite.min())
+    dx = np.abs(np.diff(values, axis=0))
+    dy = np.abs(np.diff(values, axis=1))
+    return _jumps(dx, factor, floor), _jumps(dy.T, factor, floor).T
 
 
 def check_map(data: SweepData, a: str, b: str):
@@ -156,8 +162,10 @@ def check_map(data: SweepData, a: str, b: str):
         else:
             ok = data.ok
             ax.scatter(data.x[a][ok], data.x[b][ok], c=np.where(data.check_pass[c][ok], "#2a9d3a", "#c0392b"), s=8)
-        ax.set_title(f"{c}: pass where {'margin >= 0' if has_margin else 'green'}; black: pass boundary",
-                     fontsize=8)
+        share_ok = data.check_pass[c][data.ok]
+        where = ("passes everywhere" if share_ok.all() else "fails everywhere" if not share_ok.any()
+                 else "black line: pass boundary")
+        ax.set_title(f"{c} ({label}); {where}", fontsize=8)
         ax.set_xlabel(a, fontsize=8)
         ax.set_ylabel(b, fontsize=8)
     return fig
@@ -202,10 +210,10 @@ def feasible_map(data: SweepData, a: str, b: str) -> tuple[object, int]:
                 ax.plot([ex[p], ex[p + 1]], [ey[q + 1]] * 2, color=colour, lw=2.5)
             n = int(jx.sum() + jy.sum())
             n_cliffs += n
-            handles.append(_line(colour, f"cliff in {fig_key} ({n} edges: a step > {CLIFF_FACTOR:g}x the median)"))
+            handles.append(_line(colour, f"cliff in {fig_key} ({n} edges: a step > {CLIFF_FACTOR:g}x its neighbours)"))
     else:
         ax.scatter(data.x[a], data.x[b], c=[colours[int(s)] for s in state], s=10)
-    ax.legend(handles=handles, fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    ax.legend(handles=handles, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=2)
     ax.set_xlabel(a)
     ax.set_ylabel(b)
     ax.set_title(f"{int(data.passed.sum())} of {data.n} designs pass every check", fontsize=9)
@@ -264,7 +272,7 @@ def plot_sweep(table, inputs: list[str], out: Path, force: bool = False, dpi: in
         feas, n_cliffs = feasible_map(data, a, b)
         figures.append((f"feasible_{name}", feas, f"Feasible region over {a} and {b}: green passes every check, "
                         f"the dark green line bounds it; {n_cliffs} cliff edges marked where the meshing area or "
-                        f"the contact share jumps by more than {CLIFF_FACTOR:g} median steps between neighbours."))
+                        f"the contact share jumps by more than {CLIFF_FACTOR:g} times the steps beside it."))
         figures.append((f"checks_{name}", check_map(data, a, b),
                         f"Each check over {a} and {b}: colour is its margin (value where it has none); the "
                         "black line is where it starts to pass."))

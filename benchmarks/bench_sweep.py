@@ -1,0 +1,78 @@
+"""Benchmark: design-space sweeps of the paper's drive over a_0 and e_a on a local Dask cluster.
+
+1. Throughput with 1 and with 2 worker processes on the same small grid (``--speedup-designs``), each
+   from one ``strainwave sweep`` command, and the speed-up.
+2. The full sweep (``--designs``, default 10 000: a 100 x 100 grid, a_0 14-19 deg, e_a 0.06-0.11 mm)
+   from one command on ``--workers`` processes, resumable: if stopped, the same benchmark command goes on
+   where it stopped (``--out`` keeps the parts). Then ``strainwave sweep-plot`` draws its maps.
+
+Designs per second come from the command's own summary line (evaluation time, not the cluster's start).
+The base design is benchmarks/data/paper-drive-passing.toml. The last line is one JSON object.
+
+    nice .venv/bin/python benchmarks/bench_sweep.py [--designs N] [--speedup-designs N] [--out DIR]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+BASE = HERE / "data" / "paper-drive-passing.toml"
+
+
+def sweep(out: Path, side_a: int, side_e: int, workers: int, batch: int) -> dict:
+    cmd = [sys.executable, "-m", "strainwave", "sweep", str(BASE), "--vary", f"rack.pressure_angle_deg=14:19:{side_a}",
+           "--vary", f"rack.convex_center_shift=0.06:0.11:{side_e}", "--workers", str(workers),
+           "--batch-size", str(batch), "-o", str(out)]
+    t = time.perf_counter()
+    done = subprocess.run(cmd, stdout=subprocess.PIPE, text=True, check=True)
+    wall = time.perf_counter() - t
+    m = re.search(r"(\d+) designs \((\d+) from an earlier run, (\d+) evaluated now in ([\d.]+) s on (\d+) workers, "
+                  r"([\d.]+) designs/s\)", done.stdout)
+    print(done.stdout.strip())
+    return {"designs": int(m[1]), "resumed": int(m[2]), "evaluated": int(m[3]), "seconds": float(m[4]),
+            "workers": int(m[5]), "designs_per_s": float(m[6]), "wall_s_with_cluster_start": round(wall, 1)}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--designs", type=int, default=10_000)
+    parser.add_argument("--speedup-designs", type=int, default=100)
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--out", type=Path, default=Path("bench-sweep.parquet"))
+    parser.add_argument("--skip-speedup", action="store_true")
+    args = parser.parse_args()
+    result = {}
+    if not args.skip_speedup:
+        side = max(2, round(math.sqrt(args.speedup_designs)))
+        tmp = Path(tempfile.mkdtemp(prefix="strainwave-bench-"))
+        try:
+            one = sweep(tmp / "w1.parquet", side, side, 1, max(1, side * side // 8))
+            two = sweep(tmp / "w2.parquet", side, side, 2, max(1, side * side // 8))
+        finally:
+            shutil.rmtree(tmp)
+        result["speedup_1_to_2_workers"] = round(two["designs_per_s"] / one["designs_per_s"], 2)
+        result["one_worker"], result["two_workers"] = one, two
+        print(f"1 worker {one['designs_per_s']:.2f} designs/s, 2 workers {two['designs_per_s']:.2f} designs/s: "
+              f"speed-up {result['speedup_1_to_2_workers']:.2f}")
+    side = round(math.sqrt(args.designs))
+    full = sweep(args.out, side, side, args.workers, 200)
+    result["full"] = full
+    plots = args.out.with_name(args.out.stem + "-plots")
+    subprocess.run([sys.executable, "-m", "strainwave", "sweep-plot", str(args.out), "-o", str(plots), "--force"],
+                   check=True, stdout=subprocess.DEVNULL)
+    result["plots"] = str(plots)
+    print(json.dumps(result))
+
+
+if __name__ == "__main__":
+    main()
