@@ -87,7 +87,7 @@ def _grid(data: SweepData, a: str, b: str):
     """(xs, ys, i, j): the grid values of a and b and each design's cell, if the designs lie on a grid
     in (a, b) (an unfinished grid sweep leaves cells empty); None for scattered samples."""
     xs, ys = np.unique(data.x[a]), np.unique(data.x[b])
-    if xs.size * ys.size > data.n or xs.size < 2 or ys.size < 2:
+    if xs.size * ys.size > 2 * data.n or xs.size < 2 or ys.size < 2:
         return None
     return xs, ys, np.searchsorted(xs, data.x[a]), np.searchsorted(ys, data.x[b])
 
