@@ -10,12 +10,13 @@ stderr, results to stdout. Formats and storage: :mod:`strainwave.design.sweep`,
 from __future__ import annotations
 
 import os
+import signal
 from collections import Counter
 import sys
 import time
 from pathlib import Path
 
-from strainwave.cli.common import UsageError, check_writable, design_argument, positive_int
+from strainwave.cli.common import UsageError, design_argument, positive_int
 
 
 def _duration(seconds: float) -> str:
@@ -46,6 +47,10 @@ def progress_bar(stream=None, width: int = 30):
     return show
 
 
+def _raise_interrupt(signum, frame):
+    raise KeyboardInterrupt
+
+
 def _client(args):
     """A Dask client: the cluster at --scheduler, or a local one with --workers processes."""
     import logging
@@ -61,7 +66,8 @@ def _client(args):
 def _cmd_sweep(args) -> int:
     from strainwave.design.files import example_path, read_design_table
     from strainwave.design.sweep import end_warnings, make_spec
-    from strainwave.design.sweep_store import run_sweep
+    from strainwave.design.sweep_store import open_store, run_sweep
+    from strainwave.outputs.paths import check_folder_writable
     path = args.file if args.file is not None else example_path()
     base = read_design_table(path)
     base.setdefault("name", path.stem)
@@ -73,8 +79,13 @@ def _cmd_sweep(args) -> int:
         print(f"strainwave: warning: {warning}", file=sys.stderr)
     print(f"sweep {spec.digest()}: {spec.size} designs of {base['name']} in {spec.batches} batches of "
           f"up to {spec.batch_size}, varying " + ", ".join(a.text for a in spec.axes), file=sys.stderr)
+    # Refusals (another sweep there, a file in the way, an unwritable folder) before a worker starts.
+    check_folder_writable(args.output.parent, create=True)
+    open_store(args.output, spec, args.force)
     args.workers = args.workers or os.cpu_count() or 1
     client, cluster = _client(args)
+    # A batch system (or `kill`) stops a job with SIGTERM: stop as on Ctrl-C, keeping every finished batch.
+    previous = signal.signal(signal.SIGTERM, _raise_interrupt)
     try:
         run = run_sweep(spec, args.output, client, force=args.force,
                         progress=None if args.quiet else progress_bar())
@@ -83,6 +94,7 @@ def _cmd_sweep(args) -> int:
               "command again to resume", file=sys.stderr)
         return 130
     finally:
+        signal.signal(signal.SIGTERM, previous)
         client.close()
         if cluster is not None:
             cluster.close()

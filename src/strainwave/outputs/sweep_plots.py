@@ -281,7 +281,7 @@ def plot_sweep(table, inputs: list[str], out: Path, force: bool = False, dpi: in
                     "check; the red line joins the designs no other beats in both."))
     paths = [out / f"{name}.{ext}" for name, _f, _c in figures for ext in ("png", "svg")] + [out / "sweep.html"]
     for p in paths:
-        check_writable(p, force)
+        check_writable(p, force, create_folder=True)
     out.mkdir(parents=True, exist_ok=True)
     svgs = []
     for name, fig, caption in figures:
