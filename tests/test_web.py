@@ -79,6 +79,16 @@ def test_evaluate_gives_the_figures_and_checks_of_the_pipeline(served, example):
     assert poses["turn"][30] == pytest.approx(float(st.turn), abs=1e-11)
 
 
+def test_gap_sensitivity_is_the_full_evaluations(served, example):
+    client, _file, _out = served
+    r = client.post("/api/sensitivity", json={"design": example_dict()}).json()
+    expected = example.figures["gap_sensitivity"]
+    assert set(r["sensitivity"]) == set(expected) and len(expected) == 4
+    for key, gap in expected.items():
+        assert r["sensitivity"][key] == pytest.approx(gap, rel=1e-12, abs=1e-15), key
+    assert r["gap_addendum_outside_mm"] == example.figures["gap_addendum_outside_mm"]
+
+
 @pytest.mark.parametrize("change, key, words", [
     (("rack", "addendum", -0.1), "rack.addendum", "must be positive"),
     (("rack", "pressure_angle_deg", "sixteen"), "rack.pressure_angle_deg", "must be a number"),
@@ -94,6 +104,17 @@ def test_a_bad_design_names_its_key_and_rule(served, change, key, words):
     assert r.status_code == 422
     err = r.json()["error"]
     assert err["key"] == key and words in err["message"] and err["line"].startswith(key)
+
+
+def test_no_design_from_the_page_names_a_file(served):
+    client, _file, _out = served
+    data = example_dict()
+    data["wave_generator"] = {"type": "measured", "file": "/etc/passwd"}
+    for path in ("/api/evaluate", "/api/save", "/api/jobs"):
+        r = client.post(path, json={"design": data, "target": "out", "kind": "report"})
+        assert r.status_code == 422 and r.json()["error"]["key"] == "wave_generator.file", path
+    text = "\n".join(f"{k} = {v!r}" for k, v in [("name", "x")]) + "\n[wave_generator]\nfile = '/etc/passwd'\n"
+    assert client.post("/api/parse", json={"text": text}).json()["error"]["key"] == "wave_generator.file"
 
 
 @pytest.mark.parametrize("body", [b"{not json", b"[1, 2]", b'"text"'])
@@ -136,6 +157,24 @@ def test_save_writes_only_the_given_file_or_the_output_folder(served, tmp_path):
     assert design_from_dict(tomllib.loads(text)) == design_from_dict(data)
 
 
+def test_sections_the_form_does_not_show_are_kept(tmp_path):
+    """An as-built design file keeps its [modification], [errors] and [load] through the page."""
+    file = tmp_path / "as-built.toml"
+    shutil.copyfile(Path(__file__).resolve().parent.parent / "examples" / "paper-90-as-built.toml", file)
+    before = tomllib.loads(file.read_text(encoding="utf-8"))
+    assert {"modification", "errors", "load"} <= set(before)
+    with TestClient(create_app(file, None)) as client:
+        data = client.get("/api/schema").json()["design"]
+        assert data == before
+        data["rack"]["pressure_angle_deg"] = 16.0
+        del data["rack"]["convex_center_offset"], data["rack"]["concave_center_offset"]
+        assert client.post("/api/evaluate", json={"design": data}).status_code == 200
+        assert client.post("/api/save", json={"design": data, "target": "file", "overwrite": True}).status_code == 200
+    after = tomllib.loads(file.read_text(encoding="utf-8"))
+    assert {k: after[k] for k in ("modification", "errors", "load")} == {k: before[k] for k in ("modification", "errors", "load")}
+    assert design_from_dict(after) == design_from_dict(data)
+
+
 def test_download_and_upload_round_trip(served):
     client, _file, _out = served
     r = client.post("/api/toml", json={"design": example_dict()})
@@ -157,6 +196,9 @@ def test_jobs_are_validated_and_cancellable(served):
     assert client.post("/api/jobs", json={"design": involute, "kind": "optimise"}).json()["error"]["key"] == "rack.type"
     job = client.post("/api/jobs", json={"design": data, "kind": "optimise", "max_evaluations": 20}).json()
     assert job["state"] == "running" and re.fullmatch(r"[0-9a-f]{32}", job["id"])
+    # The optimisation runs in a process of its own: edits are answered meanwhile.
+    assert client.post("/api/evaluate", json={"design": data}).status_code == 200
+    assert client.get(f"/api/jobs/{job['id']}").json()["state"] == "running"
     assert client.delete(f"/api/jobs/{job['id']}").json()["state"] == "cancelled"
     assert client.get(f"/api/jobs/{job['id']}/file").status_code == 422
     assert client.get("/api/jobs/../../etc").status_code == 404
@@ -206,6 +248,9 @@ def test_page_follows_a_change_shows_a_bad_value_and_saves(server, tmp_path):
         page.on("pageerror", lambda e: errors.append(str(e)))
         page.goto(url)
         page.wait_for_function("window.designer.view !== null", timeout=20_000)
+        # Once the edits pause the page asks for the gap's sensitivity (and the test measures the
+        # next update without it running alongside).
+        page.wait_for_function("document.querySelector('#sensitivity').textContent.includes(' now ')", timeout=30_000)
         before_checks = _table(page, "#checks")
         before_curve = page.locator('#plot-clearance path[data-name="right flank"]').get_attribute("d")
         page.screenshot(path=str(tmp_path / "loaded.png"))

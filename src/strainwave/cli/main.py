@@ -21,7 +21,7 @@ from strainwave.errors import (EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_OK, Design
                                UsageError, exit_codes_text)
 
 #: Modules that add further subcommands (each has ``register(subparsers)``).
-COMMAND_MODULES: tuple[str, ...] = ("plot", "optimise", "export", "serve", "sweep")
+COMMAND_MODULES: tuple[str, ...] = ("plot", "optimise", "export", "serve", "analyse", "sweep")
 
 
 def summary(ev) -> str:
@@ -123,7 +123,8 @@ def _cmd_design(args) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = Parser(prog="strainwave", description=__doc__.splitlines()[0],
+    parser = Parser(prog="strainwave", description="Design and verify the tooth profiles of strain wave gears "
+                                                   "(harmonic drives).\n'strainwave COMMAND --help' describes a command.",
                                      epilog=exit_codes_text(),
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--version", action="version", version=f"strainwave {__version__}")

@@ -18,9 +18,9 @@ from strainwave.drive.wave_generator import normal_rotation
 from strainwave.outputs.exports_csv import cs_points, fs_points
 from strainwave.outputs.plots import PART_COLOURS
 
-#: Sample spacing (mm) of the profiles sent to the page: 400 nm of chord error at the smallest
-#: radius of the example's profiles, far below a pixel of any view but the closest zoom.
-PROFILE_SPACING = 0.004
+#: Sample spacing (mm) of the profiles sent to the page: about 30 nm of chord error on the example's
+#: smallest radius (the 0.15 mm rounds, s^2 / 8R), far below a pixel of any view but the closest zoom.
+PROFILE_SPACING = 0.006
 #: Wave-generator angles (deg) at which the FS tooth's pose is sent.
 POSE_STEP_DEG = 1.0
 UM = 1e3
@@ -85,7 +85,7 @@ def wave_generator(ev, step_deg: float = 2.0) -> dict:
     wg = ev.design.wave_generator
     return {"phi_deg": _round(np.degrees(phi), 3), "w": _round(d.w, 7), "v": _round(d.v, 7),
             "mu_arcmin": _round(np.degrees(mu) * 60, 5),
-            "beta_deg": round(math.degrees(wg.beta), 6) if wg.type == "four-force" else None}
+            "beta_deg": round(math.degrees(wg.beta), 6) if wg.type == "four-force" and hasattr(wg, "beta") else None}
 
 
 def plot_data(ev) -> dict:

@@ -125,12 +125,23 @@ function fieldRow(sec, k) {
     input.placeholder = on ? "" : `auto: ${k.optional_note}`;
     if (!on) input.value = "";
   };
-  input.value = table[k.key] ?? "";
+  const isList = k.kind === "list";
+  if (isList) { slider.hidden = true; input.classList.add("list"); input.placeholder = "numbers, comma separated"; }
+  input.value = isList ? (table[k.key] || []).join(", ") : (table[k.key] ?? "");
   syncEnabled();
   input.addEventListener("input", () => {
     const text = input.value.trim();
-    const v = Number(text);
     const err = $(".error", row);
+    if (isList) {
+      const values = text.split(/[\s,;]+/).filter(Boolean).map(Number);
+      if (!values.length || values.some(x => !isFinite(x))) {
+        err.textContent = "numbers, separated by commas"; row.classList.add("bad"); return;
+      }
+      table[k.key] = values;
+      changed();
+      return;
+    }
+    const v = Number(text);
     if (text === "" || !isFinite(v) || (k.kind === "int" && !Number.isInteger(v))) {
       err.textContent = text === "" ? "enter a value" : (k.kind === "int" ? "must be an integer" : "must be a number");
       row.classList.add("bad");
@@ -142,6 +153,16 @@ function fieldRow(sec, k) {
     }
     slider.value = v;
     changed();
+  });
+  input.addEventListener("keydown", ev => {
+    // Up / down step the value by the slider's step (ten steps with Shift).
+    if ((ev.key !== "ArrowUp" && ev.key !== "ArrowDown") || !slider.step || input.disabled) return;
+    ev.preventDefault();
+    const step = +slider.step * (ev.shiftKey ? 10 : 1) * (ev.key === "ArrowUp" ? 1 : -1);
+    const next = Number((Number(input.value) + step).toFixed(decimalsOf(+slider.step)));
+    if (!isFinite(next)) return;
+    input.value = next;
+    input.dispatchEvent(new Event("input"));
   });
   slider.addEventListener("input", () => {
     const v = Number(Number(slider.value).toFixed(decimalsOf(+slider.step || 1)));
@@ -250,6 +271,27 @@ async function evaluateNow() {
   }
   state.inflight = false;
   if (state.pending) evaluateNow();
+  else if (r.ok) scheduleSensitivity(seq);
+}
+
+// The gap's sensitivity (four more envelope runs) once the edits have paused: it says how far the
+// ill-conditioned gap's verdict can be trusted, and is not worth slowing every update for.
+let sensitivityTimer = null;
+function scheduleSensitivity(seq) {
+  clearTimeout(sensitivityTimer);
+  $("#sensitivity").textContent = "";
+  if (!state.view || !state.view.plots.gap.R.length) return;
+  sensitivityTimer = setTimeout(async () => {
+    if (seq !== state.seq || state.inflight) return;
+    $("#sensitivity").textContent = "gap sensitivity: computing …";
+    const r = await api("/api/sensitivity", {design: state.design});
+    if (seq !== state.seq) return;
+    if (!r.ok) { $("#sensitivity").textContent = ""; return; }
+    const um = v => v === null ? "n/a" : (v * 1e3).toFixed(3);
+    const parts = Object.entries(r.data.sensitivity).map(([k, g]) =>
+      `${k.replace("max_radial_deformation", "w_0").replace("neutral_radius", "r")}: ${um(g.gap_addendum_outside_mm)} / ${um(g.gap_dedendum_outside_mm)}`);
+    $("#sensitivity").textContent = `E_A outside / E_D outside (µm) now ${um(r.data.gap_addendum_outside_mm)} / ${um(r.data.gap_dedendum_outside_mm)}; with ${parts.join(" · ")}`;
+  }, 400);
 }
 
 function setStatus(kind, text) {
@@ -379,6 +421,14 @@ function teethLayers(t, pinned) {
   return out;
 }
 
+// A chart is redrawn only when what it shows changed (a rack change leaves the wave generator's).
+const drawn = {};
+function drawIfChanged(name, key, draw) {
+  if (drawn[name] === key) return;
+  drawn[name] = key;
+  draw();
+}
+
 function drawPlots() {
   const v = state.view, p = state.pinned;
   if (!v) return;
@@ -412,7 +462,8 @@ function drawPlots() {
   if (p) wl.unshift({xy: zip(p.plots.wave.phi_deg, p.plots.wave.w), color: PIN, width: 1.4, dash: "5 3", name: "pinned w"});
   const forces = w.beta_deg === null ? [] : [w.beta_deg, 180 - w.beta_deg, 180 + w.beta_deg, 360 - w.beta_deg]
     .map((x, i) => [x, "#ff7f0e", "5 3", i ? "" : `forces at ±β = ${w.beta_deg}°`]);
-  charts.wave.draw(wl, {hlines: [[0, "#999", ""]], vlines: [...[90, 180, 270].map(x => [x, "#ddd", ""]), ...forces]});
+  drawIfChanged("wave", JSON.stringify([w, p && p.plots.wave.w]), () =>
+    charts.wave.draw(wl, {hlines: [[0, "#999", ""]], vlines: [...[90, 180, 270].map(x => [x, "#ddd", ""]), ...forces]}));
 }
 
 function makeCharts() {
@@ -479,8 +530,8 @@ async function openFile(file) {
 function jobBox(kind) {
   const box = document.createElement("div");
   box.className = "job";
-  box.innerHTML = `<div class="job-head"><b>${kind}</b> <span class="job-state">starting</span>
-    <button class="cancel">cancel</button></div><progress max="1" value="0"></progress><div class="job-line"></div>`;
+  box.innerHTML = `<b>${kind}</b><progress max="1" value="0"></progress><span class="job-state">starting</span>
+    <span class="job-line"></span><button class="cancel">cancel</button>`;
   $("#jobs").prepend(box);
   return box;
 }
@@ -567,6 +618,10 @@ async function main() {
   $("#optimise").onclick = () => startJob("optimise");
   $("#pin").onclick = togglePin;
   $("#phi").addEventListener("input", drawPlots);
+  $("#phi-start").onclick = () => {
+    const start = state.view && state.view.plots.clearance.meshing_start_deg;
+    if (start !== null && start !== undefined) { $("#phi").value = Math.round(start); drawPlots(); }
+  };
   $("#ghosts").addEventListener("change", drawPlots);
   $("#clear-full").addEventListener("change", () => { charts.clearance.view = null; drawPlots(); });
   loadDesign(r.data.design);
