@@ -1,4 +1,4 @@
-"""Command line: ``strainwave design|plot|report|suggest|optimise|export|serve``.
+"""Command line: ``strainwave design|plot|report|suggest|optimise|export|serve|sweep|sweep-plot``.
 
 Every user error (bad design file, existing output) is one line on stderr and exit code 2.
 Each subcommand other than ``design`` lives in its own module with a ``register(subparsers)``
@@ -21,7 +21,7 @@ from strainwave.errors import (EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_OK, Design
                                UsageError, exit_codes_text)
 
 #: Modules that add further subcommands (each has ``register(subparsers)``).
-COMMAND_MODULES: tuple[str, ...] = ("plot", "optimise", "export", "serve", "analyse")
+COMMAND_MODULES: tuple[str, ...] = ("plot", "optimise", "export", "serve", "analyse", "sweep")
 
 
 def summary(ev) -> str:

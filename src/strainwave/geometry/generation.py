@@ -31,8 +31,8 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from strainwave.geometry.brent import brent_root
 from strainwave.geometry.curves import Arc, Line, rotate
-from strainwave.geometry.roots import brent_root
 from strainwave.errors import DesignError, GeometryError
 from strainwave.geometry.rack import Rack
 
