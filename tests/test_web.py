@@ -25,9 +25,10 @@ with warnings.catch_warnings():
     from starlette.testclient import TestClient
 
 from strainwave.cli.main import main
-from strainwave.design.files import _RACK_ARC, _RACK_STRAIGHT, example_path, design_from_dict
+from strainwave.design.files import example_path, design_from_dict
 from strainwave.design.pipeline import evaluate
 from strainwave.web.app import create_app
+from strainwave.web.schema import _tooth_families
 
 CHROMIUM = shutil.which("chromium") or next((p for p in ("/usr/bin/chromium",) if Path(p).exists()), None)
 
@@ -51,11 +52,16 @@ def test_schema_describes_every_key_the_parser_takes(served):
     schema = client.get("/api/schema").json()
     sections = {s["section"]: s for s in schema["sections"]}
     assert list(sections) == ["drive", "wave_generator", "rack", "analysis"]
-    rack_keys = {k["key"] for k in sections["rack"]["keys"]}
-    assert set(_RACK_ARC) | set(_RACK_STRAIGHT) <= rack_keys
-    a0 = next(k for k in sections["rack"]["keys"] if k["key"] == "pressure_angle_deg")
+    tooth = sections["rack"]
+    keys = {(k["section"], k["key"]) for k in tooth["keys"]}
+    for family, (section, kinds, _optional) in _tooth_families().items():
+        assert {(section, key) for key in kinds} <= keys, family
+        assert tooth["type_sections"][family] == section
+    assert {"double-circular-arc", "involute"} <= set(tooth["variants"])
+    assert {("drive", k) for k in ("flexspline_teeth", "module", "working_depth")} <= {
+        ("drive", k["key"]) for k in sections["drive"]["keys"]}
+    a0 = next(k for k in tooth["keys"] if k["key"] == "pressure_angle_deg" and k["section"] == "rack")
     assert (a0["symbol"], a0["unit"], a0["kind"]) == ("a_0", "deg", "float")
-    assert set(sections["rack"]["variants"]) == {"double-circular-arc", "involute"}
     assert schema["design"]["rack"]["pressure_angle_deg"] == 16.5
 
 
@@ -157,6 +163,24 @@ def test_save_writes_only_the_given_file_or_the_output_folder(served, tmp_path):
     assert design_from_dict(tomllib.loads(text)) == design_from_dict(data)
 
 
+def test_sections_the_form_does_not_show_are_kept(tmp_path):
+    """An as-built design file keeps its [modification], [errors] and [load] through the page."""
+    file = tmp_path / "as-built.toml"
+    shutil.copyfile(Path(__file__).resolve().parent.parent / "examples" / "paper-90-as-built.toml", file)
+    before = tomllib.loads(file.read_text(encoding="utf-8"))
+    assert {"modification", "errors", "load"} <= set(before)
+    with TestClient(create_app(file, None)) as client:
+        data = client.get("/api/schema").json()["design"]
+        assert data == before
+        data["rack"]["pressure_angle_deg"] = 16.0
+        del data["rack"]["convex_center_offset"], data["rack"]["concave_center_offset"]
+        assert client.post("/api/evaluate", json={"design": data}).status_code == 200
+        assert client.post("/api/save", json={"design": data, "target": "file", "overwrite": True}).status_code == 200
+    after = tomllib.loads(file.read_text(encoding="utf-8"))
+    assert {k: after[k] for k in ("modification", "errors", "load")} == {k: before[k] for k in ("modification", "errors", "load")}
+    assert design_from_dict(after) == design_from_dict(data)
+
+
 def test_download_and_upload_round_trip(served):
     client, _file, _out = served
     r = client.post("/api/toml", json={"design": example_dict()})
@@ -174,10 +198,11 @@ def test_jobs_are_validated_and_cancellable(served):
                       ({"kind": "optimise", "method": "magic"}, "method")):
         r = client.post("/api/jobs", json={"design": data, **body})
         assert r.status_code == 422 and r.json()["error"]["key"] == key
-    involute = {**data, "rack": {"type": "involute", "pressure_angle_deg": 20.0, "addendum": 0.36, "dedendum": 0.45}}
-    assert client.post("/api/jobs", json={"design": involute, "kind": "optimise"}).json()["error"]["key"] == "rack.type"
     job = client.post("/api/jobs", json={"design": data, "kind": "optimise", "max_evaluations": 20}).json()
     assert job["state"] == "running" and re.fullmatch(r"[0-9a-f]{32}", job["id"])
+    # The optimisation runs in a process of its own: edits are answered meanwhile.
+    assert client.post("/api/evaluate", json={"design": data}).status_code == 200
+    assert client.get(f"/api/jobs/{job['id']}").json()["state"] == "running"
     assert client.delete(f"/api/jobs/{job['id']}").json()["state"] == "cancelled"
     assert client.get(f"/api/jobs/{job['id']}/file").status_code == 422
     assert client.get("/api/jobs/../../etc").status_code == 404

@@ -190,6 +190,8 @@ def inspection_data(ev, ball_fs: float | None = None, ball_cs: float | None = No
     ]}
     lead = math.radians(lead_angle_deg)
     rack = ev.rack
+    if rack is None:                        # an FS tooth given directly: no rack, no hob
+        return _with_cutter(out, ev, cutter_teeth)
     out["Hob (single start)"] = [
         ("module (normal)", m, "mm", "the basic rack"),
         ("pressure angle (normal)", math.degrees(rack.params.pressure_angle), "deg", "α0 of the flank line"),
@@ -200,6 +202,12 @@ def inspection_data(ev, ball_fs: float | None = None, ball_cs: float | None = No
          "deg", "atan(tan α0 / cos λ)"),
         ("tooth height", rack.params.addendum + rack.params.dedendum, "mm", "h_a + h_f of the rack"),
     ]
+    return _with_cutter(out, ev, cutter_teeth)
+
+
+def _with_cutter(out: dict, ev, cutter_teeth: int | None) -> dict:
+    """``out`` with the CS shaper cutter's section (none when ``cutter_teeth`` is None)."""
+    zg, m = ev.design.drive.circular_spline_teeth, ev.design.drive.module
     if cutter_teeth:
         from strainwave.outputs.drawings.cutter import CutterOptions, regenerate, shaper_cutter
         options = CutterOptions(teeth=cutter_teeth)

@@ -23,7 +23,7 @@ import re
 import matplotlib
 
 from strainwave.outputs import report_sections as S
-from strainwave.outputs.plots import FIGURES
+from strainwave.outputs.plots import figures_for
 
 #: The one-line caption of each figure: what it shows and what to look for.
 CAPTIONS = {
@@ -179,14 +179,15 @@ def report_html(ev, progress=None, source=None, command=None, date: str | None =
                f"{html.escape(', '.join(failed))}.</p>")
     warnings = "".join(f"<div class='warn'>{html.escape(w)}</div>" for w in S.warnings_that_matter(ev)) or "<p>None.</p>"
     figures = []
-    for i, (name, function) in enumerate(FIGURES):
+    drawn = figures_for(ev.rack is not None)
+    for i, (name, function) in enumerate(drawn):
         with matplotlib.rc_context(PRINT_FONTS):
             fig = function(ev)
         caption = CAPTIONS[name](ev) if name in CAPTIONS else ""
         figures.append(f"<figure id='{name}'>{figure_svg(fig, name)}"
                        f"<figcaption>{html.escape(caption)}</figcaption></figure>")
         if progress is not None:
-            progress(i + 1, len(FIGURES), name)
+            progress(i + 1, len(drawn), name)
     extra = []
     for hook in extra_sections:
         part = hook(ev)

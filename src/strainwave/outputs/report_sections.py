@@ -193,7 +193,7 @@ def inputs(ev) -> str:
                   ("working depth h_n", num(dr.working_depth), "mm"), ("wave generator", wg.type, "")]
     if getattr(wg, "beta", None) is not None and wg.type == "four-force":
         drive_rows.append(("β", num(math.degrees(wg.beta)), "deg"))
-    rack = d.rack
+    rack = d.tooth
     rack_rows = []
     for name in rack.__dataclass_fields__:
         value = getattr(rack, name)
@@ -212,7 +212,8 @@ def inputs(ev) -> str:
     return ("<div class='cols'>"
             f"<div><h3>Drive</h3>{table(head, drive_rows)}"
             f"<h3>Analysis settings</h3>{table(('setting', 'value', 'unit'), analysis_rows)}</div>"
-            f"<div><h3>Rack ({html.escape(str(rack.type))})</h3>{table(head, rack_rows)}</div></div>")
+            f"<div><h3>{'Rack' if d.rack is not None else 'FS tooth'} ({html.escape(str(rack.type))})</h3>"
+            f"{table(head, rack_rows)}</div></div>")
 
 
 def derived(ev) -> str:
@@ -223,7 +224,7 @@ def derived(ev) -> str:
              ("CS tip radius r_aG = r_G - h_n / 2", num(dr.cs_tip_radius), "mm"),
              ("reduction ratio Z_R / (Z_G - Z_R)", num(dr.ratio), "")]
     rack_rows = []
-    for k, v in ev.rack.derived.items():
+    for k, v in ev.tooth.derived.items():
         if v is None:
             continue
         label = k.replace("_mm", "").replace("_", " ")
@@ -234,7 +235,8 @@ def derived(ev) -> str:
             f"<div><h3>Radii</h3>{table(('value', '', 'unit'), radii)}"
             f"<h3>CS tooth: which FS part forms which zone</h3>"
             f"{table(('R from (mm)', 'R to (mm)', 'φ (deg)', 'formed by'), comp)}</div>"
-            f"<div><h3>Rack, derived</h3>{table(('value', '', 'unit'), rack_rows)}</div></div>")
+            f"<div><h3>{'Rack' if ev.rack is not None else 'FS tooth'}, derived</h3>"
+            f"{table(('value', '', 'unit'), rack_rows)}</div></div>")
 
 
 def inspection(data: dict) -> str:

@@ -1,0 +1,219 @@
+"""Design-space sweeps: a small sweep on a local Dask cluster against direct evaluations, resuming
+after a stop, and bad ranges refused before any work."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from strainwave.cli.main import main
+from strainwave.design.files import example_path, read_design_table
+from strainwave.design.sweep import evaluate_batch, evaluate_design, make_spec, parse_vary
+from strainwave.design.sweep_store import MANIFEST, part_path, read_sweep, run_sweep
+from strainwave.errors import UsageError
+
+pytest.importorskip("dask.distributed")
+pytest.importorskip("pyarrow")
+
+
+@pytest.fixture(scope="module")
+def base() -> dict:
+    """The paper's drive with l_a, l_f, R_a, R_f derived, so a_0 and e_a can vary."""
+    data = read_design_table(example_path())
+    for key in ("convex_center_offset", "concave_center_offset", "tip_fillet_radius", "root_fillet_radius"):
+        del data["rack"][key]
+    return data
+
+
+@pytest.fixture(scope="module")
+def client():
+    from dask.distributed import Client, LocalCluster
+    with LocalCluster(n_workers=1, threads_per_worker=2, processes=False, dashboard_address=":0") as cluster, \
+            Client(cluster) as c:
+        yield c
+
+
+def _same(a, b) -> bool:
+    if isinstance(a, float) and isinstance(b, float):
+        return a == b or (math.isnan(a) and math.isnan(b))
+    return a == b
+
+
+def test_small_sweep_on_dask_matches_direct_evaluation(base, client, tmp_path):
+    # 12 designs in 2 batches; e_a = 0.12 makes a pointed rack at some a_0: rows with a reason.
+    spec = make_spec(base, ["rack.pressure_angle_deg=15:18:3", "rack.convex_center_shift=0.06:0.12:4"],
+                     batch_size=6)
+    assert (spec.size, spec.batches) == (12, 2)
+    out = tmp_path / "sweep.parquet"
+    run = run_sweep(spec, out, client)
+    assert (run.evaluated, run.skipped) == (12, 0)
+    rows = read_sweep(out).to_pylist()
+    assert [r["design_index"] for r in rows] == list(range(12))
+    a0 = np.repeat([15.0, 16.5, 18.0], 4)
+    ea = np.tile(np.linspace(0.06, 0.12, 4), 3)
+    statuses = set()
+    for r, x, y in zip(rows, a0, ea):
+        assert (r["rack.pressure_angle_deg"], r["rack.convex_center_shift"]) == (x, y)
+        values = {"rack.pressure_angle_deg": x, "rack.convex_center_shift": y}
+        direct = {"design_index": r["design_index"], **values, **evaluate_design(base, values)}
+        for key in set(direct) | set(r):
+            if key != "seconds":
+                assert _same(r.get(key), direct.get(key)), (r["design_index"], key, r.get(key), direct.get(key))
+        statuses.add(r["status"])
+    assert statuses == {"ok", "invalid"}
+    ok = next(r for r in rows if r["status"] == "ok")
+    assert ok["check.meshing_area.passed"] == (ok["meshing_area_percent"] > 30)
+    assert isinstance(ok["contact_percent"], float) and ok["reason"] is None
+
+
+def test_stopped_sweep_resumes_without_recomputing(base, client, tmp_path):
+    spec = make_spec(base, ["rack.convex_center_shift=0.06:0.09:4"], batch_size=2)
+    out = tmp_path / "s.parquet"
+
+    def stop_after_first_batch(progress):
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run_sweep(spec, out, client, progress=stop_after_first_batch)
+    finished = sorted(out.glob("part-*.parquet"))
+    assert len(finished) == 1 and not list(out.glob(".*.tmp"))
+    kept = finished[0].read_bytes()
+    run = run_sweep(spec, out, client)
+    assert (run.evaluated, run.skipped) == (2, 2)
+    assert finished[0].read_bytes() == kept                    # the finished batch was not redone
+    assert read_sweep(out).column("design_index").to_pylist() == [0, 1, 2, 3]
+    again = run_sweep(spec, out, client)
+    assert (again.evaluated, again.skipped) == (0, 4)
+    assert json.loads((out / MANIFEST).read_text())["digest"] == spec.digest()
+
+    other = make_spec(base, ["rack.convex_center_shift=0.06:0.09:5"], batch_size=2)
+    with pytest.raises(UsageError, match="different sweep"):
+        run_sweep(other, out, client)
+    assert part_path(out, 1).exists()
+    restart = run_sweep(other, out, client, force=True)
+    assert (restart.evaluated, restart.skipped) == (5, 0)
+
+
+def test_evaluate_batch_records_each_design_with_its_index(base):
+    rows = [(7, {"rack.convex_center_shift": 0.2})]              # far too large: a pointed rack
+    (record,) = evaluate_batch(base, rows)
+    assert record["design_index"] == 7 and record["status"] == "invalid"
+    assert record["reason"].startswith("rack.addendum: ")
+
+
+def test_points_grid_order_sobol_box_and_whole_numbers(base):
+    grid = make_spec(base, ["rack.pressure_angle_deg=14:20:3", "rack.convex_center_shift=0.05:0.06:2"])
+    assert grid.points().tolist() == [[14, 0.05], [14, 0.06], [17, 0.05], [17, 0.06], [20, 0.05], [20, 0.06]]
+    sob = make_spec(base, ["rack.pressure_angle_deg=14:20", "drive.flexspline_teeth=254:260"],
+                    method="sobol", samples=64, seed=3)
+    p = sob.points()
+    assert p.shape == (64, 2) and p[:, 0].min() >= 14 and p[:, 0].max() <= 20
+    assert np.all(p[:, 1] == np.round(p[:, 1])) and len(set(p[:, 1])) > 5
+    assert np.array_equal(p, make_spec(base, ["rack.pressure_angle_deg=14:20", "drive.flexspline_teeth=254:260"],
+                                       method="sobol", samples=64, seed=3).points())
+    assert sob.batch_rows(0)[0][1]["drive.flexspline_teeth"] == int(p[0, 1])
+    rnd = make_spec(base, ["rack.pressure_angle_deg=14:20"], method="random", samples=5, seed=1)
+    assert rnd.digest() != make_spec(base, ["rack.pressure_angle_deg=14:20"], method="random", samples=5,
+                                     seed=2).digest()
+
+
+@pytest.mark.parametrize("vary, extra, message", [
+    ("rack.pressure_angle_deg=20:14:5", [], "low 20 is above high 14"),
+    ("rack.pressure_angle_deg=14:20", [], "a grid needs a count"),
+    ("rack.pressure_angle_deg=14:20:0", [], "at least 1"),
+    ("rack.pressure_angle_deg=14:20:2.5", [], "whole number"),
+    ("rack.pressure_angle_deg=a:20:3", [], "must be numbers"),
+    ("rack.pressure_angle_deg=14:20:1", [], "one point cannot span"),
+    ("pressure_angle_deg=14:20:3", [], "section.key=low:high:count"),
+    ("rack.pressure_angle=14:20:3", [], "rack.pressure_angle: unknown key"),
+    ("rack.type=1:2:2", [], "not a number"),
+    ("rack.convex_radius=-1:1:3", [], "at rack.convex_radius = -1, rack.convex_radius: must be positive"),
+    ("drive.flexspline_teeth=250.5:258:3", [], "whole-number ends"),
+    ("drive.flexspline_teeth=254:260:5", [], "do not fall on whole numbers"),
+    ("rack.pressure_angle_deg=14:20:3", ["--samples", "8"], "without a count"),
+    ("rack.pressure_angle_deg=14:20", ["--method", "random"], "needs --samples"),
+])
+def test_bad_range_is_one_line_and_exit_2_before_any_work(vary, extra, message, tmp_path, capsys):
+    out = tmp_path / "s.parquet"
+    assert main(["sweep", "--vary", vary, *extra, "-o", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("strainwave: error: ") and message in err[0], err
+    assert not out.exists()
+
+
+def test_a_key_varied_twice_is_refused(base):
+    with pytest.raises(UsageError, match="varied twice"):
+        make_spec(base, ["rack.addendum=0.3:0.4:2", "rack.addendum=0.3:0.5:2"])
+    assert parse_vary(" rack.addendum=0.3:0.3:1 ").count == 1
+
+
+def test_sweep_command_on_a_local_process_cluster(tmp_path, capsys):
+    # Two designs that cannot be built (pointed racks) keep the worker's share of the test short.
+    out = tmp_path / "s.parquet"
+    assert main(["sweep", "--vary", "rack.addendum=0.5:0.6:2", "--workers", "1", "--quiet", "-o", str(out)]) == 0
+    captured = capsys.readouterr()
+    assert "2 designs (0 from an earlier run, 2 evaluated now" in captured.out
+    assert "2 cannot be built" in captured.out
+    assert main(["sweep", "--vary", "rack.addendum=0.5:0.6:2", "--workers", "1", "--quiet", "-o", str(out)]) == 0
+    assert "(2 from an earlier run, 0 evaluated now" in capsys.readouterr().out
+
+
+def test_pareto_front_keeps_exactly_the_non_dominated_points():
+    from strainwave.outputs.sweep_plots import pareto_front
+    x = np.array([1.0, 2.0, 3.0, 2.0, 1.5, 3.0])
+    y = np.array([5.0, 4.0, 1.0, 3.0, 5.0, 0.5])
+    front = pareto_front(x, y)
+    assert front.tolist() == [4, 1, 2]             # (1.5, 5), (2, 4), (3, 1); (1, 5) is beaten by (1.5, 5)
+    rng = np.random.default_rng(0)
+    x, y = rng.random(200), rng.random(200)
+    front = set(pareto_front(x, y).tolist())
+    for k in range(200):
+        dominated = np.any((x >= x[k]) & (y >= y[k]) & ((x > x[k]) | (y > y[k])))
+        assert (k not in front) == dominated
+
+
+def test_cliffs_mark_the_jump_between_neighbours_only():
+    from strainwave.outputs.sweep_plots import cliffs
+    xs, ys = np.meshgrid(np.linspace(0, 1, 8), np.linspace(0, 1, 6), indexing="ij")
+    z = xs + 0.5 * ys + np.where(xs > 0.5, 3.0, 0.0)       # a step of 3 between x = 3/7 and x = 4/7
+    jx, jy = cliffs(z)
+    assert np.nonzero(jx.any(axis=1))[0].tolist() == [3] and jx[3].all() and not jy.any()
+    assert not any(m.any() for m in cliffs(xs ** 2 + ys))      # a steepening slope has no cliff
+
+
+def test_sweep_plot_writes_maps_and_a_self_contained_page(tmp_path, capsys):
+    from strainwave.design.sweep_store import write_batch
+    from strainwave.design.sweep import SweepSpec, Axis
+    # A synthetic finished sweep (the figures' shapes are what matters here, not the gear).
+    xs, ys = np.meshgrid(np.linspace(14, 20, 6), np.linspace(0.03, 0.12, 5), indexing="ij")
+    records = []
+    for k, (a, e) in enumerate(zip(xs.ravel(), ys.ravel())):
+        built = e < 0.11
+        r = {"design_index": k, "rack.pressure_angle_deg": a, "rack.convex_center_shift": e,
+             "status": "ok" if built else "invalid", "reason": None if built else "rack.addendum: pointed"}
+        if built:
+            r.update({"passed": bool(a > 15 and e > 0.05), "meshing_area_percent": 30 + a + (5 if a > 17 else 0),
+                      "contact_percent": 40 - 100 * e, "check.meshing_area.value": 30 + a,
+                      "check.meshing_area.margin": a - 15, "check.meshing_area.passed": bool(a > 15),
+                      "check.no_edge_contact.value": bool(e <= 0.05), "check.no_edge_contact.passed": bool(e > 0.05)})
+        records.append(r)
+    spec = SweepSpec({"name": "synthetic"}, (Axis("rack.pressure_angle_deg", 14, 20, 6),
+                                              Axis("rack.convex_center_shift", 0.03, 0.12, 5)), batch_size=30)
+    sweep = tmp_path / "s.parquet"
+    sweep.mkdir()
+    (sweep / "_sweep.json").write_text(json.dumps({"digest": spec.digest(), "designs": 30, "batches": 1,
+                                                    "spec": spec.as_dict()}))
+    write_batch(sweep, 0, records)
+    out = tmp_path / "maps"
+    assert main(["sweep-plot", str(sweep), "-o", str(out)]) == 0
+    written = capsys.readouterr().out
+    name = "rack_pressure_angle_deg__rack_convex_center_shift"
+    for f in (f"feasible_{name}.png", f"checks_{name}.svg", "pareto.png", "sweep.html"):
+        assert (out / f).stat().st_size > 1000 and f in written
+    page = (out / "sweep.html").read_text()
+    assert page.count("<svg") == 3 and "src=" not in page and "<script" not in page
+    assert "15 pass every check" in page and "6 cannot be built" in page
+    assert main(["sweep-plot", str(sweep), "-o", str(out)]) == 2          # nothing overwritten without --force
