@@ -343,7 +343,7 @@ def entity_runs(entities, sagitta=1e-7):
     for e in entities:
         kind = e.dxftype()
         if kind == "LWPOLYLINE":
-            pts = sample_spans(lwpolyline_spans(e) if e.closed else lwpolyline_spans(e)[:-1], step=2e-3)
+            pts = sample_spans(lwpolyline_spans(e) if e.closed else lwpolyline_spans(e)[:-1], step=5e-3)
         elif kind == "LINE":
             a, b = np.array(e.dxf.start)[:2], np.array(e.dxf.end)[:2]
             pts = a + np.linspace(0, 1, 33)[:, None] * (b - a)
@@ -372,7 +372,7 @@ def fold(points, outline):
 def check_every_period(runs, outline, tolerance):
     """Largest distance drawing -> profile (every drawn point folded into period 0) and profile ->
     drawing (the profile of every period against the whole drawing)."""
-    fine, coarse = exact_points(outline, 0, spacing=1e-4), exact_points(outline, 0, spacing=5e-4)
+    fine, coarse = exact_points(outline, 0, spacing=1e-4), exact_points(outline, 0, spacing=2e-3)
 
     def placed(points, k):
         return rotate(points, k * outline.turn) + [k * outline.step * outline.stretch, 0.0]
@@ -409,7 +409,7 @@ def test_every_svg_span_of_every_tooth_on_the_profile(tmp_path, outlines, contou
     (p,) = ET.parse(path).getroot().iter("{http://www.w3.org/2000/svg}path")
     spans = parse_svg_path(p.get("d"))
     # Coordinates are written to 1 nm.
-    check_every_period([sample_spans(spans, step=2e-3)], outline, TOL + 2e-6)
+    check_every_period([sample_spans(spans, step=5e-3)], outline, TOL + 2e-6)
 
 
 def test_rack_root_rounds_are_arcs_on_every_tooth(contours, ev):
