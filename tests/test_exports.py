@@ -347,6 +347,12 @@ def entity_runs(entities, sagitta=1e-7):
         elif kind == "LINE":
             a, b = np.array(e.dxf.start)[:2], np.array(e.dxf.end)[:2]
             pts = a + np.linspace(0, 1, 33)[:, None] * (b - a)
+        elif kind == "SPLINE":
+            # The B-spline as written in the file (knots, control points, degree), evaluated densely.
+            from scipy.interpolate import BSpline
+            knots, control = np.asarray(e.knots), np.asarray(e.control_points)[:, :2]
+            curve = BSpline(knots, control, e.dxf.degree)
+            pts = curve(np.linspace(knots[e.dxf.degree], knots[-e.dxf.degree - 1], 400))
         else:
             pts = np.array([tuple(v)[:2] for v in e.flattening(sagitta)])
         if cur and np.linalg.norm(cur[-1][-1] - pts[0]) > 1e-6:
