@@ -1,0 +1,49 @@
+"""``strainwave compare A.toml B.toml ... [-o compare.html] [--json OUT]``: designs side by side
+(:mod:`strainwave.outputs.compare`). Nothing is overwritten without ``--force``."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+from strainwave.cli.common import UsageError, check_writable
+
+
+def register(subparsers) -> None:
+    """Add ``compare`` to the ``strainwave`` parser."""
+    p = subparsers.add_parser("compare", help="compare several designs: key figures, checks, profiles, clearance")
+    p.add_argument("files", type=Path, nargs="+", help="design files (TOML), two or more")
+    p.add_argument("-o", "--output", type=Path, help="write the comparison as a self-contained HTML page")
+    p.add_argument("--json", type=Path, help="write the table and every design's figures and checks as JSON")
+    p.add_argument("--markdown", action="store_true", help="print the table as Markdown instead of text")
+    p.add_argument("--force", action="store_true", help="overwrite existing output files")
+    p.set_defaults(func=_cmd_compare)
+
+
+def _cmd_compare(args) -> int:
+    from strainwave.design.files import load_design
+    from strainwave.design.pipeline import evaluate
+    from strainwave.design.results import evaluation_dict
+    from strainwave.outputs import compare as C
+    if len(args.files) < 2:
+        raise UsageError("compare needs at least two design files")
+    for path in (args.output, args.json):
+        if path is not None:
+            check_writable(path, args.force)
+    designs = [load_design(f) for f in args.files]        # every file is checked before any work
+    evs = []
+    for d in designs:
+        print(f"strainwave: evaluating {d.name} ...", file=sys.stderr, flush=True)
+        evs.append(evaluate(d))
+    print(C.markdown_table(evs) if args.markdown else C.text_table(evs))
+    if args.json is not None:
+        data = {"designs": [ev.design.name for ev in evs],
+                "table": C.table(evs),
+                "evaluations": [evaluation_dict(ev) for ev in evs]}
+        args.json.write_text(json.dumps(data, indent=2, default=str) + "\n", encoding="utf-8")
+        print(f"wrote {args.json}")
+    if args.output is not None:
+        args.output.write_text(C.compare_html(evs), encoding="utf-8")
+        print(f"wrote {args.output}")
+    return 0

@@ -1,0 +1,173 @@
+"""Several designs side by side (``strainwave compare``): a table of the key figures and checks with
+the best of each row marked, the FS and CS teeth overlaid, the clearance against phi of all of them in
+one plot, and the contact intervals. The HTML is self-contained like the report (inline SVG, no
+scripts, no external links).
+
+The overlay uses each design's pitch frame: x along the pitch line from the FS tooth axis (CS space
+axis), y radial from the gear's own pitch circle (FS: y_r - (r2 - r); CS: R - r_G along the space
+axis), so teeth of drives with different radii lie on one drawing.
+"""
+
+from __future__ import annotations
+
+import html
+import math
+
+import numpy as np
+
+from strainwave.outputs.exports_csv import cs_points, fs_points
+from strainwave.outputs.plots import new_figure
+
+#: (figure key, label, unit, which is best: +1 the largest, -1 the smallest, 0 none).
+ROWS = (
+    ("fs_tip_thickness_mm", "FS tip thickness", "mm", +1),
+    ("meshing_start_deg", "meshing start", "deg", +1),
+    ("meshing_area_percent", "meshing area", "%", +1),
+    ("contact_percent", "contact on the quarter wave", "%", +1),
+    ("min_clearance_mm", "smallest clearance (negative: penetration)", "mm", +1),
+    ("max_clearance_in_meshing_zone_mm", "largest clearance while meshing", "mm", -1),
+    ("gap_addendum_outside_mm", "E_A outside E_D", "mm", -1),
+    ("gap_dedendum_outside_mm", "E_D outside E_A", "mm", -1),
+    ("edge_contact_radial_extent_mm", "CS flank formed by the FS tip corner", "mm", -1),
+    ("minor_axis_tip_clearance_mm", "minor-axis tip clearance", "mm", +1),
+)
+
+
+def _number(value):
+    if isinstance(value, bool) or value is None:
+        return None
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        return None
+    return v if math.isfinite(v) else None
+
+
+def table(evs) -> list[dict]:
+    """One row per figure and check: label, unit, the values, and the indices of the best."""
+    rows = []
+    for key, label, unit, sense in ROWS:
+        values = [ev.figures.get(key) for ev in evs]
+        nums = [_number(v) for v in values]
+        known = [v for v in nums if v is not None]
+        best = [] if not known or sense == 0 or len(set(known)) == 1 else \
+            [i for i, v in enumerate(nums) if v is not None and v == (max(known) if sense > 0 else min(known))]
+        rows.append({"label": label, "unit": unit, "values": values, "best": best})
+    rows.append({"label": "contact intervals", "unit": "deg",
+                 "values": [", ".join(f"{a:.2f}-{b:.2f}" for a, b in ev.figures["contact_intervals_deg"]) or "none"
+                            for ev in evs], "best": []})
+    passed = [sum(c.passed for c in ev.checks) for ev in evs]
+    rows.append({"label": "checks passed", "unit": "", "values": [f"{p} of {len(ev.checks)}" for p, ev in zip(passed, evs)],
+                 "best": [i for i, p in enumerate(passed) if p == max(passed)] if len(set(passed)) > 1 else []})
+    names = []
+    for ev in evs:
+        names += [c.name for c in ev.checks if c.name not in names]
+    for name in names:
+        cells = []
+        for ev in evs:
+            c = next((c for c in ev.checks if c.name == name), None)
+            cells.append("-" if c is None else ("n/a" if c.limit == "n/a" else ("pass" if c.passed else "FAIL")))
+        rows.append({"label": f"check: {name}", "unit": "", "values": cells, "best": []})
+    return rows
+
+
+def _cell(value) -> str:
+    v = _number(value)
+    if v is None:
+        return "n/a" if value is None or isinstance(value, float) else str(value)
+    return f"{v:.6g}"
+
+
+def text_table(evs) -> str:
+    """The comparison table as plain text; the best value of each row is starred."""
+    rows = table(evs)
+    width = max(len(r["label"]) + len(r["unit"]) + 3 for r in rows)
+    names = [ev.design.name for ev in evs]
+    col = max(14, *(len(n) + 1 for n in names))
+    lines = [" " * width + "".join(f"{n:>{col}s}" for n in names)]
+    for r in rows:
+        label = f"{r['label']} ({r['unit']})" if r["unit"] else r["label"]
+        cells = [(_cell(v) + ("*" if i in r["best"] else " ")) for i, v in enumerate(r["values"])]
+        lines.append(f"{label:{width}s}" + "".join(f"{c:>{col}s}" for c in cells))
+    lines.append("* best in the row")
+    return "\n".join(lines)
+
+
+def markdown_table(evs) -> str:
+    """The comparison table as Markdown (for a README); the best value of each row in bold."""
+    rows = table(evs)
+    out = ["| | " + " | ".join(ev.design.name for ev in evs) + " |", "|---|" + "---|" * len(evs)]
+    for r in rows:
+        label = f"{r['label']} ({r['unit']})" if r["unit"] else r["label"]
+        cells = [f"**{_cell(v)}**" if i in r["best"] else _cell(v) for i, v in enumerate(r["values"])]
+        out.append(f"| {label} | " + " | ".join(cells) + " |")
+    return "\n".join(out)
+
+
+def profiles_figure(evs):
+    """FS teeth and CS spaces of every design in one pitch frame (module doc)."""
+    fig = new_figure(9.0, 6.0)
+    ax = fig.add_subplot()
+    colours = [f"C{k}" for k in range(10)]
+    for k, ev in enumerate(evs):
+        d = ev.design.drive
+        fs = np.concatenate([p for p, _, _ in fs_points(ev.fs, 0.005)])
+        fs_xy = np.stack([fs[:, 0], np.hypot(fs[:, 0], fs[:, 1]) - d.fs_pitch_radius], -1)
+        cs = np.concatenate([p for p, _, _ in cs_points(ev, 0.005)])
+        cs_xy = np.stack([cs[:, 0], np.hypot(cs[:, 0], cs[:, 1]) - d.cs_pitch_radius], -1)
+        c = colours[k % len(colours)]
+        ax.plot(*fs_xy.T, color=c, lw=1.4, label=f"{ev.design.name}: FS tooth")
+        ax.plot(*cs_xy.T, color=c, lw=1.0, ls="--", label=f"{ev.design.name}: CS space")
+    ax.axhline(0.0, color="k", lw=0.6, ls="-.")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x along the pitch circle from the tooth axis (mm)")
+    ax.set_ylabel("radius minus the gear's pitch radius (mm)")
+    ax.set_title("FS teeth (solid) and CS spaces (dashed), each on its own pitch circle")
+    ax.legend(fontsize=7, loc="lower right")
+    return fig
+
+
+def clearance_figure(evs):
+    """Tooth clearance against the wave-generator angle phi for every design, contact shaded."""
+    fig = new_figure(9.0, 4.5)
+    ax = fig.add_subplot()
+    for k, ev in enumerate(evs):
+        m = ev.meshing
+        ax.plot(np.degrees(m.phi), m.clearance * 1e3, color=f"C{k % 10}", lw=1.2, label=ev.design.name)
+        for a, b in m.contact_intervals:
+            ax.axvspan(math.degrees(a), math.degrees(b), ymin=0.02 * k, ymax=0.02 * (k + 1), color=f"C{k % 10}")
+    ax.axhline(0.0, color="k", lw=0.6)
+    ax.set_yscale("symlog", linthresh=1.0)
+    ax.set_xlabel("wave-generator angle phi (deg)")
+    ax.set_ylabel("tooth clearance (um, symlog)")
+    ax.set_title("Clearance of the FS tooth against the CS over the quarter wave (bars: contact intervals)")
+    ax.legend(fontsize=8)
+    return fig
+
+
+def compare_html(evs) -> str:
+    """The self-contained HTML page (module doc)."""
+    from strainwave.outputs.report import figure_svg
+    rows = table(evs)
+    head = "<tr><th></th>" + "".join(f"<th>{html.escape(ev.design.name)}</th>" for ev in evs) + "</tr>"
+    body = []
+    for r in rows:
+        label = html.escape(f"{r['label']} ({r['unit']})" if r["unit"] else r["label"])
+        cells = "".join(f"<td class='{'best' if i in r['best'] else ''}'>{html.escape(_cell(v))}</td>"
+                        for i, v in enumerate(r["values"]))
+        body.append(f"<tr><th>{label}</th>{cells}</tr>")
+    families = "".join(f"<li><b>{html.escape(ev.design.name)}</b>: {html.escape(ev.design.family.summary)}</li>"
+                       for ev in evs)
+    svg = [figure_svg(profiles_figure(evs), "cmp_profiles"), figure_svg(clearance_figure(evs), "cmp_clearance")]
+    return f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>strainwave compare</title>
+<style>body{{font-family:sans-serif;margin:2em;max-width:70em}}table{{border-collapse:collapse}}
+td,th{{border:1px solid #ccc;padding:3px 8px;text-align:right}}th{{text-align:left}}
+td.best{{background:#d9f2d9;font-weight:bold}}svg{{max-width:100%;height:auto}}</style></head>
+<body><h1>strainwave compare</h1><ul>{families}</ul>
+<h2>Key figures and checks</h2><p>Best value of each row in bold on green.</p>
+<table>{head}{''.join(body)}</table>
+<h2>Profiles</h2><figure>{svg[0]}</figure>
+<h2>Clearance and contact</h2><figure>{svg[1]}</figure>
+</body></html>
+"""
