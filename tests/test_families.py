@@ -185,3 +185,33 @@ def test_bad_imported_cs_names_the_key(tmp_path):
     data["circular_spline"]["file"] = "bad.csv"
     with pytest.raises(ValueError, match="circular_spline.file: .*line 3: not a number"):
         design_from_dict(data, "x", tmp_path)
+
+
+def test_compare_marks_the_best_and_writes_html_and_json(tmp_path, capsys):
+    import json
+    from strainwave.cli.main import main
+    out, js = tmp_path / "c.html", tmp_path / "c.json"
+    files = [str(EXAMPLES / "paper-90.toml"), str(EXAMPLES / "paper-90-common-tangent.toml")]
+    assert main(["compare", *files, "-o", str(out), "--json", str(js)]) == 0
+    text = capsys.readouterr().out
+    assert "paper-90-common-tangent" in text and "* best in the row" in text
+    data = json.loads(js.read_text())
+    area = next(r for r in data["table"] if r["label"] == "meshing area")
+    assert area["best"] == [0] and area["values"][0] > area["values"][1]
+    page = out.read_text()
+    assert page.count("<svg") == 2 and "<script" not in page and "http" not in page.split("<svg", 1)[0]
+    assert main(["compare", *files, "-o", str(out)]) == 2          # no overwrite without --force
+
+
+def test_optimise_works_on_a_family_other_than_the_dca_rack(tmp_path):
+    from strainwave.design.family_optimise import optimise_family
+    design = load_design(EXAMPLES / "paper-90-involute.toml")
+    result = optimise_family(design, seed=1, max_evaluations=12)
+    assert result.evaluations >= 12 and result.best.score <= result.start.score
+    free = {p.key for p in design.family.free_parameters(design.tooth, design.drive)}
+    assert free == {"pressure_angle_deg", "addendum", "dedendum"}
+    # Every free parameter of the best candidate lies in its box.
+    for p in design.family.free_parameters(design.tooth, design.drive):
+        value = result.best.design.tooth
+        v = math.degrees(value.pressure_angle) if p.key == "pressure_angle_deg" else getattr(value, p.key)
+        assert p.low - 1e-9 <= v <= p.high + 1e-9

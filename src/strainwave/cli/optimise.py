@@ -153,7 +153,18 @@ def _cmd_optimise(args) -> int:
         raise UsageError(f"{args.output} is the input; pass --force to overwrite it")
     check_writable(args.output, args.force)
     design = load_design(args.file)
-    if args.method == "paper":
+    if design.tooth.type != "double-circular-arc":
+        if args.method == "paper":
+            raise UsageError(f"--method paper works on the double-circular-arc rack; {design.tooth.type} is "
+                             "optimised over its own free parameters (leave --method out)")
+        from strainwave.design.family_optimise import optimise_family
+        result = optimise_family(design, args.seed, min(args.max_evaluations, 300),
+                                 Objective(args.weight_contact, args.weight_area, args.weight_clearance, args.weight_gap),
+                                 progress=not args.quiet)
+        print(f"{design.tooth.type}: {result.evaluations} evaluations in {result.seconds:.1f} s (seed {args.seed})")
+        for note in result.notes:
+            print(f"  note: {note}")
+    elif args.method == "paper":
         result = paper_loop(design, progress=not args.quiet)
         print(f"paper loop: {len(result.steps)} iterations, {result.evaluations} evaluations")
         for s in result.steps:
