@@ -119,3 +119,32 @@ def test_bad_asbuilt_input_names_the_key(table, message):
     data.update(table)
     with pytest.raises(DesignError, match=message):
         design_from_dict(data)
+
+
+def test_runout_of_the_wave_generator_turns_with_the_wave(ideal):
+    # Its offset is fixed in the generator's frame, so each contact zone sees the same offset all turn:
+    # the transmission error keeps the tooth-mesh period (no once- or twice-per-turn harmonics).
+    from strainwave.asbuilt.turn import harmonics
+    t = _turn(ideal, wg_runout=0.005, wg_runout_phase=0.4)
+    low = [h for h in harmonics(t.drive, 40) if h["order"] % ideal[0].drive.circular_spline_teeth]
+    assert max((h["amplitude_rad"] for h in low), default=0.0) < 1e-12
+    assert abs(t.drive.mean()) > 1e-6                 # but the whole curve moves
+
+
+def test_cs_runout_first_order_model_agrees_with_exact_solves(ideal):
+    from strainwave.asbuilt.turn import check_offsets
+    d, ev = ideal
+    d2 = replace(d, modification=replace(d.modification, root_clearance=0.01),
+                 errors=replace(d.errors, cs_runout=0.002, cs_runout_phase=0.3))
+    pair = modified_pair(replace(ev, design=d2))
+    t = run_turn(d2, pair, d.drive.max_radial_deformation, 1)
+    from strainwave.asbuilt.analysis import _gear
+    chk = check_offsets(_gear(d2, pair, d.drive.max_radial_deformation), d2.drive, d2.errors, t, count=2)
+    # First order: a static offset e slides the teeth at polar angle g by e sin(g - phase) along the
+    # pitch circle; the first pair closes in whichever zone leads, so TE+ = -(e / r_G) max |sin| over a
+    # contact zone of width Z: its p-p over the turn is (e / r_G)(1 - sin(Z / 2)) (docs/asbuilt.md).
+    a, b = ev.figures["contact_intervals_deg"][-1]
+    expected = 0.002 / d.drive.cs_pitch_radius * (1 - math.sin(math.radians(b - a) / 2))
+    assert np.ptp(t.drive) == pytest.approx(expected, rel=0.1)       # the radial part of e adds ~6 %
+    assert chk["te_rad"] < 0.1 * np.ptp(t.drive)       # 0.47 arcsec of 7: contacts switching near the root
+    assert chk["jammed_teeth"] == 0

@@ -14,8 +14,8 @@ import numpy as np
 from strainwave.asbuilt.coning import relief_fit, section_positions
 from strainwave.asbuilt.load import hertz, root_stress, share, tooth_compliance
 from strainwave.asbuilt.modify import Pair, major_axis_clearances, modified_pair
-from strainwave.asbuilt.solver import Gear, tooth_state
-from strainwave.asbuilt.turn import Turn, harmonics, solve_table, solve_turn
+from strainwave.asbuilt.solver import Gear, cs_offset, tooth_state
+from strainwave.asbuilt.turn import Turn, check_offsets, harmonics, solve_table, solve_turn
 from strainwave.design.pipeline import evaluate, motion_of, wave_generator_of
 from strainwave.drive.kinematics import to_cs
 from strainwave.meshing.contact import meshing
@@ -176,6 +176,14 @@ def analyse(design, torque_nm: float | None = None, sections: int = 3, steps: in
     figures["engaged_clearance_um"] = design.load.engaged_clearance * 1e3
     figures["wg_steps_per_cs_pitch"] = steps
     figures["offsets_first_order"] = design.errors.offsets
+    if design.errors.offsets:
+        chk = check_offsets(_gear(design, pair, w0), design.drive, design.errors, turn)
+        figures["offset_model_check"] = {"te_arcsec": chk["te_rad"] * ARCSEC, "tooth_arcsec": chk["tooth_rad"] * ARCSEC,
+                                         "jammed_teeth": chk["jammed_teeth"], "psi_deg": chk["psi_deg"]}
+        # The FS tip against the CS root at both ends of the major axis, the ring offset along it.
+        d = cs_offset(design.errors, turn.psi)
+        along = np.abs(d[:, 0] * np.sin(turn.psi) + d[:, 1] * np.cos(turn.psi))
+        figures["root_clearance_min_um"] = figures["root_clearance_um"] - float(along.max()) * 1e3
     figures["transmission_error_harmonics"] = [
         {"order_per_wg_turn": h["order"], "amplitude_arcsec": h["amplitude_rad"] * ARCSEC, "phase_deg": h["phase_deg"]}
         for h in harmonics(turn.drive)]

@@ -30,6 +30,7 @@ import numpy as np
 
 from strainwave.drive.kinematics import MotionState, to_cs
 from strainwave.drive.wave_generator import normal_rotation
+from strainwave.geometry.curves import rotate
 from strainwave.errors import GeometryError
 from strainwave.meshing.contact import solid_clearance
 from strainwave.meshing.envelope import solve_bracketed
@@ -60,7 +61,12 @@ def tooth_state(gear: Gear, body, psi, offset, mirror: bool) -> MotionState:
     mu, _ = normal_rotation(d, r, gear.exact_normal)
     gamma = body + d.v / r
     rho = r + d.w
-    origin = np.stack([rho * np.sin(gamma), rho * np.cos(gamma)], axis=-1) + offset
+    # Turn the whole configuration back by whole CS pitches, so the tooth faces the CS space on its
+    # y axis (the CS is periodic; the clearance then needs almost no folding).
+    pitch = 2 * gear.pair.half_pitch
+    back = -np.round(gamma / pitch) * pitch
+    gamma = gamma + back
+    origin = np.stack([rho * np.sin(gamma), rho * np.cos(gamma)], axis=-1) + rotate(np.asarray(offset, float), back)
     turn = gamma + mu
     if mirror:
         turn = -turn

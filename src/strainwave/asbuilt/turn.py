@@ -149,7 +149,8 @@ def solve_turn(gear: Gear, drive, errors, table: Table, steps: int, engaged_clea
         dy = d[..., 0] * s + d[..., 1] * c
         gp, gm = table.gradient_plus[index], table.gradient_minus[index]
         plus = plus + (gp[..., 0] * dx + gp[..., 1] * dy) / lever_p
-        minus = minus - (-gm[..., 0] * dx + gm[..., 1] * dy) / lever_m
+        # The left flank's gradient is taken with the offset applied before the mirror image.
+        minus = minus - (gm[..., 0] * dx + gm[..., 1] * dy) / lever_m
     drive_te = np.nanmin(plus, axis=1)
     reverse_te = np.nanmax(minus, axis=1)
     eng_p = np.sum((plus - drive_te[:, None]) * lever_p <= engaged_clearance, axis=1)
@@ -164,3 +165,35 @@ def harmonics(curve: np.ndarray, orders: int = 8) -> list[dict]:
     top = np.argsort(amp[1:])[::-1][:orders] + 1
     return [{"order": int(o), "amplitude_rad": float(amp[o]), "phase_deg": math.degrees(float(np.angle(spec[o])))}
             for o in sorted(top)]
+
+
+def check_offsets(gear: Gear, drive, errors, turn: Turn, count: int = 3) -> dict:
+    """The first-order offset model against exact closing solves at ``count`` generator angles.
+
+    Returns the largest difference (rad) of TE+ and TE- and of any tooth's closing angle, and the
+    angles checked. Teeth the exact solve finds jammed (no sign change: radial interference) are
+    left out of the tooth comparison and counted.
+    """
+    zr = drive.flexspline_teeth
+    rows = np.linspace(0, turn.psi.size, count, endpoint=False).astype(int)
+    j = np.arange(zr)
+    worst_te, worst_tooth, jammed = 0.0, 0.0, 0
+    for row in rows:
+        psi = turn.psi[row]
+        body = 2 * math.pi * j / zr + ideal_output(psi, drive)
+        offset = np.broadcast_to(cs_offset(errors, np.array([psi])), (zr, 2))
+        for mirror, model, lever in ((False, turn.plus[row], turn.lever_plus[row]),
+                                     (True, turn.minus[row], turn.lever_minus[row])):
+            sel = np.nonzero(np.isfinite(model))[0]
+            sign = -1.0 if mirror else 1.0
+            exact, _ = closing_angles(gear, body[sel], np.full(sel.size, psi), offset[sel], mirror,
+                                      sign * model[sel], lever[sel])
+            exact = sign * exact
+            ok = np.isfinite(exact)
+            jammed += int(np.count_nonzero(~ok))
+            worst_tooth = max(worst_tooth, float(np.max(np.abs(exact[ok] - model[sel][ok]), initial=0.0)))
+            te_model = np.nanmax(model) if mirror else np.nanmin(model)
+            te_exact = np.nanmax(exact) if mirror else np.nanmin(exact)
+            worst_te = max(worst_te, abs(te_exact - te_model))
+    return {"te_rad": worst_te, "tooth_rad": worst_tooth, "jammed_teeth": jammed,
+            "psi_deg": [math.degrees(float(turn.psi[r])) for r in rows]}

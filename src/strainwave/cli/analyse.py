@@ -36,7 +36,12 @@ def summary(result) -> str:
     lines.append(f"  engaged teeth (within {f['engaged_clearance_um']:g} um) {f['engaged_teeth_min']} .. "
                  f"{f['engaged_teeth_max']} (drive), {f['engaged_teeth_reverse_min']} .. {f['engaged_teeth_reverse_max']} (reverse)")
     if f["offsets_first_order"]:
-        lines.append("  runout and misalignment enter to first order (docs/asbuilt.md)")
+        c = f["offset_model_check"]
+        lines.append(f"  runout and misalignment enter to first order (docs/asbuilt.md); exact solves at WG "
+                     f"{', '.join(f'{a:.0f}' for a in c['psi_deg'])} deg differ by up to {c['te_arcsec']:.3f} (TE), "
+                     f"{c['tooth_arcsec']:.3f} (any tooth)" + (f", {c['jammed_teeth']} teeth jammed radially" if c["jammed_teeth"] else ""))
+        lines.append(f"  smallest root clearance over the turn (ring offset along the major axis) "
+                     f"{f['root_clearance_min_um']:.3f} um")
     if result.sections:
         lines.append("")
         lines.append("Sections across the face width (z from the diaphragm)")
