@@ -125,12 +125,23 @@ function fieldRow(sec, k) {
     input.placeholder = on ? "" : `auto: ${k.optional_note}`;
     if (!on) input.value = "";
   };
-  input.value = table[k.key] ?? "";
+  const isList = k.kind === "list";
+  if (isList) { slider.hidden = true; input.classList.add("list"); input.placeholder = "numbers, comma separated"; }
+  input.value = isList ? (table[k.key] || []).join(", ") : (table[k.key] ?? "");
   syncEnabled();
   input.addEventListener("input", () => {
     const text = input.value.trim();
-    const v = Number(text);
     const err = $(".error", row);
+    if (isList) {
+      const values = text.split(/[\s,;]+/).filter(Boolean).map(Number);
+      if (!values.length || values.some(x => !isFinite(x))) {
+        err.textContent = "numbers, separated by commas"; row.classList.add("bad"); return;
+      }
+      table[k.key] = values;
+      changed();
+      return;
+    }
+    const v = Number(text);
     if (text === "" || !isFinite(v) || (k.kind === "int" && !Number.isInteger(v))) {
       err.textContent = text === "" ? "enter a value" : (k.kind === "int" ? "must be an integer" : "must be a number");
       row.classList.add("bad");
@@ -250,6 +261,27 @@ async function evaluateNow() {
   }
   state.inflight = false;
   if (state.pending) evaluateNow();
+  else if (r.ok) scheduleSensitivity(seq);
+}
+
+// The gap's sensitivity (four more envelope runs) once the edits have paused: it says how far the
+// ill-conditioned gap's verdict can be trusted, and is not worth slowing every update for.
+let sensitivityTimer = null;
+function scheduleSensitivity(seq) {
+  clearTimeout(sensitivityTimer);
+  $("#sensitivity").textContent = "";
+  if (!state.view || !state.view.plots.gap.R.length) return;
+  sensitivityTimer = setTimeout(async () => {
+    if (seq !== state.seq || state.inflight) return;
+    $("#sensitivity").textContent = "gap sensitivity: computing …";
+    const r = await api("/api/sensitivity", {design: state.design});
+    if (seq !== state.seq) return;
+    if (!r.ok) { $("#sensitivity").textContent = ""; return; }
+    const um = v => v === null ? "n/a" : (v * 1e3).toFixed(3);
+    const parts = Object.entries(r.data.sensitivity).map(([k, g]) =>
+      `${k.replace("max_radial_deformation", "w_0").replace("neutral_radius", "r")}: ${um(g.gap_addendum_outside_mm)} / ${um(g.gap_dedendum_outside_mm)}`);
+    $("#sensitivity").textContent = `E_A outside / E_D outside (µm) now ${um(r.data.gap_addendum_outside_mm)} / ${um(r.data.gap_dedendum_outside_mm)}; with ${parts.join(" · ")}`;
+  }, 400);
 }
 
 function setStatus(kind, text) {
@@ -479,8 +511,8 @@ async function openFile(file) {
 function jobBox(kind) {
   const box = document.createElement("div");
   box.className = "job";
-  box.innerHTML = `<div class="job-head"><b>${kind}</b> <span class="job-state">starting</span>
-    <button class="cancel">cancel</button></div><progress max="1" value="0"></progress><div class="job-line"></div>`;
+  box.innerHTML = `<b>${kind}</b><progress max="1" value="0"></progress><span class="job-state">starting</span>
+    <span class="job-line"></span><button class="cancel">cancel</button>`;
   $("#jobs").prepend(box);
   return box;
 }
@@ -567,6 +599,10 @@ async function main() {
   $("#optimise").onclick = () => startJob("optimise");
   $("#pin").onclick = togglePin;
   $("#phi").addEventListener("input", drawPlots);
+  $("#phi-start").onclick = () => {
+    const start = state.view && state.view.plots.clearance.meshing_start_deg;
+    if (start !== null && start !== undefined) { $("#phi").value = Math.round(start); drawPlots(); }
+  };
   $("#ghosts").addEventListener("change", drawPlots);
   $("#clear-full").addEventListener("change", () => { charts.clearance.view = null; drawPlots(); });
   loadDesign(r.data.design);
