@@ -98,7 +98,11 @@ def test_analyse_prints_and_writes_the_figures(tmp_path, capsys):
     text = open("examples/paper-90-as-built.toml").read()
     path.write_text(text)
     out = tmp_path / "a.json"
-    assert main(["analyse", str(path), "--steps", "1", "--sections", "3", "--json", str(out)]) == 0
+    folder = tmp_path / "figs"
+    assert main(["analyse", str(path), "--steps", "1", "--sections", "3", "--json", str(out), "--out", str(folder)]) == 0
+    assert (folder / "asbuilt_turn.csv").read_text().count("\n") == 262 + 1
+    assert (folder / "asbuilt_transmission_error.svg").exists() and (folder / "asbuilt_load_per_tooth.png").exists()
+    assert main(["analyse", str(path), "--steps", "1", "--out", str(folder)]) == 2       # no overwrite without --force
     f = json.loads(out.read_text())["figures"]
     for key in ("backlash_min_arcsec", "backlash_max_arcsec", "engaged_teeth_min", "engaged_teeth_max",
                 "transmission_error_pp_arcsec", "lost_motion_arcsec"):

@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from strainwave.cli.common import check_writable, design_argument, float_in, int_in, load_from_args
+from strainwave.cli.common import UsageError, check_folder_writable, check_writable, design_argument, float_in, int_in, load_from_args
 
 
 def summary(result) -> str:
@@ -82,6 +82,10 @@ def _cmd(args) -> int:
     design = load_from_args(args)
     if args.json is not None:
         check_writable(args.json, args.force)
+    if args.out is not None:
+        check_folder_writable(args.out)
+        if args.out.is_dir() and any(args.out.glob("asbuilt_*")) and not args.force:
+            raise UsageError(f"{args.out} already holds as-built figures or curves; pass --force to overwrite them")
     result = analyse(design, args.torque, args.sections, args.steps)
     print(summary(result))
     if args.json is not None:
@@ -89,6 +93,10 @@ def _cmd(args) -> int:
                 "load_per_tooth_at_psi0_n": result.load.get("forces_at_psi0_n", [])}
         args.json.write_text(json.dumps(jsonable(data), indent=2) + "\n", encoding="utf-8")
         print(f"\nwrote {args.json}")
+    if args.out is not None:
+        from strainwave.outputs.asbuilt_plots import write_curves, write_figures
+        for path in write_curves(result, args.out) + write_figures(result, args.out):
+            print(f"wrote {path}")
     return 0
 
 
@@ -100,5 +108,6 @@ def register(sub) -> None:
     p.add_argument("--sections", type=int_in(1, 41, "face-width sections"), default=3, help="face-width sections (default 3)")
     p.add_argument("--steps", type=int_in(1, 64, "a finer step only refines the curves"), default=4, help="wave-generator steps per CS pitch (default 4)")
     p.add_argument("--json", type=Path, help="write the figures as JSON to this file")
-    p.add_argument("--force", action="store_true", help="overwrite an existing JSON file")
+    p.add_argument("--out", type=Path, metavar="FOLDER", help="write the figures (PNG, SVG) and curves (CSV) here")
+    p.add_argument("--force", action="store_true", help="overwrite existing output files")
     p.set_defaults(func=_cmd)

@@ -18,6 +18,7 @@ import re
 import matplotlib
 
 from strainwave.outputs.plots import FIGURES
+from strainwave.outputs.asbuilt_report import asbuilt_section
 
 #: The one-line caption of each figure: what it shows and what to look for.
 CAPTIONS = {
@@ -284,6 +285,7 @@ envelope of the FS tooth moving with the wave generator; the checks are the pape
 {_inputs(ev)}
 <h2>Derived values</h2>
 {_derived(ev)}
+{asbuilt_section(ev)}
 <h2>Figures</h2>
 {''.join(figures)}
 <h2>Terms</h2>

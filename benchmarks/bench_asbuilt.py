@@ -1,0 +1,53 @@
+"""Benchmark: a full wave-generator turn of the paper's drive as built (examples/paper-90-as-built.toml).
+
+Times, after one evaluation of the design (not timed), the as-built pair, the closing-angle table and
+the full turn with its errors (10 um root clearance, 5 um CS runout, 2 um cam error) at the default
+4 steps per CS pitch (1048 generator angles x 260 teeth x both flanks), then the exact-solve check of
+the first-order offset model; the median of several runs each. The last line is one JSON object.
+
+    .venv/bin/python benchmarks/bench_asbuilt.py [--runs N] [--steps N]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import time
+from pathlib import Path
+
+from strainwave.asbuilt.analysis import _gear, run_turn
+from strainwave.asbuilt.modify import modified_pair
+from strainwave.asbuilt.turn import check_offsets
+from strainwave.design.files import load_design
+from strainwave.design.pipeline import evaluate
+
+EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "paper-90-as-built.toml"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--runs", type=int, default=3)
+    parser.add_argument("--steps", type=int, default=4)
+    args = parser.parse_args()
+    design = load_design(EXAMPLE)
+    ev = evaluate(design, sensitivity=False)
+    w0 = design.drive.max_radial_deformation + design.errors.cam_amplitude
+    turn_s, check_s = [], []
+    for _ in range(args.runs):
+        t = time.perf_counter()
+        pair = modified_pair(ev)
+        turn = run_turn(design, pair, w0, args.steps)
+        turn_s.append(time.perf_counter() - t)
+        t = time.perf_counter()
+        check_offsets(_gear(design, pair, w0), design.drive, design.errors, turn)
+        check_s.append(time.perf_counter() - t)
+    out = {"turn_s": statistics.median(turn_s), "offset_check_s": statistics.median(check_s),
+           "wg_angles": int(turn.psi.size), "teeth": int(turn.plus.shape[1]), "steps": args.steps}
+    print(f"full turn with errors ({out['wg_angles']} generator angles x {out['teeth']} teeth): "
+          f"{out['turn_s']:.2f} s; exact check of the offset model at 3 angles: {out['offset_check_s']:.2f} s")
+    print(json.dumps(out))
+
+
+if __name__ == "__main__":
+    main()
