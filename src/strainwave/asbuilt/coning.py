@@ -27,12 +27,11 @@ def section_positions(face, count: int) -> tuple[np.ndarray, float]:
 
 
 def relief_fit(z, relief, main) -> dict:
-    """Least-squares linear and parabolic relief (um) in (z - z_main) over the sections past z_main."""
+    """Least-squares relief (um) linear in |z - z_main| and parabolic in (z - z_main)^2, both faces."""
     z, relief = np.asarray(z, float), np.asarray(relief, float)
-    front = z > main
+    u = np.abs(z - main)
     out = {"linear_um_per_mm": 0.0, "parabolic_um_per_mm2": 0.0}
-    if np.any(front & (relief > 0)):
-        u = z[front] - main
-        out["linear_um_per_mm"] = float(np.dot(u, relief[front]) / np.dot(u, u))
-        out["parabolic_um_per_mm2"] = float(np.dot(u**2, relief[front]) / np.dot(u**2, u**2))
+    if np.any((u > 0) & (relief > 0)):
+        out["linear_um_per_mm"] = float(np.dot(u, relief) / np.dot(u, u))
+        out["parabolic_um_per_mm2"] = float(np.dot(u**2, relief) / np.dot(u**2, u**2))
     return out

@@ -55,8 +55,8 @@ def summary(result) -> str:
                          f"{s['transmission_error_pp_arcsec']:7.3f} {s['suggested_relief_um']:9.3f}"
                          + (" (main)" if s["main"] else "") + flag)
         r = f["relief"]
-        lines.append(f"  suggested FS relief towards the front: {r['linear_um_per_mm']:.3f} um/mm linear or "
-                     f"{r['parabolic_um_per_mm2']:.4f} um/mm^2 parabolic from z_main")
+        lines.append(f"  suggested FS relief from z_main towards both faces: {r['linear_um_per_mm']:.3f} um/mm linear or "
+                     f"{r['parabolic_um_per_mm2']:.4f} um/mm^2 parabolic")
     ld = result.load
     if ld:
         lines.append("")
