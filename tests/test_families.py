@@ -215,3 +215,23 @@ def test_optimise_works_on_a_family_other_than_the_dca_rack(tmp_path):
         value = result.best.design.tooth
         v = math.degrees(value.pressure_angle) if p.key == "pressure_angle_deg" else getattr(value, p.key)
         assert p.low - 1e-9 <= v <= p.high + 1e-9
+
+
+def test_imported_fs_tooth_from_its_own_csv_gives_the_same_tooth(liu, tmp_path):
+    from strainwave.design.pipeline import evaluate
+    from strainwave.outputs.exports_csv import write_profiles
+    write_profiles(liu, tmp_path)
+    data = tomllib.loads(LIU.read_text())
+    data["flexspline_tooth"] = {"type": "imported", "file": "fs.csv", "frame": "centre"}
+    design = design_from_dict(data, "imported", tmp_path)
+    ev = evaluate(design, sensitivity=False)
+    assert ev.rack is None and ev.fs.flank[0].name == "FS imported flank"
+    assert 0 < ev.tooth.derived["fit_error_estimate_mm"] < 1e-3
+    a, b = liu.figures, ev.figures
+    assert b["fs_tip_thickness_mm"] == pytest.approx(a["fs_tip_thickness_mm"], abs=1e-6)
+    assert b["cs_root_radius_mm"] == pytest.approx(a["cs_root_radius_mm"], abs=1e-6)
+    assert b["meshing_start_deg"] == pytest.approx(a["meshing_start_deg"], abs=1e-3)
+    assert abs(b["min_clearance_mm"]) < 1e-6 and b["interference"] == a["interference"]
+    data["flexspline_tooth"]["frame"] = "tooth"          # read in the wrong frame: it misses the tip circle
+    with pytest.raises(ValueError, match="flexspline_tooth"):
+        evaluate(design_from_dict(data, "imported", tmp_path), sensitivity=False)
