@@ -152,3 +152,9 @@ def test_cs_runout_first_order_model_agrees_with_exact_solves(ideal):
     assert np.ptp(t.drive) == pytest.approx(expected, rel=0.1)       # the radial part of e adds ~6 %
     assert chk["te_rad"] < 0.1 * np.ptp(t.drive)       # 0.47 arcsec of 7: contacts switching near the root
     assert chk["jammed_teeth"] == 0
+
+
+def test_design_summary_shows_the_major_axis_clearances(capsys):
+    assert main(["design", "examples/paper-90-as-built.toml"]) == 0
+    out = capsys.readouterr().out
+    assert "root clearance 12.000 um, tip clearance 84.890 um" in out      # 10 um + the cam's 2 um short

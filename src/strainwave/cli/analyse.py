@@ -8,6 +8,16 @@ from pathlib import Path
 from strainwave.cli.common import UsageError, check_folder_writable, check_writable, design_argument, float_in, int_in, load_from_args
 
 
+def modification_lines(ev) -> list[str]:
+    """The design summary's lines on a [modification] (empty without one): major-axis clearances, um."""
+    if not ev.design.modification.any:
+        return []
+    from strainwave.asbuilt.modify import major_axis_clearances, modified_pair
+    c = major_axis_clearances(ev, modified_pair(ev))
+    return [f"  as built ([modification] and cam error; `strainwave analyse` for the rest): root clearance "
+            f"{c['root_clearance_mm'] * 1e3:.3f} um, tip clearance {c['tip_clearance_mm'] * 1e3:.3f} um at the major axis"]
+
+
 def summary(result) -> str:
     f = result.figures
     d = result.evaluation.design

@@ -15,6 +15,7 @@ import sys
 from pathlib import Path
 
 from strainwave import __version__
+from strainwave.cli.analyse import modification_lines
 from strainwave.cli.common import Parser, _fmt, check_folder_writable, check_writable, design_argument, design_source, load_from_args
 from strainwave.design.results import evaluation_dict
 from strainwave.errors import (EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_OK, DesignError, GeometryError,
@@ -77,6 +78,7 @@ def summary(ev) -> str:
         lines.append("  double envelopes: not applicable (no FS addendum and dedendum arcs)")
     lines.append(f"  min clearance {f['min_clearance_mm'] * 1e3:.4f} um at phi {f['min_clearance_phi_deg']:.2f} deg "
                  f"({f['min_clearance_part']}); largest clearance while meshing {f['max_clearance_in_meshing_zone_mm'] * 1e3:.3f} um")
+    lines += modification_lines(ev)
     lines.append("")
     lines.append("Checks")
     for c in ev.checks:
