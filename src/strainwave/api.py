@@ -27,7 +27,7 @@ import tempfile
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
-from typing import IO, Any, Mapping
+from typing import IO, TYPE_CHECKING, Any, Mapping
 
 import numpy as np
 
@@ -39,6 +39,9 @@ from strainwave.errors import DesignError
 EXPORT_FORMATS = ("dxf", "svg", "csv")
 #: Profiles :meth:`Result.profile` returns (the ones ``strainwave design --out`` writes as CSV).
 PROFILE_PARTS = ("rack", "fs", "cs")
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 PathOrFile = str | Path | IO
 
@@ -159,7 +162,7 @@ class Profile:
     segments: np.ndarray
 
 
-def _open_target(target: PathOrFile, binary: bool):
+def _open_target(target: PathOrFile, binary: bool) -> Any:
     """A context writing to ``target``: a path (opened here) or an open file object (left open)."""
     if isinstance(target, (str, Path)):
         return open(target, "wb" if binary else "w", **({} if binary else {"encoding": "utf-8", "newline": ""}))
@@ -167,13 +170,13 @@ def _open_target(target: PathOrFile, binary: bool):
 
 
 class _Borrowed:
-    def __init__(self, fh: IO):
+    def __init__(self, fh: IO) -> None:
         self.fh = fh
 
     def __enter__(self) -> IO:
         return self.fh
 
-    def __exit__(self, *exc) -> None:
+    def __exit__(self, *exc: object) -> None:
         return None
 
 
@@ -236,7 +239,7 @@ class Result:
         from strainwave.outputs.plots import FIGURES
         return [name for name, _ in FIGURES]
 
-    def figure(self, name: str):
+    def figure(self, name: str) -> "Figure":
         """The figure ``name`` (one of :meth:`figure_names`) as a matplotlib ``Figure``."""
         from strainwave.outputs.plots import FIGURES
         drawers = dict(FIGURES)
