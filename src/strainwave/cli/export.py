@@ -179,11 +179,26 @@ def write_part(ev, path: Path, part: str, format: str, chord_tolerance: float | 
     return write_outlines(path, format, outlines, (part,), ev, chord_tolerance, pitches, spacing, teeth)
 
 
-def _cmd_export(args) -> int:
+#: Parts that exist only where a rack generates the FS.
+RACK_PARTS = ("rack", "hob-axial")
+
+
+def parts_of(design, part: str) -> tuple:
+    """The parts ``--part`` names for ``design``: "all" leaves out the rack and hob of a tooth given
+    directly, naming one of them then is a usage error."""
     from strainwave.outputs.exports import PARTS
+    if design.rack is None and part in RACK_PARTS:
+        raise UsageError(f"--part {part}: {design.name}'s FS tooth is given directly "
+                         f"([flexspline_tooth] {design.tooth.type}), no rack or hob generates it")
+    if part != "all":
+        return (part,)
+    return tuple(p for p in PARTS if design.rack is not None or p not in RACK_PARTS)
+
+
+def _cmd_export(args) -> int:
     from strainwave.design.pipeline import evaluate
-    parts = PARTS if args.part == "all" else (args.part,)
     design = load_from_args(args)
+    parts = parts_of(design, args.part)
     check_export_options(design, parts, args.format, args.chord_tolerance, args.spacing, args.teeth, args.pitches,
                          args.lead_angle_deg, args.cutter_teeth)
     targets = _targets(args, parts)

@@ -102,7 +102,7 @@ def evaluation_dict(ev, source: InputSource | None = None, command: list[str] | 
         "name": d.name,
         "drive": written["drive"],
         "wave_generator": written["wave_generator"],
-        "rack": {"type": d.rack.type, **ev.rack.derived},
+        d.family.section: {"type": d.tooth.type, **ev.tooth.derived},
         "fs_segments": [s.name for s in ev.fs.flank],
         "cs_composition": ev.composition,
         "figures": ev.figures,
