@@ -33,7 +33,7 @@ def test_every_option_explains_itself(name, parser):
         label = "/".join(action.option_strings) or action.dest
         assert text, f"{name} {label}: no help text"
         assert not MARKUP.search(text), f"{name} {label}: markup in {text!r}"
-        has_default = action.default not in (None, False) or action.option_strings == []
+        has_default = action.default not in (None, False, [], ()) or action.option_strings == []
         if has_default and not action.required and action.nargs != 0:
             assert "default" in text, f"{name} {label}: the help does not state the default: {text!r}"
         for choice in action.choices or ():

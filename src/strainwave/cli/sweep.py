@@ -145,7 +145,9 @@ def register(subparsers) -> None:
                         "sampled with --samples (repeat for each key)")
     p.add_argument("--samples", type=positive_int, help="designs drawn from the --vary boxes")
     p.add_argument("--method", choices=("grid", "sobol", "random"),
-                   help="grid (default), or sobol / random sampling of the boxes (sobol when --samples is given)")
+                   help="grid: every combination of the --vary grids; sobol: a Sobol sequence over the --vary "
+                        "boxes; random: uniform random draws from them (default grid, or sobol when --samples "
+                        "is given)")
     p.add_argument("--seed", type=int, default=0, help="seed of the sampling (default 0)")
     p.add_argument("-o", "--output", type=Path, required=True,
                    help="Parquet dataset folder to write (one part per batch); an unfinished one is resumed")

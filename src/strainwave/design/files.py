@@ -292,6 +292,8 @@ def _tooth(data: dict, drive: Drive, base_dir: Path | None):
     type_name = data[section].get("type", default)
     if type_name is None:
         raise DesignError(f"{section}.type", "missing required key")
+    if not isinstance(type_name, str):
+        raise DesignError(f"{section}.type", f"must be a string (a tooth family's name), got {type_name!r}")
     family = family_named(type_name, section)
     values = _table(data, section, family.keys, set(family.optional))
     limits.check_lengths(section, {k: abs(v) for k, v in values.items() if isinstance(v, float)}, drive.module,
