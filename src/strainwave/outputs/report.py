@@ -24,6 +24,7 @@ import matplotlib
 
 from strainwave.outputs import report_sections as S
 from strainwave.outputs.plots import figures_for
+from strainwave.outputs.asbuilt_report import asbuilt_section
 
 #: The one-line caption of each figure: what it shows and what to look for.
 CAPTIONS = {
@@ -222,6 +223,7 @@ envelope of the FS tooth moving with the wave generator; the checks are the pape
 {S.section("Inputs", S.inputs(ev), "inputs")}
 {S.section("Derived values", S.derived(ev), "derived")}
 {S.section("Manufacturing and inspection data", S.inspection(data), "inspection")}
+{asbuilt_section(ev)}
 {''.join(extra)}
 {S.section("Scope: what is and is not computed", S.scope(), "scope")}
 <section class='figures'><h2>Figures</h2>
