@@ -16,12 +16,19 @@ FIGURE_LABELS = (
     ("fs_tip_thickness_mm", "FS tip thickness (arc, on r_aR)", "mm"),
     ("meshing_start_deg", "meshing start φ", "deg"),
     ("meshing_area_percent", "meshing area (start / 90°)", "%"),
+    ("meshing_start_smooth_deg", "meshing start φ, smooth flanks only", "deg"),
     ("contact_percent", "share of the quarter wave in contact", "%"),
     ("contact_intervals_deg", "contact intervals", "deg"),
+    ("contact_interval_parts", "  … FS parts in contact", ""),
+    ("root_contact_intervals_deg", "root contact (tip on the CS root, no torque)", "deg"),
+    ("conjugate_tolerance_mm", "on-boundary tolerance of conjugate contact", "mm"),
+    ("near_contact_percent", "near contact (clearance within the near-contact tolerance)", "%"),
+    ("near_contact_tolerance_mm", "  … near-contact tolerance", "mm"),
     ("gap_addendum_outside_mm", "E_A outside E_D, largest", "mm"),
     ("gap_addendum_outside_radius_mm", "  … at R", "mm"),
     ("gap_dedendum_outside_mm", "E_D outside E_A, largest", "mm"),
     ("gap_dedendum_outside_radius_mm", "  … at R", "mm"),
+    ("gap_addendum_outside_with_tip_corner_mm", "E_A with the tip corner's path outside E_D", "mm"),
     ("min_clearance_mm", "smallest clearance over the motion", "mm"),
     ("min_clearance_phi_deg", "  … at φ", "deg"),
     ("min_clearance_part", "  … on FS part", ""),
@@ -65,6 +72,8 @@ def fmt(value, digits: int = 6) -> str:
     if isinstance(value, float):
         return f"{value:.{digits}g}" if math.isfinite(value) else "n/a"
     if isinstance(value, (list, tuple)):
+        if value and isinstance(value[0], (list, tuple)) and value[0] and isinstance(value[0][0], str):
+            return "; ".join(" + ".join(group) for group in value)
         if value and isinstance(value[0], (list, tuple)):
             return ", ".join("–".join(f"{v:.2f}" for v in pair) for pair in value)
         return "(" + ", ".join(fmt(v, digits) for v in value) + ")"
@@ -113,18 +122,24 @@ def _margin(check):
     return margin if isinstance(margin, (int, float)) and not isinstance(margin, bool) else None
 
 
+def _numeric(value):
+    return value if isinstance(value, (int, float)) and not isinstance(value, bool) else None
+
+
 def checks_table(ev) -> str:
+    """Verdict, check, value, unit, limit (the number, where the checks carry one), margin, rule, note."""
     rows = []
     has_margin = any(_margin(c) is not None for c in ev.checks)
     for c in ev.checks:
         mark = "<td class='pass'>pass</td>" if c.passed else "<td class='fail'>FAIL</td>"
         value = c.value if not isinstance(c.value, bool) else ("yes" if c.value else "no")
-        row = [mark, getattr(c, "id", None) or c.name, num(value) if isinstance(value, float) else str(value),
-               getattr(c, "unit", "") or "", str(c.limit)]
+        limit = _numeric(getattr(c, "limit", None))
+        rule = getattr(c, "rule", None) or ("" if limit is not None else str(c.limit))
+        row = [mark, c.name, num(value) if isinstance(value, float) else str(value), getattr(c, "unit", "") or ""]
         if has_margin:
-            row.append(num(_margin(c)))
-        rows.append(row + [c.note])
-    header = ["", "check", "value", "unit", "limit"] + (["margin"] if has_margin else []) + ["note"]
+            row += [num(limit) if limit is not None else "—", num(_margin(c)) if _margin(c) is not None else "—"]
+        rows.append(row + [rule, c.note])
+    header = ["", "check", "value", "unit"] + (["limit", "margin"] if has_margin else []) + ["rule", "note"]
     note = "" if has_margin else ("<p class='small'>Check margins (value against limit) appear here when the "
                                   "checks carry them.</p>")
     return table(header, rows, "checks") + note
@@ -156,13 +171,11 @@ def warnings_that_matter(ev) -> list[str]:
     """Knife-edge passes, zero root clearance, then the evaluation's own warnings."""
     out = []
     for c in ev.checks:
-        margin, limit = _margin(c), getattr(c, "limit_value", None)
-        if limit is None and isinstance(getattr(c, "limit", None), (int, float)):
-            limit = c.limit
-        if c.passed and margin is not None and isinstance(limit, (int, float)) and limit and \
-                abs(margin) < KNIFE_EDGE_SHARE * abs(limit):
-            out.append(f"{getattr(c, 'id', None) or c.name} passes on a knife edge: margin {fmt(margin, 3)} against "
-                       f"a limit of {fmt(limit, 3)} (under {KNIFE_EDGE_SHARE:.0%}).")
+        margin, limit = _margin(c), _numeric(getattr(c, "limit", None))
+        if c.passed and margin is not None and limit and abs(margin) < KNIFE_EDGE_SHARE * abs(limit):
+            unit = getattr(c, "unit", "") or ""
+            out.append(f"{c.name} passes on a knife edge: margin {fmt(margin, 3)} {unit} against a limit of "
+                       f"{fmt(limit, 3)} {unit} (under {KNIFE_EDGE_SHARE:.0%} of it).")
     m = ev.design.drive.module
     c = root_clearance(ev)
     if c < ROOT_CLEARANCE_MODULES * m:
@@ -204,7 +217,10 @@ def inputs(ev) -> str:
             rack_rows.append((label, num(value) if value is not None else "derived", "mm" if value is not None else ""))
     a = d.analysis
     analysis_rows = [("gap limit", num(a.gap_limit_modules), "m"),
-                     ("contact tolerance", num(a.contact_tolerance), "mm"),
+                     *((("near-contact tolerance", num(a.near_contact_tolerance), "mm"),
+                        ("conjugate (on-boundary) tolerance", num(a.conjugate_tolerance), "mm"))
+                       if hasattr(a, "near_contact_tolerance") else
+                       (("contact tolerance", num(a.contact_tolerance), "mm"),)),
                      ("containment tolerance", num(a.containment_tolerance), "mm"),
                      ("interference tolerance", num(a.interference_tolerance), "mm"),
                      ("normal rotation μ", "exact deformed normal" if a.exact_normal else "μ = -(dw/dφ)/r", "")]
