@@ -2,7 +2,7 @@
 
 1. Throughput with 1 and with 2 worker processes on the same small grid (``--speedup-designs``), each
    from one ``strainwave sweep`` command, and the speed-up.
-2. The full sweep (``--designs``, default 10 000: a 100 x 100 grid, a_0 14-19 deg, e_a 0.06-0.11 mm)
+2. The full sweep (``--designs``, default 10 000: a 100 x 100 grid, a_0 14-19 deg, e_a 0.08-0.10 mm)
    from one command on ``--workers`` processes, resumable: if stopped, the same benchmark command goes on
    where it stopped (``--out`` keeps the parts). Then ``strainwave sweep-plot`` draws its maps.
 
@@ -31,7 +31,7 @@ BASE = HERE / "data" / "paper-drive-passing.toml"
 
 def sweep(out: Path, side_a: int, side_e: int, workers: int, batch: int) -> dict:
     cmd = [sys.executable, "-m", "strainwave", "sweep", str(BASE), "--vary", f"rack.pressure_angle_deg=14:19:{side_a}",
-           "--vary", f"rack.convex_center_shift=0.06:0.11:{side_e}", "--workers", str(workers),
+           "--vary", f"rack.convex_center_shift=0.08:0.10:{side_e}", "--workers", str(workers),
            "--batch-size", str(batch), "-o", str(out)]
     t = time.perf_counter()
     done = subprocess.run(cmd, stdout=subprocess.PIPE, text=True, check=True)
