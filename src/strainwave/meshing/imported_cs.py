@@ -19,7 +19,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 from strainwave.errors import DesignError
 from strainwave.meshing.circular_spline import CSWall, Hermite, WallPiece
@@ -34,6 +33,7 @@ def _fit(theta, radius, normals, points):
     if normals is None:
         if theta.size < 4:
             return Hermite(theta, radius, np.gradient(radius, theta))
+        from scipy.interpolate import CubicSpline    # only for an imported CS: not on every command's start-up
         spline = CubicSpline(theta, radius)
         return Hermite(theta, radius, spline(theta, 1))
     x, y = points[:, 0], points[:, 1]

@@ -27,9 +27,9 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
 
 from strainwave.errors import DesignError
+from strainwave.geometry.brent import brent_root
 from strainwave.geometry.curves import Arc, Line
 from strainwave.geometry.families.base import Family, FreeParameter, require_positive, require_rim
 from strainwave.geometry.families.double_arc_rack import build_rack_shape
@@ -104,7 +104,7 @@ def _round(curve: SCurve, line_y: float, radius: float, lo: float, hi: float) ->
         p, n = curve.point_normal(u)
         return float(p[1] + side * radius * n[1] - (line_y + side * radius))
 
-    u = brentq(gap, lo, hi, xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200)
+    u = brent_root(gap, lo, hi, xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200)
     p, n = curve.point_normal(u)
     return u, p + side * radius * n
 
@@ -129,7 +129,7 @@ def build_s_rack(p: SToothRackParams) -> Rack:
         def centre_x(radius):
             return _round(curve, line_y, radius, lo, hi)[1][0] - axis_x
         r_hi = 0.999 * (k * m)
-        full = brentq(centre_x, 1e-9 * m, r_hi, xtol=1e-15) if centre_x(1e-9 * m) * centre_x(r_hi) < 0 else r_hi
+        full = brent_root(centre_x, 1e-9 * m, r_hi, xtol=1e-15) if centre_x(1e-9 * m) * centre_x(r_hi) < 0 else r_hi
         radius = full if given is None else given
         if radius > full * (1 + 1e-9):
             raise DesignError(key, f"{radius} mm is larger than the full round {full:.6f} mm: it cannot fit")
