@@ -39,7 +39,7 @@ TOLERANCE = f"{L.MIN_TOLERANCE_MM:g} mm to {L.MAX_TOLERANCE_MODULES:g} m"
 
 #: Sections in design-file order, with the heading the page shows.
 SECTIONS = (("drive", "Drive"), ("wave_generator", "Wave generator"),
-            ("rack", "Tooth definition (basic rack)"), ("analysis", "Analysis"))
+            ("rack", "Tooth definition (family: basic rack or FS tooth)"), ("analysis", "Analysis"))
 
 PARAMS: dict[str, Param] = {
     "drive.flexspline_teeth": Param("FS teeth", "Z_R", "", f"integer, 1 to {L.MAX_TEETH}", (60, 600, 2)),
@@ -133,7 +133,12 @@ def _generic(key: str, kind) -> Param:
 def _keys(section: str, kinds: dict, optional: set, choices: tuple = ()) -> list[dict]:
     keys = []
     for key, kind in kinds.items():
-        param = PARAMS.get(f"{section}.{key}") or _generic(key, kind)
+        param = PARAMS.get(f"{section}.{key}")
+        if param is None and f"rack.{key}" in PARAMS:
+            # A directly given FS tooth names its dimensions as the rack does: same symbol and unit.
+            rack = PARAMS[f"rack.{key}"]
+            param = Param(rack.label, rack.symbol, rack.unit)
+        param = param or _generic(key, kind)
         if key == "type" and choices:
             param = Param(param.label, choices=choices)
         keys.append({"key": key, "kind": {int: "int", float: "float", str: "str", list: "list"}[kind],
