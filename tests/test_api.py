@@ -60,7 +60,7 @@ def test_json_provenance(cli_json):
     assert cli_json["input"] == {"path": str(EXAMPLE), "sha256": hashlib.sha256(EXAMPLE.read_bytes()).hexdigest(),
                                  "hashed": "file bytes"}
     assert cli_json["accuracy"]["envelope_phi_step_deg"] == 0.2 and cli_json["accuracy"]["sensitivity"] is True
-    assert cli_json["analysis"]["contact_tolerance_mm"] == 1e-3
+    assert cli_json["analysis"]["near_contact_tolerance_mm"] == 1e-3
 
 
 def test_json_validates_against_the_shipped_schema(cli_json):

@@ -23,13 +23,13 @@ def test_design_json_and_csv(tmp_path, capsys):
     out_json = tmp_path / "out.json"
     assert main(["design", str(EXAMPLE), "--json", str(out_json), "--out", str(tmp_path / "csv")]) == 0
     text = capsys.readouterr().out
-    assert "meshing start 62.69 deg" in text and "FS involute" in text
+    assert "meshing start 62.598 deg" in text and "FS involute" in text
     data = json.loads(out_json.read_text())
     for key in ("fs_tip_thickness_mm", "meshing_start_deg", "meshing_area_percent", "contact_percent",
                 "gap_addendum_outside_mm", "gap_dedendum_outside_mm", "interference", "min_clearance_mm",
                 "max_clearance_in_meshing_zone_mm", "edge_contact"):
         assert key in data["figures"]
-    assert all(set(c) >= {"name", "value", "limit", "passed"} for c in data["checks"])
+    assert all(set(c) >= {"id", "name", "value", "limit", "margin", "passed"} for c in data["checks"])
     for part in ("rack", "fs", "cs"):
         rows = list(csv.DictReader((tmp_path / "csv" / f"{part}.csv").open()))
         n = np.array([[float(r["nx"]), float(r["ny"])] for r in rows])

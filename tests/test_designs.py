@@ -23,8 +23,9 @@ from strainwave.meshing.swept_boundary import swept_wall
 
 HERE = Path(__file__).resolve().parent / "regression"
 KEYS_MM = ["fs_tip_thickness_mm", "gap_addendum_outside_mm", "gap_dedendum_outside_mm",
+           "gap_addendum_outside_with_tip_corner_mm",
            "max_clearance_in_meshing_zone_mm", "min_clearance_mm", "cs_root_radius_mm"]
-KEYS_DEG = ["meshing_start_deg"]
+KEYS_DEG = ["meshing_start_deg", "meshing_start_smooth_deg"]
 
 
 def cases():
@@ -52,8 +53,8 @@ def test_regression_case(name):
         else:
             assert abs(now[k] - stored[k]) <= 1e-6, k
     for k in KEYS_DEG:
-        assert abs(now[k] - stored[k]) <= 0.01, k
-    assert abs(now["contact_percent"] - stored["contact_percent"]) <= 0.05
+        assert abs(now[k] - stored[k]) <= 1e-4, k          # conjugate contact: ends solved to 1e-6 deg
+    assert abs(now["contact_percent"] - stored["contact_percent"]) <= 1e-4 / 90 * 100 * 4
     assert now["edge_contact"] == stored["edge_contact"] and now["interference"] == stored["interference"]
 
 

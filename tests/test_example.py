@@ -9,14 +9,18 @@ from strainwave.design.pipeline import Accuracy, evaluate
 
 KEY_MM = ["fs_tip_thickness_mm", "gap_addendum_outside_mm", "gap_dedendum_outside_mm", "min_clearance_mm",
           "max_clearance_in_meshing_zone_mm", "cs_root_radius_mm"]
-KEY_DEG = ["meshing_start_deg"]
+KEY_DEG = ["meshing_start_deg", "meshing_start_smooth_deg"]
 
 
 def test_published_figures(example):
     f = example.figures
     assert f["fs_tip_thickness_mm"] == pytest.approx(0.3205, abs=1e-4)     # paper: 0.3205 mm
-    assert f["meshing_start_deg"] == pytest.approx(62.6, abs=0.2)          # paper: about 62 deg
-    assert f["meshing_area_percent"] == pytest.approx(69.6, abs=0.3)       # paper: 69 %
+    # Paper: about 62 deg. Conjugate contact ends where the FS tip corner's path leaves the CS flank at
+    # the CS tip circle (62.5978 deg, the CS composition's corner stretch); the smooth FS addendum's
+    # contact ends at its envelope fold, 57.903 deg (the issue's "near 57.9 deg").
+    assert f["meshing_start_deg"] == pytest.approx(62.5978, abs=1e-3)
+    assert f["meshing_start_smooth_deg"] == pytest.approx(57.9030, abs=1e-3)
+    assert f["meshing_area_percent"] == pytest.approx(100 * f["meshing_start_deg"] / 90, abs=1e-9)   # paper: 69 %
     assert f["interference"] is False                                      # paper: no interference
     # The zero-backlash envelope touches the FS tooth: its smallest clearance is zero to numerical precision.
     assert abs(f["min_clearance_mm"]) < 1e-6
@@ -25,22 +29,34 @@ def test_published_figures(example):
 
 def test_figures_the_paper_does_not_give(example):
     f = example.figures
-    # Contact is not continuous over the meshing zone: two intervals, 0-13 deg and 34-62.7 deg.
-    assert len(f["contact_intervals_deg"]) == 2
-    # The meshing start is where the tooth's clearance leaves the contact tolerance, for good.
-    tol = example.design.analysis.contact_tolerance
+    # Conjugate contact: two intervals, one near the major axis (FS addendum, involute and dedendum) and
+    # one ending at the meshing start (FS addendum, then its tip corner). The tip land on the CS root
+    # near the major axis is root contact, reported apart and not counted.
+    (a1, b1), (a2, b2) = f["contact_intervals_deg"]
+    assert a1 == pytest.approx(2.3267, abs=1e-3) and b1 == pytest.approx(6.4926, abs=1e-3)
+    assert a2 == pytest.approx(38.415, abs=1e-3) and b2 == f["meshing_start_deg"]
+    assert f["contact_interval_parts"][1] == ["FS addendum", "FS tip corner"]
+    assert f["root_contact_intervals_deg"][0][0] == 0.0 and f["root_contact_intervals_deg"][0][1] < a1 + 0.1
+    assert f["contact_percent"] == pytest.approx((b1 - a1 + b2 - a2) / 90 * 100, abs=1e-9)
+    # An independent route, the clearance of the FS outline (sampled) against the CS wall: zero while
+    # the tip corner forms the flank up to the meshing start, opening right after it (10 nm 0.001 deg
+    # later, 5 um 0.5 deg later). (Before 57.9 deg the contact point is the addendum's, between the
+    # clearance route's samples: it cannot see it to better than a few um there.)
     start = math.radians(f["meshing_start_deg"])
+    before = example.tooth_clearance(start - np.radians([1e-3, 0.5, 4.0]))
     after = example.tooth_clearance(start + np.radians([1e-3, 0.5, 5.0, 20.0]))
-    before = example.tooth_clearance(start - np.radians([1e-3, 0.5, 5.0, 20.0]))
-    assert np.all(after > tol) and np.all(before <= tol)
-    assert 40 < f["contact_percent"] < 50
+    assert np.all(np.abs(before) < 1e-8) and np.all(after > 5e-6)
+    # The 1 um near-contact band is much wider than conjugate contact (the flanks part quadratically).
+    assert f["near_contact_tolerance_mm"] == 1e-3 and 40 < f["near_contact_percent"] < 50
     # The double-envelope gap is micrometre-level both ways, and moves by tenths of a micrometre for a
     # 0.1 % change of r or w_0 (docs/readings.md: ill-conditioned).
     assert 1e-4 < f["gap_addendum_outside_mm"] < 0.0036
+    assert f["gap_addendum_outside_with_tip_corner_mm"] > f["gap_addendum_outside_mm"]
     sens = [g["gap_addendum_outside_mm"] for g in f["gap_sensitivity"].values()]
     assert len(sens) == 4 and max(abs(s - f["gap_addendum_outside_mm"]) for s in sens) > 1e-4
     # The FS tip corner forms the CS wall just above its tip circle: edge contact (the paper says none).
     assert f["edge_contact"] is True
+    assert f["edge_contact_radial_extent_mm"] == pytest.approx(0.0529, abs=1e-4)
 
 
 def test_checks_table_is_complete(example):
@@ -55,9 +71,10 @@ def test_checks_table_is_complete(example):
 
 def test_refining_every_grid_changes_no_key_figure(example_design, example):
     fine = evaluate(example_design, Accuracy().refined(4), sensitivity=False)
-    # The issue asks for 1e-6 mm and 0.01 deg; measured 2.2e-7 mm and 8e-4 deg.
+    # Millimetre figures to 5e-7 mm; the conjugate contact figures to 1e-4 deg (measured ~1e-7).
     for k in KEY_MM:
         assert abs(fine.figures[k] - example.figures[k]) <= 5e-7, k
     for k in KEY_DEG:
-        assert abs(fine.figures[k] - example.figures[k]) <= 0.005, k
-    assert abs(fine.figures["contact_percent"] - example.figures["contact_percent"]) <= 0.01 / 90 * 100 * 2
+        assert abs(fine.figures[k] - example.figures[k]) <= 1e-4, k
+    ends = np.array(fine.figures["contact_intervals_deg"]) - np.array(example.figures["contact_intervals_deg"])
+    assert np.max(np.abs(ends)) <= 1e-4

@@ -61,13 +61,21 @@ def summary(ev) -> str:
                      f"{row['phi_min_deg']:6.2f} .. {row['phi_max_deg']:6.2f}  {row['source']}")
     lines.append("")
     lines.append("Figures")
-    lines.append(f"  meshing start {f['meshing_start_deg']:.2f} deg, meshing area {f['meshing_area_percent']:.1f} % (start / 90 deg)")
-    lines.append(f"  contact {f['contact_percent']:.1f} % of the quarter wave, intervals " +
-                 ", ".join(f"{a:.2f}-{b:.2f}" for a, b in f["contact_intervals_deg"]) + " deg")
+    lines.append(f"  meshing start {f['meshing_start_deg']:.3f} deg (smooth flanks only {f['meshing_start_smooth_deg']:.3f}), "
+                 f"meshing area {f['meshing_area_percent']:.1f} % (start / 90 deg)")
+    lines.append(f"  conjugate contact {f['contact_percent']:.1f} % of the quarter wave: " +
+                 ", ".join(f"{a:.3f}-{b:.3f} ({'+'.join(p)})" for (a, b), p in
+                           zip(f["contact_intervals_deg"], f["contact_interval_parts"])) + " deg"
+                 f"; root contact {', '.join(f'{a:.2f}-{b:.2f}' for a, b in f['root_contact_intervals_deg']) or 'none'} deg"
+                 f" (on the CS boundary within {f['conjugate_tolerance_mm']:g} mm)")
+    lines.append(f"  near contact (clearance <= {f['near_contact_tolerance_mm']:g} mm) {f['near_contact_percent']:.1f} %: " +
+                 ", ".join(f"{a:.2f}-{b:.2f}" for a, b in f["near_contact_intervals_deg"]) + " deg")
     if f["gap_addendum_outside_mm"] == f["gap_addendum_outside_mm"]:
         lines.append(f"  double envelopes on R {f['gap_zone_radius_mm'][0]:.4f}-{f['gap_zone_radius_mm'][1]:.4f}: "
                      f"E_A outside E_D by up to {f['gap_addendum_outside_mm'] * 1e3:.3f} um (R {f['gap_addendum_outside_radius_mm']:.4f}), "
-                     f"E_D outside E_A by up to {f['gap_dedendum_outside_mm'] * 1e3:.3f} um (R {f['gap_dedendum_outside_radius_mm']:.4f})")
+                     f"E_D outside E_A by up to {f['gap_dedendum_outside_mm'] * 1e3:.3f} um (R {f['gap_dedendum_outside_radius_mm']:.4f}); "
+                     f"E_A with the tip corner's path outside E_D by up to "
+                     f"{f['gap_addendum_outside_with_tip_corner_mm'] * 1e3:.3f} um")
         lines.append("    sensitivity (E_A outside / E_D outside):")
         for key, g in f["gap_sensitivity"].items():
             lines.append(f"      {key:28s} {g['gap_addendum_outside_mm'] * 1e3:7.3f} um / {g['gap_dedendum_outside_mm'] * 1e3:7.3f} um")
@@ -78,7 +86,7 @@ def summary(ev) -> str:
     lines.append("")
     lines.append("Checks")
     for c in ev.checks:
-        lines.append(f"  [{'pass' if c.passed else 'FAIL'}] {c.name:22s} {_fmt(c.value):>14s}   {c.limit}")
+        lines.append(f"  [{'pass' if c.passed else 'FAIL'}] {c.name:22s} {_fmt(c.value):>14s}   {c.rule}")
     failed = sum(not c.passed for c in ev.checks)
     if failed:
         lines.append(f"  {failed} of {len(ev.checks)} checks fail: docs/readings.md says how each figure is read "

@@ -66,7 +66,7 @@ def checks_table(before, after) -> str:
     lines = [f"  {'check':22s} {'before':>14s} {'':4s} {'after':>14s} {'':4s}  limit"]
     for b, a in zip(before.checks, after.checks):
         lines.append(f"  {b.name:22s} {_fmt(b.value):>14s} {'ok' if b.passed else 'FAIL':4s} "
-                     f"{_fmt(a.value):>14s} {'ok' if a.passed else 'FAIL':4s}  {a.limit}")
+                     f"{_fmt(a.value):>14s} {'ok' if a.passed else 'FAIL':4s}  {a.rule}")
     for key, label in (("meshing_area_percent", "meshing area %"), ("contact_percent", "contact %"),
                        ("max_clearance_in_meshing_zone_mm", "max clearance mm")):
         lines.append(f"  {label:22s} {_fmt(float(before.figures[key])):>14s} {'':4s} {_fmt(float(after.figures[key])):>14s}")

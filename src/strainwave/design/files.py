@@ -80,10 +80,11 @@ class AnalysisSettings:
     """Limits and tolerances of the checks (mm unless named otherwise)."""
 
     gap_limit_modules: float = 0.01         #: largest E_A/E_D gap, in modules (docs/readings.md, misprint 5)
-    contact_tolerance: float = 1e-3         #: clearance at or below which flanks count as in contact
-    containment_tolerance: float = 1e-3     #: how far E_D may stand outside E_A and E_A still "contain" it
+    near_contact_tolerance: float = 1e-3    #: clearance at or below which phi counts as near contact (no check uses it)
+    containment_tolerance: float = 5e-5     #: how far E_D may stand outside E_A and E_A still "contain" it
     interference_tolerance: float = 1e-4    #: penetration beyond which it is interference
     exact_normal: bool = False              #: exact deformed normal instead of mu = -w'/r
+    conjugate_tolerance: float = 1e-6       #: how close to the CS boundary an envelope point is "on" it (contact)
 
 
 @dataclass(frozen=True)
@@ -116,8 +117,8 @@ _RACK_ARC_OPTIONAL = {"convex_center_offset", "concave_center_offset", "tip_fill
 _RACK_STRAIGHT = {"type": str, "pressure_angle_deg": float, "addendum": float, "dedendum": float,
                   "tip_fillet_radius": float, "root_fillet_radius": float}
 _RACK_STRAIGHT_OPTIONAL = {"tip_fillet_radius", "root_fillet_radius"}
-_ANALYSIS_KEYS = {"gap_limit_modules": float, "contact_tolerance": float, "containment_tolerance": float,
-                  "interference_tolerance": float, "normal": str}
+_ANALYSIS_KEYS = {"gap_limit_modules": float, "near_contact_tolerance": float, "containment_tolerance": float,
+                  "interference_tolerance": float, "normal": str, "conjugate_tolerance": float}
 
 
 def _table(data: dict, section: str, keys: dict, optional: set, required: bool = True) -> dict:
@@ -251,19 +252,26 @@ def design_from_dict(data: dict, name_default: str = "design") -> Design:
                           f"r = {drive.neutral_radius} mm must lie inside the FS rim, below the FS root circle "
                           f"r2 - h_a = {root:.4f} mm (the rack's addendum cuts the FS root)")
 
+    if "contact_tolerance" in (data.get("analysis") if isinstance(data.get("analysis"), dict) else {}):
+        raise DesignError("analysis.contact_tolerance", "no longer used: contact is conjugate contact on the "
+                          "envelope (docs/figures.md); the clearance band is analysis.near_contact_tolerance")
     a = _table(data, "analysis", _ANALYSIS_KEYS, set(_ANALYSIS_KEYS), required=False)
-    _positive("analysis", a, ["gap_limit_modules", "contact_tolerance", "containment_tolerance",
-                              "interference_tolerance"])
+    _positive("analysis", a, ["gap_limit_modules", "near_contact_tolerance", "containment_tolerance",
+                              "interference_tolerance", "conjugate_tolerance"])
+    if a.get("conjugate_tolerance", 0.0) > 5e-5:
+        raise DesignError("analysis.conjugate_tolerance", "must be at most 5e-5 mm (0.05 um): it is a numerical "
+                          "tolerance for a point on the CS boundary, not an engineering clearance")
     normal = a.get("normal", "linear")
     if normal not in ("linear", "exact"):
         raise DesignError("analysis.normal", f"must be \"linear\" (the paper's mu = -w'/r) or \"exact\", got {normal!r}")
     defaults = AnalysisSettings()
     settings = AnalysisSettings(
         a.get("gap_limit_modules", defaults.gap_limit_modules),
-        a.get("contact_tolerance", defaults.contact_tolerance),
+        a.get("near_contact_tolerance", defaults.near_contact_tolerance),
         a.get("containment_tolerance", defaults.containment_tolerance),
         a.get("interference_tolerance", defaults.interference_tolerance),
-        normal == "exact")
+        normal == "exact",
+        a.get("conjugate_tolerance", defaults.conjugate_tolerance))
     return Design(name, drive, spec, rack, settings, tuple(warnings))
 
 

@@ -199,7 +199,7 @@ def violations(ev, round_margin: float = 0.0, limit_margin: float = 0.0) -> dict
         "meshing area": max(0.0, 30.1 - f["meshing_area_percent"]) / 30.0,
         "E_A contains E_D": max(0.0, f["gap_dedendum_outside_mm"] - inside * a.containment_tolerance)
         / a.containment_tolerance,
-        "double-envelope gap": max(0.0, f["gap_addendum_outside_mm"] - inside * a.gap_limit_modules * m)
+        "double-envelope gap": max(0.0, f["gap_addendum_outside_with_tip_corner_mm"] - inside * a.gap_limit_modules * m)
         / (a.gap_limit_modules * m),
         "no interference": max(0.0, -f["min_clearance_mm"] - inside * a.interference_tolerance)
         / a.interference_tolerance,

@@ -13,8 +13,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from strainwave.meshing.checks import (ADDENDUM_SOURCES, DEDENDUM_SOURCES, Check, EnvelopeGap, envelope_gap,
-                     recommended_ranges)
+from strainwave.design.figures import design_checks, edge_contact_of, key_figures
+from strainwave.meshing.checks import (ADDENDUM_SOURCES, DEDENDUM_SOURCES, SMOOTH_ADDENDUM_SOURCES, EnvelopeGap,
+                                       envelope_gap, recommended_ranges)
+from strainwave.meshing.conjugate import (ROOT_ZONE_MODULES, Conjugate, PointSolver, conjugate_contact,
+                                          corner_wall_distance)
 from strainwave.meshing.circular_spline import CSWall, assemble_wall, candidates, wall_composition
 from strainwave.meshing.contact import FlankSamples, Meshing, flank_samples, meshing, tooth_clearance
 from strainwave.geometry.curves import sample_count
@@ -114,6 +117,8 @@ class Evaluation:
     figures: dict
     checks: list
     warnings: list = field(default_factory=list)
+    conjugate: Conjugate | None = None       #: conjugate contact (meshing/conjugate.py)
+    gap_with_tip_corner: EnvelopeGap | None = None   #: E_A extended by the tip corner's path, against E_D
 
     @property
     def passed(self) -> bool:
@@ -153,37 +158,18 @@ def _gap_window(branches, gap: EnvelopeGap, r_low: float, r_high: float, margin:
     return (max(-math.pi / 2, float(allphi.min()) - margin), min(math.pi / 2, float(allphi.max()) + margin))
 
 
-def _gap_of(design, accuracy, phi_range, rack, fs, neutral_radius=None, w0=None) -> EnvelopeGap:
+def _gaps(cands, drive, count: int) -> tuple[EnvelopeGap, EnvelopeGap]:
+    """E_A (smooth FS addendum) against E_D, and E_A extended by the tip corner's path against E_D."""
+    return (envelope_gap(cands, drive.cs_tip_radius, drive.cs_pitch_radius, count, SMOOTH_ADDENDUM_SOURCES),
+            envelope_gap(cands, drive.cs_tip_radius, drive.cs_pitch_radius, count, ADDENDUM_SOURCES))
+
+
+def _gap_of(design, accuracy, phi_range, rack, fs, neutral_radius=None, w0=None):
     if neutral_radius is not None:
         fs = generate_flexspline(design, rack, neutral_radius, check_undercut=False)
     mot = motion_of(design, neutral_radius, w0)
     br = envelopes(fs, mot, accuracy, sources=GAP_SOURCES, phi_range=phi_range)
-    d = design.drive
-    return envelope_gap(candidates(br), d.cs_tip_radius, d.cs_pitch_radius, accuracy.gap_count)
-
-
-def _gap_checks(gap: EnvelopeGap, double_arc: bool, tolerance: float, limit_modules: float,
-                limit: float) -> list[Check]:
-    """The double-envelope checks; not applicable to a profile without FS addendum and dedendum arcs."""
-    if not double_arc:
-        note = "not applicable: the FS has no addendum and dedendum arcs enveloping the CS addendum"
-        return [Check("E_A contains E_D", None, "n/a", True, note),
-                Check("double-envelope gap", None, "n/a", True, note)]
-    if gap.addendum_outside != gap.addendum_outside:       # NaN: E_A and E_D never both in the zone
-        note = "E_A and E_D do not both reach the CS addendum zone [r_aG, r_G]: no double conjugacy"
-        return [Check("E_A contains E_D", None, "both envelopes in [r_aG, r_G]", False, note),
-                Check("double-envelope gap", None, "both envelopes in [r_aG, r_G]", False, note)]
-    return [
-        Check("E_A contains E_D", gap.dedendum_outside, f"<= {tolerance} mm (E_D outside E_A)",
-              bool(gap.dedendum_outside <= tolerance)),
-        Check("double-envelope gap", gap.addendum_outside, f"<= {limit_modules} m = {limit:.4f} mm",
-              bool(gap.addendum_outside <= limit)),
-    ]
-
-
-#: Depth (in modules) of the CS root zone in which the FS tip corner meeting the CS is tip-to-root
-#: contact at the major axis, not edge contact on a flank.
-ROOT_ZONE_MODULES = 0.01
+    return _gaps(candidates(br), design.drive, accuracy.gap_count)
 
 
 def _cs_tip_theta(wall: CSWall, drive) -> float:
@@ -199,25 +185,9 @@ def _cs_tip_theta(wall: CSWall, drive) -> float:
             "pointed; reduce h_n or w_0") from None
 
 
-def _edge_contact(wall: CSWall, tip_theta: float, composition: list, module: float) -> dict:
-    """Where the FS tip corner forms the CS flank: between r_aG and the root zone (see ROOT_ZONE_MODULES).
-
-    Each corner-formed wall piece is clipped to that band; ``radial_extent_mm`` (how much of the flank,
-    radially, the corner forms) is the continuous measure the optimisers use.
-    """
-    root = float(np.max(wall.radius(np.linspace(0.0, tip_theta, 2001))))
-    top = root - ROOT_ZONE_MODULES * module
-    extent = 0.0
-    for p in wall.pieces:
-        if p.source != "FS tip corner" or p.theta_start >= tip_theta:
-            continue
-        R = p.radius(np.linspace(p.theta_start, min(p.theta_end, tip_theta), 65))
-        band = R[R <= top]
-        if band.size:
-            extent += float(band.max() - band.min())
-    corner_rows = [r for r in composition if r["source"] == "FS tip corner"]
-    return {"edge_contact": extent > 0.0, "zones": corner_rows, "radial_extent_mm": extent,
-            "root_radius_mm": root}
+def _cs_root_radius(wall: CSWall, tip_theta: float) -> float:
+    """The CS root radius (mm): the deepest point of the wall over the space."""
+    return float(np.max(wall.radius(np.linspace(0.0, tip_theta, 2001))))
 
 
 def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool = True) -> Evaluation:
@@ -231,73 +201,37 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
     wall = assemble_wall(cands, d.cs_tip_radius, math.pi / d.circular_spline_teeth, accuracy.wall_theta_count)
     tip_theta = _cs_tip_theta(wall, d)
     composition = wall_composition(wall, tip_theta)
-    gap = envelope_gap(cands, d.cs_tip_radius, d.cs_pitch_radius, accuracy.gap_count)
+    gap, gap_corner = _gaps(cands, d, accuracy.gap_count)
     sens = {}
     if sensitivity:
-        window = _gap_window(branches, gap, d.cs_tip_radius, d.cs_pitch_radius)
+        window = _gap_window(branches, gap_corner, d.cs_tip_radius, d.cs_pitch_radius)
         # Half the grids: the gap figures stay within about 1 nm of the 4x-refined run, far inside the
         # 0.3-0.5 um a 0.1 % change of r or w_0 moves them by on the example.
         coarse = accuracy.refined(0.5)
         for label, kw in (("neutral_radius", "neutral_radius"), ("max_radial_deformation", "w0")):
             base = d.neutral_radius if kw == "neutral_radius" else d.max_radial_deformation
             for sign in (-1, 1):
-                g = _gap_of(design, coarse, window, rack, fs, **{kw: base * (1 + sign * 1e-3)})
+                g, gc = _gap_of(design, coarse, window, rack, fs, **{kw: base * (1 + sign * 1e-3)})
                 sens[f"{label}{'+' if sign > 0 else '-'}0.1%"] = {
                     "gap_addendum_outside_mm": g.addendum_outside,
                     "gap_dedendum_outside_mm": g.dedendum_outside,
+                    "gap_addendum_outside_with_tip_corner_mm": gc.addendum_outside,
                 }
+    root = _cs_root_radius(wall, tip_theta)
+    r_work = root - ROOT_ZONE_MODULES * d.module
+    solver = PointSolver({seg.name: seg for seg in fs.segments}, fs.corner, motion)
+    conj = conjugate_contact(cands, wall, solver, d.cs_tip_radius, r_work, design.analysis.conjugate_tolerance)
+    edge = edge_contact_of(conj, corner_wall_distance(cands, wall, d.cs_tip_radius, r_work), composition)
     samples = flank_samples(fs, accuracy.contact_spacing)
     mesh = meshing(samples, motion, wall, tip_theta, math.pi / d.circular_spline_teeth,
-                   math.radians(accuracy.contact_phi_step_deg), design.analysis.contact_tolerance)
-    edge = _edge_contact(wall, tip_theta, composition, d.module)
-    interference = mesh.min_clearance < -design.analysis.interference_tolerance
-    m = d.module
-    figures = {
-        "fs_tip_thickness_mm": fs.tip_thickness,
-        "meshing_start_deg": math.degrees(mesh.meshing_start),
-        "meshing_area_percent": 100 * mesh.meshing_start / (math.pi / 2),
-        "contact_percent": 100 * mesh.contact_share,
-        "contact_intervals_deg": [[math.degrees(a), math.degrees(b)] for a, b in mesh.contact_intervals],
-        "gap_addendum_outside_mm": gap.addendum_outside,
-        "gap_addendum_outside_radius_mm": gap.addendum_outside_radius,
-        "gap_dedendum_outside_mm": gap.dedendum_outside,
-        "gap_dedendum_outside_radius_mm": gap.dedendum_outside_radius,
-        "gap_zone_radius_mm": list(gap.radius_range),
-        "gap_sensitivity": sens,
-        "interference": bool(interference),
-        "min_clearance_mm": mesh.min_clearance,
-        "min_clearance_phi_deg": math.degrees(mesh.min_clearance_phi),
-        "min_clearance_part": mesh.min_clearance_part,
-        "min_clearance_radius_mm": mesh.min_clearance_radius,
-        "max_clearance_in_meshing_zone_mm": mesh.max_clearance_in_meshing,
-        "edge_contact": edge["edge_contact"],
-        "edge_contact_radial_extent_mm": edge["radial_extent_mm"],
-        "cs_tip_radius_mm": d.cs_tip_radius,
-        "fs_tip_radius_mm": d.fs_tip_radius,
-        "cs_root_radius_mm": edge["root_radius_mm"],
-        "cs_tip_half_space_deg": math.degrees(tip_theta),
-        "undercut": list(fs.undercut),
-    }
-    gap_limit = design.analysis.gap_limit_modules * m
-    round_min = 0.4 * m
-    r_tip = rack.derived["tip_fillet_radius_mm"]
-    r_root = rack.derived["root_fillet_radius_mm"]
-    checks = [
-        Check("FS tip thickness", fs.tip_thickness, f">= 0.2 m = {0.2 * m:.4f} mm", fs.tip_thickness >= 0.2 * m),
-        Check("meshing area", figures["meshing_area_percent"], "> 30 %", figures["meshing_area_percent"] > 30),
-        *_gap_checks(gap, design.rack.type == "double-circular-arc", design.analysis.containment_tolerance,
-                     design.analysis.gap_limit_modules, gap_limit),
-        Check("no interference", mesh.min_clearance, f">= -{design.analysis.interference_tolerance} mm (min clearance)",
-              not interference),
-        Check("no edge contact", edge["edge_contact"], "FS tip corner forms no CS flank", not edge["edge_contact"]),
-        Check("tip round R_a", r_tip, f"> 0.4 m = {round_min:.4f} mm", r_tip > round_min),
-        Check("root round R_f", r_root, f"> 0.4 m = {round_min:.4f} mm", r_root > round_min),
-        Check("no undercut", ", ".join(fs.undercut) or "none", "generated FS profile does not fold", not fs.undercut),
-    ]
+                   math.radians(accuracy.contact_phi_step_deg), design.analysis.near_contact_tolerance,
+                   conj.meshing_start, [(a, b) for a, b, _ in conj.intervals])
+    figures = key_figures(design, fs, tip_theta, gap, gap_corner, sens, conj, mesh, edge, root)
+    checks = design_checks(design, fs, rack, figures, gap, gap_corner)
     warnings = list(design.warnings) + recommended_ranges(design, rack.derived)
     if wall.overhang:
         warnings.append("the CS wall has a radial or overhanging stretch: its polar description is unreliable there")
     if wall.largest_jump > 1e-6:
         warnings.append(f"the CS wall has a step of {wall.largest_jump * 1e3:.3f} um on the CS tooth")
     return Evaluation(design, accuracy, rack, fs, motion, branches, wall, tip_theta, composition, gap, sens,
-                      mesh, samples, edge, figures, checks, warnings)
+                      mesh, samples, edge, figures, checks, warnings, conj, gap_corner)

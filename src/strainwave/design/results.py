@@ -75,7 +75,8 @@ def strainwave_version() -> str:
 def settings_dict(ev) -> dict:
     """The accuracy (grid steps) and analysis settings (tolerances and limits) of an evaluation."""
     a = ev.design.analysis
-    analysis = {"gap_limit_modules": a.gap_limit_modules, "contact_tolerance_mm": a.contact_tolerance,
+    analysis = {"gap_limit_modules": a.gap_limit_modules, "near_contact_tolerance_mm": a.near_contact_tolerance,
+                "conjugate_tolerance_mm": a.conjugate_tolerance,
                 "containment_tolerance_mm": a.containment_tolerance,
                 "interference_tolerance_mm": a.interference_tolerance,
                 "normal": "exact" if a.exact_normal else "linear"}

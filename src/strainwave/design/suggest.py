@@ -212,7 +212,8 @@ def design_to_dict(design: Design) -> dict:
     rack.update({k: getattr(r, k) for k in keys if getattr(r, k) is not None})
     out["rack"] = rack
     if a != AnalysisSettings():
-        out["analysis"] = {"gap_limit_modules": a.gap_limit_modules, "contact_tolerance": a.contact_tolerance,
+        out["analysis"] = {"gap_limit_modules": a.gap_limit_modules, "near_contact_tolerance": a.near_contact_tolerance,
+                           "conjugate_tolerance": a.conjugate_tolerance,
                            "containment_tolerance": a.containment_tolerance,
                            "interference_tolerance": a.interference_tolerance,
                            "normal": "exact" if a.exact_normal else "linear"}

@@ -29,20 +29,43 @@ from strainwave.meshing.circular_spline import reach
 
 @dataclass(frozen=True)
 class Check:
-    """One design criterion: its figure, its limit as text, and whether it holds."""
+    """One design criterion, judged on a number.
 
+    ``id`` is stable (JSON consumers key on it); ``value`` is the figure and ``limit`` the number it is
+    held against, both in ``unit``; ``margin`` is how far the value is from flipping the verdict, in the
+    same unit (positive inside, negative outside; None where the criterion has no continuous measure);
+    ``rule`` says the criterion in words for people.
+    """
+
+    id: str
     name: str
     value: object
-    limit: str
+    limit: float | None
+    margin: float | None
     passed: bool
+    rule: str
+    unit: str = ""
     note: str = ""
 
     def as_dict(self) -> dict:
-        return {"name": self.name, "value": self.value, "limit": self.limit, "passed": self.passed,
+        return {"id": self.id, "name": self.name, "value": self.value, "limit": self.limit,
+                "margin": self.margin, "unit": self.unit, "passed": bool(self.passed), "rule": self.rule,
                 "note": self.note}
 
 
-ADDENDUM_SOURCES = ("FS addendum", "FS tip corner")
+def at_least(id: str, name: str, value: float, limit: float, unit: str, rule: str, strict: bool = False) -> Check:
+    """A check value >= limit (> with ``strict``); margin value - limit."""
+    ok = value > limit if strict else value >= limit
+    return Check(id, name, value, limit, value - limit, bool(ok), rule, unit)
+
+
+def at_most(id: str, name: str, value: float, limit: float, unit: str, rule: str) -> Check:
+    """A check value <= limit; margin limit - value."""
+    return Check(id, name, value, limit, limit - value, bool(value <= limit), rule, unit)
+
+
+SMOOTH_ADDENDUM_SOURCES = ("FS addendum",)
+ADDENDUM_SOURCES = SMOOTH_ADDENDUM_SOURCES + ("FS tip corner",)
 DEDENDUM_SOURCES = ("FS dedendum",)
 
 
@@ -82,8 +105,10 @@ def _crossings(cand, radii, t_lo: float, t_hi: float) -> list[float]:
     return out
 
 
-def envelope_gap(cands, r_low: float, r_high: float, count: int = 801) -> EnvelopeGap:
-    """Compare E_A (FS addendum and its tip corner) with E_D (FS dedendum) for R in [r_low, r_high].
+def envelope_gap(cands, r_low: float, r_high: float, count: int = 801,
+                 addendum_sources=ADDENDUM_SOURCES) -> EnvelopeGap:
+    """Compare E_A (the FS addendum's envelope; with ``addendum_sources`` = ADDENDUM_SOURCES also its
+    tip corner's path) with E_D (FS dedendum) for R in [r_low, r_high].
 
     Rays are compared where the outer of the two envelopes (the CS profile there) lies in the zone
     [r_low, r_high], the CS addendum from r_aG to r_G; the inner one may lie below r_aG, and how far
@@ -93,7 +118,7 @@ def envelope_gap(cands, r_low: float, r_high: float, count: int = 801) -> Envelo
     difference times the radial component of E_D's unit normal; each extreme is polished on the exact
     interpolants by a fine local resample.
     """
-    cand_a = [c for c in cands if c.source in ADDENDUM_SOURCES]
+    cand_a = [c for c in cands if c.source in addendum_sources]
     cand_d = [c for c in cands if c.source in DEDENDUM_SOURCES]
     if not cand_a or not cand_d:
         nan = float("nan")

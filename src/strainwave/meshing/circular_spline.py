@@ -113,6 +113,7 @@ class Candidate:
     radius: Hermite
     theta: np.ndarray
     phi: np.ndarray
+    u: np.ndarray = field(default=None, repr=False)   #: profile parameter at those thetas (NaN on a corner path)
 
 
 def candidates_from_branch(branch: Branch) -> list[Candidate]:
@@ -152,7 +153,7 @@ def candidates_from_branch(branch: Branch) -> list[Candidate]:
             chord = np.gradient(R[idx], t)
             slope = np.where(np.isfinite(slope), slope, chord)
         out.append(Candidate(branch.source, float(t[0]), float(t[-1]),
-                             Hermite(t, R[idx], slope), t, branch.phi[idx]))
+                             Hermite(t, R[idx], slope), t, branch.phi[idx], branch.u[idx]))
     return out
 
 

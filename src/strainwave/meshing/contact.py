@@ -12,11 +12,10 @@ sample and its neighbours. Near contact (up to a few micrometres) it is the norm
 order; far from contact it is an estimate that can step where the CS wall has a kink (the wall's
 normal changes there), which no contact figure depends on. Readings (docs/readings.md, "What the results mean"):
 
-* contact at phi: clearance <= the contact tolerance;
-* meshing start: the largest phi in [0, 90 deg] with contact (the paper's "about 62 deg"), and the
-  meshing area its ratio to 90 deg (the paper's 69 %);
-* contact measure: the share of [0, 90 deg] with contact, and the contact intervals;
-* interference: some point inside the CS material by more than a tolerance, at any phi.
+* near contact at phi: clearance <= the near-contact tolerance (the backlash view; contact itself,
+  the meshing start and the meshing area are conjugate contact, :mod:`strainwave.meshing.conjugate`);
+* interference: some point inside the CS material by more than a tolerance, at any phi;
+* the largest clearance while meshing: over phi up to the meshing start.
 
 A quarter of the wave meshes both flanks: the FS right flank at phi and, by symmetry, the left flank
 at -phi. The tooth's clearance at phi in [0, 90 deg] is the smaller of the right flank's at +phi and -phi.
@@ -31,7 +30,7 @@ import numpy as np
 
 from strainwave.meshing.circular_spline import CSWall
 from strainwave.geometry.curves import sample_count
-from strainwave.meshing.roots import solve_bracketed
+from strainwave.meshing.roots import maximise_bracketed, solve_bracketed
 from strainwave.drive.kinematics import to_cs
 
 
@@ -167,28 +166,55 @@ def tooth_clearance(fs_samples, motion, wall, tip_theta: float, half_pitch_angle
 
 @dataclass(frozen=True)
 class Meshing:
-    """Contact over the quarter wave phi in [0, 90 deg] (angles in rad, lengths in mm)."""
+    """Contact and clearance over the quarter wave phi in [0, 90 deg] (angles in rad, lengths in mm).
+
+    ``meshing_start`` and ``contact_intervals`` are conjugate contact (:mod:`strainwave.meshing.conjugate`);
+    ``near_contact_intervals`` is the backlash view: phi where the tooth clearance is at most
+    ``near_contact_tolerance``.
+    """
 
     phi: np.ndarray             # quarter-wave grid
     clearance: np.ndarray       # tooth clearance: min of right flank at +phi and -phi
     right: Clearance
     left: Clearance             # right flank at -phi, i.e. the left flank at +phi by symmetry
-    meshing_start: float        # largest phi with contact (rad), nan if none
-    contact_intervals: list
-    contact_share: float        # share of [0, pi/2] in contact
+    meshing_start: float        # largest phi with conjugate contact (rad), nan if none
+    contact_intervals: list     # conjugate contact [(a, b)]
+    contact_share: float        # share of [0, pi/2] in conjugate contact
+    near_contact_tolerance: float
+    near_contact_intervals: list
+    near_contact_share: float
     min_clearance: float
     min_clearance_phi: float
     min_clearance_part: str
     min_clearance_radius: float
     max_clearance_in_meshing: float
+    max_clearance_in_meshing_phi: float
+
+
+def _runs(phi, inside, edges):
+    """Intervals of ``inside`` on the grid ``phi``, with the solved ``edges`` {grid index: root}."""
+    runs = []
+    start = float(phi[0]) if inside[0] else None
+    for j in range(len(phi) - 1):
+        if j in edges:
+            if inside[j]:
+                runs.append((start, edges[j]))
+                start = None
+            else:
+                start = edges[j]
+    if start is not None:
+        runs.append((start, float(phi[-1])))
+    return runs
 
 
 def meshing(fs_samples, motion, wall, tip_theta: float, half_pitch_angle: float, phi_step: float,
-            tolerance: float) -> Meshing:
-    """Clearance over the quarter wave on a grid of ``phi_step`` (rad); contact limits solved exactly.
+            near_tolerance: float, meshing_start: float, contact_intervals: list) -> Meshing:
+    """Clearance over the quarter wave on a grid of ``phi_step`` (rad), near-contact limits solved.
 
-    Every boundary of a contact interval (where the tooth clearance crosses ``tolerance``) is solved
-    for between its grid neighbours, all at once; the meshing start is the end of the last interval.
+    ``meshing_start`` and ``contact_intervals`` (conjugate contact) are taken as given. Every boundary of
+    a near-contact interval (the tooth clearance crossing ``near_tolerance``) is root-solved between its
+    grid neighbours; the smallest clearance and the largest clearance while meshing (phi up to the
+    meshing start) are refined from their best samples by golden-section search on the exact clearance.
     """
     n = int(round((math.pi / 2) / phi_step)) + 1
     phi = np.linspace(0.0, math.pi / 2, n)
@@ -196,41 +222,38 @@ def meshing(fs_samples, motion, wall, tip_theta: float, half_pitch_angle: float,
     right = Clearance(*(getattr(both, f)[:n] for f in Clearance.__dataclass_fields__))
     left = Clearance(*(getattr(both, f)[n:] for f in Clearance.__dataclass_fields__))
     tooth = np.minimum(right.clearance, left.clearance)
-    contact = tooth <= tolerance
-    flips = np.nonzero(contact[1:] != contact[:-1])[0]
+
+    def tooth_at(x):
+        return tooth_clearance(fs_samples, motion, wall, tip_theta, half_pitch_angle, x)
+
+    near = tooth <= near_tolerance
+    flips = np.nonzero(near[1:] != near[:-1])[0]
     edges = {}
     if flips.size:
-        def excess(x):
-            return tooth_clearance(fs_samples, motion, wall, tip_theta, half_pitch_angle, x) - tolerance
-
-        roots = solve_bracketed(excess, phi[flips], phi[flips + 1], tooth[flips] - tolerance,
-                                tooth[flips + 1] - tolerance, xtol=1e-9)
+        roots = solve_bracketed(lambda x: tooth_at(x) - near_tolerance, phi[flips], phi[flips + 1],
+                                tooth[flips] - near_tolerance, tooth[flips + 1] - near_tolerance, xtol=1e-9)
         edges = dict(zip(flips.tolist(), roots.tolist()))
-    runs = []
-    start = 0.0 if contact[0] else None
-    for j in range(n - 1):
-        if j in edges:
-            if contact[j]:
-                runs.append((start, edges[j]))
-                start = None
-            else:
-                start = edges[j]
-    if start is not None:
-        runs.append((start, float(phi[-1])))
-    meshing_start = runs[-1][1] if runs else float("nan")
-    share = sum(b - a for a, b in runs) / (math.pi / 2)
-    # Interference and the smallest clearance over the whole motion (both flanks, both halves).
-    all_c = both.clearance
-    k = int(np.argmin(all_c))
-    in_mesh = phi <= meshing_start if runs else np.zeros(n, bool)
-    max_in = float("nan")
-    if np.any(in_mesh):
-        # The largest clearance while meshing: the best grid sample, then a fine resample between its
-        # neighbours (the peak may sit on a kink, where the closest FS point changes).
-        j = int(np.argmax(np.where(in_mesh, tooth, -np.inf)))
-        lo, hi = phi[max(j - 1, 0)], min(phi[min(j + 1, n - 1)], meshing_start)
-        local = np.linspace(lo, hi, 33)
-        max_in = float(max(tooth[j], np.max(tooth_clearance(fs_samples, motion, wall, tip_theta,
-                                                             half_pitch_angle, local))))
-    return Meshing(phi, tooth, right, left, meshing_start, runs, share, float(all_c[k]), float(both.phi[k]),
-                   str(both.part[k]), float(both.radius[k]), max_in)
+    near_runs = _runs(phi, near, edges)
+    share = sum(b - a for a, b in contact_intervals) / (math.pi / 2)
+    # The smallest clearance over the whole motion (both flanks): the best sample, then golden section.
+    j = int(np.argmin(tooth))
+    x, v = maximise_bracketed(lambda z: -tooth_at(z), np.array([phi[max(j - 1, 0)]]),
+                              np.array([phi[min(j + 1, n - 1)]]), xtol=1e-7)
+    min_phi, min_c = float(x[0]), -float(v[0])
+    if min_c >= tooth[j]:
+        min_phi, min_c = float(phi[j]), float(tooth[j])
+    at = clearance(fs_samples, motion, wall, np.array([min_phi, -min_phi]), tip_theta, half_pitch_angle)
+    side = int(np.argmin(at.clearance))
+    max_in, max_phi = float("nan"), float("nan")
+    if math.isfinite(meshing_start):
+        # The largest clearance while meshing, phi in [0, meshing start]: best sample, then golden section
+        # between its neighbours (the peak may sit on a kink, where the closest FS point changes).
+        grid = np.append(phi[phi < meshing_start], meshing_start)
+        vals = np.append(tooth[phi < meshing_start], tooth_at(np.array([meshing_start])))
+        k = int(np.argmax(vals))
+        x, v = maximise_bracketed(tooth_at, np.array([grid[max(k - 1, 0)]]),
+                                  np.array([grid[min(k + 1, grid.size - 1)]]), xtol=1e-7)
+        max_in, max_phi = (float(v[0]), float(x[0])) if v[0] >= vals[k] else (float(vals[k]), float(grid[k]))
+    return Meshing(phi, tooth, right, left, meshing_start, list(contact_intervals), share, near_tolerance,
+                   near_runs, sum(b - a for a, b in near_runs) / (math.pi / 2), min_c, min_phi,
+                   str(at.part[side]), float(at.radius[side]), max_in, max_phi)

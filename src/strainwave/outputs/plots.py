@@ -547,7 +547,7 @@ def relative_position_figure(ev) -> Figure:
 def clearance_figure(ev) -> Figure:
     """Clearance (backlash) of the right and left flank over the quarter wave, contact shaded."""
     mesh = ev.meshing
-    tol = ev.design.analysis.contact_tolerance
+    tol = ev.design.analysis.near_contact_tolerance
     deg = np.degrees(mesh.phi)
     fig = new_figure(11.0, 7.0)
     ax_all, ax_zoom = fig.subplots(2, 1, sharex=True)

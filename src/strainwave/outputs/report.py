@@ -46,9 +46,9 @@ CAPTIONS = {
         "One FS tooth in its CS space at the major axis (φ = 0, the tooth fills the space) and where "
         f"meshing starts (φ = {ev.figures['meshing_start_deg']:.2f}°, the FS tip just touches the CS tooth)."),
     "clearance": lambda ev: (
-        "Gap between the FS tooth and the CS along the quarter wave; shaded where the flanks touch (within "
-        f"the contact tolerance). Contact on {ev.figures['contact_percent']:.1f} % of the quarter; a "
-        "clearance below zero would be interference."),
+        "Gap between the FS tooth and the CS along the quarter wave; shaded where the tooth is in conjugate "
+        f"contact (an FS envelope point on the CS boundary): {ev.figures['contact_percent']:.1f} % of the "
+        "quarter. A clearance below zero would be interference."),
     "cs_composition": lambda ev: (
         "Which FS part forms which stretch of the CS tooth profile (left) and at which φ of the motion "
         "(right). A stretch formed by the FS tip corner is edge contact: a sharp corner, not a flank, "
@@ -62,14 +62,21 @@ CAPTIONS = {
 #: Labels and units of the key figures in Evaluation.figures, in report order.
 FIGURE_LABELS = (
     ("fs_tip_thickness_mm", "FS tip thickness (arc, on r_aR)", "mm"),
-    ("meshing_start_deg", "meshing start φ", "deg"),
+    ("meshing_start_deg", "meshing start φ (tip corner included)", "deg"),
+    ("meshing_start_smooth_deg", "meshing start φ, smooth flanks only", "deg"),
     ("meshing_area_percent", "meshing area (start / 90°)", "%"),
-    ("contact_percent", "share of the quarter wave in contact", "%"),
-    ("contact_intervals_deg", "contact intervals", "deg"),
+    ("contact_percent", "share of the quarter wave in conjugate contact", "%"),
+    ("contact_intervals_deg", "conjugate contact intervals", "deg"),
+    ("contact_interval_parts", "  … FS parts in contact", ""),
+    ("root_contact_intervals_deg", "root contact (tip on the CS root, no torque)", "deg"),
+    ("conjugate_tolerance_mm", "on-boundary tolerance of conjugate contact", "mm"),
+    ("near_contact_percent", "near contact (clearance within the near-contact tolerance)", "%"),
+    ("near_contact_tolerance_mm", "  … near-contact tolerance", "mm"),
     ("gap_addendum_outside_mm", "E_A outside E_D, largest", "mm"),
     ("gap_addendum_outside_radius_mm", "  … at R", "mm"),
     ("gap_dedendum_outside_mm", "E_D outside E_A, largest", "mm"),
     ("gap_dedendum_outside_radius_mm", "  … at R", "mm"),
+    ("gap_addendum_outside_with_tip_corner_mm", "E_A with the tip corner's path outside E_D", "mm"),
     ("min_clearance_mm", "smallest clearance over the motion", "mm"),
     ("min_clearance_phi_deg", "  … at φ", "deg"),
     ("min_clearance_part", "  … on FS part", ""),
@@ -124,6 +131,8 @@ def _fmt(value, unit: str = "") -> str:
             return "n/a"
         text = f"{value:.6g}"
     elif isinstance(value, (list, tuple)):
+        if value and isinstance(value[0], (list, tuple)) and value[0] and isinstance(value[0][0], str):
+            return "; ".join(" + ".join(group) for group in value)
         if value and isinstance(value[0], (list, tuple)):
             return ", ".join("–".join(f"{v:.2f}" for v in pair) for pair in value) + (f" {unit}" if unit else "")
         text = "(" + ", ".join(_fmt(v) for v in value) + ")"
@@ -191,7 +200,8 @@ def _inputs(ev) -> str:
             rack_rows.append((label, _fmt(value, "mm") if value is not None else "derived"))
     a = d.analysis
     analysis_rows = [
-        ("gap limit", _fmt(a.gap_limit_modules, "m")), ("contact tolerance", _fmt(a.contact_tolerance, "mm")),
+        ("gap limit", _fmt(a.gap_limit_modules, "m")), ("near-contact tolerance", _fmt(a.near_contact_tolerance, "mm")),
+        ("conjugate (on-boundary) tolerance", _fmt(a.conjugate_tolerance, "mm")),
         ("containment tolerance", _fmt(a.containment_tolerance, "mm")),
         ("interference tolerance", _fmt(a.interference_tolerance, "mm")),
         ("normal rotation μ", "exact deformed normal" if a.exact_normal else "μ = -(dw/dφ)/r"),
@@ -233,7 +243,7 @@ def _checks(ev) -> str:
     rows = []
     for c in ev.checks:
         mark = "<td class='pass'>pass</td>" if c.passed else "<td class='fail'>FAIL</td>"
-        rows.append((mark, c.name, f"<td class='num'>{html.escape(_fmt(c.value))}</td>", c.limit, c.note))
+        rows.append((mark, c.name, f"<td class='num'>{html.escape(_fmt(c.value))}</td>", c.rule, c.note))
     return _table(("", "check", "value", "limit", "note"), rows)
 
 

@@ -1,0 +1,359 @@
+"""Conjugate contact, decided on the envelope solutions themselves (no clearance threshold).
+
+At wave-generator angle phi the FS tooth is in conjugate contact with the CS when a point the FS
+generates at phi lies on the CS boundary (docs/figures.md, "Conjugate contact"). The points generated
+are the envelope points of each smooth FS segment (solutions of Eq. 5's condition f(u, phi) = 0,
+:mod:`strainwave.meshing.envelope`) and the FS tip corner's path. Every such curve is held as
+candidates R_c(theta) (:mod:`strainwave.meshing.circular_spline`): piecewise cubics through exact
+points. A candidate point is *on the boundary* where
+
+    R_c(theta) >= R_wall(|theta|) - tolerance       (the wall is the largest R of all candidates),
+
+``tolerance`` a numerical one (default 1e-6 mm, the setting ``[analysis] conjugate_tolerance``).
+Contact in the CS working zone R in [r_aG, R_root - 0.01 m] is meshing contact; contact deeper (the
+FS tip land and corner on the CS root near the major axis) is root contact, reported apart.
+
+Everything is exact on the interpolants, whatever the grids:
+
+* the theta-sets are bounded by the roots of three piecewise cubics (R_c - R_wall + tolerance,
+  R_c - r_aG, R_root - 0.01 m - R_c), found on every cubic piece between the critical points of the
+  cubic, so no stretch is missed however short;
+* each stretch is mapped to phi through exact envelope points: at its ends the point of the envelope
+  on the ray theta is solved for (u, phi) by Newton's method on f(u, phi) = 0 and the ray condition;
+  an extreme of phi inside the stretch (an envelope fold: the FS leaves the CS there) is refined by
+  golden-section search on the same exact points;
+* the phi-sets of all stretches are joined over the quarter wave: the right flank at +phi and, by
+  symmetry, the left flank at -phi, so a stretch at phi < 0 counts at |phi|.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from strainwave.drive.kinematics import to_cs
+from strainwave.errors import ConvergenceError
+from strainwave.meshing.circular_spline import Candidate, Hermite
+from strainwave.meshing.envelope import _condition_terms, _profile_terms
+from strainwave.meshing.roots import maximise_bracketed, solve_bracketed
+
+CORNER = "FS tip corner"
+
+#: Depth (in modules) of the CS root zone: the working zone ends this far below the CS root.
+ROOT_ZONE_MODULES = 0.01
+
+
+@dataclass(frozen=True)
+class Stretch:
+    """One stretch of a candidate on the CS boundary: its FS part, theta (rad), phi range (rad), kind."""
+
+    source: str
+    theta: tuple
+    phi: tuple                  # (min, max) of the generating phi over the stretch, exact
+    radius: tuple               # (min, max) R (mm) over the stretch
+    kind: str                   # "meshing" or "root"
+
+
+@dataclass(frozen=True)
+class Conjugate:
+    """Conjugate contact over the quarter wave phi in [0, 90 deg] (rad)."""
+
+    stretches: list
+    intervals: list             # [(a, b, sources)] meshing contact, tip corner included
+    smooth_intervals: list      # the same from smooth FS segments only
+    root_intervals: list        # [(a, b, sources)] root contact
+    meshing_start: float        # largest phi with meshing contact, nan if none
+    meshing_start_smooth: float
+    share: float                # measure of the meshing contact over pi / 2
+    tolerance: float
+
+
+def _mirrored(h: Hermite) -> Hermite:
+    """R(-theta) as a Hermite: the same cubics, reflected."""
+    y, dy = h(h.x), h(h.x, 1)
+    return Hermite(-h.x[::-1], y[::-1], -dy[::-1])
+
+
+def _local(h: Hermite, p):
+    """Coefficients (c0..c3) of h's cubic about each p (the piece starting at or after p)."""
+    k = np.clip(np.searchsorted(h.x, p, side="right") - 1, 0, h.x.size - 2)
+    return np.stack([h(p), h(p, 1), 0.5 * h(p, 2), h.c[3, k]])
+
+
+def _cubic_roots(func, coeff, p, q):
+    """Every root in (p, q) of the cubics coeff (about p) on each piece; ``func`` evaluates them exactly."""
+    c0, c1, c2, c3 = coeff
+    # Critical points: c1 + 2 c2 s + 3 c3 s^2 = 0, split each piece into monotone runs.
+    A, B, C = 3 * c3, 2 * c2, c1
+    disc = B * B - 4 * A * C
+    sq = np.sqrt(np.maximum(disc, 0.0))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        big = np.abs(A) > 1e-300
+        s1 = np.where(big, (-B - sq) / (2 * A), np.where(B != 0, -C / np.where(B != 0, B, 1.0), np.nan))
+        s2 = np.where(big, (-B + sq) / (2 * A), np.nan)
+    w = q - p
+    crit = np.stack([np.where(disc >= 0, s1, np.nan), np.where(disc >= 0, s2, np.nan)])
+    # Critical points outside the piece (or none) collapse onto its start: an empty run.
+    crit = np.where(np.isfinite(crit) & (crit > 0) & (crit < w), crit, 0.0)
+    pts = np.sort(np.concatenate([np.zeros((1, p.size)), crit, w[None, :]]), axis=0) + p
+    vals = func(pts.ravel()).reshape(pts.shape)
+    lo, hi, flo, fhi = pts[:-1].ravel(), pts[1:].ravel(), vals[:-1].ravel(), vals[1:].ravel()
+    sel = (hi > lo) & (np.sign(flo) * np.sign(fhi) < 0)
+    if not np.any(sel):
+        return np.empty(0)
+    return solve_bracketed(func, lo[sel], hi[sel], flo[sel], fhi[sel], xtol=1e-15)
+
+
+def boundary_stretches(cand: Candidate, wall, r_low: float, r_high: float, tolerance: float):
+    """The theta-stretches of ``cand`` on the CS boundary in the working zone and in the root zone.
+
+    Returns [(theta_a, theta_b, kind)] in the candidate's own theta (negative thetas compared with the
+    mirrored wall), kind "meshing" (r_low <= R <= r_high) or "root" (R > r_high).
+    """
+    out = []
+    end = wall.theta_end
+    for sign in (1.0, -1.0):
+        lo, hi = (cand.theta_min, cand.theta_max) if sign > 0 else (-cand.theta_max, -cand.theta_min)
+        lo, hi = max(lo, 0.0), min(hi, end)
+        if hi <= lo:
+            continue
+        h = cand.radius if sign > 0 else _mirrored(cand.radius)
+        W = wall.curve
+        knots = np.unique(np.concatenate([[lo, hi], h.x[(h.x > lo) & (h.x < hi)], W.x[(W.x > lo) & (W.x < hi)]]))
+        p, q = knots[:-1], knots[1:]
+        ch, cw = _local(h, p), _local(W, p)
+        on_cuts = np.unique(np.concatenate([knots, _cubic_roots(lambda t: h(t) - W(t) + tolerance,
+                                                                 ch - cw + np.array([tolerance, 0, 0, 0])[:, None], p, q)]))
+        on_mid = 0.5 * (on_cuts[:-1] + on_cuts[1:])
+        if not np.any(h(on_mid) - W(on_mid) + tolerance >= 0):
+            continue
+        cuts = [on_cuts]
+        for r in (r_low, r_high):
+            cuts.append(_cubic_roots(lambda t: h(t) - r, ch - np.array([r, 0, 0, 0])[:, None], p, q))
+        cuts = np.unique(np.concatenate(cuts))
+        mid = 0.5 * (cuts[:-1] + cuts[1:])
+        R = h(mid)
+        on = R - W(mid) + tolerance >= 0
+        kind = np.where(~on | (R < r_low), "", np.where(R <= r_high, "meshing", "root"))
+        j = 0
+        while j < len(mid):
+            if not kind[j]:
+                j += 1
+                continue
+            k = j
+            while k + 1 < len(mid) and kind[k + 1] == kind[j]:
+                k += 1
+            a, b = float(cuts[j]), float(cuts[k + 1])
+            out.append((a, b, str(kind[j])) if sign > 0 else (-b, -a, str(kind[j])))
+            j = k + 1
+    return out
+
+
+class PointSolver:
+    """Exact envelope points on a ray: (u, phi) with f(u, phi) = 0 and polar angle theta (or the corner's).
+
+    ``segments`` maps FS part names to segments; ``corner`` is the tip corner (tooth frame).
+    """
+
+    def __init__(self, segments: dict, corner, motion):
+        self.segments = segments
+        self.corner = np.asarray(corner, dtype=float)
+        self.motion = motion
+
+    def _theta(self, seg, u, phi):
+        p = seg.point(u) if seg is not None else np.broadcast_to(self.corner, u.shape + (2,))
+        P = to_cs(p, self.motion.state(phi))
+        return np.arctan2(P[..., 0], P[..., 1])
+
+    def phi_at(self, cand: Candidate, theta) -> np.ndarray:
+        """Exact phi (rad) at which ``cand``'s curve passes the rays ``theta`` (inside its theta range)."""
+        theta = np.atleast_1d(np.asarray(theta, dtype=float))
+        phi0 = np.interp(theta, cand.theta, cand.phi)
+        if cand.source == CORNER:
+            return self._corner(cand, theta)
+        seg = self.segments[cand.source]
+        u0 = np.interp(theta, cand.theta, cand.u)
+        return self._smooth(seg, theta, u0, phi0)
+
+    def _corner(self, cand: Candidate, theta):
+        # The corner's polar angle is monotone along its candidate: bracket each ray between the
+        # neighbouring exact samples and solve (safeguarded, to 1e-15 rad).
+        k = np.clip(np.searchsorted(cand.theta, theta, side="right") - 1, 0, cand.theta.size - 2)
+        lo, hi = cand.phi[k], cand.phi[k + 1]
+        zeros = np.zeros(theta.shape)
+
+        def g(p):
+            return self._theta(None, zeros, p) - theta
+
+        return solve_bracketed(g, lo, hi, g(lo), g(hi), xtol=1e-15)
+
+    def _terms(self, seg, u, phi):
+        """f(u, phi) and the point's polar angle at every (u, phi) (one motion and one profile call)."""
+        p, n = seg.point_normal(u)
+        state = self.motion.state(phi)
+        k, a, b = _condition_terms(state)
+        f = (n[..., 0] * p[..., 1] - n[..., 1] * p[..., 0]) * k + n[..., 0] * a + n[..., 1] * b
+        P = to_cs(p, state)
+        return f, np.arctan2(P[..., 0], P[..., 1])
+
+    def _newton(self, seg, u, phi, residual, what: str):
+        """Newton's method on two residuals of (u, phi), Jacobian by central differences (steps 1e-6)."""
+        span = abs(seg.u_end - seg.u_start)
+        hu, hp = 1e-6 * span, 1e-6
+        du_ = np.array([0.0, hu, -hu, 0.0, 0.0])[:, None]
+        dp_ = np.array([0.0, 0.0, 0.0, hp, -hp])[:, None]
+        for _ in range(40):
+            r1, r2 = residual(u[None, :] + du_, phi[None, :] + dp_)
+            a11, a21 = (r1[1] - r1[2]) / (2 * hu), (r2[1] - r2[2]) / (2 * hu)
+            a12, a22 = (r1[3] - r1[4]) / (2 * hp), (r2[3] - r2[4]) / (2 * hp)
+            det = a11 * a22 - a12 * a21
+            with np.errstate(divide="ignore", invalid="ignore"):
+                du = (r1[0] * a22 - r2[0] * a12) / det
+                dp = (a11 * r2[0] - a21 * r1[0]) / det
+            if not np.all(np.isfinite(du) & np.isfinite(dp)):
+                break
+            u, phi = u - du, phi - dp
+            if np.all((np.abs(du) <= 1e-13 * span) & (np.abs(dp) <= 1e-13)):
+                return u, phi
+        raise ConvergenceError(f"conjugate: {what} of {seg.name} did not converge")
+
+    def _smooth(self, seg, theta, u, phi):
+        def residual(uu, pp):
+            f, th = self._terms(seg, uu, pp)
+            return f, th - theta[None, :]
+        return self._newton(seg, u, phi, residual, "the envelope point on a ray")[1]
+
+    def fold(self, cand: Candidate, k: int) -> tuple[float, float]:
+        """The fold of ``cand``'s envelope next to its sample k: f = 0 and df/du = 0; (theta, phi)."""
+        seg = self.segments[cand.source]
+        h = 1e-5 * abs(seg.u_end - seg.u_start)
+
+        def residual(uu, pp):
+            f, _ = self._terms(seg, uu, pp)
+            f_p, _ = self._terms(seg, uu + h, pp)
+            f_m, _ = self._terms(seg, uu - h, pp)
+            return f, (f_p - f_m) / (2 * h)
+
+        u, phi = self._newton(seg, np.array([cand.u[k]]), np.array([cand.phi[k]]), residual, "a fold")
+        _, th = self._terms(seg, u, phi)
+        return float(th[0]), float(phi[0])
+
+
+def _phi_range(solver: PointSolver, cand: Candidate, a: float, b: float) -> tuple[float, float]:
+    """Exact (min, max) of the generating phi over theta in [a, b] on ``cand``.
+
+    phi is monotone along a corner path; along a smooth segment's envelope an extreme inside the
+    stretch is a fold (f = 0 and df/du = 0), solved for from the best sample next to it.
+    """
+    ends = solver.phi_at(cand, np.array([a, b]))
+    lo, hi = float(ends.min()), float(ends.max())
+    inside = (cand.theta > a) & (cand.theta < b)
+    if cand.source == CORNER or not np.any(inside):
+        return lo, hi
+    idx = np.nonzero(inside)[0]
+    for sign in (1.0, -1.0):
+        k = idx[int(np.argmax(sign * cand.phi[idx]))]
+        if sign * cand.phi[k] <= sign * (hi if sign > 0 else lo):
+            continue
+        t_lo = cand.theta[k - 1] if k > 0 else a
+        t_hi = cand.theta[k + 1] if k + 1 < cand.theta.size else b
+        try:
+            th, ph = solver.fold(cand, k)
+        except ConvergenceError:
+            th = math.nan
+        if not max(a, t_lo) <= th <= min(b, t_hi):
+            # Newton's method on the fold failed or left the neighbours (a degenerate fold, e.g. on a
+            # near-circular tip land): golden-section search on the exact points instead.
+            _, best = maximise_bracketed(lambda t: sign * solver.phi_at(cand, t), np.array([max(a, t_lo)]),
+                                         np.array([min(b, t_hi)]), xtol=1e-12)
+            ph = sign * float(best[0])
+        lo, hi = (lo, max(hi, ph)) if sign > 0 else (min(lo, ph), hi)
+    return lo, hi
+
+
+def _fold_quarter(lo: float, hi: float) -> tuple[float, float]:
+    """A phi range over [-pi/2, pi/2] as seen in the quarter [0, pi/2] (left flank at -phi)."""
+    if lo >= 0:
+        a, b = lo, hi
+    elif hi <= 0:
+        a, b = -hi, -lo
+    else:
+        a, b = 0.0, max(-lo, hi)
+    return max(0.0, a), min(math.pi / 2, b)
+
+
+#: Ranges closer than this (rad) are one: adjacent FS segments meet at a common point, whose phi the
+#: two exact solves agree on to ~1e-15 rad (ends are solved to 1e-13 rad, far below 1e-6 deg).
+JOIN_GAP = 1e-10
+
+
+def _union(items):
+    """Join (a, b, source) ranges into [(a, b, sorted sources)]."""
+    out = []
+    for a, b, s in sorted(items):
+        if out and a <= out[-1][1] + JOIN_GAP:
+            out[-1] = (out[-1][0], max(out[-1][1], b), out[-1][2] | {s})
+        else:
+            out.append((a, b, {s}))
+    return [(a, b, tuple(sorted(s))) for a, b, s in out]
+
+
+def conjugate_contact(cands, wall, solver: PointSolver, r_low: float, r_high: float,
+                      tolerance: float) -> Conjugate:
+    """Conjugate contact of every candidate with the CS boundary (see the module doc)."""
+    stretches = []
+    for c in cands:
+        for a, b, kind in boundary_stretches(c, wall, r_low, r_high, tolerance):
+            lo, hi = _phi_range(solver, c, a, b)
+            R = c.radius(np.linspace(a, b, 9))
+            stretches.append(Stretch(c.source, (a, b), (lo, hi), (float(R.min()), float(R.max())), kind))
+    quarter = [(*_fold_quarter(*s.phi), s.source, s.kind) for s in stretches]
+    mesh = _union([(a, b, s) for a, b, s, k in quarter if k == "meshing" and b >= a])
+    smooth = _union([(a, b, s) for a, b, s, k in quarter if k == "meshing" and b >= a and s != CORNER])
+    root = _union([(a, b, s) for a, b, s, k in quarter if k == "root" and b >= a])
+    start = mesh[-1][1] if mesh else float("nan")
+    start_smooth = smooth[-1][1] if smooth else float("nan")
+    share = sum(b - a for a, b, _ in mesh) / (math.pi / 2)
+    return Conjugate(stretches, mesh, smooth, root, start, start_smooth, share, tolerance)
+
+
+def corner_wall_distance(cands, wall, r_low: float, r_high: float) -> tuple[float, float]:
+    """Smallest radial distance (mm) of the FS tip corner's path below the CS wall in the working zone.
+
+    The distance is R_wall(|theta|) - R_corner(theta) over the corner path's points with R in
+    [r_low, r_high]: zero where the corner forms the flank (edge contact), and otherwise how far the
+    corner stays from forming it (the edge-contact check's margin). Best sample on every cubic piece,
+    then golden-section refinement. Returns (distance, R there); (inf, nan) if the path never enters
+    the zone.
+    """
+    best, best_r = math.inf, math.nan
+    for c in cands:
+        if c.source != CORNER:
+            continue
+        for sign in (1.0, -1.0):
+            lo, hi = (c.theta_min, c.theta_max) if sign > 0 else (-c.theta_max, -c.theta_min)
+            lo, hi = max(lo, 0.0), min(hi, wall.theta_end)
+            if hi <= lo:
+                continue
+            h = c.radius if sign > 0 else _mirrored(c.radius)
+            knots = np.unique(np.concatenate([[lo, hi], h.x[(h.x > lo) & (h.x < hi)],
+                                              wall.curve.x[(wall.curve.x > lo) & (wall.curve.x < hi)]]))
+            t = np.unique(np.concatenate([knots, *(knots[:-1] + f * np.diff(knots) for f in (0.25, 0.5, 0.75))]))
+
+            def gap(x, h=h):
+                r = h(x)
+                inside = (r >= r_low) & (r <= r_high)
+                return np.where(inside, wall.curve(x) - r, np.inf)
+
+            g = gap(t)
+            if not np.any(np.isfinite(g)):
+                continue
+            k = int(np.argmin(g))
+            x, v = maximise_bracketed(lambda z: -gap(z), np.array([t[max(k - 1, 0)]]),
+                                      np.array([t[min(k + 1, t.size - 1)]]), xtol=1e-13)
+            d, at = (-float(v[0]), float(x[0])) if -v[0] < g[k] else (float(g[k]), float(t[k]))
+            if d < best:
+                best, best_r = max(d, 0.0), float(h(at))
+    return best, best_r
