@@ -156,3 +156,23 @@ if __name__ == "__main__":
         clean = {k: (None if isinstance(v, float) and v != v else v) for k, v in f.items()}
         (HERE / f"{name}.json").write_text(json.dumps(clean, indent=2) + "\n")
         print("wrote", name)
+
+
+def test_verdicts_do_not_depend_on_the_grid():
+    # A seeded sweep of random valid designs: every check's verdict is the same at the default accuracy
+    # and on grids twice as fine (the figures they judge are exact, not sampled).
+    from strainwave.design.pipeline import Accuracy
+    rng = np.random.default_rng(20261216)
+    judged = 0
+    while judged < 6:
+        try:
+            design = design_from_dict(random_design(rng))
+            coarse = evaluate(design, sensitivity=False)
+        except (DesignError, GeometryError):
+            continue
+        fine = evaluate(design, Accuracy().refined(2), sensitivity=False)
+        for a, b in zip(coarse.checks, fine.checks):
+            assert a.passed == b.passed, (design.name, a.id, a.value, b.value)
+            if isinstance(a.margin, float):
+                assert abs(a.margin - b.margin) <= max(2e-6, 1e-3 * abs(a.margin)), (a.id, a.margin, b.margin)
+        judged += 1

@@ -78,3 +78,16 @@ def test_refining_every_grid_changes_no_key_figure(example_design, example):
         assert abs(fine.figures[k] - example.figures[k]) <= 1e-4, k
     ends = np.array(fine.figures["contact_intervals_deg"]) - np.array(example.figures["contact_intervals_deg"])
     assert np.max(np.abs(ends)) <= 1e-4
+
+
+@pytest.mark.parametrize("accuracy", [Accuracy().shifted(-0.29), Accuracy().refined(2).shifted(0.37)],
+                         ids=["shifted", "halved-and-shifted"])
+def test_halving_and_shifting_every_grid_moves_no_contact_figure(example_design, example, accuracy):
+    # Conjugate contact is decided on exact envelope points: its ends do not follow the grids.
+    other = evaluate(example_design, accuracy, sensitivity=False)
+    for k in KEY_DEG:
+        assert abs(other.figures[k] - example.figures[k]) <= 1e-4, k
+    for key in ("contact_intervals_deg", "root_contact_intervals_deg"):
+        ends = np.array(other.figures[key]) - np.array(example.figures[key])
+        assert np.max(np.abs(ends)) <= 1e-4, key
+    assert [c.passed for c in other.checks] == [c.passed for c in example.checks]

@@ -38,10 +38,18 @@ def register(subparsers) -> None:
                    help="parameter box of the global method: the paper's ranges, a wide one, or "
                         "the paper's then the wide one if nothing passes (default)")
     p.add_argument("--robust", action="store_true", help="prefer the design whose perturbations fare best")
-    for name, default, what in (("contact", 1.0, "contact measure"), ("area", 1000.0, "meshing area"),
-                                ("clearance", 0.05, "largest clearance while meshing (per 0.01 m)"),
-                                ("gap", 0.01, "E_A/E_D gap (per 0.01 m)")):
-        p.add_argument(f"--weight-{name}", type=float, default=default, help=f"objective weight of the {what}")
+    for name, what in (("area", "smooth meshing area (conjugate, no tip corner)"),
+                       ("contact", "conjugate contact share"), ("near_contact", "near-contact share"),
+                       ("clearance", "largest clearance while meshing (per 0.01 m)"),
+                       ("gap", "E_A (with tip corner) outside E_D (per 0.01 m)")):
+        p.add_argument(f"--weight-{name.replace('_', '-')}", type=float, default=None,
+                       help=f"objective weight of the {what} (default: strainwave.design.optimise.Objective)")
+    p.add_argument("--tolerance-length", type=float, default=1e-3,
+                   help="manufacturing tolerance on rack lengths (mm) the result must pass under (default 0.001)")
+    p.add_argument("--tolerance-angle", type=float, default=0.01,
+                   help="manufacturing tolerance on a_0 (deg) the result must pass under (default 0.01)")
+    p.add_argument("--no-robustness", action="store_true",
+                   help="do not require passing under the manufacturing tolerances")
     p.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
     p.add_argument("--force", action="store_true", help="overwrite the output")
     p.set_defaults(func=_cmd_optimise)
@@ -73,6 +81,19 @@ def checks_table(before, after) -> str:
     return "\n".join(lines)
 
 
+def robustness_table(rob) -> str:
+    """Each free parameter moved alone by +-its manufacturing tolerance: passes, margin, what fails."""
+    lines = ["Robustness (default accuracy): each free rack parameter moved alone",
+             f"  {'move':10s} {'tolerance':>10s} {'passes':>6s} {'margin':>10s}  fails beyond the margin"]
+    for mg in rob.margins:
+        scale, unit = (1e3, "um") if mg.unit == "mm" else (1.0, "deg")
+        lines.append(f"  {mg.symbol + (' +' if mg.sign > 0 else ' -'):10s} {mg.tolerance * scale:8.3g} {unit:3s}"
+                     f"{'yes' if mg.passes_at_tolerance else 'NO':>4s} {mg.margin * scale:8.3g} {unit:3s}  "
+                     f"{mg.failing or '(none within reach)'}")
+    lines.append("  " + rob.summary())
+    return "\n".join(lines)
+
+
 def _cmd_optimise(args) -> int:
     from strainwave.design.optimise import Objective, Settings, describe, optimise_global, paper_loop
     from strainwave.design.pipeline import evaluate
@@ -89,9 +110,11 @@ def _cmd_optimise(args) -> int:
         for s in result.steps:
             print(f"  {s.iteration:3d} [{s.stage}] {describe(s.outcome)} -> {s.action}")
     else:
+        weights = {k: getattr(args, f"weight_{k}") for k in ("area", "contact", "near_contact", "clearance", "gap")}
+        objective = Objective(**{k: v for k, v in weights.items() if v is not None})
         settings = Settings(seed=args.seed, max_evaluations=args.max_evaluations, box=args.box, robust=args.robust,
-                            objective=Objective(args.weight_contact, args.weight_area, args.weight_clearance,
-                                                args.weight_gap), progress=not args.quiet)
+                            objective=objective, progress=not args.quiet, require_robust=not args.no_robustness,
+                            tolerance_length=args.tolerance_length, tolerance_angle_deg=args.tolerance_angle)
         result = optimise_global(design, settings)
         print(f"global: {result.evaluations} evaluations in {result.seconds:.1f} s (seed {args.seed})")
         for note in result.notes:
@@ -100,10 +123,8 @@ def _cmd_optimise(args) -> int:
     after = result.confirmed
     print("\nChecks (default accuracy)")
     print(checks_table(before, after))
-    if result.margins:
-        print("\nMargins of the optimised design (each free parameter moved a little)")
-        for label, o in result.margins:
-            print(f"  {label:18s} {describe(o).split(' | ', 1)[1]}")
+    if result.robustness is not None:
+        print("\n" + robustness_table(result.robustness))
     warnings = [w for w in after.warnings if "recommended" in w or "outside" in w]
     if warnings:
         print("\nRecommendations of the paper the result breaks")
@@ -112,7 +133,8 @@ def _cmd_optimise(args) -> int:
     header = (f"Optimised by strainwave optimise --method {args.method} from {args.file.name}"
               + (f" (seed {args.seed}, {result.evaluations} evaluations)" if args.method == "global" else "") + ".",
               "all checks pass" if after.passed else
-              "NOT all checks pass: " + ", ".join(c.name for c in after.checks if not c.passed))
+              "NOT all checks pass: " + ", ".join(c.name for c in after.checks if not c.passed),
+              *(("Robustness: " + result.robustness.summary(),) if result.robustness is not None else ()))
     write_design(result.best.design, args.output, header=header)
     print(f"\nwrote {args.output}")
     return EXIT_OK if after.passed else EXIT_NO_PASSING_DESIGN

@@ -9,7 +9,7 @@ for convergence studies.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -24,6 +24,7 @@ from strainwave.geometry.curves import sample_count
 from strainwave.design.files import Design
 from strainwave.errors import DesignError
 from strainwave.meshing.envelope import Branch, corner_path, envelope
+from strainwave.meshing.roots import shifted_grid
 from strainwave.geometry.generation import FSTooth, generate_fs
 from strainwave.drive.kinematics import HarmonicMotion
 from strainwave.geometry.rack import Rack, build_rack
@@ -45,11 +46,16 @@ class Accuracy:
     contact_phi_step_deg: float = 0.5       #: phi grid of the clearance analysis
     contact_spacing: float = 0.004          #: mm between FS samples in the clearance analysis
     gap_count: int = 401                    #: samples of the double-envelope comparison
+    grid_shift: float = 0.0                 #: interior nodes of the phi and u grids moved by this many steps
+
+    def shifted(self, shift: float) -> "Accuracy":
+        """The same grids with their interior nodes moved by ``shift`` steps (grid-independence tests)."""
+        return replace(self, grid_shift=shift)
 
     def refined(self, factor: float) -> "Accuracy":
         return Accuracy(self.envelope_phi_step_deg / factor, self.envelope_u_spacing / factor,
                         int(self.wall_theta_count * factor), self.contact_phi_step_deg / factor,
-                        self.contact_spacing / factor, int(self.gap_count * factor))
+                        self.contact_spacing / factor, int(self.gap_count * factor), self.grid_shift)
 
 
 def wave_generator_of(design: Design, w0: float | None = None):
@@ -82,13 +88,13 @@ def envelopes(fs: FSTooth, motion, accuracy: Accuracy, sources=None,
     """
     lo, hi = phi_range
     n_phi = int(round(math.degrees(hi - lo) / accuracy.envelope_phi_step_deg)) + 1
-    phi = np.linspace(lo, hi, n_phi)
+    phi = shifted_grid(lo, hi, n_phi, accuracy.grid_shift)
     out = []
     for seg in fs.segments:
         if sources is not None and seg.name not in sources:
             continue
         n_u = sample_count(seg, accuracy.envelope_u_spacing, minimum=8)
-        out += envelope(seg, motion, phi, n_u)
+        out += envelope(seg, motion, phi, n_u, accuracy.grid_shift)
     if sources is None or "FS tip corner" in sources:
         last = fs.flank[-1]
         normals = (last.normal(last.u_end), fs.tip_land.normal(fs.tip_land.u_start))
@@ -225,7 +231,7 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
     samples = flank_samples(fs, accuracy.contact_spacing)
     mesh = meshing(samples, motion, wall, tip_theta, math.pi / d.circular_spline_teeth,
                    math.radians(accuracy.contact_phi_step_deg), design.analysis.near_contact_tolerance,
-                   conj.meshing_start, [(a, b) for a, b, _ in conj.intervals])
+                   conj.meshing_start, [(a, b) for a, b, _ in conj.intervals], accuracy.grid_shift)
     figures = key_figures(design, fs, tip_theta, gap, gap_corner, sens, conj, mesh, edge, root)
     checks = design_checks(design, fs, rack, figures, gap, gap_corner)
     warnings = list(design.warnings) + recommended_ranges(design, rack.derived)

@@ -103,7 +103,7 @@ def _cubic_roots(func, coeff, p, q):
     sel = (hi > lo) & (np.sign(flo) * np.sign(fhi) < 0)
     if not np.any(sel):
         return np.empty(0)
-    return solve_bracketed(func, lo[sel], hi[sel], flo[sel], fhi[sel], xtol=1e-15)
+    return solve_bracketed(func, lo[sel], hi[sel], flo[sel], fhi[sel], xtol=1e-13)
 
 
 def boundary_stretches(cand: Candidate, wall, r_low: float, r_high: float, tolerance: float):
@@ -241,17 +241,20 @@ class PointSolver:
         return float(th[0]), float(phi[0])
 
 
-def _phi_range(solver: PointSolver, cand: Candidate, a: float, b: float) -> tuple[float, float]:
+def _phi_range(solver: PointSolver, cand: Candidate, a: float, b: float, refine: bool = True) -> tuple[float, float]:
     """Exact (min, max) of the generating phi over theta in [a, b] on ``cand``.
 
     phi is monotone along a corner path; along a smooth segment's envelope an extreme inside the
-    stretch is a fold (f = 0 and df/du = 0), solved for from the best sample next to it.
+    stretch is a fold (f = 0 and df/du = 0), solved for from the best sample next to it (without
+    ``refine``, the best exact sample: root contact, which counts for no figure but its report).
     """
     ends = solver.phi_at(cand, np.array([a, b]))
     lo, hi = float(ends.min()), float(ends.max())
     inside = (cand.theta > a) & (cand.theta < b)
     if cand.source == CORNER or not np.any(inside):
         return lo, hi
+    if not refine:
+        return min(lo, float(cand.phi[inside].min())), max(hi, float(cand.phi[inside].max()))
     idx = np.nonzero(inside)[0]
     for sign in (1.0, -1.0):
         k = idx[int(np.argmax(sign * cand.phi[idx]))]
@@ -267,7 +270,7 @@ def _phi_range(solver: PointSolver, cand: Candidate, a: float, b: float) -> tupl
             # Newton's method on the fold failed or left the neighbours (a degenerate fold, e.g. on a
             # near-circular tip land): golden-section search on the exact points instead.
             _, best = maximise_bracketed(lambda t: sign * solver.phi_at(cand, t), np.array([max(a, t_lo)]),
-                                         np.array([min(b, t_hi)]), xtol=1e-12)
+                                         np.array([min(b, t_hi)]), xtol=1e-9)
             ph = sign * float(best[0])
         lo, hi = (lo, max(hi, ph)) if sign > 0 else (min(lo, ph), hi)
     return lo, hi
@@ -306,7 +309,7 @@ def conjugate_contact(cands, wall, solver: PointSolver, r_low: float, r_high: fl
     stretches = []
     for c in cands:
         for a, b, kind in boundary_stretches(c, wall, r_low, r_high, tolerance):
-            lo, hi = _phi_range(solver, c, a, b)
+            lo, hi = _phi_range(solver, c, a, b, refine=kind == "meshing")
             R = c.radius(np.linspace(a, b, 9))
             stretches.append(Stretch(c.source, (a, b), (lo, hi), (float(R.min()), float(R.max())), kind))
     quarter = [(*_fold_quarter(*s.phi), s.source, s.kind) for s in stretches]

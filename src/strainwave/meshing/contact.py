@@ -30,7 +30,7 @@ import numpy as np
 
 from strainwave.meshing.circular_spline import CSWall
 from strainwave.geometry.curves import sample_count
-from strainwave.meshing.roots import maximise_bracketed, solve_bracketed
+from strainwave.meshing.roots import maximise_zoom, shifted_grid, solve_bracketed
 from strainwave.drive.kinematics import to_cs
 
 
@@ -208,16 +208,16 @@ def _runs(phi, inside, edges):
 
 
 def meshing(fs_samples, motion, wall, tip_theta: float, half_pitch_angle: float, phi_step: float,
-            near_tolerance: float, meshing_start: float, contact_intervals: list) -> Meshing:
+            near_tolerance: float, meshing_start: float, contact_intervals: list, grid_shift: float = 0.0) -> Meshing:
     """Clearance over the quarter wave on a grid of ``phi_step`` (rad), near-contact limits solved.
 
     ``meshing_start`` and ``contact_intervals`` (conjugate contact) are taken as given. Every boundary of
     a near-contact interval (the tooth clearance crossing ``near_tolerance``) is root-solved between its
     grid neighbours; the smallest clearance and the largest clearance while meshing (phi up to the
-    meshing start) are refined from their best samples by golden-section search on the exact clearance.
+    meshing start) are refined from their best samples by zooming samples (:func:`maximise_zoom`).
     """
     n = int(round((math.pi / 2) / phi_step)) + 1
-    phi = np.linspace(0.0, math.pi / 2, n)
+    phi = shifted_grid(0.0, math.pi / 2, n, grid_shift)
     both = clearance(fs_samples, motion, wall, np.concatenate([phi, -phi]), tip_theta, half_pitch_angle)
     right = Clearance(*(getattr(both, f)[:n] for f in Clearance.__dataclass_fields__))
     left = Clearance(*(getattr(both, f)[n:] for f in Clearance.__dataclass_fields__))
@@ -235,25 +235,25 @@ def meshing(fs_samples, motion, wall, tip_theta: float, half_pitch_angle: float,
         edges = dict(zip(flips.tolist(), roots.tolist()))
     near_runs = _runs(phi, near, edges)
     share = sum(b - a for a, b in contact_intervals) / (math.pi / 2)
-    # The smallest clearance over the whole motion (both flanks): the best sample, then golden section.
+    # The smallest clearance over the whole motion (both flanks): the best sample, then three rounds of
+    # 17 samples zooming in on it (to 1/512 of the grid step).
     j = int(np.argmin(tooth))
-    x, v = maximise_bracketed(lambda z: -tooth_at(z), np.array([phi[max(j - 1, 0)]]),
-                              np.array([phi[min(j + 1, n - 1)]]), xtol=1e-7)
-    min_phi, min_c = float(x[0]), -float(v[0])
+    min_phi, neg = maximise_zoom(lambda z: -tooth_at(z), phi[max(j - 1, 0)], phi[min(j + 1, n - 1)])
+    min_c = -neg
     if min_c >= tooth[j]:
         min_phi, min_c = float(phi[j]), float(tooth[j])
     at = clearance(fs_samples, motion, wall, np.array([min_phi, -min_phi]), tip_theta, half_pitch_angle)
     side = int(np.argmin(at.clearance))
     max_in, max_phi = float("nan"), float("nan")
     if math.isfinite(meshing_start):
-        # The largest clearance while meshing, phi in [0, meshing start]: best sample, then golden section
+        # The largest clearance while meshing, phi in [0, meshing start]: best sample, then the same zoom
         # between its neighbours (the peak may sit on a kink, where the closest FS point changes).
         grid = np.append(phi[phi < meshing_start], meshing_start)
         vals = np.append(tooth[phi < meshing_start], tooth_at(np.array([meshing_start])))
         k = int(np.argmax(vals))
-        x, v = maximise_bracketed(tooth_at, np.array([grid[max(k - 1, 0)]]),
-                                  np.array([grid[min(k + 1, grid.size - 1)]]), xtol=1e-7)
-        max_in, max_phi = (float(v[0]), float(x[0])) if v[0] >= vals[k] else (float(vals[k]), float(grid[k]))
+        max_phi, max_in = maximise_zoom(tooth_at, grid[max(k - 1, 0)], grid[min(k + 1, grid.size - 1)])
+        if max_in < vals[k]:
+            max_in, max_phi = float(vals[k]), float(grid[k])
     return Meshing(phi, tooth, right, left, meshing_start, list(contact_intervals), share, near_tolerance,
                    near_runs, sum(b - a for a, b in near_runs) / (math.pi / 2), min_c, min_phi,
                    str(at.part[side]), float(at.radius[side]), max_in, max_phi)

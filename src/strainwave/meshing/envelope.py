@@ -42,7 +42,7 @@ import contourpy
 
 from strainwave.drive.kinematics import MotionState, to_cs, vectors_to_cs
 from strainwave.errors import ConvergenceError
-from strainwave.meshing.roots import solve_bracketed
+from strainwave.meshing.roots import shifted_grid, solve_bracketed
 
 
 @dataclass(frozen=True)
@@ -93,13 +93,13 @@ def _node_roots(f_lo, f_hi, scale: float):
     return f_lo, f_hi
 
 
-def envelope(segment, motion, phi_grid, u_count: int) -> list[Branch]:
+def envelope(segment, motion, phi_grid, u_count: int, u_shift: float = 0.0) -> list[Branch]:
     """All branches of the envelope of ``segment`` moved by ``motion`` over ``phi_grid`` (rad).
 
-    ``u_count`` rows of u span the segment; ``phi_grid`` must be increasing. Branches shorter than two
-    points are dropped.
+    ``u_count`` rows of u span the segment (interior rows moved by ``u_shift`` steps, for grid tests);
+    ``phi_grid`` must be increasing. Branches shorter than two points are dropped.
     """
-    u = np.linspace(segment.u_start, segment.u_end, u_count)
+    u = shifted_grid(segment.u_start, segment.u_end, u_count, u_shift)
     phi = np.asarray(phi_grid, dtype=float)
     c_u, nx_u, ny_u = _profile_terms(segment, u)
     k_phi, a_phi, b_phi = _condition_terms(motion.state(phi))
@@ -123,11 +123,12 @@ def envelope(segment, motion, phi_grid, u_count: int) -> list[Branch]:
     if i.size:
         ci, xi, yi = c_u[i], nx_u[i], ny_u[i]
 
-        def f_phi(z):
+        def f_phi(z, k):
             kk, aa, bb = _condition_terms(motion.state(z))
-            return ci * kk + xi * aa + yi * bb
+            return ci[k] * kk + xi[k] * aa + yi[k] * bb
 
-        phi_out[on_row] = solve_bracketed(f_phi, phi[j], phi[j + 1], *_node_roots(grid[i, j], grid[i, j + 1], scale))
+        phi_out[on_row] = solve_bracketed(f_phi, phi[j], phi[j + 1], *_node_roots(grid[i, j], grid[i, j + 1], scale),
+                                          indexed=True)
         u_out[on_row] = u[i]
     # Vertices on a fixed-phi edge: bracket [u_i, u_i+1].
     off = ~on_row
@@ -136,11 +137,12 @@ def envelope(segment, motion, phi_grid, u_count: int) -> list[Branch]:
     if i.size:
         kj, aj, bj = k_phi[j], a_phi[j], b_phi[j]
 
-        def f_u(z):
+        def f_u(z, k):
             cc, xx, yy = _profile_terms(segment, z)
-            return cc * kj + xx * aj + yy * bj
+            return cc * kj[k] + xx * aj[k] + yy * bj[k]
 
-        u_out[off] = solve_bracketed(f_u, u[i], u[i + 1], *_node_roots(grid[i, j], grid[i + 1, j], scale))
+        u_out[off] = solve_bracketed(f_u, u[i], u[i + 1], *_node_roots(grid[i, j], grid[i + 1, j], scale),
+                                     indexed=True)
         phi_out[off] = phi[j]
 
     state = motion.state(phi_out)

@@ -24,19 +24,33 @@ from strainwave.errors import ConvergenceError
 _GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
 
 
+def shifted_grid(lo: float, hi: float, count: int, shift: float = 0.0) -> np.ndarray:
+    """``count`` nodes from lo to hi, the interior ones moved by ``shift`` steps (|shift| < 1/2).
+
+    Grid-independence tests move every grid this way: a figure that changes is a sampled figure.
+    """
+    grid = np.linspace(lo, hi, count)
+    if shift and count > 2:
+        grid[1:-1] += shift * (hi - lo) / (count - 1)
+    return grid
+
+
 def bisection_budget(width, xtol: float) -> int:
     """Iterations that guarantee convergence: at most two per halving (three allowed) from ``width`` down to ``xtol``, plus slack."""
     w = float(np.max(width)) if np.size(width) else 0.0
     return 3 * max(1, int(math.ceil(math.log2(max(w, xtol) / xtol)))) + 10
 
 
-def solve_bracketed(func, lo, hi, f_lo, f_hi, xtol: float = 1e-13, iterations: int | None = None):
+def solve_bracketed(func, lo, hi, f_lo, f_hi, xtol: float = 1e-13, iterations: int | None = None,
+                    indexed: bool = False):
     """Roots of ``func`` in every bracket [lo, hi] (arrays, f_lo * f_hi <= 0) at once.
 
-    ``func`` maps an array of abscissae (one per bracket) to the function values there. Converged when
-    each bracket is no wider than ``xtol * (1 + |x|)`` or the function is exactly zero. Raises
-    :class:`ConvergenceError` if a bracket holds no sign change, the function returns NaN, or the
-    iteration budget (by default enough for pure bisection, see :func:`bisection_budget`) runs out.
+    ``func`` maps an array of abscissae (one per bracket) to the function values there; with
+    ``indexed`` it is called as ``func(x, index)`` with only the brackets still open (their indices),
+    which saves the work on converged ones. Converged when each bracket is no wider than
+    ``xtol * (1 + |x|)`` or the function is exactly zero. Raises :class:`ConvergenceError` if a bracket
+    holds no sign change, the function returns NaN, or the iteration budget (by default enough for
+    pure bisection, see :func:`bisection_budget`) runs out.
     """
     a = np.array(lo, dtype=float, copy=True)
     b = np.array(hi, dtype=float, copy=True)
@@ -51,57 +65,79 @@ def solve_bracketed(func, lo, hi, f_lo, f_hi, xtol: float = 1e-13, iterations: i
     # A root at a bracket end is kept there.
     root = np.where(fa == 0, a, b)
     exact = (fa == 0) | (fb == 0)
-    done = exact.copy()
     # Anderson-Bjorck moves on modified end values (ga, gb); the true ones (fa, fb) keep the bracket.
     ga, gb = fa.copy(), fb.copy()
-    width = np.abs(b - a)
     if iterations is None:
-        iterations = bisection_budget(width, xtol)
-    back1, back2 = width.copy(), np.full(width.shape, np.inf)      # widths one and two steps ago
-    for _ in range(iterations + 1):
-        width = np.abs(b - a)
-        done |= width <= xtol * (1.0 + np.abs(0.5 * (a + b)))
-        if np.all(done):
+        iterations = bisection_budget(np.abs(b - a), xtol)
+    back1, back2 = np.abs(b - a), np.full(a.shape, np.inf)      # widths one and two steps ago
+    open_ = ~exact
+    for it in range(iterations + 1):
+        k = np.nonzero(open_)[0]
+        A, B, FB, GA, GB = a[k], b[k], fb[k], ga[k], gb[k]
+        width = np.abs(B - A)
+        closed = width <= xtol * (1.0 + np.abs(0.5 * (A + B)))
+        if np.any(closed):
+            open_[k[closed]] = False
+            keep = ~closed
+            k, A, B, FB, GA, GB, width = k[keep], A[keep], B[keep], FB[keep], GA[keep], GB[keep], width[keep]
+        if not k.size:
             break
-        if _ == iterations:
-            worst = float(np.max(np.where(done, 0.0, width)))
-            raise ConvergenceError(f"solve_bracketed: {int(np.sum(~done))} brackets not converged after "
-                                   f"{iterations} iterations (widest {worst:.3g})")
+        if it == iterations:
+            raise ConvergenceError(f"solve_bracketed: {k.size} brackets not converged after {iterations} "
+                                   f"iterations (widest {float(width.max()):.3g})")
         with np.errstate(divide="ignore", invalid="ignore"):
-            c = (a * gb - b * ga) / (gb - ga)
+            c = (A * GB - B * GA) / (GB - GA)
         # Bisect where the secant step is undefined or the last two steps did not halve the bracket.
         # A secant step closer than the tolerance to an end (or past it, by rounding) is moved to the
         # tolerance inside (as in Brent's method): next to the root it lands just across it and closes
         # the bracket instead of creeping up on one side.
-        lo_e, hi_e = np.minimum(a, b), np.maximum(a, b)
-        tol_x = 0.5 * xtol * (1.0 + np.abs(b))
-        bisect = ~np.isfinite(c) | (width > 0.5 * back2) | (width <= 2 * tol_x)
-        c = np.where(bisect, 0.5 * (a + b), np.clip(c, lo_e + tol_x, hi_e - tol_x))
-        c = np.where(done, root, c)
-        fc = np.asarray(func(c), dtype=float)
-        active = ~done
-        if np.any(np.isnan(fc) & active):
+        lo_e, hi_e = np.minimum(A, B), np.maximum(A, B)
+        tol_x = 0.5 * xtol * (1.0 + np.abs(B))
+        bisect = ~np.isfinite(c) | (width > 0.5 * back2[k]) | (width <= 2 * tol_x)
+        c = np.where(bisect, 0.5 * (A + B), np.clip(c, lo_e + tol_x, hi_e - tol_x))
+        if indexed:
+            fc = np.asarray(func(c, k), dtype=float)
+        else:
+            full = root.copy()
+            full[k] = c
+            fc = np.asarray(func(full), dtype=float)[k]
+        if np.any(np.isnan(fc)):
             raise ConvergenceError("solve_bracketed: the function returned NaN inside a bracket")
-        hit = (fc == 0) & active
-        root = np.where(hit, c, root)
-        exact |= hit
-        done |= hit
-        active &= ~hit
+        hit = fc == 0
+        if np.any(hit):
+            root[k[hit]] = c[hit]
+            exact[k[hit]] = True
+            open_[k[hit]] = False
         # The new bracket is (kept end, c). If c is on b's side, a is kept and its modified value is
         # shrunk by 1 - f(c)/f(b) (Anderson-Bjorck; Illinois would halve it); otherwise b is kept.
-        keep_a = np.signbit(fc) == np.signbit(fb)
+        keep_a = np.signbit(fc) == np.signbit(FB)
         with np.errstate(divide="ignore", invalid="ignore"):
-            m = 1.0 - fc / fb
+            m = 1.0 - fc / FB
         m = np.where((m > 0) & np.isfinite(m), m, 0.5)
-        a_new = np.where(keep_a, a, b)
-        fa_new = np.where(keep_a, fa, fb)
-        ga_new = np.where(keep_a & ~bisect, m * ga, np.where(keep_a, ga, gb))
-        a, fa, ga = (np.where(active, n, o) for n, o in ((a_new, a), (fa_new, fa), (ga_new, ga)))
-        b, fb, gb = (np.where(active, n, o) for n, o in ((c, b), (fc, fb), (fc, gb)))
-        back2, back1 = back1, width
+        a[k] = np.where(keep_a, A, B)
+        fa[k] = np.where(keep_a, fa[k], FB)
+        ga[k] = np.where(keep_a, np.where(bisect, GA, m * GA), GB)
+        b[k], fb[k], gb[k] = c, fc, fc
+        back2[k], back1[k] = back1[k], width
     # Converged: an exact zero where one was hit, else the bracket end with the smaller |f|.
     best = np.where(np.abs(fa) < np.abs(fb), a, b)
     return np.where(exact, root, best)
+
+
+def maximise_zoom(func, lo: float, hi: float, points: int = 17, rounds: int = 3) -> tuple[float, float]:
+    """Largest ``func`` on [lo, hi] by ``rounds`` of ``points`` vectorised samples, each round zooming in
+    on the two cells around the best sample (a kinked or flat maximum is bracketed as well as a smooth
+    one): (x, f(x)). The bracket shrinks by (points - 1) / 2 per round, so it cannot fail to finish.
+    """
+    best_x, best_f = lo, -math.inf
+    for _ in range(rounds):
+        x = np.linspace(lo, hi, points)
+        f = np.asarray(func(x), dtype=float)
+        k = int(np.argmax(np.where(np.isnan(f), -np.inf, f)))
+        if f[k] > best_f:
+            best_x, best_f = float(x[k]), float(f[k])
+        lo, hi = x[max(k - 1, 0)], x[min(k + 1, points - 1)]
+    return best_x, best_f
 
 
 def maximise_bracketed(func, lo, hi, xtol: float = 1e-12, iterations: int | None = None):

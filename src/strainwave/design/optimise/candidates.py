@@ -1,0 +1,284 @@
+"""Candidates of the design procedure: settings, the objective, the checks as violations, one evaluation.
+
+See the package doc (:mod:`strainwave.design.optimise`) for the method.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+from dataclasses import dataclass
+
+from strainwave.design.files import Design, design_from_dict
+from strainwave.design.pipeline import Accuracy, evaluate
+from strainwave.design.suggest import LENGTH_DIGITS, design_to_dict
+from strainwave.errors import DesignError, GeometryError
+from strainwave.geometry.rack import DoubleArcRackParams, tangent_offsets
+
+#: tried); every final design is confirmed at the default accuracy.
+SEARCH_ACCURACY = Accuracy().refined(0.5)
+
+#: Shares of the evaluation budget: the evolutionary stage stops at DE_SHARE of it, the band searches
+#: at BAND_END of it; what is left walks along the band (:func:`polish`).
+DE_SHARE = 0.7
+BAND_END = 1.0
+
+#: Check names in the order the pipeline reports them, with a short code for progress lines.
+CHECK_CODES = {"FS tip thickness": "T", "meshing area": "M", "E_A contains E_D": "C",
+               "double-envelope gap": "G", "no interference": "I", "no edge contact": "E",
+               "tip round R_a": "Ra", "root round R_f": "Rf", "no undercut": "U"}
+
+
+# ----------------------------------------------------------------------------------------- settings
+@dataclass(frozen=True)
+class Objective:
+    """Weights of the scalar objective (minimised) of the global method.
+
+    ``score = - area * meshing_area_smooth_percent/100 - contact * contact_percent/100
+    - near_contact * near_contact_percent/100 + clearance * max_clearance_in_meshing_zone / (0.01 m)
+    + gap * gap_addendum_outside_with_tip_corner / (0.01 m)``
+
+    All figures are exact (docs/figures.md). Edge contact is a failing check, so the meshing start
+    that counts is the smooth one (flank contact, no tip corner): it comes first (weight 100: a
+    hundredth of a percent of area is worth a percent of conjugate contact), the conjugate contact
+    share second, the near-contact share (the 1 um backlash view) third as a tie-breaker; the largest
+    clearance while meshing breaks the last ties, and the ill-conditioned E_A/E_D gap has no weight
+    by default.
+    """
+
+    area: float = 100.0
+    contact: float = 1.0
+    near_contact: float = 0.01
+    clearance: float = 0.001
+    gap: float = 0.0
+
+
+@dataclass(frozen=True)
+class Variable:
+    """A free rack parameter of the global method: file key, paper symbol, box (in modules or deg)."""
+
+    key: str
+    symbol: str
+    recommended: tuple      #: the paper's range (scaled by m, deg for a_0, by rho_a for rho_f)
+    wide: tuple             #: a generous box for "--box wide"
+
+
+def pressure_angle_range(ratio: float) -> tuple[float, float]:
+    """The paper's a_0 range (deg) for a ratio; outside 50-150 the nearer range, one degree wider."""
+    if 100 <= ratio <= 150:
+        return (15.0, 17.0)
+    if 50 <= ratio < 100:
+        return (17.0, 20.0)
+    return (14.0, 17.0) if ratio > 150 else (17.0, 21.0)
+
+
+def variables(ratio: float) -> dict:
+    """Every variable the global method can free (the default frees them all)."""
+    return {
+        "pressure_angle": Variable("pressure_angle_deg", "a_0", pressure_angle_range(ratio), (12.0, 24.0)),
+        "convex_radius": Variable("convex_radius", "rho_a", (1.4, 1.6), (1.1, 2.0)),
+        "concave_ratio": Variable("concave_radius", "rho_f/rho_a", (1.0, 1.05), (0.97, 1.12)),
+        "convex_center_shift": Variable("convex_center_shift", "e_a", (0.1, 0.3), (-0.05, 0.45)),
+        "concave_center_shift": Variable("concave_center_shift", "e_f", (0.1, 0.3), (-0.05, 0.45)),
+    }
+
+
+DEFAULT_FREE = ("pressure_angle", "convex_radius", "concave_ratio", "convex_center_shift", "concave_center_shift")
+#: The paper's l_a range (m), a constraint of the global method in the recommended box.
+CONVEX_OFFSET_RANGE = (0.70, 0.75)
+CONVEX_OFFSET_WIDE = (0.45, 1.0)
+
+
+@dataclass(frozen=True)
+class Settings:
+    """Everything the global method takes besides the design."""
+
+    seed: int = 0
+    max_evaluations: int = 2000
+    free: tuple = DEFAULT_FREE
+    box: str = "auto"                   #: "recommended" (the paper's ranges), "wide", or "auto": recommended
+                                        #: with half the budget, then wide if nothing passed
+    objective: Objective = Objective()
+    robust: bool = False                #: rank the final candidates by their worst perturbed score
+    perturbation: float = 0.002         #: relative size (in m, or deg for a_0 x 10) of the robustness steps
+    round_margin: float = 0.02          #: rounds must exceed 0.4 m by this fraction during the search
+    limit_margin: float = 0.1           #: containment, gap, interference figures this fraction inside
+                                        #: their limits during the search
+    pool: int = 6                       #: distinct candidates the band search starts from
+    polish: int = 2                     #: best passing candidates walked along the band (:func:`polish`)
+    confirm: int = 6                    #: passing candidates confirmed at the default accuracy
+    accuracy: Accuracy = SEARCH_ACCURACY
+    progress: bool = True
+    require_robust: bool = True         #: the result must pass with each free parameter moved by its tolerance
+    tolerance_length: float = 1e-3      #: manufacturing tolerance on rack lengths (mm)
+    tolerance_angle_deg: float = 0.01   #: manufacturing tolerance on a_0 (deg)
+    robustness_margins: bool = True     #: find each parameter's robustness margin for the result
+
+
+# -------------------------------------------------------------------------------------- candidates
+@dataclass(frozen=True)
+class Outcome:
+    """One evaluated candidate: its figures and checks, or why it could not be built."""
+
+    design: Design
+    figures: dict | None
+    checks: tuple
+    violation: float                  #: sum of normalised constraint violations (0 = feasible)
+    violations: dict
+    score: float                      #: objective (minimised); inf when not built
+    reason: str = ""                  #: why it could not be built
+
+    @property
+    def built(self) -> bool:
+        return self.figures is not None
+
+    @property
+    def passed(self) -> bool:
+        return self.built and all(c.passed for c in self.checks)
+
+    @property
+    def failed_codes(self) -> str:
+        if not self.built:
+            return "not built"
+        return ",".join(CHECK_CODES.get(c.name, c.name) for c in self.checks if not c.passed) or "all pass"
+
+
+def violations(ev, round_margin: float = 0.0, limit_margin: float = 0.0) -> dict:
+    """Each design check as a normalised violation >= 0 (0 where it holds), for the optimisers.
+
+    ``round_margin`` and ``limit_margin`` are the search's safety margins: R_a, R_f must exceed 0.4 m
+    by ``round_margin`` of it, and the containment, gap and interference figures must sit
+    ``limit_margin`` of their limits inside them.
+    """
+    f, d, a = ev.figures, ev.design.drive, ev.design.analysis
+    m = d.module
+    rk = ev.rack.derived
+    round_min = 0.4 * m * (1 + round_margin)
+    inside = 1.0 - limit_margin
+    edge = f["edge_contact_radial_extent_mm"]
+    return {
+        "FS tip thickness": max(0.0, 0.2 * m - f["fs_tip_thickness_mm"]) / (0.2 * m),
+        # "> 30 %" is strict; a tenth of a percent keeps the optimum off the boundary.
+        "meshing area": max(0.0, 30.1 - f["meshing_area_percent"]) / 30.0,
+        "E_A contains E_D": max(0.0, f["gap_dedendum_outside_mm"] - inside * a.containment_tolerance)
+        / a.containment_tolerance,
+        "double-envelope gap": max(0.0, f["gap_addendum_outside_with_tip_corner_mm"] - inside * a.gap_limit_modules * m)
+        / (a.gap_limit_modules * m),
+        "no interference": max(0.0, -f["min_clearance_mm"] - inside * a.interference_tolerance)
+        / a.interference_tolerance,
+        # The corner's stretch of CS flank measured in 0.01 m, plus a floor so that any edge contact counts.
+        "no edge contact": (edge / (0.01 * m) + 0.1) if f["edge_contact"] else 0.0,
+        "tip round R_a": max(0.0, round_min - rk["tip_fillet_radius_mm"]) / (0.4 * m),
+        "root round R_f": max(0.0, round_min - rk["root_fillet_radius_mm"]) / (0.4 * m),
+        "no undercut": float(len(f["undercut"])),
+    }
+
+
+#: The checks a move of e_a (at fixed l_a) trades against each other (:func:`side`); a candidate
+#: failing only these is worth a band search, one failing any other is not.
+BAND_CHECKS = frozenset({"meshing area", "E_A contains E_D", "double-envelope gap", "no interference",
+                         "no edge contact"})
+
+
+def band_fixable(o: "Outcome") -> bool:
+    """Whether every check outside :data:`BAND_CHECKS` holds (with the search's margins)."""
+    return o.built and all(v == 0 for k, v in o.violations.items() if k not in BAND_CHECKS)
+
+
+def score_of(figures: dict, module: float, objective: Objective) -> float:
+    """The global method's objective (minimised); see :class:`Objective`."""
+    scale = 0.01 * module
+    area = figures["meshing_area_smooth_percent"]
+    if not math.isfinite(area):
+        area = 0.0
+    return (-objective.area * area / 100
+            - objective.contact * figures["contact_percent"] / 100
+            - objective.near_contact * figures["near_contact_percent"] / 100
+            + objective.clearance * max(0.0, figures["max_clearance_in_meshing_zone_mm"]) / scale
+            + objective.gap * figures["gap_addendum_outside_with_tip_corner_mm"] / scale)
+
+
+def assess(design: Design, accuracy: Accuracy = SEARCH_ACCURACY, objective: Objective = Objective(),
+           round_margin: float = 0.0, limit_margin: float = 0.0) -> Outcome:
+    """Evaluate one candidate (no sensitivity reruns); a design that cannot be built is a failed Outcome."""
+    try:
+        ev = evaluate(design, accuracy, sensitivity=False)
+    except (DesignError, GeometryError, ValueError) as exc:
+        return Outcome(design, None, (), math.inf, {}, math.inf, f"{type(exc).__name__}: {exc}")
+    v = violations(ev, round_margin, limit_margin)
+    figures = ev.figures
+    score = score_of(figures, design.drive.module, objective)
+    if not math.isfinite(score):
+        return Outcome(design, None, (), math.inf, {}, math.inf, "non-finite figures")
+    # The optimiser's margins are stricter than the checks; a design passing every check but a
+    # margin still counts as passing (checks) but not as feasible for the search.
+    return Outcome(design, figures, tuple(ev.checks), float(sum(v.values())), v, score)
+
+
+def with_rack_values(design: Design, **values) -> Design:
+    """A copy of ``design`` with rack file keys replaced, built through the design-file dict (nm lengths)."""
+    data = design_to_dict(design)
+    rack = data["rack"]
+    for key, value in values.items():
+        rack[key] = round(float(value), 9 if key.endswith("_deg") else LENGTH_DIGITS)
+    # Offsets follow from tangency and rounds stay full: a moved arc must not fight stale values.
+    for key in ("convex_center_offset", "concave_center_offset", "tip_fillet_radius", "root_fillet_radius"):
+        rack.pop(key, None)
+    return design_from_dict(data)
+
+
+def convex_offset(design: Design) -> float:
+    """l_a (mm) from tangency (:func:`strainwave.geometry.rack.tangent_offsets`)."""
+    r = design.rack
+    return tangent_offsets(r)[0]
+
+
+def from_offset_and_shift(design: Design, l_a: float, e_a: float, e_f: float | None = None) -> Design:
+    """The design whose convex arc has offset l_a and shift e_a (rho_a from tangency, rho_f/rho_a kept)."""
+    r = design.rack
+    rho_a = (l_a + math.pi * r.module / 4) * math.cos(r.pressure_angle) + e_a * math.sin(r.pressure_angle)
+    ratio = r.concave_radius / r.convex_radius
+    values = {"convex_radius": rho_a, "concave_radius": ratio * rho_a, "convex_center_shift": e_a}
+    if e_f is not None:
+        values["concave_center_shift"] = e_f
+    return with_rack_values(design, **values)
+
+
+def _require_arc_rack(design: Design) -> None:
+    if not isinstance(design.rack, DoubleArcRackParams):
+        raise DesignError("rack.type", "the optimiser works on the double-circular-arc rack only")
+
+
+class Progress:
+    """Progress lines on stderr: iteration, best so far, time used and left (when there is a budget)."""
+
+    def __init__(self, enabled: bool, budget: int | None = None):
+        self.enabled, self.budget, self.start = enabled, budget, time.perf_counter()
+
+    def line(self, count: int, text: str) -> None:
+        if not self.enabled:
+            return
+        used = time.perf_counter() - self.start
+        left = ""
+        if self.budget and count:
+            left = f", ~{used / count * max(0, self.budget - count):.0f} s left"
+        print(f"[{count:4d}{'/' + str(self.budget) if self.budget else ''} {used:5.1f} s{left}] {text}",
+              file=sys.stderr, flush=True)
+
+
+def describe(o: Outcome) -> str:
+    """One line on a candidate: its rack and its key figures."""
+    r = o.design.rack
+    m = r.module
+    rack = (f"a_0 {math.degrees(r.pressure_angle):.3f} rho_a {r.convex_radius / m:.4f}m rho_f/rho_a "
+            f"{r.concave_radius / r.convex_radius:.4f} e_a {r.convex_center_shift / m:.4f}m "
+            f"e_f {r.concave_center_shift / m:.4f}m l_a {convex_offset(o.design) / m:.4f}m")
+    if not o.built:
+        return f"{rack} | not built: {o.reason}"
+    f = o.figures
+    return (f"{rack} | area {f['meshing_area_percent']:.1f}% contact {f['contact_percent']:.1f}% "
+            f"E_D out {f['gap_dedendum_outside_mm'] * 1e3:.2f}um E_A out {f['gap_addendum_outside_mm'] * 1e3:.2f}um "
+            f"edge {f['edge_contact_radial_extent_mm'] * 1e3:.1f}um | fails: {o.failed_codes}")
+
+

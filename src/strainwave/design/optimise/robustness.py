@@ -1,0 +1,130 @@
+"""Robustness of a design to manufacturing tolerances on its free rack parameters.
+
+A design is robust to tolerances (default 1 um on lengths, 0.01 deg on a_0, :class:`Tolerances`) when
+it still passes every check with each free rack parameter alone moved by plus and minus its
+tolerance, evaluated at the default accuracy (coarse grids overstate the tip corner's clearance from
+the CS flank). Its robustness margin per parameter and sign is the largest such move at which it
+still passes: found by doubling from the tolerance while it passes (up to ``reach`` tolerances) and
+bisection below the first failing move (``steps`` halvings), so each margin is bracketed, the
+passing end reported.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from strainwave.design.files import Design
+from strainwave.design.optimise.candidates import with_rack_values
+from strainwave.design.pipeline import Accuracy, evaluate
+from strainwave.errors import DesignError, GeometryError
+
+#: Free variables of the optimiser -> (rack file key moved, unit of the tolerance).
+MOVED = {"pressure_angle": ("pressure_angle_deg", "deg"), "convex_radius": ("convex_radius", "mm"),
+         "concave_ratio": ("concave_radius", "mm"), "convex_center_shift": ("convex_center_shift", "mm"),
+         "concave_center_shift": ("concave_center_shift", "mm")}
+SYMBOLS = {"pressure_angle": "a_0", "convex_radius": "rho_a", "concave_ratio": "rho_f",
+           "convex_center_shift": "e_a", "concave_center_shift": "e_f"}
+
+
+@dataclass(frozen=True)
+class Tolerances:
+    """Manufacturing tolerances of the rack parameters: lengths in mm, a_0 in deg."""
+
+    length: float = 1e-3
+    angle_deg: float = 0.01
+
+    def of(self, unit: str) -> float:
+        return self.angle_deg if unit == "deg" else self.length
+
+
+@dataclass(frozen=True)
+class Margin:
+    """One free parameter moved one way: does the design pass at the tolerance, and how far can it move."""
+
+    parameter: str
+    symbol: str
+    sign: int
+    unit: str
+    tolerance: float
+    passes_at_tolerance: bool
+    margin: float              #: largest move (unit) found passing; 0 if even the smallest fails
+    failing: str               #: checks that fail just beyond the margin ("" if none found within reach)
+
+
+@dataclass(frozen=True)
+class Robustness:
+    margins: tuple
+    tolerances: Tolerances
+
+    @property
+    def robust(self) -> bool:
+        return all(m.passes_at_tolerance for m in self.margins)
+
+    def worst_ratio(self) -> float:
+        """Smallest margin over its tolerance (>= 1: robust)."""
+        return min((m.margin / m.tolerance for m in self.margins), default=math.inf)
+
+    def summary(self) -> str:
+        """In words, how robust the design is."""
+        if not self.margins:
+            return "robustness not assessed"
+        w = min(self.margins, key=lambda m: m.margin / m.tolerance)
+        t = self.tolerances
+        head = (f"robust to the manufacturing tolerances ({t.length * 1e3:g} um on lengths, {t.angle_deg:g} deg "
+                f"on a_0)" if self.robust else
+                f"NOT robust to the manufacturing tolerances ({t.length * 1e3:g} um on lengths, {t.angle_deg:g} deg on a_0)")
+        unit = "um" if w.unit == "mm" else "deg"
+        scale = 1e3 if w.unit == "mm" else 1.0
+        return (f"{head}: the weakest direction is {w.symbol} {'+' if w.sign > 0 else '-'}, "
+                f"which still passes up to {w.margin * scale:.3g} {unit}"
+                + (f" ({w.failing} fails beyond)" if w.failing else ""))
+
+
+def _moved(design: Design, name: str, move: float) -> Design:
+    key, unit = MOVED[name]
+    r = design.rack
+    current = math.degrees(r.pressure_angle) if unit == "deg" else getattr(r, key)
+    return with_rack_values(design, **{key: current + move})
+
+
+def _failing(design: Design, accuracy: Accuracy) -> str | None:
+    """Names of the failing checks ('' if all pass) at ``accuracy``, or the reason it cannot be built."""
+    try:
+        ev = evaluate(design, accuracy, sensitivity=False)
+    except (DesignError, GeometryError, ValueError) as exc:
+        return f"not built ({exc})"
+    return ", ".join(c.name for c in ev.checks if not c.passed)
+
+
+def robustness(design: Design, free: tuple, tolerances: Tolerances = Tolerances(),
+               accuracy: Accuracy = Accuracy(), reach: int = 8, steps: int = 3,
+               margins: bool = True) -> Robustness:
+    """Each free parameter moved alone by +-its tolerance (and, with ``margins``, its margin found)."""
+    out = []
+    for name in free:
+        unit = MOVED[name][1]
+        tol = tolerances.of(unit)
+        for sign in (-1, 1):
+            fails = _failing(_moved(design, name, sign * tol), accuracy)
+            ok = fails == ""
+            good, bad, bad_fails = (tol, None, "") if ok else (0.0, tol, fails)
+            if margins:
+                if ok:
+                    move = 2 * tol
+                    while move <= reach * tol:
+                        f = _failing(_moved(design, name, sign * move), accuracy)
+                        if f:
+                            bad, bad_fails = move, f
+                            break
+                        good, move = move, 2 * move
+                if bad is not None:
+                    for _ in range(steps):
+                        mid = 0.5 * (good + bad)
+                        f = _failing(_moved(design, name, sign * mid), accuracy)
+                        if f:
+                            bad, bad_fails = mid, f
+                        else:
+                            good = mid
+            out.append(Margin(name, SYMBOLS[name], sign, unit, tol, ok, good, bad_fails))
+    return Robustness(tuple(out), tolerances)
