@@ -91,3 +91,13 @@ def test_halving_and_shifting_every_grid_moves_no_contact_figure(example_design,
         ends = np.array(other.figures[key]) - np.array(example.figures[key])
         assert np.max(np.abs(ends)) <= 1e-4, key
     assert [c.passed for c in other.checks] == [c.passed for c in example.checks]
+
+
+def test_an_independent_route_finds_the_same_meshing_start(example_design, example):
+    # The clearance route (sampled FS outline against the CS solid, no envelope points) with a 0.1 nm
+    # band: its last near-contact end is the conjugate meshing start to 1e-3 deg (there the tip
+    # corner, which that route samples exactly, leaves the CS flank at r_aG).
+    from dataclasses import replace
+    tight = replace(example_design, analysis=replace(example_design.analysis, near_contact_tolerance=1e-7))
+    f = evaluate(tight, sensitivity=False).figures
+    assert f["near_contact_intervals_deg"][-1][1] == pytest.approx(example.figures["meshing_start_deg"], abs=1e-3)

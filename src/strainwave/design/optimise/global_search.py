@@ -67,7 +67,7 @@ def perturbations(design: Design, settings: Settings) -> list[tuple[str, Design]
 def optimise_global(design: Design, settings: Settings = Settings()) -> Result:
     """The global method (:func:`optimise_in_box`), started from the paper's loop.
 
-    The paper's loop (:func:`paper_loop`, a few dozen evaluations beyond ``max_evaluations``) runs
+    The paper's loop (:func:`paper_loop`, at most ``max_evaluations`` or 200 iterations beyond the budget) runs
     first; when it ends on a design that passes every check, that design starts the global search (it
     is a member of the first population) and is the answer should the search confirm nothing better. The search is chaotic on
     this design space (a small change of a setting can flip whether a drive's search finds the narrow
@@ -75,7 +75,7 @@ def optimise_global(design: Design, settings: Settings = Settings()) -> Result:
     ``box="auto"`` then tries the paper's box with half the budget and, if no candidate passed every
     check there, the wide box with the rest.
     """
-    loop = paper_loop(design, settings.accuracy, progress=False)
+    loop = paper_loop(design, settings.accuracy, max_iterations=min(200, settings.max_evaluations), progress=False)
     # The loop's few dozen evaluations come on top of the budget, so that where it finds nothing the
     # global search runs exactly as it would alone.
     seed = loop.best.design if loop.confirmed.passed else design
