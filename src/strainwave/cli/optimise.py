@@ -3,55 +3,87 @@ paper's loop or the global optimiser). Neither overwrites a file without ``--for
 
 from __future__ import annotations
 
+import re
+import textwrap
+
 from pathlib import Path
 
-from strainwave.cli.common import UsageError, _fmt, check_writable
+from strainwave.cli.common import UsageError, _fmt, check_writable, float_in, int_in
+from strainwave.design import limits
 from strainwave.design.files import load_design
 from strainwave.errors import EXIT_NO_PASSING_DESIGN, EXIT_OK
+
+
+#: Bounds of the optimiser's options: NumPy seeds are 32-bit here (SciPy's differential evolution
+#: takes them as they are), and a budget past MAX_EVALUATIONS runs for hours.
+MAX_SEED = 2 ** 32 - 1
+MIN_EVALUATIONS, MAX_EVALUATIONS = 20, 100_000
+MAX_WEIGHT = 1e6
+#: A length option of suggest (mm): positive and finite; the design file's bounds then apply.
+LENGTH = float_in(0.0, 1e6, low_open=True)
 
 
 def register(subparsers) -> None:
     """Add ``suggest`` and ``optimise`` to the ``strainwave`` parser."""
     p = subparsers.add_parser("suggest", help="write a starting design file from the drive data (paper's rules)")
-    p.add_argument("--flexspline-teeth", type=int, required=True, help="Z_R")
-    p.add_argument("--circular-spline-teeth", type=int, required=True, help="Z_G")
-    p.add_argument("--module", type=float, required=True, help="m (mm)")
+    p.add_argument("--flexspline-teeth", type=int_in(1, limits.MAX_TEETH), required=True, metavar="Z_R", help="FS teeth Z_R")
+    p.add_argument("--circular-spline-teeth", type=int_in(1, limits.MAX_TEETH), required=True, metavar="Z_G",
+                   help="CS teeth Z_G (Z_G - Z_R even and positive, usually 2)")
+    p.add_argument("--module", type=float_in(0, limits.MAX_MODULE_MM, low_open=True), required=True, metavar="MM",
+                   help=f"module m (mm), up to {limits.MAX_MODULE_MM:g}")
     g = p.add_mutually_exclusive_group(required=True)
-    g.add_argument("--neutral-radius", type=float, help="r, the undeformed FS neutral curve (mm)")
-    g.add_argument("--rim-thickness", type=float, help="FS rim thickness s under the teeth (mm): r = r2 - h_a - s/2")
-    p.add_argument("--max-radial-deformation", type=float, help="w_0 (mm); default m (Z_G - Z_R)/2")
-    p.add_argument("--working-depth", type=float, help="h_n (mm); default 1.6 m")
-    p.add_argument("--wave-generator", choices=("four-force", "cosine"), default="four-force")
-    p.add_argument("--beta-deg", type=float, help="four-force ring angle beta (deg); default 25")
-    p.add_argument("--name", help="design name; default suggest-ZR-ZG-mM")
-    p.add_argument("-o", "--output", type=Path, required=True, help="design file to write")
-    p.add_argument("--force", action="store_true", help="overwrite the output")
+    g.add_argument("--neutral-radius", type=LENGTH, metavar="MM",
+                   help="r, the undeformed FS neutral curve (mm); or give --rim-thickness")
+    g.add_argument("--rim-thickness", type=LENGTH, metavar="MM",
+                   help="FS rim thickness s under the teeth (mm): r = r2 - h_a - s/2")
+    p.add_argument("--max-radial-deformation", type=LENGTH, metavar="MM",
+                   help="w_0 (mm) (default m (Z_G - Z_R)/2)")
+    p.add_argument("--working-depth", type=LENGTH, metavar="MM", help="h_n (mm) (default 1.6 modules)")
+    p.add_argument("--wave-generator", choices=("four-force", "cosine"), default="four-force",
+                   help="four-force: the ring of Eq. 2-3 pushed by four forces at +-beta; cosine: a cam "
+                        "giving w = w_0 cos 2 phi (default four-force)")
+    p.add_argument("--beta-deg", type=float_in(0, 90, low_open=True), metavar="DEG",
+                   help="four-force ring angle beta (deg), up to about 40.8 (default 25)")
+    p.add_argument("--name", help="design name (default suggest-ZR-ZG-mM)")
+    p.add_argument("-o", "--output", type=Path, required=True, metavar="FILE", help="design file (TOML) to write")
+    p.add_argument("--force", action="store_true", help="overwrite the output (default: refuse)")
     p.set_defaults(func=_cmd_suggest)
 
     p = subparsers.add_parser("optimise", help="optimise the rack of a design file (paper loop or global)")
-    p.add_argument("file", type=Path, help="design file to start from")
-    p.add_argument("-o", "--output", type=Path, required=True, help="optimised design file to write")
-    p.add_argument("--method", choices=("global", "paper"), default="global")
-    p.add_argument("--seed", type=int, default=0, help="random seed of the global method (default 0)")
-    p.add_argument("--max-evaluations", type=int, default=2000, help="evaluation budget of the global method")
+    p.add_argument("file", type=Path, help="design file (TOML) to start from")
+    p.add_argument("-o", "--output", type=Path, required=True, metavar="FILE",
+                   help="optimised design file to write (its folder must exist)")
+    p.add_argument("--method", choices=("global", "paper"), default="global",
+                   help="paper: the paper's loop (Fig. 2), step by step; global: that loop, then a seeded "
+                        "differential evolution with every check as a constraint and a search along the "
+                        "passing band (default global)")
+    p.add_argument("--seed", type=int_in(0, MAX_SEED), default=0, metavar="N",
+                   help=f"random seed of the global method, 0 to {MAX_SEED} (default 0)")
+    p.add_argument("--max-evaluations", type=int_in(MIN_EVALUATIONS, MAX_EVALUATIONS), default=2000, metavar="N",
+                   help=f"evaluations the global method may make at most, paper loop included, "
+                        f"{MIN_EVALUATIONS} to {MAX_EVALUATIONS} (default 2000); the final checks at the "
+                        "default accuracy come on top")
     p.add_argument("--box", choices=("auto", "recommended", "wide"), default="auto",
-                   help="parameter box of the global method: the paper's ranges, a wide one, or "
-                        "the paper's then the wide one if nothing passes (default)")
-    p.add_argument("--robust", action="store_true", help="prefer the design whose perturbations fare best")
-    for name, what in (("area", "smooth meshing area (conjugate, no tip corner)"),
-                       ("contact", "conjugate contact share"), ("near_contact", "near-contact share"),
-                       ("clearance", "largest clearance while meshing (per 0.01 m)"),
-                       ("gap", "E_A (with tip corner) outside E_D (per 0.01 m)")):
-        p.add_argument(f"--weight-{name.replace('_', '-')}", type=float, default=None,
-                       help=f"objective weight of the {what} (default: strainwave.design.optimise.Objective)")
-    p.add_argument("--tolerance-length", type=float, default=1e-3,
+                   help="parameter box of the global method: recommended: the paper's ranges; wide: a wider "
+                        "one; auto: the paper's, then the wide one if nothing passes (default auto)")
+    p.add_argument("--robust", action="store_true",
+                   help="prefer the passing design whose perturbed neighbours fare best (default: the best score)")
+    for name, what in (("area", "smooth meshing area, conjugate contact without the tip corner (per 100 %%)"),
+                       ("contact", "conjugate contact share of the quarter wave (per 100 %%)"),
+                       ("near_contact", "near-contact share (per 100 %%)"),
+                       ("clearance", "largest clearance while meshing (per 0.01 m_n)"),
+                       ("gap", "E_A (with the tip corner) outside E_D (per 0.01 m_n)")):
+        p.add_argument(f"--weight-{name.replace('_', '-')}", type=float_in(0.0, MAX_WEIGHT), default=None,
+                       metavar="W", help=f"objective weight of the {what}, 0 to {MAX_WEIGHT:g} "
+                                         "(default: strainwave.design.optimise.Objective)")
+    p.add_argument("--tolerance-length", type=float_in(1e-6, 0.1), default=1e-3, metavar="MM",
                    help="manufacturing tolerance on rack lengths (mm) the result must pass under (default 0.001)")
-    p.add_argument("--tolerance-angle", type=float, default=0.01,
+    p.add_argument("--tolerance-angle", type=float_in(1e-5, 1.0), default=0.01, metavar="DEG",
                    help="manufacturing tolerance on a_0 (deg) the result must pass under (default 0.01)")
     p.add_argument("--no-robustness", action="store_true",
-                   help="do not require passing under the manufacturing tolerances")
+                   help="do not require passing under the manufacturing tolerances (default: required)")
     p.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
-    p.add_argument("--force", action="store_true", help="overwrite the output")
+    p.add_argument("--force", action="store_true", help="overwrite the output (default: refuse)")
     p.set_defaults(func=_cmd_optimise)
 
 
@@ -69,15 +101,48 @@ def _cmd_suggest(args) -> int:
     return 0
 
 
+#: Longest line the optimise report prints.
+LINE_WIDTH = 100
+
+
+def in_modules(text: str) -> str:
+    """``text`` with lengths in modules written "0.295 m_n", never a bare "m" that reads as metres."""
+    text = re.sub(r"(?<![\w.])(-?\d+(?:\.\d+)?(?:e[-+]?\d+)?) ?m(?![\w/])", r"\1 m_n", text)
+    return re.sub(r"\] m(?![\w/])", "] m_n", text)
+
+
+def wrapped(text: str, indent: str = "  ", bullet: str = "", hang: int = 0) -> str:
+    """``text`` in lines of at most LINE_WIDTH characters, indented, the first after ``bullet``, the
+    others ``hang`` spaces further in."""
+    return textwrap.fill(in_modules(text), LINE_WIDTH, initial_indent=indent + bullet,
+                         subsequent_indent=indent + " " * (len(bullet) + hang), break_on_hyphens=False)
+
+
 def checks_table(before, after) -> str:
-    """The checks of two evaluations side by side."""
-    lines = [f"  {'check':22s} {'before':>14s} {'':4s} {'after':>14s} {'':4s}  limit"]
+    """The checks of two evaluations side by side (limits in modules written as m_n)."""
+    lines = [f"  {'check':22s} {'before':>13s} {'':4s} {'after':>13s} {'':4s} limit"]
     for b, a in zip(before.checks, after.checks):
-        lines.append(f"  {b.name:22s} {_fmt(b.value):>14s} {'ok' if b.passed else 'FAIL':4s} "
-                     f"{_fmt(a.value):>14s} {'ok' if a.passed else 'FAIL':4s}  {a.rule}")
+        lines.append(f"  {b.name:22s} {_fmt(b.value):>13s} {'ok' if b.passed else 'FAIL':4s} "
+                     f"{_fmt(a.value):>13s} {'ok' if a.passed else 'FAIL':4s} {in_modules(str(a.rule))}")
     for key, label in (("meshing_area_percent", "meshing area %"), ("contact_percent", "contact %"),
                        ("max_clearance_in_meshing_zone_mm", "max clearance mm")):
-        lines.append(f"  {label:22s} {_fmt(float(before.figures[key])):>14s} {'':4s} {_fmt(float(after.figures[key])):>14s}")
+        lines.append(f"  {label:22s} {_fmt(float(before.figures[key])):>13s} {'':4s} "
+                     f"{_fmt(float(after.figures[key])):>13s}")
+    return "\n".join(line[:LINE_WIDTH] if len(line) > LINE_WIDTH else line for line in lines)
+
+
+def margins_table(margins) -> str:
+    """The perturbed designs' figures: one row per move, failing checks by their codes."""
+    lines = [f"  {'move':18s} {'area %':>7s} {'contact %':>9s} {'E_D out um':>10s} {'E_A out um':>10s} "
+             f"{'edge um':>8s}  fails"]
+    for label, o in margins:
+        if not o.built:
+            lines.append(wrapped(f"{label:18s} not built: {o.reason}"))
+            continue
+        f = o.figures
+        lines.append(f"  {in_modules(label):18s} {f['meshing_area_percent']:7.2f} {f['contact_percent']:9.2f} "
+                     f"{f['gap_dedendum_outside_mm'] * 1e3:10.3f} {f['gap_addendum_outside_mm'] * 1e3:10.3f} "
+                     f"{f['edge_contact_radial_extent_mm'] * 1e3:8.1f}  {o.failed_codes}")
     return "\n".join(lines)
 
 
@@ -90,8 +155,15 @@ def robustness_table(rob) -> str:
         lines.append(f"  {mg.symbol + (' +' if mg.sign > 0 else ' -'):10s} {mg.tolerance * scale:8.3g} {unit:3s}"
                      f"{'yes' if mg.passes_at_tolerance else 'NO':>4s} {mg.margin * scale:8.3g} {unit:3s}  "
                      f"{mg.failing or '(none within reach)'}")
-    lines.append("  " + rob.summary())
-    return "\n".join(lines)
+    lines.append(wrapped(rob.summary()))
+    return "\n".join(line[:LINE_WIDTH] for line in lines[:-1]) + "\n" + lines[-1]
+
+
+def codes_legend() -> str:
+    """What the failure codes of the progress lines and tables mean."""
+    from strainwave.design.optimise import CHECK_CODES
+    return wrapped("failure codes: " + ", ".join(f"{code} = {name}" for name, code in CHECK_CODES.items())
+                   + "; \"all pass\": none fails")
 
 
 def _cmd_optimise(args) -> int:
@@ -101,14 +173,12 @@ def _cmd_optimise(args) -> int:
     if args.output.resolve() == args.file.resolve() and not args.force:
         raise UsageError(f"{args.output} is the input; pass --force to overwrite it")
     check_writable(args.output, args.force)
-    if args.max_evaluations < 20:
-        raise UsageError("--max-evaluations must be at least 20")
     design = load_design(args.file)
     if args.method == "paper":
         result = paper_loop(design, progress=not args.quiet)
-        print(f"paper loop: {len(result.steps)} iterations")
+        print(f"paper loop: {len(result.steps)} iterations, {result.evaluations} evaluations")
         for s in result.steps:
-            print(f"  {s.iteration:3d} [{s.stage}] {describe(s.outcome)} -> {s.action}")
+            print(wrapped(f"{s.iteration:3d} [{s.stage}] {describe(s.outcome)} -> {s.action}", hang=6))
     else:
         weights = {k: getattr(args, f"weight_{k}") for k in ("area", "contact", "near_contact", "clearance", "gap")}
         objective = Objective(**{k: v for k, v in weights.items() if v is not None})
@@ -116,25 +186,32 @@ def _cmd_optimise(args) -> int:
                             objective=objective, progress=not args.quiet, require_robust=not args.no_robustness,
                             tolerance_length=args.tolerance_length, tolerance_angle_deg=args.tolerance_angle)
         result = optimise_global(design, settings)
-        print(f"global: {result.evaluations} evaluations in {result.seconds:.1f} s (seed {args.seed})")
+        print(f"global: {result.evaluations} evaluations (budget {args.max_evaluations}) in {result.seconds:.1f} s "
+              f"(seed {args.seed})")
         for note in result.notes:
-            print(f"  note: {note}")
+            print(wrapped(note, bullet="note: "))
     before = evaluate(design, sensitivity=False)
     after = result.confirmed
     print("\nChecks (default accuracy)")
     print(checks_table(before, after))
     if result.robustness is not None:
         print("\n" + robustness_table(result.robustness))
+    elif result.margins:
+        print("\nMargins of the optimised design (each free parameter moved a little)")
+        print(margins_table(result.margins))
+    print(codes_legend())
     warnings = [w for w in after.warnings if "recommended" in w or "outside" in w]
     if warnings:
         print("\nRecommendations of the paper the result breaks")
         for w in warnings:
-            print(f"  - {w}")
+            print(wrapped(w, bullet="- "))
+    failing = [c.name for c in after.checks if not c.passed]
+    verdict = "all checks pass" if not failing else "NOT all checks pass: " + ", ".join(failing)
     header = (f"Optimised by strainwave optimise --method {args.method} from {args.file.name}"
               + (f" (seed {args.seed}, {result.evaluations} evaluations)" if args.method == "global" else "") + ".",
-              "all checks pass" if after.passed else
-              "NOT all checks pass: " + ", ".join(c.name for c in after.checks if not c.passed),
+              verdict + " (at the default accuracy).",
               *(("Robustness: " + result.robustness.summary(),) if result.robustness is not None else ()))
     write_design(result.best.design, args.output, header=header)
-    print(f"\nwrote {args.output}")
+    robust = f"\n{result.robustness.summary()}" if result.robustness is not None else ""
+    print(f"\n{verdict}{robust}\nwrote {args.output}")
     return EXIT_OK if after.passed else EXIT_NO_PASSING_DESIGN

@@ -19,6 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
+from strainwave.design import limits
+from strainwave.design.asbuilt_files import Errors, Face, LoadSettings, Modification, parse_asbuilt
 from strainwave.errors import DesignError
 from strainwave.geometry.rack import DoubleArcRackParams, StraightRackParams
 from strainwave.drive.wave_generator import FourForceRing
@@ -95,6 +97,10 @@ class Design:
     rack: DoubleArcRackParams | StraightRackParams
     analysis: AnalysisSettings = field(default_factory=AnalysisSettings)
     warnings: tuple = ()
+    modification: Modification = field(default_factory=Modification)   #: [modification] (as built)
+    errors: Errors = field(default_factory=Errors)                     #: [errors] (as built)
+    load: LoadSettings = field(default_factory=LoadSettings)           #: [load] (as built)
+    face: Face = field(default_factory=Face)                           #: [drive] face width (coning)
 
     def with_rack(self, **changes) -> "Design":
         return replace(self, rack=replace(self.rack, **changes))
@@ -103,8 +109,9 @@ class Design:
 _DRIVE_KEYS = {
     "flexspline_teeth": int, "circular_spline_teeth": int, "module": float, "neutral_radius": float,
     "max_radial_deformation": float, "working_depth": float,
+    "face_width": float, "cup_length": float, "main_section": float,
 }
-_DRIVE_OPTIONAL = {"max_radial_deformation"}
+_DRIVE_OPTIONAL = {"max_radial_deformation", "face_width", "cup_length", "main_section"}
 _WG_KEYS = {"type": str, "beta_deg": float}
 _RACK_ARC = {
     "type": str, "pressure_angle_deg": float, "addendum": float, "dedendum": float,
@@ -146,6 +153,9 @@ def _table(data: dict, section: str, keys: dict, optional: set, required: bool =
         elif kind is float:
             if isinstance(value, bool) or not isinstance(value, (int, float)):
                 raise DesignError(f"{section}.{key}", f"must be a number, got {value!r}")
+            if isinstance(value, int) and abs(value) > 2 ** 1000:
+                raise DesignError(f"{section}.{key}", f"must be a number of sane size, got an integer of "
+                                                      f"{len(str(abs(value)))} digits")
             value = float(value)
             if not math.isfinite(value):
                 raise DesignError(f"{section}.{key}", f"must be finite, got {value}")
@@ -173,14 +183,22 @@ def _check_ring(w0: float, beta: float) -> None:
                           f"beta = {math.degrees(beta):.4g} deg: the four-force ring's radial deformation "
                           f"then peaks at phi = {math.degrees(phi[k]):.1f} deg, not on the major axis "
                           "(Eq. 2-3 hold for beta up to about 40.8 deg)")
+    force_term = math.sin(beta) + (math.pi / 2 - beta) * math.cos(beta) - 4 / math.pi
+    if force_term <= 0:
+        # k = w_0 / (A - 4/pi) changes sign near 43.9 deg: beyond it Eq. 2-3 give w_0 on the major axis
+        # only with the forces pulling the ring inwards, which no wave generator does.
+        raise DesignError("wave_generator.beta_deg",
+                          f"beta = {math.degrees(beta):.4g} deg: Eq. 2-3 then need the four forces to pull the ring "
+                          f"inwards (A - 4/pi = {force_term:.3g} <= 0); they hold for beta up to about 40.8 deg")
 
 
 def design_from_dict(data: dict, name_default: str = "design") -> Design:
     """Validate a parsed design file; raise :class:`DesignError` on the first problem."""
     for key in data:
-        if key not in ("name", "drive", "wave_generator", "rack", "analysis"):
+        if key not in ("name", "drive", "wave_generator", "rack", "analysis", "modification", "errors", "load"):
             raise DesignError(key, "unknown top-level key; a design file has name, [drive], "
-                                   "[wave_generator], [rack] and optionally [analysis]")
+                                   "[wave_generator], [rack] and optionally [analysis], [modification], "
+                                   "[errors] and [load]")
     name = data.get("name", name_default)
     if not isinstance(name, str):
         raise DesignError("name", f"must be a string, got {name!r}")
@@ -189,6 +207,7 @@ def design_from_dict(data: dict, name_default: str = "design") -> Design:
     d = _table(data, "drive", _DRIVE_KEYS, _DRIVE_OPTIONAL)
     _positive("drive", d, ["flexspline_teeth", "circular_spline_teeth", "module", "neutral_radius",
                            "max_radial_deformation", "working_depth"])
+    limits.check_drive(d)
     zr, zg = d["flexspline_teeth"], d["circular_spline_teeth"]
     diff = zg - zr
     if diff <= 0 or diff % 2:
@@ -233,6 +252,8 @@ def design_from_dict(data: dict, name_default: str = "design") -> Design:
         _positive("rack", r, ["addendum", "dedendum", "convex_radius", "concave_radius",
                               "convex_center_offset", "concave_center_offset", "tip_fillet_radius",
                               "root_fillet_radius"])
+        limits.check_lengths("rack", {k: abs(v) for k, v in r.items() if isinstance(v, float)}, drive.module,
+                             [k for k, kind in _RACK_ARC.items() if kind is float and not k.endswith("_deg")])
         rack = DoubleArcRackParams(
             drive.module, math.radians(r["pressure_angle_deg"]), r["addendum"], r["dedendum"],
             r["convex_radius"], r["concave_radius"], r["convex_center_shift"], r["concave_center_shift"],
@@ -241,6 +262,8 @@ def design_from_dict(data: dict, name_default: str = "design") -> Design:
     elif rack_type == "involute":
         r = _table(data, "rack", _RACK_STRAIGHT, _RACK_STRAIGHT_OPTIONAL)
         _positive("rack", r, ["addendum", "dedendum", "tip_fillet_radius", "root_fillet_radius"])
+        limits.check_lengths("rack", r, drive.module,
+                             [k for k, kind in _RACK_STRAIGHT.items() if kind is float and not k.endswith("_deg")])
         rack = StraightRackParams(drive.module, math.radians(r["pressure_angle_deg"]), r["addendum"],
                                   r["dedendum"], r.get("tip_fillet_radius"), r.get("root_fillet_radius"))
     else:
@@ -258,6 +281,7 @@ def design_from_dict(data: dict, name_default: str = "design") -> Design:
     a = _table(data, "analysis", _ANALYSIS_KEYS, set(_ANALYSIS_KEYS), required=False)
     _positive("analysis", a, ["gap_limit_modules", "near_contact_tolerance", "containment_tolerance",
                               "interference_tolerance", "conjugate_tolerance"])
+    limits.check_analysis(a, drive.module)
     if a.get("conjugate_tolerance", 0.0) > 5e-5:
         raise DesignError("analysis.conjugate_tolerance", "must be at most 5e-5 mm (0.05 um): it is a numerical "
                           "tolerance for a point on the CS boundary, not an engineering clearance")
@@ -272,7 +296,7 @@ def design_from_dict(data: dict, name_default: str = "design") -> Design:
         a.get("interference_tolerance", defaults.interference_tolerance),
         normal == "exact",
         a.get("conjugate_tolerance", defaults.conjugate_tolerance))
-    return Design(name, drive, spec, rack, settings, tuple(warnings))
+    return Design(name, drive, spec, rack, settings, tuple(warnings), *parse_asbuilt(data, drive, d))
 
 
 def read_design_text(path: str | Path) -> str:
