@@ -73,7 +73,7 @@ def _sections(ev, design, pair, steps, count, main_figures) -> list:
         wz = w0 * zi / z_main
         same = abs(zi - z_main) < 1e-12
         mesh = meshing(pair.samples, motion_of(design, w0=wz), pair.wall, pair.tip_theta, pair.half_pitch,
-                       math.radians(acc.contact_phi_step_deg), a.contact_tolerance)
+                       math.radians(acc.contact_phi_step_deg), a.near_contact_tolerance)
         figs = main_figures if same else turn_figures(run_turn(design, pair, wz, steps))
         rows.append({
             "z_mm": float(zi), "w0_mm": float(wz), "main": bool(same),

@@ -208,10 +208,12 @@ def _runs(phi, inside, edges):
 
 
 def meshing(fs_samples, motion, wall, tip_theta: float, half_pitch_angle: float, phi_step: float,
-            near_tolerance: float, meshing_start: float, contact_intervals: list, grid_shift: float = 0.0) -> Meshing:
+            near_tolerance: float, meshing_start: float | None = None, contact_intervals: list | None = None,
+            grid_shift: float = 0.0) -> Meshing:
     """Clearance over the quarter wave on a grid of ``phi_step`` (rad), near-contact limits solved.
 
-    ``meshing_start`` and ``contact_intervals`` (conjugate contact) are taken as given. Every boundary of
+    ``meshing_start`` and ``contact_intervals`` (conjugate contact) are taken as given; left out (a pair
+    that is not conjugate, e.g. as built), they are the near-contact ones. Every boundary of
     a near-contact interval (the tooth clearance crossing ``near_tolerance``) is root-solved between its
     grid neighbours; the smallest clearance and the largest clearance while meshing (phi up to the
     meshing start) are refined from their best samples by zooming samples (:func:`maximise_zoom`).
@@ -234,6 +236,9 @@ def meshing(fs_samples, motion, wall, tip_theta: float, half_pitch_angle: float,
                                 tooth[flips] - near_tolerance, tooth[flips + 1] - near_tolerance, xtol=1e-9)
         edges = dict(zip(flips.tolist(), roots.tolist()))
     near_runs = _runs(phi, near, edges)
+    if meshing_start is None:
+        contact_intervals = near_runs
+        meshing_start = near_runs[-1][1] if near_runs else float("nan")
     share = sum(b - a for a, b in contact_intervals) / (math.pi / 2)
     # The smallest clearance over the whole motion (both flanks): the best sample, then three rounds of
     # 17 samples zooming in on it (to 1/512 of the grid step).

@@ -62,7 +62,7 @@ def clearance(ev) -> dict:
             "right": _round(mesh.right.clearance * UM, 4), "left": _round(mesh.left.clearance * UM, 4),
             "intervals_deg": [[math.degrees(a), math.degrees(b)] for a, b in mesh.contact_intervals],
             "meshing_start_deg": math.degrees(start) if math.isfinite(start) else None,
-            "tolerance_um": ev.design.analysis.contact_tolerance * UM}
+            "tolerance_um": ev.design.analysis.near_contact_tolerance * UM}
 
 
 def gap(ev) -> dict:

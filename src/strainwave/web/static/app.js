@@ -358,7 +358,7 @@ function renderChecks() {
   const head = `<tr><th>check</th><th></th><th>value</th>${p ? `<th class="pin">pinned</th><th class="pin">value</th>` : ""}<th>limit</th><th>margin</th></tr>`;
   const rows = v.checks.map((c, i) => {
     const pc = p && p.checks.find(x => x.name === c.name);
-    return `<tr title="${c.note || ""}"><td>${c.name}</td>${checkCells(c)}${p ? checkCells(pc).replace(/<td/g, '<td data-pin="1"') : ""}<td class="lim">${c.limit}</td><td class="v">${c.margin === null || c.margin === undefined ? "" : fmt(c.margin)}</td></tr>`;
+    return `<tr title="${c.note || ""}"><td>${c.name}</td>${checkCells(c)}${p ? checkCells(pc).replace(/<td/g, '<td data-pin="1"') : ""}<td class="lim">${c.rule ?? c.limit}</td><td class="v">${c.margin === null || c.margin === undefined ? "" : fmt(c.margin)}</td></tr>`;
   }).join("");
   $("#checks").innerHTML = head + rows;
 }
