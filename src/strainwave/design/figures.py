@@ -78,12 +78,12 @@ def key_figures(design, fs, tip_theta: float, gap: EnvelopeGap, gap_corner: Enve
     }
 
 
-def _gap_checks(design, gap: EnvelopeGap, gap_corner: EnvelopeGap) -> list[Check]:
-    """The double-envelope checks; not applicable to a profile without FS addendum and dedendum arcs."""
+def _gap_checks(design, gap: EnvelopeGap, gap_corner: EnvelopeGap, applicable: bool, note: str) -> list[Check]:
+    """The double-envelope checks; not applicable (``note`` says why) to a tooth without FS addendum and
+    dedendum arcs, or to a CS that is given rather than enveloped."""
     a, m = design.analysis, design.drive.module
     ids = (("ea_contains_ed", "E_A contains E_D"), ("double_envelope_gap", "double-envelope gap"))
-    if design.rack.type != "double-circular-arc":
-        note = "not applicable: the FS has no addendum and dedendum arcs enveloping the CS addendum"
+    if not applicable:
         return [Check(i, n, None, None, None, True, "n/a", "mm", note) for i, n in ids]
     if not (math.isfinite(gap.addendum_outside) and math.isfinite(gap_corner.addendum_outside)):
         note = "E_A and E_D do not both reach the CS addendum zone [r_aG, r_G]: no double conjugacy"
@@ -97,29 +97,51 @@ def _gap_checks(design, gap: EnvelopeGap, gap_corner: EnvelopeGap) -> list[Check
     ]
 
 
-def design_checks(design, fs, rack, figures: dict, gap: EnvelopeGap, gap_corner: EnvelopeGap) -> list[Check]:
+def _round_checks(shape, round_min: float) -> list[Check]:
+    """The transition-radius checks (> 0.4 m); not applicable to a tooth family without rounds."""
+    ids = {"tip round R_a": "tip_round", "root round R_f": "root_round"}
+    if not shape.rounds:
+        note = "not applicable: the tooth family has no tip and root rounds"
+        return [Check(i, n, None, None, None, True, "n/a", "mm", note) for n, i in ids.items()]
+    return [at_least(ids.get(name, name.replace(" ", "_")), name, radius, round_min, "mm",
+                     f"> 0.4 m = {round_min:.4f} mm", strict=True) for name, radius in shape.rounds]
+
+
+def design_checks(design, shape, figures: dict, gap: EnvelopeGap, gap_corner: EnvelopeGap,
+                  imported: bool = False) -> list[Check]:
     a, m = design.analysis, design.drive.module
-    r_tip = rack.derived["tip_fillet_radius_mm"]
-    r_root = rack.derived["root_fillet_radius_mm"]
+    fs = shape.fs
     edge = figures["edge_contact"]
     extent, corner_gap = figures["edge_contact_radial_extent_mm"], figures["tip_corner_clearance_mm"]
     area = figures["meshing_area_percent"]
+    gap_note = ("not applicable: the CS is imported, not enveloped" if imported else
+                "not applicable: the FS has no addendum and dedendum arcs enveloping the CS addendum")
+    if imported:
+        edge_check = Check("no_edge_contact", "no edge contact", None, None, None, True, "n/a", "mm",
+                           "not applicable: the CS is imported, not enveloped by the FS tip corner")
+    else:
+        # Edge contact is exact (the corner's path on the CS flank); its margin is how far the corner
+        # stays below the flank (passing) or how much of the flank it forms radially (failing).
+        edge_check = Check("no_edge_contact", "no edge contact", extent if edge else -corner_gap, 0.0,
+                           -extent if edge else corner_gap, not edge,
+                           "FS tip corner forms no CS flank (value: radial extent formed, or minus the corner's "
+                           "clearance)", "mm")
+    if shape.rack is not None:
+        undercut = Check("no_undercut", "no undercut", len(fs.undercut), 0, None, not fs.undercut,
+                         "generated FS profile does not fold (value: parts that fold)", "count",
+                         ", ".join(fs.undercut))
+    else:
+        undercut = Check("no_undercut", "no undercut", None, None, None, True, "n/a", "count",
+                         "not applicable: the FS tooth is given, not generated")
     return [
         at_least("fs_tip_thickness", "FS tip thickness", fs.tip_thickness, 0.2 * m, "mm",
                  f">= 0.2 m = {0.2 * m:.4f} mm"),
         at_least("meshing_area", "meshing area", area if math.isfinite(area) else 0.0, 30.0, "%",
                  "> 30 % (conjugate meshing start, tip corner included, / 90 deg)", strict=True),
-        *_gap_checks(design, gap, gap_corner),
+        *_gap_checks(design, gap, gap_corner, shape.double_envelope and not imported, gap_note),
         at_least("no_interference", "no interference", figures["min_clearance_mm"], -a.interference_tolerance,
                  "mm", f"smallest clearance >= -{a.interference_tolerance:g} mm"),
-        # Edge contact is exact (the corner's path on the CS flank); its margin is how far the corner
-        # stays below the flank (passing) or how much of the flank it forms radially (failing).
-        Check("no_edge_contact", "no edge contact", extent if edge else -corner_gap, 0.0,
-              -extent if edge else corner_gap, not edge,
-              "FS tip corner forms no CS flank (value: radial extent formed, or minus the corner's clearance)", "mm"),
-        at_least("tip_round", "tip round R_a", r_tip, 0.4 * m, "mm", f"> 0.4 m = {0.4 * m:.4f} mm", strict=True),
-        at_least("root_round", "root round R_f", r_root, 0.4 * m, "mm", f"> 0.4 m = {0.4 * m:.4f} mm", strict=True),
-        Check("no_undercut", "no undercut", len(fs.undercut), 0, None, not fs.undercut,
-              "generated FS profile does not fold (value: parts that fold)", "count",
-              ", ".join(fs.undercut)),
+        edge_check,
+        *_round_checks(shape, 0.4 * m),
+        undercut,
     ]

@@ -1,4 +1,4 @@
-"""The whole method on one design: rack -> FS (Eq. 1) -> motion (Eq. 2-4) -> CS (Eq. 5) -> checks.
+"""The whole method on one design: tooth family (rack -> FS by Eq. 1, or the FS given) -> motion (Eq. 2-4) -> CS (Eq. 5) -> checks.
 
 :func:`evaluate` runs every stage and returns an :class:`Evaluation` holding each stage's result
 (the arrays the figures, reports and exports are made from) and the key ``figures`` and ``checks``.
@@ -22,12 +22,15 @@ from strainwave.meshing.circular_spline import CSWall, assemble_wall, candidates
 from strainwave.meshing.contact import FlankSamples, Meshing, flank_samples, meshing, tooth_clearance
 from strainwave.geometry.curves import sample_count
 from strainwave.design.files import Design
+from strainwave.design.tooth_checks import tooth_checks
+from strainwave.meshing.imported_cs import imported_wall
 from strainwave.errors import DesignError
 from strainwave.meshing.envelope import Branch, corner_path, envelope
 from strainwave.meshing.roots import shifted_grid
-from strainwave.geometry.generation import FSTooth, generate_fs
+from strainwave.geometry.families import ToothShape
+from strainwave.geometry.generation import FSTooth
 from strainwave.drive.kinematics import HarmonicMotion
-from strainwave.geometry.rack import Rack, build_rack
+from strainwave.geometry.rack import Rack
 from strainwave.drive.wave_generator import CosineCam, FourForceRing
 
 
@@ -71,12 +74,22 @@ def motion_of(design: Design, neutral_radius: float | None = None, w0: float | N
                           d.flexspline_teeth, d.circular_spline_teeth, design.analysis.exact_normal)
 
 
+def build_tooth(design: Design, neutral_radius: float | None = None, check_undercut: bool = True,
+                rack: Rack | None = None) -> ToothShape:
+    """The design's tooth family builds the FS tooth (and its rack, where a rack generates it).
+
+    ``rack`` reuses a rack already built for this design (a rack family only).
+    """
+    d = design.drive
+    r = d.neutral_radius if neutral_radius is None else neutral_radius
+    if rack is not None:
+        return design.family.build(design.tooth, d, r, check_undercut, rack=rack)
+    return design.family.build(design.tooth, d, r, check_undercut)
+
+
 def generate_flexspline(design: Design, rack: Rack | None = None, neutral_radius: float | None = None,
                         check_undercut: bool = True) -> FSTooth:
-    d = design.drive
-    rack = build_rack(design.rack) if rack is None else rack
-    return generate_fs(rack, d.flexspline_teeth, d.neutral_radius if neutral_radius is None else neutral_radius,
-                       d.fs_tip_radius, check_undercut)
+    return build_tooth(design, neutral_radius, check_undercut, rack).fs
 
 
 def envelopes(fs: FSTooth, motion, accuracy: Accuracy, sources=None,
@@ -108,7 +121,7 @@ class Evaluation:
 
     design: Design
     accuracy: Accuracy
-    rack: Rack
+    rack: Rack | None              #: the generating rack; None for a tooth given directly
     fs: FSTooth
     motion: HarmonicMotion
     branches: list
@@ -123,6 +136,7 @@ class Evaluation:
     figures: dict
     checks: list
     warnings: list = field(default_factory=list)
+    tooth: ToothShape | None = None   #: what the tooth family built (FS, rack, derived values)
     conjugate: Conjugate | None = None       #: conjugate contact (meshing/conjugate.py)
     gap_with_tip_corner: EnvelopeGap | None = None   #: E_A extended by the tip corner's path, against E_D
 
@@ -199,17 +213,23 @@ def _cs_root_radius(wall: CSWall, tip_theta: float) -> float:
 def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool = True) -> Evaluation:
     """Run every stage on ``design``; raise DesignError / GeometryError when it cannot be built."""
     d = design.drive
-    rack = build_rack(design.rack)
-    fs = generate_flexspline(design, rack)
+    shape = build_tooth(design)
+    rack, fs = shape.rack, shape.fs
     motion = motion_of(design)
-    branches = envelopes(fs, motion, accuracy)
-    cands = candidates(branches)
-    wall = assemble_wall(cands, d.cs_tip_radius, math.pi / d.circular_spline_teeth, accuracy.wall_theta_count)
-    tip_theta = _cs_tip_theta(wall, d)
+    imported = design.circular_spline is not None
+    if imported:
+        # The CS is given: no envelope; clearance, contact and interference against the given wall.
+        branches, cands = [], []
+        wall, tip_theta, cs_fit_error = imported_wall(design.circular_spline, d.cs_tip_radius, d.circular_spline_teeth)
+    else:
+        branches = envelopes(fs, motion, accuracy)
+        cands = candidates(branches)
+        wall = assemble_wall(cands, d.cs_tip_radius, math.pi / d.circular_spline_teeth, accuracy.wall_theta_count)
+        tip_theta = _cs_tip_theta(wall, d)
     composition = wall_composition(wall, tip_theta)
     gap, gap_corner = _gaps(cands, d, accuracy.gap_count)
     sens = {}
-    if sensitivity:
+    if sensitivity and not imported:
         window = _gap_window(branches, gap_corner, d.cs_tip_radius, d.cs_pitch_radius)
         # Half the grids: the gap figures stay within about 1 nm of the 4x-refined run, far inside the
         # 0.3-0.5 um a 0.1 % change of r or w_0 moves them by on the example.
@@ -225,19 +245,33 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
                 }
     root = _cs_root_radius(wall, tip_theta)
     r_work = root - ROOT_ZONE_MODULES * d.module
-    solver = PointSolver({seg.name: seg for seg in fs.segments}, fs.corner, motion)
-    conj = conjugate_contact(cands, wall, solver, d.cs_tip_radius, r_work, design.analysis.conjugate_tolerance)
-    edge = edge_contact_of(conj, corner_wall_distance(cands, wall, d.cs_tip_radius, r_work), composition)
     samples = flank_samples(fs, accuracy.contact_spacing)
-    mesh = meshing(samples, motion, wall, tip_theta, math.pi / d.circular_spline_teeth,
-                   math.radians(accuracy.contact_phi_step_deg), design.analysis.near_contact_tolerance,
-                   conj.meshing_start, [(a, b) for a, b, _ in conj.intervals], accuracy.grid_shift)
+    half_pitch, phi_step = math.pi / d.circular_spline_teeth, math.radians(accuracy.contact_phi_step_deg)
+    if imported:
+        # A given CS is not the envelope of this motion: contact is judged on the clearance (near contact).
+        mesh = meshing(samples, motion, wall, tip_theta, half_pitch, phi_step, design.analysis.near_contact_tolerance,
+                       grid_shift=accuracy.grid_shift)
+        runs = [(a, b, ("clearance",)) for a, b in mesh.contact_intervals]
+        conj = Conjugate([], runs, runs, [], mesh.meshing_start, mesh.meshing_start, mesh.contact_share,
+                         design.analysis.near_contact_tolerance)
+        edge = edge_contact_of(conj, (math.nan, math.nan), composition)
+    else:
+        solver = PointSolver({seg.name: seg for seg in fs.segments}, fs.corner, motion)
+        conj = conjugate_contact(cands, wall, solver, d.cs_tip_radius, r_work, design.analysis.conjugate_tolerance)
+        edge = edge_contact_of(conj, corner_wall_distance(cands, wall, d.cs_tip_radius, r_work), composition)
+        mesh = meshing(samples, motion, wall, tip_theta, half_pitch, phi_step, design.analysis.near_contact_tolerance,
+                       conj.meshing_start, [(a, b) for a, b, _ in conj.intervals], accuracy.grid_shift)
     figures = key_figures(design, fs, tip_theta, gap, gap_corner, sens, conj, mesh, edge, root)
-    checks = design_checks(design, fs, rack, figures, gap, gap_corner)
-    warnings = list(design.warnings) + recommended_ranges(design, rack.derived)
+    checks = design_checks(design, shape, figures, gap, gap_corner, imported)
+    family_figures, family_checks, family_warnings = tooth_checks(design, motion.wave_generator)
+    figures.update(family_figures)
+    if imported:
+        figures["cs_import_fit_error_estimate_mm"] = cs_fit_error
+    checks += family_checks
+    warnings = list(design.warnings) + recommended_ranges(design, shape.derived) + family_warnings
     if wall.overhang:
         warnings.append("the CS wall has a radial or overhanging stretch: its polar description is unreliable there")
     if wall.largest_jump > 1e-6:
         warnings.append(f"the CS wall has a step of {wall.largest_jump * 1e3:.3f} um on the CS tooth")
     return Evaluation(design, accuracy, rack, fs, motion, branches, wall, tip_theta, composition, gap, sens,
-                      mesh, samples, edge, figures, checks, warnings, conj, gap_corner)
+                      mesh, samples, edge, figures, checks, warnings, shape, conj, gap_corner)
