@@ -87,7 +87,8 @@ def test_main_section_reproduces_the_plane_analysis(ideal):
     main_sec = next(s for s in result.sections if s["main"])
     assert main_sec["z_mm"] == 45.0
     assert main_sec["min_clearance_um"] * 1e-3 == pytest.approx(ev.figures["min_clearance_mm"], abs=1e-9)
-    assert main_sec["meshing_start_deg"] == pytest.approx(ev.figures["meshing_start_deg"], abs=1e-9)
+    # The as-built sections judge contact on the clearance (near contact): the plane analysis's own.
+    assert main_sec["meshing_start_deg"] == pytest.approx(ev.figures["near_contact_intervals_deg"][-1][1], abs=1e-9)
     rear, front = result.sections[0], result.sections[-1]
     assert rear["w0_mm"] < main_sec["w0_mm"] < front["w0_mm"]
     assert front["w0_mm"] / main_sec["w0_mm"] == pytest.approx(50.0 / 45.0, rel=1e-12)

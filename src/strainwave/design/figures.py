@@ -117,8 +117,8 @@ def design_checks(design, shape, figures: dict, gap: EnvelopeGap, gap_corner: En
     gap_note = ("not applicable: the CS is imported, not enveloped" if imported else
                 "not applicable: the FS has no addendum and dedendum arcs enveloping the CS addendum")
     if imported:
-        edge_check = Check("no_edge_contact", "no edge contact", None, None, None, True, "n/a", "mm",
-                           "not applicable: the CS is imported, not enveloped by the FS tip corner")
+        edge_check = Check("no_edge_contact", "no edge contact", extent, 0.0, -extent, not edge,
+                           "the given CS's wall pieces formed by the FS tip corner (value: radial extent)", "mm")
     else:
         # Edge contact is exact (the corner's path on the CS flank); its margin is how far the corner
         # stays below the flank (passing) or how much of the flank it forms radially (failing).

@@ -210,6 +210,30 @@ def _cs_root_radius(wall: CSWall, tip_theta: float) -> float:
     return float(np.max(wall.radius(np.linspace(0.0, tip_theta, 2001))))
 
 
+def _wall_edge_contact(wall: CSWall, tip_theta: float, composition: list, module: float) -> dict:
+    """Where a given CS wall's pieces say the FS tip corner forms the flank, between r_aG and the root zone.
+
+    Used for an imported CS only (its pieces keep the source the file names); an enveloped CS has
+    exact edge contact from conjugate contact (:func:`strainwave.design.figures.edge_contact_of`).
+
+    Each corner-formed wall piece is clipped to that band; ``radial_extent_mm`` (how much of the flank,
+    radially, the corner forms) is the continuous measure the optimisers use.
+    """
+    root = float(np.max(wall.radius(np.linspace(0.0, tip_theta, 2001))))
+    top = root - ROOT_ZONE_MODULES * module
+    extent = 0.0
+    for p in wall.pieces:
+        if p.source != "FS tip corner" or p.theta_start >= tip_theta:
+            continue
+        R = p.radius(np.linspace(p.theta_start, min(p.theta_end, tip_theta), 65))
+        band = R[R <= top]
+        if band.size:
+            extent += float(band.max() - band.min())
+    corner_rows = [r for r in composition if r["source"] == "FS tip corner"]
+    return {"edge_contact": extent > 0.0, "zones": corner_rows, "radial_extent_mm": extent,
+            "root_radius_mm": root}
+
+
 def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool = True) -> Evaluation:
     """Run every stage on ``design``; raise DesignError / GeometryError when it cannot be built."""
     d = design.drive
@@ -255,6 +279,8 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
         conj = Conjugate([], runs, runs, [], mesh.meshing_start, mesh.meshing_start, mesh.contact_share,
                          design.analysis.near_contact_tolerance)
         edge = edge_contact_of(conj, (math.nan, math.nan), composition)
+        wall_edge = _wall_edge_contact(wall, tip_theta, composition, d.module)
+        edge.update(edge_contact=wall_edge["edge_contact"], radial_extent_mm=wall_edge["radial_extent_mm"])
     else:
         solver = PointSolver({seg.name: seg for seg in fs.segments}, fs.corner, motion)
         conj = conjugate_contact(cands, wall, solver, d.cs_tip_radius, r_work, design.analysis.conjugate_tolerance)
