@@ -246,15 +246,18 @@ def _phi_range(solver: PointSolver, cand: Candidate, a: float, b: float, refine:
 
     phi is monotone along a corner path; along a smooth segment's envelope an extreme inside the
     stretch is a fold (f = 0 and df/du = 0), solved for from the best sample next to it (without
-    ``refine``, the best exact sample: root contact, which counts for no figure but its report).
+    ``refine``, the exact samples and the ends interpolated between them: root contact, which counts
+    for no figure but its report).
     """
+    inside = (cand.theta > a) & (cand.theta < b)
+    if not refine:
+        ends = np.interp([a, b], cand.theta, cand.phi)
+        return float(min(ends.min(), cand.phi[inside].min(initial=np.inf))), \
+            float(max(ends.max(), cand.phi[inside].max(initial=-np.inf)))
     ends = solver.phi_at(cand, np.array([a, b]))
     lo, hi = float(ends.min()), float(ends.max())
-    inside = (cand.theta > a) & (cand.theta < b)
     if cand.source == CORNER or not np.any(inside):
         return lo, hi
-    if not refine:
-        return min(lo, float(cand.phi[inside].min())), max(hi, float(cand.phi[inside].max()))
     idx = np.nonzero(inside)[0]
     for sign in (1.0, -1.0):
         k = idx[int(np.argmax(sign * cand.phi[idx]))]
