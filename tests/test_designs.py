@@ -23,8 +23,9 @@ from strainwave.meshing.swept_boundary import swept_wall
 
 HERE = Path(__file__).resolve().parent / "regression"
 KEYS_MM = ["fs_tip_thickness_mm", "gap_addendum_outside_mm", "gap_dedendum_outside_mm",
+           "gap_addendum_outside_with_tip_corner_mm",
            "max_clearance_in_meshing_zone_mm", "min_clearance_mm", "cs_root_radius_mm"]
-KEYS_DEG = ["meshing_start_deg"]
+KEYS_DEG = ["meshing_start_deg", "meshing_start_smooth_deg"]
 
 
 def cases():
@@ -52,8 +53,8 @@ def test_regression_case(name):
         else:
             assert abs(now[k] - stored[k]) <= 1e-6, k
     for k in KEYS_DEG:
-        assert abs(now[k] - stored[k]) <= 0.01, k
-    assert abs(now["contact_percent"] - stored["contact_percent"]) <= 0.05
+        assert abs(now[k] - stored[k]) <= 1e-4, k          # conjugate contact: ends solved to 1e-6 deg
+    assert abs(now["contact_percent"] - stored["contact_percent"]) <= 1e-4 / 90 * 100 * 4
     assert now["edge_contact"] == stored["edge_contact"] and now["interference"] == stored["interference"]
 
 
@@ -155,3 +156,23 @@ if __name__ == "__main__":
         clean = {k: (None if isinstance(v, float) and v != v else v) for k, v in f.items()}
         (HERE / f"{name}.json").write_text(json.dumps(clean, indent=2) + "\n")
         print("wrote", name)
+
+
+def test_verdicts_do_not_depend_on_the_grid():
+    # A seeded sweep of random valid designs: every check's verdict is the same at the default accuracy
+    # and on grids twice as fine (the figures they judge are exact, not sampled).
+    from strainwave.design.pipeline import Accuracy
+    rng = np.random.default_rng(20261216)
+    judged = 0
+    while judged < 6:
+        try:
+            design = design_from_dict(random_design(rng))
+            coarse = evaluate(design, sensitivity=False)
+        except (DesignError, GeometryError):
+            continue
+        fine = evaluate(design, Accuracy().refined(2), sensitivity=False)
+        for a, b in zip(coarse.checks, fine.checks):
+            assert a.passed == b.passed, (design.name, a.id, a.value, b.value)
+            if isinstance(a.margin, float):
+                assert abs(a.margin - b.margin) <= max(2e-6, 1e-3 * abs(a.margin)), (a.id, a.margin, b.margin)
+        judged += 1

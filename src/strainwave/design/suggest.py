@@ -197,7 +197,8 @@ def design_to_dict(design: Design) -> dict:
     if design.circular_spline is not None:
         out["circular_spline"] = {"type": "imported", "file": design.circular_spline.path}
     if a != AnalysisSettings():
-        out["analysis"] = {"gap_limit_modules": a.gap_limit_modules, "contact_tolerance": a.contact_tolerance,
+        out["analysis"] = {"gap_limit_modules": a.gap_limit_modules, "near_contact_tolerance": a.near_contact_tolerance,
+                           "conjugate_tolerance": a.conjugate_tolerance,
                            "containment_tolerance": a.containment_tolerance,
                            "interference_tolerance": a.interference_tolerance,
                            "normal": "exact" if a.exact_normal else "linear"}
