@@ -104,7 +104,7 @@ def check_lengths(section: str, values: dict, module: float, keys) -> None:
 
 def check_analysis(values: dict, module: float) -> None:
     """Bounds of the [analysis] tolerances and limits, relative to the module."""
-    for key in ("contact_tolerance", "containment_tolerance", "interference_tolerance"):
+    for key in ("near_contact_tolerance", "containment_tolerance", "interference_tolerance"):
         if key not in values:
             continue
         value, high = values[key], MAX_TOLERANCE_MODULES * module

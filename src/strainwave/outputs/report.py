@@ -53,9 +53,9 @@ CAPTIONS = {
         "One FS tooth in its CS space at the major axis (φ = 0, the tooth fills the space) and where "
         f"meshing starts (φ = {ev.figures['meshing_start_deg']:.2f}°, the FS tip just touches the CS tooth)."),
     "clearance": lambda ev: (
-        "Gap between the FS tooth and the CS along the quarter wave; shaded where the flanks touch (within "
-        f"the contact tolerance). Contact on {ev.figures['contact_percent']:.1f} % of the quarter; a "
-        "clearance below zero would be interference."),
+        "Gap between the FS tooth and the CS along the quarter wave; shaded where the tooth is in conjugate "
+        f"contact (an FS envelope point on the CS boundary): {ev.figures['contact_percent']:.1f} % of the "
+        "quarter. A clearance below zero would be interference."),
     "cs_composition": lambda ev: (
         "Which FS part forms which stretch of the CS tooth profile (left) and at which φ of the motion "
         "(right). A stretch formed by the FS tip corner is edge contact: a sharp corner, not a flank, "

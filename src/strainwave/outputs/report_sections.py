@@ -14,11 +14,11 @@ import math
 #: Labels and units of the key figures in Evaluation.figures, in report order.
 FIGURE_LABELS = (
     ("fs_tip_thickness_mm", "FS tip thickness (arc, on r_aR)", "mm"),
-    ("meshing_start_deg", "meshing start φ", "deg"),
+    ("meshing_start_deg", "meshing start φ (tip corner included)", "deg"),
     ("meshing_area_percent", "meshing area (start / 90°)", "%"),
     ("meshing_start_smooth_deg", "meshing start φ, smooth flanks only", "deg"),
-    ("contact_percent", "share of the quarter wave in contact", "%"),
-    ("contact_intervals_deg", "contact intervals", "deg"),
+    ("contact_percent", "share of the quarter wave in conjugate contact", "%"),
+    ("contact_intervals_deg", "conjugate contact intervals", "deg"),
     ("contact_interval_parts", "  … FS parts in contact", ""),
     ("root_contact_intervals_deg", "root contact (tip on the CS root, no torque)", "deg"),
     ("conjugate_tolerance_mm", "on-boundary tolerance of conjugate contact", "mm"),
