@@ -355,6 +355,8 @@ def entity_runs(entities, sagitta=1e-7):
             pts = curve(np.linspace(knots[e.dxf.degree], knots[-e.dxf.degree - 1], 400))
         else:
             pts = np.array([tuple(v)[:2] for v in e.flattening(sagitta)])
+        if cur and np.linalg.norm(cur[-1][-1] - pts[-1]) < np.linalg.norm(cur[-1][-1] - pts[0]):
+            pts = pts[::-1]                       # an ARC runs counter-clockwise whichever way it is traversed
         if cur and np.linalg.norm(cur[-1][-1] - pts[0]) > 1e-6:
             runs.append(np.concatenate(cur))
             cur = []
