@@ -75,7 +75,8 @@ def summary(ev) -> str:
         for key, g in f["gap_sensitivity"].items():
             lines.append(f"      {key:28s} {g['gap_addendum_outside_mm'] * 1e3:7.3f} um / {g['gap_dedendum_outside_mm'] * 1e3:7.3f} um")
     else:
-        lines.append("  double envelopes: not applicable (no FS addendum and dedendum arcs)")
+        why = next((c.note for c in ev.checks if c.name == "double-envelope gap" and c.note), "")
+        lines.append(f"  double envelopes: {why or 'not applicable (no FS addendum and dedendum arcs)'}")
     lines.append(f"  min clearance {f['min_clearance_mm'] * 1e3:.4f} um at phi {f['min_clearance_phi_deg']:.2f} deg "
                  f"({f['min_clearance_part']}); largest clearance while meshing {f['max_clearance_in_meshing_zone_mm'] * 1e3:.3f} um")
     lines += modification_lines(ev)
