@@ -68,12 +68,20 @@ def register(subparsers) -> None:
                         "one; auto: the paper's, then the wide one if nothing passes (default auto)")
     p.add_argument("--robust", action="store_true",
                    help="prefer the passing design whose perturbed neighbours fare best (default: the best score)")
-    for name, default, what in (("contact", 1.0, "contact share of the quarter wave (per 100 %%)"),
-                                ("area", 1000.0, "meshing area (per 100 %%)"),
-                                ("clearance", 0.05, "largest clearance while meshing (per 0.01 m_n)"),
-                                ("gap", 0.01, "E_A/E_D gap (per 0.01 m_n)")):
-        p.add_argument(f"--weight-{name}", type=float_in(0.0, MAX_WEIGHT), default=default, metavar="W",
-                       help=f"objective weight of the {what}, 0 to {MAX_WEIGHT:g} (default {default:g})")
+    for name, what in (("area", "smooth meshing area, conjugate contact without the tip corner (per 100 %%)"),
+                       ("contact", "conjugate contact share of the quarter wave (per 100 %%)"),
+                       ("near_contact", "near-contact share (per 100 %%)"),
+                       ("clearance", "largest clearance while meshing (per 0.01 m_n)"),
+                       ("gap", "E_A (with the tip corner) outside E_D (per 0.01 m_n)")):
+        p.add_argument(f"--weight-{name.replace('_', '-')}", type=float_in(0.0, MAX_WEIGHT), default=None,
+                       metavar="W", help=f"objective weight of the {what}, 0 to {MAX_WEIGHT:g} "
+                                         "(default: strainwave.design.optimise.Objective)")
+    p.add_argument("--tolerance-length", type=float_in(1e-6, 0.1), default=1e-3, metavar="MM",
+                   help="manufacturing tolerance on rack lengths (mm) the result must pass under (default 0.001)")
+    p.add_argument("--tolerance-angle", type=float_in(1e-5, 1.0), default=0.01, metavar="DEG",
+                   help="manufacturing tolerance on a_0 (deg) the result must pass under (default 0.01)")
+    p.add_argument("--no-robustness", action="store_true",
+                   help="do not require passing under the manufacturing tolerances (default: required)")
     p.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
     p.add_argument("--force", action="store_true", help="overwrite the output (default: refuse)")
     p.set_defaults(func=_cmd_optimise)
@@ -115,7 +123,7 @@ def checks_table(before, after) -> str:
     lines = [f"  {'check':22s} {'before':>13s} {'':4s} {'after':>13s} {'':4s} limit"]
     for b, a in zip(before.checks, after.checks):
         lines.append(f"  {b.name:22s} {_fmt(b.value):>13s} {'ok' if b.passed else 'FAIL':4s} "
-                     f"{_fmt(a.value):>13s} {'ok' if a.passed else 'FAIL':4s} {in_modules(str(a.limit))}")
+                     f"{_fmt(a.value):>13s} {'ok' if a.passed else 'FAIL':4s} {in_modules(str(a.rule))}")
     for key, label in (("meshing_area_percent", "meshing area %"), ("contact_percent", "contact %"),
                        ("max_clearance_in_meshing_zone_mm", "max clearance mm")):
         lines.append(f"  {label:22s} {_fmt(float(before.figures[key])):>13s} {'':4s} "
@@ -136,6 +144,19 @@ def margins_table(margins) -> str:
                      f"{f['gap_dedendum_outside_mm'] * 1e3:10.3f} {f['gap_addendum_outside_mm'] * 1e3:10.3f} "
                      f"{f['edge_contact_radial_extent_mm'] * 1e3:8.1f}  {o.failed_codes}")
     return "\n".join(lines)
+
+
+def robustness_table(rob) -> str:
+    """Each free parameter moved alone by +-its manufacturing tolerance: passes, margin, what fails."""
+    lines = ["Robustness (default accuracy): each free rack parameter moved alone",
+             f"  {'move':10s} {'tolerance':>10s} {'passes':>6s} {'margin':>10s}  fails beyond the margin"]
+    for mg in rob.margins:
+        scale, unit = (1e3, "um") if mg.unit == "mm" else (1.0, "deg")
+        lines.append(f"  {mg.symbol + (' +' if mg.sign > 0 else ' -'):10s} {mg.tolerance * scale:8.3g} {unit:3s}"
+                     f"{'yes' if mg.passes_at_tolerance else 'NO':>4s} {mg.margin * scale:8.3g} {unit:3s}  "
+                     f"{mg.failing or '(none within reach)'}")
+    lines.append(wrapped(rob.summary()))
+    return "\n".join(line[:LINE_WIDTH] for line in lines[:-1]) + "\n" + lines[-1]
 
 
 def codes_legend() -> str:
@@ -170,9 +191,11 @@ def _cmd_optimise(args) -> int:
         for s in result.steps:
             print(wrapped(f"{s.iteration:3d} [{s.stage}] {describe(s.outcome)} -> {s.action}", hang=6))
     else:
+        weights = {k: getattr(args, f"weight_{k}") for k in ("area", "contact", "near_contact", "clearance", "gap")}
+        objective = Objective(**{k: v for k, v in weights.items() if v is not None})
         settings = Settings(seed=args.seed, max_evaluations=args.max_evaluations, box=args.box, robust=args.robust,
-                            objective=Objective(args.weight_contact, args.weight_area, args.weight_clearance,
-                                                args.weight_gap), progress=not args.quiet)
+                            objective=objective, progress=not args.quiet, require_robust=not args.no_robustness,
+                            tolerance_length=args.tolerance_length, tolerance_angle_deg=args.tolerance_angle)
         result = optimise_global(design, settings)
         print(f"global: {result.evaluations} evaluations (budget {args.max_evaluations}) in {result.seconds:.1f} s "
               f"(seed {args.seed})")
@@ -182,7 +205,9 @@ def _cmd_optimise(args) -> int:
     after = result.confirmed
     print("\nChecks (default accuracy)")
     print(checks_table(before, after))
-    if result.margins:
+    if result.robustness is not None:
+        print("\n" + robustness_table(result.robustness))
+    elif result.margins:
         print("\nMargins of the optimised design (each free parameter moved a little)")
         print(margins_table(result.margins))
     print(codes_legend())
@@ -195,7 +220,9 @@ def _cmd_optimise(args) -> int:
     verdict = "all checks pass" if not failing else "NOT all checks pass: " + ", ".join(failing)
     header = (f"Optimised by strainwave optimise --method {args.method} from {args.file.name}"
               + (f" (seed {args.seed}, {result.evaluations} evaluations)" if args.method == "global" else "") + ".",
-              verdict + " (at the default accuracy).")
+              verdict + " (at the default accuracy).",
+              *(("Robustness: " + result.robustness.summary(),) if result.robustness is not None else ()))
     write_design(result.best.design, args.output, header=header)
-    print(f"\n{verdict}\nwrote {args.output}")
+    robust = f"\n{result.robustness.summary()}" if result.robustness is not None else ""
+    print(f"\n{verdict}{robust}\nwrote {args.output}")
     return EXIT_OK if after.passed else EXIT_NO_PASSING_DESIGN

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import math
 
-from strainwave.meshing.checks import Check
+from strainwave.meshing.checks import Check, at_least
 
 
 def minor_axis_tip_clearance(design, wave_generator) -> float:
@@ -58,7 +58,8 @@ def tooth_checks(design, wave_generator) -> tuple[dict, list[Check], list[str]]:
     figures = {"minor_axis_tip_clearance_mm": c_tip, **rigid_limit_margins(design)}
     checks, warnings = [], []
     if design.rack is not None and design.rack.type == "involute":
-        checks.append(Check("minor-axis tip clearance", c_tip, ">= 0 mm (r_aG - r_aR - w(90 deg))", c_tip >= 0))
+        checks.append(at_least("minor_axis_tip_clearance", "minor-axis tip clearance", c_tip, 0.0, "mm",
+                               ">= 0 mm (r_aG - r_aR - w(90 deg))"))
         for key, what in (("rigid_involute_interference_margin", "involute"),
                           ("rigid_trochoid_interference_margin", "trochoid (tip-tip)")):
             if figures[key] < 0:
