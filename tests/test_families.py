@@ -236,7 +236,8 @@ def test_imported_fs_tooth_from_its_own_csv_gives_the_same_tooth(liu, tmp_path):
     a, b = liu.figures, ev.figures
     assert b["fs_tip_thickness_mm"] == pytest.approx(a["fs_tip_thickness_mm"], abs=1e-6)
     assert b["cs_root_radius_mm"] == pytest.approx(a["cs_root_radius_mm"], abs=1e-6)
-    assert b["meshing_start_deg"] == pytest.approx(a["meshing_start_deg"], abs=1e-3)
+    # Conjugate contact ends where the fitted profile's envelope does: the 0.6 um fit moves it by 0.007 deg.
+    assert b["meshing_start_deg"] == pytest.approx(a["meshing_start_deg"], abs=0.01)
     assert abs(b["min_clearance_mm"]) < 1e-6 and b["interference"] == a["interference"]
     data["flexspline_tooth"]["frame"] = "tooth"          # read in the wrong frame: it misses the tip circle
     with pytest.raises(ValueError, match="flexspline_tooth"):
