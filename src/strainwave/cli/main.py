@@ -95,7 +95,7 @@ def summary(ev) -> str:
     failed = sum(not c.passed for c in ev.checks)
     if failed:
         lines.append(f"  {failed} of {len(ev.checks)} checks fail: docs/readings.md says how each figure is read "
-                     "(the paper's own example fails two); `strainwave optimise` adjusts the rack until all pass")
+                     "(the paper's own example fails two); `strainwave optimise` searches for a rack that passes all, robustly")
     if ev.warnings:
         lines.append("")
         lines.append("Warnings")
