@@ -15,11 +15,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from strainwave.design.files import WaveGeneratorSpec, design_from_dict, paper_example
+from strainwave.design.files import design_from_dict, paper_example
 from strainwave.errors import DesignError, GeometryError
 from strainwave.design.pipeline import evaluate
 from strainwave.geometry.rack import StraightRackParams
 from strainwave.meshing.swept_boundary import swept_wall
+from strainwave.drive.generators.cosine import CosineSpec
 
 HERE = Path(__file__).resolve().parent / "regression"
 KEYS_MM = ["fs_tip_thickness_mm", "gap_addendum_outside_mm", "gap_dedendum_outside_mm",
@@ -31,7 +32,7 @@ def cases():
     base = paper_example()
     return {
         "paper-90": base,
-        "paper-90-cosine": replace(base, name="paper-90-cosine", wave_generator=WaveGeneratorSpec("cosine", 0.0)),
+        "paper-90-cosine": replace(base, name="paper-90-cosine", wave_generator=CosineSpec()),
         "paper-90-involute": replace(base, name="paper-90-involute",
                                      rack=StraightRackParams(0.36, math.radians(20), 0.3675, 0.3925)),
     }

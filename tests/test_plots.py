@@ -17,16 +17,17 @@ from matplotlib.lines import Line2D
 
 from strainwave.outputs import plots
 from strainwave.cli.main import main
-from strainwave.design.files import WaveGeneratorSpec, paper_example
+from strainwave.design.files import paper_example
 from strainwave.outputs.exports_csv import cs_points, fs_points, rack_points
 from strainwave.drive.kinematics import to_cs
 from strainwave.design.pipeline import evaluate
+from strainwave.drive.generators.cosine import CosineSpec
 
 
 @pytest.fixture(scope="module")
 def evaluations():
     design = paper_example()
-    cosine = dataclasses.replace(design, name="paper-90 cosine", wave_generator=WaveGeneratorSpec("cosine", 0.0))
+    cosine = dataclasses.replace(design, name="paper-90 cosine", wave_generator=CosineSpec())
     return {"four-force": evaluate(design), "cosine": evaluate(cosine, sensitivity=False)}
 
 

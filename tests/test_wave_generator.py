@@ -5,9 +5,12 @@ import math
 import numpy as np
 import pytest
 
-from strainwave.drive.wave_generator import CosineCam, FourForceRing, normal_rotation, theta
+from strainwave.drive.generators.cosine import CosineCam
+from strainwave.drive.generators.four_force import FourForceRing
+from strainwave.drive.kinematics import normal_rotation, theta
 
-GENERATORS = [FourForceRing(0.36, math.radians(25)), FourForceRing(0.5, math.radians(40)), CosineCam(0.36)]
+GENERATORS = [FourForceRing(0.36, math.radians(25), 45.0), FourForceRing(0.5, math.radians(40), 45.0),
+              CosineCam(0.36, 45.0)]
 
 
 @pytest.mark.parametrize("wg", GENERATORS, ids=["ring25", "ring40", "cosine"])
@@ -46,7 +49,7 @@ def test_ring_is_continuous_at_beta_and_meets_its_ends(wg):
 
 
 def test_theta_is_v_minus_dw_over_r_and_matches_eq2():
-    wg = FourForceRing(0.36, math.radians(25))
+    wg = FourForceRing(0.36, math.radians(25), 45.0)
     r = 45.0
     phi = np.linspace(0, wg.beta, 50)
     sb = math.sin(wg.beta)
@@ -57,7 +60,7 @@ def test_theta_is_v_minus_dw_over_r_and_matches_eq2():
 
 def test_exact_normal_is_close_to_the_linear_one():
     phi = np.linspace(-3, 3, 200001)
-    d = FourForceRing(0.36, math.radians(25)).deformation(phi)
+    d = FourForceRing(0.36, math.radians(25), 45.0).deformation(phi)
     lin, _ = normal_rotation(d, 45.0, exact=False)
     ex, dex = normal_rotation(d, 45.0, exact=True)
     assert np.max(np.abs(lin - ex)) < 1e-5          # rad: micrometres at the tooth

@@ -10,7 +10,6 @@ from __future__ import annotations
 import argparse
 import importlib
 import json
-import math
 import sys
 from pathlib import Path
 
@@ -33,8 +32,7 @@ def summary(ev) -> str:
                  f"ratio {dr.ratio:.1f}")
     lines.append(f"  neutral radius r = {dr.neutral_radius} mm, w_0 = {dr.max_radial_deformation} mm "
                  f"(m (Z_G - Z_R)/2 = {dr.nominal_deformation:.4g}), h_n = {dr.working_depth} mm")
-    wg = d.wave_generator
-    lines.append(f"  wave generator: {wg.type}" + (f", beta = {math.degrees(wg.beta):.4g} deg" if wg.type == "four-force" else ""))
+    lines += wave_generator_lines(f["wave_generator"])
     lines.append(f"  r2 = {dr.fs_pitch_radius:.4f}, r_aR = {dr.fs_tip_radius:.4f}, r_G = {dr.cs_pitch_radius:.4f}, "
                  f"r_aG = {dr.cs_tip_radius:.4f} mm")
     lines.append("")
@@ -88,6 +86,32 @@ def summary(ev) -> str:
     return "\n".join(lines)
 
 
+def wave_generator_lines(g: dict) -> list[str]:
+    """Summary lines of the wave generator's figures (strainwave.drive.rim.wave_generator_figures)."""
+    lines = [f"  wave generator: {g['description']}; {g['kinematics']} kinematics"]
+    if "cam_semi_major_mm" in g:
+        lines.append(f"    cam a_c = {g['cam_semi_major_mm']:.6f} mm, b_c = {g['cam_semi_minor_mm']:.6f} mm; neutral "
+                     f"curve {g['neutral_semi_major_mm']:.6f} x {g['neutral_semi_minor_mm']:.6f} mm")
+    if "fit_rms_mm" in g:
+        lines.append(f"    fit of {g['points']} points: rms {g['fit_rms_mm'] * 1e3:.3f} um, largest "
+                     f"{g['fit_max_mm'] * 1e3:.3f} um; perimeter {g['measured_perimeter_mm']:.6f} mm scaled by "
+                     f"{g['perimeter_scale']:.9f}")
+    h = g["harmonics_mm"]
+    lines.append(f"    w(0) = {g['max_radial_deformation_mm']:.6f} mm, minor axis w(90 deg) = "
+                 f"{g['minor_axis_deformation_mm']:.6f} mm; harmonics of w (um): "
+                 + ", ".join(f"{k} {v * 1e3:+.4f}" for k, v in h.items()))
+    lines.append(f"    curvature change: largest |dkappa| {g['max_curvature_change_per_mm']:.5e} /mm at phi "
+                 f"{g['max_curvature_change_phi_deg']:.2f} deg (r^2 |dkappa| / w_0 = "
+                 f"{g['max_curvature_change_r2_per_w0']:.4f}; cosine cam 3)")
+    if g["max_rim_bending_stress_mpa"] is not None:
+        lines.append(f"    rim bending stress sigma = E s dkappa / 2: largest {g['max_rim_bending_stress_mpa']:.2f} MPa at "
+                     f"phi {g['max_curvature_change_phi_deg']:.2f} deg (s = {g['rim_thickness_mm']:g} mm, "
+                     f"E = {g['youngs_modulus_mpa']:g} MPa)")
+    else:
+        lines.append("    rim bending stress: give drive.rim_thickness and [material] youngs_modulus")
+    return lines
+
+
 def _jsonable(value):
     if isinstance(value, float) and value != value:
         return None
@@ -106,7 +130,7 @@ def evaluation_dict(ev) -> dict:
     return _jsonable({
         "name": d.name,
         "drive": {k: getattr(d.drive, k) for k in d.drive.__dataclass_fields__},
-        "wave_generator": {"type": d.wave_generator.type, "beta_deg": math.degrees(d.wave_generator.beta)},
+        "wave_generator": {"type": d.wave_generator.type, **d.wave_generator.file_keys()},
         "rack": {"type": d.rack.type, **ev.rack.derived},
         "fs_segments": [s.name for s in ev.fs.flank],
         "cs_composition": ev.composition,

@@ -20,7 +20,9 @@ def register(subparsers) -> None:
     g.add_argument("--rim-thickness", type=float, help="FS rim thickness s under the teeth (mm): r = r2 - h_a - s/2")
     p.add_argument("--max-radial-deformation", type=float, help="w_0 (mm); default m (Z_G - Z_R)/2")
     p.add_argument("--working-depth", type=float, help="h_n (mm); default 1.6 m")
-    p.add_argument("--wave-generator", choices=("four-force", "cosine"), default="four-force")
+    p.add_argument("--wave-generator", choices=("four-force", "two-roller", "cosine", "elliptical-cam"),
+                   default="four-force", help="wave generator (elliptical-cam: the neutral curve is the ellipse, offset 0; "
+                   "edit the file for an offset, a Fourier or a measured one)")
     p.add_argument("--beta-deg", type=float, help="four-force ring angle beta (deg); default 25")
     p.add_argument("--name", help="design name; default suggest-ZR-ZG-mM")
     p.add_argument("-o", "--output", type=Path, required=True, help="design file to write")

@@ -17,11 +17,11 @@ import tomllib
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
-import numpy as np
 
 from strainwave.errors import DesignError
 from strainwave.geometry.rack import DoubleArcRackParams, StraightRackParams
-from strainwave.drive.wave_generator import FourForceRing
+from strainwave.drive.generators import generator_module, registry
+from strainwave.drive.kinematics import READINGS
 
 #: Relative disagreement of w_0 with m (Z_G - Z_R)/2 above which a warning is given.
 DEFORMATION_WARN_FRACTION = 0.05
@@ -37,6 +37,7 @@ class Drive:
     neutral_radius: float           #: r, undeformed FS neutral curve
     max_radial_deformation: float   #: w_0
     working_depth: float            #: h_n
+    rim_thickness: float | None = None  #: s, FS rim under the tooth roots (optional; for the rim stress)
 
     @property
     def fs_pitch_radius(self) -> float:
@@ -70,9 +71,10 @@ class Drive:
 
 
 @dataclass(frozen=True)
-class WaveGeneratorSpec:
-    type: str = "four-force"        #: "four-force" or "cosine"
-    beta: float = math.radians(25.0)  #: force angle (rad), four-force only
+class Material:
+    """The FS material (optional [material] section)."""
+
+    youngs_modulus: float           #: E (MPa = N/mm^2)
 
 
 @dataclass(frozen=True)
@@ -83,17 +85,19 @@ class AnalysisSettings:
     contact_tolerance: float = 1e-3         #: clearance at or below which flanks count as in contact
     containment_tolerance: float = 1e-3     #: how far E_D may stand outside E_A and E_A still "contain" it
     interference_tolerance: float = 1e-4    #: penetration beyond which it is interference
-    exact_normal: bool = False              #: exact deformed normal instead of mu = -w'/r
+    exact_normal: bool = False              #: paper's reading: exact deformed normal instead of mu = -w'/r
+    kinematics: str | None = None           #: "paper" or "exact"; None: the wave generator's default
 
 
 @dataclass(frozen=True)
 class Design:
     name: str
     drive: Drive
-    wave_generator: WaveGeneratorSpec
+    wave_generator: object          #: the spec of a strainwave.drive.generators module (its ``type``)
     rack: DoubleArcRackParams | StraightRackParams
     analysis: AnalysisSettings = field(default_factory=AnalysisSettings)
     warnings: tuple = ()
+    material: Material | None = None
 
     def with_rack(self, **changes) -> "Design":
         return replace(self, rack=replace(self.rack, **changes))
@@ -101,10 +105,10 @@ class Design:
 
 _DRIVE_KEYS = {
     "flexspline_teeth": int, "circular_spline_teeth": int, "module": float, "neutral_radius": float,
-    "max_radial_deformation": float, "working_depth": float,
+    "max_radial_deformation": float, "working_depth": float, "rim_thickness": float,
 }
-_DRIVE_OPTIONAL = {"max_radial_deformation"}
-_WG_KEYS = {"type": str, "beta_deg": float}
+_DRIVE_OPTIONAL = {"max_radial_deformation", "rim_thickness"}
+_MATERIAL_KEYS = {"youngs_modulus": float}
 _RACK_ARC = {
     "type": str, "pressure_angle_deg": float, "addendum": float, "dedendum": float,
     "convex_radius": float, "concave_radius": float, "convex_center_shift": float,
@@ -117,10 +121,10 @@ _RACK_STRAIGHT = {"type": str, "pressure_angle_deg": float, "addendum": float, "
                   "tip_fillet_radius": float, "root_fillet_radius": float}
 _RACK_STRAIGHT_OPTIONAL = {"tip_fillet_radius", "root_fillet_radius"}
 _ANALYSIS_KEYS = {"gap_limit_modules": float, "contact_tolerance": float, "containment_tolerance": float,
-                  "interference_tolerance": float, "normal": str}
+                  "interference_tolerance": float, "normal": str, "kinematics": str}
 
 
-def _table(data: dict, section: str, keys: dict, optional: set, required: bool = True) -> dict:
+def _table(data: dict, section: str, keys: dict, optional: set, required: bool = True, which: str = "") -> dict:
     if section not in data:
         if required:
             raise DesignError(section, f"the [{section}] table is missing")
@@ -131,12 +135,12 @@ def _table(data: dict, section: str, keys: dict, optional: set, required: bool =
     for key in table:
         if key not in keys:
             raise DesignError(f"{section}.{key}",
-                              f"unknown key; [{section}] takes {', '.join(sorted(keys))}")
+                              f"unknown key; [{section}]{which} takes {', '.join(sorted(keys))}")
     out = {}
     for key, kind in keys.items():
-        if key not in table:
+        if table.get(key) is None:          # None (from a dict, never from TOML) is a key left out
             if key not in optional and key != "type":
-                raise DesignError(f"{section}.{key}", "missing required key")
+                raise DesignError(f"{section}.{key}", f"missing required key{which.replace(' with', ' for')}")
             continue
         value = table[key]
         if kind is int:
@@ -150,6 +154,8 @@ def _table(data: dict, section: str, keys: dict, optional: set, required: bool =
                 raise DesignError(f"{section}.{key}", f"must be finite, got {value}")
         elif kind is str and not isinstance(value, str):
             raise DesignError(f"{section}.{key}", f"must be a string, got {value!r}")
+        elif kind is list and not isinstance(value, list):
+            raise DesignError(f"{section}.{key}", f"must be a list, got {value!r}")
         out[key] = value
     return out
 
@@ -160,26 +166,27 @@ def _positive(section: str, values: dict, keys) -> None:
             raise DesignError(f"{section}.{key}", f"must be positive, got {values[key]}")
 
 
-def _check_ring(w0: float, beta: float) -> None:
-    """Eq. 2-3 describe a ring whose largest radial deformation is on the major axis; for beta above
-    about 40.8 deg the ring's w(phi) peaks elsewhere (and its factor w_0 / (A - 4/pi) is singular near
-    43.9 deg), so such a beta is refused rather than computed into a wrong shape."""
-    phi = np.linspace(0.0, math.pi / 2, 2001)
-    w = FourForceRing(w0, beta).deformation(phi).w
-    k = int(np.argmax(w))
-    if not np.all(np.isfinite(w)) or w[k] > w0 * (1 + 1e-9):
-        raise DesignError("wave_generator.beta_deg",
-                          f"beta = {math.degrees(beta):.4g} deg: the four-force ring's radial deformation "
-                          f"then peaks at phi = {math.degrees(phi[k]):.1f} deg, not on the major axis "
-                          "(Eq. 2-3 hold for beta up to about 40.8 deg)")
+def _wave_generator(data: dict, base_dir):
+    """The spec of [wave_generator] (its module's keys and rules, strainwave.drive.generators)."""
+    if "wave_generator" not in data or not isinstance(data["wave_generator"], dict):
+        raise DesignError("wave_generator", "the [wave_generator] table is missing")
+    wg_type = data["wave_generator"].get("type", "four-force")
+    module = generator_module(wg_type) if isinstance(wg_type, str) else None
+    if module is None:
+        raise DesignError("wave_generator.type", "must be one of " + ", ".join(f'"{t}"' for t in registry())
+                          + f", got {wg_type!r}")
+    values = _table(data, "wave_generator", {"type": str, **module.KEYS}, set(module.KEYS) - module.REQUIRED,
+                    which=f" with type = \"{wg_type}\"")
+    return module, module.spec_from_table(values, base_dir)
 
 
-def design_from_dict(data: dict, name_default: str = "design") -> Design:
-    """Validate a parsed design file; raise :class:`DesignError` on the first problem."""
+def design_from_dict(data: dict, name_default: str = "design", base_dir: str | Path = ".") -> Design:
+    """Validate a parsed design file; raise :class:`DesignError` on the first problem. Files the design
+    names (a measured wave-generator curve) are found relative to ``base_dir``."""
     for key in data:
-        if key not in ("name", "drive", "wave_generator", "rack", "analysis"):
+        if key not in ("name", "drive", "wave_generator", "rack", "analysis", "material"):
             raise DesignError(key, "unknown top-level key; a design file has name, [drive], "
-                                   "[wave_generator], [rack] and optionally [analysis]")
+                                   "[wave_generator], [rack] and optionally [analysis], [material]")
     name = data.get("name", name_default)
     if not isinstance(name, str):
         raise DesignError("name", f"must be a string, got {name!r}")
@@ -187,7 +194,7 @@ def design_from_dict(data: dict, name_default: str = "design") -> Design:
 
     d = _table(data, "drive", _DRIVE_KEYS, _DRIVE_OPTIONAL)
     _positive("drive", d, ["flexspline_teeth", "circular_spline_teeth", "module", "neutral_radius",
-                           "max_radial_deformation", "working_depth"])
+                           "max_radial_deformation", "working_depth", "rim_thickness"])
     zr, zg = d["flexspline_teeth"], d["circular_spline_teeth"]
     diff = zg - zr
     if diff <= 0 or diff % 2:
@@ -195,34 +202,26 @@ def design_from_dict(data: dict, name_default: str = "design") -> Design:
                           f"Z_G - Z_R = {diff} must be a positive even number (two waves take an even "
                           "tooth difference, usually 2)")
     nominal = d["module"] * diff / 2.0
-    w0 = d.get("max_radial_deformation", nominal)
+    wg_module, spec = _wave_generator(data, base_dir)
+    own = spec.deformation_of(d["neutral_radius"])
+    if own is not None and "max_radial_deformation" in d and abs(d["max_radial_deformation"] - own) > 1e-9 * own:
+        raise DesignError("drive.max_radial_deformation",
+                          f"the {spec.type} wave generator sets w_0 = {own:.9g} mm; leave this key out "
+                          f"(it is {d['max_radial_deformation']})")
+    w0 = own if own is not None else d.get("max_radial_deformation", nominal)
     if abs(w0 - nominal) > DEFORMATION_WARN_FRACTION * nominal:
         warnings.append(
             f"drive.max_radial_deformation: w_0 = {w0} mm differs from m (Z_G - Z_R)/2 = {nominal:.4g} mm "
             f"by {100 * (w0 / nominal - 1):+.1f} % (more than {100 * DEFORMATION_WARN_FRACTION:.0f} %): the FS "
             "pitch point does not reach the CS pitch circle at the major axis")
-    drive = Drive(zr, zg, d["module"], d["neutral_radius"], w0, d["working_depth"])
+    drive = Drive(zr, zg, d["module"], d["neutral_radius"], w0, d["working_depth"], d.get("rim_thickness"))
     if drive.neutral_radius >= drive.fs_pitch_radius:
         raise DesignError("drive.neutral_radius",
                           f"r = {drive.neutral_radius} mm must lie inside the FS pitch circle "
                           f"r2 = m Z_R/2 = {drive.fs_pitch_radius:.4f} mm (it is the rim's neutral curve)")
 
-    wg = _table(data, "wave_generator", _WG_KEYS, {"beta_deg"})
-    wg_type = wg.get("type", "four-force")
-    if wg_type not in ("four-force", "cosine"):
-        raise DesignError("wave_generator.type", f"must be \"four-force\" or \"cosine\", got {wg_type!r}")
-    if wg_type == "four-force":
-        beta_deg = wg.get("beta_deg")
-        if beta_deg is None:
-            raise DesignError("wave_generator.beta_deg", "missing: the four-force ring needs beta")
-        if not 0 < beta_deg < 90:
-            raise DesignError("wave_generator.beta_deg", f"must lie between 0 and 90 deg, got {beta_deg}")
-        spec = WaveGeneratorSpec("four-force", math.radians(beta_deg))
-        _check_ring(w0, spec.beta)
-    else:
-        if "beta_deg" in wg:
-            raise DesignError("wave_generator.beta_deg", "only the four-force ring takes beta")
-        spec = WaveGeneratorSpec("cosine", 0.0)
+    spec.validate(drive.neutral_radius, w0)
+    warnings += spec.warnings(drive.neutral_radius)
 
     if "rack" not in data or not isinstance(data["rack"], dict):
         raise DesignError("rack", "the [rack] table is missing")
@@ -257,14 +256,25 @@ def design_from_dict(data: dict, name_default: str = "design") -> Design:
     normal = a.get("normal", "linear")
     if normal not in ("linear", "exact"):
         raise DesignError("analysis.normal", f"must be \"linear\" (the paper's mu = -w'/r) or \"exact\", got {normal!r}")
+    kinematics = a.get("kinematics")
+    if kinematics is not None and kinematics not in READINGS:
+        raise DesignError("analysis.kinematics", f"must be \"paper\" (small displacement, Eq. 4) or \"exact\" "
+                          f"(arc length on the exact curve), got {kinematics!r}")
+    if "normal" in a and (kinematics or wg_module.DEFAULT_KINEMATICS) == "exact":
+        raise DesignError("analysis.normal", "applies to the paper's reading only; the exact reading "
+                          f"(the {spec.type} generator's{' default' if kinematics is None else ''}) takes the "
+                          "curve's own normal")
     defaults = AnalysisSettings()
     settings = AnalysisSettings(
         a.get("gap_limit_modules", defaults.gap_limit_modules),
         a.get("contact_tolerance", defaults.contact_tolerance),
         a.get("containment_tolerance", defaults.containment_tolerance),
         a.get("interference_tolerance", defaults.interference_tolerance),
-        normal == "exact")
-    return Design(name, drive, spec, rack, settings, tuple(warnings))
+        normal == "exact", kinematics)
+    m = _table(data, "material", _MATERIAL_KEYS, set(), required=False)
+    _positive("material", m, ["youngs_modulus"])
+    material = Material(m["youngs_modulus"]) if m else None
+    return Design(name, drive, spec, rack, settings, tuple(warnings), material)
 
 
 def load_design(path: str | Path) -> Design:
@@ -280,7 +290,7 @@ def load_design(path: str | Path) -> Design:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise DesignError("", f"{path} is not valid TOML: {exc}") from None
-    return design_from_dict(data, name_default=path.stem)
+    return design_from_dict(data, name_default=path.stem, base_dir=path.parent)
 
 
 def example_path() -> Path:

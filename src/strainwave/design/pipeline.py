@@ -24,7 +24,8 @@ from strainwave.meshing.envelope import Branch, corner_path, envelope
 from strainwave.geometry.generation import FSTooth, generate_fs
 from strainwave.drive.kinematics import HarmonicMotion
 from strainwave.geometry.rack import Rack, build_rack
-from strainwave.drive.wave_generator import CosineCam, FourForceRing
+from strainwave.drive.generators import generator_module
+from strainwave.drive.rim import wave_generator_figures
 
 
 @dataclass(frozen=True)
@@ -49,17 +50,24 @@ class Accuracy:
                         self.contact_spacing / factor, int(self.gap_count * factor))
 
 
-def wave_generator_of(design: Design, w0: float | None = None):
-    w0 = design.drive.max_radial_deformation if w0 is None else w0
-    if design.wave_generator.type == "four-force":
-        return FourForceRing(w0, design.wave_generator.beta)
-    return CosineCam(w0)
+def wave_generator_of(design: Design, neutral_radius: float | None = None, w0: float | None = None):
+    """The design's wave generator, at its own r and w_0 or at the ones given (sensitivity runs)."""
+    d = design.drive
+    return design.wave_generator.build(d.neutral_radius if neutral_radius is None else neutral_radius,
+                                       d.max_radial_deformation if w0 is None else w0)
+
+
+def kinematics_of(design: Design) -> str:
+    """``[analysis] kinematics``, or the wave generator's default reading ("paper" or "exact")."""
+    return design.analysis.kinematics or generator_module(design.wave_generator.type).DEFAULT_KINEMATICS
 
 
 def motion_of(design: Design, neutral_radius: float | None = None, w0: float | None = None) -> HarmonicMotion:
     d = design.drive
-    return HarmonicMotion(wave_generator_of(design, w0), d.neutral_radius if neutral_radius is None else neutral_radius,
-                          d.flexspline_teeth, d.circular_spline_teeth, design.analysis.exact_normal)
+    return HarmonicMotion(wave_generator_of(design, neutral_radius, w0),
+                          d.neutral_radius if neutral_radius is None else neutral_radius,
+                          d.flexspline_teeth, d.circular_spline_teeth, design.analysis.exact_normal,
+                          kinematics_of(design))
 
 
 def generate_flexspline(design: Design, rack: Rack | None = None, neutral_radius: float | None = None,
@@ -277,6 +285,8 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
         "cs_root_radius_mm": edge["root_radius_mm"],
         "cs_tip_half_space_deg": math.degrees(tip_theta),
         "undercut": list(fs.undercut),
+        "wave_generator": wave_generator_figures(
+            motion, d.rim_thickness, design.material.youngs_modulus if design.material else None),
     }
     gap_limit = design.analysis.gap_limit_modules * m
     round_min = 0.4 * m

@@ -41,6 +41,7 @@ import tomlkit
 from scipy.optimize import brentq
 
 from strainwave.design.files import AnalysisSettings, Design, design_from_dict
+from strainwave.drive.generators import degrees_for_file, generator_module
 from strainwave.errors import DesignError
 from strainwave.geometry.rack import DoubleArcRackParams, full_round_root
 
@@ -167,12 +168,15 @@ def suggest_design(flexspline_teeth: int, circular_spline_teeth: int, module: fl
                                         "beta = 25 deg: the paper's least FS stress")
     elif beta_deg is not None:
         raise DesignError("wave_generator.beta_deg", "only the four-force ring takes beta")
-    c["wave_generator.type"] = "four-force ring (the paper's) or cosine cam"
+    c["wave_generator.type"] = {"four-force": "four-force ring (the paper's)", "two-roller": "ring on two rollers",
+                                "cosine": "cosine cam", "elliptical-cam": "elliptical cam, neutral curve = the ellipse"
+                                }.get(wave_generator, wave_generator)
     data = {
         "name": name or f"suggest-{flexspline_teeth}-{circular_spline_teeth}-m{m:g}",
         "drive": {"flexspline_teeth": flexspline_teeth, "circular_spline_teeth": circular_spline_teeth,
                   "module": m, "neutral_radius": float(neutral_radius),
-                  "max_radial_deformation": float(max_radial_deformation), "working_depth": float(working_depth)},
+                  "max_radial_deformation": float(max_radial_deformation), "working_depth": float(working_depth),
+                  **({} if rim_thickness is None else {"rim_thickness": float(rim_thickness)})},
         "wave_generator": wg,
         # Lengths to the nanometre: far below anything the checks resolve, and a readable file.
         "rack": {"type": "double-circular-arc", "pressure_angle_deg": a0_deg,
@@ -183,26 +187,18 @@ def suggest_design(flexspline_teeth: int, circular_spline_teeth: int, module: fl
     return Suggestion(design_from_dict(data), c)
 
 
-def _degrees(angle: float) -> float:
-    """Degrees of ``angle`` (rad), as short as still converts back to exactly ``angle``."""
-    exact = math.degrees(angle)
-    for digits in (6, 9, 12):
-        short = round(exact, digits)
-        if math.radians(short) == angle:
-            return short
-    return exact
-
-
 def design_to_dict(design: Design) -> dict:
     """The design-file dict of ``design`` (the inverse of :func:`~strainwave.design.files.design_from_dict`)."""
     d, wg, r, a = design.drive, design.wave_generator, design.rack, design.analysis
     out = {"name": design.name,
            "drive": {k: getattr(d, k) for k in ("flexspline_teeth", "circular_spline_teeth", "module",
                                                 "neutral_radius", "max_radial_deformation", "working_depth")},
-           "wave_generator": {"type": wg.type}}
-    if wg.type == "four-force":
-        out["wave_generator"]["beta_deg"] = _degrees(wg.beta)
-    rack = {"type": r.type, "pressure_angle_deg": _degrees(r.pressure_angle), "addendum": r.addendum,
+           "wave_generator": {"type": wg.type, **wg.file_keys()}}
+    if wg.deformation_of(d.neutral_radius) is not None:
+        del out["drive"]["max_radial_deformation"]          # the generator sets w_0
+    if d.rim_thickness is not None:
+        out["drive"]["rim_thickness"] = d.rim_thickness
+    rack = {"type": r.type, "pressure_angle_deg": degrees_for_file(r.pressure_angle), "addendum": r.addendum,
             "dedendum": r.dedendum}
     if isinstance(r, DoubleArcRackParams):
         keys = ("convex_radius", "concave_radius", "convex_center_shift", "concave_center_shift",
@@ -216,6 +212,12 @@ def design_to_dict(design: Design) -> dict:
                            "containment_tolerance": a.containment_tolerance,
                            "interference_tolerance": a.interference_tolerance,
                            "normal": "exact" if a.exact_normal else "linear"}
+        if a.kinematics is not None:
+            out["analysis"]["kinematics"] = a.kinematics
+        if (a.kinematics or generator_module(wg.type).DEFAULT_KINEMATICS) == "exact":
+            del out["analysis"]["normal"]
+    if design.material is not None:
+        out["material"] = {"youngs_modulus": design.material.youngs_modulus}
     return out
 
 
@@ -232,7 +234,7 @@ def write_design(design: Design, path: str | Path, comments: dict | None = None,
     for line in header:
         doc.add(tomlkit.comment(line))
     doc.add("name", data["name"])
-    for section in ("drive", "wave_generator", "rack", "analysis"):
+    for section in ("drive", "wave_generator", "rack", "analysis", "material"):
         if section not in data:
             continue
         table = tomlkit.table()
@@ -246,7 +248,7 @@ def write_design(design: Design, path: str | Path, comments: dict | None = None,
         doc.add(section, table)
     path = Path(path)
     text = tomlkit.dumps(doc)
-    back = design_from_dict(tomlkit.parse(text).unwrap(), name_default=path.stem)
+    back = design_from_dict(tomlkit.parse(text).unwrap(), name_default=path.stem, base_dir=path.parent)
     if back != design:
         raise AssertionError(f"the design file writer does not round-trip {design.name}")
     path.write_text(text, encoding="utf-8")

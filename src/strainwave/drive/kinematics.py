@@ -1,4 +1,4 @@
-"""Planar motions of the FS tooth frame in the CS frame (paper, Eq. 4, and an ordinary gear pair).
+"""Planar motions of the FS tooth frame in the CS frame (paper, Eq. 4, its exact reading, a gear pair).
 
 A motion maps the FS tooth frame r onto the CS frame g at a motion parameter phi (rad):
 
@@ -20,6 +20,12 @@ Harmonic motion (Eq. 4, as corrected in docs/readings.md, misprint 4), the wave 
     Phi = gamma + mu                turn of the tooth frame in the CS frame
     o = rho (sin gamma, cos gamma)
 
+Exact reading (``kinematics = "exact"``, :mod:`strainwave.drive.neutral_curve`): the FS point at
+material angle phi lies on the exact deformed curve at arc length r phi from the major-axis vertex, at
+polar radius rho and polar angle psi in the wave-generator frame, the tooth axis along the curve's
+outward normal, tilted by mu from the radius; then gamma = psi - (Z_R / Z_G) phi, Phi = gamma + mu,
+dPhi/dphi = r kappa - Z_R / Z_G. The two readings differ by O(w_0^2 / r) (the tests check the order).
+
 At phi = 0 the FS tooth axis is the axis of a CS tooth space (y_g).
 """
 
@@ -29,7 +35,43 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from strainwave.drive.wave_generator import normal_rotation
+from strainwave.drive.generators.base import Deformation
+
+#: The two readings of the deformed FS (``[analysis] kinematics``).
+READINGS = ("paper", "exact")
+
+
+def normal_rotation(deformation: Deformation, neutral_radius: float, exact: bool = False):
+    """mu(phi) and dmu/dphi (rad, rad/rad) of the paper's reading: the tooth axis's tilt from the radius.
+
+    ``exact=False`` is the paper's small-deformation reading mu = -(dw/dphi)/r (misprint 4 corrected);
+    it needs d2w for the derivative. ``exact=True`` uses the true normal of the curve (r + w, phi + v/r)
+    mu = atan(-w' / D) with D = (r + w)(1 + v'/r) = r - w^2/r.
+    """
+    r = neutral_radius
+    d = deformation
+    if not exact:
+        return -d.dw / r, -d.d2w / r
+    D = r - d.w**2 / r
+    dD = -2.0 * d.w * d.dw / r
+    mu = np.arctan2(-d.dw, D)
+    dmu = (-d.d2w * D + d.dw * dD) / (D**2 + d.dw**2)
+    return mu, dmu
+
+
+def theta(deformation: Deformation, neutral_radius: float):
+    """The paper's theta = (v - dw/dphi)/r (rad): rotation of the deformed curve's normal (Eq. 2-3)."""
+    return (deformation.v - deformation.dw) / neutral_radius
+
+
+@dataclass(frozen=True)
+class WaveShape:
+    """The deformed neutral curve at material angles phi in one reading (mm, rad, 1/mm)."""
+
+    w: np.ndarray                   #: radial displacement rho - r
+    v: np.ndarray                   #: tangential displacement r (psi - phi)
+    mu: np.ndarray                  #: tilt of the tooth axis from the radius
+    curvature_change: np.ndarray    #: Delta kappa = kappa - 1/r
 
 
 @dataclass(frozen=True)
@@ -47,29 +89,53 @@ class MotionState:
                            self.origin_rate[:, None, :])
 
 
+def _polar_state(rho, drho, gamma, dgamma, mu, dmu) -> MotionState:
+    """The state of a tooth frame at polar (rho, gamma) in the CS frame, its axis tilted by mu."""
+    sg, cg = np.sin(gamma), np.cos(gamma)
+    origin = np.stack([rho * sg, rho * cg], axis=-1)
+    origin_rate = np.stack([drho * sg + rho * dgamma * cg, drho * cg - rho * dgamma * sg], axis=-1)
+    return MotionState(gamma + mu, dgamma + dmu, origin, origin_rate)
+
+
 @dataclass(frozen=True)
 class HarmonicMotion:
     """FS tooth moving in the CS frame of a strain wave gear (Eq. 4-5)."""
 
-    wave_generator: object      #: FourForceRing or CosineCam
+    wave_generator: object      #: a strainwave.drive.generators WaveGenerator
     neutral_radius: float       #: r (mm)
     flexspline_teeth: int       #: Z_R
     circular_spline_teeth: int  #: Z_G
-    exact_normal: bool = False  #: True: exact deformed normal instead of mu = -w'/r
+    exact_normal: bool = False  #: paper's reading: exact deformed normal instead of mu = -w'/r
+    kinematics: str = "paper"   #: "paper" (small displacement, Eq. 4) or "exact" (arc length)
 
     def state(self, phi) -> MotionState:
         phi = np.asarray(phi, dtype=float)
+        if self.kinematics == "exact":
+            return self._exact_state(phi)
         r = self.neutral_radius
         d = self.wave_generator.deformation(phi)
         ratio = self.flexspline_teeth / self.circular_spline_teeth
         gamma = phi * (1.0 - ratio) + d.v / r
         dgamma = (1.0 - ratio) - d.w / r          # dv/dphi = -w (inextensible)
         mu, dmu = normal_rotation(d, r, self.exact_normal)
-        rho = r + d.w
-        sg, cg = np.sin(gamma), np.cos(gamma)
-        origin = np.stack([rho * sg, rho * cg], axis=-1)
-        origin_rate = np.stack([d.dw * sg + rho * dgamma * cg, d.dw * cg - rho * dgamma * sg], axis=-1)
-        return MotionState(gamma + mu, dgamma + dmu, origin, origin_rate)
+        return _polar_state(r + d.w, d.dw, gamma, dgamma, mu, dmu)
+
+    def _exact_state(self, phi) -> MotionState:
+        ratio = self.flexspline_teeth / self.circular_spline_teeth
+        p = self.wave_generator.exact_pose(phi)
+        return _polar_state(p.radius, p.radius_rate, p.angle - ratio * phi, p.angle_rate - ratio, p.tilt,
+                            p.tilt_rate)
+
+    def wave(self, phi) -> WaveShape:
+        """w, v, mu and the curvature change of the neutral curve at material angles phi, this reading."""
+        phi = np.asarray(phi, dtype=float)
+        r = self.neutral_radius
+        if self.kinematics == "exact":
+            p = self.wave_generator.exact_pose(phi)
+            return WaveShape(p.radius - r, r * (p.angle - phi), p.tilt, p.curvature - 1.0 / r)
+        d = self.wave_generator.deformation(phi)
+        mu, _dmu = normal_rotation(d, r, self.exact_normal)
+        return WaveShape(d.w, d.v, mu, -(d.w + d.d2w) / r**2)
 
     def polar(self, phi):
         """(rho, gamma) of the tooth frame's origin: its distance from the centre and polar angle."""

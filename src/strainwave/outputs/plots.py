@@ -41,7 +41,6 @@ from strainwave.geometry.curves import rotate
 from strainwave.outputs.exports_csv import cs_points, fs_points, rack_points
 from strainwave.geometry.generation import FS_PART
 from strainwave.drive.kinematics import to_cs
-from strainwave.drive.wave_generator import normal_rotation
 
 #: One colour per FS part; a rack segment takes the colour of the FS part it generates (FS_PART),
 #: a CS stretch that of the FS part that forms it, so one colour follows a profile part through
@@ -611,42 +610,45 @@ def composition_figure(ev) -> Figure:
 
 
 def wave_generator_figure(ev) -> Figure:
-    """The wave generator's w, v (Eq. 2-3) and normal rotation mu (Eq. 4) against phi over one turn."""
+    """The wave generator's w, v, normal rotation mu and curvature change against phi over one turn, in
+    the design's kinematic reading, beside the cosine cam of the same w_0 (small-displacement form)."""
+    from strainwave.drive.generators.cosine import CosineCam
+    from strainwave.drive.kinematics import HarmonicMotion
     motion = ev.motion
     wg = motion.wave_generator
     step = ev.accuracy.contact_phi_step_deg
     phi = np.radians(np.arange(0.0, 360.0 + step / 2, step))
-    d = wg.deformation(phi)
-    mu, _dmu = normal_rotation(d, motion.neutral_radius, motion.exact_normal)
-    fig = new_figure(10.0, 7.5)
-    axes = fig.subplots(3, 1, sharex=True)
+    shape = motion.wave(phi)
+    w0, r = wg.max_radial_deformation, motion.neutral_radius
+    cosine = None
+    if wg.name != "cosine":
+        cosine = HarmonicMotion(CosineCam(w0, r), r, motion.flexspline_teeth, motion.circular_spline_teeth).wave(phi)
+    fig = new_figure(10.0, 9.0)
+    axes = fig.subplots(4, 1, sharex=True)
     deg = np.degrees(phi)
-    axes[0].plot(deg, d.w, color="#1f77b4", gid="w", label="w")
-    if wg.name == "four-force":
-        axes[0].plot(deg, wg.max_radial_deformation * np.cos(2 * phi), color="0.5", lw=0.8, ls=":",
-                     label="cosine cam of the same $w_0$, for comparison")
-    axes[0].set_ylabel("w (mm)\nradial")
-    axes[1].plot(deg, d.v, color="#2ca02c", gid="v")
-    axes[1].set_ylabel("v (mm)\ntangential")
-    axes[2].plot(deg, np.degrees(mu) * 60, color="#d62728", gid="mu")
-    axes[2].set_ylabel("μ (arcmin)\nnormal rotation")
-    for ax in axes:
+    rows = (("w", shape.w, 1.0, "w (mm)\nradial", "#1f77b4"), ("v", shape.v, 1.0, "v (mm)\ntangential", "#2ca02c"),
+            ("mu", shape.mu, 180 * 60 / math.pi, "μ (arcmin)\nnormal rotation", "#d62728"),
+            ("dkappa", shape.curvature_change, r * r / w0, "$r^2 Δκ / w_0$\ncurvature change", "#9467bd"))
+    for ax, (gid, values, scale, label, colour) in zip(axes, rows):
+        ax.plot(deg, values * scale, color=colour, gid=gid, label=wg.name)
+        if cosine is not None:
+            ax.plot(deg, getattr(cosine, {"dkappa": "curvature_change"}.get(gid, gid)) * scale, color="0.5",
+                    lw=0.8, ls=":", label="cosine cam of the same $w_0$")
+        ax.set_ylabel(label)
         ax.axhline(0.0, color="0.6", lw=0.6)
         for x in range(0, 361, 90):
             ax.axvline(x, color="0.85", lw=0.6)
         if wg.name == "four-force":
-            for x in (wg.beta, math.pi - wg.beta, math.pi + wg.beta, 2 * math.pi - wg.beta):
+            for x in wg.curve_breaks:
                 ax.axvline(math.degrees(x), color="#ff7f0e", lw=0.8, ls="--")
     if wg.name == "four-force":
         axes[0].plot([], [], color="#ff7f0e", lw=0.8, ls="--", label=f"forces at ±β = {math.degrees(wg.beta):.4g}°")
     axes[0].legend(loc="upper right", fontsize=8)
-    axes[2].set_xlabel("φ (deg), from the major axis")
-    axes[2].set_xlim(0.0, 360.0)
-    kind = (f"four-force ring, β = {math.degrees(wg.beta):.4g}°" if wg.name == "four-force"
-            else "cosine cam, w = $w_0$ cos 2φ")
-    normal = "exact deformed normal" if motion.exact_normal else "μ = -(dw/dφ)/r"
-    fig.suptitle(f"Wave generator: {kind}, $w_0$ = {wg.max_radial_deformation:g} mm, r = "
-                 f"{motion.neutral_radius:g} mm ({normal})")
+    axes[-1].set_xlabel("φ (deg), from the major axis")
+    axes[-1].set_xlim(0.0, 360.0)
+    reading = ("exact reading (arc length on the exact curve)" if motion.kinematics == "exact" else
+               "exact deformed normal" if motion.exact_normal else "paper's reading, μ = -(dw/dφ)/r")
+    fig.suptitle(f"Wave generator: {wg.description()}, $w_0$ = {w0:g} mm, r = {r:g} mm ({reading})")
     return fig
 
 

@@ -172,13 +172,13 @@ def figure_svg(fig, prefix: str) -> str:
 def _inputs(ev) -> str:
     d = ev.design
     dr = d.drive
-    wg = d.wave_generator
     drive_rows = [
         ("FS teeth Z_R", _fmt(dr.flexspline_teeth)), ("CS teeth Z_G", _fmt(dr.circular_spline_teeth)),
         ("module m", _fmt(dr.module, "mm")), ("neutral radius r", _fmt(dr.neutral_radius, "mm")),
         ("max. radial deformation w0", _fmt(dr.max_radial_deformation, "mm")),
         ("working depth h_n", _fmt(dr.working_depth, "mm")),
-        ("wave generator", wg.type + (f", β = {math.degrees(wg.beta):.4g}°" if wg.type == "four-force" else "")),
+        ("wave generator", ev.figures["wave_generator"]["description"]),
+        ("kinematics", ev.figures["wave_generator"]["kinematics"]),
     ]
     rack = d.rack
     rack_rows = []

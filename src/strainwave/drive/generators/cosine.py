@@ -1,0 +1,51 @@
+"""Cosine cam: w = w_0 cos 2 phi, v = -(w_0/2) sin 2 phi (the k = 2 mode alone, references.md 1.1).
+
+Its exact curve (the paper's reading keeps w in the material angle) is rho(psi) = r + w_0 +
+lam w_0 (cos 2 psi - 1) with lam making the perimeter 2 pi r; the elliptical cam is the other exact
+neighbour of the same small-displacement form.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+
+from strainwave.drive.generators.base import GeneratorSpec, Deformation, SmallDisplacementGenerator
+
+TYPE = "cosine"
+KEYS: dict = {}
+REQUIRED: set = set()
+DEFAULT_KINEMATICS = "paper"
+
+
+@dataclass(frozen=True)
+class CosineCam(SmallDisplacementGenerator):
+    """Cosine cam: w = w_0 cos 2phi."""
+
+    max_radial_deformation: float   #: w_0 (mm)
+    neutral_radius: float           #: r (mm)
+
+    name: ClassVar[str] = "cosine"
+
+    def description(self) -> str:
+        return "cosine cam, w = w0 cos 2φ"
+
+    def deformation(self, phi) -> Deformation:
+        phi = np.asarray(phi, dtype=float)
+        w0 = self.max_radial_deformation
+        c2, s2 = np.cos(2 * phi), np.sin(2 * phi)
+        return Deformation(w0 * c2, -0.5 * w0 * s2, -2 * w0 * s2, -4 * w0 * c2)
+
+
+@dataclass(frozen=True)
+class CosineSpec(GeneratorSpec):
+    type: ClassVar[str] = TYPE
+
+    def build(self, neutral_radius: float, w0: float) -> CosineCam:
+        return CosineCam(w0, neutral_radius)
+
+
+def spec_from_table(values: dict, base_dir) -> CosineSpec:
+    return CosineSpec()

@@ -1,0 +1,122 @@
+"""The paper's four-force ring (Eq. 2-3, corrected) and its modal series.
+
+Four-force ring, with k = w_0 / (A - 4/pi), A = sin b + (pi/2 - b) cos b, B = cos b + b sin b:
+
+    0 <= phi <= b:    w = k [A cos phi + phi sin b sin phi - 4/pi]
+                      v = -k [A sin phi + sin b (sin phi - phi cos phi) - (4/pi) phi]
+    b <= phi <= pi/2: w = k [B sin phi + (pi/2 - phi) cos b cos phi - 4/pi]
+                      v = -k [-B cos phi + (pi/2 - phi) cos b sin phi - cos b cos phi - (4/pi) phi + 2]
+
+Eq. 3 as printed has ``-cos b (cos phi + phi sin phi)`` in v: v then jumps at phi = b, is not zero
+at 90 deg and breaks dv/dphi = -w; ``-cos b cos phi`` (docs/readings.md, misprint 2) fixes all three. The
+printed theta of Eq. 3 has the wrong overall sign (misprint 3); here theta = (v - dw/dphi)/r in both
+ranges, as in Eq. 2. Outside [0, pi/2] the ring is continued by its symmetry: w and v are even and
+odd about phi = 0, even and odd about phi = pi/2 (w(pi - phi) = w(phi), v(pi - phi) = -v(phi)).
+
+The same ring as a modal series (references.md section 1.1, an inextensible ring under equal radial
+forces at +-b, pi +- b): w = c sum_{k = 2, 4, ...} cos(k b) / (k^2 - 1)^2 cos k phi, c normalising
+w(0) = w_0 (:func:`loaded_ring_coefficients`; the tests check it against the closed form).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+
+from strainwave.drive.generators.base import GeneratorSpec, Deformation, SmallDisplacementGenerator
+from strainwave.errors import DesignError
+
+TYPE = "four-force"
+KEYS = {"beta_deg": float}
+REQUIRED = {"beta_deg"}
+DEFAULT_KINEMATICS = "paper"
+
+
+@dataclass(frozen=True)
+class FourForceRing(SmallDisplacementGenerator):
+    """Ring deformed by four forces at +-beta about the major axis (Eq. 2-3, corrected)."""
+
+    max_radial_deformation: float   #: w_0 (mm)
+    beta: float                     #: force angle beta (rad)
+    neutral_radius: float           #: r (mm)
+
+    name: ClassVar[str] = "four-force"
+
+    @property
+    def curve_breaks(self) -> tuple:
+        b = self.beta
+        return (b, math.pi - b, math.pi + b, 2 * math.pi - b)
+
+    def description(self) -> str:
+        return f"four-force ring, β = {math.degrees(self.beta):.4g}°"
+
+    def deformation(self, phi) -> Deformation:
+        phi = np.asarray(phi, dtype=float)
+        b = self.beta
+        sb, cb = math.sin(b), math.cos(b)
+        A = sb + (math.pi / 2 - b) * cb
+        B = cb + b * sb
+        k = self.max_radial_deformation / (A - 4 / math.pi)
+        # Fold phi into [0, pi/2] by the ring's symmetries and remember the signs.
+        x = np.mod(phi + math.pi / 2, math.pi) - math.pi / 2     # even/odd about 0 with period pi
+        s_odd = np.where(x < 0, -1.0, 1.0)
+        x = np.abs(x)
+        s, c = np.sin(x), np.cos(x)
+        first = x <= b
+        q = math.pi / 2 - x
+        w = np.where(first, A * c + x * sb * s - 4 / math.pi, B * s + q * cb * c - 4 / math.pi)
+        v = np.where(first, A * s + sb * (s - x * c) - 4 / math.pi * x,
+                     -B * c + q * cb * s - cb * c - 4 / math.pi * x + 2.0)
+        dw = np.where(first, -A * s + sb * (s + x * c), B * c - cb * c - q * cb * s)
+        d2w = np.where(first, -A * c + sb * (2 * c - x * s), -B * s + 2 * cb * s - q * cb * c)
+        return Deformation(k * w, -k * v * s_odd, k * dw * s_odd, k * d2w)
+
+
+def loaded_ring_coefficients(beta: float, w0: float, terms: int) -> dict:
+    """a_k (mm), k = 2, 4, ... 2 terms, of the ring under equal radial forces at +-beta, pi +- beta."""
+    k = np.arange(2, 2 * terms + 1, 2)
+    a = np.cos(k * beta) / (k * k - 1.0) ** 2
+    a *= w0 / a.sum()
+    return dict(zip(k.tolist(), a.tolist()))
+
+
+def check_ring(w0: float, beta: float, key: str = "wave_generator.beta_deg") -> None:
+    """Eq. 2-3 describe a ring whose largest radial deformation is on the major axis; for beta above
+    about 40.8 deg the ring's w(phi) peaks elsewhere (and its factor w_0 / (A - 4/pi) is singular near
+    43.9 deg), so such a beta is refused rather than computed into a wrong shape."""
+    phi = np.linspace(0.0, math.pi / 2, 2001)
+    w = FourForceRing(w0, beta, 1.0).deformation(phi).w
+    k = int(np.argmax(w))
+    if not np.all(np.isfinite(w)) or w[k] > w0 * (1 + 1e-9):
+        raise DesignError(key,
+                          f"beta = {math.degrees(beta):.4g} deg: the four-force ring's radial deformation "
+                          f"then peaks at phi = {math.degrees(phi[k]):.1f} deg, not on the major axis "
+                          "(Eq. 2-3 hold for beta up to about 40.8 deg)")
+
+
+@dataclass(frozen=True)
+class FourForceSpec(GeneratorSpec):
+    beta: float                         #: force angle (rad)
+
+    type: ClassVar[str] = TYPE
+
+    def file_keys(self) -> dict:
+        from strainwave.drive.generators import degrees_for_file
+        return {"beta_deg": degrees_for_file(self.beta)}
+
+    def build(self, neutral_radius: float, w0: float) -> FourForceRing:
+        return FourForceRing(w0, self.beta, neutral_radius)
+
+    def validate(self, neutral_radius: float, w0: float) -> None:
+        check_ring(w0, self.beta)
+
+
+def spec_from_table(values: dict, base_dir) -> FourForceSpec:
+    beta_deg = values["beta_deg"]
+    if not 0 < beta_deg < 90:
+        raise DesignError("wave_generator.beta_deg", f"must lie between 0 and 90 deg, got {beta_deg} "
+                          "(beta = 0 is the two-roller generator, type = \"two-roller\")")
+    return FourForceSpec(math.radians(beta_deg))
