@@ -8,6 +8,7 @@ for convergence studies.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -50,11 +51,18 @@ class Accuracy:
                         self.contact_spacing / factor, int(self.gap_count * factor))
 
 
+@functools.lru_cache(maxsize=32)
+def _build_generator(spec, neutral_radius: float, w0: float):
+    # Generators are immutable and tabulate their exact curve once: the optimiser's candidates, which
+    # differ in the rack only, share one.
+    return spec.build(neutral_radius, w0)
+
+
 def wave_generator_of(design: Design, neutral_radius: float | None = None, w0: float | None = None):
     """The design's wave generator, at its own r and w_0 or at the ones given (sensitivity runs)."""
     d = design.drive
-    return design.wave_generator.build(d.neutral_radius if neutral_radius is None else neutral_radius,
-                                       d.max_radial_deformation if w0 is None else w0)
+    return _build_generator(design.wave_generator, d.neutral_radius if neutral_radius is None else neutral_radius,
+                            d.max_radial_deformation if w0 is None else w0)
 
 
 def kinematics_of(design: Design) -> str:

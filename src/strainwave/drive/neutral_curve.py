@@ -14,9 +14,10 @@ the curve's outward normal there. With sigma = |dz/dt| and t(s) the inverse of s
     d/dphi = (r / sigma) d/dt
     kappa = Im(conj(dz/dt) d2z/dt2) / sigma^3,        d(psi + mu)/dphi = r kappa
 
-s(t) is integrated by 10-point Gauss-Legendre on panels whose edges include the curve's break points
-(where a derivative jumps), so it is exact to rounding; t(s) is solved by Newton's method, which
-converges to rounding or raises.
+s(t) is integrated by 8-point Gauss-Legendre on panels whose edges include the curve's break points
+(where a derivative jumps), so it is exact to rounding; t(s) is the quintic Hermite interpolant on the
+panels (t, dt/ds = 1/sigma, d2t/ds2 = -sigma'/sigma^3 at their ends), checked on tabulation against
+Newton's method on s(t) (which converges to rounding or raises) within PARAMETER_TOLERANCE.
 """
 
 from __future__ import annotations
@@ -31,7 +32,7 @@ from scipy.optimize import brentq
 from strainwave.errors import GeometryError
 
 TWO_PI = 2.0 * math.pi
-_NODES, _WEIGHTS = np.polynomial.legendre.leggauss(10)
+_NODES, _WEIGHTS = np.polynomial.legendre.leggauss(8)
 
 
 @dataclass(frozen=True)
@@ -54,6 +55,7 @@ class ArcLength:
     curve: Callable                 #: t -> CurvePoints
     edges: np.ndarray               #: panel edges on [0, 2 pi]
     cumulative: np.ndarray          #: s at the edges
+    edge_rates: np.ndarray          #: dt/ds and d2t/ds2 at the edges, shape (2, n)
 
     @property
     def perimeter(self) -> float:
@@ -73,30 +75,85 @@ class ArcLength:
         turns = np.floor(t / TWO_PI)
         return turns * self.perimeter + self._partial(t - turns * TWO_PI)
 
-    def parameter(self, s) -> np.ndarray:
-        """The t at arc length s from the vertex (any real s), by Newton's method."""
+    def _reduce(self, s):
         s = np.asarray(s, dtype=float)
         turns = np.floor(s / self.perimeter)
-        s0 = s - turns * self.perimeter
+        return s - turns * self.perimeter, turns * TWO_PI
+
+    def parameter(self, s) -> np.ndarray:
+        """The t at arc length s from the vertex (any real s): the quintic Hermite interpolant of t(s)
+        on the panels (t, dt/ds, d2t/ds2 at both ends), checked against :meth:`solve` when tabulated."""
+        s0, shift = self._reduce(s)
+        j = np.clip(np.searchsorted(self.cumulative, s0, side="right") - 1, 0, self.edges.size - 2)
+        ds = self.cumulative[j + 1] - self.cumulative[j]
+        x = (s0 - self.cumulative[j]) / ds
+        x2, x3 = x * x, x * x * x
+        x4, x5 = x3 * x, x3 * x2
+        d1, d2 = self.edge_rates
+        t = ((1 - 10 * x3 + 15 * x4 - 6 * x5) * self.edges[j] + (10 * x3 - 15 * x4 + 6 * x5) * self.edges[j + 1]
+             + ds * ((x - 6 * x3 + 8 * x4 - 3 * x5) * d1[j] + (-4 * x3 + 7 * x4 - 3 * x5) * d1[j + 1])
+             + ds * ds * (0.5 * (x2 - 3 * x3 + 3 * x4 - x5) * d2[j] + 0.5 * (x3 - 2 * x4 + x5) * d2[j + 1]))
+        return t + shift
+
+    def solve(self, s) -> np.ndarray:
+        """The t at arc length s by Newton's method on s(t), to rounding, or GeometryError."""
+        s0, shift = self._reduce(s)
         t = np.interp(s0, self.cumulative, self.edges)
         for _ in range(30):
             step = (self._partial(t) - s0) / _speed(self.curve, t)
             t = np.clip(t - step, 0.0, TWO_PI)
             if np.all(np.abs(step) <= 1e-14):
-                return t + turns * TWO_PI
+                return t + shift
         raise GeometryError(f"the arc length of the neutral curve cannot be inverted (Newton step "
                             f"{np.max(np.abs(step)):.3g} rad after 30 iterations)")
 
 
-def arc_length(curve: Callable, breaks=(), panels: int = 256) -> ArcLength:
-    """Tabulate s(t) of ``curve`` over one turn; ``breaks`` (rad) are where its derivatives may jump."""
+#: Largest error (rad) of the interpolant of t(s) against Newton's solution, checked when tabulated.
+PARAMETER_TOLERANCE = 1e-13
+
+
+def _edges(breaks, panels: int) -> np.ndarray:
     edges = np.union1d(np.linspace(0.0, TWO_PI, panels + 1), np.mod(np.asarray(breaks, dtype=float), TWO_PI))
     edges = edges[np.concatenate([[True], np.diff(edges) > 1e-12])]
     edges[-1] = TWO_PI
+    return edges
+
+
+def _panel_lengths(curve: Callable, edges: np.ndarray) -> np.ndarray:
     half = 0.5 * np.diff(edges)
     nodes = edges[:-1, None] + half[:, None] * (_NODES + 1.0)
-    pieces = half * (_speed(curve, nodes) @ _WEIGHTS)
-    return ArcLength(curve, edges, np.concatenate([[0.0], np.cumsum(pieces)]))
+    return half * (_speed(curve, nodes) @ _WEIGHTS)
+
+
+def perimeter(curve: Callable, breaks=(), panels: int = 256) -> float:
+    """Perimeter of ``curve`` (mm), Gauss-Legendre on panels as :func:`arc_length` tabulates them."""
+    return float(np.sum(_panel_lengths(curve, _edges(breaks, panels))))
+
+
+def _table(curve: Callable, edges: np.ndarray) -> ArcLength:
+    pieces = _panel_lengths(curve, edges)
+    p = curve(edges)
+    sigma = np.abs(p.dz)
+    dsigma = np.real(np.conj(p.dz) * p.d2z) / sigma             # d sigma / dt
+    rates = np.stack([1.0 / sigma, -dsigma / sigma**3])          # dt/ds, d2t/ds2
+    return ArcLength(curve, edges, np.concatenate([[0.0], np.cumsum(pieces)]), rates)
+
+
+def arc_length(curve: Callable, breaks=(), panels: int = 256) -> ArcLength:
+    """Tabulate s(t) of ``curve`` over one turn; ``breaks`` (rad) are where its derivatives may jump.
+
+    The panels are halved until the interpolant of t(s) agrees with Newton's solution within
+    PARAMETER_TOLERANCE at three points inside every panel.
+    """
+    for _ in range(4):
+        table = _table(curve, _edges(breaks, panels))
+        probe = (table.cumulative[:-1, None] + np.diff(table.cumulative)[:, None] * np.array([0.25, 0.5, 0.75])).ravel()
+        error = float(np.max(np.abs(table.parameter(probe) - table.solve(probe))))
+        if error <= PARAMETER_TOLERANCE:
+            return table
+        panels *= 2
+    raise GeometryError(f"the neutral curve's arc length cannot be tabulated: the interpolant of t(s) is off by "
+                        f"{error:.3g} rad with {panels // 2} panels")
 
 
 @dataclass(frozen=True)
@@ -142,7 +199,7 @@ def _inextensible(scaled, neutral_radius: float, w0: float, breaks):
     r = neutral_radius
 
     def excess(lam):
-        return arc_length(scaled(lam), breaks).perimeter - TWO_PI * r
+        return perimeter(scaled(lam), breaks) - TWO_PI * r
 
     try:
         lam = brentq(excess, 0.5, 2.0, xtol=1e-15, rtol=4 * np.finfo(float).eps)

@@ -9,26 +9,28 @@ the twin's ``ring.py``): sigma = E s Delta kappa / 2, with s the rim thickness a
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
 
-from strainwave.drive.generators.base import curvature_extreme
-
-#: Samples per turn of the harmonic analysis of w in the material angle.
-HARMONIC_SAMPLES = 512
+from strainwave.drive.generators.base import curvature_extreme, harmonics
 
 
 def material_harmonics(motion, orders=(0, 2, 4, 6, 8)) -> dict:
     """{"a<k>": a_k} (mm) of w(phi) = sum a_k cos k phi in the material angle phi, the motion's reading."""
-    n = HARMONIC_SAMPLES
-    phi = np.arange(n) * (2 * math.pi / n)
-    f = np.fft.rfft(motion.wave(phi).w) / n
-    return {f"a{k}": float(f[k].real * (1 if k == 0 else 2)) for k in orders}
+    a, _b = harmonics(lambda phi: motion.wave(phi).w)
+    return {f"a{k}": float(a[k]) for k in orders}
 
 
 def wave_generator_figures(motion, rim_thickness: float | None = None, youngs_modulus: float | None = None) -> dict:
     """The wave generator's figures for the summary, the report and the JSON (mm, deg, 1/mm, MPa)."""
+    out = _figures(motion, rim_thickness, youngs_modulus)
+    return {**out, "harmonics_mm": dict(out["harmonics_mm"])}
+
+
+@functools.lru_cache(maxsize=32)
+def _figures(motion, rim_thickness, youngs_modulus) -> dict:
     wg = motion.wave_generator
     r = motion.neutral_radius
     w0 = wg.max_radial_deformation

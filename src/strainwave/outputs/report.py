@@ -54,9 +54,10 @@ CAPTIONS = {
         "(right). A stretch formed by the FS tip corner is edge contact: a sharp corner, not a flank, "
         "shapes the CS there."),
     "wave_generator": lambda ev: (
-        "The wave generator's radial deformation w, tangential displacement v and the tilt μ of the FS "
-        "tooth axis over one turn (Eq. 2-4). Look for smooth curves, w = w0 at the major axis and v = 0 at "
-        "0°, 90°, 180°."),
+        "The wave generator's radial deformation w, tangential displacement v, the tilt μ of the FS tooth "
+        "axis and the curvature change of the neutral curve over one turn, in the design's kinematic "
+        f"reading ({ev.motion.kinematics}), dotted: the cosine cam of the same w0. Look for smooth curves, "
+        "w = w0 at the major axis and v = 0 at 0°, 90°, 180°."),
 }
 
 #: Labels and units of the key figures in Evaluation.figures, in report order.
@@ -169,6 +170,24 @@ def figure_svg(fig, prefix: str) -> str:
     return _unique_ids(text[text.index("<svg"):], prefix)
 
 
+def _wave_generator_rows(g: dict) -> list:
+    """The wave generator's description and figures (strainwave.drive.rim.wave_generator_figures)."""
+    rows = [("wave generator", g["description"]), ("kinematics", g["kinematics"])]
+    if "cam_semi_major_mm" in g:
+        rows += [("cam semi-axes a_c, b_c", f"{g['cam_semi_major_mm']:.6f}, {g['cam_semi_minor_mm']:.6f} mm")]
+    if "fit_rms_mm" in g:
+        rows += [("fit of the measured curve (rms, largest)",
+                  f"{g['fit_rms_mm'] * 1e3:.3f}, {g['fit_max_mm'] * 1e3:.3f} µm; perimeter scaled by {g['perimeter_scale']:.9f}")]
+    rows += [("minor-axis deformation w(90°)", _fmt(g["minor_axis_deformation_mm"], "mm")),
+             ("harmonics of w a0, a2, a4, a6", ", ".join(f"{g['harmonics_mm'][k] * 1e3:.4f}" for k in ("a0", "a2", "a4", "a6")) + " µm"),
+             ("largest curvature change |Δκ|", f"{g['max_curvature_change_per_mm']:.5g} 1/mm at φ = "
+              f"{g['max_curvature_change_phi_deg']:.2f}° (r²|Δκ|/w0 = {g['max_curvature_change_r2_per_w0']:.4f}; cosine 3)")]
+    if g["max_rim_bending_stress_mpa"] is not None:
+        rows.append(("rim bending stress E s |Δκ|/2, largest",
+                     f"{g['max_rim_bending_stress_mpa']:.2f} MPa (s = {g['rim_thickness_mm']:g} mm, E = {g['youngs_modulus_mpa']:g} MPa)"))
+    return rows
+
+
 def _inputs(ev) -> str:
     d = ev.design
     dr = d.drive
@@ -177,8 +196,7 @@ def _inputs(ev) -> str:
         ("module m", _fmt(dr.module, "mm")), ("neutral radius r", _fmt(dr.neutral_radius, "mm")),
         ("max. radial deformation w0", _fmt(dr.max_radial_deformation, "mm")),
         ("working depth h_n", _fmt(dr.working_depth, "mm")),
-        ("wave generator", ev.figures["wave_generator"]["description"]),
-        ("kinematics", ev.figures["wave_generator"]["kinematics"]),
+        *_wave_generator_rows(ev.figures["wave_generator"]),
     ]
     rack = d.rack
     rack_rows = []

@@ -101,8 +101,18 @@ class SmallDisplacementGenerator(WaveGenerator):
         return {"exact_shape_scale": self._exact[1]}
 
 
-#: Samples per turn of the exact curve's harmonic analysis; harmonics above a quarter of it are dropped.
+#: Samples per turn of the harmonic analyses of w; harmonics above a quarter of it are dropped.
 HARMONIC_SAMPLES = 512
+
+
+def harmonics(w_of_phi) -> tuple[np.ndarray, np.ndarray]:
+    """(a_k, b_k), k = 0 .. HARMONIC_SAMPLES/4, of w(phi) = sum a_k cos k phi + b_k sin k phi over a turn."""
+    n = HARMONIC_SAMPLES
+    f = np.fft.rfft(w_of_phi(np.arange(n) * (2 * math.pi / n))) / n
+    keep = n // 4 + 1
+    a, b = 2 * f.real[:keep], -2 * f.imag[:keep]
+    a[0] /= 2
+    return a, b
 
 
 class ExactCurveGenerator(WaveGenerator):
@@ -112,14 +122,8 @@ class ExactCurveGenerator(WaveGenerator):
 
     @cached_property
     def material_harmonics(self) -> tuple[np.ndarray, np.ndarray]:
-        """(a_k, b_k), k = 0 .. HARMONIC_SAMPLES/4, of w = rho(phi) - r at the material angle phi."""
-        n = HARMONIC_SAMPLES
-        phi = np.arange(n) * (2 * math.pi / n)
-        f = np.fft.rfft(self.exact_pose(phi).radius - self.neutral_radius) / n
-        keep = n // 4 + 1
-        a, b = 2 * f.real[:keep], -2 * f.imag[:keep]
-        a[0] /= 2
-        return a, b
+        """(a_k, b_k) of w = rho(phi) - r at the material angle phi (:func:`harmonics`)."""
+        return harmonics(lambda phi: self.exact_pose(phi).radius - self.neutral_radius)
 
     @cached_property
     def _modal_terms(self):
@@ -133,7 +137,7 @@ class ExactCurveGenerator(WaveGenerator):
         return modal_deformation(phi, *self._modal_terms)
 
 
-def curvature_extreme(curvature_change, period: float = 2 * math.pi, samples: int = 7201):
+def curvature_extreme(curvature_change, period: float = 2 * math.pi, samples: int = 1441):
     """Largest |Delta kappa| (1/mm) over a turn and the phi (rad) where it occurs: the largest of a
     grid of ``samples`` points, then refined on its neighbourhood (bounded scalar search)."""
     from scipy.optimize import minimize_scalar

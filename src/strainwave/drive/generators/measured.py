@@ -24,7 +24,7 @@ from typing import ClassVar
 import numpy as np
 
 from strainwave.drive.generators.base import ExactCurveGenerator, GeneratorSpec
-from strainwave.drive.neutral_curve import arc_length, inextensible_polar_curve, polar_curve
+from strainwave.drive.neutral_curve import inextensible_polar_curve, perimeter, polar_curve
 from strainwave.errors import DesignError
 
 TYPE = "measured"
@@ -117,7 +117,7 @@ class MeasuredSpec(GeneratorSpec):
 
     @cached_property
     def perimeter(self) -> float:
-        return arc_length(polar_curve(self._curve[0]), self._curve[1]).perimeter
+        return perimeter(polar_curve(self._curve[0]), self._curve[1])
 
     def scale(self, neutral_radius: float) -> float:
         return 2 * math.pi * neutral_radius / self.perimeter

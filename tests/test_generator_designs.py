@@ -1,0 +1,118 @@
+"""Every command with every wave generator (examples/paper-90-*.toml), and the generators' bad input."""
+
+import json
+import math
+from pathlib import Path
+
+import pytest
+import tomllib
+import tomlkit
+
+from strainwave.cli.main import main
+from strainwave.design.files import load_design
+from strainwave.drive.generators import registry
+
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+FILES = {"four-force": "paper-90.toml", **{t: f"paper-90-{t}.toml" for t in registry() if t != "four-force"}}
+
+
+def test_every_generator_has_an_example():
+    for wg_type, name in FILES.items():
+        assert load_design(EXAMPLES / name).wave_generator.type == wg_type
+
+
+@pytest.mark.parametrize("wg_type", sorted(set(FILES) - {"four-force"}))
+def test_design_runs_under_every_generator(wg_type, tmp_path, capsys):
+    out = tmp_path / "d.json"
+    assert main(["design", str(EXAMPLES / FILES[wg_type]), "--json", str(out)]) == 0
+    text = capsys.readouterr().out
+    g = json.loads(out.read_text())["figures"]["wave_generator"]
+    assert g["type"] == wg_type
+    assert abs(g["exact_curve_perimeter_error"]) < 1e-12
+    assert g["kinematics"] == ("exact" if wg_type in ("elliptical-cam", "measured") else "paper")
+    # sigma = E s max|dkappa| / 2, printed with where it is largest.
+    assert g["max_rim_bending_stress_mpa"] == pytest.approx(
+        g["youngs_modulus_mpa"] * g["rim_thickness_mm"] * g["max_curvature_change_per_mm"] / 2, rel=1e-12)
+    assert "rim bending stress sigma = E s dkappa / 2: largest" in text
+    if wg_type == "elliptical-cam":
+        assert g["cam_semi_major_mm"] == pytest.approx(45.0 + 0.36 - 4.0, abs=1e-12)
+        assert "cam a_c = 41.360000 mm, b_c = 40.638412 mm" in text
+        assert g["neutral_semi_minor_mm"] - 45.0 == pytest.approx(g["minor_axis_deformation_mm"], abs=1e-9)
+    if wg_type == "measured":
+        assert g["fit_rms_mm"] <= 1e-3 + 1e-9 and "radii are scaled by" in text
+
+
+def test_report_plot_export_and_optimise_with_an_exact_generator(tmp_path, capsys):
+    cam = str(EXAMPLES / FILES["elliptical-cam"])
+    assert main(["report", cam, "-o", str(tmp_path / "r.html")]) == 0
+    html = (tmp_path / "r.html").read_text()
+    assert "elliptical cam a_c = 41.360000" in html
+    assert main(["export", str(EXAMPLES / FILES["measured"]), "--format", "svg", "--part", "cs",
+                 "--out", str(tmp_path / "cs.svg")]) == 0
+    out = tmp_path / "opt.toml"
+    assert main(["optimise", str(EXAMPLES / FILES["measured"]), "-o", str(out), "--max-evaluations", "3",
+                 "--quiet"]) in (0, 1)
+    back = load_design(out)
+    assert back.wave_generator == load_design(EXAMPLES / FILES["measured"]).wave_generator
+
+
+def _write(tmp_path, example: str, change: dict, drop=()) -> Path:
+    data = tomllib.loads((EXAMPLES / example).read_text())
+    for section, values in change.items():
+        if values is None:
+            data.pop(section, None)
+        else:
+            data.setdefault(section, {}).update(values)
+    for section, key in drop:
+        data[section].pop(key)
+    path = tmp_path / "bad.toml"
+    path.write_text(tomlkit.dumps(data))
+    return path
+
+
+BAD = [
+    ("paper-90.toml", {"wave_generator": {"type": "oval"}}, (), "wave_generator.type", "elliptical-cam"),
+    ("paper-90.toml", {"wave_generator": {"type": "cosine"}}, (), "wave_generator.beta_deg", "unknown key"),
+    ("paper-90-elliptical-cam.toml", {"wave_generator": {"beta_deg": 20.0}}, (), "wave_generator.beta_deg",
+     "elliptical-cam"),
+    ("paper-90-fourier.toml", {}, (("wave_generator", "coefficients"),), "wave_generator.coefficients", "missing"),
+    ("paper-90-fourier.toml", {"drive": {"max_radial_deformation": 0.4}}, (), "drive.max_radial_deformation",
+     "sets w_0"),
+    ("paper-90-fourier.toml", {"wave_generator": {"coefficients": [0.1, -0.2]}}, (), "wave_generator.coefficients",
+     "positive"),
+    ("paper-90-fourier.toml", {"wave_generator": {"coefficients": [0.2, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.01]}}, (),
+     "wave_generator.coefficients", "major axis"),
+    ("paper-90-elliptical-cam.toml", {"wave_generator": {"offset": 44.8}}, (), "wave_generator.offset",
+     "inextensible"),
+    ("paper-90-elliptical-cam.toml", {"wave_generator": {"offset": -1.0}}, (), "wave_generator.offset", "positive"),
+    ("paper-90-elliptical-cam.toml", {"analysis": {"normal": "linear"}}, (), "analysis.normal", "paper's reading"),
+    ("paper-90.toml", {"analysis": {"kinematics": "linear"}}, (), "analysis.kinematics", "exact"),
+    ("paper-90-measured.toml", {"wave_generator": {"file": "missing.csv"}}, (), "wave_generator.file", "not exist"),
+    ("paper-90-cosine.toml", {"material": {"youngs_modulus": -1.0}}, (), "material.youngs_modulus", "positive"),
+]
+
+
+@pytest.mark.parametrize("example, change, drop, key, word", BAD)
+def test_bad_generator_input_names_the_key_and_exits_2(tmp_path, capsys, example, change, drop, key, word):
+    assert main(["design", str(_write(tmp_path, example, change, drop))]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and key in err and word in err, err
+
+
+def _curve_file(tmp_path, rows) -> Path:
+    (tmp_path / "curve.csv").write_text("angle_deg,radius_mm\n" + "".join(f"{a},{r}\n" for a, r in rows))
+    return _write(tmp_path, "paper-90-measured.toml", {"wave_generator": {"file": "curve.csv"}})
+
+
+@pytest.mark.parametrize("rows, word", [
+    ([(a, 45 + 0.36 * math.cos(math.radians(2 * a))) for a in range(0, 181, 5)], "not a closed curve"),
+    ([(a, 45.2) for a in range(0, 360, 10)][::-1], "star-shaped"),
+    ([(0, 45.36), (360, 45.3)] + [(a, 45.2) for a in range(10, 350, 10)], "increase"),
+    ([(a, 45 + 0.36 * math.cos(math.radians(2 * a))) for a in range(0, 361, 10)][:-1] + [(360, 45.0)], "not closed"),
+    ([(a, 45.0 - 0.36 * math.cos(math.radians(2 * a))) for a in range(0, 360, 10)], "major axis"),
+    ([(0, 45.0), (10, "x")], "line 3"),
+])
+def test_bad_measured_curves_are_refused(tmp_path, capsys, rows, word):
+    assert main(["design", str(_curve_file(tmp_path, rows))]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "wave_generator.file" in err and word in err, err

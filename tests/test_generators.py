@@ -1,0 +1,165 @@
+"""Wave generators against closed forms and published numbers (references.md section 1, tests (i)-(vi)),
+the exact reading's arc length, and the two readings' second-order agreement."""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import quad
+
+from strainwave.drive.generators import registry
+from strainwave.drive.generators.base import modal_deformation
+from strainwave.drive.generators.cosine import CosineCam
+from strainwave.drive.generators.elliptical_cam import EllipticalCam, cam_semi_axes
+from strainwave.drive.generators.four_force import FourForceRing, loaded_ring_coefficients
+from strainwave.drive.generators.fourier import FourierDeformation
+from strainwave.drive.generators.measured import MeasuredSpec
+from strainwave.drive.generators.two_roller import TwoRoller
+from strainwave.drive.kinematics import HarmonicMotion
+from strainwave.drive.rim import material_harmonics
+
+
+def _measured(r=45.0):
+    """A synthetic measured curve: an ellipse-like oval with a 4th harmonic, 5 % long, 120 points."""
+    psi = np.radians(np.arange(0.0, 360.0, 3.0))
+    rho = 1.05 * (r + 0.36 * np.cos(2 * psi) + 0.004 * np.cos(4 * psi))
+    return MeasuredSpec("synthetic.csv", tuple(psi), tuple(rho), 0.0)
+
+
+def _all_generators(r=45.0, w0=0.36):
+    spec = _measured(r)
+    return {
+        "four-force": FourForceRing(w0, math.radians(25), r), "two-roller": TwoRoller(w0, 0.0, r),
+        "cosine": CosineCam(w0, r), "elliptical-cam": EllipticalCam(w0, 4.0, r),
+        "fourier": FourierDeformation((0.3555, 0.0045), w0, r), "measured": spec.build(r, spec.deformation_of(r)),
+    }
+
+
+def test_every_registered_type_is_tested():
+    assert set(registry()) == set(_all_generators())
+
+
+# (i) the four-force ring's modal series cos(k beta)/(k^2 - 1)^2 is Eq. 2-3.
+@pytest.mark.parametrize("beta_deg", [0.0, 10.0, 22.5, 30.0, 40.0])
+def test_modal_series_of_the_loaded_ring_is_eq2(beta_deg):
+    beta, w0 = math.radians(beta_deg), 1.0
+    phi = np.linspace(0.0, math.pi, 361)
+    closed = FourForceRing(w0, beta, 45.0).deformation(phi)
+    series = modal_deformation(phi, loaded_ring_coefficients(beta, w0, 5000))
+    assert np.max(np.abs(series.w - closed.w)) < 1e-10 * w0
+    assert np.max(np.abs(series.v - closed.v)) < 1e-10 * w0
+
+
+# (ii) two-roller (Resal): the minor axis and the curvature change at the rollers.
+def test_two_roller_minor_axis_and_curvature_at_the_rollers():
+    r, w0 = 45.0, 0.36
+    wave = HarmonicMotion(TwoRoller(w0, 0.0, r), r, 260, 262).wave(np.array([0.0, math.pi / 2]))
+    assert wave.w[1] / w0 == pytest.approx(-0.918277, abs=1e-6)
+    assert abs(wave.curvature_change[0]) * r * r / w0 == pytest.approx(4.2790, abs=1e-4)
+    # The closed form at beta = 0: (w + w'')(0) / w(0) = -1/2 / (pi^2/16 - 1/2).
+    assert wave.curvature_change[0] * r * r / w0 == pytest.approx(0.5 / (math.pi**2 / 16 - 0.5), rel=1e-12)
+
+
+# (iii) the cosine cam is the k = 2 mode alone.
+def test_cosine_has_only_the_second_harmonic():
+    h = material_harmonics(HarmonicMotion(CosineCam(0.36, 45.0), 45.0, 260, 262))
+    assert h["a2"] == pytest.approx(0.36, abs=1e-15)
+    assert max(abs(h[k]) for k in ("a0", "a4", "a6", "a8")) < 1e-15
+
+
+# (iv) the inextensible ellipse (offset 0): b, material-angle harmonics, v(45 deg); Ramanujan's b.
+@pytest.mark.parametrize("r, w0, b, a0, a2, a4", [
+    (25.0, 0.5, 24.494948722, -5.050e-3, 0.5024622, 2.523e-3),
+    (20.0, 0.3, 19.697732803, -2.267e-3, 0.3011123, 1.133e-3),
+])
+def test_inextensible_ellipse_matches_the_oracles(r, w0, b, a0, a2, a4):
+    cam = EllipticalCam(w0, 0.0, r)
+    assert cam.semi_axes[1] == pytest.approx(b, abs=1e-9)
+    a = r + w0
+    assert cam.semi_axes[1] == pytest.approx((12 * r - 7 * a + 4 * math.sqrt(a * (3 * r - 2 * a))) / 9, abs=1e-6)
+    h = material_harmonics(HarmonicMotion(cam, r, 100, 102, kinematics="exact"))
+    assert h["a0"] == pytest.approx(a0, abs=1e-6)
+    assert h["a2"] == pytest.approx(a2, abs=1e-7)
+    assert h["a4"] == pytest.approx(a4, abs=1e-6)
+
+
+def test_ellipse_v_at_45_and_its_departure_from_the_linear_rule():
+    r, w0 = 25.0, 0.5
+    motion = HarmonicMotion(EllipticalCam(w0, 0.0, r), r, 100, 102, kinematics="exact")
+    assert motion.wave(np.array([math.pi / 4])).v[0] == pytest.approx(-0.251440, abs=1e-6)
+    # The exact ellipse breaks dv/dphi = -w at second order: 20.2 um here (references.md 1.3).
+    phi = np.linspace(0.0, math.pi, 20001)
+    wave = motion.wave(phi)
+    assert np.max(np.abs(np.gradient(wave.v, phi) + wave.w)) == pytest.approx(20.2e-3, abs=0.1e-3)
+
+
+def test_zheng_scale_ellipse():
+    assert cam_semi_axes(46.8, 0.36, 0.0)[1] == pytest.approx(46.438610008, abs=1e-9)
+
+
+# (vi) simeonwolf/harmonic-drive config/i50: d_i 100, s_st 2, ball 5, z 100 (neutral radius 51, offset 6).
+def test_simeonwolf_i50_semi_axes():
+    a, b = cam_semi_axes(51.0, 1.02, 6.0)
+    assert a == pytest.approx(46.0200, abs=1e-9)
+    assert b == pytest.approx(43.968305, abs=1e-6)
+
+
+# (v) every exact curve is inextensible: arc length r phi at phi, perimeter 2 pi r.
+@pytest.mark.parametrize("name", sorted(_all_generators()))
+def test_exact_curve_is_inextensible_on_arc_length(name):
+    wg = _all_generators()[name]
+    r = wg.neutral_radius
+    speed = lambda t: abs(complex(wg.curve(np.array([t])).dz[0]))
+    points = [b for b in wg.curve_breaks if 0 < b < 2 * math.pi]
+    total = quad(speed, 0.0, 2 * math.pi, points=points or None, epsabs=0.0, epsrel=1e-13, limit=500)[0]
+    assert abs(total / (2 * math.pi * r) - 1) < 1e-12
+    assert abs(wg.arc.perimeter / (2 * math.pi * r) - 1) < 1e-12
+    for phi in (0.3, 1.0, 2.0, 4.0):
+        t = float(wg.arc.parameter(np.array([r * phi]))[0])
+        inner = [b for b in points if b < t]
+        s = quad(speed, 0.0, t, points=inner or None, epsabs=0.0, epsrel=1e-13, limit=500)[0]
+        assert abs(s - r * phi) < 1e-9
+
+
+@pytest.mark.parametrize("name", sorted(_all_generators()))
+def test_curve_derivatives_and_exact_motion_rates(name):
+    wg = _all_generators()[name]
+    t = np.linspace(0.05, 6.2, 97)
+    h = 1e-5
+    p, hi, lo = wg.curve(t), wg.curve(t + h), wg.curve(t - h)
+    assert np.max(np.abs((hi.z - lo.z) / (2 * h) - p.dz)) < 1e-7 * wg.neutral_radius
+    assert np.max(np.abs((hi.dz - lo.dz) / (2 * h) - p.d2z)) < 1e-6 * wg.neutral_radius
+    motion = HarmonicMotion(wg, wg.neutral_radius, 260, 262, kinematics="exact")
+    phi = np.linspace(-1.5, 1.5, 61)
+    st, up, dn = motion.state(phi), motion.state(phi + 1e-6), motion.state(phi - 1e-6)
+    assert np.max(np.abs((up.turn - dn.turn) / 2e-6 - st.turn_rate)) < 1e-7
+    assert np.max(np.abs((up.origin - dn.origin) / 2e-6 - st.origin_rate)) < 1e-6
+
+
+@pytest.mark.parametrize("name", sorted(_all_generators()))
+def test_small_displacement_forms_keep_dv_dphi_minus_w(name):
+    wg = _all_generators()[name]
+    phi = np.linspace(-math.pi, math.pi, 200001)
+    d = wg.deformation(phi)
+    assert np.max(np.abs(np.gradient(d.v, phi)[1:-1] + d.w[1:-1])) < 1e-8
+
+
+@pytest.mark.parametrize("make", [
+    lambda w0: CosineCam(w0, 45.0), lambda w0: FourForceRing(w0, math.radians(25), 45.0),
+    lambda w0: EllipticalCam(w0, 4.0, 45.0)], ids=["cosine", "four-force", "elliptical-cam"])
+def test_the_two_readings_agree_to_second_order(make):
+    phi = np.linspace(-math.pi / 2, math.pi / 2, 181)
+    ratios = []
+    for w0 in (0.36, 0.18, 0.09, 0.045):
+        wg = make(w0)
+        exact = HarmonicMotion(wg, 45.0, 260, 262, kinematics="exact").state(phi)
+        paper = HarmonicMotion(wg, 45.0, 260, 262).state(phi)
+        ratios.append(np.max(np.abs(exact.origin - paper.origin)) / (w0 * w0 / 45.0))
+    assert 0.1 < ratios[0] < 10
+    assert np.max(np.abs(np.array(ratios) / ratios[-1] - 1)) < 0.05
+
+
+def test_exact_reading_of_a_small_displacement_form_keeps_the_major_vertex():
+    wg = FourForceRing(0.36, math.radians(25), 45.0)
+    pose = wg.exact_pose(np.array([0.0]))
+    assert pose.radius[0] == pytest.approx(45.36, abs=1e-12) and abs(pose.angle[0]) < 1e-15
