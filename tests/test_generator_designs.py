@@ -39,7 +39,7 @@ def test_design_runs_under_every_generator(wg_type, tmp_path, capsys):
         assert "cam a_c = 41.360000 mm, b_c = 40.638412 mm" in text
         assert g["neutral_semi_minor_mm"] - 45.0 == pytest.approx(g["minor_axis_deformation_mm"], abs=1e-9)
     if wg_type == "measured":
-        assert g["fit_rms_mm"] <= 1e-3 + 1e-9 and "radii are scaled by" in text
+        assert g["fit_rms_mm"] <= 0.5e-3 * 1.001 and "radii are scaled by" in text
 
 
 def test_report_plot_export_and_optimise_with_an_exact_generator(tmp_path, capsys):
@@ -50,10 +50,16 @@ def test_report_plot_export_and_optimise_with_an_exact_generator(tmp_path, capsy
     assert main(["export", str(EXAMPLES / FILES["measured"]), "--format", "svg", "--part", "cs",
                  "--out", str(tmp_path / "cs.svg")]) == 0
     out = tmp_path / "opt.toml"
-    assert main(["optimise", str(EXAMPLES / FILES["measured"]), "-o", str(out), "--max-evaluations", "3",
+    assert main(["optimise", str(EXAMPLES / FILES["measured"]), "-o", str(out), "--max-evaluations", "20",
                  "--quiet"]) in (0, 1)
-    back = load_design(out)
-    assert back.wave_generator == load_design(EXAMPLES / FILES["measured"]).wave_generator
+    assert load_design(out).wave_generator == load_design(EXAMPLES / FILES["measured"]).wave_generator
+
+
+@pytest.mark.parametrize("wg_type", sorted(FILES))
+def test_design_files_round_trip_under_every_generator(wg_type, tmp_path):
+    from strainwave.design.suggest import write_design
+    design = load_design(EXAMPLES / FILES[wg_type])
+    assert load_design(write_design(design, tmp_path / "back.toml")) == design
 
 
 def _write(tmp_path, example: str, change: dict, drop=()) -> Path:
@@ -80,7 +86,7 @@ BAD = [
      "sets w_0"),
     ("paper-90-fourier.toml", {"wave_generator": {"coefficients": [0.1, -0.2]}}, (), "wave_generator.coefficients",
      "positive"),
-    ("paper-90-fourier.toml", {"wave_generator": {"coefficients": [0.2, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.01]}}, (),
+    ("paper-90-fourier.toml", {"wave_generator": {"coefficients": [0.3, 0.0, -0.25]}}, (),
      "wave_generator.coefficients", "major axis"),
     ("paper-90-elliptical-cam.toml", {"wave_generator": {"offset": 44.8}}, (), "wave_generator.offset",
      "inextensible"),
@@ -116,3 +122,38 @@ def test_bad_measured_curves_are_refused(tmp_path, capsys, rows, word):
     assert main(["design", str(_curve_file(tmp_path, rows))]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "wave_generator.file" in err and word in err, err
+
+
+def test_pancake_drive_has_a_dynamic_spline_checked_as_the_cs(tmp_path, capsys):
+    from strainwave.design.pancake import dynamic_spline_design
+    from strainwave.design.pipeline import evaluate
+    from strainwave.meshing.swept_boundary import swept_wall
+    import numpy as np
+    path = EXAMPLES / "paper-90-pancake.toml"
+    out = tmp_path / "p.json"
+    assert main(["design", str(path), "--json", str(out)]) == 0
+    text = capsys.readouterr().out
+    result = json.loads(out.read_text())
+    assert "dynamic spline (Z_D = Z_R = 260)" in text and text.count("\nChecks\n") == 2
+    ds = result["dynamic_spline"]
+    assert [c["name"] for c in ds["checks"]] == [c["name"] for c in result["checks"]]
+    # The DS wall is the envelope under the ratio-1 motion: the brute-force swept boundary agrees.
+    ev = evaluate(dynamic_spline_design(load_design(path)), sensitivity=False)
+    assert ev.motion.circular_spline_teeth == ev.motion.flexspline_teeth == 260
+    assert ev.figures["cs_tip_radius_mm"] == pytest.approx(47.16 - 0.288, abs=1e-12)
+    theta = np.linspace(0.0, ev.cs_tip_theta, 40)
+    assert np.max(np.abs(ev.wall.radius(theta) - swept_wall(ev.fs, ev.motion, theta))) < 2e-8
+    assert main(["export", str(path), "--spline", "dynamic", "--format", "csv", "--part", "cs",
+                 "--out", str(tmp_path / "ds")]) == 0
+
+
+def test_cs_under_the_exact_reading_agrees_with_the_brute_force_sweep():
+    # The envelope under the exact motion (its analytic rates) against the swept boundary, which
+    # uses the motion's positions only.
+    import numpy as np
+    from strainwave.design.pipeline import evaluate
+    from strainwave.meshing.swept_boundary import swept_wall
+    ev = evaluate(load_design(EXAMPLES / FILES["elliptical-cam"]), sensitivity=False)
+    assert ev.motion.kinematics == "exact"
+    theta = np.linspace(0.0, ev.cs_tip_theta, 40)
+    assert np.max(np.abs(ev.wall.radius(theta) - swept_wall(ev.fs, ev.motion, theta))) < 2e-8

@@ -24,10 +24,17 @@ def positive_int(text: str) -> int:
 def design_argument(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("file", nargs="?", type=Path, default=None,
                         help="design file (TOML); default: the paper's example, examples/paper-90.toml")
+    parser.add_argument("--spline", choices=("circular", "dynamic"), default="circular",
+                        help="the mating spline: the circular spline (default) or a pancake drive's dynamic "
+                             "spline, Z_D = Z_R")
 
 
 def load_from_args(args):
-    return load_design(args.file if args.file is not None else example_path())
+    design = load_design(args.file if args.file is not None else example_path())
+    if getattr(args, "spline", "circular") == "dynamic":
+        from strainwave.design.pancake import dynamic_spline_design
+        design = dynamic_spline_design(design)
+    return design
 
 
 def _fmt(value) -> str:

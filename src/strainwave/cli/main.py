@@ -154,8 +154,15 @@ def _cmd_design(args) -> int:
             raise UsageError(f"{args.out} exists and is not empty; pass --force to write into it")
     ev = evaluate(design)
     print(summary(ev))
+    result = evaluation_dict(ev)
+    if design.drive.dynamic_spline and args.spline == "circular":
+        # A pancake drive: its dynamic spline too (`--spline dynamic` gives it alone, to every command).
+        from strainwave.design.pancake import dynamic_spline_design
+        dynamic = evaluate(dynamic_spline_design(design))
+        print("\n" + summary(dynamic))
+        result["dynamic_spline"] = evaluation_dict(dynamic)
     if args.json is not None:
-        args.json.write_text(json.dumps(evaluation_dict(ev), indent=2) + "\n", encoding="utf-8")
+        args.json.write_text(json.dumps(result, indent=2) + "\n", encoding="utf-8")
         print(f"\nwrote {args.json}")
     if args.out is not None:
         for path in write_profiles(ev, args.out, args.force):

@@ -38,6 +38,7 @@ class Drive:
     max_radial_deformation: float   #: w_0
     working_depth: float            #: h_n
     rim_thickness: float | None = None  #: s, FS rim under the tooth roots (optional; for the rim stress)
+    dynamic_spline: bool = False    #: a pancake drive: a dynamic spline (Z_D = Z_R) beside the CS
 
     @property
     def fs_pitch_radius(self) -> float:
@@ -105,9 +106,9 @@ class Design:
 
 _DRIVE_KEYS = {
     "flexspline_teeth": int, "circular_spline_teeth": int, "module": float, "neutral_radius": float,
-    "max_radial_deformation": float, "working_depth": float, "rim_thickness": float,
+    "max_radial_deformation": float, "working_depth": float, "rim_thickness": float, "dynamic_spline": bool,
 }
-_DRIVE_OPTIONAL = {"max_radial_deformation", "rim_thickness"}
+_DRIVE_OPTIONAL = {"max_radial_deformation", "rim_thickness", "dynamic_spline"}
 _MATERIAL_KEYS = {"youngs_modulus": float}
 _RACK_ARC = {
     "type": str, "pressure_angle_deg": float, "addendum": float, "dedendum": float,
@@ -154,6 +155,8 @@ def _table(data: dict, section: str, keys: dict, optional: set, required: bool =
                 raise DesignError(f"{section}.{key}", f"must be finite, got {value}")
         elif kind is str and not isinstance(value, str):
             raise DesignError(f"{section}.{key}", f"must be a string, got {value!r}")
+        elif kind is bool and not isinstance(value, bool):
+            raise DesignError(f"{section}.{key}", f"must be true or false, got {value!r}")
         elif kind is list and not isinstance(value, list):
             raise DesignError(f"{section}.{key}", f"must be a list, got {value!r}")
         out[key] = value
@@ -214,7 +217,8 @@ def design_from_dict(data: dict, name_default: str = "design", base_dir: str | P
             f"drive.max_radial_deformation: w_0 = {w0} mm differs from m (Z_G - Z_R)/2 = {nominal:.4g} mm "
             f"by {100 * (w0 / nominal - 1):+.1f} % (more than {100 * DEFORMATION_WARN_FRACTION:.0f} %): the FS "
             "pitch point does not reach the CS pitch circle at the major axis")
-    drive = Drive(zr, zg, d["module"], d["neutral_radius"], w0, d["working_depth"], d.get("rim_thickness"))
+    drive = Drive(zr, zg, d["module"], d["neutral_radius"], w0, d["working_depth"], d.get("rim_thickness"),
+                  d.get("dynamic_spline", False))
     if drive.neutral_radius >= drive.fs_pitch_radius:
         raise DesignError("drive.neutral_radius",
                           f"r = {drive.neutral_radius} mm must lie inside the FS pitch circle "

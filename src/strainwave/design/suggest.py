@@ -198,6 +198,8 @@ def design_to_dict(design: Design) -> dict:
         del out["drive"]["max_radial_deformation"]          # the generator sets w_0
     if d.rim_thickness is not None:
         out["drive"]["rim_thickness"] = d.rim_thickness
+    if d.dynamic_spline:
+        out["drive"]["dynamic_spline"] = True
     rack = {"type": r.type, "pressure_angle_deg": degrees_for_file(r.pressure_angle), "addendum": r.addendum,
             "dedendum": r.dedendum}
     if isinstance(r, DoubleArcRackParams):

@@ -7,7 +7,7 @@ header line are skipped. The radius as a function of the polar angle must exist 
 star-shaped about the centre) and be sampled around the whole turn (no gap over MAX_GAP_DEG).
 
 The points are fitted by a periodic quintic smoothing spline rho(psi) (FITPACK ``splrep``, ``per=1``)
-whose residual is at most ``smoothing_rms`` (mm, rms; default 1 um) and is reported. Its perimeter L
+whose rms residual is ``smoothing_rms`` (mm; default 1 um, FITPACK meets it to 0.1 %) and is reported. Its perimeter L
 is generally not 2 pi r: the curve is scaled by 2 pi r / L (a warning says by how much), which makes
 it inextensible; w_0 is then its radius at psi = 0 minus r. Exact kinematics by default; the
 small-displacement form is its modal series (base.ExactCurveGenerator).

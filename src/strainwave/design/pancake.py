@@ -1,0 +1,49 @@
+"""Pancake drives: the dynamic spline (Z_D = Z_R) evaluated as the mating spline of the FS.
+
+A pancake drive has two rigid internal splines side by side around one FS: the circular spline (Z_G
+teeth, fixed) and the dynamic spline (DS, Z_D = Z_R teeth, the output). The DS turns with the FS, so in
+the DS frame the FS tooth moves by the harmonic motion of Eq. 4 with Z_R / Z_D = 1 (gamma = v / r in the
+paper's reading, psi - phi in the exact one; the tooth axis tilts as for the CS). Its profile is the
+envelope of the FS tooth under that motion (Eq. 5), and every stage, check, figure and export of the
+CS applies to it unchanged with Z_G replaced by Z_D (:func:`dynamic_spline_design`). Radially the DS is
+placed as the CS: its reference circle is the CS's r_G = m Z_G / 2, which the FS pitch point reaches at
+the major axis, and its tip circle r_G - h_n / 2; the reduction ratio stays the CS stage's.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+from strainwave.design.files import Design, Drive
+
+
+@dataclass(frozen=True)
+class DynamicSplineDrive(Drive):
+    """The drive seen from its dynamic spline: ``circular_spline_teeth`` is Z_D = Z_R, and the radii and
+    the ratio are those of the CS stage with ``cs_teeth`` = Z_G."""
+
+    cs_teeth: int = 0               #: Z_G of the drive's circular spline
+
+    @property
+    def cs_pitch_radius(self) -> float:
+        """The DS reference circle: the CS's r_G = m Z_G / 2 (mm)."""
+        return self.module * self.cs_teeth / 2.0
+
+    @property
+    def ratio(self) -> float:
+        return self.flexspline_teeth / (self.cs_teeth - self.flexspline_teeth)
+
+    @property
+    def nominal_deformation(self) -> float:
+        return self.module * (self.cs_teeth - self.flexspline_teeth) / 2.0
+
+
+def dynamic_spline_design(design: Design) -> Design:
+    """The design whose mating spline is the dynamic spline (Z_D = Z_R) of ``design``'s drive."""
+    d = design.drive
+    if isinstance(d, DynamicSplineDrive):
+        return design
+    fields = {name: getattr(d, name) for name in d.__dataclass_fields__}
+    drive = DynamicSplineDrive(**{**fields, "circular_spline_teeth": d.flexspline_teeth},
+                               cs_teeth=d.circular_spline_teeth)
+    return replace(design, name=f"{design.name} dynamic spline (Z_D = Z_R = {d.flexspline_teeth})", drive=drive)
