@@ -18,6 +18,8 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 
+from strainwave.design import limits
+from strainwave.design.asbuilt_files import Errors, Face, LoadSettings, Modification, parse_asbuilt
 from strainwave.errors import DesignError
 from strainwave.geometry.rack import DoubleArcRackParams, StraightRackParams
 from strainwave.drive.generators import generator_module, registry
@@ -98,6 +100,10 @@ class Design:
     rack: DoubleArcRackParams | StraightRackParams
     analysis: AnalysisSettings = field(default_factory=AnalysisSettings)
     warnings: tuple = ()
+    modification: Modification = field(default_factory=Modification)   #: [modification] (as built)
+    errors: Errors = field(default_factory=Errors)                     #: [errors] (as built)
+    load: LoadSettings = field(default_factory=LoadSettings)           #: [load] (as built)
+    face: Face = field(default_factory=Face)                           #: [drive] face width (coning)
     material: Material | None = None
 
     def with_rack(self, **changes) -> "Design":
@@ -107,8 +113,10 @@ class Design:
 _DRIVE_KEYS = {
     "flexspline_teeth": int, "circular_spline_teeth": int, "module": float, "neutral_radius": float,
     "max_radial_deformation": float, "working_depth": float, "rim_thickness": float, "dynamic_spline": bool,
+    "face_width": float, "cup_length": float, "main_section": float,
 }
-_DRIVE_OPTIONAL = {"max_radial_deformation", "rim_thickness", "dynamic_spline"}
+_DRIVE_OPTIONAL = {"max_radial_deformation", "rim_thickness", "dynamic_spline", "face_width", "cup_length",
+                   "main_section"}
 _MATERIAL_KEYS = {"youngs_modulus": float}
 _RACK_ARC = {
     "type": str, "pressure_angle_deg": float, "addendum": float, "dedendum": float,
@@ -150,6 +158,9 @@ def _table(data: dict, section: str, keys: dict, optional: set, required: bool =
         elif kind is float:
             if isinstance(value, bool) or not isinstance(value, (int, float)):
                 raise DesignError(f"{section}.{key}", f"must be a number, got {value!r}")
+            if isinstance(value, int) and abs(value) > 2 ** 1000:
+                raise DesignError(f"{section}.{key}", f"must be a number of sane size, got an integer of "
+                                                      f"{len(str(abs(value)))} digits")
             value = float(value)
             if not math.isfinite(value):
                 raise DesignError(f"{section}.{key}", f"must be finite, got {value}")
@@ -187,9 +198,11 @@ def design_from_dict(data: dict, name_default: str = "design", base_dir: str | P
     """Validate a parsed design file; raise :class:`DesignError` on the first problem. Files the design
     names (a measured wave-generator curve) are found relative to ``base_dir``."""
     for key in data:
-        if key not in ("name", "drive", "wave_generator", "rack", "analysis", "material"):
+        if key not in ("name", "drive", "wave_generator", "rack", "analysis", "material", "modification", "errors",
+                       "load"):
             raise DesignError(key, "unknown top-level key; a design file has name, [drive], "
-                                   "[wave_generator], [rack] and optionally [analysis], [material]")
+                                   "[wave_generator], [rack] and optionally [analysis], [material], "
+                                   "[modification], [errors] and [load]")
     name = data.get("name", name_default)
     if not isinstance(name, str):
         raise DesignError("name", f"must be a string, got {name!r}")
@@ -198,6 +211,7 @@ def design_from_dict(data: dict, name_default: str = "design", base_dir: str | P
     d = _table(data, "drive", _DRIVE_KEYS, _DRIVE_OPTIONAL)
     _positive("drive", d, ["flexspline_teeth", "circular_spline_teeth", "module", "neutral_radius",
                            "max_radial_deformation", "working_depth", "rim_thickness"])
+    limits.check_drive(d)
     zr, zg = d["flexspline_teeth"], d["circular_spline_teeth"]
     diff = zg - zr
     if diff <= 0 or diff % 2:
@@ -235,6 +249,8 @@ def design_from_dict(data: dict, name_default: str = "design", base_dir: str | P
         _positive("rack", r, ["addendum", "dedendum", "convex_radius", "concave_radius",
                               "convex_center_offset", "concave_center_offset", "tip_fillet_radius",
                               "root_fillet_radius"])
+        limits.check_lengths("rack", {k: abs(v) for k, v in r.items() if isinstance(v, float)}, drive.module,
+                             [k for k, kind in _RACK_ARC.items() if kind is float and not k.endswith("_deg")])
         rack = DoubleArcRackParams(
             drive.module, math.radians(r["pressure_angle_deg"]), r["addendum"], r["dedendum"],
             r["convex_radius"], r["concave_radius"], r["convex_center_shift"], r["concave_center_shift"],
@@ -243,6 +259,8 @@ def design_from_dict(data: dict, name_default: str = "design", base_dir: str | P
     elif rack_type == "involute":
         r = _table(data, "rack", _RACK_STRAIGHT, _RACK_STRAIGHT_OPTIONAL)
         _positive("rack", r, ["addendum", "dedendum", "tip_fillet_radius", "root_fillet_radius"])
+        limits.check_lengths("rack", r, drive.module,
+                             [k for k, kind in _RACK_STRAIGHT.items() if kind is float and not k.endswith("_deg")])
         rack = StraightRackParams(drive.module, math.radians(r["pressure_angle_deg"]), r["addendum"],
                                   r["dedendum"], r.get("tip_fillet_radius"), r.get("root_fillet_radius"))
     else:
@@ -257,6 +275,7 @@ def design_from_dict(data: dict, name_default: str = "design", base_dir: str | P
     a = _table(data, "analysis", _ANALYSIS_KEYS, set(_ANALYSIS_KEYS), required=False)
     _positive("analysis", a, ["gap_limit_modules", "contact_tolerance", "containment_tolerance",
                               "interference_tolerance"])
+    limits.check_analysis(a, drive.module)
     normal = a.get("normal", "linear")
     if normal not in ("linear", "exact"):
         raise DesignError("analysis.normal", f"must be \"linear\" (the paper's mu = -w'/r) or \"exact\", got {normal!r}")
@@ -278,18 +297,26 @@ def design_from_dict(data: dict, name_default: str = "design", base_dir: str | P
     m = _table(data, "material", _MATERIAL_KEYS, set(), required=False)
     _positive("material", m, ["youngs_modulus"])
     material = Material(m["youngs_modulus"]) if m else None
-    return Design(name, drive, spec, rack, settings, tuple(warnings), material)
+    return Design(name, drive, spec, rack, settings, tuple(warnings), *parse_asbuilt(data, drive, d), material)
+
+
+def read_design_text(path: str | Path) -> str:
+    """The text of a design file (UTF-8, with or without a byte-order mark); DesignError if unreadable."""
+    path = Path(path)
+    try:
+        return path.read_text(encoding="utf-8-sig")
+    except FileNotFoundError:
+        raise DesignError("", f"design file {path} does not exist") from None
+    except IsADirectoryError:
+        raise DesignError("", f"design file {path} is a folder") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise DesignError("", f"cannot read design file {path}: {exc}") from None
 
 
 def load_design(path: str | Path) -> Design:
     """Read and validate a design file."""
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise DesignError("", f"design file {path} does not exist") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise DesignError("", f"cannot read design file {path}: {exc}") from None
+    text = read_design_text(path)
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:

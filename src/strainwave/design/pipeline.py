@@ -58,7 +58,7 @@ def _build_generator(spec, neutral_radius: float, w0: float):
     return spec.build(neutral_radius, w0)
 
 
-def wave_generator_of(design: Design, neutral_radius: float | None = None, w0: float | None = None):
+def wave_generator_of(design: Design, w0: float | None = None, neutral_radius: float | None = None):
     """The design's wave generator, at its own r and w_0 or at the ones given (sensitivity runs)."""
     d = design.drive
     return _build_generator(design.wave_generator, d.neutral_radius if neutral_radius is None else neutral_radius,
@@ -72,7 +72,7 @@ def kinematics_of(design: Design) -> str:
 
 def motion_of(design: Design, neutral_radius: float | None = None, w0: float | None = None) -> HarmonicMotion:
     d = design.drive
-    return HarmonicMotion(wave_generator_of(design, neutral_radius, w0),
+    return HarmonicMotion(wave_generator_of(design, w0, neutral_radius),
                           d.neutral_radius if neutral_radius is None else neutral_radius,
                           d.flexspline_teeth, d.circular_spline_teeth, design.analysis.exact_normal,
                           kinematics_of(design))

@@ -95,6 +95,12 @@ def check_ring(w0: float, beta: float, key: str = "wave_generator.beta_deg") -> 
                           f"beta = {math.degrees(beta):.4g} deg: the four-force ring's radial deformation "
                           f"then peaks at phi = {math.degrees(phi[k]):.1f} deg, not on the major axis "
                           "(Eq. 2-3 hold for beta up to about 40.8 deg)")
+    force_term = math.sin(beta) + (math.pi / 2 - beta) * math.cos(beta) - 4 / math.pi
+    if force_term <= 0:
+        # k = w_0 / (A - 4/pi) changes sign near 43.9 deg: beyond it Eq. 2-3 give w_0 on the major axis
+        # only with the forces pulling the ring inwards, which no wave generator does.
+        raise DesignError(key, f"beta = {math.degrees(beta):.4g} deg: Eq. 2-3 then need the four forces to pull the "
+                          f"ring inwards (A - 4/pi = {force_term:.3g} <= 0); they hold for beta up to about 40.8 deg")
 
 
 @dataclass(frozen=True)
