@@ -78,7 +78,7 @@ def _write(tmp_path, example: str, change: dict, drop=()) -> Path:
 
 BAD = [
     ("paper-90.toml", {"wave_generator": {"type": "oval"}}, (), "wave_generator.type", "elliptical-cam"),
-    ("paper-90.toml", {"wave_generator": {"type": "cosine"}}, (), "wave_generator.beta_deg", "unknown key"),
+    ("paper-90.toml", {"wave_generator": {"type": "cosine"}}, (), "wave_generator.beta_deg", "belongs to \"four-force\""),
     ("paper-90-elliptical-cam.toml", {"wave_generator": {"beta_deg": 20.0}}, (), "wave_generator.beta_deg",
      "elliptical-cam"),
     ("paper-90-fourier.toml", {}, (("wave_generator", "coefficients"),), "wave_generator.coefficients", "missing"),

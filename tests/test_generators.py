@@ -163,3 +163,16 @@ def test_exact_reading_of_a_small_displacement_form_keeps_the_major_vertex():
     wg = FourForceRing(0.36, math.radians(25), 45.0)
     pose = wg.exact_pose(np.array([0.0]))
     assert pose.radius[0] == pytest.approx(45.36, abs=1e-12) and abs(pose.angle[0]) < 1e-15
+
+
+@pytest.mark.parametrize("beta_deg, minor, curvature, where_deg", [
+    (10.0, -0.937068, 3.3806, 10.0), (22.5, -1.006149, 2.9036, 90.0), (25.0, -1.028034, 3.0378, 90.0),
+    (30.0, -1.087944, 3.4327, 90.0), (35.0, -1.196653, 4.2123, 90.0)])
+def test_four_force_ring_matches_the_references_table(beta_deg, minor, curvature, where_deg):
+    from strainwave.drive.rim import wave_generator_figures
+    motion = HarmonicMotion(FourForceRing(1.0, math.radians(beta_deg), 45.0), 45.0, 260, 262)
+    g = wave_generator_figures(motion)
+    assert g["minor_axis_deformation_mm"] == pytest.approx(minor, abs=1e-6)
+    assert g["max_curvature_change_r2_per_w0"] == pytest.approx(curvature, abs=1e-4)
+    folded = g["max_curvature_change_phi_deg"] % 180        # the ring's symmetry: phi, 180 - phi, ...
+    assert min(folded, 180 - folded) == pytest.approx(where_deg, abs=1e-3)

@@ -189,6 +189,12 @@ def _wave_generator(data: dict, base_dir):
     if module is None:
         raise DesignError("wave_generator.type", "must be one of " + ", ".join(f'"{t}"' for t in registry())
                           + f", got {wg_type!r}")
+    for key in data["wave_generator"]:
+        if key != "type" and key not in module.KEYS:
+            owners = [t for t, m in registry().items() if key in m.KEYS]
+            takes = ", ".join(["type", *module.KEYS])
+            raise DesignError(f"wave_generator.{key}", f"unknown key for type = \"{wg_type}\", which takes {takes}"
+                              + (f"; {key} belongs to " + ", ".join(f'"{t}"' for t in owners) if owners else ""))
     values = _table(data, "wave_generator", {"type": str, **module.KEYS}, set(module.KEYS) - module.REQUIRED,
                     which=f" with type = \"{wg_type}\"")
     return module, module.spec_from_table(values, base_dir)
