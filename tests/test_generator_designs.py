@@ -51,7 +51,7 @@ def test_report_plot_export_and_optimise_with_an_exact_generator(tmp_path, capsy
                  "--out", str(tmp_path / "cs.svg")]) == 0
     out = tmp_path / "opt.toml"
     assert main(["optimise", str(EXAMPLES / FILES["measured"]), "-o", str(out), "--max-evaluations", "20",
-                 "--quiet"]) in (0, 1)
+                 "--quiet"]) in (0, 3)          # 3: nothing passed every check in 20 evaluations
     assert load_design(out).wave_generator == load_design(EXAMPLES / FILES["measured"]).wave_generator
 
 

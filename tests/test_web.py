@@ -157,6 +157,24 @@ def test_save_writes_only_the_given_file_or_the_output_folder(served, tmp_path):
     assert design_from_dict(tomllib.loads(text)) == design_from_dict(data)
 
 
+def test_sections_the_form_does_not_show_are_kept(tmp_path):
+    """An as-built design file keeps its [modification], [errors] and [load] through the page."""
+    file = tmp_path / "as-built.toml"
+    shutil.copyfile(Path(__file__).resolve().parent.parent / "examples" / "paper-90-as-built.toml", file)
+    before = tomllib.loads(file.read_text(encoding="utf-8"))
+    assert {"modification", "errors", "load"} <= set(before)
+    with TestClient(create_app(file, None)) as client:
+        data = client.get("/api/schema").json()["design"]
+        assert data == before
+        data["rack"]["pressure_angle_deg"] = 16.0
+        del data["rack"]["convex_center_offset"], data["rack"]["concave_center_offset"]
+        assert client.post("/api/evaluate", json={"design": data}).status_code == 200
+        assert client.post("/api/save", json={"design": data, "target": "file", "overwrite": True}).status_code == 200
+    after = tomllib.loads(file.read_text(encoding="utf-8"))
+    assert {k: after[k] for k in ("modification", "errors", "load")} == {k: before[k] for k in ("modification", "errors", "load")}
+    assert design_from_dict(after) == design_from_dict(data)
+
+
 def test_download_and_upload_round_trip(served):
     client, _file, _out = served
     r = client.post("/api/toml", json={"design": example_dict()})
@@ -178,6 +196,9 @@ def test_jobs_are_validated_and_cancellable(served):
     assert client.post("/api/jobs", json={"design": involute, "kind": "optimise"}).json()["error"]["key"] == "rack.type"
     job = client.post("/api/jobs", json={"design": data, "kind": "optimise", "max_evaluations": 20}).json()
     assert job["state"] == "running" and re.fullmatch(r"[0-9a-f]{32}", job["id"])
+    # The optimisation runs in a process of its own: edits are answered meanwhile.
+    assert client.post("/api/evaluate", json={"design": data}).status_code == 200
+    assert client.get(f"/api/jobs/{job['id']}").json()["state"] == "running"
     assert client.delete(f"/api/jobs/{job['id']}").json()["state"] == "cancelled"
     assert client.get(f"/api/jobs/{job['id']}/file").status_code == 422
     assert client.get("/api/jobs/../../etc").status_code == 404
