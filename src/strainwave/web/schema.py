@@ -137,7 +137,7 @@ def describe() -> dict:
             param = PARAMS.get(name) or _generic(key, kind)
             if key == "type" and section in variants:
                 param = Param(param.label, choices=tuple(variants[section]))
-            keys.append({"key": key, "kind": {int: "int", float: "float", str: "str", list: "list"}[kind],
+            keys.append({"key": key, "kind": {int: "int", float: "float", str: "str", list: "list", bool: "bool"}[kind],
                          "optional": key in optional, **asdict(param)})
         out.append({"section": section, "heading": heading, "keys": keys,
                     "variants": {t: list(k) for t, k in variants.get(section, {}).items()}})
