@@ -1,4 +1,4 @@
-"""Command line: ``strainwave design|plot|report|suggest|optimise|export|serve``.
+"""Command line: ``strainwave design|plot|report|suggest|optimise|export|serve|sweep|sweep-plot``.
 
 Every user error (bad design file, existing output) is one line on stderr and exit code 2.
 Each subcommand other than ``design`` lives in its own module with a ``register(subparsers)``
@@ -20,14 +20,13 @@ from strainwave.errors import (EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_OK, Design
                                UsageError, exit_codes_text)
 
 #: Modules that add further subcommands (each has ``register(subparsers)``).
-COMMAND_MODULES: tuple[str, ...] = ("plot", "optimise", "export", "serve", "analyse")
+COMMAND_MODULES: tuple[str, ...] = ("plot", "optimise", "export", "serve", "analyse", "sweep")
 
 
 def summary(ev) -> str:
     """The readable summary of an evaluation."""
     d = ev.design
     dr = d.drive
-    rk = ev.rack
     f = ev.figures
     lines = [f"strainwave design: {d.name}", ""]
     lines.append("Drive")
@@ -39,8 +38,10 @@ def summary(ev) -> str:
     lines.append(f"  r2 = {dr.fs_pitch_radius:.4f}, r_aR = {dr.fs_tip_radius:.4f}, r_G = {dr.cs_pitch_radius:.4f}, "
                  f"r_aG = {dr.cs_tip_radius:.4f} mm")
     lines.append("")
-    lines.append(f"Rack ({rk.params.type})")
-    for key, value in rk.derived.items():
+    family = d.family
+    lines.append(f"{'Rack' if family.section == 'rack' else 'Flexspline tooth given directly'} ({family.type}): "
+                 f"{family.summary}")
+    for key, value in ev.tooth.derived.items():
         if value is None:
             continue
         if isinstance(value, tuple):
@@ -49,7 +50,8 @@ def summary(ev) -> str:
     lines.append("")
     lines.append("Flexspline tooth (right flank, root to tip)")
     for seg in ev.fs.flank:
-        lines.append(f"  {seg.name:16s} from rack {seg.rack_segment.name}")
+        made = f"from rack {seg.rack_segment.name}" if hasattr(seg, "rack_segment") else "as given"
+        lines.append(f"  {seg.name:16s} {made}")
     lines.append(f"  tip thickness on r_aR: {f['fs_tip_thickness_mm']:.5f} mm; undercut: {', '.join(ev.fs.undercut) or 'none'}")
     lines.append("")
     lines.append("Circular spline tooth: which FS part forms which zone (R from the centre, mm)")

@@ -39,11 +39,12 @@ from pathlib import Path
 
 import tomlkit
 
-from strainwave.geometry.roots import brent_root
+from strainwave.geometry.brent import brent_root
 from strainwave.design.files import AnalysisSettings, Design, design_from_dict
-from strainwave.drive.generators import degrees_for_file, generator_module
+from strainwave.drive.generators import generator_module
 from strainwave.errors import DesignError
-from strainwave.geometry.rack import DoubleArcRackParams, full_round_root
+from strainwave.geometry.families.base import degrees
+from strainwave.geometry.rack import full_round_root
 
 #: Rack addendum and dedendum beyond h_n/2, in modules (see the module docstring).
 ADDENDUM_CLEARANCE_MODULES = 0.2
@@ -189,7 +190,7 @@ def suggest_design(flexspline_teeth: int, circular_spline_teeth: int, module: fl
 
 def design_to_dict(design: Design) -> dict:
     """The design-file dict of ``design`` (the inverse of :func:`~strainwave.design.files.design_from_dict`)."""
-    d, wg, r, a = design.drive, design.wave_generator, design.rack, design.analysis
+    d, wg, r, a = design.drive, design.wave_generator, design.tooth, design.analysis
     out = {"name": design.name,
            "drive": {k: getattr(d, k) for k in ("flexspline_teeth", "circular_spline_teeth", "module",
                                                 "neutral_radius", "max_radial_deformation", "working_depth")},
@@ -200,15 +201,9 @@ def design_to_dict(design: Design) -> dict:
         out["drive"]["rim_thickness"] = d.rim_thickness
     if d.dynamic_spline:
         out["drive"]["dynamic_spline"] = True
-    rack = {"type": r.type, "pressure_angle_deg": degrees_for_file(r.pressure_angle), "addendum": r.addendum,
-            "dedendum": r.dedendum}
-    if isinstance(r, DoubleArcRackParams):
-        keys = ("convex_radius", "concave_radius", "convex_center_shift", "concave_center_shift",
-                "convex_center_offset", "concave_center_offset", "tip_fillet_radius", "root_fillet_radius")
-    else:
-        keys = ("tip_fillet_radius", "root_fillet_radius")
-    rack.update({k: getattr(r, k) for k in keys if getattr(r, k) is not None})
-    out["rack"] = rack
+    out[design.family.section] = design.family.to_table(r)
+    if design.circular_spline is not None:
+        out["circular_spline"] = {"type": "imported", "file": design.circular_spline.path}
     if a != AnalysisSettings():
         out["analysis"] = {"gap_limit_modules": a.gap_limit_modules, "contact_tolerance": a.contact_tolerance,
                            "containment_tolerance": a.containment_tolerance,

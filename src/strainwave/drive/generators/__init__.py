@@ -7,7 +7,6 @@ Adding a generator = adding a module with ``TYPE``, ``KEYS``, ``REQUIRED``, ``DE
 from __future__ import annotations
 
 import importlib
-import math
 
 #: The generator modules, in the order the documentation lists them.
 MODULES = ("four_force", "two_roller", "cosine", "elliptical_cam", "fourier", "measured")
@@ -25,13 +24,3 @@ def registry() -> dict:
 def generator_module(type_name: str):
     """The module of ``[wave_generator] type``, or None."""
     return registry().get(type_name)
-
-
-def degrees_for_file(angle: float) -> float:
-    """Degrees of ``angle`` (rad), as short as still converts back to exactly ``angle``."""
-    exact = math.degrees(angle)
-    for digits in (6, 9, 12):
-        short = round(exact, digits)
-        if math.radians(short) == angle:
-            return short
-    return exact

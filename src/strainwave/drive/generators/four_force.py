@@ -28,6 +28,7 @@ import numpy as np
 
 from strainwave.drive.generators.base import GeneratorSpec, Deformation, SmallDisplacementGenerator
 from strainwave.errors import DesignError
+from strainwave.geometry.families.base import degrees
 
 TYPE = "four-force"
 KEYS = {"beta_deg": float}
@@ -110,8 +111,7 @@ class FourForceSpec(GeneratorSpec):
     type: ClassVar[str] = TYPE
 
     def file_keys(self) -> dict:
-        from strainwave.drive.generators import degrees_for_file
-        return {"beta_deg": degrees_for_file(self.beta)}
+        return {"beta_deg": degrees(self.beta)}
 
     def build(self, neutral_radius: float, w0: float) -> FourForceRing:
         return FourForceRing(w0, self.beta, neutral_radius)

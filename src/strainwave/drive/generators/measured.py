@@ -187,7 +187,7 @@ class MeasuredCurve(ExactCurveGenerator):
 def spec_from_table(values: dict, base_dir) -> MeasuredSpec:
     path = Path(values["file"])
     if not path.is_absolute():
-        path = Path(base_dir) / path
+        path = Path(base_dir or ".") / path
     smoothing = values.get("smoothing_rms", 1e-3)
     if not smoothing >= 0:
         raise DesignError("wave_generator.smoothing_rms", f"must be zero or positive (mm), got {smoothing}")
