@@ -133,6 +133,8 @@ _DRIVE_KEYS = {
 _DRIVE_OPTIONAL = {"max_radial_deformation", "rim_thickness", "dynamic_spline", "face_width", "cup_length",
                    "main_section"}
 _MATERIAL_KEYS = {"youngs_modulus": float}
+#: Largest Young's modulus (MPa) taken: above any engineering material's, so a value in Pa is caught.
+MAX_YOUNGS_MODULUS = 1e7
 _ANALYSIS_KEYS = {"gap_limit_modules": float, "contact_tolerance": float, "containment_tolerance": float,
                   "interference_tolerance": float, "normal": str, "kinematics": str}
 
@@ -240,6 +242,9 @@ def design_from_dict(data: dict, name_default: str = "design", base_dir: Path | 
             "pitch point does not reach the CS pitch circle at the major axis")
     drive = Drive(zr, zg, d["module"], d["neutral_radius"], w0, d["working_depth"], d.get("rim_thickness"),
                   d.get("dynamic_spline", False))
+    if drive.rim_thickness is not None and drive.rim_thickness >= drive.neutral_radius:
+        raise DesignError("drive.rim_thickness", f"s = {drive.rim_thickness:.6g} mm must be below the neutral "
+                          f"radius r = {drive.neutral_radius} mm (the rim is a thin ring around it)")
     if drive.neutral_radius >= drive.fs_pitch_radius:
         raise DesignError("drive.neutral_radius",
                           f"r = {drive.neutral_radius} mm must lie inside the FS pitch circle "
@@ -275,6 +280,9 @@ def design_from_dict(data: dict, name_default: str = "design", base_dir: Path | 
     cs = _circular_spline(data, base_dir)
     m = _table(data, "material", _MATERIAL_KEYS, set(), required=False)
     _positive("material", m, ["youngs_modulus"])
+    if m.get("youngs_modulus", 0.0) > MAX_YOUNGS_MODULUS:
+        raise DesignError("material.youngs_modulus", f"must be at most {MAX_YOUNGS_MODULUS:g} MPa (diamond is "
+                          f"about 1.2e6), got {m['youngs_modulus']:.6g}: the unit is MPa")
     material = Material(m["youngs_modulus"]) if m else None
     return Design(name, drive, spec, tooth, settings, tuple(warnings), *parse_asbuilt(data, drive, d), cs, material)
 
