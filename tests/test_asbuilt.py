@@ -87,7 +87,8 @@ def test_main_section_reproduces_the_plane_analysis(ideal):
     main_sec = next(s for s in result.sections if s["main"])
     assert main_sec["z_mm"] == 45.0
     assert main_sec["min_clearance_um"] * 1e-3 == pytest.approx(ev.figures["min_clearance_mm"], abs=1e-9)
-    assert main_sec["meshing_start_deg"] == pytest.approx(ev.figures["meshing_start_deg"], abs=1e-9)
+    # The as-built sections judge contact on the clearance (near contact): the plane analysis's own.
+    assert main_sec["meshing_start_deg"] == pytest.approx(ev.figures["near_contact_intervals_deg"][-1][1], abs=1e-9)
     rear, front = result.sections[0], result.sections[-1]
     assert rear["w0_mm"] < main_sec["w0_mm"] < front["w0_mm"]
     assert front["w0_mm"] / main_sec["w0_mm"] == pytest.approx(50.0 / 45.0, rel=1e-12)
@@ -152,3 +153,9 @@ def test_cs_runout_first_order_model_agrees_with_exact_solves(ideal):
     assert np.ptp(t.drive) == pytest.approx(expected, rel=0.1)       # the radial part of e adds ~6 %
     assert chk["te_rad"] < 0.1 * np.ptp(t.drive)       # 0.47 arcsec of 7: contacts switching near the root
     assert chk["jammed_teeth"] == 0
+
+
+def test_design_summary_shows_the_major_axis_clearances(capsys):
+    assert main(["design", "examples/paper-90-as-built.toml"]) == 0
+    out = capsys.readouterr().out
+    assert "root clearance 12.000 um, tip clearance 84.890 um" in out      # 10 um + the cam's 2 um short

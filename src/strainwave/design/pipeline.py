@@ -10,12 +10,15 @@ from __future__ import annotations
 
 import functools
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from strainwave.meshing.checks import (ADDENDUM_SOURCES, DEDENDUM_SOURCES, Check, EnvelopeGap, envelope_gap,
-                     recommended_ranges)
+from strainwave.design.figures import design_checks, edge_contact_of, key_figures
+from strainwave.meshing.checks import (ADDENDUM_SOURCES, DEDENDUM_SOURCES, SMOOTH_ADDENDUM_SOURCES, EnvelopeGap,
+                                       envelope_gap, recommended_ranges)
+from strainwave.meshing.conjugate import (ROOT_ZONE_MODULES, Conjugate, PointSolver, conjugate_contact,
+                                          corner_wall_distance)
 from strainwave.meshing.circular_spline import CSWall, assemble_wall, candidates, wall_composition
 from strainwave.meshing.contact import FlankSamples, Meshing, flank_samples, meshing, tooth_clearance
 from strainwave.geometry.curves import sample_count
@@ -24,6 +27,7 @@ from strainwave.design.tooth_checks import tooth_checks
 from strainwave.meshing.imported_cs import imported_wall
 from strainwave.errors import DesignError
 from strainwave.meshing.envelope import Branch, corner_path, envelope
+from strainwave.meshing.roots import shifted_grid
 from strainwave.geometry.families import ToothShape
 from strainwave.geometry.generation import FSTooth
 from strainwave.drive.kinematics import HarmonicMotion
@@ -47,11 +51,16 @@ class Accuracy:
     contact_phi_step_deg: float = 0.5       #: phi grid of the clearance analysis
     contact_spacing: float = 0.004          #: mm between FS samples in the clearance analysis
     gap_count: int = 401                    #: samples of the double-envelope comparison
+    grid_shift: float = 0.0                 #: interior nodes of the phi and u grids moved by this many steps
+
+    def shifted(self, shift: float) -> "Accuracy":
+        """The same grids with their interior nodes moved by ``shift`` steps (grid-independence tests)."""
+        return replace(self, grid_shift=shift)
 
     def refined(self, factor: float) -> "Accuracy":
         return Accuracy(self.envelope_phi_step_deg / factor, self.envelope_u_spacing / factor,
                         int(self.wall_theta_count * factor), self.contact_phi_step_deg / factor,
-                        self.contact_spacing / factor, int(self.gap_count * factor))
+                        self.contact_spacing / factor, int(self.gap_count * factor), self.grid_shift)
 
 
 @functools.lru_cache(maxsize=32)
@@ -108,13 +117,13 @@ def envelopes(fs: FSTooth, motion, accuracy: Accuracy, sources=None,
     """
     lo, hi = phi_range
     n_phi = int(round(math.degrees(hi - lo) / accuracy.envelope_phi_step_deg)) + 1
-    phi = np.linspace(lo, hi, n_phi)
+    phi = shifted_grid(lo, hi, n_phi, accuracy.grid_shift)
     out = []
     for seg in fs.segments:
         if sources is not None and seg.name not in sources:
             continue
         n_u = sample_count(seg, accuracy.envelope_u_spacing, minimum=8)
-        out += envelope(seg, motion, phi, n_u)
+        out += envelope(seg, motion, phi, n_u, accuracy.grid_shift)
     if sources is None or "FS tip corner" in sources:
         last = fs.flank[-1]
         normals = (last.normal(last.u_end), fs.tip_land.normal(fs.tip_land.u_start))
@@ -144,6 +153,8 @@ class Evaluation:
     checks: list
     warnings: list = field(default_factory=list)
     tooth: ToothShape | None = None   #: what the tooth family built (FS, rack, derived values)
+    conjugate: Conjugate | None = None       #: conjugate contact (meshing/conjugate.py)
+    gap_with_tip_corner: EnvelopeGap | None = None   #: E_A extended by the tip corner's path, against E_D
 
     @property
     def passed(self) -> bool:
@@ -183,46 +194,18 @@ def _gap_window(branches, gap: EnvelopeGap, r_low: float, r_high: float, margin:
     return (max(-math.pi / 2, float(allphi.min()) - margin), min(math.pi / 2, float(allphi.max()) + margin))
 
 
-def _gap_of(design, accuracy, phi_range, rack, fs, neutral_radius=None, w0=None) -> EnvelopeGap:
+def _gaps(cands, drive, count: int) -> tuple[EnvelopeGap, EnvelopeGap]:
+    """E_A (smooth FS addendum) against E_D, and E_A extended by the tip corner's path against E_D."""
+    return (envelope_gap(cands, drive.cs_tip_radius, drive.cs_pitch_radius, count, SMOOTH_ADDENDUM_SOURCES),
+            envelope_gap(cands, drive.cs_tip_radius, drive.cs_pitch_radius, count, ADDENDUM_SOURCES))
+
+
+def _gap_of(design, accuracy, phi_range, rack, fs, neutral_radius=None, w0=None):
     if neutral_radius is not None:
         fs = generate_flexspline(design, rack, neutral_radius, check_undercut=False)
     mot = motion_of(design, neutral_radius, w0)
     br = envelopes(fs, mot, accuracy, sources=GAP_SOURCES, phi_range=phi_range)
-    d = design.drive
-    return envelope_gap(candidates(br), d.cs_tip_radius, d.cs_pitch_radius, accuracy.gap_count)
-
-
-def _gap_checks(gap: EnvelopeGap, double_arc: bool, tolerance: float, limit_modules: float,
-                limit: float, note: str = "") -> list[Check]:
-    """The double-envelope checks; not applicable (``note`` says why) to a profile without FS addendum
-    and dedendum arcs, or to a CS that is given rather than enveloped."""
-    if not double_arc:
-        note = note or "not applicable: the FS has no addendum and dedendum arcs enveloping the CS addendum"
-        return [Check("E_A contains E_D", None, "n/a", True, note),
-                Check("double-envelope gap", None, "n/a", True, note)]
-    if gap.addendum_outside != gap.addendum_outside:       # NaN: E_A and E_D never both in the zone
-        note = "E_A and E_D do not both reach the CS addendum zone [r_aG, r_G]: no double conjugacy"
-        return [Check("E_A contains E_D", None, "both envelopes in [r_aG, r_G]", False, note),
-                Check("double-envelope gap", None, "both envelopes in [r_aG, r_G]", False, note)]
-    return [
-        Check("E_A contains E_D", gap.dedendum_outside, f"<= {tolerance} mm (E_D outside E_A)",
-              bool(gap.dedendum_outside <= tolerance)),
-        Check("double-envelope gap", gap.addendum_outside, f"<= {limit_modules} m = {limit:.4f} mm",
-              bool(gap.addendum_outside <= limit)),
-    ]
-
-
-def _round_checks(shape: ToothShape, round_min: float) -> list[Check]:
-    """The transition-radius checks (> 0.4 m); not applicable to a family without rounds."""
-    if not shape.rounds:
-        note = "not applicable: the tooth family has no tip and root rounds"
-        return [Check(name, None, "n/a", True, note) for name in ("tip round R_a", "root round R_f")]
-    return [Check(name, radius, f"> 0.4 m = {round_min:.4f} mm", radius > round_min) for name, radius in shape.rounds]
-
-
-#: Depth (in modules) of the CS root zone in which the FS tip corner meeting the CS is tip-to-root
-#: contact at the major axis, not edge contact on a flank.
-ROOT_ZONE_MODULES = 0.01
+    return _gaps(candidates(br), design.drive, accuracy.gap_count)
 
 
 def _cs_tip_theta(wall: CSWall, drive) -> float:
@@ -238,8 +221,16 @@ def _cs_tip_theta(wall: CSWall, drive) -> float:
             "pointed; reduce h_n or w_0") from None
 
 
-def _edge_contact(wall: CSWall, tip_theta: float, composition: list, module: float) -> dict:
-    """Where the FS tip corner forms the CS flank: between r_aG and the root zone (see ROOT_ZONE_MODULES).
+def _cs_root_radius(wall: CSWall, tip_theta: float) -> float:
+    """The CS root radius (mm): the deepest point of the wall over the space."""
+    return float(np.max(wall.radius(np.linspace(0.0, tip_theta, 2001))))
+
+
+def _wall_edge_contact(wall: CSWall, tip_theta: float, composition: list, module: float) -> dict:
+    """Where a given CS wall's pieces say the FS tip corner forms the flank, between r_aG and the root zone.
+
+    Used for an imported CS only (its pieces keep the source the file names); an enveloped CS has
+    exact edge contact from conjugate contact (:func:`strainwave.design.figures.edge_contact_of`).
 
     Each corner-formed wall piece is clipped to that band; ``radial_extent_mm`` (how much of the flank,
     radially, the corner forms) is the continuous measure the optimisers use.
@@ -276,71 +267,46 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
         wall = assemble_wall(cands, d.cs_tip_radius, math.pi / d.circular_spline_teeth, accuracy.wall_theta_count)
         tip_theta = _cs_tip_theta(wall, d)
     composition = wall_composition(wall, tip_theta)
-    gap = envelope_gap(cands, d.cs_tip_radius, d.cs_pitch_radius, accuracy.gap_count)
+    gap, gap_corner = _gaps(cands, d, accuracy.gap_count)
     sens = {}
     if sensitivity and not imported:
-        window = _gap_window(branches, gap, d.cs_tip_radius, d.cs_pitch_radius)
+        window = _gap_window(branches, gap_corner, d.cs_tip_radius, d.cs_pitch_radius)
         # Half the grids: the gap figures stay within about 1 nm of the 4x-refined run, far inside the
         # 0.3-0.5 um a 0.1 % change of r or w_0 moves them by on the example.
         coarse = accuracy.refined(0.5)
         for label, kw in (("neutral_radius", "neutral_radius"), ("max_radial_deformation", "w0")):
             base = d.neutral_radius if kw == "neutral_radius" else d.max_radial_deformation
             for sign in (-1, 1):
-                g = _gap_of(design, coarse, window, rack, fs, **{kw: base * (1 + sign * 1e-3)})
+                g, gc = _gap_of(design, coarse, window, rack, fs, **{kw: base * (1 + sign * 1e-3)})
                 sens[f"{label}{'+' if sign > 0 else '-'}0.1%"] = {
                     "gap_addendum_outside_mm": g.addendum_outside,
                     "gap_dedendum_outside_mm": g.dedendum_outside,
+                    "gap_addendum_outside_with_tip_corner_mm": gc.addendum_outside,
                 }
+    root = _cs_root_radius(wall, tip_theta)
+    r_work = root - ROOT_ZONE_MODULES * d.module
     samples = flank_samples(fs, accuracy.contact_spacing)
-    mesh = meshing(samples, motion, wall, tip_theta, math.pi / d.circular_spline_teeth,
-                   math.radians(accuracy.contact_phi_step_deg), design.analysis.contact_tolerance)
-    edge = _edge_contact(wall, tip_theta, composition, d.module)
-    interference = mesh.min_clearance < -design.analysis.interference_tolerance
-    m = d.module
-    figures = {
-        "fs_tip_thickness_mm": fs.tip_thickness,
-        "meshing_start_deg": math.degrees(mesh.meshing_start),
-        "meshing_area_percent": 100 * mesh.meshing_start / (math.pi / 2),
-        "contact_percent": 100 * mesh.contact_share,
-        "contact_intervals_deg": [[math.degrees(a), math.degrees(b)] for a, b in mesh.contact_intervals],
-        "gap_addendum_outside_mm": gap.addendum_outside,
-        "gap_addendum_outside_radius_mm": gap.addendum_outside_radius,
-        "gap_dedendum_outside_mm": gap.dedendum_outside,
-        "gap_dedendum_outside_radius_mm": gap.dedendum_outside_radius,
-        "gap_zone_radius_mm": list(gap.radius_range),
-        "gap_sensitivity": sens,
-        "interference": bool(interference),
-        "min_clearance_mm": mesh.min_clearance,
-        "min_clearance_phi_deg": math.degrees(mesh.min_clearance_phi),
-        "min_clearance_part": mesh.min_clearance_part,
-        "min_clearance_radius_mm": mesh.min_clearance_radius,
-        "max_clearance_in_meshing_zone_mm": mesh.max_clearance_in_meshing,
-        "edge_contact": edge["edge_contact"],
-        "edge_contact_radial_extent_mm": edge["radial_extent_mm"],
-        "cs_tip_radius_mm": d.cs_tip_radius,
-        "fs_tip_radius_mm": d.fs_tip_radius,
-        "cs_root_radius_mm": edge["root_radius_mm"],
-        "cs_tip_half_space_deg": math.degrees(tip_theta),
-        "undercut": list(fs.undercut),
-        "wave_generator": wave_generator_figures(
-            motion, d.rim_thickness, design.material.youngs_modulus if design.material else None),
-    }
-    gap_limit = design.analysis.gap_limit_modules * m
-    round_min = 0.4 * m
-    checks = [
-        Check("FS tip thickness", fs.tip_thickness, f">= 0.2 m = {0.2 * m:.4f} mm", fs.tip_thickness >= 0.2 * m),
-        Check("meshing area", figures["meshing_area_percent"], "> 30 %", figures["meshing_area_percent"] > 30),
-        *_gap_checks(gap, shape.double_envelope and not imported, design.analysis.containment_tolerance,
-                     design.analysis.gap_limit_modules, gap_limit,
-                     "not applicable: the CS is imported, not enveloped" if imported else ""),
-        Check("no interference", mesh.min_clearance, f">= -{design.analysis.interference_tolerance} mm (min clearance)",
-              not interference),
-        Check("no edge contact", edge["edge_contact"], "FS tip corner forms no CS flank", not edge["edge_contact"]),
-        *_round_checks(shape, round_min),
-        Check("no undercut", ", ".join(fs.undercut) or "none", "generated FS profile does not fold", not fs.undercut)
-        if rack is not None else
-        Check("no undercut", None, "n/a", True, "not applicable: the FS tooth is given, not generated"),
-    ]
+    half_pitch, phi_step = math.pi / d.circular_spline_teeth, math.radians(accuracy.contact_phi_step_deg)
+    if imported:
+        # A given CS is not the envelope of this motion: contact is judged on the clearance (near contact).
+        mesh = meshing(samples, motion, wall, tip_theta, half_pitch, phi_step, design.analysis.near_contact_tolerance,
+                       grid_shift=accuracy.grid_shift)
+        runs = [(a, b, ("clearance",)) for a, b in mesh.contact_intervals]
+        conj = Conjugate([], runs, runs, [], mesh.meshing_start, mesh.meshing_start, mesh.contact_share,
+                         design.analysis.near_contact_tolerance)
+        edge = edge_contact_of(conj, (math.nan, math.nan), composition)
+        wall_edge = _wall_edge_contact(wall, tip_theta, composition, d.module)
+        edge.update(edge_contact=wall_edge["edge_contact"], radial_extent_mm=wall_edge["radial_extent_mm"])
+    else:
+        solver = PointSolver({seg.name: seg for seg in fs.segments}, fs.corner, motion)
+        conj = conjugate_contact(cands, wall, solver, d.cs_tip_radius, r_work, design.analysis.conjugate_tolerance)
+        edge = edge_contact_of(conj, corner_wall_distance(cands, wall, d.cs_tip_radius, r_work), composition)
+        mesh = meshing(samples, motion, wall, tip_theta, half_pitch, phi_step, design.analysis.near_contact_tolerance,
+                       conj.meshing_start, [(a, b) for a, b, _ in conj.intervals], accuracy.grid_shift)
+    figures = key_figures(design, fs, tip_theta, gap, gap_corner, sens, conj, mesh, edge, root)
+    figures["wave_generator"] = wave_generator_figures(
+        motion, d.rim_thickness, design.material.youngs_modulus if design.material else None)
+    checks = design_checks(design, shape, figures, gap, gap_corner, imported)
     family_figures, family_checks, family_warnings = tooth_checks(design, motion.wave_generator)
     figures.update(family_figures)
     if imported:
@@ -352,4 +318,4 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
     if wall.largest_jump > 1e-6:
         warnings.append(f"the CS wall has a step of {wall.largest_jump * 1e3:.3f} um on the CS tooth")
     return Evaluation(design, accuracy, rack, fs, motion, branches, wall, tip_theta, composition, gap, sens,
-                      mesh, samples, edge, figures, checks, warnings, shape)
+                      mesh, samples, edge, figures, checks, warnings, shape, conj, gap_corner)

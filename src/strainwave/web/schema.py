@@ -39,7 +39,7 @@ TOLERANCE = f"{L.MIN_TOLERANCE_MM:g} mm to {L.MAX_TOLERANCE_MODULES:g} m"
 
 #: Sections in design-file order, with the heading the page shows.
 SECTIONS = (("drive", "Drive"), ("wave_generator", "Wave generator"),
-            ("rack", "Tooth definition (basic rack)"), ("analysis", "Analysis"))
+            ("rack", "Tooth definition (family: basic rack or FS tooth)"), ("analysis", "Analysis"))
 
 PARAMS: dict[str, Param] = {
     "drive.flexspline_teeth": Param("FS teeth", "Z_R", "", f"integer, 1 to {L.MAX_TEETH}", (60, 600, 2)),
@@ -77,10 +77,10 @@ PARAMS: dict[str, Param] = {
                                      derived="root_full_round_mm"),
     "analysis.gap_limit_modules": Param("double-envelope gap limit", "", "m", f"0 < limit <= {L.MAX_GAP_LIMIT_MODULES:g} m",
                                         optional_note="0.01 m when left out"),
-    "analysis.contact_tolerance": Param("contact tolerance", "", "mm", TOLERANCE,
-                                        optional_note="0.001 mm when left out"),
+    "analysis.near_contact_tolerance": Param("near-contact tolerance", "", "mm", TOLERANCE,
+                                             optional_note="0.001 mm when left out"),
     "analysis.containment_tolerance": Param("containment tolerance", "", "mm", TOLERANCE,
-                                            optional_note="0.001 mm when left out"),
+                                            optional_note="5e-05 mm when left out"),
     "analysis.interference_tolerance": Param("interference tolerance", "", "mm", TOLERANCE,
                                              optional_note="0.0001 mm when left out"),
     "analysis.normal": Param("FS normal", choices=("linear", "exact"),
@@ -133,7 +133,12 @@ def _generic(key: str, kind) -> Param:
 def _keys(section: str, kinds: dict, optional: set, choices: tuple = ()) -> list[dict]:
     keys = []
     for key, kind in kinds.items():
-        param = PARAMS.get(f"{section}.{key}") or _generic(key, kind)
+        param = PARAMS.get(f"{section}.{key}")
+        if param is None and f"rack.{key}" in PARAMS:
+            # A directly given FS tooth names its dimensions as the rack does: same symbol and unit.
+            rack = PARAMS[f"rack.{key}"]
+            param = Param(rack.label, rack.symbol, rack.unit)
+        param = param or _generic(key, kind)
         if key == "type" and choices:
             param = Param(param.label, choices=choices)
         keys.append({"key": key, "kind": {int: "int", float: "float", str: "str", list: "list", bool: "bool"}[kind],
