@@ -29,7 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from strainwave.drive.kinematics import MotionState, to_cs
-from strainwave.drive.wave_generator import normal_rotation
+from strainwave.drive.kinematics import normal_rotation
 from strainwave.geometry.curves import rotate
 from strainwave.errors import GeometryError
 from strainwave.meshing.contact import solid_clearance

@@ -63,6 +63,9 @@ class Parser(argparse.ArgumentParser):
 def design_argument(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("file", nargs="?", type=Path, default=None,
                         help="design file (TOML); default: the paper's example, examples/paper-90.toml")
+    parser.add_argument("--spline", choices=("circular", "dynamic"), default="circular",
+                        help="the mating spline: the circular spline (default) or a pancake drive's dynamic "
+                             "spline, Z_D = Z_R")
 
 
 def design_path(args) -> Path:
@@ -71,8 +74,13 @@ def design_path(args) -> Path:
 
 
 def load_from_args(args):
-    """The validated design of the command's ``file`` argument (default: the paper's example)."""
-    return load_design(design_path(args))
+    """The validated design of the command's ``file`` argument (default: the paper's example); with
+    ``--spline dynamic`` the design seen from its dynamic spline (design.pancake)."""
+    design = load_design(design_path(args))
+    if getattr(args, "spline", "circular") == "dynamic":
+        from strainwave.design.pancake import dynamic_spline_design
+        design = dynamic_spline_design(design)
+    return design
 
 
 def design_source(args):

@@ -39,9 +39,12 @@ def register(subparsers) -> None:
     p.add_argument("--max-radial-deformation", type=LENGTH, metavar="MM",
                    help="w_0 (mm) (default m (Z_G - Z_R)/2)")
     p.add_argument("--working-depth", type=LENGTH, metavar="MM", help="h_n (mm) (default 1.6 modules)")
-    p.add_argument("--wave-generator", choices=("four-force", "cosine"), default="four-force",
-                   help="four-force: the ring of Eq. 2-3 pushed by four forces at +-beta; cosine: a cam "
-                        "giving w = w_0 cos 2 phi (default four-force)")
+    p.add_argument("--wave-generator", choices=("four-force", "two-roller", "cosine", "elliptical-cam"),
+                   default="four-force",
+                   help="four-force: the ring of Eq. 2-3 pushed by four forces at +-beta; two-roller: the ring on "
+                        "two rollers (beta = 0); cosine: a cam giving w = w_0 cos 2 phi; elliptical-cam: the "
+                        "neutral curve is the inextensible ellipse (offset 0; edit the file for an offset, a "
+                        "Fourier or a measured curve) (default four-force)")
     p.add_argument("--beta-deg", type=float_in(0, 90, low_open=True), metavar="DEG",
                    help="four-force ring angle beta (deg), up to about 40.8 (default 25)")
     p.add_argument("--name", help="design name (default suggest-ZR-ZG-mM)")

@@ -18,15 +18,14 @@ import tomllib
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
-import numpy as np
-
 from strainwave.design import limits
 from strainwave.design.asbuilt_files import Errors, Face, LoadSettings, Modification, parse_asbuilt
 from strainwave.errors import DesignError
 from strainwave.geometry.families import SECTIONS, family_named, family_of
 from strainwave.geometry.families.base import require_positive as _positive
 from strainwave.geometry.profile_csv import ProfilePoints, read_profile
-from strainwave.drive.wave_generator import FourForceRing
+from strainwave.drive.generators import generator_module, registry
+from strainwave.drive.kinematics import READINGS
 
 #: Relative disagreement of w_0 with m (Z_G - Z_R)/2 above which a warning is given.
 DEFORMATION_WARN_FRACTION = 0.05
@@ -42,6 +41,8 @@ class Drive:
     neutral_radius: float           #: r, undeformed FS neutral curve
     max_radial_deformation: float   #: w_0
     working_depth: float            #: h_n
+    rim_thickness: float | None = None  #: s, FS rim under the tooth roots (optional; for the rim stress)
+    dynamic_spline: bool = False    #: a pancake drive: a dynamic spline (Z_D = Z_R) beside the CS
 
     @property
     def fs_pitch_radius(self) -> float:
@@ -75,9 +76,10 @@ class Drive:
 
 
 @dataclass(frozen=True)
-class WaveGeneratorSpec:
-    type: str = "four-force"        #: "four-force" or "cosine"
-    beta: float = math.radians(25.0)  #: force angle (rad), four-force only
+class Material:
+    """The FS material (optional [material] section)."""
+
+    youngs_modulus: float           #: E (MPa = N/mm^2)
 
 
 @dataclass(frozen=True)
@@ -88,15 +90,16 @@ class AnalysisSettings:
     near_contact_tolerance: float = 1e-3    #: clearance at or below which phi counts as near contact (no check uses it)
     containment_tolerance: float = 5e-5     #: how far E_D may stand outside E_A and E_A still "contain" it
     interference_tolerance: float = 1e-4    #: penetration beyond which it is interference
-    exact_normal: bool = False              #: exact deformed normal instead of mu = -w'/r
+    exact_normal: bool = False              #: paper's reading: exact deformed normal instead of mu = -w'/r
     conjugate_tolerance: float = 1e-6       #: how close to the CS boundary an envelope point is "on" it (contact)
+    kinematics: str | None = None           #: "paper" or "exact"; None: the wave generator's default
 
 
 @dataclass(frozen=True)
 class Design:
     name: str
     drive: Drive
-    wave_generator: WaveGeneratorSpec
+    wave_generator: object          #: the spec of a strainwave.drive.generators module (its ``type``)
     tooth: object                   #: the tooth family's parameters (strainwave.geometry.families)
     analysis: AnalysisSettings = field(default_factory=AnalysisSettings)
     warnings: tuple = ()
@@ -105,6 +108,7 @@ class Design:
     load: LoadSettings = field(default_factory=LoadSettings)           #: [load] (as built)
     face: Face = field(default_factory=Face)                           #: [drive] face width (coning)
     circular_spline: ProfilePoints | None = None   #: [circular_spline] imported CS; None: the envelope
+    material: Material | None = None                #: [material] (the rim's bending stress)
 
     @property
     def family(self):
@@ -124,16 +128,19 @@ class Design:
 
 _DRIVE_KEYS = {
     "flexspline_teeth": int, "circular_spline_teeth": int, "module": float, "neutral_radius": float,
-    "max_radial_deformation": float, "working_depth": float,
+    "max_radial_deformation": float, "working_depth": float, "rim_thickness": float, "dynamic_spline": bool,
     "face_width": float, "cup_length": float, "main_section": float,
 }
-_DRIVE_OPTIONAL = {"max_radial_deformation", "face_width", "cup_length", "main_section"}
-_WG_KEYS = {"type": str, "beta_deg": float}
+_DRIVE_OPTIONAL = {"max_radial_deformation", "rim_thickness", "dynamic_spline", "face_width", "cup_length",
+                   "main_section"}
+_MATERIAL_KEYS = {"youngs_modulus": float}
+#: Largest Young's modulus (MPa) taken: above any engineering material's, so a value in Pa is caught.
+MAX_YOUNGS_MODULUS = 1e7
 _ANALYSIS_KEYS = {"gap_limit_modules": float, "near_contact_tolerance": float, "containment_tolerance": float,
-                  "interference_tolerance": float, "normal": str, "conjugate_tolerance": float}
+                  "interference_tolerance": float, "normal": str, "conjugate_tolerance": float, "kinematics": str}
 
 
-def _table(data: dict, section: str, keys: dict, optional: set, required: bool = True) -> dict:
+def _table(data: dict, section: str, keys: dict, optional: set, required: bool = True, which: str = "") -> dict:
     if section not in data:
         if required:
             raise DesignError(section, f"the [{section}] table is missing")
@@ -144,12 +151,12 @@ def _table(data: dict, section: str, keys: dict, optional: set, required: bool =
     for key in table:
         if key not in keys:
             raise DesignError(f"{section}.{key}",
-                              f"unknown key; [{section}] takes {', '.join(sorted(keys))}")
+                              f"unknown key; [{section}]{which} takes {', '.join(sorted(keys))}")
     out = {}
     for key, kind in keys.items():
-        if key not in table:
+        if table.get(key) is None:          # None (from a dict, never from TOML) is a key left out
             if key not in optional and key != "type":
-                raise DesignError(f"{section}.{key}", "missing required key")
+                raise DesignError(f"{section}.{key}", f"missing required key{which.replace(' with', ' for')}")
             continue
         value = table[key]
         if kind is int:
@@ -166,42 +173,46 @@ def _table(data: dict, section: str, keys: dict, optional: set, required: bool =
                 raise DesignError(f"{section}.{key}", f"must be finite, got {value}")
         elif kind is str and not isinstance(value, str):
             raise DesignError(f"{section}.{key}", f"must be a string, got {value!r}")
+        elif kind is bool and not isinstance(value, bool):
+            raise DesignError(f"{section}.{key}", f"must be true or false, got {value!r}")
+        elif kind is list and not isinstance(value, list):
+            raise DesignError(f"{section}.{key}", f"must be a list, got {value!r}")
         out[key] = value
     return out
 
 
-def _check_ring(w0: float, beta: float) -> None:
-    """Eq. 2-3 describe a ring whose largest radial deformation is on the major axis; for beta above
-    about 40.8 deg the ring's w(phi) peaks elsewhere (and its factor w_0 / (A - 4/pi) is singular near
-    43.9 deg), so such a beta is refused rather than computed into a wrong shape."""
-    phi = np.linspace(0.0, math.pi / 2, 2001)
-    w = FourForceRing(w0, beta).deformation(phi).w
-    k = int(np.argmax(w))
-    if not np.all(np.isfinite(w)) or w[k] > w0 * (1 + 1e-9):
-        raise DesignError("wave_generator.beta_deg",
-                          f"beta = {math.degrees(beta):.4g} deg: the four-force ring's radial deformation "
-                          f"then peaks at phi = {math.degrees(phi[k]):.1f} deg, not on the major axis "
-                          "(Eq. 2-3 hold for beta up to about 40.8 deg)")
-    force_term = math.sin(beta) + (math.pi / 2 - beta) * math.cos(beta) - 4 / math.pi
-    if force_term <= 0:
-        # k = w_0 / (A - 4/pi) changes sign near 43.9 deg: beyond it Eq. 2-3 give w_0 on the major axis
-        # only with the forces pulling the ring inwards, which no wave generator does.
-        raise DesignError("wave_generator.beta_deg",
-                          f"beta = {math.degrees(beta):.4g} deg: Eq. 2-3 then need the four forces to pull the ring "
-                          f"inwards (A - 4/pi = {force_term:.3g} <= 0); they hold for beta up to about 40.8 deg")
+def _wave_generator(data: dict, base_dir):
+    """The spec of [wave_generator] (its module's keys and rules, strainwave.drive.generators)."""
+    if "wave_generator" not in data or not isinstance(data["wave_generator"], dict):
+        raise DesignError("wave_generator", "the [wave_generator] table is missing")
+    wg_type = data["wave_generator"].get("type", "four-force")
+    module = generator_module(wg_type) if isinstance(wg_type, str) else None
+    if module is None:
+        raise DesignError("wave_generator.type", "must be one of " + ", ".join(f'"{t}"' for t in registry())
+                          + f", got {wg_type!r}")
+    for key in data["wave_generator"]:
+        if key != "type" and key not in module.KEYS:
+            owners = [t for t, m in registry().items() if key in m.KEYS]
+            takes = ", ".join(["type", *module.KEYS])
+            raise DesignError(f"wave_generator.{key}", f"unknown key for type = \"{wg_type}\", which takes {takes}"
+                              + (f"; {key} belongs to " + ", ".join(f'"{t}"' for t in owners) if owners else ""))
+    values = _table(data, "wave_generator", {"type": str, **module.KEYS}, set(module.KEYS) - module.REQUIRED,
+                    which=f" with type = \"{wg_type}\"")
+    return module, module.spec_from_table(values, base_dir)
 
 
 def design_from_dict(data: dict, name_default: str = "design", base_dir: Path | None = None) -> Design:
     """Validate a parsed design file; raise :class:`DesignError` on the first problem.
 
-    ``base_dir`` is the folder relative file names in the file (an imported profile) are read from.
+    ``base_dir`` is the folder relative file names in the file (an imported profile, a measured
+    wave-generator curve) are read from.
     """
     for key in data:
         if key not in ("name", "drive", "wave_generator", "rack", "flexspline_tooth", "circular_spline", "analysis",
-                       "modification", "errors", "load"):
+                       "material", "modification", "errors", "load"):
             raise DesignError(key, "unknown top-level key; a design file has name, [drive], "
                                    "[wave_generator], [rack] or [flexspline_tooth], and optionally "
-                                   "[circular_spline], [analysis], [modification], [errors] and [load]")
+                                   "[circular_spline], [analysis], [material], [modification], [errors] and [load]")
     name = data.get("name", name_default)
     if not isinstance(name, str):
         raise DesignError("name", f"must be a string, got {name!r}")
@@ -209,7 +220,7 @@ def design_from_dict(data: dict, name_default: str = "design", base_dir: Path | 
 
     d = _table(data, "drive", _DRIVE_KEYS, _DRIVE_OPTIONAL)
     _positive("drive", d, ["flexspline_teeth", "circular_spline_teeth", "module", "neutral_radius",
-                           "max_radial_deformation", "working_depth"])
+                           "max_radial_deformation", "working_depth", "rim_thickness"])
     limits.check_drive(d)
     zr, zg = d["flexspline_teeth"], d["circular_spline_teeth"]
     diff = zg - zr
@@ -218,34 +229,30 @@ def design_from_dict(data: dict, name_default: str = "design", base_dir: Path | 
                           f"Z_G - Z_R = {diff} must be a positive even number (two waves take an even "
                           "tooth difference, usually 2)")
     nominal = d["module"] * diff / 2.0
-    w0 = d.get("max_radial_deformation", nominal)
+    wg_module, spec = _wave_generator(data, base_dir)
+    own = spec.deformation_of(d["neutral_radius"])
+    if own is not None and "max_radial_deformation" in d and abs(d["max_radial_deformation"] - own) > 1e-9 * own:
+        raise DesignError("drive.max_radial_deformation",
+                          f"the {spec.type} wave generator sets w_0 = {own:.9g} mm; leave this key out "
+                          f"(it is {d['max_radial_deformation']})")
+    w0 = own if own is not None else d.get("max_radial_deformation", nominal)
     if abs(w0 - nominal) > DEFORMATION_WARN_FRACTION * nominal:
         warnings.append(
             f"drive.max_radial_deformation: w_0 = {w0} mm differs from m (Z_G - Z_R)/2 = {nominal:.4g} mm "
             f"by {100 * (w0 / nominal - 1):+.1f} % (more than {100 * DEFORMATION_WARN_FRACTION:.0f} %): the FS "
             "pitch point does not reach the CS pitch circle at the major axis")
-    drive = Drive(zr, zg, d["module"], d["neutral_radius"], w0, d["working_depth"])
+    drive = Drive(zr, zg, d["module"], d["neutral_radius"], w0, d["working_depth"], d.get("rim_thickness"),
+                  d.get("dynamic_spline", False))
+    if drive.rim_thickness is not None and drive.rim_thickness >= drive.neutral_radius:
+        raise DesignError("drive.rim_thickness", f"s = {drive.rim_thickness:.6g} mm must be below the neutral "
+                          f"radius r = {drive.neutral_radius} mm (the rim is a thin ring around it)")
     if drive.neutral_radius >= drive.fs_pitch_radius:
         raise DesignError("drive.neutral_radius",
                           f"r = {drive.neutral_radius} mm must lie inside the FS pitch circle "
                           f"r2 = m Z_R/2 = {drive.fs_pitch_radius:.4f} mm (it is the rim's neutral curve)")
 
-    wg = _table(data, "wave_generator", _WG_KEYS, {"beta_deg"})
-    wg_type = wg.get("type", "four-force")
-    if wg_type not in ("four-force", "cosine"):
-        raise DesignError("wave_generator.type", f"must be \"four-force\" or \"cosine\", got {wg_type!r}")
-    if wg_type == "four-force":
-        beta_deg = wg.get("beta_deg")
-        if beta_deg is None:
-            raise DesignError("wave_generator.beta_deg", "missing: the four-force ring needs beta")
-        if not 0 < beta_deg < 90:
-            raise DesignError("wave_generator.beta_deg", f"must lie between 0 and 90 deg, got {beta_deg}")
-        spec = WaveGeneratorSpec("four-force", math.radians(beta_deg))
-        _check_ring(w0, spec.beta)
-    else:
-        if "beta_deg" in wg:
-            raise DesignError("wave_generator.beta_deg", "only the four-force ring takes beta")
-        spec = WaveGeneratorSpec("cosine", 0.0)
+    spec.validate(drive.neutral_radius, w0)
+    warnings += spec.warnings(drive.neutral_radius)
 
     tooth = _tooth(data, drive, base_dir)
 
@@ -262,6 +269,14 @@ def design_from_dict(data: dict, name_default: str = "design", base_dir: Path | 
     normal = a.get("normal", "linear")
     if normal not in ("linear", "exact"):
         raise DesignError("analysis.normal", f"must be \"linear\" (the paper's mu = -w'/r) or \"exact\", got {normal!r}")
+    kinematics = a.get("kinematics")
+    if kinematics is not None and kinematics not in READINGS:
+        raise DesignError("analysis.kinematics", f"must be \"paper\" (small displacement, Eq. 4) or \"exact\" "
+                          f"(arc length on the exact curve), got {kinematics!r}")
+    if "normal" in a and (kinematics or wg_module.DEFAULT_KINEMATICS) == "exact":
+        raise DesignError("analysis.normal", "applies to the paper's reading only; the exact reading "
+                          f"(the {spec.type} generator's{' default' if kinematics is None else ''}) takes the "
+                          "curve's own normal")
     defaults = AnalysisSettings()
     settings = AnalysisSettings(
         a.get("gap_limit_modules", defaults.gap_limit_modules),
@@ -269,9 +284,15 @@ def design_from_dict(data: dict, name_default: str = "design", base_dir: Path | 
         a.get("containment_tolerance", defaults.containment_tolerance),
         a.get("interference_tolerance", defaults.interference_tolerance),
         normal == "exact",
-        a.get("conjugate_tolerance", defaults.conjugate_tolerance))
+        a.get("conjugate_tolerance", defaults.conjugate_tolerance), kinematics)
     cs = _circular_spline(data, base_dir)
-    return Design(name, drive, spec, tooth, settings, tuple(warnings), *parse_asbuilt(data, drive, d), cs)
+    m = _table(data, "material", _MATERIAL_KEYS, set(), required=False)
+    _positive("material", m, ["youngs_modulus"])
+    if m.get("youngs_modulus", 0.0) > MAX_YOUNGS_MODULUS:
+        raise DesignError("material.youngs_modulus", f"must be at most {MAX_YOUNGS_MODULUS:g} MPa (diamond is "
+                          f"about 1.2e6), got {m['youngs_modulus']:.6g}: the unit is MPa")
+    material = Material(m["youngs_modulus"]) if m else None
+    return Design(name, drive, spec, tooth, settings, tuple(warnings), *parse_asbuilt(data, drive, d), cs, material)
 
 
 def _circular_spline(data: dict, base_dir: Path | None) -> ProfilePoints | None:

@@ -8,6 +8,7 @@ for convergence studies.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field, replace
 
@@ -31,7 +32,8 @@ from strainwave.geometry.families import ToothShape
 from strainwave.geometry.generation import FSTooth
 from strainwave.drive.kinematics import HarmonicMotion
 from strainwave.geometry.rack import Rack
-from strainwave.drive.wave_generator import CosineCam, FourForceRing
+from strainwave.drive.generators import generator_module
+from strainwave.drive.rim import wave_generator_figures
 
 
 @dataclass(frozen=True)
@@ -61,17 +63,31 @@ class Accuracy:
                         self.contact_spacing / factor, int(self.gap_count * factor), self.grid_shift)
 
 
-def wave_generator_of(design: Design, w0: float | None = None):
-    w0 = design.drive.max_radial_deformation if w0 is None else w0
-    if design.wave_generator.type == "four-force":
-        return FourForceRing(w0, design.wave_generator.beta)
-    return CosineCam(w0)
+@functools.lru_cache(maxsize=32)
+def _build_generator(spec, neutral_radius: float, w0: float):
+    # Generators are immutable and tabulate their exact curve once: the optimiser's candidates, which
+    # differ in the rack only, share one.
+    return spec.build(neutral_radius, w0)
+
+
+def wave_generator_of(design: Design, w0: float | None = None, neutral_radius: float | None = None):
+    """The design's wave generator, at its own r and w_0 or at the ones given (sensitivity runs)."""
+    d = design.drive
+    return _build_generator(design.wave_generator, d.neutral_radius if neutral_radius is None else neutral_radius,
+                            d.max_radial_deformation if w0 is None else w0)
+
+
+def kinematics_of(design: Design) -> str:
+    """``[analysis] kinematics``, or the wave generator's default reading ("paper" or "exact")."""
+    return design.analysis.kinematics or generator_module(design.wave_generator.type).DEFAULT_KINEMATICS
 
 
 def motion_of(design: Design, neutral_radius: float | None = None, w0: float | None = None) -> HarmonicMotion:
     d = design.drive
-    return HarmonicMotion(wave_generator_of(design, w0), d.neutral_radius if neutral_radius is None else neutral_radius,
-                          d.flexspline_teeth, d.circular_spline_teeth, design.analysis.exact_normal)
+    return HarmonicMotion(wave_generator_of(design, w0, neutral_radius),
+                          d.neutral_radius if neutral_radius is None else neutral_radius,
+                          d.flexspline_teeth, d.circular_spline_teeth, design.analysis.exact_normal,
+                          kinematics_of(design))
 
 
 def build_tooth(design: Design, neutral_radius: float | None = None, check_undercut: bool = True,
@@ -288,6 +304,8 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
         mesh = meshing(samples, motion, wall, tip_theta, half_pitch, phi_step, design.analysis.near_contact_tolerance,
                        conj.meshing_start, [(a, b) for a, b, _ in conj.intervals], accuracy.grid_shift)
     figures = key_figures(design, fs, tip_theta, gap, gap_corner, sens, conj, mesh, edge, root)
+    figures["wave_generator"] = wave_generator_figures(
+        motion, d.rim_thickness, design.material.youngs_modulus if design.material else None)
     checks = design_checks(design, shape, figures, gap, gap_corner, imported)
     family_figures, family_checks, family_warnings = tooth_checks(design, motion.wave_generator)
     figures.update(family_figures)

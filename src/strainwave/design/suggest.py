@@ -41,6 +41,7 @@ import tomlkit
 
 from strainwave.geometry.brent import brent_root
 from strainwave.design.files import AnalysisSettings, Design, design_from_dict
+from strainwave.drive.generators import generator_module
 from strainwave.errors import DesignError
 from strainwave.geometry.families.base import degrees
 from strainwave.geometry.rack import full_round_root
@@ -168,12 +169,15 @@ def suggest_design(flexspline_teeth: int, circular_spline_teeth: int, module: fl
                                         "beta = 25 deg: the paper's least FS stress")
     elif beta_deg is not None:
         raise DesignError("wave_generator.beta_deg", "only the four-force ring takes beta")
-    c["wave_generator.type"] = "four-force ring (the paper's) or cosine cam"
+    c["wave_generator.type"] = {"four-force": "four-force ring (the paper's)", "two-roller": "ring on two rollers",
+                                "cosine": "cosine cam", "elliptical-cam": "elliptical cam, neutral curve = the ellipse"
+                                }.get(wave_generator, wave_generator)
     data = {
         "name": name or f"suggest-{flexspline_teeth}-{circular_spline_teeth}-m{m:g}",
         "drive": {"flexspline_teeth": flexspline_teeth, "circular_spline_teeth": circular_spline_teeth,
                   "module": m, "neutral_radius": float(neutral_radius),
-                  "max_radial_deformation": float(max_radial_deformation), "working_depth": float(working_depth)},
+                  "max_radial_deformation": float(max_radial_deformation), "working_depth": float(working_depth),
+                  **({} if rim_thickness is None else {"rim_thickness": float(rim_thickness)})},
         "wave_generator": wg,
         # Lengths to the nanometre: far below anything the checks resolve, and a readable file.
         "rack": {"type": "double-circular-arc", "pressure_angle_deg": a0_deg,
@@ -190,9 +194,13 @@ def design_to_dict(design: Design) -> dict:
     out = {"name": design.name,
            "drive": {k: getattr(d, k) for k in ("flexspline_teeth", "circular_spline_teeth", "module",
                                                 "neutral_radius", "max_radial_deformation", "working_depth")},
-           "wave_generator": {"type": wg.type}}
-    if wg.type == "four-force":
-        out["wave_generator"]["beta_deg"] = degrees(wg.beta)
+           "wave_generator": {"type": wg.type, **wg.file_keys()}}
+    if wg.deformation_of(d.neutral_radius) is not None:
+        del out["drive"]["max_radial_deformation"]          # the generator sets w_0
+    if d.rim_thickness is not None:
+        out["drive"]["rim_thickness"] = d.rim_thickness
+    if d.dynamic_spline:
+        out["drive"]["dynamic_spline"] = True
     out[design.family.section] = design.family.to_table(r)
     if design.circular_spline is not None:
         out["circular_spline"] = {"type": "imported", "file": design.circular_spline.path}
@@ -202,6 +210,12 @@ def design_to_dict(design: Design) -> dict:
                            "containment_tolerance": a.containment_tolerance,
                            "interference_tolerance": a.interference_tolerance,
                            "normal": "exact" if a.exact_normal else "linear"}
+        if a.kinematics is not None:
+            out["analysis"]["kinematics"] = a.kinematics
+        if (a.kinematics or generator_module(wg.type).DEFAULT_KINEMATICS) == "exact":
+            del out["analysis"]["normal"]
+    if design.material is not None:
+        out["material"] = {"youngs_modulus": design.material.youngs_modulus}
     return out
 
 

@@ -66,9 +66,10 @@ CAPTIONS = {
         "fails); right, the FS tooth's closest approach to the CS right wall over the quarter wave, the "
         "clearance times the stated factor off the wall, coloured by φ."),
     "wave_generator": lambda ev: (
-        "The wave generator's radial deformation w, tangential displacement v and the tilt μ of the FS "
-        "tooth axis over one turn (Eq. 2-4). Look for smooth curves, w = w0 at the major axis and v = 0 at "
-        "0°, 90°, 180°."),
+        "The wave generator's radial deformation w, tangential displacement v, the tilt μ of the FS tooth "
+        "axis and the curvature change of the neutral curve over one turn, in the design's kinematic "
+        f"reading ({ev.motion.kinematics}), dotted: the cosine cam of the same w0. Look for smooth curves, "
+        "w = w0 at the major axis and v = 0 at 0°, 90°, 180°."),
 }
 
 GLOSSARY = (

@@ -197,15 +197,35 @@ def key_figures(ev) -> str:
     return table(("figure", "value", "unit"), rows)
 
 
+def _wave_generator_rows(g: dict) -> list:
+    """The wave generator's description and figures (strainwave.drive.rim.wave_generator_figures)."""
+    rows = [("wave generator", g["description"]), ("kinematics", g["kinematics"])]
+    if "cam_semi_major_mm" in g:
+        rows += [("cam semi-axes a_c, b_c", f"{g['cam_semi_major_mm']:.6f}, {g['cam_semi_minor_mm']:.6f} mm")]
+    if "fit_rms_mm" in g:
+        rows += [("fit of the measured curve (rms, largest)",
+                  f"{g['fit_rms_mm'] * 1e3:.3f}, {g['fit_max_mm'] * 1e3:.3f} µm; perimeter scaled by {g['perimeter_scale']:.9f}")]
+    rows += [("minor-axis deformation w(90°)", f"{fmt(g['minor_axis_deformation_mm'])} mm"),
+             ("harmonics of w a0, a2, a4, a6", ", ".join(f"{g['harmonics_mm'][k] * 1e3:.4f}" for k in ("a0", "a2", "a4", "a6")) + " µm"),
+             ("largest curvature change |Δκ|", f"{g['max_curvature_change_per_mm']:.5g} 1/mm at φ = "
+              f"{g['max_curvature_change_phi_deg']:.2f}° (r²|Δκ|/w0 = {g['max_curvature_change_r2_per_w0']:.4f}; cosine 3)")]
+    if g.get("max_rim_bending_stress_mpa") is not None:
+        rows.append(("rim bending stress E s |Δκ|/2, largest",
+                     f"{g['max_rim_bending_stress_mpa']:.2f} MPa (s = {g['rim_thickness_mm']:g} mm, E = {g['youngs_modulus_mpa']:g} MPa)"))
+    return rows
+
+
 def inputs(ev) -> str:
     d = ev.design
     dr, wg = d.drive, d.wave_generator
     drive_rows = [("FS teeth Z_R", num(dr.flexspline_teeth), ""), ("CS teeth Z_G", num(dr.circular_spline_teeth), ""),
                   ("module m", num(dr.module), "mm"), ("neutral radius r", num(dr.neutral_radius), "mm"),
                   ("max. radial deformation w0", num(dr.max_radial_deformation), "mm"),
-                  ("working depth h_n", num(dr.working_depth), "mm"), ("wave generator", wg.type, "")]
-    if getattr(wg, "beta", None) is not None and wg.type == "four-force":
-        drive_rows.append(("β", num(math.degrees(wg.beta)), "deg"))
+                  ("working depth h_n", num(dr.working_depth), "mm")]
+    if "wave_generator" in ev.figures:
+        drive_rows += [(label, text, "") for label, text in _wave_generator_rows(ev.figures["wave_generator"])]
+    else:
+        drive_rows.append(("wave generator", wg.type, ""))
     rack = d.tooth
     rack_rows = []
     for name in rack.__dataclass_fields__:

@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from strainwave.drive.wave_generator import normal_rotation
+from strainwave.drive.kinematics import normal_rotation
 from strainwave.outputs.exports_csv import cs_points, fs_points
 from strainwave.outputs.plots import PART_COLOURS
 

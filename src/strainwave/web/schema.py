@@ -141,7 +141,7 @@ def _keys(section: str, kinds: dict, optional: set, choices: tuple = ()) -> list
         param = param or _generic(key, kind)
         if key == "type" and choices:
             param = Param(param.label, choices=choices)
-        keys.append({"key": key, "kind": {int: "int", float: "float", str: "str", list: "list"}[kind],
+        keys.append({"key": key, "kind": {int: "int", float: "float", str: "str", list: "list", bool: "bool"}[kind],
                      "optional": key in optional, "section": section, **asdict(param)})
     return keys
 
