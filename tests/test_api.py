@@ -125,7 +125,9 @@ def test_profiles_figures_and_exports(result, tmp_path):
     assert svg.getvalue() == (tmp_path / "fs.svg").read_bytes()
     text = io.StringIO()
     result.export(text, part="rack", format="csv", spacing=0.02)
-    assert text.getvalue().splitlines()[0].startswith("point,index,flank")
+    lines = text.getvalue().splitlines()
+    assert lines[0].startswith("# design: ")         # the CMM header block, then the columns
+    assert next(ln for ln in lines if not ln.startswith("#")).startswith("point,index,flank")
     out = io.StringIO()
     result.write_json(out)
     assert json.loads(out.getvalue()) == result.to_dict()

@@ -64,8 +64,8 @@ def design_argument(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("file", nargs="?", type=Path, default=None,
                         help="design file (TOML); default: the paper's example, examples/paper-90.toml")
     parser.add_argument("--spline", choices=("circular", "dynamic"), default="circular",
-                        help="the mating spline: the circular spline (default) or a pancake drive's dynamic "
-                             "spline, Z_D = Z_R")
+                        help="the mating spline to act on; circular: the circular spline (default); dynamic: a "
+                             "pancake drive's dynamic spline, Z_D = Z_R")
 
 
 def design_path(args) -> Path:
