@@ -37,7 +37,6 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-import tomlkit
 
 from strainwave.geometry.brent import brent_root
 from strainwave.design.files import AnalysisSettings, Design, design_from_dict
@@ -228,6 +227,7 @@ def write_design(design: Design, path: str | Path, comments: dict | None = None,
     mm, angles in degrees. The file loads back to an equal design (checked here, so a writer bug can
     never silently hand the user a different design).
     """
+    import tomlkit      # here, not at import: the design summary's JSON needs design_to_dict only
     comments = comments or {}
     data = design_to_dict(design) if data is None else data
     doc = tomlkit.document()

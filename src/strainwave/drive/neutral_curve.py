@@ -27,8 +27,8 @@ from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
-from scipy.optimize import brentq
 
+from strainwave.geometry.brent import brent_root
 from strainwave.errors import GeometryError
 
 TWO_PI = 2.0 * math.pi
@@ -202,7 +202,7 @@ def _inextensible(scaled, neutral_radius: float, w0: float, breaks):
         return perimeter(scaled(lam), breaks) - TWO_PI * r
 
     try:
-        lam = brentq(excess, 0.5, 2.0, xtol=1e-15, rtol=4 * np.finfo(float).eps)
+        lam = brent_root(excess, 0.5, 2.0, xtol=1e-15, rtol=4 * np.finfo(float).eps)
     except ValueError:
         raise GeometryError(f"no scaling of the deformation (w0 = {w0} mm) makes the neutral curve's "
                             f"perimeter 2 pi r = {TWO_PI * r:.6f} mm") from None

@@ -139,17 +139,20 @@ class ExactCurveGenerator(WaveGenerator):
 
 def curvature_extreme(curvature_change, period: float = 2 * math.pi, samples: int = 1441):
     """Largest |Delta kappa| (1/mm) over a turn and the phi (rad) where it occurs: the largest of a
-    grid of ``samples`` points, then refined on its neighbourhood (bounded scalar search)."""
-    from scipy.optimize import minimize_scalar
+    grid of ``samples`` points, then four zooming rounds of 33 samples about it, each 1/16 as wide
+    (pure NumPy, so the design summary loads no SciPy; the peak is located to about 1e-7 rad)."""
     phi = np.linspace(0.0, period, samples)
     values = np.abs(curvature_change(phi))
     k = int(np.argmax(values))
-    h = phi[1] - phi[0]
-    best = minimize_scalar(lambda x: -abs(float(curvature_change(np.array([x]))[0])),
-                           bounds=(phi[k] - h, phi[k] + h), method="bounded", options={"xatol": 1e-10})
-    if -best.fun > values[k]:
-        return float(-best.fun), float(np.mod(best.x, period))
-    return float(values[k]), float(phi[k])
+    centre, value, half = float(phi[k]), float(values[k]), float(phi[1] - phi[0])
+    for _ in range(4):
+        local = np.linspace(centre - half, centre + half, 33)
+        local_values = np.abs(curvature_change(local))
+        j = int(np.argmax(local_values))
+        if local_values[j] > value:
+            centre, value = float(local[j]), float(local_values[j])
+        half /= 16.0
+    return value, float(np.mod(centre, period))
 
 
 class GeneratorSpec:

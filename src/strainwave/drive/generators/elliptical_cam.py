@@ -24,9 +24,8 @@ from functools import cached_property
 from typing import ClassVar
 
 import numpy as np
-from scipy.optimize import brentq
-from scipy.special import ellipe
 
+from strainwave.geometry.brent import brent_root
 from strainwave.drive.generators.base import GeneratorSpec, ExactCurveGenerator
 from strainwave.drive.neutral_curve import CurvePoints
 from strainwave.errors import DesignError
@@ -39,6 +38,7 @@ DEFAULT_KINEMATICS = "exact"
 
 def ellipse_perimeter(a: float, b: float) -> float:
     """Perimeter of the ellipse with semi-axes a >= b (mm): 4 a E(1 - b^2/a^2)."""
+    from scipy.special import ellipe      # here, not at import: `strainwave --help` loads no SciPy
     return 4.0 * a * float(ellipe(1.0 - (b / a) ** 2))
 
 
@@ -53,7 +53,7 @@ def cam_semi_axes(neutral_radius: float, w0: float, offset: float) -> tuple[floa
                           f"no cam ellipse makes the neutral curve inextensible: with a_c = r + w_0 - d = "
                           f"{a:.6g} mm its perimeter must be 2 pi (r - d) = {target:.6g} mm, which needs "
                           f"0 < a_c < pi (r - d)/2 = {target / 4:.6g} mm (offset d = {d:g} mm too large for r = {r:g} mm)")
-    b = brentq(lambda b: ellipse_perimeter(a, b) - target, 1e-9 * a, a, xtol=1e-13, rtol=4 * np.finfo(float).eps)
+    b = brent_root(lambda b: ellipse_perimeter(a, b) - target, 1e-9 * a, a, xtol=1e-13, rtol=4 * np.finfo(float).eps)
     return a, b
 
 
