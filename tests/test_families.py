@@ -209,6 +209,14 @@ def test_compare_marks_the_best_and_writes_html_and_json(tmp_path, capsys):
     assert main(["compare", *files, "-o", str(out)]) == 2          # no overwrite without --force
 
 
+def test_compare_marks_checks_that_do_not_apply(capsys):
+    from strainwave.cli.main import main
+    files = [str(EXAMPLES / "paper-90.toml"), str(EXAMPLES / "paper-90-involute.toml")]
+    assert main(["compare", *files, "--markdown"]) == 0
+    row = next(ln for ln in capsys.readouterr().out.splitlines() if ln.startswith("| check: E_A contains E_D"))
+    assert row.split("|")[2:4] == [" FAIL ", " n/a "]      # the involute has no double envelope
+
+
 def test_optimise_works_on_a_family_other_than_the_dca_rack(tmp_path):
     from strainwave.design.family_optimise import optimise_family
     design = load_design(EXAMPLES / "paper-90-involute.toml")
