@@ -7,7 +7,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from strainwave.asbuilt.analysis import ARCSEC, analyse, run_turn
+from strainwave.asbuilt.analysis import analyse, run_turn
 from strainwave.asbuilt.load import share
 from strainwave.asbuilt.modify import modified_pair
 from strainwave.cli.main import main

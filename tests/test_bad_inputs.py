@@ -1,7 +1,6 @@
 """The bad-input corpus (tests/bad_inputs.py): one clear line naming the parameter and the rule,
 exit code 2, nothing written, and no work started."""
 
-import copy
 import tomllib
 from pathlib import Path
 

@@ -42,7 +42,6 @@ from strainwave.geometry.brent import brent_root
 from strainwave.design.files import AnalysisSettings, Design, design_from_dict
 from strainwave.drive.generators import generator_module
 from strainwave.errors import DesignError
-from strainwave.geometry.families.base import degrees
 from strainwave.geometry.rack import full_round_root
 
 #: Rack addendum and dedendum beyond h_n/2, in modules (see the module docstring).

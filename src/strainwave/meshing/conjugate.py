@@ -36,7 +36,7 @@ import numpy as np
 from strainwave.drive.kinematics import to_cs
 from strainwave.errors import ConvergenceError
 from strainwave.meshing.circular_spline import Candidate, Hermite
-from strainwave.meshing.envelope import _condition_terms, _profile_terms
+from strainwave.meshing.envelope import _condition_terms
 from strainwave.meshing.roots import maximise_bracketed, solve_bracketed
 
 CORNER = "FS tip corner"

@@ -5,6 +5,7 @@ See the package doc (:mod:`strainwave.design.optimise`).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from strainwave.design.files import Design
