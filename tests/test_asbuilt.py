@@ -158,4 +158,4 @@ def test_cs_runout_first_order_model_agrees_with_exact_solves(ideal):
 def test_design_summary_shows_the_major_axis_clearances(capsys):
     assert main(["design", "examples/paper-90-as-built.toml"]) == 0
     out = capsys.readouterr().out
-    assert "root clearance 12.000 um, tip clearance 84.890 um" in out      # 10 um + the cam's 2 um short
+    assert "root clearance 10.000 um, tip clearance 79.500 um" in out      # the design: no cam error

@@ -10,12 +10,12 @@ from strainwave.cli.common import UsageError, check_folder_writable, check_writa
 
 def modification_lines(ev) -> list[str]:
     """The design summary's lines on a [modification] (empty without one): major-axis clearances, um."""
-    if not ev.design.modification.any:
+    m = ev.figures.get("modification")
+    if m is None:
         return []
-    from strainwave.asbuilt.modify import major_axis_clearances, modified_pair
-    c = major_axis_clearances(ev, modified_pair(ev))
-    return [f"  as built ([modification] and cam error; `strainwave analyse` for the rest): root clearance "
-            f"{c['root_clearance_mm'] * 1e3:.3f} um, tip clearance {c['tip_clearance_mm'] * 1e3:.3f} um at the major axis"]
+    return [f"  as built ([modification]; every figure above, the plots and exports use the modified pair): "
+            f"root clearance {m['root_clearance_um']:.3f} um, tip clearance {m['tip_clearance_um']:.3f} um at the "
+            f"major axis; play from the thickness allowances {m['angular_play_from_allowances_arcsec']:.2f} arcsec"]
 
 
 def summary(result) -> str:

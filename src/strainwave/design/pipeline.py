@@ -25,6 +25,7 @@ from strainwave.geometry.curves import sample_count
 from strainwave.design.files import Design
 from strainwave.design.tooth_checks import tooth_checks
 from strainwave.meshing.imported_cs import imported_wall
+from strainwave.meshing.modification import BuiltPair, major_axis_clearances, modified_pair
 from strainwave.errors import DesignError
 from strainwave.meshing.envelope import Branch, corner_path, envelope
 from strainwave.meshing.roots import shifted_grid
@@ -155,6 +156,7 @@ class Evaluation:
     tooth: ToothShape | None = None   #: what the tooth family built (FS, rack, derived values)
     conjugate: Conjugate | None = None       #: conjugate contact (meshing/conjugate.py)
     gap_with_tip_corner: EnvelopeGap | None = None   #: E_A extended by the tip corner's path, against E_D
+    ideal: BuiltPair | None = None   #: the pair before [modification] (fs, wall ... are as built); None: unmodified
 
     @property
     def passed(self) -> bool:
@@ -285,12 +287,13 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
                 }
     root = _cs_root_radius(wall, tip_theta)
     r_work = root - ROOT_ZONE_MODULES * d.module
-    samples = flank_samples(fs, accuracy.contact_spacing)
+    ideal, built = _as_built(design, fs, wall, tip_theta, root)
+    samples = flank_samples(built.fs, accuracy.contact_spacing)
     half_pitch, phi_step = math.pi / d.circular_spline_teeth, math.radians(accuracy.contact_phi_step_deg)
     if imported:
         # A given CS is not the envelope of this motion: contact is judged on the clearance (near contact).
-        mesh = meshing(samples, motion, wall, tip_theta, half_pitch, phi_step, design.analysis.near_contact_tolerance,
-                       grid_shift=accuracy.grid_shift)
+        mesh = meshing(samples, motion, built.wall, built.tip_theta, half_pitch, phi_step,
+                       design.analysis.near_contact_tolerance, grid_shift=accuracy.grid_shift)
         runs = [(a, b, ("clearance",)) for a, b in mesh.contact_intervals]
         conj = Conjugate([], runs, runs, [], mesh.meshing_start, mesh.meshing_start, mesh.contact_share,
                          design.analysis.near_contact_tolerance)
@@ -301,9 +304,13 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
         solver = PointSolver({seg.name: seg for seg in fs.segments}, fs.corner, motion)
         conj = conjugate_contact(cands, wall, solver, d.cs_tip_radius, r_work, design.analysis.conjugate_tolerance)
         edge = edge_contact_of(conj, corner_wall_distance(cands, wall, d.cs_tip_radius, r_work), composition)
-        mesh = meshing(samples, motion, wall, tip_theta, half_pitch, phi_step, design.analysis.near_contact_tolerance,
-                       conj.meshing_start, [(a, b) for a, b, _ in conj.intervals], accuracy.grid_shift)
-    figures = key_figures(design, fs, tip_theta, gap, gap_corner, sens, conj, mesh, edge, root)
+        mesh = meshing(samples, motion, built.wall, built.tip_theta, half_pitch, phi_step,
+                       design.analysis.near_contact_tolerance, conj.meshing_start,
+                       [(a, b) for a, b, _ in conj.intervals], accuracy.grid_shift)
+    fs, wall, tip_theta = built.fs, built.wall, built.tip_theta
+    figures = key_figures(design, fs, tip_theta, gap, gap_corner, sens, conj, mesh, edge, built.root_radius)
+    if ideal is not None:
+        figures["modification"] = _modification_figures(design, built)
     figures["wave_generator"] = wave_generator_figures(
         motion, d.rim_thickness, design.material.youngs_modulus if design.material else None)
     checks = design_checks(design, shape, figures, gap, gap_corner, imported)
@@ -318,4 +325,28 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
     if wall.largest_jump > 1e-6:
         warnings.append(f"the CS wall has a step of {wall.largest_jump * 1e3:.3f} um on the CS tooth")
     return Evaluation(design, accuracy, rack, fs, motion, branches, wall, tip_theta, composition, gap, sens,
-                      mesh, samples, edge, figures, checks, warnings, shape, conj, gap_corner)
+                      mesh, samples, edge, figures, checks, warnings, shape, conj, gap_corner, ideal)
+
+
+def _as_built(design: Design, fs: FSTooth, wall: CSWall, tip_theta: float, root: float):
+    """(ideal pair or None, pair as built): the design's [modification] applied (meshing/modification.py)."""
+    ideal = BuiltPair(fs, wall, tip_theta, root, 0.0, 0.0, 0.0)
+    m = design.modification
+    if not m.any:
+        return None, ideal
+    return ideal, modified_pair(fs, wall, tip_theta, root, design.drive, m.root_clearance, m.fs_thickness_allowance,
+                                m.cs_thickness_allowance, m.tip_relief, m.tip_relief_height)
+
+
+def _modification_figures(design: Design, built: BuiltPair) -> dict:
+    """The [modification] as built: the major-axis clearances (um) and the turns it made."""
+    c = major_axis_clearances(built.fs, built.wall, design.drive, design.drive.max_radial_deformation)
+    m = design.modification
+    return {"root_clearance_um": c["root_clearance_mm"] * 1e3, "tip_clearance_um": c["tip_clearance_mm"] * 1e3,
+            "cs_root_deepening_um": m.root_clearance * 1e3,
+            "fs_thickness_allowance_um": m.fs_thickness_allowance * 1e3,
+            "cs_thickness_allowance_um": m.cs_thickness_allowance * 1e3,
+            "tip_relief_um": m.tip_relief * 1e3,
+            "angular_play_from_allowances_arcsec": math.degrees(2 * (built.cs_thinning + built.fs_thinning)) * 3600,
+            "note": "clearance, near contact, interference, tip thickness, figures and exports use the modified pair; "
+                    "conjugate contact, edge contact and the double-envelope gap describe the generating envelope"}

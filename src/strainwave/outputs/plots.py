@@ -262,8 +262,9 @@ def generation_figure(ev, positions: int = 9) -> Figure:
 
     Left: ``positions`` rack positions along the pitch line enveloping the FS tooth. Right: the
     meshing curve (the path of contact in the fixed frame) with the rack and FS at phi_2 = 0.
+    The tooth drawn is the one the rack generates, before any [modification].
     """
-    fs = ev.fs
+    fs = (ev.ideal or ev).fs
     rack = ev.rack
     t = rack.pitch
     r2 = fs.pitch_radius
