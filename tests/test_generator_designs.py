@@ -8,6 +8,7 @@ import pytest
 import tomllib
 import tomlkit
 
+import strainwave
 from strainwave.cli.main import main
 from strainwave.design.files import load_design
 from strainwave.drive.generators import registry
@@ -157,3 +158,19 @@ def test_cs_under_the_exact_reading_agrees_with_the_brute_force_sweep():
     assert ev.motion.kinematics == "exact"
     theta = np.linspace(0.0, ev.cs_tip_theta, 40)
     assert np.max(np.abs(ev.wall.radius(theta) - swept_wall(ev.fs, ev.motion, theta))) < 2e-8
+
+
+@pytest.mark.parametrize("kinematics, meshes_late, meshes_early", [("paper", 0.3610, 0.3615),
+                                                                   ("exact", 0.3590, 0.3600)])
+def test_paper_drive_meshing_start_is_a_knife_edge_in_w0(kinematics, meshes_late, meshes_early):
+    # docs/readings.md: the example's meshing start drops from about 62 deg to the near-major-axis
+    # interval when w0 crosses a cliff (0.36127 mm, paper reading; 0.35929 mm, exact reading), the
+    # two readings moving it by 2 um, less than w0^2/r = 2.9 um. A real property of the drive, not of
+    # the reading.
+    from strainwave.design.pipeline import evaluate
+    starts = []
+    for w0 in (meshes_late, meshes_early):
+        spec = strainwave.load(EXAMPLES / "paper-90.toml").with_values(
+            {"analysis.kinematics": kinematics, "drive.max_radial_deformation": w0}).spec
+        starts.append(evaluate(spec, sensitivity=False).figures["meshing_start_deg"])
+    assert starts[0] > 62.0 and starts[1] < 8.0
