@@ -17,6 +17,7 @@ from pathlib import Path
 
 import warnings
 
+import numpy as np
 import pytest
 
 with warnings.catch_warnings():
@@ -51,7 +52,7 @@ def test_schema_describes_every_key_the_parser_takes(served):
     client, _file, _out = served
     schema = client.get("/api/schema").json()
     sections = {s["section"]: s for s in schema["sections"]}
-    assert list(sections) == ["drive", "wave_generator", "rack", "analysis"]
+    assert list(sections) == ["drive", "wave_generator", "rack", "analysis", "material"]
     tooth = sections["rack"]
     keys = {(k["section"], k["key"]) for k in tooth["keys"]}
     for family, (section, kinds, _optional) in _tooth_families().items():
@@ -63,6 +64,35 @@ def test_schema_describes_every_key_the_parser_takes(served):
     a0 = next(k for k in tooth["keys"] if k["key"] == "pressure_angle_deg" and k["section"] == "rack")
     assert (a0["symbol"], a0["unit"], a0["kind"]) == ("a_0", "deg", "float")
     assert schema["design"]["rack"]["pressure_angle_deg"] == 16.5
+
+
+def test_form_has_the_pancake_flag_and_the_material(served):
+    client, _file, _out = served
+    sections = {s["section"]: s for s in client.get("/api/schema").json()["sections"]}
+    drive = {k["key"]: k for k in sections["drive"]["keys"]}
+    assert (drive["dynamic_spline"]["kind"], drive["dynamic_spline"]["optional"]) == ("bool", True)
+    assert (drive["rim_thickness"]["symbol"], drive["rim_thickness"]["unit"]) == ("s", "mm")
+    e = next(k for k in sections["material"]["keys"] if k["key"] == "youngs_modulus")
+    assert (e["symbol"], e["unit"], e["kind"], e["optional"]) == ("E", "MPa", "float", True)
+    data = example_dict()
+    data["drive"].update(rim_thickness=2.865, dynamic_spline=True)
+    data["material"] = {"youngs_modulus": 2.07e5}
+    r = client.post("/api/evaluate", json={"design": data})
+    assert r.status_code == 200, r.text
+
+
+@pytest.mark.parametrize("kinematics", ["paper", "exact"])
+def test_wave_plot_follows_the_kinematic_reading(kinematics):
+    from strainwave.web.plotdata import wave_generator
+    data = example_dict()
+    data.setdefault("analysis", {})["kinematics"] = kinematics
+    ev = evaluate(design_from_dict(data), sensitivity=False)
+    wave = wave_generator(ev)
+    shape = ev.motion.wave(np.radians(wave["phi_deg"]))
+    assert wave["kinematics"] == kinematics
+    assert np.max(np.abs(np.array(wave["w"]) - shape.w)) < 1e-7
+    # The readings differ at second order: at the minor axis by 3.1 um (docs/readings.md).
+    assert wave["w"][45] == pytest.approx(-0.370092 if kinematics == "paper" else -0.373191, abs=2e-6)
 
 
 def test_evaluate_gives_the_figures_and_checks_of_the_pipeline(served, example):
@@ -301,6 +331,22 @@ def test_page_follows_a_change_shows_a_bad_value_and_saves(server, tmp_path):
         assert page.locator("#checks th.pin").count() == 2
         assert page.locator('#plot-clearance path[data-name="pinned tooth"]').count() == 1
         page.screenshot(path=str(tmp_path / "pinned.png"))
+
+        # The pancake flag is a checkbox; [material] is in the design only while E is given.
+        flag = page.locator('input[name="drive.dynamic_spline"]')
+        flag.check()
+        assert page.evaluate("window.designer.design.drive.dynamic_spline") is True
+        flag.uncheck()
+        assert page.evaluate("window.designer.design.drive.dynamic_spline === undefined")
+        assert page.evaluate("window.designer.design.material === undefined")
+        modulus = page.locator('.field[data-key="material.youngs_modulus"]')
+        modulus.locator("input.set").check()
+        modulus.locator("input.num").fill("207000")
+        assert page.evaluate("window.designer.design.material.youngs_modulus") == 207000
+        modulus.locator("input.set").uncheck()
+        assert page.evaluate("window.designer.design.material === undefined")
+        page.wait_for_function("!window.designer.inflight", timeout=20_000)
+        assert "paper's reading" in page.locator("#wave-reading").inner_text()
         assert not errors, errors
         browser.close()
     data = tomllib.loads(saved.read_text(encoding="utf-8"))

@@ -14,7 +14,6 @@ import math
 
 import numpy as np
 
-from strainwave.drive.kinematics import normal_rotation
 from strainwave.outputs.exports_csv import cs_points, fs_points
 from strainwave.outputs.plots import PART_COLOURS
 
@@ -77,14 +76,15 @@ def gap(ev) -> dict:
 
 
 def wave_generator(ev, step_deg: float = 2.0) -> dict:
-    """w, v (mm) and the normal's rotation mu (arcmin) of the wave generator over one turn."""
+    """w, v (mm) and the tooth axis's tilt mu (arcmin) of the neutral curve over one turn, in the
+    design's kinematic reading (``[analysis] kinematics``: the paper's small-displacement form or the
+    exact curve, :meth:`strainwave.drive.kinematics.HarmonicMotion.wave`)."""
     motion = ev.motion
     phi = np.radians(np.arange(0.0, 360.0 + step_deg / 2, step_deg))
-    d = motion.wave_generator.deformation(phi)
-    mu, _ = normal_rotation(d, motion.neutral_radius, motion.exact_normal)
+    shape = motion.wave(phi)
     wg = ev.design.wave_generator
-    return {"phi_deg": _round(np.degrees(phi), 3), "w": _round(d.w, 7), "v": _round(d.v, 7),
-            "mu_arcmin": _round(np.degrees(mu) * 60, 5),
+    return {"phi_deg": _round(np.degrees(phi), 3), "w": _round(shape.w, 7), "v": _round(shape.v, 7),
+            "mu_arcmin": _round(np.degrees(shape.mu) * 60, 5), "kinematics": motion.kinematics,
             "beta_deg": round(math.degrees(wg.beta), 6) if wg.type == "four-force" and hasattr(wg, "beta") else None}
 
 

@@ -39,7 +39,8 @@ TOLERANCE = f"{L.MIN_TOLERANCE_MM:g} mm to {L.MAX_TOLERANCE_MODULES:g} m"
 
 #: Sections in design-file order, with the heading the page shows.
 SECTIONS = (("drive", "Drive"), ("wave_generator", "Wave generator"),
-            ("rack", "Tooth definition (family: basic rack or FS tooth)"), ("analysis", "Analysis"))
+            ("rack", "Tooth definition (family: basic rack or FS tooth)"), ("analysis", "Analysis"),
+            ("material", "FS material (rim stress)"))
 
 PARAMS: dict[str, Param] = {
     "drive.flexspline_teeth": Param("FS teeth", "Z_R", "", f"integer, 1 to {L.MAX_TEETH}", (60, 600, 2)),
@@ -51,6 +52,10 @@ PARAMS: dict[str, Param] = {
     "drive.max_radial_deformation": Param("max radial deformation", "w_0", "mm", LENGTH,
                                           (0.7, 1.3, 0.005), "nominal", "m (Z_G - Z_R)/2 when left out"),
     "drive.working_depth": Param("working depth", "h_n", "mm", LENGTH + " (paper: 1.4-1.6 m)", (1.2, 2.0, 0.01), "module"),
+    "drive.rim_thickness": Param("FS rim thickness", "s", "mm", "0 < s < r", (1.0, 12.0, 0.05), "module",
+                                 "no rim stress when left out"),
+    "drive.dynamic_spline": Param("pancake drive: dynamic spline (Z_D = Z_R) beside the CS",
+                                  optional_note="no dynamic spline (a cup or hat FS) when left out"),
     "wave_generator.type": Param("wave generator", choices=("four-force", "cosine")),
     "wave_generator.beta_deg": Param("force angle", "β", "deg", "0 < β < 90, ring valid up to about 40.8",
                                      (10.0, 40.0, 0.1)),
@@ -85,6 +90,10 @@ PARAMS: dict[str, Param] = {
                                              optional_note="0.0001 mm when left out"),
     "analysis.normal": Param("FS normal", choices=("linear", "exact"),
                              optional_note="linear (the paper's μ = -w'/r) when left out"),
+    "analysis.kinematics": Param("kinematic reading", choices=("paper", "exact"),
+                                 optional_note="exact for elliptical-cam and measured, paper for the others"),
+    "material.youngs_modulus": Param("Young's modulus", "E", "MPa", f"> 0, at most {files.MAX_YOUNGS_MODULUS:g} MPa",
+                                     (150000.0, 220000.0, 1000.0), optional_note="no rim stress when left out"),
 }
 
 def _wave_generators() -> tuple[dict, dict, set]:
@@ -117,7 +126,8 @@ def _kinds() -> dict[str, tuple[dict, set]]:
     _types, wg_kinds, wg_optional = _wave_generators()
     out = {"drive": (files._DRIVE_KEYS, set(files._DRIVE_OPTIONAL)),
            "wave_generator": (wg_kinds, wg_optional),
-           "analysis": (files._ANALYSIS_KEYS, set(files._ANALYSIS_KEYS))}
+           "analysis": (files._ANALYSIS_KEYS, set(files._ANALYSIS_KEYS)),
+           "material": (files._MATERIAL_KEYS, set(files._MATERIAL_KEYS))}
     for section, kinds, optional in _tooth_families().values():
         known, known_optional = out.get(section, ({}, set()))
         out[section] = ({**known, **kinds}, known_optional | optional)

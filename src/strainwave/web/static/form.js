@@ -4,6 +4,9 @@
 
 // ------------------------------------------------------------------------------------ the form
 
+// Design-file sections that are left out of the design while none of their keys is given.
+const OPTIONAL_TABLES = new Set(["material"]);
+
 // The design-file section a group's table sits in: a tooth family is a [rack] or a [flexspline_tooth].
 function groupSection(sec) {
   const sections = [...new Set(Object.values(sec.type_sections || {}))];
@@ -47,7 +50,13 @@ function buildForm() {
 
 function fieldRow(sec, k) {
   const full = `${k.section}.${k.key}`;
-  const table = state.design[k.section] || (state.design[k.section] = {});
+  // A section the design has no table for ([material]) gets one only when a key in it is given.
+  const table = state.design[k.section] || {};
+  const attach = () => { state.design[k.section] = table; };
+  const drop = () => {
+    delete table[k.key];
+    if (!Object.keys(table).length && OPTIONAL_TABLES.has(k.section)) delete state.design[k.section];
+  };
   const row = document.createElement("div");
   row.className = "field";
   row.dataset.key = full;
@@ -72,10 +81,25 @@ function fieldRow(sec, k) {
         state.design[section].type = sel.value;
         fillVariant(sec, section);
         buildForm();
-      } else if (sel.value === "") delete table[k.key]; else table[k.key] = sel.value;
+      } else if (sel.value === "") drop(); else { attach(); table[k.key] = sel.value; }
       changed();
     });
     inputs.appendChild(sel);
+    return row;
+  }
+  if (k.kind === "bool") {
+    // A flag: ticked writes true, unticked leaves the key out (the parser's default, false).
+    const box = document.createElement("input");
+    box.type = "checkbox";
+    box.name = full;
+    box.checked = table[k.key] === true;
+    box.title = k.optional_note ? `unticked: ${k.optional_note}` : "";
+    box.addEventListener("change", () => { if (box.checked) { attach(); table[k.key] = true; } else drop(); changed(); });
+    const l = document.createElement("label");
+    l.className = "flag";
+    l.append(box, box.checked ? "yes" : "no");
+    box.addEventListener("change", () => { l.lastChild.textContent = box.checked ? "yes" : "no"; });
+    inputs.appendChild(l);
     return row;
   }
   const input = document.createElement("input");
@@ -102,9 +126,10 @@ function fieldRow(sec, k) {
     auto.addEventListener("change", () => {
       if (auto.checked) {
         const guess = derivedValue(k);
+        attach();
         table[k.key] = guess ?? Number(input.value) ?? 0;
         input.value = table[k.key];
-      } else delete table[k.key];
+      } else drop();
       syncEnabled();
       changed();
     });
@@ -127,6 +152,7 @@ function fieldRow(sec, k) {
       if (!values.length || values.some(x => !isFinite(x))) {
         err.textContent = "numbers, separated by commas"; row.classList.add("bad"); return;
       }
+      attach();
       table[k.key] = values;
       changed();
       return;
@@ -137,6 +163,7 @@ function fieldRow(sec, k) {
       row.classList.add("bad");
       return;
     }
+    attach();
     setValue(table, k.key, v);
     if (slider.max !== "" && (v < +slider.min || v > +slider.max)) {
       slider.min = Math.min(v, +slider.min); slider.max = Math.max(v, +slider.max);
@@ -156,6 +183,7 @@ function fieldRow(sec, k) {
   });
   slider.addEventListener("input", () => {
     const v = Number(Number(slider.value).toFixed(decimalsOf(+slider.step || 1)));
+    attach();
     setValue(table, k.key, v);
     input.value = v;
     changed();

@@ -116,6 +116,9 @@ function drawPlots() {
   if (p) wl.unshift({xy: zip(p.plots.wave.phi_deg, p.plots.wave.w), color: PIN, width: 1.4, dash: "5 3", name: "pinned w"});
   const forces = w.beta_deg === null ? [] : [w.beta_deg, 180 - w.beta_deg, 180 + w.beta_deg, 360 - w.beta_deg]
     .map((x, i) => [x, "#ff7f0e", "5 3", i ? "" : `forces at ±β = ${w.beta_deg}°`]);
+  $("#wave-reading").textContent = w.kinematics === "exact"
+    ? "exact reading: the exact neutral curve, w = ρ − r and v = r (ψ − φ) at the material angle φ"
+    : "paper's reading: the small-displacement form (Eq. 2-4)";
   drawIfChanged("wave", JSON.stringify([w, p && p.plots.wave.w]), () =>
     charts.wave.draw(wl, {hlines: [[0, "#999", ""]], vlines: [...[90, 180, 270].map(x => [x, "#ddd", ""]), ...forces]}));
 }
