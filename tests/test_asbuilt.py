@@ -31,12 +31,25 @@ def _turn(ideal, steps=1, **changes):
     return run_turn(d, pair, d.drive.max_radial_deformation + d.errors.cam_amplitude, steps)
 
 
-def test_perfect_drive_has_no_transmission_error_and_no_backlash(ideal):
-    t = _turn(ideal)
-    # The ideal CS is the FS tooth's envelope: the wall's interpolation (sub-nanometre) is the only error.
-    assert np.ptp(t.drive) < 5e-9 and np.max(np.abs(t.drive)) < 1e-8
-    assert np.max(np.abs(t.backlash)) < 2e-8
+@pytest.mark.parametrize("steps", [1, 4])
+def test_perfect_drive_has_no_transmission_error_and_no_backlash(ideal, steps):
+    t = _turn(ideal, steps)
+    # The ideal CS is the FS tooth's envelope; the closing angles are polished on the exact FS outline.
+    assert np.max(np.abs(t.drive)) < 1e-9 and np.max(np.abs(t.reverse)) < 1e-9
+    assert np.max(np.abs(t.backlash)) < 1e-9
     assert t.engaged_plus.min() > 10
+
+
+def test_perfect_elliptical_cam_drive_meshes_in_its_exact_reading():
+    # The CS is enveloped under the exact kinematics (arc length along the true ellipse); the as-built
+    # solver poses the teeth in the same reading, so a perfect drive closes nowhere before delta = 0.
+    # (In the small-displacement form the same drive showed 5e-5 rad of transmission error.)
+    from strainwave.design.files import load_design
+    d = load_design("examples/paper-90-elliptical-cam.toml")
+    ev = evaluate(d, sensitivity=False)
+    t = run_turn(d, modified_pair(ev), d.drive.max_radial_deformation, 1)
+    assert ev.motion.kinematics == "exact"
+    assert np.max(np.abs(t.drive)) < 1e-9 and np.max(np.abs(t.backlash)) < 1e-9
 
 
 @pytest.mark.parametrize("which", ["cs_thickness_allowance", "fs_thickness_allowance"])

@@ -16,7 +16,7 @@ from strainwave.asbuilt.load import hertz, root_stress, share, tooth_compliance
 from strainwave.asbuilt.modify import Pair, major_axis_clearances, modified_pair
 from strainwave.asbuilt.solver import Gear, cs_offset, tooth_state
 from strainwave.asbuilt.turn import Turn, check_offsets, harmonics, solve_table, solve_turn
-from strainwave.design.pipeline import evaluate, motion_of, wave_generator_of
+from strainwave.design.pipeline import evaluate, motion_of
 from strainwave.drive.kinematics import to_cs
 from strainwave.meshing.contact import meshing
 
@@ -36,7 +36,7 @@ class AsBuilt:
 
 
 def _gear(design, pair, w0):
-    return Gear(wave_generator_of(design, w0), design.drive.neutral_radius, design.analysis.exact_normal, pair)
+    return Gear(motion_of(design, w0=w0), design.drive.neutral_radius, pair)
 
 
 def run_turn(design, pair, w0, steps) -> Turn:

@@ -4,7 +4,8 @@ Frames and symbols (docs/asbuilt.md): the CS is fixed, its frame g as in
 :mod:`strainwave.meshing.circular_spline`. The wave generator's major axis is at polar angle psi
 (from y_g towards x_g); FS tooth j sits at body angle a_j = 2 pi j / Z_R + theta_out, theta_out the
 output (FS) turn, and at angle phi = a_j - psi from the major axis, where the generator deforms the
-FS neutral curve by w(phi), v(phi) and tilts the tooth by mu(phi) (:mod:`strainwave.drive`). The
+FS neutral curve by w(phi), v(phi) and tilts the tooth by mu(phi) (:mod:`strainwave.drive`, in the
+design's ``[analysis] kinematics`` reading: :meth:`strainwave.drive.kinematics.HarmonicMotion.wave`). The
 tooth frame's origin is then at
 
     gamma = a_j + v(phi) / r,   o = (r + w(phi)) (sin gamma, cos gamma) + d(psi),   Phi = gamma + mu(phi)
@@ -29,7 +30,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from strainwave.drive.kinematics import MotionState, to_cs
-from strainwave.drive.kinematics import normal_rotation
 from strainwave.geometry.curves import rotate
 from strainwave.errors import GeometryError
 from strainwave.meshing.contact import solid_clearance
@@ -48,17 +48,17 @@ CHUNK_POINTS = 1_500_000
 class Gear:
     """What the solver needs of the drive as built."""
 
-    wave_generator: object      #: deformation w, v of the FS neutral curve (cam error included)
+    motion: object              #: :class:`strainwave.drive.kinematics.HarmonicMotion` (cam error included),
+                                #: in the design's kinematic reading: its ``wave`` gives w, v, mu
     neutral_radius: float       #: r (mm)
-    exact_normal: bool
     pair: object                #: :class:`strainwave.asbuilt.modify.Pair`
 
 
 def tooth_state(gear: Gear, body, psi, offset, mirror: bool) -> MotionState:
     """Tooth-frame poses at body angles ``body`` with the major axis at ``psi`` (arrays, rad)."""
     r = gear.neutral_radius
-    d = gear.wave_generator.deformation(body - psi)
-    mu, _ = normal_rotation(d, r, gear.exact_normal)
+    d = gear.motion.wave(body - psi)
+    mu = d.mu
     gamma = body + d.v / r
     rho = r + d.w
     # Turn the whole configuration back by whole CS pitches, so the tooth faces the CS space on its
@@ -102,6 +102,67 @@ def flank_clearance(gear: Gear, body, psi, offset, mirror: bool, delta, window=N
     ok = same & (curv > 0)
     sharp = best - (g2 - g0) ** 2 / (8 * np.where(ok, curv, 1.0))
     return np.where(ok, np.minimum(best, sharp), best), idx[rows, k]
+
+
+def exact_flank_clearance(gear: Gear, body, psi, offset, mirror: bool, delta, window, rounds: int = 5):
+    """The clearance of :func:`flank_clearance`, minimised over the exact FS outline near its closest sample.
+
+    Between the closest sample's neighbours (on its own FS part) the outline is evaluated exactly
+    (``gear.pair.fs``) by ``rounds`` of 9-point zooms, each narrowing the bracket fourfold: smooth and
+    kinked minima alike (the FS touching a crease of the CS wall, where two envelopes cross) come
+    out to the curve's own accuracy, not a parabola's. ``window`` as in :func:`flank_clearance`.
+    """
+    s, p = gear.pair.samples, gear.pair
+    segments = p.fs.flank + (p.fs.tip_land,)
+    sign = -1.0 if mirror else 1.0
+    state = tooth_state(gear, body + sign * delta, psi, offset, mirror).per_point()
+    gap = solid_clearance(p.wall, p.tip_theta, p.half_pitch, to_cs(s.points[window], state))
+    rows = np.arange(len(delta))
+    k = window[rows, np.argmin(gap, axis=1)]
+    best = gap[rows, np.argmin(gap, axis=1)]
+    last = len(s.points) - 1
+    km, kp = np.clip(k - 1, 0, last), np.clip(k + 1, 0, last)
+    lo = np.where(s.part[km] == s.part[k], s.u[km], s.u[k])
+    hi = np.where(s.part[kp] == s.part[k], s.u[kp], s.u[k])
+    for part in np.unique(s.part[k]):
+        sel = np.nonzero(s.part[k] == part)[0]
+        seg = segments[part]
+        a, b = lo[sel], hi[sel]
+        st = tooth_state(gear, body[sel] + sign * delta[sel], psi[sel], offset[sel], mirror).per_point()
+        for _ in range(rounds):
+            u = a[:, None] + (b - a)[:, None] * np.linspace(0.0, 1.0, 9)[None, :]
+            g = solid_clearance(p.wall, p.tip_theta, p.half_pitch, to_cs(seg.point(u), st))
+            j = np.argmin(g, axis=1)
+            best[sel] = np.minimum(best[sel], g[np.arange(sel.size), j])
+            step = (b - a) / 8
+            a, b = u[np.arange(sel.size), j] - step, u[np.arange(sel.size), j] + step
+            a, b = np.maximum(a, lo[sel]), np.minimum(b, hi[sel])
+    return best
+
+
+def polish_closing(gear: Gear, body, psi, offset, mirror: bool, delta, lever, window):
+    """Closing angles ``delta`` (finite, rad) solved again on :func:`exact_flank_clearance` to 1e-14 rad.
+
+    The bracket [delta - h, delta + h], h from the clearance at ``delta`` over the lever arm, is widened
+    until the clearance changes sign (the polish moves a closing angle by nanoradians); a closing angle
+    without a sign change within 1e-6 rad of the search's raises GeometryError.
+    """
+    def f(x, sel=slice(None)):
+        return exact_flank_clearance(gear, body[sel], psi[sel], offset[sel], mirror, x, window[sel])
+
+    f0 = f(delta)
+    h = 2 * np.abs(f0) / np.maximum(lever, 1.0) + 1e-12
+    for _ in range(40):
+        lo, hi = delta - h, delta + h
+        flo, fhi = f(lo), f(hi)
+        bad = ~((flo >= 0) & (fhi <= 0))
+        if not np.any(bad) or np.all(h[bad] > 1e-6):
+            break
+        h = np.where(bad, 2 * h, h)
+    if np.any(bad):
+        raise GeometryError("the closing-angle polish found no sign change of the exact clearance within "
+                            "1e-6 rad of the sampled solve")
+    return solve_bracketed(f, lo, hi, flo, fhi, xtol=1e-14, indexed=True)
 
 
 def _chunks(n_pairs: int, n_points: int):

@@ -31,13 +31,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from strainwave.asbuilt.solver import (Gear, closing_angles, cs_offset, flank_clearance, ideal_output,
-                                       lever_arm, lever_estimate, offset_gradient)
+                                       lever_arm, lever_estimate, offset_gradient, polish_closing)
 
 #: A contact whose normal's lever arm about the axis is below this fraction of r_G (the normal within
 #: about 11.5 deg of the radius: the FS tip on the CS root) carries no torque and closes nothing.
 RADIAL_LEVER_FRACTION = 0.2
 #: Samples each side of the table's closest sample searched when the FS ring is offset.
 WINDOW = 12
+#: Samples each side of the search's closest sample that the polish (:func:`polish`) looks at.
+POLISH_WINDOW = 3
 
 
 @dataclass(frozen=True)
@@ -90,6 +92,23 @@ def table_phi(flexspline_teeth: int, steps: int) -> np.ndarray:
     return np.mod(m * 2 * math.pi / (steps * flexspline_teeth) + math.pi / 2, math.pi) - math.pi / 2
 
 
+def polish(gear: Gear, body, psi, offset, mirror: bool, delta, closest, lever):
+    """The closing angles ``delta`` solved again on the exact FS outline (:func:`polish_closing`).
+
+    The search sharpens the clearance between samples by a parabola through the closest three; near
+    a contact of strongly curved flanks, or on a crease of the CS wall, the gap is far from a parabola
+    over one sample spacing and the closing angle was off by up to about 7e-9 rad. The polish
+    minimises over the exact outline within a window of samples around the search's closest one.
+    """
+    ok = np.nonzero(np.isfinite(delta))[0]
+    out = delta.copy()
+    if ok.size:
+        window = np.clip(closest[ok, None] + np.arange(-POLISH_WINDOW, POLISH_WINDOW + 1)[None, :], 0,
+                         len(gear.pair.samples.points) - 1)
+        out[ok] = polish_closing(gear, body[ok], psi[ok], offset[ok], mirror, delta[ok], lever[ok], window)
+    return out
+
+
 def solve_table(gear: Gear, drive, pressure_angle: float, steps: int, screen: float) -> Table:
     """Closing angles of every tooth position of the ``steps``-per-pitch grid (ideal kinematics).
 
@@ -117,8 +136,9 @@ def solve_table(gear: Gear, drive, pressure_angle: float, steps: int, screen: fl
         if near.size:
             d, k = closing_angles(gear, body[near], psi[near], offset[near], mirror, np.zeros(near.size),
                                   np.full(near.size, guess), window)
-            delta[near], closest[near] = d, k
+            closest[near] = k
             lever[near] = lever_arm(gear, body[near], psi[near], offset[near], mirror, d)
+            delta[near] = polish(gear, body[near], psi[near], offset[near], mirror, d, k, lever[near])
             radial = lever < RADIAL_LEVER_FRACTION * drive.cs_pitch_radius
             delta[radial], lever[radial] = np.nan, np.nan
             grad[near] = offset_gradient(gear, body[near], psi[near], mirror, delta[near])

@@ -42,17 +42,19 @@ class FlankSamples:
     part: np.ndarray        # (n,) index into names
     names: tuple
     corner_index: int
+    u: np.ndarray | None = None     # (n,) each point's parameter on its segment (fs.flank + (fs.tip_land,))
 
 
 def flank_samples(fs, spacing: float) -> FlankSamples:
     """Sample the FS outline at about ``spacing`` mm; the tip corner is one sample of its own."""
-    pts, part, names = [], [], []
+    pts, part, names, params = [], [], [], []
     for k, seg in enumerate(fs.flank):
         n = sample_count(seg, spacing)
         u = np.linspace(seg.u_start, seg.u_end, n)
         keep = slice(None) if k == len(fs.flank) - 1 else slice(0, -1)
         pts.append(seg.point(u)[keep])
         part.append(np.full(len(u[keep]), k))
+        params.append(u[keep])
         names.append(seg.name)
     corner_index = sum(len(p) for p in pts) - 1
     land = fs.tip_land
@@ -60,8 +62,9 @@ def flank_samples(fs, spacing: float) -> FlankSamples:
     u = np.linspace(land.u_start, 0.5 * (land.u_start + land.u_end), n)[1:]
     pts.append(land.point(u))
     part.append(np.full(len(u), len(names)))
+    params.append(u)
     names.append(land.name)
-    return FlankSamples(np.concatenate(pts), np.concatenate(part), tuple(names), corner_index)
+    return FlankSamples(np.concatenate(pts), np.concatenate(part), tuple(names), corner_index, np.concatenate(params))
 
 
 @dataclass(frozen=True)
