@@ -64,7 +64,6 @@ DESIGN_KEYS = {
     "errors.cs_thickness": 0.0,
     "load.torque_nm": 0.0,
     "load.engaged_clearance": 0.002,
-    "load.youngs_modulus": 2.06e5,
     "load.poisson_ratio": 0.3,
     "load.tooth_stiffness": 1e4,
 }

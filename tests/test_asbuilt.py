@@ -101,7 +101,7 @@ def test_main_section_reproduces_the_plane_analysis(ideal):
     assert main_sec["z_mm"] == 45.0
     assert main_sec["min_clearance_um"] * 1e-3 == pytest.approx(ev.figures["min_clearance_mm"], abs=1e-9)
     # The as-built sections judge contact on the clearance (near contact): the plane analysis's own.
-    assert main_sec["meshing_start_deg"] == pytest.approx(ev.figures["near_contact_intervals_deg"][-1][1], abs=1e-9)
+    assert main_sec["near_contact_end_deg"] == pytest.approx(ev.figures["near_contact_intervals_deg"][-1][1], abs=1e-9)
     rear, front = result.sections[0], result.sections[-1]
     assert rear["w0_mm"] < main_sec["w0_mm"] < front["w0_mm"]
     assert front["w0_mm"] / main_sec["w0_mm"] == pytest.approx(50.0 / 45.0, rel=1e-12)
@@ -131,6 +131,7 @@ def test_analyse_prints_and_writes_the_figures(tmp_path, capsys):
     ({"errors": {"runout": 0.1}}, "errors.runout"),
     ({"modification": {"root_clearance": -0.01}}, "modification.root_clearance"),
     ({"load": {"poisson_ratio": 0.7}}, "load.poisson_ratio"),
+    ({"load": {"youngs_modulus": 2.06e5}}, r"load.youngs_modulus.*\[material\] youngs_modulus"),
 ])
 def test_bad_asbuilt_input_names_the_key(table, message):
     data = __import__("tomllib").loads(open("examples/paper-90.toml").read())

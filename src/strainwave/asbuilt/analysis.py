@@ -77,8 +77,11 @@ def _sections(ev, design, pair, steps, count, main_figures) -> list:
         figs = main_figures if same else turn_figures(run_turn(design, pair, wz, steps))
         rows.append({
             "z_mm": float(zi), "w0_mm": float(wz), "main": bool(same),
-            "meshing_start_deg": math.degrees(mesh.meshing_start),
-            "contact_percent": 100 * mesh.contact_share,
+            # Near contact (clearance within [analysis] near_contact_tolerance): a section of the
+            # as-built pair is not conjugate, so its contact is the clearance band's, named as such.
+            "near_contact_end_deg": math.degrees(mesh.meshing_start),
+            "near_contact_percent": 100 * mesh.contact_share,
+            "near_contact_tolerance_um": a.near_contact_tolerance * 1e3,
             "min_clearance_um": mesh.min_clearance * 1e3,
             "max_clearance_in_meshing_zone_um": mesh.max_clearance_in_meshing * 1e3,
             "interference": bool(mesh.min_clearance < -a.interference_tolerance),
@@ -123,14 +126,18 @@ def _load(design, pair, gear, turn: Turn, torque_nm: float, rack) -> dict:
     point, normal, k_fs, k_cs, phi_c = _contact_geometry(pair, gear, turn.table)
     out = {"torque_nm": torque_nm, "contact_phi_deg": math.degrees(phi_c),
            "contact_height_mm": float(point[1])}
+    youngs = design.material.youngs_modulus if design.material is not None else None
     if b is None:
         out["note"] = "no load sharing: [drive] face_width is not given"
+        return out
+    if youngs is None and ld.tooth_stiffness is None:
+        out["note"] = "no load sharing: give [material] youngs_modulus (MPa) or [load] tooth_stiffness (N/mm)"
         return out
     if ld.tooth_stiffness is not None:
         k, source = ld.tooth_stiffness, "user value ([load] tooth_stiffness)"
     else:
         k = 1.0 / tooth_compliance(pair.samples.points[: pair.samples.corner_index + 1], point, normal, b,
-                                   ld.youngs_modulus, ld.poisson_ratio)
+                                   youngs, ld.poisson_ratio)
         source = "FS tooth cantilever (bending + shear + foundation rotation), docs/asbuilt.md"
     T = torque_nm * 1e3
     peaks, counts, stiff = [], [], []
@@ -159,7 +166,8 @@ def _load(design, pair, gear, turn: Turn, torque_nm: float, rack) -> dict:
     })
     out.update(root_stress(pair.samples.points[: pair.samples.corner_index + 1], point, normal, max(peaks), b,
                            rack.derived["tip_fillet_radius_mm"], design.rack.pressure_angle))
-    out.update(hertz(max(peaks), b, k_fs, k_cs, ld.youngs_modulus, ld.poisson_ratio))
+    if youngs is not None:
+        out.update(hertz(max(peaks), b, k_fs, k_cs, youngs, ld.poisson_ratio))
     return out
 
 

@@ -54,13 +54,14 @@ def summary(result) -> str:
                      f"{f['root_clearance_min_um']:.3f} um")
     if result.sections:
         lines.append("")
-        lines.append("Sections across the face width (z from the diaphragm)")
-        lines.append(f"  {'z mm':>6s} {'w0 mm':>8s} {'start deg':>9s} {'contact %':>9s} {'min cl um':>9s} "
+        lines.append("Sections across the face width (z from the diaphragm; near contact: clearance <= "
+                     f"{result.sections[0]['near_contact_tolerance_um']:g} um, [analysis] near_contact_tolerance)")
+        lines.append(f"  {'z mm':>6s} {'w0 mm':>8s} {'near end':>9s} {'near %':>9s} {'min cl um':>9s} "
                      f"{'backlash arcsec':>19s} {'TE pp':>7s} {'relief um':>9s}")
         for s in result.sections:
             flag = " interference" if s["interference"] else ""
             flag += " contact lost" if s["contact_lost"] else ""
-            lines.append(f"  {s['z_mm']:6.2f} {s['w0_mm']:8.5f} {s['meshing_start_deg']:9.2f} {s['contact_percent']:9.1f} "
+            lines.append(f"  {s['z_mm']:6.2f} {s['w0_mm']:8.5f} {s['near_contact_end_deg']:9.2f} {s['near_contact_percent']:9.1f} "
                          f"{s['min_clearance_um']:9.3f} {s['backlash_min_arcsec']:9.2f}..{s['backlash_max_arcsec']:8.2f} "
                          f"{s['transmission_error_pp_arcsec']:7.3f} {s['suggested_relief_um']:9.3f}"
                          + (" (main)" if s["main"] else "") + flag)
@@ -80,9 +81,10 @@ def summary(result) -> str:
                          f"estimate pi T/(r_G Z_R) = {ld['uniform_estimate_n']:.2f} N)")
             lines.append(f"  mesh stiffness {ld['mesh_stiffness_nm_per_arcmin']:.1f} N m/arcmin; wind-up past first "
                          f"contact {ld['windup_arcsec']:.3f} arcsec")
+            hertz = (f"Hertz contact {ld['contact_stress_mpa']:.1f} MPa (R_x {ld['relative_radius_mm']:.3f} mm)"
+                     if "contact_stress_mpa" in ld else "Hertz contact: give [material] youngs_modulus")
             lines.append(f"  root stress {ld['root_stress_mpa']:.1f} MPa (Lewis {ld['lewis_mpa']:.1f} x K_t "
-                         f"{ld['stress_concentration']:.3f}); Hertz contact {ld['contact_stress_mpa']:.1f} MPa "
-                         f"(R_x {ld['relative_radius_mm']:.3f} mm)")
+                         f"{ld['stress_concentration']:.3f}); {hertz}")
     return "\n".join(lines)
 
 

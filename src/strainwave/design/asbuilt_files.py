@@ -24,7 +24,9 @@ defaults to the ideal, unloaded drive (all zero). The analysis that uses them is
 ``[load]``:
   torque_nm                output torque for the load sharing (N m); 0 = unloaded
   engaged_clearance        teeth within this clearance (along the line of action) count as engaged
-  youngs_modulus (MPa), poisson_ratio    of the flexspline
+  poisson_ratio            of the flexspline (Young's modulus is ``[material] youngs_modulus``, MPa:
+                           one key for the rim stress and the load sharing; ``[load] youngs_modulus``
+                           is refused, naming it)
   tooth_stiffness          per-tooth mesh stiffness (N/mm); left out: computed from the FS tooth
 """
 
@@ -82,14 +84,16 @@ class Errors:
 class LoadSettings:
     torque_nm: float = 0.0
     engaged_clearance: float = 0.002
-    youngs_modulus: float = 2.06e5
     poisson_ratio: float = 0.3
     tooth_stiffness: float | None = None
 
 
 _NON_NEGATIVE = {"root_clearance", "fs_thickness_allowance", "cs_thickness_allowance", "tip_relief",
                  "wg_runout", "cs_runout", "misalignment", "torque_nm"}
-_POSITIVE = {"tip_relief_height", "engaged_clearance", "youngs_modulus", "tooth_stiffness"}
+_POSITIVE = {"tip_relief_height", "engaged_clearance", "tooth_stiffness"}
+#: Keys that moved, and where to: refused with one line naming the successor.
+_MOVED = {"load.youngs_modulus": "[material] youngs_modulus (MPa), the one Young's modulus of the flexspline "
+                                 "(rim stress and load sharing)"}
 
 
 def _section(data: dict, name: str, cls):
@@ -101,6 +105,8 @@ def _section(data: dict, name: str, cls):
         keys[f.name + "_deg" if f.name.endswith("_phase") else f.name] = f.name
     values = {}
     for key, value in table.items():
+        if f"{name}.{key}" in _MOVED:
+            raise DesignError(f"{name}.{key}", f"no longer read: use {_MOVED[f'{name}.{key}']}")
         if key not in keys:
             raise DesignError(f"{name}.{key}", f"unknown key; [{name}] takes {', '.join(sorted(keys))}")
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not limits.finite(value):

@@ -38,8 +38,7 @@ MAX_GAP_LIMIT_MODULES = 0.1
 #: phase (deg), face length (in FS pitch radii) and load figures a drive can have.
 MAX_PHASE_DEG = 360.0
 MAX_FACE_RADII = 10.0
-LOAD_BOUNDS = {"torque_nm": (0.0, 1e7, "N m"), "youngs_modulus": (0.0, 1e7, "MPa"),
-               "tooth_stiffness": (0.0, 1e9, "N/mm")}
+LOAD_BOUNDS = {"torque_nm": (0.0, 1e7, "N m"), "tooth_stiffness": (0.0, 1e9, "N/mm")}
 
 
 def finite(value: int | float) -> bool:

@@ -38,14 +38,14 @@ def asbuilt_section(ev) -> str:
         rows += [(f"peak tooth load at {ld['torque_nm']:g} N m", f"{ld['peak_tooth_load_n']:.2f} N "
                   f"(uniform estimate {ld['uniform_estimate_n']:.2f} N), {ld['loaded_teeth_min']} .. {ld['loaded_teeth_max']} teeth"),
                  ("mesh torsional stiffness", f"{ld['mesh_stiffness_nm_per_arcmin']:.1f} N m/arcmin"),
-                 ("root / contact stress", f"{ld['root_stress_mpa']:.1f} / {ld['contact_stress_mpa']:.1f} MPa")]
+                 ("root / contact stress", f"{ld['root_stress_mpa']:.1f} / {ld.get('contact_stress_mpa', float('nan')):.1f} MPa")]
     table = "<table>" + "".join(f"<tr><th>{html.escape(a)}</th><td>{html.escape(b)}</td></tr>" for a, b in rows) + "</table>"
     secs = ""
     if result.sections:
-        head = ("z (mm)", "w0 (mm)", "meshing start (deg)", "min clearance (um)", "backlash (arcsec)", "relief (um)", "flag")
+        head = ("z (mm)", "w0 (mm)", "near contact ends (deg)", "near contact (%)", "min clearance (um)", "backlash (arcsec)", "relief (um)", "flag")
         body = "".join(
             "<tr>" + "".join(f"<td>{html.escape(str(v))}</td>" for v in (
-                f"{s['z_mm']:.2f}", f"{s['w0_mm']:.5f}", f"{s['meshing_start_deg']:.2f}", f"{s['min_clearance_um']:.3f}",
+                f"{s['z_mm']:.2f}", f"{s['w0_mm']:.5f}", f"{s['near_contact_end_deg']:.2f}", f"{s['near_contact_percent']:.1f}", f"{s['min_clearance_um']:.3f}",
                 f"{s['backlash_min_arcsec']:.2f} .. {s['backlash_max_arcsec']:.2f}", f"{s['suggested_relief_um']:.3f}",
                 ("interference " if s["interference"] else "") + ("contact lost" if s["contact_lost"] else ""))) + "</tr>"
             for s in result.sections)
