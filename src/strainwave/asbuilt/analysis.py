@@ -18,6 +18,7 @@ from strainwave.asbuilt.solver import Gear, cs_offset, tooth_state
 from strainwave.asbuilt.turn import Turn, check_offsets, harmonics, solve_table, solve_turn
 from strainwave.design.pipeline import evaluate, motion_of, wave_generator_of
 from strainwave.drive.kinematics import to_cs
+from strainwave.geometry.tooth_measures import pitch_pressure_angle, root_round_radius
 from strainwave.meshing.contact import meshing
 
 ARCSEC = math.degrees(1.0) * 3600.0
@@ -39,9 +40,15 @@ def _gear(design, pair, w0):
     return Gear(wave_generator_of(design, w0), design.drive.neutral_radius, design.analysis.exact_normal, pair)
 
 
+def _pressure_angle(design, pair) -> float:
+    """The FS flank's pressure angle at the pitch circle, as built (any tooth family)."""
+    flank = pair.samples.points[: pair.samples.corner_index + 1]
+    return pitch_pressure_angle(flank, design.drive.fs_pitch_radius, design.drive.neutral_radius)
+
+
 def run_turn(design, pair, w0, steps) -> Turn:
     gear = _gear(design, pair, w0)
-    table = solve_table(gear, design.drive, design.rack.pressure_angle, steps, SCREEN_MM)
+    table = solve_table(gear, design.drive, _pressure_angle(design, pair), steps, SCREEN_MM)
     return solve_turn(gear, design.drive, design.errors, table, steps, design.load.engaged_clearance)
 
 
@@ -117,7 +124,7 @@ def _contact_geometry(pair: Pair, gear, table):
     return pts[k], normal, kappa_fs, kappa_cs, float(table.phi[m])
 
 
-def _load(design, pair, gear, turn: Turn, torque_nm: float, rack) -> dict:
+def _load(design, pair, gear, turn: Turn, torque_nm: float, fs) -> dict:
     ld, d = design.load, design.drive
     b = design.face.face_width
     point, normal, k_fs, k_cs, phi_c = _contact_geometry(pair, gear, turn.table)
@@ -158,7 +165,7 @@ def _load(design, pair, gear, turn: Turn, torque_nm: float, rack) -> dict:
         "forces_at_psi0_n": first.force.tolist(),
     })
     out.update(root_stress(pair.samples.points[: pair.samples.corner_index + 1], point, normal, max(peaks), b,
-                           rack.derived["tip_fillet_radius_mm"], design.rack.pressure_angle))
+                           root_round_radius(fs), _pressure_angle(design, pair)))
     out.update(hertz(max(peaks), b, k_fs, k_cs, ld.youngs_modulus, ld.poisson_ratio))
     return out
 
@@ -197,6 +204,6 @@ def analyse(design, torque_nm: float | None = None, sections: int = 3, steps: in
         figures["relief"]["rear_contact_lost"] = secs[0]["contact_lost"]
         figures["sections_flagged"] = [s["z_mm"] for s in secs if s["interference"] or s["contact_lost"]]
     torque = design.load.torque_nm if torque_nm is None else torque_nm
-    load = _load(design, pair, _gear(design, pair, w0), turn, torque, ev.rack) if torque > 0 else {}
+    load = _load(design, pair, _gear(design, pair, w0), turn, torque, ev.fs) if torque > 0 else {}
     figures["load"] = {k: v for k, v in load.items() if k != "forces_at_psi0_n"}
     return AsBuilt(ev, pair, turn, secs, load, figures)

@@ -126,8 +126,7 @@ def live_view(data, files: FileRule | None = None) -> dict:
         "derived": {"ratio": d.ratio, "r2": d.fs_pitch_radius, "r_aR": d.fs_tip_radius,
                     "r_G": d.cs_pitch_radius, "r_aG": d.cs_tip_radius,
                     "nominal_w0": d.nominal_deformation},
-        "rack_derived": {k: v for k, v in (ev.rack.derived if ev.rack is not None else {}).items()
-                         if isinstance(v, float)},
+        "tooth_derived": {k: v for k, v in ev.tooth.derived.items() if isinstance(v, float)},
         "warnings": ev.warnings,
         "sliders": sliders(data),
         "evaluate_ms": 1e3 * seconds,

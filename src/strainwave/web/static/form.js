@@ -180,7 +180,7 @@ function setValue(table, key, v) {
 }
 
 function derivedValue(k) {
-  const d = state.view && state.view.rack_derived;
+  const d = state.view && state.view.tooth_derived;
   return k.derived && d && d[k.derived] !== undefined ? Number(d[k.derived].toFixed(6)) : null;
 }
 
