@@ -278,6 +278,22 @@ def test_cutter_round_trip_within_a_micrometre(ev, cutter):
     assert cutter.root_radius == pytest.approx(cutter.pitch_radius - d.working_depth / 2, abs=1e-9)
 
 
+def test_cutter_of_a_thin_tipped_cs_reaches_its_space_axis_on_the_tip_land():
+    # The S-tooth's CS tip land is 0.014 mm wide: the cutter's root across its space axis is the whole
+    # land's image, not the last sliver of the CS tip corner's path (which stood 0.018 mm proud).
+    from strainwave.design.files import load_design
+    from pathlib import Path
+    design = load_design(Path(__file__).resolve().parents[1] / "examples" / "paper-90-s-tooth.toml")
+    ev = evaluate(design, sensitivity=False)
+    d = ev.design.drive
+    cutter = X.shaper_cutter(ev.wall, ev.cs_tip_theta, d.circular_spline_teeth, d.module)
+    assert cutter.segments[-1].name == "cutter (CS tip land)"
+    assert cutter.boundary.largest_jump == 0.0
+    assert cutter.root_radius == pytest.approx(cutter.pitch_radius - d.working_depth / 2, abs=1e-9)
+    contour = X.trace(X.cutter_outline(cutter))
+    assert contour.deviation <= TOL
+
+
 def involute_internal_gear(teeth, module, alpha, addendum, dedendum):
     """The right wall of space 0 of a standard internal involute gear as a CSWall, and its tip theta."""
     rp = module * teeth / 2

@@ -154,11 +154,13 @@ def shaper_cutter(wall: CSWall, tip_theta: float, gear_teeth: int, module: float
         raise DesignError("cutter_teeth", f"must lie between 3 and Z_G - 1 = {gear_teeth - 1}, got {z}")
     rho0 = module * z / 2.0
     wall_segs = cs_wall_segments(wall, tip_theta)
+    # The whole tip land, not its half up to the CS tooth axis: it forms the cutter's root across the
+    # cutter space axis, and a half land whose image stops short of that axis hands the last sliver
+    # of the outline to the CS tip corner's path (a radial step there on a thin-tipped CS).
     land = cs_tip_land(wall.tip_radius, tip_theta, gear_teeth)
-    half_land = replace(land, u_end=math.pi / 2 - math.pi / gear_teeth)
     motion = cutter_motion(gear_teeth, z, module)
     phi = _phi_grid(z, gear_teeth, options, cs_turn=True)
-    branches = _envelopes(wall_segs, motion, phi, options.u_spacing, closing=half_land)
+    branches = _envelopes(wall_segs, motion, phi, options.u_spacing, closing=land)
     inverse = assemble_wall(candidates([_invert(b, rho0) for b in branches]), rho0, math.pi / z, options.theta_count)
     segs = []
     for p in inverse.pieces:
