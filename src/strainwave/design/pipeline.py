@@ -26,7 +26,7 @@ from strainwave.design.files import Design
 from strainwave.design.tooth_checks import tooth_checks
 from strainwave.meshing.imported_cs import imported_wall
 from strainwave.errors import DesignError
-from strainwave.meshing.envelope import Branch, corner_path, envelope
+from strainwave.meshing.envelope import Branch, corner_path, envelope_batch
 from strainwave.meshing.roots import shifted_grid
 from strainwave.geometry.families import ToothShape
 from strainwave.geometry.generation import FSTooth
@@ -108,6 +108,29 @@ def generate_flexspline(design: Design, rack: Rack | None = None, neutral_radius
     return build_tooth(design, neutral_radius, check_undercut, rack).fs
 
 
+def envelopes_of(pairs, accuracy: Accuracy, sources=None,
+                 phi_range: tuple[float, float] = (-math.pi / 2, math.pi / 2)) -> list[list[Branch]]:
+    """:func:`envelopes` of several (FS tooth, motion) ``pairs`` at once, solved together (one list each)."""
+    lo, hi = phi_range
+    n_phi = int(round(math.degrees(hi - lo) / accuracy.envelope_phi_step_deg)) + 1
+    phi = shifted_grid(lo, hi, n_phi, accuracy.grid_shift)
+    jobs, owner = [], []
+    for k, (fs, motion) in enumerate(pairs):
+        for seg in fs.segments:
+            if sources is None or seg.name in sources:
+                jobs.append((seg, motion, sample_count(seg, accuracy.envelope_u_spacing, minimum=8)))
+                owner.append(k)
+    out = [[] for _ in pairs]
+    for k, branches in zip(owner, envelope_batch(jobs, phi, accuracy.grid_shift)):
+        out[k] += branches
+    if sources is None or "FS tip corner" in sources:
+        for k, (fs, motion) in enumerate(pairs):
+            last = fs.flank[-1]
+            normals = (last.normal(last.u_end), fs.tip_land.normal(fs.tip_land.u_start))
+            out[k].append(corner_path(fs.corner, normals, motion, phi))
+    return out
+
+
 def envelopes(fs: FSTooth, motion, accuracy: Accuracy, sources=None,
               phi_range: tuple[float, float] = (-math.pi / 2, math.pi / 2)) -> list[Branch]:
     """Every envelope branch of the FS outline and the tip corner's path over ``phi_range`` (rad).
@@ -115,20 +138,7 @@ def envelopes(fs: FSTooth, motion, accuracy: Accuracy, sources=None,
     The full range [-90, 90] deg is the FS tooth's passage through one CS space; ``sources`` limits
     the FS parts (by name, ``"FS tip corner"`` for the corner's path).
     """
-    lo, hi = phi_range
-    n_phi = int(round(math.degrees(hi - lo) / accuracy.envelope_phi_step_deg)) + 1
-    phi = shifted_grid(lo, hi, n_phi, accuracy.grid_shift)
-    out = []
-    for seg in fs.segments:
-        if sources is not None and seg.name not in sources:
-            continue
-        n_u = sample_count(seg, accuracy.envelope_u_spacing, minimum=8)
-        out += envelope(seg, motion, phi, n_u, accuracy.grid_shift)
-    if sources is None or "FS tip corner" in sources:
-        last = fs.flank[-1]
-        normals = (last.normal(last.u_end), fs.tip_land.normal(fs.tip_land.u_start))
-        out.append(corner_path(fs.corner, normals, motion, phi))
-    return out
+    return envelopes_of([(fs, motion)], accuracy, sources, phi_range)[0]
 
 
 @dataclass(frozen=True)
@@ -200,12 +210,23 @@ def _gaps(cands, drive, count: int) -> tuple[EnvelopeGap, EnvelopeGap]:
             envelope_gap(cands, drive.cs_tip_radius, drive.cs_pitch_radius, count, ADDENDUM_SOURCES))
 
 
-def _gap_of(design, accuracy, phi_range, rack, fs, neutral_radius=None, w0=None):
-    if neutral_radius is not None:
-        fs = generate_flexspline(design, rack, neutral_radius, check_undercut=False)
-    mot = motion_of(design, neutral_radius, w0)
-    br = envelopes(fs, mot, accuracy, sources=GAP_SOURCES, phi_range=phi_range)
-    return _gaps(candidates(br), design.drive, accuracy.gap_count)
+def _gap_sensitivity(design, accuracy, phi_range, rack, fs) -> dict:
+    """The gap figures with r and with w_0 changed by -+0.1 %, the four envelopes solved together."""
+    d = design.drive
+    runs = {}
+    for label, kw in (("neutral_radius", "neutral_radius"), ("max_radial_deformation", "w0")):
+        base = d.neutral_radius if kw == "neutral_radius" else d.max_radial_deformation
+        for sign in (-1, 1):
+            value = base * (1 + sign * 1e-3)
+            tooth = generate_flexspline(design, rack, value, check_undercut=False) if kw == "neutral_radius" else fs
+            runs[f"{label}{'+' if sign > 0 else '-'}0.1%"] = (tooth, motion_of(design, **{kw: value}))
+    branches = envelopes_of(list(runs.values()), accuracy, sources=GAP_SOURCES, phi_range=phi_range)
+    sens = {}
+    for key, br in zip(runs, branches):
+        g, gc = _gaps(candidates(br), d, accuracy.gap_count)
+        sens[key] = {"gap_addendum_outside_mm": g.addendum_outside, "gap_dedendum_outside_mm": g.dedendum_outside,
+                     "gap_addendum_outside_with_tip_corner_mm": gc.addendum_outside}
+    return sens
 
 
 def _cs_tip_theta(wall: CSWall, drive) -> float:
@@ -273,16 +294,7 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
         window = _gap_window(branches, gap_corner, d.cs_tip_radius, d.cs_pitch_radius)
         # Half the grids: the gap figures stay within about 1 nm of the 4x-refined run, far inside the
         # 0.3-0.5 um a 0.1 % change of r or w_0 moves them by on the example.
-        coarse = accuracy.refined(0.5)
-        for label, kw in (("neutral_radius", "neutral_radius"), ("max_radial_deformation", "w0")):
-            base = d.neutral_radius if kw == "neutral_radius" else d.max_radial_deformation
-            for sign in (-1, 1):
-                g, gc = _gap_of(design, coarse, window, rack, fs, **{kw: base * (1 + sign * 1e-3)})
-                sens[f"{label}{'+' if sign > 0 else '-'}0.1%"] = {
-                    "gap_addendum_outside_mm": g.addendum_outside,
-                    "gap_dedendum_outside_mm": g.dedendum_outside,
-                    "gap_addendum_outside_with_tip_corner_mm": gc.addendum_outside,
-                }
+        sens = _gap_sensitivity(design, accuracy.refined(0.5), window, rack, fs)
     root = _cs_root_radius(wall, tip_theta)
     r_work = root - ROOT_ZONE_MODULES * d.module
     samples = flank_samples(fs, accuracy.contact_spacing)

@@ -93,71 +93,146 @@ def _node_roots(f_lo, f_hi, scale: float):
     return f_lo, f_hi
 
 
+def _state_slice(state: MotionState, sl) -> MotionState:
+    return MotionState(state.turn[sl], state.turn_rate[sl], state.origin[sl], state.origin_rate[sl])
+
+
+def _grouped(values, groups: np.ndarray, keys: np.ndarray, evaluate):
+    """``evaluate(group, values[sel])`` for each group among ``groups[keys]``, gathered in place (one call
+    when every open bracket belongs to one group, the common case)."""
+    g = groups[keys]
+    first = g[0]
+    if np.all(g == first):
+        return evaluate(first, values)
+    out = None
+    for grp in np.unique(g):
+        sel = g == grp
+        part = evaluate(grp, values[sel])
+        if out is None:
+            out = np.empty(part.shape[:-1] + values.shape)
+        out[..., sel] = part
+    return out
+
+
+def envelope_batch(jobs, phi_grid, u_shift: float = 0.0) -> list[list[Branch]]:
+    """:func:`envelope` of several (segment, motion, u_count) ``jobs`` over one ``phi_grid`` at once.
+
+    Each job is traced on its own grid, then the vertices of every job are moved onto f = 0 by two
+    bracketed solves in all (one in phi at fixed u, one in u at fixed phi) instead of two per job, and
+    each distinct motion (by identity) is evaluated once per solver step and once on the grid. Every
+    vertex gets the same arithmetic as when it is solved alone, so the branches equal :func:`envelope`'s.
+    """
+    phi = np.asarray(phi_grid, dtype=float)
+    motions, motion_of = [], []
+    for _seg, mot, _n in jobs:
+        k = next((i for i, m in enumerate(motions) if m is mot), None)
+        if k is None:
+            motions.append(mot)
+            k = len(motions) - 1
+        motion_of.append(k)
+    grid_terms = [_condition_terms(m.state(phi)) for m in motions]
+    traced = []
+    # Brackets of the two solves, one list entry per job: (job or motion, coefficients, ends, end values).
+    p_rows, u_rows = [], []
+    for job, (segment, _mot, u_count) in enumerate(jobs):
+        u = shifted_grid(segment.u_start, segment.u_end, u_count, u_shift)
+        c_u, nx_u, ny_u = _profile_terms(segment, u)
+        k_phi, a_phi, b_phi = grid_terms[motion_of[job]]
+        grid = np.outer(c_u, k_phi) + np.outer(nx_u, a_phi) + np.outer(ny_u, b_phi)
+        gen = contourpy.contour_generator(np.arange(phi.size, dtype=float), np.arange(u.size, dtype=float),
+                                          grid, name="serial", line_type="Separate")
+        lines = [ln for ln in gen.lines(0.0) if len(ln) >= 2]
+        if not lines:
+            traced.append(None)
+            continue
+        verts = np.concatenate(lines)
+        col, row = verts[:, 0], verts[:, 1]
+        scale = float(np.max(np.abs(grid)))
+        on_row = np.abs(row - np.round(row)) < 1e-9         # vertex on an edge of fixed u: solve in phi
+        # Vertices on a fixed-u edge: bracket [phi_j, phi_j+1].
+        i = np.round(row[on_row]).astype(int)
+        j = np.minimum(np.floor(col[on_row]).astype(int), phi.size - 2)
+        p_rows.append((np.full(i.size, motion_of[job]), c_u[i], nx_u[i], ny_u[i], phi[j], phi[j + 1],
+                       *_node_roots(grid[i, j], grid[i, j + 1], scale)))
+        u_on_row = u[i]
+        # Vertices on a fixed-phi edge: bracket [u_i, u_i+1].
+        off = ~on_row
+        j = np.round(col[off]).astype(int)
+        i = np.minimum(np.floor(row[off]).astype(int), u.size - 2)
+        u_rows.append((np.full(i.size, job), k_phi[j], a_phi[j], b_phi[j], u[i], u[i + 1],
+                       *_node_roots(grid[i, j], grid[i + 1, j], scale)))
+        traced.append((on_row, u_on_row, phi[j], [len(ln) for ln in lines]))
+
+    def joined(rows):
+        return [np.concatenate([r[n] for r in rows]) if rows else np.empty(0) for n in range(8)]
+
+    m_idx, ci, xi, yi, lo, hi, f_lo, f_hi = joined(p_rows)
+
+    def f_phi(z, k):
+        kk, aa, bb = _grouped(z, m_idx, k, lambda m, zz: np.stack(_condition_terms(motions[m].state(zz))))
+        return ci[k] * kk + xi[k] * aa + yi[k] * bb
+
+    phi_roots = solve_bracketed(f_phi, lo, hi, f_lo, f_hi, indexed=True)
+    j_idx, kj, aj, bj, lo, hi, f_lo, f_hi = joined(u_rows)
+
+    def f_u(z, k):
+        cc, xx, yy = _grouped(z, j_idx, k, lambda job, zz: np.stack(_profile_terms(jobs[job][0], zz)))
+        return cc * kj[k] + xx * aj[k] + yy * bj[k]
+
+    u_roots = solve_bracketed(f_u, lo, hi, f_lo, f_hi, indexed=True)
+
+    # Scatter the roots back to their jobs, then one state evaluation per motion.
+    solved = []
+    p_at = u_at = 0
+    for job, t in enumerate(traced):
+        if t is None:
+            solved.append(None)
+            continue
+        on_row, u_on_row, phi_off, sizes = t
+        n_on, n_off = int(on_row.sum()), int((~on_row).sum())
+        u_out, phi_out = np.empty(on_row.size), np.empty(on_row.size)
+        phi_out[on_row], u_out[on_row] = phi_roots[p_at:p_at + n_on], u_on_row
+        u_out[~on_row], phi_out[~on_row] = u_roots[u_at:u_at + n_off], phi_off
+        p_at, u_at = p_at + n_on, u_at + n_off
+        solved.append((u_out, phi_out, sizes))
+    states = {}
+    for m in range(len(motions)):
+        mine = [s[1] for job, s in enumerate(solved) if s is not None and motion_of[job] == m]
+        if mine:
+            states[m] = motions[m].state(np.concatenate(mine))
+    at = dict.fromkeys(states, 0)
+    out = []
+    for job, s in enumerate(solved):
+        if s is None:
+            out.append([])
+            continue
+        u_out, phi_out, sizes = s
+        m = motion_of[job]
+        state = _state_slice(states[m], slice(at[m], at[m] + phi_out.size))
+        at[m] += phi_out.size
+        segment = jobs[job][0]
+        p_out, n_out = segment.point_normal(u_out)
+        point = to_cs(p_out, state)
+        normal = vectors_to_cs(n_out, state)
+        # The envelope touches the moving profile: its tangent is the profile's, turned by Phi.
+        tangent = vectors_to_cs(np.stack([-n_out[:, 1], n_out[:, 0]], axis=-1), state)
+        branches = []
+        start = 0
+        for size in sizes:
+            sl = slice(start, start + size)
+            start += size
+            branches.append(Branch(segment.name, u_out[sl], phi_out[sl], point[sl], tangent[sl], normal[sl]))
+        out.append(branches)
+    return out
+
+
 def envelope(segment, motion, phi_grid, u_count: int, u_shift: float = 0.0) -> list[Branch]:
     """All branches of the envelope of ``segment`` moved by ``motion`` over ``phi_grid`` (rad).
 
     ``u_count`` rows of u span the segment (interior rows moved by ``u_shift`` steps, for grid tests);
     ``phi_grid`` must be increasing. Branches shorter than two points are dropped.
     """
-    u = shifted_grid(segment.u_start, segment.u_end, u_count, u_shift)
-    phi = np.asarray(phi_grid, dtype=float)
-    c_u, nx_u, ny_u = _profile_terms(segment, u)
-    k_phi, a_phi, b_phi = _condition_terms(motion.state(phi))
-    grid = np.outer(c_u, k_phi) + np.outer(nx_u, a_phi) + np.outer(ny_u, b_phi)
-    gen = contourpy.contour_generator(np.arange(phi.size, dtype=float), np.arange(u.size, dtype=float),
-                                      grid, name="serial", line_type="Separate")
-    lines = [ln for ln in gen.lines(0.0) if len(ln) >= 2]
-    if not lines:
-        return []
-    verts = np.concatenate(lines)
-    sizes = [len(ln) for ln in lines]
-    col, row = verts[:, 0], verts[:, 1]
-    scale = float(np.max(np.abs(grid)))
-    on_row = np.abs(row - np.round(row)) < 1e-9         # vertex on an edge of fixed u: solve in phi
-    u_out = np.empty(len(verts))
-    phi_out = np.empty(len(verts))
-
-    # Vertices on a fixed-u edge: bracket [phi_j, phi_j+1].
-    i = np.round(row[on_row]).astype(int)
-    j = np.minimum(np.floor(col[on_row]).astype(int), phi.size - 2)
-    if i.size:
-        ci, xi, yi = c_u[i], nx_u[i], ny_u[i]
-
-        def f_phi(z, k):
-            kk, aa, bb = _condition_terms(motion.state(z))
-            return ci[k] * kk + xi[k] * aa + yi[k] * bb
-
-        phi_out[on_row] = solve_bracketed(f_phi, phi[j], phi[j + 1], *_node_roots(grid[i, j], grid[i, j + 1], scale),
-                                          indexed=True)
-        u_out[on_row] = u[i]
-    # Vertices on a fixed-phi edge: bracket [u_i, u_i+1].
-    off = ~on_row
-    j = np.round(col[off]).astype(int)
-    i = np.minimum(np.floor(row[off]).astype(int), u.size - 2)
-    if i.size:
-        kj, aj, bj = k_phi[j], a_phi[j], b_phi[j]
-
-        def f_u(z, k):
-            cc, xx, yy = _profile_terms(segment, z)
-            return cc * kj[k] + xx * aj[k] + yy * bj[k]
-
-        u_out[off] = solve_bracketed(f_u, u[i], u[i + 1], *_node_roots(grid[i, j], grid[i + 1, j], scale),
-                                     indexed=True)
-        phi_out[off] = phi[j]
-
-    state = motion.state(phi_out)
-    p_out, n_out = segment.point_normal(u_out)
-    point = to_cs(p_out, state)
-    normal = vectors_to_cs(n_out, state)
-    # The envelope touches the moving profile: its tangent is the profile's, turned by Phi.
-    tangent = vectors_to_cs(np.stack([-n_out[:, 1], n_out[:, 0]], axis=-1), state)
-    branches = []
-    start = 0
-    for size in sizes:
-        sl = slice(start, start + size)
-        start += size
-        branches.append(Branch(segment.name, u_out[sl], phi_out[sl], point[sl], tangent[sl], normal[sl]))
-    return branches
+    return envelope_batch([(segment, motion, u_count)], phi_grid, u_shift)[0]
 
 
 def corner_path(corner, normals, motion, phi_grid, source: str = "FS tip corner") -> Branch:
