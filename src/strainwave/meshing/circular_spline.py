@@ -22,6 +22,7 @@ pressure angles well above zero and is checked (``CSWall.overhang``).
 from __future__ import annotations
 
 import math
+from bisect import bisect_right
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -39,7 +40,7 @@ class Hermite:
     the end cubics.
     """
 
-    __slots__ = ("x", "c")
+    __slots__ = ("_x", "_c", "_inner", "_rows", "_lists")
 
     def __init__(self, x, y, dy):
         x = np.asarray(x, dtype=float)
@@ -49,6 +50,19 @@ class Hermite:
         self.x = x
         # y = c0 + c1 t + c2 t^2 + c3 t^3 with t = x - x_k on interval k.
         self.c = np.stack([y0, d0, (3 * slope - 2 * d0 - d1) / h, (d0 + d1 - 2 * slope) / h**2])
+
+    # Setting x or c (as asbuilt/modify.py does for a shifted copy) drops what is derived from them.
+    x = property(lambda self: self._x, lambda self, v: self._reset("_x", v))
+    c = property(lambda self: self._c, lambda self, v: self._reset("_c", v))
+
+    def _reset(self, name, value):
+        object.__setattr__(self, name, value)
+        self._inner = self._rows = self._lists = None
+
+    def _prepare(self):
+        # Interior knots: searchsorted on them gives the interval index already clipped to [0, n - 2].
+        self._inner = np.ascontiguousarray(self._x[1:-1])
+        self._rows = tuple(np.ascontiguousarray(r) for r in self._c)
 
     @classmethod
     def joined(cls, parts) -> "Hermite":
@@ -72,16 +86,35 @@ class Hermite:
         out.c = np.concatenate(cs, axis=1)
         return out
 
-    def __call__(self, t, derivative: int = 0):
-        t = np.asarray(t, dtype=float)
-        k = np.minimum(np.maximum(np.searchsorted(self.x, t, side="right") - 1, 0), self.x.size - 2)
-        dt = t - self.x[k]
-        c0, c1, c2, c3 = self.c[:, k]
+    def _scalar(self, t: float, derivative: int):
+        # The same arithmetic as the array path, on Python floats: a scalar call costs a bisection.
+        if self._lists is None:
+            if self._rows is None:
+                self._prepare()
+            self._lists = (self._inner.tolist(), self.x.tolist(), *(r.tolist() for r in self._rows))
+        inner, x, c0, c1, c2, c3 = self._lists
+        k = bisect_right(inner, t)
+        dt = t - x[k]
         if derivative == 0:
-            return c0 + dt * (c1 + dt * (c2 + dt * c3))
+            return np.float64(c0[k] + dt * (c1[k] + dt * (c2[k] + dt * c3[k])))
         if derivative == 1:
-            return c1 + dt * (2 * c2 + 3 * dt * c3)
-        return 2 * c2 + 6 * dt * c3
+            return np.float64(c1[k] + dt * (2 * c2[k] + 3 * dt * c3[k]))
+        return np.float64(2 * c2[k] + 6 * dt * c3[k])
+
+    def __call__(self, t, derivative: int = 0):
+        if isinstance(t, float) and t == t:
+            return self._scalar(t, derivative)
+        t = np.asarray(t, dtype=float)
+        if self._rows is None:
+            self._prepare()
+        k = self._inner.searchsorted(t, side="right")
+        dt = t - self.x.take(k)
+        c0, c1, c2, c3 = self._rows
+        if derivative == 0:
+            return c0.take(k) + dt * (c1.take(k) + dt * (c2.take(k) + dt * c3.take(k)))
+        if derivative == 1:
+            return c1.take(k) + dt * (2 * c2.take(k) + 3 * dt * c3.take(k))
+        return 2 * c2.take(k) + 6 * dt * c3.take(k)
 
 
 @dataclass(frozen=True)
