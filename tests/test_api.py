@@ -110,6 +110,13 @@ def test_with_values_changes_design_file_keys(result):
     assert same.spec == base.spec
 
 
+def test_with_values_reads_a_design_files_own_files_from_its_folder():
+    # A measured wave-generator curve is named relative to its design file, wherever Python runs.
+    measured = EXAMPLE.parent / "paper-90-measured.toml"
+    changed = strainwave.load(measured).with_values({"name": "study"})
+    assert changed.spec.wave_generator == strainwave.load(measured).spec.wave_generator
+
+
 def test_profiles_figures_and_exports(result, tmp_path):
     fs = result.profile("fs")
     assert fs.points.shape == fs.normals.shape and fs.points.shape[1] == 2 and len(fs.segments) == len(fs.points)

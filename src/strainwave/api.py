@@ -102,7 +102,9 @@ class Design:
 
 def _design_of(data: dict, source: InputSource, name_default: str) -> Design:
     from strainwave.geometry.rack import build_rack
-    spec = files.design_from_dict(data, name_default=name_default)
+    # File names in the data (a measured curve, an imported profile) are relative to the design file's folder.
+    base_dir = Path(source.path).parent if source.path is not None else None
+    spec = files.design_from_dict(data, name_default=name_default, base_dir=base_dir)
     build_rack(spec.rack)       # the rack's own rules (tangency, full rounds) now, not at evaluate()
     return Design(data, spec, source)
 
