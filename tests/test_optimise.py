@@ -103,3 +103,40 @@ def test_optimise_cli_says_whether_and_how_robustly_it_passes(tmp_path, capsys):
     assert load_design(out).name == f"{s.design.name}-optimised"
     assert f"Derived from design {s.design.name!r}: {start}, SHA-256 " in out.read_text(encoding="utf-8")
     assert main(["optimise", str(start), "-o", str(out), "--method", "paper", "--quiet"]) == 2
+
+
+def test_max_evaluations_is_a_hard_cap_and_the_counts_agree(tmp_path, capsys, monkeypatch):
+    # Issue 13: a budget of 20 ran 240 evaluations. Count every evaluation the command makes, at
+    # every accuracy, by wrapping the pipeline's evaluate wherever the optimiser imported it.
+    import importlib
+    import re
+    import strainwave.design.pipeline as pipeline
+    modules = [importlib.import_module(f"strainwave.design.optimise.{name}")
+               for name in ("candidates", "global_search", "paper", "robustness")]
+    calls = []
+    real = pipeline.evaluate
+
+    def counted(*args, **kwargs):
+        calls.append(1)
+        return real(*args, **kwargs)
+    for module in modules + [pipeline]:
+        monkeypatch.setattr(module, "evaluate", counted)
+    start = tmp_path / "start.toml"
+    write_design(suggest_design(260, 262, 0.36, neutral_radius=45.0).design, start)
+    for method in ("global", "paper"):
+        calls.clear()
+        code = main(["optimise", str(start), "-o", str(tmp_path / f"{method}.toml"), "--max-evaluations", "20",
+                     "--method", method])
+        captured = capsys.readouterr()
+        assert code in (0, 3)
+        reported = int(re.search(r"(\d+) evaluations \(at most 20", captured.out).group(1))
+        assert len(calls) == reported <= 20
+        counts = [int(c) for c in re.findall(r"^\[ *(\d+)/20 ", captured.err, re.M)]
+        assert counts and counts == sorted(counts) and max(counts) <= reported
+        if method == "global":
+            assert counts[-1] == reported           # the last progress line is the final count
+        assert f"{reported} evaluations)." in (tmp_path / f"{method}.toml").read_text()
+        lines = (captured.out + captured.err).splitlines()
+        assert max(len(line) for line in lines) <= 100
+        # Lengths in modules read "0.295 m_n", never a bare "m" that reads as metres.
+        assert not [line for line in lines if re.search(r"\d m\b(?!_)", line)]

@@ -11,6 +11,7 @@ from pathlib import Path
 from strainwave.cli.common import UsageError, _fmt, check_writable, float_in, int_in
 from strainwave.design import limits
 from strainwave.design.files import load_design
+from strainwave.design.optimise.candidates import LINE_WIDTH
 from strainwave.errors import EXIT_NO_PASSING_DESIGN, EXIT_OK
 
 
@@ -63,9 +64,9 @@ def register(subparsers) -> None:
     p.add_argument("--seed", type=int_in(0, MAX_SEED), default=0, metavar="N",
                    help=f"random seed of the global method, 0 to {MAX_SEED} (default 0)")
     p.add_argument("--max-evaluations", type=int_in(MIN_EVALUATIONS, MAX_EVALUATIONS), default=2000, metavar="N",
-                   help=f"evaluations the global method may make at most, paper loop included, "
-                        f"{MIN_EVALUATIONS} to {MAX_EVALUATIONS} (default 2000); the final checks at the "
-                        "default accuracy come on top")
+                   help=f"design evaluations the command makes at most, a hard cap: the start design's, the "
+                        "searches' (paper loop included), the checks at the default accuracy, the "
+                        f"robustness moves and margins, {MIN_EVALUATIONS} to {MAX_EVALUATIONS} (default 2000)")
     p.add_argument("--box", choices=("auto", "recommended", "wide"), default="auto",
                    help="parameter box of the global method: recommended: the paper's ranges; wide: a wider "
                         "one; auto: the paper's, then the wide one if nothing passes (default auto)")
@@ -104,9 +105,6 @@ def _cmd_suggest(args) -> int:
     return 0
 
 
-#: Longest line the optimise report prints.
-LINE_WIDTH = 100
-
 
 def in_modules(text: str) -> str:
     """``text`` with lengths in modules written "0.295 m_n", never a bare "m" that reads as metres."""
@@ -134,30 +132,16 @@ def checks_table(before, after) -> str:
     return "\n".join(line[:LINE_WIDTH] if len(line) > LINE_WIDTH else line for line in lines)
 
 
-def margins_table(margins) -> str:
-    """The perturbed designs' figures: one row per move, failing checks by their codes."""
-    lines = [f"  {'move':18s} {'area %':>7s} {'contact %':>9s} {'E_D out um':>10s} {'E_A out um':>10s} "
-             f"{'edge um':>8s}  fails"]
-    for label, o in margins:
-        if not o.built:
-            lines.append(wrapped(f"{label:18s} not built: {o.reason}"))
-            continue
-        f = o.figures
-        lines.append(f"  {in_modules(label):18s} {f['meshing_area_percent']:7.2f} {f['contact_percent']:9.2f} "
-                     f"{f['gap_dedendum_outside_mm'] * 1e3:10.3f} {f['gap_addendum_outside_mm'] * 1e3:10.3f} "
-                     f"{f['edge_contact_radial_extent_mm'] * 1e3:8.1f}  {o.failed_codes}")
-    return "\n".join(lines)
-
-
 def robustness_table(rob) -> str:
     """Each free parameter moved alone by +-its manufacturing tolerance: passes, margin, what fails."""
     lines = ["Robustness (default accuracy): each free rack parameter moved alone",
              f"  {'move':10s} {'tolerance':>10s} {'passes':>6s} {'margin':>10s}  fails beyond the margin"]
     for mg in rob.margins:
         scale, unit = (1e3, "um") if mg.unit == "mm" else (1.0, "deg")
+        beyond = mg.failing or ("(none within reach)" if mg.complete else "(budget spent: a lower bound)")
         lines.append(f"  {mg.symbol + (' +' if mg.sign > 0 else ' -'):10s} {mg.tolerance * scale:8.3g} {unit:3s}"
                      f"{'yes' if mg.passes_at_tolerance else 'NO':>4s} {mg.margin * scale:8.3g} {unit:3s}  "
-                     f"{mg.failing or '(none within reach)'}")
+                     f"{beyond}")
     lines.append(wrapped(rob.summary()))
     return "\n".join(line[:LINE_WIDTH] for line in lines[:-1]) + "\n" + lines[-1]
 
@@ -170,6 +154,7 @@ def codes_legend() -> str:
 
 
 def _cmd_optimise(args) -> int:
+    from strainwave.design.budget import Budget
     from strainwave.design.optimise import Objective, Settings, describe, optimise_global, paper_loop
     from strainwave.design.pipeline import evaluate
     from strainwave.design.suggest import write_design
@@ -177,20 +162,28 @@ def _cmd_optimise(args) -> int:
         raise UsageError(f"{args.output} is the input; pass --force to overwrite it")
     check_writable(args.output, args.force)
     design = load_design(args.file)
+    if design.tooth.type != "double-circular-arc" and args.method == "paper":
+        raise UsageError(f"--method paper works on the double-circular-arc rack; {design.tooth.type} is "
+                         "optimised over its own free parameters (leave --method out)")
+    # One budget for the whole command; its count is the one the progress lines and the report show.
+    budget = Budget(args.max_evaluations)
+    budget.spend()
+    before = evaluate(design, sensitivity=False)
     if design.tooth.type != "double-circular-arc":
-        if args.method == "paper":
-            raise UsageError(f"--method paper works on the double-circular-arc rack; {design.tooth.type} is "
-                             "optimised over its own free parameters (leave --method out)")
         from strainwave.design.family_optimise import optimise_family
         result = optimise_family(design, args.seed, min(args.max_evaluations, 300),
                                  Objective(args.weight_contact, args.weight_area, args.weight_clearance, args.weight_gap),
-                                 progress=not args.quiet)
-        print(f"{design.tooth.type}: {result.evaluations} evaluations in {result.seconds:.1f} s (seed {args.seed})")
+                                 progress=not args.quiet, budget=budget)
+        print(f"{design.tooth.type}: {budget.used} evaluations (at most {args.max_evaluations}) in "
+              f"{result.seconds:.1f} s (seed {args.seed})")
         for note in result.notes:
-            print(f"  note: {note}")
+            print(wrapped(note, bullet="note: "))
     elif args.method == "paper":
-        result = paper_loop(design, progress=not args.quiet)
-        print(f"paper loop: {len(result.steps)} iterations, {result.evaluations} evaluations")
+        result = paper_loop(design, progress=not args.quiet, budget=budget)
+        print(f"paper loop: {len(result.steps)} iterations, {budget.used} evaluations "
+              f"(at most {args.max_evaluations}, the start's at the default accuracy included)")
+        for note in result.notes:
+            print(wrapped(note, bullet="note: "))
         for s in result.steps:
             print(wrapped(f"{s.iteration:3d} [{s.stage}] {describe(s.outcome)} -> {s.action}", hang=6))
     else:
@@ -199,20 +192,16 @@ def _cmd_optimise(args) -> int:
         settings = Settings(seed=args.seed, max_evaluations=args.max_evaluations, box=args.box, robust=args.robust,
                             objective=objective, progress=not args.quiet, require_robust=not args.no_robustness,
                             tolerance_length=args.tolerance_length, tolerance_angle_deg=args.tolerance_angle)
-        result = optimise_global(design, settings)
-        print(f"global: {result.evaluations} evaluations (budget {args.max_evaluations}) in {result.seconds:.1f} s "
+        result = optimise_global(design, settings, budget)
+        print(f"global: {budget.used} evaluations (at most {args.max_evaluations}) in {result.seconds:.1f} s "
               f"(seed {args.seed})")
         for note in result.notes:
             print(wrapped(note, bullet="note: "))
-    before = evaluate(design, sensitivity=False)
     after = result.confirmed
     print("\nChecks (default accuracy)")
     print(checks_table(before, after))
     if result.robustness is not None:
         print("\n" + robustness_table(result.robustness))
-    elif result.margins:
-        print("\nMargins of the optimised design (each free parameter moved a little)")
-        print(margins_table(result.margins))
     print(codes_legend())
     warnings = [w for w in after.warnings if "recommended" in w or "outside" in w]
     if warnings:
@@ -225,12 +214,12 @@ def _cmd_optimise(args) -> int:
     failing = [c.name for c in after.checks if not c.passed]
     verdict = "all checks pass" if not failing else "NOT all checks pass: " + ", ".join(failing)
     header = (f"Optimised by strainwave optimise --method {args.method} from {args.file.name}"
-              + (f" (seed {args.seed}, {result.evaluations} evaluations)" if args.method == "global" else "") + ".",
+              + (f" (seed {args.seed}, " if args.method == "global" else " (") + f"{budget.used} evaluations).",
               f"Derived from design {design.name!r}: {source.path}, SHA-256 {source.sha256}.",
               verdict + " (at the default accuracy).",
               *(("Robustness: " + result.robustness.summary(),) if result.robustness is not None else ()))
     # A new name, so that the result is never mistaken for the design it came from.
     write_design(replace(result.best.design, name=f"{design.name}-optimised"), args.output, header=header)
-    robust = f"\n{result.robustness.summary()}" if result.robustness is not None else ""
+    robust = "\n" + wrapped(result.robustness.summary(), indent="") if result.robustness is not None else ""
     print(f"\n{verdict}{robust}\nwrote {args.output}")
     return EXIT_OK if after.passed else EXIT_NO_PASSING_DESIGN

@@ -15,6 +15,7 @@ from __future__ import annotations
 import math
 import time
 
+from strainwave.design.budget import Budget, BudgetSpent
 from strainwave.design.files import Design, design_from_dict
 from strainwave.design.optimise import SEARCH_ACCURACY, Objective, Outcome, Result
 from strainwave.design.pipeline import evaluate
@@ -50,11 +51,15 @@ def assess(design: Design, objective: Objective = Objective(), accuracy=SEARCH_A
 
 
 def optimise_family(design: Design, seed: int = 0, max_evaluations: int = 300, objective: Objective = Objective(),
-                    progress: bool = False) -> Result:
-    """Differential evolution over the family's free parameters (module doc)."""
+                    progress: bool = False, budget: Budget | None = None) -> Result:
+    """Differential evolution over the family's free parameters (module doc); with ``budget``, every
+    evaluation spends one of it (a hard cap: the search stops where it is spent, one kept for the end)."""
     from scipy.optimize import differential_evolution
     free = design.family.free_parameters(design.tooth, design.drive)
     started = time.perf_counter()
+    budget = budget if budget is not None else Budget()
+    search = budget.share(None if budget.left is None else budget.left - 1)
+    search.spend()
     start = assess(design, objective)
     best = [start]
     count = [1]
@@ -65,6 +70,7 @@ def optimise_family(design: Design, seed: int = 0, max_evaluations: int = 300, o
             candidate = with_values(design, values)
         except DesignError:
             return 1e6
+        search.spend()
         o = assess(candidate, objective)
         count[0] += 1
         if o.score < best[0].score:
@@ -73,10 +79,17 @@ def optimise_family(design: Design, seed: int = 0, max_evaluations: int = 300, o
 
     popsize = 5
     generations = max(1, max_evaluations // (popsize * len(free)) - 1)
-    differential_evolution(cost, [(p.low, p.high) for p in free], seed=seed, popsize=popsize, maxiter=generations,
-                           polish=False, tol=0.0, init="sobol", disp=progress)
+    spent = False
+    try:
+        differential_evolution(cost, [(p.low, p.high) for p in free], seed=seed, popsize=popsize,
+                               maxiter=generations, polish=False, tol=0.0, init="sobol", disp=progress)
+    except BudgetSpent:
+        spent = True
+    budget.spend()
     confirmed = evaluate(best[0].design)
     notes = (f"{design.family.type}: free {', '.join(f'{p.symbol} [{p.low:.6g}, {p.high:.6g}]' for p in free)}",)
+    if spent:
+        notes += (f"the search stopped at the evaluation budget ({budget.root.limit})",)
     if not confirmed.passed:
         notes += ("no candidate passed every check; the best-scoring one is written",)
-    return Result("family", start, best[0], confirmed, (), count[0], time.perf_counter() - started, (), notes)
+    return Result("family", start, best[0], confirmed, (), count[0], time.perf_counter() - started, notes)

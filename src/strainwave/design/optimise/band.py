@@ -69,16 +69,16 @@ def band_search(design: Design, l_a: float, e_a: float, assess_fn, record, step:
             hi = x
         if lo is not None and hi is not None:
             if hi - lo < resolution * m:
-                record("l_a, e_a", o, f"band narrower than {resolution} m at this l_a: next l_a")
+                record("l_a, e_a", o, f"band narrower than {resolution} m_n at this l_a: next l_a")
                 return None
             x_next = 0.5 * (lo + hi)
-            action = f"bisect e_a in [{lo / m:.4f}, {hi / m:.4f}] m"
+            action = f"bisect e_a in [{lo / m:.4f}, {hi / m:.4f}] m_n"
         else:
             going_up = s == "up"
             x_next = x + (step * m if going_up else -step * m)
-            action = f"{'raise' if s == 'up' else 'lower'} e_a to {x_next / m:.4f} m"
+            action = f"{'raise' if s == 'up' else 'lower'} e_a to {x_next / m:.4f} m_n"
             if not limits[0] * m <= x_next <= limits[1] * m:
-                record("l_a, e_a", o, f"e_a would leave {limits[0]}-{limits[1]} m: next l_a")
+                record("l_a, e_a", o, f"e_a would leave {limits[0]}-{limits[1]} m_n: next l_a")
                 return None
         record("l_a, e_a", o, action)
         x = x_next

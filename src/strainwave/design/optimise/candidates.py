@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 import sys
+import textwrap
 import time
 from dataclasses import dataclass
 
@@ -19,10 +20,9 @@ from strainwave.geometry.rack import DoubleArcRackParams, tangent_offsets
 #: tried); every final design is confirmed at the default accuracy.
 SEARCH_ACCURACY = Accuracy().refined(0.5)
 
-#: Shares of the evaluation budget: the evolutionary stage stops at DE_SHARE of it, the band searches
-#: at BAND_END of it; what is left walks along the band (:func:`polish`).
+#: Share of the search's evaluations at which the evolutionary stage stops; the band searches and
+#: the walk along the band (:func:`polish`) get the rest.
 DE_SHARE = 0.7
-BAND_END = 1.0
 
 #: Check names in the order the pipeline reports them, with a short code for progress lines.
 CHECK_CODES = {"FS tip thickness": "T", "meshing area": "M", "E_A contains E_D": "C",
@@ -251,7 +251,8 @@ def _require_arc_rack(design: Design) -> None:
 
 
 class Progress:
-    """Progress lines on stderr: iteration, best so far, time used and left (when there is a budget)."""
+    """Progress lines on stderr: evaluations spent (of the budget), time used and left, a text; lines
+    wrapped at :data:`LINE_WIDTH` characters."""
 
     def __init__(self, enabled: bool, budget: int | None = None):
         self.enabled, self.budget, self.start = enabled, budget, time.perf_counter()
@@ -263,22 +264,26 @@ class Progress:
         left = ""
         if self.budget and count:
             left = f", ~{used / count * max(0, self.budget - count):.0f} s left"
-        print(f"[{count:4d}{'/' + str(self.budget) if self.budget else ''} {used:5.1f} s{left}] {text}",
+        head = f"[{count:4d}{'/' + str(self.budget) if self.budget else ''} {used:5.1f} s{left}] "
+        print(textwrap.fill(head + text, LINE_WIDTH, subsequent_indent=" " * 8, break_on_hyphens=False),
               file=sys.stderr, flush=True)
 
 
+#: Longest line the optimiser prints (progress lines and the command's report).
+LINE_WIDTH = 100
+
+
 def describe(o: Outcome) -> str:
-    """One line on a candidate: its rack and its key figures."""
+    """One line on a candidate: its rack (lengths in modules, "m_n") and its key figures."""
     r = o.design.rack
     m = r.module
-    rack = (f"a_0 {math.degrees(r.pressure_angle):.3f} rho_a {r.convex_radius / m:.4f}m rho_f/rho_a "
-            f"{r.concave_radius / r.convex_radius:.4f} e_a {r.convex_center_shift / m:.4f}m "
-            f"e_f {r.concave_center_shift / m:.4f}m l_a {convex_offset(o.design) / m:.4f}m")
+    rack = (f"a_0 {math.degrees(r.pressure_angle):.3f} deg, rho_a {r.convex_radius / m:.4f} m_n, rho_f/rho_a "
+            f"{r.concave_radius / r.convex_radius:.4f}, e_a {r.convex_center_shift / m:.4f} m_n, "
+            f"e_f {r.concave_center_shift / m:.4f} m_n, l_a {convex_offset(o.design) / m:.4f} m_n")
     if not o.built:
         return f"{rack} | not built: {o.reason}"
     f = o.figures
-    return (f"{rack} | area {f['meshing_area_percent']:.1f}% contact {f['contact_percent']:.1f}% "
-            f"E_D out {f['gap_dedendum_outside_mm'] * 1e3:.2f}um E_A out {f['gap_addendum_outside_mm'] * 1e3:.2f}um "
-            f"edge {f['edge_contact_radial_extent_mm'] * 1e3:.1f}um | fails: {o.failed_codes}")
-
-
+    return (f"{rack} | area {f['meshing_area_percent']:.1f}% (smooth {f['meshing_area_smooth_percent']:.1f}%) "
+            f"contact {f['contact_percent']:.1f}% E_D out {f['gap_dedendum_outside_mm'] * 1e3:.2f} um "
+            f"E_A out {f['gap_addendum_outside_mm'] * 1e3:.2f} um "
+            f"edge {f['edge_contact_radial_extent_mm'] * 1e3:.1f} um | fails: {o.failed_codes}")

@@ -5,6 +5,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 
+from strainwave.design.budget import Budget, BudgetSpent
 from strainwave.design.files import Design
 from strainwave.design.optimise.band import Step, band_search
 from strainwave.design.optimise.candidates import (SEARCH_ACCURACY, Outcome, Progress, _require_arc_rack, assess,
@@ -23,13 +24,12 @@ class Result:
     steps: tuple
     evaluations: int
     seconds: float
-    margins: tuple = ()         #: (label, Outcome) of the perturbed best design, when asked for
     notes: tuple = ()
     robustness: object = None   #: :class:`~strainwave.design.optimise.robustness.Robustness` of the result
 
 
 def paper_loop(design: Design, accuracy: Accuracy = SEARCH_ACCURACY, max_iterations: int = 200,
-               progress: bool = True) -> Result:
+               progress: bool = True, budget: Budget | None = None) -> Result:
     """The paper's loop (Fig. 2), literally, reporting every iteration.
 
     1. FS tip thickness >= 0.2 m? If not, lower e_f (0.01 m steps; a smaller e_f thickens the FS tip).
@@ -40,27 +40,52 @@ def paper_loop(design: Design, accuracy: Accuracy = SEARCH_ACCURACY, max_iterati
        E_A still forms the CS near its tip: raise e_a).
     The rounds and undercut checks are judged at the end like the rest; rho_a follows (l_a, e_a) by
     tangency and rho_f keeps its ratio to rho_a, so both stay near the paper's ranges.
+
+    Every evaluation, the final one at the default accuracy included, spends one of ``budget`` (a
+    hard cap, at least 2); when it is spent the loop stops on the least violating design it saw.
     """
     _require_arc_rack(design)
     t0 = time.perf_counter()
-    prog = Progress(progress, None)
+    budget = budget if budget is not None else Budget()
+    if budget.left is not None and budget.left < 2:
+        raise ValueError("the paper loop needs an evaluation budget of at least 2")
+    search = budget.share(None if budget.left is None else budget.left - 1)
+    prog = Progress(progress, budget.root.limit)
     steps: list[Step] = []
+    seen: list[Outcome] = []
+    notes: list[str] = []
     m = design.rack.module
 
     def record(stage, outcome, action):
         steps.append(Step(len(steps) + 1, stage, outcome, action))
-        prog.line(len(steps), f"{stage}: {describe(outcome)} -> {action}")
+        prog.line(budget.root.used, f"{stage}: {describe(outcome)} -> {action}")
 
     def run(d):
-        return assess(d, accuracy)
+        search.spend()
+        seen.append(assess(d, accuracy))
+        return seen[-1]
 
     start = run(design)
+    try:
+        best = _loop(design, start, run, record, steps, max_iterations, m)
+    except BudgetSpent:
+        best = min(seen, key=lambda x: (x.violation, x.score))
+        notes.append(f"the evaluation budget ({budget.root.limit}) was spent after {len(steps)} iterations; "
+                     "the least violating design seen is kept")
+    budget.spend()
+    confirmed = evaluate(best.design)
+    return Result("paper", start, best, confirmed, tuple(steps), budget.used, time.perf_counter() - t0,
+                  tuple(notes))
+
+
+def _loop(design, start, run, record, steps, max_iterations, m) -> Outcome:
+    """Steps 1-3 of :func:`paper_loop` from its start; the best outcome."""
     current = design
     o = start
     # Step 1: the FS tip thickness, by e_f.
     while o.built and o.violations["FS tip thickness"] > 0 and len(steps) < max_iterations:
         e_f = current.rack.concave_center_shift - 0.01 * m
-        record("e_f", o, f"FS tip too thin: lower e_f to {e_f / m:.4f} m")
+        record("e_f", o, f"FS tip too thin: lower e_f to {e_f / m:.4f} m_n")
         current = with_rack_values(current, concave_center_shift=e_f)
         o = run(current)
     best = o
@@ -78,7 +103,6 @@ def paper_loop(design: Design, accuracy: Accuracy = SEARCH_ACCURACY, max_iterati
                 break
         else:
             best = min((s.outcome for s in steps), key=lambda x: (x.violation, x.score))
-    confirmed = evaluate(best.design)
-    return Result("paper", start, best, confirmed, tuple(steps), len(steps) + 1, time.perf_counter() - t0)
+    return best
 
 

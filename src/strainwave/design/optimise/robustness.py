@@ -7,16 +7,24 @@ the CS flank). Its robustness margin per parameter and sign is the largest such 
 still passes: found by doubling from the tolerance while it passes (up to ``reach`` tolerances) and
 bisection below the first failing move (``steps`` halvings), so each margin is bracketed, the
 passing end reported.
+
+Every evaluation goes through a ``failing`` callable (default: :func:`_failing` at ``accuracy``); the
+optimiser passes one that spends its evaluation budget and remembers designs already judged. Where
+the budget runs out while a margin is being searched, that margin is the largest passing move found
+so far and is marked incomplete.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Callable
 
+from strainwave.design.budget import Budget, BudgetSpent
 from strainwave.design.files import Design
 from strainwave.design.optimise.candidates import with_rack_values
 from strainwave.design.pipeline import Accuracy, evaluate
+from strainwave.design.suggest import design_to_dict
 from strainwave.errors import DesignError, GeometryError
 
 #: Free variables of the optimiser -> (rack file key moved, unit of the tolerance).
@@ -50,6 +58,7 @@ class Margin:
     passes_at_tolerance: bool
     margin: float              #: largest move (unit) found passing; 0 if even the smallest fails
     failing: str               #: checks that fail just beyond the margin ("" if none found within reach)
+    complete: bool = True      #: False: the evaluation budget ran out before the margin was bracketed
 
 
 @dataclass(frozen=True)
@@ -76,8 +85,10 @@ class Robustness:
                 f"NOT robust to the manufacturing tolerances ({t.length * 1e3:g} um on lengths, {t.angle_deg:g} deg on a_0)")
         unit = "um" if w.unit == "mm" else "deg"
         scale = 1e3 if w.unit == "mm" else 1.0
-        return (f"{head}: the weakest direction is {w.symbol} {'+' if w.sign > 0 else '-'}, "
-                f"which still passes up to {w.margin * scale:.3g} {unit}"
+        where = f"{head}: the weakest direction is {w.symbol} {'+' if w.sign > 0 else '-'}, "
+        if w.margin == 0:
+            return where + f"which fails at its tolerance already ({w.failing})"
+        return (where + f"which still passes up to {w.margin * scale:.3g} {unit}"
                 + (f" ({w.failing} fails beyond)" if w.failing else ""))
 
 
@@ -97,23 +108,44 @@ def _failing(design: Design, accuracy: Accuracy) -> str | None:
     return ", ".join(c.name for c in ev.checks if not c.passed)
 
 
+def budgeted_judge(budget: Budget, accuracy: Accuracy = Accuracy()) -> Callable[[Design], str]:
+    """:func:`_failing` at ``accuracy`` that spends one evaluation of ``budget`` per design it has not
+    judged yet (a design confirmed once is not evaluated again for its robustness)."""
+    seen: dict = {}
+
+    def judge(design: Design) -> str:
+        key = repr(design_to_dict(design)["rack"])
+        if key not in seen:
+            budget.spend()
+            seen[key] = _failing(design, accuracy)
+        return seen[key]
+    return judge
+
+
 def robustness(design: Design, free: tuple, tolerances: Tolerances = Tolerances(),
                accuracy: Accuracy = Accuracy(), reach: int = 8, steps: int = 3,
-               margins: bool = True) -> Robustness:
-    """Each free parameter moved alone by +-its tolerance (and, with ``margins``, its margin found)."""
-    out = []
+               margins: bool = True, failing: Callable[[Design], str] | None = None) -> Robustness:
+    """Each free parameter moved alone by +-its tolerance (and, with ``margins``, its margin found).
+
+    The moves at the tolerance are always made (a :class:`BudgetSpent` there propagates: the caller
+    keeps evaluations for them); the margin searches stop where the budget does."""
+    judge = failing if failing is not None else (lambda d: _failing(d, accuracy))
+    at_tolerance = []
     for name in free:
-        unit = MOVED[name][1]
-        tol = tolerances.of(unit)
+        tol = tolerances.of(MOVED[name][1])
         for sign in (-1, 1):
-            fails = _failing(_moved(design, name, sign * tol), accuracy)
-            ok = fails == ""
-            good, bad, bad_fails = (tol, None, "") if ok else (0.0, tol, fails)
-            if margins:
+            at_tolerance.append((name, sign, tol, judge(_moved(design, name, sign * tol))))
+    out = []
+    for name, sign, tol, fails in at_tolerance:
+        ok = fails == ""
+        good, bad, bad_fails = (tol, None, "") if ok else (0.0, tol, fails)
+        complete = True
+        if margins:
+            try:
                 if ok:
                     move = 2 * tol
                     while move <= reach * tol:
-                        f = _failing(_moved(design, name, sign * move), accuracy)
+                        f = judge(_moved(design, name, sign * move))
                         if f:
                             bad, bad_fails = move, f
                             break
@@ -121,10 +153,12 @@ def robustness(design: Design, free: tuple, tolerances: Tolerances = Tolerances(
                 if bad is not None:
                     for _ in range(steps):
                         mid = 0.5 * (good + bad)
-                        f = _failing(_moved(design, name, sign * mid), accuracy)
+                        f = judge(_moved(design, name, sign * mid))
                         if f:
                             bad, bad_fails = mid, f
                         else:
                             good = mid
-            out.append(Margin(name, SYMBOLS[name], sign, unit, tol, ok, good, bad_fails))
+            except BudgetSpent:
+                complete = False
+        out.append(Margin(name, SYMBOLS[name], sign, MOVED[name][1], tol, ok, good, bad_fails, complete))
     return Robustness(tuple(out), tolerances)
