@@ -15,7 +15,7 @@ import pytest
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
-from strainwave.outputs import plots
+from strainwave.outputs import figure_common, figures_tooth, plots
 from strainwave.cli.main import main
 from strainwave.design.files import paper_example
 from strainwave.outputs.exports_csv import cs_points, fs_points, rack_points
@@ -76,7 +76,7 @@ def test_generation_figure_draws_the_fs_and_a_rack_that_touches_it(ev):
         u = np.linspace(seg.u_start, seg.u_end, 7)[1:-1]
         for ui in u:
             roll = float(seg.roll_angle(np.array([ui]))[0])
-            rack_point = plots.rack_in_fs_frame(seg.rack_segment.point(np.array([ui])), roll, seg.half_pitch,
+            rack_point = figures_tooth.rack_in_fs_frame(seg.rack_segment.point(np.array([ui])), roll, seg.half_pitch,
                                                 seg.pitch_radius)
             fs_point = seg.point(np.array([ui])) + [0.0, seg.neutral_radius]
             np.testing.assert_allclose(rack_point, fs_point, atol=1e-9)
@@ -103,9 +103,9 @@ def test_double_envelope_figure_draws_the_gap_arrays(ev):
 def test_relative_position_figure_places_the_fs_tooth_by_the_motion(ev):
     fig = plots.relative_position_figure(ev)
     assert_rows_drawn(fig, cs_points(ev), "cs")
-    tooth = plots.tooth_frame_rows(fs_points(ev.fs), ev.fs.neutral_radius)
+    tooth = figure_common.tooth_frame_rows(fs_points(ev.fs), ev.fs.neutral_radius)
     for phi in (0.0, ev.meshing.meshing_start):
-        state = plots.states_at(ev.motion, [phi])[0]
+        state = figure_common.states_at(ev.motion, [phi])[0]
         placed = [(to_cs(p, state), None, name) for p, _n, name in tooth]
         for (p, _n, name) in placed:
             assert any(np.allclose(xy, p, atol=1e-12) for xy in drawn(fig, f"fs:{name}") if xy.shape == p.shape)
@@ -114,10 +114,10 @@ def test_relative_position_figure_places_the_fs_tooth_by_the_motion(ev):
 def test_quarter_figure_places_tooth_k_at_its_space(ev):
     fig = plots.quarter_meshing_figure(ev)
     d = ev.design.drive
-    tooth = plots.tooth_frame_rows(fs_points(ev.fs), ev.fs.neutral_radius)
+    tooth = figure_common.tooth_frame_rows(fs_points(ev.fs), ev.fs.neutral_radius)
     k = 10
-    state = plots.states_at(ev.motion, [2 * math.pi * k / d.flexspline_teeth])[0]
-    outline = plots.chain_outline([(to_cs(p, state), None, n) for p, _n, n in tooth])
+    state = figure_common.states_at(ev.motion, [2 * math.pi * k / d.flexspline_teeth])[0]
+    outline = figure_common.chain_outline([(to_cs(p, state), None, n) for p, _n, n in tooth])
     from strainwave.geometry.curves import rotate
     outline = rotate(outline, 2 * math.pi * k / d.circular_spline_teeth)
     (xy,) = drawn(fig, f"fs tooth {k}")
@@ -146,7 +146,7 @@ def test_wave_generator_figure_draws_w_v_mu(evaluations):
 
 
 def test_chained_outline_has_no_chords(ev):
-    outline = plots.chain_outline(fs_points(ev.fs))
+    outline = figure_common.chain_outline(fs_points(ev.fs))
     assert np.hypot(*np.diff(outline, axis=0).T).max() < 0.01
     assert outline[0][0] * outline[-1][0] < 0   # runs root to root, across the tooth
 
@@ -170,7 +170,7 @@ def test_animation_draws_every_fs_tooth_in_view_over_the_turn(ev):
     d = ev.design.drive
     pitch = 2 * math.pi / d.circular_spline_teeth * float(ev.wall.radius(0.0))
     half_window = 2.4 * pitch
-    fs_tooth = plots.tooth_frame_rows(fs_points(ev.fs), ev.fs.neutral_radius)
+    fs_tooth = figure_common.tooth_frame_rows(fs_points(ev.fs), ev.fs.neutral_radius)
     for psi in np.radians([0.0, 45.0, 90.0, 135.0, 180.0, 270.0, 359.0]):
         centres = sorted(float(np.mean(o[:, 0])) for o in fs_outlines(ev, psi, drawn_teeth(ev, 3), fs_tooth))
         inside = [c for c in centres if abs(c) <= half_window + pitch]

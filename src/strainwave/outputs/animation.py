@@ -2,7 +2,7 @@
 
 The CS is held still, as in a drive with the CS fixed to the housing. FS tooth k (k = -K..K around
 tooth 0) is at wave-generator angle phi_k = psi + 2 pi k / Z_R against CS space k, whose axis is turned
-by 2 pi k / Z_G (the placing of Fig. 7, :func:`strainwave.outputs.plots.quarter_meshing_figure`). Over one turn
+by 2 pi k / Z_G (the placing of Fig. 7, :func:`strainwave.outputs.figures_meshing.quarter_meshing_figure`). Over one turn
 psi = 0..360 deg the major axis passes the window at space 0 twice (psi = 0 and 180 deg, the two waves),
 and the FS drifts by Z_G - Z_R CS pitches against the CS, so the teeth drawn are those of the window
 widened by that drift on both sides: every FS tooth in view is drawn in every frame. The left panel
@@ -21,7 +21,8 @@ import numpy as np
 from matplotlib.animation import FFMpegWriter, PillowWriter
 
 from strainwave.outputs.exports_csv import cs_points, fs_points
-from strainwave.outputs.plots import CS_COLOUR, PART_COLOURS, new_figure, chain_outline, place_rows, states_at, tooth_frame_rows, turn_rows
+from strainwave.outputs.figure_common import (CS_COLOUR, PART_COLOURS, chain_outline, new_figure, place_rows, states_at,
+                                             tooth_frame_rows, turn_rows)
 
 #: Frames over one turn: 4 deg steps keep a GIF of the example near a megabyte.
 DEFAULT_FRAMES = 90

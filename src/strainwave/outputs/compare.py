@@ -16,7 +16,7 @@ import math
 import numpy as np
 
 from strainwave.outputs.exports_csv import cs_points, fs_points
-from strainwave.outputs.plots import new_figure
+from strainwave.outputs.figure_common import new_figure
 
 #: (figure key, label, unit, which is best: +1 the largest, -1 the smallest, 0 none).
 ROWS = (

@@ -16,7 +16,7 @@ import math
 import numpy as np
 from matplotlib.figure import Figure
 
-from strainwave.outputs.plots import CS_COLOUR, PART_COLOURS, new_figure
+from strainwave.outputs.figure_common import CS_COLOUR, PART_COLOURS, new_figure
 
 UM = 1e3
 

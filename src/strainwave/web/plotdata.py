@@ -15,7 +15,7 @@ import math
 import numpy as np
 
 from strainwave.outputs.exports_csv import cs_points, fs_points
-from strainwave.outputs.plots import PART_COLOURS
+from strainwave.outputs.figure_common import PART_COLOURS
 
 #: Sample spacing (mm) of the profiles sent to the page: about 30 nm of chord error on the example's
 #: smallest radius (the 0.15 mm rounds, s^2 / 8R), far below a pixel of any view but the closest zoom.
