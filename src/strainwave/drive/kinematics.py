@@ -92,8 +92,14 @@ class MotionState:
 def _polar_state(rho, drho, gamma, dgamma, mu, dmu) -> MotionState:
     """The state of a tooth frame at polar (rho, gamma) in the CS frame, its axis tilted by mu."""
     sg, cg = np.sin(gamma), np.cos(gamma)
-    origin = np.stack([rho * sg, rho * cg], axis=-1)
-    origin_rate = np.stack([drho * sg + rho * dgamma * cg, drho * cg - rho * dgamma * sg], axis=-1)
+    # Filled in place rather than stacked: the solvers call this with small arrays many times.
+    origin = np.empty(sg.shape + (2,))
+    origin_rate = np.empty(sg.shape + (2,))
+    np.multiply(rho, sg, out=origin[..., 0])
+    np.multiply(rho, cg, out=origin[..., 1])
+    turn_speed = rho * dgamma
+    origin_rate[..., 0] = drho * sg + turn_speed * cg
+    origin_rate[..., 1] = drho * cg - turn_speed * sg
     return MotionState(gamma + mu, dgamma + dmu, origin, origin_rate)
 
 

@@ -82,8 +82,12 @@ def _local(h: Hermite, p):
     return np.stack([h(p), h(p, 1), 0.5 * h(p, 2), h.c[3, k]])
 
 
-def _cubic_roots(func, coeff, p, q):
-    """Every root in (p, q) of the cubics coeff (about p) on each piece; ``func`` evaluates them exactly."""
+def _cubic_roots(funcs, coeff, p, q, group):
+    """Every root in (p, q) of the cubics coeff (about p) on each piece, for many curves at once.
+
+    Piece i belongs to curve ``group[i]``, evaluated exactly by ``funcs[group[i]]``; one bracketed
+    solve serves every curve. Returns (roots, their groups).
+    """
     c0, c1, c2, c3 = coeff
     # Critical points: c1 + 2 c2 s + 3 c3 s^2 = 0, split each piece into monotone runs.
     A, B, C = 3 * c3, 2 * c2, c1
@@ -98,41 +102,74 @@ def _cubic_roots(func, coeff, p, q):
     # Critical points outside the piece (or none) collapse onto its start: an empty run.
     crit = np.where(np.isfinite(crit) & (crit > 0) & (crit < w), crit, 0.0)
     pts = np.sort(np.concatenate([np.zeros((1, p.size)), crit, w[None, :]]), axis=0) + p
-    vals = func(pts.ravel()).reshape(pts.shape)
+    groups = np.broadcast_to(group, pts.shape)
+
+    def func(t, k, g=None):
+        g = g if g is not None else sel_group[k]
+        out = np.empty(t.shape)
+        for grp in np.unique(g):
+            on = g == grp
+            out[on] = funcs[grp](t[on])
+        return out
+
+    vals = func(pts.ravel(), None, groups.ravel()).reshape(pts.shape)
     lo, hi, flo, fhi = pts[:-1].ravel(), pts[1:].ravel(), vals[:-1].ravel(), vals[1:].ravel()
     sel = (hi > lo) & (np.sign(flo) * np.sign(fhi) < 0)
+    sel_group = groups[:-1].ravel()[sel]
     if not np.any(sel):
-        return np.empty(0)
-    return solve_bracketed(func, lo[sel], hi[sel], flo[sel], fhi[sel], xtol=1e-13)
+        return np.empty(0), np.empty(0, dtype=int)
+    return solve_bracketed(func, lo[sel], hi[sel], flo[sel], fhi[sel], xtol=1e-13, indexed=True), sel_group
 
 
-def boundary_stretches(cand: Candidate, wall, r_low: float, r_high: float, tolerance: float):
-    """The theta-stretches of ``cand`` on the CS boundary in the working zone and in the root zone.
+def boundary_stretches(cands, wall, r_low: float, r_high: float, tolerance: float):
+    """The theta-stretches of every candidate on the CS boundary in the working zone and in the root zone.
 
-    Returns [(theta_a, theta_b, kind)] in the candidate's own theta (negative thetas compared with the
-    mirrored wall), kind "meshing" (r_low <= R <= r_high) or "root" (R > r_high).
+    Returns one list per candidate of [(theta_a, theta_b, kind)] in the candidate's own theta (negative
+    thetas compared with the mirrored wall), kind "meshing" (r_low <= R <= r_high) or "root"
+    (R > r_high). The roots of every candidate are found by one solve per condition.
     """
-    out = []
     end = wall.theta_end
-    for sign in (1.0, -1.0):
-        lo, hi = (cand.theta_min, cand.theta_max) if sign > 0 else (-cand.theta_max, -cand.theta_min)
-        lo, hi = max(lo, 0.0), min(hi, end)
-        if hi <= lo:
-            continue
-        h = cand.radius if sign > 0 else _mirrored(cand.radius)
-        W = wall.curve
-        knots = np.unique(np.concatenate([[lo, hi], h.x[(h.x > lo) & (h.x < hi)], W.x[(W.x > lo) & (W.x < hi)]]))
-        p, q = knots[:-1], knots[1:]
-        ch, cw = _local(h, p), _local(W, p)
-        on_cuts = np.unique(np.concatenate([knots, _cubic_roots(lambda t: h(t) - W(t) + tolerance,
-                                                                 ch - cw + np.array([tolerance, 0, 0, 0])[:, None], p, q)]))
+    W = wall.curve
+    sides = []                  # (candidate index, sign, h, knots, local coefficients of h)
+    for ci, cand in enumerate(cands):
+        for sign in (1.0, -1.0):
+            lo, hi = (cand.theta_min, cand.theta_max) if sign > 0 else (-cand.theta_max, -cand.theta_min)
+            lo, hi = max(lo, 0.0), min(hi, end)
+            if hi <= lo:
+                continue
+            h = cand.radius if sign > 0 else _mirrored(cand.radius)
+            knots = np.unique(np.concatenate([[lo, hi], h.x[(h.x > lo) & (h.x < hi)],
+                                              W.x[(W.x > lo) & (W.x < hi)]]))
+            sides.append((ci, sign, h, knots, _local(h, knots[:-1])))
+
+    def roots(items):
+        """Roots of each (knots, local coefficients, function) condition, one solve for all: a list."""
+        if not items:
+            return []
+        p = np.concatenate([knots[:-1] for knots, _, _ in items])
+        q = np.concatenate([knots[1:] for knots, _, _ in items])
+        group = np.concatenate([np.full(knots.size - 1, n) for n, (knots, _, _) in enumerate(items)])
+        found, where = _cubic_roots([f for _, _, f in items], np.concatenate([c for _, c, _ in items], axis=1),
+                                    p, q, group)
+        return [found[where == n] for n in range(len(items))]
+
+    tol = np.array([tolerance, 0, 0, 0])[:, None]
+    on_roots = roots([(knots, ch - _local(W, knots[:-1]) + tol, lambda t, h=h: h(t) - W(t) + tolerance)
+                      for _, _, h, knots, ch in sides])
+    touching = []
+    for side, found in zip(sides, on_roots):
+        h, knots = side[2], side[3]
+        on_cuts = np.unique(np.concatenate([knots, found]))
         on_mid = 0.5 * (on_cuts[:-1] + on_cuts[1:])
-        if not np.any(h(on_mid) - W(on_mid) + tolerance >= 0):
-            continue
-        cuts = [on_cuts]
-        for r in (r_low, r_high):
-            cuts.append(_cubic_roots(lambda t: h(t) - r, ch - np.array([r, 0, 0, 0])[:, None], p, q))
-        cuts = np.unique(np.concatenate(cuts))
+        if np.any(h(on_mid) - W(on_mid) + tolerance >= 0):
+            touching.append((side, on_cuts))
+    # The crossings of the zone's radii r_low and r_high, both in one solve.
+    zone = roots([(knots, ch - np.array([r, 0, 0, 0])[:, None], lambda t, h=h, r=r: h(t) - r)
+                  for r in (r_low, r_high) for (_, _, h, knots, ch), _ in touching])
+    zone_roots = (zone[:len(touching)], zone[len(touching):])
+    out = [[] for _ in cands]
+    for n, ((ci, sign, h, _knots, _c), on_cuts) in enumerate(touching):
+        cuts = np.unique(np.concatenate([on_cuts, zone_roots[0][n], zone_roots[1][n]]))
         mid = 0.5 * (cuts[:-1] + cuts[1:])
         R = h(mid)
         on = R - W(mid) + tolerance >= 0
@@ -146,7 +183,7 @@ def boundary_stretches(cand: Candidate, wall, r_low: float, r_high: float, toler
             while k + 1 < len(mid) and kind[k + 1] == kind[j]:
                 k += 1
             a, b = float(cuts[j]), float(cuts[k + 1])
-            out.append((a, b, str(kind[j])) if sign > 0 else (-b, -a, str(kind[j])))
+            out[ci].append((a, b, str(kind[j])) if sign > 0 else (-b, -a, str(kind[j])))
             j = k + 1
     return out
 
@@ -310,8 +347,8 @@ def conjugate_contact(cands, wall, solver: PointSolver, r_low: float, r_high: fl
                       tolerance: float) -> Conjugate:
     """Conjugate contact of every candidate with the CS boundary (see the module doc)."""
     stretches = []
-    for c in cands:
-        for a, b, kind in boundary_stretches(c, wall, r_low, r_high, tolerance):
+    for c, found in zip(cands, boundary_stretches(cands, wall, r_low, r_high, tolerance)):
+        for a, b, kind in found:
             lo, hi = _phi_range(solver, c, a, b, refine=kind == "meshing")
             R = c.radius(np.linspace(a, b, 9))
             stretches.append(Stretch(c.source, (a, b), (lo, hi), (float(R.min()), float(R.max())), kind))

@@ -123,13 +123,20 @@ def envelope_batch(jobs, phi_grid, u_shift: float = 0.0) -> list[list[Branch]]:
     vertex gets the same arithmetic as when it is solved alone, so the branches equal :func:`envelope`'s.
     """
     phi = np.asarray(phi_grid, dtype=float)
-    motions, motion_of = [], []
-    for _seg, mot, _n in jobs:
-        k = next((i for i, m in enumerate(motions) if m is mot), None)
-        if k is None:
-            motions.append(mot)
-            k = len(motions) - 1
-        motion_of.append(k)
+
+    def distinct(items):
+        """The distinct objects among ``items`` (by identity) and each item's index among them."""
+        seen, index = [], []
+        for item in items:
+            k = next((i for i, s in enumerate(seen) if s is item), None)
+            if k is None:
+                seen.append(item)
+                k = len(seen) - 1
+            index.append(k)
+        return seen, index
+
+    motions, motion_of = distinct([mot for _seg, mot, _n in jobs])
+    segments, segment_of = distinct([seg for seg, _mot, _n in jobs])
     grid_terms = [_condition_terms(m.state(phi)) for m in motions]
     traced = []
     # Brackets of the two solves, one list entry per job: (job or motion, coefficients, ends, end values).
@@ -159,7 +166,7 @@ def envelope_batch(jobs, phi_grid, u_shift: float = 0.0) -> list[list[Branch]]:
         off = ~on_row
         j = np.round(col[off]).astype(int)
         i = np.minimum(np.floor(row[off]).astype(int), u.size - 2)
-        u_rows.append((np.full(i.size, job), k_phi[j], a_phi[j], b_phi[j], u[i], u[i + 1],
+        u_rows.append((np.full(i.size, segment_of[job]), k_phi[j], a_phi[j], b_phi[j], u[i], u[i + 1],
                        *_node_roots(grid[i, j], grid[i + 1, j], scale)))
         traced.append((on_row, u_on_row, phi[j], [len(ln) for ln in lines]))
 
@@ -173,10 +180,11 @@ def envelope_batch(jobs, phi_grid, u_shift: float = 0.0) -> list[list[Branch]]:
         return ci[k] * kk + xi[k] * aa + yi[k] * bb
 
     phi_roots = solve_bracketed(f_phi, lo, hi, f_lo, f_hi, indexed=True)
-    j_idx, kj, aj, bj, lo, hi, f_lo, f_hi = joined(u_rows)
+    s_idx, kj, aj, bj, lo, hi, f_lo, f_hi = joined(u_rows)
 
     def f_u(z, k):
-        cc, xx, yy = _grouped(z, j_idx, k, lambda job, zz: np.stack(_profile_terms(jobs[job][0], zz)))
+        # One profile evaluation per distinct segment (jobs that move one segment by several motions share it).
+        cc, xx, yy = _grouped(z, s_idx, k, lambda seg, zz: np.stack(_profile_terms(segments[seg], zz)))
         return cc * kj[k] + xx * aj[k] + yy * bj[k]
 
     u_roots = solve_bracketed(f_u, lo, hi, f_lo, f_hi, indexed=True)
