@@ -63,3 +63,26 @@ def test_external_pair_envelopes_the_mating_involute():
     # Space half-width on the gear's pitch circle is pi m / 4; it widens outwards for an external gear.
     expected = (math.pi * m / 4) / r2 - involute(a0) + involute(alpha)
     assert np.max(np.abs(R * (np.abs(th) - expected))) < 1e-9
+
+
+def test_batched_envelopes_equal_the_envelopes_solved_one_by_one():
+    # The evaluation solves every segment, and the four gap-sensitivity runs, in one batch: mixed
+    # segments and motions (one segment under two motions, two segments under one) must give exactly
+    # the branches each job gives alone.
+    from strainwave.meshing.envelope import envelope_batch
+    m, a0 = 1.0, math.radians(20)
+    rack = build_rack(StraightRackParams(m, a0, 0.9, 1.25, 0.2, 0.3))
+    tooth = generate_fs(rack, 30, 0.0, 15.9)
+    segs = [tooth.part("FS involute"), tooth.flank[0]]
+    motions = [GearPairMotion(center_distance=1.0, ratio=30 / 32), GearPairMotion(center_distance=1.0005, ratio=30 / 32)]
+    phi = np.linspace(-0.6, 0.6, 801)
+    jobs = [(segs[0], motions[0], 60), (segs[0], motions[1], 60), (segs[1], motions[0], 40)]
+    batched = envelope_batch(jobs, phi, 0.1)
+    assert sum(len(b) for b in batched) >= 3
+    for job, got in zip(jobs, batched):
+        alone = envelope(job[0], job[1], phi, job[2], 0.1)
+        assert len(got) == len(alone)
+        for a, b in zip(got, alone):
+            assert a.source == b.source
+            for field in ("u", "phi", "point", "tangent", "normal"):
+                np.testing.assert_array_equal(getattr(a, field), getattr(b, field))
