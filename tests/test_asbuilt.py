@@ -173,3 +173,21 @@ def test_design_summary_shows_the_major_axis_clearances(capsys):
     assert main(["design", "examples/paper-90-as-built.toml"]) == 0
     out = capsys.readouterr().out
     assert "root clearance 10.000 um, tip clearance 79.500 um" in out      # the design: no cam error
+
+
+def test_overlap_under_errors_is_interference_and_the_suggested_allowance_clears_it():
+    # The paper's CS is zero-backlash: 5 um of CS runout and a 2 um short cam wedge the rigid FS
+    # (negative dead band). Thinning the CS by the suggested t = -min(backlash) r_G opens it again,
+    # just (the CS allowance opens each tooth by slightly more than t / r_G: docs/asbuilt.md).
+    from strainwave.asbuilt.analysis import turn_figures
+    from strainwave.design.files import load_design
+    d = load_design("examples/paper-90-as-built.toml")
+    ev = evaluate(d, sensitivity=False)
+    w0 = d.drive.max_radial_deformation + d.errors.cam_amplitude
+    f = turn_figures(run_turn(d, modified_pair(ev), w0, 1), d.drive.cs_pitch_radius)
+    assert f["interference_as_built"] and f["backlash_min_arcsec"] < -30
+    t = f["cs_thickness_allowance_to_clear_um"] * 1e-3
+    d2 = replace(d, modification=replace(d.modification, cs_thickness_allowance=t))
+    f2 = turn_figures(run_turn(d2, modified_pair(evaluate(d2, sensitivity=False)), w0, 1), d.drive.cs_pitch_radius)
+    assert not f2["interference_as_built"]
+    assert 0 <= f2["backlash_min_arcsec"] < 0.02 * -f["backlash_min_arcsec"]

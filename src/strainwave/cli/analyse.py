@@ -36,7 +36,10 @@ def summary(result) -> str:
     lines.append(f"Over one wave-generator turn ({f['wg_steps_per_cs_pitch']} steps per CS pitch; it repeats "
                  f"{d.drive.ratio:g} times per output turn)")
     lines.append(f"  backlash (dead band)        {f['backlash_min_arcsec']:.3f} .. {f['backlash_max_arcsec']:.3f}"
-                 + ("   (negative: the flanks overlap, the drive is preloaded)" if f['backlash_min_arcsec'] < 0 else ""))
+                 + ("   INTERFERENCE: negative, the flanks overlap" if f["interference_as_built"] else ""))
+    if f["interference_as_built"]:
+        lines.append(f"    (the rigid drive cannot take these errors without deflecting: it is preloaded; a CS thickness "
+                     f"allowance of {f['cs_thickness_allowance_to_clear_um']:.2f} um clears it, first order)")
     lines.append(f"  lost motion (mean band)     {f['lost_motion_arcsec']:.3f}")
     lines.append(f"  transmission error p-p      {f['transmission_error_pp_arcsec']:.4f} (drive), "
                  f"{f['transmission_error_reverse_pp_arcsec']:.4f} (reverse)")
