@@ -140,12 +140,14 @@ def exact_flank_clearance(gear: Gear, body, psi, offset, mirror: bool, delta, wi
     return best
 
 
-def polish_closing(gear: Gear, body, psi, offset, mirror: bool, delta, lever, window):
+def polish_closing(gear: Gear, body, psi, offset, mirror: bool, delta, lever, window, strict: bool = True,
+                   reach: float = 1e-6):
     """Closing angles ``delta`` (finite, rad) solved again on :func:`exact_flank_clearance` to 1e-14 rad.
 
     The bracket [delta - h, delta + h], h from the clearance at ``delta`` over the lever arm, is widened
     until the clearance changes sign (the polish moves a closing angle by nanoradians); a closing angle
-    without a sign change within 1e-6 rad of the search's raises GeometryError.
+    without a sign change within ``reach`` rad of the search's raises GeometryError, or is NaN when not
+    ``strict`` (a second contact of the same flank that does not close near ``delta``).
     """
     def f(x, sel=slice(None)):
         return exact_flank_clearance(gear, body[sel], psi[sel], offset[sel], mirror, x, window[sel])
@@ -156,13 +158,17 @@ def polish_closing(gear: Gear, body, psi, offset, mirror: bool, delta, lever, wi
         lo, hi = delta - h, delta + h
         flo, fhi = f(lo), f(hi)
         bad = ~((flo >= 0) & (fhi <= 0))
-        if not np.any(bad) or np.all(h[bad] > 1e-6):
+        if not np.any(bad) or np.all(h[bad] > reach):
             break
         h = np.where(bad, 2 * h, h)
-    if np.any(bad):
+    if np.any(bad) and strict:
         raise GeometryError("the closing-angle polish found no sign change of the exact clearance within "
-                            "1e-6 rad of the sampled solve")
-    return solve_bracketed(f, lo, hi, flo, fhi, xtol=1e-14, indexed=True)
+                            f"{reach:g} rad of the sampled solve")
+    out = np.full(delta.size, np.nan)
+    good = np.nonzero(~bad)[0]
+    out[good] = solve_bracketed(lambda x, i: f(x, good[i]), lo[good], hi[good], flo[good], fhi[good], xtol=1e-14,
+                                indexed=True)
+    return out
 
 
 def _chunks(n_pairs: int, n_points: int):

@@ -31,7 +31,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from strainwave.asbuilt.solver import (Gear, closing_angles, cs_offset, flank_clearance, ideal_output,
-                                       lever_arm, lever_estimate, offset_gradient, polish_closing)
+                                       lever_arm, lever_estimate, offset_gradient, polish_closing, tooth_state)
+from strainwave.drive.kinematics import to_cs
+from strainwave.meshing.contact import solid_clearance
 
 #: A contact whose normal's lever arm about the axis is below this fraction of r_G (the normal within
 #: about 11.5 deg of the radius: the FS tip on the CS root) carries no torque and closes nothing.
@@ -40,6 +42,8 @@ RADIAL_LEVER_FRACTION = 0.2
 WINDOW = 12
 #: Samples each side of the search's closest sample that the polish (:func:`polish`) looks at.
 POLISH_WINDOW = 3
+#: A flank's other local minimum of the sampled clearance within this (mm) is polished as a second contact.
+SECOND_CONTACT_MM = 0.005
 
 
 @dataclass(frozen=True)
@@ -98,14 +102,34 @@ def polish(gear: Gear, body, psi, offset, mirror: bool, delta, closest, lever):
     The search sharpens the clearance between samples by a parabola through the closest three; near
     a contact of strongly curved flanks, or on a crease of the CS wall, the gap is far from a parabola
     over one sample spacing and the closing angle was off by up to about 7e-9 rad. The polish
-    minimises over the exact outline within a window of samples around the search's closest one.
+    minimises over the exact outline within a window of samples around the search's closest one, and
+    around the flank's best other local minimum of the sampled clearance within SECOND_CONTACT_MM (a
+    flank that touches at two points, where E_A and E_D cross): the first of them to close.
     """
     ok = np.nonzero(np.isfinite(delta))[0]
     out = delta.copy()
-    if ok.size:
-        window = np.clip(closest[ok, None] + np.arange(-POLISH_WINDOW, POLISH_WINDOW + 1)[None, :], 0,
-                         len(gear.pair.samples.points) - 1)
-        out[ok] = polish_closing(gear, body[ok], psi[ok], offset[ok], mirror, delta[ok], lever[ok], window)
+    if not ok.size:
+        return out
+    s = gear.pair.samples
+    last = len(s.points) - 1
+    span = np.arange(-POLISH_WINDOW, POLISH_WINDOW + 1)[None, :]
+    args = (gear, body[ok], psi[ok], offset[ok], mirror, delta[ok], lever[ok])
+    out[ok] = polish_closing(*args, np.clip(closest[ok, None] + span, 0, last))
+    # The other contacts: local minima of the sampled clearance outside the first window.
+    sign = -1.0 if mirror else 1.0
+    state = tooth_state(gear, body[ok] + sign * delta[ok], psi[ok], offset[ok], mirror).per_point()
+    p = gear.pair
+    g = solid_clearance(p.wall, p.tip_theta, p.half_pitch, to_cs(s.points[None, :, :], state))
+    local = (g <= np.roll(g, 1, axis=1)) & (g <= np.roll(g, -1, axis=1)) & (g < SECOND_CONTACT_MM)
+    local &= np.abs(np.arange(len(s.points))[None, :] - closest[ok, None]) > 2 * POLISH_WINDOW
+    g = np.where(local, g, np.inf)
+    other = np.argmin(g, axis=1)
+    has = np.nonzero(np.isfinite(g[np.arange(ok.size), other]))[0]
+    if has.size:
+        sub = tuple(a[has] if isinstance(a, np.ndarray) else a for a in args)
+        second = polish_closing(*sub, np.clip(other[has, None] + span, 0, last), strict=False,
+                                reach=SECOND_CONTACT_MM / np.min(lever[ok][has]))
+        out[ok[has]] = np.fmin(out[ok[has]], second)
     return out
 
 

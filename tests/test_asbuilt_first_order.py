@@ -1,0 +1,202 @@
+"""Each modelled error alone, small, against its first-order closed form (docs/asbuilt.md, "First order").
+
+Every error moves the FS material point P at a closure by a small Delta p (the FS ring translated by an
+offset d; the wave scaled by a cam error). The flank clearance falls by n . Delta p (n the CS wall's
+unit normal at P, into the CS), and it falls at L per radian of output turn (L the lever arm), so
+the closing angle moves by
+
+    Delta delta = -n . Delta p / L,
+
+the transmission error is TE+ = min_j (delta_j + Delta delta_j) and the backlash TE+ - TE-. For a
+cam error Delta on a generator whose wave is linear in w_0 (the four-force ring in the paper's
+reading) the tooth frame's pose (r + w, gamma = a + v / r, Phi = gamma + mu) changes by
+(Delta / w_0)(w, v / r, v / r + mu), so Delta p = (Delta / w_0)[w e_r + (r + w)(v / r) e_t + (v / r + mu) J (P - o)],
+e_r, e_t the radial and tangential unit vectors at the tooth frame's origin o and J (X, Y) = (Y, -X)
+the derivative of the turn. The tests solve the perturbed drive exactly and compare.
+"""
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from strainwave.asbuilt.analysis import SCREEN_MM, _gear, run_turn
+from strainwave.asbuilt.modify import modified_pair
+from strainwave.asbuilt.solver import closing_angles, cs_offset, tooth_state
+from strainwave.asbuilt.turn import polish, solve_table
+from strainwave.design.files import paper_example
+from strainwave.design.pipeline import evaluate
+from strainwave.drive.kinematics import to_cs, vectors_to_cs
+from strainwave.meshing.contact import solid_clearance
+from strainwave.geometry.curves import rotate
+
+
+@pytest.fixture(scope="module")
+def drive():
+    d = paper_example()
+    ev = evaluate(d, sensitivity=False)
+    pair = modified_pair(ev)
+    gear = _gear(d, pair, d.drive.max_radial_deformation)
+    table = solve_table(gear, d.drive, math.radians(16.5), 1, SCREEN_MM)
+    return d, ev, pair, gear, table
+
+
+def _contacts(gear, table, sel, near=1e-4):
+    """Every contact of the table's drive-side closures ``sel``: rows (table index, clearance c, contact
+    point P, normal n into the CS, tooth frame origin o, lever arm L), CS frame turned to face space 0.
+
+    A closure may touch at two points at once (where E_A and E_D cross) or nearly: every local
+    minimum of the flank's clearance within ``near`` mm is a contact, located on the exact outline.
+    """
+    s, fs, p = gear.pair.samples, gear.pair.fs, gear.pair
+    segments = fs.flank + (fs.tip_land,)
+    rows = []
+    for t in sel:
+        body, psi, delta = table.body[t:t + 1], table.body[t:t + 1] - table.phi[t:t + 1], table.plus[t]
+        zero = np.zeros((1, 2))
+        st = tooth_state(gear, body + delta, psi, zero, False)
+
+        def gap_at(points):
+            return solid_clearance(p.wall, p.tip_theta, p.half_pitch, to_cs(points, st))
+
+        g = gap_at(s.points)
+        for i in np.nonzero((g < near) & (g <= np.roll(g, 1)) & (g <= np.roll(g, -1)))[0]:
+            seg = segments[s.part[i]]
+            lo = s.u[i - 1] if i > 0 and s.part[i - 1] == s.part[i] else s.u[i]
+            hi = s.u[i + 1] if i + 1 < len(g) and s.part[i + 1] == s.part[i] else s.u[i]
+            for _ in range(12):                              # zoom onto the exact minimum
+                u = np.linspace(lo, hi, 9)
+                j = int(np.argmin(gap_at(seg.point(u))))
+                lo, hi = u[max(j - 1, 0)], u[min(j + 1, 8)]
+            u0 = np.array([u[j]])
+            P = to_cs(seg.point(u0), st)
+            at_corner = seg is fs.flank[-1] and abs(u0[0] - seg.u_end) < 1e-12
+            # n: the FS outline's outward normal (into the CS; it also holds where the FS flank meets
+            # the CS tip corner), or at the FS tip corner the CS wall's.
+            n = (p.wall.points(np.arctan2(P[:, 0], P[:, 1]))[1] if at_corner
+                 else vectors_to_cs(seg.normal(u0), st))
+            # L: the rate at which turning the output drives P along n (the FS material sliding on).
+            h = 1e-7
+            rate = (to_cs(seg.point(u0), tooth_state(gear, body + delta + h, psi, zero, False))
+                    - to_cs(seg.point(u0), tooth_state(gear, body + delta - h, psi, zero, False))) / (2 * h)
+            rows.append((t, float(gap_at(seg.point(u0))[0]), P[0], n[0], st.origin[0], float(n[0] @ rate[0])))
+    return rows
+
+
+def _predicted(rows, table, sel, dp_of):
+    """delta+ of each closure under a small error moving P by dp_of(row): the first of its contacts to
+    close, min over them of delta_0 + (c - n . Delta p) / L."""
+    best = {t: np.inf for t in sel}
+    for row in rows:
+        t, c, P, n, o, L = row
+        best[t] = min(best[t], table.plus[t] + (c - n @ dp_of(row)) / L)
+    return np.array([best[t] for t in sel])
+
+
+def _in_contact(table, lever_min=30.0):
+    """Table positions closing near delta = 0 on a flank with a real lever arm (torque-carrying)."""
+    return np.nonzero(np.isfinite(table.plus) & (np.abs(table.plus) < 1e-9) & (table.lever_plus > lever_min))[0]
+
+
+def test_cam_error_moves_the_closures_by_the_first_order_formula(drive):
+    d, ev, pair, gear, table = drive
+    w0, cam = d.drive.max_radial_deformation, -0.000002
+    sel = _in_contact(table)
+    assert sel.size > 15
+    r = d.drive.neutral_radius
+
+    def dp(row):
+        t, c, P, n, o, L = row
+        wave = gear.motion.wave(table.phi[t:t + 1])
+        rho = math.hypot(*o)
+        e_r, e_t = o / rho, np.array([o[1], -o[0]]) / rho
+        rel = P - o
+        return (cam / w0) * (wave.w[0] * e_r + rho * wave.v[0] / r * e_t
+                             + (wave.v[0] / r + wave.mu[0]) * np.array([rel[1], -rel[0]]))
+
+    predicted = _predicted(_contacts(gear, table, sel), table, sel, dp)
+    exact = solve_table(_gear(d, pair, w0 + cam), d.drive, math.radians(16.5), 1, SCREEN_MM).plus[sel]
+    scale = np.max(np.abs(predicted))
+    assert scale > 1e-8                                   # 2 nm of cam error: 0.05 urad at the output
+    assert np.max(np.abs(exact - predicted)) < 0.01 * scale
+    # The transmission error is the first pair to close: min over the teeth, first order likewise.
+    assert exact.min() == pytest.approx(predicted.min(), rel=0.01)
+
+
+def _offset_in_table_frame(gear, table, t, offset):
+    """``offset`` (mm, CS frame) as the solver applies it to table position t: turned with the tooth."""
+    r = gear.neutral_radius
+    gamma = table.body[t] + table.plus[t] + gear.motion.wave(table.phi[t:t + 1]).v[0] / r
+    pitch = 2 * gear.pair.half_pitch
+    return rotate(np.asarray(offset, float), -round(gamma / pitch) * pitch)
+
+
+@pytest.mark.parametrize("error", ["cs_runout", "misalignment", "wg_runout"])
+def test_ring_offset_moves_the_closures_by_the_first_order_formula(drive, error):
+    d, ev, pair, gear, table = drive
+    e, phase = 0.00002, 0.7
+    errors = replace(d.errors, **{error: e, f"{error}_phase": phase})
+    sel = _in_contact(table)
+    body, psi = table.body[sel], table.body[sel] - table.phi[sel]
+    d_psi = cs_offset(errors, psi)
+    # Direction of d: a CS runout is the CS moving, i.e. the FS ring moving the other way; the WG's
+    # runout turns with it (phase from the major axis at psi).
+    sign = -1 if error == "cs_runout" else 1
+    angle = phase + (psi if error == "wg_runout" else 0.0)
+    assert np.allclose(d_psi, sign * e * np.stack([np.sin(angle), np.cos(angle)] * np.ones((1, 1)), -1)
+                       if np.ndim(angle) else sign * e * np.array([math.sin(angle), math.cos(angle)]), atol=1e-15)
+    index = {t: i for i, t in enumerate(sel)}
+    predicted = _predicted(_contacts(gear, table, sel), table, sel,
+                           lambda row: _offset_in_table_frame(gear, table, row[0], d_psi[index[row[0]]]))
+    lever = table.lever_plus[sel]
+    delta, closest = closing_angles(gear, body, psi, d_psi, False, table.plus[sel], lever)
+    exact = polish(gear, body, psi, d_psi, False, delta, closest, lever)
+    scale = np.max(np.abs(predicted))
+    assert scale > 2e-7
+    assert np.max(np.abs(exact - predicted)) < 0.01 * scale
+    assert exact.min() == pytest.approx(predicted.min(), rel=0.01)
+
+
+def test_cs_runout_transmission_error_over_the_turn_is_the_first_order_closed_form(drive):
+    # TE+(psi) of the whole turn under a small CS runout against the closed form min_j over the teeth
+    # of delta_0 + (c - n . d_j) / L, d_j the offset turned into tooth j's table frame.
+    d, ev, pair, gear, table = drive
+    e = 0.00002
+    d2 = replace(d, errors=replace(d.errors, cs_runout=e, cs_runout_phase=0.3))
+    turn = run_turn(d2, pair, d.drive.max_radial_deformation, 1)
+    zr, zg = d.drive.flexspline_teeth, d.drive.circular_spline_teeth
+    sel = np.nonzero(np.isfinite(table.plus) & (table.plus < 2e-6))[0]
+    rows = _contacts(gear, table, sel)
+    off = cs_offset(d2.errors, np.zeros(1))[0]
+    for k in (0, 37, 101, 200):
+        psi = turn.psi[k]
+        index = np.mod(np.arange(zr) - k, zr // 2)           # tooth j at step k is table entry j - k
+        bodies = 2 * math.pi * np.arange(zr) / zr - psi * (zg - zr) / zr
+        turned = {}
+        for j, t in enumerate(index):
+            if t in set(sel.tolist()):
+                # The solver poses tooth j as table entry t turned by their body-angle difference.
+                c, s = math.cos(bodies[j] - table.body[t]), math.sin(bodies[j] - table.body[t])
+                turned[j] = _offset_in_table_frame(gear, table, t, [off[0] * c - off[1] * s, off[0] * s + off[1] * c])
+        best = np.inf
+        for j, dj in turned.items():
+            t = index[j]
+            for row in rows:
+                if row[0] == t:
+                    best = min(best, table.plus[t] + (row[1] - row[3] @ dj) / row[5])
+        assert turn.drive[k] == pytest.approx(best, rel=0.02, abs=1e-9)
+    assert np.ptp(turn.drive) > 0.05 * e / d.drive.cs_pitch_radius
+
+
+@pytest.mark.parametrize("which", ["cs_thickness", "fs_thickness"])
+def test_thickness_error_closes_the_play_by_e_over_r(drive, which):
+    # A tooth e thicker on its pitch circle is a negative allowance: every tooth's play falls by e / r.
+    d, ev, *_ = drive
+    e = 0.0005
+    d2 = replace(d, errors=replace(d.errors, **{which: e}))
+    turn = run_turn(d2, modified_pair(replace(ev, design=d2)), d.drive.max_radial_deformation, 1)
+    radius = d.drive.cs_pitch_radius if which == "cs_thickness" else d.drive.fs_pitch_radius
+    tol = 0.01 if which == "cs_thickness" else 0.002
+    assert turn.backlash.max() == pytest.approx(-e / radius, rel=tol)
+    assert turn.backlash.min() == pytest.approx(-e / radius, rel=tol)
