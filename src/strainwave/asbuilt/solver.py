@@ -104,13 +104,16 @@ def flank_clearance(gear: Gear, body, psi, offset, mirror: bool, delta, window=N
     return np.where(ok, np.minimum(best, sharp), best), idx[rows, k]
 
 
-def exact_flank_clearance(gear: Gear, body, psi, offset, mirror: bool, delta, window, rounds: int = 5):
-    """The clearance of :func:`flank_clearance`, minimised over the exact FS outline near its closest sample.
+def contact_neighbourhood(gear: Gear, body, psi, offset, mirror: bool, delta, window, rounds: int = 5,
+                          count: int = 33):
+    """Tooth-frame points (n, count, 2) of the exact FS outline around each flank's closest point.
 
-    Between the closest sample's neighbours (on its own FS part) the outline is evaluated exactly
-    (``gear.pair.fs``) by ``rounds`` of 9-point zooms, each narrowing the bracket fourfold: smooth and
-    kinked minima alike (the FS touching a crease of the CS wall, where two envelopes cross) come
-    out to the curve's own accuracy, not a parabola's. ``window`` as in :func:`flank_clearance`.
+    Between the closest sample's neighbours (on its own FS part, ``window`` as in
+    :func:`flank_clearance`) the outline is evaluated exactly (``gear.pair.fs``) by ``rounds`` of
+    9-point zooms, each narrowing the bracket fourfold, to about 1 nm; the points returned span
+    twice the last bracket around the best one, so that the clearance near ``delta`` is their
+    smallest: smooth and kinked minima alike (the FS touching a crease of the CS wall, where two
+    envelopes cross) come out to the curve's own accuracy, not a parabola's.
     """
     s, p = gear.pair.samples, gear.pair
     segments = p.fs.flank + (p.fs.tip_land,)
@@ -119,11 +122,11 @@ def exact_flank_clearance(gear: Gear, body, psi, offset, mirror: bool, delta, wi
     gap = solid_clearance(p.wall, p.tip_theta, p.half_pitch, to_cs(s.points[window], state))
     rows = np.arange(len(delta))
     k = window[rows, np.argmin(gap, axis=1)]
-    best = gap[rows, np.argmin(gap, axis=1)]
     last = len(s.points) - 1
     km, kp = np.clip(k - 1, 0, last), np.clip(k + 1, 0, last)
     lo = np.where(s.part[km] == s.part[k], s.u[km], s.u[k])
     hi = np.where(s.part[kp] == s.part[k], s.u[kp], s.u[k])
+    out = np.empty((len(delta), count, 2))
     for part in np.unique(s.part[k]):
         sel = np.nonzero(s.part[k] == part)[0]
         seg = segments[part]
@@ -132,25 +135,39 @@ def exact_flank_clearance(gear: Gear, body, psi, offset, mirror: bool, delta, wi
         for _ in range(rounds):
             u = a[:, None] + (b - a)[:, None] * np.linspace(0.0, 1.0, 9)[None, :]
             g = solid_clearance(p.wall, p.tip_theta, p.half_pitch, to_cs(seg.point(u), st))
-            j = np.argmin(g, axis=1)
-            best[sel] = np.minimum(best[sel], g[np.arange(sel.size), j])
+            centre = u[np.arange(sel.size), np.argmin(g, axis=1)]
             step = (b - a) / 8
-            a, b = u[np.arange(sel.size), j] - step, u[np.arange(sel.size), j] + step
-            a, b = np.maximum(a, lo[sel]), np.minimum(b, hi[sel])
-    return best
+            a, b = np.maximum(centre - step, lo[sel]), np.minimum(centre + step, hi[sel])
+        half = b - a
+        u = np.clip(centre[:, None] + half[:, None] * np.linspace(-1.0, 1.0, count)[None, :],
+                    lo[sel, None], hi[sel, None])
+        out[sel] = seg.point(u)
+    return out
+
+
+def local_clearance(gear: Gear, body, psi, offset, mirror: bool, delta, points):
+    """Smallest clearance (mm) of tooth-frame ``points`` (n, m, 2) of each flank, output turned by ``delta``."""
+    p = gear.pair
+    sign = -1.0 if mirror else 1.0
+    state = tooth_state(gear, body + sign * delta, psi, offset, mirror).per_point()
+    return np.min(solid_clearance(p.wall, p.tip_theta, p.half_pitch, to_cs(points, state)), axis=1)
 
 
 def polish_closing(gear: Gear, body, psi, offset, mirror: bool, delta, lever, window, strict: bool = True,
                    reach: float = 1e-6):
-    """Closing angles ``delta`` (finite, rad) solved again on :func:`exact_flank_clearance` to 1e-14 rad.
+    """Closing angles ``delta`` (finite, rad) solved again on the exact outline to 1e-14 rad.
 
-    The bracket [delta - h, delta + h], h from the clearance at ``delta`` over the lever arm, is widened
-    until the clearance changes sign (the polish moves a closing angle by nanoradians); a closing angle
-    without a sign change within ``reach`` rad of the search's raises GeometryError, or is NaN when not
-    ``strict`` (a second contact of the same flank that does not close near ``delta``).
+    The clearance is the smallest over :func:`contact_neighbourhood`'s points, found at ``delta`` (the
+    contact point hardly moves over the nanoradians the polish moves a closing angle by). The bracket
+    [delta - h, delta + h], h from the clearance at ``delta`` over the lever arm, is widened until the
+    clearance changes sign; a closing angle without a sign change within ``reach`` rad of the
+    search's raises GeometryError, or is NaN when not ``strict`` (a second contact of the same flank
+    that does not close near ``delta``).
     """
+    points = contact_neighbourhood(gear, body, psi, offset, mirror, delta, window)
+
     def f(x, sel=slice(None)):
-        return exact_flank_clearance(gear, body[sel], psi[sel], offset[sel], mirror, x, window[sel])
+        return local_clearance(gear, body[sel], psi[sel], offset[sel], mirror, x, points[sel])
 
     f0 = f(delta)
     h = 2 * np.abs(f0) / np.maximum(lever, 1.0) + 1e-12
