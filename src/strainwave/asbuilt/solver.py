@@ -124,8 +124,10 @@ def contact_neighbourhood(gear: Gear, body, psi, offset, mirror: bool, delta, wi
     k = window[rows, np.argmin(gap, axis=1)]
     last = len(s.points) - 1
     km, kp = np.clip(k - 1, 0, last), np.clip(k + 1, 0, last)
-    lo = np.where(s.part[km] == s.part[k], s.u[km], s.u[k])
-    hi = np.where(s.part[kp] == s.part[k], s.u[kp], s.u[k])
+    before = np.where(s.part[km] == s.part[k], s.u[km], s.u[k])
+    after = np.where(s.part[kp] == s.part[k], s.u[kp], s.u[k])
+    # A segment's parameter may run either way along the outline.
+    lo, hi = np.minimum(before, after), np.maximum(before, after)
     out = np.empty((len(delta), count, 2))
     for part in np.unique(s.part[k]):
         sel = np.nonzero(s.part[k] == part)[0]
