@@ -125,6 +125,25 @@ def test_quarter_figure_places_tooth_k_at_its_space(ev):
     np.testing.assert_allclose(xy[:, 1], np.hypot(outline[:, 0], outline[:, 1]), atol=1e-12)
 
 
+def test_every_zoom_panel_has_its_legend_naming_what_it_draws(ev):
+    # Fig. 5's zoom, Fig. 7's three tooth zooms and the clearance zoom each say what their lines are.
+    zooms = [plots.envelope_figure(ev).axes[1], *plots.quarter_meshing_figure(ev).axes[1:],
+             plots.clearance_figure(ev).axes[1]]
+    assert len(zooms) == 5
+    for ax in zooms:
+        legend = ax.get_legend()
+        assert legend is not None, ax.get_title()
+        names = {t.get_text() for t in legend.get_texts()}
+        (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+
+        def in_view(xy):
+            return np.any((xy[:, 0] > x0) & (xy[:, 0] < x1) & (xy[:, 1] > y0) & (xy[:, 1] < y1))
+
+        drawn_colours = {line.get_color() for line in ax.get_lines() if line.get_xydata().size and in_view(line.get_xydata())}
+        legend_colours = {h.get_color() for h in legend.legend_handles if hasattr(h, "get_color")}
+        assert names and drawn_colours - {"0.75", "#b0b0b0", "0.4", "k"} <= legend_colours | {"#ffd27f"}, ax.get_title()
+
+
 def test_clearance_and_composition_figures_draw_the_computed_arrays(ev):
     fig = plots.clearance_figure(ev)
     curves = drawn(fig, "clearance")

@@ -21,8 +21,8 @@ import numpy as np
 from matplotlib.animation import FFMpegWriter, PillowWriter
 
 from strainwave.outputs.exports_csv import cs_points, fs_points
-from strainwave.outputs.figure_common import (CS_COLOUR, PART_COLOURS, chain_outline, new_figure, place_rows, states_at,
-                                             tooth_frame_rows, turn_rows)
+from strainwave.outputs.figure_common import (CS_COLOUR, FS_OUTLINE_COLOUR, LABEL_BOX, chain_outline, new_figure,
+                                              place_rows, states_at, tooth_frame_rows, turn_rows)
 
 #: Frames over one turn: 4 deg steps keep a GIF of the example near a megabyte.
 DEFAULT_FRAMES = 90
@@ -83,21 +83,27 @@ def meshing_animation(ev, path: Path, frames: int = DEFAULT_FRAMES, neighbours: 
     ax.set_aspect("equal")
     ax.set_xlabel("$x_g$ (mm)")
     ax.set_ylabel("$y_g$ (mm)")
-    fs_lines = [ax.plot([], [], color=PART_COLOURS["FS addendum"], lw=1.4)[0] for _ in fs_ks]
+    fs_lines = [ax.plot([], [], color=FS_OUTLINE_COLOUR, lw=1.4)[0] for _ in fs_ks]
+    ax.plot([], [], color=CS_COLOUR, lw=1.6, label="CS (held still)")
+    ax.plot([], [], color=FS_OUTLINE_COLOUR, lw=1.4, label="FS teeth")
+    ax.legend(loc="upper right", bbox_to_anchor=(1.0, -0.1), fontsize=7, ncols=2, frameon=False)
     title = ax.set_title("")
     # Overview: the deformed neutral curve, deformation exaggerated so that its shape shows.
     t = np.linspace(0.0, 2 * math.pi, 361)
-    w = ev.motion.wave_generator.deformation(t).w
+    # w in the design's kinematic reading (the paper's small-displacement form or the exact curve).
+    w = ev.motion.wave(t).w
     scale = 0.25 / max(float(np.max(np.abs(w))) / d.neutral_radius, 1e-12)
-    ax_wg.plot(np.sin(t), np.cos(t), color=CS_COLOUR, lw=1.0)
-    neutral, = ax_wg.plot([], [], color=PART_COLOURS["FS addendum"], lw=1.4)
-    axis_line, = ax_wg.plot([], [], color="#1f77b4", lw=1.2, ls="--")
+    ax_wg.plot(np.sin(t), np.cos(t), color=CS_COLOUR, lw=1.0, label="undeformed")
+    neutral, = ax_wg.plot([], [], color=FS_OUTLINE_COLOUR, lw=1.4, label="FS neutral curve")
+    axis_line, = ax_wg.plot([], [], color="#1f77b4", lw=1.2, ls="--", label="major axis")
     ax_wg.plot([0.0], [1.0], "s", color="#ff7f0e", ms=8)
-    ax_wg.text(0.0, 1.12, "window", ha="center", fontsize=8, color="#ff7f0e")
+    ax_wg.text(0.0, 1.12, "window", ha="center", fontsize=8, color="#ff7f0e", bbox=LABEL_BOX)
     ax_wg.set_xlim(-1.45, 1.45)
     ax_wg.set_ylim(-1.45, 1.45)
     ax_wg.set_aspect("equal")
     ax_wg.set_axis_off()
+    ax_wg.legend(loc="lower center", bbox_to_anchor=(0.5, -0.12), fontsize=7, ncols=3, frameon=False,
+                 handlelength=1.2, columnspacing=0.8)
     ax_wg.set_title(f"wave generator (deformation ×{scale:.0f})", fontsize=9)
     psis = np.linspace(0.0, 2 * math.pi, frames, endpoint=False)
     writer = writer_for(path, fps)
@@ -108,7 +114,7 @@ def meshing_animation(ev, path: Path, frames: int = DEFAULT_FRAMES, neighbours: 
             # Major axis in the CS frame: tooth 0 sits at gamma(psi) there and at phi = psi from the axis.
             gamma = float(ev.motion.polar(np.array([psi]))[1][0])
             axis = gamma - psi
-            rho = 1.0 + scale * ev.motion.wave_generator.deformation(t - axis).w / d.neutral_radius
+            rho = 1.0 + scale * np.interp(np.mod(t - axis, 2 * math.pi), t, w) / d.neutral_radius
             neutral.set_data(0.92 * rho * np.sin(t), 0.92 * rho * np.cos(t))
             axis_line.set_data([-1.3 * math.sin(axis), 1.3 * math.sin(axis)],
                                [-1.3 * math.cos(axis), 1.3 * math.cos(axis)])

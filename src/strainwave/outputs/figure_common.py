@@ -34,6 +34,7 @@ DISPLAY_NAMES = {"FS top land": "FS tip land"}
 POSITION_COLOUR = "#b0b0b0"   # FS / rack positions drawn for context
 LABEL_BOX = dict(boxstyle="round,pad=0.15", facecolor="white", edgecolor="none", alpha=0.85)  # text over lines
 CS_COLOUR = "black"
+FS_OUTLINE_COLOUR = "#8a6d00"  # a whole FS tooth drawn in one colour (no part has it)
 UM = 1e3                      # mm -> micrometre
 
 

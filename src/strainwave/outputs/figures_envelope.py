@@ -66,11 +66,18 @@ def envelope_figure(ev, position_step_deg: float = 3.0) -> Figure:
     span = 0.6 * max(zr[1] - zr[0], 0.1) + 0.05
     ax_zoom.set_xlim(cx - span, cx + span)
     ax_zoom.set_ylim(cy - span, cy + span)
-    ax.text(0.0, d.cs_tip_radius, "$r_{aG}$", fontsize=8, ha="center", va="top", color="0.3", bbox=LABEL_BOX)
+    ax.text(0.0, d.cs_tip_radius, f"CS tip circle $r_{{aG}}$ = {d.cs_tip_radius:.4f}", fontsize=8, ha="center",
+            va="top", color="0.2", bbox=LABEL_BOX)
     ax.text(0.96 * w, d.cs_pitch_radius, f"pitch circle $r_G$ = {d.cs_pitch_radius:g}", fontsize=8, ha="right",
             va="bottom", bbox=LABEL_BOX)
     handles, labels = merged_handles(ax)
-    near = [(h, lab) for h, lab in zip(handles, labels) if any(k in lab for k in ("addendum", "dedendum", "tip corner", "CS profile", "FS tooth"))]
+    (x0, x1), (y0, y1) = ax_zoom.get_xlim(), ax_zoom.get_ylim()
+    in_zoom = {b.source for b in ev.branches
+               if np.any((b.point[:, 0] > x0) & (b.point[:, 0] < x1) & (b.point[:, 1] > y0) & (b.point[:, 1] < y1))}
+    near = [(h, lab) for h, lab in zip(handles, labels)
+            if lab.removeprefix("envelope of ") in in_zoom or lab.startswith(("CS profile", "FS tooth"))]
+    tip_circle, = ax_zoom.plot([], [], color="0.4", lw=0.6, ls=":")
+    near.append((tip_circle, f"CS tip circle $r_{{aG}}$ = {d.cs_tip_radius:.4f}"))
     ax_zoom.legend(*zip(*near), loc="lower left", fontsize=7, framealpha=0.9)
     fig.legend(*merged_handles(ax), loc="outside lower center", fontsize=8, ncols=5)
     ax.set_title("FS tooth moving through the CS space, φ in [-90°, 90°]")

@@ -10,8 +10,9 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from strainwave.outputs.exports_csv import cs_points, fs_points
-from strainwave.outputs.figure_common import (CS_COLOUR, PART_COLOURS, UM, chain_outline, circle_arc,
-                                              merged_handles, new_figure, part_colour, place_rows, plot_rows, states_at, tooth_frame_rows, turn_rows)
+from strainwave.outputs.figure_common import (CS_COLOUR, FS_OUTLINE_COLOUR, LABEL_BOX, PART_COLOURS, UM, chain_outline,
+                                              circle_arc, merged_handles, new_figure, part_colour, place_rows,
+                                              plot_rows, states_at, tooth_frame_rows, turn_rows)
 
 
 # --------------------------------------------------------------------------------------- Fig. 7
@@ -42,8 +43,12 @@ def quarter_meshing_figure(ev, phi: float = 0.0, zoom_deg: tuple | None = None) 
         intervals = ev.figures["contact_intervals_deg"]
         middle = 0.5 * sum(intervals[-1]) if len(intervals) > 1 else 0.5 * start
         zoom_deg = (0.0, middle, start) if np.isfinite(start) else (0.0, 30.0, 60.0)
-    fig = new_figure(13.0, 7.5)
-    grid = fig.add_gridspec(2, len(zoom_deg), height_ratios=[1, 0.9])
+        why = ("major axis", f"in contact {intervals[-1][0]:.1f}-{intervals[-1][1]:.1f}°" if len(intervals) > 1
+               else "half way to the meshing start", f"meshing start {start:.2f}°") if np.isfinite(start) else ("", "", "")
+    else:
+        why = ("",) * len(zoom_deg)
+    fig = new_figure(13.0, 8.0)
+    grid = fig.add_gridspec(2, len(zoom_deg), height_ratios=[1, 1.05])
     ax = fig.add_subplot(grid[0, :])
     for k, rows in cs_quarter.items():
         for p, _n, name in rows:
@@ -53,9 +58,9 @@ def quarter_meshing_figure(ev, phi: float = 0.0, zoom_deg: tuple | None = None) 
     for k, rows in placed.items():
         outline = chain_outline(rows)
         ax.plot(np.degrees(np.arctan2(outline[:, 0], outline[:, 1])), np.hypot(outline[:, 0], outline[:, 1]),
-                color=PART_COLOURS["FS addendum"], lw=0.8, gid=f"fs tooth {k}", rasterized=True)
+                color=FS_OUTLINE_COLOUR, lw=0.8, gid=f"fs tooth {k}", rasterized=True)
     ax.plot([], [], color=CS_COLOUR, lw=0.8, label="CS")
-    ax.plot([], [], color=PART_COLOURS["FS addendum"], lw=0.8, label="FS teeth")
+    ax.plot([], [], color=FS_OUTLINE_COLOUR, lw=0.8, label="FS teeth (whole outline)")
     ax.set_xlim(-1.0, 91.0)
     d = ev.design.drive
     ax.set_ylim(ev.fs.root_radius - d.max_radial_deformation - 0.05, float(ev.wall.radius(0.0)) + 0.05)
@@ -78,10 +83,17 @@ def quarter_meshing_figure(ev, phi: float = 0.0, zoom_deg: tuple | None = None) 
         pitch = 2 * math.pi / zg * float(ev.wall.radius(0.0))
         rc = float(ev.wall.radius(0.0))
         axz.set_xlim(-1.3 * pitch, 1.3 * pitch)
-        axz.set_ylim(rc - 1.25, rc + 0.05)
+        # Below the FS roots (rc - 1.25 at most) room for the panel's legend.
+        axz.set_ylim(rc - 1.72, rc + 0.05)
         axz.set_aspect("equal", adjustable="box")
+        axz.plot([], [], color=CS_COLOUR, lw=1.2, label="CS")
+        for name in dict.fromkeys(name for _p, _n, name in placed[k0]):
+            axz.plot([], [], color=part_colour(name), lw=1.4, label=name)
+        axz.legend(loc="lower center", fontsize=7, ncols=3, handlelength=1.2, columnspacing=0.8, borderpad=0.3,
+                   framealpha=0.9)
         fs_angle = math.degrees(phi) + 360.0 * k0 / zr
-        axz.set_title(f"FS tooth {k0}: φ = {fs_angle:.1f}°", fontsize=9)
+        reason = f" ({why[j]})" if why[j] else ""
+        axz.set_title(f"FS tooth {k0} at φ = {fs_angle:.1f}°{reason}", fontsize=9)
         axz.set_xlabel("x (mm), CS space upright")
         if j == 0:
             axz.set_ylabel("y (mm)")
@@ -141,16 +153,19 @@ def clearance_figure(ev) -> Figure:
                 label="right flank (at +φ)", gid="clearance right")
         ax.plot(deg, mesh.left.clearance * scale, color=PART_COLOURS["FS dedendum"], lw=1.1,
                 label="left flank (at -φ, mirrored)", gid="clearance left")
-        ax.axhline(tol * scale, color="0.4", lw=0.8, ls="--", label=f"contact tolerance {tol * UM:g} µm")
+        ax.axhline(tol * scale, color="0.4", lw=0.8, ls="--",
+                   label=f"near-contact band {tol * UM:g} µm (backlash view; no check uses it)")
         if np.isfinite(mesh.meshing_start):
             ax.axvline(math.degrees(mesh.meshing_start), color="k", lw=0.8, ls=":")
         ax.set_ylabel(f"clearance ({unit})")
     ax_zoom.set_ylim(-0.5 * tol * UM, 8 * tol * UM)
-    ax_all.fill_between([], [], color="#ffd27f", alpha=0.45, label="contact intervals")
+    for ax in (ax_all, ax_zoom):
+        ax.fill_between([], [], color="#ffd27f", alpha=0.45, label="conjugate contact (on the envelope)")
     if np.isfinite(mesh.meshing_start):
         ax_zoom.text(math.degrees(mesh.meshing_start), 7.5 * tol * UM,
-                     f" meshing start {math.degrees(mesh.meshing_start):.2f}°", fontsize=8, va="top")
+                     f" meshing start {math.degrees(mesh.meshing_start):.2f}°", fontsize=8, va="top", bbox=LABEL_BOX)
     ax_all.legend(loc="upper left", fontsize=8)
+    ax_zoom.legend(loc="center right", fontsize=7, framealpha=0.9)
     ax_all.set_title(f"contact on {ev.figures['contact_percent']:.1f} % of the quarter wave; "
                      f"smallest clearance {mesh.min_clearance * UM:.4f} µm")
     ax_zoom.set_title("zoom near contact")
