@@ -49,3 +49,22 @@ def test_wall_is_continuous_on_the_cs_tooth(example):
     assert not example.wall.overhang
     k = int(np.argmax(R))
     assert np.all(np.diff(R[k:]) <= 0)                    # from its deepest point the wall falls to the tip
+
+
+def test_hermite_set_evaluates_each_member_exactly_as_the_member_does():
+    # Conjugate contact evaluates every candidate curve in one call; the values must be the members'
+    # own, bit for bit, at knots, between them and beyond the ends, and for a scalar call too.
+    from strainwave.meshing.circular_spline import Hermite, HermiteSet
+    rng = np.random.default_rng(3)
+    members = []
+    for n in (2, 3, 17):
+        x = np.sort(rng.uniform(-1.0, 1.0, n))
+        members.append(Hermite(x, rng.normal(size=n), rng.normal(size=n)))
+    hs = HermiteSet(members)
+    for g, h in enumerate(members):
+        t = np.concatenate([h.x, rng.uniform(-1.5, 1.5, 50)])
+        np.testing.assert_array_equal(hs(t, np.full(t.size, g)), h(t))
+        assert all(h(float(v)) == h(np.array([v]))[0] for v in t)
+    mixed = rng.integers(0, 3, 40)
+    t = rng.uniform(-1.2, 1.2, 40)
+    np.testing.assert_array_equal(hs(t, mixed), [members[g](np.array([v]))[0] for g, v in zip(mixed, t)])

@@ -117,6 +117,37 @@ class Hermite:
         return 2 * c2.take(k) + 6 * dt * c3.take(k)
 
 
+class HermiteSet:
+    """Several :class:`Hermite` curves evaluated at once: ``hs(t, member)`` is ``members[member](t)``.
+
+    One search serves every member: the interior knots are keyed (member, x) as complex numbers, which
+    NumPy orders lexicographically, so each t finds its member's interval exactly as the member would
+    (the same interval, the same arithmetic, the same values).
+    """
+
+    def __init__(self, members):
+        members = list(members)
+        keys = [np.empty(h.x.size - 2, dtype=complex) for h in members]
+        for g, (k, h) in enumerate(zip(keys, members)):
+            k.real, k.imag = g, h.x[1:-1]
+        self._keys = np.concatenate(keys) if keys else np.empty(0, dtype=complex)
+        sizes = np.array([h.x.size - 1 for h in members], dtype=int)
+        self._first = np.concatenate([[0], np.cumsum(sizes)[:-1]])        # first interval of each member
+        self._first_key = np.concatenate([[0], np.cumsum(sizes - 1)[:-1]])  # first interior knot of each
+        self._left = np.concatenate([h.x[:-1] for h in members])
+        self._rows = tuple(np.concatenate([h.c[i] for h in members]) for i in range(4))
+
+    def __call__(self, t, member):
+        t = np.asarray(t, dtype=float)
+        member = np.asarray(member)
+        key = np.empty(t.shape, dtype=complex)
+        key.real, key.imag = member, t
+        k = self._keys.searchsorted(key, side="right") - self._first_key[member] + self._first[member]
+        dt = t - self._left.take(k)
+        c0, c1, c2, c3 = self._rows
+        return c0.take(k) + dt * (c1.take(k) + dt * (c2.take(k) + dt * c3.take(k)))
+
+
 @dataclass(frozen=True)
 class WallPiece:
     """A stretch theta in [theta_start, theta_end] of the CS wall formed by one candidate curve.

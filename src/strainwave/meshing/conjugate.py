@@ -35,7 +35,7 @@ import numpy as np
 
 from strainwave.drive.kinematics import to_cs
 from strainwave.errors import ConvergenceError
-from strainwave.meshing.circular_spline import Candidate, Hermite
+from strainwave.meshing.circular_spline import Candidate, Hermite, HermiteSet
 from strainwave.meshing.envelope import _condition_terms
 from strainwave.meshing.roots import maximise_bracketed, solve_bracketed
 
@@ -82,11 +82,11 @@ def _local(h: Hermite, p):
     return np.stack([h(p), h(p, 1), 0.5 * h(p, 2), h.c[3, k]])
 
 
-def _cubic_roots(funcs, coeff, p, q, group):
+def _cubic_roots(func, coeff, p, q, group):
     """Every root in (p, q) of the cubics coeff (about p) on each piece, for many curves at once.
 
-    Piece i belongs to curve ``group[i]``, evaluated exactly by ``funcs[group[i]]``; one bracketed
-    solve serves every curve. Returns (roots, their groups).
+    Piece i belongs to curve ``group[i]``; ``func(t, groups)`` evaluates the curves exactly, and one
+    bracketed solve serves them all. Returns (roots, their groups).
     """
     c0, c1, c2, c3 = coeff
     # Critical points: c1 + 2 c2 s + 3 c3 s^2 = 0, split each piece into monotone runs.
@@ -103,22 +103,15 @@ def _cubic_roots(funcs, coeff, p, q, group):
     crit = np.where(np.isfinite(crit) & (crit > 0) & (crit < w), crit, 0.0)
     pts = np.sort(np.concatenate([np.zeros((1, p.size)), crit, w[None, :]]), axis=0) + p
     groups = np.broadcast_to(group, pts.shape)
-
-    def func(t, k, g=None):
-        g = g if g is not None else sel_group[k]
-        out = np.empty(t.shape)
-        for grp in np.unique(g):
-            on = g == grp
-            out[on] = funcs[grp](t[on])
-        return out
-
-    vals = func(pts.ravel(), None, groups.ravel()).reshape(pts.shape)
+    vals = func(pts.ravel(), groups.ravel()).reshape(pts.shape)
     lo, hi, flo, fhi = pts[:-1].ravel(), pts[1:].ravel(), vals[:-1].ravel(), vals[1:].ravel()
     sel = (hi > lo) & (np.sign(flo) * np.sign(fhi) < 0)
     sel_group = groups[:-1].ravel()[sel]
     if not np.any(sel):
         return np.empty(0), np.empty(0, dtype=int)
-    return solve_bracketed(func, lo[sel], hi[sel], flo[sel], fhi[sel], xtol=1e-13, indexed=True), sel_group
+    roots = solve_bracketed(lambda t, k: func(t, sel_group[k]), lo[sel], hi[sel], flo[sel], fhi[sel],
+                            xtol=1e-13, indexed=True)
+    return roots, sel_group
 
 
 def boundary_stretches(cands, wall, r_low: float, r_high: float, tolerance: float):
@@ -142,31 +135,40 @@ def boundary_stretches(cands, wall, r_low: float, r_high: float, tolerance: floa
                                               W.x[(W.x > lo) & (W.x < hi)]]))
             sides.append((ci, sign, h, knots, _local(h, knots[:-1])))
 
-    def roots(items):
-        """Roots of each (knots, local coefficients, function) condition, one solve for all: a list."""
+    def roots(items, func):
+        """Roots of the condition ``func(t, item)`` on each item's (knots, local coefficients), one solve
+        for all: one array per item."""
         if not items:
             return []
-        p = np.concatenate([knots[:-1] for knots, _, _ in items])
-        q = np.concatenate([knots[1:] for knots, _, _ in items])
-        group = np.concatenate([np.full(knots.size - 1, n) for n, (knots, _, _) in enumerate(items)])
-        found, where = _cubic_roots([f for _, _, f in items], np.concatenate([c for _, c, _ in items], axis=1),
-                                    p, q, group)
+        p = np.concatenate([knots[:-1] for knots, _ in items])
+        q = np.concatenate([knots[1:] for knots, _ in items])
+        group = np.concatenate([np.full(knots.size - 1, n) for n, (knots, _) in enumerate(items)])
+        found, where = _cubic_roots(func, np.concatenate([c for _, c in items], axis=1), p, q, group)
         return [found[where == n] for n in range(len(items))]
 
+    if not sides:
+        return [[] for _ in cands]
+    curves = HermiteSet([h for _, _, h, _, _ in sides])
     tol = np.array([tolerance, 0, 0, 0])[:, None]
-    on_roots = roots([(knots, ch - _local(W, knots[:-1]) + tol, lambda t, h=h: h(t) - W(t) + tolerance)
-                      for _, _, h, knots, ch in sides])
+    on_roots = roots([(knots, ch - _local(W, knots[:-1]) + tol) for _, _, _, knots, ch in sides],
+                     lambda t, g: curves(t, g) - W(t) + tolerance)
     touching = []
-    for side, found in zip(sides, on_roots):
+    for n, (side, found) in enumerate(zip(sides, on_roots)):
         h, knots = side[2], side[3]
         on_cuts = np.unique(np.concatenate([knots, found]))
         on_mid = 0.5 * (on_cuts[:-1] + on_cuts[1:])
         if np.any(h(on_mid) - W(on_mid) + tolerance >= 0):
-            touching.append((side, on_cuts))
-    # The crossings of the zone's radii r_low and r_high, both in one solve.
-    zone = roots([(knots, ch - np.array([r, 0, 0, 0])[:, None], lambda t, h=h, r=r: h(t) - r)
-                  for r in (r_low, r_high) for (_, _, h, knots, ch), _ in touching])
-    zone_roots = (zone[:len(touching)], zone[len(touching):])
+            touching.append((n, side, on_cuts))
+    # The crossings of the zone's radii r_low and r_high, both in one solve: item i is side
+    # touching[i % m] against radius r_low (i < m) or r_high.
+    m = len(touching)
+    member = np.array([n for n, _, _ in touching] * 2, dtype=int)
+    radius = np.repeat([r_low, r_high], m)
+    zone = roots([(knots, ch - np.array([r, 0, 0, 0])[:, None])
+                  for r in (r_low, r_high) for _, (_, _, _, knots, ch), _ in touching],
+                 lambda t, g: curves(t, member[g]) - radius[g])
+    zone_roots = (zone[:m], zone[m:])
+    touching = [(side, on_cuts) for _, side, on_cuts in touching]
     out = [[] for _ in cands]
     for n, ((ci, sign, h, _knots, _c), on_cuts) in enumerate(touching):
         cuts = np.unique(np.concatenate([on_cuts, zone_roots[0][n], zone_roots[1][n]]))
