@@ -63,65 +63,70 @@ def solve_bracketed(func, lo, hi, f_lo, f_hi, xtol: float = 1e-13, iterations: i
     if np.any((np.sign(fa) * np.sign(fb)) > 0):
         raise ConvergenceError("solve_bracketed: a bracket holds no sign change")
     # A root at a bracket end is kept there.
-    root = np.where(fa == 0, a, b)
-    exact = (fa == 0) | (fb == 0)
-    # Anderson-Bjorck moves on modified end values (ga, gb); the true ones (fa, fb) keep the bracket.
-    ga, gb = fa.copy(), fb.copy()
+    out = np.where(fa == 0, a, b)
     if iterations is None:
         iterations = bisection_budget(np.abs(b - a), xtol)
-    back1, back2 = np.abs(b - a), np.full(a.shape, np.inf)      # widths one and two steps ago
-    open_ = ~exact
+    # The open brackets are kept packed (k: their indices); a bracket leaves them when it closes, with
+    # its answer written to ``out``. Anderson-Bjorck moves on modified end values (GA, GB); the true
+    # ones (FA, FB) keep the bracket.
+    a, b, fa, fb = a.reshape(-1), b.reshape(-1), fa.reshape(-1), fb.reshape(-1)
+    k = np.nonzero((fa != 0) & (fb != 0))[0]
+    A, B, FA, FB = a[k], b[k], fa[k], fb[k]
+    GA, GB = FA.copy(), FB.copy()
+    back1, back2 = np.abs(B - A), np.full(k.shape, np.inf)      # widths one and two steps ago
+    shape = out.shape
+    out = out.reshape(-1)
     for it in range(iterations + 1):
-        k = np.nonzero(open_)[0]
-        A, B, FB, GA, GB = a[k], b[k], fb[k], ga[k], gb[k]
         width = np.abs(B - A)
         closed = width <= xtol * (1.0 + np.abs(0.5 * (A + B)))
-        if np.any(closed):
-            open_[k[closed]] = False
+        if closed.any():
+            # Converged: the bracket end with the smaller |f|.
+            out[k[closed]] = np.where(np.abs(FA[closed]) < np.abs(FB[closed]), A[closed], B[closed])
             keep = ~closed
-            k, A, B, FB, GA, GB, width = k[keep], A[keep], B[keep], FB[keep], GA[keep], GB[keep], width[keep]
+            k, A, B, FA, FB, GA, GB = k[keep], A[keep], B[keep], FA[keep], FB[keep], GA[keep], GB[keep]
+            width, back1, back2 = width[keep], back1[keep], back2[keep]
         if not k.size:
             break
         if it == iterations:
             raise ConvergenceError(f"solve_bracketed: {k.size} brackets not converged after {iterations} "
                                    f"iterations (widest {float(width.max()):.3g})")
-        with np.errstate(divide="ignore", invalid="ignore"):
-            c = (A * GB - B * GA) / (GB - GA)
+        den = GB - GA
+        c = np.divide(A * GB - B * GA, den, out=np.full(den.shape, np.nan), where=den != 0)
         # Bisect where the secant step is undefined or the last two steps did not halve the bracket.
         # A secant step closer than the tolerance to an end (or past it, by rounding) is moved to the
         # tolerance inside (as in Brent's method): next to the root it lands just across it and closes
         # the bracket instead of creeping up on one side.
         lo_e, hi_e = np.minimum(A, B), np.maximum(A, B)
         tol_x = 0.5 * xtol * (1.0 + np.abs(B))
-        bisect = ~np.isfinite(c) | (width > 0.5 * back2[k]) | (width <= 2 * tol_x)
+        bisect = ~np.isfinite(c) | (width > 0.5 * back2) | (width <= 2 * tol_x)
         c = np.where(bisect, 0.5 * (A + B), np.clip(c, lo_e + tol_x, hi_e - tol_x))
         if indexed:
             fc = np.asarray(func(c, k), dtype=float)
         else:
-            full = root.copy()
+            full = out.copy()
             full[k] = c
-            fc = np.asarray(func(full), dtype=float)[k]
-        if np.any(np.isnan(fc)):
+            fc = np.asarray(func(full.reshape(shape)), dtype=float).reshape(-1)[k]
+        if np.isnan(fc).any():
             raise ConvergenceError("solve_bracketed: the function returned NaN inside a bracket")
-        hit = fc == 0
-        if np.any(hit):
-            root[k[hit]] = c[hit]
-            exact[k[hit]] = True
-            open_[k[hit]] = False
         # The new bracket is (kept end, c). If c is on b's side, a is kept and its modified value is
         # shrunk by 1 - f(c)/f(b) (Anderson-Bjorck; Illinois would halve it); otherwise b is kept.
         keep_a = np.signbit(fc) == np.signbit(FB)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            m = 1.0 - fc / FB
+        m = 1.0 - np.divide(fc, FB, out=np.full(FB.shape, np.nan), where=FB != 0)
         m = np.where((m > 0) & np.isfinite(m), m, 0.5)
-        a[k] = np.where(keep_a, A, B)
-        fa[k] = np.where(keep_a, fa[k], FB)
-        ga[k] = np.where(keep_a, np.where(bisect, GA, m * GA), GB)
-        b[k], fb[k], gb[k] = c, fc, fc
-        back2[k], back1[k] = back1[k], width
-    # Converged: an exact zero where one was hit, else the bracket end with the smaller |f|.
-    best = np.where(np.abs(fa) < np.abs(fb), a, b)
-    return np.where(exact, root, best)
+        A, FA, GA = (np.where(keep_a, A, B), np.where(keep_a, FA, FB),
+                     np.where(keep_a, np.where(bisect, GA, m * GA), GB))
+        B, FB, GB = c, fc, fc
+        back2, back1 = back1, width
+        hit = fc == 0
+        if hit.any():
+            # An exact zero: that is the root.
+            out[k[hit]] = c[hit]
+            keep = ~hit
+            k, A, B, FA, FB, GA, GB = k[keep], A[keep], B[keep], FA[keep], FB[keep], GA[keep], GB[keep]
+            back1, back2 = back1[keep], back2[keep]
+            if not k.size:
+                break
+    return out.reshape(shape)
 
 
 def maximise_zoom(func, lo: float, hi: float, points: int = 17, rounds: int = 3) -> tuple[float, float]:
