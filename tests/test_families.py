@@ -219,9 +219,18 @@ def test_compare_marks_checks_that_do_not_apply(capsys):
 
 def test_optimise_works_on_a_family_other_than_the_dca_rack(tmp_path):
     from strainwave.design.family_optimise import optimise_family
+    from strainwave.design.budget import Budget
+    from strainwave.design.optimise.robustness import Tolerances
     design = load_design(EXAMPLES / "paper-90-involute.toml")
-    result = optimise_family(design, seed=1, max_evaluations=12)
-    assert result.evaluations >= 12 and result.best.score <= result.start.score
+    budget = Budget(16)
+    result = optimise_family(design, seed=1, max_evaluations=16, budget=budget, tolerances=Tolerances(2e-3, 0.02))
+    assert result.evaluations == budget.used <= 16 and result.best.score <= result.start.score
+    # The same robustness report as the rack optimiser's: each free parameter moved both ways by its
+    # tolerance (kept from the search's budget), in its own unit.
+    moves = {(mg.parameter, mg.sign): mg for mg in result.robustness.margins}
+    assert set(moves) == {(k, s) for k in ("pressure_angle_deg", "addendum", "dedendum") for s in (-1, 1)}
+    assert moves["pressure_angle_deg", 1].unit == "deg" and moves["pressure_angle_deg", 1].tolerance == 0.02
+    assert moves["addendum", -1].unit == "mm" and moves["addendum", -1].tolerance == 2e-3
     free = {p.key for p in design.family.free_parameters(design.tooth, design.drive)}
     assert free == {"pressure_angle_deg", "addendum", "dedendum"}
     # Every free parameter of the best candidate lies in its box.

@@ -32,9 +32,10 @@ MAX_LEAD_ANGLE_DEG = 30.0
 
 def estimated_points(design, part: str, spacing: float, teeth: str, pitches: int, cutter_teeth: int) -> int:
     """An upper estimate of the CMM points of ``part``: a tooth's outline is shorter than a pitch plus
-    four whole depths."""
-    d, r = design.drive, design.rack
-    per_tooth = math.pi * d.module + 4 * (r.addendum + r.dedendum)
+    four whole depths (the tooth's h_a + h_f where its family has them, else twice the working depth)."""
+    d = design.drive
+    depth = getattr(design.tooth, "addendum", 0.0) + getattr(design.tooth, "dedendum", 0.0) or 2 * d.working_depth
+    per_tooth = math.pi * d.module + 4 * depth
     count = 1 if teeth == "one" else {"fs": d.flexspline_teeth, "cs": d.circular_spline_teeth,
                                       "cutter": cutter_teeth}.get(part, pitches)
     return int(count * per_tooth / spacing)

@@ -134,10 +134,11 @@ def checks_table(before, after) -> str:
 
 def robustness_table(rob) -> str:
     """Each free parameter moved alone by +-its manufacturing tolerance: passes, margin, what fails."""
-    lines = ["Robustness (default accuracy): each free rack parameter moved alone",
+    from strainwave.design.optimise.robustness import display_unit
+    lines = ["Robustness (default accuracy): each free tooth parameter moved alone",
              f"  {'move':10s} {'tolerance':>10s} {'passes':>6s} {'margin':>10s}  fails beyond the margin"]
     for mg in rob.margins:
-        scale, unit = (1e3, "um") if mg.unit == "mm" else (1.0, "deg")
+        unit, scale = display_unit(mg.unit)
         beyond = mg.failing or ("(none within reach)" if mg.complete else "(budget spent: a lower bound)")
         lines.append(f"  {mg.symbol + (' +' if mg.sign > 0 else ' -'):10s} {mg.tolerance * scale:8.3g} {unit:3s}"
                      f"{'yes' if mg.passes_at_tolerance else 'NO':>4s} {mg.margin * scale:8.3g} {unit:3s}  "
@@ -169,11 +170,13 @@ def _cmd_optimise(args) -> int:
     budget = Budget(args.max_evaluations)
     budget.spend()
     before = evaluate(design, sensitivity=False)
+    weights = {k: getattr(args, f"weight_{k}") for k in ("area", "contact", "near_contact", "clearance", "gap")}
+    objective = Objective(**{k: v for k, v in weights.items() if v is not None})
     if design.tooth.type != "double-circular-arc":
         from strainwave.design.family_optimise import optimise_family
-        result = optimise_family(design, args.seed, min(args.max_evaluations, 300),
-                                 Objective(args.weight_contact, args.weight_area, args.weight_clearance, args.weight_gap),
-                                 progress=not args.quiet, budget=budget)
+        from strainwave.design.optimise.robustness import Tolerances
+        result = optimise_family(design, args.seed, args.max_evaluations, objective, progress=not args.quiet,
+                                 budget=budget, tolerances=Tolerances(args.tolerance_length, args.tolerance_angle))
         print(f"{design.tooth.type}: {budget.used} evaluations (at most {args.max_evaluations}) in "
               f"{result.seconds:.1f} s (seed {args.seed})")
         for note in result.notes:
@@ -187,8 +190,6 @@ def _cmd_optimise(args) -> int:
         for s in result.steps:
             print(wrapped(f"{s.iteration:3d} [{s.stage}] {describe(s.outcome)} -> {s.action}", hang=6))
     else:
-        weights = {k: getattr(args, f"weight_{k}") for k in ("area", "contact", "near_contact", "clearance", "gap")}
-        objective = Objective(**{k: v for k, v in weights.items() if v is not None})
         settings = Settings(seed=args.seed, max_evaluations=args.max_evaluations, box=args.box, robust=args.robust,
                             objective=objective, progress=not args.quiet, require_robust=not args.no_robustness,
                             tolerance_length=args.tolerance_length, tolerance_angle_deg=args.tolerance_angle)

@@ -8,6 +8,9 @@ still passes: found by doubling from the tolerance while it passes (up to ``reac
 bisection below the first failing move (``steps`` halvings), so each margin is bracketed, the
 passing end reported.
 
+The free parameters are the rack optimiser's variable names (:data:`MOVED`) or, for any other tooth
+family, :class:`Direction` objects that say how to move them (``strainwave.design.family_optimise``).
+
 Every evaluation goes through a ``failing`` callable (default: :func:`_failing` at ``accuracy``); the
 optimiser passes one that spends its evaluation budget and remembers designs already judged. Where
 the budget runs out while a margin is being searched, that margin is the largest passing move found
@@ -47,6 +50,24 @@ class Tolerances:
 
 
 @dataclass(frozen=True)
+class Direction:
+    """A free parameter as robustness moves it: ``unit`` "mm", "deg" or "" (a ratio), ``tolerance``
+    in that unit, ``move(design, amount)`` the design with the parameter moved by ``amount``."""
+
+    name: str
+    symbol: str
+    unit: str
+    tolerance: float
+    move: Callable[[Design, float], Design]
+
+
+def rack_direction(name: str, tolerances: Tolerances) -> Direction:
+    """The rack optimiser's free variable ``name`` (a key of :data:`MOVED`) as a Direction."""
+    unit = MOVED[name][1]
+    return Direction(name, SYMBOLS[name], unit, tolerances.of(unit), lambda design, move: _moved(design, name, move))
+
+
+@dataclass(frozen=True)
 class Margin:
     """One free parameter moved one way: does the design pass at the tolerance, and how far can it move."""
 
@@ -83,13 +104,17 @@ class Robustness:
         head = (f"robust to the manufacturing tolerances ({t.length * 1e3:g} um on lengths, {t.angle_deg:g} deg "
                 f"on a_0)" if self.robust else
                 f"NOT robust to the manufacturing tolerances ({t.length * 1e3:g} um on lengths, {t.angle_deg:g} deg on a_0)")
-        unit = "um" if w.unit == "mm" else "deg"
-        scale = 1e3 if w.unit == "mm" else 1.0
+        unit, scale = display_unit(w.unit)
         where = f"{head}: the weakest direction is {w.symbol} {'+' if w.sign > 0 else '-'}, "
         if w.margin == 0:
             return where + f"which fails at its tolerance already ({w.failing})"
         return (where + f"which still passes up to {w.margin * scale:.3g} {unit}"
                 + (f" ({w.failing} fails beyond)" if w.failing else ""))
+
+
+def display_unit(unit: str) -> tuple[str, float]:
+    """(unit shown, factor) of a margin in ``unit``: lengths in um."""
+    return ("um", 1e3) if unit == "mm" else (unit, 1.0)
 
 
 def _moved(design: Design, name: str, move: float) -> Design:
@@ -114,7 +139,7 @@ def budgeted_judge(budget: Budget, accuracy: Accuracy = Accuracy()) -> Callable[
     seen: dict = {}
 
     def judge(design: Design) -> str:
-        key = repr(design_to_dict(design)["rack"])
+        key = repr(design_to_dict(design)[design.family.section])
         if key not in seen:
             budget.spend()
             seen[key] = _failing(design, accuracy)
@@ -130,13 +155,14 @@ def robustness(design: Design, free: tuple, tolerances: Tolerances = Tolerances(
     The moves at the tolerance are always made (a :class:`BudgetSpent` there propagates: the caller
     keeps evaluations for them); the margin searches stop where the budget does."""
     judge = failing if failing is not None else (lambda d: _failing(d, accuracy))
+    directions = [f if isinstance(f, Direction) else rack_direction(f, tolerances) for f in free]
     at_tolerance = []
-    for name in free:
-        tol = tolerances.of(MOVED[name][1])
+    for direction in directions:
+        tol = direction.tolerance
         for sign in (-1, 1):
-            at_tolerance.append((name, sign, tol, judge(_moved(design, name, sign * tol))))
+            at_tolerance.append((direction, sign, tol, judge(direction.move(design, sign * tol))))
     out = []
-    for name, sign, tol, fails in at_tolerance:
+    for direction, sign, tol, fails in at_tolerance:
         ok = fails == ""
         good, bad, bad_fails = (tol, None, "") if ok else (0.0, tol, fails)
         complete = True
@@ -145,7 +171,7 @@ def robustness(design: Design, free: tuple, tolerances: Tolerances = Tolerances(
                 if ok:
                     move = 2 * tol
                     while move <= reach * tol:
-                        f = judge(_moved(design, name, sign * move))
+                        f = judge(direction.move(design, sign * move))
                         if f:
                             bad, bad_fails = move, f
                             break
@@ -153,12 +179,12 @@ def robustness(design: Design, free: tuple, tolerances: Tolerances = Tolerances(
                 if bad is not None:
                     for _ in range(steps):
                         mid = 0.5 * (good + bad)
-                        f = judge(_moved(design, name, sign * mid))
+                        f = judge(direction.move(design, sign * mid))
                         if f:
                             bad, bad_fails = mid, f
                         else:
                             good = mid
             except BudgetSpent:
                 complete = False
-        out.append(Margin(name, SYMBOLS[name], sign, MOVED[name][1], tol, ok, good, bad_fails, complete))
+        out.append(Margin(direction.name, direction.symbol, sign, direction.unit, tol, ok, good, bad_fails, complete))
     return Robustness(tuple(out), tolerances)

@@ -24,12 +24,16 @@ from strainwave.errors import DesignError
 
 @dataclass(frozen=True)
 class FreeParameter:
-    """A parameter the optimiser may move: its design-file key, symbol and box (its file's unit)."""
+    """A parameter the optimiser may move: its design-file key, symbol and box (its file's unit).
+
+    ``unit`` is "mm", "deg" or "" for a ratio (whose manufacturing tolerance is the length tolerance
+    over the module: a ratio here scales a height in modules, e.g. the S curve's kappa m)."""
 
     key: str
     symbol: str
     low: float
     high: float
+    unit: str = "mm"
 
 
 @dataclass(frozen=True)

@@ -35,7 +35,7 @@ def to_table(p: StraightRackParams) -> dict:
 
 def free_parameters(p, drive) -> tuple:
     m = drive.module
-    return (FreeParameter("pressure_angle_deg", "a_0", 15.0, 35.0),
+    return (FreeParameter("pressure_angle_deg", "a_0", 15.0, 35.0, "deg"),
             FreeParameter("addendum", "h_a", 0.7 * m, 1.2 * m),
             FreeParameter("dedendum", "h_f", 0.7 * m, 1.2 * m))
 

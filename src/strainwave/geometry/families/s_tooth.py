@@ -199,7 +199,7 @@ def build(p, drive, neutral_radius: float, check_undercut: bool = True, rack=Non
 
 def free_parameters(p, drive) -> tuple:
     m = drive.module
-    return (FreeParameter("shape_factor", "kappa", 0.6, 1.2),
+    return (FreeParameter("shape_factor", "kappa", 0.6, 1.2, ""),
             FreeParameter("addendum", "h_a", 0.7 * m, 0.98 * p.shape_factor * m),
             FreeParameter("dedendum", "h_f", 0.7 * m, 0.98 * p.shape_factor * m))
 
