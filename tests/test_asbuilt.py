@@ -31,12 +31,25 @@ def _turn(ideal, steps=1, **changes):
     return run_turn(d, pair, d.drive.max_radial_deformation + d.errors.cam_amplitude, steps)
 
 
-def test_perfect_drive_has_no_transmission_error_and_no_backlash(ideal):
-    t = _turn(ideal)
-    # The ideal CS is the FS tooth's envelope: the wall's interpolation (sub-nanometre) is the only error.
-    assert np.ptp(t.drive) < 5e-9 and np.max(np.abs(t.drive)) < 1e-8
-    assert np.max(np.abs(t.backlash)) < 2e-8
+@pytest.mark.parametrize("steps", [1, 4])
+def test_perfect_drive_has_no_transmission_error_and_no_backlash(ideal, steps):
+    t = _turn(ideal, steps)
+    # The ideal CS is the FS tooth's envelope; the closing angles are polished on the exact FS outline.
+    assert np.max(np.abs(t.drive)) < 1e-9 and np.max(np.abs(t.reverse)) < 1e-9
+    assert np.max(np.abs(t.backlash)) < 1e-9
     assert t.engaged_plus.min() > 10
+
+
+def test_perfect_elliptical_cam_drive_meshes_in_its_exact_reading():
+    # The CS is enveloped under the exact kinematics (arc length along the true ellipse); the as-built
+    # solver poses the teeth in the same reading, so a perfect drive closes nowhere before delta = 0.
+    # (In the small-displacement form the same drive showed 5e-5 rad of transmission error.)
+    from strainwave.design.files import load_design
+    d = load_design("examples/paper-90-elliptical-cam.toml")
+    ev = evaluate(d, sensitivity=False)
+    t = run_turn(d, modified_pair(ev), d.drive.max_radial_deformation, 1)
+    assert ev.motion.kinematics == "exact"
+    assert np.max(np.abs(t.drive)) < 1e-9 and np.max(np.abs(t.backlash)) < 1e-9
 
 
 @pytest.mark.parametrize("which", ["cs_thickness_allowance", "fs_thickness_allowance"])
@@ -88,7 +101,7 @@ def test_main_section_reproduces_the_plane_analysis(ideal):
     assert main_sec["z_mm"] == 45.0
     assert main_sec["min_clearance_um"] * 1e-3 == pytest.approx(ev.figures["min_clearance_mm"], abs=1e-9)
     # The as-built sections judge contact on the clearance (near contact): the plane analysis's own.
-    assert main_sec["meshing_start_deg"] == pytest.approx(ev.figures["near_contact_intervals_deg"][-1][1], abs=1e-9)
+    assert main_sec["near_contact_end_deg"] == pytest.approx(ev.figures["near_contact_intervals_deg"][-1][1], abs=1e-9)
     rear, front = result.sections[0], result.sections[-1]
     assert rear["w0_mm"] < main_sec["w0_mm"] < front["w0_mm"]
     assert front["w0_mm"] / main_sec["w0_mm"] == pytest.approx(50.0 / 45.0, rel=1e-12)
@@ -118,6 +131,7 @@ def test_analyse_prints_and_writes_the_figures(tmp_path, capsys):
     ({"errors": {"runout": 0.1}}, "errors.runout"),
     ({"modification": {"root_clearance": -0.01}}, "modification.root_clearance"),
     ({"load": {"poisson_ratio": 0.7}}, "load.poisson_ratio"),
+    ({"load": {"youngs_modulus": 2.06e5}}, r"load.youngs_modulus.*\[material\] youngs_modulus"),
 ])
 def test_bad_asbuilt_input_names_the_key(table, message):
     data = __import__("tomllib").loads(open("examples/paper-90.toml").read())
