@@ -191,3 +191,27 @@ def test_overlap_under_errors_is_interference_and_the_suggested_allowance_clears
     f2 = turn_figures(run_turn(d2, modified_pair(evaluate(d2, sensitivity=False)), w0, 1), d.drive.cs_pitch_radius)
     assert not f2["interference_as_built"]
     assert 0 <= f2["backlash_min_arcsec"] < 0.02 * -f["backlash_min_arcsec"]
+
+
+def test_load_figures_are_stable_when_the_fs_sampling_is_refined():
+    # The peak-loaded tooth and its stresses come from the exact curves (contact located on the exact
+    # outline, FS curvature of the exact segment): halving the FS sample spacing leaves them in place.
+    from strainwave.asbuilt.analysis import _load, _gear
+    from strainwave.design.files import load_design
+    d = load_design("examples/paper-90-as-built.toml")
+    d = replace(d, errors=replace(d.errors, cs_runout=0.0, cam_amplitude=0.0),
+                modification=replace(d.modification, cs_thickness_allowance=0.002))
+    ev = evaluate(d, sensitivity=False)
+    w0 = d.drive.max_radial_deformation
+    out = []
+    for spacing in (0.004, 0.002):
+        pair = modified_pair(ev, spacing)
+        turn = run_turn(d, pair, w0, 1)
+        out.append(_load(d, pair, _gear(d, pair, w0), turn, 50.0, ev.fs))
+    a, b = out
+    assert a["peak_tooth_phi_deg"] == pytest.approx(b["peak_tooth_phi_deg"], abs=1e-6)
+    assert a["peak_tooth_load_n"] == pytest.approx(b["peak_tooth_load_n"], rel=0.01)
+    assert a["root_stress_mpa"] == pytest.approx(b["root_stress_mpa"], rel=0.01)
+    key = "contact_stress_mpa" if "contact_stress_mpa" in a else "smooth_contact_stress_mpa"
+    assert a[key] == pytest.approx(b[key], rel=0.02)
+    assert 0 < a["rim_share_of_compliance"] < 0.2

@@ -151,7 +151,7 @@ def test_ring_offset_moves_the_closures_by_the_first_order_formula(drive, error)
                            lambda row: _offset_in_table_frame(gear, table, row[0], d_psi[index[row[0]]]))
     lever = table.lever_plus[sel]
     delta, closest = closing_angles(gear, body, psi, d_psi, False, table.plus[sel], lever)
-    exact = polish(gear, body, psi, d_psi, False, delta, closest, lever)
+    exact, _ = polish(gear, body, psi, d_psi, False, delta, closest, lever)
     scale = np.max(np.abs(predicted))
     assert scale > 2e-7
     assert np.max(np.abs(exact - predicted)) < 0.01 * scale

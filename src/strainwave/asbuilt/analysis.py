@@ -12,16 +12,18 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from strainwave.asbuilt.coning import relief_fit, section_positions
-from strainwave.asbuilt.load import hertz, root_stress, share, tooth_compliance
+from strainwave.asbuilt.load import hertz, rim_compliance, root_stress, share, tooth_compliance
 from strainwave.asbuilt.modify import Pair, major_axis_clearances, modified_pair
-from strainwave.asbuilt.solver import Gear, cs_offset, tooth_state
+from strainwave.asbuilt.solver import Gear, contact_neighbourhood, cs_offset, local_clearance, tooth_state
 from strainwave.asbuilt.turn import Turn, check_offsets, harmonics, solve_table, solve_turn
 from strainwave.design.pipeline import evaluate, motion_of
 from strainwave.drive.kinematics import to_cs
 from strainwave.geometry.tooth_measures import pitch_pressure_angle, root_round_radius
-from strainwave.meshing.contact import meshing
+from strainwave.meshing.contact import meshing, solid_clearance
 
 ARCSEC = math.degrees(1.0) * 3600.0
+#: Half the arc (mm) of CS wall a contact's curvature is fitted over (:func:`_contact_geometry`).
+CURVATURE_ARC_MM = 0.005
 #: Flank clearance (mm) at the ideal position beyond which a tooth position is not solved ("open").
 SCREEN_MM = 0.03
 
@@ -110,34 +112,82 @@ def _sections(ev, design, pair, steps, count, main_figures) -> list:
     return rows
 
 
-def _contact_geometry(pair: Pair, gear, table):
-    """A representative drive-side contact: the middle in-contact position of the table."""
-    # Flank contacts only: the FS tip corner's edge contact has no curvature and no cantilever height.
-    flank = table.closest_plus < pair.samples.corner_index - 2
-    gap = np.where(flank, table.plus * table.lever_plus, np.nan)
-    live = np.nonzero(np.isfinite(gap) & (gap <= np.nanmin(gap) + 1e-6))[0]
-    m = live[np.argsort(table.phi[live])[live.size // 2]]
-    k = int(table.closest_plus[m])
-    pts = pair.samples.points
-    t = np.gradient(pts, axis=0)[k]
-    normal = np.array([t[1], -t[0]]) / math.hypot(*t)
-    d1, d2 = np.gradient(pts, axis=0), np.gradient(np.gradient(pts, axis=0), axis=0)
-    kappa_fs = abs(d1[k, 0] * d2[k, 1] - d1[k, 1] * d2[k, 0]) / math.hypot(*d1[k]) ** 3
-    st = tooth_state(gear, table.body[m:m + 1] + table.plus[m], table.body[m:m + 1] - table.phi[m], np.zeros((1, 2)), False)
-    P = to_cs(pts[k][None, :], st)[0]
+def _contact_geometry(pair: Pair, gear, table, m: int) -> dict:
+    """The drive-side contact of table position ``m``, on the exact curves (docs/asbuilt.md, load).
+
+    The contact point is located on the exact FS outline (:func:`contact_neighbourhood`); the FS
+    curvature is the exact segment's there (central differences of the curve, 1e-5 of its parameter
+    range), the CS curvature that of the circle fitted (least squares) to the wall over
+    +-CURVATURE_ARC_MM of arc around the contact (the wall is made of exact envelope points). A contact
+    at the FS tip corner, or on a crease of the CS wall (two wall pieces within half that arc: two
+    envelopes crossing), is an edge: no Hertz curvature. ``second_gap`` is the clearance (mm) of the
+    flank's next contact point (its best other local minimum): within the tooth's deflection, the
+    load splits over two points.
+    """
+    s, fs = pair.samples, pair.fs
+    window = np.clip(table.closest_plus[m] + np.arange(-3, 4), 0, len(s.points) - 1)[None, :]
+    body, psi = table.body[m:m + 1], table.body[m:m + 1] - table.phi[m:m + 1]
+    zero = np.zeros((1, 2))
+    _, part, u = contact_neighbourhood(gear, body, psi, zero, False, table.plus[m:m + 1], window)
+    seg = (fs.flank + (fs.tip_land,))[int(part[0])]
+    u0 = float(u[0])
+    point, normal = (a[0] for a in seg.point_normal(np.array([u0])))
+    h = 1e-5 * abs(seg.u_end - seg.u_start)
+    p0, pm, pp = (seg.point(np.array([x]))[0] for x in (u0, u0 - h, u0 + h))
+    d1, d2 = (pp - pm) / (2 * h), (pp - 2 * p0 + pm) / h**2
+    kappa_fs = -float(d2 @ normal) / float(d1 @ d1)      # > 0 convex (the centre inside the tooth)
+    at_corner = seg is fs.flank[-1] and abs(u0 - seg.u_end) < 2 * h
+    st = tooth_state(gear, body + table.plus[m], psi, zero, False)
+    P = to_cs(point[None, :], st)[0]
     th = abs(math.atan2(P[0], P[1]))
     th = abs((th + pair.half_pitch) % (2 * pair.half_pitch) - pair.half_pitch)
-    R, dR, d2R = (float(pair.wall.radius(th, n)) for n in (0, 1, 2))
-    kappa_cs = (R**2 + 2 * dR**2 - R * d2R) / (R**2 + dR**2) ** 1.5
-    return pts[k], normal, kappa_fs, kappa_cs, float(table.phi[m])
+    span = CURVATURE_ARC_MM / math.hypot(*P)
+    theta = np.linspace(th - span, th + span, 21)
+    crease = np.unique(pair.wall.piece_index(theta[5:16])).size > 1
+    W, into_cs = pair.wall.points(theta)
+    # Least-squares circle x^2 + y^2 + D x + E y + F = 0 (Kasa), centre (-D/2, -E/2).
+    A = np.column_stack([W[:, 0], W[:, 1], np.ones(len(W))])
+    D, E, F = np.linalg.lstsq(A, -(W**2).sum(axis=1), rcond=None)[0]
+    centre = np.array([-D / 2, -E / 2])
+    radius = math.sqrt(max(centre @ centre - F, 0.0))
+    # Concave CS (> 0): the centre on the FS side of the wall, against the normal into the CS.
+    kappa_cs = (1.0 if float((centre - W[10]) @ into_cs[10]) < 0 else -1.0) / radius
+    # A second contact: the flank's best other local minimum of the clearance, on the exact outline.
+    g = solid_clearance(pair.wall, pair.tip_theta, pair.half_pitch, to_cs(s.points, st))
+    k = int(table.closest_plus[m])
+    local = (g <= np.roll(g, 1)) & (g <= np.roll(g, -1)) & (np.abs(np.arange(g.size) - k) > 6)
+    second = math.inf
+    if np.any(local):
+        i = int(np.argmin(np.where(local, g, np.inf)))
+        pts = contact_neighbourhood(gear, body, psi, zero, False, table.plus[m:m + 1],
+                                    np.clip(i + np.arange(-3, 4), 0, g.size - 1)[None, :])[0]
+        second = float(local_clearance(gear, body, psi, zero, False, table.plus[m:m + 1], pts)[0])
+    return {"point": point, "normal": normal, "kappa_fs": kappa_fs, "kappa_cs": kappa_cs,
+            "phi": float(table.phi[m]), "edge": bool(at_corner or crease), "second_gap": second,
+            "part": seg.name}
+
+
+def _single_line_contact(contact: dict, force: float, stiffness: float) -> bool:
+    """A smooth contact whose flank's next contact point stays open under the tooth's deflection f / k."""
+    return not contact["edge"] and contact["second_gap"] > force / stiffness
+
+
+def _representative(table, corner_index: int) -> int:
+    """The middle in-contact position of the table on a flank (not the FS tip corner)."""
+    flank = table.closest_plus < corner_index - 2
+    gap = np.where(flank, table.plus * table.lever_plus, np.nan)
+    live = np.nonzero(np.isfinite(gap) & (gap <= np.nanmin(gap) + 1e-6))[0]
+    return int(live[np.argsort(table.phi[live])[live.size // 2]])
 
 
 def _load(design, pair, gear, turn: Turn, torque_nm: float, fs) -> dict:
     ld, d = design.load, design.drive
     b = design.face.face_width
-    point, normal, k_fs, k_cs, phi_c = _contact_geometry(pair, gear, turn.table)
-    out = {"torque_nm": torque_nm, "contact_phi_deg": math.degrees(phi_c),
-           "contact_height_mm": float(point[1])}
+    table = turn.table
+    flank = pair.samples.points[: pair.samples.corner_index + 1]
+    rep = _contact_geometry(pair, gear, table, _representative(table, pair.samples.corner_index))
+    out = {"torque_nm": torque_nm, "stiffness_contact_phi_deg": math.degrees(rep["phi"]),
+           "stiffness_contact_height_mm": float(rep["point"][1])}
     youngs = design.material.youngs_modulus if design.material is not None else None
     if b is None:
         out["note"] = "no load sharing: [drive] face_width is not given"
@@ -148,38 +198,67 @@ def _load(design, pair, gear, turn: Turn, torque_nm: float, fs) -> dict:
     if ld.tooth_stiffness is not None:
         k, source = ld.tooth_stiffness, "user value ([load] tooth_stiffness)"
     else:
-        k = 1.0 / tooth_compliance(pair.samples.points[: pair.samples.corner_index + 1], point, normal, b,
-                                   youngs, ld.poisson_ratio)
-        source = "FS tooth cantilever (bending + shear + foundation rotation), docs/asbuilt.md"
+        rim = d.rim_thickness if d.rim_thickness is not None else 2 * (fs.root_radius - d.neutral_radius)
+        tooth = tooth_compliance(flank, rep["point"], rep["normal"], b, youngs, ld.poisson_ratio)
+        rim_c = rim_compliance(rep["point"], rep["normal"], b, youngs, ld.poisson_ratio, math.pi * d.module, rim)
+        k = 1.0 / (tooth + rim_c)
+        source = ("FS tooth cantilever (bending + shear + foundation rotation) + rim bending "
+                  f"(rim {rim:.3f} mm{'' if d.rim_thickness is not None else ', 2 (r_f - r)'}), docs/asbuilt.md")
+        out.update({"rim_thickness_mm": rim, "rim_share_of_compliance": rim_c / (tooth + rim_c)})
     T = torque_nm * 1e3
-    peaks, counts, stiff = [], [], []
-    first = None
+    peaks, counts, stiff, shares = [], [], [], []
     for row in range(turn.psi.size):
         s = share(turn.plus[row], turn.lever_plus[row], k, T)
         peaks.append(s.peak)
         counts.append(s.loaded)
         stiff.append(s.stiffness)
-        if first is None:
-            first = s
+        shares.append(s)
+    first = shares[0]
     r = d.cs_pitch_radius
     uniform = math.pi * T / (r * d.flexspline_teeth)
-    j = int(np.argmax(first.force))
-    lever = float(turn.lever_plus[0][j])
+    # The peak-loaded tooth over the turn, and its table position (tooth j at step k: entry steps j - k).
+    row = int(np.argmax(peaks))
+    j = int(np.argmax(shares[row].force))
+    steps = turn.psi.size // d.circular_spline_teeth
+    m = int(np.mod(steps * j - row, steps * d.flexspline_teeth // 2))
+    peak = _contact_geometry(pair, gear, table, m)
+    lever = float(turn.lever_plus[row][j])
     out.update({
         "tooth_stiffness_n_per_mm": k, "tooth_stiffness_source": source,
         "loaded_teeth_at_psi0": first.loaded, "loaded_teeth_min": int(min(counts)), "loaded_teeth_max": int(max(counts)),
         "peak_tooth_load_n": float(max(peaks)), "peak_tooth_load_at_psi0_n": first.peak,
         "peak_tangential_load_n": float(max(peaks)) * lever / r,
+        "peak_tooth_phi_deg": math.degrees(peak["phi"]), "peak_contact_part": peak["part"],
+        "peak_contact_height_mm": float(peak["point"][1]),
         "uniform_estimate_n": uniform,
         "mesh_stiffness_nm_per_arcmin": float(np.mean(stiff)) * 1e-3 / 60 / math.degrees(1.0),
         "mesh_stiffness_nmm_per_rad": float(np.mean(stiff)),
         "windup_arcsec": float((first.turn - np.nanmin(turn.plus[0])) * ARCSEC),
         "forces_at_psi0_n": first.force.tolist(),
     })
-    out.update(root_stress(pair.samples.points[: pair.samples.corner_index + 1], point, normal, max(peaks), b,
-                           root_round_radius(fs), _pressure_angle(design, pair)))
-    if youngs is not None:
-        out.update(hertz(max(peaks), b, k_fs, k_cs, youngs, ld.poisson_ratio))
+    out.update(root_stress(flank, peak["point"], peak["normal"], max(peaks), b, root_round_radius(fs),
+                           _pressure_angle(design, pair)))
+    if youngs is None:
+        out["contact_stress_note"] = "no Hertz stress: give [material] youngs_modulus"
+    elif _single_line_contact(peak, max(peaks), k):
+        out.update(hertz(max(peaks), b, peak["kappa_fs"], peak["kappa_cs"], youngs, ld.poisson_ratio))
+    else:
+        # An edge, or two contact points sharing the load: no single Hertz line contact; the most loaded
+        # single smooth contact at that angle is reported.
+        out["contact_stress_note"] = ("the peak-loaded tooth touches at an edge (the FS tip corner, or a crease of "
+                                      "the CS wall where two envelopes cross) or at two points within its "
+                                      "deflection: no single Hertz line contact there")
+        force = shares[row].force
+        for jj in np.argsort(force)[::-1]:
+            if force[jj] <= 0:
+                break
+            c = _contact_geometry(pair, gear, table, int(np.mod(steps * jj - row, steps * d.flexspline_teeth // 2)))
+            if _single_line_contact(c, float(force[jj]), k):
+                h = hertz(float(force[jj]), b, c["kappa_fs"], c["kappa_cs"], youngs, ld.poisson_ratio)
+                out.update({f"smooth_{key}": v for key, v in h.items()})
+                out.update(smooth_load_n=float(force[jj]), smooth_contact_phi_deg=math.degrees(c["phi"]),
+                           smooth_contact_part=c["part"])
+                break
     return out
 
 
@@ -194,6 +273,7 @@ def analyse(design, torque_nm: float | None = None, sections: int = 3, steps: in
     figures = {k.replace("_mm", "_um"): v for k, v in figures.items()}
     figures.update(turn_figures(turn, design.drive.cs_pitch_radius))
     figures["engaged_clearance_um"] = design.load.engaged_clearance * 1e3
+    figures["closures_not_polished"] = turn.table.unpolished
     figures["wg_steps_per_cs_pitch"] = steps
     figures["offsets_first_order"] = design.errors.offsets
     if design.errors.offsets:

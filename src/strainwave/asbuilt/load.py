@@ -17,8 +17,16 @@ E' = E / (1 - nu^2), shear factor 1.2; Weber 1949, Cornell 1981 J. Mech. Des. 10
         + sin^2 beta / (E' b) int dy / s + cos^2 beta 16.67 h^2 / (pi E' b s_0^2)
 
 with s = 2 x the thickness; the last term is the rotation of the tooth's foundation (O'Donnell 1960,
-J. Appl. Mech. 27:461, a tooth on a half-plane: for the thin FS rim it is a lower bound of the rim's
-local compliance). k = 1 / C (N/mm).
+J. Appl. Mech. 27:461, a tooth on a half-plane). The FS rim under the tooth bends too: the tooth's
+moment F cos(beta) y_L (y_L measured from the neutral curve, the rim's middle surface) turns the rim
+at the tooth, each side a span of one pitch p fixed at the next tooth and free to turn (but not to
+move radially: the wave generator holds it) at this one, theta = M p / (4 E' I) per span (Young and
+Budynas, Roark's Formulas for Stress and Strain, 7th ed. 2002, Table 8.1 case 3e, end moment on a
+beam fixed at the far end), I = b s_r^3 / 12, both spans in parallel:
+
+    C_rim = cos^2 beta y_L^2 / (8 E' I / p) = 3 p y_L^2 cos^2 beta / (2 E' b s_r^3)
+
+(an isolated loaded tooth: neighbours loaded alike stiffen the rim to 6 E' I / p a span). k = 1 / C (N/mm).
 
 Root stress: Lewis sigma = 6 W h_F / (b s_F^2) at the weakest section (largest h / s^2 below the
 contact), W the bending component f cos(beta), times the Dolan-Broghamer factor
@@ -90,6 +98,13 @@ def tooth_compliance(flank_points, contact, normal, face_width, youngs, poisson)
     comp = np.trapezoid(1 / s, y)
     found = 16.67 * (contact[1] - y[0]) ** 2 / (math.pi * s[0] ** 2)
     return float((c2 * (bend + found) + (1 - c2) * comp) / (e1 * face_width))
+
+
+def rim_compliance(contact, normal, face_width, youngs, poisson, pitch, rim_thickness) -> float:
+    """Normal compliance (mm/N) added by the rim's local bending under the tooth (module doc)."""
+    e1 = youngs / (1 - poisson**2)
+    c2 = normal[0] ** 2 / float(np.dot(normal, normal))
+    return float(3 * pitch * contact[1] ** 2 * c2 / (2 * e1 * face_width * rim_thickness**3))
 
 
 def dolan_broghamer(pressure_angle: float) -> tuple[float, float, float]:

@@ -106,7 +106,8 @@ def flank_clearance(gear: Gear, body, psi, offset, mirror: bool, delta, window=N
 
 def contact_neighbourhood(gear: Gear, body, psi, offset, mirror: bool, delta, window, rounds: int = 5,
                           count: int = 33):
-    """Tooth-frame points (n, count, 2) of the exact FS outline around each flank's closest point.
+    """Tooth-frame points (n, count, 2) of the exact FS outline around each flank's closest point, with
+    that point's FS part (index into fs.flank + (fs.tip_land,)) and parameter.
 
     Between the closest sample's neighbours (on its own FS part, ``window`` as in
     :func:`flank_clearance`) the outline is evaluated exactly (``gear.pair.fs``) by ``rounds`` of
@@ -129,6 +130,7 @@ def contact_neighbourhood(gear: Gear, body, psi, offset, mirror: bool, delta, wi
     # A segment's parameter may run either way along the outline.
     lo, hi = np.minimum(before, after), np.maximum(before, after)
     out = np.empty((len(delta), count, 2))
+    centres = np.empty(len(delta))
     for part in np.unique(s.part[k]):
         sel = np.nonzero(s.part[k] == part)[0]
         seg = segments[part]
@@ -144,7 +146,8 @@ def contact_neighbourhood(gear: Gear, body, psi, offset, mirror: bool, delta, wi
         u = np.clip(centre[:, None] + half[:, None] * np.linspace(-1.0, 1.0, count)[None, :],
                     lo[sel, None], hi[sel, None])
         out[sel] = seg.point(u)
-    return out
+        centres[sel] = centre
+    return out, s.part[k], centres
 
 
 def local_clearance(gear: Gear, body, psi, offset, mirror: bool, delta, points):
@@ -166,7 +169,7 @@ def polish_closing(gear: Gear, body, psi, offset, mirror: bool, delta, lever, wi
     search's raises GeometryError, or is NaN when not ``strict`` (a second contact of the same flank
     that does not close near ``delta``).
     """
-    points = contact_neighbourhood(gear, body, psi, offset, mirror, delta, window)
+    points = contact_neighbourhood(gear, body, psi, offset, mirror, delta, window)[0]
 
     def f(x, sel=slice(None)):
         return local_clearance(gear, body[sel], psi[sel], offset[sel], mirror, x, points[sel])

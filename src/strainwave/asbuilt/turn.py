@@ -62,6 +62,7 @@ class Table:
     gradient_plus: np.ndarray   #: (n, 2) d(clearance at closure)/d(FS ring offset), table frame
     gradient_minus: np.ndarray  #: the same for the left flank, in the mirrored frame
     body: np.ndarray            #: body angle of the table's tooth (rad)
+    unpolished: int = 0         #: closures left at the search's solve (a clearance jump: :func:`polish`)
 
 
 @dataclass(frozen=True)
@@ -109,12 +110,16 @@ def polish(gear: Gear, body, psi, offset, mirror: bool, delta, closest, lever):
     ok = np.nonzero(np.isfinite(delta))[0]
     out = delta.copy()
     if not ok.size:
-        return out
+        return out, 0
     s = gear.pair.samples
     last = len(s.points) - 1
     span = np.arange(-POLISH_WINDOW, POLISH_WINDOW + 1)[None, :]
     args = (gear, body[ok], psi[ok], offset[ok], mirror, delta[ok], lever[ok])
-    out[ok] = polish_closing(*args, np.clip(closest[ok, None] + span, 0, last))
+    # Where the clearance jumps at the closure (the contact leaving over the CS tip corner: the search
+    # bisected to the jump itself), the exact clearance near it has no sign change: the search's
+    # closing angle stands, and is counted (Table.unpolished).
+    first = polish_closing(*args, np.clip(closest[ok, None] + span, 0, last), strict=False)
+    out[ok] = np.where(np.isfinite(first), first, delta[ok])
     # The other contacts: local minima of the sampled clearance outside the first window.
     sign = -1.0 if mirror else 1.0
     state = tooth_state(gear, body[ok] + sign * delta[ok], psi[ok], offset[ok], mirror).per_point()
@@ -130,7 +135,7 @@ def polish(gear: Gear, body, psi, offset, mirror: bool, delta, closest, lever):
         second = polish_closing(*sub, np.clip(other[has, None] + span, 0, last), strict=False,
                                 reach=SECOND_CONTACT_MM / np.min(lever[ok][has]))
         out[ok[has]] = np.fmin(out[ok[has]], second)
-    return out
+    return out, int(np.count_nonzero(~np.isfinite(first)))
 
 
 def solve_table(gear: Gear, drive, pressure_angle: float, steps: int, screen: float) -> Table:
@@ -145,6 +150,7 @@ def solve_table(gear: Gear, drive, pressure_angle: float, steps: int, screen: fl
     offset = np.zeros((phi.size, 2))
     guess = lever_estimate(drive, pressure_angle)
     out = []
+    unpolished = 0
     for mirror in (False, True):
         c0, k0 = flank_clearance(gear, body, psi, offset, mirror, np.zeros(phi.size))
         near = np.nonzero(c0 <= screen)[0]
@@ -162,14 +168,15 @@ def solve_table(gear: Gear, drive, pressure_angle: float, steps: int, screen: fl
                                   np.full(near.size, guess), window)
             closest[near] = k
             lever[near] = lever_arm(gear, body[near], psi[near], offset[near], mirror, d)
-            delta[near] = polish(gear, body[near], psi[near], offset[near], mirror, d, k, lever[near])
+            delta[near], count = polish(gear, body[near], psi[near], offset[near], mirror, d, k, lever[near])
+            unpolished += count
             radial = lever < RADIAL_LEVER_FRACTION * drive.cs_pitch_radius
             delta[radial], lever[radial] = np.nan, np.nan
             grad[near] = offset_gradient(gear, body[near], psi[near], mirror, delta[near])
         sign = -1.0 if mirror else 1.0
         out.append((sign * delta, lever, closest, c0, grad))
     (p, lp, kp, cp, gp), (m, lm, km, cm, gm) = out
-    return Table(phi, p, m, lp, lm, kp, km, cp, cm, gp, gm, body)
+    return Table(phi, p, m, lp, lm, kp, km, cp, cm, gp, gm, body, unpolished)
 
 
 def solve_turn(gear: Gear, drive, errors, table: Table, steps: int, engaged_clearance: float) -> Turn:

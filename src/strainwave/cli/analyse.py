@@ -85,7 +85,16 @@ def summary(result) -> str:
             lines.append(f"  mesh stiffness {ld['mesh_stiffness_nm_per_arcmin']:.1f} N m/arcmin; wind-up past first "
                          f"contact {ld['windup_arcsec']:.3f} arcsec")
             hertz = (f"Hertz contact {ld['contact_stress_mpa']:.1f} MPa (R_x {ld['relative_radius_mm']:.3f} mm)"
-                     if "contact_stress_mpa" in ld else "Hertz contact: give [material] youngs_modulus")
+                     if "contact_stress_mpa" in ld else ld["contact_stress_note"])
+            if "smooth_contact_stress_mpa" in ld:
+                hertz += (f"; the most loaded smooth contact then ({ld['smooth_load_n']:.2f} N, phi "
+                          f"{ld['smooth_contact_phi_deg']:.2f} deg, {ld['smooth_contact_part']}): Hertz "
+                          f"{ld['smooth_contact_stress_mpa']:.1f} MPa (R_x {ld['smooth_relative_radius_mm']:.3f} mm)")
+            if "rim_share_of_compliance" in ld:
+                lines.append(f"  rim bending (rim {ld['rim_thickness_mm']:.3f} mm) is {100 * ld['rim_share_of_compliance']:.1f} % "
+                             "of the tooth-pair compliance")
+            lines.append(f"  at the peak-loaded tooth (phi {ld['peak_tooth_phi_deg']:.2f} deg, {ld['peak_contact_part']}, "
+                         f"{ld['peak_contact_height_mm']:.3f} mm above the neutral curve):")
             lines.append(f"  root stress {ld['root_stress_mpa']:.1f} MPa (Lewis {ld['lewis_mpa']:.1f} x K_t "
                          f"{ld['stress_concentration']:.3f}); {hertz}")
     return "\n".join(lines)

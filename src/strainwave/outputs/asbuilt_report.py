@@ -40,7 +40,11 @@ def asbuilt_section(ev) -> str:
         rows += [(f"peak tooth load at {ld['torque_nm']:g} N m", f"{ld['peak_tooth_load_n']:.2f} N "
                   f"(uniform estimate {ld['uniform_estimate_n']:.2f} N), {ld['loaded_teeth_min']} .. {ld['loaded_teeth_max']} teeth"),
                  ("mesh torsional stiffness", f"{ld['mesh_stiffness_nm_per_arcmin']:.1f} N m/arcmin"),
-                 ("root / contact stress", f"{ld['root_stress_mpa']:.1f} / {ld.get('contact_stress_mpa', float('nan')):.1f} MPa")]
+                 ("root stress at the peak-loaded tooth", f"{ld['root_stress_mpa']:.1f} MPa"),
+                 ("Hertz contact stress", f"{ld['contact_stress_mpa']:.1f} MPa at the peak-loaded tooth"
+                  if "contact_stress_mpa" in ld else ld.get("contact_stress_note", "")
+                  + (f"; {ld['smooth_contact_stress_mpa']:.1f} MPa at the most loaded smooth contact "
+                     f"({ld['smooth_load_n']:.1f} N)" if "smooth_contact_stress_mpa" in ld else ""))]
     table = "<table>" + "".join(f"<tr><th>{html.escape(a)}</th><td>{html.escape(b)}</td></tr>" for a, b in rows) + "</table>"
     secs = ""
     if result.sections:
