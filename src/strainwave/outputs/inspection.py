@@ -192,14 +192,18 @@ def inspection_data(ev, ball_fs: float | None = None, ball_cs: float | None = No
     rack = ev.rack
     if rack is None:                        # an FS tooth given directly: no rack, no hob
         return _with_cutter(out, ev, cutter_teeth)
+    # A rack with a flank line has a pressure angle; the S-tooth's flank is one curve (its drawing).
+    a0 = getattr(rack.params, "pressure_angle", None)
+    angle_rows = [] if a0 is None else [
+        ("pressure angle (normal)", math.degrees(a0), "deg", "α0 of the flank line"),
+        ("axial pressure angle", math.degrees(math.atan(math.tan(a0) / math.cos(lead))), "deg", "atan(tan α0 / cos λ)")]
     out["Hob (single start)"] = [
         ("module (normal)", m, "mm", "the basic rack"),
-        ("pressure angle (normal)", math.degrees(rack.params.pressure_angle), "deg", "α0 of the flank line"),
+        *angle_rows[:1],
         ("lead angle", lead_angle_deg, "deg", "stated"),
         ("reference diameter", m / math.sin(lead), "mm", "m / sin λ for one start"),
         ("axial pitch", rack.pitch / math.cos(lead), "mm", "π m / cos λ"),
-        ("axial pressure angle", math.degrees(math.atan(math.tan(rack.params.pressure_angle) / math.cos(lead))),
-         "deg", "atan(tan α0 / cos λ)"),
+        *angle_rows[1:],
         ("tooth height", rack.params.addendum + rack.params.dedendum, "mm", "h_a + h_f of the rack"),
     ]
     return _with_cutter(out, ev, cutter_teeth)
