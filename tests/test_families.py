@@ -259,3 +259,27 @@ def test_imported_fs_tooth_from_its_own_csv_gives_the_same_tooth(liu, tmp_path):
     data["flexspline_tooth"]["frame"] = "tooth"          # read in the wrong frame: it misses the tip circle
     with pytest.raises(ValueError, match="flexspline_tooth"):
         evaluate(design_from_dict(data, "imported", tmp_path), sensitivity=False)
+
+
+@pytest.mark.parametrize("kinematics", ["paper", "exact"])
+def test_s_tooth_locus_is_the_limit_of_the_exact_motion_as_z_grows(kinematics):
+    # Ishikawa's rack approximation (references 2.2): with a cosine WG, n = 1 and w0 = kappa m n the
+    # FS tooth's origin moves relative to its CS space along x = m n (theta - kappa sin theta) / 2,
+    # y = kappa m n cos theta, theta = 2 phi. The motion strainwave meshes with (either reading) must
+    # converge to it as Z grows at fixed m and w0, the error falling as m / r.
+    from strainwave.drive.generators.cosine import CosineSpec
+    from strainwave.drive.kinematics import HarmonicMotion
+    m, kappa = 0.5, 0.8
+    phi = np.linspace(0.0, math.pi / 2, 181)
+    theta = 2 * phi
+    locus = np.stack([m * (theta - kappa * np.sin(theta)) / 2, kappa * m * np.cos(theta)], axis=-1)
+    errors = []
+    for z in (100, 400, 1600):
+        r = m * z / 2 - 0.6 * m                          # the neutral curve a little inside the pitch circle
+        motion = HarmonicMotion(CosineSpec().build(r, kappa * m), r, z, z + 2, kinematics=kinematics)
+        rho, gamma = motion.polar(phi)
+        exact = np.stack([r * gamma, rho - r], axis=-1)
+        errors.append(float(np.abs(exact - locus).max()))
+    assert errors[2] < 0.005 * m
+    for coarse, fine in zip(errors, errors[1:]):
+        assert fine / coarse == pytest.approx(0.25, abs=0.03)   # O(m / r): a quarter per four times Z

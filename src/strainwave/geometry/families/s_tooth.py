@@ -17,7 +17,14 @@ Here that profile is the basic rack in frame K (:mod:`strainwave.geometry.rack`:
 tooth axis X = 0), truncated at the addendum h_a and dedendum h_f by tip and root lands with rounds
 tangent to the curve and the land (full rounds when left out), and the FS tooth is generated from it
 by the normal-line method (Eq. 1), like every rack family. The half-pitch fit needs n = 1
-(Z_G - Z_R = 2). kappa defaults to w_0 / m. Free parameters of the optimiser: kappa (0.6-1.2), h_a and
+(Z_G - Z_R = 2): the published form (the locus's half loop scaled by 1/2) spans pi m n / 4 from tip
+to pitch point, and addendum plus dedendum fill the rack's half pitch pi m / 2 only for n = 1; any
+other tooth difference would need a different similarity ratio, which the patent's form does not
+give, so it is refused (drive.circular_spline_teeth).
+
+Verification: the locus is the limit of the motion strainwave meshes with (both kinematic readings)
+as Z grows at fixed m and w_0, the largest distance falling as m / r (m 0.5, kappa 0.8:
+0.0246 / 0.0063 / 0.0016 mm at Z_R 100 / 400 / 1600; tests/test_families.py). kappa defaults to w_0 / m. Free parameters of the optimiser: kappa (0.6-1.2), h_a and
 h_f (0.7 m up to kappa m).
 """
 
