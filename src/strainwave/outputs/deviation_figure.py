@@ -80,8 +80,8 @@ def deviation_figure(ev) -> Figure:
                              label=f"FS closest approach: clearance × {k2:g} off the wall")
         fig.colorbar(dots, ax=ax_cl, label="φ (deg) of the FS tooth", shrink=0.6)
         i = int(np.argmax(cl))
-        ax_cl.annotate(f"largest {cl[i] * UM:.2f} µm at φ = {math.degrees(phi[i]):.1f}°", shown[i], xytext=(-150, -30),
-                       textcoords="offset points", fontsize=8,
+        ax_cl.annotate(f"largest {cl[i] * UM:.2f} µm at φ = {math.degrees(phi[i]):.1f}°", shown[i], xytext=(0.04, 0.45),
+                       textcoords="axes fraction", fontsize=8,   # inside the panel, left of the flank
                        bbox=dict(boxstyle="round,pad=0.2", facecolor="white", edgecolor="0.7", alpha=0.9),
                        arrowprops=dict(arrowstyle="-", lw=0.6, color="0.4"))
         ax_cl.set_title(f"clearance along the CS flank (right flank, φ in [0°, 90°]) × {k2:g}")

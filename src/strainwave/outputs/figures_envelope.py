@@ -177,11 +177,13 @@ def composition_figure(ev) -> Figure:
     half = math.pi / d.circular_spline_teeth
     for radius, name in ((d.cs_tip_radius, "$r_{aG}$"), (d.cs_pitch_radius, "$r_G$")):
         circle_arc(ax, radius, -half, half, "_nolegend_", color="0.5", lw=0.6, ls=":")
-        ax.text(radius * math.sin(half), radius * math.cos(half), f" {name}", fontsize=8, va="center")
+        # Labels on the space's axis, where no profile runs (r_aG's below its circle).
+        ax.text(0.0, radius, f"{name} = {radius:.4f}", fontsize=8, ha="center", bbox=LABEL_BOX,
+                va="top" if radius == d.cs_tip_radius else "bottom")
     ax.set_aspect("equal")
     ax.set_xlabel("$x_g$ (mm)")
     ax.set_ylabel("$y_g$ (mm)")
-    ax.legend(loc="lower center", fontsize=8, title="formed by", title_fontsize=8)
+    ax.legend(loc="upper left", fontsize=8, title="formed by", title_fontsize=8)
     ax.set_title("one CS space, tooth axis to tooth axis")
     for p, _n, name in cs:
         if name == "CS tip land":
@@ -190,8 +192,10 @@ def composition_figure(ev) -> Figure:
         right = theta >= 0
         ax_phi.plot(np.degrees(ev.wall.phi(theta[right])), np.hypot(p[right, 0], p[right, 1]), ".",
                     ms=2, color=part_colour(name), gid=f"formed:{name}")
-    ax_phi.axhline(d.cs_tip_radius, color="0.5", lw=0.6, ls=":")
-    ax_phi.text(ax_phi.get_xlim()[1], d.cs_tip_radius, " $r_{aG}$", fontsize=8, va="bottom", ha="right")
+    for radius, name in ((d.cs_tip_radius, "$r_{aG}$"), (d.cs_pitch_radius, "$r_G$")):
+        ax_phi.axhline(radius, color="0.5", lw=0.6, ls=":")
+        ax_phi.text(ax_phi.get_xlim()[1], radius, f"{name} = {radius:.4f}", fontsize=8, ha="right", bbox=LABEL_BOX,
+                    va="top" if radius == d.cs_tip_radius else "bottom")
     ax_phi.set_xlabel("φ at which the point of the right wall is formed (deg)")
     ax_phi.set_ylabel("R (mm)")
     ax_phi.set_title("where along the motion each CS point is made")
