@@ -16,6 +16,7 @@ import math
 #: Every design-file key, with a value that is good for the paper's example.
 DESIGN_KEYS = {
     "name": "paper-90",
+    "derived_from": "paper-90 (paper-90.toml) by strainwave optimise",
     "drive.flexspline_teeth": 260,
     "drive.circular_spline_teeth": 262,
     "drive.module": 0.36,
@@ -76,7 +77,7 @@ GENERIC_BAD = {
     str: [(1, True), (["a"], True), ("no-such-choice", False)],
 }
 #: Keys where a generic value is in fact good (a name is any string).
-GENERIC_GOOD = {("name", repr("no-such-choice"))}
+GENERIC_GOOD = {("name", repr("no-such-choice")), ("derived_from", repr("no-such-choice"))}
 
 DESIGN_CASES = [
     ("teeth 10**400", {"drive.flexspline_teeth": 10 ** 400}, "drive.flexspline_teeth", "at most"),

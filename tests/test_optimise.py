@@ -102,6 +102,12 @@ def test_optimise_cli_says_whether_and_how_robustly_it_passes(tmp_path, capsys):
     # A new name, and the file says where it came from.
     assert load_design(out).name == f"{s.design.name}-optimised"
     assert f"Derived from design {s.design.name!r}: {start}, SHA-256 " in out.read_text(encoding="utf-8")
+    # ... and records it as data: the report's provenance prints it.
+    from strainwave.outputs.report import report_html
+    origin = load_design(out).origin
+    assert origin.startswith(f"{s.design.name} (start.toml, SHA-256 ") and "strainwave optimise --method global" in origin
+    assert "<th>derived from</th><td>" + origin.replace("'", "&#x27;") in report_html(
+        evaluate(load_design(out), sensitivity=False))
     assert main(["optimise", str(start), "-o", str(out), "--method", "paper", "--quiet"]) == 2
 
 

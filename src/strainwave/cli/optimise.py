@@ -219,8 +219,11 @@ def _cmd_optimise(args) -> int:
               f"Derived from design {design.name!r}: {source.path}, SHA-256 {source.sha256}.",
               verdict + " (at the default accuracy).",
               *(("Robustness: " + result.robustness.summary(),) if result.robustness is not None else ()))
-    # A new name, so that the result is never mistaken for the design it came from.
-    write_design(replace(result.best.design, name=f"{design.name}-optimised"), args.output, header=header)
+    # A new name, so that the result is never mistaken for the design it came from, and that design
+    # recorded in the file (the report's provenance prints it as "derived from").
+    origin = (f"{design.name} ({args.file.name}, SHA-256 {source.sha256[:16]}) by strainwave optimise "
+              f"--method {args.method}" + (f" --seed {args.seed}" if args.method == "global" else ""))
+    write_design(replace(result.best.design, name=f"{design.name}-optimised", origin=origin), args.output, header=header)
     robust = "\n" + wrapped(result.robustness.summary(), indent="") if result.robustness is not None else ""
     print(f"\n{verdict}{robust}\nwrote {args.output}")
     return EXIT_OK if after.passed else EXIT_NO_PASSING_DESIGN

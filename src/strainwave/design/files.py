@@ -109,6 +109,7 @@ class Design:
     face: Face = field(default_factory=Face)                           #: [drive] face width (coning)
     circular_spline: ProfilePoints | None = None   #: [circular_spline] imported CS; None: the envelope
     material: Material | None = None                #: [material] (the rim's bending stress)
+    origin: str | None = None                       #: ``derived_from``: the design this one was made from
 
     @property
     def family(self):
@@ -208,14 +209,17 @@ def design_from_dict(data: dict, name_default: str = "design", base_dir: Path | 
     wave-generator curve) are read from.
     """
     for key in data:
-        if key not in ("name", "drive", "wave_generator", "rack", "flexspline_tooth", "circular_spline", "analysis",
-                       "material", "modification", "errors", "load"):
-            raise DesignError(key, "unknown top-level key; a design file has name, [drive], "
+        if key not in ("name", "derived_from", "drive", "wave_generator", "rack", "flexspline_tooth", "circular_spline",
+                       "analysis", "material", "modification", "errors", "load"):
+            raise DesignError(key, "unknown top-level key; a design file has name (and derived_from), [drive], "
                                    "[wave_generator], [rack] or [flexspline_tooth], and optionally "
                                    "[circular_spline], [analysis], [material], [modification], [errors] and [load]")
     name = data.get("name", name_default)
     if not isinstance(name, str):
         raise DesignError("name", f"must be a string, got {name!r}")
+    origin = data.get("derived_from")
+    if origin is not None and not (isinstance(origin, str) and origin.strip()):
+        raise DesignError("derived_from", f"must be a non-empty string (the design this one was made from), got {origin!r}")
     warnings = []
 
     d = _table(data, "drive", _DRIVE_KEYS, _DRIVE_OPTIONAL)
@@ -292,7 +296,8 @@ def design_from_dict(data: dict, name_default: str = "design", base_dir: Path | 
         raise DesignError("material.youngs_modulus", f"must be at most {MAX_YOUNGS_MODULUS:g} MPa (diamond is "
                           f"about 1.2e6), got {m['youngs_modulus']:.6g}: the unit is MPa")
     material = Material(m["youngs_modulus"]) if m else None
-    return Design(name, drive, spec, tooth, settings, tuple(warnings), *parse_asbuilt(data, drive, d), cs, material)
+    return Design(name, drive, spec, tooth, settings, tuple(warnings), *parse_asbuilt(data, drive, d), cs, material,
+                  origin)
 
 
 def _circular_spline(data: dict, base_dir: Path | None) -> ProfilePoints | None:

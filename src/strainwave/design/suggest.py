@@ -190,6 +190,7 @@ def design_to_dict(design: Design) -> dict:
     """The design-file dict of ``design`` (the inverse of :func:`~strainwave.design.files.design_from_dict`)."""
     d, wg, r, a = design.drive, design.wave_generator, design.tooth, design.analysis
     out = {"name": design.name,
+           **({"derived_from": design.origin} if design.origin else {}),
            "drive": {k: getattr(d, k) for k in ("flexspline_teeth", "circular_spline_teeth", "module",
                                                 "neutral_radius", "max_radial_deformation", "working_depth")},
            "wave_generator": {"type": wg.type, **wg.file_keys()}}
@@ -233,6 +234,8 @@ def write_design(design: Design, path: str | Path, comments: dict | None = None,
     for line in header:
         doc.add(tomlkit.comment(line))
     doc.add("name", data.get("name", design.name))
+    if data.get("derived_from"):
+        doc.add("derived_from", data["derived_from"])
     for section in [s for s, table in data.items() if isinstance(table, dict)]:
         table = tomlkit.table()
         for key, value in data[section].items():

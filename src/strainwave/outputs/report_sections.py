@@ -105,7 +105,7 @@ def provenance(ev, source=None, command=None, date: str = "") -> str:
     from strainwave.design.results import settings_dict, strainwave_version
     settings = settings_dict(ev)
     accuracy = ", ".join(f"{k} {fmt(v)}" for k, v in settings["accuracy"].items())
-    origin = getattr(ev.design, "origin", None)
+    origin = ev.design.origin
     rows = [("design", ev.design.name), ("strainwave", strainwave_version()), ("written", date or "—"),
             ("input", "—" if source is None or source.path is None else source.path),
             ("input SHA-256", "—" if source is None else f"{source.sha256} ({source.hashed})"),
