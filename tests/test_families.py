@@ -12,7 +12,7 @@ import pytest
 import tomlkit
 
 from strainwave.design.files import design_from_dict, load_design
-from strainwave.design.pipeline import build_tooth
+from strainwave.design.pipeline import build_tooth, evaluate
 from strainwave.design.suggest import design_to_dict
 from strainwave.geometry.families import FAMILIES
 
@@ -133,7 +133,6 @@ def test_s_tooth_rack_is_tangent_continuous_with_rounds_on_the_lands():
 
 @pytest.fixture(scope="module")
 def liu():
-    from strainwave.design.pipeline import evaluate
     return evaluate(load_design(LIU), sensitivity=False)
 
 
@@ -283,3 +282,21 @@ def test_s_tooth_locus_is_the_limit_of_the_exact_motion_as_z_grows(kinematics):
     assert errors[2] < 0.005 * m
     for coarse, fine in zip(errors, errors[1:]):
         assert fine / coarse == pytest.approx(0.25, abs=0.03)   # O(m / r): a quarter per four times Z
+
+
+def test_liu_tooth_on_liu_drive_engages_as_an_independent_implementation_finds(liu):
+    # Liu et al.'s drive is the example's (cosine WG, w0 = m = 0.5, their Eqs 14-27 are the paper
+    # reading; brandonkxo's equations.py uses w0 0.5). tritao/materia's independent implementation
+    # (references 2.4, "D2", derived CS, no load) finds the flanks engaged on 14.2 % / 34.7 % of the
+    # teeth within 5 / 20 um, within +-14 deg of the major axis. Flank engagement: either flank of
+    # the tooth within the clearance, the FS tip corner not counted.
+    from strainwave.meshing.contact import clearance
+    ev = liu
+    phi = np.radians(np.linspace(-90.0, 90.0, 1801))
+    c = clearance(ev.samples, ev.motion, ev.wall, phi, ev.cs_tip_theta, math.pi / 102)
+    for tol, share, zone in ((5e-3, 14.2, 14.0), (20e-3, 34.7, None)):
+        right = (c.clearance <= tol) & ~c.at_corner
+        either = right | right[::-1]                     # the left flank at phi is the right one at -phi
+        assert 100 * either.mean() == pytest.approx(share, abs=1.0)
+        if zone is not None:
+            assert math.degrees(np.abs(phi[either]).max()) == pytest.approx(zone, abs=1.5)
