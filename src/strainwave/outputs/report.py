@@ -91,7 +91,7 @@ h1 { margin-bottom: 0.2em; } h2 { border-bottom: 1px solid #ccc; padding-bottom:
 table { border-collapse: collapse; margin: 0.5em 0 1em; }
 th, td { border: 1px solid #ccc; padding: 0.2em 0.5em; text-align: left; vertical-align: top; }
 th { background: #f2f2f2; } td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
-table.provenance th { width: 9em; } table.provenance td { word-break: break-all; }
+table.provenance th { width: 9em; } table.provenance td { overflow-wrap: anywhere; }
 .pass { color: #14632b; background: #e3f4e7; font-weight: bold; }
 .fail { color: #8a1111; background: #fbe3e3; font-weight: bold; }
 .verdict { font-size: 1.15em; padding: 0.6em 1em; border-radius: 6px; display: inline-block; }

@@ -59,7 +59,7 @@ SCOPE = (
                  "cutter data and ball dimensions of that geometry"),
     ("not computed", "loads, tooth and rim deflection under torque, stresses and strength, wear, lubrication, "
                      "temperature, coning along the face width and manufacturing or assembly errors (some of "
-                     "these by `strainwave analyse`, reported apart), dynamics and the wave generator's bearing"),
+                     "these by the strainwave analyse command, reported apart), dynamics and the wave generator's bearing"),
     ("accuracy", "every figure converges under the grid refinement of the tests (changes below 1e-6 mm); "
                  "micrometre-scale figures (the E_A/E_D gap) are sensitive to r and w0: see the robustness table"),
 )
@@ -145,11 +145,21 @@ def checks_table(ev) -> str:
     return table(header, rows, "checks") + note
 
 
+#: The sensitivity runs' parameters as a designer names them.
+_CHANGED = {"neutral_radius": "neutral radius r", "max_radial_deformation": "max. radial deformation w0"}
+
+
+def _change_label(key: str) -> str:
+    """"neutral_radius-0.1%" -> "neutral radius r − 0.1 %"."""
+    name, sign, amount = key.partition("-") if "-" in key else key.partition("+")
+    return f"{_CHANGED.get(name, name)} {'−' if sign == '-' else '+'} {amount.removesuffix('%')} %" if sign else key
+
+
 def robustness_table(ev) -> str:
     """How the micrometre figures move when r and w0 change by 0.1 %, and any robustness rows the
     evaluation carries (``ev.robustness``: dicts of id / value / limit / margin)."""
-    rows = [(key, num(g["gap_addendum_outside_mm"] * 1e3, 4), num(g["gap_dedendum_outside_mm"] * 1e3, 4), "µm")
-            for key, g in ev.gap_sensitivity.items()]
+    rows = [(_change_label(key), num(g["gap_addendum_outside_mm"] * 1e3, 4), num(g["gap_dedendum_outside_mm"] * 1e3, 4),
+             "µm") for key, g in ev.gap_sensitivity.items()]
     out = ""
     if rows:
         out += table(("change", "E_A outside E_D", "E_D outside E_A", "unit"),
@@ -198,20 +208,25 @@ def key_figures(ev) -> str:
 
 
 def _wave_generator_rows(g: dict) -> list:
-    """The wave generator's description and figures (strainwave.drive.rim.wave_generator_figures)."""
-    rows = [("wave generator", g["description"]), ("kinematics", g["kinematics"])]
+    """(label, value, unit) rows of the wave generator's description and figures
+    (strainwave.drive.rim.wave_generator_figures)."""
+    rows = [("wave generator", g["description"], ""), ("kinematics", g["kinematics"], "")]
     if "cam_semi_major_mm" in g:
-        rows += [("cam semi-axes a_c, b_c", f"{g['cam_semi_major_mm']:.6f}, {g['cam_semi_minor_mm']:.6f} mm")]
+        rows += [("cam semi-axes a_c, b_c", f"{g['cam_semi_major_mm']:.6f}, {g['cam_semi_minor_mm']:.6f}", "mm")]
     if "fit_rms_mm" in g:
         rows += [("fit of the measured curve (rms, largest)",
-                  f"{g['fit_rms_mm'] * 1e3:.3f}, {g['fit_max_mm'] * 1e3:.3f} µm; perimeter scaled by {g['perimeter_scale']:.9f}")]
-    rows += [("minor-axis deformation w(90°)", f"{fmt(g['minor_axis_deformation_mm'])} mm"),
-             ("harmonics of w a0, a2, a4, a6", ", ".join(f"{g['harmonics_mm'][k] * 1e3:.4f}" for k in ("a0", "a2", "a4", "a6")) + " µm"),
-             ("largest curvature change |Δκ|", f"{g['max_curvature_change_per_mm']:.5g} 1/mm at φ = "
-              f"{g['max_curvature_change_phi_deg']:.2f}° (r²|Δκ|/w0 = {g['max_curvature_change_r2_per_w0']:.4f}; cosine 3)")]
+                  f"{g['fit_rms_mm'] * 1e3:.3f}, {g['fit_max_mm'] * 1e3:.3f}", "µm"),
+                 ("perimeter of the measured curve scaled by", f"{g['perimeter_scale']:.9f}", "")]
+    rows += [("minor-axis deformation w(90°)", fmt(g["minor_axis_deformation_mm"]), "mm"),
+             ("harmonics of w a0, a2, a4, a6", ", ".join(f"{g['harmonics_mm'][k] * 1e3:.4f}" for k in ("a0", "a2", "a4", "a6")),
+              "µm"),
+             ("largest curvature change |Δκ|", f"{g['max_curvature_change_per_mm']:.5g}", "1/mm"),
+             ("... at φ", f"{g['max_curvature_change_phi_deg']:.2f}", "deg"),
+             ("... r²|Δκ|/w0 (cosine cam: 3)", f"{g['max_curvature_change_r2_per_w0']:.4f}", "")]
     if g.get("max_rim_bending_stress_mpa") is not None:
-        rows.append(("rim bending stress E s |Δκ|/2, largest",
-                     f"{g['max_rim_bending_stress_mpa']:.2f} MPa (s = {g['rim_thickness_mm']:g} mm, E = {g['youngs_modulus_mpa']:g} MPa)"))
+        rows += [("rim bending stress E s |Δκ|/2, largest", f"{g['max_rim_bending_stress_mpa']:.2f}", "MPa"),
+                 ("... rim thickness s", f"{g['rim_thickness_mm']:g}", "mm"),
+                 ("... Young's modulus E", f"{g['youngs_modulus_mpa']:g}", "MPa")]
     return rows
 
 
@@ -223,7 +238,7 @@ def inputs(ev) -> str:
                   ("max. radial deformation w0", num(dr.max_radial_deformation), "mm"),
                   ("working depth h_n", num(dr.working_depth), "mm")]
     if "wave_generator" in ev.figures:
-        drive_rows += [(label, text, "") for label, text in _wave_generator_rows(ev.figures["wave_generator"])]
+        drive_rows += _wave_generator_rows(ev.figures["wave_generator"])
     else:
         drive_rows.append(("wave generator", wg.type, ""))
     rack = d.tooth
@@ -268,11 +283,11 @@ def derived(ev) -> str:
     comp = [(num(r["r_min_mm"]), num(r["r_max_mm"]), f"{r['phi_min_deg']:.2f} … {r['phi_max_deg']:.2f}", r["source"])
             for r in sorted(ev.composition, key=lambda r: -r["r_max_mm"])]
     return ("<div class='cols'>"
-            f"<div><h3>Radii</h3>{table(('value', '', 'unit'), radii)}"
+            f"<div><h3>Radii</h3>{table(('quantity', 'value', 'unit'), radii)}"
             f"<h3>CS tooth: which FS part forms which zone</h3>"
             f"{table(('R from (mm)', 'R to (mm)', 'φ (deg)', 'formed by'), comp)}</div>"
             f"<div><h3>{'Rack' if ev.rack is not None else 'FS tooth'}, derived</h3>"
-            f"{table(('value', '', 'unit'), rack_rows)}</div></div>")
+            f"{table(('quantity', 'value', 'unit'), rack_rows)}</div></div>")
 
 
 def inspection(data: dict) -> str:
