@@ -53,7 +53,7 @@ PARAMS: dict[str, Param] = {
                                           (0.7, 1.3, 0.005), "nominal", "m (Z_G - Z_R)/2 when left out"),
     "drive.working_depth": Param("working depth", "h_n", "mm", LENGTH + " (paper: 1.4-1.6 m)", (1.2, 2.0, 0.01), "module"),
     "drive.rim_thickness": Param("FS rim thickness", "s", "mm", "0 < s < r", (1.0, 12.0, 0.05), "module",
-                                 "no rim stress when left out"),
+                                 "none (no rim stress)"),
     "drive.dynamic_spline": Param("pancake drive: dynamic spline (Z_D = Z_R) beside the CS",
                                   optional_note="no dynamic spline (a cup or hat FS) when left out"),
     "wave_generator.type": Param("wave generator", choices=("four-force", "cosine")),
@@ -93,7 +93,7 @@ PARAMS: dict[str, Param] = {
     "analysis.kinematics": Param("kinematic reading", choices=("paper", "exact"),
                                  optional_note="exact for elliptical-cam and measured, paper for the others"),
     "material.youngs_modulus": Param("Young's modulus", "E", "MPa", f"> 0, at most {files.MAX_YOUNGS_MODULUS:g} MPa",
-                                     (150000.0, 220000.0, 1000.0), optional_note="no rim stress when left out"),
+                                     (150000.0, 220000.0, 1000.0), optional_note="none (no rim stress)"),
 }
 
 def _wave_generators() -> tuple[dict, dict, set]:

@@ -100,7 +100,7 @@ function drawPlots() {
   if (p) cl.unshift({xy: zip(p.plots.clearance.phi_deg, p.plots.clearance.tooth), color: PIN, width: 1.5, dash: "5 3", name: "pinned tooth"});
   const vl = c.meshing_start_deg !== null ? [[c.meshing_start_deg, "#000", "2 2", `meshing start ${c.meshing_start_deg.toFixed(2)}°`]] : [];
   charts.clearance.draw(cl, {bands: c.intervals_deg.map(([a, b]) => [a, b, "#ffd27f"]),
-                             hlines: [[c.tolerance_um, "#555", "4 3", `contact tolerance ${c.tolerance_um} µm`], [0, "#999", ""]], vlines: vl});
+                             hlines: [[c.tolerance_um, "#555", "4 3", `near-contact band ${c.tolerance_um} µm`], [0, "#999", ""]], vlines: vl});
 
   const g = v.plots.gap;
   const gl = [{xy: zip(g.R, g.gap_um), color: "#111", width: 1.8, name: "E_A − E_D (normal distance)"}];
