@@ -193,7 +193,26 @@ def warnings_that_matter(ev) -> list[str]:
                    f"FS tip reaches (r_aR + w0 = {ev.design.drive.fs_tip_radius + ev.design.drive.max_radial_deformation:.4f}"
                    f" mm), so the FS tip touches the CS root with no room for errors or lubricant; a root clearance "
                    f"of about {0.25 * m:.3f} mm (0.25 m) is usual.")
+    out += _addendum_contact_on_a_knife_edge(ev)
     return out + list(ev.warnings)
+
+
+def _addendum_contact_on_a_knife_edge(ev) -> list[str]:
+    """The contact the FS addendum's envelope makes (and with it, on the paper's drive, the meshing
+    start) exists only where E_A stands outside E_D; when a 0.1 % change of r or w0 moves that by half
+    of it or more, micrometre changes of the motion can bury E_A under E_D (docs/readings.md, "The
+    exact reading of a small-displacement generator")."""
+    outside = ev.gap.addendum_outside
+    runs = [g["gap_addendum_outside_mm"] for g in ev.gap_sensitivity.values()]
+    if not (runs and outside > 0 and all(math.isfinite(v) for v in runs)):
+        return []
+    worst = min(runs)
+    if outside - worst < 0.5 * outside:
+        return []
+    return [f"The FS addendum's contact hangs on E_A standing outside E_D by {outside * 1e3:.3f} µm; a 0.1 % change "
+            f"of r or w0 brings that to {worst * 1e3:.3f} µm, so the meshing start "
+            f"({ev.figures['meshing_start_deg']:.2f}°) and the contact share may collapse under micrometre changes "
+            "of the motion or the profiles (docs/readings.md, the exact reading of the paper's ring)."]
 
 
 def key_figures(ev) -> str:
