@@ -1,13 +1,11 @@
 """Family-neutral measures of the FS tooth (geometry/tooth_measures.py) against closed forms, and the
-as-built analysis on a tooth that no rack generated."""
+web view of a tooth that no rack generated (analyse on every family: tests/test_family_matrix.py)."""
 
 import math
 from pathlib import Path
 
-import numpy as np
 import pytest
 
-from strainwave.asbuilt.analysis import analyse
 from strainwave.design.files import load_design
 from strainwave.design.pipeline import build_tooth
 from strainwave.errors import GeometryError
@@ -51,12 +49,6 @@ def test_generated_root_fillet_is_near_the_hob_tip_round_and_smooth():
     # The generated fillet is the hob round's envelope rolled on r2: a little wider than the round.
     assert rho < root_round_radius(shape.fs) < 1.02 * rho
     assert root_corner_angle(shape.fs) == pytest.approx(0.0, abs=1e-6)
-
-
-def test_analyse_runs_on_a_tooth_given_directly():
-    figures = analyse(load_design(EXAMPLES / "paper-90-common-tangent.toml"), torque_nm=0.0, sections=1,
-                      steps=1).figures
-    assert figures["engaged_teeth_max"] > 0 and np.isfinite(figures["backlash_min_arcsec"])
 
 
 def test_web_view_shows_the_derived_values_of_a_tooth_given_directly():
