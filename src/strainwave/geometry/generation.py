@@ -174,7 +174,7 @@ def _radius(seg, u, neutral_radius: float) -> np.ndarray:
 
 def finish_tooth(segments, pitch_radius: float, neutral_radius: float, tip_radius: float,
                  check_undercut: bool = True, pointed_key: str = "drive.working_depth",
-                 source: str = "the rack") -> FSTooth:
+                 source: str = "the rack's segments") -> FSTooth:
     """The FS tooth from its right-flank outline ``segments`` (tooth frame r, root to tip): cut at the
     tip circle ``tip_radius`` (r_aR, about the FS centre (0, -r)), closed by the tip land on it.
 
@@ -188,8 +188,8 @@ def finish_tooth(segments, pitch_radius: float, neutral_radius: float, tip_radiu
                                neutral_radius)))
     if tip_radius >= top:
         raise DesignError("drive.working_depth",
-                          f"the FS tip circle r2 + h_n/2 = {tip_radius:.4f} mm lies beyond the tooth {source} "
-                          f"makes (top at {top:.4f} mm): reduce h_n")
+                          f"the FS tip circle r2 + h_n/2 = {tip_radius:.4f} mm lies beyond the top of the FS tooth "
+                          f"that {source} make (at {top:.4f} mm): reduce h_n")
     if tip_radius <= root_radius:
         raise DesignError("drive.working_depth",
                           f"the FS tip circle {tip_radius:.4f} mm lies below the FS root {root_radius:.4f} mm")
@@ -237,4 +237,4 @@ def generate_fs(rack: Rack, flexspline_teeth: int, neutral_radius: float, tip_ra
     segments = [GeneratedSegment(FS_PART[s.name], s, s.u_start, s.u_end, half_pitch, r2, neutral_radius)
                 for s in rack.segments]
     return finish_tooth(segments, r2, neutral_radius, tip_radius, check_undercut, "rack.concave_center_shift",
-                        "the rack generates")
+                        "the rack's segments")

@@ -183,7 +183,7 @@ def _crossing(segments, y: float) -> float:
 def build(p, drive, neutral_radius: float, check_undercut: bool = True) -> ToothShape:
     segments, derived = outline(p, drive.flexspline_teeth, neutral_radius)
     fs = finish_tooth(segments, drive.fs_pitch_radius, neutral_radius, drive.fs_tip_radius, False,
-                      f"{SECTION}.convex_center_offset", "the flexspline_tooth table")
+                      f"{SECTION}.convex_center_offset", "the flexspline_tooth table's arcs")
     return ToothShape(fs, None, derived, (), True)
 
 
