@@ -108,6 +108,9 @@ def test_optimise_cli_says_whether_and_how_robustly_it_passes(tmp_path, capsys):
     assert origin.startswith(f"{s.design.name} (start.toml, SHA-256 ") and "strainwave optimise --method global" in origin
     assert "<th>derived from</th><td>" + origin.replace("'", "&#x27;") in report_html(
         evaluate(load_design(out), sensitivity=False))
+    capsys.readouterr()
+    main(["design", str(out)])
+    assert f"  derived from {origin}" in capsys.readouterr().out.splitlines()[1]
     assert main(["optimise", str(start), "-o", str(out), "--method", "paper", "--quiet"]) == 2
 
 

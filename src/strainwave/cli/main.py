@@ -29,7 +29,7 @@ def summary(ev) -> str:
     d = ev.design
     dr = d.drive
     f = ev.figures
-    lines = [f"strainwave design: {d.name}", ""]
+    lines = [f"strainwave design: {d.name}", *([f"  derived from {d.origin}"] if d.origin else []), ""]
     lines.append("Drive")
     lines.append(f"  Z_R = {dr.flexspline_teeth}, Z_G = {dr.circular_spline_teeth}, m = {dr.module} mm, "
                  f"ratio {dr.ratio:.1f}")
