@@ -63,17 +63,29 @@ BAD = [
 ]
 
 
-@pytest.mark.parametrize("change, key, word", BAD)
-def test_bad_common_tangent_names_the_key(tmp_path, change, key, word):
+def _bad_liu(tmp_path, change):
     data = tomllib.loads(LIU.read_text())
     data["flexspline_tooth"].update(tomllib.loads(change))
     path = tmp_path / "bad.toml"
     path.write_text(tomlkit.dumps(data))
-    proc = subprocess.run([sys.executable, "-m", "strainwave.cli.main", "design", str(path)],
+    return path
+
+
+@pytest.mark.parametrize("change, key, word", BAD)
+def test_bad_common_tangent_names_the_key(tmp_path, change, key, word, capsys):
+    from strainwave.cli.main import main
+    assert main(["design", str(_bad_liu(tmp_path, change))]) == 2
+    err = capsys.readouterr().err
+    assert key in err and word in err, err
+    assert len(err.strip().splitlines()) == 1
+
+
+def test_bad_common_tangent_from_the_shell_is_one_line_and_exit_2(tmp_path):
+    change, key, word = BAD[0]
+    proc = subprocess.run([sys.executable, "-m", "strainwave.cli.main", "design", str(_bad_liu(tmp_path, change))],
                           capture_output=True, text=True)
     assert proc.returncode == 2 and "Traceback" not in proc.stderr
-    assert key in proc.stderr and word in proc.stderr, proc.stderr
-    assert len(proc.stderr.strip().splitlines()) == 1
+    assert key in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
 
 
 def test_rack_and_flexspline_tooth_are_exclusive():
