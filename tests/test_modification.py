@@ -122,3 +122,10 @@ def test_tip_relief_turns_the_tip_along_the_tip_circle(ideal):
     fd /= np.linalg.norm(fd, axis=1, keepdims=True)
     assert np.max(np.abs(fd - tng[1:-1])) < 1e-7                    # the exact tangent
     assert ev2.figures["modification"]["tip_relief_um"] == pytest.approx(5.0)
+
+
+def test_the_tip_thickness_check_judges_the_thinned_tooth(ideal):
+    d, ev = ideal
+    d2, ev2 = _modified(d, fs_thickness_allowance=0.004)
+    check = next(c for c in ev2.checks if c.id == "fs_tip_thickness")
+    assert check.value == ev2.figures["fs_tip_thickness_mm"] < ev.figures["fs_tip_thickness_mm"]

@@ -134,7 +134,7 @@ def design_checks(design, shape, figures: dict, gap: EnvelopeGap, gap_corner: En
         undercut = Check("no_undercut", "no undercut", None, None, None, True, "n/a", "count",
                          "not applicable: the FS tooth is given, not generated")
     return [
-        at_least("fs_tip_thickness", "FS tip thickness", fs.tip_thickness, 0.2 * m, "mm",
+        at_least("fs_tip_thickness", "FS tip thickness", figures["fs_tip_thickness_mm"], 0.2 * m, "mm",
                  f">= 0.2 m = {0.2 * m:.4f} mm"),
         at_least("meshing_area", "meshing area", area if math.isfinite(area) else 0.0, 30.0, "%",
                  "> 30 % (conjugate meshing start, tip corner included, / 90 deg)", strict=True),
