@@ -124,3 +124,13 @@ def merged_handles(*axes):
         for handle, label in zip(*ax.get_legend_handles_labels()):
             out.setdefault(label, handle)
     return list(out.values()), list(out.keys())
+
+
+#: The sensitivity runs' parameters as a designer names them.
+CHANGED_NAMES = {"neutral_radius": "neutral radius r", "max_radial_deformation": "max. radial deformation w0"}
+
+
+def change_label(key: str) -> str:
+    """"neutral_radius-0.1%" -> "neutral radius r − 0.1 %"."""
+    name, sign, amount = key.partition("-") if "-" in key else key.partition("+")
+    return f"{CHANGED_NAMES.get(name, name)} {'−' if sign == '-' else '+'} {amount.removesuffix('%')} %" if sign else key

@@ -10,9 +10,9 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from strainwave.outputs.exports_csv import cs_points, fs_points
-from strainwave.outputs.figure_common import (CS_COLOUR, LABEL_BOX, PART_COLOURS, POSITION_COLOUR, UM,
-                                                                                        chain_outline, circle_arc, merged_handles, new_figure, part_colour, place_rows, plot_rows, states_at,
-                                              tooth_frame_rows)
+from strainwave.outputs.figure_common import (CS_COLOUR, LABEL_BOX, PART_COLOURS, POSITION_COLOUR, UM, chain_outline,
+                                              change_label, circle_arc, merged_handles, new_figure, part_colour,
+                                              place_rows, plot_rows, states_at, tooth_frame_rows)
 
 
 # --------------------------------------------------------------------------------------- Fig. 5
@@ -146,15 +146,15 @@ def double_envelope_figure(ev) -> Figure:
                         label="violation (check fails)")
     ax_gap.fill_between(R, upper, over, where=over > upper, color="#b22222", alpha=0.6)
     ax_gap.plot([gap.addendum_outside_radius], [gap.addendum_outside * UM], "v",
-                color=PART_COLOURS["FS addendum"], label=f"max {gap.addendum_outside * UM:.3f} µm")
+                color=PART_COLOURS["FS addendum"], label=f"$E_A$ outside $E_D$, largest {gap.addendum_outside * UM:.3f} µm")
     ax_gap.plot([gap.dedendum_outside_radius], [-gap.dedendum_outside * UM], "^",
-                color=PART_COLOURS["FS dedendum"], label=f"max {gap.dedendum_outside * UM:.3f} µm")
+                color=PART_COLOURS["FS dedendum"], label=f"$E_D$ outside $E_A$, largest {gap.dedendum_outside * UM:.3f} µm")
     ax_gap.axvline(d.cs_tip_radius, color="0.5", lw=0.6, ls=":")
     ax_gap.set_ylim(min(ax_gap.get_ylim()[0], 1.3 * lower), max(ax_gap.get_ylim()[1], 1.15 * upper))
     ax_gap.text(d.cs_tip_radius, ax_gap.get_ylim()[1], " $r_{aG}$", fontsize=8, va="top", bbox=LABEL_BOX)
     lines = ["ill-conditioned; with ±0.1 % of (out / in, µm):"]
     for key, g in ev.gap_sensitivity.items():
-        lines.append(f"  {key}: {g['gap_addendum_outside_mm'] * UM:.3f} / {g['gap_dedendum_outside_mm'] * UM:.3f}")
+        lines.append(f"  {change_label(key)}: {g['gap_addendum_outside_mm'] * UM:.3f} / {g['gap_dedendum_outside_mm'] * UM:.3f}")
     ax_gap.set_xlabel("R (mm), distance from the common centre")
     ax_gap.set_ylabel("signed gap (µm)")
     # Legend and sensitivity box below the panel, off the curve and its markers.

@@ -11,6 +11,8 @@ from __future__ import annotations
 import html
 import math
 
+from strainwave.outputs.figure_common import change_label
+
 #: Labels and units of the key figures in Evaluation.figures, in report order.
 FIGURE_LABELS = (
     ("fs_tip_thickness_mm", "FS tip thickness (arc, on r_aR)", "mm"),
@@ -145,20 +147,10 @@ def checks_table(ev) -> str:
     return table(header, rows, "checks") + note
 
 
-#: The sensitivity runs' parameters as a designer names them.
-_CHANGED = {"neutral_radius": "neutral radius r", "max_radial_deformation": "max. radial deformation w0"}
-
-
-def _change_label(key: str) -> str:
-    """"neutral_radius-0.1%" -> "neutral radius r − 0.1 %"."""
-    name, sign, amount = key.partition("-") if "-" in key else key.partition("+")
-    return f"{_CHANGED.get(name, name)} {'−' if sign == '-' else '+'} {amount.removesuffix('%')} %" if sign else key
-
-
 def robustness_table(ev) -> str:
     """How the micrometre figures move when r and w0 change by 0.1 %, and any robustness rows the
     evaluation carries (``ev.robustness``: dicts of id / value / limit / margin)."""
-    rows = [(_change_label(key), num(g["gap_addendum_outside_mm"] * 1e3, 4), num(g["gap_dedendum_outside_mm"] * 1e3, 4),
+    rows = [(change_label(key), num(g["gap_addendum_outside_mm"] * 1e3, 4), num(g["gap_dedendum_outside_mm"] * 1e3, 4),
              "µm") for key, g in ev.gap_sensitivity.items()]
     out = ""
     if rows:
