@@ -41,6 +41,9 @@ def summary(result) -> str:
         lines.append(f"    (the rigid drive cannot take these errors without deflecting: it is preloaded; a CS thickness "
                      f"allowance of {f['cs_thickness_allowance_to_clear_um']:.2f} um clears it, first order)")
     lines.append(f"  lost motion (mean band)     {f['lost_motion_arcsec']:.3f}")
+    if f["closures_not_polished"]:
+        lines.append(f"  {f['closures_not_polished']} closing angles stand at the sampled solve (the clearance jumps "
+                     "there: a contact leaving over the CS tip corner), not polished on the exact outline")
     lines.append(f"  transmission error p-p      {f['transmission_error_pp_arcsec']:.4f} (drive), "
                  f"{f['transmission_error_reverse_pp_arcsec']:.4f} (reverse)")
     top = sorted(f["transmission_error_harmonics"], key=lambda h: -h["amplitude_arcsec"])[:4]
