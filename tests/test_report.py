@@ -114,7 +114,11 @@ def test_report_prints_to_a4_pages(report, tmp_path):
     data = pdf.read_bytes()
     boxes = re.findall(rb"/MediaBox\s*\[\s*0 0 ([\d.]+) ([\d.]+)\s*\]", data)
     assert len(boxes) >= 8                                         # many pages, not one long one
-    assert all(abs(float(w) - 595.3) < 1.5 and abs(float(h) - 841.9) < 1.5 for w, h in boxes)   # A4 in pt
+    sizes = [sorted((float(w), float(h))) for w, h in boxes]
+    assert all(abs(a - 595.3) < 1.5 and abs(b - 841.9) < 1.5 for a, b in sizes)   # A4 in pt
+    # The tables on portrait pages, the figures on landscape ones (legible at 0.9 of their size).
+    landscape = [float(w) > float(h) for w, h in boxes]
+    assert len(FIGURES) <= sum(landscape) < len(landscape)
 
 
 def test_addendum_contact_on_a_knife_edge_is_a_warning(ev):

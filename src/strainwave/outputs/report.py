@@ -108,7 +108,8 @@ figure svg { width: 100%; height: auto; display: block; }
   section.keep > h2 + *, .keep > h3 + table { break-before: avoid; page-break-before: avoid; }
   table, figure, .keep, .warn { break-inside: avoid; page-break-inside: avoid; }
   section.figures { break-before: page; page-break-before: always; }
-  figure svg { max-height: 215mm; }
+  section.figures { page: figure; }
+  figure svg { max-height: 150mm; width: auto; max-width: 100%; margin: 0 auto; }
   .cols { display: block; }
   th, td { padding: 0.12em 0.4em; }
 }
@@ -155,11 +156,14 @@ def _css_string(text: str) -> str:
 
 
 def _page_style(name: str, date: str) -> str:
-    """A4 pages with the design's name in a running header, the date beside it, numbered pages."""
-    return ("@page { size: A4; margin: 16mm 13mm 16mm 13mm; "
-            f"@top-left {{ content: {_css_string('strainwave design report: ' + name)}; font-size: 8pt; color: #555; }} "
-            f"@top-right {{ content: {_css_string(date)}; font-size: 8pt; color: #555; }} "
-            '@bottom-right { content: "page " counter(page) " of " counter(pages); font-size: 8pt; color: #555; } }')
+    """A4 pages with the design's name in a running header, the date beside it, numbered pages; the
+    figures on landscape pages (a 12 in wide figure then prints at 0.9 of its size, not 0.55, so that
+    its 8 pt labels stay legible)."""
+    boxes = (f"@top-left {{ content: {_css_string('strainwave design report: ' + name)}; font-size: 8pt; color: #555; }} "
+             f"@top-right {{ content: {_css_string(date)}; font-size: 8pt; color: #555; }} "
+             '@bottom-right { content: "page " counter(page) " of " counter(pages); font-size: 8pt; color: #555; }')
+    return (f"@page {{ size: A4; margin: 16mm 13mm 16mm 13mm; {boxes} }} "
+            f"@page figure {{ size: A4 landscape; margin: 14mm 13mm 14mm 13mm; {boxes} }}")
 
 
 def report_html(ev, progress=None, source=None, command=None, date: str | None = None, cutter_teeth: int | None = 60,
