@@ -52,7 +52,7 @@ def test_schema_describes_every_key_the_parser_takes(served):
     client, _file, _out = served
     schema = client.get("/api/schema").json()
     sections = {s["section"]: s for s in schema["sections"]}
-    assert list(sections) == ["drive", "wave_generator", "rack", "analysis", "material"]
+    assert list(sections) == ["drive", "wave_generator", "rack", "analysis", "material", "modification", "errors", "load"]
     tooth = sections["rack"]
     keys = {(k["section"], k["key"]) for k in tooth["keys"]}
     for family, (section, kinds, _optional) in _tooth_families().items():
@@ -193,21 +193,47 @@ def test_save_writes_only_the_given_file_or_the_output_folder(served, tmp_path):
     assert design_from_dict(tomllib.loads(text)) == design_from_dict(data)
 
 
-def test_sections_the_form_does_not_show_are_kept(tmp_path):
-    """An as-built design file keeps its [modification], [errors] and [load] through the page."""
+def test_as_built_sections_are_fields_and_survive_save(tmp_path):
+    """[modification], [errors], [load] are form sections (every key the parser reads, with its unit);
+    edited in the page they are validated, and saved and read back with the edits."""
+    from strainwave.design.asbuilt_files import ASBUILT_SECTIONS, section_keys
     file = tmp_path / "as-built.toml"
     shutil.copyfile(Path(__file__).resolve().parent.parent / "examples" / "paper-90-as-built.toml", file)
     before = tomllib.loads(file.read_text(encoding="utf-8"))
     assert {"modification", "errors", "load"} <= set(before)
     with TestClient(create_app(file, None)) as client:
-        data = client.get("/api/schema").json()["design"]
+        schema = client.get("/api/schema").json()
+        sections = {s["section"]: s for s in schema["sections"]}
+        for name, cls in ASBUILT_SECTIONS.items():
+            keys = {k["key"]: k for k in sections[name]["keys"]}
+            assert set(keys) == set(section_keys(cls)), name
+            assert sections[name]["optional_table"] and all(k["optional"] for k in keys.values())
+        assert sections["errors"]["keys"][0]["unit"] == "mm"
+        assert {k["key"]: k["unit"] for k in sections["errors"]["keys"]}["cs_runout_phase_deg"] == "deg"
+        data = schema["design"]
         assert data == before
         data["rack"]["pressure_angle_deg"] = 16.0
         del data["rack"]["convex_center_offset"], data["rack"]["concave_center_offset"]
-        assert client.post("/api/evaluate", json={"design": data}).status_code == 200
+        data["modification"]["root_clearance"] = 0.02
+        data["errors"]["wg_runout"] = 0.003
+        data["load"]["poisson_ratio"] = 0.29
+        r = client.post("/api/evaluate", json={"design": data})
+        assert r.status_code == 200, r.text
+        ideal = {k: v for k, v in data.items() if k not in ("modification", "errors", "load")}
+        root = {f["key"]: f["value"] for f in r.json()["key_figures"]}["cs_root_radius_mm"]
+        ideal_root = {f["key"]: f["value"] for f in client.post("/api/evaluate", json={"design": ideal}).json()["key_figures"]}
+        assert root - ideal_root["cs_root_radius_mm"] == pytest.approx(0.02, abs=1e-9)   # the modified pair is shown
+        bad = json.loads(json.dumps(data))
+        bad["modification"]["root_clearance"] = 0.05
+        r = client.post("/api/evaluate", json={"design": bad})
+        assert r.status_code == 422 and r.json()["error"]["key"] == "modification.root_clearance"
+        assert "0.1 m" in r.json()["error"]["message"]
         assert client.post("/api/save", json={"design": data, "target": "file", "overwrite": True}).status_code == 200
-    after = tomllib.loads(file.read_text(encoding="utf-8"))
-    assert {k: after[k] for k in ("modification", "errors", "load")} == {k: before[k] for k in ("modification", "errors", "load")}
+    text = file.read_text(encoding="utf-8")
+    assert "wave-generator runout" in text                              # commented like the other keys
+    after = tomllib.loads(text)
+    assert after["modification"]["root_clearance"] == 0.02 and after["errors"]["wg_runout"] == 0.003
+    assert {k: after[k] for k in ("modification", "errors", "load")} == {k: data[k] for k in ("modification", "errors", "load")}
     assert design_from_dict(after) == design_from_dict(data)
 
 

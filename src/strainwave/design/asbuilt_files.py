@@ -96,13 +96,21 @@ _MOVED = {"load.youngs_modulus": "[material] youngs_modulus (MPa), the one Young
                                  "(rim stress and load sharing)"}
 
 
+def section_keys(cls) -> dict[str, str]:
+    """{file key: field name} of an as-built section's dataclass (a ``*_phase`` field is the file's
+    ``*_phase_deg``, in degrees); the browser's form lists the same keys."""
+    return {f.name + "_deg" if f.name.endswith("_phase") else f.name: f.name for f in fields(cls)}
+
+
+#: The as-built sections and the dataclass each is read into.
+ASBUILT_SECTIONS = {"modification": Modification, "errors": Errors, "load": LoadSettings}
+
+
 def _section(data: dict, name: str, cls):
     table = data.get(name, {})
     if not isinstance(table, dict):
         raise DesignError(name, f"[{name}] must be a table")
-    keys = {}
-    for f in fields(cls):
-        keys[f.name + "_deg" if f.name.endswith("_phase") else f.name] = f.name
+    keys = section_keys(cls)
     values = {}
     for key, value in table.items():
         if f"{name}.{key}" in _MOVED:

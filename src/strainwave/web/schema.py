@@ -15,6 +15,7 @@ from dataclasses import asdict, dataclass
 
 from strainwave.design import files
 from strainwave.design import limits as L
+from strainwave.design.asbuilt_files import ASBUILT_SECTIONS, section_keys
 
 
 @dataclass(frozen=True)
@@ -37,10 +38,20 @@ class Param:
 LENGTH = f"> 0, at most {L.MAX_LENGTH_MODULES:g} m"
 TOLERANCE = f"{L.MIN_TOLERANCE_MM:g} mm to {L.MAX_TOLERANCE_MODULES:g} m"
 
+FACE = f"> 0, at most {L.MAX_FACE_RADII:g} FS pitch radii; b and the cup length go together"
+ASBUILT_LENGTH = f"|value| at most {L.MAX_LENGTH_MODULES:g} m"
+PHASE = f"-{L.MAX_PHASE_DEG:g} to {L.MAX_PHASE_DEG:g} deg, from the major axis"
+THINNING = "allowance minus the thickness error below π m / 4"
+
 #: Sections in design-file order, with the heading the page shows.
 SECTIONS = (("drive", "Drive"), ("wave_generator", "Wave generator"),
             ("rack", "Tooth definition (family: basic rack or FS tooth)"), ("analysis", "Analysis"),
-            ("material", "FS material (rim stress)"))
+            ("material", "FS material (rim stress, load sharing)"),
+            ("modification", "As built: modifications (the live figures use the modified pair)"),
+            ("errors", "As built: manufacturing and assembly errors (read by strainwave analyse)"),
+            ("load", "As built: load (read by strainwave analyse)"))
+#: Sections a design may leave out: the page writes one only while a key in it is given.
+OPTIONAL_TABLES = ("material", *ASBUILT_SECTIONS)
 
 PARAMS: dict[str, Param] = {
     "drive.flexspline_teeth": Param("FS teeth", "Z_R", "", f"integer, 1 to {L.MAX_TEETH}", (60, 600, 2)),
@@ -92,6 +103,46 @@ PARAMS: dict[str, Param] = {
                              optional_note="linear (the paper's μ = -w'/r) when left out"),
     "analysis.kinematics": Param("kinematic reading", choices=("paper", "exact"),
                                  optional_note="exact for elliptical-cam and measured, paper for the others"),
+    "drive.face_width": Param("face width", "b", "mm", FACE, (5.0, 60.0, 0.5), "module",
+                              "no coning (one section) when left out"),
+    "drive.cup_length": Param("cup length (diaphragm to the teeth's rear face)", "", "mm", FACE,
+                              (20.0, 300.0, 1.0), "module", "no coning when left out"),
+    "drive.main_section": Param("main section (from the diaphragm)", "z_main", "mm",
+                                "on the face: cup length to cup length + b", optional_note="mid-face when left out"),
+    "modification.root_clearance": Param("CS root clearance at the major axis", "", "mm", "0 to 0.1 m",
+                                         (0.0, 0.1, 0.0005), "module", "0 (the enveloped CS root)"),
+    "modification.fs_thickness_allowance": Param("FS tooth thinning on r2", "", "mm", "≥ 0, " + THINNING,
+                                                 (0.0, 0.05, 0.0002), "module", "0"),
+    "modification.cs_thickness_allowance": Param("CS tooth thinning on r_G", "", "mm", "≥ 0, " + THINNING,
+                                                 (0.0, 0.05, 0.0002), "module", "0"),
+    "modification.tip_relief": Param("FS tip relief (normal to the flank)", "", "mm", "0 to 0.1 m",
+                                     (0.0, 0.1, 0.0005), "module", "0 (no relief)"),
+    "modification.tip_relief_height": Param("tip relief height (radial, below the FS tip)", "", "mm",
+                                            "> 0, below the working depth h_n", (0.05, 1.5, 0.005), "module",
+                                            "h_n / 4 when left out"),
+    "errors.cam_amplitude": Param("cam error (of w₀)", "", "mm", ASBUILT_LENGTH + ", below w_0 / 2",
+                                  (-0.02, 0.02, 0.0002), "module", "0"),
+    "errors.wg_runout": Param("wave-generator runout (turns with the cam)", "", "mm", "≥ 0",
+                              (0.0, 0.05, 0.0002), "module", "0"),
+    "errors.wg_runout_phase_deg": Param("phase of the wave-generator runout", "", "deg", PHASE, (-180.0, 180.0, 1.0), optional_note="0"),
+    "errors.cs_runout": Param("CS runout (fixed)", "", "mm", "≥ 0", (0.0, 0.05, 0.0002), "module", "0"),
+    "errors.cs_runout_phase_deg": Param("phase of the CS runout", "", "deg", PHASE, (-180.0, 180.0, 1.0), optional_note="0"),
+    "errors.misalignment": Param("wave-generator axis offset from the CS axis", "", "mm", "≥ 0",
+                                 (0.0, 0.05, 0.0002), "module", "0"),
+    "errors.misalignment_phase_deg": Param("phase of the axis offset", "", "deg", PHASE, (-180.0, 180.0, 1.0), optional_note="0"),
+    "errors.fs_thickness": Param("FS tooth-thickness error on r2 (+ thicker)", "", "mm", THINNING,
+                                 (-0.02, 0.02, 0.0002), "module", "0"),
+    "errors.cs_thickness": Param("CS tooth-thickness error on r_G (+ thicker)", "", "mm", THINNING,
+                                 (-0.02, 0.02, 0.0002), "module", "0"),
+    "load.torque_nm": Param("output torque", "T", "N m", f"0 to {L.LOAD_BOUNDS['torque_nm'][1]:g} N m",
+                            optional_note="0 (unloaded)"),
+    "load.engaged_clearance": Param("engaged within (along the line of action)", "", "mm", "> 0",
+                                    (0.001, 0.05, 0.0005), "module", "0.002 mm when left out"),
+    "load.poisson_ratio": Param("FS Poisson's ratio", "ν", "", "0 ≤ ν < 0.5", (0.2, 0.45, 0.01),
+                                optional_note="0.3 when left out"),
+    "load.tooth_stiffness": Param("mesh stiffness per tooth", "", "N/mm",
+                                  f"> 0, at most {L.LOAD_BOUNDS['tooth_stiffness'][1]:g} N/mm",
+                                  optional_note="computed from the FS tooth when left out"),
     "material.youngs_modulus": Param("Young's modulus", "E", "MPa", f"> 0, at most {files.MAX_YOUNGS_MODULUS:g} MPa",
                                      (150000.0, 220000.0, 1000.0), optional_note="none (no rim stress)"),
 }
@@ -127,7 +178,9 @@ def _kinds() -> dict[str, tuple[dict, set]]:
     out = {"drive": (files._DRIVE_KEYS, set(files._DRIVE_OPTIONAL)),
            "wave_generator": (wg_kinds, wg_optional),
            "analysis": (files._ANALYSIS_KEYS, set(files._ANALYSIS_KEYS)),
-           "material": (files._MATERIAL_KEYS, set(files._MATERIAL_KEYS))}
+           "material": (files._MATERIAL_KEYS, set(files._MATERIAL_KEYS)),
+           **{name: (dict.fromkeys(section_keys(cls), float), set(section_keys(cls)))
+              for name, cls in ASBUILT_SECTIONS.items()}}
     for section, kinds, optional in _tooth_families().values():
         known, known_optional = out.get(section, ({}, set()))
         out[section] = ({**known, **kinds}, known_optional | optional)
@@ -172,13 +225,14 @@ def describe() -> dict:
             out.append({"section": group, "heading": heading, "keys": keys,
                         "variants": {t: list(k) for t, (_s, k, _o) in families.items()},
                         "type_sections": {t: sec for t, (sec, _k, _o) in families.items()},
-                        "type_default": "double-circular-arc"})
+                        "type_default": "double-circular-arc", "optional_table": False})
             continue
         variants = wg_variants if group == "wave_generator" else {}
         out.append({"section": group, "heading": heading, "keys": _keys(group, *kinds[group], tuple(variants)),
                     "variants": {t: list(k) for t, k in variants.items()},
                     "type_sections": {t: group for t in variants},
-                    "type_default": "four-force" if variants else None})
+                    "type_default": "four-force" if variants else None,
+                    "optional_table": group in OPTIONAL_TABLES})
     return {"sections": out}
 
 

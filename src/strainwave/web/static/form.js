@@ -4,8 +4,11 @@
 
 // ------------------------------------------------------------------------------------ the form
 
-// Design-file sections that are left out of the design while none of their keys is given.
-const OPTIONAL_TABLES = new Set(["material"]);
+// Design-file sections that are left out of the design while none of their keys is given
+// ([material] and the as-built sections; the server's description says which).
+function optionalTable(section) {
+  return state.schema.sections.some(s => s.section === section && s.optional_table);
+}
 
 // The design-file section a group's table sits in: a tooth family is a [rack] or a [flexspline_tooth].
 function groupSection(sec) {
@@ -27,6 +30,8 @@ function sectionKeys(sec) {
 
 function buildForm() {
   const form = $("#form");
+  // A rebuilt form (another family) keeps the sections the user opened or closed.
+  const wasOpen = Object.fromEntries([...form.querySelectorAll("details.section")].map(b => [b.dataset.section, b.open]));
   form.replaceChildren();
   const name = document.createElement("label");
   name.className = "name";
@@ -38,7 +43,8 @@ function buildForm() {
   for (const sec of state.schema.sections) {
     const box = document.createElement("details");
     box.className = "section";
-    box.open = sec.section !== "analysis";
+    // Analysis and the optional tables the design leaves out start folded.
+    box.open = wasOpen[sec.section] ?? (sec.section !== "analysis" && (!sec.optional_table || !!state.design[sec.section]));
     box.dataset.section = sec.section;
     box.innerHTML = `<summary>${sec.heading}</summary><div class="section-error error" data-key="${groupSection(sec)}"></div>`;
     form.appendChild(box);
@@ -50,12 +56,12 @@ function buildForm() {
 
 function fieldRow(sec, k) {
   const full = `${k.section}.${k.key}`;
-  // A section the design has no table for ([material]) gets one only when a key in it is given.
+  // A section the design has no table for ([material], [errors], ...) gets one only when a key in it is given.
   const table = state.design[k.section] || {};
   const attach = () => { state.design[k.section] = table; };
   const drop = () => {
     delete table[k.key];
-    if (!Object.keys(table).length && OPTIONAL_TABLES.has(k.section)) delete state.design[k.section];
+    if (!Object.keys(table).length && optionalTable(k.section)) delete state.design[k.section];
   };
   const row = document.createElement("div");
   row.className = "field";
