@@ -73,6 +73,8 @@ PARAMS: dict[str, Param] = {
     "rack.type": Param("tooth family", choices=("double-circular-arc", "involute")),
     "rack.pressure_angle_deg": Param("pressure angle", "a_0", "deg", "0 < a_0 < 45 (paper: 15-20 by ratio)",
                                      (10.0, 25.0, 0.1)),
+    "rack.shape_factor": Param("S-curve shape factor", "κ", "", "> 0 (1: the cycloid); S-tooth needs Z_G - Z_R = 2",
+                               (0.5, 1.5, 0.01), optional_note="w_0 / m when left out"),
     "rack.addendum": Param("addendum", "h_a", "mm", "> 0", (0.6, 1.4, 0.005), "module"),
     "rack.dedendum": Param("dedendum", "h_f", "mm", "> 0", (0.6, 1.5, 0.005), "module"),
     "rack.convex_radius": Param("convex arc radius", "ρ_a", "mm", "> 0", (0.8, 2.5, 0.005), "module"),
@@ -146,6 +148,39 @@ PARAMS: dict[str, Param] = {
     "material.youngs_modulus": Param("Young's modulus", "E", "MPa", f"> 0, at most {files.MAX_YOUNGS_MODULUS:g} MPa",
                                      (150000.0, 220000.0, 1000.0), optional_note="none (no rim stress)"),
 }
+
+#: A buildable first table for a tooth family or wave generator the page switches to, in units of
+#: the module m or of w_0 (or absolute): the examples' own values (examples/paper-90-common-tangent.toml,
+#: -s-tooth.toml, -fourier.toml) divided by their m = w_0 = 0.36 mm. Optional keys they leave out
+#: take the type's default; the table the user gave that type earlier in the session is used instead.
+STARTING = {
+    "double-circular-arc-common-tangent": ("module", {
+        "addendum": 0.8, "dedendum": 0.9, "convex_radius": 1.370348972, "convex_center_offset": 0.663679611,
+        "convex_center_shift": 0.310703111, "concave_radius": 1.569651028,
+        "concave_center_offset": 0.659891306, "concave_center_shift": 0.268781222}),
+    "s-tooth": ("module", {"addendum": 0.9, "dedendum": 0.9}),
+    "fourier": ("w0", {"coefficients": [0.9875, 0.0125]}),
+    "four-force": ("", {"beta_deg": 25.0}),
+}
+
+
+def starting(data: dict) -> dict[str, dict]:
+    """{type: first table values} for ``data``'s module and w_0 (left out where ``data`` lacks them)."""
+    drive = data.get("drive", {}) if isinstance(data, dict) else {}
+    m = _number(drive, "module")
+    zr, zg = _number(drive, "flexspline_teeth"), _number(drive, "circular_spline_teeth")
+    w0 = _number(drive, "max_radial_deformation")
+    if w0 is None and None not in (m, zr, zg):
+        w0 = m * (zg - zr) / 2
+    out = {}
+    for type_name, (basis, values) in STARTING.items():
+        scale = {"module": m, "w0": w0, "": 1.0}[basis]
+        if scale is None:
+            continue
+        out[type_name] = {k: [round(x * scale, 12) for x in v] if isinstance(v, list) else round(v * scale, 12)
+                          for k, v in values.items()}
+    return out
+
 
 def _wave_generators() -> tuple[dict, dict, set]:
     """{type: keys} of every wave generator, their kinds, and the keys some generator may leave out."""

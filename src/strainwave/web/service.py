@@ -22,7 +22,7 @@ from strainwave.design.pipeline import evaluate
 from strainwave.design.suggest import write_design
 from strainwave.errors import DesignError, GeometryError
 from strainwave.web.plotdata import plot_data
-from strainwave.web.schema import PARAMS, sliders
+from strainwave.web.schema import PARAMS, sliders, starting
 
 #: Largest design text accepted from the page (bytes): a design file is about 1 KiB.
 MAX_DESIGN_TEXT = 64 * 1024
@@ -70,7 +70,8 @@ def design_of(data, files: FileRule | None = None) -> Design:
         if allowed.get(key) != value:
             shown = f" ({allowed[key]!r}, as the server's design file says)" if key in allowed else ""
             raise DesignError(key, "the page cannot name files: only the one the design file given to "
-                                   f"strainwave serve names{shown}")
+                                   f"strainwave serve names{shown}; to edit a design that names "
+                                   f"{value!r}, start `strainwave serve` with its design file")
     if named:
         return design_from_dict(data, base_dir=files.base_dir)
     return design_from_dict(data)
@@ -129,6 +130,7 @@ def live_view(data, files: FileRule | None = None) -> dict:
         "tooth_derived": {k: v for k, v in ev.tooth.derived.items() if isinstance(v, float)},
         "warnings": ev.warnings,
         "sliders": sliders(data),
+        "starting": starting(data),
         "evaluate_ms": 1e3 * seconds,
     })
     out["plots"] = plot_data(ev)            # already plain lists of rounded numbers (None for NaN)

@@ -81,11 +81,18 @@ function fieldRow(sec, k) {
     sel.value = table[k.key] ?? (k.key === "type" ? sec.type_default : (k.optional ? "" : k.choices[0]));
     sel.addEventListener("change", () => {
       if (k.key === "type") {
-        // A family of another section moves the table ([rack] <-> [flexspline_tooth]).
+        // The table of the type left is kept for a switch back; a family of another section moves
+        // the table ([rack] <-> [flexspline_tooth]).
+        leftTables[table.type ?? sec.type_default] = JSON.parse(JSON.stringify(table));
         const section = (sec.type_sections || {})[sel.value] || k.section;
-        if (section !== k.section) { delete state.design[k.section]; state.design[section] = {}; }
-        state.design[section].type = sel.value;
-        fillVariant(sec, section);
+        if (section !== k.section) delete state.design[k.section];
+        const kept = leftTables[sel.value];
+        if (kept) state.design[section] = JSON.parse(JSON.stringify(kept));
+        else {
+          if (section !== k.section) state.design[section] = {};
+          state.design[section].type = sel.value;
+          fillVariant(sec, section);
+        }
         buildForm();
       } else if (sel.value === "") drop(); else { attach(); table[k.key] = sel.value; }
       changed();
@@ -241,22 +248,29 @@ function applySliders(ranges) {
   }
 }
 
-// A new variant (tooth family, wave generator) keeps the keys both share and takes the rest from
-// the server's loaded design where it has them.
+// Tables of the types (tooth families, wave generators) the user switched away from, by type.
+const leftTables = {};
+
+// A variant new to this session takes the server's first values for it where it has them (a
+// buildable tooth scaled to the module, view.starting; its other optional keys their defaults),
+// else keeps the keys it shares with the last type; the remaining required ones come from the
+// server's loaded design where it has them.
 function fillVariant(sec, section) {
   const table = state.design[section];
   const keys = sec.variants[table.type] || [];
-  for (const k of Object.keys(table)) if (!keys.includes(k)) delete table[k];
+  const start = (state.view && state.view.starting || {})[table.type];
+  for (const k of Object.keys(table)) if (!keys.includes(k) || (start && k !== "type")) delete table[k];
+  Object.assign(table, start || {});
   const initial = state.schema.design[section] || {};
   for (const k of sec.keys.filter(k => k.section === section)) {
     if (!keys.includes(k.key) || table[k.key] !== undefined || k.optional) continue;
     if (initial[k.key] !== undefined) table[k.key] = initial[k.key];
-    else if (k.key === "beta_deg") table[k.key] = 25.0;
   }
 }
 
 function loadDesign(design) {
   state.design = JSON.parse(JSON.stringify(design));
+  for (const type of Object.keys(leftTables)) delete leftTables[type];
   // Keys that only restate what the others fix (the arc centre offsets) start derived.
   for (const sec of state.schema.sections)
     for (const k of sec.keys)
