@@ -264,6 +264,21 @@ def test_jobs_are_validated_and_cancellable(served):
     assert client.get("/api/jobs/../../etc").status_code == 404
 
 
+def test_the_optimisers_progress_lines_drive_the_bar(capsys, tmp_path):
+    """The optimiser's own progress printer (wrapped lines): one line per report on the page, and the
+    evaluations spent of the budget are the bar's share."""
+    from strainwave.design.optimise.candidates import Progress
+    from strainwave.web.jobs import Job
+    Progress(True, budget=40).line(17, "best: score -64.6553, violation 35.5; " + "a_0 16.500 deg, " * 12)
+    printed = capsys.readouterr().err.splitlines()
+    assert len(printed) > 1                                     # wrapped, as the optimiser prints it
+    job = Job("0" * 32, "optimise", "paper-90", tmp_path, [["optimise"]], budget=40)
+    for line in printed:
+        job._progress(line, 0)
+    assert job.done_share == pytest.approx(17 / 40)
+    assert len(job.lines) == 1 and job.status()["last"].startswith("[  17/40") and "a_0 16.500 deg" in job.lines[0]
+
+
 def test_serve_refuses_bad_input_in_one_line(tmp_path, capsys):
     assert main(["serve", str(tmp_path / "missing.toml")]) == 2
     assert main(["serve", "--port", "70000"]) == 2

@@ -96,6 +96,10 @@ class Job:
         self.state = "done"
 
     def _progress(self, line: str, step: int) -> None:
+        if line[:1].isspace() and line.strip() and self.lines:
+            # The optimiser wraps a progress line, indenting the rest: one line for the page.
+            self.lines[-1] += " " + line.strip()
+            return
         self.lines.append(line)
         del self.lines[:-200]
         m = OPTIMISER_LINE.match(line) or FIGURE_LINE.search(line)
