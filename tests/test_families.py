@@ -312,3 +312,44 @@ def test_liu_tooth_on_liu_drive_engages_as_an_independent_implementation_finds(l
         assert 100 * either.mean() == pytest.approx(share, abs=1.0)
         if zone is not None:
             assert math.degrees(np.abs(phi[either]).max()) == pytest.approx(zone, abs=1.5)
+
+
+def _s_tooth_pair(z: int):
+    """The S-tooth as a rack (generated FS) and given on the FS, on the paper's drive scaled to Z_R = z
+    at fixed m, w0 and pitch-line height (r = m z / 2 - 1.8 mm)."""
+    out = []
+    for name in ("paper-90-s-tooth.toml", "paper-90-s-tooth-curve.toml"):
+        data = tomllib.loads((EXAMPLES / name).read_text())
+        data["drive"].update(flexspline_teeth=z, circular_spline_teeth=z + 2, neutral_radius=0.18 * z - 1.8)
+        out.append(build_tooth(design_from_dict(data)).fs)
+    return out
+
+
+def test_s_curve_on_the_fs_is_what_the_s_rack_generates_up_to_order_m2_over_r():
+    # Two routes to one published tooth: the rack generates the FS (Eq. 1), the curve family lays the
+    # curve on the FS. Their addenda, each where the other is defined, differ by O(m^2 / r): 3.2 um
+    # on the paper's drive, a quarter of it at four times Z_R.
+    from scipy.spatial import cKDTree
+    gaps = []
+    for z in (260, 1040):
+        generated, given = _s_tooth_pair(z)
+        gen, cur = generated.part("FS addendum"), given.part("FS addendum")
+        p = gen.point(np.linspace(gen.u_start, gen.u_end, 400))
+        q = cur.point(np.linspace(cur.u_start, cur.u_end, 40001))
+        gaps.append(float(cKDTree(q).query(p)[0].max()))
+        # The pitch point and the tip circle are common to both.
+        assert generated.tip_radius == given.tip_radius
+    assert 2e-3 < gaps[0] < 4e-3
+    assert gaps[1] / gaps[0] == pytest.approx(0.25, abs=0.05)
+
+
+@pytest.mark.parametrize("change, key", [({"flexspline_tooth": {"dedendum": 0.36}}, "flexspline_tooth.dedendum"),
+                                         ({"drive": {"circular_spline_teeth": 264}}, "drive.circular_spline_teeth")])
+def test_bad_s_tooth_curve_names_the_key(change, key):
+    from strainwave.errors import DesignError
+    data = tomllib.loads((EXAMPLES / "paper-90-s-tooth-curve.toml").read_text())
+    for section, values in change.items():
+        data[section].update(values)
+    with pytest.raises(DesignError) as info:
+        design_from_dict(data)
+    assert info.value.key == key

@@ -27,6 +27,7 @@ FAMILIES = {
     "double-circular-arc rack": "paper-90.toml",
     "common-tangent FS tooth": "paper-90-common-tangent.toml",
     "S-tooth rack": "paper-90-s-tooth.toml",
+    "S-tooth curve on the FS": "paper-90-s-tooth-curve.toml",
     "involute rack": "paper-90-involute.toml",
     "imported FS": None,
     "imported CS": "paper-90-imported-cs.toml",
@@ -96,7 +97,7 @@ def test_export_every_part_a_family_has(family, evaluations, tmp_path):
     assert len((tmp_path / "cs.csv").read_text().splitlines()) > 100
 
 
-@pytest.mark.parametrize("family", ["common-tangent FS tooth", "imported FS"])
+@pytest.mark.parametrize("family", ["common-tangent FS tooth", "S-tooth curve on the FS", "imported FS"])
 def test_no_rack_to_export_is_a_usage_error(family, paths, tmp_path, capsys):
     assert load_design(paths[family]).rack is None
     assert main(["export", str(paths[family]), "--part", "rack", "--out", str(tmp_path / "r.dxf")]) == 2
@@ -123,7 +124,7 @@ def test_optimise_command_on_a_tooth_given_directly(paths, tmp_path, capsys):
         assert f"\n  {symbol} -" in text and f"\n  {symbol} +" in text
 
 
-@pytest.mark.parametrize("family", ["S-tooth rack", "imported FS", "imported CS"])
+@pytest.mark.parametrize("family", ["S-tooth rack", "S-tooth curve on the FS", "imported FS", "imported CS"])
 def test_optimise_tiny_budget(family, paths):
     # The DCA rack's methods (also behind the imported CS) and the involute family have their own
     # tests (tests/test_optimise.py, test_families.py); a budget of the moves by the tolerances + 2.

@@ -172,6 +172,20 @@ def _radius(seg, u, neutral_radius: float) -> np.ndarray:
     return np.hypot(p[..., 0], p[..., 1] + neutral_radius)
 
 
+def root_land(root_end, teeth: int, neutral_radius: float, key: str) -> Arc:
+    """The FS root land of a tooth given directly: the root circle through the flank's root end
+    ``root_end`` (frame r) about the FS centre (0, -r), up to the space axis at pi / Z_R from the tooth
+    axis, so that the teeth close up around the FS. DesignError naming ``key`` if the end lies beyond
+    that axis."""
+    x, y = float(root_end[0]), float(root_end[1])
+    space_axis = math.pi / 2 - math.pi / teeth
+    angle = math.atan2(y + neutral_radius, x)
+    if not angle > space_axis:
+        raise DesignError(key, f"the flank's root end lies at x = {x:.6g} mm, beyond the space axis (pi/Z_R from "
+                               "the tooth axis): the space is closed above the root line")
+    return Arc("FS root land", (0.0, -neutral_radius), math.hypot(x, y + neutral_radius), space_axis, angle, True)
+
+
 def finish_tooth(segments, pitch_radius: float, neutral_radius: float, tip_radius: float,
                  check_undercut: bool = True, pointed_key: str = "drive.working_depth",
                  source: str = "the rack's segments") -> FSTooth:

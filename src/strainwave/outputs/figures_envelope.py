@@ -61,8 +61,10 @@ def envelope_figure(ev, position_step_deg: float = 3.0) -> Figure:
     # Zoom on the CS addendum where the envelopes of the FS addendum and dedendum meet.
     zr = np.asarray(ev.gap.radius_range) if np.all(np.isfinite(ev.gap.radius_range)) else \
         np.array([d.cs_tip_radius, d.cs_pitch_radius])
-    th = ev.wall.theta_at_radius(float(np.mean(zr))) if np.all(np.isfinite(zr)) else half
-    cx, cy = np.mean(zr) * math.sin(th), np.mean(zr) * math.cos(th)
+    # The gap zone may reach below the CS tip circle (E_D there lies in the space): zoom where the wall is.
+    r_zoom = min(max(float(np.mean(zr)), d.cs_tip_radius), r_root)
+    th = ev.wall.theta_at_radius(r_zoom) if np.all(np.isfinite(zr)) else half
+    cx, cy = r_zoom * math.sin(th), r_zoom * math.cos(th)
     span = 0.6 * max(zr[1] - zr[0], 0.1) + 0.05
     ax_zoom.set_xlim(cx - span, cx + span)
     ax_zoom.set_ylim(cy - span, cy + span)

@@ -154,13 +154,22 @@ def robustness(design: Design, free: tuple, tolerances: Tolerances = Tolerances(
 
     The moves at the tolerance are always made (a :class:`BudgetSpent` there propagates: the caller
     keeps evaluations for them); the margin searches stop where the budget does."""
-    judge = failing if failing is not None else (lambda d: _failing(d, accuracy))
+    base_judge = failing if failing is not None else (lambda d: _failing(d, accuracy))
+
+    def judge_move(direction, move):
+        """The failing checks of ``design`` moved, or why the moved design cannot be built."""
+        try:
+            moved = direction.move(design, move)
+        except DesignError as exc:
+            return f"not built ({exc})"
+        return base_judge(moved)
+
     directions = [f if isinstance(f, Direction) else rack_direction(f, tolerances) for f in free]
     at_tolerance = []
     for direction in directions:
         tol = direction.tolerance
         for sign in (-1, 1):
-            at_tolerance.append((direction, sign, tol, judge(direction.move(design, sign * tol))))
+            at_tolerance.append((direction, sign, tol, judge_move(direction, sign * tol)))
     out = []
     for direction, sign, tol, fails in at_tolerance:
         ok = fails == ""
@@ -171,7 +180,7 @@ def robustness(design: Design, free: tuple, tolerances: Tolerances = Tolerances(
                 if ok:
                     move = 2 * tol
                     while move <= reach * tol:
-                        f = judge(direction.move(design, sign * move))
+                        f = judge_move(direction, sign * move)
                         if f:
                             bad, bad_fails = move, f
                             break
@@ -179,7 +188,7 @@ def robustness(design: Design, free: tuple, tolerances: Tolerances = Tolerances(
                 if bad is not None:
                     for _ in range(steps):
                         mid = 0.5 * (good + bad)
-                        f = judge(direction.move(design, sign * mid))
+                        f = judge_move(direction, sign * mid)
                         if f:
                             bad, bad_fails = mid, f
                         else:

@@ -35,7 +35,7 @@ import numpy as np
 from strainwave.errors import DesignError
 from strainwave.geometry.curves import Arc, Line
 from strainwave.geometry.families.base import Family, FreeParameter, ToothShape, require_positive, require_rim
-from strainwave.geometry.generation import finish_tooth
+from strainwave.geometry.generation import finish_tooth, root_land
 from dataclasses import dataclass
 
 SECTION = "flexspline_tooth"
@@ -123,16 +123,7 @@ def outline(p: CommonTangentToothParams, teeth: int, neutral_radius: float) -> t
     if not a_pt[0] > 0:
         raise DesignError(f"{s}.convex_center_offset",
                           f"A lies at x = {a_pt[0]:.6g} mm, not right of the tooth axis: the tooth is pointed below h_a")
-    # The root land is the root circle through D about the FS centre (0, -r), up to the space axis at
-    # pi / Z_R from the tooth axis, so that the teeth close up around the FS.
-    root_radius = float(np.hypot(d_pt[0], d_pt[1] + neutral_radius))
-    space_axis = math.pi / 2 - math.pi / teeth
-    d_angle = math.atan2(d_pt[1] + neutral_radius, d_pt[0])
-    if not d_angle > space_axis:
-        raise DesignError(f"{s}.concave_center_offset",
-                          f"D lies at x = {d_pt[0]:.6g} mm, beyond the space axis (pi/Z_R from the tooth axis): "
-                          "the space is closed above the root line")
-    segments = [Arc("FS root land", (0.0, -neutral_radius), root_radius, space_axis, d_angle, True)]
+    segments = [root_land(d_pt, teeth, neutral_radius, f"{s}.concave_center_offset")]
     segments += [
         Arc("FS dedendum", tuple(o2), r2, math.pi + beta, math.pi + delta, False),
         Line("FS flank line", tuple(c), tuple(direction), length, -1.0),

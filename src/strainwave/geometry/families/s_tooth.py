@@ -116,7 +116,7 @@ def _round(curve: SCurve, line_y: float, radius: float, lo: float, hi: float) ->
     return u, p + side * radius * n
 
 
-def _theta_at_height(m: float, k: float, y: float) -> float:
+def theta_at_height(m: float, k: float, y: float) -> float:
     """theta in [0, pi] where the addendum is at Y = y (0 < y < kappa m)."""
     return math.acos(2 * y / (k * m) - 1)
 
@@ -129,7 +129,7 @@ def build_s_rack(p: SToothRackParams) -> Rack:
             raise DesignError(key, f"{h} mm is not below the S-curve's height kappa m = {k * m:.6g} mm")
     add = SCurve("S addendum", m, k, 0.0, math.pi, False)
     ded = SCurve("S dedendum", m, k, math.pi, 0.0, True)
-    th_a, th_f = _theta_at_height(m, k, ha), _theta_at_height(m, k, hf)
+    th_a, th_f = theta_at_height(m, k, ha), theta_at_height(m, k, hf)
 
     def rounds(curve, line_y, lo, hi, axis_x, given, key):
         """The round of ``given`` radius, or the full one (its centre on the axis X = axis_x)."""
