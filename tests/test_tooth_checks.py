@@ -4,6 +4,7 @@ import math
 import tomllib
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from strainwave.design.files import design_from_dict
@@ -64,3 +65,40 @@ def test_rigid_limits_warn_but_never_fail_and_apply_to_involutes_only():
     figures, checks, warnings = tooth_checks(dca, wave_generator_of(dca))
     assert "rigid_involute_interference_margin" not in figures and not checks and not warnings
     assert "minor_axis_tip_clearance_mm" in figures
+
+
+def _tip_corner_enters_a_cs_tooth(design) -> float:
+    """Deepest (mm, beyond r_aG) the FS tip corner runs into a CS tooth when the pair turns as rigid
+    involute gears (GearPairMotion at a = m (Z_G - Z_R) / 2), over half a turn each way: a second route
+    to the trochoid limit, by simulation."""
+    from strainwave.drive.kinematics import GearPairMotion, to_cs
+    d, a0 = design.drive, design.rack.pressure_angle
+    z1, z2 = d.flexspline_teeth, d.circular_spline_teeth
+
+    def inv(a):
+        return np.tan(a) - a
+    half_thickness = math.pi / (2 * z1) + inv(a0) - inv(math.acos(d.fs_pitch_radius * math.cos(a0) / d.fs_tip_radius))
+    corner = np.array([d.fs_tip_radius * math.sin(half_thickness), d.fs_tip_radius * math.cos(half_thickness)])
+    phi = np.linspace(-math.pi, math.pi, 400001)
+    p = to_cs(np.broadcast_to(corner, (phi.size, 2)), GearPairMotion(d.nominal_deformation, z1 / z2).state(phi))
+    R, theta = np.hypot(p[:, 0], p[:, 1]), np.arctan2(p[:, 0], p[:, 1])
+    pitch = 2 * math.pi / z2
+    from_space_axis = np.abs((theta + pitch / 2) % pitch - pitch / 2)
+    rb2 = d.cs_pitch_radius * math.cos(a0)
+    space_half_width = math.pi / (2 * z2) + inv(a0) - inv(np.arccos(np.minimum(1.0, rb2 / R)))
+    inside = (R > d.cs_tip_radius) & (from_space_axis > space_half_width)
+    return float(np.where(inside, R - d.cs_tip_radius, 0.0).max())
+
+
+def test_rigid_trochoid_limit_is_where_the_rigid_pairs_tip_corner_first_enters_a_cs_tooth():
+    # KHK's trochoid margin changes sign at the working depth where a simulated rigid pair's FS tip
+    # corner starts to cut into the CS teeth: h_n 0.1813557 mm by the formula, 0.1813571 mm by
+    # bisecting the simulation (the paper's drive at 20 deg); 0.1 um of h_n either side decides.
+    from strainwave.geometry.brent import brent_root
+
+    def margin(h_n):
+        return rigid_limit_margins(involute(working_depth=h_n))["rigid_trochoid_interference_margin"]
+    limit = brent_root(margin, 0.1, 0.3, xtol=1e-9)
+    assert 0.15 < limit < 0.22
+    assert _tip_corner_enters_a_cs_tooth(involute(working_depth=limit - 1e-4)) == 0.0
+    assert _tip_corner_enters_a_cs_tooth(involute(working_depth=limit + 1e-4)) > 0.0
