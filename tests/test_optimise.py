@@ -109,8 +109,10 @@ def test_optimise_cli_says_whether_and_how_robustly_it_passes(tmp_path, capsys):
     assert "<th>derived from</th><td>" + origin.replace("'", "&#x27;") in report_html(
         evaluate(load_design(out), sensitivity=False))
     capsys.readouterr()
-    main(["design", str(out)])
+    main(["design", str(out), "--json", str(tmp_path / "out.json")])
     assert f"  derived from {origin}" in capsys.readouterr().out.splitlines()[1]
+    import json
+    assert json.loads((tmp_path / "out.json").read_text(encoding="utf-8"))["derived_from"] == origin
     assert main(["optimise", str(start), "-o", str(out), "--method", "paper", "--quiet"]) == 2
 
 

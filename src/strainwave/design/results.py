@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import Any
 
 #: Version of the layout of :func:`evaluation_dict` (and of ``data/result.schema.json``).
-SCHEMA_VERSION = "1.1"
+SCHEMA_VERSION = "1.2"
 #: The ``$id``-like name of the layout, written as ``"schema"`` in every result.
 SCHEMA_NAME = "strainwave-design-result"
 
@@ -101,6 +101,7 @@ def evaluation_dict(ev, source: InputSource | None = None, command: list[str] | 
         "command": None if command is None else list(command),
         **settings_dict(ev),
         "name": d.name,
+        "derived_from": d.origin,
         "drive": written["drive"],
         "wave_generator": written["wave_generator"],
         d.family.section: {"type": d.tooth.type, **ev.tooth.derived},
