@@ -121,14 +121,19 @@ def envelopes_of(pairs, accuracy: Accuracy, sources=None,
             if sources is None or seg.name in sources:
                 jobs.append((seg, motion, sample_count(seg, accuracy.envelope_u_spacing, minimum=8)))
                 owner.append(k)
+    # Each motion's state on the grid, once: the envelopes and the tip corner's path share it.
+    states = {}
+    for _fs, motion in pairs:
+        if id(motion) not in states:
+            states[id(motion)] = motion.state(phi)
     out = [[] for _ in pairs]
-    for k, branches in zip(owner, envelope_batch(jobs, phi, accuracy.grid_shift)):
+    for k, branches in zip(owner, envelope_batch(jobs, phi, accuracy.grid_shift, states)):
         out[k] += branches
     if sources is None or "FS tip corner" in sources:
         for k, (fs, motion) in enumerate(pairs):
             last = fs.flank[-1]
             normals = (last.normal(last.u_end), fs.tip_land.normal(fs.tip_land.u_start))
-            out[k].append(corner_path(fs.corner, normals, motion, phi))
+            out[k].append(corner_path(fs.corner, normals, motion, phi, state=states[id(motion)]))
     return out
 
 

@@ -114,13 +114,14 @@ def _grouped(values, groups: np.ndarray, keys: np.ndarray, evaluate):
     return out
 
 
-def envelope_batch(jobs, phi_grid, u_shift: float = 0.0) -> list[list[Branch]]:
+def envelope_batch(jobs, phi_grid, u_shift: float = 0.0, grid_states=None) -> list[list[Branch]]:
     """:func:`envelope` of several (segment, motion, u_count) ``jobs`` over one ``phi_grid`` at once.
 
     Each job is traced on its own grid, then the vertices of every job are moved onto f = 0 by two
     bracketed solves in all (one in phi at fixed u, one in u at fixed phi) instead of two per job, and
     each distinct motion (by identity) is evaluated once per solver step and once on the grid. Every
     vertex gets the same arithmetic as when it is solved alone, so the branches equal :func:`envelope`'s.
+    ``grid_states`` may give the motions' states on ``phi_grid`` already evaluated ({id(motion): state}).
     """
     phi = np.asarray(phi_grid, dtype=float)
 
@@ -137,7 +138,8 @@ def envelope_batch(jobs, phi_grid, u_shift: float = 0.0) -> list[list[Branch]]:
 
     motions, motion_of = distinct([mot for _seg, mot, _n in jobs])
     segments, segment_of = distinct([seg for seg, _mot, _n in jobs])
-    grid_terms = [_condition_terms(m.state(phi)) for m in motions]
+    grid_states = grid_states or {}
+    grid_terms = [_condition_terms(grid_states[id(m)] if id(m) in grid_states else m.state(phi)) for m in motions]
     traced = []
     # Brackets of the two solves, one list entry per job: (job or motion, coefficients, ends, end values).
     p_rows, u_rows = [], []
@@ -243,15 +245,15 @@ def envelope(segment, motion, phi_grid, u_count: int, u_shift: float = 0.0) -> l
     return envelope_batch([(segment, motion, u_count)], phi_grid, u_shift)[0]
 
 
-def corner_path(corner, normals, motion, phi_grid, source: str = "FS tip corner") -> Branch:
+def corner_path(corner, normals, motion, phi_grid, source: str = "FS tip corner", state=None) -> Branch:
     """Path of a sharp corner ``corner`` (tooth frame) over ``phi_grid``.
 
     ``normals`` is the pair of outward normals of the two segments that meet at the corner; the
     returned normal is their bisector (the corner has no normal of its own), the tangent is the
-    direction of the corner's velocity.
+    direction of the corner's velocity. ``state`` may give the motion's state on ``phi_grid`` already.
     """
     phi = np.asarray(phi_grid, dtype=float)
-    state = motion.state(phi)
+    state = motion.state(phi) if state is None else state
     p = np.broadcast_to(np.asarray(corner, dtype=float), phi.shape + (2,))
     point = to_cs(p, state)
     # Velocity: Phi' Rot J p + o'.
