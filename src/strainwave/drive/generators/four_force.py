@@ -67,12 +67,23 @@ class FourForceRing(SmallDisplacementGenerator):
         x = np.abs(x)
         s, c = np.sin(x), np.cos(x)
         first = x <= b
-        q = math.pi / 2 - x
-        w = np.where(first, A * c + x * sb * s - 4 / math.pi, B * s + q * cb * c - 4 / math.pi)
-        v = np.where(first, A * s + sb * (s - x * c) - 4 / math.pi * x,
-                     -B * c + q * cb * s - cb * c - 4 / math.pi * x + 2.0)
-        dw = np.where(first, -A * s + sb * (s + x * c), B * c - cb * c - q * cb * s)
-        d2w = np.where(first, -A * c + sb * (2 * c - x * s), -B * s + 2 * cb * s - q * cb * c)
+
+        def near():            # 0 <= phi <= beta
+            return (A * c + x * sb * s - 4 / math.pi, A * s + sb * (s - x * c) - 4 / math.pi * x,
+                    -A * s + sb * (s + x * c), -A * c + sb * (2 * c - x * s))
+
+        def far():             # beta <= phi <= pi/2
+            q = math.pi / 2 - x
+            return (B * s + q * cb * c - 4 / math.pi, -B * c + q * cb * s - cb * c - 4 / math.pi * x + 2.0,
+                    B * c - cb * c - q * cb * s, -B * s + 2 * cb * s - q * cb * c)
+
+        # Only the range that holds every phi is evaluated when one does (the root solves' small calls).
+        if first.all():
+            w, v, dw, d2w = near()
+        elif not first.any():
+            w, v, dw, d2w = far()
+        else:
+            w, v, dw, d2w = (np.where(first, n, f) for n, f in zip(near(), far()))
         return Deformation(k * w, -k * v * s_odd, k * dw * s_odd, k * d2w)
 
 
