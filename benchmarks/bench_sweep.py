@@ -34,8 +34,15 @@ def sweep(out: Path, side_a: int, side_e: int, workers: int, batch: int) -> dict
            "--vary", f"rack.convex_center_shift=0.08:0.10:{side_e}", "--workers", str(workers),
            "--batch-size", str(batch), "-o", str(out)]
     t = time.perf_counter()
-    done = subprocess.run(cmd, stdout=subprocess.PIPE, text=True, check=True)
+    done = subprocess.run(cmd, stdout=subprocess.PIPE, text=True)
     wall = time.perf_counter() - t
+    if done.returncode == 130:
+        # Stopped (Ctrl-C or SIGTERM): the finished batches are kept; the same command resumes.
+        print(done.stdout.strip())
+        print(f"sweep stopped after {wall:.0f} s; run the same benchmark command again to resume it")
+        raise SystemExit(130)
+    if done.returncode:
+        raise SystemExit(f"strainwave sweep failed (exit {done.returncode}): {done.stdout.strip()}")
     m = re.search(r"(\d+) designs \((\d+) from an earlier run, (\d+) evaluated now in ([\d.]+) s on (\d+) workers, "
                   r"([\d.]+) designs/s\)", done.stdout)
     print(done.stdout.strip())
