@@ -140,3 +140,25 @@ def test_max_evaluations_is_a_hard_cap_and_the_counts_agree(tmp_path, capsys, mo
         assert max(len(line) for line in lines) <= 100
         # Lengths in modules read "0.295 m_n", never a bare "m" that reads as metres.
         assert not [line for line in lines if re.search(r"\d m\b(?!_)", line)]
+
+
+def test_robustness_measures_margins_far_below_the_tolerance():
+    # A fake judge: the design fails once e_a has moved by more than 0.03 um up or 0.2 um down, or
+    # a_0 by more than 0.05 deg; the margins must bracket those flips even though the first (1 um)
+    # fails at the tolerance already.
+    from strainwave.design.optimise.robustness import Tolerances, robustness
+    e0, a0 = PAPER.rack.convex_center_shift, PAPER.rack.pressure_angle
+
+    def judge(d):
+        de = d.rack.convex_center_shift - e0
+        da = math.degrees(d.rack.pressure_angle - a0)
+        return "E_A contains E_D" if de > 3e-5 or de < -2e-4 or abs(da) > 0.05 else ""
+    rob = robustness(PAPER, ("convex_center_shift", "pressure_angle"), Tolerances(), failing=judge)
+    got = {(m.symbol, m.sign): m for m in rob.margins}
+    assert not rob.robust and not got["e_a", 1].passes_at_tolerance and got["a_0", 1].passes_at_tolerance
+    # Halving from 1 um finds 0.0156-0.0313 um passing, three bisections bracket 0.03 um to 2 nm.
+    assert 3e-5 - 2.1e-6 <= got["e_a", 1].margin <= 3e-5
+    assert 2e-4 - 1.6e-5 <= got["e_a", -1].margin <= 2e-4
+    # Doubling: 0.04 deg passes, 0.08 fails; three bisections: to 0.005 deg.
+    assert 0.05 - 0.005 - 1e-9 <= got["a_0", 1].margin <= 0.05 and got["a_0", 1].failing == "E_A contains E_D"
+    assert "weakest direction is e_a +" in rob.summary()

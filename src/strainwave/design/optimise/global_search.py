@@ -323,8 +323,10 @@ def _band_and_polish(cache: dict, run, record, search: Budget, size: int, settin
     for o in pool:
         if o.violation == 0:
             continue
+        # Centre in the band where robustness is asked for: the passing stretch of e_a is a fraction of
+        # a micrometre wide, and its middle is the design furthest from both cliffs.
         band_search(o.design, convex_offset(o.design), o.design.rack.convex_center_shift, run, record,
-                    refine=6, centre=settings.robust)
+                    refine=6, centre=settings.robust or settings.require_robust)
     passing = sorted((o for o in cache.values() if o.passed and o.violation == 0), key=lambda o: o.score)
     for k, o in enumerate(passing[:settings.polish]):
         share = search.used + (size - search.used) // (settings.polish - k)

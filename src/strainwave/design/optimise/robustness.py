@@ -4,9 +4,9 @@ A design is robust to tolerances (default 1 um on lengths, 0.01 deg on a_0, :cla
 it still passes every check with each free rack parameter alone moved by plus and minus its
 tolerance, evaluated at the default accuracy (coarse grids overstate the tip corner's clearance from
 the CS flank). Its robustness margin per parameter and sign is the largest such move at which it
-still passes: found by doubling from the tolerance while it passes (up to ``reach`` tolerances) and
-bisection below the first failing move (``steps`` halvings), so each margin is bracketed, the
-passing end reported.
+still passes: found by doubling from the tolerance while it passes (up to ``reach`` tolerances), or
+halving it while it fails (down to 1/2**REACH_DOWN of it), then bisection between the last passing and
+the first failing move (``steps`` halvings), so each margin is bracketed, the passing end reported.
 
 Every evaluation goes through a ``failing`` callable (default: :func:`_failing` at ``accuracy``); the
 optimiser passes one that spends its evaluation budget and remembers designs already judged. Where
@@ -26,6 +26,10 @@ from strainwave.design.optimise.candidates import with_rack_values
 from strainwave.design.pipeline import Accuracy, evaluate
 from strainwave.design.suggest import design_to_dict
 from strainwave.errors import DesignError, GeometryError
+
+#: A move failing at the tolerance is halved down to tolerance / 2**REACH_DOWN (1/64: 0.016 um on
+#: 1 um) looking for the margin; below that the margin is reported as 0.
+REACH_DOWN = 6
 
 #: Free variables of the optimiser -> (rack file key moved, unit of the tolerance).
 MOVED = {"pressure_angle": ("pressure_angle_deg", "deg"), "convex_radius": ("convex_radius", "mm"),
@@ -135,6 +139,8 @@ def robustness(design: Design, free: tuple, tolerances: Tolerances = Tolerances(
         tol = tolerances.of(MOVED[name][1])
         for sign in (-1, 1):
             at_tolerance.append((name, sign, tol, judge(_moved(design, name, sign * tol))))
+    # A design failing as it stands has no margin: do not look for one below the tolerance.
+    base_passes = margins and judge(design) == ""
     out = []
     for name, sign, tol, fails in at_tolerance:
         ok = fails == ""
@@ -150,7 +156,17 @@ def robustness(design: Design, free: tuple, tolerances: Tolerances = Tolerances(
                             bad, bad_fails = move, f
                             break
                         good, move = move, 2 * move
-                if bad is not None:
+                elif base_passes:
+                    # A knife edge: halve the move until it passes (down to tol / 2**reach_down), so
+                    # that a margin far below the tolerance is still measured, not reported as 0.
+                    move = tol / 2
+                    while move >= tol / 2 ** REACH_DOWN:
+                        f = judge(_moved(design, name, sign * move))
+                        if not f:
+                            good = move
+                            break
+                        bad, bad_fails, move = move, f, move / 2
+                if bad is not None and good > 0:
                     for _ in range(steps):
                         mid = 0.5 * (good + bad)
                         f = judge(_moved(design, name, sign * mid))
