@@ -17,6 +17,10 @@ normal changes there), which no contact figure depends on. Readings (docs/readin
 * interference: some point inside the CS material by more than a tolerance, at any phi;
 * the largest clearance while meshing: over phi up to the meshing start.
 
+Both extremes are solved, over phi (zooming samples from the best grid sample) and over the FS
+outline (:func:`outline_clearance`: the best samples' neighbourhoods searched on the FS curves), so
+neither moves with the phi grid or the outline's sample spacing.
+
 A quarter of the wave meshes both flanks: the FS right flank at phi and, by symmetry, the left flank
 at -phi. The tooth's clearance at phi in [0, 90 deg] is the smaller of the right flank's at +phi and -phi.
 """
@@ -36,22 +40,26 @@ from strainwave.drive.kinematics import to_cs
 
 @dataclass(frozen=True)
 class FlankSamples:
-    """Points of the FS right flank (root to tip corner) and tip land, with their part names."""
+    """Points of the FS right flank (root to tip corner) and tip land, with their part names, the
+    curves they were sampled on (``segments[part]``) and their parameters there (``u``)."""
 
     points: np.ndarray      # (n, 2) tooth frame
     part: np.ndarray        # (n,) index into names
     names: tuple
     corner_index: int
+    segments: tuple = ()    # the FS flank segments, then the tip land
+    u: np.ndarray | None = None
 
 
 def flank_samples(fs, spacing: float) -> FlankSamples:
     """Sample the FS outline at about ``spacing`` mm; the tip corner is one sample of its own."""
-    pts, part, names = [], [], []
+    pts, part, names, us = [], [], [], []
     for k, seg in enumerate(fs.flank):
         n = sample_count(seg, spacing)
         u = np.linspace(seg.u_start, seg.u_end, n)
         keep = slice(None) if k == len(fs.flank) - 1 else slice(0, -1)
         pts.append(seg.point(u)[keep])
+        us.append(u[keep])
         part.append(np.full(len(u[keep]), k))
         names.append(seg.name)
     corner_index = sum(len(p) for p in pts) - 1
@@ -59,9 +67,11 @@ def flank_samples(fs, spacing: float) -> FlankSamples:
     n = max(3, int(math.ceil(land.radius * (land.u_end - land.u_start) / 2 / spacing)) + 1)
     u = np.linspace(land.u_start, 0.5 * (land.u_start + land.u_end), n)[1:]
     pts.append(land.point(u))
+    us.append(u)
     part.append(np.full(len(u), len(names)))
     names.append(land.name)
-    return FlankSamples(np.concatenate(pts), np.concatenate(part), tuple(names), corner_index)
+    return FlankSamples(np.concatenate(pts), np.concatenate(part), tuple(names), corner_index,
+                        tuple(fs.flank) + (land,), np.concatenate(us))
 
 
 @dataclass(frozen=True)
@@ -164,6 +174,74 @@ def tooth_clearance(fs_samples, motion, wall, tip_theta: float, half_pitch_angle
     return np.minimum(c[: phi.size], c[phi.size:])
 
 
+#: The zooming search over the FS outline (:func:`outline_clearance`): rounds and samples per round.
+ZOOM_ROUNDS, ZOOM_POINTS = 5, 17
+
+
+def outline_clearance(fs_samples: FlankSamples, motion, wall: CSWall, phi, tip_theta: float,
+                      half_pitch_angle: float) -> np.ndarray:
+    """The smallest clearance (mm) over the FS outline (right flank and tip land) at each phi (rad),
+    solved over the outline: for every FS part whose best sample lies within one sample spacing of the
+    best overall (between samples the clearance cannot dip by more than half a spacing), the stretch
+    between that sample and each neighbour, on the part's own curve up to its ends (so a stretch next
+    to a junction is searched too), is searched by ZOOM_ROUNDS rounds of ZOOM_POINTS samples, each
+    round zooming on the best (its bracket shrinks 8-fold a round: to 1/8**ZOOM_ROUNDS of the sample
+    spacing, 0.1 nm at 4 um; a smooth minimum is then exact to ~1e-14 mm and one on a kink to its
+    slope times 0.1 nm). A contact point between two samples is found, not read high by the sampling; the result
+    never exceeds the sampled value.
+    """
+    phi = np.atleast_1d(np.asarray(phi, dtype=float))
+    state = motion.state(phi)
+    gap = solid_clearance(wall, tip_theta, half_pitch_angle, to_cs(fs_samples.points[None, :, :], state.per_point()))
+    best = gap.min(axis=1)
+    u, part, segments = fs_samples.u, fs_samples.part, fs_samples.segments
+    if u is None or not segments or len(u) < 2:
+        return best
+    n = len(u)
+    window = float(np.max(np.hypot(*np.diff(fs_samples.points, axis=0).T)))
+    rows, parts, lo, mid, hi = [], [], [], [], []
+    for j, seg in enumerate(segments):
+        idx = np.nonzero(part == j)[0]
+        if not idx.size:
+            continue
+        k = idx[np.argmin(gap[:, idx], axis=1)]
+        near = np.nonzero(gap[np.arange(len(phi)), k] <= best + window)[0]
+        k = k[near]
+        # The tip land is sampled to its middle (the other half is the left flank's, at -phi).
+        u_end = seg.u_end if j < len(segments) - 1 else u[idx[-1]]
+        before, after = np.maximum(k - 1, 0), np.minimum(k + 1, n - 1)
+        rows.append(near)
+        parts.append(np.full(near.size, j))
+        lo.append(np.where((k > 0) & (part[before] == j), u[before], seg.u_start))
+        mid.append(u[k])
+        hi.append(np.where((k < n - 1) & (part[after] == j), u[after], u_end))
+    rows, parts = np.concatenate(rows * 2), np.concatenate(parts * 2)
+    a, b = np.concatenate(lo + mid), np.concatenate(mid + hi)
+    sub = motion.state(phi[rows]).per_point()
+    steps = np.linspace(0.0, 1.0, ZOOM_POINTS)
+    lowest = np.full(a.shape, np.inf)
+    for _ in range(ZOOM_ROUNDS):
+        x = a[:, None] + (b - a)[:, None] * steps
+        pts = np.empty(x.shape + (2,))
+        for j in np.unique(parts):
+            sel = parts == j
+            pts[sel] = segments[j].point(x[sel].ravel()).reshape(-1, ZOOM_POINTS, 2)
+        c = solid_clearance(wall, tip_theta, half_pitch_angle, to_cs(pts, sub))
+        i = np.argmin(c, axis=1)
+        lowest = np.minimum(lowest, c[np.arange(len(i)), i])
+        h = (b - a) / (ZOOM_POINTS - 1)
+        a, b = np.maximum(x[np.arange(len(i)), i] - h, a), np.minimum(x[np.arange(len(i)), i] + h, b)
+    np.minimum.at(best, rows, lowest)
+    return best
+
+
+def tooth_outline_clearance(fs_samples, motion, wall, tip_theta: float, half_pitch_angle: float, phi) -> np.ndarray:
+    """:func:`tooth_clearance` solved over the FS outline (:func:`outline_clearance`), both flanks."""
+    phi = np.atleast_1d(np.asarray(phi, dtype=float))
+    c = outline_clearance(fs_samples, motion, wall, np.concatenate([phi, -phi]), tip_theta, half_pitch_angle)
+    return np.minimum(c[: phi.size], c[phi.size:])
+
+
 @dataclass(frozen=True)
 class Meshing:
     """Contact and clearance over the quarter wave phi in [0, 90 deg] (angles in rad, lengths in mm).
@@ -228,6 +306,10 @@ def meshing(fs_samples, motion, wall, tip_theta: float, half_pitch_angle: float,
     def tooth_at(x):
         return tooth_clearance(fs_samples, motion, wall, tip_theta, half_pitch_angle, x)
 
+    def exact_at(x):
+        # The extremes are solved over the FS outline too, not read on its samples.
+        return tooth_outline_clearance(fs_samples, motion, wall, tip_theta, half_pitch_angle, x)
+
     near = tooth <= near_tolerance
     flips = np.nonzero(near[1:] != near[:-1])[0]
     edges = {}
@@ -243,10 +325,8 @@ def meshing(fs_samples, motion, wall, tip_theta: float, half_pitch_angle: float,
     # The smallest clearance over the whole motion (both flanks): the best sample, then three rounds of
     # 17 samples zooming in on it (to 1/512 of the grid step).
     j = int(np.argmin(tooth))
-    min_phi, neg = maximise_zoom(lambda z: -tooth_at(z), phi[max(j - 1, 0)], phi[min(j + 1, n - 1)])
+    min_phi, neg = maximise_zoom(lambda z: -exact_at(z), phi[max(j - 1, 0)], phi[min(j + 1, n - 1)])
     min_c = -neg
-    if min_c >= tooth[j]:
-        min_phi, min_c = float(phi[j]), float(tooth[j])
     at = clearance(fs_samples, motion, wall, np.array([min_phi, -min_phi]), tip_theta, half_pitch_angle)
     side = int(np.argmin(at.clearance))
     max_in, max_phi = float("nan"), float("nan")
@@ -256,9 +336,7 @@ def meshing(fs_samples, motion, wall, tip_theta: float, half_pitch_angle: float,
         grid = np.append(phi[phi < meshing_start], meshing_start)
         vals = np.append(tooth[phi < meshing_start], tooth_at(np.array([meshing_start])))
         k = int(np.argmax(vals))
-        max_phi, max_in = maximise_zoom(tooth_at, grid[max(k - 1, 0)], grid[min(k + 1, grid.size - 1)])
-        if max_in < vals[k]:
-            max_in, max_phi = float(vals[k]), float(grid[k])
+        max_phi, max_in = maximise_zoom(exact_at, grid[max(k - 1, 0)], grid[min(k + 1, grid.size - 1)])
     return Meshing(phi, tooth, right, left, meshing_start, list(contact_intervals), share, near_tolerance,
                    near_runs, sum(b - a for a, b in near_runs) / (math.pi / 2), min_c, min_phi,
                    str(at.part[side]), float(at.radius[side]), max_in, max_phi)

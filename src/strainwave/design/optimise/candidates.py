@@ -254,16 +254,17 @@ class Progress:
     """Progress lines on stderr: evaluations spent (of the budget), time used and left, a text; lines
     wrapped at :data:`LINE_WIDTH` characters."""
 
-    def __init__(self, enabled: bool, budget: int | None = None):
-        self.enabled, self.budget, self.start = enabled, budget, time.perf_counter()
+    def __init__(self, enabled: bool, budget: int | None = None, counted: int = 0):
+        """``counted``: evaluations already spent when this stage starts (its time rate excludes them)."""
+        self.enabled, self.budget, self.counted, self.start = enabled, budget, counted, time.perf_counter()
 
     def line(self, count: int, text: str) -> None:
         if not self.enabled:
             return
         used = time.perf_counter() - self.start
         left = ""
-        if self.budget and count:
-            left = f", ~{used / count * max(0, self.budget - count):.0f} s left"
+        if self.budget and count > self.counted:
+            left = f", ~{used / (count - self.counted) * max(0, self.budget - count):.0f} s left"
         head = f"[{count:4d}{'/' + str(self.budget) if self.budget else ''} {used:5.1f} s{left}] "
         print(textwrap.fill(head + text, LINE_WIDTH, subsequent_indent=" " * 8, break_on_hyphens=False),
               file=sys.stderr, flush=True)

@@ -92,7 +92,7 @@ def optimise_global(design: Design, settings: Settings = Settings(), budget: Bud
     the rest.
     """
     budget = budget if budget is not None else Budget(settings.max_evaluations)
-    prog = Progress(settings.progress, budget.root.limit)
+    prog = Progress(settings.progress, budget.root.limit, budget.root.used)
     free = tuple(settings.free)
     judge = budgeted_judge(budget)
     tolerances = Tolerances(settings.tolerance_length, settings.tolerance_angle_deg)
@@ -174,7 +174,7 @@ def optimise_in_box(design: Design, settings: Settings, budget: Budget | None = 
     size = _portion(budget, reserve)
     size = settings.max_evaluations if size is None else min(size, settings.max_evaluations)
     search = budget.share(size)
-    prog = Progress(settings.progress, budget.root.limit)
+    prog = Progress(settings.progress, budget.root.limit, budget.root.used)
     cache: dict = {}
     steps: list[Step] = []
     notes: list[str] = []

@@ -50,7 +50,7 @@ def paper_loop(design: Design, accuracy: Accuracy = SEARCH_ACCURACY, max_iterati
     if budget.left is not None and budget.left < 2:
         raise ValueError("the paper loop needs an evaluation budget of at least 2")
     search = budget.share(None if budget.left is None else budget.left - 1)
-    prog = Progress(progress, budget.root.limit)
+    prog = Progress(progress, budget.root.limit, budget.root.used)
     steps: list[Step] = []
     seen: list[Outcome] = []
     notes: list[str] = []
