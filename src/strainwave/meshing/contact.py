@@ -217,6 +217,7 @@ def outline_clearance(fs_samples: FlankSamples, motion, wall: CSWall, phi, tip_t
         hi.append(np.where((k < n - 1) & (part[after] == j), u[after], u_end))
     rows, parts = np.concatenate(rows * 2), np.concatenate(parts * 2)
     a, b = np.concatenate(lo + mid), np.concatenate(mid + hi)
+    a, b = np.minimum(a, b), np.maximum(a, b)           # some FS curves run with decreasing u
     sub = motion.state(phi[rows]).per_point()
     steps = np.linspace(0.0, 1.0, ZOOM_POINTS)
     lowest = np.full(a.shape, np.inf)

@@ -156,23 +156,31 @@ def violations(ev, round_margin: float = 0.0, limit_margin: float = 0.0) -> dict
     rk = ev.rack.derived
     round_min = 0.4 * m * (1 + round_margin)
     inside = 1.0 - limit_margin
+
+    def over(value, limit, scale):
+        # A figure that cannot be computed (NaN: e.g. no double envelope in the zone) fails its check:
+        # it must not read as satisfied (max(0, nan) is 0).
+        return max(0.0, value - limit) / scale if math.isfinite(value - limit) else UNDEFINED_VIOLATION
+
     edge = f["edge_contact_radial_extent_mm"]
     return {
-        "FS tip thickness": max(0.0, 0.2 * m - f["fs_tip_thickness_mm"]) / (0.2 * m),
+        "FS tip thickness": over(0.2 * m, f["fs_tip_thickness_mm"], 0.2 * m),
         # "> 30 %" is strict; a tenth of a percent keeps the optimum off the boundary.
-        "meshing area": max(0.0, 30.1 - f["meshing_area_percent"]) / 30.0,
-        "E_A contains E_D": max(0.0, f["gap_dedendum_outside_mm"] - inside * a.containment_tolerance)
-        / a.containment_tolerance,
-        "double-envelope gap": max(0.0, f["gap_addendum_outside_with_tip_corner_mm"] - inside * a.gap_limit_modules * m)
-        / (a.gap_limit_modules * m),
-        "no interference": max(0.0, -f["min_clearance_mm"] - inside * a.interference_tolerance)
-        / a.interference_tolerance,
+        "meshing area": over(30.1, f["meshing_area_percent"], 30.0),
+        "E_A contains E_D": over(f["gap_dedendum_outside_mm"], inside * a.containment_tolerance, a.containment_tolerance),
+        "double-envelope gap": over(f["gap_addendum_outside_with_tip_corner_mm"], inside * a.gap_limit_modules * m,
+                                    a.gap_limit_modules * m),
+        "no interference": over(-f["min_clearance_mm"], inside * a.interference_tolerance, a.interference_tolerance),
         # The corner's stretch of CS flank measured in 0.01 m, plus a floor so that any edge contact counts.
         "no edge contact": (edge / (0.01 * m) + 0.1) if f["edge_contact"] else 0.0,
-        "tip round R_a": max(0.0, round_min - rk["tip_fillet_radius_mm"]) / (0.4 * m),
-        "root round R_f": max(0.0, round_min - rk["root_fillet_radius_mm"]) / (0.4 * m),
+        "tip round R_a": over(round_min, rk["tip_fillet_radius_mm"], 0.4 * m),
+        "root round R_f": over(round_min, rk["root_fillet_radius_mm"], 0.4 * m),
         "no undercut": float(len(f["undercut"])),
     }
+
+
+#: The violation of a check whose figure cannot be computed (NaN).
+UNDEFINED_VIOLATION = 10.0
 
 
 #: The checks a move of e_a (at fixed l_a) trades against each other (:func:`side`); a candidate

@@ -137,6 +137,11 @@ def _optimise_boxes(design: Design, settings: Settings, budget: Budget, judge) -
                                              max_evaluations=settings.max_evaluations - first.evaluations),
                              budget, judge)
     notes = ("nothing passed every check in the paper's box; searched the wide box",) + first.notes + second.notes
+    if not second.confirmed.passed and (first.best.violation, first.best.score) < (second.best.violation,
+                                                                                   second.best.score):
+        # Neither box gave a passing design: keep the less violating of the two.
+        second = replace(second, best=first.best, confirmed=first.confirmed, robustness=first.robustness)
+        notes += ("nothing passed in the wide box either; the paper's box's least violating design is kept",)
     return replace(second, start=first.start, steps=first.steps + second.steps,
                    seconds=first.seconds + second.seconds, notes=notes)
 

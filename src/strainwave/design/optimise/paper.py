@@ -70,8 +70,9 @@ def paper_loop(design: Design, accuracy: Accuracy = SEARCH_ACCURACY, max_iterati
         best = _loop(design, start, run, record, steps, max_iterations, m)
     except BudgetSpent:
         best = min(seen, key=lambda x: (x.violation, x.score))
-        notes.append(f"the evaluation budget ({budget.root.limit}) was spent after {len(steps)} iterations; "
-                     "the least violating design seen is kept")
+        share = "" if budget.limit == budget.root.limit else f"its share ({budget.limit}) of "
+        notes.append(f"the paper loop spent {share}the evaluation budget ({budget.root.limit}) after "
+                     f"{len(steps)} iterations; the least violating design seen is kept")
     budget.spend()
     confirmed = evaluate(best.design)
     return Result("paper", start, best, confirmed, tuple(steps), budget.used, time.perf_counter() - t0,

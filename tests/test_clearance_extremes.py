@@ -1,0 +1,64 @@
+"""The clearance extremes are solved over the FS outline (meshing/contact.outline_clearance), checked
+against a brute-force route: every FS curve sampled 20,000 times, each point's clearance to the CS
+solid, and again 20,000 times across the two steps around its best (the clearance can jump where
+the nearest CS feature changes: at -30 deg the FS dedendum's smallest clearance sits on such a jump,
+which one pass of samples misses by 0.2 um), the smallest taken."""
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from strainwave.design.files import paper_example
+from strainwave.design.pipeline import Accuracy, evaluate
+from strainwave.drive.kinematics import MotionState, to_cs
+from strainwave.meshing.contact import clearance, outline_clearance, solid_clearance
+
+EV = evaluate(paper_example(), sensitivity=False)
+HALF_PITCH = math.pi / EV.design.drive.circular_spline_teeth
+
+
+def brute_force(phi: np.ndarray) -> np.ndarray:
+    s, st = EV.samples, EV.motion.state(phi)
+    out = np.full(phi.shape, np.inf)
+    for j, seg in enumerate(s.segments):
+        end = seg.u_end if j < len(s.segments) - 1 else s.u[s.part == j][-1]
+        u = np.linspace(seg.u_start, end, 20_001)
+        for i in range(phi.size):
+            one = MotionState(st.turn[i], st.turn_rate[i], st.origin[i], st.origin_rate[i])
+            c = solid_clearance(EV.wall, EV.cs_tip_theta, HALF_PITCH, to_cs(seg.point(u), one))
+            k = int(np.argmin(c))
+            fine = np.linspace(u[max(k - 1, 0)], u[min(k + 1, u.size - 1)], 20_001)
+            c2 = solid_clearance(EV.wall, EV.cs_tip_theta, HALF_PITCH, to_cs(seg.point(fine), one))
+            out[i] = min(out[i], c.min(), c2.min())
+    return out
+
+
+def test_outline_clearance_matches_brute_force_and_never_exceeds_the_samples():
+    # Near the major axis, far from contact, flank contact, the tip corner's stretch, the left flank.
+    phi = np.radians([5.0, 20.0, 40.0, 57.6, 62.0, -30.0, -57.6])
+    exact = outline_clearance(EV.samples, EV.motion, EV.wall, phi, EV.cs_tip_theta, HALF_PITCH)
+    sampled = clearance(EV.samples, EV.motion, EV.wall, phi, EV.cs_tip_theta, HALF_PITCH)
+    brute = brute_force(phi)
+    # Near contact (within 3 um) the clearance is smooth along the outline: both agree to 1e-12 mm.
+    near = np.abs(brute) < 3e-3
+    assert near.sum() == 5 and np.all(np.abs(exact - brute)[near] <= 1e-12)
+    # Far from contact, at a jump of the clearance (-30 deg), the zoom ends within 5 nm of it.
+    assert np.all(np.abs(exact - brute)[~near] <= 5e-9)
+    gap = solid_clearance(EV.wall, EV.cs_tip_theta, HALF_PITCH,
+                          to_cs(EV.samples.points[None], EV.motion.state(phi).per_point())).min(axis=1)
+    assert np.all(exact <= gap)
+    # At 20 deg the sharpened samples read 0.62 nm high; at -30 deg the samples 0.41 um high.
+    assert sampled.clearance[1] - exact[1] == pytest.approx(6.2e-7, abs=0.3e-7)
+    assert gap[5] - exact[5] == pytest.approx(4.13e-4, abs=0.03e-4)
+
+
+def test_clearance_extremes_do_not_move_with_the_outline_spacing():
+    # Halving the FS sample spacing (4 um -> 2 um) moved the largest clearance while meshing by 0.22 nm
+    # and the smallest clearance by 0.24 nm before the extremes were solved over the outline.
+    fine = evaluate(paper_example(), replace(Accuracy(), contact_spacing=0.002), sensitivity=False).figures
+    f = EV.figures
+    assert f["max_clearance_in_meshing_zone_mm"] == pytest.approx(fine["max_clearance_in_meshing_zone_mm"], abs=1e-11)
+    assert f["min_clearance_mm"] == pytest.approx(fine["min_clearance_mm"], abs=1e-11)
+    assert abs(f["min_clearance_mm"]) <= 1e-10          # the CS is the FS's envelope: contact at zero
