@@ -31,13 +31,19 @@ from dataclasses import dataclass
 import numpy as np
 
 from strainwave.asbuilt.solver import (Gear, closing_angles, cs_offset, flank_clearance, ideal_output,
-                                       lever_arm, lever_estimate, offset_gradient)
+                                       lever_arm, lever_estimate, offset_gradient, polish_closing, tooth_state)
+from strainwave.drive.kinematics import to_cs
+from strainwave.meshing.contact import solid_clearance
 
 #: A contact whose normal's lever arm about the axis is below this fraction of r_G (the normal within
 #: about 11.5 deg of the radius: the FS tip on the CS root) carries no torque and closes nothing.
 RADIAL_LEVER_FRACTION = 0.2
 #: Samples each side of the table's closest sample searched when the FS ring is offset.
 WINDOW = 12
+#: Samples each side of the search's closest sample that the polish (:func:`polish`) looks at.
+POLISH_WINDOW = 3
+#: A flank's other local minimum of the sampled clearance within this (mm) is polished as a second contact.
+SECOND_CONTACT_MM = 0.005
 
 
 @dataclass(frozen=True)
@@ -90,6 +96,43 @@ def table_phi(flexspline_teeth: int, steps: int) -> np.ndarray:
     return np.mod(m * 2 * math.pi / (steps * flexspline_teeth) + math.pi / 2, math.pi) - math.pi / 2
 
 
+def polish(gear: Gear, body, psi, offset, mirror: bool, delta, closest, lever):
+    """The closing angles ``delta`` solved again on the exact FS outline (:func:`polish_closing`).
+
+    The search sharpens the clearance between samples by a parabola through the closest three; near
+    a contact of strongly curved flanks, or on a crease of the CS wall, the gap is far from a parabola
+    over one sample spacing and the closing angle was off by up to about 7e-9 rad. The polish
+    minimises over the exact outline within a window of samples around the search's closest one, and
+    around the flank's best other local minimum of the sampled clearance within SECOND_CONTACT_MM (a
+    flank that touches at two points, where E_A and E_D cross): the first of them to close.
+    """
+    ok = np.nonzero(np.isfinite(delta))[0]
+    out = delta.copy()
+    if not ok.size:
+        return out
+    s = gear.pair.samples
+    last = len(s.points) - 1
+    span = np.arange(-POLISH_WINDOW, POLISH_WINDOW + 1)[None, :]
+    args = (gear, body[ok], psi[ok], offset[ok], mirror, delta[ok], lever[ok])
+    out[ok] = polish_closing(*args, np.clip(closest[ok, None] + span, 0, last))
+    # The other contacts: local minima of the sampled clearance outside the first window.
+    sign = -1.0 if mirror else 1.0
+    state = tooth_state(gear, body[ok] + sign * delta[ok], psi[ok], offset[ok], mirror).per_point()
+    p = gear.pair
+    g = solid_clearance(p.wall, p.tip_theta, p.half_pitch, to_cs(s.points[None, :, :], state))
+    local = (g <= np.roll(g, 1, axis=1)) & (g <= np.roll(g, -1, axis=1)) & (g < SECOND_CONTACT_MM)
+    local &= np.abs(np.arange(len(s.points))[None, :] - closest[ok, None]) > 2 * POLISH_WINDOW
+    g = np.where(local, g, np.inf)
+    other = np.argmin(g, axis=1)
+    has = np.nonzero(np.isfinite(g[np.arange(ok.size), other]))[0]
+    if has.size:
+        sub = tuple(a[has] if isinstance(a, np.ndarray) else a for a in args)
+        second = polish_closing(*sub, np.clip(other[has, None] + span, 0, last), strict=False,
+                                reach=SECOND_CONTACT_MM / np.min(lever[ok][has]))
+        out[ok[has]] = np.fmin(out[ok[has]], second)
+    return out
+
+
 def solve_table(gear: Gear, drive, pressure_angle: float, steps: int, screen: float) -> Table:
     """Closing angles of every tooth position of the ``steps``-per-pitch grid (ideal kinematics).
 
@@ -117,8 +160,9 @@ def solve_table(gear: Gear, drive, pressure_angle: float, steps: int, screen: fl
         if near.size:
             d, k = closing_angles(gear, body[near], psi[near], offset[near], mirror, np.zeros(near.size),
                                   np.full(near.size, guess), window)
-            delta[near], closest[near] = d, k
+            closest[near] = k
             lever[near] = lever_arm(gear, body[near], psi[near], offset[near], mirror, d)
+            delta[near] = polish(gear, body[near], psi[near], offset[near], mirror, d, k, lever[near])
             radial = lever < RADIAL_LEVER_FRACTION * drive.cs_pitch_radius
             delta[radial], lever[radial] = np.nan, np.nan
             grad[near] = offset_gradient(gear, body[near], psi[near], mirror, delta[near])

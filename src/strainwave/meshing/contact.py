@@ -47,31 +47,31 @@ class FlankSamples:
     part: np.ndarray        # (n,) index into names
     names: tuple
     corner_index: int
-    segments: tuple = ()    # the FS flank segments, then the tip land
-    u: np.ndarray | None = None
+    u: np.ndarray | None = None     # (n,) each point's parameter on its segment (fs.flank + (fs.tip_land,))
+    segments: tuple = ()            # those segments: fs.flank + (fs.tip_land,)
 
 
 def flank_samples(fs, spacing: float) -> FlankSamples:
     """Sample the FS outline at about ``spacing`` mm; the tip corner is one sample of its own."""
-    pts, part, names, us = [], [], [], []
+    pts, part, names, params = [], [], [], []
     for k, seg in enumerate(fs.flank):
         n = sample_count(seg, spacing)
         u = np.linspace(seg.u_start, seg.u_end, n)
         keep = slice(None) if k == len(fs.flank) - 1 else slice(0, -1)
         pts.append(seg.point(u)[keep])
-        us.append(u[keep])
         part.append(np.full(len(u[keep]), k))
+        params.append(u[keep])
         names.append(seg.name)
     corner_index = sum(len(p) for p in pts) - 1
     land = fs.tip_land
     n = max(3, int(math.ceil(land.radius * (land.u_end - land.u_start) / 2 / spacing)) + 1)
     u = np.linspace(land.u_start, 0.5 * (land.u_start + land.u_end), n)[1:]
     pts.append(land.point(u))
-    us.append(u)
     part.append(np.full(len(u), len(names)))
+    params.append(u)
     names.append(land.name)
-    return FlankSamples(np.concatenate(pts), np.concatenate(part), tuple(names), corner_index,
-                        tuple(fs.flank) + (land,), np.concatenate(us))
+    return FlankSamples(np.concatenate(pts), np.concatenate(part), tuple(names), corner_index, np.concatenate(params),
+                        tuple(fs.flank) + (land,))
 
 
 @dataclass(frozen=True)

@@ -28,7 +28,9 @@ def asbuilt_section(ev) -> str:
     f = result.figures
     rows = [("root clearance at the major axis", f"{f['root_clearance_um']:.3f} um"),
             ("tip clearance at the major axis", f"{f['tip_clearance_um']:.3f} um"),
-            ("backlash (dead band) over a turn", f"{f['backlash_min_arcsec']:.3f} .. {f['backlash_max_arcsec']:.3f} arcsec"),
+            ("backlash (dead band) over a turn", f"{f['backlash_min_arcsec']:.3f} .. {f['backlash_max_arcsec']:.3f} arcsec"
+             + (f" — interference (the flanks overlap; a CS thickness allowance of "
+                f"{f['cs_thickness_allowance_to_clear_um']:.2f} um clears it)" if f["interference_as_built"] else "")),
             ("lost motion (mean dead band)", f"{f['lost_motion_arcsec']:.3f} arcsec"),
             ("transmission error p-p (drive / reverse)",
              f"{f['transmission_error_pp_arcsec']:.4f} / {f['transmission_error_reverse_pp_arcsec']:.4f} arcsec"),
@@ -38,14 +40,14 @@ def asbuilt_section(ev) -> str:
         rows += [(f"peak tooth load at {ld['torque_nm']:g} N m", f"{ld['peak_tooth_load_n']:.2f} N "
                   f"(uniform estimate {ld['uniform_estimate_n']:.2f} N), {ld['loaded_teeth_min']} .. {ld['loaded_teeth_max']} teeth"),
                  ("mesh torsional stiffness", f"{ld['mesh_stiffness_nm_per_arcmin']:.1f} N m/arcmin"),
-                 ("root / contact stress", f"{ld['root_stress_mpa']:.1f} / {ld['contact_stress_mpa']:.1f} MPa")]
+                 ("root / contact stress", f"{ld['root_stress_mpa']:.1f} / {ld.get('contact_stress_mpa', float('nan')):.1f} MPa")]
     table = "<table>" + "".join(f"<tr><th>{html.escape(a)}</th><td>{html.escape(b)}</td></tr>" for a, b in rows) + "</table>"
     secs = ""
     if result.sections:
-        head = ("z (mm)", "w0 (mm)", "meshing start (deg)", "min clearance (um)", "backlash (arcsec)", "relief (um)", "flag")
+        head = ("z (mm)", "w0 (mm)", "near contact ends (deg)", "near contact (%)", "min clearance (um)", "backlash (arcsec)", "relief (um)", "flag")
         body = "".join(
             "<tr>" + "".join(f"<td>{html.escape(str(v))}</td>" for v in (
-                f"{s['z_mm']:.2f}", f"{s['w0_mm']:.5f}", f"{s['meshing_start_deg']:.2f}", f"{s['min_clearance_um']:.3f}",
+                f"{s['z_mm']:.2f}", f"{s['w0_mm']:.5f}", f"{s['near_contact_end_deg']:.2f}", f"{s['near_contact_percent']:.1f}", f"{s['min_clearance_um']:.3f}",
                 f"{s['backlash_min_arcsec']:.2f} .. {s['backlash_max_arcsec']:.2f}", f"{s['suggested_relief_um']:.3f}",
                 ("interference " if s["interference"] else "") + ("contact lost" if s["contact_lost"] else ""))) + "</tr>"
             for s in result.sections)
