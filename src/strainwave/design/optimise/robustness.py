@@ -166,7 +166,12 @@ def robustness(design: Design, free: tuple, tolerances: Tolerances = Tolerances(
         for sign in (-1, 1):
             at_tolerance.append((direction, sign, tol, judge(direction.move(design, sign * tol))))
     # A design failing as it stands has no margin: do not look for one below the tolerance.
-    base_passes = margins and judge(design) == ""
+    base_passes, base_judged = False, True
+    if margins and any(fails for *_, fails in at_tolerance):
+        try:
+            base_passes = judge(design) == ""
+        except BudgetSpent:
+            base_judged = False
     out = []
     for direction, sign, tol, fails in at_tolerance:
         ok = fails == ""
@@ -202,5 +207,6 @@ def robustness(design: Design, free: tuple, tolerances: Tolerances = Tolerances(
                             good = mid
             except BudgetSpent:
                 complete = False
+        complete = complete and (ok or base_judged)
         out.append(Margin(direction.name, direction.symbol, sign, direction.unit, tol, ok, good, bad_fails, complete))
     return Robustness(tuple(out), tolerances)
