@@ -105,6 +105,39 @@ def _crossings(cand, radii, t_lo: float, t_hi: float) -> list[float]:
     return out
 
 
+#: The zooming search of :func:`nearest_distance`: rounds and samples per round.
+NEAREST_ROUNDS, NEAREST_POINTS = 6, 17
+
+
+def nearest_distance(radius, theta, cands, first_order) -> np.ndarray:
+    """Distance (mm) from each polar point (``radius``, ``theta``) to the outer curve of ``cands``
+    (their largest R at each polar angle, :func:`~strainwave.meshing.circular_spline.reach`).
+
+    The nearest point lies no further than the point on the same ray, so within an angle of about
+    ``first_order`` (an estimate of the distance, mm) over R either side: that window is searched by
+    NEAREST_ROUNDS rounds of NEAREST_POINTS samples, each zooming 8-fold on the best (to 4e-6 of the
+    window: a micrometre gap is then exact to ~1e-17 mm where the curve is smooth and to its slope
+    times 4e-12 mm on a kink).
+    """
+    radius, theta = np.asarray(radius, float), np.asarray(theta, float)
+    spread = 2.0 * np.maximum(np.asarray(first_order, float), 1e-9) / radius + 1e-12
+    lo, hi = theta - spread, theta + spread
+    steps = np.linspace(0.0, 1.0, NEAREST_POINTS)
+    px, py = radius * np.sin(theta), radius * np.cos(theta)
+    best = np.full(theta.shape, np.inf)
+    rows = np.arange(theta.size)
+    for _ in range(NEAREST_ROUNDS):
+        t = lo[:, None] + (hi - lo)[:, None] * steps
+        r = reach(cands, t.ravel())[0].reshape(t.shape)
+        d = np.hypot(px[:, None] - r * np.sin(t), py[:, None] - r * np.cos(t))
+        d[~np.isfinite(r)] = np.inf
+        i = np.argmin(d, axis=1)
+        best = np.minimum(best, d[rows, i])
+        h = (hi - lo) / (NEAREST_POINTS - 1)
+        lo, hi = t[rows, i] - h, t[rows, i] + h
+    return best
+
+
 def envelope_gap(cands, r_low: float, r_high: float, count: int = 801,
                  addendum_sources=ADDENDUM_SOURCES) -> EnvelopeGap:
     """Compare E_A (the FS addendum's envelope; with ``addendum_sources`` = ADDENDUM_SOURCES also its
@@ -114,9 +147,9 @@ def envelope_gap(cands, r_low: float, r_high: float, count: int = 801,
     [r_low, r_high], the CS addendum from r_aG to r_G; the inner one may lie below r_aG, and how far
     is then the gap. The radius reported with each extreme is the outer envelope's
     (docs/readings.md, "E_A and E_D"). "Outside" means further into the CS material (larger R along
-    the ray). The distance is the radial
-    difference times the radial component of E_D's unit normal; each extreme is polished on the exact
-    interpolants by a fine local resample.
+    the ray). The samples' distance (``distance``) is the radial difference times the radial component
+    of E_D's unit normal (first order); each extreme is then the exact nearest-point distance from the
+    envelope measured to the other, on a fine local resample of the interpolants.
     """
     cand_a = [c for c in cands if c.source in addendum_sources]
     cand_d = [c for c in cands if c.source in DEDENDUM_SOURCES]
@@ -167,18 +200,28 @@ def envelope_gap(cands, r_low: float, r_high: float, count: int = 801,
     dist, _ = signed(theta)
 
     def extreme(sign):
-        """Largest of sign * distance: the best sample, then a 256-fold resample between its neighbours.
+        """Largest signed nearest-point distance of one envelope outside the other (sign +1: E_A outside
+        E_D, -1: E_D outside E_A): the best first-order sample, then a 256-fold resample between its
+        neighbours on which each point of the envelope measured gets its exact nearest-point distance
+        to the other (:func:`nearest_distance`), signed by which lies further out along its ray.
 
         The extreme may sit on a kink of E_A or E_D (where their winning branch changes), so no
-        smoothness is assumed; the resample brings the error to ~1e-11 mm on the example.
+        smoothness is assumed.
         """
         k = int(np.argmax(sign * dist))
         lo, hi = theta[max(k - 1, 0)], theta[min(k + 1, len(theta) - 1)]
         local = np.unique(np.concatenate([np.linspace(lo, hi, 257), theta[max(k - 1, 0):k + 2]]))
         d_loc, r_loc = signed(local)
         ok = np.isfinite(d_loc)
-        j = int(np.argmax(np.where(ok, sign * d_loc, -np.inf)))
-        return max(0.0, float(sign * d_loc[j])), float(r_loc[j])
+        local, d_loc, r_loc = local[ok], d_loc[ok], r_loc[ok]
+        if not local.size:
+            return 0.0, float("nan")
+        cand_from, cand_to = (cand_a, cand_d) if sign > 0 else (cand_d, cand_a)
+        r_from, _ = reach(cand_from, local)
+        exact = nearest_distance(r_from, local, cand_to, np.abs(d_loc))
+        j = int(np.argmax(np.where(sign * d_loc >= 0, exact, -exact)))
+        value = exact[j] if sign * d_loc[j] >= 0 else -exact[j]
+        return max(0.0, float(value)), float(r_loc[j])
 
     a_out, a_r = extreme(1.0)
     d_out, d_r = extreme(-1.0)

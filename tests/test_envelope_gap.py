@@ -1,0 +1,66 @@
+"""The double-envelope gap figures are nearest-point distances between E_A and E_D (meshing/checks.py),
+checked against a brute force: both envelopes as polylines of 150,000 points each, every point's
+distance to the other polyline's segments (a KD tree finds the nearest vertex)."""
+
+import numpy as np
+import pytest
+
+from strainwave.design.files import paper_example
+from strainwave.design.pipeline import evaluate
+from strainwave.meshing.checks import DEDENDUM_SOURCES, SMOOTH_ADDENDUM_SOURCES, envelope_gap
+from strainwave.meshing.circular_spline import candidates, reach
+
+EV = evaluate(paper_example(), sensitivity=False)
+CANDS = candidates(EV.branches)
+DRIVE = EV.design.drive
+
+
+def _polyline(cands, theta):
+    r, _ = reach(cands, theta)
+    ok = np.isfinite(r)
+    return np.stack([r[ok] * np.sin(theta[ok]), r[ok] * np.cos(theta[ok])], 1), theta[ok], r[ok]
+
+
+def _distance(points, line):
+    from scipy.spatial import cKDTree
+    _, i = cKDTree(line).query(points)
+    best = np.full(len(points), np.inf)
+    for j in (i - 1, i):
+        j = np.clip(j, 0, len(line) - 2)
+        a, b = line[j], line[j + 1]
+        t = np.clip(np.einsum("ij,ij->i", points - a, b - a) / np.einsum("ij,ij->i", b - a, b - a), 0, 1)
+        best = np.minimum(best, np.linalg.norm(points - (a + t[:, None] * (b - a)), axis=1))
+    return best
+
+
+def brute_force_outside(cand_from, cand_to):
+    """Largest signed distance of the points of ``cand_from``'s envelope outside ``cand_to``'s, over the
+    polar angles where both exist and the outer one lies in [r_aG, r_G]; and its radius."""
+    lo = max(0.0, min(c.theta_min for c in cand_from + cand_to))
+    theta = np.linspace(lo, max(c.theta_max for c in cand_from + cand_to), 150_001)
+    P, tp, rp = _polyline(cand_from, theta)
+    Q, tq, rq = _polyline(cand_to, theta)
+    sel = (tp >= tq.min()) & (tp <= tq.max())
+    P, tp, rp = P[sel], tp[sel], rp[sel]
+    r_other = np.interp(tp, tq, rq)
+    outer = np.maximum(rp, r_other)
+    zone = (outer >= DRIVE.cs_tip_radius) & (outer <= DRIVE.cs_pitch_radius)
+    d = _distance(P[zone], Q)
+    signed = np.where(rp[zone] > r_other[zone], d, -d)
+    k = int(np.argmax(signed))
+    return signed[k], outer[zone][k]
+
+
+def test_gap_figures_are_nearest_point_distances():
+    ea = [c for c in CANDS if c.source in SMOOTH_ADDENDUM_SOURCES]
+    ed = [c for c in CANDS if c.source in DEDENDUM_SOURCES]
+    g = envelope_gap(CANDS, DRIVE.cs_tip_radius, DRIVE.cs_pitch_radius, 401, SMOOTH_ADDENDUM_SOURCES)
+    a_out, a_r = brute_force_outside(ea, ed)
+    d_out, d_r = brute_force_outside(ed, ea)
+    # The brute force's polyline (9 nm between points) reads within 1 nm of the exact distance.
+    assert g.addendum_outside == pytest.approx(a_out, abs=1e-6) and g.addendum_outside_radius == pytest.approx(a_r, abs=1e-4)
+    assert g.dedendum_outside == pytest.approx(d_out, abs=1e-6) and g.dedendum_outside_radius == pytest.approx(d_r, abs=1e-4)
+    # E_D outside E_A measured from E_D's points: 1.308 um; the former ray-wise estimate with E_D's normal
+    # gave 1.082 um there, 0.23 um short.
+    assert g.dedendum_outside == pytest.approx(1.3083e-3, abs=2e-7)
+    assert EV.figures["gap_dedendum_outside_mm"] == pytest.approx(g.dedendum_outside, abs=1e-12)
