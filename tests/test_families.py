@@ -12,7 +12,7 @@ import pytest
 import tomlkit
 
 from strainwave.design.files import design_from_dict, load_design
-from strainwave.design.pipeline import build_tooth
+from strainwave.design.pipeline import build_tooth, evaluate
 from strainwave.design.suggest import design_to_dict
 from strainwave.geometry.families import FAMILIES
 
@@ -63,17 +63,29 @@ BAD = [
 ]
 
 
-@pytest.mark.parametrize("change, key, word", BAD)
-def test_bad_common_tangent_names_the_key(tmp_path, change, key, word):
+def _bad_liu(tmp_path, change):
     data = tomllib.loads(LIU.read_text())
     data["flexspline_tooth"].update(tomllib.loads(change))
     path = tmp_path / "bad.toml"
     path.write_text(tomlkit.dumps(data))
-    proc = subprocess.run([sys.executable, "-m", "strainwave.cli.main", "design", str(path)],
+    return path
+
+
+@pytest.mark.parametrize("change, key, word", BAD)
+def test_bad_common_tangent_names_the_key(tmp_path, change, key, word, capsys):
+    from strainwave.cli.main import main
+    assert main(["design", str(_bad_liu(tmp_path, change))]) == 2
+    err = capsys.readouterr().err
+    assert key in err and word in err, err
+    assert len(err.strip().splitlines()) == 1
+
+
+def test_bad_common_tangent_from_the_shell_is_one_line_and_exit_2(tmp_path):
+    change, key, word = BAD[0]
+    proc = subprocess.run([sys.executable, "-m", "strainwave.cli.main", "design", str(_bad_liu(tmp_path, change))],
                           capture_output=True, text=True)
     assert proc.returncode == 2 and "Traceback" not in proc.stderr
-    assert key in proc.stderr and word in proc.stderr, proc.stderr
-    assert len(proc.stderr.strip().splitlines()) == 1
+    assert key in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
 
 
 def test_rack_and_flexspline_tooth_are_exclusive():
@@ -133,7 +145,6 @@ def test_s_tooth_rack_is_tangent_continuous_with_rounds_on_the_lands():
 
 @pytest.fixture(scope="module")
 def liu():
-    from strainwave.design.pipeline import evaluate
     return evaluate(load_design(LIU), sensitivity=False)
 
 
@@ -259,3 +270,45 @@ def test_imported_fs_tooth_from_its_own_csv_gives_the_same_tooth(liu, tmp_path):
     data["flexspline_tooth"]["frame"] = "tooth"          # read in the wrong frame: it misses the tip circle
     with pytest.raises(ValueError, match="flexspline_tooth"):
         evaluate(design_from_dict(data, "imported", tmp_path), sensitivity=False)
+
+
+@pytest.mark.parametrize("kinematics", ["paper", "exact"])
+def test_s_tooth_locus_is_the_limit_of_the_exact_motion_as_z_grows(kinematics):
+    # Ishikawa's rack approximation (references 2.2): with a cosine WG, n = 1 and w0 = kappa m n the
+    # FS tooth's origin moves relative to its CS space along x = m n (theta - kappa sin theta) / 2,
+    # y = kappa m n cos theta, theta = 2 phi. The motion strainwave meshes with (either reading) must
+    # converge to it as Z grows at fixed m and w0, the error falling as m / r.
+    from strainwave.drive.generators.cosine import CosineSpec
+    from strainwave.drive.kinematics import HarmonicMotion
+    m, kappa = 0.5, 0.8
+    phi = np.linspace(0.0, math.pi / 2, 181)
+    theta = 2 * phi
+    locus = np.stack([m * (theta - kappa * np.sin(theta)) / 2, kappa * m * np.cos(theta)], axis=-1)
+    errors = []
+    for z in (100, 400, 1600):
+        r = m * z / 2 - 0.6 * m                          # the neutral curve a little inside the pitch circle
+        motion = HarmonicMotion(CosineSpec().build(r, kappa * m), r, z, z + 2, kinematics=kinematics)
+        rho, gamma = motion.polar(phi)
+        exact = np.stack([r * gamma, rho - r], axis=-1)
+        errors.append(float(np.abs(exact - locus).max()))
+    assert errors[2] < 0.005 * m
+    for coarse, fine in zip(errors, errors[1:]):
+        assert fine / coarse == pytest.approx(0.25, abs=0.03)   # O(m / r): a quarter per four times Z
+
+
+def test_liu_tooth_on_liu_drive_engages_as_an_independent_implementation_finds(liu):
+    # Liu et al.'s drive is the example's (cosine WG, w0 = m = 0.5, their Eqs 14-27 are the paper
+    # reading; brandonkxo's equations.py uses w0 0.5). tritao/materia's independent implementation
+    # (references 2.4, "D2", derived CS, no load) finds the flanks engaged on 14.2 % / 34.7 % of the
+    # teeth within 5 / 20 um, within +-14 deg of the major axis. Flank engagement: either flank of
+    # the tooth within the clearance, the FS tip corner not counted.
+    from strainwave.meshing.contact import clearance
+    ev = liu
+    phi = np.radians(np.linspace(-90.0, 90.0, 1801))
+    c = clearance(ev.samples, ev.motion, ev.wall, phi, ev.cs_tip_theta, math.pi / 102)
+    for tol, share, zone in ((5e-3, 14.2, 14.0), (20e-3, 34.7, None)):
+        right = (c.clearance <= tol) & ~c.at_corner
+        either = right | right[::-1]                     # the left flank at phi is the right one at -phi
+        assert 100 * either.mean() == pytest.approx(share, abs=1.0)
+        if zone is not None:
+            assert math.degrees(np.abs(phi[either]).max()) == pytest.approx(zone, abs=1.5)

@@ -91,7 +91,7 @@ h1 { margin-bottom: 0.2em; } h2 { border-bottom: 1px solid #ccc; padding-bottom:
 table { border-collapse: collapse; margin: 0.5em 0 1em; }
 th, td { border: 1px solid #ccc; padding: 0.2em 0.5em; text-align: left; vertical-align: top; }
 th { background: #f2f2f2; } td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
-table.provenance th { width: 9em; } table.provenance td { word-break: break-all; }
+table.provenance th { width: 9em; } table.provenance td { overflow-wrap: anywhere; }
 .pass { color: #14632b; background: #e3f4e7; font-weight: bold; }
 .fail { color: #8a1111; background: #fbe3e3; font-weight: bold; }
 .verdict { font-size: 1.15em; padding: 0.6em 1em; border-radius: 6px; display: inline-block; }
@@ -108,7 +108,8 @@ figure svg { width: 100%; height: auto; display: block; }
   section.keep > h2 + *, .keep > h3 + table { break-before: avoid; page-break-before: avoid; }
   table, figure, .keep, .warn { break-inside: avoid; page-break-inside: avoid; }
   section.figures { break-before: page; page-break-before: always; }
-  figure svg { max-height: 215mm; }
+  section.figures { page: figure; }
+  figure svg { max-height: 150mm; width: auto; max-width: 100%; margin: 0 auto; }
   .cols { display: block; }
   th, td { padding: 0.12em 0.4em; }
 }
@@ -155,11 +156,14 @@ def _css_string(text: str) -> str:
 
 
 def _page_style(name: str, date: str) -> str:
-    """A4 pages with the design's name in a running header, the date beside it, numbered pages."""
-    return ("@page { size: A4; margin: 16mm 13mm 16mm 13mm; "
-            f"@top-left {{ content: {_css_string('strainwave design report: ' + name)}; font-size: 8pt; color: #555; }} "
-            f"@top-right {{ content: {_css_string(date)}; font-size: 8pt; color: #555; }} "
-            '@bottom-right { content: "page " counter(page) " of " counter(pages); font-size: 8pt; color: #555; } }')
+    """A4 pages with the design's name in a running header, the date beside it, numbered pages; the
+    figures on landscape pages (a 12 in wide figure then prints at 0.9 of its size, not 0.55, so that
+    its 8 pt labels stay legible)."""
+    boxes = (f"@top-left {{ content: {_css_string('strainwave design report: ' + name)}; font-size: 8pt; color: #555; }} "
+             f"@top-right {{ content: {_css_string(date)}; font-size: 8pt; color: #555; }} "
+             '@bottom-right { content: "page " counter(page) " of " counter(pages); font-size: 8pt; color: #555; }')
+    return (f"@page {{ size: A4; margin: 16mm 13mm 16mm 13mm; {boxes} }} "
+            f"@page figure {{ size: A4 landscape; margin: 14mm 13mm 14mm 13mm; {boxes} }}")
 
 
 def report_html(ev, progress=None, source=None, command=None, date: str | None = None, cutter_teeth: int | None = 60,
