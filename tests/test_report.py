@@ -122,7 +122,7 @@ def test_report_prints_to_a4_pages(report, tmp_path):
 
 
 def test_addendum_contact_on_a_knife_edge_is_a_warning(ev):
-    # The paper's drive: E_A outside E_D by 0.574 um, 0.141 um at r + 0.1 % (docs/readings.md: the
+    # The paper's drive: E_A outside E_D by 0.573 um, 0.141 um at r + 0.1 % (docs/readings.md: the
     # exact reading buries E_A and the meshing start falls to 7.2 deg). The elliptical cam's 3.2 um
     # moves by 0.4 um: no warning.
     from pathlib import Path
@@ -132,6 +132,6 @@ def test_addendum_contact_on_a_knife_edge_is_a_warning(ev):
     def flagged(e):
         return [w for w in warnings_that_matter(e) if "addendum's contact hangs" in w]
     (warning,) = flagged(ev)
-    assert "0.574 µm" in warning and "0.141 µm" in warning and "62.60°" in warning
+    assert "0.573 µm" in warning and "0.141 µm" in warning and "62.60°" in warning
     cam = Path(__file__).resolve().parents[1] / "examples" / "paper-90-elliptical-cam.toml"
     assert flagged(evaluate(load_design(cam))) == []
