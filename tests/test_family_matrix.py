@@ -143,3 +143,21 @@ def test_optimise_tiny_budget(family, paths):
     assert len(result.robustness.margins) == 2 * len(design.family.free_parameters(design.tooth, design.drive)
                                                      if design.rack is None or design.tooth.type != "double-circular-arc"
                                                      else Settings().free)
+
+
+def test_analyse_under_load_reports_a_cornered_root(evaluations):
+    # Liu's tooth meets its root land in a corner at D: the root stress says its factor is optimistic.
+    import dataclasses
+    import tomllib
+    from strainwave.design.files import design_from_dict
+    data = tomllib.loads((EXAMPLES / "paper-90-common-tangent.toml").read_text())
+    built = tomllib.loads((EXAMPLES / "paper-90-as-built.toml").read_text())
+    for key in ("face_width", "cup_length", "main_section"):
+        if key in built["drive"]:
+            data["drive"][key] = built["drive"][key]
+    data.update({k: built[k] for k in ("load", "material") if k in built})
+    design = design_from_dict(data, "paper-90-common-tangent-loaded")
+    ev = dataclasses.replace(evaluations["common-tangent FS tooth"], design=design)
+    load = analyse(design, sections=1, steps=1, ev=ev).figures["load"]
+    assert load["root_corner_deg"] > 30 and "optimistic" in load["root_stress_note"]
+    assert load["root_round_mm"] == pytest.approx(0.56507437, abs=1e-6)        # its concave arc r2

@@ -18,7 +18,7 @@ from strainwave.asbuilt.solver import Gear, contact_neighbourhood, cs_offset, lo
 from strainwave.asbuilt.turn import Turn, check_offsets, harmonics, solve_table, solve_turn
 from strainwave.design.pipeline import evaluate, motion_of
 from strainwave.drive.kinematics import to_cs
-from strainwave.geometry.tooth_measures import pitch_pressure_angle, root_round_radius
+from strainwave.geometry.tooth_measures import pitch_pressure_angle, root_corner_angle, root_round_radius
 from strainwave.meshing.contact import meshing, solid_clearance
 
 ARCSEC = math.degrees(1.0) * 3600.0
@@ -236,8 +236,16 @@ def _load(design, pair, gear, turn: Turn, torque_nm: float, fs) -> dict:
         "windup_arcsec": float((first.turn - np.nanmin(turn.plus[0])) * ARCSEC),
         "forces_at_psi0_n": first.force.tolist(),
     })
-    out.update(root_stress(flank, peak["point"], peak["normal"], max(peaks), b, root_round_radius(fs),
+    root_round, corner = root_round_radius(fs), root_corner_angle(fs)
+    out.update(root_stress(flank, peak["point"], peak["normal"], max(peaks), b, root_round,
                            _pressure_angle(design, pair)))
+    out["root_round_mm"] = root_round
+    if corner > 0:
+        # A tooth given directly may meet its root land in a corner (Liu's D): the factor above reads
+        # the concave radius beside it, so the corner's own concentration is not in it.
+        out["root_corner_deg"] = corner
+        out["root_stress_note"] = (f"the FS root has a {corner:.1f} deg corner; the stress factor uses the "
+                                   f"{root_round:.4f} mm round beside it and is optimistic there")
     if youngs is None:
         out["contact_stress_note"] = "no Hertz stress: give [material] youngs_modulus"
     elif _single_line_contact(peak, max(peaks), k):

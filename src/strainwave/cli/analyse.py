@@ -100,6 +100,8 @@ def summary(result) -> str:
                          f"{ld['peak_contact_height_mm']:.3f} mm above the neutral curve):")
             lines.append(f"  root stress {ld['root_stress_mpa']:.1f} MPa (Lewis {ld['lewis_mpa']:.1f} x K_t "
                          f"{ld['stress_concentration']:.3f}); {hertz}")
+            if "root_stress_note" in ld:
+                lines.append(f"  note: {ld['root_stress_note']}")
     return "\n".join(lines)
 
 
