@@ -92,7 +92,7 @@ def optimise_global(design: Design, settings: Settings = Settings(), budget: Bud
     the rest.
     """
     budget = budget if budget is not None else Budget(settings.max_evaluations)
-    prog = Progress(settings.progress, budget.root.limit)
+    prog = Progress(settings.progress, budget.root.limit, budget.root.used)
     free = tuple(settings.free)
     judge = budgeted_judge(budget)
     tolerances = Tolerances(settings.tolerance_length, settings.tolerance_angle_deg)
@@ -137,6 +137,11 @@ def _optimise_boxes(design: Design, settings: Settings, budget: Budget, judge) -
                                              max_evaluations=settings.max_evaluations - first.evaluations),
                              budget, judge)
     notes = ("nothing passed every check in the paper's box; searched the wide box",) + first.notes + second.notes
+    if not second.confirmed.passed and (first.best.violation, first.best.score) < (second.best.violation,
+                                                                                   second.best.score):
+        # Neither box gave a passing design: keep the less violating of the two.
+        second = replace(second, best=first.best, confirmed=first.confirmed, robustness=first.robustness)
+        notes += ("nothing passed in the wide box either; the paper's box's least violating design is kept",)
     return replace(second, start=first.start, steps=first.steps + second.steps,
                    seconds=first.seconds + second.seconds, notes=notes)
 
@@ -174,7 +179,7 @@ def optimise_in_box(design: Design, settings: Settings, budget: Budget | None = 
     size = _portion(budget, reserve)
     size = settings.max_evaluations if size is None else min(size, settings.max_evaluations)
     search = budget.share(size)
-    prog = Progress(settings.progress, budget.root.limit)
+    prog = Progress(settings.progress, budget.root.limit, budget.root.used)
     cache: dict = {}
     steps: list[Step] = []
     notes: list[str] = []
@@ -323,8 +328,10 @@ def _band_and_polish(cache: dict, run, record, search: Budget, size: int, settin
     for o in pool:
         if o.violation == 0:
             continue
+        # Centre in the band where robustness is asked for: the passing stretch of e_a is a fraction of
+        # a micrometre wide, and its middle is the design furthest from both cliffs.
         band_search(o.design, convex_offset(o.design), o.design.rack.convex_center_shift, run, record,
-                    refine=6, centre=settings.robust)
+                    refine=6, centre=settings.robust or settings.require_robust)
     passing = sorted((o for o in cache.values() if o.passed and o.violation == 0), key=lambda o: o.score)
     for k, o in enumerate(passing[:settings.polish]):
         share = search.used + (size - search.used) // (settings.polish - k)
