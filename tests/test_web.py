@@ -381,6 +381,7 @@ def test_page_follows_a_change_shows_a_bad_value_and_saves(server, tmp_path):
         assert page.evaluate("window.designer.design.drive.dynamic_spline === undefined")
         assert page.evaluate("window.designer.design.material === undefined")
         modulus = page.locator('.field[data-key="material.youngs_modulus"]')
+        page.locator('details[data-section="material"] > summary').click()    # folded while left out
         modulus.locator("input.set").check()
         modulus.locator("input.num").fill("207000")
         assert page.evaluate("window.designer.design.material.youngs_modulus") == 207000
@@ -388,6 +389,35 @@ def test_page_follows_a_change_shows_a_bad_value_and_saves(server, tmp_path):
         assert page.evaluate("window.designer.design.material === undefined")
         page.wait_for_function("!window.designer.inflight", timeout=20_000)
         assert "paper's reading" in page.locator("#wave-reading").inner_text()
+
+        # An as-built field: the CS root deepened by 10 um moves the CS root radius by as much.
+        root = lambda: next(f["value"] for f in page.evaluate("window.designer.view.key_figures")
+                            if f["key"] == "cs_root_radius_mm")
+        ideal_root = root()
+        page.locator('details[data-section="modification"] > summary').click()
+        clearance = page.locator('.field[data-key="modification.root_clearance"]')
+        clearance.locator("input.set").check()
+        n = page.evaluate("window.designer.latency.length")
+        clearance.locator("input.num").fill("0.01")
+        page.wait_for_function(f"window.designer.latency.length > {n} && !window.designer.inflight", timeout=20_000)
+        assert page.evaluate("window.designer.design.modification.root_clearance") == 0.01
+        assert root() - ideal_root == pytest.approx(0.01, abs=1e-9)
+        clearance.locator("input.set").uncheck()
+        assert page.evaluate("window.designer.design.modification === undefined")
+
+        # Another tooth family in its own section starts buildable; switching back restores the rack.
+        family = page.locator('select[name="rack.type"]')
+        rack = page.evaluate("window.designer.design.rack")
+        family.select_option("double-circular-arc-common-tangent")
+        page.wait_for_function("window.designer.design.flexspline_tooth && !window.designer.inflight "
+                               "&& window.designer.view.checks.length > 0", timeout=20_000)
+        page.wait_for_function("!window.designer.inflight && window.designer.error === null", timeout=20_000)
+        assert "FS flank line" in page.locator("#plot-teeth").inner_text()
+        page.screenshot(path=str(tmp_path / "common-tangent.png"))
+        page.locator('select[name="flexspline_tooth.type"]').select_option("double-circular-arc")
+        assert page.evaluate("window.designer.design.rack") == rack
+        assert page.evaluate("window.designer.design.flexspline_tooth === undefined")
+        page.wait_for_function("!window.designer.inflight && window.designer.error === null", timeout=20_000)
         assert not errors, errors
         browser.close()
     data = tomllib.loads(saved.read_text(encoding="utf-8"))
