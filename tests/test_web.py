@@ -153,7 +153,7 @@ def test_no_design_from_the_page_names_a_file(served):
     assert client.post("/api/parse", json={"text": text}).json()["error"]["key"] == "wave_generator.file"
 
 
-@pytest.mark.parametrize("body", [b"{not json", b"[1, 2]", b'"text"'])
+@pytest.mark.parametrize("body", [b"{not json", b"[1, 2]", b'"text"', b'{"design":' * 5000 + b"1" + b"}" * 5000])
 def test_a_malformed_request_is_a_clear_error_not_a_traceback(served, body):
     client, _file, _out = served
     r = client.post("/api/evaluate", content=body, headers={"Content-Type": "application/json"})

@@ -69,6 +69,8 @@ async def _body(request: Request) -> dict:
         body = json.loads(raw or b"null")
     except (UnicodeDecodeError, json.JSONDecodeError) as exc:
         raise BadRequest(f"the request body is not JSON: {exc}") from None
+    except RecursionError:
+        raise BadRequest("the request body nests too deeply (a design is two levels of tables)") from None
     if not isinstance(body, dict):
         raise BadRequest("the request body must be a JSON object")
     return body
