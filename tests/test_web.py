@@ -12,6 +12,7 @@ import re
 import shutil
 import subprocess
 import sys
+import time
 import tomllib
 from pathlib import Path
 
@@ -29,6 +30,7 @@ from strainwave.cli.main import main
 from strainwave.design.files import example_path, design_from_dict
 from strainwave.design.pipeline import evaluate
 from strainwave.web.app import create_app
+from strainwave.web.jobs import MAX_RUNNING
 from strainwave.web.schema import _tooth_families
 
 CHROMIUM = shutil.which("chromium") or next((p for p in ("/usr/bin/chromium",) if Path(p).exists()), None)
@@ -254,12 +256,21 @@ def test_jobs_are_validated_and_cancellable(served):
                       ({"kind": "optimise", "method": "magic"}, "method")):
         r = client.post("/api/jobs", json={"design": data, **body})
         assert r.status_code == 422 and r.json()["error"]["key"] == key
-    job = client.post("/api/jobs", json={"design": data, "kind": "optimise", "max_evaluations": 20}).json()
-    assert job["state"] == "running" and re.fullmatch(r"[0-9a-f]{32}", job["id"])
+    jobs = [client.post("/api/jobs", json={"design": data, "kind": "optimise", "max_evaluations": 20}).json()
+            for _ in range(MAX_RUNNING + 1)]
+    job = jobs[0]
+    assert all(j["state"] in ("queued", "running") and re.fullmatch(r"[0-9a-f]{32}", j["id"]) for j in jobs)
+    for _ in range(100):                    # the first MAX_RUNNING take the slots, the next waits its turn
+        states = [client.get(f"/api/jobs/{j['id']}").json() for j in jobs]
+        if all(s["state"] == "running" for s in states[:MAX_RUNNING]):
+            break
+        time.sleep(0.05)
+    assert [s["state"] for s in states] == ["running"] * MAX_RUNNING + ["queued"]
+    assert states[-1]["last"] == "waiting for a free slot"
     # The optimisation runs in a process of its own: edits are answered meanwhile.
     assert client.post("/api/evaluate", json={"design": data}).status_code == 200
     assert client.get(f"/api/jobs/{job['id']}").json()["state"] == "running"
-    assert client.delete(f"/api/jobs/{job['id']}").json()["state"] == "cancelled"
+    assert [client.delete(f"/api/jobs/{j['id']}").json()["state"] for j in reversed(jobs)] == ["cancelled"] * len(jobs)
     assert client.get(f"/api/jobs/{job['id']}/file").status_code == 422
     assert client.get("/api/jobs/../../etc").status_code == 404
 

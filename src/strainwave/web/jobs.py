@@ -27,8 +27,9 @@ from strainwave.design.files import Design, load_design
 from strainwave.errors import EXIT_NO_PASSING_DESIGN, EXIT_OK, DesignError
 from strainwave.web.service import safe_stem, toml_text
 
-#: Jobs that may run at once (each takes a core).
+#: Jobs that may run at once (each takes a core); more wait in turn ("queued"), up to MAX_WAITING.
 MAX_RUNNING = 2
+MAX_WAITING = 4
 #: Evaluation budgets the page may ask the global optimiser for.
 BUDGET_RANGE = (20, 5000)
 OPTIMISER_LINE = re.compile(r"^\[\s*(\d+)/(\d+)\s+([\d.]+) s(?:, ~(\d+) s left)?\]")
@@ -59,16 +60,31 @@ class Job:
     lines: list = field(default_factory=list)
     done_share: float = 0.0         #: 0..1
     process: subprocess.Popen | None = None
-    state: str = "running"          #: running, done, failed, cancelled
+    state: str = "queued"           #: queued, running, done, failed, cancelled
     exit_code: int | None = None
     cancelled: bool = False
     thread: threading.Thread | None = None
+
+    def run_in_turn(self, slots: threading.Semaphore) -> None:
+        """Wait for one of the running slots (or for a cancel meanwhile), then run."""
+        while not slots.acquire(timeout=0.2):
+            if self.cancelled:
+                self.state = "cancelled"
+                return
+        try:
+            self.state = "running"
+            self.run()
+        finally:
+            slots.release()
 
     def run(self) -> None:
         out = self.folder / "out"
         for i, args in enumerate(self.commands):
             if self.cancelled:
                 break
+            if len(self.commands) > 1:
+                self.lines.append(f"step {i + 1}/{len(self.commands)}: strainwave {args[0]}"
+                                  + (f" --format {args[args.index('--format') + 1]}" if "--format" in args else ""))
             log = (self.folder / f"stdout-{i}.txt").open("w", encoding="utf-8")
             self.process = subprocess.Popen([sys.executable, "-m", "strainwave", *args], stdout=log,
                                             stderr=subprocess.PIPE, stdin=subprocess.DEVNULL, text=True,
@@ -117,7 +133,8 @@ class Job:
 
     def status(self) -> dict:
         out = {"id": self.id, "kind": self.kind, "state": self.state, "share": self.done_share,
-               "last": self.lines[-1] if self.lines else "starting"}
+               "last": self.lines[-1] if self.lines else ("waiting for a free slot" if self.state == "queued"
+                                                          else "" if self.state == "done" else "starting")}
         if self.state == "failed":
             out["error"] = self.lines[-1] if self.lines else "the command stopped without a result"
         if self.state == "done" and self.kind == "optimise":
@@ -135,6 +152,7 @@ class Jobs:
     def __init__(self):
         self._jobs: dict[str, Job] = {}
         self._lock = threading.Lock()
+        self._slots = threading.Semaphore(MAX_RUNNING)
 
     def start(self, kind, design: Design, data: dict, method="global", budget=400) -> Job:
         """Start ``kind`` on ``design`` (validated from the page's design dict ``data``)."""
@@ -148,9 +166,10 @@ class Jobs:
                 raise DesignError("max_evaluations",
                                   f"must be an integer in {BUDGET_RANGE[0]}-{BUDGET_RANGE[1]}, got {budget!r}")
         with self._lock:
-            running = sum(j.state == "running" for j in self._jobs.values())
-            if running >= MAX_RUNNING:
-                raise DesignError("", f"{running} jobs are running; wait for one or cancel it")
+            unfinished = sum(j.state in ("queued", "running") for j in self._jobs.values())
+            if unfinished >= MAX_RUNNING + MAX_WAITING:
+                raise DesignError("", f"{MAX_RUNNING} jobs are running and {unfinished - MAX_RUNNING} waiting; "
+                                      "wait for one or cancel it")
             folder = Path(tempfile.mkdtemp(prefix=f"strainwave-{kind}-"))
             start = folder / "start.toml"
             start.write_text(toml_text(design, data), encoding="utf-8")
@@ -158,7 +177,7 @@ class Jobs:
             job = Job(uuid.uuid4().hex, kind, safe_stem(design.name), folder,
                       _commands(kind, start, folder / "out", method, budget if isinstance(budget, int) else 0),
                       budget if kind == "optimise" else 0)
-            job.thread = threading.Thread(target=job.run, daemon=True)
+            job.thread = threading.Thread(target=job.run_in_turn, args=(self._slots,), daemon=True)
             job.thread.start()
             self._jobs[job.id] = job
             return job
@@ -181,7 +200,7 @@ class Jobs:
     def close(self) -> None:
         """Stop every job and remove its folder (the server is shutting down)."""
         for job in list(self._jobs.values()):
-            if job.state == "running":
+            if job.state in ("queued", "running"):
                 self.cancel(job.id)
             shutil.rmtree(job.folder, ignore_errors=True)
         self._jobs.clear()

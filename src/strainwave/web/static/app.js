@@ -206,7 +206,7 @@ async function startJob(kind) {
       ? (s.passed ? ": the result passes every check" : ": no design found passes every check; the best one is kept") : "";
     $(".job-state", box).textContent = s.state + (s.state === "running" ? ` ${(100 * s.share).toFixed(0)} %` : verdict);
     $(".job-line", box).textContent = s.error || s.last;
-    if (s.state === "running") return setTimeout(poll, 500);
+    if (s.state === "running" || s.state === "queued") return setTimeout(poll, 500);
     $(".cancel", box).remove();
     if (s.state !== "done") return;
     const actions = document.createElement("div");
