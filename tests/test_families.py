@@ -179,13 +179,17 @@ def test_imported_cs_round_trip_gives_the_same_figures(example, tmp_path):
     a, b = example.figures, ev.figures
     for key in ("min_clearance_mm", "max_clearance_in_meshing_zone_mm", "cs_root_radius_mm"):
         assert b[key] == pytest.approx(a[key], abs=1e-6), key
-    # Edge contact of a given CS is the stretch of wall the file says the corner forms; the enveloped
-    # CS's exact figure also counts where the corner's path runs within 1 nm of the wall where it meets
-    # the addendum's envelope tangentially: 0.53 um more on the example.
-    assert b["edge_contact_radial_extent_mm"] == pytest.approx(a["edge_contact_radial_extent_mm"], abs=1e-3)
-    # A given CS is not an envelope of the motion: its contact is the near-contact (clearance) view,
-    # which must equal the enveloped CS's own near-contact figures.
-    assert b["meshing_start_deg"] == pytest.approx(a["near_contact_intervals_deg"][-1][1], abs=1e-4)
+    # Conjugate contact against a given wall: the FS's envelope points on it within the conjugate
+    # tolerance. The imported wall is a Hermite fit (about 2 nm off the enveloped one), which shifts where
+    # the envelope reaches it within 1e-6 mm: the meshing start (a fold end) stays within 1e-7 deg, the
+    # start of the addendum's contact near 38.4 deg (where the envelope meets the wall tangentially,
+    # the FS leaving it quadratically) within 0.02 deg.
+    assert b["edge_contact_radial_extent_mm"] == pytest.approx(a["edge_contact_radial_extent_mm"], abs=1e-6)
+    for key in ("meshing_start_deg", "meshing_start_smooth_deg"):
+        assert b[key] == pytest.approx(a[key], abs=1e-7), key
+    assert len(b["contact_intervals_deg"]) == len(a["contact_intervals_deg"]) == 2
+    assert np.allclose(b["contact_intervals_deg"], a["contact_intervals_deg"], atol=0.02)
+    assert np.allclose(b["root_contact_intervals_deg"], a["root_contact_intervals_deg"], atol=1e-3)
     for key in ("near_contact_percent", "cs_tip_half_space_deg"):
         assert b[key] == pytest.approx(a[key], abs=1e-4), key
     assert b["interference"] == a["interference"] and b["edge_contact"] == a["edge_contact"]

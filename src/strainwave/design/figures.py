@@ -116,16 +116,12 @@ def design_checks(design, shape, figures: dict, gap: EnvelopeGap, gap_corner: En
     area = figures["meshing_area_percent"]
     gap_note = ("not applicable: the CS is imported, not enveloped" if imported else
                 "not applicable: the FS has no addendum and dedendum arcs enveloping the CS addendum")
-    if imported:
-        edge_check = Check("no_edge_contact", "no edge contact", extent, 0.0, -extent, not edge,
-                           "the given CS's wall pieces formed by the FS tip corner (value: radial extent)", "mm")
-    else:
-        # Edge contact is exact (the corner's path on the CS flank); its margin is how far the corner
-        # stays below the flank (passing) or how much of the flank it forms radially (failing).
-        edge_check = Check("no_edge_contact", "no edge contact", extent if edge else -corner_gap, 0.0,
-                           -extent if edge else corner_gap, not edge,
-                           "FS tip corner forms no CS flank (value: radial extent formed, or minus the corner's "
-                           "clearance)", "mm")
+    # Edge contact is exact (the corner's path on the CS flank); its margin is how far the corner
+    # stays below the flank (passing) or how much of the flank it forms radially (failing).
+    edge_check = Check("no_edge_contact", "no edge contact", extent if edge else -corner_gap, 0.0,
+                       -extent if edge else corner_gap, not edge,
+                       "FS tip corner forms no CS flank (value: radial extent formed, or minus the corner's "
+                       "clearance)", "mm")
     if shape.rack is not None:
         undercut = Check("no_undercut", "no undercut", len(fs.undercut), 0, None, not fs.undercut,
                          "generated FS profile does not fold (value: parts that fold)", "count",

@@ -254,30 +254,6 @@ def _cs_root_radius(wall: CSWall, tip_theta: float) -> float:
     return float(np.max(wall.radius(np.linspace(0.0, tip_theta, 2001))))
 
 
-def _wall_edge_contact(wall: CSWall, tip_theta: float, composition: list, module: float) -> dict:
-    """Where a given CS wall's pieces say the FS tip corner forms the flank, between r_aG and the root zone.
-
-    Used for an imported CS only (its pieces keep the source the file names); an enveloped CS has
-    exact edge contact from conjugate contact (:func:`strainwave.design.figures.edge_contact_of`).
-
-    Each corner-formed wall piece is clipped to that band; ``radial_extent_mm`` (how much of the flank,
-    radially, the corner forms) is the continuous measure the optimisers use.
-    """
-    root = float(np.max(wall.radius(np.linspace(0.0, tip_theta, 2001))))
-    top = root - ROOT_ZONE_MODULES * module
-    extent = 0.0
-    for p in wall.pieces:
-        if p.source != "FS tip corner" or p.theta_start >= tip_theta:
-            continue
-        R = p.radius(np.linspace(p.theta_start, min(p.theta_end, tip_theta), 65))
-        band = R[R <= top]
-        if band.size:
-            extent += float(band.max() - band.min())
-    corner_rows = [r for r in composition if r["source"] == "FS tip corner"]
-    return {"edge_contact": extent > 0.0, "zones": corner_rows, "radial_extent_mm": extent,
-            "root_radius_mm": root}
-
-
 def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool = True) -> Evaluation:
     """Run every stage on ``design``; raise DesignError / GeometryError when it cannot be built."""
     d = design.drive
@@ -285,17 +261,15 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
     rack, fs = shape.rack, shape.fs
     motion = motion_of(design)
     imported = design.circular_spline is not None
+    branches = envelopes(fs, motion, accuracy)
+    cands = candidates(branches)
     if imported:
-        # The CS is given: no envelope; clearance, contact and interference against the given wall.
-        branches, cands = [], []
         wall, tip_theta, cs_fit_error = imported_wall(design.circular_spline, d.cs_tip_radius, d.circular_spline_teeth)
     else:
-        branches = envelopes(fs, motion, accuracy)
-        cands = candidates(branches)
         wall = assemble_wall(cands, d.cs_tip_radius, math.pi / d.circular_spline_teeth, accuracy.wall_theta_count)
         tip_theta = _cs_tip_theta(wall, d)
     composition = wall_composition(wall, tip_theta)
-    gap, gap_corner = _gaps(cands, d, accuracy.gap_count)
+    gap, gap_corner = _gaps([] if imported else cands, d, accuracy.gap_count)
     sens = {}
     if sensitivity and not imported:
         window = _gap_window(branches, gap_corner, d.cs_tip_radius, d.cs_pitch_radius)
@@ -307,23 +281,12 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
     ideal, built = _as_built(design, fs, wall, tip_theta, root)
     samples = flank_samples(built.fs, accuracy.contact_spacing)
     half_pitch, phi_step = math.pi / d.circular_spline_teeth, math.radians(accuracy.contact_phi_step_deg)
-    if imported:
-        # A given CS is not the envelope of this motion: contact is judged on the clearance (near contact).
-        mesh = meshing(samples, motion, built.wall, built.tip_theta, half_pitch, phi_step,
-                       design.analysis.near_contact_tolerance, grid_shift=accuracy.grid_shift)
-        runs = [(a, b, ("clearance",)) for a, b in mesh.contact_intervals]
-        conj = Conjugate([], runs, runs, [], mesh.meshing_start, mesh.meshing_start, mesh.contact_share,
-                         design.analysis.near_contact_tolerance)
-        edge = edge_contact_of(conj, (math.nan, math.nan), composition)
-        wall_edge = _wall_edge_contact(wall, tip_theta, composition, d.module)
-        edge.update(edge_contact=wall_edge["edge_contact"], radial_extent_mm=wall_edge["radial_extent_mm"])
-    else:
-        solver = PointSolver({seg.name: seg for seg in fs.segments}, fs.corner, motion)
-        conj = conjugate_contact(cands, wall, solver, d.cs_tip_radius, r_work, design.analysis.conjugate_tolerance)
-        edge = edge_contact_of(conj, corner_wall_distance(cands, wall, d.cs_tip_radius, r_work), composition)
-        mesh = meshing(samples, motion, built.wall, built.tip_theta, half_pitch, phi_step,
-                       design.analysis.near_contact_tolerance, conj.meshing_start,
-                       [(a, b) for a, b, _ in conj.intervals], accuracy.grid_shift)
+    solver = PointSolver({seg.name: seg for seg in fs.segments}, fs.corner, motion)
+    conj = conjugate_contact(cands, wall, solver, d.cs_tip_radius, r_work, design.analysis.conjugate_tolerance)
+    edge = edge_contact_of(conj, corner_wall_distance(cands, wall, d.cs_tip_radius, r_work), composition)
+    mesh = meshing(samples, motion, built.wall, built.tip_theta, half_pitch, phi_step,
+                   design.analysis.near_contact_tolerance, conj.meshing_start,
+                   [(a, b) for a, b, _ in conj.intervals], accuracy.grid_shift)
     fs, wall, tip_theta = built.fs, built.wall, built.tip_theta
     figures = key_figures(design, fs, tip_theta, gap, gap_corner, sens, conj, mesh, edge, built.root_radius)
     if ideal is not None:
