@@ -52,7 +52,7 @@ def test_schema_describes_every_key_the_parser_takes(served):
     client, _file, _out = served
     schema = client.get("/api/schema").json()
     sections = {s["section"]: s for s in schema["sections"]}
-    assert list(sections) == ["drive", "wave_generator", "rack", "analysis", "material"]
+    assert list(sections) == ["drive", "wave_generator", "rack", "analysis", "material", "modification", "errors", "load"]
     tooth = sections["rack"]
     keys = {(k["section"], k["key"]) for k in tooth["keys"]}
     for family, (section, kinds, _optional) in _tooth_families().items():
@@ -193,21 +193,47 @@ def test_save_writes_only_the_given_file_or_the_output_folder(served, tmp_path):
     assert design_from_dict(tomllib.loads(text)) == design_from_dict(data)
 
 
-def test_sections_the_form_does_not_show_are_kept(tmp_path):
-    """An as-built design file keeps its [modification], [errors] and [load] through the page."""
+def test_as_built_sections_are_fields_and_survive_save(tmp_path):
+    """[modification], [errors], [load] are form sections (every key the parser reads, with its unit);
+    edited in the page they are validated, and saved and read back with the edits."""
+    from strainwave.design.asbuilt_files import ASBUILT_SECTIONS, section_keys
     file = tmp_path / "as-built.toml"
     shutil.copyfile(Path(__file__).resolve().parent.parent / "examples" / "paper-90-as-built.toml", file)
     before = tomllib.loads(file.read_text(encoding="utf-8"))
     assert {"modification", "errors", "load"} <= set(before)
     with TestClient(create_app(file, None)) as client:
-        data = client.get("/api/schema").json()["design"]
+        schema = client.get("/api/schema").json()
+        sections = {s["section"]: s for s in schema["sections"]}
+        for name, cls in ASBUILT_SECTIONS.items():
+            keys = {k["key"]: k for k in sections[name]["keys"]}
+            assert set(keys) == set(section_keys(cls)), name
+            assert sections[name]["optional_table"] and all(k["optional"] for k in keys.values())
+        assert sections["errors"]["keys"][0]["unit"] == "mm"
+        assert {k["key"]: k["unit"] for k in sections["errors"]["keys"]}["cs_runout_phase_deg"] == "deg"
+        data = schema["design"]
         assert data == before
         data["rack"]["pressure_angle_deg"] = 16.0
         del data["rack"]["convex_center_offset"], data["rack"]["concave_center_offset"]
-        assert client.post("/api/evaluate", json={"design": data}).status_code == 200
+        data["modification"]["root_clearance"] = 0.02
+        data["errors"]["wg_runout"] = 0.003
+        data["load"]["poisson_ratio"] = 0.29
+        r = client.post("/api/evaluate", json={"design": data})
+        assert r.status_code == 200, r.text
+        ideal = {k: v for k, v in data.items() if k not in ("modification", "errors", "load")}
+        root = {f["key"]: f["value"] for f in r.json()["key_figures"]}["cs_root_radius_mm"]
+        ideal_root = {f["key"]: f["value"] for f in client.post("/api/evaluate", json={"design": ideal}).json()["key_figures"]}
+        assert root - ideal_root["cs_root_radius_mm"] == pytest.approx(0.02, abs=1e-9)   # the modified pair is shown
+        bad = json.loads(json.dumps(data))
+        bad["modification"]["root_clearance"] = 0.05
+        r = client.post("/api/evaluate", json={"design": bad})
+        assert r.status_code == 422 and r.json()["error"]["key"] == "modification.root_clearance"
+        assert "0.1 m" in r.json()["error"]["message"]
         assert client.post("/api/save", json={"design": data, "target": "file", "overwrite": True}).status_code == 200
-    after = tomllib.loads(file.read_text(encoding="utf-8"))
-    assert {k: after[k] for k in ("modification", "errors", "load")} == {k: before[k] for k in ("modification", "errors", "load")}
+    text = file.read_text(encoding="utf-8")
+    assert "wave-generator runout" in text                              # commented like the other keys
+    after = tomllib.loads(text)
+    assert after["modification"]["root_clearance"] == 0.02 and after["errors"]["wg_runout"] == 0.003
+    assert {k: after[k] for k in ("modification", "errors", "load")} == {k: data[k] for k in ("modification", "errors", "load")}
     assert design_from_dict(after) == design_from_dict(data)
 
 
@@ -236,6 +262,21 @@ def test_jobs_are_validated_and_cancellable(served):
     assert client.delete(f"/api/jobs/{job['id']}").json()["state"] == "cancelled"
     assert client.get(f"/api/jobs/{job['id']}/file").status_code == 422
     assert client.get("/api/jobs/../../etc").status_code == 404
+
+
+def test_the_optimisers_progress_lines_drive_the_bar(capsys, tmp_path):
+    """The optimiser's own progress printer (wrapped lines): one line per report on the page, and the
+    evaluations spent of the budget are the bar's share."""
+    from strainwave.design.optimise.candidates import Progress
+    from strainwave.web.jobs import Job
+    Progress(True, budget=40).line(17, "best: score -64.6553, violation 35.5; " + "a_0 16.500 deg, " * 12)
+    printed = capsys.readouterr().err.splitlines()
+    assert len(printed) > 1                                     # wrapped, as the optimiser prints it
+    job = Job("0" * 32, "optimise", "paper-90", tmp_path, [["optimise"]], budget=40)
+    for line in printed:
+        job._progress(line, 0)
+    assert job.done_share == pytest.approx(17 / 40)
+    assert len(job.lines) == 1 and job.status()["last"].startswith("[  17/40") and "a_0 16.500 deg" in job.lines[0]
 
 
 def test_serve_refuses_bad_input_in_one_line(tmp_path, capsys):
@@ -340,6 +381,7 @@ def test_page_follows_a_change_shows_a_bad_value_and_saves(server, tmp_path):
         assert page.evaluate("window.designer.design.drive.dynamic_spline === undefined")
         assert page.evaluate("window.designer.design.material === undefined")
         modulus = page.locator('.field[data-key="material.youngs_modulus"]')
+        page.locator('details[data-section="material"] > summary').click()    # folded while left out
         modulus.locator("input.set").check()
         modulus.locator("input.num").fill("207000")
         assert page.evaluate("window.designer.design.material.youngs_modulus") == 207000
@@ -347,6 +389,35 @@ def test_page_follows_a_change_shows_a_bad_value_and_saves(server, tmp_path):
         assert page.evaluate("window.designer.design.material === undefined")
         page.wait_for_function("!window.designer.inflight", timeout=20_000)
         assert "paper's reading" in page.locator("#wave-reading").inner_text()
+
+        # An as-built field: the CS root deepened by 10 um moves the CS root radius by as much.
+        root = lambda: next(f["value"] for f in page.evaluate("window.designer.view.key_figures")
+                            if f["key"] == "cs_root_radius_mm")
+        ideal_root = root()
+        page.locator('details[data-section="modification"] > summary').click()
+        clearance = page.locator('.field[data-key="modification.root_clearance"]')
+        clearance.locator("input.set").check()
+        n = page.evaluate("window.designer.latency.length")
+        clearance.locator("input.num").fill("0.01")
+        page.wait_for_function(f"window.designer.latency.length > {n} && !window.designer.inflight", timeout=20_000)
+        assert page.evaluate("window.designer.design.modification.root_clearance") == 0.01
+        assert root() - ideal_root == pytest.approx(0.01, abs=1e-9)
+        clearance.locator("input.set").uncheck()
+        assert page.evaluate("window.designer.design.modification === undefined")
+
+        # Another tooth family in its own section starts buildable; switching back restores the rack.
+        family = page.locator('select[name="rack.type"]')
+        rack = page.evaluate("window.designer.design.rack")
+        family.select_option("double-circular-arc-common-tangent")
+        page.wait_for_function("window.designer.design.flexspline_tooth && !window.designer.inflight "
+                               "&& window.designer.view.checks.length > 0", timeout=20_000)
+        page.wait_for_function("!window.designer.inflight && window.designer.error === null", timeout=20_000)
+        assert "FS flank line" in page.locator("#plot-teeth").inner_text()
+        page.screenshot(path=str(tmp_path / "common-tangent.png"))
+        page.locator('select[name="flexspline_tooth.type"]').select_option("double-circular-arc")
+        assert page.evaluate("window.designer.design.rack") == rack
+        assert page.evaluate("window.designer.design.flexspline_tooth === undefined")
+        page.wait_for_function("!window.designer.inflight && window.designer.error === null", timeout=20_000)
         assert not errors, errors
         browser.close()
     data = tomllib.loads(saved.read_text(encoding="utf-8"))
