@@ -275,6 +275,40 @@ def test_jobs_are_validated_and_cancellable(served):
     assert client.get("/api/jobs/../../etc").status_code == 404
 
 
+def test_every_family_and_generator_the_page_offers_starts_buildable(served):
+    """Switching the tooth family or the wave generator in the page (form.js fillVariant: the
+    server's first table for the type where it has one, else the keys shared with the last type
+    plus the loaded design's) gives a design that evaluates; only the types naming a file are left
+    out (the page offers them only as the server's design file names them)."""
+    client, _file, _out = served
+    schema = client.get("/api/schema").json()
+    sections = {s["section"]: s for s in schema["sections"]}
+    loaded = schema["design"]
+    for k in ("convex_center_offset", "concave_center_offset"):     # prefer_derived: the page drops them
+        del loaded["rack"][k]
+    view = client.post("/api/evaluate", json={"design": loaded}).json()
+    tried = 0
+    for group, current in (("rack", "rack"), ("wave_generator", "wave_generator")):
+        sec = sections[group]
+        for type_name, keys in sec["variants"].items():
+            if "file" in keys:
+                continue
+            section = sec["type_sections"][type_name]
+            data = json.loads(json.dumps(loaded))
+            old = data.pop(current)
+            required = {k["key"] for k in sec["keys"] if k["section"] == section and not k["optional"]}
+            if type_name in view["starting"]:
+                table = {"type": type_name, **view["starting"][type_name]}
+            else:
+                table = {k: v for k, v in old.items() if k in keys and section == current} | {"type": type_name}
+            table |= {k: loaded[section][k] for k in required & set(keys) - set(table) if k in loaded.get(section, {})}
+            data[section] = table
+            r = client.post("/api/evaluate", json={"design": data})
+            assert r.status_code == 200, (type_name, r.json())
+            tried += 1
+    assert tried >= 9
+
+
 def test_the_optimisers_progress_lines_drive_the_bar(capsys, tmp_path):
     """The optimiser's own progress printer (wrapped lines): one line per report on the page, and the
     evaluations spent of the budget are the bar's share."""

@@ -151,7 +151,7 @@ PARAMS: dict[str, Param] = {
 
 #: A buildable first table for a tooth family or wave generator the page switches to, in units of
 #: the module m or of w_0 (or absolute): the examples' own values (examples/paper-90-common-tangent.toml,
-#: -s-tooth.toml, -fourier.toml) divided by their m = w_0 = 0.36 mm. Optional keys they leave out
+#: -s-tooth.toml, -s-tooth-curve.toml, -fourier.toml) divided by their m = w_0 = 0.36 mm. Optional keys they leave out
 #: take the type's default; the table the user gave that type earlier in the session is used instead.
 STARTING = {
     "double-circular-arc-common-tangent": ("module", {
@@ -159,6 +159,7 @@ STARTING = {
         "convex_center_shift": 0.310703111, "concave_radius": 1.569651028,
         "concave_center_offset": 0.659891306, "concave_center_shift": 0.268781222}),
     "s-tooth": ("module", {"addendum": 0.9, "dedendum": 0.9}),
+    "s-tooth-curve": ("module", {"dedendum": 0.9}),
     "fourier": ("w0", {"coefficients": [0.9875, 0.0125]}),
     "four-force": ("", {"beta_deg": 25.0}),
 }

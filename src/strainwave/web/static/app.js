@@ -149,10 +149,14 @@ function download(blob, name) {
   setTimeout(() => { URL.revokeObjectURL(a.href); a.remove(); }, 1000);
 }
 
+// A message about the last action; a good one fades after a while so that it does not read as news later.
+let noteTimer = null;
 function note(text, kind) {
   const n = $("#note");
   n.textContent = text;
   n.className = "note " + (kind || "");
+  clearTimeout(noteTimer);
+  if (kind === "good") noteTimer = setTimeout(() => { n.textContent = ""; n.className = "note"; }, 15000);
 }
 
 async function downloadToml() {

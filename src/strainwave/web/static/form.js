@@ -77,7 +77,16 @@ function fieldRow(sec, k) {
     const sel = document.createElement("select");
     sel.name = full;
     if (k.optional) sel.append(new Option(`(default) ${k.optional_note}`, ""));
-    for (const c of k.choices) sel.append(new Option(c, c));
+    for (const c of k.choices) {
+      const option = new Option(c, c);
+      // A type that names a file (imported tooth, measured curve) only as the server's own design file does.
+      const section = (sec.type_sections || {})[c] || k.section;
+      if (k.key === "type" && (sec.variants[c] || []).includes("file") && (state.schema.design[section] || {}).type !== c) {
+        option.disabled = true;
+        option.textContent = `${c} (names a file: start strainwave serve with such a design file)`;
+      }
+      sel.append(option);
+    }
     sel.value = table[k.key] ?? (k.key === "type" ? sec.type_default : (k.optional ? "" : k.choices[0]));
     sel.addEventListener("change", () => {
       if (k.key === "type") {
