@@ -256,8 +256,8 @@ def test_jobs_are_validated_and_cancellable(served):
                       ({"kind": "optimise", "method": "magic"}, "method")):
         r = client.post("/api/jobs", json={"design": data, **body})
         assert r.status_code == 422 and r.json()["error"]["key"] == key
-    jobs = [client.post("/api/jobs", json={"design": data, "kind": "optimise", "max_evaluations": 20}).json()
-            for _ in range(MAX_RUNNING + 1)]
+    jobs = [client.post("/api/jobs", json={"design": data, "kind": kind, "max_evaluations": 20}).json()
+            for kind in ["optimise"] * MAX_RUNNING + ["analyse"]]
     job = jobs[0]
     assert all(j["state"] in ("queued", "running") and re.fullmatch(r"[0-9a-f]{32}", j["id"]) for j in jobs)
     for _ in range(100):                    # the first MAX_RUNNING take the slots, the next waits its turn

@@ -13,7 +13,7 @@ API (all JSON unless said): ``GET /api/schema``; ``POST /api/evaluate {design}``
 ``POST /api/sensitivity {design}`` (the gap with r and w_0 moved by -+0.1 %);
 ``POST /api/parse {text}`` (an uploaded design file); ``POST /api/toml {design}`` (the TOML text,
 as a download); ``POST /api/save {design, target: "file"|"out", overwrite}``;
-``POST /api/jobs {kind: optimise|report|exports, design, method, max_evaluations}``;
+``POST /api/jobs {kind: optimise|report|exports|analyse, design, method, max_evaluations}``;
 ``GET|DELETE /api/jobs/{id}``; ``GET /api/jobs/{id}/file`` (the result, a download);
 ``POST /api/jobs/{id}/save`` (a copy of the result into ``--out``).
 """

@@ -1,5 +1,6 @@
-"""Slow work started from the page (optimise, report, exports), each as ``strainwave`` commands in
-processes of their own.
+"""Slow work started from the page (optimise, report, exports, analyse), each as ``strainwave`` commands in
+processes of their own (``analyse``: the drive as built, its summary and a zip of its JSON, CSV
+and figures).
 
 Processes, not threads, so that a slow optimisation never holds the server's interpreter while
 other clients edit. A job's files live in a private temporary folder the browser never names (it
@@ -34,7 +35,9 @@ MAX_WAITING = 4
 BUDGET_RANGE = (20, 5000)
 OPTIMISER_LINE = re.compile(r"^\[\s*(\d+)/(\d+)\s+([\d.]+) s(?:, ~(\d+) s left)?\]")
 FIGURE_LINE = re.compile(r"figure (\d+)/(\d+)")
-KINDS = ("optimise", "report", "exports")
+KINDS = ("optimise", "report", "exports", "analyse")
+#: Jobs whose result is a zip of their output folder.
+ZIPPED = ("exports", "analyse")
 
 
 def _commands(kind: str, start: Path, out: Path, method: str, budget: int) -> list[list[str]]:
@@ -43,6 +46,8 @@ def _commands(kind: str, start: Path, out: Path, method: str, budget: int) -> li
                  "--max-evaluations", str(budget)]]
     if kind == "report":
         return [["report", str(start), "-o", str(out / "report.html")]]
+    if kind == "analyse":
+        return [["analyse", str(start), "--json", str(out / "analysis.json"), "--out", str(out / "as-built")]]
     return [["design", str(start), "--json", str(out / "figures.json"), "--out", str(out / "profiles")],
             ["export", str(start), "--format", "dxf", "--out", str(out / "drawings.dxf")],
             ["export", str(start), "--format", "svg", "--out", str(out / "svg")],
@@ -82,9 +87,9 @@ class Job:
         for i, args in enumerate(self.commands):
             if self.cancelled:
                 break
-            if len(self.commands) > 1:
-                self.lines.append(f"step {i + 1}/{len(self.commands)}: strainwave {args[0]}"
-                                  + (f" --format {args[args.index('--format') + 1]}" if "--format" in args else ""))
+            step = f"step {i + 1}/{len(self.commands)}: " if len(self.commands) > 1 else ""
+            self.lines.append(f"{step}strainwave {args[0]}"
+                              + (f" --format {args[args.index('--format') + 1]}" if "--format" in args else ""))
             log = (self.folder / f"stdout-{i}.txt").open("w", encoding="utf-8")
             self.process = subprocess.Popen([sys.executable, "-m", "strainwave", *args], stdout=log,
                                             stderr=subprocess.PIPE, stdin=subprocess.DEVNULL, text=True,
@@ -104,8 +109,8 @@ class Job:
         if self.cancelled:
             self.state = "cancelled"
             return
-        if self.kind == "exports":
-            with zipfile.ZipFile(self.folder / "exports.zip", "w", zipfile.ZIP_DEFLATED) as z:
+        if self.kind in ZIPPED:
+            with zipfile.ZipFile(self.folder / f"{self.kind}.zip", "w", zipfile.ZIP_DEFLATED) as z:
                 for path in sorted(out.rglob("*")):
                     if path.is_file():
                         z.write(path, f"{self.name}/{path.relative_to(out)}")
@@ -127,8 +132,8 @@ class Job:
         """(file, download name, media type) of a finished job."""
         if self.kind == "report":
             return self.folder / "out" / "report.html", f"{self.name}-report.html", "text/html"
-        if self.kind == "exports":
-            return self.folder / "exports.zip", f"{self.name}-exports.zip", "application/zip"
+        if self.kind in ZIPPED:
+            return self.folder / f"{self.kind}.zip", f"{self.name}-{self.kind}.zip", "application/zip"
         return self.folder / "out" / "optimised.toml", f"{self.name}-optimised.toml", "application/toml"
 
     def status(self) -> dict:
@@ -137,8 +142,9 @@ class Job:
                                                           else "" if self.state == "done" else "starting")}
         if self.state == "failed":
             out["error"] = self.lines[-1] if self.lines else "the command stopped without a result"
-        if self.state == "done" and self.kind == "optimise":
+        if self.state == "done" and self.kind in ("optimise", "analyse"):
             out["summary"] = (self.folder / "stdout-0.txt").read_text(encoding="utf-8", errors="replace")
+        if self.state == "done" and self.kind == "optimise":
             path = self.artefact()[0]
             load_design(path)
             out["design"] = tomllib.loads(path.read_text(encoding="utf-8"))

@@ -231,9 +231,12 @@ async function startJob(kind) {
       load.textContent = "pin current, load result";
       load.onclick = () => { pin(); loadDesign(s.design); };
       actions.appendChild(load);
+    }
+    if (s.summary) {
       const pre = document.createElement("details");
-      pre.innerHTML = `<summary>optimiser's summary</summary><pre></pre>`;
+      pre.innerHTML = `<summary>${kind === "optimise" ? "optimiser's" : "the analysis'"} summary</summary><pre></pre>`;
       $("pre", pre).textContent = s.summary;
+      pre.open = kind === "analyse";
       actions.appendChild(pre);
     }
     box.appendChild(actions);
@@ -272,6 +275,7 @@ async function main() {
   $("#save-out").onclick = () => save("out");
   $("#report").onclick = () => startJob("report");
   $("#exports").onclick = () => startJob("exports");
+  $("#analyse").onclick = () => startJob("analyse");
   $("#optimise").onclick = () => startJob("optimise");
   $("#pin").onclick = togglePin;
   $("#phi").addEventListener("input", drawPlots);
