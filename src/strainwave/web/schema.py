@@ -109,7 +109,7 @@ PARAMS: dict[str, Param] = {
                               "no coning (one section) when left out"),
     "drive.cup_length": Param("cup length (diaphragm to the teeth's rear face)", "", "mm", FACE,
                               (20.0, 300.0, 1.0), "module", "no coning when left out"),
-    "drive.main_section": Param("main section (from the diaphragm)", "z_main", "mm",
+    "drive.main_section": Param("main section z_main (from the diaphragm)", "", "mm",
                                 "on the face: cup length to cup length + b", optional_note="mid-face when left out"),
     "modification.root_clearance": Param("CS root clearance at the major axis", "", "mm", "0 to 0.1 m",
                                          (0.0, 0.1, 0.0005), "module", "0 (the enveloped CS root)"),
