@@ -149,8 +149,12 @@ def test_clearance_and_composition_figures_draw_the_computed_arrays(ev):
     curves = drawn(fig, "clearance")
     assert len(curves) == 2   # mm and micrometre panels
     np.testing.assert_array_equal(curves[0][:, 0], np.degrees(ev.meshing.phi))
-    np.testing.assert_array_equal(curves[0][:, 1], ev.meshing.clearance)
-    np.testing.assert_array_equal(curves[1][:, 1], ev.meshing.clearance * 1e3)
+    tooth = np.minimum(*ev.nearest_clearance())           # the nearest-point clearance, not first order
+    np.testing.assert_array_equal(curves[0][:, 1], tooth)
+    np.testing.assert_array_equal(curves[1][:, 1], tooth * 1e3)
+    # Near contact the sampled first-order curve agrees, reading up to ~15 nm high between FS samples.
+    near = np.abs(ev.meshing.clearance) < 1e-4
+    assert np.max(np.abs(tooth[near] - ev.meshing.clearance[near])) < 3e-5
     assert_rows_drawn(plots.composition_figure(ev), cs_points(ev), "cs")
 
 

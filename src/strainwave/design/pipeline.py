@@ -20,7 +20,8 @@ from strainwave.meshing.checks import (ADDENDUM_SOURCES, DEDENDUM_SOURCES, SMOOT
 from strainwave.meshing.conjugate import (ROOT_ZONE_MODULES, Conjugate, PointSolver, conjugate_contact,
                                           corner_wall_distance)
 from strainwave.meshing.circular_spline import CSWall, assemble_wall, candidates, wall_composition
-from strainwave.meshing.contact import FlankSamples, Meshing, flank_samples, meshing, tooth_clearance
+from strainwave.meshing.contact import (FlankSamples, Meshing, flank_samples, meshing, nearest_clearance,
+                                       tooth_clearance)
 from strainwave.geometry.curves import sample_count
 from strainwave.design.files import Design
 from strainwave.design.tooth_checks import tooth_checks
@@ -181,6 +182,14 @@ class Evaluation:
         """Clearance (mm) of the FS tooth, both flanks, against the CS at wave-generator angles phi (rad)."""
         return tooth_clearance(self.samples, self.motion, self.wall, self.cs_tip_theta,
                                math.pi / self.design.drive.circular_spline_teeth, phi)
+
+    def nearest_clearance(self) -> tuple[np.ndarray, np.ndarray]:
+        """The right and left flank's clearance (mm) on the quarter-wave grid ``meshing.phi`` as the exact
+        nearest-point distance to the CS (:func:`~strainwave.meshing.contact.nearest_clearance`)."""
+        phi = self.meshing.phi
+        c = nearest_clearance(self.samples, self.motion, self.wall, np.concatenate([phi, -phi]), self.cs_tip_theta,
+                              math.pi / self.design.drive.circular_spline_teeth)
+        return c[: phi.size], c[phi.size:]
 
 
 #: The FS parts whose envelopes the double-envelope gap compares (E_A and E_D, see checks).

@@ -86,7 +86,44 @@ class Clearance:
     reaches: np.ndarray     # bool: some FS point is at R >= r_aG (inside the CS tooth's radial zone)
 
 
-def solid_clearance(wall: CSWall, tip_theta: float, half_pitch_angle: float, points, theta=None, radius=None):
+#: The nearest-point search on the CS wall (:func:`_wall_distance`): samples in each round, the first
+#: spanning the window, each later one zooming 4-fold on the best; and a coarse search (one round) that
+#: :func:`nearest_clearance` ranks the FS samples by.
+WALL_SEARCH = (65,) + (9,) * 8
+WALL_COARSE = (33,)
+
+
+def _wall_distance(wall: CSWall, tip_theta: float, theta, radius, counts=WALL_SEARCH) -> np.ndarray:
+    """Exact distance (mm; negative inside the CS material) from folded polar points (``theta`` >= 0,
+    ``radius``) to the wall curve W(t) = R_wall(|t|) (sin t, cos t), t in [-tip_theta, tip_theta].
+
+    The nearest point is no further than the wall point on the same ray (the radial gap g), so it lies
+    within an angle of about g / R either side: that window is sampled at ``counts[0]`` points (deep
+    in the space it spans both flanks, whose distance has a narrow valley each), then each further round
+    of ``counts[k]`` samples zooms on the best (WALL_SEARCH: to 1/2**22 of the window; the distance,
+    quadratic about its minimum, is then exact to ~1e-12 mm at a 0.3 mm gap, and a kink's corner is
+    found to that angle).
+    """
+    Rw = wall.radius(theta)
+    gap = Rw - radius
+    spread = 1.5 * np.abs(gap) / radius + 1e-12
+    lo, hi = np.maximum(theta - spread, -tip_theta), np.minimum(theta + spread, tip_theta)
+    px, py = radius * np.sin(theta), radius * np.cos(theta)
+    best = np.abs(gap)
+    rows = np.arange(theta.size)
+    for count in counts:
+        t = lo[:, None] + (hi - lo)[:, None] * np.linspace(0.0, 1.0, count)
+        r = wall.radius(np.abs(t))
+        d = np.hypot(px[:, None] - r * np.sin(t), py[:, None] - r * np.cos(t))
+        i = np.argmin(d, axis=1)
+        best = np.minimum(best, d[rows, i])
+        h = (hi - lo) / (count - 1)
+        lo, hi = np.maximum(t[rows, i] - h, -tip_theta), np.minimum(t[rows, i] + h, tip_theta)
+    return np.where(gap < 0.0, -best, best)
+
+
+def solid_clearance(wall: CSWall, tip_theta: float, half_pitch_angle: float, points, theta=None, radius=None,
+                    exact: tuple | None = None):
     """Clearance (mm) of CS-frame ``points`` (..., 2) to the CS solid; negative inside it.
 
     The CS is periodic with pitch angle 2 * ``half_pitch_angle`` and symmetric about each space axis,
@@ -95,7 +132,10 @@ def solid_clearance(wall: CSWall, tip_theta: float, half_pitch_angle: float, poi
     corner at ``tip_theta``) times the radial component of the wall's normal, or the distance to the CS
     tip corner, whichever is smaller; below it, the distance to the CS tip corner for points over the
     space, and the radial gap to the tip circle for points under a CS tooth. ``theta`` and ``radius``
-    (the points' polar angle and radius) may be passed when the caller has them.
+    (the points' polar angle and radius) may be passed when the caller has them. ``exact``: over the
+    space, the nearest-point distance to the wall searched with these sample counts
+    (:func:`_wall_distance`, e.g. WALL_SEARCH) or to the corner, above and below r_aG, instead of the
+    first-order one.
     """
     x, y = points[..., 0], points[..., 1]
     th = np.arctan2(x, y) if theta is None else np.asarray(theta, dtype=float)
@@ -123,7 +163,10 @@ def solid_clearance(wall: CSWall, tip_theta: float, half_pitch_angle: float, poi
         ts, Rs = th[over_space], R[over_space]
         corner = np.hypot(xf[over_space] - r_tip * math.sin(tip_theta), y[over_space] - r_tip * math.cos(tip_theta))
         high = Rs >= r_tip
-        if np.any(high):
+        if exact:
+            # The nearest wall point may lie above a point under the tip circle too (beside the corner).
+            corner = np.minimum(corner, _wall_distance(wall, tip_theta, ts, Rs, exact))
+        elif np.any(high):
             Rw = wall.radius(ts[high])
             dR = wall.radius(ts[high], 1)
             corner[high] = np.minimum(corner[high], (Rw - Rs[high]) * Rw / np.sqrt(Rw**2 + dR**2))
@@ -172,6 +215,57 @@ def tooth_clearance(fs_samples, motion, wall, tip_theta: float, half_pitch_angle
     phi = np.atleast_1d(np.asarray(phi, dtype=float))
     c = clearance(fs_samples, motion, wall, np.concatenate([phi, -phi]), tip_theta, half_pitch_angle).clearance
     return np.minimum(c[: phi.size], c[phi.size:])
+
+
+#: :func:`nearest_clearance`: how many of the FS samples with the smallest first-order clearance it
+#: measures at each phi, and the rounds and samples of its zoom along the FS outline beside each.
+NEAREST_KEEP, NEAREST_ROUNDS, NEAREST_POINTS = 4, 4, 9
+
+
+def nearest_clearance(fs_samples: FlankSamples, motion, wall: CSWall, phi, tip_theta: float,
+                      half_pitch_angle: float) -> np.ndarray:
+    """Clearance (mm) of the FS right flank at each phi (rad): the nearest-point distance between the
+    FS outline and the CS.
+
+    :func:`clearance` takes each sample's distance to first order (the radial gap times the wall
+    normal's radial component), exact near contact but stepping where the CS wall has a kink (its
+    normal jumps there) once the gap grows, and deep in the space ranks the FS points wrongly. Here, at
+    each phi, the NEAREST_KEEP samples nearest the CS by a coarse search (WALL_COARSE) are taken, the FS outline between each and its neighbours on the same part is
+    searched by NEAREST_ROUNDS rounds of NEAREST_POINTS samples (each zooming 4-fold), and every point
+    is measured by its exact distance to the CS (:func:`_wall_distance`). This is what the clearance
+    figures draw; the contact figures use the first-order value, which agrees near contact.
+    """
+    phi = np.atleast_1d(np.asarray(phi, dtype=float))
+    P = to_cs(fs_samples.points[None, :, :], motion.state(phi).per_point())
+    coarse = solid_clearance(wall, tip_theta, half_pitch_angle, P, exact=WALL_COARSE)
+    keep = min(NEAREST_KEEP, coarse.shape[1])
+    k = np.argpartition(coarse, keep - 1, axis=1)[:, :keep]
+    rows = np.repeat(np.arange(len(phi)), keep)
+    k = k.ravel()
+    best = solid_clearance(wall, tip_theta, half_pitch_angle, P[rows, k], exact=WALL_SEARCH)
+    u, part, segments = fs_samples.u, fs_samples.part, fs_samples.segments
+    if u is not None and segments:
+        n = len(u)
+        before, after = np.maximum(k - 1, 0), np.minimum(k + 1, n - 1)
+        lo = np.where(part[before] == part[k], u[before], u[k])
+        hi = np.where(part[after] == part[k], u[after], u[k])
+        lo, hi = np.minimum(lo, hi), np.maximum(lo, hi)       # some FS curves run with decreasing u
+        sub = motion.state(phi[rows]).per_point()
+        idx = np.arange(k.size)
+        for count in (NEAREST_POINTS,) * NEAREST_ROUNDS:
+            x = lo[:, None] + (hi - lo)[:, None] * np.linspace(0.0, 1.0, count)
+            pts = np.empty(x.shape + (2,))
+            for j in np.unique(part[k]):
+                sel = part[k] == j
+                pts[sel] = segments[j].point(x[sel].ravel()).reshape(-1, count, 2)
+            c = solid_clearance(wall, tip_theta, half_pitch_angle, to_cs(pts, sub), exact=WALL_SEARCH)
+            i = np.argmin(c, axis=1)
+            best = np.minimum(best, c[idx, i])
+            h = (hi - lo) / (count - 1)
+            lo, hi = np.maximum(x[idx, i] - h, lo), np.minimum(x[idx, i] + h, hi)
+    out = np.full(len(phi), np.inf)
+    np.minimum.at(out, rows, best)
+    return out
 
 
 #: The zooming search over the FS outline (:func:`outline_clearance`): rounds and samples per round.

@@ -139,8 +139,11 @@ def relative_position_figure(ev) -> Figure:
 # ------------------------------------------------------------------------------- beyond the paper
 
 def clearance_figure(ev) -> Figure:
-    """Clearance (backlash) of the right and left flank over the quarter wave, contact shaded."""
+    """Clearance (backlash) of the right and left flank over the quarter wave, contact shaded: the
+    nearest-point distance between the FS outline and the CS (exact everywhere, not the first-order
+    estimate the near-contact figures use, which agrees with it near contact)."""
     mesh = ev.meshing
+    right, left = ev.nearest_clearance()
     tol = ev.design.analysis.near_contact_tolerance
     deg = np.degrees(mesh.phi)
     fig = new_figure(11.0, 7.0)
@@ -148,16 +151,17 @@ def clearance_figure(ev) -> Figure:
     for ax, scale, unit in ((ax_all, 1.0, "mm"), (ax_zoom, UM, "µm")):
         for a, b in mesh.contact_intervals:
             ax.axvspan(math.degrees(a), math.degrees(b), color="#ffd27f", alpha=0.45, lw=0)
-        ax.plot(deg, mesh.clearance * scale, color="0.75", lw=4.0, label="tooth: smaller of the two", gid="clearance")
-        ax.plot(deg, mesh.right.clearance * scale, color=PART_COLOURS["FS addendum"], lw=1.1,
+        ax.plot(deg, np.minimum(right, left) * scale, color="0.75", lw=4.0, label="tooth: smaller of the two",
+                gid="clearance")
+        ax.plot(deg, right * scale, color=PART_COLOURS["FS addendum"], lw=1.1,
                 label="right flank (at +φ)", gid="clearance right")
-        ax.plot(deg, mesh.left.clearance * scale, color=PART_COLOURS["FS dedendum"], lw=1.1,
+        ax.plot(deg, left * scale, color=PART_COLOURS["FS dedendum"], lw=1.1,
                 label="left flank (at -φ, mirrored)", gid="clearance left")
         ax.axhline(tol * scale, color="0.4", lw=0.8, ls="--",
                    label=f"near-contact band {tol * UM:g} µm (backlash view; no check uses it)")
         if np.isfinite(mesh.meshing_start):
             ax.axvline(math.degrees(mesh.meshing_start), color="k", lw=0.8, ls=":")
-        ax.set_ylabel(f"clearance ({unit})")
+        ax.set_ylabel(f"clearance, nearest point ({unit})")
     ax_zoom.set_ylim(-0.5 * tol * UM, 8 * tol * UM)
     for ax in (ax_all, ax_zoom):
         ax.fill_between([], [], color="#ffd27f", alpha=0.45, label="conjugate contact (on the envelope)")
