@@ -7,7 +7,7 @@
    where it stopped (``--out`` keeps the parts). Then ``strainwave sweep-plot`` draws its maps.
 
 Designs per second come from the command's own summary line (evaluation time, not the cluster's start).
-The base design is benchmarks/data/paper-drive-passing.toml. The last line is one JSON object.
+The base design is benchmarks/data/paper-drive-sweep-base.toml. The last line is one JSON object.
 
     nice .venv/bin/python benchmarks/bench_sweep.py [--designs N] [--speedup-designs N] [--out DIR]
 """
@@ -26,7 +26,7 @@ import time
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-BASE = HERE / "data" / "paper-drive-passing.toml"
+BASE = HERE / "data" / "paper-drive-sweep-base.toml"
 
 
 def sweep(out: Path, side_a: int, side_e: int, workers: int, batch: int) -> dict:
