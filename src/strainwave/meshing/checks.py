@@ -201,27 +201,39 @@ def envelope_gap(cands, r_low: float, r_high: float, count: int = 801,
 
     def extreme(sign):
         """Largest signed nearest-point distance of one envelope outside the other (sign +1: E_A outside
-        E_D, -1: E_D outside E_A): the best first-order sample, then a 256-fold resample between its
-        neighbours on which each point of the envelope measured gets its exact nearest-point distance
-        to the other (:func:`nearest_distance`), signed by which lies further out along its ray.
+        E_D, -1: E_D outside E_A): the best first-order sample, then a 32-fold resample between its
+        neighbours and a 16-fold one between the best resample's neighbours, on which each point of the
+        envelope measured gets its exact nearest-point distance to the other (:func:`nearest_distance`),
+        signed by which lies further out along its ray.
 
         The extreme may sit on a kink of E_A or E_D (where their winning branch changes), so no
         smoothness is assumed.
         """
         k = int(np.argmax(sign * dist))
+        cand_from, cand_to = (cand_a, cand_d) if sign > 0 else (cand_d, cand_a)
+
+        def measured(local):
+            """(angles, signed exact distances, outer R) at ``local`` where both envelopes are in the zone."""
+            d_loc, r_loc = signed(local)
+            ok = np.isfinite(d_loc)
+            local, d_loc, r_loc = local[ok], d_loc[ok], r_loc[ok]
+            r_from, _ = reach(cand_from, local)
+            exact = nearest_distance(r_from, local, cand_to, np.abs(d_loc))
+            return local, np.where(sign * d_loc >= 0, exact, -exact), r_loc
+
         lo, hi = theta[max(k - 1, 0)], theta[min(k + 1, len(theta) - 1)]
-        local = np.unique(np.concatenate([np.linspace(lo, hi, 257), theta[max(k - 1, 0):k + 2]]))
-        d_loc, r_loc = signed(local)
-        ok = np.isfinite(d_loc)
-        local, d_loc, r_loc = local[ok], d_loc[ok], r_loc[ok]
+        local, value, r_loc = measured(np.unique(np.concatenate([np.linspace(lo, hi, 33),
+                                                                  theta[max(k - 1, 0):k + 2]])))
         if not local.size:
             return 0.0, float("nan")
-        cand_from, cand_to = (cand_a, cand_d) if sign > 0 else (cand_d, cand_a)
-        r_from, _ = reach(cand_from, local)
-        exact = nearest_distance(r_from, local, cand_to, np.abs(d_loc))
-        j = int(np.argmax(np.where(sign * d_loc >= 0, exact, -exact)))
-        value = exact[j] if sign * d_loc[j] >= 0 else -exact[j]
-        return max(0.0, float(value)), float(r_loc[j])
+        # Then 16-fold finer between the best's neighbours: the 256-fold resample of the grid step, in
+        # two stages (the exact distance is the costly part).
+        j = int(np.argmax(value))
+        fine, fine_value, fine_r = measured(np.linspace(local[max(j - 1, 0)], local[min(j + 1, local.size - 1)], 33))
+        if fine.size and fine_value.max() > value[j]:
+            i = int(np.argmax(fine_value))
+            return max(0.0, float(fine_value[i])), float(fine_r[i])
+        return max(0.0, float(value[j])), float(r_loc[j])
 
     a_out, a_r = extreme(1.0)
     d_out, d_r = extreme(-1.0)
