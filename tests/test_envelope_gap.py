@@ -64,3 +64,17 @@ def test_gap_figures_are_nearest_point_distances():
     # gave 1.082 um there, 0.23 um short.
     assert g.dedendum_outside == pytest.approx(1.3083e-3, abs=2e-7)
     assert EV.figures["gap_dedendum_outside_mm"] == pytest.approx(g.dedendum_outside, abs=1e-12)
+
+
+@pytest.mark.parametrize("nudge", [-1e-14, 1e-14])
+def test_an_extreme_on_the_zone_edge_does_not_depend_on_rounding(monkeypatch, nudge):
+    """The example's gap with the tip corner peaks on r_aG itself: the sample placed there (the solved
+    crossing of the edge) must count as inside whichever side of r_aG it rounds to."""
+    from strainwave.meshing import checks
+    gap = envelope_gap(CANDS, DRIVE.cs_tip_radius, DRIVE.cs_pitch_radius)
+    assert gap.addendum_outside_radius == pytest.approx(DRIVE.cs_tip_radius, abs=1e-9)
+    solved = checks._crossings
+    monkeypatch.setattr(checks, "_crossings", lambda *a: [x + nudge for x in solved(*a)])
+    nudged = envelope_gap(CANDS, DRIVE.cs_tip_radius, DRIVE.cs_pitch_radius)
+    assert nudged.addendum_outside == pytest.approx(gap.addendum_outside, abs=1e-12)
+    assert nudged.dedendum_outside == pytest.approx(gap.dedendum_outside, abs=1e-12)

@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from strainwave.meshing.circular_spline import reach
+from strainwave.meshing.roots import solve_bracketed
 
 
 @dataclass(frozen=True)
@@ -84,11 +85,17 @@ class EnvelopeGap:
     distance: np.ndarray           # signed normal distance E_A - E_D at each theta (mm)
 
 
+#: Rounding slack (mm) of the gap zone's edges: the samples placed on an edge (the envelopes' solved
+#: crossings of r_aG and r_G) lie on it only to rounding, and must count as inside whichever side it
+#: rounds to, or the extreme that sits on the edge moves to the next sample.
+ZONE_SLACK = 1e-9
+
+
 def _crossings(cand, radii, t_lo: float, t_hi: float) -> list[float]:
     """Polar angles (rad) in [t_lo, t_hi] at which a candidate's R(theta) crosses each of ``radii`` (mm).
 
-    Between two knots R(theta) is one cubic: from the chord's guess, Newton's steps on it (kept inside
-    the interval) converge to machine precision in a few iterations, for every crossing at once.
+    Each knot interval where R - r changes sign is one bracket, all solved at once by the safeguarded
+    bracketed solver (converged or ConvergenceError).
     """
     t = cand.radius.x
     R = np.append(cand.radius.c[0], cand.radius(t[-1]))     # values at the knots
@@ -97,10 +104,7 @@ def _crossings(cand, radii, t_lo: float, t_hi: float) -> list[float]:
         k = np.nonzero((np.diff(np.sign(R - r)) != 0) & (t[1:] >= t_lo) & (t[:-1] <= t_hi))[0]
         if not k.size:
             continue
-        a, b = t[k], t[k + 1]
-        x = a + (r - R[k]) * (b - a) / (R[k + 1] - R[k])
-        for _ in range(6):
-            x = np.minimum(np.maximum(x - (cand.radius(x) - r) / cand.radius(x, 1), a), b)
+        x = solve_bracketed(lambda th: cand.radius(th) - r, t[k], t[k + 1], R[k] - r, R[k + 1] - r)
         out.extend(x.tolist())
     return out
 
@@ -179,7 +183,7 @@ def envelope_gap(cands, r_low: float, r_high: float, count: int = 801,
     ra, wa = reach(cand_a, theta)
     rd, wd = reach(cand_d, theta)
     ok = np.isfinite(ra) & np.isfinite(rd)
-    ok[ok] &= (np.maximum(ra[ok], rd[ok]) >= r_low) & (np.maximum(ra[ok], rd[ok]) <= r_high)
+    ok[ok] &= (np.maximum(ra[ok], rd[ok]) >= r_low - ZONE_SLACK) & (np.maximum(ra[ok], rd[ok]) <= r_high + ZONE_SLACK)
     theta, ra, rd, wa, wd = theta[ok], ra[ok], rd[ok], wa[ok], wd[ok]
 
     def signed(th):
@@ -192,7 +196,7 @@ def envelope_gap(cands, r_low: float, r_high: float, count: int = 801,
             sl[sel] = cand_d[k].radius(th[sel], 1)
         both = np.isfinite(r_a) & np.isfinite(r_d)          # -inf where an envelope does not reach
         outer = np.maximum(r_a, r_d)
-        both[both] &= (outer[both] >= r_low) & (outer[both] <= r_high)
+        both[both] &= (outer[both] >= r_low - ZONE_SLACK) & (outer[both] <= r_high + ZONE_SLACK)
         dist = np.full(th.shape, np.nan)
         dist[both] = (r_a[both] - r_d[both]) * r_d[both] / np.sqrt(r_d[both] ** 2 + sl[both] ** 2)
         return dist, np.maximum(r_a, r_d)

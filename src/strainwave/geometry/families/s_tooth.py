@@ -174,15 +174,21 @@ def build_s_rack(p: SToothRackParams) -> Rack:
     return Rack(p, tuple(segments), derived)
 
 
-def parse(r: dict, drive, base_dir=None) -> SToothRackParams:
-    require_positive("rack", r, ["shape_factor", "addendum", "dedendum", "tip_fillet_radius", "root_fillet_radius"])
+def shape_factor_of(table: dict, drive) -> tuple[float, bool]:
+    """(kappa, whether the table gives it) for an S-tooth on ``drive``: kappa defaults to w0 / m, and the
+    S curve spans half a pitch only for a tooth difference of two (n = 1), refused otherwise."""
     n = (drive.circular_spline_teeth - drive.flexspline_teeth) // 2
     if n != 1:
         raise DesignError("drive.circular_spline_teeth",
-                          f"the S-tooth rack spans half a pitch only for Z_G - Z_R = 2 (n = 1), got n = {n}")
+                          f"the S-tooth spans half a pitch only for Z_G - Z_R = 2 (n = 1), got n = {n}")
+    given = "shape_factor" in table
+    return (table["shape_factor"] if given else drive.max_radial_deformation / drive.module), given
+
+
+def parse(r: dict, drive, base_dir=None) -> SToothRackParams:
+    require_positive("rack", r, ["shape_factor", "addendum", "dedendum", "tip_fillet_radius", "root_fillet_radius"])
+    kappa, given = shape_factor_of(r, drive)
     require_rim(drive, r["addendum"], "h_a")
-    given = "shape_factor" in r
-    kappa = r["shape_factor"] if given else drive.max_radial_deformation / drive.module
     p = SToothRackParams(drive.module, kappa, r["addendum"], r["dedendum"], r.get("tip_fillet_radius"),
                          r.get("root_fillet_radius"), given)
     build_s_rack(p)        # bad geometry is one line naming the key, before any work

@@ -29,7 +29,7 @@ import numpy as np
 
 from strainwave.errors import DesignError
 from strainwave.geometry.families.base import Family, FreeParameter, ToothShape, require_positive, require_rim
-from strainwave.geometry.families.s_tooth import SCurve, theta_at_height
+from strainwave.geometry.families.s_tooth import SCurve, shape_factor_of, theta_at_height
 from strainwave.geometry.generation import finish_tooth, root_land
 
 SECTION = "flexspline_tooth"
@@ -108,13 +108,8 @@ def outline(p: SToothCurveParams, teeth: int, neutral_radius: float) -> tuple[li
 
 def parse(t: dict, drive, base_dir=None) -> SToothCurveParams:
     require_positive(SECTION, t, ["shape_factor", "dedendum"])
-    n = (drive.circular_spline_teeth - drive.flexspline_teeth) // 2
-    if n != 1:
-        raise DesignError("drive.circular_spline_teeth",
-                          f"the S-tooth spans half a pitch only for Z_G - Z_R = 2 (n = 1), got n = {n}")
+    kappa, given = shape_factor_of(t, drive)
     require_rim(drive, t["dedendum"], "h_f")
-    given = "shape_factor" in t
-    kappa = t["shape_factor"] if given else drive.max_radial_deformation / drive.module
     p = SToothCurveParams(drive.module, kappa, t["dedendum"], given)
     outline(p, drive.flexspline_teeth, drive.neutral_radius)     # bad geometry: one line naming the key
     return p
