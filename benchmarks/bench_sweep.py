@@ -2,12 +2,13 @@
 
 1. Throughput with 1 and with 2 worker processes on the same small grid (``--speedup-designs``), each
    from one ``strainwave sweep`` command, and the speed-up.
-2. The full sweep (``--designs``, default 10 000: a 100 x 100 grid, a_0 14-19 deg, e_a 0.08-0.10 mm)
-   from one command on ``--workers`` processes, resumable: if stopped, the same benchmark command goes on
+2. The full sweep (``--designs``, default 10 000: a 100 x 100 grid, a_0 14.7-15.5 deg, e_a 0.0884-0.0934 mm,
+   the box around the band of racks that pass every check: docs/sweeps.md) from one command on
+   ``--workers`` processes, resumable: if stopped, the same benchmark command goes on
    where it stopped (``--out`` keeps the parts). Then ``strainwave sweep-plot`` draws its maps.
 
 Designs per second come from the command's own summary line (evaluation time, not the cluster's start).
-The base design is benchmarks/data/paper-drive-sweep-base.toml. The last line is one JSON object.
+The base design is benchmarks/data/paper-drive-band-base.toml. The last line is one JSON object.
 
     nice .venv/bin/python benchmarks/bench_sweep.py [--designs N] [--speedup-designs N] [--out DIR]
 """
@@ -26,13 +27,18 @@ import time
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-BASE = HERE / "data" / "paper-drive-sweep-base.toml"
+BASE = HERE / "data" / "paper-drive-band-base.toml"
+#: The swept box (file units): wide enough in a_0 to show where the band starts and closes, narrow
+#: enough in e_a (0.05 um steps at 100 points) that the band, ~0.12 um wide at a_0 = 15 deg, is resolved.
+PRESSURE_ANGLE_DEG = (14.7, 15.5)
+CONVEX_CENTER_SHIFT = (0.0884, 0.0934)
 
 
 def sweep(out: Path, side_a: int, side_e: int, workers: int, batch: int) -> dict:
-    cmd = [sys.executable, "-m", "strainwave", "sweep", str(BASE), "--vary", f"rack.pressure_angle_deg=14:19:{side_a}",
-           "--vary", f"rack.convex_center_shift=0.08:0.10:{side_e}", "--workers", str(workers),
-           "--batch-size", str(batch), "-o", str(out)]
+    cmd = [sys.executable, "-m", "strainwave", "sweep", str(BASE),
+           "--vary", "rack.pressure_angle_deg={:g}:{:g}:{}".format(*PRESSURE_ANGLE_DEG, side_a),
+           "--vary", "rack.convex_center_shift={:g}:{:g}:{}".format(*CONVEX_CENTER_SHIFT, side_e),
+           "--workers", str(workers), "--batch-size", str(batch), "-o", str(out)]
     t = time.perf_counter()
     done = subprocess.run(cmd, stdout=subprocess.PIPE, text=True)
     wall = time.perf_counter() - t
