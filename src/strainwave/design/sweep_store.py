@@ -6,6 +6,10 @@ The output is a Parquet dataset: a folder (``sweep.parquet``) with one part file
 hidden name and renamed when complete, so a stop never leaves half a batch. Running the same sweep
 again evaluates only the batches that have no part file; a different spec is refused.
 
+Batches run coarse to fine (:func:`batch_order`): a grid's batches are runs of neighbouring designs,
+so a sweep stopped part-way has covered the whole space at a coarser spacing rather than one end of it,
+and its maps show every region.
+
 Workers only evaluate (:func:`strainwave.design.sweep.evaluate_batch`); this process writes every
 file, so a remote cluster (``--scheduler``) needs no shared disk. At most a few batches per worker
 are in flight at once, so the scheduler never holds a million tasks.
@@ -27,6 +31,20 @@ MANIFEST = "_sweep.json"
 
 def part_path(out: Path, batch: int) -> Path:
     return out / f"part-{batch:06d}.parquet"
+
+
+def batch_order(count: int) -> list[int]:
+    """The batches 0 .. count-1, coarse to fine: 0, then every 2^k-th batch for falling k (each batch
+    once), so the first n run batches are spread evenly over the whole sweep for every n."""
+    order, seen = [], set()
+    stride = 1 << max(0, (count - 1).bit_length())
+    while stride >= 1:
+        for b in range(0, count, stride):
+            if b not in seen:
+                seen.add(b)
+                order.append(b)
+        stride //= 2
+    return order
 
 
 def finished_batches(out: Path, spec: SweepSpec) -> set[int]:
@@ -123,7 +141,7 @@ def run_sweep(spec: SweepSpec, out: Path, client, force: bool = False, progress=
     """
     from dask.distributed import as_completed
     done = open_store(out, spec, force)
-    todo = [b for b in range(spec.batches) if b not in done]
+    todo = [b for b in batch_order(spec.batches) if b not in done]
     skipped = sum(len(spec.batch_range(b)) for b in done)
     workers = max(1, len(client.scheduler_info().get("workers", {})))
     points = spec.points()
