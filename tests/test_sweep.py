@@ -175,8 +175,38 @@ def test_pareto_front_keeps_exactly_the_non_dominated_points():
         assert (k not in front) == dominated
 
 
+def test_batches_run_coarse_to_fine_each_once():
+    from strainwave.design.sweep_store import batch_order
+    assert batch_order(50)[:7] == [0, 32, 16, 48, 8, 24, 40]
+    for count in (1, 2, 3, 7, 50, 100, 129):
+        order = batch_order(count)
+        assert sorted(order) == list(range(count))
+        for n in range(1, count + 1):               # the first n batches leave no gap wider than 2 count / n
+            gaps = np.diff(sorted(order[:n]) + [count])
+            assert gaps.max() <= max(2, 2 * count / n), (count, n)
+
+
+def test_verdict_flips_and_feasible_stretches_on_the_cell_edges():
+    from strainwave.outputs.sweep_grid import cell_edges, edge_segments, feasible_stretches, verdict_flips
+    ys = np.linspace(0.0, 1.0, 11)
+    feasible = np.zeros((3, 11), bool)
+    feasible[0, 3:6] = True                         # 0.3 .. 0.5: 3 cells inside the map
+    feasible[2, 9:] = True                          # 0.9 .. 1.0: reaches the map's end
+    verdict = feasible.astype(float)
+    verdict[1, 0] = np.nan                          # an empty cell flips with nothing
+    fx, fy = verdict_flips(verdict)
+    assert fx.sum() == 3 + 2 and fy.sum() == 2 + 1
+    segs = edge_segments(fx, fy, cell_edges(np.array([0.0, 1.0, 2.0])), cell_edges(ys))
+    assert len(segs) == 8 and ((0.5, 0.25), (0.5, 0.35)) in [tuple(map(tuple, np.round(s, 12))) for s in segs]
+    runs = feasible_stretches(feasible, ys)
+    assert [(r["line"], r["cells"]) for r in runs] == [(0, 3), (2, 2)]
+    assert runs[0]["first"] == ys[3] and runs[0]["last"] == ys[5]
+    assert runs[0]["width_at_least"] == pytest.approx(0.2) and runs[0]["width_below"] == pytest.approx(0.4)
+    assert runs[1]["width_below"] == np.inf
+
+
 def test_cliffs_mark_the_jump_between_neighbours_only():
-    from strainwave.outputs.sweep_plots import cliffs
+    from strainwave.outputs.sweep_grid import cliffs
     xs, ys = np.meshgrid(np.linspace(0, 1, 8), np.linspace(0, 1, 6), indexing="ij")
     z = xs + 0.5 * ys + np.where(xs > 0.5, 3.0, 0.0)       # a step of 3 between x = 3/7 and x = 4/7
     jx, jy = cliffs(z)
@@ -211,9 +241,11 @@ def test_sweep_plot_writes_maps_and_a_self_contained_page(tmp_path, capsys):
     assert main(["sweep-plot", str(sweep), "-o", str(out)]) == 0
     written = capsys.readouterr().out
     name = "rack_pressure_angle_deg__rack_convex_center_shift"
-    for f in (f"feasible_{name}.png", f"checks_{name}.svg", "pareto.png", "sweep.html"):
+    for f in (f"feasible_{name}.png", f"band_{name}.png", f"checks_{name}.svg", "pareto.png", "sweep.html"):
         assert (out / f).stat().st_size > 1000 and f in written
     page = (out / "sweep.html").read_text()
-    assert page.count("<svg") == 3 and "src=" not in page and "<script" not in page
+    assert page.count("<svg") == 4 and "src=" not in page and "<script" not in page
+    # a > 15 and e > 0.05 pass: on each of the 5 a-lines above 15, e 0.0525-0.12 minus the unbuilt 0.12.
+    assert "5 stretches on 5 grid lines, 3 cells at the median" in page
     assert "15 pass every check" in page and "6 cannot be built" in page
     assert main(["sweep-plot", str(sweep), "-o", str(out)]) == 2          # nothing overwritten without --force

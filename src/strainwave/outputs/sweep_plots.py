@@ -3,12 +3,19 @@ region and its cliffs, and the Pareto front of the figures a designer trades.
 
 For each pair of varied inputs:
 
+* ``feasible_<x>__<y>``: each design's outcome (passes every check; which checks fail, the most
+  frequent combinations coloured apart; cannot be built), the **feasible boundary** on the cell edges
+  between a passing and a failing design, and the **cliffs**: cell edges across which the meshing
+  area or the contact share jumps by more than :data:`CLIFF_FACTOR` times the steps beside it on the
+  same grid line (a contact branch appearing, the meshing start switching FS part);
+* ``band_<x>__<y>``: where every check passes along y at each grid value of x, and the width of
+  that stretch as the grid brackets it (between (cells - 1) and (cells + 1) steps): a thin band's
+  width is a finding, and the grid's step says how well it is known;
 * ``checks_<x>__<y>``: one panel per check, coloured by its margin where the check has one (else its
-  value), with the pass boundary drawn;
-* ``feasible_<x>__<y>``: designs that pass every check, fail one, or cannot be built, and the
-  **cliffs**: neighbouring grid designs between which the meshing area or the contact share jumps by
-  more than :data:`CLIFF_FACTOR` times the steps beside it on the same grid line (a contact branch
-  appearing, the meshing start switching FS part), marked on the cell edge between them.
+  value), with its verdict flips drawn on the cell edges.
+
+Boundaries are drawn on cell edges (not contoured), so a region one cell wide keeps its outline and
+a line's width scales with the cell.
 
 ``pareto``: meshing area against contact share (both to maximise) for the designs that pass every
 check, the non-dominated ones joined, coloured by the smallest check margin where the checks have
@@ -24,17 +31,22 @@ import html
 import io
 import itertools
 import re
+from collections import Counter
 from pathlib import Path
 
 import numpy as np
 
 from strainwave.outputs.paths import check_writable
+from strainwave.outputs.sweep_grid import (CLIFF_FACTOR, CLIFF_FIGURES, SweepData, cell_edges, cells, cliffs,
+                                           edge_segments, feasible_stretches, grid_of, verdict_flips)
 
-#: A step between neighbouring designs larger than this many times the steps beside it is a cliff.
-CLIFF_FACTOR = 5.0
 #: Pairs of varied inputs mapped at most (the first inputs given).
 MAX_PAIRS = 6
-CLIFF_FIGURES = ("meshing_area_percent", "contact_percent")
+#: Failing-check combinations coloured apart on the feasible map (the most frequent ones); the rest share a colour.
+MAX_FAILURE_KINDS = 6
+FAILURE_COLOURS = ("#f4a582", "#92c5de", "#c2a5cf", "#fee08b", "#dfc27d", "#f1b6da")
+OTHER_FAILURE_COLOUR = "#f7f7f7"
+BOUNDARY_COLOUR = "#006d2c"
 
 
 def _figure(width: float, height: float):
@@ -45,100 +57,27 @@ def _figure(width: float, height: float):
     return fig
 
 
-def check_ids(columns) -> list[str]:
-    return [m.group(1) for c in columns if (m := re.fullmatch(r"check\.(.+)\.passed", c))]
+def _line_width(axes_inches: tuple[float, float], xs, ys) -> float:
+    """A boundary line about a third of a cell wide (0.5-2.5 pt), so a region a cell or two wide stays
+    visible under its own boundary; ``axes_inches``: the plot area's approximate size."""
+    cell_pt = 72 * min(axes_inches[0] / xs.size, axes_inches[1] / ys.size)
+    return float(np.clip(cell_pt / 3, 0.5, 2.5))
 
 
-def _numbers(table, column) -> np.ndarray:
-    values = table.column(column).to_pylist() if column in table.column_names else [None] * table.num_rows
-    return np.array([np.nan if v is None or isinstance(v, str) else float(v) for v in values])
-
-
-class SweepData:
-    """The columns of a sweep the maps need, as NumPy arrays."""
-
-    def __init__(self, table, inputs: list[str]):
-        self.inputs = inputs
-        self.x = {k: _numbers(table, k) for k in inputs}
-        self.status = np.array(table.column("status").to_pylist())
-        self.ok = self.status == "ok"
-        self.passed = np.array([p is True for p in table.column("passed").to_pylist()]) \
-            if "passed" in table.column_names else np.zeros(table.num_rows, bool)
-        self.checks = check_ids(table.column_names)
-        self.check_pass = {c: np.array([p is True for p in table.column(f"check.{c}.passed").to_pylist()])
-                           for c in self.checks}
-        self.check_margin = {c: _numbers(table, f"check.{c}.margin") for c in self.checks
-                             if f"check.{c}.margin" in table.column_names}
-        self.check_value = {c: _numbers(table, f"check.{c}.value") for c in self.checks}
-        self.figures = {k: _numbers(table, k) for k in CLIFF_FIGURES}
-        self.n = table.num_rows
-
-    def robustness(self) -> np.ndarray | None:
-        """The smallest check margin of each design (NaN where no check has one), or None."""
-        if not self.check_margin:
-            return None
-        stack = np.vstack(list(self.check_margin.values()))
-        with np.errstate(all="ignore"):
-            out = np.nanmin(np.where(np.isnan(stack), np.inf, stack), axis=0)
-        return np.where(np.isinf(out), np.nan, out)
-
-
-def _grid(data: SweepData, a: str, b: str):
-    """(xs, ys, i, j): the grid values of a and b and each design's cell, if the designs lie on a grid
-    in (a, b) (an unfinished grid sweep leaves cells empty); None for scattered samples."""
-    xs, ys = np.unique(data.x[a]), np.unique(data.x[b])
-    if xs.size * ys.size > 2 * data.n or xs.size < 2 or ys.size < 2:
-        return None
-    return xs, ys, np.searchsorted(xs, data.x[a]), np.searchsorted(ys, data.x[b])
-
-
-def _cells(values: np.ndarray, i, j, shape, how: str) -> np.ndarray:
-    """Per-cell reduction of a per-design array over the other inputs: 'mean' or 'max', NaN skipped."""
-    ok = ~np.isnan(values)
-    if how == "max":
-        out = np.full(shape, np.nan)
-        np.fmax.at(out, (i[ok], j[ok]), values[ok])
-        return out
-    total, count = np.zeros(shape), np.zeros(shape)
-    np.add.at(total, (i[ok], j[ok]), values[ok])
-    np.add.at(count, (i[ok], j[ok]), 1)
-    return np.where(count > 0, total / np.maximum(count, 1), np.nan)
-
-
-def _edges(v: np.ndarray) -> np.ndarray:
-    mid = (v[1:] + v[:-1]) / 2
-    return np.concatenate([[v[0] - (mid[0] - v[0])], mid, [v[-1] + (v[-1] - mid[-1])]])
-
-
-def _jumps(steps: np.ndarray, factor: float, floor: float) -> np.ndarray:
-    """Steps (along axis 0) larger than ``factor`` times both neighbouring steps on the same line, and
-    than ``floor``: a smooth slope has steps like its neighbours, a jump stands out from them."""
-    pad = np.full((1,) + steps.shape[1:], np.nan)
-    before, after = np.concatenate([pad, steps[:-1]]), np.concatenate([steps[1:], pad])
-    near = np.fmax(before, after)                   # NaN only where the line has a single step
-    with np.errstate(invalid="ignore"):
-        return (steps > floor) & ~(steps <= factor * near)
-
-
-def cliffs(values: np.ndarray, factor: float = CLIFF_FACTOR, floor_share: float = 0.02) -> tuple[np.ndarray, np.ndarray]:
-    """Boolean masks of the jumps of a gridded figure along the first axis (shape (n-1, m)) and along
-    the second ((n, m-1)): steps ``factor`` times larger than the neighbouring steps on their grid
-    line and larger than ``floor_share`` of the figure's range."""
-    finite = values[np.isfinite(values)]
-    if finite.size < 3:
-        return np.zeros((values.shape[0] - 1, values.shape[1]), bool), np.zeros((values.shape[0], values.shape[1] - 1), bool)
-    floor = floor_share * float(finite.max() - finite.min())
-    dx = np.abs(np.diff(values, axis=0))
-    dy = np.abs(np.diff(values, axis=1))
-    return _jumps(dx, factor, floor), _jumps(dy.T, factor, floor).T
+def _draw_edges(ax, segments, colour, width, style="solid") -> None:
+    from matplotlib.collections import LineCollection
+    if segments:
+        ax.add_collection(LineCollection(segments, colors=colour, linewidths=width, linestyles=style,
+                                         capstyle="butt"))
 
 
 def check_map(data: SweepData, a: str, b: str):
-    """One panel per check over inputs a (x) and b (y)."""
+    """One panel per check over inputs a (x) and b (y): its margin (or value), and a black line on the
+    cell edges where its verdict flips between neighbouring designs."""
     cols = min(3, len(data.checks))
     rows = -(-len(data.checks) // cols)
-    fig = _figure(4.2 * cols, 3.4 * rows)
-    grid = _grid(data, a, b)
+    fig = _figure(4.4 * cols, 3.6 * rows)
+    grid = grid_of(data, a, b)
     for n, c in enumerate(data.checks):
         ax = fig.add_subplot(rows, cols, n + 1)
         has_margin = c in data.check_margin
@@ -148,24 +87,25 @@ def check_map(data: SweepData, a: str, b: str):
         if grid is not None:
             xs, ys, i, j = grid
             shape = (xs.size, ys.size)
-            z = _cells(np.where(data.ok, colour, np.nan), i, j, shape, "max")
-            p = _cells(share, i, j, shape, "mean")
+            z = cells(np.where(data.ok, colour, np.nan), i, j, shape, "max")
+            p = cells(share, i, j, shape, "mean")
+            ex, ey = cell_edges(xs), cell_edges(ys)
             if np.isfinite(z).any():
                 kw = _diverging(z) if has_margin else {"cmap": "viridis"}
-                mesh = ax.pcolormesh(_edges(xs), _edges(ys), z.T, shading="flat", **kw)
+                mesh = ax.pcolormesh(ex, ey, z.T, shading="flat", rasterized=True, **kw)
                 fig.colorbar(mesh, ax=ax, label=label)
             else:                                   # a yes/no check: show the pass share itself
-                mesh = ax.pcolormesh(_edges(xs), _edges(ys), p.T, shading="flat", cmap="RdYlGn", vmin=0, vmax=1)
+                mesh = ax.pcolormesh(ex, ey, p.T, shading="flat", cmap="RdYlGn", vmin=0, vmax=1, rasterized=True)
                 fig.colorbar(mesh, ax=ax, label="share passing")
-            if np.nanmin(p, initial=1) < 0.5 < np.nanmax(p, initial=0):
-                ax.contour(xs, ys, np.nan_to_num(p, nan=0.0).T, levels=[0.5], colors="black", linewidths=1.5)
+            verdict = np.where(np.isnan(p), np.nan, (p > 0.5).astype(float))
+            _draw_edges(ax, edge_segments(*verdict_flips(verdict), ex, ey), "black", _line_width((3.2, 2.6), xs, ys))
         else:
             ok = data.ok
             ax.scatter(data.x[a][ok], data.x[b][ok], c=np.where(data.check_pass[c][ok], "#2a9d3a", "#c0392b"), s=8)
-        share_ok = data.check_pass[c][data.ok]
-        where = ("passes everywhere" if share_ok.all() else "fails everywhere" if not share_ok.any()
-                 else "black line: pass boundary")
-        ax.set_title(f"{c} ({label}); {where}", fontsize=8)
+        passing = data.check_pass[c][data.ok]
+        where = ("passes everywhere" if passing.all() else "fails everywhere" if not passing.any()
+                 else f"passes at {int(passing.sum())} of {passing.size}; black: verdict flips")
+        ax.set_title(f"{c} ({label})\n{where}", fontsize=8)
         ax.set_xlabel(a, fontsize=8)
         ax.set_ylabel(b, fontsize=8)
     return fig
@@ -179,50 +119,124 @@ def _diverging(z: np.ndarray) -> dict:
     return {"cmap": "Blues" if lo >= 0 else "Reds_r"}
 
 
+def _outcome_cells(data: SweepData, i, j, shape) -> tuple[np.ndarray, list, list, list]:
+    """Each cell's outcome as a category (0 cannot be built, 1 passes every check, 2.. the most frequent
+    failing-check combinations, last: any other), and the categories' labels, colours and whether
+    each occurs. Over more than two varied
+    inputs a cell shows its best design (the fewest failing checks)."""
+    failing = data.failing()
+    kinds = Counter(f for f in failing if f)
+    top = [k for k, _ in kinds.most_common(MAX_FAILURE_KINDS)]
+    labels = ["cannot be built", "passes every check"] + [f"fails {k}" for k in top]
+    colours = ["#bdbdbd", "#1a9641"] + list(FAILURE_COLOURS[:len(top)])
+    present = [(~data.ok).any(), (data.ok & data.passed).any()] + [True] * len(top)
+    if len(kinds) > len(top):
+        labels.append("fails another combination")
+        colours.append(OTHER_FAILURE_COLOUR)
+        present.append(True)
+    category = np.array([0 if f is None else 1 if f == "" else 2 + top.index(f) if f in top else len(labels) - 1
+                         for f in failing])
+    n_fail = np.array([np.inf if f is None else f.count(" + ") + (f != "") for f in failing])
+    out = np.full(shape, np.nan)
+    for k in np.argsort(-n_fail, kind="stable"):    # the fewest failing checks written last, so kept
+        out[i[k], j[k]] = category[k]
+    return out, labels, colours, present
+
+
 def feasible_map(data: SweepData, a: str, b: str) -> tuple[object, int]:
-    """The feasible region over a (x) and b (y), its boundary and the cliffs; also the cliff count."""
+    """The outcome of each design over a (x) and b (y): cannot be built, passes every check, or which
+    checks fail; the feasible boundary (every check's verdict) and the cliffs of the figures; also the
+    cliff count."""
     from matplotlib.colors import ListedColormap
     from matplotlib.patches import Patch
-    fig = _figure(7.0, 5.4)
+    fig = _figure(8.0, 6.6)
     ax = fig.add_subplot()
-    grid = _grid(data, a, b)
+    grid = grid_of(data, a, b)
     n_cliffs = 0
-    state = np.where(~data.ok, 0.0, np.where(data.passed, 2.0, 1.0))     # 0 not built, 1 fails, 2 passes
-    colours = ["#bdbdbd", "#f4b6a6", "#7fc97f"]
-    handles = [Patch(color=colours[0], label="cannot be built"), Patch(color=colours[1], label="fails a check"),
-               Patch(color=colours[2], label="passes every check")]
     if grid is not None:
         xs, ys, i, j = grid
         shape = (xs.size, ys.size)
-        best = _cells(state, i, j, shape, "max")
-        ax.pcolormesh(_edges(xs), _edges(ys), best.T, shading="flat", cmap=ListedColormap(colours), vmin=-0.5, vmax=2.5)
-        feas = (best == 2).astype(float)
-        if 0 < feas.sum() < feas.size:
-            ax.contour(xs, ys, feas.T, levels=[0.5], colors="darkgreen", linewidths=2)
-            handles.append(_line("darkgreen", "feasible boundary"))
-        ex, ey = _edges(xs), _edges(ys)
-        for fig_key, colour in zip(CLIFF_FIGURES, ("black", "purple")):
-            z = _cells(np.where(data.ok, data.figures[fig_key], np.nan), i, j, shape, "max")
+        outcome, labels, colours, present = _outcome_cells(data, i, j, shape)
+        ex, ey = cell_edges(xs), cell_edges(ys)
+        ax.pcolormesh(ex, ey, outcome.T, shading="flat", cmap=ListedColormap(colours), vmin=-0.5,
+                      vmax=len(colours) - 0.5, rasterized=True)
+        handles = [Patch(color=c, label=t) for c, t, shown in zip(colours, labels, present) if shown]
+        width = _line_width((6.4, 4.2), xs, ys)
+        feasible = np.where(np.isnan(outcome), np.nan, (outcome == 1).astype(float))
+        flips = verdict_flips(feasible)
+        _draw_edges(ax, edge_segments(*flips, ex, ey), BOUNDARY_COLOUR, width)
+        handles.append(_line(BOUNDARY_COLOUR, f"feasible boundary ({int(flips[0].sum() + flips[1].sum())} cell edges "
+                                        "between a passing and a failing design)"))
+        for fig_key, colour in zip(CLIFF_FIGURES, ("black", "#7b3294")):
+            z = cells(np.where(data.ok, data.figures[fig_key], np.nan), i, j, shape, "max")
             jx, jy = cliffs(z)
-            for p, q in zip(*np.nonzero(jx)):       # edge between cells (p, q) and (p + 1, q): vertical
-                ax.plot([ex[p + 1]] * 2, [ey[q], ey[q + 1]], color=colour, lw=2.5)
-            for p, q in zip(*np.nonzero(jy)):
-                ax.plot([ex[p], ex[p + 1]], [ey[q + 1]] * 2, color=colour, lw=2.5)
+            _draw_edges(ax, edge_segments(jx, jy, ex, ey), colour, width, style=(0, (2, 1)))
             n = int(jx.sum() + jy.sum())
             n_cliffs += n
-            handles.append(_line(colour, f"cliff in {fig_key} ({n} edges: a step > {CLIFF_FACTOR:g}x its neighbours)"))
+            handles.append(_line(colour, f"cliff in {fig_key} ({n} cell edges: a step > {CLIFF_FACTOR:g}x "
+                                         "the steps beside it)", dashed=True))
     else:
-        ax.scatter(data.x[a], data.x[b], c=[colours[int(s)] for s in state], s=10)
-    ax.legend(handles=handles, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=2)
+        state = np.where(~data.ok, 0, np.where(data.passed, 2, 1))
+        colours = ["#bdbdbd", "#f4a582", "#1a9641"]
+        ax.scatter(data.x[a], data.x[b], c=[colours[s] for s in state], s=10)
+        handles = [Patch(color=c, label=t) for c, t in zip(colours, ("cannot be built", "fails a check",
+                                                                      "passes every check"))]
+    ax.legend(handles=handles, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=2)
     ax.set_xlabel(a)
     ax.set_ylabel(b)
     ax.set_title(f"{int(data.passed.sum())} of {data.n} designs pass every check", fontsize=9)
     return fig, n_cliffs
 
 
-def _line(colour, label):
+def band_figure(data: SweepData, a: str, b: str):
+    """The feasible stretches along b at each grid value of a, and their widths as the grid brackets
+    them; None when the designs are not on a grid or none passes."""
+    grid = grid_of(data, a, b)
+    if grid is None or not data.passed.any():
+        return None, []
+    xs, ys, i, j = grid
+    shape = (xs.size, ys.size)
+    feasible = cells(np.where(data.ok, data.passed.astype(float), np.nan), i, j, shape, "max") == 1
+    runs = feasible_stretches(feasible, ys)
+    fig = _figure(7.5, 6.4)
+    top, bottom = fig.add_subplot(2, 1, 1), fig.add_subplot(2, 1, 2)
+    ex, ey = cell_edges(xs), cell_edges(ys)
+    dx = np.diff(ex)
+    for r in runs:
+        p, lo, hi = r["line"], ey[np.searchsorted(ys, r["first"])], ey[np.searchsorted(ys, r["last"]) + 1]
+        top.bar(xs[p], hi - lo, bottom=lo, width=dx[p], color="#1a9641", linewidth=0)
+    top.set_xlim(ex[0], ex[-1])
+    top.set_ylim(ey[0], ey[-1])
+    top.set_ylabel(b, fontsize=8)
+    top.set_title(f"where every check passes along {b}\n({len(runs)} stretches of neighbouring passing designs)",
+                  fontsize=9)
+    # The widest stretch of each line: the grid brackets its width between (cells - 1) and (cells + 1) steps.
+    widest = {}
+    for r in runs:
+        if r["cells"] > widest.get(r["line"], {"cells": 0})["cells"]:
+            widest[r["line"]] = r
+    low, high = np.full(xs.size, np.nan), np.full(xs.size, np.nan)     # NaN: no stretch on that line
+    for p, r in widest.items():
+        low[p], high[p] = r["width_at_least"], r["width_below"]
+    cap = 2 * float(ys[-1] - ys[0])
+    x = xs
+    bottom.fill_between(x, low, np.minimum(high, cap), step="mid", color="#a6dba0",
+                        label="bracket: (cells - 1) to (cells + 1) steps")
+    bottom.step(x, (low + np.minimum(high, cap)) / 2, where="mid", color="#1a9641", lw=1.2,
+                label="cells x step")
+    bottom.set_xlim(ex[0], ex[-1])
+    bottom.set_ylim(bottom=0)
+    bottom.set_xlabel(a, fontsize=8)
+    bottom.set_ylabel(f"width along {b}", fontsize=8)
+    step = float(np.median(np.diff(ys)))
+    bottom.set_title(f"its width (the widest stretch of each line; grid step {step:.4g})", fontsize=9)
+    bottom.legend(fontsize=7)
+    return fig, runs
+
+
+def _line(colour, label, dashed=False):
     from matplotlib.lines import Line2D
-    return Line2D([], [], color=colour, lw=2.5, label=label)
+    return Line2D([], [], color=colour, lw=2.0, ls=(0, (2, 1)) if dashed else "-", label=label)
 
 
 def pareto_front(x: np.ndarray, y: np.ndarray) -> np.ndarray:
@@ -266,16 +280,23 @@ def _slug(key: str) -> str:
 def plot_sweep(table, inputs: list[str], out: Path, force: bool = False, dpi: int = 120) -> list[Path]:
     """Write every map (PNG and SVG) and ``sweep.html`` into ``out``; return the paths written."""
     data = SweepData(table, inputs)
-    figures = []
+    figures, summaries = [], []
     for a, b in list(itertools.combinations(inputs, 2))[:MAX_PAIRS] or [(inputs[0], inputs[0])]:
         name = f"{_slug(a)}__{_slug(b)}"
         feas, n_cliffs = feasible_map(data, a, b)
         figures.append((f"feasible_{name}", feas, f"Feasible region over {a} and {b}: green passes every check, "
-                        f"the dark green line bounds it; {n_cliffs} cliff edges marked where the meshing area or "
-                        f"the contact share jumps by more than {CLIFF_FACTOR:g} times the steps beside it."))
+                        "the other colours say which checks fail; the dark green line runs on the cell edges "
+                        f"where the verdict flips; {n_cliffs} cliff edges (dashed) where the meshing area or the "
+                        f"contact share jumps by more than {CLIFF_FACTOR:g} times the steps beside it."))
+        band, runs = band_figure(data, a, b)
+        if band is not None:
+            summary = band_summary(runs, b)
+            summaries.append(f"Along {b} at each {a}: {summary}")
+            figures.append((f"band_{name}", band, f"Where every check passes along {b}, at each grid value of {a}: "
+                            f"{summary}"))
         figures.append((f"checks_{name}", check_map(data, a, b),
                         f"Each check over {a} and {b}: colour is its margin (value where it has none); the "
-                        "black line is where it starts to pass."))
+                        "black line runs on the cell edges where its verdict flips."))
     pareto, front = pareto_figure(data)
     figures.append(("pareto", pareto, "Meshing area against contact share for the designs that pass every "
                     "check; the red line joins the designs no other beats in both."))
@@ -290,11 +311,29 @@ def plot_sweep(table, inputs: list[str], out: Path, force: bool = False, dpi: in
         buf = io.StringIO()
         fig.savefig(buf, format="svg")
         svgs.append((name, buf.getvalue(), caption))
-    (out / "sweep.html").write_text(_page(table, data, svgs, front), encoding="utf-8")
+    (out / "sweep.html").write_text(_page(table, data, svgs, front, summaries), encoding="utf-8")
     return paths
 
 
-def _page(table, data: SweepData, svgs, front) -> str:
+def band_summary(runs: list[dict], b: str) -> str:
+    """One sentence on the feasible stretches along ``b``: how many grid lines have one, their cells and
+    the widths the grid brackets."""
+    if not runs:
+        return "no design passes every check"
+    n = np.array([r["cells"] for r in runs])
+    widest = max(runs, key=lambda r: r["cells"])
+    narrowest = min(runs, key=lambda r: r["cells"])
+
+    def width(r):
+        hi = "open (reaches the map's end)" if not np.isfinite(r["width_below"]) else f"< {r['width_below']:.4g}"
+        return f"{r['width_at_least']:.4g} .. {hi}"
+    lines = len({r["line"] for r in runs})
+    return (f"{len(runs)} stretches on {lines} grid lines, {int(np.median(n))} cells at the median; the widest "
+            f"{widest['cells']} cells ({b} {widest['first']:.6g}-{widest['last']:.6g}, width {width(widest)}), "
+            f"the narrowest {narrowest['cells']} ({width(narrowest)})")
+
+
+def _page(table, data: SweepData, svgs, front, summaries) -> str:
     rows = table.to_pylist()
     status = {s: int((data.status == s).sum()) for s in ("ok", "invalid", "error")}
     parts = [
@@ -313,6 +352,8 @@ def _page(table, data: SweepData, svgs, front) -> str:
         parts.append(f"<tr><td style='text-align:left'>{html.escape(c)}</td><td>{int(data.check_pass[c].sum())}</td>"
                      f"<td>{int(data.ok.sum())}</td></tr>")
     parts.append("</table>")
+    if summaries:
+        parts.append("<h2>The feasible region's width</h2>" + "".join(f"<p>{html.escape(t)}</p>" for t in summaries))
     if len(front):
         cols = data.inputs + ["meshing_area_percent", "contact_percent"]
         parts.append("<h2>Pareto front (passes every check)</h2><table><tr>"
