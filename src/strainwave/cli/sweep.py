@@ -128,8 +128,11 @@ def _cmd_sweep_plot(args) -> int:
     if table.num_rows < manifest["designs"]:
         print(f"strainwave: the sweep is unfinished: {table.num_rows} of {manifest['designs']} designs are mapped",
               file=sys.stderr)
-    for path in plot_sweep(table, inputs, out, force=args.force, dpi=args.dpi):
+    paths, summaries = plot_sweep(table, inputs, out, force=args.force, dpi=args.dpi)
+    for path in paths:
         print(f"wrote {path}")
+    for summary in summaries:
+        print(summary)
     return 0
 
 

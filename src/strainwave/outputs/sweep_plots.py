@@ -255,7 +255,7 @@ def pareto_figure(data: SweepData):
     ax = fig.add_subplot()
     area, contact = data.figures["meshing_area_percent"], data.figures["contact_percent"]
     ax.scatter(area[data.ok & ~data.passed], contact[data.ok & ~data.passed], s=6, color="#dddddd",
-               label="fails a check")
+               label="fails a check", rasterized=True)
     idx = np.nonzero(data.passed)[0]
     front = idx[pareto_front(area[idx], contact[idx])] if idx.size else idx
     robust = data.robustness()
@@ -269,7 +269,7 @@ def pareto_figure(data: SweepData):
     ax.set_xlabel("meshing area (%)")
     ax.set_ylabel("contact share of the quarter wave (%)")
     ax.set_title("meshing area vs contact share (both to maximise)", fontsize=9)
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=7, loc="lower left")       # "best" searches 10 000 points for a free corner
     return fig, front
 
 
@@ -277,8 +277,9 @@ def _slug(key: str) -> str:
     return re.sub(r"[^A-Za-z0-9]+", "_", key).strip("_")
 
 
-def plot_sweep(table, inputs: list[str], out: Path, force: bool = False, dpi: int = 120) -> list[Path]:
-    """Write every map (PNG and SVG) and ``sweep.html`` into ``out``; return the paths written."""
+def plot_sweep(table, inputs: list[str], out: Path, force: bool = False, dpi: int = 120) -> tuple[list[Path], list[str]]:
+    """Write every map (PNG and SVG) and ``sweep.html`` into ``out``; return the paths written and one
+    sentence per pair of inputs on the feasible region's width."""
     data = SweepData(table, inputs)
     figures, summaries = [], []
     for a, b in list(itertools.combinations(inputs, 2))[:MAX_PAIRS] or [(inputs[0], inputs[0])]:
@@ -312,7 +313,7 @@ def plot_sweep(table, inputs: list[str], out: Path, force: bool = False, dpi: in
         fig.savefig(buf, format="svg")
         svgs.append((name, buf.getvalue(), caption))
     (out / "sweep.html").write_text(_page(table, data, svgs, front, summaries), encoding="utf-8")
-    return paths
+    return paths, summaries
 
 
 def band_summary(runs: list[dict], b: str) -> str:
