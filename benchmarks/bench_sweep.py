@@ -58,7 +58,7 @@ def sweep(out: Path, side_a: int, side_e: int, workers: int, batch: int) -> dict
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--designs", type=int, default=10_000)
+    parser.add_argument("--designs", type=int, default=10_000, help="the full sweep's size (0: skip it)")
     parser.add_argument("--speedup-designs", type=int, default=100)
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--out", type=Path, default=Path("bench-sweep.parquet"))
@@ -77,6 +77,9 @@ def main() -> None:
         result["one_worker"], result["two_workers"] = one, two
         print(f"1 worker {one['designs_per_s']:.2f} designs/s, 2 workers {two['designs_per_s']:.2f} designs/s: "
               f"speed-up {result['speedup_1_to_2_workers']:.2f}")
+    if args.designs == 0:                           # --designs 0: the speed-up only
+        print(json.dumps(result))
+        return
     side = round(math.sqrt(args.designs))
     full = sweep(args.out, side, side, args.workers, 200)
     result["full"] = full
