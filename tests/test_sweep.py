@@ -205,6 +205,19 @@ def test_verdict_flips_and_feasible_stretches_on_the_cell_edges():
     assert runs[1]["width_below"] == np.inf
 
 
+def test_an_unfinished_grid_keeps_its_spacing():
+    import pyarrow as pa
+    from strainwave.outputs.sweep_grid import SweepData, grid_of
+    full = {"a": np.linspace(0.0, 1.0, 11), "b": np.linspace(5.0, 6.0, 3)}
+    rows = [{"a": full["a"][p], "b": v, "status": "ok"} for p in (0, 7) for v in full["b"]]   # 2 of 11 lines
+    table = pa.Table.from_pylist(rows)
+    xs, ys, i, j = grid_of(SweepData(table, ["a", "b"], full), "a", "b")
+    assert xs.size == 11 and i.tolist() == [0, 0, 0, 7, 7, 7] and j.tolist() == [0, 1, 2] * 2
+    # Without the spec's grid (or with one the designs are not on) only the values present make the grid.
+    for grids in (None, {"a": full["a"] + 0.01, "b": full["b"]}):
+        assert grid_of(SweepData(table, ["a", "b"], grids), "a", "b")[0].tolist() == [0.0, 0.7]
+
+
 def test_cliffs_mark_the_jump_between_neighbours_only():
     from strainwave.outputs.sweep_grid import cliffs
     xs, ys = np.meshgrid(np.linspace(0, 1, 8), np.linspace(0, 1, 6), indexing="ij")

@@ -128,7 +128,10 @@ def _cmd_sweep_plot(args) -> int:
     if table.num_rows < manifest["designs"]:
         print(f"strainwave: the sweep is unfinished: {table.num_rows} of {manifest['designs']} designs are mapped",
               file=sys.stderr)
-    paths, summaries = plot_sweep(table, inputs, out, force=args.force, dpi=args.dpi)
+    import numpy as np
+    grids = {a["key"]: np.linspace(a["low"], a["high"], a["count"]) for a in manifest["spec"]["axes"]
+             if a["count"] is not None}
+    paths, summaries = plot_sweep(table, inputs, out, force=args.force, dpi=args.dpi, grid_values=grids)
     for path in paths:
         print(f"wrote {path}")
     for summary in summaries:

@@ -28,10 +28,13 @@ def _numbers(table, column) -> np.ndarray:
 
 
 class SweepData:
-    """The columns of a sweep the maps need, as NumPy arrays."""
+    """The columns of a sweep the maps need, as NumPy arrays; ``grid_values``: the full grid of each
+    varied input (from the sweep's spec), so an unfinished sweep's maps keep the grid's spacing and
+    show the designs not evaluated yet as empty cells."""
 
-    def __init__(self, table, inputs: list[str]):
+    def __init__(self, table, inputs: list[str], grid_values: dict | None = None):
         self.inputs = inputs
+        self.grid_values = {k: np.asarray(v, float) for k, v in (grid_values or {}).items()}
         self.x = {k: _numbers(table, k) for k in inputs}
         self.status = np.array(table.column("status").to_pylist())
         self.ok = self.status == "ok"
@@ -64,11 +67,23 @@ class SweepData:
 
 def grid_of(data: SweepData, a: str, b: str):
     """(xs, ys, i, j): the grid values of a and b and each design's cell, if the designs lie on a grid
-    in (a, b) (an unfinished grid sweep leaves cells empty); None for scattered samples."""
-    xs, ys = np.unique(data.x[a]), np.unique(data.x[b])
-    if xs.size * ys.size > 2 * data.n or xs.size < 2 or ys.size < 2:
+    in (a, b) (the spec's grid, or the values present where they fill at least half of their grid; an
+    unfinished grid sweep leaves cells empty); None for scattered samples."""
+    (xs, spec_x), (ys, spec_y) = _full_grid(data, a), _full_grid(data, b)
+    from_spec = spec_x and spec_y
+    if xs.size < 2 or ys.size < 2 or (not from_spec and xs.size * ys.size > 2 * data.n):
         return None
     return xs, ys, np.searchsorted(xs, data.x[a]), np.searchsorted(ys, data.x[b])
+
+
+def _full_grid(data: SweepData, key: str) -> tuple[np.ndarray, bool]:
+    """The spec's grid of ``key`` where every design lies on it (and True), else the values the designs
+    have (and False)."""
+    present = np.unique(data.x[key])
+    full = data.grid_values.get(key)
+    if full is not None and present.size and np.isin(present, full).all():
+        return full, True
+    return present, False
 
 
 def cells(values: np.ndarray, i, j, shape, how: str) -> np.ndarray:

@@ -161,6 +161,8 @@ def feasible_map(data: SweepData, a: str, b: str) -> tuple[object, int]:
         ax.pcolormesh(ex, ey, outcome.T, shading="flat", cmap=ListedColormap(colours), vmin=-0.5,
                       vmax=len(colours) - 0.5, rasterized=True)
         handles = [Patch(color=c, label=t) for c, t, shown in zip(colours, labels, present) if shown]
+        if np.isnan(outcome).any():
+            handles.append(Patch(facecolor="white", edgecolor="#888888", label="not evaluated (unfinished sweep)"))
         width = _line_width((6.4, 4.2), xs, ys)
         feasible = np.where(np.isnan(outcome), np.nan, (outcome == 1).astype(float))
         flips = verdict_flips(feasible)
@@ -277,10 +279,12 @@ def _slug(key: str) -> str:
     return re.sub(r"[^A-Za-z0-9]+", "_", key).strip("_")
 
 
-def plot_sweep(table, inputs: list[str], out: Path, force: bool = False, dpi: int = 120) -> tuple[list[Path], list[str]]:
+def plot_sweep(table, inputs: list[str], out: Path, force: bool = False, dpi: int = 120,
+               grid_values: dict | None = None) -> tuple[list[Path], list[str]]:
     """Write every map (PNG and SVG) and ``sweep.html`` into ``out``; return the paths written and one
-    sentence per pair of inputs on the feasible region's width."""
-    data = SweepData(table, inputs)
+    sentence per pair of inputs on the feasible region's width. ``grid_values``: the full grid of each
+    input (:class:`SweepData`)."""
+    data = SweepData(table, inputs, grid_values)
     figures, summaries = [], []
     for a, b in list(itertools.combinations(inputs, 2))[:MAX_PAIRS] or [(inputs[0], inputs[0])]:
         name = f"{_slug(a)}__{_slug(b)}"
