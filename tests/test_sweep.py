@@ -215,7 +215,7 @@ def test_an_unfinished_grid_keeps_its_spacing():
     assert xs.size == 11 and i.tolist() == [0, 0, 0, 7, 7, 7] and j.tolist() == [0, 1, 2] * 2
     # Without the spec's grid (or with one the designs are not on) only the values present make the grid.
     for grids in (None, {"a": full["a"] + 0.01, "b": full["b"]}):
-        assert grid_of(SweepData(table, ["a", "b"], grids), "a", "b")[0].tolist() == [0.0, 0.7]
+        assert grid_of(SweepData(table, ["a", "b"], grids), "a", "b")[0].tolist() == [full["a"][0], full["a"][7]]
 
 
 def test_cliffs_mark_the_jump_between_neighbours_only():
