@@ -16,15 +16,9 @@ import time
 import tomllib
 from pathlib import Path
 
-import warnings
-
 import numpy as np
 import pytest
-
-with warnings.catch_warnings():
-    # Starlette 1.x prefers httpx2 for its test client; httpx (which older Starlette needs) still works.
-    warnings.simplefilter("ignore", DeprecationWarning)
-    from starlette.testclient import TestClient
+from starlette.testclient import TestClient
 
 from strainwave.cli.main import main
 from strainwave.design.files import example_path, design_from_dict
@@ -379,9 +373,13 @@ def test_page_follows_a_change_shows_a_bad_value_and_saves(server, tmp_path):
         n = page.evaluate("window.designer.latency.length")
         page.locator('input[name="rack.pressure_angle_deg"]').fill("16.0")
         page.wait_for_function(f"window.designer.latency.length > {n} && !window.designer.inflight", timeout=20_000)
-        latency = page.evaluate("window.designer.latency.slice(-1)[0]")
-        server_ms = page.evaluate("window.designer.view.evaluate_ms")
-        print(f"\nupdate latency after a change of a_0: {latency:.0f} ms (server evaluation {server_ms:.0f} ms)")
+        t = page.evaluate("window.designer.timing.slice(-1)[0]")
+        # Reported, not asserted (speed is benchmarked: benchmarks/bench_web.py); measured by the page
+        # itself from the input event to the update painted.
+        print(f"\nupdate latency after a change of a_0: {t['total']:.0f} ms input to painted "
+              f"(server {t['server']:.0f} ms, of which evaluation {t['evaluate']:.0f} ms; "
+              f"transport {t['request'] - t['server']:.0f} ms; page {t['json'] + t['tables'] + t['plots'] + t['paint']:.0f} ms)")
+        assert t["total"] >= t["request"] >= t["server"] >= t["evaluate"] > 0
         assert page.evaluate("window.designer.design.rack.pressure_angle_deg") == 16.0
         after_checks = _table(page, "#checks")
         after_curve = page.locator('#plot-clearance path[data-name="right flank"]').get_attribute("d")

@@ -7,6 +7,7 @@ interrupted. Starlette and uvicorn are imported here only, when the command runs
 from __future__ import annotations
 
 import socket
+import sys
 from pathlib import Path
 
 from strainwave.cli.common import UsageError, design_argument
@@ -35,7 +36,7 @@ def _cmd_serve(args) -> int:
     from strainwave.web.app import create_app
     app = create_app(args.file, args.out)
     try:
-        sock = socket.create_server((args.host, args.port))
+        sock = _listen(args.host, args.port)
     except OSError as exc:
         raise UsageError(f"cannot listen on {args.host}:{args.port}: {exc.strerror or exc}") from None
     host, port = sock.getsockname()[:2]
@@ -45,3 +46,24 @@ def _cmd_serve(args) -> int:
     server = uvicorn.Server(uvicorn.Config(app, log_level="warning", lifespan="on"))
     server.run(sockets=[sock])
     return 0
+
+
+def _listen(host: str, port: int) -> socket.socket:
+    """A listening TCP socket on host:port, made with the protocol named (IPPROTO_TCP).
+
+    asyncio turns Nagle's algorithm off (TCP_NODELAY) only on connections whose socket says it is
+    TCP; socket.create_server's says protocol 0, and then every answer's body waited for the
+    browser's delayed acknowledgement of its headers: about 40 ms added to each update.
+    """
+    family, kind, proto, _name, address = socket.getaddrinfo(
+        host, port, type=socket.SOCK_STREAM, proto=socket.IPPROTO_TCP, flags=socket.AI_PASSIVE)[0]
+    sock = socket.socket(family, kind, proto)
+    try:
+        if hasattr(socket, "SO_REUSEADDR") and sys.platform != "win32":
+            sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        sock.bind(address)
+        sock.listen()
+    except OSError:
+        sock.close()
+        raise
+    return sock

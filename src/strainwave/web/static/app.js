@@ -10,12 +10,19 @@ const state = {
 };
 window.designer = state;   // the browser test reads latencies here
 
-async function api(path, body, method) {
+async function api(path, body, method, marks) {
   const r = await fetch(path, {method: method || (body === undefined ? "GET" : "POST"),
     headers: {"Content-Type": "application/json"}, body: body === undefined ? undefined : JSON.stringify(body)});
+  if (marks) { marks.answered = performance.now(); marks.bytes = Number(r.headers.get("content-length")) || null; }
   const type = r.headers.get("content-type") || "";
   const data = type.includes("json") ? await r.json() : await r.blob();
   return {ok: r.ok, status: r.status, data, headers: r.headers};
+}
+
+// After the browser has painted what the last update drew: a frame's callback runs before its
+// style, layout and paint; a task queued from it runs once they are done.
+function afterPaint() {
+  return new Promise(resolve => requestAnimationFrame(() => setTimeout(resolve, 0)));
 }
 
 function fmt(v, unit) {
@@ -44,18 +51,25 @@ async function evaluateNow() {
   const seq = state.seq, t0 = state.changedAt;
   setStatus("busy", "evaluating …");
   let r;
-  const sent = performance.now();
-  try { r = await api("/api/evaluate", {design: state.design}); }
+  const marks = {sent: performance.now()};
+  try { r = await api("/api/evaluate", {design: state.design}, undefined, marks); }
   catch (e) { r = {ok: false, data: {error: {key: "", line: "the server does not answer: " + e}}}; }
-  const answered = performance.now();
-  if (r.ok) showView(r.data); else showError(r.data.error || {key: "", line: "unexpected answer " + r.status});
+  marks.parsed = performance.now();
+  if (r.ok) showView(r.data, marks); else showError(r.data.error || {key: "", line: "unexpected answer " + r.status});
+  marks.drawn = performance.now();
   if (seq === state.seq) {
-    const done = performance.now(), ms = done - t0;
+    await afterPaint();
+    // From the input event to the update painted; its parts: waiting for an earlier request,
+    // the request (server, transport), reading the JSON, tables and fields, plots, layout and paint.
+    const done = performance.now(), ms = done - t0, ev = r.ok ? r.data : {};
     state.latency.push(ms);
-    state.timing.push({total: ms, waited: sent - t0, request: answered - sent, page: done - answered,
-                       evaluate: r.ok ? r.data.evaluate_ms : null, server: r.ok ? r.data.server_ms : null});
-    if (r.ok) setStatus(r.data.passed ? "pass" : "fail",
-      `updated in ${ms.toFixed(0)} ms (evaluation ${r.data.evaluate_ms.toFixed(0)} ms, server ${r.data.server_ms.toFixed(0)} ms)`);
+    state.timing.push({total: ms, waited: marks.sent - t0, request: (marks.answered || marks.parsed) - marks.sent,
+                       json: marks.parsed - (marks.answered || marks.parsed), tables: (marks.applied || marks.drawn) - marks.parsed,
+                       plots: marks.drawn - (marks.applied || marks.drawn), paint: done - marks.drawn,
+                       evaluate: r.ok ? ev.evaluate_ms : null, server: r.ok ? ev.server_ms : null,
+                       bytes: marks.bytes});
+    if (r.ok) setStatus(ev.passed ? "pass" : "fail",
+      `updated in ${ms.toFixed(0)} ms (server ${ev.server_ms.toFixed(0)} ms, of which evaluation ${ev.evaluate_ms.toFixed(0)} ms)`);
   }
   state.inflight = false;
   if (state.pending) evaluateNow();
@@ -115,7 +129,7 @@ function showError(err) {
   $("#results").classList.add("stale");
 }
 
-function showView(view) {
+function showView(view, marks) {
   clearErrors();
   state.error = null;
   state.view = view;
@@ -135,6 +149,7 @@ function showView(view) {
   w.replaceChildren(...view.warnings.map(t => { const li = document.createElement("li"); li.textContent = t; return li; }));
   $("#warnings-box").hidden = !view.warnings.length;
   $("#warn-count").textContent = view.warnings.length;
+  if (marks) marks.applied = performance.now();
   drawPlots();
 }
 
