@@ -4,8 +4,9 @@ Starts ``strainwave serve`` on the paper's example, drives the page in headless 
 ``chromium`` through Playwright, as tests/test_web.py does) and changes the pressure angle a_0
 between 16.0 and 16.5 deg ``--runs`` times, each time waiting until the page has painted the update
 and the gap's sensitivity (asked for once edits pause) has come back, so that no run overlaps the
-next. The page measures each update itself (``window.designer.timing``, performance.now()): from
-the input event to the update painted, and its parts:
+next. The latency is measured in the page with performance.now(): from the input event to the
+update painted (the first task after the next frame's paint once the page has applied the answer).
+The page's own bookkeeping (``window.designer.timing``) splits it up:
 
 - ``request``: the POST /api/evaluate until its answer's headers (server work and transport),
   ``server`` of it the server's own time (design parsed, evaluated, plot data), ``evaluate`` of that
@@ -13,10 +14,12 @@ the input event to the update painted, and its parts:
 - ``json``: reading the answer's body, ``tables``: checks, figures and fields updated, ``plots``:
   the four charts drawn, ``paint``: the browser's style, layout and paint of it.
 
-Prints the median of each part over the runs, the answer's size and the load average; the last line
-is one JSON object.
+``--compare-src DIR`` serves another checkout's ``src`` too (e.g. main before a change) and changes
+a_0 on both pages in turn, so that both see the same load; the medians and their ratio are printed.
+The machine is shared: quote the load average printed with the figures. The last line is one JSON
+object.
 
-    .venv/bin/python benchmarks/bench_web.py [--runs N]
+    .venv/bin/python benchmarks/bench_web.py [--runs N] [--compare-src /path/to/other/src]
 """
 
 from __future__ import annotations
@@ -32,12 +35,59 @@ import sys
 import tempfile
 from pathlib import Path
 
-PARTS = ("total", "request", "server", "evaluate", "json", "tables", "plots", "paint", "waited")
+PARTS = ("total", "request", "server", "evaluate", "json", "tables", "plots", "paint")
+
+# Measures any version of the page the same way: the input event's time, and the first task after
+# the paint that follows the page's showView (the function that applies an answer).
+PROBE = """() => {
+  window.benchInput = null;
+  window.benchPainted = [];
+  document.addEventListener("input", () => { window.benchInput = performance.now(); }, true);
+  const apply = window.showView;
+  window.showView = function (...args) {
+    const r = apply.apply(this, args), t0 = window.benchInput;
+    requestAnimationFrame(() => setTimeout(() => window.benchPainted.push(performance.now() - t0), 0));
+    return r;
+  };
+}"""
+
+
+def _serve(file: Path, src: str | None):
+    env = dict(os.environ)
+    if src is not None:
+        env["PYTHONPATH"] = src + os.pathsep + env.get("PYTHONPATH", "")
+    proc = subprocess.Popen([sys.executable, "-m", "strainwave", "serve", str(file), "--port", "0"],
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
+    match = re.search(r"http://127\.0\.0\.1:\d+/", proc.stdout.readline())
+    if not match:
+        proc.terminate()
+        raise SystemExit("bench_web: the server did not start")
+    return proc, match.group(0)
+
+
+def _open(browser, url):
+    page = browser.new_page(viewport={"width": 1500, "height": 1000})
+    page.goto(url)
+    page.wait_for_function("window.designer.view !== null", timeout=60_000)
+    page.evaluate(PROBE)
+    return page
+
+
+def _change(page, value: str) -> tuple[float, dict | None]:
+    """Set a_0 and wait for the update painted and the gap sensitivity after it: (latency ms, parts)."""
+    page.wait_for_function("document.querySelector('#sensitivity').textContent.includes(' now ')", timeout=60_000)
+    n = page.evaluate("window.benchPainted.length")
+    page.locator('input[name="rack.pressure_angle_deg"]').fill(value)
+    page.wait_for_function(f"window.benchPainted.length > {n} && !window.designer.inflight", timeout=60_000)
+    total = page.evaluate("window.benchPainted.slice(-1)[0]")
+    parts = page.evaluate("window.designer.timing.slice(-1)[0]")
+    return total, parts if parts and "paint" in parts else None
 
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=9)
+    parser.add_argument("--compare-src", help="another checkout's src folder, served and measured in turn")
     args = parser.parse_args(argv)
     from playwright.sync_api import sync_playwright
 
@@ -46,46 +96,45 @@ def main(argv=None) -> int:
     if chromium is None:
         print("bench_web: needs Debian's chromium (apt-get install -y chromium)", file=sys.stderr)
         return 2
+    trees = {"this": None} if args.compare_src is None else {"this": None, "other": args.compare_src}
+    totals = {name: [] for name in trees}
+    rows = []
     with tempfile.TemporaryDirectory(prefix="bench-web-") as tmp:
         file = Path(tmp) / "paper-90.toml"
         shutil.copyfile(example_path(), file)
-        proc = subprocess.Popen([sys.executable, "-m", "strainwave", "serve", str(file), "--port", "0"],
-                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        servers = {name: _serve(file, src) for name, src in trees.items()}
         try:
-            match = re.search(r"http://127\.0\.0\.1:\d+/", proc.stdout.readline())
-            if not match:
-                print("bench_web: the server did not start", file=sys.stderr)
-                return 1
             with sync_playwright() as pw:
                 browser = pw.chromium.launch(executable_path=chromium, args=["--no-sandbox"])
-                page = browser.new_page(viewport={"width": 1500, "height": 1000})
-                page.goto(match.group(0))
-                page.wait_for_function("window.designer.view !== null", timeout=60_000)
-                field = page.locator('input[name="rack.pressure_angle_deg"]')
-                rows = []
-                for i in range(args.runs + 1):       # the first run warms the page up and is left out
-                    page.wait_for_function("document.querySelector('#sensitivity').textContent.includes(' now ')",
-                                           timeout=60_000)
-                    n = page.evaluate("window.designer.timing.length")
-                    field.fill("16.0" if i % 2 == 0 else "16.5")
-                    page.wait_for_function(f"window.designer.timing.length > {n} && !window.designer.inflight",
-                                           timeout=60_000)
-                    if i:
-                        rows.append(page.evaluate("window.designer.timing.slice(-1)[0]"))
+                pages = {name: _open(browser, url) for name, (_proc, url) in servers.items()}
+                for i in range(args.runs + 1):       # the first run warms the pages up and is left out
+                    for name, page in pages.items():
+                        total, parts = _change(page, "16.0" if i % 2 == 0 else "16.5")
+                        if i:
+                            totals[name].append(total)
+                            if name == "this" and parts:
+                                rows.append(parts)
                 browser.close()
         finally:
-            proc.terminate()
-            proc.wait(timeout=10)
-    median = {k: statistics.median(r[k] for r in rows) for k in PARTS}
+            for proc, _url in servers.values():
+                proc.terminate()
+                proc.wait(timeout=10)
     load = os.getloadavg()
-    print(f"update latency after a change of a_0, median of {len(rows)} runs (load {load[0]:.2f}):")
-    print(f"  input to painted {median['total']:.0f} ms (min {min(r['total'] for r in rows):.0f}, "
-          f"max {max(r['total'] for r in rows):.0f})")
-    print(f"  request {median['request']:.1f} ms: server {median['server']:.1f} ms "
-          f"(evaluation {median['evaluate']:.1f} ms), transport {median['request'] - median['server']:.1f} ms")
-    print(f"  page: json {median['json']:.1f} ms, tables {median['tables']:.1f} ms, plots {median['plots']:.1f} ms, "
-          f"paint {median['paint']:.1f} ms; answer {rows[-1].get('bytes') or 0:.0f} bytes")
-    print(json.dumps({"runs": len(rows), "load": load[0], "median_ms": median}))
+    median = {name: statistics.median(t) for name, t in totals.items()}
+    print(f"update latency after a change of a_0, input to painted, median of {args.runs} runs "
+          f"(load {load[0]:.2f}): {median['this']:.0f} ms (min {min(totals['this']):.0f}, max {max(totals['this']):.0f})")
+    result = {"runs": args.runs, "load": load[0], "total_ms": median}
+    if "other" in median:
+        print(f"  {args.compare_src}: {median['other']:.0f} ms (min {min(totals['other']):.0f}, "
+              f"max {max(totals['other']):.0f}); ratio this/other {median['this'] / median['other']:.3f}")
+    if rows:
+        part = {k: statistics.median(r[k] for r in rows) for k in PARTS}
+        print(f"  request {part['request']:.1f} ms: server {part['server']:.1f} ms (evaluation {part['evaluate']:.1f} ms), "
+              f"transport {part['request'] - part['server']:.1f} ms")
+        print(f"  page: json {part['json']:.1f} ms, tables {part['tables']:.1f} ms, plots {part['plots']:.1f} ms, "
+              f"paint {part['paint']:.1f} ms; answer {rows[-1].get('bytes') or 0:.0f} bytes")
+        result["parts_ms"] = part
+    print(json.dumps(result))
     return 0
 
 

@@ -23,6 +23,7 @@ from starlette.testclient import TestClient
 from strainwave.cli.main import main
 from strainwave.design.files import example_path, design_from_dict
 from strainwave.design.pipeline import evaluate
+from strainwave.outputs.exports_csv import fs_points
 from strainwave.web.app import create_app
 from strainwave.web.jobs import MAX_RUNNING
 from strainwave.web.schema import _tooth_families
@@ -109,6 +110,17 @@ def test_evaluate_gives_the_figures_and_checks_of_the_pipeline(served, example):
     st = example.motion.state(math.radians(poses["phi_deg"][30]))
     assert poses["x"][30] == pytest.approx(float(st.origin[0]), abs=1e-6)
     assert poses["turn"][30] == pytest.approx(float(st.turn), abs=1e-11)
+    # The FS outline is the analysed samples, part by part as the CSV profile's (fs_points), from the
+    # left root to the right root: the same ends, every point on its part's curve.
+    shift = np.array([0.0, example.fs.neutral_radius])
+    fine = [(p - shift, name) for p, _n, name in fs_points(example.fs, 0.0005)]
+    rows = [(np.reshape(row["xy"], (-1, 2)), row["part"]) for row in view["plots"]["teeth"]["fs"]]
+    assert [name for _p, name in rows] == [name for _p, name in fine]
+    for (p, name), (q, _name) in zip(rows, fine):
+        assert np.hypot(*(p[0] - q[0])) < 2e-6 and np.hypot(*(p[-1] - q[-1])) < 2e-6, name
+        nearest = np.min(np.hypot(*(p[:, None, :] - q[None, :, :]).transpose(2, 0, 1)), axis=1)
+        assert nearest.max() < 0.3e-3, name            # within half the 0.5 um spacing of the fine polyline
+    assert len(rows[0][0]) > 1 and sum(len(p) for p, _name in rows) >= len(example.samples.points) * 2 - 1
 
 
 def test_gap_sensitivity_is_the_full_evaluations(served, example):
@@ -119,6 +131,11 @@ def test_gap_sensitivity_is_the_full_evaluations(served, example):
     for key, gap in expected.items():
         assert r["sensitivity"][key] == pytest.approx(gap, rel=1e-12, abs=1e-15), key
     assert r["gap_addendum_outside_mm"] == example.figures["gap_addendum_outside_mm"]
+    # Worked out in a worker process, a design that cannot be built still gets its one line.
+    data = example_dict()
+    data["rack"]["addendum"] = -0.1
+    bad = client.post("/api/sensitivity", json={"design": data})
+    assert bad.status_code == 422 and bad.json()["error"]["key"] == "rack.addendum"
 
 
 @pytest.mark.parametrize("change, key, words", [
@@ -251,7 +268,7 @@ def test_jobs_are_validated_and_cancellable(served):
         r = client.post("/api/jobs", json={"design": data, **body})
         assert r.status_code == 422 and r.json()["error"]["key"] == key
     jobs = [client.post("/api/jobs", json={"design": data, "kind": kind, "max_evaluations": 20}).json()
-            for kind in ["optimise"] * MAX_RUNNING + ["analyse"]]
+            for kind in ["optimise"] * MAX_RUNNING + ["analyse", "report"]]
     job = jobs[0]
     assert all(j["state"] in ("queued", "running") and re.fullmatch(r"[0-9a-f]{32}", j["id"]) for j in jobs)
     for _ in range(100):                    # the first MAX_RUNNING take the slots, the next waits its turn
@@ -259,8 +276,10 @@ def test_jobs_are_validated_and_cancellable(served):
         if all(s["state"] == "running" for s in states[:MAX_RUNNING]):
             break
         time.sleep(0.05)
-    assert [s["state"] for s in states] == ["running"] * MAX_RUNNING + ["queued"]
-    assert states[-1]["last"] == "waiting for a free slot"
+    assert [s["state"] for s in states] == ["running"] * MAX_RUNNING + ["queued"] * 2
+    # First come, first served: each waiting job says how many start before it.
+    assert [s["ahead"] for s in states[MAX_RUNNING:]] == [0, 1]
+    assert states[-1]["last"].startswith("waiting for a free slot: 1 job ahead")
     # The optimisation runs in a process of its own: edits are answered meanwhile.
     assert client.post("/api/evaluate", json={"design": data}).status_code == 200
     assert client.get(f"/api/jobs/{job['id']}").json()["state"] == "running"

@@ -60,16 +60,16 @@ def cs_points(ev, spacing: float = 0.002):
     r_tip = wall.tip_radius
     tip_theta = ev.cs_tip_theta
     half = math.pi / ev.design.drive.circular_spline_teeth
-    rows = []
-    for piece in wall.pieces:
-        a, b = piece.theta_start, min(piece.theta_end, tip_theta)
-        if b <= a:
-            continue
-        probe = wall.points(np.linspace(a, b, 65))[0]
-        length = float(np.sum(np.hypot(*np.diff(probe, axis=0).T)))
-        t = np.linspace(a, b, max(3, int(math.ceil(length / spacing)) + 1))
-        p, into_cs = wall.points(t)
-        rows.append((p, -into_cs, piece.source))
+    spans = [(p.theta_start, min(p.theta_end, tip_theta), p.source) for p in wall.pieces
+             if min(p.theta_end, tip_theta) > p.theta_start]
+    # Every piece's length probe in one call on the wall, then every piece's samples in another (the
+    # wall's curve is evaluated point by point: the same values as one call per piece).
+    probe = wall.points(np.concatenate([np.linspace(a, b, 65) for a, b, _ in spans]))[0].reshape(-1, 65, 2)
+    lengths = np.sum(np.hypot(*np.moveaxis(np.diff(probe, axis=1), -1, 0)), axis=1)
+    counts = [max(3, int(math.ceil(float(length) / spacing)) + 1) for length in lengths]
+    p, into_cs = wall.points(np.concatenate([np.linspace(a, b, n) for (a, b, _), n in zip(spans, counts)]))
+    ends = np.cumsum(counts)[:-1]
+    rows = [(pp, -nn, source) for pp, nn, (_a, _b, source) in zip(np.split(p, ends), np.split(into_cs, ends), spans)]
     n = max(3, int(math.ceil(r_tip * (half - tip_theta) / spacing)) + 1)
     t = np.linspace(tip_theta, half, n)
     radial = np.stack([np.sin(t), np.cos(t)], -1)

@@ -10,7 +10,8 @@ or 422 (a design or value that breaks a rule); an unexpected failure gets status
 never a traceback.
 
 API (all JSON unless said): ``GET /api/schema``; ``POST /api/evaluate {design}``;
-``POST /api/sensitivity {design}`` (the gap with r and w_0 moved by -+0.1 %);
+``POST /api/sensitivity {design}`` (the gap with r and w_0 moved by -+0.1 %, worked out in a
+process of its own, so that an edit made meanwhile is not slowed by it holding the interpreter);
 ``POST /api/parse {text}`` (an uploaded design file); ``POST /api/toml {design}`` (the TOML text,
 as a download); ``POST /api/save {design, target: "file"|"out", overwrite}``;
 ``POST /api/jobs {kind: optimise|report|exports|analyse, design, method, max_evaluations}``;
@@ -20,12 +21,15 @@ as a download); ``POST /api/save {design, target: "file"|"out", overwrite}``;
 
 from __future__ import annotations
 
+import asyncio
 import contextlib
 import functools
 import json
+import multiprocessing
 import shutil
 import sys
 import tomllib
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 from starlette.applications import Starlette
@@ -96,6 +100,15 @@ def create_app(file: Path | None = None, out: Path | None = None) -> Starlette:
     rule = service.FileRule(source.resolve().parent, service.file_keys(initial))
     design_of = functools.partial(service.design_of, files=rule)
     jobs = Jobs()
+    # The gap sensitivity (four envelope runs, asked for once the edits pause) in one worker process,
+    # started when first needed: in a thread it would share the interpreter with the next edit's
+    # evaluation and slow that edit's update down to twice its time.
+    workers: list[ProcessPoolExecutor] = []
+
+    def sensitivity_worker() -> ProcessPoolExecutor:
+        if not workers:
+            workers.append(ProcessPoolExecutor(max_workers=1, mp_context=multiprocessing.get_context("spawn")))
+        return workers[0]
 
     async def index(request):
         return FileResponse(STATIC / "index.html", headers={"Cache-Control": "no-cache"})
@@ -111,7 +124,9 @@ def create_app(file: Path | None = None, out: Path | None = None) -> Starlette:
 
     async def sensitivity(request):
         body = await _body(request)
-        return JSONResponse(await run_in_threadpool(service.gap_sensitivity, body.get("design"), rule))
+        status, answer = await asyncio.wrap_future(
+            sensitivity_worker().submit(service.sensitivity_answer, body.get("design"), rule))
+        return JSONResponse(answer, status_code=status)
 
     async def parse(request):
         body = await _body(request)
@@ -209,6 +224,8 @@ def create_app(file: Path | None = None, out: Path | None = None) -> Starlette:
     async def lifespan(app):
         yield
         jobs.close()
+        for worker in workers:
+            worker.shutdown(cancel_futures=True)
 
     handlers = {exc: user_error for exc in (BadRequest, DesignError, GeometryError, OSError, Exception)}
     handlers[HTTPException] = http_error

@@ -28,7 +28,8 @@ from strainwave.design.files import Design, load_design
 from strainwave.errors import EXIT_NO_PASSING_DESIGN, EXIT_OK, DesignError
 from strainwave.web.service import safe_stem, toml_text
 
-#: Jobs that may run at once (each takes a core); more wait in turn ("queued"), up to MAX_WAITING.
+#: Jobs that may run at once (each takes a core), counted over every page the server serves; more
+#: wait in turn, first come first served ("queued, n ahead"), up to MAX_WAITING.
 MAX_RUNNING = 2
 MAX_WAITING = 4
 #: Evaluation budgets the page may ask the global optimiser for.
@@ -54,6 +55,42 @@ def _commands(kind: str, start: Path, out: Path, method: str, budget: int) -> li
             ["export", str(start), "--format", "csv", "--out", str(out / "cmm")]]
 
 
+class Queue:
+    """The running slots and the jobs waiting for one, in the order they were started."""
+
+    def __init__(self, slots: int):
+        self.slots = slots
+        self.running = 0
+        self.waiting: list = []
+        self.turn = threading.Condition()
+
+    def ahead(self, job) -> int:
+        """How many jobs will start before ``job`` (0: it takes the next free slot)."""
+        with self.turn:
+            return self.waiting.index(job) if job in self.waiting else 0
+
+    def join(self, job) -> None:
+        """Put ``job`` at the end of the line (before its thread starts: the line is the start order)."""
+        with self.turn:
+            self.waiting.append(job)
+
+    def wait_turn(self, job) -> bool:
+        """Block until ``job`` is first in line and a slot is free (True), or it is cancelled (False)."""
+        with self.turn:
+            while not job.cancelled and (self.running >= self.slots or self.waiting[0] is not job):
+                self.turn.wait(0.2)
+            self.waiting.remove(job)
+            if not job.cancelled:
+                self.running += 1
+            self.turn.notify_all()
+            return not job.cancelled
+
+    def done(self) -> None:
+        with self.turn:
+            self.running -= 1
+            self.turn.notify_all()
+
+
 @dataclass
 class Job:
     id: str
@@ -69,18 +106,18 @@ class Job:
     exit_code: int | None = None
     cancelled: bool = False
     thread: threading.Thread | None = None
+    queue: Queue | None = None
 
-    def run_in_turn(self, slots: threading.Semaphore) -> None:
-        """Wait for one of the running slots (or for a cancel meanwhile), then run."""
-        while not slots.acquire(timeout=0.2):
-            if self.cancelled:
-                self.state = "cancelled"
-                return
+    def run_in_turn(self) -> None:
+        """Wait for this job's turn (or for a cancel meanwhile), then run."""
+        if not self.queue.wait_turn(self):
+            self.state = "cancelled"
+            return
         try:
             self.state = "running"
             self.run()
         finally:
-            slots.release()
+            self.queue.done()
 
     def run(self) -> None:
         out = self.folder / "out"
@@ -138,8 +175,12 @@ class Job:
 
     def status(self) -> dict:
         out = {"id": self.id, "kind": self.kind, "state": self.state, "share": self.done_share,
-               "last": self.lines[-1] if self.lines else ("waiting for a free slot" if self.state == "queued"
-                                                          else "" if self.state == "done" else "starting")}
+               "last": self.lines[-1] if self.lines else ("" if self.state == "done" else "starting")}
+        if self.state == "queued":
+            ahead = out["ahead"] = self.queue.ahead(self) if self.queue is not None else 0
+            if not self.lines:
+                out["last"] = (f"waiting for a free slot: {ahead} job{'s' * (ahead != 1)} ahead "
+                               f"({MAX_RUNNING} run at once, shared by every page of this server)")
         if self.state == "failed":
             out["error"] = self.lines[-1] if self.lines else "the command stopped without a result"
         if self.state == "done" and self.kind in ("optimise", "analyse"):
@@ -158,7 +199,7 @@ class Jobs:
     def __init__(self):
         self._jobs: dict[str, Job] = {}
         self._lock = threading.Lock()
-        self._slots = threading.Semaphore(MAX_RUNNING)
+        self._queue = Queue(MAX_RUNNING)
 
     def start(self, kind, design: Design, data: dict, method="global", budget=400) -> Job:
         """Start ``kind`` on ``design`` (validated from the page's design dict ``data``)."""
@@ -182,8 +223,9 @@ class Jobs:
             (folder / "out").mkdir()
             job = Job(uuid.uuid4().hex, kind, safe_stem(design.name), folder,
                       _commands(kind, start, folder / "out", method, budget if isinstance(budget, int) else 0),
-                      budget if kind == "optimise" else 0)
-            job.thread = threading.Thread(target=job.run_in_turn, args=(self._slots,), daemon=True)
+                      budget if kind == "optimise" else 0, queue=self._queue)
+            self._queue.join(job)
+            job.thread = threading.Thread(target=job.run_in_turn, daemon=True)
             job.thread.start()
             self._jobs[job.id] = job
             return job

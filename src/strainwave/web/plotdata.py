@@ -14,11 +14,12 @@ import math
 
 import numpy as np
 
-from strainwave.outputs.exports_csv import cs_points, fs_points
+from strainwave.outputs.exports_csv import cs_points
 from strainwave.outputs.figure_common import PART_COLOURS
 
-#: Sample spacing (mm) of the profiles sent to the page: about 30 nm of chord error on the example's
+#: Sample spacing (mm) of the CS space sent to the page: about 30 nm of chord error on the example's
 #: smallest radius (the 0.15 mm rounds, s^2 / 8R), far below a pixel of any view but the closest zoom.
+#: The FS tooth is sent as the clearance analysis samples it (``Accuracy.contact_spacing``, 4 um).
 PROFILE_SPACING = 0.006
 #: Wave-generator angles (deg) at which the FS tooth's pose is sent.
 POSE_STEP_DEG = 1.0
@@ -35,16 +36,35 @@ def _round(values, digits: int) -> list:
     return [None if not math.isfinite(v) else v for v in a.tolist()]
 
 
+def fs_rows(samples) -> list:
+    """The FS tooth outline (tooth frame r) by part, left root to right root: the points the clearance
+    analysis samples the right flank and half the tip land at (ev.samples, ``contact_spacing`` apart),
+    each part closed with its neighbour's first point, and their mirror for the left half."""
+    pts, part = samples.points, samples.part
+    right = []
+    for k, name in enumerate(samples.names):
+        p = pts[part == k]
+        if k == len(samples.names) - 1:             # the tip land, from the tip corner to the axis
+            p = np.concatenate([pts[samples.corner_index:samples.corner_index + 1], p])
+        elif k + 1 < len(samples.names) - 1:        # a flank part ends where the next one starts
+            p = np.concatenate([p, pts[part == k + 1][:1]])
+        right.append((p, name))
+    mirror = np.array([-1.0, 1.0])
+    *flank, (land, land_name) = right
+    rows = [(p * mirror, name) for p, name in flank]
+    rows.append((np.concatenate([land * mirror, land[::-1][1:]]), land_name))
+    rows += [(p[::-1], name) for p, name in reversed(flank)]
+    return rows
+
+
 def teeth(ev) -> dict:
     """The CS space (frame g) and the FS tooth (tooth frame r) by part, with its poses over [0, 90] deg."""
-    fs_rows = fs_points(ev.fs, PROFILE_SPACING)
-    shift = np.array([0.0, ev.fs.neutral_radius])
     phi = np.radians(np.arange(0.0, 90.0 + POSE_STEP_DEG / 2, POSE_STEP_DEG))
     st = ev.motion.state(phi)
     d = ev.design.drive
     return {
         "cs": [{"part": name, "xy": _xy(p)} for p, _n, name in cs_points(ev, PROFILE_SPACING)],
-        "fs": [{"part": name, "xy": _xy(p - shift)} for p, _n, name in fs_rows],
+        "fs": [{"part": name, "xy": _xy(p)} for p, name in fs_rows(ev.samples)],
         "poses": {"phi_deg": _round(np.degrees(phi), 4), "turn": _round(st.turn, 12),
                   "x": _round(st.origin[:, 0], 7), "y": _round(st.origin[:, 1], 7)},
         "space_angle": 2 * math.pi / d.circular_spline_teeth,

@@ -150,6 +150,15 @@ def gap_sensitivity(data, files: FileRule | None = None) -> dict:
                       "sensitivity": ev.figures["gap_sensitivity"]})
 
 
+def sensitivity_answer(data, files: FileRule | None = None) -> tuple[int, dict]:
+    """:func:`gap_sensitivity`'s answer as (HTTP status, JSON body), a design that cannot be built
+    included: it runs in a worker process, which passes back values, not the exceptions raised."""
+    try:
+        return 200, gap_sensitivity(data, files)
+    except (DesignError, GeometryError) as exc:
+        return 422, error_view(exc)
+
+
 def error_view(exc: Exception) -> dict:
     """The one-line reason a design cannot be built, with the design-file key it names ('' if none)."""
     if isinstance(exc, DesignError):

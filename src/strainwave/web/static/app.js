@@ -223,7 +223,8 @@ async function startJob(kind) {
     $("progress", box).value = s.share;
     const verdict = s.state === "done" && kind === "optimise"
       ? (s.passed ? ": the result passes every check" : ": no design found passes every check; the best one is kept") : "";
-    $(".job-state", box).textContent = s.state + (s.state === "running" ? ` ${(100 * s.share).toFixed(0)} %` : verdict);
+    $(".job-state", box).textContent = s.state + (s.state === "running" ? ` ${(100 * s.share).toFixed(0)} %`
+      : s.state === "queued" ? ` (${s.ahead} ahead)` : verdict);
     $(".job-line", box).textContent = s.error || s.last;
     if (s.state === "running" || s.state === "queued") return setTimeout(poll, 500);
     $(".cancel", box).remove();

@@ -249,11 +249,13 @@ function applySliders(ranges) {
     if (!r) { if (row.slider.max === "") row.slider.hidden = true; continue; }
     const [section, key] = row.dataset.key.split(".");
     const v = (state.design[section] || {})[key];
-    row.slider.hidden = false;
-    row.slider.min = v !== undefined ? Math.min(r[0], v) : r[0];
-    row.slider.max = v !== undefined ? Math.max(r[1], v) : r[1];
-    row.slider.step = r[2];
-    if (v !== undefined && document.activeElement !== row.slider) row.slider.value = v;
+    // Only what changed is set: each write to a range input restyles it, even with the same value.
+    const set = (name, value) => { if (row.slider[name] !== String(value)) row.slider[name] = value; };
+    if (row.slider.hidden) row.slider.hidden = false;
+    set("min", v !== undefined ? Math.min(r[0], v) : r[0]);
+    set("max", v !== undefined ? Math.max(r[1], v) : r[1]);
+    set("step", r[2]);
+    if (v !== undefined && document.activeElement !== row.slider) set("value", v);
   }
 }
 

@@ -47,7 +47,15 @@ class Chart {
     reset.onclick = () => { this.view = null; this.render(); };
     host.appendChild(reset);
     this._interact();
-    new ResizeObserver(() => this.render()).observe(this.svg);
+    this.size = null;         // [width, height] of the svg as last laid out
+    this.axesKey = null;      // what the drawn axes show: kept while the range and size stay
+    // The size comes from the observer, so a redraw never asks for a layout in the middle of an
+    // update (four charts asking in turn would lay the page out four times).
+    new ResizeObserver(entries => {
+      const box = entries[entries.length - 1].contentRect;
+      this.size = [box.width, box.height];
+      this.render();
+    }).observe(this.svg);
   }
 
   // layers: [{xy: [x0, y0, ...], color, width, dash, name, opacity}] and extras
@@ -88,9 +96,9 @@ class Chart {
   }
 
   render() {
-    const box = this.svg.getBoundingClientRect();
-    if (!box.width) return;
-    this.width = box.width; this.height = box.height;
+    if (!this.size) { const box = this.svg.getBoundingClientRect(); this.size = [box.width, box.height]; }
+    if (!this.size[0]) return;
+    [this.width, this.height] = this.size;
     this.m = {l: 58, r: 12, t: 8, b: 38};
     const [x0, x1, y0, y1] = this.range = this._range();
     const W = this.width - this.m.l - this.m.r, H = this.height - this.m.t - this.m.b;
@@ -98,27 +106,33 @@ class Chart {
     const Y = y => this.m.t + (y1 - y) / (y1 - y0) * H;
     this.toData = (px, py) => [x0 + (px - this.m.l) / W * (x1 - x0), y1 - (py - this.m.t) / H * (y1 - y0)];
     const svg = this.svg;
-    svg.setAttribute("viewBox", `0 0 ${this.width} ${this.height}`);
-    svg.replaceChildren();
-    const clipId = "clip" + Math.random().toString(36).slice(2);
-    const defs = svgEl("defs", {}, svg);
-    svgEl("rect", {x: this.m.l, y: this.m.t, width: W, height: H}, svgEl("clipPath", {id: clipId}, defs));
-    const axes = svgEl("g", {class: "axes"}, svg);
-    const xt = niceTicks(x0, x1, Math.max(3, W / 80)), yt = niceTicks(y0, y1, Math.max(3, H / 45));
-    for (const v of xt) {
-      svgEl("line", {x1: X(v), x2: X(v), y1: this.m.t, y2: this.m.t + H, class: "grid"}, axes);
-      svgEl("text", {x: X(v), y: this.m.t + H + 14, "text-anchor": "middle"}, axes).textContent = fmtTick(v, xt);
+    const axesKey = [this.width, this.height, x0, x1, y0, y1].join(" ");
+    if (axesKey !== this.axesKey) {
+      this.axesKey = axesKey;
+      svg.setAttribute("viewBox", `0 0 ${this.width} ${this.height}`);
+      svg.replaceChildren();
+      const clipId = "clip" + Math.random().toString(36).slice(2);
+      const defs = svgEl("defs", {}, svg);
+      svgEl("rect", {x: this.m.l, y: this.m.t, width: W, height: H}, svgEl("clipPath", {id: clipId}, defs));
+      const axes = svgEl("g", {class: "axes"}, svg);
+      const xt = niceTicks(x0, x1, Math.max(3, W / 80)), yt = niceTicks(y0, y1, Math.max(3, H / 45));
+      for (const v of xt) {
+        svgEl("line", {x1: X(v), x2: X(v), y1: this.m.t, y2: this.m.t + H, class: "grid"}, axes);
+        svgEl("text", {x: X(v), y: this.m.t + H + 14, "text-anchor": "middle"}, axes).textContent = fmtTick(v, xt);
+      }
+      for (const v of yt) {
+        svgEl("line", {x1: this.m.l, x2: this.m.l + W, y1: Y(v), y2: Y(v), class: "grid"}, axes);
+        svgEl("text", {x: this.m.l - 5, y: Y(v) + 4, "text-anchor": "end"}, axes).textContent = fmtTick(v, yt);
+      }
+      svgEl("rect", {x: this.m.l, y: this.m.t, width: W, height: H, class: "frame"}, axes);
+      svgEl("text", {x: this.m.l + W / 2, y: this.height - 6, "text-anchor": "middle", class: "label"}, axes)
+        .textContent = this.opts.xLabel;
+      svgEl("text", {x: 12, y: this.m.t + H / 2, "text-anchor": "middle", class: "label",
+                     transform: `rotate(-90 12 ${this.m.t + H / 2})`}, axes).textContent = this.opts.yLabel;
+      this.plot = svgEl("g", {"clip-path": `url(#${clipId})`}, svg);
     }
-    for (const v of yt) {
-      svgEl("line", {x1: this.m.l, x2: this.m.l + W, y1: Y(v), y2: Y(v), class: "grid"}, axes);
-      svgEl("text", {x: this.m.l - 5, y: Y(v) + 4, "text-anchor": "end"}, axes).textContent = fmtTick(v, yt);
-    }
-    svgEl("rect", {x: this.m.l, y: this.m.t, width: W, height: H, class: "frame"}, axes);
-    svgEl("text", {x: this.m.l + W / 2, y: this.height - 6, "text-anchor": "middle", class: "label"}, axes)
-      .textContent = this.opts.xLabel;
-    svgEl("text", {x: 12, y: this.m.t + H / 2, "text-anchor": "middle", class: "label",
-                   transform: `rotate(-90 12 ${this.m.t + H / 2})`}, axes).textContent = this.opts.yLabel;
-    const plot = svgEl("g", {"clip-path": `url(#${clipId})`}, svg);
+    const plot = this.plot;
+    plot.replaceChildren();
     const ex = this.extras;
     for (const [a, b, color] of ex.bands || [])
       svgEl("rect", {x: X(a), y: this.m.t, width: Math.max(1, X(b) - X(a)), height: H, fill: color, class: "band"}, plot);
@@ -130,20 +144,32 @@ class Chart {
       svgEl("line", {x1: X(x), x2: X(x), y1: this.m.t, y2: this.m.t + H, stroke: color, "stroke-dasharray": dash || "", class: "ref"}, plot);
       if (label) svgEl("text", {x: X(x) + 3, y: this.m.t + 11, class: "reflabel", fill: color}, plot).textContent = label;
     }
+    // Consecutive layers drawn alike (the CS space's parts, the swept positions) share one path.
     const legend = [];
+    let path = null, style = null;
     for (const l of this.layers) {
-      const a = l.xy;
+      const a = l.xy, look = [l.color, l.width || 1.5, l.dash || "", l.opacity ?? 1, l.name || ""].join("|");
       let d = "", pen = false;
       for (let i = 0; i < a.length; i += 2) {
         if (a[i + 1] === null) { pen = false; continue; }
-        d += (pen ? "L" : "M") + X(a[i]).toFixed(1) + " " + Y(a[i + 1]).toFixed(1);
+        // A tenth of a pixel (Math.round: several times cheaper than toFixed on thousands of points).
+        d += (pen ? "L" : "M") + Math.round(X(a[i]) * 10) / 10 + " " + Math.round(Y(a[i + 1]) * 10) / 10;
         pen = true;
       }
-      svgEl("path", {d, fill: "none", stroke: l.color, "stroke-width": l.width || 1.5,
-                     "stroke-dasharray": l.dash || "", opacity: l.opacity ?? 1,
-                     "stroke-linejoin": "round", "data-name": l.name || ""}, plot);
+      if (look === style) path.d += d;
+      else {
+        if (path) path.flush();
+        style = look;
+        path = {d, flush() { svgEl("path", {d: this.d, fill: "none", stroke: l.color, "stroke-width": l.width || 1.5,
+                                             "stroke-dasharray": l.dash || "", opacity: l.opacity ?? 1,
+                                             "stroke-linejoin": "round", "data-name": l.name || ""}, plot); }};
+      }
       if (l.name && !legend.some(e => e[0] === l.name)) legend.push([l.name, l.color, l.dash]);
     }
+    if (path) path.flush();
+    const legendKey = JSON.stringify(legend);
+    if (legendKey === this.legendKey) return;
+    this.legendKey = legendKey;
     this.legend.replaceChildren(...legend.map(([name, color, dash]) => {
       const s = document.createElement("span");
       s.innerHTML = `<svg width="22" height="8"><line x1="0" x2="22" y1="4" y2="4" stroke="${color}" stroke-width="2.5" stroke-dasharray="${dash || ""}"/></svg>`;

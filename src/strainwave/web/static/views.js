@@ -2,6 +2,13 @@
 // column) and the four live plots (the pinned design grey and dashed). Uses app.js's state.
 "use strict";
 
+// A table is rebuilt only when its text changed (a rebuilt table is laid out anew).
+function setHTML(element, html) {
+  if (element.shownHTML === html) return;
+  element.shownHTML = html;
+  element.innerHTML = html;
+}
+
 function checkCells(c) {
   if (!c) return `<td></td><td></td>`;
   return `<td class="${c.passed ? "ok" : "no"}">${c.passed ? "pass" : "FAIL"}</td><td class="v">${fmt(c.value)}</td>`;
@@ -14,7 +21,7 @@ function renderChecks() {
     const pc = p && p.checks.find(x => x.name === c.name);
     return `<tr title="${c.note || ""}"><td>${c.name}</td>${checkCells(c)}${p ? checkCells(pc).replace(/<td/g, '<td data-pin="1"') : ""}<td class="lim">${c.rule ?? c.limit}</td><td class="v">${c.margin === null || c.margin === undefined ? "" : fmt(c.margin)}</td></tr>`;
   }).join("");
-  $("#checks").innerHTML = head + rows;
+  setHTML($("#checks"), head + rows);
 }
 
 function renderFigures() {
@@ -25,7 +32,7 @@ function renderFigures() {
     return `<tr><td>${f.label}</td><td class="v">${fmt(f.value, f.unit)}</td>${p ? `<td class="v pin">${pf ? fmt(pf.value, pf.unit) : ""}</td>` : ""}</tr>`;
   }).join("");
   const iv = v.contact_intervals_deg.map(([a, b]) => `${a.toFixed(2)}–${b.toFixed(2)}°`).join(", ") || "none";
-  $("#figures").innerHTML = head + rows + `<tr><td>contact intervals φ</td><td class="v" colspan="${p ? 2 : 1}">${iv}</td></tr>`;
+  setHTML($("#figures"), head + rows + `<tr><td>contact intervals φ</td><td class="v" colspan="${p ? 2 : 1}">${iv}</td></tr>`);
   const d = v.derived;
   $("#derived").textContent = `ratio ${d.ratio.toFixed(1)} · r2 ${d.r2.toFixed(4)} · r_aR ${d.r_aR.toFixed(4)} · r_G ${d.r_G.toFixed(4)} · r_aG ${d.r_aG.toFixed(4)} mm · m(Z_G−Z_R)/2 = ${d.nominal_w0.toPrecision(4)} mm`;
 }
