@@ -64,6 +64,8 @@ def test_hermite_set_evaluates_each_member_exactly_as_the_member_does():
     for g, h in enumerate(members):
         t = np.concatenate([h.x, rng.uniform(-1.5, 1.5, 50)])
         np.testing.assert_array_equal(hs(t, np.full(t.size, g)), h(t))
+        np.testing.assert_array_equal(hs(t, np.full(t.size, g), 1), h(t, 1))
+        np.testing.assert_array_equal(hs(t, np.full(t.size, g), 2), h(t, 2))
         assert all(h(float(v)) == h(np.array([v]))[0] for v in t)
     mixed = rng.integers(0, 3, 40)
     t = rng.uniform(-1.2, 1.2, 40)

@@ -1,4 +1,4 @@
-"""The double-envelope gap figures are nearest-point distances between E_A and E_D (meshing/checks.py),
+"""The double-envelope gap figures are nearest-point distances between E_A and E_D (meshing/double_envelope.py),
 checked against a brute force: both envelopes as polylines of 150,000 points each, every point's
 distance to the other polyline's segments (a KD tree finds the nearest vertex)."""
 
@@ -7,7 +7,7 @@ import pytest
 
 from strainwave.design.files import paper_example
 from strainwave.design.pipeline import evaluate
-from strainwave.meshing.checks import DEDENDUM_SOURCES, SMOOTH_ADDENDUM_SOURCES, envelope_gap
+from strainwave.meshing.double_envelope import DEDENDUM_SOURCES, SMOOTH_ADDENDUM_SOURCES, envelope_gap
 from strainwave.meshing.circular_spline import candidates, reach
 
 EV = evaluate(paper_example(), sensitivity=False)
@@ -70,11 +70,37 @@ def test_gap_figures_are_nearest_point_distances():
 def test_an_extreme_on_the_zone_edge_does_not_depend_on_rounding(monkeypatch, nudge):
     """The example's gap with the tip corner peaks on r_aG itself: the sample placed there (the solved
     crossing of the edge) must count as inside whichever side of r_aG it rounds to."""
-    from strainwave.meshing import checks
+    from strainwave.meshing import double_envelope
     gap = envelope_gap(CANDS, DRIVE.cs_tip_radius, DRIVE.cs_pitch_radius)
     assert gap.addendum_outside_radius == pytest.approx(DRIVE.cs_tip_radius, abs=1e-9)
-    solved = checks._crossings
-    monkeypatch.setattr(checks, "_crossings", lambda *a: [x + nudge for x in solved(*a)])
+    solved = double_envelope._crossings
+    monkeypatch.setattr(double_envelope, "_crossings", lambda *a: [x + nudge for x in solved(*a)])
     nudged = envelope_gap(CANDS, DRIVE.cs_tip_radius, DRIVE.cs_pitch_radius)
     assert nudged.addendum_outside == pytest.approx(gap.addendum_outside, abs=1e-12)
     assert nudged.dedendum_outside == pytest.approx(gap.dedendum_outside, abs=1e-12)
+
+
+def test_grouped_reach_is_reach_bit_for_bit():
+    """The batched comparison evaluates every group's reach in one call, rows of nearby angles on one
+    interval's cubic: the values and winners must be reach()'s own, across knots, branch ends and
+    candidates' overlaps (rows that straddle them included)."""
+    from strainwave.meshing.double_envelope import ADDENDUM_SOURCES, CandidateGroups
+    groups = [[c for c in CANDS if c.source in s] for s in (ADDENDUM_SOURCES, DEDENDUM_SOURCES)]
+    groups.append(CANDS)
+    grouped = CandidateGroups(groups)
+    rng = np.random.default_rng(5)
+    lo, hi = min(c.theta_min for c in CANDS), max(c.theta_max for c in CANDS)
+    starts = np.concatenate([rng.uniform(lo, hi, 300), [c.theta_max - 1e-7 for c in CANDS],
+                             [x - 1e-9 for c in CANDS for x in c.radius.x[::40]]])
+    rows = starts[:, None] + np.linspace(0.0, 1.0, 17) * rng.choice([1e-9, 1e-6, 1e-4], starts.size)[:, None]
+    for g, cands in enumerate(groups):
+        which = np.full(starts.size, g)
+        r, w = grouped.reach(rows, which)
+        r1, w1 = grouped.reach(rows.ravel(), np.repeat(which, 17))
+        ref, ref_w = reach(cands, rows.ravel())
+        np.testing.assert_array_equal(r.ravel(), ref)
+        np.testing.assert_array_equal(r1, ref)
+        winners = [grouped.members[k] for k in w.ravel()]
+        found = np.isfinite(ref)
+        assert all(a is cands[b] for a, b, f in zip(winners, ref_w, found) if f)
+        assert np.array_equal(w.ravel(), w1)

@@ -10,7 +10,8 @@ from __future__ import annotations
 
 import math
 
-from strainwave.meshing.checks import Check, EnvelopeGap, at_least, at_most
+from strainwave.meshing.checks import Check, at_least, at_most
+from strainwave.meshing.double_envelope import EnvelopeGap
 from strainwave.meshing.conjugate import CORNER, Conjugate
 
 

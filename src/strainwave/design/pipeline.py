@@ -15,8 +15,9 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from strainwave.design.figures import design_checks, edge_contact_of, key_figures
-from strainwave.meshing.checks import (ADDENDUM_SOURCES, DEDENDUM_SOURCES, SMOOTH_ADDENDUM_SOURCES, EnvelopeGap,
-                                       envelope_gap, recommended_ranges)
+from strainwave.meshing.checks import recommended_ranges
+from strainwave.meshing.double_envelope import (ADDENDUM_SOURCES, BOTH_SIDES, DEDENDUM_SOURCES,
+                                                SMOOTH_ADDENDUM_SOURCES, EnvelopeGap, envelope_gaps)
 from strainwave.meshing.conjugate import (ROOT_ZONE_MODULES, Conjugate, PointSolver, conjugate_contact,
                                           corner_wall_distance)
 from strainwave.meshing.circular_spline import CSWall, assemble_wall, candidates, wall_composition
@@ -220,10 +221,13 @@ def _gap_window(branches, gap: EnvelopeGap, r_low: float, r_high: float, margin:
     return (max(-math.pi / 2, float(allphi.min()) - margin), min(math.pi / 2, float(allphi.max()) + margin))
 
 
-def _gaps(cands, drive, count: int) -> tuple[EnvelopeGap, EnvelopeGap]:
-    """E_A (smooth FS addendum) against E_D, and E_A extended by the tip corner's path against E_D."""
-    return (envelope_gap(cands, drive.cs_tip_radius, drive.cs_pitch_radius, count, SMOOTH_ADDENDUM_SOURCES),
-            envelope_gap(cands, drive.cs_tip_radius, drive.cs_pitch_radius, count, ADDENDUM_SOURCES))
+def _gaps(cand_sets, drive, count: int, corner_sides=BOTH_SIDES) -> list[tuple[EnvelopeGap, EnvelopeGap]]:
+    """For each candidate set: E_A (smooth FS addendum) against E_D, and E_A extended by the tip corner's
+    path against E_D (its extremes ``corner_sides``), all compared in one batch."""
+    jobs = [job for cands in cand_sets
+            for job in ((cands, SMOOTH_ADDENDUM_SOURCES, BOTH_SIDES), (cands, ADDENDUM_SOURCES, corner_sides))]
+    gaps = envelope_gaps(jobs, drive.cs_tip_radius, drive.cs_pitch_radius, count)
+    return list(zip(gaps[0::2], gaps[1::2]))
 
 
 def _gap_sensitivity(design, accuracy, phi_range, rack, fs) -> dict:
@@ -238,8 +242,9 @@ def _gap_sensitivity(design, accuracy, phi_range, rack, fs) -> dict:
             runs[f"{label}{'+' if sign > 0 else '-'}0.1%"] = (tooth, motion_of(design, **{kw: value}))
     branches = envelopes_of(list(runs.values()), accuracy, sources=GAP_SOURCES, phi_range=phi_range)
     sens = {}
-    for key, br in zip(runs, branches):
-        g, gc = _gaps(candidates(br), d, accuracy.gap_count)
+    # E_D outside the E_A with the tip corner is not reported: not measured.
+    gaps = _gaps([candidates(br) for br in branches], d, accuracy.gap_count, corner_sides=(1,))
+    for key, (g, gc) in zip(runs, gaps):
         sens[key] = {"gap_addendum_outside_mm": g.addendum_outside, "gap_dedendum_outside_mm": g.dedendum_outside,
                      "gap_addendum_outside_with_tip_corner_mm": gc.addendum_outside}
     return sens
@@ -278,7 +283,7 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
         wall = assemble_wall(cands, d.cs_tip_radius, math.pi / d.circular_spline_teeth, accuracy.wall_theta_count)
         tip_theta = _cs_tip_theta(wall, d)
     composition = wall_composition(wall, tip_theta)
-    gap, gap_corner = _gaps([] if imported else cands, d, accuracy.gap_count)
+    [(gap, gap_corner)] = _gaps([[] if imported else cands], d, accuracy.gap_count)
     sens = {}
     if sensitivity and not imported:
         window = _gap_window(branches, gap_corner, d.cs_tip_radius, d.cs_pitch_radius)

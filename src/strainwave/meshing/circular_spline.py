@@ -118,34 +118,50 @@ class Hermite:
 
 
 class HermiteSet:
-    """Several :class:`Hermite` curves evaluated at once: ``hs(t, member)`` is ``members[member](t)``.
+    """Several :class:`Hermite` curves evaluated at once: ``hs(t, member, derivative)`` is
+    ``members[member](t, derivative)``.
 
-    One search serves every member: the interior knots are keyed (member, x) as complex numbers, which
-    NumPy orders lexicographically, so each t finds its member's interval exactly as the member would
-    (the same interval, the same arithmetic, the same values).
+    One search serves every member: t is located among all members' interior knots merged, and a
+    table of how many of each member's knots lie below each merged one turns that into the interval
+    of t in its own member, exactly as the member's own search would find it (the same interval, the
+    same arithmetic, the same values).
     """
 
     def __init__(self, members):
         members = list(members)
-        keys = [np.empty(h.x.size - 2, dtype=complex) for h in members]
-        for g, (k, h) in enumerate(zip(keys, members)):
-            k.real, k.imag = g, h.x[1:-1]
-        self._keys = np.concatenate(keys) if keys else np.empty(0, dtype=complex)
-        sizes = np.array([h.x.size - 1 for h in members], dtype=int)
-        self._first = np.concatenate([[0], np.cumsum(sizes)[:-1]])        # first interval of each member
-        self._first_key = np.concatenate([[0], np.cumsum(sizes - 1)[:-1]])  # first interior knot of each
+        inner = [h.x[1:-1] for h in members]
+        knots = np.concatenate(inner) if inner else np.empty(0)
+        order = np.argsort(knots, kind="stable")
+        self._knots = knots[order]
+        owner = np.repeat(np.arange(len(members)), [k.size for k in inner])[order]
+        sizes = np.array([h.x.size - 1 for h in members], dtype=np.intp)
+        # _interval[g, j]: the first interval of member g plus its interior knots among the j smallest.
+        interval = np.zeros((len(members), knots.size + 1), dtype=np.intp)
+        interval[owner, np.arange(1, knots.size + 1)] = 1
+        np.cumsum(interval, axis=1, out=interval)
+        interval += np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(np.intp)[:, None]
+        self._interval = interval.ravel()
+        self._stride = knots.size + 1
         self._left = np.concatenate([h.x[:-1] for h in members])
         self._rows = tuple(np.concatenate([h.c[i] for h in members]) for i in range(4))
 
-    def __call__(self, t, member):
+    def __call__(self, t, member, derivative: int = 0):
         t = np.asarray(t, dtype=float)
-        member = np.asarray(member)
-        key = np.empty(t.shape, dtype=complex)
-        key.real, key.imag = member, t
-        k = self._keys.searchsorted(key, side="right") - self._first_key[member] + self._first[member]
+        return self.evaluate(self.interval(t, member), t, derivative)
+
+    def interval(self, t, member) -> np.ndarray:
+        """Index of the interval (among all members' intervals) that holds each t in its member."""
+        return self._interval.take(np.asarray(member) * self._stride + self._knots.searchsorted(t, side="right"))
+
+    def evaluate(self, k, t, derivative: int = 0):
+        """The cubics of intervals ``k`` at ``t`` (broadcast: a column of k serves a row of t)."""
         dt = t - self._left.take(k)
         c0, c1, c2, c3 = self._rows
-        return c0.take(k) + dt * (c1.take(k) + dt * (c2.take(k) + dt * c3.take(k)))
+        if derivative == 0:
+            return c0.take(k) + dt * (c1.take(k) + dt * (c2.take(k) + dt * c3.take(k)))
+        if derivative == 1:
+            return c1.take(k) + dt * (2 * c2.take(k) + 3 * dt * c3.take(k))
+        return 2 * c2.take(k) + 6 * dt * c3.take(k)
 
 
 @dataclass(frozen=True)

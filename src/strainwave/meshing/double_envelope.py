@@ -1,0 +1,322 @@
+"""The double envelopes compared: E_A (the CS addendum enveloped by the FS addendum, optionally with its
+tip corner's path) against E_D (enveloped by the FS dedendum) on the CS addendum zone.
+
+The paper's criterion (c): E_A contains E_D, and the largest gap between them is within a limit
+(docs/readings.md, "E_A and E_D", misprint 5). Each gap figure is the largest signed nearest-point
+distance from the points of one envelope to the other (docs/figures.md, "The double envelopes"); the
+envelopes are the candidates' R(theta) interpolants of meshing/circular_spline.py (no equation of
+their own here: distances, extremes and zone crossings only).
+
+:func:`envelope_gaps` compares several candidate sets at once (the base design's smooth and tip-corner
+comparisons; the sensitivity runs' eight): every stage evaluates all of them in one vectorised call,
+with the same arithmetic, element by element, as one comparison alone.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from strainwave.meshing.circular_spline import HermiteSet
+from strainwave.meshing.roots import solve_bracketed
+
+SMOOTH_ADDENDUM_SOURCES = ("FS addendum",)
+ADDENDUM_SOURCES = SMOOTH_ADDENDUM_SOURCES + ("FS tip corner",)
+DEDENDUM_SOURCES = ("FS dedendum",)
+
+#: The two extremes a comparison can measure: E_A outside E_D (+1) and E_D outside E_A (-1).
+BOTH_SIDES = (1, -1)
+
+
+@dataclass(frozen=True)
+class EnvelopeGap:
+    """Signed normal distances between E_A and E_D on the CS addendum zone (mm, R in mm).
+
+    An extreme that was not asked for (``sides`` of :func:`envelope_gaps`) is NaN.
+    """
+
+    addendum_outside: float        # largest distance of E_A outside E_D (>= 0)
+    addendum_outside_radius: float
+    dedendum_outside: float        # largest distance of E_D outside E_A (>= 0): 0 when E_A contains E_D
+    dedendum_outside_radius: float
+    radius_range: tuple            # R range (mm) over which both envelopes exist in the zone
+    theta: np.ndarray              # sample polar angles (rad)
+    radius_a: np.ndarray
+    radius_d: np.ndarray
+    distance: np.ndarray           # signed normal distance E_A - E_D at each theta (mm)
+
+
+def _no_gap() -> EnvelopeGap:
+    nan, e = float("nan"), np.empty(0)
+    return EnvelopeGap(nan, nan, nan, nan, (nan, nan), e, e, e, e)
+
+
+#: Rounding slack (mm) of the gap zone's edges: the samples placed on an edge (the envelopes' solved
+#: crossings of r_aG and r_G) lie on it only to rounding, and must count as inside whichever side it
+#: rounds to, or the extreme that sits on the edge moves to the next sample.
+ZONE_SLACK = 1e-9
+
+#: The zooming search of :func:`nearest_distance`: rounds and samples per round.
+NEAREST_ROUNDS, NEAREST_POINTS = 6, 17
+
+
+class CandidateGroups:
+    """Groups (lists) of candidates, each group's reach evaluated for many polar angles in one call.
+
+    ``reach(theta, group)`` is :func:`~strainwave.meshing.circular_spline.reach` of
+    ``groups[group[i]]`` at ``theta[i]`` for every i: the same largest R (the same Hermite arithmetic,
+    through one :class:`HermiteSet`) and the same winner (the first of the group's largest), as an
+    index into ``members``.
+    """
+
+    def __init__(self, groups):
+        index, self.members = {}, []
+        for g in groups:
+            for c in g:
+                if id(c) not in index:
+                    index[id(c)] = len(self.members)
+                    self.members.append(c)
+        self.curves = HermiteSet([c.radius for c in self.members])
+        # A sentinel member (defined nowhere) pads the shorter groups.
+        self._t_min = np.array([c.theta_min for c in self.members] + [np.inf])
+        self._t_max = np.array([c.theta_max for c in self.members] + [-np.inf])
+        slots = np.full((max(1, max(len(g) for g in groups)), len(groups)), len(self.members))
+        for k, g in enumerate(groups):
+            slots[:len(g), k] = [index[id(c)] for c in g]
+        self._slots = slots
+        self._index = index
+
+    def index_of(self, cand) -> int:
+        return self._index[id(cand)]
+
+    def reach(self, theta, group) -> tuple[np.ndarray, np.ndarray]:
+        """(largest R, index of the member giving it) at each theta over its group; -inf where none.
+
+        ``theta`` is (n,) or (n, m) with rows increasing, ``group`` (n,): a row's angles share a group.
+        A row that lies within one interval of a member's cubic (the common case for the narrow rows of
+        :func:`nearest_distance`) is evaluated on that interval's coefficients, gathered once.
+        """
+        rows = theta if theta.ndim == 2 else theta[:, None]
+        first, last = rows[:, 0], rows[:, -1]
+        ids = self._slots.take(group, axis=1)
+        best, winner = np.full(rows.shape, -np.inf), np.broadcast_to(ids[0][:, None], rows.shape)
+        for member in ids:
+            t_min, t_max = self._t_min.take(member), self._t_max.take(member)
+            real = np.minimum(member, len(self.members) - 1)       # the sentinel is never evaluated
+            k = self.curves.interval(first, real)
+            whole = (first >= t_min) & (last <= t_max)
+            if rows.shape[1] > 1:
+                whole &= k == self.curves.interval(last, real)
+            value = np.full(rows.shape, -np.inf)
+            value[whole] = self.curves.evaluate(k[whole, None], rows[whole])
+            part = ~whole & (last >= t_min) & (first <= t_max)
+            if part.any():
+                t, m = rows[part], np.broadcast_to(member[part, None], (int(part.sum()), rows.shape[1]))
+                inside = (t >= self._t_min.take(m)) & (t <= self._t_max.take(m))
+                v = np.full(t.shape, -np.inf)
+                v[inside] = self.curves(t[inside], m[inside])
+                value[part] = v
+            # The first of the largest wins, as np.argmax over the group's table would pick.
+            better = value > best
+            best, winner = np.where(better, value, best), np.where(better, member[:, None], winner)
+        return best.reshape(theta.shape), winner.reshape(theta.shape)
+
+
+def _crossings(groups: CandidateGroups, jobs, radii) -> list[np.ndarray]:
+    """Polar angles (rad) at which candidates' R(theta) cross each of ``radii`` (mm): for each job
+    (member indices, t_lo, t_hi) one array, the crossings in [t_lo, t_hi] of its members.
+
+    Each knot interval where R - r changes sign is one bracket; the brackets of every job are solved
+    at once by the safeguarded bracketed solver (converged or ConvergenceError).
+    """
+    knots, brackets = {}, []
+    for p, (ids, t_lo, t_hi) in enumerate(jobs):
+        for m in ids:
+            if m not in knots:
+                h = groups.members[m].radius
+                knots[m] = (h.x, np.append(h.c[0], h(h.x[-1])))       # values at the knots
+            t, R = knots[m]
+            for r in radii:
+                k = np.nonzero((np.diff(np.sign(R - r)) != 0) & (t[1:] >= t_lo) & (t[:-1] <= t_hi))[0]
+                if k.size:
+                    brackets.append((t[k], t[k + 1], R[k] - r, R[k + 1] - r, np.full(k.size, m),
+                                     np.full(k.size, r), np.full(k.size, p)))
+    if not brackets:
+        return [np.empty(0) for _ in jobs]
+    lo, hi, f_lo, f_hi, member, level, owner = (np.concatenate(a) for a in zip(*brackets))
+    x = solve_bracketed(lambda th, i: groups.curves(th, member[i]) - level[i], lo, hi, f_lo, f_hi, indexed=True)
+    return [x[owner == p] for p in range(len(jobs))]
+
+
+def nearest_distance(radius, theta, groups: CandidateGroups, group, first_order) -> np.ndarray:
+    """Distance (mm) from each polar point (``radius``, ``theta``) to the outer curve of its group of
+    candidates (their largest R at each polar angle, :meth:`CandidateGroups.reach`).
+
+    The nearest point lies no further than the point on the same ray, so within an angle of about
+    ``first_order`` (an estimate of the distance, mm) over R either side: that window is searched by
+    NEAREST_ROUNDS rounds of NEAREST_POINTS samples, each zooming 8-fold on the best (to 4e-6 of the
+    window: a micrometre gap is then exact to ~1e-17 mm where the curve is smooth and to its slope
+    times 4e-12 mm on a kink).
+    """
+    radius, theta = np.asarray(radius, float), np.asarray(theta, float)
+    spread = 2.0 * np.maximum(np.asarray(first_order, float), 1e-9) / radius + 1e-12
+    lo, hi = theta - spread, theta + spread
+    steps = np.linspace(0.0, 1.0, NEAREST_POINTS)
+    px, py = radius * np.sin(theta), radius * np.cos(theta)
+    best = np.full(theta.shape, np.inf)
+    rows = np.arange(theta.size)
+    for _ in range(NEAREST_ROUNDS):
+        t = lo[:, None] + (hi - lo)[:, None] * steps
+        r = groups.reach(t, group)[0]
+        d = np.hypot(px[:, None] - r * np.sin(t), py[:, None] - r * np.cos(t))
+        d[~np.isfinite(r)] = np.inf
+        i = np.argmin(d, axis=1)
+        best = np.minimum(best, d[rows, i])
+        h = (hi - lo) / (NEAREST_POINTS - 1)
+        lo, hi = t[rows, i] - h, t[rows, i] + h
+    return best
+
+
+def _split(values, sizes):
+    return np.split(values, np.cumsum(sizes)[:-1])
+
+
+def envelope_gaps(jobs, r_low: float, r_high: float, count: int = 801) -> list[EnvelopeGap]:
+    """:func:`envelope_gap` of several comparisons at once, one :class:`EnvelopeGap` each: ``jobs`` are
+    (cands, addendum_sources, sides), ``sides`` the extremes to measure (BOTH_SIDES, or (1,) for E_A
+    outside E_D alone). Every stage runs on all of them in one vectorised call.
+    """
+    out = [_no_gap() for _ in jobs]
+    live = []
+    for i, (cands, sources, sides) in enumerate(jobs):
+        cand_a = [c for c in cands if c.source in sources]
+        cand_d = [c for c in cands if c.source in DEDENDUM_SOURCES]
+        if cand_a and cand_d:
+            live.append((i, cand_a, cand_d, tuple(sides)))
+    if not live:
+        return out
+    groups = CandidateGroups([a for _, a, _, _ in live] + [d for _, _, d, _ in live])
+    group_a, group_d = np.arange(len(live)), len(live) + np.arange(len(live))
+
+    def signed(theta, job):
+        """(R of E_A, R of E_D, signed normal distance E_A - E_D: NaN where the outer of the two is
+        outside the zone) at polar angles ``theta``, each in its job's envelopes. The distance is the
+        radial difference times the radial component of E_D's unit normal (first order)."""
+        r_a, _ = groups.reach(theta, group_a[job])
+        r_d, w_d = groups.reach(theta, group_d[job])
+        slope = groups.curves(theta, w_d, 1)
+        both = np.isfinite(r_a) & np.isfinite(r_d)          # -inf where an envelope does not reach
+        outer = np.maximum(r_a, r_d)
+        both[both] &= (outer[both] >= r_low - ZONE_SLACK) & (outer[both] <= r_high + ZONE_SLACK)
+        dist = np.full(theta.shape, np.nan)
+        dist[both] = (r_a[both] - r_d[both]) * r_d[both] / np.sqrt(r_d[both] ** 2 + slope[both] ** 2)
+        return r_a, r_d, dist
+
+    # Where the outer envelope lies in the zone, on a coarse grid over all the candidates' angles.
+    coarse = np.stack([np.linspace(max(0.0, min(c.theta_min for c in a + d)), max(c.theta_max for c in a + d),
+                                   count * 4) for _, a, d, _ in live])
+    job = np.repeat(np.arange(len(live)), coarse.shape[1])
+    ra = groups.reach(coarse.ravel(), group_a[job])[0].reshape(coarse.shape)
+    rd = groups.reach(coarse.ravel(), group_d[job])[0].reshape(coarse.shape)
+    outer = np.maximum(ra, rd)
+    zone = np.isfinite(ra) & np.isfinite(rd) & (outer >= r_low) & (outer <= r_high)
+    # Resample each zone, with every candidate's ends in it (an extreme often sits at a branch end) and
+    # the candidates' exact crossings of the zone's edges. The coarse zone is widened by one step and
+    # clipped again on the fine samples.
+    kept, windows = [], []
+    for k, (_, a, d, _) in enumerate(live):
+        if zone[k].any():
+            step = coarse[k, 1] - coarse[k, 0]
+            kept.append(k)
+            windows.append(([groups.index_of(c) for c in a + d], coarse[k][zone[k]].min() - step,
+                            coarse[k][zone[k]].max() + step))
+    if not kept:
+        return out
+    crossings = _crossings(groups, windows, (r_low, r_high))
+    fine = []
+    for k, (_, t_lo, t_hi), cross in zip(kept, windows, crossings):
+        _, a, d, _ = live[k]
+        ends = np.concatenate([[e for c in a + d for e in (c.theta_min, c.theta_max)], cross])
+        fine.append(np.unique(np.concatenate([np.linspace(t_lo, t_hi, count), ends[(ends >= t_lo) & (ends <= t_hi)]])))
+    theta = np.concatenate(fine)
+    job = np.repeat(kept, [f.size for f in fine])
+    ra, rd, dist = signed(theta, job)
+    ok = np.isfinite(dist)
+    theta, job, ra, rd, dist = theta[ok], job[ok], ra[ok], rd[ok], dist[ok]
+    sizes = np.diff(np.searchsorted(job, np.append(kept, len(live))))
+    samples = dict(zip(kept, zip(*(_split(v, sizes) for v in (theta, ra, rd, dist)))))
+
+    def measured(items):
+        """For each (job, sign, angles): (angles where both envelopes are in the zone, signed exact
+        distances there, outer R): each point of the envelope measured (E_A for sign +1, E_D for -1)
+        gets its exact nearest-point distance to the other (:func:`nearest_distance`), signed by which
+        lies further out along its ray."""
+        if not items:
+            return []
+        th = np.concatenate([x for _, _, x in items])
+        jb = np.repeat([k for k, _, _ in items], [x.size for _, _, x in items])
+        sg = np.repeat([s for _, s, _ in items], [x.size for _, _, x in items])
+        r_a, r_d, d = signed(th, jb)
+        ok = np.isfinite(d)
+        th, jb, sg, r_a, r_d, d = th[ok], jb[ok], sg[ok], r_a[ok], r_d[ok], d[ok]
+        exact = nearest_distance(np.where(sg > 0, r_a, r_d), th, groups,
+                                 np.where(sg > 0, group_d[jb], group_a[jb]), np.abs(d))
+        value = np.where(sg * d >= 0, exact, -exact)
+        kept_before = np.concatenate([[0], np.cumsum(ok)])[np.cumsum([0] + [x.size for _, _, x in items])]
+        counts = np.diff(kept_before)
+        return list(zip(*(_split(v, counts) for v in (th, value, np.maximum(r_a, r_d)))))
+
+    # Each extreme: the best first-order sample, then a 32-fold resample between its neighbours and a
+    # 16-fold one between the best resample's neighbours (the 256-fold resample of the grid step, in two
+    # stages: the exact distance is the costly part). The extreme may sit on a kink of E_A or E_D (where
+    # their winning branch changes), so no smoothness is assumed.
+    extremes = []
+    for k in kept:
+        t, _, _, dk = samples[k]
+        for sign in live[k][3]:
+            i = int(np.argmax(sign * dk))
+            lo, hi = t[max(i - 1, 0)], t[min(i + 1, len(t) - 1)]
+            extremes.append((k, sign, np.unique(np.concatenate([np.linspace(lo, hi, 33), t[max(i - 1, 0):i + 2]]))))
+    first = measured(extremes)
+    found, finer = {}, []
+    for (k, sign, _), (local, value, _) in zip(extremes, first):
+        if local.size:
+            j = int(np.argmax(value))
+            finer.append((k, sign, np.linspace(local[max(j - 1, 0)], local[min(j + 1, local.size - 1)], 33)))
+        else:
+            found[k, sign] = (0.0, float("nan"))
+    second = iter(measured(finer))
+    for (k, sign, _), (local, value, r_loc) in zip(extremes, first):
+        if not local.size:
+            continue
+        j = int(np.argmax(value))
+        fine_t, fine_value, fine_r = next(second)
+        if fine_t.size and fine_value.max() > value[j]:
+            i = int(np.argmax(fine_value))
+            found[k, sign] = (max(0.0, float(fine_value[i])), float(fine_r[i]))
+        else:
+            found[k, sign] = (max(0.0, float(value[j])), float(r_loc[j]))
+    nan = (float("nan"), float("nan"))
+    for k in kept:
+        t, a, d, dk = samples[k]
+        rr = np.concatenate([a, d])
+        out[live[k][0]] = EnvelopeGap(*found.get((k, 1), nan), *found.get((k, -1), nan),
+                                      (float(rr.min()), float(rr.max())), t, a, d, dk)
+    return out
+
+
+def envelope_gap(cands, r_low: float, r_high: float, count: int = 801,
+                 addendum_sources=ADDENDUM_SOURCES) -> EnvelopeGap:
+    """Compare E_A (the FS addendum's envelope; with ``addendum_sources`` = ADDENDUM_SOURCES also its
+    tip corner's path) with E_D (FS dedendum) for R in [r_low, r_high].
+
+    Rays are compared where the outer of the two envelopes (the CS profile there) lies in the zone
+    [r_low, r_high], the CS addendum from r_aG to r_G; the inner one may lie below r_aG, and how far
+    is then the gap. The radius reported with each extreme is the outer envelope's
+    (docs/readings.md, "E_A and E_D"). "Outside" means further into the CS material (larger R along
+    the ray). The samples' distance (``distance``) is the radial difference times the radial component
+    of E_D's unit normal (first order); each extreme is then the exact nearest-point distance from the
+    envelope measured to the other, on a fine local resample of the interpolants.
+    """
+    return envelope_gaps([(cands, addendum_sources, BOTH_SIDES)], r_low, r_high, count)[0]
