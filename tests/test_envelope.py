@@ -86,3 +86,34 @@ def test_batched_envelopes_equal_the_envelopes_solved_one_by_one():
             assert a.source == b.source
             for field in ("u", "phi", "point", "tangent", "normal"):
                 np.testing.assert_array_equal(getattr(a, field), getattr(b, field))
+
+
+def test_zero_lines_traced_in_windows_equal_contourpys_on_the_whole_grid():
+    # Lines, their order, direction and every vertex must be those of contourpy on the full grid:
+    # separate loops (several windows, masked cuts), saddles, exact zeros at nodes, lines on the edges.
+    import contourpy
+    from strainwave.meshing.envelope import _zero_lines
+
+    rng = np.random.default_rng(3)
+    lines = 0
+    for trial in range(120):
+        rows, cols = int(rng.integers(2, 30)), int(rng.integers(2, 260))
+        u, p = np.linspace(0, 1, rows)[:, None], np.linspace(-1, 1, cols)[None, :]
+        kind = trial % 4
+        if kind == 0:
+            g = np.sin(rng.uniform(1, 30) * p + rng.uniform(0, 6)) * np.cos(rng.uniform(1, 10) * u) - rng.uniform(-.5, .5)
+        elif kind == 1:
+            g = np.prod([(p - c) ** 2 + (u - d) ** 2 - rng.uniform(0, 0.05) for c, d in ((0.8, 0.5), (-0.7, 0.3), (0.1, 0.6))],
+                        axis=0)
+        elif kind == 2:
+            g = np.round(np.sin(7 * p) * np.cos(5 * u) * 4) / 4
+        else:
+            g = np.sin(40 * p * (1 + u)) * np.exp(-((p - 0.5) * 5) ** 2) - 0.05
+        g = np.ascontiguousarray(g * np.ones((rows, cols)))
+        whole = contourpy.contour_generator(np.arange(cols, dtype=float), np.arange(rows, dtype=float), g,
+                                            name="serial", line_type="Separate").lines(0.0)
+        windowed = _zero_lines(g)
+        assert len(windowed) == len(whole)
+        assert all(np.array_equal(a, b) for a, b in zip(windowed, whole))
+        lines += len(whole)
+    assert lines > 500

@@ -87,6 +87,13 @@ class Line:
     def point_normal(self, u: Array) -> tuple[Array, Array]:
         return self.point(u), self.normal(u)
 
+    def components(self, u: Array):
+        """(x, y, n_x, n_y) of :meth:`point_normal` as separate arrays (the normal's as floats: it is
+        constant), the same values without the (..., 2) arrays."""
+        u = np.asarray(u, dtype=float)
+        dx, dy = self.direction
+        return self.start[0] + u * dx, self.start[1] + u * dy, self.normal_sign * -dy, self.normal_sign * dx
+
 
 @dataclass(frozen=True)
 class Arc:
@@ -122,7 +129,15 @@ class Arc:
         return np.full_like(u, (1.0 if self.convex else -1.0) / self.radius)
 
     def point_normal(self, u: Array) -> tuple[Array, Array]:
-        return self.point(u), self.normal(u)
+        x, y, nx, ny = self.components(u)
+        return _stack(x, y), _stack(nx, ny)
+
+    def components(self, u: Array):
+        """(x, y, n_x, n_y) of :meth:`point_normal` as separate arrays (one cosine and one sine of u)."""
+        u = np.asarray(u, dtype=float)
+        c, s = np.cos(u), np.sin(u)
+        x, y = self.center[0] + self.radius * c, self.center[1] + self.radius * s
+        return (x, y, c, s) if self.convex else (x, y, -c, -s)
 
 
 def sample(segment, count: int) -> Array:

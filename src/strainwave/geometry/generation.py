@@ -68,21 +68,27 @@ class GeneratedSegment:
     neutral_radius: float
 
     def _frame1(self, u):
-        p, n = self.rack_segment.point_normal(u)
+        """(x1, y1, n_x, n_y): the rack point and normal at ``u`` in frame 1, as separate arrays."""
+        rack = self.rack_segment
+        if hasattr(rack, "components"):
+            # Lines and arcs give their coordinates directly (no (..., 2) arrays to build and slice).
+            x, y, nx, ny = rack.components(u)
+        else:
+            p, n = rack.point_normal(u)
+            x, y, nx, ny = p[..., 0], p[..., 1], n[..., 0], n[..., 1]
         # Half turn K -> 1: points (t/2 - X, -Y). The FS material is the complement of the rack's,
         # so the FS outward normal is minus the turned rack normal, i.e. the rack normal unchanged.
-        return self.half_pitch - p[..., 0], -p[..., 1], n
+        return self.half_pitch - x, -y, nx, ny
 
     def roll_angle(self, u) -> np.ndarray:
         """phi_2 = L / r2 (rad) at which the rack point at ``u`` is the contact point."""
-        x1, y1, n = self._frame1(np.asarray(u, dtype=float))
+        x1, y1, nx, ny = self._frame1(np.asarray(u, dtype=float))
         with np.errstate(divide="ignore", invalid="ignore"):
-            return (x1 - y1 * n[..., 0] / n[..., 1]) / self.pitch_radius
+            return (x1 - y1 * nx / ny) / self.pitch_radius
 
-    def _generate(self, u):
+    def _generate(self, u, normals: bool = True):
         u = np.asarray(u, dtype=float)
-        x1, y1, n = self._frame1(u)
-        nx, ny = n[..., 0], n[..., 1]
+        x1, y1, nx, ny = self._frame1(u)
         r2 = self.pitch_radius
         with np.errstate(divide="ignore", invalid="ignore"):
             phi = (x1 - y1 * nx / ny) / r2
@@ -90,13 +96,15 @@ class GeneratedSegment:
         p2 = np.empty(u.shape + (2,))
         p2[..., 0] = x1 * c + y1 * s + r2 * (s - phi * c)
         p2[..., 1] = -x1 * s + y1 * c + r2 * (c + phi * s) - self.neutral_radius
+        if not normals:
+            return p2, None
         n2 = np.empty(u.shape + (2,))
         n2[..., 0] = nx * c + ny * s
         n2[..., 1] = -nx * s + ny * c
         return p2, n2
 
     def point(self, u) -> np.ndarray:
-        return self._generate(u)[0]
+        return self._generate(u, normals=False)[0]
 
     def point_normal(self, u) -> tuple[np.ndarray, np.ndarray]:
         """Point and outward normal together (one evaluation of Eq. 1)."""

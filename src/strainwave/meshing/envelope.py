@@ -93,6 +93,56 @@ def _node_roots(f_lo, f_hi, scale: float):
     return f_lo, f_hi
 
 
+#: Quad columns without a crossing that separate two traced windows of a grid (fewer are traced through).
+_WINDOW_GAP = 8
+
+
+def _serial_lines(grid, x, y, mask) -> list:
+    """contourpy's serial lines of ``grid == 0`` at coordinates (x, y), made with the arguments
+    ``contourpy.contour_generator`` would give (its masked-array set-up costs more than the tracing here)."""
+    rows, cols = grid.shape
+    gen = contourpy.SerialContourGenerator(
+        x, y, grid, mask, corner_mask=True, line_type=contourpy.LineType.Separate,
+        fill_type=contourpy.FillType.OuterOffset, quad_as_tri=False, z_interp=contourpy.ZInterp.Linear,
+        x_chunk_size=cols - 1, y_chunk_size=rows - 1)
+    return gen.lines(0.0)
+
+
+def _zero_lines(grid: np.ndarray) -> list:
+    """The lines of ``grid == 0`` in index coordinates (column, row), exactly as contourpy traces them on
+    the whole grid, but traced only over the columns of quads the lines cross.
+
+    A line passes only through quads whose corners are not all on one side (contourpy's side: z > 0),
+    so the runs of such quad columns hold every line. Runs further apart than ``_WINDOW_GAP`` are traced
+    as one grid with a masked column between them: no line reaches a cut (its edge has no crossing),
+    the quads keep their row-major order, and every vertex is interpolated from the same values and
+    coordinates, so the lines and their order are the whole grid's (tests/test_envelope.py checks it).
+    """
+    rows, cols = grid.shape
+    finite = np.isfinite(grid)
+    if not finite.all():
+        x, y = np.meshgrid(np.arange(cols, dtype=float), np.arange(rows, dtype=float))
+        return _serial_lines(grid, x, y, ~finite)
+    above = grid > 0.0
+    edge_flip = (above[1:] != above[:-1]).any(axis=0)
+    crossed = np.flatnonzero((above[:, 1:] != above[:, :-1]).any(axis=0) | edge_flip[:-1] | edge_flip[1:])
+    if not crossed.size:
+        return []
+    breaks = np.flatnonzero(np.diff(crossed) > _WINDOW_GAP)
+    starts = np.concatenate([[crossed[0]], crossed[breaks + 1]])
+    ends = np.concatenate([crossed[breaks], [crossed[-1]]]) + 2       # point columns [start, end)
+    if starts.size == 1:
+        columns, mask = np.arange(starts[0], ends[0]), None
+    else:
+        # One masked column between windows (its value repeats its left neighbour's, never used).
+        columns = np.concatenate([np.append(np.arange(a, b), b - 1) for a, b in zip(starts, ends)])[:-1]
+        cut = np.zeros(columns.size, dtype=bool)
+        cut[np.cumsum(ends - starts + 1)[:-1] - 1] = True
+        mask = np.broadcast_to(cut, (rows, columns.size)).copy()
+    x, y = np.meshgrid(columns.astype(float), np.arange(rows, dtype=float))
+    return _serial_lines(np.ascontiguousarray(grid[:, columns]), x, y, mask)
+
+
 def _state_slice(state: MotionState, sl) -> MotionState:
     return MotionState(state.turn[sl], state.turn_rate[sl], state.origin[sl], state.origin_rate[sl])
 
@@ -148,9 +198,7 @@ def envelope_batch(jobs, phi_grid, u_shift: float = 0.0, grid_states=None) -> li
         c_u, nx_u, ny_u = _profile_terms(segment, u)
         k_phi, a_phi, b_phi = grid_terms[motion_of[job]]
         grid = np.outer(c_u, k_phi) + np.outer(nx_u, a_phi) + np.outer(ny_u, b_phi)
-        gen = contourpy.contour_generator(np.arange(phi.size, dtype=float), np.arange(u.size, dtype=float),
-                                          grid, name="serial", line_type="Separate")
-        lines = [ln for ln in gen.lines(0.0) if len(ln) >= 2]
+        lines = [ln for ln in _zero_lines(grid) if len(ln) >= 2]
         if not lines:
             traced.append(None)
             continue
