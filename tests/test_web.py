@@ -279,7 +279,7 @@ def test_jobs_are_validated_and_cancellable(served):
     assert [s["state"] for s in states] == ["running"] * MAX_RUNNING + ["queued"] * 2
     # First come, first served: each waiting job says how many start before it.
     assert [s["ahead"] for s in states[MAX_RUNNING:]] == [0, 1]
-    assert states[-1]["last"].startswith("waiting for a free slot: 1 job ahead")
+    assert states[-1]["last"].startswith("waiting for a free slot behind 1 job:")
     # The optimisation runs in a process of its own: edits are answered meanwhile.
     assert client.post("/api/evaluate", json={"design": data}).status_code == 200
     assert client.get(f"/api/jobs/{job['id']}").json()["state"] == "running"

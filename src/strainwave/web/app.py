@@ -32,6 +32,7 @@ import tomllib
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
+import orjson
 from starlette.applications import Starlette
 from starlette.concurrency import run_in_threadpool
 from starlette.exceptions import HTTPException
@@ -49,6 +50,16 @@ from strainwave.web.schema import describe
 STATIC = Path(__file__).resolve().parent / "static"
 #: Largest request body (bytes): a design with room to spare.
 MAX_BODY = 256 * 1024
+
+
+class FastJSONResponse(JSONResponse):
+    """A live update's answer (~45 kB, mostly plot numbers) encoded by orjson: a twelfth of the
+    standard library's time (0.26 against 3.2 ms CPU on the example). NaN is written as null, as
+    the page reads it. Only for answers the server composes itself (orjson refuses integers beyond
+    64 bits, which a user's text could hold)."""
+
+    def render(self, content) -> bytes:
+        return orjson.dumps(content)
 
 
 class BadRequest(Exception):
@@ -120,7 +131,7 @@ def create_app(file: Path | None = None, out: Path | None = None) -> Starlette:
 
     async def evaluate(request):
         body = await _body(request)
-        return JSONResponse(await run_in_threadpool(service.live_view, body.get("design"), rule))
+        return FastJSONResponse(await run_in_threadpool(service.live_view, body.get("design"), rule))
 
     async def sensitivity(request):
         body = await _body(request)

@@ -179,8 +179,8 @@ class Job:
         if self.state == "queued":
             ahead = out["ahead"] = self.queue.ahead(self) if self.queue is not None else 0
             if not self.lines:
-                out["last"] = (f"waiting for a free slot: {ahead} job{'s' * (ahead != 1)} ahead "
-                               f"({MAX_RUNNING} run at once, shared by every page of this server)")
+                out["last"] = (f"waiting for a free slot{f' behind {ahead} job' + 's' * (ahead > 1) if ahead else ''}: "
+                               f"{MAX_RUNNING} jobs run at once, shared by every page of this server")
         if self.state == "failed":
             out["error"] = self.lines[-1] if self.lines else "the command stopped without a result"
         if self.state == "done" and self.kind in ("optimise", "analyse"):

@@ -148,7 +148,7 @@ function showView(view, marks) {
   const w = $("#warnings");
   w.replaceChildren(...view.warnings.map(t => { const li = document.createElement("li"); li.textContent = t; return li; }));
   $("#warnings-box").hidden = !view.warnings.length;
-  $("#warn-count").textContent = view.warnings.length;
+  $("#warn-count").textContent = `${view.warnings.length} warning${view.warnings.length === 1 ? "" : "s"}`;
   if (marks) marks.applied = performance.now();
   drawPlots();
 }
@@ -224,7 +224,7 @@ async function startJob(kind) {
     const verdict = s.state === "done" && kind === "optimise"
       ? (s.passed ? ": the result passes every check" : ": no design found passes every check; the best one is kept") : "";
     $(".job-state", box).textContent = s.state + (s.state === "running" ? ` ${(100 * s.share).toFixed(0)} %`
-      : s.state === "queued" ? ` (${s.ahead} ahead)` : verdict);
+      : s.state === "queued" ? (s.ahead ? `, ${s.ahead} ahead` : ", next") : verdict);
     $(".job-line", box).textContent = s.error || s.last;
     if (s.state === "running" || s.state === "queued") return setTimeout(poll, 500);
     $(".cancel", box).remove();

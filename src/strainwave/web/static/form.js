@@ -159,7 +159,7 @@ function fieldRow(sec, k) {
   const syncEnabled = () => {
     const on = !auto || auto.checked;
     input.disabled = slider.disabled = !on;
-    input.placeholder = on ? "" : (k.optional_note ? `auto: ${k.optional_note}` : "left out");
+    input.placeholder = on ? "" : autoText(k);
     if (!on) input.value = "";
   };
   const isList = k.kind === "list";
@@ -234,11 +234,16 @@ function derivedValue(k) {
   return k.derived && d && d[k.derived] !== undefined ? Number(d[k.derived].toFixed(6)) : null;
 }
 
+// What a left-out key's field says it takes (the field is then as wide as the row: no slider).
+function autoText(k) {
+  return k.optional_note ? `auto: ${k.optional_note.replace(/ when left out$/, "")}` : "left out";
+}
+
 function showDerived() {
   for (const row of document.querySelectorAll(".field")) {
     if (!row.param || !row.input.disabled) continue;
     const v = derivedValue(row.param);
-    row.input.placeholder = v !== null ? `auto: ${v}` : (row.param.optional_note ? `auto: ${row.param.optional_note}` : "left out");
+    row.input.placeholder = v !== null ? `auto: ${v}` : autoText(row.param);
   }
 }
 

@@ -45,7 +45,9 @@ class Chart {
     reset.title = "reset the view (or double click the plot)";
     reset.textContent = "⟲";
     reset.onclick = () => { this.view = null; this.render(); };
-    host.appendChild(reset);
+    // In the figure's caption where it has one: over the plot it would hide the data and labels there.
+    const caption = host.closest("figure") && host.closest("figure").querySelector("figcaption");
+    (caption || host).appendChild(reset);
     this._interact();
     this.size = null;         // [width, height] of the svg as last laid out
     this.axesKey = null;      // what the drawn axes show: kept while the range and size stay
@@ -142,7 +144,10 @@ class Chart {
     }
     for (const [x, color, dash, label] of ex.vlines || []) {
       svgEl("line", {x1: X(x), x2: X(x), y1: this.m.t, y2: this.m.t + H, stroke: color, "stroke-dasharray": dash || "", class: "ref"}, plot);
-      if (label) svgEl("text", {x: X(x) + 3, y: this.m.t + 11, class: "reflabel", fill: color}, plot).textContent = label;
+      // Right of the line, or left of it in the plot's last third (where the label would run out).
+      const right = X(x) < this.m.l + 0.67 * W;
+      if (label) svgEl("text", {x: X(x) + (right ? 3 : -3), y: this.m.t + 11, "text-anchor": right ? "start" : "end",
+                                class: "reflabel", fill: color}, plot).textContent = label;
     }
     // Consecutive layers drawn alike (the CS space's parts, the swept positions) share one path.
     const legend = [];

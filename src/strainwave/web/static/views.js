@@ -9,9 +9,12 @@ function setHTML(element, html) {
   element.innerHTML = html;
 }
 
+// A check's unit as shown beside its value ("count": a plain number).
+function checkUnit(c) { return c.unit === "count" ? "" : c.unit; }
+
 function checkCells(c) {
   if (!c) return `<td></td><td></td>`;
-  return `<td class="${c.passed ? "ok" : "no"}">${c.passed ? "pass" : "FAIL"}</td><td class="v">${fmt(c.value)}</td>`;
+  return `<td class="${c.passed ? "ok" : "no"}">${c.passed ? "pass" : "FAIL"}</td><td class="v">${fmt(c.value, checkUnit(c))}</td>`;
 }
 
 function renderChecks() {
@@ -19,7 +22,7 @@ function renderChecks() {
   const head = `<tr><th>check</th><th></th><th>value</th>${p ? `<th class="pin">pinned</th><th class="pin">value</th>` : ""}<th>limit</th><th>margin</th></tr>`;
   const rows = v.checks.map((c, i) => {
     const pc = p && p.checks.find(x => x.name === c.name);
-    return `<tr title="${c.note || ""}"><td>${c.name}</td>${checkCells(c)}${p ? checkCells(pc).replace(/<td/g, '<td data-pin="1"') : ""}<td class="lim">${c.rule ?? c.limit}</td><td class="v">${c.margin === null || c.margin === undefined ? "" : fmt(c.margin)}</td></tr>`;
+    return `<tr title="${c.note || ""}"><td>${c.name}</td>${checkCells(c)}${p ? checkCells(pc).replace(/<td/g, '<td data-pin="1"') : ""}<td class="lim">${c.rule ?? c.limit}</td><td class="v">${c.margin === null || c.margin === undefined ? "" : fmt(c.margin, checkUnit(c))}</td></tr>`;
   }).join("");
   setHTML($("#checks"), head + rows);
 }
