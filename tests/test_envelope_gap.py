@@ -95,12 +95,12 @@ def test_grouped_reach_is_reach_bit_for_bit():
     rows = starts[:, None] + np.linspace(0.0, 1.0, 17) * rng.choice([1e-9, 1e-6, 1e-4], starts.size)[:, None]
     for g, cands in enumerate(groups):
         which = np.full(starts.size, g)
-        r, w = grouped.reach(rows, which)
-        r1, w1 = grouped.reach(rows.ravel(), np.repeat(which, 17))
         ref, ref_w = reach(cands, rows.ravel())
-        np.testing.assert_array_equal(r.ravel(), ref)
-        np.testing.assert_array_equal(r1, ref)
-        winners = [grouped.members[k] for k in w.ravel()]
+        r, w = grouped.reach(rows.ravel(), np.repeat(which, 17))
+        np.testing.assert_array_equal(r, ref)
         found = np.isfinite(ref)
-        assert all(a is cands[b] for a, b, f in zip(winners, ref_w, found) if f)
-        assert np.array_equal(w.ravel(), w1)
+        assert all(grouped.members[a] is cands[b] for a, b, f in zip(w, ref_w, found) if f)
+        # Rows evaluated pair by pair (the nearest-point search), pruned to the members near each row.
+        row, member = grouped.pairs(which, rows[:, 0] - 1e-4, rows[:, -1] + 1e-4)
+        by_row = np.maximum.reduceat(grouped.values(rows, row, member), np.flatnonzero(np.diff(row, prepend=-1)))
+        np.testing.assert_array_equal(by_row.ravel(), ref)

@@ -90,37 +90,53 @@ class CandidateGroups:
     def index_of(self, cand) -> int:
         return self._index[id(cand)]
 
-    def reach(self, theta, group) -> tuple[np.ndarray, np.ndarray]:
-        """(largest R, index of the member giving it) at each theta over its group; -inf where none.
+    def pairs(self, group, lo=None, hi=None) -> tuple[np.ndarray, np.ndarray]:
+        """(row, member) pairs, row by row in group order: each row's group members, or with ``lo``,
+        ``hi`` only those defined somewhere in [lo, hi] (then at least the first, so that every row
+        has a pair)."""
+        ids = self._slots.take(group, axis=1).T
+        keep = ids < len(self.members)
+        if lo is not None:
+            keep &= (self._t_max.take(ids) >= lo[:, None]) & (self._t_min.take(ids) <= hi[:, None])
+            keep[:, 0] |= ~keep.any(axis=1)
+        row, slot = np.nonzero(keep)
+        return row, ids[row, slot]
 
-        ``theta`` is (n,) or (n, m) with rows increasing, ``group`` (n,): a row's angles share a group.
-        A row that lies within one interval of a member's cubic (the common case for the narrow rows of
-        :func:`nearest_distance`) is evaluated on that interval's coefficients, gathered once.
-        """
-        rows = theta if theta.ndim == 2 else theta[:, None]
-        first, last = rows[:, 0], rows[:, -1]
-        ids = self._slots.take(group, axis=1)
-        best, winner = np.full(rows.shape, -np.inf), np.broadcast_to(ids[0][:, None], rows.shape)
-        for member in ids:
-            t_min, t_max = self._t_min.take(member), self._t_max.take(member)
-            real = np.minimum(member, len(self.members) - 1)       # the sentinel is never evaluated
-            k = self.curves.interval(first, real)
-            whole = (first >= t_min) & (last <= t_max)
-            if rows.shape[1] > 1:
-                whole &= k == self.curves.interval(last, real)
-            value = np.full(rows.shape, -np.inf)
-            value[whole] = self.curves.evaluate(k[whole, None], rows[whole])
-            part = ~whole & (last >= t_min) & (first <= t_max)
-            if part.any():
-                t, m = rows[part], np.broadcast_to(member[part, None], (int(part.sum()), rows.shape[1]))
-                inside = (t >= self._t_min.take(m)) & (t <= self._t_max.take(m))
-                v = np.full(t.shape, -np.inf)
-                v[inside] = self.curves(t[inside], m[inside])
-                value[part] = v
-            # The first of the largest wins, as np.argmax over the group's table would pick.
-            better = value > best
-            best, winner = np.where(better, value, best), np.where(better, member[:, None], winner)
-        return best.reshape(theta.shape), winner.reshape(theta.shape)
+    def values(self, rows, pair_row, member) -> np.ndarray:
+        """R of each pair's member at its row of angles ``rows`` (n, m; rows increasing): (pairs, m),
+        -inf outside the member's angles. A pair whose row lies within one interval of its member's
+        cubic (the common case for the narrow rows of :func:`nearest_distance`) is evaluated on that
+        interval's coefficients, gathered once."""
+        t = rows.take(pair_row, axis=0)
+        first, last = t[:, 0], t[:, -1]
+        t_min, t_max = self._t_min.take(member), self._t_max.take(member)
+        k = self.curves.interval(first, member)
+        whole = (first >= t_min) & (last <= t_max)
+        if rows.shape[1] > 1:
+            whole &= k == self.curves.interval(last, member)
+        if whole.all():
+            return self.curves.evaluate(k[:, None], t)
+        value = np.full(t.shape, -np.inf)
+        value[whole] = self.curves.evaluate(k[whole, None], t[whole])
+        part = ~whole & (last >= t_min) & (first <= t_max)
+        if part.any():
+            tp = t[part]
+            m = np.broadcast_to(member[part, None], tp.shape)
+            inside = (tp >= self._t_min.take(m)) & (tp <= self._t_max.take(m))
+            v = np.full(tp.shape, -np.inf)
+            v[inside] = self.curves(tp[inside], m[inside])
+            value[part] = v
+        return value
+
+    def reach(self, theta, group) -> tuple[np.ndarray, np.ndarray]:
+        """(largest R, index of the member giving it: the first of the largest, as reach's argmax picks)
+        at each theta over its group (``group`` one per theta); -inf where none."""
+        row, member = self.pairs(group)
+        value = self.values(theta[:, None], row, member)[:, 0]
+        starts = np.flatnonzero(np.diff(row, prepend=-1))
+        best = np.maximum.reduceat(value, starts)
+        first = np.minimum.reduceat(np.where(value == best.take(row), np.arange(row.size), row.size), starts)
+        return best, member.take(first)
 
 
 def _crossings(groups: CandidateGroups, jobs, radii) -> list[np.ndarray]:
@@ -128,25 +144,31 @@ def _crossings(groups: CandidateGroups, jobs, radii) -> list[np.ndarray]:
     (member indices, t_lo, t_hi) one array, the crossings in [t_lo, t_hi] of its members.
 
     Each knot interval where R - r changes sign is one bracket; the brackets of every job are solved
-    at once by the safeguarded bracketed solver (converged or ConvergenceError).
+    at once by the safeguarded bracketed solver (converged or ConvergenceError), each on its
+    interval's cubic (the solver's points lie inside the bracket).
     """
-    knots, brackets = {}, []
-    for p, (ids, t_lo, t_hi) in enumerate(jobs):
-        for m in ids:
-            if m not in knots:
-                h = groups.members[m].radius
-                knots[m] = (h.x, np.append(h.c[0], h(h.x[-1])))       # values at the knots
-            t, R = knots[m]
-            for r in radii:
-                k = np.nonzero((np.diff(np.sign(R - r)) != 0) & (t[1:] >= t_lo) & (t[:-1] <= t_hi))[0]
-                if k.size:
-                    brackets.append((t[k], t[k + 1], R[k] - r, R[k + 1] - r, np.full(k.size, m),
-                                     np.full(k.size, r), np.full(k.size, p)))
-    if not brackets:
-        return [np.empty(0) for _ in jobs]
-    lo, hi, f_lo, f_hi, member, level, owner = (np.concatenate(a) for a in zip(*brackets))
-    x = solve_bracketed(lambda th, i: groups.curves(th, member[i]) - level[i], lo, hi, f_lo, f_hi, indexed=True)
-    return [x[owner == p] for p in range(len(jobs))]
+    used = sorted({m for ids, _, _ in jobs for m in ids})
+    knots, values = [], []
+    for m in used:
+        h = groups.members[m].radius
+        knots.append(h.x)
+        values.append(np.append(h.c[0], h(h.x[-1])))                 # values at the knots
+    member = np.repeat(used, [t.size - 1 for t in knots])
+    interval = groups.curves.interval(np.concatenate([t[:-1] for t in knots]), member)
+    t0, t1 = np.concatenate([t[:-1] for t in knots]), np.concatenate([t[1:] for t in knots])
+    R0, R1 = np.concatenate([v[:-1] for v in values]), np.concatenate([v[1:] for v in values])
+    in_job = np.zeros((len(jobs), len(groups.members) + 1), dtype=bool)
+    for p, (ids, _, _) in enumerate(jobs):
+        in_job[p, ids] = True
+    t_lo = np.array([lo for _, lo, _ in jobs])[:, None]
+    t_hi = np.array([hi for _, _, hi in jobs])[:, None]
+    near = in_job[:, member] & (t1 >= t_lo) & (t0 <= t_hi)                 # (job, interval)
+    cross = np.stack([near & (np.sign(R1 - r) != np.sign(R0 - r)) for r in radii], axis=1)  # (job, radius, interval)
+    level, k = np.nonzero(cross.any(axis=0))
+    r = np.asarray(radii, float)[level]
+    x = solve_bracketed(lambda th, i: groups.curves.evaluate(interval[k[i]], th) - r[i],
+                        t0[k], t1[k], R0[k] - r, R1[k] - r, indexed=True)
+    return [x[cross[p, level, k]] for p in range(len(jobs))]
 
 
 def nearest_distance(radius, theta, groups: CandidateGroups, group, first_order) -> np.ndarray:
@@ -166,9 +188,15 @@ def nearest_distance(radius, theta, groups: CandidateGroups, group, first_order)
     px, py = radius * np.sin(theta), radius * np.cos(theta)
     best = np.full(theta.shape, np.inf)
     rows = np.arange(theta.size)
+    # Every window of the zoom lies within the first widened by 1/14 of its width either side: the
+    # members defined nowhere there never reach a sample.
+    pair_row, member = groups.pairs(group, lo - (hi - lo) / 8, hi + (hi - lo) / 8)
+    starts = np.flatnonzero(np.diff(pair_row, prepend=-1)) if pair_row.size > theta.size else None
     for _ in range(NEAREST_ROUNDS):
         t = lo[:, None] + (hi - lo)[:, None] * steps
-        r = groups.reach(t, group)[0]
+        r = groups.values(t, pair_row, member)
+        if starts is not None:
+            r = np.maximum.reduceat(r, starts, axis=0)
         d = np.hypot(px[:, None] - r * np.sin(t), py[:, None] - r * np.cos(t))
         d[~np.isfinite(r)] = np.inf
         i = np.argmin(d, axis=1)
