@@ -84,6 +84,7 @@ def test_grouped_reach_is_reach_bit_for_bit():
     """The batched comparison evaluates every group's reach in one call, rows of nearby angles on one
     interval's cubic: the values and winners must be reach()'s own, across knots, branch ends and
     candidates' overlaps (rows that straddle them included)."""
+    from strainwave.meshing import double_envelope
     from strainwave.meshing.double_envelope import ADDENDUM_SOURCES, CandidateGroups
     groups = [[c for c in CANDS if c.source in s] for s in (ADDENDUM_SOURCES, DEDENDUM_SOURCES)]
     groups.append(CANDS)
@@ -104,3 +105,6 @@ def test_grouped_reach_is_reach_bit_for_bit():
         row, member = grouped.pairs(which, rows[:, 0] - 1e-4, rows[:, -1] + 1e-4)
         by_row = np.maximum.reduceat(grouped.values(rows, row, member), np.flatnonzero(np.diff(row, prepend=-1)))
         np.testing.assert_array_equal(by_row.ravel(), ref)
+        # Along increasing angles, each candidate on its stretch (the coarse zone grid).
+        line = np.sort(rows.ravel())
+        np.testing.assert_array_equal(double_envelope._outer(cands, line), reach(cands, line)[0])

@@ -206,6 +206,17 @@ def nearest_distance(radius, theta, groups: CandidateGroups, group, first_order)
     return best
 
 
+def _outer(cands, theta) -> np.ndarray:
+    """The largest R of ``cands`` at increasing angles ``theta`` (-inf where none), as
+    :func:`~strainwave.meshing.circular_spline.reach` gives it: each candidate on its stretch of theta."""
+    best = np.full(theta.shape, -np.inf)
+    for c in cands:
+        i, j = theta.searchsorted(c.theta_min, "left"), theta.searchsorted(c.theta_max, "right")
+        if j > i:
+            np.maximum(best[i:j], c.radius(theta[i:j]), out=best[i:j])
+    return best
+
+
 def _split(values, sizes):
     return np.split(values, np.cumsum(sizes)[:-1])
 
@@ -231,8 +242,8 @@ def envelope_gaps(jobs, r_low: float, r_high: float, count: int = 801) -> list[E
         """(R of E_A, R of E_D, signed normal distance E_A - E_D: NaN where the outer of the two is
         outside the zone) at polar angles ``theta``, each in its job's envelopes. The distance is the
         radial difference times the radial component of E_D's unit normal (first order)."""
-        r_a, _ = groups.reach(theta, group_a[job])
-        r_d, w_d = groups.reach(theta, group_d[job])
+        r, w = groups.reach(np.concatenate([theta, theta]), np.concatenate([group_a[job], group_d[job]]))
+        r_a, r_d, w_d = r[:theta.size], r[theta.size:], w[theta.size:]
         slope = groups.curves(theta, w_d, 1)
         both = np.isfinite(r_a) & np.isfinite(r_d)          # -inf where an envelope does not reach
         outer = np.maximum(r_a, r_d)
@@ -244,9 +255,8 @@ def envelope_gaps(jobs, r_low: float, r_high: float, count: int = 801) -> list[E
     # Where the outer envelope lies in the zone, on a coarse grid over all the candidates' angles.
     coarse = np.stack([np.linspace(max(0.0, min(c.theta_min for c in a + d)), max(c.theta_max for c in a + d),
                                    count * 4) for _, a, d, _ in live])
-    job = np.repeat(np.arange(len(live)), coarse.shape[1])
-    ra = groups.reach(coarse.ravel(), group_a[job])[0].reshape(coarse.shape)
-    rd = groups.reach(coarse.ravel(), group_d[job])[0].reshape(coarse.shape)
+    ra = np.stack([_outer(a, grid) for (_, a, _, _), grid in zip(live, coarse)])
+    rd = np.stack([_outer(d, grid) for (_, _, d, _), grid in zip(live, coarse)])
     outer = np.maximum(ra, rd)
     zone = np.isfinite(ra) & np.isfinite(rd) & (outer >= r_low) & (outer <= r_high)
     # Resample each zone, with every candidate's ends in it (an extreme often sits at a branch end) and
