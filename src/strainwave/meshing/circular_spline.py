@@ -116,6 +116,25 @@ class Hermite:
             return c1.take(k) + dt * (2 * c2.take(k) + 3 * dt * c3.take(k))
         return 2 * c2.take(k) + 6 * dt * c3.take(k)
 
+    def taylor(self, p) -> np.ndarray:
+        """(4, n) coefficients of the cubic about each p: y, y', y''/2 there and the piece's c3 (the
+        piece starting at or after p), one search for all four (the values of ``h(p)``, ``h(p, 1)``...)."""
+        p = np.asarray(p, dtype=float)
+        if self._rows is None:
+            self._prepare()
+        k = self._inner.searchsorted(p, side="right")
+        return _taylor(self._rows, k, p - self.x.take(k))
+
+
+def _taylor(rows, k, dt) -> np.ndarray:
+    c0, c1, c2, c3 = (r.take(k) for r in rows)
+    out = np.empty((4,) + dt.shape)
+    out[0] = c0 + dt * (c1 + dt * (c2 + dt * c3))
+    out[1] = c1 + dt * (2 * c2 + 3 * dt * c3)
+    out[2] = 0.5 * (2 * c2 + 6 * dt * c3)
+    out[3] = c3
+    return out
+
 
 class HermiteSet:
     """Several :class:`Hermite` curves evaluated at once: ``hs(t, member)`` is ``members[member](t)``.
@@ -137,15 +156,24 @@ class HermiteSet:
         self._left = np.concatenate([h.x[:-1] for h in members])
         self._rows = tuple(np.concatenate([h.c[i] for h in members]) for i in range(4))
 
+    def _interval(self, t, member):
+        key = np.empty(t.shape, dtype=complex)
+        key.real, key.imag = member, t
+        return self._keys.searchsorted(key, side="right") - self._first_key[member] + self._first[member]
+
     def __call__(self, t, member):
         t = np.asarray(t, dtype=float)
         member = np.asarray(member)
-        key = np.empty(t.shape, dtype=complex)
-        key.real, key.imag = member, t
-        k = self._keys.searchsorted(key, side="right") - self._first_key[member] + self._first[member]
+        k = self._interval(t, member)
         dt = t - self._left.take(k)
         c0, c1, c2, c3 = self._rows
         return c0.take(k) + dt * (c1.take(k) + dt * (c2.take(k) + dt * c3.take(k)))
+
+    def taylor(self, t, member) -> np.ndarray:
+        """:meth:`Hermite.taylor` of each t's member."""
+        t = np.asarray(t, dtype=float)
+        k = self._interval(t, np.asarray(member))
+        return _taylor(self._rows, k, t - self._left.take(k))
 
 
 @dataclass(frozen=True)

@@ -76,17 +76,22 @@ def _mirrored(h: Hermite) -> Hermite:
     return Hermite(-h.x[::-1], y[::-1], -dy[::-1])
 
 
-def _local(h: Hermite, p):
-    """Coefficients (c0..c3) of h's cubic about each p (the piece starting at or after p)."""
-    k = np.clip(np.searchsorted(h.x, p, side="right") - 1, 0, h.x.size - 2)
-    return np.stack([h(p), h(p, 1), 0.5 * h(p, 2), h.c[3, k]])
+def _grouped_unique(values, groups):
+    """The distinct values of each group, sorted by (group, value): (values, groups)."""
+    key = np.empty(values.shape, dtype=complex)
+    key.real, key.imag = groups, values
+    key = np.unique(key)
+    return key.imag.copy(), key.real.astype(int)
 
 
 def _cubic_roots(func, coeff, p, q, group):
     """Every root in (p, q) of the cubics coeff (about p) on each piece, for many curves at once.
 
-    Piece i belongs to curve ``group[i]``; ``func(t, groups)`` evaluates the curves exactly, and one
-    bracketed solve serves them all. Returns (roots, their groups).
+    Piece i belongs to curve ``group[i]``; ``func(t, groups)`` evaluates the curves exactly, ``coeff[0]``
+    is its value at p (the cubic's own coefficient there) and consecutive pieces of a curve share their
+    ends (q[i] = p[i + 1]). So the piece ends are known and only the critical points (and an end that
+    p + (q - p) does not round back onto) are evaluated; one bracketed solve serves every curve.
+    Returns (roots, their groups).
     """
     c0, c1, c2, c3 = coeff
     # Critical points: c1 + 2 c2 s + 3 c3 s^2 = 0, split each piece into monotone runs.
@@ -101,9 +106,15 @@ def _cubic_roots(func, coeff, p, q, group):
     crit = np.stack([np.where(disc >= 0, s1, np.nan), np.where(disc >= 0, s2, np.nan)])
     # Critical points outside the piece (or none) collapse onto its start: an empty run.
     crit = np.where(np.isfinite(crit) & (crit > 0) & (crit < w), crit, 0.0)
-    pts = np.sort(np.concatenate([np.zeros((1, p.size)), crit, w[None, :]]), axis=0) + p
+    rel = np.sort(np.concatenate([np.zeros((1, p.size)), crit, w[None, :]]), axis=0)
+    pts = rel + p
     groups = np.broadcast_to(group, pts.shape)
-    vals = func(pts.ravel(), groups.ravel()).reshape(pts.shape)
+    vals = np.broadcast_to(c0, pts.shape).copy()        # f(p) at every point p + 0
+    need = rel > 0
+    same_end = (group[1:] == group[:-1]) & (pts[-1, :-1] == p[1:])
+    vals[-1, :-1][same_end] = c0[1:][same_end]          # f(q) is the next piece's f(p)
+    need[-1, :-1] &= ~same_end
+    vals[need] = func(pts[need], groups[need])
     lo, hi, flo, fhi = pts[:-1].ravel(), pts[1:].ravel(), vals[:-1].ravel(), vals[1:].ravel()
     sel = (hi > lo) & (np.sign(flo) * np.sign(fhi) < 0)
     sel_group = groups[:-1].ravel()[sel]
@@ -114,16 +125,21 @@ def _cubic_roots(func, coeff, p, q, group):
     return roots, sel_group
 
 
+#: Kinds of boundary stretch, by code (0: not on the boundary in either zone).
+_KINDS = ("", "meshing", "root")
+
+
 def boundary_stretches(cands, wall, r_low: float, r_high: float, tolerance: float):
     """The theta-stretches of every candidate on the CS boundary in the working zone and in the root zone.
 
     Returns one list per candidate of [(theta_a, theta_b, kind)] in the candidate's own theta (negative
     thetas compared with the mirrored wall), kind "meshing" (r_low <= R <= r_high) or "root"
-    (R > r_high). The roots of every candidate are found by one solve per condition.
+    (R > r_high). Every candidate side (theta > 0 and mirrored theta < 0) is handled in the same arrays:
+    one solve per condition, one evaluation of all curves per step.
     """
     end = wall.theta_end
     W = wall.curve
-    sides = []                  # (candidate index, sign, h, knots, local coefficients of h)
+    sides = []                  # (candidate index, sign, h, knots)
     for ci, cand in enumerate(cands):
         for sign in (1.0, -1.0):
             lo, hi = (cand.theta_min, cand.theta_max) if sign > 0 else (-cand.theta_max, -cand.theta_min)
@@ -133,60 +149,63 @@ def boundary_stretches(cands, wall, r_low: float, r_high: float, tolerance: floa
             h = cand.radius if sign > 0 else _mirrored(cand.radius)
             knots = np.unique(np.concatenate([[lo, hi], h.x[(h.x > lo) & (h.x < hi)],
                                               W.x[(W.x > lo) & (W.x < hi)]]))
-            sides.append((ci, sign, h, knots, _local(h, knots[:-1])))
-
-    def roots(items, func):
-        """Roots of the condition ``func(t, item)`` on each item's (knots, local coefficients), one solve
-        for all: one array per item."""
-        if not items:
-            return []
-        p = np.concatenate([knots[:-1] for knots, _ in items])
-        q = np.concatenate([knots[1:] for knots, _ in items])
-        group = np.concatenate([np.full(knots.size - 1, n) for n, (knots, _) in enumerate(items)])
-        found, where = _cubic_roots(func, np.concatenate([c for _, c in items], axis=1), p, q, group)
-        return [found[where == n] for n in range(len(items))]
-
+            sides.append((ci, sign, h, knots))
+    out = [[] for _ in cands]
     if not sides:
-        return [[] for _ in cands]
-    curves = HermiteSet([h for _, _, h, _, _ in sides])
+        return out
+    curves = HermiteSet([h for _, _, h, _ in sides])
+    knots = [kn for *_, kn in sides]
+    knot_side = np.concatenate([np.full(kn.size, n) for n, kn in enumerate(knots)])
+    piece_side = np.concatenate([np.full(kn.size - 1, n) for n, kn in enumerate(knots)])
+    p, q = np.concatenate([kn[:-1] for kn in knots]), np.concatenate([kn[1:] for kn in knots])
+    ch = curves.taylor(p, piece_side)
     tol = np.array([tolerance, 0, 0, 0])[:, None]
-    on_roots = roots([(knots, ch - _local(W, knots[:-1]) + tol) for _, _, _, knots, ch in sides],
-                     lambda t, g: curves(t, g) - W(t) + tolerance)
-    touching = []
-    for n, (side, found) in enumerate(zip(sides, on_roots)):
-        h, knots = side[2], side[3]
-        on_cuts = np.unique(np.concatenate([knots, found]))
-        on_mid = 0.5 * (on_cuts[:-1] + on_cuts[1:])
-        if np.any(h(on_mid) - W(on_mid) + tolerance >= 0):
-            touching.append((n, side, on_cuts))
+    found, found_side = _cubic_roots(lambda t, g: curves(t, g) - W(t) + tolerance, ch - W.taylor(p) + tol,
+                                     p, q, piece_side)
+
+    def stretches(values, side):
+        """The sides' cuts (sorted, distinct) and the midpoints between neighbouring cuts of one side."""
+        cuts, cut_side = _grouped_unique(values, side)
+        inner = cut_side[1:] == cut_side[:-1]
+        return cuts, cut_side, inner, (0.5 * (cuts[:-1] + cuts[1:]))[inner], cut_side[:-1][inner]
+
+    on_cuts, on_cut_side, _, on_mid, on_mid_side = stretches(np.concatenate([np.concatenate(knots), found]),
+                                                             np.concatenate([knot_side, found_side]))
+    touching = np.unique(on_mid_side[curves(on_mid, on_mid_side) - W(on_mid) + tolerance >= 0])
+    if not touching.size:
+        return out
     # The crossings of the zone's radii r_low and r_high, both in one solve: item i is side
     # touching[i % m] against radius r_low (i < m) or r_high.
-    m = len(touching)
-    member = np.array([n for n, _, _ in touching] * 2, dtype=int)
+    m = touching.size
+    rank = np.full(len(sides), -1)
+    rank[touching] = np.arange(m)
+    zone_pieces = np.flatnonzero(rank[piece_side] >= 0)
+    member = np.concatenate([touching, touching])
     radius = np.repeat([r_low, r_high], m)
-    zone = roots([(knots, ch - np.array([r, 0, 0, 0])[:, None])
-                  for r in (r_low, r_high) for _, (_, _, _, knots, ch), _ in touching],
-                 lambda t, g: curves(t, member[g]) - radius[g])
-    zone_roots = (zone[:m], zone[m:])
-    touching = [(side, on_cuts) for _, side, on_cuts in touching]
-    out = [[] for _ in cands]
-    for n, ((ci, sign, h, _knots, _c), on_cuts) in enumerate(touching):
-        cuts = np.unique(np.concatenate([on_cuts, zone_roots[0][n], zone_roots[1][n]]))
-        mid = 0.5 * (cuts[:-1] + cuts[1:])
-        R = h(mid)
-        on = R - W(mid) + tolerance >= 0
-        kind = np.where(~on | (R < r_low), "", np.where(R <= r_high, "meshing", "root"))
-        j = 0
-        while j < len(mid):
-            if not kind[j]:
-                j += 1
-                continue
-            k = j
-            while k + 1 < len(mid) and kind[k + 1] == kind[j]:
-                k += 1
-            a, b = float(cuts[j]), float(cuts[k + 1])
-            out[ci].append((a, b, str(kind[j])) if sign > 0 else (-b, -a, str(kind[j])))
-            j = k + 1
+    zone_ch = ch[:, zone_pieces]
+    zone, zone_item = _cubic_roots(lambda t, g: curves(t, member[g]) - radius[g],
+                                   np.concatenate([zone_ch - np.array([r, 0, 0, 0])[:, None] for r in (r_low, r_high)],
+                                                  axis=1),
+                                   np.tile(p[zone_pieces], 2), np.tile(q[zone_pieces], 2),
+                                   np.concatenate([rank[piece_side[zone_pieces]] + k * m for k in (0, 1)]))
+    keep = rank[on_cut_side] >= 0
+    cuts, cut_side, inner, mid, mid_side = stretches(np.concatenate([on_cuts[keep], zone]),
+                                                     np.concatenate([on_cut_side[keep], member[zone_item]]))
+    R = curves(mid, mid_side)
+    on = R - W(mid) + tolerance >= 0
+    kind = np.where(~on | (R < r_low), 0, np.where(R <= r_high, 1, 2))
+    left, right = cuts[:-1][inner], cuts[1:][inner]
+    # Runs of one kind on one side: each is a stretch.
+    new = np.ones(kind.size, dtype=bool)
+    new[1:] = (kind[1:] != kind[:-1]) | (mid_side[1:] != mid_side[:-1])
+    starts = np.flatnonzero(new)
+    stops = np.append(starts[1:], kind.size) - 1
+    for j, k in zip(starts.tolist(), stops.tolist()):
+        if not kind[j]:
+            continue
+        ci, sign = sides[mid_side[j]][:2]
+        a, b, name = float(left[j]), float(right[k]), _KINDS[kind[j]]
+        out[ci].append((a, b, name) if sign > 0 else (-b, -a, name))
     return out
 
 
