@@ -55,3 +55,37 @@ def test_undercut_is_detected():
     rack = build_rack(StraightRackParams(1.0, math.radians(14.5), 1.0, 1.5, 0.35, 0.2))
     fs = generate_fs(rack, 8, 0.0, 4.0 + 0.9)
     assert "FS root fillet" in fs.undercut or "FS involute" in fs.undercut
+
+
+def test_segment_set_evaluates_every_member_bit_for_bit():
+    # The solvers evaluate points of many segments in one call; the values must be each member's own:
+    # rolled rack arcs and lines (one FS and two FS with different radii in one set), plain arcs, an
+    # S-curve rack, a spline-fitted FS and a modified (thinned) flank, members mixed in any order.
+    from pathlib import Path
+
+    from strainwave.design.files import load_design
+    from strainwave.design.pipeline import build_tooth
+    from strainwave.geometry.modification import modified_fs
+    from strainwave.geometry.segment_set import SegmentSet
+
+    root = Path(__file__).resolve().parents[1] / "examples"
+    members = []
+    for name in ("paper-90.toml", "paper-90-s-tooth.toml", "liu-2025-imported-fs.toml", "paper-90-involute.toml"):
+        fs = build_tooth(load_design(root / name)).fs
+        members += list(fs.segments)
+    example = build_tooth(load_design(root / "paper-90.toml")).fs
+    members += list(modified_fs(example, 2e-4, 0.003).segments)
+    members += list(build_tooth(load_design(root / "paper-90.toml"), neutral_radius=45.05).fs.flank)
+    rng = np.random.default_rng(5)
+    for subset in (members, members[:6], [members[2]], members[-5:]):
+        hs = SegmentSet(subset)
+        member = rng.integers(0, len(subset), 400)
+        t = rng.uniform(0.0, 1.0, member.size)
+        u = np.array([subset[g].u_start + f * (subset[g].u_end - subset[g].u_start) for g, f in zip(member, t)])
+        p, n = hs.point_normal(u, member)
+        for g, seg in enumerate(subset):
+            sel = member == g
+            if sel.any():
+                p_own, n_own = seg.point_normal(u[sel])
+                np.testing.assert_array_equal(p[sel], p_own)
+                np.testing.assert_array_equal(n[sel], n_own)

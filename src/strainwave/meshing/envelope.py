@@ -42,6 +42,7 @@ import contourpy
 
 from strainwave.drive.kinematics import MotionState, to_cs, vectors_to_cs
 from strainwave.errors import ConvergenceError
+from strainwave.geometry.segment_set import SegmentSet
 from strainwave.meshing.roots import shifted_grid, solve_bracketed
 
 
@@ -70,9 +71,10 @@ def _condition_terms(state: MotionState):
     return state.turn_rate, c * ox - s * oy, s * ox + c * oy
 
 
-def _profile_terms(segment, u):
-    p, n = segment.point_normal(u)
-    return n[..., 0] * p[..., 1] - n[..., 1] * p[..., 0], n[..., 0], n[..., 1]
+def _profile_terms(profiles: SegmentSet, u, member):
+    """(c, n_x, n_y) of the envelope condition at each u of its member of ``profiles``."""
+    x, y, nx, ny = profiles.components(u, member)
+    return nx * y - ny * x, nx, ny
 
 
 def _node_roots(f_lo, f_hi, scale: float):
@@ -143,10 +145,6 @@ def _zero_lines(grid: np.ndarray) -> list:
     return _serial_lines(np.ascontiguousarray(grid[:, columns]), x, y, mask)
 
 
-def _state_slice(state: MotionState, sl) -> MotionState:
-    return MotionState(state.turn[sl], state.turn_rate[sl], state.origin[sl], state.origin_rate[sl])
-
-
 def _grouped(values, groups: np.ndarray, keys: np.ndarray, evaluate):
     """``evaluate(group, values[sel])`` for each group among ``groups[keys]``, gathered in place (one call
     when every open bracket belongs to one group, the common case)."""
@@ -174,6 +172,8 @@ def envelope_batch(jobs, phi_grid, u_shift: float = 0.0, grid_states=None) -> li
     ``grid_states`` may give the motions' states on ``phi_grid`` already evaluated ({id(motion): state}).
     """
     phi = np.asarray(phi_grid, dtype=float)
+    if not jobs:
+        return []
 
     def distinct(items):
         """The distinct objects among ``items`` (by identity) and each item's index among them."""
@@ -190,12 +190,17 @@ def envelope_batch(jobs, phi_grid, u_shift: float = 0.0, grid_states=None) -> li
     segments, segment_of = distinct([seg for seg, _mot, _n in jobs])
     grid_states = grid_states or {}
     grid_terms = [_condition_terms(grid_states[id(m)] if id(m) in grid_states else m.state(phi)) for m in motions]
+    profiles = SegmentSet(segments)
+    # Every job's u rows, and the profile terms on all of them at once.
+    rows = [shifted_grid(segment.u_start, segment.u_end, u_count, u_shift) for segment, _mot, u_count in jobs]
+    row_terms = _profile_terms(profiles, np.concatenate(rows),
+                               np.concatenate([np.full(u.size, segment_of[job]) for job, u in enumerate(rows)]))
+    row_start = np.concatenate([[0], np.cumsum([u.size for u in rows])])
     traced = []
     # Brackets of the two solves, one list entry per job: (job or motion, coefficients, ends, end values).
     p_rows, u_rows = [], []
-    for job, (segment, _mot, u_count) in enumerate(jobs):
-        u = shifted_grid(segment.u_start, segment.u_end, u_count, u_shift)
-        c_u, nx_u, ny_u = _profile_terms(segment, u)
+    for job, u in enumerate(rows):
+        c_u, nx_u, ny_u = (t[row_start[job]:row_start[job + 1]] for t in row_terms)
         k_phi, a_phi, b_phi = grid_terms[motion_of[job]]
         grid = np.outer(c_u, k_phi) + np.outer(nx_u, a_phi) + np.outer(ny_u, b_phi)
         lines = [ln for ln in _zero_lines(grid) if len(ln) >= 2]
@@ -233,8 +238,7 @@ def envelope_batch(jobs, phi_grid, u_shift: float = 0.0, grid_states=None) -> li
     s_idx, kj, aj, bj, lo, hi, f_lo, f_hi = joined(u_rows)
 
     def f_u(z, k):
-        # One profile evaluation per distinct segment (jobs that move one segment by several motions share it).
-        cc, xx, yy = _grouped(z, s_idx, k, lambda seg, zz: np.stack(_profile_terms(segments[seg], zz)))
+        cc, xx, yy = _profile_terms(profiles, z, s_idx[k])
         return cc * kj[k] + xx * aj[k] + yy * bj[k]
 
     u_roots = solve_bracketed(f_u, lo, hi, f_lo, f_hi, indexed=True)
@@ -253,34 +257,27 @@ def envelope_batch(jobs, phi_grid, u_shift: float = 0.0, grid_states=None) -> li
         u_out[~on_row], phi_out[~on_row] = u_roots[u_at:u_at + n_off], phi_off
         p_at, u_at = p_at + n_on, u_at + n_off
         solved.append((u_out, phi_out, sizes))
-    states = {}
+    # One state, profile and frame evaluation per motion for all its jobs' points.
+    out = [[] for _ in jobs]
     for m in range(len(motions)):
-        mine = [s[1] for job, s in enumerate(solved) if s is not None and motion_of[job] == m]
-        if mine:
-            states[m] = motions[m].state(np.concatenate(mine))
-    at = dict.fromkeys(states, 0)
-    out = []
-    for job, s in enumerate(solved):
-        if s is None:
-            out.append([])
+        mine = [job for job, s in enumerate(solved) if s is not None and motion_of[job] == m]
+        if not mine:
             continue
-        u_out, phi_out, sizes = s
-        m = motion_of[job]
-        state = _state_slice(states[m], slice(at[m], at[m] + phi_out.size))
-        at[m] += phi_out.size
-        segment = jobs[job][0]
-        p_out, n_out = segment.point_normal(u_out)
+        u_all = np.concatenate([solved[job][0] for job in mine])
+        phi_all = np.concatenate([solved[job][1] for job in mine])
+        state = motions[m].state(phi_all)
+        p_out, n_out = profiles.point_normal(u_all, np.concatenate([np.full(solved[job][0].size, segment_of[job])
+                                                                     for job in mine]))
         point = to_cs(p_out, state)
         normal = vectors_to_cs(n_out, state)
         # The envelope touches the moving profile: its tangent is the profile's, turned by Phi.
         tangent = vectors_to_cs(np.stack([-n_out[:, 1], n_out[:, 0]], axis=-1), state)
-        branches = []
         start = 0
-        for size in sizes:
-            sl = slice(start, start + size)
-            start += size
-            branches.append(Branch(segment.name, u_out[sl], phi_out[sl], point[sl], tangent[sl], normal[sl]))
-        out.append(branches)
+        for job in mine:
+            for size in solved[job][2]:
+                sl = slice(start, start + size)
+                start += size
+                out[job].append(Branch(jobs[job][0].name, u_all[sl], phi_all[sl], point[sl], tangent[sl], normal[sl]))
     return out
 
 
