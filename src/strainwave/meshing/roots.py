@@ -78,28 +78,30 @@ def solve_bracketed(func, lo, hi, f_lo, f_hi, xtol: float = 1e-13, iterations: i
     out = out.reshape(-1)
     for it in range(iterations + 1):
         width = np.abs(B - A)
-        closed = width <= xtol * (1.0 + np.abs(0.5 * (A + B)))
+        sum_ab = A + B
+        closed = width <= xtol * (1.0 + np.abs(0.5 * sum_ab))
         if closed.any():
             # Converged: the bracket end with the smaller |f|.
             out[k[closed]] = np.where(np.abs(FA[closed]) < np.abs(FB[closed]), A[closed], B[closed])
             keep = ~closed
             k, A, B, FA, FB, GA, GB = k[keep], A[keep], B[keep], FA[keep], FB[keep], GA[keep], GB[keep]
-            width, back1, back2 = width[keep], back1[keep], back2[keep]
+            width, back1, back2, sum_ab = width[keep], back1[keep], back2[keep], sum_ab[keep]
         if not k.size:
             break
         if it == iterations:
             raise ConvergenceError(f"solve_bracketed: {k.size} brackets not converged after {iterations} "
                                    f"iterations (widest {float(width.max()):.3g})")
-        den = GB - GA
-        c = np.divide(A * GB - B * GA, den, out=np.full(den.shape, np.nan), where=den != 0)
+        # A zero denominator gives no finite secant step: that bracket is bisected below.
+        with np.errstate(divide="ignore", invalid="ignore"):
+            c = (A * GB - B * GA) / (GB - GA)
         # Bisect where the secant step is undefined or the last two steps did not halve the bracket.
         # A secant step closer than the tolerance to an end (or past it, by rounding) is moved to the
         # tolerance inside (as in Brent's method): next to the root it lands just across it and closes
         # the bracket instead of creeping up on one side.
-        lo_e, hi_e = np.minimum(A, B), np.maximum(A, B)
         tol_x = 0.5 * xtol * (1.0 + np.abs(B))
         bisect = ~np.isfinite(c) | (width > 0.5 * back2) | (width <= 2 * tol_x)
-        c = np.where(bisect, 0.5 * (A + B), np.clip(c, lo_e + tol_x, hi_e - tol_x))
+        inside = np.minimum(np.maximum(c, np.minimum(A, B) + tol_x), np.maximum(A, B) - tol_x)
+        c = np.where(bisect, 0.5 * sum_ab, inside)
         if indexed:
             fc = np.asarray(func(c, k), dtype=float)
         else:
@@ -111,7 +113,7 @@ def solve_bracketed(func, lo, hi, f_lo, f_hi, xtol: float = 1e-13, iterations: i
         # The new bracket is (kept end, c). If c is on b's side, a is kept and its modified value is
         # shrunk by 1 - f(c)/f(b) (Anderson-Bjorck; Illinois would halve it); otherwise b is kept.
         keep_a = np.signbit(fc) == np.signbit(FB)
-        m = 1.0 - np.divide(fc, FB, out=np.full(FB.shape, np.nan), where=FB != 0)
+        m = 1.0 - fc / FB           # FB is never 0: a bracket whose f(c) is 0 leaves the open ones
         m = np.where((m > 0) & np.isfinite(m), m, 0.5)
         A, FA, GA = (np.where(keep_a, A, B), np.where(keep_a, FA, FB),
                      np.where(keep_a, np.where(bisect, GA, m * GA), GB))
