@@ -409,29 +409,33 @@ def meshing(fs_samples, motion, wall, tip_theta: float, half_pitch_angle: float,
     flips = np.nonzero(near[1:] != near[:-1])[0]
     edges = {}
     if flips.size:
-        roots = solve_bracketed(lambda x: tooth_at(x) - near_tolerance, phi[flips], phi[flips + 1],
-                                tooth[flips] - near_tolerance, tooth[flips + 1] - near_tolerance, xtol=1e-9)
+        roots = solve_bracketed(lambda x, _open: tooth_at(x) - near_tolerance, phi[flips], phi[flips + 1],
+                                tooth[flips] - near_tolerance, tooth[flips + 1] - near_tolerance, xtol=1e-9,
+                                indexed=True)
         edges = dict(zip(flips.tolist(), roots.tolist()))
     near_runs = _runs(phi, near, edges)
     if meshing_start is None:
         contact_intervals = near_runs
         meshing_start = near_runs[-1][1] if near_runs else float("nan")
     share = sum(b - a for a, b in contact_intervals) / (math.pi / 2)
-    # The smallest clearance over the whole motion (both flanks): the best sample, then three rounds of
-    # 17 samples zooming in on it (to 1/512 of the grid step).
+    # Both extremes zoom together (one outline solve per round for both): the smallest clearance over
+    # the whole motion (both flanks) from its best sample, and the largest clearance while meshing,
+    # phi in [0, meshing start], from its best sample (the peak may sit on a kink, where the closest FS
+    # point changes); each round takes 17 samples between the best one's neighbours (to 1/512 of the
+    # grid step after three rounds).
     j = int(np.argmin(tooth))
-    min_phi, neg = maximise_zoom(lambda z: -exact_at(z), phi[max(j - 1, 0)], phi[min(j + 1, n - 1)])
-    min_c = -neg
-    at = clearance(fs_samples, motion, wall, np.array([min_phi, -min_phi]), tip_theta, half_pitch_angle)
-    side = int(np.argmin(at.clearance))
-    max_in, max_phi = float("nan"), float("nan")
+    lo, hi, sign = [phi[max(j - 1, 0)]], [phi[min(j + 1, n - 1)]], [-1.0]
     if math.isfinite(meshing_start):
-        # The largest clearance while meshing, phi in [0, meshing start]: best sample, then the same zoom
-        # between its neighbours (the peak may sit on a kink, where the closest FS point changes).
         grid = np.append(phi[phi < meshing_start], meshing_start)
         vals = np.append(tooth[phi < meshing_start], tooth_at(np.array([meshing_start])))
         k = int(np.argmax(vals))
-        max_phi, max_in = maximise_zoom(exact_at, grid[max(k - 1, 0)], grid[min(k + 1, grid.size - 1)])
+        lo, hi, sign = lo + [grid[max(k - 1, 0)]], hi + [grid[min(k + 1, grid.size - 1)]], sign + [1.0]
+    sign = np.array(sign)
+    best_phi, best = maximise_zoom(lambda z: sign[:, None] * exact_at(z.ravel()).reshape(z.shape), lo, hi)
+    min_phi, min_c = float(best_phi[0]), float(-best[0])
+    max_in, max_phi = (float(best[1]), float(best_phi[1])) if sign.size > 1 else (float("nan"), float("nan"))
+    at = clearance(fs_samples, motion, wall, np.array([min_phi, -min_phi]), tip_theta, half_pitch_angle)
+    side = int(np.argmin(at.clearance))
     return Meshing(phi, tooth, right, left, meshing_start, list(contact_intervals), share, near_tolerance,
                    near_runs, sum(b - a for a, b in near_runs) / (math.pi / 2), min_c, min_phi,
                    str(at.part[side]), float(at.radius[side]), max_in, max_phi)

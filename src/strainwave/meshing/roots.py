@@ -129,19 +129,23 @@ def solve_bracketed(func, lo, hi, f_lo, f_hi, xtol: float = 1e-13, iterations: i
     return out.reshape(shape)
 
 
-def maximise_zoom(func, lo: float, hi: float, points: int = 17, rounds: int = 3) -> tuple[float, float]:
-    """Largest ``func`` on [lo, hi] by ``rounds`` of ``points`` vectorised samples, each round zooming in
-    on the two cells around the best sample (a kinked or flat maximum is bracketed as well as a smooth
-    one): (x, f(x)). The bracket shrinks by (points - 1) / 2 per round, so it cannot fail to finish.
+def maximise_zoom(func, lo, hi, points: int = 17, rounds: int = 3) -> tuple[np.ndarray, np.ndarray]:
+    """Largest ``func`` on each bracket [lo[i], hi[i]] by ``rounds`` of ``points`` samples, each round
+    zooming in on the two cells around the bracket's best sample (a kinked or flat maximum is bracketed
+    as well as a smooth one): (x, f(x)), one per bracket. ``func`` maps the samples of every bracket,
+    an array (brackets, points), to their values at once, so several extremes share each call. The
+    bracket shrinks by (points - 1) / 2 per round, so it cannot fail to finish.
     """
-    best_x, best_f = lo, -math.inf
+    lo, hi = np.atleast_1d(np.asarray(lo, dtype=float)), np.atleast_1d(np.asarray(hi, dtype=float))
+    rows = np.arange(lo.size)
+    best_x, best_f = lo.copy(), np.full(lo.size, -math.inf)
     for _ in range(rounds):
-        x = np.linspace(lo, hi, points)
-        f = np.asarray(func(x), dtype=float)
-        k = int(np.argmax(np.where(np.isnan(f), -np.inf, f)))
-        if f[k] > best_f:
-            best_x, best_f = float(x[k]), float(f[k])
-        lo, hi = x[max(k - 1, 0)], x[min(k + 1, points - 1)]
+        x = np.linspace(lo, hi, points, axis=-1)
+        f = np.asarray(func(x), dtype=float).reshape(x.shape)
+        k = np.argmax(np.where(np.isnan(f), -np.inf, f), axis=1)
+        better = f[rows, k] > best_f
+        best_x, best_f = np.where(better, x[rows, k], best_x), np.where(better, f[rows, k], best_f)
+        lo, hi = x[rows, np.maximum(k - 1, 0)], x[rows, np.minimum(k + 1, points - 1)]
     return best_x, best_f
 
 
