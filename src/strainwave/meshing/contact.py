@@ -174,16 +174,46 @@ def solid_clearance(wall: CSWall, tip_theta: float, half_pitch_angle: float, poi
     return out
 
 
+#: :func:`_sampled_clearance`: the rounding allowance (mm) of the lower bound r_aG - R it prunes by (its
+#: rounding is ~1e-14 mm; the bound only decides which samples are measured, never a value), and the
+#: grid size up to which every sample is measured at once (pruning costs more calls than it saves there).
+BOUND_ROUNDING = 1e-9
+PRUNE_ABOVE = 4096
+
+
+def _sampled_clearance(fs_samples: FlankSamples, state, wall: CSWall, tip_theta: float, half_pitch_angle: float,
+                       slack: float = 0.0):
+    """The FS samples at each phi of the 1-D motion ``state``: CS-frame points P (nphi, npts, 2), radii
+    R and clearances, the clearance measured (:func:`solid_clearance`) wherever it can lie within
+    ``slack`` (mm) of the row's smallest and +inf where it provably cannot.
+
+    A sample inside the CS tip circle (R < r_aG) is at least r_aG - R from the CS solid (the radial gap
+    under a CS tooth; over the space, the distance to the CS tip corner, which lies on that circle).
+    So the samples at R >= r_aG and each row's outermost one are measured first, then only the inner
+    ones whose bound is within ``slack`` of the smallest clearance so far: every sample that can be
+    the row's smallest (or within ``slack`` of it) is measured, with the value the full grid gives.
+    Grids of up to PRUNE_ABOVE samples are measured whole.
+    """
+    P = to_cs(fs_samples.points[None, :, :], state.per_point())
+    R = np.hypot(P[..., 0], P[..., 1])
+    if R.size <= PRUNE_ABOVE:
+        return P, R, solid_clearance(wall, tip_theta, half_pitch_angle, P, radius=R)
+    r_tip = wall.tip_radius
+    gap = np.full(R.shape, np.inf)
+    first = R >= r_tip
+    first[np.arange(R.shape[0]), np.argmax(R, axis=1)] = True
+    gap[first] = solid_clearance(wall, tip_theta, half_pitch_angle, P[first], radius=R[first])
+    inner = ~first & (r_tip - R - BOUND_ROUNDING <= gap.min(axis=1)[:, None] + slack)
+    if inner.any():
+        gap[inner] = solid_clearance(wall, tip_theta, half_pitch_angle, P[inner], radius=R[inner])
+    return P, R, gap
+
+
 def clearance(fs_samples: FlankSamples, motion, wall: CSWall, phi, tip_theta: float,
               half_pitch_angle: float) -> Clearance:
     """Clearance of the FS right flank at every phi (rad) against the CS (wall, tip circle, corners)."""
     phi = np.asarray(phi, dtype=float)
-    state = motion.state(phi)
-    st = state.per_point()
-    P = to_cs(fs_samples.points[None, :, :], st)            # (nphi, npts, 2)
-    R = np.hypot(P[..., 0], P[..., 1])
-    theta = np.arctan2(P[..., 0], P[..., 1])
-    gap = solid_clearance(wall, tip_theta, half_pitch_angle, P, theta, R)
+    P, R, gap = _sampled_clearance(fs_samples, motion.state(phi), wall, tip_theta, half_pitch_angle)
     k = np.argmin(gap, axis=1)
     rows = np.arange(len(phi))
     best = gap[rows, k]
@@ -192,12 +222,17 @@ def clearance(fs_samples: FlankSamples, motion, wall: CSWall, phi, tip_theta: fl
     n = gap.shape[1]
     km, kp = np.clip(k - 1, 0, n - 1), np.clip(k + 1, 0, n - 1)
     part = fs_samples.part
-    th = np.abs(theta[rows[:, None], np.stack([km, k, kp], axis=1)])
+    three = (rows[:, None], np.stack([km, k, kp], axis=1))
+    Q, RQ = P[three], R[three]
+    th = np.abs(np.arctan2(Q[..., 0], Q[..., 1]))
     piece = wall.piece_index(np.minimum(th, wall.theta_end))
     smooth = (piece[:, 0] == piece[:, 1]) & (piece[:, 1] == piece[:, 2]) & \
-        np.all(th < tip_theta, axis=1) & np.all(R[rows[:, None], np.stack([km, k, kp], axis=1)] >= wall.tip_radius, axis=1)
+        np.all(th < tip_theta, axis=1) & np.all(RQ >= wall.tip_radius, axis=1)
     same = (part[km] == part[k]) & (part[kp] == part[k]) & (km != k) & (kp != k) & smooth
-    g0, g1, g2 = gap[rows, km], best, gap[rows, kp]
+    g = gap[three]
+    if not np.all(np.isfinite(g)):          # a neighbour left unmeasured by the pruning
+        g = solid_clearance(wall, tip_theta, half_pitch_angle, Q, radius=RQ)
+    g0, g1, g2 = g[:, 0], best, g[:, 2]
     curv = g0 - 2 * g1 + g2
     ok = same & (curv > 0)
     sharpened = g1 - (g2 - g0) ** 2 / (8 * np.where(ok, curv, 1.0))
@@ -285,14 +320,15 @@ def outline_clearance(fs_samples: FlankSamples, motion, wall: CSWall, phi, tip_t
     never exceeds the sampled value.
     """
     phi = np.atleast_1d(np.asarray(phi, dtype=float))
-    state = motion.state(phi)
-    gap = solid_clearance(wall, tip_theta, half_pitch_angle, to_cs(fs_samples.points[None, :, :], state.per_point()))
-    best = gap.min(axis=1)
     u, part, segments = fs_samples.u, fs_samples.part, fs_samples.segments
-    if u is None or not segments or len(u) < 2:
+    zoom = u is not None and segments and len(u) >= 2
+    window = float(np.max(np.hypot(*np.diff(fs_samples.points, axis=0).T))) if zoom else 0.0
+    # Only samples within one spacing of each phi's smallest can start a search: the others stay unmeasured.
+    _, _, gap = _sampled_clearance(fs_samples, motion.state(phi), wall, tip_theta, half_pitch_angle, window)
+    best = gap.min(axis=1)
+    if not zoom:
         return best
     n = len(u)
-    window = float(np.max(np.hypot(*np.diff(fs_samples.points, axis=0).T)))
     rows, parts, lo, mid, hi = [], [], [], [], []
     for j, seg in enumerate(segments):
         idx = np.nonzero(part == j)[0]
@@ -401,9 +437,17 @@ def meshing(fs_samples, motion, wall, tip_theta: float, half_pitch_angle: float,
     def tooth_at(x):
         return tooth_clearance(fs_samples, motion, wall, tip_theta, half_pitch_angle, x)
 
+    solved = {}
+
     def exact_at(x):
-        # The extremes are solved over the FS outline too, not read on its samples.
-        return tooth_outline_clearance(fs_samples, motion, wall, tip_theta, half_pitch_angle, x)
+        # The extremes are solved over the FS outline too, not read on its samples. Each phi once: a
+        # zoom round's bracket ends are samples of the round before.
+        x = np.asarray(x, dtype=float).ravel().tolist()
+        todo = sorted({v for v in x if v not in solved})
+        if todo:
+            solved.update(zip(todo, tooth_outline_clearance(fs_samples, motion, wall, tip_theta, half_pitch_angle,
+                                                            np.array(todo)).tolist()))
+        return np.array([solved[v] for v in x])
 
     near = tooth <= near_tolerance
     flips = np.nonzero(near[1:] != near[:-1])[0]
@@ -431,7 +475,7 @@ def meshing(fs_samples, motion, wall, tip_theta: float, half_pitch_angle: float,
         k = int(np.argmax(vals))
         lo, hi, sign = lo + [grid[max(k - 1, 0)]], hi + [grid[min(k + 1, grid.size - 1)]], sign + [1.0]
     sign = np.array(sign)
-    best_phi, best = maximise_zoom(lambda z: sign[:, None] * exact_at(z.ravel()).reshape(z.shape), lo, hi)
+    best_phi, best = maximise_zoom(lambda z: sign[:, None] * exact_at(z).reshape(z.shape), lo, hi)
     min_phi, min_c = float(best_phi[0]), float(-best[0])
     max_in, max_phi = (float(best[1]), float(best_phi[1])) if sign.size > 1 else (float("nan"), float("nan"))
     at = clearance(fs_samples, motion, wall, np.array([min_phi, -min_phi]), tip_theta, half_pitch_angle)
