@@ -174,46 +174,16 @@ def solid_clearance(wall: CSWall, tip_theta: float, half_pitch_angle: float, poi
     return out
 
 
-#: :func:`_sampled_clearance`: the rounding allowance (mm) of the lower bound r_aG - R it prunes by (its
-#: rounding is ~1e-14 mm; the bound only decides which samples are measured, never a value), and the
-#: grid size up to which every sample is measured at once (pruning costs more calls than it saves there).
-BOUND_ROUNDING = 1e-9
-PRUNE_ABOVE = 4096
-
-
-def _sampled_clearance(fs_samples: FlankSamples, state, wall: CSWall, tip_theta: float, half_pitch_angle: float,
-                       slack: float = 0.0):
-    """The FS samples at each phi of the 1-D motion ``state``: CS-frame points P (nphi, npts, 2), radii
-    R and clearances, the clearance measured (:func:`solid_clearance`) wherever it can lie within
-    ``slack`` (mm) of the row's smallest and +inf where it provably cannot.
-
-    A sample inside the CS tip circle (R < r_aG) is at least r_aG - R from the CS solid (the radial gap
-    under a CS tooth; over the space, the distance to the CS tip corner, which lies on that circle).
-    So the samples at R >= r_aG and each row's outermost one are measured first, then only the inner
-    ones whose bound is within ``slack`` of the smallest clearance so far: every sample that can be
-    the row's smallest (or within ``slack`` of it) is measured, with the value the full grid gives.
-    Grids of up to PRUNE_ABOVE samples are measured whole.
-    """
-    P = to_cs(fs_samples.points[None, :, :], state.per_point())
-    R = np.hypot(P[..., 0], P[..., 1])
-    if R.size <= PRUNE_ABOVE:
-        return P, R, solid_clearance(wall, tip_theta, half_pitch_angle, P, radius=R)
-    r_tip = wall.tip_radius
-    gap = np.full(R.shape, np.inf)
-    first = R >= r_tip
-    first[np.arange(R.shape[0]), np.argmax(R, axis=1)] = True
-    gap[first] = solid_clearance(wall, tip_theta, half_pitch_angle, P[first], radius=R[first])
-    inner = ~first & (r_tip - R - BOUND_ROUNDING <= gap.min(axis=1)[:, None] + slack)
-    if inner.any():
-        gap[inner] = solid_clearance(wall, tip_theta, half_pitch_angle, P[inner], radius=R[inner])
-    return P, R, gap
-
-
 def clearance(fs_samples: FlankSamples, motion, wall: CSWall, phi, tip_theta: float,
               half_pitch_angle: float) -> Clearance:
     """Clearance of the FS right flank at every phi (rad) against the CS (wall, tip circle, corners)."""
     phi = np.asarray(phi, dtype=float)
-    P, R, gap = _sampled_clearance(fs_samples, motion.state(phi), wall, tip_theta, half_pitch_angle)
+    state = motion.state(phi)
+    st = state.per_point()
+    P = to_cs(fs_samples.points[None, :, :], st)            # (nphi, npts, 2)
+    R = np.hypot(P[..., 0], P[..., 1])
+    theta = np.arctan2(P[..., 0], P[..., 1])
+    gap = solid_clearance(wall, tip_theta, half_pitch_angle, P, theta, R)
     k = np.argmin(gap, axis=1)
     rows = np.arange(len(phi))
     best = gap[rows, k]
@@ -222,17 +192,12 @@ def clearance(fs_samples: FlankSamples, motion, wall: CSWall, phi, tip_theta: fl
     n = gap.shape[1]
     km, kp = np.clip(k - 1, 0, n - 1), np.clip(k + 1, 0, n - 1)
     part = fs_samples.part
-    three = (rows[:, None], np.stack([km, k, kp], axis=1))
-    Q, RQ = P[three], R[three]
-    th = np.abs(np.arctan2(Q[..., 0], Q[..., 1]))
+    th = np.abs(theta[rows[:, None], np.stack([km, k, kp], axis=1)])
     piece = wall.piece_index(np.minimum(th, wall.theta_end))
     smooth = (piece[:, 0] == piece[:, 1]) & (piece[:, 1] == piece[:, 2]) & \
-        np.all(th < tip_theta, axis=1) & np.all(RQ >= wall.tip_radius, axis=1)
+        np.all(th < tip_theta, axis=1) & np.all(R[rows[:, None], np.stack([km, k, kp], axis=1)] >= wall.tip_radius, axis=1)
     same = (part[km] == part[k]) & (part[kp] == part[k]) & (km != k) & (kp != k) & smooth
-    g = gap[three]
-    if not np.all(np.isfinite(g)):          # a neighbour left unmeasured by the pruning
-        g = solid_clearance(wall, tip_theta, half_pitch_angle, Q, radius=RQ)
-    g0, g1, g2 = g[:, 0], best, g[:, 2]
+    g0, g1, g2 = gap[rows, km], best, gap[rows, kp]
     curv = g0 - 2 * g1 + g2
     ok = same & (curv > 0)
     sharpened = g1 - (g2 - g0) ** 2 / (8 * np.where(ok, curv, 1.0))
@@ -303,12 +268,15 @@ def nearest_clearance(fs_samples: FlankSamples, motion, wall: CSWall, phi, tip_t
     return out
 
 
-#: The zooming search over the FS outline (:func:`outline_clearance`): rounds and samples per round.
+#: The zooming search over the FS outline (:func:`outline_clearance`): rounds and samples per round; and
+#: how many sample spacings above the other flank's best sample a flank's may lie and still be searched
+#: when only the smaller of the two counts (``paired``).
 ZOOM_ROUNDS, ZOOM_POINTS = 5, 17
+PAIR_MARGIN_SPACINGS = 4
 
 
 def outline_clearance(fs_samples: FlankSamples, motion, wall: CSWall, phi, tip_theta: float,
-                      half_pitch_angle: float) -> np.ndarray:
+                      half_pitch_angle: float, paired: bool = False) -> np.ndarray:
     """The smallest clearance (mm) over the FS outline (right flank and tip land) at each phi (rad),
     solved over the outline: for every FS part whose best sample lies within one sample spacing of the
     best overall (between samples the clearance cannot dip by more than half a spacing), the stretch
@@ -318,24 +286,29 @@ def outline_clearance(fs_samples: FlankSamples, motion, wall: CSWall, phi, tip_t
     spacing, 0.1 nm at 4 um; a smooth minimum is then exact to ~1e-14 mm and one on a kink to its
     slope times 0.1 nm). A contact point between two samples is found, not read high by the sampling; the result
     never exceeds the sampled value.
+
+    ``paired``: ``phi`` holds two halves (the right flank at +phi and at -phi) of which the caller takes
+    the smaller at each phi (:func:`tooth_outline_clearance`). A half whose best sample lies more than
+    PAIR_MARGIN_SPACINGS spacings above the other's cannot be that smaller one (it dips by at most half
+    a spacing between samples), so it is not searched and keeps its sampled value.
     """
     phi = np.atleast_1d(np.asarray(phi, dtype=float))
-    u, part, segments = fs_samples.u, fs_samples.part, fs_samples.segments
-    zoom = u is not None and segments and len(u) >= 2
-    window = float(np.max(np.hypot(*np.diff(fs_samples.points, axis=0).T))) if zoom else 0.0
-    # Only samples within one spacing of each phi's smallest can start a search: the others stay unmeasured.
-    _, _, gap = _sampled_clearance(fs_samples, motion.state(phi), wall, tip_theta, half_pitch_angle, window)
+    state = motion.state(phi)
+    gap = solid_clearance(wall, tip_theta, half_pitch_angle, to_cs(fs_samples.points[None, :, :], state.per_point()))
     best = gap.min(axis=1)
-    if not zoom:
+    u, part, segments = fs_samples.u, fs_samples.part, fs_samples.segments
+    if u is None or not segments or len(u) < 2:
         return best
     n = len(u)
+    window = float(np.max(np.hypot(*np.diff(fs_samples.points, axis=0).T)))
+    searched = best <= np.roll(best, best.size // 2) + PAIR_MARGIN_SPACINGS * window if paired else True
     rows, parts, lo, mid, hi = [], [], [], [], []
     for j, seg in enumerate(segments):
         idx = np.nonzero(part == j)[0]
         if not idx.size:
             continue
         k = idx[np.argmin(gap[:, idx], axis=1)]
-        near = np.nonzero(gap[np.arange(len(phi)), k] <= best + window)[0]
+        near = np.nonzero((gap[np.arange(len(phi)), k] <= best + window) & searched)[0]
         k = k[near]
         # The tip land is sampled to its middle (the other half is the left flank's, at -phi).
         u_end = seg.u_end if j < len(segments) - 1 else u[idx[-1]]
@@ -369,7 +342,7 @@ def outline_clearance(fs_samples: FlankSamples, motion, wall: CSWall, phi, tip_t
 def tooth_outline_clearance(fs_samples, motion, wall, tip_theta: float, half_pitch_angle: float, phi) -> np.ndarray:
     """:func:`tooth_clearance` solved over the FS outline (:func:`outline_clearance`), both flanks."""
     phi = np.atleast_1d(np.asarray(phi, dtype=float))
-    c = outline_clearance(fs_samples, motion, wall, np.concatenate([phi, -phi]), tip_theta, half_pitch_angle)
+    c = outline_clearance(fs_samples, motion, wall, np.concatenate([phi, -phi]), tip_theta, half_pitch_angle, paired=True)
     return np.minimum(c[: phi.size], c[phi.size:])
 
 
