@@ -142,16 +142,16 @@ def solid_clearance(wall: CSWall, tip_theta: float, half_pitch_angle: float, poi
     R = np.hypot(x, y) if radius is None else radius
     pitch = 2 * half_pitch_angle
     far = np.abs(th) > half_pitch_angle
-    if np.any(far):
-        # The few points beyond half a CS pitch are turned back by whole pitches into space 0
-        # (polar angle theta - k pitch: (x c - y s, x s + y c) with c, s of k pitch).
-        k = np.round(th[far] / pitch)
-        c, s = np.cos(k * pitch), np.sin(k * pitch)
-        x, y, th = x.copy(), y.copy(), th.copy()
-        x[far], y[far] = x[far] * c - y[far] * s, x[far] * s + y[far] * c
-        th[far] -= k * pitch
+    turned = np.any(far)
+    if turned:
+        # The few points beyond half a CS pitch are turned back by whole pitches into space 0: polar
+        # angle theta - k pitch here, and (x c - y s, x s + y c) with c, s of k pitch below, for the
+        # points over the space only (the others need only their radius).
+        polar = th
+        th = th.copy()
+        th[far] -= np.round(th[far] / pitch) * pitch
     # Mirror into the space's right half.
-    xf, th = np.abs(x), np.abs(th)
+    th = np.abs(th)
     r_tip = wall.tip_radius
     over_space = th < tip_theta
     # Under a CS tooth: the radial gap to its tip land (negative inside the tooth).
@@ -160,15 +160,21 @@ def solid_clearance(wall: CSWall, tip_theta: float, half_pitch_angle: float, poi
         # Over the space: the exact distance to the CS tip corner, and above the tip circle the
         # smaller of that and the radial gap to the wall times its normal's radial component (the
         # normal distance to first order), so the clearance is continuous across r_aG and the corner.
-        ts, Rs = th[over_space], R[over_space]
-        corner = np.hypot(xf[over_space] - r_tip * math.sin(tip_theta), y[over_space] - r_tip * math.cos(tip_theta))
+        ts, Rs, xs, ys = th[over_space], R[over_space], x[over_space], y[over_space]
+        if turned:
+            back = far[over_space]
+            k = np.round(polar[over_space][back] / pitch)
+            c, s = np.cos(k * pitch), np.sin(k * pitch)
+            xs[back], ys[back] = xs[back] * c - ys[back] * s, xs[back] * s + ys[back] * c
+        corner = np.hypot(np.abs(xs) - r_tip * math.sin(tip_theta), ys - r_tip * math.cos(tip_theta))
         high = Rs >= r_tip
         if exact:
             # The nearest wall point may lie above a point under the tip circle too (beside the corner).
             corner = np.minimum(corner, _wall_distance(wall, tip_theta, ts, Rs, exact))
         elif np.any(high):
-            Rw = wall.radius(ts[high])
-            dR = wall.radius(ts[high], 1)
+            # theta >= 0 here: the wall's own interpolant, without radius()'s mirroring for theta < 0.
+            th_high = ts[high]
+            Rw, dR = wall.curve(th_high), wall.curve(th_high, 1)
             corner[high] = np.minimum(corner[high], (Rw - Rs[high]) * Rw / np.sqrt(Rw**2 + dR**2))
         out[over_space] = corner
     return out
