@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from strainwave.errors import ConvergenceError
-from strainwave.meshing.roots import maximise_bracketed, solve_bracketed
+from strainwave.meshing.roots import maximise_bracketed, maximise_zoom, solve_bracketed
 
 
 def _solve(f, lo, hi, xtol=1e-12):
@@ -70,3 +70,22 @@ def test_golden_section_finds_the_maximum_in_the_bracket_or_at_its_end():
     assert x[0] == pytest.approx(0.3, abs=1e-9) and f[0] == pytest.approx(0.0, abs=1e-9)
     assert x[1] == 0.5                          # monotone on [0.5, 0.9]: the end
     assert math.isfinite(f[1])
+
+
+def test_zoom_over_several_brackets_is_each_bracket_zoomed_alone():
+    # A smooth peak, a kinked one and one at a bracket end, zoomed together in one call per round.
+    peaks = [lambda z: -(z - 0.3137) ** 2, lambda z: -np.abs(z - 1.2345), lambda z: z]
+    lo, hi = np.array([0.0, 1.0, 2.0]), np.array([0.5, 1.5, 2.5])
+    calls = []
+
+    def together(z):
+        calls.append(z.shape)
+        return np.stack([f(row) for f, row in zip(peaks, z)])
+
+    x, f = maximise_zoom(together, lo, hi)
+    assert calls == [(3, 17)] * 3
+    for i, peak in enumerate(peaks):
+        xi, fi = maximise_zoom(lambda z: peak(z[0]), lo[i], hi[i])
+        assert (x[i], f[i]) == (xi[0], fi[0])
+    # 17 samples, three rounds: the bracket is 0.5 / 512 wide at the end, around the peak.
+    assert abs(x[0] - 0.3137) <= 0.5 / 512 and abs(x[1] - 1.2345) <= 0.5 / 512 and x[2] == 2.5
