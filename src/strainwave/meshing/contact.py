@@ -196,7 +196,7 @@ def clearance(fs_samples: FlankSamples, motion, wall: CSWall, phi, tip_theta: fl
     # Parabolic sharpening through the smallest sample and its neighbours, only where all three lie
     # on one FS part and face one smooth stretch of the CS (no wall kink between them).
     n = gap.shape[1]
-    km, kp = np.clip(k - 1, 0, n - 1), np.clip(k + 1, 0, n - 1)
+    km, kp = np.maximum(k - 1, 0), np.minimum(k + 1, n - 1)
     part = fs_samples.part
     th = np.abs(theta[rows[:, None], np.stack([km, k, kp], axis=1)])
     piece = wall.piece_index(np.minimum(th, wall.theta_end))
