@@ -142,16 +142,16 @@ def solid_clearance(wall: CSWall, tip_theta: float, half_pitch_angle: float, poi
     R = np.hypot(x, y) if radius is None else radius
     pitch = 2 * half_pitch_angle
     far = np.abs(th) > half_pitch_angle
-    if np.any(far):
-        # The few points beyond half a CS pitch are turned back by whole pitches into space 0
-        # (polar angle theta - k pitch: (x c - y s, x s + y c) with c, s of k pitch).
-        k = np.round(th[far] / pitch)
-        c, s = np.cos(k * pitch), np.sin(k * pitch)
-        x, y, th = x.copy(), y.copy(), th.copy()
-        x[far], y[far] = x[far] * c - y[far] * s, x[far] * s + y[far] * c
-        th[far] -= k * pitch
+    turned = np.any(far)
+    if turned:
+        # The few points beyond half a CS pitch are turned back by whole pitches into space 0: polar
+        # angle theta - k pitch here, and (x c - y s, x s + y c) with c, s of k pitch below, for the
+        # points over the space only (the others need only their radius).
+        polar = th
+        th = th.copy()
+        th[far] -= np.round(th[far] / pitch) * pitch
     # Mirror into the space's right half.
-    xf, th = np.abs(x), np.abs(th)
+    th = np.abs(th)
     r_tip = wall.tip_radius
     over_space = th < tip_theta
     # Under a CS tooth: the radial gap to its tip land (negative inside the tooth).
@@ -160,15 +160,21 @@ def solid_clearance(wall: CSWall, tip_theta: float, half_pitch_angle: float, poi
         # Over the space: the exact distance to the CS tip corner, and above the tip circle the
         # smaller of that and the radial gap to the wall times its normal's radial component (the
         # normal distance to first order), so the clearance is continuous across r_aG and the corner.
-        ts, Rs = th[over_space], R[over_space]
-        corner = np.hypot(xf[over_space] - r_tip * math.sin(tip_theta), y[over_space] - r_tip * math.cos(tip_theta))
+        ts, Rs, xs, ys = th[over_space], R[over_space], x[over_space], y[over_space]
+        if turned:
+            back = far[over_space]
+            k = np.round(polar[over_space][back] / pitch)
+            c, s = np.cos(k * pitch), np.sin(k * pitch)
+            xs[back], ys[back] = xs[back] * c - ys[back] * s, xs[back] * s + ys[back] * c
+        corner = np.hypot(np.abs(xs) - r_tip * math.sin(tip_theta), ys - r_tip * math.cos(tip_theta))
         high = Rs >= r_tip
         if exact:
             # The nearest wall point may lie above a point under the tip circle too (beside the corner).
             corner = np.minimum(corner, _wall_distance(wall, tip_theta, ts, Rs, exact))
         elif np.any(high):
-            Rw = wall.radius(ts[high])
-            dR = wall.radius(ts[high], 1)
+            # theta >= 0 here: the wall's own interpolant, without radius()'s mirroring for theta < 0.
+            th_high = ts[high]
+            Rw, dR = wall.curve(th_high), wall.curve(th_high, 1)
             corner[high] = np.minimum(corner[high], (Rw - Rs[high]) * Rw / np.sqrt(Rw**2 + dR**2))
         out[over_space] = corner
     return out
@@ -190,7 +196,7 @@ def clearance(fs_samples: FlankSamples, motion, wall: CSWall, phi, tip_theta: fl
     # Parabolic sharpening through the smallest sample and its neighbours, only where all three lie
     # on one FS part and face one smooth stretch of the CS (no wall kink between them).
     n = gap.shape[1]
-    km, kp = np.clip(k - 1, 0, n - 1), np.clip(k + 1, 0, n - 1)
+    km, kp = np.maximum(k - 1, 0), np.minimum(k + 1, n - 1)
     part = fs_samples.part
     th = np.abs(theta[rows[:, None], np.stack([km, k, kp], axis=1)])
     piece = wall.piece_index(np.minimum(th, wall.theta_end))
@@ -268,12 +274,15 @@ def nearest_clearance(fs_samples: FlankSamples, motion, wall: CSWall, phi, tip_t
     return out
 
 
-#: The zooming search over the FS outline (:func:`outline_clearance`): rounds and samples per round.
+#: The zooming search over the FS outline (:func:`outline_clearance`): rounds and samples per round; and
+#: how many sample spacings above the other flank's best sample a flank's may lie and still be searched
+#: when only the smaller of the two counts (``paired``).
 ZOOM_ROUNDS, ZOOM_POINTS = 5, 17
+PAIR_MARGIN_SPACINGS = 4
 
 
 def outline_clearance(fs_samples: FlankSamples, motion, wall: CSWall, phi, tip_theta: float,
-                      half_pitch_angle: float) -> np.ndarray:
+                      half_pitch_angle: float, paired: bool = False) -> np.ndarray:
     """The smallest clearance (mm) over the FS outline (right flank and tip land) at each phi (rad),
     solved over the outline: for every FS part whose best sample lies within one sample spacing of the
     best overall (between samples the clearance cannot dip by more than half a spacing), the stretch
@@ -283,6 +292,11 @@ def outline_clearance(fs_samples: FlankSamples, motion, wall: CSWall, phi, tip_t
     spacing, 0.1 nm at 4 um; a smooth minimum is then exact to ~1e-14 mm and one on a kink to its
     slope times 0.1 nm). A contact point between two samples is found, not read high by the sampling; the result
     never exceeds the sampled value.
+
+    ``paired``: ``phi`` holds two halves (the right flank at +phi and at -phi) of which the caller takes
+    the smaller at each phi (:func:`tooth_outline_clearance`). A half whose best sample lies more than
+    PAIR_MARGIN_SPACINGS spacings above the other's cannot be that smaller one (it dips by at most half
+    a spacing between samples), so it is not searched and keeps its sampled value.
     """
     phi = np.atleast_1d(np.asarray(phi, dtype=float))
     state = motion.state(phi)
@@ -293,13 +307,14 @@ def outline_clearance(fs_samples: FlankSamples, motion, wall: CSWall, phi, tip_t
         return best
     n = len(u)
     window = float(np.max(np.hypot(*np.diff(fs_samples.points, axis=0).T)))
+    searched = best <= np.roll(best, best.size // 2) + PAIR_MARGIN_SPACINGS * window if paired else True
     rows, parts, lo, mid, hi = [], [], [], [], []
     for j, seg in enumerate(segments):
         idx = np.nonzero(part == j)[0]
         if not idx.size:
             continue
         k = idx[np.argmin(gap[:, idx], axis=1)]
-        near = np.nonzero(gap[np.arange(len(phi)), k] <= best + window)[0]
+        near = np.nonzero((gap[np.arange(len(phi)), k] <= best + window) & searched)[0]
         k = k[near]
         # The tip land is sampled to its middle (the other half is the left flank's, at -phi).
         u_end = seg.u_end if j < len(segments) - 1 else u[idx[-1]]
@@ -333,7 +348,7 @@ def outline_clearance(fs_samples: FlankSamples, motion, wall: CSWall, phi, tip_t
 def tooth_outline_clearance(fs_samples, motion, wall, tip_theta: float, half_pitch_angle: float, phi) -> np.ndarray:
     """:func:`tooth_clearance` solved over the FS outline (:func:`outline_clearance`), both flanks."""
     phi = np.atleast_1d(np.asarray(phi, dtype=float))
-    c = outline_clearance(fs_samples, motion, wall, np.concatenate([phi, -phi]), tip_theta, half_pitch_angle)
+    c = outline_clearance(fs_samples, motion, wall, np.concatenate([phi, -phi]), tip_theta, half_pitch_angle, paired=True)
     return np.minimum(c[: phi.size], c[phi.size:])
 
 
@@ -401,37 +416,49 @@ def meshing(fs_samples, motion, wall, tip_theta: float, half_pitch_angle: float,
     def tooth_at(x):
         return tooth_clearance(fs_samples, motion, wall, tip_theta, half_pitch_angle, x)
 
+    solved = {}
+
     def exact_at(x):
-        # The extremes are solved over the FS outline too, not read on its samples.
-        return tooth_outline_clearance(fs_samples, motion, wall, tip_theta, half_pitch_angle, x)
+        # The extremes are solved over the FS outline too, not read on its samples. Each phi once: a
+        # zoom round's bracket ends are samples of the round before.
+        x = np.asarray(x, dtype=float).ravel().tolist()
+        todo = sorted({v for v in x if v not in solved})
+        if todo:
+            solved.update(zip(todo, tooth_outline_clearance(fs_samples, motion, wall, tip_theta, half_pitch_angle,
+                                                            np.array(todo)).tolist()))
+        return np.array([solved[v] for v in x])
 
     near = tooth <= near_tolerance
     flips = np.nonzero(near[1:] != near[:-1])[0]
     edges = {}
     if flips.size:
-        roots = solve_bracketed(lambda x: tooth_at(x) - near_tolerance, phi[flips], phi[flips + 1],
-                                tooth[flips] - near_tolerance, tooth[flips + 1] - near_tolerance, xtol=1e-9)
+        roots = solve_bracketed(lambda x, _open: tooth_at(x) - near_tolerance, phi[flips], phi[flips + 1],
+                                tooth[flips] - near_tolerance, tooth[flips + 1] - near_tolerance, xtol=1e-9,
+                                indexed=True)
         edges = dict(zip(flips.tolist(), roots.tolist()))
     near_runs = _runs(phi, near, edges)
     if meshing_start is None:
         contact_intervals = near_runs
         meshing_start = near_runs[-1][1] if near_runs else float("nan")
     share = sum(b - a for a, b in contact_intervals) / (math.pi / 2)
-    # The smallest clearance over the whole motion (both flanks): the best sample, then three rounds of
-    # 17 samples zooming in on it (to 1/512 of the grid step).
+    # Both extremes zoom together (one outline solve per round for both): the smallest clearance over
+    # the whole motion (both flanks) from its best sample, and the largest clearance while meshing,
+    # phi in [0, meshing start], from its best sample (the peak may sit on a kink, where the closest FS
+    # point changes); each round takes 17 samples between the best one's neighbours (to 1/512 of the
+    # grid step after three rounds).
     j = int(np.argmin(tooth))
-    min_phi, neg = maximise_zoom(lambda z: -exact_at(z), phi[max(j - 1, 0)], phi[min(j + 1, n - 1)])
-    min_c = -neg
-    at = clearance(fs_samples, motion, wall, np.array([min_phi, -min_phi]), tip_theta, half_pitch_angle)
-    side = int(np.argmin(at.clearance))
-    max_in, max_phi = float("nan"), float("nan")
+    lo, hi, sign = [phi[max(j - 1, 0)]], [phi[min(j + 1, n - 1)]], [-1.0]
     if math.isfinite(meshing_start):
-        # The largest clearance while meshing, phi in [0, meshing start]: best sample, then the same zoom
-        # between its neighbours (the peak may sit on a kink, where the closest FS point changes).
         grid = np.append(phi[phi < meshing_start], meshing_start)
         vals = np.append(tooth[phi < meshing_start], tooth_at(np.array([meshing_start])))
         k = int(np.argmax(vals))
-        max_phi, max_in = maximise_zoom(exact_at, grid[max(k - 1, 0)], grid[min(k + 1, grid.size - 1)])
+        lo, hi, sign = lo + [grid[max(k - 1, 0)]], hi + [grid[min(k + 1, grid.size - 1)]], sign + [1.0]
+    sign = np.array(sign)
+    best_phi, best = maximise_zoom(lambda z: sign[:, None] * exact_at(z).reshape(z.shape), lo, hi)
+    min_phi, min_c = float(best_phi[0]), float(-best[0])
+    max_in, max_phi = (float(best[1]), float(best_phi[1])) if sign.size > 1 else (float("nan"), float("nan"))
+    at = clearance(fs_samples, motion, wall, np.array([min_phi, -min_phi]), tip_theta, half_pitch_angle)
+    side = int(np.argmin(at.clearance))
     return Meshing(phi, tooth, right, left, meshing_start, list(contact_intervals), share, near_tolerance,
                    near_runs, sum(b - a for a, b in near_runs) / (math.pi / 2), min_c, min_phi,
                    str(at.part[side]), float(at.radius[side]), max_in, max_phi)
