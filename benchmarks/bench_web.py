@@ -8,9 +8,10 @@ next. The latency is measured in the page with performance.now(): from the input
 update painted (the first task after the next frame's paint once the page has applied the answer).
 The page's own bookkeeping (``window.designer.timing``) splits it up:
 
-- ``request``: the POST /api/evaluate until its answer's headers (server work and transport),
-  ``server`` of it the server's own time (design parsed, evaluated, plot data), ``evaluate`` of that
-  the evaluation;
+- ``request``: the POST /api/evaluate until its answer's headers; ``handler`` of it the server's
+  request handler (its Server-Timing header: body read, thread hand-over, live view, encoding), the
+  rest is transport; ``server`` of the handler the live view (design parsed, evaluated, plot data),
+  ``evaluate`` of that the evaluation;
 - ``json``: reading the answer's body, ``tables``: checks, figures and fields updated, ``plots``:
   the four charts drawn, ``paint``: the browser's style, layout and paint of it.
 
@@ -35,7 +36,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-PARTS = ("total", "request", "server", "evaluate", "json", "tables", "plots", "paint")
+PARTS = ("total", "request", "handler", "server", "evaluate", "json", "tables", "plots", "paint")
 
 # Measures any version of the page the same way: the input event's time, and the first task after
 # the paint that follows the page's showView (the function that applies an answer).
@@ -81,7 +82,7 @@ def _change(page, value: str) -> tuple[float, dict | None]:
     page.wait_for_function(f"window.benchPainted.length > {n} && !window.designer.inflight", timeout=60_000)
     total = page.evaluate("window.benchPainted.slice(-1)[0]")
     parts = page.evaluate("window.designer.timing.slice(-1)[0]")
-    return total, parts if parts and "paint" in parts else None
+    return total, parts if parts and parts.get("handler") is not None else None
 
 
 def main(argv=None) -> int:
@@ -129,8 +130,9 @@ def main(argv=None) -> int:
               f"max {max(totals['other']):.0f}); ratio this/other {median['this'] / median['other']:.3f}")
     if rows:
         part = {k: statistics.median(r[k] for r in rows) for k in PARTS}
-        print(f"  request {part['request']:.1f} ms: server {part['server']:.1f} ms (evaluation {part['evaluate']:.1f} ms), "
-              f"transport {part['request'] - part['server']:.1f} ms")
+        print(f"  request {part['request']:.1f} ms: server's handler {part['handler']:.1f} ms (live view "
+              f"{part['server']:.1f} ms, of it evaluation {part['evaluate']:.1f} ms), transport "
+              f"{part['request'] - part['handler']:.1f} ms")
         print(f"  page: json {part['json']:.1f} ms, tables {part['tables']:.1f} ms, plots {part['plots']:.1f} ms, "
               f"paint {part['paint']:.1f} ms; answer {rows[-1].get('bytes') or 0:.0f} bytes")
         result["parts_ms"] = part

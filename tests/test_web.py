@@ -396,9 +396,9 @@ def test_page_follows_a_change_shows_a_bad_value_and_saves(server, tmp_path):
         # Reported, not asserted (speed is benchmarked: benchmarks/bench_web.py); measured by the page
         # itself from the input event to the update painted.
         print(f"\nupdate latency after a change of a_0: {t['total']:.0f} ms input to painted "
-              f"(server {t['server']:.0f} ms, of which evaluation {t['evaluate']:.0f} ms; "
-              f"transport {t['request'] - t['server']:.0f} ms; page {t['json'] + t['tables'] + t['plots'] + t['paint']:.0f} ms)")
-        assert t["total"] >= t["request"] >= t["server"] >= t["evaluate"] > 0
+              f"(server {t['handler']:.0f} ms, of which evaluation {t['evaluate']:.0f} ms; "
+              f"transport {t['request'] - t['handler']:.0f} ms; page {t['json'] + t['tables'] + t['plots'] + t['paint']:.0f} ms)")
+        assert t["total"] >= t["request"] >= t["handler"] >= t["server"] >= t["evaluate"] > 0
         assert page.evaluate("window.designer.design.rack.pressure_angle_deg") == 16.0
         after_checks = _table(page, "#checks")
         after_curve = page.locator('#plot-clearance path[data-name="right flank"]').get_attribute("d")

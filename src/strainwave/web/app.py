@@ -28,6 +28,7 @@ import json
 import multiprocessing
 import shutil
 import sys
+import time
 import tomllib
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
@@ -130,8 +131,13 @@ def create_app(file: Path | None = None, out: Path | None = None) -> Starlette:
                              "out": str(out) if out is not None else None})
 
     async def evaluate(request):
+        start = time.perf_counter()
         body = await _body(request)
-        return FastJSONResponse(await run_in_threadpool(service.live_view, body.get("design"), rule))
+        response = FastJSONResponse(await run_in_threadpool(service.live_view, body.get("design"), rule))
+        # The handler's whole time (body read, thread hand-over, live view, encoding): the page's
+        # latency bookkeeping tells the server's share from the network's with it.
+        response.headers["Server-Timing"] = f"handler;dur={1e3 * (time.perf_counter() - start):.2f}"
+        return response
 
     async def sensitivity(request):
         body = await _body(request)

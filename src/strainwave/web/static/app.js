@@ -13,7 +13,12 @@ window.designer = state;   // the browser test reads latencies here
 async function api(path, body, method, marks) {
   const r = await fetch(path, {method: method || (body === undefined ? "GET" : "POST"),
     headers: {"Content-Type": "application/json"}, body: body === undefined ? undefined : JSON.stringify(body)});
-  if (marks) { marks.answered = performance.now(); marks.bytes = Number(r.headers.get("content-length")) || null; }
+  if (marks) {
+    marks.answered = performance.now();
+    marks.bytes = Number(r.headers.get("content-length")) || null;
+    const handler = /handler;dur=([\d.]+)/.exec(r.headers.get("server-timing") || "");
+    marks.handler = handler ? Number(handler[1]) : null;
+  }
   const type = r.headers.get("content-type") || "";
   const data = type.includes("json") ? await r.json() : await r.blob();
   return {ok: r.ok, status: r.status, data, headers: r.headers};
@@ -59,14 +64,15 @@ async function evaluateNow() {
   marks.drawn = performance.now();
   if (seq === state.seq) {
     await afterPaint();
-    // From the input event to the update painted; its parts: waiting for an earlier request,
-    // the request (server, transport), reading the JSON, tables and fields, plots, layout and paint.
+    // From the input event to the update painted; its parts: waiting for an earlier request, the
+    // request (of it the server's handler, of that the live view, of that the evaluation; the rest
+    // is transport), reading the JSON, tables and fields, plots, layout and paint.
     const done = performance.now(), ms = done - t0, ev = r.ok ? r.data : {};
     state.latency.push(ms);
     state.timing.push({total: ms, waited: marks.sent - t0, request: (marks.answered || marks.parsed) - marks.sent,
                        json: marks.parsed - (marks.answered || marks.parsed), tables: (marks.applied || marks.drawn) - marks.parsed,
                        plots: marks.drawn - (marks.applied || marks.drawn), paint: done - marks.drawn,
-                       evaluate: r.ok ? ev.evaluate_ms : null, server: r.ok ? ev.server_ms : null,
+                       evaluate: r.ok ? ev.evaluate_ms : null, server: r.ok ? ev.server_ms : null, handler: marks.handler,
                        bytes: marks.bytes});
     if (r.ok) setStatus(ev.passed ? "pass" : "fail",
       `updated in ${ms.toFixed(0)} ms (server ${ev.server_ms.toFixed(0)} ms, of which evaluation ${ev.evaluate_ms.toFixed(0)} ms)`);
