@@ -17,7 +17,7 @@ import numpy as np
 from strainwave.design.figures import design_checks, edge_contact_of, key_figures
 from strainwave.meshing.checks import recommended_ranges
 from strainwave.meshing.double_envelope import (ADDENDUM_SOURCES, BOTH_SIDES, DEDENDUM_SOURCES,
-                                                SMOOTH_ADDENDUM_SOURCES, EnvelopeGap, envelope_gaps)
+                                                SMOOTH_ADDENDUM_SOURCES, EnvelopeGap, gap_extremes, zone_samples)
 from strainwave.meshing.conjugate import (ROOT_ZONE_MODULES, Conjugate, PointSolver, conjugate_contact,
                                           corner_wall_distance)
 from strainwave.meshing.circular_spline import CSWall, assemble_wall, candidates, wall_composition
@@ -197,16 +197,17 @@ class Evaluation:
 GAP_SOURCES = ADDENDUM_SOURCES + DEDENDUM_SOURCES
 
 
-def _gap_window(branches, gap: EnvelopeGap, r_low: float, r_high: float, margin: float = math.radians(5.0)):
-    """phi range (rad) of the points of E_A (FS addendum, tip corner) and E_D near the gap zone, widened.
+def _gap_window(branches, theta: np.ndarray, r_low: float, r_high: float, margin: float = math.radians(5.0)):
+    """phi range (rad) of the points of E_A (FS addendum, tip corner) and E_D near the gap zone (the
+    comparison's sample angles ``theta``), widened.
 
     A 0.1 % change of r or w_0 moves these branches by far less than the margin, so the sensitivity
     runs solve the envelope on this window only.
     """
-    if not gap.theta.size:
+    if not theta.size:
         return (-math.pi / 2, math.pi / 2)
     # Points on (or near) the rays the gap compares: the polar-angle range of the comparison, widened.
-    t_lo, t_hi = gap.theta.min(), gap.theta.max()
+    t_lo, t_hi = theta.min(), theta.max()
     widen = 0.5 * (t_hi - t_lo) + 1e-4
     phis = []
     for b in branches:
@@ -221,17 +222,16 @@ def _gap_window(branches, gap: EnvelopeGap, r_low: float, r_high: float, margin:
     return (max(-math.pi / 2, float(allphi.min()) - margin), min(math.pi / 2, float(allphi.max()) + margin))
 
 
-def _gaps(cand_sets, drive, count: int, corner_sides=BOTH_SIDES) -> list[tuple[EnvelopeGap, EnvelopeGap]]:
-    """For each candidate set: E_A (smooth FS addendum) against E_D, and E_A extended by the tip corner's
-    path against E_D (its extremes ``corner_sides``), all compared in one batch."""
-    jobs = [job for cands in cand_sets
-            for job in ((cands, SMOOTH_ADDENDUM_SOURCES, BOTH_SIDES), (cands, ADDENDUM_SOURCES, corner_sides))]
-    gaps = envelope_gaps(jobs, drive.cs_tip_radius, drive.cs_pitch_radius, count)
-    return list(zip(gaps[0::2], gaps[1::2]))
+def _gap_jobs(cands, corner_sides=BOTH_SIDES) -> list:
+    """E_A (smooth FS addendum) against E_D, and E_A extended by the tip corner's path against E_D (its
+    extremes ``corner_sides``): two jobs of :func:`~strainwave.meshing.double_envelope.zone_samples`."""
+    return [(cands, SMOOTH_ADDENDUM_SOURCES, BOTH_SIDES), (cands, ADDENDUM_SOURCES, corner_sides)]
 
 
-def _gap_sensitivity(design, accuracy, phi_range, rack, fs) -> dict:
-    """The gap figures with r and with w_0 changed by -+0.1 %, the four envelopes solved together."""
+def _sensitivity_samples(design, accuracy, phi_range, rack, fs) -> tuple[list, list]:
+    """The gap comparisons with r and with w_0 changed by -+0.1 %: (run labels, two zone samples per
+    run), the four envelopes solved together. E_D outside the E_A with the tip corner is not reported,
+    so not measured."""
     d = design.drive
     runs = {}
     for label, kw in (("neutral_radius", "neutral_radius"), ("max_radial_deformation", "w0")):
@@ -241,13 +241,15 @@ def _gap_sensitivity(design, accuracy, phi_range, rack, fs) -> dict:
             tooth = generate_flexspline(design, rack, value, check_undercut=False) if kw == "neutral_radius" else fs
             runs[f"{label}{'+' if sign > 0 else '-'}0.1%"] = (tooth, motion_of(design, **{kw: value}))
     branches = envelopes_of(list(runs.values()), accuracy, sources=GAP_SOURCES, phi_range=phi_range)
-    sens = {}
-    # E_D outside the E_A with the tip corner is not reported: not measured.
-    gaps = _gaps([candidates(br) for br in branches], d, accuracy.gap_count, corner_sides=(1,))
-    for key, (g, gc) in zip(runs, gaps):
-        sens[key] = {"gap_addendum_outside_mm": g.addendum_outside, "gap_dedendum_outside_mm": g.dedendum_outside,
-                     "gap_addendum_outside_with_tip_corner_mm": gc.addendum_outside}
-    return sens
+    jobs = [job for br in branches for job in _gap_jobs(candidates(br), corner_sides=(1,))]
+    return list(runs), zone_samples(jobs, d.cs_tip_radius, d.cs_pitch_radius, accuracy.gap_count)
+
+
+def _sensitivity_figures(labels, gaps) -> dict:
+    """The reported gap figures of each sensitivity run (its two comparisons in ``gaps``)."""
+    return {key: {"gap_addendum_outside_mm": g.addendum_outside, "gap_dedendum_outside_mm": g.dedendum_outside,
+                  "gap_addendum_outside_with_tip_corner_mm": gc.addendum_outside}
+            for key, g, gc in zip(labels, gaps[0::2], gaps[1::2])}
 
 
 def _cs_tip_theta(wall: CSWall, drive) -> float:
@@ -283,13 +285,20 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
         wall = assemble_wall(cands, d.cs_tip_radius, math.pi / d.circular_spline_teeth, accuracy.wall_theta_count)
         tip_theta = _cs_tip_theta(wall, d)
     composition = wall_composition(wall, tip_theta)
-    [(gap, gap_corner)] = _gaps([[] if imported else cands], d, accuracy.gap_count)
-    sens = {}
+    samples = zone_samples(_gap_jobs([] if imported else cands), d.cs_tip_radius, d.cs_pitch_radius,
+                           accuracy.gap_count)
+    labels = []
     if sensitivity and not imported:
-        window = _gap_window(branches, gap_corner, d.cs_tip_radius, d.cs_pitch_radius)
+        corner = samples[1].theta if samples[1] is not None else np.empty(0)
+        window = _gap_window(branches, corner, d.cs_tip_radius, d.cs_pitch_radius)
         # Half the grids: the gap figures stay within about 1 nm of the 4x-refined run, far inside the
         # 0.3-0.5 um a 0.1 % change of r or w_0 moves them by on the example.
-        sens = _gap_sensitivity(design, accuracy.refined(0.5), window, rack, fs)
+        labels, more = _sensitivity_samples(design, accuracy.refined(0.5), window, rack, fs)
+        samples += more
+    # The extremes of the design's comparisons and of its sensitivity runs', measured in one batch.
+    gaps = gap_extremes(samples, d.cs_tip_radius, d.cs_pitch_radius)
+    gap, gap_corner = gaps[:2]
+    sens = _sensitivity_figures(labels, gaps[2:])
     root = _cs_root_radius(wall, tip_theta)
     r_work = root - ROOT_ZONE_MODULES * d.module
     ideal, built = _as_built(design, fs, wall, tip_theta, root)

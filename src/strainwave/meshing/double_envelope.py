@@ -221,12 +221,50 @@ def _split(values, sizes):
     return np.split(values, np.cumsum(sizes)[:-1])
 
 
-def envelope_gaps(jobs, r_low: float, r_high: float, count: int = 801) -> list[EnvelopeGap]:
-    """:func:`envelope_gap` of several comparisons at once, one :class:`EnvelopeGap` each: ``jobs`` are
-    (cands, addendum_sources, sides), ``sides`` the extremes to measure (BOTH_SIDES, or (1,) for E_A
-    outside E_D alone). Every stage runs on all of them in one vectorised call.
-    """
-    out = [_no_gap() for _ in jobs]
+@dataclass(frozen=True)
+class ZoneSamples:
+    """One comparison's first-order samples on its zone (:func:`zone_samples`): E_A's candidates,
+    E_D's, the extremes to measure, and the sample angles with both envelopes' R and the signed
+    distance there (:class:`EnvelopeGap`'s arrays)."""
+
+    cand_a: list
+    cand_d: list
+    sides: tuple
+    theta: np.ndarray
+    radius_a: np.ndarray
+    radius_d: np.ndarray
+    distance: np.ndarray
+
+
+class _Envelopes:
+    """E_A and E_D of several comparisons (job k: ``pairs[k]`` = (E_A's candidates, E_D's)) on the
+    zone [r_low, r_high]."""
+
+    def __init__(self, pairs, r_low: float, r_high: float):
+        self.groups = CandidateGroups([a for a, _ in pairs] + [d for _, d in pairs])
+        self.group_a, self.group_d = np.arange(len(pairs)), len(pairs) + np.arange(len(pairs))
+        self.r_low, self.r_high = r_low, r_high
+
+    def signed(self, theta, job):
+        """(R of E_A, R of E_D, signed normal distance E_A - E_D: NaN where the outer of the two is
+        outside the zone) at polar angles ``theta``, each in its job's envelopes. The distance is the
+        radial difference times the radial component of E_D's unit normal (first order)."""
+        r, w = self.groups.reach(np.concatenate([theta, theta]),
+                                 np.concatenate([self.group_a[job], self.group_d[job]]))
+        r_a, r_d, w_d = r[:theta.size], r[theta.size:], w[theta.size:]
+        slope = self.groups.curves(theta, w_d, 1)
+        both = np.isfinite(r_a) & np.isfinite(r_d)          # -inf where an envelope does not reach
+        outer = np.maximum(r_a, r_d)
+        both[both] &= (outer[both] >= self.r_low - ZONE_SLACK) & (outer[both] <= self.r_high + ZONE_SLACK)
+        dist = np.full(theta.shape, np.nan)
+        dist[both] = (r_a[both] - r_d[both]) * r_d[both] / np.sqrt(r_d[both] ** 2 + slope[both] ** 2)
+        return r_a, r_d, dist
+
+
+def zone_samples(jobs, r_low: float, r_high: float, count: int = 801) -> list:
+    """The first stage of :func:`envelope_gaps`: for each job (cands, addendum_sources, sides), its
+    :class:`ZoneSamples`, or None where E_A or E_D is missing or never in the zone."""
+    out = [None] * len(jobs)
     live = []
     for i, (cands, sources, sides) in enumerate(jobs):
         cand_a = [c for c in cands if c.source in sources]
@@ -235,23 +273,8 @@ def envelope_gaps(jobs, r_low: float, r_high: float, count: int = 801) -> list[E
             live.append((i, cand_a, cand_d, tuple(sides)))
     if not live:
         return out
-    groups = CandidateGroups([a for _, a, _, _ in live] + [d for _, _, d, _ in live])
-    group_a, group_d = np.arange(len(live)), len(live) + np.arange(len(live))
-
-    def signed(theta, job):
-        """(R of E_A, R of E_D, signed normal distance E_A - E_D: NaN where the outer of the two is
-        outside the zone) at polar angles ``theta``, each in its job's envelopes. The distance is the
-        radial difference times the radial component of E_D's unit normal (first order)."""
-        r, w = groups.reach(np.concatenate([theta, theta]), np.concatenate([group_a[job], group_d[job]]))
-        r_a, r_d, w_d = r[:theta.size], r[theta.size:], w[theta.size:]
-        slope = groups.curves(theta, w_d, 1)
-        both = np.isfinite(r_a) & np.isfinite(r_d)          # -inf where an envelope does not reach
-        outer = np.maximum(r_a, r_d)
-        both[both] &= (outer[both] >= r_low - ZONE_SLACK) & (outer[both] <= r_high + ZONE_SLACK)
-        dist = np.full(theta.shape, np.nan)
-        dist[both] = (r_a[both] - r_d[both]) * r_d[both] / np.sqrt(r_d[both] ** 2 + slope[both] ** 2)
-        return r_a, r_d, dist
-
+    envelopes = _Envelopes([(a, d) for _, a, d, _ in live], r_low, r_high)
+    groups = envelopes.groups
     # Where the outer envelope lies in the zone, on a coarse grid over all the candidates' angles.
     coarse = np.stack([np.linspace(max(0.0, min(c.theta_min for c in a + d)), max(c.theta_max for c in a + d),
                                    count * 4) for _, a, d, _ in live])
@@ -279,11 +302,24 @@ def envelope_gaps(jobs, r_low: float, r_high: float, count: int = 801) -> list[E
         fine.append(np.unique(np.concatenate([np.linspace(t_lo, t_hi, count), ends[(ends >= t_lo) & (ends <= t_hi)]])))
     theta = np.concatenate(fine)
     job = np.repeat(kept, [f.size for f in fine])
-    ra, rd, dist = signed(theta, job)
+    ra, rd, dist = envelopes.signed(theta, job)
     ok = np.isfinite(dist)
     theta, job, ra, rd, dist = theta[ok], job[ok], ra[ok], rd[ok], dist[ok]
     sizes = np.diff(np.searchsorted(job, np.append(kept, len(live))))
-    samples = dict(zip(kept, zip(*(_split(v, sizes) for v in (theta, ra, rd, dist)))))
+    for k, arrays in zip(kept, zip(*(_split(v, sizes) for v in (theta, ra, rd, dist)))):
+        i, a, d, sides = live[k]
+        out[i] = ZoneSamples(a, d, sides, *arrays)
+    return out
+
+
+def gap_extremes(samples, r_low: float, r_high: float) -> list[EnvelopeGap]:
+    """The second stage of :func:`envelope_gaps`, for any number of :func:`zone_samples` results put
+    together (one call measures all their extremes): one :class:`EnvelopeGap` each (NaN for None)."""
+    out = [_no_gap() for _ in samples]
+    live = [(i, z) for i, z in enumerate(samples) if z is not None]
+    if not live:
+        return out
+    envelopes = _Envelopes([(z.cand_a, z.cand_d) for _, z in live], r_low, r_high)
 
     def measured(items):
         """For each (job, sign, angles): (angles where both envelopes are in the zone, signed exact
@@ -295,11 +331,11 @@ def envelope_gaps(jobs, r_low: float, r_high: float, count: int = 801) -> list[E
         th = np.concatenate([x for _, _, x in items])
         jb = np.repeat([k for k, _, _ in items], [x.size for _, _, x in items])
         sg = np.repeat([s for _, s, _ in items], [x.size for _, _, x in items])
-        r_a, r_d, d = signed(th, jb)
+        r_a, r_d, d = envelopes.signed(th, jb)
         ok = np.isfinite(d)
         th, jb, sg, r_a, r_d, d = th[ok], jb[ok], sg[ok], r_a[ok], r_d[ok], d[ok]
-        exact = nearest_distance(np.where(sg > 0, r_a, r_d), th, groups,
-                                 np.where(sg > 0, group_d[jb], group_a[jb]), np.abs(d))
+        exact = nearest_distance(np.where(sg > 0, r_a, r_d), th, envelopes.groups,
+                                 np.where(sg > 0, envelopes.group_d[jb], envelopes.group_a[jb]), np.abs(d))
         value = np.where(sg * d >= 0, exact, -exact)
         kept_before = np.concatenate([[0], np.cumsum(ok)])[np.cumsum([0] + [x.size for _, _, x in items])]
         counts = np.diff(kept_before)
@@ -310,10 +346,10 @@ def envelope_gaps(jobs, r_low: float, r_high: float, count: int = 801) -> list[E
     # stages: the exact distance is the costly part). The extreme may sit on a kink of E_A or E_D (where
     # their winning branch changes), so no smoothness is assumed.
     extremes = []
-    for k in kept:
-        t, _, _, dk = samples[k]
-        for sign in live[k][3]:
-            i = int(np.argmax(sign * dk))
+    for k, (_, z) in enumerate(live):
+        t = z.theta
+        for sign in z.sides:
+            i = int(np.argmax(sign * z.distance))
             lo, hi = t[max(i - 1, 0)], t[min(i + 1, len(t) - 1)]
             extremes.append((k, sign, np.unique(np.concatenate([np.linspace(lo, hi, 33), t[max(i - 1, 0):i + 2]]))))
     first = measured(extremes)
@@ -336,12 +372,20 @@ def envelope_gaps(jobs, r_low: float, r_high: float, count: int = 801) -> list[E
         else:
             found[k, sign] = (max(0.0, float(value[j])), float(r_loc[j]))
     nan = (float("nan"), float("nan"))
-    for k in kept:
-        t, a, d, dk = samples[k]
-        rr = np.concatenate([a, d])
-        out[live[k][0]] = EnvelopeGap(*found.get((k, 1), nan), *found.get((k, -1), nan),
-                                      (float(rr.min()), float(rr.max())), t, a, d, dk)
+    for k, (i, z) in enumerate(live):
+        rr = np.concatenate([z.radius_a, z.radius_d])
+        out[i] = EnvelopeGap(*found.get((k, 1), nan), *found.get((k, -1), nan),
+                             (float(rr.min()), float(rr.max())), z.theta, z.radius_a, z.radius_d, z.distance)
     return out
+
+
+def envelope_gaps(jobs, r_low: float, r_high: float, count: int = 801) -> list[EnvelopeGap]:
+    """:func:`envelope_gap` of several comparisons at once, one :class:`EnvelopeGap` each: ``jobs`` are
+    (cands, addendum_sources, sides), ``sides`` the extremes to measure (BOTH_SIDES, or (1,) for E_A
+    outside E_D alone). Every stage runs on all of them in one vectorised call: :func:`zone_samples`,
+    then :func:`gap_extremes`.
+    """
+    return gap_extremes(zone_samples(jobs, r_low, r_high, count), r_low, r_high)
 
 
 def envelope_gap(cands, r_low: float, r_high: float, count: int = 801,
