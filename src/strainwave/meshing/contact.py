@@ -35,7 +35,7 @@ import numpy as np
 from strainwave.meshing.circular_spline import CSWall
 from strainwave.geometry.curves import sample_count
 from strainwave.meshing.roots import maximise_zoom, shifted_grid, solve_bracketed
-from strainwave.drive.kinematics import to_cs
+from strainwave.drive.kinematics import MotionState, to_cs
 
 
 @dataclass(frozen=True)
@@ -327,7 +327,9 @@ def outline_clearance(fs_samples: FlankSamples, motion, wall: CSWall, phi, tip_t
     rows, parts = np.concatenate(rows * 2), np.concatenate(parts * 2)
     a, b = np.concatenate(lo + mid), np.concatenate(mid + hi)
     a, b = np.minimum(a, b), np.maximum(a, b)           # some FS curves run with decreasing u
-    sub = motion.state(phi[rows]).per_point()
+    # Each search row's motion state is its phi's (the same values as evaluated again).
+    sub = MotionState(state.turn[rows, None], state.turn_rate[rows, None], state.origin[rows, None, :],
+                      state.origin_rate[rows, None, :])
     steps = np.linspace(0.0, 1.0, ZOOM_POINTS)
     lowest = np.full(a.shape, np.inf)
     for _ in range(ZOOM_ROUNDS):
