@@ -116,6 +116,25 @@ class Hermite:
             return c1.take(k) + dt * (2 * c2.take(k) + 3 * dt * c3.take(k))
         return 2 * c2.take(k) + 6 * dt * c3.take(k)
 
+    def taylor(self, p) -> np.ndarray:
+        """(4, n) coefficients of the cubic about each p: y, y', y''/2 there and the piece's c3 (the
+        piece starting at or after p), one search for all four (the values of ``h(p)``, ``h(p, 1)``...)."""
+        p = np.asarray(p, dtype=float)
+        if self._rows is None:
+            self._prepare()
+        k = self._inner.searchsorted(p, side="right")
+        return _taylor(self._rows, k, p - self.x.take(k))
+
+
+def _taylor(rows, k, dt) -> np.ndarray:
+    c0, c1, c2, c3 = (r.take(k) for r in rows)
+    out = np.empty((4,) + dt.shape)
+    out[0] = c0 + dt * (c1 + dt * (c2 + dt * c3))
+    out[1] = c1 + dt * (2 * c2 + 3 * dt * c3)
+    out[2] = 0.5 * (2 * c2 + 6 * dt * c3)
+    out[3] = c3
+    return out
+
 
 class HermiteSet:
     """Several :class:`Hermite` curves evaluated at once: ``hs(t, member, derivative)`` is
@@ -162,6 +181,12 @@ class HermiteSet:
         if derivative == 1:
             return c1.take(k) + dt * (2 * c2.take(k) + 3 * dt * c3.take(k))
         return 2 * c2.take(k) + 6 * dt * c3.take(k)
+
+    def taylor(self, t, member) -> np.ndarray:
+        """:meth:`Hermite.taylor` of each t's member."""
+        t = np.asarray(t, dtype=float)
+        k = self.interval(t, member)
+        return _taylor(self._rows, k, t - self._left.take(k))
 
 
 @dataclass(frozen=True)
