@@ -18,8 +18,9 @@ Everything is exact on the interpolants, whatever the grids:
 * the theta-sets are bounded by the roots of three piecewise cubics (R_c - R_wall + tolerance,
   R_c - r_aG, R_root - 0.01 m - R_c), found on every cubic piece between the critical points of the
   cubic, so no stretch is missed however short;
-* each stretch is mapped to phi through exact envelope points: at its ends the point of the envelope
-  on the ray theta is solved for (u, phi) by Newton's method on f(u, phi) = 0 and the ray condition;
+* each stretch is mapped to phi through exact envelope points (:mod:`strainwave.meshing.ray_points`):
+  at its ends the point of the envelope on the ray theta is solved for (u, phi) by Newton's method on
+  f(u, phi) = 0 and the ray condition;
   an extreme of phi inside the stretch (an envelope fold: the FS leaves the CS there) is refined by
   golden-section search on the same exact points;
 * the phi-sets of all stretches are joined over the quarter wave: the right flank at +phi and, by
@@ -33,13 +34,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from strainwave.drive.kinematics import to_cs
-from strainwave.errors import ConvergenceError
-from strainwave.meshing.circular_spline import Candidate, Hermite, HermiteSet
-from strainwave.meshing.envelope import _condition_terms
+from strainwave.meshing.circular_spline import Hermite, HermiteSet
+from strainwave.meshing.ray_points import CORNER, PointSolver, phi_ranges
 from strainwave.meshing.roots import maximise_bracketed, solve_bracketed
-
-CORNER = "FS tip corner"
 
 #: Depth (in modules) of the CS root zone: the working zone ends this far below the CS root.
 ROOT_ZONE_MODULES = 0.01
@@ -209,134 +206,6 @@ def boundary_stretches(cands, wall, r_low: float, r_high: float, tolerance: floa
     return out
 
 
-class PointSolver:
-    """Exact envelope points on a ray: (u, phi) with f(u, phi) = 0 and polar angle theta (or the corner's).
-
-    ``segments`` maps FS part names to segments; ``corner`` is the tip corner (tooth frame).
-    """
-
-    def __init__(self, segments: dict, corner, motion):
-        self.segments = segments
-        self.corner = np.asarray(corner, dtype=float)
-        self.motion = motion
-
-    def _theta(self, seg, u, phi):
-        p = seg.point(u) if seg is not None else np.broadcast_to(self.corner, u.shape + (2,))
-        P = to_cs(p, self.motion.state(phi))
-        return np.arctan2(P[..., 0], P[..., 1])
-
-    def phi_at(self, cand: Candidate, theta) -> np.ndarray:
-        """Exact phi (rad) at which ``cand``'s curve passes the rays ``theta`` (inside its theta range)."""
-        theta = np.atleast_1d(np.asarray(theta, dtype=float))
-        phi0 = np.interp(theta, cand.theta, cand.phi)
-        if cand.source == CORNER:
-            return self._corner(cand, theta)
-        seg = self.segments[cand.source]
-        u0 = np.interp(theta, cand.theta, cand.u)
-        return self._smooth(seg, theta, u0, phi0)
-
-    def _corner(self, cand: Candidate, theta):
-        # The corner's polar angle is monotone along its candidate: bracket each ray between the
-        # neighbouring exact samples and solve (safeguarded, to 1e-15 rad).
-        k = np.clip(np.searchsorted(cand.theta, theta, side="right") - 1, 0, cand.theta.size - 2)
-        lo, hi = cand.phi[k], cand.phi[k + 1]
-        zeros = np.zeros(theta.shape)
-
-        def g(p):
-            return self._theta(None, zeros, p) - theta
-
-        return solve_bracketed(g, lo, hi, g(lo), g(hi), xtol=1e-15)
-
-    def _terms(self, seg, u, phi):
-        """f(u, phi) and the point's polar angle at every (u, phi) (one motion and one profile call)."""
-        p, n = seg.point_normal(u)
-        state = self.motion.state(phi)
-        k, a, b = _condition_terms(state)
-        f = (n[..., 0] * p[..., 1] - n[..., 1] * p[..., 0]) * k + n[..., 0] * a + n[..., 1] * b
-        P = to_cs(p, state)
-        return f, np.arctan2(P[..., 0], P[..., 1])
-
-    def _newton(self, seg, u, phi, residual, what: str):
-        """Newton's method on two residuals of (u, phi), Jacobian by central differences (steps 1e-6)."""
-        span = abs(seg.u_end - seg.u_start)
-        hu, hp = 1e-6 * span, 1e-6
-        du_ = np.array([0.0, hu, -hu, 0.0, 0.0])[:, None]
-        dp_ = np.array([0.0, 0.0, 0.0, hp, -hp])[:, None]
-        for _ in range(40):
-            r1, r2 = residual(u[None, :] + du_, phi[None, :] + dp_)
-            a11, a21 = (r1[1] - r1[2]) / (2 * hu), (r2[1] - r2[2]) / (2 * hu)
-            a12, a22 = (r1[3] - r1[4]) / (2 * hp), (r2[3] - r2[4]) / (2 * hp)
-            det = a11 * a22 - a12 * a21
-            with np.errstate(divide="ignore", invalid="ignore"):
-                du = (r1[0] * a22 - r2[0] * a12) / det
-                dp = (a11 * r2[0] - a21 * r1[0]) / det
-            if not np.all(np.isfinite(du) & np.isfinite(dp)):
-                break
-            u, phi = u - du, phi - dp
-            if np.all((np.abs(du) <= 1e-13 * span) & (np.abs(dp) <= 1e-13)):
-                return u, phi
-        raise ConvergenceError(f"conjugate: {what} of {seg.name} did not converge")
-
-    def _smooth(self, seg, theta, u, phi):
-        def residual(uu, pp):
-            f, th = self._terms(seg, uu, pp)
-            return f, th - theta[None, :]
-        return self._newton(seg, u, phi, residual, "the envelope point on a ray")[1]
-
-    def fold(self, cand: Candidate, k: int) -> tuple[float, float]:
-        """The fold of ``cand``'s envelope next to its sample k: f = 0 and df/du = 0; (theta, phi)."""
-        seg = self.segments[cand.source]
-        h = 1e-5 * abs(seg.u_end - seg.u_start)
-
-        def residual(uu, pp):
-            f, _ = self._terms(seg, uu, pp)
-            f_p, _ = self._terms(seg, uu + h, pp)
-            f_m, _ = self._terms(seg, uu - h, pp)
-            return f, (f_p - f_m) / (2 * h)
-
-        u, phi = self._newton(seg, np.array([cand.u[k]]), np.array([cand.phi[k]]), residual, "a fold")
-        _, th = self._terms(seg, u, phi)
-        return float(th[0]), float(phi[0])
-
-
-def _phi_range(solver: PointSolver, cand: Candidate, a: float, b: float, refine: bool = True) -> tuple[float, float]:
-    """Exact (min, max) of the generating phi over theta in [a, b] on ``cand``.
-
-    phi is monotone along a corner path; along a smooth segment's envelope an extreme inside the
-    stretch is a fold (f = 0 and df/du = 0), solved for from the best sample next to it (without
-    ``refine``, the exact samples and the ends interpolated between them: root contact, which counts
-    for no figure but its report).
-    """
-    inside = (cand.theta > a) & (cand.theta < b)
-    if not refine:
-        ends = np.interp([a, b], cand.theta, cand.phi)
-        return float(min(ends.min(), cand.phi[inside].min(initial=np.inf))), \
-            float(max(ends.max(), cand.phi[inside].max(initial=-np.inf)))
-    ends = solver.phi_at(cand, np.array([a, b]))
-    lo, hi = float(ends.min()), float(ends.max())
-    if cand.source == CORNER or not np.any(inside):
-        return lo, hi
-    idx = np.nonzero(inside)[0]
-    for sign in (1.0, -1.0):
-        k = idx[int(np.argmax(sign * cand.phi[idx]))]
-        if sign * cand.phi[k] <= sign * (hi if sign > 0 else lo):
-            continue
-        t_lo = cand.theta[k - 1] if k > 0 else a
-        t_hi = cand.theta[k + 1] if k + 1 < cand.theta.size else b
-        try:
-            th, ph = solver.fold(cand, k)
-        except ConvergenceError:
-            th = math.nan
-        if not max(a, t_lo) <= th <= min(b, t_hi):
-            # Newton's method on the fold failed or left the neighbours (a degenerate fold, e.g. on a
-            # near-circular tip land): golden-section search on the exact points instead.
-            _, best = maximise_bracketed(lambda t: sign * solver.phi_at(cand, t), np.array([max(a, t_lo)]),
-                                         np.array([min(b, t_hi)]), xtol=1e-9)
-            ph = sign * float(best[0])
-        lo, hi = (lo, max(hi, ph)) if sign > 0 else (min(lo, ph), hi)
-    return lo, hi
-
-
 def _fold_quarter(lo: float, hi: float) -> tuple[float, float]:
     """A phi range over [-pi/2, pi/2] as seen in the quarter [0, pi/2] (left flank at -phi)."""
     if lo >= 0:
@@ -367,12 +236,12 @@ def _union(items):
 def conjugate_contact(cands, wall, solver: PointSolver, r_low: float, r_high: float,
                       tolerance: float) -> Conjugate:
     """Conjugate contact of every candidate with the CS boundary (see the module doc)."""
+    found = [(c, a, b, kind) for c, on in zip(cands, boundary_stretches(cands, wall, r_low, r_high, tolerance))
+             for a, b, kind in on]
     stretches = []
-    for c, found in zip(cands, boundary_stretches(cands, wall, r_low, r_high, tolerance)):
-        for a, b, kind in found:
-            lo, hi = _phi_range(solver, c, a, b, refine=kind == "meshing")
-            R = c.radius(np.linspace(a, b, 9))
-            stretches.append(Stretch(c.source, (a, b), (lo, hi), (float(R.min()), float(R.max())), kind))
+    for (c, a, b, kind), phi in zip(found, phi_ranges(solver, [(c, a, b, k == "meshing") for c, a, b, k in found])):
+        R = c.radius(np.linspace(a, b, 9))
+        stretches.append(Stretch(c.source, (a, b), phi, (float(R.min()), float(R.max())), kind))
     quarter = [(*_fold_quarter(*s.phi), s.source, s.kind) for s in stretches]
     mesh = _union([(a, b, s) for a, b, s, k in quarter if k == "meshing" and b >= a])
     smooth = _union([(a, b, s) for a, b, s, k in quarter if k == "meshing" and b >= a and s != CORNER])
