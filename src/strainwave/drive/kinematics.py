@@ -32,6 +32,7 @@ At phi = 0 the FS tooth axis is the axis of a CS tooth space (y_g).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -51,7 +52,7 @@ def normal_rotation(deformation: Deformation, neutral_radius: float, exact: bool
     r = neutral_radius
     d = deformation
     if not exact:
-        return -d.dw / r, -d.d2w / r
+        return d.dw / -r, d.d2w / -r            # = -w'/r, -w''/r (the same floats, one operation each)
     D = r - d.w**2 / r
     dD = -2.0 * d.w * d.dw / r
     mu = np.arctan2(-d.dw, D)
@@ -83,10 +84,19 @@ class MotionState:
     origin: np.ndarray
     origin_rate: np.ndarray
 
+    @cached_property
+    def rotation(self) -> tuple[np.ndarray, np.ndarray]:
+        """(cos Phi, sin Phi), computed once for every frame change made with this state."""
+        return np.cos(self.turn), np.sin(self.turn)
+
     def per_point(self) -> "MotionState":
         """The states of a 1-D phi array with an axis added, to map (phi, point) grids at once."""
-        return MotionState(self.turn[:, None], self.turn_rate[:, None], self.origin[:, None, :],
-                           self.origin_rate[:, None, :])
+        out = MotionState(self.turn[:, None], self.turn_rate[:, None], self.origin[:, None, :],
+                          self.origin_rate[:, None, :])
+        if "rotation" in self.__dict__:
+            c, s = self.rotation
+            out.__dict__["rotation"] = (c[:, None], s[:, None])
+        return out
 
 
 def _polar_state(rho, drho, gamma, dgamma, mu, dmu) -> MotionState:
@@ -181,7 +191,7 @@ class GearPairMotion:
 
 def vectors_to_cs(vectors, state: MotionState):
     """Turn tooth-frame vectors (normals, tangents) into the CS frame by Phi."""
-    c, s = np.cos(state.turn), np.sin(state.turn)
+    c, s = state.rotation
     x, y = vectors[..., 0], vectors[..., 1]
     out = np.empty(np.broadcast_shapes(x.shape, c.shape) + (2,))
     out[..., 0] = x * c + y * s

@@ -66,7 +66,7 @@ class Branch:
 
 def _condition_terms(state: MotionState):
     """(Phi', a, b) of the envelope condition at each motion state."""
-    c, s = np.cos(state.turn), np.sin(state.turn)
+    c, s = state.rotation
     ox, oy = state.origin_rate[..., 0], state.origin_rate[..., 1]
     return state.turn_rate, c * ox - s * oy, s * ox + c * oy
 

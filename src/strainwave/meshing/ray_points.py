@@ -106,7 +106,7 @@ class PointSolver:
         state = self.motion.state(phi)
         k, a, b = _condition_terms(state)
         f = (nx * y - ny * x) * k + nx * a + ny * b
-        c, s = np.cos(state.turn), np.sin(state.turn)
+        c, s = state.rotation
         # The point in the CS frame as to_cs gives it.
         px = x * c + y * s + state.origin[..., 0]
         py = -x * s + y * c + state.origin[..., 1]

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 from typing import ClassVar
 
 import numpy as np
@@ -54,28 +55,36 @@ class FourForceRing(SmallDisplacementGenerator):
     def description(self) -> str:
         return f"four-force ring, β = {math.degrees(self.beta):.4g}°"
 
-    def deformation(self, phi) -> Deformation:
-        phi = np.asarray(phi, dtype=float)
+    @cached_property
+    def _factors(self):
+        """sin b, cos b, A, B and k = w_0 / (A - 4/pi) of Eq. 2-3."""
         b = self.beta
         sb, cb = math.sin(b), math.cos(b)
         A = sb + (math.pi / 2 - b) * cb
-        B = cb + b * sb
-        k = self.max_radial_deformation / (A - 4 / math.pi)
-        # Fold phi into [0, pi/2] by the ring's symmetries and remember the signs.
+        return sb, cb, A, cb + b * sb, self.max_radial_deformation / (A - 4 / math.pi)
+
+    def deformation(self, phi) -> Deformation:
+        phi = np.asarray(phi, dtype=float)
+        b = self.beta
+        sb, cb, A, B, k = self._factors
+        # Fold phi into [0, pi/2] by the ring's symmetries and remember the signs (x is never -0.0:
+        # it is a difference of unequal numbers or +0.0, so its sign is that of x < 0).
         x = np.mod(phi + math.pi / 2, math.pi) - math.pi / 2     # even/odd about 0 with period pi
-        s_odd = np.where(x < 0, -1.0, 1.0)
+        s_odd = np.copysign(1.0, x)
         x = np.abs(x)
         s, c = np.sin(x), np.cos(x)
         first = x <= b
 
         def near():            # 0 <= phi <= beta
-            return (A * c + x * sb * s - 4 / math.pi, A * s + sb * (s - x * c) - 4 / math.pi * x,
-                    -A * s + sb * (s + x * c), -A * c + sb * (2 * c - x * s))
+            As, Ac, xc = A * s, A * c, x * c
+            return (Ac + x * sb * s - 4 / math.pi, As + sb * (s - xc) - 4 / math.pi * x,
+                    sb * (s + xc) - As, sb * (2 * c - x * s) - Ac)
 
         def far():             # beta <= phi <= pi/2
-            q = math.pi / 2 - x
-            return (B * s + q * cb * c - 4 / math.pi, -B * c + q * cb * s - cb * c - 4 / math.pi * x + 2.0,
-                    B * c - cb * c - q * cb * s, -B * s + 2 * cb * s - q * cb * c)
+            qcb = (math.pi / 2 - x) * cb
+            Bs, Bc, cbc, qs, qc = B * s, B * c, cb * c, qcb * s, qcb * c
+            return (Bs + qc - 4 / math.pi, qs - Bc - cbc - 4 / math.pi * x + 2.0,
+                    Bc - cbc - qs, 2 * cb * s - Bs - qc)
 
         # Only the range that holds every phi is evaluated when one does (the root solves' small calls).
         if first.all():
