@@ -64,13 +64,19 @@ def test_clearance_extremes_do_not_move_with_the_outline_spacing():
     assert abs(f["min_clearance_mm"]) <= 1e-10          # the CS is the FS's envelope: contact at zero
 
 
-def test_the_tooth_searches_only_the_flank_that_can_be_the_smaller_and_finds_the_same():
+@pytest.mark.parametrize("example", [None, "paper-90-cosine.toml", "liu-2025-common-tangent.toml"])
+def test_the_tooth_searches_only_the_flank_that_can_be_the_smaller_and_finds_the_same(example):
     # tooth_outline_clearance leaves the flank whose best sample is 4 spacings above the other's
     # unsearched: the smaller of the two, which is the tooth's, is the same to the last bit.
+    from strainwave.design.files import load_design
     from strainwave.meshing.contact import tooth_outline_clearance
+    ev = EV if example is None else evaluate(load_design(f"examples/{example}"), sensitivity=False)
+    half = math.pi / ev.design.drive.circular_spline_teeth
     phi = np.radians(np.linspace(0.3, 89.7, 41))
-    both = outline_clearance(EV.samples, EV.motion, EV.wall, np.concatenate([phi, -phi]), EV.cs_tip_theta, HALF_PITCH)
-    tooth = tooth_outline_clearance(EV.samples, EV.motion, EV.wall, EV.cs_tip_theta, HALF_PITCH, phi)
+    both = outline_clearance(ev.samples, ev.motion, ev.wall, np.concatenate([phi, -phi]), ev.cs_tip_theta, half)
+    tooth = tooth_outline_clearance(ev.samples, ev.motion, ev.wall, ev.cs_tip_theta, half, phi)
     assert np.array_equal(tooth, np.minimum(both[: phi.size], both[phi.size:]))
-    # The flanks are far apart at most phi (the left flank leaves the CS flank it meets at +phi).
-    assert np.mean(np.abs(both[: phi.size] - both[phi.size:]) > 0.03) > 0.5
+    if example is None:
+        # On the example the flanks are far apart at most phi (the left flank leaves the CS flank it
+        # meets at +phi), so most searches are left out.
+        assert np.mean(np.abs(both[: phi.size] - both[phi.size:]) > 0.03) > 0.5
