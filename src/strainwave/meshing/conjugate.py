@@ -18,8 +18,9 @@ Everything is exact on the interpolants, whatever the grids:
 * the theta-sets are bounded by the roots of three piecewise cubics (R_c - R_wall + tolerance,
   R_c - r_aG, R_root - 0.01 m - R_c), found on every cubic piece between the critical points of the
   cubic, so no stretch is missed however short;
-* each stretch is mapped to phi through exact envelope points: at its ends the point of the envelope
-  on the ray theta is solved for (u, phi) by Newton's method on f(u, phi) = 0 and the ray condition;
+* each stretch is mapped to phi through exact envelope points (:mod:`strainwave.meshing.ray_points`):
+  at its ends the point of the envelope on the ray theta is solved for (u, phi) by Newton's method on
+  f(u, phi) = 0 and the ray condition;
   an extreme of phi inside the stretch (an envelope fold: the FS leaves the CS there) is refined by
   golden-section search on the same exact points;
 * the phi-sets of all stretches are joined over the quarter wave: the right flank at +phi and, by
@@ -33,13 +34,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from strainwave.drive.kinematics import to_cs
-from strainwave.errors import ConvergenceError
-from strainwave.meshing.circular_spline import Candidate, Hermite, HermiteSet
-from strainwave.meshing.envelope import _condition_terms
+from strainwave.meshing.circular_spline import Hermite, HermiteSet
+from strainwave.meshing.ray_points import CORNER, PointSolver, phi_ranges
 from strainwave.meshing.roots import maximise_bracketed, solve_bracketed
-
-CORNER = "FS tip corner"
 
 #: Depth (in modules) of the CS root zone: the working zone ends this far below the CS root.
 ROOT_ZONE_MODULES = 0.01
@@ -76,17 +73,22 @@ def _mirrored(h: Hermite) -> Hermite:
     return Hermite(-h.x[::-1], y[::-1], -dy[::-1])
 
 
-def _local(h: Hermite, p):
-    """Coefficients (c0..c3) of h's cubic about each p (the piece starting at or after p)."""
-    k = np.clip(np.searchsorted(h.x, p, side="right") - 1, 0, h.x.size - 2)
-    return np.stack([h(p), h(p, 1), 0.5 * h(p, 2), h.c[3, k]])
+def _grouped_unique(values, groups):
+    """The distinct values of each group, sorted by (group, value): (values, groups)."""
+    key = np.empty(values.shape, dtype=complex)
+    key.real, key.imag = groups, values
+    key = np.unique(key)
+    return key.imag.copy(), key.real.astype(int)
 
 
 def _cubic_roots(func, coeff, p, q, group):
     """Every root in (p, q) of the cubics coeff (about p) on each piece, for many curves at once.
 
-    Piece i belongs to curve ``group[i]``; ``func(t, groups)`` evaluates the curves exactly, and one
-    bracketed solve serves them all. Returns (roots, their groups).
+    Piece i belongs to curve ``group[i]``; ``func(t, groups)`` evaluates the curves exactly, ``coeff[0]``
+    is its value at p (the cubic's own coefficient there) and consecutive pieces of a curve share their
+    ends (q[i] = p[i + 1]). So the piece ends are known and only the critical points (and an end that
+    p + (q - p) does not round back onto) are evaluated; one bracketed solve serves every curve.
+    Returns (roots, their groups).
     """
     c0, c1, c2, c3 = coeff
     # Critical points: c1 + 2 c2 s + 3 c3 s^2 = 0, split each piece into monotone runs.
@@ -101,9 +103,15 @@ def _cubic_roots(func, coeff, p, q, group):
     crit = np.stack([np.where(disc >= 0, s1, np.nan), np.where(disc >= 0, s2, np.nan)])
     # Critical points outside the piece (or none) collapse onto its start: an empty run.
     crit = np.where(np.isfinite(crit) & (crit > 0) & (crit < w), crit, 0.0)
-    pts = np.sort(np.concatenate([np.zeros((1, p.size)), crit, w[None, :]]), axis=0) + p
+    rel = np.sort(np.concatenate([np.zeros((1, p.size)), crit, w[None, :]]), axis=0)
+    pts = rel + p
     groups = np.broadcast_to(group, pts.shape)
-    vals = func(pts.ravel(), groups.ravel()).reshape(pts.shape)
+    vals = np.broadcast_to(c0, pts.shape).copy()        # f(p) at every point p + 0
+    need = rel > 0
+    same_end = (group[1:] == group[:-1]) & (pts[-1, :-1] == p[1:])
+    vals[-1, :-1][same_end] = c0[1:][same_end]          # f(q) is the next piece's f(p)
+    need[-1, :-1] &= ~same_end
+    vals[need] = func(pts[need], groups[need])
     lo, hi, flo, fhi = pts[:-1].ravel(), pts[1:].ravel(), vals[:-1].ravel(), vals[1:].ravel()
     sel = (hi > lo) & (np.sign(flo) * np.sign(fhi) < 0)
     sel_group = groups[:-1].ravel()[sel]
@@ -114,16 +122,21 @@ def _cubic_roots(func, coeff, p, q, group):
     return roots, sel_group
 
 
+#: Kinds of boundary stretch, by code (0: not on the boundary in either zone).
+_KINDS = ("", "meshing", "root")
+
+
 def boundary_stretches(cands, wall, r_low: float, r_high: float, tolerance: float):
     """The theta-stretches of every candidate on the CS boundary in the working zone and in the root zone.
 
     Returns one list per candidate of [(theta_a, theta_b, kind)] in the candidate's own theta (negative
     thetas compared with the mirrored wall), kind "meshing" (r_low <= R <= r_high) or "root"
-    (R > r_high). The roots of every candidate are found by one solve per condition.
+    (R > r_high). Every candidate side (theta > 0 and mirrored theta < 0) is handled in the same arrays:
+    one solve per condition, one evaluation of all curves per step.
     """
     end = wall.theta_end
     W = wall.curve
-    sides = []                  # (candidate index, sign, h, knots, local coefficients of h)
+    sides = []                  # (candidate index, sign, h, knots)
     for ci, cand in enumerate(cands):
         for sign in (1.0, -1.0):
             lo, hi = (cand.theta_min, cand.theta_max) if sign > 0 else (-cand.theta_max, -cand.theta_min)
@@ -133,189 +146,64 @@ def boundary_stretches(cands, wall, r_low: float, r_high: float, tolerance: floa
             h = cand.radius if sign > 0 else _mirrored(cand.radius)
             knots = np.unique(np.concatenate([[lo, hi], h.x[(h.x > lo) & (h.x < hi)],
                                               W.x[(W.x > lo) & (W.x < hi)]]))
-            sides.append((ci, sign, h, knots, _local(h, knots[:-1])))
-
-    def roots(items, func):
-        """Roots of the condition ``func(t, item)`` on each item's (knots, local coefficients), one solve
-        for all: one array per item."""
-        if not items:
-            return []
-        p = np.concatenate([knots[:-1] for knots, _ in items])
-        q = np.concatenate([knots[1:] for knots, _ in items])
-        group = np.concatenate([np.full(knots.size - 1, n) for n, (knots, _) in enumerate(items)])
-        found, where = _cubic_roots(func, np.concatenate([c for _, c in items], axis=1), p, q, group)
-        return [found[where == n] for n in range(len(items))]
-
+            sides.append((ci, sign, h, knots))
+    out = [[] for _ in cands]
     if not sides:
-        return [[] for _ in cands]
-    curves = HermiteSet([h for _, _, h, _, _ in sides])
+        return out
+    curves = HermiteSet([h for _, _, h, _ in sides])
+    knots = [kn for *_, kn in sides]
+    knot_side = np.concatenate([np.full(kn.size, n) for n, kn in enumerate(knots)])
+    piece_side = np.concatenate([np.full(kn.size - 1, n) for n, kn in enumerate(knots)])
+    p, q = np.concatenate([kn[:-1] for kn in knots]), np.concatenate([kn[1:] for kn in knots])
+    ch = curves.taylor(p, piece_side)
     tol = np.array([tolerance, 0, 0, 0])[:, None]
-    on_roots = roots([(knots, ch - _local(W, knots[:-1]) + tol) for _, _, _, knots, ch in sides],
-                     lambda t, g: curves(t, g) - W(t) + tolerance)
-    touching = []
-    for n, (side, found) in enumerate(zip(sides, on_roots)):
-        h, knots = side[2], side[3]
-        on_cuts = np.unique(np.concatenate([knots, found]))
-        on_mid = 0.5 * (on_cuts[:-1] + on_cuts[1:])
-        if np.any(h(on_mid) - W(on_mid) + tolerance >= 0):
-            touching.append((n, side, on_cuts))
+    found, found_side = _cubic_roots(lambda t, g: curves(t, g) - W(t) + tolerance, ch - W.taylor(p) + tol,
+                                     p, q, piece_side)
+
+    def stretches(values, side):
+        """The sides' cuts (sorted, distinct) and the midpoints between neighbouring cuts of one side."""
+        cuts, cut_side = _grouped_unique(values, side)
+        inner = cut_side[1:] == cut_side[:-1]
+        return cuts, cut_side, inner, (0.5 * (cuts[:-1] + cuts[1:]))[inner], cut_side[:-1][inner]
+
+    on_cuts, on_cut_side, _, on_mid, on_mid_side = stretches(np.concatenate([np.concatenate(knots), found]),
+                                                             np.concatenate([knot_side, found_side]))
+    touching = np.unique(on_mid_side[curves(on_mid, on_mid_side) - W(on_mid) + tolerance >= 0])
+    if not touching.size:
+        return out
     # The crossings of the zone's radii r_low and r_high, both in one solve: item i is side
     # touching[i % m] against radius r_low (i < m) or r_high.
-    m = len(touching)
-    member = np.array([n for n, _, _ in touching] * 2, dtype=int)
+    m = touching.size
+    rank = np.full(len(sides), -1)
+    rank[touching] = np.arange(m)
+    zone_pieces = np.flatnonzero(rank[piece_side] >= 0)
+    member = np.concatenate([touching, touching])
     radius = np.repeat([r_low, r_high], m)
-    zone = roots([(knots, ch - np.array([r, 0, 0, 0])[:, None])
-                  for r in (r_low, r_high) for _, (_, _, _, knots, ch), _ in touching],
-                 lambda t, g: curves(t, member[g]) - radius[g])
-    zone_roots = (zone[:m], zone[m:])
-    touching = [(side, on_cuts) for _, side, on_cuts in touching]
-    out = [[] for _ in cands]
-    for n, ((ci, sign, h, _knots, _c), on_cuts) in enumerate(touching):
-        cuts = np.unique(np.concatenate([on_cuts, zone_roots[0][n], zone_roots[1][n]]))
-        mid = 0.5 * (cuts[:-1] + cuts[1:])
-        R = h(mid)
-        on = R - W(mid) + tolerance >= 0
-        kind = np.where(~on | (R < r_low), "", np.where(R <= r_high, "meshing", "root"))
-        j = 0
-        while j < len(mid):
-            if not kind[j]:
-                j += 1
-                continue
-            k = j
-            while k + 1 < len(mid) and kind[k + 1] == kind[j]:
-                k += 1
-            a, b = float(cuts[j]), float(cuts[k + 1])
-            out[ci].append((a, b, str(kind[j])) if sign > 0 else (-b, -a, str(kind[j])))
-            j = k + 1
-    return out
-
-
-class PointSolver:
-    """Exact envelope points on a ray: (u, phi) with f(u, phi) = 0 and polar angle theta (or the corner's).
-
-    ``segments`` maps FS part names to segments; ``corner`` is the tip corner (tooth frame).
-    """
-
-    def __init__(self, segments: dict, corner, motion):
-        self.segments = segments
-        self.corner = np.asarray(corner, dtype=float)
-        self.motion = motion
-
-    def _theta(self, seg, u, phi):
-        p = seg.point(u) if seg is not None else np.broadcast_to(self.corner, u.shape + (2,))
-        P = to_cs(p, self.motion.state(phi))
-        return np.arctan2(P[..., 0], P[..., 1])
-
-    def phi_at(self, cand: Candidate, theta) -> np.ndarray:
-        """Exact phi (rad) at which ``cand``'s curve passes the rays ``theta`` (inside its theta range)."""
-        theta = np.atleast_1d(np.asarray(theta, dtype=float))
-        phi0 = np.interp(theta, cand.theta, cand.phi)
-        if cand.source == CORNER:
-            return self._corner(cand, theta)
-        seg = self.segments[cand.source]
-        u0 = np.interp(theta, cand.theta, cand.u)
-        return self._smooth(seg, theta, u0, phi0)
-
-    def _corner(self, cand: Candidate, theta):
-        # The corner's polar angle is monotone along its candidate: bracket each ray between the
-        # neighbouring exact samples and solve (safeguarded, to 1e-15 rad).
-        k = np.clip(np.searchsorted(cand.theta, theta, side="right") - 1, 0, cand.theta.size - 2)
-        lo, hi = cand.phi[k], cand.phi[k + 1]
-        zeros = np.zeros(theta.shape)
-
-        def g(p):
-            return self._theta(None, zeros, p) - theta
-
-        return solve_bracketed(g, lo, hi, g(lo), g(hi), xtol=1e-15)
-
-    def _terms(self, seg, u, phi):
-        """f(u, phi) and the point's polar angle at every (u, phi) (one motion and one profile call)."""
-        p, n = seg.point_normal(u)
-        state = self.motion.state(phi)
-        k, a, b = _condition_terms(state)
-        f = (n[..., 0] * p[..., 1] - n[..., 1] * p[..., 0]) * k + n[..., 0] * a + n[..., 1] * b
-        P = to_cs(p, state)
-        return f, np.arctan2(P[..., 0], P[..., 1])
-
-    def _newton(self, seg, u, phi, residual, what: str):
-        """Newton's method on two residuals of (u, phi), Jacobian by central differences (steps 1e-6)."""
-        span = abs(seg.u_end - seg.u_start)
-        hu, hp = 1e-6 * span, 1e-6
-        du_ = np.array([0.0, hu, -hu, 0.0, 0.0])[:, None]
-        dp_ = np.array([0.0, 0.0, 0.0, hp, -hp])[:, None]
-        for _ in range(40):
-            r1, r2 = residual(u[None, :] + du_, phi[None, :] + dp_)
-            a11, a21 = (r1[1] - r1[2]) / (2 * hu), (r2[1] - r2[2]) / (2 * hu)
-            a12, a22 = (r1[3] - r1[4]) / (2 * hp), (r2[3] - r2[4]) / (2 * hp)
-            det = a11 * a22 - a12 * a21
-            with np.errstate(divide="ignore", invalid="ignore"):
-                du = (r1[0] * a22 - r2[0] * a12) / det
-                dp = (a11 * r2[0] - a21 * r1[0]) / det
-            if not np.all(np.isfinite(du) & np.isfinite(dp)):
-                break
-            u, phi = u - du, phi - dp
-            if np.all((np.abs(du) <= 1e-13 * span) & (np.abs(dp) <= 1e-13)):
-                return u, phi
-        raise ConvergenceError(f"conjugate: {what} of {seg.name} did not converge")
-
-    def _smooth(self, seg, theta, u, phi):
-        def residual(uu, pp):
-            f, th = self._terms(seg, uu, pp)
-            return f, th - theta[None, :]
-        return self._newton(seg, u, phi, residual, "the envelope point on a ray")[1]
-
-    def fold(self, cand: Candidate, k: int) -> tuple[float, float]:
-        """The fold of ``cand``'s envelope next to its sample k: f = 0 and df/du = 0; (theta, phi)."""
-        seg = self.segments[cand.source]
-        h = 1e-5 * abs(seg.u_end - seg.u_start)
-
-        def residual(uu, pp):
-            f, _ = self._terms(seg, uu, pp)
-            f_p, _ = self._terms(seg, uu + h, pp)
-            f_m, _ = self._terms(seg, uu - h, pp)
-            return f, (f_p - f_m) / (2 * h)
-
-        u, phi = self._newton(seg, np.array([cand.u[k]]), np.array([cand.phi[k]]), residual, "a fold")
-        _, th = self._terms(seg, u, phi)
-        return float(th[0]), float(phi[0])
-
-
-def _phi_range(solver: PointSolver, cand: Candidate, a: float, b: float, refine: bool = True) -> tuple[float, float]:
-    """Exact (min, max) of the generating phi over theta in [a, b] on ``cand``.
-
-    phi is monotone along a corner path; along a smooth segment's envelope an extreme inside the
-    stretch is a fold (f = 0 and df/du = 0), solved for from the best sample next to it (without
-    ``refine``, the exact samples and the ends interpolated between them: root contact, which counts
-    for no figure but its report).
-    """
-    inside = (cand.theta > a) & (cand.theta < b)
-    if not refine:
-        ends = np.interp([a, b], cand.theta, cand.phi)
-        return float(min(ends.min(), cand.phi[inside].min(initial=np.inf))), \
-            float(max(ends.max(), cand.phi[inside].max(initial=-np.inf)))
-    ends = solver.phi_at(cand, np.array([a, b]))
-    lo, hi = float(ends.min()), float(ends.max())
-    if cand.source == CORNER or not np.any(inside):
-        return lo, hi
-    idx = np.nonzero(inside)[0]
-    for sign in (1.0, -1.0):
-        k = idx[int(np.argmax(sign * cand.phi[idx]))]
-        if sign * cand.phi[k] <= sign * (hi if sign > 0 else lo):
+    zone_ch = ch[:, zone_pieces]
+    zone, zone_item = _cubic_roots(lambda t, g: curves(t, member[g]) - radius[g],
+                                   np.concatenate([zone_ch - np.array([r, 0, 0, 0])[:, None] for r in (r_low, r_high)],
+                                                  axis=1),
+                                   np.tile(p[zone_pieces], 2), np.tile(q[zone_pieces], 2),
+                                   np.concatenate([rank[piece_side[zone_pieces]] + k * m for k in (0, 1)]))
+    keep = rank[on_cut_side] >= 0
+    cuts, cut_side, inner, mid, mid_side = stretches(np.concatenate([on_cuts[keep], zone]),
+                                                     np.concatenate([on_cut_side[keep], member[zone_item]]))
+    R = curves(mid, mid_side)
+    on = R - W(mid) + tolerance >= 0
+    kind = np.where(~on | (R < r_low), 0, np.where(R <= r_high, 1, 2))
+    left, right = cuts[:-1][inner], cuts[1:][inner]
+    # Runs of one kind on one side: each is a stretch.
+    new = np.ones(kind.size, dtype=bool)
+    new[1:] = (kind[1:] != kind[:-1]) | (mid_side[1:] != mid_side[:-1])
+    starts = np.flatnonzero(new)
+    stops = np.append(starts[1:], kind.size) - 1
+    for j, k in zip(starts.tolist(), stops.tolist()):
+        if not kind[j]:
             continue
-        t_lo = cand.theta[k - 1] if k > 0 else a
-        t_hi = cand.theta[k + 1] if k + 1 < cand.theta.size else b
-        try:
-            th, ph = solver.fold(cand, k)
-        except ConvergenceError:
-            th = math.nan
-        if not max(a, t_lo) <= th <= min(b, t_hi):
-            # Newton's method on the fold failed or left the neighbours (a degenerate fold, e.g. on a
-            # near-circular tip land): golden-section search on the exact points instead.
-            _, best = maximise_bracketed(lambda t: sign * solver.phi_at(cand, t), np.array([max(a, t_lo)]),
-                                         np.array([min(b, t_hi)]), xtol=1e-9)
-            ph = sign * float(best[0])
-        lo, hi = (lo, max(hi, ph)) if sign > 0 else (min(lo, ph), hi)
-    return lo, hi
+        ci, sign = sides[mid_side[j]][:2]
+        a, b, name = float(left[j]), float(right[k]), _KINDS[kind[j]]
+        out[ci].append((a, b, name) if sign > 0 else (-b, -a, name))
+    return out
 
 
 def _fold_quarter(lo: float, hi: float) -> tuple[float, float]:
@@ -348,12 +236,12 @@ def _union(items):
 def conjugate_contact(cands, wall, solver: PointSolver, r_low: float, r_high: float,
                       tolerance: float) -> Conjugate:
     """Conjugate contact of every candidate with the CS boundary (see the module doc)."""
+    found = [(c, a, b, kind) for c, on in zip(cands, boundary_stretches(cands, wall, r_low, r_high, tolerance))
+             for a, b, kind in on]
     stretches = []
-    for c, found in zip(cands, boundary_stretches(cands, wall, r_low, r_high, tolerance)):
-        for a, b, kind in found:
-            lo, hi = _phi_range(solver, c, a, b, refine=kind == "meshing")
-            R = c.radius(np.linspace(a, b, 9))
-            stretches.append(Stretch(c.source, (a, b), (lo, hi), (float(R.min()), float(R.max())), kind))
+    for (c, a, b, kind), phi in zip(found, phi_ranges(solver, [(c, a, b, k == "meshing") for c, a, b, k in found])):
+        R = c.radius(np.linspace(a, b, 9))
+        stretches.append(Stretch(c.source, (a, b), phi, (float(R.min()), float(R.max())), kind))
     quarter = [(*_fold_quarter(*s.phi), s.source, s.kind) for s in stretches]
     mesh = _union([(a, b, s) for a, b, s, k in quarter if k == "meshing" and b >= a])
     smooth = _union([(a, b, s) for a, b, s, k in quarter if k == "meshing" and b >= a and s != CORNER])

@@ -159,7 +159,7 @@ function fieldRow(sec, k) {
   const syncEnabled = () => {
     const on = !auto || auto.checked;
     input.disabled = slider.disabled = !on;
-    input.placeholder = on ? "" : (k.optional_note ? `auto: ${k.optional_note}` : "left out");
+    input.placeholder = on ? "" : autoText(k);
     if (!on) input.value = "";
   };
   const isList = k.kind === "list";
@@ -234,11 +234,16 @@ function derivedValue(k) {
   return k.derived && d && d[k.derived] !== undefined ? Number(d[k.derived].toFixed(6)) : null;
 }
 
+// What a left-out key's field says it takes (the field is then as wide as the row: no slider).
+function autoText(k) {
+  return k.optional_note ? `auto: ${k.optional_note.replace(/ when left out$/, "")}` : "left out";
+}
+
 function showDerived() {
   for (const row of document.querySelectorAll(".field")) {
     if (!row.param || !row.input.disabled) continue;
     const v = derivedValue(row.param);
-    row.input.placeholder = v !== null ? `auto: ${v}` : (row.param.optional_note ? `auto: ${row.param.optional_note}` : "left out");
+    row.input.placeholder = v !== null ? `auto: ${v}` : autoText(row.param);
   }
 }
 
@@ -249,11 +254,13 @@ function applySliders(ranges) {
     if (!r) { if (row.slider.max === "") row.slider.hidden = true; continue; }
     const [section, key] = row.dataset.key.split(".");
     const v = (state.design[section] || {})[key];
-    row.slider.hidden = false;
-    row.slider.min = v !== undefined ? Math.min(r[0], v) : r[0];
-    row.slider.max = v !== undefined ? Math.max(r[1], v) : r[1];
-    row.slider.step = r[2];
-    if (v !== undefined && document.activeElement !== row.slider) row.slider.value = v;
+    // Only what changed is set: each write to a range input restyles it, even with the same value.
+    const set = (name, value) => { if (row.slider[name] !== String(value)) row.slider[name] = value; };
+    if (row.slider.hidden) row.slider.hidden = false;
+    set("min", v !== undefined ? Math.min(r[0], v) : r[0]);
+    set("max", v !== undefined ? Math.max(r[1], v) : r[1]);
+    set("step", r[2]);
+    if (v !== undefined && document.activeElement !== row.slider) set("value", v);
   }
 }
 
