@@ -112,7 +112,7 @@ def test_zero_lines_traced_in_windows_equal_contourpys_on_the_whole_grid():
         g = np.ascontiguousarray(g * np.ones((rows, cols)))
         whole = contourpy.contour_generator(np.arange(cols, dtype=float), np.arange(rows, dtype=float), g,
                                             name="serial", line_type="Separate").lines(0.0)
-        windowed = _zero_lines(g)
+        windowed = _zero_lines(g, float(np.max(np.abs(g))))
         assert len(windowed) == len(whole)
         assert all(np.array_equal(a, b) for a, b in zip(windowed, whole))
         lines += len(whole)

@@ -73,12 +73,24 @@ def _mirrored(h: Hermite) -> Hermite:
     return Hermite(-h.x[::-1], y[::-1], -dy[::-1])
 
 
-def _grouped_unique(values, groups):
-    """The distinct values of each group, sorted by (group, value): (values, groups)."""
+def _keys(values, groups):
     key = np.empty(values.shape, dtype=complex)
     key.real, key.imag = groups, values
-    key = np.unique(key)
-    return key.imag.copy(), key.real.astype(int)
+    return key
+
+
+def _with_cuts(cuts, side, extra, extra_side):
+    """``cuts`` (sorted by (side, value) and distinct within each side) with ``extra`` merged in: the
+    distinct values of each side, sorted, as ``np.unique`` of each side's values would give them."""
+    if not extra.size:
+        return cuts, side
+    order = np.lexsort((extra, extra_side))
+    extra, extra_side = extra[order], extra_side[order]
+    key, extra_key = _keys(cuts, side), _keys(extra, extra_side)
+    at = key.searchsorted(extra_key)
+    new = key.take(np.minimum(at, key.size - 1)) != extra_key
+    new[1:] &= extra_key[1:] != extra_key[:-1]
+    return np.insert(cuts, at[new], extra[new]), np.insert(side, at[new], extra_side[new])
 
 
 def _cubic_roots(func, coeff, p, q, group):
@@ -160,14 +172,13 @@ def boundary_stretches(cands, wall, r_low: float, r_high: float, tolerance: floa
     found, found_side = _cubic_roots(lambda t, g: curves(t, g) - W(t) + tolerance, ch - W.taylor(p) + tol,
                                      p, q, piece_side)
 
-    def stretches(values, side):
+    def stretches(*cuts):
         """The sides' cuts (sorted, distinct) and the midpoints between neighbouring cuts of one side."""
-        cuts, cut_side = _grouped_unique(values, side)
+        cuts, cut_side = _with_cuts(*cuts)
         inner = cut_side[1:] == cut_side[:-1]
         return cuts, cut_side, inner, (0.5 * (cuts[:-1] + cuts[1:]))[inner], cut_side[:-1][inner]
 
-    on_cuts, on_cut_side, _, on_mid, on_mid_side = stretches(np.concatenate([np.concatenate(knots), found]),
-                                                             np.concatenate([knot_side, found_side]))
+    on_cuts, on_cut_side, _, on_mid, on_mid_side = stretches(np.concatenate(knots), knot_side, found, found_side)
     touching = np.unique(on_mid_side[curves(on_mid, on_mid_side) - W(on_mid) + tolerance >= 0])
     if not touching.size:
         return out
@@ -186,8 +197,7 @@ def boundary_stretches(cands, wall, r_low: float, r_high: float, tolerance: floa
                                    np.tile(p[zone_pieces], 2), np.tile(q[zone_pieces], 2),
                                    np.concatenate([rank[piece_side[zone_pieces]] + k * m for k in (0, 1)]))
     keep = rank[on_cut_side] >= 0
-    cuts, cut_side, inner, mid, mid_side = stretches(np.concatenate([on_cuts[keep], zone]),
-                                                     np.concatenate([on_cut_side[keep], member[zone_item]]))
+    cuts, cut_side, inner, mid, mid_side = stretches(on_cuts[keep], on_cut_side[keep], zone, member[zone_item])
     R = curves(mid, mid_side)
     on = R - W(mid) + tolerance >= 0
     kind = np.where(~on | (R < r_low), 0, np.where(R <= r_high, 1, 2))

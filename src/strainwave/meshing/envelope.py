@@ -110,9 +110,10 @@ def _serial_lines(grid, x, y, mask) -> list:
     return gen.lines(0.0)
 
 
-def _zero_lines(grid: np.ndarray) -> list:
+def _zero_lines(grid: np.ndarray, scale: float) -> list:
     """The lines of ``grid == 0`` in index coordinates (column, row), exactly as contourpy traces them on
-    the whole grid, but traced only over the columns of quads the lines cross.
+    the whole grid, but traced only over the columns of quads the lines cross. ``scale`` is the largest
+    |value| (not finite where some value is not: those are masked, as contourpy masks them).
 
     A line passes only through quads whose corners are not all on one side (contourpy's side: z > 0),
     so the runs of such quad columns hold every line. Runs further apart than ``_WINDOW_GAP`` are traced
@@ -121,8 +122,8 @@ def _zero_lines(grid: np.ndarray) -> list:
     coordinates, so the lines and their order are the whole grid's (tests/test_envelope.py checks it).
     """
     rows, cols = grid.shape
-    finite = np.isfinite(grid)
-    if not finite.all():
+    if not np.isfinite(scale):
+        finite = np.isfinite(grid)
         x, y = np.meshgrid(np.arange(cols, dtype=float), np.arange(rows, dtype=float))
         return _serial_lines(grid, x, y, ~finite)
     above = grid > 0.0
@@ -196,20 +197,29 @@ def envelope_batch(jobs, phi_grid, u_shift: float = 0.0, grid_states=None) -> li
     row_terms = _profile_terms(profiles, np.concatenate(rows),
                                np.concatenate([np.full(u.size, segment_of[job]) for job, u in enumerate(rows)]))
     row_start = np.concatenate([[0], np.cumsum([u.size for u in rows])])
+    # One grid buffer and one for its terms, reused by every job (fresh arrays of this size cost page
+    # faults each time).
+    scratch = np.empty((2, max(u.size for u in rows), phi.size))
     traced = []
     # Brackets of the two solves, one list entry per job: (job or motion, coefficients, ends, end values).
     p_rows, u_rows = [], []
     for job, u in enumerate(rows):
         c_u, nx_u, ny_u = (t[row_start[job]:row_start[job + 1]] for t in row_terms)
         k_phi, a_phi, b_phi = grid_terms[motion_of[job]]
-        grid = np.outer(c_u, k_phi) + np.outer(nx_u, a_phi) + np.outer(ny_u, b_phi)
-        lines = [ln for ln in _zero_lines(grid) if len(ln) >= 2]
+        # grid = outer(c, Phi') + outer(n_x, a) + outer(n_y, b), summed in that order.
+        grid, term = scratch[0, :u.size], scratch[1, :u.size]
+        np.multiply(c_u[:, None], k_phi, out=grid)
+        np.multiply(nx_u[:, None], a_phi, out=term)
+        grid += term
+        np.multiply(ny_u[:, None], b_phi, out=term)
+        grid += term
+        scale = max(float(grid.max()), -float(grid.min()))          # max |grid|, NaN if any is NaN
+        lines = [ln for ln in _zero_lines(grid, scale) if len(ln) >= 2]
         if not lines:
             traced.append(None)
             continue
         verts = np.concatenate(lines)
         col, row = verts[:, 0], verts[:, 1]
-        scale = float(np.max(np.abs(grid)))
         on_row = np.abs(row - np.round(row)) < 1e-9         # vertex on an edge of fixed u: solve in phi
         # Vertices on a fixed-u edge: bracket [phi_j, phi_j+1].
         i = np.round(row[on_row]).astype(int)
