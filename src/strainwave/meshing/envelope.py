@@ -131,18 +131,21 @@ def _zero_lines(grid: np.ndarray, scale: float) -> list:
     crossed = np.flatnonzero((above[:, 1:] != above[:, :-1]).any(axis=0) | edge_flip[:-1] | edge_flip[1:])
     if not crossed.size:
         return []
-    breaks = np.flatnonzero(np.diff(crossed) > _WINDOW_GAP)
+    breaks = np.flatnonzero(crossed[1:] - crossed[:-1] > _WINDOW_GAP)
     starts = np.concatenate([[crossed[0]], crossed[breaks + 1]])
     ends = np.concatenate([crossed[breaks], [crossed[-1]]]) + 2       # point columns [start, end)
-    if starts.size == 1:
-        columns, mask = np.arange(starts[0], ends[0]), None
-    else:
-        # One masked column between windows (its value repeats its left neighbour's, never used).
-        columns = np.concatenate([np.append(np.arange(a, b), b - 1) for a, b in zip(starts, ends)])[:-1]
+    # The windows' columns, each followed by one masked column (the next one, never traced) but the last.
+    sizes = ends - starts + 1
+    columns = (np.repeat(starts - np.concatenate([[0], np.cumsum(sizes)[:-1]]), sizes) + np.arange(sizes.sum()))[:-1]
+    mask = None
+    if starts.size > 1:
         cut = np.zeros(columns.size, dtype=bool)
-        cut[np.cumsum(ends - starts + 1)[:-1] - 1] = True
+        cut[np.cumsum(sizes)[:-1] - 1] = True
         mask = np.broadcast_to(cut, (rows, columns.size)).copy()
-    x, y = np.meshgrid(columns.astype(float), np.arange(rows, dtype=float))
+    x = np.empty((rows, columns.size))
+    y = np.empty((rows, columns.size))
+    x[:] = columns
+    y[:] = np.arange(rows, dtype=float)[:, None]
     return _serial_lines(np.ascontiguousarray(grid[:, columns]), x, y, mask)
 
 
