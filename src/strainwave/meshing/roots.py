@@ -37,7 +37,8 @@ def shifted_grid(lo: float, hi: float, count: int, shift: float = 0.0) -> np.nda
 
 def bisection_budget(width, xtol: float) -> int:
     """Iterations that guarantee convergence: at most two per halving (three allowed) from ``width`` down to ``xtol``, plus slack."""
-    w = float(np.max(width)) if np.size(width) else 0.0
+    width = np.asarray(width)
+    w = float(width.max()) if width.size else 0.0
     return 3 * max(1, int(math.ceil(math.log2(max(w, xtol) / xtol)))) + 10
 
 
@@ -58,9 +59,9 @@ def solve_bracketed(func, lo, hi, f_lo, f_hi, xtol: float = 1e-13, iterations: i
     fb = np.array(f_hi, dtype=float, copy=True)
     if a.size == 0:
         return a
-    if np.any(np.isnan(fa) | np.isnan(fb)):
+    if (np.isnan(fa) | np.isnan(fb)).any():
         raise ConvergenceError("solve_bracketed: NaN function value at a bracket end")
-    if np.any((np.sign(fa) * np.sign(fb)) > 0):
+    if (np.sign(fa) * np.sign(fb) > 0).any():
         raise ConvergenceError("solve_bracketed: a bracket holds no sign change")
     # A root at a bracket end is kept there.
     out = np.where(fa == 0, a, b)
@@ -70,7 +71,7 @@ def solve_bracketed(func, lo, hi, f_lo, f_hi, xtol: float = 1e-13, iterations: i
     # its answer written to ``out``. Anderson-Bjorck moves on modified end values (GA, GB); the true
     # ones (FA, FB) keep the bracket.
     a, b, fa, fb = a.reshape(-1), b.reshape(-1), fa.reshape(-1), fb.reshape(-1)
-    k = np.nonzero((fa != 0) & (fb != 0))[0]
+    k = np.flatnonzero((fa != 0) & (fb != 0))
     A, B, FA, FB = a[k], b[k], fa[k], fb[k]
     GA, GB = FA.copy(), FB.copy()
     back1, back2 = np.abs(B - A), np.full(k.shape, np.inf)      # widths one and two steps ago
