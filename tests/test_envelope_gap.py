@@ -108,3 +108,22 @@ def test_grouped_reach_is_reach_bit_for_bit():
         # Along increasing angles, each candidate on its stretch (the coarse zone grid).
         line = np.sort(rows.ravel())
         np.testing.assert_array_equal(double_envelope._outer(cands, line), reach(cands, line)[0])
+
+
+def test_nearest_distance_with_enough_is_exact_above_it():
+    """The second zoom stage only needs the points that can beat the first stage's best: a point stops
+    zooming once its distance is at or below ``enough``; above it the distance must be the full one."""
+    from strainwave.meshing.double_envelope import CandidateGroups, nearest_distance
+    ea = [c for c in CANDS if c.source in SMOOTH_ADDENDUM_SOURCES]
+    ed = [c for c in CANDS if c.source in DEDENDUM_SOURCES]
+    groups = CandidateGroups([ea, ed])
+    theta = np.linspace(0.0066, 0.0080, 200)
+    radius = reach(ea, theta)[0]
+    first_order = np.abs(radius - reach(ed, theta)[0])
+    full = nearest_distance(radius, theta, groups, np.ones(theta.size, int), first_order)
+    enough = np.quantile(full, 0.6) + np.zeros(theta.size)
+    cut = nearest_distance(radius, theta, groups, np.ones(theta.size, int), first_order, enough)
+    above = full > enough
+    assert 40 < above.sum() < 160
+    np.testing.assert_array_equal(cut[above], full[above])
+    assert np.all(cut[~above] <= enough[~above]) and np.all(cut[~above] >= full[~above])

@@ -171,7 +171,7 @@ def _crossings(groups: CandidateGroups, jobs, radii) -> list[np.ndarray]:
     return [x[cross[p, level, k]] for p in range(len(jobs))]
 
 
-def nearest_distance(radius, theta, groups: CandidateGroups, group, first_order) -> np.ndarray:
+def nearest_distance(radius, theta, groups: CandidateGroups, group, first_order, enough=None) -> np.ndarray:
     """Distance (mm) from each polar point (``radius``, ``theta``) to the outer curve of its group of
     candidates (their largest R at each polar angle, :meth:`CandidateGroups.reach`).
 
@@ -179,7 +179,8 @@ def nearest_distance(radius, theta, groups: CandidateGroups, group, first_order)
     ``first_order`` (an estimate of the distance, mm) over R either side: that window is searched by
     NEAREST_ROUNDS rounds of NEAREST_POINTS samples, each zooming 8-fold on the best (to 4e-6 of the
     window: a micrometre gap is then exact to ~1e-17 mm where the curve is smooth and to its slope
-    times 4e-12 mm on a kink).
+    times 4e-12 mm on a kink). With ``enough``, a point whose distance is found at or below enough[i]
+    stops there: its result is then only a bound, at or below enough[i] (the zoom's value never rises).
     """
     radius, theta = np.asarray(radius, float), np.asarray(theta, float)
     spread = 2.0 * np.maximum(np.asarray(first_order, float), 1e-9) / radius + 1e-12
@@ -187,7 +188,7 @@ def nearest_distance(radius, theta, groups: CandidateGroups, group, first_order)
     steps = np.linspace(0.0, 1.0, NEAREST_POINTS)
     px, py = radius * np.sin(theta), radius * np.cos(theta)
     best = np.full(theta.shape, np.inf)
-    rows = np.arange(theta.size)
+    rows = going = np.arange(theta.size)
     # Every window of the zoom lies within the first widened by 1/14 of its width either side: the
     # members defined nowhere there never reach a sample.
     pair_row, member = groups.pairs(group, lo - (hi - lo) / 8, hi + (hi - lo) / 8)
@@ -200,9 +201,19 @@ def nearest_distance(radius, theta, groups: CandidateGroups, group, first_order)
         d = np.hypot(px[:, None] - r * np.sin(t), py[:, None] - r * np.cos(t))
         d[~np.isfinite(r)] = np.inf
         i = np.argmin(d, axis=1)
-        best = np.minimum(best, d[rows, i])
+        best[going] = np.minimum(best[going], d[rows, i])
         h = (hi - lo) / (NEAREST_POINTS - 1)
         lo, hi = t[rows, i] - h, t[rows, i] + h
+        if enough is not None:
+            go = best[going] > enough[going]
+            if not go.all():
+                going, lo, hi, px, py = going[go], lo[go], hi[go], px[go], py[go]
+                if not going.size:
+                    break
+                pairs = go[pair_row]
+                pair_row, member = (np.cumsum(go) - 1)[pair_row[pairs]], member[pairs]
+                rows = np.arange(going.size)
+                starts = np.flatnonzero(np.diff(pair_row, prepend=-1)) if pair_row.size > going.size else None
     return best
 
 
@@ -321,11 +332,12 @@ def gap_extremes(samples, r_low: float, r_high: float) -> list[EnvelopeGap]:
         return out
     envelopes = _Envelopes([(z.cand_a, z.cand_d) for _, z in live], r_low, r_high)
 
-    def measured(items):
+    def measured(items, beat=None):
         """For each (job, sign, angles): (angles where both envelopes are in the zone, signed exact
         distances there, outer R): each point of the envelope measured (E_A for sign +1, E_D for -1)
         gets its exact nearest-point distance to the other (:func:`nearest_distance`), signed by which
-        lies further out along its ray."""
+        lies further out along its ray. With ``beat`` (one value per item), a point's distance is exact
+        only where it exceeds the item's value; elsewhere it is some value at or below it."""
         if not items:
             return []
         th = np.concatenate([x for _, _, x in items])
@@ -334,9 +346,15 @@ def gap_extremes(samples, r_low: float, r_high: float) -> list[EnvelopeGap]:
         r_a, r_d, d = envelopes.signed(th, jb)
         ok = np.isfinite(d)
         th, jb, sg, r_a, r_d, d = th[ok], jb[ok], sg[ok], r_a[ok], r_d[ok], d[ok]
+        outside = sg * d >= 0
+        enough = None
+        if beat is not None:
+            # A point inside the other envelope has a value <= 0: it cannot beat a value >= 0.
+            floor = np.repeat(beat, [x.size for _, _, x in items])[ok]
+            enough = np.where(outside, floor, np.where(floor >= 0, np.inf, -np.inf))
         exact = nearest_distance(np.where(sg > 0, r_a, r_d), th, envelopes.groups,
-                                 np.where(sg > 0, envelopes.group_d[jb], envelopes.group_a[jb]), np.abs(d))
-        value = np.where(sg * d >= 0, exact, -exact)
+                                 np.where(sg > 0, envelopes.group_d[jb], envelopes.group_a[jb]), np.abs(d), enough)
+        value = np.where(outside, exact, -exact)
         kept_before = np.concatenate([[0], np.cumsum(ok)])[np.cumsum([0] + [x.size for _, _, x in items])]
         counts = np.diff(kept_before)
         return list(zip(*(_split(v, counts) for v in (th, value, np.maximum(r_a, r_d)))))
@@ -353,14 +371,16 @@ def gap_extremes(samples, r_low: float, r_high: float) -> list[EnvelopeGap]:
             lo, hi = t[max(i - 1, 0)], t[min(i + 1, len(t) - 1)]
             extremes.append((k, sign, np.unique(np.concatenate([np.linspace(lo, hi, 33), t[max(i - 1, 0):i + 2]]))))
     first = measured(extremes)
-    found, finer = {}, []
+    found, finer, beat = {}, [], []
     for (k, sign, _), (local, value, _) in zip(extremes, first):
         if local.size:
             j = int(np.argmax(value))
             finer.append((k, sign, np.linspace(local[max(j - 1, 0)], local[min(j + 1, local.size - 1)], 33)))
+            beat.append(value[j])
         else:
             found[k, sign] = (0.0, float("nan"))
-    second = iter(measured(finer))
+    # Only a resample point beyond the first stage's best can change the extreme.
+    second = iter(measured(finer, np.array(beat)))
     for (k, sign, _), (local, value, r_loc) in zip(extremes, first):
         if not local.size:
             continue
