@@ -84,8 +84,8 @@ def test_grouped_reach_is_reach_bit_for_bit():
     """The batched comparison evaluates every group's reach in one call, rows of nearby angles on one
     interval's cubic: the values and winners must be reach()'s own, across knots, branch ends and
     candidates' overlaps (rows that straddle them included)."""
-    from strainwave.meshing import double_envelope
-    from strainwave.meshing.double_envelope import ADDENDUM_SOURCES, CandidateGroups
+    from strainwave.meshing.candidate_reach import CandidateGroups, sorted_reach
+    from strainwave.meshing.double_envelope import ADDENDUM_SOURCES
     groups = [[c for c in CANDS if c.source in s] for s in (ADDENDUM_SOURCES, DEDENDUM_SOURCES)]
     groups.append(CANDS)
     grouped = CandidateGroups(groups)
@@ -107,13 +107,13 @@ def test_grouped_reach_is_reach_bit_for_bit():
         np.testing.assert_array_equal(by_row.ravel(), ref)
         # Along increasing angles, each candidate on its stretch (the coarse zone grid).
         line = np.sort(rows.ravel())
-        np.testing.assert_array_equal(double_envelope._outer(cands, line), reach(cands, line)[0])
+        np.testing.assert_array_equal(sorted_reach(cands, line), reach(cands, line)[0])
 
 
 def test_nearest_distance_with_enough_is_exact_above_it():
     """The second zoom stage only needs the points that can beat the first stage's best: a point stops
     zooming once its distance is at or below ``enough``; above it the distance must be the full one."""
-    from strainwave.meshing.double_envelope import CandidateGroups, nearest_distance
+    from strainwave.meshing.candidate_reach import CandidateGroups, nearest_distance
     ea = [c for c in CANDS if c.source in SMOOTH_ADDENDUM_SOURCES]
     ed = [c for c in CANDS if c.source in DEDENDUM_SOURCES]
     groups = CandidateGroups([ea, ed])
