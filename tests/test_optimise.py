@@ -12,6 +12,7 @@ import pytest
 from strainwave.cli.main import main
 from strainwave.design.files import load_design, paper_example
 from strainwave.design.optimise import Settings, assess, optimise_global, paper_loop
+from strainwave.design.optimise.candidates import closeness
 from strainwave.design.pipeline import evaluate
 from strainwave.design.suggest import suggest_design, write_design
 
@@ -62,7 +63,7 @@ def test_paper_loop_reports_every_iteration_and_never_ends_worse():
     start = suggest_design(260, 262, 0.36, neutral_radius=45.0).design
     result = paper_loop(start, progress=False, max_iterations=40)
     assert [s.iteration for s in result.steps] == list(range(1, len(result.steps) + 1))
-    assert result.best.violation <= result.start.violation
+    assert closeness(result.best) <= closeness(result.start)
     assert result.confirmed.design == result.best.design
 
 

@@ -37,42 +37,67 @@ class Step:
     action: str
 
 
-def band_search(design: Design, l_a: float, e_a: float, assess_fn, record, step: float = 0.025,
-                limits: tuple = (-0.1, 0.5), resolution: float = 2e-4, refine: int = 0,
-                centre: bool = False) -> Outcome | None:
-    """Bisect e_a (in mm; l_a fixed, rho_a from tangency) for the band where every check passes.
+def band_resolution(design: Design) -> float:
+    """How finely (mm of e_a) :func:`band_search` resolves the band: a tenth of the containment
+    tolerance. E_D-outside grows by 0.3-0.5 um per um of e_a, so the band (E_D outside E_A by at most
+    the tolerance, 5e-5 mm by default) is 0.02-0.15 um wide in e_a; this resolves the narrowest."""
+    return design.analysis.containment_tolerance / 10
 
-    ``step``, ``limits`` and ``resolution`` are in modules. Returns the passing outcome, or None when
-    the band is not found at this l_a (the last outcome is in the record). With ``refine`` > 0, up to
-    that many further bisections look inside the band for a better score (``centre``: for the middle
-    of the passing stretch found, away from both cliffs).
+
+def _dedendum_outside(o: Outcome) -> float | None:
+    """E_D outside E_A (mm) of a built candidate, None where it is not a finite number."""
+    if not o.built:
+        return None
+    g = o.figures["gap_dedendum_outside_mm"]
+    return g if math.isfinite(g) else None
+
+
+def band_search(design: Design, l_a: float, e_a: float, assess_fn, record, step: float = 0.025,
+                limits: tuple = (-0.1, 0.5), resolution: float | None = None, refine: int = 0,
+                centre: bool = False) -> Outcome | None:
+    """Find e_a (in mm; l_a fixed, rho_a from tangency) in the band where every check passes.
+
+    ``step`` and ``limits`` are in modules, ``resolution`` in mm (default :func:`band_resolution`).
+    e_a steps by ``step`` until the band is bracketed (:func:`side`: "up" below it, "down" above),
+    then the bracket shrinks, alternately by regula falsi on E_D-outside (which grows linearly in
+    e_a across the band: the step aims at E_D outside by half the containment tolerance) and by
+    bisection (so that it halves at least every second step), until a passing e_a is found or the
+    bracket is narrower than ``resolution``. Returns the passing outcome, or None when the band is
+    not found at this l_a (the last outcome is in the record). With ``refine`` > 0, up to that
+    many further evaluations find both ends of the passing stretch (:func:`_refine_in_band`); the
+    result is then its middle (``centre``: furthest from both cliffs, what robustness asks for) or
+    the best scoring passing e_a found.
     """
     m = design.rack.module
-    lo = hi = None          # e_a known to need "up" (lo) and "down" (hi)
+    resolution = band_resolution(design) if resolution is None else resolution
+    target = 0.5 * design.analysis.containment_tolerance
+    lo = hi = None          # outcomes at e_a known to need "up" (lo) and "down" (hi)
     x = e_a
     going_up = True
+    secant = True
     while True:
         o = assess_fn(from_offset_and_shift(design, l_a, x))
         # A rack that cannot be built lies beyond the band in the direction we were going.
         s = side(o) if o.built else ("down" if going_up else "up")
         if s == "pass":
-            if refine and lo is not None:
-                return _refine_in_band(design, l_a, lo, x, o, assess_fn, record, refine, centre)
+            if refine:
+                return _refine_in_band(design, l_a, lo, o, hi, assess_fn, record, refine, centre, resolution)
             record("l_a, e_a", o, "all checks pass: stop")
             return o
         if s == "other":
             record("l_a, e_a", o, "E_A and E_D balanced, but " + o.failed_codes + " fails: next l_a")
             return None
         if s == "up":
-            lo = x
+            lo = (x, o)
         else:
-            hi = x
+            hi = (x, o)
         if lo is not None and hi is not None:
-            if hi - lo < resolution * m:
-                record("l_a, e_a", o, f"band narrower than {resolution} m_n at this l_a: next l_a")
+            if hi[0] - lo[0] < resolution:
+                record("l_a, e_a", o, f"no passing e_a at this l_a to {resolution * 1e3:.3g} um: next l_a")
                 return None
-            x_next = 0.5 * (lo + hi)
-            action = f"bisect e_a in [{lo / m:.4f}, {hi / m:.4f}] m_n"
+            x_next = _next_in_bracket(lo, hi, target, secant)
+            secant = not secant
+            action = f"narrow e_a in [{lo[0] / m:.6f}, {hi[0] / m:.6f}] m_n"
         else:
             going_up = s == "up"
             x_next = x + (step * m if going_up else -step * m)
@@ -84,28 +109,70 @@ def band_search(design: Design, l_a: float, e_a: float, assess_fn, record, step:
         x = x_next
 
 
-def _refine_in_band(design, l_a, lo, x, found, assess_fn, record, count, centre):
-    """Bisect between the E_A-side bound ``lo`` and the passing e_a ``x`` for a better (or the middle)
-    passing design: the meshing area grows towards the E_A side, and so does the risk of edge contact."""
-    best, inner = found, x          # inner: the passing e_a nearest the E_A side found so far
-    outer = x                       # the passing e_a furthest from it
+def _next_in_bracket(lo: tuple, hi: tuple, target: float, secant: bool) -> float:
+    """The next e_a inside the bracket (lo, hi) of (e_a, outcome) pairs: regula falsi on E_D-outside
+    towards ``target`` where both ends have a finite, increasing figure and ``secant``, else the
+    midpoint; kept a tenth of the bracket inside either end."""
+    (x0, o0), (x1, o1) = lo, hi
+    g0, g1 = _dedendum_outside(o0), _dedendum_outside(o1)
+    if secant and g0 is not None and g1 is not None and g1 > g0:
+        x = x0 + (x1 - x0) * (target - g0) / (g1 - g0)
+        return min(max(x, x0 + 0.1 * (x1 - x0)), x1 - 0.1 * (x1 - x0))
+    return 0.5 * (x0 + x1)
+
+
+def _refine_in_band(design, l_a, lo, found, hi, assess_fn, record, count, centre, resolution):
+    """Both ends of the passing stretch of e_a around ``found``, then its middle.
+
+    ``lo`` and ``hi`` are the nearest (e_a, outcome) known to fail below and above (None: not known
+    yet; e_a then steps out from ``found`` by a doubling ``resolution``). Each evaluation narrows
+    the wider of the two brackets (failing end, nearest passing e_a) by bisection; after ``count``
+    evaluations, or when both are narrower than ``resolution``, the middle between the two bracket
+    midpoints is evaluated. ``centre``: that middle is the result when it passes (the design furthest
+    from both cliffs); otherwise the best scoring passing e_a found."""
+    x = found.design.rack.convex_center_shift
+    inner = outer = (x, found)      # lowest and highest passing (e_a, outcome) found
+    best = found
+    reach = {"lo": resolution, "hi": resolution}
     for _ in range(count):
-        mid = 0.5 * (lo + inner)
-        o = assess_fn(from_offset_and_shift(design, l_a, mid))
-        if o.built and o.passed:
-            inner = mid
-            if not centre and o.score < best.score:
-                best = o
-            record("band", o, "passes: look closer to the E_A side")
+        width_lo = inner[0] - lo[0] if lo is not None else math.inf
+        width_hi = hi[0] - outer[0] if hi is not None else math.inf
+        if max(width_lo, width_hi) < resolution:
+            break
+        end = "lo" if width_lo >= width_hi else "hi"
+        if end == "lo":
+            e = inner[0] - reach["lo"] if lo is None else 0.5 * (lo[0] + inner[0])
         else:
-            lo = mid
-            record("band", o, "fails: back towards the band")
-    if centre and inner != outer:
-        o = assess_fn(from_offset_and_shift(design, l_a, 0.5 * (inner + outer)))
+            e = outer[0] + reach["hi"] if hi is None else 0.5 * (outer[0] + hi[0])
+        reach[end] *= 2
+        o = assess_fn(from_offset_and_shift(design, l_a, e))
         if o.built and o.passed:
+            if end == "lo":
+                inner = (e, o)
+            else:
+                outer = (e, o)
+            if o.score < best.score:
+                best = o
+            record("band", o, f"passes: look for the band's {'E_A' if end == 'lo' else 'E_D'}-side end")
+        else:
+            if end == "lo":
+                lo = (e, o)
+            else:
+                hi = (e, o)
+            record("band", o, "fails: back towards the band")
+    if centre:
+        low = inner[0] if lo is None else 0.5 * (lo[0] + inner[0])
+        high = outer[0] if hi is None else 0.5 * (outer[0] + hi[0])
+        mid = 0.5 * (low + high)
+        o = assess_fn(from_offset_and_shift(design, l_a, mid)) if mid not in (inner[0], outer[0]) else None
+        if o is not None and o.built and o.passed:
             best = o
-        record("band", o, "middle of the passing stretch")
-    record("band", best, "best in the band")
+            record("band", o, f"middle of the passing stretch ({(high - low) * 1e3:.3g} um of e_a)")
+        else:
+            # The middle failed (the stretch is not one interval at this resolution): the passing
+            # e_a nearest it.
+            best = min((inner, outer), key=lambda p: abs(p[0] - mid))[1]
+    record("band", best, "chosen in the band")
     return best
 
 
@@ -157,7 +224,7 @@ def polish(found: Outcome, run, record, free: tuple, budget: int, count) -> Outc
             o = run(_moved(best.design, moves))
             if not (o.passed and o.violation == 0) and band_fixable(o):
                 o = band_search(o.design, convex_offset(o.design), o.design.rack.convex_center_shift, run,
-                                record, step=0.002, resolution=5e-5, refine=3) or o
+                                record, step=0.002, refine=3) or o
             if o.passed and o.violation == 0 and o.score < best.score:
                 best, improved = o, True
                 record("polish", o, "move " + ", ".join(f"{n} {v:+.4g}" for n, v in moves.items()) + ": better, kept")

@@ -13,9 +13,9 @@ from dataclasses import dataclass
 
 from strainwave.design.files import Design, design_from_dict
 from strainwave.design.pipeline import Accuracy, evaluate
-from strainwave.design.suggest import LENGTH_DIGITS, design_to_dict
+from strainwave.design.suggest import ADDENDUM_CLEARANCE_MODULES, LENGTH_DIGITS, design_to_dict
 from strainwave.errors import DesignError, GeometryError
-from strainwave.geometry.rack import DoubleArcRackParams, tangent_offsets
+from strainwave.geometry.rack import DoubleArcRackParams, full_round_tip, tangent_offsets
 
 #: tried); every final design is confirmed at the default accuracy.
 SEARCH_ACCURACY = Accuracy().refined(0.5)
@@ -189,6 +189,18 @@ BAND_CHECKS = frozenset({"meshing area", "E_A contains E_D", "double-envelope ga
                          "no edge contact"})
 
 
+def closeness(o: "Outcome") -> tuple:
+    """Ranking key of candidates, nearest to passing first (the fallback when nothing passes): the
+    largest single normalised violation (:func:`violations`), then how many checks fail, then the
+    summed violation, then the score. By the largest violation rather than the sum, a root round
+    3.5x too small (violation 0.72) ranks behind a design whose E_D stands 0.01 um too far out of
+    E_A and whose gap is 0.2 um too large (0.2 and 0.04): every check of the latter is nearly met."""
+    if not o.built:
+        return (math.inf, math.inf, math.inf, math.inf)
+    v = list(o.violations.values())
+    return (max(v), sum(1 for x in v if x > 0), sum(v), o.score)
+
+
 def band_fixable(o: "Outcome") -> bool:
     """Whether every check outside :data:`BAND_CHECKS` holds (with the search's margins)."""
     return o.built and all(v == 0 for k, v in o.violations.items() if k not in BAND_CHECKS)
@@ -234,6 +246,44 @@ def with_rack_values(design: Design, **values) -> Design:
     for key in ("convex_center_offset", "concave_center_offset", "tip_fillet_radius", "root_fillet_radius"):
         rack.pop(key, None)
     return design_from_dict(data)
+
+
+#: Full tip round (in m) that the global method buys by lowering the rack addendum h_a: the rule's
+#: 0.4 m and 5 %, so that a 1 um move of h_a (R_a moves by ~3 um per um of h_a) keeps the rule.
+TIP_ROUND_TARGET = 0.42
+
+
+def addendum_for_tip_round(design: Design) -> Design:
+    """``design`` with the rack addendum h_a lowered, where its full tip round R_a falls short of
+    :data:`TIP_ROUND_TARGET`, to where R_a reaches it; never below h_n/2 + 0.2 m (the FS root
+    clearance below the CS tip that ``suggest`` gives) and never raised.
+
+    h_a shapes only the FS root: the double envelopes, the band and the meshing do not move with it
+    (on the paper's drive at a_0 15 deg, l_a 0.70 m: E_D outside E_A 0.045-0.046 um and the corner
+    0.006-0.007 um clear at h_a 1.0208, 1.0 and 0.98 m, while R_a goes 0.363, 0.432, 0.488 m). So
+    where the band lies above the e_a at which the full round keeps 0.4 m (the paper's drive with
+    the example's h_a = h_n/2 + 0.2208 m: docs/readings.md), a slightly lower addendum passes. From
+    R_a = (rho_a^2 - l_a^2 - (h_a + e_a)^2) / (2 (rho_a - h_a - e_a)) (:func:`full_round_tip`):
+    h_a = R - sqrt((rho_a - R)^2 - l_a^2) - e_a. Only for full rounds (the optimiser's candidates)."""
+    r = design.rack
+    if r.tip_fillet_radius is not None:
+        return design
+    m = r.module
+    target = TIP_ROUND_TARGET * m
+    l_a = tangent_offsets(r)[0]
+    if full_round_tip(r.addendum, l_a, r.convex_center_shift, r.convex_radius) >= target:
+        return design
+    disc = (r.convex_radius - target) ** 2 - l_a ** 2
+    if disc <= 0:
+        return design
+    floor = design.drive.working_depth / 2 + ADDENDUM_CLEARANCE_MODULES * m
+    h_a = max(target - math.sqrt(disc) - r.convex_center_shift, floor)
+    if h_a >= r.addendum:
+        return design
+    try:
+        return with_rack_values(design, addendum=h_a)
+    except DesignError:
+        return design
 
 
 def convex_offset(design: Design) -> float:

@@ -13,8 +13,9 @@ from strainwave.design.budget import Budget, BudgetSpent
 from strainwave.design.files import Design
 from strainwave.design.optimise.band import Step, band_search, polish
 from strainwave.design.optimise.candidates import (CONVEX_OFFSET_RANGE, CONVEX_OFFSET_WIDE, DE_SHARE, Outcome,
-                                                   Progress, Settings, _require_arc_rack, assess, convex_offset,
-                                                   describe, variables, with_rack_values)
+                                                   Progress, Settings, _require_arc_rack, addendum_for_tip_round,
+                                                   assess, band_fixable,
+                                                   closeness, convex_offset, describe, variables, with_rack_values)
 from strainwave.design.optimise.paper import Result, paper_loop
 from strainwave.design.optimise.robustness import Tolerances, budgeted_judge, robustness
 from strainwave.design.pipeline import evaluate
@@ -137,8 +138,7 @@ def _optimise_boxes(design: Design, settings: Settings, budget: Budget, judge) -
                                              max_evaluations=settings.max_evaluations - first.evaluations),
                              budget, judge)
     notes = ("nothing passed every check in the paper's box; searched the wide box",) + first.notes + second.notes
-    if not second.confirmed.passed and (first.best.violation, first.best.score) < (second.best.violation,
-                                                                                   second.best.score):
+    if not second.confirmed.passed and closeness(first.best) < closeness(second.best):
         # Neither box gave a passing design: keep the less violating of the two.
         second = replace(second, best=first.best, confirmed=first.confirmed, robustness=first.robustness)
         notes += ("nothing passed in the wide box either; the paper's box's least violating design is kept",)
@@ -188,6 +188,7 @@ def optimise_in_box(design: Design, settings: Settings, budget: Budget | None = 
     best_holder = {}
 
     def run(d: Design) -> Outcome:
+        d = addendum_for_tip_round(d)
         key = design_to_dict(d)["rack"].__repr__()
         if key not in cache:
             search.spend()
@@ -195,7 +196,7 @@ def optimise_in_box(design: Design, settings: Settings, budget: Budget | None = 
                                 settings.limit_margin)
             o = cache[key]
             b = best_holder.get("best")
-            if b is None or (o.violation, o.score) < (b.violation, b.score):
+            if b is None or closeness(o) < closeness(b):
                 best_holder["best"] = o
             b = best_holder["best"]
             if settings.progress and (len(cache) % 25 == 0 or b is o):
@@ -251,13 +252,21 @@ def optimise_in_box(design: Design, settings: Settings, budget: Budget | None = 
         except BudgetSpent:
             notes.append("the evolutionary stage stopped at the evaluation budget")
 
+    # The end keeps evaluations for centring the leading candidates in the band and confirming them
+    # (with their moves by +-each tolerance) at the default accuracy.
+    end_keep = CENTRED * (BAND_REFINE + 8 + reserve)
     try:
-        _band_and_polish(cache, run, record, search, size, settings, m)
+        _band_and_polish(cache, run, record, search, max(0, size - end_keep), settings, m)
     except BudgetSpent:
         notes.append("the band search and polish stopped at the evaluation budget")
     # Every candidate seen that passes with the search's margins, best score first (the band searches'
     # finds are in the cache too), then those passing only the bare checks.
     passing = sorted((o for o in cache.values() if o.passed), key=lambda o: (o.violation > 0, o.score))
+    if settings.robust or settings.require_robust:
+        try:
+            passing = _centred(passing[:CENTRED], run, record) + passing[CENTRED:]
+        except BudgetSpent:
+            notes.append("centring the passing candidates in the band stopped at the evaluation budget")
     if passing and passing[0].violation > 0:
         notes.append("no candidate kept the search's margins; the best passing the bare checks are confirmed")
     if settings.robust and passing:
@@ -300,7 +309,7 @@ def optimise_in_box(design: Design, settings: Settings, budget: Budget | None = 
                      f"({tolerances.length * 1e3:g} um, {tolerances.angle_deg:g} deg); the most robust one "
                      f"found is written ({fallback[0]} of {2 * len(free)} moves pass)")
     if best is None:
-        best = min((o for o in cache.values() if o.built), key=lambda o: (o.violation, o.score), default=start)
+        best = min((o for o in cache.values() if o.built), key=closeness, default=start)
         notes.append(f"no candidate passed every check at the default accuracy ({confirmed_count} confirmed); "
                      "the least violating one is written")
     rob = robustness(best.design, free, tolerances, margins=False, failing=judge)
@@ -316,7 +325,9 @@ def _band_and_polish(cache: dict, run, record, search: Budget, size: int, settin
     """Stages 2 and 3 of :func:`optimise_in_box`: band searches from the best distinct candidates that
     only a move of e_a separates from passing (a candidate failing a round or the tip thickness stays
     failing at every e_a), then a walk along the band from the best passing ones."""
-    ranked = sorted((o for o in cache.values() if o.built), key=lambda o: (o.violation, o.score))
+    # Those failing only checks that a move of e_a trades (band_fixable) first: the band search
+    # cannot mend a round, the tip thickness or an undercut.
+    ranked = sorted((o for o in cache.values() if o.built), key=lambda o: (not band_fixable(o), closeness(o)))
     pool: list[Outcome] = []
     for o in ranked:
         if len(pool) >= settings.pool:
@@ -331,11 +342,33 @@ def _band_and_polish(cache: dict, run, record, search: Budget, size: int, settin
         # Centre in the band where robustness is asked for: the passing stretch of e_a is a fraction of
         # a micrometre wide, and its middle is the design furthest from both cliffs.
         band_search(o.design, convex_offset(o.design), o.design.rack.convex_center_shift, run, record,
-                    refine=6, centre=settings.robust or settings.require_robust)
+                    refine=BAND_REFINE, centre=settings.robust or settings.require_robust)
     passing = sorted((o for o in cache.values() if o.passed and o.violation == 0), key=lambda o: o.score)
     for k, o in enumerate(passing[:settings.polish]):
         share = search.used + (size - search.used) // (settings.polish - k)
         polish(o, run, record, tuple(settings.free), share, lambda: search.used)
+
+
+#: Evaluations :func:`band_search` spends on the two ends of a passing stretch before taking its
+#: middle: from a bracket of a few um to the band's resolution (a tenth of the containment tolerance)
+#: on both sides.
+BAND_REFINE = 16
+#: Leading passing candidates centred in the band before confirmation (:func:`_centred`).
+CENTRED = 3
+
+
+def _centred(candidates: list, run, record) -> list:
+    """Each passing candidate moved to the middle of its passing stretch of e_a (l_a fixed), the band's
+    two ends found by :func:`band_search`'s refinement: the polish keeps moves that score better,
+    which end at the band's E_A side, one cliff away from edge contact; the middle is the design
+    furthest from both cliffs, the one that robustness asks for. Order and count are kept; a
+    candidate whose middle does not pass stays as it is."""
+    out = []
+    for o in candidates:
+        c = band_search(o.design, convex_offset(o.design), o.design.rack.convex_center_shift, run, record,
+                        refine=BAND_REFINE, centre=True)
+        out.append(c if c is not None and c.passed else o)
+    return out
 
 
 def _vector_of(design: Design, free: tuple) -> np.ndarray:

@@ -9,7 +9,7 @@ from strainwave.design.budget import Budget, BudgetSpent
 from strainwave.design.files import Design
 from strainwave.design.optimise.band import Step, band_search
 from strainwave.design.optimise.candidates import (SEARCH_ACCURACY, Outcome, Progress, _require_arc_rack, assess,
-                                                   convex_offset, describe, with_rack_values)
+                                                   closeness, convex_offset, describe, with_rack_values)
 from strainwave.design.pipeline import Accuracy, evaluate
 
 # ------------------------------------------------------------------------------------- paper loop
@@ -69,7 +69,7 @@ def paper_loop(design: Design, accuracy: Accuracy = SEARCH_ACCURACY, max_iterati
     try:
         best = _loop(design, start, run, record, steps, max_iterations, m)
     except BudgetSpent:
-        best = min(seen, key=lambda x: (x.violation, x.score))
+        best = min(seen, key=closeness)
         share = "" if budget.limit == budget.root.limit else f"its share ({budget.limit}) of "
         notes.append(f"the paper loop spent {share}the evaluation budget ({budget.root.limit}) after "
                      f"{len(steps)} iterations; the least violating design seen is kept")
@@ -103,7 +103,7 @@ def _loop(design, start, run, record, steps, max_iterations, m) -> Outcome:
                 best = found
                 break
         else:
-            best = min((s.outcome for s in steps), key=lambda x: (x.violation, x.score))
+            best = min((s.outcome for s in steps), key=closeness)
     return best
 
 
