@@ -13,18 +13,25 @@ is never a free variable itself: the paper loop moves (l_a, e_a) and derives rho
 method moves the file's keys a_0, rho_a, rho_f/rho_a, e_a, e_f and keeps l_a inside its box by a
 constraint.
 
-What the searches learnt about the design space (paper-notes, "design space"): with the other
-parameters fixed, raising e_a (or lowering l_a) moves the CS addendum from the FS addendum's
-envelope E_A to the FS dedendum's E_D. On the E_A side the FS tip corner forms part of the CS wall
-near its tip (edge contact); on the E_D side E_D sticks out of E_A (and further on the meshing
-collapses to a few degrees). The designs that pass every check lie in the narrow band between,
-where E_D is outside E_A by a fraction of a micrometre, so that the FS dedendum's envelope carries
-the CS flank where the corner would otherwise touch. Both methods therefore bisect e_a for that band
-(:func:`band_search`); the global method does so on its best candidates after the evolutionary search.
-At the top of the band the meshing area is set by where the FS tip corner leaves the CS tip corner,
-so it grows as the FS tip thins (about -0.7 % per mm of tip thickness on the paper's drive, e.g. by
-a larger e_f or a smaller rho_f/rho_a), which R_f resists; the passing designs of the paper's drive
-span only ~0.02 % of area (69.64-69.66 %) against contact measures of 45-64 %.
+What the searches learnt about the design space (paper-notes, "design space"; docs/readings.md,
+"Robustness"): with the other parameters fixed, raising e_a (or lowering l_a) moves the CS addendum
+from the FS addendum's envelope E_A to the FS dedendum's E_D. On the E_A side the FS tip corner forms
+part of the CS wall near its tip (edge contact); on the E_D side E_D sticks out of E_A (and further on
+the meshing collapses to a few degrees). With R_f above 0.4 m every rack whose E_D lies inside E_A has
+edge contact, so the designs that pass every check lie in the thin band between, where E_D stands out
+of E_A just enough to cover the corner's path and no more than the containment tolerance (0.05 um):
+0.02-0.15 um of e_a wide, since E_D-outside grows by 0.3-0.5 um per um of e_a. Both methods therefore
+search e_a for that band (:func:`band_search`: steps until the band is bracketed, then regula falsi
+on E_D-outside alternating with bisection, to a tenth of the containment tolerance); the global
+method does so on its best candidates after the evolutionary search and then finds both ends of the
+passing stretch and takes its middle (the design furthest from both cliffs). At the top of the band
+the meshing area is set by where the FS tip corner leaves the CS tip corner, so it grows as the FS tip
+thins (a larger e_f or a smaller rho_f/rho_a), which R_f resists.
+
+The rack addendum h_a shapes only the FS root (the band does not move with it) but sets the full tip
+round R_a; where the band lies above the e_a at which R_a keeps 0.4 m (the paper's drive with the
+example's h_a), the global method lowers h_a, never below h_n/2 + 0.2 m
+(:func:`~strainwave.design.optimise.candidates.addendum_for_tip_round`).
 
 Default objective of the global method (:class:`Objective`): the meshing area first (weight 1000: a
 thousandth of a percent of area is worth a percent of contact), the contact measure second, the
@@ -34,9 +41,12 @@ Safeguards of the global method. During the search (never in the checks themselv
 must exceed 0.4 m by ``round_margin`` and the containment, gap and interference figures must sit
 ``limit_margin`` of their limits inside them; a candidate passing the bare checks but not a margin
 is still kept as a fallback. After the search the best passing candidates are walked along the band
-(:func:`polish`), and up to ``confirm`` of them, best first, are re-evaluated at the default
-accuracy: the first that passes there is returned, so a failing design is written only when no
-confirmed candidate passed (and a note says so).
+(:func:`polish`), the leading ones centred in it, and up to ``confirm`` of them, best first, are
+re-evaluated at the default accuracy: the first that passes there is returned, so a failing design is
+written only when no confirmed candidate passed (and a note says so). That fallback is the candidate
+nearest to passing by :func:`~strainwave.design.optimise.candidates.closeness` (its largest single
+normalised violation first, not the sum, which preferred a root round 3.5x too small to two checks
+missed by hundredths of a micrometre).
 """
 
 from __future__ import annotations

@@ -15,7 +15,7 @@ from strainwave.design.files import Design, design_from_dict
 from strainwave.design.pipeline import Accuracy, evaluate
 from strainwave.design.suggest import ADDENDUM_CLEARANCE_MODULES, LENGTH_DIGITS, design_to_dict
 from strainwave.errors import DesignError, GeometryError
-from strainwave.geometry.rack import DoubleArcRackParams, full_round_tip, tangent_offsets
+from strainwave.geometry.rack import DoubleArcRackParams, full_round_root, full_round_tip, tangent_offsets
 
 #: tried); every final design is confirmed at the default accuracy.
 SEARCH_ACCURACY = Accuracy().refined(0.5)
@@ -248,14 +248,15 @@ def with_rack_values(design: Design, **values) -> Design:
     return design_from_dict(data)
 
 
-#: Full tip round (in m) that the global method buys by lowering the rack addendum h_a: the rule's
-#: 0.4 m and 5 %, so that a 1 um move of h_a (R_a moves by ~3 um per um of h_a) keeps the rule.
-TIP_ROUND_TARGET = 0.42
+#: Full round (in m) that the global method buys by lowering the rack addendum h_a (tip round) or e_f
+#: (root round): the rule's 0.4 m and 5 %, so that a 1 um move of h_a (R_a moves by ~3 um per um of
+#: h_a) keeps the rule.
+ROUND_TARGET = 0.42
 
 
 def addendum_for_tip_round(design: Design) -> Design:
     """``design`` with the rack addendum h_a lowered, where its full tip round R_a falls short of
-    :data:`TIP_ROUND_TARGET`, to where R_a reaches it; never below h_n/2 + 0.2 m (the FS root
+    :data:`ROUND_TARGET`, to where R_a reaches it; never below h_n/2 + 0.2 m (the FS root
     clearance below the CS tip that ``suggest`` gives) and never raised.
 
     h_a shapes only the FS root: the double envelopes, the band and the meshing do not move with it
@@ -269,7 +270,7 @@ def addendum_for_tip_round(design: Design) -> Design:
     if r.tip_fillet_radius is not None:
         return design
     m = r.module
-    target = TIP_ROUND_TARGET * m
+    target = ROUND_TARGET * m
     l_a = tangent_offsets(r)[0]
     if full_round_tip(r.addendum, l_a, r.convex_center_shift, r.convex_radius) >= target:
         return design
@@ -282,6 +283,39 @@ def addendum_for_tip_round(design: Design) -> Design:
         return design
     try:
         return with_rack_values(design, addendum=h_a)
+    except DesignError:
+        return design
+
+
+def with_root_round(design: Design) -> Design:
+    """``design`` with e_f lowered, where its full root round R_f falls short of :data:`ROUND_TARGET`,
+    to where R_f reaches it (l_f from tangency): the evolutionary stage's best candidates on the
+    paper's drive buy meshing area with a thin FS tip, i.e. a large e_f and a root round far below
+    0.4 m, and no move of e_a (the band search) mends that. R_f falls monotonically with e_f here
+    (:func:`full_round_root` with l_f = (rho_f - e_f sin a_0)/cos a_0 + S_a/2); solved by bisection
+    on the closed form to 1e-9 mm, within 0.3 m below the current e_f."""
+    r = design.rack
+    if r.root_fillet_radius is not None:
+        return design
+    m = r.module
+    target = ROUND_TARGET * m
+    ca, sa = math.cos(r.pressure_angle), math.sin(r.pressure_angle)
+    half_pitch = math.pi * m / 2
+
+    def root_round(e_f: float) -> float:
+        l_f = (r.concave_radius - e_f * sa) / ca + math.pi * m / 4
+        return full_round_root(r.dedendum, l_f, e_f, r.concave_radius, half_pitch)
+    hi = r.concave_center_shift
+    if root_round(hi) >= target:
+        return design
+    lo = hi - 0.3 * m
+    if not root_round(lo) >= target:
+        return design
+    while hi - lo > 1e-9:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if root_round(mid) >= target else (lo, mid)
+    try:
+        return with_rack_values(design, concave_center_shift=lo)
     except DesignError:
         return design
 

@@ -15,7 +15,8 @@ from strainwave.design.optimise.band import Step, band_search, polish
 from strainwave.design.optimise.candidates import (CONVEX_OFFSET_RANGE, CONVEX_OFFSET_WIDE, DE_SHARE, Outcome,
                                                    Progress, Settings, _require_arc_rack, addendum_for_tip_round,
                                                    assess, band_fixable,
-                                                   closeness, convex_offset, describe, variables, with_rack_values)
+                                                   closeness, convex_offset, describe, variables, with_rack_values,
+                                                   with_root_round)
 from strainwave.design.optimise.paper import Result, paper_loop
 from strainwave.design.optimise.robustness import Tolerances, budgeted_judge, robustness
 from strainwave.design.pipeline import evaluate
@@ -325,9 +326,12 @@ def _band_and_polish(cache: dict, run, record, search: Budget, size: int, settin
     """Stages 2 and 3 of :func:`optimise_in_box`: band searches from the best distinct candidates that
     only a move of e_a separates from passing (a candidate failing a round or the tip thickness stays
     failing at every e_a), then a walk along the band from the best passing ones."""
-    # Those failing only checks that a move of e_a trades (band_fixable) first: the band search
-    # cannot mend a round, the tip thickness or an undercut.
-    ranked = sorted((o for o in cache.values() if o.built), key=lambda o: (not band_fixable(o), closeness(o)))
+    # Those failing only checks that a move of e_a trades (band_fixable) or the root round, which a
+    # lower e_f mends (with_root_round), first: the band search cannot mend the tip thickness or an
+    # undercut (and the tip round is mended in run()).
+    def mendable(o):
+        return band_fixable(replace(o, violations={**o.violations, "root round R_f": 0.0}))
+    ranked = sorted((o for o in cache.values() if o.built), key=lambda o: (not mendable(o), closeness(o)))
     pool: list[Outcome] = []
     for o in ranked:
         if len(pool) >= settings.pool:
@@ -339,9 +343,12 @@ def _band_and_polish(cache: dict, run, record, search: Budget, size: int, settin
     for o in pool:
         if o.violation == 0:
             continue
+        d = with_root_round(o.design)
+        if d is not o.design:
+            record("R_f", run(d), f"root round short: lower e_f to {d.rack.concave_center_shift / m:.4f} m_n")
         # Centre in the band where robustness is asked for: the passing stretch of e_a is a fraction of
         # a micrometre wide, and its middle is the design furthest from both cliffs.
-        band_search(o.design, convex_offset(o.design), o.design.rack.convex_center_shift, run, record,
+        band_search(d, convex_offset(d), d.rack.convex_center_shift, run, record,
                     refine=BAND_REFINE, centre=settings.robust or settings.require_robust)
     passing = sorted((o for o in cache.values() if o.passed and o.violation == 0), key=lambda o: o.score)
     for k, o in enumerate(passing[:settings.polish]):
