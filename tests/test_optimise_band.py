@@ -80,3 +80,31 @@ def test_fallback_prefers_the_design_nearest_to_passing():
     assert closeness(two_near) < closeness(round_far)
     assert min([round_far, two_near], key=closeness) is two_near
     assert closeness(Outcome(PAPER, None, (), math.inf, {}, math.inf)) > closeness(round_far)
+
+
+def test_rounds_are_bought_with_h_a_and_e_f_without_moving_the_band():
+    # The paper's drive at a_0 15 deg, l_a 0.70 m, rho_f/rho_a 1.0238, e_f 0.1306 m: E_D stands out
+    # of E_A by 0.045 um (in the band) but the full tip round is 0.353 m < 0.4 m with the example's
+    # h_a = h_n/2 + 0.2208 m. Lowering h_a to its floor h_n/2 + 0.2 m mends R_a (0.424 m) and leaves
+    # the double envelopes where they were.
+    from strainwave.design.optimise import SEARCH_ACCURACY, from_offset_and_shift, with_rack_values
+    from strainwave.design.optimise.candidates import ROUND_TARGET, addendum_for_tip_round, with_root_round
+    from strainwave.design.pipeline import evaluate
+    from strainwave.geometry.rack import build_rack
+    d = with_rack_values(PAPER, pressure_angle_deg=15.0, concave_center_shift=0.1306 * M,
+                         convex_radius=PAPER.rack.convex_radius, concave_radius=1.0238 * PAPER.rack.convex_radius)
+    d = from_offset_and_shift(d, 0.70 * M, 0.2355 * M)
+    mended = addendum_for_tip_round(d)
+    tip = build_rack(mended.rack).derived["tip_fillet_radius_mm"] / M
+    assert build_rack(d.rack).derived["tip_fillet_radius_mm"] / M < 0.4 < tip
+    assert mended.rack.addendum == pytest.approx(PAPER.drive.working_depth / 2 + 0.2 * M, abs=1e-6)
+    before, after = (evaluate(x, SEARCH_ACCURACY, sensitivity=False).figures for x in (d, mended))
+    for key in ("gap_dedendum_outside_mm", "gap_addendum_outside_mm", "tip_corner_clearance_mm"):
+        assert after[key] == pytest.approx(before[key], abs=2e-6)      # 2 nm
+    # A root round far too small (e_f 0.2381 m: R_f 0.137 m) is mended by e_f to the target.
+    thin = with_rack_values(d, concave_center_shift=0.2381 * M)
+    fixed = with_root_round(thin)
+    assert build_rack(thin.rack).derived["root_fillet_radius_mm"] / M < 0.2
+    assert build_rack(fixed.rack).derived["root_fillet_radius_mm"] / M == pytest.approx(ROUND_TARGET, abs=1e-5)
+    assert fixed.rack.concave_center_shift < thin.rack.concave_center_shift
+    assert with_root_round(fixed) is fixed and addendum_for_tip_round(mended) is mended
