@@ -93,12 +93,13 @@ def check_map(data: SweepData, a: str, b: str):
             if np.isfinite(z).any():
                 kw = _diverging(z) if has_margin else {"cmap": "viridis"}
                 mesh = ax.pcolormesh(ex, ey, z.T, shading="flat", rasterized=True, **kw)
-                fig.colorbar(mesh, ax=ax, label=label)
+                fig.colorbar(mesh, ax=ax, label=label, format="%.4g")      # no offset text on a flat margin
             else:                                   # a yes/no check: show the pass share itself
                 mesh = ax.pcolormesh(ex, ey, p.T, shading="flat", cmap="RdYlGn", vmin=0, vmax=1, rasterized=True)
                 fig.colorbar(mesh, ax=ax, label="share passing")
             verdict = np.where(np.isnan(p), np.nan, (p > 0.5).astype(float))
-            _draw_edges(ax, edge_segments(*verdict_flips(verdict), ex, ey), "black", _line_width((3.2, 2.6), xs, ys))
+            _draw_edges(ax, edge_segments(*verdict_flips(verdict), ex, ey), "black",
+                        max(0.8, _line_width((3.2, 2.6), xs, ys)))
         else:
             ok = data.ok
             ax.scatter(data.x[a][ok], data.x[b][ok], c=np.where(data.check_pass[c][ok], "#2a9d3a", "#c0392b"), s=8)
@@ -112,10 +113,13 @@ def check_map(data: SweepData, a: str, b: str):
 
 
 def _diverging(z: np.ndarray) -> dict:
-    from matplotlib.colors import TwoSlopeNorm
+    """Margins of both signs on a symmetric-log scale (linear within 1e-3 of the largest), so the
+    margins near zero, where the verdict flips, are told apart even when the far ones are 100x larger."""
+    from matplotlib.colors import SymLogNorm
     lo, hi = float(np.nanmin(z)), float(np.nanmax(z))
     if lo < 0 < hi:
-        return {"cmap": "RdBu", "norm": TwoSlopeNorm(0.0, lo, hi)}
+        top = max(-lo, hi)
+        return {"cmap": "RdBu", "norm": SymLogNorm(linthresh=1e-3 * top, vmin=-top, vmax=top, base=10)}
     return {"cmap": "Blues" if lo >= 0 else "Reds_r"}
 
 
