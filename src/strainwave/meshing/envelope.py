@@ -169,8 +169,8 @@ def _grouped(values, groups: np.ndarray, keys: np.ndarray, evaluate):
 def envelope_batch(jobs, phi_grid, u_shift: float = 0.0, grid_states=None) -> list[list[Branch]]:
     """:func:`envelope` of several (segment, motion, u_count) ``jobs`` over one ``phi_grid`` at once.
 
-    Each job is traced on its own grid, then the vertices of every job are moved onto f = 0 by two
-    bracketed solves in all (one in phi at fixed u, one in u at fixed phi) instead of two per job, and
+    Each job is traced on its own grid, then the vertices of every job are moved onto f = 0 by one
+    bracketed solve in all (in phi at fixed u and in u at fixed phi) instead of two per job, and
     each distinct motion (by identity) is evaluated once per solver step and once on the grid. Every
     vertex gets the same arithmetic as when it is solved alone, so the branches equal :func:`envelope`'s.
     ``grid_states`` may give the motions' states on ``phi_grid`` already evaluated ({id(motion): state}).
@@ -241,20 +241,34 @@ def envelope_batch(jobs, phi_grid, u_shift: float = 0.0, grid_states=None) -> li
     def joined(rows):
         return [np.concatenate([r[n] for r in rows]) if rows else np.empty(0) for n in range(8)]
 
-    m_idx, ci, xi, yi, lo, hi, f_lo, f_hi = joined(p_rows)
+    m_idx, ci, xi, yi, *phi_brackets = joined(p_rows)
+    s_idx, kj, aj, bj, *u_brackets = joined(u_rows)
 
     def f_phi(z, k):
         kk, aa, bb = _grouped(z, m_idx, k, lambda m, zz: np.stack(_condition_terms(motions[m].state(zz))))
         return ci[k] * kk + xi[k] * aa + yi[k] * bb
 
-    phi_roots = solve_bracketed(f_phi, lo, hi, f_lo, f_hi, indexed=True)
-    s_idx, kj, aj, bj, lo, hi, f_lo, f_hi = joined(u_rows)
-
     def f_u(z, k):
         cc, xx, yy = _profile_terms(profiles, z, s_idx[k])
         return cc * kj[k] + xx * aj[k] + yy * bj[k]
 
-    u_roots = solve_bracketed(f_u, lo, hi, f_lo, f_hi, indexed=True)
+    # Both solves as one: brackets in phi first, then in u. The solver treats every bracket on its own,
+    # so each root is the one its own solve finds; the open brackets stay in order, so a split point
+    # separates the two kinds in each step.
+    n_phi = phi_brackets[0].size
+
+    def f_both(z, k):
+        split = int(k.searchsorted(n_phi))
+        out = np.empty(z.shape)
+        if split:
+            out[:split] = f_phi(z[:split], k[:split])
+        if split < k.size:
+            out[split:] = f_u(z[split:], k[split:] - n_phi)
+        return out
+
+    roots = solve_bracketed(f_both, *(np.concatenate(pair) for pair in zip(phi_brackets, u_brackets)),
+                            indexed=True)
+    phi_roots, u_roots = roots[:n_phi], roots[n_phi:]
 
     # Scatter the roots back to their jobs, then one state evaluation per motion.
     solved = []
