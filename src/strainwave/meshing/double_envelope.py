@@ -9,7 +9,8 @@ their own here: distances, extremes and zone crossings only).
 
 :func:`envelope_gaps` compares several candidate sets at once (the base design's smooth and tip-corner
 comparisons; the sensitivity runs' eight): every stage evaluates all of them in one vectorised call,
-with the same arithmetic, element by element, as one comparison alone.
+with the same arithmetic, element by element, as one comparison alone (the grouped reach and the
+nearest-point search are in meshing/candidate_reach.py).
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from strainwave.meshing.circular_spline import HermiteSet
+from strainwave.meshing.candidate_reach import CandidateGroups, nearest_distance, sorted_reach
 from strainwave.meshing.roots import solve_bracketed
 
 SMOOTH_ADDENDUM_SOURCES = ("FS addendum",)
@@ -57,88 +58,6 @@ def _no_gap() -> EnvelopeGap:
 #: rounds to, or the extreme that sits on the edge moves to the next sample.
 ZONE_SLACK = 1e-9
 
-#: The zooming search of :func:`nearest_distance`: rounds and samples per round.
-NEAREST_ROUNDS, NEAREST_POINTS = 6, 17
-
-
-class CandidateGroups:
-    """Groups (lists) of candidates, each group's reach evaluated for many polar angles in one call.
-
-    ``reach(theta, group)`` is :func:`~strainwave.meshing.circular_spline.reach` of
-    ``groups[group[i]]`` at ``theta[i]`` for every i: the same largest R (the same Hermite arithmetic,
-    through one :class:`HermiteSet`) and the same winner (the first of the group's largest), as an
-    index into ``members``.
-    """
-
-    def __init__(self, groups):
-        index, self.members = {}, []
-        for g in groups:
-            for c in g:
-                if id(c) not in index:
-                    index[id(c)] = len(self.members)
-                    self.members.append(c)
-        self.curves = HermiteSet([c.radius for c in self.members])
-        # A sentinel member (defined nowhere) pads the shorter groups.
-        self._t_min = np.array([c.theta_min for c in self.members] + [np.inf])
-        self._t_max = np.array([c.theta_max for c in self.members] + [-np.inf])
-        slots = np.full((max(1, max(len(g) for g in groups)), len(groups)), len(self.members))
-        for k, g in enumerate(groups):
-            slots[:len(g), k] = [index[id(c)] for c in g]
-        self._slots = slots
-        self._index = index
-
-    def index_of(self, cand) -> int:
-        return self._index[id(cand)]
-
-    def pairs(self, group, lo=None, hi=None) -> tuple[np.ndarray, np.ndarray]:
-        """(row, member) pairs, row by row in group order: each row's group members, or with ``lo``,
-        ``hi`` only those defined somewhere in [lo, hi] (then at least the first, so that every row
-        has a pair)."""
-        ids = self._slots.take(group, axis=1).T
-        keep = ids < len(self.members)
-        if lo is not None:
-            keep &= (self._t_max.take(ids) >= lo[:, None]) & (self._t_min.take(ids) <= hi[:, None])
-            keep[:, 0] |= ~keep.any(axis=1)
-        row, slot = np.nonzero(keep)
-        return row, ids[row, slot]
-
-    def values(self, rows, pair_row, member) -> np.ndarray:
-        """R of each pair's member at its row of angles ``rows`` (n, m; rows increasing): (pairs, m),
-        -inf outside the member's angles. A pair whose row lies within one interval of its member's
-        cubic (the common case for the narrow rows of :func:`nearest_distance`) is evaluated on that
-        interval's coefficients, gathered once."""
-        t = rows.take(pair_row, axis=0)
-        first, last = t[:, 0], t[:, -1]
-        t_min, t_max = self._t_min.take(member), self._t_max.take(member)
-        k = self.curves.interval(first, member)
-        whole = (first >= t_min) & (last <= t_max)
-        if rows.shape[1] > 1:
-            whole &= k == self.curves.interval(last, member)
-        if whole.all():
-            return self.curves.evaluate(k[:, None], t)
-        value = np.full(t.shape, -np.inf)
-        value[whole] = self.curves.evaluate(k[whole, None], t[whole])
-        part = ~whole & (last >= t_min) & (first <= t_max)
-        if part.any():
-            tp = t[part]
-            m = np.broadcast_to(member[part, None], tp.shape)
-            inside = (tp >= self._t_min.take(m)) & (tp <= self._t_max.take(m))
-            v = np.full(tp.shape, -np.inf)
-            v[inside] = self.curves(tp[inside], m[inside])
-            value[part] = v
-        return value
-
-    def reach(self, theta, group) -> tuple[np.ndarray, np.ndarray]:
-        """(largest R, index of the member giving it: the first of the largest, as reach's argmax picks)
-        at each theta over its group (``group`` one per theta); -inf where none."""
-        row, member = self.pairs(group)
-        value = self.values(theta[:, None], row, member)[:, 0]
-        starts = np.flatnonzero(np.diff(row, prepend=-1))
-        best = np.maximum.reduceat(value, starts)
-        first = np.minimum.reduceat(np.where(value == best.take(row), np.arange(row.size), row.size), starts)
-        return best, member.take(first)
-
-
 def _crossings(groups: CandidateGroups, jobs, radii) -> list[np.ndarray]:
     """Polar angles (rad) at which candidates' R(theta) cross each of ``radii`` (mm): for each job
     (member indices, t_lo, t_hi) one array, the crossings in [t_lo, t_hi] of its members.
@@ -169,52 +88,6 @@ def _crossings(groups: CandidateGroups, jobs, radii) -> list[np.ndarray]:
     x = solve_bracketed(lambda th, i: groups.curves.evaluate(interval[k[i]], th) - r[i],
                         t0[k], t1[k], R0[k] - r, R1[k] - r, indexed=True)
     return [x[cross[p, level, k]] for p in range(len(jobs))]
-
-
-def nearest_distance(radius, theta, groups: CandidateGroups, group, first_order) -> np.ndarray:
-    """Distance (mm) from each polar point (``radius``, ``theta``) to the outer curve of its group of
-    candidates (their largest R at each polar angle, :meth:`CandidateGroups.reach`).
-
-    The nearest point lies no further than the point on the same ray, so within an angle of about
-    ``first_order`` (an estimate of the distance, mm) over R either side: that window is searched by
-    NEAREST_ROUNDS rounds of NEAREST_POINTS samples, each zooming 8-fold on the best (to 4e-6 of the
-    window: a micrometre gap is then exact to ~1e-17 mm where the curve is smooth and to its slope
-    times 4e-12 mm on a kink).
-    """
-    radius, theta = np.asarray(radius, float), np.asarray(theta, float)
-    spread = 2.0 * np.maximum(np.asarray(first_order, float), 1e-9) / radius + 1e-12
-    lo, hi = theta - spread, theta + spread
-    steps = np.linspace(0.0, 1.0, NEAREST_POINTS)
-    px, py = radius * np.sin(theta), radius * np.cos(theta)
-    best = np.full(theta.shape, np.inf)
-    rows = np.arange(theta.size)
-    # Every window of the zoom lies within the first widened by 1/14 of its width either side: the
-    # members defined nowhere there never reach a sample.
-    pair_row, member = groups.pairs(group, lo - (hi - lo) / 8, hi + (hi - lo) / 8)
-    starts = np.flatnonzero(np.diff(pair_row, prepend=-1)) if pair_row.size > theta.size else None
-    for _ in range(NEAREST_ROUNDS):
-        t = lo[:, None] + (hi - lo)[:, None] * steps
-        r = groups.values(t, pair_row, member)
-        if starts is not None:
-            r = np.maximum.reduceat(r, starts, axis=0)
-        d = np.hypot(px[:, None] - r * np.sin(t), py[:, None] - r * np.cos(t))
-        d[~np.isfinite(r)] = np.inf
-        i = np.argmin(d, axis=1)
-        best = np.minimum(best, d[rows, i])
-        h = (hi - lo) / (NEAREST_POINTS - 1)
-        lo, hi = t[rows, i] - h, t[rows, i] + h
-    return best
-
-
-def _outer(cands, theta) -> np.ndarray:
-    """The largest R of ``cands`` at increasing angles ``theta`` (-inf where none), as
-    :func:`~strainwave.meshing.circular_spline.reach` gives it: each candidate on its stretch of theta."""
-    best = np.full(theta.shape, -np.inf)
-    for c in cands:
-        i, j = theta.searchsorted(c.theta_min, "left"), theta.searchsorted(c.theta_max, "right")
-        if j > i:
-            np.maximum(best[i:j], c.radius(theta[i:j]), out=best[i:j])
-    return best
 
 
 def _split(values, sizes):
@@ -278,8 +151,8 @@ def zone_samples(jobs, r_low: float, r_high: float, count: int = 801) -> list:
     # Where the outer envelope lies in the zone, on a coarse grid over all the candidates' angles.
     coarse = np.stack([np.linspace(max(0.0, min(c.theta_min for c in a + d)), max(c.theta_max for c in a + d),
                                    count * 4) for _, a, d, _ in live])
-    ra = np.stack([_outer(a, grid) for (_, a, _, _), grid in zip(live, coarse)])
-    rd = np.stack([_outer(d, grid) for (_, _, d, _), grid in zip(live, coarse)])
+    ra = np.stack([sorted_reach(a, grid) for (_, a, _, _), grid in zip(live, coarse)])
+    rd = np.stack([sorted_reach(d, grid) for (_, _, d, _), grid in zip(live, coarse)])
     outer = np.maximum(ra, rd)
     zone = np.isfinite(ra) & np.isfinite(rd) & (outer >= r_low) & (outer <= r_high)
     # Resample each zone, with every candidate's ends in it (an extreme often sits at a branch end) and
@@ -321,11 +194,12 @@ def gap_extremes(samples, r_low: float, r_high: float) -> list[EnvelopeGap]:
         return out
     envelopes = _Envelopes([(z.cand_a, z.cand_d) for _, z in live], r_low, r_high)
 
-    def measured(items):
+    def measured(items, beat=None):
         """For each (job, sign, angles): (angles where both envelopes are in the zone, signed exact
         distances there, outer R): each point of the envelope measured (E_A for sign +1, E_D for -1)
         gets its exact nearest-point distance to the other (:func:`nearest_distance`), signed by which
-        lies further out along its ray."""
+        lies further out along its ray. With ``beat`` (one value per item), a point's distance is exact
+        only where it exceeds the item's value; elsewhere it is some value at or below it."""
         if not items:
             return []
         th = np.concatenate([x for _, _, x in items])
@@ -334,9 +208,15 @@ def gap_extremes(samples, r_low: float, r_high: float) -> list[EnvelopeGap]:
         r_a, r_d, d = envelopes.signed(th, jb)
         ok = np.isfinite(d)
         th, jb, sg, r_a, r_d, d = th[ok], jb[ok], sg[ok], r_a[ok], r_d[ok], d[ok]
+        outside = sg * d >= 0
+        enough = None
+        if beat is not None:
+            # A point inside the other envelope has a value <= 0: it cannot beat a value >= 0.
+            floor = np.repeat(beat, [x.size for _, _, x in items])[ok]
+            enough = np.where(outside, floor, np.where(floor >= 0, np.inf, -np.inf))
         exact = nearest_distance(np.where(sg > 0, r_a, r_d), th, envelopes.groups,
-                                 np.where(sg > 0, envelopes.group_d[jb], envelopes.group_a[jb]), np.abs(d))
-        value = np.where(sg * d >= 0, exact, -exact)
+                                 np.where(sg > 0, envelopes.group_d[jb], envelopes.group_a[jb]), np.abs(d), enough)
+        value = np.where(outside, exact, -exact)
         kept_before = np.concatenate([[0], np.cumsum(ok)])[np.cumsum([0] + [x.size for _, _, x in items])]
         counts = np.diff(kept_before)
         return list(zip(*(_split(v, counts) for v in (th, value, np.maximum(r_a, r_d)))))
@@ -353,14 +233,16 @@ def gap_extremes(samples, r_low: float, r_high: float) -> list[EnvelopeGap]:
             lo, hi = t[max(i - 1, 0)], t[min(i + 1, len(t) - 1)]
             extremes.append((k, sign, np.unique(np.concatenate([np.linspace(lo, hi, 33), t[max(i - 1, 0):i + 2]]))))
     first = measured(extremes)
-    found, finer = {}, []
+    found, finer, beat = {}, [], []
     for (k, sign, _), (local, value, _) in zip(extremes, first):
         if local.size:
             j = int(np.argmax(value))
             finer.append((k, sign, np.linspace(local[max(j - 1, 0)], local[min(j + 1, local.size - 1)], 33)))
+            beat.append(value[j])
         else:
             found[k, sign] = (0.0, float("nan"))
-    second = iter(measured(finer))
+    # Only a resample point beyond the first stage's best can change the extreme.
+    second = iter(measured(finer, np.array(beat)))
     for (k, sign, _), (local, value, r_loc) in zip(extremes, first):
         if not local.size:
             continue
