@@ -60,6 +60,8 @@ def test_hermite_set_evaluates_each_member_exactly_as_the_member_does():
     for n in (2, 3, 17):
         x = np.sort(rng.uniform(-1.0, 1.0, n))
         members.append(Hermite(x, rng.normal(size=n), rng.normal(size=n)))
+    # Members sharing knots: a t on a shared knot must find each member's own interval.
+    members.append(Hermite(members[2].x, rng.normal(size=17), rng.normal(size=17)))
     hs = HermiteSet(members)
     for g, h in enumerate(members):
         t = np.concatenate([h.x, rng.uniform(-1.5, 1.5, 50)])
@@ -67,6 +69,6 @@ def test_hermite_set_evaluates_each_member_exactly_as_the_member_does():
         np.testing.assert_array_equal(hs(t, np.full(t.size, g), 1), h(t, 1))
         np.testing.assert_array_equal(hs(t, np.full(t.size, g), 2), h(t, 2))
         assert all(h(float(v)) == h(np.array([v]))[0] for v in t)
-    mixed = rng.integers(0, 3, 40)
+    mixed = rng.integers(0, 4, 40)
     t = rng.uniform(-1.2, 1.2, 40)
     np.testing.assert_array_equal(hs(t, mixed), [members[g](np.array([v]))[0] for g, v in zip(mixed, t)])

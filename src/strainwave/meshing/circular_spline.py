@@ -150,7 +150,7 @@ class HermiteSet:
         members = list(members)
         inner = [h.x[1:-1] for h in members]
         knots = np.concatenate(inner) if inner else np.empty(0)
-        order = np.argsort(knots, kind="stable")
+        order = np.argsort(knots)      # ties (knots of different members) may come in any order
         self._knots = knots[order]
         owner = np.repeat(np.arange(len(members)), [k.size for k in inner])[order]
         sizes = np.array([h.x.size - 1 for h in members], dtype=np.intp)
