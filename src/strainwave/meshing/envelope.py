@@ -154,7 +154,7 @@ def _grouped(values, groups: np.ndarray, keys: np.ndarray, evaluate):
     when every open bracket belongs to one group, the common case)."""
     g = groups[keys]
     first = g[0]
-    if np.all(g == first):
+    if (g == first).all():
         return evaluate(first, values)
     out = None
     for grp in np.unique(g):
@@ -245,7 +245,10 @@ def envelope_batch(jobs, phi_grid, u_shift: float = 0.0, grid_states=None) -> li
     s_idx, kj, aj, bj, *u_brackets = joined(u_rows)
 
     def f_phi(z, k):
-        kk, aa, bb = _grouped(z, m_idx, k, lambda m, zz: np.stack(_condition_terms(motions[m].state(zz))))
+        if len(motions) == 1:
+            kk, aa, bb = _condition_terms(motions[0].state(z))
+        else:
+            kk, aa, bb = _grouped(z, m_idx, k, lambda m, zz: np.stack(_condition_terms(motions[m].state(zz))))
         return ci[k] * kk + xi[k] * aa + yi[k] * bb
 
     def f_u(z, k):
