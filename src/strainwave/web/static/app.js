@@ -127,6 +127,8 @@ function showError(err) {
     target.closest(".field, .section")?.classList.add("bad");
     const sec = target.closest("details");
     if (sec) sec.open = true;
+    // The message sits below its field: bring it into view when the field is at the column's foot.
+    (row || target).scrollIntoView({block: "nearest"});
   }
   const banner = $("#design-error");
   banner.hidden = false;

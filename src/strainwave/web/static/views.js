@@ -25,6 +25,8 @@ function renderChecks() {
     return `<tr title="${c.note || ""}"><td>${c.name}</td>${checkCells(c)}${p ? checkCells(pc).replace(/<td/g, '<td data-pin="1"') : ""}<td class="lim">${c.rule ?? c.limit}</td><td class="v">${c.margin === null || c.margin === undefined ? "" : fmt(c.margin, checkUnit(c))}</td></tr>`;
   }).join("");
   setHTML($("#checks"), head + rows);
+  // With the pinned design's columns the checks need the whole width: the figures go below them.
+  $("#checks").closest(".tables").classList.toggle("wide", !!p);
 }
 
 function renderFigures() {
