@@ -115,7 +115,8 @@ def _cubic_roots(func, coeff, p, q, group):
     crit = np.stack([np.where(disc >= 0, s1, np.nan), np.where(disc >= 0, s2, np.nan)])
     # Critical points outside the piece (or none) collapse onto its start: an empty run.
     crit = np.where(np.isfinite(crit) & (crit > 0) & (crit < w), crit, 0.0)
-    rel = np.sort(np.concatenate([np.zeros((1, p.size)), crit, w[None, :]]), axis=0)
+    # Sorted: 0 <= both critical points < w, so only the two need ordering.
+    rel = np.stack([np.zeros(p.size), np.minimum(crit[0], crit[1]), np.maximum(crit[0], crit[1]), w])
     pts = rel + p
     groups = np.broadcast_to(group, pts.shape)
     vals = np.broadcast_to(c0, pts.shape).copy()        # f(p) at every point p + 0
