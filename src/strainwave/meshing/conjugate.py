@@ -93,15 +93,37 @@ def _with_cuts(cuts, side, extra, extra_side):
     return np.insert(cuts, at[new], extra[new]), np.insert(side, at[new], extra_side[new])
 
 
-def _cubic_roots(func, coeff, p, q, group):
-    """Every root in (p, q) of the cubics coeff (about p) on each piece, for many curves at once.
+def _cubic_roots(*problems):
+    """Every root in (p, q) of the cubics coeff (about p) on each piece, for many curves and several
+    conditions at once: each problem is (func, coeff, p, q, group), one bracketed solve serves all.
 
     Piece i belongs to curve ``group[i]``; ``func(t, groups)`` evaluates the curves exactly, ``coeff[0]``
     is its value at p (the cubic's own coefficient there) and consecutive pieces of a curve share their
     ends (q[i] = p[i + 1]). So the piece ends are known and only the critical points (and an end that
-    p + (q - p) does not round back onto) are evaluated; one bracketed solve serves every curve.
-    Returns (roots, their groups).
+    p + (q - p) does not round back onto) are evaluated. The solver treats each bracket on its own, so
+    each root is the one a solve of its problem alone finds. Returns (roots, their groups) per problem.
     """
+    brackets = [_brackets(*problem) for problem in problems]
+    bounds = np.cumsum([0] + [b[0].size for b in brackets])
+    if not bounds[-1]:
+        return [(np.empty(0), np.empty(0, dtype=int)) for _ in problems]
+
+    def func(t, k):
+        # The open brackets stay in order: each problem's are one run of k.
+        out = np.empty(t.shape)
+        at = k.searchsorted(bounds)
+        for (f, *_), (*_b, group), a, b, first in zip(problems, brackets, at[:-1], at[1:], bounds):
+            if b > a:
+                out[a:b] = f(t[a:b], group[k[a:b] - first])
+        return out
+
+    roots = solve_bracketed(func, *(np.concatenate(parts) for parts in list(zip(*brackets))[:4]),
+                            xtol=1e-13, indexed=True)
+    return [(roots[a:b], br[4]) for br, a, b in zip(brackets, bounds[:-1], bounds[1:])]
+
+
+def _brackets(func, coeff, p, q, group):
+    """The sign-change brackets of :func:`_cubic_roots`' problem: (lo, hi, f(lo), f(hi), group)."""
     c0, c1, c2, c3 = coeff
     # Critical points: c1 + 2 c2 s + 3 c3 s^2 = 0, split each piece into monotone runs.
     A, B, C = 3 * c3, 2 * c2, c1
@@ -127,12 +149,7 @@ def _cubic_roots(func, coeff, p, q, group):
     vals[need] = func(pts[need], groups[need])
     lo, hi, flo, fhi = pts[:-1].ravel(), pts[1:].ravel(), vals[:-1].ravel(), vals[1:].ravel()
     sel = (hi > lo) & (np.sign(flo) * np.sign(fhi) < 0)
-    sel_group = groups[:-1].ravel()[sel]
-    if not np.any(sel):
-        return np.empty(0), np.empty(0, dtype=int)
-    roots = solve_bracketed(lambda t, k: func(t, sel_group[k]), lo[sel], hi[sel], flo[sel], fhi[sel],
-                            xtol=1e-13, indexed=True)
-    return roots, sel_group
+    return lo[sel], hi[sel], flo[sel], fhi[sel], groups[:-1].ravel()[sel]
 
 
 #: Kinds of boundary stretch, by code (0: not on the boundary in either zone).
@@ -170,8 +187,17 @@ def boundary_stretches(cands, wall, r_low: float, r_high: float, tolerance: floa
     p, q = np.concatenate([kn[:-1] for kn in knots]), np.concatenate([kn[1:] for kn in knots])
     ch = curves.taylor(p, piece_side)
     tol = np.array([tolerance, 0, 0, 0])[:, None]
-    found, found_side = _cubic_roots(lambda t, g: curves(t, g) - W(t) + tolerance, ch - W.taylor(p) + tol,
-                                     p, q, piece_side)
+    # On the wall (R - R_wall + tolerance = 0), and the crossings of the zone's radii r_low and r_high
+    # (item i: side i % n against r_low for i < n, else r_high), all in one solve; the crossings count
+    # only on the sides found touching the wall.
+    n = len(sides)
+    member = np.tile(np.arange(n), 2)
+    radius = np.repeat([r_low, r_high], n)
+    (found, found_side), (zone, zone_item) = _cubic_roots(
+        (lambda t, g: curves(t, g) - W(t) + tolerance, ch - W.taylor(p) + tol, p, q, piece_side),
+        (lambda t, g: curves(t, member[g]) - radius[g],
+         np.concatenate([ch - np.array([r, 0, 0, 0])[:, None] for r in (r_low, r_high)], axis=1),
+         np.tile(p, 2), np.tile(q, 2), np.concatenate([piece_side, piece_side + n])))
 
     def stretches(*cuts):
         """The sides' cuts (sorted, distinct) and the midpoints between neighbouring cuts of one side."""
@@ -183,22 +209,11 @@ def boundary_stretches(cands, wall, r_low: float, r_high: float, tolerance: floa
     touching = np.unique(on_mid_side[curves(on_mid, on_mid_side) - W(on_mid) + tolerance >= 0])
     if not touching.size:
         return out
-    # The crossings of the zone's radii r_low and r_high, both in one solve: item i is side
-    # touching[i % m] against radius r_low (i < m) or r_high.
-    m = touching.size
-    rank = np.full(len(sides), -1)
-    rank[touching] = np.arange(m)
-    zone_pieces = np.flatnonzero(rank[piece_side] >= 0)
-    member = np.concatenate([touching, touching])
-    radius = np.repeat([r_low, r_high], m)
-    zone_ch = ch[:, zone_pieces]
-    zone, zone_item = _cubic_roots(lambda t, g: curves(t, member[g]) - radius[g],
-                                   np.concatenate([zone_ch - np.array([r, 0, 0, 0])[:, None] for r in (r_low, r_high)],
-                                                  axis=1),
-                                   np.tile(p[zone_pieces], 2), np.tile(q[zone_pieces], 2),
-                                   np.concatenate([rank[piece_side[zone_pieces]] + k * m for k in (0, 1)]))
-    keep = rank[on_cut_side] >= 0
-    cuts, cut_side, inner, mid, mid_side = stretches(on_cuts[keep], on_cut_side[keep], zone, member[zone_item])
+    is_touching = np.zeros(n, dtype=bool)
+    is_touching[touching] = True
+    keep, zone_keep = is_touching[on_cut_side], is_touching[member[zone_item]]
+    cuts, cut_side, inner, mid, mid_side = stretches(on_cuts[keep], on_cut_side[keep], zone[zone_keep],
+                                                     member[zone_item[zone_keep]])
     R = curves(mid, mid_side)
     on = R - W(mid) + tolerance >= 0
     kind = np.where(~on | (R < r_low), 0, np.where(R <= r_high, 1, 2))
