@@ -76,10 +76,14 @@ def _open(browser, url):
 
 def _change(page, value: str) -> tuple[float, dict | None]:
     """Set a_0 and wait for the update painted and the gap sensitivity after it: (latency ms, parts)."""
-    page.wait_for_function("document.querySelector('#sensitivity').textContent.includes(' now ')", timeout=60_000)
+    page.wait_for_function("document.querySelector('#sensitivity').textContent.includes(' now ')", polling=25,
+                           timeout=60_000)
     n = page.evaluate("window.benchPainted.length")
     page.locator('input[name="rack.pressure_angle_deg"]').fill(value)
-    page.wait_for_function(f"window.benchPainted.length > {n} && !window.designer.inflight", timeout=60_000)
+    # Polled by a timer, not in every animation frame (Playwright's default): a predicate run in each
+    # frame would be measured as part of the page's paint.
+    page.wait_for_function(f"window.benchPainted.length > {n} && !window.designer.inflight", polling=25,
+                           timeout=60_000)
     total = page.evaluate("window.benchPainted.slice(-1)[0]")
     parts = page.evaluate("window.designer.timing.slice(-1)[0]")
     return total, parts if parts and parts.get("handler") is not None else None

@@ -391,7 +391,9 @@ def test_page_follows_a_change_shows_a_bad_value_and_saves(server, tmp_path):
         # a_0 16.5 -> 16.0: the checks table and the clearance plot follow, without a reload.
         n = page.evaluate("window.designer.latency.length")
         page.locator('input[name="rack.pressure_angle_deg"]').fill("16.0")
-        page.wait_for_function(f"window.designer.latency.length > {n} && !window.designer.inflight", timeout=20_000)
+        # Polled by a timer, not in each animation frame (a predicate run there would count as paint).
+        page.wait_for_function(f"window.designer.latency.length > {n} && !window.designer.inflight", polling=25,
+                               timeout=20_000)
         t = page.evaluate("window.designer.timing.slice(-1)[0]")
         # Reported, not asserted (speed is benchmarked: benchmarks/bench_web.py); measured by the page
         # itself from the input event to the update painted.
