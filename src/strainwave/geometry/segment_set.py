@@ -19,6 +19,9 @@ from strainwave.geometry.generation import GeneratedSegment, rolled
 
 #: How a member is evaluated: a rack arc or line rolled by Eq. 1, a plain arc or line, its own method.
 _ROLLED_ARC, _ROLLED_LINE, _ARC, _LINE, _OWN = range(5)
+#: By kind: the curve evaluated (0 arc, 1 line, 2 the segment's own method) and whether Eq. 1 follows.
+_CURVE = np.array([0, 1, 0, 1, 2])
+_ROLLS = np.array([True, True, False, False, False])
 
 
 def _kind(segment) -> int:
@@ -63,13 +66,19 @@ class SegmentSet:
         member = np.asarray(member, dtype=int)
         kinds = self._kinds[member]
         first = int(kinds[0]) if kinds.size else _ARC
-        if np.all(kinds == first):
+        if (kinds == first).all():
             return self._of_kind(first, u, member)
+        # Mixed kinds: each kind of curve's coordinates, then Eq. 1 once over every rolled point.
         out = [np.empty(u.shape) for _ in range(4)]
-        for kind in np.unique(kinds):
-            sel = kinds == kind
-            for o, part in zip(out, self._of_kind(int(kind), u[sel], member[sel])):
+        curve = _CURVE[kinds]
+        for c in np.unique(curve):
+            sel = curve == c
+            for o, part in zip(out, self._curve(int(c), u[sel], member[sel])):
                 o[sel] = part
+        roll = _ROLLS[kinds]
+        if roll.any():
+            for o, part in zip(out, self._rolled(*(o[roll] for o in out), member[roll])):
+                o[roll] = part
         return tuple(out)
 
     def point_normal(self, u, member):
@@ -80,17 +89,21 @@ class SegmentSet:
         return p, n
 
     def _of_kind(self, kind: int, u, member):
-        if kind == _OWN:
+        x, y, nx, ny = self._curve(int(_CURVE[kind]), u, member)
+        return self._rolled(x, y, nx, ny, member) if _ROLLS[kind] else (x, y, nx, ny)
+
+    def _curve(self, curve: int, u, member):
+        """(x, y, n_x, n_y) of the arcs (0), lines (1) or own-method segments (2) among the members."""
+        if curve == 2:
             return self._own(u, member)
-        if kind in (_ROLLED_ARC, _ARC):
+        if curve == 0:
             cx, cy, radius, sense = self._arc[:, member]
             c, s = np.cos(u), np.sin(u)
-            x, y, nx, ny = cx + radius * c, cy + radius * s, c * sense, s * sense
-        else:
-            sx, sy, dx, dy, nx, ny = self._line[:, member]
-            x, y = sx + u * dx, sy + u * dy
-        if kind in (_ARC, _LINE):
-            return x, y, nx, ny
+            return cx + radius * c, cy + radius * s, c * sense, s * sense
+        sx, sy, dx, dy, nx, ny = self._line[:, member]
+        return sx + u * dx, sy + u * dy, nx, ny
+
+    def _rolled(self, x, y, nx, ny, member):
         half_pitch, pitch_radius, neutral_radius = self._shared_roll or self._roll[:, member]
         return rolled(half_pitch - x, -y, nx, ny, pitch_radius, neutral_radius)
 
