@@ -119,7 +119,8 @@ def nearest_distance(radius, theta, groups: CandidateGroups, group, first_order,
     pair_row, member = groups.pairs(group, lo - (hi - lo) / 8, hi + (hi - lo) / 8)
     starts = np.flatnonzero(np.diff(pair_row, prepend=-1)) if pair_row.size > theta.size else None
     for _ in range(NEAREST_ROUNDS):
-        t = lo[:, None] + (hi - lo)[:, None] * steps
+        width = hi - lo
+        t = lo[:, None] + width[:, None] * steps
         r = groups.values(t, pair_row, member)
         if starts is not None:
             r = np.maximum.reduceat(r, starts, axis=0)
@@ -127,8 +128,8 @@ def nearest_distance(radius, theta, groups: CandidateGroups, group, first_order,
         d[~np.isfinite(r)] = np.inf
         i = np.argmin(d, axis=1)
         best[going] = np.minimum(best[going], d[rows, i])
-        h = (hi - lo) / (NEAREST_POINTS - 1)
-        lo, hi = t[rows, i] - h, t[rows, i] + h
+        h, at = width / (NEAREST_POINTS - 1), t[rows, i]
+        lo, hi = at - h, at + h
         if enough is not None:
             go = best[going] > enough[going]
             if not go.all():
