@@ -80,3 +80,34 @@ def test_the_tooth_searches_only_the_flank_that_can_be_the_smaller_and_finds_the
         # On the example the flanks are far apart at most phi (the left flank leaves the CS flank it
         # meets at +phi), so most searches are left out.
         assert np.mean(np.abs(both[: phi.size] - both[phi.size:]) > 0.03) > 0.5
+
+
+def _clearance_at_reported_angles(ev):
+    from strainwave.meshing.contact import tooth_outline_clearance
+    f, half = ev.figures, math.pi / ev.design.drive.circular_spline_teeth
+    phi = np.radians([f["min_clearance_phi_deg"], f["max_clearance_in_meshing_zone_phi_deg"]])
+    return tooth_outline_clearance(ev.samples, ev.motion, ev.wall, ev.cs_tip_theta, half, phi)
+
+
+@pytest.mark.parametrize("example", [None, "paper-90-cosine.toml", "liu-2025-common-tangent.toml",
+                                     "paper-90-s-tooth.toml"])
+def test_the_reported_angles_reach_the_extremes(example):
+    # min_clearance_phi_deg is an angle at which the smallest clearance is reached (docs/figures.md):
+    # the exact clearance there is the extreme to within 1e-9 mm, whatever grid found it. On a
+    # contact design the clearance is flat over the contact zone, so the angle itself may move.
+    from strainwave.design.files import load_design
+    design = paper_example() if example is None else load_design(f"examples/{example}")
+    runs = [evaluate(design, sensitivity=False)]
+    if example is None:
+        runs += [evaluate(design, Accuracy().shifted(0.37), sensitivity=False),
+                 evaluate(design, replace(Accuracy(), contact_phi_step_deg=0.25), sensitivity=False)]
+    for ev in runs:
+        f = ev.figures
+        at_min, at_max = _clearance_at_reported_angles(ev)
+        assert abs(at_min - f["min_clearance_mm"]) <= 1e-9
+        assert abs(at_max - f["max_clearance_in_meshing_zone_mm"]) <= 1e-9
+        assert f["min_clearance_mm"] <= at_min + 1e-15     # the extreme is the smallest value found
+    if example is None:
+        # The value is the extreme, not the grid's: the three grids agree on it to 1e-11 mm.
+        values = [ev.figures["min_clearance_mm"] for ev in runs]
+        assert max(values) - min(values) <= 1e-11

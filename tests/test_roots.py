@@ -78,14 +78,38 @@ def test_zoom_over_several_brackets_is_each_bracket_zoomed_alone():
     lo, hi = np.array([0.0, 1.0, 2.0]), np.array([0.5, 1.5, 2.5])
     calls = []
 
-    def together(z):
+    def together(z, rows):
         calls.append(z.shape)
-        return np.stack([f(row) for f, row in zip(peaks, z)])
+        return np.stack([peaks[i](row) for i, row in zip(rows, z)])
 
     x, f = maximise_zoom(together, lo, hi)
     assert calls == [(3, 17)] * 3
     for i, peak in enumerate(peaks):
-        xi, fi = maximise_zoom(lambda z: peak(z[0]), lo[i], hi[i])
+        xi, fi = maximise_zoom(lambda z, rows: peak(z[0]), lo[i], hi[i])
         assert (x[i], f[i]) == (xi[0], fi[0])
     # 17 samples, three rounds: the bracket is 0.5 / 512 wide at the end, around the peak.
     assert abs(x[0] - 0.3137) <= 0.5 / 512 and abs(x[1] - 1.2345) <= 0.5 / 512 and x[2] == 2.5
+
+
+def test_zoom_stops_where_flat_and_zooms_on_elsewhere():
+    # A plateau (flat to 1e-14 with noise), a smooth peak and a slope up to a bracket end: with ftol
+    # only the flat bracket stops after the first round; the others zoom on exactly as without it.
+    rng = np.random.default_rng(3)
+    noise = rng.uniform(-1e-14, 1e-14, 10_000)
+    peaks = [lambda z: noise[(np.abs(z) * 1e4).astype(int) % noise.size],
+             lambda z: -(z - 1.3137) ** 2,
+             lambda z: z * 1e-3]
+    lo, hi = np.array([0.0, 1.0, 2.0]), np.array([0.5, 1.5, 2.5])
+    calls = []
+
+    def together(z, rows):
+        calls.append(tuple(rows))
+        return np.stack([peaks[i](row) for i, row in zip(rows, z)])
+
+    x, f = maximise_zoom(together, lo, hi, ftol=1e-12)
+    assert calls == [(0, 1, 2), (1, 2), (1, 2)]
+    assert f[0] == max(peaks[0](np.linspace(0.0, 0.5, 17)))         # the plateau's best first sample
+    for i in (1, 2):
+        xs, fs = maximise_zoom(lambda z, rows: peaks[i](z[0]), lo[i], hi[i])
+        assert (x[i], f[i]) == (xs[0], fs[0])
+    assert x[2] == 2.5

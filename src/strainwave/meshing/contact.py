@@ -354,13 +354,20 @@ def tooth_outline_clearance(fs_samples, motion, wall, tip_theta: float, half_pit
     return np.minimum(c[: phi.size], c[phi.size:])
 
 
+#: The clearance extremes over phi (:func:`meshing`) stop zooming where the best exact value's neighbours
+#: are within this of it (mm; :func:`maximise_zoom`'s ``ftol``): the clearance is flat there.
+EXTREME_TOLERANCE = 1e-12
+
+
 @dataclass(frozen=True)
 class Meshing:
     """Contact and clearance over the quarter wave phi in [0, 90 deg] (angles in rad, lengths in mm).
 
     ``meshing_start`` and ``contact_intervals`` are conjugate contact (:mod:`strainwave.meshing.conjugate`);
     ``near_contact_intervals`` is the backlash view: phi where the tooth clearance is at most
-    ``near_contact_tolerance``.
+    ``near_contact_tolerance``. ``min_clearance`` and ``max_clearance_in_meshing`` are the extremes;
+    their ``*_phi`` are angles at which they are reached: where the clearance is within 1e-9 mm of
+    the extreme over a range of phi (flat, as over a contact zone), any angle of it is correct.
     """
 
     phi: np.ndarray             # quarter-wave grid
@@ -374,11 +381,11 @@ class Meshing:
     near_contact_intervals: list
     near_contact_share: float
     min_clearance: float
-    min_clearance_phi: float
-    min_clearance_part: str
+    min_clearance_phi: float    # an angle at which min_clearance is reached (within 1e-9 mm: docs/figures.md)
+    min_clearance_part: str     # FS part and CS-frame R of the sampled point nearest the CS at that angle
     min_clearance_radius: float
     max_clearance_in_meshing: float
-    max_clearance_in_meshing_phi: float
+    max_clearance_in_meshing_phi: float     # likewise an angle at which it is reached
 
 
 def _runs(phi, inside, edges):
@@ -406,7 +413,9 @@ def meshing(fs_samples, motion, wall, tip_theta: float, half_pitch_angle: float,
     that is not conjugate, e.g. as built), they are the near-contact ones. Every boundary of
     a near-contact interval (the tooth clearance crossing ``near_tolerance``) is root-solved between its
     grid neighbours; the smallest clearance and the largest clearance while meshing (phi up to the
-    meshing start) are refined from their best samples by zooming samples (:func:`maximise_zoom`).
+    meshing start) are refined from their best samples by zooming samples (:func:`maximise_zoom`),
+    each stopping where the exact values are flat to EXTREME_TOLERANCE (then any angle there reaches
+    the extreme: the reported angle is one of them).
     """
     n = int(round((math.pi / 2) / phi_step)) + 1
     phi = shifted_grid(0.0, math.pi / 2, n, grid_shift)
@@ -447,7 +456,7 @@ def meshing(fs_samples, motion, wall, tip_theta: float, half_pitch_angle: float,
     # the whole motion (both flanks) from its best sample, and the largest clearance while meshing,
     # phi in [0, meshing start], from its best sample (the peak may sit on a kink, where the closest FS
     # point changes); each round takes 17 samples between the best one's neighbours (to 1/512 of the
-    # grid step after three rounds).
+    # grid step after three rounds), and an extreme stops where its samples are flat (a contact zone).
     j = int(np.argmin(tooth))
     lo, hi, sign = [phi[max(j - 1, 0)]], [phi[min(j + 1, n - 1)]], [-1.0]
     if math.isfinite(meshing_start):
@@ -456,7 +465,8 @@ def meshing(fs_samples, motion, wall, tip_theta: float, half_pitch_angle: float,
         k = int(np.argmax(vals))
         lo, hi, sign = lo + [grid[max(k - 1, 0)]], hi + [grid[min(k + 1, grid.size - 1)]], sign + [1.0]
     sign = np.array(sign)
-    best_phi, best = maximise_zoom(lambda z: sign[:, None] * exact_at(z).reshape(z.shape), lo, hi)
+    best_phi, best = maximise_zoom(lambda z, rows: sign[rows, None] * exact_at(z).reshape(z.shape), lo, hi,
+                                   ftol=EXTREME_TOLERANCE)
     min_phi, min_c = float(best_phi[0]), float(-best[0])
     max_in, max_phi = (float(best[1]), float(best_phi[1])) if sign.size > 1 else (float("nan"), float("nan"))
     at = clearance(fs_samples, motion, wall, np.array([min_phi, -min_phi]), tip_theta, half_pitch_angle)

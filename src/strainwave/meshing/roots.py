@@ -132,23 +132,39 @@ def solve_bracketed(func, lo, hi, f_lo, f_hi, xtol: float = 1e-13, iterations: i
     return out.reshape(shape)
 
 
-def maximise_zoom(func, lo, hi, points: int = 17, rounds: int = 3) -> tuple[np.ndarray, np.ndarray]:
+def maximise_zoom(func, lo, hi, points: int = 17, rounds: int = 3,
+                  ftol: float | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Largest ``func`` on each bracket [lo[i], hi[i]] by ``rounds`` of ``points`` samples, each round
     zooming in on the two cells around the bracket's best sample (a kinked or flat maximum is bracketed
-    as well as a smooth one): (x, f(x)), one per bracket. ``func`` maps the samples of every bracket,
-    an array (brackets, points), to their values at once, so several extremes share each call. The
-    bracket shrinks by (points - 1) / 2 per round, so it cannot fail to finish.
+    as well as a smooth one): (x, f(x)), one per bracket. ``func(x, rows)`` maps the samples of the
+    brackets ``rows`` (indices), an array (len(rows), points), to their values at once, so several
+    extremes share each call. The bracket shrinks by (points - 1) / 2 per round, so it cannot fail to
+    finish.
+
+    ``ftol``: a bracket whose best sample's neighbours (one, at a bracket end) lie within ``ftol``
+    below it after a round is flat there and stops (its best sample is the answer: every x of those two cells reaches the
+    maximum to within about ``ftol``, which is all the zoom could still resolve); the others zoom on
+    exactly as without ``ftol``.
     """
     lo, hi = np.atleast_1d(np.asarray(lo, dtype=float)), np.atleast_1d(np.asarray(hi, dtype=float))
-    rows = np.arange(lo.size)
     best_x, best_f = lo.copy(), np.full(lo.size, -math.inf)
+    rows = np.arange(lo.size)
     for _ in range(rounds):
         x = np.linspace(lo, hi, points, axis=-1)
-        f = np.asarray(func(x), dtype=float).reshape(x.shape)
+        f = np.asarray(func(x, rows), dtype=float).reshape(x.shape)
+        at = np.arange(rows.size)
         k = np.argmax(np.where(np.isnan(f), -np.inf, f), axis=1)
-        better = f[rows, k] > best_f
-        best_x, best_f = np.where(better, x[rows, k], best_x), np.where(better, f[rows, k], best_f)
-        lo, hi = x[rows, np.maximum(k - 1, 0)], x[rows, np.minimum(k + 1, points - 1)]
+        better = f[at, k] > best_f[rows]
+        best_x[rows] = np.where(better, x[at, k], best_x[rows])
+        best_f[rows] = np.where(better, f[at, k], best_f[rows])
+        before, after = np.maximum(k - 1, 0), np.minimum(k + 1, points - 1)
+        lo, hi = x[at, before], x[at, after]
+        if ftol is not None:
+            # The neighbours (one at a bracket end) within ftol; a NaN one compares False: not flat.
+            flat = f[at, k] - np.minimum(f[at, before], f[at, after]) <= ftol
+            rows, lo, hi = rows[~flat], lo[~flat], hi[~flat]
+            if not rows.size:
+                break
     return best_x, best_f
 
 
