@@ -15,12 +15,15 @@ The page's own bookkeeping (``window.designer.timing``) splits it up:
 - ``json``: reading the answer's body, ``tables``: checks, figures and fields updated, ``plots``:
   the four charts drawn, ``paint``: the browser's style, layout and paint of it.
 
+``--during-sensitivity`` makes each change while the design before has its gap sensitivity worked
+out (asked for once edits pause: a user who looks at the plots for a moment and edits again).
+
 ``--compare-src DIR`` serves another checkout's ``src`` too (e.g. main before a change) and changes
 a_0 on both pages in turn, so that both see the same load; the medians and their ratio are printed.
 The machine is shared: quote the load average printed with the figures. The last line is one JSON
 object.
 
-    .venv/bin/python benchmarks/bench_web.py [--runs N] [--compare-src /path/to/other/src]
+    .venv/bin/python benchmarks/bench_web.py [--runs N] [--during-sensitivity] [--compare-src /path/to/other/src]
 """
 
 from __future__ import annotations
@@ -75,9 +78,7 @@ def _open(browser, url):
 
 
 def _change(page, value: str) -> tuple[float, dict | None]:
-    """Set a_0 and wait for the update painted and the gap sensitivity after it: (latency ms, parts)."""
-    page.wait_for_function("document.querySelector('#sensitivity').textContent.includes(' now ')", polling=25,
-                           timeout=60_000)
+    """Set a_0 and wait for the update painted: (latency ms, the page's parts of it)."""
     n = page.evaluate("window.benchPainted.length")
     page.locator('input[name="rack.pressure_angle_deg"]').fill(value)
     # Polled by a timer, not in every animation frame (Playwright's default): a predicate run in each
@@ -89,10 +90,29 @@ def _change(page, value: str) -> tuple[float, dict | None]:
     return total, parts if parts and parts.get("handler") is not None else None
 
 
+def _sensitivity(page, state: str) -> None:
+    page.wait_for_function(f"document.querySelector('#sensitivity').textContent.includes('{state}')", polling=5,
+                           timeout=60_000)
+
+
+def _run(page, i: int, during_sensitivity: bool) -> tuple[float, dict | None]:
+    """One measured change of a_0, once the page has settled (the gap sensitivity back); with
+    ``during_sensitivity`` it follows an unmeasured change whose sensitivity is then being worked out."""
+    _sensitivity(page, " now ")
+    if not during_sensitivity:
+        return _change(page, "16.0" if i % 2 == 0 else "16.5")
+    _change(page, "16.0")
+    _sensitivity(page, "computing")
+    page.wait_for_timeout(30)                  # the sensitivity's request is on its way
+    return _change(page, "16.5")
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=9)
     parser.add_argument("--compare-src", help="another checkout's src folder, served and measured in turn")
+    parser.add_argument("--during-sensitivity", action="store_true",
+                        help="change a_0 while the gap sensitivity of the design before is being worked out")
     args = parser.parse_args(argv)
     from playwright.sync_api import sync_playwright
 
@@ -114,7 +134,7 @@ def main(argv=None) -> int:
                 pages = {name: _open(browser, url) for name, (_proc, url) in servers.items()}
                 for i in range(args.runs + 1):       # the first run warms the pages up and is left out
                     for name, page in pages.items():
-                        total, parts = _change(page, "16.0" if i % 2 == 0 else "16.5")
+                        total, parts = _run(page, i, args.during_sensitivity)
                         if i:
                             totals[name].append(total)
                             if name == "this" and parts:
@@ -126,7 +146,8 @@ def main(argv=None) -> int:
                 proc.wait(timeout=10)
     load = os.getloadavg()
     median = {name: statistics.median(t) for name, t in totals.items()}
-    print(f"update latency after a change of a_0, input to painted, median of {args.runs} runs "
+    print(f"update latency after a change of a_0{' during the gap sensitivity' if args.during_sensitivity else ''}, "
+          f"input to painted, median of {args.runs} runs "
           f"(load {load[0]:.2f}): {median['this']:.0f} ms (min {min(totals['this']):.0f}, max {max(totals['this']):.0f})")
     result = {"runs": args.runs, "load": load[0], "total_ms": median}
     if "other" in median:

@@ -113,8 +113,8 @@ def create_app(file: Path | None = None, out: Path | None = None) -> Starlette:
     design_of = functools.partial(service.design_of, files=rule)
     jobs = Jobs()
     # The gap sensitivity (four envelope runs, asked for once the edits pause) in one worker process,
-    # started when first needed: in a thread it would share the interpreter with the next edit's
-    # evaluation and slow that edit's update down to twice its time.
+    # started when first needed: in a thread it would share the interpreter's lock with the
+    # evaluation of an edit made meanwhile (up to twice that update's time where a core is free).
     workers: list[ProcessPoolExecutor] = []
 
     def sensitivity_worker() -> ProcessPoolExecutor:
