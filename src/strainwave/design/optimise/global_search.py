@@ -301,14 +301,23 @@ def optimise_in_box(design: Design, settings: Settings, budget: Budget | None = 
         if r.robust:
             best = o
             break
-        held = sum(mg.passes_at_tolerance for mg in r.margins)
-        if fallback is None or held > fallback[0]:
-            fallback = (held, o)
+        # Not robust: its robustness margin (the smallest over the directions, as a share of the
+        # tolerance) ranks it, then how many moves pass at the tolerance; the margins below the
+        # tolerance are measured (halving, then two bisections; a lower bound where the budget
+        # ends), not those above it.
+        try:
+            r = robustness(o.design, free, tolerances, reach=1, steps=2, failing=judge)
+        except BudgetSpent:
+            pass
+        key = (r.worst_ratio(), sum(mg.passes_at_tolerance for mg in r.margins))
+        if fallback is None or key > fallback[0]:
+            fallback = (key, o)
     if best is None and fallback is not None:
         best = fallback[1]
         notes.append("no confirmed design passes every check under the manufacturing tolerances "
                      f"({tolerances.length * 1e3:g} um, {tolerances.angle_deg:g} deg); the most robust one "
-                     f"found is written ({fallback[0]} of {2 * len(free)} moves pass)")
+                     f"confirmed is written (its smallest margin {fallback[0][0]:.3g} of the tolerance, "
+                     f"{fallback[0][1]} of {2 * len(free)} moves pass)")
     if best is None:
         best = min((o for o in cache.values() if o.built), key=closeness, default=start)
         notes.append(f"no candidate passed every check at the default accuracy ({confirmed_count} confirmed); "
