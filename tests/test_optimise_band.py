@@ -108,3 +108,17 @@ def test_rounds_are_bought_with_h_a_and_e_f_without_moving_the_band():
     assert build_rack(fixed.rack).derived["root_fillet_radius_mm"] / M == pytest.approx(ROUND_TARGET, abs=1e-5)
     assert fixed.rack.concave_center_shift < thin.rack.concave_center_shift
     assert with_root_round(fixed) is fixed and addendum_for_tip_round(mended) is mended
+
+
+def test_a_margin_below_the_search_floor_says_how_far_down_it_failed():
+    # A fake judge failing once e_a has moved by more than 5 nm up: halving from 1 um to 1/64 um
+    # (15.6 nm) still fails, so the margin is 0 and the summary names the smallest move tried.
+    from strainwave.design.optimise.robustness import Tolerances, robustness
+    e0 = PAPER.rack.convex_center_shift
+
+    def judge(d):
+        return "E_A contains E_D" if d.rack.convex_center_shift - e0 > 5e-6 else ""
+    rob = robustness(PAPER, ("convex_center_shift",), Tolerances(), failing=judge)
+    up = [m for m in rob.margins if m.sign > 0][0]
+    assert up.margin == 0 and up.smallest_failing == pytest.approx(1e-3 / 64)
+    assert rob.summary().endswith("e_a +, which fails at its tolerance already and at 0.0156 um (E_A contains E_D)")

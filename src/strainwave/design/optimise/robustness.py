@@ -84,6 +84,7 @@ class Margin:
     margin: float              #: largest move (unit) found passing; 0 if even the smallest fails
     failing: str               #: checks that fail just beyond the margin ("" if none found within reach)
     complete: bool = True      #: False: the evaluation budget ran out before the margin was bracketed
+    smallest_failing: float = 0.0  #: with margin 0: the smallest move tried, which failed (unit)
 
 
 @dataclass(frozen=True)
@@ -111,7 +112,9 @@ class Robustness:
         unit, scale = display_unit(w.unit)
         where = f"{head}: the weakest direction is {w.symbol} {'+' if w.sign > 0 else '-'}, "
         if w.margin == 0:
-            return where + f"which fails at its tolerance already ({w.failing})"
+            below = (f" and at {w.smallest_failing * scale:.3g} {unit}" if 0 < w.smallest_failing < w.tolerance
+                     else "")
+            return where + f"which fails at its tolerance already{below} ({w.failing})"
         return (where + f"which still passes up to {w.margin * scale:.3g} {unit}"
                 + (f" ({w.failing} fails beyond)" if w.failing else ""))
 
@@ -217,5 +220,6 @@ def robustness(design: Design, free: tuple, tolerances: Tolerances = Tolerances(
             except BudgetSpent:
                 complete = False
         complete = complete and (ok or base_judged)
-        out.append(Margin(direction.name, direction.symbol, sign, direction.unit, tol, ok, good, bad_fails, complete))
+        out.append(Margin(direction.name, direction.symbol, sign, direction.unit, tol, ok, good, bad_fails, complete,
+                          bad if good == 0 and bad is not None else 0.0))
     return Robustness(tuple(out), tolerances)
