@@ -19,7 +19,8 @@ from strainwave.asbuilt.turn import Turn, check_offsets, harmonics, solve_table,
 from strainwave.design.pipeline import evaluate, motion_of
 from strainwave.drive.kinematics import to_cs
 from strainwave.geometry.tooth_measures import pitch_pressure_angle, root_corner_angle, root_round_radius
-from strainwave.meshing.contact import meshing, solid_clearance
+from strainwave.meshing.contact import solid_clearance
+from strainwave.meshing.quarter_wave import meshing
 
 ARCSEC = math.degrees(1.0) * 3600.0
 #: Half the arc (mm) of CS wall a contact's curvature is fitted over (:func:`_contact_geometry`).

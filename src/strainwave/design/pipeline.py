@@ -21,8 +21,8 @@ from strainwave.meshing.double_envelope import (ADDENDUM_SOURCES, BOTH_SIDES, DE
 from strainwave.meshing.conjugate import (ROOT_ZONE_MODULES, Conjugate, PointSolver, conjugate_contact,
                                           corner_wall_distance)
 from strainwave.meshing.circular_spline import CSWall, assemble_wall, candidates, wall_composition
-from strainwave.meshing.contact import (FlankSamples, Meshing, flank_samples, meshing, nearest_clearance,
-                                       tooth_clearance)
+from strainwave.meshing.contact import FlankSamples, flank_samples, nearest_clearance, tooth_clearance
+from strainwave.meshing.quarter_wave import Meshing, meshing
 from strainwave.geometry.curves import sample_count
 from strainwave.design.files import Design
 from strainwave.design.tooth_checks import tooth_checks
