@@ -108,10 +108,11 @@ function setStatus(kind, text) {
   s.textContent = text;
 }
 
+// Only what shows an error is touched: a write, even of the same text, makes the page lay out anew.
 function clearErrors() {
-  for (const e of document.querySelectorAll(".error")) e.textContent = "";
+  for (const e of document.querySelectorAll(".error")) if (e.firstChild) e.textContent = "";
   for (const e of document.querySelectorAll(".bad")) e.classList.remove("bad");
-  $("#design-error").hidden = true;
+  if (!$("#design-error").hidden) $("#design-error").hidden = true;
 }
 
 function showError(err) {

@@ -243,7 +243,8 @@ function showDerived() {
   for (const row of document.querySelectorAll(".field")) {
     if (!row.param || !row.input.disabled) continue;
     const v = derivedValue(row.param);
-    row.input.placeholder = v !== null ? `auto: ${v}` : autoText(row.param);
+    const text = v !== null ? `auto: ${v}` : autoText(row.param);
+    if (row.input.placeholder !== text) row.input.placeholder = text;
   }
 }
 
