@@ -54,7 +54,7 @@ def test_wall_is_continuous_on_the_cs_tooth(example):
 def test_hermite_set_evaluates_each_member_exactly_as_the_member_does():
     # Conjugate contact evaluates every candidate curve in one call; the values must be the members'
     # own, bit for bit, at knots, between them and beyond the ends, and for a scalar call too.
-    from strainwave.meshing.circular_spline import Hermite, HermiteSet
+    from strainwave.meshing.hermite import Hermite, HermiteSet
     rng = np.random.default_rng(3)
     members = []
     for n in (2, 3, 17):

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from strainwave.meshing.circular_spline import Hermite, HermiteSet
+from strainwave.meshing.hermite import Hermite, HermiteSet
 from strainwave.meshing.conjugate import _with_cuts
 
 

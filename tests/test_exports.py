@@ -12,7 +12,8 @@ from matplotlib.path import Path as PolygonPath
 from scipy.spatial import cKDTree
 
 from strainwave.outputs import exports as X
-from strainwave.meshing.circular_spline import CSWall, Hermite, WallPiece
+from strainwave.meshing.circular_spline import CSWall, WallPiece
+from strainwave.meshing.hermite import Hermite
 from strainwave.cli.main import main
 from strainwave.design.files import paper_example
 from strainwave.geometry.curves import rotate

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from strainwave.meshing.circular_spline import HermiteSet
+from strainwave.meshing.hermite import HermiteSet
 
 #: The zooming search of :func:`nearest_distance`: rounds and samples per round.
 NEAREST_ROUNDS, NEAREST_POINTS = 6, 17

@@ -34,7 +34,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from strainwave.meshing.circular_spline import Hermite, HermiteSet
+from strainwave.meshing.hermite import Hermite, HermiteSet
 from strainwave.meshing.ray_points import CORNER, PointSolver, phi_ranges
 from strainwave.meshing.roots import maximise_bracketed, solve_bracketed
 

@@ -21,7 +21,8 @@ import math
 import numpy as np
 
 from strainwave.errors import DesignError
-from strainwave.meshing.circular_spline import CSWall, Hermite, WallPiece
+from strainwave.meshing.circular_spline import CSWall, WallPiece
+from strainwave.meshing.hermite import Hermite
 
 KEY = "circular_spline.file"
 #: How far (mm) the wall's last point may sit from r_aG and still end on the tip circle.

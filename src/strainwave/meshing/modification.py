@@ -26,7 +26,8 @@ import numpy as np
 
 from strainwave.errors import DesignError
 from strainwave.geometry.modification import modified_fs
-from strainwave.meshing.circular_spline import CSWall, Hermite, WallPiece
+from strainwave.meshing.circular_spline import CSWall, WallPiece
+from strainwave.meshing.hermite import Hermite
 from strainwave.meshing.conjugate import ROOT_ZONE_MODULES
 
 #: Radial length (modules) over which the root clearance fades out below the root zone.

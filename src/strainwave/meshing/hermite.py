@@ -1,0 +1,170 @@
+"""Piecewise cubic Hermite interpolants: one curve (:class:`Hermite`) and many evaluated at once (:class:`HermiteSet`).
+
+The cubic on each knot interval is the standard Hermite form through the end values y_k, y_k+1 and
+slopes dy_k, dy_k+1 (de Boor, *A Practical Guide to Splines*, ch. IV; the same interpolant as SciPy's
+``CubicHermiteSpline``). Here with less overhead per call, because the CS wall and the conjugate-contact
+candidates are evaluated piece by piece many times per design; a test checks the set against its
+members bit for bit.
+"""
+
+from __future__ import annotations
+
+from bisect import bisect_right
+
+import numpy as np
+
+class Hermite:
+    """Piecewise cubic Hermite y(x) through knots ``x`` (increasing) with values ``y`` and slopes ``dy``.
+
+    The same interpolant as SciPy's CubicHermiteSpline, evaluated with a little less overhead per call
+    (the wall is evaluated piece by piece, many times per design). Outside the knots it extrapolates
+    the end cubics.
+    """
+
+    __slots__ = ("_x", "_c", "_inner", "_rows", "_lists")
+
+    def __init__(self, x, y, dy):
+        x = np.asarray(x, dtype=float)
+        h = np.diff(x)
+        y0, y1, d0, d1 = y[:-1], y[1:], dy[:-1], dy[1:]
+        slope = (y1 - y0) / h
+        self.x = x
+        # y = c0 + c1 t + c2 t^2 + c3 t^3 with t = x - x_k on interval k.
+        self.c = np.stack([y0, d0, (3 * slope - 2 * d0 - d1) / h, (d0 + d1 - 2 * slope) / h**2])
+
+    # Setting x or c (as asbuilt/modify.py does for a shifted copy) drops what is derived from them.
+    x = property(lambda self: self._x, lambda self, v: self._reset("_x", v))
+    c = property(lambda self: self._c, lambda self, v: self._reset("_c", v))
+
+    def _reset(self, name, value):
+        object.__setattr__(self, name, value)
+        self._inner = self._rows = self._lists = None
+
+    def _prepare(self):
+        # Interior knots: searchsorted on them gives the interval index already clipped to [0, n - 2].
+        self._inner = np.ascontiguousarray(self._x[1:-1])
+        self._rows = tuple(np.ascontiguousarray(r) for r in self._c)
+
+    @classmethod
+    def joined(cls, parts) -> "Hermite":
+        """One piecewise cubic made of ``parts``: (Hermite, a, b) stretches in increasing order of x.
+
+        Each stretch keeps its own cubics, re-expanded about the new knots (a Taylor shift), so the
+        result evaluates exactly as the parts do, with one search instead of one per part.
+        """
+        xs, cs = [], []
+        for h, a, b in parts:
+            inner = h.x[(h.x > a) & (h.x < b)]
+            knots = np.concatenate([[a], inner])
+            k = np.clip(np.searchsorted(h.x, knots, side="right") - 1, 0, h.x.size - 2)
+            d = knots - h.x[k]
+            c0, c1, c2, c3 = h.c[:, k]
+            cs.append(np.stack([c0 + d * (c1 + d * (c2 + d * c3)), c1 + d * (2 * c2 + 3 * d * c3),
+                                c2 + 3 * d * c3, c3]))
+            xs.append(knots)
+        out = cls.__new__(cls)
+        out.x = np.concatenate(xs + [[parts[-1][2]]])
+        out.c = np.concatenate(cs, axis=1)
+        return out
+
+    def _scalar(self, t: float, derivative: int):
+        # The same arithmetic as the array path, on Python floats: a scalar call costs a bisection.
+        if self._lists is None:
+            if self._rows is None:
+                self._prepare()
+            self._lists = (self._inner.tolist(), self.x.tolist(), *(r.tolist() for r in self._rows))
+        inner, x, c0, c1, c2, c3 = self._lists
+        k = bisect_right(inner, t)
+        dt = t - x[k]
+        if derivative == 0:
+            return np.float64(c0[k] + dt * (c1[k] + dt * (c2[k] + dt * c3[k])))
+        if derivative == 1:
+            return np.float64(c1[k] + dt * (2 * c2[k] + 3 * dt * c3[k]))
+        return np.float64(2 * c2[k] + 6 * dt * c3[k])
+
+    def __call__(self, t, derivative: int = 0):
+        if isinstance(t, float) and t == t:
+            return self._scalar(t, derivative)
+        t = np.asarray(t, dtype=float)
+        if self._rows is None:
+            self._prepare()
+        k = self._inner.searchsorted(t, side="right")
+        dt = t - self.x.take(k)
+        c0, c1, c2, c3 = self._rows
+        if derivative == 0:
+            return c0.take(k) + dt * (c1.take(k) + dt * (c2.take(k) + dt * c3.take(k)))
+        if derivative == 1:
+            return c1.take(k) + dt * (2 * c2.take(k) + 3 * dt * c3.take(k))
+        return 2 * c2.take(k) + 6 * dt * c3.take(k)
+
+    def taylor(self, p) -> np.ndarray:
+        """(4, n) coefficients of the cubic about each p: y, y', y''/2 there and the piece's c3 (the
+        piece starting at or after p), one search for all four (the values of ``h(p)``, ``h(p, 1)``...)."""
+        p = np.asarray(p, dtype=float)
+        if self._rows is None:
+            self._prepare()
+        k = self._inner.searchsorted(p, side="right")
+        return _taylor(self._rows, k, p - self.x.take(k))
+
+
+def _taylor(rows, k, dt) -> np.ndarray:
+    c0, c1, c2, c3 = (r.take(k) for r in rows)
+    out = np.empty((4,) + dt.shape)
+    out[0] = c0 + dt * (c1 + dt * (c2 + dt * c3))
+    out[1] = c1 + dt * (2 * c2 + 3 * dt * c3)
+    out[2] = 0.5 * (2 * c2 + 6 * dt * c3)
+    out[3] = c3
+    return out
+
+
+class HermiteSet:
+    """Several :class:`Hermite` curves evaluated at once: ``hs(t, member, derivative)`` is
+    ``members[member](t, derivative)``.
+
+    One search serves every member: t is located among all members' interior knots merged, and a
+    table of how many of each member's knots lie below each merged one turns that into the interval
+    of t in its own member, exactly as the member's own search would find it (the same interval, the
+    same arithmetic, the same values).
+    """
+
+    def __init__(self, members):
+        members = list(members)
+        inner = [h.x[1:-1] for h in members]
+        knots = np.concatenate(inner) if inner else np.empty(0)
+        order = np.argsort(knots)      # ties (knots of different members) may come in any order
+        self._knots = knots[order]
+        owner = np.repeat(np.arange(len(members)), [k.size for k in inner])[order]
+        sizes = np.array([h.x.size - 1 for h in members], dtype=np.intp)
+        # _interval[g, j]: the first interval of member g plus its interior knots among the j smallest.
+        interval = np.zeros((len(members), knots.size + 1), dtype=np.intp)
+        interval[owner, np.arange(1, knots.size + 1)] = 1
+        np.cumsum(interval, axis=1, out=interval)
+        interval += np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(np.intp)[:, None]
+        self._interval = interval.ravel()
+        self._stride = knots.size + 1
+        self._left = np.concatenate([h.x[:-1] for h in members])
+        self._rows = tuple(np.concatenate([h.c[i] for h in members]) for i in range(4))
+
+    def __call__(self, t, member, derivative: int = 0):
+        t = np.asarray(t, dtype=float)
+        return self.evaluate(self.interval(t, member), t, derivative)
+
+    def interval(self, t, member) -> np.ndarray:
+        """Index of the interval (among all members' intervals) that holds each t in its member."""
+        return self._interval.take(np.asarray(member) * self._stride + self._knots.searchsorted(t, side="right"))
+
+    def evaluate(self, k, t, derivative: int = 0):
+        """The cubics of intervals ``k`` at ``t`` (broadcast: a column of k serves a row of t)."""
+        dt = t - self._left.take(k)
+        c0, c1, c2, c3 = self._rows
+        if derivative == 0:
+            return c0.take(k) + dt * (c1.take(k) + dt * (c2.take(k) + dt * c3.take(k)))
+        if derivative == 1:
+            return c1.take(k) + dt * (2 * c2.take(k) + 3 * dt * c3.take(k))
+        return 2 * c2.take(k) + 6 * dt * c3.take(k)
+
+    def taylor(self, t, member) -> np.ndarray:
+        """:meth:`Hermite.taylor` of each t's member."""
+        t = np.asarray(t, dtype=float)
+        k = self.interval(t, member)
+        return _taylor(self._rows, k, t - self._left.take(k))
