@@ -8,8 +8,11 @@ speed is benchmarked, not tested).
 
 import json
 import math
+import multiprocessing
+import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
 import time
@@ -136,6 +139,14 @@ def test_gap_sensitivity_is_the_full_evaluations(served, example):
     data["rack"]["addendum"] = -0.1
     bad = client.post("/api/sensitivity", json={"design": data})
     assert bad.status_code == 422 and bad.json()["error"]["key"] == "rack.addendum"
+    # A worker that died (killed, out of memory) is replaced: the next request is answered.
+    workers = multiprocessing.active_children()
+    assert workers
+    for child in workers:
+        os.kill(child.pid, signal.SIGKILL)
+        child.join(timeout=10)
+    again = client.post("/api/sensitivity", json={"design": example_dict()})
+    assert again.status_code == 200 and again.json()["sensitivity"] == r["sensitivity"]
 
 
 @pytest.mark.parametrize("change, key, words", [

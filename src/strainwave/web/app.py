@@ -31,6 +31,7 @@ import sys
 import time
 import tomllib
 from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 
 import orjson
@@ -141,8 +142,15 @@ def create_app(file: Path | None = None, out: Path | None = None) -> Starlette:
 
     async def sensitivity(request):
         body = await _body(request)
-        status, answer = await asyncio.wrap_future(
-            sensitivity_worker().submit(service.sensitivity_answer, body.get("design"), rule))
+        for attempt in range(2):
+            try:
+                status, answer = await asyncio.wrap_future(
+                    sensitivity_worker().submit(service.sensitivity_answer, body.get("design"), rule))
+                break
+            except BrokenProcessPool:
+                workers.clear()         # the worker died (killed, out of memory): once more with a new one
+                if attempt:
+                    raise
         return JSONResponse(answer, status_code=status)
 
     async def parse(request):
