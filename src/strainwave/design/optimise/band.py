@@ -9,8 +9,9 @@ import math
 from dataclasses import dataclass
 
 from strainwave.design.files import Design
-from strainwave.design.optimise.candidates import (Outcome, band_fixable, convex_offset, from_offset_and_shift,
-                                                   with_rack_values)
+from strainwave.design.optimise.candidates import (CONVEX_OFFSET_RANGE, Outcome, band_fixable, convex_offset,
+                                                   from_offset_and_shift, variables, with_rack_values)
+from strainwave.errors import DesignError
 
 # ------------------------------------------------------------------------------------ band search
 def side(o: Outcome) -> str:
@@ -233,3 +234,40 @@ def polish(found: Outcome, run, record, free: tuple, budget: int, count) -> Outc
     return best
 
 
+#: Evaluations :func:`band_search` spends on the two ends of a passing stretch before taking its
+#: middle: from a bracket of a few um to the band's resolution (a tenth of the containment tolerance)
+#: on both sides.
+BAND_REFINE = 16
+#: Leading passing candidates centred in the band before confirmation (:func:`centred`).
+CENTRED = 3
+
+
+def centred(candidates: list, run, record) -> list:
+    """Each passing candidate moved to the middle of its passing stretch of e_a (l_a fixed), the band's
+    two ends found by :func:`band_search`'s refinement: the polish keeps moves that score better,
+    which end at the band's E_A side, one cliff away from edge contact; the middle is the design
+    furthest from both cliffs, the one that robustness asks for. Order and count are kept; a
+    candidate whose middle does not pass stays as it is."""
+    out = []
+    for o in candidates:
+        c = band_search(o.design, convex_offset(o.design), o.design.rack.convex_center_shift, run, record,
+                        refine=BAND_REFINE, centre=True)
+        out.append(c if c is not None and c.passed else o)
+    return out
+
+
+def seeds(design: Design) -> list[Design]:
+    """Band-search starts that do not depend on the evolutionary stage: the start design's rack at the
+    low end of the paper's a_0 range and of its l_a range (0.70 and 0.7125 m), rho_f/rho_a, e_a and e_f
+    kept. The passing racks found on the paper's drive and the README's lie there (docs/readings.md,
+    "Robustness": a smaller l_a and a_0 shorten edge contact at a given root round), and the
+    evolutionary stage, chasing meshing area, ends on thin FS tips far from the band."""
+    m = design.rack.module
+    out = []
+    for l_a in (CONVEX_OFFSET_RANGE[0], CONVEX_OFFSET_RANGE[0] + 0.0125):
+        try:
+            low = with_rack_values(design, pressure_angle_deg=variables(design.drive.ratio)["pressure_angle"].recommended[0])
+            out.append(from_offset_and_shift(low, l_a * m, design.rack.convex_center_shift))
+        except DesignError:
+            pass
+    return out

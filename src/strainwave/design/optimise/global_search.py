@@ -11,17 +11,16 @@ import numpy as np
 
 from strainwave.design.budget import Budget, BudgetSpent
 from strainwave.design.files import Design
-from strainwave.design.optimise.band import Step, band_search, polish
+from strainwave.design.optimise.band import BAND_REFINE, CENTRED, Step, band_search, centred, polish, seeds
 from strainwave.design.optimise.candidates import (CONVEX_OFFSET_RANGE, CONVEX_OFFSET_WIDE, DE_SHARE, Outcome,
                                                    Progress, Settings, _require_arc_rack, addendum_for_tip_round,
                                                    assess, band_fixable,
-                                                   closeness, convex_offset, describe, from_offset_and_shift,
-                                                   variables, with_rack_values, with_root_round)
+                                                   closeness, convex_offset, describe, variables, with_rack_values,
+                                                   with_root_round)
 from strainwave.design.optimise.paper import Result, paper_loop
 from strainwave.design.optimise.robustness import Tolerances, budgeted_judge, robustness
 from strainwave.design.pipeline import evaluate
 from strainwave.design.suggest import design_to_dict
-from strainwave.errors import DesignError
 
 # ------------------------------------------------------------------------------------ global method
 def _bounds(design: Design, settings: Settings) -> list[tuple[float, float]]:
@@ -258,7 +257,7 @@ def optimise_in_box(design: Design, settings: Settings, budget: Budget | None = 
     # (with their moves by +-each tolerance) at the default accuracy.
     end_keep = CENTRED * (BAND_REFINE + 8 + reserve)
     try:
-        _band_and_polish(cache, run, record, search, max(0, size - end_keep), settings, m, _seeds(design))
+        _band_and_polish(cache, run, record, search, max(0, size - end_keep), settings, m, seeds(design))
     except BudgetSpent:
         notes.append("the band search and polish stopped at the evaluation budget")
     # Every candidate seen that passes with the search's margins, best score first (the band searches'
@@ -266,7 +265,7 @@ def optimise_in_box(design: Design, settings: Settings, budget: Budget | None = 
     passing = sorted((o for o in cache.values() if o.passed), key=lambda o: (o.violation > 0, o.score))
     if settings.robust or settings.require_robust:
         try:
-            passing = _centred(passing[:CENTRED], run, record) + passing[CENTRED:]
+            passing = centred(passing[:CENTRED], run, record) + passing[CENTRED:]
         except BudgetSpent:
             notes.append("centring the passing candidates in the band stopped at the evaluation budget")
     if passing and passing[0].violation > 0:
@@ -332,25 +331,8 @@ def optimise_in_box(design: Design, settings: Settings, budget: Budget | None = 
                   tuple(notes), rob)
 
 
-def _seeds(design: Design) -> list[Design]:
-    """Band-search starts that do not depend on the evolutionary stage: the start design's rack at the
-    low end of the paper's a_0 range and of its l_a range (0.70 and 0.7125 m), rho_f/rho_a, e_a and e_f
-    kept. The passing racks found on the paper's drive and the README's lie there (docs/readings.md,
-    "Robustness": a smaller l_a and a_0 shorten edge contact at a given root round), and the
-    evolutionary stage, chasing meshing area, ends on thin FS tips far from the band."""
-    m = design.rack.module
-    out = []
-    for l_a in (CONVEX_OFFSET_RANGE[0], CONVEX_OFFSET_RANGE[0] + 0.0125):
-        try:
-            low = with_rack_values(design, pressure_angle_deg=variables(design.drive.ratio)["pressure_angle"].recommended[0])
-            out.append(from_offset_and_shift(low, l_a * m, design.rack.convex_center_shift))
-        except DesignError:
-            pass
-    return out
-
-
 def _band_and_polish(cache: dict, run, record, search: Budget, size: int, settings: Settings, m: float,
-                     seeds: list) -> None:
+                     starts: list) -> None:
     """Stages 2 and 3 of :func:`optimise_in_box`: band searches from the best distinct candidates that
     only a move of e_a separates from passing (a candidate failing a round or the tip thickness stays
     failing at every e_a), then a walk along the band from the best passing ones."""
@@ -368,7 +350,7 @@ def _band_and_polish(cache: dict, run, record, search: Budget, size: int, settin
                or abs(o.design.rack.concave_center_shift - p.design.rack.concave_center_shift) > 1e-3 * m
                for p in pool):
             pool.append(o)
-    for o in pool + [run(d) for d in seeds]:
+    for o in pool + [run(d) for d in starts]:
         if o.violation == 0:
             continue
         d = with_root_round(o.design)
@@ -382,28 +364,6 @@ def _band_and_polish(cache: dict, run, record, search: Budget, size: int, settin
     for k, o in enumerate(passing[:settings.polish]):
         share = search.used + (size - search.used) // (settings.polish - k)
         polish(o, run, record, tuple(settings.free), share, lambda: search.used)
-
-
-#: Evaluations :func:`band_search` spends on the two ends of a passing stretch before taking its
-#: middle: from a bracket of a few um to the band's resolution (a tenth of the containment tolerance)
-#: on both sides.
-BAND_REFINE = 16
-#: Leading passing candidates centred in the band before confirmation (:func:`_centred`).
-CENTRED = 3
-
-
-def _centred(candidates: list, run, record) -> list:
-    """Each passing candidate moved to the middle of its passing stretch of e_a (l_a fixed), the band's
-    two ends found by :func:`band_search`'s refinement: the polish keeps moves that score better,
-    which end at the band's E_A side, one cliff away from edge contact; the middle is the design
-    furthest from both cliffs, the one that robustness asks for. Order and count are kept; a
-    candidate whose middle does not pass stays as it is."""
-    out = []
-    for o in candidates:
-        c = band_search(o.design, convex_offset(o.design), o.design.rack.convex_center_shift, run, record,
-                        refine=BAND_REFINE, centre=True)
-        out.append(c if c is not None and c.passed else o)
-    return out
 
 
 def _vector_of(design: Design, free: tuple) -> np.ndarray:
