@@ -114,13 +114,17 @@ def main(argv=None) -> int:
     parser.add_argument("--during-sensitivity", action="store_true",
                         help="change a_0 while the gap sensitivity of the design before is being worked out")
     args = parser.parse_args(argv)
-    from playwright.sync_api import sync_playwright
-
+    try:
+        from playwright.sync_api import sync_playwright
+    except ImportError:
+        print("bench_web: skipped, it needs Playwright (pip install -e '.[test]')")
+        return 0
     from strainwave.design.files import example_path
     chromium = shutil.which("chromium")
     if chromium is None:
-        print("bench_web: needs Debian's chromium (apt-get install -y chromium)", file=sys.stderr)
-        return 2
+        # Skipped like the browser test, so that benchmarks/run.py does not count it as a failure.
+        print("bench_web: skipped, it needs Debian's chromium (apt-get install -y chromium)")
+        return 0
     trees = {"this": None} if args.compare_src is None else {"this": None, "other": args.compare_src}
     totals = {name: [] for name in trees}
     rows = []
