@@ -11,7 +11,7 @@ import numpy as np
 
 from strainwave.design.budget import Budget, BudgetSpent
 from strainwave.design.files import Design
-from strainwave.design.optimise.band import Step, band_search, polish
+from strainwave.design.optimise.band import BAND_REFINE, CENTRED, Step, band_search, centred, polish, seeds
 from strainwave.design.optimise.candidates import (CONVEX_OFFSET_RANGE, CONVEX_OFFSET_WIDE, DE_SHARE, Outcome,
                                                    Progress, Settings, _require_arc_rack, addendum_for_tip_round,
                                                    assess, band_fixable,
@@ -257,7 +257,7 @@ def optimise_in_box(design: Design, settings: Settings, budget: Budget | None = 
     # (with their moves by +-each tolerance) at the default accuracy.
     end_keep = CENTRED * (BAND_REFINE + 8 + reserve)
     try:
-        _band_and_polish(cache, run, record, search, max(0, size - end_keep), settings, m)
+        _band_and_polish(cache, run, record, search, max(0, size - end_keep), settings, m, seeds(design))
     except BudgetSpent:
         notes.append("the band search and polish stopped at the evaluation budget")
     # Every candidate seen that passes with the search's margins, best score first (the band searches'
@@ -265,7 +265,7 @@ def optimise_in_box(design: Design, settings: Settings, budget: Budget | None = 
     passing = sorted((o for o in cache.values() if o.passed), key=lambda o: (o.violation > 0, o.score))
     if settings.robust or settings.require_robust:
         try:
-            passing = _centred(passing[:CENTRED], run, record) + passing[CENTRED:]
+            passing = centred(passing[:CENTRED], run, record) + passing[CENTRED:]
         except BudgetSpent:
             notes.append("centring the passing candidates in the band stopped at the evaluation budget")
     if passing and passing[0].violation > 0:
@@ -301,14 +301,23 @@ def optimise_in_box(design: Design, settings: Settings, budget: Budget | None = 
         if r.robust:
             best = o
             break
-        held = sum(mg.passes_at_tolerance for mg in r.margins)
-        if fallback is None or held > fallback[0]:
-            fallback = (held, o)
+        # Not robust: its robustness margin (the smallest over the directions, as a share of the
+        # tolerance) ranks it, then how many moves pass at the tolerance; the margins below the
+        # tolerance are measured (halving, then two bisections; a lower bound where the budget
+        # ends), not those above it.
+        try:
+            r = robustness(o.design, free, tolerances, reach=1, steps=2, failing=judge)
+        except BudgetSpent:
+            pass
+        key = (r.worst_ratio(), sum(mg.passes_at_tolerance for mg in r.margins))
+        if fallback is None or key > fallback[0]:
+            fallback = (key, o)
     if best is None and fallback is not None:
         best = fallback[1]
         notes.append("no confirmed design passes every check under the manufacturing tolerances "
                      f"({tolerances.length * 1e3:g} um, {tolerances.angle_deg:g} deg); the most robust one "
-                     f"found is written ({fallback[0]} of {2 * len(free)} moves pass)")
+                     f"confirmed is written (its smallest margin {fallback[0][0]:.3g} of the tolerance, "
+                     f"{fallback[0][1]} of {2 * len(free)} moves pass)")
     if best is None:
         best = min((o for o in cache.values() if o.built), key=closeness, default=start)
         notes.append(f"no candidate passed every check at the default accuracy ({confirmed_count} confirmed); "
@@ -322,7 +331,8 @@ def optimise_in_box(design: Design, settings: Settings, budget: Budget | None = 
                   tuple(notes), rob)
 
 
-def _band_and_polish(cache: dict, run, record, search: Budget, size: int, settings: Settings, m: float) -> None:
+def _band_and_polish(cache: dict, run, record, search: Budget, size: int, settings: Settings, m: float,
+                     starts: list) -> None:
     """Stages 2 and 3 of :func:`optimise_in_box`: band searches from the best distinct candidates that
     only a move of e_a separates from passing (a candidate failing a round or the tip thickness stays
     failing at every e_a), then a walk along the band from the best passing ones."""
@@ -340,7 +350,7 @@ def _band_and_polish(cache: dict, run, record, search: Budget, size: int, settin
                or abs(o.design.rack.concave_center_shift - p.design.rack.concave_center_shift) > 1e-3 * m
                for p in pool):
             pool.append(o)
-    for o in pool:
+    for o in pool + [run(d) for d in starts]:
         if o.violation == 0:
             continue
         d = with_root_round(o.design)
@@ -354,28 +364,6 @@ def _band_and_polish(cache: dict, run, record, search: Budget, size: int, settin
     for k, o in enumerate(passing[:settings.polish]):
         share = search.used + (size - search.used) // (settings.polish - k)
         polish(o, run, record, tuple(settings.free), share, lambda: search.used)
-
-
-#: Evaluations :func:`band_search` spends on the two ends of a passing stretch before taking its
-#: middle: from a bracket of a few um to the band's resolution (a tenth of the containment tolerance)
-#: on both sides.
-BAND_REFINE = 16
-#: Leading passing candidates centred in the band before confirmation (:func:`_centred`).
-CENTRED = 3
-
-
-def _centred(candidates: list, run, record) -> list:
-    """Each passing candidate moved to the middle of its passing stretch of e_a (l_a fixed), the band's
-    two ends found by :func:`band_search`'s refinement: the polish keeps moves that score better,
-    which end at the band's E_A side, one cliff away from edge contact; the middle is the design
-    furthest from both cliffs, the one that robustness asks for. Order and count are kept; a
-    candidate whose middle does not pass stays as it is."""
-    out = []
-    for o in candidates:
-        c = band_search(o.design, convex_offset(o.design), o.design.rack.convex_center_shift, run, record,
-                        refine=BAND_REFINE, centre=True)
-        out.append(c if c is not None and c.passed else o)
-    return out
 
 
 def _vector_of(design: Design, free: tuple) -> np.ndarray:
