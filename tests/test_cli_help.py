@@ -6,7 +6,8 @@ import re
 import pytest
 
 from strainwave.cli.main import build_parser
-from strainwave.cli.optimise import LINE_WIDTH, checks_table, in_modules, wrapped
+from strainwave.cli.optimise import checks_table, in_modules, wrapped
+from strainwave.design.optimise.candidates import LINE_WIDTH
 
 MARKUP = re.compile(r"``|:func:|:mod:|:class:|\$|\\\\|\*\*|<[a-z]+>")
 

@@ -32,6 +32,22 @@ def test_light_commands_load_no_heavy_module(argv):
     assert loaded == []
 
 
+@pytest.mark.parametrize("argv", [["--version"], ["--help"], ["design", "--help"], ["export", "--help"],
+                                  ["sweep", "--help"]])
+def test_version_and_help_load_no_numpy(argv):
+    """Parsers are declared without the method's code: NumPy alone takes about 0.25 s to import."""
+    out = subprocess.run([sys.executable, "-c", PROBE.format(argv=argv, heavy=("numpy",))],
+                         capture_output=True, text=True, check=True).stdout
+    assert out.strip().splitlines()[-1].split()[1:] == []
+
+
+def test_sweep_help_states_the_batch_default():
+    from strainwave.design.sweep import DEFAULT_BATCH_SIZE
+    from strainwave.cli.main import build_parser
+    sweep = build_parser()._subparsers._group_actions[0].choices["sweep"]
+    assert f"(default {DEFAULT_BATCH_SIZE})" in " ".join(sweep.format_help().split())
+
+
 def test_plot_help_states_the_animation_default():
     from strainwave.outputs.animation import DEFAULT_FRAMES
     from strainwave.cli.main import build_parser

@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from strainwave.design.files import example_path, load_design
 from strainwave.errors import UsageError  # noqa: F401  (re-exported for the command modules)
 from strainwave.outputs.paths import check_folder_writable, check_writable  # noqa: F401
 
@@ -70,12 +69,14 @@ def design_argument(parser: argparse.ArgumentParser) -> None:
 
 def design_path(args) -> Path:
     """The design file a command reads: its ``file`` argument, else the shipped example."""
+    from strainwave.design.files import example_path
     return args.file if args.file is not None else example_path()
 
 
 def load_from_args(args):
     """The validated design of the command's ``file`` argument (default: the paper's example); with
     ``--spline dynamic`` the design seen from its dynamic spline (design.pancake)."""
+    from strainwave.design.files import load_design
     design = load_design(design_path(args))
     if getattr(args, "spline", "circular") == "dynamic":
         from strainwave.design.pancake import dynamic_spline_design

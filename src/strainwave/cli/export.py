@@ -69,7 +69,7 @@ def check_export_options(design, parts, format: str, chord_tolerance: float, spa
 
 def register(subparsers) -> None:
     """Add ``export`` to the ``strainwave`` parser."""
-    from strainwave.outputs.exports import PARTS, CutterOptions, DrawingOptions
+    from strainwave.outputs.drawings.options import PARTS, CutterOptions, DrawingOptions
     p = subparsers.add_parser("export", help="write DXF / SVG drawings or CMM point lists (CSV)")
     design_argument(p)
     p.add_argument("--format", choices=FORMATS, default="dxf",

@@ -16,7 +16,6 @@ from pathlib import Path
 from strainwave import __version__
 from strainwave.cli.analyse import modification_lines
 from strainwave.cli.common import Parser, _fmt, check_folder_writable, check_writable, design_argument, design_source, load_from_args
-from strainwave.design.results import evaluation_dict
 from strainwave.errors import (EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_OK, DesignError, GeometryError,
                                UsageError, exit_codes_text)
 
@@ -130,6 +129,7 @@ def wave_generator_lines(g: dict) -> list[str]:
 
 def _cmd_design(args) -> int:
     from strainwave.design.pipeline import evaluate
+    from strainwave.design.results import evaluation_dict
     from strainwave.outputs.exports_csv import write_profiles
     design = load_from_args(args)
     source = design_source(args)

@@ -10,8 +10,6 @@ from pathlib import Path
 
 from strainwave.cli.common import UsageError, _fmt, check_writable, float_in, int_in
 from strainwave.design import limits
-from strainwave.design.files import load_design
-from strainwave.design.optimise.candidates import LINE_WIDTH
 from strainwave.errors import EXIT_NO_PASSING_DESIGN, EXIT_OK
 
 
@@ -115,12 +113,14 @@ def in_modules(text: str) -> str:
 def wrapped(text: str, indent: str = "  ", bullet: str = "", hang: int = 0) -> str:
     """``text`` in lines of at most LINE_WIDTH characters, indented, the first after ``bullet``, the
     others ``hang`` spaces further in."""
+    from strainwave.design.optimise.candidates import LINE_WIDTH
     return textwrap.fill(in_modules(text), LINE_WIDTH, initial_indent=indent + bullet,
                          subsequent_indent=indent + " " * (len(bullet) + hang), break_on_hyphens=False)
 
 
 def checks_table(before, after) -> str:
     """The checks of two evaluations side by side (limits in modules written as m_n)."""
+    from strainwave.design.optimise.candidates import LINE_WIDTH
     lines = [f"  {'check':22s} {'before':>13s} {'':4s} {'after':>13s} {'':4s} limit"]
     for b, a in zip(before.checks, after.checks):
         lines.append(f"  {b.name:22s} {_fmt(b.value):>13s} {'ok' if b.passed else 'FAIL':4s} "
@@ -134,6 +134,7 @@ def checks_table(before, after) -> str:
 
 def robustness_table(rob) -> str:
     """Each free parameter moved alone by +-its manufacturing tolerance: passes, margin, what fails."""
+    from strainwave.design.optimise.candidates import LINE_WIDTH
     from strainwave.design.optimise.robustness import display_unit
     lines = ["Robustness (default accuracy): each free tooth parameter moved alone",
              f"  {'move':10s} {'tolerance':>10s} {'passes':>6s} {'margin':>10s}  fails beyond the margin"]
@@ -162,6 +163,7 @@ def _cmd_optimise(args) -> int:
     if args.output.resolve() == args.file.resolve() and not args.force:
         raise UsageError(f"{args.output} is the input; pass --force to overwrite it")
     check_writable(args.output, args.force)
+    from strainwave.design.files import load_design
     design = load_design(args.file)
     if design.tooth.type != "double-circular-arc" and args.method == "paper":
         raise UsageError(f"--method paper works on the double-circular-arc rack; {design.tooth.type} is "

@@ -11,7 +11,6 @@ import sys
 from pathlib import Path
 
 from strainwave.cli.common import UsageError, design_argument
-from strainwave.design.files import load_design
 
 
 def register(subparsers) -> None:
@@ -31,6 +30,7 @@ def _cmd_serve(args) -> int:
     if args.out is not None and args.out.exists() and not args.out.is_dir():
         raise UsageError(f"--out {args.out} is a file; give a folder")
     if args.file is not None:
+        from strainwave.design.files import load_design
         load_design(args.file)          # a bad file is one line and exit 2, before the server starts
     import uvicorn
     from strainwave.web.app import create_app

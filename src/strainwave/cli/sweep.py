@@ -141,7 +141,6 @@ def _cmd_sweep_plot(args) -> int:
 
 def register(subparsers) -> None:
     """Add ``sweep`` and ``sweep-plot`` to the ``strainwave`` parser."""
-    from strainwave.design.sweep import DEFAULT_BATCH_SIZE
     p = subparsers.add_parser("sweep", help="evaluate a design space in batches on Dask; write Parquet",
                               description="Vary design-file keys (section.key, the file's units; degrees for "
                                           "*_deg keys) over a grid or a sampled box and evaluate every design.")
@@ -157,8 +156,10 @@ def register(subparsers) -> None:
     p.add_argument("--seed", type=int, default=0, help="seed of the sampling (default 0)")
     p.add_argument("-o", "--output", type=Path, required=True,
                    help="Parquet dataset folder to write (one part per batch); an unfinished one is resumed")
-    p.add_argument("--batch-size", type=positive_int, default=DEFAULT_BATCH_SIZE,
-                   help=f"designs per Dask task (default {DEFAULT_BATCH_SIZE})")
+    # The default is design.sweep's DEFAULT_BATCH_SIZE (a test holds the two together): importing
+    # that module here would load NumPy and the method for every `strainwave --help`.
+    p.add_argument("--batch-size", type=positive_int, default=None,
+                   help="designs per Dask task (default 200)")
     p.add_argument("--workers", type=positive_int, help="processes of the local cluster (default: one per core)")
     p.add_argument("--scheduler", metavar="ADDRESS", help="use an existing Dask cluster, e.g. tcp://host:8786 "
                                                            "(strainwave must be installed on its workers)")

@@ -194,8 +194,10 @@ class SweepSpec:
 
 
 def make_spec(base: dict, vary: list[str], method: str = "grid", samples: int | None = None, seed: int = 0,
-              batch_size: int = DEFAULT_BATCH_SIZE) -> SweepSpec:
-    """Parse and check a sweep's options against the base file; raise UsageError on the first problem."""
+              batch_size: int | None = None) -> SweepSpec:
+    """Parse and check a sweep's options against the base file; raise UsageError on the first problem.
+    ``batch_size`` None: :data:`DEFAULT_BATCH_SIZE`."""
+    batch_size = DEFAULT_BATCH_SIZE if batch_size is None else batch_size
     if not vary:
         raise UsageError("give at least one --vary section.key=low:high:count")
     if method not in METHODS:

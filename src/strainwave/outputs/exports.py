@@ -8,12 +8,13 @@ CS shaper cutter -- the stable entry point; the work is done in :mod:`strainwave
 * :mod:`~strainwave.outputs.drawings.cmm` CMM point lists with unit normals out of the material.
 """
 
-from strainwave.outputs.drawings.chords import Contour, DrawingOptions, chord_parameters, trace
+from strainwave.outputs.drawings.chords import Contour, chord_parameters, trace
 from strainwave.outputs.drawings.cmm import CMMPoints, cmm_points, write_cmm_csv
-from strainwave.outputs.drawings.cutter import (CutterOptions, RoundTrip, ShaperCutter, cutter_motion,
+from strainwave.outputs.drawings.cutter import (RoundTrip, ShaperCutter, cutter_motion,
                                                 cutter_outline, regenerate, shaper_cutter, shaping_motion)
 from strainwave.outputs.drawings.dxf import layer_name, write_dxf
-from strainwave.outputs.drawings.outlines import (PARTS, EvenRadius, InvertedRadius, PartOutline, Piece,
+from strainwave.outputs.drawings.options import PARTS, CutterOptions, DrawingOptions
+from strainwave.outputs.drawings.outlines import (EvenRadius, InvertedRadius, PartOutline, Piece,
                                                   PolarSegment, cs_outline, cs_tip_land, cs_wall_segments,
                                                   fs_outline, hob_axial_outline, rack_outline)
 from strainwave.outputs.drawings.svg import svg_path_data, write_svg

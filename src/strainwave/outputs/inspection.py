@@ -213,7 +213,8 @@ def _with_cutter(out: dict, ev, cutter_teeth: int | None) -> dict:
     """``out`` with the CS shaper cutter's section (none when ``cutter_teeth`` is None)."""
     zg, m = ev.design.drive.circular_spline_teeth, ev.design.drive.module
     if cutter_teeth:
-        from strainwave.outputs.drawings.cutter import CutterOptions, regenerate, shaper_cutter
+        from strainwave.outputs.drawings.cutter import regenerate, shaper_cutter
+        from strainwave.outputs.drawings.options import CutterOptions
         options = CutterOptions(teeth=cutter_teeth)
         cutter = shaper_cutter(ev.wall, ev.cs_tip_theta, zg, m, options)
         trip = regenerate(cutter, ev.wall, ev.cs_tip_theta, options)

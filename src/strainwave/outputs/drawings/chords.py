@@ -16,20 +16,11 @@ import numpy as np
 
 from strainwave.errors import GeometryError
 from strainwave.geometry.curves import Arc, Line
+from strainwave.outputs.drawings.options import DrawingOptions
 from strainwave.outputs.drawings.outlines import PartOutline, Piece
 
 #: Largest gap (mm) accepted between consecutive pieces of an outline: anything larger is a bug.
 _JOIN_TOLERANCE = 1e-7
-
-
-@dataclass(frozen=True)
-class DrawingOptions:
-    """How generated profiles become chords, and what the drawings show."""
-
-    chord_tolerance: float = 0.5e-3     #: largest distance (mm) of the computed profile from its chords
-    probes: int = 32                    #: points per chord at which the deviation is measured
-    rack_pitches: int = 5               #: rack (and hob axial) teeth drawn
-    dimensions: bool = True             #: dimension the rack and the hob axial section
 
 
 @dataclass(frozen=True)

@@ -17,19 +17,9 @@ from strainwave.errors import DesignError, GeometryError
 from strainwave.geometry.curves import sample_count
 from strainwave.meshing.circular_spline import CSWall, assemble_wall, candidates
 from strainwave.meshing.envelope import Branch, corner_path, envelope
+from strainwave.outputs.drawings.options import CutterOptions
 from strainwave.outputs.drawings.outlines import (EvenRadius, InvertedRadius, PartOutline, Piece, PolarSegment,
                                                   cs_tip_land, cs_wall_segments)
-
-@dataclass(frozen=True)
-class CutterOptions:
-    """The pinion-type shaper cutter and the grids of its envelopes."""
-
-    teeth: int = 60                 #: z_c
-    roll_pitches: float = 4.0       #: cutter pitches rolled each way from the centred position
-    phi_count: int = 2401           #: motion samples of each envelope grid
-    u_spacing: float = 0.002        #: mm between profile rows of each envelope grid
-    theta_count: int = 8192         #: polar samples when assembling a boundary
-
 
 @dataclass(frozen=True)
 class ShaperCutter:

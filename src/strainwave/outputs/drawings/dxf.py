@@ -18,7 +18,8 @@ from pathlib import Path
 import numpy as np
 
 from strainwave.geometry.curves import Arc
-from strainwave.outputs.drawings.chords import Contour, DrawingOptions, circle_of_span
+from strainwave.outputs.drawings.chords import Contour, circle_of_span
+from strainwave.outputs.drawings.options import DrawingOptions
 
 #: DXF layer colours (AutoCAD colour index) per part.
 _COLOURS = {"fs": 5, "cs": 1, "rack": 3, "hob-axial": 6, "cutter": 4}

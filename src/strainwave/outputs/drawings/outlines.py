@@ -28,8 +28,6 @@ from strainwave.geometry.curves import Arc, rotate
 from strainwave.meshing.circular_spline import CSWall
 
 #: Parts that can be exported, in the order ``--part all`` writes them.
-PARTS = ("fs", "cs", "rack", "hob-axial", "cutter")
-
 @dataclass(frozen=True)
 class EvenRadius:
     """R(|theta|): a polar profile continued across its symmetry axis theta = 0 (a root or tip land)."""

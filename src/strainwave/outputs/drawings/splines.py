@@ -16,7 +16,7 @@ import numpy as np
 
 from strainwave.errors import GeometryError
 from strainwave.geometry.curves import Arc, Line
-from strainwave.outputs.drawings.chords import DrawingOptions
+from strainwave.outputs.drawings.options import DrawingOptions
 from strainwave.outputs.drawings.outlines import PartOutline
 
 
