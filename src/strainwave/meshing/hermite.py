@@ -89,13 +89,7 @@ class Hermite:
         if self._rows is None:
             self._prepare()
         k = self._inner.searchsorted(t, side="right")
-        dt = t - self.x.take(k)
-        c0, c1, c2, c3 = self._rows
-        if derivative == 0:
-            return c0.take(k) + dt * (c1.take(k) + dt * (c2.take(k) + dt * c3.take(k)))
-        if derivative == 1:
-            return c1.take(k) + dt * (2 * c2.take(k) + 3 * dt * c3.take(k))
-        return 2 * c2.take(k) + 6 * dt * c3.take(k)
+        return _cubic(self._rows, k, t - self.x.take(k), derivative)
 
     def taylor(self, p) -> np.ndarray:
         """(4, n) coefficients of the cubic about each p: y, y', y''/2 there and the piece's c3 (the
@@ -105,6 +99,16 @@ class Hermite:
             self._prepare()
         k = self._inner.searchsorted(p, side="right")
         return _taylor(self._rows, k, p - self.x.take(k))
+
+
+def _cubic(rows, k, dt, derivative: int) -> np.ndarray:
+    """The cubics of intervals ``k`` (coefficient rows c0..c3) at offsets ``dt``, or their derivative."""
+    c0, c1, c2, c3 = rows
+    if derivative == 0:
+        return c0.take(k) + dt * (c1.take(k) + dt * (c2.take(k) + dt * c3.take(k)))
+    if derivative == 1:
+        return c1.take(k) + dt * (2 * c2.take(k) + 3 * dt * c3.take(k))
+    return 2 * c2.take(k) + 6 * dt * c3.take(k)
 
 
 def _taylor(rows, k, dt) -> np.ndarray:
@@ -155,13 +159,7 @@ class HermiteSet:
 
     def evaluate(self, k, t, derivative: int = 0):
         """The cubics of intervals ``k`` at ``t`` (broadcast: a column of k serves a row of t)."""
-        dt = t - self._left.take(k)
-        c0, c1, c2, c3 = self._rows
-        if derivative == 0:
-            return c0.take(k) + dt * (c1.take(k) + dt * (c2.take(k) + dt * c3.take(k)))
-        if derivative == 1:
-            return c1.take(k) + dt * (2 * c2.take(k) + 3 * dt * c3.take(k))
-        return 2 * c2.take(k) + 6 * dt * c3.take(k)
+        return _cubic(self._rows, k, t - self._left.take(k), derivative)
 
     def taylor(self, t, member) -> np.ndarray:
         """:meth:`Hermite.taylor` of each t's member."""
