@@ -195,6 +195,8 @@ def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     args.command_line = ["strainwave", *argv]
+    from strainwave.memory import retain_freed_memory
+    retain_freed_memory()       # an evaluation reuses the last one's freed temporaries (strainwave.memory)
     try:
         return args.func(args)
     except (DesignError, UsageError) as exc:

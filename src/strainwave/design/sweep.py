@@ -30,6 +30,7 @@ from strainwave import __version__
 from strainwave.design.files import design_from_dict
 from strainwave.errors import DesignError, GeometryError, UsageError
 from strainwave.geometry.rack import build_rack
+from strainwave.memory import retain_freed_memory
 
 METHODS = ("grid", "sobol", "random")
 
@@ -303,5 +304,9 @@ def evaluate_design(base: dict, values: dict, accuracy=None) -> dict:
 
 def evaluate_batch(base_design_dict: dict, rows: list[tuple[int, dict]], accuracy=None) -> list[dict]:
     """Records of a batch of designs: ``rows`` are (design index, {key: value}) as from
-    :meth:`SweepSpec.batch_rows`. Pure: the same rows give the same records (but ``seconds``)."""
+    :meth:`SweepSpec.batch_rows`. Pure: the same rows give the same records (but ``seconds``).
+
+    The worker process keeps freed memory for the next design's temporaries (strainwave.memory), on
+    any Dask cluster: the setting travels with the batch, not with the cluster's start-up."""
+    retain_freed_memory()
     return [{"design_index": i, **values, **evaluate_design(base_design_dict, values, accuracy)} for i, values in rows]

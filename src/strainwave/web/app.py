@@ -45,6 +45,7 @@ from starlette.staticfiles import StaticFiles
 
 from strainwave.design.files import load_design, read_design_text
 from strainwave.errors import DesignError, GeometryError
+from strainwave.memory import retain_freed_memory
 from strainwave.web import service
 from strainwave.web.jobs import Jobs
 from strainwave.web.schema import describe
@@ -113,6 +114,7 @@ def create_app(file: Path | None = None, out: Path | None = None) -> Starlette:
     rule = service.FileRule(source.resolve().parent, service.file_keys(initial))
     design_of = functools.partial(service.design_of, files=rule)
     jobs = Jobs()
+    retain_freed_memory()       # each edit's evaluation reuses the last one's freed temporaries
     # The gap sensitivity (four envelope runs, asked for once the edits pause) in one worker process,
     # started when first needed: in a thread it would share the interpreter's lock with the
     # evaluation of an edit made meanwhile (up to twice that update's time where a core is free).
@@ -120,7 +122,8 @@ def create_app(file: Path | None = None, out: Path | None = None) -> Starlette:
 
     def sensitivity_worker() -> ProcessPoolExecutor:
         if not workers:
-            workers.append(ProcessPoolExecutor(max_workers=1, mp_context=multiprocessing.get_context("spawn")))
+            workers.append(ProcessPoolExecutor(max_workers=1, mp_context=multiprocessing.get_context("spawn"),
+                                               initializer=retain_freed_memory))
         return workers[0]
 
     async def index(request):
