@@ -26,6 +26,7 @@ import contextlib
 import functools
 import json
 import multiprocessing
+import os
 import shutil
 import sys
 import time
@@ -103,6 +104,14 @@ def _unique(folder: Path, stem: str, suffix: str) -> Path:
     return path
 
 
+def _sensitivity_worker_setup() -> None:
+    """The sensitivity worker keeps freed memory, and yields the CPU to the evaluation of a new edit:
+    a sensitivity still running for a design the user has edited since is worth less than the edit."""
+    retain_freed_memory()
+    if hasattr(os, "nice"):
+        os.nice(10)
+
+
 def create_app(file: Path | None = None, out: Path | None = None) -> Starlette:
     """The application for the design file ``file`` (None: the paper's example, read only) and the
     output folder ``out`` (None: saving on the server is off; downloads still work)."""
@@ -123,7 +132,7 @@ def create_app(file: Path | None = None, out: Path | None = None) -> Starlette:
     def sensitivity_worker() -> ProcessPoolExecutor:
         if not workers:
             workers.append(ProcessPoolExecutor(max_workers=1, mp_context=multiprocessing.get_context("spawn"),
-                                               initializer=retain_freed_memory))
+                                               initializer=_sensitivity_worker_setup))
         return workers[0]
 
     async def index(request):
