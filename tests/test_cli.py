@@ -2,6 +2,7 @@
 
 import csv
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -25,6 +26,9 @@ def test_design_json_and_csv(tmp_path, capsys):
     text = capsys.readouterr().out
     assert "meshing start 62.598 deg" in text and "FS involute" in text
     data = json.loads(out_json.read_text())
+    # The example's smallest clearance, a contact solved to -3.7e-12 mm, is not printed as "-0.0000 um".
+    assert abs(data["figures"]["min_clearance_mm"]) < 1e-10
+    assert re.search(r"min clearance -?\d\.\de-\d\d um \(numerically zero\)", text) and "-0.0000 um" not in text
     for key in ("fs_tip_thickness_mm", "meshing_start_deg", "meshing_area_percent", "contact_percent",
                 "gap_addendum_outside_mm", "gap_dedendum_outside_mm", "interference", "min_clearance_mm",
                 "max_clearance_in_meshing_zone_mm", "edge_contact"):

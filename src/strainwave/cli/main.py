@@ -23,6 +23,13 @@ from strainwave.errors import (EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_OK, Design
 COMMAND_MODULES: tuple[str, ...] = ("plot", "optimise", "export", "serve", "analyse", "sweep", "compare")
 
 
+def _micrometres(mm: float) -> str:
+    """A length in um to 0.1 nm; one below that (a contact, solved to ~1e-12 mm) in full,
+    so that it does not read as a rounded "-0.0000"."""
+    um = mm * 1e3
+    return f"{um:.4f} um" if um == 0 or abs(um) >= 5e-5 else f"{um:.1e} um (numerically zero)"
+
+
 def summary(ev) -> str:
     """The readable summary of an evaluation."""
     d = ev.design
@@ -82,7 +89,7 @@ def summary(ev) -> str:
     else:
         why = next((c.note for c in ev.checks if c.name == "double-envelope gap" and c.note), "")
         lines.append(f"  double envelopes: {why or 'not applicable (no FS addendum and dedendum arcs)'}")
-    lines.append(f"  min clearance {f['min_clearance_mm'] * 1e3:.4f} um at phi {f['min_clearance_phi_deg']:.2f} deg "
+    lines.append(f"  min clearance {_micrometres(f['min_clearance_mm'])} at phi {f['min_clearance_phi_deg']:.2f} deg "
                  f"({f['min_clearance_part']}); largest clearance while meshing {f['max_clearance_in_meshing_zone_mm'] * 1e3:.3f} um")
     lines += modification_lines(ev)
     lines.append("")
