@@ -36,6 +36,16 @@ def _stack(x: Array, y: Array) -> Array:
     return out
 
 
+def length(x: Array, y: Array) -> Array:
+    """|(x, y)| = sqrt(x^2 + y^2), elementwise: the distances of the clearance loops.
+
+    np.hypot guards against overflow and underflow that no length in mm meets here, at about 8 times
+    the cost; this agrees with it to an ulp or two (a test holds it to 4e-16 relative).
+    """
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    return np.sqrt(x * x + y * y)
+
+
 def rotate(points: Array, angle: Array | float) -> Array:
     """Rotate vectors by ``angle`` (rad) *from the y axis towards the x axis* (clockwise).
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from strainwave.geometry.curves import length
 from strainwave.meshing.hermite import HermiteSet
 
 #: The zooming search of :func:`nearest_distance`: rounds and samples per round.
@@ -124,7 +125,7 @@ def nearest_distance(radius, theta, groups: CandidateGroups, group, first_order,
         r = groups.values(t, pair_row, member)
         if starts is not None:
             r = np.maximum.reduceat(r, starts, axis=0)
-        d = np.hypot(px[:, None] - r * np.sin(t), py[:, None] - r * np.cos(t))
+        d = length(px[:, None] - r * np.sin(t), py[:, None] - r * np.cos(t))
         d[~np.isfinite(r)] = np.inf
         i = np.argmin(d, axis=1)
         best[going] = np.minimum(best[going], d[rows, i])

@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from strainwave.geometry.brent import brent_root
+from strainwave.geometry.curves import length
 from strainwave.meshing.envelope import Branch
 from strainwave.meshing.hermite import Hermite
 from strainwave.errors import GeometryError
@@ -67,7 +68,7 @@ class Candidate:
 def candidates_from_branch(branch: Branch) -> list[Candidate]:
     """Cut a branch into theta-monotone runs and spline each as R(theta)."""
     x, y = branch.point[:, 0], branch.point[:, 1]
-    R = np.hypot(x, y)
+    R = length(x, y)
     th = np.arctan2(x, y)
     tx, ty = branch.tangent[:, 0], branch.tangent[:, 1]
     dth = (y * tx - x * ty) / R**2            # dtheta/ds

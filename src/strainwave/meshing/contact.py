@@ -33,7 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from strainwave.meshing.circular_spline import CSWall
-from strainwave.geometry.curves import sample_count
+from strainwave.geometry.curves import length, sample_count
 from strainwave.drive.kinematics import MotionState, to_cs
 
 
@@ -113,7 +113,7 @@ def _wall_distance(wall: CSWall, tip_theta: float, theta, radius, counts=WALL_SE
     for count in counts:
         t = lo[:, None] + (hi - lo)[:, None] * np.linspace(0.0, 1.0, count)
         r = wall.radius(np.abs(t))
-        d = np.hypot(px[:, None] - r * np.sin(t), py[:, None] - r * np.cos(t))
+        d = length(px[:, None] - r * np.sin(t), py[:, None] - r * np.cos(t))
         i = np.argmin(d, axis=1)
         best = np.minimum(best, d[rows, i])
         h = (hi - lo) / (count - 1)
@@ -138,7 +138,7 @@ def solid_clearance(wall: CSWall, tip_theta: float, half_pitch_angle: float, poi
     """
     x, y = points[..., 0], points[..., 1]
     th = np.arctan2(x, y) if theta is None else np.asarray(theta, dtype=float)
-    R = np.hypot(x, y) if radius is None else radius
+    R = length(x, y) if radius is None else radius
     pitch = 2 * half_pitch_angle
     far = np.abs(th) > half_pitch_angle
     turned = np.any(far)
@@ -152,30 +152,32 @@ def solid_clearance(wall: CSWall, tip_theta: float, half_pitch_angle: float, poi
     # Mirror into the space's right half.
     th = np.abs(th)
     r_tip = wall.tip_radius
-    over_space = th < tip_theta
     # Under a CS tooth: the radial gap to its tip land (negative inside the tooth).
     out = r_tip - R
-    if np.any(over_space):
+    # Flat indices of the points over the space (one search for the four gathers below).
+    over_space = np.flatnonzero(th < tip_theta)
+    if over_space.size:
         # Over the space: the exact distance to the CS tip corner, and above the tip circle the
         # smaller of that and the radial gap to the wall times its normal's radial component (the
         # normal distance to first order), so the clearance is continuous across r_aG and the corner.
-        ts, Rs, xs, ys = th[over_space], R[over_space], x[over_space], y[over_space]
+        ts, Rs, xs, ys = (np.take(a, over_space) for a in (th, R, x, y))
         if turned:
-            back = far[over_space]
-            k = np.round(polar[over_space][back] / pitch)
+            back = np.take(far, over_space)
+            k = np.round(np.take(polar, over_space)[back] / pitch)
             c, s = np.cos(k * pitch), np.sin(k * pitch)
             xs[back], ys[back] = xs[back] * c - ys[back] * s, xs[back] * s + ys[back] * c
-        corner = np.hypot(np.abs(xs) - r_tip * math.sin(tip_theta), ys - r_tip * math.cos(tip_theta))
-        high = Rs >= r_tip
+        corner = length(np.abs(xs) - r_tip * math.sin(tip_theta), ys - r_tip * math.cos(tip_theta))
         if exact:
             # The nearest wall point may lie above a point under the tip circle too (beside the corner).
             corner = np.minimum(corner, _wall_distance(wall, tip_theta, ts, Rs, exact))
-        elif np.any(high):
-            # theta >= 0 here: the wall's own interpolant, without radius()'s mirroring for theta < 0.
-            th_high = ts[high]
-            Rw, dR = wall.curve(th_high), wall.curve(th_high, 1)
-            corner[high] = np.minimum(corner[high], (Rw - Rs[high]) * Rw / np.sqrt(Rw**2 + dR**2))
-        out[over_space] = corner
+        else:
+            high = np.flatnonzero(Rs >= r_tip)
+            if high.size:
+                # theta >= 0 here: the wall's own interpolant, without radius()'s mirroring for
+                # theta < 0; its value and slope from one search (Hermite.taylor).
+                Rw, dR = wall.curve.taylor(ts.take(high))[:2]
+                corner[high] = np.minimum(corner.take(high), (Rw - Rs.take(high)) * Rw / np.sqrt(Rw**2 + dR**2))
+        np.put(out, over_space, corner)
     return out
 
 
@@ -186,7 +188,7 @@ def clearance(fs_samples: FlankSamples, motion, wall: CSWall, phi, tip_theta: fl
     state = motion.state(phi)
     st = state.per_point()
     P = to_cs(fs_samples.points[None, :, :], st)            # (nphi, npts, 2)
-    R = np.hypot(P[..., 0], P[..., 1])
+    R = length(P[..., 0], P[..., 1])
     theta = np.arctan2(P[..., 0], P[..., 1])
     gap = solid_clearance(wall, tip_theta, half_pitch_angle, P, theta, R)
     k = np.argmin(gap, axis=1)
