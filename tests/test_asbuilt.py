@@ -184,13 +184,34 @@ def test_overlap_under_errors_is_interference_and_the_suggested_allowance_clears
     d = load_design("examples/paper-90-as-built.toml")
     ev = evaluate(d, sensitivity=False)
     w0 = d.drive.max_radial_deformation + d.errors.cam_amplitude
-    f = turn_figures(run_turn(d, modified_pair(ev), w0, 1), d.drive.cs_pitch_radius)
+    tol = d.analysis.interference_tolerance
+    f = turn_figures(run_turn(d, modified_pair(ev), w0, 1), d.drive.cs_pitch_radius, tol)
     assert f["interference_as_built"] and f["backlash_min_arcsec"] < -30
     t = f["cs_thickness_allowance_to_clear_um"] * 1e-3
     d2 = replace(d, modification=replace(d.modification, cs_thickness_allowance=t))
-    f2 = turn_figures(run_turn(d2, modified_pair(evaluate(d2, sensitivity=False)), w0, 1), d.drive.cs_pitch_radius)
+    f2 = turn_figures(run_turn(d2, modified_pair(evaluate(d2, sensitivity=False)), w0, 1), d.drive.cs_pitch_radius, tol)
     assert not f2["interference_as_built"]
     assert 0 <= f2["backlash_min_arcsec"] < 0.02 * -f["backlash_min_arcsec"]
+
+
+def test_the_ideal_pair_has_zero_backlash_not_interference(capsys, tmp_path):
+    # The zero-backlash envelope closes both flanks at once: its dead band is zero to picometres, on
+    # either side of zero. Only an overlap beyond [analysis] interference_tolerance (the design check's
+    # tolerance) is interference; the summary says which, with the tolerance.
+    from strainwave.asbuilt.analysis import turn_figures
+    d = paper_example()
+    turn = run_turn(d, modified_pair(evaluate(d, sensitivity=False)), d.drive.max_radial_deformation, 1)
+    f = turn_figures(turn, d.drive.cs_pitch_radius, d.analysis.interference_tolerance)
+    assert not f["interference_as_built"] and f["interference_tolerance_um"] == pytest.approx(0.1)
+    assert f["cs_thickness_allowance_to_clear_um"] < 1e-4 and abs(f["backlash_min_arcsec"]) < 1e-3
+    # The same turn judged with no tolerance is interference exactly when its dead band dips below 0.
+    assert turn_figures(turn, d.drive.cs_pitch_radius, 0.0)["interference_as_built"] == bool(turn.backlash.min() < 0)
+    assert main(["analyse", "--json", str(tmp_path / "a.json")]) == 0
+    out = capsys.readouterr().out
+    overlap = json.loads((tmp_path / "a.json").read_text(encoding="utf-8"))["figures"]["cs_thickness_allowance_to_clear_um"]
+    assert "INTERFERENCE" not in out
+    assert ("zero backlash: the flanks overlap by" in out) == (overlap > 0)
+    assert overlap == 0 or "within the interference tolerance 0.1 um" in out
 
 
 def test_load_figures_are_stable_when_the_fs_sampling_is_refined():

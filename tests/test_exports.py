@@ -19,6 +19,7 @@ from strainwave.design.files import paper_example
 from strainwave.geometry.curves import rotate
 from strainwave.drive.kinematics import to_cs
 from strainwave.design.pipeline import evaluate
+from strainwave.errors import GeometryError
 
 TOL = X.DrawingOptions().chord_tolerance
 
@@ -293,6 +294,48 @@ def test_cutter_of_a_thin_tipped_cs_reaches_its_space_axis_on_the_tip_land():
     assert cutter.root_radius == pytest.approx(cutter.pitch_radius - d.working_depth / 2, abs=1e-9)
     contour = X.trace(X.cutter_outline(cutter))
     assert contour.deviation <= TOL
+
+
+def test_a_step_in_the_cutter_outline_is_bridged_and_the_round_trip_holds():
+    # The README's workflow drive, optimised: where the winning envelope of the cutter's outline ends,
+    # the nearest-point boundary steps by 14 nm to the next. A straight span bridges it (out of the
+    # cutter, like its neighbours), the outline traces within the chord tolerance and the CS
+    # regenerated from the cutter so drawn is still within 0.1 um of the designed one.
+    from strainwave.design.files import load_design
+    from strainwave.outputs.drawings.cutter import STEP_BRIDGED
+    from pathlib import Path
+    ev = evaluate(load_design(Path(__file__).parent / "cases" / "cutter-step.toml"), sensitivity=False)
+    d = ev.design.drive
+    cutter = X.shaper_cutter(ev.wall, ev.cs_tip_theta, d.circular_spline_teeth, d.module)
+    assert 1e-6 < cutter.largest_step <= STEP_BRIDGED
+    steps = [s for s in cutter.segments if s.name.startswith("cutter step")]
+    assert steps and max(s.length for s in steps) == cutter.largest_step
+    for a, b in zip(cutter.segments[:-1], cutter.segments[1:]):
+        assert np.linalg.norm(a.point(a.u_end) - b.point(b.u_start)) < 1e-12
+    for s in steps:
+        i = cutter.segments.index(s)
+        before, after = cutter.segments[i - 1], cutter.segments[i + 1]
+        # The material (the cutter) on the same side of the direction of travel as on its neighbours.
+        for nb, u in ((before, before.u_end), (after, after.u_start)):
+            t, n = nb.tangent(u), nb.normal(u)
+            ts, ns = s.tangent(0.0), s.normal(0.0)
+            assert np.sign(t[0] * n[1] - t[1] * n[0]) == np.sign(ts[0] * ns[1] - ts[1] * ns[0])
+    assert X.trace(X.cutter_outline(cutter)).deviation <= TOL
+    trip = X.regenerate(cutter, ev.wall, ev.cs_tip_theta)
+    assert abs(trip.deviation) <= 1e-4
+
+
+def test_a_cutter_outline_step_beyond_a_straight_span_is_an_error():
+    from strainwave.geometry.curves import Line
+    from strainwave.outputs.drawings.cutter import STEP_BRIDGED, _bridged
+    a = Line("a", (0.0, 15.0), (1.0, 0.0), 1.0, 1.0)
+    near = Line("b", (1.0, 15.0 + 0.5 * STEP_BRIDGED), (1.0, 0.0), 1.0, 1.0)
+    far = Line("b", (1.0, 15.0 + 2 * STEP_BRIDGED), (1.0, 0.0), 1.0, 1.0)
+    segs, step = _bridged([a, near])
+    assert len(segs) == 3 and step == pytest.approx(0.5 * STEP_BRIDGED) and segs[1].normal_sign == 1.0
+    assert _bridged([a, Line("c", (1.0, 15.0), (1.0, 0.0), 1.0, 1.0)]) == ([a, Line("c", (1.0, 15.0), (1.0, 0.0), 1.0, 1.0)], 0.0)
+    with pytest.raises(GeometryError, match="steps by 1.000 um"):
+        _bridged([a, far])
 
 
 def involute_internal_gear(teeth, module, alpha, addendum, dedendum):

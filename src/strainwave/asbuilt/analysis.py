@@ -55,14 +55,18 @@ def run_turn(design, pair, w0, steps) -> Turn:
     return solve_turn(gear, design.drive, design.errors, table, steps, design.load.engaged_clearance)
 
 
-def turn_figures(turn: Turn, cs_pitch_radius: float) -> dict:
+def turn_figures(turn: Turn, cs_pitch_radius: float, interference_tolerance: float) -> dict:
     b = turn.backlash
+    overlap = max(0.0, -float(b.min())) * cs_pitch_radius          # mm along the CS pitch circle
     return {
         # A negative dead band is interference: the rigid drive cannot take these errors without
         # elastic deflection (preload). A CS thinned by t opens every tooth by t / r_G (docs/asbuilt.md),
-        # so t = -min(backlash) r_G clears it to first order.
-        "interference_as_built": bool(b.min() < 0),
-        "cs_thickness_allowance_to_clear_um": float(max(0.0, -b.min()) * cs_pitch_radius * 1e3),
+        # so t = -min(backlash) r_G clears it to first order. The ideal zero-backlash pair closes both
+        # flanks at once, and its dead band comes out picometres either side of zero: an overlap counts
+        # as interference beyond [analysis] interference_tolerance, as the design's own check does.
+        "interference_as_built": bool(overlap > interference_tolerance),
+        "interference_tolerance_um": interference_tolerance * 1e3,
+        "cs_thickness_allowance_to_clear_um": overlap * 1e3,
         "backlash_min_arcsec": float(b.min() * ARCSEC),
         "backlash_max_arcsec": float(b.max() * ARCSEC),
         "lost_motion_arcsec": float(b.mean() * ARCSEC),
@@ -89,7 +93,8 @@ def _sections(ev, design, pair, steps, count, main_figures) -> list:
         same = abs(zi - z_main) < 1e-12
         mesh = meshing(pair.samples, motion_of(design, w0=wz), pair.wall, pair.tip_theta, pair.half_pitch,
                        math.radians(acc.contact_phi_step_deg), a.near_contact_tolerance)
-        figs = main_figures if same else turn_figures(run_turn(design, pair, wz, steps), d.cs_pitch_radius)
+        figs = main_figures if same else turn_figures(run_turn(design, pair, wz, steps), d.cs_pitch_radius,
+                                                               a.interference_tolerance)
         rows.append({
             "z_mm": float(zi), "w0_mm": float(wz), "main": bool(same),
             # Near contact (clearance within [analysis] near_contact_tolerance): a section of the
@@ -280,7 +285,7 @@ def analyse(design, torque_nm: float | None = None, sections: int = 3, steps: in
     turn = run_turn(design, pair, w0, steps)
     figures = {k: v * 1e3 for k, v in major_axis_clearances(ev, pair).items()}
     figures = {k.replace("_mm", "_um"): v for k, v in figures.items()}
-    figures.update(turn_figures(turn, design.drive.cs_pitch_radius))
+    figures.update(turn_figures(turn, design.drive.cs_pitch_radius, design.analysis.interference_tolerance))
     figures["engaged_clearance_um"] = design.load.engaged_clearance * 1e3
     figures["closures_not_polished"] = turn.table.unpolished
     figures["wg_steps_per_cs_pitch"] = steps

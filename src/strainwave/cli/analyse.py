@@ -35,11 +35,16 @@ def summary(result) -> str:
     lines.append("")
     lines.append(f"Over one wave-generator turn ({f['wg_steps_per_cs_pitch']} steps per CS pitch; it repeats "
                  f"{d.drive.ratio:g} times per output turn)")
+    overlap, tolerance = f["cs_thickness_allowance_to_clear_um"], f["interference_tolerance_um"]
     lines.append(f"  backlash (dead band)        {f['backlash_min_arcsec']:.3f} .. {f['backlash_max_arcsec']:.3f}"
-                 + ("   INTERFERENCE: negative, the flanks overlap" if f["interference_as_built"] else ""))
+                 + (f"   INTERFERENCE: the flanks overlap by {overlap:.3f} um on r_G" if f["interference_as_built"] else ""))
     if f["interference_as_built"]:
-        lines.append(f"    (the rigid drive cannot take these errors without deflecting: it is preloaded; a CS thickness "
-                     f"allowance of {f['cs_thickness_allowance_to_clear_um']:.2f} um clears it, first order)")
+        lines.append(f"    (beyond the interference tolerance {tolerance:g} um: the rigid drive cannot take these errors "
+                     f"without deflecting, it is preloaded; a CS thickness allowance of {overlap:.2f} um clears it, "
+                     "first order)")
+    elif overlap > 0:
+        lines.append(f"    (zero backlash: the flanks overlap by {overlap * 1e3:.2g} nm on r_G at the most, within the "
+                     f"interference tolerance {tolerance:g} um)")
     lines.append(f"  lost motion (mean band)     {f['lost_motion_arcsec']:.3f}")
     if f["closures_not_polished"]:
         lines.append(f"  {f['closures_not_polished']} closing angles stand at the sampled solve (the clearance jumps "

@@ -137,7 +137,9 @@ def part_outlines(ev, parts, pitches: int, lead_angle_deg: float, cutter_teeth: 
             outlines[part] = X.cutter_outline(cutter)
             report(f"cutter: {cutter.teeth} teeth, pitch radius {cutter.pitch_radius:.4f} mm, tip radius "
                    f"{cutter.tip_radius:.4f} mm, root radius {cutter.root_radius:.4f} mm, centre distance "
-                   f"{cutter.center_distance:.4f} mm")
+                   f"{cutter.center_distance:.4f} mm"
+                   + (f"; steps of up to {cutter.largest_step * 1e3:.4f} um in its outline (where one envelope ends "
+                      "and the next takes over) bridged by straight spans" if cutter.largest_step else ""))
             report(f"cutter round trip: CS regenerated from the cutter deviates by {trip.deviation * 1e3:+.4f} um "
                    f"at most on the working flank (R {trip.flank_range[0]:.4f}-{trip.flank_range[1]:.4f} mm, "
                    f"largest at R {trip.radius_at:.4f}); {trip.wall_deviation * 1e3:+.4f} um over the whole "

@@ -29,8 +29,9 @@ def asbuilt_section(ev) -> str:
     rows = [("root clearance at the major axis", f"{f['root_clearance_um']:.3f} um"),
             ("tip clearance at the major axis", f"{f['tip_clearance_um']:.3f} um"),
             ("backlash (dead band) over a turn", f"{f['backlash_min_arcsec']:.3f} .. {f['backlash_max_arcsec']:.3f} arcsec"
-             + (f" — interference (the flanks overlap; a CS thickness allowance of "
-                f"{f['cs_thickness_allowance_to_clear_um']:.2f} um clears it)" if f["interference_as_built"] else "")),
+             + (f" — interference (the flanks overlap by {f['cs_thickness_allowance_to_clear_um']:.3f} µm on r_G, "
+                f"beyond the interference tolerance {f['interference_tolerance_um']:g} µm; a CS thickness allowance "
+                f"of {f['cs_thickness_allowance_to_clear_um']:.2f} µm clears it)" if f["interference_as_built"] else "")),
             ("lost motion (mean dead band)", f"{f['lost_motion_arcsec']:.3f} arcsec"),
             ("transmission error p-p (drive / reverse)",
              f"{f['transmission_error_pp_arcsec']:.4f} / {f['transmission_error_reverse_pp_arcsec']:.4f} arcsec"),

@@ -14,7 +14,7 @@ import numpy as np
 
 from strainwave.drive.kinematics import GearPairMotion
 from strainwave.errors import DesignError, GeometryError
-from strainwave.geometry.curves import sample_count
+from strainwave.geometry.curves import Line, sample_count
 from strainwave.meshing.circular_spline import CSWall, assemble_wall, candidates
 from strainwave.meshing.envelope import Branch, corner_path, envelope
 from strainwave.outputs.drawings.options import CutterOptions
@@ -27,8 +27,8 @@ class ShaperCutter:
 
     ``segments`` is the right half of tooth 0 from the tooth axis (theta = 0, the tip) to the axis of
     the space that follows (theta = pi / z_c, the root) as :class:`PolarSegment` pieces with normals out
-    of the cutter; ``boundary`` is the circle-inverted :class:`CSWall` they come from (see
-    :func:`shaper_cutter`).
+    of the cutter (and a :class:`Line` across each step between them, ``largest_step``); ``boundary`` is
+    the circle-inverted :class:`CSWall` they come from (see :func:`shaper_cutter`).
     """
 
     teeth: int
@@ -38,6 +38,7 @@ class ShaperCutter:
     center_distance: float
     segments: tuple
     boundary: CSWall
+    largest_step: float = 0.0      #: largest step (mm) bridged by a straight span (:func:`_bridged`)
 
     @property
     def tip_radius(self) -> float:
@@ -159,7 +160,43 @@ def shaper_cutter(wall: CSWall, tip_theta: float, gear_teeth: int, module: float
                                  p.theta_start, p.theta_end, False))
     if abs(segs[-1].u_end - math.pi / z) > 1e-12:
         raise GeometryError("the cutter outline does not reach the axis of its space")
-    return ShaperCutter(z, module, gear_teeth, rho0, module * (gear_teeth - z) / 2.0, tuple(segs), inverse)
+    segs, step = _bridged(segs)
+    return ShaperCutter(z, module, gear_teeth, rho0, module * (gear_teeth - z) / 2.0, tuple(segs), inverse, step)
+
+
+#: Steps (mm) in the cutter's assembled outline below this are rounding, and join as they are.
+STEP_JOINED = 1e-9
+#: The largest step (mm) bridged by a straight span: the default drawing chord tolerance.
+STEP_BRIDGED = 5e-4
+
+
+def _bridged(segs: list) -> tuple[list, float]:
+    """``segs`` with a straight span across each step between consecutive pieces, and the largest step.
+
+    Where the envelope that wins on one side of a ray ends abruptly (a branch ending at a fold or at
+    the rolling range), the nearest-point boundary jumps to the next envelope (CSWall.largest_jump):
+    tens of nanometres on some drives, where the true outline is some envelope sliver between them.
+    A straight span across is within the drawing's chord tolerance of it; the round trip
+    (:func:`regenerate`) checks the cutter so drawn. A larger step is an error.
+    """
+    out, largest = [segs[0]], 0.0
+    for seg in segs[1:]:
+        prev = out[-1]
+        a, b = prev.point(prev.u_end), seg.point(seg.u_start)
+        gap = float(np.linalg.norm(b - a))
+        if gap > STEP_BRIDGED:
+            raise GeometryError(f"the cutter outline steps by {gap * 1e3:.3f} um at R {float(np.hypot(*a)):.4f} mm "
+                                f"between {prev.name} and {seg.name}, more than the {STEP_BRIDGED * 1e3:g} um "
+                                "a straight span may bridge")
+        if gap > STEP_JOINED:
+            # Out of the cutter: the normal on the same side of the direction of travel as the piece
+            # before's (Line's normal_sign +1 is the direction turned counter-clockwise).
+            t, n = prev.tangent(prev.u_end), prev.normal(prev.u_end)
+            side = 1.0 if t[0] * n[1] - t[1] * n[0] > 0 else -1.0
+            out.append(Line(f"cutter step ({prev.name} | {seg.name})", tuple(a), tuple((b - a) / gap), gap, side))
+            largest = max(largest, gap)
+        out.append(seg)
+    return out, largest
 
 
 def cutter_outline(cutter: ShaperCutter) -> PartOutline:
