@@ -232,6 +232,25 @@ def test_compare_marks_checks_that_do_not_apply(capsys):
     assert row.split("|")[2:4] == [" FAIL ", " n/a "]      # the involute has no double envelope
 
 
+def test_checks_that_do_not_apply_read_n_a_in_the_summary_json_and_report(tmp_path, capsys):
+    # The S-tooth has no double-circular-arc addendum and dedendum: the two double-envelope checks do
+    # not apply. They are held as passed (every check that applies) but never shown as a pass.
+    import json
+    from strainwave.cli.main import main
+    path = str(EXAMPLES / "paper-90-s-tooth.toml")
+    assert main(["design", path, "--json", str(tmp_path / "r.json")]) == 0
+    out = capsys.readouterr().out
+    checks = {c["id"]: c for c in json.loads((tmp_path / "r.json").read_text(encoding="utf-8"))["checks"]}
+    for ident in ("ea_contains_ed", "double_envelope_gap"):
+        c = checks[ident]
+        assert c["applicable"] is False and c["passed"] is True and c["rule"] == "n/a" and c["value"] is None
+        line = next(ln for ln in out.splitlines() if c["name"] in ln and ln.lstrip().startswith("["))
+        assert line.lstrip().startswith("[n/a ]") and "not applicable" in line
+    assert all(c["applicable"] for k, c in checks.items() if k not in ("ea_contains_ed", "double_envelope_gap"))
+    assert main(["report", path, "-o", str(tmp_path / "r.html")]) == 0
+    assert (tmp_path / "r.html").read_text(encoding="utf-8").count("<td class='na'>n/a</td>") == 2
+
+
 def test_optimise_works_on_a_family_other_than_the_dca_rack(tmp_path):
     from strainwave.design.family_optimise import optimise_family
     from strainwave.design.budget import Budget

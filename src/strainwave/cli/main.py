@@ -95,7 +95,7 @@ def summary(ev) -> str:
     lines.append("")
     lines.append("Checks")
     for c in ev.checks:
-        lines.append(f"  [{'pass' if c.passed else 'FAIL'}] {c.name:22s} {_fmt(c.value):>14s}   {c.rule}")
+        lines.append(f"  [{c.verdict:4s}] {c.name:22s} {_fmt(c.value):>14s}   {c.note if not c.applicable else c.rule}")
     failed = sum(not c.passed for c in ev.checks)
     if failed:
         lines.append(f"  {failed} of {len(ev.checks)} checks fail: docs/readings.md says how each figure is read "

@@ -116,7 +116,8 @@ def design_checks(design, shape, figures: dict, gap: EnvelopeGap, gap_corner: En
     extent, corner_gap = figures["edge_contact_radial_extent_mm"], figures["tip_corner_clearance_mm"]
     area = figures["meshing_area_percent"]
     gap_note = ("not applicable: the CS is imported, not enveloped" if imported else
-                "not applicable: the FS has no addendum and dedendum arcs enveloping the CS addendum")
+                "not applicable: the tooth family has no convex addendum and concave dedendum arcs that both "
+                "envelope the CS addendum (its E_A / E_D figures are reported, not judged)")
     # Edge contact is exact (the corner's path on the CS flank); its margin is how far the corner
     # stays below the flank (passing) or how much of the flank it forms radially (failing).
     edge_check = Check("no_edge_contact", "no edge contact", extent if edge else -corner_gap, 0.0,

@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import Any
 
 #: Version of the layout of :func:`evaluation_dict` (and of ``data/result.schema.json``).
-SCHEMA_VERSION = "1.2"
+SCHEMA_VERSION = "1.3"
 #: The ``$id``-like name of the layout, written as ``"schema"`` in every result.
 SCHEMA_NAME = "strainwave-design-result"
 

@@ -31,7 +31,10 @@ class Check:
     ``id`` is stable (JSON consumers key on it); ``value`` is the figure and ``limit`` the number it is
     held against, both in ``unit``; ``margin`` is how far the value is from flipping the verdict, in the
     same unit (positive inside, negative outside; None where the criterion has no continuous measure);
-    ``rule`` says the criterion in words for people.
+    ``rule`` says the criterion in words for people. A check that does not apply to the design (a
+    tooth family without the parts it judges, an imported CS) has the rule ``"n/a"`` and ``note``
+    saying why; it is held as passed, so that "every check passes" keeps its meaning, and shown as
+    n/a (``applicable``).
     """
 
     id: str
@@ -44,10 +47,23 @@ class Check:
     unit: str = ""
     note: str = ""
 
+    @property
+    def applicable(self) -> bool:
+        return self.rule != NOT_APPLICABLE
+
+    @property
+    def verdict(self) -> str:
+        """How a person reads it: "pass", "FAIL" or "n/a"."""
+        return "n/a" if not self.applicable else "pass" if self.passed else "FAIL"
+
     def as_dict(self) -> dict:
         return {"id": self.id, "name": self.name, "value": self.value, "limit": self.limit,
-                "margin": self.margin, "unit": self.unit, "passed": bool(self.passed), "rule": self.rule,
-                "note": self.note}
+                "margin": self.margin, "unit": self.unit, "passed": bool(self.passed),
+                "applicable": self.applicable, "rule": self.rule, "note": self.note}
+
+
+#: The rule of a check that does not apply to the design.
+NOT_APPLICABLE = "n/a"
 
 
 def at_least(id: str, name: str, value: float, limit: float, unit: str, rule: str, strict: bool = False) -> Check:

@@ -66,7 +66,7 @@ def table(evs) -> list[dict]:
         cells = []
         for ev in evs:
             c = next((c for c in ev.checks if c.name == name), None)
-            cells.append("-" if c is None else ("n/a" if c.rule == "n/a" else ("pass" if c.passed else "FAIL")))
+            cells.append("-" if c is None else c.verdict)
         rows.append({"label": f"check: {name}", "unit": "", "values": cells, "best": []})
     return rows
 

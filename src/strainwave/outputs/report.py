@@ -94,6 +94,7 @@ th { background: #f2f2f2; } td.num { text-align: right; font-variant-numeric: ta
 table.provenance th { width: 9em; } table.provenance td { overflow-wrap: anywhere; }
 .pass { color: #14632b; background: #e3f4e7; font-weight: bold; }
 .fail { color: #8a1111; background: #fbe3e3; font-weight: bold; }
+.na { color: #555555; background: #eeeeee; }
 .verdict { font-size: 1.15em; padding: 0.6em 1em; border-radius: 6px; display: inline-block; }
 .warn { background: #fff6dc; border-left: 4px solid #e0a800; padding: 0.4em 0.8em; margin: 0.3em 0; }
 .small { font-size: 0.85em; color: #555; }

@@ -133,7 +133,8 @@ def checks_table(ev) -> str:
     rows = []
     has_margin = any(_margin(c) is not None for c in ev.checks)
     for c in ev.checks:
-        mark = "<td class='pass'>pass</td>" if c.passed else "<td class='fail'>FAIL</td>"
+        mark = {"pass": "<td class='pass'>pass</td>", "FAIL": "<td class='fail'>FAIL</td>",
+                "n/a": "<td class='na'>n/a</td>"}[c.verdict]
         value = c.value if not isinstance(c.value, bool) else ("yes" if c.value else "no")
         limit = _numeric(getattr(c, "limit", None))
         rule = getattr(c, "rule", None) or ("" if limit is not None else str(c.limit))

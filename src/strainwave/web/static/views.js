@@ -14,7 +14,8 @@ function checkUnit(c) { return c.unit === "count" ? "" : c.unit; }
 
 function checkCells(c) {
   if (!c) return `<td></td><td></td>`;
-  return `<td class="${c.passed ? "ok" : "no"}">${c.passed ? "pass" : "FAIL"}</td><td class="v">${fmt(c.value, checkUnit(c))}</td>`;
+  const verdict = c.applicable === false ? ["na", "n/a"] : c.passed ? ["ok", "pass"] : ["no", "FAIL"];
+  return `<td class="${verdict[0]}">${verdict[1]}</td><td class="v">${fmt(c.value, checkUnit(c))}</td>`;
 }
 
 function renderChecks() {
