@@ -247,6 +247,21 @@ def test_cmm_points_unit_outward_normals_at_spacing(tmp_path, outlines, contours
     assert distance_to_polyline(first, exact_points(outline, 0)).max() < 1e-8
 
 
+def test_cmm_spacing_holds_on_the_stretched_hob_axial_section():
+    # The axial section is the normal one stretched along x by 1 / cos(lead): the spacing must hold
+    # where the points are written. On the involute rack's tip round it came out 0.0100109 mm at a
+    # 0.01 mm spacing when the steps were chosen on the unstretched profile.
+    from strainwave.design.files import load_design
+    from pathlib import Path
+    ev = evaluate(load_design(Path(__file__).resolve().parents[1] / "examples" / "paper-90-involute.toml"),
+                  sensitivity=False)
+    for lead_deg in (4.0, 20.0):
+        pts = X.cmm_points(X.hob_axial_outline(ev.rack, math.radians(lead_deg)), 0.01)
+        same = (pts.segment[1:] == pts.segment[:-1]) & (pts.index[1:] == pts.index[:-1])
+        steps = np.linalg.norm(np.diff(pts.points, axis=0), axis=1)[same]
+        assert 0.009 < steps.max() <= 0.01 + 1e-12
+
+
 def test_cmm_frames_agree_with_the_profile_csv(ev, outlines):
     """The CMM FS / CS frames are the documented ones of exports_csv (same origin and axes)."""
     from strainwave.outputs.exports_csv import cs_points, fs_points

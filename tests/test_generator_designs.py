@@ -146,6 +146,17 @@ def test_pancake_drive_has_a_dynamic_spline_checked_as_the_cs(tmp_path, capsys):
     assert np.max(np.abs(ev.wall.radius(theta) - swept_wall(ev.fs, ev.motion, theta))) < 2e-8
     assert main(["export", str(path), "--spline", "dynamic", "--format", "csv", "--part", "cs",
                  "--out", str(tmp_path / "ds")]) == 0
+    capsys.readouterr()
+    header = [ln for ln in (tmp_path / "ds" / "cs.csv").read_text(encoding="utf-8").splitlines() if ln.startswith("#")]
+    assert "# part: cs (dynamic spline, 260 teeth)" in header and any("360/Z_D" in ln for ln in header)
+    assert main(["design", str(path), "--spline", "dynamic"]) == 0
+    assert "Z_D = 260 (the dynamic spline; the CS has Z_G = 262)" in capsys.readouterr().out
+
+
+def test_a_dynamic_spline_needs_a_pancake_drive(capsys):
+    assert main(["design", str(EXAMPLES / "paper-90.toml"), "--spline", "dynamic"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--spline" in err[0] and "drive.dynamic_spline" in err[0]
 
 
 def test_cs_under_the_exact_reading_agrees_with_the_brute_force_sweep():

@@ -80,6 +80,10 @@ def load_from_args(args):
     design = load_design(design_path(args))
     if getattr(args, "spline", "circular") == "dynamic":
         from strainwave.design.pancake import dynamic_spline_design
+        from strainwave.errors import DesignError
+        if not design.drive.dynamic_spline:
+            raise DesignError("--spline", "dynamic needs a pancake drive: the design has no dynamic spline "
+                              "(set drive.dynamic_spline = true)")
         design = dynamic_spline_design(design)
     return design
 

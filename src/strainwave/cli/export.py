@@ -185,7 +185,8 @@ def _describe(contour) -> str:
         return f"{contour.part}: {count} SPLINE / LINE / ARC entities, largest deviation {contour.deviation * 1e3:.4f} um"
     shortest = min(float(np.linalg.norm(b - a)) for a, b, _ in contour.spans())
     return (f"{contour.part}: {len(contour.vertices)} vertices, largest chord deviation {contour.deviation * 1e3:.4f} um"
-            + ("" if contour.chords else " (lines and arcs)") + f", shortest span {shortest * 1e3:.2f} um")
+            + ("" if contour.chords else " (lines and elliptic arcs: the normal section's arcs stretched)"
+               if contour.stretch != 1.0 else " (lines and arcs)") + f", shortest span {shortest * 1e3:.2f} um")
 
 
 def write_part(ev, path: Path, part: str, format: str, chord_tolerance: float | None = None,

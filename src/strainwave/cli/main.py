@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import json
+import math
 import sys
 from pathlib import Path
 
@@ -37,8 +38,12 @@ def summary(ev) -> str:
     f = ev.figures
     lines = [f"strainwave design: {d.name}", *([f"  derived from {d.origin}"] if d.origin else []), ""]
     lines.append("Drive")
-    lines.append(f"  Z_R = {dr.flexspline_teeth}, Z_G = {dr.circular_spline_teeth}, m = {dr.module} mm, "
-                 f"ratio {dr.ratio:.1f}")
+    # Seen from a pancake drive's dynamic spline, the mating spline has Z_D = Z_R teeth; the radii, the
+    # ratio and the nominal deformation are the CS stage's (design.pancake).
+    cs_teeth = getattr(dr, "cs_teeth", None)
+    mating = (f"Z_D = {dr.circular_spline_teeth} (the dynamic spline; the CS has Z_G = {cs_teeth})" if cs_teeth
+              else f"Z_G = {dr.circular_spline_teeth}")
+    lines.append(f"  Z_R = {dr.flexspline_teeth}, {mating}, m = {dr.module} mm, ratio {dr.ratio:.1f}")
     lines.append(f"  neutral radius r = {dr.neutral_radius} mm, w_0 = {dr.max_radial_deformation} mm "
                  f"(m (Z_G - Z_R)/2 = {dr.nominal_deformation:.4g}), h_n = {dr.working_depth} mm")
     lines += wave_generator_lines(f["wave_generator"])
@@ -64,8 +69,10 @@ def summary(ev) -> str:
     lines.append("Circular spline tooth: which FS part forms which zone (R from the centre, mm)")
     lines.append(f"  {'R from':>9s} {'R to':>9s}  {'phi (deg)':>15s}  formed by")
     for row in sorted(ev.composition, key=lambda r: -r["r_max_mm"]):
-        lines.append(f"  {row['r_min_mm']:9.4f} {row['r_max_mm']:9.4f}  "
-                     f"{row['phi_min_deg']:6.2f} .. {row['phi_max_deg']:6.2f}  {row['source']}")
+        # An imported CS was not formed at any phi.
+        phi = (f"{row['phi_min_deg']:6.2f} .. {row['phi_max_deg']:6.2f}" if math.isfinite(row["phi_min_deg"])
+               else f"{'-':>15s}")
+        lines.append(f"  {row['r_min_mm']:9.4f} {row['r_max_mm']:9.4f}  {phi}  {row['source']}")
     lines.append("")
     lines.append("Figures")
     lines.append(f"  meshing start {f['meshing_start_deg']:.3f} deg (smooth flanks only {f['meshing_start_smooth_deg']:.3f}), "

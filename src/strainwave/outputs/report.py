@@ -18,6 +18,7 @@ from __future__ import annotations
 import html
 import io
 import itertools
+import math
 import re
 
 import matplotlib
@@ -42,9 +43,12 @@ CAPTIONS = {
         "each FS part, those inside the boundary are cut away."),
     "fig6_double_envelopes": lambda ev: (
         "The CS addendum is enveloped twice, by the FS addendum (E_A) and by the FS dedendum (E_D). The "
-        "paper wants E_A to contain E_D (gap ≥ 0 everywhere, right panel); here E_A lies outside E_D by "
-        f"up to {ev.gap.addendum_outside * 1e3:.3f} µm and E_D outside E_A by up to "
-        f"{ev.gap.dedendum_outside * 1e3:.3f} µm. Micrometres: see the sensitivity box before trusting it."),
+        "paper wants E_A to contain E_D (gap ≥ 0 everywhere, right panel); " + (
+            f"here E_A lies outside E_D by up to {ev.gap.addendum_outside * 1e3:.3f} µm and E_D outside E_A by "
+            f"up to {ev.gap.dedendum_outside * 1e3:.3f} µm. Micrometres: see the sensitivity box before "
+            "trusting it." if math.isfinite(ev.gap.addendum_outside) and math.isfinite(ev.gap.dedendum_outside)
+            else "this design has no such pair of envelopes on the CS addendum zone to compare (see the "
+            "double-envelope checks' note).")),
     "fig7_quarter_meshing": lambda ev: (
         "A quarter of the deformed flexspline in mesh with the circular spline, every tooth where it really "
         "is. Look for full-depth engagement at the major axis (0°), teeth leaving the CS towards 90°, and "

@@ -292,7 +292,8 @@ def derived(ev) -> str:
             continue
         label = k.replace("_mm", "").replace("_", " ")
         rack_rows.append((label, num(v) if isinstance(v, float) else fmt(v), "mm"))
-    comp = [(num(r["r_min_mm"]), num(r["r_max_mm"]), f"{r['phi_min_deg']:.2f} … {r['phi_max_deg']:.2f}", r["source"])
+    comp = [(num(r["r_min_mm"]), num(r["r_max_mm"]), f"{r['phi_min_deg']:.2f} … {r['phi_max_deg']:.2f}"
+             if math.isfinite(r["phi_min_deg"]) else "—", r["source"])
             for r in sorted(ev.composition, key=lambda r: -r["r_max_mm"])]
     return ("<div class='cols'>"
             f"<div><h3>Radii</h3>{table(('quantity', 'value', 'unit'), radii)}"

@@ -14,10 +14,13 @@ import numpy as np
 from strainwave.errors import DesignError
 from strainwave.outputs.drawings.outlines import PartOutline
 
-def _arc_length_parameters(segment, spacing: float) -> np.ndarray:
-    """Parameters of points at equal arc-length steps no longer than ``spacing``, ends included."""
+def _arc_length_parameters(segment, spacing: float, stretch: float = 1.0) -> np.ndarray:
+    """Parameters of points at equal arc-length steps no longer than ``spacing``, ends included, the
+    length measured where the points are written: with x stretched by ``stretch`` (the hob's axial
+    section)."""
     u = np.linspace(segment.u_start, segment.u_end, 2001)
-    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(segment.point(u), axis=0), axis=-1))])
+    p = segment.point(u) * [stretch, 1.0]
+    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(p, axis=0), axis=-1))])
     n = max(1, int(math.ceil(s[-1] / spacing - 1e-9)))
     return np.interp(np.linspace(0.0, s[-1], n + 1), s, u)
 
@@ -43,7 +46,7 @@ def cmm_points(outline: PartOutline, spacing: float = 0.01, teeth: str = "one") 
     rows = []
     for piece in outline.pieces:
         seg = piece.segment
-        u = _arc_length_parameters(seg, spacing)
+        u = _arc_length_parameters(seg, spacing, outline.stretch)
         p, n = seg.point_normal(u)
         if piece.mirror:
             p, n = p * [-1.0, 1.0], n * [-1.0, 1.0]

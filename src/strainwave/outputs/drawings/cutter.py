@@ -160,7 +160,11 @@ def shaper_cutter(wall: CSWall, tip_theta: float, gear_teeth: int, module: float
                                  p.theta_start, p.theta_end, False))
     if abs(segs[-1].u_end - math.pi / z) > 1e-12:
         raise GeometryError("the cutter outline does not reach the axis of its space")
-    segs, step = _bridged(segs)
+    try:
+        segs, step = _bridged(segs)
+    except GeometryError as e:
+        raise DesignError("cutter_teeth", f"{e}: a cutter of {z} teeth (pitch radius {rho0:.4f} mm) does not "
+                          "follow this CS wall; give it more teeth") from None
     return ShaperCutter(z, module, gear_teeth, rho0, module * (gear_teeth - z) / 2.0, tuple(segs), inverse, step)
 
 

@@ -190,8 +190,11 @@ def cs_outline(ev) -> PartOutline:
     pieces = [Piece(s, "left", mirror=True, reverse=True) for s in reversed(segs)]
     pieces += [Piece(s, "right") for s in segs]
     pieces.append(Piece(cs_tip_land(ev.wall.tip_radius, ev.cs_tip_theta, z), "tip"))
-    return PartOutline("cs", f"circular spline, {z} teeth",
-                       "origin CS centre, +y along space 0's axis, space k at k 360/Z_G deg towards +x",
+    # A pancake drive's dynamic spline (design.pancake) is drawn as the CS, and named as itself.
+    dynamic = getattr(ev.design.drive, "cs_teeth", None) is not None
+    name, symbol, teeth = ("dynamic spline", "DS", "Z_D") if dynamic else ("circular spline", "CS", "Z_G")
+    return PartOutline("cs", f"{name}, {z} teeth",
+                       f"origin {symbol} centre, +y along space 0's axis, space k at k 360/{teeth} deg towards +x",
                        tuple(pieces), z, True, turn=2 * math.pi / z,
                        pitch_radius=ev.design.drive.cs_pitch_radius)
 
