@@ -177,3 +177,24 @@ def test_verdicts_do_not_depend_on_the_grid():
             if isinstance(a.margin, float):
                 assert abs(a.margin - b.margin) <= max(2e-6, 1e-3 * abs(a.margin)), (a.id, a.margin, b.margin)
         judged += 1
+
+
+@pytest.mark.parametrize("changes, key, words", [
+    # w_0 far above m (Z_G - Z_R)/2: the FS root fillet's envelope ends above r_aG and the wall jumps
+    # below it (the tip corner's path).
+    ({"max_radial_deformation": 0.5}, "drive.max_radial_deformation", "steps from R"),
+    # r far inside r2: the wall stays above r_aG over the whole CS tooth (a pointed tooth).
+    ({"neutral_radius": 30.0}, "drive.working_depth", "never comes down"),
+])
+def test_a_cs_wall_that_misses_its_tip_circle_names_the_cause(changes, key, words):
+    import re
+    design = paper_example()
+    design = replace(design, drive=replace(design.drive, **changes))
+    with pytest.raises(DesignError) as err:
+        evaluate(design, sensitivity=False)
+    message = str(err.value)
+    assert err.value.key == key and words in message
+    r_tip = design.drive.cs_tip_radius
+    radii = [float(x) for x in re.findall(r"R ([0-9.]+) to ([0-9.]+) mm", message)[0]] if "steps" in message else []
+    # The numbers say what the words say: the step straddles r_aG.
+    assert not radii or radii[0] > r_tip > radii[1]

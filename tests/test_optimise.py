@@ -51,6 +51,20 @@ def test_suggest_cli_refuses_overwrite_and_takes_rim_thickness(tmp_path, capsys)
     assert main(args + ["--force"]) == 0
 
 
+def test_suggest_writes_only_a_design_that_can_be_built(tmp_path, capsys):
+    # w_0 = 0.6 mm on a drive whose m (Z_G - Z_R)/2 is 0.3 mm: the CS wall jumps past r_aG, so the
+    # pipeline cannot build it. One line naming the option the user typed, exit 2, nothing written.
+    out = tmp_path / "s.toml"
+    assert main(["suggest", "--flexspline-teeth", "200", "--circular-spline-teeth", "202", "--module", "0.3",
+                 "--neutral-radius", "29.3", "--max-radial-deformation", "0.6", "-o", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("strainwave: error: --max-radial-deformation (drive.max_radial_deformation)")
+    assert not out.exists()
+    assert main(["suggest", "--flexspline-teeth", "200", "--circular-spline-teeth", "202", "--module", "0.5",
+                 "--neutral-radius", "50", "-o", str(out)]) == 2
+    assert "--neutral-radius or --rim-thickness (drive.neutral_radius)" in capsys.readouterr().err
+
+
 def test_unbuildable_candidate_is_a_failed_outcome():
     o = assess(PAPER.with_rack(convex_center_shift=0.5, convex_center_offset=None))
     assert not o.built and not o.passed and "DesignError" in o.reason and o.violation == math.inf

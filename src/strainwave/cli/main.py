@@ -19,6 +19,7 @@ from strainwave.cli.analyse import modification_lines
 from strainwave.cli.common import Parser, _fmt, check_folder_writable, check_writable, design_argument, design_source, load_from_args
 from strainwave.errors import (EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_OK, DesignError, GeometryError,
                                UsageError, exit_codes_text)
+from strainwave.text import fixed
 
 #: Modules that add further subcommands (each has ``register(subparsers)``).
 COMMAND_MODULES: tuple[str, ...] = ("plot", "optimise", "export", "serve", "analyse", "sweep", "compare")
@@ -97,7 +98,7 @@ def summary(ev) -> str:
         why = next((c.note for c in ev.checks if c.name == "double-envelope gap" and c.note), "")
         lines.append(f"  double envelopes: {why or 'not applicable (no FS addendum and dedendum arcs)'}")
     lines.append(f"  min clearance {_micrometres(f['min_clearance_mm'])} at phi {f['min_clearance_phi_deg']:.2f} deg "
-                 f"({f['min_clearance_part']}); largest clearance while meshing {f['max_clearance_in_meshing_zone_mm'] * 1e3:.3f} um")
+                 f"({f['min_clearance_part']}); largest clearance while meshing {fixed(f['max_clearance_in_meshing_zone_mm'] * 1e3, 3)} um")
     lines += modification_lines(ev)
     lines.append("")
     lines.append("Checks")
@@ -128,7 +129,7 @@ def wave_generator_lines(g: dict) -> list[str]:
     h = g["harmonics_mm"]
     lines.append(f"    w(0) = {g['max_radial_deformation_mm']:.6f} mm, minor axis w(90 deg) = "
                  f"{g['minor_axis_deformation_mm']:.6f} mm; harmonics of w (um): "
-                 + ", ".join(f"{k} {v * 1e3:+.4f}" for k, v in h.items()))
+                 + ", ".join(f"{k} {fixed(v * 1e3, 4, plus=True)}" for k, v in h.items()))
     lines.append(f"    curvature change: largest |dkappa| {g['max_curvature_change_per_mm']:.5e} /mm at phi "
                  f"{g['max_curvature_change_phi_deg']:.2f} deg (r^2 |dkappa| / w_0 = "
                  f"{g['max_curvature_change_r2_per_w0']:.4f}; cosine cam 3)")

@@ -10,7 +10,7 @@ from pathlib import Path
 
 from strainwave.cli.common import UsageError, _fmt, check_writable, float_in, int_in
 from strainwave.design import limits
-from strainwave.errors import EXIT_NO_PASSING_DESIGN, EXIT_OK
+from strainwave.errors import EXIT_NO_PASSING_DESIGN, EXIT_OK, DesignError
 
 
 #: Bounds of the optimiser's options: NumPy seeds are 32-bit here (SciPy's differential evolution
@@ -89,13 +89,27 @@ def register(subparsers) -> None:
     p.set_defaults(func=_cmd_optimise)
 
 
+#: The design-file key each suggest option sets, for messages that name what the user typed.
+SUGGEST_OPTIONS = {"drive.flexspline_teeth": "--flexspline-teeth", "drive.circular_spline_teeth": "--circular-spline-teeth",
+                   "drive.module": "--module", "drive.neutral_radius": "--neutral-radius or --rim-thickness",
+                   "drive.rim_thickness": "--rim-thickness", "drive.max_radial_deformation": "--max-radial-deformation",
+                   "drive.working_depth": "--working-depth", "wave_generator.beta_deg": "--beta-deg"}
+
+
 def _cmd_suggest(args) -> int:
+    from strainwave.design.pipeline import evaluate
     from strainwave.design.suggest import suggest_design, write_design
     check_writable(args.output, args.force)
-    s = suggest_design(args.flexspline_teeth, args.circular_spline_teeth, args.module,
-                       neutral_radius=args.neutral_radius, rim_thickness=args.rim_thickness,
-                       max_radial_deformation=args.max_radial_deformation, working_depth=args.working_depth,
-                       wave_generator=args.wave_generator, beta_deg=args.beta_deg, name=args.name)
+    try:
+        s = suggest_design(args.flexspline_teeth, args.circular_spline_teeth, args.module,
+                           neutral_radius=args.neutral_radius, rim_thickness=args.rim_thickness,
+                           max_radial_deformation=args.max_radial_deformation, working_depth=args.working_depth,
+                           wave_generator=args.wave_generator, beta_deg=args.beta_deg, name=args.name)
+        # Written only if it can be built: a starting design may fail checks, not the pipeline.
+        evaluate(s.design, sensitivity=False)
+    except DesignError as e:
+        option = SUGGEST_OPTIONS.get(e.key)
+        raise DesignError(f"{option} ({e.key})" if option else e.key, e.rule) from None
     write_design(s.design, args.output, s.comments,
                  header=("Starting design by the paper's selection rules (strainwave suggest).",
                          "Lengths in mm, angles in degrees; each comment says where the value came from."))
@@ -123,8 +137,12 @@ def checks_table(before, after) -> str:
     from strainwave.design.optimise.candidates import LINE_WIDTH
     lines = [f"  {'check':22s} {'before':>13s} {'':4s} {'after':>13s} {'':4s} limit"]
     for b, a in zip(before.checks, after.checks):
-        lines.append(f"  {b.name:22s} {_fmt(b.value):>13s} {'ok' if b.passed else 'FAIL':4s} "
-                     f"{_fmt(a.value):>13s} {'ok' if a.passed else 'FAIL':4s} {in_modules(str(a.rule))}")
+        ok = {"pass": "ok", "FAIL": "FAIL", "n/a": "n/a"}
+        head = (f"  {b.name:22s} {_fmt(b.value):>13s} {ok[b.verdict]:4s} "
+                f"{_fmt(a.value):>13s} {ok[a.verdict]:4s} ")
+        # The limit's words wrapped in their column, not cut off at the line width.
+        rule = textwrap.wrap(in_modules(str(a.rule)), max(20, LINE_WIDTH - len(head)), break_on_hyphens=False)
+        lines += [head + (rule[0] if rule else "")] + [" " * len(head) + more for more in rule[1:]]
     for key, label in (("meshing_area_percent", "meshing area %"), ("contact_percent", "contact %"),
                        ("max_clearance_in_meshing_zone_mm", "max clearance mm")):
         lines.append(f"  {label:22s} {_fmt(float(before.figures[key])):>13s} {'':4s} "

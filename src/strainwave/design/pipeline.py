@@ -197,18 +197,20 @@ class Evaluation:
 GAP_SOURCES = ADDENDUM_SOURCES + DEDENDUM_SOURCES
 
 
-def _gap_window(branches, theta: np.ndarray, r_low: float, r_high: float, margin: float = math.radians(5.0)):
-    """phi range (rad) of the points of E_A (FS addendum, tip corner) and E_D near the gap zone (the
-    comparison's sample angles ``theta``), widened.
+def _gap_window(branches, zone, r_high: float, margin: float = math.radians(5.0)):
+    """phi range (rad) of the points of E_A (FS addendum, tip corner) and E_D on the rays the gap
+    compares (``zone``, the base design's :class:`ZoneSamples` with the tip corner), widened.
 
     A 0.1 % change of r or w_0 moves these branches by far less than the margin, so the sensitivity
-    runs solve the envelope on this window only.
+    runs solve the envelope on this window only. The inner envelope of a ray may lie well below the
+    zone (by the gap itself): the window reaches down to the lowest R either envelope has on the rays.
     """
-    if not theta.size:
+    if zone is None or not zone.theta.size:
         return (-math.pi / 2, math.pi / 2)
     # Points on (or near) the rays the gap compares: the polar-angle range of the comparison, widened.
-    t_lo, t_hi = theta.min(), theta.max()
+    t_lo, t_hi = zone.theta.min(), zone.theta.max()
     widen = 0.5 * (t_hi - t_lo) + 1e-4
+    r_low = min(zone.radius_a.min(), zone.radius_d.min())
     phis = []
     for b in branches:
         if b.source in GAP_SOURCES:
@@ -258,11 +260,24 @@ def _cs_tip_theta(wall: CSWall, drive) -> float:
         return wall.theta_at_radius(drive.cs_tip_radius)
     except ValueError:
         lowest = float(wall.radius(wall.theta_end))
+        r_tip = drive.cs_tip_radius
+        if lowest > r_tip:
+            raise DesignError(
+                "drive.working_depth",
+                f"the CS wall never comes down to its tip circle r_aG = r_G - h_n/2 = {r_tip:.4f} mm within the "
+                f"CS tooth (it is at {lowest:.4f} mm on the tooth's axis): the CS tooth would be pointed; reduce "
+                "h_n or w_0") from None
+        # The wall jumps across r_aG where one envelope ends and a deeper one takes over.
+        ends = [(float(a.radius(a.theta_end)), float(b.radius(b.theta_start)), a.source)
+                for a, b in zip(wall.pieces[:-1], wall.pieces[1:])]
+        high, low, source = next(((h, lo, src) for h, lo, src in ends if lo <= r_tip <= h), (lowest, lowest, "?"))
         raise DesignError(
-            "drive.working_depth",
-            f"the CS wall never comes down to its tip circle r_aG = r_G - h_n/2 = {drive.cs_tip_radius:.4f} mm "
-            f"within the CS tooth (it is at {lowest:.4f} mm on the tooth's axis): the CS tooth would be "
-            "pointed; reduce h_n or w_0") from None
+            "drive.max_radial_deformation",
+            f"the CS wall steps from R {high:.4f} to {low:.4f} mm where the {source} envelope ends, past its tip "
+            f"circle r_aG = r_G - h_n/2 = {r_tip:.4f} mm: the CS tooth has no flank down to r_aG; w_0 = "
+            f"{drive.max_radial_deformation:g} mm against the nominal m (Z_G - Z_R)/2 = "
+            f"{drive.nominal_deformation:.4g} mm, r = {drive.neutral_radius:g} mm, h_n = {drive.working_depth:g} mm: "
+            "bring w_0 nearer the nominal or reduce h_n") from None
 
 
 def _cs_root_radius(wall: CSWall, tip_theta: float) -> float:
@@ -289,8 +304,7 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
                            accuracy.gap_count)
     labels = []
     if sensitivity and not imported:
-        corner = samples[1].theta if samples[1] is not None else np.empty(0)
-        window = _gap_window(branches, corner, d.cs_tip_radius, d.cs_pitch_radius)
+        window = _gap_window(branches, samples[1], d.cs_pitch_radius)
         # Half the grids: the gap figures stay within about 1 nm of the 4x-refined run, far inside the
         # 0.3-0.5 um a 0.1 % change of r or w_0 moves them by on the example.
         labels, more = _sensitivity_samples(design, accuracy.refined(0.5), window, rack, fs)

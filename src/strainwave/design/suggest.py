@@ -156,7 +156,7 @@ def suggest_design(flexspline_teeth: int, circular_spline_teeth: int, module: fl
     c["rack.convex_center_shift"] = (f"e_a = {e_a / m:.4f} m from tangency with l_a = 0.725 m (middle of the "
                                      f"paper's 0.70-0.75 m); {in_range} its 0.1-0.3 m")
     c["rack.addendum"] = (f"h_a = h_n/2 + {ADDENDUM_CLEARANCE_MODULES:.4g} m: FS root clearance (the paper's "
-                          "example has 0.2208 m; 0.2 m leaves room for R_a > 0.4 m)")
+                          "example has 0.2208 m; 0.2 m leaves room for R_a > 0.4 m at the paper's h_n = 1.6 m)")
     c["rack.dedendum"] = f"h_f = h_n/2 + {DEDENDUM_CLEARANCE_MODULES:.4f} m (the paper's example clearance)"
     c["rack.type"] = "l_a, l_f derived from tangency; R_a, R_f full rounds (the paper's 0.153 mm are)"
 

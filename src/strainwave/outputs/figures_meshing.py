@@ -13,6 +13,7 @@ from strainwave.outputs.exports_csv import cs_points, fs_points
 from strainwave.outputs.figure_common import (CS_COLOUR, FS_OUTLINE_COLOUR, LABEL_BOX, PART_COLOURS, UM, chain_outline,
                                               circle_arc, merged_handles, new_figure, part_colour, place_rows,
                                               plot_rows, states_at, tooth_frame_rows, turn_rows)
+from strainwave.text import fixed
 
 
 # --------------------------------------------------------------------------------------- Fig. 7
@@ -171,7 +172,7 @@ def clearance_figure(ev) -> Figure:
     ax_all.legend(loc="upper left", fontsize=8)
     ax_zoom.legend(loc="center right", fontsize=7, framealpha=0.9)
     ax_all.set_title(f"contact on {ev.figures['contact_percent']:.1f} % of the quarter wave; "
-                     f"smallest clearance {mesh.min_clearance * UM:.4f} µm")
+                     f"smallest clearance {fixed(mesh.min_clearance * UM, 4)} µm")
     ax_zoom.set_title("zoom near contact")
     ax_zoom.set_xlabel("wave-generator angle φ of the FS tooth (deg)")
     ax_zoom.set_xlim(0.0, 90.0)
