@@ -129,7 +129,11 @@ def double_envelope_figure(ev) -> Figure:
     ax.legend(loc="lower left", fontsize=8)
     ax.set_title("the two envelopes coincide to micrometres")
     R = 0.5 * (gap.radius_a + gap.radius_d)
-    ax_gap.plot(R, gap.distance * UM, color="k", lw=1.5, gid="gap", label="$E_A - E_D$ (normal distance)")
+    # The curve is the first-order distance along each ray; the markers are the exact nearest-point
+    # extremes the figures and checks report, which may stand off the curve where the envelopes are
+    # steep (near r_G, by a few tenths of a micrometre on the example).
+    ax_gap.plot(R, gap.distance * UM, color="k", lw=1.5, gid="gap",
+                label="$E_A - E_D$ along the rays (first order)")
     ax_gap.axhline(0.0, color="0.5", lw=0.8)
     ax_gap.fill_between(R, 0, gap.distance * UM, where=gap.distance > 0, color=PART_COLOURS["FS addendum"],
                         alpha=0.25, label="$E_A$ outside $E_D$")
@@ -140,7 +144,7 @@ def double_envelope_figure(ev) -> Figure:
     analysis = ev.design.analysis
     upper, lower = analysis.gap_limit_modules * d.module * UM, -analysis.containment_tolerance * UM
     ax_gap.axhline(upper, color="#ff7f0e", lw=1.0, ls="--", gid="gap limit",
-                   label=f"gap limit {analysis.gap_limit_modules:g} m = {upper:.2f} µm")
+                   label=f"gap limit {analysis.gap_limit_modules:g} m = {upper:.2f} µm ($E_A$ + tip corner)")
     ax_gap.axhline(lower, color="#b22222", lw=1.0, ls="--", gid="containment limit",
                    label=f"containment tolerance {-lower:g} µm")
     over = gap.distance * UM
@@ -148,9 +152,14 @@ def double_envelope_figure(ev) -> Figure:
                         label="violation (check fails)")
     ax_gap.fill_between(R, upper, over, where=over > upper, color="#b22222", alpha=0.6)
     ax_gap.plot([gap.addendum_outside_radius], [gap.addendum_outside * UM], "v",
-                color=PART_COLOURS["FS addendum"], label=f"$E_A$ outside $E_D$, largest {gap.addendum_outside * UM:.3f} µm")
+                color=PART_COLOURS["FS addendum"], label=f"$E_A$ outside $E_D$: exact largest {gap.addendum_outside * UM:.3f} µm")
+    corner = ev.figures["gap_addendum_outside_with_tip_corner_mm"]
+    if math.isfinite(corner) and corner > gap.addendum_outside:
+        ax_gap.plot([ev.figures["gap_addendum_outside_with_tip_corner_radius_mm"]], [corner * UM], "v", mfc="none",
+                    color=PART_COLOURS["FS addendum"], gid="corner extreme",
+                    label=f"$E_A$ + tip corner outside $E_D$: {corner * UM:.3f} µm (gap check)")
     ax_gap.plot([gap.dedendum_outside_radius], [-gap.dedendum_outside * UM], "^",
-                color=PART_COLOURS["FS dedendum"], label=f"$E_D$ outside $E_A$, largest {gap.dedendum_outside * UM:.3f} µm")
+                color=PART_COLOURS["FS dedendum"], label=f"$E_D$ outside $E_A$: exact largest {gap.dedendum_outside * UM:.3f} µm")
     ax_gap.axvline(d.cs_tip_radius, color="0.5", lw=0.6, ls=":")
     ax_gap.set_ylim(min(ax_gap.get_ylim()[0], 1.3 * lower), max(ax_gap.get_ylim()[1], 1.15 * upper))
     ax_gap.text(d.cs_tip_radius, ax_gap.get_ylim()[1], " $r_{aG}$", fontsize=8, va="top", bbox=LABEL_BOX)

@@ -90,13 +90,21 @@ def check_map(data: SweepData, a: str, b: str):
             z = cells(np.where(data.ok, colour, np.nan), i, j, shape, "max")
             p = cells(share, i, j, shape, "mean")
             ex, ey = cell_edges(xs), cell_edges(ys)
-            if np.isfinite(z).any():
+            finite = z[np.isfinite(z)]
+            if finite.size and np.ptp(finite) <= 1e-6 * np.abs(finite).max():
+                # A margin the same everywhere (the interference check on enveloped designs, 0.1 um to
+                # rounding) has no map to show: its ticks would all read the same number.
+                ax.pcolormesh(ex, ey, np.where(np.isfinite(z), 0.5, np.nan).T, shading="flat", cmap="Greys",
+                              vmin=0, vmax=1, rasterized=True)
+                label = f"{label} {finite.mean():.4g} everywhere"
+            elif finite.size:
                 kw = _diverging(z) if has_margin else {"cmap": "viridis"}
                 mesh = ax.pcolormesh(ex, ey, z.T, shading="flat", rasterized=True, **kw)
                 fig.colorbar(mesh, ax=ax, label=label, format="%.4g")      # no offset text on a flat margin
             else:                                   # a yes/no check: show the pass share itself
                 mesh = ax.pcolormesh(ex, ey, p.T, shading="flat", cmap="RdYlGn", vmin=0, vmax=1, rasterized=True)
                 fig.colorbar(mesh, ax=ax, label="share passing")
+                label = "share passing"
             verdict = np.where(np.isnan(p), np.nan, (p > 0.5).astype(float))
             _draw_edges(ax, edge_segments(*verdict_flips(verdict), ex, ey), "black",
                         max(0.8, _line_width((3.2, 2.6), xs, ys)))
@@ -274,7 +282,8 @@ def pareto_figure(data: SweepData):
         ax.plot(area[front], contact[front], "o-", color="crimson", ms=4, label=f"Pareto front ({front.size})")
     ax.set_xlabel("meshing area (%)")
     ax.set_ylabel("contact share of the quarter wave (%)")
-    ax.set_title("meshing area vs contact share (both to maximise)", fontsize=9)
+    ax.set_title("meshing area vs contact share (both to maximise)" if idx.size else
+                 "meshing area vs contact share: no design passes every check, so no front", fontsize=9)
     ax.legend(fontsize=7, loc="lower left")       # "best" searches 10 000 points for a free corner
     return fig, front
 
