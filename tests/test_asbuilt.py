@@ -2,7 +2,9 @@
 
 import json
 import math
+import warnings
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -236,3 +238,137 @@ def test_load_figures_are_stable_when_the_fs_sampling_is_refined():
     key = "contact_stress_mpa" if "contact_stress_mpa" in a else "smooth_contact_stress_mpa"
     assert a[key] == pytest.approx(b[key], rel=0.02)
     assert 0 < a["rim_share_of_compliance"] < 0.2
+
+
+def _example_with(tmp_path, text_changes=(), append=""):
+    """A copy of the as-built example with ``text_changes`` (old, new) made and ``append`` added."""
+    text = open("examples/paper-90-as-built.toml").read()
+    for old, new in text_changes:
+        assert old in text
+        text = text.replace(old, new)
+    path = tmp_path / "d.toml"
+    path.write_text(text + append)
+    return path
+
+
+def test_json_dash_is_standard_output_with_the_summary_on_stderr(tmp_path, capsys, monkeypatch):
+    # As for `strainwave design`: '-' is standard output (its only content), not a file named '-'.
+    monkeypatch.chdir(tmp_path)
+    assert main(["analyse", str(Path(__file__).parents[1] / "examples/paper-90.toml"), "--steps", "1",
+                 "--json", "-", "--out", "figs"]) == 0
+    out, err = capsys.readouterr()
+    assert not (tmp_path / "-").exists()
+    assert json.loads(out)["figures"]["wg_steps_per_cs_pitch"] == 1
+    assert "backlash (dead band)" in err and "wrote figs" in err.replace("\\", "/")
+
+
+def test_dynamic_spline_without_a_tooth_backlash_says_so_and_warns_nothing(capsys):
+    # The dynamic spline's pairs touch each flank in its own zone: no tooth closes on both flanks, so
+    # there is no tooth backlash; said in the summary (JSON null), with no RuntimeWarning.
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert main(["analyse", "examples/paper-90-pancake.toml", "--spline", "dynamic", "--steps", "1"]) == 0
+    out = capsys.readouterr().out
+    assert "tooth backlash (both flanks of one tooth): not measured: no tooth closes on both" in out
+    assert "nan" not in out.lower()
+
+
+def test_ring_offsets_are_bounded_by_half_w0():
+    data = __import__("tomllib").loads(open("examples/paper-90-as-built.toml").read())
+    for errors, key in (({"cs_runout": 5.0}, "errors.cs_runout"),
+                        ({"cs_runout": 0.05, "misalignment": 0.1, "wg_runout": 0.04}, "errors.misalignment")):
+        data["errors"] = errors
+        with pytest.raises(DesignError, match=rf"{key}: .*below w_0 / 2 = 0.18 mm") as err:
+            design_from_dict(data)
+        assert err.value.key == key
+    data["errors"] = {"cs_runout": 0.05, "misalignment": 0.1}        # 0.15 mm together: inside
+    design_from_dict(data)
+
+
+def test_ring_offset_beyond_the_bound_is_one_line_and_exit_2(tmp_path, capsys):
+    path = _example_with(tmp_path, [("cs_runout = 0.005 ", "cs_runout = 5.0 ")])
+    assert main(["analyse", str(path)]) == 2
+    out, err = capsys.readouterr()
+    assert not out and err.count("\n") == 1 and "errors.cs_runout" in err
+
+
+def test_options_and_keys_without_effect_say_so(tmp_path, capsys):
+    assert main(["analyse", "examples/paper-90.toml", "--steps", "1", "--sections", "5", "--torque", "0"]) == 0
+    out = capsys.readouterr().out
+    assert "no [drive] face_width and cup_length (no coning); --sections 5 has no effect" in out
+    assert "Load: none: --torque 0 asks for no load sharing" in out
+    path = _example_with(tmp_path, [("root_clearance = 0.010 ", "tip_relief_height = 0.1\nroot_clearance = 0.010 ")])
+    for command in (["analyse", str(path), "--steps", "1", "--torque", "0"], ["design", str(path)]):
+        assert main(command) == 0
+        assert "tip_relief_height = 0.1 mm has no effect: tip_relief is 0" in capsys.readouterr().out
+
+
+def test_suggested_relief_does_not_depend_on_the_section_count():
+    # The relief is the interference beyond the main section's: the main section is always solved,
+    # so a section at the same z gets the same relief whatever the count (an even one missed it).
+    from strainwave.design.files import load_design
+    d = load_design("examples/paper-90-as-built.toml")
+    ev = evaluate(d, sensitivity=False)
+    rear, slope = {}, {}
+    for n in (2, 3, 4):
+        r = analyse(d, torque_nm=0.0, sections=n, steps=1, ev=ev)
+        assert [s["z_mm"] for s in r.sections if s["main"]] == [45.0]
+        assert len(r.sections) == (n if n % 2 else n + 1)
+        rear[n] = r.sections[0]["suggested_relief_um"]
+        slope[n] = r.figures["relief"]["linear_um_per_mm"]
+    assert rear[2] == rear[3] == rear[4] == pytest.approx(38.962, abs=2e-3)
+    assert slope[2] == slope[3]              # the same two faces and main: the same fit
+
+
+def test_numerically_zero_prints_without_a_minus_sign(capsys):
+    from strainwave.text import fixed
+    assert fixed(-4e-6) == "0.000" and fixed(-0.0) == "0.000" and fixed(-0.0005, 3) == "-0.001"
+    assert fixed(float("nan")) == "n/a" and fixed(None, 2, 5) == "  n/a"
+    assert main(["analyse", "examples/paper-90.toml", "--steps", "1"]) == 0
+    out = capsys.readouterr().out
+    assert "backlash (dead band)        0.000 .. 0.000" in out and "lost motion (mean band)     0.000" in out
+    assert "-0.000" not in out
+
+
+def test_report_section_prints_zero_without_a_minus_sign():
+    from strainwave.outputs.asbuilt_report import asbuilt_section
+    d = paper_example()
+    d = replace(d, face=replace(d.face, face_width=10.0, cup_length=40.0))
+    html = asbuilt_section(evaluate(d, sensitivity=False))
+    assert "0.000 .. 0.000 arcsec" in html and "-0.000" not in html
+
+
+def test_docs_state_the_suggested_allowance_and_its_dead_band():
+    # docs/asbuilt.md: the example at 2 steps suggests 16.19 um; that allowance leaves +0.546 .. +36.081.
+    from strainwave.asbuilt.analysis import turn_figures
+    from strainwave.design.files import load_design
+    d = load_design("examples/paper-90-as-built.toml")
+    w0 = d.drive.max_radial_deformation + d.errors.cam_amplitude
+    r, tol = d.drive.cs_pitch_radius, d.analysis.interference_tolerance
+    f = turn_figures(run_turn(d, modified_pair(evaluate(d, sensitivity=False)), w0, 2), r, tol)
+    assert f"{f['cs_thickness_allowance_to_clear_um']:.2f}" == "16.19"
+    d2 = replace(d, modification=replace(d.modification, cs_thickness_allowance=0.01619))
+    f2 = turn_figures(run_turn(d2, modified_pair(evaluate(d2, sensitivity=False)), w0, 2), r, tol)
+    band = f"+{f2['backlash_min_arcsec']:.3f} .. +{f2['backlash_max_arcsec']:.3f}"
+    docs = " ".join(open("docs/asbuilt.md").read().split())
+    assert band == "+0.546 .. +36.081" and f"16.19 um CS allowance (suggested alike at 2 and 4 steps) {band}" in docs
+
+
+def test_help_gives_the_ranges_and_a_negative_lost_motion_is_called_an_overlap(capsys):
+    with pytest.raises(SystemExit):
+        main(["analyse", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "1 to 41 (default 3)" in text and "1 to 64 (default 4)" in text and "0 to 1e6 N m" in text
+    assert main(["analyse", "examples/paper-90-as-built.toml", "--steps", "1", "--torque", "0"]) == 0
+    out = capsys.readouterr().out
+    line = next(x for x in out.splitlines() if x.strip().startswith("lost motion"))
+    assert line.split()[4].startswith("-") and "a mean overlap (the drive preloaded), not a play" in line
+
+
+def test_sections_figure_has_a_title_and_labelled_axes():
+    from strainwave.outputs.asbuilt_plots import sections
+    from strainwave.design.files import load_design
+    d = load_design("examples/paper-90-as-built.toml")
+    ax = sections(analyse(d, torque_nm=0.0, sections=3, steps=1)).axes[0]
+    assert ax.get_title() and ax.get_ylabel() == "clearance / radial relief (um)"
+    assert ax.get_xlabel() == "axial position z from the diaphragm (mm)"

@@ -200,3 +200,39 @@ def test_thickness_error_closes_the_play_by_e_over_r(drive, which):
     tol = 0.01 if which == "cs_thickness" else 0.002
     assert turn.backlash.max() == pytest.approx(-e / radius, rel=tol)
     assert turn.backlash.min() == pytest.approx(-e / radius, rel=tol)
+
+
+def test_offset_check_with_every_tooth_jammed_is_not_measured_and_warns_nothing(drive, monkeypatch):
+    # Where the exact solve finds every tooth jammed there is nothing to compare: None, not a NaN
+    # (that printed as "0.000") and no All-NaN RuntimeWarning; the summary says it was not checked.
+    import warnings
+    import strainwave.asbuilt.turn as turn_module
+    from strainwave.asbuilt.turn import check_offsets
+    from strainwave.cli.analyse import _offset_check_line
+    d, ev, pair, gear, table = drive
+    d2 = replace(d, errors=replace(d.errors, cs_runout=0.00002))
+    turn = run_turn(d2, pair, d.drive.max_radial_deformation, 1)
+    monkeypatch.setattr(turn_module, "closing_angles", lambda *a, **k: (np.full(len(a[1]), np.nan), None))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        chk = check_offsets(gear, d2.drive, d2.errors, turn)
+    assert chk["te_rad"] is None and chk["tooth_rad"] is None and chk["compared_teeth"] == 0
+    assert chk["jammed_teeth"] > 0
+    line = _offset_check_line({"offset_model_check": {"te_arcsec": None, "tooth_arcsec": None,
+                                                      "jammed_teeth": chk["jammed_teeth"], "psi_deg": chk["psi_deg"]}})
+    assert "every tooth jammed radially" in line and "could not be checked" in line and "0.000" not in line
+
+
+def test_a_cs_thinned_beyond_the_screen_still_has_its_backlash(drive):
+    # Every flank opens by more than the 30 um screen: all positions are solved (before: none was,
+    # and the turn had no first pair to close: All-NaN warnings, then a crash). Backlash t / r_G.
+    import warnings
+    d, ev, *_ = drive
+    t_mm = 0.1
+    d2 = replace(d, modification=replace(d.modification, cs_thickness_allowance=t_mm))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        turn = run_turn(d2, modified_pair(replace(ev, design=d2)), d.drive.max_radial_deformation, 2)
+    expected = t_mm / d.drive.cs_pitch_radius
+    assert turn.backlash.min() == pytest.approx(expected, rel=0.02)
+    assert turn.backlash.max() == pytest.approx(expected, rel=0.02)

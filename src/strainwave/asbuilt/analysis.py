@@ -25,7 +25,8 @@ from strainwave.meshing.quarter_wave import meshing
 ARCSEC = math.degrees(1.0) * 3600.0
 #: Half the arc (mm) of CS wall a contact's curvature is fitted over (:func:`_contact_geometry`).
 CURVATURE_ARC_MM = 0.005
-#: Flank clearance (mm) at the ideal position beyond which a tooth position is not solved ("open").
+#: Flank clearance (mm) at the ideal position beyond which a tooth position is not solved ("open"),
+#: while some position is within half of it (else all are solved: asbuilt.turn._screened).
 SCREEN_MM = 0.03
 
 
@@ -80,6 +81,26 @@ def turn_figures(turn: Turn, cs_pitch_radius: float, interference_tolerance: flo
     }
 
 
+def _arcsec(rad):
+    """An angle in arcsec, None (not measured) kept as None."""
+    return None if rad is None else rad * ARCSEC
+
+
+def tooth_backlash_figures(tooth_backlash) -> dict:
+    """The smallest backlash of one tooth (both its flanks closed), or None with why it is missing.
+
+    A zero-backlash pair touches on the drive flanks in one contact zone and on the reverse flanks
+    in the other: where no tooth closes on both flanks at any generator angle (a pancake drive's
+    dynamic spline), there is no tooth backlash to measure; the dead band is between teeth.
+    """
+    both = np.isfinite(tooth_backlash)
+    if not both.any():
+        return {"tooth_backlash_min_arcsec": None,
+                "tooth_backlash_note": "no tooth closes on both of its flanks at any generator angle (each "
+                                       "touches on one flank only; the dead band is between different teeth)"}
+    return {"tooth_backlash_min_arcsec": float(np.min(tooth_backlash[both]) * ARCSEC)}
+
+
 def _sections(ev, design, pair, steps, count, main_figures) -> list:
     d = design.drive
     if design.face.face_width is None:
@@ -99,11 +120,13 @@ def _sections(ev, design, pair, steps, count, main_figures) -> list:
             "z_mm": float(zi), "w0_mm": float(wz), "main": bool(same),
             # Near contact (clearance within [analysis] near_contact_tolerance): a section of the
             # as-built pair is not conjugate, so its contact is the clearance band's, named as such.
-            "near_contact_end_deg": math.degrees(mesh.meshing_start),
+            # None (not NaN) where no phi is in near contact: the section has lost contact.
+            "near_contact_end_deg": math.degrees(mesh.meshing_start) if math.isfinite(mesh.meshing_start) else None,
             "near_contact_percent": 100 * mesh.contact_share,
             "near_contact_tolerance_um": a.near_contact_tolerance * 1e3,
             "min_clearance_um": mesh.min_clearance * 1e3,
-            "max_clearance_in_meshing_zone_um": mesh.max_clearance_in_meshing * 1e3,
+            "max_clearance_in_meshing_zone_um": (mesh.max_clearance_in_meshing * 1e3
+                                                 if math.isfinite(mesh.max_clearance_in_meshing) else None),
             "interference": bool(mesh.min_clearance < -a.interference_tolerance),
             "contact_lost": bool(not mesh.contact_intervals),
             "backlash_min_arcsec": figs["backlash_min_arcsec"],
@@ -112,7 +135,9 @@ def _sections(ev, design, pair, steps, count, main_figures) -> list:
             "engaged_teeth_min": figs["engaged_teeth_min"],
             "engaged_teeth_max": figs["engaged_teeth_max"],
         })
-    base = max(0.0, -next(r["min_clearance_um"] for r in rows if r["main"]) if any(r["main"] for r in rows) else 0.0)
+    # The relief is interference beyond the main section's (docs/asbuilt.md); section_positions
+    # always includes z_main, so the base does not depend on the section count.
+    base = max(0.0, -next(r["min_clearance_um"] for r in rows if r["main"]))
     for r in rows:
         r["suggested_relief_um"] = max(0.0, -r["min_clearance_um"] - base)
     return rows
@@ -179,10 +204,13 @@ def _single_line_contact(contact: dict, force: float, stiffness: float) -> bool:
 
 
 def _representative(table, corner_index: int) -> int:
-    """The middle in-contact position of the table on a flank (not the FS tip corner)."""
-    flank = table.closest_plus < corner_index - 2
-    gap = np.where(flank, table.plus * table.lever_plus, np.nan)
-    live = np.nonzero(np.isfinite(gap) & (gap <= np.nanmin(gap) + 1e-6))[0]
+    """The middle in-contact position of the table on a flank (not the FS tip corner, unless every
+    drive-side closure is there)."""
+    gap = table.plus * table.lever_plus
+    flank = (table.closest_plus < corner_index - 2) & np.isfinite(gap)
+    # Every closure at the tip corner (no flank contact at all): the corner's, rather than none.
+    gap = np.where(flank if flank.any() else np.isfinite(gap), gap, np.inf)
+    live = np.nonzero(np.isfinite(gap) & (gap <= np.min(gap) + 1e-6))[0]
     return int(live[np.argsort(table.phi[live])[live.size // 2]])
 
 
@@ -292,8 +320,10 @@ def analyse(design, torque_nm: float | None = None, sections: int = 3, steps: in
     figures["offsets_first_order"] = design.errors.offsets
     if design.errors.offsets:
         chk = check_offsets(_gear(design, pair, w0), design.drive, design.errors, turn)
-        figures["offset_model_check"] = {"te_arcsec": chk["te_rad"] * ARCSEC, "tooth_arcsec": chk["tooth_rad"] * ARCSEC,
-                                         "jammed_teeth": chk["jammed_teeth"], "psi_deg": chk["psi_deg"]}
+        # None where every tooth jammed in the exact solves: nothing to compare (not a zero difference).
+        figures["offset_model_check"] = {"te_arcsec": _arcsec(chk["te_rad"]), "tooth_arcsec": _arcsec(chk["tooth_rad"]),
+                                         "jammed_teeth": chk["jammed_teeth"], "compared_teeth": chk["compared_teeth"],
+                                         "psi_deg": chk["psi_deg"]}
         # The FS tip against the CS root at both ends of the major axis, the ring offset along it.
         d = cs_offset(design.errors, turn.psi)
         along = np.abs(d[:, 0] * np.sin(turn.psi) + d[:, 1] * np.cos(turn.psi))
@@ -301,8 +331,7 @@ def analyse(design, torque_nm: float | None = None, sections: int = 3, steps: in
     figures["transmission_error_harmonics"] = [
         {"order_per_wg_turn": h["order"], "amplitude_arcsec": h["amplitude_rad"] * ARCSEC, "phase_deg": h["phase_deg"]}
         for h in harmonics(turn.drive)]
-    tb = turn.tooth_backlash
-    figures["tooth_backlash_min_arcsec"] = float(np.nanmin(tb) * ARCSEC)
+    figures.update(tooth_backlash_figures(turn.tooth_backlash))
     secs = _sections(ev, design, pair, steps, sections, figures)
     figures["sections"] = secs
     if secs:

@@ -18,12 +18,18 @@ import numpy as np
 
 
 def section_positions(face, count: int) -> tuple[np.ndarray, float]:
-    """(z of ``count`` sections rear to front, z_main) in mm from the diaphragm."""
+    """(z of ``count`` sections evenly rear to front, with z_main among them, z_main) in mm from the
+    diaphragm. z_main is added where the even spacing misses it (an even count, or a main_section off
+    the spacing): every section's relief is measured against the main section's interference, so
+    that section is always solved and a section's relief does not depend on how many others there are."""
     rear, width = face.cup_length, face.face_width
     main = face.main_section if face.main_section is not None else rear + width / 2
     if count == 1:
         return np.array([main]), main
-    return np.linspace(rear, rear + width, count), main
+    z = np.linspace(rear, rear + width, count)
+    # An even spacing that lands on z_main up to rounding is snapped to it (the main flag is exact).
+    z = np.where(np.abs(z - main) < 1e-9 * max(width, 1.0), main, z)
+    return np.union1d(z, [main]), main
 
 
 def relief_fit(z, relief, main) -> dict:

@@ -30,9 +30,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from strainwave.asbuilt.solver import (Gear, closing_angles, cs_offset, flank_clearance, ideal_output,
+from strainwave.asbuilt.solver import (SEARCH_LIMIT, Gear, closing_angles, cs_offset, flank_clearance, ideal_output,
                                        lever_arm, lever_estimate, offset_gradient, polish_closing, tooth_state)
 from strainwave.drive.kinematics import to_cs
+from strainwave.errors import GeometryError
 from strainwave.meshing.contact import solid_clearance
 
 #: A contact whose normal's lever arm about the axis is below this fraction of r_G (the normal within
@@ -138,10 +139,32 @@ def polish(gear: Gear, body, psi, offset, mirror: bool, delta, closest, lever):
     return out, int(np.count_nonzero(~np.isfinite(first)))
 
 
+def _screened(gear: Gear, drive, body, psi, offset, mirror: bool, c0, screen: float) -> np.ndarray:
+    """Table positions to solve: the torque-carrying ones whose flank clearance at delta = 0 is
+    within ``screen`` (mm), while the nearest of them is within half of it; otherwise all of them.
+
+    A position beyond the screen would close first only with more than twice the lever arm of the
+    nearest (flank contacts differ by less: 29 to 53 mm on the paper's drive). A CS thinned by about
+    the screen or more leaves every flank open by more: then which pair closes first is not known in
+    advance (on a few positions only, a generator step that sees none of them has no first pair),
+    and every carrying position is solved."""
+    def carrying(idx):
+        # Radial contacts (the FS tip over the CS root, lever below RADIAL_LEVER_FRACTION r_G) neither
+        # close under a turn nor carry torque.
+        lever = lever_arm(gear, body[idx], psi[idx], offset[idx], mirror, np.zeros(idx.size))
+        return idx[lever >= RADIAL_LEVER_FRACTION * drive.cs_pitch_radius]
+
+    near = carrying(np.nonzero(c0 <= screen)[0])
+    if near.size and np.min(c0[near]) <= 0.5 * screen:
+        return near
+    return carrying(np.arange(c0.size))
+
+
 def solve_table(gear: Gear, drive, pressure_angle: float, steps: int, screen: float) -> Table:
     """Closing angles of every tooth position of the ``steps``-per-pitch grid (ideal kinematics).
 
-    Positions whose flank clearance at the ideal position exceeds ``screen`` (mm) are left open.
+    Positions whose flank clearance at the ideal position exceeds ``screen`` (mm) are left open,
+    unless every flank is open by about that much (:func:`_screened`: then all are solved).
     """
     phi = table_phi(drive.flexspline_teeth, steps)
     ratio = drive.flexspline_teeth / drive.circular_spline_teeth
@@ -153,10 +176,7 @@ def solve_table(gear: Gear, drive, pressure_angle: float, steps: int, screen: fl
     unpolished = 0
     for mirror in (False, True):
         c0, k0 = flank_clearance(gear, body, psi, offset, mirror, np.zeros(phi.size))
-        near = np.nonzero(c0 <= screen)[0]
-        # Radial contacts (the FS tip over the CS root) neither close under a turn nor carry torque.
-        lever0 = lever_arm(gear, body[near], psi[near], offset[near], mirror, np.zeros(near.size))
-        near = near[lever0 >= RADIAL_LEVER_FRACTION * drive.cs_pitch_radius]
+        near = _screened(gear, drive, body, psi, offset, mirror, c0, screen)
         window = np.clip(k0[near, None] + np.arange(-2 * WINDOW, 2 * WINDOW + 1)[None, :], 0,
                          len(gear.pair.samples.points) - 1)
         delta = np.full(phi.size, np.nan)
@@ -202,6 +222,13 @@ def solve_turn(gear: Gear, drive, errors, table: Table, steps: int, engaged_clea
         plus = plus + (gp[..., 0] * dx + gp[..., 1] * dy) / lever_p
         # The left flank's gradient is taken with the offset applied before the mirror image.
         minus = minus - (gm[..., 0] * dx + gm[..., 1] * dy) / lever_m
+    for side, closures in (("drive", plus), ("reverse", minus)):
+        shut = np.isfinite(closures).any(axis=1)
+        if not shut.all():
+            # No first pair to close: no transmission error or dead band to measure (and no warning).
+            raise GeometryError(f"no tooth closes on its {side} flank at wave-generator angle "
+                                f"{math.degrees(psi[np.argmin(shut)]):.2f} deg within an output turn of "
+                                f"{SEARCH_LIMIT:g} rad: the drive as built has no {side} side to measure")
     drive_te = np.nanmin(plus, axis=1)
     reverse_te = np.nanmax(minus, axis=1)
     eng_p = np.sum((plus - drive_te[:, None]) * lever_p <= engaged_clearance, axis=1)
@@ -223,12 +250,13 @@ def check_offsets(gear: Gear, drive, errors, turn: Turn, count: int = 3) -> dict
 
     Returns the largest difference (rad) of TE+ and TE- and of any tooth's closing angle, and the
     angles checked. Teeth the exact solve finds jammed (no sign change: radial interference) are
-    left out of the tooth comparison and counted.
+    left out of the comparison and counted; where every tooth is jammed there is nothing to compare,
+    and the difference is None (not measured), never a NaN or a zero.
     """
     zr = drive.flexspline_teeth
     rows = np.linspace(0, turn.psi.size, count, endpoint=False).astype(int)
     j = np.arange(zr)
-    worst_te, worst_tooth, jammed = 0.0, 0.0, 0
+    worst_te, worst_tooth, jammed, compared = None, None, 0, 0
     for row in rows:
         psi = turn.psi[row]
         body = 2 * math.pi * j / zr + ideal_output(psi, drive)
@@ -242,9 +270,11 @@ def check_offsets(gear: Gear, drive, errors, turn: Turn, count: int = 3) -> dict
             exact = sign * exact
             ok = np.isfinite(exact)
             jammed += int(np.count_nonzero(~ok))
-            worst_tooth = max(worst_tooth, float(np.max(np.abs(exact[ok] - model[sel][ok]), initial=0.0)))
-            te_model = np.nanmax(model) if mirror else np.nanmin(model)
-            te_exact = np.nanmax(exact) if mirror else np.nanmin(exact)
-            worst_te = max(worst_te, abs(te_exact - te_model))
-    return {"te_rad": worst_te, "tooth_rad": worst_tooth, "jammed_teeth": jammed,
+            if not ok.any():
+                continue
+            compared += int(np.count_nonzero(ok))
+            worst_tooth = max(worst_tooth or 0.0, float(np.max(np.abs(exact[ok] - model[sel][ok]))))
+            first = np.max if mirror else np.min        # TE-: the last to open; TE+: the first to close
+            worst_te = max(worst_te or 0.0, abs(float(first(exact[ok]) - first(model[sel]))))
+    return {"te_rad": worst_te, "tooth_rad": worst_tooth, "jammed_teeth": jammed, "compared_teeth": compared,
             "psi_deg": [math.degrees(float(turn.psi[r])) for r in rows]}

@@ -11,7 +11,8 @@ defaults to the ideal, unloaded drive (all zero). The analysis that uses them is
   cs_thickness_allowance   CS tooth thinned by this arc length on its pitch circle r_G = m Z_G / 2
   tip_relief               material removed normal to the FS flank at the tip corner, falling
                            parabolically to zero ``tip_relief_height`` (radially) below the FS tip circle
-  tip_relief_height        default: h_n / 4
+  tip_relief_height        default: h_n / 4; given without tip_relief it has no effect (accepted,
+                           and the summaries say so: strainwave.cli.analyse.modification_notes)
 
 ``[errors]`` (manufacturing and assembly errors, each signed or with a phase):
   cam_amplitude            error of w_0 (the cam's radial deformation), mm
@@ -19,6 +20,7 @@ defaults to the ideal, unloaded drive (all zero). The analysis that uses them is
                            phase is measured from the major axis
   cs_runout, cs_runout_phase_deg   eccentricity of the CS teeth about the drive axis (fixed)
   misalignment, misalignment_phase_deg   offset of the wave generator's axis from the CS's (fixed)
+                           (the three ring offsets together stay below w_0 / 2, as cam_amplitude)
   fs_thickness, cs_thickness       tooth-thickness errors on the pitch circles (+ = thicker)
 
 ``[load]``:
@@ -140,6 +142,7 @@ def parse_asbuilt(data: dict, drive, drive_table: dict) -> tuple[Modification, E
     if abs(err.cam_amplitude) >= 0.5 * drive.max_radial_deformation:
         raise DesignError("errors.cam_amplitude", f"|{err.cam_amplitude}| mm must stay below half of "
                                                   f"w_0 = {drive.max_radial_deformation} mm")
+    _check_offsets(err, drive.max_radial_deformation)
     pitch = math.pi * drive.module
     for key, value in (("modification.fs_thickness_allowance", mod.fs_thickness_allowance - err.fs_thickness),
                        ("modification.cs_thickness_allowance", mod.cs_thickness_allowance - err.cs_thickness)):
@@ -155,6 +158,28 @@ def parse_asbuilt(data: dict, drive, drive_table: dict) -> tuple[Modification, E
         raise DesignError("modification.root_clearance",
                           f"{mod.root_clearance} mm exceeds 0.1 m = {0.1 * drive.module:.4f} mm")
     return mod, err, load, _face(drive_table)
+
+
+#: The ring offsets (mm, [errors]): the FS ring off the CS axis, entered to first order.
+RING_OFFSETS = ("wg_runout", "cs_runout", "misalignment")
+
+
+def _check_offsets(err: Errors, w0: float) -> None:
+    """The ring offsets together below w_0 / 2, the bound of cam_amplitude (docs/asbuilt.md, Errors).
+
+    Their sum is the largest offset of the FS ring from the CS axis at some phase; the first-order
+    model moves each closure by the offset against a wave of amplitude w_0, so an offset of the
+    order of w_0 is no small error (the contact zones themselves move) and is refused, naming the
+    largest of them."""
+    total = sum(getattr(err, k) for k in RING_OFFSETS)
+    if total < 0.5 * w0:
+        return
+    key = max(RING_OFFSETS, key=lambda k: getattr(err, k))
+    given = [k for k in RING_OFFSETS if getattr(err, k)]
+    what = (f"{getattr(err, key):g} mm" if len(given) == 1 else
+            f"the ring offsets {' + '.join(given)} = {total:g} mm (the FS ring's largest offset from the CS axis)")
+    raise DesignError(f"errors.{key}", f"{what} must stay below w_0 / 2 = {0.5 * w0:g} mm (a first-order "
+                                       "error, as cam_amplitude: docs/asbuilt.md)")
 
 
 def _face(d: dict) -> Face:

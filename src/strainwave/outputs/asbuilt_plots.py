@@ -28,14 +28,18 @@ def backlash_map(result):
     fig = _figure()
     ax = fig.add_subplot()
     play = t.tooth_backlash * ARCSEC
-    shown = np.where(np.isfinite(play), play, np.nan)
-    top = np.nanpercentile(shown, 60) if np.any(np.isfinite(shown)) else 1.0
-    im = ax.imshow(shown.T, aspect="auto", origin="lower", cmap="viridis", vmin=np.nanmin(shown), vmax=top,
+    both = np.isfinite(play)
+    shown = np.where(both, play, np.nan)
+    # No tooth with both flanks closed (a zero-backlash pair touching each flank in its own zone):
+    # an empty map, said in the title, with no colour scale to take from all-NaN data.
+    low, top = (float(np.min(play[both])), float(np.percentile(play[both], 60))) if both.any() else (0.0, 1.0)
+    im = ax.imshow(shown.T, aspect="auto", origin="lower", cmap="viridis", vmin=low, vmax=max(top, low),
                    extent=(0, 360, -0.5, shown.shape[1] - 0.5))
-    fig.colorbar(im, ax=ax, label="tooth backlash (arcsec); blank: open")
+    fig.colorbar(im, ax=ax, label="tooth backlash (arcsec); blank: a flank open")
     ax.set_xlabel("wave-generator angle (deg)")
     ax.set_ylabel("FS tooth number")
-    ax.set_title("Backlash of every tooth (delta+ - delta-)")
+    ax.set_title("Backlash of every tooth (delta+ - delta-)" if both.any() else
+                 "Backlash of every tooth: none measured (no tooth closes on both flanks)")
     return fig
 
 
@@ -73,16 +77,21 @@ def engaged_teeth(result):
 
 
 def sections(result):
-    """Smallest clearance and meshing start of each face-width section."""
+    """Smallest flank clearance and suggested FS relief of each face-width section (um)."""
     fig = _figure()
     ax = fig.add_subplot()
     z = [s["z_mm"] for s in result.sections]
-    ax.plot(z, [s["min_clearance_um"] for s in result.sections], "o-", label="smallest clearance (um)")
-    ax.plot(z, [s["suggested_relief_um"] for s in result.sections], "s--", label="suggested relief (um)")
+    ax.plot(z, [s["min_clearance_um"] for s in result.sections], "o-",
+            label="smallest clearance (negative: interference)")
+    ax.plot(z, [s["suggested_relief_um"] for s in result.sections], "s--",
+            label="suggested FS relief (interference beyond the main section's)")
+    main = next(s["z_mm"] for s in result.sections if s["main"])
+    ax.axvline(main, color="0.5", lw=0.8, ls=":", label=f"main section z_main = {main:g} mm")
     ax.axhline(0.0, color="0.5", lw=0.8)
-    ax.set_xlabel("z from the diaphragm (mm)")
-    ax.set_ylabel("um")
-    ax.legend()
+    ax.set_xlabel("axial position z from the diaphragm (mm)")
+    ax.set_ylabel("clearance / radial relief (um)")
+    ax.set_title("Face-width sections: smallest clearance and suggested relief")
+    ax.legend(fontsize=8)
     return fig
 
 
@@ -139,7 +148,7 @@ def write_curves(result, folder: Path) -> list[Path]:
             w = csv.writer(fh)
             w.writerow(keys)
             for s in result.sections:
-                w.writerow([s[k] for k in keys])
+                w.writerow(["" if s[k] is None else s[k] for k in keys])      # blank: not measured
         paths.append(path)
     return paths
 

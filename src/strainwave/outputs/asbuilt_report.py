@@ -8,8 +8,18 @@ as-built figures are the design's own).
 from __future__ import annotations
 
 import html
+import math
 
-from strainwave.outputs.asbuilt_plots import figures
+from strainwave.text import fixed
+
+
+def lost_motion_note(lost_motion_arcsec: float) -> str:
+    """Why a negative lost motion is no play: the dead band is an overlap (interference) there; empty
+    for one that does not print as negative."""
+    if math.isfinite(lost_motion_arcsec) and float(fixed(lost_motion_arcsec)) < 0:
+        return ("negative: the dead band is an overlap (interference), so the lost motion is a mean overlap "
+                "(the drive preloaded), not a play")
+    return ""
 
 
 def has_asbuilt(design) -> bool:
@@ -19,22 +29,26 @@ def has_asbuilt(design) -> bool:
 
 
 def asbuilt_section(ev) -> str:
+    # Imported here: the summary helpers above are used by every command's start (cli.main).
     from strainwave.asbuilt.analysis import analyse
+    from strainwave.outputs.asbuilt_plots import figures
     from strainwave.outputs.report import figure_svg
 
     if not has_asbuilt(ev.design):
         return ""
     result = analyse(ev.design, ev=ev)
     f = result.figures
-    rows = [("root clearance at the major axis", f"{f['root_clearance_um']:.3f} um"),
-            ("tip clearance at the major axis", f"{f['tip_clearance_um']:.3f} um"),
-            ("backlash (dead band) over a turn", f"{f['backlash_min_arcsec']:.3f} .. {f['backlash_max_arcsec']:.3f} arcsec"
+    overlap = lost_motion_note(f["lost_motion_arcsec"])
+    rows = [("root clearance at the major axis", f"{fixed(f['root_clearance_um'])} um"),
+            ("tip clearance at the major axis", f"{fixed(f['tip_clearance_um'])} um"),
+            ("backlash (dead band) over a turn", f"{fixed(f['backlash_min_arcsec'])} .. {fixed(f['backlash_max_arcsec'])} arcsec"
              + (f" — interference (the flanks overlap by {f['cs_thickness_allowance_to_clear_um']:.3f} µm on r_G, "
                 f"beyond the interference tolerance {f['interference_tolerance_um']:g} µm; a CS thickness allowance "
                 f"of {f['cs_thickness_allowance_to_clear_um']:.2f} µm clears it)" if f["interference_as_built"] else "")),
-            ("lost motion (mean dead band)", f"{f['lost_motion_arcsec']:.3f} arcsec"),
+            ("lost motion (mean dead band)", f"{fixed(f['lost_motion_arcsec'])} arcsec"
+             + (f" ({overlap})" if overlap else "")),
             ("transmission error p-p (drive / reverse)",
-             f"{f['transmission_error_pp_arcsec']:.4f} / {f['transmission_error_reverse_pp_arcsec']:.4f} arcsec"),
+             f"{fixed(f['transmission_error_pp_arcsec'], 4)} / {fixed(f['transmission_error_reverse_pp_arcsec'], 4)} arcsec"),
             (f"engaged teeth (within {f['engaged_clearance_um']:g} um)", f"{f['engaged_teeth_min']} .. {f['engaged_teeth_max']}")]
     ld = f.get("load", {})
     if "peak_tooth_load_n" in ld:
@@ -52,9 +66,12 @@ def asbuilt_section(ev) -> str:
         head = ("z (mm)", "w0 (mm)", "near contact ends (deg)", "near contact (%)", "min clearance (um)", "backlash (arcsec)", "relief (um)", "flag")
         body = "".join(
             "<tr>" + "".join(f"<td>{html.escape(str(v))}</td>" for v in (
-                f"{s['z_mm']:.2f}", f"{s['w0_mm']:.5f}", f"{s['near_contact_end_deg']:.2f}", f"{s['near_contact_percent']:.1f}", f"{s['min_clearance_um']:.3f}",
-                f"{s['backlash_min_arcsec']:.2f} .. {s['backlash_max_arcsec']:.2f}", f"{s['suggested_relief_um']:.3f}",
-                ("interference " if s["interference"] else "") + ("contact lost" if s["contact_lost"] else ""))) + "</tr>"
+                f"{s['z_mm']:.2f}", f"{s['w0_mm']:.5f}", "none" if s["near_contact_end_deg"] is None else f"{s['near_contact_end_deg']:.2f}",
+                f"{s['near_contact_percent']:.1f}",
+                fixed(s['min_clearance_um']), f"{fixed(s['backlash_min_arcsec'], 2)} .. {fixed(s['backlash_max_arcsec'], 2)}",
+                fixed(s['suggested_relief_um']),
+                " ".join(flag for flag, on in (("main", s["main"]), ("interference", s["interference"]),
+                                               ("contact lost", s["contact_lost"])) if on))) + "</tr>"
             for s in result.sections)
         secs = ("<h3>Sections across the face width</h3><table><tr>" + "".join(f"<th>{h}</th>" for h in head)
                 + "</tr>" + body + "</table>")
