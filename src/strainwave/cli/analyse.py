@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 from strainwave.cli.common import UsageError, check_folder_writable, check_writable, design_argument, float_in, int_in, load_from_args
+from strainwave.design import limits
 from strainwave.outputs.asbuilt_report import lost_motion_note
 from strainwave.text import fixed
 
@@ -202,8 +203,9 @@ def _cmd(args) -> int:
 def register(sub) -> None:
     p = sub.add_parser("analyse", help="the drive as built: backlash, transmission error, sections, load")
     design_argument(p)
-    p.add_argument("--torque", type=float_in(0.0, 1e6), default=None, metavar="N_M",
-                   help="output torque for the load sharing, 0 to 1e6 N m (0: none); default [load] torque_nm")
+    top = limits.LOAD_BOUNDS["torque_nm"][1]         # the design file's bound on [load] torque_nm
+    p.add_argument("--torque", type=float_in(0.0, top), default=None, metavar="N_M",
+                   help=f"output torque for the load sharing, 0 to {top:g} N m (0: none); default [load] torque_nm")
     p.add_argument("--sections", type=int_in(1, 41, "face-width sections"), default=None, metavar="N",
                    help=f"face-width sections, 1 to 41 (default {DEFAULT_SECTIONS}), evenly from the rear face to the "
                         "front, with the main section added where they miss it; needs [drive] face_width and cup_length")
