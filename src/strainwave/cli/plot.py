@@ -75,7 +75,7 @@ def register(subparsers) -> None:
     p = subparsers.add_parser("plot", help="draw every figure of the design as PNG and SVG")
     design_argument(p)
     p.add_argument("--out", type=Path, required=True, metavar="FOLDER",
-                   help="folder to write the figures into (created if missing: its parent must exist)")
+                   help="folder to write the figures into (created if missing, with its missing parents; an existing ancestor must be writable)")
     p.add_argument("--force", action="store_true", help="overwrite existing files (default: refuse)")
     p.add_argument("--animate", action="store_true",
                    help="also write the meshing animation over one wave-generator turn (MP4 with ffmpeg, "
