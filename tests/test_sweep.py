@@ -1,5 +1,6 @@
 """Design-space sweeps: a small sweep on a local Dask cluster against direct evaluations, resuming
-after a stop, and bad ranges refused before any work."""
+after a stop, bad ranges and options refused before any work (and before anything is written), the
+size limit, and the lines the command prints."""
 
 from __future__ import annotations
 
@@ -11,8 +12,9 @@ import pytest
 
 from strainwave.cli.main import main
 from strainwave.design.files import example_path, read_design_table
-from strainwave.design.sweep import evaluate_batch, evaluate_design, make_spec, parse_vary
-from strainwave.design.sweep_store import MANIFEST, part_path, read_sweep, run_sweep
+from strainwave.design.sweep import (ANALYSE_ONLY_KEYS, MAX_DESIGNS, evaluate_batch, evaluate_design, make_spec,
+                                     parse_vary)
+from strainwave.design.sweep_store import MANIFEST, SweepRun, check_store, part_path, read_sweep, run_sweep
 from strainwave.errors import UsageError
 
 pytest.importorskip("dask.distributed")
@@ -135,6 +137,23 @@ def test_points_grid_order_sobol_box_and_whole_numbers(base):
     ("drive.flexspline_teeth=254:260:5", [], "do not fall on whole numbers"),
     ("rack.pressure_angle_deg=14:20:3", ["--samples", "8"], "without a count"),
     ("rack.pressure_angle_deg=14:20", ["--method", "random"], "needs --samples"),
+    # NumPy refused the seed only when the points were drawn, after _sweep.json was written.
+    ("rack.pressure_angle_deg=14:16", ["--samples", "4", "--seed", "-1"], "--seed must be a whole number from 0 up"),
+    ("rack.pressure_angle_deg=14:16:2", ["--seed", "-1"], "--seed must be a whole number from 0 up"),
+    # 0 < a_0 < 45 deg is checked where the rack is built, not where the file is read: it was a row per design.
+    ("rack.pressure_angle_deg=40:60:3", [], "at rack.pressure_angle_deg = 60, rack.pressure_angle_deg: must lie "
+                                            "between 0 and 45 deg"),
+    ("rack.pressure_angle_deg=0:20:3", [], "at rack.pressure_angle_deg = 0, rack.pressure_angle_deg: must lie"),
+    ("wave_generator.beta_deg=20:50:3", [], "at wave_generator.beta_deg = 50, wave_generator.beta_deg: "),
+    ("errors.cs_runout=0:0.01:2", [], "errors.cs_runout is read by `strainwave analyse` only"),
+    ("load.torque_nm=0:10:2", [], "load.torque_nm is read by `strainwave analyse` only"),
+    ("drive.face_width=5:10:2", [], "drive.face_width is read by `strainwave analyse` only"),
+    ("errors.no_such_key=0:1:2", [], "errors.no_such_key: unknown key"),
+    ("rack.pressure_angle_deg=14:16:100000000", [], "has 100,000,000 designs, more than a sweep's limit of "
+                                                    "10,000,000"),
+    ("rack.pressure_angle_deg=14:16", ["--samples", "10000001"], "--samples 10000001: 10,000,001 designs, more than"),
+    ("rack.pressure_angle_deg=14:16:2", ["--scheduler", "foo"], "--scheduler 'foo': give a Dask scheduler's address"),
+    ("rack.pressure_angle_deg=14:16:2", ["--scheduler", "tcp://localhost:0"], "the port must lie between 1 and 65535"),
 ])
 def test_bad_range_is_one_line_and_exit_2_before_any_work(vary, extra, message, tmp_path, capsys):
     out = tmp_path / "s.parquet"
@@ -158,7 +177,95 @@ def test_sweep_command_on_a_local_process_cluster(tmp_path, capsys):
     assert "2 designs (0 from an earlier run, 2 evaluated now" in captured.out
     assert "2 cannot be built" in captured.out
     assert main(["sweep", "--vary", "rack.addendum=0.5:0.6:2", "--workers", "1", "--quiet", "-o", str(out)]) == 0
-    assert "(2 from an earlier run, 0 evaluated now" in capsys.readouterr().out
+    assert "(2 from an earlier run; nothing evaluated now: every batch was already finished)" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("option", ["--samples", "--batch-size", "--workers"])
+def test_zero_counts_are_refused_by_the_parser(option, tmp_path, capsys):
+    out = tmp_path / "s.parquet"
+    extra = ["--method", "sobol"] if option == "--samples" else []
+    vary = "rack.pressure_angle_deg=14:16" + ("" if option == "--samples" else ":2")
+    with pytest.raises(SystemExit) as stop:
+        main(["sweep", "--vary", vary, *extra, option, "0", "-o", str(out)])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert stop.value.code == 2 and len(err) == 1 and f"argument {option}: must be at least 1, got 0" in err[0]
+    assert not out.exists()
+
+
+def test_a_cluster_that_cannot_be_reached_leaves_nothing_written(tmp_path, capsys, monkeypatch):
+    # The folder and _sweep.json used to be written before the client connected.
+    import strainwave.cli.sweep as cli
+
+    def unreachable(args):
+        raise OSError("Timed out trying to connect to tcp://10.0.0.1:8786 after 30 s")
+    monkeypatch.setattr(cli, "_client", unreachable)
+    out = tmp_path / "s.parquet"
+    assert main(["sweep", "--vary", "rack.addendum=0.5:0.6:2", "--scheduler", "tcp://10.0.0.1:8786",
+                 "-o", str(out)]) == 2
+    assert "Timed out trying to connect" in capsys.readouterr().err and not out.exists()
+
+
+def test_check_store_refuses_without_writing(base, tmp_path):
+    spec = make_spec(base, ["rack.addendum=0.5:0.6:2"])
+    fresh = tmp_path / "new" / "s.parquet"
+    assert check_store(fresh, spec) == set() and not fresh.parent.exists()
+    other = tmp_path / "other.parquet"
+    other.mkdir()
+    (other / MANIFEST).write_text("{ not json")                     # was a JSONDecodeError traceback
+    with pytest.raises(UsageError, match="exists and is not a sweep"):
+        check_store(other, spec)
+    assert check_store(other, spec, force=True) == set()
+    assert (other / MANIFEST).read_text() == "{ not json"
+
+
+def test_keys_only_analyse_reads_are_refused_and_change_no_column(base):
+    assert {"errors.cs_runout", "errors.cam_amplitude", "load.torque_nm", "drive.face_width"} <= ANALYSE_ONLY_KEYS
+    for key in sorted(ANALYSE_ONLY_KEYS):
+        with pytest.raises(UsageError, match=f"{key} is read by `strainwave analyse` only"):
+            make_spec(base, [f"{key}=0:1:2"])
+    # The premise: evaluate() does not read them (a pointed rack would hide it: this design is built).
+    changed = {"errors.cs_runout": 0.01, "errors.cam_amplitude": 0.01, "load.torque_nm": 5.0,
+               "drive.face_width": 10.0, "drive.cup_length": 5.0}
+    plain = evaluate_design(base, {"rack.convex_center_shift": 0.09})
+    moved = evaluate_design(base, {"rack.convex_center_shift": 0.09, **changed})
+    assert plain["status"] == moved["status"] == "ok"
+    for key in set(plain) | set(moved):
+        if key != "seconds":
+            assert _same(plain.get(key), moved.get(key)), key
+
+
+def test_size_limit_is_stated_and_held(base):
+    axes = ["rack.pressure_angle_deg=14:16:10000", "rack.convex_center_shift=0.08:0.09:1000"]
+    assert make_spec(base, axes).size == MAX_DESIGNS == 10_000_000          # no point is drawn here
+    with pytest.raises(UsageError, match="split the space into several sweeps"):
+        make_spec(base, ["rack.pressure_angle_deg=14:16:10001", "rack.convex_center_shift=0.08:0.09:1000"])
+    with pytest.raises(UsageError, match="limit of 10,000,000"):
+        make_spec(base, ["rack.pressure_angle_deg=14:16"], method="random", samples=MAX_DESIGNS + 1)
+    from strainwave.cli.main import build_parser
+    sweep = build_parser()._subparsers._group_actions[0].choices["sweep"]
+    assert f"at most {MAX_DESIGNS:,} designs".replace(",", " ") in " ".join(sweep.format_help().split())
+
+
+def test_negative_seed_is_refused_by_the_spec(base):
+    with pytest.raises(UsageError, match="--seed must be a whole number from 0 up, got -1"):
+        make_spec(base, ["rack.pressure_angle_deg=14:16"], method="sobol", samples=4, seed=-1)
+    spec = make_spec(base, ["rack.pressure_angle_deg=14:16"], method="sobol", samples=4, seed=0)
+    assert spec.points().shape == (4, 1)
+
+
+def test_header_and_summary_lines(base):
+    from strainwave.cli.sweep import header_line, summary_line
+    sob = make_spec(base, ["rack.pressure_angle_deg=14:16"], method="sobol", samples=4, seed=3)
+    assert "4 designs of x (method sobol, seed 3, 4 samples) in 1 batch of up to 200, varying " \
+           "rack.pressure_angle_deg=14:16" in header_line(sob, "x")
+    grid = make_spec(base, ["rack.pressure_angle_deg=14:16:3"], batch_size=2)
+    assert "3 designs of x in 2 batches of up to 2, varying" in header_line(grid, "x")
+    assert "seed" not in header_line(grid, "x")
+    assert summary_line("s", 4, SweepRun(4, 0, 2.0, 1)) == \
+        "s: 4 designs (0 from an earlier run, 4 evaluated now in 2.0 s on 1 worker, 2.0 designs/s)"
+    assert "on 2 workers" in summary_line("s", 4, SweepRun(4, 0, 2.0, 2))
+    done = summary_line("s", 1, SweepRun(0, 1, 0.01, 2))
+    assert done == "s: 1 design (1 from an earlier run; nothing evaluated now: every batch was already finished)"
 
 
 def test_pareto_front_keeps_exactly_the_non_dominated_points():

@@ -1,8 +1,9 @@
 """``strainwave sweep``: evaluate a design space on Dask and write it as Parquet; ``strainwave sweep-plot``:
 maps and Pareto fronts of a finished (or partly finished) sweep.
 
-Every option is checked before a worker starts: a bad range is one line and exit code 2. A sweep
-stopped (Ctrl-C, a lost machine) resumes when the same command is run again. Progress goes to
+Every option is checked before a worker starts and before anything is written: a bad range, seed,
+size or scheduler address is one line and exit code 2. A sweep stopped (Ctrl-C, a lost machine)
+resumes when the same command is run again. Progress goes to
 stderr, results to stdout. Formats and storage: :mod:`strainwave.design.sweep`,
 :mod:`strainwave.design.sweep_store`.
 """
@@ -63,25 +64,65 @@ def _client(args):
     return Client(cluster), cluster
 
 
+def _plural(n: int, word: str, plural: str | None = None) -> str:
+    return f"{n} {word if n == 1 else plural or word + 's'}"
+
+
+def header_line(spec, name: str) -> str:
+    """The line a sweep starts with: its digest, size, how its points are drawn, batches and axes."""
+    drawn = f" (method {spec.method}, seed {spec.seed}, {spec.samples} samples)" if spec.method != "grid" else ""
+    return (f"sweep {spec.digest()}: {_plural(spec.size, 'design')} of {name}{drawn} in "
+            f"{_plural(spec.batches, 'batch', 'batches')} of up to {spec.batch_size}, varying "
+            + ", ".join(a.text for a in spec.axes))
+
+
+def summary_line(output, rows: int, run) -> str:
+    """The first line of the result: the designs in ``output`` and what this run (a SweepRun) did."""
+    if run.evaluated == 0:         # a rate of 0.0 designs/s would read as a stalled cluster
+        now = f"{run.skipped} from an earlier run; nothing evaluated now: every batch was already finished"
+    else:
+        rate = run.evaluated / run.seconds if run.seconds > 0 else 0.0
+        now = (f"{run.skipped} from an earlier run, {run.evaluated} evaluated now in {run.seconds:.1f} s on "
+               f"{_plural(run.workers, 'worker')}, {rate:.1f} designs/s")
+    return f"{output}: {_plural(rows, 'design')} ({now})"
+
+
+def check_scheduler(address: str) -> None:
+    """Refuse a --scheduler that is no Dask address before anything is written: Dask itself finds
+    out only when connecting, with a traceback."""
+    from distributed.comm.addressing import get_address_host_port, normalize_address
+    try:
+        normalize_address(address)
+        port = get_address_host_port(address)[1]
+    except ValueError as exc:
+        raise UsageError(f"--scheduler {address!r}: give a Dask scheduler's address, [tcp://]host:port, e.g. "
+                         f"tcp://host:8786 ({exc})") from None
+    if not 0 < port < 65536:
+        raise UsageError(f"--scheduler {address!r}: the port must lie between 1 and 65535, got {port}")
+
+
 def _cmd_sweep(args) -> int:
     from strainwave.design.files import example_path, read_design_table
     from strainwave.design.sweep import end_warnings, make_spec
-    from strainwave.design.sweep_store import open_store, run_sweep
+    from strainwave.design.sweep_store import check_store, run_sweep
     from strainwave.outputs.paths import check_folder_writable
+    if args.workers is not None and args.scheduler:
+        raise UsageError("--workers sizes the local cluster; an existing one (--scheduler) has its own workers")
+    if args.scheduler:
+        check_scheduler(args.scheduler)
     path = args.file if args.file is not None else example_path()
     base = read_design_table(path)
     base.setdefault("name", path.stem)
     method = args.method or ("sobol" if args.samples is not None else "grid")
     spec = make_spec(base, args.vary, method, args.samples, args.seed, args.batch_size)
-    if args.workers is not None and args.scheduler:
-        raise UsageError("--workers sizes the local cluster; an existing one (--scheduler) has its own workers")
     for warning in end_warnings(spec):
         print(f"strainwave: warning: {warning}", file=sys.stderr)
-    print(f"sweep {spec.digest()}: {spec.size} designs of {base['name']} in {spec.batches} batches of "
-          f"up to {spec.batch_size}, varying " + ", ".join(a.text for a in spec.axes), file=sys.stderr)
-    # Refusals (another sweep there, a file in the way, an unwritable folder) before a worker starts.
+    print(header_line(spec, base["name"]), file=sys.stderr)
+    # Refusals (another sweep there, a file in the way, an unwritable folder) before a worker starts;
+    # the folder is written only once the cluster is there (run_sweep), so a scheduler that cannot
+    # be reached leaves nothing behind.
     check_folder_writable(args.output.parent, create=True)
-    open_store(args.output, spec, args.force)
+    check_store(args.output, spec, args.force)
     args.workers = args.workers or os.cpu_count() or 1
     client, cluster = _client(args)
     # A batch system (or `kill`) stops a job with SIGTERM: stop as on Ctrl-C, keeping every finished batch.
@@ -102,9 +143,7 @@ def _cmd_sweep(args) -> int:
     table = read_sweep(args.output)
     status = table.column("status").to_pylist()
     passed = table.column("passed").to_pylist() if "passed" in table.column_names else []
-    rate = run.evaluated / run.seconds if run.seconds > 0 else 0.0
-    print(f"{args.output}: {table.num_rows} designs ({run.skipped} from an earlier run, {run.evaluated} evaluated "
-          f"now in {run.seconds:.1f} s on {run.workers} workers, {rate:.1f} designs/s)")
+    print(summary_line(args.output, table.num_rows, run))
     print(f"  {sum(p is True for p in passed)} pass every check, {status.count('invalid')} cannot be built, "
           f"{status.count('error')} raised an unexpected error (column 'reason' says why)")
     # Grouped by the key the message names (its numbers differ from design to design).
@@ -145,15 +184,18 @@ def register(subparsers) -> None:
                               description="Vary design-file keys (section.key, the file's units; degrees for "
                                           "*_deg keys) over a grid or a sampled box and evaluate every design.")
     design_argument(p)
+    # The limit is design.sweep's MAX_DESIGNS (a test holds the two together; see --batch-size).
     p.add_argument("--vary", action="append", default=[], metavar="KEY=LOW:HIGH[:COUNT]",
                    help="a varied key: low:high:count for a grid (every combination), low:high for a box "
-                        "sampled with --samples (repeat for each key)")
-    p.add_argument("--samples", type=positive_int, help="designs drawn from the --vary boxes")
+                        "sampled with --samples (repeat for each key); a sweep has at most 10 000 000 "
+                        "designs: split a larger space into several sweeps")
+    p.add_argument("--samples", type=positive_int,
+                   help="designs drawn from the --vary boxes (at most 10 000 000)")
     p.add_argument("--method", choices=("grid", "sobol", "random"),
                    help="grid: every combination of the --vary grids; sobol: a Sobol sequence over the --vary "
                         "boxes; random: uniform random draws from them (default grid, or sobol when --samples "
                         "is given)")
-    p.add_argument("--seed", type=int, default=0, help="seed of the sampling (default 0)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the sampling, 0 or more (default 0)")
     p.add_argument("-o", "--output", type=Path, required=True,
                    help="Parquet dataset folder to write (one part per batch); an unfinished one is resumed")
     # The default is design.sweep's DEFAULT_BATCH_SIZE (a test holds the two together): importing

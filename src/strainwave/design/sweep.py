@@ -8,6 +8,12 @@ evaluated exactly as ``strainwave design`` would (:func:`strainwave.design.pipel
 flattened into one record: the varied inputs, every scalar key figure, each check's value, margin
 (where the check has one) and pass, and, for a design that cannot be built, the reason.
 
+:func:`make_spec` refuses, before any design is evaluated, a range whose ends break a rule of the
+varied key (those the file reader checks and the rack's own-value rules, which only building the
+rack checks, e.g. 0 < a_0 < 45 deg), a key the evaluation does not read (:data:`ANALYSE_ONLY_KEYS`),
+a negative seed and a sweep of more than :data:`MAX_DESIGNS` designs. A design that is valid at both
+ends of a range but cannot be built in between is a row with its reason.
+
 :func:`evaluate_batch` is the unit of work of a distributed sweep (one task evaluates hundreds of
 designs, so the scheduler's per-task overhead is spread over them). Storage and resuming live in
 :mod:`strainwave.design.sweep_store`. No equations of the paper here.
@@ -27,9 +33,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from strainwave import __version__
+from strainwave.design.asbuilt_files import Errors, Face, LoadSettings, section_keys
 from strainwave.design.files import design_from_dict
 from strainwave.errors import DesignError, GeometryError, UsageError
-from strainwave.geometry.rack import build_rack
+# The rack's own-value rules (0 < a_0 < 45 deg, positive heights and rounds): the file reader leaves
+# them to build_rack, so a sweep runs them itself to refuse a range's end before any work.
+from strainwave.geometry.rack import DoubleArcRackParams, StraightRackParams, build_rack, check_rack_values
 from strainwave.memory import retain_freed_memory
 
 METHODS = ("grid", "sobol", "random")
@@ -37,6 +46,19 @@ METHODS = ("grid", "sobol", "random")
 #: Designs per task by default: a few seconds of work, so Dask's ~1 ms per-task cost is negligible
 #: while a stopped sweep loses little and the progress bar still moves.
 DEFAULT_BATCH_SIZE = 200
+
+#: Most designs one sweep takes. The driver holds every design's point (8 bytes per varied key:
+#: 160 MB for 10 million designs over two keys, 320-520 MB while a grid or a Sobol sample is drawn),
+#: while a batch in flight costs it only ~40 kB of rows and ~3 MB of records: the points decide.
+#: A larger space is split into several sweeps (narrower ranges, each with its own -o).
+MAX_DESIGNS = 10_000_000
+
+#: Design-file keys only ``strainwave analyse`` reads (the as-built [errors], [load] and the face
+#: keys of [drive] for coning, docs/asbuilt.md): :func:`strainwave.design.pipeline.evaluate` never
+#: looks at them, so varying one would change no column of a sweep.
+ANALYSE_ONLY_KEYS = frozenset(
+    [f"errors.{k}" for k in section_keys(Errors)] + [f"load.{k}" for k in section_keys(LoadSettings)]
+    + [f"drive.{k}" for k in section_keys(Face)])
 
 _VARY = re.compile(r"^(?P<key>[A-Za-z_][\w]*\.[A-Za-z_]\w*)=(?P<range>[^=]+)$")
 
@@ -102,10 +124,23 @@ def _with_values(base: dict, values: dict) -> dict:
     return data
 
 
+def check_value_rules(data: dict) -> None:
+    """Raise DesignError where ``data`` breaks a design-file rule: those :func:`design_from_dict`
+    checks and, for a rack, its own-value rules that only building the rack checks otherwise. Whether
+    the geometry can be built (a pointed tooth, arcs that cannot share a tangent) is not a rule."""
+    design = design_from_dict(data)
+    if isinstance(design.rack, (DoubleArcRackParams, StraightRackParams)):
+        check_rack_values(design.rack)
+
+
 def _typed_axis(base: dict, axis: Axis) -> Axis:
-    """The axis checked against the base file: the key is a number the file takes, whole-number keys
-    get whole-number ends, and each end (the other keys at their base values) passes the file's rules.
-    Whether the geometry can be built there is the sweep's to find out (see :func:`end_warnings`)."""
+    """The axis checked against the base file: the key is a number the file takes and the sweep's
+    evaluation reads, whole-number keys get whole-number ends, and each end (the other keys at their
+    base values) passes the file's rules (:func:`check_value_rules`). Whether the geometry can be
+    built there is the sweep's to find out (see :func:`end_warnings`)."""
+    if axis.key in ANALYSE_ONLY_KEYS:
+        raise UsageError(f"--vary {axis.text}: {axis.key} is read by `strainwave analyse` only (the drive as "
+                         "built), not by the sweep's evaluation: varying it would change no column")
     section, name = axis.key.split(".")
     current = base.get(section, {}).get(name) if isinstance(base.get(section), dict) else None
     if isinstance(current, (str, bool)):
@@ -125,7 +160,7 @@ def _typed_axis(base: dict, axis: Axis) -> Axis:
     typed = Axis(axis.key, axis.low, axis.high, axis.count, integer)
     for end in dict.fromkeys((axis.low, axis.high)):
         try:
-            design_from_dict(_with_values(base, {axis.key: int(end) if integer else end}))
+            check_value_rules(_with_values(base, {axis.key: int(end) if integer else end}))
         except DesignError as exc:
             raise UsageError(f"--vary {axis.text}: at {axis.key} = {end:g}, {exc}") from None
     return typed
@@ -205,7 +240,11 @@ def make_spec(base: dict, vary: list[str], method: str = "grid", samples: int | 
         raise UsageError(f"--method must be one of {', '.join(METHODS)}, got {method!r}")
     if batch_size < 1:
         raise UsageError(f"--batch-size must be at least 1, got {batch_size}")
-    design_from_dict(base)                          # the base file itself must be valid
+    # NumPy's and SciPy's generators refuse a negative seed, but only when the points are drawn,
+    # after the sweep's folder is written: refuse it here, whatever the method.
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise UsageError(f"--seed must be a whole number from 0 up, got {seed}")
+    check_value_rules(base)                         # the base file itself must be valid
     axes = [parse_vary(v) for v in vary]
     seen = set()
     for a in axes:
@@ -225,8 +264,20 @@ def make_spec(base: dict, vary: list[str], method: str = "grid", samples: int | 
         for a in axes:
             if a.count is not None:
                 raise UsageError(f"--vary {a.text}: --method {method} samples a box; give low:high without a count")
+    check_size(axes, method, samples)
     spec = SweepSpec(base, tuple(_typed_axis(base, a) for a in axes), method, samples, seed, batch_size)
     return spec
+
+
+def check_size(axes, method: str, samples: int | None) -> None:
+    """Refuse a sweep of more than :data:`MAX_DESIGNS` designs (before its points are drawn)."""
+    size = math.prod(a.count for a in axes) if method == "grid" else samples
+    if size > MAX_DESIGNS:
+        what = ("--vary " + " --vary ".join(a.text for a in axes) + f": the grid has {size:,} designs"
+                if method == "grid" else f"--samples {samples}: {size:,} designs")
+        raise UsageError(f"{what}, more than a sweep's limit of {MAX_DESIGNS:,} (the driver "
+                         "holds every design's point in memory): split the space into several sweeps (narrower "
+                         "ranges or fewer points, each with its own -o)")
 
 
 def end_warnings(spec: SweepSpec) -> list[str]:

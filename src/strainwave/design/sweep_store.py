@@ -52,31 +52,46 @@ def finished_batches(out: Path, spec: SweepSpec) -> set[int]:
     return {b for b in range(spec.batches) if part_path(out, b).exists()}
 
 
-def open_store(out: Path, spec: SweepSpec, force: bool = False) -> set[int]:
-    """Make ``out`` ready for ``spec`` and return the batches already done there.
+def _other_sweep(out: Path, spec: SweepSpec) -> tuple[bool, str | None]:
+    """(whether ``out`` is a non-empty folder that does not hold ``spec``'s sweep, the digest of the
+    sweep it holds or None)."""
+    if not (out.is_dir() and any(out.iterdir())):
+        return False, None
+    try:
+        old = json.loads((out / MANIFEST).read_text(encoding="utf-8")).get("digest")
+    except (OSError, ValueError, AttributeError):   # no manifest, or not one a sweep wrote: not a sweep
+        old = None
+    return old != spec.digest(), old
 
-    Refuses a path that is a file, a folder that holds something else, or a sweep of another spec
-    (unless ``force``, which starts over).
-    """
-    manifest = out / MANIFEST
+
+def check_store(out: Path, spec: SweepSpec, force: bool = False) -> set[int]:
+    """Refuse ``out`` for ``spec``, writing nothing: a path that is a file, a folder that holds
+    something else, or a sweep of another spec (unless ``force``, which starts over). Returns the
+    batches already done there (none when ``force`` is to start over)."""
     if out.exists() and not out.is_dir():
         raise UsageError(f"{out} is a file; a sweep writes a folder of Parquet parts; choose another -o")
-    if out.is_dir() and any(out.iterdir()):
-        old = json.loads(manifest.read_text(encoding="utf-8")).get("digest") if manifest.exists() else None
-        if old != spec.digest():
-            if not force:
-                raise UsageError(
-                    f"{out} holds a different sweep (spec {old}, this one {spec.digest()}): a sweep resumes only "
-                    "with the same base file and options; choose another -o or pass --force to start over"
-                    if old else f"{out} exists and is not a sweep; choose another -o or pass --force")
-            for p in out.glob("part-*.parquet"):
-                p.unlink()
+    other, old = _other_sweep(out, spec)
+    if other and not force:
+        raise UsageError(
+            f"{out} holds a different sweep (spec {old}, this one {spec.digest()}): a sweep resumes only "
+            "with the same base file and options; choose another -o or pass --force to start over"
+            if old else f"{out} exists and is not a sweep; choose another -o or pass --force")
+    return set() if other or not out.is_dir() else finished_batches(out, spec)
+
+
+def open_store(out: Path, spec: SweepSpec, force: bool = False) -> set[int]:
+    """Make ``out`` ready for ``spec`` and return the batches already done there (refusals:
+    :func:`check_store`; ``force`` removes another sweep's parts)."""
+    check_store(out, spec, force)
+    if _other_sweep(out, spec)[0]:
+        for p in out.glob("part-*.parquet"):
+            p.unlink()
     out.mkdir(parents=True, exist_ok=True)
     text = json.dumps({"digest": spec.digest(), "designs": spec.size, "batches": spec.batches,
                        "spec": spec.as_dict()}, indent=1)
     tmp = out / f".{MANIFEST}.tmp"
     tmp.write_text(text, encoding="utf-8")
-    os.replace(tmp, manifest)
+    os.replace(tmp, out / MANIFEST)
     return finished_batches(out, spec)
 
 

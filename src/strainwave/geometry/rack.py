@@ -157,7 +157,10 @@ def build_rack(params) -> Rack:
     raise DesignError("rack.type", f"unknown rack parameters {type(params).__name__}")
 
 
-def _common_checks(p) -> None:
+def check_rack_values(p) -> None:
+    """The rules every rack's own values obey, whatever its family (0 < a_0 < 45 deg, positive module,
+    heights and rounds): DesignError naming the key. build_rack applies them; a sweep applies them to
+    the ends of its ranges before any work."""
     _check_positive(p.module, "drive.module")
     if not (0 < p.pressure_angle < math.radians(45)):
         raise DesignError("rack.pressure_angle_deg",
@@ -171,7 +174,7 @@ def _common_checks(p) -> None:
 
 
 def _build_double_arc(p: DoubleArcRackParams) -> Rack:
-    _common_checks(p)
+    check_rack_values(p)
     _check_positive(p.convex_radius, "rack.convex_radius")
     _check_positive(p.concave_radius, "rack.concave_radius")
     for key, value in (("rack.convex_center_shift", p.convex_center_shift),
@@ -295,7 +298,7 @@ def _build_double_arc(p: DoubleArcRackParams) -> Rack:
 
 
 def _build_straight(p: StraightRackParams) -> Rack:
-    _common_checks(p)
+    check_rack_values(p)
     a0 = p.pressure_angle
     ca, sa = math.cos(a0), math.sin(a0)
     m = p.module
