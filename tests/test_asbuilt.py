@@ -358,7 +358,7 @@ def test_help_gives_the_ranges_and_a_negative_lost_motion_is_called_an_overlap(c
     with pytest.raises(SystemExit):
         main(["analyse", "--help"])
     text = " ".join(capsys.readouterr().out.split())
-    assert "1 to 41 (default 3)" in text and "1 to 64 (default 4)" in text and "0 to 1e6 N m" in text
+    assert "1 to 41 (default 3)" in text and "1 to 64 (default 4)" in text and "0 to 1e7 N m" in text
     assert main(["analyse", "examples/paper-90-as-built.toml", "--steps", "1", "--torque", "0"]) == 0
     out = capsys.readouterr().out
     line = next(x for x in out.splitlines() if x.strip().startswith("lost motion"))

@@ -204,8 +204,9 @@ def register(sub) -> None:
     p = sub.add_parser("analyse", help="the drive as built: backlash, transmission error, sections, load")
     design_argument(p)
     top = limits.LOAD_BOUNDS["torque_nm"][1]         # the design file's bound on [load] torque_nm
+    top_text = f"{top:.0e}".replace("e+0", "e")       # "1e7", as a person writes it
     p.add_argument("--torque", type=float_in(0.0, top), default=None, metavar="N_M",
-                   help=f"output torque for the load sharing, 0 to {top:g} N m (0: none); default [load] torque_nm")
+                   help=f"output torque for the load sharing, 0 to {top_text} N m (0: none); default [load] torque_nm")
     p.add_argument("--sections", type=int_in(1, 41, "face-width sections"), default=None, metavar="N",
                    help=f"face-width sections, 1 to 41 (default {DEFAULT_SECTIONS}), evenly from the rear face to the "
                         "front, with the main section added where they miss it; needs [drive] face_width and cup_length")
