@@ -430,6 +430,15 @@ def test_page_follows_a_change_shows_a_bad_value_and_saves(server, tmp_path):
         page.locator('input[name="rack.addendum"]').fill("0.3675")
         page.wait_for_function("window.designer.error === null && !window.designer.inflight", timeout=20_000)
         assert message.inner_text() == ""
+        # A value the page refuses itself (not an integer) is said like the server's refusals: the
+        # banner names it, the results are greyed as the last good design's, the status says so.
+        page.locator('input[name="drive.flexspline_teeth"]').fill("259.5")
+        assert "drive.flexspline_teeth: must be an integer" in page.locator("#design-error").inner_text()
+        assert page.evaluate("document.querySelector('#results').classList.contains('stale')")
+        assert page.locator("#status").inner_text() == "not evaluated"
+        page.locator('input[name="drive.flexspline_teeth"]').fill("260")
+        page.wait_for_function("window.designer.error === null && !window.designer.inflight", timeout=20_000)
+        assert not page.locator("#design-error").is_visible()
         shown = {f["key"]: f["value"] for f in page.evaluate("window.designer.view.key_figures")}
 
         # Save into the output folder; the file reads back and `strainwave design` gives the same figures.

@@ -5,7 +5,7 @@
 
 const $ = (sel, root = document) => root.querySelector(sel);
 const state = {
-  schema: null, design: null, view: null, pinned: null, error: null,
+  schema: null, design: null, view: null, pinned: null, error: null, invalid: null,
   inflight: false, pending: false, seq: 0, changedAt: null, latency: [], timing: [],
 };
 window.designer = state;   // the browser test reads latencies here
@@ -44,6 +44,7 @@ function decimalsOf(step) { return Math.max(0, Math.min(8, -Math.floor(Math.log1
 // ------------------------------------------------------------------------------------ evaluation
 
 function changed() {
+  state.invalid = null;
   state.changedAt = performance.now();
   state.seq += 1;
   if (state.inflight) { state.pending = true; return; }
@@ -61,6 +62,8 @@ async function evaluateNow() {
   catch (e) { r = {ok: false, data: {error: {key: "", line: "the server does not answer: " + e}}}; }
   marks.parsed = performance.now();
   if (r.ok) showView(r.data, marks); else showError(r.data.error || {key: "", line: "unexpected answer " + r.status});
+  // A value refused on the page since this request went out: the answer is for the design before it.
+  if (state.invalid) showError(state.invalid);
   marks.drawn = performance.now();
   if (seq === state.seq) {
     await afterPaint();
@@ -74,7 +77,7 @@ async function evaluateNow() {
                        plots: marks.drawn - (marks.applied || marks.drawn), paint: done - marks.drawn,
                        evaluate: r.ok ? ev.evaluate_ms : null, server: r.ok ? ev.server_ms : null, handler: marks.handler,
                        bytes: marks.bytes});
-    if (r.ok) setStatus(ev.passed ? "pass" : "fail",
+    if (r.ok && !state.invalid) setStatus(ev.passed ? "pass" : "fail",
       `updated in ${ms.toFixed(0)} ms (server ${ev.server_ms.toFixed(0)} ms, of which evaluation ${ev.evaluate_ms.toFixed(0)} ms)`);
   }
   state.inflight = false;
@@ -138,6 +141,14 @@ function showError(err) {
   $("#results").classList.add("stale");
 }
 
+// A value the page refuses before sending (empty, not a number): nothing is evaluated, so the
+// results are the last good design's, said as for the server's refusals.
+function showInvalid(key, message) {
+  state.seq += 1;                      // an answer still in flight is for the design before
+  state.invalid = {key, line: `${key}: ${message}`, message};
+  showError(state.invalid);
+}
+
 function showView(view, marks) {
   clearErrors();
   state.error = null;
@@ -152,6 +163,11 @@ function showView(view, marks) {
     ? `${failed.length} of ${view.checks.length} checks fail: ${failed.map(c => c.name).join(", ")}`
     : `All ${view.checks.length} checks pass`;
   $("#title").textContent = view.name;
+  // The live checks judge the design as drawn; [errors] and [load] are the drive as built's.
+  const built = ["errors", "load"].filter(k => state.design[k] && Object.keys(state.design[k]).length);
+  $("#scope-note").hidden = !built.length;
+  $("#scope-note").textContent = built.length ? `The checks judge the design as drawn: its ${built.map(k => `[${k}]`).join(" and ")} ` +
+    "are read by “analyse as built” (backlash, interference and transmission error with them)." : "";
   renderChecks();
   renderFigures();
   const w = $("#warnings");
@@ -192,6 +208,7 @@ async function downloadToml() {
 }
 
 async function save(target) {
+  note("");
   let r = await api("/api/save", {design: state.design, target});
   if (r.status === 409 && confirm(`${r.data.exists} exists. Overwrite it?`))
     r = await api("/api/save", {design: state.design, target, overwrite: true});
@@ -205,6 +222,7 @@ async function openFile(file) {
   const r = await api("/api/parse", {text});
   if (!r.ok) return note(`${file.name}: ${r.data.error.line}`, "bad");
   loadDesign(r.data.design);
+  $("#source").textContent = `${file.name} (opened` + (state.schema.file ? `; save to file writes ${state.schema.file})` : ")");
   note(`opened ${file.name}`, "good");
 }
 
@@ -218,6 +236,7 @@ function jobBox(kind) {
 }
 
 async function startJob(kind) {
+  note("");
   const body = {kind, design: state.design};
   if (kind === "optimise") {
     body.method = $("#opt-method").value;

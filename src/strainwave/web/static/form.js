@@ -149,7 +149,7 @@ function fieldRow(sec, k) {
       if (auto.checked) {
         const guess = derivedValue(k);
         attach();
-        table[k.key] = guess ?? Number(input.value) ?? 0;
+        table[k.key] = guess ?? (input.value.trim() !== "" ? Number(input.value) : Number(slider.value));
         input.value = table[k.key];
       } else drop();
       syncEnabled();
@@ -168,23 +168,17 @@ function fieldRow(sec, k) {
   syncEnabled();
   input.addEventListener("input", () => {
     const text = input.value.trim();
-    const err = $(".error", row);
     if (isList) {
       const values = text.split(/[\s,;]+/).filter(Boolean).map(Number);
-      if (!values.length || values.some(x => !isFinite(x))) {
-        err.textContent = "numbers, separated by commas"; row.classList.add("bad"); return;
-      }
+      if (!values.length || values.some(x => !isFinite(x))) return showInvalid(row.dataset.key, "numbers, separated by commas");
       attach();
       table[k.key] = values;
       changed();
       return;
     }
     const v = Number(text);
-    if (text === "" || !isFinite(v) || (k.kind === "int" && !Number.isInteger(v))) {
-      err.textContent = text === "" ? "enter a value" : (k.kind === "int" ? "must be an integer" : "must be a number");
-      row.classList.add("bad");
-      return;
-    }
+    if (text === "" || !isFinite(v) || (k.kind === "int" && !Number.isInteger(v)))
+      return showInvalid(row.dataset.key, text === "" ? "enter a value" : (k.kind === "int" ? "must be an integer" : "must be a number"));
     attach();
     setValue(table, k.key, v);
     if (slider.max !== "" && (v < +slider.min || v > +slider.max)) {

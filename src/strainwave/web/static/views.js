@@ -37,8 +37,9 @@ function renderFigures() {
     const pf = p && p.key_figures.find(x => x.key === f.key);
     return `<tr><td>${f.label}</td><td class="v">${fmt(f.value, f.unit)}</td>${p ? `<td class="v pin">${pf ? fmt(pf.value, pf.unit) : ""}</td>` : ""}</tr>`;
   }).join("");
-  const iv = v.contact_intervals_deg.map(([a, b]) => `${a.toFixed(2)}–${b.toFixed(2)}°`).join(", ") || "none";
-  setHTML($("#figures"), head + rows + `<tr><td>contact intervals φ</td><td class="v" colspan="${p ? 2 : 1}">${iv}</td></tr>`);
+  const intervals = x => x.contact_intervals_deg.map(([a, b]) => `${a.toFixed(2)}–${b.toFixed(2)}°`).join(", ") || "none";
+  setHTML($("#figures"), head + rows + `<tr><td>contact intervals φ</td><td class="v">${intervals(v)}</td>` +
+    (p ? `<td class="v pin">${intervals(p)}</td>` : "") + "</tr>");
   const d = v.derived;
   $("#derived").textContent = `ratio ${d.ratio.toFixed(1)} · r2 ${d.r2.toFixed(4)} · r_aR ${d.r_aR.toFixed(4)} · r_G ${d.r_G.toFixed(4)} · r_aG ${d.r_aG.toFixed(4)} mm · m(Z_G−Z_R)/2 = ${d.nominal_w0.toPrecision(4)} mm`;
 }
