@@ -23,6 +23,8 @@ PART_COLOURS = {
     "FS root fillet": "#9467bd",
     "FS dedendum": "#1f77b4",
     "FS involute": "#2ca02c",
+    "FS flank line": "#bcbd22",       # the common-tangent family's straight flank (as the involute's place)
+    "FS imported flank": "#8a6d00",
     "FS addendum": "#d62728",
     "FS tip round": "#ff7f0e",
     "FS tip land": "#e377c2",

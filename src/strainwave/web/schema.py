@@ -54,7 +54,7 @@ SECTIONS = (("drive", "Drive"), ("wave_generator", "Wave generator"),
 OPTIONAL_TABLES = ("material", *ASBUILT_SECTIONS)
 
 PARAMS: dict[str, Param] = {
-    "drive.flexspline_teeth": Param("FS teeth", "Z_R", "", f"integer, 1 to {L.MAX_TEETH}", (60, 600, 2)),
+    "drive.flexspline_teeth": Param("FS teeth", "Z_R", "", f"integer, 1 to {L.MAX_TEETH}; Z_G follows, keeping Z_G - Z_R", (60, 600, 2)),
     "drive.circular_spline_teeth": Param("CS teeth", "Z_G", "", f"Z_G - Z_R positive and even, Z_G <= {L.MAX_TEETH}", (2, 8, 2),
                                          "fs_teeth"),
     "drive.module": Param("module", "m", "mm", f"0 < m <= {L.MAX_MODULE_MM:g}", (0.1, 2.0, 0.01)),

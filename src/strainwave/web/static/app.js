@@ -34,7 +34,7 @@ function fmt(v, unit) {
   if (v === null || v === undefined) return "n/a";
   if (typeof v === "boolean") return v ? "yes" : "no";
   if (typeof v !== "number") return String(v);
-  if (unit === "mm" && Math.abs(v) < 0.01 && v !== 0) return (v * 1e3).toPrecision(4) + " µm";
+  if (unit === "mm" && Math.abs(v) < 0.01) return v === 0 ? "0 µm" : (v * 1e3).toPrecision(4) + " µm";
   const s = Math.abs(v) >= 1e4 || (Math.abs(v) < 1e-3 && v !== 0) ? v.toExponential(3) : v.toPrecision(5);
   return s.replace(/(\.\d*?)0+($|e)/, "$1$2").replace(/\.($|e)/, "$1") + (unit && unit !== "mm" ? " " + unit : unit ? " mm" : "");
 }

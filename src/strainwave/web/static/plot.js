@@ -24,7 +24,7 @@ function niceTicks(lo, hi, count) {
 
 function fmtTick(v, ticks) {
   const step = ticks.length > 1 ? Math.abs(ticks[1] - ticks[0]) : Math.abs(v) || 1;
-  const d = Math.max(0, Math.min(6, -Math.floor(Math.log10(step) + 1e-9)));
+  const d = Math.max(0, Math.min(10, -Math.floor(Math.log10(step) + 1e-9)));
   return v.toFixed(d);
 }
 
@@ -190,6 +190,11 @@ class Chart {
       ev.preventDefault();
       const [px, py] = at(ev), f = Math.exp(ev.deltaY * 0.0015);
       const [x0, x1, y0, y1] = this.range;
+      // Between a millionth and a hundred times the home view: beyond, the ticks could not tell their
+      // values apart, or the data would shrink to a dot.
+      const home = (this.opts.home && this.opts.home()) || this._data();
+      const span = Math.max(x1 - x0, y1 - y0) * f, homeSpan = Math.max(home[1] - home[0], home[3] - home[2]);
+      if (span < 1e-6 * homeSpan || span > 100 * homeSpan) return;
       this.view = [px + (x0 - px) * f, px + (x1 - px) * f, py + (y0 - py) * f, py + (y1 - py) * f];
       this.render();
     }, {passive: false});

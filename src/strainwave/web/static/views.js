@@ -84,7 +84,7 @@ function teethLayers(t, pinned) {
       if (j !== i) out.push({xy: place(thin, P.turn[j], P.x[j], P.y[j]), color: "#c9c9c9", width: 0.7, noFit: true});
   }
   for (const row of t.fs)
-    out.push({xy: place(row.xy, P.turn[i], P.x[i], P.y[i]), color: pinned ? PIN : (t.colours[row.part] || "#d62728"),
+    out.push({xy: place(row.xy, P.turn[i], P.x[i], P.y[i]), color: pinned ? PIN : (t.colours[row.part] || "#555555"),
               width: pinned ? 1.2 : 1.8, dash: pinned ? "4 3" : "", name: pinned ? "pinned CS / FS" : row.part, noFit: true});
   return out;
 }
