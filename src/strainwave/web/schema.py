@@ -165,6 +165,12 @@ STARTING = {
 }
 
 
+def _significant(x: float) -> float:
+    """``x`` to the 9 significant digits the tables carry: a product's float tail (0.49332562992)
+    would fill the field with noise."""
+    return float(f"{x:.9g}")
+
+
 def starting(data: dict) -> dict[str, dict]:
     """{type: first table values} for ``data``'s module and w_0 (left out where ``data`` lacks them)."""
     drive = data.get("drive", {}) if isinstance(data, dict) else {}
@@ -178,7 +184,7 @@ def starting(data: dict) -> dict[str, dict]:
         scale = {"module": m, "w0": w0, "": 1.0}[basis]
         if scale is None:
             continue
-        out[type_name] = {k: [round(x * scale, 12) for x in v] if isinstance(v, list) else round(v * scale, 12)
+        out[type_name] = {k: [_significant(x * scale) for x in v] if isinstance(v, list) else _significant(v * scale)
                           for k, v in values.items()}
     return out
 
