@@ -237,6 +237,10 @@ function jobBox(kind) {
 
 async function startJob(kind) {
   note("");
+  // A report, exports or an analysis of a design that cannot be built would only fail later (the
+  // optimiser may still start from one: its first step can mend it).
+  const refused = state.invalid || (kind !== "optimise" && state.error);
+  if (refused) return note(`${kind}: the design cannot be evaluated (${refused.line}); fix it first`, "bad");
   const body = {kind, design: state.design};
   if (kind === "optimise") {
     body.method = $("#opt-method").value;
