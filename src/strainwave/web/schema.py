@@ -204,6 +204,19 @@ def _wave_generators() -> tuple[dict, dict, set]:
     return {t: ("type", *m.KEYS) for t, m in modules.items()}, kinds, optional
 
 
+def _generators_setting_w0() -> list[str]:
+    """The wave generators whose own data set w_0 (a Fourier series, a measured curve): with one of them
+    [drive] max_radial_deformation is left out (the parser refuses a different value)."""
+    try:
+        from strainwave.drive.generators import registry
+        from strainwave.drive.generators.base import GeneratorSpec
+    except ImportError:
+        return []
+    return [t for t, m in registry().items()
+            if any(isinstance(c, type) and issubclass(c, GeneratorSpec) and c.deformation_of is not GeneratorSpec.deformation_of
+                   for c in vars(m).values())]
+
+
 def _tooth_families() -> dict[str, tuple[str, dict, set]]:
     """{type: (section, {key: kind}, optional keys)} of every tooth family."""
     try:
@@ -272,6 +285,7 @@ def describe() -> dict:
         variants = wg_variants if group == "wave_generator" else {}
         out.append({"section": group, "heading": heading, "keys": _keys(group, *kinds[group], tuple(variants)),
                     "variants": {t: list(k) for t, k in variants.items()},
+                    "sets_deformation": _generators_setting_w0() if group == "wave_generator" else [],
                     "type_sections": {t: group for t in variants},
                     "type_default": "four-force" if variants else None,
                     "optional_table": group in OPTIONAL_TABLES})

@@ -95,6 +95,9 @@ function fieldRow(sec, k) {
         leftTables[table.type ?? sec.type_default] = JSON.parse(JSON.stringify(table));
         const section = (sec.type_sections || {})[sel.value] || k.section;
         if (section !== k.section) delete state.design[k.section];
+        // A generator that sets w_0 itself (Fourier, measured): [drive] w_0 is left out, as the parser asks.
+        if ((sec.sets_deformation || []).includes(sel.value) && state.design.drive)
+          delete state.design.drive.max_radial_deformation;
         const kept = leftTables[sel.value];
         if (kept) state.design[section] = JSON.parse(JSON.stringify(kept));
         else {
