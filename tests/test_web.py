@@ -64,6 +64,14 @@ def test_schema_describes_every_key_the_parser_takes(served):
     a0 = next(k for k in tooth["keys"] if k["key"] == "pressure_angle_deg" and k["section"] == "rack")
     assert (a0["symbol"], a0["unit"], a0["kind"]) == ("a_0", "deg", "float")
     assert schema["design"]["rack"]["pressure_angle_deg"] == 16.5
+    # The generators whose own data set w_0, which the page leaves [drive] w_0 out for: each really
+    # does (its spec's deformation_of gives a number), the others do not.
+    from strainwave.design.files import design_from_dict
+    assert sections["wave_generator"]["sets_deformation"] == ["fourier", "measured"]
+    fourier = design_from_dict({**{k: v for k, v in schema["design"].items() if k != "wave_generator"},
+                                "drive": {k: v for k, v in schema["design"]["drive"].items() if k != "max_radial_deformation"},
+                                "wave_generator": {"type": "fourier", "coefficients": [0.3, 0.01]}})
+    assert fourier.drive.max_radial_deformation == pytest.approx(0.31)
 
 
 def test_form_has_the_pancake_flag_and_the_material(served):
