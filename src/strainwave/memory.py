@@ -6,7 +6,7 @@ unmapped when freed, so every evaluation faults its ~10 MB of temporaries in aga
 (about 2400 page faults on the example). On this project's machines that cost 10-15 % of an
 evaluation in the main thread and up to half of it in a worker thread (the web server's and Dask's):
 59 against 109 ms median on the example in a thread pool (benchmarks/bench_evaluate.py
-``--thread``). :func:`retain_freed_memory` raises the mmap threshold and the trim threshold, so
+``--compare-allocator`` times the two settings in turn). :func:`retain_freed_memory` raises the mmap threshold and the trim threshold, so
 freed temporaries stay in the heap and the next evaluation reuses them; the process keeps its peak
 heap (tens of MB) instead of returning it between evaluations.
 
@@ -31,8 +31,9 @@ TRIM_THRESHOLD_BYTES = 256 * 1024 * 1024
 def retain_freed_memory() -> bool:
     """Make glibc keep freed blocks for reuse (see the module doc); True where it was set.
 
-    Called once per process by the commands and workers that evaluate designs over and over
-    (``serve``, ``sweep``'s batches, ``optimise``); later calls do nothing.
+    Called by every command once its options are parsed (cli.main), by the web application and its
+    sensitivity worker, and by each sweep batch (a Dask worker of any cluster); later calls in the
+    same process do nothing.
     """
     name = ctypes.util.find_library("c")
     if not name:

@@ -136,8 +136,8 @@ def checks_table(before, after) -> str:
     """The checks of two evaluations side by side (limits in modules written as m_n)."""
     from strainwave.design.optimise.candidates import LINE_WIDTH
     lines = [f"  {'check':22s} {'before':>13s} {'':4s} {'after':>13s} {'':4s} limit"]
+    ok = {"pass": "ok", "FAIL": "FAIL", "n/a": "n/a"}
     for b, a in zip(before.checks, after.checks):
-        ok = {"pass": "ok", "FAIL": "FAIL", "n/a": "n/a"}
         head = (f"  {b.name:22s} {_fmt(b.value):>13s} {ok[b.verdict]:4s} "
                 f"{_fmt(a.value):>13s} {ok[a.verdict]:4s} ")
         # The limit's words wrapped in their column, not cut off at the line width.

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 
-from strainwave.meshing.checks import Check, at_least, at_most
+from strainwave.meshing.checks import Check, at_least, at_most, not_applicable
 from strainwave.meshing.double_envelope import EnvelopeGap
 from strainwave.meshing.conjugate import CORNER, Conjugate
 
@@ -85,7 +85,7 @@ def _gap_checks(design, gap: EnvelopeGap, gap_corner: EnvelopeGap, applicable: b
     a, m = design.analysis, design.drive.module
     ids = (("ea_contains_ed", "E_A contains E_D"), ("double_envelope_gap", "double-envelope gap"))
     if not applicable:
-        return [Check(i, n, None, None, None, True, "n/a", "mm", note) for i, n in ids]
+        return [not_applicable(i, n, "mm", note) for i, n in ids]
     if not (math.isfinite(gap.addendum_outside) and math.isfinite(gap_corner.addendum_outside)):
         note = "E_A and E_D do not both reach the CS addendum zone [r_aG, r_G]: no double conjugacy"
         return [Check(i, n, None, None, None, False, "both envelopes in [r_aG, r_G]", "mm", note) for i, n in ids]
@@ -103,7 +103,7 @@ def _round_checks(shape, round_min: float) -> list[Check]:
     ids = {"tip round R_a": "tip_round", "root round R_f": "root_round"}
     if not shape.rounds:
         note = "not applicable: the tooth family has no tip and root rounds"
-        return [Check(i, n, None, None, None, True, "n/a", "mm", note) for n, i in ids.items()]
+        return [not_applicable(i, n, "mm", note) for n, i in ids.items()]
     return [at_least(ids.get(name, name.replace(" ", "_")), name, radius, round_min, "mm",
                      f"> 0.4 m = {round_min:.4f} mm", strict=True) for name, radius in shape.rounds]
 
@@ -129,8 +129,7 @@ def design_checks(design, shape, figures: dict, gap: EnvelopeGap, gap_corner: En
                          "generated FS profile does not fold (value: parts that fold)", "count",
                          ", ".join(fs.undercut))
     else:
-        undercut = Check("no_undercut", "no undercut", None, None, None, True, "n/a", "count",
-                         "not applicable: the FS tooth is given, not generated")
+        undercut = not_applicable("no_undercut", "no undercut", "count", "not applicable: the FS tooth is given, not generated")
     return [
         at_least("fs_tip_thickness", "FS tip thickness", figures["fs_tip_thickness_mm"], 0.2 * m, "mm",
                  f">= 0.2 m = {0.2 * m:.4f} mm"),

@@ -267,10 +267,12 @@ def _cs_tip_theta(wall: CSWall, drive) -> float:
                 f"the CS wall never comes down to its tip circle r_aG = r_G - h_n/2 = {r_tip:.4f} mm within the "
                 f"CS tooth (it is at {lowest:.4f} mm on the tooth's axis): the CS tooth would be pointed; reduce "
                 "h_n or w_0") from None
-        # The wall jumps across r_aG where one envelope ends and a deeper one takes over.
+        # The wall falls from its root (above r_aG) to `lowest` (below it) and no piece's ends bracket
+        # r_aG, so it jumps across r_aG between two pieces: where one envelope ends and a deeper one
+        # takes over.
         ends = [(float(a.radius(a.theta_end)), float(b.radius(b.theta_start)), a.source)
                 for a, b in zip(wall.pieces[:-1], wall.pieces[1:])]
-        high, low, source = next(((h, lo, src) for h, lo, src in ends if lo <= r_tip <= h), (lowest, lowest, "?"))
+        high, low, source = next((h, lo, src) for h, lo, src in ends if lo <= r_tip <= h)
         raise DesignError(
             "drive.max_radial_deformation",
             f"the CS wall steps from R {high:.4f} to {low:.4f} mm where the {source} envelope ends, past its tip "

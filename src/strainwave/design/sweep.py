@@ -9,8 +9,7 @@ flattened into one record: the varied inputs, every scalar key figure, each chec
 (where the check has one) and pass, and, for a design that cannot be built, the reason.
 
 :func:`make_spec` refuses, before any design is evaluated, a range whose ends break a rule of the
-varied key (those the file reader checks and the rack's own-value rules, which only building the
-rack checks, e.g. 0 < a_0 < 45 deg), a key the evaluation does not read (:data:`ANALYSE_ONLY_KEYS`),
+varied key (those the file reader checks, the rack's own values included, e.g. 0 < a_0 < 45 deg), a key the evaluation does not read (:data:`ANALYSE_ONLY_KEYS`),
 a negative seed and a sweep of more than :data:`MAX_DESIGNS` designs. A design that is valid at both
 ends of a range but cannot be built in between is a row with its reason.
 
@@ -36,9 +35,7 @@ from strainwave import __version__
 from strainwave.design.asbuilt_files import Errors, Face, LoadSettings, section_keys
 from strainwave.design.files import design_from_dict
 from strainwave.errors import DesignError, GeometryError, UsageError
-# The rack's own-value rules (0 < a_0 < 45 deg, positive heights and rounds): the file reader leaves
-# them to build_rack, so a sweep runs them itself to refuse a range's end before any work.
-from strainwave.geometry.rack import DoubleArcRackParams, StraightRackParams, build_rack, check_rack_values
+from strainwave.geometry.rack import build_rack
 from strainwave.memory import retain_freed_memory
 
 METHODS = ("grid", "sobol", "random")
@@ -124,19 +121,10 @@ def _with_values(base: dict, values: dict) -> dict:
     return data
 
 
-def check_value_rules(data: dict) -> None:
-    """Raise DesignError where ``data`` breaks a design-file rule: those :func:`design_from_dict`
-    checks and, for a rack, its own-value rules that only building the rack checks otherwise. Whether
-    the geometry can be built (a pointed tooth, arcs that cannot share a tangent) is not a rule."""
-    design = design_from_dict(data)
-    if isinstance(design.rack, (DoubleArcRackParams, StraightRackParams)):
-        check_rack_values(design.rack)
-
-
 def _typed_axis(base: dict, axis: Axis) -> Axis:
     """The axis checked against the base file: the key is a number the file takes and the sweep's
     evaluation reads, whole-number keys get whole-number ends, and each end (the other keys at their
-    base values) passes the file's rules (:func:`check_value_rules`). Whether the geometry can be
+    base values) passes the file's rules (:func:`design_from_dict`, the rack's own values included). Whether the geometry can be
     built there is the sweep's to find out (see :func:`end_warnings`)."""
     if axis.key in ANALYSE_ONLY_KEYS:
         raise UsageError(f"--vary {axis.text}: {axis.key} is read by `strainwave analyse` only (the drive as "
@@ -160,7 +148,7 @@ def _typed_axis(base: dict, axis: Axis) -> Axis:
     typed = Axis(axis.key, axis.low, axis.high, axis.count, integer)
     for end in dict.fromkeys((axis.low, axis.high)):
         try:
-            check_value_rules(_with_values(base, {axis.key: int(end) if integer else end}))
+            design_from_dict(_with_values(base, {axis.key: int(end) if integer else end}))
         except DesignError as exc:
             raise UsageError(f"--vary {axis.text}: at {axis.key} = {end:g}, {exc}") from None
     return typed
@@ -244,7 +232,7 @@ def make_spec(base: dict, vary: list[str], method: str = "grid", samples: int | 
     # after the sweep's folder is written: refuse it here, whatever the method.
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise UsageError(f"--seed must be a whole number from 0 up, got {seed}")
-    check_value_rules(base)                         # the base file itself must be valid
+    design_from_dict(base)                          # the base file itself must be valid
     axes = [parse_vary(v) for v in vary]
     seen = set()
     for a in axes:

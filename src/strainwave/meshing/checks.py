@@ -66,6 +66,11 @@ class Check:
 NOT_APPLICABLE = "n/a"
 
 
+def not_applicable(id: str, name: str, unit: str, note: str) -> Check:
+    """A check that does not apply to the design, ``note`` saying why: held as passed, shown as n/a."""
+    return Check(id, name, None, None, None, True, NOT_APPLICABLE, unit, note)
+
+
 def at_least(id: str, name: str, value: float, limit: float, unit: str, rule: str, strict: bool = False) -> Check:
     """A check value >= limit (> with ``strict``); margin value - limit."""
     ok = value > limit if strict else value >= limit

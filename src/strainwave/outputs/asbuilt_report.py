@@ -38,7 +38,7 @@ def asbuilt_section(ev) -> str:
         return ""
     result = analyse(ev.design, ev=ev)
     f = result.figures
-    overlap = lost_motion_note(f["lost_motion_arcsec"])
+    lost_note = lost_motion_note(f["lost_motion_arcsec"])
     rows = [("root clearance at the major axis", f"{fixed(f['root_clearance_um'])} um"),
             ("tip clearance at the major axis", f"{fixed(f['tip_clearance_um'])} um"),
             ("backlash (dead band) over a turn", f"{fixed(f['backlash_min_arcsec'])} .. {fixed(f['backlash_max_arcsec'])} arcsec"
@@ -46,7 +46,7 @@ def asbuilt_section(ev) -> str:
                 f"beyond the interference tolerance {f['interference_tolerance_um']:g} µm; a CS thickness allowance "
                 f"of {f['cs_thickness_allowance_to_clear_um']:.2f} µm clears it)" if f["interference_as_built"] else "")),
             ("lost motion (mean dead band)", f"{fixed(f['lost_motion_arcsec'])} arcsec"
-             + (f" ({overlap})" if overlap else "")),
+             + (f" ({lost_note})" if lost_note else "")),
             ("transmission error p-p (drive / reverse)",
              f"{fixed(f['transmission_error_pp_arcsec'], 4)} / {fixed(f['transmission_error_reverse_pp_arcsec'], 4)} arcsec"),
             (f"engaged teeth (within {f['engaged_clearance_um']:g} um)", f"{f['engaged_teeth_min']} .. {f['engaged_teeth_max']}")]

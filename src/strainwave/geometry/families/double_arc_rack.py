@@ -12,7 +12,7 @@ import math
 
 from strainwave.geometry.families.base import Family, FreeParameter, ToothShape, degrees, require_positive, require_rim
 from strainwave.geometry.generation import generate_fs
-from strainwave.geometry.rack import DoubleArcRackParams, build_rack
+from strainwave.geometry.rack import DoubleArcRackParams, build_rack, check_rack_values
 
 KEYS = {
     "type": str, "pressure_angle_deg": float, "addendum": float, "dedendum": float,
@@ -28,11 +28,13 @@ def parse(r: dict, drive, base_dir=None) -> DoubleArcRackParams:
                                  "convex_center_offset", "concave_center_offset", "tip_fillet_radius",
                                  "root_fillet_radius"])
     require_rim(drive, r["addendum"], "h_a")
-    return DoubleArcRackParams(
+    p = DoubleArcRackParams(
         drive.module, math.radians(r["pressure_angle_deg"]), r["addendum"], r["dedendum"],
         r["convex_radius"], r["concave_radius"], r["convex_center_shift"], r["concave_center_shift"],
         r.get("convex_center_offset"), r.get("concave_center_offset"), r.get("tip_fillet_radius"),
         r.get("root_fillet_radius"))
+    check_rack_values(p)            # 0 < a_0 < 45 deg and the rest, where the file is read
+    return p
 
 
 def to_table(p: DoubleArcRackParams) -> dict:

@@ -10,7 +10,7 @@ import math
 
 from strainwave.geometry.families.base import Family, FreeParameter, degrees, require_positive, require_rim
 from strainwave.geometry.families.double_arc_rack import build_rack_shape
-from strainwave.geometry.rack import StraightRackParams
+from strainwave.geometry.rack import StraightRackParams, check_rack_values
 
 KEYS = {"type": str, "pressure_angle_deg": float, "addendum": float, "dedendum": float,
         "tip_fillet_radius": float, "root_fillet_radius": float}
@@ -20,8 +20,10 @@ OPTIONAL = frozenset({"tip_fillet_radius", "root_fillet_radius"})
 def parse(r: dict, drive, base_dir=None) -> StraightRackParams:
     require_positive("rack", r, ["addendum", "dedendum", "tip_fillet_radius", "root_fillet_radius"])
     require_rim(drive, r["addendum"], "h_a")
-    return StraightRackParams(drive.module, math.radians(r["pressure_angle_deg"]), r["addendum"],
-                              r["dedendum"], r.get("tip_fillet_radius"), r.get("root_fillet_radius"))
+    p = StraightRackParams(drive.module, math.radians(r["pressure_angle_deg"]), r["addendum"],
+                           r["dedendum"], r.get("tip_fillet_radius"), r.get("root_fillet_radius"))
+    check_rack_values(p)            # 0 < a_0 < 45 deg and the rest, where the file is read
+    return p
 
 
 def to_table(p: StraightRackParams) -> dict:
