@@ -29,6 +29,8 @@ def test_design_json_and_csv(tmp_path, capsys):
     # The example's smallest clearance, a contact solved to -3.7e-12 mm, is not printed as "-0.0000 um".
     assert abs(data["figures"]["min_clearance_mm"]) < 1e-10
     assert re.search(r"min clearance -?\d\.\de-\d\d um \(numerically zero\)", text) and "-0.0000 um" not in text
+    # Limits in modules read as such, never as metres ("0.2 m = 0.0720 mm").
+    assert ">= 0.2 m_n = 0.0720 mm" in text and not re.search(r"\d m = ", text)
     for key in ("fs_tip_thickness_mm", "meshing_start_deg", "meshing_area_percent", "contact_percent",
                 "gap_addendum_outside_mm", "gap_dedendum_outside_mm", "interference", "min_clearance_mm",
                 "max_clearance_in_meshing_zone_mm", "edge_contact"):

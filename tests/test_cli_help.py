@@ -6,7 +6,8 @@ import re
 import pytest
 
 from strainwave.cli.main import build_parser
-from strainwave.cli.optimise import checks_table, in_modules, wrapped
+from strainwave.cli.optimise import checks_table, wrapped
+from strainwave.text import in_modules
 from strainwave.design.optimise.candidates import LINE_WIDTH
 
 MARKUP = re.compile(r"``|:func:|:mod:|:class:|\$|\\\\|\*\*|<[a-z]+>")

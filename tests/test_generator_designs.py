@@ -135,7 +135,7 @@ def test_pancake_drive_has_a_dynamic_spline_checked_as_the_cs(tmp_path, capsys):
     assert main(["design", str(path), "--json", str(out)]) == 0
     text = capsys.readouterr().out
     result = json.loads(out.read_text())
-    assert "dynamic spline (Z_D = Z_R = 260)" in text and text.count("\nChecks\n") == 2
+    assert "dynamic spline (Z_D = Z_R = 260)" in text and text.count("\nChecks (m_n: the module") == 2
     ds = result["dynamic_spline"]
     assert [c["name"] for c in ds["checks"]] == [c["name"] for c in result["checks"]]
     # The DS wall is the envelope under the ratio-1 motion: the brute-force swept boundary agrees.

@@ -6,6 +6,7 @@ No imports beyond the standard library, so that every layer (command line, outpu
 from __future__ import annotations
 
 import math
+import re
 
 
 def fixed(value: float | None, digits: int = 3, width: int = 0, plus: bool = False) -> str:
@@ -24,3 +25,10 @@ def fixed(value: float | None, digits: int = 3, width: int = 0, plus: bool = Fal
     if plus and not text.startswith("-"):
         text = "+" + text
     return f"{text:>{width}s}"
+
+
+def in_modules(text: str) -> str:
+    """``text`` with lengths in modules written "0.295 m_n", never a bare "m" (the paper's symbol of
+    the module, in the checks' rules) that reads as metres."""
+    text = re.sub(r"(?<![\w.])(-?\d+(?:\.\d+)?(?:e[-+]?\d+)?) ?m(?![\w/])", r"\1 m_n", text)
+    return re.sub(r"\] m(?![\w/])", "] m_n", text)

@@ -19,7 +19,7 @@ from strainwave.cli.analyse import modification_lines
 from strainwave.cli.common import Parser, _fmt, check_folder_writable, check_writable, design_argument, design_source, load_from_args
 from strainwave.errors import (EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_OK, DesignError, GeometryError,
                                UsageError, exit_codes_text)
-from strainwave.text import fixed
+from strainwave.text import fixed, in_modules
 
 #: Modules that add further subcommands (each has ``register(subparsers)``).
 COMMAND_MODULES: tuple[str, ...] = ("plot", "optimise", "export", "serve", "analyse", "sweep", "compare")
@@ -101,9 +101,11 @@ def summary(ev) -> str:
                  f"({f['min_clearance_part']}); largest clearance while meshing {fixed(f['max_clearance_in_meshing_zone_mm'] * 1e3, 3)} um")
     lines += modification_lines(ev)
     lines.append("")
-    lines.append("Checks")
+    # The rules write lengths in modules as the paper does ("0.2 m"); here as m_n, not to read as metres.
+    lines.append(f"Checks (m_n: the module, {dr.module:g} mm)")
     for c in ev.checks:
-        lines.append(f"  [{c.verdict:4s}] {c.name:22s} {_fmt(c.value):>14s}   {c.note if not c.applicable else c.rule}")
+        lines.append(f"  [{c.verdict:4s}] {c.name:22s} {_fmt(c.value):>14s}   "
+                     f"{c.note if not c.applicable else in_modules(c.rule)}")
     failed = sum(not c.passed for c in ev.checks)
     if failed:
         lines.append(f"  {failed} of {len(ev.checks)} checks fail: docs/readings.md says how each figure is read "

@@ -3,7 +3,6 @@ paper's loop or the global optimiser). Neither overwrites a file without ``--for
 
 from __future__ import annotations
 
-import re
 import textwrap
 
 from pathlib import Path
@@ -11,6 +10,7 @@ from pathlib import Path
 from strainwave.cli.common import UsageError, _fmt, check_writable, float_in, int_in
 from strainwave.design import limits
 from strainwave.errors import EXIT_NO_PASSING_DESIGN, EXIT_OK, DesignError
+from strainwave.text import in_modules
 
 
 #: Bounds of the optimiser's options: NumPy seeds are 32-bit here (SciPy's differential evolution
@@ -116,12 +116,6 @@ def _cmd_suggest(args) -> int:
     print(f"wrote {args.output}")
     return 0
 
-
-
-def in_modules(text: str) -> str:
-    """``text`` with lengths in modules written "0.295 m_n", never a bare "m" that reads as metres."""
-    text = re.sub(r"(?<![\w.])(-?\d+(?:\.\d+)?(?:e[-+]?\d+)?) ?m(?![\w/])", r"\1 m_n", text)
-    return re.sub(r"\] m(?![\w/])", "] m_n", text)
 
 
 def wrapped(text: str, indent: str = "  ", bullet: str = "", hang: int = 0) -> str:
