@@ -334,9 +334,20 @@ def test_cliffs_mark_the_jump_between_neighbours_only():
     assert not any(m.any() for m in cliffs(xs ** 2 + ys))      # a steepening slope has no cliff
 
 
-def test_sweep_plot_writes_maps_and_a_self_contained_page(tmp_path, capsys):
+def _synthetic_sweep(folder, records, *axes):
+    """A finished sweep folder holding ``records`` (one batch) over ``axes``."""
+    from strainwave.design.sweep import SweepSpec
     from strainwave.design.sweep_store import write_batch
-    from strainwave.design.sweep import SweepSpec, Axis
+    spec = SweepSpec({"name": "synthetic"}, axes, batch_size=len(records))
+    folder.mkdir()
+    (folder / "_sweep.json").write_text(json.dumps({"digest": spec.digest(), "designs": len(records), "batches": 1,
+                                                     "spec": spec.as_dict()}))
+    write_batch(folder, 0, records)
+    return folder
+
+
+def test_sweep_plot_writes_maps_and_a_self_contained_page(tmp_path, capsys):
+    from strainwave.design.sweep import Axis
     # A synthetic finished sweep (the figures' shapes are what matters here, not the gear).
     xs, ys = np.meshgrid(np.linspace(14, 20, 6), np.linspace(0.03, 0.12, 5), indexing="ij")
     records = []
@@ -350,13 +361,8 @@ def test_sweep_plot_writes_maps_and_a_self_contained_page(tmp_path, capsys):
                       "check.meshing_area.margin": a - 15, "check.meshing_area.passed": bool(a > 15),
                       "check.no_edge_contact.value": bool(e <= 0.05), "check.no_edge_contact.passed": bool(e > 0.05)})
         records.append(r)
-    spec = SweepSpec({"name": "synthetic"}, (Axis("rack.pressure_angle_deg", 14, 20, 6),
-                                              Axis("rack.convex_center_shift", 0.03, 0.12, 5)), batch_size=30)
-    sweep = tmp_path / "s.parquet"
-    sweep.mkdir()
-    (sweep / "_sweep.json").write_text(json.dumps({"digest": spec.digest(), "designs": 30, "batches": 1,
-                                                    "spec": spec.as_dict()}))
-    write_batch(sweep, 0, records)
+    sweep = _synthetic_sweep(tmp_path / "s.parquet", records, Axis("rack.pressure_angle_deg", 14, 20, 6),
+                             Axis("rack.convex_center_shift", 0.03, 0.12, 5))
     out = tmp_path / "maps"
     assert main(["sweep-plot", str(sweep), "-o", str(out)]) == 0
     written = capsys.readouterr().out
@@ -369,3 +375,62 @@ def test_sweep_plot_writes_maps_and_a_self_contained_page(tmp_path, capsys):
     assert "5 stretches on 5 grid lines, 3 cells at the median" in page
     assert "15 pass every check" in page and "6 cannot be built" in page
     assert main(["sweep-plot", str(sweep), "-o", str(out)]) == 2          # nothing overwritten without --force
+
+
+def test_sweep_plot_over_one_input_draws_curves_with_units(tmp_path, capsys):
+    from strainwave.design.sweep import Axis
+    # A synthetic sweep over a_0 alone: the containment margin (mm) crosses zero at a_0 = 15.5.
+    records = []
+    for k, a in enumerate(np.linspace(14, 17, 7)):
+        margin = 1e-4 * (15.5 - a)
+        records.append({"design_index": k, "rack.pressure_angle_deg": a, "status": "ok", "reason": None,
+                        "passed": bool(margin >= 0), "meshing_area_percent": 60 - a, "contact_percent": 30 - a,
+                        "check.ea_contains_ed.value": 5e-5 - margin, "check.ea_contains_ed.margin": margin,
+                        "check.ea_contains_ed.passed": bool(margin >= 0), "check.ea_contains_ed.unit": "mm"})
+    sweep = _synthetic_sweep(tmp_path / "one.parquet", records, Axis("rack.pressure_angle_deg", 14, 17, 7))
+    out = tmp_path / "curves"
+    assert main(["sweep-plot", str(sweep), "-o", str(out)]) == 0
+    written = capsys.readouterr().out
+    for f in ("feasible_rack_pressure_angle_deg.png", "checks_rack_pressure_angle_deg.svg", "pareto.png"):
+        assert (out / f).stat().st_size > 1000 and f in written
+    assert "__" not in written                   # no map of a_0 against itself
+    # 14, 14.5, 15, 15.5 pass (margin >= 0): one stretch of 4 cells, at least 1.5 deg wide, open below 14.
+    assert ("Along rack.pressure_angle_deg: 1 stretch of 4 cells (rack.pressure_angle_deg 14-15.5, width 1.5 .. "
+            "open (reaches the map's end))") in written
+    svg = (out / "checks_rack_pressure_angle_deg.svg").read_text()
+    assert "margin (µm)" in svg and "(a_0, deg)" in svg        # the margin in um, the input's symbol and unit
+
+
+def test_sweep_plot_refuses_a_sweep_with_nothing_built(tmp_path, capsys):
+    from strainwave.design.sweep import Axis
+    records = [{"design_index": k, "rack.pressure_angle_deg": a, "status": "invalid",
+                "reason": "rack.convex_center_offset: breaks the tangency"} for k, a in enumerate((14.0, 15.0))]
+    sweep = _synthetic_sweep(tmp_path / "none.parquet", records, Axis("rack.pressure_angle_deg", 14, 15, 2))
+    assert main(["sweep-plot", str(sweep), "-o", str(tmp_path / "maps")]) == 2
+    err = capsys.readouterr().err
+    assert "none of its 2 designs could be evaluated" in err and "rack.convex_center_offset" in err
+    assert not (tmp_path / "maps").exists()
+
+
+def test_sweep_map_scales_show_distinct_ticks_and_flat_margins():
+    from strainwave.outputs.sweep_style import distinct_format, is_flat, shown, symlog_ticks
+    # The interference margin, 0.1 um to within picometres: flat (below the figures' 1e-6 mm accuracy).
+    assert is_flat(np.array([9.99999e-5, 9.99977e-5, np.nan]), "mm")
+    assert not is_flat(np.array([1e-4, 1.02e-4]), "mm")
+    assert is_flat(np.array([62.59801, 62.59805]), "deg") and not is_flat(np.array([62.598, 62.599]), "deg")
+    fmt = distinct_format([0.0999990, 0.0999995, 0.1000000])
+    assert len({fmt % t for t in (0.0999990, 0.0999995, 0.1000000)}) == 3 and fmt == "%.6g"
+    assert symlog_ticks(1e-3, 1.0).tolist() == [-1.0, -0.1, -0.01, 0.0, 0.01, 0.1, 1.0]
+    assert symlog_ticks(1e-5, 10.0).tolist()[:2] == [-10.0, -1.0] and len(symlog_ticks(1e-5, 10.0)) == 9
+    assert shown(np.array([5e-5]), "mm")[1] == "µm" and shown(np.array([5e-5]), "mm")[0][0] == pytest.approx(0.05)
+
+
+def test_sweep_robustness_compares_length_margins_only():
+    import pyarrow as pa
+    from strainwave.outputs.sweep_grid import SweepData
+    table = pa.table({"design_index": [0, 1], "status": ["ok", "ok"], "passed": [True, True], "x": [0.0, 1.0],
+                      "check.a.margin": [2e-5, 3e-4], "check.a.passed": [True, True], "check.a.unit": ["mm", "mm"],
+                      "check.area.margin": [1e-6, 9.0], "check.area.passed": [True, True],
+                      "check.area.unit": ["%", "%"]})
+    # A meshing-area margin of 1e-6 % is not a smaller margin than 2e-5 mm: the units differ.
+    assert SweepData(table, ["x"]).robustness().tolist() == [2e-5, 3e-4]

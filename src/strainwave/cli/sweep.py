@@ -162,6 +162,12 @@ def _cmd_sweep_plot(args) -> int:
     out = args.out
     if out.exists() and not out.is_dir():
         raise UsageError(f"{out} exists and is not a folder")
+    status = table.column("status").to_pylist()
+    if "ok" not in status:
+        reasons = [r for r in table.column("reason").to_pylist() if r]
+        example = f" (column 'reason'; e.g. {reasons[0]})" if reasons else ""
+        raise UsageError(f"{args.sweep}: none of its {table.num_rows} designs could be evaluated{example}: "
+                         "there is nothing to map")
     from strainwave.outputs.sweep_plots import plot_sweep
     inputs = [a["key"] for a in manifest["spec"]["axes"]]
     if table.num_rows < manifest["designs"]:
@@ -170,12 +176,22 @@ def _cmd_sweep_plot(args) -> int:
     import numpy as np
     grids = {a["key"]: np.linspace(a["low"], a["high"], a["count"]) for a in manifest["spec"]["axes"]
              if a["count"] is not None}
-    paths, summaries = plot_sweep(table, inputs, out, force=args.force, dpi=args.dpi, grid_values=grids)
+    paths, summaries = plot_sweep(table, inputs, out, force=args.force, dpi=args.dpi, grid_values=grids,
+                                  symbols={k: input_symbol(k) for k in inputs})
     for path in paths:
         print(f"wrote {path}")
     for summary in summaries:
         print(summary)
     return 0
+
+
+def input_symbol(key: str) -> tuple[str, str]:
+    """A varied key's symbol and unit as the designer's form gives them (('e_a', 'mm')), for its axes."""
+    from strainwave.web.schema import PARAMS
+    param = PARAMS.get(key)
+    if param is None:
+        return "", "deg" if key.endswith("_deg") else ""
+    return param.symbol, param.unit
 
 
 def register(subparsers) -> None:

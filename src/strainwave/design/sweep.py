@@ -290,9 +290,10 @@ def end_warnings(spec: SweepSpec) -> list[str]:
 
 
 def check_columns(check) -> dict:
-    """value, margin (where the check has one) and pass of one check, under its id."""
+    """value, margin (where the check has one), pass and unit of one check, under its id."""
     ident = getattr(check, "id", None) or re.sub(r"[^a-z0-9]+", "_", check.name.lower()).strip("_")
-    out = {f"check.{ident}.value": _plain(check.value), f"check.{ident}.passed": bool(check.passed)}
+    out = {f"check.{ident}.value": _plain(check.value), f"check.{ident}.passed": bool(check.passed),
+           f"check.{ident}.unit": getattr(check, "unit", "")}
     if hasattr(check, "margin"):
         out[f"check.{ident}.margin"] = _plain(check.margin)
     return out

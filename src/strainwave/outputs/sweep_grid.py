@@ -27,6 +27,13 @@ def _numbers(table, column) -> np.ndarray:
     return np.array([np.nan if v is None or isinstance(v, str) else float(v) for v in values])
 
 
+def _first_text(table, column) -> str:
+    """The first non-empty text of a column ('' where it is missing: a sweep written before it)."""
+    if column not in table.column_names:
+        return ""
+    return next((v for v in table.column(column).to_pylist() if v), "")
+
+
 class SweepData:
     """The columns of a sweep the maps need, as NumPy arrays; ``grid_values``: the full grid of each
     varied input (from the sweep's spec), so an unfinished sweep's maps keep the grid's spacing and
@@ -46,6 +53,7 @@ class SweepData:
         self.check_margin = {c: _numbers(table, f"check.{c}.margin") for c in self.checks
                              if f"check.{c}.margin" in table.column_names}
         self.check_value = {c: _numbers(table, f"check.{c}.value") for c in self.checks}
+        self.check_unit = {c: _first_text(table, f"check.{c}.unit") for c in self.checks}
         self.figures = {k: _numbers(table, k) for k in CLIFF_FIGURES}
         self.n = table.num_rows
 
@@ -56,10 +64,14 @@ class SweepData:
                          for k in range(self.n)], dtype=object)
 
     def robustness(self) -> np.ndarray | None:
-        """The smallest check margin of each design (NaN where no check has one), or None."""
-        if not self.check_margin:
+        """The smallest margin (mm) of each design's checks on lengths: how near the design is to
+        flipping one, in millimetres of its figure (NaN where none has one), or None. Margins in other
+        units (%, deg) are left out: a smallest margin across units would compare millimetres with
+        percent."""
+        margins = [m for c, m in self.check_margin.items() if self.check_unit[c] == "mm"]
+        if not margins:
             return None
-        stack = np.vstack(list(self.check_margin.values()))
+        stack = np.vstack(margins)
         with np.errstate(all="ignore"):
             out = np.nanmin(np.where(np.isnan(stack), np.inf, stack), axis=0)
         return np.where(np.isinf(out), np.nan, out)

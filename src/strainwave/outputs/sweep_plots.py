@@ -12,15 +12,19 @@ For each pair of varied inputs:
   that stretch as the grid brackets it (between (cells - 1) and (cells + 1) steps): a thin band's
   width is a finding, and the grid's step says how well it is known;
 * ``checks_<x>__<y>``: one panel per check, coloured by its margin where the check has one (else its
-  value), with its verdict flips drawn on the cell edges.
+  value; margins in mm shown in um, :mod:`strainwave.outputs.sweep_style`), with its verdict flips
+  drawn on the cell edges.
+
+With one varied input the same figures are curves over it (:mod:`strainwave.outputs.sweep_lines`).
 
 Boundaries are drawn on cell edges (not contoured), so a region one cell wide keeps its outline and
 a line's width scales with the cell.
 
 ``pareto``: meshing area against contact share (both to maximise) for the designs that pass every
-check, the non-dominated ones joined, coloured by the smallest check margin where the checks have
-margins (the robustness margin). Over a grid with more than two varied inputs a map cell shows the
-share of the other inputs' combinations that pass, and the best margin among them. Sampled sweeps
+check, the non-dominated ones joined, coloured by the smallest margin of the checks on lengths (the
+robustness margin, in um: how far the nearest of them is from flipping). Over a grid with more than
+two varied inputs a map cell shows the share of the other inputs' combinations that pass, and the
+best margin among them. Sampled sweeps
 (Sobol, random) are drawn as scattered points. ``sweep.html`` holds every figure (inline SVG) and the
 tables; it needs no other file. No equations of the paper here.
 """
@@ -31,7 +35,6 @@ import html
 import io
 import itertools
 import re
-from collections import Counter
 from pathlib import Path
 
 import numpy as np
@@ -39,22 +42,11 @@ import numpy as np
 from strainwave.outputs.paths import check_writable
 from strainwave.outputs.sweep_grid import (CLIFF_FACTOR, CLIFF_FIGURES, SweepData, cell_edges, cells, cliffs,
                                            edge_segments, feasible_stretches, grid_of, verdict_flips)
+from strainwave.outputs.sweep_style import (BOUNDARY_COLOUR, colour_bar, colour_scale, figure, is_flat,
+                                            outcome_cells, shown)
 
 #: Pairs of varied inputs mapped at most (the first inputs given).
 MAX_PAIRS = 6
-#: Failing-check combinations coloured apart on the feasible map (the most frequent ones); the rest share a colour.
-MAX_FAILURE_KINDS = 6
-FAILURE_COLOURS = ("#f4a582", "#92c5de", "#c2a5cf", "#fee08b", "#dfc27d", "#f1b6da")
-OTHER_FAILURE_COLOUR = "#f7f7f7"
-BOUNDARY_COLOUR = "#006d2c"
-
-
-def _figure(width: float, height: float):
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-    fig = Figure(figsize=(width, height), layout="constrained")
-    FigureCanvasAgg(fig)
-    return fig
 
 
 def _line_width(axes_inches: tuple[float, float], xs, ys) -> float:
@@ -71,18 +63,21 @@ def _draw_edges(ax, segments, colour, width, style="solid") -> None:
                                          capstyle="butt"))
 
 
-def check_map(data: SweepData, a: str, b: str):
+def check_map(data: SweepData, a: str, b: str, axis_labels: dict):
     """One panel per check over inputs a (x) and b (y): its margin (or value), and a black line on the
     cell edges where its verdict flips between neighbouring designs."""
     cols = min(3, len(data.checks))
     rows = -(-len(data.checks) // cols)
-    fig = _figure(4.4 * cols, 3.6 * rows)
+    fig = figure(4.4 * cols, 3.6 * rows)
     grid = grid_of(data, a, b)
     for n, c in enumerate(data.checks):
         ax = fig.add_subplot(rows, cols, n + 1)
         has_margin = c in data.check_margin
-        colour = data.check_margin[c] if has_margin else data.check_value[c]
-        label = "margin" if has_margin else "value"
+        unit = data.check_unit[c]
+        own = data.check_margin[c] if has_margin else data.check_value[c]
+        colour, unit_shown = shown(own, unit)
+        quantity = "margin" if has_margin else "value"
+        label = f"{quantity} ({unit_shown})" if unit_shown else quantity
         share = np.where(data.ok, data.check_pass[c].astype(float), np.nan)
         if grid is not None:
             xs, ys, i, j = grid
@@ -91,16 +86,16 @@ def check_map(data: SweepData, a: str, b: str):
             p = cells(share, i, j, shape, "mean")
             ex, ey = cell_edges(xs), cell_edges(ys)
             finite = z[np.isfinite(z)]
-            if finite.size and np.ptp(finite) <= 1e-6 * np.abs(finite).max():
-                # A margin the same everywhere (the interference check on enveloped designs, 0.1 um to
-                # rounding) has no map to show: its ticks would all read the same number.
+            if finite.size and is_flat(cells(np.where(data.ok, own, np.nan), i, j, shape, "max"), unit):
+                # A margin the same everywhere within the figures' accuracy (the interference check on
+                # enveloped designs, 0.1 um) has no map to show: its ticks would all read the same number.
                 ax.pcolormesh(ex, ey, np.where(np.isfinite(z), 0.5, np.nan).T, shading="flat", cmap="Greys",
                               vmin=0, vmax=1, rasterized=True)
-                label = f"{label} {finite.mean():.4g} everywhere"
+                label = f"{quantity} {finite.mean():.4g} {unit_shown} everywhere".replace("  ", " ")
             elif finite.size:
-                kw = _diverging(z) if has_margin else {"cmap": "viridis"}
+                kw = colour_scale(z) if has_margin else {"cmap": "viridis"}
                 mesh = ax.pcolormesh(ex, ey, z.T, shading="flat", rasterized=True, **kw)
-                fig.colorbar(mesh, ax=ax, label=label, format="%.4g")      # no offset text on a flat margin
+                colour_bar(fig, mesh, ax, label)
             else:                                   # a yes/no check: show the pass share itself
                 mesh = ax.pcolormesh(ex, ey, p.T, shading="flat", cmap="RdYlGn", vmin=0, vmax=1, rasterized=True)
                 fig.colorbar(mesh, ax=ax, label="share passing")
@@ -114,65 +109,30 @@ def check_map(data: SweepData, a: str, b: str):
         passing = data.check_pass[c][data.ok]
         where = ("passes everywhere" if passing.all() else "fails everywhere" if not passing.any()
                  else f"passes at {int(passing.sum())} of {passing.size}; black: verdict flips")
-        ax.set_title(f"{c} ({label})\n{where}", fontsize=8)
-        ax.set_xlabel(a, fontsize=8)
-        ax.set_ylabel(b, fontsize=8)
+        ax.set_title(f"{c}: {label}\n{where}", fontsize=8)
+        ax.set_xlabel(axis_labels[a], fontsize=8)
+        ax.set_ylabel(axis_labels[b], fontsize=8)
     return fig
 
 
-def _diverging(z: np.ndarray) -> dict:
-    """Margins of both signs on a symmetric-log scale (linear within 1e-3 of the largest), so the
-    margins near zero, where the verdict flips, are told apart even when the far ones are 100x larger."""
-    from matplotlib.colors import SymLogNorm
-    lo, hi = float(np.nanmin(z)), float(np.nanmax(z))
-    if lo < 0 < hi:
-        top = max(-lo, hi)
-        return {"cmap": "RdBu", "norm": SymLogNorm(linthresh=1e-3 * top, vmin=-top, vmax=top, base=10)}
-    return {"cmap": "Blues" if lo >= 0 else "Reds_r"}
-
-
-def _outcome_cells(data: SweepData, i, j, shape) -> tuple[np.ndarray, list, list, list]:
-    """Each cell's outcome as a category (0 cannot be built, 1 passes every check, 2.. the most frequent
-    failing-check combinations, last: any other), and the categories' labels, colours and whether
-    each occurs. Over more than two varied
-    inputs a cell shows its best design (the fewest failing checks)."""
-    failing = data.failing()
-    kinds = Counter(f for f in failing if f)
-    top = [k for k, _ in kinds.most_common(MAX_FAILURE_KINDS)]
-    labels = ["cannot be built", "passes every check"] + [f"fails {k}" for k in top]
-    colours = ["#bdbdbd", "#1a9641"] + list(FAILURE_COLOURS[:len(top)])
-    present = [(~data.ok).any(), (data.ok & data.passed).any()] + [True] * len(top)
-    if len(kinds) > len(top):
-        labels.append("fails another combination")
-        colours.append(OTHER_FAILURE_COLOUR)
-        present.append(True)
-    category = np.array([0 if f is None else 1 if f == "" else 2 + top.index(f) if f in top else len(labels) - 1
-                         for f in failing])
-    n_fail = np.array([np.inf if f is None else f.count(" + ") + (f != "") for f in failing])
-    out = np.full(shape, np.nan)
-    for k in np.argsort(-n_fail, kind="stable"):    # the fewest failing checks written last, so kept
-        out[i[k], j[k]] = category[k]
-    return out, labels, colours, present
-
-
-def feasible_map(data: SweepData, a: str, b: str) -> tuple[object, int]:
+def feasible_map(data: SweepData, a: str, b: str, axis_labels: dict) -> tuple[object, int]:
     """The outcome of each design over a (x) and b (y): cannot be built, passes every check, or which
     checks fail; the feasible boundary (every check's verdict) and the cliffs of the figures; also the
     cliff count."""
     from matplotlib.colors import ListedColormap
     from matplotlib.patches import Patch
-    fig = _figure(8.0, 6.6)
+    fig = figure(8.0, 6.6)
     ax = fig.add_subplot()
     grid = grid_of(data, a, b)
     n_cliffs = 0
     if grid is not None:
         xs, ys, i, j = grid
         shape = (xs.size, ys.size)
-        outcome, labels, colours, present = _outcome_cells(data, i, j, shape)
+        outcome, labels, colours, present = outcome_cells(data, i, j, shape)
         ex, ey = cell_edges(xs), cell_edges(ys)
         ax.pcolormesh(ex, ey, outcome.T, shading="flat", cmap=ListedColormap(colours), vmin=-0.5,
                       vmax=len(colours) - 0.5, rasterized=True)
-        handles = [Patch(color=c, label=t) for c, t, shown in zip(colours, labels, present) if shown]
+        handles = [Patch(color=c, label=t) for c, t, on in zip(colours, labels, present) if on]
         if np.isnan(outcome).any():
             handles.append(Patch(facecolor="white", edgecolor="#888888", label="not evaluated (unfinished sweep)"))
         width = _line_width((6.4, 4.2), xs, ys)
@@ -196,13 +156,13 @@ def feasible_map(data: SweepData, a: str, b: str) -> tuple[object, int]:
         handles = [Patch(color=c, label=t) for c, t in zip(colours, ("cannot be built", "fails a check",
                                                                       "passes every check"))]
     ax.legend(handles=handles, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=2)
-    ax.set_xlabel(a)
-    ax.set_ylabel(b)
+    ax.set_xlabel(axis_labels[a])
+    ax.set_ylabel(axis_labels[b])
     ax.set_title(f"{int(data.passed.sum())} of {data.n} designs pass every check", fontsize=9)
     return fig, n_cliffs
 
 
-def band_figure(data: SweepData, a: str, b: str):
+def band_figure(data: SweepData, a: str, b: str, axis_labels: dict, units: dict):
     """The feasible stretches along b at each grid value of a, and their widths as the grid brackets
     them; None when the designs are not on a grid or none passes."""
     grid = grid_of(data, a, b)
@@ -212,7 +172,7 @@ def band_figure(data: SweepData, a: str, b: str):
     shape = (xs.size, ys.size)
     feasible = cells(np.where(data.ok, data.passed.astype(float), np.nan), i, j, shape, "max") == 1
     runs = feasible_stretches(feasible, ys)
-    fig = _figure(7.5, 6.4)
+    fig = figure(7.5, 6.4)
     top, bottom = fig.add_subplot(2, 1, 1), fig.add_subplot(2, 1, 2)
     ex, ey = cell_edges(xs), cell_edges(ys)
     dx = np.diff(ex)
@@ -221,8 +181,9 @@ def band_figure(data: SweepData, a: str, b: str):
         top.bar(xs[p], hi - lo, bottom=lo, width=dx[p], color="#1a9641", linewidth=0)
     top.set_xlim(ex[0], ex[-1])
     top.set_ylim(ey[0], ey[-1])
-    top.set_ylabel(b, fontsize=8)
-    top.set_title(f"where every check passes along {b}\n({len(runs)} stretches of neighbouring passing designs)",
+    top.set_ylabel(axis_labels[b], fontsize=8)
+    stretches = "1 stretch" if len(runs) == 1 else f"{len(runs)} stretches"
+    top.set_title(f"where every check passes along {b}\n({stretches} of neighbouring passing designs)",
                   fontsize=9)
     # The widest stretch of each line: the grid brackets its width between (cells - 1) and (cells + 1) steps.
     widest = {}
@@ -240,10 +201,11 @@ def band_figure(data: SweepData, a: str, b: str):
                 label="cells x step")
     bottom.set_xlim(ex[0], ex[-1])
     bottom.set_ylim(bottom=0)
-    bottom.set_xlabel(a, fontsize=8)
-    bottom.set_ylabel(f"width along {b}", fontsize=8)
+    bottom.set_xlabel(axis_labels[a], fontsize=8)
+    bottom.set_ylabel(f"width along {axis_labels[b]}", fontsize=8)
     step = float(np.median(np.diff(ys)))
-    bottom.set_title(f"its width (the widest stretch of each line; grid step {step:.4g})", fontsize=9)
+    bottom.set_title(f"its width (the widest stretch of each line; grid step {step:.4g} {units[b]})".replace(" )", ")"),
+                     fontsize=9)
     bottom.legend(fontsize=7)
     return fig, runs
 
@@ -265,7 +227,7 @@ def pareto_front(x: np.ndarray, y: np.ndarray) -> np.ndarray:
 
 
 def pareto_figure(data: SweepData):
-    fig = _figure(7.0, 5.0)
+    fig = figure(7.0, 5.0)
     ax = fig.add_subplot()
     area, contact = data.figures["meshing_area_percent"], data.figures["contact_percent"]
     ax.scatter(area[data.ok & ~data.passed], contact[data.ok & ~data.passed], s=6, color="#dddddd",
@@ -274,8 +236,9 @@ def pareto_figure(data: SweepData):
     front = idx[pareto_front(area[idx], contact[idx])] if idx.size else idx
     robust = data.robustness()
     if robust is not None and idx.size:
-        sc = ax.scatter(area[idx], contact[idx], s=10, c=robust[idx], cmap="viridis", label="passes every check")
-        fig.colorbar(sc, ax=ax, label="robustness: smallest check margin")
+        margin, unit = shown(robust[idx], "mm")
+        sc = ax.scatter(area[idx], contact[idx], s=10, c=margin, cmap="viridis", label="passes every check")
+        colour_bar(fig, sc, ax, f"robustness: smallest margin of the length checks ({unit})")
     else:
         ax.scatter(area[idx], contact[idx], s=10, color="#4c72b0", label="passes every check")
     if front.size:
@@ -293,26 +256,31 @@ def _slug(key: str) -> str:
 
 
 def plot_sweep(table, inputs: list[str], out: Path, force: bool = False, dpi: int = 120,
-               grid_values: dict | None = None) -> tuple[list[Path], list[str]]:
+               grid_values: dict | None = None, symbols: dict | None = None) -> tuple[list[Path], list[str]]:
     """Write every map (PNG and SVG) and ``sweep.html`` into ``out``; return the paths written and one
     sentence per pair of inputs on the feasible region's width. ``grid_values``: the full grid of each
-    input (:class:`SweepData`)."""
+    input (:class:`SweepData`); ``symbols``: each input's (symbol, unit) for its axis label."""
     data = SweepData(table, inputs, grid_values)
+    symbols = {k: (symbols or {}).get(k, ("", "")) for k in inputs}
+    units = {k: unit for k, (_symbol, unit) in symbols.items()}
+    axis_labels = {k: f"{k} ({', '.join(t for t in symbols[k] if t)})" if any(symbols[k]) else k for k in inputs}
     figures, summaries = [], []
-    for a, b in list(itertools.combinations(inputs, 2))[:MAX_PAIRS] or [(inputs[0], inputs[0])]:
+    if len(inputs) == 1:
+        figures, summaries = _one_input(data, inputs[0], axis_labels[inputs[0]], units[inputs[0]])
+    for a, b in list(itertools.combinations(inputs, 2))[:MAX_PAIRS]:
         name = f"{_slug(a)}__{_slug(b)}"
-        feas, n_cliffs = feasible_map(data, a, b)
+        feas, n_cliffs = feasible_map(data, a, b, axis_labels)
         figures.append((f"feasible_{name}", feas, f"Feasible region over {a} and {b}: green passes every check, "
                         "the other colours say which checks fail; the dark green line runs on the cell edges "
                         f"where the verdict flips; {n_cliffs} cliff edges (dashed) where the meshing area or the "
                         f"contact share jumps by more than {CLIFF_FACTOR:g} times the steps beside it."))
-        band, runs = band_figure(data, a, b)
+        band, runs = band_figure(data, a, b, axis_labels, units)
         if band is not None:
-            summary = band_summary(runs, b)
+            summary = band_summary(runs, b, units[b])
             summaries.append(f"Along {b} at each {a}: {summary}")
             figures.append((f"band_{name}", band, f"Where every check passes along {b}, at each grid value of {a}: "
                             f"{summary}"))
-        figures.append((f"checks_{name}", check_map(data, a, b),
+        figures.append((f"checks_{name}", check_map(data, a, b, axis_labels),
                         f"Each check over {a} and {b}: colour is its margin (value where it has none); the "
                         "black line runs on the cell edges where its verdict flips."))
     pareto, front = pareto_figure(data)
@@ -333,7 +301,21 @@ def plot_sweep(table, inputs: list[str], out: Path, force: bool = False, dpi: in
     return paths, summaries
 
 
-def band_summary(runs: list[dict], b: str) -> str:
+def _one_input(data: SweepData, a: str, label: str, unit: str) -> tuple[list, list[str]]:
+    """The figures and the feasible-width sentence of a sweep over one input (curves, not maps)."""
+    from strainwave.outputs.sweep_lines import check_lines, feasible_line
+    feas, n_cliffs = feasible_line(data, a, label)
+    order = np.argsort(data.x[a], kind="stable")
+    runs = feasible_stretches((data.ok & data.passed)[order][None, :], data.x[a][order])
+    summary = f"Along {a}: {band_summary(runs, a, unit)}"
+    return [(f"feasible_{_slug(a)}", feas, f"Meshing area and contact share over {a} ({n_cliffs} cliffs, dashed), "
+             "and each design's outcome: green passes every check, the other colours say which checks fail."),
+            (f"checks_{_slug(a)}", check_lines(data, a, label),
+             f"Each check over {a}: its margin (value where it has none), green where it passes, red where "
+             "it fails; dashed: its verdict flips.")], [summary]
+
+
+def band_summary(runs: list[dict], b: str, unit: str = "") -> str:
     """One sentence on the feasible stretches along ``b``: how many grid lines have one, their cells and
     the widths the grid brackets."""
     if not runs:
@@ -343,12 +325,15 @@ def band_summary(runs: list[dict], b: str) -> str:
     narrowest = min(runs, key=lambda r: r["cells"])
 
     def width(r):
-        hi = "open (reaches the map's end)" if not np.isfinite(r["width_below"]) else f"< {r['width_below']:.4g}"
-        return f"{r['width_at_least']:.4g} .. {hi}"
+        hi = "open (reaches the map's end)" if not np.isfinite(r["width_below"]) else f"< {r['width_below']:.4g} {unit}"
+        return f"{r['width_at_least']:.4g} .. {hi}".rstrip()
     lines = len({r["line"] for r in runs})
-    return (f"{len(runs)} stretches on {lines} grid lines, {int(np.median(n))} cells at the median; the widest "
-            f"{widest['cells']} cells ({b} {widest['first']:.6g}-{widest['last']:.6g}, width {width(widest)}), "
-            f"the narrowest {narrowest['cells']} ({width(narrowest)})")
+    if len(runs) == 1:
+        return (f"1 stretch of {widest['cells']} cell{'s' * (widest['cells'] != 1)} ({b} {widest['first']:.6g}-"
+                f"{widest['last']:.6g}, width {width(widest)})")
+    return (f"{len(runs)} stretches on {lines} grid line{'s' * (lines != 1)}, {int(np.median(n))} cells at the "
+            f"median; the widest {widest['cells']} cells ({b} {widest['first']:.6g}-{widest['last']:.6g}, width "
+            f"{width(widest)}), the narrowest {narrowest['cells']} ({width(narrowest)})")
 
 
 def _page(table, data: SweepData, svgs, front, summaries) -> str:
