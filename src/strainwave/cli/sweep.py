@@ -211,7 +211,7 @@ def register(subparsers) -> None:
                    help="grid: every combination of the --vary grids; sobol: a Sobol sequence over the --vary "
                         "boxes; random: uniform random draws from them (default grid, or sobol when --samples "
                         "is given)")
-    p.add_argument("--seed", type=int, default=0, help="seed of the sampling, 0 or more (default 0)")
+    p.add_argument("--seed", type=int, help="seed of --method sobol or random, 0 or more (default 0)")
     p.add_argument("-o", "--output", type=Path, required=True,
                    help="Parquet dataset folder to write (one part per batch); an unfinished one is resumed")
     # The default is design.sweep's DEFAULT_BATCH_SIZE (a test holds the two together): importing

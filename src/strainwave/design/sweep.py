@@ -217,10 +217,11 @@ class SweepSpec:
                 for i in self.batch_range(batch)]
 
 
-def make_spec(base: dict, vary: list[str], method: str = "grid", samples: int | None = None, seed: int = 0,
-              batch_size: int | None = None) -> SweepSpec:
+def make_spec(base: dict, vary: list[str], method: str = "grid", samples: int | None = None,
+              seed: int | None = None, batch_size: int | None = None) -> SweepSpec:
     """Parse and check a sweep's options against the base file; raise UsageError on the first problem.
-    ``batch_size`` None: :data:`DEFAULT_BATCH_SIZE`."""
+    ``seed`` None: 0 for a sampled sweep; a grid draws nothing and refuses one. ``batch_size`` None:
+    :data:`DEFAULT_BATCH_SIZE`."""
     batch_size = DEFAULT_BATCH_SIZE if batch_size is None else batch_size
     if not vary:
         raise UsageError("give at least one --vary section.key=low:high:count")
@@ -230,6 +231,10 @@ def make_spec(base: dict, vary: list[str], method: str = "grid", samples: int | 
         raise UsageError(f"--batch-size must be at least 1, got {batch_size}")
     # NumPy's and SciPy's generators refuse a negative seed, but only when the points are drawn,
     # after the sweep's folder is written: refuse it here, whatever the method.
+    if method == "grid" and seed is not None:
+        # A seed there would change the sweep's identity (and refuse its resumption) for nothing.
+        raise UsageError("--seed seeds the drawn points of --method sobol or random; a grid draws none")
+    seed = 0 if seed is None else seed
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise UsageError(f"--seed must be a whole number from 0 up, got {seed}")
     design_from_dict(base)                          # the base file itself must be valid
