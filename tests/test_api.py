@@ -76,6 +76,32 @@ def test_json_validates_against_the_shipped_schema(cli_json):
             jsonschema.validate(broken, schema, cls=jsonschema.Draft202012Validator)
 
 
+@pytest.mark.parametrize("name, section", [("paper-90-involute", "rack"), ("paper-90-s-tooth", "rack"),
+                                           ("paper-90-common-tangent", "flexspline_tooth"),
+                                           ("paper-90-s-tooth-curve", "flexspline_tooth"),
+                                           ("liu-2025-imported-fs", "flexspline_tooth")])
+def test_every_tooth_familys_json_validates_and_echoes_the_tooth_as_given(name, section, tmp_path):
+    """Designs whose FS tooth is given directly write flexspline_tooth, not rack (the schema required
+    rack before 1.4); the section holds the file's values as well as the derived ones."""
+    import tomllib
+    from strainwave.design.files import load_design
+    from strainwave.design.pipeline import Accuracy, evaluate
+    from strainwave.design.results import evaluation_dict
+    path = EXAMPLE.parent / f"{name}.toml"
+    given = tomllib.loads(path.read_text())[section]
+    ev = evaluate(load_design(path), Accuracy(), sensitivity=False)
+    out = evaluation_dict(ev)
+    jsonschema.validate(out, strainwave.schema(), cls=jsonschema.Draft202012Validator)
+    assert ("rack" in out) == (section == "rack") and ("flexspline_tooth" in out) == (section != "rack")
+    for key, value in given.items():
+        written = out[section][key]
+        # A file the design names is written resolved against the design file's folder.
+        assert (Path(written) == path.parent / value if key == "file" else written == value), key
+    without = {k: v for k, v in out.items() if k != section}
+    with pytest.raises(jsonschema.ValidationError):          # one of the two is required
+        jsonschema.validate(without, strainwave.schema(), cls=jsonschema.Draft202012Validator)
+
+
 def test_every_figure_has_its_unit(cli_json):
     """A number's unit is in its name, or the schema describes the figure."""
     described = strainwave.schema()["properties"]["figures"]["properties"]

@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import Any
 
 #: Version of the layout of :func:`evaluation_dict` (and of ``data/result.schema.json``).
-SCHEMA_VERSION = "1.3"
+SCHEMA_VERSION = "1.4"
 #: The ``$id``-like name of the layout, written as ``"schema"`` in every result.
 SCHEMA_NAME = "strainwave-design-result"
 
@@ -104,7 +104,8 @@ def evaluation_dict(ev, source: InputSource | None = None, command: list[str] | 
         "derived_from": d.origin,
         "drive": written["drive"],
         "wave_generator": written["wave_generator"],
-        d.family.section: {"type": d.tooth.type, **ev.tooth.derived},
+        # The tooth as given (so that designs made by with_values differ in their JSON) and as derived.
+        d.family.section: {**written.get(d.family.section, {}), "type": d.tooth.type, **ev.tooth.derived},
         "fs_segments": [s.name for s in ev.fs.flank],
         "cs_composition": ev.composition,
         "figures": ev.figures,
