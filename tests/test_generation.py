@@ -89,3 +89,21 @@ def test_segment_set_evaluates_every_member_bit_for_bit():
                 p_own, n_own = seg.point_normal(u[sel])
                 np.testing.assert_array_equal(p[sel], p_own)
                 np.testing.assert_array_equal(n[sel], n_own)
+
+
+def test_a_pointed_s_tooth_names_a_key_of_its_own_family():
+    """The double-arc rack's e_f thins the FS tip; the S-tooth rack has no e_f, so its pointed tooth
+    names the working depth that sets the tip circle (it named rack.concave_center_shift, a key an
+    S-tooth file cannot have)."""
+    import tomllib
+    from pathlib import Path
+    from strainwave.design.files import design_from_dict
+    from strainwave.design.pipeline import build_tooth
+    from strainwave.errors import DesignError
+    examples = Path(__file__).resolve().parents[1] / "examples"
+    data = tomllib.loads((examples / "paper-90-s-tooth.toml").read_text())
+    data["rack"]["shape_factor"] = 5.0
+    with pytest.raises(DesignError) as err:
+        build_tooth(design_from_dict(data))
+    assert err.value.key == "drive.working_depth"
+    assert "pointed below its tip circle r_aR = 47.088 mm" in str(err.value)

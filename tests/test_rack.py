@@ -83,3 +83,15 @@ def test_straight_rack_rounds_are_tangent():
         pa, na = ends(a)
         pb, nb = ends(b)
         assert np.allclose(pa[1], pb[0], atol=1e-12) and np.allclose(na[1], nb[0], atol=1e-12)
+
+
+@pytest.mark.parametrize("addendum, dedendum, key, limit", [
+    # m = 1, a_0 = 20 deg: a tooth's flanks meet at h_a = (pi/4) / tan a_0 = 2.1579 mm, a space's at
+    # h_f = (pi/4) / tan a_0 too (S_a = t/2). Beyond, the full round went negative and the message
+    # named a round the user never set ("-0.116 mm is larger than the full round -0.116 mm").
+    (1.0, 2.5, "rack.dedendum", "2.15786"), (2.5, 1.25, "rack.addendum", "2.15786")])
+def test_straight_rack_pointed_tooth_or_space_names_the_height(addendum, dedendum, key, limit):
+    with pytest.raises(DesignError) as err:
+        build_rack(StraightRackParams(1.0, math.radians(20), addendum, dedendum))
+    assert err.value.key == key and f"must stay below {limit} mm at a_0 = 20 deg" in str(err.value)
+    assert math.isclose(math.pi / 4 / math.tan(math.radians(20)), 2.1578638, rel_tol=1e-7)

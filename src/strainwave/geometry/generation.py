@@ -245,7 +245,8 @@ def finish_tooth(segments, pitch_radius: float, neutral_radius: float, tip_radiu
     flank = [s for s in flank if abs(s.u_end - s.u_start) > 1e-9]
     alpha = math.atan2(corner[0], corner[1] + neutral_radius)
     if alpha <= 0:
-        raise DesignError(pointed_key, "the FS tooth is pointed below its tip circle: no tip land is left")
+        raise DesignError(pointed_key, f"the FS tooth is pointed below its tip circle r_aR = {tip_radius:.6g} mm: no "
+                                       "tip land is left (a thicker tooth or a lower tip circle, h_n, is needed)")
     # Tip land: arc of r_aR about the FS centre (0, -r), from the right corner to the left corner.
     # In the Arc's own angle convention (from +x towards +y) the corner sits at pi/2 - alpha.
     tip_land = Arc("FS tip land", (0.0, -neutral_radius), tip_radius,
@@ -255,16 +256,18 @@ def finish_tooth(segments, pitch_radius: float, neutral_radius: float, tip_radiu
 
 
 def generate_fs(rack: Rack, flexspline_teeth: int, neutral_radius: float, tip_radius: float,
-                check_undercut: bool = True) -> FSTooth:
+                check_undercut: bool = True, pointed_key: str = "drive.working_depth") -> FSTooth:
     """Generate the FS tooth from ``rack`` (Eq. 1) and truncate it at the tip circle ``tip_radius``.
 
     ``tip_radius`` is r_aR = r2 + h_n/2 (docs/readings.md: h_n is the working depth of the pair).
     ``check_undercut`` False skips the undercut test (for re-generations of a tooth already tested).
+    ``pointed_key``: the design-file key blamed when the tooth is pointed below its tip circle (the
+    rack value that thins the tooth, or the working depth that sets the tip circle).
     """
     m = rack.module
     r2 = m * flexspline_teeth / 2.0
     half_pitch = math.pi * m / 2.0
     segments = [GeneratedSegment(FS_PART[s.name], s, s.u_start, s.u_end, half_pitch, r2, neutral_radius)
                 for s in rack.segments]
-    return finish_tooth(segments, r2, neutral_radius, tip_radius, check_undercut, "rack.concave_center_shift",
+    return finish_tooth(segments, r2, neutral_radius, tip_radius, check_undercut, pointed_key,
                         "the rack's segments")

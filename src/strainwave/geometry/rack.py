@@ -313,8 +313,14 @@ def _build_straight(p: StraightRackParams) -> Rack:
 
     full_tip = x_line(ha) / (1.0 / ca - sa / ca)
     full_root = (half_pitch - x_line(-hf)) / (1.0 / ca - sa / ca)
+    # The flanks of a tooth meet at h_a = S_a/2 / tan a_0, those of a space at h_f = (t - S_a)/2 / tan a_0.
     if x_line(ha) <= 0:
-        raise DesignError("rack.addendum", f"h_a = {ha} mm: the flanks meet below the tip line")
+        raise DesignError("rack.addendum", f"h_a = {ha} mm: the flanks meet below the tip line (pointed tooth); "
+                                           f"h_a must stay below {half_thickness * ca / sa:.6g} mm at a_0 = {math.degrees(a0):.6g} deg")
+    if x_line(-hf) >= half_pitch:
+        raise DesignError("rack.dedendum", f"h_f = {hf} mm: the flanks of the space meet above the root line "
+                                           f"(pointed space); h_f must stay below "
+                                           f"{(half_pitch - half_thickness) * ca / sa:.6g} mm at a_0 = {math.degrees(a0):.6g} deg")
     r_tip, r_root = _round_radii(p, full_tip, full_root)
     normal = np.array([ca, sa])
     c_tip = np.array([max(0.0, x_line(ha - r_tip) - r_tip / ca), ha - r_tip])

@@ -50,7 +50,10 @@ def to_table(p: DoubleArcRackParams) -> dict:
 def build_rack_shape(p, drive, neutral_radius: float, check_undercut: bool = True, rack=None) -> ToothShape:
     """The rack (built unless given) and the FS tooth it generates; shared by every rack family."""
     rack = build_rack(p) if rack is None else rack
-    fs = generate_fs(rack, drive.flexspline_teeth, neutral_radius, drive.fs_tip_radius, check_undercut)
+    # The double-arc rack's e_f thins the FS tip (the paper's loop lowers it for a thicker tip); the
+    # other racks have no such value, and their tip circle (h_n) is what a pointed tooth reaches past.
+    thinning = "rack.concave_center_shift" if p.type == "double-circular-arc" else "drive.working_depth"
+    fs = generate_fs(rack, drive.flexspline_teeth, neutral_radius, drive.fs_tip_radius, check_undercut, thinning)
     rounds = tuple((name, rack.derived[key]) for name, key in (("tip round R_a", "tip_fillet_radius_mm"),
                                                                 ("root round R_f", "root_fillet_radius_mm"))
                    if key in rack.derived)
