@@ -153,10 +153,10 @@ def parse_asbuilt(data: dict, drive, drive_table: dict) -> tuple[Modification, E
         raise DesignError("modification.tip_relief_height",
                           f"must be below the working depth h_n = {drive.working_depth} mm")
     if mod.tip_relief > 0.1 * drive.module:
-        raise DesignError("modification.tip_relief", f"{mod.tip_relief} mm exceeds 0.1 m = {0.1 * drive.module:.4f} mm")
+        raise DesignError("modification.tip_relief", f"{mod.tip_relief} mm exceeds 0.1 m_n = {0.1 * drive.module:.4f} mm")
     if mod.root_clearance > 0.1 * drive.module:
         raise DesignError("modification.root_clearance",
-                          f"{mod.root_clearance} mm exceeds 0.1 m = {0.1 * drive.module:.4f} mm")
+                          f"{mod.root_clearance} mm exceeds 0.1 m_n = {0.1 * drive.module:.4f} mm")
     return mod, err, load, _face(drive_table)
 
 

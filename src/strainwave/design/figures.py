@@ -94,7 +94,7 @@ def _gap_checks(design, gap: EnvelopeGap, gap_corner: EnvelopeGap, applicable: b
         at_most("ea_contains_ed", "E_A contains E_D", gap.dedendum_outside, a.containment_tolerance, "mm",
                 f"E_D outside E_A <= {a.containment_tolerance:g} mm (numerical tolerance)"),
         at_most("double_envelope_gap", "double-envelope gap", gap_corner.addendum_outside, limit, "mm",
-                f"E_A (with tip corner) outside E_D <= {a.gap_limit_modules:g} m = {limit:.4f} mm"),
+                f"E_A (with tip corner) outside E_D <= {a.gap_limit_modules:g} m_n = {limit:.4f} mm"),
     ]
 
 
@@ -105,7 +105,7 @@ def _round_checks(shape, round_min: float) -> list[Check]:
         note = "not applicable: the tooth family has no tip and root rounds"
         return [not_applicable(i, n, "mm", note) for n, i in ids.items()]
     return [at_least(ids.get(name, name.replace(" ", "_")), name, radius, round_min, "mm",
-                     f"> 0.4 m = {round_min:.4f} mm", strict=True) for name, radius in shape.rounds]
+                     f"> 0.4 m_n = {round_min:.4f} mm", strict=True) for name, radius in shape.rounds]
 
 
 def design_checks(design, shape, figures: dict, gap: EnvelopeGap, gap_corner: EnvelopeGap,
@@ -132,7 +132,7 @@ def design_checks(design, shape, figures: dict, gap: EnvelopeGap, gap_corner: En
         undercut = not_applicable("no_undercut", "no undercut", "count", "not applicable: the FS tooth is given, not generated")
     return [
         at_least("fs_tip_thickness", "FS tip thickness", figures["fs_tip_thickness_mm"], 0.2 * m, "mm",
-                 f">= 0.2 m = {0.2 * m:.4f} mm"),
+                 f">= 0.2 m_n = {0.2 * m:.4f} mm"),
         at_least("meshing_area", "meshing area", area if math.isfinite(area) else 0.0, 30.0, "%",
                  "> 30 % (conjugate meshing start, tip corner included, / 90 deg)", strict=True),
         *_gap_checks(design, gap, gap_corner, shape.double_envelope and not imported, gap_note),

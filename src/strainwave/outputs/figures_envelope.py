@@ -144,7 +144,7 @@ def double_envelope_figure(ev) -> Figure:
     analysis = ev.design.analysis
     upper, lower = analysis.gap_limit_modules * d.module * UM, -analysis.containment_tolerance * UM
     ax_gap.axhline(upper, color="#ff7f0e", lw=1.0, ls="--", gid="gap limit",
-                   label=f"gap limit {analysis.gap_limit_modules:g} m = {upper:.2f} µm ($E_A$ + tip corner)")
+                   label=f"gap limit {analysis.gap_limit_modules:g} m_n = {upper:.2f} µm ($E_A$ + tip corner)")
     ax_gap.axhline(lower, color="#b22222", lw=1.0, ls="--", gid="containment limit",
                    label=f"containment tolerance {-lower:g} µm")
     over = gap.distance * UM

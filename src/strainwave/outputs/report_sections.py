@@ -182,10 +182,10 @@ def warnings_that_matter(ev) -> list[str]:
     m = ev.design.drive.module
     c = root_clearance(ev)
     if c < ROOT_CLEARANCE_MODULES * m:
-        out.append(f"Root clearance {c * 1e3:.3f} µm ({c / m:.3f} m) at the major axis: the CS root is where the "
+        out.append(f"Root clearance {c * 1e3:.3f} µm ({c / m:.3g} m_n) at the major axis: the CS root is where the "
                    f"FS tip reaches (r_aR + w0 = {ev.design.drive.fs_tip_radius + ev.design.drive.max_radial_deformation:.4f}"
                    f" mm), so the FS tip touches the CS root with no room for errors or lubricant; a root clearance "
-                   f"of about {0.25 * m:.3f} mm (0.25 m) is usual.")
+                   f"of about {0.25 * m:.3f} mm (0.25 m_n) is usual.")
     out += _addendum_contact_on_a_knife_edge(ev)
     return out + list(ev.warnings)
 
@@ -263,7 +263,7 @@ def inputs(ev) -> str:
             label = f"{name.replace('_', ' ')} {RACK_SYMBOLS.get(name, '')}".strip()
             rack_rows.append((label, num(value) if value is not None else "derived", "mm" if value is not None else ""))
     a = d.analysis
-    analysis_rows = [("gap limit", num(a.gap_limit_modules), "m"),
+    analysis_rows = [("gap limit", num(a.gap_limit_modules), "m_n"),
                      *((("near-contact tolerance", num(a.near_contact_tolerance), "mm"),
                         ("conjugate (on-boundary) tolerance", num(a.conjugate_tolerance), "mm"))
                        if hasattr(a, "near_contact_tolerance") else
