@@ -98,6 +98,24 @@ def test_double_envelope_figure_draws_the_gap_arrays(ev):
     np.testing.assert_array_equal(e_d, np.stack([g.radius_d * np.sin(g.theta), g.radius_d * np.cos(g.theta)], -1))
     (gap,) = drawn(fig, "gap")
     np.testing.assert_array_equal(gap[:, 1], g.distance * 1e3)
+    titles = [a.get_title() for a in fig.axes]
+    assert "$E_A$ and $E_D$ within 1.31 µm (nearest points)" in titles and lines(fig, "gap limit")
+
+
+def test_double_envelope_figure_says_what_holds_for_other_families():
+    """Fig. 6's captions come from the figures: the S-tooth's envelopes are 66 um apart (not 'coincide
+    to micrometres'), its +-0.1 % runs move them by 2 % (not ill-conditioned, as the paper's 0.57 um
+    moved by 80 %), and its checks are n/a, so no limit or violation is drawn."""
+    from pathlib import Path
+    from strainwave.design.files import load_design
+    from strainwave.outputs.figures_envelope import sensitivity_heading
+    s_tooth = evaluate(load_design(Path(__file__).resolve().parents[1] / "examples" / "paper-90-s-tooth.toml"))
+    fig = plots.double_envelope_figure(s_tooth)
+    assert "$E_A$ and $E_D$ within 66 µm (nearest points)" in [a.get_title() for a in fig.axes]
+    assert not lines(fig, "gap limit") and not lines(fig, "containment limit")
+    assert sensitivity_heading(s_tooth.gap, s_tooth.gap_sensitivity).startswith("well-conditioned (moved by up to 2 %)")
+    paper = evaluate(paper_example())
+    assert sensitivity_heading(paper.gap, paper.gap_sensitivity).startswith("ill-conditioned (moved by up to 80 %)")
 
 
 def test_relative_position_figure_places_the_fs_tooth_by_the_motion(ev):

@@ -99,13 +99,18 @@ def double_envelope_figure(ev) -> Figure:
     gap = ev.gap
     d = ev.design.drive
     fig = new_figure(12.0, 5.8)
-    ax, ax_gap = fig.subplots(1, 2)
+    checks = {c.id: c for c in ev.checks}
+    judged = all(checks[k].applicable for k in ("ea_contains_ed", "double_envelope_gap") if k in checks)
     if gap.theta.size == 0:
-        for a in (ax, ax_gap):
-            a.text(0.5, 0.5, "E_A and E_D do not both reach the CS addendum zone", ha="center",
-                   transform=a.transAxes)
+        why = ("E_A and E_D do not both reach the CS addendum zone" if judged else
+               checks["ea_contains_ed"].note.removeprefix("not applicable: "))
+        why = why[:1].upper() + why[1:]
+        ax = fig.add_subplot()
+        ax.set_axis_off()
+        ax.text(0.5, 0.5, why, ha="center", va="center", wrap=True, transform=ax.transAxes)
         fig.suptitle("Fig. 6  Double envelopes: none to compare")
         return fig
+    ax, ax_gap = fig.subplots(1, 2)
     s, c = np.sin(gap.theta), np.cos(gap.theta)
     ax.plot(gap.radius_a * s, gap.radius_a * c, color=PART_COLOURS["FS addendum"], lw=2.5,
             label="$E_A$: enveloped by the FS addendum", gid="E_A")
@@ -127,7 +132,8 @@ def double_envelope_figure(ev) -> Figure:
     ax.set_xlabel("$x_g$ (mm)")
     ax.set_ylabel("$y_g$ (mm)")
     ax.legend(loc="lower left", fontsize=8)
-    ax.set_title("the two envelopes coincide to micrometres")
+    apart = max(gap.addendum_outside, gap.dedendum_outside) * UM
+    ax.set_title(f"$E_A$ and $E_D$ within {apart:.3g} µm (nearest points)")
     R = 0.5 * (gap.radius_a + gap.radius_d)
     # The curve is the first-order distance along each ray; the markers are the exact nearest-point
     # extremes the figures and checks report, which may stand off the curve where the envelopes are
@@ -140,17 +146,19 @@ def double_envelope_figure(ev) -> Figure:
     ax_gap.fill_between(R, 0, gap.distance * UM, where=gap.distance < 0, color=PART_COLOURS["FS dedendum"],
                         alpha=0.25, label="$E_D$ outside $E_A$")
     # The limits: E_A may lie outside E_D by the gap limit, E_D outside E_A by the containment
-    # tolerance; beyond either the check fails, and that side is drawn as a violation.
+    # tolerance; beyond either the check fails, and that side is drawn as a violation. A family whose
+    # checks do not judge the double envelopes (n/a) shows the gap without limits.
     analysis = ev.design.analysis
     upper, lower = analysis.gap_limit_modules * d.module * UM, -analysis.containment_tolerance * UM
-    ax_gap.axhline(upper, color="#ff7f0e", lw=1.0, ls="--", gid="gap limit",
-                   label=f"gap limit {analysis.gap_limit_modules:g} m_n = {upper:.2f} µm ($E_A$ + tip corner)")
-    ax_gap.axhline(lower, color="#b22222", lw=1.0, ls="--", gid="containment limit",
-                   label=f"containment tolerance {-lower:g} µm")
-    over = gap.distance * UM
-    ax_gap.fill_between(R, lower, over, where=over < lower, color="#b22222", alpha=0.6, gid="violation",
-                        label="violation (check fails)")
-    ax_gap.fill_between(R, upper, over, where=over > upper, color="#b22222", alpha=0.6)
+    if judged:
+        ax_gap.axhline(upper, color="#ff7f0e", lw=1.0, ls="--", gid="gap limit",
+                       label=f"gap limit {analysis.gap_limit_modules:g} m_n = {upper:.2f} µm ($E_A$ + tip corner)")
+        ax_gap.axhline(lower, color="#b22222", lw=1.0, ls="--", gid="containment limit",
+                       label=f"containment tolerance {-lower:g} µm")
+        over = gap.distance * UM
+        ax_gap.fill_between(R, lower, over, where=over < lower, color="#b22222", alpha=0.6, gid="violation",
+                            label="violation (check fails)")
+        ax_gap.fill_between(R, upper, over, where=over > upper, color="#b22222", alpha=0.6)
     ax_gap.plot([gap.addendum_outside_radius], [gap.addendum_outside * UM], "v",
                 color=PART_COLOURS["FS addendum"], label=f"$E_A$ outside $E_D$: exact largest {gap.addendum_outside * UM:.3f} µm")
     corner = ev.figures["gap_addendum_outside_with_tip_corner_mm"]
@@ -161,9 +169,10 @@ def double_envelope_figure(ev) -> Figure:
     ax_gap.plot([gap.dedendum_outside_radius], [-gap.dedendum_outside * UM], "^",
                 color=PART_COLOURS["FS dedendum"], label=f"$E_D$ outside $E_A$: exact largest {gap.dedendum_outside * UM:.3f} µm")
     ax_gap.axvline(d.cs_tip_radius, color="0.5", lw=0.6, ls=":")
-    ax_gap.set_ylim(min(ax_gap.get_ylim()[0], 1.3 * lower), max(ax_gap.get_ylim()[1], 1.15 * upper))
+    if judged:
+        ax_gap.set_ylim(min(ax_gap.get_ylim()[0], 1.3 * lower), max(ax_gap.get_ylim()[1], 1.15 * upper))
     ax_gap.text(d.cs_tip_radius, ax_gap.get_ylim()[1], " $r_{aG}$", fontsize=8, va="top", bbox=LABEL_BOX)
-    lines = ["ill-conditioned; with ±0.1 % of (out / in, µm):"]
+    lines = [sensitivity_heading(gap, ev.gap_sensitivity)]
     for key, g in ev.gap_sensitivity.items():
         lines.append(f"  {change_label(key)}: {g['gap_addendum_outside_mm'] * UM:.3f} / {g['gap_dedendum_outside_mm'] * UM:.3f}")
     ax_gap.set_xlabel("R (mm), distance from the common centre")
@@ -172,9 +181,28 @@ def double_envelope_figure(ev) -> Figure:
     ax_gap.legend(loc="upper left", bbox_to_anchor=(0.0, -0.16), fontsize=7, ncols=2, borderaxespad=0.0)
     ax.text(0.0, -0.16, "\n".join(lines), transform=ax.transAxes, fontsize=7, va="top", ha="left",
             bbox=dict(facecolor="white", edgecolor="0.7", alpha=0.9))
-    ax_gap.set_title("signed gap along the CS addendum")
-    fig.suptitle("Fig. 6  Double envelopes on the CS addendum: $E_A$ should contain $E_D$")
+    ax_gap.set_title("signed gap along the CS addendum" + ("" if judged else " (n/a: not judged)"))
+    fig.suptitle("Fig. 6  Double envelopes on the CS addendum" + (": $E_A$ should contain $E_D$" if judged else ""))
     return fig
+
+
+#: A ±0.1 % change of r or w_0 that moves a gap by more than this share of its size (or of 0.1 um,
+#: for a gap near zero) makes the gap ill-conditioned: its micrometres are not a property of the design.
+ILL_CONDITIONED_SHARE = 0.25
+
+
+def sensitivity_heading(gap, sensitivity: dict) -> str:
+    """The heading of Fig. 6's sensitivity box: whether the ±0.1 % runs move the gaps by more than
+    :data:`ILL_CONDITIONED_SHARE` of their size (the paper's example: 0.57 um to 0.3-1.2 um), or not
+    (a gap of 43 um moved by under 1 um)."""
+    if not sensitivity:
+        return "no sensitivity runs (out / in, µm)"
+    moved = 0.0
+    for nominal, key in ((gap.addendum_outside, "gap_addendum_outside_mm"), (gap.dedendum_outside, "gap_dedendum_outside_mm")):
+        scale = max(abs(nominal), 1e-4)
+        moved = max(moved, max(abs(g[key] - nominal) / scale for g in sensitivity.values()))
+    state = "ill-conditioned" if moved > ILL_CONDITIONED_SHARE else "well-conditioned"
+    return f"{state} (moved by up to {100 * moved:.0f} %); with ±0.1 % of (out / in, µm):"
 
 
 
