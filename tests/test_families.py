@@ -1,6 +1,7 @@
 """Tooth families: the FS-defined common-tangent tooth against Liu et al.'s Table 2, bad geometry
 named by key, and every family through the design file round trip."""
 
+import json
 import math
 import subprocess
 import sys
@@ -209,7 +210,6 @@ def test_bad_imported_cs_names_the_key(tmp_path):
 
 
 def test_compare_marks_the_best_and_writes_html_and_json(tmp_path, capsys):
-    import json
     from strainwave.cli.main import main
     out, js = tmp_path / "c.html", tmp_path / "c.json"
     files = [str(EXAMPLES / "paper-90.toml"), str(EXAMPLES / "paper-90-common-tangent.toml")]
@@ -230,6 +230,81 @@ def test_compare_marks_checks_that_do_not_apply(capsys):
     assert main(["compare", *files, "--markdown"]) == 0
     row = next(ln for ln in capsys.readouterr().out.splitlines() if ln.startswith("| check: E_A contains E_D"))
     assert row.split("|")[2:4] == [" FAIL ", " n/a "]      # the involute has no double envelope
+
+
+def _strict_json(text):
+    def refuse(token):
+        raise ValueError(f"not JSON: {token}")
+    return json.loads(text, parse_constant=refuse)
+
+
+def test_compare_json_is_strict(tmp_path, capsys):
+    from strainwave.cli.main import main
+    js = tmp_path / "c.json"
+    files = [str(EXAMPLES / "paper-90.toml"), str(EXAMPLES / "paper-90-involute.toml")]
+    assert main(["compare", *files, "--json", str(js)]) == 0
+    data = _strict_json(js.read_text(encoding="utf-8"))         # the involute's n/a E_A/E_D: null, not NaN
+    row = next(r for r in data["table"] if r["label"] == "E_A outside E_D")
+    assert row["values"][0] > 0 and row["values"][1] is None
+    assert data["evaluations"][1]["figures"]["gap_addendum_outside_mm"] is None
+
+
+def test_compare_json_records_where_each_design_came_from(tmp_path, capsys):
+    import hashlib
+    from strainwave.cli.main import main
+    js = tmp_path / "c.json"
+    files = [str(EXAMPLES / "paper-90.toml"), str(EXAMPLES / "paper-90-s-tooth.toml")]
+    assert main(["compare", *files, "--json", str(js)]) == 0
+    data = json.loads(js.read_text(encoding="utf-8"))
+    for f, ev in zip(files, data["evaluations"]):             # what design --json records
+        assert ev["input"] == {"path": f, "sha256": hashlib.sha256(Path(f).read_bytes()).hexdigest(),
+                               "hashed": "file bytes"}
+        assert ev["command"] == ["strainwave", "compare", *files, "--json", str(js)]
+
+
+def test_compare_json_dash_writes_standard_output_and_the_table_to_stderr(tmp_path, capsys, monkeypatch):
+    from strainwave.cli.main import main
+    monkeypatch.chdir(tmp_path)
+    files = [str(EXAMPLES / "paper-90.toml"), str(EXAMPLES / "paper-90-involute.toml")]
+    assert main(["compare", *files, "--json", "-", "-o", "c.html"]) == 0
+    out, err = capsys.readouterr()
+    assert _strict_json(out)["designs"] == ["paper-90", "paper-90-involute"]   # nothing but the JSON
+    assert "checks passed" in err and "wrote c.html" in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["c.html"]           # no file named '-'
+
+
+def test_compare_counts_passes_of_the_checks_that_apply(tmp_path, capsys):
+    from strainwave.cli.main import main
+    out, js = tmp_path / "c.html", tmp_path / "c.json"
+    files = [str(EXAMPLES / "paper-90-s-tooth-curve.toml"), str(EXAMPLES / "paper-90-common-tangent.toml")]
+    assert main(["compare", *files, "-o", str(out), "--json", str(js)]) == 0
+    row = next(ln for ln in capsys.readouterr().out.splitlines() if ln.startswith("checks passed"))
+    assert row.split()[2:] == ["1", "of", "4", "(5", "n/a)", "4", "of", "6", "(3", "n/a)*"]
+    cells = ["1 of 4 (5 n/a)", "4 of 6 (3 n/a)"]
+    assert next(r for r in _strict_json(js.read_text())["table"] if r["label"] == "checks passed")["values"] == cells
+    page = out.read_text()
+    assert "<td class=''>1 of 4 (5 n/a)</td><td class='best'>4 of 6 (3 n/a)</td>" in page
+
+
+def test_compare_marks_no_best_within_the_figures_accuracy():
+    from types import SimpleNamespace
+    from strainwave.outputs.compare import table
+
+    def ev(**figures):
+        return SimpleNamespace(figures={"contact_intervals_deg": [], **figures}, checks=[])
+
+    def best(label, *evs):
+        return next(r for r in table(evs) if r["label"] == label)["best"]
+
+    smallest = "smallest clearance (negative: penetration)"
+    # The paper's rack and the involute: -3.7e-12 against -6e-11 mm is noise, not a best.
+    assert best(smallest, ev(min_clearance_mm=-3.74e-12), ev(min_clearance_mm=-5.99e-11)) == []
+    assert best(smallest, ev(min_clearance_mm=0.0), ev(min_clearance_mm=-2e-6)) == [0]
+    # Within 1e-6 mm of the best ties with it; 3.4 um does not.
+    largest = "largest clearance while meshing"
+    assert best(largest, *(ev(max_clearance_in_meshing_zone_mm=v) for v in (3.4e-3, 0.0, 2.8e-7))) == [1, 2]
+    assert best("meshing start", ev(meshing_start_deg=62.59781), ev(meshing_start_deg=62.59785)) == []  # 4e-5 deg
+    assert best("meshing start", ev(meshing_start_deg=62.5978), ev(meshing_start_deg=62.5797)) == [0]
 
 
 def test_checks_that_do_not_apply_read_n_a_in_the_summary_json_and_report(tmp_path, capsys):

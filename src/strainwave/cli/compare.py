@@ -1,5 +1,6 @@
 """``strainwave compare A.toml B.toml ... [-o compare.html] [--json OUT]``: designs side by side
-(:mod:`strainwave.outputs.compare`). Nothing is overwritten without ``--force``."""
+(:mod:`strainwave.outputs.compare`). ``--json -`` writes the JSON to standard output and the table to
+standard error, as ``design --json -``. Nothing is overwritten without ``--force``."""
 
 from __future__ import annotations
 
@@ -15,7 +16,9 @@ def register(subparsers) -> None:
     p = subparsers.add_parser("compare", help="compare several designs: key figures, checks, profiles, clearance")
     p.add_argument("files", type=Path, nargs="+", help="design files (TOML), two or more")
     p.add_argument("-o", "--output", type=Path, help="write the comparison as a self-contained HTML page")
-    p.add_argument("--json", type=Path, help="write the table and every design's figures and checks as JSON")
+    p.add_argument("--json", type=Path, metavar="FILE",
+                   help="write the table and every design's figures and checks as JSON to FILE; '-' writes "
+                        "it to standard output and the table to standard error")
     p.add_argument("--markdown", action="store_true", help="print the table as Markdown instead of text")
     p.add_argument("--force", action="store_true", help="overwrite existing output files")
     p.set_defaults(func=_cmd_compare)
@@ -24,11 +27,12 @@ def register(subparsers) -> None:
 def _cmd_compare(args) -> int:
     from strainwave.design.files import load_design
     from strainwave.design.pipeline import evaluate
-    from strainwave.design.results import evaluation_dict
+    from strainwave.design.results import file_source
     from strainwave.outputs import compare as C
     if len(args.files) < 2:
         raise UsageError("compare needs at least two design files")
-    for path in (args.output, args.json):
+    to_stdout = args.json is not None and str(args.json) == "-"
+    for path in (args.output, None if to_stdout else args.json):
         if path is not None:
             check_writable(path, args.force)
     designs = [load_design(f) for f in args.files]        # every file is checked before any work
@@ -36,14 +40,18 @@ def _cmd_compare(args) -> int:
     for d in designs:
         print(f"strainwave: evaluating {d.name} ...", file=sys.stderr, flush=True)
         evs.append(evaluate(d))
-    print(C.markdown_table(evs) if args.markdown else C.text_table(evs))
+    # With --json - the JSON is standard output's only content; the table goes to stderr.
+    stream = sys.stderr if to_stdout else sys.stdout
+    print(C.markdown_table(evs) if args.markdown else C.text_table(evs), file=stream)
     if args.json is not None:
-        data = {"designs": [ev.design.name for ev in evs],
-                "table": C.table(evs),
-                "evaluations": [evaluation_dict(ev) for ev in evs]}
-        args.json.write_text(json.dumps(data, indent=2, default=str) + "\n", encoding="utf-8")
-        print(f"wrote {args.json}")
+        data = C.compare_dict(evs, [file_source(f) for f in args.files], args.command_line)
+        text = json.dumps(data, indent=2) + "\n"
+        if to_stdout:
+            sys.stdout.write(text)
+        else:
+            args.json.write_text(text, encoding="utf-8")
+            print(f"wrote {args.json}")
     if args.output is not None:
         args.output.write_text(C.compare_html(evs), encoding="utf-8")
-        print(f"wrote {args.output}")
+        print(f"wrote {args.output}", file=stream)
     return 0

@@ -23,6 +23,10 @@ from typing import Any
 SCHEMA_VERSION = "1.4"
 #: The ``$id``-like name of the layout, written as ``"schema"`` in every result.
 SCHEMA_NAME = "strainwave-design-result"
+#: The accuracy of the key figures, by unit: what a run with every grid refined 4x agrees to
+#: (benchmarks/bench_evaluate.py); a meshing area in % is start / 90 deg. Two designs' figures closer
+#: than this are equal as far as strainwave can tell.
+FIGURE_ACCURACY = {"mm": 1e-6, "deg": 1e-4, "%": 1e-4 / 90 * 100}
 
 
 #: Accuracy fields written with their unit in the name (the rest carry it already or are counts).

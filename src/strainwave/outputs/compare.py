@@ -1,7 +1,14 @@
 """Several designs side by side (``strainwave compare``): a table of the key figures and checks with
 the best of each row marked, the FS and CS teeth overlaid, the clearance against phi of all of them in
 one plot, and the contact intervals. The HTML is self-contained like the report (inline SVG, no
-scripts, no external links).
+scripts, no external links); the JSON (:func:`compare_dict`) is strict, n/a figures as ``null``.
+
+A figure is best where it beats the others by more than the figures' accuracy
+(:data:`strainwave.design.results.FIGURE_ACCURACY`: 1e-6 mm, 1e-4 deg, and for a % of the quarter wave
+1e-4 deg of its 90; what a run with every grid refined 4x agrees to, benchmarks/bench_evaluate.py):
+values within it of the best tie with it, and a row where every value ties has no best. "checks
+passed" counts the passes of the checks that apply to a design, the others named as n/a ("1 of 4
+(5 n/a)").
 
 The overlay uses each design's pitch frame: x along the pitch line from the FS tooth axis (CS space
 axis), y radial from the gear's own pitch circle (FS: y_r - (r2 - r); CS: R - r_G along the space
@@ -15,6 +22,7 @@ import math
 
 import numpy as np
 
+from strainwave.design.results import FIGURE_ACCURACY, evaluation_dict, jsonable
 from strainwave.outputs.exports_csv import cs_points, fs_points
 from strainwave.outputs.figure_common import new_figure
 
@@ -43,22 +51,37 @@ def _number(value):
     return v if math.isfinite(v) else None
 
 
+def _best(nums: list, sense: int, tie: float) -> list[int]:
+    """Indices of the values within ``tie`` of the largest (``sense`` +1) or smallest (-1) known
+    value; none where every known value is within it (nothing stands out) or ``sense`` is 0."""
+    known = [v for v in nums if v is not None]
+    if not known or sense == 0:
+        return []
+    lead = max(known) if sense > 0 else min(known)
+    best = [i for i, v in enumerate(nums) if v is not None and abs(v - lead) <= tie]
+    return [] if len(best) == len(known) else best
+
+
+def _checks_passed(ev) -> tuple[int, str]:
+    """The passes among the checks that apply to ``ev``, and the cell: "1 of 4 (5 n/a)"."""
+    applicable = [c for c in ev.checks if c.applicable]
+    passed = sum(bool(c.passed) for c in applicable)
+    na = len(ev.checks) - len(applicable)
+    return passed, f"{passed} of {len(applicable)}" + (f" ({na} n/a)" if na else "")
+
+
 def table(evs) -> list[dict]:
-    """One row per figure and check: label, unit, the values, and the indices of the best."""
+    """One row per figure and check: label, unit, the values (None where n/a), and the indices of the
+    best (module doc)."""
     rows = []
     for key, label, unit, sense in ROWS:
-        values = [ev.figures.get(key) for ev in evs]
-        nums = [_number(v) for v in values]
-        known = [v for v in nums if v is not None]
-        best = [] if not known or sense == 0 or len(set(known)) == 1 else \
-            [i for i, v in enumerate(nums) if v is not None and v == (max(known) if sense > 0 else min(known))]
-        rows.append({"label": label, "unit": unit, "values": values, "best": best})
+        nums = [_number(ev.figures.get(key)) for ev in evs]
+        rows.append({"label": label, "unit": unit, "values": nums, "best": _best(nums, sense, FIGURE_ACCURACY[unit])})
     rows.append({"label": "contact intervals", "unit": "deg",
                  "values": [", ".join(f"{a:.2f}-{b:.2f}" for a, b in ev.figures["contact_intervals_deg"]) or "none"
                             for ev in evs], "best": []})
-    passed = [sum(c.passed for c in ev.checks) for ev in evs]
-    rows.append({"label": "checks passed", "unit": "", "values": [f"{p} of {len(ev.checks)}" for p, ev in zip(passed, evs)],
-                 "best": [i for i, p in enumerate(passed) if p == max(passed)] if len(set(passed)) > 1 else []})
+    passed, cells = zip(*(_checks_passed(ev) for ev in evs))
+    rows.append({"label": "checks passed", "unit": "", "values": list(cells), "best": _best(list(passed), +1, 0)})
     names = []
     for ev in evs:
         names += [c.name for c in ev.checks if c.name not in names]
@@ -71,11 +94,19 @@ def table(evs) -> list[dict]:
     return rows
 
 
+def compare_dict(evs, sources, command: list[str] | None) -> dict:
+    """The comparison as JSON types (what ``compare --json`` writes): the design names, the
+    :func:`table` and every design's evaluation in the layout of ``design --json``, with its source
+    (``sources``: one :class:`~strainwave.design.results.InputSource` or None a design) and the
+    ``command`` line (None: not recorded)."""
+    return jsonable({"designs": [ev.design.name for ev in evs], "table": table(evs),
+                     "evaluations": [evaluation_dict(ev, s, command) for ev, s in zip(evs, sources)]})
+
+
 def _cell(value) -> str:
-    v = _number(value)
-    if v is None:
-        return "n/a" if value is None or isinstance(value, float) else str(value)
-    return f"{v:.6g}"
+    if value is None:
+        return "n/a"
+    return f"{value:.6g}" if isinstance(value, float) else str(value)
 
 
 def text_table(evs) -> str:

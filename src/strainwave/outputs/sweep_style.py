@@ -13,6 +13,8 @@ from collections import Counter
 
 import numpy as np
 
+from strainwave.design.results import FIGURE_ACCURACY
+
 #: Failing-check combinations coloured apart on the feasible map (the most frequent ones); the rest share a colour.
 MAX_FAILURE_KINDS = 6
 FAILURE_COLOURS = ("#f4a582", "#92c5de", "#c2a5cf", "#fee08b", "#dfc27d", "#f1b6da")
@@ -20,10 +22,8 @@ OTHER_FAILURE_COLOUR = "#f7f7f7"
 BOUNDARY_COLOUR = "#006d2c"
 #: Shown unit and the factor from the check's unit to it.
 DISPLAY = {"mm": ("µm", 1e3)}
-#: Variation (in the check's unit) below which a margin counts as the same everywhere: the figures'
-#: accuracy, within which a run with every grid refined 4x agrees (benchmarks/bench_evaluate.py).
-FLAT = {"mm": 1e-6, "deg": 1e-4, "%": 1e-4 / 90 * 100}
-#: ... and for a unit not listed, relative to the largest magnitude.
+#: A margin counts as the same everywhere when it varies by less than the figures' accuracy
+#: (FIGURE_ACCURACY, by unit), or for a unit not listed there by less than this share of its largest magnitude.
 FLAT_RELATIVE = 1e-6
 
 
@@ -42,11 +42,11 @@ def shown(values: np.ndarray, unit: str) -> tuple[np.ndarray, str]:
 
 
 def is_flat(values: np.ndarray, unit: str) -> bool:
-    """Whether the finite ``values`` (in the check's own unit) vary by less than :data:`FLAT`."""
+    """Whether the finite ``values`` (in the check's own unit) vary by less than the figures' accuracy."""
     finite = values[np.isfinite(values)]
     if not finite.size:
         return False
-    limit = FLAT.get(unit, FLAT_RELATIVE * float(np.abs(finite).max()))
+    limit = FIGURE_ACCURACY.get(unit, FLAT_RELATIVE * float(np.abs(finite).max()))
     return float(np.ptp(finite)) <= limit
 
 
