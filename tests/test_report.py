@@ -4,6 +4,8 @@ The browser test needs Debian's ``chromium`` (``apt-get install -y chromium``) a
 so, where it is not installed.
 """
 
+import html
+import json
 import re
 import shutil
 import subprocess
@@ -127,11 +129,27 @@ def test_addendum_contact_on_a_knife_edge_is_a_warning(ev):
     # moves by 0.4 um: no warning.
     from pathlib import Path
     from strainwave.design.files import load_design
-    from strainwave.outputs.report_sections import warnings_that_matter
 
     def flagged(e):
-        return [w for w in warnings_that_matter(e) if "addendum's contact hangs" in w]
+        return [w for w in e.warnings if "addendum's contact hangs" in w]
     (warning,) = flagged(ev)
     assert "0.573 µm" in warning and "0.141 µm" in warning and "62.60°" in warning
     cam = Path(__file__).resolve().parents[1] / "examples" / "paper-90-elliptical-cam.toml"
     assert flagged(evaluate(load_design(cam))) == []
+
+
+def test_the_reports_warnings_are_the_designs_warnings(tmp_path, capsys):
+    """The report's "warnings that matter" (knife-edge passes, zero root clearance, fragile addendum
+    contact) were computed by the report alone: the summary and the JSON of the same design had none."""
+    from pathlib import Path
+    from strainwave.cli.main import main
+    path = Path(__file__).resolve().parents[1] / "examples" / "paper-90-common-tangent.toml"
+    assert main(["design", str(path), "--json", str(tmp_path / "d.json")]) == 0
+    summary = capsys.readouterr().out
+    warnings = json.loads((tmp_path / "d.json").read_text())["warnings"]
+    (root,) = [w for w in warnings if w.startswith("Root clearance")]
+    assert "0.000 µm" in root and root in summary
+    assert main(["report", str(path), "-o", str(tmp_path / "r.html")]) == 0
+    page = (tmp_path / "r.html").read_text()
+    assert page.count("<div class='warn'>") == len(warnings) and html.escape(root) in page
+    assert "the flexspline (FS) tooth is given directly, not cut by a rack" in page

@@ -108,8 +108,10 @@ def summary(ev) -> str:
                      f"{c.note if not c.applicable else in_modules(c.rule)}")
     failed = sum(not c.passed for c in ev.checks)
     if failed:
+        searched = "rack" if ev.design.family.section == "rack" else "tooth (its family's own parameters)"
         lines.append(f"  {failed} of {len(ev.checks)} checks fail: docs/readings.md says how each figure is read "
-                     "(the paper's own example fails two); `strainwave optimise` searches for a rack that passes all, robustly")
+                     f"(the paper's own example fails two); `strainwave optimise` searches for a {searched} that "
+                     "passes all, robustly")
     if ev.warnings:
         lines.append("")
         lines.append("Warnings")

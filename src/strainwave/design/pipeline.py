@@ -14,6 +14,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from strainwave.design.advice import design_warnings
 from strainwave.design.figures import design_checks, edge_contact_of, key_figures
 from strainwave.meshing.checks import recommended_ranges
 from strainwave.meshing.double_envelope import (ADDENDUM_SOURCES, BOTH_SIDES, DEDENDUM_SOURCES,
@@ -338,7 +339,8 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
     if imported:
         figures["cs_import_fit_error_estimate_mm"] = cs_fit_error
     checks += family_checks
-    warnings = list(design.warnings) + recommended_ranges(design, shape.derived) + family_warnings
+    warnings = (design_warnings(checks, figures, d, gap.addendum_outside, sens) + list(design.warnings)
+                + recommended_ranges(design, shape.derived) + family_warnings)
     if wall.overhang:
         warnings.append("the CS wall has a radial or overhanging stretch: its polar description is unreliable there")
     if wall.largest_jump > 1e-6:

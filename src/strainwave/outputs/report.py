@@ -171,6 +171,18 @@ def _page_style(name: str, date: str) -> str:
             f"@page figure {{ size: A4 landscape; margin: 14mm 13mm 14mm 13mm; {boxes} }}")
 
 
+def _introduction(design) -> str:
+    """What the report is of, for the design's tooth family (its one-line summary), as HTML."""
+    family = design.family
+    where = "the rack cuts the flexspline (FS)" if family.section == "rack" else \
+        "the flexspline (FS) tooth is given directly, not cut by a rack"
+    return (f"Tooth profiles of a harmonic drive: {html.escape(family.summary)}. Designed and verified by "
+            "strainwave after Zheng et al., <em>The design for the basic rack tooth profile of the harmonic gear "
+            f"drive with double-circular-arc</em>: {where}; the circular spline (CS) is the envelope of the FS tooth "
+            "moving with the wave generator; the checks are the paper's design criteria (n/a where one has no "
+            "meaning for the tooth family).")
+
+
 def report_html(ev, progress=None, source=None, command=None, date: str | None = None, cutter_teeth: int | None = 60,
                 extra_sections=()) -> str:
     """The whole report of ``ev`` as one HTML document.
@@ -188,7 +200,7 @@ def report_html(ev, progress=None, source=None, command=None, date: str | None =
     verdict = ("<p class='verdict pass'>All checks pass.</p>" if not failed else
                f"<p class='verdict fail'>{len(failed)} of {len(ev.checks)} checks fail: "
                f"{html.escape(', '.join(failed))}.</p>")
-    warnings = "".join(f"<div class='warn'>{html.escape(w)}</div>" for w in S.warnings_that_matter(ev)) or "<p>None.</p>"
+    warnings = "".join(f"<div class='warn'>{html.escape(w)}</div>" for w in ev.warnings) or "<p>None.</p>"
     figures = []
     drawn = figures_for(ev.rack is not None)
     for i, (name, function) in enumerate(drawn):
@@ -220,10 +232,7 @@ def report_html(ev, progress=None, source=None, command=None, date: str | None =
 <body>
 <h1>Strain wave gear design report: {html.escape(d.name)}</h1>
 {S.provenance(ev, source, command, date)}
-<p>Tooth profiles of a harmonic drive with a double-circular-arc basic rack, designed and verified by
-strainwave after Zheng et al., <em>The design for the basic rack tooth profile of the harmonic gear
-drive with double-circular-arc</em>. The rack cuts the flexspline (FS); the circular spline (CS) is the
-envelope of the FS tooth moving with the wave generator; the checks are the paper's design criteria.</p>
+<p>{_introduction(d)}</p>
 {verdict}
 <p>{html.escape(headline)}</p>
 {S.section("Checks", S.checks_table(ev), "checks")}

@@ -11,6 +11,7 @@ from __future__ import annotations
 import html
 import math
 
+from strainwave.design.advice import root_clearance
 from strainwave.outputs.figure_common import change_label
 
 #: Labels and units of the key figures in Evaluation.figures, in report order.
@@ -48,10 +49,6 @@ RACK_SYMBOLS = {
     "concave_center_offset": "l_f", "tip_fillet_radius": "R_a", "root_fillet_radius": "R_f",
 }
 
-#: A check passes on a knife edge when its margin is below this share of its limit.
-KNIFE_EDGE_SHARE = 0.1
-#: Root clearance below this many modules is reported (ISO 53 basic racks give 0.25 m).
-ROOT_CLEARANCE_MODULES = 0.05
 
 SCOPE = (
     ("computed", "the nominal tooth geometry in the mid section of the face width: the basic rack, the FS "
@@ -138,7 +135,8 @@ def checks_table(ev) -> str:
         value = c.value if not isinstance(c.value, bool) else ("yes" if c.value else "no")
         limit = _numeric(getattr(c, "limit", None))
         rule = getattr(c, "rule", None) or ("" if limit is not None else str(c.limit))
-        row = [mark, c.name, num(value) if isinstance(value, float) else str(value), getattr(c, "unit", "") or ""]
+        shown = "—" if value is None else num(value) if isinstance(value, float) else str(value)
+        row = [mark, c.name, shown, getattr(c, "unit", "") or ""]
         if has_margin:
             row += [num(limit) if limit is not None else "—", num(_margin(c)) if _margin(c) is not None else "—"]
         rows.append(row + [rule, c.note])
@@ -165,49 +163,6 @@ def robustness_table(ev) -> str:
     return out or "<p>No sensitivity runs in this evaluation.</p>"
 
 
-def root_clearance(ev) -> float:
-    d = ev.design.drive
-    return ev.figures["cs_root_radius_mm"] - (d.fs_tip_radius + d.max_radial_deformation)
-
-
-def warnings_that_matter(ev) -> list[str]:
-    """Knife-edge passes, zero root clearance, then the evaluation's own warnings."""
-    out = []
-    for c in ev.checks:
-        margin, limit = _margin(c), _numeric(getattr(c, "limit", None))
-        if c.passed and margin is not None and limit and abs(margin) < KNIFE_EDGE_SHARE * abs(limit):
-            unit = getattr(c, "unit", "") or ""
-            out.append(f"{c.name} passes on a knife edge: margin {fmt(margin, 3)} {unit} against a limit of "
-                       f"{fmt(limit, 3)} {unit} (under {KNIFE_EDGE_SHARE:.0%} of it).")
-    m = ev.design.drive.module
-    c = root_clearance(ev)
-    if c < ROOT_CLEARANCE_MODULES * m:
-        out.append(f"Root clearance {c * 1e3:.3f} µm ({c / m:.3g} m_n) at the major axis: the CS root is where the "
-                   f"FS tip reaches (r_aR + w0 = {ev.design.drive.fs_tip_radius + ev.design.drive.max_radial_deformation:.4f}"
-                   f" mm), so the FS tip touches the CS root with no room for errors or lubricant; a root clearance "
-                   f"of about {0.25 * m:.3f} mm (0.25 m_n) is usual.")
-    out += _addendum_contact_on_a_knife_edge(ev)
-    return out + list(ev.warnings)
-
-
-def _addendum_contact_on_a_knife_edge(ev) -> list[str]:
-    """The contact the FS addendum's envelope makes (and with it, on the paper's drive, the meshing
-    start) exists only where E_A stands outside E_D; when a 0.1 % change of r or w0 moves that by half
-    of it or more, micrometre changes of the motion can bury E_A under E_D (docs/readings.md, "The
-    exact reading of a small-displacement generator")."""
-    outside = ev.gap.addendum_outside
-    runs = [g["gap_addendum_outside_mm"] for g in ev.gap_sensitivity.values()]
-    if not (runs and outside > 0 and all(math.isfinite(v) for v in runs)):
-        return []
-    worst = min(runs)
-    if outside - worst < 0.5 * outside:
-        return []
-    return [f"The FS addendum's contact hangs on E_A standing outside E_D by {outside * 1e3:.3f} µm; a 0.1 % change "
-            f"of r or w0 brings that to {worst * 1e3:.3f} µm, so the meshing start "
-            f"({ev.figures['meshing_start_deg']:.2f}°) and the contact share may collapse under micrometre changes "
-            "of the motion or the profiles (docs/readings.md, the exact reading of the paper's ring)."]
-
-
 def key_figures(ev) -> str:
     f = ev.figures
     rows = []
@@ -215,7 +170,8 @@ def key_figures(ev) -> str:
         if key in f:
             value = f[key]
             rows.append((label, num(value) if isinstance(value, float) else fmt(value), unit))
-    rows.append(("root clearance at the major axis", num(root_clearance(ev)), "mm"))
+    rows.append(("root clearance at the major axis",
+                 num(root_clearance(ev.figures["cs_root_radius_mm"], ev.design.drive)), "mm"))
     return table(("figure", "value", "unit"), rows)
 
 

@@ -1,0 +1,71 @@
+"""Warnings a designer must see beside the checks: a check that passes on a knife edge, a root
+clearance of about zero, and FS addendum contact that hangs on a fragile gap. The design summary,
+the JSON, the report and the web page all show them (they are part of ``Evaluation.warnings``).
+
+No equations here; the thresholds are engineering judgements, named and stated in each warning:
+a margin under :data:`KNIFE_EDGE_SHARE` of its limit; a root clearance under
+:data:`ROOT_CLEARANCE_MODULES` modules (ISO 53 basic racks give 0.25 m); a 0.1 % change of r or w_0
+that takes half of E_A's lead over E_D or more (docs/readings.md, "The exact reading of a
+small-displacement generator").
+"""
+
+from __future__ import annotations
+
+import math
+
+#: A check passes on a knife edge when its margin is below this share of its limit.
+KNIFE_EDGE_SHARE = 0.1
+#: Root clearance below this many modules is reported (ISO 53 basic racks give 0.25 m).
+ROOT_CLEARANCE_MODULES = 0.05
+
+
+def root_clearance(cs_root_radius: float, drive) -> float:
+    """FS tip to CS root at the major axis (mm): the CS root radius less r_aR + w_0."""
+    return cs_root_radius - (drive.fs_tip_radius + drive.max_radial_deformation)
+
+
+def knife_edges(checks) -> list[str]:
+    """Checks that pass with a margin under :data:`KNIFE_EDGE_SHARE` of their limit."""
+    out = []
+    for c in checks:
+        margin, limit = c.margin, c.limit
+        numeric = all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in (margin, limit))
+        if c.passed and c.applicable and numeric and limit and abs(margin) < KNIFE_EDGE_SHARE * abs(limit):
+            out.append(f"{c.name} passes on a knife edge: margin {margin:.3g} {c.unit} against a limit of "
+                       f"{limit:.3g} {c.unit} (under {KNIFE_EDGE_SHARE:.0%} of it).")
+    return out
+
+
+def root_clearance_warning(cs_root_radius: float, drive) -> list[str]:
+    """The FS tip touching the CS root at the major axis, when the clearance is under
+    :data:`ROOT_CLEARANCE_MODULES` modules."""
+    m = drive.module
+    c = root_clearance(cs_root_radius, drive)
+    if c >= ROOT_CLEARANCE_MODULES * m:
+        return []
+    return [f"Root clearance {c * 1e3:.3f} µm ({c / m:.3g} m_n) at the major axis: the CS root is where the FS tip "
+            f"reaches (r_aR + w0 = {drive.fs_tip_radius + drive.max_radial_deformation:.4f} mm), so the FS tip touches "
+            f"the CS root with no room for errors or lubricant; a root clearance of about {0.25 * m:.3f} mm "
+            "(0.25 m_n) is usual ([modification] root_clearance, docs/asbuilt.md)."]
+
+
+def fragile_addendum_contact(addendum_outside: float, sensitivity: dict, meshing_start_deg: float) -> list[str]:
+    """The contact the FS addendum's envelope makes exists only where E_A stands outside E_D; when a
+    0.1 % change of r or w0 takes half of that lead or more, micrometre changes of the motion can bury
+    E_A under E_D."""
+    runs = [g["gap_addendum_outside_mm"] for g in sensitivity.values()]
+    if not (runs and addendum_outside > 0 and all(math.isfinite(v) for v in runs)):
+        return []
+    worst = min(runs)
+    if addendum_outside - worst < 0.5 * addendum_outside:
+        return []
+    return [f"The FS addendum's contact hangs on E_A standing outside E_D by {addendum_outside * 1e3:.3f} µm; a 0.1 % "
+            f"change of r or w0 brings that to {worst * 1e3:.3f} µm, so the meshing start ({meshing_start_deg:.2f}°) "
+            "and the contact share may collapse under micrometre changes of the motion or the profiles "
+            "(docs/readings.md, the exact reading of the paper's ring)."]
+
+
+def design_warnings(checks, figures: dict, drive, addendum_outside: float, sensitivity: dict) -> list[str]:
+    """Every warning of this module, in the order a designer acts on them."""
+    return (knife_edges(checks) + root_clearance_warning(figures["cs_root_radius_mm"], drive)
+            + fragile_addendum_contact(addendum_outside, sensitivity, figures["meshing_start_deg"]))
