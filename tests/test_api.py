@@ -171,3 +171,13 @@ def test_version_and_exit_codes_in_help():
     assert proc.returncode == 0 and proc.stdout.strip() == f"strainwave {strainwave.__version__}"
     proc = subprocess.run([sys.executable, "-m", "strainwave", "--help"], capture_output=True, text=True)
     assert "exit codes:" in proc.stdout and "no design that passes" in proc.stdout
+
+
+def test_a_youngs_modulus_that_reads_as_gpa_is_a_warning():
+    """E = 207 (steel in GPa) gave a rim stress of 0.16 MPa without a word; TPU's 10-100 MPa is possible,
+    so it is a warning, not a refusal."""
+    design = strainwave.load(EXAMPLE).with_values({"material.youngs_modulus": 207.0, "drive.rim_thickness": 2.865})
+    (warning,) = [w for w in strainwave.evaluate(design).warnings if w.startswith("material.youngs_modulus")]
+    assert "E = 207 MPa is below every metal" in warning and "207000 MPa" in warning
+    steel = strainwave.load(EXAMPLE).with_values({"material.youngs_modulus": 206000.0, "drive.rim_thickness": 2.865})
+    assert not [w for w in strainwave.evaluate(steel).warnings if w.startswith("material.youngs_modulus")]

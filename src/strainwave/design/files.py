@@ -137,6 +137,8 @@ _DRIVE_OPTIONAL = {"max_radial_deformation", "rim_thickness", "dynamic_spline", 
 _MATERIAL_KEYS = {"youngs_modulus": float}
 #: Largest Young's modulus (MPa) taken: above any engineering material's, so a value in Pa is caught.
 MAX_YOUNGS_MODULUS = 1e7
+#: E (MPa) below which the summary warns that the value may be in GPa (nylon is about 1000-3000 MPa).
+LOW_YOUNGS_MODULUS = 1000.0
 _ANALYSIS_KEYS = {"gap_limit_modules": float, "near_contact_tolerance": float, "containment_tolerance": float,
                   "interference_tolerance": float, "normal": str, "conjugate_tolerance": float, "kinematics": str}
 
@@ -295,6 +297,11 @@ def design_from_dict(data: dict, name_default: str = "design", base_dir: Path | 
     if m.get("youngs_modulus", 0.0) > MAX_YOUNGS_MODULUS:
         raise DesignError("material.youngs_modulus", f"must be at most {MAX_YOUNGS_MODULUS:g} MPa (diamond is "
                           f"about 1.2e6), got {m['youngs_modulus']:.6g}: the unit is MPa")
+    if 0 < m.get("youngs_modulus", LOW_YOUNGS_MODULUS) < LOW_YOUNGS_MODULUS:
+        # Not refused: a TPU flexspline has 10-100 MPa. But 207 for steel in GPa reads as 207 MPa.
+        warnings.append(f"material.youngs_modulus: E = {m['youngs_modulus']:.6g} MPa is below every metal and rigid "
+                        f"polymer (nylon about 1000-3000 MPa, steel about 206000): the unit is MPa (steel's 207 GPa "
+                        "is 207000 MPa)")
     material = Material(m["youngs_modulus"]) if m else None
     return Design(name, drive, spec, tooth, settings, tuple(warnings), *parse_asbuilt(data, drive, d), cs, material,
                   origin)
