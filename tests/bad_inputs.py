@@ -85,6 +85,8 @@ DESIGN_CASES = [
                               if isinstance(v, float) and not k.endswith("_deg") and k.startswith(("drive", "rack"))},
      "drive.module", "at most"),
     ("module 360 mm", {"drive.module": 360.0}, "drive.module", "memory"),
+    # The thin ring's neutral curve 36 mm under the FS root: it failed on the CS wall, naming h_n.
+    ("neutral radius far below the teeth", {"drive.neutral_radius": 10.0}, "drive.neutral_radius", "thin-ring"),
     ("beta 45 deg", {"wave_generator.beta_deg": 45.0}, "wave_generator.beta_deg", "40.8"),
     ("beta 89.75 deg", {"wave_generator.beta_deg": 89.75}, "wave_generator.beta_deg", "40.8"),
     ("beta 43.9 deg", {"wave_generator.beta_deg": 43.9}, "wave_generator.beta_deg", "major axis"),

@@ -181,3 +181,12 @@ def test_a_youngs_modulus_that_reads_as_gpa_is_a_warning():
     assert "E = 207 MPa is below every metal" in warning and "207000 MPa" in warning
     steel = strainwave.load(EXAMPLE).with_values({"material.youngs_modulus": 206000.0, "drive.rim_thickness": 2.865})
     assert not [w for w in strainwave.evaluate(steel).warnings if w.startswith("material.youngs_modulus")]
+
+
+def test_a_pointed_cs_tooth_from_a_tiny_w0_names_w0_and_says_raise_it():
+    """w_0 = 0.1 um (m (Z_G - Z_R)/2 = 0.36 mm) said 'reduce h_n or w_0' under drive.working_depth."""
+    design = strainwave.load(EXAMPLE).with_values({"drive.max_radial_deformation": 0.0001})
+    with pytest.raises(DesignError) as err:
+        strainwave.evaluate(design)
+    assert err.value.key == "drive.max_radial_deformation"
+    assert "w_0 = 0.0001 mm is far below m (Z_G - Z_R)/2 = 0.36 mm: raise it" in str(err.value)

@@ -263,11 +263,15 @@ def _cs_tip_theta(wall: CSWall, drive) -> float:
         lowest = float(wall.radius(wall.theta_end))
         r_tip = drive.cs_tip_radius
         if lowest > r_tip:
+            # A w_0 short of m (Z_G - Z_R)/2 does not carry the FS tooth out of the CS space far enough.
+            nominal = drive.module * (drive.circular_spline_teeth - drive.flexspline_teeth) / 2
+            short = drive.max_radial_deformation < 0.5 * nominal
             raise DesignError(
-                "drive.working_depth",
+                "drive.max_radial_deformation" if short else "drive.working_depth",
                 f"the CS wall never comes down to its tip circle r_aG = r_G - h_n/2 = {r_tip:.4f} mm within the "
-                f"CS tooth (it is at {lowest:.4f} mm on the tooth's axis): the CS tooth would be pointed; reduce "
-                "h_n or w_0") from None
+                f"CS tooth (it is at {lowest:.4f} mm on the tooth's axis): the CS tooth would be pointed; "
+                + (f"w_0 = {drive.max_radial_deformation:.6g} mm is far below m (Z_G - Z_R)/2 = {nominal:.6g} mm: "
+                   "raise it" if short else "reduce h_n or w_0")) from None
         # The wall falls from its root (above r_aG) to `lowest` (below it) and no piece's ends bracket
         # r_aG, so it jumps across r_aG between two pieces: where one envelope ends and a deeper one
         # takes over.

@@ -80,13 +80,25 @@ def require_positive(section: str, values: dict, keys) -> None:
             raise DesignError(f"{section}.{key}", f"must be positive, got {values[key]}")
 
 
+#: The largest height of the FS root circle above the neutral curve, as a share of r: the thin ring of
+#: the wave generator's kinematics (an inextensible neutral curve, Eq. 2-4) has its neutral curve in
+#: the rim just under the teeth (the paper's drive: 1.41 mm, 3 % of r).
+THIN_RIM_SHARE = 0.1
+
+
 def require_rim(drive, root_depth: float, key: str) -> None:
-    """The FS root, ``root_depth`` below the pitch circle, must lie outside the neutral curve."""
+    """The FS root, ``root_depth`` below the pitch circle, must lie outside the neutral curve, and at
+    most :data:`THIN_RIM_SHARE` r above it."""
     root = drive.fs_pitch_radius - root_depth
-    if drive.neutral_radius >= root:
+    r = drive.neutral_radius
+    if r >= root:
         raise DesignError("drive.neutral_radius",
-                          f"r = {drive.neutral_radius} mm must lie inside the FS rim, below the FS root circle "
-                          f"r2 - {key} = {root:.4f} mm")
+                          f"r = {r} mm must lie inside the FS rim, below the FS root circle r2 - {key} = {root:.4f} mm")
+    if root - r > THIN_RIM_SHARE * r:
+        raise DesignError("drive.neutral_radius",
+                          f"r = {r} mm lies {root - r:.4f} mm below the FS root circle r2 - {key} = {root:.4f} mm: "
+                          f"the thin-ring kinematics need the neutral curve in the rim under the teeth, at most "
+                          f"{THIN_RIM_SHARE:g} r below the root (r above {root / (1 + THIN_RIM_SHARE):.4f} mm)")
 
 
 def degrees(angle: float) -> float:
