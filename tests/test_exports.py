@@ -586,3 +586,21 @@ def test_cmm_csv_header_block(tmp_path, capsys):
     assert header["frame"].startswith("origin FS centre") and header["units"].startswith("mm")
     assert header["spacing"].startswith("<= 0.02 mm")
     assert lines[len(header)].startswith("point,index,flank")
+
+
+@pytest.mark.parametrize("name", ["paper-90", "paper-90-s-tooth", "paper-90-common-tangent", "paper-90-involute"])
+def test_profile_points_keep_their_spacing_along_the_arc(name):
+    """Points were spread evenly in each segment's parameter, so a generated root fillet (fast in u
+    near its end) had steps of 16.7 um at the promised 2 um; now even in arc length, every step at most
+    the spacing and no more points than that needs."""
+    from pathlib import Path
+    from strainwave.design.files import load_design
+    from strainwave.design.pipeline import evaluate
+    from strainwave.outputs.exports_csv import cs_points, fs_points
+    ev = evaluate(load_design(Path(__file__).resolve().parents[1] / "examples" / f"{name}.toml"), sensitivity=False)
+    for rows in (fs_points(ev.fs), cs_points(ev)):
+        for p, _n, part in rows:
+            steps = np.hypot(*np.diff(p, axis=0).T)
+            assert steps.max() <= 0.002 * (1 + 1e-3), (part, steps.max())
+            if steps.size > 3:                     # the fewest steps of at most 2 um: one less would not do
+                assert steps.sum() > 0.002 * (steps.size - 1) * (1 - 1e-3), (part, steps.size, steps.sum())

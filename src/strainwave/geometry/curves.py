@@ -160,6 +160,23 @@ def sample_count(segment, spacing: float, minimum: int = 3) -> int:
     return max(minimum, int(math.ceil(segment_length(segment, 64) / spacing)) + 1)
 
 
+def even_parameters(u: Array, points: Array, spacing: float, minimum: int = 3) -> Array:
+    """Parameters at equal arc length along a curve probed at ``u`` (increasing) with ``points``
+    (shape (len(u), 2)), as many as keep each step at most ``spacing`` mm on the probe's polyline: the
+    arc length is inverted by linear interpolation between probes, so a curve whose speed varies
+    along u (a generated root fillet) is not sampled coarsely where it runs fast."""
+    arc = np.concatenate([[0.0], np.cumsum(np.sqrt(np.sum(np.diff(points, axis=0) ** 2, axis=1)))])
+    n = max(minimum, int(math.ceil(arc[-1] / spacing)) + 1)
+    return np.interp(np.linspace(0.0, arc[-1], n), arc, u)
+
+
+def even_samples(segment, spacing: float, minimum: int = 3, probes: int = 513) -> Array:
+    """Parameters of ``segment`` about ``spacing`` mm apart in arc length (:func:`even_parameters` on
+    ``probes`` points), ends included."""
+    u = sample(segment, probes)
+    return even_parameters(u, segment.point(u), spacing, minimum)
+
+
 def segment_length(segment, count: int = 2001) -> float:
     """Arc length (mm) of any segment, by the trapezoidal rule on its points (exact for lines)."""
     p = segment.point(sample(segment, count))

@@ -15,13 +15,12 @@ from pathlib import Path
 
 import numpy as np
 
-from strainwave.geometry.curves import sample_count
+from strainwave.geometry.curves import even_parameters, even_samples
 from strainwave.outputs.paths import check_writable
 
 
 def _sample(seg, spacing):
-    n = sample_count(seg, spacing)
-    u = np.linspace(seg.u_start, seg.u_end, n)
+    u = even_samples(seg, spacing)
     return seg.point(u), seg.normal(u)
 
 
@@ -64,10 +63,11 @@ def cs_points(ev, spacing: float = 0.002):
              if min(p.theta_end, tip_theta) > p.theta_start]
     # Every piece's length probe in one call on the wall, then every piece's samples in another (the
     # wall's curve is evaluated point by point: the same values as one call per piece).
-    probe = wall.points(np.concatenate([np.linspace(a, b, 65) for a, b, _ in spans]))[0].reshape(-1, 65, 2)
-    lengths = np.sum(np.hypot(*np.moveaxis(np.diff(probe, axis=1), -1, 0)), axis=1)
-    counts = [max(3, int(math.ceil(float(length) / spacing)) + 1) for length in lengths]
-    p, into_cs = wall.points(np.concatenate([np.linspace(a, b, n) for (a, b, _), n in zip(spans, counts)]))
+    thetas = [np.linspace(a, b, 513) for a, b, _ in spans]
+    probe = wall.points(np.concatenate(thetas))[0].reshape(-1, 513, 2)
+    at = [even_parameters(t, pts, spacing) for t, pts in zip(thetas, probe)]
+    counts = [t.size for t in at]
+    p, into_cs = wall.points(np.concatenate(at))
     ends = np.cumsum(counts)[:-1]
     rows = [(pp, -nn, source) for pp, nn, (_a, _b, source) in zip(np.split(p, ends), np.split(into_cs, ends), spans)]
     n = max(3, int(math.ceil(r_tip * (half - tip_theta) / spacing)) + 1)
