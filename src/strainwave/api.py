@@ -4,17 +4,20 @@
 
     >>> import strainwave
     >>> design = strainwave.load(strainwave.example_path())
-    >>> result = strainwave.evaluate(design.with_values({"rack.pressure_angle_deg": 17.0}))
+    >>> result = strainwave.evaluate(design.with_values({"drive.max_radial_deformation": 0.35}))
     >>> result.figures["meshing_start_deg"], result.passed
 
 A :class:`Design` is the design-file data (a dict in the design file's schema, lengths mm, angles
-degrees in ``*_deg`` keys) together with the validated design built from it; a :class:`Result` is one
-evaluation with its figures and checks as plain data (:meth:`Result.to_dict` is the JSON that
-``strainwave design --json`` writes), its profiles as NumPy arrays, its figures as matplotlib objects
-and its exports to paths or file objects. docs/api.md is the worked example.
+degrees in ``*_deg`` keys) and the path of its design file, with the validated design and the
+provenance derived from the two whenever a Design is made (``dataclasses.replace`` included), so that
+they never disagree; a :class:`Result` is one evaluation with its figures and checks as plain data
+(:meth:`Result.to_dict` is the JSON that ``strainwave design --json`` writes), its profiles as NumPy
+arrays, its figures as matplotlib objects and its exports to paths or file objects. docs/api.md is
+the worked example.
 
-Bad input raises :class:`~strainwave.errors.DesignError` (naming the design-file key and the rule);
-a well-formed design whose geometry cannot be built raises :class:`~strainwave.errors.GeometryError`.
+Bad input raises :class:`~strainwave.errors.DesignError` (naming the design-file key, or the
+argument, and the rule); a well-formed design whose geometry cannot be built raises
+:class:`~strainwave.errors.GeometryError` at :func:`evaluate`.
 No equations here: see :mod:`strainwave.design.pipeline`.
 """
 
@@ -23,9 +26,10 @@ from __future__ import annotations
 import copy
 import io
 import json
+import math
+import re
 import tempfile
-import tomllib
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO, TYPE_CHECKING, Any, Mapping
 
@@ -33,10 +37,13 @@ import numpy as np
 
 from strainwave.design import files
 from strainwave.design.results import InputSource, dict_source, evaluation_dict, file_source
-from strainwave.errors import DesignError
+from strainwave.errors import DesignError, GeometryError, UsageError
 
 #: File formats :meth:`Result.export` writes.
 EXPORT_FORMATS = ("dxf", "svg", "csv")
+#: Options :meth:`Result.export` takes (the export command's, by their option names) and their kinds.
+EXPORT_OPTIONS = {"chord_tolerance": float, "spacing": float, "teeth": str, "pitches": int,
+                  "lead_angle_deg": float, "cutter_teeth": int}
 #: Profiles :meth:`Result.profile` returns (the ones ``strainwave design --out`` writes as CSV).
 PROFILE_PARTS = ("rack", "fs", "cs")
 
@@ -48,16 +55,35 @@ PathOrFile = str | Path | IO
 
 @dataclass(frozen=True)
 class Design:
-    """A design: its design-file data and the validated design built from it.
+    """A design: its design-file data, its design file's path, and what is derived from the two.
 
     Build one with :func:`load`; change it with :meth:`with_values`. ``data`` is the design file as a
-    dict (treat it as read-only; :meth:`with_values` returns a new design), ``spec`` the validated
-    :class:`strainwave.design.files.Design` the pipeline runs on, ``source`` where it came from.
+    dict (a copy of the one given; treat it as read-only: :meth:`with_values` returns a new design),
+    ``path`` the design file relative file names in ``data`` are read from (None: the working
+    folder). Derived whenever a Design is made, ``dataclasses.replace`` included: ``spec``, the
+    validated :class:`strainwave.design.files.Design` the pipeline runs on, and ``source``, the
+    provenance (the file's bytes where ``data`` is the file's table as it is on disk, else the data).
+    A bad key or value raises :class:`~strainwave.errors.DesignError` naming it, as a design file does.
     """
 
     data: dict
-    spec: files.Design
-    source: InputSource
+    path: Path | None = None
+    spec: files.Design = field(init=False, repr=False, compare=False)
+    source: InputSource = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.data, dict):
+            raise DesignError("data", f"must be a dict in the design-file schema, got {self.data!r}")
+        if self.path is not None and not isinstance(self.path, (str, Path)):
+            raise DesignError("path", f"must be the design file's path (str or pathlib.Path) or None, "
+                                      f"got {self.path!r}")
+        path = None if self.path is None else Path(self.path)
+        data = copy.deepcopy(self.data)     # the caller's dict, changed later, cannot change this design
+        spec = files.design_from_dict(data, name_default="design" if path is None else path.stem,
+                                      base_dir=None if path is None else path.parent)
+        _check_tooth(spec)
+        for name, value in (("data", data), ("path", path), ("spec", spec), ("source", _source_of(data, path))):
+            object.__setattr__(self, name, value)
 
     @property
     def name(self) -> str:
@@ -77,6 +103,8 @@ class Design:
         ``"drive.module"``) or ``"name"``, with the file's units (mm, degrees). The result is validated
         like a file: a bad key or value raises :class:`~strainwave.errors.DesignError` naming it.
         """
+        if not isinstance(values, Mapping):
+            raise DesignError("values", f"must be a dict of design-file keys to values, got {values!r}")
         data = copy.deepcopy(self.data)
         for key, value in values.items():
             if not isinstance(key, str) or not key:
@@ -92,7 +120,7 @@ class Design:
                 table.pop(name, None)
             else:
                 table[name] = value
-        return _design_of(data, dict_source(data, self.source.path), self.spec.name)
+        return Design(data, self.path)
 
     def to_toml(self) -> str:
         """The design as design-file text (TOML)."""
@@ -100,13 +128,26 @@ class Design:
         return tomlkit.dumps(self.data)
 
 
-def _design_of(data: dict, source: InputSource, name_default: str) -> Design:
-    from strainwave.geometry.rack import build_rack
-    # File names in the data (a measured curve, an imported profile) are relative to the design file's folder.
-    base_dir = Path(source.path).parent if source.path is not None else None
-    spec = files.design_from_dict(data, name_default=name_default, base_dir=base_dir)
-    build_rack(spec.rack)       # the rack's own rules (tangency, full rounds) now, not at evaluate()
-    return Design(data, spec, source)
+def _check_tooth(spec: files.Design) -> None:
+    """Apply the rules the tooth family's build checks (a rack's tangency and rounds, an FS tooth that
+    keeps a tip land on its tip circle) now rather than at :func:`evaluate`, as DesignErrors."""
+    from strainwave.design.pipeline import build_tooth
+    try:
+        build_tooth(spec)
+    except GeometryError:
+        pass        # a well-formed design whose geometry fails: evaluate() raises it (docs/api.md)
+
+
+def _source_of(data: dict, path: Path | None) -> InputSource:
+    """The file's bytes where ``data`` is its table as it is on disk now, else the data itself."""
+    if path is not None:
+        try:
+            unchanged = files.read_design_table(path) == data
+        except DesignError:
+            unchanged = False       # the file is gone or unreadable now: only the data says what this is
+        if unchanged:
+            return file_source(path)
+    return dict_source(data, path)
 
 
 def load(path_or_dict: str | Path | Mapping[str, Any]) -> Design:
@@ -115,12 +156,11 @@ def load(path_or_dict: str | Path | Mapping[str, Any]) -> Design:
     Raises :class:`~strainwave.errors.DesignError` naming the key and the rule on the first problem.
     """
     if isinstance(path_or_dict, Mapping):
-        data = copy.deepcopy(dict(path_or_dict))
-        return _design_of(data, dict_source(data), "design")
-    path = Path(path_or_dict)
-    spec = files.load_design(path)
-    data = tomllib.loads(files.read_design_text(path))
-    return Design(data, spec, file_source(path))
+        return Design(dict(path_or_dict))
+    if not isinstance(path_or_dict, (str, Path)):
+        raise DesignError("path_or_dict", "must be a design file's path (str or pathlib.Path) or a dict in the "
+                                          f"design-file schema, got {path_or_dict!r}")
+    return Design(files.read_design_table(path_or_dict), Path(path_or_dict))
 
 
 def example_path() -> Path:
@@ -144,8 +184,13 @@ def evaluate(design: Design | str | Path | Mapping[str, Any], accuracy: Any = No
     from strainwave.design.pipeline import evaluate as run
     if not isinstance(design, Design):
         design = load(design)
-    ev = run(design.spec, Accuracy() if accuracy is None else accuracy, sensitivity=sensitivity)
-    return Result(design, ev)
+    accuracy = Accuracy() if accuracy is None else accuracy
+    if not isinstance(accuracy, Accuracy):
+        raise DesignError("accuracy", "must be a strainwave.design.pipeline.Accuracy (None: the default grids), "
+                                      f"got {accuracy!r}")
+    if not isinstance(sensitivity, bool):
+        raise DesignError("sensitivity", f"must be True or False, got {sensitivity!r}")
+    return Result(design, run(design.spec, accuracy, sensitivity=sensitivity))
 
 
 def to_dict(result: "Result") -> dict:
@@ -222,31 +267,44 @@ class Result:
             fh.write(json.dumps(self.to_dict(command), indent=2) + "\n")
 
     def profile(self, part: str, spacing: float = 0.002) -> Profile:
-        """The rack ("rack"), FS tooth ("fs") or CS space ("cs") profile as arrays, points no more than
-        ``spacing`` mm apart (the CSV ``strainwave design --out`` writes)."""
+        """The rack ("rack", where a rack generates the FS), FS tooth ("fs") or CS space ("cs") profile as
+        arrays, points no more than ``spacing`` mm apart (the CSV ``strainwave design --out`` writes)."""
         from strainwave.outputs import exports_csv as C
         if part not in PROFILE_PARTS:
             raise DesignError("part", f"must be one of {', '.join(PROFILE_PARTS)}, got {part!r}")
-        if not spacing > 0:
-            raise DesignError("spacing", f"must be a positive length in mm, got {spacing}")
+        if part == "rack":
+            self._require_rack("part", part)
+        if isinstance(spacing, bool) or not isinstance(spacing, (int, float)) or not 0 < spacing < math.inf:
+            raise DesignError("spacing", f"must be a positive length in mm, got {spacing!r}")
         ev = self.evaluation
         rows = {"rack": lambda: C.rack_points(ev.rack, spacing), "fs": lambda: C.fs_points(ev.fs, spacing),
                 "cs": lambda: C.cs_points(ev, spacing)}[part]()
         return Profile(part, np.concatenate([p for p, _, _ in rows]), np.concatenate([n for _, n, _ in rows]),
                        np.concatenate([[name] * len(p) for p, _, name in rows]))
 
-    @staticmethod
-    def figure_names() -> list[str]:
-        """Names of the figures :meth:`figure` draws (the file stems ``strainwave plot`` writes)."""
-        from strainwave.outputs.plots import FIGURES
-        return [name for name, _ in FIGURES]
+    def _require_rack(self, argument: str, value: str) -> None:
+        """Refuse ``value`` of ``argument`` (a rack's part or figure) where no rack generates the FS, as
+        ``strainwave export --part rack`` does."""
+        if self.evaluation.rack is None:
+            spec = self.design.spec
+            raise DesignError(argument, f"{value!r} needs the generating rack, and {spec.name}'s FS tooth is given "
+                                        f"directly ([{spec.family.section}] type = \"{spec.tooth.type}\"): no "
+                                        "rack or hob generates it")
+
+    def figure_names(self) -> list[str]:
+        """Names of the figures :meth:`figure` draws for this design (the file stems ``strainwave plot``
+        writes): the rack's (fig1_rack, fig4_generation) only where a rack generates the FS."""
+        from strainwave.outputs.plots import figures_for
+        return [name for name, _ in figures_for(self.evaluation.rack is not None)]
 
     def figure(self, name: str) -> "Figure":
         """The figure ``name`` (one of :meth:`figure_names`) as a matplotlib ``Figure``."""
-        from strainwave.outputs.plots import FIGURES
+        from strainwave.outputs.plots import FIGURES, RACK_FIGURES
         drawers = dict(FIGURES)
-        if name not in drawers:
-            raise DesignError("figure", f"must be one of {', '.join(drawers)}, got {name!r}")
+        if not isinstance(name, str) or name not in drawers:
+            raise DesignError("figure", f"must be one of {', '.join(self.figure_names())}, got {name!r}")
+        if name in RACK_FIGURES:
+            self._require_rack("figure", name)
         return drawers[name](self.evaluation)
 
     def report_html(self) -> str:
@@ -258,24 +316,53 @@ class Result:
         """Write one part's drawing (``format`` "dxf" or "svg") or CMM points ("csv") to a path or an
         open file object (binary or text), as ``strainwave export --part PART --format FORMAT`` does.
 
-        ``options`` are the export command's, by their option names: ``chord_tolerance`` (mm),
-        ``spacing`` (mm, csv), ``teeth`` ("one"/"all", csv), ``pitches``, ``lead_angle_deg``,
-        ``cutter_teeth``.
+        ``part`` is one of "fs", "cs", "cutter", and "rack" and "hob-axial" where a rack generates the
+        FS. ``options`` are the export command's, by their option names, with its bounds
+        (:data:`EXPORT_OPTIONS`): ``chord_tolerance`` (mm), ``spacing`` (mm, csv), ``teeth``
+        ("one"/"all", csv), ``pitches``, ``lead_angle_deg``, ``cutter_teeth``. A bad one raises
+        :class:`~strainwave.errors.DesignError` naming it, before anything is written.
         """
-        from strainwave.cli.export import write_part
+        from strainwave.cli.export import RACK_PARTS
+        from strainwave.outputs.exports import PARTS
         if format not in EXPORT_FORMATS:
             raise DesignError("format", f"must be one of {', '.join(EXPORT_FORMATS)}, got {format!r}")
+        if part not in PARTS:
+            raise DesignError("part", f"must be one of {', '.join(PARTS)}, got {part!r}")
+        if part in RACK_PARTS:
+            self._require_rack("part", part)
+        for option, value in options.items():
+            kind = EXPORT_OPTIONS.get(option)
+            if kind is None:
+                raise DesignError(option, f"unknown export option; export takes {', '.join(EXPORT_OPTIONS)}")
+            if isinstance(value, bool) or not isinstance(value, (int, float) if kind is float else kind):
+                raise DesignError(option, f"must be {_KIND_WORDS[kind]}, got {value!r}")
         if isinstance(target, (str, Path)):
-            write_part(self.evaluation, Path(target), part, format, **options)
+            _write_part(self.evaluation, Path(target), part, format, options)
             return
         with tempfile.TemporaryDirectory() as folder:
             path = Path(folder) / f"{part}.{format}"
-            write_part(self.evaluation, path, part, format, **options)
+            _write_part(self.evaluation, path, part, format, options)
             data = path.read_bytes()
         if isinstance(target, io.TextIOBase):
             target.write(data.decode("utf-8"))
         else:
             target.write(data)
+
+
+#: How a kind of :data:`EXPORT_OPTIONS` is named in an error.
+_KIND_WORDS = {float: "a number", int: "an integer", str: "a string"}
+
+
+def _write_part(ev, path: Path, part: str, format: str, options: dict) -> None:
+    """The export command's writer; its refusal of an option (``--lead-angle-deg must lie between ...``,
+    the option first) raised as a DesignError naming the Python argument (``lead_angle_deg``)."""
+    from strainwave.cli.export import write_part
+    try:
+        write_part(ev, path, part, format, **options)
+    except UsageError as exc:
+        text = re.sub(r"--([a-z][a-z-]*)", lambda m: m[1].replace("-", "_"), str(exc))
+        argument, _, rule = text.partition(" ")
+        raise DesignError(argument, rule) from None
 
 
 def schema() -> dict:
