@@ -204,8 +204,10 @@ def _inextensible(scaled, neutral_radius: float, w0: float, breaks):
     try:
         lam = brent_root(excess, 0.5, 2.0, xtol=1e-15, rtol=4 * np.finfo(float).eps)
     except ValueError:
-        raise GeometryError(f"no scaling of the deformation (w0 = {w0} mm) makes the neutral curve's "
-                            f"perimeter 2 pi r = {TWO_PI * r:.6f} mm") from None
+        # Reached only with w_0 a large part of r (above r/3 for the cosine cam), far outside a
+        # thin ring's deformation; the measured curve's perimeter is bounded before (measured.py).
+        raise GeometryError(f"w_0 = {w0:.6g} mm is too large for r = {r:g} mm: no shape scale lam in [0.5, 2] "
+                            f"makes the exact neutral curve's perimeter 2 pi r = {TWO_PI * r:.6f} mm") from None
     return scaled(lam), lam
 
 

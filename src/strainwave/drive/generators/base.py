@@ -137,22 +137,34 @@ class ExactCurveGenerator(WaveGenerator):
         return modal_deformation(phi, *self._modal_terms)
 
 
-def curvature_extreme(curvature_change, period: float = 2 * math.pi, samples: int = 1441):
-    """Largest |Delta kappa| (1/mm) over a turn and the phi (rad) where it occurs: the largest of a
-    grid of ``samples`` points, then four zooming rounds of 33 samples about it, each 1/16 as wide
-    (pure NumPy, so the design summary loads no SciPy; the peak is located to about 1e-7 rad)."""
-    phi = np.linspace(0.0, period, samples)
+#: Relative gain by which a zoom sample must beat the peak found so far: above the rounding noise of
+#: Delta kappa on an exact curve (at most 3e-14 relative on the examples), so that noise moves no peak.
+PEAK_NOISE = 1e-12
+
+
+def curvature_extreme(curvature_change, period: float = 2 * math.pi, samples: int = 1440):
+    """Largest |Delta kappa| (1/mm) over a turn and the phi (rad, on [0, period)) where it occurs: the
+    largest of ``samples`` points spaced evenly on [0, period), then four zooming rounds of 33 samples
+    about it, each 1/16 as wide (pure NumPy, so the design summary loads no SciPy).
+
+    A zoom sample replaces the peak only where it is larger by more than :data:`PEAK_NOISE`: a flat peak
+    on the seam phi = 0 (the major axis of a symmetric generator) then stays at 0, where rounding noise
+    would move it a few 1e-8 rad below the seam, which reads 360.00 deg. That locates a peak to about
+    1e-6 rad (|Delta kappa| falls by about 2 (phi - phi_peak)^2 relative on the examples)."""
+    phi = np.arange(samples) * (period / samples)
     values = np.abs(curvature_change(phi))
     k = int(np.argmax(values))
-    centre, value, half = float(phi[k]), float(values[k]), float(phi[1] - phi[0])
+    centre, value, half = float(phi[k]), float(values[k]), period / samples
     for _ in range(4):
         local = np.linspace(centre - half, centre + half, 33)
         local_values = np.abs(curvature_change(local))
         j = int(np.argmax(local_values))
-        if local_values[j] > value:
+        if local_values[j] > value * (1.0 + PEAK_NOISE):
             centre, value = float(local[j]), float(local_values[j])
         half /= 16.0
-    return value, float(np.mod(centre, period))
+    angle = float(np.mod(centre, period))
+    # np.mod of a negative within half an ulp of the seam rounds up to the period itself.
+    return value, angle if angle < period else 0.0
 
 
 class GeneratorSpec:

@@ -1,8 +1,12 @@
 """Cosine cam: w = w_0 cos 2 phi, v = -(w_0/2) sin 2 phi (the k = 2 mode alone, references.md 1.1).
 
-Its exact curve (the paper's reading keeps w in the material angle) is rho(psi) = r + w_0 +
-lam w_0 (cos 2 psi - 1) with lam making the perimeter 2 pi r; the elliptical cam is the other exact
-neighbour of the same small-displacement form.
+Its exact curve is the paper's deformed curve made inextensible (the paper's reading keeps w and v in
+the material angle; :func:`~strainwave.drive.neutral_curve.inextensible_material_curve`): the FS point
+at material angle phi lies at radius rho = r + w_0 + lam w_0 (cos 2 phi - 1) and polar angle
+psi = phi - lam (w_0 / 2r) sin 2 phi, with lam (1.00403 on the example, r = 45, w_0 = 0.36 mm) making
+the perimeter 2 pi r. That is not the polar-angle curve rho(psi) = r + w_0 + lam' w_0 (cos 2 psi - 1)
+(lam' = 1.00813 there): the two differ in radius by up to about w_0^2 / r (2.95 um there). The
+elliptical cam is the other exact neighbour of the same small-displacement form.
 """
 
 from __future__ import annotations

@@ -8,9 +8,10 @@ neutral curve is the ellipse itself), references.md section 1.3:
     L(a_c, b_c) + 2 pi d = 2 pi r,   L(a, b) = 4 a E(1 - b^2/a^2)   (E: scipy.special.ellipe)
 
 so the offset curve, whose perimeter is exactly L + 2 pi d, is inextensible. b_c exists only while
-4 a_c < 2 pi (r - d) (a flat ellipse's perimeter tends to 4 a). With E(t) = a_c cos t + i b_c sin t
-(y + i x, t the ellipse's parameter), q = |E'|, the ellipse's curvature k_E = a_c b_c / q^3 and its
-outward normal n = -i E'/q, the neutral curve is z = E + d n with dz/dt = E' (1 + d k_E) exactly.
+4 a_c < 2 pi (r - d) (a flat ellipse's perimeter tends to 4 a), that is d < r - 2 w_0/(pi - 2). With
+E(t) = a_c cos t + i b_c sin t (y + i x, t the ellipse's parameter), q = |E'|, the ellipse's curvature
+k_E = a_c b_c / q^3 and its outward normal n = -i E'/q, the neutral curve is z = E + d n with
+dz/dt = E' (1 + d k_E) exactly.
 
 Its exact reading is the default (``[analysis] kinematics = "exact"``); its small-displacement form
 is the modal series of its w(phi) in the material angle, k >= 2 (base.ExactCurveGenerator).
@@ -46,13 +47,16 @@ def cam_semi_axes(neutral_radius: float, w0: float, offset: float) -> tuple[floa
     """(a_c, b_c) of the cam whose outward offset by ``offset`` has its major vertex at r + w_0 and
     perimeter 2 pi r; DesignError naming ``wave_generator.offset`` when no b_c gives that perimeter."""
     r, d = neutral_radius, offset
+    # 0 < 4 a_c < 2 pi (r - d) with a_c = r + w_0 - d is d < r - 2 w_0/(pi - 2), which also keeps a_c > 0.
+    largest = r - 2 * w0 / (math.pi - 2)
+    if not d < largest:
+        raise DesignError("wave_generator.offset",
+                          f"d = {d:g} mm must be below r - 2 w_0/(pi - 2) = {largest:.6g} mm (r = {r:g} mm, "
+                          f"w_0 = {w0:.6g} mm): the neutral curve is inextensible only if the cam ellipse, "
+                          "a_c = r + w_0 - d, has perimeter 2 pi (r - d), and an ellipse's perimeter is more than "
+                          "4 a_c")
     a = r + w0 - d
     target = 2 * math.pi * (r - d)
-    if not (a > 0 and 4 * a < target):
-        raise DesignError("wave_generator.offset",
-                          f"no cam ellipse makes the neutral curve inextensible: with a_c = r + w_0 - d = "
-                          f"{a:.6g} mm its perimeter must be 2 pi (r - d) = {target:.6g} mm, which needs "
-                          f"0 < a_c < pi (r - d)/2 = {target / 4:.6g} mm (offset d = {d:g} mm too large for r = {r:g} mm)")
     b = brent_root(lambda b: ellipse_perimeter(a, b) - target, 1e-9 * a, a, xtol=1e-13, rtol=4 * np.finfo(float).eps)
     return a, b
 

@@ -4,7 +4,8 @@ The modal form of an inextensible thin ring (references.md section 1.1): v = -su
 dv/dphi = -w exactly; w_0 = w(0) = sum a_k; curvature change Delta kappa = sum (k^2 - 1) a_k cos(k phi)
 / r^2. Modes 0 and 1 carry no bending and would break inextensibility or move the ring rigidly, and
 odd modes break the two-wave symmetry, so only even k >= 2 are taken. ``coefficients`` in the design
-file lists a_2, a_4, a_6, ... (mm), a zero for a mode left out.
+file lists a_2, a_4, a_6, ... (mm), a zero for a mode left out; w must be largest on the major axis
+and negative on the minor axis, w(90 deg) = a_2 - a_4 + a_6 - ... < 0 (the minor axis drawn in).
 """
 
 from __future__ import annotations
@@ -72,6 +73,11 @@ class FourierSpec(GeneratorSpec):
                               f"w peaks at phi = {math.degrees(phi[k]):.1f} deg ({w[k]:.6g} mm), not on the "
                               f"major axis (w_0 = sum a_k = {w0:.6g} mm): the major axis must carry the "
                               "largest radial deformation")
+        minor = float(w[phi.size // 2])             # phi = 90 deg: the minor axis
+        if minor >= 0:
+            raise DesignError("wave_generator.coefficients",
+                              f"w(90 deg) = a_2 - a_4 + a_6 - ... = {minor:.6g} mm must be negative: a two-wave "
+                              "generator draws the minor axis in, so that the FS teeth there come out of the CS")
 
 
 def spec_from_table(values: dict, base_dir) -> FourierSpec:

@@ -9,8 +9,10 @@ star-shaped about the centre) and be sampled around the whole turn (no gap over 
 The points are fitted by a periodic quintic smoothing spline rho(psi) (FITPACK ``splrep``, ``per=1``)
 whose rms residual is ``smoothing_rms`` (mm; default 1 um, FITPACK meets it to 0.1 %) and is reported. Its perimeter L
 is generally not 2 pi r: the curve is scaled by 2 pi r / L (a warning says by how much), which makes
-it inextensible; w_0 is then its radius at psi = 0 minus r. Exact kinematics by default; the
-small-displacement form is its modal series (base.ExactCurveGenerator).
+it inextensible; a scale more than MAX_SCALE_CHANGE from 1 is refused (the curve is not of this drive).
+w_0 is then its radius at psi = 0 minus r, which must be positive, and its radius at psi = 90 deg must
+be below r (the minor axis drawn in). Exact kinematics by default; the small-displacement form is its
+modal series (base.ExactCurveGenerator).
 """
 
 from __future__ import annotations
@@ -38,6 +40,12 @@ MAX_GAP_DEG = 30.0
 MIN_POINTS = 16
 #: Closing point (at first + 360 deg) may differ from the first by this much (mm).
 CLOSURE_TOLERANCE = 1e-6
+#: Largest |scale - 1| of the perimeter scaling 2 pi r / L. A neutral curve measured on the drive is
+#: off in perimeter by its measuring error only (the example's 0.02 %; 50 K of warming lengthens
+#: steel 0.06 %), while 1 % of r is already about w_0 (m (Z_G - Z_R)/2 = 0.8 % of r on the example): a
+#: curve that needs more is another drive's, or another surface's (the bore of the example's rim needs
+#: 3.3 %), and scaling it would make up the deformation rather than measure it.
+MAX_SCALE_CHANGE = 0.01
 
 
 def read_points(path: Path) -> tuple[np.ndarray, np.ndarray]:
@@ -133,9 +141,22 @@ class MeasuredSpec(GeneratorSpec):
         return MeasuredCurve(self, w0, neutral_radius)
 
     def validate(self, neutral_radius: float, w0: float) -> None:
+        r, s = neutral_radius, self.scale(neutral_radius)
+        if abs(s - 1) > MAX_SCALE_CHANGE:
+            raise DesignError("wave_generator.file",
+                              f"the curve's perimeter {self.perimeter:.6g} mm must lie within "
+                              f"{MAX_SCALE_CHANGE * 100:g} % of 2 pi r = {2 * math.pi * r:.6g} mm "
+                              f"(drive.neutral_radius r = {r:g} mm); scaling it by {s:.6g} would move its radii by "
+                              f"{(1 - 1 / s) * r:+.4g} mm, more than a measuring error: the curve is not this "
+                              "drive's neutral curve")
         if not w0 > 0:
-            raise DesignError("wave_generator.file", f"the scaled curve's radius at 0 deg is {w0 + neutral_radius:.6g} mm, "
-                              f"not outside r = {neutral_radius:g} mm: angle 0 must be the major axis")
+            raise DesignError("wave_generator.file", f"the scaled curve's radius at 0 deg is {w0 + r:.6g} mm, "
+                              f"not outside r = {r:g} mm: angle 0 must be the major axis")
+        minor = s * float(self.fit[0](math.pi / 2))
+        if not minor < r:
+            raise DesignError("wave_generator.file", f"the scaled curve's radius at 90 deg is {minor:.6g} mm, not "
+                              f"inside r = {r:g} mm: a two-wave generator draws the minor axis in, so that the "
+                              "FS teeth there come out of the CS")
 
     def warnings(self, neutral_radius: float) -> tuple:
         s = self.scale(neutral_radius)
