@@ -244,3 +244,20 @@ def test_plot_command_writes_png_and_svg_and_never_overwrites(tmp_path, capsys):
     assert f"figure {len(plots.FIGURES)}/{len(plots.FIGURES)}" in err
     assert main(["plot", "--out", str(out)]) == 2
     assert "--force" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("name", ["paper-90-elliptical-cam", "paper-90-measured", "paper-90-two-roller",
+                                  "paper-90-fourier", "paper-90"])
+def test_wave_generator_title_fits_and_has_no_nested_parentheses(name):
+    """The elliptical cam's, measured and two-roller titles ran off both edges of wave_generator.png."""
+    from pathlib import Path
+    import strainwave
+    fig = strainwave.evaluate(strainwave.load(Path(__file__).resolve().parents[1] / "examples" / f"{name}.toml")).figure("wave_generator")
+    fig.canvas.draw()
+    box = fig._suptitle.get_window_extent(fig.canvas.get_renderer())
+    assert 0 <= box.x0 and box.x1 <= fig.bbox.width, (box, fig.bbox)
+    depth = deepest = 0
+    for c in fig._suptitle.get_text():
+        depth += (c == "(") - (c == ")")
+        deepest = max(deepest, depth)
+    assert deepest <= 1, fig._suptitle.get_text()

@@ -45,7 +45,7 @@ def summary(ev) -> str:
     mating = (f"Z_D = {dr.circular_spline_teeth} (the dynamic spline; the CS has Z_G = {cs_teeth})" if cs_teeth
               else f"Z_G = {dr.circular_spline_teeth}")
     lines.append(f"  Z_R = {dr.flexspline_teeth}, {mating}, m = {dr.module} mm, ratio {dr.ratio:.1f}")
-    lines.append(f"  neutral radius r = {dr.neutral_radius} mm, w_0 = {dr.max_radial_deformation} mm "
+    lines.append(f"  neutral radius r = {dr.neutral_radius} mm, w_0 = {dr.max_radial_deformation:.9g} mm "
                  f"(m (Z_G - Z_R)/2 = {dr.nominal_deformation:.4g}), h_n = {dr.working_depth} mm")
     lines += wave_generator_lines(f["wave_generator"])
     lines.append(f"  r2 = {dr.fs_pitch_radius:.4f}, r_aR = {dr.fs_tip_radius:.4f}, r_G = {dr.cs_pitch_radius:.4f}, "

@@ -244,7 +244,7 @@ def design_from_dict(data: dict, name_default: str = "design", base_dir: Path | 
     w0 = own if own is not None else d.get("max_radial_deformation", nominal)
     if abs(w0 - nominal) > DEFORMATION_WARN_FRACTION * nominal:
         warnings.append(
-            f"drive.max_radial_deformation: w_0 = {w0} mm differs from m (Z_G - Z_R)/2 = {nominal:.4g} mm "
+            f"drive.max_radial_deformation: w_0 = {w0:.9g} mm differs from m (Z_G - Z_R)/2 = {nominal:.4g} mm "
             f"by {100 * (w0 / nominal - 1):+.1f} % (more than {100 * DEFORMATION_WARN_FRACTION:.0f} %): the FS "
             "pitch point does not reach the CS pitch circle at the major axis")
     drive = Drive(zr, zg, d["module"], d["neutral_radius"], w0, d["working_depth"], d.get("rim_thickness"),

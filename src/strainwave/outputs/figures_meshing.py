@@ -5,6 +5,7 @@ and w, v, mu and the curvature change of the wave generator (Eq. 2-4 or the exac
 from __future__ import annotations
 
 import math
+import textwrap
 
 import numpy as np
 from matplotlib.figure import Figure
@@ -218,7 +219,9 @@ def wave_generator_figure(ev) -> Figure:
     axes[0].legend(loc="upper right", fontsize=8)
     axes[-1].set_xlabel("φ (deg), from the major axis")
     axes[-1].set_xlim(0.0, 360.0)
-    reading = ("exact reading (arc length on the exact curve)" if motion.kinematics == "exact" else
+    reading = ("exact reading: arc length on the exact curve" if motion.kinematics == "exact" else
                "exact deformed normal" if motion.exact_normal else "paper's reading, μ = -(dw/dφ)/r")
-    fig.suptitle(f"Wave generator: {wg.description()}, $w_0$ = {w0:g} mm, r = {r:g} mm ({reading})")
+    # Two lines, the description wrapped: on one line the longer descriptions ran off both edges.
+    fig.suptitle(textwrap.fill(f"Wave generator: {wg.description()}", 90)
+                 + f"\n$w_0$ = {w0:g} mm, r = {r:g} mm; {reading}")
     return fig
