@@ -435,3 +435,15 @@ def test_sweep_robustness_compares_length_margins_only():
                       "check.area.unit": ["%", "%"]})
     # A meshing-area margin of 1e-6 % is not a smaller margin than 2e-5 mm: the units differ.
     assert SweepData(table, ["x"]).robustness().tolist() == [2e-5, 3e-4]
+
+
+def test_end_warnings_build_every_tooth_family():
+    """The ends were checked by building the rack alone, which knows the double-arc and involute racks
+    only: a sweep of an S-tooth design warned 'rack.type: unknown rack parameters' at both ends."""
+    import tomllib
+    from strainwave.design.sweep import end_warnings
+    from pathlib import Path
+    base = tomllib.loads((Path(__file__).resolve().parents[1] / "examples" / "paper-90-s-tooth.toml").read_text())
+    assert end_warnings(make_spec(base, ["wave_generator.beta_deg=20:30:3"])) == []
+    pointed = end_warnings(make_spec(base, ["rack.shape_factor=1:5:3"]))
+    assert len(pointed) == 1 and "rack.shape_factor = 5" in pointed[0] and "pointed below its tip circle" in pointed[0]

@@ -35,7 +35,6 @@ from strainwave import __version__
 from strainwave.design.asbuilt_files import Errors, Face, LoadSettings, section_keys
 from strainwave.design.files import design_from_dict
 from strainwave.errors import DesignError, GeometryError, UsageError
-from strainwave.geometry.rack import build_rack
 from strainwave.memory import retain_freed_memory
 
 METHODS = ("grid", "sobol", "random")
@@ -274,20 +273,22 @@ def check_size(axes, method: str, samples: int | None) -> None:
 
 
 def end_warnings(spec: SweepSpec) -> list[str]:
-    """Where the rack cannot be built at an axis' ends (the other keys at their base values): such a
-    design is a row with its reason, but a rule broken at both ends (a pinned l_a with a varied a_0
-    breaks tangency everywhere) usually means the base file pins something the sweep should derive."""
+    """Where the FS tooth (a rack and the tooth it cuts, or a tooth given directly) cannot be built at
+    an axis' ends (the other keys at their base values): such a design is a row with its reason, but a
+    rule broken at both ends (a pinned l_a with a varied a_0 breaks tangency everywhere) usually means
+    the base file pins something the sweep should derive."""
+    from strainwave.design.pipeline import build_tooth
     out = []
     for a in spec.axes:
         reasons = []
         for end in dict.fromkeys((a.low, a.high)):
             try:
-                build_rack(design_from_dict(_with_values(spec.base, {a.key: int(end) if a.integer else end})).rack)
+                build_tooth(design_from_dict(_with_values(spec.base, {a.key: int(end) if a.integer else end})))
             except (DesignError, GeometryError) as exc:
                 reasons.append((end, exc))
         for end, exc in reasons:
             both = len(reasons) == 2 and getattr(reasons[0][1], "key", 0) == getattr(reasons[1][1], "key", 1)
-            out.append(f"at {a.key} = {end:g} the rack cannot be built" + (" (nor at the other end)" if both else "")
+            out.append(f"at {a.key} = {end:g} the tooth cannot be built" + (" (nor at the other end)" if both else "")
                        + f": {exc}")
             if both:
                 break
