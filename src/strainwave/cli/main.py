@@ -71,7 +71,7 @@ def summary(ev) -> str:
     lines.append(f"  {'R from':>9s} {'R to':>9s}  {'phi (deg)':>15s}  formed by")
     for row in sorted(ev.composition, key=lambda r: -r["r_max_mm"]):
         # An imported CS was not formed at any phi.
-        phi = (f"{row['phi_min_deg']:6.2f} .. {row['phi_max_deg']:6.2f}" if math.isfinite(row["phi_min_deg"])
+        phi = (f"{fixed(row['phi_min_deg'], 2, 6)} .. {fixed(row['phi_max_deg'], 2, 6)}" if math.isfinite(row["phi_min_deg"])
                else f"{'-':>15s}")
         lines.append(f"  {row['r_min_mm']:9.4f} {row['r_max_mm']:9.4f}  {phi}  {row['source']}")
     lines.append("")

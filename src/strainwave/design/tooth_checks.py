@@ -64,5 +64,5 @@ def tooth_checks(design, wave_generator) -> tuple[dict, list[Check], list[str]]:
                           ("rigid_trochoid_interference_margin", "trochoid (tip-tip)")):
             if figures[key] < 0:
                 warnings.append(f"as a rigid pair (w_0 -> 0) these gears would have {what} interference "
-                                f"(margin {figures[key]:+.4g}); a flexspline is not rigid, the meshing analysis decides")
+                                f"(dimensionless margin {figures[key]:+.4g}); a flexspline is not rigid, the meshing analysis decides")
     return figures, checks, warnings

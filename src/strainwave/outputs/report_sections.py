@@ -13,6 +13,7 @@ import math
 
 from strainwave.design.advice import root_clearance
 from strainwave.outputs.figure_common import change_label
+from strainwave.text import fixed
 
 #: Labels and units of the key figures in Evaluation.figures, in report order.
 FIGURE_LABELS = (
@@ -186,7 +187,7 @@ def _wave_generator_rows(g: dict) -> list:
                   f"{g['fit_rms_mm'] * 1e3:.3f}, {g['fit_max_mm'] * 1e3:.3f}", "µm"),
                  ("perimeter of the measured curve scaled by", f"{g['perimeter_scale']:.9f}", "")]
     rows += [("minor-axis deformation w(90°)", fmt(g["minor_axis_deformation_mm"]), "mm"),
-             ("harmonics of w a0, a2, a4, a6", ", ".join(f"{g['harmonics_mm'][k] * 1e3:.4f}" for k in ("a0", "a2", "a4", "a6")),
+             ("harmonics of w a0, a2, a4, a6", ", ".join(fixed(g['harmonics_mm'][k] * 1e3, 4, plus=True) for k in ("a0", "a2", "a4", "a6")),
               "µm"),
              ("largest curvature change |Δκ|", f"{g['max_curvature_change_per_mm']:.5g}", "1/mm"),
              ("... at φ", f"{g['max_curvature_change_phi_deg']:.2f}", "deg"),
