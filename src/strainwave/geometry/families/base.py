@@ -82,8 +82,9 @@ def require_positive(section: str, values: dict, keys) -> None:
 
 #: The largest height of the FS root circle above the neutral curve, as a share of r: the thin ring of
 #: the wave generator's kinematics (an inextensible neutral curve, Eq. 2-4) has its neutral curve in
-#: the rim just under the teeth (the paper's drive: 1.41 mm, 3 % of r).
-THIN_RIM_SHARE = 0.1
+#: the rim just under the teeth (the paper's drive: 1.41 mm, 3 % of r; a printed rim 2 mm thick on
+#: r = 20 mm, 5 %). A quarter of r (a rim half as thick as its radius) is no thin ring at all.
+THIN_RIM_SHARE = 0.25
 
 
 def require_rim(drive, root_depth: float, key: str) -> None:
