@@ -188,20 +188,23 @@ def test_paper_drive_meshing_start_is_a_knife_edge_in_w0(kinematics, meshes_late
 
 
 def test_sensitivity_window_keeps_an_inner_envelope_far_below_the_zone(monkeypatch):
-    # The pancake drive's dynamic spline has E_D 0.66 mm inside E_A on the compared rays: the window of
-    # the sensitivity runs must reach down to it (it was cut at r_aG - 0.05 mm, and the four runs came
-    # out NaN). Against runs over the whole phi range, both on 4x grids (a wider range spreads the
-    # default grid thinner): the same figures to 0.1 nm.
+    # The S-tooth's E_D stands 66 um outside E_A on the compared rays, its inner envelope reaching
+    # 0.35 mm below r_aG: the window of the sensitivity runs must reach down to it (it was cut at
+    # r_aG - 0.05 mm, and runs came out NaN). Against runs over the whole phi range, both on 4x grids
+    # (a wider range spreads the default grid thinner): the same figures to 0.1 nm. (The pancake's
+    # dynamic spline, the case this was found on, compared envelopes of the half of the motion in
+    # which its flank does not mesh; it has no double envelope now: tests/test_pancake_ds.py.)
     import math
     from strainwave.design import pipeline
-    from strainwave.design.pancake import dynamic_spline_design
-    design = dynamic_spline_design(load_design(EXAMPLES / "paper-90-pancake.toml"))
+    design = load_design(EXAMPLES / "paper-90-s-tooth.toml")
     fine = pipeline.Accuracy().refined(4)
-    assert all(math.isfinite(v) for g in pipeline.evaluate(design).figures["gap_sensitivity"].values() for v in g.values())
+    base = pipeline.evaluate(design)
+    assert base.figures["gap_zone_radius_mm"][0] < design.drive.cs_tip_radius - 0.3
+    assert all(math.isfinite(v) for g in base.figures["gap_sensitivity"].values() for v in g.values())
     windowed = pipeline.evaluate(design, fine).figures["gap_sensitivity"]
     monkeypatch.setattr(pipeline, "_gap_window", lambda *a, **k: (-math.pi / 2, math.pi / 2))
     whole = pipeline.evaluate(design, fine).figures["gap_sensitivity"]
     for run, figures in whole.items():
         for key, value in figures.items():
             assert windowed[run][key] == pytest.approx(value, abs=1e-7), (run, key)
-    assert windowed["neutral_radius+0.1%"]["gap_addendum_outside_mm"] > 0.6
+    assert windowed["neutral_radius+0.1%"]["gap_dedendum_outside_mm"] > 0.06

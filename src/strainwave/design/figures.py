@@ -10,9 +10,16 @@ from __future__ import annotations
 
 import math
 
+from strainwave.design.pancake import DynamicSplineDrive
 from strainwave.meshing.checks import Check, at_least, at_most, not_applicable
 from strainwave.meshing.double_envelope import EnvelopeGap
-from strainwave.meshing.conjugate import CORNER, Conjugate
+from strainwave.meshing.conjugate import CORNER, Conjugate, fold_quarter
+
+
+def _spline(design) -> str:
+    """The mating spline the checks' text names: a pancake drive's dynamic spline is evaluated as the
+    CS (design.pancake), and its checks say DS."""
+    return "DS" if isinstance(design.drive, DynamicSplineDrive) else "CS"
 
 
 def _deg(intervals) -> list:
@@ -23,11 +30,13 @@ def edge_contact_of(conj: Conjugate, corner_distance: tuple, composition: list) 
     """Edge contact, exactly: the FS tip corner's path on the CS boundary in the working zone.
 
     ``corner_distance`` is (smallest distance of the corner's path below the CS wall in the zone, R).
+    The phi ranges are folded into the quarter wave as the contact intervals are (a stretch formed at
+    phi < 0, as a dynamic spline's are, counts at |phi|).
     """
     corner = [s for s in conj.stretches if s.source == CORNER and s.kind == "meshing"]
     extent = sum(s.radius[1] - s.radius[0] for s in corner)
     return {"edge_contact": bool(corner), "radial_extent_mm": float(extent),
-            "phi_deg": [[math.degrees(max(0.0, s.phi[0])), math.degrees(s.phi[1])] for s in corner],
+            "phi_deg": _deg(sorted(fold_quarter(*s.phi) for s in corner)),
             "corner_clearance_mm": 0.0 if corner else float(corner_distance[0]),
             "corner_clearance_radius_mm": float(corner_distance[1]),
             "zones": [r for r in composition if r["source"] == CORNER]}
@@ -87,7 +96,7 @@ def _gap_checks(design, gap: EnvelopeGap, gap_corner: EnvelopeGap, applicable: b
     if not applicable:
         return [not_applicable(i, n, "mm", note) for i, n in ids]
     if not (math.isfinite(gap.addendum_outside) and math.isfinite(gap_corner.addendum_outside)):
-        note = "E_A and E_D do not both reach the CS addendum zone [r_aG, r_G]: no double conjugacy"
+        note = f"E_A and E_D do not both reach the {_spline(design)} addendum zone [r_aG, r_G]: no double conjugacy"
         return [Check(i, n, None, None, None, False, "both envelopes in [r_aG, r_G]", "mm", note) for i, n in ids]
     limit = a.gap_limit_modules * m
     return [
@@ -115,14 +124,15 @@ def design_checks(design, shape, figures: dict, gap: EnvelopeGap, gap_corner: En
     edge = figures["edge_contact"]
     extent, corner_gap = figures["edge_contact_radial_extent_mm"], figures["tip_corner_clearance_mm"]
     area = figures["meshing_area_percent"]
-    gap_note = ("not applicable: the CS is imported, not enveloped" if imported else
+    spline = _spline(design)
+    gap_note = (f"not applicable: the {spline} is imported, not enveloped" if imported else
                 "not applicable: the tooth family has no convex addendum and concave dedendum arcs that both "
-                "envelope the CS addendum (its E_A / E_D figures are reported, not judged)")
+                f"envelope the {spline} addendum (its E_A / E_D figures are reported, not judged)")
     # Edge contact is exact (the corner's path on the CS flank); its margin is how far the corner
     # stays below the flank (passing) or how much of the flank it forms radially (failing).
     edge_check = Check("no_edge_contact", "no edge contact", extent if edge else -corner_gap, 0.0,
                        -extent if edge else corner_gap, not edge,
-                       "FS tip corner forms no CS flank (value: radial extent formed, or minus the corner's "
+                       f"FS tip corner forms no {spline} flank (value: radial extent formed, or minus the corner's "
                        "clearance)", "mm")
     if shape.rack is not None:
         undercut = Check("no_undercut", "no undercut", len(fs.undercut), 0, None, not fs.undercut,

@@ -232,7 +232,7 @@ def boundary_stretches(cands, wall, r_low: float, r_high: float, tolerance: floa
     return out
 
 
-def _fold_quarter(lo: float, hi: float) -> tuple[float, float]:
+def fold_quarter(lo: float, hi: float) -> tuple[float, float]:
     """A phi range over [-pi/2, pi/2] as seen in the quarter [0, pi/2] (left flank at -phi)."""
     if lo >= 0:
         a, b = lo, hi
@@ -268,7 +268,7 @@ def conjugate_contact(cands, wall, solver: PointSolver, r_low: float, r_high: fl
     for (c, a, b, kind), phi in zip(found, phi_ranges(solver, [(c, a, b, k == "meshing") for c, a, b, k in found])):
         R = c.radius(np.linspace(a, b, 9))
         stretches.append(Stretch(c.source, (a, b), phi, (float(R.min()), float(R.max())), kind))
-    quarter = [(*_fold_quarter(*s.phi), s.source, s.kind) for s in stretches]
+    quarter = [(*fold_quarter(*s.phi), s.source, s.kind) for s in stretches]
     mesh = _union([(a, b, s) for a, b, s, k in quarter if k == "meshing" and b >= a])
     smooth = _union([(a, b, s) for a, b, s, k in quarter if k == "meshing" and b >= a and s != CORNER])
     root = _union([(a, b, s) for a, b, s, k in quarter if k == "root" and b >= a])

@@ -2,10 +2,12 @@
 tip corner's path) against E_D (enveloped by the FS dedendum) on the CS addendum zone.
 
 The paper's criterion (c): E_A contains E_D, and the largest gap between them is within a limit
-(docs/readings.md, "E_A and E_D", misprint 5). Each gap figure is the largest signed nearest-point
-distance from the points of one envelope to the other (docs/figures.md, "The double envelopes"); the
-envelopes are the candidates' R(theta) interpolants of meshing/circular_spline.py (no equation of
-their own here: distances, extremes and zone crossings only).
+(docs/readings.md, "E_A and E_D", misprint 5). Both envelopes are those of the half of the motion in
+which the flank meshes (:func:`meshing_half`: phi > 0 on a CS, phi < 0 on a dynamic spline). Each gap
+figure is the largest signed nearest-point distance from the points of one envelope to the other
+(docs/figures.md, "The double envelopes"); the envelopes are the candidates' R(theta) interpolants of
+meshing/circular_spline.py (no equation of their own here: distances, extremes and zone crossings
+only).
 
 :func:`envelope_gaps` compares several candidate sets at once (the base design's smooth and tip-corner
 comparisons; the sensitivity runs' eight): every stage evaluates all of them in one vectorised call,
@@ -134,14 +136,44 @@ class _Envelopes:
         return r_a, r_d, dist
 
 
+def meshing_half(cands) -> list:
+    """``cands`` without the smooth FS addendum's and dedendum's branches generated wholly in the half
+    of the motion in which the flank does not mesh.
+
+    The right flank forms its wall in one half of the motion: phi > 0 on a CS, phi < 0 on a pancake
+    drive's dynamic spline (design.pancake). In the other half it is withdrawn from that wall and its
+    envelopes lie deep inside the swept space (on the example's DS the FS addendum's reach 46.77 mm and
+    the dedendum's 46.52 mm, both below its tip circle r_aG = 46.872 mm): as E_A or E_D they would
+    measure the distance between the two halves of the motion (it read 0.66 mm), not a double
+    envelope. The meshing half is the one whose branches reach the larger R, each half judged on the
+    branches wholly in it: branches through phi = 0 (near the major axis, where both halves form the
+    space's root) are kept, and so is the tip corner's path (the FS tip's one path, whose points in
+    the other half lie about the space's axis, not on the compared rays). A flank with smooth branches
+    in one half only (the CS of every example) keeps them all.
+    """
+    smooth = SMOOTH_ADDENDUM_SOURCES + DEDENDUM_SOURCES
+    positive = [c for c in cands if c.source in smooth and c.phi.min() > 0]
+    negative = [c for c in cands if c.source in smooth and c.phi.max() < 0]
+    if not (positive and negative):
+        return list(cands)
+
+    def deepest(half):
+        return max(float(c.radius(c.theta).max()) for c in half)
+
+    withdrawn = {id(c) for c in (negative if deepest(positive) > deepest(negative) else positive)}
+    return [c for c in cands if id(c) not in withdrawn]
+
+
 def zone_samples(jobs, r_low: float, r_high: float, count: int = 801) -> list:
     """The first stage of :func:`envelope_gaps`: for each job (cands, addendum_sources, sides), its
-    :class:`ZoneSamples`, or None where E_A or E_D is missing or never in the zone."""
+    :class:`ZoneSamples`, or None where E_A or E_D is missing or never in the zone. E_A and E_D are
+    taken from the half of the motion in which the flank meshes (:func:`meshing_half`)."""
     out = [None] * len(jobs)
     live = []
     for i, (cands, sources, sides) in enumerate(jobs):
-        cand_a = [c for c in cands if c.source in sources]
-        cand_d = [c for c in cands if c.source in DEDENDUM_SOURCES]
+        compared = meshing_half([c for c in cands if c.source in (*sources, *DEDENDUM_SOURCES)])
+        cand_a = [c for c in compared if c.source in sources]
+        cand_d = [c for c in compared if c.source in DEDENDUM_SOURCES]
         if cand_a and cand_d:
             live.append((i, cand_a, cand_d, tuple(sides)))
     if not live:
