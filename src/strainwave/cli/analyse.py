@@ -161,8 +161,9 @@ def summary(result, torque_option: float | None = None, sections_option: int | N
     lines.append(f"Errors: cam {e.cam_amplitude * 1e3:g} um, WG runout {e.wg_runout * 1e3:g} um, CS runout "
                  f"{e.cs_runout * 1e3:g} um, misalignment {e.misalignment * 1e3:g} um, thickness FS "
                  f"{e.fs_thickness * 1e3:g} / CS {e.cs_thickness * 1e3:g} um")
-    lines.append(f"  clearance at the major axis: root (FS tip to CS root) {fixed(f['root_clearance_um'])} um, "
-                 f"tip (CS tip to FS root) {fixed(f['tip_clearance_um'])} um")
+    spline = "DS" if getattr(d.drive, "cs_teeth", 0) else "CS"      # a pancake's dynamic spline (--spline dynamic)
+    lines.append(f"  clearance at the major axis: root (FS tip to {spline} root) {fixed(f['root_clearance_um'])} um, "
+                 f"tip ({spline} tip to FS root) {fixed(f['tip_clearance_um'])} um")
     lines += ["", *turn_lines(f, d), "", *section_lines(result, sections_option), "", *load_lines(result, torque_option)]
     return "\n".join(lines)
 

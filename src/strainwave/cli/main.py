@@ -67,7 +67,8 @@ def summary(ev) -> str:
         lines.append(f"  {seg.name:16s} {made}")
     lines.append(f"  tip thickness on r_aR: {f['fs_tip_thickness_mm']:.5f} mm; undercut: {', '.join(ev.fs.undercut) or 'none'}")
     lines.append("")
-    lines.append("Circular spline tooth: which FS part forms which zone (R from the centre, mm)")
+    lines.append(f"{'Dynamic spline (DS)' if cs_teeth else 'Circular spline'} tooth: which FS part forms which zone "
+                 "(R from the centre, mm)")
     lines.append(f"  {'R from':>9s} {'R to':>9s}  {'phi (deg)':>15s}  formed by")
     for row in sorted(ev.composition, key=lambda r: -r["r_max_mm"]):
         # An imported CS was not formed at any phi.
@@ -82,7 +83,7 @@ def summary(ev) -> str:
                  ", ".join(f"{a:.3f}-{b:.3f} ({'+'.join(p)})" for (a, b), p in
                            zip(f["contact_intervals_deg"], f["contact_interval_parts"])) + " deg"
                  f"; root contact {', '.join(f'{a:.2f}-{b:.2f}' for a, b in f['root_contact_intervals_deg']) or 'none'} deg"
-                 f" (on the CS boundary within {f['conjugate_tolerance_mm']:g} mm)")
+                 f" (on the {'DS' if cs_teeth else 'CS'} boundary within {f['conjugate_tolerance_mm']:g} mm)")
     lines.append(f"  near contact (clearance <= {f['near_contact_tolerance_mm']:g} mm) {f['near_contact_percent']:.1f} %: " +
                  ", ".join(f"{a:.2f}-{b:.2f}" for a, b in f["near_contact_intervals_deg"]) + " deg")
     if f["gap_addendum_outside_mm"] == f["gap_addendum_outside_mm"]:
