@@ -261,3 +261,11 @@ def test_wave_generator_title_fits_and_has_no_nested_parentheses(name):
         depth += (c == "(") - (c == ")")
         deepest = max(deepest, depth)
     assert deepest <= 1, fig._suptitle.get_text()
+
+
+def test_plots_of_a_dynamic_spline_say_the_cs_is_the_ds(tmp_path, capsys):
+    from pathlib import Path
+    pancake = Path(__file__).resolve().parents[1] / "examples" / "paper-90-pancake.toml"
+    assert main(["plot", str(pancake), "--spline", "dynamic", "--out", str(tmp_path)]) == 0
+    assert "is the DS" in (tmp_path / "fig5_envelopes.svg").read_text()
+    assert "is the DS" not in (tmp_path / "fig1_rack.svg").read_text()        # no mating spline drawn there
