@@ -188,3 +188,15 @@ def test_robustness_measures_margins_far_below_the_tolerance():
     # Doubling: 0.04 deg passes, 0.08 fails; three bisections: to 0.005 deg.
     assert 0.05 - 0.005 - 1e-9 <= got["a_0", 1].margin <= 0.05 and got["a_0", 1].failing == "E_A contains E_D"
     assert "weakest direction is e_a +" in rob.summary()
+
+
+def test_robustness_table_writes_a_margin_below_the_smallest_move_as_such():
+    """A margin of 0 meant "the smallest move tried (0.0156 um) already fails"; the table printed 0."""
+    from strainwave.cli.optimise import robustness_table
+    from strainwave.design.optimise.robustness import Margin, Robustness, Tolerances
+    failing = Margin("convex_center_shift", "e_a", -1, "mm", 1e-3, False, 0.0, "no edge contact",
+                     smallest_failing=1.5625e-5)
+    passing = Margin("convex_radius", "rho_a", +1, "mm", 1e-3, False, 1.95e-5, "no edge contact")
+    table = robustness_table(Robustness((failing, passing), Tolerances()))
+    assert "e_a -             1 um   NO < 0.0156 um   no edge contact" in table
+    assert "rho_a +           1 um   NO   0.0195 um   no edge contact" in table

@@ -153,9 +153,11 @@ def robustness_table(rob) -> str:
     for mg in rob.margins:
         unit, scale = display_unit(mg.unit)
         beyond = mg.failing or ("(none within reach)" if mg.complete else "(budget spent: a lower bound)")
+        # A margin of 0 is "below the smallest move tried", which failed: say so, not "0".
+        below = mg.margin == 0 and 0 < mg.smallest_failing < mg.tolerance
+        margin = f"< {mg.smallest_failing * scale:.3g}" if below else f"{mg.margin * scale:.3g}"
         lines.append(f"  {mg.symbol + (' +' if mg.sign > 0 else ' -'):10s} {mg.tolerance * scale:8.3g} {unit:3s}"
-                     f"{'yes' if mg.passes_at_tolerance else 'NO':>4s} {mg.margin * scale:8.3g} {unit:3s}  "
-                     f"{beyond}")
+                     f"{'yes' if mg.passes_at_tolerance else 'NO':>4s} {margin:>8s} {unit:3s}  {beyond}")
     lines.append(wrapped(rob.summary()))
     return "\n".join(line[:LINE_WIDTH] for line in lines[:-1]) + "\n" + lines[-1]
 
