@@ -183,10 +183,16 @@ def test_a_youngs_modulus_that_reads_as_gpa_is_a_warning():
     assert not [w for w in strainwave.evaluate(steel).warnings if w.startswith("material.youngs_modulus")]
 
 
-def test_a_pointed_cs_tooth_from_a_tiny_w0_names_w0_and_says_raise_it():
-    """w_0 = 0.1 um (m (Z_G - Z_R)/2 = 0.36 mm) said 'reduce h_n or w_0' under drive.working_depth."""
-    design = strainwave.load(EXAMPLE).with_values({"drive.max_radial_deformation": 0.0001})
+def test_a_pointed_cs_tooth_from_a_short_w0_names_w0_and_says_raise_it():
+    """w_0 short of m (Z_G - Z_R)/2 = 0.36 mm leaves the CS tooth pointed; the message said 'reduce h_n
+    or w_0' under drive.working_depth. Far short (0.15 mm) it names w_0; 0.2 mm names h_n, both saying
+    raise w_0; below 0.1 m (Z_G - Z_R)/2 the design is refused at load."""
+    for w0, key in ((0.15, "drive.max_radial_deformation"), (0.2, "drive.working_depth")):
+        design = strainwave.load(EXAMPLE).with_values({"drive.max_radial_deformation": w0})
+        with pytest.raises(DesignError) as err:
+            strainwave.evaluate(design)
+        assert err.value.key == key
+        assert f"w_0 = {w0:g} mm is short of m (Z_G - Z_R)/2 = 0.36 mm: raise it, or reduce h_n" in str(err.value)
     with pytest.raises(DesignError) as err:
-        strainwave.evaluate(design)
-    assert err.value.key == "drive.max_radial_deformation"
-    assert "w_0 = 0.0001 mm is far below m (Z_G - Z_R)/2 = 0.36 mm: raise it" in str(err.value)
+        strainwave.load(EXAMPLE).with_values({"drive.max_radial_deformation": 0.0001})
+    assert err.value.key == "drive.max_radial_deformation" and "below 0.1 m (Z_G - Z_R)/2 = 0.036 mm" in str(err.value)

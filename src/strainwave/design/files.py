@@ -29,6 +29,9 @@ from strainwave.drive.kinematics import READINGS
 
 #: Relative disagreement of w_0 with m (Z_G - Z_R)/2 above which a warning is given.
 DEFORMATION_WARN_FRACTION = 0.05
+#: Smallest w_0 taken, as a share of m (Z_G - Z_R)/2: below it the teeth hardly disengage (and the envelope
+#: degenerates: w_0 = 1e-9 mm failed inside its contour tracing).
+MIN_DEFORMATION_FRACTION = 0.1
 
 
 @dataclass(frozen=True)
@@ -242,6 +245,11 @@ def design_from_dict(data: dict, name_default: str = "design", base_dir: Path | 
                           f"the {spec.type} wave generator sets w_0 = {own:.9g} mm; leave this key out "
                           f"(it is {d['max_radial_deformation']})")
     w0 = own if own is not None else d.get("max_radial_deformation", nominal)
+    # w_0 <= 0: the generator says why (its major axis is not at 0 deg) in its own validate().
+    if 0 < w0 < MIN_DEFORMATION_FRACTION * nominal:
+        raise DesignError(spec.deformation_key, f"w_0 = {w0:.6g} mm is below {MIN_DEFORMATION_FRACTION:g} m (Z_G - Z_R)/2 = "
+                               f"{MIN_DEFORMATION_FRACTION * nominal:.6g} mm: the FS teeth would hardly leave the CS "
+                               "spaces (drives use about 0.8-1.3 times m (Z_G - Z_R)/2)")
     if abs(w0 - nominal) > DEFORMATION_WARN_FRACTION * nominal:
         warnings.append(
             f"drive.max_radial_deformation: w_0 = {w0:.9g} mm differs from m (Z_G - Z_R)/2 = {nominal:.4g} mm "

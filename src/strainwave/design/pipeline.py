@@ -263,15 +263,17 @@ def _cs_tip_theta(wall: CSWall, drive) -> float:
         lowest = float(wall.radius(wall.theta_end))
         r_tip = drive.cs_tip_radius
         if lowest > r_tip:
-            # A w_0 short of m (Z_G - Z_R)/2 does not carry the FS tooth out of the CS space far enough.
+            # A w_0 short of m (Z_G - Z_R)/2 does not carry the FS tooth out of the CS space far enough
+            # (on the example from w_0 = 0.2 mm down; a w_0 above it fails on a step of the wall instead).
             nominal = drive.module * (drive.circular_spline_teeth - drive.flexspline_teeth) / 2
-            short = drive.max_radial_deformation < 0.5 * nominal
+            w0 = drive.max_radial_deformation
+            advice = (f"w_0 = {w0:.6g} mm is short of m (Z_G - Z_R)/2 = {nominal:.6g} mm: raise it, or reduce h_n"
+                      if w0 < nominal else "reduce h_n")
             raise DesignError(
-                "drive.max_radial_deformation" if short else "drive.working_depth",
+                "drive.max_radial_deformation" if w0 < 0.5 * nominal else "drive.working_depth",
                 f"the CS wall never comes down to its tip circle r_aG = r_G - h_n/2 = {r_tip:.4f} mm within the "
-                f"CS tooth (it is at {lowest:.4f} mm on the tooth's axis): the CS tooth would be pointed; "
-                + (f"w_0 = {drive.max_radial_deformation:.6g} mm is far below m (Z_G - Z_R)/2 = {nominal:.6g} mm: "
-                   "raise it" if short else "reduce h_n or w_0")) from None
+                f"CS tooth (it is at {lowest:.4f} mm on the tooth's axis): the CS tooth would be pointed; {advice}"
+            ) from None
         # The wall falls from its root (above r_aG) to `lowest` (below it) and no piece's ends bracket
         # r_aG, so it jumps across r_aG between two pieces: where one envelope ends and a deeper one
         # takes over.

@@ -171,6 +171,9 @@ class GeneratorSpec:
     """Defaults of a generator's spec (the design file's values): w_0 from [drive], no keys besides
     ``type``, nothing to check beyond each key's own rule, no warnings."""
 
+    #: The design-file key of the generator's data that sets w_0 (where :meth:`deformation_of` does).
+    deformation_key = "drive.max_radial_deformation"
+
     def deformation_of(self, neutral_radius: float) -> float | None:
         """w_0 (mm) where the generator's own data set it, else None (it comes from [drive])."""
         return None

@@ -54,6 +54,8 @@ class FourierSpec(GeneratorSpec):
 
     type: ClassVar[str] = TYPE
 
+    deformation_key = "wave_generator.coefficients"
+
     def deformation_of(self, neutral_radius: float) -> float:
         """w_0 = sum a_k (mm): the coefficients set it, not [drive]."""
         return float(sum(self.coefficients))

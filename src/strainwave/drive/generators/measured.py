@@ -130,6 +130,8 @@ class MeasuredSpec(GeneratorSpec):
     def scale(self, neutral_radius: float) -> float:
         return 2 * math.pi * neutral_radius / self.perimeter
 
+    deformation_key = "wave_generator.file"
+
     def deformation_of(self, neutral_radius: float) -> float:
         """w_0 (mm): the scaled curve's radius on the major axis minus r."""
         return self.scale(neutral_radius) * float(self.fit[0](0.0)) - neutral_radius
