@@ -236,3 +236,24 @@ def test_a_cs_thinned_beyond_the_screen_still_has_its_backlash(drive):
     expected = t_mm / d.drive.cs_pitch_radius
     assert turn.backlash.min() == pytest.approx(expected, rel=0.02)
     assert turn.backlash.max() == pytest.approx(expected, rel=0.02)
+
+
+def test_an_offset_model_far_from_its_exact_check_is_said_to_be_unreliable(tmp_path):
+    """An elliptical cam with 3 um of CS runout: the first-order TE differs from exact solves by 34
+    arcsec of a 46 arcsec p-p, and the figures moved with --steps (lost motion -70.9 .. -34.0); it was
+    printed without a word. The as-built example's 0.19 of 27.7 stays reliable."""
+    from pathlib import Path
+    from strainwave.asbuilt.analysis import analyse
+    from strainwave.cli.analyse import _offset_check_line
+    from strainwave.design.files import load_design
+    examples = Path(__file__).resolve().parents[1] / "examples"
+    text = (examples / "paper-90-elliptical-cam.toml").read_text()
+    path = tmp_path / "cam-runout.toml"
+    path.write_text(text + "\n[modification]\nroot_clearance = 0.010\n\n[errors]\ncs_runout = 0.003\n")
+    cam = analyse(load_design(path), sections=1, steps=2).figures
+    check = cam["offset_model_check"]
+    assert check["reliable"] is False and check["te_arcsec"] > 0.1 * cam["transmission_error_reverse_pp_arcsec"]
+    assert "UNRELIABLE" in _offset_check_line(cam)
+    reference = analyse(load_design(examples / "paper-90-as-built.toml"), sections=1, steps=2).figures
+    assert reference["offset_model_check"]["reliable"] is True
+    assert "UNRELIABLE" not in _offset_check_line(reference)

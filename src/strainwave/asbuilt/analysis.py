@@ -40,6 +40,13 @@ class AsBuilt:
     figures: dict
 
 
+#: The first-order offset model (runout, misalignment) is reliable where its TE differs from exact
+#: closing solves by at most this share of the TE p-p, or by the floor (arcsec): the example's 0.19
+#: of 27.7 passes; the S-tooth's 21 of 20 and an elliptical cam's 34 of 46 (a contact that the offset
+#: moves between features) do not, and their figures are then said to be unreliable.
+OFFSET_MODEL_SHARE = 0.1
+OFFSET_MODEL_FLOOR_ARCSEC = 0.5
+
 def _gear(design, pair, w0):
     return Gear(motion_of(design, w0=w0), design.drive.neutral_radius, pair)
 
@@ -321,9 +328,13 @@ def analyse(design, torque_nm: float | None = None, sections: int = 3, steps: in
     if design.errors.offsets:
         chk = check_offsets(_gear(design, pair, w0), design.drive, design.errors, turn)
         # None where every tooth jammed in the exact solves: nothing to compare (not a zero difference).
-        figures["offset_model_check"] = {"te_arcsec": _arcsec(chk["te_rad"]), "tooth_arcsec": _arcsec(chk["tooth_rad"]),
+        te = _arcsec(chk["te_rad"])
+        pp = max(figures["transmission_error_pp_arcsec"], figures["transmission_error_reverse_pp_arcsec"])
+        figures["offset_model_check"] = {"te_arcsec": te, "tooth_arcsec": _arcsec(chk["tooth_rad"]),
                                          "jammed_teeth": chk["jammed_teeth"], "compared_teeth": chk["compared_teeth"],
-                                         "psi_deg": chk["psi_deg"]}
+                                         "psi_deg": chk["psi_deg"],
+                                         "reliable": te is not None and te <= max(OFFSET_MODEL_SHARE * pp,
+                                                                                  OFFSET_MODEL_FLOOR_ARCSEC)}
         # The FS tip against the CS root at both ends of the major axis, the ring offset along it.
         d = cs_offset(design.errors, turn.psi)
         along = np.abs(d[:, 0] * np.sin(turn.psi) + d[:, 1] * np.cos(turn.psi))

@@ -40,13 +40,19 @@ def modification_lines(ev) -> list[str]:
 def _offset_check_line(f: dict) -> str:
     c = f["offset_model_check"]
     at = f"exact solves at WG {', '.join(f'{a:.0f}' for a in c['psi_deg'])} deg"
-    jam = f", {c['jammed_teeth']} teeth jammed radially" if c["jammed_teeth"] else ""
+    n = c["jammed_teeth"]
+    jam = f", {n} tooth {'closing' if n == 1 else 'closings'} not found by the exact solve (jammed radially)" if n else ""
     if c["te_arcsec"] is None:
         # Every tooth jammed: nothing to compare, which is not a zero difference.
         return (f"  runout and misalignment enter to first order (docs/asbuilt.md); {at}: every tooth jammed "
                 f"radially ({c['jammed_teeth']} teeth), so the first-order model could not be checked")
-    return (f"  runout and misalignment enter to first order (docs/asbuilt.md); {at} differ by up to "
+    line = (f"  runout and misalignment enter to first order (docs/asbuilt.md); {at} differ by up to "
             f"{fixed(c['te_arcsec'])} (TE), {fixed(c['tooth_arcsec'])} (any tooth){jam}")
+    if not c.get("reliable", True):
+        line += ("\n  UNRELIABLE: the first-order offset model's TE is that far from the exact solves (more than a "
+                 "tenth of the TE p-p): the figures of this turn with runout or misalignment do not hold here; read "
+                 "them against the same design without the offsets")
+    return line
 
 
 def turn_lines(f: dict, d) -> list[str]:
@@ -58,8 +64,9 @@ def turn_lines(f: dict, d) -> list[str]:
                  + (f"   INTERFERENCE: the flanks overlap by {overlap:.3f} um on r_G" if f["interference_as_built"] else ""))
     if f["interference_as_built"]:
         lines.append(f"    (beyond the interference tolerance {tolerance:g} um: the rigid drive cannot take these errors "
-                     f"without deflecting, it is preloaded; a CS thickness allowance of {overlap:.2f} um clears it, "
-                     "first order)")
+                     f"without deflecting, it is preloaded; a CS thickness allowance of {overlap:.2f} um"
+                     + (" more than the design's" if d.modification.cs_thickness_allowance else "")
+                     + " clears it, first order)")
     elif overlap > 0:
         lines.append(f"    (zero backlash: the flanks overlap by {overlap * 1e3:.2g} nm on r_G at the most, within the "
                      f"interference tolerance {tolerance:g} um)")

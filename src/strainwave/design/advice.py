@@ -45,8 +45,8 @@ def root_clearance_warning(cs_root_radius: float, drive) -> list[str]:
         return []
     return [f"Root clearance {c * 1e3:.3f} µm ({c / m:.3g} m_n) at the major axis: the CS root is where the FS tip "
             f"reaches (r_aR + w0 = {drive.fs_tip_radius + drive.max_radial_deformation:.4f} mm), so the FS tip touches "
-            f"the CS root with no room for errors or lubricant; a root clearance of about {0.25 * m:.3f} mm "
-            "(0.25 m_n) is usual ([modification] root_clearance, docs/asbuilt.md)."]
+            f"the CS root with no room for errors or lubricant; [modification] root_clearance deepens the CS root by "
+            f"up to 0.1 m_n = {0.1 * m:.3f} mm (docs/asbuilt.md; general gearing leaves about 0.25 m_n)."]
 
 
 def fragile_addendum_contact(addendum_outside: float, sensitivity: dict, meshing_start_deg: float) -> list[str]:
