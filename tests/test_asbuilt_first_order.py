@@ -257,3 +257,20 @@ def test_an_offset_model_far_from_its_exact_check_is_said_to_be_unreliable(tmp_p
     reference = analyse(load_design(examples / "paper-90-as-built.toml"), sections=1, steps=2).figures
     assert reference["offset_model_check"]["reliable"] is True
     assert "UNRELIABLE" not in _offset_check_line(reference)
+
+
+def test_a_polish_that_reaches_no_sign_change_finds_no_distant_closing(tmp_path):
+    """The involute with an FS thickness error of 0.5 um at 2 steps: one closing's bracket went on
+    doubling while others widened and closed 50 rad away (a 2.4 m overlap, TE p-p 1e7 arcsec). The
+    dead band is -e / r2 = -2.204 arcsec all turn, as at 1 step."""
+    from pathlib import Path
+    from strainwave.asbuilt.analysis import analyse
+    from strainwave.design.files import load_design
+    text = (Path(__file__).resolve().parents[1] / "examples" / "paper-90-involute.toml").read_text()
+    path = tmp_path / "fs-thickness.toml"
+    path.write_text(text + "\n[errors]\nfs_thickness = 0.0005\n")
+    f = analyse(load_design(path), sections=1, steps=2).figures
+    expected = -math.degrees(0.0005 / 46.8) * 3600
+    assert f["backlash_min_arcsec"] == pytest.approx(expected, rel=0.01)
+    assert f["backlash_max_arcsec"] == pytest.approx(expected, rel=0.01)
+    assert f["transmission_error_reverse_pp_arcsec"] < 0.01

@@ -180,9 +180,13 @@ def polish_closing(gear: Gear, body, psi, offset, mirror: bool, delta, lever, wi
         lo, hi = delta - h, delta + h
         flo, fhi = f(lo), f(hi)
         bad = ~((flo >= 0) & (fhi <= 0))
-        if not np.any(bad) or np.all(h[bad] > reach):
+        widen = bad & (h <= reach)
+        if not np.any(widen):
             break
-        h = np.where(bad, 2 * h, h)
+        # Only a pair still within reach widens: one that went on doubling while others were still
+        # widening found a "closing" tens of radians away (an FS thickness error of 0.5 um on the
+        # involute read 2.4 m of overlap).
+        h = np.where(widen, 2 * h, h)
     if np.any(bad) and strict:
         raise GeometryError("the closing-angle polish found no sign change of the exact clearance within "
                             f"{reach:g} rad of the sampled solve")
