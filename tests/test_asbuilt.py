@@ -372,3 +372,13 @@ def test_sections_figure_has_a_title_and_labelled_axes():
     ax = sections(analyse(d, torque_nm=0.0, sections=3, steps=1)).axes[0]
     assert ax.get_title() and ax.get_ylabel() == "clearance / radial relief (um)"
     assert ax.get_xlabel() == "axial position z from the diaphragm (mm)"
+
+
+def test_an_overlap_with_no_errors_given_is_not_blamed_on_errors(capsys):
+    """The measured curve is not mirror-symmetric: its reverse flanks overlap by 0.2 um with no errors
+    at all, and the summary said "the rigid drive cannot take these errors"."""
+    from strainwave.cli.main import main
+    measured = Path(__file__).resolve().parents[1] / "examples" / "paper-90-measured.toml"
+    assert main(["analyse", str(measured), "--steps", "1", "--sections", "1"]) == 0
+    out = capsys.readouterr().out
+    assert "cannot take this pair as designed, with no errors given," in out and "these errors" not in out

@@ -57,14 +57,18 @@ def _offset_check_line(f: dict) -> str:
 
 def turn_lines(f: dict, d) -> list[str]:
     """The summary's lines on one wave-generator turn (docs/asbuilt.md, definitions)."""
-    lines = [f"Over one wave-generator turn ({f['wg_steps_per_cs_pitch']} steps per CS pitch; it repeats "
+    spline = "DS" if getattr(d.drive, "cs_teeth", 0) else "CS"      # a pancake's dynamic spline (--spline dynamic)
+    e = d.errors
+    errors = any((e.cam_amplitude, e.wg_runout, e.cs_runout, e.misalignment, e.fs_thickness, e.cs_thickness))
+    lines = [f"Over one wave-generator turn ({f['wg_steps_per_cs_pitch']} steps per {spline} pitch; it repeats "
              f"{d.drive.ratio:g} times per output turn)"]
     overlap, tolerance = f["cs_thickness_allowance_to_clear_um"], f["interference_tolerance_um"]
     lines.append(f"  backlash (dead band)        {fixed(f['backlash_min_arcsec'])} .. {fixed(f['backlash_max_arcsec'])}"
                  + (f"   INTERFERENCE: the flanks overlap by {overlap:.3f} um on r_G" if f["interference_as_built"] else ""))
     if f["interference_as_built"]:
-        lines.append(f"    (beyond the interference tolerance {tolerance:g} um: the rigid drive cannot take these errors "
-                     f"without deflecting, it is preloaded; a CS thickness allowance of {overlap:.2f} um"
+        cause = "these errors" if errors else "this pair as designed, with no errors given,"
+        lines.append(f"    (beyond the interference tolerance {tolerance:g} um: the rigid drive cannot take {cause} "
+                     f"without deflecting, it is preloaded; a {spline} thickness allowance of {overlap:.2f} um"
                      + (" more than the design's" if d.modification.cs_thickness_allowance else "")
                      + " clears it, first order)")
     elif overlap > 0:
