@@ -274,3 +274,23 @@ def test_a_polish_that_reaches_no_sign_change_finds_no_distant_closing(tmp_path)
     assert f["backlash_min_arcsec"] == pytest.approx(expected, rel=0.01)
     assert f["backlash_max_arcsec"] == pytest.approx(expected, rel=0.01)
     assert f["transmission_error_reverse_pp_arcsec"] < 0.01
+
+
+def test_a_position_whose_nearest_point_is_radial_is_still_solved():
+    """Next to the major axis, the involute's CS thinned by 1 um leaves the FS tip 5.3 um over the CS
+    root and the right flank 5.5 um open: the screen took the nearest point's lever (0.11 mm: radial)
+    and dropped the position, though its flank closes under the turn (lever 44.5 mm). It closes at
+    the unthinned closing angle plus eps = t / (2 r_G) (2.2037 arcsec), as every other position does."""
+    from pathlib import Path
+    from strainwave.design.files import load_design
+    d = load_design(Path(__file__).resolve().parents[1] / "examples" / "paper-90-involute.toml")
+    ev = evaluate(d, sensitivity=False)
+    tables = {}
+    for t in (0.0, 0.001):
+        d2 = replace(d, modification=replace(d.modification, cs_thickness_allowance=t))
+        tables[t] = run_turn(d2, modified_pair(replace(ev, design=d2)), d.drive.max_radial_deformation, 2).table
+    arcsec = math.degrees(1.0) * 3600
+    eps = 0.001 / (2 * d.drive.cs_pitch_radius) * arcsec
+    i = 252                                                   # phi = -5.54 deg
+    assert math.degrees(tables[0.0].phi[i]) == pytest.approx(-5.538, abs=1e-3)
+    assert (tables[0.001].plus[i] - tables[0.0].plus[i]) * arcsec == pytest.approx(eps, abs=0.02)

@@ -150,14 +150,18 @@ def _screened(gear: Gear, drive, body, psi, offset, mirror: bool, c0, screen: fl
     and every carrying position is solved."""
     def carrying(idx):
         # Radial contacts (the FS tip over the CS root, lever below RADIAL_LEVER_FRACTION r_G) neither
-        # close under a turn nor carry torque.
+        # close under a turn nor carry torque: they do not make the nearest position. Every position
+        # within the screen is solved, a radial nearest point included: its flank may close under the
+        # turn (next to the major axis, a CS thinned by 1 um leaves the tip 5.3 um over the root and
+        # the flank 5.5 um open); a closing found radial is dropped after the solve.
         lever = lever_arm(gear, body[idx], psi[idx], offset[idx], mirror, np.zeros(idx.size))
         return idx[lever >= RADIAL_LEVER_FRACTION * drive.cs_pitch_radius]
 
-    near = carrying(np.nonzero(c0 <= screen)[0])
+    within = np.nonzero(c0 <= screen)[0]
+    near = carrying(within)
     if near.size and np.min(c0[near]) <= 0.5 * screen:
-        return near
-    return carrying(np.arange(c0.size))
+        return within
+    return np.arange(c0.size)
 
 
 def solve_table(gear: Gear, drive, pressure_angle: float, steps: int, screen: float) -> Table:
