@@ -140,8 +140,8 @@ def polish(gear: Gear, body, psi, offset, mirror: bool, delta, closest, lever):
 
 
 def _screened(gear: Gear, drive, body, psi, offset, mirror: bool, c0, screen: float) -> np.ndarray:
-    """Table positions to solve: the torque-carrying ones whose flank clearance at delta = 0 is
-    within ``screen`` (mm), while the nearest of them is within half of it; otherwise all of them.
+    """Table positions to solve: those whose clearance at delta = 0 is within ``screen`` (mm), while the
+    nearest torque-carrying one is within half of it; otherwise all of them.
 
     A position beyond the screen would close first only with more than twice the lever arm of the
     nearest (flank contacts differ by less: 29 to 53 mm on the paper's drive). A CS thinned by about
