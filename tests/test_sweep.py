@@ -141,7 +141,7 @@ def test_points_grid_order_sobol_box_and_whole_numbers(base):
     ("rack.pressure_angle_deg=14:16", ["--samples", "4", "--seed", "-1"], "--seed must be a whole number from 0 up"),
     # A grid draws nothing: a seed would only change the sweep's identity and refuse its resumption.
     ("rack.pressure_angle_deg=14:16:2", ["--seed", "3"], "--seed seeds the drawn points of --method sobol or random"),
-    # 0 < a_0 < 45 deg is checked where the rack is built, not where the file is read: it was a row per design.
+    # 0 < a_0 < 45 deg is a rule of the rack's own values, checked where the file is read: it was a row per design.
     ("rack.pressure_angle_deg=40:60:3", [], "at rack.pressure_angle_deg = 60, rack.pressure_angle_deg: must lie "
                                             "between 0 and 45 deg"),
     ("rack.pressure_angle_deg=0:20:3", [], "at rack.pressure_angle_deg = 0, rack.pressure_angle_deg: must lie"),

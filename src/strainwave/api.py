@@ -27,7 +27,6 @@ import copy
 import io
 import json
 import math
-import re
 import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -37,7 +36,7 @@ import numpy as np
 
 from strainwave.design import files
 from strainwave.design.results import InputSource, dict_source, evaluation_dict, file_source
-from strainwave.errors import DesignError, GeometryError, UsageError
+from strainwave.errors import DesignError, GeometryError, OptionError
 
 #: File formats :meth:`Result.export` writes.
 EXPORT_FORMATS = ("dxf", "svg", "csv")
@@ -354,15 +353,13 @@ _KIND_WORDS = {float: "a number", int: "an integer", str: "a string"}
 
 
 def _write_part(ev, path: Path, part: str, format: str, options: dict) -> None:
-    """The export command's writer; its refusal of an option (``--lead-angle-deg must lie between ...``,
-    the option first) raised as a DesignError naming the Python argument (``lead_angle_deg``)."""
+    """The export command's writer; its refusal of an option raised as a DesignError naming the Python
+    argument (``lead_angle_deg``, where the command line says ``--lead-angle-deg``)."""
     from strainwave.cli.export import write_part
     try:
         write_part(ev, path, part, format, **options)
-    except UsageError as exc:
-        text = re.sub(r"--([a-z][a-z-]*)", lambda m: m[1].replace("-", "_"), str(exc))
-        argument, _, rule = text.partition(" ")
-        raise DesignError(argument, rule) from None
+    except OptionError as exc:
+        raise DesignError(exc.option, exc.rule) from None
 
 
 def schema() -> dict:

@@ -51,5 +51,15 @@ class UsageError(Exception):
     """A command-line or output problem the user can fix (an output that exists, a bad option)."""
 
 
+class OptionError(UsageError):
+    """A bad value of an option that the command line and the Python API share: ``option`` is its
+    Python name (``lead_angle_deg``), written ``--lead-angle-deg`` on the command line."""
+
+    def __init__(self, option: str, rule: str):
+        self.option = option
+        self.rule = rule
+        super().__init__(f"--{option.replace('_', '-')} {rule}")
+
+
 class ConvergenceError(GeometryError):
     """A numerical solver did not reach its stated tolerance (it never returns an unconverged value)."""

@@ -42,7 +42,7 @@ class AsBuilt:
 
 #: The first-order offset model (runout, misalignment) is reliable where its TE differs from exact
 #: closing solves by at most this share of the TE p-p, or by the floor (arcsec): the example's 0.19
-#: of 27.7 passes; the S-tooth's 21 of 20 and an elliptical cam's 34 of 46 (a contact that the offset
+#: of 28.1 passes; the S-tooth's 21 of 20 and an elliptical cam's 34 of 46 (a contact that the offset
 #: moves between features) do not, and their figures are then said to be unreliable.
 OFFSET_MODEL_SHARE = 0.1
 OFFSET_MODEL_FLOOR_ARCSEC = 0.5
@@ -103,8 +103,9 @@ def tooth_backlash_figures(tooth_backlash) -> dict:
     both = np.isfinite(tooth_backlash)
     if not both.any():
         return {"tooth_backlash_min_arcsec": None,
-                "tooth_backlash_note": "no tooth closes on both of its flanks at any generator angle (each "
-                                       "touches on one flank only; the dead band is between different teeth)"}
+                "tooth_backlash_note": "no tooth closes on both of its flanks with a torque-carrying contact at "
+                                       "any generator angle (one flank closes, the other only radially or "
+                                       "not at all; the dead band is between different teeth)"}
     return {"tooth_backlash_min_arcsec": float(np.min(tooth_backlash[both]) * ARCSEC)}
 
 

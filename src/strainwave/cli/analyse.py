@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
-import json
 import sys
 from pathlib import Path
 
-from strainwave.cli.common import UsageError, check_folder_writable, check_writable, design_argument, float_in, int_in, load_from_args
+from strainwave.cli.common import (UsageError, check_folder_writable, check_writable, design_argument, float_in, int_in,
+                                   json_to_stdout, load_from_args, write_json)
 from strainwave.design import limits
 from strainwave.outputs.asbuilt_report import lost_motion_note
 from strainwave.text import fixed
@@ -48,25 +48,24 @@ def _offset_check_line(f: dict) -> str:
                 f"radially ({c['jammed_teeth']} teeth), so the first-order model could not be checked")
     line = (f"  runout and misalignment enter to first order (docs/asbuilt.md); {at} differ by up to "
             f"{fixed(c['te_arcsec'])} (TE), {fixed(c['tooth_arcsec'])} (any tooth){jam}")
-    if not c.get("reliable", True):
-        line += ("\n  UNRELIABLE: the first-order offset model's TE is that far from the exact solves (more than a "
-                 "tenth of the TE p-p): the figures of this turn with runout or misalignment do not hold here; read "
-                 "them against the same design without the offsets")
+    if not c["reliable"]:
+        from strainwave.asbuilt.analysis import OFFSET_MODEL_SHARE
+        line += (f"\n  UNRELIABLE: the first-order offset model's TE is that far from the exact solves (more than "
+                 f"{OFFSET_MODEL_SHARE:g} of the TE p-p): the figures of this turn with runout or misalignment do not "
+                 "hold here; read them against the same design without the offsets")
     return line
 
 
 def turn_lines(f: dict, d) -> list[str]:
     """The summary's lines on one wave-generator turn (docs/asbuilt.md, definitions)."""
-    spline = "DS" if getattr(d.drive, "cs_teeth", 0) else "CS"      # a pancake's dynamic spline (--spline dynamic)
-    e = d.errors
-    errors = any((e.cam_amplitude, e.wg_runout, e.cs_runout, e.misalignment, e.fs_thickness, e.cs_thickness))
+    spline = d.drive.mating_spline
     lines = [f"Over one wave-generator turn ({f['wg_steps_per_cs_pitch']} steps per {spline} pitch; it repeats "
              f"{d.drive.ratio:g} times per output turn)"]
     overlap, tolerance = f["cs_thickness_allowance_to_clear_um"], f["interference_tolerance_um"]
     lines.append(f"  backlash (dead band)        {fixed(f['backlash_min_arcsec'])} .. {fixed(f['backlash_max_arcsec'])}"
                  + (f"   INTERFERENCE: the flanks overlap by {overlap:.3f} um on r_G" if f["interference_as_built"] else ""))
     if f["interference_as_built"]:
-        cause = "these errors" if errors else "this pair as designed, with no errors given,"
+        cause = "these errors" if d.errors.any else "this pair as designed, with no errors given,"
         lines.append(f"    (beyond the interference tolerance {tolerance:g} um: the rigid drive cannot take {cause} "
                      f"without deflecting, it is preloaded; a {spline} thickness allowance of {overlap:.2f} um"
                      + (" more than the design's" if d.modification.cs_thickness_allowance else "")
@@ -172,7 +171,7 @@ def summary(result, torque_option: float | None = None, sections_option: int | N
     lines.append(f"Errors: cam {e.cam_amplitude * 1e3:g} um, WG runout {e.wg_runout * 1e3:g} um, CS runout "
                  f"{e.cs_runout * 1e3:g} um, misalignment {e.misalignment * 1e3:g} um, thickness FS "
                  f"{e.fs_thickness * 1e3:g} / CS {e.cs_thickness * 1e3:g} um")
-    spline = "DS" if getattr(d.drive, "cs_teeth", 0) else "CS"      # a pancake's dynamic spline (--spline dynamic)
+    spline = d.drive.mating_spline
     lines.append(f"  clearance at the major axis: root (FS tip to {spline} root) {fixed(f['root_clearance_um'])} um, "
                  f"tip ({spline} tip to FS root) {fixed(f['tip_clearance_um'])} um")
     lines += ["", *turn_lines(f, d), "", *section_lines(result, sections_option), "", *load_lines(result, torque_option)]
@@ -185,7 +184,7 @@ def _cmd(args) -> int:
     design = load_from_args(args)
     # --json - is standard output, as for `strainwave design`: the JSON is its only content, and the
     # summary and the "wrote" lines go to standard error.
-    to_stdout = args.json is not None and str(args.json) == "-"
+    to_stdout = json_to_stdout(args.json)
     if args.json is not None and not to_stdout:
         check_writable(args.json, args.force)
     if args.out is not None:
@@ -199,11 +198,7 @@ def _cmd(args) -> int:
     if args.json is not None:
         data = {"name": design.name, "figures": result.figures,
                 "load_per_tooth_at_psi0_n": result.load.get("forces_at_psi0_n", [])}
-        text = json.dumps(jsonable(data), indent=2) + "\n"
-        if to_stdout:
-            sys.stdout.write(text)
-        else:
-            args.json.write_text(text, encoding="utf-8")
+        if write_json(jsonable(data), args.json):
             print(f"\nwrote {args.json}")
     if args.out is not None:
         from strainwave.outputs.asbuilt_plots import write_curves, write_figures

@@ -59,6 +59,25 @@ class Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 
+def json_to_stdout(path) -> bool:
+    """Whether ``--json PATH`` means standard output ('-'): the JSON is then its only content, and the
+    summary and the "wrote" lines go to standard error."""
+    return path is not None and str(path) == "-"
+
+
+def write_json(data: dict, path: Path) -> bool:
+    """Write ``data`` (JSON types) to ``path``, or to standard output for '-'; True where a file was
+    written (the caller says so)."""
+    import json
+    import sys
+    text = json.dumps(data, indent=2) + "\n"
+    if json_to_stdout(path):
+        sys.stdout.write(text)
+        return False
+    path.write_text(text, encoding="utf-8")
+    return True
+
+
 def design_argument(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("file", nargs="?", type=Path, default=None,
                         help="design file (TOML); default: the paper's example, examples/paper-90.toml")

@@ -4,11 +4,10 @@ standard error, as ``design --json -``. Nothing is overwritten without ``--force
 
 from __future__ import annotations
 
-import json
 import sys
 from pathlib import Path
 
-from strainwave.cli.common import UsageError, check_writable
+from strainwave.cli.common import UsageError, check_writable, json_to_stdout, write_json
 
 
 def register(subparsers) -> None:
@@ -31,7 +30,7 @@ def _cmd_compare(args) -> int:
     from strainwave.outputs import compare as C
     if len(args.files) < 2:
         raise UsageError("compare needs at least two design files")
-    to_stdout = args.json is not None and str(args.json) == "-"
+    to_stdout = json_to_stdout(args.json)
     for path in (args.output, None if to_stdout else args.json):
         if path is not None:
             check_writable(path, args.force)
@@ -45,11 +44,7 @@ def _cmd_compare(args) -> int:
     print(C.markdown_table(evs) if args.markdown else C.text_table(evs), file=stream)
     if args.json is not None:
         data = C.compare_dict(evs, [file_source(f) for f in args.files], args.command_line)
-        text = json.dumps(data, indent=2) + "\n"
-        if to_stdout:
-            sys.stdout.write(text)
-        else:
-            args.json.write_text(text, encoding="utf-8")
+        if write_json(data, args.json):
             print(f"wrote {args.json}")
     if args.output is not None:
         args.output.write_text(C.compare_html(evs), encoding="utf-8")

@@ -11,6 +11,7 @@ import math
 from pathlib import Path
 
 from strainwave.cli.common import UsageError, check_writable, design_argument, load_from_args
+from strainwave.errors import OptionError
 
 FORMATS = ("dxf", "svg", "csv")
 #: Defaults of the options that have no home in :mod:`strainwave.outputs.exports`.
@@ -47,24 +48,24 @@ def check_export_options(design, parts, format: str, chord_tolerance: float, spa
     m = design.drive.module
     coarse = MAX_COARSE_MODULES * m
     if not MIN_CHORD_TOLERANCE <= chord_tolerance <= coarse:
-        raise UsageError(f"--chord-tolerance must lie between {MIN_CHORD_TOLERANCE:g} mm and "
-                         f"{MAX_COARSE_MODULES:g} m_n = {coarse:.4g} mm, got {chord_tolerance:g}")
+        raise OptionError("chord_tolerance", f"must lie between {MIN_CHORD_TOLERANCE:g} mm and "
+                                             f"{MAX_COARSE_MODULES:g} m_n = {coarse:.4g} mm, got {chord_tolerance:g}")
     if not MIN_SPACING <= spacing <= coarse:
-        raise UsageError(f"--spacing must lie between {MIN_SPACING:g} mm and {MAX_COARSE_MODULES:g} m_n = "
-                         f"{coarse:.4g} mm, got {spacing:g}")
+        raise OptionError("spacing", f"must lie between {MIN_SPACING:g} mm and {MAX_COARSE_MODULES:g} m_n = "
+                                     f"{coarse:.4g} mm, got {spacing:g}")
     if not 1 <= pitches <= MAX_PITCHES:
-        raise UsageError(f"--pitches must lie between 1 and {MAX_PITCHES}, got {pitches}")
+        raise OptionError("pitches", f"must lie between 1 and {MAX_PITCHES}, got {pitches}")
     if not 0 <= lead_angle_deg <= MAX_LEAD_ANGLE_DEG:
-        raise UsageError(f"--lead-angle-deg must lie between 0 and {MAX_LEAD_ANGLE_DEG:g} deg, got {lead_angle_deg:g}")
+        raise OptionError("lead_angle_deg", f"must lie between 0 and {MAX_LEAD_ANGLE_DEG:g} deg, got {lead_angle_deg:g}")
     if "cutter" in parts and not 3 <= cutter_teeth < design.drive.circular_spline_teeth:
-        raise UsageError(f"--cutter-teeth must lie between 3 and Z_G - 1 = {design.drive.circular_spline_teeth - 1}, "
-                         f"got {cutter_teeth}")
+        raise OptionError("cutter_teeth", f"must lie between 3 and Z_G - 1 = {design.drive.circular_spline_teeth - 1}, "
+                                          f"got {cutter_teeth}")
     if format == "csv":
         for part in parts:
             n = estimated_points(design, part, spacing, teeth, pitches, cutter_teeth)
             if n > MAX_POINTS:
-                raise UsageError(f"--spacing {spacing:g} mm would give about {n:.3g} CMM points for {part} "
-                                 f"(--teeth {teeth}), more than {MAX_POINTS:.0e}: use a larger spacing")
+                raise OptionError("spacing", f"{spacing:g} mm would give about {n:.3g} CMM points for {part} "
+                                             f"(teeth {teeth}), more than {MAX_POINTS:.0e}: use a larger spacing")
 
 
 def register(subparsers) -> None:
@@ -195,14 +196,14 @@ def write_part(ev, path: Path, part: str, format: str, chord_tolerance: float | 
     """Export one part of an evaluation to ``path`` (the Python API's route; defaults as the command's)."""
     from strainwave.outputs.exports import PARTS, CutterOptions, DrawingOptions
     if part not in PARTS:
-        raise UsageError(f"part must be one of {', '.join(PARTS)}, got {part!r}")
+        raise OptionError("part", f"must be one of {', '.join(PARTS)}, got {part!r}")
     if format not in FORMATS:
-        raise UsageError(f"format must be one of {', '.join(FORMATS)}, got {format!r}")
+        raise OptionError("format", f"must be one of {', '.join(FORMATS)}, got {format!r}")
     chord_tolerance = DrawingOptions.chord_tolerance if chord_tolerance is None else chord_tolerance
     pitches = DrawingOptions.rack_pitches if pitches is None else pitches
     cutter_teeth = CutterOptions.teeth if cutter_teeth is None else cutter_teeth
     if teeth not in ("one", "all"):
-        raise UsageError(f"teeth must be 'one' or 'all', got {teeth!r}")
+        raise OptionError("teeth", f"must be 'one' or 'all', got {teeth!r}")
     check_export_options(ev.design, (part,), format, chord_tolerance, spacing, teeth, pitches, lead_angle_deg,
                          cutter_teeth)
     outlines = part_outlines(ev, (part,), pitches, lead_angle_deg, cutter_teeth, report=lambda line: None)

@@ -9,14 +9,14 @@ from __future__ import annotations
 
 import argparse
 import importlib
-import json
 import math
 import sys
 from pathlib import Path
 
 from strainwave import __version__
 from strainwave.cli.analyse import modification_lines
-from strainwave.cli.common import Parser, _fmt, check_folder_writable, check_writable, design_argument, design_source, load_from_args
+from strainwave.cli.common import (Parser, _fmt, check_folder_writable, check_writable, design_argument, design_source,
+                                   json_to_stdout, load_from_args, write_json)
 from strainwave.errors import (EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_OK, DesignError, GeometryError,
                                UsageError, exit_codes_text)
 from strainwave.text import fixed, in_modules
@@ -67,7 +67,7 @@ def summary(ev) -> str:
         lines.append(f"  {seg.name:16s} {made}")
     lines.append(f"  tip thickness on r_aR: {f['fs_tip_thickness_mm']:.5f} mm; undercut: {', '.join(ev.fs.undercut) or 'none'}")
     lines.append("")
-    lines.append(f"{'Dynamic spline (DS)' if cs_teeth else 'Circular spline'} tooth: which FS part forms which zone "
+    lines.append(f"{'Dynamic spline (DS)' if dr.mating_spline == 'DS' else 'Circular spline'} tooth: which FS part forms which zone "
                  "(R from the centre, mm)")
     lines.append(f"  {'R from':>9s} {'R to':>9s}  {'phi (deg)':>15s}  formed by")
     for row in sorted(ev.composition, key=lambda r: -r["r_max_mm"]):
@@ -83,7 +83,7 @@ def summary(ev) -> str:
                  ", ".join(f"{a:.3f}-{b:.3f} ({'+'.join(p)})" for (a, b), p in
                            zip(f["contact_intervals_deg"], f["contact_interval_parts"])) + " deg"
                  f"; root contact {', '.join(f'{a:.2f}-{b:.2f}' for a, b in f['root_contact_intervals_deg']) or 'none'} deg"
-                 f" (on the {'DS' if cs_teeth else 'CS'} boundary within {f['conjugate_tolerance_mm']:g} mm)")
+                 f" (on the {dr.mating_spline} boundary within {f['conjugate_tolerance_mm']:g} mm)")
     lines.append(f"  near contact (clearance <= {f['near_contact_tolerance_mm']:g} mm) {f['near_contact_percent']:.1f} %: " +
                  ", ".join(f"{a:.2f}-{b:.2f}" for a, b in f["near_contact_intervals_deg"]) + " deg")
     if f["gap_addendum_outside_mm"] == f["gap_addendum_outside_mm"]:
@@ -153,7 +153,7 @@ def _cmd_design(args) -> int:
     from strainwave.outputs.exports_csv import write_profiles
     design = load_from_args(args)
     source = design_source(args)
-    to_stdout = args.json is not None and str(args.json) == "-"
+    to_stdout = json_to_stdout(args.json)
     if args.json is not None and not to_stdout:
         check_writable(args.json, args.force)
     if args.out is not None and args.out.exists():
@@ -174,13 +174,8 @@ def _cmd_design(args) -> int:
         dynamic = evaluate(dynamic_spline_design(design))
         print("\n" + summary(dynamic), file=stream)
         result["dynamic_spline"] = evaluation_dict(dynamic, source, args.command_line)
-    if args.json is not None:
-        text = json.dumps(result, indent=2) + "\n"
-        if to_stdout:
-            sys.stdout.write(text)
-        else:
-            args.json.write_text(text, encoding="utf-8")
-            print(f"\nwrote {args.json}")
+    if args.json is not None and write_json(result, args.json):
+        print(f"\nwrote {args.json}")
     if args.out is not None:
         for path in write_profiles(ev, args.out, args.force):
             print(f"wrote {path}", file=sys.stderr if to_stdout else sys.stdout)

@@ -49,7 +49,7 @@ def _cmd_plot(args) -> int:
     ev = _evaluate(args)
     out.mkdir(parents=True, exist_ok=True)
     # The figures name the mating spline CS; seen from a pancake's dynamic spline, say once that it is the DS.
-    dynamic = getattr(ev.design.drive, "cs_teeth", 0)
+    dynamic = ev.design.drive.mating_spline == "DS"
     for i, (name, function) in enumerate(drawn, 1):
         _progress(f"figure {i}/{len(drawn)}: {name}")
         fig = function(ev)

@@ -77,6 +77,11 @@ class Errors:
     cs_thickness: float = 0.0
 
     @property
+    def any(self) -> bool:
+        """True when some error is given (the drive as built differs from the design)."""
+        return bool(self.cam_amplitude or self.offsets or self.fs_thickness or self.cs_thickness)
+
+    @property
     def offsets(self) -> bool:
         """True when the FS ring is off the CS axis somewhere in the turn (the turn loses its tooth period)."""
         return bool(self.wg_runout or self.cs_runout or self.misalignment)

@@ -10,16 +10,9 @@ from __future__ import annotations
 
 import math
 
-from strainwave.design.pancake import DynamicSplineDrive
 from strainwave.meshing.checks import Check, at_least, at_most, not_applicable
 from strainwave.meshing.double_envelope import EnvelopeGap
 from strainwave.meshing.conjugate import CORNER, Conjugate, fold_quarter
-
-
-def _spline(design) -> str:
-    """The mating spline the checks' text names: a pancake drive's dynamic spline is evaluated as the
-    CS (design.pancake), and its checks say DS."""
-    return "DS" if isinstance(design.drive, DynamicSplineDrive) else "CS"
 
 
 def _deg(intervals) -> list:
@@ -96,7 +89,7 @@ def _gap_checks(design, gap: EnvelopeGap, gap_corner: EnvelopeGap, applicable: b
     if not applicable:
         return [not_applicable(i, n, "mm", note) for i, n in ids]
     if not (math.isfinite(gap.addendum_outside) and math.isfinite(gap_corner.addendum_outside)):
-        note = f"E_A and E_D do not both reach the {_spline(design)} addendum zone [r_aG, r_G]: no double conjugacy"
+        note = f"E_A and E_D do not both reach the {design.drive.mating_spline} addendum zone [r_aG, r_G]: no double conjugacy"
         return [Check(i, n, None, None, None, False, "both envelopes in [r_aG, r_G]", "mm", note) for i, n in ids]
     limit = a.gap_limit_modules * m
     return [
@@ -124,10 +117,10 @@ def design_checks(design, shape, figures: dict, gap: EnvelopeGap, gap_corner: En
     edge = figures["edge_contact"]
     extent, corner_gap = figures["edge_contact_radial_extent_mm"], figures["tip_corner_clearance_mm"]
     area = figures["meshing_area_percent"]
-    spline = _spline(design)
+    spline = design.drive.mating_spline       # a pancake's dynamic spline is evaluated as the CS
     gap_note = (f"not applicable: the {spline} is imported, not enveloped" if imported else
                 "not applicable: the tooth family has no convex addendum and concave dedendum arcs that both "
-                f"envelope the {spline} addendum (its E_A / E_D figures are reported, not judged)")
+                f"envelope the {spline} addendum (its E_A / E_D figures, where both envelopes exist, are reported, not judged)")
     # Edge contact is exact (the corner's path on the CS flank); its margin is how far the corner
     # stays below the flank (passing) or how much of the flank it forms radially (failing).
     edge_check = Check("no_edge_contact", "no edge contact", extent if edge else -corner_gap, 0.0,

@@ -47,6 +47,9 @@ class Drive:
     rim_thickness: float | None = None  #: s, FS rim under the tooth roots (optional; for the rim stress)
     dynamic_spline: bool = False    #: a pancake drive: a dynamic spline (Z_D = Z_R) beside the CS
 
+    #: The mating spline's short name in what is written about it ("DS" for design.pancake's view).
+    mating_spline = "CS"
+
     @property
     def fs_pitch_radius(self) -> float:
         """r2 = m Z_R / 2 (mm)."""

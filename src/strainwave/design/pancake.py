@@ -23,6 +23,7 @@ class DynamicSplineDrive(Drive):
     the ratio are those of the CS stage with ``cs_teeth`` = Z_G."""
 
     cs_teeth: int = 0               #: Z_G of the drive's circular spline
+    mating_spline = "DS"
 
     @property
     def cs_pitch_radius(self) -> float:

@@ -265,7 +265,7 @@ def _cs_tip_theta(wall: CSWall, drive) -> float:
         if lowest > r_tip:
             # A w_0 short of m (Z_G - Z_R)/2 does not carry the FS tooth out of the CS space far enough
             # (on the example from w_0 = 0.2 mm down; a w_0 above it fails on a step of the wall instead).
-            nominal = drive.module * (drive.circular_spline_teeth - drive.flexspline_teeth) / 2
+            nominal = drive.nominal_deformation
             w0 = drive.max_radial_deformation
             advice = (f"w_0 = {w0:.6g} mm is short of m (Z_G - Z_R)/2 = {nominal:.6g} mm: raise it, or reduce h_n"
                       if w0 < nominal else "reduce h_n")

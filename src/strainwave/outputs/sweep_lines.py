@@ -16,7 +16,8 @@ from __future__ import annotations
 import numpy as np
 
 from strainwave.outputs.sweep_grid import CLIFF_FACTOR, CLIFF_FIGURES, SweepData, cell_edges, cliffs
-from strainwave.outputs.sweep_style import BOUNDARY_COLOUR, figure, is_flat, outcome_cells, shown, symlog_axis
+from strainwave.outputs.sweep_style import (BOUNDARY_COLOUR, amount, figure, is_flat, outcome_cells, shown,
+                                            symlog_axis)
 
 PASS_COLOUR, FAIL_COLOUR = "#2a9d3a", "#c0392b"
 
@@ -94,7 +95,7 @@ def check_lines(data: SweepData, a: str, label: str):
             ax.axhline(0.0, color="black", lw=0.6)
             symlog_axis(ax, y)
         if finite.size and is_flat(np.where(ok, own, np.nan), unit):
-            note = f"; {finite.mean():.4g} {unit_shown} everywhere".replace("  ", " ")
+            note = f"; {amount(finite.mean(), unit_shown)} everywhere"
         flips = passed[1:] != passed[:-1]
         flips &= ok[1:] & ok[:-1]
         for at in _between(x, flips):

@@ -42,7 +42,7 @@ import numpy as np
 from strainwave.outputs.paths import check_writable
 from strainwave.outputs.sweep_grid import (CLIFF_FACTOR, CLIFF_FIGURES, SweepData, cell_edges, cells, cliffs,
                                            edge_segments, feasible_stretches, grid_of, verdict_flips)
-from strainwave.outputs.sweep_style import (BOUNDARY_COLOUR, colour_bar, colour_scale, figure, is_flat,
+from strainwave.outputs.sweep_style import (BOUNDARY_COLOUR, amount, colour_bar, colour_scale, figure, is_flat,
                                             outcome_cells, shown)
 
 #: Pairs of varied inputs mapped at most (the first inputs given).
@@ -91,7 +91,7 @@ def check_map(data: SweepData, a: str, b: str, axis_labels: dict):
                 # enveloped designs, 0.1 um) has no map to show: its ticks would all read the same number.
                 ax.pcolormesh(ex, ey, np.where(np.isfinite(z), 0.5, np.nan).T, shading="flat", cmap="Greys",
                               vmin=0, vmax=1, rasterized=True)
-                label = f"{quantity} {finite.mean():.4g} {unit_shown} everywhere".replace("  ", " ")
+                label = f"{quantity} {amount(finite.mean(), unit_shown)} everywhere"
             elif finite.size:
                 kw = colour_scale(z) if has_margin else {"cmap": "viridis"}
                 mesh = ax.pcolormesh(ex, ey, z.T, shading="flat", rasterized=True, **kw)
@@ -204,8 +204,7 @@ def band_figure(data: SweepData, a: str, b: str, axis_labels: dict, units: dict)
     bottom.set_xlabel(axis_labels[a], fontsize=8)
     bottom.set_ylabel(f"width along {axis_labels[b]}", fontsize=8)
     step = float(np.median(np.diff(ys)))
-    bottom.set_title(f"its width (the widest stretch of each line; grid step {step:.4g} {units[b]})".replace(" )", ")"),
-                     fontsize=9)
+    bottom.set_title(f"its width (the widest stretch of each line; grid step {amount(step, units[b])})", fontsize=9)
     bottom.legend(fontsize=7)
     return fig, runs
 

@@ -41,6 +41,11 @@ def shown(values: np.ndarray, unit: str) -> tuple[np.ndarray, str]:
     return np.asarray(values, float) * factor, name
 
 
+def amount(value: float, unit: str) -> str:
+    """``value`` (4 significant digits) with its unit where it has one: "0.1 µm", "3"."""
+    return f"{value:.4g} {unit}" if unit else f"{value:.4g}"
+
+
 def is_flat(values: np.ndarray, unit: str) -> bool:
     """Whether the finite ``values`` (in the check's own unit) vary by less than the figures' accuracy."""
     finite = values[np.isfinite(values)]

@@ -191,7 +191,7 @@ def cs_outline(ev) -> PartOutline:
     pieces += [Piece(s, "right") for s in segs]
     pieces.append(Piece(cs_tip_land(ev.wall.tip_radius, ev.cs_tip_theta, z), "tip"))
     # A pancake drive's dynamic spline (design.pancake) is drawn as the CS, and named as itself.
-    dynamic = getattr(ev.design.drive, "cs_teeth", None) is not None
+    dynamic = ev.design.drive.mating_spline == "DS"
     name, symbol, teeth = ("dynamic spline", "DS", "Z_D") if dynamic else ("circular spline", "CS", "Z_G")
     return PartOutline("cs", f"{name}, {z} teeth",
                        f"origin {symbol} centre, +y along space 0's axis, space k at k 360/{teeth} deg towards +x",
