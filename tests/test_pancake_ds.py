@@ -123,3 +123,21 @@ def test_ds_checks_name_the_dynamic_spline(cs, ds):
     assert "forms no DS flank" in ds_checks["no_edge_contact"].rule
     assert "forms no CS flank" in cs_checks["no_edge_contact"].rule
     assert "the DS addendum zone" in ds_checks["double_envelope_gap"].note
+
+
+def test_export_of_the_ds_names_its_files_and_lines_after_the_ds(tmp_path):
+    """--spline dynamic writes ds.* and ds-cutter.* (beside a CS export's cs.* and cutter.*, not over
+    them) and its cutter lines speak of the DS."""
+    import subprocess
+    import sys
+    out = tmp_path / "parts"
+    run = [sys.executable, "-m", "strainwave", "export", str(PANCAKE), "--format", "svg", "--out", str(out)]
+    cs = subprocess.run(run + ["--part", "cs"], capture_output=True, text=True)
+    ds = subprocess.run(run + ["--part", "cs", "--spline", "dynamic"], capture_output=True, text=True)
+    assert cs.returncode == 0 and ds.returncode == 0, cs.stderr + ds.stderr
+    assert sorted(p.name for p in out.iterdir()) == ["cs.svg", "ds.svg"]
+    cutter = subprocess.run(run + ["--part", "cutter", "--spline", "dynamic"], capture_output=True, text=True)
+    assert cutter.returncode == 0, cutter.stderr
+    assert (out / "ds-cutter.svg").is_file()
+    assert "DS cutter: 60 teeth" in cutter.stdout and "DS regenerated from the cutter" in cutter.stdout
+    assert "CS" not in cutter.stdout

@@ -78,8 +78,9 @@ def register(subparsers) -> None:
                         "as a vector image; csv: CMM points with unit normals out of the material "
                         "(default dxf)")
     p.add_argument("--part", choices=PARTS + ("all",), default="all",
-                   help="fs: flexspline, cs: circular spline, rack: the basic rack, hob-axial: the hob's "
-                        "axial section, cutter: the CS shaper cutter, all: every part (default all)")
+                   help="fs: flexspline, cs: circular spline (on --spline dynamic the pancake's dynamic spline, "
+                        "written as ds.*), rack: the basic rack, hob-axial: the hob's axial section, cutter: the "
+                        "CS (DS) shaper cutter, all: every part (default all)")
     p.add_argument("--out", type=Path, required=True, metavar="PATH",
                    help="output file (ending in .dxf, .svg or .csv), or folder for one file per part")
     p.add_argument("--chord-tolerance", type=float, default=DrawingOptions.chord_tolerance, metavar="MM",
@@ -105,7 +106,7 @@ def register(subparsers) -> None:
     p.set_defaults(func=_cmd_export)
 
 
-def _targets(args, parts) -> list[tuple[Path, tuple]]:
+def _targets(args, parts, spline: str = "circular") -> list[tuple[Path, tuple]]:
     """(path, parts in it) for every file to write."""
     if args.out.suffix.lower() in {f".{f}" for f in FORMATS}:
         if args.out.suffix.lower() != f".{args.format}":
@@ -113,7 +114,16 @@ def _targets(args, parts) -> list[tuple[Path, tuple]]:
         if len(parts) > 1 and args.format != "dxf":
             raise UsageError(f"--part all needs a folder for --format {args.format} (one file per part)")
         return [(args.out, parts)]
-    return [(args.out / f"{part}.{args.format}", (part,)) for part in parts]
+    return [(args.out / f"{file_stem(part, spline)}.{args.format}", (part,)) for part in parts]
+
+
+def file_stem(part: str, spline: str) -> str:
+    """The file name (without suffix) of ``part`` in an export folder: on ``--spline dynamic`` the
+    pancake's DS and its cutter are ``ds`` and ``ds-cutter``, so that they sit beside the CS's files
+    instead of taking their names."""
+    if spline == "dynamic" and part in ("cs", "cutter"):
+        return "ds" if part == "cs" else "ds-cutter"
+    return part
 
 
 def part_outlines(ev, parts, pitches: int, lead_angle_deg: float, cutter_teeth: int,
@@ -121,6 +131,7 @@ def part_outlines(ev, parts, pitches: int, lead_angle_deg: float, cutter_teeth: 
     """The outline of every part in ``parts``; ``report`` receives the cutter's data lines."""
     from strainwave.outputs import exports as X
     d = ev.design.drive
+    spline = d.mating_spline
     outlines = {}
     for part in parts:
         if part == "fs":
@@ -136,12 +147,12 @@ def part_outlines(ev, parts, pitches: int, lead_angle_deg: float, cutter_teeth: 
             cutter = X.shaper_cutter(ev.wall, ev.cs_tip_theta, d.circular_spline_teeth, d.module, options)
             trip = X.regenerate(cutter, ev.wall, ev.cs_tip_theta, options)
             outlines[part] = X.cutter_outline(cutter)
-            report(f"cutter: {cutter.teeth} teeth, pitch radius {cutter.pitch_radius:.4f} mm, tip radius "
+            report(f"{spline} cutter: {cutter.teeth} teeth, pitch radius {cutter.pitch_radius:.4f} mm, tip radius "
                    f"{cutter.tip_radius:.4f} mm, root radius {cutter.root_radius:.4f} mm, centre distance "
                    f"{cutter.center_distance:.4f} mm"
                    + (f"; steps of up to {cutter.largest_step * 1e3:.4f} um in its outline (where one envelope ends "
                       "and the next takes over) bridged by straight spans" if cutter.largest_step else ""))
-            report(f"cutter round trip: CS regenerated from the cutter deviates by {trip.deviation * 1e3:+.4f} um "
+            report(f"{spline} cutter round trip: {spline} regenerated from the cutter deviates by {trip.deviation * 1e3:+.4f} um "
                    f"at most on the working flank (R {trip.flank_range[0]:.4f}-{trip.flank_range[1]:.4f} mm, "
                    f"largest at R {trip.radius_at:.4f}); {trip.wall_deviation * 1e3:+.4f} um over the whole "
                    f"wall with the root zone (at R {trip.wall_radius_at:.4f})")
@@ -234,7 +245,7 @@ def _cmd_export(args) -> int:
     parts = parts_of(design, args.part)
     check_export_options(design, parts, args.format, args.chord_tolerance, args.spacing, args.teeth, args.pitches,
                          args.lead_angle_deg, args.cutter_teeth)
-    targets = _targets(args, parts)
+    targets = _targets(args, parts, args.spline)
     for path, _ in targets:
         check_writable(path, args.force, create_folder=True)
     ev = evaluate(design, sensitivity=False)
