@@ -138,16 +138,18 @@ class Chart {
     const ex = this.extras;
     for (const [a, b, color] of ex.bands || [])
       svgEl("rect", {x: X(a), y: this.m.t, width: Math.max(1, X(b) - X(a)), height: H, fill: color, class: "band"}, plot);
+    // The reference lines' labels go on top of the curves (drawn last), on a white halo (style.css).
+    const labels = [];
     for (const [y, color, dash, label] of ex.hlines || []) {
       svgEl("line", {x1: this.m.l, x2: this.m.l + W, y1: Y(y), y2: Y(y), stroke: color, "stroke-dasharray": dash || "", class: "ref"}, plot);
-      if (label) svgEl("text", {x: this.m.l + W - 4, y: Y(y) - 3, "text-anchor": "end", class: "reflabel", fill: color}, plot).textContent = label;
+      if (label) labels.push([{x: this.m.l + W - 4, y: Y(y) - 3, "text-anchor": "end", class: "reflabel", fill: color}, label]);
     }
     for (const [x, color, dash, label] of ex.vlines || []) {
       svgEl("line", {x1: X(x), x2: X(x), y1: this.m.t, y2: this.m.t + H, stroke: color, "stroke-dasharray": dash || "", class: "ref"}, plot);
       // Right of the line, or left of it in the plot's last third (where the label would run out).
       const right = X(x) < this.m.l + 0.67 * W;
-      if (label) svgEl("text", {x: X(x) + (right ? 3 : -3), y: this.m.t + 11, "text-anchor": right ? "start" : "end",
-                                class: "reflabel", fill: color}, plot).textContent = label;
+      if (label) labels.push([{x: X(x) + (right ? 3 : -3), y: this.m.t + 11, "text-anchor": right ? "start" : "end",
+                               class: "reflabel", fill: color}, label]);
     }
     // Consecutive layers drawn alike (the CS space's parts, the swept positions) share one path.
     const legend = [];
@@ -172,6 +174,7 @@ class Chart {
       if (l.name && !legend.some(e => e[0] === l.name)) legend.push([l.name, l.color, l.dash]);
     }
     if (path) path.flush();
+    for (const [attrs, label] of labels) svgEl("text", attrs, plot).textContent = label;
     const legendKey = JSON.stringify(legend);
     if (legendKey === this.legendKey) return;
     this.legendKey = legendKey;
