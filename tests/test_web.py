@@ -405,6 +405,11 @@ def test_page_follows_a_change_shows_a_bad_value_and_saves(server, tmp_path):
         page.wait_for_function("document.querySelector('#sensitivity').textContent.includes(' now ')", timeout=30_000)
         before_checks = _table(page, "#checks")
         before_curve = page.locator('#plot-clearance path[data-name="right flank"]').get_attribute("d")
+        # The reference lines' labels lie over the curves (drawn after them), not under the flank's curve.
+        assert page.evaluate("""(() => { const kids = [...document.querySelectorAll('#plot-clearance svg > g[clip-path] > *')];
+            const label = kids.findIndex(e => e.textContent.startsWith('near-contact band'));
+            const curve = kids.findIndex(e => e.getAttribute('data-name') === 'right flank');
+            return label > curve && curve >= 0; })()""")
         page.screenshot(path=str(tmp_path / "loaded.png"))
 
         # a_0 16.5 -> 16.0: the checks table and the clearance plot follow, without a reload.
