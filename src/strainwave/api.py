@@ -297,14 +297,14 @@ class Result:
         return [name for name, _ in figures_for(self.evaluation.rack is not None)]
 
     def figure(self, name: str) -> "Figure":
-        """The figure ``name`` (one of :meth:`figure_names`) as a matplotlib ``Figure``."""
-        from strainwave.outputs.plots import FIGURES, RACK_FIGURES
+        """The figure ``name`` (one of :meth:`figure_names`) as a matplotlib ``Figure``, as ``strainwave plot`` draws it."""
+        from strainwave.outputs.plots import FIGURES, RACK_FIGURES, draw
         drawers = dict(FIGURES)
         if not isinstance(name, str) or name not in drawers:
             raise DesignError("figure", f"must be one of {', '.join(self.figure_names())}, got {name!r}")
         if name in RACK_FIGURES:
             self._require_rack("figure", name)
-        return drawers[name](self.evaluation)
+        return draw(name, drawers[name], self.evaluation)
 
     def report_html(self) -> str:
         """The self-contained HTML report ``strainwave report`` writes."""

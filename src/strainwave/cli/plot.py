@@ -22,10 +22,6 @@ def _progress(message: str) -> None:
     print(f"strainwave: {message}", file=sys.stderr, flush=True)
 
 
-#: Figures that draw no mating spline (the rack, the generation of the FS, the wave generator).
-NO_MATING_SPLINE = ("fig1_rack", "fig4_generation", "wave_generator")
-
-
 def _evaluate(args):
     from strainwave.design.pipeline import evaluate
     design = load_from_args(args)
@@ -35,7 +31,7 @@ def _evaluate(args):
 
 def _cmd_plot(args) -> int:
     from strainwave.outputs.animation import DEFAULT_FRAMES, default_suffix, meshing_animation, stderr_progress
-    from strainwave.outputs.plots import figures_for
+    from strainwave.outputs.plots import draw, figures_for
     out = args.out
     if out.exists() and not out.is_dir():
         raise UsageError(f"{out} exists and is not a folder")
@@ -48,14 +44,9 @@ def _cmd_plot(args) -> int:
         check_writable(path, args.force, create_folder=True)
     ev = _evaluate(args)
     out.mkdir(parents=True, exist_ok=True)
-    # The figures name the mating spline CS; seen from a pancake's dynamic spline, say once that it is the DS.
-    dynamic = ev.design.drive.mating_spline == "DS"
     for i, (name, function) in enumerate(drawn, 1):
         _progress(f"figure {i}/{len(drawn)}: {name}")
-        fig = function(ev)
-        if dynamic and name not in NO_MATING_SPLINE:
-            fig.suptitle(f"{fig.get_suptitle()}\n(the pancake drive's dynamic spline, Z_D = "
-                         f"{ev.design.drive.circular_spline_teeth}: \"CS\" in this figure is the DS)")
+        fig = draw(name, function, ev)
         for ext in ("png", "svg"):
             path = out / f"{name}.{ext}"
             fig.savefig(path, dpi=args.dpi) if ext == "png" else fig.savefig(path)

@@ -17,6 +17,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from strainwave.outputs.figure_common import CS_COLOUR, PART_COLOURS, new_figure
+from strainwave.outputs.spline_names import mating_names
 
 UM = 1e3
 
@@ -35,6 +36,7 @@ def deviation_figure(ev) -> Figure:
     fig = new_figure(12.0, 6.2)
     ax_gap, ax_cl = fig.subplots(1, 2)
     d = ev.design.drive
+    cs_name = mating_names(d).abbreviation
     gap = ev.gap
     if gap.theta.size:
         s, c = np.sin(gap.theta), np.cos(gap.theta)
@@ -56,17 +58,17 @@ def deviation_figure(ev) -> Figure:
         band = e_a - k * limit * out
         ax_gap.plot(band[:, 0], band[:, 1], color="#ff7f0e", lw=0.9, ls=":", gid="gap limit",
                     label=f"$E_D$ inside $E_A$ by the gap limit {limit * UM:.3g} µm (× {k:g}): beyond fails")
-        ax_gap.set_title(f"CS addendum: $E_D$ against $E_A$, normal deviations × {k:g}")
+        ax_gap.set_title(f"{cs_name} addendum: $E_D$ against $E_A$, normal deviations × {k:g}")
         ax_gap.set_aspect("equal")
         ax_gap.legend(loc="lower left", fontsize=8, framealpha=0.9)
     else:
-        ax_gap.text(0.5, 0.5, "E_A and E_D do not both reach the CS addendum", ha="center",
+        ax_gap.text(0.5, 0.5, f"E_A and E_D do not both reach the {cs_name} addendum", ha="center",
                     transform=ax_gap.transAxes)
     # The clearance along the CS flank, where the FS tooth reaches the CS tooth's radial zone.
     wall = ev.wall
     theta = np.linspace(0.0, ev.cs_tip_theta, 400)
     wall_pts, into_cs = wall.points(theta)
-    ax_cl.plot(wall_pts[:, 0], wall_pts[:, 1], color=CS_COLOUR, lw=2.0, gid="cs wall", label="CS right wall (true shape)")
+    ax_cl.plot(wall_pts[:, 0], wall_pts[:, 1], color=CS_COLOUR, lw=2.0, gid="cs wall", label=f"{cs_name} right wall (true shape)")
     right = ev.meshing.right
     keep = right.reaches & np.isfinite(right.clearance) & (right.radius <= float(wall.radius(0.0)))
     keep &= right.radius >= d.cs_tip_radius
@@ -84,11 +86,11 @@ def deviation_figure(ev) -> Figure:
                        textcoords="axes fraction", fontsize=8,   # inside the panel, left of the flank
                        bbox=dict(boxstyle="round,pad=0.2", facecolor="white", edgecolor="0.7", alpha=0.9),
                        arrowprops=dict(arrowstyle="-", lw=0.6, color="0.4"))
-        ax_cl.set_title(f"clearance along the CS flank (right flank, φ in [0°, 90°]) × {k2:g}")
+        ax_cl.set_title(f"clearance along the {cs_name} flank (right flank, φ in [0°, 90°]) × {k2:g}")
     ax_cl.set_aspect("equal")
     ax_cl.legend(loc="lower left", fontsize=8, framealpha=0.9)
     for a in (ax_gap, ax_cl):
         a.set_xlabel("$x_g$ (mm)")
-        a.set_ylabel("$y_g$ (mm), from the CS centre")
+        a.set_ylabel(f"$y_g$ (mm), from the {cs_name} centre")
     fig.suptitle("Exaggerated deviations: micrometres drawn on the true profile (factors in the titles)")
     return fig

@@ -14,6 +14,7 @@ from matplotlib.figure import Figure
 from strainwave.drive.kinematics import to_cs
 from strainwave.geometry.curves import rotate
 from strainwave.geometry.generation import FS_PART
+from strainwave.outputs.spline_names import mating_names
 
 #: One colour per FS part; a rack segment takes the colour of the FS part it generates (FS_PART),
 #: a CS stretch that of the FS part that forms it, so one colour follows a profile part through
@@ -49,6 +50,13 @@ def new_figure(width: float, height: float) -> Figure:
 def part_colour(part: str) -> str:
     fs_part = FS_PART.get(part, part)
     return PART_COLOURS.get(part, PART_COLOURS.get(DISPLAY_NAMES.get(fs_part, fs_part), "black"))
+
+
+def spline_labels(drive) -> dict:
+    """Legend names of the mating spline's own parts (its tip land) where it is not the CS: a
+    pancake's dynamic spline is drawn from the same rows, whose names say CS."""
+    cs_name = mating_names(drive).abbreviation
+    return {} if cs_name == "CS" else {"CS tip land": f"{cs_name} tip land"}
 
 
 def plot_rows(ax, rows, prefix: str, width: float = 2.0, label: bool = True, labels=None, **kw) -> None:

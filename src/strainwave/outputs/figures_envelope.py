@@ -12,7 +12,8 @@ from matplotlib.figure import Figure
 from strainwave.outputs.exports_csv import cs_points, fs_points
 from strainwave.outputs.figure_common import (CS_COLOUR, LABEL_BOX, PART_COLOURS, POSITION_COLOUR, UM, chain_outline,
                                               change_label, circle_arc, merged_handles, new_figure, part_colour,
-                                              place_rows, plot_rows, states_at, tooth_frame_rows)
+                                              place_rows, plot_rows, spline_labels, states_at, tooth_frame_rows)
+from strainwave.outputs.spline_names import mating_names
 
 
 # --------------------------------------------------------------------------------------- Fig. 5
@@ -23,6 +24,7 @@ def envelope_figure(ev, position_step_deg: float = 3.0) -> Figure:
     The CS profile is the outer boundary of the swept region (docs/readings.md, "CS profile"); branches
     inside it are the inside envelopes, cut away.
     """
+    cs_name = mating_names(ev.design.drive).abbreviation
     fs_tooth = tooth_frame_rows(fs_points(ev.fs), ev.fs.neutral_radius)
     fig = new_figure(12.0, 6.8)
     ax, ax_zoom = fig.subplots(1, 2, width_ratios=[1.25, 1])
@@ -44,7 +46,7 @@ def envelope_figure(ev, position_step_deg: float = 3.0) -> Figure:
     ax.plot([], [], color=POSITION_COLOUR, lw=0.8, label=f"FS tooth every {position_step_deg:g}° of φ")
     for source in dict.fromkeys(b.source for b in ev.branches):
         ax.plot([], [], color=part_colour(source), lw=1.2, label=f"envelope of {source}")
-    ax.plot([], [], color=CS_COLOUR, lw=3.0, label="CS profile (outer boundary)")
+    ax.plot([], [], color=CS_COLOUR, lw=3.0, label=f"{cs_name} profile (outer boundary)")
     d = ev.design.drive
     half = math.pi / d.circular_spline_teeth
     for a in (ax, ax_zoom):
@@ -68,7 +70,7 @@ def envelope_figure(ev, position_step_deg: float = 3.0) -> Figure:
     span = 0.6 * max(zr[1] - zr[0], 0.1) + 0.05
     ax_zoom.set_xlim(cx - span, cx + span)
     ax_zoom.set_ylim(cy - span, cy + span)
-    ax.text(0.0, d.cs_tip_radius, f"CS tip circle $r_{{aG}}$ = {d.cs_tip_radius:.4f}", fontsize=8, ha="center",
+    ax.text(0.0, d.cs_tip_radius, f"{cs_name} tip circle $r_{{aG}}$ = {d.cs_tip_radius:.4f}", fontsize=8, ha="center",
             va="top", color="0.2", bbox=LABEL_BOX)
     ax.text(0.96 * w, d.cs_pitch_radius, f"pitch circle $r_G$ = {d.cs_pitch_radius:g}", fontsize=8, ha="right",
             va="bottom", bbox=LABEL_BOX)
@@ -77,14 +79,14 @@ def envelope_figure(ev, position_step_deg: float = 3.0) -> Figure:
     in_zoom = {b.source for b in ev.branches
                if np.any((b.point[:, 0] > x0) & (b.point[:, 0] < x1) & (b.point[:, 1] > y0) & (b.point[:, 1] < y1))}
     near = [(h, lab) for h, lab in zip(handles, labels)
-            if lab.removeprefix("envelope of ") in in_zoom or lab.startswith(("CS profile", "FS tooth"))]
+            if lab.removeprefix("envelope of ") in in_zoom or lab.startswith((f"{cs_name} profile", "FS tooth"))]
     tip_circle, = ax_zoom.plot([], [], color="0.4", lw=0.6, ls=":")
-    near.append((tip_circle, f"CS tip circle $r_{{aG}}$ = {d.cs_tip_radius:.4f}"))
+    near.append((tip_circle, f"{cs_name} tip circle $r_{{aG}}$ = {d.cs_tip_radius:.4f}"))
     ax_zoom.legend(*zip(*near), loc="lower left", fontsize=7, framealpha=0.9)
     fig.legend(*merged_handles(ax), loc="outside lower center", fontsize=8, ncols=5)
-    ax.set_title("FS tooth moving through the CS space, φ in [-90°, 90°]")
-    ax_zoom.set_title("zoom on the CS addendum (right wall)")
-    fig.suptitle("Fig. 5  The CS profile enveloped by the moving FS tooth (Eq. 5)")
+    ax.set_title(f"FS tooth moving through the {cs_name} space, φ in [-90°, 90°]")
+    ax_zoom.set_title(f"zoom on the {cs_name} addendum (right wall)")
+    fig.suptitle(f"Fig. 5  The {cs_name} profile enveloped by the moving FS tooth (Eq. 5)")
     return fig
 
 
@@ -98,11 +100,12 @@ def double_envelope_figure(ev) -> Figure:
     """
     gap = ev.gap
     d = ev.design.drive
+    cs_name = mating_names(d).abbreviation
     fig = new_figure(12.0, 5.8)
     checks = {c.id: c for c in ev.checks}
     judged = all(checks[k].applicable for k in ("ea_contains_ed", "double_envelope_gap") if k in checks)
     if gap.theta.size == 0:
-        why = ("E_A and E_D do not both reach the CS addendum zone" if judged else
+        why = (f"E_A and E_D do not both reach the {cs_name} addendum zone" if judged else
                checks["ea_contains_ed"].note.removeprefix("not applicable: "))
         why = why[:1].upper() + why[1:]
         ax = fig.add_subplot()
@@ -118,7 +121,7 @@ def double_envelope_figure(ev) -> Figure:
             label="$E_D$: enveloped by the FS dedendum", gid="E_D")
     for p, _n, name in cs_points(ev):
         ax.plot(p[:, 0], p[:, 1], color=CS_COLOUR, lw=0.7, gid=f"cs:{name}")
-    ax.plot([], [], color=CS_COLOUR, lw=0.7, label="CS profile")
+    ax.plot([], [], color=CS_COLOUR, lw=0.7, label=f"{cs_name} profile")
     th = np.linspace(gap.theta.min() - 0.2 * np.ptp(gap.theta), gap.theta.max() + 0.2 * np.ptp(gap.theta), 50)
     for radius, name in ((d.cs_tip_radius, "$r_{aG}$"), (d.cs_pitch_radius, "$r_G$")):
         ax.plot(radius * np.sin(th), radius * np.cos(th), color="0.5", lw=0.6, ls=":")
@@ -181,8 +184,8 @@ def double_envelope_figure(ev) -> Figure:
     ax_gap.legend(loc="upper left", bbox_to_anchor=(0.0, -0.16), fontsize=7, ncols=2, borderaxespad=0.0)
     ax.text(0.0, -0.16, "\n".join(lines), transform=ax.transAxes, fontsize=7, va="top", ha="left",
             bbox=dict(facecolor="white", edgecolor="0.7", alpha=0.9))
-    ax_gap.set_title("signed gap along the CS addendum" + ("" if judged else " (n/a: not judged)"))
-    fig.suptitle("Fig. 6  Double envelopes on the CS addendum" + (": $E_A$ should contain $E_D$" if judged else ""))
+    ax_gap.set_title(f"signed gap along the {cs_name} addendum" + ("" if judged else " (n/a: not judged)"))
+    fig.suptitle(f"Fig. 6  Double envelopes on the {cs_name} addendum" + (": $E_A$ should contain $E_D$" if judged else ""))
     return fig
 
 
@@ -210,9 +213,10 @@ def composition_figure(ev) -> Figure:
     """The CS profile coloured by the FS part that forms it, and the phi at which each point is formed."""
     cs = cs_points(ev)
     d = ev.design.drive
+    cs_name = mating_names(d).abbreviation
     fig = new_figure(12.0, 6.0)
     ax, ax_phi = fig.subplots(1, 2)
-    plot_rows(ax, cs, "cs", width=2.5)
+    plot_rows(ax, cs, "cs", width=2.5, labels=spline_labels(d))
     half = math.pi / d.circular_spline_teeth
     for radius, name in ((d.cs_tip_radius, "$r_{aG}$"), (d.cs_pitch_radius, "$r_G$")):
         circle_arc(ax, radius, -half, half, "_nolegend_", color="0.5", lw=0.6, ls=":")
@@ -223,7 +227,7 @@ def composition_figure(ev) -> Figure:
     ax.set_xlabel("$x_g$ (mm)")
     ax.set_ylabel("$y_g$ (mm)")
     ax.legend(loc="upper left", fontsize=8, title="formed by", title_fontsize=8)
-    ax.set_title("one CS space, tooth axis to tooth axis")
+    ax.set_title(f"one {cs_name} space, tooth axis to tooth axis")
     for p, _n, name in cs:
         if name == "CS tip land":
             continue
@@ -237,6 +241,6 @@ def composition_figure(ev) -> Figure:
                     va="top" if radius == d.cs_tip_radius else "bottom")
     ax_phi.set_xlabel("φ at which the point of the right wall is formed (deg)")
     ax_phi.set_ylabel("R (mm)")
-    ax_phi.set_title("where along the motion each CS point is made")
-    fig.suptitle("Composition of the CS profile: which FS part forms which zone")
+    ax_phi.set_title(f"where along the motion each {cs_name} point is made")
+    fig.suptitle(f"Composition of the {cs_name} profile: which FS part forms which zone")
     return fig

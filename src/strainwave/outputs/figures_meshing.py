@@ -14,6 +14,7 @@ from strainwave.outputs.exports_csv import cs_points, fs_points
 from strainwave.outputs.figure_common import (CS_COLOUR, FS_OUTLINE_COLOUR, LABEL_BOX, PART_COLOURS, UM, chain_outline,
                                               circle_arc, merged_handles, new_figure, part_colour, place_rows,
                                               plot_rows, states_at, tooth_frame_rows, turn_rows)
+from strainwave.outputs.spline_names import mating_names
 from strainwave.text import fixed
 
 
@@ -34,6 +35,7 @@ def quarter_meshing_figure(ev, phi: float = 0.0, zoom_deg: tuple | None = None) 
     nearest ``zoom_deg`` (default: the major axis, inside the second contact zone, the meshing start).
     """
     ks, zr, zg = _tooth_numbers(ev)
+    cs_name = mating_names(ev.design.drive).abbreviation
     fs_tooth = tooth_frame_rows(fs_points(ev.fs), ev.fs.neutral_radius)
     cs = cs_points(ev)
     fs_phi = phi + 2 * math.pi * ks / zr
@@ -61,12 +63,12 @@ def quarter_meshing_figure(ev, phi: float = 0.0, zoom_deg: tuple | None = None) 
         outline = chain_outline(rows)
         ax.plot(np.degrees(np.arctan2(outline[:, 0], outline[:, 1])), np.hypot(outline[:, 0], outline[:, 1]),
                 color=FS_OUTLINE_COLOUR, lw=0.8, gid=f"fs tooth {k}", rasterized=True)
-    ax.plot([], [], color=CS_COLOUR, lw=0.8, label="CS")
+    ax.plot([], [], color=CS_COLOUR, lw=0.8, label=cs_name)
     ax.plot([], [], color=FS_OUTLINE_COLOUR, lw=0.8, label="FS teeth (whole outline)")
     ax.set_xlim(-1.0, 91.0)
     d = ev.design.drive
     ax.set_ylim(ev.fs.root_radius - d.max_radial_deformation - 0.05, float(ev.wall.radius(0.0)) + 0.05)
-    ax.set_xlabel("polar angle θ in the CS frame (deg), from the major axis at φ = 0")
+    ax.set_xlabel(f"polar angle θ in the {cs_name} frame (deg), from the major axis at φ = 0")
     ax.set_ylabel("R (mm)")
     ax.legend(loc="lower left", fontsize=8)
     ax.set_title("the quarter unrolled (θ stretched): teeth engage fully at the major axis, leave it towards 90°")
@@ -88,7 +90,7 @@ def quarter_meshing_figure(ev, phi: float = 0.0, zoom_deg: tuple | None = None) 
         # Below the FS roots (rc - 1.25 at most) room for the panel's legend.
         axz.set_ylim(rc - 1.72, rc + 0.05)
         axz.set_aspect("equal", adjustable="box")
-        axz.plot([], [], color=CS_COLOUR, lw=1.2, label="CS")
+        axz.plot([], [], color=CS_COLOUR, lw=1.2, label=cs_name)
         for name in dict.fromkeys(name for _p, _n, name in placed[k0]):
             axz.plot([], [], color=part_colour(name), lw=1.4, label=name)
         axz.legend(loc="lower center", fontsize=7, ncols=3, handlelength=1.2, columnspacing=0.8, borderpad=0.3,
@@ -96,10 +98,10 @@ def quarter_meshing_figure(ev, phi: float = 0.0, zoom_deg: tuple | None = None) 
         fs_angle = math.degrees(phi) + 360.0 * k0 / zr
         reason = f" ({why[j]})" if why[j] else ""
         axz.set_title(f"FS tooth {k0} at φ = {fs_angle:.1f}°{reason}", fontsize=9)
-        axz.set_xlabel("x (mm), CS space upright")
+        axz.set_xlabel(f"x (mm), {cs_name} space upright")
         if j == 0:
             axz.set_ylabel("y (mm)")
-    fig.suptitle(f"Fig. 7  A quarter of the FS ({zr // 4 + 1} teeth) meshing with the CS at wave-generator "
+    fig.suptitle(f"Fig. 7  A quarter of the FS ({zr // 4 + 1} teeth) meshing with the {cs_name} at wave-generator "
                  f"angle φ = {math.degrees(phi):.1f}°, every tooth at its true place")
     return fig
 
@@ -113,6 +115,7 @@ def relative_position_figure(ev) -> Figure:
     fs_tooth = tooth_frame_rows(fs_points(ev.fs), ev.fs.neutral_radius)
     cs = cs_points(ev)
     d = ev.design.drive
+    cs_name = mating_names(d).abbreviation
     fig = new_figure(12.0, 5.2)
     axes = np.atleast_1d(fig.subplots(1, len(phis)))
     r_root = float(ev.wall.radius(0.0))
@@ -121,10 +124,10 @@ def relative_position_figure(ev) -> Figure:
         for k in (-1, 0, 1):   # the space and the CS teeth either side of it
             for p, _n, name in turn_rows(cs, 2 * k * half):
                 ax.plot(p[:, 0], p[:, 1], color=CS_COLOUR, lw=2.4, gid=f"cs:{name}" if k == 0 else "cs neighbour")
-        ax.plot([], [], color=CS_COLOUR, lw=2.4, label="CS")
+        ax.plot([], [], color=CS_COLOUR, lw=2.4, label=cs_name)
         plot_rows(ax, place_rows(fs_tooth, state), "fs", width=1.3)
         clearance = float(ev.tooth_clearance(phi)[0])
-        circle_arc(ax, d.cs_tip_radius, -2.2 * half, 2.2 * half, f"CS tip circle $r_{{aG}}$ = {d.cs_tip_radius:.4f}",
+        circle_arc(ax, d.cs_tip_radius, -2.2 * half, 2.2 * half, f"{cs_name} tip circle $r_{{aG}}$ = {d.cs_tip_radius:.4f}",
                     color="0.4", lw=0.6, ls=":")
         ax.set_xlim(-2.0 * half * r_root, 2.0 * half * r_root)
         ax.set_ylim(r_root - 1.2, r_root + 0.05)
@@ -134,7 +137,7 @@ def relative_position_figure(ev) -> Figure:
         what = "major axis" if phi == 0.0 else "meshing start"
         ax.set_title(f"φ = {math.degrees(phi):.2f}° ({what}): clearance {abs(clearance) * UM:.2f} µm", fontsize=10)
     fig.legend(*merged_handles(*axes), loc="outside lower center", fontsize=8, ncols=5)
-    fig.suptitle("Fig. 8  One FS tooth (coloured by part) in its CS space (black)")
+    fig.suptitle(f"Fig. 8  One FS tooth (coloured by part) in its {cs_name} space (black)")
     return fig
 
 
@@ -177,7 +180,8 @@ def clearance_figure(ev) -> Figure:
     ax_zoom.set_title("zoom near contact")
     ax_zoom.set_xlabel("wave-generator angle φ of the FS tooth (deg)")
     ax_zoom.set_xlim(0.0, 90.0)
-    fig.suptitle("Clearance between the FS tooth and the CS along the quarter wave")
+    fig.suptitle(f"Clearance between the FS tooth and the {mating_names(ev.design.drive).abbreviation} "
+                 "along the quarter wave")
     return fig
 
 

@@ -30,6 +30,7 @@ import numpy as np
 from strainwave.errors import GeometryError
 from strainwave.outputs.drawings.cmm import cmm_points
 from strainwave.outputs.drawings.outlines import cs_outline, fs_outline
+from strainwave.outputs.spline_names import mating_names
 
 #: Spacing (mm) of the exact profile points the ball contact is found on; the nearest-point
 #: distance to such a sampling is within (spacing / 2)^2 / D_M (< 1e-9 mm) of the distance to the curve.
@@ -149,6 +150,7 @@ def inspection_data(ev, ball_fs: float | None = None, ball_cs: float | None = No
     the standard size nearest the ideal one (contact at the reference circle); ``cutter_teeth`` None
     leaves the shaper cutter out (its envelopes take seconds)."""
     d = ev.design.drive
+    names = mating_names(d)
     zr, zg, m = d.flexspline_teeth, d.circular_spline_teeth, d.module
     fs_pts, fs_parts = _dense(fs_outline(ev.fs, zr))
     cs_pts, cs_parts = _dense(cs_outline(ev))
@@ -177,15 +179,15 @@ def inspection_data(ev, ball_fs: float | None = None, ball_cs: float | None = No
         ("dimension over two balls M_d", over.dimension, "mm",
          f"{'opposite spaces' if zr % 2 == 0 else 'odd Z_R: spaces nearest opposite'}; contact at R "
          f"{over.contact_radius:.4f} mm ({over.contact_part})"),
-    ], "CS": [
+    ], names.abbreviation: [
         ("tip diameter (inside)", 2.0 * d.cs_tip_radius, "mm", "2 r_aG"),
-        ("root diameter", 2.0 * cs_root, "mm", "of the CS profile"),
+        ("root diameter", 2.0 * cs_root, "mm", f"of the {names.abbreviation} profile"),
         ("reference (pitch) diameter", 2.0 * rg, "mm", "m Z_G"),
         ("space width on the reference circle (arc)", e_cs, "mm", ""),
         ("tooth thickness on the reference circle (arc)", 2.0 * math.pi * rg / zg - e_cs, "mm", ""),
         ("ball diameter D_M", ball_cs, "mm", "stated"),
         ("dimension between two balls M_i", between.dimension, "mm",
-         f"{'opposite spaces' if zg % 2 == 0 else 'odd Z_G: spaces nearest opposite'}; contact at R "
+         f"{'opposite spaces' if zg % 2 == 0 else f'odd {names.teeth_symbol}: spaces nearest opposite'}; contact at R "
          f"{between.contact_radius:.4f} mm ({between.contact_part})"),
     ]}
     lead = math.radians(lead_angle_deg)
@@ -212,20 +214,22 @@ def inspection_data(ev, ball_fs: float | None = None, ball_cs: float | None = No
 def _with_cutter(out: dict, ev, cutter_teeth: int | None) -> dict:
     """``out`` with the CS shaper cutter's section (none when ``cutter_teeth`` is None)."""
     zg, m = ev.design.drive.circular_spline_teeth, ev.design.drive.module
+    names = mating_names(ev.design.drive)
+    cs = names.abbreviation
     if cutter_teeth:
         from strainwave.outputs.drawings.cutter import regenerate, shaper_cutter
         from strainwave.outputs.drawings.options import CutterOptions
         options = CutterOptions(teeth=cutter_teeth)
         cutter = shaper_cutter(ev.wall, ev.cs_tip_theta, zg, m, options)
         trip = regenerate(cutter, ev.wall, ev.cs_tip_theta, options)
-        out["CS shaper cutter"] = [
+        out[f"{cs} shaper cutter"] = [
             ("teeth z_c", cutter.teeth, "", "stated"),
             ("pitch diameter", 2.0 * cutter.pitch_radius, "mm", "m z_c"),
             ("tip diameter", 2.0 * cutter.tip_radius, "mm", ""),
             ("root diameter", 2.0 * cutter.root_radius, "mm", ""),
-            ("centre distance to the CS", cutter.center_distance, "mm", "m (Z_G - z_c) / 2"),
+            (f"centre distance to the {cs}", cutter.center_distance, "mm", f"m ({names.teeth_symbol} - z_c) / 2"),
             ("round trip on the working flank", trip.deviation * 1e3, "µm",
-             f"CS regenerated from the cutter minus the design, R {trip.flank_range[0]:.4f}-"
+             f"{cs} regenerated from the cutter minus the design, R {trip.flank_range[0]:.4f}-"
              f"{trip.flank_range[1]:.4f} mm"),
             ("round trip over the whole wall", trip.wall_deviation * 1e3, "µm", "root zone included"),
         ]

@@ -40,6 +40,7 @@ from strainwave.outputs.figures_meshing import (clearance_figure, quarter_meshin
                                                wave_generator_figure)
 from strainwave.outputs.deviation_figure import deviation_figure
 from strainwave.outputs.figures_tooth import generation_figure, rack_figure
+from strainwave.outputs.spline_names import dynamic_spline_note
 
 #: Every figure in report order: (file stem, function of the evaluation).
 FIGURES = (
@@ -57,8 +58,20 @@ FIGURES = (
 
 #: Figures that draw the generating rack: a tooth given directly (no rack) has none.
 RACK_FIGURES = ("fig1_rack", "fig4_generation")
+#: Figures that draw no mating spline (the rack, the generation of the FS, the wave generator).
+NO_MATING_SPLINE = ("fig1_rack", "fig4_generation", "wave_generator")
 
 
 def figures_for(has_rack: bool) -> tuple:
     """The (name, function) pairs of FIGURES that apply: the rack's only where a rack generates the FS."""
     return tuple((name, f) for name, f in FIGURES if has_rack or name not in RACK_FIGURES)
+
+
+def draw(name: str, function, ev):
+    """Figure ``name`` of ``ev`` drawn by ``function``; one of a pancake's dynamic spline says under its
+    title which spline its "DS" is (:func:`~strainwave.outputs.spline_names.dynamic_spline_note`)."""
+    fig = function(ev)
+    note = dynamic_spline_note(ev.design.drive)
+    if note and name not in NO_MATING_SPLINE:
+        fig.suptitle(f"{fig.get_suptitle()}\n{note}")
+    return fig

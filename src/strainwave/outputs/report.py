@@ -24,7 +24,8 @@ import re
 import matplotlib
 
 from strainwave.outputs import report_sections as S
-from strainwave.outputs.plots import figures_for
+from strainwave.outputs.plots import draw, figures_for
+from strainwave.outputs.spline_names import DYNAMIC, mating_names
 from strainwave.outputs.asbuilt_report import asbuilt_section
 
 #: The one-line caption of each figure: what it shows and what to look for.
@@ -38,36 +39,36 @@ CAPTIONS = {
         "every rack position without being cut into; the dashed meshing curve is the path of the contact "
         "point, a straight line through the pitch point for the straight flank."),
     "fig5_envelopes": lambda ev: (
-        "The FS tooth (grey) moving through one CS space over φ = -90..90° in the CS frame. The CS tooth "
-        "profile (black) is the outer boundary of the swept region; coloured curves are the envelopes of "
+        f"The FS tooth (grey) moving through one {_cs(ev)} space over φ = -90..90° in the {_cs(ev)} frame. The "
+        f"{_cs(ev)} tooth profile (black) is the outer boundary of the swept region; coloured curves are the envelopes of "
         "each FS part, those inside the boundary are cut away."),
     "fig6_double_envelopes": lambda ev: (
-        "The CS addendum is enveloped twice, by the FS addendum (E_A) and by the FS dedendum (E_D). The "
+        f"The {_cs(ev)} addendum is enveloped twice, by the FS addendum (E_A) and by the FS dedendum (E_D). The "
         "paper wants E_A to contain E_D (gap ≥ 0 everywhere, right panel); " + (
             f"here E_A lies outside E_D by up to {ev.gap.addendum_outside * 1e3:.3f} µm and E_D outside E_A by "
             f"up to {ev.gap.dedendum_outside * 1e3:.3f} µm. Micrometres: see the sensitivity box before "
             "trusting it." if math.isfinite(ev.gap.addendum_outside) and math.isfinite(ev.gap.dedendum_outside)
-            else "this design has no such pair of envelopes on the CS addendum zone to compare (see the "
+            else f"this design has no such pair of envelopes on the {_cs(ev)} addendum zone to compare (see the "
             "double-envelope checks' note).")),
     "fig7_quarter_meshing": lambda ev: (
-        "A quarter of the deformed flexspline in mesh with the circular spline, every tooth where it really "
-        "is. Look for full-depth engagement at the major axis (0°), teeth leaving the CS towards 90°, and "
-        "no FS tooth crossing a CS tooth in the zooms."),
+        f"A quarter of the deformed flexspline in mesh with the {mating_names(ev.design.drive).name}, every tooth "
+        f"where it really is. Look for full-depth engagement at the major axis (0°), teeth leaving the {_cs(ev)} "
+        f"towards 90°, and no FS tooth crossing a {_cs(ev)} tooth in the zooms."),
     "fig8_relative_position": lambda ev: (
-        "One FS tooth in its CS space at the major axis (φ = 0, the tooth fills the space) and where "
-        f"meshing starts (φ = {ev.figures['meshing_start_deg']:.2f}°, the FS tip just touches the CS tooth)."),
+        f"One FS tooth in its {_cs(ev)} space at the major axis (φ = 0, the tooth fills the space) and where "
+        f"meshing starts (φ = {ev.figures['meshing_start_deg']:.2f}°, the FS tip just touches the {_cs(ev)} tooth)."),
     "clearance": lambda ev: (
-        "Gap between the FS tooth and the CS along the quarter wave; shaded where the tooth is in conjugate "
-        f"contact (an FS envelope point on the CS boundary): {ev.figures['contact_percent']:.1f} % of the "
+        f"Gap between the FS tooth and the {_cs(ev)} along the quarter wave; shaded where the tooth is in "
+        f"conjugate contact (an FS envelope point on the {_cs(ev)} boundary): {ev.figures['contact_percent']:.1f} % of the "
         "quarter. A clearance below zero would be interference."),
     "cs_composition": lambda ev: (
-        "Which FS part forms which stretch of the CS tooth profile (left) and at which φ of the motion "
+        f"Which FS part forms which stretch of the {_cs(ev)} tooth profile (left) and at which φ of the motion "
         "(right). A stretch formed by the FS tip corner is edge contact: a sharp corner, not a flank, "
-        "shapes the CS there."),
+        f"shapes the {_cs(ev)} there."),
     "deviations": lambda ev: (
         "Micrometres drawn on the true profile: left, E_D off E_A by their normal distance times the stated "
         "factor, with the containment tolerance and the gap limit at the same scale (E_D beyond either "
-        "fails); right, the FS tooth's closest approach to the CS right wall over the quarter wave, the "
+        f"fails); right, the FS tooth's closest approach to the {_cs(ev)} right wall over the quarter wave, the "
         "clearance times the stated factor off the wall, coloured by φ."),
     "wave_generator": lambda ev: (
         "The wave generator's radial deformation w, tangential displacement v, the tilt μ of the FS tooth "
@@ -76,17 +77,30 @@ CAPTIONS = {
         "w = w0 at the major axis and v = 0 at 0°, 90°, 180°."),
 }
 
-GLOSSARY = (
-    ("FS, flexspline", "the thin, elastic outer-toothed gear that the wave generator deforms"),
-    ("CS, circular spline", "the rigid inner-toothed ring the FS meshes with"),
-    ("wave generator", "the cam or ring inside the FS; its major axis is where the teeth mesh deepest"),
-    ("φ", "angle of an FS tooth from the wave generator's major axis (the paper's polar angle)"),
-    ("w, v, μ", "radial and tangential displacement of the FS neutral curve and the tilt of the tooth axis"),
-    ("r, r2, r_aR", "FS neutral radius, FS reference radius m Z_R / 2, FS tip radius r2 + h_n/2"),
-    ("r_G, r_aG", "CS reference radius m Z_G / 2 and CS tip radius r_G - h_n/2"),
-    ("E_A, E_D", "the CS addendum as enveloped by the FS addendum and by the FS dedendum"),
-    ("meshing start", "the largest φ at which the FS tooth touches the CS; the paper's meshing area is it / 90°"),
-)
+def glossary(drive) -> tuple:
+    """The report's terms, the mating spline's named as the drive's (a pancake's DS on the CS's radii)."""
+    s = mating_names(drive).abbreviation
+    dynamic = s == DYNAMIC.abbreviation
+    placed = " (the CS's: the DS is placed radially as the CS)" if dynamic else ""
+    return (
+        ("FS, flexspline", "the thin, elastic outer-toothed gear that the wave generator deforms"),
+        ("CS, circular spline", "the rigid inner-toothed ring the FS meshes with"),
+        *((("DS, dynamic spline", "a pancake drive's second rigid inner-toothed ring, Z_D = Z_R teeth, turning "
+                                  "with the FS (the output): the spline this report is of"),) if dynamic else ()),
+        ("wave generator", "the cam or ring inside the FS; its major axis is where the teeth mesh deepest"),
+        ("φ", "angle of an FS tooth from the wave generator's major axis (the paper's polar angle)"),
+        ("w, v, μ", "radial and tangential displacement of the FS neutral curve and the tilt of the tooth axis"),
+        ("r, r2, r_aR", "FS neutral radius, FS reference radius m Z_R / 2, FS tip radius r2 + h_n/2"),
+        ("r_G, r_aG", f"{s} reference radius m Z_G / 2{placed} and {s} tip radius r_G - h_n/2"),
+        ("E_A, E_D", f"the {s} addendum as enveloped by the FS addendum and by the FS dedendum"),
+        ("meshing start", f"the largest φ at which the FS tooth touches the {s}; the paper's meshing area is it / 90°"),
+    )
+
+
+def _cs(ev) -> str:
+    """The abbreviation of ``ev``'s mating spline: "CS", or "DS" for a pancake's dynamic spline."""
+    return mating_names(ev.design.drive).abbreviation
+
 
 STYLE = """
 body { font-family: "DejaVu Sans", system-ui, -apple-system, "Segoe UI", sans-serif; margin: 2em auto;
@@ -176,9 +190,11 @@ def _introduction(design) -> str:
     family = design.family
     where = "the rack cuts the flexspline (FS)" if family.section == "rack" else \
         "the flexspline (FS) tooth is given directly, not cut by a rack"
+    spline = ("the dynamic spline (DS) of this pancake drive" if mating_names(design.drive) is DYNAMIC
+              else "the circular spline (CS)")
     return (f"Tooth profiles of a harmonic drive: {html.escape(family.summary)}. Designed and verified by "
             "strainwave after Zheng et al., <em>The design for the basic rack tooth profile of the harmonic gear "
-            f"drive with double-circular-arc</em>: {where}; the circular spline (CS) is the envelope of the FS tooth "
+            f"drive with double-circular-arc</em>: {where}; {spline} is the envelope of the FS tooth "
             "moving with the wave generator; the checks are the paper's design criteria (n/a where one has no "
             "meaning for the tooth family).")
 
@@ -205,7 +221,7 @@ def report_html(ev, progress=None, source=None, command=None, date: str | None =
     drawn = figures_for(ev.rack is not None)
     for i, (name, function) in enumerate(drawn):
         with matplotlib.rc_context(PRINT_FONTS):
-            fig = function(ev)
+            fig = draw(name, function, ev)
         caption = CAPTIONS[name](ev) if name in CAPTIONS else ""
         figures.append(f"<figure id='{name}'>{figure_svg(fig, name)}"
                        f"<figcaption>{html.escape(caption)}</figcaption></figure>")
@@ -244,11 +260,11 @@ def report_html(ev, progress=None, source=None, command=None, date: str | None =
 {S.section("Manufacturing and inspection data", S.inspection(data), "inspection")}
 {asbuilt_section(ev)}
 {''.join(extra)}
-{S.section("Scope: what is and is not computed", S.scope(), "scope")}
+{S.section("Scope: what is and is not computed", S.scope(d.drive), "scope")}
 <section class='figures'><h2>Figures</h2>
 {''.join(figures)}
 </section>
-{S.section("Terms", S.table(("term", "meaning"), GLOSSARY), "terms")}
+{S.section("Terms", S.table(("term", "meaning"), glossary(d.drive)), "terms")}
 </body>
 </html>
 """

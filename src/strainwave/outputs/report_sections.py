@@ -13,9 +13,11 @@ import math
 
 from strainwave.design.advice import root_clearance
 from strainwave.outputs.figure_common import change_label
+from strainwave.outputs.spline_names import DYNAMIC, mating_names
 from strainwave.text import fixed
 
-#: Labels and units of the key figures in Evaluation.figures, in report order.
+#: Labels and units of the key figures in Evaluation.figures, in report order; "{cs}" is the mating
+#: spline ("CS", or a pancake's "DS").
 FIGURE_LABELS = (
     ("fs_tip_thickness_mm", "FS tip thickness (arc, on r_aR)", "mm"),
     ("meshing_start_deg", "meshing start φ (tip corner included)", "deg"),
@@ -24,7 +26,7 @@ FIGURE_LABELS = (
     ("contact_percent", "share of the quarter wave in conjugate contact", "%"),
     ("contact_intervals_deg", "conjugate contact intervals", "deg"),
     ("contact_interval_parts", "  … FS parts in contact", ""),
-    ("root_contact_intervals_deg", "root contact (tip on the CS root, no torque)", "deg"),
+    ("root_contact_intervals_deg", "root contact (tip on the {cs} root, no torque)", "deg"),
     ("conjugate_tolerance_mm", "on-boundary tolerance of conjugate contact", "mm"),
     ("near_contact_percent", "near contact (clearance within the near-contact tolerance)", "%"),
     ("near_contact_tolerance_mm", "  … near-contact tolerance", "mm"),
@@ -38,9 +40,9 @@ FIGURE_LABELS = (
     ("min_clearance_part", "  … on FS part", ""),
     ("max_clearance_in_meshing_zone_mm", "largest clearance while meshing", "mm"),
     ("interference", "interference", ""),
-    ("edge_contact", "edge contact (FS tip corner forms a CS flank)", ""),
-    ("cs_root_radius_mm", "CS root radius", "mm"),
-    ("cs_tip_half_space_deg", "CS space half-angle at r_aG", "deg"),
+    ("edge_contact", "edge contact (FS tip corner forms a {cs} flank)", ""),
+    ("cs_root_radius_mm", "{cs} root radius", "mm"),
+    ("cs_tip_half_space_deg", "{cs} space half-angle at r_aG", "deg"),
 )
 
 #: The paper's symbol (Fig. 1) of each rack parameter.
@@ -54,7 +56,7 @@ RACK_SYMBOLS = {
 SCOPE = (
     ("computed", "the nominal tooth geometry in the mid section of the face width: the basic rack, the FS "
                  "tooth it generates, the FS deformed by the wave generator (inextensible neutral curve, "
-                 "Eq. 2-4), the CS as the envelope of the moving FS tooth (Eq. 5), clearance, contact, "
+                 "Eq. 2-4), the {spline} as the envelope of the moving FS tooth (Eq. 5), clearance, contact, "
                  "meshing start and the paper's criteria over the quarter wave; the drawings, point lists, "
                  "cutter data and ball dimensions of that geometry"),
     ("not computed", "loads, tooth and rim deflection under torque, stresses and strength, wear, lubrication, "
@@ -166,11 +168,12 @@ def robustness_table(ev) -> str:
 
 def key_figures(ev) -> str:
     f = ev.figures
+    cs = mating_names(ev.design.drive).abbreviation
     rows = []
     for key, label, unit in FIGURE_LABELS:
         if key in f:
             value = f[key]
-            rows.append((label, num(value) if isinstance(value, float) else fmt(value), unit))
+            rows.append((label.format(cs=cs), num(value) if isinstance(value, float) else fmt(value), unit))
     rows.append(("root clearance at the major axis",
                  num(root_clearance(ev.figures["cs_root_radius_mm"], ev.design.drive)), "mm"))
     return table(("figure", "value", "unit"), rows)
@@ -202,7 +205,11 @@ def _wave_generator_rows(g: dict) -> list:
 def inputs(ev) -> str:
     d = ev.design
     dr, wg = d.drive, d.wave_generator
-    drive_rows = [("FS teeth Z_R", num(dr.flexspline_teeth), ""), ("CS teeth Z_G", num(dr.circular_spline_teeth), ""),
+    names = mating_names(dr)
+    # Seen from a pancake's dynamic spline the drive's circular spline keeps its own Z_G (the ratio's).
+    cs_teeth = [("CS teeth Z_G", num(dr.cs_teeth), "")] if names is DYNAMIC else []
+    drive_rows = [("FS teeth Z_R", num(dr.flexspline_teeth), ""),
+                  (f"{names.abbreviation} teeth {names.teeth_symbol}", num(dr.circular_spline_teeth), ""), *cs_teeth,
                   ("module m", num(dr.module), "mm"), ("neutral radius r", num(dr.neutral_radius), "mm"),
                   ("max. radial deformation w0", num(dr.max_radial_deformation), "mm"),
                   ("working depth h_n", num(dr.working_depth), "mm")]
@@ -238,10 +245,11 @@ def inputs(ev) -> str:
 
 def derived(ev) -> str:
     dr = ev.design.drive
+    cs = mating_names(dr).abbreviation
     radii = [("FS reference radius r2 = m Z_R / 2", num(dr.fs_pitch_radius), "mm"),
              ("FS tip radius r_aR = r2 + h_n / 2", num(dr.fs_tip_radius), "mm"),
-             ("CS reference radius r_G = m Z_G / 2", num(dr.cs_pitch_radius), "mm"),
-             ("CS tip radius r_aG = r_G - h_n / 2", num(dr.cs_tip_radius), "mm"),
+             (f"{cs} reference radius r_G = m Z_G / 2", num(dr.cs_pitch_radius), "mm"),
+             (f"{cs} tip radius r_aG = r_G - h_n / 2", num(dr.cs_tip_radius), "mm"),
              ("reduction ratio Z_R / (Z_G - Z_R)", num(dr.ratio), "")]
     rack_rows = []
     for k, v in ev.tooth.derived.items():
@@ -254,7 +262,7 @@ def derived(ev) -> str:
             for r in sorted(ev.composition, key=lambda r: -r["r_max_mm"])]
     return ("<div class='cols'>"
             f"<div><h3>Radii</h3>{table(('quantity', 'value', 'unit'), radii)}"
-            f"<h3>CS tooth: which FS part forms which zone</h3>"
+            f"<h3>{cs} tooth: which FS part forms which zone</h3>"
             f"{table(('R from (mm)', 'R to (mm)', 'φ (deg)', 'formed by'), comp)}</div>"
             f"<div><h3>{'Rack' if ev.rack is not None else 'FS tooth'}, derived</h3>"
             f"{table(('quantity', 'value', 'unit'), rack_rows)}</div></div>")
@@ -271,5 +279,7 @@ def inspection(data: dict) -> str:
     return "".join(parts)
 
 
-def scope() -> str:
-    return table(("", ""), SCOPE)
+def scope(drive) -> str:
+    """What is and is not computed, the mating spline named as ``drive``'s."""
+    spline = "DS (the pancake drive's dynamic spline)" if mating_names(drive) is DYNAMIC else "CS"
+    return table(("", ""), [(head, text.format(spline=spline)) for head, text in SCOPE])

@@ -26,6 +26,7 @@ import numpy as np
 from strainwave.errors import DesignError
 from strainwave.geometry.curves import Arc, rotate
 from strainwave.meshing.circular_spline import CSWall
+from strainwave.outputs.spline_names import mating_names
 
 #: Parts that can be exported, in the order ``--part all`` writes them.
 @dataclass(frozen=True)
@@ -191,10 +192,10 @@ def cs_outline(ev) -> PartOutline:
     pieces += [Piece(s, "right") for s in segs]
     pieces.append(Piece(cs_tip_land(ev.wall.tip_radius, ev.cs_tip_theta, z), "tip"))
     # A pancake drive's dynamic spline (design.pancake) is drawn as the CS, and named as itself.
-    dynamic = ev.design.drive.mating_spline == "DS"
-    name, symbol, teeth = ("dynamic spline", "DS", "Z_D") if dynamic else ("circular spline", "CS", "Z_G")
-    return PartOutline("cs", f"{name}, {z} teeth",
-                       f"origin {symbol} centre, +y along space 0's axis, space k at k 360/{teeth} deg towards +x",
+    names = mating_names(ev.design.drive)
+    return PartOutline("cs", f"{names.name}, {z} teeth",
+                       f"origin {names.abbreviation} centre, +y along space 0's axis, space k at k 360/"
+                       f"{names.teeth_symbol} deg towards +x",
                        tuple(pieces), z, True, turn=2 * math.pi / z,
                        pitch_radius=ev.design.drive.cs_pitch_radius)
 
