@@ -291,7 +291,8 @@ def test_compare_marks_no_best_within_the_figures_accuracy():
     from strainwave.outputs.compare import table
 
     def ev(**figures):
-        return SimpleNamespace(figures={"contact_intervals_deg": [], **figures}, checks=[])
+        return SimpleNamespace(figures={"contact_intervals_deg": [], **figures}, checks=[],
+                               design=SimpleNamespace(drive=SimpleNamespace(mating_spline="CS")))
 
     def best(label, *evs):
         return next(r for r in table(evs) if r["label"] == label)["best"]

@@ -1,6 +1,8 @@
 """``strainwave compare A.toml B.toml ... [-o compare.html] [--json OUT]``: designs side by side
-(:mod:`strainwave.outputs.compare`). ``--json -`` writes the JSON to standard output and the table to
-standard error, as ``design --json -``. Nothing is overwritten without ``--force``."""
+(:mod:`strainwave.outputs.compare`). A pancake drive (``dynamic_spline = true``) gives two columns, its
+CS and, next to it, its dynamic spline (design.pancake), as ``design`` prints both. ``--json -`` writes
+the JSON to standard output and the table to standard error, as ``design --json -``. Nothing is
+overwritten without ``--force``."""
 
 from __future__ import annotations
 
@@ -35,18 +37,29 @@ def _cmd_compare(args) -> int:
         if path is not None:
             check_writable(path, args.force)
     designs = [load_design(f) for f in args.files]        # every file is checked before any work
-    evs = []
-    for d in designs:
-        print(f"strainwave: evaluating {d.name} ...", file=sys.stderr, flush=True)
-        evs.append(evaluate(d))
+    evs, sources = [], []
+    for path, d in zip(args.files, designs):
+        for spline in _mating_splines(d):
+            print(f"strainwave: evaluating {spline.name} ...", file=sys.stderr, flush=True)
+            evs.append(evaluate(spline))
+            sources.append(file_source(path))
     # With --json - the JSON is standard output's only content; the table goes to stderr.
     stream = sys.stderr if to_stdout else sys.stdout
     print(C.markdown_table(evs) if args.markdown else C.text_table(evs), file=stream)
     if args.json is not None:
-        data = C.compare_dict(evs, [file_source(f) for f in args.files], args.command_line)
+        data = C.compare_dict(evs, sources, args.command_line)
         if write_json(data, args.json):
             print(f"wrote {args.json}")
     if args.output is not None:
         args.output.write_text(C.compare_html(evs), encoding="utf-8")
         print(f"wrote {args.output}", file=stream)
     return 0
+
+
+def _mating_splines(design) -> tuple:
+    """The designs compare shows for one file: the design (its CS) and, for a pancake drive, the
+    design seen from its dynamic spline."""
+    if not design.drive.dynamic_spline:
+        return (design,)
+    from strainwave.design.pancake import dynamic_spline_design
+    return design, dynamic_spline_design(design)

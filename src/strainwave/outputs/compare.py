@@ -10,6 +10,10 @@ values within it of the best tie with it, and a row where every value ties has n
 passed" counts the passes of the checks that apply to a design, the others named as n/a ("1 of 4
 (5 n/a)").
 
+A pancake drive's dynamic spline is a column of its own (``strainwave compare`` adds it beside the
+drive's CS, named "NAME dynamic spline (Z_D = Z_R = N)"); rows and figures that name the mating
+spline then say "CS / DS", and each profile is labelled with its own.
+
 The overlay uses each design's pitch frame: x along the pitch line from the FS tooth axis (CS space
 axis), y radial from the gear's own pitch circle (FS: y_r - (r2 - r); CS: R - r_G along the space
 axis), so teeth of drives with different radii lie on one drawing.
@@ -25,8 +29,10 @@ import numpy as np
 from strainwave.design.results import FIGURE_ACCURACY, evaluation_dict, jsonable
 from strainwave.outputs.exports_csv import cs_points, fs_points
 from strainwave.outputs.figure_common import new_figure
+from strainwave.outputs.spline_names import CIRCULAR, mating_names
 
-#: (figure key, label, unit, which is best: +1 the largest, -1 the smallest, 0 none).
+#: (figure key, label, unit, which is best: +1 the largest, -1 the smallest, 0 none); "{cs}" is the
+#: mating spline (:func:`splines_named`).
 ROWS = (
     ("fs_tip_thickness_mm", "FS tip thickness", "mm", +1),
     ("meshing_start_deg", "meshing start", "deg", +1),
@@ -36,9 +42,16 @@ ROWS = (
     ("max_clearance_in_meshing_zone_mm", "largest clearance while meshing", "mm", -1),
     ("gap_addendum_outside_mm", "E_A outside E_D", "mm", -1),
     ("gap_dedendum_outside_mm", "E_D outside E_A", "mm", -1),
-    ("edge_contact_radial_extent_mm", "CS flank formed by the FS tip corner", "mm", -1),
+    ("edge_contact_radial_extent_mm", "{cs} flank formed by the FS tip corner", "mm", -1),
     ("minor_axis_tip_clearance_mm", "minor-axis tip clearance", "mm", +1),
 )
+
+
+def splines_named(evs) -> str:
+    """The mating splines of ``evs`` as a row or title names them: "CS", or "CS / DS" where a column is
+    a pancake's dynamic spline."""
+    names = dict.fromkeys(mating_names(ev.design.drive).abbreviation for ev in evs)
+    return " / ".join(sorted(names, key=lambda n: n != CIRCULAR.abbreviation))
 
 
 def _number(value):
@@ -74,9 +87,10 @@ def table(evs) -> list[dict]:
     """One row per figure and check: label, unit, the values (None where n/a), and the indices of the
     best (module doc)."""
     rows = []
+    cs = splines_named(evs)
     for key, label, unit, sense in ROWS:
         nums = [_number(ev.figures.get(key)) for ev in evs]
-        rows.append({"label": label, "unit": unit, "values": nums, "best": _best(nums, sense, FIGURE_ACCURACY[unit])})
+        rows.append({"label": label.format(cs=cs), "unit": unit, "values": nums, "best": _best(nums, sense, FIGURE_ACCURACY[unit])})
     rows.append({"label": "contact intervals", "unit": "deg",
                  "values": [", ".join(f"{a:.2f}-{b:.2f}" for a, b in ev.figures["contact_intervals_deg"]) or "none"
                             for ev in evs], "best": []})
@@ -148,12 +162,12 @@ def profiles_figure(evs):
         cs_xy = np.stack([cs[:, 0], np.hypot(cs[:, 0], cs[:, 1]) - d.cs_pitch_radius], -1)
         c = colours[k % len(colours)]
         ax.plot(*fs_xy.T, color=c, lw=1.4, label=f"{ev.design.name}: FS tooth")
-        ax.plot(*cs_xy.T, color=c, lw=1.0, ls="--", label=f"{ev.design.name}: CS space")
+        ax.plot(*cs_xy.T, color=c, lw=1.0, ls="--", label=f"{ev.design.name}: {mating_names(d).abbreviation} space")
     ax.axhline(0.0, color="k", lw=0.6, ls="-.")
     ax.set_aspect("equal")
     ax.set_xlabel("x along the pitch circle from the tooth axis (mm)")
     ax.set_ylabel("radius minus the gear's pitch radius (mm)")
-    ax.set_title("FS teeth (solid) and CS spaces (dashed), each on its own pitch circle")
+    ax.set_title(f"FS teeth (solid) and {splines_named(evs)} spaces (dashed), each on its own pitch circle")
     ax.legend(fontsize=7, loc="lower right")
     return fig
 
@@ -171,7 +185,8 @@ def clearance_figure(evs):
     ax.set_yscale("symlog", linthresh=1.0)
     ax.set_xlabel("wave-generator angle phi (deg)")
     ax.set_ylabel("tooth clearance (um, symlog)")
-    ax.set_title("Clearance of the FS tooth against the CS over the quarter wave (bars: contact intervals)")
+    ax.set_title(f"Clearance of the FS tooth against the {splines_named(evs)} over the quarter wave "
+                 "(bars: contact intervals)")
     ax.legend(fontsize=8)
     return fig
 
