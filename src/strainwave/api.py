@@ -229,10 +229,29 @@ class _Borrowed:
 @dataclass(frozen=True)
 class Result:
     """One evaluated design. ``evaluation`` is the pipeline's full
-    :class:`~strainwave.design.pipeline.Evaluation` (every stage's arrays) for deeper use."""
+    :class:`~strainwave.design.pipeline.Evaluation` (every stage's arrays) for deeper use.
+
+    Made by :func:`evaluate`. The figures, checks and profiles are read from ``evaluation``, the name
+    and provenance from ``design``: a Result whose evaluation is not of its design (as
+    ``dataclasses.replace(result, design=other)`` would make, the old figures under the new design's
+    name) raises :class:`~strainwave.errors.DesignError`; evaluate the other design instead.
+    """
 
     design: Design
     evaluation: Any
+
+    def __post_init__(self) -> None:
+        from strainwave.design.pipeline import Evaluation
+        if not isinstance(self.design, Design):
+            raise DesignError("design", f"must be a strainwave.Design, got {self.design!r}")
+        if not isinstance(self.evaluation, Evaluation):
+            raise DesignError("evaluation", "must be a strainwave.design.pipeline.Evaluation (strainwave.evaluate "
+                                            f"makes a Result), got {type(self.evaluation).__name__}")
+        evaluated = self.evaluation.design
+        if evaluated is not self.design.spec and evaluated != self.design.spec:
+            raise DesignError("design", f"must be the design its evaluation is of ({evaluated.name}), got "
+                                        f"{self.design.name!r} with other values: a Result's figures are its "
+                                        "evaluation's; strainwave.evaluate(design) gives the Result of another design")
 
     @property
     def figures(self) -> dict:
@@ -267,7 +286,9 @@ class Result:
 
     def profile(self, part: str, spacing: float = 0.002) -> Profile:
         """The rack ("rack", where a rack generates the FS), FS tooth ("fs") or CS space ("cs") profile as
-        arrays, points no more than ``spacing`` mm apart (the CSV ``strainwave design --out`` writes)."""
+        arrays, points no more than ``spacing`` mm apart (the CSV ``strainwave design --out`` writes);
+        ``spacing`` at least :data:`strainwave.cli.export.MIN_SPACING` (1e-4 mm), as export's."""
+        from strainwave.cli.export import MIN_SPACING
         from strainwave.outputs import exports_csv as C
         if part not in PROFILE_PARTS:
             raise DesignError("part", f"must be one of {', '.join(PROFILE_PARTS)}, got {part!r}")
@@ -275,6 +296,10 @@ class Result:
             self._require_rack("part", part)
         if isinstance(spacing, bool) or not isinstance(spacing, (int, float)) or not 0 < spacing < math.inf:
             raise DesignError("spacing", f"must be a positive length in mm, got {spacing!r}")
+        if spacing < MIN_SPACING:
+            # Points finer than the profiles are computed to: millions per tooth, and no more shape.
+            raise DesignError("spacing", f"must be at least {MIN_SPACING:g} mm (the finest spacing export takes, "
+                                         f"below what the profiles are computed to), got {spacing:g}")
         ev = self.evaluation
         rows = {"rack": lambda: C.rack_points(ev.rack, spacing), "fs": lambda: C.fs_points(ev.fs, spacing),
                 "cs": lambda: C.cs_points(ev, spacing)}[part]()
