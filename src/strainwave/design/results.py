@@ -1,7 +1,8 @@
 """An evaluation as plain, versioned data: the JSON that ``strainwave design --json`` writes.
 
 :func:`evaluation_dict` turns an :class:`~strainwave.design.pipeline.Evaluation` into a dict of
-JSON types (NaN becomes ``null``, NumPy scalars become Python numbers). Beside the ``figures`` and
+JSON types (NaN and +-infinity become ``null``, which strict JSON has no other word for; NumPy scalars
+become Python numbers). Beside the ``figures`` and
 ``checks`` it records where the numbers came from: the schema version, the strainwave version, the
 input (path and SHA-256), the command line and the accuracy and analysis settings. The layout is
 written down as a JSON Schema shipped with the package (:func:`schema_path`, ``data/result.schema.json``);
@@ -15,6 +16,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
@@ -58,9 +60,10 @@ def dict_source(data: dict, path: str | Path | None = None) -> InputSource:
 
 
 def jsonable(value: Any) -> Any:
-    """``value`` with NaN as None, tuples as lists and NumPy scalars and arrays as Python numbers/lists."""
+    """``value`` with NaN and +-inf as None, tuples as lists and NumPy scalars and arrays as Python
+    numbers/lists."""
     if isinstance(value, float):
-        return None if value != value else value
+        return float(value) if math.isfinite(value) else None      # float(): a NumPy float64 too
     if isinstance(value, dict):
         return {str(k): jsonable(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
