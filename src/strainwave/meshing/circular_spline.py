@@ -257,12 +257,23 @@ def assemble_wall(cands: list[Candidate], tip_radius: float, theta_limit: float 
     return CSWall(tuple(merged), tip_radius, bool(overhang), jump)
 
 
+#: An angle of the composition (deg) closer to zero than this is zero: the tip land formed at the major
+#: axis comes out of the solve at phi = +-1e-14 deg (3e-16 rad of rounding), which the JSON would write as
+#: "-9.1e-15"; the figures are accurate to 1e-4 deg, so nothing real is lost.
+COMPOSITION_ZERO_DEG = 1e-12
+
+
 def wall_composition(wall: CSWall, tip_theta: float) -> list[dict]:
     """Which FS part forms which stretch of the CS tooth (theta from 0 to the CS tip corner ``tip_theta``).
 
     One row per wall piece, with its R range (mm, exact at the ends), polar-angle range and the range of
-    the wave-generator angle phi (deg) at which that stretch is formed.
+    the wave-generator angle phi (deg) at which that stretch is formed; angles within
+    :data:`COMPOSITION_ZERO_DEG` of zero are written as 0.0.
     """
+    def degrees(angle: float) -> float:
+        deg = math.degrees(angle)
+        return 0.0 if abs(deg) < COMPOSITION_ZERO_DEG else deg
+
     rows = []
     for p in wall.pieces:
         a, b = p.theta_start, min(p.theta_end, tip_theta)
@@ -275,9 +286,9 @@ def wall_composition(wall: CSWall, tip_theta: float) -> list[dict]:
             "source": p.source,
             "r_min_mm": float(R.min()),
             "r_max_mm": float(R.max()),
-            "theta_min_deg": math.degrees(a),
-            "theta_max_deg": math.degrees(b),
-            "phi_min_deg": math.degrees(float(ph.min())),
-            "phi_max_deg": math.degrees(float(ph.max())),
+            "theta_min_deg": degrees(a),
+            "theta_max_deg": degrees(b),
+            "phi_min_deg": degrees(float(ph.min())),
+            "phi_max_deg": degrees(float(ph.max())),
         })
     return rows
