@@ -133,7 +133,7 @@ def test_addendum_contact_on_a_knife_edge_is_a_warning(ev):
     def flagged(e):
         return [w for w in e.warnings if "addendum's contact hangs" in w]
     (warning,) = flagged(ev)
-    assert "0.573 µm" in warning and "0.141 µm" in warning and "62.60°" in warning
+    assert "0.573 um" in warning and "0.141 um" in warning and "62.60 deg" in warning
     cam = Path(__file__).resolve().parents[1] / "examples" / "paper-90-elliptical-cam.toml"
     assert flagged(evaluate(load_design(cam))) == []
 
@@ -148,7 +148,7 @@ def test_the_reports_warnings_are_the_designs_warnings(tmp_path, capsys):
     summary = capsys.readouterr().out
     warnings = json.loads((tmp_path / "d.json").read_text())["warnings"]
     (root,) = [w for w in warnings if w.startswith("Root clearance")]
-    assert "0.000 µm" in root and root in summary
+    assert "0.000 um" in root and root in summary
     assert main(["report", str(path), "-o", str(tmp_path / "r.html")]) == 0
     page = (tmp_path / "r.html").read_text()
     assert page.count("<div class='warn'>") == len(warnings) and html.escape(root) in page

@@ -2,7 +2,8 @@
 clearance of about zero, and FS addendum contact that hangs on a fragile gap. The design summary,
 the JSON, the report and the web page all show them (they are part of ``Evaluation.warnings``).
 
-No equations here; the thresholds are engineering judgements, named and stated in each warning:
+Plain text, as the summary writes it (um, deg). No equations here; the thresholds are engineering
+judgements, named and stated in each warning:
 a margin under :data:`KNIFE_EDGE_SHARE` of its limit; a root clearance under
 :data:`ROOT_CLEARANCE_MODULES` modules (ISO 53 basic racks give 0.25 m); a 0.1 % change of r or w_0
 that takes half of E_A's lead over E_D or more (docs/readings.md, "The exact reading of a
@@ -43,9 +44,10 @@ def root_clearance_warning(cs_root_radius: float, drive) -> list[str]:
     c = root_clearance(cs_root_radius, drive)
     if c >= ROOT_CLEARANCE_MODULES * m:
         return []
-    return [f"Root clearance {c * 1e3:.3f} µm ({c / m:.3g} m_n) at the major axis: the CS root is where the FS tip "
+    cs = drive.mating_spline        # "CS", or "DS" seen from a pancake drive's dynamic spline
+    return [f"Root clearance {c * 1e3:.3f} um ({c / m:.3g} m_n) at the major axis: the {cs} root is where the FS tip "
             f"reaches (r_aR + w0 = {drive.fs_tip_radius + drive.max_radial_deformation:.4f} mm), so the FS tip touches "
-            f"the CS root with no room for errors or lubricant; [modification] root_clearance deepens the CS root by "
+            f"the {cs} root with no room for errors or lubricant; [modification] root_clearance deepens the {cs} root by "
             f"up to 0.1 m_n = {0.1 * m:.3f} mm (docs/asbuilt.md; general gearing leaves about 0.25 m_n)."]
 
 
@@ -59,8 +61,8 @@ def fragile_addendum_contact(addendum_outside: float, sensitivity: dict, meshing
     worst = min(runs)
     if addendum_outside - worst < 0.5 * addendum_outside:
         return []
-    return [f"The FS addendum's contact hangs on E_A standing outside E_D by {addendum_outside * 1e3:.3f} µm; a 0.1 % "
-            f"change of r or w0 brings that to {worst * 1e3:.3f} µm, so the meshing start ({meshing_start_deg:.2f}°) "
+    return [f"The FS addendum's contact hangs on E_A standing outside E_D by {addendum_outside * 1e3:.3f} um; a 0.1 % "
+            f"change of r or w0 brings that to {worst * 1e3:.3f} um, so the meshing start ({meshing_start_deg:.2f} deg) "
             "and the contact share may collapse under micrometre changes of the motion or the profiles "
             "(docs/readings.md, the exact reading of the paper's ring)."]
 

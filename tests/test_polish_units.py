@@ -1,0 +1,39 @@
+"""The design summary writes micrometres one way: "um", as its older lines, the docs and the CLI do.
+
+Before, the warnings of design.advice (root clearance, fragile addendum contact) wrote "µm" and "62.60°"
+beside the summary's "0.573 um" and "phi 56.50 deg". Now they write "um" and "deg"; the numbers are
+the same, and the root-clearance warning names the mating spline (the DS on a pancake's DS).
+"""
+
+from pathlib import Path
+
+import pytest
+
+from strainwave.cli.main import summary
+from strainwave.design.advice import root_clearance
+from strainwave.design.files import load_design
+from strainwave.design.pancake import dynamic_spline_design
+from strainwave.design.pipeline import Accuracy, evaluate
+
+PANCAKE = Path(__file__).resolve().parent.parent / "examples" / "paper-90-pancake.toml"
+
+
+@pytest.fixture(scope="module")
+def ds():
+    return evaluate(dynamic_spline_design(load_design(PANCAKE)), Accuracy(), sensitivity=False)
+
+
+def test_the_summary_writes_um_throughout(example):
+    text = summary(example)
+    assert "µ" not in text and "°" not in text.split("Warnings")[-1]
+    # Both warnings are there, in um, with the summary's own figures (0.573 um outside, as in the
+    # double-envelope line; the root clearance as advice.root_clearance computes it from the radii).
+    assert "E_A outside E_D by up to 0.573 um" in text
+    assert "hangs on E_A standing outside E_D by 0.573 um" in text and "meshing start (62.60 deg)" in text
+    c = root_clearance(example.figures["cs_root_radius_mm"], example.design.drive)
+    assert f"Root clearance {c * 1e3:.3f} um" in text and 0 <= c * 1e3 < 0.01
+
+
+def test_the_root_clearance_warning_of_the_ds_names_the_ds(ds):
+    (root,) = [w for w in ds.warnings if w.startswith("Root clearance")]
+    assert "the DS root is where the FS tip reaches" in root and "CS" not in root and "µ" not in root
