@@ -141,3 +141,14 @@ def test_export_of_the_ds_names_its_files_and_lines_after_the_ds(tmp_path):
     assert (out / "ds-cutter.svg").is_file()
     assert "DS cutter: 60 teeth" in cutter.stdout and "DS regenerated from the cutter" in cutter.stdout
     assert "CS" not in cutter.stdout
+
+
+def test_ds_outlines_name_the_ds(ds):
+    """The DS drawing's wall segments, tip land and the cutter's title say DS (they said CS)."""
+    from strainwave.outputs import exports as X
+    outline = X.cs_outline(ds)
+    names = {p.segment.name for p in outline.pieces}
+    assert names and all(n.startswith("DS ") for n in names), names
+    d = ds.design.drive
+    cutter = X.shaper_cutter(ds.wall, ds.cs_tip_theta, d.circular_spline_teeth, d.module, X.CutterOptions(teeth=60))
+    assert X.cutter_outline(cutter, d.mating_spline).title.startswith("DS shaper cutter, 60 teeth")

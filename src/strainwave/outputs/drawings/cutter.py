@@ -203,11 +203,12 @@ def _bridged(segs: list) -> tuple[list, float]:
     return out, largest
 
 
-def cutter_outline(cutter: ShaperCutter) -> PartOutline:
-    """All cutter teeth: per tooth, left half space axis to tip, right half tip to space axis."""
+def cutter_outline(cutter: ShaperCutter, spline: str = "CS") -> PartOutline:
+    """All cutter teeth: per tooth, left half space axis to tip, right half tip to space axis; ``spline``
+    names what it cuts ("DS" for a pancake's dynamic spline)."""
     pieces = tuple(Piece(s, "left", mirror=True, reverse=True) for s in reversed(cutter.segments))
     pieces += tuple(Piece(s, "right") for s in cutter.segments)
-    return PartOutline("cutter", f"CS shaper cutter, {cutter.teeth} teeth, m = {cutter.module}",
+    return PartOutline("cutter", f"{spline} shaper cutter, {cutter.teeth} teeth, m = {cutter.module}",
                        "origin cutter centre, +y along tooth 0's axis, tooth k at k 360/z_c deg towards +x", pieces,
                        cutter.teeth, True, turn=2 * math.pi / cutter.teeth, pitch_radius=cutter.pitch_radius)
 

@@ -163,36 +163,37 @@ def fs_outline(fs, teeth: int) -> PartOutline:
                        turn=2 * math.pi / teeth, shift=(0.0, fs.neutral_radius), pitch_radius=fs.pitch_radius)
 
 
-def cs_wall_segments(wall: CSWall, tip_theta: float) -> list[PolarSegment]:
+def cs_wall_segments(wall: CSWall, tip_theta: float, spline: str = "CS") -> list[PolarSegment]:
     """The CS space's right wall from the space axis (theta = 0) to the CS tip corner, one segment per
     wall piece (so that every kink of the wall is a segment end); the first piece is continued across
-    the space axis by symmetry."""
+    the space axis by symmetry. ``spline`` names the segments ("DS wall (FS involute)" on a pancake's
+    dynamic spline)."""
     segs = []
     for p in wall.pieces:
         a, b = p.theta_start, min(p.theta_end, tip_theta)
         if b <= a:
             continue
         radius = EvenRadius(p.radius) if a == 0.0 else p.radius
-        segs.append(PolarSegment(f"CS wall ({p.source})", radius, a, b, True))
+        segs.append(PolarSegment(f"{spline} wall ({p.source})", radius, a, b, True))
     return segs
 
 
-def cs_tip_land(tip_radius: float, tip_theta: float, teeth: int) -> Arc:
+def cs_tip_land(tip_radius: float, tip_theta: float, teeth: int, spline: str = "CS") -> Arc:
     """The CS tooth's tip land on r_aG, from the right wall's tip corner to the next space's (Arc
     angles run from +x towards +y, so theta maps to pi/2 - theta). The CS material is outside it."""
-    return Arc("CS tip land", (0.0, 0.0), tip_radius, math.pi / 2 - tip_theta,
+    return Arc(f"{spline} tip land", (0.0, 0.0), tip_radius, math.pi / 2 - tip_theta,
                math.pi / 2 - (2 * math.pi / teeth - tip_theta), False)
 
 
 def cs_outline(ev) -> PartOutline:
     """The CS: per space, left wall tip to root, right wall root to tip, then the next CS tooth's tip land."""
     z = ev.design.drive.circular_spline_teeth
-    segs = cs_wall_segments(ev.wall, ev.cs_tip_theta)
-    pieces = [Piece(s, "left", mirror=True, reverse=True) for s in reversed(segs)]
-    pieces += [Piece(s, "right") for s in segs]
-    pieces.append(Piece(cs_tip_land(ev.wall.tip_radius, ev.cs_tip_theta, z), "tip"))
     # A pancake drive's dynamic spline (design.pancake) is drawn as the CS, and named as itself.
     names = mating_names(ev.design.drive)
+    segs = cs_wall_segments(ev.wall, ev.cs_tip_theta, names.abbreviation)
+    pieces = [Piece(s, "left", mirror=True, reverse=True) for s in reversed(segs)]
+    pieces += [Piece(s, "right") for s in segs]
+    pieces.append(Piece(cs_tip_land(ev.wall.tip_radius, ev.cs_tip_theta, z, names.abbreviation), "tip"))
     return PartOutline("cs", f"{names.name}, {z} teeth",
                        f"origin {names.abbreviation} centre, +y along space 0's axis, space k at k 360/"
                        f"{names.teeth_symbol} deg towards +x",
