@@ -309,15 +309,15 @@ def test_suggested_relief_does_not_depend_on_the_section_count():
     from strainwave.design.files import load_design
     d = load_design("examples/paper-90-as-built.toml")
     ev = evaluate(d, sensitivity=False)
-    rear, slope = {}, {}
+    rear, fit = {}, {}
     for n in (2, 3, 4):
         r = analyse(d, torque_nm=0.0, sections=n, steps=1, ev=ev)
         assert [s["z_mm"] for s in r.sections if s["main"]] == [45.0]
         assert len(r.sections) == (n if n % 2 else n + 1)
         rear[n] = r.sections[0]["suggested_relief_um"]
-        slope[n] = r.figures["relief"]["linear_um_per_mm"]
+        fit[n] = r.figures["relief"]
     assert rear[2] == rear[3] == rear[4] == pytest.approx(38.962, abs=2e-3)
-    assert slope[2] == slope[3]              # the same two faces and main: the same fit
+    assert fit[2] == fit[3]                  # the same two faces and main: the same fits
 
 
 def test_numerically_zero_prints_without_a_minus_sign(capsys):

@@ -11,7 +11,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from strainwave.asbuilt.coning import relief_fit, section_positions
+from strainwave.asbuilt.coning import relief_per_face, section_positions
 from strainwave.asbuilt.load import hertz, rim_compliance, root_stress, share, tooth_compliance
 from strainwave.asbuilt.modify import Pair, major_axis_clearances, modified_pair
 from strainwave.asbuilt.solver import Gear, contact_neighbourhood, cs_offset, local_clearance, tooth_state
@@ -348,8 +348,10 @@ def analyse(design, torque_nm: float | None = None, sections: int = 3, steps: in
     figures["sections"] = secs
     if secs:
         z_main = section_positions(design.face, sections)[1]
-        figures["relief"] = relief_fit([s["z_mm"] for s in secs], [s["suggested_relief_um"] for s in secs], z_main)
-        figures["relief"]["rear_contact_lost"] = secs[0]["contact_lost"]
+        rear = design.face.cup_length
+        figures["relief"] = relief_per_face([s["z_mm"] for s in secs], [s["suggested_relief_um"] for s in secs],
+                                            [s["contact_lost"] for s in secs], z_main,
+                                            (rear, rear + design.face.face_width))
         figures["sections_flagged"] = [s["z_mm"] for s in secs if s["interference"] or s["contact_lost"]]
     torque = design.load.torque_nm if torque_nm is None else torque_nm
     load = _load(design, pair, _gear(design, pair, w0), turn, torque, ev.fs) if torque > 0 else {}

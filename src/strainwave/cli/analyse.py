@@ -114,11 +114,24 @@ def section_lines(result, sections_option: int | None) -> list[str]:
                      f"{fixed(s['min_clearance_um'], 3, 9)} {fixed(s['backlash_min_arcsec'], 2, 9)}.."
                      f"{fixed(s['backlash_max_arcsec'], 2, 8)} {fixed(s['transmission_error_pp_arcsec'], 3, 7)} "
                      f"{fixed(s['suggested_relief_um'], 3, 9)}" + (" (main)" if s["main"] else "") + flag)
-    r = result.figures["relief"]
-    lines.append(f"  suggested FS relief from z_main towards both faces: {fixed(r['linear_um_per_mm'])} um/mm linear or "
-                 f"{fixed(r['parabolic_um_per_mm2'], 4)} um/mm^2 parabolic (relief: interference beyond the main "
-                 "section's)")
-    return lines
+    lines.append("  suggested FS relief (interference beyond the main section's), fitted per face through 0 at z_main; "
+                 "misfit: largest |fit - section relief| on the face")
+    return lines + [relief_line(result.figures["relief"], face) for face in ("rear", "front")]
+
+
+def relief_line(r: dict, face: str) -> str:
+    """One face's relief fits (asbuilt.coning.relief_per_face), or why it has none."""
+    head = f"    {face + ' face':<10s} (edge z {r[face + '_edge_z_mm']:.2f} mm, {r[face + '_section_count']} sections): "
+    lost = "; contact lost there, which no relief restores" if r[face + "_contact_lost"] else ""
+    if not r[face + "_section_count"]:
+        return head + "no section off z_main on this face" + lost
+    if not r[face + "_needs_relief"]:
+        return head + "none needed (0)" + lost
+    fits = [f"{shape} {fixed(r[f'{face}_{shape}_{key}'], digits)} {unit} ({fixed(r[f'{face}_{shape}_edge_relief_um'])} um "
+            f"at the edge, misfit {fixed(r[f'{face}_{shape}_max_misfit_um'])} um)"
+            for shape, key, digits, unit in (("linear", "slope_um_per_mm", 3, "um/mm"),
+                                             ("parabolic", "coefficient_um_per_mm2", 4, "um/mm^2"))]
+    return head + " or ".join(fits) + lost
 
 
 def load_lines(result, torque_option: float | None) -> list[str]:
