@@ -147,7 +147,7 @@ def test_pancake_drive_has_a_dynamic_spline_checked_as_the_cs(tmp_path, capsys):
     assert main(["export", str(path), "--spline", "dynamic", "--format", "csv", "--part", "cs",
                  "--out", str(tmp_path / "ds")]) == 0
     capsys.readouterr()
-    header = [ln for ln in (tmp_path / "ds" / "cs.csv").read_text(encoding="utf-8").splitlines() if ln.startswith("#")]
+    header = [ln for ln in (tmp_path / "ds" / "ds.csv").read_text(encoding="utf-8").splitlines() if ln.startswith("#")]
     assert "# part: cs (dynamic spline, 260 teeth)" in header and any("360/Z_D" in ln for ln in header)
     assert main(["design", str(path), "--spline", "dynamic"]) == 0
     assert "Z_D = 260 (the dynamic spline; the CS has Z_G = 262)" in capsys.readouterr().out
