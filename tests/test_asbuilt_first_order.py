@@ -212,7 +212,8 @@ def test_offset_check_with_every_tooth_jammed_is_not_measured_and_warns_nothing(
     d, ev, pair, gear, table = drive
     d2 = replace(d, errors=replace(d.errors, cs_runout=0.00002))
     turn = run_turn(d2, pair, d.drive.max_radial_deformation, 1)
-    monkeypatch.setattr(turn_module, "closing_angles", lambda *a, **k: (np.full(len(a[1]), np.nan), None))
+    monkeypatch.setattr(turn_module, "torque_closing_angles",
+                        lambda *a, **k: (np.full(len(a[1]), np.nan), None, None, np.full(len(a[1]), np.nan)))
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         chk = check_offsets(gear, d2.drive, d2.errors, turn)

@@ -184,7 +184,8 @@ def _contact_geometry(pair: Pair, gear, table, m: int) -> dict:
     window = np.clip(table.closest_plus[m] + np.arange(-3, 4), 0, len(s.points) - 1)[None, :]
     body, psi = table.body[m:m + 1], table.body[m:m + 1] - table.phi[m:m + 1]
     zero = np.zeros((1, 2))
-    _, part, u = contact_neighbourhood(gear, body, psi, zero, False, table.plus[m:m + 1], window)
+    carrying = table.carrying_plus[m:m + 1]           # the samples the closing solve looked at (not radial)
+    _, part, u = contact_neighbourhood(gear, body, psi, zero, False, table.plus[m:m + 1], window, carrying=carrying)
     seg = (fs.flank + (fs.tip_land,))[int(part[0])]
     u0 = float(u[0])
     point, normal = (a[0] for a in seg.point_normal(np.array([u0])))
@@ -209,14 +210,14 @@ def _contact_geometry(pair: Pair, gear, table, m: int) -> dict:
     # Concave CS (> 0): the centre on the FS side of the wall, against the normal into the CS.
     kappa_cs = (1.0 if float((centre - W[10]) @ into_cs[10]) < 0 else -1.0) / radius
     # A second contact: the flank's best other local minimum of the clearance, on the exact outline.
-    g = solid_clearance(pair.wall, pair.tip_theta, pair.half_pitch, to_cs(s.points, st))
+    g = np.where(carrying[0], solid_clearance(pair.wall, pair.tip_theta, pair.half_pitch, to_cs(s.points, st)), np.inf)
     k = int(table.closest_plus[m])
     local = (g <= np.roll(g, 1)) & (g <= np.roll(g, -1)) & (np.abs(np.arange(g.size) - k) > 6)
     second = math.inf
     if np.any(local):
         i = int(np.argmin(np.where(local, g, np.inf)))
         pts = contact_neighbourhood(gear, body, psi, zero, False, table.plus[m:m + 1],
-                                    np.clip(i + np.arange(-3, 4), 0, g.size - 1)[None, :])[0]
+                                    np.clip(i + np.arange(-3, 4), 0, g.size - 1)[None, :], carrying=carrying)[0]
         second = float(local_clearance(gear, body, psi, zero, False, table.plus[m:m + 1], pts)[0])
     return {"point": point, "normal": normal, "kappa_fs": kappa_fs, "kappa_cs": kappa_cs,
             "phi": float(table.phi[m]), "edge": bool(at_corner or crease), "second_gap": second,

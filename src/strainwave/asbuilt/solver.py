@@ -16,7 +16,9 @@ turn is theta_0(psi) = -psi (Z_G - Z_R) / Z_R; with theta_out = theta_0 this is 
 delta from theta_0 (the FS material sliding through the generator's shape, so phi changes too)
 closes the tooth's right flank on the CS at delta+ > 0 and its left flank at delta- < 0; the
 *closing angles* are found by a bracketed root solve of the flank's clearance
-(:func:`strainwave.meshing.contact.solid_clearance`, parabola-sharpened) to 1e-13 rad.
+(:func:`strainwave.meshing.contact.solid_clearance`, parabola-sharpened) to 1e-13 rad, over the FS
+samples whose clearance has a lever arm about the CS axis (:func:`carrying_points`: a radial contact,
+the FS tip on the CS root, carries no torque and stops no turn).
 
 The left flank is solved as the right flank of the mirrored configuration (x -> -x; the CS is
 symmetric about its space axes), where it closes at -delta- > 0.
@@ -75,19 +77,47 @@ def tooth_state(gear: Gear, body, psi, offset, mirror: bool) -> MotionState:
     return MotionState(turn, zero, origin, np.zeros_like(origin))
 
 
-def flank_clearance(gear: Gear, body, psi, offset, mirror: bool, delta, window=None):
-    """Clearance (mm) of the right flank (left if ``mirror``) with the output turned by ``delta``.
-
-    Returns (clearance, index of the closest FS sample). ``window``, an (n, k) array of sample
-    indices per pair, limits the samples looked at (all when None).
-    """
+def sample_clearances(gear: Gear, body, psi, offset, mirror: bool, delta, window=None):
+    """Clearance (mm) of every FS sample of each flank (n, k), output turned by ``delta``, with the
+    samples' indices (n, k): all of them, or those of ``window``."""
     s = gear.pair.samples
     sign = -1.0 if mirror else 1.0
     state = tooth_state(gear, body + sign * delta, psi, offset, mirror).per_point()
     idx = np.broadcast_to(np.arange(len(s.points)), (len(delta), len(s.points))) if window is None else window
-    P = to_cs(s.points[idx], state)
     p = gear.pair
-    gap = solid_clearance(p.wall, p.tip_theta, p.half_pitch, P)
+    return solid_clearance(p.wall, p.tip_theta, p.half_pitch, to_cs(s.points[idx], state)), idx
+
+
+def carrying_points(gear: Gear, body, psi, offset, mirror: bool, delta, min_lever: float, h: float = 1e-7):
+    """(n, m) bool: the FS samples of each flank whose own clearance closes with a lever arm about the
+    CS axis, -d clearance / d delta >= ``min_lever`` (mm/rad), at ``delta``.
+
+    A sample whose nearest CS feature faces it radially (the FS tip land over the CS root, the FS
+    root under the CS tip) neither closes under a turn nor carries torque: its clearance hardly moves
+    with the output (one whose clearance grows opens). Left out of the clearance (``carrying`` of
+    :func:`flank_clearance`), a radial touch does not stand for the flank's closing.
+    """
+    out = np.zeros((len(body), len(gear.pair.samples.points)), dtype=bool)
+    for sl in _chunks(len(body), len(gear.pair.samples.points)):
+        b, p, o, d = body[sl], psi[sl], offset[sl], delta[sl]
+        up = sample_clearances(gear, b, p, o, mirror, d + h)[0]
+        down = sample_clearances(gear, b, p, o, mirror, d - h)[0]
+        out[sl] = down - up >= 2 * h * min_lever
+    return out
+
+
+def flank_clearance(gear: Gear, body, psi, offset, mirror: bool, delta, window=None, carrying=None):
+    """Clearance (mm) of the right flank (left if ``mirror``) with the output turned by ``delta``.
+
+    Returns (clearance, index of the closest FS sample). ``window``, an (n, k) array of sample
+    indices per pair, limits the samples looked at (all when None); ``carrying`` (n, m) bool
+    (:func:`carrying_points`) leaves the other samples out: a pair with none in its window has an
+    infinite clearance.
+    """
+    s = gear.pair.samples
+    gap, idx = sample_clearances(gear, body, psi, offset, mirror, delta, window)
+    if carrying is not None:
+        gap = np.where(np.take_along_axis(carrying, idx, axis=1), gap, np.inf)
     k = np.argmin(gap, axis=1)
     rows = np.arange(len(delta))
     best = gap[rows, k]
@@ -98,14 +128,17 @@ def flank_clearance(gear: Gear, body, psi, offset, mirror: bool, delta, window=N
     part = s.part[idx[rows, k]]
     same = (km != k) & (kp != k) & (s.part[idx[rows, km]] == part) & (s.part[idx[rows, kp]] == part)
     g0, g2 = gap[rows, km], gap[rows, kp]
-    curv = g0 - 2 * best + g2
+    # Only between samples that count (a neighbour left out has no clearance to fit).
+    same &= np.isfinite(g0) & np.isfinite(g2)
+    g0, g2, mid = (np.where(same, g, 0.0) for g in (g0, g2, best))
+    curv = g0 - 2 * mid + g2
     ok = same & (curv > 0)
-    sharp = best - (g2 - g0) ** 2 / (8 * np.where(ok, curv, 1.0))
+    sharp = mid - (g2 - g0) ** 2 / (8 * np.where(ok, curv, 1.0))
     return np.where(ok, np.minimum(best, sharp), best), idx[rows, k]
 
 
 def contact_neighbourhood(gear: Gear, body, psi, offset, mirror: bool, delta, window, rounds: int = 5,
-                          count: int = 33):
+                          count: int = 33, carrying=None):
     """Tooth-frame points (n, count, 2) of the exact FS outline around each flank's closest point, with
     that point's FS part (index into fs.flank + (fs.tip_land,)) and parameter.
 
@@ -114,19 +147,22 @@ def contact_neighbourhood(gear: Gear, body, psi, offset, mirror: bool, delta, wi
     9-point zooms, each narrowing the bracket fourfold, to about 1 nm; the points returned span
     twice the last bracket around the best one, so that the clearance near ``delta`` is their
     smallest: smooth and kinked minima alike (the FS touching a crease of the CS wall, where two
-    envelopes cross) come out to the curve's own accuracy, not a parabola's.
+    envelopes cross) come out to the curve's own accuracy, not a parabola's. ``carrying`` (as in
+    :func:`flank_clearance`) leaves the radial samples out, of the closest and of the zoom.
     """
     s, p = gear.pair.samples, gear.pair
     segments = p.fs.flank + (p.fs.tip_land,)
     sign = -1.0 if mirror else 1.0
-    state = tooth_state(gear, body + sign * delta, psi, offset, mirror).per_point()
-    gap = solid_clearance(p.wall, p.tip_theta, p.half_pitch, to_cs(s.points[window], state))
+    gap = sample_clearances(gear, body, psi, offset, mirror, delta, window)[0]
     rows = np.arange(len(delta))
+    if carrying is None:
+        carrying = np.ones((len(delta), len(s.points)), dtype=bool)
+    gap = np.where(np.take_along_axis(carrying, window, axis=1), gap, np.inf)
     k = window[rows, np.argmin(gap, axis=1)]
     last = len(s.points) - 1
     km, kp = np.clip(k - 1, 0, last), np.clip(k + 1, 0, last)
-    before = np.where(s.part[km] == s.part[k], s.u[km], s.u[k])
-    after = np.where(s.part[kp] == s.part[k], s.u[kp], s.u[k])
+    before = np.where((s.part[km] == s.part[k]) & carrying[rows, km], s.u[km], s.u[k])
+    after = np.where((s.part[kp] == s.part[k]) & carrying[rows, kp], s.u[kp], s.u[k])
     # A segment's parameter may run either way along the outline.
     lo, hi = np.minimum(before, after), np.maximum(before, after)
     out = np.empty((len(delta), count, 2))
@@ -159,7 +195,7 @@ def local_clearance(gear: Gear, body, psi, offset, mirror: bool, delta, points):
 
 
 def polish_closing(gear: Gear, body, psi, offset, mirror: bool, delta, lever, window, strict: bool = True,
-                   reach: float = 1e-6):
+                   reach: float = 1e-6, carrying=None):
     """Closing angles ``delta`` (finite, rad) solved again on the exact outline to 1e-14 rad.
 
     The clearance is the smallest over :func:`contact_neighbourhood`'s points, found at ``delta`` (the
@@ -167,9 +203,9 @@ def polish_closing(gear: Gear, body, psi, offset, mirror: bool, delta, lever, wi
     [delta - h, delta + h], h from the clearance at ``delta`` over the lever arm, is widened until the
     clearance changes sign; a closing angle without a sign change within ``reach`` rad of the
     search's raises GeometryError, or is NaN when not ``strict`` (a second contact of the same flank
-    that does not close near ``delta``).
+    that does not close near ``delta``). ``carrying``: as in :func:`flank_clearance`.
     """
-    points = contact_neighbourhood(gear, body, psi, offset, mirror, delta, window)[0]
+    points = contact_neighbourhood(gear, body, psi, offset, mirror, delta, window, carrying=carrying)[0]
 
     def f(x, sel=slice(None)):
         return local_clearance(gear, body[sel], psi[sel], offset[sel], mirror, x, points[sel])
@@ -203,7 +239,7 @@ def _chunks(n_pairs: int, n_points: int):
         yield slice(a, min(a + step, n_pairs))
 
 
-def closing_angles(gear: Gear, body, psi, offset, mirror: bool, start, slope, window=None):
+def closing_angles(gear: Gear, body, psi, offset, mirror: bool, start, slope, window=None, carrying=None):
     """Closing angle (rad, > 0 on the flank's closing side) of every pair, NaN where it stays open.
 
     ``start`` is a first guess and ``slope`` an estimate of -d(clearance)/d(delta) (mm/rad, the
@@ -211,7 +247,8 @@ def closing_angles(gear: Gear, body, psi, offset, mirror: bool, start, slope, wi
     CONVERGED_MM; the rest are bracketed (the step widened until the clearance changes sign, up to
     SEARCH_LIMIT) and closed by the bracketed solve. ``window`` (sample indices per pair) speeds the
     search; the result is then checked on every sample, and pairs whose closest sample lies outside
-    the window are solved again on all of them. Returns (delta, index of the closest sample).
+    the window are solved again on all of them. ``carrying`` (:func:`carrying_points`) leaves the
+    radial samples out; a pair with none never closes (NaN). Returns (delta, index of the closest sample).
     """
     n = len(body)
     out = np.full(n, np.nan)
@@ -220,33 +257,50 @@ def closing_angles(gear: Gear, body, psi, offset, mirror: bool, start, slope, wi
     for sl in _chunks(n, width):
         b, p, o = body[sl], psi[sl], offset[sl]
         w = None if window is None else window[sl]
+        c = None if carrying is None else carrying[sl]
 
         def f(x, sel=slice(None)):
-            return flank_clearance(gear, b[sel], p[sel], o[sel], mirror, x,
-                                   None if w is None else w[sel])[0]
+            return flank_clearance(gear, b[sel], p[sel], o[sel], mirror, x, None if w is None else w[sel],
+                                   None if c is None else c[sel])[0]
 
         x0 = start[sl].copy()
         f0 = f(x0)
+        # A pair with no carrying sample has no clearance to close: it stays open (NaN).
+        f0 = np.where(np.isfinite(f0), f0, np.nan)
+        first = (x0.copy(), f0.copy())
         x1 = x0 + f0 / slope[sl]
-        f1 = f(x1)
+        f1 = f0.copy()
+        some = np.nonzero(np.isfinite(f0))[0]
+        f1[some] = f(x1[some], some)
+        # The flank closes where its clearance falls as the output turns on: ahead of the guess if it is
+        # open there, behind it if it overlaps. A secant step to the other side has left the closing
+        # (on a clearance flat at the guess: a radial touch before a contact climbs a root round).
+        def astray(x):
+            return ~np.isfinite(x) | (np.abs(x) > SEARCH_LIMIT) | ((x - first[0]) * first[1] < 0)
+
         for _ in range(SECANT_STEPS):
-            live = np.nonzero((np.abs(f1) > CONVERGED_MM) & (f1 != f0) & (np.abs(x1) <= SEARCH_LIMIT))[0]
+            live = np.nonzero((np.abs(f1) > CONVERGED_MM) & (f1 != f0) & ~astray(x1))[0]
             if not live.size:
                 break
             x2 = x1[live] - f1[live] * (x1[live] - x0[live]) / (f1[live] - f0[live])
             x0[live], f0[live] = x1[live], f1[live]
             x1[live] = x2
             f1[live] = f(x2, live)
-        done = (np.abs(f1) <= CONVERGED_MM) & (np.abs(x1) <= SEARCH_LIMIT)
+        lost = astray(x1)
+        done = (np.abs(f1) <= CONVERGED_MM) & ~lost
         sel_out = np.arange(n)[sl]
         out[sel_out[done]] = x1[done]
-        rest = np.nonzero(~done)[0]
+        rest = np.nonzero(~done & np.isfinite(first[1]))[0]
         if rest.size:
-            out[sel_out[rest]] = _bracketed(f, x1[rest], f1[rest], slope[sl][rest], rest)
+            # Bracketed from the last secant step, or from the guess where the steps went astray.
+            a = np.where(lost[rest], first[0][rest], x1[rest])
+            fa = np.where(lost[rest], first[1][rest], f1[rest])
+            out[sel_out[rest]] = _bracketed(f, a, fa, slope[sl][rest], rest)
     ok = np.nonzero(np.isfinite(out))[0]
     for sl in _chunks(ok.size, len(gear.pair.samples.points)):
         sel = ok[sl]
-        g, k = flank_clearance(gear, body[sel], psi[sel], offset[sel], mirror, out[sel])
+        sub = None if carrying is None else carrying[sel]
+        g, k = flank_clearance(gear, body[sel], psi[sel], offset[sel], mirror, out[sel], carrying=sub)
         closest[sel] = k
         bad = np.abs(g) > 1e-9
         if not np.any(bad):
@@ -254,17 +308,22 @@ def closing_angles(gear: Gear, body, psi, offset, mirror: bool, start, slope, wi
         redo = sel[bad]
         if window is not None:
             out[redo], closest[redo] = closing_angles(gear, body[redo], psi[redo], offset[redo], mirror,
-                                                      out[redo] - 2 * g[bad] / slope[redo], slope[redo])
+                                                      out[redo] - 2 * g[bad] / slope[redo], slope[redo],
+                                                      carrying=None if sub is None else sub[bad])
             continue
         # The clearance jumps at the root (a kink of the CS at its tip corner, the closest FS point
         # changing): bisect to the sign change itself.
 
-        def f_all(x, sub):
-            return flank_clearance(gear, body[redo][sub], psi[redo][sub], offset[redo][sub], mirror, x)[0]
+        keep = None if sub is None else sub[bad]
+
+        def f_all(x, i):
+            return flank_clearance(gear, body[redo][i], psi[redo][i], offset[redo][i], mirror, x,
+                                   carrying=None if keep is None else keep[i])[0]
 
         out[redo] = _bracketed(f_all, out[redo] - 2 * g[bad] / slope[redo], None, slope[redo],
                                np.arange(redo.size), bisect=True)
-        g2, closest[redo] = flank_clearance(gear, body[redo], psi[redo], offset[redo], mirror, out[redo])
+        closest[redo] = flank_clearance(gear, body[redo], psi[redo], offset[redo], mirror, out[redo],
+                                        carrying=keep)[1]
         if np.any(~np.isfinite(out[redo])):
             raise GeometryError("the closing-angle solve found no sign change of the clearance within "
                                 f"{SEARCH_LIMIT} rad where a root had been found")
@@ -313,8 +372,9 @@ def _bracketed(f, a, fa, slope, sel, bisect: bool = False):
     return out
 
 
-def lever_arm(gear: Gear, body, psi, offset, mirror: bool, delta, h: float = 1e-7):
-    """-d(clearance)/d(delta) at ``delta`` (mm/rad): the moment arm of the contact normal."""
+def lever_arm(gear: Gear, body, psi, offset, mirror: bool, delta, h: float = 1e-7, carrying=None):
+    """-d(clearance)/d(delta) at ``delta`` (mm/rad): the moment arm of the contact normal (of the
+    ``carrying`` samples, as in :func:`flank_clearance`)."""
     out = np.full(len(body), np.nan)
     ok = np.isfinite(delta)
     for sl in _chunks(len(body), len(gear.pair.samples.points)):
@@ -322,23 +382,26 @@ def lever_arm(gear: Gear, body, psi, offset, mirror: bool, delta, h: float = 1e-
         if not np.any(m):
             continue
         b, p, o, d = body[sl][m], psi[sl][m], offset[sl][m], delta[sl][m]
-        up = flank_clearance(gear, b, p, o, mirror, d + h)[0]
-        down = flank_clearance(gear, b, p, o, mirror, d - h)[0]
+        c = None if carrying is None else carrying[sl][m]
+        up = flank_clearance(gear, b, p, o, mirror, d + h, carrying=c)[0]
+        down = flank_clearance(gear, b, p, o, mirror, d - h, carrying=c)[0]
         out[np.arange(len(body))[sl][m]] = (down - up) / (2 * h)
     return out
 
 
-def offset_gradient(gear: Gear, body, psi, mirror: bool, delta, h: float = 1e-6):
-    """d(clearance)/d(offset) (n, 2) at the closure ``delta``: how a shift of the FS ring opens the flank."""
+def offset_gradient(gear: Gear, body, psi, mirror: bool, delta, h: float = 1e-6, carrying=None):
+    """d(clearance)/d(offset) (n, 2) at the closure ``delta``: how a shift of the FS ring opens the flank
+    (its ``carrying`` samples, as in :func:`flank_clearance`)."""
     out = np.full((len(body), 2), np.nan)
     ok = np.nonzero(np.isfinite(delta))[0]
     for sl in _chunks(ok.size, len(gear.pair.samples.points)):
         sel = ok[sl]
+        c = None if carrying is None else carrying[sel]
         for axis in (0, 1):
             step = np.zeros((sel.size, 2))
             step[:, axis] = h
-            up = flank_clearance(gear, body[sel], psi[sel], step, mirror, delta[sel])[0]
-            down = flank_clearance(gear, body[sel], psi[sel], -step, mirror, delta[sel])[0]
+            up = flank_clearance(gear, body[sel], psi[sel], step, mirror, delta[sel], carrying=c)[0]
+            down = flank_clearance(gear, body[sel], psi[sel], -step, mirror, delta[sel], carrying=c)[0]
             out[sel, axis] = (up - down) / (2 * h)
     return out
 

@@ -30,14 +30,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from strainwave.asbuilt.solver import (SEARCH_LIMIT, Gear, closing_angles, cs_offset, flank_clearance, ideal_output,
-                                       lever_arm, lever_estimate, offset_gradient, polish_closing, tooth_state)
+from strainwave.asbuilt.solver import (CONVERGED_MM, SEARCH_LIMIT, Gear, carrying_points, closing_angles, cs_offset,
+                                       flank_clearance, ideal_output, lever_arm, lever_estimate, offset_gradient,
+                                       polish_closing, sample_clearances, tooth_state)
 from strainwave.drive.kinematics import to_cs
 from strainwave.errors import GeometryError
 from strainwave.meshing.contact import solid_clearance
 
 #: A contact whose normal's lever arm about the axis is below this fraction of r_G (the normal within
-#: about 11.5 deg of the radius: the FS tip on the CS root) carries no torque and closes nothing.
+#: about 11.5 deg of the radius: the FS tip on the CS root) carries no torque and closes nothing: FS
+#: samples whose own clearance has less lever are left out of the closing solve (solver.carrying_points).
 RADIAL_LEVER_FRACTION = 0.2
 #: Samples each side of the table's closest sample searched when the FS ring is offset.
 WINDOW = 12
@@ -45,6 +47,9 @@ WINDOW = 12
 POLISH_WINDOW = 3
 #: A flank's other local minimum of the sampled clearance within this (mm) is polished as a second contact.
 SECOND_CONTACT_MM = 0.005
+#: Output angles between the guess and the first closing at which samples may join the torque-carrying
+#: ones (:func:`torque_closing_angles`).
+SPAN_SAMPLES = 8
 
 
 @dataclass(frozen=True)
@@ -58,11 +63,13 @@ class Table:
     lever_minus: np.ndarray
     closest_plus: np.ndarray    #: index of the FS sample closing first
     closest_minus: np.ndarray
-    clearance_plus: np.ndarray  #: flank clearance at the ideal position (mm)
+    clearance_plus: np.ndarray  #: flank clearance at the ideal position (mm), of the carrying samples
     clearance_minus: np.ndarray
     gradient_plus: np.ndarray   #: (n, 2) d(clearance at closure)/d(FS ring offset), table frame
     gradient_minus: np.ndarray  #: the same for the left flank, in the mirrored frame
     body: np.ndarray            #: body angle of the table's tooth (rad)
+    carrying_plus: np.ndarray   #: (n, samples) bool: the FS samples the solve looked at (not radial)
+    carrying_minus: np.ndarray
     unpolished: int = 0         #: closures left at the search's solve (a clearance jump: :func:`polish`)
 
 
@@ -98,7 +105,7 @@ def table_phi(flexspline_teeth: int, steps: int) -> np.ndarray:
     return np.mod(m * 2 * math.pi / (steps * flexspline_teeth) + math.pi / 2, math.pi) - math.pi / 2
 
 
-def polish(gear: Gear, body, psi, offset, mirror: bool, delta, closest, lever):
+def polish(gear: Gear, body, psi, offset, mirror: bool, delta, closest, lever, carrying=None):
     """The closing angles ``delta`` solved again on the exact FS outline (:func:`polish_closing`).
 
     The search sharpens the clearance between samples by a parabola through the closest three; near
@@ -106,7 +113,8 @@ def polish(gear: Gear, body, psi, offset, mirror: bool, delta, closest, lever):
     over one sample spacing and the closing angle was off by up to about 7e-9 rad. The polish
     minimises over the exact outline within a window of samples around the search's closest one, and
     around the flank's best other local minimum of the sampled clearance within SECOND_CONTACT_MM (a
-    flank that touches at two points, where E_A and E_D cross): the first of them to close.
+    flank that touches at two points, where E_A and E_D cross): the first of them to close. Radial
+    samples (not ``carrying``, (n, samples) bool; all count when None) are left out, as in the search.
     """
     ok = np.nonzero(np.isfinite(delta))[0]
     out = delta.copy()
@@ -115,17 +123,19 @@ def polish(gear: Gear, body, psi, offset, mirror: bool, delta, closest, lever):
     s = gear.pair.samples
     last = len(s.points) - 1
     span = np.arange(-POLISH_WINDOW, POLISH_WINDOW + 1)[None, :]
+    carrying = np.ones((ok.size, len(s.points)), dtype=bool) if carrying is None else carrying[ok]
     args = (gear, body[ok], psi[ok], offset[ok], mirror, delta[ok], lever[ok])
     # Where the clearance jumps at the closure (the contact leaving over the CS tip corner: the search
     # bisected to the jump itself), the exact clearance near it has no sign change: the search's
     # closing angle stands, and is counted (Table.unpolished).
-    first = polish_closing(*args, np.clip(closest[ok, None] + span, 0, last), strict=False)
+    first = polish_closing(*args, np.clip(closest[ok, None] + span, 0, last), strict=False, carrying=carrying)
     out[ok] = np.where(np.isfinite(first), first, delta[ok])
     # The other contacts: local minima of the sampled clearance outside the first window.
     sign = -1.0 if mirror else 1.0
     state = tooth_state(gear, body[ok] + sign * delta[ok], psi[ok], offset[ok], mirror).per_point()
     p = gear.pair
     g = solid_clearance(p.wall, p.tip_theta, p.half_pitch, to_cs(s.points[None, :, :], state))
+    g = np.where(carrying, g, np.inf)
     local = (g <= np.roll(g, 1, axis=1)) & (g <= np.roll(g, -1, axis=1)) & (g < SECOND_CONTACT_MM)
     local &= np.abs(np.arange(len(s.points))[None, :] - closest[ok, None]) > 2 * POLISH_WINDOW
     g = np.where(local, g, np.inf)
@@ -134,41 +144,71 @@ def polish(gear: Gear, body, psi, offset, mirror: bool, delta, closest, lever):
     if has.size:
         sub = tuple(a[has] if isinstance(a, np.ndarray) else a for a in args)
         second = polish_closing(*sub, np.clip(other[has, None] + span, 0, last), strict=False,
-                                reach=SECOND_CONTACT_MM / np.min(lever[ok][has]))
+                                reach=SECOND_CONTACT_MM / np.min(lever[ok][has]), carrying=carrying[has])
         out[ok[has]] = np.fmin(out[ok[has]], second)
     return out, int(np.count_nonzero(~np.isfinite(first)))
 
 
-def _screened(gear: Gear, drive, body, psi, offset, mirror: bool, c0, screen: float) -> np.ndarray:
-    """Table positions to solve: those whose clearance at delta = 0 is within ``screen`` (mm), while the
-    nearest torque-carrying one is within half of it; otherwise all of them.
+def torque_closing_angles(gear: Gear, body, psi, offset, mirror: bool, start, slope, min_lever: float,
+                          window=None):
+    """Closing angles of the flanks' torque-carrying contacts: (delta, closest sample, carrying samples,
+    lever arm at the closing).
+
+    :func:`closing_angles` over the samples with a lever arm of at least ``min_lever`` (mm/rad) at
+    ``start`` (:func:`carrying_points`). A sample radial there may gain its lever before the flank
+    closes (the FS tip corner on the CS root, climbing into the root round as the output turns: the
+    involute with a CS thinned by 1 um, next to the major axis; the contact sliding over the FS tip
+    of a section that overlaps by micrometres). More samples can only bring the closing forward, so
+    the closing of every sample that carries somewhere between ``start`` and that first closing lies
+    in between: a sample that carries at one of SPAN_SAMPLES angles there and is inside the CS at
+    the first closing joins, and the pair is solved once more with them. A closing whose lever arm
+    is still below ``min_lever`` (a sample with a lever only at a kink of its clearance, radial on
+    either side) carries no torque: NaN, no closing.
+    """
+    carrying = carrying_points(gear, body, psi, offset, mirror, start, min_lever)
+    delta, closest = closing_angles(gear, body, psi, offset, mirror, start, slope, window, carrying)
+    ok = np.nonzero(np.isfinite(delta))[0]
+    at = (gear, body[ok], psi[ok], offset[ok], mirror)
+    span = np.zeros((ok.size, carrying.shape[1]), dtype=bool)
+    for t in np.linspace(0.0, 1.0, SPAN_SAMPLES)[1:]:
+        span |= carrying_points(*at, start[ok] + t * (delta[ok] - start[ok]), min_lever)
+    joins = span & ~carrying[ok] & (sample_clearances(*at, delta[ok])[0] < -CONVERGED_MM)
+    rows = np.nonzero(joins.any(axis=1))[0]
+    if rows.size:
+        redo = ok[rows]
+        carrying[redo] |= joins[rows]
+        delta[redo], closest[redo] = closing_angles(gear, body[redo], psi[redo], offset[redo], mirror, start[redo],
+                                                    slope[redo], carrying=carrying[redo])
+    lever = lever_arm(gear, body, psi, offset, mirror, delta, carrying=carrying)
+    radial = ~(lever >= min_lever)
+    delta[radial], lever[radial] = np.nan, np.nan
+    return delta, closest, carrying, lever
+
+
+def _screened(c0, screen: float) -> np.ndarray:
+    """Table positions to solve: those whose clearance at delta = 0 (of the carrying samples) is within
+    ``screen`` (mm), while the nearest is within half of it; otherwise all that have a carrying sample.
 
     A position beyond the screen would close first only with more than twice the lever arm of the
     nearest (flank contacts differ by less: 29 to 53 mm on the paper's drive). A CS thinned by about
     the screen or more leaves every flank open by more: then which pair closes first is not known in
     advance (on a few positions only, a generator step that sees none of them has no first pair),
-    and every carrying position is solved."""
-    def carrying(idx):
-        # Radial contacts (the FS tip over the CS root, lever below RADIAL_LEVER_FRACTION r_G) neither
-        # close under a turn nor carry torque: they do not make the nearest position. Every position
-        # within the screen is solved, a radial nearest point included: its flank may close under the
-        # turn (next to the major axis, a CS thinned by 1 um leaves the tip 5.3 um over the root and
-        # the flank 5.5 um open); a closing found radial is dropped after the solve.
-        lever = lever_arm(gear, body[idx], psi[idx], offset[idx], mirror, np.zeros(idx.size))
-        return idx[lever >= RADIAL_LEVER_FRACTION * drive.cs_pitch_radius]
-
+    and every position is solved."""
     within = np.nonzero(c0 <= screen)[0]
-    near = carrying(within)
-    if near.size and np.min(c0[near]) <= 0.5 * screen:
+    if within.size and np.min(c0[within]) <= 0.5 * screen:
         return within
-    return np.arange(c0.size)
+    return np.nonzero(np.isfinite(c0))[0]
 
 
 def solve_table(gear: Gear, drive, pressure_angle: float, steps: int, screen: float) -> Table:
     """Closing angles of every tooth position of the ``steps``-per-pitch grid (ideal kinematics).
 
     Positions whose flank clearance at the ideal position exceeds ``screen`` (mm) are left open,
-    unless every flank is open by about that much (:func:`_screened`: then all are solved).
+    unless every flank is open by about that much (:func:`_screened`: then all are solved). Only the
+    FS samples whose clearance has a lever arm of at least RADIAL_LEVER_FRACTION r_G at the ideal
+    position take part (:func:`strainwave.asbuilt.solver.carrying_points`): a radial touch (the FS tip
+    on the CS root of a zero-root-clearance pair) neither stops the turn nor carries torque, so the
+    flank's own closing is sought past it.
     """
     phi = table_phi(drive.flexspline_teeth, steps)
     ratio = drive.flexspline_teeth / drive.circular_spline_teeth
@@ -176,11 +216,14 @@ def solve_table(gear: Gear, drive, pressure_angle: float, steps: int, screen: fl
     body = phi + psi
     offset = np.zeros((phi.size, 2))
     guess = lever_estimate(drive, pressure_angle)
+    min_lever = RADIAL_LEVER_FRACTION * drive.cs_pitch_radius
     out = []
     unpolished = 0
     for mirror in (False, True):
-        c0, k0 = flank_clearance(gear, body, psi, offset, mirror, np.zeros(phi.size))
-        near = _screened(gear, drive, body, psi, offset, mirror, c0, screen)
+        zero = np.zeros(phi.size)
+        carrying = carrying_points(gear, body, psi, offset, mirror, zero, min_lever)
+        c0, k0 = flank_clearance(gear, body, psi, offset, mirror, zero, carrying=carrying)
+        near = _screened(c0, screen)
         window = np.clip(k0[near, None] + np.arange(-2 * WINDOW, 2 * WINDOW + 1)[None, :], 0,
                          len(gear.pair.samples.points) - 1)
         delta = np.full(phi.size, np.nan)
@@ -188,19 +231,17 @@ def solve_table(gear: Gear, drive, pressure_angle: float, steps: int, screen: fl
         lever = np.full(phi.size, np.nan)
         grad = np.full((phi.size, 2), np.nan)
         if near.size:
-            d, k = closing_angles(gear, body[near], psi[near], offset[near], mirror, np.zeros(near.size),
-                                  np.full(near.size, guess), window)
+            d, k, c, lever[near] = torque_closing_angles(gear, body[near], psi[near], offset[near], mirror, zero[near],
+                                                         np.full(near.size, guess), min_lever, window)
+            carrying[near] = c
             closest[near] = k
-            lever[near] = lever_arm(gear, body[near], psi[near], offset[near], mirror, d)
-            delta[near], count = polish(gear, body[near], psi[near], offset[near], mirror, d, k, lever[near])
+            delta[near], count = polish(gear, body[near], psi[near], offset[near], mirror, d, k, lever[near], c)
             unpolished += count
-            radial = lever < RADIAL_LEVER_FRACTION * drive.cs_pitch_radius
-            delta[radial], lever[radial] = np.nan, np.nan
-            grad[near] = offset_gradient(gear, body[near], psi[near], mirror, delta[near])
+            grad[near] = offset_gradient(gear, body[near], psi[near], mirror, delta[near], carrying=c)
         sign = -1.0 if mirror else 1.0
-        out.append((sign * delta, lever, closest, c0, grad))
-    (p, lp, kp, cp, gp), (m, lm, km, cm, gm) = out
-    return Table(phi, p, m, lp, lm, kp, km, cp, cm, gp, gm, body, unpolished)
+        out.append((sign * delta, lever, closest, c0, grad, carrying))
+    (p, lp, kp, cp, gp, sp), (m, lm, km, cm, gm, sm) = out
+    return Table(phi, p, m, lp, lm, kp, km, cp, cm, gp, gm, body, sp, sm, unpolished)
 
 
 def solve_turn(gear: Gear, drive, errors, table: Table, steps: int, engaged_clearance: float) -> Turn:
@@ -258,6 +299,7 @@ def check_offsets(gear: Gear, drive, errors, turn: Turn, count: int = 3) -> dict
     and the difference is None (not measured), never a NaN or a zero.
     """
     zr = drive.flexspline_teeth
+    min_lever = RADIAL_LEVER_FRACTION * drive.cs_pitch_radius
     rows = np.linspace(0, turn.psi.size, count, endpoint=False).astype(int)
     j = np.arange(zr)
     worst_te, worst_tooth, jammed, compared = None, None, 0, 0
@@ -269,8 +311,8 @@ def check_offsets(gear: Gear, drive, errors, turn: Turn, count: int = 3) -> dict
                                      (True, turn.minus[row], turn.lever_minus[row])):
             sel = np.nonzero(np.isfinite(model))[0]
             sign = -1.0 if mirror else 1.0
-            exact, _ = closing_angles(gear, body[sel], np.full(sel.size, psi), offset[sel], mirror,
-                                      sign * model[sel], lever[sel])
+            exact = torque_closing_angles(gear, body[sel], np.full(sel.size, psi), offset[sel], mirror,
+                                          sign * model[sel], lever[sel], min_lever)[0]
             exact = sign * exact
             ok = np.isfinite(exact)
             jammed += int(np.count_nonzero(~ok))
