@@ -42,7 +42,7 @@ class AsBuilt:
 
 #: The first-order offset model (runout, misalignment) is reliable where its TE differs from exact
 #: closing solves by at most this share of the TE p-p, or by the floor (arcsec): the example's 0.19
-#: of 28.1 passes; the S-tooth's 21 of 20 and an elliptical cam's 34 of 46 (a contact that the offset
+#: of 27.7 passes; the S-tooth's 31 of 21 and an elliptical cam's 34 of 46 (a contact that the offset
 #: moves between features) do not, and their figures are then said to be unreliable.
 OFFSET_MODEL_SHARE = 0.1
 OFFSET_MODEL_FLOOR_ARCSEC = 0.5
