@@ -168,11 +168,16 @@ def torque_closing_angles(gear: Gear, body, psi, offset, mirror: bool, start, sl
     carrying = carrying_points(gear, body, psi, offset, mirror, start, min_lever)
     delta, closest = closing_angles(gear, body, psi, offset, mirror, start, slope, window, carrying)
     ok = np.nonzero(np.isfinite(delta))[0]
+    # Only a pair with a left-out sample inside the CS at the first closing can have one join.
+    inside = ~carrying[ok] & (sample_clearances(gear, body[ok], psi[ok], offset[ok], mirror, delta[ok])[0]
+                              < -CONVERGED_MM)
+    some = np.nonzero(inside.any(axis=1))[0]
+    ok, inside = ok[some], inside[some]
     at = (gear, body[ok], psi[ok], offset[ok], mirror)
     span = np.zeros((ok.size, carrying.shape[1]), dtype=bool)
     for t in np.linspace(0.0, 1.0, SPAN_SAMPLES)[1:]:
         span |= carrying_points(*at, start[ok] + t * (delta[ok] - start[ok]), min_lever)
-    joins = span & ~carrying[ok] & (sample_clearances(*at, delta[ok])[0] < -CONVERGED_MM)
+    joins = span & inside
     rows = np.nonzero(joins.any(axis=1))[0]
     if rows.size:
         redo = ok[rows]
