@@ -75,13 +75,13 @@ def test_uniform_thinning_opens_every_tooth_and_the_smallest_by_t_over_r_g(invol
 
 def test_thinning_leaves_no_flank_unsolved_but_past_the_screen(involute):
     """A flank that closes on the unthinned pair closes on the thinned one too, unless the thinning
-    opened it past the screen (SCREEN_MM at the ideal position: the two positions at phi = +-17.3 deg,
-    32.7 um open). Before, four flanks a side next to the major axis were lost (nearest point radial:
-    the FS tip land 0.02-2.4 um over the CS root)."""
+    opened it past the screen (SCREEN_MM at the ideal position: one flank of each position at
+    phi = +-17.3 deg, 30.04 um open). Before, four flanks a side next to the major axis were lost
+    (nearest point radial: the FS tip land 0.02-2.4 um over the CS root)."""
     _, _, ideal, thin = involute
     a, b = ideal.table, thin.table
-    for closing, open_by in ((a.plus, b.clearance_plus), (a.minus, b.clearance_minus)):
-        lost = np.isfinite(closing) & ~np.isfinite(b.plus if closing is a.plus else b.minus)
+    for before, after, open_by in ((a.plus, b.plus, b.clearance_plus), (a.minus, b.minus, b.clearance_minus)):
+        lost = np.isfinite(before) & ~np.isfinite(after)
         assert np.all(open_by[lost] > SCREEN_MM)
 
 
