@@ -47,9 +47,9 @@ WINDOW = 12
 POLISH_WINDOW = 3
 #: A flank's other local minimum of the sampled clearance within this (mm) is polished as a second contact.
 SECOND_CONTACT_MM = 0.005
-#: Output angles between the guess and the first closing at which samples may join the torque-carrying
-#: ones (:func:`torque_closing_angles`).
-SPAN_SAMPLES = 8
+#: Output angles, evenly from the guess (left out) to the first closing, at which samples may join the
+#: torque-carrying ones (:func:`torque_closing_angles`).
+SPAN_SAMPLES = 7
 
 
 @dataclass(frozen=True)
@@ -175,7 +175,7 @@ def torque_closing_angles(gear: Gear, body, psi, offset, mirror: bool, start, sl
     ok, inside = ok[some], inside[some]
     at = (gear, body[ok], psi[ok], offset[ok], mirror)
     span = np.zeros((ok.size, carrying.shape[1]), dtype=bool)
-    for t in np.linspace(0.0, 1.0, SPAN_SAMPLES)[1:]:
+    for t in np.linspace(0.0, 1.0, SPAN_SAMPLES + 1)[1:]:
         span |= carrying_points(*at, start[ok] + t * (delta[ok] - start[ok]), min_lever)
     joins = span & inside
     rows = np.nonzero(joins.any(axis=1))[0]
