@@ -42,7 +42,7 @@ class AsBuilt:
 
 #: The first-order offset model (runout, misalignment) is reliable where its TE differs from exact
 #: closing solves by at most this share of the TE p-p, or by the floor (arcsec): the example's 0.19
-#: of 28.1 passes; the S-tooth's 21 of 20 and an elliptical cam's 34 of 46 (a contact that the offset
+#: of 27.7 passes; the S-tooth's 31 of 21 and an elliptical cam's 34 of 46 (a contact that the offset
 #: moves between features) do not, and their figures are then said to be unreliable.
 OFFSET_MODEL_SHARE = 0.1
 OFFSET_MODEL_FLOOR_ARCSEC = 0.5
@@ -86,6 +86,23 @@ def turn_figures(turn: Turn, cs_pitch_radius: float, interference_tolerance: flo
         "transmission_error_reverse_pp_arcsec": float(np.ptp(turn.reverse) * ARCSEC),
         "transmission_error_mean_arcsec": float(turn.drive.mean() * ARCSEC),
     }
+
+
+def wg_turns_per_output_turn(drive) -> float:
+    """Turns of the wave generator against the mating spline per output turn: how often the solved
+    turn, and so its TE pattern, repeats in one output turn.
+
+    The solver holds the mating spline fixed and turns the generator once round it; none of the
+    modelled errors is bound to a tooth or to the output, so the curve repeats with each turn of the
+    generator against that spline. With the CS fixed (omega_G = 0) the FS, Z_R teeth, turns at
+    omega_R = -omega_WG (Z_G - Z_R) / Z_R, so per output (FS) turn the generator turns
+    Z_R / (Z_G - Z_R) = ``drive.ratio`` times against the CS (130 on the paper's drive). A pancake
+    drive's output is its dynamic spline, locked to the FS tooth for tooth (Z_D = Z_R): omega_D =
+    omega_R, and the generator turns against it at omega_WG - omega_D = omega_WG Z_G / Z_R, that is
+    Z_G / (Z_G - Z_R) = ratio + 1 times per output turn (131): the DS mesh sees one generator turn more
+    than the CS mesh, the turn of the output itself.
+    """
+    return drive.ratio + (1.0 if drive.mating_spline == "DS" else 0.0)
 
 
 def _arcsec(rad):
@@ -167,7 +184,8 @@ def _contact_geometry(pair: Pair, gear, table, m: int) -> dict:
     window = np.clip(table.closest_plus[m] + np.arange(-3, 4), 0, len(s.points) - 1)[None, :]
     body, psi = table.body[m:m + 1], table.body[m:m + 1] - table.phi[m:m + 1]
     zero = np.zeros((1, 2))
-    _, part, u = contact_neighbourhood(gear, body, psi, zero, False, table.plus[m:m + 1], window)
+    carrying = table.carrying_plus[m:m + 1]           # the samples the closing solve looked at (not radial)
+    _, part, u = contact_neighbourhood(gear, body, psi, zero, False, table.plus[m:m + 1], window, carrying=carrying)
     seg = (fs.flank + (fs.tip_land,))[int(part[0])]
     u0 = float(u[0])
     point, normal = (a[0] for a in seg.point_normal(np.array([u0])))
@@ -192,14 +210,14 @@ def _contact_geometry(pair: Pair, gear, table, m: int) -> dict:
     # Concave CS (> 0): the centre on the FS side of the wall, against the normal into the CS.
     kappa_cs = (1.0 if float((centre - W[10]) @ into_cs[10]) < 0 else -1.0) / radius
     # A second contact: the flank's best other local minimum of the clearance, on the exact outline.
-    g = solid_clearance(pair.wall, pair.tip_theta, pair.half_pitch, to_cs(s.points, st))
+    g = np.where(carrying[0], solid_clearance(pair.wall, pair.tip_theta, pair.half_pitch, to_cs(s.points, st)), np.inf)
     k = int(table.closest_plus[m])
     local = (g <= np.roll(g, 1)) & (g <= np.roll(g, -1)) & (np.abs(np.arange(g.size) - k) > 6)
     second = math.inf
     if np.any(local):
         i = int(np.argmin(np.where(local, g, np.inf)))
         pts = contact_neighbourhood(gear, body, psi, zero, False, table.plus[m:m + 1],
-                                    np.clip(i + np.arange(-3, 4), 0, g.size - 1)[None, :])[0]
+                                    np.clip(i + np.arange(-3, 4), 0, g.size - 1)[None, :], carrying=carrying)[0]
         second = float(local_clearance(gear, body, psi, zero, False, table.plus[m:m + 1], pts)[0])
     return {"point": point, "normal": normal, "kappa_fs": kappa_fs, "kappa_cs": kappa_cs,
             "phi": float(table.phi[m]), "edge": bool(at_corner or crease), "second_gap": second,
@@ -325,6 +343,7 @@ def analyse(design, torque_nm: float | None = None, sections: int = 3, steps: in
     figures["engaged_clearance_um"] = design.load.engaged_clearance * 1e3
     figures["closures_not_polished"] = turn.table.unpolished
     figures["wg_steps_per_cs_pitch"] = steps
+    figures["wg_turns_per_output_turn"] = wg_turns_per_output_turn(design.drive)
     figures["offsets_first_order"] = design.errors.offsets
     if design.errors.offsets:
         chk = check_offsets(_gear(design, pair, w0), design.drive, design.errors, turn)
