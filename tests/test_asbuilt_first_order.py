@@ -240,24 +240,43 @@ def test_a_cs_thinned_beyond_the_screen_still_has_its_backlash(drive):
 
 
 def test_an_offset_model_far_from_its_exact_check_is_said_to_be_unreliable(tmp_path):
-    """An elliptical cam with 3 um of CS runout: the first-order TE differs from exact solves by 34
-    arcsec of a 46 arcsec p-p, and the figures moved with --steps (lost motion -70.9 .. -34.0); it was
-    printed without a word. The as-built example's 0.19 of 27.7 stays reliable."""
+    """The S-tooth with the as-built example's errors: the first-order TE differs from exact solves by
+    31 arcsec of a 21.5 arcsec p-p (a contact that the offset moves between features); it is said to be
+    UNRELIABLE. The as-built example's 0.19 of 27.7 stays reliable."""
     from pathlib import Path
     from strainwave.asbuilt.analysis import analyse
     from strainwave.cli.analyse import _offset_check_line
     from strainwave.design.files import load_design
     examples = Path(__file__).resolve().parents[1] / "examples"
-    text = (examples / "paper-90-elliptical-cam.toml").read_text()
-    path = tmp_path / "cam-runout.toml"
-    path.write_text(text + "\n[modification]\nroot_clearance = 0.010\n\n[errors]\ncs_runout = 0.003\n")
-    cam = analyse(load_design(path), sections=1, steps=2).figures
-    check = cam["offset_model_check"]
-    assert check["reliable"] is False and check["te_arcsec"] > 0.1 * cam["transmission_error_reverse_pp_arcsec"]
-    assert "UNRELIABLE" in _offset_check_line(cam)
+    as_built = (examples / "paper-90-as-built.toml").read_text()
+    path = tmp_path / "s-tooth-as-built.toml"
+    path.write_text((examples / "paper-90-s-tooth.toml").read_text() + "\n" + as_built[as_built.index("[modification]"):])
+    s_tooth = analyse(load_design(path), torque_nm=0.0, sections=1, steps=2).figures
+    check = s_tooth["offset_model_check"]
+    assert check["reliable"] is False and check["te_arcsec"] > 0.1 * s_tooth["transmission_error_reverse_pp_arcsec"]
+    assert "UNRELIABLE" in _offset_check_line(s_tooth)
     reference = analyse(load_design(examples / "paper-90-as-built.toml"), sections=1, steps=2).figures
     assert reference["offset_model_check"]["reliable"] is True
     assert "UNRELIABLE" not in _offset_check_line(reference)
+
+
+def test_the_offset_model_takes_lever_and_gradient_from_one_contact(tmp_path):
+    """An elliptical cam with 3 um of CS runout (10 um root clearance): the exact contact's lever beside
+    the sampled clearance's offset gradient (the CS tip corner on the FS flank, where the sampled
+    derivative reads 102.6 mm/rad for 43.6) gave a TE of 46.1 / 40.1 arcsec p-p at 2 / 4 steps, 34
+    arcsec from the exact solves, and 109 once the lever alone was exact. Both rates of the exact
+    contact: 10.85 / 10.95 arcsec, within 0.2 arcsec of the exact solves at every step count."""
+    from pathlib import Path
+    from strainwave.asbuilt.analysis import analyse
+    from strainwave.design.files import load_design
+    text = (Path(__file__).resolve().parents[1] / "examples" / "paper-90-elliptical-cam.toml").read_text()
+    path = tmp_path / "cam-runout.toml"
+    path.write_text(text + "\n[modification]\nroot_clearance = 0.010\n\n[errors]\ncs_runout = 0.003\n")
+    runs = [analyse(load_design(path), torque_nm=0.0, sections=1, steps=steps).figures for steps in (2, 4)]
+    for f in runs:
+        assert f["offset_model_check"]["reliable"] is True and f["offset_model_check"]["te_arcsec"] < 0.2
+    assert abs(runs[0]["transmission_error_pp_arcsec"] - runs[1]["transmission_error_pp_arcsec"]) < 0.2
+    assert runs[1]["transmission_error_pp_arcsec"] == pytest.approx(10.95, abs=0.05)
 
 
 def test_a_polish_that_reaches_no_sign_change_finds_no_distant_closing(tmp_path):

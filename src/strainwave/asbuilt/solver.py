@@ -26,7 +26,6 @@ symmetric about its space axes), where it closes at -delta- > 0.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -98,7 +97,7 @@ def carrying_points(gear: Gear, body, psi, offset, mirror: bool, delta, min_leve
     :func:`flank_clearance`), a radial touch does not stand for the flank's closing.
     """
     out = np.zeros((len(body), len(gear.pair.samples.points)), dtype=bool)
-    for sl in _chunks(len(body), len(gear.pair.samples.points)):
+    for sl in pair_chunks(len(body), len(gear.pair.samples.points)):
         b, p, o, d = body[sl], psi[sl], offset[sl], delta[sl]
         up = sample_clearances(gear, b, p, o, mirror, d + h)[0]
         down = sample_clearances(gear, b, p, o, mirror, d - h)[0]
@@ -233,7 +232,8 @@ def polish_closing(gear: Gear, body, psi, offset, mirror: bool, delta, lever, wi
     return out
 
 
-def _chunks(n_pairs: int, n_points: int):
+def pair_chunks(n_pairs: int, n_points: int):
+    """Slices of ``n_pairs`` tooth positions, each evaluating about CHUNK_POINTS FS points at once."""
     step = max(1, CHUNK_POINTS // max(n_points, 1))
     for a in range(0, n_pairs, step):
         yield slice(a, min(a + step, n_pairs))
@@ -247,14 +247,14 @@ def closing_angles(gear: Gear, body, psi, offset, mirror: bool, start, slope, wi
     CONVERGED_MM; the rest are bracketed (the step widened until the clearance changes sign, up to
     SEARCH_LIMIT) and closed by the bracketed solve. ``window`` (sample indices per pair) speeds the
     search; the result is then checked on every sample, and pairs whose closest sample lies outside
-    the window are solved again on all of them. ``carrying`` (:func:`carrying_points`) leaves the
+    the window, or that stay open in it, are solved again on all of them. ``carrying`` (:func:`carrying_points`) leaves the
     radial samples out; a pair with none never closes (NaN). Returns (delta, index of the closest sample).
     """
     n = len(body)
     out = np.full(n, np.nan)
     closest = np.zeros(n, dtype=int)
     width = len(gear.pair.samples.points) if window is None else window.shape[1]
-    for sl in _chunks(n, width):
+    for sl in pair_chunks(n, width):
         b, p, o = body[sl], psi[sl], offset[sl]
         w = None if window is None else window[sl]
         c = None if carrying is None else carrying[sl]
@@ -296,8 +296,16 @@ def closing_angles(gear: Gear, body, psi, offset, mirror: bool, start, slope, wi
             a = np.where(lost[rest], first[0][rest], x1[rest])
             fa = np.where(lost[rest], first[1][rest], f1[rest])
             out[sel_out[rest]] = _bracketed(f, a, fa, slope[sl][rest], rest)
+    if window is not None:
+        # A pair left open in its window may close on a sample outside it: the sample nearest at the
+        # guess need not be the one that closes (a cup's rear section, 4 um open at phi 13.85 deg,
+        # closes 24+ samples away at 1.03e-4 rad). Those pairs are solved on every sample.
+        missed = np.nonzero(~np.isfinite(out) & (np.ones(n, dtype=bool) if carrying is None else carrying.any(axis=1)))[0]
+        if missed.size:
+            out[missed] = closing_angles(gear, body[missed], psi[missed], offset[missed], mirror, start[missed],
+                                         slope[missed], carrying=None if carrying is None else carrying[missed])[0]
     ok = np.nonzero(np.isfinite(out))[0]
-    for sl in _chunks(ok.size, len(gear.pair.samples.points)):
+    for sl in pair_chunks(ok.size, len(gear.pair.samples.points)):
         sel = ok[sl]
         sub = None if carrying is None else carrying[sel]
         g, k = flank_clearance(gear, body[sel], psi[sel], offset[sel], mirror, out[sel], carrying=sub)
@@ -372,40 +380,6 @@ def _bracketed(f, a, fa, slope, sel, bisect: bool = False):
     return out
 
 
-def lever_arm(gear: Gear, body, psi, offset, mirror: bool, delta, h: float = 1e-7, carrying=None):
-    """-d(clearance)/d(delta) at ``delta`` (mm/rad): the moment arm of the contact normal (of the
-    ``carrying`` samples, as in :func:`flank_clearance`)."""
-    out = np.full(len(body), np.nan)
-    ok = np.isfinite(delta)
-    for sl in _chunks(len(body), len(gear.pair.samples.points)):
-        m = ok[sl]
-        if not np.any(m):
-            continue
-        b, p, o, d = body[sl][m], psi[sl][m], offset[sl][m], delta[sl][m]
-        c = None if carrying is None else carrying[sl][m]
-        up = flank_clearance(gear, b, p, o, mirror, d + h, carrying=c)[0]
-        down = flank_clearance(gear, b, p, o, mirror, d - h, carrying=c)[0]
-        out[np.arange(len(body))[sl][m]] = (down - up) / (2 * h)
-    return out
-
-
-def offset_gradient(gear: Gear, body, psi, mirror: bool, delta, h: float = 1e-6, carrying=None):
-    """d(clearance)/d(offset) (n, 2) at the closure ``delta``: how a shift of the FS ring opens the flank
-    (its ``carrying`` samples, as in :func:`flank_clearance`)."""
-    out = np.full((len(body), 2), np.nan)
-    ok = np.nonzero(np.isfinite(delta))[0]
-    for sl in _chunks(ok.size, len(gear.pair.samples.points)):
-        sel = ok[sl]
-        c = None if carrying is None else carrying[sel]
-        for axis in (0, 1):
-            step = np.zeros((sel.size, 2))
-            step[:, axis] = h
-            up = flank_clearance(gear, body[sel], psi[sel], step, mirror, delta[sel], carrying=c)[0]
-            down = flank_clearance(gear, body[sel], psi[sel], -step, mirror, delta[sel], carrying=c)[0]
-            out[sel, axis] = (up - down) / (2 * h)
-    return out
-
-
 def cs_offset(errors, psi) -> np.ndarray:
     """d(psi) (mm, (n, 2)): the generator's centre (where the FS ring is centred) from the CS axis."""
     psi = np.asarray(psi, dtype=float)
@@ -421,8 +395,3 @@ def cs_offset(errors, psi) -> np.ndarray:
 def ideal_output(psi, drive):
     """theta_0(psi) = -psi (Z_G - Z_R) / Z_R (rad): the output turn of the ideal drive, CS fixed."""
     return -np.asarray(psi) * (drive.circular_spline_teeth - drive.flexspline_teeth) / drive.flexspline_teeth
-
-
-def lever_estimate(drive, pressure_angle: float) -> float:
-    """r_G cos(alpha): a first guess of the lever arm of a flank contact (mm/rad)."""
-    return drive.cs_pitch_radius * math.cos(pressure_angle)

@@ -30,9 +30,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from strainwave.asbuilt.levers import contact_rates, lever_arm, lever_estimate
 from strainwave.asbuilt.solver import (CONVERGED_MM, SEARCH_LIMIT, Gear, carrying_points, closing_angles, cs_offset,
-                                       flank_clearance, ideal_output, lever_arm, lever_estimate, offset_gradient,
-                                       polish_closing, sample_clearances, tooth_state)
+                                       flank_clearance, ideal_output, polish_closing, sample_clearances, tooth_state)
 from strainwave.drive.kinematics import to_cs
 from strainwave.errors import GeometryError
 from strainwave.meshing.contact import solid_clearance
@@ -242,7 +242,16 @@ def solve_table(gear: Gear, drive, pressure_angle: float, steps: int, screen: fl
             closest[near] = k
             delta[near], count = polish(gear, body[near], psi[near], offset[near], mirror, d, k, lever[near], c)
             unpolished += count
-            grad[near] = offset_gradient(gear, body[near], psi[near], mirror, delta[near], carrying=c)
+            # The lever and offset gradient at the polished closure, on the exact outline (contact_rates:
+            # the sampled clearance's derivatives misread a contact of the CS tip corner on the FS flank).
+            at = flank_clearance(gear, body[near], psi[near], offset[near], mirror, np.nan_to_num(delta[near]),
+                                 carrying=c)[1]
+            lever[near], grad[near] = contact_rates(
+                gear, body[near], psi[near], offset[near], mirror, delta[near],
+                np.clip(at[:, None] + np.arange(-POLISH_WINDOW, POLISH_WINDOW + 1), 0, len(gear.pair.samples.points) - 1),
+                carrying=c)
+            radial = ~(lever >= min_lever)
+            delta[radial], lever[radial], grad[radial] = np.nan, np.nan, np.nan
         sign = -1.0 if mirror else 1.0
         out.append((sign * delta, lever, closest, c0, grad, carrying))
     (p, lp, kp, cp, gp, sp), (m, lm, km, cm, gm, sm) = out

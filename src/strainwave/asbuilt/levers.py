@@ -1,0 +1,115 @@
+"""Lever arms of the flanks' closings: how fast a flank closes per radian of output turn (mm/rad).
+
+A flank closing at delta with lever L carries a normal load f where the output torque is f L
+(docs/asbuilt.md, load sharing), and the first-order offset model moves a closing by the clearance's
+offset gradient over L (both from :func:`contact_rates`). Symbols and frames as in :mod:`strainwave.asbuilt.solver`:
+
+* :func:`lever_arm`: -d(clearance)/d(delta) of the sampled flank clearance, by central differences;
+  used while solving (the search's slope, the radial test), where the sampled clearance is what the
+  solve sees;
+* :func:`contact_rates`: n . dP/d(delta) and d(clearance)/d(FS ring offset) at the contact located
+  on the exact FS outline, the lever and gradient the table keeps: the load sharing, the engaged
+  teeth and the first-order offset model use them (tests/test_load_sharing.py checks the lever
+  against the moment of the contact normal about the CS axis, (P x n)_z = L (Z_G / Z_R)(1 + d delta+
+  / d phi), and the tooth loads against the fixed CS's reaction);
+* :func:`lever_estimate`: r_G cos(alpha), the first guess.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from strainwave.asbuilt.solver import (Gear, contact_neighbourhood, flank_clearance, local_clearance, pair_chunks,
+                                       tooth_state)
+from strainwave.drive.kinematics import to_cs, vectors_to_cs
+
+
+def lever_arm(gear: Gear, body, psi, offset, mirror: bool, delta, h: float = 1e-7, carrying=None):
+    """-d(clearance)/d(delta) at ``delta`` (mm/rad): the moment arm of the contact normal (of the
+    ``carrying`` samples, as in :func:`flank_clearance`)."""
+    out = np.full(len(body), np.nan)
+    ok = np.isfinite(delta)
+    for sl in pair_chunks(len(body), len(gear.pair.samples.points)):
+        m = ok[sl]
+        if not np.any(m):
+            continue
+        b, p, o, d = body[sl][m], psi[sl][m], offset[sl][m], delta[sl][m]
+        c = None if carrying is None else carrying[sl][m]
+        up = flank_clearance(gear, b, p, o, mirror, d + h, carrying=c)[0]
+        down = flank_clearance(gear, b, p, o, mirror, d - h, carrying=c)[0]
+        out[np.arange(len(body))[sl][m]] = (down - up) / (2 * h)
+    return out
+
+
+def contact_point(gear: Gear, body, psi, offset, mirror: bool, delta, window, carrying=None):
+    """The FS contact point and outward unit normal (tooth frame, (n, 2) each) at each closure, on the
+    exact outline (:func:`~strainwave.asbuilt.solver.contact_neighbourhood`, ``window`` and the
+    ``carrying`` samples as there), and whether it is the FS tip corner (where the FS has no normal:
+    the CS wall's is the normal of contact)."""
+    p = gear.pair
+    segments = p.fs.flank + (p.fs.tip_land,)
+    _, part, u = contact_neighbourhood(gear, body, psi, offset, mirror, delta, window, carrying=carrying)
+    point, normal = np.empty((len(body), 2)), np.empty((len(body), 2))
+    for k in np.unique(part):
+        sel = part == k
+        point[sel], normal[sel] = segments[k].point_normal(u[sel])
+    corner = np.hypot(*(point - p.samples.points[p.samples.corner_index]).T) < 1e-6
+    return point, normal, corner
+
+
+def contact_rates(gear: Gear, body, psi, offset, mirror: bool, delta, window, carrying=None,
+                  h: float = 1e-7, h_offset: float = 1e-6):
+    """(lever (n,) mm/rad, offset gradient (n, 2)) at each closure ``delta`` (NaN where open), both at
+    the contact located on the exact FS outline (:func:`contact_point`; ``carrying``, (n, samples)
+    bool, restricts it to the torque-carrying samples).
+
+    The lever is n . dP/d(delta): the lever arm of the contact normal, the rate at which the flank
+    closes per radian of output turn. P is the FS material point in contact and n the outline's
+    outward normal there: the common normal of a smooth FS point touching a CS flank, and the normal
+    of contact where the CS tip corner touches the FS flank. P moves with the tooth (central
+    differences of its pose over +-h of output turn); n is taken at ``delta``. At the FS tip corner
+    (the CS wall's normal is the normal of contact) it is the corner point's own clearance falling
+    over the last h before the closure. The offset gradient is d(clearance of P)/d(FS ring offset),
+    central differences over +-h_offset per axis: the first-order offset model moves the closing by
+    gradient . d / lever, so both rates are of the same contact.
+
+    Why not the derivatives of the flank's sampled clearance (:func:`lever_arm`, and its offset
+    derivative as before): where the CS tip corner touches the FS flank the parabola-sharpened
+    minimum switches between the distance to the corner and the gap to the wall within three
+    samples, and read up to 51.6 mm/rad where n . dP/d(delta) is 45.4 (the S-tooth with a 2 um short
+    cam): more than a point at radius 46.9 mm moves per radian; where another FS point already
+    overlaps past the closure (the clearance jumps) the central difference straddled the jump: 557.7
+    mm/rad. The exact lever beside the sampled offset gradient (as first merged) mixed two contacts
+    and took the elliptical cam's TE with 3 um of CS runout from 36.9 to 109 arcsec p-p.
+    """
+    lever, grad = np.full(len(body), np.nan), np.full((len(body), 2), np.nan)
+    ok = np.nonzero(np.isfinite(delta))[0]
+    if not ok.size:
+        return lever, grad
+    b, p, o, d = body[ok], psi[ok], offset[ok], delta[ok]
+    point, normal, corner = contact_point(gear, b, p, o, mirror, d, window[ok],
+                                          None if carrying is None else carrying[ok])
+    sign = -1.0 if mirror else 1.0
+    n = vectors_to_cs(normal, tooth_state(gear, b + sign * d, p, o, mirror))
+    ahead, behind = (to_cs(point, tooth_state(gear, b + sign * (d + s), p, o, mirror)) for s in (h, -h))
+    rate = np.einsum("ij,ij->i", n, ahead - behind) / (2 * h)
+    at = point[:, None, :]
+    if corner.any():
+        c = np.nonzero(corner)[0]
+        sub = (b[c], p[c], o[c], mirror)
+        rate[c] = (local_clearance(gear, *sub, d[c] - h, at[c]) - local_clearance(gear, *sub, d[c], at[c])) / h
+    lever[ok] = rate
+    for axis in (0, 1):
+        step = np.zeros((ok.size, 2))
+        step[:, axis] = h_offset
+        up = local_clearance(gear, b, p, o + step, mirror, d, at)
+        down = local_clearance(gear, b, p, o - step, mirror, d, at)
+        grad[ok, axis] = (up - down) / (2 * h_offset)
+    return lever, grad
+
+
+def lever_estimate(drive, pressure_angle: float) -> float:
+    """r_G cos(alpha): a first guess of the lever arm of a flank contact (mm/rad)."""
+    return drive.cs_pitch_radius * math.cos(pressure_angle)
