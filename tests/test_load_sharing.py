@@ -111,3 +111,15 @@ def test_tooth_loads_balance_the_torque_about_the_cs_axis(s_tooth, cam_um):
     moment = float(np.dot(force[loaded], _moment_arms(design, result, entries)))
     T = result.load["torque_nm"] * 1e3
     assert moment == pytest.approx(T * d.circular_spline_teeth / d.flexspline_teeth, rel=2e-3)
+
+
+def test_the_peak_tooths_torque_share_is_named_as_such(s_tooth):
+    """The figure that read "tangential 1060.22 N" beside a 969.98 N normal load is the peak tooth's
+    share of the torque over r_G: f L / r_G, named so, with the share itself in N m."""
+    design, result = s_tooth[-2.0]
+    ld = result.load
+    assert "peak_tangential_load_n" not in ld
+    r = design.drive.cs_pitch_radius
+    assert ld["peak_tooth_force_at_cs_pitch_circle_n"] == pytest.approx(ld["peak_tooth_torque_nm"] * 1e3 / r, rel=1e-12)
+    # The tooth shares f_j L_j add up to the output torque T (load.share): one tooth carries at most T.
+    assert 0 < ld["peak_tooth_torque_nm"] <= ld["torque_nm"]

@@ -287,7 +287,10 @@ def _load(design, pair, gear, turn: Turn, torque_nm: float, fs) -> dict:
         "tooth_stiffness_n_per_mm": k, "tooth_stiffness_source": source,
         "loaded_teeth_at_psi0": first.loaded, "loaded_teeth_min": int(min(counts)), "loaded_teeth_max": int(max(counts)),
         "peak_tooth_load_n": float(max(peaks)), "peak_tooth_load_at_psi0_n": first.peak,
-        "peak_tangential_load_n": float(max(peaks)) * lever / r,
+        # The peak tooth's share of the torque, f L (L mm/rad: N mm), and the same as a force along the
+        # CS pitch circle: not a component of f (with one tooth loaded it is T / r_G whatever f is).
+        "peak_tooth_torque_nm": float(max(peaks)) * lever * 1e-3,
+        "peak_tooth_force_at_cs_pitch_circle_n": float(max(peaks)) * lever / r,
         "peak_tooth_phi_deg": math.degrees(peak["phi"]), "peak_contact_part": peak["part"],
         "peak_contact_height_mm": float(peak["point"][1]),
         "uniform_estimate_n": uniform,

@@ -147,8 +147,9 @@ def load_lines(result, torque_option: float | None) -> list[str]:
     lines = [f"Load sharing at T = {ld['torque_nm']:g} N m (tooth stiffness {ld['tooth_stiffness_n_per_mm']:.4g} "
              f"N/mm: {ld['tooth_stiffness_source']})"]
     lines.append(f"  loaded teeth {ld['loaded_teeth_min']} .. {ld['loaded_teeth_max']}; peak tooth load "
-                 f"{ld['peak_tooth_load_n']:.2f} N (tangential {ld['peak_tangential_load_n']:.2f} N; uniform "
-                 f"estimate pi T/(r_G Z_R) = {ld['uniform_estimate_n']:.2f} N)")
+                 f"{ld['peak_tooth_load_n']:.2f} N normal (uniform estimate pi T/(r_G Z_R) = "
+                 f"{ld['uniform_estimate_n']:.2f} N); it carries {ld['peak_tooth_torque_nm']:.3f} N m of the torque, "
+                 f"{ld['peak_tooth_force_at_cs_pitch_circle_n']:.2f} N at the CS pitch circle")
     lines.append(f"  mesh stiffness {ld['mesh_stiffness_nm_per_arcmin']:.1f} N m/arcmin; wind-up past first "
                  f"contact {fixed(ld['windup_arcsec'])} arcsec")
     hertz = (f"Hertz contact {ld['contact_stress_mpa']:.1f} MPa (R_x {ld['relative_radius_mm']:.3f} mm)"
