@@ -300,7 +300,8 @@ def closing_angles(gear: Gear, body, psi, offset, mirror: bool, start, slope, wi
         # A pair left open in its window may close on a sample outside it: the sample nearest at the
         # guess need not be the one that closes (a cup's rear section, 4 um open at phi 13.85 deg,
         # closes 24+ samples away at 1.03e-4 rad). Those pairs are solved on every sample.
-        missed = np.nonzero(~np.isfinite(out) & (np.ones(n, dtype=bool) if carrying is None else carrying.any(axis=1)))[0]
+        has_samples = np.ones(n, dtype=bool) if carrying is None else carrying.any(axis=1)
+        missed = np.nonzero(~np.isfinite(out) & has_samples)[0]
         if missed.size:
             out[missed] = closing_angles(gear, body[missed], psi[missed], offset[missed], mirror, start[missed],
                                          slope[missed], carrying=None if carrying is None else carrying[missed])[0]

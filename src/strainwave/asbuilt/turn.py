@@ -248,7 +248,8 @@ def solve_table(gear: Gear, drive, pressure_angle: float, steps: int, screen: fl
                                  carrying=c)[1]
             lever[near], grad[near] = contact_rates(
                 gear, body[near], psi[near], offset[near], mirror, delta[near],
-                np.clip(at[:, None] + np.arange(-POLISH_WINDOW, POLISH_WINDOW + 1), 0, len(gear.pair.samples.points) - 1),
+                np.clip(at[:, None] + np.arange(-POLISH_WINDOW, POLISH_WINDOW + 1), 0,
+                        len(gear.pair.samples.points) - 1),
                 carrying=c)
             radial = ~(lever >= min_lever)
             delta[radial], lever[radial], grad[radial] = np.nan, np.nan, np.nan
