@@ -237,7 +237,7 @@ def test_load_figures_are_stable_when_the_fs_sampling_is_refined():
     assert a["root_stress_mpa"] == pytest.approx(b["root_stress_mpa"], rel=0.01)
     key = "contact_stress_mpa" if "contact_stress_mpa" in a else "smooth_contact_stress_mpa"
     assert a[key] == pytest.approx(b[key], rel=0.02)
-    assert 0 < a["rim_share_of_compliance"] < 0.2
+    assert 0 < a["peak_contact_rim_share_of_compliance"] < 0.2
 
 
 def _example_with(tmp_path, text_changes=(), append=""):

@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 
 from strainwave.asbuilt.analysis import _gear, analyse
+from strainwave.asbuilt.contacts import position_contacts
 from strainwave.asbuilt.solver import contact_neighbourhood, flank_clearance, tooth_state
 from strainwave.design.files import load_design
 from strainwave.drive.kinematics import to_cs, vectors_to_cs
@@ -52,17 +53,20 @@ def s_tooth(tmp_path_factory):
     return out
 
 
-def _moment_arms(design, result, entries):
+def _moment_arms(design, result, entries, at=None, delta=None):
     """(P x n)_z (mm) of the table's drive-flank closures ``entries``: n the FS outline's normal, or at
-    the FS tip corner the CS wall's (the gradient of the corner's clearance just before it closes)."""
+    the FS tip corner the CS wall's (the gradient of the corner's clearance just before it closes); the
+    contact nearest the sample closing first, or nearest the samples ``at`` with the output at ``delta``."""
     pair, t = result.pair, result.turn.table
     gear = _gear(design, pair, design.drive.max_radial_deformation + design.errors.cam_amplitude)
-    body, psi, delta = t.body[entries], t.body[entries] - t.phi[entries], t.plus[entries]
+    body, psi = t.body[entries], t.body[entries] - t.phi[entries]
+    delta = t.plus[entries] if delta is None else delta
     zero = np.zeros((entries.size, 2))
     # The contact among the samples that carry torque (the table's): a radial touch (the FS tip over the
     # CS root) may lie nearer at the closing, but has no moment arm to compare.
     carrying = t.carrying_plus[entries]
-    at = flank_clearance(gear, body, psi, zero, False, delta, carrying=carrying)[1]
+    if at is None:
+        at = flank_clearance(gear, body, psi, zero, False, delta, carrying=carrying)[1]
     window = np.clip(at[:, None] + np.arange(-3, 4), 0, len(pair.samples.points) - 1)
     _, part, u = contact_neighbourhood(gear, body, psi, zero, False, delta, window, carrying=carrying)
     segments = pair.fs.flank + (pair.fs.tip_land,)
@@ -100,15 +104,23 @@ def test_lever_arms_agree_with_the_moment_of_the_contact_normal(s_tooth, cam_um)
 
 @pytest.mark.parametrize("cam_um", [0.0, -2.0])
 def test_tooth_loads_balance_the_torque_about_the_cs_axis(s_tooth, cam_um):
-    # Before: 50638 and 44314 N mm against T Z_G / Z_R = 50385 (0.5 % and 12 % off).
+    # Before: 50638 and 44314 N mm against T Z_G / Z_R = 50385 (0.5 % and 12 % off). A tooth touching
+    # at two points carries a force at each (asbuilt.contacts), each with its own moment arm.
     design, result = s_tooth[cam_um]
     d = design.drive
-    force = np.asarray(result.load["forces_at_psi0_n"])
-    loaded = np.nonzero(force > 0)[0]
+    first, second = (np.asarray(f) for f in result.load["contact_forces_at_psi0_n"])
+    assert np.allclose(first + second, result.load["forces_at_psi0_n"], rtol=0, atol=1e-12)
     # Tooth j at generator step 0 is table entry steps j (turn.solve_turn's index).
     steps = result.turn.psi.size // d.circular_spline_teeth
-    entries = np.mod(steps * loaded, steps * d.flexspline_teeth // 2)
-    moment = float(np.dot(force[loaded], _moment_arms(design, result, entries)))
+    loaded = np.nonzero(first > 0)[0]
+    moment = float(np.dot(first[loaded], _moment_arms(design, result, np.mod(steps * loaded, steps * d.flexspline_teeth // 2))))
+    loaded = np.nonzero(second > 0)[0]
+    if loaded.size:
+        entries = np.mod(steps * loaded, steps * d.flexspline_teeth // 2)
+        gear = _gear(design, result.pair, design.drive.max_radial_deformation + design.errors.cam_amplitude)
+        seconds = [position_contacts(result.pair, gear, result.turn.table, int(m))[1] for m in entries]
+        at = np.array([np.argmin(np.hypot(*(result.pair.samples.points - c.point).T)) for c in seconds])
+        moment += float(np.dot(second[loaded], _moment_arms(design, result, entries, at, np.array([c.delta for c in seconds]))))
     T = result.load["torque_nm"] * 1e3
     assert moment == pytest.approx(T * d.circular_spline_teeth / d.flexspline_teeth, rel=2e-3)
 

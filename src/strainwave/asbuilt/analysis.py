@@ -12,19 +12,16 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from strainwave.asbuilt.coning import relief_per_face, section_positions
-from strainwave.asbuilt.load import hertz, rim_compliance, root_stress, share, tooth_compliance
+from strainwave.asbuilt.contacts import position_contacts
+from strainwave.asbuilt.load import hertz, pair_compliance, root_stress, share
 from strainwave.asbuilt.modify import Pair, major_axis_clearances, modified_pair
-from strainwave.asbuilt.solver import Gear, contact_neighbourhood, cs_offset, local_clearance, tooth_state
+from strainwave.asbuilt.solver import Gear, cs_offset
 from strainwave.asbuilt.turn import Turn, check_offsets, harmonics, solve_table, solve_turn
 from strainwave.design.pipeline import evaluate, motion_of
-from strainwave.drive.kinematics import to_cs
 from strainwave.geometry.tooth_measures import pitch_pressure_angle, root_corner_angle, root_round_radius
-from strainwave.meshing.contact import solid_clearance
 from strainwave.meshing.quarter_wave import meshing
 
 ARCSEC = math.degrees(1.0) * 3600.0
-#: Half the arc (mm) of CS wall a contact's curvature is fitted over (:func:`_contact_geometry`).
-CURVATURE_ARC_MM = 0.005
 #: Flank clearance (mm) at the ideal position beyond which a tooth position is not solved ("open"),
 #: while some position is within half of it (else all are solved: asbuilt.turn._screened).
 SCREEN_MM = 0.03
@@ -168,76 +165,31 @@ def _sections(ev, design, pair, steps, count, main_figures) -> list:
     return rows
 
 
-def _contact_geometry(pair: Pair, gear, table, m: int) -> dict:
-    """The drive-side contact of table position ``m``, on the exact curves (docs/asbuilt.md, load).
-
-    The contact point is located on the exact FS outline (:func:`contact_neighbourhood`); the FS
-    curvature is the exact segment's there (central differences of the curve, 1e-5 of its parameter
-    range), the CS curvature that of the circle fitted (least squares) to the wall over
-    +-CURVATURE_ARC_MM of arc around the contact (the wall is made of exact envelope points). A contact
-    at the FS tip corner, or on a crease of the CS wall (two wall pieces within half that arc: two
-    envelopes crossing), is an edge: no Hertz curvature. ``second_gap`` is the clearance (mm) of the
-    flank's next contact point (its best other local minimum): within the tooth's deflection, the
-    load splits over two points.
-    """
-    s, fs = pair.samples, pair.fs
-    window = np.clip(table.closest_plus[m] + np.arange(-3, 4), 0, len(s.points) - 1)[None, :]
-    body, psi = table.body[m:m + 1], table.body[m:m + 1] - table.phi[m:m + 1]
-    zero = np.zeros((1, 2))
-    carrying = table.carrying_plus[m:m + 1]           # the samples the closing solve looked at (not radial)
-    _, part, u = contact_neighbourhood(gear, body, psi, zero, False, table.plus[m:m + 1], window, carrying=carrying)
-    seg = (fs.flank + (fs.tip_land,))[int(part[0])]
-    u0 = float(u[0])
-    point, normal = (a[0] for a in seg.point_normal(np.array([u0])))
-    h = 1e-5 * abs(seg.u_end - seg.u_start)
-    p0, pm, pp = (seg.point(np.array([x]))[0] for x in (u0, u0 - h, u0 + h))
-    d1, d2 = (pp - pm) / (2 * h), (pp - 2 * p0 + pm) / h**2
-    kappa_fs = -float(d2 @ normal) / float(d1 @ d1)      # > 0 convex (the centre inside the tooth)
-    at_corner = seg is fs.flank[-1] and abs(u0 - seg.u_end) < 2 * h
-    st = tooth_state(gear, body + table.plus[m], psi, zero, False)
-    P = to_cs(point[None, :], st)[0]
-    th = abs(math.atan2(P[0], P[1]))
-    th = abs((th + pair.half_pitch) % (2 * pair.half_pitch) - pair.half_pitch)
-    span = CURVATURE_ARC_MM / math.hypot(*P)
-    theta = np.linspace(th - span, th + span, 21)
-    crease = np.unique(pair.wall.piece_index(theta[5:16])).size > 1
-    W, into_cs = pair.wall.points(theta)
-    # Least-squares circle x^2 + y^2 + D x + E y + F = 0 (Kasa), centre (-D/2, -E/2).
-    A = np.column_stack([W[:, 0], W[:, 1], np.ones(len(W))])
-    D, E, F = np.linalg.lstsq(A, -(W**2).sum(axis=1), rcond=None)[0]
-    centre = np.array([-D / 2, -E / 2])
-    radius = math.sqrt(max(centre @ centre - F, 0.0))
-    # Concave CS (> 0): the centre on the FS side of the wall, against the normal into the CS.
-    kappa_cs = (1.0 if float((centre - W[10]) @ into_cs[10]) < 0 else -1.0) / radius
-    # A second contact: the flank's best other local minimum of the clearance, on the exact outline.
-    g = np.where(carrying[0], solid_clearance(pair.wall, pair.tip_theta, pair.half_pitch, to_cs(s.points, st)), np.inf)
-    k = int(table.closest_plus[m])
-    local = (g <= np.roll(g, 1)) & (g <= np.roll(g, -1)) & (np.abs(np.arange(g.size) - k) > 6)
-    second = math.inf
-    if np.any(local):
-        i = int(np.argmin(np.where(local, g, np.inf)))
-        pts = contact_neighbourhood(gear, body, psi, zero, False, table.plus[m:m + 1],
-                                    np.clip(i + np.arange(-3, 4), 0, g.size - 1)[None, :], carrying=carrying)[0]
-        second = float(local_clearance(gear, body, psi, zero, False, table.plus[m:m + 1], pts)[0])
-    return {"point": point, "normal": normal, "kappa_fs": kappa_fs, "kappa_cs": kappa_cs,
-            "phi": float(table.phi[m]), "edge": bool(at_corner or crease), "second_gap": second,
-            "part": seg.name}
-
-
-def _single_line_contact(contact: dict, force: float, stiffness: float) -> bool:
-    """A smooth contact whose flank's next contact point stays open under the tooth's deflection f / k."""
-    return not contact["edge"] and contact["second_gap"] > force / stiffness
-
-
-def _representative(table, corner_index: int) -> int:
-    """The middle in-contact position of the table on a flank (not the FS tip corner, unless every
-    drive-side closure is there)."""
-    gap = table.plus * table.lever_plus
-    flank = (table.closest_plus < corner_index - 2) & np.isfinite(gap)
-    # Every closure at the tip corner (no flank contact at all): the corner's, rather than none.
-    gap = np.where(flank if flank.any() else np.isfinite(gap), gap, np.inf)
-    live = np.nonzero(np.isfinite(gap) & (gap <= np.min(gap) + 1e-6))[0]
-    return int(live[np.argsort(table.phi[live])[live.size // 2]])
+def _springs(design, pair, gear, table, fs, youngs) -> dict:
+    """Each closing table position's contacts (asbuilt.contacts: the first, and a second or None) as
+    springs: closing past the table's closing (rad), lever (mm/rad), stiffness (N/mm), all (2, n) with
+    NaN where there is no such contact, and each one's compliance parts (asbuilt.load.pair_compliance)."""
+    ld, d = design.load, design.drive
+    n = table.plus.size
+    out = {key: np.full((2, n), np.nan) for key in ("later", "lever", "stiffness")}
+    out["contacts"], out["parts"] = {}, {}
+    rim = d.rim_thickness if d.rim_thickness is not None else 2 * (fs.root_radius - d.neutral_radius)
+    out["rim_thickness"] = rim
+    flank = pair.samples.points[: pair.samples.corner_index + 1]
+    for m in np.nonzero(np.isfinite(table.plus))[0]:
+        out["contacts"][m] = position_contacts(pair, gear, table, int(m))
+        for slot, c in enumerate(out["contacts"][m]):
+            if c is None:
+                continue
+            out["later"][slot, m], out["lever"][slot, m] = c.delta - table.plus[m], c.lever
+            if ld.tooth_stiffness is not None:
+                out["stiffness"][slot, m] = ld.tooth_stiffness
+            else:
+                parts = pair_compliance(flank, c.point, c.normal, design.face.face_width, youngs, ld.poisson_ratio,
+                                        math.pi * d.module, rim)
+                out["stiffness"][slot, m] = 1.0 / parts["total"]
+                out["parts"][slot, m] = parts
+    return out
 
 
 def _load(design, pair, gear, turn: Turn, torque_nm: float, fs) -> dict:
@@ -245,9 +197,7 @@ def _load(design, pair, gear, turn: Turn, torque_nm: float, fs) -> dict:
     b = design.face.face_width
     table = turn.table
     flank = pair.samples.points[: pair.samples.corner_index + 1]
-    rep = _contact_geometry(pair, gear, table, _representative(table, pair.samples.corner_index))
-    out = {"torque_nm": torque_nm, "stiffness_contact_phi_deg": math.degrees(rep["phi"]),
-           "stiffness_contact_height_mm": float(rep["point"][1])}
+    out = {"torque_nm": torque_nm}
     youngs = design.material.youngs_modulus if design.material is not None else None
     if b is None:
         out["note"] = "no load sharing: [drive] face_width is not given"
@@ -255,53 +205,74 @@ def _load(design, pair, gear, turn: Turn, torque_nm: float, fs) -> dict:
     if youngs is None and ld.tooth_stiffness is None:
         out["note"] = "no load sharing: give [material] youngs_modulus (MPa) or [load] tooth_stiffness (N/mm)"
         return out
+    sp = _springs(design, pair, gear, table, fs, youngs)
     if ld.tooth_stiffness is not None:
-        k, source = ld.tooth_stiffness, "user value ([load] tooth_stiffness)"
+        source = "user value ([load] tooth_stiffness), every contact"
     else:
-        rim = d.rim_thickness if d.rim_thickness is not None else 2 * (fs.root_radius - d.neutral_radius)
-        tooth = tooth_compliance(flank, rep["point"], rep["normal"], b, youngs, ld.poisson_ratio)
-        rim_c = rim_compliance(rep["point"], rep["normal"], b, youngs, ld.poisson_ratio, math.pi * d.module, rim)
-        k = 1.0 / (tooth + rim_c)
-        source = ("FS tooth cantilever (bending + shear + foundation rotation) + rim bending "
-                  f"(rim {rim:.3f} mm{'' if d.rim_thickness is not None else ', 2 (r_f - r)'}), docs/asbuilt.md")
-        out.update({"rim_thickness_mm": rim, "rim_share_of_compliance": rim_c / (tooth + rim_c)})
-    T = torque_nm * 1e3
-    peaks, counts, stiff, shares = [], [], [], []
-    for row in range(turn.psi.size):
-        s = share(turn.plus[row], turn.lever_plus[row], k, T)
-        peaks.append(s.peak)
-        counts.append(s.loaded)
-        stiff.append(s.stiffness)
-        shares.append(s)
-    first = shares[0]
-    r = d.cs_pitch_radius
-    uniform = math.pi * T / (r * d.flexspline_teeth)
-    # The peak-loaded tooth over the turn, and its table position (tooth j at step k: entry steps j - k).
-    row = int(np.argmax(peaks))
-    j = int(np.argmax(shares[row].force))
+        source = ("at each contact: FS tooth cantilever (bending + shear + foundation rotation) + rim bending "
+                  f"(rim {sp['rim_thickness']:.3f} mm{'' if d.rim_thickness is not None else ', 2 (r_f - r)'}) + "
+                  "linearised Hertz contact (Yang and Lin 1987), in series; docs/asbuilt.md")
+        out["rim_thickness_mm"] = sp["rim_thickness"]
+    # Tooth j at generator step k is table entry steps j - k (turn.solve_turn); each tooth has a first
+    # contact (the turn's closing and lever, offsets included) and maybe a second, closing later by the
+    # table's amount: springs in parallel, shared exactly (load.share).
+    z = d.flexspline_teeth
     steps = turn.psi.size // d.circular_spline_teeth
-    m = int(np.mod(steps * j - row, steps * d.flexspline_teeth // 2))
-    peak = _contact_geometry(pair, gear, table, m)
+    index = np.mod(steps * np.arange(z)[None, :] - np.arange(turn.psi.size)[:, None], steps * z // 2)
+    T = torque_nm * 1e3
+    forces, stiff, turns = [], [], []
+    for row in range(turn.psi.size):
+        i = index[row]
+        s = share(np.concatenate([turn.plus[row], turn.plus[row] + sp["later"][1, i]]),
+                  np.concatenate([turn.lever_plus[row], sp["lever"][1, i]]), sp["stiffness"][:, i].ravel(), T)
+        forces.append(s.force.reshape(2, z))
+        stiff.append(s.stiffness)
+        turns.append(s.turn)
+    forces = np.array(forces)                               # (K, 2, Z_R): each contact's normal force (N)
+    tooth = forces.sum(axis=1)
+    loaded = forces > 0
+    k_loaded = sp["stiffness"][np.broadcast_to(np.arange(2)[None, :, None], forces.shape), index[:, None, :]][loaded]
+    r = d.cs_pitch_radius
+    # The peak-loaded tooth over the turn, its table position and its most loaded contact.
+    row, j = np.unravel_index(int(np.argmax(tooth)), tooth.shape)
+    m = int(index[row, j])
+    slot = int(np.argmax(forces[row, :, j]))
+    contacts = sp["contacts"][m]
+    peak = contacts[slot]
+    peak_load = float(tooth[row, j])
     lever = float(turn.lever_plus[row][j])
+    torque_share = float(forces[row, 0, j]) * lever + float(forces[row, 1, j]) * float(np.nan_to_num(sp["lever"][1, m]))
     out.update({
-        "tooth_stiffness_n_per_mm": k, "tooth_stiffness_source": source,
-        "loaded_teeth_at_psi0": first.loaded, "loaded_teeth_min": int(min(counts)), "loaded_teeth_max": int(max(counts)),
-        "peak_tooth_load_n": float(max(peaks)), "peak_tooth_load_at_psi0_n": first.peak,
-        # The peak tooth's share of the torque, f L (L mm/rad: N mm), and the same as a force along the
+        "tooth_stiffness_source": source,
+        # A range, each loaded contact's own (a tooth touching at two points has two springs).
+        "loaded_contact_stiffness_min_n_per_mm": float(k_loaded.min()),
+        "loaded_contact_stiffness_max_n_per_mm": float(k_loaded.max()),
+        "peak_contact_stiffness_n_per_mm": float(sp["stiffness"][slot, m]),
+        "loaded_teeth_at_psi0": int(np.count_nonzero(tooth[0] > 0)),
+        "loaded_teeth_min": int((tooth > 0).sum(axis=1).min()), "loaded_teeth_max": int((tooth > 0).sum(axis=1).max()),
+        "teeth_loaded_at_two_points_max": int(loaded.all(axis=1).sum(axis=1).max()),
+        "peak_tooth_load_n": peak_load, "peak_tooth_load_at_psi0_n": float(tooth[0].max()),
+        "peak_tooth_contacts_loaded": int(np.count_nonzero(forces[row, :, j] > 0)),
+        # The peak tooth's share of the torque, sum f L (L mm/rad: N mm), and the same as a force along the
         # CS pitch circle: not a component of f (with one tooth loaded it is T / r_G whatever f is).
-        "peak_tooth_torque_nm": float(max(peaks)) * lever * 1e-3,
-        "peak_tooth_force_at_cs_pitch_circle_n": float(max(peaks)) * lever / r,
-        "peak_tooth_phi_deg": math.degrees(peak["phi"]), "peak_contact_part": peak["part"],
-        "peak_contact_height_mm": float(peak["point"][1]),
-        "uniform_estimate_n": uniform,
+        "peak_tooth_torque_nm": torque_share * 1e-3,
+        "peak_tooth_force_at_cs_pitch_circle_n": torque_share / r,
+        "peak_tooth_phi_deg": math.degrees(peak.phi), "peak_contact_part": peak.part,
+        "peak_contact_height_mm": float(peak.point[1]), "peak_contact_load_n": float(forces[row, slot, j]),
+        "uniform_estimate_n": math.pi * T / (r * z),
         "mesh_stiffness_nm_per_arcmin": float(np.mean(stiff)) * 1e-3 / 60 / math.degrees(1.0),
         "mesh_stiffness_nmm_per_rad": float(np.mean(stiff)),
-        "windup_arcsec": float((first.turn - np.nanmin(turn.plus[0])) * ARCSEC),
-        "forces_at_psi0_n": first.force.tolist(),
+        "windup_arcsec": float((turns[0] - np.nanmin(turn.plus[0])) * ARCSEC),
+        "forces_at_psi0_n": tooth[0].tolist(),
+        "contact_forces_at_psi0_n": forces[0].tolist(),
     })
+    if (slot, m) in sp["parts"]:
+        parts = sp["parts"][slot, m]
+        out.update(peak_contact_rim_share_of_compliance=parts["rim"] / parts["total"],
+                   peak_contact_hertz_share_of_compliance=parts["contact"] / parts["total"])
     root_round, corner = root_round_radius(fs), root_corner_angle(fs)
-    out.update(root_stress(flank, peak["point"], peak["normal"], max(peaks), b, root_round,
-                           _pressure_angle(design, pair)))
+    loads = [(c.point, c.normal, float(f)) for c, f in zip(contacts, forces[row, :, j]) if f > 0]
+    out.update(root_stress(flank, loads, b, root_round, _pressure_angle(design, pair)))
     out["root_round_mm"] = root_round
     if corner > 0:
         # A tooth given directly may meet its root land in a corner (Liu's D): the factor above reads
@@ -311,24 +282,23 @@ def _load(design, pair, gear, turn: Turn, torque_nm: float, fs) -> dict:
                                    f"{root_round:.4f} mm round beside it and is optimistic there")
     if youngs is None:
         out["contact_stress_note"] = "no Hertz stress: give [material] youngs_modulus"
-    elif _single_line_contact(peak, max(peaks), k):
-        out.update(hertz(max(peaks), b, peak["kappa_fs"], peak["kappa_cs"], youngs, ld.poisson_ratio))
+    elif peak.edge is None:
+        out.update(hertz(float(forces[row, slot, j]), b, peak.kappa_fs, peak.kappa_cs, youngs, ld.poisson_ratio))
     else:
-        # An edge, or two contact points sharing the load: no single Hertz line contact; the most loaded
-        # single smooth contact at that angle is reported.
-        out["contact_stress_note"] = ("the peak-loaded tooth touches at an edge (the FS tip corner, or a crease of "
-                                      "the CS wall where two envelopes cross) or at two points within its "
-                                      "deflection: no single Hertz line contact there")
-        force = shares[row].force
-        for jj in np.argsort(force)[::-1]:
-            if force[jj] <= 0:
+        # An edge has no Hertz line contact (its stress is set by the edge's rounding, not modelled):
+        # the most loaded smooth contact at that generator angle is reported instead.
+        out["contact_stress_note"] = (f"the peak-loaded tooth's most loaded contact is an edge ({peak.edge}): "
+                                      "no Hertz line-contact stress there")
+        f = forces[row]
+        for sl, jj in zip(*np.unravel_index(np.argsort(f, axis=None)[::-1], f.shape)):
+            if f[sl, jj] <= 0:
                 break
-            c = _contact_geometry(pair, gear, table, int(np.mod(steps * jj - row, steps * d.flexspline_teeth // 2)))
-            if _single_line_contact(c, float(force[jj]), k):
-                h = hertz(float(force[jj]), b, c["kappa_fs"], c["kappa_cs"], youngs, ld.poisson_ratio)
+            c = sp["contacts"][int(index[row, jj])][sl]
+            if c.edge is None:
+                h = hertz(float(f[sl, jj]), b, c.kappa_fs, c.kappa_cs, youngs, ld.poisson_ratio)
                 out.update({f"smooth_{key}": v for key, v in h.items()})
-                out.update(smooth_load_n=float(force[jj]), smooth_contact_phi_deg=math.degrees(c["phi"]),
-                           smooth_contact_part=c["part"])
+                out.update(smooth_load_n=float(f[sl, jj]), smooth_contact_phi_deg=math.degrees(c.phi),
+                           smooth_contact_part=c.part)
                 break
     return out
 
@@ -377,5 +347,5 @@ def analyse(design, torque_nm: float | None = None, sections: int = 3, steps: in
         figures["sections_flagged"] = [s["z_mm"] for s in secs if s["interference"] or s["contact_lost"]]
     torque = design.load.torque_nm if torque_nm is None else torque_nm
     load = _load(design, pair, _gear(design, pair, w0), turn, torque, ev.fs) if torque > 0 else {}
-    figures["load"] = {k: v for k, v in load.items() if k != "forces_at_psi0_n"}
+    figures["load"] = {k: v for k, v in load.items() if k not in ("forces_at_psi0_n", "contact_forces_at_psi0_n")}
     return AsBuilt(ev, pair, turn, secs, load, figures)

@@ -26,10 +26,21 @@ beam fixed at the far end), I = b s_r^3 / 12, both spans in parallel:
 
     C_rim = cos^2 beta y_L^2 / (8 E' I / p) = 3 p y_L^2 cos^2 beta / (2 E' b s_r^3)
 
-(an isolated loaded tooth: neighbours loaded alike stiffen the rim to 6 E' I / p a span). k = 1 / C (N/mm).
+(an isolated loaded tooth: neighbours loaded alike stiffen the rim to 6 E' I / p a span). The contact
+flattens in series with these: the linearised Hertzian approach of a line contact of two bodies of the
+same E (Yang and Lin 1987, "Hertzian damping, tooth friction and bending elasticity in gear impact
+dynamics", J. Mech. Transm. Autom. Des. 109:189, k_h = pi E b / (4 (1 - nu^2)), independent of the
+load and of the curvatures),
 
-Root stress: Lewis sigma = 6 W h_F / (b s_F^2) at the weakest section (largest h / s^2 below the
-contact), W the bending component f cos(beta), times the Dolan-Broghamer factor
+    C_h = 4 (1 - nu^2) / (pi E b),
+
+so that no contact is stiffer than k_h however low on the tooth it lies (the CS tip corner a few tens of
+micrometres above the S-tooth's root circle has almost no cantilever to bend). k = 1 / (C + C_rim + C_h)
+(N/mm), each contact's own (at its height, with its normal): :func:`pair_compliance`.
+
+Root stress: Lewis sigma = 6 M / (b s_F^2) at the weakest section (the largest sigma below the highest
+contact), M = sum W_i (y_i - y)+ the moment of the bending components W_i = f_i cos(beta_i) of the
+tooth's contacts (one or two), h_F = M / sum W_i, times the Dolan-Broghamer factor
 K_t = H + (s_F / rho_F)^L (s_F / h_F)^M ((H, L, M) of the pressure angle, interpolated between 14.5,
 20 and 25 deg; Dolan and Broghamer 1942, Univ. Illinois Bull. 335), rho_F the FS root round.
 Contact: Hertz line contact p_max = sqrt(w E* / (pi R_x)), w = f / b, E* = E / (2 (1 - nu^2)),
@@ -112,17 +123,33 @@ def dolan_broghamer(pressure_angle: float) -> tuple[float, float, float]:
     return tuple(float(np.interp(pressure_angle, angles, [r[i] for r in _DOLAN])) for i in (1, 2, 3))
 
 
-def root_stress(flank_points, contact, normal, force, face_width, root_round, pressure_angle) -> dict:
-    """Lewis stress at the weakest section with the Dolan-Broghamer factor (MPa), see module doc."""
-    y, s = _section(flank_points, contact[1])
-    h = contact[1] - y
-    k = int(np.argmax(h / s**2))
-    w = force * abs(normal[0]) / math.hypot(*normal)
-    nominal = 6 * w * h[k] / (face_width * s[k] ** 2)
+def contact_compliance(face_width, youngs, poisson) -> float:
+    """Linearised Hertzian approach (mm/N) of a line contact of two bodies of modulus E (module doc)."""
+    return 4 * (1 - poisson**2) / (math.pi * youngs * face_width)
+
+
+def pair_compliance(flank_points, contact, normal, face_width, youngs, poisson, pitch, rim_thickness) -> dict:
+    """The normal compliance (mm/N) at ``contact`` and its parts, tooth, rim and contact, in series."""
+    parts = {"tooth": tooth_compliance(flank_points, contact, normal, face_width, youngs, poisson),
+             "rim": rim_compliance(contact, normal, face_width, youngs, poisson, pitch, rim_thickness),
+             "contact": contact_compliance(face_width, youngs, poisson)}
+    return {**parts, "total": sum(parts.values())}
+
+
+def root_stress(flank_points, loads, face_width, root_round, pressure_angle) -> dict:
+    """Lewis stress at the weakest section with the Dolan-Broghamer factor (MPa) under ``loads``, a list
+    of (contact, normal, force) of one tooth, see module doc."""
+    y, s = _section(flank_points, max(c[1] for c, _, _ in loads))
+    w = [f * abs(n[0]) / math.hypot(*n) for _, n, f in loads]
+    moment = sum(wi * np.maximum(0.0, c[1] - y) for wi, (c, _, _) in zip(w, loads))
+    k = int(np.argmax(moment / s**2))
+    bending = sum(wi for wi, (c, _, _) in zip(w, loads) if c[1] > y[k])
+    nominal = 6 * moment[k] / (face_width * s[k] ** 2)
+    h = moment[k] / bending
     H, L, M = dolan_broghamer(pressure_angle)
-    kt = H + (s[k] / root_round) ** L * (s[k] / h[k]) ** M
+    kt = H + (s[k] / root_round) ** L * (s[k] / h) ** M
     return {"lewis_mpa": float(nominal), "stress_concentration": float(kt), "root_stress_mpa": float(kt * nominal),
-            "section_thickness_mm": float(s[k]), "section_height_mm": float(h[k])}
+            "section_thickness_mm": float(s[k]), "section_height_mm": float(h)}
 
 
 def hertz(force, face_width, curvature_fs, curvature_cs, youngs, poisson) -> dict:

@@ -144,9 +144,10 @@ def load_lines(result, torque_option: float | None) -> list[str]:
                 "for the load sharing)"]
     if "note" in ld:
         return [f"Load: {ld['note']}" + (f" (--torque {torque_option:g} has no effect)" if torque_option is not None else "")]
-    lines = [f"Load sharing at T = {ld['torque_nm']:g} N m (tooth stiffness {ld['tooth_stiffness_n_per_mm']:.4g} "
-             f"N/mm: {ld['tooth_stiffness_source']})"]
-    lines.append(f"  loaded teeth {ld['loaded_teeth_min']} .. {ld['loaded_teeth_max']}; peak tooth load "
+    lines = [f"Load sharing at T = {ld['torque_nm']:g} N m (contact stiffness {ld['loaded_contact_stiffness_min_n_per_mm']:.4g} "
+             f".. {ld['loaded_contact_stiffness_max_n_per_mm']:.4g} N/mm over the loaded contacts: {ld['tooth_stiffness_source']})"]
+    lines.append(f"  loaded teeth {ld['loaded_teeth_min']} .. {ld['loaded_teeth_max']} (at most "
+                 f"{ld['teeth_loaded_at_two_points_max']} at two points); peak tooth load "
                  f"{ld['peak_tooth_load_n']:.2f} N normal (uniform estimate pi T/(r_G Z_R) = "
                  f"{ld['uniform_estimate_n']:.2f} N); it carries {ld['peak_tooth_torque_nm']:.3f} N m of the torque, "
                  f"{ld['peak_tooth_force_at_cs_pitch_circle_n']:.2f} N at the CS pitch circle")
@@ -158,11 +159,14 @@ def load_lines(result, torque_option: float | None) -> list[str]:
         hertz += (f"; the most loaded smooth contact then ({ld['smooth_load_n']:.2f} N, phi "
                   f"{ld['smooth_contact_phi_deg']:.2f} deg, {ld['smooth_contact_part']}): Hertz "
                   f"{ld['smooth_contact_stress_mpa']:.1f} MPa (R_x {ld['smooth_relative_radius_mm']:.3f} mm)")
-    if "rim_share_of_compliance" in ld:
-        lines.append(f"  rim bending (rim {ld['rim_thickness_mm']:.3f} mm) is {100 * ld['rim_share_of_compliance']:.1f} % "
-                     "of the tooth-pair compliance")
-    lines.append(f"  at the peak-loaded tooth (phi {ld['peak_tooth_phi_deg']:.2f} deg, {ld['peak_contact_part']}, "
-                 f"{ld['peak_contact_height_mm']:.3f} mm above the neutral curve):")
+    two = f", {ld['peak_contact_load_n']:.2f} N of it on this contact" if ld["peak_tooth_contacts_loaded"] > 1 else ""
+    lines.append(f"  at the peak-loaded tooth (phi {ld['peak_tooth_phi_deg']:.2f} deg; its most loaded contact: "
+                 f"{ld['peak_contact_part']}, {ld['peak_contact_height_mm']:.3f} mm above the neutral curve{two}, "
+                 f"{ld['peak_contact_stiffness_n_per_mm']:.4g} N/mm):")
+    if "peak_contact_rim_share_of_compliance" in ld:
+        lines.append(f"  its compliance: rim bending (rim {ld['rim_thickness_mm']:.3f} mm) "
+                     f"{100 * ld['peak_contact_rim_share_of_compliance']:.1f} %, Hertz contact "
+                     f"{100 * ld['peak_contact_hertz_share_of_compliance']:.1f} %, the rest the tooth's cantilever")
     lines.append(f"  root stress {ld['root_stress_mpa']:.1f} MPa (Lewis {ld['lewis_mpa']:.1f} x K_t "
                  f"{ld['stress_concentration']:.3f}); {hertz}")
     if "root_stress_note" in ld:
