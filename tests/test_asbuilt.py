@@ -238,6 +238,13 @@ def test_load_figures_are_stable_when_the_fs_sampling_is_refined():
     key = "contact_stress_mpa" if "contact_stress_mpa" in a else "smooth_contact_stress_mpa"
     assert a[key] == pytest.approx(b[key], rel=0.02)
     assert 0 < a["peak_contact_rim_share_of_compliance"] < 0.2
+    # Each contact's own stiffness: the tooth at phi 4.15 deg touches at two points closing together (FS
+    # addendum and dedendum), whichever the sampling found first; both are springs, so the figures stay
+    # (the one-point per-contact stiffness took either point's: 80.4 N peak, or another tooth's).
+    assert a["peak_tooth_phi_deg"] == pytest.approx(4.153846, abs=1e-5) and a["peak_tooth_contacts_loaded"] == 2
+    for key in ("loaded_contact_stiffness_min_n_per_mm", "loaded_contact_stiffness_max_n_per_mm",
+                "mesh_stiffness_nmm_per_rad"):
+        assert a[key] == pytest.approx(b[key], rel=0.01)
 
 
 def _example_with(tmp_path, text_changes=(), append=""):

@@ -135,3 +135,80 @@ def test_the_peak_tooths_torque_share_is_named_as_such(s_tooth):
     assert ld["peak_tooth_force_at_cs_pitch_circle_n"] == pytest.approx(ld["peak_tooth_torque_nm"] * 1e3 / r, rel=1e-12)
     # The tooth shares f_j L_j add up to the output torque T (load.share): one tooth carries at most T.
     assert 0 < ld["peak_tooth_torque_nm"] <= ld["torque_nm"]
+
+
+def test_a_rectangular_tooths_compliance_is_the_closed_form_in_series_with_rim_and_hertz():
+    """A rectangular tooth (thickness s, height h) loaded at its top by a normal force across it: the
+    Timoshenko cantilever F h^3 / (3 E' I) + 1.2 F h / (G' A) with I = b s^3 / 12, A = b s, written as in
+    load.py with plane-strain E' (4 h^3 / s^3 + 2.4 (1 + nu) h / s) / (E' b), plus O'Donnell's foundation
+    16.67 h^2 / (pi E' b s^2), the rim's 3 p y_L^2 / (2 E' b s_r^3) and Yang and Lin's 4 (1 - nu^2) / (pi E b),
+    added in series, each closed form; the old load sharing had no contact term (no pair_compliance)."""
+    from strainwave.asbuilt.load import pair_compliance
+    E, nu, b, s, h, y0, p, s_r = 206000.0, 0.3, 10.0, 0.5, 0.4, 1.6, 1.131, 2.865
+    y = np.linspace(y0, y0 + h, 4001)
+    flank = np.column_stack([np.full(y.size, s / 2), y])
+    contact, normal = np.array([s / 2, y0 + h]), np.array([1.0, 0.0])
+    c = pair_compliance(flank, contact, normal, b, E, nu, p, s_r)
+    e1 = E / (1 - nu**2)
+    tooth = (4 * h**3 / s**3 + 2.4 * (1 + nu) * h / s + 16.67 * h**2 / (math.pi * s**2)) / (e1 * b)
+    rim = 3 * p * (y0 + h) ** 2 / (2 * e1 * b * s_r**3)
+    hertz = 4 * (1 - nu**2) / (math.pi * E * b)
+    assert c["tooth"] == pytest.approx(tooth, rel=1e-6)
+    assert c["rim"] == pytest.approx(rim, rel=1e-12)
+    assert c["contact"] == pytest.approx(hertz, rel=1e-12)
+    assert c["total"] == pytest.approx(tooth + rim + hertz, rel=1e-12)
+    # Yang and Lin's k_h = pi E b / (4 (1 - nu^2)): 1.7779e6 N/mm for steel, b 10 mm.
+    assert 1 / hertz == pytest.approx(1.7779e6, rel=1e-4)
+
+
+#: ISO 6336-1 (2019) 9.3: c' ~ 14 N/(mm um) for a pair of solid steel spur teeth (both teeth and the
+#: contact): an order-of-magnitude yardstick for one FS tooth and its contact, per mm of face width.
+ISO_SINGLE_STIFFNESS = 14.0
+
+
+@pytest.mark.parametrize("cam_um, low, high", [(0.0, 6.296e4, 1.4460e6), (-2.0, 5.458e4, 1.4460e6)])
+def test_the_s_tooths_contact_stiffness_is_each_contacts_own_and_physical(s_tooth, cam_um, low, high):
+    """Before: one k for every tooth, at a representative contact on the CS tip corner 46 um above the FS
+    root circle, 5.98e6 and 7.57e6 N/mm (no contact compliance), stiffer than the Hertz contact alone.
+    Now each contact's own: the FS tip corner high on the tooth (2.088 mm above the neutral curve) the
+    softest, the CS tip corner near the root the stiffest, Hertz 81 % of its compliance there."""
+    design, result = s_tooth[cam_um]
+    ld = result.load
+    b, E, nu = design.face.face_width, design.material.youngs_modulus, design.load.poisson_ratio
+    k_hertz = math.pi * E * b / (4 * (1 - nu**2))
+    assert ld["loaded_contact_stiffness_min_n_per_mm"] == pytest.approx(low, rel=2e-3)
+    assert ld["loaded_contact_stiffness_max_n_per_mm"] == pytest.approx(high, rel=2e-3)
+    # In series with the Hertz contact no spring exceeds k_h (exact: 177.8 N/(mm um) per mm of face
+    # width); the softest stays within an order of magnitude of ISO's c' (5.5 N/(mm um) at the FS tip
+    # corner; 30.6-82.6 on the as-built example, docs/asbuilt.md).
+    assert ld["loaded_contact_stiffness_max_n_per_mm"] < k_hertz
+    assert ld["loaded_contact_stiffness_min_n_per_mm"] > ISO_SINGLE_STIFFNESS * 1e3 * b / 10
+
+
+def test_the_cs_tip_corner_on_the_fs_flank_is_an_edge_without_hertz_stress(s_tooth):
+    """Before, with a 2 um short cam, the peak-loaded tooth's contact of the CS tip corner on the FS
+    dedendum was given a Hertz line-contact stress of 1842.7 MPa (R_x 0.488 mm, a circle fitted over the
+    corner); it is an edge: no Hertz stress, said so, and the most loaded smooth contact reported."""
+    _, result = s_tooth[-2.0]
+    ld = result.load
+    assert "contact_stress_mpa" not in ld
+    assert "edge (CS tip corner)" in ld["contact_stress_note"]
+    assert ld["peak_tooth_load_n"] == pytest.approx(235.08, rel=2e-3)
+    assert ld["smooth_contact_stress_mpa"] < ld["peak_tooth_load_n"] and ld["smooth_load_n"] < 10
+
+
+@pytest.mark.parametrize("cam_um, two_point_teeth", [(0.0, 14), (-2.0, 0)])
+def test_the_contact_shares_add_up_to_the_torque(s_tooth, cam_um, two_point_teeth):
+    """sum f L = T over every loaded contact, first and second (load.share solves it exactly)."""
+    design, result = s_tooth[cam_um]
+    d, t = design.drive, result.turn.table
+    first, second = (np.asarray(f) for f in result.load["contact_forces_at_psi0_n"])
+    steps = result.turn.psi.size // d.circular_spline_teeth
+    gear = _gear(design, result.pair, d.max_radial_deformation + design.errors.cam_amplitude)
+    torque = float(np.dot(first, np.nan_to_num(result.turn.lever_plus[0])))
+    for j in np.nonzero(second > 0)[0]:
+        torque += second[j] * position_contacts(result.pair, gear, t, int(np.mod(steps * j, steps * d.flexspline_teeth // 2)))[1].lever
+    assert torque == pytest.approx(result.load["torque_nm"] * 1e3, rel=1e-9)
+    # Without the cam error 14 teeth touch at two points at psi 0 (the S-tooth's FS tip and the CS tip
+    # corner low on the FS flank, 1.4e6 N/mm against 5.5e4), with it none there (at most 2 over the turn).
+    assert np.count_nonzero(second) == two_point_teeth
