@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 
 from strainwave.asbuilt.analysis import _gear, analyse
+from strainwave.asbuilt.contacts import position_contacts
 from strainwave.asbuilt.solver import contact_neighbourhood, flank_clearance, tooth_state
 from strainwave.design.files import load_design
 from strainwave.drive.kinematics import to_cs, vectors_to_cs
@@ -52,17 +53,20 @@ def s_tooth(tmp_path_factory):
     return out
 
 
-def _moment_arms(design, result, entries):
+def _moment_arms(design, result, entries, at=None, delta=None):
     """(P x n)_z (mm) of the table's drive-flank closures ``entries``: n the FS outline's normal, or at
-    the FS tip corner the CS wall's (the gradient of the corner's clearance just before it closes)."""
+    the FS tip corner the CS wall's (the gradient of the corner's clearance just before it closes); the
+    contact nearest the sample closing first, or nearest the samples ``at`` with the output at ``delta``."""
     pair, t = result.pair, result.turn.table
     gear = _gear(design, pair, design.drive.max_radial_deformation + design.errors.cam_amplitude)
-    body, psi, delta = t.body[entries], t.body[entries] - t.phi[entries], t.plus[entries]
+    body, psi = t.body[entries], t.body[entries] - t.phi[entries]
+    delta = t.plus[entries] if delta is None else delta
     zero = np.zeros((entries.size, 2))
     # The contact among the samples that carry torque (the table's): a radial touch (the FS tip over the
     # CS root) may lie nearer at the closing, but has no moment arm to compare.
     carrying = t.carrying_plus[entries]
-    at = flank_clearance(gear, body, psi, zero, False, delta, carrying=carrying)[1]
+    if at is None:
+        at = flank_clearance(gear, body, psi, zero, False, delta, carrying=carrying)[1]
     window = np.clip(at[:, None] + np.arange(-3, 4), 0, len(pair.samples.points) - 1)
     _, part, u = contact_neighbourhood(gear, body, psi, zero, False, delta, window, carrying=carrying)
     segments = pair.fs.flank + (pair.fs.tip_land,)
@@ -100,15 +104,23 @@ def test_lever_arms_agree_with_the_moment_of_the_contact_normal(s_tooth, cam_um)
 
 @pytest.mark.parametrize("cam_um", [0.0, -2.0])
 def test_tooth_loads_balance_the_torque_about_the_cs_axis(s_tooth, cam_um):
-    # Before: 50638 and 44314 N mm against T Z_G / Z_R = 50385 (0.5 % and 12 % off).
+    # Before: 50638 and 44314 N mm against T Z_G / Z_R = 50385 (0.5 % and 12 % off). A tooth touching
+    # at two points carries a force at each (asbuilt.contacts), each with its own moment arm.
     design, result = s_tooth[cam_um]
     d = design.drive
-    force = np.asarray(result.load["forces_at_psi0_n"])
-    loaded = np.nonzero(force > 0)[0]
+    first, second = (np.asarray(f) for f in result.load["contact_forces_at_psi0_n"])
+    assert np.allclose(first + second, result.load["forces_at_psi0_n"], rtol=0, atol=1e-12)
     # Tooth j at generator step 0 is table entry steps j (turn.solve_turn's index).
     steps = result.turn.psi.size // d.circular_spline_teeth
-    entries = np.mod(steps * loaded, steps * d.flexspline_teeth // 2)
-    moment = float(np.dot(force[loaded], _moment_arms(design, result, entries)))
+    loaded = np.nonzero(first > 0)[0]
+    moment = float(np.dot(first[loaded], _moment_arms(design, result, np.mod(steps * loaded, steps * d.flexspline_teeth // 2))))
+    loaded = np.nonzero(second > 0)[0]
+    if loaded.size:
+        entries = np.mod(steps * loaded, steps * d.flexspline_teeth // 2)
+        gear = _gear(design, result.pair, design.drive.max_radial_deformation + design.errors.cam_amplitude)
+        seconds = [position_contacts(result.pair, gear, result.turn.table, int(m))[1] for m in entries]
+        at = np.array([np.argmin(np.hypot(*(result.pair.samples.points - c.point).T)) for c in seconds])
+        moment += float(np.dot(second[loaded], _moment_arms(design, result, entries, at, np.array([c.delta for c in seconds]))))
     T = result.load["torque_nm"] * 1e3
     assert moment == pytest.approx(T * d.circular_spline_teeth / d.flexspline_teeth, rel=2e-3)
 
@@ -123,3 +135,81 @@ def test_the_peak_tooths_torque_share_is_named_as_such(s_tooth):
     assert ld["peak_tooth_force_at_cs_pitch_circle_n"] == pytest.approx(ld["peak_tooth_torque_nm"] * 1e3 / r, rel=1e-12)
     # The tooth shares f_j L_j add up to the output torque T (load.share): one tooth carries at most T.
     assert 0 < ld["peak_tooth_torque_nm"] <= ld["torque_nm"]
+
+
+def test_a_rectangular_tooths_compliance_is_the_closed_form_in_series_with_rim_and_hertz():
+    """A rectangular tooth (thickness s, height h) loaded at its top by a normal force across it: the
+    Timoshenko cantilever F h^3 / (3 E' I) + 1.2 F h / (G' A) with I = b s^3 / 12, A = b s, written as in
+    load.py with plane-strain E' (4 h^3 / s^3 + 2.4 (1 + nu) h / s) / (E' b), plus O'Donnell's foundation
+    16.67 h^2 / (pi E' b s^2), the rim's 3 p y_L^2 / (2 E' b s_r^3) and Yang and Lin's 4 (1 - nu^2) / (pi E b),
+    added in series, each closed form; the old load sharing had no contact term (no pair_compliance)."""
+    from strainwave.asbuilt.load import pair_compliance
+    E, nu, b, s, h, y0, p, s_r = 206000.0, 0.3, 10.0, 0.5, 0.4, 1.6, 1.131, 2.865
+    y = np.linspace(y0, y0 + h, 4001)
+    flank = np.column_stack([np.full(y.size, s / 2), y])
+    contact, normal = np.array([s / 2, y0 + h]), np.array([1.0, 0.0])
+    c = pair_compliance(flank, contact, normal, b, E, nu, p, s_r)
+    e1 = E / (1 - nu**2)
+    tooth = (4 * h**3 / s**3 + 2.4 * (1 + nu) * h / s + 16.67 * h**2 / (math.pi * s**2)) / (e1 * b)
+    rim = 3 * p * (y0 + h) ** 2 / (2 * e1 * b * s_r**3)
+    hertz = 4 * (1 - nu**2) / (math.pi * E * b)
+    assert c["tooth"] == pytest.approx(tooth, rel=1e-6)
+    assert c["rim"] == pytest.approx(rim, rel=1e-12)
+    assert c["contact"] == pytest.approx(hertz, rel=1e-12)
+    assert c["total"] == pytest.approx(tooth + rim + hertz, rel=1e-12)
+    # Yang and Lin's k_h = pi E b / (4 (1 - nu^2)): 1.7779e6 N/mm for steel, b 10 mm.
+    assert 1 / hertz == pytest.approx(1.7779e6, rel=1e-4)
+
+
+#: ISO 6336-1 (2019) 9.3: c' ~ 14 N/(mm um) for a pair of solid steel spur teeth (both teeth and the
+#: contact): an order-of-magnitude yardstick for one FS tooth and its contact, per mm of face width.
+ISO_SINGLE_STIFFNESS = 14.0
+
+
+@pytest.mark.parametrize("cam_um, low, high", [(0.0, 6.296e4, 1.4460e6), (-2.0, 5.458e4, 1.4460e6)])
+def test_the_s_tooths_contact_stiffness_is_each_contacts_own_and_physical(s_tooth, cam_um, low, high):
+    """Before: one k for every tooth, at a representative contact 74 um above the FS root circle (with the
+    short cam the CS tip corner 48 um above it), 5.98e6 and 7.57e6 N/mm (no contact compliance), stiffer
+    than the Hertz contact alone.
+    Now each contact's own: the FS tip corner high on the tooth (2.088 mm above the neutral curve) the
+    softest, the CS tip corner near the root the stiffest, Hertz 81 % of its compliance there."""
+    design, result = s_tooth[cam_um]
+    ld = result.load
+    b, E, nu = design.face.face_width, design.material.youngs_modulus, design.load.poisson_ratio
+    k_hertz = math.pi * E * b / (4 * (1 - nu**2))
+    assert ld["loaded_contact_stiffness_min_n_per_mm"] == pytest.approx(low, rel=2e-3)
+    assert ld["loaded_contact_stiffness_max_n_per_mm"] == pytest.approx(high, rel=2e-3)
+    # In series with the Hertz contact no spring exceeds k_h (exact: 177.8 N/(mm um) per mm of face
+    # width); the softest stays within an order of magnitude of ISO's c' (5.5 N/(mm um) at the FS tip
+    # corner; 30.6-82.6 on the as-built example, docs/asbuilt.md).
+    assert ld["loaded_contact_stiffness_max_n_per_mm"] < k_hertz
+    assert ld["loaded_contact_stiffness_min_n_per_mm"] > ISO_SINGLE_STIFFNESS * 1e3 * b / 10
+
+
+def test_the_cs_tip_corner_on_the_fs_flank_is_an_edge_without_hertz_stress(s_tooth):
+    """Before, with a 2 um short cam, the peak-loaded tooth's contact of the CS tip corner on the FS
+    dedendum was given a Hertz line-contact stress of 1842.7 MPa (R_x 0.488 mm, a circle fitted over the
+    corner); it is an edge: no Hertz stress, said so, and the most loaded smooth contact reported."""
+    _, result = s_tooth[-2.0]
+    ld = result.load
+    assert "contact_stress_mpa" not in ld
+    assert "edge (CS tip corner)" in ld["contact_stress_note"]
+    assert ld["peak_tooth_load_n"] == pytest.approx(235.08, rel=2e-3)
+    assert ld["smooth_contact_stress_mpa"] < ld["peak_tooth_load_n"] and ld["smooth_load_n"] < 10
+
+
+@pytest.mark.parametrize("cam_um, two_point_teeth", [(0.0, 14), (-2.0, 0)])
+def test_the_contact_shares_add_up_to_the_torque(s_tooth, cam_um, two_point_teeth):
+    """sum f L = T over every loaded contact, first and second (load.share solves it exactly)."""
+    design, result = s_tooth[cam_um]
+    d, t = design.drive, result.turn.table
+    first, second = (np.asarray(f) for f in result.load["contact_forces_at_psi0_n"])
+    steps = result.turn.psi.size // d.circular_spline_teeth
+    gear = _gear(design, result.pair, d.max_radial_deformation + design.errors.cam_amplitude)
+    torque = float(np.dot(first, np.nan_to_num(result.turn.lever_plus[0])))
+    for j in np.nonzero(second > 0)[0]:
+        torque += second[j] * position_contacts(result.pair, gear, t, int(np.mod(steps * j, steps * d.flexspline_teeth // 2)))[1].lever
+    assert torque == pytest.approx(result.load["torque_nm"] * 1e3, rel=1e-9)
+    # Without the cam error 14 teeth touch at two points at psi 0 (the S-tooth's FS tip and the CS tip
+    # corner low on the FS flank, 1.4e6 N/mm against 5.5e4), with it none there (at most 2 over the turn).
+    assert np.count_nonzero(second) == two_point_teeth
