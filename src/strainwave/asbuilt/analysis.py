@@ -12,6 +12,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from strainwave.asbuilt.coning import relief_fit, section_positions
+from strainwave.asbuilt.extremes import JUMP_RAD, extremes
 from strainwave.asbuilt.load import hertz, rim_compliance, root_stress, share, tooth_compliance
 from strainwave.asbuilt.modify import Pair, major_axis_clearances, modified_pair
 from strainwave.asbuilt.solver import Gear, contact_neighbourhood, cs_offset, local_clearance, tooth_state
@@ -82,8 +83,8 @@ def turn_figures(turn: Turn, cs_pitch_radius: float, interference_tolerance: flo
         "engaged_teeth_max": int(turn.engaged_plus.max()),
         "engaged_teeth_reverse_min": int(turn.engaged_minus.min()),
         "engaged_teeth_reverse_max": int(turn.engaged_minus.max()),
-        "transmission_error_pp_arcsec": float(np.ptp(turn.drive) * ARCSEC),
-        "transmission_error_reverse_pp_arcsec": float(np.ptp(turn.reverse) * ARCSEC),
+        "transmission_error_pp_sampled_arcsec": float(np.ptp(turn.drive) * ARCSEC),
+        "transmission_error_reverse_pp_sampled_arcsec": float(np.ptp(turn.reverse) * ARCSEC),
         "transmission_error_mean_arcsec": float(turn.drive.mean() * ARCSEC),
     }
 
@@ -103,6 +104,21 @@ def wg_turns_per_output_turn(drive) -> float:
     than the CS mesh, the turn of the output itself.
     """
     return drive.ratio + (1.0 if drive.mating_spline == "DS" else 0.0)
+
+
+def te_figures(design, pair, w0, turn: Turn) -> dict:
+    """TE p-p of both sides from their extremes refined between the samples (asbuilt.extremes), each
+    extreme with its generator angle and whether it was refined (not where the TE jumps)."""
+    gear, angle = _gear(design, pair, w0), _pressure_angle(design, pair)
+    out = {"transmission_error_jump_tolerance_arcsec": JUMP_RAD * ARCSEC}
+    for side, mirror in (("", False), ("_reverse", True)):
+        top, bottom = extremes(gear, design.drive, design.errors, angle, turn, mirror)
+        out[f"transmission_error{side}_pp_arcsec"] = (top.value - bottom.value) * ARCSEC
+        out[f"transmission_error{side}_extremes"] = [
+            {"extreme": name, "arcsec": e.value * ARCSEC, "wg_deg": math.degrees(e.psi), "refined": e.refined,
+             "jump_wg_deg": None if e.refined else math.degrees(e.jump_psi)}
+            for name, e in (("largest", top), ("smallest", bottom))]
+    return out
 
 
 def _arcsec(rad):
@@ -156,7 +172,8 @@ def _sections(ev, design, pair, steps, count, main_figures) -> list:
             "contact_lost": bool(not mesh.contact_intervals),
             "backlash_min_arcsec": figs["backlash_min_arcsec"],
             "backlash_max_arcsec": figs["backlash_max_arcsec"],
-            "transmission_error_pp_arcsec": figs["transmission_error_pp_arcsec"],
+            # The sections' TE p-p is the sampled one (refining every section would triple the work).
+            "transmission_error_pp_sampled_arcsec": figs["transmission_error_pp_sampled_arcsec"],
             "engaged_teeth_min": figs["engaged_teeth_min"],
             "engaged_teeth_max": figs["engaged_teeth_max"],
         })
@@ -340,6 +357,7 @@ def analyse(design, torque_nm: float | None = None, sections: int = 3, steps: in
     figures = {k: v * 1e3 for k, v in major_axis_clearances(ev, pair).items()}
     figures = {k.replace("_mm", "_um"): v for k, v in figures.items()}
     figures.update(turn_figures(turn, design.drive.cs_pitch_radius, design.analysis.interference_tolerance))
+    figures.update(te_figures(design, pair, w0, turn))
     figures["engaged_clearance_um"] = design.load.engaged_clearance * 1e3
     figures["closures_not_polished"] = turn.table.unpolished
     figures["wg_steps_per_cs_pitch"] = steps

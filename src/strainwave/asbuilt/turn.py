@@ -216,37 +216,59 @@ def solve_table(gear: Gear, drive, pressure_angle: float, steps: int, screen: fl
     flank's own closing is sought past it.
     """
     phi = table_phi(drive.flexspline_teeth, steps)
-    ratio = drive.flexspline_teeth / drive.circular_spline_teeth
-    psi = -phi * ratio
-    body = phi + psi
+    (p, lp, kp, cp, gp, sp, up), (m, lm, km, cm, gm, sm, um) = (
+        solve_positions(gear, drive, pressure_angle, phi, mirror, screen) for mirror in (False, True))
+    return Table(phi, p, m, lp, lm, kp, km, cp, cm, gp, gm, table_body(drive, phi), sp, sm, up + um)
+
+
+def table_body(drive, phi):
+    """Body angle (rad) of the tooth solved at position ``phi``: the one at phi with the generator at
+    psi = -phi Z_R / Z_G (its ideal output turn then puts it there)."""
+    return phi - phi * (drive.flexspline_teeth / drive.circular_spline_teeth)
+
+
+def solve_positions(gear: Gear, drive, pressure_angle: float, phi, mirror: bool, screen: float) -> tuple:
+    """One flank's closings at tooth positions ``phi`` (ideal kinematics, no offsets): (delta (rad, the
+    left flank's <= 0), lever arm, closest sample, clearance at delta = 0, offset gradient, carrying
+    samples, closures left unpolished), as :class:`Table` holds them."""
+    body = table_body(drive, phi)
+    psi = body - phi
     offset = np.zeros((phi.size, 2))
-    guess = lever_estimate(drive, pressure_angle)
+    zero = np.zeros(phi.size)
     min_lever = RADIAL_LEVER_FRACTION * drive.cs_pitch_radius
-    out = []
+    carrying = carrying_points(gear, body, psi, offset, mirror, zero, min_lever)
+    c0, k0 = flank_clearance(gear, body, psi, offset, mirror, zero, carrying=carrying)
+    near = _screened(c0, screen)
+    window = np.clip(k0[near, None] + np.arange(-2 * WINDOW, 2 * WINDOW + 1)[None, :], 0,
+                     len(gear.pair.samples.points) - 1)
+    delta = np.full(phi.size, np.nan)
+    closest = np.zeros(phi.size, dtype=int)
+    lever = np.full(phi.size, np.nan)
+    grad = np.full((phi.size, 2), np.nan)
     unpolished = 0
-    for mirror in (False, True):
-        zero = np.zeros(phi.size)
-        carrying = carrying_points(gear, body, psi, offset, mirror, zero, min_lever)
-        c0, k0 = flank_clearance(gear, body, psi, offset, mirror, zero, carrying=carrying)
-        near = _screened(c0, screen)
-        window = np.clip(k0[near, None] + np.arange(-2 * WINDOW, 2 * WINDOW + 1)[None, :], 0,
-                         len(gear.pair.samples.points) - 1)
-        delta = np.full(phi.size, np.nan)
-        closest = np.zeros(phi.size, dtype=int)
-        lever = np.full(phi.size, np.nan)
-        grad = np.full((phi.size, 2), np.nan)
-        if near.size:
-            d, k, c, lever[near] = torque_closing_angles(gear, body[near], psi[near], offset[near], mirror, zero[near],
-                                                         np.full(near.size, guess), min_lever, window)
-            carrying[near] = c
-            closest[near] = k
-            delta[near], count = polish(gear, body[near], psi[near], offset[near], mirror, d, k, lever[near], c)
-            unpolished += count
-            grad[near] = offset_gradient(gear, body[near], psi[near], mirror, delta[near], carrying=c)
-        sign = -1.0 if mirror else 1.0
-        out.append((sign * delta, lever, closest, c0, grad, carrying))
-    (p, lp, kp, cp, gp, sp), (m, lm, km, cm, gm, sm) = out
-    return Table(phi, p, m, lp, lm, kp, km, cp, cm, gp, gm, body, sp, sm, unpolished)
+    if near.size:
+        guess = np.full(near.size, lever_estimate(drive, pressure_angle))
+        d, k, c, lever[near] = torque_closing_angles(gear, body[near], psi[near], offset[near], mirror, zero[near],
+                                                     guess, min_lever, window)
+        carrying[near] = c
+        closest[near] = k
+        delta[near], unpolished = polish(gear, body[near], psi[near], offset[near], mirror, d, k, lever[near], c)
+        grad[near] = offset_gradient(gear, body[near], psi[near], mirror, delta[near], carrying=c)
+    sign = -1.0 if mirror else 1.0
+    return sign * delta, lever, closest, c0, grad, carrying, unpolished
+
+
+def offset_closings(delta, lever, gradient, turn, d, mirror: bool):
+    """Closing angles under a small FS ring offset ``d`` (mm, (..., 2)), first order (docs/asbuilt.md):
+    the flank closes where f_0 - L (delta - delta_0) + grad f . d = 0, grad f (the table tooth's, (..., 2))
+    turned from the table's tooth to this one by ``turn`` (rad: their body-angle difference)."""
+    c, s = np.cos(turn), np.sin(turn)
+    # The offset in the table tooth's frame: d turned back by -turn (y towards x positive).
+    dx = d[..., 0] * c - d[..., 1] * s
+    dy = d[..., 0] * s + d[..., 1] * c
+    shift = (gradient[..., 0] * dx + gradient[..., 1] * dy) / lever
+    # The left flank's gradient is taken with the offset applied before the mirror image.
+    return delta - shift if mirror else delta + shift
 
 
 def solve_turn(gear: Gear, drive, errors, table: Table, steps: int, engaged_clearance: float) -> Turn:
@@ -258,20 +280,10 @@ def solve_turn(gear: Gear, drive, errors, table: Table, steps: int, engaged_clea
     plus, minus = table.plus[index], table.minus[index]
     lever_p, lever_m = table.lever_plus[index], table.lever_minus[index]
     if errors.offsets:
-        # First order in the offset d (docs/asbuilt.md): the flank closes where
-        # f_0 - L (delta - delta_0) + grad f . d = 0, with grad f turned from the table's tooth to
-        # this one (the same configuration turned by their body-angle difference).
-        body = 2 * math.pi * j[None, :] / zr + ideal_output(psi, drive)[:, None]
-        turn = body - table.body[index]
+        turn = 2 * math.pi * j[None, :] / zr + ideal_output(psi, drive)[:, None] - table.body[index]
         d = cs_offset(errors, psi)[:, None, :]
-        c, s = np.cos(turn), np.sin(turn)
-        # The offset in the table tooth's frame: d turned back by -turn (y towards x positive).
-        dx = d[..., 0] * c - d[..., 1] * s
-        dy = d[..., 0] * s + d[..., 1] * c
-        gp, gm = table.gradient_plus[index], table.gradient_minus[index]
-        plus = plus + (gp[..., 0] * dx + gp[..., 1] * dy) / lever_p
-        # The left flank's gradient is taken with the offset applied before the mirror image.
-        minus = minus - (gm[..., 0] * dx + gm[..., 1] * dy) / lever_m
+        plus = offset_closings(plus, lever_p, table.gradient_plus[index], turn, d, False)
+        minus = offset_closings(minus, lever_m, table.gradient_minus[index], turn, d, True)
     for side, closures in (("drive", plus), ("reverse", minus)):
         shut = np.isfinite(closures).any(axis=1)
         if not shut.all():

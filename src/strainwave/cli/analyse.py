@@ -83,7 +83,16 @@ def turn_lines(f: dict, d) -> list[str]:
         lines.append(f"  {f['closures_not_polished']} closing angles stand at the sampled solve (the clearance jumps "
                      "there: a contact leaving over the CS tip corner), not polished on the exact outline")
     lines.append(f"  transmission error p-p      {fixed(f['transmission_error_pp_arcsec'], 4)} (drive), "
-                 f"{fixed(f['transmission_error_reverse_pp_arcsec'], 4)} (reverse)")
+                 f"{fixed(f['transmission_error_reverse_pp_arcsec'], 4)} (reverse): extremes refined between the "
+                 f"samples (sampled: {fixed(f['transmission_error_pp_sampled_arcsec'], 4)}, "
+                 f"{fixed(f['transmission_error_reverse_pp_sampled_arcsec'], 4)})")
+    jumps = [f"{e['extreme']} {side} at WG {e['jump_wg_deg']:.2f} deg"
+             for side, key in (("drive", "transmission_error_extremes"), ("reverse", "transmission_error_reverse_extremes"))
+             for e in f[key] if not e["refined"]]
+    if jumps:
+        lines.append(f"    not refined ({'; '.join(jumps)}): the TE jumps there by more than "
+                     f"{f['transmission_error_jump_tolerance_arcsec']:g} arcsec (a tooth's closing jumps between features, "
+                     f"e.g. over the {spline} tip corner), so the sampled extreme stands and the p-p moves with --steps")
     top = sorted(f["transmission_error_harmonics"], key=lambda h: -h["amplitude_arcsec"])[:4]
     lines.append("  TE harmonics (order per WG turn: amplitude) " +
                  ", ".join(f"{h['order_per_wg_turn']}: {fixed(h['amplitude_arcsec'], 4)}" for h in top))
@@ -103,7 +112,8 @@ def section_lines(result, sections_option: int | None) -> list[str]:
         return [f"Sections across the face width: none: {why}"
                 + (f"; --sections {sections_option} has no effect" if sections_option is not None else "")]
     lines = ["Sections across the face width (z from the diaphragm; near contact: clearance <= "
-             f"{result.sections[0]['near_contact_tolerance_um']:g} um, [analysis] near_contact_tolerance)"]
+             f"{result.sections[0]['near_contact_tolerance_um']:g} um, [analysis] near_contact_tolerance; TE pp at "
+             "the samples)"]
     lines.append(f"  {'z mm':>6s} {'w0 mm':>8s} {'near end':>9s} {'near %':>9s} {'min cl um':>9s} "
                  f"{'backlash arcsec':>19s} {'TE pp':>7s} {'relief um':>9s}")
     for s in result.sections:
@@ -112,7 +122,7 @@ def section_lines(result, sections_option: int | None) -> list[str]:
         end = "none" if s["near_contact_end_deg"] is None else f"{s['near_contact_end_deg']:.2f}"
         lines.append(f"  {s['z_mm']:6.2f} {s['w0_mm']:8.5f} {end:>9s} {s['near_contact_percent']:9.1f} "
                      f"{fixed(s['min_clearance_um'], 3, 9)} {fixed(s['backlash_min_arcsec'], 2, 9)}.."
-                     f"{fixed(s['backlash_max_arcsec'], 2, 8)} {fixed(s['transmission_error_pp_arcsec'], 3, 7)} "
+                     f"{fixed(s['backlash_max_arcsec'], 2, 8)} {fixed(s['transmission_error_pp_sampled_arcsec'], 3, 7)} "
                      f"{fixed(s['suggested_relief_um'], 3, 9)}" + (" (main)" if s["main"] else "") + flag)
     r = result.figures["relief"]
     lines.append(f"  suggested FS relief from z_main towards both faces: {fixed(r['linear_um_per_mm'])} um/mm linear or "

@@ -1,0 +1,155 @@
+"""The transmission error's extremes between the generator's sample angles.
+
+TE+(psi) = min_j delta+_j(psi) and TE-(psi) = max_j delta-_j(psi) are solved at ``steps`` generator
+angles per CS pitch (:mod:`strainwave.asbuilt.turn`), and the peak-to-peak of those samples moves with
+the step count (the as-built example: 27.33 / 27.74 / 27.90 arcsec at 1 / 4 / 8 steps). Here every
+sampled extreme that the curve could pass between samples is refined on the bracket of its two
+neighbouring samples, the curve solved there as at the samples: each tooth near to closing first at
+its own position phi_j = a_j - psi (:func:`strainwave.asbuilt.turn.solve_positions`), a ring offset to
+first order as over the turn (:func:`strainwave.asbuilt.turn.offset_closings`). The largest (smallest)
+value is found by :func:`strainwave.meshing.roots.maximise_zoom`, which brackets a kinked extreme as
+well as a smooth one: TE+ is the lower envelope of the teeth's closings, its peaks kinks where one
+tooth hands the first contact on to the next.
+
+Where the curve jumps inside a bracket (a contact jumping over the CS tip corner: a 0.1 mm CS allowance
+on the as-built example read 29.7 arcsec p-p at 2 steps and 110.7 at 4 and 8) there is no extreme to
+refine: after the zoom, the best point's neighbours still differ from it by more than JUMP_RAD. That
+extreme is then the sampled one, and is reported as not refined, with its generator angle.
+
+Which samples are refined: a sampled local extreme k of f (TE, or -TE for a smallest value) can be
+passed in [psi_{k-1}, psi_{k+1}] by at most a quarter of its drop to a neighbour where f is smooth (a
+parabola) and by half of it at a kink; so the local extremes within twice that drop of the sampled
+extreme are refined (RISE_FACTOR). Without an offset fixed to the CS (CS runout, misalignment) the turn repeats
+every CS pitch exactly (WG runout turns with the generator), and one pitch of samples is refined. The teeth solved in a bracket are those that close first at one of its
+samples, and their neighbours.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from strainwave.asbuilt.solver import cs_offset, ideal_output
+from strainwave.asbuilt.turn import Turn, offset_closings, solve_positions, table_body
+from strainwave.meshing.roots import maximise_zoom
+
+#: A refined extreme whose neighbours in the zoom's last bracket still differ from it by more than
+#: this (rad, 0.01 arcsec) lies on a jump of the curve: not refined.
+JUMP_RAD = math.radians(0.01 / 3600)
+#: A sampled local extreme is refined where it lies within this many times its drop to a neighbour of
+#: the sampled extreme (a safe bound on how far the curve passes it between samples: see module doc).
+RISE_FACTOR = 2.0
+#: Samples per bracket and zoom rounds of :func:`maximise_zoom`: 2 / 4**6 of a bracket of two steps,
+#: about 3e-6 rad of generator angle at 4 steps per pitch on the paper's drive.
+ZOOM_POINTS = 9
+ZOOM_ROUNDS = 6
+#: Brackets refined per extreme at the most, BATCH at a time in order of how far they may reach. A
+#: curve that leaves more within reach of its extreme steps by far more than it varies between
+#: samples (it jumps): its extreme is then not refined.
+BATCH = 8
+MAX_BRACKETS = 32
+
+
+@dataclass(frozen=True)
+class Extreme:
+    """One extreme of TE+ or TE- over the turn."""
+
+    value: float        #: rad
+    psi: float          #: generator angle (rad) where it lies
+    jump_psi: float | None = None   #: where the curve jumps in a bracket it may pass the value in
+                                    #: (there the sampled value stands): the extreme is not refined
+
+    @property
+    def refined(self) -> bool:
+        return self.jump_psi is None
+
+
+def _candidates(f, period: int | None) -> tuple[np.ndarray, np.ndarray]:
+    """Sample indices whose local maximum of ``f`` the curve may lift above the sampled maximum
+    between their neighbours, the sampled maximum first, and how far it may reach (``f`` + the bound)."""
+    before, after = np.roll(f, 1), np.roll(f, -1)
+    reach = f + RISE_FACTOR * np.maximum(f - before, f - after)
+    k = np.nonzero((f >= before) & (f >= after) & (reach >= f.max()))[0]
+    if period is not None:
+        k = k[k < period]
+    k = np.concatenate([[int(np.argmax(f[:period]))], k[k != int(np.argmax(f[:period]))]])
+    return k, reach[k]
+
+
+def _curve(gear, drive, errors, pressure_angle, mirror: bool, psi, teeth):
+    """TE at generator angles ``psi`` (n, m), solved over each row's ``teeth`` (n, t): (n, m)."""
+    zr = drive.flexspline_teeth
+    at = np.broadcast_to(psi[:, :, None], psi.shape + (teeth.shape[1],))
+    j = np.broadcast_to(teeth[:, None, :], at.shape)
+    body = 2 * math.pi * j / zr + ideal_output(at, drive)
+    phi = np.mod(body - at + math.pi / 2, math.pi) - math.pi / 2     # the wave repeats every half turn
+    delta, lever, _, _, grad, _, _ = solve_positions(gear, drive, pressure_angle, phi.ravel(), mirror, math.inf)
+    if errors.offsets:
+        turn = body.ravel() - table_body(drive, phi.ravel())
+        delta = offset_closings(delta, lever, grad, turn, cs_offset(errors, at.ravel()), mirror)
+    delta = delta.reshape(at.shape)
+    # TE-: the last to open; TE+: the first to close. NaN where none of the teeth closes (there the
+    # curve is not known: the zoom passes over it, and a neighbour of the extreme found NaN is a jump).
+    first, open_tooth = (np.max, -np.inf) if mirror else (np.min, np.inf)
+    shut = np.isfinite(delta)
+    return np.where(shut.any(axis=-1), first(np.where(shut, delta, open_tooth), axis=-1), np.nan)
+
+
+def extremes(gear, drive, errors, pressure_angle: float, turn: Turn, mirror: bool) -> tuple[Extreme, Extreme]:
+    """(largest, smallest) of TE+ (TE- if ``mirror``) over the turn, refined between samples."""
+    curve, closings = (turn.reverse, turn.minus) if mirror else (turn.drive, turn.plus)
+    steps = turn.psi.size // drive.circular_spline_teeth
+    h = 2 * math.pi / turn.psi.size
+    index = np.arange(curve.size)
+
+    def refine(sense, k):
+        """The zoom on the brackets of samples ``k``: (extreme (rad, times ``sense``), its psi, smooth)."""
+        rows = np.stack([np.roll(index, 1)[k], k, np.roll(index, -1)[k]], axis=1)
+        # The teeth that close first at the bracket's samples and their neighbours (the first contact
+        # passes from a tooth to the next as the wave goes round).
+        first = np.nanargmax(closings[rows], axis=2) if mirror else np.nanargmin(closings[rows], axis=2)
+        teeth = [np.unique(np.mod(row[:, None] + np.arange(-1, 2), drive.flexspline_teeth)) for row in first]
+        width = max(t.size for t in teeth)
+        teeth = np.array([np.resize(t, width) for t in teeth])      # padded with repeats (no extreme moves)
+
+        def value(x, sel):
+            return sense * _curve(gear, drive, errors, pressure_angle, mirror, x, teeth[sel])
+
+        x, fx = maximise_zoom(value, turn.psi[k] - h, turn.psi[k] + h, points=ZOOM_POINTS, rounds=ZOOM_ROUNDS)
+        probe = 2 * h / ((ZOOM_POINTS - 1) / 2) ** ZOOM_ROUNDS
+        side = value(np.stack([x - probe, x + probe], axis=1), np.arange(k.size))
+        return fx, x, np.max(fx[:, None] - side, axis=1) <= JUMP_RAD
+
+    out = []
+    for sense in (1.0, -1.0):
+        f = sense * curve
+        # Without an offset fixed to the CS (runout, misalignment; WG runout turns with the generator)
+        # the turn repeats every CS pitch exactly: one pitch is refined.
+        k, reach = _candidates(f, None if errors.cs_runout or errors.misalignment else steps)
+        fx, x, smooth = refine(sense, k[:1])
+        if not smooth[0]:
+            # The sampled extreme lies at a jump of the curve: it stands, and is not refined.
+            out.append(Extreme(float(curve[k[0]]), float(turn.psi[k[0]]), float(turn.psi[k[0]])))
+            continue
+        top, where, jump = float(fx[0]), float(x[0]), None
+        order = np.argsort(-reach[1:])
+        more, reach_more = k[1:][order], reach[1:][order]
+        done = 0
+        while done < more.size and reach_more[done] >= top:
+            if done >= MAX_BRACKETS:
+                jump = float(turn.psi[more[done]])
+                break
+            batch = slice(done, min(done + BATCH, more.size))
+            fm, xm, sm = refine(sense, more[batch])
+            i = int(np.argmax(np.where(sm, fm, -np.inf)))
+            if sm[i] and fm[i] > top:
+                top, where = float(fm[i]), float(xm[i])
+            # A jump where the curve may pass the extreme found: that extreme is not a refined one.
+            rough = np.nonzero(~sm & (reach_more[batch] >= top))[0]
+            if rough.size and jump is None:
+                jump = float(turn.psi[more[batch][rough[0]]])
+            done = batch.stop
+        out.append(Extreme(sense * top, where, jump))
+    return out[0], out[1]
