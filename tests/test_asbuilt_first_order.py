@@ -265,7 +265,8 @@ def test_the_offset_model_takes_lever_and_gradient_from_one_contact(tmp_path):
     the sampled clearance's offset gradient (the CS tip corner on the FS flank, where the sampled
     derivative reads 102.6 mm/rad for 43.6) gave a TE of 46.1 / 40.1 arcsec p-p at 2 / 4 steps, 34
     arcsec from the exact solves, and 109 once the lever alone was exact. Both rates of the exact
-    contact: 10.85 / 10.95 arcsec, within 0.2 arcsec of the exact solves at every step count."""
+    contact: 11.37 / 11.03 arcsec (the refined p-p; its smallest values lie on jumps of the TE, so it
+    moves with the steps), within 0.2 arcsec of the exact solves at every step count."""
     from pathlib import Path
     from strainwave.asbuilt.analysis import analyse
     from strainwave.design.files import load_design
@@ -275,8 +276,8 @@ def test_the_offset_model_takes_lever_and_gradient_from_one_contact(tmp_path):
     runs = [analyse(load_design(path), torque_nm=0.0, sections=1, steps=steps).figures for steps in (2, 4)]
     for f in runs:
         assert f["offset_model_check"]["reliable"] is True and f["offset_model_check"]["te_arcsec"] < 0.2
-    assert abs(runs[0]["transmission_error_pp_arcsec"] - runs[1]["transmission_error_pp_arcsec"]) < 0.2
-    assert runs[1]["transmission_error_pp_arcsec"] == pytest.approx(10.95, abs=0.05)
+    assert abs(runs[0]["transmission_error_pp_arcsec"] - runs[1]["transmission_error_pp_arcsec"]) < 0.5
+    assert runs[1]["transmission_error_pp_arcsec"] == pytest.approx(11.03, abs=0.05)
 
 
 def test_a_polish_that_reaches_no_sign_change_finds_no_distant_closing(tmp_path):

@@ -60,8 +60,8 @@ def contact_point(gear: Gear, body, psi, offset, mirror: bool, delta, window, ca
 
 
 def contact_rates(gear: Gear, body, psi, offset, mirror: bool, delta, window, carrying=None,
-                  h: float = 1e-7, h_offset: float = 1e-6):
-    """(lever (n,) mm/rad, offset gradient (n, 2)) at each closure ``delta`` (NaN where open), both at
+                  h: float = 1e-7, h_offset: float = 1e-4):
+    """(lever (n,) mm/rad, offset gradient (n, 2, 2)) at each closure ``delta`` (NaN where open), both at
     the contact located on the exact FS outline (:func:`contact_point`; ``carrying``, (n, samples)
     bool, restricts it to the torque-carrying samples).
 
@@ -72,8 +72,14 @@ def contact_rates(gear: Gear, body, psi, offset, mirror: bool, delta, window, ca
     differences of its pose over +-h of output turn); n is taken at ``delta``. At the FS tip corner
     (the CS wall's normal is the normal of contact) it is the corner point's own clearance falling
     over the last h before the closure. The offset gradient is d(clearance of P)/d(FS ring offset),
-    central differences over +-h_offset per axis: the first-order offset model moves the closing by
-    gradient . d / lever, so both rates are of the same contact.
+    one-sided per axis and side, (n, axis, [+, -]), over h_offset: the first-order offset model moves
+    the closing by gradient . d / lever (:func:`strainwave.asbuilt.turn.offset_closings` takes each
+    axis's side from the sign of d), so both rates are of the same contact. One-sided, because at a
+    crease of the CS wall (two envelopes meeting, where P touches both) the clearance is the smaller
+    of two distances and has a kink in the offset: a central difference averages the two sides,
+    which fits neither (y of (-0.331, -0.344) alternating between neighbouring positions on the
+    as-built example near phi 2 deg, 0.3 arcsec of TE); h_offset (0.1 um) is far above the wall's
+    interpolation noise (3e-8 mm, which read 3 % at 1e-6 mm) and far below the offsets modelled.
 
     Why not the derivatives of the flank's sampled clearance (:func:`lever_arm`, and its offset
     derivative as before): where the CS tip corner touches the FS flank the parabola-sharpened
@@ -84,7 +90,7 @@ def contact_rates(gear: Gear, body, psi, offset, mirror: bool, delta, window, ca
     mm/rad. The exact lever beside the sampled offset gradient (as first merged) mixed two contacts
     and took the elliptical cam's TE with 3 um of CS runout from 36.9 to 109 arcsec p-p.
     """
-    lever, grad = np.full(len(body), np.nan), np.full((len(body), 2), np.nan)
+    lever, grad = np.full(len(body), np.nan), np.full((len(body), 2, 2), np.nan)
     ok = np.nonzero(np.isfinite(delta))[0]
     if not ok.size:
         return lever, grad
@@ -101,12 +107,12 @@ def contact_rates(gear: Gear, body, psi, offset, mirror: bool, delta, window, ca
         sub = (b[c], p[c], o[c], mirror)
         rate[c] = (local_clearance(gear, *sub, d[c] - h, at[c]) - local_clearance(gear, *sub, d[c], at[c])) / h
     lever[ok] = rate
+    here = local_clearance(gear, b, p, o, mirror, d, at)
     for axis in (0, 1):
         step = np.zeros((ok.size, 2))
         step[:, axis] = h_offset
-        up = local_clearance(gear, b, p, o + step, mirror, d, at)
-        down = local_clearance(gear, b, p, o - step, mirror, d, at)
-        grad[ok, axis] = (up - down) / (2 * h_offset)
+        grad[ok, axis, 0] = (local_clearance(gear, b, p, o + step, mirror, d, at) - here) / h_offset
+        grad[ok, axis, 1] = (here - local_clearance(gear, b, p, o - step, mirror, d, at)) / h_offset
     return lever, grad
 
 
