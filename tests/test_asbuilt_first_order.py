@@ -221,7 +221,7 @@ def test_offset_check_with_every_tooth_jammed_is_not_measured_and_warns_nothing(
     assert chk["jammed_teeth"] > 0
     line = _offset_check_line({"offset_model_check": {"te_arcsec": None, "tooth_arcsec": None,
                                                       "jammed_teeth": chk["jammed_teeth"], "psi_deg": chk["psi_deg"]}})
-    assert "every tooth jammed radially" in line and "could not be checked" in line and "0.000" not in line
+    assert "no tooth closes in the exact solves" in line and "could not be checked" in line and "0.000" not in line
 
 
 def test_a_cs_thinned_beyond_the_screen_still_has_its_backlash(drive):

@@ -338,7 +338,7 @@ def analyse(design, torque_nm: float | None = None, sections: int = 3, steps: in
     figures["offsets_first_order"] = design.errors.offsets
     if design.errors.offsets:
         chk = check_offsets(_gear(design, pair, w0), design.drive, design.errors, turn)
-        # None where every tooth jammed in the exact solves: nothing to compare (not a zero difference).
+        # None where no tooth closes in the exact solves: nothing to compare (not a zero difference).
         te = _arcsec(chk["te_rad"])
         pp = max(figures["transmission_error_pp_arcsec"], figures["transmission_error_reverse_pp_arcsec"])
         figures["offset_model_check"] = {"te_arcsec": te, "tooth_arcsec": _arcsec(chk["tooth_rad"]),

@@ -324,9 +324,10 @@ def check_offsets(gear: Gear, drive, errors, turn: Turn, count: int = 3) -> dict
     """The first-order offset model against exact closing solves at ``count`` generator angles.
 
     Returns the largest difference (rad) of TE+ and TE- and of any tooth's closing angle, and the
-    angles checked. Teeth the exact solve finds jammed (no sign change: radial interference) are
-    left out of the comparison and counted; where every tooth is jammed there is nothing to compare,
-    and the difference is None (not measured), never a NaN or a zero.
+    angles checked. Teeth the exact solve finds no torque-carrying closing for (``jammed_teeth``: the
+    flank stays open within the search, or touches only radially, as the FS tip jammed in the CS
+    root) are left out of the comparison and counted; where no tooth closes there is nothing to
+    compare, and the difference is None (not measured), never a NaN or a zero.
     """
     zr = drive.flexspline_teeth
     min_lever = RADIAL_LEVER_FRACTION * drive.cs_pitch_radius

@@ -41,11 +41,12 @@ def _offset_check_line(f: dict) -> str:
     c = f["offset_model_check"]
     at = f"exact solves at WG {', '.join(f'{a:.0f}' for a in c['psi_deg'])} deg"
     n = c["jammed_teeth"]
-    jam = f", {n} tooth {'closing' if n == 1 else 'closings'} not found by the exact solve (jammed radially)" if n else ""
+    why = "no torque-carrying closing within the search: the flank stays open, or touches only radially"
+    jam = f", {n} tooth {'closing' if n == 1 else 'closings'} not found by the exact solve ({why})" if n else ""
     if c["te_arcsec"] is None:
-        # Every tooth jammed: nothing to compare, which is not a zero difference.
-        return (f"  runout and misalignment enter to first order (docs/asbuilt.md); {at}: every tooth jammed "
-                f"radially ({c['jammed_teeth']} teeth), so the first-order model could not be checked")
+        # No tooth closes in the exact solves: nothing to compare, which is not a zero difference.
+        return (f"  runout and misalignment enter to first order (docs/asbuilt.md); {at}: no tooth closes in the "
+                f"exact solves ({c['jammed_teeth']} teeth; {why}), so the first-order model could not be checked")
     line = (f"  runout and misalignment enter to first order (docs/asbuilt.md); {at} differ by up to "
             f"{fixed(c['te_arcsec'])} (TE), {fixed(c['tooth_arcsec'])} (any tooth){jam}")
     if not c["reliable"]:
