@@ -255,7 +255,7 @@ def test_an_offset_model_far_from_its_exact_check_is_said_to_be_unreliable(tmp_p
     check = s_tooth["offset_model_check"]
     assert check["reliable"] is False and check["te_arcsec"] > 0.1 * s_tooth["transmission_error_reverse_pp_arcsec"]
     assert "UNRELIABLE" in _offset_check_line(s_tooth)
-    reference = analyse(load_design(examples / "paper-90-as-built.toml"), sections=1, steps=2).figures
+    reference = analyse(load_design(examples / "paper-90-as-built.toml"), torque_nm=0.0, sections=1, steps=2).figures
     assert reference["offset_model_check"]["reliable"] is True
     assert "UNRELIABLE" not in _offset_check_line(reference)
 
