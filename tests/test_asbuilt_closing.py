@@ -7,6 +7,7 @@ centre, so every flank closes later by eps (to first order in w/r) whichever con
 every tooth's backlash grows by t / r_G: the uniform-thinning identity, independent of the solver.
 """
 
+import json
 import math
 from dataclasses import replace
 from pathlib import Path
@@ -123,3 +124,17 @@ def test_a_flank_past_a_radial_touch_closes_where_a_scan_of_its_flank_closes(inv
     assert t.plus[position] * ARCSEC == pytest.approx(hi, abs=1e-3), contact
     eps = THINNING / (2 * d.drive.cs_pitch_radius) * ARCSEC
     assert (t.plus[position] - ideal.table.plus[position]) * ARCSEC == pytest.approx(eps, rel=0.012)
+
+
+def test_the_radial_bound_is_stated_beside_the_tooth_backlash(capsys):
+    """The lever bound that decides which contacts close a flank (RADIAL_LEVER_FRACTION r_G) is an
+    engineering setting behind the smallest tooth backlash: it is in the JSON and on its line."""
+    from strainwave.asbuilt.turn import RADIAL_LEVER_FRACTION
+    from strainwave.cli.main import main
+    assert main(["analyse", "examples/paper-90-involute.toml", "--torque", "0", "--sections", "1", "--steps", "1",
+                 "--json", "-"]) == 0
+    captured = capsys.readouterr()
+    figures = json.loads(captured.out)["figures"]
+    assert figures["radial_lever_limit_mm_per_rad"] == pytest.approx(RADIAL_LEVER_FRACTION * 47.16, rel=1e-12)
+    line = next(ln for ln in captured.err.splitlines() if "smallest tooth backlash" in ln)
+    assert "lever under 9.43 mm/rad = 0.2 r_G are radial" in line

@@ -17,7 +17,7 @@ from strainwave.asbuilt.extremes import JUMP_RAD, extremes
 from strainwave.asbuilt.load import hertz, pair_compliance, root_stress, share
 from strainwave.asbuilt.modify import Pair, major_axis_clearances, modified_pair
 from strainwave.asbuilt.solver import Gear, cs_offset
-from strainwave.asbuilt.turn import Turn, check_offsets, harmonics, solve_table, solve_turn
+from strainwave.asbuilt.turn import RADIAL_LEVER_FRACTION, Turn, check_offsets, harmonics, solve_table, solve_turn
 from strainwave.design.pipeline import evaluate, motion_of
 from strainwave.geometry.tooth_measures import pitch_pressure_angle, root_corner_angle, root_round_radius
 from strainwave.meshing.quarter_wave import meshing
@@ -73,6 +73,9 @@ def turn_figures(turn: Turn, cs_pitch_radius: float, interference_tolerance: flo
         "interference_as_built": bool(overlap > interference_tolerance),
         "interference_tolerance_um": interference_tolerance * 1e3,
         "cs_thickness_allowance_to_clear_um": overlap * 1e3,
+        # The engineering bound behind every closing (turn.RADIAL_LEVER_FRACTION): a contact whose normal
+        # has less lever about the CS axis is radial, carries no torque and closes no flank.
+        "radial_lever_limit_mm_per_rad": RADIAL_LEVER_FRACTION * cs_pitch_radius,
         "backlash_min_arcsec": float(b.min() * ARCSEC),
         "backlash_max_arcsec": float(b.max() * ARCSEC),
         "lost_motion_arcsec": float(b.mean() * ARCSEC),

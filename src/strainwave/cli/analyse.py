@@ -79,7 +79,10 @@ def turn_lines(f: dict, d) -> list[str]:
     if f["tooth_backlash_min_arcsec"] is None:
         lines.append(f"  tooth backlash (both flanks of one tooth): not measured: {f['tooth_backlash_note']}")
     else:
-        lines.append(f"  smallest tooth backlash     {fixed(f['tooth_backlash_min_arcsec'])} (both flanks of one tooth)")
+        from strainwave.asbuilt.turn import RADIAL_LEVER_FRACTION
+        lines.append(f"  smallest tooth backlash     {fixed(f['tooth_backlash_min_arcsec'])} (both flanks of one tooth; "
+                     f"contacts with a lever under {f['radial_lever_limit_mm_per_rad']:.2f} mm/rad = "
+                     f"{RADIAL_LEVER_FRACTION:g} r_G are radial and close no flank)")
     if f["closures_not_polished"]:
         lines.append(f"  {f['closures_not_polished']} closing angles stand at the sampled solve (the clearance jumps "
                      "there: a contact leaving over the CS tip corner), not polished on the exact outline")
