@@ -12,7 +12,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from strainwave.asbuilt.coning import relief_per_face, section_positions
-from strainwave.asbuilt.contacts import position_contacts
+from strainwave.asbuilt.contacts import table_contacts
 from strainwave.asbuilt.extremes import JUMP_RAD, extremes
 from strainwave.asbuilt.load import hertz, pair_compliance, root_stress, share
 from strainwave.asbuilt.modify import Pair, major_axis_clearances, modified_pair
@@ -193,9 +193,10 @@ def _springs(design, pair, gear, table, fs, youngs) -> dict:
     rim = d.rim_thickness if d.rim_thickness is not None else 2 * (fs.root_radius - d.neutral_radius)
     out["rim_thickness"] = rim
     flank = pair.samples.points[: pair.samples.corner_index + 1]
-    for m in np.nonzero(np.isfinite(table.plus))[0]:
-        out["contacts"][m] = position_contacts(pair, gear, table, int(m))
-        for slot, c in enumerate(out["contacts"][m]):
+    closing = np.nonzero(np.isfinite(table.plus))[0]
+    for m, contacts in zip(closing, table_contacts(pair, gear, table, closing)):
+        out["contacts"][m] = contacts
+        for slot, c in enumerate(contacts):
             if c is None:
                 continue
             out["later"][slot, m], out["lever"][slot, m] = c.delta - table.plus[m], c.lever

@@ -20,12 +20,15 @@ left out).
 
 The normal of contact is the FS outline's, and at the FS tip corner (where the FS has none) the CS
 wall's, taken as the gradient of the corner's clearance (CS frame) turned into the tooth frame.
+
+:func:`table_contacts` locates the contacts of all the table's positions at once (the solver's
+functions take arrays of positions); :func:`position_contacts` is one position's.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -58,85 +61,111 @@ class Contact:
     lever: float                #: mm/rad
 
 
-def _corner_normal(pair, state, P) -> np.ndarray:
-    """The CS wall's normal at CS-frame point P (minus the clearance's gradient), in the tooth frame."""
+def _corner_normals(pair, cos, sin, P) -> np.ndarray:
+    """The CS wall's normals at CS-frame points P (n, 2) (minus the clearance's gradient), in the tooth
+    frames turned by Phi, (cos Phi, sin Phi) (n,) each."""
     h = NORMAL_STEP_MM
     steps = np.array([(h, 0.0), (-h, 0.0), (0.0, h), (0.0, -h)])
-    g = solid_clearance(pair.wall, pair.tip_theta, pair.half_pitch, P[None, :] + steps)
-    n_cs = -np.array([g[0] - g[1], g[2] - g[3]])
-    c, s = (float(a[0]) for a in state.rotation)
-    n = np.array([n_cs[0] * c - n_cs[1] * s, n_cs[0] * s + n_cs[1] * c])     # vectors_to_cs inverted
-    return n / math.hypot(*n)
+    g = solid_clearance(pair.wall, pair.tip_theta, pair.half_pitch, P[:, None, :] + steps)
+    n_cs = -np.stack([g[:, 0] - g[:, 1], g[:, 2] - g[:, 3]], axis=-1)
+    # vectors_to_cs inverted
+    n = np.stack([n_cs[:, 0] * cos - n_cs[:, 1] * sin, n_cs[:, 0] * sin + n_cs[:, 1] * cos], axis=-1)
+    return n / np.hypot(*n.T)[:, None]
 
 
-def _geometry(pair, gear, table, m: int, window, delta: float, lever: float) -> Contact:
-    """The contact of table position ``m`` among the FS samples ``window``, the output at ``delta``."""
+def _geometry(pair, gear, table, ms, windows, delta, lever) -> list[Contact]:
+    """The contacts of table positions ``ms`` (n,) among the FS samples ``windows`` (n, k), the output at
+    ``delta`` (n,), with levers ``lever`` (n,)."""
+    if not ms.size:
+        return []
     fs = pair.fs
-    body, psi = table.body[m:m + 1], table.body[m:m + 1] - table.phi[m:m + 1]
-    zero = np.zeros((1, 2))
-    d = np.array([delta])
-    _, part, u = contact_neighbourhood(gear, body, psi, zero, False, d, window[None, :],
-                                       carrying=table.carrying_plus[m:m + 1])
-    seg = (fs.flank + (fs.tip_land,))[int(part[0])]
-    u0 = float(u[0])
-    point, normal = (a[0] for a in seg.point_normal(np.array([u0])))
-    h = 1e-5 * abs(seg.u_end - seg.u_start)
-    p0, pm, pp = (seg.point(np.array([x]))[0] for x in (u0, u0 - h, u0 + h))
-    d1, d2 = (pp - pm) / (2 * h), (pp - 2 * p0 + pm) / h**2
-    kappa_fs = -float(d2 @ normal) / float(d1 @ d1)      # > 0 convex (the centre inside the tooth)
+    segments = fs.flank + (fs.tip_land,)
+    body, psi = table.body[ms], table.body[ms] - table.phi[ms]
+    zero = np.zeros((ms.size, 2))
+    _, part, u = contact_neighbourhood(gear, body, psi, zero, False, delta, windows, carrying=table.carrying_plus[ms])
+    point, normal = np.empty((ms.size, 2)), np.empty((ms.size, 2))
+    kappa_fs, h = np.empty(ms.size), np.empty(ms.size)
+    for k in np.unique(part):
+        sel, seg = part == k, segments[k]
+        point[sel], normal[sel] = seg.point_normal(u[sel])
+        h[sel] = hk = 1e-5 * abs(seg.u_end - seg.u_start)
+        p0, pm, pp = (seg.point(x) for x in (u[sel], u[sel] - hk, u[sel] + hk))
+        d1, d2 = (pp - pm) / (2 * hk), (pp - 2 * p0 + pm) / hk**2
+        # > 0 convex (the centre inside the tooth)
+        kappa_fs[sel] = -(d2 * normal[sel]).sum(axis=1) / (d1 * d1).sum(axis=1)
     st = tooth_state(gear, body + delta, psi, zero, False)
-    P = to_cs(point[None, :], st)[0]
-    th = abs(math.atan2(P[0], P[1]))
-    th = abs((th + pair.half_pitch) % (2 * pair.half_pitch) - pair.half_pitch)
-    span = CURVATURE_ARC_MM / math.hypot(*P)
-    theta = np.linspace(th - span, th + span, 21)
-    W, into_cs = pair.wall.points(theta)
-    # Least-squares circle x^2 + y^2 + D x + E y + F = 0 (Kasa), centre (-D/2, -E/2).
-    A = np.column_stack([W[:, 0], W[:, 1], np.ones(len(W))])
-    D, E, F = np.linalg.lstsq(A, -(W**2).sum(axis=1), rcond=None)[0]
-    centre = np.array([-D / 2, -E / 2])
-    radius = math.sqrt(max(centre @ centre - F, 0.0))
+    P = to_cs(point, st)
+    th = np.abs(np.arctan2(P[:, 0], P[:, 1]))
+    th = np.abs((th + pair.half_pitch) % (2 * pair.half_pitch) - pair.half_pitch)
+    R = np.hypot(P[:, 0], P[:, 1])
+    span = CURVATURE_ARC_MM / R
+    theta = np.linspace(th - span, th + span, 21, axis=1)
+    W, into_cs = (a.reshape(ms.size, 21, 2) for a in pair.wall.points(theta.ravel()))
+    # Least-squares circle x^2 + y^2 + D x + E y + F = 0 (Kasa), centre (-D/2, -E/2), one position at a
+    # time: lstsq does not take stacks, and the fit over so short an arc is too ill-conditioned for
+    # batched normal equations.
+    A = np.concatenate([W, np.ones((ms.size, 21, 1))], axis=2)
+    DEF = np.array([np.linalg.lstsq(a, -(w**2).sum(axis=1), rcond=None)[0] for a, w in zip(A, W)])
+    centre, F = -DEF[:, :2] / 2, DEF[:, 2]
+    radius = np.sqrt(np.maximum((centre**2).sum(axis=1) - F, 0.0))
     # Concave CS (> 0): the centre on the FS side of the wall, against the normal into the CS.
-    kappa_cs = (1.0 if float((centre - W[10]) @ into_cs[10]) < 0 else -1.0) / radius
-    r_tip, t_tip, R = pair.wall.tip_radius, pair.tip_theta, math.hypot(*P)
-    edge = None
-    if seg is fs.flank[-1] and abs(u0 - seg.u_end) < 2 * h:
-        edge = "FS tip corner"
-        normal = _corner_normal(pair, st, P)
-    elif math.hypot(R * math.sin(th) - r_tip * math.sin(t_tip), R * math.cos(th) - r_tip * math.cos(t_tip)) \
-            < CURVATURE_ARC_MM:
-        # Within the fitting arc of the corner: the fit would take wall beyond it, which is no CS material.
-        edge = "CS tip corner"
-    elif np.unique(pair.wall.piece_index(theta[5:16])).size > 1:
-        edge = "CS wall crease"
-    return Contact(float(table.phi[m]), point, normal, seg.name, kappa_fs, kappa_cs, edge, delta, lever)
+    kappa_cs = np.where(((centre - W[:, 10]) * into_cs[:, 10]).sum(axis=1) < 0, 1.0, -1.0) / radius
+    r_tip, t_tip = pair.wall.tip_radius, pair.tip_theta
+    fs_corner = (part == len(fs.flank) - 1) & (np.abs(u - segments[len(fs.flank) - 1].u_end) < 2 * h)
+    # Within the fitting arc of the corner: the fit would take wall beyond it, which is no CS material.
+    cs_corner = np.hypot(R * np.sin(th) - r_tip * math.sin(t_tip), R * np.cos(th) - r_tip * math.cos(t_tip)) \
+        < CURVATURE_ARC_MM
+    pieces = pair.wall.piece_index(theta[:, 5:16])
+    crease = (pieces != pieces[:, :1]).any(axis=1)
+    edge = np.select([fs_corner, cs_corner, crease], ["FS tip corner", "CS tip corner", "CS wall crease"], "")
+    if fs_corner.any():
+        c, s = st.rotation
+        normal[fs_corner] = _corner_normals(pair, c[fs_corner], s[fs_corner], P[fs_corner])
+    return [Contact(float(table.phi[m]), point[i], normal[i], segments[part[i]].name, float(kappa_fs[i]),
+                    float(kappa_cs[i]), str(edge[i]) or None, float(delta[i]), float(lever[i]))
+            for i, m in enumerate(ms)]
+
+
+def table_contacts(pair, gear, table, ms) -> list[tuple[Contact, Contact | None]]:
+    """The first contact of each table position of ``ms`` (closing at table.plus) and the second, if any
+    (module doc), all positions at once; every position of ``ms`` must close."""
+    ms = np.asarray(ms, dtype=int)
+    if not ms.size:
+        return []
+    s = pair.samples
+    last = len(s.points) - 1
+
+    def around(k):
+        return np.clip(k[:, None] + np.arange(-3, 4), 0, last)
+
+    body, psi, zero = table.body[ms], table.body[ms] - table.phi[ms], np.zeros((ms.size, 2))
+    delta, carrying = table.plus[ms], table.carrying_plus[ms]
+    first = _geometry(pair, gear, table, ms, around(table.closest_plus[ms].astype(int)), delta, table.lever_plus[ms])
+    at = np.stack([c.point for c in first])
+    st = tooth_state(gear, body + delta, psi, zero, False).per_point()
+    g = np.where(carrying, solid_clearance(pair.wall, pair.tip_theta, pair.half_pitch, to_cs(s.points, st)), np.inf)
+    off = s.points[None] - at[:, None]
+    apart = np.hypot(off[..., 0], off[..., 1]) >= SECOND_CONTACT_SEPARATION_MM
+    local = (g <= np.roll(g, 1, axis=1)) & (g <= np.roll(g, -1, axis=1)) & apart & np.isfinite(g)
+    rows = np.nonzero(local.any(axis=1))[0]
+    windows = around(np.argmin(np.where(local, g, np.inf), axis=1)[rows])
+    lever = contact_rates(gear, body[rows], psi[rows], zero[rows], False, delta[rows], windows,
+                          carrying=carrying[rows])[0]
+    closes = lever > 0
+    rows, windows, lever = rows[closes], windows[closes], lever[closes]
+    probes = _geometry(pair, gear, table, ms[rows], windows, delta[rows], lever)
+    seconds = [None] * ms.size
+    # A probe within the separation of the first contact is not a second one: the zoom fell back onto it.
+    kept = [(i, p) for i, p in zip(rows, probes) if np.hypot(*(p.point - at[i])) >= SECOND_CONTACT_SEPARATION_MM]
+    if kept:
+        idx = np.array([i for i, _ in kept])
+        gap = local_clearance(gear, body[idx], psi[idx], zero[idx], False, delta[idx],
+                              np.stack([p.point for _, p in kept])[:, None, :])
+        for (i, p), gi in zip(kept, gap):
+            seconds[i] = replace(p, delta=float(delta[i]) + float(gi) / p.lever)
+    return list(zip(first, seconds))
 
 
 def position_contacts(pair, gear, table, m: int) -> tuple[Contact, Contact | None]:
-    """The first contact of table position ``m`` (closing at table.plus[m]) and the second, if any
-    (module doc); ``m`` must close."""
-    s = pair.samples
-    last = len(s.points) - 1
-    k = int(table.closest_plus[m])
-    first = _geometry(pair, gear, table, m, np.clip(k + np.arange(-3, 4), 0, last), float(table.plus[m]),
-                      float(table.lever_plus[m]))
-    body, psi = table.body[m:m + 1], table.body[m:m + 1] - table.phi[m:m + 1]
-    zero, d = np.zeros((1, 2)), table.plus[m:m + 1]
-    carrying = table.carrying_plus[m:m + 1]
-    st = tooth_state(gear, body + d, psi, zero, False)
-    g = np.where(carrying[0], solid_clearance(pair.wall, pair.tip_theta, pair.half_pitch, to_cs(s.points, st)), np.inf)
-    apart = np.hypot(*(s.points - first.point).T) >= SECOND_CONTACT_SEPARATION_MM
-    local = (g <= np.roll(g, 1)) & (g <= np.roll(g, -1)) & apart & np.isfinite(g)
-    if not local.any():
-        return first, None
-    i = int(np.argmin(np.where(local, g, np.inf)))
-    window = np.clip(i + np.arange(-3, 4), 0, last)
-    lever = float(contact_rates(gear, body, psi, zero, False, d, window[None, :], carrying=carrying)[0][0])
-    if not lever > 0:
-        return first, None
-    probe = _geometry(pair, gear, table, m, window, float(d[0]), lever)
-    if math.hypot(*(probe.point - first.point)) < SECOND_CONTACT_SEPARATION_MM:
-        return first, None          # the zoom fell back onto the first contact
-    gap = float(local_clearance(gear, body, psi, zero, False, d, probe.point[None, None, :])[0])
-    return first, Contact(probe.phi, probe.point, probe.normal, probe.part, probe.kappa_fs, probe.kappa_cs,
-                          probe.edge, float(d[0]) + gap / lever, lever)
+    """The first contact of table position ``m`` and the second, if any (:func:`table_contacts`)."""
+    return table_contacts(pair, gear, table, [m])[0]
