@@ -9,7 +9,6 @@ report and the saved file's figures use the full evaluation, like ``strainwave d
 
 from __future__ import annotations
 
-import math
 import re
 import tempfile
 import time
@@ -19,6 +18,7 @@ from pathlib import Path
 
 from strainwave.design.files import Design, design_from_dict
 from strainwave.design.pipeline import evaluate
+from strainwave.design.results import jsonable
 from strainwave.design.suggest import write_design
 from strainwave.errors import DesignError, GeometryError
 from strainwave.web.plotdata import plot_data
@@ -91,18 +91,6 @@ def parse_design_text(text) -> dict:
     return data
 
 
-def _jsonable(value):
-    if isinstance(value, float):
-        return value if math.isfinite(value) else None
-    if isinstance(value, dict):
-        return {str(k): _jsonable(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_jsonable(v) for v in value]
-    if hasattr(value, "item"):
-        return _jsonable(value.item())
-    return value
-
-
 def _check_row(check) -> dict:
     row = check.as_dict()
     row["margin"] = getattr(check, "margin", None)
@@ -117,7 +105,7 @@ def live_view(data, files: FileRule | None = None) -> dict:
     seconds = time.perf_counter() - t0
     d = design.drive
     figures = ev.figures
-    out = _jsonable({
+    out = jsonable({
         "name": design.name,
         "passed": ev.passed,
         "checks": [_check_row(c) for c in ev.checks],
@@ -145,7 +133,7 @@ def gap_sensitivity(data, files: FileRule | None = None) -> dict:
     trust its verdict, but they double an evaluation's time and change no check.
     """
     ev = evaluate(design_of(data, files))
-    return _jsonable({"gap_addendum_outside_mm": ev.figures["gap_addendum_outside_mm"],
+    return jsonable({"gap_addendum_outside_mm": ev.figures["gap_addendum_outside_mm"],
                       "gap_dedendum_outside_mm": ev.figures["gap_dedendum_outside_mm"],
                       "sensitivity": ev.figures["gap_sensitivity"]})
 
