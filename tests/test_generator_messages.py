@@ -144,3 +144,15 @@ def test_cosine_exact_curve_is_built_in_the_material_angle():
     assert lam_polar == pytest.approx(1.00813, abs=1e-5)
     gap = np.max(np.abs(np.abs(z) - np.abs(polar(psi).z)))
     assert gap == pytest.approx(2.95e-3, abs=0.01e-3)
+
+
+def test_a_pointed_cs_tooth_names_the_key_that_sets_w0_for_a_fourier_generator():
+    """w_0 = 0.15 mm from the Fourier coefficients (nominal 0.36) leaves the CS tooth pointed: the error
+    names wave_generator.coefficients, the key that sets w_0 there (it named
+    drive.max_radial_deformation, which a Fourier generator's file must leave out)."""
+    import strainwave as sw
+    from strainwave.errors import DesignError
+    design = sw.load(EXAMPLES / "paper-90-fourier.toml").with_values({"wave_generator.coefficients": [0.1455, 0.0045]})
+    with pytest.raises(DesignError) as err:
+        sw.evaluate(design)
+    assert err.value.key == "wave_generator.coefficients" and "pointed" in err.value.rule

@@ -255,8 +255,11 @@ def _sensitivity_figures(labels, gaps) -> dict:
             for key, g, gc in zip(labels, gaps[0::2], gaps[1::2])}
 
 
-def _cs_tip_theta(wall: CSWall, drive) -> float:
-    """Polar angle (rad) of the CS tip corner: where the wall comes down to the CS tip circle r_aG."""
+def _cs_tip_theta(wall: CSWall, drive, deformation_key: str) -> float:
+    """Polar angle (rad) of the CS tip corner: where the wall comes down to the CS tip circle r_aG.
+
+    ``deformation_key`` is the key that sets w_0 in the design file (the wave generator's
+    ``deformation_key``: a Fourier or measured generator has no drive.max_radial_deformation)."""
     try:
         return wall.theta_at_radius(drive.cs_tip_radius)
     except ValueError:
@@ -270,7 +273,7 @@ def _cs_tip_theta(wall: CSWall, drive) -> float:
             advice = (f"w_0 = {w0:.6g} mm is short of m (Z_G - Z_R)/2 = {nominal:.6g} mm: raise it, or reduce h_n"
                       if w0 < nominal else "reduce h_n")
             raise DesignError(
-                "drive.max_radial_deformation" if w0 < 0.5 * nominal else "drive.working_depth",
+                deformation_key if w0 < 0.5 * nominal else "drive.working_depth",
                 f"the CS wall never comes down to its tip circle r_aG = r_G - h_n/2 = {r_tip:.4f} mm within the "
                 f"CS tooth (it is at {lowest:.4f} mm on the tooth's axis): the CS tooth would be pointed; {advice}"
             ) from None
@@ -281,7 +284,7 @@ def _cs_tip_theta(wall: CSWall, drive) -> float:
                 for a, b in zip(wall.pieces[:-1], wall.pieces[1:])]
         high, low, source = next((h, lo, src) for h, lo, src in ends if lo <= r_tip <= h)
         raise DesignError(
-            "drive.max_radial_deformation",
+            deformation_key,
             f"the CS wall steps from R {high:.4f} to {low:.4f} mm where the {source} envelope ends, past its tip "
             f"circle r_aG = r_G - h_n/2 = {r_tip:.4f} mm: the CS tooth has no flank down to r_aG; w_0 = "
             f"{drive.max_radial_deformation:g} mm against the nominal m (Z_G - Z_R)/2 = "
@@ -307,7 +310,7 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
         wall, tip_theta, cs_fit_error = imported_wall(design.circular_spline, d.cs_tip_radius, d.circular_spline_teeth)
     else:
         wall = assemble_wall(cands, d.cs_tip_radius, math.pi / d.circular_spline_teeth, accuracy.wall_theta_count)
-        tip_theta = _cs_tip_theta(wall, d)
+        tip_theta = _cs_tip_theta(wall, d, design.wave_generator.deformation_key)
     composition = wall_composition(wall, tip_theta)
     samples = zone_samples(_gap_jobs([] if imported else cands), d.cs_tip_radius, d.cs_pitch_radius,
                            accuracy.gap_count)
