@@ -151,4 +151,10 @@ def test_ds_outlines_name_the_ds(ds):
     assert names and all(n.startswith("DS ") for n in names), names
     d = ds.design.drive
     cutter = X.shaper_cutter(ds.wall, ds.cs_tip_theta, d.circular_spline_teeth, d.module, X.CutterOptions(teeth=60))
-    assert X.cutter_outline(cutter, d.mating_spline).title.startswith("DS shaper cutter, 60 teeth")
+    cutter = X.shaper_cutter(ds.wall, ds.cs_tip_theta, d.circular_spline_teeth, d.module, X.CutterOptions(teeth=60),
+                             d.mating_spline)
+    outline = X.cutter_outline(cutter)
+    assert outline.title.startswith("DS shaper cutter, 60 teeth")
+    # Its segments are named from the DS wall they envelope ("cutter (DS wall (FS addendum))").
+    sources = {p.segment.name for p in outline.pieces if "(" in p.segment.name}
+    assert sources and not any("CS" in name for name in sources), sources

@@ -144,9 +144,9 @@ def part_outlines(ev, parts, pitches: int, lead_angle_deg: float, cutter_teeth: 
             outlines[part] = X.hob_axial_outline(ev.rack, math.radians(lead_angle_deg), pitches)
         else:
             options = X.CutterOptions(teeth=cutter_teeth)
-            cutter = X.shaper_cutter(ev.wall, ev.cs_tip_theta, d.circular_spline_teeth, d.module, options)
+            cutter = X.shaper_cutter(ev.wall, ev.cs_tip_theta, d.circular_spline_teeth, d.module, options, spline)
             trip = X.regenerate(cutter, ev.wall, ev.cs_tip_theta, options)
-            outlines[part] = X.cutter_outline(cutter, spline)
+            outlines[part] = X.cutter_outline(cutter)
             report(f"{spline} cutter: {cutter.teeth} teeth, pitch radius {cutter.pitch_radius:.4f} mm, tip radius "
                    f"{cutter.tip_radius:.4f} mm, root radius {cutter.root_radius:.4f} mm, centre distance "
                    f"{cutter.center_distance:.4f} mm"

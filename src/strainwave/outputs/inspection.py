@@ -220,7 +220,7 @@ def _with_cutter(out: dict, ev, cutter_teeth: int | None) -> dict:
         from strainwave.outputs.drawings.cutter import regenerate, shaper_cutter
         from strainwave.outputs.drawings.options import CutterOptions
         options = CutterOptions(teeth=cutter_teeth)
-        cutter = shaper_cutter(ev.wall, ev.cs_tip_theta, zg, m, options)
+        cutter = shaper_cutter(ev.wall, ev.cs_tip_theta, zg, m, options, cs)
         trip = regenerate(cutter, ev.wall, ev.cs_tip_theta, options)
         out[f"{cs} shaper cutter"] = [
             ("teeth z_c", cutter.teeth, "", "stated"),

@@ -39,6 +39,7 @@ class ShaperCutter:
     segments: tuple
     boundary: CSWall
     largest_step: float = 0.0      #: largest step (mm) bridged by a straight span (:func:`_bridged`)
+    spline: str = "CS"             #: what it cuts: "CS", or "DS" for a pancake's dynamic spline
 
     @property
     def tip_radius(self) -> float:
@@ -127,8 +128,9 @@ def _phi_grid(cutter_teeth: int, gear_teeth: int, options: CutterOptions, cs_tur
 
 
 def shaper_cutter(wall: CSWall, tip_theta: float, gear_teeth: int, module: float,
-                  options: CutterOptions = CutterOptions()) -> ShaperCutter:
-    """The shaper cutter with ``options.teeth`` teeth that generates the CS space wall ``wall``.
+                  options: CutterOptions = CutterOptions(), spline: str = "CS") -> ShaperCutter:
+    """The shaper cutter with ``options.teeth`` teeth that generates the CS space wall ``wall``
+    (``spline`` names what it cuts in its segments and title: "DS" for a pancake's dynamic spline).
 
     The cutter is what the CS never occupies as it rolls against it (:func:`cutter_motion`): on each
     ray from the cutter centre its outline is the nearest point of any CS position. That inner
@@ -144,11 +146,11 @@ def shaper_cutter(wall: CSWall, tip_theta: float, gear_teeth: int, module: float
     if not 2 < z < gear_teeth:
         raise DesignError("cutter_teeth", f"must lie between 3 and Z_G - 1 = {gear_teeth - 1}, got {z}")
     rho0 = module * z / 2.0
-    wall_segs = cs_wall_segments(wall, tip_theta)
+    wall_segs = cs_wall_segments(wall, tip_theta, spline)
     # The whole tip land, not its half up to the CS tooth axis: it forms the cutter's root across the
     # cutter space axis, and a half land whose image stops short of that axis hands the last sliver
     # of the outline to the CS tip corner's path (a radial step there on a thin-tipped CS).
-    land = cs_tip_land(wall.tip_radius, tip_theta, gear_teeth)
+    land = cs_tip_land(wall.tip_radius, tip_theta, gear_teeth, spline)
     motion = cutter_motion(gear_teeth, z, module)
     phi = _phi_grid(z, gear_teeth, options, cs_turn=True)
     branches = _envelopes(wall_segs, motion, phi, options.u_spacing, closing=land)
@@ -165,7 +167,8 @@ def shaper_cutter(wall: CSWall, tip_theta: float, gear_teeth: int, module: float
     except GeometryError as e:
         raise DesignError("cutter_teeth", f"{e}: a cutter of {z} teeth (pitch radius {rho0:.4f} mm) does not "
                           "follow this CS wall; give it more teeth") from None
-    return ShaperCutter(z, module, gear_teeth, rho0, module * (gear_teeth - z) / 2.0, tuple(segs), inverse, step)
+    return ShaperCutter(z, module, gear_teeth, rho0, module * (gear_teeth - z) / 2.0, tuple(segs), inverse, step,
+                        spline)
 
 
 #: Steps (mm) in the cutter's assembled outline below this are rounding, and join as they are.
@@ -203,12 +206,11 @@ def _bridged(segs: list) -> tuple[list, float]:
     return out, largest
 
 
-def cutter_outline(cutter: ShaperCutter, spline: str = "CS") -> PartOutline:
-    """All cutter teeth: per tooth, left half space axis to tip, right half tip to space axis; ``spline``
-    names what it cuts ("DS" for a pancake's dynamic spline)."""
+def cutter_outline(cutter: ShaperCutter) -> PartOutline:
+    """All cutter teeth: per tooth, left half space axis to tip, right half tip to space axis."""
     pieces = tuple(Piece(s, "left", mirror=True, reverse=True) for s in reversed(cutter.segments))
     pieces += tuple(Piece(s, "right") for s in cutter.segments)
-    return PartOutline("cutter", f"{spline} shaper cutter, {cutter.teeth} teeth, m = {cutter.module}",
+    return PartOutline("cutter", f"{cutter.spline} shaper cutter, {cutter.teeth} teeth, m = {cutter.module}",
                        "origin cutter centre, +y along tooth 0's axis, tooth k at k 360/z_c deg towards +x", pieces,
                        cutter.teeth, True, turn=2 * math.pi / cutter.teeth, pitch_radius=cutter.pitch_radius)
 
