@@ -127,14 +127,19 @@ def main() -> None:
           f"in a worker thread {thread_ms:.1f} ms wall, {thread_cpu_ms:.1f} ms CPU")
     print(f"every grid refined 4x:             median {refined_ms:.1f} ms wall, {refined_cpu_ms:.1f} ms CPU "
           f"over 3 runs ({refined_cpu_ms / cpu_ms:.1f}x the default's CPU time)")
+    from strainwave.design.results import FIGURE_ACCURACY
+    within = change_mm <= FIGURE_ACCURACY["mm"] and max(change_deg, change_contact) <= FIGURE_ACCURACY["deg"]
     print(f"largest change of a key figure: {change_mm:.2e} mm, {change_deg:.2e} deg "
-          f"(meshing start), contact measure {change_contact:.2e} deg")
+          f"(meshing start), contact measure {change_contact:.2e} deg: "
+          f"{'within' if within else 'BEYOND'} the accuracy the figures are stated to "
+          f"(design.results.FIGURE_ACCURACY: {FIGURE_ACCURACY['mm']:g} mm, {FIGURE_ACCURACY['deg']:g} deg)")
     result = {"median_ms": round(median_ms, 2), "median_cpu_ms": round(cpu_ms, 2),
               "no_sensitivity_median_ms": round(bare_ms, 2), "no_sensitivity_median_cpu_ms": round(bare_cpu_ms, 2),
               "no_sensitivity_thread_median_ms": round(thread_ms, 2),
               "refined_median_ms": round(refined_ms, 2), "refined_median_cpu_ms": round(refined_cpu_ms, 2),
               "max_refined_change_mm": change_mm, "max_refined_change_deg": change_deg,
-              "contact_change_deg": change_contact, "runs": args.runs, "load_average": load}
+              "contact_change_deg": change_contact, "within_figure_accuracy": within, "runs": args.runs,
+              "load_average": load}
     here = str(Path(__file__).resolve().parent.parent / "src")
     if args.compare_allocator:
         both = compare({"default": (here, "thread-default"), "retain": (here, "thread-retain")}, args.runs)

@@ -130,9 +130,9 @@ class Design:
 def _check_tooth(spec: files.Design) -> None:
     """Apply the rules the tooth family's build checks (a rack's tangency and rounds, an FS tooth that
     keeps a tip land on its tip circle) now rather than at :func:`evaluate`, as DesignErrors."""
-    from strainwave.design.pipeline import build_tooth
     try:
-        build_tooth(spec)
+        # The family's own build, as design.pipeline.build_tooth calls it (without loading the pipeline).
+        spec.family.build(spec.tooth, spec.drive, spec.drive.neutral_radius, True)
     except GeometryError:
         pass        # a well-formed design whose geometry fails: evaluate() raises it (docs/api.md)
 

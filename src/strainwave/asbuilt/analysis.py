@@ -17,7 +17,8 @@ from strainwave.asbuilt.extremes import JUMP_RAD, extremes
 from strainwave.asbuilt.load import hertz, pair_compliance, root_stress, share
 from strainwave.asbuilt.modify import Pair, major_axis_clearances, modified_pair
 from strainwave.asbuilt.solver import Gear, cs_offset
-from strainwave.asbuilt.turn import RADIAL_LEVER_FRACTION, Turn, check_offsets, harmonics, solve_table, solve_turn
+from strainwave.asbuilt.turn import (RADIAL_LEVER_FRACTION, Turn, check_offsets, harmonics, solve_table, solve_turn,
+                                     table_index)
 from strainwave.design.pipeline import evaluate, motion_of
 from strainwave.geometry.tooth_measures import pitch_pressure_angle, root_corner_angle, root_round_radius
 from strainwave.meshing.quarter_wave import meshing
@@ -40,8 +41,8 @@ class AsBuilt:
 
 #: The first-order offset model (runout, misalignment) is reliable where its TE differs from exact
 #: closing solves by at most this share of the TE p-p, or by the floor (arcsec): the example's 0.19
-#: of 27.7 passes; the S-tooth's 31 of 21 and an elliptical cam's 34 of 46 (a contact that the offset
-#: moves between features) do not, and their figures are then said to be unreliable.
+#: of 27.7 passes; the S-tooth with the example's errors (63 of 90: contacts on creases and corners,
+#: which the offset moves between features) does not, and its figures are then said to be unreliable.
 OFFSET_MODEL_SHARE = 0.1
 OFFSET_MODEL_FLOOR_ARCSEC = 0.5
 
@@ -187,11 +188,12 @@ def _sections(ev, design, pair, steps, count, main_figures) -> list:
 
 def _springs(design, pair, gear, table, fs, youngs) -> dict:
     """Each closing table position's contacts (asbuilt.contacts: the first, and a second or None) as
-    springs: closing past the table's closing (rad), lever (mm/rad), stiffness (N/mm), all (2, n) with
-    NaN where there is no such contact, and each one's compliance parts (asbuilt.load.pair_compliance)."""
+    springs: the stiffness (N/mm) of both, (2, n); the second's closing past the table's closing (rad)
+    and lever (mm/rad), (n,) (the first's are the turn's own); NaN where there is no such contact; and
+    each one's compliance parts (asbuilt.load.pair_compliance)."""
     ld, d = design.load, design.drive
     n = table.plus.size
-    out = {key: np.full((2, n), np.nan) for key in ("later", "lever", "stiffness")}
+    out = {"stiffness": np.full((2, n), np.nan), "later": np.full(n, np.nan), "lever": np.full(n, np.nan)}
     out["contacts"], out["parts"] = {}, {}
     rim = d.rim_thickness if d.rim_thickness is not None else 2 * (fs.root_radius - d.neutral_radius)
     out["rim_thickness"] = rim
@@ -202,7 +204,8 @@ def _springs(design, pair, gear, table, fs, youngs) -> dict:
         for slot, c in enumerate(contacts):
             if c is None:
                 continue
-            out["later"][slot, m], out["lever"][slot, m] = c.delta - table.plus[m], c.lever
+            if slot:
+                out["later"][m], out["lever"][m] = c.delta - table.plus[m], c.lever
             if ld.tooth_stiffness is not None:
                 out["stiffness"][slot, m] = ld.tooth_stiffness
             else:
@@ -238,14 +241,13 @@ def _load(design, pair, gear, turn: Turn, torque_nm: float, fs) -> dict:
     # contact (the turn's closing and lever, offsets included) and maybe a second, closing later by the
     # table's amount: springs in parallel, shared exactly (load.share).
     z = d.flexspline_teeth
-    steps = turn.psi.size // d.circular_spline_teeth
-    index = np.mod(steps * np.arange(z)[None, :] - np.arange(turn.psi.size)[:, None], steps * z // 2)
+    index = table_index(d, turn.psi.size // d.circular_spline_teeth)
     T = torque_nm * 1e3
     forces, stiff, turns = [], [], []
     for row in range(turn.psi.size):
         i = index[row]
-        s = share(np.concatenate([turn.plus[row], turn.plus[row] + sp["later"][1, i]]),
-                  np.concatenate([turn.lever_plus[row], sp["lever"][1, i]]), sp["stiffness"][:, i].ravel(), T)
+        s = share(np.concatenate([turn.plus[row], turn.plus[row] + sp["later"][i]]),
+                  np.concatenate([turn.lever_plus[row], sp["lever"][i]]), sp["stiffness"][:, i].ravel(), T)
         forces.append(s.force.reshape(2, z))
         stiff.append(s.stiffness)
         turns.append(s.turn)
@@ -262,7 +264,7 @@ def _load(design, pair, gear, turn: Turn, torque_nm: float, fs) -> dict:
     peak = contacts[slot]
     peak_load = float(tooth[row, j])
     lever = float(turn.lever_plus[row][j])
-    torque_share = float(forces[row, 0, j]) * lever + float(forces[row, 1, j]) * float(np.nan_to_num(sp["lever"][1, m]))
+    torque_share = float(forces[row, 0, j]) * lever + float(forces[row, 1, j]) * float(np.nan_to_num(sp["lever"][m]))
     out.update({
         "tooth_stiffness_source": source,
         # A range, each loaded contact's own (a tooth touching at two points has two springs).

@@ -151,7 +151,7 @@ def polish(gear: Gear, body, psi, offset, mirror: bool, delta, closest, lever, c
 
 
 def torque_closing_angles(gear: Gear, body, psi, offset, mirror: bool, start, slope, min_lever: float,
-                          window=None):
+                          window=None, carrying=None):
     """Closing angles of the flanks' torque-carrying contacts: (delta, closest sample, carrying samples,
     lever arm at the closing).
 
@@ -164,9 +164,11 @@ def torque_closing_angles(gear: Gear, body, psi, offset, mirror: bool, start, sl
     in between: a sample that carries at one of SPAN_SAMPLES angles there and is inside the CS at
     the first closing joins, and the pair is solved once more with them. A closing whose lever arm
     is still below ``min_lever`` (a sample with a lever only at a kink of its clearance, radial on
-    either side) carries no torque: NaN, no closing.
+    either side) carries no torque: NaN, no closing. ``carrying`` may give :func:`carrying_points` at
+    ``start`` already (it is updated in place).
     """
-    carrying = carrying_points(gear, body, psi, offset, mirror, start, min_lever)
+    if carrying is None:
+        carrying = carrying_points(gear, body, psi, offset, mirror, start, min_lever)
     delta, closest = closing_angles(gear, body, psi, offset, mirror, start, slope, window, carrying)
     ok = np.nonzero(np.isfinite(delta))[0]
     # Only a pair with a left-out sample inside the CS at the first closing can have one join.
@@ -250,7 +252,7 @@ def solve_positions(gear: Gear, drive, pressure_angle: float, phi, mirror: bool,
     if near.size:
         guess = np.full(near.size, lever_estimate(drive, pressure_angle))
         d, k, c, lever[near] = torque_closing_angles(gear, body[near], psi[near], offset[near], mirror, zero[near],
-                                                     guess, min_lever, window)
+                                                     guess, min_lever, window, carrying[near])
         carrying[near] = c
         closest[near] = k
         delta[near], unpolished = polish(gear, body[near], psi[near], offset[near], mirror, d, k, lever[near], c)
@@ -284,12 +286,20 @@ def offset_closings(delta, lever, gradient, turn, d, mirror: bool):
     return delta - shift if mirror else delta + shift
 
 
+def table_index(drive, steps: int) -> np.ndarray:
+    """(K, Z_R) table entry of tooth j at generator step k of a turn: steps j - k, modulo the table's
+    steps Z_R / 2 positions (the wave repeats every half turn)."""
+    k = np.arange(steps * drive.circular_spline_teeth)
+    j = np.arange(drive.flexspline_teeth)
+    return np.mod(steps * j[None, :] - k[:, None], steps * drive.flexspline_teeth // 2)
+
+
 def solve_turn(gear: Gear, drive, errors, table: Table, steps: int, engaged_clearance: float) -> Turn:
     zr, zg = drive.flexspline_teeth, drive.circular_spline_teeth
     k = np.arange(steps * zg)
     psi = 2 * math.pi * k / (steps * zg)
     j = np.arange(zr)
-    index = np.mod(steps * j[None, :] - k[:, None], steps * zr // 2)     # (K, Z_R) into the table
+    index = table_index(drive, steps)
     plus, minus = table.plus[index], table.minus[index]
     lever_p, lever_m = table.lever_plus[index], table.lever_minus[index]
     if errors.offsets:

@@ -106,7 +106,7 @@ def register(subparsers) -> None:
     p.set_defaults(func=_cmd_export)
 
 
-def _targets(args, parts, spline: str = "circular") -> list[tuple[Path, tuple]]:
+def _targets(args, parts, spline: str = "CS") -> list[tuple[Path, tuple]]:
     """(path, parts in it) for every file to write."""
     if args.out.suffix.lower() in {f".{f}" for f in FORMATS}:
         if args.out.suffix.lower() != f".{args.format}":
@@ -118,10 +118,10 @@ def _targets(args, parts, spline: str = "circular") -> list[tuple[Path, tuple]]:
 
 
 def file_stem(part: str, spline: str) -> str:
-    """The file name (without suffix) of ``part`` in an export folder: on ``--spline dynamic`` the
-    pancake's DS and its cutter are ``ds`` and ``ds-cutter``, so that they sit beside the CS's files
-    instead of taking their names."""
-    if spline == "dynamic" and part in ("cs", "cutter"):
+    """The file name (without suffix) of ``part`` in an export folder, ``spline`` the design's mating
+    spline (Drive.mating_spline): a pancake's DS and its cutter (``--spline dynamic``) are ``ds`` and
+    ``ds-cutter``, so that they sit beside the CS's files instead of taking their names."""
+    if spline == "DS" and part in ("cs", "cutter"):
         return "ds" if part == "cs" else "ds-cutter"
     return part
 
@@ -245,7 +245,7 @@ def _cmd_export(args) -> int:
     parts = parts_of(design, args.part)
     check_export_options(design, parts, args.format, args.chord_tolerance, args.spacing, args.teeth, args.pitches,
                          args.lead_angle_deg, args.cutter_teeth)
-    targets = _targets(args, parts, args.spline)
+    targets = _targets(args, parts, design.drive.mating_spline)
     for path, _ in targets:
         check_writable(path, args.force, create_folder=True)
     ev = evaluate(design, sensitivity=False)

@@ -170,7 +170,11 @@ def even_parameters(u: Array, points: Array, spacing: float, minimum: int = 3) -
     return np.interp(np.linspace(0.0, arc[-1], n), arc, u)
 
 
-def even_samples(segment, spacing: float, minimum: int = 3, probes: int = 513) -> Array:
+#: Probe points per curve from which even arc-length samples are taken (:func:`even_samples`).
+EVEN_PROBES = 513
+
+
+def even_samples(segment, spacing: float, minimum: int = 3, probes: int = EVEN_PROBES) -> Array:
     """Parameters of ``segment`` about ``spacing`` mm apart in arc length (:func:`even_parameters` on
     ``probes`` points), ends included."""
     u = sample(segment, probes)

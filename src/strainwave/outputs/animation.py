@@ -23,7 +23,6 @@ from matplotlib.animation import FFMpegWriter, PillowWriter
 from strainwave.outputs.exports_csv import cs_points, fs_points
 from strainwave.outputs.figure_common import (CS_COLOUR, FS_OUTLINE_COLOUR, LABEL_BOX, chain_outline, new_figure,
                                               place_rows, states_at, tooth_frame_rows, turn_rows)
-from strainwave.outputs.spline_names import mating_names
 
 #: Frames over one turn: 4 deg steps keep a GIF of the example near a megabyte.
 DEFAULT_FRAMES = 90
@@ -85,7 +84,7 @@ def meshing_animation(ev, path: Path, frames: int = DEFAULT_FRAMES, neighbours: 
     ax.set_xlabel("$x_g$ (mm)")
     ax.set_ylabel("$y_g$ (mm)")
     fs_lines = [ax.plot([], [], color=FS_OUTLINE_COLOUR, lw=1.4)[0] for _ in fs_ks]
-    ax.plot([], [], color=CS_COLOUR, lw=1.6, label=f"{mating_names(d).abbreviation} (held still)")
+    ax.plot([], [], color=CS_COLOUR, lw=1.6, label=f"{d.mating_spline} (held still)")
     ax.plot([], [], color=FS_OUTLINE_COLOUR, lw=1.4, label="FS teeth")
     ax.legend(loc="upper right", bbox_to_anchor=(1.0, -0.1), fontsize=7, ncols=2, frameon=False)
     title = ax.set_title("")

@@ -29,7 +29,7 @@ import numpy as np
 from strainwave.design.results import FIGURE_ACCURACY, evaluation_dict, jsonable
 from strainwave.outputs.exports_csv import cs_points, fs_points
 from strainwave.outputs.figure_common import new_figure
-from strainwave.outputs.spline_names import CIRCULAR, mating_names
+from strainwave.outputs.spline_names import CIRCULAR
 
 #: (figure key, label, unit, which is best: +1 the largest, -1 the smallest, 0 none); "{cs}" is the
 #: mating spline (:func:`splines_named`).
@@ -50,7 +50,7 @@ ROWS = (
 def splines_named(evs) -> str:
     """The mating splines of ``evs`` as a row or title names them: "CS", or "CS / DS" where a column is
     a pancake's dynamic spline."""
-    names = dict.fromkeys(mating_names(ev.design.drive).abbreviation for ev in evs)
+    names = dict.fromkeys(ev.design.drive.mating_spline for ev in evs)
     return " / ".join(sorted(names, key=lambda n: n != CIRCULAR.abbreviation))
 
 
@@ -162,7 +162,7 @@ def profiles_figure(evs):
         cs_xy = np.stack([cs[:, 0], np.hypot(cs[:, 0], cs[:, 1]) - d.cs_pitch_radius], -1)
         c = colours[k % len(colours)]
         ax.plot(*fs_xy.T, color=c, lw=1.4, label=f"{ev.design.name}: FS tooth")
-        ax.plot(*cs_xy.T, color=c, lw=1.0, ls="--", label=f"{ev.design.name}: {mating_names(d).abbreviation} space")
+        ax.plot(*cs_xy.T, color=c, lw=1.0, ls="--", label=f"{ev.design.name}: {d.mating_spline} space")
     ax.axhline(0.0, color="k", lw=0.6, ls="-.")
     ax.set_aspect("equal")
     ax.set_xlabel("x along the pitch circle from the tooth axis (mm)")

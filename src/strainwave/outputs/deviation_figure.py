@@ -17,7 +17,6 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from strainwave.outputs.figure_common import CS_COLOUR, PART_COLOURS, new_figure
-from strainwave.outputs.spline_names import mating_names
 
 UM = 1e3
 
@@ -36,7 +35,7 @@ def deviation_figure(ev) -> Figure:
     fig = new_figure(12.0, 6.2)
     ax_gap, ax_cl = fig.subplots(1, 2)
     d = ev.design.drive
-    cs_name = mating_names(d).abbreviation
+    cs_name = d.mating_spline
     gap = ev.gap
     if gap.theta.size:
         s, c = np.sin(gap.theta), np.cos(gap.theta)

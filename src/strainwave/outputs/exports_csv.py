@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from strainwave.geometry.curves import even_parameters, even_samples
+from strainwave.geometry.curves import EVEN_PROBES, even_parameters, even_samples
 from strainwave.outputs.paths import check_writable
 
 
@@ -63,8 +63,8 @@ def cs_points(ev, spacing: float = 0.002):
              if min(p.theta_end, tip_theta) > p.theta_start]
     # Every piece's length probe in one call on the wall, then every piece's samples in another (the
     # wall's curve is evaluated point by point: the same values as one call per piece).
-    thetas = [np.linspace(a, b, 513) for a, b, _ in spans]
-    probe = wall.points(np.concatenate(thetas))[0].reshape(-1, 513, 2)
+    thetas = [np.linspace(a, b, EVEN_PROBES) for a, b, _ in spans]
+    probe = wall.points(np.concatenate(thetas))[0].reshape(-1, EVEN_PROBES, 2)
     at = [even_parameters(t, pts, spacing) for t, pts in zip(thetas, probe)]
     counts = [t.size for t in at]
     p, into_cs = wall.points(np.concatenate(at))

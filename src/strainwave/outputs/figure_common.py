@@ -14,7 +14,6 @@ from matplotlib.figure import Figure
 from strainwave.drive.kinematics import to_cs
 from strainwave.geometry.curves import rotate
 from strainwave.geometry.generation import FS_PART
-from strainwave.outputs.spline_names import mating_names
 
 #: One colour per FS part; a rack segment takes the colour of the FS part it generates (FS_PART),
 #: a CS stretch that of the FS part that forms it, so one colour follows a profile part through
@@ -55,7 +54,7 @@ def part_colour(part: str) -> str:
 def spline_labels(drive) -> dict:
     """Legend names of the mating spline's own parts (its tip land) where it is not the CS: a
     pancake's dynamic spline is drawn from the same rows, whose names say CS."""
-    cs_name = mating_names(drive).abbreviation
+    cs_name = drive.mating_spline
     return {} if cs_name == "CS" else {"CS tip land": f"{cs_name} tip land"}
 
 

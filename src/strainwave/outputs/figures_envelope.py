@@ -13,7 +13,6 @@ from strainwave.outputs.exports_csv import cs_points, fs_points
 from strainwave.outputs.figure_common import (CS_COLOUR, LABEL_BOX, PART_COLOURS, POSITION_COLOUR, UM, chain_outline,
                                               change_label, circle_arc, merged_handles, new_figure, part_colour,
                                               place_rows, plot_rows, spline_labels, states_at, tooth_frame_rows)
-from strainwave.outputs.spline_names import mating_names
 
 
 # --------------------------------------------------------------------------------------- Fig. 5
@@ -24,7 +23,7 @@ def envelope_figure(ev, position_step_deg: float = 3.0) -> Figure:
     The CS profile is the outer boundary of the swept region (docs/readings.md, "CS profile"); branches
     inside it are the inside envelopes, cut away.
     """
-    cs_name = mating_names(ev.design.drive).abbreviation
+    cs_name = ev.design.drive.mating_spline
     fs_tooth = tooth_frame_rows(fs_points(ev.fs), ev.fs.neutral_radius)
     fig = new_figure(12.0, 6.8)
     ax, ax_zoom = fig.subplots(1, 2, width_ratios=[1.25, 1])
@@ -100,7 +99,7 @@ def double_envelope_figure(ev) -> Figure:
     """
     gap = ev.gap
     d = ev.design.drive
-    cs_name = mating_names(d).abbreviation
+    cs_name = d.mating_spline
     fig = new_figure(12.0, 5.8)
     checks = {c.id: c for c in ev.checks}
     judged = all(checks[k].applicable for k in ("ea_contains_ed", "double_envelope_gap") if k in checks)
@@ -213,7 +212,7 @@ def composition_figure(ev) -> Figure:
     """The CS profile coloured by the FS part that forms it, and the phi at which each point is formed."""
     cs = cs_points(ev)
     d = ev.design.drive
-    cs_name = mating_names(d).abbreviation
+    cs_name = d.mating_spline
     fig = new_figure(12.0, 6.0)
     ax, ax_phi = fig.subplots(1, 2)
     plot_rows(ax, cs, "cs", width=2.5, labels=spline_labels(d))

@@ -14,7 +14,6 @@ from strainwave.outputs.exports_csv import cs_points, fs_points
 from strainwave.outputs.figure_common import (CS_COLOUR, FS_OUTLINE_COLOUR, LABEL_BOX, PART_COLOURS, UM, chain_outline,
                                               circle_arc, merged_handles, new_figure, part_colour, place_rows,
                                               plot_rows, states_at, tooth_frame_rows, turn_rows)
-from strainwave.outputs.spline_names import mating_names
 from strainwave.text import fixed
 
 
@@ -35,7 +34,7 @@ def quarter_meshing_figure(ev, phi: float = 0.0, zoom_deg: tuple | None = None) 
     nearest ``zoom_deg`` (default: the major axis, inside the second contact zone, the meshing start).
     """
     ks, zr, zg = _tooth_numbers(ev)
-    cs_name = mating_names(ev.design.drive).abbreviation
+    cs_name = ev.design.drive.mating_spline
     fs_tooth = tooth_frame_rows(fs_points(ev.fs), ev.fs.neutral_radius)
     cs = cs_points(ev)
     fs_phi = phi + 2 * math.pi * ks / zr
@@ -115,7 +114,7 @@ def relative_position_figure(ev) -> Figure:
     fs_tooth = tooth_frame_rows(fs_points(ev.fs), ev.fs.neutral_radius)
     cs = cs_points(ev)
     d = ev.design.drive
-    cs_name = mating_names(d).abbreviation
+    cs_name = d.mating_spline
     fig = new_figure(12.0, 5.2)
     axes = np.atleast_1d(fig.subplots(1, len(phis)))
     r_root = float(ev.wall.radius(0.0))
@@ -180,7 +179,7 @@ def clearance_figure(ev) -> Figure:
     ax_zoom.set_title("zoom near contact")
     ax_zoom.set_xlabel("wave-generator angle φ of the FS tooth (deg)")
     ax_zoom.set_xlim(0.0, 90.0)
-    fig.suptitle(f"Clearance between the FS tooth and the {mating_names(ev.design.drive).abbreviation} "
+    fig.suptitle(f"Clearance between the FS tooth and the {ev.design.drive.mating_spline} "
                  "along the quarter wave")
     return fig
 

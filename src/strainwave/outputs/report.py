@@ -79,7 +79,7 @@ CAPTIONS = {
 
 def glossary(drive) -> tuple:
     """The report's terms, the mating spline's named as the drive's (a pancake's DS on the CS's radii)."""
-    s = mating_names(drive).abbreviation
+    s = drive.mating_spline
     dynamic = s == DYNAMIC.abbreviation
     placed = " (the CS's: the DS is placed radially as the CS)" if dynamic else ""
     return (
@@ -99,7 +99,7 @@ def glossary(drive) -> tuple:
 
 def _cs(ev) -> str:
     """The abbreviation of ``ev``'s mating spline: "CS", or "DS" for a pancake's dynamic spline."""
-    return mating_names(ev.design.drive).abbreviation
+    return ev.design.drive.mating_spline
 
 
 STYLE = """

@@ -168,7 +168,7 @@ def robustness_table(ev) -> str:
 
 def key_figures(ev) -> str:
     f = ev.figures
-    cs = mating_names(ev.design.drive).abbreviation
+    cs = ev.design.drive.mating_spline
     rows = []
     for key, label, unit in FIGURE_LABELS:
         if key in f:
@@ -245,7 +245,7 @@ def inputs(ev) -> str:
 
 def derived(ev) -> str:
     dr = ev.design.drive
-    cs = mating_names(dr).abbreviation
+    cs = dr.mating_spline
     radii = [("FS reference radius r2 = m Z_R / 2", num(dr.fs_pitch_radius), "mm"),
              ("FS tip radius r_aR = r2 + h_n / 2", num(dr.fs_tip_radius), "mm"),
              (f"{cs} reference radius r_G = m Z_G / 2", num(dr.cs_pitch_radius), "mm"),

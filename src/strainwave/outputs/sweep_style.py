@@ -28,11 +28,10 @@ FLAT_RELATIVE = 1e-6
 
 
 def figure(width: float, height: float):
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-    fig = Figure(figsize=(width, height), layout="constrained")
-    FigureCanvasAgg(fig)
-    return fig
+    """:func:`strainwave.outputs.figure_common.new_figure`, imported when a map is drawn (matplotlib is
+    not loaded for a sweep's text summary)."""
+    from strainwave.outputs.figure_common import new_figure
+    return new_figure(width, height)
 
 
 def shown(values: np.ndarray, unit: str) -> tuple[np.ndarray, str]:
