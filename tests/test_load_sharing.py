@@ -213,3 +213,20 @@ def test_the_contact_shares_add_up_to_the_torque(s_tooth, cam_um, two_point_teet
     # Without the cam error 14 teeth touch at two points at psi 0 (the S-tooth's FS tip and the CS tip
     # corner low on the FS flank, 1.4e6 N/mm against 5.5e4), with it none there (at most 2 over the turn).
     assert np.count_nonzero(second) == two_point_teeth
+
+
+def test_a_second_contact_is_never_radial():
+    """A flank's second contact obeys the turn's radial bound (RADIAL_LEVER_FRACTION r_G), as its first
+    contact does: on the as-built example 14 second contacts had a lever under 9.43 mm/rad (down to
+    0.0007, FS tip-land touches closing 20-37 rad away) and stood as springs."""
+    from strainwave.asbuilt.analysis import _springs
+    from strainwave.asbuilt.turn import RADIAL_LEVER_FRACTION
+    design = load_design("examples/paper-90-as-built.toml")
+    result = analyse(design, sections=1, steps=4)
+    w0 = design.drive.max_radial_deformation + design.errors.cam_amplitude
+    gear = _gear(design, result.pair, w0)
+    springs = _springs(design, result.pair, gear, result.turn.table, result.pair.fs,
+                       design.material.youngs_modulus)
+    second = springs["lever"][np.isfinite(springs["lever"])]
+    assert second.size > 50
+    assert second.min() >= RADIAL_LEVER_FRACTION * design.drive.cs_pitch_radius

@@ -199,7 +199,8 @@ def _springs(design, pair, gear, table, fs, youngs) -> dict:
     out["rim_thickness"] = rim
     flank = pair.samples.points[: pair.samples.corner_index + 1]
     closing = np.nonzero(np.isfinite(table.plus))[0]
-    for m, contacts in zip(closing, table_contacts(pair, gear, table, closing)):
+    min_lever = RADIAL_LEVER_FRACTION * d.cs_pitch_radius
+    for m, contacts in zip(closing, table_contacts(pair, gear, table, closing, min_lever)):
         out["contacts"][m] = contacts
         for slot, c in enumerate(contacts):
             if c is None:

@@ -126,9 +126,11 @@ def _geometry(pair, gear, table, ms, windows, delta, lever) -> list[Contact]:
             for i, m in enumerate(ms)]
 
 
-def table_contacts(pair, gear, table, ms) -> list[tuple[Contact, Contact | None]]:
+def table_contacts(pair, gear, table, ms, min_lever: float = 0.0) -> list[tuple[Contact, Contact | None]]:
     """The first contact of each table position of ``ms`` (closing at table.plus) and the second, if any
-    (module doc), all positions at once; every position of ``ms`` must close."""
+    (module doc), all positions at once; every position of ``ms`` must close. A second contact whose
+    lever is below ``min_lever`` (mm/rad; the turn's radial bound, turn.RADIAL_LEVER_FRACTION r_G) is
+    radial, as for the first contacts: it carries no torque and is none."""
     ms = np.asarray(ms, dtype=int)
     if not ms.size:
         return []
@@ -151,7 +153,7 @@ def table_contacts(pair, gear, table, ms) -> list[tuple[Contact, Contact | None]
     windows = around(np.argmin(np.where(local, g, np.inf), axis=1)[rows])
     lever = contact_rates(gear, body[rows], psi[rows], zero[rows], False, delta[rows], windows,
                           carrying=carrying[rows])[0]
-    closes = lever > 0
+    closes = (lever > 0) & (lever >= min_lever)
     rows, windows, lever = rows[closes], windows[closes], lever[closes]
     probes = _geometry(pair, gear, table, ms[rows], windows, delta[rows], lever)
     seconds = [None] * ms.size
@@ -166,6 +168,6 @@ def table_contacts(pair, gear, table, ms) -> list[tuple[Contact, Contact | None]
     return list(zip(first, seconds))
 
 
-def position_contacts(pair, gear, table, m: int) -> tuple[Contact, Contact | None]:
+def position_contacts(pair, gear, table, m: int, min_lever: float = 0.0) -> tuple[Contact, Contact | None]:
     """The first contact of table position ``m`` and the second, if any (:func:`table_contacts`)."""
-    return table_contacts(pair, gear, table, [m])[0]
+    return table_contacts(pair, gear, table, [m], min_lever)[0]
