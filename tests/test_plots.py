@@ -269,3 +269,16 @@ def test_plots_of_a_dynamic_spline_say_the_cs_is_the_ds(tmp_path, capsys):
     assert main(["plot", str(pancake), "--spline", "dynamic", "--out", str(tmp_path)]) == 0
     assert "is the DS" in (tmp_path / "fig5_envelopes.svg").read_text()
     assert "is the DS" not in (tmp_path / "fig1_rack.svg").read_text()        # no mating spline drawn there
+
+
+def test_a_sensitivity_run_that_finds_no_gap_is_ill_conditioned():
+    """A +-0.1 % run whose gap is NaN (E_A or E_D out of the zone) was dropped by max() and the heading
+    could read "well-conditioned (moved by up to 0 %)"; it is the worst case."""
+    from types import SimpleNamespace
+    from strainwave.outputs.figures_envelope import sensitivity_heading
+    gap = SimpleNamespace(addendum_outside=0.0005, dedendum_outside=0.0002)
+    runs = {"r-": {"gap_addendum_outside_mm": float("nan"), "gap_dedendum_outside_mm": 0.0002},
+            "r+": {"gap_addendum_outside_mm": 0.00051, "gap_dedendum_outside_mm": 0.0002}}
+    assert sensitivity_heading(gap, runs).startswith("ill-conditioned (a ±0.1 % run finds no gap)")
+    runs["r-"]["gap_addendum_outside_mm"] = 0.00049
+    assert sensitivity_heading(gap, runs).startswith("well-conditioned (moved by up to 2 %)")

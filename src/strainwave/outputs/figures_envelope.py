@@ -196,13 +196,20 @@ ILL_CONDITIONED_SHARE = 0.25
 def sensitivity_heading(gap, sensitivity: dict) -> str:
     """The heading of Fig. 6's sensitivity box: whether the ±0.1 % runs move the gaps by more than
     :data:`ILL_CONDITIONED_SHARE` of their size (the paper's example: 0.57 um to 0.3-1.2 um), or not
-    (a gap of 43 um moved by under 1 um)."""
+    (a gap of 43 um moved by under 1 um). A run that finds no gap where the design has one (NaN: E_A or
+    E_D no longer reaches the addendum zone) is the worst case, ill-conditioned, not a run that moved
+    nothing."""
     if not sensitivity:
         return "no sensitivity runs (out / in, µm)"
     moved = 0.0
     for nominal, key in ((gap.addendum_outside, "gap_addendum_outside_mm"), (gap.dedendum_outside, "gap_dedendum_outside_mm")):
+        if not math.isfinite(nominal):
+            continue                    # no gap of this kind to move
+        runs = [g[key] for g in sensitivity.values()]
+        if not all(math.isfinite(v) for v in runs):
+            return "ill-conditioned (a ±0.1 % run finds no gap); with ±0.1 % of (out / in, µm):"
         scale = max(abs(nominal), 1e-4)
-        moved = max(moved, max(abs(g[key] - nominal) / scale for g in sensitivity.values()))
+        moved = max(moved, max(abs(v - nominal) / scale for v in runs))
     state = "ill-conditioned" if moved > ILL_CONDITIONED_SHARE else "well-conditioned"
     return f"{state} (moved by up to {100 * moved:.0f} %); with ±0.1 % of (out / in, µm):"
 
