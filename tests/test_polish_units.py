@@ -37,3 +37,14 @@ def test_the_summary_writes_um_throughout(example):
 def test_the_root_clearance_warning_of_the_ds_names_the_ds(ds):
     (root,) = [w for w in ds.warnings if w.startswith("Root clearance")]
     assert "the DS root is where the FS tip reaches" in root and "CS" not in root and "µ" not in root
+
+
+def test_a_run_that_loses_the_gap_makes_the_addendum_contact_fragile():
+    """A +-0.1 % run whose E_A no longer reaches the zone (NaN) is the worst case of the fragile-contact
+    warning; it gave no warning at all."""
+    from strainwave.design.advice import fragile_addendum_contact
+    runs = {"r-": {"gap_addendum_outside_mm": float("nan")}, "r+": {"gap_addendum_outside_mm": 0.00055}}
+    warning, = fragile_addendum_contact(0.000573, runs, 62.6)
+    assert "0.573 um" in warning and "leaves no double envelope in the addendum zone" in warning
+    runs["r-"]["gap_addendum_outside_mm"] = 0.00054
+    assert fragile_addendum_contact(0.000573, runs, 62.6) == []

@@ -54,15 +54,20 @@ def root_clearance_warning(cs_root_radius: float, drive) -> list[str]:
 def fragile_addendum_contact(addendum_outside: float, sensitivity: dict, meshing_start_deg: float) -> list[str]:
     """The contact the FS addendum's envelope makes exists only where E_A stands outside E_D; when a
     0.1 % change of r or w0 takes half of that lead or more, micrometre changes of the motion can bury
-    E_A under E_D."""
+    E_A under E_D. A run that finds no gap (NaN: E_A no longer reaches the addendum zone) is the worst
+    case, not a reason to say nothing."""
     runs = [g["gap_addendum_outside_mm"] for g in sensitivity.values()]
-    if not (runs and addendum_outside > 0 and all(math.isfinite(v) for v in runs)):
+    if not (runs and addendum_outside > 0):
         return []
-    worst = min(runs)
-    if addendum_outside - worst < 0.5 * addendum_outside:
-        return []
+    if all(math.isfinite(v) for v in runs):
+        worst = min(runs)
+        if addendum_outside - worst < 0.5 * addendum_outside:
+            return []
+        brings = f"brings that to {worst * 1e3:.3f} um"
+    else:
+        brings = "leaves no double envelope in the addendum zone"
     return [f"The FS addendum's contact hangs on E_A standing outside E_D by {addendum_outside * 1e3:.3f} um; a 0.1 % "
-            f"change of r or w0 brings that to {worst * 1e3:.3f} um, so the meshing start ({meshing_start_deg:.2f} deg) "
+            f"change of r or w0 {brings}, so the meshing start ({meshing_start_deg:.2f} deg) "
             "and the contact share may collapse under micrometre changes of the motion or the profiles "
             "(docs/readings.md, the exact reading of the paper's ring)."]
 
