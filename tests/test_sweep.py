@@ -447,3 +447,48 @@ def test_end_warnings_build_every_tooth_family():
     assert end_warnings(make_spec(base, ["wave_generator.beta_deg=20:30:3"])) == []
     pointed = end_warnings(make_spec(base, ["rack.shape_factor=1:5:3"]))
     assert len(pointed) == 1 and "rack.shape_factor = 5" in pointed[0] and "pointed below its tip circle" in pointed[0]
+
+
+def test_a_design_not_evaluated_breaks_a_feasible_stretch_but_does_not_bound_it():
+    from strainwave.outputs.sweep_grid import feasible_stretches
+    ys = np.linspace(0.0, 1.0, 11)
+    feasible = np.zeros((1, 11), bool)
+    feasible[0, [3, 5, 6]] = True
+    evaluated = np.ones((1, 11), bool)
+    evaluated[0, [4, 7, 8]] = False                 # 4 inside the passing cells, 7 and 8 beyond them
+    runs = feasible_stretches(feasible, ys, evaluated)
+    # 3 alone (4 may pass or fail) and 5-6; both bounded by the failing cells 2 and 9 only.
+    assert [(r["first"], r["cells"]) for r in runs] == [(ys[3], 1), (ys[5], 2)]
+    assert [r["width_below"] for r in runs] == pytest.approx([0.7, 0.7])
+    assert runs[1]["width_at_least"] == pytest.approx(0.1)
+    # Counted as failing, 4 and 7 would bound them at 0.2 and 0.3: narrower than a finished sweep may find.
+    assert [r["width_below"] for r in feasible_stretches(feasible, ys)] == pytest.approx([0.2, 0.3])
+
+
+def test_an_unfinished_one_input_sweep_draws_no_curve_across_the_designs_not_evaluated(tmp_path, capsys):
+    from strainwave.design.sweep import Axis
+    from strainwave.outputs.sweep_grid import SweepData
+    from strainwave.outputs.sweep_lines import check_lines, feasible_line
+    import pyarrow as pa
+    grid = np.linspace(14, 17, 7)
+    records = []
+    for k in (0, 1, 2, 5, 6):                       # 15.5 and 16 not evaluated yet
+        a, margin = grid[k], 1e-4 * (15.75 - abs(grid[k] - 15.0) - 15.0)
+        records.append({"design_index": k, "rack.pressure_angle_deg": a, "status": "ok", "reason": None,
+                        "passed": bool(margin >= 0), "meshing_area_percent": 60 - a, "contact_percent": 30 - a,
+                        "check.ea_contains_ed.value": 5e-5 - margin, "check.ea_contains_ed.margin": margin,
+                        "check.ea_contains_ed.passed": bool(margin >= 0), "check.ea_contains_ed.unit": "mm"})
+    data = SweepData(pa.Table.from_pylist(records), ["rack.pressure_angle_deg"], {"rack.pressure_angle_deg": grid})
+    fig, n_cliffs = feasible_line(data, "rack.pressure_angle_deg", "a_0")
+    area = fig.axes[0].lines[0].get_ydata()
+    assert area.size == 7 and np.isnan(area[3:5]).all() and np.isfinite(area[[0, 1, 2, 5, 6]]).all()
+    assert n_cliffs == 0
+    margin = check_lines(data, "rack.pressure_angle_deg", "a_0").axes[0].lines[0].get_ydata()
+    assert margin.size == 7 and np.isnan(margin[3:5]).all()
+    sweep = _synthetic_sweep(tmp_path / "part.parquet", records, Axis("rack.pressure_angle_deg", 14, 17, 7))
+    assert main(["sweep-plot", str(sweep), "-o", str(tmp_path / "curves")]) == 0
+    # 14.5 and 15 pass (14.25 .. 15.75); 14 fails, 16.5 fails: below 16.5 - 14 = 2.5, 15.5 and 16 may pass.
+    assert ("1 stretch of 2 cells (rack.pressure_angle_deg 14.5-15, width 0.5 .. < 2.5 deg)"
+            in capsys.readouterr().out)
+    svg = (tmp_path / "curves" / "feasible_rack_pressure_angle_deg.svg").read_text()
+    assert "not evaluated (unfinished sweep: 2 of 7)" in svg

@@ -7,6 +7,7 @@ Pure NumPy; no plotting and no equations of the paper here.
 
 from __future__ import annotations
 
+import math
 import re
 
 import numpy as np
@@ -88,6 +89,19 @@ def grid_of(data: SweepData, a: str, b: str):
     return xs, ys, np.searchsorted(xs, data.x[a]), np.searchsorted(ys, data.x[b])
 
 
+def line_of(data: SweepData, a: str) -> tuple[np.ndarray, np.ndarray]:
+    """(x, design): the values of input ``a`` a one-input sweep is drawn over, in order, and the design
+    at each: the spec's grid where every design lies on it, -1 at a value an unfinished sweep has not
+    evaluated yet (so no curve, cell or boundary is drawn across it); else the designs' own values."""
+    xs, from_spec = _full_grid(data, a)
+    if not from_spec:
+        order = np.argsort(data.x[a], kind="stable")
+        return data.x[a][order], order
+    design = np.full(xs.size, -1)
+    design[np.searchsorted(xs, data.x[a])] = np.arange(data.n)
+    return xs, design
+
+
 def _full_grid(data: SweepData, key: str) -> tuple[np.ndarray, bool]:
     """The spec's grid of ``key`` where every design lies on it (and True), else the values the designs
     have (and False)."""
@@ -119,12 +133,14 @@ def cell_edges(v: np.ndarray) -> np.ndarray:
 
 def _jumps(steps: np.ndarray, factor: float, floor: float) -> np.ndarray:
     """Steps (along axis 0) larger than ``factor`` times both neighbouring steps on the same line, and
-    than ``floor``: a smooth slope has steps like its neighbours, a jump stands out from them."""
+    than ``floor``: a smooth slope has steps like its neighbours, a jump stands out from them. A step
+    with no neighbouring step (between designs isolated by unbuilt or not yet evaluated ones) has
+    nothing to stand out from and is not a cliff."""
     pad = np.full((1,) + steps.shape[1:], np.nan)
     before, after = np.concatenate([pad, steps[:-1]]), np.concatenate([steps[1:], pad])
-    near = np.fmax(before, after)                   # NaN only where the line has a single step
+    near = np.fmax(before, after)                   # NaN where the step has no neighbour
     with np.errstate(invalid="ignore"):
-        return (steps > floor) & ~(steps <= factor * near)
+        return (steps > floor) & (steps > factor * near)
 
 
 def cliffs(values: np.ndarray, factor: float = CLIFF_FACTOR,
@@ -159,21 +175,27 @@ def edge_segments(jx: np.ndarray, jy: np.ndarray, ex: np.ndarray, ey: np.ndarray
     return segs
 
 
-def feasible_stretches(feasible: np.ndarray, ys: np.ndarray) -> list[dict]:
+def feasible_stretches(feasible: np.ndarray, ys: np.ndarray, evaluated: np.ndarray | None = None) -> list[dict]:
     """Per first-axis line of a gridded feasible mask (shape (len(xs), len(ys))), the runs of
     neighbouring feasible cells along the second axis: the first and last feasible value, the cells,
-    and the width bracketed by the grid: at least (cells - 1) steps, less than (cells + 1) steps
-    (unbounded where the run reaches the end of the map)."""
+    and the width bracketed by the grid: at least (cells - 1) steps, less than the distance between the
+    nearest cells beyond the run that fail (unbounded where the run reaches the end of the map).
+
+    ``evaluated`` (the same shape; all when None) marks the cells an unfinished sweep has evaluated: a
+    cell not evaluated yet breaks a run (it is not known to pass) but does not bound it (it may pass),
+    so the bracket holds whatever the rest of the sweep finds."""
     out = []
-    steps = np.diff(ys)
+    known = np.ones(feasible.shape, bool) if evaluated is None else np.asarray(evaluated, bool)
     for p, line in enumerate(feasible):
-        padded = np.concatenate([[False], line.astype(bool), [False]])
+        passing = line.astype(bool) & known[p]
+        failing = np.nonzero(known[p] & ~passing)[0]
+        padded = np.concatenate([[False], passing, [False]])
         starts = np.nonzero(padded[1:] & ~padded[:-1])[0]
         ends = np.nonzero(~padded[1:] & padded[:-1])[0] - 1
         for s, e in zip(starts, ends):
-            below = steps[s - 1] if s > 0 else np.inf
-            above = steps[e] if e < steps.size else np.inf
+            below, above = failing[failing < s], failing[failing > e]
+            bounded = below.size and above.size
             out.append({"line": p, "first": float(ys[s]), "last": float(ys[e]), "cells": int(e - s + 1),
                         "width_at_least": float(ys[e] - ys[s]),
-                        "width_below": float(ys[e] - ys[s] + below + above)})
+                        "width_below": float(ys[above[0]] - ys[below[-1]]) if bounded else math.inf})
     return out

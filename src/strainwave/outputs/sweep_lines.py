@@ -8,24 +8,26 @@
 * ``checks_<x>``: one panel per check, its margin (value where it has none) over x, passing designs
   green and failing red, its verdict flips marked midway between neighbours.
 
-Grid and sampled sweeps alike: the designs are taken in the order of x. No equations of the paper here.
+Grid and sampled sweeps alike: the designs are taken in the order of x. An unfinished grid sweep is
+drawn over its whole grid: the values not evaluated yet are gaps (no curve, outcome cell, cliff or
+boundary across them). No equations of the paper here.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from strainwave.outputs.sweep_grid import CLIFF_FACTOR, CLIFF_FIGURES, SweepData, cell_edges, cliffs
+from strainwave.outputs.sweep_grid import CLIFF_FACTOR, CLIFF_FIGURES, SweepData, cell_edges, cliffs, line_of
 from strainwave.outputs.sweep_style import (BOUNDARY_COLOUR, amount, figure, is_flat, outcome_cells, shown,
                                             symlog_axis)
 
 PASS_COLOUR, FAIL_COLOUR = "#2a9d3a", "#c0392b"
 
 
-def _ordered(data: SweepData, a: str) -> tuple[np.ndarray, np.ndarray]:
-    """The designs' indices in the order of input ``a`` and their values of it."""
-    order = np.argsort(data.x[a], kind="stable")
-    return order, data.x[a][order]
+def _on_line(values: np.ndarray, design: np.ndarray, fill=np.nan) -> np.ndarray:
+    """A per-design array at the line's values (:func:`~strainwave.outputs.sweep_grid.line_of`), ``fill``
+    where no design has been evaluated."""
+    return np.where(design >= 0, values[np.maximum(design, 0)], fill)
 
 
 def _between(x: np.ndarray, flips: np.ndarray) -> np.ndarray:
@@ -39,10 +41,10 @@ def feasible_line(data: SweepData, a: str, label: str) -> tuple[object, int]:
     from matplotlib.patches import Patch
     fig = figure(8.0, 6.0)
     top, strip = fig.subplots(2, 1, sharex=True, height_ratios=(3, 1))
-    order, x = _ordered(data, a)
+    x, design = line_of(data, a)
     n_cliffs = 0
     for key, colour in zip(CLIFF_FIGURES, ("black", "#7b3294")):
-        values = np.where(data.ok, data.figures[key], np.nan)[order]
+        values = _on_line(np.where(data.ok, data.figures[key], np.nan), design)
         top.plot(x, values, ".-", color=colour, lw=1, ms=4, label=key.replace("_", " "))
         jumps = cliffs(values[:, None])[0][:, 0] if x.size > 1 else np.zeros(0, bool)
         n_cliffs += int(jumps.sum())
@@ -52,17 +54,21 @@ def feasible_line(data: SweepData, a: str, label: str) -> tuple[object, int]:
     top.legend(fontsize=7, title=f"dashed: a cliff (a step > {CLIFF_FACTOR:g}x the steps beside it)",
                title_fontsize=7)
     outcome, labels, colours, present = outcome_cells(data, np.arange(data.n), np.zeros(data.n, int), (data.n, 1))
-    outcome = outcome[:, 0][order]
+    outcome = _on_line(outcome[:, 0], design)
     edges = cell_edges(x) if x.size > 1 else np.array([x[0] - 0.5, x[0] + 0.5])
-    strip.pcolormesh(edges, [0, 1], outcome[None, :], shading="flat", cmap=ListedColormap(colours), vmin=-0.5,
-                     vmax=len(colours) - 0.5, rasterized=True)
+    strip.pcolormesh(edges, [0, 1], np.ma.masked_invalid(outcome[None, :]), shading="flat",
+                     cmap=ListedColormap(colours), vmin=-0.5, vmax=len(colours) - 0.5, rasterized=True)
     feasible = outcome == 1
-    flips = feasible[1:] != feasible[:-1]
+    evaluated = design >= 0
+    flips = (feasible[1:] != feasible[:-1]) & evaluated[1:] & evaluated[:-1]
     for at in _between(x, flips):
         strip.axvline(at, color=BOUNDARY_COLOUR, lw=2)
     strip.set_yticks([])
     strip.set_xlabel(label)
     handles = [Patch(color=c, label=t) for c, t, shown_ in zip(colours, labels, present) if shown_]
+    if not evaluated.all():
+        handles.append(Patch(facecolor="white", edgecolor="#888888",
+                             label=f"not evaluated (unfinished sweep: {int((~evaluated).sum())} of {x.size})"))
     strip.legend(handles=handles, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.45), ncol=2)
     top.set_title(f"{int(data.passed.sum())} of {data.n} designs pass every check; "
                   f"{int(flips.sum())} feasible boundaries (dark green)", fontsize=9)
@@ -74,15 +80,15 @@ def check_lines(data: SweepData, a: str, label: str):
     cols = min(3, len(data.checks))
     rows = -(-len(data.checks) // cols)
     fig = figure(4.4 * cols, 3.0 * rows)
-    order, x = _ordered(data, a)
-    ok = data.ok[order]
+    x, design = line_of(data, a)
+    ok = _on_line(data.ok, design, False)
     for n, c in enumerate(data.checks):
         ax = fig.add_subplot(rows, cols, n + 1)
         unit = data.check_unit[c]
-        passed = data.check_pass[c][order]
+        passed = _on_line(data.check_pass[c], design, False)
         margin = data.check_margin.get(c)
         has_margin = margin is not None and np.isfinite(margin).any()
-        own = (margin if has_margin else data.check_value[c])[order]
+        own = _on_line(margin if has_margin else data.check_value[c], design)
         if not np.isfinite(own[ok]).any():          # a yes/no check: its verdict is the curve
             own, unit = passed.astype(float), ""
         y, unit_shown = shown(np.where(ok, own, np.nan), unit)

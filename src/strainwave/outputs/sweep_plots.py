@@ -41,7 +41,8 @@ import numpy as np
 
 from strainwave.outputs.paths import check_writable
 from strainwave.outputs.sweep_grid import (CLIFF_FACTOR, CLIFF_FIGURES, SweepData, cell_edges, cells, cliffs,
-                                           edge_segments, feasible_stretches, grid_of, verdict_flips)
+                                           edge_segments, feasible_stretches, grid_of, line_of,
+                                           verdict_flips)
 from strainwave.outputs.sweep_style import (BOUNDARY_COLOUR, amount, colour_bar, colour_scale, figure, is_flat,
                                             outcome_cells, shown)
 
@@ -171,7 +172,7 @@ def band_figure(data: SweepData, a: str, b: str, axis_labels: dict, units: dict)
     xs, ys, i, j = grid
     shape = (xs.size, ys.size)
     feasible = cells(np.where(data.ok, data.passed.astype(float), np.nan), i, j, shape, "max") == 1
-    runs = feasible_stretches(feasible, ys)
+    runs = feasible_stretches(feasible, ys, evaluated=cells(np.ones(data.n), i, j, shape, "max") == 1)
     fig = figure(7.5, 6.4)
     top, bottom = fig.add_subplot(2, 1, 1), fig.add_subplot(2, 1, 2)
     ex, ey = cell_edges(xs), cell_edges(ys)
@@ -304,8 +305,10 @@ def _one_input(data: SweepData, a: str, label: str, unit: str) -> tuple[list, li
     """The figures and the feasible-width sentence of a sweep over one input (curves, not maps)."""
     from strainwave.outputs.sweep_lines import check_lines, feasible_line
     feas, n_cliffs = feasible_line(data, a, label)
-    order = np.argsort(data.x[a], kind="stable")
-    runs = feasible_stretches((data.ok & data.passed)[order][None, :], data.x[a][order])
+    x, design = line_of(data, a)
+    at = np.maximum(design, 0)
+    runs = feasible_stretches(((design >= 0) & data.ok[at] & data.passed[at])[None, :], x,
+                              evaluated=(design >= 0)[None, :])
     summary = f"Along {a}: {band_summary(runs, a, unit)}"
     return [(f"feasible_{_slug(a)}", feas, f"Meshing area and contact share over {a} ({n_cliffs} cliffs, dashed), "
              "and each design's outcome: green passes every check, the other colours say which checks fail."),
