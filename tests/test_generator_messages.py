@@ -119,10 +119,17 @@ def test_elliptical_cam_offset_beyond_the_cam_gives_the_plain_bound(tmp_path, ca
 
 
 def test_elliptical_cam_offset_just_below_the_bound_still_has_a_cam():
+    from scipy.optimize import brentq
+
     from strainwave.drive.generators.elliptical_cam import cam_semi_axes
     largest = 45.0 - 2 * 0.36 / (math.pi - 2)
-    a, b = cam_semi_axes(45.0, 0.36, largest - 1e-6)
-    assert a == pytest.approx(45.36 - largest, abs=1e-5) and 0 < b < a
+    eps = 1e-6
+    a, b = cam_semi_axes(45.0, 0.36, largest - eps)
+    assert a == pytest.approx(45.36 - (largest - eps), abs=1e-13)
+    # A flat ellipse's perimeter, 4 a E(k) with E = 1 + (k'^2/2)(ln(4/k') - 1/2) + O(k'^4 ln k'),
+    # k' = b/a: 4 a + 2 (b^2/a)(ln(4a/b) - 1/2) must exceed 4 a by 2 pi (r - d) - 4 a = (2 pi - 4) eps.
+    flat = brentq(lambda x: 2 * x * x / a * (math.log(4 * a / x) - 0.5) - (2 * math.pi - 4) * eps, 1e-9, 1e-2)
+    assert b == pytest.approx(flat, rel=1e-5) and b == pytest.approx(3.5827e-4, rel=1e-4)
 
 
 # ---------------------------------------------------------------- the cosine cam's exact curve

@@ -94,4 +94,15 @@ def test_straight_rack_pointed_tooth_or_space_names_the_height(addendum, dedendu
     with pytest.raises(DesignError) as err:
         build_rack(StraightRackParams(1.0, math.radians(20), addendum, dedendum))
     assert err.value.key == key and f"must stay below {limit} mm at a_0 = 20 deg" in str(err.value)
-    assert math.isclose(math.pi / 4 / math.tan(math.radians(20)), 2.1578638, rel_tol=1e-7)
+
+
+def test_straight_rack_builds_just_below_the_pointed_height():
+    # The limit is where the flanks meet: (pi/4) / tan a_0 = 2.15786 mm (m = 1, a_0 = 20 deg): 1 um
+    # below it the rack builds, 1 um above it is refused naming the height.
+    limit = math.pi / 4 / math.tan(math.radians(20))
+    for addendum, dedendum in ((limit - 1e-3, 1.25), (1.0, limit - 1e-3)):
+        build_rack(StraightRackParams(1.0, math.radians(20), addendum, dedendum))
+    for addendum, dedendum, key in ((limit + 1e-3, 1.25, "rack.addendum"), (1.0, limit + 1e-3, "rack.dedendum")):
+        with pytest.raises(DesignError) as err:
+            build_rack(StraightRackParams(1.0, math.radians(20), addendum, dedendum))
+        assert err.value.key == key
