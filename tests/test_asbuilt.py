@@ -86,7 +86,9 @@ def test_load_sharing_reproduces_the_twin_oracle():
     s = share(np.zeros(z), np.full(z, R * math.cos(alpha)), k, T)
     assert s.stiffness == pytest.approx(1.5403e9, rel=1e-3)
     assert s.peak == pytest.approx(25.06, rel=2e-3)
-    assert s.peak == pytest.approx(math.pi * T / (R * z), rel=0.07)      # the uniform estimate, ~6 %
+    # The uniform estimate of the normal load, pi T / (R z cos alpha) (was compared as pi T / (R z), the
+    # force along the pitch circle, "within 7 %": the 6.4 % was 1 / cos alpha).
+    assert s.peak == pytest.approx(math.pi * T / (R * z * math.cos(alpha)), rel=2e-3)
     assert sum(s.force * R * math.cos(alpha)) == pytest.approx(T, rel=1e-12)
 
 
@@ -125,7 +127,7 @@ def test_analyse_prints_and_writes_the_figures(tmp_path, capsys):
         assert key in f
     assert [s["z_mm"] for s in f["sections"]] == [40.0, 45.0, 50.0]
     assert f["root_clearance_um"] == pytest.approx(12.0, abs=1e-6)      # 10 um + the cam's 2 um short
-    assert f["load"]["peak_tooth_load_n"] > f["load"]["uniform_estimate_n"]
+    assert f["load"]["peak_tooth_load_n"] > f["load"]["uniform_estimate_normal_n"]
     assert "backlash (dead band)" in capsys.readouterr().out
 
 

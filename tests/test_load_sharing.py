@@ -166,13 +166,15 @@ def test_a_rectangular_tooths_compliance_is_the_closed_form_in_series_with_rim_a
 ISO_SINGLE_STIFFNESS = 14.0
 
 
-@pytest.mark.parametrize("cam_um, low, high", [(0.0, 6.296e4, 1.4460e6), (-2.0, 5.458e4, 1.4460e6)])
+@pytest.mark.parametrize("cam_um, low, high", [(0.0, 5.993e4, 1.4460e6), (-2.0, 5.458e4, 1.4460e6)])
 def test_the_s_tooths_contact_stiffness_is_each_contacts_own_and_physical(s_tooth, cam_um, low, high):
     """Before: one k for every tooth, at a representative contact 74 um above the FS root circle (with the
     short cam the CS tip corner 48 um above it), 5.98e6 and 7.57e6 N/mm (no contact compliance), stiffer
     than the Hertz contact alone.
     Now each contact's own: the FS tip corner high on the tooth (2.088 mm above the neutral curve) the
-    softest, the CS tip corner near the root the stiffest, Hertz 81 % of its compliance there."""
+    softest, the CS tip corner near the root the stiffest, Hertz 81 % of its compliance there. (Without the
+    cam error the softest loaded contact was 6.296e4 N/mm while a tooth's two contacts were uncoupled
+    springs; coupled, another set of contacts carries and the softest loaded one is 5.993e4.)"""
     design, result = s_tooth[cam_um]
     ld = result.load
     b, E, nu = design.face.face_width, design.material.youngs_modulus, design.load.poisson_ratio

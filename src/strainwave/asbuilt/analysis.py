@@ -14,7 +14,7 @@ import numpy as np
 from strainwave.asbuilt.coning import relief_per_face, section_positions
 from strainwave.asbuilt.contacts import table_contacts
 from strainwave.asbuilt.extremes import JUMP_RAD, extremes
-from strainwave.asbuilt.load import hertz, pair_compliance, root_stress, share
+from strainwave.asbuilt.load import compliance_matrix, hertz, root_stress, share_teeth
 from strainwave.asbuilt.modify import Pair, major_axis_clearances, modified_pair
 from strainwave.asbuilt.solver import Gear, cs_offset
 from strainwave.asbuilt.turn import (RADIAL_LEVER_FRACTION, Turn, check_offsets, harmonics, solve_table, solve_turn,
@@ -187,13 +187,15 @@ def _sections(ev, design, pair, steps, count, main_figures) -> list:
 
 
 def _springs(design, pair, gear, table, fs, youngs) -> dict:
-    """Each closing table position's contacts (asbuilt.contacts: the first, and a second or None) as
-    springs: the stiffness (N/mm) of both, (2, n); the second's closing past the table's closing (rad)
-    and lever (mm/rad), (n,) (the first's are the turn's own); NaN where there is no such contact; and
-    each one's compliance parts (asbuilt.load.pair_compliance)."""
+    """Each closing table position's contacts (asbuilt.contacts: the first, a second and a third, or None)
+    as one tooth's: their compliance matrix (n, 3, 3) (mm/N; asbuilt.load.compliance_matrix, or the
+    user's tooth_stiffness, 1 / k uncoupled on the diagonal); each one's stiffness alone, 1 / C_ii (n, 3)
+    (N/mm); the closing past the table's closing (rad) and the lever (mm/rad) of the second and third,
+    (n, 3) (the first's column unused: the turn has its own); NaN where there is no such contact; and the
+    compliance parts of each contact alone (asbuilt.load.pair_compliance)."""
     ld, d = design.load, design.drive
     n = table.plus.size
-    out = {"stiffness": np.full((2, n), np.nan), "later": np.full(n, np.nan), "lever": np.full(n, np.nan)}
+    out = {"compliance": np.full((n, 3, 3), np.nan), "later": np.full((n, 3), np.nan), "lever": np.full((n, 3), np.nan)}
     out["contacts"], out["parts"] = {}, {}
     rim = d.rim_thickness if d.rim_thickness is not None else 2 * (fs.root_radius - d.neutral_radius)
     out["rim_thickness"] = rim
@@ -202,18 +204,19 @@ def _springs(design, pair, gear, table, fs, youngs) -> dict:
     min_lever = RADIAL_LEVER_FRACTION * d.cs_pitch_radius
     for m, contacts in zip(closing, table_contacts(pair, gear, table, closing, min_lever)):
         out["contacts"][m] = contacts
-        for slot, c in enumerate(contacts):
-            if c is None:
-                continue
-            if slot:
-                out["later"][m], out["lever"][m] = c.delta - table.plus[m], c.lever
-            if ld.tooth_stiffness is not None:
-                out["stiffness"][slot, m] = ld.tooth_stiffness
-            else:
-                parts = pair_compliance(flank, c.point, c.normal, design.face.face_width, youngs, ld.poisson_ratio,
-                                        math.pi * d.module, rim)
-                out["stiffness"][slot, m] = 1.0 / parts["total"]
-                out["parts"][slot, m] = parts
+        slots = [slot for slot, c in enumerate(contacts) if c is not None]
+        for slot in slots[1:]:
+            out["later"][m, slot], out["lever"][m, slot] = contacts[slot].delta - table.plus[m], contacts[slot].lever
+        at = np.ix_([m], slots, slots)
+        if ld.tooth_stiffness is not None:
+            out["compliance"][at] = np.eye(len(slots)) / ld.tooth_stiffness
+            continue
+        parts = compliance_matrix(flank, [contacts[k].point for k in slots], [contacts[k].normal for k in slots],
+                                  design.face.face_width, youngs, ld.poisson_ratio, math.pi * d.module, rim)
+        out["compliance"][at] = parts["total"]
+        for i, slot in enumerate(slots):
+            out["parts"][slot, m] = {key: float(v[i, i]) for key, v in parts.items()}
+    out["stiffness"] = 1.0 / np.diagonal(out["compliance"], axis1=1, axis2=2)
     return out
 
 
@@ -232,30 +235,41 @@ def _load(design, pair, gear, turn: Turn, torque_nm: float, fs) -> dict:
         return out
     sp = _springs(design, pair, gear, table, fs, youngs)
     if ld.tooth_stiffness is not None:
-        source = "user value ([load] tooth_stiffness), every contact"
+        source = "user value ([load] tooth_stiffness), every contact, uncoupled"
     else:
         source = ("at each contact: FS tooth cantilever (bending + shear + foundation rotation) + rim bending "
                   f"(rim {sp['rim_thickness']:.3f} mm{'' if d.rim_thickness is not None else ', 2 (r_f - r)'}) + "
-                  "linearised Hertz contact (Yang and Lin 1987), in series; docs/asbuilt.md")
+                  "linearised Hertz contact (Yang and Lin 1987), in series; a tooth's two contacts coupled "
+                  "through its cantilever and rim; docs/asbuilt.md")
         out["rim_thickness_mm"] = sp["rim_thickness"]
     # Tooth j at generator step k is table entry steps j - k (turn.solve_turn); each tooth has a first
     # contact (the turn's closing and lever, offsets included) and maybe a second, closing later by the
-    # table's amount: springs in parallel, shared exactly (load.share).
+    # table's amount: one tooth's contacts, coupled by its compliance matrix (load.share_teeth).
     z = d.flexspline_teeth
     index = table_index(d, turn.psi.size // d.circular_spline_teeth)
     T = torque_nm * 1e3
-    forces, stiff, turns = [], [], []
+    forces, levers, stiff, turns, overlap = [], [], [], [], []
     for row in range(turn.psi.size):
         i = index[row]
-        s = share(np.concatenate([turn.plus[row], turn.plus[row] + sp["later"][i]]),
-                  np.concatenate([turn.lever_plus[row], sp["lever"][i]]), sp["stiffness"][:, i].ravel(), T)
-        forces.append(s.force.reshape(2, z))
+        closing = turn.plus[row][:, None] + np.column_stack([np.zeros(z), sp["later"][i, 1:]])
+        lever = np.column_stack([turn.lever_plus[row], sp["lever"][i, 1:]])
+        s = share_teeth(closing[:, :2], lever[:, :2], sp["compliance"][i, :2, :2], T)
+        forces.append(s.force.T)
+        levers.append(lever[:, :2])
         stiff.append(s.stiffness)
         turns.append(s.turn)
+        # The third point's rigid approach less the tooth's deflection there under the two loaded
+        # contacts: > 0, it would close (and carry) but is left out.
+        overlap.append(lever[:, 2] * (s.turn - closing[:, 2])
+                       - np.einsum("jc,jc->j", np.nan_to_num(sp["compliance"][i, 2, :2]), s.force))
     forces = np.array(forces)                               # (K, 2, Z_R): each contact's normal force (N)
+    overlap = np.array(overlap)                             # (K, Z_R) mm, NaN: no third point
     tooth = forces.sum(axis=1)
     loaded = forces > 0
-    k_loaded = sp["stiffness"][np.broadcast_to(np.arange(2)[None, :, None], forces.shape), index[:, None, :]][loaded]
+    k_loaded = sp["stiffness"][index][..., :2].transpose(0, 2, 1)[loaded]
+    C, both = sp["compliance"][index][loaded.all(axis=1)], loaded.all(axis=1)
+    coupling = C[:, 0, 1] / np.sqrt(C[:, 0, 0] * C[:, 1, 1])
+    lever_mean = float(np.mean(np.array(levers).transpose(0, 2, 1)[loaded]))
     r = d.cs_pitch_radius
     # The peak-loaded tooth over the turn, its table position and its most loaded contact.
     row, j = np.unravel_index(int(np.argmax(tooth)), tooth.shape)
@@ -263,19 +277,24 @@ def _load(design, pair, gear, turn: Turn, torque_nm: float, fs) -> dict:
     slot = int(np.argmax(forces[row, :, j]))
     contacts = sp["contacts"][m]
     peak = contacts[slot]
-    peak_load = float(tooth[row, j])
-    lever = float(turn.lever_plus[row][j])
-    torque_share = float(forces[row, 0, j]) * lever + float(forces[row, 1, j]) * float(np.nan_to_num(sp["lever"][m]))
+    torque_share = float(np.dot(forces[row, :, j], np.nan_to_num(levers[row][j])))
+    third = np.nan_to_num(overlap, nan=-np.inf) > 0
     out.update({
         "tooth_stiffness_source": source,
-        # A range, each loaded contact's own (a tooth touching at two points has two springs).
+        # A range, each loaded contact's own, carrying alone on its tooth (1 / C_ii): a tooth touching at
+        # two points has two, coupled (the next figure).
         "loaded_contact_stiffness_min_n_per_mm": float(k_loaded.min()),
         "loaded_contact_stiffness_max_n_per_mm": float(k_loaded.max()),
-        "peak_contact_stiffness_n_per_mm": float(sp["stiffness"][slot, m]),
+        # C_12 / sqrt(C_11 C_22) over the teeth loaded at two points: 0 uncoupled, 1 one point.
+        "two_point_coupling_max": float(coupling.max()) if coupling.size else None,
+        "peak_contact_stiffness_n_per_mm": float(sp["stiffness"][m, slot]),
         "loaded_teeth_at_psi0": int(np.count_nonzero(tooth[0] > 0)),
         "loaded_teeth_min": int((tooth > 0).sum(axis=1).min()), "loaded_teeth_max": int((tooth > 0).sum(axis=1).max()),
-        "teeth_loaded_at_two_points_max": int(loaded.all(axis=1).sum(axis=1).max()),
-        "peak_tooth_load_n": peak_load, "peak_tooth_load_at_psi0_n": float(tooth[0].max()),
+        "teeth_loaded_at_two_points_max": int(both.sum(axis=1).max()),
+        # A third point of a flank is left out of the sharing: where it would close under the load, said so.
+        "teeth_with_third_contact_closing_max": int(third.sum(axis=1).max()),
+        "third_contact_overlap_max_um": float(overlap[third].max()) * 1e3 if third.any() else None,
+        "peak_tooth_load_n": float(tooth[row, j]), "peak_tooth_load_at_psi0_n": float(tooth[0].max()),
         "peak_tooth_contacts_loaded": int(np.count_nonzero(forces[row, :, j] > 0)),
         # The peak tooth's share of the torque, sum f L (L mm/rad: N mm), and the same as a force along the
         # CS pitch circle: not a component of f (with one tooth loaded it is T / r_G whatever f is).
@@ -283,19 +302,33 @@ def _load(design, pair, gear, turn: Turn, torque_nm: float, fs) -> dict:
         "peak_tooth_force_at_cs_pitch_circle_n": torque_share / r,
         "peak_tooth_phi_deg": math.degrees(peak.phi), "peak_contact_part": peak.part,
         "peak_contact_height_mm": float(peak.point[1]), "peak_contact_load_n": float(forces[row, slot, j]),
-        "uniform_estimate_n": math.pi * T / (r * z),
+        # The twin's continuous limit of the normal load (asbuilt.load), pi T / (Z_R L), with the loaded
+        # contacts' mean lever for L (r_G cos alpha there): it compares with the normal loads above
+        # (pi T / (r_G Z_R) is a force along the CS pitch circle).
+        "loaded_contact_lever_mean_mm_per_rad": lever_mean,
+        "uniform_estimate_normal_n": math.pi * T / (z * lever_mean),
         "mesh_stiffness_nm_per_arcmin": float(np.mean(stiff)) * 1e-3 / 60 / math.degrees(1.0),
         "mesh_stiffness_nmm_per_rad": float(np.mean(stiff)),
         "windup_arcsec": float((turns[0] - np.nanmin(turn.plus[0])) * ARCSEC),
+        "stiffness_note": ("the FS teeth, their rim and the contacts only: the CS tooth is rigid here (its bending "
+                           "is not in the contact or mesh stiffness, nor the flexspline's torsion or the wave "
+                           "generator's bearing)" if ld.tooth_stiffness is None else
+                           "the user's tooth_stiffness, whatever it includes (one spring a contact), and a rigid "
+                           "flexspline cylinder and wave generator"),
         "forces_at_psi0_n": tooth[0].tolist(),
         "contact_forces_at_psi0_n": forces[0].tolist(),
     })
+    if third.any():
+        out["third_contact_note"] = (f"up to {out['teeth_with_third_contact_closing_max']} teeth at a generator angle "
+                                     "touch at a third point that would close under the load (by up to "
+                                     f"{out['third_contact_overlap_max_um']:.3f} um); the sharing takes two "
+                                     "contacts a tooth and leaves it out, so these teeth read too soft")
     if (slot, m) in sp["parts"]:
         parts = sp["parts"][slot, m]
         out.update(peak_contact_rim_share_of_compliance=parts["rim"] / parts["total"],
                    peak_contact_hertz_share_of_compliance=parts["contact"] / parts["total"])
     root_round, corner = root_round_radius(fs), root_corner_angle(fs)
-    loads = [(c.point, c.normal, float(f)) for c, f in zip(contacts, forces[row, :, j]) if f > 0]
+    loads = [(c.point, c.normal, float(f)) for c, f in zip(contacts[:2], forces[row, :, j]) if f > 0]
     out.update(root_stress(flank, loads, b, root_round, _pressure_angle(design, pair)))
     out["root_round_mm"] = root_round
     if corner > 0:

@@ -14,9 +14,10 @@ crease of the CS wall (two wall pieces within +-CURVATURE_ARC_MM / 2: two envelo
 A flank may touch at two points: its best other local minimum of the clearance, at least
 SECOND_CONTACT_SEPARATION_MM from the first contact, located on the exact outline too, open by g at the
 first closing and closing with its own lever L2 at delta_m + g / L2 (first order). The load sharing
-takes both as springs in parallel (asbuilt.load), so that which of two near-simultaneous contacts the
-sampling names first changes nothing. Only the best second point is kept (three points: the third is
-left out).
+takes both as contacts of one tooth, coupled through its compliance (asbuilt.load), so that which of two
+near-simultaneous contacts the sampling names first changes nothing. A third point, the best local minimum
+that far from both, is located the same way; the load sharing leaves it out and says where it would
+close under the load (asbuilt.analysis).
 
 The normal of contact is the FS outline's, and at the FS tip corner (where the FS has none) the CS
 wall's, taken as the gradient of the corner's clearance (CS frame) turned into the tooth frame.
@@ -126,48 +127,66 @@ def _geometry(pair, gear, table, ms, windows, delta, lever) -> list[Contact]:
             for i, m in enumerate(ms)]
 
 
-def table_contacts(pair, gear, table, ms, min_lever: float = 0.0) -> list[tuple[Contact, Contact | None]]:
-    """The first contact of each table position of ``ms`` (closing at table.plus) and the second, if any
-    (module doc), all positions at once; every position of ``ms`` must close. A second contact whose
-    lever is below ``min_lever`` (mm/rad; the turn's radial bound, turn.RADIAL_LEVER_FRACTION r_G) is
-    radial, as for the first contacts: it carries no torque and is none."""
-    ms = np.asarray(ms, dtype=int)
-    if not ms.size:
-        return []
+def _next_contacts(pair, gear, table, ms, g, away, min_lever) -> list[Contact | None]:
+    """At each table position of ``ms`` (n,), the contact at the best local minimum of the samples'
+    clearances ``g`` (n, samples) (at the first closing) lying at least SECOND_CONTACT_SEPARATION_MM from
+    every point of ``away`` ((n, 2) arrays; NaN rows: nowhere allowed), located on the exact outline and
+    closing at delta + g / L2 (module doc); None where there is none or its lever is below
+    ``min_lever`` (radial)."""
     s = pair.samples
     last = len(s.points) - 1
-
-    def around(k):
-        return np.clip(k[:, None] + np.arange(-3, 4), 0, last)
-
     body, psi, zero = table.body[ms], table.body[ms] - table.phi[ms], np.zeros((ms.size, 2))
     delta, carrying = table.plus[ms], table.carrying_plus[ms]
-    first = _geometry(pair, gear, table, ms, around(table.closest_plus[ms].astype(int)), delta, table.lever_plus[ms])
-    at = np.stack([c.point for c in first])
-    st = tooth_state(gear, body + delta, psi, zero, False).per_point()
-    g = np.where(carrying, solid_clearance(pair.wall, pair.tip_theta, pair.half_pitch, to_cs(s.points, st)), np.inf)
-    off = s.points[None] - at[:, None]
-    apart = np.hypot(off[..., 0], off[..., 1]) >= SECOND_CONTACT_SEPARATION_MM
-    local = (g <= np.roll(g, 1, axis=1)) & (g <= np.roll(g, -1, axis=1)) & apart & np.isfinite(g)
+
+    def apart(points, at):
+        off = points - at[:, None]
+        return np.hypot(off[..., 0], off[..., 1]) >= SECOND_CONTACT_SEPARATION_MM
+
+    free = np.all([apart(s.points[None], at) for at in away], axis=0)
+    local = (g <= np.roll(g, 1, axis=1)) & (g <= np.roll(g, -1, axis=1)) & free & np.isfinite(g)
     rows = np.nonzero(local.any(axis=1))[0]
-    windows = around(np.argmin(np.where(local, g, np.inf), axis=1)[rows])
+    windows = np.clip(np.argmin(np.where(local, g, np.inf), axis=1)[rows][:, None] + np.arange(-3, 4), 0, last)
     lever = contact_rates(gear, body[rows], psi[rows], zero[rows], False, delta[rows], windows,
                           carrying=carrying[rows])[0]
     closes = (lever > 0) & (lever >= min_lever)
     rows, windows, lever = rows[closes], windows[closes], lever[closes]
     probes = _geometry(pair, gear, table, ms[rows], windows, delta[rows], lever)
-    seconds = [None] * ms.size
-    # A probe within the separation of the first contact is not a second one: the zoom fell back onto it.
-    kept = [(i, p) for i, p in zip(rows, probes) if np.hypot(*(p.point - at[i])) >= SECOND_CONTACT_SEPARATION_MM]
+    out = [None] * ms.size
+    # A probe within the separation of a point it must keep away from is not a new contact: the zoom fell
+    # back onto that one.
+    kept = [(i, p) for i, p in zip(rows, probes) if all(apart(p.point[None, None], at[i:i + 1])[0, 0] for at in away)]
     if kept:
         idx = np.array([i for i, _ in kept])
         gap = local_clearance(gear, body[idx], psi[idx], zero[idx], False, delta[idx],
                               np.stack([p.point for _, p in kept])[:, None, :])
         for (i, p), gi in zip(kept, gap):
-            seconds[i] = replace(p, delta=float(delta[i]) + float(gi) / p.lever)
-    return list(zip(first, seconds))
+            out[i] = replace(p, delta=float(delta[i]) + float(gi) / p.lever)
+    return out
 
 
-def position_contacts(pair, gear, table, m: int, min_lever: float = 0.0) -> tuple[Contact, Contact | None]:
-    """The first contact of table position ``m`` and the second, if any (:func:`table_contacts`)."""
+def table_contacts(pair, gear, table, ms, min_lever: float = 0.0) -> list[tuple[Contact, Contact | None, Contact | None]]:
+    """The first contact of each table position of ``ms`` (closing at table.plus), the second, if any,
+    and a third beside a second (module doc), all positions at once; every position of ``ms`` must
+    close. A second or third contact whose lever is below ``min_lever`` (mm/rad; the turn's radial
+    bound, turn.RADIAL_LEVER_FRACTION r_G) is radial, as for the first contacts: it carries no torque
+    and is none."""
+    ms = np.asarray(ms, dtype=int)
+    if not ms.size:
+        return []
+    s = pair.samples
+    body, psi, zero = table.body[ms], table.body[ms] - table.phi[ms], np.zeros((ms.size, 2))
+    delta, carrying = table.plus[ms], table.carrying_plus[ms]
+    windows = np.clip(table.closest_plus[ms].astype(int)[:, None] + np.arange(-3, 4), 0, len(s.points) - 1)
+    first = _geometry(pair, gear, table, ms, windows, delta, table.lever_plus[ms])
+    at = np.stack([c.point for c in first])
+    st = tooth_state(gear, body + delta, psi, zero, False).per_point()
+    g = np.where(carrying, solid_clearance(pair.wall, pair.tip_theta, pair.half_pitch, to_cs(s.points, st)), np.inf)
+    seconds = _next_contacts(pair, gear, table, ms, g, [at], min_lever)
+    at2 = np.array([c.point if c is not None else (np.nan, np.nan) for c in seconds])
+    thirds = _next_contacts(pair, gear, table, ms, g, [at, at2], min_lever)
+    return list(zip(first, seconds, thirds))
+
+
+def position_contacts(pair, gear, table, m: int, min_lever: float = 0.0) -> tuple[Contact, Contact | None, Contact | None]:
+    """The first, second and third contacts of table position ``m`` (:func:`table_contacts`)."""
     return table_contacts(pair, gear, table, [m], min_lever)[0]

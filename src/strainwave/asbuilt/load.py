@@ -1,12 +1,20 @@
 """Load sharing under an output torque, the FS tooth's stiffness, root and contact stress.
 
-Load sharing (the force negotiation of references 3b/3d): tooth j closes at delta_j (rad, from the
-fixed-CS solver) with lever arm L_j (mm/rad); turned on by Delta, it carries the normal force
-f_j = k_j max(0, L_j (Delta - delta_j)), and T = sum f_j L_j. T(Delta) is piecewise linear and
-increasing, so Delta is found exactly; the mesh's torsional stiffness is dT/dDelta = sum k_j L_j^2
-over the loaded teeth. With k_j = k0 max(0, cos 2 theta_j), L = R cos(alpha) and no clearance this
-is the twin's model: K = R^2 cos^2(alpha) k0 sum max(0, cos 2 theta) and f_peak = T / (L sum cos 2 theta),
-the uniform estimate W = pi T / (R z) being its continuous limit (tests check both).
+Load sharing (the force negotiation of references 3b/3d): contact i of tooth j closes at delta_ji (rad,
+from the fixed-CS solver) with lever arm L_ji (mm/rad); turned on by Delta, its rigid approach is
+u_ji = L_ji (Delta - delta_ji). A tooth's contacts share its cantilever and rim, so its normal forces
+f_j (one or two) obey the complementarity of a tooth with the compliance matrix C_j (mm/N, below):
+f_j >= 0, C_j f_j >= u_j, f_ji (C_j f_j - u_j)_i = 0 (the loaded contacts close, the others stay open),
+and T = sum_j L_j . f_j. C_j is symmetric positive definite, so each tooth's forces are unique and
+piecewise linear in Delta (one linear piece per set of loaded contacts), and T(Delta) is piecewise
+linear and increasing: :func:`share_teeth` collects the ends of every tooth's pieces and solves
+T(Delta) = T exactly on the piece that holds it. The mesh's torsional stiffness is dT/dDelta =
+sum_j L_A^T C_AA^-1 L_A over each tooth's loaded contacts A. With one contact per tooth, k_j = 1 / C_j,
+f_j = k_j max(0, L_j (Delta - delta_j)) and dT/dDelta = sum k_j L_j^2 (:func:`share`); with
+k_j = k0 max(0, cos 2 theta_j), L = R cos(alpha) and no clearance this is the twin's model:
+K = R^2 cos^2(alpha) k0 sum max(0, cos 2 theta) and f_peak = T / (L sum cos 2 theta), whose continuous
+limit is the uniform estimate of the normal load pi T / (z L) = pi T / (R z cos alpha), pi T / (R z)
+along the pitch circle (tests check both).
 
 Tooth stiffness (when [load] tooth_stiffness is left out): the FS tooth as a cantilever of its
 actual half-thickness x(y), built in at the root circle, loaded by a unit normal force at the contact
@@ -38,6 +46,19 @@ so that no contact is stiffer than k_h however low on the tooth it lies (the CS 
 micrometres above the S-tooth's root circle has almost no cantilever to bend). k = 1 / (C + C_rim + C_h)
 (N/mm), each contact's own (at its height, with its normal): :func:`pair_compliance`.
 
+Two contacts i, j of one tooth (heights y_i, y_j; unit normals n_i, n_j, n_x = cos beta and n_y = sin beta
+signed) are coupled through the tooth's cantilever and rim, which both deflect: C_ij, the approach at i
+under a unit normal force at j, is the same integrals over the section below both (y < min(y_i, y_j)),
+
+    C_ij = n_xi n_xj / (E' b) {int [12 (y_i - y)(y_j - y) / s^3 + 2.4 (1 + nu) / s] dy + 16.67 h_i h_j / (pi s_0^2)}
+           + n_yi n_yj / (E' b) int dy / s + 3 p y_i y_j n_xi n_xj / (2 E' b s_r^3) + C_h [i = j],
+
+symmetric (Maxwell-Betti), C_ii the one-contact compliance above; the Hertz approach is each contact's
+own (local, on the diagonal): :func:`compliance_matrix`. Two contacts at one point are then the tooth
+carrying their sum in series with their two Hertz contacts in parallel, 1 / (C_b + C_h / 2), where two
+uncoupled springs gave 2 / (C_b + C_h). As for one contact, the moment of the force's component along the
+tooth about the section's middle is left out, and the CS tooth does not bend (it is rigid here).
+
 Root stress: Lewis sigma = 6 M / (b s_F^2) at the weakest section (the largest sigma below the highest
 contact), M = sum W_i (y_i - y)+ the moment of the bending components W_i = f_i cos(beta_i) of the
 tooth's contacts (one or two), h_F = M / sum W_i, times the Dolan-Broghamer factor
@@ -54,6 +75,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from strainwave.errors import ConvergenceError, GeometryError
+
 _DOLAN = ((math.radians(14.5), 0.22, 0.20, 0.40), (math.radians(20.0), 0.18, 0.15, 0.45),
           (math.radians(25.0), 0.14, 0.11, 0.50))
 
@@ -61,7 +84,7 @@ _DOLAN = ((math.radians(14.5), 0.22, 0.20, 0.40), (math.radians(20.0), 0.18, 0.1
 @dataclass(frozen=True)
 class Sharing:
     turn: float                 #: Delta (rad), the output's turn past the ideal position under T
-    force: np.ndarray           #: normal force on each tooth (N)
+    force: np.ndarray           #: normal force on each contact (N), (n,) or (n, c) as given
     stiffness: float            #: dT/dDelta (N mm / rad)
 
     @property
@@ -73,21 +96,95 @@ class Sharing:
         return float(np.max(self.force)) if self.force.size else 0.0
 
 
-def share(delta, lever, stiffness, torque_nmm: float) -> Sharing:
-    """Exact load sharing of ``torque_nmm`` (N mm) over teeth closing at ``delta`` (NaN: open)."""
+def _active_sets(count: int) -> list[tuple[int, ...]]:
+    """Every set of loaded contacts among ``count``, the empty one first."""
+    return [tuple(i for i in range(count) if s >> i & 1) for s in range(2**count)]
+
+
+def _pieces(delta, lever, compliance):
+    """Each tooth's forces and gaps as lines in Delta, one per set of loaded contacts: the slopes and
+    intercepts of the forces (n, S, c) (zero off the set) and of the gaps C f - u turned into forces,
+    (C f - u)_i / C_ii (n, S, c) (zero on the set), and which sets hold only present contacts (n, S)."""
+    n, c = delta.shape
+    sets = _active_sets(c)
+    shape = (n, len(sets), c)
+    fp, fq, gp, gq = (np.zeros(shape) for _ in range(4))
+    present = np.isfinite(delta) & np.isfinite(lever)
+    allowed = np.ones((n, len(sets)), bool)
+    d, L = np.where(present, delta, 0.0), np.where(present, lever, 0.0)
+    # A missing contact neither couples nor carries: unit diagonal, no off-diagonal terms.
+    both = present[:, :, None] & present[:, None, :]
+    C = np.where(both, compliance, 0.0) + np.where(present, 0.0, 1.0)[:, :, None] * np.eye(c)
+    diag = np.diagonal(C, axis1=1, axis2=2)
+    for k, on in enumerate(sets):
+        on, off = list(on), [i for i in range(c) if i not in on]
+        allowed[:, k] = present[:, on].all(axis=1)
+        if on:
+            inv = np.linalg.inv(C[np.ix_(range(n), on, on)])
+            fp[:, k, on] = np.einsum("nij,nj->ni", inv, L[:, on])
+            fq[:, k, on] = -np.einsum("nij,nj->ni", inv, L[:, on] * d[:, on])
+        if off:
+            cross = C[np.ix_(range(n), off, on)]
+            gp[:, k, off] = (np.einsum("nij,nj->ni", cross, fp[:, k, on]) - L[:, off]) / diag[:, off]
+            gq[:, k, off] = (np.einsum("nij,nj->ni", cross, fq[:, k, on]) + L[:, off] * d[:, off]) / diag[:, off]
+    return fp, fq, gp, gq, allowed
+
+
+def _loaded(pieces, turn: float):
+    """Each tooth's set of loaded contacts at ``turn`` (n,): the one whose forces are >= 0 and whose open
+    contacts stay open (C positive definite: exactly one, up to rounding; two that agree at an end)."""
+    fp, fq, gp, gq, allowed = pieces
+    worst = np.maximum((-(fp * turn + fq)).max(axis=2), (-(gp * turn + gq)).max(axis=2))
+    return np.argmin(np.where(allowed, worst, np.inf), axis=1)
+
+
+def share_teeth(delta, lever, compliance, torque_nmm: float) -> Sharing:
+    """Exact load sharing of ``torque_nmm`` (N mm) over teeth with contacts closing at ``delta`` (n, c)
+    (rad, NaN: no such contact) with levers ``lever`` (n, c) (mm/rad), each tooth's contacts coupled by
+    its compliance matrix ``compliance`` (n, c, c) (mm/N), see module doc: the forces (n, c) (N).
+    ``torque_nmm`` > 0."""
     delta, lever = np.asarray(delta, float), np.asarray(lever, float)
+    pieces = _pieces(delta, lever, np.asarray(compliance, float))
+    fp, fq, gp, gq, allowed = pieces
+    rows = np.arange(delta.shape[0])
+    ts, tq = (np.einsum("nsc,nc->ns", f, np.where(np.isfinite(lever), lever, 0.0)) for f in (fp, fq))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ends = np.concatenate([-fq / fp, -gq / gp], axis=2)
+    ends = np.unique(ends[np.broadcast_to(allowed[:, :, None], ends.shape) & np.isfinite(ends)])
+    if not ends.size:
+        raise GeometryError("no contact closes: no load sharing")
+
+    def torque(turn):
+        k = _loaded(pieces, turn)
+        return float(np.sum(ts[rows, k] * turn + tq[rows, k]))
+
+    # T is 0 at the first end (below every closing) and increasing; bisect for the first end reaching T.
+    lo, hi = 0, ends.size
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        lo, hi = (mid, hi) if torque(ends[mid]) < torque_nmm else (lo, mid)
+    a = ends[lo]
+    # T is linear from ``a`` to the next end (or beyond the last): its sets of loaded contacts hold there.
+    inside = (a + ends[hi]) / 2 if hi < ends.size else a + 1.0
+    k = _loaded(pieces, inside)
+    slope = float(np.sum(ts[rows, k]))
+    turn = a + (torque_nmm - float(np.sum(ts[rows, k] * a + tq[rows, k]))) / slope
+    force = fp[rows, k] * turn + fq[rows, k]
+    force = np.where(force > 0, force, 0.0)
+    carried = float(np.sum(force * np.nan_to_num(lever)))
+    if not abs(carried - torque_nmm) <= 1e-9 * torque_nmm:
+        raise ConvergenceError(f"load sharing carries {carried:.9g} N mm of {torque_nmm:.9g}")
+    return Sharing(float(turn), force, slope)
+
+
+def share(delta, lever, stiffness, torque_nmm: float) -> Sharing:
+    """Exact load sharing of ``torque_nmm`` (N mm) over uncoupled springs (one contact a tooth) closing
+    at ``delta`` (n,) (NaN: open) with stiffness (N/mm; 0: no spring): the forces (n,) (N)."""
+    delta = np.asarray(delta, float)
     k = np.broadcast_to(np.asarray(stiffness, float), delta.shape)
-    ok = np.isfinite(delta) & np.isfinite(lever) & (k > 0)
-    order = np.argsort(np.where(ok, delta, np.inf))[: int(ok.sum())]
-    d, a = delta[order], k[order] * lever[order] ** 2
-    A, B = np.cumsum(a), np.cumsum(a * d)
-    # T at each closing angle with the teeth before it loaded; the torque lies in the segment above.
-    t_at = A * d - B
-    n = int(np.searchsorted(np.append(t_at[1:], np.inf), torque_nmm, side="left"))
-    turn = (torque_nmm + B[n]) / A[n]
-    force = np.zeros(delta.shape)
-    force[ok] = np.maximum(0.0, k[ok] * lever[ok] * (turn - delta[ok]))
-    return Sharing(float(turn), force, float(A[n]))
+    s = share_teeth(np.where(k > 0, delta, np.nan)[:, None], np.asarray(lever, float)[:, None],
+                    (1 / np.where(k > 0, k, 1.0))[:, None, None], torque_nmm)
+    return Sharing(s.turn, s.force[:, 0], s.stiffness)
 
 
 def _section(points, y_max):
@@ -99,23 +196,13 @@ def _section(points, y_max):
     return y[order], 2 * x[order]
 
 
-def tooth_compliance(flank_points, contact, normal, face_width, youngs, poisson) -> float:
-    """Normal compliance (mm/N) of the FS tooth at ``contact`` (tooth frame), see module doc."""
-    y, s = _section(flank_points, contact[1])
-    e1 = youngs / (1 - poisson**2)
-    c2 = normal[0] ** 2 / float(np.dot(normal, normal))
-    h = contact[1] - y
-    bend = np.trapezoid(12 * h**2 / s**3 + 2.4 * (1 + poisson) / s, y)
-    comp = np.trapezoid(1 / s, y)
-    found = 16.67 * (contact[1] - y[0]) ** 2 / (math.pi * s[0] ** 2)
-    return float((c2 * (bend + found) + (1 - c2) * comp) / (e1 * face_width))
-
-
-def rim_compliance(contact, normal, face_width, youngs, poisson, pitch, rim_thickness) -> float:
-    """Normal compliance (mm/N) added by the rim's local bending under the tooth (module doc)."""
-    e1 = youngs / (1 - poisson**2)
-    c2 = normal[0] ** 2 / float(np.dot(normal, normal))
-    return float(3 * pitch * contact[1] ** 2 * c2 / (2 * e1 * face_width * rim_thickness**3))
+def _cantilever(flank_points, p, n, q, m, poisson) -> float:
+    """E' b times the FS tooth's approach at ``p`` (normal ``n``) under a unit normal force at ``q``
+    (normal ``m``): tooth frame, unit normals (module doc)."""
+    y, s = _section(flank_points, min(p[1], q[1]))
+    bend = np.trapezoid(12 * (p[1] - y) * (q[1] - y) / s**3 + 2.4 * (1 + poisson) / s, y)
+    found = 16.67 * (p[1] - y[0]) * (q[1] - y[0]) / (math.pi * s[0] ** 2)
+    return float(n[0] * m[0] * (bend + found) + n[1] * m[1] * np.trapezoid(1 / s, y))
 
 
 def dolan_broghamer(pressure_angle: float) -> tuple[float, float, float]:
@@ -128,12 +215,25 @@ def contact_compliance(face_width, youngs, poisson) -> float:
     return 4 * (1 - poisson**2) / (math.pi * youngs * face_width)
 
 
+def compliance_matrix(flank_points, points, normals, face_width, youngs, poisson, pitch, rim_thickness) -> dict:
+    """The compliance matrix (mm/N) of one FS tooth's contacts at ``points`` (k, 2) with normals
+    (k, 2) (tooth frame), its parts tooth, rim and contact (k, k) each and their sum (module doc)."""
+    points = np.asarray(points, float)
+    normals = np.asarray(normals, float)
+    normals = normals / np.hypot(normals[:, 0], normals[:, 1])[:, None]
+    e1b = youngs / (1 - poisson**2) * face_width
+    tooth = np.array([[_cantilever(flank_points, p, n, q, m, poisson) for q, m in zip(points, normals)]
+                      for p, n in zip(points, normals)]) / e1b
+    arm = points[:, 1] * normals[:, 0]
+    rim = 3 * pitch * np.outer(arm, arm) / (2 * e1b * rim_thickness**3)
+    contact = contact_compliance(face_width, youngs, poisson) * np.eye(len(points))
+    return {"tooth": tooth, "rim": rim, "contact": contact, "total": tooth + rim + contact}
+
+
 def pair_compliance(flank_points, contact, normal, face_width, youngs, poisson, pitch, rim_thickness) -> dict:
     """The normal compliance (mm/N) at ``contact`` and its parts, tooth, rim and contact, in series."""
-    parts = {"tooth": tooth_compliance(flank_points, contact, normal, face_width, youngs, poisson),
-             "rim": rim_compliance(contact, normal, face_width, youngs, poisson, pitch, rim_thickness),
-             "contact": contact_compliance(face_width, youngs, poisson)}
-    return {**parts, "total": sum(parts.values())}
+    parts = compliance_matrix(flank_points, [contact], [normal], face_width, youngs, poisson, pitch, rim_thickness)
+    return {key: float(v[0, 0]) for key, v in parts.items()}
 
 
 def root_stress(flank_points, loads, face_width, root_round, pressure_angle) -> dict:

@@ -159,14 +159,21 @@ def load_lines(result, torque_option: float | None) -> list[str]:
     if "note" in ld:
         return [f"Load: {ld['note']}" + (f" (--torque {torque_option:g} has no effect)" if torque_option is not None else "")]
     lines = [f"Load sharing at T = {ld['torque_nm']:g} N m (contact stiffness {ld['loaded_contact_stiffness_min_n_per_mm']:.4g} "
-             f".. {ld['loaded_contact_stiffness_max_n_per_mm']:.4g} N/mm over the loaded contacts: {ld['tooth_stiffness_source']})"]
+             f".. {ld['loaded_contact_stiffness_max_n_per_mm']:.4g} N/mm over the loaded contacts, each alone on its "
+             f"tooth: {ld['tooth_stiffness_source']})"]
+    coupling = ld["two_point_coupling_max"]
     lines.append(f"  loaded teeth {ld['loaded_teeth_min']} .. {ld['loaded_teeth_max']} (at most "
-                 f"{ld['teeth_loaded_at_two_points_max']} at two points); peak tooth load "
-                 f"{ld['peak_tooth_load_n']:.2f} N normal (uniform estimate pi T/(r_G Z_R) = "
-                 f"{ld['uniform_estimate_n']:.2f} N); it carries {ld['peak_tooth_torque_nm']:.3f} N m of the torque, "
-                 f"{ld['peak_tooth_force_at_cs_pitch_circle_n']:.2f} N at the CS pitch circle")
-    lines.append(f"  mesh stiffness {ld['mesh_stiffness_nm_per_arcmin']:.1f} N m/arcmin; wind-up past first "
-                 f"contact {fixed(ld['windup_arcsec'])} arcsec")
+                 f"{ld['teeth_loaded_at_two_points_max']} at two points"
+                 + (f", coupled up to C_12/sqrt(C_11 C_22) = {coupling:.3f}" if coupling is not None else "")
+                 + f"); peak tooth load {ld['peak_tooth_load_n']:.2f} N normal (uniform estimate "
+                 f"pi T/(Z_R L) = {ld['uniform_estimate_normal_n']:.2f} N, L {ld['loaded_contact_lever_mean_mm_per_rad']:.2f} "
+                 f"mm/rad the loaded contacts' mean lever); it carries {ld['peak_tooth_torque_nm']:.3f} N m of the "
+                 f"torque, {ld['peak_tooth_force_at_cs_pitch_circle_n']:.2f} N at the CS pitch circle")
+    lines.append(f"  mesh stiffness {ld['mesh_stiffness_nm_per_arcmin']:.1f} N m/arcmin (mean over the turn); wind-up "
+                 f"past first contact {fixed(ld['windup_arcsec'])} arcsec (generator at 0 deg)")
+    lines.append(f"  note: {ld['stiffness_note']}")
+    if "third_contact_note" in ld:
+        lines.append(f"  note: {ld['third_contact_note']}")
     hertz = (f"Hertz contact {ld['contact_stress_mpa']:.1f} MPa (R_x {ld['relative_radius_mm']:.3f} mm)"
              if "contact_stress_mpa" in ld else ld["contact_stress_note"])
     if "smooth_contact_stress_mpa" in ld:

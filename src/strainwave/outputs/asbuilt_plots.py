@@ -100,7 +100,8 @@ def load_per_tooth(result):
     fig = _figure()
     ax = fig.add_subplot()
     ax.bar(np.arange(f.size), f)
-    ax.axhline(result.load["uniform_estimate_n"], color="C3", lw=1, label="uniform estimate pi T / (r_G Z_R)")
+    ax.axhline(result.load["uniform_estimate_normal_n"], color="C3", lw=1,
+               label="uniform estimate pi T / (Z_R L), L the mean lever")
     ax.set_xlabel("FS tooth number (generator at 0 deg)")
     ax.set_ylabel("normal load (N)")
     ax.set_title(f"Load per tooth at T = {result.load['torque_nm']:g} N m")

@@ -53,8 +53,8 @@ def asbuilt_section(ev) -> str:
     ld = f.get("load", {})
     if "peak_tooth_load_n" in ld:
         rows += [(f"peak tooth load at {ld['torque_nm']:g} N m", f"{ld['peak_tooth_load_n']:.2f} N "
-                  f"(uniform estimate {ld['uniform_estimate_n']:.2f} N), {ld['loaded_teeth_min']} .. {ld['loaded_teeth_max']} teeth"),
-                 ("mesh torsional stiffness", f"{ld['mesh_stiffness_nm_per_arcmin']:.1f} N m/arcmin"),
+                  f"normal (uniform estimate {ld['uniform_estimate_normal_n']:.2f} N), {ld['loaded_teeth_min']} .. {ld['loaded_teeth_max']} teeth"),
+                 ("mesh torsional stiffness", f"{ld['mesh_stiffness_nm_per_arcmin']:.1f} N m/arcmin ({ld['stiffness_note']})"),
                  ("root stress at the peak-loaded tooth", f"{ld['root_stress_mpa']:.1f} MPa"),
                  ("Hertz contact stress", f"{ld['contact_stress_mpa']:.1f} MPa at the peak-loaded tooth"
                   if "contact_stress_mpa" in ld else ld.get("contact_stress_note", "")
