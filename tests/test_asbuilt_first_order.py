@@ -224,6 +224,44 @@ def test_offset_check_with_every_tooth_jammed_is_not_measured_and_warns_nothing(
     assert "no tooth closes in the exact solves" in line and "could not be checked" in line and "0.000" not in line
 
 
+def test_the_offset_check_compares_the_same_teeth(drive, monkeypatch):
+    # Exact solves that close every tooth 1e-6 rad later than the model, except the model's first to
+    # close, which they drop: the TE difference is over the teeth both close (1e-6 rad exactly; it was
+    # 1e-6 plus the gap to the model's second closer, the dropped tooth setting the model's TE alone),
+    # and the dropped first closer is counted with the move of the model's TE it makes (that gap).
+    import strainwave.asbuilt.turn as turn_module
+    from strainwave.asbuilt.turn import check_offsets
+    from strainwave.cli.analyse import _offset_check_line
+    d, ev, pair, gear, table = drive
+    d2 = replace(d, errors=replace(d.errors, cs_runout=0.00002))
+    turn = run_turn(d2, pair, d.drive.max_radial_deformation, 1)
+    late = 1e-6
+
+    def exact(gear, body, psi, offset, mirror, start, slope, min_lever):
+        out = start + late
+        out[np.argmin(start)] = np.nan
+        return out, None, None, slope
+
+    monkeypatch.setattr(turn_module, "torque_closing_angles", exact)
+    chk = check_offsets(gear, d2.drive, d2.errors, turn, count=1)
+    gaps = []
+    for closings, sign in ((turn.plus[0], 1.0), (turn.minus[0], -1.0)):
+        first_two = np.sort(sign * closings[np.isfinite(closings)])[:2]
+        gaps.append(first_two[1] - first_two[0])
+    assert chk["te_rad"] == pytest.approx(late, rel=1e-6)
+    assert chk["tooth_rad"] == pytest.approx(late, rel=1e-6)
+    assert chk["jammed_teeth"] == 2 and chk["jammed_first"] == 2
+    assert chk["te_jammed_rad"] == pytest.approx(max(gaps), rel=1e-9)
+    n = int(np.isfinite(turn.plus[0]).sum() + np.isfinite(turn.minus[0]).sum()) - 2
+    assert chk["compared_teeth"] == n
+    arcsec = math.degrees(1.0) * 3600
+    line = _offset_check_line({"offset_model_check": {
+        "te_arcsec": chk["te_rad"] * arcsec, "tooth_arcsec": chk["tooth_rad"] * arcsec, "jammed_teeth": 2,
+        "compared_teeth": n, "jammed_first": 2, "te_jammed_arcsec": chk["te_jammed_rad"] * arcsec,
+        "psi_deg": chk["psi_deg"], "reliable": True}})
+    assert f"over the {n} tooth closings both find" in line and "at 2 of the checks such a tooth" in line
+
+
 def test_a_cs_thinned_beyond_the_screen_still_has_its_backlash(drive):
     # Every flank opens by more than the 30 um screen: all positions are solved (before: none was,
     # and the turn had no first pair to close: All-NaN warnings, then a crash). Backlash t / r_G.

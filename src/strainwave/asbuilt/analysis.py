@@ -346,13 +346,16 @@ def analyse(design, torque_nm: float | None = None, sections: int = 3, steps: in
     if design.errors.offsets:
         chk = check_offsets(_gear(design, pair, w0), design.drive, design.errors, turn)
         # None where no tooth closes in the exact solves: nothing to compare (not a zero difference).
-        te = _arcsec(chk["te_rad"])
+        te, te_jammed = _arcsec(chk["te_rad"]), _arcsec(chk["te_jammed_rad"])
         pp = max(figures["transmission_error_pp_arcsec"], figures["transmission_error_reverse_pp_arcsec"])
+        bound = max(OFFSET_MODEL_SHARE * pp, OFFSET_MODEL_FLOOR_ARCSEC)
+        # Reliable where the model agrees with the exact solves on the teeth both close, and the teeth
+        # only the model closes do not move its TE by more either.
         figures["offset_model_check"] = {"te_arcsec": te, "tooth_arcsec": _arcsec(chk["tooth_rad"]),
                                          "jammed_teeth": chk["jammed_teeth"], "compared_teeth": chk["compared_teeth"],
+                                         "jammed_first": chk["jammed_first"], "te_jammed_arcsec": te_jammed,
                                          "psi_deg": chk["psi_deg"],
-                                         "reliable": te is not None and te <= max(OFFSET_MODEL_SHARE * pp,
-                                                                                  OFFSET_MODEL_FLOOR_ARCSEC)}
+                                         "reliable": te is not None and te <= bound and te_jammed <= bound}
         # The FS tip against the CS root at both ends of the major axis, the ring offset along it.
         d = cs_offset(design.errors, turn.psi)
         along = np.abs(d[:, 0] * np.sin(turn.psi) + d[:, 1] * np.cos(turn.psi))

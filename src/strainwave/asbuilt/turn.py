@@ -333,17 +333,21 @@ def harmonics(curve: np.ndarray, orders: int = 8) -> list[dict]:
 def check_offsets(gear: Gear, drive, errors, turn: Turn, count: int = 3) -> dict:
     """The first-order offset model against exact closing solves at ``count`` generator angles.
 
-    Returns the largest difference (rad) of TE+ and TE- and of any tooth's closing angle, and the
-    angles checked. Teeth the exact solve finds no torque-carrying closing for (``jammed_teeth``: the
-    flank stays open within the search, or touches only radially, as the FS tip jammed in the CS
-    root) are left out of the comparison and counted; where no tooth closes there is nothing to
-    compare, and the difference is None (not measured), never a NaN or a zero.
+    The exact solve starts at each tooth the model closes. Teeth it finds no torque-carrying closing
+    for (``jammed_teeth``: the flank stays open within the search, or touches only radially, as the
+    FS tip jammed in the CS root) differ in status; the rest (``compared_teeth``) close in both, and
+    the differences are over them alone, like for like: the largest of any tooth's closing angle, and
+    of TE+ and TE- (rad), the first to close among the compared teeth in the model against the same
+    in the exact solves. A jammed tooth that closes first in the model sets the model's TE but not the
+    exact one: ``jammed_first`` counts those (angle, flank) checks and ``te_jammed_rad`` is the largest
+    move of the model's TE by them (0 where none). Where no tooth closes in the exact solves there is
+    nothing to compare, and the differences are None (not measured), never a NaN or a zero.
     """
     zr = drive.flexspline_teeth
     min_lever = RADIAL_LEVER_FRACTION * drive.cs_pitch_radius
     rows = np.linspace(0, turn.psi.size, count, endpoint=False).astype(int)
     j = np.arange(zr)
-    worst_te, worst_tooth, jammed, compared = None, None, 0, 0
+    worst_te, worst_tooth, jammed, compared, jammed_first, te_jammed = None, None, 0, 0, 0, 0.0
     for row in rows:
         psi = turn.psi[row]
         body = 2 * math.pi * j / zr + ideal_output(psi, drive)
@@ -354,14 +358,18 @@ def check_offsets(gear: Gear, drive, errors, turn: Turn, count: int = 3) -> dict
             sign = -1.0 if mirror else 1.0
             exact = torque_closing_angles(gear, body[sel], np.full(sel.size, psi), offset[sel], mirror,
                                           sign * model[sel], lever[sel], min_lever)[0]
-            exact = sign * exact
+            exact, model = sign * exact, model[sel]
             ok = np.isfinite(exact)
             jammed += int(np.count_nonzero(~ok))
             if not ok.any():
                 continue
             compared += int(np.count_nonzero(ok))
-            worst_tooth = max(worst_tooth or 0.0, float(np.max(np.abs(exact[ok] - model[sel][ok]))))
+            worst_tooth = max(worst_tooth or 0.0, float(np.max(np.abs(exact[ok] - model[ok]))))
             first = np.max if mirror else np.min        # TE-: the last to open; TE+: the first to close
-            worst_te = max(worst_te or 0.0, abs(float(first(exact[ok]) - first(model[sel]))))
+            worst_te = max(worst_te or 0.0, abs(float(first(exact[ok]) - first(model[ok]))))
+            moved = abs(float(first(model) - first(model[ok])))
+            jammed_first += int(moved > 0.0)
+            te_jammed = max(te_jammed, moved)
     return {"te_rad": worst_te, "tooth_rad": worst_tooth, "jammed_teeth": jammed, "compared_teeth": compared,
+            "jammed_first": jammed_first, "te_jammed_rad": te_jammed,
             "psi_deg": [math.degrees(float(turn.psi[r])) for r in rows]}

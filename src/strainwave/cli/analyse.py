@@ -48,10 +48,15 @@ def _offset_check_line(f: dict) -> str:
         return (f"  runout and misalignment enter to first order (docs/asbuilt.md); {at}: no tooth closes in the "
                 f"exact solves ({c['jammed_teeth']} teeth; {why}), so the first-order model could not be checked")
     line = (f"  runout and misalignment enter to first order (docs/asbuilt.md); {at} differ by up to "
-            f"{fixed(c['te_arcsec'])} (TE), {fixed(c['tooth_arcsec'])} (any tooth){jam}")
+            f"{fixed(c['te_arcsec'])} (TE), {fixed(c['tooth_arcsec'])} (any tooth) over the "
+            f"{c['compared_teeth']} tooth closings both find{jam}")
+    if c["jammed_first"]:
+        line += (f"; at {c['jammed_first']} of the checks such a tooth is the model's first to close, which moves "
+                 f"its TE by up to {fixed(c['te_jammed_arcsec'])}")
     if not c["reliable"]:
         from strainwave.asbuilt.analysis import OFFSET_MODEL_SHARE
-        line += (f"\n  UNRELIABLE: the first-order offset model's TE is that far from the exact solves (more than "
+        line += (f"\n  UNRELIABLE: the first-order offset model's TE is that far from the exact solves, or moved that far "
+                 f"by teeth they do not close (more than "
                  f"{OFFSET_MODEL_SHARE:g} of the TE p-p): the figures of this turn with runout or misalignment do not "
                  "hold here; read them against the same design without the offsets")
     return line
