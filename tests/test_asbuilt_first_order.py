@@ -244,15 +244,17 @@ def test_the_offset_check_compares_the_same_teeth(drive, monkeypatch):
 
     monkeypatch.setattr(turn_module, "torque_closing_angles", exact)
     chk = check_offsets(gear, d2.drive, d2.errors, turn, count=1)
-    gaps = []
-    for closings, sign in ((turn.plus[0], 1.0), (turn.minus[0], -1.0)):
-        first_two = np.sort(sign * closings[np.isfinite(closings)])[:2]
-        gaps.append(first_two[1] - first_two[0])
+    rows = turn_module.check_rows(turn, 1)
+    gaps, n = [], 0
+    for row in rows:
+        for closings, sign in ((turn.plus[row], 1.0), (turn.minus[row], -1.0)):
+            first_two = np.sort(sign * closings[np.isfinite(closings)])[:2]
+            gaps.append(first_two[1] - first_two[0])
+            n += int(np.isfinite(closings).sum()) - 1
     assert chk["te_rad"] == pytest.approx(late, rel=1e-6)
     assert chk["tooth_rad"] == pytest.approx(late, rel=1e-6)
-    assert chk["jammed_teeth"] == 2 and chk["jammed_first"] == 2
+    assert chk["jammed_teeth"] == chk["jammed_first"] == 2 * rows.size
     assert chk["te_jammed_rad"] == pytest.approx(max(gaps), rel=1e-9)
-    n = int(np.isfinite(turn.plus[0]).sum() + np.isfinite(turn.minus[0]).sum()) - 2
     assert chk["compared_teeth"] == n
     arcsec = math.degrees(1.0) * 3600
     line = _offset_check_line({"offset_model_check": {
@@ -279,8 +281,8 @@ def test_a_cs_thinned_beyond_the_screen_still_has_its_backlash(drive):
 
 def test_an_offset_model_far_from_its_exact_check_is_said_to_be_unreliable(tmp_path):
     """The S-tooth with the as-built example's errors: the first-order TE differs from exact solves by
-    31 arcsec of a 21.5 arcsec p-p (a contact that the offset moves between features); it is said to be
-    UNRELIABLE. The as-built example's 0.19 of 27.7 stays reliable."""
+    67.8 arcsec of an 87.6 arcsec p-p (contacts that the offset moves between features); it is said to
+    be UNRELIABLE. The example's 5 um of CS runout without its short cam: 0.76 of 17.2, reliable."""
     from pathlib import Path
     from strainwave.asbuilt.analysis import analyse
     from strainwave.cli.analyse import _offset_check_line
@@ -293,9 +295,34 @@ def test_an_offset_model_far_from_its_exact_check_is_said_to_be_unreliable(tmp_p
     check = s_tooth["offset_model_check"]
     assert check["reliable"] is False and check["te_arcsec"] > 0.1 * s_tooth["transmission_error_reverse_pp_arcsec"]
     assert "UNRELIABLE" in _offset_check_line(s_tooth)
-    reference = analyse(load_design(examples / "paper-90-as-built.toml"), torque_nm=0.0, sections=1, steps=2).figures
-    assert reference["offset_model_check"]["reliable"] is True
-    assert "UNRELIABLE" not in _offset_check_line(reference)
+    d = load_design(examples / "paper-90-as-built.toml")
+    runout = analyse(replace(d, errors=replace(d.errors, cam_amplitude=0.0)), torque_nm=0.0, sections=1, steps=2).figures
+    assert runout["offset_model_check"]["reliable"] is True
+    assert runout["offset_model_check"]["te_arcsec"] == pytest.approx(0.763, abs=0.01)
+    assert "UNRELIABLE" not in _offset_check_line(runout)
+
+
+def test_the_offset_check_solves_where_the_te_peaks():
+    """The as-built example (2 um short cam, 5 um CS runout) at 1 step: exact solves at the three even
+    generator angles differed from the model's TE by 0.19 arcsec at most, and read it reliable; at
+    every one of the turn's 262 steps the worst is 4.598 (measured once, 28 s), at the step of the TE+
+    peak, where the teeth at the major axis close first and the offset moves their contact off the
+    table's (a brute-force scan of one of them at 2 steps, WG 157.3 deg: -16.14 arcsec exact, -11.48 the model). The check's
+    steps include the TE extremes' and find it: more than a tenth of the 27.2 arcsec p-p."""
+    from pathlib import Path
+    from strainwave.asbuilt.analysis import OFFSET_MODEL_SHARE
+    from strainwave.asbuilt.turn import check_offsets
+    from strainwave.design.files import load_design
+    d = load_design(Path(__file__).resolve().parents[1] / "examples" / "paper-90-as-built.toml")
+    ev = evaluate(d, sensitivity=False)
+    pair = modified_pair(ev)
+    w0 = d.drive.max_radial_deformation + d.errors.cam_amplitude
+    turn = run_turn(d, pair, w0, 1)
+    chk = check_offsets(_gear(d, pair, w0), d.drive, d.errors, turn)
+    arcsec = math.degrees(1.0) * 3600
+    assert chk["te_rad"] * arcsec == pytest.approx(4.598, abs=0.01)
+    assert chk["te_rad"] > OFFSET_MODEL_SHARE * np.ptp(turn.drive)
+    assert int(np.argmax(turn.drive)) in np.round(np.radians(chk["psi_deg"]) / (2 * math.pi) * turn.psi.size)
 
 
 def test_the_offset_model_takes_lever_and_gradient_from_one_contact(tmp_path):
@@ -304,7 +331,8 @@ def test_the_offset_model_takes_lever_and_gradient_from_one_contact(tmp_path):
     derivative reads 102.6 mm/rad for 43.6) gave a TE of 46.1 / 40.1 arcsec p-p at 2 / 4 steps, 34
     arcsec from the exact solves, and 109 once the lever alone was exact. Both rates of the exact
     contact: 11.37 / 11.03 arcsec (the refined p-p; its smallest values lie on jumps of the TE, so it
-    moves with the steps), within 0.2 arcsec of the exact solves at every step count."""
+    moves with the steps), within 0.5 arcsec of the exact solves at every step count (0.45 / 0.47 with
+    exact solves at the TE extremes' steps too; 0.17 at the three even steps alone)."""
     from pathlib import Path
     from strainwave.asbuilt.analysis import analyse
     from strainwave.design.files import load_design
@@ -313,7 +341,7 @@ def test_the_offset_model_takes_lever_and_gradient_from_one_contact(tmp_path):
     path.write_text(text + "\n[modification]\nroot_clearance = 0.010\n\n[errors]\ncs_runout = 0.003\n")
     runs = [analyse(load_design(path), torque_nm=0.0, sections=1, steps=steps).figures for steps in (2, 4)]
     for f in runs:
-        assert f["offset_model_check"]["reliable"] is True and f["offset_model_check"]["te_arcsec"] < 0.2
+        assert f["offset_model_check"]["reliable"] is True and f["offset_model_check"]["te_arcsec"] < 0.5
     assert abs(runs[0]["transmission_error_pp_arcsec"] - runs[1]["transmission_error_pp_arcsec"]) < 0.5
     assert runs[1]["transmission_error_pp_arcsec"] == pytest.approx(11.03, abs=0.05)
 

@@ -40,9 +40,10 @@ class AsBuilt:
 
 
 #: The first-order offset model (runout, misalignment) is reliable where its TE differs from exact
-#: closing solves by at most this share of the TE p-p, or by the floor (arcsec): the example's 0.19
-#: of 27.7 passes; the S-tooth with the example's errors (63 of 90: contacts on creases and corners,
-#: which the offset moves between features) does not, and its figures are then said to be unreliable.
+#: closing solves by at most this share of the TE p-p, or by the floor (arcsec): 5 um of CS runout
+#: alone, 0.76 of 17.2, passes; the as-built example (4.9 of 27.7 at its TE+ peak, the teeth at the
+#: major axis) and the S-tooth with its errors (68 of 88: contacts the offset moves between features)
+#: do not, and their figures are then said to be unreliable (docs/asbuilt.md).
 OFFSET_MODEL_SHARE = 0.1
 OFFSET_MODEL_FLOOR_ARCSEC = 0.5
 

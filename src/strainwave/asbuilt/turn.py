@@ -330,8 +330,19 @@ def harmonics(curve: np.ndarray, orders: int = 8) -> list[dict]:
             for o in sorted(top)]
 
 
+def check_rows(turn: Turn, count: int) -> np.ndarray:
+    """Steps of the turn at which :func:`check_offsets` solves exactly: ``count`` evenly spread, and
+    those of the sampled extremes of TE+ and TE- (the TE p-p rests on them, and there the first
+    closer is the tooth the offset moves most: on the as-built example at 2 steps the even three
+    found 0.19 arcsec of difference, the extremes' steps 4.88, the worst of every step of the turn)."""
+    even = np.linspace(0, turn.psi.size, count, endpoint=False).astype(int)
+    extreme = [np.argmin(turn.drive), np.argmax(turn.drive), np.argmin(turn.reverse), np.argmax(turn.reverse)]
+    return np.unique(np.concatenate([even, extreme]))
+
+
 def check_offsets(gear: Gear, drive, errors, turn: Turn, count: int = 3) -> dict:
-    """The first-order offset model against exact closing solves at ``count`` generator angles.
+    """The first-order offset model against exact closing solves at the steps :func:`check_rows` picks
+    (``count`` evenly spread and those of the TE extremes).
 
     The exact solve starts at each tooth the model closes. Teeth it finds no torque-carrying closing
     for (``jammed_teeth``: the flank stays open within the search, or touches only radially, as the
@@ -345,7 +356,7 @@ def check_offsets(gear: Gear, drive, errors, turn: Turn, count: int = 3) -> dict
     """
     zr = drive.flexspline_teeth
     min_lever = RADIAL_LEVER_FRACTION * drive.cs_pitch_radius
-    rows = np.linspace(0, turn.psi.size, count, endpoint=False).astype(int)
+    rows = check_rows(turn, count)
     j = np.arange(zr)
     worst_te, worst_tooth, jammed, compared, jammed_first, te_jammed = None, None, 0, 0, 0, 0.0
     for row in rows:
