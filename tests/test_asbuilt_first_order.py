@@ -262,6 +262,14 @@ def test_the_offset_check_compares_the_same_teeth(drive, monkeypatch):
         "compared_teeth": n, "jammed_first": 2, "te_jammed_arcsec": chk["te_jammed_rad"] * arcsec,
         "psi_deg": chk["psi_deg"], "reliable": True}})
     assert f"over the {n} tooth closings both find" in line and "at 2 of the checks such a tooth" in line
+    # Unreliable by the dropped tooth alone (0.01 arcsec like for like, 3 of the 0.5 arcsec floor): the
+    # summary names that cause, not the other.
+    check = {"te_arcsec": 0.01, "tooth_arcsec": 0.01, "jammed_teeth": 1, "compared_teeth": n, "jammed_first": 1,
+             "te_jammed_arcsec": 3.0, "psi_deg": chk["psi_deg"], "reliable": False}
+    line = _offset_check_line({"offset_model_check": check, "transmission_error_pp_arcsec": 1.0,
+                               "transmission_error_reverse_pp_arcsec": 1.0})
+    assert "UNRELIABLE" in line and "teeth only it closes move its TE that far" in line
+    assert "its TE is that far from the exact solves" not in line
 
 
 def test_a_cs_thinned_beyond_the_screen_still_has_its_backlash(drive):

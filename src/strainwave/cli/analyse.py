@@ -54,11 +54,14 @@ def _offset_check_line(f: dict) -> str:
         line += (f"; at {c['jammed_first']} of the checks such a tooth is the model's first to close, which moves "
                  f"its TE by up to {fixed(c['te_jammed_arcsec'])}")
     if not c["reliable"]:
-        from strainwave.asbuilt.analysis import OFFSET_MODEL_SHARE
-        line += (f"\n  UNRELIABLE: the first-order offset model's TE is that far from the exact solves, or moved that far "
-                 f"by teeth they do not close (more than "
-                 f"{OFFSET_MODEL_SHARE:g} of the TE p-p): the figures of this turn with runout or misalignment do not "
-                 "hold here; read them against the same design without the offsets")
+        from strainwave.asbuilt.analysis import OFFSET_MODEL_FLOOR_ARCSEC, OFFSET_MODEL_SHARE
+        pp = max(f["transmission_error_pp_arcsec"], f["transmission_error_reverse_pp_arcsec"])
+        bound = max(OFFSET_MODEL_SHARE * pp, OFFSET_MODEL_FLOOR_ARCSEC)
+        why = [w for w, v in (("its TE is that far from the exact solves", c["te_arcsec"]),
+                              ("teeth only it closes move its TE that far", c["te_jammed_arcsec"])) if v > bound]
+        line += (f"\n  UNRELIABLE: the first-order offset model: {' and '.join(why)} (more than {OFFSET_MODEL_SHARE:g} "
+                 f"of the TE p-p, {fixed(bound)}): the figures of this turn with runout or misalignment do not hold "
+                 "here; read them against the same design without the offsets")
     return line
 
 
