@@ -27,6 +27,9 @@ from strainwave.meshing.hermite import Hermite
 KEY = "circular_spline.file"
 #: How far (mm) the wall's last point may sit from r_aG and still end on the tip circle.
 TIP_TOLERANCE = 1e-6
+#: The segment names of the tip land, which is not the wall: a cs.csv names it after its spline (a
+#: pancake's dynamic spline's "DS tip land"; a DS's files written before said "CS tip land" too).
+TIP_LAND_SEGMENTS = ("CS tip land", "DS tip land")
 
 
 def _fit(theta, radius, normals, points):
@@ -54,7 +57,7 @@ def imported_wall(profile, tip_radius: float, teeth: int) -> tuple[CSWall, float
     names = np.array(profile.segments if profile.segments is not None else [""] * len(points))
     theta = np.arctan2(points[:, 0], points[:, 1])
     R = np.hypot(points[:, 0], points[:, 1])
-    right = (points[:, 0] >= 0) & (theta <= math.pi / teeth + 1e-12) & (names != "CS tip land")
+    right = (points[:, 0] >= 0) & (theta <= math.pi / teeth + 1e-12) & ~np.isin(names, TIP_LAND_SEGMENTS)
     if not np.any(right):
         raise DesignError(KEY, "no point of the imported CS lies right of its space axis (x >= 0)")
     idx = np.nonzero(right)[0]

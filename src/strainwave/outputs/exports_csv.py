@@ -53,7 +53,8 @@ def cs_points(ev, spacing: float = 0.002):
 
     The CS material is outside the space (at larger R on the walls, beyond r_aG on the tip lands);
     normals point out of it, into the space, like every other part's. ``segment`` names the FS part
-    that formed each stretch of the wall.
+    that formed each stretch of the wall, and the tip land after the spline it is on ("DS tip land" on a
+    pancake's dynamic spline, design.pancake; meshing.imported_cs reads both names back).
     """
     wall = ev.wall
     r_tip = wall.tip_radius
@@ -73,7 +74,7 @@ def cs_points(ev, spacing: float = 0.002):
     n = max(3, int(math.ceil(r_tip * (half - tip_theta) / spacing)) + 1)
     t = np.linspace(tip_theta, half, n)
     radial = np.stack([np.sin(t), np.cos(t)], -1)
-    rows.append((r_tip * radial, -radial, "CS tip land"))
+    rows.append((r_tip * radial, -radial, f"{ev.design.drive.mating_spline} tip land"))
     left = [(p[::-1] * [-1, 1], nn[::-1] * [-1, 1], name) for p, nn, name in reversed(rows)]
     return left + rows
 

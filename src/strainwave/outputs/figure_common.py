@@ -30,6 +30,7 @@ PART_COLOURS = {
     "FS tip land": "#e377c2",
     "FS tip corner": "#17becf",
     "CS tip land": "#7f7f7f",
+    "DS tip land": "#7f7f7f",         # a pancake's dynamic spline (design.pancake): the CS's grey
 }
 #: One name per part in every figure: the FS top the rack's root land generates is the FS tip land.
 DISPLAY_NAMES = {"FS top land": "FS tip land"}
@@ -49,13 +50,6 @@ def new_figure(width: float, height: float) -> Figure:
 def part_colour(part: str) -> str:
     fs_part = FS_PART.get(part, part)
     return PART_COLOURS.get(part, PART_COLOURS.get(DISPLAY_NAMES.get(fs_part, fs_part), "black"))
-
-
-def spline_labels(drive) -> dict:
-    """Legend names of the mating spline's own parts (its tip land) where it is not the CS: a
-    pancake's dynamic spline is drawn from the same rows, whose names say CS."""
-    cs_name = drive.mating_spline
-    return {} if cs_name == "CS" else {"CS tip land": f"{cs_name} tip land"}
 
 
 def plot_rows(ax, rows, prefix: str, width: float = 2.0, label: bool = True, labels=None, **kw) -> None:

@@ -12,7 +12,7 @@ from matplotlib.figure import Figure
 from strainwave.outputs.exports_csv import cs_points, fs_points
 from strainwave.outputs.figure_common import (CS_COLOUR, LABEL_BOX, PART_COLOURS, POSITION_COLOUR, UM, chain_outline,
                                               change_label, circle_arc, merged_handles, new_figure, part_colour,
-                                              place_rows, plot_rows, spline_labels, states_at, tooth_frame_rows)
+                                              place_rows, plot_rows, states_at, tooth_frame_rows)
 
 
 # --------------------------------------------------------------------------------------- Fig. 5
@@ -222,7 +222,7 @@ def composition_figure(ev) -> Figure:
     cs_name = d.mating_spline
     fig = new_figure(12.0, 6.0)
     ax, ax_phi = fig.subplots(1, 2)
-    plot_rows(ax, cs, "cs", width=2.5, labels=spline_labels(d))
+    plot_rows(ax, cs, "cs", width=2.5)
     half = math.pi / d.circular_spline_teeth
     for radius, name in ((d.cs_tip_radius, "$r_{aG}$"), (d.cs_pitch_radius, "$r_G$")):
         circle_arc(ax, radius, -half, half, "_nolegend_", color="0.5", lw=0.6, ls=":")
@@ -235,7 +235,7 @@ def composition_figure(ev) -> Figure:
     ax.legend(loc="upper left", fontsize=8, title="formed by", title_fontsize=8)
     ax.set_title(f"one {cs_name} space, tooth axis to tooth axis")
     for p, _n, name in cs:
-        if name == "CS tip land":
+        if name == f"{cs_name} tip land":
             continue
         theta = np.arctan2(p[:, 0], p[:, 1])
         right = theta >= 0
