@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from strainwave.asbuilt.analysis import SCREEN_MM, _gear, run_turn, wg_turns_per_output_turn
+from strainwave.asbuilt.analysis import SCREEN_MM, _gear, run_turn
 from strainwave.asbuilt.modify import modified_pair
 from strainwave.asbuilt.solver import ideal_output, tooth_state
 from strainwave.cli.main import main
@@ -37,8 +37,8 @@ def test_the_dynamic_spline_turn_repeats_once_more_per_output_turn_than_the_cs_t
     assert output == pytest.approx(-2 * math.pi, rel=1e-12)
     against_ds = (psi - output) / (2 * math.pi)            # the DS (the output) turns with the FS
     assert against_ds == pytest.approx(131.0, rel=1e-12)
-    assert wg_turns_per_output_turn(ds.drive) == pytest.approx(against_ds, rel=1e-12)
-    assert wg_turns_per_output_turn(d.drive) == pytest.approx(psi / (2 * math.pi), rel=1e-12) == 130.0
+    assert ds.drive.wg_turns_against_mating_spline_per_output_turn == pytest.approx(against_ds, rel=1e-12)
+    assert d.drive.wg_turns_against_mating_spline_per_output_turn == pytest.approx(psi / (2 * math.pi), rel=1e-12) == 130.0
     assert main(["analyse", "examples/paper-90-pancake.toml", "--spline", "dynamic", "--steps", "1",
                  "--torque", "0"]) == 0
     assert "turn against the DS (1 steps per DS pitch; it repeats 131 times per output turn)" in capsys.readouterr().out

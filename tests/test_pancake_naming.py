@@ -7,6 +7,7 @@ flank meshes are the drive's own (they were guessed from the name "DS" and from 
 
 import csv
 import math
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -64,3 +65,16 @@ def test_a_ds_profile_csv_reads_back_as_the_ds_wall_under_either_tip_land_name(d
     (a, ta), (b, tb) = walls
     theta = np.linspace(0.0, ta, 513)
     assert ta == tb and np.array_equal(a.radius(theta), b.radius(theta))
+
+
+@pytest.mark.parametrize("fs_teeth, cs_teeth", [(260, 262), (100, 102), (120, 124)])
+def test_the_drive_says_how_often_the_generator_turns_against_its_mating_spline_per_output_turn(fs_teeth, cs_teeth):
+    # By the tooth counts: per output turn the FS (CS fixed) passes Z_R teeth of the generator's
+    # Z_G - Z_R per turn against the CS; the DS, locked to the FS, adds the output's own turn.
+    base = load_design(PANCAKE)
+    drive = replace(base.drive, flexspline_teeth=fs_teeth, circular_spline_teeth=cs_teeth)
+    ds = dynamic_spline_design(replace(base, drive=drive)).drive
+    against_cs = fs_teeth / (cs_teeth - fs_teeth)
+    assert drive.wg_turns_against_mating_spline_per_output_turn == pytest.approx(against_cs, rel=1e-15)
+    assert ds.wg_turns_against_mating_spline_per_output_turn == pytest.approx(against_cs + 1, rel=1e-15)
+    assert ds.wg_turns_against_mating_spline_per_output_turn == pytest.approx(cs_teeth / (cs_teeth - fs_teeth), rel=1e-15)

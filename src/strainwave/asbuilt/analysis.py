@@ -90,23 +90,6 @@ def turn_figures(turn: Turn, cs_pitch_radius: float, interference_tolerance: flo
     }
 
 
-def wg_turns_per_output_turn(drive) -> float:
-    """Turns of the wave generator against the mating spline per output turn: how often the solved
-    turn, and so its TE pattern, repeats in one output turn.
-
-    The solver holds the mating spline fixed and turns the generator once round it; none of the
-    modelled errors is bound to a tooth or to the output, so the curve repeats with each turn of the
-    generator against that spline. With the CS fixed (omega_G = 0) the FS, Z_R teeth, turns at
-    omega_R = -omega_WG (Z_G - Z_R) / Z_R, so per output (FS) turn the generator turns
-    Z_R / (Z_G - Z_R) = ``drive.ratio`` times against the CS (130 on the paper's drive). A pancake
-    drive's output is its dynamic spline, locked to the FS tooth for tooth (Z_D = Z_R): omega_D =
-    omega_R, and the generator turns against it at omega_WG - omega_D = omega_WG Z_G / Z_R, that is
-    Z_G / (Z_G - Z_R) = ratio + 1 times per output turn (131): the DS mesh sees one generator turn more
-    than the CS mesh, the turn of the output itself.
-    """
-    return drive.ratio + (1.0 if drive.mating_spline == "DS" else 0.0)
-
-
 def te_figures(design, pair, w0, turn: Turn) -> dict:
     """TE p-p of both sides from their extremes refined between the samples (asbuilt.extremes), each
     extreme with its generator angle and whether it was refined (not where the TE jumps)."""
@@ -341,7 +324,9 @@ def analyse(design, torque_nm: float | None = None, sections: int = 3, steps: in
     figures["engaged_clearance_um"] = design.load.engaged_clearance * 1e3
     figures["closures_not_polished"] = turn.table.unpolished
     figures["wg_steps_per_cs_pitch"] = steps
-    figures["wg_turns_per_output_turn"] = wg_turns_per_output_turn(design.drive)
+    # The solver holds the mating spline fixed and turns the generator once round it; no modelled error
+    # is bound to a tooth or to the output, so the turn (its TE pattern) repeats this often per output turn.
+    figures["wg_turns_per_output_turn"] = design.drive.wg_turns_against_mating_spline_per_output_turn
     figures["offsets_first_order"] = design.errors.offsets
     if design.errors.offsets:
         chk = check_offsets(_gear(design, pair, w0), design.drive, design.errors, turn)

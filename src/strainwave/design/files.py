@@ -80,6 +80,17 @@ class Drive:
         """m (Z_G - Z_R) / 2 (mm): the w_0 that puts the FS pitch point on the CS pitch circle."""
         return self.module * (self.circular_spline_teeth - self.flexspline_teeth) / 2.0
 
+    @property
+    def wg_turns_against_mating_spline_per_output_turn(self) -> float:
+        """Turns of the wave generator against the mating spline per output turn: Z_R / (Z_G - Z_R), the
+        ratio (130 on the paper's drive).
+
+        With the CS fixed (omega_G = 0) the FS, the output, turns at omega_R = -omega_WG (Z_G - Z_R) / Z_R,
+        so per output turn the generator turns Z_R / (Z_G - Z_R) times against the CS. A pancake's
+        dynamic spline says otherwise (design.pancake.DynamicSplineDrive).
+        """
+        return self.ratio
+
 
 @dataclass(frozen=True)
 class Material:

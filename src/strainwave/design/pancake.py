@@ -38,6 +38,14 @@ class DynamicSplineDrive(Drive):
     def nominal_deformation(self) -> float:
         return self.module * (self.cs_teeth - self.flexspline_teeth) / 2.0
 
+    @property
+    def wg_turns_against_mating_spline_per_output_turn(self) -> float:
+        """Z_G / (Z_G - Z_R) = ratio + 1 (131 on the paper's drive): the output is the DS, locked to the
+        FS tooth for tooth (Z_D = Z_R), so omega_D = omega_R and the generator turns against it at
+        omega_WG - omega_D = omega_WG Z_G / Z_R; the DS mesh sees one generator turn more per output
+        turn than the CS mesh, the turn of the output itself."""
+        return self.cs_teeth / (self.cs_teeth - self.flexspline_teeth)
+
 
 def dynamic_spline_design(design: Design) -> Design:
     """The design whose mating spline is the dynamic spline (Z_D = Z_R) of ``design``'s drive."""
