@@ -1,8 +1,9 @@
 """What the pancake drive's dynamic spline (DS, design.pancake) is called and what the drive says about it.
 
 The DS's profile CSV names its tip land after it (it said "CS tip land") and reads back as an imported
-spline under either name; the generator turns per output turn and the half of the motion in which the
-flank meshes are the drive's own (they were guessed from the name "DS" and from the branches' reach).
+spline under either name; the generator turns per output turn are the drive's own (they were read from
+the name "DS"). The half of the motion in which the flank meshes is not the drive's to say: a CS flank
+may form its wall at phi < 0, and the branches' reach finds it.
 """
 
 import csv
@@ -13,9 +14,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from strainwave.design.files import load_design
+from strainwave.design.files import design_from_dict, load_design
 from strainwave.design.pancake import dynamic_spline_design
 from strainwave.design.pipeline import Accuracy, evaluate
+from strainwave.meshing.circular_spline import candidates
+from strainwave.meshing.contact import clearance
+from strainwave.meshing.double_envelope import meshing_half
 from strainwave.geometry.profile_csv import read_profile
 from strainwave.meshing.imported_cs import TIP_LAND_SEGMENTS, imported_wall
 from strainwave.outputs.exports_csv import write_profiles
@@ -78,3 +82,34 @@ def test_the_drive_says_how_often_the_generator_turns_against_its_mating_spline_
     assert drive.wg_turns_against_mating_spline_per_output_turn == pytest.approx(against_cs, rel=1e-15)
     assert ds.wg_turns_against_mating_spline_per_output_turn == pytest.approx(against_cs + 1, rel=1e-15)
     assert ds.wg_turns_against_mating_spline_per_output_turn == pytest.approx(cs_teeth / (cs_teeth - fs_teeth), rel=1e-15)
+
+
+
+SMOOTH = ("FS addendum", "FS dedendum")
+#: A CS design of tests/test_designs.py's stability sweep (seed 20261214, the 14th; values rounded): its
+#: right flank forms the CS wall at phi < 0, next to the major axis.
+CS_FORMED_AT_NEGATIVE_PHI = {
+    "name": "CS wall formed at phi < 0",
+    "drive": {"flexspline_teeth": 210, "circular_spline_teeth": 212, "module": 0.475344, "neutral_radius": 48.1359,
+              "max_radial_deformation": 0.50509, "working_depth": 0.782352},
+    "wave_generator": {"type": "four-force", "beta_deg": 39.2507},
+    "rack": {"type": "double-circular-arc", "pressure_angle_deg": 21.2691, "addendum": 0.516367,
+             "dedendum": 0.51185, "convex_radius": 0.721326, "concave_radius": 0.743367,
+             "convex_center_shift": 0.0239805, "concave_center_shift": 0.0597415},
+}
+
+
+def test_a_cs_flank_may_mesh_at_negative_phi_so_the_meshing_half_is_read_from_the_reach():
+    # Why meshing_half does not take the half from the mating spline ("CS: phi > 0"): on this CS (and
+    # about one random design in ten) the smooth FS parts form the wall at phi -7.1..-3.3 deg, and the
+    # right flank touches it (within 0.1 um) only from phi -8.25 to +1 deg, never later.
+    ev = evaluate(design_from_dict(CS_FORMED_AT_NEGATIVE_PHI), Accuracy(), sensitivity=False)
+    formed = [p for p in ev.wall.pieces if p.source in SMOOTH]
+    assert formed and all(np.nanmax(p.phi_values) < 0 for p in formed)
+    phi = np.radians(np.arange(-12.0, 80.0, 0.25))
+    touching = phi[clearance(ev.samples, ev.motion, ev.wall, phi, ev.cs_tip_theta,
+                             math.pi / ev.design.drive.circular_spline_teeth).clearance < 1e-4]
+    assert math.degrees(touching.min()) == pytest.approx(-8.25) and math.degrees(touching.max()) < 1.01
+    cands = candidates(ev.branches)
+    dropped = [c for c in cands if c not in meshing_half(cands)]
+    assert dropped and all(c.source in SMOOTH and c.phi.min() > 0 for c in dropped)
