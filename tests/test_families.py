@@ -279,11 +279,12 @@ def test_compare_counts_passes_of_the_checks_that_apply(tmp_path, capsys):
     files = [str(EXAMPLES / "paper-90-s-tooth-curve.toml"), str(EXAMPLES / "paper-90-common-tangent.toml")]
     assert main(["compare", *files, "-o", str(out), "--json", str(js)]) == 0
     row = next(ln for ln in capsys.readouterr().out.splitlines() if ln.startswith("checks passed"))
-    assert row.split()[2:] == ["1", "of", "4", "(5", "n/a)", "4", "of", "6", "(3", "n/a)*"]
+    # Neither passes every check, so neither is marked (the larger count, 4 of 6, was; test_compare_checks.py).
+    assert row.split()[2:] == ["1", "of", "4", "(5", "n/a)", "4", "of", "6", "(3", "n/a)"]
     cells = ["1 of 4 (5 n/a)", "4 of 6 (3 n/a)"]
     assert next(r for r in _strict_json(js.read_text())["table"] if r["label"] == "checks passed")["values"] == cells
     page = out.read_text()
-    assert "<td class=''>1 of 4 (5 n/a)</td><td class='best'>4 of 6 (3 n/a)</td>" in page
+    assert "<td class=''>1 of 4 (5 n/a)</td><td class=''>4 of 6 (3 n/a)</td>" in page
 
 
 def test_compare_marks_no_best_within_the_figures_accuracy():

@@ -8,7 +8,8 @@ A figure is best where it beats the others by more than the figures' accuracy
 1e-4 deg of its 90; what a run with every grid refined 4x agrees to, benchmarks/bench_evaluate.py):
 values within it of the best tie with it, and a row where every value ties has no best. "checks
 passed" counts the passes of the checks that apply to a design, the others named as n/a ("1 of 4
-(5 n/a)").
+(5 n/a)"); the tooth families judge different checks, so the counts are not ranked: the row marks the
+designs that pass every check that applies to them (:data:`CHECKS_LEGEND`).
 
 A pancake drive's dynamic spline is a column of its own (``strainwave compare`` adds it beside the
 drive's CS, named "NAME dynamic spline (Z_D = Z_R = N)"); rows and figures that name the mating
@@ -47,6 +48,11 @@ ROWS = (
 )
 
 
+#: What the mark on the "checks passed" row means, in every table's legend.
+CHECKS_LEGEND = ("checks passed: marked where a design passes every check that applies to it (the tooth "
+                 "families judge different checks, so the counts are not ranked)")
+
+
 def splines_named(evs) -> str:
     """The mating splines of ``evs`` as a row or title names them: "CS", or "CS / DS" where a column is
     a pancake's dynamic spline."""
@@ -75,12 +81,13 @@ def _best(nums: list, sense: int, tie: float) -> list[int]:
     return [] if len(best) == len(known) else best
 
 
-def _checks_passed(ev) -> tuple[int, str]:
-    """The passes among the checks that apply to ``ev``, and the cell: "1 of 4 (5 n/a)"."""
+def _checks_passed(ev) -> tuple[bool, str]:
+    """Whether ``ev`` passes every check (an n/a check is held as passed), and the cell counting the
+    passes among the checks that apply: "1 of 4 (5 n/a)"."""
     applicable = [c for c in ev.checks if c.applicable]
     passed = sum(bool(c.passed) for c in applicable)
     na = len(ev.checks) - len(applicable)
-    return passed, f"{passed} of {len(applicable)}" + (f" ({na} n/a)" if na else "")
+    return all(c.passed for c in ev.checks), f"{passed} of {len(applicable)}" + (f" ({na} n/a)" if na else "")
 
 
 def table(evs) -> list[dict]:
@@ -94,8 +101,9 @@ def table(evs) -> list[dict]:
     rows.append({"label": "contact intervals", "unit": "deg",
                  "values": [", ".join(f"{a:.2f}-{b:.2f}" for a, b in ev.figures["contact_intervals_deg"]) or "none"
                             for ev in evs], "best": []})
-    passed, cells = zip(*(_checks_passed(ev) for ev in evs))
-    rows.append({"label": "checks passed", "unit": "", "values": list(cells), "best": _best(list(passed), +1, 0)})
+    every, cells = zip(*(_checks_passed(ev) for ev in evs))
+    rows.append({"label": "checks passed", "unit": "", "values": list(cells),
+                 "best": _best([float(e) for e in every], +1, 0)})
     names = []
     for ev in evs:
         names += [c.name for c in ev.checks if c.name not in names]
@@ -134,18 +142,19 @@ def text_table(evs) -> str:
         label = f"{r['label']} ({r['unit']})" if r["unit"] else r["label"]
         cells = [(_cell(v) + ("*" if i in r["best"] else " ")) for i, v in enumerate(r["values"])]
         lines.append(f"{label:{width}s}" + "".join(f"{c:>{col}s}" for c in cells))
-    lines.append("* best in the row")
+    lines.append(f"* best in the row; {CHECKS_LEGEND}")
     return "\n".join(lines)
 
 
 def markdown_table(evs) -> str:
-    """The comparison table as Markdown (for a README); the best value of each row in bold."""
+    """The comparison table as Markdown (for a README), the best value of each row in bold, and its legend."""
     rows = table(evs)
     out = ["| | " + " | ".join(ev.design.name for ev in evs) + " |", "|---|" + "---|" * len(evs)]
     for r in rows:
         label = f"{r['label']} ({r['unit']})" if r["unit"] else r["label"]
         cells = [f"**{_cell(v)}**" if i in r["best"] else _cell(v) for i, v in enumerate(r["values"])]
         out.append(f"| {label} | " + " | ".join(cells) + " |")
+    out += ["", f"Bold: best in the row; {CHECKS_LEGEND}."]
     return "\n".join(out)
 
 
@@ -211,7 +220,7 @@ def compare_html(evs) -> str:
 td,th{{border:1px solid #ccc;padding:3px 8px;text-align:right}}th{{text-align:left}}
 td.best{{background:#d9f2d9;font-weight:bold}}svg{{max-width:100%;height:auto}}</style></head>
 <body><h1>strainwave compare</h1><ul>{families}</ul>
-<h2>Key figures and checks</h2><p>Best value of each row in bold on green.</p>
+<h2>Key figures and checks</h2><p>Best value of each row in bold on green; {html.escape(CHECKS_LEGEND)}.</p>
 <table>{head}{''.join(body)}</table>
 <h2>Profiles</h2><figure>{svg[0]}</figure>
 <h2>Clearance and contact</h2><figure>{svg[1]}</figure>
