@@ -10,7 +10,6 @@ from pathlib import Path
 import pytest
 
 from strainwave.cli.main import summary
-from strainwave.design.advice import root_clearance
 from strainwave.design.files import load_design
 from strainwave.design.pancake import dynamic_spline_design
 from strainwave.design.pipeline import Accuracy, evaluate
@@ -27,11 +26,10 @@ def test_the_summary_writes_um_throughout(example):
     text = summary(example)
     assert "µ" not in text and "°" not in text.split("Warnings")[-1]
     # Both warnings are there, in um, with the summary's own figures (0.573 um outside, as in the
-    # double-envelope line; the root clearance as advice.root_clearance computes it from the radii).
+    # double-envelope line; the root clearance at the major axis, 0 on the envelope: test_root_clearance.py).
     assert "E_A outside E_D by up to 0.573 um" in text
     assert "hangs on E_A standing outside E_D by 0.573 um" in text and "meshing start (62.60 deg)" in text
-    c = root_clearance(example.figures["cs_root_radius_mm"], example.design.drive)
-    assert f"Root clearance {c * 1e3:.3f} um" in text and 0 <= c * 1e3 < 0.01
+    assert "Root clearance 0.000 um (0 m_n) at the major axis" in text
 
 
 def test_the_root_clearance_warning_of_the_ds_names_the_ds(ds):

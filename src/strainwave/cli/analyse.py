@@ -204,7 +204,8 @@ def summary(result, torque_option: float | None = None, sections_option: int | N
                  f"{e.cs_runout * 1e3:g} um, misalignment {e.misalignment * 1e3:g} um, thickness FS "
                  f"{e.fs_thickness * 1e3:g} / CS {e.cs_thickness * 1e3:g} um")
     spline = d.drive.mating_spline
-    lines.append(f"  clearance at the major axis: root (FS tip to {spline} root) {fixed(f['root_clearance_um'])} um, "
+    lines.append(f"  clearance at the major axis, the cam error included: root (FS tip to {spline} root) "
+                 f"{fixed(f['root_clearance_um'])} um, "
                  f"tip ({spline} tip to FS root) {fixed(f['tip_clearance_um'])} um")
     lines += ["", *turn_lines(f, d), "", *section_lines(result, sections_option), "", *load_lines(result, torque_option)]
     return "\n".join(lines)

@@ -20,11 +20,6 @@ KNIFE_EDGE_SHARE = 0.1
 ROOT_CLEARANCE_MODULES = 0.05
 
 
-def root_clearance(cs_root_radius: float, drive) -> float:
-    """FS tip to CS root at the major axis (mm): the CS root radius less r_aR + w_0."""
-    return cs_root_radius - (drive.fs_tip_radius + drive.max_radial_deformation)
-
-
 def knife_edges(checks) -> list[str]:
     """Checks that pass with a margin under :data:`KNIFE_EDGE_SHARE` of their limit."""
     out = []
@@ -37,11 +32,13 @@ def knife_edges(checks) -> list[str]:
     return out
 
 
-def root_clearance_warning(cs_root_radius: float, drive) -> list[str]:
-    """The FS tip touching the CS root at the major axis, when the clearance is under
-    :data:`ROOT_CLEARANCE_MODULES` modules."""
+def root_clearance_warning(c: float, drive) -> list[str]:
+    """The FS tip touching the CS root at the major axis, when the root clearance ``c`` (mm, radially
+    from the FS tip at r + w_0 to the CS wall on the axis: meshing.modification.major_axis_clearances)
+    is under :data:`ROOT_CLEARANCE_MODULES` modules. The wall's deepest point is not the one: on an
+    enveloped CS the FS tip land forms the whole root, touching it off the axis too (it lies 5 nm
+    deeper 0.19 deg off the axis on the example, where the tip land tilts)."""
     m = drive.module
-    c = root_clearance(cs_root_radius, drive)
     if c >= ROOT_CLEARANCE_MODULES * m:
         return []
     cs = drive.mating_spline        # "CS", or "DS" seen from a pancake drive's dynamic spline
@@ -72,7 +69,9 @@ def fragile_addendum_contact(addendum_outside: float, sensitivity: dict, meshing
             "(docs/readings.md, the exact reading of the paper's ring)."]
 
 
-def design_warnings(checks, figures: dict, drive, addendum_outside: float, sensitivity: dict) -> list[str]:
-    """Every warning of this module, in the order a designer acts on them."""
-    return (knife_edges(checks) + root_clearance_warning(figures["cs_root_radius_mm"], drive)
+def design_warnings(checks, figures: dict, drive, addendum_outside: float, sensitivity: dict,
+                    root_clearance: float) -> list[str]:
+    """Every warning of this module, in the order a designer acts on them (``root_clearance``: see
+    :func:`root_clearance_warning`)."""
+    return (knife_edges(checks) + root_clearance_warning(root_clearance, drive)
             + fragile_addendum_contact(addendum_outside, sensitivity, figures["meshing_start_deg"]))

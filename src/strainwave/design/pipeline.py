@@ -348,7 +348,8 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
     if imported:
         figures["cs_import_fit_error_estimate_mm"] = cs_fit_error
     checks += family_checks
-    warnings = (design_warnings(checks, figures, d, gap.addendum_outside, sens) + list(design.warnings)
+    root_clearance = major_axis_clearances(fs, wall, d, d.max_radial_deformation)["root_clearance_mm"]
+    warnings = (design_warnings(checks, figures, d, gap.addendum_outside, sens, root_clearance) + list(design.warnings)
                 + recommended_ranges(design, shape.derived) + family_warnings)
     if wall.overhang:
         warnings.append("the CS wall has a radial or overhanging stretch: its polar description is unreliable there")

@@ -39,8 +39,8 @@ def asbuilt_section(ev) -> str:
     result = analyse(ev.design, ev=ev)
     f = result.figures
     lost_note = lost_motion_note(f["lost_motion_arcsec"])
-    rows = [("root clearance at the major axis", f"{fixed(f['root_clearance_um'])} um"),
-            ("tip clearance at the major axis", f"{fixed(f['tip_clearance_um'])} um"),
+    rows = [("root clearance at the major axis, the cam error included", f"{fixed(f['root_clearance_um'])} um"),
+            ("tip clearance at the major axis, the cam error included", f"{fixed(f['tip_clearance_um'])} um"),
             ("backlash (dead band) over a turn", f"{fixed(f['backlash_min_arcsec'])} .. {fixed(f['backlash_max_arcsec'])} arcsec"
              + (f" — interference (the flanks overlap by {f['cs_thickness_allowance_to_clear_um']:.3f} µm on r_G, "
                 f"beyond the interference tolerance {f['interference_tolerance_um']:g} µm; a CS thickness allowance "

@@ -2,8 +2,7 @@
 margins, robustness, warnings that matter, key figures, inputs, derived values, manufacturing and
 inspection data, and the scope statement. Every value has its unit in a column of its own.
 
-No equations here, except the root clearance at the major axis: the CS root radius less the FS tip's
-largest radial reach, r_aR + w0 (the tip is farthest out on the major axis, Eq. 2).
+No equations here (the root clearance at the major axis: meshing.modification.major_axis_clearances).
 """
 
 from __future__ import annotations
@@ -11,7 +10,7 @@ from __future__ import annotations
 import html
 import math
 
-from strainwave.design.advice import root_clearance
+from strainwave.meshing.modification import major_axis_clearances
 from strainwave.outputs.figure_common import change_label
 from strainwave.outputs.spline_names import DYNAMIC, mating_names
 from strainwave.text import fixed
@@ -174,8 +173,9 @@ def key_figures(ev) -> str:
         if key in f:
             value = f[key]
             rows.append((label.format(cs=cs), num(value) if isinstance(value, float) else fmt(value), unit))
+    d = ev.design.drive
     rows.append(("root clearance at the major axis",
-                 num(root_clearance(ev.figures["cs_root_radius_mm"], ev.design.drive)), "mm"))
+                 num(major_axis_clearances(ev.fs, ev.wall, d, d.max_radial_deformation)["root_clearance_mm"]), "mm"))
     return table(("figure", "value", "unit"), rows)
 
 
