@@ -17,6 +17,7 @@ import pytest
 from strainwave.design.files import design_from_dict, load_design
 from strainwave.design.pancake import dynamic_spline_design
 from strainwave.design.pipeline import Accuracy, evaluate
+from strainwave.errors import DesignError
 from strainwave.meshing.circular_spline import candidates
 from strainwave.meshing.contact import clearance
 from strainwave.meshing.double_envelope import meshing_half
@@ -113,3 +114,12 @@ def test_a_cs_flank_may_mesh_at_negative_phi_so_the_meshing_half_is_read_from_th
     cands = candidates(ev.branches)
     dropped = [c for c in cands if c not in meshing_half(cands)]
     assert dropped and all(c.source in SMOOTH and c.phi.min() > 0 for c in dropped)
+
+
+def test_a_ds_that_cannot_be_built_is_named_the_ds():
+    # The S-tooth's DS is pointed (the wall is still 0.12 mm above r_aG on the tooth's axis); it read
+    # "the CS wall never comes down ... the CS tooth would be pointed".
+    design = dynamic_spline_design(load_design(PANCAKE.parent / "paper-90-s-tooth.toml"))
+    with pytest.raises(DesignError, match="the DS wall never comes down") as err:
+        evaluate(design, Accuracy(), sensitivity=False)
+    assert "the DS tooth would be pointed" in str(err.value) and "CS" not in str(err.value)

@@ -259,7 +259,9 @@ def _cs_tip_theta(wall: CSWall, drive, deformation_key: str) -> float:
     """Polar angle (rad) of the CS tip corner: where the wall comes down to the CS tip circle r_aG.
 
     ``deformation_key`` is the key that sets w_0 in the design file (the wave generator's
-    ``deformation_key``: a Fourier or measured generator has no drive.max_radial_deformation)."""
+    ``deformation_key``: a Fourier or measured generator has no drive.max_radial_deformation). The
+    errors name the mating spline (a pancake's DS, design.pancake)."""
+    cs = drive.mating_spline
     try:
         return wall.theta_at_radius(drive.cs_tip_radius)
     except ValueError:
@@ -274,8 +276,8 @@ def _cs_tip_theta(wall: CSWall, drive, deformation_key: str) -> float:
                       if w0 < nominal else "reduce h_n")
             raise DesignError(
                 deformation_key if w0 < 0.5 * nominal else "drive.working_depth",
-                f"the CS wall never comes down to its tip circle r_aG = r_G - h_n/2 = {r_tip:.4f} mm within the "
-                f"CS tooth (it is at {lowest:.4f} mm on the tooth's axis): the CS tooth would be pointed; {advice}"
+                f"the {cs} wall never comes down to its tip circle r_aG = r_G - h_n/2 = {r_tip:.4f} mm within the "
+                f"{cs} tooth (it is at {lowest:.4f} mm on the tooth's axis): the {cs} tooth would be pointed; {advice}"
             ) from None
         # The wall falls from its root (above r_aG) to `lowest` (below it) and no piece's ends bracket
         # r_aG, so it jumps across r_aG between two pieces: where one envelope ends and a deeper one
@@ -285,8 +287,8 @@ def _cs_tip_theta(wall: CSWall, drive, deformation_key: str) -> float:
         high, low, source = next((h, lo, src) for h, lo, src in ends if lo <= r_tip <= h)
         raise DesignError(
             deformation_key,
-            f"the CS wall steps from R {high:.4f} to {low:.4f} mm where the {source} envelope ends, past its tip "
-            f"circle r_aG = r_G - h_n/2 = {r_tip:.4f} mm: the CS tooth has no flank down to r_aG; w_0 = "
+            f"the {cs} wall steps from R {high:.4f} to {low:.4f} mm where the {source} envelope ends, past its tip "
+            f"circle r_aG = r_G - h_n/2 = {r_tip:.4f} mm: the {cs} tooth has no flank down to r_aG; w_0 = "
             f"{drive.max_radial_deformation:g} mm against the nominal m (Z_G - Z_R)/2 = "
             f"{drive.nominal_deformation:.4g} mm, r = {drive.neutral_radius:g} mm, h_n = {drive.working_depth:g} mm: "
             "bring w_0 nearer the nominal or reduce h_n") from None
@@ -352,9 +354,11 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
     warnings = (design_warnings(checks, figures, d, gap.addendum_outside, sens, root_clearance) + list(design.warnings)
                 + recommended_ranges(design, shape.derived) + family_warnings)
     if wall.overhang:
-        warnings.append("the CS wall has a radial or overhanging stretch: its polar description is unreliable there")
+        warnings.append(f"the {d.mating_spline} wall has a radial or overhanging stretch: its polar description is "
+                        "unreliable there")
     if wall.largest_jump > 1e-6:
-        warnings.append(f"the CS wall has a step of {wall.largest_jump * 1e3:.3f} um on the CS tooth")
+        warnings.append(f"the {d.mating_spline} wall has a step of {wall.largest_jump * 1e3:.3f} um on the "
+                        f"{d.mating_spline} tooth")
     return Evaluation(design, accuracy, rack, fs, motion, branches, wall, tip_theta, composition, gap, sens,
                       mesh, samples, edge, figures, checks, warnings, shape, conj, gap_corner, ideal)
 
