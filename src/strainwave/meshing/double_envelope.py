@@ -140,18 +140,18 @@ def meshing_half(cands) -> list:
     """``cands`` without the smooth FS addendum's and dedendum's branches generated wholly in the half
     of the motion in which the flank does not mesh.
 
-    The right flank forms its wall in one half of the motion: phi > 0 on the examples' CS, phi < 0 on
-    a pancake drive's dynamic spline (design.pancake), and on a CS whose flank meshes next to the major
+    The right flank forms its wall in one half of the motion: phi > 0 on the examples' CS, phi < 0 on a
+    pancake drive's dynamic spline (design.pancake), and on a CS whose flank meshes next to the major
     axis phi < 0 too (about one random design in ten: phi -7.1..-3.3 deg on the one in
-    tests/test_pancake_naming.py), so the mating spline does not say which. In the other half it is withdrawn from that wall and its
-    envelopes lie deep inside the swept space (on the example's DS the FS addendum's reach 46.77 mm and
-    the dedendum's 46.52 mm, both below its tip circle r_aG = 46.872 mm): as E_A or E_D they would
-    measure the distance between the two halves of the motion (it read 0.66 mm), not a double
-    envelope. The meshing half is the one whose branches reach the larger R, each half judged on the
-    branches wholly in it: branches through phi = 0 (near the major axis, where both halves form the
-    space's root) are kept, and so is the tip corner's path (the FS tip's one path, whose points in
-    the other half lie about the space's axis, not on the compared rays). A flank with smooth branches
-    in one half only (the CS of every example) keeps them all.
+    tests/test_pancake_naming.py), so the mating spline does not say which. In the other half it is
+    withdrawn from that wall and its envelopes lie deep inside the swept space (on the example's DS the
+    FS addendum's reach 46.77 mm and the dedendum's 46.52 mm, both below its tip circle r_aG = 46.872
+    mm): as E_A or E_D they would measure the distance between the two halves of the motion (it read
+    0.66 mm), not a double envelope. The meshing half is the one whose branches reach the larger R, each
+    half judged on the branches wholly in it: branches through phi = 0 (near the major axis, where both
+    halves form the space's root) are kept, and so is the tip corner's path (the FS tip's one path,
+    whose points in the other half lie about the space's axis, not on the compared rays). A flank with
+    smooth branches in one half only (the CS of every example) keeps them all.
     """
     smooth = SMOOTH_ADDENDUM_SOURCES + DEDENDUM_SOURCES
     positive = [c for c in cands if c.source in smooth and c.phi.min() > 0]
