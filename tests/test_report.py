@@ -31,8 +31,8 @@ def ev():
 def report(ev, tmp_path_factory):
     path = tmp_path_factory.mktemp("report") / "report.html"
     from strainwave.design.results import file_source
-    from strainwave.design.files import example_path
-    path.write_text(report_html(ev, source=file_source(example_path()), command=["strainwave", "report"],
+    from strainwave.design.files import example_path, read_design_file
+    path.write_text(report_html(ev, source=file_source(read_design_file(example_path())), command=["strainwave", "report"],
                                 date="2026-01-02 03:04 UTC"), encoding="utf-8")
     return path
 
@@ -85,7 +85,7 @@ def test_report_opens_in_headless_chromium(report, tmp_path):
 
 
 def test_report_provenance_units_inspection_scope_and_warnings(ev, report):
-    from strainwave.design.files import example_path
+    from strainwave.design.files import example_path, read_design_file
     import hashlib
     text = report.read_text(encoding="utf-8")
     head = text[:text.index("<h2>")]

@@ -28,7 +28,7 @@ import io
 import json
 import math
 import tempfile
-from dataclasses import dataclass, field
+from dataclasses import InitVar, dataclass, field
 from pathlib import Path
 from typing import IO, TYPE_CHECKING, Any, Mapping
 
@@ -61,27 +61,34 @@ class Design:
     ``path`` the design file relative file names in ``data`` are read from (None: the working
     folder). Derived whenever a Design is made, ``dataclasses.replace`` included: ``spec``, the
     validated :class:`strainwave.design.files.Design` the pipeline runs on, and ``source``, the
-    provenance (the file's bytes where ``data`` is the file's table as it is on disk, else the data).
+    provenance (the file's bytes where ``data`` is the file's table, else the data). ``read`` is the
+    read of ``path`` that ``data`` came from (:func:`load` passes its own); None reads ``path`` once
+    to compare. Either way the comparison and the hash come from one read of the file.
     A bad key or value raises :class:`~strainwave.errors.DesignError` naming it, as a design file does.
     """
 
     data: dict
     path: Path | None = None
+    read: InitVar[files.DesignFile | None] = None
     spec: files.Design = field(init=False, repr=False, compare=False)
     source: InputSource = field(init=False, repr=False, compare=False)
 
-    def __post_init__(self) -> None:
+    def __post_init__(self, read: files.DesignFile | None) -> None:
         if not isinstance(self.data, dict):
             raise DesignError("data", f"must be a dict in the design-file schema, got {self.data!r}")
         if self.path is not None and not isinstance(self.path, (str, Path)):
             raise DesignError("path", f"must be the design file's path (str or pathlib.Path) or None, "
                                       f"got {self.path!r}")
         path = None if self.path is None else Path(self.path)
+        if read is not None and not (isinstance(read, files.DesignFile) and read.path == path):
+            raise DesignError("read", f"must be a read of path ({path}) by strainwave.design.files.read_design_file "
+                                      f"or None, got {read!r}")
         data = copy.deepcopy(self.data)     # the caller's dict, changed later, cannot change this design
         spec = files.design_from_dict(data, name_default="design" if path is None else path.stem,
                                       base_dir=None if path is None else path.parent)
         _check_tooth(spec)
-        for name, value in (("data", data), ("path", path), ("spec", spec), ("source", _source_of(data, path))):
+        source = _source_of(data, path, read)
+        for name, value in (("data", data), ("path", path), ("spec", spec), ("source", source)):
             object.__setattr__(self, name, value)
 
     @property
@@ -137,15 +144,16 @@ def _check_tooth(spec: files.Design) -> None:
         pass        # a well-formed design whose geometry fails: evaluate() raises it (docs/api.md)
 
 
-def _source_of(data: dict, path: Path | None) -> InputSource:
-    """The file's bytes where ``data`` is its table as it is on disk now, else the data itself."""
-    if path is not None:
+def _source_of(data: dict, path: Path | None, read: files.DesignFile | None) -> InputSource:
+    """The file's bytes where ``data`` is the table of ``read`` (None: of ``path`` read now), else the
+    data itself; the bytes hashed are those the table was parsed from."""
+    if read is None and path is not None:
         try:
-            unchanged = files.read_design_table(path) == data
+            read = files.read_design_file(path)
         except DesignError:
-            unchanged = False       # the file is gone or unreadable now: only the data says what this is
-        if unchanged:
-            return file_source(path)
+            pass        # the file is gone or unreadable now: only the data says what this is
+    if read is not None and read.table == data:
+        return file_source(read)
     return dict_source(data, path)
 
 
@@ -159,7 +167,8 @@ def load(path_or_dict: str | Path | Mapping[str, Any]) -> Design:
     if not isinstance(path_or_dict, (str, Path)):
         raise DesignError("path_or_dict", "must be a design file's path (str or pathlib.Path) or a dict in the "
                                           f"design-file schema, got {path_or_dict!r}")
-    return Design(files.read_design_table(path_or_dict), Path(path_or_dict))
+    read = files.read_design_file(path_or_dict)
+    return Design(read.table, read.path, read)
 
 
 def example_path() -> Path:

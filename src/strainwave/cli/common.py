@@ -95,8 +95,16 @@ def design_path(args) -> Path:
 def load_from_args(args):
     """The validated design of the command's ``file`` argument (default: the paper's example); with
     ``--spline dynamic`` the design seen from its dynamic spline (design.pancake)."""
-    from strainwave.design.files import load_design
-    design = load_design(design_path(args))
+    return load_with_source(args)[0]
+
+
+def load_with_source(args) -> tuple:
+    """:func:`load_from_args`'s design and where it came from (path and SHA-256 of the bytes it was
+    parsed from, for the JSON's provenance), both from one read of the file."""
+    from strainwave.design.files import design_from_file, read_design_file
+    from strainwave.design.results import file_source
+    read = read_design_file(design_path(args))
+    design = design_from_file(read)
     if getattr(args, "spline", "circular") == "dynamic":
         from strainwave.design.pancake import dynamic_spline_design
         from strainwave.errors import DesignError
@@ -104,13 +112,7 @@ def load_from_args(args):
             raise DesignError("--spline", "dynamic needs a pancake drive: the design has no dynamic spline "
                               "(set drive.dynamic_spline = true)")
         design = dynamic_spline_design(design)
-    return design
-
-
-def design_source(args):
-    """Where the command's design came from (path and SHA-256 of its bytes), for the JSON's provenance."""
-    from strainwave.design.results import file_source
-    return file_source(design_path(args))
+    return design, file_source(read)
 
 
 def _fmt(value) -> str:

@@ -26,7 +26,7 @@ def register(subparsers) -> None:
 
 
 def _cmd_compare(args) -> int:
-    from strainwave.design.files import load_design
+    from strainwave.design.files import design_from_file, read_design_file
     from strainwave.design.pipeline import evaluate
     from strainwave.design.results import file_source
     from strainwave.outputs import compare as C
@@ -36,13 +36,14 @@ def _cmd_compare(args) -> int:
     for path in (args.output, None if to_stdout else args.json):
         if path is not None:
             check_writable(path, args.force)
-    designs = [load_design(f) for f in args.files]        # every file is checked before any work
+    reads = [read_design_file(f) for f in args.files]     # one read each: what is evaluated is what is hashed
+    designs = [design_from_file(read) for read in reads]  # every file is checked before any work
     evs, sources = [], []
-    for path, d in zip(args.files, designs):
+    for read, d in zip(reads, designs):
         for spline in _mating_splines(d):
             print(f"strainwave: evaluating {spline.name} ...", file=sys.stderr, flush=True)
             evs.append(evaluate(spline))
-            sources.append(file_source(path))
+            sources.append(file_source(read))
     # With --json - the JSON is standard output's only content; the table goes to stderr.
     stream = sys.stderr if to_stdout else sys.stdout
     print(C.markdown_table(evs) if args.markdown else C.text_table(evs), file=stream)

@@ -15,8 +15,8 @@ from pathlib import Path
 
 from strainwave import __version__
 from strainwave.cli.analyse import modification_lines
-from strainwave.cli.common import (Parser, _fmt, check_folder_writable, check_writable, design_argument, design_source,
-                                   json_to_stdout, load_from_args, write_json)
+from strainwave.cli.common import (Parser, _fmt, check_folder_writable, check_writable, design_argument, json_to_stdout,
+                                   load_with_source, write_json)
 from strainwave.errors import (EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_OK, DesignError, GeometryError,
                                UsageError, exit_codes_text)
 from strainwave.text import fixed, in_modules
@@ -151,8 +151,7 @@ def _cmd_design(args) -> int:
     from strainwave.design.pipeline import evaluate
     from strainwave.design.results import evaluation_dict
     from strainwave.outputs.exports_csv import write_profiles
-    design = load_from_args(args)
-    source = design_source(args)
+    design, source = load_with_source(args)
     to_stdout = json_to_stdout(args.json)
     if args.json is not None and not to_stdout:
         check_writable(args.json, args.force)

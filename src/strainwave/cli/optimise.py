@@ -177,8 +177,9 @@ def _cmd_optimise(args) -> int:
     if args.output.resolve() == args.file.resolve() and not args.force:
         raise UsageError(f"{args.output} is the input; pass --force to overwrite it")
     check_writable(args.output, args.force)
-    from strainwave.design.files import load_design
-    design = load_design(args.file)
+    from strainwave.design.files import design_from_file, read_design_file
+    read = read_design_file(args.file)       # one read: the design optimised is the one hashed below
+    design = design_from_file(read)
     if design.tooth.type != "double-circular-arc" and args.method == "paper":
         raise UsageError(f"--method paper works on the double-circular-arc rack; {design.tooth.type} is "
                          "optimised over its own free parameters (leave --method out)")
@@ -227,7 +228,7 @@ def _cmd_optimise(args) -> int:
             print(wrapped(w, bullet="- "))
     from dataclasses import replace
     from strainwave.design.results import file_source
-    source = file_source(args.file)
+    source = file_source(read)
     failing = [c.name for c in after.checks if not c.passed]
     verdict = "all checks pass" if not failing else "NOT all checks pass: " + ", ".join(failing)
     header = (f"Optimised by strainwave optimise --method {args.method} from {args.file.name}"

@@ -10,7 +10,8 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from strainwave.cli.common import UsageError, check_folder_writable, check_writable, design_argument, int_in, load_from_args
+from strainwave.cli.common import (UsageError, check_folder_writable, check_writable, design_argument, int_in,
+                                   load_from_args, load_with_source)
 
 #: Bounds of --frames and --dpi: finer than a frame per 0.1 deg helps no one, and a figure (up to
 #: 13 x 7.5 in) at more than 600 dpi is a PNG of hundreds of megabytes.
@@ -22,9 +23,8 @@ def _progress(message: str) -> None:
     print(f"strainwave: {message}", file=sys.stderr, flush=True)
 
 
-def _evaluate(args):
+def _evaluate(design):
     from strainwave.design.pipeline import evaluate
-    design = load_from_args(args)
     _progress(f"evaluating {design.name} ...")
     return evaluate(design)
 
@@ -42,7 +42,7 @@ def _cmd_plot(args) -> int:
     movie = out / f"meshing{default_suffix()}" if args.animate else None
     for path in targets + ([movie] if movie else []):
         check_writable(path, args.force, create_folder=True)
-    ev = _evaluate(args)
+    ev = _evaluate(design)
     out.mkdir(parents=True, exist_ok=True)
     for i, (name, function) in enumerate(drawn, 1):
         _progress(f"figure {i}/{len(drawn)}: {name}")
@@ -61,10 +61,10 @@ def _cmd_plot(args) -> int:
 def _cmd_report(args) -> int:
     from strainwave.outputs.report import report_html
     check_writable(args.output, args.force)
-    ev = _evaluate(args)
-    from strainwave.cli.common import design_source
+    design, source = load_with_source(args)
+    ev = _evaluate(design)
     text = report_html(ev, progress=lambda i, n, name: _progress(f"figure {i}/{n}: {name}"),
-                       source=design_source(args), command=getattr(args, "command_line", None))
+                       source=source, command=getattr(args, "command_line", None))
     args.output.write_text(text, encoding="utf-8")
     print(f"wrote {args.output}")
     return 0

@@ -353,33 +353,54 @@ def _tooth(data: dict, drive: Drive, base_dir: Path | None):
     return family.parse(values, drive, base_dir)
 
 
-def read_design_text(path: str | Path) -> str:
-    """The text of a design file (UTF-8, with or without a byte-order mark); DesignError if unreadable."""
+@dataclass(frozen=True)
+class DesignFile:
+    """One read of a design file: its bytes and the table parsed from them. Whatever is derived from a
+    file (the validated design, the SHA-256 recorded as its provenance) comes from one read, so that a
+    file changed meanwhile cannot give a hash of other bytes than those evaluated."""
+
+    path: Path
+    raw: bytes = field(repr=False)
+    table: dict = field(repr=False)
+
+
+def read_design_file(path: str | Path) -> DesignFile:
+    """Read a design file once (UTF-8, with or without a byte-order mark) and parse it; DesignError if
+    it is unreadable or not TOML."""
     path = Path(path)
     try:
-        return path.read_text(encoding="utf-8-sig")
+        raw = path.read_bytes()
     except FileNotFoundError:
         raise DesignError("", f"design file {path} does not exist") from None
     except IsADirectoryError:
         raise DesignError("", f"design file {path} is a folder") from None
-    except (OSError, UnicodeDecodeError) as exc:
+    except OSError as exc:
         raise DesignError("", f"cannot read design file {path}: {exc}") from None
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise DesignError("", f"cannot read design file {path}: {exc}") from None
+    try:
+        table = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise DesignError("", f"{path} is not valid TOML: {exc}") from None
+    return DesignFile(path, raw, table)
+
+
+def design_from_file(read: DesignFile) -> Design:
+    """Validate a read design file (name defaulting to the file's stem, relative file names read from
+    its folder)."""
+    return design_from_dict(read.table, name_default=read.path.stem, base_dir=read.path.parent)
 
 
 def load_design(path: str | Path) -> Design:
     """Read and validate a design file."""
-    return design_from_dict(read_design_table(path), name_default=Path(path).stem, base_dir=Path(path).parent)
+    return design_from_file(read_design_file(path))
 
 
 def read_design_table(path: str | Path) -> dict:
     """The parsed, not yet validated, table of a design file (what :func:`design_from_dict` takes)."""
-    path = Path(path)
-    text = read_design_text(path)
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise DesignError("", f"{path} is not valid TOML: {exc}") from None
-    return data
+    return read_design_file(path).table
 
 
 def example_path() -> Path:

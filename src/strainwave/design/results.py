@@ -19,7 +19,10 @@ import json
 import math
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from strainwave.design.files import DesignFile
 
 #: Version of the layout of :func:`evaluation_dict` (and of ``data/result.schema.json``).
 SCHEMA_VERSION = "1.4"
@@ -46,10 +49,10 @@ class InputSource:
     hashed: str
 
 
-def file_source(path: str | Path) -> InputSource:
-    """The :class:`InputSource` of a design file read as it is on disk."""
-    data = Path(path).read_bytes()
-    return InputSource(str(path), hashlib.sha256(data).hexdigest(), "file bytes")
+def file_source(read: DesignFile) -> InputSource:
+    """The :class:`InputSource` of a design file: the SHA-256 of the bytes of the read the design was
+    parsed from (not of a second read, which a file changed meanwhile would make of other bytes)."""
+    return InputSource(str(read.path), hashlib.sha256(read.raw).hexdigest(), "file bytes")
 
 
 def dict_source(data: dict, path: str | Path | None = None) -> InputSource:

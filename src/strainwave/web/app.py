@@ -30,7 +30,6 @@ import os
 import shutil
 import sys
 import time
-import tomllib
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
@@ -44,7 +43,7 @@ from starlette.responses import FileResponse, JSONResponse, Response
 from starlette.routing import Mount, Route
 from starlette.staticfiles import StaticFiles
 
-from strainwave.design.files import load_design, read_design_text
+from strainwave.design.files import design_from_file, read_design_file
 from strainwave.errors import DesignError, GeometryError
 from strainwave.memory import retain_freed_memory
 from strainwave.web import service
@@ -117,9 +116,10 @@ def create_app(file: Path | None = None, out: Path | None = None) -> Starlette:
     output folder ``out`` (None: saving on the server is off; downloads still work)."""
     from strainwave.design.files import example_path
     source = Path(file) if file is not None else example_path()
-    load_design(source)
+    read = read_design_file(source)
+    design_from_file(read)
     # The page edits the file as the user wrote it (every section, optional keys left out stay out).
-    initial = tomllib.loads(read_design_text(source))
+    initial = read.table
     rule = service.FileRule(source.resolve().parent, service.file_keys(initial))
     design_of = functools.partial(service.design_of, files=rule)
     jobs = Jobs()
