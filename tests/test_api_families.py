@@ -188,7 +188,7 @@ def test_bad_export_options_name_the_argument(paper):
         ({"lead_angle_deg": 45.0, "part": "hob-axial"}, "lead_angle_deg: must lie between 0 and 30 deg, got 45"),
         ({"cutter_teeth": 2, "part": "cutter"}, "cutter_teeth: must lie between 3 and Z_G - 1 = 261, got 2"),
         ({"pitches": 0, "part": "rack"}, "pitches: must lie between 1 and 500, got 0"),
-        ({"teeth": "some", "format": "csv"}, "teeth: must be 'one' or 'all', got 'some'"),
+        ({"teeth": "some", "format": "csv"}, "teeth: must be one of one, all, got 'some'"),
         ({"spacing": 1e-4, "teeth": "all", "part": "cs", "format": "csv"},
          "spacing: 0.0001 mm would give about 1.09e+07 CMM points for cs (teeth all), more than 2e+06: "
          "use a larger spacing"),
@@ -217,7 +217,7 @@ def test_bad_arguments_name_the_argument(paper):
                                           "dict in the design-file schema, got 42"),
         (lambda: design.with_values([("name", "x")]),
          "values: must be a dict of design-file keys to values, got [('name', 'x')]"),
-        (lambda: paper.profile("fs", spacing="fine"), "spacing: must be a positive length in mm, got 'fine'"),
+        (lambda: paper.profile("fs", spacing="fine"), "spacing: must be a number, got 'fine'"),
         (lambda: strainwave.api.Design([]), "data: must be a dict in the design-file schema, got []"),
     ]
     for call, message in cases:

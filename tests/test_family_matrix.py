@@ -101,7 +101,7 @@ def test_export_every_part_a_family_has(family, evaluations, tmp_path):
 def test_no_rack_to_export_is_a_usage_error(family, paths, tmp_path, capsys):
     assert load_design(paths[family]).rack is None
     assert main(["export", str(paths[family]), "--part", "rack", "--out", str(tmp_path / "r.dxf")]) == 2
-    assert "--part rack" in capsys.readouterr().err
+    assert "--part 'rack' needs the generating rack" in capsys.readouterr().err
 
 
 @pytest.mark.parametrize("family", FAMILIES)

@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 import strainwave
-from strainwave.cli.export import MIN_SPACING
+from strainwave.outputs.export_rules import MIN_SPACING
 from strainwave.errors import DesignError
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "paper-90.toml"
@@ -44,9 +44,9 @@ def test_a_result_of_the_same_design_read_again_is_allowed(result):
 
 
 def test_profile_refuses_a_spacing_below_the_bound(result):
-    with pytest.raises(DesignError, match=r"^spacing: must be at least 0.0001 mm .*got 1e-09$"):
+    with pytest.raises(DesignError, match=r"^spacing: must lie between 0.0001 mm and 0.1 m_n = 0.036 mm, got 1e-09$"):
         result.profile("fs", spacing=1e-9)
-    with pytest.raises(DesignError, match=r"^spacing: must be at least"):
+    with pytest.raises(DesignError, match=r"^spacing: must lie between"):
         result.profile("cs", spacing=0.5 * MIN_SPACING)
     # At the bound: every point within the spacing of the next, as asked (the bound is not the cap).
     fs = result.profile("fs", spacing=MIN_SPACING)

@@ -23,14 +23,14 @@ No equations here: see :mod:`strainwave.design.pipeline`.
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import io
 import json
-import math
 import tempfile
 from dataclasses import InitVar, dataclass, field
 from pathlib import Path
-from typing import IO, TYPE_CHECKING, Any, Mapping
+from typing import IO, TYPE_CHECKING, Any, Iterator, Mapping
 
 import numpy as np
 
@@ -38,11 +38,6 @@ from strainwave.design import files
 from strainwave.design.results import InputSource, dict_source, evaluation_dict, file_source
 from strainwave.errors import DesignError, GeometryError, OptionError
 
-#: File formats :meth:`Result.export` writes.
-EXPORT_FORMATS = ("dxf", "svg", "csv")
-#: Options :meth:`Result.export` takes (the export command's, by their option names) and their kinds.
-EXPORT_OPTIONS = {"chord_tolerance": float, "spacing": float, "teeth": str, "pitches": int,
-                  "lead_angle_deg": float, "cutter_teeth": int}
 #: Profiles :meth:`Result.profile` returns (the ones ``strainwave design --out`` writes as CSV).
 PROFILE_PARTS = ("rack", "fs", "cs")
 
@@ -296,33 +291,21 @@ class Result:
     def profile(self, part: str, spacing: float = 0.002) -> Profile:
         """The rack ("rack", where a rack generates the FS), FS tooth ("fs") or CS space ("cs") profile as
         arrays, points no more than ``spacing`` mm apart (the CSV ``strainwave design --out`` writes);
-        ``spacing`` at least :data:`strainwave.cli.export.MIN_SPACING` (1e-4 mm), as export's."""
-        from strainwave.cli.export import MIN_SPACING
+        ``spacing`` within export's bounds (:func:`strainwave.outputs.export_rules.check_spacing`: 1e-4 mm
+        to 0.1 m_n), refused in export's words."""
         from strainwave.outputs import exports_csv as C
-        if part not in PROFILE_PARTS:
-            raise DesignError("part", f"must be one of {', '.join(PROFILE_PARTS)}, got {part!r}")
-        if part == "rack":
-            self._require_rack("part", part)
-        if isinstance(spacing, bool) or not isinstance(spacing, (int, float)) or not 0 < spacing < math.inf:
-            raise DesignError("spacing", f"must be a positive length in mm, got {spacing!r}")
-        if spacing < MIN_SPACING:
-            # Points finer than the profiles are computed to: millions per tooth, and no more shape.
-            raise DesignError("spacing", f"must be at least {MIN_SPACING:g} mm (the finest spacing export takes, "
-                                         f"below what the profiles are computed to), got {spacing:g}")
+        from strainwave.outputs import export_rules as rules
+        with _as_design_error():
+            rules.check_choice("part", part, PROFILE_PARTS)
+            if part == "rack":
+                rules.require_rack(self.design.spec, "part", part)
+            rules.check_kind("spacing", spacing, float)
+            rules.check_spacing(spacing, self.design.spec.drive.module)
         ev = self.evaluation
         rows = {"rack": lambda: C.rack_points(ev.rack, spacing), "fs": lambda: C.fs_points(ev.fs, spacing),
                 "cs": lambda: C.cs_points(ev, spacing)}[part]()
         return Profile(part, np.concatenate([p for p, _, _ in rows]), np.concatenate([n for _, n, _ in rows]),
                        np.concatenate([[name] * len(p) for p, _, name in rows]))
-
-    def _require_rack(self, argument: str, value: str) -> None:
-        """Refuse ``value`` of ``argument`` (a rack's part or figure) where no rack generates the FS, as
-        ``strainwave export --part rack`` does."""
-        if self.evaluation.rack is None:
-            spec = self.design.spec
-            raise DesignError(argument, f"{value!r} needs the generating rack, and {spec.name}'s FS tooth is given "
-                                        f"directly ([{spec.family.section}] type = \"{spec.tooth.type}\"): no "
-                                        "rack or hob generates it")
 
     def figure_names(self) -> list[str]:
         """Names of the figures :meth:`figure` draws for this design (the file stems ``strainwave plot``
@@ -337,7 +320,9 @@ class Result:
         if not isinstance(name, str) or name not in drawers:
             raise DesignError("figure", f"must be one of {', '.join(self.figure_names())}, got {name!r}")
         if name in RACK_FIGURES:
-            self._require_rack("figure", name)
+            from strainwave.outputs.export_rules import require_rack
+            with _as_design_error():
+                require_rack(self.design.spec, "figure", name)
         return draw(name, drawers[name], self.evaluation)
 
     def report_html(self) -> str:
@@ -351,47 +336,31 @@ class Result:
 
         ``part`` is one of "fs", "cs", "cutter", and "rack" and "hob-axial" where a rack generates the
         FS. ``options`` are the export command's, by their option names, with its bounds
-        (:data:`EXPORT_OPTIONS`): ``chord_tolerance`` (mm), ``spacing`` (mm, csv), ``teeth``
-        ("one"/"all", csv), ``pitches``, ``lead_angle_deg``, ``cutter_teeth``. A bad one raises
-        :class:`~strainwave.errors.DesignError` naming it, before anything is written.
+        (:data:`strainwave.outputs.export_rules.OPTIONS`): ``chord_tolerance`` (mm), ``spacing`` (mm,
+        csv), ``teeth`` ("one"/"all", csv), ``pitches``, ``lead_angle_deg``, ``cutter_teeth``. A bad one
+        raises :class:`~strainwave.errors.DesignError` naming it, before anything is written.
         """
-        from strainwave.cli.export import RACK_PARTS
-        from strainwave.outputs.exports import PARTS
-        if format not in EXPORT_FORMATS:
-            raise DesignError("format", f"must be one of {', '.join(EXPORT_FORMATS)}, got {format!r}")
-        if part not in PARTS:
-            raise DesignError("part", f"must be one of {', '.join(PARTS)}, got {part!r}")
-        if part in RACK_PARTS:
-            self._require_rack("part", part)
-        for option, value in options.items():
-            kind = EXPORT_OPTIONS.get(option)
-            if kind is None:
-                raise DesignError(option, f"unknown export option; export takes {', '.join(EXPORT_OPTIONS)}")
-            if isinstance(value, bool) or not isinstance(value, (int, float) if kind is float else kind):
-                raise DesignError(option, f"must be {_KIND_WORDS[kind]}, got {value!r}")
-        if isinstance(target, (str, Path)):
-            _write_part(self.evaluation, Path(target), part, format, options)
-            return
-        with tempfile.TemporaryDirectory() as folder:
-            path = Path(folder) / f"{part}.{format}"
-            _write_part(self.evaluation, path, part, format, options)
-            data = path.read_bytes()
+        from strainwave.cli.export import write_part
+        with _as_design_error():          # write_part checks every option before it writes
+            if isinstance(target, (str, Path)):
+                write_part(self.evaluation, Path(target), part, format, **options)
+                return
+            with tempfile.TemporaryDirectory() as folder:
+                path = Path(folder) / f"{part}.{format}"
+                write_part(self.evaluation, path, part, format, **options)
+                data = path.read_bytes()
         if isinstance(target, io.TextIOBase):
             target.write(data.decode("utf-8"))
         else:
             target.write(data)
 
 
-#: How a kind of :data:`EXPORT_OPTIONS` is named in an error.
-_KIND_WORDS = {float: "a number", int: "an integer", str: "a string"}
-
-
-def _write_part(ev, path: Path, part: str, format: str, options: dict) -> None:
-    """The export command's writer; its refusal of an option raised as a DesignError naming the Python
-    argument (``lead_angle_deg``, where the command line says ``--lead-angle-deg``)."""
-    from strainwave.cli.export import write_part
+@contextlib.contextmanager
+def _as_design_error() -> Iterator[None]:
+    """An export rule's refusal (:mod:`strainwave.outputs.export_rules`) raised as a DesignError naming
+    the Python argument (``lead_angle_deg``, where the command line says ``--lead-angle-deg``)."""
     try:
-        write_part(ev, path, part, format, **options)
+        yield
     except OptionError as exc:
         raise DesignError(exc.option, exc.rule) from None
 

@@ -11,62 +11,10 @@ import math
 from pathlib import Path
 
 from strainwave.cli.common import UsageError, check_writable, design_argument, load_from_args
-from strainwave.errors import OptionError
-
-FORMATS = ("dxf", "svg", "csv")
-#: Defaults of the options that have no home in :mod:`strainwave.outputs.exports`.
-DEFAULT_SPACING = 0.01
-DEFAULT_LEAD_ANGLE_DEG = 3.0
-
-
-#: Bounds of the options: more rack teeth than MAX_PITCHES is no drawing, more CSV points than
-#: MAX_POINTS (about 100 MB) no CMM program reads, and chords or points finer than 10 nm / 0.1 um lie
-#: below what the profiles are computed to.
-MAX_PITCHES = 500
-MAX_POINTS = 2_000_000
-MIN_CHORD_TOLERANCE = 1e-5
-MIN_SPACING = 1e-4
-#: Coarsest chord tolerance and spacing, in modules: beyond them a drawing or point list is no tooth.
-MAX_COARSE_MODULES = 0.1
-MAX_LEAD_ANGLE_DEG = 30.0
-
-
-def estimated_points(design, part: str, spacing: float, teeth: str, pitches: int, cutter_teeth: int) -> int:
-    """An upper estimate of the CMM points of ``part``: a tooth's outline is shorter than a pitch plus
-    four whole depths (the tooth's h_a + h_f where its family has them, else twice the working depth)."""
-    d = design.drive
-    depth = getattr(design.tooth, "addendum", 0.0) + getattr(design.tooth, "dedendum", 0.0) or 2 * d.working_depth
-    per_tooth = math.pi * d.module + 4 * depth
-    count = 1 if teeth == "one" else {"fs": d.flexspline_teeth, "cs": d.circular_spline_teeth,
-                                      "cutter": cutter_teeth}.get(part, pitches)
-    return int(count * per_tooth / spacing)
-
-
-def check_export_options(design, parts, format: str, chord_tolerance: float, spacing: float, teeth: str,
-                         pitches: int, lead_angle_deg: float, cutter_teeth: int) -> None:
-    """Refuse export options that cannot be drawn, or not in sane size, naming the option (before any work)."""
-    m = design.drive.module
-    coarse = MAX_COARSE_MODULES * m
-    if not MIN_CHORD_TOLERANCE <= chord_tolerance <= coarse:
-        raise OptionError("chord_tolerance", f"must lie between {MIN_CHORD_TOLERANCE:g} mm and "
-                                             f"{MAX_COARSE_MODULES:g} m_n = {coarse:.4g} mm, got {chord_tolerance:g}")
-    if not MIN_SPACING <= spacing <= coarse:
-        raise OptionError("spacing", f"must lie between {MIN_SPACING:g} mm and {MAX_COARSE_MODULES:g} m_n = "
-                                     f"{coarse:.4g} mm, got {spacing:g}")
-    if not 1 <= pitches <= MAX_PITCHES:
-        raise OptionError("pitches", f"must lie between 1 and {MAX_PITCHES}, got {pitches}")
-    if not 0 <= lead_angle_deg <= MAX_LEAD_ANGLE_DEG:
-        raise OptionError("lead_angle_deg", f"must lie between 0 and {MAX_LEAD_ANGLE_DEG:g} deg, got {lead_angle_deg:g}")
-    if "cutter" in parts and not 3 <= cutter_teeth < design.drive.circular_spline_teeth:
-        raise OptionError("cutter_teeth", f"must lie between 3 and Z_G - 1 = {design.drive.circular_spline_teeth - 1}, "
-                                          f"got {cutter_teeth}")
-    if format == "csv":
-        for part in parts:
-            n = estimated_points(design, part, spacing, teeth, pitches, cutter_teeth)
-            if n > MAX_POINTS:
-                raise OptionError("spacing", f"{spacing:g} mm would give about {n:.3g} CMM points for {part} "
-                                             f"(teeth {teeth}), more than {MAX_POINTS:.0e}: use a larger spacing")
-
+from strainwave.outputs.export_rules import (DEFAULT_LEAD_ANGLE_DEG, DEFAULT_SPACING, FORMATS, MAX_COARSE_MODULES,
+                                             MAX_LEAD_ANGLE_DEG, MAX_PITCHES, MIN_CHORD_TOLERANCE, MIN_SPACING,
+                                             RACK_PARTS, TEETH, check_export_options, export_options,
+                                             require_rack)
 
 def register(subparsers) -> None:
     """Add ``export`` to the ``strainwave`` parser."""
@@ -95,7 +43,7 @@ def register(subparsers) -> None:
     p.add_argument("--lead-angle-deg", type=float, default=DEFAULT_LEAD_ANGLE_DEG, metavar="DEG",
                    help=f"hob lead angle (deg) of the axial section, 0 to {MAX_LEAD_ANGLE_DEG:g} "
                         f"(default {DEFAULT_LEAD_ANGLE_DEG:g} deg)")
-    p.add_argument("--teeth", choices=("one", "all"), default="one",
+    p.add_argument("--teeth", choices=TEETH, default="one",
                    help="one: CMM points of tooth (space) 0 only; all: of every tooth (default one)")
     p.add_argument("--pitches", type=int, default=DrawingOptions.rack_pitches, metavar="N",
                    help=f"rack and hob teeth drawn, 1 to {MAX_PITCHES} (default {DrawingOptions.rack_pitches})")
@@ -201,37 +149,22 @@ def _describe(contour) -> str:
                if contour.stretch != 1.0 else " (lines and arcs)") + f", shortest span {shortest * 1e3:.2f} um")
 
 
-def write_part(ev, path: Path, part: str, format: str, chord_tolerance: float | None = None,
-               spacing: float = DEFAULT_SPACING, teeth: str = "one", pitches: int | None = None,
-               lead_angle_deg: float = DEFAULT_LEAD_ANGLE_DEG, cutter_teeth: int | None = None) -> str:
-    """Export one part of an evaluation to ``path`` (the Python API's route; defaults as the command's)."""
-    from strainwave.outputs.exports import PARTS, CutterOptions, DrawingOptions
-    if part not in PARTS:
-        raise OptionError("part", f"must be one of {', '.join(PARTS)}, got {part!r}")
-    if format not in FORMATS:
-        raise OptionError("format", f"must be one of {', '.join(FORMATS)}, got {format!r}")
-    chord_tolerance = DrawingOptions.chord_tolerance if chord_tolerance is None else chord_tolerance
-    pitches = DrawingOptions.rack_pitches if pitches is None else pitches
-    cutter_teeth = CutterOptions.teeth if cutter_teeth is None else cutter_teeth
-    if teeth not in ("one", "all"):
-        raise OptionError("teeth", f"must be 'one' or 'all', got {teeth!r}")
-    check_export_options(ev.design, (part,), format, chord_tolerance, spacing, teeth, pitches, lead_angle_deg,
-                         cutter_teeth)
-    outlines = part_outlines(ev, (part,), pitches, lead_angle_deg, cutter_teeth, report=lambda line: None)
-    return write_outlines(path, format, outlines, (part,), ev, chord_tolerance, pitches, spacing, teeth)
-
-
-#: Parts that exist only where a rack generates the FS.
-RACK_PARTS = ("rack", "hob-axial")
+def write_part(ev, path: Path, part: str, format: str, **options) -> str:
+    """Export one part of an evaluation to ``path`` (the Python API's route): ``options`` by their
+    Python names, checked and defaulted as the command's (:func:`strainwave.outputs.export_rules.export_options`)."""
+    values = export_options(ev.design, part, format, options)
+    outlines = part_outlines(ev, (part,), values["pitches"], values["lead_angle_deg"], values["cutter_teeth"],
+                             report=lambda line: None)
+    return write_outlines(path, format, outlines, (part,), ev, values["chord_tolerance"], values["pitches"],
+                          values["spacing"], values["teeth"])
 
 
 def parts_of(design, part: str) -> tuple:
     """The parts ``--part`` names for ``design``: "all" leaves out the rack and hob of a tooth given
     directly, naming one of them then is a usage error."""
     from strainwave.outputs.exports import PARTS
-    if design.rack is None and part in RACK_PARTS:
-        raise UsageError(f"--part {part}: {design.name}'s FS tooth is given directly "
-                         f"([flexspline_tooth] {design.tooth.type}), no rack or hob generates it")
+    if part in RACK_PARTS:
+        require_rack(design, "part", part)
     if part != "all":
         return (part,)
     return tuple(p for p in PARTS if design.rack is not None or p not in RACK_PARTS)
