@@ -83,3 +83,11 @@ def test_a_read_of_another_file_is_refused(tmp_path):
     read = read_design_file(EXAMPLE)
     with pytest.raises(DesignError, match=r"^read: must be a read of path \(.*other\.toml\)"):
         strainwave.api.Design(read.table, tmp_path / "other.toml", read)
+
+
+
+def test_the_api_report_records_the_input_as_strainwave_report_does():
+    # Before, Result.report_html() left the provenance's input and its SHA-256 empty.
+    result = strainwave.evaluate(EXAMPLE, sensitivity=False)
+    html = result.report_html()
+    assert f"{hashlib.sha256(FIRST).hexdigest()} (file bytes)" in html and str(EXAMPLE) in html

@@ -326,9 +326,10 @@ class Result:
         return draw(name, drawers[name], self.evaluation)
 
     def report_html(self) -> str:
-        """The self-contained HTML report ``strainwave report`` writes."""
+        """The self-contained HTML report ``strainwave report`` writes, its provenance the design's
+        input (path and SHA-256, as in :meth:`to_dict`) and no command line."""
         from strainwave.outputs.report import report_html
-        return report_html(self.evaluation)
+        return report_html(self.evaluation, source=self.design.source)
 
     def export(self, target: PathOrFile, part: str = "fs", format: str = "dxf", **options: Any) -> None:
         """Write one part's drawing (``format`` "dxf" or "svg") or CMM points ("csv") to a path or an
