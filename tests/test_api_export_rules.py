@@ -105,3 +105,22 @@ def test_profile_spacing_has_exports_bounds_and_words(paper, tmp_path):
     fs = paper.profile("fs", spacing=coarse)
     steps = np.hypot(*(fs.points[1:] - fs.points[:-1]).T)
     assert steps[fs.segments[1:] == fs.segments[:-1]].max() <= coarse * (1 + 1e-9)
+
+
+def test_splines_is_an_export_option_as_on_the_command_line(paper, tmp_path):
+    # Before, the API had no `splines` (export --splines): an unknown export option.
+    import ezdxf
+    mine, theirs = tmp_path / "mine.dxf", tmp_path / "theirs.dxf"
+    paper.export(mine, part="fs", format="dxf", splines=True)
+    with contextlib.redirect_stdout(io.StringIO()):
+        assert main(["export", "--part", "fs", "--splines", "--out", str(theirs)]) == 0
+    kinds = [sorted(e.dxftype() for e in ezdxf.readfile(p).modelspace()) for p in (mine, theirs)]
+    assert kinds[0] == kinds[1] and "SPLINE" in kinds[0]
+    paper.export(mine, part="fs", format="dxf")
+    assert "SPLINE" not in {e.dxftype() for e in ezdxf.readfile(mine).modelspace()}
+    with pytest.raises(DesignError, match=r"^splines: applies to the dxf format only$"):
+        paper.export(io.StringIO(), part="fs", format="svg", splines=True)
+    assert cli_error("export", "--format", "svg", "--splines", "--out", tmp_path / "s") == \
+        "strainwave: error: --splines applies to the dxf format only"
+    with pytest.raises(DesignError, match=r"^splines: must be True or False, got 'yes'$"):
+        paper.export(io.StringIO(), part="fs", splines="yes")

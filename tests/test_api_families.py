@@ -193,7 +193,7 @@ def test_bad_export_options_name_the_argument(paper):
          "spacing: 0.0001 mm would give about 1.09e+07 CMM points for cs (teeth all), more than 2e+06: "
          "use a larger spacing"),
         ({"colour": "red"}, "colour: unknown export option; export takes chord_tolerance, spacing, teeth, pitches, "
-                            "lead_angle_deg, cutter_teeth"),
+                            "lead_angle_deg, cutter_teeth, splines"),
         ({"spacing": "0.01", "format": "csv"}, "spacing: must be a number, got '0.01'"),
         ({"pitches": 2.5, "part": "rack"}, "pitches: must be an integer, got 2.5"),
         ({"part": "hob"}, "part: must be one of fs, cs, rack, hob-axial, cutter, got 'hob'"),

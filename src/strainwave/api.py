@@ -338,8 +338,9 @@ class Result:
         ``part`` is one of "fs", "cs", "cutter", and "rack" and "hob-axial" where a rack generates the
         FS. ``options`` are the export command's, by their option names, with its bounds
         (:data:`strainwave.outputs.export_rules.OPTIONS`): ``chord_tolerance`` (mm), ``spacing`` (mm,
-        csv), ``teeth`` ("one"/"all", csv), ``pitches``, ``lead_angle_deg``, ``cutter_teeth``. A bad one
-        raises :class:`~strainwave.errors.DesignError` naming it, before anything is written.
+        csv), ``teeth`` ("one"/"all", csv), ``pitches``, ``lead_angle_deg``, ``cutter_teeth``, ``splines``
+        (True: the FS, CS and cutter of a DXF as SPLINE entities, as ``--splines``). A bad one raises
+        :class:`~strainwave.errors.DesignError` naming it, before anything is written.
         """
         from strainwave.cli.export import write_part
         with _as_design_error():          # write_part checks every option before it writes

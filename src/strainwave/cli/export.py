@@ -13,8 +13,8 @@ from pathlib import Path
 from strainwave.cli.common import UsageError, check_writable, design_argument, load_from_args
 from strainwave.outputs.export_rules import (DEFAULT_LEAD_ANGLE_DEG, DEFAULT_SPACING, FORMATS, MAX_COARSE_MODULES,
                                              MAX_LEAD_ANGLE_DEG, MAX_PITCHES, MIN_CHORD_TOLERANCE, MIN_SPACING,
-                                             RACK_PARTS, TEETH, check_export_options, export_options,
-                                             require_rack)
+                                             RACK_PARTS, TEETH, check_export_options, check_splines,
+                                             export_options, require_rack)
 
 def register(subparsers) -> None:
     """Add ``export`` to the ``strainwave`` parser."""
@@ -156,7 +156,7 @@ def write_part(ev, path: Path, part: str, format: str, **options) -> str:
     outlines = part_outlines(ev, (part,), values["pitches"], values["lead_angle_deg"], values["cutter_teeth"],
                              report=lambda line: None)
     return write_outlines(path, format, outlines, (part,), ev, values["chord_tolerance"], values["pitches"],
-                          values["spacing"], values["teeth"])
+                          values["spacing"], values["teeth"], values["splines"])
 
 
 def parts_of(design, part: str) -> tuple:
@@ -172,8 +172,7 @@ def parts_of(design, part: str) -> tuple:
 
 def _cmd_export(args) -> int:
     from strainwave.design.pipeline import evaluate
-    if args.splines and args.format != "dxf":
-        raise UsageError("--splines applies to --format dxf only")
+    check_splines(args.splines, args.format)
     design = load_from_args(args)
     parts = parts_of(design, args.part)
     check_export_options(design, parts, args.format, args.chord_tolerance, args.spacing, args.teeth, args.pitches,

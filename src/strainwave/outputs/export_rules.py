@@ -38,14 +38,19 @@ MAX_LEAD_ANGLE_DEG = 30.0
 #: The options of an export by their Python names: their kinds and their defaults (the command's).
 OPTIONS = {"chord_tolerance": (float, DrawingOptions.chord_tolerance), "spacing": (float, DEFAULT_SPACING),
            "teeth": (str, "one"), "pitches": (int, DrawingOptions.rack_pitches),
-           "lead_angle_deg": (float, DEFAULT_LEAD_ANGLE_DEG), "cutter_teeth": (int, CutterOptions.teeth)}
+           "lead_angle_deg": (float, DEFAULT_LEAD_ANGLE_DEG), "cutter_teeth": (int, CutterOptions.teeth),
+           "splines": (bool, False)}
 #: How a kind of :data:`OPTIONS` is named in an error.
-_KIND_WORDS = {float: "a number", int: "an integer", str: "a string"}
+_KIND_WORDS = {float: "a number", int: "an integer", str: "a string", bool: "True or False"}
 
 
 def check_kind(option: str, value: Any, kind: type) -> None:
-    """Refuse a ``value`` of ``option`` that is not of ``kind`` (an int is a number; a bool is neither)."""
-    if isinstance(value, bool) or not isinstance(value, (int, float) if kind is float else kind):
+    """Refuse a ``value`` of ``option`` that is not of ``kind`` (an int is a number; a bool is only a bool)."""
+    if kind is bool:
+        ok = isinstance(value, bool)
+    else:
+        ok = not isinstance(value, bool) and isinstance(value, (int, float) if kind is float else kind)
+    if not ok:
         raise OptionError(option, f"must be {_KIND_WORDS[kind]}, got {value!r}")
 
 
@@ -68,6 +73,12 @@ def require_rack(design, option: str, value: str) -> None:
         raise OptionError(option, f"{value!r} needs the generating rack, and {design.name}'s FS tooth is given "
                                   f"directly ([{design.family.section}] type = \"{design.tooth.type}\"): no "
                                   "rack or hob generates it")
+
+
+def check_splines(splines: bool, format: str) -> None:
+    """SPLINE entities are DXF's; an SVG or a CMM list has none."""
+    if splines and format != "dxf":
+        raise OptionError("splines", "applies to the dxf format only")
 
 
 def estimated_points(design, part: str, spacing: float, teeth: str, pitches: int, cutter_teeth: int) -> int:
@@ -119,5 +130,6 @@ def export_options(design, part: str, format: str, options: Mapping[str, Any]) -
         check_kind(option, value, OPTIONS[option][0])
     values = {option: options.get(option, default) for option, (_, default) in OPTIONS.items()}
     check_choice("teeth", values["teeth"], TEETH)
-    check_export_options(design, (part,), format, **values)
+    check_splines(values["splines"], format)
+    check_export_options(design, (part,), format, **{k: v for k, v in values.items() if k != "splines"})
     return values
