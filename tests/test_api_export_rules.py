@@ -124,3 +124,20 @@ def test_splines_is_an_export_option_as_on_the_command_line(paper, tmp_path):
         "strainwave: error: --splines applies to the dxf format only"
     with pytest.raises(DesignError, match=r"^splines: must be True or False, got 'yes'$"):
         paper.export(io.StringIO(), part="fs", splines="yes")
+
+
+def test_a_target_is_a_path_of_the_formats_suffix_or_a_file_object(paper, tmp_path):
+    # Before, 42 as a target was an AttributeError after the drawing was made, and a DXF was written
+    # into fs.csv where 'strainwave export --out fs.csv' refuses a DXF.
+    for call in (lambda: paper.export(42, part="fs"), lambda: paper.write_json(42)):
+        with pytest.raises(DesignError, match=r"^target: must be a path \(str or pathlib.Path\) or an open file "
+                                              r"object, got 42$"):
+            call()
+    target = tmp_path / "fs.csv"
+    with pytest.raises(DesignError) as mine:
+        paper.export(target, part="fs", format="dxf")
+    assert str(mine.value) == f"target: {target} does not end in .dxf" and not target.exists()
+    assert cli_error("export", "--part", "fs", "--out", target) == f"strainwave: error: --out {mine.value.rule}"
+    paper.export(tmp_path / "fs.DXF", part="fs", format="dxf")      # the suffix in any case, as the command's
+    paper.export(tmp_path / "fs-drawing", part="fs", format="svg")  # no format's suffix: the name as given
+    assert (tmp_path / "fs-drawing").read_text().startswith("<?xml")

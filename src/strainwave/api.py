@@ -212,22 +212,18 @@ class Profile:
     segments: np.ndarray
 
 
-def _open_target(target: PathOrFile, binary: bool) -> Any:
-    """A context writing to ``target``: a path (opened here) or an open file object (left open)."""
+def _check_target(target: Any) -> None:
+    """Refuse a ``target`` that is neither a path nor an open file object, naming the argument."""
+    if not isinstance(target, (str, Path)) and not callable(getattr(target, "write", None)):
+        raise DesignError("target", f"must be a path (str or pathlib.Path) or an open file object, got {target!r}")
+
+
+def _open_text(target: PathOrFile) -> Any:
+    """A context writing text to ``target``: a path (opened here) or an open file object (left open)."""
+    _check_target(target)
     if isinstance(target, (str, Path)):
-        return open(target, "wb" if binary else "w", **({} if binary else {"encoding": "utf-8", "newline": ""}))
-    return _Borrowed(target)
-
-
-class _Borrowed:
-    def __init__(self, fh: IO) -> None:
-        self.fh = fh
-
-    def __enter__(self) -> IO:
-        return self.fh
-
-    def __exit__(self, *exc: object) -> None:
-        return None
+        return open(target, "w", encoding="utf-8", newline="")
+    return contextlib.nullcontext(target)
 
 
 @dataclass(frozen=True)
@@ -285,7 +281,7 @@ class Result:
 
     def write_json(self, target: PathOrFile, command: list[str] | None = None) -> None:
         """Write :meth:`to_dict` as JSON to a path or an open text file."""
-        with _open_target(target, binary=False) as fh:
+        with _open_text(target) as fh:
             fh.write(json.dumps(self.to_dict(command), indent=2) + "\n")
 
     def profile(self, part: str, spacing: float = 0.002) -> Profile:
@@ -343,8 +339,11 @@ class Result:
         :class:`~strainwave.errors.DesignError` naming it, before anything is written.
         """
         from strainwave.cli.export import write_part
+        from strainwave.outputs.export_rules import check_suffix
+        _check_target(target)
         with _as_design_error():          # write_part checks every option before it writes
             if isinstance(target, (str, Path)):
+                check_suffix("target", target, format)
                 write_part(self.evaluation, Path(target), part, format, **options)
                 return
             with tempfile.TemporaryDirectory() as folder:

@@ -13,7 +13,7 @@ from pathlib import Path
 from strainwave.cli.common import UsageError, check_writable, design_argument, load_from_args
 from strainwave.outputs.export_rules import (DEFAULT_LEAD_ANGLE_DEG, DEFAULT_SPACING, FORMATS, MAX_COARSE_MODULES,
                                              MAX_LEAD_ANGLE_DEG, MAX_PITCHES, MIN_CHORD_TOLERANCE, MIN_SPACING,
-                                             RACK_PARTS, TEETH, check_export_options, check_splines,
+                                             RACK_PARTS, TEETH, check_export_options, check_splines, check_suffix,
                                              export_options, require_rack)
 
 def register(subparsers) -> None:
@@ -57,8 +57,7 @@ def register(subparsers) -> None:
 def _targets(args, parts, spline: str = "CS") -> list[tuple[Path, tuple]]:
     """(path, parts in it) for every file to write."""
     if args.out.suffix.lower() in {f".{f}" for f in FORMATS}:
-        if args.out.suffix.lower() != f".{args.format}":
-            raise UsageError(f"--out {args.out} does not end in .{args.format}")
+        check_suffix("out", args.out, args.format)
         if len(parts) > 1 and args.format != "dxf":
             raise UsageError(f"--part all needs a folder for --format {args.format} (one file per part)")
         return [(args.out, parts)]

@@ -10,6 +10,7 @@ argument.
 from __future__ import annotations
 
 import math
+from pathlib import Path
 from typing import Any, Mapping
 
 from strainwave.errors import OptionError
@@ -73,6 +74,14 @@ def require_rack(design, option: str, value: str) -> None:
         raise OptionError(option, f"{value!r} needs the generating rack, and {design.name}'s FS tooth is given "
                                   f"directly ([{design.family.section}] type = \"{design.tooth.type}\"): no "
                                   "rack or hob generates it")
+
+
+def check_suffix(option: str, path, format: str) -> None:
+    """Refuse a file name ending in another export format's suffix than ``format``'s (a DXF named
+    x.csv); a ``format`` that is none of :data:`FORMATS` is :func:`check_choice`'s to refuse."""
+    suffix = Path(path).suffix.lower()
+    if format in FORMATS and suffix in {f".{f}" for f in FORMATS} and suffix != f".{format}":
+        raise OptionError(option, f"{path} does not end in .{format}")
 
 
 def check_splines(splines: bool, format: str) -> None:
