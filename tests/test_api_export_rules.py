@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 import strainwave
-from strainwave.cli.export import write_part
+from strainwave.outputs.export_parts import write_part
 from strainwave.cli.main import main
 from strainwave.errors import DesignError, OptionError
 from strainwave.outputs.export_rules import MAX_COARSE_MODULES, MIN_SPACING

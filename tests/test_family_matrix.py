@@ -15,10 +15,12 @@ import numpy as np
 import pytest
 
 from strainwave.asbuilt.analysis import analyse
-from strainwave.cli.export import RACK_PARTS, parts_of, write_part
+from strainwave.cli.export import parts_of
 from strainwave.cli.main import main
 from strainwave.design.files import load_design
 from strainwave.design.pipeline import evaluate
+from strainwave.outputs.export_parts import write_part
+from strainwave.outputs.export_rules import RACK_PARTS
 from strainwave.outputs.plots import figures_for
 from strainwave.outputs.report import report_html
 

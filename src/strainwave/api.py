@@ -338,7 +338,7 @@ class Result:
         (True: the FS, CS and cutter of a DXF as SPLINE entities, as ``--splines``). A bad one raises
         :class:`~strainwave.errors.DesignError` naming it, before anything is written.
         """
-        from strainwave.cli.export import write_part
+        from strainwave.outputs.export_parts import write_part
         from strainwave.outputs.export_rules import check_suffix
         _check_target(target)
         with _as_design_error():          # write_part checks every option before it writes
