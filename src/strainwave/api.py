@@ -276,7 +276,8 @@ class Result:
 
     def to_dict(self, command: list[str] | None = None) -> dict:
         """Everything machine-readable, exactly the JSON ``strainwave design --json`` writes
-        (``command`` is the command line recorded; None from Python). Layout: :func:`schema`."""
+        (``command`` is the command line recorded; None from Python), less the ``dynamic_spline``
+        evaluation the command adds for a pancake drive. Layout: :func:`schema`."""
         return evaluation_dict(self.evaluation, self.design.source, command)
 
     def write_json(self, target: PathOrFile, command: list[str] | None = None) -> None:
