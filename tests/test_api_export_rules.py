@@ -86,7 +86,6 @@ def test_a_rack_part_of_a_direct_tooth_is_one_rule_for_the_api_write_part_and_th
 
 def test_profile_spacing_has_exports_bounds_and_words(paper, tmp_path):
     coarse = MAX_COARSE_MODULES * MODULE
-    rule = f"must lie between 0.0001 mm and 0.1 m_n = 0.036 mm, got {coarse * (1 + BEYOND):g}"
     for spacing in (coarse * (1 + BEYOND), 1.0, MIN_SPACING * (1 - BEYOND), float("nan")):
         with pytest.raises(DesignError) as mine:
             paper.profile("fs", spacing=spacing)
@@ -96,9 +95,12 @@ def test_profile_spacing_has_exports_bounds_and_words(paper, tmp_path):
         err = cli_error("export", "--format", "csv", "--part", "fs", "--spacing", repr(spacing),
                         "--out", tmp_path / "fs.csv")
         assert err == f"strainwave: error: --spacing {mine.value.rule}"
-    with pytest.raises(DesignError) as mine:
-        paper.profile("fs", spacing=coarse * (1 + BEYOND))
-    assert str(mine.value) == f"spacing: {rule}"
+    # The refused value reads back as given (':g' wrote 0.036000000036 as the bound's '0.036').
+    for spacing in (coarse * (1 + BEYOND), 1.0):
+        with pytest.raises(DesignError) as mine:
+            paper.profile("fs", spacing=spacing)
+        prefix = "spacing: must lie between 0.0001 mm and 0.1 m_n = 0.036 mm, got "
+        assert str(mine.value).startswith(prefix) and float(str(mine.value)[len(prefix):]) == spacing
     with pytest.raises(DesignError, match=r"^spacing: must be a number, got 'fine'$"):
         paper.profile("fs", spacing="fine")
     # At the coarse bound: taken, and every step along a segment within it (measured on the points).

@@ -45,6 +45,13 @@ OPTIONS = {"chord_tolerance": (float, DrawingOptions.chord_tolerance), "spacing"
 _KIND_WORDS = {float: "a number", int: "an integer", str: "a string", bool: "True or False"}
 
 
+def shown(value: float) -> str:
+    """``value`` as short as it reads back exactly: 1.0 as "1", but a refused 0.0360000001 not as the
+    "0.036" of its bound (which ``:g`` would write)."""
+    short = f"{value:g}"
+    return short if float(short) == value or value != value else repr(value)
+
+
 def check_kind(option: str, value: Any, kind: type) -> None:
     """Refuse a ``value`` of ``option`` that is not of ``kind`` (an int is a number; a bool is only a bool)."""
     if kind is bool:
@@ -65,7 +72,7 @@ def check_spacing(spacing: float, module: float) -> None:
     coarse = MAX_COARSE_MODULES * module
     if not MIN_SPACING <= spacing <= coarse:       # NaN fails both comparisons, so it lands here too
         raise OptionError("spacing", f"must lie between {MIN_SPACING:g} mm and {MAX_COARSE_MODULES:g} m_n = "
-                                     f"{coarse:.4g} mm, got {spacing:g}")
+                                     f"{coarse:.4g} mm, got {shown(spacing)}")
 
 
 def require_rack(design, option: str, value: str) -> None:
@@ -108,12 +115,12 @@ def check_export_options(design, parts, format: str, chord_tolerance: float, spa
     coarse = MAX_COARSE_MODULES * m
     if not MIN_CHORD_TOLERANCE <= chord_tolerance <= coarse:
         raise OptionError("chord_tolerance", f"must lie between {MIN_CHORD_TOLERANCE:g} mm and "
-                                             f"{MAX_COARSE_MODULES:g} m_n = {coarse:.4g} mm, got {chord_tolerance:g}")
+                                             f"{MAX_COARSE_MODULES:g} m_n = {coarse:.4g} mm, got {shown(chord_tolerance)}")
     check_spacing(spacing, m)
     if not 1 <= pitches <= MAX_PITCHES:
         raise OptionError("pitches", f"must lie between 1 and {MAX_PITCHES}, got {pitches}")
     if not 0 <= lead_angle_deg <= MAX_LEAD_ANGLE_DEG:
-        raise OptionError("lead_angle_deg", f"must lie between 0 and {MAX_LEAD_ANGLE_DEG:g} deg, got {lead_angle_deg:g}")
+        raise OptionError("lead_angle_deg", f"must lie between 0 and {MAX_LEAD_ANGLE_DEG:g} deg, got {shown(lead_angle_deg)}")
     if "cutter" in parts and not 3 <= cutter_teeth < design.drive.circular_spline_teeth:
         raise OptionError("cutter_teeth", f"must lie between 3 and Z_G - 1 = {design.drive.circular_spline_teeth - 1}, "
                                           f"got {cutter_teeth}")
