@@ -15,10 +15,12 @@ import numpy as np
 import pytest
 
 from strainwave.asbuilt.analysis import analyse
-from strainwave.cli.export import RACK_PARTS, parts_of, write_part
+from strainwave.cli.export import parts_of
 from strainwave.cli.main import main
 from strainwave.design.files import load_design
 from strainwave.design.pipeline import evaluate
+from strainwave.outputs.export_parts import write_part
+from strainwave.outputs.export_rules import RACK_PARTS
 from strainwave.outputs.plots import figures_for
 from strainwave.outputs.report import report_html
 
@@ -101,7 +103,7 @@ def test_export_every_part_a_family_has(family, evaluations, tmp_path):
 def test_no_rack_to_export_is_a_usage_error(family, paths, tmp_path, capsys):
     assert load_design(paths[family]).rack is None
     assert main(["export", str(paths[family]), "--part", "rack", "--out", str(tmp_path / "r.dxf")]) == 2
-    assert "--part rack" in capsys.readouterr().err
+    assert "--part 'rack' needs the generating rack" in capsys.readouterr().err
 
 
 @pytest.mark.parametrize("family", FAMILIES)

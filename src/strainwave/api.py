@@ -23,14 +23,14 @@ No equations here: see :mod:`strainwave.design.pipeline`.
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import io
 import json
-import math
 import tempfile
-from dataclasses import dataclass, field
+from dataclasses import InitVar, dataclass, field
 from pathlib import Path
-from typing import IO, TYPE_CHECKING, Any, Mapping
+from typing import IO, TYPE_CHECKING, Any, Iterator, Mapping
 
 import numpy as np
 
@@ -38,11 +38,6 @@ from strainwave.design import files
 from strainwave.design.results import InputSource, dict_source, evaluation_dict, file_source
 from strainwave.errors import DesignError, GeometryError, OptionError
 
-#: File formats :meth:`Result.export` writes.
-EXPORT_FORMATS = ("dxf", "svg", "csv")
-#: Options :meth:`Result.export` takes (the export command's, by their option names) and their kinds.
-EXPORT_OPTIONS = {"chord_tolerance": float, "spacing": float, "teeth": str, "pitches": int,
-                  "lead_angle_deg": float, "cutter_teeth": int}
 #: Profiles :meth:`Result.profile` returns (the ones ``strainwave design --out`` writes as CSV).
 PROFILE_PARTS = ("rack", "fs", "cs")
 
@@ -61,27 +56,34 @@ class Design:
     ``path`` the design file relative file names in ``data`` are read from (None: the working
     folder). Derived whenever a Design is made, ``dataclasses.replace`` included: ``spec``, the
     validated :class:`strainwave.design.files.Design` the pipeline runs on, and ``source``, the
-    provenance (the file's bytes where ``data`` is the file's table as it is on disk, else the data).
+    provenance (the file's bytes where ``data`` is the file's table, else the data). ``read`` is the
+    read of ``path`` that ``data`` came from (:func:`load` passes its own); None reads ``path`` once
+    to compare. Either way the comparison and the hash come from one read of the file.
     A bad key or value raises :class:`~strainwave.errors.DesignError` naming it, as a design file does.
     """
 
     data: dict
     path: Path | None = None
+    read: InitVar[files.DesignFile | None] = None
     spec: files.Design = field(init=False, repr=False, compare=False)
     source: InputSource = field(init=False, repr=False, compare=False)
 
-    def __post_init__(self) -> None:
+    def __post_init__(self, read: files.DesignFile | None) -> None:
         if not isinstance(self.data, dict):
             raise DesignError("data", f"must be a dict in the design-file schema, got {self.data!r}")
         if self.path is not None and not isinstance(self.path, (str, Path)):
             raise DesignError("path", f"must be the design file's path (str or pathlib.Path) or None, "
                                       f"got {self.path!r}")
         path = None if self.path is None else Path(self.path)
+        if read is not None and not (isinstance(read, files.DesignFile) and read.path == path):
+            raise DesignError("read", f"must be a read of path ({path}) by strainwave.design.files.read_design_file "
+                                      f"or None, got {read!r}")
         data = copy.deepcopy(self.data)     # the caller's dict, changed later, cannot change this design
         spec = files.design_from_dict(data, name_default="design" if path is None else path.stem,
                                       base_dir=None if path is None else path.parent)
         _check_tooth(spec)
-        for name, value in (("data", data), ("path", path), ("spec", spec), ("source", _source_of(data, path))):
+        source = _source_of(data, path, read)
+        for name, value in (("data", data), ("path", path), ("spec", spec), ("source", source)):
             object.__setattr__(self, name, value)
 
     @property
@@ -137,15 +139,16 @@ def _check_tooth(spec: files.Design) -> None:
         pass        # a well-formed design whose geometry fails: evaluate() raises it (docs/api.md)
 
 
-def _source_of(data: dict, path: Path | None) -> InputSource:
-    """The file's bytes where ``data`` is its table as it is on disk now, else the data itself."""
-    if path is not None:
+def _source_of(data: dict, path: Path | None, read: files.DesignFile | None) -> InputSource:
+    """The file's bytes where ``data`` is the table of ``read`` (None: of ``path`` read now), else the
+    data itself; the bytes hashed are those the table was parsed from."""
+    if read is None and path is not None:
         try:
-            unchanged = files.read_design_table(path) == data
+            read = files.read_design_file(path)
         except DesignError:
-            unchanged = False       # the file is gone or unreadable now: only the data says what this is
-        if unchanged:
-            return file_source(path)
+            pass        # the file is gone or unreadable now: only the data says what this is
+    if read is not None and read.table == data:
+        return file_source(read)
     return dict_source(data, path)
 
 
@@ -159,7 +162,8 @@ def load(path_or_dict: str | Path | Mapping[str, Any]) -> Design:
     if not isinstance(path_or_dict, (str, Path)):
         raise DesignError("path_or_dict", "must be a design file's path (str or pathlib.Path) or a dict in the "
                                           f"design-file schema, got {path_or_dict!r}")
-    return Design(files.read_design_table(path_or_dict), Path(path_or_dict))
+    read = files.read_design_file(path_or_dict)
+    return Design(read.table, read.path, read)
 
 
 def example_path() -> Path:
@@ -208,22 +212,18 @@ class Profile:
     segments: np.ndarray
 
 
-def _open_target(target: PathOrFile, binary: bool) -> Any:
-    """A context writing to ``target``: a path (opened here) or an open file object (left open)."""
+def _check_target(target: Any) -> None:
+    """Refuse a ``target`` that is neither a path nor an open file object, naming the argument."""
+    if not isinstance(target, (str, Path)) and not callable(getattr(target, "write", None)):
+        raise DesignError("target", f"must be a path (str or pathlib.Path) or an open file object, got {target!r}")
+
+
+def _open_text(target: PathOrFile) -> Any:
+    """A context writing text to ``target``: a path (opened here) or an open file object (left open)."""
+    _check_target(target)
     if isinstance(target, (str, Path)):
-        return open(target, "wb" if binary else "w", **({} if binary else {"encoding": "utf-8", "newline": ""}))
-    return _Borrowed(target)
-
-
-class _Borrowed:
-    def __init__(self, fh: IO) -> None:
-        self.fh = fh
-
-    def __enter__(self) -> IO:
-        return self.fh
-
-    def __exit__(self, *exc: object) -> None:
-        return None
+        return open(target, "w", encoding="utf-8", newline="")
+    return contextlib.nullcontext(target)
 
 
 @dataclass(frozen=True)
@@ -276,44 +276,33 @@ class Result:
 
     def to_dict(self, command: list[str] | None = None) -> dict:
         """Everything machine-readable, exactly the JSON ``strainwave design --json`` writes
-        (``command`` is the command line recorded; None from Python). Layout: :func:`schema`."""
+        (``command`` is the command line recorded; None from Python), less the ``dynamic_spline``
+        evaluation the command adds for a pancake drive. Layout: :func:`schema`."""
         return evaluation_dict(self.evaluation, self.design.source, command)
 
     def write_json(self, target: PathOrFile, command: list[str] | None = None) -> None:
         """Write :meth:`to_dict` as JSON to a path or an open text file."""
-        with _open_target(target, binary=False) as fh:
+        with _open_text(target) as fh:
             fh.write(json.dumps(self.to_dict(command), indent=2) + "\n")
 
     def profile(self, part: str, spacing: float = 0.002) -> Profile:
         """The rack ("rack", where a rack generates the FS), FS tooth ("fs") or CS space ("cs") profile as
         arrays, points no more than ``spacing`` mm apart (the CSV ``strainwave design --out`` writes);
-        ``spacing`` at least :data:`strainwave.cli.export.MIN_SPACING` (1e-4 mm), as export's."""
-        from strainwave.cli.export import MIN_SPACING
+        ``spacing`` within export's bounds (:func:`strainwave.outputs.export_rules.check_spacing`: 1e-4 mm
+        to 0.1 m_n), refused in export's words."""
         from strainwave.outputs import exports_csv as C
-        if part not in PROFILE_PARTS:
-            raise DesignError("part", f"must be one of {', '.join(PROFILE_PARTS)}, got {part!r}")
-        if part == "rack":
-            self._require_rack("part", part)
-        if isinstance(spacing, bool) or not isinstance(spacing, (int, float)) or not 0 < spacing < math.inf:
-            raise DesignError("spacing", f"must be a positive length in mm, got {spacing!r}")
-        if spacing < MIN_SPACING:
-            # Points finer than the profiles are computed to: millions per tooth, and no more shape.
-            raise DesignError("spacing", f"must be at least {MIN_SPACING:g} mm (the finest spacing export takes, "
-                                         f"below what the profiles are computed to), got {spacing:g}")
+        from strainwave.outputs import export_rules as rules
+        with _as_design_error():
+            rules.check_choice("part", part, PROFILE_PARTS)
+            if part == "rack":
+                rules.require_rack(self.design.spec, "part", part)
+            rules.check_kind("spacing", spacing, float)
+            rules.check_spacing(spacing, self.design.spec.drive.module)
         ev = self.evaluation
         rows = {"rack": lambda: C.rack_points(ev.rack, spacing), "fs": lambda: C.fs_points(ev.fs, spacing),
                 "cs": lambda: C.cs_points(ev, spacing)}[part]()
         return Profile(part, np.concatenate([p for p, _, _ in rows]), np.concatenate([n for _, n, _ in rows]),
                        np.concatenate([[name] * len(p) for p, _, name in rows]))
-
-    def _require_rack(self, argument: str, value: str) -> None:
-        """Refuse ``value`` of ``argument`` (a rack's part or figure) where no rack generates the FS, as
-        ``strainwave export --part rack`` does."""
-        if self.evaluation.rack is None:
-            spec = self.design.spec
-            raise DesignError(argument, f"{value!r} needs the generating rack, and {spec.name}'s FS tooth is given "
-                                        f"directly ([{spec.family.section}] type = \"{spec.tooth.type}\"): no "
-                                        "rack or hob generates it")
 
     def figure_names(self) -> list[str]:
         """Names of the figures :meth:`figure` draws for this design (the file stems ``strainwave plot``
@@ -328,13 +317,16 @@ class Result:
         if not isinstance(name, str) or name not in drawers:
             raise DesignError("figure", f"must be one of {', '.join(self.figure_names())}, got {name!r}")
         if name in RACK_FIGURES:
-            self._require_rack("figure", name)
+            from strainwave.outputs.export_rules import require_rack
+            with _as_design_error():
+                require_rack(self.design.spec, "figure", name)
         return draw(name, drawers[name], self.evaluation)
 
     def report_html(self) -> str:
-        """The self-contained HTML report ``strainwave report`` writes."""
+        """The self-contained HTML report ``strainwave report`` writes, its provenance the design's
+        input (path and SHA-256, as in :meth:`to_dict`) and no command line."""
         from strainwave.outputs.report import report_html
-        return report_html(self.evaluation)
+        return report_html(self.evaluation, source=self.design.source)
 
     def export(self, target: PathOrFile, part: str = "fs", format: str = "dxf", **options: Any) -> None:
         """Write one part's drawing (``format`` "dxf" or "svg") or CMM points ("csv") to a path or an
@@ -342,47 +334,35 @@ class Result:
 
         ``part`` is one of "fs", "cs", "cutter", and "rack" and "hob-axial" where a rack generates the
         FS. ``options`` are the export command's, by their option names, with its bounds
-        (:data:`EXPORT_OPTIONS`): ``chord_tolerance`` (mm), ``spacing`` (mm, csv), ``teeth``
-        ("one"/"all", csv), ``pitches``, ``lead_angle_deg``, ``cutter_teeth``. A bad one raises
+        (:data:`strainwave.outputs.export_rules.OPTIONS`): ``chord_tolerance`` (mm), ``spacing`` (mm,
+        csv), ``teeth`` ("one"/"all", csv), ``pitches``, ``lead_angle_deg``, ``cutter_teeth``, ``splines``
+        (True: the FS, CS and cutter of a DXF as SPLINE entities, as ``--splines``). A bad one raises
         :class:`~strainwave.errors.DesignError` naming it, before anything is written.
         """
-        from strainwave.cli.export import RACK_PARTS
-        from strainwave.outputs.exports import PARTS
-        if format not in EXPORT_FORMATS:
-            raise DesignError("format", f"must be one of {', '.join(EXPORT_FORMATS)}, got {format!r}")
-        if part not in PARTS:
-            raise DesignError("part", f"must be one of {', '.join(PARTS)}, got {part!r}")
-        if part in RACK_PARTS:
-            self._require_rack("part", part)
-        for option, value in options.items():
-            kind = EXPORT_OPTIONS.get(option)
-            if kind is None:
-                raise DesignError(option, f"unknown export option; export takes {', '.join(EXPORT_OPTIONS)}")
-            if isinstance(value, bool) or not isinstance(value, (int, float) if kind is float else kind):
-                raise DesignError(option, f"must be {_KIND_WORDS[kind]}, got {value!r}")
-        if isinstance(target, (str, Path)):
-            _write_part(self.evaluation, Path(target), part, format, options)
-            return
-        with tempfile.TemporaryDirectory() as folder:
-            path = Path(folder) / f"{part}.{format}"
-            _write_part(self.evaluation, path, part, format, options)
-            data = path.read_bytes()
+        from strainwave.outputs.export_parts import write_part
+        from strainwave.outputs.export_rules import check_suffix
+        _check_target(target)
+        with _as_design_error():          # write_part checks every option before it writes
+            if isinstance(target, (str, Path)):
+                check_suffix("target", target, format)
+                write_part(self.evaluation, Path(target), part, format, **options)
+                return
+            with tempfile.TemporaryDirectory() as folder:
+                path = Path(folder) / f"{part}.{format}"
+                write_part(self.evaluation, path, part, format, **options)
+                data = path.read_bytes()
         if isinstance(target, io.TextIOBase):
             target.write(data.decode("utf-8"))
         else:
             target.write(data)
 
 
-#: How a kind of :data:`EXPORT_OPTIONS` is named in an error.
-_KIND_WORDS = {float: "a number", int: "an integer", str: "a string"}
-
-
-def _write_part(ev, path: Path, part: str, format: str, options: dict) -> None:
-    """The export command's writer; its refusal of an option raised as a DesignError naming the Python
-    argument (``lead_angle_deg``, where the command line says ``--lead-angle-deg``)."""
-    from strainwave.cli.export import write_part
+@contextlib.contextmanager
+def _as_design_error() -> Iterator[None]:
+    """An export rule's refusal (:mod:`strainwave.outputs.export_rules`) raised as a DesignError naming
+    the Python argument (``lead_angle_deg``, where the command line says ``--lead-angle-deg``)."""
     try:
-        write_part(ev, path, part, format, **options)
+        yield
     except OptionError as exc:
         raise DesignError(exc.option, exc.rule) from None
 
