@@ -224,3 +224,29 @@ def test_bad_arguments_name_the_argument(paper):
         with pytest.raises(DesignError) as caught:
             call()
         assert str(caught.value) == message
+
+
+def test_a_pancake_drives_dynamic_spline_through_the_api_is_the_commands(tmp_path, capsys):
+    path = EXAMPLES / "paper-90-pancake.toml"
+    design = strainwave.load(path)
+    ds = design.dynamic_spline()
+    assert ds.spline == "dynamic" and ds.spec.drive.mating_spline == "DS" and design.spec.drive.mating_spline == "CS"
+    assert ds.with_values({"drive.max_radial_deformation": 0.361}).spline == "dynamic"
+    result = strainwave.evaluate(ds, sensitivity=True)
+    assert main(["design", str(path), "--spline", "dynamic", "--json", str(tmp_path / "ds.json")]) == 0
+    capsys.readouterr()
+    command = json.loads((tmp_path / "ds.json").read_text())
+    ours = result.to_dict()
+    assert ours["figures"] == command["figures"] and ours["checks"] == command["checks"]
+    assert ours["input"]["sha256"] == command["input"]["sha256"]
+    # Its CS evaluation differs (Z_G = 262 against Z_D = 260).
+    assert strainwave.evaluate(design).figures["meshing_start_deg"] != ours["figures"]["meshing_start_deg"]
+    profile = result.profile("cs")
+    assert "DS tip land" in set(profile.segments)
+
+
+@pytest.mark.parametrize("spline, rule", [("dynamic", "needs a pancake drive"), ("ds", "must be one of circular, dynamic")])
+def test_the_api_refuses_a_spline_the_design_has_not(spline, rule):
+    with pytest.raises(DesignError) as err:
+        strainwave.Design(strainwave.load(strainwave.example_path()).data, spline=spline)
+    assert err.value.key == "spline" and rule in str(err.value)

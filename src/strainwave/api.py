@@ -40,6 +40,8 @@ from strainwave.errors import DesignError, GeometryError, OptionError
 
 #: Profiles :meth:`Result.profile` returns (the ones ``strainwave design --out`` writes as CSV).
 PROFILE_PARTS = ("rack", "fs", "cs")
+#: The splines a Design's FS may mesh with (:attr:`Design.spline`).
+SPLINES = ("circular", "dynamic")
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -59,12 +61,15 @@ class Design:
     provenance (the file's bytes where ``data`` is the file's table, else the data). ``read`` is the
     read of ``path`` that ``data`` came from (:func:`load` passes its own); None reads ``path`` once
     to compare. Either way the comparison and the hash come from one read of the file.
+    ``spline`` is the spline the FS meshes with in the evaluation: "circular" (the CS), or "dynamic",
+    a pancake drive's dynamic spline (as ``--spline dynamic``; :meth:`dynamic_spline`).
     A bad key or value raises :class:`~strainwave.errors.DesignError` naming it, as a design file does.
     """
 
     data: dict
     path: Path | None = None
     read: InitVar[files.DesignFile | None] = None
+    spline: str = "circular"
     spec: files.Design = field(init=False, repr=False, compare=False)
     source: InputSource = field(init=False, repr=False, compare=False)
 
@@ -82,6 +87,14 @@ class Design:
         spec = files.design_from_dict(data, name_default="design" if path is None else path.stem,
                                       base_dir=None if path is None else path.parent)
         _check_tooth(spec)
+        if self.spline not in SPLINES:
+            raise DesignError("spline", f"must be one of {', '.join(SPLINES)}, got {self.spline!r}")
+        if self.spline == "dynamic":
+            if not spec.drive.dynamic_spline:
+                raise DesignError("spline", "dynamic needs a pancake drive: the design has no dynamic spline "
+                                            "(set drive.dynamic_spline = true)")
+            from strainwave.design.pancake import dynamic_spline_design
+            spec = dynamic_spline_design(spec)
         source = _source_of(data, path, read)
         for name, value in (("data", data), ("path", path), ("spec", spec), ("source", source)):
             object.__setattr__(self, name, value)
@@ -121,7 +134,12 @@ class Design:
                 table.pop(name, None)
             else:
                 table[name] = value
-        return Design(data, self.path)
+        return Design(data, self.path, spline=self.spline)
+
+    def dynamic_spline(self) -> "Design":
+        """The same design meshing with its pancake drive's dynamic spline (Z_D = Z_R): what
+        ``strainwave design --spline dynamic`` evaluates; DesignError if the drive has none."""
+        return Design(self.data, self.path, spline="dynamic")
 
     def to_toml(self) -> str:
         """The design as design-file text (TOML)."""
