@@ -232,3 +232,25 @@ def test_a_second_contact_is_never_radial():
     second = springs["lever"][np.isfinite(springs["lever"])]
     assert second.size > 50
     assert second.min() >= RADIAL_LEVER_FRACTION * design.drive.cs_pitch_radius
+
+
+def test_a_stress_factor_outside_the_fits_pressure_angles_is_said_to_be(s_tooth):
+    from strainwave.asbuilt.load import dolan_broghamer, dolan_broghamer_applies
+    from strainwave.cli.analyse import load_lines
+    # The table's ends apply; beyond them the end row is held (14.5 and 25 deg).
+    assert dolan_broghamer_applies(math.radians(14.5)) and dolan_broghamer_applies(math.radians(25.0))
+    assert not dolan_broghamer_applies(math.radians(30.0))
+    assert dolan_broghamer(math.radians(30.0)) == dolan_broghamer(math.radians(25.0)) == pytest.approx((0.14, 0.11, 0.50))
+    result = s_tooth[0.0][1]
+    ld = result.load
+    # The S-tooth's flank runs nearly circumferentially where it crosses the pitch circle.
+    assert ld["stress_concentration_pressure_angle_deg"] == pytest.approx(89.43, abs=0.05)
+    assert "outside the fit's range" in ld["stress_concentration_note"]
+    assert any("89.4 deg" in line for line in load_lines(result, 50.0))
+
+
+def test_the_as_built_examples_stress_factor_is_within_the_fit():
+    design = load_design("examples/paper-90-as-built.toml")
+    ld = analyse(design, torque_nm=50.0, sections=0, steps=1).load
+    assert ld["stress_concentration_pressure_angle_deg"] == pytest.approx(16.49, abs=0.02)
+    assert "stress_concentration_note" not in ld

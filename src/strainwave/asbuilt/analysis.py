@@ -14,7 +14,7 @@ import numpy as np
 from strainwave.asbuilt.coning import relief_per_face, section_positions
 from strainwave.asbuilt.contacts import table_contacts
 from strainwave.asbuilt.extremes import JUMP_RAD, extremes
-from strainwave.asbuilt.load import compliance_matrix, hertz, root_stress, share_teeth
+from strainwave.asbuilt.load import compliance_matrix, dolan_broghamer_applies, hertz, root_stress, share_teeth
 from strainwave.asbuilt.modify import Pair, major_axis_clearances, modified_pair
 from strainwave.asbuilt.solver import Gear, cs_offset
 from strainwave.asbuilt.turn import (RADIAL_LEVER_FRACTION, Turn, check_offsets, harmonics, solve_table, solve_turn,
@@ -313,8 +313,16 @@ def _load(design, pair, gear, turn: Turn, torque_nm: float, fs) -> dict:
                    peak_contact_hertz_share_of_compliance=parts["contact"] / parts["total"])
     root_round, corner = root_round_radius(fs), root_corner_angle(fs)
     loads = [(c.point, c.normal, float(f)) for c, f in zip(contacts[:2], forces[row, :, j]) if f > 0]
-    out.update(root_stress(flank, loads, b, root_round, _pressure_angle(design, pair)))
+    pressure_angle = _pressure_angle(design, pair)
+    out.update(root_stress(flank, loads, b, root_round, pressure_angle))
     out["root_round_mm"] = root_round
+    out["stress_concentration_pressure_angle_deg"] = math.degrees(pressure_angle)
+    if not dolan_broghamer_applies(pressure_angle):
+        # An S-shaped flank runs nearly circumferentially at its inflection (89.4 deg on the S-tooth).
+        out["stress_concentration_note"] = (
+            f"K_t is the Dolan-Broghamer fit's, made for flanks of 14.5-25 deg pressure angle; this flank's at the "
+            f"pitch circle is {math.degrees(pressure_angle):.1f} deg, so K_t (of its nearest row) and the root stress "
+            "are an estimate outside the fit's range")
     if corner > 0:
         # A tooth given directly may meet its root land in a corner (Liu's D): the factor above reads
         # the concave radius beside it, so the corner's own concentration is not in it.

@@ -205,6 +205,11 @@ def _cantilever(flank_points, p, n, q, m, poisson) -> float:
     return float(n[0] * m[0] * (bend + found) + n[1] * m[1] * np.trapezoid(1 / s, y))
 
 
+def dolan_broghamer_applies(pressure_angle: float) -> bool:
+    """The fit's table spans 14.5 to 25 deg; beyond, :func:`dolan_broghamer` holds its end row."""
+    return _DOLAN[0][0] <= pressure_angle <= _DOLAN[-1][0]
+
+
 def dolan_broghamer(pressure_angle: float) -> tuple[float, float, float]:
     angles = [r[0] for r in _DOLAN]
     return tuple(float(np.interp(pressure_angle, angles, [r[i] for r in _DOLAN])) for i in (1, 2, 3))

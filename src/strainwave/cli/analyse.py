@@ -198,8 +198,9 @@ def load_lines(result, torque_option: float | None) -> list[str]:
                      f"{100 * ld['peak_contact_hertz_share_of_compliance']:.1f} %, the rest the tooth's cantilever")
     lines.append(f"  root stress {ld['root_stress_mpa']:.1f} MPa (Lewis {ld['lewis_mpa']:.1f} x K_t "
                  f"{ld['stress_concentration']:.3f}); {hertz}")
-    if "root_stress_note" in ld:
-        lines.append(f"  note: {ld['root_stress_note']}")
+    for note in ("root_stress_note", "stress_concentration_note"):
+        if note in ld:
+            lines.append(f"  note: {ld[note]}")
     return lines
 
 
