@@ -293,7 +293,7 @@ def _load(design, pair, gear, turn: Turn, torque_nm: float, fs) -> dict:
         "uniform_estimate_normal_n": math.pi * T / (z * lever_mean),
         "mesh_stiffness_nm_per_arcmin": float(np.mean(stiff)) * 1e-3 / 60 / math.degrees(1.0),
         "mesh_stiffness_nmm_per_rad": float(np.mean(stiff)),
-        "windup_arcsec": float((turns[0] - np.nanmin(turn.plus[0])) * ARCSEC),
+        "windup_at_psi0_arcsec": float((turns[0] - np.nanmin(turn.plus[0])) * ARCSEC),
         "stiffness_note": ("the FS teeth, their rim and the contacts only: the CS tooth is rigid here (its bending "
                            "is not in the contact or mesh stiffness, nor the flexspline's torsion or the wave "
                            "generator's bearing)" if ld.tooth_stiffness is None else
