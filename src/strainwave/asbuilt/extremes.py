@@ -97,59 +97,98 @@ def _curve(gear, drive, errors, pressure_angle, mirror: bool, psi, teeth):
     return np.where(shut.any(axis=-1), first(np.where(shut, delta, open_tooth), axis=-1), np.nan)
 
 
+def _zoom(gear, drive, errors, pressure_angle, turn: Turn, closings, mirror: bool, brackets) -> dict:
+    """The zoom on the brackets of samples ``brackets`` ((sense, k) pairs, any mix of senses), all in
+    one :func:`maximise_zoom`: {(sense, k): (extreme (rad, times sense), its psi, smooth)}.
+
+    Each bracket's curve is solved on its own teeth (a solve is per tooth position, so a bracket's
+    values do not depend on the others zoomed with it), and a generator angle that a round shares
+    with the one before (the new bracket's ends are the old samples beside the best) is not solved
+    again: the zoom finds what bracket-by-bracket zooms find, in one solve a round.
+    """
+    h = 2 * math.pi / turn.psi.size
+    index = np.arange(turn.psi.size)
+    sense = np.array([s for s, _ in brackets])
+    k = np.array([kk for _, kk in brackets], dtype=int)
+    rows = np.stack([np.roll(index, 1)[k], k, np.roll(index, -1)[k]], axis=1)
+    # The teeth that close first at the bracket's samples and their neighbours (the first contact
+    # passes from a tooth to the next as the wave goes round).
+    first = np.nanargmax(closings[rows], axis=2) if mirror else np.nanargmin(closings[rows], axis=2)
+    teeth = [np.unique(np.mod(row[:, None] + np.arange(-1, 2), drive.flexspline_teeth)) for row in first]
+    width = max(t.size for t in teeth)
+    teeth = np.array([np.resize(t, width) for t in teeth])      # padded with repeats (no extreme moves)
+    known = [dict() for _ in brackets]                         # per bracket: psi -> value (times sense)
+
+    def value(x, sel):
+        new = [(i, j) for i, row in enumerate(sel) for j in range(x.shape[1]) if float(x[i, j]) not in known[row]]
+        if new:
+            i, j = np.array(new).T
+            at = sel[i]
+            f = sense[at] * _curve(gear, drive, errors, pressure_angle, mirror, x[i, j][:, None], teeth[at])[:, 0]
+            for row, psi, v in zip(at, x[i, j], f):
+                known[row][float(psi)] = float(v)
+        return np.array([[known[row][float(p)] for p in xs] for row, xs in zip(sel, x)])
+
+    x, fx = maximise_zoom(value, turn.psi[k] - h, turn.psi[k] + h, points=ZOOM_POINTS, rounds=ZOOM_ROUNDS)
+    probe = 2 * h / ((ZOOM_POINTS - 1) / 2) ** ZOOM_ROUNDS
+    side = value(np.stack([x - probe, x + probe], axis=1), np.arange(k.size))
+    smooth = np.max(fx[:, None] - side, axis=1) <= JUMP_RAD
+    return {b: (float(fx[i]), float(x[i]), bool(smooth[i])) for i, b in enumerate(brackets)}
+
+
+def _search(curve, psi, sense: float, k, reach):
+    """The search for one extreme (``sense`` 1: the largest of ``curve``, -1: the smallest), from the
+    candidates ``k`` and their ``reach`` (:func:`_candidates`): a generator that yields the brackets
+    ((sense, k) pairs) it wants zoomed next and is sent their zooms (:func:`_zoom`'s dict); it returns
+    the :class:`Extreme`."""
+    zoomed = yield [(sense, int(k[0]))]
+    fx, x, smooth = zoomed[sense, int(k[0])]
+    if not smooth:
+        # The sampled extreme lies at a jump of the curve: it stands, and is not refined.
+        return Extreme(float(curve[k[0]]), float(psi[k[0]]), float(psi[k[0]]))
+    top, where, jump = fx, x, None
+    order = np.argsort(-reach[1:])
+    more, reach_more = k[1:][order], reach[1:][order]
+    done = 0
+    while done < more.size and reach_more[done] >= top:
+        if done >= MAX_BRACKETS:
+            jump = float(psi[more[done]])
+            break
+        batch = slice(done, min(done + BATCH, more.size))
+        zoomed = yield [(sense, int(kk)) for kk in more[batch]]
+        fm, xm, sm = (np.array(v) for v in zip(*(zoomed[sense, int(kk)] for kk in more[batch])))
+        i = int(np.argmax(np.where(sm, fm, -np.inf)))
+        if sm[i] and fm[i] > top:
+            top, where = float(fm[i]), float(xm[i])
+        # A jump where the curve may pass the extreme found: that extreme is not a refined one.
+        rough = np.nonzero(~sm & (reach_more[batch] >= top))[0]
+        if rough.size and jump is None:
+            jump = float(psi[more[batch][rough[0]]])
+        done = batch.stop
+    return Extreme(sense * top, where, jump)
+
+
 def extremes(gear, drive, errors, pressure_angle: float, turn: Turn, mirror: bool) -> tuple[Extreme, Extreme]:
-    """(largest, smallest) of TE+ (TE- if ``mirror``) over the turn, refined between samples."""
+    """(largest, smallest) of TE+ (TE- if ``mirror``) over the turn, refined between samples.
+
+    The two searches (:func:`_search`) go on side by side, each step's brackets of both zoomed
+    together (:func:`_zoom`).
+    """
     curve, closings = (turn.reverse, turn.minus) if mirror else (turn.drive, turn.plus)
     steps = turn.psi.size // drive.circular_spline_teeth
-    h = 2 * math.pi / turn.psi.size
-    index = np.arange(curve.size)
-
-    def refine(sense, k):
-        """The zoom on the brackets of samples ``k``: (extreme (rad, times ``sense``), its psi, smooth)."""
-        rows = np.stack([np.roll(index, 1)[k], k, np.roll(index, -1)[k]], axis=1)
-        # The teeth that close first at the bracket's samples and their neighbours (the first contact
-        # passes from a tooth to the next as the wave goes round).
-        first = np.nanargmax(closings[rows], axis=2) if mirror else np.nanargmin(closings[rows], axis=2)
-        teeth = [np.unique(np.mod(row[:, None] + np.arange(-1, 2), drive.flexspline_teeth)) for row in first]
-        width = max(t.size for t in teeth)
-        teeth = np.array([np.resize(t, width) for t in teeth])      # padded with repeats (no extreme moves)
-
-        def value(x, sel):
-            return sense * _curve(gear, drive, errors, pressure_angle, mirror, x, teeth[sel])
-
-        x, fx = maximise_zoom(value, turn.psi[k] - h, turn.psi[k] + h, points=ZOOM_POINTS, rounds=ZOOM_ROUNDS)
-        probe = 2 * h / ((ZOOM_POINTS - 1) / 2) ** ZOOM_ROUNDS
-        side = value(np.stack([x - probe, x + probe], axis=1), np.arange(k.size))
-        return fx, x, np.max(fx[:, None] - side, axis=1) <= JUMP_RAD
-
-    out = []
-    for sense in (1.0, -1.0):
-        f = sense * curve
-        # Without an offset fixed to the CS (runout, misalignment; WG runout turns with the generator)
-        # the turn repeats every CS pitch exactly: one pitch is refined.
-        k, reach = _candidates(f, None if errors.cs_runout or errors.misalignment else steps)
-        fx, x, smooth = refine(sense, k[:1])
-        if not smooth[0]:
-            # The sampled extreme lies at a jump of the curve: it stands, and is not refined.
-            out.append(Extreme(float(curve[k[0]]), float(turn.psi[k[0]]), float(turn.psi[k[0]])))
-            continue
-        top, where, jump = float(fx[0]), float(x[0]), None
-        order = np.argsort(-reach[1:])
-        more, reach_more = k[1:][order], reach[1:][order]
-        done = 0
-        while done < more.size and reach_more[done] >= top:
-            if done >= MAX_BRACKETS:
-                jump = float(turn.psi[more[done]])
-                break
-            batch = slice(done, min(done + BATCH, more.size))
-            fm, xm, sm = refine(sense, more[batch])
-            i = int(np.argmax(np.where(sm, fm, -np.inf)))
-            if sm[i] and fm[i] > top:
-                top, where = float(fm[i]), float(xm[i])
-            # A jump where the curve may pass the extreme found: that extreme is not a refined one.
-            rough = np.nonzero(~sm & (reach_more[batch] >= top))[0]
-            if rough.size and jump is None:
-                jump = float(turn.psi[more[batch][rough[0]]])
-            done = batch.stop
-        out.append(Extreme(sense * top, where, jump))
-    return out[0], out[1]
+    # Without an offset fixed to the CS (runout, misalignment; WG runout turns with the generator)
+    # the turn repeats every CS pitch exactly: one pitch is refined.
+    period = None if errors.cs_runout or errors.misalignment else steps
+    searches = {sense: _search(curve, turn.psi, sense, *_candidates(sense * curve, period)) for sense in (1.0, -1.0)}
+    wanted = {sense: next(search) for sense, search in searches.items()}
+    found = {}
+    while wanted:
+        zoomed = _zoom(gear, drive, errors, pressure_angle, turn, closings, mirror,
+                       [b for brackets in wanted.values() for b in brackets])
+        for sense in list(wanted):
+            try:
+                wanted[sense] = searches[sense].send(zoomed)
+            except StopIteration as done:
+                found[sense] = done.value
+                del wanted[sense]
+    return found[1.0], found[-1.0]
