@@ -69,16 +69,23 @@ def test_refined_te_peak_is_the_peak_of_a_dense_scan(wg_runout):
     assert (top.value - scan.max()) * ARCSEC < 0.003
 
 
-def test_an_extreme_on_a_jump_of_the_te_is_said_not_to_be_refined():
+def test_an_extreme_on_a_jump_of_the_te_is_said_not_to_be_refined(monkeypatch):
     """On the as-built example the smallest TE+ lies where a tooth's closing jumps (TE+ drops by 1.16
     arcsec between two angles 0.03 deg apart next to WG 68.5 deg): there the sampled extreme stands,
-    and the extreme says where it could not be refined."""
+    and the extreme says where it could not be refined. Both searches take one zoom (the largest's
+    other candidate zoomed with the first brackets): a solve a round and the jump test."""
+    from strainwave.asbuilt import extremes as ex
+
     d = load_design(EXAMPLE)
     pair = modified_pair(evaluate(d, sensitivity=False))
     w0 = d.drive.max_radial_deformation + d.errors.cam_amplitude
     gear = _gear(d, pair, w0)
     turn = run_turn(d, pair, w0, 4)
+    calls = []
+    solve = ex.solve_positions
+    monkeypatch.setattr(ex, "solve_positions", lambda *a: calls.append(a[3].size) or solve(*a))
     top, bottom = extremes(gear, d.drive, d.errors, _pressure_angle(d, pair), turn, False)
+    assert len(calls) == ex.ZOOM_ROUNDS + 1
     assert top.refined and not bottom.refined
     assert bottom.value == turn.drive.min()
     k = int(np.argmin(np.abs(turn.psi - bottom.jump_psi)))

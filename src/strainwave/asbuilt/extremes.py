@@ -139,16 +139,24 @@ def _zoom(gear, drive, errors, pressure_angle, turn: Turn, closings, mirror: boo
 def _search(curve, psi, sense: float, k, reach):
     """The search for one extreme (``sense`` 1: the largest of ``curve``, -1: the smallest), from the
     candidates ``k`` and their ``reach`` (:func:`_candidates`): a generator that yields the brackets
-    ((sense, k) pairs) it wants zoomed next and is sent their zooms (:func:`_zoom`'s dict); it returns
-    the :class:`Extreme`."""
-    zoomed = yield [(sense, int(k[0]))]
+    ((sense, k) pairs) it wants zoomed next and is sent the zooms (:func:`_zoom`'s dict, holding at
+    least those); it returns the :class:`Extreme`.
+
+    With the first bracket it asks for the others too where they make one batch and the first of them
+    may reach past the sampled extreme (the search wants that batch unless the extreme is a jump, or
+    rises above them when refined): one zoom then serves the whole search.
+    """
+    order = np.argsort(-reach[1:])
+    more, reach_more = k[1:][order], reach[1:][order]
+    first = [(sense, int(k[0]))]
+    if 0 < more.size <= BATCH and reach_more[0] >= sense * curve[k[0]]:
+        first += [(sense, int(kk)) for kk in more]
+    zoomed = yield first
     fx, x, smooth = zoomed[sense, int(k[0])]
     if not smooth:
         # The sampled extreme lies at a jump of the curve: it stands, and is not refined.
         return Extreme(float(curve[k[0]]), float(psi[k[0]]), float(psi[k[0]]))
     top, where, jump = fx, x, None
-    order = np.argsort(-reach[1:])
-    more, reach_more = k[1:][order], reach[1:][order]
     done = 0
     while done < more.size and reach_more[done] >= top:
         if done >= MAX_BRACKETS:
@@ -172,7 +180,7 @@ def extremes(gear, drive, errors, pressure_angle: float, turn: Turn, mirror: boo
     """(largest, smallest) of TE+ (TE- if ``mirror``) over the turn, refined between samples.
 
     The two searches (:func:`_search`) go on side by side, each step's brackets of both zoomed
-    together (:func:`_zoom`).
+    together (:func:`_zoom`; a bracket zoomed before is not zoomed again).
     """
     curve, closings = (turn.reverse, turn.minus) if mirror else (turn.drive, turn.plus)
     steps = turn.psi.size // drive.circular_spline_teeth
@@ -181,10 +189,11 @@ def extremes(gear, drive, errors, pressure_angle: float, turn: Turn, mirror: boo
     period = None if errors.cs_runout or errors.misalignment else steps
     searches = {sense: _search(curve, turn.psi, sense, *_candidates(sense * curve, period)) for sense in (1.0, -1.0)}
     wanted = {sense: next(search) for sense, search in searches.items()}
-    found = {}
+    found, zoomed = {}, {}
     while wanted:
-        zoomed = _zoom(gear, drive, errors, pressure_angle, turn, closings, mirror,
-                       [b for brackets in wanted.values() for b in brackets])
+        todo = list(dict.fromkeys(b for brackets in wanted.values() for b in brackets if b not in zoomed))
+        if todo:
+            zoomed.update(_zoom(gear, drive, errors, pressure_angle, turn, closings, mirror, todo))
         for sense in list(wanted):
             try:
                 wanted[sense] = searches[sense].send(zoomed)
