@@ -85,9 +85,13 @@ def sample_clearances(gear: Gear, body, psi, offset, mirror: bool, delta, window
     s = gear.pair.samples
     sign = -1.0 if mirror else 1.0
     state = tooth_state(gear, body + sign * delta, psi, offset, mirror).per_point()
-    idx = np.broadcast_to(np.arange(len(s.points)), (len(delta), len(s.points))) if window is None else window
     p = gear.pair
-    return solid_clearance(p.wall, p.tip_theta, p.half_pitch, to_cs(s.points[idx], state)), idx
+    if window is None:
+        # Every sample: the outline broadcast over the pairs (no gathered copy of it per pair).
+        points, idx = s.points[None, :, :], np.broadcast_to(np.arange(len(s.points)), (len(delta), len(s.points)))
+    else:
+        points, idx = np.take(s.points, window, axis=0), window
+    return solid_clearance(p.wall, p.tip_theta, p.half_pitch, to_cs(points, state)), idx
 
 
 def carrying_points(gear: Gear, body, psi, offset, mirror: bool, delta, min_lever: float, h: float = 1e-7):

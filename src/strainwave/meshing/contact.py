@@ -174,8 +174,8 @@ def solid_clearance(wall: CSWall, tip_theta: float, half_pitch_angle: float, poi
             high = np.flatnonzero(Rs >= r_tip)
             if high.size:
                 # theta >= 0 here: the wall's own interpolant, without radius()'s mirroring for
-                # theta < 0; its value and slope from one search (Hermite.taylor).
-                Rw, dR = wall.curve.taylor(ts.take(high))[:2]
+                # theta < 0; its value and slope from one search (Hermite.value_slope).
+                Rw, dR = wall.curve.value_slope(ts.take(high))
                 corner[high] = np.minimum(corner.take(high), (Rw - Rs.take(high)) * Rw / np.sqrt(Rw**2 + dR**2))
         np.put(out, over_space, corner)
     return out

@@ -100,6 +100,20 @@ class Hermite:
         k = self._inner.searchsorted(p, side="right")
         return _taylor(self._rows, k, p - self.x.take(k))
 
+    def value_slope(self, p) -> tuple[np.ndarray, np.ndarray]:
+        """(y, y') at each p, one search for both: :meth:`taylor`'s first two rows, bit for bit."""
+        p = np.asarray(p, dtype=float)
+        if self._rows is None:
+            self._prepare()
+        k = self._inner.searchsorted(p, side="right")
+        return _value_slope(self._rows, k, p - self.x.take(k))
+
+
+def _value_slope(rows, k, dt) -> tuple[np.ndarray, np.ndarray]:
+    """Rows 0 and 1 of :func:`_taylor` (the same arithmetic), without the other two."""
+    c0, c1, c2, c3 = (r.take(k) for r in rows)
+    return c0 + dt * (c1 + dt * (c2 + dt * c3)), c1 + dt * (2 * c2 + 3 * dt * c3)
+
 
 def _cubic(rows, k, dt, derivative: int) -> np.ndarray:
     """The cubics of intervals ``k`` (coefficient rows c0..c3) at offsets ``dt``, or their derivative."""
