@@ -218,17 +218,20 @@ def polish_closing(gear: Gear, body, psi, offset, mirror: bool, delta, lever, wi
 
     f0 = f(delta)
     h = 2 * np.abs(f0) / np.maximum(lever, 1.0) + 1e-12
-    for _ in range(40):
-        lo, hi = delta - h, delta + h
-        flo, fhi = f(lo), f(hi)
+    lo, hi = delta - h, delta + h
+    flo, fhi = f(lo), f(hi)
+    for _ in range(39):
         bad = ~((flo >= 0) & (fhi <= 0))
-        widen = bad & (h <= reach)
-        if not np.any(widen):
+        # Only a pair still within reach widens (and is evaluated again): one that went on doubling
+        # while others were still widening found a "closing" tens of radians away (an FS thickness
+        # error of 0.5 um on the involute read 2.4 m of overlap).
+        widen = np.nonzero(bad & (h <= reach))[0]
+        if not widen.size:
             break
-        # Only a pair still within reach widens: one that went on doubling while others were still
-        # widening found a "closing" tens of radians away (an FS thickness error of 0.5 um on the
-        # involute read 2.4 m of overlap).
-        h = np.where(widen, 2 * h, h)
+        h[widen] *= 2
+        lo[widen], hi[widen] = delta[widen] - h[widen], delta[widen] + h[widen]
+        flo[widen], fhi[widen] = f(lo[widen], widen), f(hi[widen], widen)
+    bad = ~((flo >= 0) & (fhi <= 0))
     if np.any(bad) and strict:
         raise GeometryError("the closing-angle polish found no sign change of the exact clearance within "
                             f"{reach:g} rad of the sampled solve")
