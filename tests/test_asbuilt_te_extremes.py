@@ -97,11 +97,12 @@ def test_an_extreme_on_a_jump_of_the_te_is_said_not_to_be_refined(monkeypatch):
 
 
 def test_brackets_zoomed_together_are_the_zooms_one_by_one(wg_runout, monkeypatch):
-    """The searches' brackets are zoomed together (asbuilt.extremes._zoom), each sample angle solved
-    once: the extreme, its angle and the jump test come out bit for bit as a zoom of that bracket
-    alone over every one of its samples (maximise_zoom on _curve, as the extremes were refined one
-    bracket at a time before), and the rounds after the first solve 7 of their 9 samples or fewer
-    (a round's ends are the last round's samples beside its best)."""
+    """The searches' brackets are zoomed together (asbuilt.extremes._zoom), one solve a round, each
+    tooth position solved once: the extreme, its angle and the jump test come out bit for bit as a
+    zoom of that bracket alone over every one of its samples (maximise_zoom on _curve, as the extremes
+    were refined one bracket at a time before), and the rounds after the first solve 7 of their 9
+    samples or fewer (a round's ends are the last round's samples beside its best), each on the
+    bracket's own teeth (not the padded ones)."""
     from strainwave.asbuilt import extremes as ex
     from strainwave.meshing.roots import maximise_zoom
 
@@ -116,10 +117,12 @@ def test_brackets_zoomed_together_are_the_zooms_one_by_one(wg_runout, monkeypatc
     together = ex._zoom(gear, d.drive, d.errors, angle, turn, turn.plus, False, brackets)
     monkeypatch.setattr(ex, "solve_positions", solve)
     h = 2 * math.pi / turn.psi.size
+    own = 0
     for sense, k in brackets:
         rows = np.mod(k + np.arange(-1, 2), turn.psi.size)
         first = np.nanargmin(turn.plus[rows], axis=1)
         teeth = np.unique(np.mod(first[:, None] + np.arange(-1, 2), d.drive.flexspline_teeth))[None, :]
+        own += teeth.size
 
         def value(x, sel):
             return sense * _curve(gear, d.drive, d.errors, angle, False, x, teeth)
@@ -128,7 +131,7 @@ def test_brackets_zoomed_together_are_the_zooms_one_by_one(wg_runout, monkeypatc
         probe = 2 * h / ((ex.ZOOM_POINTS - 1) / 2) ** ex.ZOOM_ROUNDS
         side = value(np.array([[x[0] - probe, x[0] + probe]]), None)
         assert together[sense, k] == (fx[0], x[0], bool(np.max(fx[0] - side) <= ex.JUMP_RAD))
-    width = sizes[0] // (len(brackets) * ex.ZOOM_POINTS)        # teeth per bracket (padded)
-    assert sizes[0] == len(brackets) * ex.ZOOM_POINTS * width
-    assert all(n <= len(brackets) * 7 * width for n in sizes[1:ex.ZOOM_ROUNDS])
     assert len(sizes) == ex.ZOOM_ROUNDS + 1                     # one solve a round, and the jump test
+    assert sizes[0] <= own * ex.ZOOM_POINTS
+    assert all(n <= own * 7 for n in sizes[1:ex.ZOOM_ROUNDS])
+    assert sizes[-1] <= own * 2

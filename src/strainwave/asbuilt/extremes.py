@@ -85,7 +85,10 @@ def _curve(gear, drive, errors, pressure_angle, mirror: bool, psi, teeth):
     j = np.broadcast_to(teeth[:, None, :], at.shape)
     body = 2 * math.pi * j / zr + ideal_output(at, drive)
     phi = np.mod(body - at + math.pi / 2, math.pi) - math.pi / 2     # the wave repeats every half turn
-    delta, lever, _, _, grad, _, _ = solve_positions(gear, drive, pressure_angle, phi.ravel(), mirror, math.inf)
+    # Each position solved once (a row's teeth are padded with repeats; the solve is per position).
+    unique, back = np.unique(phi.ravel(), return_inverse=True)
+    delta, lever, _, _, grad, _, _ = solve_positions(gear, drive, pressure_angle, unique, mirror, math.inf)
+    delta, lever, grad = delta[back], lever[back], grad[back]
     if errors.offsets:
         turn = body.ravel() - table_body(drive, phi.ravel())
         delta = offset_closings(delta, lever, grad, turn, cs_offset(errors, at.ravel()), mirror)
