@@ -418,7 +418,10 @@ def _bracketed(f, a, fa, slope, sel, bisect: bool = False):
         flo = np.where(a[ok] < c[ok], fa[ok], fc[ok])
         fhi = np.where(a[ok] < c[ok], fc[ok], fa[ok])
         if not bisect:
-            out[ok] = solve_bracketed(lambda x: f(x, sel[ok]), lo, hi, flo, fhi, iterations=100, xtol=1e-14)
+            # Only the brackets still open are evaluated (indexed): a pair whose clearance jumps at
+            # its root takes 50+ steps to close while its neighbours closed in a few.
+            out[ok] = solve_bracketed(lambda x, i: f(x, sel[ok[i]]), lo, hi, flo, fhi, iterations=100, xtol=1e-14,
+                                      indexed=True)
             return out
         for _ in range(200):
             if np.all(hi - lo <= 1e-13):
