@@ -135,3 +135,25 @@ def test_brackets_zoomed_together_are_the_zooms_one_by_one(wg_runout, monkeypatc
     assert sizes[0] <= own * ex.ZOOM_POINTS
     assert all(n <= own * 7 for n in sizes[1:ex.ZOOM_ROUNDS])
     assert sizes[-1] <= own * 2
+
+
+def test_a_search_asks_for_every_batch_that_may_reach_past_its_extreme_at_once(monkeypatch):
+    """The S-tooth with the as-built example's errors at 2 steps: the largest TE+ is refined, and 32
+    other local maxima may reach past it (each on a jump of the curve, so the extreme is said not to
+    be refined). Their 4 batches are zoomed in one zoom after the first (5 zooms one after the other
+    before), with the same extreme: each bracket's zoom is its own (test above), and the batches are
+    taken in turn as before."""
+    from strainwave.asbuilt import extremes as ex
+
+    base = load_design(EXAMPLE)
+    d = load_design(Path(__file__).resolve().parents[1] / "examples" / "paper-90-s-tooth.toml")
+    d = replace(d, errors=base.errors, modification=base.modification)
+    pair = modified_pair(replace(evaluate(d, sensitivity=False), design=d))
+    w0 = d.drive.max_radial_deformation + d.errors.cam_amplitude
+    turn = run_turn(d, pair, w0, 2)
+    zooms = []
+    zoom = ex._zoom
+    monkeypatch.setattr(ex, "_zoom", lambda *a: zooms.append(len(a[-1])) or zoom(*a))
+    top, _ = extremes(_gear(d, pair, w0), d.drive, d.errors, _pressure_angle(d, pair), turn, False)
+    assert zooms == [2, ex.MAX_BRACKETS]
+    assert not top.refined and top.value > turn.drive.max()

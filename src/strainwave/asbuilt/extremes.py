@@ -147,7 +147,8 @@ def _search(curve, psi, sense: float, k, reach):
 
     With the first bracket it asks for the others too where they make one batch and the first of them
     may reach past the sampled extreme (the search wants that batch unless the extreme is a jump, or
-    rises above them when refined): one zoom then serves the whole search.
+    rises above them when refined): one zoom then serves the whole search. Else, once the first is
+    refined, it asks for every batch that may reach past it in one zoom.
     """
     order = np.argsort(-reach[1:])
     more, reach_more = k[1:][order], reach[1:][order]
@@ -160,6 +161,11 @@ def _search(curve, psi, sense: float, k, reach):
         # The sampled extreme lies at a jump of the curve: it stands, and is not refined.
         return Extreme(float(curve[k[0]]), float(psi[k[0]]), float(psi[k[0]]))
     top, where, jump = fx, x, None
+    # The batches below that may reach past this extreme, asked for at once (the extreme only rises
+    # as they are taken in turn, so no later batch is wanted).
+    ahead = int(np.count_nonzero(reach_more[:MAX_BRACKETS] >= top))
+    if ahead:
+        zoomed = yield [(sense, int(kk)) for kk in more[:-(-ahead // BATCH) * BATCH]]
     done = 0
     while done < more.size and reach_more[done] >= top:
         if done >= MAX_BRACKETS:
