@@ -21,7 +21,9 @@ passed in [psi_{k-1}, psi_{k+1}] by at most a quarter of its drop to a neighbour
 parabola) and by half of it at a kink; so the local extremes within twice that drop of the sampled
 extreme are refined (RISE_FACTOR). Without an offset fixed to the CS (CS runout, misalignment) the turn repeats
 every CS pitch exactly (WG runout turns with the generator), and one pitch of samples is refined. The teeth solved in a bracket are those that close first at one of its
-samples, and their neighbours.
+samples, and their neighbours. The two searches of a side (largest, smallest) run side by side and
+their brackets are zoomed together, one solve of the tooth positions a round (:func:`_zoom`); a
+bracket's zoom is the one it would have alone, bit for bit.
 """
 
 from __future__ import annotations
