@@ -69,16 +69,23 @@ def test_refined_te_peak_is_the_peak_of_a_dense_scan(wg_runout):
     assert (top.value - scan.max()) * ARCSEC < 0.003
 
 
-def test_an_extreme_on_a_jump_of_the_te_is_said_not_to_be_refined():
+def test_an_extreme_on_a_jump_of_the_te_is_said_not_to_be_refined(monkeypatch):
     """On the as-built example the smallest TE+ lies where a tooth's closing jumps (TE+ drops by 1.16
     arcsec between two angles 0.03 deg apart next to WG 68.5 deg): there the sampled extreme stands,
-    and the extreme says where it could not be refined."""
+    and the extreme says where it could not be refined. Both searches take one zoom (the largest's
+    other candidate zoomed with the first brackets): a solve a round and the jump test."""
+    from strainwave.asbuilt import extremes as ex
+
     d = load_design(EXAMPLE)
     pair = modified_pair(evaluate(d, sensitivity=False))
     w0 = d.drive.max_radial_deformation + d.errors.cam_amplitude
     gear = _gear(d, pair, w0)
     turn = run_turn(d, pair, w0, 4)
+    calls = []
+    solve = ex.solve_positions
+    monkeypatch.setattr(ex, "solve_positions", lambda *a: calls.append(a[3].size) or solve(*a))
     top, bottom = extremes(gear, d.drive, d.errors, _pressure_angle(d, pair), turn, False)
+    assert len(calls) == ex.ZOOM_ROUNDS + 1
     assert top.refined and not bottom.refined
     assert bottom.value == turn.drive.min()
     k = int(np.argmin(np.abs(turn.psi - bottom.jump_psi)))
@@ -87,3 +94,66 @@ def test_an_extreme_on_a_jump_of_the_te_is_said_not_to_be_refined():
     psi = np.linspace(turn.psi[k] - h, turn.psi[k] + h, 41)
     scan = _curve(gear, d.drive, d.errors, _pressure_angle(d, pair), False, psi[None, :], teeth[None, :])[0]
     assert np.max(np.abs(np.diff(scan))) * ARCSEC > 1.0       # a jump, not a slope (0.03 arcsec a step)
+
+
+def test_brackets_zoomed_together_are_the_zooms_one_by_one(wg_runout, monkeypatch):
+    """The searches' brackets are zoomed together (asbuilt.extremes._zoom), one solve a round, each
+    tooth position solved once: the extreme, its angle and the jump test come out bit for bit as a
+    zoom of that bracket alone over every one of its samples (maximise_zoom on _curve, as the extremes
+    were refined one bracket at a time before), and the rounds after the first solve 7 of their 9
+    samples or fewer (a round's ends are the last round's samples beside its best), each on the
+    bracket's own teeth (not the padded ones)."""
+    from strainwave.asbuilt import extremes as ex
+    from strainwave.meshing.roots import maximise_zoom
+
+    d, pair, gear, out = wg_runout
+    turn = out[4][0]
+    angle = _pressure_angle(d, pair)
+    k_top, k_low = int(np.argmax(turn.drive)), int(np.argmin(turn.drive))
+    brackets = [(1.0, k_top), (-1.0, k_low), (1.0, (k_top + 7) % turn.psi.size)]
+    sizes = []
+    solve = ex.solve_positions
+    monkeypatch.setattr(ex, "solve_positions", lambda *a: sizes.append(a[3].size) or solve(*a))
+    together = ex._zoom(gear, d.drive, d.errors, angle, turn, turn.plus, False, brackets)
+    monkeypatch.setattr(ex, "solve_positions", solve)
+    h = 2 * math.pi / turn.psi.size
+    own = 0
+    for sense, k in brackets:
+        rows = np.mod(k + np.arange(-1, 2), turn.psi.size)
+        first = np.nanargmin(turn.plus[rows], axis=1)
+        teeth = np.unique(np.mod(first[:, None] + np.arange(-1, 2), d.drive.flexspline_teeth))[None, :]
+        own += teeth.size
+
+        def value(x, sel):
+            return sense * _curve(gear, d.drive, d.errors, angle, False, x, teeth)
+
+        x, fx = maximise_zoom(value, turn.psi[k] - h, turn.psi[k] + h, points=ex.ZOOM_POINTS, rounds=ex.ZOOM_ROUNDS)
+        probe = 2 * h / ((ex.ZOOM_POINTS - 1) / 2) ** ex.ZOOM_ROUNDS
+        side = value(np.array([[x[0] - probe, x[0] + probe]]), None)
+        assert together[sense, k] == (fx[0], x[0], bool(np.max(fx[0] - side) <= ex.JUMP_RAD))
+    assert len(sizes) == ex.ZOOM_ROUNDS + 1                     # one solve a round, and the jump test
+    assert sizes[0] <= own * ex.ZOOM_POINTS
+    assert all(n <= own * 7 for n in sizes[1:ex.ZOOM_ROUNDS])
+    assert sizes[-1] <= own * 2
+
+
+def test_a_search_asks_for_every_batch_that_may_reach_past_its_extreme_at_once(monkeypatch):
+    """The S-tooth with the as-built example's errors at 2 steps: the largest TE+ is refined, and 32
+    other local maxima may reach past it (each on a jump of the curve, so the extreme is said not to
+    be refined). Their 4 batches are zoomed in one zoom after the first (5 zooms one after the other
+    before), with the same extreme: each bracket's zoom is its own (test above), and the batches are
+    taken in turn as before."""
+    from strainwave.asbuilt import extremes as ex
+
+    base = load_design(EXAMPLE)
+    d = load_design(Path(__file__).resolve().parents[1] / "examples" / "paper-90-s-tooth.toml")
+    d = replace(d, errors=base.errors, modification=base.modification)
+    pair = modified_pair(replace(evaluate(d, sensitivity=False), design=d))
+    w0 = d.drive.max_radial_deformation + d.errors.cam_amplitude
+    turn = run_turn(d, pair, w0, 2)
+    zooms = []
+    zoom = ex._zoom
+    monkeypatch.setattr(ex, "_zoom", lambda *a: zooms.append(len(a[-1])) or zoom(*a))
+    top, _ = extremes(_gear(d, pair, w0), d.drive, d.errors, _pressure_angle(d, pair), turn, False)
+    assert zooms == [2, ex.MAX_BRACKETS]
+    assert not top.refined and top.value > turn.drive.max()
