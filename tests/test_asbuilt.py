@@ -391,3 +391,12 @@ def test_an_overlap_with_no_errors_given_is_not_blamed_on_errors(capsys):
     assert main(["analyse", str(measured), "--steps", "1", "--sections", "1"]) == 0
     out = capsys.readouterr().out
     assert "cannot take this pair as designed, with no errors given," in out and "these errors" not in out
+
+
+def test_report_section_carries_the_load_models_notes():
+    # The as-built example at 500 N m: two teeth touch at a third point the sharing leaves out.
+    from strainwave.design.files import load_design
+    from strainwave.outputs.asbuilt_report import asbuilt_section
+    d = load_design("examples/paper-90-as-built.toml")
+    html = asbuilt_section(evaluate(replace(d, load=replace(d.load, torque_nm=500.0)), sensitivity=False))
+    assert "the CS tooth is rigid here" in html and "third point that would close under the load" in html

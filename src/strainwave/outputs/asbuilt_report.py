@@ -54,7 +54,8 @@ def asbuilt_section(ev) -> str:
     if "peak_tooth_load_n" in ld:
         rows += [(f"peak tooth load at {ld['torque_nm']:g} N m", f"{ld['peak_tooth_load_n']:.2f} N "
                   f"normal (uniform estimate {ld['uniform_estimate_normal_n']:.2f} N), {ld['loaded_teeth_min']} .. {ld['loaded_teeth_max']} teeth"),
-                 ("mesh torsional stiffness", f"{ld['mesh_stiffness_nm_per_arcmin']:.1f} N m/arcmin ({ld['stiffness_note']})"),
+                 ("mesh torsional stiffness", f"{ld['mesh_stiffness_nm_per_arcmin']:.1f} N m/arcmin ({ld['stiffness_note']})"
+                  + (f"; {ld['third_contact_note']}" if "third_contact_note" in ld else "")),
                  ("root stress at the peak-loaded tooth", f"{ld['root_stress_mpa']:.1f} MPa"
                   + "".join(f" ({ld[k]})" for k in ("root_stress_note", "stress_concentration_note") if k in ld)),
                  ("Hertz contact stress", f"{ld['contact_stress_mpa']:.1f} MPa at the peak-loaded tooth"
