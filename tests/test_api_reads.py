@@ -91,3 +91,13 @@ def test_the_api_report_records_the_input_as_strainwave_report_does():
     result = strainwave.evaluate(EXAMPLE, sensitivity=False)
     html = result.report_html()
     assert f"{hashlib.sha256(FIRST).hexdigest()} (file bytes)" in html and str(EXAMPLE) in html
+
+
+def test_the_dynamic_spline_keeps_the_designs_read(tmp_path):
+    path = tmp_path / "pancake.toml"
+    raw = (Path(__file__).resolve().parents[1] / "examples" / "paper-90-pancake.toml").read_bytes()
+    path.write_bytes(raw)
+    design = strainwave.load(path)
+    path.write_bytes(raw + b"\n# edited after the load\n")       # the same table, other bytes
+    ds = design.dynamic_spline()
+    assert ds.source == design.source and ds.source.sha256 == hashlib.sha256(raw).hexdigest()

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from strainwave.asbuilt.analysis import analyse, run_turn
-from strainwave.asbuilt.load import share
+from uncoupled import share
 from strainwave.asbuilt.modify import modified_pair
 from strainwave.cli.main import main
 from strainwave.design.files import design_from_dict, paper_example

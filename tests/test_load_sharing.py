@@ -142,13 +142,13 @@ def test_a_rectangular_tooths_compliance_is_the_closed_form_in_series_with_rim_a
     Timoshenko cantilever F h^3 / (3 E' I) + 1.2 F h / (G' A) with I = b s^3 / 12, A = b s, written as in
     load.py with plane-strain E' (4 h^3 / s^3 + 2.4 (1 + nu) h / s) / (E' b), plus O'Donnell's foundation
     16.67 h^2 / (pi E' b s^2), the rim's 3 p y_L^2 / (2 E' b s_r^3) and Yang and Lin's 4 (1 - nu^2) / (pi E b),
-    added in series, each closed form; the old load sharing had no contact term (no pair_compliance)."""
-    from strainwave.asbuilt.load import pair_compliance
+    added in series, each closed form."""
+    from strainwave.asbuilt.load import compliance_matrix
     E, nu, b, s, h, y0, p, s_r = 206000.0, 0.3, 10.0, 0.5, 0.4, 1.6, 1.131, 2.865
     y = np.linspace(y0, y0 + h, 4001)
     flank = np.column_stack([np.full(y.size, s / 2), y])
     contact, normal = np.array([s / 2, y0 + h]), np.array([1.0, 0.0])
-    c = pair_compliance(flank, contact, normal, b, E, nu, p, s_r)
+    c = {key: float(v[0, 0]) for key, v in compliance_matrix(flank, [contact], [normal], b, E, nu, p, s_r).items()}
     e1 = E / (1 - nu**2)
     tooth = (4 * h**3 / s**3 + 2.4 * (1 + nu) * h / s + 16.67 * h**2 / (math.pi * s**2)) / (e1 * b)
     rim = 3 * p * (y0 + h) ** 2 / (2 * e1 * b * s_r**3)

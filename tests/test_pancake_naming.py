@@ -119,7 +119,17 @@ def test_a_cs_flank_may_mesh_at_negative_phi_so_the_meshing_half_is_read_from_th
 def test_a_ds_that_cannot_be_built_is_named_the_ds():
     # The S-tooth's DS is pointed (the wall is still 0.12 mm above r_aG on the tooth's axis); it read
     # "the CS wall never comes down ... the CS tooth would be pointed".
-    design = dynamic_spline_design(load_design(PANCAKE.parent / "paper-90-s-tooth.toml"))
+    s_tooth = load_design(PANCAKE.parent / "paper-90-s-tooth.toml")
+    design = dynamic_spline_design(replace(s_tooth, drive=replace(s_tooth.drive, dynamic_spline=True)))
     with pytest.raises(DesignError, match="the DS wall never comes down") as err:
         evaluate(design, Accuracy(), sensitivity=False)
     assert "the DS tooth would be pointed" in str(err.value) and "CS" not in str(err.value)
+
+
+def test_the_ds_of_a_drive_without_one_is_refused_naming_what_asked_for_it(tmp_path, capsys):
+    from strainwave.cli.main import main
+    with pytest.raises(DesignError) as err:
+        dynamic_spline_design(load_design(PANCAKE.parent / "paper-90.toml"), "spline")
+    assert err.value.key == "spline" and "needs a pancake drive" in str(err.value)
+    assert main(["design", str(PANCAKE.parent / "paper-90.toml"), "--spline", "dynamic"]) == 2
+    assert capsys.readouterr().err.startswith("strainwave: error: --spline: dynamic needs a pancake drive")

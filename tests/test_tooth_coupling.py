@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from strainwave.asbuilt.load import compliance_matrix, contact_compliance, pair_compliance, share, share_teeth
+from strainwave.asbuilt.load import compliance_matrix, contact_compliance, share_teeth
+from uncoupled import share
 
 E, NU, B, P, S_R = 206000.0, 0.3, 10.0, 1.131, 2.865
 E1B = E / (1 - NU**2) * B
@@ -36,8 +37,8 @@ def test_a_rectangular_tooths_influence_coefficients_are_the_cantilevers_closed_
     assert c["contact"][0, 1] == 0 and c["contact"][1, 1] == contact_compliance(B, E, NU)
     # The diagonal is each contact's compliance alone, as the uncoupled springs had it.
     for i in range(2):
-        alone = pair_compliance(flank, points[i], np.array([1.0, 0.0]), B, E, NU, P, S_R)
-        assert c["total"][i, i] == pytest.approx(alone["total"], rel=1e-12)
+        alone = compliance_matrix(flank, points[i:i + 1], [[1.0, 0.0]], B, E, NU, P, S_R)
+        assert c["total"][i, i] == pytest.approx(alone["total"][0, 0], rel=1e-12)
     # Along the tooth only: the compression of the section below both, nothing else (no moment).
     along = compliance_matrix(flank, points, [[0.0, 1.0], [0.0, 1.0]], B, E, NU, P, S_R)
     assert along["tooth"][0, 1] == pytest.approx(a / s / E1B, rel=1e-6)

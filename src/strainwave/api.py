@@ -72,6 +72,8 @@ class Design:
     spline: str = "circular"
     spec: files.Design = field(init=False, repr=False, compare=False)
     source: InputSource = field(init=False, repr=False, compare=False)
+    #: The read of ``path`` the source was taken from (None: none was, or it failed).
+    _read: files.DesignFile | None = field(init=False, repr=False, compare=False)
 
     def __post_init__(self, read: files.DesignFile | None) -> None:
         if not isinstance(self.data, dict):
@@ -90,13 +92,11 @@ class Design:
         if self.spline not in SPLINES:
             raise DesignError("spline", f"must be one of {', '.join(SPLINES)}, got {self.spline!r}")
         if self.spline == "dynamic":
-            if not spec.drive.dynamic_spline:
-                raise DesignError("spline", "dynamic needs a pancake drive: the design has no dynamic spline "
-                                            "(set drive.dynamic_spline = true)")
             from strainwave.design.pancake import dynamic_spline_design
-            spec = dynamic_spline_design(spec)
-        source = _source_of(data, path, read)
-        for name, value in (("data", data), ("path", path), ("spec", spec), ("source", source)):
+            spec = dynamic_spline_design(spec, "spline")
+        read = _read_of(path, read)
+        source = file_source(read) if read is not None and read.table == data else dict_source(data, path)
+        for name, value in (("data", data), ("path", path), ("spec", spec), ("source", source), ("_read", read)):
             object.__setattr__(self, name, value)
 
     @property
@@ -138,8 +138,9 @@ class Design:
 
     def dynamic_spline(self) -> "Design":
         """The same design meshing with its pancake drive's dynamic spline (Z_D = Z_R): what
-        ``strainwave design --spline dynamic`` evaluates; DesignError if the drive has none."""
-        return Design(self.data, self.path, spline="dynamic")
+        ``strainwave design --spline dynamic`` evaluates, its input the same read of the file as this
+        design's; DesignError if the drive has none."""
+        return Design(self.data, self.path, self._read, spline="dynamic")
 
     def to_toml(self) -> str:
         """The design as design-file text (TOML)."""
@@ -157,17 +158,16 @@ def _check_tooth(spec: files.Design) -> None:
         pass        # a well-formed design whose geometry fails: evaluate() raises it (docs/api.md)
 
 
-def _source_of(data: dict, path: Path | None, read: files.DesignFile | None) -> InputSource:
-    """The file's bytes where ``data`` is the table of ``read`` (None: of ``path`` read now), else the
-    data itself; the bytes hashed are those the table was parsed from."""
-    if read is None and path is not None:
-        try:
-            read = files.read_design_file(path)
-        except DesignError:
-            pass        # the file is gone or unreadable now: only the data says what this is
-    if read is not None and read.table == data:
-        return file_source(read)
-    return dict_source(data, path)
+def _read_of(path: Path | None, read: files.DesignFile | None) -> files.DesignFile | None:
+    """``read``, else ``path`` read now (None: no path, or the file is gone or unreadable: then only the
+    data says what the design is). The provenance is the file's bytes where the data is the table of
+    this one read, so the hash is of the bytes the table was parsed from."""
+    if read is not None or path is None:
+        return read
+    try:
+        return files.read_design_file(path)
+    except DesignError:
+        return None
 
 
 def load(path_or_dict: str | Path | Mapping[str, Any]) -> Design:

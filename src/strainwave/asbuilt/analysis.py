@@ -176,7 +176,7 @@ def _springs(design, pair, gear, table, fs, youngs) -> dict:
     user's tooth_stiffness, 1 / k uncoupled on the diagonal); each one's stiffness alone, 1 / C_ii (n, 3)
     (N/mm); the closing past the table's closing (rad) and the lever (mm/rad) of the second and third,
     (n, 3) (the first's column unused: the turn has its own); NaN where there is no such contact; and the
-    compliance parts of each contact alone (asbuilt.load.pair_compliance)."""
+    compliance parts of each contact alone (the diagonals of asbuilt.load.compliance_matrix)."""
     ld, d = design.load, design.drive
     n = table.plus.size
     out = {"compliance": np.full((n, 3, 3), np.nan), "later": np.full((n, 3), np.nan), "lever": np.full((n, 3), np.nan)}
@@ -294,8 +294,8 @@ def _load(design, pair, gear, turn: Turn, torque_nm: float, fs) -> dict:
         "mesh_stiffness_nm_per_arcmin": float(np.mean(stiff)) * 1e-3 / 60 / math.degrees(1.0),
         "mesh_stiffness_nmm_per_rad": float(np.mean(stiff)),
         "windup_at_psi0_arcsec": float((turns[0] - np.nanmin(turn.plus[0])) * ARCSEC),
-        "stiffness_note": ("the FS teeth, their rim and the contacts only: the CS tooth is rigid here (its bending "
-                           "is not in the contact or mesh stiffness, nor the flexspline's torsion or the wave "
+        "stiffness_note": (f"the FS teeth, their rim and the contacts only: the {d.mating_spline} tooth is rigid here "
+                           "(its bending is not in the contact or mesh stiffness, nor the flexspline's torsion or the wave "
                            "generator's bearing)" if ld.tooth_stiffness is None else
                            "the user's tooth_stiffness, whatever it includes (one spring a contact), and a rigid "
                            "flexspline cylinder and wave generator"),

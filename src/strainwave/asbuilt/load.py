@@ -44,7 +44,7 @@ load and of the curvatures),
 
 so that no contact is stiffer than k_h however low on the tooth it lies (the CS tip corner a few tens of
 micrometres above the S-tooth's root circle has almost no cantilever to bend). k = 1 / (C + C_rim + C_h)
-(N/mm), each contact's own (at its height, with its normal): :func:`pair_compliance`.
+(N/mm), each contact's own (at its height, with its normal): the diagonal of :func:`compliance_matrix`.
 
 Two contacts i, j of one tooth (heights y_i, y_j; unit normals n_i, n_j, n_x = cos beta and n_y = sin beta
 signed) are coupled through the tooth's cantilever and rim, which both deflect: C_ij, the approach at i
@@ -177,16 +177,6 @@ def share_teeth(delta, lever, compliance, torque_nmm: float) -> Sharing:
     return Sharing(float(turn), force, slope)
 
 
-def share(delta, lever, stiffness, torque_nmm: float) -> Sharing:
-    """Exact load sharing of ``torque_nmm`` (N mm) over uncoupled springs (one contact a tooth) closing
-    at ``delta`` (n,) (NaN: open) with stiffness (N/mm; 0: no spring): the forces (n,) (N)."""
-    delta = np.asarray(delta, float)
-    k = np.broadcast_to(np.asarray(stiffness, float), delta.shape)
-    s = share_teeth(np.where(k > 0, delta, np.nan)[:, None], np.asarray(lever, float)[:, None],
-                    (1 / np.where(k > 0, k, 1.0))[:, None, None], torque_nmm)
-    return Sharing(s.turn, s.force[:, 0], s.stiffness)
-
-
 def _section(points, y_max):
     """Tooth thickness s(y) = 2 x(y) below ``y_max`` from the right flank's points (root to tip)."""
     x, y = points[:, 0], points[:, 1]
@@ -233,12 +223,6 @@ def compliance_matrix(flank_points, points, normals, face_width, youngs, poisson
     rim = 3 * pitch * np.outer(arm, arm) / (2 * e1b * rim_thickness**3)
     contact = contact_compliance(face_width, youngs, poisson) * np.eye(len(points))
     return {"tooth": tooth, "rim": rim, "contact": contact, "total": tooth + rim + contact}
-
-
-def pair_compliance(flank_points, contact, normal, face_width, youngs, poisson, pitch, rim_thickness) -> dict:
-    """The normal compliance (mm/N) at ``contact`` and its parts, tooth, rim and contact, in series."""
-    parts = compliance_matrix(flank_points, [contact], [normal], face_width, youngs, poisson, pitch, rim_thickness)
-    return {key: float(v[0, 0]) for key, v in parts.items()}
 
 
 def root_stress(flank_points, loads, face_width, root_round, pressure_angle) -> dict:

@@ -107,11 +107,7 @@ def load_with_source(args) -> tuple:
     design = design_from_file(read)
     if getattr(args, "spline", "circular") == "dynamic":
         from strainwave.design.pancake import dynamic_spline_design
-        from strainwave.errors import DesignError
-        if not design.drive.dynamic_spline:
-            raise DesignError("--spline", "dynamic needs a pancake drive: the design has no dynamic spline "
-                              "(set drive.dynamic_spline = true)")
-        design = dynamic_spline_design(design)
+        design = dynamic_spline_design(design, "--spline")
     return design, file_source(read)
 
 

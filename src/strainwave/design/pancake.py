@@ -15,6 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 from strainwave.design.files import Design, Drive
+from strainwave.errors import DesignError
 
 
 @dataclass(frozen=True)
@@ -47,9 +48,13 @@ class DynamicSplineDrive(Drive):
         return self.cs_teeth / (self.cs_teeth - self.flexspline_teeth)
 
 
-def dynamic_spline_design(design: Design) -> Design:
-    """The design whose mating spline is the dynamic spline (Z_D = Z_R) of ``design``'s drive."""
+def dynamic_spline_design(design: Design, option: str = "drive.dynamic_spline") -> Design:
+    """The design whose mating spline is the dynamic spline (Z_D = Z_R) of ``design``'s drive; a drive
+    without one (not a pancake drive) is a DesignError naming ``option`` (what asked for the DS)."""
     d = design.drive
+    if not d.dynamic_spline:
+        raise DesignError(option, "dynamic needs a pancake drive: the design has no dynamic spline "
+                                  "(set drive.dynamic_spline = true)")
     if isinstance(d, DynamicSplineDrive):
         return design
     fields = {name: getattr(d, name) for name in d.__dataclass_fields__}

@@ -49,8 +49,8 @@ ROWS = (
 
 
 #: What the mark on the "checks passed" row means, in every table's legend.
-CHECKS_LEGEND = ("checks passed: marked where a design passes every check that applies to it (the tooth "
-                 "families judge different checks, so the counts are not ranked)")
+CHECKS_LEGEND = ("checks passed: marked where a design passes every check that applies to it, none where "
+                 "every design does (the tooth families judge different checks, so the counts are not ranked)")
 
 
 def splines_named(evs) -> str:
