@@ -348,7 +348,7 @@ def test_report_section_prints_zero_without_a_minus_sign():
 
 
 def test_docs_state_the_suggested_allowance_and_its_dead_band():
-    # docs/asbuilt.md: the example at 2 steps suggests 16.19 um; that allowance leaves +0.545 .. +35.986.
+    # docs/asbuilt.md: the example at 2 steps suggests 16.19 um; that allowance leaves +0.545 .. +35.504.
     from strainwave.asbuilt.analysis import turn_figures
     from strainwave.design.files import load_design
     d = load_design("examples/paper-90-as-built.toml")
@@ -360,7 +360,7 @@ def test_docs_state_the_suggested_allowance_and_its_dead_band():
     f2 = turn_figures(run_turn(d2, modified_pair(evaluate(d2, sensitivity=False)), w0, 2), r, tol)
     band = f"+{f2['backlash_min_arcsec']:.3f} .. +{f2['backlash_max_arcsec']:.3f}"
     docs = " ".join(open("docs/asbuilt.md").read().split())
-    assert band == "+0.545 .. +35.986" and f"16.19 um CS allowance (suggested alike at 2 and 4 steps) {band}" in docs
+    assert band == "+0.545 .. +35.504" and f"16.19 um CS allowance (suggested alike at 2 and 4 steps) {band}" in docs
 
 
 def test_help_gives_the_ranges_and_a_negative_lost_motion_is_called_an_overlap(capsys):

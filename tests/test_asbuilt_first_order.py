@@ -289,8 +289,9 @@ def test_a_cs_thinned_beyond_the_screen_still_has_its_backlash(drive):
 
 def test_an_offset_model_far_from_its_exact_check_is_said_to_be_unreliable(tmp_path):
     """The S-tooth with the as-built example's errors: the first-order TE differs from exact solves by
-    67.8 arcsec of an 87.6 arcsec p-p (contacts that the offset moves between features); it is said to
-    be UNRELIABLE. The example's 5 um of CS runout without its short cam: 0.76 of 17.2, reliable."""
+    67.8 arcsec of a 79.0 arcsec p-p (contacts that the offset moves between features); it is said to
+    be UNRELIABLE. The example's 5 um of CS runout without its short cam: 0.24 of 17.2 (0.76 before the
+    flanks' candidate contacts, asbuilt/offsets.py), reliable."""
     from pathlib import Path
     from strainwave.asbuilt.analysis import analyse
     from strainwave.cli.analyse import _offset_check_line
@@ -306,20 +307,20 @@ def test_an_offset_model_far_from_its_exact_check_is_said_to_be_unreliable(tmp_p
     d = load_design(examples / "paper-90-as-built.toml")
     runout = analyse(replace(d, errors=replace(d.errors, cam_amplitude=0.0)), torque_nm=0.0, sections=1, steps=2).figures
     assert runout["offset_model_check"]["reliable"] is True
-    assert runout["offset_model_check"]["te_arcsec"] == pytest.approx(0.763, abs=0.01)
+    assert runout["offset_model_check"]["te_arcsec"] == pytest.approx(0.235, abs=0.01)
     assert "UNRELIABLE" not in _offset_check_line(runout)
 
 
 def test_the_offset_check_solves_where_the_te_peaks():
-    """The as-built example (2 um short cam, 5 um CS runout) at 1 step: exact solves at the three even
-    generator angles differed from the model's TE by 0.19 arcsec at most, and read it reliable; at
-    every one of the turn's 262 steps the worst is 4.598 (measured once, 28 s), at the step of the TE+
-    peak, where the teeth at the major axis close first and the offset moves their contact off the
-    table's (a brute-force scan of one of them at 2 steps, WG 157.3 deg: -16.14 arcsec exact, -11.48 the model). The check's
-    steps include the TE extremes' and find it: more than a tenth of the 27.2 arcsec p-p."""
+    """The as-built example (2 um short cam, 5 um CS runout) at 1 step: the check solves exactly at the
+    three even generator angles and at the steps of the sampled TE extremes, where the first closer is
+    the tooth the offset moves most. With one contact a flank, the model's TE differed there by 4.598
+    arcsec (the worst of all 262 steps; the even three found 0.19), at the TE+ peak, where the teeth
+    at the major axis close first and the offset moves their contact to another FS point. With each
+    flank's candidate contacts (asbuilt/offsets.py) the check finds 0.193, under a tenth of the p-p."""
     from pathlib import Path
     from strainwave.asbuilt.analysis import OFFSET_MODEL_SHARE
-    from strainwave.asbuilt.turn import check_offsets
+    from strainwave.asbuilt.turn import check_offsets, check_rows
     from strainwave.design.files import load_design
     d = load_design(Path(__file__).resolve().parents[1] / "examples" / "paper-90-as-built.toml")
     ev = evaluate(d, sensitivity=False)
@@ -328,9 +329,12 @@ def test_the_offset_check_solves_where_the_te_peaks():
     turn = run_turn(d, pair, w0, 1)
     chk = check_offsets(_gear(d, pair, w0), d.drive, d.errors, turn)
     arcsec = math.degrees(1.0) * 3600
-    assert chk["te_rad"] * arcsec == pytest.approx(4.598, abs=0.01)
-    assert chk["te_rad"] > OFFSET_MODEL_SHARE * np.ptp(turn.drive)
-    assert int(np.argmax(turn.drive)) in np.round(np.radians(chk["psi_deg"]) / (2 * math.pi) * turn.psi.size)
+    assert chk["te_rad"] * arcsec == pytest.approx(0.193, abs=0.02)
+    assert chk["te_rad"] < OFFSET_MODEL_SHARE * np.ptp(turn.drive)
+    rows = check_rows(turn, 3)
+    for extreme in (np.argmax(turn.drive), np.argmin(turn.drive), np.argmax(turn.reverse), np.argmin(turn.reverse)):
+        assert extreme in rows
+    assert np.allclose(chk["psi_deg"], np.degrees(turn.psi[rows]))
 
 
 def test_the_offset_model_takes_lever_and_gradient_from_one_contact(tmp_path):

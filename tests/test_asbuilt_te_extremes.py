@@ -72,14 +72,18 @@ def test_refined_te_peak_is_the_peak_of_a_dense_scan(wg_runout):
 def test_an_extreme_on_a_jump_of_the_te_is_said_not_to_be_refined():
     """On the as-built example the smallest TE+ lies where a tooth's closing jumps (TE+ drops by 1.16
     arcsec between two angles 0.03 deg apart next to WG 68.5 deg): there the sampled extreme stands,
-    and the extreme says where it could not be refined."""
+    and the extreme says where it could not be refined. Since the ring offset follows each flank's
+    candidate contacts (asbuilt/offsets.py), its largest TE+ lies on a jump too (a tooth at phi 62 deg
+    entering the mesh below the closings of the teeth at the major axis, next to WG 168.7 deg); with
+    one contact a flank it was refined."""
     d = load_design(EXAMPLE)
     pair = modified_pair(evaluate(d, sensitivity=False))
     w0 = d.drive.max_radial_deformation + d.errors.cam_amplitude
     gear = _gear(d, pair, w0)
     turn = run_turn(d, pair, w0, 4)
     top, bottom = extremes(gear, d.drive, d.errors, _pressure_angle(d, pair), turn, False)
-    assert top.refined and not bottom.refined
+    assert not top.refined and not bottom.refined
+    assert math.degrees(top.jump_psi) == pytest.approx(168.66, abs=0.01)
     assert bottom.value == turn.drive.min()
     k = int(np.argmin(np.abs(turn.psi - bottom.jump_psi)))
     h = 2 * math.pi / turn.psi.size

@@ -218,29 +218,34 @@ def test_the_as_built_examples_load_figures_with_coupled_teeth(as_built):
     """Before (uncoupled springs): peak tooth 416.60 N at phi 2.77 deg on two contacts, mesh stiffness
     1641.5 N m/arcmin, at most 3 teeth at two points, root stress 198.2 MPa. Coupled: the tooth at 2.77
     deg sheds its FS addendum contact, the peak is the FS tip corner at 62.31 deg (362.72 N, one contact),
-    the mesh 5.9 % softer; each contact's own stiffness alone is unchanged (3.056e5-8.256e5 N/mm)."""
+    the mesh 5.9 % softer; each contact's own stiffness alone is unchanged (3.056e5-8.256e5 N/mm). With
+    the ring offset over each flank's candidate contacts (asbuilt/offsets.py: the teeth at the major
+    axis close up to 4 arcsec earlier, as the exact solves find), the peak is the tooth at 2.08 deg on
+    two contacts, 513.42 N (498.88 N on its FS dedendum), mesh stiffness 1382.0 N m/arcmin, at most 3
+    teeth at two points, root stress 210.1 MPa, contact stiffness 3.056e5-1.133e6 N/mm."""
     ld = as_built[1][50.0].load
-    assert ld["peak_tooth_load_n"] == pytest.approx(362.72, rel=1e-3)
-    assert ld["peak_tooth_phi_deg"] == pytest.approx(62.31, abs=0.01) and ld["peak_tooth_contacts_loaded"] == 1
-    assert ld["mesh_stiffness_nm_per_arcmin"] == pytest.approx(1544.4, rel=1e-3)
-    assert ld["teeth_loaded_at_two_points_max"] == 1
-    assert ld["root_stress_mpa"] == pytest.approx(287.0, rel=1e-3)
+    assert ld["peak_tooth_load_n"] == pytest.approx(513.42, rel=1e-3)
+    assert ld["peak_tooth_phi_deg"] == pytest.approx(2.08, abs=0.01) and ld["peak_tooth_contacts_loaded"] == 2
+    assert ld["mesh_stiffness_nm_per_arcmin"] == pytest.approx(1382.0, rel=1e-3)
+    assert ld["teeth_loaded_at_two_points_max"] == 3
+    assert ld["root_stress_mpa"] == pytest.approx(210.1, rel=1e-3)
     assert ld["loaded_contact_stiffness_min_n_per_mm"] == pytest.approx(3.056e5, rel=1e-3)
-    assert ld["loaded_contact_stiffness_max_n_per_mm"] == pytest.approx(8.256e5, rel=1e-3)
+    assert ld["loaded_contact_stiffness_max_n_per_mm"] == pytest.approx(1.1332e6, rel=1e-3)
     assert 0 < ld["two_point_coupling_max"] < 1
 
 
 def test_a_third_contact_that_would_close_is_said_to_be_left_out(as_built):
     """At 500 N m a few teeth of the as-built example touch at a third point that their deflection under
-    the two contacts does not lift clear: the figures say so (none at 50 N m), and a sharing over all
-    three contacts loads third points among those flagged and no other."""
+    the two contacts does not lift clear: the figures say so (at 50 N m one tooth, by 0.064 um, since
+    the ring offset follows each flank's candidate contacts; none before), and a sharing over all three
+    contacts loads third points among those flagged and no other."""
     from strainwave.cli.analyse import load_lines
     design, results, springs = as_built
-    assert results[50.0].load["teeth_with_third_contact_closing_max"] == 0
-    assert "third_contact_note" not in results[50.0].load
+    assert results[50.0].load["teeth_with_third_contact_closing_max"] == 1
+    assert results[50.0].load["third_contact_overlap_max_um"] == pytest.approx(0.0643, rel=1e-2)
     ld = results[500.0].load
-    assert ld["teeth_with_third_contact_closing_max"] == 2
-    assert ld["third_contact_overlap_max_um"] == pytest.approx(0.5375, rel=1e-3)
+    assert ld["teeth_with_third_contact_closing_max"] == 3
+    assert ld["third_contact_overlap_max_um"] == pytest.approx(1.0523, rel=1e-3)
     assert "leaves it out" in ld["third_contact_note"] and any("third point" in line for line in load_lines(results[500.0], 500.0))
     flagged = 0
     for (closing, lever, compliance), (closing3, lever3, compliance3) in zip(

@@ -11,14 +11,17 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from strainwave.asbuilt import OFFSET_MODES
 from strainwave.asbuilt.coning import relief_per_face, section_positions
 from strainwave.asbuilt.contacts import table_contacts
+from strainwave.asbuilt.exact import (OFFSET_MODEL_FLOOR_ARCSEC, OFFSET_MODEL_SHARE, exact_turn,  # noqa: F401 (cli)
+                                      offset_figures, sampled_te_figures)
 from strainwave.asbuilt.extremes import JUMP_RAD, extremes
 from strainwave.asbuilt.load import compliance_matrix, hertz, root_stress, share_teeth
 from strainwave.asbuilt.modify import Pair, major_axis_clearances, modified_pair
-from strainwave.asbuilt.solver import Gear, cs_offset
-from strainwave.asbuilt.turn import (RADIAL_LEVER_FRACTION, Turn, check_offsets, harmonics, solve_table, solve_turn,
-                                     table_index)
+from strainwave.asbuilt.offsets import offset_size
+from strainwave.asbuilt.solver import Gear
+from strainwave.asbuilt.turn import RADIAL_LEVER_FRACTION, Turn, harmonics, solve_table, solve_turn, table_index
 from strainwave.design.pipeline import evaluate, motion_of
 from strainwave.geometry.tooth_measures import pitch_pressure_angle, root_corner_angle, root_round_radius
 from strainwave.meshing.quarter_wave import meshing
@@ -39,14 +42,6 @@ class AsBuilt:
     figures: dict
 
 
-#: The first-order offset model (runout, misalignment) is reliable where its TE differs from exact
-#: closing solves by at most this share of the TE p-p, or by the floor (arcsec): 5 um of CS runout
-#: alone, 0.76 of 17.2, passes; the as-built example (4.9 of 27.7 at its TE+ peak, the teeth at the
-#: major axis) and the S-tooth with its errors (68 of 88: contacts the offset moves between features)
-#: do not, and their figures are then said to be unreliable (docs/asbuilt.md).
-OFFSET_MODEL_SHARE = 0.1
-OFFSET_MODEL_FLOOR_ARCSEC = 0.5
-
 def _gear(design, pair, w0):
     return Gear(motion_of(design, w0=w0), design.drive.neutral_radius, pair)
 
@@ -57,10 +52,14 @@ def _pressure_angle(design, pair) -> float:
     return pitch_pressure_angle(flank, design.drive.fs_pitch_radius, design.drive.neutral_radius)
 
 
-def run_turn(design, pair, w0, steps) -> Turn:
+def run_turn(design, pair, w0, steps, offsets: str = "first-order") -> Turn:
     gear = _gear(design, pair, w0)
-    table = solve_table(gear, design.drive, _pressure_angle(design, pair), steps, SCREEN_MM)
-    return solve_turn(gear, design.drive, design.errors, table, steps, design.load.engaged_clearance)
+    table = solve_table(gear, design.drive, _pressure_angle(design, pair), steps, SCREEN_MM,
+                        offset_size(design.errors))
+    turn = solve_turn(gear, design.drive, design.errors, table, steps, design.load.engaged_clearance)
+    if offsets == "exact" and design.errors.offsets:
+        turn = exact_turn(gear, design.drive, design.errors, turn)[0]
+    return turn
 
 
 def turn_figures(turn: Turn, cs_pitch_radius: float, interference_tolerance: float) -> dict:
@@ -106,11 +105,6 @@ def te_figures(design, pair, w0, turn: Turn) -> dict:
     return out
 
 
-def _arcsec(rad):
-    """An angle in arcsec, None (not measured) kept as None."""
-    return None if rad is None else rad * ARCSEC
-
-
 def tooth_backlash_figures(tooth_backlash) -> dict:
     """The smallest backlash of one tooth (both its flanks closed), or None with why it is missing.
 
@@ -127,7 +121,7 @@ def tooth_backlash_figures(tooth_backlash) -> dict:
     return {"tooth_backlash_min_arcsec": float(np.min(tooth_backlash[both]) * ARCSEC)}
 
 
-def _sections(ev, design, pair, steps, count, main_figures) -> list:
+def _sections(ev, design, pair, steps, count, main_figures, offsets: str) -> list:
     d = design.drive
     if design.face.face_width is None:
         return []
@@ -140,7 +134,7 @@ def _sections(ev, design, pair, steps, count, main_figures) -> list:
         same = abs(zi - z_main) < 1e-12
         mesh = meshing(pair.samples, motion_of(design, w0=wz), pair.wall, pair.tip_theta, pair.half_pitch,
                        math.radians(acc.contact_phi_step_deg), a.near_contact_tolerance)
-        figs = main_figures if same else turn_figures(run_turn(design, pair, wz, steps), d.cs_pitch_radius,
+        figs = main_figures if same else turn_figures(run_turn(design, pair, wz, steps, offsets), d.cs_pitch_radius,
                                                                a.interference_tolerance)
         rows.append({
             "z_mm": float(zi), "w0_mm": float(wz), "main": bool(same),
@@ -345,45 +339,35 @@ def _load(design, pair, gear, turn: Turn, torque_nm: float, fs) -> dict:
 
 
 def analyse(design, torque_nm: float | None = None, sections: int = 3, steps: int = 4,
-            ev=None) -> AsBuilt:
-    """Analyse ``design`` as built (see module doc); ``steps`` wave-generator steps per CS pitch."""
+            ev=None, offsets: str = "first-order") -> AsBuilt:
+    """Analyse ``design`` as built (see module doc); ``steps`` wave-generator steps per CS pitch; the ring
+    offsets to first order, or solved exactly at every step (``offsets``, OFFSET_MODES)."""
+    if offsets not in OFFSET_MODES:
+        raise ValueError(f"offsets must be one of {', '.join(OFFSET_MODES)}, got {offsets!r}")
     ev = evaluate(design, sensitivity=False) if ev is None else replace(ev, design=design)
     pair = modified_pair(ev)
     w0 = design.drive.max_radial_deformation + design.errors.cam_amplitude
     turn = run_turn(design, pair, w0, steps)
+    exact = offsets == "exact" and design.errors.offsets
+    jammed = None
+    if exact:
+        turn, jammed = exact_turn(_gear(design, pair, w0), design.drive, design.errors, turn)
     figures = {k: v * 1e3 for k, v in major_axis_clearances(ev, pair).items()}
     figures = {k.replace("_mm", "_um"): v for k, v in figures.items()}
     figures.update(turn_figures(turn, design.drive.cs_pitch_radius, design.analysis.interference_tolerance))
-    figures.update(te_figures(design, pair, w0, turn))
+    figures.update(sampled_te_figures(turn) if exact else te_figures(design, pair, w0, turn))
     figures["engaged_clearance_um"] = design.load.engaged_clearance * 1e3
     figures["closures_not_polished"] = turn.table.unpolished
     figures["wg_steps_per_cs_pitch"] = steps
     # The solver holds the mating spline fixed and turns the generator once round it; no modelled error
     # is bound to a tooth or to the output, so the turn (its TE pattern) repeats this often per output turn.
     figures["wg_turns_per_output_turn"] = design.drive.wg_turns_against_mating_spline_per_output_turn
-    figures["offsets_first_order"] = design.errors.offsets
-    if design.errors.offsets:
-        chk = check_offsets(_gear(design, pair, w0), design.drive, design.errors, turn)
-        # None where no tooth closes in the exact solves: nothing to compare (not a zero difference).
-        te, te_jammed = _arcsec(chk["te_rad"]), _arcsec(chk["te_jammed_rad"])
-        pp = max(figures["transmission_error_pp_arcsec"], figures["transmission_error_reverse_pp_arcsec"])
-        bound = max(OFFSET_MODEL_SHARE * pp, OFFSET_MODEL_FLOOR_ARCSEC)
-        # Reliable where the model agrees with the exact solves on the teeth both close, and the teeth
-        # only the model closes do not move its TE by more either.
-        figures["offset_model_check"] = {"te_arcsec": te, "tooth_arcsec": _arcsec(chk["tooth_rad"]),
-                                         "jammed_teeth": chk["jammed_teeth"], "compared_teeth": chk["compared_teeth"],
-                                         "jammed_first": chk["jammed_first"], "te_jammed_arcsec": te_jammed,
-                                         "psi_deg": chk["psi_deg"],
-                                         "reliable": te is not None and te <= bound and te_jammed <= bound}
-        # The FS tip against the CS root at both ends of the major axis, the ring offset along it.
-        d = cs_offset(design.errors, turn.psi)
-        along = np.abs(d[:, 0] * np.sin(turn.psi) + d[:, 1] * np.cos(turn.psi))
-        figures["root_clearance_min_um"] = figures["root_clearance_um"] - float(along.max()) * 1e3
+    figures.update(offset_figures(_gear(design, pair, w0), design, turn, figures, jammed))
     figures["transmission_error_harmonics"] = [
         {"order_per_wg_turn": h["order"], "amplitude_arcsec": h["amplitude_rad"] * ARCSEC, "phase_deg": h["phase_deg"]}
         for h in harmonics(turn.drive)]
     figures.update(tooth_backlash_figures(turn.tooth_backlash))
-    secs = _sections(ev, design, pair, steps, sections, figures)
+    secs = _sections(ev, design, pair, steps, sections, figures, offsets)
     figures["sections"] = secs
     if secs:
         z_main = section_positions(design.face, sections)[1]

@@ -6,7 +6,7 @@ the step count (the as-built example: 27.33 / 27.74 / 27.90 arcsec at 1 / 4 / 8 
 sampled extreme that the curve could pass between samples is refined on the bracket of its two
 neighbouring samples, the curve solved there as at the samples: each tooth near to closing first at
 its own position phi_j = a_j - psi (:func:`strainwave.asbuilt.turn.solve_positions`), a ring offset to
-first order as over the turn (:func:`strainwave.asbuilt.turn.offset_closings`). The largest (smallest)
+first order as over the turn (:func:`strainwave.asbuilt.offsets.offset_closings`). The largest (smallest)
 value is found by :func:`strainwave.meshing.roots.maximise_zoom`, which brackets a kinked extreme as
 well as a smooth one: TE+ is the lower envelope of the teeth's closings, its peaks kinks where one
 tooth hands the first contact on to the next.
@@ -32,7 +32,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from strainwave.asbuilt.solver import cs_offset, ideal_output
-from strainwave.asbuilt.turn import Turn, offset_closings, solve_positions, table_body
+from strainwave.asbuilt.offsets import offset_closings, offset_size
+from strainwave.asbuilt.turn import Turn, solve_positions, table_body
 from strainwave.meshing.roots import maximise_zoom
 
 #: A refined extreme whose neighbours in the zoom's last bracket still differ from it by more than
@@ -85,10 +86,11 @@ def _curve(gear, drive, errors, pressure_angle, mirror: bool, psi, teeth):
     j = np.broadcast_to(teeth[:, None, :], at.shape)
     body = 2 * math.pi * j / zr + ideal_output(at, drive)
     phi = np.mod(body - at + math.pi / 2, math.pi) - math.pi / 2     # the wave repeats every half turn
-    delta, lever, _, _, grad, _, _ = solve_positions(gear, drive, pressure_angle, phi.ravel(), mirror, math.inf)
+    delta, _, _, _, contacts, _, _ = solve_positions(gear, drive, pressure_angle, phi.ravel(), mirror, math.inf,
+                                                     offset_size(errors))
     if errors.offsets:
         turn = body.ravel() - table_body(drive, phi.ravel())
-        delta = offset_closings(delta, lever, grad, turn, cs_offset(errors, at.ravel()), mirror)
+        delta = offset_closings(contacts, turn, cs_offset(errors, at.ravel()), mirror)[0]
     delta = delta.reshape(at.shape)
     # TE-: the last to open; TE+: the first to close. NaN where none of the teeth closes (there the
     # curve is not known: the zoom passes over it, and a neighbour of the extreme found NaN is a jump).

@@ -31,6 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from strainwave.asbuilt.levers import contact_rates, lever_arm, lever_estimate
+from strainwave.asbuilt.offsets import Contacts, flank_contacts, offset_closings
 from strainwave.asbuilt.solver import (CONVERGED_MM, SEARCH_LIMIT, Gear, carrying_points, closing_angles, cs_offset,
                                        flank_clearance, ideal_output, polish_closing, sample_clearances, tooth_state)
 from strainwave.drive.kinematics import to_cs
@@ -65,9 +66,9 @@ class Table:
     closest_minus: np.ndarray
     clearance_plus: np.ndarray  #: flank clearance at the ideal position (mm), of the carrying samples
     clearance_minus: np.ndarray
-    gradient_plus: np.ndarray   #: (n, 2, 2) d(clearance at closure)/d(FS ring offset), table frame, per
-                                #: axis for a positive and a negative offset (levers.contact_rates)
-    gradient_minus: np.ndarray  #: the same for the left flank, in the mirrored frame
+    contacts_plus: Contacts     #: the right flank's candidate contacts under an FS ring offset, with their
+                                #: levers and offset gradients, table frame (asbuilt.offsets)
+    contacts_minus: Contacts    #: the same for the left flank, its gradients in the mirrored frame
     body: np.ndarray            #: body angle of the table's tooth (rad)
     carrying_plus: np.ndarray   #: (n, samples) bool: the FS samples the solve looked at (not radial)
     carrying_minus: np.ndarray
@@ -208,7 +209,7 @@ def _screened(c0, screen: float) -> np.ndarray:
     return np.nonzero(np.isfinite(c0))[0]
 
 
-def solve_table(gear: Gear, drive, pressure_angle: float, steps: int, screen: float) -> Table:
+def solve_table(gear: Gear, drive, pressure_angle: float, steps: int, screen: float, size: float = 0.0) -> Table:
     """Closing angles of every tooth position of the ``steps``-per-pitch grid (ideal kinematics).
 
     Positions whose flank clearance at the ideal position exceeds ``screen`` (mm) are left open,
@@ -216,11 +217,12 @@ def solve_table(gear: Gear, drive, pressure_angle: float, steps: int, screen: fl
     FS samples whose clearance has a lever arm of at least RADIAL_LEVER_FRACTION r_G at the ideal
     position take part (:func:`strainwave.asbuilt.solver.carrying_points`): a radial touch (the FS tip
     on the CS root of a zero-root-clearance pair) neither stops the turn nor carries torque, so the
-    flank's own closing is sought past it.
+    flank's own closing is sought past it. Each flank keeps its candidate contacts for ring offsets up
+    to ``size`` (mm; :func:`strainwave.asbuilt.offsets.flank_contacts`; the first alone at 0).
     """
     phi = table_phi(drive.flexspline_teeth, steps)
     (p, lp, kp, cp, gp, sp, up), (m, lm, km, cm, gm, sm, um) = (
-        solve_positions(gear, drive, pressure_angle, phi, mirror, screen) for mirror in (False, True))
+        solve_positions(gear, drive, pressure_angle, phi, mirror, screen, size) for mirror in (False, True))
     return Table(phi, p, m, lp, lm, kp, km, cp, cm, gp, gm, table_body(drive, phi), sp, sm, up + um)
 
 
@@ -230,10 +232,12 @@ def table_body(drive, phi):
     return phi - phi * (drive.flexspline_teeth / drive.circular_spline_teeth)
 
 
-def solve_positions(gear: Gear, drive, pressure_angle: float, phi, mirror: bool, screen: float) -> tuple:
+def solve_positions(gear: Gear, drive, pressure_angle: float, phi, mirror: bool, screen: float,
+                    size: float = 0.0) -> tuple:
     """One flank's closings at tooth positions ``phi`` (ideal kinematics, no offsets): (delta (rad, the
-    left flank's <= 0), lever arm, closest sample, clearance at delta = 0, offset gradient, carrying
-    samples, closures left unpolished), as :class:`Table` holds them."""
+    left flank's <= 0), lever arm, closest sample, clearance at delta = 0, candidate contacts for the
+    ring offsets up to ``size`` (mm; :func:`strainwave.asbuilt.offsets.flank_contacts`),
+    carrying samples, closures left unpolished), as :class:`Table` holds them."""
     body = table_body(drive, phi)
     psi = body - phi
     offset = np.zeros((phi.size, 2))
@@ -249,6 +253,7 @@ def solve_positions(gear: Gear, drive, pressure_angle: float, phi, mirror: bool,
     lever = np.full(phi.size, np.nan)
     grad = np.full((phi.size, 2, 2), np.nan)
     unpolished = 0
+    at = closest.copy()                 # the sample of each closing's contact (the polish may move it)
     if near.size:
         guess = np.full(near.size, lever_estimate(drive, pressure_angle))
         d, k, c, lever[near] = torque_closing_angles(gear, body[near], psi[near], offset[near], mirror, zero[near],
@@ -258,32 +263,19 @@ def solve_positions(gear: Gear, drive, pressure_angle: float, phi, mirror: bool,
         delta[near], unpolished = polish(gear, body[near], psi[near], offset[near], mirror, d, k, lever[near], c)
         # The lever and offset gradient at the polished closure, on the exact outline (contact_rates: the
         # sampled clearance's derivatives misread a contact of the CS tip corner on the FS flank).
-        at = flank_clearance(gear, body[near], psi[near], offset[near], mirror, np.nan_to_num(delta[near]),
-                             carrying=c)[1]
+        at[near] = flank_clearance(gear, body[near], psi[near], offset[near], mirror, np.nan_to_num(delta[near]),
+                                   carrying=c)[1]
         lever[near], grad[near] = contact_rates(
             gear, body[near], psi[near], offset[near], mirror, delta[near],
-            np.clip(at[:, None] + np.arange(-POLISH_WINDOW, POLISH_WINDOW + 1), 0, len(gear.pair.samples.points) - 1),
+            np.clip(at[near, None] + np.arange(-POLISH_WINDOW, POLISH_WINDOW + 1), 0, len(gear.pair.samples.points) - 1),
             carrying=c)
         radial = ~(lever >= min_lever)
         delta[radial], lever[radial], grad[radial] = np.nan, np.nan, np.nan
+    contacts = flank_contacts(gear, body, psi, offset, mirror, delta, lever, grad, at, carrying, size,
+                              drive.cs_pitch_radius)
     sign = -1.0 if mirror else 1.0
-    return sign * delta, lever, closest, c0, grad, carrying, unpolished
-
-
-def offset_closings(delta, lever, gradient, turn, d, mirror: bool):
-    """Closing angles under a small FS ring offset ``d`` (mm, (..., 2)), first order (docs/asbuilt.md):
-    the flank closes where f_0 - L (delta - delta_0) + grad f . d = 0, grad f (the table tooth's,
-    (..., 2, 2): per axis, for a positive and a negative offset) with d turned from the table's tooth
-    to this one by ``turn`` (rad: their body-angle difference); each axis takes the side of its sign."""
-    c, s = np.cos(turn), np.sin(turn)
-    # The offset in the table tooth's frame: d turned back by -turn (y towards x positive).
-    dx = d[..., 0] * c - d[..., 1] * s
-    dy = d[..., 0] * s + d[..., 1] * c
-    gx = np.where(dx >= 0, gradient[..., 0, 0], gradient[..., 0, 1])
-    gy = np.where(dy >= 0, gradient[..., 1, 0], gradient[..., 1, 1])
-    shift = (gx * dx + gy * dy) / lever
-    # The left flank's gradient is taken with the offset applied before the mirror image.
-    return delta - shift if mirror else delta + shift
+    return sign * delta, lever, closest, c0, Contacts(sign * contacts.delta, contacts.lever, contacts.gradient), \
+        carrying, unpolished
 
 
 def table_index(drive, steps: int) -> np.ndarray:
@@ -305,8 +297,8 @@ def solve_turn(gear: Gear, drive, errors, table: Table, steps: int, engaged_clea
     if errors.offsets:
         turn = 2 * math.pi * j[None, :] / zr + ideal_output(psi, drive)[:, None] - table.body[index]
         d = cs_offset(errors, psi)[:, None, :]
-        plus = offset_closings(plus, lever_p, table.gradient_plus[index], turn, d, False)
-        minus = offset_closings(minus, lever_m, table.gradient_minus[index], turn, d, True)
+        plus, lever_p = offset_closings(table.contacts_plus[index], turn, d, False)
+        minus, lever_m = offset_closings(table.contacts_minus[index], turn, d, True)
     for side, closures in (("drive", plus), ("reverse", minus)):
         shut = np.isfinite(closures).any(axis=1)
         if not shut.all():

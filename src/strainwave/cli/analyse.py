@@ -7,6 +7,7 @@ from pathlib import Path
 
 from strainwave.cli.common import (UsageError, check_folder_writable, check_writable, design_argument, float_in, int_in,
                                    json_to_stdout, load_from_args, write_json)
+from strainwave.asbuilt import OFFSET_MODES
 from strainwave.design import limits
 from strainwave.outputs.asbuilt_report import lost_motion_note
 from strainwave.text import fixed
@@ -37,6 +38,19 @@ def modification_lines(ev) -> list[str]:
             "arcsec"] + notes
 
 
+#: What --offsets exact costs, for the help and the UNRELIABLE line (measured: docs/asbuilt.md).
+EXACT_COST = ("slower: about 0.06 s a generator step, 1 min a turn at 4 steps on the paper's drive, each "
+              "face-width section a turn of its own")
+
+
+def _exact_offsets_line(f: dict) -> str:
+    n = f["offsets_exact_teeth_not_closing"]
+    return ("  runout and misalignment solved exactly at every generator step (--offsets exact; docs/asbuilt.md): "
+            "the TE extremes are the samples' (not refined between them)"
+            + (f"; {n} tooth {'closing' if n == 1 else 'closings'} of the first-order model not found (no "
+               "torque-carrying closing within the search: the flank stays open, or touches only radially)" if n else ""))
+
+
 def _offset_check_line(f: dict) -> str:
     c = f["offset_model_check"]
     at = f"exact solves at WG {', '.join(f'{a:.0f}' for a in c['psi_deg'])} deg"
@@ -61,7 +75,7 @@ def _offset_check_line(f: dict) -> str:
                               ("teeth only it closes move its TE that far", c["te_jammed_arcsec"])) if v > bound]
         line += (f"\n  UNRELIABLE: the first-order offset model: {' and '.join(why)} (more than {OFFSET_MODEL_SHARE:g} "
                  f"of the TE p-p, {fixed(bound)}): the figures of this turn with runout or misalignment do not hold "
-                 "here; read them against the same design without the offsets")
+                 f"here; --offsets exact solves every step with the offsets ({EXACT_COST})")
     return line
 
 
@@ -94,13 +108,15 @@ def turn_lines(f: dict, d) -> list[str]:
     if f["closures_not_polished"]:
         lines.append(f"  {f['closures_not_polished']} closing angles stand at the sampled solve (the clearance jumps "
                      "there: a contact leaving over the CS tip corner), not polished on the exact outline")
+    exact = f["offsets_mode"] == "exact"
     lines.append(f"  transmission error p-p      {fixed(f['transmission_error_pp_arcsec'], 4)} (drive), "
-                 f"{fixed(f['transmission_error_reverse_pp_arcsec'], 4)} (reverse): extremes refined between the "
-                 f"samples (sampled: {fixed(f['transmission_error_pp_sampled_arcsec'], 4)}, "
-                 f"{fixed(f['transmission_error_reverse_pp_sampled_arcsec'], 4)})")
+                 f"{fixed(f['transmission_error_reverse_pp_arcsec'], 4)} (reverse): "
+                 + ("at the samples (exact offsets)" if exact else
+                    f"extremes refined between the samples (sampled: {fixed(f['transmission_error_pp_sampled_arcsec'], 4)}, "
+                    f"{fixed(f['transmission_error_reverse_pp_sampled_arcsec'], 4)})"))
     jumps = [f"{e['extreme']} {side} at WG {e['jump_wg_deg']:.2f} deg"
              for side, key in (("drive", "transmission_error_extremes"), ("reverse", "transmission_error_reverse_extremes"))
-             for e in f[key] if not e["refined"]]
+             for e in f[key] if e["jump_wg_deg"] is not None]
     if jumps:
         lines.append(f"    not refined ({'; '.join(jumps)}): the TE jumps there by more than "
                      f"{f['transmission_error_jump_tolerance_arcsec']:g} arcsec (a tooth's closing jumps between features, "
@@ -110,8 +126,8 @@ def turn_lines(f: dict, d) -> list[str]:
                  ", ".join(f"{h['order_per_wg_turn']}: {fixed(h['amplitude_arcsec'], 4)}" for h in top))
     lines.append(f"  engaged teeth (within {f['engaged_clearance_um']:g} um) {f['engaged_teeth_min']} .. "
                  f"{f['engaged_teeth_max']} (drive), {f['engaged_teeth_reverse_min']} .. {f['engaged_teeth_reverse_max']} (reverse)")
-    if f["offsets_first_order"]:
-        lines.append(_offset_check_line(f))
+    if f["offsets_mode"] is not None:
+        lines.append(_exact_offsets_line(f) if exact else _offset_check_line(f))
         lines.append(f"  smallest root clearance over the turn (ring offset along the major axis) "
                      f"{fixed(f['root_clearance_min_um'])} um")
     return lines
@@ -240,7 +256,7 @@ def _cmd(args) -> int:
         if args.out.is_dir() and any(args.out.glob("asbuilt_*")) and not args.force:
             raise UsageError(f"{args.out} already holds as-built figures or curves; pass --force to overwrite them")
     sections = DEFAULT_SECTIONS if args.sections is None else args.sections
-    result = analyse(design, args.torque, sections, args.steps)
+    result = analyse(design, args.torque, sections, args.steps, offsets=args.offsets)
     stream = sys.stderr if to_stdout else sys.stdout
     print(summary(result, args.torque, args.sections), file=stream)
     if args.json is not None:
@@ -267,6 +283,10 @@ def register(sub) -> None:
                         "front, with the main section added where they miss it; needs [drive] face_width and cup_length")
     p.add_argument("--steps", type=int_in(1, 64, "a finer step only refines the curves"), default=4, metavar="N",
                    help="wave-generator steps per CS pitch, 1 to 64 (default 4)")
+    p.add_argument("--offsets", choices=OFFSET_MODES, default="first-order",
+                   help="how runout and misalignment enter (default first-order): first-order: to first order, "
+                        "checked against exact solves at a few steps (UNRELIABLE where it does not hold); exact: every "
+                        f"step solved with the offsets ({EXACT_COST}), the TE extremes at the samples")
     p.add_argument("--json", type=Path, metavar="FILE",
                    help="write the figures as JSON to FILE; '-' writes it to standard output and the summary to "
                         "standard error")
