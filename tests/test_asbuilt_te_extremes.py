@@ -72,8 +72,10 @@ def test_refined_te_peak_is_the_peak_of_a_dense_scan(wg_runout):
 def test_an_extreme_on_a_jump_of_the_te_is_said_not_to_be_refined(monkeypatch):
     """On the as-built example the smallest TE+ lies where a tooth's closing jumps (TE+ drops by 1.16
     arcsec between two angles 0.03 deg apart next to WG 68.5 deg): there the sampled extreme stands,
-    and the extreme says where it could not be refined. Both searches take one zoom (the largest's
-    other candidate zoomed with the first brackets): a solve a round and the jump test."""
+    and the extreme says where it could not be refined. Since the ring offset follows each flank's
+    candidate contacts (asbuilt/offsets.py), its largest TE+ lies on a jump too (a tooth at phi 62 deg
+    entering the mesh below the closings of the teeth at the major axis, next to WG 168.7 deg); with
+    one contact a flank it was refined. Both searches take one zoom: a solve a round and the jump test."""
     from strainwave.asbuilt import extremes as ex
 
     d = load_design(EXAMPLE)
@@ -86,7 +88,8 @@ def test_an_extreme_on_a_jump_of_the_te_is_said_not_to_be_refined(monkeypatch):
     monkeypatch.setattr(ex, "solve_positions", lambda *a: calls.append(a[3].size) or solve(*a))
     top, bottom = extremes(gear, d.drive, d.errors, _pressure_angle(d, pair), turn, False)
     assert len(calls) == ex.ZOOM_ROUNDS + 1
-    assert top.refined and not bottom.refined
+    assert not top.refined and not bottom.refined
+    assert math.degrees(top.jump_psi) == pytest.approx(168.66, abs=0.01)
     assert bottom.value == turn.drive.min()
     k = int(np.argmin(np.abs(turn.psi - bottom.jump_psi)))
     h = 2 * math.pi / turn.psi.size
@@ -137,23 +140,33 @@ def test_brackets_zoomed_together_are_the_zooms_one_by_one(wg_runout, monkeypatc
     assert sizes[-1] <= own * 2
 
 
-def test_a_search_asks_for_every_batch_that_may_reach_past_its_extreme_at_once(monkeypatch):
-    """The S-tooth with the as-built example's errors at 2 steps: the largest TE+ is refined, and 32
-    other local maxima may reach past it (each on a jump of the curve, so the extreme is said not to
-    be refined). Their 4 batches are zoomed in one zoom after the first (5 zooms one after the other
-    before), with the same extreme: each bracket's zoom is its own (test above), and the batches are
-    taken in turn as before."""
+def test_a_search_asks_for_every_batch_that_may_reach_past_its_extreme_at_once():
+    """A refined first extreme with 36 other candidates, 20 of which may reach past it (the S-tooth with
+    the as-built errors had 32 such before the offsets followed the contacts): after the first zoom the
+    search asks for all their batches at once (3 batches of 8: 24 brackets), and for nothing new as it
+    takes them in turn; the best smooth one of them is the extreme, a rough one that may pass it says
+    where it is not refined."""
     from strainwave.asbuilt import extremes as ex
 
-    base = load_design(EXAMPLE)
-    d = load_design(Path(__file__).resolve().parents[1] / "examples" / "paper-90-s-tooth.toml")
-    d = replace(d, errors=base.errors, modification=base.modification)
-    pair = modified_pair(replace(evaluate(d, sensitivity=False), design=d))
-    w0 = d.drive.max_radial_deformation + d.errors.cam_amplitude
-    turn = run_turn(d, pair, w0, 2)
-    zooms = []
-    zoom = ex._zoom
-    monkeypatch.setattr(ex, "_zoom", lambda *a: zooms.append(len(a[-1])) or zoom(*a))
-    top, _ = extremes(_gear(d, pair, w0), d.drive, d.errors, _pressure_angle(d, pair), turn, False)
-    assert zooms == [2, ex.MAX_BRACKETS]
-    assert not top.refined and top.value > turn.drive.max()
+    psi = np.linspace(0.0, 1.0, 100, endpoint=False)
+    curve = np.zeros(100)
+    curve[0] = 0.5
+    k = np.arange(37)
+    reach = np.concatenate([[0.5], np.where(np.arange(36) < 20, 0.9, 0.1)])
+    search = ex._search(curve, psi, 1.0, k, reach)
+    first = next(search)
+    assert first == [(1.0, 0)]                     # 36 > BATCH: the others are not asked for with it
+    zoomed = {(1.0, 0): (0.6, 0.001, True)}
+    zoomed.update({(1.0, int(kk)): (0.55 + 0.001 * kk, float(psi[kk]), kk != 5) for kk in range(1, 37)})
+    ahead = search.send(zoomed)
+    assert len(ahead) == 3 * ex.BATCH and {kk for _, kk in ahead} == set(range(1, 25))
+    asked = []
+    try:
+        while True:
+            asked += search.send(zoomed)
+    except StopIteration as done:
+        top = done.value
+    assert set(asked) <= set(ahead)
+    # Of the 20 that may reach past 0.6 (1-20), the largest smooth is 20 (0.57 < 0.6: none passes it);
+    # 5 is rough and may pass: the extreme is said not to be refined there.
+    assert top.value == pytest.approx(0.6) and top.jump_psi == pytest.approx(psi[5])
