@@ -260,17 +260,41 @@ def test_the_offset_check_compares_the_same_teeth(drive, monkeypatch):
     line = _offset_check_line({"offset_model_check": {
         "te_arcsec": chk["te_rad"] * arcsec, "tooth_arcsec": chk["tooth_rad"] * arcsec, "jammed_teeth": 2,
         "compared_teeth": n, "jammed_first": 2, "te_jammed_arcsec": chk["te_jammed_rad"] * arcsec,
-        "psi_deg": chk["psi_deg"], "reliable": True}})
+        "checks_without_exact_closing": 0, "psi_deg": chk["psi_deg"], "reliable": True}})
     assert f"over the {n} tooth closings both find" in line and "at 2 of the checks such a tooth" in line
     # Unreliable by the dropped tooth alone (0.01 arcsec like for like, 3 of the 0.5 arcsec floor): the
     # summary names that cause, not the other.
     check = {"te_arcsec": 0.01, "tooth_arcsec": 0.01, "jammed_teeth": 1, "compared_teeth": n, "jammed_first": 1,
-             "te_jammed_arcsec": 3.0, "psi_deg": chk["psi_deg"], "reliable": False}
+             "te_jammed_arcsec": 3.0, "checks_without_exact_closing": 0, "psi_deg": chk["psi_deg"], "reliable": False}
     line = _offset_check_line({"offset_model_check": check, "transmission_error_pp_arcsec": 1.0,
                                "transmission_error_reverse_pp_arcsec": 1.0})
     assert "UNRELIABLE" in line and "teeth only it closes move its TE that far" in line
     assert "its TE is that far from the exact solves" not in line
 
+
+def test_a_check_where_the_exact_solve_closes_no_tooth_is_not_reliable(drive, monkeypatch):
+    # Exact solves that drop every tooth at the first checked step only: nothing to compare there (the
+    # model's TE rests wholly on teeth the exact solve drops), which must not read as agreement.
+    import strainwave.asbuilt.turn as turn_module
+    from strainwave.asbuilt.analysis import analyse
+    d, ev, pair, gear, table = drive
+    d2 = replace(d, errors=replace(d.errors, cs_runout=0.00002))
+    turn = run_turn(d2, pair, d.drive.max_radial_deformation, 1)
+    first_psi = turn.psi[turn_module.check_rows(turn, 3)[0]]
+    real = turn_module.torque_closing_angles
+
+    def exact(gear, body, psi, offset, mirror, start, slope, min_lever, *rest):
+        out = real(gear, body, psi, offset, mirror, start, slope, min_lever, *rest)
+        if psi.size and np.all(psi == first_psi):
+            return (np.full(start.size, np.nan),) + tuple(out[1:])
+        return out
+
+    monkeypatch.setattr(turn_module, "torque_closing_angles", exact)
+    chk = turn_module.check_offsets(gear, d2.drive, d2.errors, turn)
+    assert chk["unmatched"] == 2 and chk["jammed_first"] == 0 and chk["te_rad"] is not None
+    result = analyse(d2, torque_nm=0.0, sections=0, steps=1, ev=ev)
+    check = result.figures["offset_model_check"]
+    assert check["checks_without_exact_closing"] == 2 and check["reliable"] is False
 
 def test_a_cs_thinned_beyond_the_screen_still_has_its_backlash(drive):
     # Every flank opens by more than the 30 um screen: all positions are solved (before: none was,

@@ -1,7 +1,6 @@
-"""The re-solve of a pair left open in its window (asbuilt.solver.reach_window): over the samples
-that can close it, it finds what the solve over every sample finds."""
+"""The re-solve of a pair left open in its window (asbuilt.solver.reach_window): over the run of its
+carrying samples, it finds what the solve over every sample finds."""
 
-import math
 from pathlib import Path
 
 import numpy as np
@@ -10,7 +9,7 @@ import pytest
 from strainwave.asbuilt.analysis import _gear, _pressure_angle
 from strainwave.asbuilt.levers import lever_estimate
 from strainwave.asbuilt.modify import modified_pair
-from strainwave.asbuilt.solver import SEARCH_LIMIT, carrying_points, closing_angles, reach_window, sample_clearances
+from strainwave.asbuilt.solver import carrying_points, closing_angles, reach_window
 from strainwave.asbuilt.turn import RADIAL_LEVER_FRACTION, table_body, table_phi
 from strainwave.design.files import load_design
 from strainwave.design.pipeline import evaluate
@@ -38,28 +37,35 @@ def positions():
 
 @pytest.mark.parametrize("mirror", [False, True])
 def test_the_solve_over_the_reach_window_is_the_solve_over_every_sample(positions, mirror):
-    """Bit for bit, closed (the table's contact zone) and open pairs alike."""
+    """Bit for bit, closed (the table's contact zone) and open pairs alike, each pair on its own window
+    (a batch's window is its widest pair's: one pair a call leaves each its own)."""
     at, slope, carrying = positions[mirror]
-    within = reach_window(*at, carrying)
-    everywhere, closest = closing_angles(*at, slope, carrying=carrying)
-    windowed, closest_w = closing_angles(*at, slope, carrying=carrying, within=within)
-    closed = np.isfinite(everywhere)
-    assert 20 < np.count_nonzero(closed) < closed.size - 20
-    np.testing.assert_array_equal(windowed, everywhere)
-    np.testing.assert_array_equal(closest_w[closed], closest[closed])
+    gear = at[0]
+    pairs = np.nonzero(carrying.any(axis=1))[0][::5]
+    closed = 0
+    for m in pairs:
+        one = (gear,) + tuple(v[m:m + 1] for v in at[1:4]) + (at[4], at[5][m:m + 1])
+        within = reach_window(gear, carrying[m:m + 1])
+        assert within.shape[1] < len(gear.pair.samples.points)
+        everywhere, closest = closing_angles(*one, slope[m:m + 1], carrying=carrying[m:m + 1])
+        windowed, closest_w = closing_angles(*one, slope[m:m + 1], carrying=carrying[m:m + 1], within=within)
+        np.testing.assert_array_equal(windowed, everywhere)
+        if np.isfinite(everywhere[0]):
+            closed += 1
+            assert closest_w[0] == closest[0]
+    assert 5 < closed < pairs.size - 5
 
 
 @pytest.mark.parametrize("mirror", [False, True])
-def test_the_closest_sample_stays_inside_the_reach_window_over_the_search(positions, mirror):
-    """Brute force: at 41 output turns over the whole search (+-SEARCH_LIMIT) the closest carrying
-    sample of every pair lies in its window, with both neighbours there (or is an end of the outline)."""
-    at, slope, carrying = positions[mirror]
-    gear, body, psi, offset, _, start = at
-    within = reach_window(*at, carrying)
+def test_the_reach_window_holds_every_carrying_sample_and_its_neighbours(positions, mirror):
+    at, _, carrying = positions[mirror]
+    gear = at[0]
     last = len(gear.pair.samples.points) - 1
-    some = carrying.any(axis=1)
-    for delta in np.linspace(-SEARCH_LIMIT, SEARCH_LIMIT, 41):
-        gap = np.where(carrying, sample_clearances(gear, body, psi, offset, mirror, start + delta)[0], np.inf)
-        k = np.argmin(gap, axis=1)[some]
-        lo, hi = within[some, 0], within[some, -1]
-        assert np.all((k > lo) | (k == 0)) and np.all((k < hi) | (k == last))
+    within = reach_window(gear, carrying)
+    for row, c in zip(within, carrying):
+        if not c.any():
+            continue
+        k = np.nonzero(c)[0]
+        assert row[0] <= max(k[0] - 1, 0) and row[-1] >= min(k[-1] + 1, last)
+        assert np.all(np.diff(row) == 1) and row[0] >= 0 and row[-1] <= last
+    assert reach_window(gear, None) is None

@@ -123,13 +123,14 @@ def offset_figures(gear, design, turn: Turn, figures: dict, jammed: int | None) 
         te, te_jammed = _arcsec(chk["te_rad"]), _arcsec(chk["te_jammed_rad"])
         pp = max(figures["transmission_error_pp_arcsec"], figures["transmission_error_reverse_pp_arcsec"])
         bound = max(OFFSET_MODEL_SHARE * pp, OFFSET_MODEL_FLOOR_ARCSEC)
-        # Reliable where the model agrees with the exact solves on the teeth both close, and the teeth
-        # only the model closes do not move its TE by more either.
+        # Reliable where the model agrees with the exact solves on the teeth both close, the teeth only
+        # the model closes do not move its TE by more either, and every check had a TE to compare.
         out["offset_model_check"] = {"te_arcsec": te, "tooth_arcsec": _arcsec(chk["tooth_rad"]),
                                      "jammed_teeth": chk["jammed_teeth"], "compared_teeth": chk["compared_teeth"],
                                      "jammed_first": chk["jammed_first"], "te_jammed_arcsec": te_jammed,
-                                     "psi_deg": chk["psi_deg"],
-                                     "reliable": te is not None and te <= bound and te_jammed <= bound}
+                                     "checks_without_exact_closing": chk["unmatched"], "psi_deg": chk["psi_deg"],
+                                     "reliable": (te is not None and te <= bound and te_jammed <= bound
+                                                  and chk["unmatched"] == 0)}
     # The FS tip against the CS root at both ends of the major axis, the ring offset along it.
     d = cs_offset(errors, turn.psi)
     along = np.abs(d[:, 0] * np.sin(turn.psi) + d[:, 1] * np.cos(turn.psi))

@@ -41,9 +41,6 @@ SEARCH_LIMIT = 0.01
 #: Clearance (mm) at which a secant step counts as closed, and the most secant steps tried.
 CONVERGED_MM = 1e-11
 SECANT_STEPS = 6
-#: Safety factor on the speed bound of :func:`reach_window` (the clearance's gradient is at most
-#: about 1 per mm of motion, and the samples' speed changes by under 1 % over the search).
-REACH_MARGIN = 2.0
 #: Pairs are evaluated in chunks of about this many FS points at a time (memory).
 CHUNK_POINTS = 1_500_000
 
@@ -260,8 +257,8 @@ def closing_angles(gear: Gear, body, psi, offset, mirror: bool, start, slope, wi
     search; the result is then checked on every sample, and pairs whose closest sample lies outside
     the window, or that stay open in it, are solved again on all of them. ``carrying`` (:func:`carrying_points`) leaves the
     radial samples out; a pair with none never closes (NaN). ``within`` (no ``window``; :func:`reach_window`)
-    holds every sample that can be the closest one within the search: the solve evaluates only those
-    and finds what it finds on all of them. Returns (delta, index of the closest sample).
+    holds every carrying sample: the solve evaluates only those and finds what it finds on all of them.
+    Returns (delta, index of the closest sample).
     """
     n = len(body)
     out = np.full(n, np.nan)
@@ -314,13 +311,13 @@ def closing_angles(gear: Gear, body, psi, offset, mirror: bool, start, slope, wi
         # A pair left open in its window may close on a sample outside it: the sample nearest at the
         # guess need not be the one that closes (a cup's rear section, 4 um open at phi 13.85 deg,
         # closes 24+ samples away at 1.03e-4 rad). Those pairs are solved as on every sample, over
-        # the samples that can close them (most stay open: 708 of 752 on the as-built example).
+        # the run of their carrying samples (most stay open: 708 of 752 on the as-built example).
         has_samples = np.ones(n, dtype=bool) if carrying is None else carrying.any(axis=1)
         missed = np.nonzero(~np.isfinite(out) & has_samples)[0]
         if missed.size:
             sub = None if carrying is None else carrying[missed]
-            at = (gear, body[missed], psi[missed], offset[missed], mirror, start[missed])
-            out[missed] = closing_angles(*at, slope[missed], carrying=sub, within=reach_window(*at, sub))[0]
+            out[missed] = closing_angles(gear, body[missed], psi[missed], offset[missed], mirror, start[missed],
+                                         slope[missed], carrying=sub, within=reach_window(gear, sub))[0]
     ok = np.nonzero(np.isfinite(out))[0]
     for sl in pair_chunks(ok.size, len(gear.pair.samples.points)):
         sel = ok[sl]
@@ -355,35 +352,19 @@ def closing_angles(gear: Gear, body, psi, offset, mirror: bool, start, slope, wi
     return out, closest
 
 
-def reach_window(gear: Gear, body, psi, offset, mirror: bool, start, carrying=None) -> np.ndarray:
-    """(n, k) sample indices, a run of consecutive samples per pair: every sample that can be the
-    closest one (the smallest clearance of the ``carrying`` ones) somewhere within the search from
-    ``start``, with its neighbours.
-
-    The search evaluates the clearance at |delta| <= SEARCH_LIMIT only (a secant step beyond, or
-    away from the closing, is dropped): within D = SEARCH_LIMIT + |start| of ``start``. There a
-    sample's clearance moves by at most V D, V = REACH_MARGIN times the fastest sample's speed
-    |dP/d delta| at ``start`` (the clearance is a distance to first order, and the speed hardly changes over
-    D: w' and mu' by O(w_0 D)). A sample whose clearance at ``start`` exceeds the smallest by more
-    than 2 V D then never comes closest, and leaving it out changes no clearance the search sees:
-    the samples left are those from the first that does not exceed it to the last, each with its
-    neighbours (the parabola through the closest sample and its neighbours, as on all samples).
+def reach_window(gear: Gear, carrying=None) -> np.ndarray | None:
+    """(n, k) sample indices, a run of consecutive samples per pair: its carrying samples (the only
+    ones whose clearance the solve takes: the others are infinite) from the first to the last, with
+    their neighbours (the parabola through the closest sample and its neighbours, as on all samples).
+    The solve over them finds what it finds on every sample. None (every sample) without ``carrying``;
+    a pair with no carrying sample keeps one (it stays open: its clearance is infinite anyway).
     """
-    s = gear.pair.samples
-    last = len(s.points) - 1
-    gap, _ = sample_clearances(gear, body, psi, offset, mirror, start)
-    if carrying is not None:
-        gap = np.where(carrying, gap, np.inf)
-    sign = -1.0 if mirror else 1.0
-    ahead, behind = (to_cs(s.points[None, :, :], tooth_state(gear, body + sign * (start + e), psi, offset,
-                                                             mirror).per_point()) for e in (1e-7, -1e-7))
-    speed = np.max(np.hypot(*np.moveaxis(ahead - behind, -1, 0)), axis=1) / 2e-7
-    reach = 2 * REACH_MARGIN * speed * (SEARCH_LIMIT + np.abs(start))
-    near = gap <= np.min(gap, axis=1, keepdims=True) + reach[:, None]
-    # A pair with no carrying sample keeps one (it stays open: its clearance is infinite anyway).
-    lo = np.where(near.any(axis=1), np.argmax(near, axis=1), 0) - 1
-    hi = np.where(near.any(axis=1), last - np.argmax(near[:, ::-1], axis=1), 0) + 1
-    lo, hi = np.maximum(lo, 0), np.minimum(hi, last)
+    if carrying is None:
+        return None
+    last = len(gear.pair.samples.points) - 1
+    some = carrying.any(axis=1)
+    lo = np.maximum(np.where(some, np.argmax(carrying, axis=1), 0) - 1, 0)
+    hi = np.minimum(np.where(some, last - np.argmax(carrying[:, ::-1], axis=1), 0) + 1, last)
     width = int(np.max(hi - lo)) + 1
     # Runs of one width, shifted inside the outline where they would pass its ends (no repeated samples).
     first = np.clip(lo, 0, last + 1 - width)

@@ -343,14 +343,16 @@ def check_offsets(gear: Gear, drive, errors, turn: Turn, count: int = 3) -> dict
     of TE+ and TE- (rad), the first to close among the compared teeth in the model against the same
     in the exact solves. A jammed tooth that closes first in the model sets the model's TE but not the
     exact one: ``jammed_first`` counts those (angle, flank) checks and ``te_jammed_rad`` is the largest
-    move of the model's TE by them (0 where none). Where no tooth closes in the exact solves there is
-    nothing to compare, and the differences are None (not measured), never a NaN or a zero.
+    move of the model's TE by them (0 where none). A check at which the model closes teeth but the
+    exact solve none (``unmatched``) has no TE to compare: its model TE rests wholly on teeth the exact
+    solve drops. Where no tooth closes in the exact solves at all there is nothing to compare, and the
+    differences are None (not measured), never a NaN or a zero.
     """
     zr = drive.flexspline_teeth
     min_lever = RADIAL_LEVER_FRACTION * drive.cs_pitch_radius
     rows = check_rows(turn, count)
     j = np.arange(zr)
-    worst_te, worst_tooth, jammed, compared, jammed_first, te_jammed = None, None, 0, 0, 0, 0.0
+    worst_te, worst_tooth, jammed, compared, jammed_first, te_jammed, unmatched = None, None, 0, 0, 0, 0.0, 0
     for row in rows:
         psi = turn.psi[row]
         body = 2 * math.pi * j / zr + ideal_output(psi, drive)
@@ -365,6 +367,7 @@ def check_offsets(gear: Gear, drive, errors, turn: Turn, count: int = 3) -> dict
             ok = np.isfinite(exact)
             jammed += int(np.count_nonzero(~ok))
             if not ok.any():
+                unmatched += int(sel.size > 0)
                 continue
             compared += int(np.count_nonzero(ok))
             worst_tooth = max(worst_tooth or 0.0, float(np.max(np.abs(exact[ok] - model[ok]))))
@@ -374,5 +377,5 @@ def check_offsets(gear: Gear, drive, errors, turn: Turn, count: int = 3) -> dict
             jammed_first += int(moved > 0.0)
             te_jammed = max(te_jammed, moved)
     return {"te_rad": worst_te, "tooth_rad": worst_tooth, "jammed_teeth": jammed, "compared_teeth": compared,
-            "jammed_first": jammed_first, "te_jammed_rad": te_jammed,
+            "jammed_first": jammed_first, "te_jammed_rad": te_jammed, "unmatched": unmatched,
             "psi_deg": [math.degrees(float(turn.psi[r])) for r in rows]}

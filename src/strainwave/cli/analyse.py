@@ -73,6 +73,9 @@ def _offset_check_line(f: dict) -> str:
         bound = max(OFFSET_MODEL_SHARE * pp, OFFSET_MODEL_FLOOR_ARCSEC)
         why = [w for w, v in (("its TE is that far from the exact solves", c["te_arcsec"]),
                               ("teeth only it closes move its TE that far", c["te_jammed_arcsec"])) if v > bound]
+        if c["checks_without_exact_closing"]:
+            why.append(f"at {c['checks_without_exact_closing']} of the checks the exact solve closes none of the "
+                       "teeth it closes")
         line += (f"\n  UNRELIABLE: the first-order offset model: {' and '.join(why)} (more than {OFFSET_MODEL_SHARE:g} "
                  f"of the TE p-p, {fixed(bound)}): the figures of this turn with runout or misalignment do not hold "
                  f"here; --offsets exact solves every step with the offsets ({EXACT_COST})")
