@@ -17,7 +17,7 @@ import pytest
 
 from strainwave.asbuilt.analysis import SCREEN_MM, _gear, run_turn
 from strainwave.asbuilt.modify import modified_pair
-from strainwave.asbuilt.solver import ideal_output, tooth_state
+from strainwave.asbuilt.pose import ideal_output, tooth_state
 from strainwave.cli.main import main
 from strainwave.design.files import load_design
 from strainwave.design.pancake import dynamic_spline_design

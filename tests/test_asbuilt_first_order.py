@@ -23,7 +23,8 @@ import pytest
 
 from strainwave.asbuilt.analysis import SCREEN_MM, _gear, run_turn
 from strainwave.asbuilt.modify import modified_pair
-from strainwave.asbuilt.solver import closing_angles, cs_offset, tooth_state
+from strainwave.asbuilt.pose import cs_offset, tooth_state
+from strainwave.asbuilt.solver import closing_angles
 from strainwave.asbuilt.turn import polish, solve_table
 from strainwave.design.files import paper_example
 from strainwave.design.pipeline import evaluate

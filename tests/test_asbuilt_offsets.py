@@ -13,7 +13,8 @@ import pytest
 
 from strainwave.asbuilt.analysis import _gear, analyse, run_turn
 from strainwave.asbuilt.modify import modified_pair
-from strainwave.asbuilt.solver import carrying_points, cs_offset, flank_clearance, ideal_output
+from strainwave.asbuilt.pose import cs_offset, ideal_output
+from strainwave.asbuilt.solver import carrying_points, flank_clearance
 from strainwave.asbuilt.turn import RADIAL_LEVER_FRACTION
 from strainwave.design.files import load_design
 from strainwave.design.pipeline import evaluate

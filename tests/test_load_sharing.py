@@ -18,7 +18,8 @@ import pytest
 
 from strainwave.asbuilt.analysis import _gear, analyse
 from strainwave.asbuilt.contacts import position_contacts
-from strainwave.asbuilt.solver import contact_neighbourhood, flank_clearance, tooth_state
+from strainwave.asbuilt.pose import tooth_state
+from strainwave.asbuilt.solver import contact_neighbourhood, flank_clearance
 from strainwave.design.files import load_design
 from strainwave.drive.kinematics import to_cs, vectors_to_cs
 from strainwave.meshing.contact import solid_clearance

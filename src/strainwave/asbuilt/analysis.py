@@ -20,7 +20,7 @@ from strainwave.asbuilt.extremes import JUMP_RAD, extremes
 from strainwave.asbuilt.load import compliance_matrix, dolan_broghamer_applies, hertz, root_stress, share_teeth
 from strainwave.asbuilt.modify import Pair, major_axis_clearances, modified_pair
 from strainwave.asbuilt.offsets import offset_size
-from strainwave.asbuilt.solver import Gear
+from strainwave.asbuilt.pose import Gear
 from strainwave.asbuilt.turn import RADIAL_LEVER_FRACTION, Turn, harmonics, solve_table, solve_turn, table_index
 from strainwave.design.pipeline import evaluate, motion_of
 from strainwave.geometry.tooth_measures import pitch_pressure_angle, root_corner_angle, root_round_radius

@@ -34,7 +34,8 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from strainwave.asbuilt.levers import contact_rates
-from strainwave.asbuilt.solver import contact_neighbourhood, local_clearance, tooth_state
+from strainwave.asbuilt.pose import tooth_state
+from strainwave.asbuilt.solver import contact_neighbourhood, local_clearance
 from strainwave.drive.kinematics import to_cs
 from strainwave.meshing.contact import solid_clearance
 

@@ -23,7 +23,7 @@ import numpy as np
 
 from strainwave.asbuilt.levers import contact_rates
 from strainwave.asbuilt.extremes import JUMP_RAD
-from strainwave.asbuilt.solver import cs_offset, ideal_output
+from strainwave.asbuilt.pose import cs_offset, ideal_output
 from strainwave.asbuilt.turn import RADIAL_LEVER_FRACTION, Turn, check_offsets, torque_closing_angles
 from strainwave.errors import GeometryError
 

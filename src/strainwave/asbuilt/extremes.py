@@ -33,7 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from strainwave.asbuilt.solver import cs_offset, ideal_output
+from strainwave.asbuilt.pose import cs_offset, ideal_output
 from strainwave.asbuilt.offsets import offset_closings, offset_size
 from strainwave.asbuilt.turn import Turn, solve_positions, table_body
 from strainwave.meshing.roots import maximise_zoom

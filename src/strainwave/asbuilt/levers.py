@@ -21,8 +21,8 @@ import math
 
 import numpy as np
 
-from strainwave.asbuilt.solver import (Gear, contact_neighbourhood, flank_clearance, local_clearance, pair_chunks,
-                                       tooth_state)
+from strainwave.asbuilt.pose import Gear, tooth_state
+from strainwave.asbuilt.solver import contact_neighbourhood, flank_clearance, local_clearance, pair_chunks
 from strainwave.drive.kinematics import to_cs, vectors_to_cs
 
 

@@ -32,8 +32,9 @@ import numpy as np
 
 from strainwave.asbuilt.levers import contact_rates, lever_arm, lever_estimate
 from strainwave.asbuilt.offsets import Contacts, flank_contacts, offset_closings
-from strainwave.asbuilt.solver import (CONVERGED_MM, SEARCH_LIMIT, Gear, carrying_points, closing_angles, cs_offset,
-                                       flank_clearance, ideal_output, polish_closing, sample_clearances, tooth_state)
+from strainwave.asbuilt.pose import Gear, cs_offset, ideal_output, tooth_state
+from strainwave.asbuilt.solver import (CONVERGED_MM, SEARCH_LIMIT, carrying_points, closing_angles, flank_clearance,
+                                       polish_closing, sample_clearances)
 from strainwave.drive.kinematics import to_cs
 from strainwave.errors import GeometryError
 from strainwave.meshing.contact import solid_clearance
