@@ -127,7 +127,7 @@ def _brute_force(delta, lever, compliance, torque):
 
 
 def test_the_coupled_sharing_is_the_brute_force_solve_of_each_tooths_contacts():
-    """Random teeth, two contacts each (some with one), coupled up to rho 0.9 (the examples: 0.36-0.70):
+    """Random teeth, two contacts each (some with one), coupled up to rho 0.9 (the as-built example: 0.36-0.81):
     the exact piecewise-linear solve against a brute-force complementarity solve; some second contacts
     are lifted off by the first's deflection, some carry."""
     rng = np.random.default_rng(7)
@@ -193,7 +193,7 @@ def test_on_the_as_built_example_the_coupled_teeth_are_the_uncoupled_springs_whe
     """Each generator step of the as-built example, the coupled sharing against the uncoupled springs it
     replaces (each contact 1 / C_ii): identical where the springs load no second contact; where they do,
     the coupled mesh is softer (the first contact's load bends the tooth away from the second, coupled
-    by 0.36-0.70 here), winding up further, and loads fewer teeth at two points."""
+    by 0.36-0.81 here), winding up further, and loads fewer teeth at two points."""
     design, results, springs = as_built
     T = 50e3
     same = softer = 0
