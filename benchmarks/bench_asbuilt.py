@@ -58,7 +58,7 @@ def main() -> None:
            "analyse_cpu_s": statistics.median(analyse_cpu_s),
            "wg_angles": int(turn.psi.size), "teeth": int(turn.plus.shape[1]), "steps": args.steps}
     print(f"full turn with errors ({out['wg_angles']} generator angles x {out['teeth']} teeth): "
-          f"{out['turn_s']:.2f} s; exact check of the offset model at 3 angles: {out['offset_check_s']:.2f} s; "
+          f"{out['turn_s']:.2f} s; exact check of the offset model (3 even angles and the TE extremes' steps): {out['offset_check_s']:.2f} s; "
           f"TE extremes refined: {out['te_extremes_s']:.2f} s; analyse: {out['analyse_s']:.2f} s "
           f"({out['analyse_cpu_s']:.2f} s CPU)")
     print(json.dumps(out))

@@ -17,7 +17,7 @@ from strainwave.asbuilt.contacts import table_contacts
 from strainwave.asbuilt.exact import (OFFSET_MODEL_FLOOR_ARCSEC, OFFSET_MODEL_SHARE, exact_turn,  # noqa: F401 (cli)
                                       offset_figures, sampled_te_figures)
 from strainwave.asbuilt.extremes import JUMP_RAD, extremes
-from strainwave.asbuilt.load import compliance_matrix, dolan_broghamer_applies, hertz, root_stress, share_teeth
+from strainwave.asbuilt.load import compliance_matrix, dolan_broghamer_applies, hertz, root_stress, share_steps
 from strainwave.asbuilt.modify import Pair, major_axis_clearances, modified_pair
 from strainwave.asbuilt.offsets import offset_size
 from strainwave.asbuilt.pose import Gear
@@ -222,26 +222,21 @@ def _load(design, pair, gear, turn: Turn, torque_nm: float, fs) -> dict:
         out["rim_thickness_mm"] = sp["rim_thickness"]
     # Tooth j at generator step k is table entry steps j - k (turn.solve_turn); each tooth has a first
     # contact (the turn's closing and lever, offsets included) and maybe a second, closing later by the
-    # table's amount: one tooth's contacts, coupled by its compliance matrix (load.share_teeth).
+    # table's amount: one tooth's contacts, coupled by its compliance matrix (load.share_steps).
     z = d.flexspline_teeth
     index = table_index(d, turn.psi.size // d.circular_spline_teeth)
     T = torque_nm * 1e3
-    forces, levers, stiff, turns, overlap = [], [], [], [], []
-    for row in range(turn.psi.size):
-        i = index[row]
-        closing = turn.plus[row][:, None] + np.column_stack([np.zeros(z), sp["later"][i, 1:]])
-        lever = np.column_stack([turn.lever_plus[row], sp["lever"][i, 1:]])
-        s = share_teeth(closing[:, :2], lever[:, :2], sp["compliance"][i, :2, :2], T)
-        forces.append(s.force.T)
-        levers.append(lever[:, :2])
-        stiff.append(s.stiffness)
-        turns.append(s.turn)
-        # The third point's rigid approach less the tooth's deflection there under the two loaded
-        # contacts: > 0, it would close (and carry) but is left out.
-        overlap.append(lever[:, 2] * (s.turn - closing[:, 2])
-                       - np.einsum("jc,jc->j", np.nan_to_num(sp["compliance"][i, 2, :2]), s.force))
-    forces = np.array(forces)                               # (K, 2, Z_R): each contact's normal force (N)
-    overlap = np.array(overlap)                             # (K, Z_R) mm, NaN: no third point
+    # (K, Z_R, 3): each generator step's teeth and their contacts.
+    closing = turn.plus[:, :, None] + np.concatenate([np.zeros(index.shape + (1,)), sp["later"][index][..., 1:]], axis=2)
+    lever = np.concatenate([turn.lever_plus[:, :, None], sp["lever"][index][..., 1:]], axis=2)
+    compliance = sp["compliance"][index]
+    turns, contact_forces, stiff = share_steps(closing[..., :2], lever[..., :2], compliance[..., :2, :2], T)
+    forces = contact_forces.transpose(0, 2, 1)              # (K, 2, Z_R): each contact's normal force (N)
+    levers = lever[..., :2]
+    # The third point's rigid approach less the tooth's deflection there under the two loaded
+    # contacts: > 0, it would close (and carry) but is left out. (K, Z_R) mm, NaN: no third point.
+    overlap = (lever[..., 2] * (turns[:, None] - closing[..., 2])
+               - np.einsum("kjc,kjc->kj", np.nan_to_num(compliance[..., 2, :2]), contact_forces))
     tooth = forces.sum(axis=1)
     loaded = forces > 0
     k_loaded = sp["stiffness"][index][..., :2].transpose(0, 2, 1)[loaded]

@@ -130,51 +130,81 @@ def _pieces(delta, lever, compliance):
     return fp, fq, gp, gq, allowed
 
 
-def _loaded(pieces, turn: float):
-    """Each tooth's set of loaded contacts at ``turn`` (n,): the one whose forces are >= 0 and whose open
-    contacts stay open (C positive definite: exactly one, up to rounding; two that agree at an end)."""
+def _loaded(pieces, turn):
+    """Each tooth's set of loaded contacts at ``turn`` ((K,) a step, the pieces (K, n, S, c)): the one
+    whose forces are >= 0 and whose open contacts stay open (C positive definite: exactly one, up to
+    rounding; two that agree at an end), (K, n)."""
     fp, fq, gp, gq, allowed = pieces
-    worst = np.maximum((-(fp * turn + fq)).max(axis=2), (-(gp * turn + gq)).max(axis=2))
-    return np.argmin(np.where(allowed, worst, np.inf), axis=1)
+    t = np.asarray(turn, float)[:, None, None, None]
+    worst = np.maximum((-(fp * t + fq)).max(axis=3), (-(gp * t + gq)).max(axis=3))
+    return np.argmin(np.where(allowed, worst, np.inf), axis=2)
+
+
+def share_steps(delta, lever, compliance, torque_nmm: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Exact load sharing of ``torque_nmm`` (N mm) at each of K generator steps over teeth with contacts
+    closing at ``delta`` (K, n, c) (rad, NaN: no such contact) with levers ``lever`` (K, n, c) (mm/rad),
+    each tooth's contacts coupled by its compliance matrix ``compliance`` (K, n, c, c) (mm/N), see module
+    doc: the output's turn (K,) (rad), the forces (K, n, c) (N) and dT/dDelta (K,) (N mm/rad).
+    ``torque_nmm`` > 0. The steps are solved together (one set of array operations for all)."""
+    delta, lever, compliance = (np.asarray(v, float) for v in (delta, lever, compliance))
+    K, n, c = delta.shape
+    # Each step's teeth with a contact first (most of a drive's teeth are out of mesh and carry
+    # nothing), the rest cut: the sharing over them is the sharing over all.
+    present = (np.isfinite(delta) & np.isfinite(lever)).any(axis=2)
+    width = max(1, int(present.sum(axis=1).max()))
+    teeth = np.argsort(~present, axis=1, kind="stable")[:, :width]
+    pick = teeth[:, :, None]
+    d, L = np.take_along_axis(delta, pick, axis=1), np.take_along_axis(lever, pick, axis=1)
+    C = np.take_along_axis(compliance, teeth[:, :, None, None], axis=1)
+    flat = _pieces(d.reshape(-1, c), L.reshape(-1, c), C.reshape(-1, c, c))
+    pieces = tuple(v.reshape((K, width) + v.shape[1:]) for v in flat)
+    fp, fq, gp, gq, allowed = pieces
+    lever0 = np.where(np.isfinite(L), L, 0.0)
+    ts, tq = (np.einsum("kmsc,kmc->kms", f, lever0) for f in (fp, fq))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ends = np.concatenate([-fq / fp, -gq / gp], axis=3)
+    ends = np.where(allowed[..., None] & np.isfinite(ends), ends, np.inf).reshape(K, -1)
+    ends.sort(axis=1)
+    count = np.isfinite(ends).sum(axis=1)
+    if not count.all():
+        raise GeometryError(f"no contact closes at {int((count == 0).sum())} of the {K} generator steps: "
+                            "no load sharing")
+    steps = np.arange(K)
+
+    def carried(k, turn):
+        rows = (steps[:, None], np.arange(width)[None, :], k)
+        return np.sum(ts[rows] * turn[:, None] + tq[rows], axis=1), rows
+
+    # T is 0 at the first end (below every closing) and increasing: bisect each step for the first end
+    # reaching T.
+    lo, hi = np.zeros(K, dtype=int), count.copy()
+    while (open_ := hi - lo > 1).any():
+        mid = (lo + hi) // 2
+        turn = ends[steps, mid]
+        below = carried(_loaded(pieces, turn), turn)[0] < torque_nmm
+        lo, hi = np.where(open_ & below, mid, lo), np.where(open_ & ~below, mid, hi)
+    a = ends[steps, lo]
+    # T is linear from ``a`` to the next end (or beyond the last): its sets of loaded contacts hold there.
+    inside = np.where(hi < count, (a + ends[steps, np.minimum(hi, ends.shape[1] - 1)]) / 2, a + 1.0)
+    k = _loaded(pieces, inside)
+    at_a, rows = carried(k, a)
+    slope = np.sum(ts[rows], axis=1)
+    turn = a + (torque_nmm - at_a) / slope
+    picked = np.maximum(fp[rows] * turn[:, None, None] + fq[rows], 0.0)
+    force = np.zeros((K, n, c))
+    np.put_along_axis(force, pick, picked, axis=1)
+    total = np.sum(force * np.nan_to_num(lever), axis=(1, 2))
+    if not np.all(np.abs(total - torque_nmm) <= 1e-9 * torque_nmm):
+        worst = int(np.argmax(np.abs(total - torque_nmm)))
+        raise ConvergenceError(f"load sharing carries {total[worst]:.9g} N mm of {torque_nmm:.9g}")
+    return turn, force, slope
 
 
 def share_teeth(delta, lever, compliance, torque_nmm: float) -> Sharing:
-    """Exact load sharing of ``torque_nmm`` (N mm) over teeth with contacts closing at ``delta`` (n, c)
-    (rad, NaN: no such contact) with levers ``lever`` (n, c) (mm/rad), each tooth's contacts coupled by
-    its compliance matrix ``compliance`` (n, c, c) (mm/N), see module doc: the forces (n, c) (N).
-    ``torque_nmm`` > 0."""
-    delta, lever = np.asarray(delta, float), np.asarray(lever, float)
-    pieces = _pieces(delta, lever, np.asarray(compliance, float))
-    fp, fq, gp, gq, allowed = pieces
-    rows = np.arange(delta.shape[0])
-    ts, tq = (np.einsum("nsc,nc->ns", f, np.where(np.isfinite(lever), lever, 0.0)) for f in (fp, fq))
-    with np.errstate(divide="ignore", invalid="ignore"):
-        ends = np.concatenate([-fq / fp, -gq / gp], axis=2)
-    ends = np.unique(ends[np.broadcast_to(allowed[:, :, None], ends.shape) & np.isfinite(ends)])
-    if not ends.size:
-        raise GeometryError("no contact closes: no load sharing")
-
-    def torque(turn):
-        k = _loaded(pieces, turn)
-        return float(np.sum(ts[rows, k] * turn + tq[rows, k]))
-
-    # T is 0 at the first end (below every closing) and increasing; bisect for the first end reaching T.
-    lo, hi = 0, ends.size
-    while hi - lo > 1:
-        mid = (lo + hi) // 2
-        lo, hi = (mid, hi) if torque(ends[mid]) < torque_nmm else (lo, mid)
-    a = ends[lo]
-    # T is linear from ``a`` to the next end (or beyond the last): its sets of loaded contacts hold there.
-    inside = (a + ends[hi]) / 2 if hi < ends.size else a + 1.0
-    k = _loaded(pieces, inside)
-    slope = float(np.sum(ts[rows, k]))
-    turn = a + (torque_nmm - float(np.sum(ts[rows, k] * a + tq[rows, k]))) / slope
-    force = fp[rows, k] * turn + fq[rows, k]
-    force = np.where(force > 0, force, 0.0)
-    carried = float(np.sum(force * np.nan_to_num(lever)))
-    if not abs(carried - torque_nmm) <= 1e-9 * torque_nmm:
-        raise ConvergenceError(f"load sharing carries {carried:.9g} N mm of {torque_nmm:.9g}")
-    return Sharing(float(turn), force, slope)
+    """:func:`share_steps` at one generator step: delta, lever (n, c), compliance (n, c, c)."""
+    turn, force, slope = share_steps(np.asarray(delta, float)[None], np.asarray(lever, float)[None],
+                                     np.asarray(compliance, float)[None], torque_nmm)
+    return Sharing(float(turn[0]), force[0], float(slope[0]))
 
 
 def _section(points, y_max):
