@@ -400,3 +400,12 @@ def test_report_section_carries_the_load_models_notes():
     d = load_design("examples/paper-90-as-built.toml")
     html = asbuilt_section(evaluate(replace(d, load=replace(d.load, torque_nm=500.0)), sensitivity=False))
     assert "the CS tooth is rigid here" in html and "third point that would close under the load" in html
+
+
+def test_the_turns_heading_counts_its_steps_in_words():
+    from strainwave.asbuilt.analysis import analyse
+    from strainwave.cli.analyse import summary
+    from strainwave.design.files import load_design
+    d = load_design("examples/paper-90-as-built.toml")
+    out = summary(analyse(d, torque_nm=0.0, sections=0, steps=1))
+    assert "(1 step per CS pitch;" in out and "1 steps" not in out

@@ -85,7 +85,7 @@ def _offset_check_line(f: dict) -> str:
 def turn_lines(f: dict, d) -> list[str]:
     """The summary's lines on one wave-generator turn (docs/asbuilt.md, definitions)."""
     spline = d.drive.mating_spline
-    lines = [f"Over one wave-generator turn against the {spline} ({f['wg_steps_per_cs_pitch']} steps per {spline} "
+    lines = [f"Over one wave-generator turn against the {spline} ({f['wg_steps_per_cs_pitch']} step{'s' * (f['wg_steps_per_cs_pitch'] != 1)} per {spline} "
              f"pitch; it repeats {f['wg_turns_per_output_turn']:g} times per output turn)"]
     overlap, tolerance = f["cs_thickness_allowance_to_clear_um"], f["interference_tolerance_um"]
     lines.append(f"  backlash (dead band)        {fixed(f['backlash_min_arcsec'])} .. {fixed(f['backlash_max_arcsec'])}"
