@@ -41,7 +41,7 @@ def test_the_dynamic_spline_turn_repeats_once_more_per_output_turn_than_the_cs_t
     assert d.drive.wg_turns_against_mating_spline_per_output_turn == pytest.approx(psi / (2 * math.pi), rel=1e-12) == 130.0
     assert main(["analyse", "examples/paper-90-pancake.toml", "--spline", "dynamic", "--steps", "1",
                  "--torque", "0"]) == 0
-    assert "turn against the DS (1 steps per DS pitch; it repeats 131 times per output turn)" in capsys.readouterr().out
+    assert "turn against the DS (1 step per DS pitch; it repeats 131 times per output turn)" in capsys.readouterr().out
 
 
 ARCSEC = math.degrees(1.0) * 3600

@@ -244,6 +244,8 @@ def test_a_third_contact_that_would_close_is_said_to_be_left_out(as_built):
     design, results, springs = as_built
     assert results[50.0].load["teeth_with_third_contact_closing_max"] == 1
     assert results[50.0].load["third_contact_overlap_max_um"] == pytest.approx(0.0643, rel=1e-2)
+    assert results[50.0].load["third_contact_note"].startswith("a tooth touches at a third point")
+    assert results[500.0].load["third_contact_note"].startswith("up to 3 teeth at a generator angle touch")
     ld = results[500.0].load
     assert ld["teeth_with_third_contact_closing_max"] == 3
     assert ld["third_contact_overlap_max_um"] == pytest.approx(1.0523, rel=1e-3)

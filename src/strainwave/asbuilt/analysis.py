@@ -292,10 +292,12 @@ def _load(design, pair, gear, turn: Turn, torque_nm: float, fs) -> dict:
         "contact_forces_at_psi0_n": forces[0].tolist(),
     })
     if third.any():
-        out["third_contact_note"] = (f"up to {out['teeth_with_third_contact_closing_max']} teeth at a generator angle "
-                                     "touch at a third point that would close under the load (by up to "
-                                     f"{out['third_contact_overlap_max_um']:.3f} um); the sharing takes two "
-                                     "contacts a tooth and leaves it out, so these teeth read too soft")
+        n = out["teeth_with_third_contact_closing_max"]
+        out["third_contact_note"] = ((f"up to {n} teeth at a generator angle touch" if n > 1 else
+                                      "a tooth touches") + " at a third point that would close under the load (by up "
+                                     f"to {out['third_contact_overlap_max_um']:.3f} um); the sharing takes two "
+                                     f"contacts a tooth and leaves it out, so {'these teeth read' if n > 1 else 'it reads'} "
+                                     "too soft")
     if (slot, m) in sp["parts"]:
         parts = sp["parts"][slot, m]
         out.update(peak_contact_rim_share_of_compliance=parts["rim"] / parts["total"],
