@@ -286,3 +286,15 @@ def test_the_printed_load_figures_say_the_cs_tooth_is_rigid_and_compare_normal_l
     # 38.96 mm/rad: the loaded contacts lie off the pitch circle (r_G 47.16 mm).
     assert 0.75 * r < L < r
     assert f"pi T/(Z_R L) = {ld['uniform_estimate_normal_n']:.2f} N" in text and "{" not in text
+
+
+@pytest.mark.parametrize("c12, rule", [(np.nan, "not finite"), (2.0, "not positive definite")])
+def test_a_compliance_with_no_unique_sharing_is_refused(c12, rule):
+    # Two contacts of one tooth, C = [[1, c12], [c12, 1]] (mm/N, scaled): NaN coupling or |c12| > 1.
+    from strainwave.errors import GeometryError
+    compliance = np.array([[[1.0, c12], [c12, 1.0]]]) * 1e-6
+    with pytest.raises(GeometryError, match=rule):
+        share_teeth([[0.0, 1e-6]], [[40.0, 40.0]], compliance, 1e3)
+    # An absent second contact's entries are not read: the first alone carries T.
+    alone = share_teeth([[0.0, np.nan]], [[40.0, np.nan]], compliance, 1e3)
+    assert alone.force[0, 0] == pytest.approx(1e3 / 40.0, rel=1e-12) and alone.force[0, 1] == 0

@@ -115,6 +115,14 @@ def _pieces(delta, lever, compliance):
     # A missing contact neither couples nor carries: unit diagonal, no off-diagonal terms.
     both = present[:, :, None] & present[:, None, :]
     C = np.where(both, compliance, 0.0) + np.where(present, 0.0, 1.0)[:, :, None] * np.eye(c)
+    # A tooth's compliance is a Gram matrix plus Hertz's diagonal: finite, symmetric, positive definite.
+    # Anything else has no unique sharing (the sets below would pick one silently).
+    if not (np.isfinite(C).all() and np.allclose(C, C.transpose(0, 2, 1), rtol=1e-12, atol=0.0)):
+        raise GeometryError("load sharing: a tooth's contact compliance is not finite and symmetric")
+    try:
+        np.linalg.cholesky(C)
+    except np.linalg.LinAlgError:
+        raise GeometryError("load sharing: a tooth's contact compliance is not positive definite") from None
     diag = np.diagonal(C, axis1=1, axis2=2)
     for k, on in enumerate(sets):
         on, off = list(on), [i for i in range(c) if i not in on]
