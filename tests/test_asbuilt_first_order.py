@@ -261,12 +261,13 @@ def test_the_offset_check_compares_the_same_teeth(drive, monkeypatch):
     line = _offset_check_line({"offset_model_check": {
         "te_arcsec": chk["te_rad"] * arcsec, "tooth_arcsec": chk["tooth_rad"] * arcsec, "jammed_teeth": 2,
         "compared_teeth": n, "jammed_first": 2, "te_jammed_arcsec": chk["te_jammed_rad"] * arcsec,
-        "checks_without_exact_closing": 0, "psi_deg": chk["psi_deg"], "reliable": True}})
+        "checks_without_exact_closing": 0, "psi_deg": chk["psi_deg"], "bound_arcsec": 0.5, "reliable": True}})
     assert f"over the {n} tooth closings both find" in line and "at 2 of the checks such a tooth" in line
     # Unreliable by the dropped tooth alone (0.01 arcsec like for like, 3 of the 0.5 arcsec floor): the
     # summary names that cause, not the other.
     check = {"te_arcsec": 0.01, "tooth_arcsec": 0.01, "jammed_teeth": 1, "compared_teeth": n, "jammed_first": 1,
-             "te_jammed_arcsec": 3.0, "checks_without_exact_closing": 0, "psi_deg": chk["psi_deg"], "reliable": False}
+             "te_jammed_arcsec": 3.0, "checks_without_exact_closing": 0, "psi_deg": chk["psi_deg"], "bound_arcsec": 0.5,
+             "reliable": False}
     line = _offset_check_line({"offset_model_check": check, "transmission_error_pp_arcsec": 1.0,
                                "transmission_error_reverse_pp_arcsec": 1.0})
     assert "UNRELIABLE" in line and "teeth only it closes move its TE that far" in line
@@ -344,7 +345,7 @@ def test_the_offset_check_solves_where_the_te_peaks():
     at the major axis close first and the offset moves their contact to another FS point. With each
     flank's candidate contacts (asbuilt/offsets.py) the check finds 0.193, under a tenth of the p-p."""
     from pathlib import Path
-    from strainwave.asbuilt.analysis import OFFSET_MODEL_SHARE
+    from strainwave.asbuilt.exact import OFFSET_MODEL_SHARE
     from strainwave.asbuilt.turn import check_offsets, check_rows
     from strainwave.design.files import load_design
     d = load_design(Path(__file__).resolve().parents[1] / "examples" / "paper-90-as-built.toml")

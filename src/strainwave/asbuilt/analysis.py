@@ -14,8 +14,7 @@ import numpy as np
 from strainwave.asbuilt import OFFSET_MODES
 from strainwave.asbuilt.coning import relief_per_face, section_positions
 from strainwave.asbuilt.contacts import table_contacts
-from strainwave.asbuilt.exact import (OFFSET_MODEL_FLOOR_ARCSEC, OFFSET_MODEL_SHARE, exact_turn,  # noqa: F401 (cli)
-                                      offset_figures, sampled_te_figures)
+from strainwave.asbuilt.exact import ARCSEC, exact_turn, offset_figures, sampled_te_figures
 from strainwave.asbuilt.extremes import JUMP_RAD, extremes
 from strainwave.asbuilt.load import compliance_matrix, dolan_broghamer_applies, hertz, root_stress, share_steps
 from strainwave.asbuilt.modify import Pair, major_axis_clearances, modified_pair
@@ -26,7 +25,6 @@ from strainwave.design.pipeline import evaluate, motion_of
 from strainwave.geometry.tooth_measures import pitch_pressure_angle, root_corner_angle, root_round_radius
 from strainwave.meshing.quarter_wave import meshing
 
-ARCSEC = math.degrees(1.0) * 3600.0
 #: Flank clearance (mm) at the ideal position beyond which a tooth position is not solved ("open"),
 #: while some position is within half of it (else all are solved: asbuilt.turn._screened).
 SCREEN_MM = 0.03

@@ -17,15 +17,13 @@ tip jammed radially in the CS root) closes nothing (``jammed``). The closings ar
 from __future__ import annotations
 
 import math
-from dataclasses import replace
 
 import numpy as np
 
 from strainwave.asbuilt.levers import contact_rates
 from strainwave.asbuilt.extremes import JUMP_RAD
 from strainwave.asbuilt.pose import cs_offset, ideal_output
-from strainwave.asbuilt.turn import RADIAL_LEVER_FRACTION, Turn, check_offsets, torque_closing_angles
-from strainwave.errors import GeometryError
+from strainwave.asbuilt.turn import RADIAL_LEVER_FRACTION, Turn, check_offsets, torque_closing_angles, turn_of
 
 ARCSEC = math.degrees(1.0) * 3600.0
 #: The first-order offset model (runout, misalignment) is reliable where its TE differs from exact
@@ -72,18 +70,8 @@ def exact_turn(gear, drive, errors, turn: Turn, chunk: int = 16) -> tuple[Turn, 
                                            turn.lever_minus[k])
     jammed = int(np.count_nonzero(np.isfinite(turn.plus) & ~np.isfinite(plus))
                  + np.count_nonzero(np.isfinite(turn.minus) & ~np.isfinite(minus)))
-    for side, closures in (("drive", plus), ("reverse", minus)):
-        shut = np.isfinite(closures).any(axis=1)
-        if not shut.all():
-            raise GeometryError(f"no tooth closes on its {side} flank at wave-generator angle "
-                                f"{math.degrees(turn.psi[np.argmin(shut)]):.2f} deg in the exact solves with the "
-                                f"ring offsets: the drive as built has no {side} side to measure")
-    drive_te, reverse_te = np.nanmin(plus, axis=1), np.nanmax(minus, axis=1)
-    c = turn.engaged_clearance
-    exact = replace(turn, plus=plus, minus=minus, lever_plus=lever_p, lever_minus=lever_m, drive=drive_te,
-                    reverse=reverse_te,
-                    engaged_plus=np.sum((plus - drive_te[:, None]) * lever_p <= c, axis=1),
-                    engaged_minus=np.sum((reverse_te[:, None] - minus) * lever_m <= c, axis=1))
+    exact = turn_of(turn.psi, plus, minus, lever_p, lever_m, turn.engaged_clearance, turn.table,
+                    "in the exact solves with the ring offsets")
     return exact, jammed
 
 
@@ -129,6 +117,7 @@ def offset_figures(gear, design, turn: Turn, figures: dict, jammed: int | None) 
                                      "jammed_teeth": chk["jammed_teeth"], "compared_teeth": chk["compared_teeth"],
                                      "jammed_first": chk["jammed_first"], "te_jammed_arcsec": te_jammed,
                                      "checks_without_exact_closing": chk["unmatched"], "psi_deg": chk["psi_deg"],
+                                     "bound_arcsec": bound,
                                      "reliable": (te is not None and te <= bound and te_jammed <= bound
                                                   and chk["unmatched"] == 0)}
     # The FS tip against the CS root at both ends of the major axis, the ring offset along it.

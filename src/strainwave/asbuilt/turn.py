@@ -300,13 +300,21 @@ def solve_turn(gear: Gear, drive, errors, table: Table, steps: int, engaged_clea
         d = cs_offset(errors, psi)[:, None, :]
         plus, lever_p = offset_closings(table.contacts_plus[index], turn, d, False)
         minus, lever_m = offset_closings(table.contacts_minus[index], turn, d, True)
+    return turn_of(psi, plus, minus, lever_p, lever_m, engaged_clearance, table,
+                   f"within an output turn of {SEARCH_LIMIT:g} rad")
+
+
+def turn_of(psi, plus, minus, lever_p, lever_m, engaged_clearance: float, table: Table, solved: str) -> Turn:
+    """The :class:`Turn` of the closings (K, Z_R) of both flanks at generator angles ``psi``: TE+ the first
+    to close, TE- the last to open, the teeth engaged within ``engaged_clearance``. GeometryError where
+    a step has no tooth closing on a flank (``solved`` says how the closings were sought)."""
     for side, closures in (("drive", plus), ("reverse", minus)):
         shut = np.isfinite(closures).any(axis=1)
         if not shut.all():
             # No first pair to close: no transmission error or dead band to measure (and no warning).
             raise GeometryError(f"no tooth closes on its {side} flank at wave-generator angle "
-                                f"{math.degrees(psi[np.argmin(shut)]):.2f} deg within an output turn of "
-                                f"{SEARCH_LIMIT:g} rad: the drive as built has no {side} side to measure")
+                                f"{math.degrees(psi[np.argmin(shut)]):.2f} deg {solved}: the drive as built "
+                                f"has no {side} side to measure")
     drive_te = np.nanmin(plus, axis=1)
     reverse_te = np.nanmax(minus, axis=1)
     eng_p = np.sum((plus - drive_te[:, None]) * lever_p <= engaged_clearance, axis=1)

@@ -68,9 +68,8 @@ def _offset_check_line(f: dict) -> str:
         line += (f"; at {c['jammed_first']} of the checks such a tooth is the model's first to close, which moves "
                  f"its TE by up to {fixed(c['te_jammed_arcsec'])}")
     if not c["reliable"]:
-        from strainwave.asbuilt.analysis import OFFSET_MODEL_FLOOR_ARCSEC, OFFSET_MODEL_SHARE
-        pp = max(f["transmission_error_pp_arcsec"], f["transmission_error_reverse_pp_arcsec"])
-        bound = max(OFFSET_MODEL_SHARE * pp, OFFSET_MODEL_FLOOR_ARCSEC)
+        from strainwave.asbuilt.exact import OFFSET_MODEL_SHARE
+        bound = c["bound_arcsec"]
         why = [w for w, v in (("its TE is that far from the exact solves", c["te_arcsec"]),
                               ("teeth only it closes move its TE that far", c["te_jammed_arcsec"])) if v > bound]
         if c["checks_without_exact_closing"]:
