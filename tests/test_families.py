@@ -292,7 +292,7 @@ def test_compare_marks_no_best_within_the_figures_accuracy():
     from strainwave.outputs.compare import table
 
     def ev(**figures):
-        return SimpleNamespace(figures={"contact_intervals_deg": [], **figures}, checks=[],
+        return SimpleNamespace(figures={"contact_intervals_deg": [], **figures}, checks=[], passed=True,
                                design=SimpleNamespace(drive=SimpleNamespace(mating_spline="CS")))
 
     def best(label, *evs):

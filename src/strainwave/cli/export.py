@@ -17,6 +17,7 @@ from strainwave.outputs.export_rules import (DEFAULT_LEAD_ANGLE_DEG, DEFAULT_SPA
                                              MAX_LEAD_ANGLE_DEG, MAX_PITCHES, MIN_CHORD_TOLERANCE, MIN_SPACING,
                                              RACK_PARTS, TEETH, check_export_options, check_splines, check_suffix,
                                              require_rack)
+from strainwave.outputs.spline_names import DYNAMIC
 
 def register(subparsers) -> None:
     """Add ``export`` to the ``strainwave`` parser."""
@@ -70,7 +71,7 @@ def file_stem(part: str, spline: str) -> str:
     """The file name (without suffix) of ``part`` in an export folder, ``spline`` the design's mating
     spline (Drive.mating_spline): a pancake's DS and its cutter (``--spline dynamic``) are ``ds`` and
     ``ds-cutter``, so that they sit beside the CS's files instead of taking their names."""
-    if spline == "DS" and part in ("cs", "cutter"):
+    if spline == DYNAMIC.abbreviation and part in ("cs", "cutter"):
         return "ds" if part == "cs" else "ds-cutter"
     return part
 

@@ -87,7 +87,7 @@ def _checks_passed(ev) -> tuple[bool, str]:
     applicable = [c for c in ev.checks if c.applicable]
     passed = sum(bool(c.passed) for c in applicable)
     na = len(ev.checks) - len(applicable)
-    return all(c.passed for c in ev.checks), f"{passed} of {len(applicable)}" + (f" ({na} n/a)" if na else "")
+    return ev.passed, f"{passed} of {len(applicable)}" + (f" ({na} n/a)" if na else "")
 
 
 def table(evs) -> list[dict]:

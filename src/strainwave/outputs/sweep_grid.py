@@ -102,6 +102,12 @@ def line_of(data: SweepData, a: str) -> tuple[np.ndarray, np.ndarray]:
     return xs, design
 
 
+def on_line(values: np.ndarray, design: np.ndarray, fill=np.nan) -> np.ndarray:
+    """A per-design array at the line's values (:func:`line_of`), ``fill``
+    where no design has been evaluated."""
+    return np.where(design >= 0, values[np.maximum(design, 0)], fill)
+
+
 def _full_grid(data: SweepData, key: str) -> tuple[np.ndarray, bool]:
     """The spec's grid of ``key`` where every design lies on it (and True), else the values the designs
     have (and False)."""

@@ -17,17 +17,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from strainwave.outputs.sweep_grid import CLIFF_FACTOR, CLIFF_FIGURES, SweepData, cell_edges, cliffs, line_of
+from strainwave.outputs.sweep_grid import CLIFF_FACTOR, CLIFF_FIGURES, SweepData, cell_edges, cliffs, line_of, on_line
 from strainwave.outputs.sweep_style import (BOUNDARY_COLOUR, amount, figure, is_flat, outcome_cells, shown,
                                             symlog_axis)
 
 PASS_COLOUR, FAIL_COLOUR = "#2a9d3a", "#c0392b"
-
-
-def _on_line(values: np.ndarray, design: np.ndarray, fill=np.nan) -> np.ndarray:
-    """A per-design array at the line's values (:func:`~strainwave.outputs.sweep_grid.line_of`), ``fill``
-    where no design has been evaluated."""
-    return np.where(design >= 0, values[np.maximum(design, 0)], fill)
 
 
 def _between(x: np.ndarray, flips: np.ndarray) -> np.ndarray:
@@ -44,7 +38,7 @@ def feasible_line(data: SweepData, a: str, label: str) -> tuple[object, int]:
     x, design = line_of(data, a)
     n_cliffs = 0
     for key, colour in zip(CLIFF_FIGURES, ("black", "#7b3294")):
-        values = _on_line(np.where(data.ok, data.figures[key], np.nan), design)
+        values = on_line(np.where(data.ok, data.figures[key], np.nan), design)
         top.plot(x, values, ".-", color=colour, lw=1, ms=4, label=key.replace("_", " "))
         jumps = cliffs(values[:, None])[0][:, 0] if x.size > 1 else np.zeros(0, bool)
         n_cliffs += int(jumps.sum())
@@ -54,7 +48,7 @@ def feasible_line(data: SweepData, a: str, label: str) -> tuple[object, int]:
     top.legend(fontsize=7, title=f"dashed: a cliff (a step > {CLIFF_FACTOR:g}x the steps beside it)",
                title_fontsize=7)
     outcome, labels, colours, present = outcome_cells(data, np.arange(data.n), np.zeros(data.n, int), (data.n, 1))
-    outcome = _on_line(outcome[:, 0], design)
+    outcome = on_line(outcome[:, 0], design)
     edges = cell_edges(x) if x.size > 1 else np.array([x[0] - 0.5, x[0] + 0.5])
     strip.pcolormesh(edges, [0, 1], np.ma.masked_invalid(outcome[None, :]), shading="flat",
                      cmap=ListedColormap(colours), vmin=-0.5, vmax=len(colours) - 0.5, rasterized=True)
@@ -81,14 +75,14 @@ def check_lines(data: SweepData, a: str, label: str):
     rows = -(-len(data.checks) // cols)
     fig = figure(4.4 * cols, 3.0 * rows)
     x, design = line_of(data, a)
-    ok = _on_line(data.ok, design, False)
+    ok = on_line(data.ok, design, False)
     for n, c in enumerate(data.checks):
         ax = fig.add_subplot(rows, cols, n + 1)
         unit = data.check_unit[c]
-        passed = _on_line(data.check_pass[c], design, False)
+        passed = on_line(data.check_pass[c], design, False)
         margin = data.check_margin.get(c)
         has_margin = margin is not None and np.isfinite(margin).any()
-        own = _on_line(margin if has_margin else data.check_value[c], design)
+        own = on_line(margin if has_margin else data.check_value[c], design)
         if not np.isfinite(own[ok]).any():          # a yes/no check: its verdict is the curve
             own, unit = passed.astype(float), ""
         y, unit_shown = shown(np.where(ok, own, np.nan), unit)

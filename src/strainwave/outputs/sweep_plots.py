@@ -42,7 +42,7 @@ import numpy as np
 from strainwave.outputs.paths import check_writable
 from strainwave.outputs.sweep_grid import (CLIFF_FACTOR, CLIFF_FIGURES, SweepData, cell_edges, cells, cliffs,
                                            edge_segments, feasible_stretches, grid_of, line_of,
-                                           verdict_flips)
+                                           on_line, verdict_flips)
 from strainwave.outputs.sweep_style import (BOUNDARY_COLOUR, amount, colour_bar, colour_scale, figure, is_flat,
                                             outcome_cells, shown)
 
@@ -306,8 +306,7 @@ def _one_input(data: SweepData, a: str, label: str, unit: str) -> tuple[list, li
     from strainwave.outputs.sweep_lines import check_lines, feasible_line
     feas, n_cliffs = feasible_line(data, a, label)
     x, design = line_of(data, a)
-    at = np.maximum(design, 0)
-    runs = feasible_stretches(((design >= 0) & data.ok[at] & data.passed[at])[None, :], x,
+    runs = feasible_stretches(on_line(data.ok & data.passed, design, False)[None, :], x,
                               evaluated=(design >= 0)[None, :])
     summary = f"Along {a}: {band_summary(runs, a, unit)}"
     return [(f"feasible_{_slug(a)}", feas, f"Meshing area and contact share over {a} ({n_cliffs} cliffs, dashed), "
