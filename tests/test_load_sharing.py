@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 from strainwave.asbuilt.analysis import _gear, analyse
-from strainwave.asbuilt.contacts import position_contacts
+from strainwave.asbuilt.contacts import table_contacts
 from strainwave.asbuilt.pose import tooth_state
 from strainwave.asbuilt.solver import contact_neighbourhood, flank_clearance
 from strainwave.design.files import load_design
@@ -119,7 +119,7 @@ def test_tooth_loads_balance_the_torque_about_the_cs_axis(s_tooth, cam_um):
     if loaded.size:
         entries = np.mod(steps * loaded, steps * d.flexspline_teeth // 2)
         gear = _gear(design, result.pair, design.drive.max_radial_deformation + design.errors.cam_amplitude)
-        seconds = [position_contacts(result.pair, gear, result.turn.table, int(m))[1] for m in entries]
+        seconds = [table_contacts(result.pair, gear, result.turn.table, [int(m)])[0][1] for m in entries]
         at = np.array([np.argmin(np.hypot(*(result.pair.samples.points - c.point).T)) for c in seconds])
         moment += float(np.dot(second[loaded], _moment_arms(design, result, entries, at, np.array([c.delta for c in seconds]))))
     T = result.load["torque_nm"] * 1e3
@@ -129,12 +129,14 @@ def test_tooth_loads_balance_the_torque_about_the_cs_axis(s_tooth, cam_um):
 def test_the_peak_tooths_torque_share_is_named_as_such(s_tooth):
     """The figure that read "tangential 1060.22 N" beside a 969.98 N normal load is the peak tooth's
     share of the torque over r_G: f L / r_G, named so, with the share itself in N m."""
-    design, result = s_tooth[-2.0]
+    _, result = s_tooth[-2.0]
     ld = result.load
     assert "peak_tangential_load_n" not in ld
-    r = design.drive.cs_pitch_radius
-    assert ld["peak_tooth_force_at_cs_pitch_circle_n"] == pytest.approx(ld["peak_tooth_torque_nm"] * 1e3 / r, rel=1e-12)
-    # The tooth shares f_j L_j add up to the output torque T (load.share): one tooth carries at most T.
+    # f L / r_G with every lever below r_G: below the normal load f (226.48 N of 235.28 N; the misread
+    # lever of 51.6 mm/rad made it 1060.22 N of 969.98 N).
+    assert ld["peak_tooth_force_at_cs_pitch_circle_n"] < ld["peak_tooth_load_n"]
+    assert ld["peak_tooth_force_at_cs_pitch_circle_n"] == pytest.approx(226.48, rel=2e-3)
+    # The tooth shares f_j L_j add up to the output torque T (load.share_steps): one tooth carries at most T.
     assert 0 < ld["peak_tooth_torque_nm"] <= ld["torque_nm"]
 
 
@@ -198,12 +200,12 @@ def test_the_cs_tip_corner_on_the_fs_flank_is_an_edge_without_hertz_stress(s_too
     assert "contact_stress_mpa" not in ld
     assert "edge (CS tip corner)" in ld["contact_stress_note"]
     assert ld["peak_tooth_load_n"] == pytest.approx(235.08, rel=2e-3)
-    assert ld["smooth_contact_stress_mpa"] < ld["peak_tooth_load_n"] and ld["smooth_load_n"] < 10
+    assert ld["smooth_load_n"] < 10 and ld["smooth_contact_stress_mpa"] == pytest.approx(117.51, rel=2e-3)
 
 
 @pytest.mark.parametrize("cam_um, two_point_teeth", [(0.0, 14), (-2.0, 0)])
 def test_the_contact_shares_add_up_to_the_torque(s_tooth, cam_um, two_point_teeth):
-    """sum f L = T over every loaded contact, first and second (load.share solves it exactly)."""
+    """sum f L = T over every loaded contact, first and second (load.share_steps solves it exactly)."""
     design, result = s_tooth[cam_um]
     d, t = design.drive, result.turn.table
     first, second = (np.asarray(f) for f in result.load["contact_forces_at_psi0_n"])
@@ -211,7 +213,8 @@ def test_the_contact_shares_add_up_to_the_torque(s_tooth, cam_um, two_point_teet
     gear = _gear(design, result.pair, d.max_radial_deformation + design.errors.cam_amplitude)
     torque = float(np.dot(first, np.nan_to_num(result.turn.lever_plus[0])))
     for j in np.nonzero(second > 0)[0]:
-        torque += second[j] * position_contacts(result.pair, gear, t, int(np.mod(steps * j, steps * d.flexspline_teeth // 2)))[1].lever
+        m = int(np.mod(steps * j, steps * d.flexspline_teeth // 2))
+        torque += second[j] * table_contacts(result.pair, gear, t, [m])[0][1].lever
     assert torque == pytest.approx(result.load["torque_nm"] * 1e3, rel=1e-9)
     # Without the cam error 14 teeth touch at two points at psi 0 (the S-tooth's FS tip and the CS tip
     # corner low on the FS flank, 1.4e6 N/mm against 5.5e4), with it none there (at most 2 over the turn).

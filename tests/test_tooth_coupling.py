@@ -1,5 +1,5 @@
 """A tooth's two contacts coupled through its cantilever and rim (asbuilt.load.compliance_matrix) and
-the load sharing over such teeth (asbuilt.load.share_teeth), against closed forms and a brute-force
+the load sharing over such teeth (asbuilt.load.share_steps), against closed forms and a brute-force
 solve; on the as-built example against the uncoupled springs they replace."""
 
 import math
@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from strainwave.asbuilt.load import compliance_matrix, contact_compliance, share_teeth
-from uncoupled import share
+from strainwave.asbuilt.load import compliance_matrix, contact_compliance
+from uncoupled import share, share_teeth
 
 E, NU, B, P, S_R = 206000.0, 0.3, 10.0, 1.131, 2.865
 E1B = E / (1 - NU**2) * B

@@ -238,9 +238,10 @@ def _load(design, pair, gear, turn: Turn, torque_nm: float, fs) -> dict:
     tooth = forces.sum(axis=1)
     loaded = forces > 0
     k_loaded = sp["stiffness"][index][..., :2].transpose(0, 2, 1)[loaded]
-    C, both = sp["compliance"][index][loaded.all(axis=1)], loaded.all(axis=1)
+    both = loaded.all(axis=1)
+    C = compliance[both]
     coupling = C[:, 0, 1] / np.sqrt(C[:, 0, 0] * C[:, 1, 1])
-    lever_mean = float(np.mean(np.array(levers).transpose(0, 2, 1)[loaded]))
+    lever_mean = float(np.mean(levers.transpose(0, 2, 1)[loaded]))
     r = d.cs_pitch_radius
     # The peak-loaded tooth over the turn, its table position and its most loaded contact.
     row, j = np.unravel_index(int(np.argmax(tooth)), tooth.shape)
@@ -248,7 +249,7 @@ def _load(design, pair, gear, turn: Turn, torque_nm: float, fs) -> dict:
     slot = int(np.argmax(forces[row, :, j]))
     contacts = sp["contacts"][m]
     peak = contacts[slot]
-    torque_share = float(np.dot(forces[row, :, j], np.nan_to_num(levers[row][j])))
+    torque_share = float(np.dot(forces[row, :, j], np.nan_to_num(levers[row, j])))
     third = np.nan_to_num(overlap, nan=-np.inf) > 0
     out.update({
         "tooth_stiffness_source": source,

@@ -23,7 +23,7 @@ The normal of contact is the FS outline's, and at the FS tip corner (where the F
 wall's, taken as the gradient of the corner's clearance (CS frame) turned into the tooth frame.
 
 :func:`table_contacts` locates the contacts of all the table's positions at once (the solver's
-functions take arrays of positions); :func:`position_contacts` is one position's.
+functions take arrays of positions).
 """
 
 from __future__ import annotations
@@ -186,8 +186,3 @@ def table_contacts(pair, gear, table, ms, min_lever: float = 0.0) -> list[tuple[
     at2 = np.array([c.point if c is not None else (np.nan, np.nan) for c in seconds])
     thirds = _next_contacts(pair, gear, table, ms, g, [at, at2], min_lever)
     return list(zip(first, seconds, thirds))
-
-
-def position_contacts(pair, gear, table, m: int, min_lever: float = 0.0) -> tuple[Contact, Contact | None, Contact | None]:
-    """The first, second and third contacts of table position ``m`` (:func:`table_contacts`)."""
-    return table_contacts(pair, gear, table, [m], min_lever)[0]

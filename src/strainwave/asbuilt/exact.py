@@ -22,8 +22,8 @@ import numpy as np
 
 from strainwave.asbuilt.levers import contact_rates
 from strainwave.asbuilt.extremes import JUMP_RAD
-from strainwave.asbuilt.pose import cs_offset, ideal_output
-from strainwave.asbuilt.turn import RADIAL_LEVER_FRACTION, Turn, check_offsets, torque_closing_angles, turn_of
+from strainwave.asbuilt.pose import cs_offset
+from strainwave.asbuilt.turn import POLISH_WINDOW, Turn, check_offsets, exact_closings, turn_of
 
 ARCSEC = math.degrees(1.0) * 3600.0
 #: The first-order offset model (runout, misalignment) is reliable where its TE differs from exact
@@ -33,26 +33,20 @@ ARCSEC = math.degrees(1.0) * 3600.0
 #: (docs/asbuilt.md).
 OFFSET_MODEL_SHARE = 0.1
 OFFSET_MODEL_FLOOR_ARCSEC = 0.5
-#: Samples each side of the exact closing's closest sample where its contact (and lever) is located.
-LEVER_WINDOW = 3
 
 
 def exact_flank(gear, drive, psi, offset, mirror: bool, model, lever):
     """One flank's exact closings (rad, signed as ``model``) and levers at generator angles ``psi``
     (n,) with the ring offsets ``offset`` (n, 2), for the teeth whose model closings ``model`` (n,
-    Z_R) are finite (the model's levers ``lever`` as the search's slopes); NaN elsewhere and where the
-    exact solve finds no closing."""
-    zr = drive.flexspline_teeth
-    min_lever = RADIAL_LEVER_FRACTION * drive.cs_pitch_radius
-    rows, teeth = np.nonzero(np.isfinite(model))
-    body = 2 * math.pi * teeth / zr + ideal_output(psi[rows], drive)
-    sign = -1.0 if mirror else 1.0
-    at = (gear, body, psi[rows], offset[rows], mirror)
-    delta, closest, carrying, _ = torque_closing_angles(*at, sign * model[rows, teeth], lever[rows, teeth], min_lever)
-    window = np.clip(closest[:, None] + np.arange(-LEVER_WINDOW, LEVER_WINDOW + 1), 0, len(gear.pair.samples.points) - 1)
-    rate = contact_rates(*at, delta, window, carrying=carrying)[0]
-    closing, levers = np.full(model.shape, np.nan), np.full(model.shape, np.nan)
-    closing[rows, teeth], levers[rows, teeth] = sign * delta, rate
+    Z_R) are finite (:func:`~strainwave.asbuilt.turn.exact_closings`, the check's own solve); NaN
+    elsewhere and where the exact solve finds no closing."""
+    closing, solve = exact_closings(gear, drive, psi, offset, mirror, model, lever)
+    at, delta, closest, carrying, rows, teeth = solve
+    # The contact (and its lever) located as the table's: around the closest sample, POLISH_WINDOW each side.
+    last = len(gear.pair.samples.points) - 1
+    window = np.clip(closest[:, None] + np.arange(-POLISH_WINDOW, POLISH_WINDOW + 1), 0, last)
+    levers = np.full(model.shape, np.nan)
+    levers[rows, teeth] = contact_rates(*at, delta, window, carrying=carrying)[0]
     return closing, levers
 
 

@@ -7,10 +7,10 @@ f_j (one or two) obey the complementarity of a tooth with the compliance matrix 
 f_j >= 0, C_j f_j >= u_j, f_ji (C_j f_j - u_j)_i = 0 (the loaded contacts close, the others stay open),
 and T = sum_j L_j . f_j. C_j is symmetric positive definite, so each tooth's forces are unique and
 piecewise linear in Delta (one linear piece per set of loaded contacts), and T(Delta) is piecewise
-linear and increasing: :func:`share_teeth` collects the ends of every tooth's pieces and solves
-T(Delta) = T exactly on the piece that holds it. The mesh's torsional stiffness is dT/dDelta =
+linear and increasing: :func:`share_steps` collects the ends of every tooth's pieces and solves
+T(Delta) = T exactly on the piece that holds it, at every generator step at once. The mesh's torsional stiffness is dT/dDelta =
 sum_j L_A^T C_AA^-1 L_A over each tooth's loaded contacts A. With one contact per tooth, k_j = 1 / C_j,
-f_j = k_j max(0, L_j (Delta - delta_j)) and dT/dDelta = sum k_j L_j^2 (:func:`share`); with
+f_j = k_j max(0, L_j (Delta - delta_j)) and dT/dDelta = sum k_j L_j^2; with
 k_j = k0 max(0, cos 2 theta_j), L = R cos(alpha) and no clearance this is the twin's model:
 K = R^2 cos^2(alpha) k0 sum max(0, cos 2 theta) and f_peak = T / (L sum cos 2 theta), whose continuous
 limit is the uniform estimate of the normal load pi T / (z L) = pi T / (R z cos alpha), pi T / (R z)
@@ -71,7 +71,6 @@ Contact: Hertz line contact p_max = sqrt(w E* / (pi R_x)), w = f / b, E* = E / (
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -79,21 +78,6 @@ from strainwave.errors import ConvergenceError, GeometryError
 
 _DOLAN = ((math.radians(14.5), 0.22, 0.20, 0.40), (math.radians(20.0), 0.18, 0.15, 0.45),
           (math.radians(25.0), 0.14, 0.11, 0.50))
-
-
-@dataclass(frozen=True)
-class Sharing:
-    turn: float                 #: Delta (rad), the output's turn past the ideal position under T
-    force: np.ndarray           #: normal force on each contact (N), (n,) or (n, c) as given
-    stiffness: float            #: dT/dDelta (N mm / rad)
-
-    @property
-    def loaded(self) -> int:
-        return int(np.count_nonzero(self.force > 0))
-
-    @property
-    def peak(self) -> float:
-        return float(np.max(self.force)) if self.force.size else 0.0
 
 
 def _active_sets(count: int) -> list[tuple[int, ...]]:
@@ -206,13 +190,6 @@ def share_steps(delta, lever, compliance, torque_nmm: float) -> tuple[np.ndarray
         worst = int(np.argmax(np.abs(total - torque_nmm)))
         raise ConvergenceError(f"load sharing carries {total[worst]:.9g} N mm of {torque_nmm:.9g}")
     return turn, force, slope
-
-
-def share_teeth(delta, lever, compliance, torque_nmm: float) -> Sharing:
-    """:func:`share_steps` at one generator step: delta, lever (n, c), compliance (n, c, c)."""
-    turn, force, slope = share_steps(np.asarray(delta, float)[None], np.asarray(lever, float)[None],
-                                     np.asarray(compliance, float)[None], torque_nmm)
-    return Sharing(float(turn[0]), force[0], float(slope[0]))
 
 
 def _section(points, y_max):

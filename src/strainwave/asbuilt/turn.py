@@ -341,6 +341,23 @@ def check_rows(turn: Turn, count: int) -> np.ndarray:
     return np.unique(np.concatenate([even, extreme]))
 
 
+def exact_closings(gear: Gear, drive, psi, offset, mirror: bool, model, lever):
+    """One flank's closings solved exactly with the ring offsets ``offset`` (n, 2) at generator angles
+    ``psi`` (n,), from the model's closings ``model`` (n, Z_R; the teeth where it is finite) with its
+    levers ``lever`` as the search's slopes (:func:`torque_closing_angles`): the closings (n, Z_R),
+    signed as ``model``, NaN elsewhere and where the exact solve finds no torque-carrying closing; and
+    the solve (its pose arguments, closings, closest and carrying samples) for the contact's rates."""
+    rows, teeth = np.nonzero(np.isfinite(model))
+    body = 2 * math.pi * teeth / drive.flexspline_teeth + ideal_output(psi[rows], drive)
+    sign = -1.0 if mirror else 1.0
+    at = (gear, body, psi[rows], offset[rows], mirror)
+    delta, closest, carrying, _ = torque_closing_angles(*at, sign * model[rows, teeth], lever[rows, teeth],
+                                                        RADIAL_LEVER_FRACTION * drive.cs_pitch_radius)
+    closing = np.full(np.shape(model), np.nan)
+    closing[rows, teeth] = sign * delta
+    return closing, (at, delta, closest, carrying, rows, teeth)
+
+
 def check_offsets(gear: Gear, drive, errors, turn: Turn, count: int = 3) -> dict:
     """The first-order offset model against exact closing solves at the steps :func:`check_rows` picks
     (``count`` evenly spread and those of the TE extremes).
@@ -357,22 +374,16 @@ def check_offsets(gear: Gear, drive, errors, turn: Turn, count: int = 3) -> dict
     solve drops. Where no tooth closes in the exact solves at all there is nothing to compare, and the
     differences are None (not measured), never a NaN or a zero.
     """
-    zr = drive.flexspline_teeth
-    min_lever = RADIAL_LEVER_FRACTION * drive.cs_pitch_radius
     rows = check_rows(turn, count)
-    j = np.arange(zr)
     worst_te, worst_tooth, jammed, compared, jammed_first, te_jammed, unmatched = None, None, 0, 0, 0, 0.0, 0
     for row in rows:
-        psi = turn.psi[row]
-        body = 2 * math.pi * j / zr + ideal_output(psi, drive)
-        offset = np.broadcast_to(cs_offset(errors, np.array([psi])), (zr, 2))
+        psi = turn.psi[row:row + 1]
+        offset = cs_offset(errors, psi)
         for mirror, model, lever in ((False, turn.plus[row], turn.lever_plus[row]),
                                      (True, turn.minus[row], turn.lever_minus[row])):
             sel = np.nonzero(np.isfinite(model))[0]
-            sign = -1.0 if mirror else 1.0
-            exact = torque_closing_angles(gear, body[sel], np.full(sel.size, psi), offset[sel], mirror,
-                                          sign * model[sel], lever[sel], min_lever)[0]
-            exact, model = sign * exact, model[sel]
+            exact = exact_closings(gear, drive, psi, offset, mirror, model[None], lever[None])[0][0, sel]
+            model = model[sel]
             ok = np.isfinite(exact)
             jammed += int(np.count_nonzero(~ok))
             if not ok.any():
