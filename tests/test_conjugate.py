@@ -30,3 +30,5 @@ def test_taylor_coefficients_equal_the_values_and_derivatives():
                              h.c[3, np.clip(np.searchsorted(h.x, p, side="right") - 1, 0, h.x.size - 2)]])
         np.testing.assert_array_equal(h.taylor(p), expected)
         np.testing.assert_array_equal(hs.taylor(p, np.full(p.size, g)), expected)
+        # value_slope (the clearance's hot loop) is taylor's first two rows, bit for bit.
+        np.testing.assert_array_equal(np.stack(h.value_slope(p)), expected[:2])

@@ -85,28 +85,31 @@ class Hermite:
     def __call__(self, t, derivative: int = 0):
         if isinstance(t, float) and t == t:
             return self._scalar(t, derivative)
+        # Inlined (not _locate): the pipeline calls this a few thousand times an evaluation.
         t = np.asarray(t, dtype=float)
         if self._rows is None:
             self._prepare()
         k = self._inner.searchsorted(t, side="right")
         return _cubic(self._rows, k, t - self.x.take(k), derivative)
 
+    def _locate(self, p) -> tuple[np.ndarray, np.ndarray]:
+        """Each p's piece and its offset into it (one search)."""
+        p = np.asarray(p, dtype=float)
+        if self._rows is None:
+            self._prepare()
+        k = self._inner.searchsorted(p, side="right")
+        return k, p - self.x.take(k)
+
     def taylor(self, p) -> np.ndarray:
         """(4, n) coefficients of the cubic about each p: y, y', y''/2 there and the piece's c3 (the
         piece starting at or after p), one search for all four (the values of ``h(p)``, ``h(p, 1)``...)."""
-        p = np.asarray(p, dtype=float)
-        if self._rows is None:
-            self._prepare()
-        k = self._inner.searchsorted(p, side="right")
-        return _taylor(self._rows, k, p - self.x.take(k))
+        k, dt = self._locate(p)
+        return _taylor(self._rows, k, dt)
 
     def value_slope(self, p) -> tuple[np.ndarray, np.ndarray]:
         """(y, y') at each p, one search for both: :meth:`taylor`'s first two rows, bit for bit."""
-        p = np.asarray(p, dtype=float)
-        if self._rows is None:
-            self._prepare()
-        k = self._inner.searchsorted(p, side="right")
-        return _value_slope(self._rows, k, p - self.x.take(k))
+        k, dt = self._locate(p)
+        return _value_slope(self._rows, k, dt)
 
 
 def _value_slope(rows, k, dt) -> tuple[np.ndarray, np.ndarray]:
