@@ -155,3 +155,28 @@ def test_offsets_exact_on_the_command_line_records_its_mode(tmp_path, monkeypatc
     plain = analyse(replace(d, errors=replace(d.errors, cs_runout=0.0)), torque_nm=0.0, sections=1, steps=1,
                     offsets="exact").figures
     assert plain["offsets_mode"] is None and calls == [262]
+
+
+def test_offsets_exact_sections_report_their_own_closings_not_found(monkeypatch, capsys):
+    """--offsets exact over three face-width sections: each section's exact solve reports how many of
+    its model's closings it did not find (the stand-in: 1 for the main section, solved first, then 2
+    and 3), in the JSON rows and in the sections table; run_turn stays first order."""
+    import strainwave.asbuilt.analysis as analysis
+    from strainwave.cli.analyse import section_lines
+    calls = []
+
+    def stand_in(gear, drive, errors, turn):
+        calls.append(turn.psi.size)
+        return turn, len(calls)
+
+    monkeypatch.setattr(analysis, "exact_turn", stand_in)
+    result = analyse(load_design(EXAMPLE), torque_nm=0.0, sections=3, steps=1, offsets="exact")
+    assert len(calls) == 3
+    counts = {s["main"]: s["offsets_exact_teeth_not_closing"] for s in result.sections if s["main"]}
+    assert counts == {True: 1}
+    assert sorted(s["offsets_exact_teeth_not_closing"] for s in result.sections) == [1, 2, 3]
+    table = "\n".join(section_lines(result, 3))
+    assert "(2 exact closings not found)" in table and "(3 exact closings not found)" in table
+    assert "(1 exact closing not found)" in table
+    first = analyse(load_design(EXAMPLE), torque_nm=0.0, sections=3, steps=1)
+    assert len(calls) == 3 and all("offsets_exact_teeth_not_closing" not in s for s in first.sections)

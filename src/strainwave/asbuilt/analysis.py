@@ -50,14 +50,22 @@ def _pressure_angle(design, pair) -> float:
     return pitch_pressure_angle(flank, design.drive.fs_pitch_radius, design.drive.neutral_radius)
 
 
-def run_turn(design, pair, w0, steps, offsets: str = "first-order") -> Turn:
+def run_turn(design, pair, w0, steps) -> Turn:
+    """The turn at ``steps`` generator steps per CS pitch, the ring offsets to first order."""
     gear = _gear(design, pair, w0)
     table = solve_table(gear, design.drive, _pressure_angle(design, pair), steps, SCREEN_MM,
                         offset_size(design.errors))
-    turn = solve_turn(gear, design.drive, design.errors, table, steps, design.load.engaged_clearance)
+    return solve_turn(gear, design.drive, design.errors, table, steps, design.load.engaged_clearance)
+
+
+def solved_turn(design, pair, w0, steps, offsets: str) -> tuple[Turn, int | None]:
+    """The turn with the ring offsets as ``offsets`` asks, and how many of the first-order model's
+    closings the exact solve did not find (None: not solved exactly, ``offsets`` first-order or no
+    offsets to solve)."""
+    turn = run_turn(design, pair, w0, steps)
     if offsets == "exact" and design.errors.offsets:
-        turn = exact_turn(gear, design.drive, design.errors, turn)[0]
-    return turn
+        return exact_turn(_gear(design, pair, w0), design.drive, design.errors, turn)
+    return turn, None
 
 
 def turn_figures(turn: Turn, cs_pitch_radius: float, interference_tolerance: float) -> dict:
@@ -132,8 +140,13 @@ def _sections(ev, design, pair, steps, count, main_figures, offsets: str) -> lis
         same = abs(zi - z_main) < 1e-12
         mesh = meshing(pair.samples, motion_of(design, w0=wz), pair.wall, pair.tip_theta, pair.half_pitch,
                        math.radians(acc.contact_phi_step_deg), a.near_contact_tolerance)
-        figs = main_figures if same else turn_figures(run_turn(design, pair, wz, steps, offsets), d.cs_pitch_radius,
-                                                               a.interference_tolerance)
+        if same:
+            figs = main_figures
+        else:
+            turn, jammed = solved_turn(design, pair, wz, steps, offsets)
+            figs = turn_figures(turn, d.cs_pitch_radius, a.interference_tolerance)
+            if jammed is not None:
+                figs["offsets_exact_teeth_not_closing"] = jammed
         rows.append({
             "z_mm": float(zi), "w0_mm": float(wz), "main": bool(same),
             # Near contact (clearance within [analysis] near_contact_tolerance): a section of the
@@ -154,6 +167,10 @@ def _sections(ev, design, pair, steps, count, main_figures, offsets: str) -> lis
             "engaged_teeth_min": figs["engaged_teeth_min"],
             "engaged_teeth_max": figs["engaged_teeth_max"],
         })
+        if "offsets_exact_teeth_not_closing" in figs:
+            # --offsets exact: the model's closings the section's exact solve did not find (its turn is
+            # without them), as the main section reports.
+            rows[-1]["offsets_exact_teeth_not_closing"] = figs["offsets_exact_teeth_not_closing"]
     # The relief is interference beyond the main section's (docs/asbuilt.md); section_positions
     # always includes z_main, so the base does not depend on the section count.
     base = max(0.0, -next(r["min_clearance_um"] for r in rows if r["main"]))
@@ -351,11 +368,8 @@ def analyse(design, torque_nm: float | None = None, sections: int = 3, steps: in
     ev = evaluate(design, sensitivity=False) if ev is None else replace(ev, design=design)
     pair = modified_pair(ev)
     w0 = design.drive.max_radial_deformation + design.errors.cam_amplitude
-    turn = run_turn(design, pair, w0, steps)
-    exact = offsets == "exact" and design.errors.offsets
-    jammed = None
-    if exact:
-        turn, jammed = exact_turn(_gear(design, pair, w0), design.drive, design.errors, turn)
+    turn, jammed = solved_turn(design, pair, w0, steps, offsets)
+    exact = jammed is not None
     figures = {k: v * 1e3 for k, v in major_axis_clearances(ev, pair).items()}
     figures = {k.replace("_mm", "_um"): v for k, v in figures.items()}
     figures.update(turn_figures(turn, design.drive.cs_pitch_radius, design.analysis.interference_tolerance))

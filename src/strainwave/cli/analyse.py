@@ -149,6 +149,8 @@ def section_lines(result, sections_option: int | None) -> list[str]:
     for s in result.sections:
         flag = " interference" if s["interference"] else ""
         flag += " contact lost" if s["contact_lost"] else ""
+        lost = s.get("offsets_exact_teeth_not_closing")
+        flag += f" ({lost} exact closing{'' if lost == 1 else 's'} not found)" if lost else ""
         end = "none" if s["near_contact_end_deg"] is None else f"{s['near_contact_end_deg']:.2f}"
         lines.append(f"  {s['z_mm']:6.2f} {s['w0_mm']:8.5f} {end:>9s} {s['near_contact_percent']:9.1f} "
                      f"{fixed(s['min_clearance_um'], 3, 9)} {fixed(s['backlash_min_arcsec'], 2, 9)}.."
