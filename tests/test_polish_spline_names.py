@@ -60,7 +60,8 @@ def test_the_report_of_the_dynamic_spline_names_the_ds(ds):
     text = html.unescape(re.sub(r"<svg.*?</svg>", "", report_html(ds, cutter_teeth=None), flags=re.S))
     for phrase in ("DS teeth Z_D", "CS teeth Z_G", "DS reference radius r_G", "DS tip radius r_aG", "DS root radius",
                    "DS tooth: which FS part forms which zone", "<h3>DS</h3>", "the dynamic spline (DS) of this "
-                   "pancake drive", "One FS tooth in its DS space", "DS, dynamic spline"):
+                   "pancake drive", "the dynamic spline (DS) of this pancake drive as the envelope of the moving FS tooth",
+                   "One FS tooth in its DS space", "DS, dynamic spline"):
         assert phrase in text, phrase
     # The CS is named only where the text means the drive's circular spline itself (the design's
     # warnings, written by design.advice, are checked in test_polish_units).
@@ -68,3 +69,12 @@ def test_the_report_of_the_dynamic_spline_names_the_ds(ds):
     cs_mentions += [m.group(0) for m in re.finditer(r".{0,30}\bCS\b.{0,30}", text.split("Key figures")[1])]
     assert all(("CS teeth Z_G" in m or "CS, circular spline" in m or "the CS's" in m or "as the CS" in m
                 or "CS wall (" in m) for m in cs_mentions), cs_mentions
+
+
+def test_the_report_scope_names_the_spline_once_in_full(example, ds):
+    """The report's scope line names the mating spline in full, once (it read "the CS" for a CS and
+    "the DS (the pancake drive's dynamic spline)" for a DS, a second spelling of the introduction's)."""
+    from strainwave.outputs.report_sections import scope
+    cs_text, ds_text = (html.unescape(scope(ev.design.drive)) for ev in (example, ds))
+    assert "the circular spline (CS) as the envelope" in cs_text and "the the" not in cs_text
+    assert "the dynamic spline (DS) of this pancake drive as the envelope" in ds_text and "the the" not in ds_text

@@ -79,8 +79,8 @@ CAPTIONS = {
 
 def glossary(drive) -> tuple:
     """The report's terms, the mating spline's named as the drive's (a pancake's DS on the CS's radii)."""
-    s = drive.mating_spline
-    dynamic = s == DYNAMIC.abbreviation
+    names = mating_names(drive)
+    s, dynamic = names.abbreviation, names is DYNAMIC
     placed = " (the CS's: the DS is placed radially as the CS)" if dynamic else ""
     return (
         ("FS, flexspline", "the thin, elastic outer-toothed gear that the wave generator deforms"),
@@ -99,7 +99,7 @@ def glossary(drive) -> tuple:
 
 def _cs(ev) -> str:
     """The abbreviation of ``ev``'s mating spline: "CS", or "DS" for a pancake's dynamic spline."""
-    return ev.design.drive.mating_spline
+    return mating_names(ev.design.drive).abbreviation
 
 
 STYLE = """
@@ -190,8 +190,7 @@ def _introduction(design) -> str:
     family = design.family
     where = "the rack cuts the flexspline (FS)" if family.section == "rack" else \
         "the flexspline (FS) tooth is given directly, not cut by a rack"
-    spline = ("the dynamic spline (DS) of this pancake drive" if mating_names(design.drive) is DYNAMIC
-              else "the circular spline (CS)")
+    spline = mating_names(design.drive).in_full
     return (f"Tooth profiles of a harmonic drive: {html.escape(family.summary)}. Designed and verified by "
             "strainwave after Zheng et al., <em>The design for the basic rack tooth profile of the harmonic gear "
             f"drive with double-circular-arc</em>: {where}; {spline} is the envelope of the FS tooth "

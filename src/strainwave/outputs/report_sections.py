@@ -55,7 +55,7 @@ RACK_SYMBOLS = {
 SCOPE = (
     ("computed", "the nominal tooth geometry in the mid section of the face width: the basic rack, the FS "
                  "tooth it generates, the FS deformed by the wave generator (inextensible neutral curve, "
-                 "Eq. 2-4), the {spline} as the envelope of the moving FS tooth (Eq. 5), clearance, contact, "
+                 "Eq. 2-4), {spline} as the envelope of the moving FS tooth (Eq. 5), clearance, contact, "
                  "meshing start and the paper's criteria over the quarter wave; the drawings, point lists, "
                  "cutter data and ball dimensions of that geometry"),
     ("not computed", "loads, tooth and rim deflection under torque, stresses and strength, wear, lubrication, "
@@ -281,5 +281,5 @@ def inspection(data: dict) -> str:
 
 def scope(drive) -> str:
     """What is and is not computed, the mating spline named as ``drive``'s."""
-    spline = "DS (the pancake drive's dynamic spline)" if mating_names(drive) is DYNAMIC else "CS"
+    spline = mating_names(drive).in_full
     return table(("", ""), [(head, text.format(spline=spline)) for head, text in SCOPE])

@@ -18,10 +18,12 @@ class SplineNames:
     abbreviation: str
     name: str
     teeth_symbol: str
+    #: The spline named in full in a sentence, e.g. "the circular spline (CS)".
+    in_full: str
 
 
-CIRCULAR = SplineNames("CS", "circular spline", "Z_G")
-DYNAMIC = SplineNames("DS", "dynamic spline", "Z_D")
+CIRCULAR = SplineNames("CS", "circular spline", "Z_G", "the circular spline (CS)")
+DYNAMIC = SplineNames("DS", "dynamic spline", "Z_D", "the dynamic spline (DS) of this pancake drive")
 
 
 def mating_names(drive) -> SplineNames:
