@@ -180,3 +180,16 @@ def test_offsets_exact_sections_report_their_own_closings_not_found(monkeypatch,
     assert "(1 exact closing not found)" in table
     first = analyse(load_design(EXAMPLE), torque_nm=0.0, sections=3, steps=1)
     assert len(calls) == 3 and all("offsets_exact_teeth_not_closing" not in s for s in first.sections)
+
+
+def test_the_table_screen_widens_by_three_offset_sizes():
+    """A position open by c_f closes first under a ring offset of size s only if c_f - s < 2 (c_n + s)
+    (the nearest's c_n within half the screen, levers within 2x): the screen keeps positions to
+    screen + 3 s. 0.035 mm is beyond the 0.03 mm screen, within it widened by a 5 um offset; 0.05 is
+    beyond both; with no offset the screen is as before."""
+    from strainwave.asbuilt.turn import _screened
+    c0 = np.array([0.01, 0.035, 0.05, np.inf])
+    assert _screened(c0, 0.03, 0.005).tolist() == [0, 1]
+    assert _screened(c0, 0.03).tolist() == [0]
+    # The nearest beyond half the screen: which closes first is not known, every position is solved.
+    assert _screened(c0 + 0.006, 0.03, 0.005).tolist() == [0, 1, 2]

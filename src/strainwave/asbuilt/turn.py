@@ -195,16 +195,20 @@ def torque_closing_angles(gear: Gear, body, psi, offset, mirror: bool, start, sl
     return delta, closest, carrying, lever
 
 
-def _screened(c0, screen: float) -> np.ndarray:
+def _screened(c0, screen: float, size: float = 0.0) -> np.ndarray:
     """Table positions to solve: those whose clearance at delta = 0 (of the carrying samples) is within
-    ``screen`` (mm), while the nearest is within half of it; otherwise all that have a carrying sample.
+    ``screen`` + 3 ``size`` (mm; ``size`` the largest ring offset), while the nearest is within half
+    the screen; otherwise all that have a carrying sample.
 
-    A position beyond the screen would close first only with more than twice the lever arm of the
-    nearest (flank contacts differ by less: 29 to 53 mm on the paper's drive). A CS thinned by about
-    the screen or more leaves every flank open by more: then which pair closes first is not known in
-    advance (on a few positions only, a generator step that sees none of them has no first pair),
-    and every position is solved."""
-    within = np.nonzero(c0 <= screen)[0]
+    Without offsets, a position beyond the screen would close first only with more than twice the
+    lever arm of the nearest (flank contacts differ by less: 29 to 53 mm on the paper's drive). An
+    offset of size s moves a clearance by at most s (the ring translates; the clearance changes by
+    its normal's component), so a position open by c_f closes first under some offset only if
+    c_f - s < 2 (c_n + s), c_n <= screen / 2 the nearest's: the screen widened by 3 s keeps every
+    such position. A CS thinned by about the screen or more leaves every flank open by more: then
+    which pair closes first is not known in advance (on a few positions only, a generator step that
+    sees none of them has no first pair), and every position is solved."""
+    within = np.nonzero(c0 <= screen + 3.0 * size)[0]
     if within.size and np.min(c0[within]) <= 0.5 * screen:
         return within
     return np.nonzero(np.isfinite(c0))[0]
@@ -246,7 +250,7 @@ def solve_positions(gear: Gear, drive, pressure_angle: float, phi, mirror: bool,
     min_lever = RADIAL_LEVER_FRACTION * drive.cs_pitch_radius
     carrying = carrying_points(gear, body, psi, offset, mirror, zero, min_lever)
     c0, k0 = flank_clearance(gear, body, psi, offset, mirror, zero, carrying=carrying)
-    near = _screened(c0, screen)
+    near = _screened(c0, screen, size)
     window = np.clip(k0[near, None] + np.arange(-2 * WINDOW, 2 * WINDOW + 1)[None, :], 0,
                      len(gear.pair.samples.points) - 1)
     delta = np.full(phi.size, np.nan)
