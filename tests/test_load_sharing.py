@@ -258,3 +258,23 @@ def test_the_as_built_examples_stress_factor_is_within_the_fit():
     ld = analyse(design, torque_nm=50.0, sections=0, steps=1).load
     assert ld["stress_concentration_pressure_angle_deg"] == pytest.approx(16.49, abs=0.02)
     assert "stress_concentration_note" not in ld
+
+
+def test_a_sharing_that_leaves_a_closing_contact_unloaded_is_refused(monkeypatch):
+    """One tooth with two contacts closing together (C = [[1, 0.3], [0.3, 1]] 1e-6 mm/N, levers 40
+    mm/rad): both carry. Forced onto the piece with the first contact alone, the forces still carry T
+    (the equilibrium check passes), but the turn closes the second contact by 0.7 of its approach: the
+    complementarity check refuses it."""
+    from strainwave.asbuilt import load
+    from strainwave.errors import ConvergenceError
+    delta, lever = np.zeros((1, 1, 2)), np.full((1, 1, 2), 40.0)
+    compliance = np.array([[[[1.0, 0.3], [0.3, 1.0]]]]) * 1e-6
+    T = 1e3
+    turn, force, _ = load.share_steps(delta, lever, compliance, T)
+    # Both loaded, equal: f = u / (C_11 + C_12), sum f L = T.
+    assert force[0, 0] == pytest.approx([T / 80.0, T / 80.0], rel=1e-12)
+    assert turn[0] == pytest.approx(T / 80.0 * 1.3e-6 / 40.0, rel=1e-12)
+    first_alone = load._active_sets(2).index((0,))
+    monkeypatch.setattr(load, "_loaded", lambda pieces, turn: np.full((np.size(turn), 1), first_alone))
+    with pytest.raises(ConvergenceError, match="leaves a contact unloaded that the turn closes"):
+        load.share_steps(delta, lever, compliance, T)

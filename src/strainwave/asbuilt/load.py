@@ -137,7 +137,8 @@ def share_steps(delta, lever, compliance, torque_nmm: float) -> tuple[np.ndarray
     closing at ``delta`` (K, n, c) (rad, NaN: no such contact) with levers ``lever`` (K, n, c) (mm/rad),
     each tooth's contacts coupled by its compliance matrix ``compliance`` (K, n, c, c) (mm/N), see module
     doc: the output's turn (K,) (rad), the forces (K, n, c) (N) and dT/dDelta (K,) (N mm/rad).
-    ``torque_nmm`` > 0. The steps are solved together (one set of array operations for all)."""
+    ``torque_nmm`` > 0. The steps are solved together (one set of array operations for all). ConvergenceError
+    where the forces miss the torque or leave a contact unloaded that the turn closes."""
     delta, lever, compliance = (np.asarray(v, float) for v in (delta, lever, compliance))
     K, n, c = delta.shape
     # Each step's teeth with a contact first (most of a drive's teeth are out of mesh and carry
@@ -189,6 +190,20 @@ def share_steps(delta, lever, compliance, torque_nmm: float) -> tuple[np.ndarray
     if not np.all(np.abs(total - torque_nmm) <= 1e-9 * torque_nmm):
         worst = int(np.argmax(np.abs(total - torque_nmm)))
         raise ConvergenceError(f"load sharing carries {total[worst]:.9g} N mm of {torque_nmm:.9g}")
+    # Any piece carries T at its own turn: the picked one is the sharing only where the contacts it
+    # leaves unloaded stay open, C f >= u (complementarity, module doc), within 1e-9 of the step's
+    # largest rigid approach u = L (Delta - delta).
+    closes = np.isfinite(d) & np.isfinite(L)
+    approach = np.where(closes, L * (turn[:, None, None] - d), 0.0)
+    coupled = np.where(closes[..., :, None] & closes[..., None, :], C, 0.0)
+    gap = np.einsum("kmij,kmj->kmi", coupled, picked) - approach
+    tolerance = 1e-9 * np.abs(approach).max(axis=(1, 2))
+    shut = closes & (picked == 0) & (gap < -tolerance[:, None, None])
+    if shut.any():
+        worst = int(np.argmax(shut.any(axis=(1, 2))))
+        raise ConvergenceError(f"load sharing leaves a contact unloaded that the turn closes (by "
+                               f"{-gap[worst][shut[worst]].min():.3g} mm) at {int(shut.any(axis=(1, 2)).sum())} of the "
+                               f"{K} generator steps: the loaded contacts picked are not the sharing")
     return turn, force, slope
 
 
