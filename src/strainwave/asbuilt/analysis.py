@@ -16,7 +16,8 @@ from strainwave.asbuilt.coning import relief_per_face, section_positions
 from strainwave.asbuilt.contacts import table_contacts
 from strainwave.asbuilt.exact import ARCSEC, exact_turn, offset_figures, sampled_te_figures
 from strainwave.asbuilt.extremes import JUMP_RAD, extremes
-from strainwave.asbuilt.load import compliance_matrix, dolan_broghamer_applies, hertz, root_stress, share_steps
+from strainwave.asbuilt.load import compliance_matrix, dolan_broghamer_applies, hertz, share_steps
+from strainwave.asbuilt.load_steps import peak_tooth, step_figures, tooth_root_stress
 from strainwave.asbuilt.modify import Pair, major_axis_clearances, modified_pair
 from strainwave.asbuilt.offsets import offset_size
 from strainwave.asbuilt.pose import Gear
@@ -222,7 +223,8 @@ def _load(design, pair, gear, turn: Turn, torque_nm: float, fs) -> dict:
     # contact (the turn's closing and lever, offsets included) and maybe a second, closing later by the
     # table's amount: one tooth's contacts, coupled by its compliance matrix (load.share_steps).
     z = d.flexspline_teeth
-    index = table_index(d, turn.psi.size // d.circular_spline_teeth)
+    steps = turn.psi.size // d.circular_spline_teeth
+    index = table_index(d, steps)
     T = torque_nm * 1e3
     # (K, Z_R, 3): each generator step's teeth and their contacts.
     closing = turn.plus[:, :, None] + np.concatenate([np.zeros(index.shape + (1,)), sp["later"][index][..., 1:]], axis=2)
@@ -243,8 +245,8 @@ def _load(design, pair, gear, turn: Turn, torque_nm: float, fs) -> dict:
     coupling = C[:, 0, 1] / np.sqrt(C[:, 0, 0] * C[:, 1, 1])
     lever_mean = float(np.mean(levers.transpose(0, 2, 1)[loaded]))
     r = d.cs_pitch_radius
-    # The peak-loaded tooth over the turn, its table position and its most loaded contact.
-    row, j = np.unravel_index(int(np.argmax(tooth)), tooth.shape)
+    # The peak-loaded tooth over the turn's sampled steps, its table position and its most loaded contact.
+    row, j = peak_tooth(tooth)
     m = int(index[row, j])
     slot = int(np.argmax(forces[row, :, j]))
     contacts = sp["contacts"][m]
@@ -302,9 +304,11 @@ def _load(design, pair, gear, turn: Turn, torque_nm: float, fs) -> dict:
         out.update(peak_contact_rim_share_of_compliance=parts["rim"] / parts["total"],
                    peak_contact_hertz_share_of_compliance=parts["contact"] / parts["total"])
     root_round, corner = root_round_radius(fs), root_corner_angle(fs)
-    loads = [(c.point, c.normal, float(f)) for c, f in zip(contacts[:2], forces[row, :, j]) if f > 0]
     pressure_angle = _pressure_angle(design, pair)
-    out.update(root_stress(flank, loads, b, root_round, pressure_angle))
+    out.update(tooth_root_stress(contacts, forces[row, :, j], flank, b, root_round, pressure_angle))
+    out.update(step_figures(tooth, forces, index, sp["contacts"], steps,
+                            lambda c, f: tooth_root_stress(c, f, flank, b, root_round, pressure_angle)["root_stress_mpa"],
+                            out["peak_tooth_load_n"], out["root_stress_mpa"]))
     out["root_round_mm"] = root_round
     out["stress_concentration_pressure_angle_deg"] = math.degrees(pressure_angle)
     if not dolan_broghamer_applies(pressure_angle):

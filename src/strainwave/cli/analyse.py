@@ -188,10 +188,18 @@ def load_lines(result, torque_option: float | None) -> list[str]:
              f".. {ld['loaded_contact_stiffness_max_n_per_mm']:.4g} N/mm over the loaded contacts, each alone on its "
              f"tooth: {ld['tooth_stiffness_source']})"]
     coupling = ld["two_point_coupling_max"]
+    n = ld["load_sampled_steps_per_cs_pitch"]
+    steps = f"{n} sampled generator step{'s' if n != 1 else ''} per CS pitch"
+    lines.append(f"  over the {ld['load_sampled_generator_angles']} generator angles of the turn ({steps}, --steps): "
+                 "the peak tooth, the stresses at it and the ranges and counts below are the extremes at those "
+                 "samples; the turn between them may load a tooth more")
     lines.append(f"  loaded teeth {ld['loaded_teeth_min']} .. {ld['loaded_teeth_max']} (at most "
                  f"{ld['teeth_loaded_at_two_points_max']} at two points"
                  + (f", coupled up to C_12/sqrt(C_11 C_22) = {coupling:.3f}" if coupling is not None else "")
-                 + f"); peak tooth load {ld['peak_tooth_load_n']:.2f} N normal (uniform estimate "
+                 + f"); peak tooth load {ld['peak_tooth_load_n']:.2f} N normal, the largest over the {steps} ("
+                 + (f"{ld['peak_tooth_load_at_half_steps_n']:.2f} N at half the steps; "
+                    if ld["peak_tooth_load_at_half_steps_n"] is not None else "")
+                 + f"uniform estimate "
                  f"pi T/(Z_R L) = {ld['uniform_estimate_normal_n']:.2f} N, L {ld['loaded_contact_lever_mean_mm_per_rad']:.2f} "
                  f"mm/rad the loaded contacts' mean lever); it carries {ld['peak_tooth_torque_nm']:.3f} N m of the "
                  f"torque, {ld['peak_tooth_force_at_cs_pitch_circle_n']:.2f} N at the CS pitch circle")
@@ -219,7 +227,21 @@ def load_lines(result, torque_option: float | None) -> list[str]:
     for note in ("root_stress_note", "stress_concentration_note"):
         if note in ld:
             lines.append(f"  note: {ld[note]}")
-    return lines
+    return lines + step_lines(ld)
+
+
+def step_lines(ld) -> list[str]:
+    """Whether the load peak moves with the step count (asbuilt.load_steps), where it was checked."""
+    if ld["load_peak_moves_at_half_steps"] is None:
+        return [f"  note: the load peak's convergence in the step count is {ld['load_step_convergence_note']}"]
+    if not ld["load_peak_moves_at_half_steps"]:
+        return []
+    return [f"  note: the load peak is not converged in the step count: at half the steps "
+            f"({ld['load_sampled_steps_per_cs_pitch'] // 2} per CS pitch) the peak tooth load reads "
+            f"{ld['peak_tooth_load_at_half_steps_n']:.2f} N and its root stress {ld['root_stress_at_half_steps_mpa']:.1f} "
+            f"MPa, {100 * ld['load_change_from_half_steps']:.2f} % from these, beyond the tolerance "
+            f"{100 * ld['load_step_convergence_tolerance']:g} %: "
+            "raise --steps"]
 
 
 def summary(result, torque_option: float | None = None, sections_option: int | None = None) -> str:

@@ -52,8 +52,16 @@ def asbuilt_section(ev) -> str:
             (f"engaged teeth (within {f['engaged_clearance_um']:g} um)", f"{f['engaged_teeth_min']} .. {f['engaged_teeth_max']}")]
     ld = f.get("load", {})
     if "peak_tooth_load_n" in ld:
-        rows += [(f"peak tooth load at {ld['torque_nm']:g} N m", f"{ld['peak_tooth_load_n']:.2f} N "
+        rows += [(f"peak tooth load at {ld['torque_nm']:g} N m, the largest over the "
+                  f"{ld['load_sampled_steps_per_cs_pitch']} sampled generator steps per CS pitch",
+                  f"{ld['peak_tooth_load_n']:.2f} N "
                   f"normal (uniform estimate {ld['uniform_estimate_normal_n']:.2f} N), {ld['loaded_teeth_min']} .. {ld['loaded_teeth_max']} teeth"),
+                 ("the same at half the steps", "not checked (an odd step count)"
+                  if ld["peak_tooth_load_at_half_steps_n"] is None else
+                  f"{ld['peak_tooth_load_at_half_steps_n']:.2f} N, root stress {ld['root_stress_at_half_steps_mpa']:.1f} MPa"
+                  + (f": the load peak is not converged in the step count (beyond "
+                     f"{100 * ld['load_step_convergence_tolerance']:g} %), raise --steps"
+                     if ld["load_peak_moves_at_half_steps"] else "")),
                  ("mesh torsional stiffness", f"{ld['mesh_stiffness_nm_per_arcmin']:.1f} N m/arcmin ({ld['stiffness_note']})"
                   + (f"; {ld['third_contact_note']}" if "third_contact_note" in ld else "")),
                  ("root stress at the peak-loaded tooth", f"{ld['root_stress_mpa']:.1f} MPa"
