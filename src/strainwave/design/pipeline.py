@@ -358,7 +358,10 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
                         "unreliable there")
     if wall.largest_jump > 1e-6:
         warnings.append(f"the {d.mating_spline} wall has a step of {wall.largest_jump * 1e3:.3f} um on the "
-                        f"{d.mating_spline} tooth")
+                        f"{d.mating_spline} tooth" + (
+                            ": where one segment of the imported points ends and the next begins, each fitted apart "
+                            "(points closer together there, or the segments sharing their end point as design --out "
+                            "writes them, close it)" if imported else ""))
     return Evaluation(design, accuracy, rack, fs, motion, branches, wall, tip_theta, composition, gap, sens,
                       mesh, samples, edge, figures, checks, warnings, shape, conj, gap_corner, ideal)
 

@@ -1,7 +1,10 @@
 """Reading a profile given as points: a CSV with a header row naming ``x_mm`` and ``y_mm`` and
 optionally ``nx``, ``ny`` (unit normals out of the part's material) and ``segment`` (the part of the
-profile), the columns strainwave itself writes (``strainwave design --out``). Every problem is one
-:class:`~strainwave.errors.DesignError` naming the design-file key that named the file.
+profile), the columns strainwave itself writes (``strainwave design --out``, and the CMM point list of
+``strainwave export --format csv``, whose other columns are ignored). Lines starting with ``#`` are
+comments (the CMM list's header of frame, units and spacing); a problem's line number is the file's.
+Every problem is one :class:`~strainwave.errors.DesignError` naming the design-file key that named the
+file.
 """
 
 from __future__ import annotations
@@ -34,7 +37,9 @@ def read_profile(path: str, base_dir: Path | None, key: str) -> ProfilePoints:
     full = Path(path) if base_dir is None or Path(path).is_absolute() else Path(base_dir) / path
     try:
         with full.open(newline="", encoding="utf-8-sig") as fh:
-            rows = list(csv.DictReader(fh))
+            # Blank lines are skipped as the csv reader skips them, so that rows keep their line numbers.
+            numbered = [(n, text) for n, text in enumerate(fh, 1) if text.strip() and not text.startswith("#")]
+        rows = list(csv.DictReader(text for _, text in numbered))
     except FileNotFoundError:
         raise DesignError(key, f"the profile file {full} does not exist") from None
     except (OSError, UnicodeDecodeError, csv.Error) as exc:
@@ -44,7 +49,8 @@ def read_profile(path: str, base_dir: Path | None, key: str) -> ProfilePoints:
                                "and at least one point")
     with_normals = {"nx", "ny"} <= set(rows[0])
     points, normals = [], []
-    for line, row in enumerate(rows, 2):
+    # The file's line of each row: the header is the first line that is not a comment.
+    for (line, _), row in zip(numbered[1:], rows):
         try:
             values = [float(row[c]) for c in (("x_mm", "y_mm", "nx", "ny") if with_normals else ("x_mm", "y_mm"))]
         except (TypeError, ValueError):
