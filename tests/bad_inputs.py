@@ -106,6 +106,8 @@ DESIGN_CASES = [
     ("Z_G below Z_R", {"drive.circular_spline_teeth": 258}, "drive.circular_spline_teeth", "positive even"),
     ("neutral radius outside the rim", {"drive.neutral_radius": 46.5}, "drive.neutral_radius", "root circle"),
     ("pressure angle 45 deg", {"rack.pressure_angle_deg": 45.0}, "rack.pressure_angle_deg", "45"),
+    # 16.5 deg typed in radians: it was refused by the convex arc's tangency rule, naming another key.
+    ("pressure angle in radians", {"rack.pressure_angle_deg": 0.288}, "rack.pressure_angle_deg", "16.5 deg"),
     ("offset off tangency", {"rack.convex_center_offset": 0.3}, "rack.convex_center_offset", "tangent"),
     ("round over the full round", {"rack.tip_fillet_radius": 0.2}, "rack.tip_fillet_radius", "full round"),
     ("cosine with beta", {"wave_generator.type": "cosine"}, "wave_generator.beta_deg", "four-force"),

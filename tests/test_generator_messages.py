@@ -163,3 +163,13 @@ def test_a_pointed_cs_tooth_names_the_key_that_sets_w0_for_a_fourier_generator()
     with pytest.raises(DesignError) as err:
         sw.evaluate(design)
     assert err.value.key == "wave_generator.coefficients" and "pointed" in err.value.rule
+
+
+def test_a_four_force_beta_below_a_degree_is_built_and_said_to_look_like_radians(tmp_path):
+    """beta = 0.436 (25 deg typed in radians) builds a ring held all but at its major axis, and the
+    design says so with the value in degrees; 1 deg and up says nothing."""
+    warned = load_design(_write(tmp_path, "paper-90.toml", {"wave_generator": {"beta_deg": 0.436}})).warnings
+    line = [w for w in warned if w.startswith("wave_generator.beta_deg")]
+    assert len(line) == 1 and "0.436 rad would be 24.98 deg" in line[0]
+    quiet = load_design(_write(tmp_path, "paper-90.toml", {"wave_generator": {"beta_deg": 1.0}})).warnings
+    assert not [w for w in quiet if w.startswith("wave_generator.beta_deg")]

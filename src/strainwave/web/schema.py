@@ -71,7 +71,7 @@ PARAMS: dict[str, Param] = {
     "wave_generator.beta_deg": Param("force angle", "β", "deg", "0 < β < 90, ring valid up to about 40.8",
                                      (10.0, 40.0, 0.1)),
     "rack.type": Param("tooth family", choices=("double-circular-arc", "involute")),
-    "rack.pressure_angle_deg": Param("pressure angle", "a_0", "deg", "0 < a_0 < 45 (paper: 15-20 by ratio)",
+    "rack.pressure_angle_deg": Param("pressure angle", "a_0", "deg", "1 <= a_0 < 45 (paper: 15-20 by ratio)",
                                      (10.0, 25.0, 0.1)),
     "rack.shape_factor": Param("S-curve shape factor", "κ", "", "> 0 (1: the cycloid); S-tooth needs Z_G - Z_R = 2",
                                (0.5, 1.5, 0.01), optional_note="w_0 / m when left out"),

@@ -139,6 +139,15 @@ class FourForceSpec(GeneratorSpec):
     def validate(self, neutral_radius: float, w0: float) -> None:
         check_ring(w0, self.beta)
 
+    def warnings(self, neutral_radius: float) -> tuple:
+        # A beta near 0 is a ring all but held at its major axis (the two-roller generator's limit), so it
+        # is built; but below a degree it is most likely a value in radians.
+        beta_deg = math.degrees(self.beta)
+        if beta_deg >= 1.0:
+            return ()
+        return (f"wave_generator.beta_deg: beta = {beta_deg:.4g} deg puts the four forces all but on the major axis; "
+                f"angles are given in degrees ({beta_deg:.4g} rad would be {math.degrees(beta_deg):.4g} deg)",)
+
 
 def spec_from_table(values: dict, base_dir) -> FourForceSpec:
     beta_deg = values["beta_deg"]
