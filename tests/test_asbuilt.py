@@ -409,3 +409,23 @@ def test_the_turns_heading_counts_its_steps_in_words():
     d = load_design("examples/paper-90-as-built.toml")
     out = summary(analyse(d, torque_nm=0.0, sections=0, steps=1))
     assert "(1 step per CS pitch;" in out and "1 steps" not in out
+
+
+def test_analyse_json_records_where_it_came_from_and_the_designs_warnings(tmp_path, capsys):
+    """analyse --json has the provenance design --json has (version, input file and its SHA-256, the
+    command) and the design's warnings, which the summary prints too: a Young's modulus typed in GPa
+    warns in design and scales every stiffness of analyse, which said nothing of it."""
+    import hashlib
+    text = (Path(__file__).resolve().parent.parent / "examples" / "paper-90-as-built.toml").read_text()
+    path = tmp_path / "gpa.toml"
+    path.write_text(text.replace("youngs_modulus = 206000.0 ", "youngs_modulus = 206.0 "))
+    assert "youngs_modulus = 206.0 " in path.read_text()
+    out = tmp_path / "a.json"
+    argv = ["analyse", str(path), "--steps", "1", "--sections", "1", "--torque", "0", "--json", str(out)]
+    assert main(argv) == 0
+    summary = capsys.readouterr().out
+    data = json.loads(out.read_text())
+    assert data["input"]["sha256"] == hashlib.sha256(path.read_bytes()).hexdigest()
+    assert data["command"] == ["strainwave", *argv] and data["strainwave_version"]
+    (gpa,) = [w for w in data["warnings"] if w.startswith("material.youngs_modulus")]
+    assert "E = 206 MPa" in gpa and f"  - {gpa}" in summary

@@ -60,3 +60,17 @@ def test_a_root_clearance_of_10_um_is_10_um_in_the_warning_the_report_and_analys
     out = capsys.readouterr().out
     assert ev.design.errors.cam_amplitude == -0.002
     assert "clearance at the major axis, the cam error included: root (FS tip to CS root) 12.000 um" in out
+
+
+def test_a_root_clearance_of_micrometres_is_not_said_to_touch(example):
+    """The warning says the FS tip touches the CS root only where the clearance is nil (below
+    advice.TOUCHING_MM); the as-built example's 10 um (0.028 m_n, under the 0.05 m_n warned of) clears
+    it by little, and is said so."""
+    from strainwave.design.advice import root_clearance_warning
+    d = example.design.drive
+    (touch,) = root_clearance_warning(0.0, d)
+    (near,) = root_clearance_warning(0.010, d)
+    assert "touches the CS root" in touch and "clears the CS root by less than 0.05 m_n" not in touch
+    assert near.startswith("Root clearance 10.000 um (0.0278 m_n)") and "touches" not in near
+    assert "clears the CS root by less than 0.05 m_n" in near
+    assert root_clearance_warning(0.05 * d.module, d) == []

@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import sys
+from dataclasses import asdict
 from pathlib import Path
 
 from strainwave.cli.common import (UsageError, check_folder_writable, check_writable, design_argument, float_in, int_in,
-                                   json_to_stdout, load_from_args, write_json)
+                                   json_to_stdout, load_with_source, write_json)
 from strainwave.asbuilt import OFFSET_MODES
 from strainwave.design import limits
 from strainwave.outputs.asbuilt_report import lost_motion_note
@@ -266,13 +267,16 @@ def summary(result, torque_option: float | None = None, sections_option: int | N
                  f"{fixed(f['root_clearance_um'])} um, "
                  f"tip ({spline} tip to FS root) {fixed(f['tip_clearance_um'])} um")
     lines += ["", *turn_lines(f, d), "", *section_lines(result, sections_option), "", *load_lines(result, torque_option)]
+    warned = result.evaluation.warnings
+    if warned:
+        lines += ["", "The design's warnings (strainwave design gives them with its checks):", *(f"  - {w}" for w in warned)]
     return "\n".join(lines)
 
 
 def _cmd(args) -> int:
     from strainwave.asbuilt.analysis import analyse
-    from strainwave.design.results import jsonable
-    design = load_from_args(args)
+    from strainwave.design.results import jsonable, strainwave_version
+    design, source = load_with_source(args)
     # --json - is standard output, as for `strainwave design`: the JSON is its only content, and the
     # summary and the "wrote" lines go to standard error.
     to_stdout = json_to_stdout(args.json)
@@ -287,7 +291,11 @@ def _cmd(args) -> int:
     stream = sys.stderr if to_stdout else sys.stdout
     print(summary(result, args.torque, args.sections), file=stream)
     if args.json is not None:
-        data = {"name": design.name, "figures": result.figures,
+        # Where the figures came from, as design --json records it, and the design's own warnings (a
+        # Young's modulus typed in GPa warns there and scales every stiffness here).
+        data = {"strainwave_version": strainwave_version(), "input": asdict(source),
+                "command": getattr(args, "command_line", None), "name": design.name,
+                "warnings": list(result.evaluation.warnings), "figures": result.figures,
                 "load_per_tooth_at_psi0_n": result.load.get("forces_at_psi0_n", [])}
         if write_json(jsonable(data), args.json):
             print(f"\nwrote {args.json}")

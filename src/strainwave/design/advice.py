@@ -18,6 +18,9 @@ import math
 KNIFE_EDGE_SHARE = 0.1
 #: Root clearance below this many modules is reported (ISO 53 basic racks give 0.25 m).
 ROOT_CLEARANCE_MODULES = 0.05
+#: A root clearance (mm) below this is the FS tip touching the CS root (an enveloped CS's root is the FS
+#: tip land's sweep: its clearance on the axis comes out within nanometres of zero).
+TOUCHING_MM = 1e-5
 
 
 def knife_edges(checks) -> list[str]:
@@ -42,10 +45,16 @@ def root_clearance_warning(c: float, drive) -> list[str]:
     if c >= ROOT_CLEARANCE_MODULES * m:
         return []
     cs = drive.mating_spline        # "CS", or "DS" seen from a pancake drive's dynamic spline
-    return [f"Root clearance {c * 1e3:.3f} um ({c / m:.3g} m_n) at the major axis: the {cs} root is where the FS tip "
-            f"reaches (r_aR + w0 = {drive.fs_tip_radius + drive.max_radial_deformation:.4f} mm), so the FS tip touches "
-            f"the {cs} root with no room for errors or lubricant; [modification] root_clearance deepens the {cs} root by "
-            f"up to 0.1 m_n = {0.1 * m:.3f} mm (docs/asbuilt.md; general gearing leaves about 0.25 m_n)."]
+    reach = drive.fs_tip_radius + drive.max_radial_deformation
+    if c < TOUCHING_MM:
+        where = (f"the {cs} root is where the FS tip reaches (r_aR + w0 = {reach:.4f} mm), so the FS tip touches the "
+                 f"{cs} root with no room for errors or lubricant")
+    else:
+        where = (f"the FS tip (r_aR + w0 = {reach:.4f} mm) clears the {cs} root by less than "
+                 f"{ROOT_CLEARANCE_MODULES:g} m_n, little room for errors or lubricant")
+    return [f"Root clearance {c * 1e3:.3f} um ({c / m:.3g} m_n) at the major axis: {where}; [modification] "
+            f"root_clearance deepens the {cs} root by up to 0.1 m_n = {0.1 * m:.3f} mm (docs/asbuilt.md; general "
+            "gearing leaves about 0.25 m_n)."]
 
 
 def fragile_addendum_contact(addendum_outside: float, sensitivity: dict, meshing_start_deg: float) -> list[str]:
