@@ -13,7 +13,7 @@ from strainwave.asbuilt.analysis import analyse, run_turn
 from uncoupled import share
 from strainwave.asbuilt.modify import modified_pair
 from strainwave.cli.main import main
-from strainwave.design.files import design_from_dict, paper_example
+from strainwave.design.files import design_from_dict, load_design, paper_example
 from strainwave.design.pipeline import evaluate
 from strainwave.errors import DesignError
 
@@ -429,3 +429,22 @@ def test_analyse_json_records_where_it_came_from_and_the_designs_warnings(tmp_pa
     assert data["command"] == ["strainwave", *argv] and data["strainwave_version"]
     (gpa,) = [w for w in data["warnings"] if w.startswith("material.youngs_modulus")]
     assert "E = 206 MPa" in gpa and f"  - {gpa}" in summary
+
+
+def test_the_te_line_says_how_many_extremes_were_refined():
+    """The TE p-p line said "extremes refined between the samples" with every extreme not refined on
+    the next line: it counts them (all refined, some, none)."""
+    import copy
+    from strainwave.cli.analyse import turn_lines
+    d = load_design("examples/paper-90-as-built.toml")
+    f = analyse(d, torque_nm=0.0, sections=1, steps=1).figures
+
+    def line(jumps):
+        g = copy.deepcopy(f)
+        for e, jump in zip(g["transmission_error_extremes"] + g["transmission_error_reverse_extremes"], jumps):
+            e["jump_wg_deg"] = jump
+        return next(t for t in turn_lines(g, d) if "transmission error p-p" in t)
+
+    assert "extremes refined between the samples (sampled" in line([None] * 4)
+    assert "3 of the 4 extremes refined between the samples" in line([None, 12.0, None, None])
+    assert "every extreme the samples' (not refined, below)" in line([1.0, 2.0, 3.0, 4.0])

@@ -112,14 +112,19 @@ def turn_lines(f: dict, d) -> list[str]:
         lines.append(f"  {f['closures_not_polished']} closing angles stand at the sampled solve (the clearance jumps "
                      "there: a contact leaving over the CS tip corner), not polished on the exact outline")
     exact = f["offsets_mode"] == "exact"
+    extremes = [] if exact else [(side, e) for side, key in (("drive", "transmission_error_extremes"),
+                                                             ("reverse", "transmission_error_reverse_extremes"))
+                                 for e in f[key]]
+    jumps = [f"{e['extreme']} {side} at WG {e['jump_wg_deg']:.2f} deg" for side, e in extremes if e["jump_wg_deg"] is not None]
+    refined = len(extremes) - len(jumps)
+    how = ("extremes refined between the samples" if not jumps else
+           "every extreme the samples' (not refined, below)" if not refined else
+           f"{refined} of the {len(extremes)} extremes refined between the samples")
     lines.append(f"  transmission error p-p      {fixed(f['transmission_error_pp_arcsec'], 4)} (drive), "
                  f"{fixed(f['transmission_error_reverse_pp_arcsec'], 4)} (reverse): "
                  + ("at the samples (exact offsets)" if exact else
-                    f"extremes refined between the samples (sampled: {fixed(f['transmission_error_pp_sampled_arcsec'], 4)}, "
+                    f"{how} (sampled: {fixed(f['transmission_error_pp_sampled_arcsec'], 4)}, "
                     f"{fixed(f['transmission_error_reverse_pp_sampled_arcsec'], 4)})"))
-    jumps = [f"{e['extreme']} {side} at WG {e['jump_wg_deg']:.2f} deg"
-             for side, key in (("drive", "transmission_error_extremes"), ("reverse", "transmission_error_reverse_extremes"))
-             for e in f[key] if e["jump_wg_deg"] is not None]
     if jumps:
         lines.append(f"    not refined ({'; '.join(jumps)}): the TE jumps there by more than "
                      f"{f['transmission_error_jump_tolerance_arcsec']:g} arcsec (a tooth's closing jumps between features, "
