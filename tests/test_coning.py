@@ -96,3 +96,16 @@ def test_analyse_prints_and_writes_the_relief_per_face(tmp_path, capsys):
     fit = json.loads(out_json.read_text())["figures"]["relief"]
     assert "linear_um_per_mm" not in fit and "parabolic_um_per_mm2" not in fit
     assert fit["front_linear_slope_um_per_mm"] == pytest.approx(8.0, abs=0.01)
+
+
+def test_a_face_with_one_section_says_both_fits_pass_through_it():
+    """At the default 3 sections each face has one, and both fits pass through it (misfit 0 by
+    construction): said so, not "1 sections"."""
+    from strainwave.cli.analyse import relief_line
+    r = {"rear_edge_z_mm": 40.0, "rear_section_count": 1, "rear_contact_lost": False, "rear_needs_relief": True,
+         "rear_linear_slope_um_per_mm": 7.792, "rear_linear_edge_relief_um": 38.962, "rear_linear_max_misfit_um": 0.0,
+         "rear_parabolic_coefficient_um_per_mm2": 1.5585, "rear_parabolic_edge_relief_um": 38.962,
+         "rear_parabolic_max_misfit_um": 0.0}
+    line = relief_line(r, "rear")
+    assert "(edge z 40.00 mm, 1 section, which both fits pass through): linear 7.792 um/mm" in line
+    assert "sections" not in line

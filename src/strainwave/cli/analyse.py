@@ -169,9 +169,12 @@ def section_lines(result, sections_option: int | None) -> list[str]:
 
 def relief_line(r: dict, face: str) -> str:
     """One face's relief fits (asbuilt.coning.relief_per_face), or why it has none."""
-    head = f"    {face + ' face':<10s} (edge z {r[face + '_edge_z_mm']:.2f} mm, {r[face + '_section_count']} sections): "
+    n = r[face + "_section_count"]
+    # One section and z_main (relief 0 there) fix both fits: their misfit is 0 by construction.
+    head = (f"    {face + ' face':<10s} (edge z {r[face + '_edge_z_mm']:.2f} mm, "
+            + ("1 section, which both fits pass through" if n == 1 else f"{n} sections") + "): ")
     lost = "; contact lost there, which no relief restores" if r[face + "_contact_lost"] else ""
-    if not r[face + "_section_count"]:
+    if not n:
         return head + "no section off z_main on this face" + lost
     if not r[face + "_needs_relief"]:
         return head + "none needed (0)" + lost
