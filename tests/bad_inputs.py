@@ -139,6 +139,8 @@ CLI_CASES = [
     ("export csv too many points", ["export", "--format", "csv", "--part", "cs", "--teeth", "all", "--spacing",
                                     "0.0002", "--out", "{tmp}/cs.csv"], "cmm points"),
     ("export --pitches 1000000", ["export", "--pitches", "1000000", "--out", "{tmp}/x"], "--pitches"),
+    # An --out folder is made; a file in a missing folder is refused, as every other command's files are.
+    ("export file in a missing folder", ["export", "--part", "fs", "--out", "{tmp}/none/x.dxf"], "does not exist"),
     ("export --pitches 0", ["export", "--pitches", "0", "--out", "{tmp}/x"], "--pitches"),
     ("export --chord-tolerance 0", ["export", "--chord-tolerance", "0", "--out", "{tmp}/x"], "--chord-tolerance"),
     ("export --chord-tolerance 1e-9", ["export", "--chord-tolerance", "1e-9", "--out", "{tmp}/x"],

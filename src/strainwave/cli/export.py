@@ -57,9 +57,14 @@ def register(subparsers) -> None:
     p.set_defaults(func=_cmd_export)
 
 
+def _one_file(out: Path) -> bool:
+    """Whether ``--out`` names one file (by its suffix), not a folder for one file per part."""
+    return out.suffix.lower() in {f".{f}" for f in FORMATS}
+
+
 def _targets(args, parts, spline: str = "CS") -> list[tuple[Path, tuple]]:
     """(path, parts in it) for every file to write."""
-    if args.out.suffix.lower() in {f".{f}" for f in FORMATS}:
+    if _one_file(args.out):
         check_suffix("out", args.out, args.format)
         if len(parts) > 1 and args.format != "dxf":
             raise UsageError(f"--part all needs a folder for --format {args.format} (one file per part)")
@@ -95,8 +100,10 @@ def _cmd_export(args) -> int:
     check_export_options(design, parts, args.format, args.chord_tolerance, args.spacing, args.teeth, args.pitches,
                          args.lead_angle_deg, args.cutter_teeth)
     targets = _targets(args, parts, design.drive.mating_spline)
+    # An --out folder is made as design's and analyse's are; a file's folder must exist, as for every
+    # other file a command writes.
     for path, _ in targets:
-        check_writable(path, args.force, create_folder=True)
+        check_writable(path, args.force, create_folder=not _one_file(args.out))
     ev = evaluate(design, sensitivity=False)
     outlines = part_outlines(ev, parts, args.pitches, args.lead_angle_deg, args.cutter_teeth)
     for path, names in targets:
