@@ -5,7 +5,7 @@ import re
 
 import pytest
 
-from strainwave.cli.main import build_parser
+from strainwave.cli.main import build_parser, main
 from strainwave.cli.optimise import checks_table, wrapped
 from strainwave.text import in_modules
 from strainwave.design.optimise.candidates import LINE_WIDTH
@@ -53,3 +53,17 @@ def test_optimise_tables_fit_the_line_width(example):
     text = checks_table(example, example) + "\n" + wrapped("word " * 80, bullet="- ")
     assert max(len(line) for line in text.splitlines()) <= LINE_WIDTH
     assert not re.search(r"\d m(?![\w/])", text)
+
+
+def test_the_optimiser_weights_help_gives_the_objectives_defaults(capsys):
+    """--weight-* help states each default as a number (it named the class holding it), the numbers
+    the objective uses."""
+    from dataclasses import asdict
+    from strainwave.cli.optimise import DEFAULT_WEIGHTS
+    from strainwave.design.optimise import Objective
+    assert DEFAULT_WEIGHTS == asdict(Objective())
+    with pytest.raises(SystemExit):
+        main(["optimise", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "strainwave.design.optimise.Objective" not in text
+    assert "(per 100 %), 0 to 1e+06 (default 100)" in text and "1e-05 to 1 (default 0.01)" in text

@@ -18,6 +18,9 @@ from strainwave.text import in_modules
 MAX_SEED = 2 ** 32 - 1
 MIN_EVALUATIONS, MAX_EVALUATIONS = 20, 100_000
 MAX_WEIGHT = 1e6
+#: The objective's default weights (strainwave.design.optimise.Objective's, which a test holds them
+#: to), written here for the help: importing the optimiser to build the parser would slow every command.
+DEFAULT_WEIGHTS = {"area": 100.0, "contact": 1.0, "near_contact": 0.01, "clearance": 0.001, "gap": 0.0}
 #: A length option of suggest (mm): positive and finite; the design file's bounds then apply.
 LENGTH = float_in(0.0, 1e6, low_open=True)
 
@@ -25,9 +28,10 @@ LENGTH = float_in(0.0, 1e6, low_open=True)
 def register(subparsers) -> None:
     """Add ``suggest`` and ``optimise`` to the ``strainwave`` parser."""
     p = subparsers.add_parser("suggest", help="write a starting design file from the drive data (paper's rules)")
-    p.add_argument("--flexspline-teeth", type=int_in(1, limits.MAX_TEETH), required=True, metavar="Z_R", help="FS teeth Z_R")
+    p.add_argument("--flexspline-teeth", type=int_in(1, limits.MAX_TEETH), required=True, metavar="Z_R",
+                   help=f"FS teeth Z_R, 1 to {limits.MAX_TEETH}")
     p.add_argument("--circular-spline-teeth", type=int_in(1, limits.MAX_TEETH), required=True, metavar="Z_G",
-                   help="CS teeth Z_G (Z_G - Z_R even and positive, usually 2)")
+                   help=f"CS teeth Z_G, 1 to {limits.MAX_TEETH} (Z_G - Z_R even and positive, usually 2)")
     p.add_argument("--module", type=float_in(0, limits.MAX_MODULE_MM, low_open=True), required=True, metavar="MM",
                    help=f"module m (mm), up to {limits.MAX_MODULE_MM:g}")
     g = p.add_mutually_exclusive_group(required=True)
@@ -77,11 +81,12 @@ def register(subparsers) -> None:
                        ("gap", "E_A (with the tip corner) outside E_D (per 0.01 m_n)")):
         p.add_argument(f"--weight-{name.replace('_', '-')}", type=float_in(0.0, MAX_WEIGHT), default=None,
                        metavar="W", help=f"objective weight of the {what}, 0 to {MAX_WEIGHT:g} "
-                                         "(default: strainwave.design.optimise.Objective)")
+                                         f"(default {DEFAULT_WEIGHTS[name]:g})")
     p.add_argument("--tolerance-length", type=float_in(1e-6, 0.1), default=1e-3, metavar="MM",
-                   help="manufacturing tolerance on rack lengths (mm) the result must pass under (default 0.001)")
+                   help="manufacturing tolerance on rack lengths (mm) the result must pass under, 1e-06 to 0.1 "
+                        "(default 0.001)")
     p.add_argument("--tolerance-angle", type=float_in(1e-5, 1.0), default=0.01, metavar="DEG",
-                   help="manufacturing tolerance on a_0 (deg) the result must pass under (default 0.01)")
+                   help="manufacturing tolerance on a_0 (deg) the result must pass under, 1e-05 to 1 (default 0.01)")
     p.add_argument("--no-robustness", action="store_true",
                    help="do not require passing under the manufacturing tolerances (default: required)")
     p.add_argument("--quiet", action="store_true", help="no progress lines on stderr")

@@ -10,14 +10,15 @@ import socket
 import sys
 from pathlib import Path
 
-from strainwave.cli.common import UsageError, design_argument
+from strainwave.cli.common import UsageError, design_argument, int_in
 
 
 def register(subparsers) -> None:
     """Add ``serve`` to the ``strainwave`` parser."""
     p = subparsers.add_parser("serve", help="open the design in the browser designer (a local web page)")
     design_argument(p)
-    p.add_argument("--port", type=int, default=8765, help="TCP port (default 8765; 0 picks a free one)")
+    p.add_argument("--port", type=int_in(0, 65535, "the TCP port range"), default=8765,
+                   help="TCP port, 0 to 65535 (default 8765; 0 picks a free one)")
     p.add_argument("--host", default="127.0.0.1",
                    help="address to bind (default 127.0.0.1: this machine only)")
     p.add_argument("--out", type=Path, help="folder the page may save designs, reports and exports into")

@@ -17,7 +17,8 @@ import sys
 import time
 from pathlib import Path
 
-from strainwave.cli.common import UsageError, design_argument, positive_int
+from strainwave.cli.common import UsageError, design_argument, int_in, positive_int
+from strainwave.cli.plot import MAX_DPI, MIN_DPI
 
 
 def _duration(seconds: float) -> str:
@@ -231,6 +232,7 @@ def register(subparsers) -> None:
                                           "and one self-contained HTML page with all of them.")
     p.add_argument("sweep", type=Path, help="the folder strainwave sweep wrote")
     p.add_argument("-o", "--out", type=Path, default=Path("sweep-plots"), help="folder to write into (default sweep-plots)")
-    p.add_argument("--dpi", type=positive_int, default=120, help="PNG resolution (default 120)")
+    p.add_argument("--dpi", type=int_in(MIN_DPI, MAX_DPI, "a larger PNG would take gigabytes"), default=120,
+                   help=f"PNG resolution, {MIN_DPI} to {MAX_DPI} (default 120)")
     p.add_argument("--force", action="store_true", help="overwrite existing files")
     p.set_defaults(func=_cmd_sweep_plot)
