@@ -39,6 +39,19 @@ def test_suggest_follows_the_rules_and_round_trips(tmp_path):
     assert load_design(write_design(PAPER, tmp_path / "p.toml")) == PAPER
 
 
+def test_a_suggested_root_round_does_not_pass_on_a_knife_edge(tmp_path):
+    """The root round suggest chooses e_f for keeps more over R_f > 0.4 m than the knife-edge share the
+    design warns under (its comment said 10 %, exactly that share, and the file written, lengths rounded,
+    was warned of: R_f 0.219999 mm over 0.2 on the 200/202 drive of m = 0.5)."""
+    from strainwave.design.advice import KNIFE_EDGE_SHARE
+    s = suggest_design(200, 202, 0.5, neutral_radius=48.08)
+    ev = evaluate(load_design(write_design(s.design, tmp_path / "s.toml", s.comments)), sensitivity=False)
+    (root,) = [c for c in ev.checks if c.name == "root round R_f"]
+    assert root.passed and root.value - 0.2 > 1.4 * KNIFE_EDGE_SHARE * 0.2
+    assert not [w for w in ev.warnings if "knife edge" in w and "R_f" in w]
+    assert "keeps 15 % over the rule R_f > 0.4 m" in (tmp_path / "s.toml").read_text()
+
+
 def test_suggest_cli_refuses_overwrite_and_takes_rim_thickness(tmp_path, capsys):
     out = tmp_path / "start.toml"
     args = ["suggest", "--flexspline-teeth", "200", "--circular-spline-teeth", "202", "--module", "0.5",

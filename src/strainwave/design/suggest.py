@@ -14,7 +14,7 @@ and the value :func:`suggest_design` takes from it:
   ``e_a = (rho_a - (l_a + S_a/2) cos a_0) / sin a_0``, and checked against its range 0.1-0.3 m;
   l_a itself is left out of the file (derived on loading);
 * centre shift e_f = (0.1-0.3) m with rounds R_a, R_f > 0.4 m: the value **nearest the middle
-  (0.2 m)** whose full root round keeps a 10 % margin over 0.4 m (a larger e_f shrinks the root round);
+  (0.2 m)** whose full root round keeps a 15 % margin over 0.4 m (a larger e_f shrinks the root round);
 * rounds: left out, i.e. **full rounds**, as in the paper's example (0.153 mm = its full rounds);
 * addendum h_a and dedendum h_f: the paper gives no rule. h_f = h_n/2 + 0.2903 m, the example's
   (h_f = 0.3925 mm with h_n = 0.576 mm, m = 0.36 mm), so the concave arc covers the FS working flank.
@@ -38,6 +38,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 
+from strainwave.design.advice import KNIFE_EDGE_SHARE
 from strainwave.geometry.brent import brent_root
 from strainwave.design.files import AnalysisSettings, Design, design_from_dict
 from strainwave.drive.generators import generator_module
@@ -49,8 +50,11 @@ ADDENDUM_CLEARANCE_MODULES = 0.2
 DEDENDUM_CLEARANCE_MODULES = (0.3925 - 0.576 / 2) / 0.36
 #: Decimals (mm) of the lengths a suggestion or an optimised design is written with (1 nm).
 LENGTH_DIGITS = 6
-#: Margin kept over the paper's round rule R > 0.4 m when choosing e_f.
-ROUND_MARGIN = 1.10
+#: Margin kept over the paper's round rule R > 0.4 m when choosing e_f: half as much again as the
+#: knife-edge share of the design's warnings, so that the file written (lengths rounded to 1 nm) does not
+#: pass that rule on a knife edge (a margin of exactly 10 % did, once rounded).
+ROUND_MARGIN = 1.0 + 1.5 * KNIFE_EDGE_SHARE
+_KEEPS = f"keeps {100 * (ROUND_MARGIN - 1):.0f} % over"
 
 
 @dataclass(frozen=True)
@@ -84,13 +88,13 @@ def _concave_shift(m, a0, h_f, rho_f) -> tuple[float, str]:
         return full_round_root(h_f, l_f, e_f, rho_f, half_pitch)
 
     if full_root(0.2 * m) >= target:
-        return 0.2 * m, "middle of the paper's 0.1-0.3 m; its full root round keeps 10 % over 0.4 m"
+        return 0.2 * m, f"middle of the paper's 0.1-0.3 m; its full root round {_KEEPS} 0.4 m"
     if full_root(0.1 * m) < target:
         return 0.1 * m, ("low end of the paper's 0.1-0.3 m; even here the full root round is below "
-                         "1.1 x 0.4 m")
+                         f"{ROUND_MARGIN:g} x 0.4 m")
     e_f = brent_root(lambda e: full_root(e) - target, 0.1 * m, 0.2 * m, xtol=1e-12)
     return e_f, (f"{e_f / m:.4f} m: nearest the middle of the paper's 0.1-0.3 m at which the full root round "
-                 "keeps 10 % over the rule R_f > 0.4 m")
+                 f"{_KEEPS} the rule R_f > 0.4 m")
 
 
 def neutral_radius_from_rim(flexspline_teeth: int, module: float, addendum: float, rim_thickness: float) -> float:
