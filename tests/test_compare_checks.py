@@ -52,3 +52,16 @@ def test_every_table_says_what_the_mark_means(evs):
     assert text_table(evs).splitlines()[-1] == f"* best in the row; {CHECKS_LEGEND}"
     assert markdown_table(evs).splitlines()[-1] == f"Bold: best in the row; {CHECKS_LEGEND}."
     assert "passes every check that applies to it" in compare_html(evs)
+
+
+def test_design_and_report_count_failures_among_the_checks_that_apply():
+    """design's summary and the report count failed checks among those that apply, as compare counts
+    passes: the S-curve tooth fails 3 of the 4 that apply (5 n/a); it read "3 of 9" beside compare's
+    "1 of 4 (5 n/a)"."""
+    from strainwave.cli.main import summary
+    from strainwave.design.files import load_design
+    from strainwave.design.pipeline import evaluate
+    from strainwave.design.results import failed_checks_phrase
+    ev = evaluate(load_design("examples/paper-90-s-tooth-curve.toml"), sensitivity=False)
+    assert failed_checks_phrase(ev.checks) == "3 of the 4 checks that apply fail (5 n/a)"
+    assert "  3 of the 4 checks that apply fail (5 n/a): docs/readings.md" in summary(ev)

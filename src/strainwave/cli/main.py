@@ -107,10 +107,10 @@ def summary(ev) -> str:
     for c in ev.checks:
         lines.append(f"  [{c.verdict:4s}] {c.name:22s} {_fmt(c.value):>14s}   "
                      f"{c.note if not c.applicable else in_modules(c.rule)}")
-    failed = sum(not c.passed for c in ev.checks)
-    if failed:
+    if not ev.passed:
+        from strainwave.design.results import failed_checks_phrase
         searched = "rack" if ev.design.family.section == "rack" else "tooth (its family's own parameters)"
-        lines.append(f"  {failed} of {len(ev.checks)} checks fail: docs/readings.md says how each figure is read "
+        lines.append(f"  {failed_checks_phrase(ev.checks)}: docs/readings.md says how each figure is read "
                      f"(the paper's own example fails two); `strainwave optimise` searches for a {searched} that "
                      "passes all, robustly")
     if ev.warnings:

@@ -76,6 +76,18 @@ def jsonable(value: Any) -> Any:
     return value
 
 
+def failed_checks_phrase(checks) -> str:
+    """How many of ``checks`` fail, counted among those that apply (an n/a check neither passes nor
+    fails): "2 of 9 checks fail", "3 of the 4 checks that apply fail (5 n/a)". ``compare`` counts the
+    passes the same way."""
+    applicable = [c for c in checks if c.applicable]
+    failed = sum(not c.passed for c in applicable)
+    na = len(checks) - len(applicable)
+    if not na:
+        return f"{failed} of {len(checks)} checks fail"
+    return f"{failed} of the {len(applicable)} checks that apply fail ({na} n/a)"
+
+
 def strainwave_version() -> str:
     """The installed strainwave version."""
     from strainwave import __version__

@@ -23,6 +23,7 @@ import re
 
 import matplotlib
 
+from strainwave.design.results import failed_checks_phrase
 from strainwave.outputs import report_sections as S
 from strainwave.outputs.plots import draw, figures_for
 from strainwave.outputs.spline_names import DYNAMIC, mating_names
@@ -213,7 +214,7 @@ def report_html(ev, progress=None, source=None, command=None, date: str | None =
     date = date or datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     failed = [c.name for c in ev.checks if not c.passed]
     verdict = ("<p class='verdict pass'>All checks pass.</p>" if not failed else
-               f"<p class='verdict fail'>{len(failed)} of {len(ev.checks)} checks fail: "
+               f"<p class='verdict fail'>{failed_checks_phrase(ev.checks)}: "
                f"{html.escape(', '.join(failed))}.</p>")
     warnings = "".join(f"<div class='warn'>{html.escape(w)}</div>" for w in ev.warnings) or "<p>None.</p>"
     figures = []
