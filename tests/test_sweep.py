@@ -129,6 +129,7 @@ def test_points_grid_order_sobol_box_and_whole_numbers(base):
     ("rack.pressure_angle_deg=14:20:2.5", [], "whole number"),
     ("rack.pressure_angle_deg=a:20:3", [], "must be numbers"),
     ("rack.pressure_angle_deg=14:20:1", [], "one point cannot span"),
+    ("rack.pressure_angle_deg=16:16:3", [], "3 copies of one design"),
     ("pressure_angle_deg=14:20:3", [], "section.key=low:high:count"),
     ("rack.pressure_angle=14:20:3", [], "rack.pressure_angle: unknown key"),
     ("rack.type=1:2:2", [], "not a number"),
@@ -492,3 +493,18 @@ def test_an_unfinished_one_input_sweep_draws_no_curve_across_the_designs_not_eva
             in capsys.readouterr().out)
     svg = (tmp_path / "curves" / "feasible_rack_pressure_angle_deg.svg").read_text()
     assert "not evaluated (unfinished sweep: 2 of 7)" in svg
+
+
+def test_a_sweep_none_of_whose_designs_could_be_evaluated_says_what_usually_causes_it():
+    """Every design unbuildable (the base pinning l_a while a_0 varies): the outcome says none could be
+    evaluated and points to the base file; a sweep with one evaluated design does not."""
+    import pyarrow as pa
+    from strainwave.cli.sweep import outcome_lines
+    reason = "rack.convex_center_offset: 0.261 mm does not let the arc share the flank tangent"
+    table = pa.table({"status": ["invalid"] * 3, "passed": [None] * 3, "reason": [reason] * 3})
+    lines = outcome_lines(table)
+    assert lines[0].startswith("  0 pass every check, 3 cannot be built")
+    assert lines[1].startswith("  3 on rack.convex_center_offset, e.g.")
+    assert "no design of the sweep could be evaluated" in lines[-1] and "docs/sweeps.md" in lines[-1]
+    some = pa.table({"status": ["ok", "invalid"], "passed": [False, None], "reason": [None, reason]})
+    assert not any("could be evaluated" in line for line in outcome_lines(some))

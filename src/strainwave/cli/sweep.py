@@ -142,18 +142,29 @@ def _cmd_sweep(args) -> int:
             cluster.close()
     from strainwave.design.sweep_store import read_sweep
     table = read_sweep(args.output)
+    print(summary_line(args.output, table.num_rows, run))
+    print("\n".join(outcome_lines(table)))
+    return 0
+
+
+def outcome_lines(table) -> list[str]:
+    """The sweep's outcome under its summary line: how many pass, cannot be built or failed, the most
+    common reasons, and, where no design could be evaluated, what usually causes that."""
     status = table.column("status").to_pylist()
     passed = table.column("passed").to_pylist() if "passed" in table.column_names else []
-    print(summary_line(args.output, table.num_rows, run))
-    print(f"  {sum(p is True for p in passed)} pass every check, {status.count('invalid')} cannot be built, "
-          f"{status.count('error')} raised an unexpected error (column 'reason' says why)")
+    lines = [f"  {sum(p is True for p in passed)} pass every check, {status.count('invalid')} cannot be built, "
+             f"{status.count('error')} raised an unexpected error (column 'reason' says why)"]
     # Grouped by the key the message names (its numbers differ from design to design).
     reasons = [r for r in table.column("reason").to_pylist() if r]
     by_key = Counter(r.split(": ", 1)[0] for r in reasons)
     for key, n in by_key.most_common(3):
         example = next(r for r in reasons if r.startswith(key + ": "))
-        print(f"  {n} on {key}, e.g. {example}")
-    return 0
+        lines.append(f"  {n} on {key}, e.g. {example}")
+    if status and "ok" not in status:
+        lines.append("  no design of the sweep could be evaluated: a base file that pins a key depending on a varied "
+                     "one (l_a = rack.convex_center_offset with rack.pressure_angle_deg varied) breaks every design; "
+                     "leave it out of the base file (docs/sweeps.md)")
+    return lines
 
 
 def _cmd_sweep_plot(args) -> int:

@@ -106,6 +106,9 @@ def parse_vary(text: str) -> Axis:
             raise UsageError(f"--vary {text!r}: the count must be at least 1, got {count}")
         if count == 1 and low != high:
             raise UsageError(f"--vary {text!r}: one point cannot span {low:g}..{high:g}; give low = high or count >= 2")
+        if count > 1 and low == high:
+            raise UsageError(f"--vary {text!r}: {count} points of {low:g}..{high:g} are {count} copies of one design; "
+                             "give count 1 or a range")
     return Axis(key, low, high, count)
 
 
