@@ -126,6 +126,8 @@ def test_optimise_cli_says_whether_and_how_robustly_it_passes(tmp_path, capsys):
     passed = evaluate(load_design(out), sensitivity=False).passed
     assert code == (0 if passed else 3)
     assert "before" in text and "after" in text and "no edge contact" in text and "Robustness" in text
+    # --quiet prints no progress lines, and the tables name their checks: no legend of codes.
+    assert "failure codes" not in text
     assert ("all checks pass" if passed else "NOT all checks pass") in out.read_text()
     # A new name, and the file says where it came from.
     assert load_design(out).name == f"{s.design.name}-optimised"
@@ -175,6 +177,7 @@ def test_max_evaluations_is_a_hard_cap_and_the_counts_agree(tmp_path, capsys, mo
         if method == "global":
             assert counts[-1] == reported           # the last progress line is the final count
         assert f"{reported} evaluations)." in (tmp_path / f"{method}.toml").read_text()
+        assert "failure codes: " in captured.out        # the progress lines' and the steps' codes explained
         lines = (captured.out + captured.err).splitlines()
         assert max(len(line) for line in lines) <= 100
         # Lengths in modules read "0.295 m_n", never a bare "m" that reads as metres.

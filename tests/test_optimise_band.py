@@ -121,4 +121,4 @@ def test_a_margin_below_the_search_floor_says_how_far_down_it_failed():
     rob = robustness(PAPER, ("convex_center_shift",), Tolerances(), failing=judge)
     up = [m for m in rob.margins if m.sign > 0][0]
     assert up.margin == 0 and up.smallest_failing == pytest.approx(1e-3 / 64)
-    assert rob.summary().endswith("e_a +, which fails at its tolerance already and at 0.0156 um (E_A contains E_D)")
+    assert rob.summary().endswith("e_a +, which fails already at 0.0156 um, inside its tolerance of 1 um (E_A contains E_D)")

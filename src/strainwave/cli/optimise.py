@@ -225,7 +225,9 @@ def _cmd_optimise(args) -> int:
     print(checks_table(before, after))
     if result.robustness is not None:
         print("\n" + robustness_table(result.robustness))
-    print(codes_legend())
+    # The codes are in the progress lines (describe) and the paper loop's steps; the tables name checks.
+    if not args.quiet or (args.method == "paper" and design.tooth.type == "double-circular-arc"):
+        print(codes_legend())
     warnings = [w for w in after.warnings if "recommended" in w or "outside" in w]
     if warnings:
         print("\nRecommendations of the paper the result breaks")

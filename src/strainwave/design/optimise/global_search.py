@@ -201,7 +201,8 @@ def optimise_in_box(design: Design, settings: Settings, budget: Budget | None = 
                 best_holder["best"] = o
             b = best_holder["best"]
             if settings.progress and (len(cache) % 25 == 0 or b is o):
-                prog.line(budget.root.used, f"best: score {b.score:.4f}, violation {b.violation:.3g}; {describe(b)}")
+                prog.line(budget.root.used, f"best: score {b.score:.4f}, violation {b.violation:.3g} (of the checks with "
+                                                 f"the search's margins); {describe(b)}")
         return cache[key]
 
     def record(stage, outcome, action):
@@ -316,8 +317,10 @@ def optimise_in_box(design: Design, settings: Settings, budget: Budget | None = 
         best = fallback[1]
         notes.append("no confirmed design passes every check under the manufacturing tolerances "
                      f"({tolerances.length * 1e3:g} um, {tolerances.angle_deg:g} deg); the most robust one "
-                     f"confirmed is written (its smallest margin {fallback[0][0]:.3g} of the tolerance, "
-                     f"{fallback[0][1]} of {2 * len(free)} moves pass)")
+                     "confirmed is written (" + (f"its smallest margin {fallback[0][0]:.3g} of the tolerance"
+                                                 if fallback[0][0] > 0 else
+                                                 "its weakest direction fails inside the tolerance")
+                     + f", {fallback[0][1]} of {2 * len(free)} moves pass)")
     if best is None:
         best = min((o for o in cache.values() if o.built), key=closeness, default=start)
         notes.append(f"no candidate passed every check at the default accuracy ({confirmed_count} confirmed); "

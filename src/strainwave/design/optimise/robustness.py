@@ -112,9 +112,10 @@ class Robustness:
         unit, scale = display_unit(w.unit)
         where = f"{head}: the weakest direction is {w.symbol} {'+' if w.sign > 0 else '-'}, "
         if w.margin == 0:
-            below = (f" and at {w.smallest_failing * scale:.3g} {unit}" if 0 < w.smallest_failing < w.tolerance
-                     else "")
-            return where + f"which fails at its tolerance already{below} ({w.failing})"
+            if 0 < w.smallest_failing < w.tolerance:
+                return where + (f"which fails already at {w.smallest_failing * scale:.3g} {unit}, inside its tolerance "
+                                f"of {w.tolerance * scale:.3g} {unit} ({w.failing})")
+            return where + f"which fails at its tolerance ({w.failing})"
         return (where + f"which still passes up to {w.margin * scale:.3g} {unit}"
                 + (f" ({w.failing} fails beyond)" if w.failing else ""))
 
