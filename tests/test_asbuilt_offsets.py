@@ -14,7 +14,8 @@ import pytest
 from strainwave.asbuilt.analysis import _gear, analyse, run_turn
 from strainwave.asbuilt.modify import modified_pair
 from strainwave.asbuilt.pose import cs_offset, ideal_output
-from strainwave.asbuilt.solver import carrying_points, flank_clearance
+from strainwave.asbuilt.carrying import carrying_points
+from strainwave.asbuilt.solver import flank_clearance
 from strainwave.asbuilt.turn import RADIAL_LEVER_FRACTION
 from strainwave.design.files import load_design
 from strainwave.design.pipeline import evaluate

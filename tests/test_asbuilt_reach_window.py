@@ -9,7 +9,8 @@ import pytest
 from strainwave.asbuilt.analysis import _gear, _pressure_angle
 from strainwave.asbuilt.levers import lever_estimate
 from strainwave.asbuilt.modify import modified_pair
-from strainwave.asbuilt.solver import carrying_points, closing_angles, reach_window
+from strainwave.asbuilt.carrying import carrying_points
+from strainwave.asbuilt.solver import closing_angles, reach_window
 from strainwave.asbuilt.turn import RADIAL_LEVER_FRACTION, table_body, table_phi
 from strainwave.design.files import load_design
 from strainwave.design.pipeline import evaluate

@@ -6,7 +6,7 @@ and symbols there and in docs/asbuilt.md). Turning the output by delta from the 
 flank on the CS at delta+ > 0 and its left flank at delta- < 0; the *closing angles* are found by a
 bracketed root solve of the flank's clearance (:func:`strainwave.meshing.contact.solid_clearance`,
 parabola-sharpened) to 1e-13 rad, over the FS samples whose clearance has a lever arm about the CS
-axis (:func:`carrying_points`: a radial contact, the FS tip on the CS root, carries no torque and
+axis (:func:`strainwave.asbuilt.carrying.carrying_points`: a radial contact, the FS tip on the CS root, carries no torque and
 stops no turn).
 
 The left flank is solved as the right flank of the mirrored configuration, where it closes at
@@ -47,30 +47,12 @@ def sample_clearances(gear: Gear, body, psi, offset, mirror: bool, delta, window
     return solid_clearance(p.wall, p.tip_theta, p.half_pitch, to_cs(points, state)), idx
 
 
-def carrying_points(gear: Gear, body, psi, offset, mirror: bool, delta, min_lever: float, h: float = 1e-7):
-    """(n, m) bool: the FS samples of each flank whose own clearance closes with a lever arm about the
-    CS axis, -d clearance / d delta >= ``min_lever`` (mm/rad), at ``delta``.
-
-    A sample whose nearest CS feature faces it radially (the FS tip land over the CS root, the FS
-    root under the CS tip) neither closes under a turn nor carries torque: its clearance hardly moves
-    with the output (one whose clearance grows opens). Left out of the clearance (``carrying`` of
-    :func:`flank_clearance`), a radial touch does not stand for the flank's closing.
-    """
-    out = np.zeros((len(body), len(gear.pair.samples.points)), dtype=bool)
-    for sl in pair_chunks(len(body), len(gear.pair.samples.points)):
-        b, p, o, d = body[sl], psi[sl], offset[sl], delta[sl]
-        up = sample_clearances(gear, b, p, o, mirror, d + h)[0]
-        down = sample_clearances(gear, b, p, o, mirror, d - h)[0]
-        out[sl] = down - up >= 2 * h * min_lever
-    return out
-
-
 def flank_clearance(gear: Gear, body, psi, offset, mirror: bool, delta, window=None, carrying=None):
     """Clearance (mm) of the right flank (left if ``mirror``) with the output turned by ``delta``.
 
     Returns (clearance, index of the closest FS sample). ``window``, an (n, k) array of sample
     indices per pair, limits the samples looked at (all when None); ``carrying`` (n, m) bool
-    (:func:`carrying_points`) leaves the other samples out: a pair with none in its window has an
+    (:func:`strainwave.asbuilt.carrying.carrying_points`) leaves the other samples out: a pair with none in its window has an
     infinite clearance.
     """
     s = gear.pair.samples
@@ -211,7 +193,7 @@ def closing_angles(gear: Gear, body, psi, offset, mirror: bool, start, slope, wi
     CONVERGED_MM; the rest are bracketed (the step widened until the clearance changes sign, up to
     SEARCH_LIMIT) and closed by the bracketed solve. ``window`` (sample indices per pair) speeds the
     search; the result is then checked on every sample, and pairs whose closest sample lies outside
-    the window, or that stay open in it, are solved again on all of them. ``carrying`` (:func:`carrying_points`) leaves the
+    the window, or that stay open in it, are solved again on all of them. ``carrying`` (:func:`strainwave.asbuilt.carrying.carrying_points`) leaves the
     radial samples out; a pair with none never closes (NaN). ``within`` (no ``window``; :func:`reach_window`)
     holds every carrying sample: the solve evaluates only those and finds what it finds on all of them.
     Returns (delta, index of the closest sample).

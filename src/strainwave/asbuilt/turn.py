@@ -30,18 +30,19 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from strainwave.asbuilt.carrying import carrying_points
 from strainwave.asbuilt.levers import contact_rates, lever_arm, lever_estimate
 from strainwave.asbuilt.offsets import Contacts, flank_contacts, offset_closings
 from strainwave.asbuilt.pose import Gear, cs_offset, ideal_output, tooth_state
-from strainwave.asbuilt.solver import (CONVERGED_MM, SEARCH_LIMIT, carrying_points, closing_angles, flank_clearance,
-                                       polish_closing, sample_clearances)
+from strainwave.asbuilt.solver import (CONVERGED_MM, SEARCH_LIMIT, closing_angles, flank_clearance, polish_closing,
+                                       sample_clearances)
 from strainwave.drive.kinematics import to_cs
 from strainwave.errors import GeometryError
 from strainwave.meshing.contact import solid_clearance
 
 #: A contact whose normal's lever arm about the axis is below this fraction of r_G (the normal within
 #: about 11.5 deg of the radius: the FS tip on the CS root) carries no torque and closes nothing: FS
-#: samples whose own clearance has less lever are left out of the closing solve (solver.carrying_points).
+#: samples whose own clearance has less lever are left out of the closing solve (asbuilt.carrying).
 RADIAL_LEVER_FRACTION = 0.2
 #: Samples each side of the table's closest sample searched when the FS ring is offset.
 WINDOW = 12
@@ -216,7 +217,7 @@ def solve_table(gear: Gear, drive, pressure_angle: float, steps: int, screen: fl
     Positions whose flank clearance at the ideal position exceeds ``screen`` (mm) are left open,
     unless every flank is open by about that much (:func:`_screened`: then all are solved). Only the
     FS samples whose clearance has a lever arm of at least RADIAL_LEVER_FRACTION r_G at the ideal
-    position take part (:func:`strainwave.asbuilt.solver.carrying_points`): a radial touch (the FS tip
+    position take part (:func:`strainwave.asbuilt.carrying.carrying_points`): a radial touch (the FS tip
     on the CS root of a zero-root-clearance pair) neither stops the turn nor carries torque, so the
     flank's own closing is sought past it. Each flank keeps its candidate contacts for ring offsets up
     to ``size`` (mm; :func:`strainwave.asbuilt.offsets.flank_contacts`; the first alone at 0).
