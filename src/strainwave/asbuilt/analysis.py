@@ -16,7 +16,8 @@ from strainwave.asbuilt.coning import relief_per_face, section_positions
 from strainwave.asbuilt.contacts import table_contacts
 from strainwave.asbuilt.exact import ARCSEC, exact_turn, offset_figures, sampled_te_figures
 from strainwave.asbuilt.extremes import JUMP_RAD, extremes
-from strainwave.asbuilt.load import compliance_matrix, dolan_broghamer_applies, hertz, root_stress, share_steps
+from strainwave.asbuilt.load import compliance_matrix, dolan_broghamer_applies, hertz, share_steps
+from strainwave.asbuilt.load_steps import peak_tooth, step_figures, tooth_root_stress
 from strainwave.asbuilt.modify import Pair, major_axis_clearances, modified_pair
 from strainwave.asbuilt.offsets import offset_size
 from strainwave.asbuilt.pose import Gear
@@ -50,14 +51,22 @@ def _pressure_angle(design, pair) -> float:
     return pitch_pressure_angle(flank, design.drive.fs_pitch_radius, design.drive.neutral_radius)
 
 
-def run_turn(design, pair, w0, steps, offsets: str = "first-order") -> Turn:
+def run_turn(design, pair, w0, steps) -> Turn:
+    """The turn at ``steps`` generator steps per CS pitch, the ring offsets to first order."""
     gear = _gear(design, pair, w0)
     table = solve_table(gear, design.drive, _pressure_angle(design, pair), steps, SCREEN_MM,
                         offset_size(design.errors))
-    turn = solve_turn(gear, design.drive, design.errors, table, steps, design.load.engaged_clearance)
+    return solve_turn(gear, design.drive, design.errors, table, steps, design.load.engaged_clearance)
+
+
+def solved_turn(design, pair, w0, steps, offsets: str) -> tuple[Turn, int | None]:
+    """The turn with the ring offsets as ``offsets`` asks, and how many of the first-order model's
+    closings the exact solve did not find (None: not solved exactly, ``offsets`` first-order or no
+    offsets to solve)."""
+    turn = run_turn(design, pair, w0, steps)
     if offsets == "exact" and design.errors.offsets:
-        turn = exact_turn(gear, design.drive, design.errors, turn)[0]
-    return turn
+        return exact_turn(_gear(design, pair, w0), design.drive, design.errors, turn)
+    return turn, None
 
 
 def turn_figures(turn: Turn, cs_pitch_radius: float, interference_tolerance: float) -> dict:
@@ -132,8 +141,13 @@ def _sections(ev, design, pair, steps, count, main_figures, offsets: str) -> lis
         same = abs(zi - z_main) < 1e-12
         mesh = meshing(pair.samples, motion_of(design, w0=wz), pair.wall, pair.tip_theta, pair.half_pitch,
                        math.radians(acc.contact_phi_step_deg), a.near_contact_tolerance)
-        figs = main_figures if same else turn_figures(run_turn(design, pair, wz, steps, offsets), d.cs_pitch_radius,
-                                                               a.interference_tolerance)
+        if same:
+            figs = main_figures
+        else:
+            turn, jammed = solved_turn(design, pair, wz, steps, offsets)
+            figs = turn_figures(turn, d.cs_pitch_radius, a.interference_tolerance)
+            if jammed is not None:
+                figs["offsets_exact_teeth_not_closing"] = jammed
         rows.append({
             "z_mm": float(zi), "w0_mm": float(wz), "main": bool(same),
             # Near contact (clearance within [analysis] near_contact_tolerance): a section of the
@@ -154,6 +168,10 @@ def _sections(ev, design, pair, steps, count, main_figures, offsets: str) -> lis
             "engaged_teeth_min": figs["engaged_teeth_min"],
             "engaged_teeth_max": figs["engaged_teeth_max"],
         })
+        if "offsets_exact_teeth_not_closing" in figs:
+            # --offsets exact: the model's closings the section's exact solve did not find (its turn is
+            # without them), as the main section reports.
+            rows[-1]["offsets_exact_teeth_not_closing"] = figs["offsets_exact_teeth_not_closing"]
     # The relief is interference beyond the main section's (docs/asbuilt.md); section_positions
     # always includes z_main, so the base does not depend on the section count.
     base = max(0.0, -next(r["min_clearance_um"] for r in rows if r["main"]))
@@ -222,7 +240,8 @@ def _load(design, pair, gear, turn: Turn, torque_nm: float, fs) -> dict:
     # contact (the turn's closing and lever, offsets included) and maybe a second, closing later by the
     # table's amount: one tooth's contacts, coupled by its compliance matrix (load.share_steps).
     z = d.flexspline_teeth
-    index = table_index(d, turn.psi.size // d.circular_spline_teeth)
+    steps = turn.psi.size // d.circular_spline_teeth
+    index = table_index(d, steps)
     T = torque_nm * 1e3
     # (K, Z_R, 3): each generator step's teeth and their contacts.
     closing = turn.plus[:, :, None] + np.concatenate([np.zeros(index.shape + (1,)), sp["later"][index][..., 1:]], axis=2)
@@ -243,8 +262,8 @@ def _load(design, pair, gear, turn: Turn, torque_nm: float, fs) -> dict:
     coupling = C[:, 0, 1] / np.sqrt(C[:, 0, 0] * C[:, 1, 1])
     lever_mean = float(np.mean(levers.transpose(0, 2, 1)[loaded]))
     r = d.cs_pitch_radius
-    # The peak-loaded tooth over the turn, its table position and its most loaded contact.
-    row, j = np.unravel_index(int(np.argmax(tooth)), tooth.shape)
+    # The peak-loaded tooth over the turn's sampled steps, its table position and its most loaded contact.
+    row, j = peak_tooth(tooth)
     m = int(index[row, j])
     slot = int(np.argmax(forces[row, :, j]))
     contacts = sp["contacts"][m]
@@ -302,9 +321,11 @@ def _load(design, pair, gear, turn: Turn, torque_nm: float, fs) -> dict:
         out.update(peak_contact_rim_share_of_compliance=parts["rim"] / parts["total"],
                    peak_contact_hertz_share_of_compliance=parts["contact"] / parts["total"])
     root_round, corner = root_round_radius(fs), root_corner_angle(fs)
-    loads = [(c.point, c.normal, float(f)) for c, f in zip(contacts[:2], forces[row, :, j]) if f > 0]
     pressure_angle = _pressure_angle(design, pair)
-    out.update(root_stress(flank, loads, b, root_round, pressure_angle))
+    out.update(tooth_root_stress(contacts, forces[row, :, j], flank, b, root_round, pressure_angle))
+    out.update(step_figures(tooth, forces, index, sp["contacts"], steps,
+                            lambda c, f: tooth_root_stress(c, f, flank, b, root_round, pressure_angle)["root_stress_mpa"],
+                            out["peak_tooth_load_n"], out["root_stress_mpa"]))
     out["root_round_mm"] = root_round
     out["stress_concentration_pressure_angle_deg"] = math.degrees(pressure_angle)
     if not dolan_broghamer_applies(pressure_angle):
@@ -351,11 +372,8 @@ def analyse(design, torque_nm: float | None = None, sections: int = 3, steps: in
     ev = evaluate(design, sensitivity=False) if ev is None else replace(ev, design=design)
     pair = modified_pair(ev)
     w0 = design.drive.max_radial_deformation + design.errors.cam_amplitude
-    turn = run_turn(design, pair, w0, steps)
-    exact = offsets == "exact" and design.errors.offsets
-    jammed = None
-    if exact:
-        turn, jammed = exact_turn(_gear(design, pair, w0), design.drive, design.errors, turn)
+    turn, jammed = solved_turn(design, pair, w0, steps, offsets)
+    exact = jammed is not None
     figures = {k: v * 1e3 for k, v in major_axis_clearances(ev, pair).items()}
     figures = {k.replace("_mm", "_um"): v for k, v in figures.items()}
     figures.update(turn_figures(turn, design.drive.cs_pitch_radius, design.analysis.interference_tolerance))
