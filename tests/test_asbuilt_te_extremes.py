@@ -70,12 +70,18 @@ def test_refined_te_peak_is_the_peak_of_a_dense_scan(wg_runout):
 
 
 def test_an_extreme_on_a_jump_of_the_te_is_said_not_to_be_refined(monkeypatch):
-    """On the as-built example the smallest TE+ lies where a tooth's closing jumps (TE+ drops by 1.16
-    arcsec between two angles 0.03 deg apart next to WG 68.5 deg): there the sampled extreme stands,
-    and the extreme says where it could not be refined. Since the ring offset follows each flank's
-    candidate contacts (asbuilt/offsets.py), its largest TE+ lies on a jump too (a tooth at phi 62 deg
-    entering the mesh below the closings of the teeth at the major axis, next to WG 168.7 deg); with
-    one contact a flank it was refined. Both searches take one zoom: a solve a round and the jump test."""
+    """On the as-built example both extremes of TE+ lie where a tooth's closing jumps, so the sampled
+    extremes stand, and each says where it could not be refined. The jump is the one of a tooth
+    entering the mesh: the right flank closes by its FS tip corner on the CS flank beside the CS tip
+    corner (lever 34.7 mm/rad) while the corner lies radially beyond the CS tip circle, and not at all
+    once it passes under it (the FS tip clears the CS tip: a radial touch at most), at tooth position
+    phi = 62.71 deg (the ideal pose's: the first-order offset model does not move it). The smallest
+    TE+ (WG 69.73 deg, tooth 96 at phi 62.654 deg) lies next to that end of its branch (TE+ rises by
+    1.2 arcsec to the next tooth's closing there). The largest: tooth 38 at phi 62.654 deg closes
+    first at WG 168.66 deg (-12.895 arcsec, below tooth 124's -12.584, which was the sampled largest
+    before the entry rule of asbuilt/carrying.py kept that branch), so the largest is the sample
+    before (WG 168.32 deg), whose bracket holds tooth 38's branch end (WG 168.61 deg). Both searches
+    take one zoom: a solve a round and the jump test."""
     from strainwave.asbuilt import extremes as ex
 
     d = load_design(EXAMPLE)
@@ -89,7 +95,15 @@ def test_an_extreme_on_a_jump_of_the_te_is_said_not_to_be_refined(monkeypatch):
     top, bottom = extremes(gear, d.drive, d.errors, _pressure_angle(d, pair), turn, False)
     assert len(calls) == ex.ZOOM_ROUNDS + 1
     assert not top.refined and not bottom.refined
-    assert math.degrees(top.jump_psi) == pytest.approx(168.66, abs=0.01)
+    assert math.degrees(top.jump_psi) == pytest.approx(168.32, abs=0.01)
+    # The sample after it: tooth 38 (phi 62.654 deg) closes first, inside its tip-corner branch.
+    after = int(np.argmin(np.abs(turn.psi - top.jump_psi))) + 1
+    assert int(np.nanargmin(turn.plus[after])) == 38
+    assert turn.plus[after, 38] * ARCSEC == pytest.approx(-12.895, abs=0.01)
+    # The branch ends inside the bracket: tooth 38 open at WG 168.59 deg, closing at 168.63 deg.
+    ends = _curve(gear, d.drive, d.errors, _pressure_angle(d, pair), False, np.radians([[168.59, 168.63]]),
+                  np.array([[38]]))[0]
+    assert np.isnan(ends[0]) and ends[1] * ARCSEC == pytest.approx(-12.89, abs=0.02)
     assert bottom.value == turn.drive.min()
     k = int(np.argmin(np.abs(turn.psi - bottom.jump_psi)))
     h = 2 * math.pi / turn.psi.size
