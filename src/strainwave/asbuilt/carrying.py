@@ -14,13 +14,15 @@ samples are left out of the flank's clearance (:func:`strainwave.asbuilt.solver.
   stops at the first sample to close with a lever; what that sample does past its closing (lying
   radially under the CS tip land) does not undo it. One that entered radially rides the CS surface
   (the FS gives radially) and carries where its lever grows (the FS tip corner climbing the CS root
-  round: the pancake's dynamic spline, next to the major axis, keeps its flanks open so). Taken by the lever at delta alone,
-  an FS tip corner 2 um radially beyond the CS tip circle carried while it lay beside the CS tip corner
-  at delta (pressing the CS flank, closed at -7.90 arcsec) and not once it lay under the CS tip land
-  (the flank then open): tooth 38 of the as-built example jumped by 17 arcsec within 3.5e-7 rad of
-  phi = 62.5225 deg, where the corner passes delta = 0. A sample that never opens within SEARCH_LIMIT
-  behind delta (the FS tip land deep in the CS root: its clearance hardly moves) has no closing, and
-  does not carry.
+  round: the pancake's dynamic spline, next to the major axis, keeps its flanks open so). Taken by
+  the lever at delta alone, an FS tip corner 2 um radially beyond the CS tip circle carried while it
+  lay beside the CS tip corner at delta (pressing the CS flank, closed at -7.90 arcsec) and not once it
+  lay under the CS tip land (the flank then open): tooth 38 of the as-built example jumped by 17
+  arcsec within 3.5e-7 rad of phi = 62.5225 deg, where the corner passes delta = 0. That branch still
+  ends in a jump, at phi 62.71 deg, where the FS tip passes under the CS tip circle (it clears the CS
+  tip: a radial touch at most), a jump of the rigid model. A sample that never opens within
+  SEARCH_LIMIT behind delta (the FS tip land deep in the CS root: its clearance hardly moves) has no
+  closing, and does not carry.
 """
 
 from __future__ import annotations

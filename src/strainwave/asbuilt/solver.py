@@ -6,8 +6,8 @@ and symbols there and in docs/asbuilt.md). Turning the output by delta from the 
 flank on the CS at delta+ > 0 and its left flank at delta- < 0; the *closing angles* are found by a
 bracketed root solve of the flank's clearance (:func:`strainwave.meshing.contact.solid_clearance`,
 parabola-sharpened) to 1e-13 rad, over the FS samples whose clearance has a lever arm about the CS
-axis (:func:`strainwave.asbuilt.carrying.carrying_points`: a radial contact, the FS tip on the CS root, carries no torque and
-stops no turn).
+axis (:func:`strainwave.asbuilt.carrying.carrying_points`: a radial contact, the FS tip on the CS
+root, carries no torque and stops no turn).
 
 The left flank is solved as the right flank of the mirrored configuration, where it closes at
 -delta- > 0.
@@ -52,8 +52,8 @@ def flank_clearance(gear: Gear, body, psi, offset, mirror: bool, delta, window=N
 
     Returns (clearance, index of the closest FS sample). ``window``, an (n, k) array of sample
     indices per pair, limits the samples looked at (all when None); ``carrying`` (n, m) bool
-    (:func:`strainwave.asbuilt.carrying.carrying_points`) leaves the other samples out: a pair with none in its window has an
-    infinite clearance.
+    (:func:`strainwave.asbuilt.carrying.carrying_points`) leaves the other samples out: a pair with
+    none in its window has an infinite clearance.
     """
     s = gear.pair.samples
     gap, idx = sample_clearances(gear, body, psi, offset, mirror, delta, window)
@@ -193,9 +193,10 @@ def closing_angles(gear: Gear, body, psi, offset, mirror: bool, start, slope, wi
     CONVERGED_MM; the rest are bracketed (the step widened until the clearance changes sign, up to
     SEARCH_LIMIT) and closed by the bracketed solve. ``window`` (sample indices per pair) speeds the
     search; the result is then checked on every sample, and pairs whose closest sample lies outside
-    the window, or that stay open in it, are solved again on all of them. ``carrying`` (:func:`strainwave.asbuilt.carrying.carrying_points`) leaves the
-    radial samples out; a pair with none never closes (NaN). ``within`` (no ``window``; :func:`reach_window`)
-    holds every carrying sample: the solve evaluates only those and finds what it finds on all of them.
+    the window, or that stay open in it, are solved again on all of them. ``carrying``
+    (:func:`strainwave.asbuilt.carrying.carrying_points`) leaves the radial samples out; a pair with
+    none never closes (NaN). ``within`` (no ``window``; :func:`reach_window`) holds every carrying
+    sample: the solve evaluates only those and finds what it finds on all of them.
     Returns (delta, index of the closest sample).
     """
     n = len(body)
