@@ -13,7 +13,7 @@ from strainwave.asbuilt.analysis import analyse, run_turn
 from uncoupled import share
 from strainwave.asbuilt.modify import modified_pair
 from strainwave.cli.main import main
-from strainwave.design.files import design_from_dict, paper_example
+from strainwave.design.files import design_from_dict, load_design, paper_example
 from strainwave.design.pipeline import evaluate
 from strainwave.errors import DesignError
 
@@ -409,3 +409,42 @@ def test_the_turns_heading_counts_its_steps_in_words():
     d = load_design("examples/paper-90-as-built.toml")
     out = summary(analyse(d, torque_nm=0.0, sections=0, steps=1))
     assert "(1 step per CS pitch;" in out and "1 steps" not in out
+
+
+def test_analyse_json_records_where_it_came_from_and_the_designs_warnings(tmp_path, capsys):
+    """analyse --json has the provenance design --json has (version, input file and its SHA-256, the
+    command) and the design's warnings, which the summary prints too: a Young's modulus typed in GPa
+    warns in design and scales every stiffness of analyse, which said nothing of it."""
+    import hashlib
+    text = (Path(__file__).resolve().parent.parent / "examples" / "paper-90-as-built.toml").read_text()
+    path = tmp_path / "gpa.toml"
+    path.write_text(text.replace("youngs_modulus = 206000.0 ", "youngs_modulus = 206.0 "))
+    assert "youngs_modulus = 206.0 " in path.read_text()
+    out = tmp_path / "a.json"
+    argv = ["analyse", str(path), "--steps", "1", "--sections", "1", "--torque", "0", "--json", str(out)]
+    assert main(argv) == 0
+    summary = capsys.readouterr().out
+    data = json.loads(out.read_text())
+    assert data["input"]["sha256"] == hashlib.sha256(path.read_bytes()).hexdigest()
+    assert data["command"] == ["strainwave", *argv] and data["strainwave_version"]
+    (gpa,) = [w for w in data["warnings"] if w.startswith("material.youngs_modulus")]
+    assert "E = 206 MPa" in gpa and f"  - {gpa}" in summary
+
+
+def test_the_te_line_says_how_many_extremes_were_refined():
+    """The TE p-p line said "extremes refined between the samples" with every extreme not refined on
+    the next line: it counts them (all refined, some, none)."""
+    import copy
+    from strainwave.cli.analyse import turn_lines
+    d = load_design("examples/paper-90-as-built.toml")
+    f = analyse(d, torque_nm=0.0, sections=1, steps=1).figures
+
+    def line(jumps):
+        g = copy.deepcopy(f)
+        for e, jump in zip(g["transmission_error_extremes"] + g["transmission_error_reverse_extremes"], jumps):
+            e["jump_wg_deg"] = jump
+        return next(t for t in turn_lines(g, d) if "transmission error p-p" in t)
+
+    assert "extremes refined between the samples (sampled" in line([None] * 4)
+    assert "3 of the 4 extremes refined between the samples" in line([None, 12.0, None, None])
+    assert "every extreme the samples' (not refined, below)" in line([1.0, 2.0, 3.0, 4.0])

@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import sys
+from dataclasses import asdict
 from pathlib import Path
 
 from strainwave.cli.common import (UsageError, check_folder_writable, check_writable, design_argument, float_in, int_in,
-                                   json_to_stdout, load_from_args, write_json)
+                                   json_to_stdout, load_with_source, write_json)
 from strainwave.asbuilt import OFFSET_MODES
 from strainwave.design import limits
 from strainwave.outputs.asbuilt_report import lost_motion_note
@@ -111,14 +112,19 @@ def turn_lines(f: dict, d) -> list[str]:
         lines.append(f"  {f['closures_not_polished']} closing angles stand at the sampled solve (the clearance jumps "
                      "there: a contact leaving over the CS tip corner), not polished on the exact outline")
     exact = f["offsets_mode"] == "exact"
+    extremes = [] if exact else [(side, e) for side, key in (("drive", "transmission_error_extremes"),
+                                                             ("reverse", "transmission_error_reverse_extremes"))
+                                 for e in f[key]]
+    jumps = [f"{e['extreme']} {side} at WG {e['jump_wg_deg']:.2f} deg" for side, e in extremes if e["jump_wg_deg"] is not None]
+    refined = len(extremes) - len(jumps)
+    how = ("extremes refined between the samples" if not jumps else
+           "every extreme the samples' (not refined, below)" if not refined else
+           f"{refined} of the {len(extremes)} extremes refined between the samples")
     lines.append(f"  transmission error p-p      {fixed(f['transmission_error_pp_arcsec'], 4)} (drive), "
                  f"{fixed(f['transmission_error_reverse_pp_arcsec'], 4)} (reverse): "
                  + ("at the samples (exact offsets)" if exact else
-                    f"extremes refined between the samples (sampled: {fixed(f['transmission_error_pp_sampled_arcsec'], 4)}, "
+                    f"{how} (sampled: {fixed(f['transmission_error_pp_sampled_arcsec'], 4)}, "
                     f"{fixed(f['transmission_error_reverse_pp_sampled_arcsec'], 4)})"))
-    jumps = [f"{e['extreme']} {side} at WG {e['jump_wg_deg']:.2f} deg"
-             for side, key in (("drive", "transmission_error_extremes"), ("reverse", "transmission_error_reverse_extremes"))
-             for e in f[key] if e["jump_wg_deg"] is not None]
     if jumps:
         lines.append(f"    not refined ({'; '.join(jumps)}): the TE jumps there by more than "
                      f"{f['transmission_error_jump_tolerance_arcsec']:g} arcsec (a tooth's closing jumps between features, "
@@ -163,9 +169,12 @@ def section_lines(result, sections_option: int | None) -> list[str]:
 
 def relief_line(r: dict, face: str) -> str:
     """One face's relief fits (asbuilt.coning.relief_per_face), or why it has none."""
-    head = f"    {face + ' face':<10s} (edge z {r[face + '_edge_z_mm']:.2f} mm, {r[face + '_section_count']} sections): "
+    n = r[face + "_section_count"]
+    # One section and z_main (relief 0 there) fix both fits: their misfit is 0 by construction.
+    head = (f"    {face + ' face':<10s} (edge z {r[face + '_edge_z_mm']:.2f} mm, "
+            + ("1 section, which both fits pass through" if n == 1 else f"{n} sections") + "): ")
     lost = "; contact lost there, which no relief restores" if r[face + "_contact_lost"] else ""
-    if not r[face + "_section_count"]:
+    if not n:
         return head + "no section off z_main on this face" + lost
     if not r[face + "_needs_relief"]:
         return head + "none needed (0)" + lost
@@ -266,13 +275,16 @@ def summary(result, torque_option: float | None = None, sections_option: int | N
                  f"{fixed(f['root_clearance_um'])} um, "
                  f"tip ({spline} tip to FS root) {fixed(f['tip_clearance_um'])} um")
     lines += ["", *turn_lines(f, d), "", *section_lines(result, sections_option), "", *load_lines(result, torque_option)]
+    warned = result.evaluation.warnings
+    if warned:
+        lines += ["", "The design's warnings (strainwave design gives them with its checks):", *(f"  - {w}" for w in warned)]
     return "\n".join(lines)
 
 
 def _cmd(args) -> int:
     from strainwave.asbuilt.analysis import analyse
-    from strainwave.design.results import jsonable
-    design = load_from_args(args)
+    from strainwave.design.results import jsonable, strainwave_version
+    design, source = load_with_source(args)
     # --json - is standard output, as for `strainwave design`: the JSON is its only content, and the
     # summary and the "wrote" lines go to standard error.
     to_stdout = json_to_stdout(args.json)
@@ -287,7 +299,11 @@ def _cmd(args) -> int:
     stream = sys.stderr if to_stdout else sys.stdout
     print(summary(result, args.torque, args.sections), file=stream)
     if args.json is not None:
-        data = {"name": design.name, "figures": result.figures,
+        # Where the figures came from, as design --json records it, and the design's own warnings (a
+        # Young's modulus typed in GPa warns there and scales every stiffness here).
+        data = {"strainwave_version": strainwave_version(), "input": asdict(source),
+                "command": getattr(args, "command_line", None), "name": design.name,
+                "warnings": list(result.evaluation.warnings), "figures": result.figures,
                 "load_per_tooth_at_psi0_n": result.load.get("forces_at_psi0_n", [])}
         if write_json(jsonable(data), args.json):
             print(f"\nwrote {args.json}")
