@@ -223,11 +223,15 @@ def test_the_as_built_examples_load_figures_with_coupled_teeth(as_built):
     the ring offset over each flank's candidate contacts (asbuilt/offsets.py: the teeth at the major
     axis close up to 4 arcsec earlier, as the exact solves find), the peak is the tooth at 2.08 deg on
     two contacts, 513.42 N (498.88 N on its FS dedendum), mesh stiffness 1382.0 N m/arcmin, at most 3
-    teeth at two points, root stress 210.1 MPa, contact stiffness 3.056e5-1.133e6 N/mm."""
+    teeth at two points, root stress 210.1 MPa, contact stiffness 3.056e5-1.133e6 N/mm. With a sample
+    inside the CS carrying where it entered with a lever (asbuilt/carrying.py), the FS tip corner beside
+    the CS tip corner closes the positions at phi 62.52-62.71 deg (lever 34.7 mm/rad) and carries at steps
+    where contacts of larger lever did: the loaded contacts' mean lever 38.30 -> 38.13 mm/rad and the
+    mesh stiffness, sum k L^2, 1382.0 -> 1359.5 N m/arcmin; the rest as before."""
     ld = as_built[1][50.0].load
     assert ld["peak_tooth_load_n"] == pytest.approx(513.42, rel=1e-3)
     assert ld["peak_tooth_phi_deg"] == pytest.approx(2.08, abs=0.01) and ld["peak_tooth_contacts_loaded"] == 2
-    assert ld["mesh_stiffness_nm_per_arcmin"] == pytest.approx(1382.0, rel=1e-3)
+    assert ld["mesh_stiffness_nm_per_arcmin"] == pytest.approx(1359.5, rel=1e-3)
     assert ld["teeth_loaded_at_two_points_max"] == 3
     assert ld["root_stress_mpa"] == pytest.approx(210.1, rel=1e-3)
     assert ld["loaded_contact_stiffness_min_n_per_mm"] == pytest.approx(3.056e5, rel=1e-3)

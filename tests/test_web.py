@@ -358,7 +358,9 @@ def test_the_optimisers_progress_lines_drive_the_bar(capsys, tmp_path):
 
 def test_serve_refuses_bad_input_in_one_line(tmp_path, capsys):
     assert main(["serve", str(tmp_path / "missing.toml")]) == 2
-    assert main(["serve", "--port", "70000"]) == 2
+    with pytest.raises(SystemExit) as stop:           # refused by the parser, as every range is
+        main(["serve", "--port", "70000"])
+    assert stop.value.code == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 2 and "does not exist" in err[0] and "--port" in err[1]
 

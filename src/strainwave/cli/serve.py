@@ -26,8 +26,6 @@ def register(subparsers) -> None:
 
 
 def _cmd_serve(args) -> int:
-    if not 0 <= args.port <= 65535:
-        raise UsageError(f"--port must be 0-65535, got {args.port}")
     if args.out is not None and args.out.exists() and not args.out.is_dir():
         raise UsageError(f"--out {args.out} is a file; give a folder")
     if args.file is not None:
