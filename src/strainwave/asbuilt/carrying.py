@@ -32,9 +32,11 @@ import numpy as np
 from strainwave.asbuilt.pose import Gear
 from strainwave.asbuilt.solver import SEARCH_LIMIT, pair_chunks, sample_clearances
 
-#: Bisection rounds locating a sample's own closing behind delta (the bracket, at most SEARCH_LIMIT,
-#: narrowed to below 1e-11 rad: far inside the lever's central difference of 1e-7 rad).
-ENTRY_ROUNDS = 30
+#: Zoom rounds and points locating a sample's own closing behind delta: each round narrows the bracket
+#: (at most 2 SEARCH_LIMIT) 16-fold, 8 rounds to below 5e-12 rad, far inside the lever's central
+#: difference of 1e-7 rad; every sample is zoomed at once, one clearance evaluation a round.
+ENTRY_ROUNDS = 8
+ENTRY_POINTS = 17
 
 
 def carrying_points(gear: Gear, body, psi, offset, mirror: bool, delta, min_lever: float, h: float = 1e-7):
@@ -57,29 +59,39 @@ def carrying_points(gear: Gear, body, psi, offset, mirror: bool, delta, min_leve
 
 def entry_levers(gear: Gear, body, psi, offset, mirror: bool, delta, sample, h: float = 1e-7):
     """Lever arm (mm/rad) of each FS ``sample`` (n,), inside the CS at ``delta``, at its own closing
-    behind ``delta``: the nearest output turn back where its clearance opens, bracketed by steps
-    doubling from ``h`` up to SEARCH_LIMIT and bisected (ENTRY_ROUNDS); 0 where it stays inside
-    within SEARCH_LIMIT (no closing: not carrying)."""
-    def gap(x, sel):
-        return sample_clearances(gear, body[sel], psi[sel], offset[sel], mirror, x, sample[sel, None])[0][:, 0]
+    behind ``delta``: the nearest output turn back where its clearance opens, bracketed among turns
+    back by h, 2 h, 4 h, ... up to 2 SEARCH_LIMIT and zoomed (ENTRY_ROUNDS of ENTRY_POINTS, keeping the
+    opening nearest ``delta``); 0 where it stays inside within them (no closing: not carrying)."""
+    def gap(sel, x):
+        """Clearance of the sample of each row ``sel`` at its turns ``x`` (len(sel), k), in one evaluation."""
+        rows = np.repeat(sel, x.shape[1])
+        return sample_clearances(gear, body[rows], psi[rows], offset[rows], mirror, x.ravel(),
+                                 sample[rows, None])[0][:, 0].reshape(x.shape)
 
-    inside, opened = delta.copy(), np.full(delta.size, np.nan)
-    todo = np.arange(delta.size)
-    step = h
-    while todo.size and step <= 2 * SEARCH_LIMIT:
-        x = delta[todo] - step
-        now_open = gap(x, todo) >= 0
-        opened[todo[now_open]] = x[now_open]
-        inside[todo[~now_open]] = x[~now_open]
-        todo = todo[~now_open]
-        step *= 2
-    found = np.nonzero(np.isfinite(opened))[0]
-    lo, hi = opened[found], inside[found]       # gap(lo) >= 0 > gap(hi)
-    for _ in range(ENTRY_ROUNDS):
-        mid = 0.5 * (lo + hi)
-        now_open = gap(mid, found) >= 0
-        lo, hi = np.where(now_open, mid, lo), np.where(now_open, hi, mid)
-    at = 0.5 * (lo + hi)
     lever = np.zeros(delta.size)
-    lever[found] = (gap(at - h, found) - gap(at + h, found)) / (2 * h)
+    if not delta.size:
+        return lever
+    back = h * 2.0 ** np.arange(int(np.floor(np.log2(2 * SEARCH_LIMIT / h))) + 1)
+    turns = delta[:, None] - back[None, :]
+    opens = gap(np.arange(delta.size), turns) >= 0
+    found = np.nonzero(opens.any(axis=1))[0]
+    if not found.size:
+        return lever
+    first = np.argmax(opens[found], axis=1)
+    # gap(lo) >= 0 > gap(hi): the first turn back that opens, and the one before it (delta itself first).
+    lo = turns[found, first]
+    hi = np.where(first > 0, turns[found, np.maximum(first - 1, 0)], delta[found])
+    t = np.linspace(0.0, 1.0, ENTRY_POINTS)
+    for _ in range(ENTRY_ROUNDS):
+        x = lo[:, None] + (hi - lo)[:, None] * t[None, :]
+        now_open = np.zeros(x.shape, dtype=bool)
+        now_open[:, 0] = True
+        now_open[:, 1:-1] = gap(found, x[:, 1:-1]) >= 0
+        # The last open point before hi: the opening nearest delta within the bracket.
+        i = ENTRY_POINTS - 2 - np.argmax(now_open[:, -2::-1], axis=1)
+        rows = np.arange(x.shape[0])
+        lo, hi = x[rows, i], x[rows, i + 1]
+    at = 0.5 * (lo + hi)
+    pair = gap(found, np.stack([at - h, at + h], axis=1))
+    lever[found] = (pair[:, 0] - pair[:, 1]) / (2 * h)
     return lever
