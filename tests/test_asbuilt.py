@@ -245,7 +245,7 @@ def test_load_figures_are_stable_when_the_fs_sampling_is_refined():
     # (the one-point per-contact stiffness took either point's: 80.4 N peak, or another tooth's).
     assert a["peak_tooth_phi_deg"] == pytest.approx(4.153846, abs=1e-5) and a["peak_tooth_contacts_loaded"] == 2
     for key in ("loaded_contact_stiffness_min_n_per_mm", "loaded_contact_stiffness_max_n_per_mm",
-                "mesh_stiffness_nmm_per_rad"):
+                "mesh_stiffness_n_mm_per_rad"):
         assert a[key] == pytest.approx(b[key], rel=0.01)
 
 

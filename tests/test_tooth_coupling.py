@@ -231,7 +231,7 @@ def test_the_as_built_examples_load_figures_with_coupled_teeth(as_built):
     ld = as_built[1][50.0].load
     assert ld["peak_tooth_load_n"] == pytest.approx(513.42, rel=1e-3)
     assert ld["peak_tooth_phi_deg"] == pytest.approx(2.08, abs=0.01) and ld["peak_tooth_contacts_loaded"] == 2
-    assert ld["mesh_stiffness_nm_per_arcmin"] == pytest.approx(1359.5, rel=1e-3)
+    assert ld["mesh_stiffness_n_m_per_arcmin"] == pytest.approx(1359.5, rel=1e-3)
     assert ld["teeth_loaded_at_two_points_max"] == 3
     assert ld["root_stress_mpa"] == pytest.approx(210.1, rel=1e-3)
     assert ld["loaded_contact_stiffness_min_n_per_mm"] == pytest.approx(3.056e5, rel=1e-3)

@@ -298,8 +298,8 @@ def _load(design, pair, gear, turn: Turn, torque_nm: float, fs) -> dict:
         # (pi T / (r_G Z_R) is a force along the CS pitch circle).
         "loaded_contact_lever_mean_mm_per_rad": lever_mean,
         "uniform_estimate_normal_n": math.pi * T / (z * lever_mean),
-        "mesh_stiffness_nm_per_arcmin": float(np.mean(stiff)) * 1e-3 / 60 / math.degrees(1.0),
-        "mesh_stiffness_nmm_per_rad": float(np.mean(stiff)),
+        "mesh_stiffness_n_m_per_arcmin": float(np.mean(stiff)) * 1e-3 / 60 / math.degrees(1.0),
+        "mesh_stiffness_n_mm_per_rad": float(np.mean(stiff)),
         "windup_at_psi0_arcsec": float((turns[0] - np.nanmin(turn.plus[0])) * ARCSEC),
         "stiffness_note": (f"the FS teeth, their rim and the contacts only: the {d.mating_spline} tooth is rigid here "
                            "(its bending is not in the contact or mesh stiffness, nor the flexspline's torsion or the wave "

@@ -214,7 +214,7 @@ def load_lines(result, torque_option: float | None) -> list[str]:
                  f"pi T/(Z_R L) = {ld['uniform_estimate_normal_n']:.2f} N, L {ld['loaded_contact_lever_mean_mm_per_rad']:.2f} "
                  f"mm/rad the loaded contacts' mean lever); it carries {ld['peak_tooth_torque_nm']:.3f} N m of the "
                  f"torque, {ld['peak_tooth_force_at_cs_pitch_circle_n']:.2f} N at the CS pitch circle")
-    lines.append(f"  mesh stiffness {ld['mesh_stiffness_nm_per_arcmin']:.1f} N m/arcmin (mean over the turn); wind-up "
+    lines.append(f"  mesh stiffness {ld['mesh_stiffness_n_m_per_arcmin']:.1f} N m/arcmin (mean over the turn); wind-up "
                  f"past first contact {fixed(ld['windup_at_psi0_arcsec'])} arcsec (generator at 0 deg)")
     lines.append(f"  note: {ld['stiffness_note']}")
     if "third_contact_note" in ld:

@@ -62,7 +62,7 @@ def asbuilt_section(ev) -> str:
                   + (f": the load peak is not converged in the step count (beyond "
                      f"{100 * ld['load_step_convergence_tolerance']:g} %), raise --steps"
                      if ld["load_peak_moves_at_half_steps"] else "")),
-                 ("mesh torsional stiffness", f"{ld['mesh_stiffness_nm_per_arcmin']:.1f} N m/arcmin ({ld['stiffness_note']})"
+                 ("mesh torsional stiffness", f"{ld['mesh_stiffness_n_m_per_arcmin']:.1f} N m/arcmin ({ld['stiffness_note']})"
                   + (f"; {ld['third_contact_note']}" if "third_contact_note" in ld else "")),
                  ("root stress at the peak-loaded tooth", f"{ld['root_stress_mpa']:.1f} MPa"
                   + "".join(f" ({ld[k]})" for k in ("root_stress_note", "stress_concentration_note") if k in ld)),
