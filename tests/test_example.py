@@ -101,3 +101,15 @@ def test_an_independent_route_finds_the_same_meshing_start(example_design, examp
     tight = replace(example_design, analysis=replace(example_design.analysis, near_contact_tolerance=1e-7))
     f = evaluate(tight, sensitivity=False).figures
     assert f["near_contact_intervals_deg"][-1][1] == pytest.approx(example.figures["meshing_start_deg"], abs=1e-3)
+
+
+def test_the_summary_shows_the_sensitivity_of_the_value_the_gap_check_judges(example):
+    """The double-envelope gap check judges E_A with the tip corner; the summary's sensitivity rows give
+    it beside E_A and E_D (it was only in the JSON): 1.192-2.140 um over the four runs, the README's
+    "1.19-2.14 um for a 0.1 % change"."""
+    from strainwave.cli.main import summary
+    text = summary(example)
+    corner = [g["gap_addendum_outside_with_tip_corner_mm"] * 1e3 for g in example.figures["gap_sensitivity"].values()]
+    assert min(corner) == pytest.approx(1.192, abs=5e-4) and max(corner) == pytest.approx(2.140, abs=5e-4)
+    for key, g in example.figures["gap_sensitivity"].items():
+        assert f"{key:28s}" in text and f"/ {g['gap_addendum_outside_with_tip_corner_mm'] * 1e3:7.3f} um" in text

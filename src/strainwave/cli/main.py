@@ -92,9 +92,11 @@ def summary(ev) -> str:
                      f"E_D outside E_A by up to {f['gap_dedendum_outside_mm'] * 1e3:.3f} um (R {f['gap_dedendum_outside_radius_mm']:.4f}); "
                      f"E_A with the tip corner's path outside E_D by up to "
                      f"{f['gap_addendum_outside_with_tip_corner_mm'] * 1e3:.3f} um")
-        lines.append("    sensitivity (E_A outside / E_D outside):")
+        # The third is the value the double-envelope gap check judges.
+        lines.append("    sensitivity (E_A outside / E_D outside / E_A with the tip corner outside, the gap check's):")
         for key, g in f["gap_sensitivity"].items():
-            lines.append(f"      {key:28s} {g['gap_addendum_outside_mm'] * 1e3:7.3f} um / {g['gap_dedendum_outside_mm'] * 1e3:7.3f} um")
+            lines.append(f"      {key:28s} {g['gap_addendum_outside_mm'] * 1e3:7.3f} um / {g['gap_dedendum_outside_mm'] * 1e3:7.3f} um"
+                         f" / {g['gap_addendum_outside_with_tip_corner_mm'] * 1e3:7.3f} um")
     else:
         why = next((c.note for c in ev.checks if c.name == "double-envelope gap" and c.note), "")
         lines.append(f"  double envelopes: {why or 'not applicable (no FS addendum and dedendum arcs)'}")
