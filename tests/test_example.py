@@ -113,3 +113,14 @@ def test_the_summary_shows_the_sensitivity_of_the_value_the_gap_check_judges(exa
     assert min(corner) == pytest.approx(1.192, abs=5e-4) and max(corner) == pytest.approx(2.140, abs=5e-4)
     for key, g in example.figures["gap_sensitivity"].items():
         assert f"{key:28s}" in text and f"/ {g['gap_addendum_outside_with_tip_corner_mm'] * 1e3:7.3f} um" in text
+
+
+def test_the_summary_gives_the_edge_contact_the_check_judges(example):
+    """The summary gave the FS tip corner's stretch only as the composition row (46.8720-46.9244 mm at
+    phi 57.90-62.60 deg, where the corner is the wall); the edge contact (its path on the wall within
+    the conjugate tolerance, README: R 46.925 mm, phi 57.86-62.60 deg) has its own line."""
+    from strainwave.cli.main import summary
+    f = example.figures
+    line = next(t for t in summary(example).splitlines() if t.startswith("  edge contact:"))
+    assert f"({f['edge_contact_radial_extent_mm'] * 1e3:.3f} um)" in line and "R 46.9249 mm" in line
+    assert "phi 57.858-62.598 deg" in line and "within 1e-06 mm" in line

@@ -86,6 +86,7 @@ def summary(ev) -> str:
                  f" (on the {dr.mating_spline} boundary within {f['conjugate_tolerance_mm']:g} mm)")
     lines.append(f"  near contact (clearance <= {f['near_contact_tolerance_mm']:g} mm) {f['near_contact_percent']:.1f} %: " +
                  ", ".join(f"{a:.2f}-{b:.2f}" for a, b in f["near_contact_intervals_deg"]) + " deg")
+    lines.append(edge_contact_line(f, dr))
     if f["gap_addendum_outside_mm"] == f["gap_addendum_outside_mm"]:
         lines.append(f"  double envelopes on R {f['gap_zone_radius_mm'][0]:.4f}-{f['gap_zone_radius_mm'][1]:.4f}: "
                      f"E_A outside E_D by up to {f['gap_addendum_outside_mm'] * 1e3:.3f} um (R {f['gap_addendum_outside_radius_mm']:.4f}), "
@@ -121,6 +122,18 @@ def summary(ev) -> str:
         for w in ev.warnings:
             lines.append(f"  - {w}")
     return "\n".join(lines)
+
+
+def edge_contact_line(f: dict, drive) -> str:
+    """Where the FS tip corner's path lies on the mating spline's wall (the edge-contact check's figure),
+    beside the composition table's stretch the corner forms (that one without the tolerance)."""
+    cs = drive.mating_spline
+    if not f.get("edge_contact"):
+        return f"  edge contact: none (the FS tip corner's path forms no {cs} flank)"
+    extent = f["edge_contact_radial_extent_mm"]
+    phi = ", ".join(f"{a:.3f}-{b:.3f}" for a, b in f["edge_contact_phi_deg"])
+    return (f"  edge contact: the FS tip corner's path lies on the {cs} wall (within {f['conjugate_tolerance_mm']:g} mm) "
+            f"from r_aG up to R {drive.cs_tip_radius + extent:.4f} mm ({extent * 1e3:.3f} um) at phi {phi} deg")
 
 
 def wave_generator_lines(g: dict) -> list[str]:
