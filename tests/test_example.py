@@ -124,3 +124,11 @@ def test_the_summary_gives_the_edge_contact_the_check_judges(example):
     line = next(t for t in summary(example).splitlines() if t.startswith("  edge contact:"))
     assert f"({f['edge_contact_radial_extent_mm'] * 1e3:.3f} um)" in line and "R 46.9249 mm" in line
     assert "phi 57.858-62.598 deg" in line and "within 1e-06 mm" in line
+
+
+def test_the_summary_checks_give_their_values_units(example):
+    from strainwave.cli.main import summary
+    text = summary(example)
+    assert "[pass] FS tip thickness             0.320484 mm    >= 0.2 m_n" in text
+    assert "[pass] meshing area                  69.5531 %     > 30 %" in text
+    assert "[pass] no undercut                         0       generated FS profile" in text

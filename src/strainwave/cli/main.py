@@ -108,7 +108,8 @@ def summary(ev) -> str:
     # The rules write lengths in modules as the paper does ("0.2 m"); here as m_n, not to read as metres.
     lines.append(f"Checks (m_n: the module, {dr.module:g} mm)")
     for c in ev.checks:
-        lines.append(f"  [{c.verdict:4s}] {c.name:22s} {_fmt(c.value):>14s}   "
+        unit = c.unit if c.applicable and c.unit != "count" else ""
+        lines.append(f"  [{c.verdict:4s}] {c.name:22s} {_fmt(c.value):>14s} {unit:5s} "
                      f"{c.note if not c.applicable else in_modules(c.rule)}")
     if not ev.passed:
         from strainwave.design.results import failed_checks_phrase
