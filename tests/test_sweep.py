@@ -263,10 +263,12 @@ def test_header_and_summary_lines(base):
     grid = make_spec(base, ["rack.pressure_angle_deg=14:16:3"], batch_size=2)
     assert "3 designs of x in 2 batches of up to 2, varying" in header_line(grid, "x")
     assert "seed" not in header_line(grid, "x")
-    assert summary_line("s", 4, SweepRun(4, 0, 2.0, 1)) == \
+    assert summary_line("s", 4, SweepRun(4, 0, 2.0, 1, 1)) == \
         "s: 4 designs (0 from an earlier run, 4 evaluated now in 2.0 s on 1 worker, 2.0 designs/s)"
-    assert "on 2 workers" in summary_line("s", 4, SweepRun(4, 0, 2.0, 2))
-    done = summary_line("s", 1, SweepRun(0, 1, 0.01, 2))
+    assert "on 2 workers, 2.0" in summary_line("s", 4, SweepRun(4, 0, 2.0, 2, 2))
+    # One batch on two workers: one of them did the work, and the line says so.
+    assert "on 2 workers (1 busy: a batch is one worker's task" in summary_line("s", 4, SweepRun(4, 0, 2.0, 2, 1))
+    done = summary_line("s", 1, SweepRun(0, 1, 0.01, 2, 0))
     assert done == "s: 1 design (1 from an earlier run; nothing evaluated now: every batch was already finished)"
 
 

@@ -148,9 +148,9 @@ def section_lines(result, sections_option: int | None) -> list[str]:
         return [f"Sections across the face width: none: {why}"
                 + (f"; --sections {sections_option} has no effect" if sections_option is not None else "")]
     lines = ["Sections across the face width (z from the diaphragm; near contact: clearance <= "
-             f"{result.sections[0]['near_contact_tolerance_um']:g} um, [analysis] near_contact_tolerance; TE pp at "
-             "the samples)"]
-    lines.append(f"  {'z mm':>6s} {'w0 mm':>8s} {'near end':>9s} {'near %':>9s} {'min cl um':>9s} "
+             f"{result.sections[0]['near_contact_tolerance_um']:g} um, [analysis] near_contact_tolerance, its end the "
+             "largest phi in it; TE pp at the samples)"]
+    lines.append(f"  {'z mm':>6s} {'w0 mm':>8s} {'end deg':>9s} {'near %':>9s} {'min cl um':>9s} "
                  f"{'backlash arcsec':>19s} {'TE pp':>7s} {'relief um':>9s}")
     for s in result.sections:
         flag = " interference" if s["interference"] else ""

@@ -83,8 +83,10 @@ def summary_line(output, rows: int, run) -> str:
         now = f"{run.skipped} from an earlier run; nothing evaluated now: every batch was already finished"
     else:
         rate = run.evaluated / run.seconds if run.seconds > 0 else 0.0
+        busy = (f" ({run.batches} busy: a batch is one worker's task; a smaller --batch-size spreads the work)"
+                if run.batches < run.workers else "")
         now = (f"{run.skipped} from an earlier run, {run.evaluated} evaluated now in {run.seconds:.1f} s on "
-               f"{_plural(run.workers, 'worker')}, {rate:.1f} designs/s")
+               f"{_plural(run.workers, 'worker')}{busy}, {rate:.1f} designs/s")
     return f"{output}: {_plural(rows, 'design')} ({now})"
 
 

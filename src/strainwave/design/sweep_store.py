@@ -146,6 +146,7 @@ class SweepRun:
     skipped: int                    #: designs found finished from an earlier run
     seconds: float
     workers: int
+    batches: int                    #: batches evaluated in this run (a batch is one worker's task)
 
 
 def run_sweep(spec: SweepSpec, out: Path, client, force: bool = False, progress=None,
@@ -184,5 +185,5 @@ def run_sweep(spec: SweepSpec, out: Path, client, force: bool = False, progress=
             rate = evaluated / elapsed if elapsed > 0 else float("inf")
             left = spec.size - skipped - evaluated
             progress(Progress(skipped + evaluated, spec.size, rate, left / rate if rate > 0 else float("inf")))
-    return SweepRun(evaluated, skipped, time.perf_counter() - t0, workers)
+    return SweepRun(evaluated, skipped, time.perf_counter() - t0, workers, len(todo))
 
