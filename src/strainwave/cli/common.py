@@ -80,7 +80,8 @@ def write_json(data: dict, path: Path) -> bool:
 
 def design_argument(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("file", nargs="?", type=Path, default=None,
-                        help="design file (TOML); default: the paper's example, examples/paper-90.toml")
+                        help="design file (TOML); default: the paper's example built into strainwave (the same as "
+                             "examples/paper-90.toml; its JSON records the installed copy's path)")
     parser.add_argument("--spline", choices=("circular", "dynamic"), default="circular",
                         help="the mating spline to act on; circular: the circular spline (default); dynamic: a "
                              "pancake drive's dynamic spline, Z_D = Z_R")
