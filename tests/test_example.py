@@ -132,3 +132,13 @@ def test_the_summary_checks_give_their_values_units(example):
     assert "[pass] FS tip thickness             0.320484 mm    >= 0.2 m_n" in text
     assert "[pass] meshing area                  69.5531 %     > 30 %" in text
     assert "[pass] no undercut                         0       generated FS profile" in text
+
+
+def test_the_paper_range_of_l_holds_l_a_and_not_l_f(example):
+    """0.70-0.75 m fits l_a (the example's 0.725 m) and not l_f (2.356 m, misprint 6): no warning on l_f,
+    whose range does not apply; an l_a outside it is still warned of."""
+    from strainwave.meshing.checks import recommended_ranges
+    assert not [w for w in example.warnings if w.startswith("l_f")]
+    derived = dict(example.tooth.derived, convex_center_offset_exact_mm=0.8 * example.design.drive.module)
+    (la,) = [w for w in recommended_ranges(example.design, derived) if w.startswith("l_a / m")]
+    assert "0.8 is outside the paper's recommended 0.7-0.75" in la

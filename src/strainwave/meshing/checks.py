@@ -106,11 +106,9 @@ def recommended_ranges(design, rack_derived: dict) -> list[str]:
     if getattr(rack, "type", "") == "double-circular-arc":
         check("rho_a / m", rack.convex_radius / m, 1.4, 1.6, "", "convex radius")
         check("rho_f / rho_a", rack.concave_radius / rack.convex_radius, 1.0, 1.05, "", "concave radius")
+        # The paper's 0.70-0.75 m is for "l"; it fits l_a and not l_f as its own example measures it
+        # (docs/readings.md, misprint 6), so l_f is not held to it.
         check("l_a / m", rack_derived["convex_center_offset_exact_mm"] / m, 0.70, 0.75, "", "convex centre offset")
-        lf = rack_derived["concave_center_offset_exact_mm"] / m
-        if not 0.70 <= lf <= 0.75:
-            out.append(f"l_f / m = {lf:.4g} is outside the paper's 0.70-0.75 (the range fits l_a, not l_f as "
-                       "the paper's own example measures it: docs/readings.md, misprint 6)")
         check("e_a / m", rack.convex_center_shift / m, 0.1, 0.3, "", "convex centre shift")
         check("e_f / m", rack.concave_center_shift / m, 0.1, 0.3, "", "concave centre shift")
     return out
