@@ -142,3 +142,10 @@ def test_the_paper_range_of_l_holds_l_a_and_not_l_f(example):
     derived = dict(example.tooth.derived, convex_center_offset_exact_mm=0.8 * example.design.drive.module)
     (la,) = [w for w in recommended_ranges(example.design, derived) if w.startswith("l_a / m")]
     assert "0.8 is outside the paper's recommended 0.7-0.75" in la
+
+
+def test_the_rack_block_says_what_its_pairs_are(example):
+    from strainwave.cli.main import summary
+    text = summary(example)
+    assert "  convex_tangent_point_mm            (0.259222, 0.079407)" in text
+    assert "a height_*_mm is the part's (lowest, highest) y" in text

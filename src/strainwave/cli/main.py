@@ -54,12 +54,17 @@ def summary(ev) -> str:
     family = d.family
     lines.append(f"{'Rack' if family.section == 'rack' else 'Flexspline tooth given directly'} ({family.type}): "
                  f"{family.summary}")
+    pairs = False
     for key, value in ev.tooth.derived.items():
         if value is None:
             continue
         if isinstance(value, tuple):
+            pairs = True
             value = "(" + ", ".join(f"{v:.6f}" for v in value) + ")"
         lines.append(f"  {key:34s} {_fmt(value)}")
+    if pairs and family.section == "rack":
+        lines.append("  (a *_point_mm is (x, y) in the rack frame: x from the tooth's axis along the pitch line, y up "
+                     "from it; a height_*_mm is the part's (lowest, highest) y)")
     lines.append("")
     lines.append("Flexspline tooth (right flank, root to tip)")
     for seg in ev.fs.flank:
