@@ -140,6 +140,7 @@ def test_export_of_the_ds_names_its_files_and_lines_after_the_ds(tmp_path):
     assert cutter.returncode == 0, cutter.stderr
     assert (out / "ds-cutter.svg").is_file()
     assert "DS cutter: 60 teeth" in cutter.stdout and "DS regenerated from the cutter" in cutter.stdout
+    assert "+ where the regenerated DS has less material, - more" in cutter.stdout
     assert "CS" not in cutter.stdout
 
 

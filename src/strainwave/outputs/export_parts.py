@@ -43,7 +43,8 @@ def part_outlines(ev, parts, pitches: int, lead_angle_deg: float, cutter_teeth: 
             report(f"{spline} cutter round trip: {spline} regenerated from the cutter deviates by {trip.deviation * 1e3:+.4f} um "
                    f"at most on the working flank (R {trip.flank_range[0]:.4f}-{trip.flank_range[1]:.4f} mm, "
                    f"largest at R {trip.radius_at:.4f}); {trip.wall_deviation * 1e3:+.4f} um over the whole "
-                   f"wall with the root zone (at R {trip.wall_radius_at:.4f})")
+                   f"wall with the root zone (at R {trip.wall_radius_at:.4f}); + where the regenerated {spline} "
+                   "has less material, - more")
     return outlines
 
 
