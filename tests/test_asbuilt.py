@@ -448,3 +448,13 @@ def test_the_te_line_says_how_many_extremes_were_refined():
     assert "extremes refined between the samples (sampled" in line([None] * 4)
     assert "3 of the 4 extremes refined between the samples" in line([None, 12.0, None, None])
     assert "every extreme the samples' (not refined, below)" in line([1.0, 2.0, 3.0, 4.0])
+
+
+def test_a_flat_te_has_no_harmonics_listed():
+    """An ideal drive's TE is flat: the summary says so rather than list four amplitudes of 0.0000."""
+    from strainwave.cli.analyse import turn_lines
+    d = load_design("examples/paper-90-as-built.toml")
+    f = analyse(d, torque_nm=0.0, sections=1, steps=1).figures
+    flat = dict(f, transmission_error_harmonics=[dict(h, amplitude_arcsec=1e-9) for h in f["transmission_error_harmonics"]])
+    assert "  TE harmonics: none above 0.0001 arcsec (the TE is flat over the turn)" in turn_lines(flat, d)
+    assert any(t.startswith("  TE harmonics (order per WG turn: amplitude) 2: 11.") for t in turn_lines(f, d))

@@ -130,8 +130,12 @@ def turn_lines(f: dict, d) -> list[str]:
                      f"{f['transmission_error_jump_tolerance_arcsec']:g} arcsec (a tooth's closing jumps between features, "
                      f"e.g. over the {spline} tip corner), so the sampled extreme stands and the p-p moves with --steps")
     top = sorted(f["transmission_error_harmonics"], key=lambda h: -h["amplitude_arcsec"])[:4]
-    lines.append("  TE harmonics (order per WG turn: amplitude) " +
-                 ", ".join(f"{h['order_per_wg_turn']}: {fixed(h['amplitude_arcsec'], 4)}" for h in top))
+    if top and top[0]["amplitude_arcsec"] < 0.5e-4:
+        # Every amplitude prints as 0.0000: the TE is flat (an ideal pair, or errors that move no tooth).
+        lines.append("  TE harmonics: none above 0.0001 arcsec (the TE is flat over the turn)")
+    else:
+        lines.append("  TE harmonics (order per WG turn: amplitude) " +
+                     ", ".join(f"{h['order_per_wg_turn']}: {fixed(h['amplitude_arcsec'], 4)}" for h in top))
     lines.append(f"  engaged teeth (within {f['engaged_clearance_um']:g} um) {f['engaged_teeth_min']} .. "
                  f"{f['engaged_teeth_max']} (drive), {f['engaged_teeth_reverse_min']} .. {f['engaged_teeth_reverse_max']} (reverse)")
     if f["offsets_mode"] is not None:
