@@ -209,7 +209,8 @@ def test_bad_arguments_name_the_argument(paper):
     design = paper.design
     cases = [
         (lambda: strainwave.evaluate(design, accuracy="fine"),
-         "accuracy: must be a strainwave.design.pipeline.Accuracy (None: the default grids), got 'fine'"),
+         "accuracy: must be a strainwave.design.pipeline.Accuracy: None or Accuracy() the default grids, "
+         "Accuracy().refined(2) every grid twice as fine; got 'fine'"),
         (lambda: strainwave.evaluate(design, sensitivity="no"), "sensitivity: must be True or False, got 'no'"),
         (lambda: strainwave.load(42), "path_or_dict: must be a design file's path (str or pathlib.Path) or a dict "
                                       "in the design-file schema, got 42"),

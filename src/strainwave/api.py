@@ -207,8 +207,9 @@ def evaluate(design: Design | str | Path | Mapping[str, Any], accuracy: Any = No
         design = load(design)
     accuracy = Accuracy() if accuracy is None else accuracy
     if not isinstance(accuracy, Accuracy):
-        raise DesignError("accuracy", "must be a strainwave.design.pipeline.Accuracy (None: the default grids), "
-                                      f"got {accuracy!r}")
+        raise DesignError("accuracy", "must be a strainwave.design.pipeline.Accuracy: None or Accuracy() the default "
+                                      "grids, Accuracy().refined(2) every grid twice as fine; got "
+                                      f"{accuracy!r}")
     if not isinstance(sensitivity, bool):
         raise DesignError("sensitivity", f"must be True or False, got {sensitivity!r}")
     return Result(design, run(design.spec, accuracy, sensitivity=sensitivity))
