@@ -45,15 +45,22 @@ def _with(tmp_path, source: str, section: str, body: str) -> Path:
 
 def test_the_cmm_list_of_the_cs_imported_gives_the_enveloped_cs_figures(cmm, tmp_path, example):
     """The CS's CMM list (both flanks and the tip land, '#' header) as the imported CS. Each segment of the
-    list is fitted apart, so between two segments the wall is carried over the gap: at the default
-    0.01 mm that reads 1.11 um too deep beside the CS root, and the design warns of the step; at 0.002
-    mm the step is 0.007 um (still said) and the meshing against it is the enveloped CS's to 10 nm."""
+    list starts a step after the joint, which the list gives to the segment before: the wall passes
+    through the joint (each segment fitted alone and carried over the step read 1.11 um too deep beside
+    the CS root at the default 0.01 mm). Against the enveloped wall: within 0.35 um at 0.01 mm, where a
+    segment shorter than the step (the FS tip corner's, one point) is unresolved and the design says so
+    (1.121 um: the wall fitted through the joint against the segment's points alone); at 0.002 mm the
+    meshing against it is the enveloped CS's to 10 nm."""
     text = (cmm / "cs.csv").read_text()
     assert text.startswith("# design: paper-90") and "point,index,flank,segment,x_mm,y_mm" in text
     coarse = evaluate(load_design(_with(tmp_path, "paper-90.toml", "circular_spline",
                                         f'type = "imported"\nfile = "{cmm / "cs.csv"}"')), sensitivity=False)
-    step = [w for w in coarse.warnings if "wall has a step of" in w]
-    assert len(step) == 1 and "1.110 um" in step[0] and "imported points" in step[0]
+    step = [w for w in coarse.warnings if "wall is resolved only to" in w]
+    assert len(step) == 1 and "about 1.121 um where two segments" in step[0]
+    import numpy as np
+    theta = np.linspace(0.0, min(coarse.cs_tip_theta, example.cs_tip_theta), 20001)
+    off = np.max(np.abs(coarse.wall.radius(theta) - example.wall.radius(theta)))
+    assert 0.3e-3 < off < 0.35e-3 and off < coarse.wall.largest_jump
     ev = evaluate(load_design(_with(tmp_path, "paper-90.toml", "circular_spline",
                                     f'type = "imported"\nfile = "{cmm / "fine" / "cs.csv"}"')), sensitivity=False)
     f, g = ev.figures, example.figures

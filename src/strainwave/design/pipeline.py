@@ -357,11 +357,12 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
         warnings.append(f"the {d.mating_spline} wall has a radial or overhanging stretch: its polar description is "
                         "unreliable there")
     if wall.largest_jump > 1e-6:
-        warnings.append(f"the {d.mating_spline} wall has a step of {wall.largest_jump * 1e3:.3f} um on the "
-                        f"{d.mating_spline} tooth" + (
-                            ": where one segment of the imported points ends and the next begins, each fitted apart "
-                            "(points closer together there, or the segments sharing their end point as design --out "
-                            "writes them, close it)" if imported else ""))
+        cs = d.mating_spline
+        warnings.append(
+            f"the imported {cs} wall is resolved only to about {wall.largest_jump * 1e3:.3f} um where two segments of "
+            "its points meet: it passes through the joint, and fitted on the segment's own points alone it would lie "
+            "up to that far off over the step to its first point (points closer together there settle it)" if imported else
+            f"the {cs} wall has a step of {wall.largest_jump * 1e3:.3f} um on the {cs} tooth")
     return Evaluation(design, accuracy, rack, fs, motion, branches, wall, tip_theta, composition, gap, sens,
                       mesh, samples, edge, figures, checks, warnings, shape, conj, gap_corner, ideal)
 

@@ -6,7 +6,8 @@ space axis up to the CS tip circle r_aG; what lies beyond (the tip land) is the 
 Each run of points with one ``segment`` name becomes one wall piece (so the wall's kinks, where the
 FS part forming it changes, stay knots): a cubic Hermite R(theta) through the points with the slopes
 dR/dtheta their normals give, or, without normals, the interpolating cubic spline (not-a-knot) through
-them. Clearance, contact and interference are then computed against this wall exactly as against a
+them; a piece whose first point lies a step past the last of the piece before (a CMM list samples each
+segment apart) starts at that joint (:func:`_fit`). Clearance, contact and interference are then computed against this wall exactly as against a
 generated one (:mod:`strainwave.meshing.contact`); there is no envelope, so no double-envelope check.
 
 The fit error reported is an estimate of the interpolation error: each piece is refitted through
@@ -32,9 +33,20 @@ TIP_TOLERANCE = 1e-6
 TIP_LAND_SEGMENTS = ("CS tip land", "DS tip land")
 
 
-def _fit(theta, radius, normals, points):
-    """Hermite R(theta) through the points, slopes from the normals (or from a cubic spline)."""
+def _fit(theta, radius, normals, points, joint=None):
+    """Hermite R(theta) through the points, slopes from the normals (or from a cubic spline).
+
+    ``joint`` (theta, R): the last point of the piece before, where this one starts when its own first
+    point lies a step further on (a CMM list samples each segment apart and gives the joint to the
+    piece before; design --out repeats it). It becomes this piece's first knot, with the slope of the
+    piece's own points carried to it, so that the wall is not carried past the points over the step
+    (that read the example's CMM list at 0.01 mm 1.1 um too deep beside the CS root); a segment shorter
+    than the step, one point of its own, is then a piece too (there the FS tip corner's)."""
+    if joint is not None:
+        theta_j, radius_j = joint
     if normals is None:
+        if joint is not None:
+            theta, radius = np.concatenate([[theta_j], theta]), np.concatenate([[radius_j], radius])
         if theta.size < 4:
             return Hermite(theta, radius, np.gradient(radius, theta))
         from scipy.interpolate import CubicSpline    # only for an imported CS: not on every command's start-up
@@ -48,7 +60,11 @@ def _fit(theta, radius, normals, points):
         slope = dR / dth
     if not np.all(np.isfinite(slope)):
         raise DesignError(KEY, "the imported CS wall has a radial stretch: it is not a graph R(theta)")
-    return Hermite(theta, radius, slope)
+    if joint is None:
+        return Hermite(theta, radius, slope)
+    own = Hermite(theta, radius, slope)(np.array([theta_j]), 1) if theta.size >= 2 else slope[:1]
+    return Hermite(np.concatenate([[theta_j], theta]), np.concatenate([[radius_j], radius]),
+                   np.concatenate([own, slope]))
 
 
 def imported_wall(profile, tip_radius: float, teeth: int) -> tuple[CSWall, float, float]:
@@ -78,16 +94,28 @@ def imported_wall(profile, tip_radius: float, teeth: int) -> tuple[CSWall, float
         sel = idx[a:b]
         keep = np.concatenate([[True], np.diff(theta[sel]) > 1e-13])
         sel = sel[keep]
-        if sel.size < 2:
+        joint = None
+        if prev_end is not None and theta[sel[0]] > prev_end + 1e-13:
+            joint = (prev_end, float(pieces[-1].radius(prev_end)))
+        if sel.size + (joint is not None) < 2:
             continue
-        t = theta[sel]
-        fit = _fit(t, R[sel], None if normals is None else normals[sel], points[sel])
+        fit = _fit(theta[sel], R[sel], None if normals is None else normals[sel], points[sel], joint)
+        t = fit.x
         if sel.size >= 5:
             half = sel[::2]
             coarse = _fit(theta[half], R[half], None if normals is None else normals[half], points[half])
             errors.append(float(np.max(np.abs(coarse(theta[sel[1::2]]) - R[sel[1::2]]))))
         start = 0.0 if prev_end is None else prev_end
-        if prev_end is not None:
+        if joint is not None:
+            # How well the points resolve the wall between the joint and this piece's first point: the
+            # fit through the joint against the piece's own points carried over the step (their fit,
+            # or one point's tangent), the wall's uncertainty there.
+            g = np.linspace(t[0], t[1], 9)
+            first = np.array([t[1]])
+            carried = (_fit(theta[sel], R[sel], None if normals is None else normals[sel], points[sel])(g)
+                       if sel.size >= 2 else fit(first) + fit(first, 1) * (g - t[1]))
+            jump = max(jump, float(np.max(np.abs(fit(g) - carried))))
+        elif prev_end is not None:
             jump = max(jump, abs(float(fit(start)) - float(pieces[-1].radius(start))))
         pieces.append(WallPiece(str(names[sel[0]]) or "imported CS", start, float(t[-1]), fit, t,
                                 np.full(t.shape, np.nan)))
