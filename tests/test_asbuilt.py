@@ -456,5 +456,5 @@ def test_a_flat_te_has_no_harmonics_listed():
     d = load_design("examples/paper-90-as-built.toml")
     f = analyse(d, torque_nm=0.0, sections=1, steps=1).figures
     flat = dict(f, transmission_error_harmonics=[dict(h, amplitude_arcsec=1e-9) for h in f["transmission_error_harmonics"]])
-    assert "  TE harmonics: none above 0.0001 arcsec (the TE is flat over the turn)" in turn_lines(flat, d)
+    assert "  TE harmonics: none of 5e-05 arcsec or more (the TE is flat over the turn)" in turn_lines(flat, d)
     assert any(t.startswith("  TE harmonics (order per WG turn: amplitude) 2: 11.") for t in turn_lines(f, d))

@@ -53,3 +53,23 @@ def test_an_overlapping_sample_carries_by_its_entry_lever(example):
     assert entry_levers(*at, np.array([TIP_CORNER]))[0] == pytest.approx(34.78, abs=0.05)
     assert carrying_points(*at, RADIAL_LEVER_FRACTION * d.drive.cs_pitch_radius)[0, TIP_CORNER]
 
+
+
+def test_an_entry_is_sought_only_as_far_back_as_the_closing_solve_looks(monkeypatch):
+    """A sample inside the CS that entered it with lever 40 mm/rad, 0.5 SEARCH_LIMIT back, carries by
+    that lever (found to 1e-9 relative); one that entered 1.2 SEARCH_LIMIT back has no entry within the
+    solve's reach (it reached 1.31 SEARCH_LIMIT before, marking carrying a sample whose closing the
+    solve could not find); one inside at every turn back neither."""
+    import strainwave.asbuilt.carrying as carrying
+    from strainwave.asbuilt.solver import SEARCH_LIMIT
+    entry = np.array([-0.5, -1.2, -np.inf]) * SEARCH_LIMIT
+
+    def clearance(gear, body, psi, offset, mirror, x, window):
+        # Row r's sample opens as the output turns back past entry[r] (body carries r here).
+        rows = body.astype(int)
+        return (40.0 * (entry[rows] - x))[:, None], window
+
+    monkeypatch.setattr(carrying, "sample_clearances", clearance)
+    zeros = np.zeros(3)
+    lever = entry_levers(None, np.arange(3.0), zeros, np.zeros((3, 2)), False, zeros, np.zeros(3, dtype=int))
+    assert lever[0] == pytest.approx(40.0, rel=1e-9) and lever[1] == 0.0 and lever[2] == 0.0

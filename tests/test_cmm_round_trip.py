@@ -89,7 +89,7 @@ def test_a_bad_row_is_named_by_its_line_in_the_file_comments_counted(tmp_path):
     """Comment lines ('#') and blank lines are skipped, and the line a problem names is the file's."""
     path = tmp_path / "points.csv"
     rows = ["0.0,46.9", "0.01,46.91", "0.02,46.92", "0.03,oops", "0.04,46.94"]
-    path.write_text("# a header\n# frame: CS centre\nx_mm,y_mm\n" + "\n".join(rows[:2]) + "\n\n# mid-file note\n"
+    path.write_text("# a header\n# frame: CS centre\nx_mm,y_mm\n" + "\n".join(rows[:2]) + "\n\n  # mid-file note, indented\n"
                     + "\n".join(rows[2:]) + "\n")
     with pytest.raises(DesignError) as err:
         read_profile(str(path), None, "circular_spline.file")

@@ -74,3 +74,5 @@ def test_a_root_clearance_of_micrometres_is_not_said_to_touch(example):
     assert near.startswith("Root clearance 10.000 um (0.0278 m_n)") and "touches" not in near
     assert "clears the CS root by less than 0.05 m_n" in near
     assert root_clearance_warning(0.05 * d.module, d) == []
+    (into,) = root_clearance_warning(-0.002, d)
+    assert "runs 2.000 um into the CS root" in into and "touches" not in into

@@ -142,9 +142,9 @@ def test_points_grid_order_sobol_box_and_whole_numbers(base):
     ("rack.pressure_angle_deg=14:16", ["--samples", "4", "--seed", "-1"], "--seed must be a whole number from 0 up"),
     # A grid draws nothing: a seed would only change the sweep's identity and refuse its resumption.
     ("rack.pressure_angle_deg=14:16:2", ["--seed", "3"], "--seed seeds the drawn points of --method sobol or random"),
-    # 0 < a_0 < 45 deg is a rule of the rack's own values, checked where the file is read: it was a row per design.
+    # 1 <= a_0 < 45 deg is a rule of the rack's own values, checked where the file is read: it was a row per design.
     ("rack.pressure_angle_deg=40:60:3", [], "at rack.pressure_angle_deg = 60, rack.pressure_angle_deg: must lie "
-                                            "between 0 and 45 deg"),
+                                            "between 1 and 45 deg"),
     ("rack.pressure_angle_deg=0:20:3", [], "at rack.pressure_angle_deg = 0, rack.pressure_angle_deg: must lie"),
     ("wave_generator.beta_deg=20:50:3", [], "at wave_generator.beta_deg = 50, wave_generator.beta_deg: "),
     ("errors.cs_runout=0:0.01:2", [], "errors.cs_runout is read by `strainwave analyse` only"),
@@ -507,6 +507,9 @@ def test_a_sweep_none_of_whose_designs_could_be_evaluated_says_what_usually_caus
     lines = outcome_lines(table)
     assert lines[0].startswith("  0 pass every check, 3 cannot be built")
     assert lines[1].startswith("  3 on rack.convex_center_offset, e.g.")
-    assert "no design of the sweep could be evaluated" in lines[-1] and "docs/sweeps.md" in lines[-1]
+    assert "no design of the sweep could be built" in lines[-1] and "usually" in lines[-1]
     some = pa.table({"status": ["ok", "invalid"], "passed": [False, None], "reason": [None, reason]})
-    assert not any("could be evaluated" in line for line in outcome_lines(some))
+    assert not any("could be built" in line for line in outcome_lines(some))
+    # Unexpected errors are no sign of a pinned key: not said.
+    errors = pa.table({"status": ["error"] * 2, "passed": [None] * 2, "reason": ["ZeroDivisionError: x"] * 2})
+    assert not any("could be built" in line for line in outcome_lines(errors))

@@ -33,8 +33,11 @@ from strainwave.asbuilt.pose import Gear
 from strainwave.asbuilt.solver import SEARCH_LIMIT, pair_chunks, sample_clearances
 
 #: Zoom rounds and points locating a sample's own closing behind delta: each round narrows the bracket
-#: (at most 2 SEARCH_LIMIT) 16-fold, 8 rounds to below 5e-12 rad, far inside the lever's central
-#: difference of 1e-7 rad; every sample is zoomed at once, one clearance evaluation a round.
+#: (at most SEARCH_LIMIT / 2) 16-fold, 8 rounds to below 2e-12 rad, far inside the lever's central
+#: difference of 1e-7 rad; every sample is zoomed at once, one clearance evaluation a round. The search
+#: reaches SEARCH_LIMIT back, as far as the closing solve looks ahead: an entry farther back would mark
+#: a sample carrying whose closing the solve cannot find (and, on a drive of many CS teeth, could lie in
+#: the next CS space).
 ENTRY_ROUNDS = 8
 ENTRY_POINTS = 17
 
@@ -59,9 +62,10 @@ def carrying_points(gear: Gear, body, psi, offset, mirror: bool, delta, min_leve
 
 def entry_levers(gear: Gear, body, psi, offset, mirror: bool, delta, sample, h: float = 1e-7):
     """Lever arm (mm/rad) of each FS ``sample`` (n,), inside the CS at ``delta``, at its own closing
-    behind ``delta``: the nearest output turn back where its clearance opens, bracketed among turns
-    back by h, 2 h, 4 h, ... up to 2 SEARCH_LIMIT and zoomed (ENTRY_ROUNDS of ENTRY_POINTS, keeping the
-    opening nearest ``delta``); 0 where it stays inside within them (no closing: not carrying)."""
+    behind ``delta``: the first of the turns back by h, 2 h, 4 h, ... and SEARCH_LIMIT at which its
+    clearance is open brackets it with the one before, and the bracket is zoomed (ENTRY_ROUNDS of
+    ENTRY_POINTS, keeping the opening nearest ``delta`` in it: an opening and closing again between two
+    of those turns is not seen); 0 where it stays inside at all of them (no closing: not carrying)."""
     def gap(sel, x):
         """Clearance of the sample of each row ``sel`` at its turns ``x`` (len(sel), k), in one evaluation."""
         rows = np.repeat(sel, x.shape[1])
@@ -71,7 +75,7 @@ def entry_levers(gear: Gear, body, psi, offset, mirror: bool, delta, sample, h: 
     lever = np.zeros(delta.size)
     if not delta.size:
         return lever
-    back = h * 2.0 ** np.arange(int(np.floor(np.log2(2 * SEARCH_LIMIT / h))) + 1)
+    back = np.append(h * 2.0 ** np.arange(int(np.ceil(np.log2(SEARCH_LIMIT / h)))), SEARCH_LIMIT)
     turns = delta[:, None] - back[None, :]
     opens = gap(np.arange(delta.size), turns) >= 0
     found = np.nonzero(opens.any(axis=1))[0]

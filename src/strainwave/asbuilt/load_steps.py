@@ -11,7 +11,11 @@ Half the steps at no extra solve: for N even the table of N steps per CS pitch h
 the table of N / 2 (:func:`strainwave.asbuilt.turn.table_phi`: phi_m at N / 2 is phi_2m at N, bit for
 bit), and tooth j at step k of the turn at N / 2 is table entry N / 2 j - k there, entry N j - 2 k here
 (:func:`strainwave.asbuilt.turn.table_index`): tooth j at step 2 k of this turn. So every other step of
-the turn is the turn at N / 2, and as each step's sharing is its own (share_steps solves them side by
+the turn is the turn at N / 2 (the ring offset depends on the generator angle alone), as long as the
+position screen (:func:`strainwave.asbuilt.turn._screened`) decides alike on both grids: where the N
+grid has a position within half the screen and the N / 2 grid none, a run at N / 2 solves every
+position where this one leaves the far ones open (a CS thinned by about the screen), and they may
+differ there. Then as each step's sharing is its own (share_steps solves them side by
 side, independently), the sharing at N / 2 steps is rows 0, 2, 4, ... of this one: the peak tooth and
 its root stress at N / 2 come from the same solve. Where they differ from those at N by more than
 STEP_CONVERGENCE_TOLERANCE (relative), the peak is not converged in the step count. Where they agree,

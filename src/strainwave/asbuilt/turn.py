@@ -158,8 +158,8 @@ def torque_closing_angles(gear: Gear, body, psi, offset, mirror: bool, start, sl
     """Closing angles of the flanks' torque-carrying contacts: (delta, closest sample, carrying samples,
     lever arm at the closing).
 
-    :func:`closing_angles` over the samples with a lever arm of at least ``min_lever`` (mm/rad) at
-    ``start`` (:func:`carrying_points`). A sample radial there may gain its lever before the flank
+    :func:`closing_angles` over the samples that carry at ``start``, a lever arm of at least
+    ``min_lever`` (mm/rad) there or where a sample inside the CS entered it (:func:`carrying_points`). A sample radial there may gain its lever before the flank
     closes (the FS tip corner on the CS root, climbing into the root round as the output turns: the
     involute with a CS thinned by 1 um, next to the major axis; the contact sliding over the FS tip
     of a section that overlaps by micrometres). More samples can only bring the closing forward, so
@@ -218,10 +218,11 @@ def _screened(c0, screen: float, size: float = 0.0) -> np.ndarray:
 def solve_table(gear: Gear, drive, pressure_angle: float, steps: int, screen: float, size: float = 0.0) -> Table:
     """Closing angles of every tooth position of the ``steps``-per-pitch grid (ideal kinematics).
 
-    Positions whose flank clearance at the ideal position exceeds ``screen`` (mm) are left open,
-    unless every flank is open by about that much (:func:`_screened`: then all are solved). Only the
-    FS samples whose clearance has a lever arm of at least RADIAL_LEVER_FRACTION r_G at the ideal
-    position take part (:func:`strainwave.asbuilt.carrying.carrying_points`): a radial touch (the FS tip
+    Positions whose flank clearance at the ideal position exceeds ``screen`` + 3 ``size`` (mm) are left
+    open, unless every flank is open by about the screen (:func:`_screened`: then all are solved). Only
+    the FS samples that carry torque at the ideal position take part (a lever arm of at least
+    RADIAL_LEVER_FRACTION r_G there, or for one inside the CS where it entered it:
+    :func:`strainwave.asbuilt.carrying.carrying_points`): a radial touch (the FS tip
     on the CS root of a zero-root-clearance pair) neither stops the turn nor carries torque, so the
     flank's own closing is sought past it. Each flank keeps its candidate contacts for ring offsets up
     to ``size`` (mm; :func:`strainwave.asbuilt.offsets.flank_contacts`; the first alone at 0).

@@ -39,6 +39,9 @@ def modification_lines(ev) -> list[str]:
             "arcsec"] + notes
 
 
+#: A TE harmonic below this (arcsec) prints as 0.0000 (four decimals): a TE whose every harmonic is, is flat.
+FLAT_TE_ARCSEC = 0.5e-4
+
 #: What --offsets exact costs, for the help and the UNRELIABLE line (measured: docs/asbuilt.md).
 EXACT_COST = ("slower: about 0.06 s a generator step, 1 min a turn at 4 steps on the paper's drive, each "
               "face-width section a turn of its own")
@@ -130,9 +133,9 @@ def turn_lines(f: dict, d) -> list[str]:
                      f"{f['transmission_error_jump_tolerance_arcsec']:g} arcsec (a tooth's closing jumps between features, "
                      f"e.g. over the {spline} tip corner), so the sampled extreme stands and the p-p moves with --steps")
     top = sorted(f["transmission_error_harmonics"], key=lambda h: -h["amplitude_arcsec"])[:4]
-    if top and top[0]["amplitude_arcsec"] < 0.5e-4:
+    if top and top[0]["amplitude_arcsec"] < FLAT_TE_ARCSEC:
         # Every amplitude prints as 0.0000: the TE is flat (an ideal pair, or errors that move no tooth).
-        lines.append("  TE harmonics: none above 0.0001 arcsec (the TE is flat over the turn)")
+        lines.append(f"  TE harmonics: none of {FLAT_TE_ARCSEC:g} arcsec or more (the TE is flat over the turn)")
     else:
         lines.append("  TE harmonics (order per WG turn: amplitude) " +
                      ", ".join(f"{h['order_per_wg_turn']}: {fixed(h['amplitude_arcsec'], 4)}" for h in top))

@@ -162,10 +162,10 @@ def outcome_lines(table) -> list[str]:
     for key, n in by_key.most_common(3):
         example = next(r for r in reasons if r.startswith(key + ": "))
         lines.append(f"  {n} on {key}, e.g. {example}")
-    if status and "ok" not in status:
-        lines.append("  no design of the sweep could be evaluated: a base file that pins a key depending on a varied "
-                     "one (l_a = rack.convex_center_offset with rack.pressure_angle_deg varied) breaks every design; "
-                     "leave it out of the base file (docs/sweeps.md)")
+    if status and all(s == "invalid" for s in status):
+        lines.append("  no design of the sweep could be built (reasons above): usually the base file pins a key that "
+                     "depends on a varied one (l_a = rack.convex_center_offset with rack.pressure_angle_deg varied "
+                     "breaks every design); then leave it out of the base file (docs/sweeps.md)")
     return lines
 
 

@@ -18,8 +18,9 @@ import math
 KNIFE_EDGE_SHARE = 0.1
 #: Root clearance below this many modules is reported (ISO 53 basic racks give 0.25 m).
 ROOT_CLEARANCE_MODULES = 0.05
-#: A root clearance (mm) below this is the FS tip touching the CS root (an enveloped CS's root is the FS
-#: tip land's sweep: its clearance on the axis comes out within nanometres of zero).
+#: A root clearance (mm) within this of zero is the FS tip touching the CS root (an enveloped CS's root is
+#: the FS tip land's sweep: its clearance on the axis comes out within nanometres of zero); below it, the
+#: tip runs into the root.
 TOUCHING_MM = 1e-5
 
 
@@ -46,7 +47,10 @@ def root_clearance_warning(c: float, drive) -> list[str]:
         return []
     cs = drive.mating_spline        # "CS", or "DS" seen from a pancake drive's dynamic spline
     reach = drive.fs_tip_radius + drive.max_radial_deformation
-    if c < TOUCHING_MM:
+    if c <= -TOUCHING_MM:
+        where = (f"the FS tip (r_aR + w0 = {reach:.4f} mm) runs {-c * 1e3:.3f} um into the {cs} root, which leaves no "
+                 "room for errors or lubricant")
+    elif c < TOUCHING_MM:
         where = (f"the {cs} root is where the FS tip reaches (r_aR + w0 = {reach:.4f} mm), so the FS tip touches the "
                  f"{cs} root with no room for errors or lubricant")
     else:

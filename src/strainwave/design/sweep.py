@@ -9,7 +9,7 @@ flattened into one record: the varied inputs, every scalar key figure, each chec
 (where the check has one) and pass, and, for a design that cannot be built, the reason.
 
 :func:`make_spec` refuses, before any design is evaluated, a range whose ends break a rule of the
-varied key (those the file reader checks, the rack's own values included, e.g. 0 < a_0 < 45 deg), a key the evaluation does not read (:data:`ANALYSE_ONLY_KEYS`),
+varied key (those the file reader checks, the rack's own values included, e.g. 1 <= a_0 < 45 deg), a key the evaluation does not read (:data:`ANALYSE_ONLY_KEYS`),
 a negative seed and a sweep of more than :data:`MAX_DESIGNS` designs. A design that is valid at both
 ends of a range but cannot be built in between is a row with its reason.
 

@@ -1,8 +1,8 @@
 """Reading a profile given as points: a CSV with a header row naming ``x_mm`` and ``y_mm`` and
 optionally ``nx``, ``ny`` (unit normals out of the part's material) and ``segment`` (the part of the
 profile), the columns strainwave itself writes (``strainwave design --out``, and the CMM point list of
-``strainwave export --format csv``, whose other columns are ignored). Lines starting with ``#`` are
-comments (the CMM list's header of frame, units and spacing); a problem's line number is the file's.
+``strainwave export --format csv``, whose other columns are ignored). Lines whose first character
+other than a blank is ``#`` are comments (the CMM list's header of frame, units and spacing); a problem's line number is the file's.
 Every problem is one :class:`~strainwave.errors.DesignError` naming the design-file key that named the
 file.
 """
@@ -37,8 +37,10 @@ def read_profile(path: str, base_dir: Path | None, key: str) -> ProfilePoints:
     full = Path(path) if base_dir is None or Path(path).is_absolute() else Path(base_dir) / path
     try:
         with full.open(newline="", encoding="utf-8-sig") as fh:
-            # Blank lines are skipped as the csv reader skips them, so that rows keep their line numbers.
-            numbered = [(n, text) for n, text in enumerate(fh, 1) if text.strip() and not text.startswith("#")]
+            # Comments and blank lines dropped before the csv reader sees them, each row keeping its line
+            # number (a row is one line: no quoted field spans two in these files).
+            numbered = [(n, text) for n, text in enumerate(fh, 1)
+                        if text.strip() and not text.lstrip().startswith("#")]
         rows = list(csv.DictReader(text for _, text in numbered))
     except FileNotFoundError:
         raise DesignError(key, f"the profile file {full} does not exist") from None

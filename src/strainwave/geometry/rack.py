@@ -157,26 +157,24 @@ def build_rack(params) -> Rack:
     raise DesignError("rack.type", f"unknown rack parameters {type(params).__name__}")
 
 
-#: A pressure angle (deg) below this is refused as one typed in radians (no gear rack has one).
+#: The smallest pressure angle (deg) taken: no gear rack has one below, and a value typed in radians
+#: (0.288 for 16.5 deg) is said to be one.
 RADIANS_LIKE_DEG = 1.0
 
 
 def check_rack_values(p) -> None:
-    """The rules every rack's own values obey, whatever its family (0 < a_0 < 45 deg and not below
-    RADIANS_LIKE_DEG, positive module,
-    heights and rounds): DesignError naming the key. build_rack applies them; a sweep applies them to
+    """The rules every rack's own values obey, whatever its family (RADIANS_LIKE_DEG <= a_0 < 45 deg,
+    positive module, heights and rounds): DesignError naming the key. build_rack applies them; a sweep applies them to
     the ends of its ranges before any work."""
     _check_positive(p.module, "drive.module")
-    if not (0 < p.pressure_angle < math.radians(45)):
-        raise DesignError("rack.pressure_angle_deg",
-                          f"must lie between 0 and 45 deg, got {math.degrees(p.pressure_angle):.4g}")
     typed = math.degrees(p.pressure_angle)
-    if typed < RADIANS_LIKE_DEG:
+    if not RADIANS_LIKE_DEG <= typed < 45:
         # A value in radians read as degrees fails much later, in another key's rule (an arc that
         # cannot share the flank's tangent): said here, where the slip is.
+        slip = (f"; angles are given in degrees ({typed:.4g} rad would be {math.degrees(typed):.4g} deg)"
+                if 0 < typed and math.degrees(typed) < 45 else "")
         raise DesignError("rack.pressure_angle_deg",
-                          f"{typed:.4g} deg is below {RADIANS_LIKE_DEG:g} deg, where no rack lies: angles are given in "
-                          f"degrees ({typed:.4g} rad would be {math.degrees(typed):.4g} deg)")
+                          f"must lie between {RADIANS_LIKE_DEG:g} and 45 deg, got {typed:.4g}{slip}")
     _check_positive(p.addendum, "rack.addendum")
     _check_positive(p.dedendum, "rack.dedendum")
     for key, value in (("rack.tip_fillet_radius", p.tip_fillet_radius),

@@ -33,7 +33,7 @@ def parse(r: dict, drive, base_dir=None) -> DoubleArcRackParams:
         r["convex_radius"], r["concave_radius"], r["convex_center_shift"], r["concave_center_shift"],
         r.get("convex_center_offset"), r.get("concave_center_offset"), r.get("tip_fillet_radius"),
         r.get("root_fillet_radius"))
-    check_rack_values(p)            # 0 < a_0 < 45 deg and the rest, where the file is read
+    check_rack_values(p)            # 1 <= a_0 < 45 deg and the rest, where the file is read
     return p
 
 

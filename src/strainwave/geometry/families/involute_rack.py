@@ -22,7 +22,7 @@ def parse(r: dict, drive, base_dir=None) -> StraightRackParams:
     require_rim(drive, r["addendum"], "h_a")
     p = StraightRackParams(drive.module, math.radians(r["pressure_angle_deg"]), r["addendum"],
                            r["dedendum"], r.get("tip_fillet_radius"), r.get("root_fillet_radius"))
-    check_rack_values(p)            # 0 < a_0 < 45 deg and the rest, where the file is read
+    check_rack_values(p)            # 1 <= a_0 < 45 deg and the rest, where the file is read
     return p
 
 
