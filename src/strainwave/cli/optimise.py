@@ -9,6 +9,7 @@ from pathlib import Path
 
 from strainwave.cli.common import UsageError, _fmt, check_writable, float_in, int_in
 from strainwave.design import limits
+from strainwave.design.objective_weights import DEFAULT_WEIGHTS
 from strainwave.errors import EXIT_NO_PASSING_DESIGN, EXIT_OK, DesignError
 from strainwave.text import in_modules
 
@@ -18,9 +19,6 @@ from strainwave.text import in_modules
 MAX_SEED = 2 ** 32 - 1
 MIN_EVALUATIONS, MAX_EVALUATIONS = 20, 100_000
 MAX_WEIGHT = 1e6
-#: The objective's default weights (strainwave.design.optimise.Objective's, which a test holds them
-#: to), written here for the help: importing the optimiser to build the parser would slow every command.
-DEFAULT_WEIGHTS = {"area": 100.0, "contact": 1.0, "near_contact": 0.01, "clearance": 0.001, "gap": 0.0}
 #: A length option of suggest (mm): positive and finite; the design file's bounds then apply.
 LENGTH = float_in(0.0, 1e6, low_open=True)
 

@@ -12,6 +12,7 @@ import time
 from dataclasses import dataclass
 
 from strainwave.design.files import Design, design_from_dict
+from strainwave.design.objective_weights import DEFAULT_WEIGHTS
 from strainwave.design.pipeline import Accuracy, evaluate
 from strainwave.design.suggest import ADDENDUM_CLEARANCE_MODULES, LENGTH_DIGITS, design_to_dict
 from strainwave.errors import DesignError, GeometryError
@@ -47,11 +48,11 @@ class Objective:
     by default.
     """
 
-    area: float = 100.0
-    contact: float = 1.0
-    near_contact: float = 0.01
-    clearance: float = 0.001
-    gap: float = 0.0
+    area: float = DEFAULT_WEIGHTS["area"]
+    contact: float = DEFAULT_WEIGHTS["contact"]
+    near_contact: float = DEFAULT_WEIGHTS["near_contact"]
+    clearance: float = DEFAULT_WEIGHTS["clearance"]
+    gap: float = DEFAULT_WEIGHTS["gap"]
 
 
 @dataclass(frozen=True)
