@@ -155,7 +155,7 @@ def test_runout_of_the_wave_generator_turns_with_the_wave(ideal):
 
 
 def test_cs_runout_first_order_model_agrees_with_exact_solves(ideal):
-    from strainwave.asbuilt.turn import check_offsets
+    from strainwave.asbuilt.offset_check import check_offsets
     d, ev = ideal
     d2 = replace(d, modification=replace(d.modification, root_clearance=0.01),
                  errors=replace(d.errors, cs_runout=0.002, cs_runout_phase=0.3))
@@ -183,7 +183,7 @@ def test_overlap_under_errors_is_interference_and_the_suggested_allowance_clears
     # The paper's CS is zero-backlash: 5 um of CS runout and a 2 um short cam wedge the rigid FS
     # (negative dead band). Thinning the CS by the suggested t = -min(backlash) r_G opens it again,
     # just (the CS allowance opens each tooth by slightly more than t / r_G: docs/asbuilt.md).
-    from strainwave.asbuilt.analysis import turn_figures
+    from strainwave.asbuilt.turn_figures import turn_figures
     from strainwave.design.files import load_design
     d = load_design("examples/paper-90-as-built.toml")
     ev = evaluate(d, sensitivity=False)
@@ -202,7 +202,7 @@ def test_the_ideal_pair_has_zero_backlash_not_interference(capsys, tmp_path):
     # The zero-backlash envelope closes both flanks at once: its dead band is zero to picometres, on
     # either side of zero. Only an overlap beyond [analysis] interference_tolerance (the design check's
     # tolerance) is interference; the summary says which, with the tolerance.
-    from strainwave.asbuilt.analysis import turn_figures
+    from strainwave.asbuilt.turn_figures import turn_figures
     d = paper_example()
     turn = run_turn(d, modified_pair(evaluate(d, sensitivity=False)), d.drive.max_radial_deformation, 1)
     f = turn_figures(turn, d.drive.cs_pitch_radius, d.analysis.interference_tolerance)
@@ -349,7 +349,7 @@ def test_report_section_prints_zero_without_a_minus_sign():
 
 def test_docs_state_the_suggested_allowance_and_its_dead_band():
     # docs/asbuilt.md: the example at 2 steps suggests 16.19 um; that allowance leaves +0.545 .. +35.504.
-    from strainwave.asbuilt.analysis import turn_figures
+    from strainwave.asbuilt.turn_figures import turn_figures
     from strainwave.design.files import load_design
     d = load_design("examples/paper-90-as-built.toml")
     w0 = d.drive.max_radial_deformation + d.errors.cam_amplitude

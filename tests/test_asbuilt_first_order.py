@@ -207,13 +207,13 @@ def test_offset_check_with_every_tooth_jammed_is_not_measured_and_warns_nothing(
     # Where the exact solve finds every tooth jammed there is nothing to compare: None, not a NaN
     # (that printed as "0.000") and no All-NaN RuntimeWarning; the summary says it was not checked.
     import warnings
-    import strainwave.asbuilt.turn as turn_module
-    from strainwave.asbuilt.turn import check_offsets
+    import strainwave.asbuilt.offset_check as check_module
+    from strainwave.asbuilt.offset_check import check_offsets
     from strainwave.cli.analyse import _offset_check_line
     d, ev, pair, gear, table = drive
     d2 = replace(d, errors=replace(d.errors, cs_runout=0.00002))
     turn = run_turn(d2, pair, d.drive.max_radial_deformation, 1)
-    monkeypatch.setattr(turn_module, "torque_closing_angles",
+    monkeypatch.setattr(check_module, "torque_closing_angles",
                         lambda *a, **k: (np.full(len(a[1]), np.nan), None, None, np.full(len(a[1]), np.nan)))
     with warnings.catch_warnings():
         warnings.simplefilter("error")
@@ -230,8 +230,8 @@ def test_the_offset_check_compares_the_same_teeth(drive, monkeypatch):
     # close, which they drop: the TE difference is over the teeth both close (1e-6 rad exactly; it was
     # 1e-6 plus the gap to the model's second closer, the dropped tooth setting the model's TE alone),
     # and the dropped first closer is counted with the move of the model's TE it makes (that gap).
-    import strainwave.asbuilt.turn as turn_module
-    from strainwave.asbuilt.turn import check_offsets
+    import strainwave.asbuilt.offset_check as check_module
+    from strainwave.asbuilt.offset_check import check_offsets
     from strainwave.cli.analyse import _offset_check_line
     d, ev, pair, gear, table = drive
     d2 = replace(d, errors=replace(d.errors, cs_runout=0.00002))
@@ -243,9 +243,9 @@ def test_the_offset_check_compares_the_same_teeth(drive, monkeypatch):
         out[np.argmin(start)] = np.nan
         return out, None, None, slope
 
-    monkeypatch.setattr(turn_module, "torque_closing_angles", exact)
+    monkeypatch.setattr(check_module, "torque_closing_angles", exact)
     chk = check_offsets(gear, d2.drive, d2.errors, turn, count=1)
-    rows = turn_module.check_rows(turn, 1)
+    rows = check_module.check_rows(turn, 1)
     gaps, n = [], 0
     for row in rows:
         for closings, sign in ((turn.plus[row], 1.0), (turn.minus[row], -1.0)):
@@ -277,13 +277,13 @@ def test_the_offset_check_compares_the_same_teeth(drive, monkeypatch):
 def test_a_check_where_the_exact_solve_closes_no_tooth_is_not_reliable(drive, monkeypatch):
     # Exact solves that drop every tooth at the first checked step only: nothing to compare there (the
     # model's TE rests wholly on teeth the exact solve drops), which must not read as agreement.
-    import strainwave.asbuilt.turn as turn_module
+    import strainwave.asbuilt.offset_check as check_module
     from strainwave.asbuilt.analysis import analyse
     d, ev, pair, gear, table = drive
     d2 = replace(d, errors=replace(d.errors, cs_runout=0.00002))
     turn = run_turn(d2, pair, d.drive.max_radial_deformation, 1)
-    first_psi = turn.psi[turn_module.check_rows(turn, 3)[0]]
-    real = turn_module.torque_closing_angles
+    first_psi = turn.psi[check_module.check_rows(turn, 3)[0]]
+    real = check_module.torque_closing_angles
 
     def exact(gear, body, psi, offset, mirror, start, slope, min_lever, *rest):
         out = real(gear, body, psi, offset, mirror, start, slope, min_lever, *rest)
@@ -291,8 +291,8 @@ def test_a_check_where_the_exact_solve_closes_no_tooth_is_not_reliable(drive, mo
             return (np.full(start.size, np.nan),) + tuple(out[1:])
         return out
 
-    monkeypatch.setattr(turn_module, "torque_closing_angles", exact)
-    chk = turn_module.check_offsets(gear, d2.drive, d2.errors, turn)
+    monkeypatch.setattr(check_module, "torque_closing_angles", exact)
+    chk = check_module.check_offsets(gear, d2.drive, d2.errors, turn)
     assert chk["unmatched"] == 2 and chk["jammed_first"] == 0 and chk["te_rad"] is not None
     result = analyse(d2, torque_nm=0.0, sections=0, steps=1, ev=ev)
     check = result.figures["offset_model_check"]
@@ -346,7 +346,7 @@ def test_the_offset_check_solves_where_the_te_peaks():
     flank's candidate contacts (asbuilt/offsets.py) the check finds 0.193, under a tenth of the p-p."""
     from pathlib import Path
     from strainwave.asbuilt.exact import OFFSET_MODEL_SHARE
-    from strainwave.asbuilt.turn import check_offsets, check_rows
+    from strainwave.asbuilt.offset_check import check_offsets, check_rows
     from strainwave.design.files import load_design
     d = load_design(Path(__file__).resolve().parents[1] / "examples" / "paper-90-as-built.toml")
     ev = evaluate(d, sensitivity=False)

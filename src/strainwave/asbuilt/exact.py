@@ -2,7 +2,7 @@
 and the figures of the offsets either way (the first-order model's check, or the exact solves').
 
 The first-order model (:mod:`strainwave.asbuilt.offsets`) moves each table closing by G . d / L; where
-its check (:func:`strainwave.asbuilt.turn.check_offsets`) finds it off, the turn can be solved again
+its check (:func:`strainwave.asbuilt.offset_check.check_offsets`) finds it off, the turn can be solved again
 with the offset itself: at each generator step psi_k every tooth the model closes is solved by the
 closing-angle search with the ring offset d(psi_k) in its pose (:func:`strainwave.asbuilt.turn.
 torque_closing_angles`, over every FS sample, from the model's closing: the check's own solve), and
@@ -23,7 +23,8 @@ import numpy as np
 from strainwave.asbuilt.levers import contact_rates
 from strainwave.asbuilt.extremes import JUMP_RAD
 from strainwave.asbuilt.pose import cs_offset
-from strainwave.asbuilt.turn import POLISH_WINDOW, Turn, check_offsets, exact_closings, turn_of
+from strainwave.asbuilt.offset_check import check_offsets, exact_closings
+from strainwave.asbuilt.turn import POLISH_WINDOW, Turn, turn_of
 
 ARCSEC = math.degrees(1.0) * 3600.0
 #: The first-order offset model (runout, misalignment) is reliable where its TE differs from exact
@@ -38,7 +39,7 @@ OFFSET_MODEL_FLOOR_ARCSEC = 0.5
 def exact_flank(gear, drive, psi, offset, mirror: bool, model, lever):
     """One flank's exact closings (rad, signed as ``model``) and levers at generator angles ``psi``
     (n,) with the ring offsets ``offset`` (n, 2), for the teeth whose model closings ``model`` (n,
-    Z_R) are finite (:func:`~strainwave.asbuilt.turn.exact_closings`, the check's own solve); NaN
+    Z_R) are finite (:func:`~strainwave.asbuilt.offset_check.exact_closings`, the check's own solve); NaN
     elsewhere and where the exact solve finds no closing."""
     closing, solve = exact_closings(gear, drive, psi, offset, mirror, model, lever)
     at, delta, closest, carrying, rows, teeth = solve
@@ -90,7 +91,7 @@ def _arcsec(rad):
 def offset_figures(gear, design, turn: Turn, figures: dict, jammed: int | None) -> dict:
     """How the ring offsets entered (``offsets_mode``: "first-order", "exact", None without offsets) and
     their figures: the first-order model's check against exact solves (``offset_model_check``,
-    :func:`strainwave.asbuilt.turn.check_offsets`), or, where the turn was solved exactly (``jammed``
+    :func:`strainwave.asbuilt.offset_check.check_offsets`), or, where the turn was solved exactly (``jammed``
     not None: its tooth closings not found), that count; and the smallest root clearance over the turn.
     ``figures`` holds the TE p-p already (the check's bound is a share of it)."""
     errors = design.errors

@@ -1,0 +1,73 @@
+"""The figures of a solved turn (:class:`strainwave.asbuilt.turn.Turn`) as ``strainwave analyse`` reports
+them: dead band, interference, engaged teeth and the sampled TE (:func:`turn_figures`), the TE p-p from
+its extremes refined between the samples (:func:`te_figures`, :mod:`strainwave.asbuilt.extremes`), and
+the smallest tooth backlash (:func:`tooth_backlash_figures`). Angles at the output in arcseconds; the
+equations are :mod:`strainwave.asbuilt.turn`'s.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from strainwave.asbuilt.exact import ARCSEC
+from strainwave.asbuilt.extremes import JUMP_RAD, extremes
+from strainwave.asbuilt.turn import RADIAL_LEVER_FRACTION, Turn
+
+def turn_figures(turn: Turn, cs_pitch_radius: float, interference_tolerance: float) -> dict:
+    b = turn.backlash
+    overlap = max(0.0, -float(b.min())) * cs_pitch_radius          # mm along the CS pitch circle
+    return {
+        # A negative dead band is interference: the rigid drive cannot take these errors without
+        # elastic deflection (preload). A CS thinned by t opens every tooth by t / r_G (docs/asbuilt.md),
+        # so t = -min(backlash) r_G clears it to first order. The ideal zero-backlash pair closes both
+        # flanks at once, and its dead band comes out picometres either side of zero: an overlap counts
+        # as interference beyond [analysis] interference_tolerance, as the design's own check does.
+        "interference_as_built": bool(overlap > interference_tolerance),
+        "interference_tolerance_um": interference_tolerance * 1e3,
+        "cs_thickness_allowance_to_clear_um": overlap * 1e3,
+        # The engineering bound behind every closing (turn.RADIAL_LEVER_FRACTION): a contact whose normal
+        # has less lever about the CS axis is radial, carries no torque and closes no flank.
+        "radial_lever_limit_mm_per_rad": RADIAL_LEVER_FRACTION * cs_pitch_radius,
+        "backlash_min_arcsec": float(b.min() * ARCSEC),
+        "backlash_max_arcsec": float(b.max() * ARCSEC),
+        "lost_motion_arcsec": float(b.mean() * ARCSEC),
+        "engaged_teeth_min": int(turn.engaged_plus.min()),
+        "engaged_teeth_max": int(turn.engaged_plus.max()),
+        "engaged_teeth_reverse_min": int(turn.engaged_minus.min()),
+        "engaged_teeth_reverse_max": int(turn.engaged_minus.max()),
+        "transmission_error_pp_sampled_arcsec": float(np.ptp(turn.drive) * ARCSEC),
+        "transmission_error_reverse_pp_sampled_arcsec": float(np.ptp(turn.reverse) * ARCSEC),
+        "transmission_error_mean_arcsec": float(turn.drive.mean() * ARCSEC),
+    }
+
+
+def te_figures(gear, drive, errors, pressure_angle: float, turn: Turn) -> dict:
+    """TE p-p of both sides from their extremes refined between the samples (asbuilt.extremes), each
+    extreme with its generator angle and whether it was refined (not where the TE jumps)."""
+    out = {"transmission_error_jump_tolerance_arcsec": JUMP_RAD * ARCSEC}
+    for side, mirror in (("", False), ("_reverse", True)):
+        top, bottom = extremes(gear, drive, errors, pressure_angle, turn, mirror)
+        out[f"transmission_error{side}_pp_arcsec"] = (top.value - bottom.value) * ARCSEC
+        out[f"transmission_error{side}_extremes"] = [
+            {"extreme": name, "arcsec": e.value * ARCSEC, "wg_deg": math.degrees(e.psi), "refined": e.refined,
+             "jump_wg_deg": None if e.refined else math.degrees(e.jump_psi)}
+            for name, e in (("largest", top), ("smallest", bottom))]
+    return out
+
+
+def tooth_backlash_figures(tooth_backlash) -> dict:
+    """The smallest backlash of one tooth (both its flanks closed), or None with why it is missing.
+
+    A zero-backlash pair touches on the drive flanks in one contact zone and on the reverse flanks
+    in the other: where no tooth closes on both flanks at any generator angle (a pancake drive's
+    dynamic spline), there is no tooth backlash to measure; the dead band is between teeth.
+    """
+    both = np.isfinite(tooth_backlash)
+    if not both.any():
+        return {"tooth_backlash_min_arcsec": None,
+                "tooth_backlash_note": "no tooth closes on both of its flanks with a torque-carrying contact at "
+                                       "any generator angle (one flank closes, the other only radially or "
+                                       "not at all; the dead band is between different teeth)"}
+    return {"tooth_backlash_min_arcsec": float(np.min(tooth_backlash[both]) * ARCSEC)}
