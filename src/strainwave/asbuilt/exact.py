@@ -10,8 +10,9 @@ its lever arm is taken at the contact found (:func:`strainwave.asbuilt.levers.co
 the table). Teeth the model leaves open (beyond the table's screen) are not solved; a tooth the
 exact solve finds no torque-carrying closing for (the flank stays open within the search, or the FS
 tip jammed radially in the CS root) closes nothing (``jammed``). The closings are the search's
-(to 1e-11 mm of clearance), not polished on the exact outline: the sampled solve is within about
-7e-9 rad (0.0015 arcsec) of the polished one.
+(to 1e-11 mm of clearance over the FS samples), not polished on the exact outline: with no offset they
+differ from the table's polished closings by up to 4.2e-7 rad (0.087 arcsec) on the as-built example
+(docs/asbuilt.md).
 """
 
 from __future__ import annotations
