@@ -446,8 +446,8 @@ def test_the_te_line_says_how_many_extremes_were_refined():
         return next(t for t in turn_lines(g, d) if "transmission error p-p" in t)
 
     assert "extremes refined between the samples (sampled" in line([None] * 4)
-    assert "3 of the 4 extremes refined between the samples" in line([None, 12.0, None, None])
-    assert "every extreme the samples' (not refined, below)" in line([1.0, 2.0, 3.0, 4.0])
+    assert "3 of the 4 extremes refined between the samples, the others with a jump" in line([None, 12.0, None, None])
+    assert "no extreme refined for sure: each has a jump of the TE within reach (below)" in line([1.0, 2.0, 3.0, 4.0])
 
 
 def test_a_flat_te_has_no_harmonics_listed():

@@ -120,9 +120,12 @@ def turn_lines(f: dict, d) -> list[str]:
                                  for e in f[key]]
     jumps = [f"{e['extreme']} {side} at WG {e['jump_wg_deg']:.2f} deg" for side, e in extremes if e["jump_wg_deg"] is not None]
     refined = len(extremes) - len(jumps)
+    # An extreme with a jump within its reach may still have risen between samples (a bracket that
+    # is smooth), so "not refined" is not "the sample's": the line says the extremes are not known.
     how = ("extremes refined between the samples" if not jumps else
-           "every extreme the samples' (not refined, below)" if not refined else
-           f"{refined} of the {len(extremes)} extremes refined between the samples")
+           "no extreme refined for sure: each has a jump of the TE within reach (below)" if not refined else
+           f"{refined} of the {len(extremes)} extremes refined between the samples, the others with a jump of "
+           "the TE within reach (below)")
     lines.append(f"  transmission error p-p      {fixed(f['transmission_error_pp_arcsec'], 4)} (drive), "
                  f"{fixed(f['transmission_error_reverse_pp_arcsec'], 4)} (reverse): "
                  + ("at the samples (exact offsets)" if exact else
@@ -131,7 +134,8 @@ def turn_lines(f: dict, d) -> list[str]:
     if jumps:
         lines.append(f"    not refined ({'; '.join(jumps)}): the TE jumps there by more than "
                      f"{f['transmission_error_jump_tolerance_arcsec']:g} arcsec (a tooth's closing jumps between features, "
-                     f"e.g. over the {spline} tip corner), so the sampled extreme stands and the p-p moves with --steps")
+                     f"e.g. over the {spline} tip corner), where the curve may pass the extreme found (the best of the "
+                     "samples and of the smooth brackets), so the p-p may move with --steps")
     top = sorted(f["transmission_error_harmonics"], key=lambda h: -h["amplitude_arcsec"])[:4]
     if top and top[0]["amplitude_arcsec"] < FLAT_TE_ARCSEC:
         # Every amplitude prints as 0.0000: the TE is flat (an ideal pair, or errors that move no tooth).
