@@ -70,18 +70,20 @@ def test_refined_te_peak_is_the_peak_of_a_dense_scan(wg_runout):
 
 
 def test_an_extreme_on_a_jump_of_the_te_is_said_not_to_be_refined(monkeypatch):
-    """On the as-built example both extremes of TE+ lie where a tooth's closing jumps, so the sampled
-    extremes stand, and each says where it could not be refined. The jump is the one of a tooth
-    entering the mesh: the right flank closes by its FS tip corner on the CS flank beside the CS tip
-    corner (lever 34.7 mm/rad) while the corner lies radially beyond the CS tip circle, and not at all
-    once it passes under it (the FS tip clears the CS tip: a radial touch at most), at tooth position
-    phi = 62.71 deg (the ideal pose's: the first-order offset model does not move it). The smallest
-    TE+ (WG 69.73 deg, tooth 96 at phi 62.654 deg) lies next to that end of its branch (TE+ rises by
-    1.2 arcsec to the next tooth's closing there). The largest: tooth 38 at phi 62.654 deg closes
-    first at WG 168.66 deg (-12.895 arcsec, below tooth 124's -12.584, which was the sampled largest
-    before the entry rule of asbuilt/carrying.py kept that branch), so the largest is the sample
-    before (WG 168.32 deg), whose bracket holds tooth 38's branch end (WG 168.61 deg). Both searches
-    take one zoom: a solve a round and the jump test."""
+    """On the as-built example the smallest TE+ lies where a tooth's closing jumps, so the sampled
+    extreme stands, and says where it could not be refined. The jump is the one of a tooth entering
+    the mesh: the right flank closes by its FS tip corner on the CS flank beside the CS tip corner
+    (lever 34.7 mm/rad) while the corner lies radially beyond the CS tip circle, and not at all once
+    it passes under it (the FS tip clears the CS tip: a radial touch at most). The smallest TE+ (WG
+    69.73 deg, tooth 96 at phi 62.654 deg) lies next to that end of its branch.
+
+    The largest is refined (it was not before the corner's margin beyond the CS tip circle bounded
+    the contact, offsets.offset_closings): there the runout pulls the corner inside the circle, and
+    tooth 38's branch ends at WG 168.89 deg (phi 62.43 deg), where the exact solve ends it (open at
+    168.875, -12.856 arcsec at 168.90), not at the ideal pose's phi 62.71 deg (WG 168.61, where the
+    model read -12.89 arcsec and the exact solve no closing). So tooth 124 still closes first at WG
+    168.66 deg, and the largest, -12.441 arcsec at WG 168.80 deg, lies on its smooth rise. Both
+    searches take one zoom: a solve a round and the jump test."""
     from strainwave.asbuilt import extremes as ex
 
     d = load_design(EXAMPLE)
@@ -94,16 +96,15 @@ def test_an_extreme_on_a_jump_of_the_te_is_said_not_to_be_refined(monkeypatch):
     monkeypatch.setattr(ex, "solve_positions", lambda *a: calls.append(a[3].size) or solve(*a))
     top, bottom = extremes(gear, d.drive, d.errors, _pressure_angle(d, pair), turn, False)
     assert len(calls) == ex.ZOOM_ROUNDS + 1
-    assert not top.refined and not bottom.refined
-    assert math.degrees(top.jump_psi) == pytest.approx(168.32, abs=0.01)
-    # The sample after it: tooth 38 (phi 62.654 deg) closes first, inside its tip-corner branch.
-    after = int(np.argmin(np.abs(turn.psi - top.jump_psi))) + 1
-    assert int(np.nanargmin(turn.plus[after])) == 38
-    assert turn.plus[after, 38] * ARCSEC == pytest.approx(-12.895, abs=0.01)
-    # The branch ends inside the bracket: tooth 38 open at WG 168.59 deg, closing at 168.63 deg.
-    ends = _curve(gear, d.drive, d.errors, _pressure_angle(d, pair), False, np.radians([[168.59, 168.63]]),
+    assert top.refined and not bottom.refined
+    assert top.value * ARCSEC == pytest.approx(-12.441, abs=0.005)
+    assert math.degrees(top.psi) == pytest.approx(168.80, abs=0.01)
+    after = int(np.argmin(np.abs(turn.psi - math.radians(168.66))))
+    assert np.isnan(turn.plus[after, 38]) and int(np.nanargmin(turn.plus[after])) == 124
+    # Tooth 38's branch ends between WG 168.88 and 168.90 deg, as the exact solve's does.
+    ends = _curve(gear, d.drive, d.errors, _pressure_angle(d, pair), False, np.radians([[168.88, 168.90]]),
                   np.array([[38]]))[0]
-    assert np.isnan(ends[0]) and ends[1] * ARCSEC == pytest.approx(-12.89, abs=0.02)
+    assert np.isnan(ends[0]) and ends[1] * ARCSEC == pytest.approx(-12.93, abs=0.02)
     assert bottom.value == turn.drive.min()
     k = int(np.argmin(np.abs(turn.psi - bottom.jump_psi)))
     h = 2 * math.pi / turn.psi.size
@@ -184,3 +185,37 @@ def test_a_search_asks_for_every_batch_that_may_reach_past_its_extreme_at_once()
     # Of the 20 that may reach past 0.6 (1-20), the largest smooth is 20 (0.57 < 0.6: none passes it);
     # 5 is rough and may pass: the extreme is said not to be refined there.
     assert top.value == pytest.approx(0.6) and top.jump_psi == pytest.approx(psi[5])
+
+
+def test_tooth_96_closes_smoothly_to_its_branch_end_as_the_exact_solve():
+    """Tooth 96 of the as-built example near phi 62.705 deg (1 step, WG 69.68 deg): its FS tip corner
+    lies under 0.1 um from the CS tip corner, and the offset gradient's 0.1 um step read the distance
+    to that corner (x gradient -0.91 beside -0.75): the first-order closing ran -27.4 .. -45.9 arcsec
+    over phi 62.704 .. 62.712 beside -37.7 before it, where the exact solve reads -37.62 smoothly.
+    levers.contact_rates now takes such a gradient again on a finer step: within 0.01 arcsec a
+    0.001 deg of phi, and 0.1 arcsec of the exact solve (offset_check.exact_closings)."""
+    from strainwave.asbuilt.offset_check import exact_closings
+    from strainwave.asbuilt.offsets import offset_closings, offset_size
+    from strainwave.asbuilt.pose import cs_offset, ideal_output
+    from strainwave.asbuilt.turn import solve_positions, table_body
+
+    d = load_design(EXAMPLE)
+    pair = modified_pair(evaluate(d, sensitivity=False))
+    w0 = d.drive.max_radial_deformation + d.errors.cam_amplitude
+    gear = _gear(d, pair, w0)
+    zr = d.drive.flexspline_teeth
+    psi = np.radians(np.linspace(69.6751, 69.6850, 11))        # phi 62.712 .. 62.702 deg
+    body = 2 * math.pi * 96 / zr + ideal_output(psi, d.drive)
+    phi = body - psi
+    assert math.degrees(phi[0]) == pytest.approx(62.712, abs=1e-3)
+    contacts = solve_positions(gear, d.drive, _pressure_angle(d, pair), phi, False, math.inf,
+                               offset_size(d.errors))[4]
+    offset = cs_offset(d.errors, psi)
+    model, lever = offset_closings(contacts, body - table_body(d.drive, phi), offset, False)
+    assert np.all(np.isfinite(model))
+    assert np.max(np.abs(np.diff(model))) * ARCSEC < 0.01
+    full = np.full((psi.size, zr), np.nan)
+    levers = full.copy()
+    full[:, 96], levers[:, 96] = model, lever
+    exact = exact_closings(gear, d.drive, psi, offset, False, full, levers)[0][:, 96]
+    assert np.max(np.abs(model - exact)) * ARCSEC < 0.12

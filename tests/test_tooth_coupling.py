@@ -216,7 +216,9 @@ def test_on_the_as_built_example_the_coupled_teeth_are_the_uncoupled_springs_whe
 
 
 def test_the_as_built_examples_load_figures_with_coupled_teeth(as_built):
-    """Before (uncoupled springs): peak tooth 416.60 N at phi 2.77 deg on two contacts, mesh stiffness
+    """(Mesh stiffness 1359.5 -> 1361.2 N m/arcmin where an FS tip corner's contact on the CS flank ends
+    once the runout takes the corner inside the CS tip circle, offsets.offset_closings: the model's
+    tooth closings the exact solve did not find, 3 at 4 steps, are gone.) Before (uncoupled springs): peak tooth 416.60 N at phi 2.77 deg on two contacts, mesh stiffness
     1641.5 N m/arcmin, at most 3 teeth at two points, root stress 198.2 MPa. Coupled: the tooth at 2.77
     deg sheds its FS addendum contact, the peak is the FS tip corner at 62.31 deg (362.72 N, one contact),
     the mesh 5.9 % softer; each contact's own stiffness alone is unchanged (3.056e5-8.256e5 N/mm). With
@@ -231,7 +233,7 @@ def test_the_as_built_examples_load_figures_with_coupled_teeth(as_built):
     ld = as_built[1][50.0].load
     assert ld["peak_tooth_load_n"] == pytest.approx(513.42, rel=1e-3)
     assert ld["peak_tooth_phi_deg"] == pytest.approx(2.08, abs=0.01) and ld["peak_tooth_contacts_loaded"] == 2
-    assert ld["mesh_stiffness_n_m_per_arcmin"] == pytest.approx(1359.5, rel=1e-3)
+    assert ld["mesh_stiffness_n_m_per_arcmin"] == pytest.approx(1361.2, rel=1e-3)
     assert ld["teeth_loaded_at_two_points_max"] == 3
     assert ld["root_stress_mpa"] == pytest.approx(210.1, rel=1e-3)
     assert ld["loaded_contact_stiffness_min_n_per_mm"] == pytest.approx(3.056e5, rel=1e-3)

@@ -25,6 +25,13 @@ from strainwave.asbuilt.pose import Gear, tooth_state
 from strainwave.asbuilt.solver import contact_neighbourhood, flank_clearance, local_clearance, pair_chunks
 from strainwave.drive.kinematics import to_cs, vectors_to_cs
 
+#: An offset gradient (contact_rates) that moves by more than GRADIENT_AGREEMENT (of mm per mm) when its
+#: step shrinks OFFSET_STEP_SHRINK-fold is taken again finer, down to MIN_OFFSET_STEP (mm): the CS wall's
+#: interpolation noise, 3e-8 mm, read 3 % of a gradient at 1e-6 mm (0.02 % of a 5 um offset's shift).
+GRADIENT_AGREEMENT = 0.01
+OFFSET_STEP_SHRINK = 4.0
+MIN_OFFSET_STEP = 1e-6
+
 
 def lever_arm(gear: Gear, body, psi, offset, mirror: bool, delta, h: float = 1e-7, carrying=None):
     """-d(clearance)/d(delta) at ``delta`` (mm/rad): the moment arm of the contact normal (of the
@@ -61,8 +68,8 @@ def contact_point(gear: Gear, body, psi, offset, mirror: bool, delta, window, ca
 
 def contact_rates(gear: Gear, body, psi, offset, mirror: bool, delta, window, carrying=None,
                   h: float = 1e-7, h_offset: float = 1e-4):
-    """(lever (n,) mm/rad, offset gradient (n, 2, 2)) at each closure ``delta`` (NaN where open), both at
-    the contact located on the exact FS outline (:func:`contact_point`; ``carrying``, (n, samples)
+    """(lever (n,) mm/rad, offset gradient (n, 2, 2), reach) at each closure ``delta`` (NaN where open),
+    all at the contact located on the exact FS outline (:func:`contact_point`; ``carrying``, (n, samples)
     bool, restricts it to the torque-carrying samples).
 
     The lever is n . dP/d(delta): the lever arm of the contact normal, the rate at which the flank
@@ -81,6 +88,16 @@ def contact_rates(gear: Gear, body, psi, offset, mirror: bool, delta, window, ca
     as-built example near phi 2 deg, 0.3 arcsec of TE); h_offset (0.1 um) is far above the wall's
     interpolation noise (3e-8 mm, which read 3 % at 1e-6 mm) and far below the offsets modelled.
 
+    reach = (margin (n,) mm, its offset gradient (n, 2)): where the FS tip corner presses the CS flank
+    beyond the CS tip circle, how far beyond (:func:`tip_margin`): under an offset that takes it
+    inside the circle the corner passes under the CS tip land (radially) and the contact is gone
+    (:func:`strainwave.asbuilt.offsets.offset_closings`); inf and 0 elsewhere. A gradient whose step
+    leaves the contact's regime reads another feature's rate: where a step OFFSET_STEP_SHRINK times
+    finer moves it by more than GRADIENT_AGREEMENT, the finer one is taken (and checked in turn, down
+    to MIN_OFFSET_STEP). The as-built example's tooth 96 near phi 62.71 deg, its FS tip corner under
+    0.1 um from the CS tip corner, read the distance to that corner (x gradient -0.91 beside -0.75)
+    and up to 10 arcsec of TE off the exact solve.
+
     Why not the derivatives of the flank's sampled clearance (:func:`lever_arm`, and its offset
     derivative as before): where the CS tip corner touches the FS flank the parabola-sharpened
     minimum switches between the distance to the corner and the gap to the wall within three
@@ -91,9 +108,10 @@ def contact_rates(gear: Gear, body, psi, offset, mirror: bool, delta, window, ca
     and took the elliptical cam's TE with 3 um of CS runout from 36.9 to 109 arcsec p-p.
     """
     lever, grad = np.full(len(body), np.nan), np.full((len(body), 2, 2), np.nan)
+    margin, margin_gradient = np.full(len(body), np.inf), np.zeros((len(body), 2))
     ok = np.nonzero(np.isfinite(delta))[0]
     if not ok.size:
-        return lever, grad
+        return lever, grad, (margin, margin_gradient)
     b, p, o, d = body[ok], psi[ok], offset[ok], delta[ok]
     point, normal, corner = contact_point(gear, b, p, o, mirror, d, window[ok],
                                           None if carrying is None else carrying[ok])
@@ -107,13 +125,83 @@ def contact_rates(gear: Gear, body, psi, offset, mirror: bool, delta, window, ca
         sub = (b[c], p[c], o[c], mirror)
         rate[c] = (local_clearance(gear, *sub, d[c] - h, at[c]) - local_clearance(gear, *sub, d[c], at[c])) / h
     lever[ok] = rate
+    # The FS tip corner presses the CS flank only while it lies beyond the CS tip circle: its margin there
+    # bounds the contact under an offset (offsets.offset_closings).
+    if corner.any():
+        c = np.nonzero(corner)[0]
+        m = tip_margin(gear, b[c], p[c], o[c], mirror, d[c], point[c])
+        slope = np.stack([(tip_margin(gear, b[c], p[c], o[c] + h_offset * np.eye(2)[axis], mirror, d[c], point[c])
+                           - m) / h_offset for axis in (0, 1)], axis=-1)
+        bounded = m > 0
+        margin[ok[c[bounded]]], margin_gradient[ok[c[bounded]]] = m[bounded], slope[bounded]
     here = local_clearance(gear, b, p, o, mirror, d, at)
     for axis in (0, 1):
-        step = np.zeros((ok.size, 2))
-        step[:, axis] = h_offset
-        grad[ok, axis, 0] = (local_clearance(gear, b, p, o + step, mirror, d, at) - here) / h_offset
-        grad[ok, axis, 1] = (here - local_clearance(gear, b, p, o - step, mirror, d, at)) / h_offset
-    return lever, grad
+        for side, sense in ((0, 1.0), (1, -1.0)):
+            def rate(rows, step):
+                shift = np.zeros((rows.size, 2))
+                shift[:, axis] = sense * step
+                return sense * (local_clearance(gear, b[rows], p[rows], o[rows] + shift, mirror, d[rows], at[rows])
+                                - here[rows]) / step
+            rows, step = np.arange(ok.size), h_offset
+            g = rate(rows, step)
+            # A step that leaves the contact's regime (past a feature of the CS wall, e.g. the FS tip corner
+            # coming within it of the CS tip corner, whose distance moves as fast as the offset) reads a
+            # rate the finer step does not: those are taken again finer, down to MIN_OFFSET_STEP.
+            while rows.size and step / OFFSET_STEP_SHRINK >= MIN_OFFSET_STEP:
+                step /= OFFSET_STEP_SHRINK
+                finer = rate(rows, step)
+                moved = np.abs(finer - g[rows]) > GRADIENT_AGREEMENT
+                g[rows[moved]] = finer[moved]
+                rows = rows[moved]
+            grad[ok, axis, side] = g
+    return lever, grad, (margin, margin_gradient)
+    b, p, o, d = body[ok], psi[ok], offset[ok], delta[ok]
+    point, normal, corner = contact_point(gear, b, p, o, mirror, d, window[ok],
+                                          None if carrying is None else carrying[ok])
+    sign = -1.0 if mirror else 1.0
+    n = vectors_to_cs(normal, tooth_state(gear, b + sign * d, p, o, mirror))
+    ahead, behind = (to_cs(point, tooth_state(gear, b + sign * (d + s), p, o, mirror)) for s in (h, -h))
+    rate = np.einsum("ij,ij->i", n, ahead - behind) / (2 * h)
+    at = point[:, None, :]
+    if corner.any():
+        c = np.nonzero(corner)[0]
+        sub = (b[c], p[c], o[c], mirror)
+        rate[c] = (local_clearance(gear, *sub, d[c] - h, at[c]) - local_clearance(gear, *sub, d[c], at[c])) / h
+    lever[ok] = rate
+    # The FS tip corner presses the CS flank only while it lies beyond the CS tip circle: its margin there
+    # bounds the contact under an offset (offsets.offset_closings), and the gradient's step towards the
+    # circle stays within it (one that crosses measures the corner's distance to the CS tip corner: the
+    # as-built example's tooth 96 read up to 10 arcsec off over the last 0.01 deg of phi of that branch).
+    steps = np.full((ok.size, 2, 2), h_offset)      # per axis and side (+, -)
+    if corner.any():
+        c = np.nonzero(corner)[0]
+        sub = (b[c], p[c], o[c], mirror, d[c], point[c])
+        m = tip_margin(gear, *sub)
+        slope = np.stack([(tip_margin(gear, b[c], p[c], o[c] + h_offset * np.eye(2)[axis], mirror, d[c], point[c])
+                           - m) / h_offset for axis in (0, 1)], axis=-1)
+        bounded = m > 0
+        c, m, slope = c[bounded], m[bounded], slope[bounded]
+        margin[ok[c]], margin_gradient[ok[c]] = m, slope
+        within = np.clip(REGIME_STEP_FRACTION * m[:, None] / np.maximum(np.abs(slope), 1e-12), MIN_OFFSET_STEP,
+                         h_offset)
+        steps[c, :, 0] = np.where(slope < 0, within, h_offset)
+        steps[c, :, 1] = np.where(slope > 0, within, h_offset)
+    here = local_clearance(gear, b, p, o, mirror, d, at)
+    for axis in (0, 1):
+        for side, sense in ((0, 1.0), (1, -1.0)):
+            step = np.zeros((ok.size, 2))
+            step[:, axis] = sense * steps[:, axis, side]
+            grad[ok, axis, side] = sense * (local_clearance(gear, b, p, o + step, mirror, d, at) - here) / \
+                steps[:, axis, side]
+    return lever, grad, (margin, margin_gradient)
+
+
+def tip_margin(gear: Gear, body, psi, offset, mirror: bool, delta, point):
+    """How far (mm) the tooth-frame ``point`` (n, 2) of each flank lies beyond the CS tip circle (its
+    radius about the CS axis less r_aG) at the output turn ``delta``."""
+    sign = -1.0 if mirror else 1.0
+    at = to_cs(point, tooth_state(gear, body + sign * delta, psi, offset, mirror))
+    return np.hypot(at[:, 0], at[:, 1]) - gear.pair.wall.tip_radius
 
 
 def lever_estimate(drive, pressure_angle: float) -> float:

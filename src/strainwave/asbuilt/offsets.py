@@ -61,9 +61,15 @@ class Contacts:
     delta: np.ndarray       #: (n, k) closing angle of each contact alone (rad; the left flank's <= 0)
     lever: np.ndarray       #: (n, k) mm/rad, at its closing
     gradient: np.ndarray    #: (n, k, 2, 2) d(clearance)/d(offset), per axis and side (levers.contact_rates)
+    margin: np.ndarray | None = None            #: (n, k) mm: how far the contact lies within its
+                                                #: regime (levers.contact_rates' reach; inf: unbounded)
+    margin_gradient: np.ndarray | None = None   #: (n, k, 2) its offset gradient
 
     def __getitem__(self, index) -> Contacts:
-        return Contacts(self.delta[index], self.lever[index], self.gradient[index])
+        def part(a):
+            return None if a is None else a[index]
+        return Contacts(part(self.delta), part(self.lever), part(self.gradient), part(self.margin),
+                        part(self.margin_gradient))
 
 
 def offset_size(errors) -> float:
@@ -71,10 +77,11 @@ def offset_size(errors) -> float:
     return errors.wg_runout + errors.cs_runout + errors.misalignment
 
 
-def flank_contacts(gear, body, psi, offset, mirror: bool, delta, lever, gradient, first, carrying, size: float,
-                   cs_pitch_radius: float, h: float = 1e-7, h_offset: float = 1e-4) -> Contacts:
+def flank_contacts(gear, body, psi, offset, mirror: bool, delta, lever, gradient, reach, first, carrying,
+                   size: float, cs_pitch_radius: float, h: float = 1e-7, h_offset: float = 1e-4) -> Contacts:
     """The candidate contacts of flanks closing at ``delta`` (> 0, NaN open; the mirrored flank's > 0)
-    whose first contact, at FS sample ``first``, has ``lever`` and ``gradient``, for ring offsets up
+    whose first contact, at FS sample ``first``, has ``lever``, ``gradient`` and ``reach`` (margin,
+    its gradient: levers.contact_rates; the others' margins are unbounded), for ring offsets up
     to ``size`` (mm; module doc): column 0 that contact; the others FS samples (of the ``carrying``
     ones) that close first under some offset of that size (tried in TRIAL_DIRECTIONS directions), each
     with its clearance g, lever L (central differences over ``h`` rad) and offset gradient G (one-sided
@@ -85,8 +92,10 @@ def flank_contacts(gear, body, psi, offset, mirror: bool, delta, lever, gradient
     than the offset (|G| > 1 + LIPSCHITZ_SLACK)."""
     n = len(body)
     out = Contacts(np.full((n, 1 + CANDIDATES), np.nan), np.full((n, 1 + CANDIDATES), np.nan),
-                   np.full((n, 1 + CANDIDATES, 2, 2), np.nan))
+                   np.full((n, 1 + CANDIDATES, 2, 2), np.nan), np.full((n, 1 + CANDIDATES), np.inf),
+                   np.zeros((n, 1 + CANDIDATES, 2)))
     out.delta[:, 0], out.lever[:, 0], out.gradient[:, 0] = delta, lever, gradient
+    out.margin[:, 0], out.margin_gradient[:, 0] = reach
     ok = np.nonzero(np.isfinite(delta))[0]
     if size <= 0 or not ok.size:
         return out
@@ -137,8 +146,9 @@ def offset_closings(contacts: Contacts, turn, d, mirror: bool):
     the lever of the contact that closes: each contact i closes where f_i - L_i (delta - delta_i) +
     G_i . d = 0, G_i (the table tooth's, per axis, for a positive and a negative offset) with d turned
     from the table's tooth to this one by ``turn`` (rad: their body-angle difference); each axis
-    takes the side of its sign. The flank closes at the first of them (the right flank's smallest,
-    the left flank's largest delta)."""
+    takes the side of its sign. A contact whose margin (``contacts.margin`` + its gradient . d) falls
+    below 0 is gone (the FS tip corner passed inside the CS tip circle: levers.contact_rates). The
+    flank closes at the first of them (the right flank's smallest, the left flank's largest delta)."""
     c, s = np.cos(turn)[..., None], np.sin(turn)[..., None]
     # The offset in the table tooth's frame: d turned back by -turn (y towards x positive).
     dx = d[..., :1] * c - d[..., 1:] * s
@@ -149,6 +159,9 @@ def offset_closings(contacts: Contacts, turn, d, mirror: bool):
     shift = (gx * dx + gy * dy) / contacts.lever
     # The left flank's gradient is taken with the offset applied before the mirror image.
     each = contacts.delta - shift if mirror else contacts.delta + shift
+    if contacts.margin is not None:
+        m = contacts.margin_gradient
+        each = np.where(contacts.margin + m[..., 0] * dx + m[..., 1] * dy >= 0, each, np.nan)
     # The first to close; a flank none of whose contacts closes stays open (NaN).
     key = np.where(np.isfinite(each), -each if mirror else each, np.inf)
     first = np.argmin(key, axis=-1)[..., None]

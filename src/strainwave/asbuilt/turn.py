@@ -26,7 +26,7 @@ exactly, so the table of one FS pitch (solved once) is the whole turn.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -259,6 +259,7 @@ def solve_positions(gear: Gear, drive, pressure_angle: float, phi, mirror: bool,
     closest = np.zeros(phi.size, dtype=int)
     lever = np.full(phi.size, np.nan)
     grad = np.full((phi.size, 2, 2), np.nan)
+    reach = (np.full(phi.size, np.inf), np.zeros((phi.size, 2)))
     unpolished = 0
     at = closest.copy()                 # the sample of each closing's contact (the polish may move it)
     if near.size:
@@ -272,17 +273,16 @@ def solve_positions(gear: Gear, drive, pressure_angle: float, phi, mirror: bool,
         # sampled clearance's derivatives misread a contact of the CS tip corner on the FS flank).
         at[near] = flank_clearance(gear, body[near], psi[near], offset[near], mirror, np.nan_to_num(delta[near]),
                                    carrying=c)[1]
-        lever[near], grad[near] = contact_rates(
+        lever[near], grad[near], (reach[0][near], reach[1][near]) = contact_rates(
             gear, body[near], psi[near], offset[near], mirror, delta[near],
             np.clip(at[near, None] + np.arange(-POLISH_WINDOW, POLISH_WINDOW + 1), 0, len(gear.pair.samples.points) - 1),
             carrying=c)
         radial = ~(lever >= min_lever)
         delta[radial], lever[radial], grad[radial] = np.nan, np.nan, np.nan
-    contacts = flank_contacts(gear, body, psi, offset, mirror, delta, lever, grad, at, carrying, size,
+    contacts = flank_contacts(gear, body, psi, offset, mirror, delta, lever, grad, reach, at, carrying, size,
                               drive.cs_pitch_radius)
     sign = -1.0 if mirror else 1.0
-    return sign * delta, lever, closest, c0, Contacts(sign * contacts.delta, contacts.lever, contacts.gradient), \
-        carrying, unpolished
+    return sign * delta, lever, closest, c0, replace(contacts, delta=sign * contacts.delta), carrying, unpolished
 
 
 def table_index(drive, steps: int) -> np.ndarray:
