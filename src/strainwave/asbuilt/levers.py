@@ -137,62 +137,23 @@ def contact_rates(gear: Gear, body, psi, offset, mirror: bool, delta, window, ca
     here = local_clearance(gear, b, p, o, mirror, d, at)
     for axis in (0, 1):
         for side, sense in ((0, 1.0), (1, -1.0)):
-            def rate(rows, step):
+            def gradient_at(rows, step):
                 shift = np.zeros((rows.size, 2))
                 shift[:, axis] = sense * step
                 return sense * (local_clearance(gear, b[rows], p[rows], o[rows] + shift, mirror, d[rows], at[rows])
                                 - here[rows]) / step
             rows, step = np.arange(ok.size), h_offset
-            g = rate(rows, step)
+            g = gradient_at(rows, step)
             # A step that leaves the contact's regime (past a feature of the CS wall, e.g. the FS tip corner
             # coming within it of the CS tip corner, whose distance moves as fast as the offset) reads a
             # rate the finer step does not: those are taken again finer, down to MIN_OFFSET_STEP.
             while rows.size and step / OFFSET_STEP_SHRINK >= MIN_OFFSET_STEP:
                 step /= OFFSET_STEP_SHRINK
-                finer = rate(rows, step)
+                finer = gradient_at(rows, step)
                 moved = np.abs(finer - g[rows]) > GRADIENT_AGREEMENT
                 g[rows[moved]] = finer[moved]
                 rows = rows[moved]
             grad[ok, axis, side] = g
-    return lever, grad, (margin, margin_gradient)
-    b, p, o, d = body[ok], psi[ok], offset[ok], delta[ok]
-    point, normal, corner = contact_point(gear, b, p, o, mirror, d, window[ok],
-                                          None if carrying is None else carrying[ok])
-    sign = -1.0 if mirror else 1.0
-    n = vectors_to_cs(normal, tooth_state(gear, b + sign * d, p, o, mirror))
-    ahead, behind = (to_cs(point, tooth_state(gear, b + sign * (d + s), p, o, mirror)) for s in (h, -h))
-    rate = np.einsum("ij,ij->i", n, ahead - behind) / (2 * h)
-    at = point[:, None, :]
-    if corner.any():
-        c = np.nonzero(corner)[0]
-        sub = (b[c], p[c], o[c], mirror)
-        rate[c] = (local_clearance(gear, *sub, d[c] - h, at[c]) - local_clearance(gear, *sub, d[c], at[c])) / h
-    lever[ok] = rate
-    # The FS tip corner presses the CS flank only while it lies beyond the CS tip circle: its margin there
-    # bounds the contact under an offset (offsets.offset_closings), and the gradient's step towards the
-    # circle stays within it (one that crosses measures the corner's distance to the CS tip corner: the
-    # as-built example's tooth 96 read up to 10 arcsec off over the last 0.01 deg of phi of that branch).
-    steps = np.full((ok.size, 2, 2), h_offset)      # per axis and side (+, -)
-    if corner.any():
-        c = np.nonzero(corner)[0]
-        sub = (b[c], p[c], o[c], mirror, d[c], point[c])
-        m = tip_margin(gear, *sub)
-        slope = np.stack([(tip_margin(gear, b[c], p[c], o[c] + h_offset * np.eye(2)[axis], mirror, d[c], point[c])
-                           - m) / h_offset for axis in (0, 1)], axis=-1)
-        bounded = m > 0
-        c, m, slope = c[bounded], m[bounded], slope[bounded]
-        margin[ok[c]], margin_gradient[ok[c]] = m, slope
-        within = np.clip(REGIME_STEP_FRACTION * m[:, None] / np.maximum(np.abs(slope), 1e-12), MIN_OFFSET_STEP,
-                         h_offset)
-        steps[c, :, 0] = np.where(slope < 0, within, h_offset)
-        steps[c, :, 1] = np.where(slope > 0, within, h_offset)
-    here = local_clearance(gear, b, p, o, mirror, d, at)
-    for axis in (0, 1):
-        for side, sense in ((0, 1.0), (1, -1.0)):
-            step = np.zeros((ok.size, 2))
-            step[:, axis] = sense * steps[:, axis, side]
-            grad[ok, axis, side] = sense * (local_clearance(gear, b, p, o + step, mirror, d, at) - here) / \
-                steps[:, axis, side]
     return lever, grad, (margin, margin_gradient)
 
 
