@@ -25,7 +25,7 @@ and the value :func:`suggest_design` takes from it:
 * neutral radius r, if a rim thickness s is given instead: the middle of the rim under the teeth,
   ``r = r2 - h_a - s/2`` (the FS root circle is r2 - h_a).
 
-:func:`write_design` writes any :class:`~strainwave.design.files.Design` as a design file, with an
+:func:`write_design` writes any :class:`~strainwave.design.model.Design` as a design file, with an
 optional comment on each key; the file loads back with :func:`~strainwave.design.files.load_design` to an
 equal design (angles are stored in degrees; every design this module or the optimiser makes is
 itself built from degrees, through :func:`~strainwave.design.files.design_from_dict`).

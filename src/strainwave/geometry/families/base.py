@@ -60,7 +60,7 @@ class Family:
     design file's folder, for files a table names); ``build(params, drive, neutral_radius,
     check_undercut)`` makes the ToothShape; ``free_parameters(params, drive)`` the optimiser's
     variables and box. ``drive`` is any object with the attributes of
-    :class:`strainwave.design.files.Drive`.
+    :class:`strainwave.design.model.Drive`.
     """
 
     type: str
