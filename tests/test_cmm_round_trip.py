@@ -78,8 +78,12 @@ def test_the_cmm_list_of_the_fs_imported_gives_the_designed_tooth(cmm, tmp_path,
     path = _with(tmp_path, "paper-90.toml", "rack",
                  f'type = "imported"\nfile = "{cmm / "fs.csv"}"\nframe = "centre"\nsmoothing = 0.0')
     path.write_text(path.read_text().replace("[rack]", "[flexspline_tooth]"))
-    ev = evaluate(load_design(path), sensitivity=False)
+    design = load_design(path)
+    # The tooth is the imported one, read from the list's 200 points (its '#' header skipped).
+    assert design.tooth.type == "imported" and design.rack is None and len(design.tooth.profile.points) == 200
+    ev = evaluate(design, sensitivity=False)
     f, g = ev.figures, example.figures
+    assert "fit_error_estimate_mm" in ev.tooth.derived
     assert f["meshing_start_deg"] == pytest.approx(g["meshing_start_deg"], abs=1e-6)
     assert f["fs_tip_thickness_mm"] == pytest.approx(g["fs_tip_thickness_mm"], abs=1e-8)
     assert f["cs_root_radius_mm"] == pytest.approx(g["cs_root_radius_mm"], abs=1e-8)
