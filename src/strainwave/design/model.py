@@ -39,9 +39,15 @@ class Drive:
         return self.module * self.flexspline_teeth / 2.0
 
     @property
+    def stage_teeth(self) -> int:
+        """Z_G of the CS stage, which sets the radii and the ratio: the CS's own (a pancake's dynamic
+        spline, design.pancake, keeps its CS's)."""
+        return self.circular_spline_teeth
+
+    @property
     def cs_pitch_radius(self) -> float:
         """r_G = m Z_G / 2 (mm)."""
-        return self.module * self.circular_spline_teeth / 2.0
+        return self.module * self.stage_teeth / 2.0
 
     @property
     def fs_tip_radius(self) -> float:
@@ -56,12 +62,12 @@ class Drive:
     @property
     def ratio(self) -> float:
         """Reduction ratio with the CS fixed, Z_R / (Z_G - Z_R)."""
-        return self.flexspline_teeth / (self.circular_spline_teeth - self.flexspline_teeth)
+        return self.flexspline_teeth / (self.stage_teeth - self.flexspline_teeth)
 
     @property
     def nominal_deformation(self) -> float:
         """m (Z_G - Z_R) / 2 (mm): the w_0 that puts the FS pitch point on the CS pitch circle."""
-        return self.module * (self.circular_spline_teeth - self.flexspline_teeth) / 2.0
+        return self.module * (self.stage_teeth - self.flexspline_teeth) / 2.0
 
     @property
     def wg_turns_against_mating_spline_per_output_turn(self) -> float:

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
-from strainwave.design.files import Design, Drive
+from strainwave.design.model import Design, Drive
 from strainwave.errors import DesignError
 
 
@@ -27,17 +27,10 @@ class DynamicSplineDrive(Drive):
     mating_spline = "DS"
 
     @property
-    def cs_pitch_radius(self) -> float:
-        """The DS reference circle: the CS's r_G = m Z_G / 2 (mm)."""
-        return self.module * self.cs_teeth / 2.0
-
-    @property
-    def ratio(self) -> float:
-        return self.flexspline_teeth / (self.cs_teeth - self.flexspline_teeth)
-
-    @property
-    def nominal_deformation(self) -> float:
-        return self.module * (self.cs_teeth - self.flexspline_teeth) / 2.0
+    def stage_teeth(self) -> int:
+        """The CS's Z_G: the DS reference circle is the CS's r_G, the ratio and the nominal w_0 the CS
+        stage's."""
+        return self.cs_teeth
 
     @property
     def wg_turns_against_mating_spline_per_output_turn(self) -> float:
