@@ -59,9 +59,7 @@ def test_design_and_report_count_failures_among_the_checks_that_apply():
     passes: the S-curve tooth fails 3 of the 4 that apply (5 n/a); it read "3 of 9" beside compare's
     "1 of 4 (5 n/a)"."""
     from strainwave.cli.main import summary
-    from strainwave.design.files import load_design
-    from strainwave.design.pipeline import evaluate
     from strainwave.design.results import failed_checks_phrase
-    ev = evaluate(load_design("examples/paper-90-s-tooth-curve.toml"), sensitivity=False)
+    ev = evaluate(load_design(EXAMPLES / "paper-90-s-tooth-curve.toml"), sensitivity=False)
     assert failed_checks_phrase(ev.checks) == "3 of the 4 checks that apply fail (5 n/a)"
     assert "  3 of the 4 checks that apply fail (5 n/a): docs/readings.md" in summary(ev)

@@ -267,7 +267,7 @@ def test_header_and_summary_lines(base):
         "s: 4 designs (0 from an earlier run, 4 evaluated now in 2.0 s on 1 worker, 2.0 designs/s)"
     assert "on 2 workers, 2.0" in summary_line("s", 4, SweepRun(4, 0, 2.0, 2, 2))
     # One batch on two workers: one of them did the work, and the line says so.
-    assert "on 2 workers (1 busy: a batch is one worker's task" in summary_line("s", 4, SweepRun(4, 0, 2.0, 2, 1))
+    assert "on 2 workers (at most 1 busy: a batch is one worker's task" in summary_line("s", 4, SweepRun(4, 0, 2.0, 2, 1))
     done = summary_line("s", 1, SweepRun(0, 1, 0.01, 2, 0))
     assert done == "s: 1 design (1 from an earlier run; nothing evaluated now: every batch was already finished)"
 

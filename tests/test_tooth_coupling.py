@@ -229,7 +229,9 @@ def test_the_as_built_examples_load_figures_with_coupled_teeth(as_built):
     inside the CS carrying where it entered with a lever (asbuilt/carrying.py), the FS tip corner beside
     the CS tip corner closes the positions at phi 62.52-62.71 deg (lever 34.7 mm/rad) and carries at steps
     where contacts of larger lever did: the loaded contacts' mean lever 38.30 -> 38.13 mm/rad and the
-    mesh stiffness, sum k L^2, 1382.0 -> 1359.5 N m/arcmin; the rest as before."""
+    mesh stiffness, sum k L^2, 1382.0 -> 1359.5 N m/arcmin; the rest as before. With the tip corner's margin
+    bounding its contact under the offset (asbuilt/levers.py) 1361.2 N m/arcmin; the coupling of the teeth
+    loaded at two points up to 0.531 (docs/asbuilt.md: 0.53)."""
     ld = as_built[1][50.0].load
     assert ld["peak_tooth_load_n"] == pytest.approx(513.42, rel=1e-3)
     assert ld["peak_tooth_phi_deg"] == pytest.approx(2.08, abs=0.01) and ld["peak_tooth_contacts_loaded"] == 2
@@ -238,7 +240,7 @@ def test_the_as_built_examples_load_figures_with_coupled_teeth(as_built):
     assert ld["root_stress_mpa"] == pytest.approx(210.1, rel=1e-3)
     assert ld["loaded_contact_stiffness_min_n_per_mm"] == pytest.approx(3.056e5, rel=1e-3)
     assert ld["loaded_contact_stiffness_max_n_per_mm"] == pytest.approx(1.1332e6, rel=1e-3)
-    assert 0 < ld["two_point_coupling_max"] < 1
+    assert ld["two_point_coupling_max"] == pytest.approx(0.5306, rel=1e-3)
 
 
 def test_a_third_contact_that_would_close_is_said_to_be_left_out(as_built):
@@ -289,7 +291,7 @@ def test_the_printed_load_figures_say_the_cs_tooth_is_rigid_and_compare_normal_l
     L = ld["loaded_contact_lever_mean_mm_per_rad"]
     assert L == pytest.approx(np.concatenate(loaded).mean(), rel=1e-12)
     assert ld["uniform_estimate_normal_n"] == pytest.approx(math.pi * T / (z * L), rel=1e-12)
-    # 38.96 mm/rad: the loaded contacts lie off the pitch circle (r_G 47.16 mm).
+    # 38.16 mm/rad: the loaded contacts lie off the pitch circle (r_G 47.16 mm).
     assert 0.75 * r < L < r
     assert f"pi T/(Z_R L) = {ld['uniform_estimate_normal_n']:.2f} N" in text and "{" not in text
 

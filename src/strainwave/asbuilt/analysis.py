@@ -11,10 +11,10 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from strainwave.asbuilt import OFFSET_MODES
 from strainwave.asbuilt.coning import relief_per_face, section_positions
 from strainwave.asbuilt.contacts import table_contacts
-from strainwave.asbuilt.exact import ARCSEC, exact_turn, offset_figures, sampled_te_figures
+from strainwave.asbuilt import ARCSEC, OFFSET_MODES
+from strainwave.asbuilt.exact import exact_turn, offset_figures, sampled_te_figures
 from strainwave.asbuilt.load import compliance_matrix, dolan_broghamer_applies, hertz, share_steps
 from strainwave.asbuilt.load_steps import peak_tooth, step_figures, tooth_root_stress
 from strainwave.asbuilt.modify import Pair, major_axis_clearances, modified_pair
@@ -83,12 +83,10 @@ def _sections(ev, design, pair, steps, count, main_figures, offsets: str) -> lis
         mesh = meshing(pair.samples, motion_of(design, w0=wz), pair.wall, pair.tip_theta, pair.half_pitch,
                        math.radians(acc.contact_phi_step_deg), a.near_contact_tolerance)
         if same:
-            figs = main_figures
+            figs, jammed = main_figures, main_figures.get("offsets_exact_teeth_not_closing")
         else:
             turn, jammed = solved_turn(design, pair, wz, steps, offsets)
             figs = turn_figures(turn, d.cs_pitch_radius, a.interference_tolerance)
-            if jammed is not None:
-                figs["offsets_exact_teeth_not_closing"] = jammed
         rows.append({
             "z_mm": float(zi), "w0_mm": float(wz), "main": bool(same),
             # Near contact (clearance within [analysis] near_contact_tolerance): a section of the
@@ -109,10 +107,10 @@ def _sections(ev, design, pair, steps, count, main_figures, offsets: str) -> lis
             "engaged_teeth_min": figs["engaged_teeth_min"],
             "engaged_teeth_max": figs["engaged_teeth_max"],
         })
-        if "offsets_exact_teeth_not_closing" in figs:
+        if jammed is not None:
             # --offsets exact: the model's closings the section's exact solve did not find (its turn is
             # without them), as the main section reports.
-            rows[-1]["offsets_exact_teeth_not_closing"] = figs["offsets_exact_teeth_not_closing"]
+            rows[-1]["offsets_exact_teeth_not_closing"] = jammed
     # The relief is interference beyond the main section's (docs/asbuilt.md); section_positions
     # always includes z_main, so the base does not depend on the section count.
     base = max(0.0, -next(r["min_clearance_um"] for r in rows if r["main"]))

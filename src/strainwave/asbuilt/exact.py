@@ -4,8 +4,8 @@ and the figures of the offsets either way (the first-order model's check, or the
 The first-order model (:mod:`strainwave.asbuilt.offsets`) moves each table closing by G . d / L; where
 its check (:func:`strainwave.asbuilt.offset_check.check_offsets`) finds it off, the turn can be solved again
 with the offset itself: at each generator step psi_k every tooth the model closes is solved by the
-closing-angle search with the ring offset d(psi_k) in its pose (:func:`strainwave.asbuilt.turn.
-torque_closing_angles`, over every FS sample, from the model's closing: the check's own solve), and
+closing-angle search with the ring offset d(psi_k) in its pose
+(:func:`strainwave.asbuilt.turn.torque_closing_angles`, over every FS sample, from the model's closing: the check's own solve), and
 its lever arm is taken at the contact found (:func:`strainwave.asbuilt.levers.contact_rates`, as in
 the table). Teeth the model leaves open (beyond the table's screen) are not solved; a tooth the
 exact solve finds no torque-carrying closing for (the flank stays open within the search, or the FS
@@ -21,13 +21,13 @@ import math
 
 import numpy as np
 
+from strainwave.asbuilt import ARCSEC
 from strainwave.asbuilt.levers import contact_rates
 from strainwave.asbuilt.extremes import JUMP_RAD
 from strainwave.asbuilt.pose import cs_offset
 from strainwave.asbuilt.offset_check import check_offsets, exact_closings
 from strainwave.asbuilt.turn import POLISH_WINDOW, Turn, turn_of
 
-ARCSEC = math.degrees(1.0) * 3600.0
 #: The first-order offset model (runout, misalignment) is reliable where its TE differs from exact
 #: closing solves by at most this share of the TE p-p, or by the floor (arcsec): 5 um of CS runout
 #: alone, 0.24 of 17.2, passes; the S-tooth with the as-built example's errors (68 of 79: contacts the

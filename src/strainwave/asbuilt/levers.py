@@ -2,7 +2,7 @@
 
 A flank closing at delta with lever L carries a normal load f where the output torque is f L
 (docs/asbuilt.md, load sharing), and the first-order offset model moves a closing by the clearance's
-offset gradient over L (both from :func:`contact_rates`). Symbols and frames as in :mod:`strainwave.asbuilt.solver`:
+offset gradient over L (both from :func:`contact_rates`). Symbols and frames as in :mod:`strainwave.asbuilt.pose`:
 
 * :func:`lever_arm`: -d(clearance)/d(delta) of the sampled flank clearance, by central differences;
   used while solving (the search's slope, the radial test), where the sampled clearance is what the
@@ -80,7 +80,7 @@ def contact_rates(gear: Gear, body, psi, offset, mirror: bool, delta, window, ca
     (the CS wall's normal is the normal of contact) it is the corner point's own clearance falling
     over the last h before the closure. The offset gradient is d(clearance of P)/d(FS ring offset),
     one-sided per axis and side, (n, axis, [+, -]), over h_offset: the first-order offset model moves
-    the closing by gradient . d / lever (:func:`strainwave.asbuilt.turn.offset_closings` takes each
+    the closing by gradient . d / lever (:func:`strainwave.asbuilt.offsets.offset_closings` takes each
     axis's side from the sign of d), so both rates are of the same contact. One-sided, because at a
     crease of the CS wall (two envelopes meeting, where P touches both) the clearance is the smaller
     of two distances and has a kink in the offset: a central difference averages the two sides,
@@ -124,16 +124,14 @@ def contact_rates(gear: Gear, body, psi, offset, mirror: bool, delta, window, ca
         c = np.nonzero(corner)[0]
         sub = (b[c], p[c], o[c], mirror)
         rate[c] = (local_clearance(gear, *sub, d[c] - h, at[c]) - local_clearance(gear, *sub, d[c], at[c])) / h
-    lever[ok] = rate
-    # The FS tip corner presses the CS flank only while it lies beyond the CS tip circle: its margin there
-    # bounds the contact under an offset (offsets.offset_closings).
-    if corner.any():
-        c = np.nonzero(corner)[0]
+        # The FS tip corner presses the CS flank only while it lies beyond the CS tip circle: its margin
+        # there bounds the contact under an offset (offsets.offset_closings).
         m = tip_margin(gear, b[c], p[c], o[c], mirror, d[c], point[c])
         slope = np.stack([(tip_margin(gear, b[c], p[c], o[c] + h_offset * np.eye(2)[axis], mirror, d[c], point[c])
                            - m) / h_offset for axis in (0, 1)], axis=-1)
         bounded = m > 0
         margin[ok[c[bounded]]], margin_gradient[ok[c[bounded]]] = m[bounded], slope[bounded]
+    lever[ok] = rate
     here = local_clearance(gear, b, p, o, mirror, d, at)
     for axis in (0, 1):
         for side, sense in ((0, 1.0), (1, -1.0)):

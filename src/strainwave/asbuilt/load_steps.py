@@ -5,7 +5,7 @@ angles of the turn (N = ``--steps`` per CS pitch; :mod:`strainwave.asbuilt.turn`
 that are extremes over the turn (the peak tooth load and its contact's, the root and Hertz stress at
 that tooth, the loaded teeth's range and counts, the loaded contacts' stiffness range) are extremes
 over those K samples: the turn between them may load a tooth more. On the as-built example (50 N m)
-the peak tooth load reads 513.42 / 517.79 / 519.10 / 517.79 N at 4 / 8 / 12 / 16 steps.
+the peak tooth load reads 513.42 / 517.79 / 519.11 / 517.79 N at 4 / 8 / 12 / 16 steps.
 
 Half the steps at no extra solve: for N even the table of N steps per CS pitch holds the positions of
 the table of N / 2 (:func:`strainwave.asbuilt.turn.table_phi`: phi_m at N / 2 is phi_2m at N, bit for

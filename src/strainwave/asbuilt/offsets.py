@@ -33,9 +33,12 @@ import numpy as np
 
 from strainwave.asbuilt.solver import sample_clearances
 
+#: Flank contacts' lever arms differ by less than this factor (29 to 53 mm/rad on the paper's drive): the
+#: bound behind the candidates' reach and the table's position screen (asbuilt.turn._screened).
+LEVER_RATIO = 2.0
 #: An FS sample is a candidate where its clearance at the first closing is within this many times the
 #: largest ring offset (module doc: 1 + L_i / L_0 < 3).
-CANDIDATE_REACH = 3.0
+CANDIDATE_REACH = 1 + LEVER_RATIO
 #: Candidates kept per flank besides the first contact at the most (those closing first at the most
 #: trial offsets).
 CANDIDATES = 4

@@ -30,6 +30,11 @@ CONVERGED_MM = 1e-11
 SECANT_STEPS = 6
 #: Pairs are evaluated in chunks of about this many FS points at a time (memory).
 CHUNK_POINTS = 1_500_000
+#: Doublings of the polish's bracket (:func:`polish_closing`) before a closing is left unpolished.
+POLISH_WIDENINGS = 40
+#: Doublings of the search's step (:func:`_bracketed`): from the first step (the clearance over the
+#: slope estimate) up to 2**14 times it, within SEARCH_LIMIT; a closing beyond either is open (NaN).
+SEARCH_DOUBLINGS = 14
 
 
 def sample_clearances(gear: Gear, body, psi, offset, mirror: bool, delta, window=None):
@@ -135,16 +140,16 @@ def local_clearance(gear: Gear, body, psi, offset, mirror: bool, delta, points):
     return np.min(solid_clearance(p.wall, p.tip_theta, p.half_pitch, to_cs(points, state)), axis=1)
 
 
-def polish_closing(gear: Gear, body, psi, offset, mirror: bool, delta, lever, window, strict: bool = True,
-                   reach: float = 1e-6, carrying=None):
+def polish_closing(gear: Gear, body, psi, offset, mirror: bool, delta, lever, window, reach: float = 1e-6,
+                   carrying=None):
     """Closing angles ``delta`` (finite, rad) solved again on the exact outline to 1e-14 rad.
 
     The clearance is the smallest over :func:`contact_neighbourhood`'s points, found at ``delta`` (the
     contact point hardly moves over the nanoradians the polish moves a closing angle by). The bracket
     [delta - h, delta + h], h from the clearance at ``delta`` over the lever arm, is widened until the
     clearance changes sign; a closing angle without a sign change within ``reach`` rad of the
-    search's raises GeometryError, or is NaN when not ``strict`` (a second contact of the same flank
-    that does not close near ``delta``). ``carrying``: as in :func:`flank_clearance`.
+    search's is NaN (not polished: the caller keeps the search's, and counts it; a second contact of
+    the same flank that does not close near ``delta``). ``carrying``: as in :func:`flank_clearance`.
     """
     points = contact_neighbourhood(gear, body, psi, offset, mirror, delta, window, carrying=carrying)[0]
 
@@ -155,7 +160,7 @@ def polish_closing(gear: Gear, body, psi, offset, mirror: bool, delta, lever, wi
     h = 2 * np.abs(f0) / np.maximum(lever, 1.0) + 1e-12
     lo, hi = delta - h, delta + h
     flo, fhi = f(lo), f(hi)
-    for _ in range(39):
+    for _ in range(POLISH_WIDENINGS - 1):        # the first bracket is evaluated above
         bad = ~((flo >= 0) & (fhi <= 0))
         # Only a pair still within reach widens (and is evaluated again): one that went on doubling
         # while others were still widening found a "closing" tens of radians away (an FS thickness
@@ -167,9 +172,6 @@ def polish_closing(gear: Gear, body, psi, offset, mirror: bool, delta, lever, wi
         lo[widen], hi[widen] = delta[widen] - h[widen], delta[widen] + h[widen]
         flo[widen], fhi[widen] = f(lo[widen], widen), f(hi[widen], widen)
     bad = ~((flo >= 0) & (fhi <= 0))
-    if np.any(bad) and strict:
-        raise GeometryError("the closing-angle polish found no sign change of the exact clearance within "
-                            f"{reach:g} rad of the sampled solve")
     out = np.full(delta.size, np.nan)
     good = np.nonzero(~bad)[0]
     out[good] = solve_bracketed(lambda x, i: f(x, good[i]), lo[good], hi[good], flo[good], fhi[good], xtol=1e-14,
@@ -311,7 +313,9 @@ def reach_window(gear: Gear, carrying=None) -> np.ndarray | None:
 
 
 def _bracketed(f, a, fa, slope, sel, bisect: bool = False):
-    """Bracket each root from (a, f(a)) by widening steps, then close it (NaN beyond SEARCH_LIMIT).
+    """Bracket each root from (a, f(a)) by widening steps, then close it (NaN beyond SEARCH_LIMIT or
+    SEARCH_DOUBLINGS doublings of the first step, whichever comes first: a first step far below the
+    root's distance can leave a root inside SEARCH_LIMIT open).
 
     ``bisect`` closes the bracket by bisection to 1e-13 rad (for a clearance that jumps at its root).
     """
@@ -322,7 +326,7 @@ def _bracketed(f, a, fa, slope, sel, bisect: bool = False):
     c = a + 1.2 * step
     fc = f(c, sel)
     todo = np.nonzero(np.signbit(fa) == np.signbit(fc))[0]
-    for _ in range(14):
+    for _ in range(SEARCH_DOUBLINGS):
         if not todo.size:
             break
         step[todo] *= 2.0

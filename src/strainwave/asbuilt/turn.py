@@ -32,7 +32,7 @@ import numpy as np
 
 from strainwave.asbuilt.carrying import carrying_points
 from strainwave.asbuilt.levers import contact_rates, lever_arm, lever_estimate
-from strainwave.asbuilt.offsets import Contacts, flank_contacts, offset_closings
+from strainwave.asbuilt.offsets import LEVER_RATIO, Contacts, flank_contacts, offset_closings
 from strainwave.asbuilt.pose import Gear, cs_offset, ideal_output, tooth_state
 from strainwave.asbuilt.solver import (CONVERGED_MM, SEARCH_LIMIT, closing_angles, flank_clearance, polish_closing,
                                        sample_clearances)
@@ -42,9 +42,10 @@ from strainwave.meshing.contact import solid_clearance
 
 #: A contact whose normal's lever arm about the axis is below this fraction of r_G (the normal within
 #: about 11.5 deg of the radius: the FS tip on the CS root) carries no torque and closes nothing: FS
-#: samples whose own clearance has less lever are left out of the closing solve (asbuilt.carrying).
+#: samples whose own clearance has less lever, and that did not enter the CS with more, are left out
+#: of the closing solve (asbuilt.carrying).
 RADIAL_LEVER_FRACTION = 0.2
-#: Samples each side of the table's closest sample searched when the FS ring is offset.
+#: Samples each side of the table's closest sample at the ideal position searched (twice this).
 WINDOW = 12
 #: Samples each side of the search's closest sample that the polish (:func:`polish`) looks at.
 POLISH_WINDOW = 3
@@ -132,7 +133,7 @@ def polish(gear: Gear, body, psi, offset, mirror: bool, delta, closest, lever, c
     # Where the clearance jumps at the closure (the contact leaving over the CS tip corner: the search
     # bisected to the jump itself), the exact clearance near it has no sign change: the search's
     # closing angle stands, and is counted (Table.unpolished).
-    first = polish_closing(*args, np.clip(closest[ok, None] + span, 0, last), strict=False, carrying=carrying)
+    first = polish_closing(*args, np.clip(closest[ok, None] + span, 0, last), carrying=carrying)
     out[ok] = np.where(np.isfinite(first), first, delta[ok])
     # The other contacts: local minima of the sampled clearance outside the first window.
     sign = -1.0 if mirror else 1.0
@@ -147,7 +148,7 @@ def polish(gear: Gear, body, psi, offset, mirror: bool, delta, closest, lever, c
     has = np.nonzero(np.isfinite(g[np.arange(ok.size), other]))[0]
     if has.size:
         sub = tuple(a[has] if isinstance(a, np.ndarray) else a for a in args)
-        second = polish_closing(*sub, np.clip(other[has, None] + span, 0, last), strict=False,
+        second = polish_closing(*sub, np.clip(other[has, None] + span, 0, last),
                                 reach=SECOND_CONTACT_MM / np.min(lever[ok][has]), carrying=carrying[has])
         out[ok[has]] = np.fmin(out[ok[has]], second)
     return out, int(np.count_nonzero(~np.isfinite(first)))
@@ -209,8 +210,8 @@ def _screened(c0, screen: float, size: float = 0.0) -> np.ndarray:
     such position. A CS thinned by about the screen or more leaves every flank open by more: then
     which pair closes first is not known in advance (on a few positions only, a generator step that
     sees none of them has no first pair), and every position is solved."""
-    within = np.nonzero(c0 <= screen + 3.0 * size)[0]
-    if within.size and np.min(c0[within]) <= 0.5 * screen:
+    within = np.nonzero(c0 <= screen + (1 + LEVER_RATIO) * size)[0]
+    if within.size and np.min(c0[within]) <= screen / LEVER_RATIO:
         return within
     return np.nonzero(np.isfinite(c0))[0]
 

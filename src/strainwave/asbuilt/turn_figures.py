@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from strainwave.asbuilt.exact import ARCSEC
+from strainwave.asbuilt import ARCSEC
 from strainwave.asbuilt.extremes import JUMP_RAD, extremes
 from strainwave.asbuilt.turn import RADIAL_LEVER_FRACTION, Turn
 

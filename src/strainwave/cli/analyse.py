@@ -239,9 +239,9 @@ def load_lines(result, torque_option: float | None) -> list[str]:
     two = f", {ld['peak_contact_load_n']:.2f} N of it on this contact" if ld["peak_tooth_contacts_loaded"] > 1 else ""
     lines.append(f"  at the peak-loaded tooth (phi {ld['peak_tooth_phi_deg']:.2f} deg; its most loaded contact: "
                  f"{ld['peak_contact_part']}, {ld['peak_contact_height_mm']:.3f} mm above the neutral curve{two}, "
-                 f"{ld['peak_contact_stiffness_n_per_mm']:.4g} N/mm):")
+                 f"{ld['peak_contact_stiffness_n_per_mm']:.4g} N/mm alone on its tooth):")
     if "peak_contact_rim_share_of_compliance" in ld:
-        lines.append(f"  its compliance: rim bending (rim {ld['rim_thickness_mm']:.3f} mm) "
+        lines.append(f"  its compliance alone: rim bending (rim {ld['rim_thickness_mm']:.3f} mm) "
                      f"{100 * ld['peak_contact_rim_share_of_compliance']:.1f} %, Hertz contact "
                      f"{100 * ld['peak_contact_hertz_share_of_compliance']:.1f} %, the rest the tooth's cantilever")
     lines.append(f"  root stress {ld['root_stress_mpa']:.1f} MPa (Lewis {ld['lewis_mpa']:.1f} x K_t "

@@ -166,7 +166,7 @@ def robustness_table(rob) -> str:
 
 
 def codes_legend() -> str:
-    """What the failure codes of the progress lines and tables mean."""
+    """What the failure codes of the progress lines and of the paper loop's steps mean."""
     from strainwave.design.optimise import CHECK_CODES
     return wrapped("failure codes: " + ", ".join(f"{code} = {name}" for name, code in CHECK_CODES.items())
                    + "; \"all pass\": none fails")

@@ -83,7 +83,7 @@ def summary_line(output, rows: int, run) -> str:
         now = f"{run.skipped} from an earlier run; nothing evaluated now: every batch was already finished"
     else:
         rate = run.evaluated / run.seconds if run.seconds > 0 else 0.0
-        busy = (f" ({run.batches} busy: a batch is one worker's task; a smaller --batch-size spreads the work)"
+        busy = (f" (at most {run.batches} busy: a batch is one worker's task; a smaller --batch-size spreads the work)"
                 if run.batches < run.workers else "")
         now = (f"{run.skipped} from an earlier run, {run.evaluated} evaluated now in {run.seconds:.1f} s on "
                f"{_plural(run.workers, 'worker')}{busy}, {rate:.1f} designs/s")

@@ -360,8 +360,9 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
         cs = d.mating_spline
         warnings.append(
             f"the imported {cs} wall is resolved only to about {wall.largest_jump * 1e3:.3f} um where two segments of "
-            "its points meet: it passes through the joint, and fitted on the segment's own points alone it would lie "
-            "up to that far off over the step to its first point (points closer together there settle it)" if imported else
+            "its points meet (a step between two segments, or, where the wall passes through the joint, how far a "
+            "segment's own points alone would lie off over the step to its first point): points closer together "
+            "there settle it" if imported else
             f"the {cs} wall has a step of {wall.largest_jump * 1e3:.3f} um on the {cs} tooth")
     return Evaluation(design, accuracy, rack, fs, motion, branches, wall, tip_theta, composition, gap, sens,
                       mesh, samples, edge, figures, checks, warnings, shape, conj, gap_corner, ideal)

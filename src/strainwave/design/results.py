@@ -76,16 +76,20 @@ def jsonable(value: Any) -> Any:
     return value
 
 
-def failed_checks_phrase(checks) -> str:
-    """How many of ``checks`` fail, counted among those that apply (an n/a check neither passes nor
-    fails): "2 of 9 checks fail", "3 of the 4 checks that apply fail (5 n/a)". ``compare`` counts the
-    passes the same way."""
+def check_counts(checks) -> tuple[int, int, int]:
+    """(passed, applicable, n/a) of ``checks``: an n/a check neither passes nor fails."""
     applicable = [c for c in checks if c.applicable]
-    failed = sum(not c.passed for c in applicable)
-    na = len(checks) - len(applicable)
+    return sum(bool(c.passed) for c in applicable), len(applicable), len(checks) - len(applicable)
+
+
+def failed_checks_phrase(checks) -> str:
+    """How many of ``checks`` fail, counted among those that apply (:func:`check_counts`): "2 of 9
+    checks fail", "3 of the 4 checks that apply fail (5 n/a)"."""
+    passed, applicable, na = check_counts(checks)
+    failed = applicable - passed
     if not na:
         return f"{failed} of {len(checks)} checks fail"
-    return f"{failed} of the {len(applicable)} checks that apply fail ({na} n/a)"
+    return f"{failed} of the {applicable} checks that apply fail ({na} n/a)"
 
 
 def strainwave_version() -> str:

@@ -39,7 +39,7 @@ def _fit(theta, radius, normals, points, joint=None):
     ``joint`` (theta, R): the last point of the piece before, where this one starts when its own first
     point lies a step further on (a CMM list samples each segment apart and gives the joint to the
     piece before; design --out repeats it). It becomes this piece's first knot, with the slope of the
-    piece's own points carried to it, so that the wall is not carried past the points over the step
+    piece's own points carried to it (without normals, one more point of the interpolating spline), so that the wall is not carried past the points over the step
     (that read the example's CMM list at 0.01 mm 1.1 um too deep beside the CS root); a segment shorter
     than the step, one point of its own, is then a piece too (there the FS tip corner's)."""
     if joint is not None:

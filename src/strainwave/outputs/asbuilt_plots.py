@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from strainwave.asbuilt.analysis import ARCSEC
+from strainwave.asbuilt import ARCSEC
 
 
 def _figure(**kw):

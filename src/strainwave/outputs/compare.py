@@ -27,7 +27,7 @@ import math
 
 import numpy as np
 
-from strainwave.design.results import FIGURE_ACCURACY, evaluation_dict, jsonable
+from strainwave.design.results import FIGURE_ACCURACY, check_counts, evaluation_dict, jsonable
 from strainwave.outputs.exports_csv import cs_points, fs_points
 from strainwave.outputs.figure_common import new_figure
 from strainwave.outputs.spline_names import CIRCULAR
@@ -84,10 +84,8 @@ def _best(nums: list, sense: int, tie: float) -> list[int]:
 def _checks_passed(ev) -> tuple[bool, str]:
     """Whether ``ev`` passes every check (an n/a check is held as passed), and the cell counting the
     passes among the checks that apply: "1 of 4 (5 n/a)"."""
-    applicable = [c for c in ev.checks if c.applicable]
-    passed = sum(bool(c.passed) for c in applicable)
-    na = len(ev.checks) - len(applicable)
-    return ev.passed, f"{passed} of {len(applicable)}" + (f" ({na} n/a)" if na else "")
+    passed, applicable, na = check_counts(ev.checks)
+    return ev.passed, f"{passed} of {applicable}" + (f" ({na} n/a)" if na else "")
 
 
 def table(evs) -> list[dict]:

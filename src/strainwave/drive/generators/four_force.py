@@ -30,6 +30,7 @@ import numpy as np
 from strainwave.drive.generators.base import GeneratorSpec, Deformation, SmallDisplacementGenerator
 from strainwave.errors import DesignError
 from strainwave.geometry.families.base import degrees
+from strainwave.geometry.rack import RADIANS_LIKE_DEG
 
 TYPE = "four-force"
 KEYS = {"beta_deg": float}
@@ -143,7 +144,7 @@ class FourForceSpec(GeneratorSpec):
         # A beta near 0 is a ring all but held at its major axis (the two-roller generator's limit), so it
         # is built; but below a degree it is most likely a value in radians.
         beta_deg = math.degrees(self.beta)
-        if beta_deg >= 1.0:
+        if beta_deg >= RADIANS_LIKE_DEG:
             return ()
         return (f"wave_generator.beta_deg: beta = {beta_deg:.4g} deg puts the four forces all but on the major axis; "
                 f"angles are given in degrees ({beta_deg:.4g} rad would be {math.degrees(beta_deg):.4g} deg)",)
