@@ -139,7 +139,8 @@ def edge_contact_line(f: dict, drive) -> str:
     extent = f["edge_contact_radial_extent_mm"]
     phi = ", ".join(f"{a:.3f}-{b:.3f}" for a, b in f["edge_contact_phi_deg"])
     return (f"  edge contact: the FS tip corner's path lies on the {cs} wall (within {f['conjugate_tolerance_mm']:g} mm) "
-            f"from r_aG up to R {drive.cs_tip_radius + extent:.4f} mm ({extent * 1e3:.3f} um) at phi {phi} deg")
+            f"from r_aG up to R {drive.cs_tip_radius + extent:.4f} mm ({extent * 1e3:.3f} um) at phi {phi} deg (a little "
+            f"more than the tip corner's row above, where it is the wall itself)")
 
 
 def wave_generator_lines(g: dict) -> list[str]:
