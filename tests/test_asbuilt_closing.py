@@ -138,3 +138,27 @@ def test_the_radial_bound_is_stated_beside_the_tooth_backlash(capsys):
     assert figures["radial_lever_limit_mm_per_rad"] == pytest.approx(RADIAL_LEVER_FRACTION * 47.16, rel=1e-12)
     line = next(ln for ln in captured.err.splitlines() if "smallest tooth backlash" in ln)
     assert "lever under 9.43 mm/rad = 0.2 r_G are radial" in line
+
+
+@pytest.mark.parametrize("root, slope", [(1e-5, 1e7), (0.009, 1.0), (-0.0095, 1.0), (3e-13, 1.0)])
+def test_the_closing_search_brackets_every_root_within_the_search_limit(root, slope):
+    """The closing search (solver._bracketed) from a clearance over a poor slope estimate: a root at
+    1e-5 rad with a slope estimate 1e7 times too steep (its first step 3.8e-11 rad: 14 doublings of
+    it reach 7.5e-7 rad, and the root read open), a root just inside SEARCH_LIMIT on either side (the
+    first step, 1.2 times the linear estimate, passed the limit and was never evaluated), and a root
+    nearer than the smallest first step. Each is found to 1e-13 rad; a root past the limit is open."""
+    from strainwave.asbuilt.solver import SEARCH_LIMIT, _bracketed
+
+    def clearance(x, _sel):
+        # Nonlinear, so a secant step misjudges it: falls 38 mm/rad near the root, opens slowly far from it.
+        return np.sign(root) * (38.0 * (root - x) + 1e3 * (root - x) ** 3)
+
+    a = np.zeros(1)
+    got = _bracketed(clearance, a, clearance(a, None), np.array([np.sign(root) * slope * 38.0]), np.arange(1))
+    assert got[0] == pytest.approx(root, abs=1e-13)
+    beyond = 1.01 * SEARCH_LIMIT
+
+    def far(x, _sel):
+        return 38.0 * (beyond - x)
+
+    assert np.isnan(_bracketed(far, a, far(a, None), np.array([38.0]), np.arange(1))[0])

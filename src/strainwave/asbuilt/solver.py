@@ -15,6 +15,8 @@ The left flank is solved as the right flank of the mirrored configuration, where
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from strainwave.asbuilt.pose import Gear, tooth_state
@@ -32,9 +34,12 @@ SECANT_STEPS = 6
 CHUNK_POINTS = 1_500_000
 #: Doublings of the polish's bracket (:func:`polish_closing`) before a closing is left unpolished.
 POLISH_WIDENINGS = 40
-#: Doublings of the search's step (:func:`_bracketed`): from the first step (the clearance over the
-#: slope estimate) up to 2**14 times it, within SEARCH_LIMIT; a closing beyond either is open (NaN).
-SEARCH_DOUBLINGS = 14
+#: Smallest first step (rad) of the search (:func:`_bracketed`): a clearance already nil, or tiny against
+#: its slope estimate, still moves the search off its start.
+SEARCH_FIRST_STEP = 1e-12
+#: Doublings of the search's step that carry it from SEARCH_FIRST_STEP to SEARCH_LIMIT from any start
+#: within it: every closing within SEARCH_LIMIT is bracketed; one beyond it is open (NaN).
+SEARCH_DOUBLINGS = math.ceil(math.log2(2 * SEARCH_LIMIT / SEARCH_FIRST_STEP)) + 1
 
 
 def sample_clearances(gear: Gear, body, psi, offset, mirror: bool, delta, window=None):
@@ -313,29 +318,29 @@ def reach_window(gear: Gear, carrying=None) -> np.ndarray | None:
 
 
 def _bracketed(f, a, fa, slope, sel, bisect: bool = False):
-    """Bracket each root from (a, f(a)) by widening steps, then close it (NaN beyond SEARCH_LIMIT or
-    SEARCH_DOUBLINGS doublings of the first step, whichever comes first: a first step far below the
-    root's distance can leave a root inside SEARCH_LIMIT open).
+    """Bracket each root from (a, f(a)) by widening steps, then close it (NaN where the clearance keeps
+    its sign up to the output turn SEARCH_LIMIT: the step doubles from the clearance over the slope
+    estimate, at least SEARCH_FIRST_STEP, and its last end is SEARCH_LIMIT itself, so every root within
+    it is bracketed, however poor the estimate).
 
     ``bisect`` closes the bracket by bisection to 1e-13 rad (for a clearance that jumps at its root).
     """
     out = np.full(a.size, np.nan)
     a = a.copy()
     fa = f(a, sel) if fa is None else fa.copy()
-    step = np.where(fa == 0, 1e-12, fa / slope)
-    c = a + 1.2 * step
+    step = fa / slope
+    step = np.where(np.abs(step) < SEARCH_FIRST_STEP, np.where(step < 0, -SEARCH_FIRST_STEP, SEARCH_FIRST_STEP), step)
+    c = np.clip(a + 1.2 * step, -SEARCH_LIMIT, SEARCH_LIMIT)
     fc = f(c, sel)
-    todo = np.nonzero(np.signbit(fa) == np.signbit(fc))[0]
+    todo = np.nonzero((np.signbit(fa) == np.signbit(fc)) & (np.abs(c) < SEARCH_LIMIT))[0]
     for _ in range(SEARCH_DOUBLINGS):
         if not todo.size:
             break
         step[todo] *= 2.0
         a[todo], fa[todo] = c[todo], fc[todo]
-        c[todo] = a[todo] + step[todo]
-        live = todo[np.abs(c[todo]) <= SEARCH_LIMIT]
-        if live.size:
-            fc[live] = f(c[live], sel[live])
-        todo = live[np.signbit(fa[live]) == np.signbit(fc[live])]
+        c[todo] = np.clip(a[todo] + step[todo], -SEARCH_LIMIT, SEARCH_LIMIT)
+        fc[todo] = f(c[todo], sel[todo])
+        todo = todo[(np.signbit(fa[todo]) == np.signbit(fc[todo])) & (np.abs(c[todo]) < SEARCH_LIMIT)]
     ok = np.nonzero((np.signbit(fa) != np.signbit(fc)) & (np.abs(c) <= SEARCH_LIMIT))[0]
     if ok.size:
         lo, hi = np.minimum(a[ok], c[ok]), np.maximum(a[ok], c[ok])
