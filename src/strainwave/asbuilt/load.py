@@ -247,8 +247,14 @@ def compliance_matrix(flank_points, points, normals, face_width, youngs, poisson
     normals = np.asarray(normals, float)
     normals = normals / np.hypot(normals[:, 0], normals[:, 1])[:, None]
     e1b = youngs / (1 - poisson**2) * face_width
-    tooth = np.array([[_cantilever(flank_points, p, n, q, m, poisson) for q, m in zip(points, normals)]
-                      for p, n in zip(points, normals)]) / e1b
+    # Maxwell-Betti: the approach at p under a force at q is the approach at q under one at p, so one
+    # triangle is computed and mirrored (the two orders of the products differ in the last bit).
+    k = len(points)
+    tooth = np.zeros((k, k))
+    for i in range(k):
+        for j in range(i, k):
+            tooth[i, j] = tooth[j, i] = _cantilever(flank_points, points[i], normals[i], points[j], normals[j], poisson)
+    tooth /= e1b
     arm = points[:, 1] * normals[:, 0]
     rim = 3 * pitch * np.outer(arm, arm) / (2 * e1b * rim_thickness**3)
     contact = contact_compliance(face_width, youngs, poisson) * np.eye(len(points))
