@@ -95,11 +95,21 @@ def test_lever_arms_agree_with_the_moment_of_the_contact_normal(s_tooth, cam_um)
     # Before, with ideal flanks: the FS tip corner read 29.12 mm/rad against (P x n) Z_R / Z_G = 23.15 at
     # phi 1.04 deg, and 557.7 at 7.27 deg (the central difference across a jump of the clearance); with
     # the short cam, where the CS tip corner touches the FS dedendum (phi 6.6-9.7 deg), 51.6 against 45.4.
-    # Within the neglected d delta+ / d phi (up to 1.3e-3 here: delta+ grows by 1.5 arcsec a step at the
-    # FS tip corner), but where the contact moves onto that corner (phi 10.04 deg with the short cam:
-    # 3.8e-3, the corner's normal taken 1 nm before the closure).
+    # The moment arm neglects d delta+ / d phi (the FS material slides through the wave as the output
+    # turns), so the two differ by |d delta+ / d phi| itself, measured here from the table: within 1e-3
+    # of it where both neighbours are one step away (it reaches 7.1e-3 on the teeth closing 0.9 mrad
+    # late, near phi 32 deg), within 3.5e-3 of the chord to a farther neighbour elsewhere (at phi -23.5
+    # deg, the nearest closing 11 deg away: 7.8e-3 against a chord of 4.8e-3).
     rel = np.abs(t.lever_plus[entries] * ratio / _moment_arms(design, result, entries) - 1)
-    assert np.max(rel) < 5e-3 and np.mean(rel < 1.5e-3) > 0.95
+    order = np.argsort(t.phi[entries])
+    phi, closing, rel = t.phi[entries][order], t.plus[entries][order], rel[order]
+    step = 2 * math.pi / (design.drive.flexspline_teeth * 4)
+    one_step = np.abs(np.diff(phi) - step) < 1e-9
+    both = np.r_[False, one_step] & np.r_[one_step, False]
+    slope = np.abs(np.gradient(closing, phi))
+    assert both.sum() > 0.9 * entries.size
+    assert np.max(np.abs(rel[both] - slope[both])) < 1e-3
+    assert np.max(np.abs(rel[~both] - slope[~both])) < 3.5e-3
     assert np.nanmax(t.lever_plus) < design.drive.cs_pitch_radius
 
 
