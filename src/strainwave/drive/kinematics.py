@@ -189,20 +189,31 @@ class GearPairMotion:
         return MotionState(phi - g, np.full_like(phi, 1.0 - k), origin, origin_rate)
 
 
-def vectors_to_cs(vectors, state: MotionState):
-    """Turn tooth-frame vectors (normals, tangents) into the CS frame by Phi."""
+def vectors_to_cs(vectors, state: MotionState, planar: bool = False):
+    """Turn tooth-frame vectors (normals, tangents) into the CS frame by Phi.
+
+    ``planar``: the result's x and y each one contiguous array (its last axis outermost in memory),
+    for callers that work on the two coordinates apart; the same values.
+    """
     c, s = state.rotation
     x, y = vectors[..., 0], vectors[..., 1]
-    out = np.empty(np.broadcast_shapes(x.shape, c.shape) + (2,))
-    out[..., 0] = x * c + y * s
-    out[..., 1] = -x * s + y * c
+    shape = np.broadcast_shapes(x.shape, c.shape)
+    out = np.moveaxis(np.empty((2,) + shape), 0, -1) if planar else np.empty(shape + (2,))
+    # Each coordinate in place, x c + y s and -x s + y c rounded in that order: an expression's
+    # temporaries copied into a strided coordinate, or one sum over the whole (..., 2) array, cost
+    # NumPy's buffered iteration several times over.
+    X, Y = out[..., 0], out[..., 1]
+    np.multiply(x, c, out=X)
+    X += y * s
+    np.multiply(-x, s, out=Y)
+    Y += y * c
     return out
 
 
-def to_cs(points, state: MotionState):
-    """Map tooth-frame points (..., 2) to the CS frame with a broadcastable MotionState."""
-    out = vectors_to_cs(points, state)
-    out += state.origin
+def to_cs(points, state: MotionState, planar: bool = False):
+    """Map tooth-frame points (..., 2) to the CS frame with a broadcastable MotionState (``planar``:
+    as in :func:`vectors_to_cs`)."""
+    out = vectors_to_cs(points, state, planar)
+    out[..., 0] += state.origin[..., 0]
+    out[..., 1] += state.origin[..., 1]
     return out
-
-
