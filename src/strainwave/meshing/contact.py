@@ -152,33 +152,35 @@ def solid_clearance(wall: CSWall, tip_theta: float, half_pitch_angle: float, poi
     # Mirror into the space's right half.
     th = np.abs(th)
     r_tip = wall.tip_radius
+    over = th < tip_theta
+    if not over.any():
+        # Under a CS tooth: the radial gap to its tip land (negative inside the tooth).
+        return r_tip - R
+    # Over the space: the exact distance to the CS tip corner, and above the tip circle the smaller of
+    # that and the radial gap to the wall times its normal's radial component (the normal distance to
+    # first order), so the clearance is continuous across r_aG and the corner. The corner distance is
+    # taken at every point and kept over the space: elementwise arithmetic over all the points costs
+    # less than gathering the ones over the space.
+    corner_x, corner_y = r_tip * math.sin(tip_theta), r_tip * math.cos(tip_theta)
+    corner = length(np.abs(x) - corner_x, y - corner_y)
+    if turned:
+        back = np.flatnonzero(far & over)
+        k = np.round(np.take(polar, back) / pitch)
+        c, s = np.cos(k * pitch), np.sin(k * pitch)
+        xb, yb = np.take(x, back), np.take(y, back)
+        np.put(corner, back, length(np.abs(xb * c - yb * s) - corner_x, xb * s + yb * c - corner_y))
+    if exact:
+        # The nearest wall point may lie above a point under the tip circle too (beside the corner).
+        corner[over] = np.minimum(corner[over], _wall_distance(wall, tip_theta, th[over], R[over], exact))
+    else:
+        high = np.flatnonzero(over & (R >= r_tip))
+        if high.size:
+            # theta >= 0 here: the wall's own interpolant, without radius()'s mirroring for theta < 0;
+            # its value and slope from one search (Hermite.value_slope).
+            Rw, dR = wall.curve.value_slope(th.take(high))
+            np.put(corner, high, np.minimum(corner.take(high), (Rw - R.take(high)) * Rw / np.sqrt(Rw**2 + dR**2)))
     # Under a CS tooth: the radial gap to its tip land (negative inside the tooth).
-    out = r_tip - R
-    # Flat indices of the points over the space (one search for the four gathers below).
-    over_space = np.flatnonzero(th < tip_theta)
-    if over_space.size:
-        # Over the space: the exact distance to the CS tip corner, and above the tip circle the
-        # smaller of that and the radial gap to the wall times its normal's radial component (the
-        # normal distance to first order), so the clearance is continuous across r_aG and the corner.
-        ts, Rs, xs, ys = (np.take(a, over_space) for a in (th, R, x, y))
-        if turned:
-            back = np.take(far, over_space)
-            k = np.round(np.take(polar, over_space)[back] / pitch)
-            c, s = np.cos(k * pitch), np.sin(k * pitch)
-            xs[back], ys[back] = xs[back] * c - ys[back] * s, xs[back] * s + ys[back] * c
-        corner = length(np.abs(xs) - r_tip * math.sin(tip_theta), ys - r_tip * math.cos(tip_theta))
-        if exact:
-            # The nearest wall point may lie above a point under the tip circle too (beside the corner).
-            corner = np.minimum(corner, _wall_distance(wall, tip_theta, ts, Rs, exact))
-        else:
-            high = np.flatnonzero(Rs >= r_tip)
-            if high.size:
-                # theta >= 0 here: the wall's own interpolant, without radius()'s mirroring for
-                # theta < 0; its value and slope from one search (Hermite.value_slope).
-                Rw, dR = wall.curve.value_slope(ts.take(high))
-                corner[high] = np.minimum(corner.take(high), (Rw - Rs.take(high)) * Rw / np.sqrt(Rw**2 + dR**2))
-        np.put(out, over_space, corner)
-    return out
+    return np.where(over, corner, r_tip - R)
 
 
 def clearance(fs_samples: FlankSamples, motion, wall: CSWall, phi, tip_theta: float,
@@ -187,7 +189,7 @@ def clearance(fs_samples: FlankSamples, motion, wall: CSWall, phi, tip_theta: fl
     phi = np.asarray(phi, dtype=float)
     state = motion.state(phi)
     st = state.per_point()
-    P = to_cs(fs_samples.points[None, :, :], st)            # (nphi, npts, 2)
+    P = to_cs(fs_samples.points[None, :, :], st, planar=True)       # (nphi, npts, 2)
     R = length(P[..., 0], P[..., 1])
     theta = np.arctan2(P[..., 0], P[..., 1])
     gap = solid_clearance(wall, tip_theta, half_pitch_angle, P, theta, R)
@@ -301,7 +303,8 @@ def outline_clearance(fs_samples: FlankSamples, motion, wall: CSWall, phi, tip_t
     """
     phi = np.atleast_1d(np.asarray(phi, dtype=float))
     state = motion.state(phi)
-    gap = solid_clearance(wall, tip_theta, half_pitch_angle, to_cs(fs_samples.points[None, :, :], state.per_point()))
+    gap = solid_clearance(wall, tip_theta, half_pitch_angle,
+                          to_cs(fs_samples.points[None, :, :], state.per_point(), planar=True))
     best = gap.min(axis=1)
     u, part, segments = fs_samples.u, fs_samples.part, fs_samples.segments
     if u is None or not segments or len(u) < 2:
@@ -339,7 +342,7 @@ def outline_clearance(fs_samples: FlankSamples, motion, wall: CSWall, phi, tip_t
         for j in np.unique(parts):
             sel = parts == j
             pts[sel] = segments[j].point(x[sel].ravel()).reshape(-1, ZOOM_POINTS, 2)
-        c = solid_clearance(wall, tip_theta, half_pitch_angle, to_cs(pts, sub))
+        c = solid_clearance(wall, tip_theta, half_pitch_angle, to_cs(pts, sub, planar=True))
         i = np.argmin(c, axis=1)
         lowest = np.minimum(lowest, c[np.arange(len(i)), i])
         h = (b - a) / (ZOOM_POINTS - 1)
