@@ -203,6 +203,10 @@ def vectors_to_cs(vectors, state: MotionState, planar: bool = False):
     # temporaries copied into a strided coordinate, or one sum over the whole (..., 2) array, cost
     # NumPy's buffered iteration several times over.
     X, Y = out[..., 0], out[..., 1]
+    if x.size < X.size:
+        # Vectors broadcast over the states (one set at every phi): contiguous copies of the few
+        # vectors keep the products' inner loop contiguous.
+        x, y = x.copy(), y.copy()
     np.multiply(x, c, out=X)
     X += y * s
     np.multiply(-x, s, out=Y)
