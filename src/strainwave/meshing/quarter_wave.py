@@ -86,10 +86,16 @@ def meshing(fs_samples, motion, wall, tip_theta: float, half_pitch_angle: float,
     """
     n = int(round((math.pi / 2) / phi_step)) + 1
     phi = shifted_grid(0.0, math.pi / 2, n, grid_shift)
-    both = clearance(fs_samples, motion, wall, np.concatenate([phi, -phi]), tip_theta, half_pitch_angle)
+    # A given meshing start is sampled with the grid (the largest clearance while meshing is sought up
+    # to it): one clearance call for both; rows are independent, so the values are those of two calls.
+    start = [meshing_start] if meshing_start is not None and math.isfinite(meshing_start) else []
+    m = n + len(start)
+    both = clearance(fs_samples, motion, wall, np.concatenate([phi, start, -phi, np.negative(start)]), tip_theta,
+                     half_pitch_angle)
     right = Clearance(*(getattr(both, f)[:n] for f in Clearance.__dataclass_fields__))
-    left = Clearance(*(getattr(both, f)[n:] for f in Clearance.__dataclass_fields__))
+    left = Clearance(*(getattr(both, f)[m:m + n] for f in Clearance.__dataclass_fields__))
     tooth = np.minimum(right.clearance, left.clearance)
+    at_start = np.minimum(both.clearance[n:m], both.clearance[m + n:])
 
     def tooth_at(x):
         return tooth_clearance(fs_samples, motion, wall, tip_theta, half_pitch_angle, x)
@@ -128,7 +134,9 @@ def meshing(fs_samples, motion, wall, tip_theta: float, half_pitch_angle: float,
     lo, hi, sign = [phi[max(j - 1, 0)]], [phi[min(j + 1, n - 1)]], [-1.0]
     if math.isfinite(meshing_start):
         grid = np.append(phi[phi < meshing_start], meshing_start)
-        vals = np.append(tooth[phi < meshing_start], tooth_at(np.array([meshing_start])))
+        if not at_start.size:
+            at_start = tooth_at(np.array([meshing_start]))
+        vals = np.append(tooth[phi < meshing_start], at_start)
         k = int(np.argmax(vals))
         lo, hi, sign = lo + [grid[max(k - 1, 0)]], hi + [grid[min(k + 1, grid.size - 1)]], sign + [1.0]
     sign = np.array(sign)
