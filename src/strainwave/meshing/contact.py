@@ -336,17 +336,20 @@ def outline_clearance(fs_samples: FlankSamples, motion, wall: CSWall, phi, tip_t
                       state.origin_rate[rows, None, :])
     steps = np.linspace(0.0, 1.0, ZOOM_POINTS)
     lowest = np.full(a.shape, np.inf)
+    # The same rows every round: each part's search rows and the row index, found once.
+    groups = [(segments[j], parts == j) for j in np.unique(parts)]
+    at = np.arange(a.size)
     for _ in range(ZOOM_ROUNDS):
         x = a[:, None] + (b - a)[:, None] * steps
         pts = np.empty(x.shape + (2,))
-        for j in np.unique(parts):
-            sel = parts == j
-            pts[sel] = segments[j].point(x[sel].ravel()).reshape(-1, ZOOM_POINTS, 2)
+        for seg, sel in groups:
+            pts[sel] = seg.point(x[sel].ravel()).reshape(-1, ZOOM_POINTS, 2)
         c = solid_clearance(wall, tip_theta, half_pitch_angle, to_cs(pts, sub, planar=True))
         i = np.argmin(c, axis=1)
-        lowest = np.minimum(lowest, c[np.arange(len(i)), i])
+        lowest = np.minimum(lowest, c[at, i])
         h = (b - a) / (ZOOM_POINTS - 1)
-        a, b = np.maximum(x[np.arange(len(i)), i] - h, a), np.minimum(x[np.arange(len(i)), i] + h, b)
+        x_best = x[at, i]
+        a, b = np.maximum(x_best - h, a), np.minimum(x_best + h, b)
     np.minimum.at(best, rows, lowest)
     return best
 
