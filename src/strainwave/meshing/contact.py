@@ -138,7 +138,7 @@ def solid_clearance(wall: CSWall, tip_theta: float, half_pitch_angle: float, poi
     """
     x, y = points[..., 0], points[..., 1]
     th = np.arctan2(x, y) if theta is None else np.asarray(theta, dtype=float)
-    R = length(x, y) if radius is None else radius
+    R = length(x, y) if radius is None else np.asarray(radius, dtype=float)
     pitch = 2 * half_pitch_angle
     far = np.abs(th) > half_pitch_angle
     turned = np.any(far)
