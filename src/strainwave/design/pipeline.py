@@ -113,30 +113,51 @@ def generate_flexspline(design: Design, rack: Rack | None = None, neutral_radius
 
 
 def envelopes_of(pairs, accuracy: Accuracy, sources=None,
-                 phi_range: tuple[float, float] = (-math.pi / 2, math.pi / 2)) -> list[list[Branch]]:
-    """:func:`envelopes` of several (FS tooth, motion) ``pairs`` at once, solved together (one list each)."""
-    lo, hi = phi_range
+                 phi_range: tuple[float, float] | dict = (-math.pi / 2, math.pi / 2)) -> list[list[Branch]]:
+    """:func:`envelopes` of several (FS tooth, motion) ``pairs`` at once, solved together (one list each).
+
+    ``phi_range`` may instead give each FS part its own range ({source: (lo, hi)}, one for every part
+    solved): each part is then solved on those nodes of the grid over all the ranges that fall in its
+    own (and one more either side), so its points are the ones that grid gives (a branch that leaves
+    the range ends at its edge). The sensitivity runs' E_A and E_D are formed in different stretches
+    of the motion (:func:`_gap_window`).
+    """
+    ranges = list(phi_range.values()) if isinstance(phi_range, dict) else [phi_range]
+    lo, hi = min(r[0] for r in ranges), max(r[1] for r in ranges)
     n_phi = int(round(math.degrees(hi - lo) / accuracy.envelope_phi_step_deg)) + 1
     phi = shifted_grid(lo, hi, n_phi, accuracy.grid_shift)
+    parts = {}          # (lo, hi): its nodes of phi, one array for every part with that range
+
+    def grid_of(source):
+        if not isinstance(phi_range, dict):
+            return phi
+        a, b = phi_range[source]
+        if (a, b) not in parts:
+            parts[a, b] = phi[max(0, int(phi.searchsorted(a)) - 1):int(phi.searchsorted(b, "right")) + 1]
+        return parts[a, b]
+
     jobs, owner = [], []
     for k, (fs, motion) in enumerate(pairs):
         for seg in fs.segments:
             if sources is None or seg.name in sources:
-                jobs.append((seg, motion, sample_count(seg, accuracy.envelope_u_spacing, minimum=8)))
+                jobs.append((seg, motion, sample_count(seg, accuracy.envelope_u_spacing, minimum=8), grid_of(seg.name)))
                 owner.append(k)
-    # Each motion's state on the grid, once: the envelopes and the tip corner's path share it.
+    corner = sources is None or "FS tip corner" in sources
+    # Each motion's state on each grid, once: the envelopes and the tip corner's path share them.
     states = {}
-    for _fs, motion in pairs:
-        if id(motion) not in states:
-            states[id(motion)] = motion.state(phi)
+    needed = [(job[1], job[3]) for job in jobs] + [(m, grid_of("FS tip corner")) for _fs, m in pairs if corner]
+    for motion, grid in needed:
+        if (id(motion), id(grid)) not in states:
+            states[id(motion), id(grid)] = motion.state(grid)
     out = [[] for _ in pairs]
-    for k, branches in zip(owner, envelope_batch(jobs, phi, accuracy.grid_shift, states)):
+    for k, branches in zip(owner, envelope_batch(jobs, u_shift=accuracy.grid_shift, grid_states=states)):
         out[k] += branches
-    if sources is None or "FS tip corner" in sources:
+    if corner:
+        grid = grid_of("FS tip corner")
         for k, (fs, motion) in enumerate(pairs):
             last = fs.flank[-1]
             normals = (last.normal(last.u_end), fs.tip_land.normal(fs.tip_land.u_start))
-            out[k].append(corner_path(fs.corner, normals, motion, phi, state=states[id(motion)]))
+            out[k].append(corner_path(fs.corner, normals, motion, grid, state=states[id(motion), id(grid)]))
     return out
 
 
@@ -198,31 +219,38 @@ class Evaluation:
 GAP_SOURCES = ADDENDUM_SOURCES + DEDENDUM_SOURCES
 
 
-def _gap_window(branches, zone, r_high: float, margin: float = math.radians(5.0)):
-    """phi range (rad) of the points of E_A (FS addendum, tip corner) and E_D on the rays the gap
-    compares (``zone``, the base design's :class:`ZoneSamples` with the tip corner), widened.
+def _gap_window(branches, zone, r_high: float, margin: float = math.radians(5.0)) -> dict:
+    """phi range (rad) of each FS part whose envelope the gap compares ({source: (lo, hi)}): that of its
+    group's points (E_A: FS addendum and tip corner; E_D) on the rays the gap compares (``zone``, the
+    base design's :class:`ZoneSamples` with the tip corner), widened.
 
     A 0.1 % change of r or w_0 moves these branches by far less than the margin, so the sensitivity
-    runs solve the envelope on this window only. The inner envelope of a ray may lie well below the
-    zone (by the gap itself): the window reaches down to the lowest R either envelope has on the rays.
+    runs solve each envelope on its group's window only: E_A and E_D are formed in different stretches
+    of the motion (on the example phi 24-68 and 0-34 deg; one window over both, -4.6-72.8 deg, traced
+    half as many points again). The inner envelope of a ray may lie well below the zone (by the gap
+    itself): the windows reach down to the lowest R either envelope has on the rays.
     """
+    whole = (-math.pi / 2, math.pi / 2)
     if zone is None or not zone.theta.size:
-        return (-math.pi / 2, math.pi / 2)
+        return dict.fromkeys(GAP_SOURCES, whole)
     # Points on (or near) the rays the gap compares: the polar-angle range of the comparison, widened.
     t_lo, t_hi = zone.theta.min(), zone.theta.max()
     widen = 0.5 * (t_hi - t_lo) + 1e-4
     r_low = min(zone.radius_a.min(), zone.radius_d.min())
-    phis = []
-    for b in branches:
-        if b.source in GAP_SOURCES:
-            R = np.hypot(b.point[:, 0], b.point[:, 1])
-            th = np.arctan2(b.point[:, 0], b.point[:, 1])
-            near = (R >= r_low - 0.05) & (R <= r_high + 0.05) & (th >= t_lo - widen) & (th <= t_hi + widen)
-            phis.append(b.phi[near])
-    allphi = np.concatenate(phis) if phis else np.empty(0)
-    if not allphi.size:
-        return (-math.pi / 2, math.pi / 2)
-    return (max(-math.pi / 2, float(allphi.min()) - margin), min(math.pi / 2, float(allphi.max()) + margin))
+    out = {}
+    for group in (ADDENDUM_SOURCES, DEDENDUM_SOURCES):
+        phis = [np.empty(0)]
+        for b in branches:
+            if b.source in group:
+                R = np.hypot(b.point[:, 0], b.point[:, 1])
+                th = np.arctan2(b.point[:, 0], b.point[:, 1])
+                near = (R >= r_low - 0.05) & (R <= r_high + 0.05) & (th >= t_lo - widen) & (th <= t_hi + widen)
+                phis.append(b.phi[near])
+        phi = np.concatenate(phis)
+        if phi.size:
+            window = (max(-math.pi / 2, float(phi.min()) - margin), min(math.pi / 2, float(phi.max()) + margin))
+        out.update(dict.fromkeys(group, window if phi.size else whole))
+    return out
 
 
 def _gap_jobs(cands, corner_sides=BOTH_SIDES) -> list:

@@ -166,18 +166,20 @@ def _grouped(values, groups: np.ndarray, keys: np.ndarray, evaluate):
     return out
 
 
-def envelope_batch(jobs, phi_grid, u_shift: float = 0.0, grid_states=None) -> list[list[Branch]]:
-    """:func:`envelope` of several (segment, motion, u_count) ``jobs`` over one ``phi_grid`` at once.
+def envelope_batch(jobs, phi_grid=None, u_shift: float = 0.0, grid_states=None) -> list[list[Branch]]:
+    """:func:`envelope` of several (segment, motion, u_count) ``jobs`` over one ``phi_grid`` at once, or
+    of (segment, motion, u_count, phi_grid) jobs each over its own grid.
 
     Each job is traced on its own grid, then the vertices of every job are moved onto f = 0 by one
     bracketed solve in all (in phi at fixed u and in u at fixed phi) instead of two per job, and
-    each distinct motion (by identity) is evaluated once per solver step and once on the grid. Every
+    each distinct motion (by identity) is evaluated once per solver step and once on each grid. Every
     vertex gets the same arithmetic as when it is solved alone, so the branches equal :func:`envelope`'s.
-    ``grid_states`` may give the motions' states on ``phi_grid`` already evaluated ({id(motion): state}).
+    ``grid_states`` may give the motions' states on the grids already evaluated
+    ({(id(motion), id(grid)): state}).
     """
-    phi = np.asarray(phi_grid, dtype=float)
     if not jobs:
         return []
+    jobs = [job if len(job) == 4 else (*job, phi_grid) for job in jobs]
 
     def distinct(items):
         """The distinct objects among ``items`` (by identity) and each item's index among them."""
@@ -190,27 +192,37 @@ def envelope_batch(jobs, phi_grid, u_shift: float = 0.0, grid_states=None) -> li
             index.append(k)
         return seen, index
 
-    motions, motion_of = distinct([mot for _seg, mot, _n in jobs])
-    segments, segment_of = distinct([seg for seg, _mot, _n in jobs])
+    motions, motion_of = distinct([job[1] for job in jobs])
+    segments, segment_of = distinct([job[0] for job in jobs])
+    grids, grid_of = distinct([job[3] for job in jobs])
+    grids = [np.asarray(g, dtype=float) for g in grids]
     grid_states = grid_states or {}
-    grid_terms = [_condition_terms(grid_states[id(m)] if id(m) in grid_states else m.state(phi)) for m in motions]
+    # Each (motion, grid) pair's condition terms on its grid, once.
+    grid_terms = {}
+    for job, (_seg, mot, _n, given) in enumerate(jobs):
+        key = (motion_of[job], grid_of[job])
+        if key not in grid_terms:
+            state = grid_states.get((id(mot), id(given)))
+            grid_terms[key] = _condition_terms(mot.state(grids[grid_of[job]]) if state is None else state)
     profiles = SegmentSet(segments)
     # Every job's u rows, and the profile terms on all of them at once.
-    rows = [shifted_grid(segment.u_start, segment.u_end, u_count, u_shift) for segment, _mot, u_count in jobs]
+    rows = [shifted_grid(segment.u_start, segment.u_end, u_count, u_shift) for segment, _mot, u_count, _g in jobs]
     row_terms = _profile_terms(profiles, np.concatenate(rows),
                                np.concatenate([np.full(u.size, segment_of[job]) for job, u in enumerate(rows)]))
     row_start = np.concatenate([[0], np.cumsum([u.size for u in rows])])
     # One grid buffer and one for its terms, reused by every job (fresh arrays of this size cost page
     # faults each time).
-    scratch = np.empty((2, max(u.size for u in rows), phi.size))
+    scratch = np.empty(2 * max(u.size for u in rows) * max(g.size for g in grids))
     traced = []
     # Brackets of the two solves, one list entry per job: (job or motion, coefficients, ends, end values).
     p_rows, u_rows = [], []
     for job, u in enumerate(rows):
+        phi = grids[grid_of[job]]
         c_u, nx_u, ny_u = (t[row_start[job]:row_start[job + 1]] for t in row_terms)
-        k_phi, a_phi, b_phi = grid_terms[motion_of[job]]
+        k_phi, a_phi, b_phi = grid_terms[motion_of[job], grid_of[job]]
         # grid = outer(c, Phi') + outer(n_x, a) + outer(n_y, b), summed in that order.
-        grid, term = scratch[0, :u.size], scratch[1, :u.size]
+        n = u.size * phi.size
+        grid, term = scratch[:n].reshape(u.size, phi.size), scratch[n:2 * n].reshape(u.size, phi.size)
         np.multiply(c_u[:, None], k_phi, out=grid)
         np.multiply(nx_u[:, None], a_phi, out=term)
         grid += term
