@@ -127,3 +127,24 @@ def test_nearest_distance_with_enough_is_exact_above_it():
     assert 40 < above.sum() < 160
     np.testing.assert_array_equal(cut[above], full[above])
     assert np.all(cut[~above] <= enough[~above]) and np.all(cut[~above] >= full[~above])
+
+
+def test_nearest_distance_by_the_chord_series_is_the_sines(monkeypatch):
+    """nearest_distance takes the chord over a narrow window from its series: the same distances as
+    by the sine (its other branch, for wide windows) to rounding, and the series to 1e-16 relative of
+    the sine's over the widest angle it is used for."""
+    from strainwave.meshing import candidate_reach
+    from strainwave.meshing.candidate_reach import CandidateGroups, nearest_distance, squared_chord
+    angle = np.linspace(-0.045, 0.045, 2001)
+    np.testing.assert_allclose(squared_chord(angle, True), squared_chord(angle, False), rtol=1e-15, atol=0)
+    ea = [c for c in CANDS if c.source in SMOOTH_ADDENDUM_SOURCES]
+    ed = [c for c in CANDS if c.source in DEDENDUM_SOURCES]
+    groups = CandidateGroups([ea, ed])
+    theta = np.linspace(0.0066, 0.0080, 200)
+    radius = reach(ea, theta)[0]
+    first_order = np.abs(radius - reach(ed, theta)[0])
+    series = nearest_distance(radius, theta, groups, np.ones(theta.size, int), first_order)
+    monkeypatch.setattr(candidate_reach, "SERIES_SPREAD", -1.0)
+    sine = nearest_distance(radius, theta, groups, np.ones(theta.size, int), first_order)
+    assert np.all(series > 0)
+    np.testing.assert_allclose(series, sine, rtol=0, atol=1e-15)

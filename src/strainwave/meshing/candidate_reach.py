@@ -12,11 +12,25 @@ from __future__ import annotations
 
 import numpy as np
 
-from strainwave.geometry.curves import length
 from strainwave.meshing.hermite import HermiteSet
 
 #: The zooming search of :func:`nearest_distance`: rounds and samples per round.
 NEAREST_ROUNDS, NEAREST_POINTS = 6, 17
+
+#: Largest half-width (rad) of the first window of :func:`nearest_distance` for which the chord is
+#: taken from its series (:func:`squared_chord`); the examples' reach 0.018 (the S-tooth's E_D).
+SERIES_SPREAD = 0.035
+
+
+def squared_chord(angle, series: bool) -> np.ndarray:
+    """(2 sin(angle / 2))^2, the squared chord of a unit circle over ``angle`` (rad): with ``series``
+    by its Taylor series to the angle^8 term (for |angle| <= 0.045 the next term, angle^10 / 1814400,
+    is below 1e-17 relative), else by the sine."""
+    if not series:
+        half = np.sin(0.5 * angle)
+        return 4.0 * half * half
+    q = angle * angle
+    return q * (1.0 - q / 12.0 * (1.0 - q / 30.0 * (1.0 - q / 56.0)))
 
 
 class CandidateGroups:
@@ -107,12 +121,16 @@ def nearest_distance(radius, theta, groups: CandidateGroups, group, first_order,
     window: a micrometre gap is then exact to ~1e-17 mm where the curve is smooth and to its slope
     times 4e-12 mm on a kink). With ``enough``, a point whose distance is found at or below enough[i]
     stops there: its result is then only a bound, at or below enough[i] (the zoom's value never rises).
+
+    The distance from (rho, theta) to (R, t) is sqrt((rho - R)^2 + rho R c^2), c the unit chord over
+    t - theta (:func:`squared_chord`): no cancellation of the two points' ~50 mm coordinates, and no
+    sine or cosine where every window is narrow (the search's windows stay within 8/7 of the first).
     """
     radius, theta = np.asarray(radius, float), np.asarray(theta, float)
     spread = 2.0 * np.maximum(np.asarray(first_order, float), 1e-9) / radius + 1e-12
     lo, hi = theta - spread, theta + spread
+    series = float(spread.max(initial=0.0)) <= SERIES_SPREAD
     steps = np.linspace(0.0, 1.0, NEAREST_POINTS)
-    px, py = radius * np.sin(theta), radius * np.cos(theta)
     best = np.full(theta.shape, np.inf)
     rows = going = np.arange(theta.size)
     # Every window of the zoom lies within the first widened by 1/14 of its width either side: the
@@ -125,7 +143,9 @@ def nearest_distance(radius, theta, groups: CandidateGroups, group, first_order,
         r = groups.values(t, pair_row, member)
         if starts is not None:
             r = np.maximum.reduceat(r, starts, axis=0)
-        d = length(px[:, None] - r * np.sin(t), py[:, None] - r * np.cos(t))
+        radial = radius[:, None] - r
+        with np.errstate(invalid="ignore"):             # R = -inf where no candidate reaches: inf below
+            d = np.sqrt(radial * radial + radius[:, None] * r * squared_chord(t - theta[:, None], series))
         d[~np.isfinite(r)] = np.inf
         i = np.argmin(d, axis=1)
         best[going] = np.minimum(best[going], d[rows, i])
@@ -134,7 +154,7 @@ def nearest_distance(radius, theta, groups: CandidateGroups, group, first_order,
         if enough is not None:
             go = best[going] > enough[going]
             if not go.all():
-                going, lo, hi, px, py = going[go], lo[go], hi[go], px[go], py[go]
+                going, lo, hi, radius, theta = going[go], lo[go], hi[go], radius[go], theta[go]
                 if not going.size:
                     break
                 pairs = go[pair_row]
