@@ -129,9 +129,7 @@ def envelopes_of(pairs, accuracy: Accuracy, sources=None,
     parts = {}          # (lo, hi): its nodes of phi, one array for every part with that range
 
     def grid_of(source):
-        if not isinstance(phi_range, dict):
-            return phi
-        a, b = phi_range[source]
+        a, b = phi_range[source] if isinstance(phi_range, dict) else (lo, hi)
         if (a, b) not in parts:
             parts[a, b] = phi[max(0, int(phi.searchsorted(a)) - 1):int(phi.searchsorted(b, "right")) + 1]
         return parts[a, b]
@@ -142,22 +140,16 @@ def envelopes_of(pairs, accuracy: Accuracy, sources=None,
             if sources is None or seg.name in sources:
                 jobs.append((seg, motion, sample_count(seg, accuracy.envelope_u_spacing, minimum=8), grid_of(seg.name)))
                 owner.append(k)
-    corner = sources is None or "FS tip corner" in sources
-    # Each motion's state on each grid, once: the envelopes and the tip corner's path share them.
-    states = {}
-    needed = [(job[1], job[3]) for job in jobs] + [(m, grid_of("FS tip corner")) for _fs, m in pairs if corner]
-    for motion, grid in needed:
-        if (id(motion), id(grid)) not in states:
-            states[id(motion), id(grid)] = motion.state(grid)
+    states = {}         # each motion's state on each grid, filled by envelope_batch: the corner's path shares it
     out = [[] for _ in pairs]
     for k, branches in zip(owner, envelope_batch(jobs, u_shift=accuracy.grid_shift, grid_states=states)):
         out[k] += branches
-    if corner:
+    if sources is None or "FS tip corner" in sources:
         grid = grid_of("FS tip corner")
         for k, (fs, motion) in enumerate(pairs):
             last = fs.flank[-1]
             normals = (last.normal(last.u_end), fs.tip_land.normal(fs.tip_land.u_start))
-            out[k].append(corner_path(fs.corner, normals, motion, grid, state=states[id(motion), id(grid)]))
+            out[k].append(corner_path(fs.corner, normals, motion, grid, state=states.get((id(motion), id(grid)))))
     return out
 
 

@@ -174,8 +174,8 @@ def envelope_batch(jobs, phi_grid=None, u_shift: float = 0.0, grid_states=None) 
     bracketed solve in all (in phi at fixed u and in u at fixed phi) instead of two per job, and
     each distinct motion (by identity) is evaluated once per solver step and once on each grid. Every
     vertex gets the same arithmetic as when it is solved alone, so the branches equal :func:`envelope`'s.
-    ``grid_states`` may give the motions' states on the grids already evaluated
-    ({(id(motion), id(grid)): state}).
+    ``grid_states`` ({(id(motion), id(grid)): state}) may give the motions' states on the grids
+    already evaluated; the ones evaluated here are added to it.
     """
     if not jobs:
         return []
@@ -196,14 +196,15 @@ def envelope_batch(jobs, phi_grid=None, u_shift: float = 0.0, grid_states=None) 
     segments, segment_of = distinct([job[0] for job in jobs])
     grids, grid_of = distinct([job[3] for job in jobs])
     grids = [np.asarray(g, dtype=float) for g in grids]
-    grid_states = grid_states or {}
+    grid_states = {} if grid_states is None else grid_states
     # Each (motion, grid) pair's condition terms on its grid, once.
     grid_terms = {}
     for job, (_seg, mot, _n, given) in enumerate(jobs):
         key = (motion_of[job], grid_of[job])
         if key not in grid_terms:
-            state = grid_states.get((id(mot), id(given)))
-            grid_terms[key] = _condition_terms(mot.state(grids[grid_of[job]]) if state is None else state)
+            if (id(mot), id(given)) not in grid_states:
+                grid_states[id(mot), id(given)] = mot.state(grids[grid_of[job]])
+            grid_terms[key] = _condition_terms(grid_states[id(mot), id(given)])
     profiles = SegmentSet(segments)
     # Every job's u rows, and the profile terms on all of them at once.
     rows = [shifted_grid(segment.u_start, segment.u_end, u_count, u_shift) for segment, _mot, u_count, _g in jobs]
