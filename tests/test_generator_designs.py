@@ -202,7 +202,7 @@ def test_sensitivity_window_keeps_an_inner_envelope_far_below_the_zone(monkeypat
     assert base.figures["gap_zone_radius_mm"][0] < design.drive.cs_tip_radius - 0.3
     assert all(math.isfinite(v) for g in base.figures["gap_sensitivity"].values() for v in g.values())
     windowed = pipeline.evaluate(design, fine).figures["gap_sensitivity"]
-    monkeypatch.setattr(pipeline, "_gap_window", lambda *a, **k: (-math.pi / 2, math.pi / 2))
+    monkeypatch.setattr(pipeline, "gap_window", lambda *a, **k: (-math.pi / 2, math.pi / 2))
     whole = pipeline.evaluate(design, fine).figures["gap_sensitivity"]
     for run, figures in whole.items():
         for key, value in figures.items():
@@ -213,19 +213,19 @@ def test_sensitivity_window_keeps_an_inner_envelope_far_below_the_zone(monkeypat
 def test_sensitivity_envelopes_on_each_groups_window_are_points_of_the_one_window():
     # The sensitivity runs trace E_A and E_D each on its own stretch of the one phi grid over both
     # (on the example 19-73 and -5-39 deg of -5-73): every point is one that grid gives, bit for bit.
-    from strainwave.design import pipeline
+    from strainwave.design import envelope_runs, pipeline
     design = load_design(EXAMPLES / "paper-90.toml")
     ev = pipeline.evaluate(design, sensitivity=False)
-    window = pipeline._gap_window(ev.branches, ev.gap_with_tip_corner, design.drive.cs_pitch_radius)
+    window = envelope_runs.gap_window(ev.branches, ev.gap_with_tip_corner, design.drive.cs_pitch_radius)
     assert window["FS addendum"] == window["FS tip corner"] != window["FS dedendum"]
     joint = (min(lo for lo, _ in window.values()), max(hi for _, hi in window.values()))
     accuracy, pair = pipeline.Accuracy().refined(0.5), [(ev.fs, ev.motion)]
-    parts = pipeline.envelopes_of(pair, accuracy, pipeline.GAP_SOURCES, window)[0]
-    whole = pipeline.envelopes_of(pair, accuracy, pipeline.GAP_SOURCES, joint)[0]
+    parts = envelope_runs.envelopes_of(pair, accuracy, envelope_runs.GAP_SOURCES, window)[0]
+    whole = envelope_runs.envelopes_of(pair, accuracy, envelope_runs.GAP_SOURCES, joint)[0]
 
     def points(branches, source):
         return {(p, x, y) for b in branches if b.source == source for p, (x, y) in zip(b.phi.tolist(), b.point.tolist())}
 
-    for source in pipeline.GAP_SOURCES:
+    for source in envelope_runs.GAP_SOURCES:
         assert points(parts, source) <= points(whole, source), source
     assert sum(b.phi.size for b in parts) < 0.7 * sum(b.phi.size for b in whole)

@@ -17,21 +17,18 @@ import numpy as np
 from strainwave.design.advice import design_warnings
 from strainwave.design.figures import design_checks, edge_contact_of, key_figures
 from strainwave.meshing.checks import recommended_ranges
-from strainwave.meshing.double_envelope import (ADDENDUM_SOURCES, BOTH_SIDES, DEDENDUM_SOURCES,
-                                                SMOOTH_ADDENDUM_SOURCES, EnvelopeGap, gap_extremes, zone_samples)
+from strainwave.design.envelope_runs import GAP_SOURCES, envelopes, envelopes_of, gap_jobs, gap_window
+from strainwave.meshing.double_envelope import EnvelopeGap, gap_extremes, zone_samples
 from strainwave.meshing.conjugate import (ROOT_ZONE_MODULES, Conjugate, PointSolver, conjugate_contact,
                                           corner_wall_distance)
 from strainwave.meshing.circular_spline import CSWall, assemble_wall, candidates, wall_composition
 from strainwave.meshing.contact import FlankSamples, flank_samples, nearest_clearance, tooth_clearance
 from strainwave.meshing.quarter_wave import Meshing, meshing
-from strainwave.geometry.curves import sample_count
 from strainwave.design.files import Design
 from strainwave.design.tooth_checks import tooth_checks
 from strainwave.meshing.imported_cs import imported_wall
 from strainwave.meshing.modification import BuiltPair, major_axis_clearances, modified_pair
 from strainwave.errors import DesignError
-from strainwave.meshing.envelope import Branch, corner_path, envelope_batch
-from strainwave.meshing.roots import shifted_grid
 from strainwave.geometry.families import ToothShape
 from strainwave.geometry.generation import FSTooth
 from strainwave.drive.kinematics import HarmonicMotion
@@ -112,57 +109,6 @@ def generate_flexspline(design: Design, rack: Rack | None = None, neutral_radius
     return build_tooth(design, neutral_radius, check_undercut, rack).fs
 
 
-def envelopes_of(pairs, accuracy: Accuracy, sources=None,
-                 phi_range: tuple[float, float] | dict = (-math.pi / 2, math.pi / 2)) -> list[list[Branch]]:
-    """:func:`envelopes` of several (FS tooth, motion) ``pairs`` at once, solved together (one list each).
-
-    ``phi_range`` may instead give each FS part its own range ({source: (lo, hi)}, one for every part
-    solved): each part is then solved on those nodes of the grid over all the ranges that fall in its
-    own (and one more either side), so its points are the ones that grid gives (a branch that leaves
-    the range ends at its edge). The sensitivity runs' E_A and E_D are formed in different stretches
-    of the motion (:func:`_gap_window`).
-    """
-    ranges = list(phi_range.values()) if isinstance(phi_range, dict) else [phi_range]
-    lo, hi = min(r[0] for r in ranges), max(r[1] for r in ranges)
-    n_phi = int(round(math.degrees(hi - lo) / accuracy.envelope_phi_step_deg)) + 1
-    phi = shifted_grid(lo, hi, n_phi, accuracy.grid_shift)
-    parts = {}          # (lo, hi): its nodes of phi, one array for every part with that range
-
-    def grid_of(source):
-        a, b = phi_range[source] if isinstance(phi_range, dict) else (lo, hi)
-        if (a, b) not in parts:
-            parts[a, b] = phi[max(0, int(phi.searchsorted(a)) - 1):int(phi.searchsorted(b, "right")) + 1]
-        return parts[a, b]
-
-    jobs, owner = [], []
-    for k, (fs, motion) in enumerate(pairs):
-        for seg in fs.segments:
-            if sources is None or seg.name in sources:
-                jobs.append((seg, motion, sample_count(seg, accuracy.envelope_u_spacing, minimum=8), grid_of(seg.name)))
-                owner.append(k)
-    states = {}         # each motion's state on each grid, filled by envelope_batch: the corner's path shares it
-    out = [[] for _ in pairs]
-    for k, branches in zip(owner, envelope_batch(jobs, u_shift=accuracy.grid_shift, grid_states=states)):
-        out[k] += branches
-    if sources is None or "FS tip corner" in sources:
-        grid = grid_of("FS tip corner")
-        for k, (fs, motion) in enumerate(pairs):
-            last = fs.flank[-1]
-            normals = (last.normal(last.u_end), fs.tip_land.normal(fs.tip_land.u_start))
-            out[k].append(corner_path(fs.corner, normals, motion, grid, state=states.get((id(motion), id(grid)))))
-    return out
-
-
-def envelopes(fs: FSTooth, motion, accuracy: Accuracy, sources=None,
-              phi_range: tuple[float, float] = (-math.pi / 2, math.pi / 2)) -> list[Branch]:
-    """Every envelope branch of the FS outline and the tip corner's path over ``phi_range`` (rad).
-
-    The full range [-90, 90] deg is the FS tooth's passage through one CS space; ``sources`` limits
-    the FS parts (by name, ``"FS tip corner"`` for the corner's path).
-    """
-    return envelopes_of([(fs, motion)], accuracy, sources, phi_range)[0]
-
-
 @dataclass(frozen=True)
 class Evaluation:
     """Everything computed for one design (see module doc)."""
@@ -207,50 +153,6 @@ class Evaluation:
         return c[: phi.size], c[phi.size:]
 
 
-#: The FS parts whose envelopes the double-envelope gap compares (E_A and E_D, see checks).
-GAP_SOURCES = ADDENDUM_SOURCES + DEDENDUM_SOURCES
-
-
-def _gap_window(branches, zone, r_high: float, margin: float = math.radians(5.0)) -> dict:
-    """phi range (rad) of each FS part whose envelope the gap compares ({source: (lo, hi)}): that of its
-    group's points (E_A: FS addendum and tip corner; E_D) on the rays the gap compares (``zone``, the
-    base design's :class:`ZoneSamples` with the tip corner), widened.
-
-    A 0.1 % change of r or w_0 moves these branches by far less than the margin, so the sensitivity
-    runs solve each envelope on its group's window only: E_A and E_D are formed in different stretches
-    of the motion (on the example phi 24-68 and 0-34 deg; one window over both, -4.6-72.8 deg, traced
-    half as many points again). The inner envelope of a ray may lie well below the zone (by the gap
-    itself): the windows reach down to the lowest R either envelope has on the rays.
-    """
-    whole = (-math.pi / 2, math.pi / 2)
-    if zone is None or not zone.theta.size:
-        return dict.fromkeys(GAP_SOURCES, whole)
-    # Points on (or near) the rays the gap compares: the polar-angle range of the comparison, widened.
-    t_lo, t_hi = zone.theta.min(), zone.theta.max()
-    widen = 0.5 * (t_hi - t_lo) + 1e-4
-    r_low = min(zone.radius_a.min(), zone.radius_d.min())
-    out = {}
-    for group in (ADDENDUM_SOURCES, DEDENDUM_SOURCES):
-        phis = [np.empty(0)]
-        for b in branches:
-            if b.source in group:
-                R = np.hypot(b.point[:, 0], b.point[:, 1])
-                th = np.arctan2(b.point[:, 0], b.point[:, 1])
-                near = (R >= r_low - 0.05) & (R <= r_high + 0.05) & (th >= t_lo - widen) & (th <= t_hi + widen)
-                phis.append(b.phi[near])
-        phi = np.concatenate(phis)
-        if phi.size:
-            window = (max(-math.pi / 2, float(phi.min()) - margin), min(math.pi / 2, float(phi.max()) + margin))
-        out.update(dict.fromkeys(group, window if phi.size else whole))
-    return out
-
-
-def _gap_jobs(cands, corner_sides=BOTH_SIDES) -> list:
-    """E_A (smooth FS addendum) against E_D, and E_A extended by the tip corner's path against E_D (its
-    extremes ``corner_sides``): two jobs of :func:`~strainwave.meshing.double_envelope.zone_samples`."""
-    return [(cands, SMOOTH_ADDENDUM_SOURCES, BOTH_SIDES), (cands, ADDENDUM_SOURCES, corner_sides)]
-
-
 def _sensitivity_samples(design, accuracy, phi_range, rack, fs) -> tuple[list, list]:
     """The gap comparisons with r and with w_0 changed by -+0.1 %: (run labels, two zone samples per
     run), the four envelopes solved together. E_D outside the E_A with the tip corner is not reported,
@@ -264,7 +166,7 @@ def _sensitivity_samples(design, accuracy, phi_range, rack, fs) -> tuple[list, l
             tooth = generate_flexspline(design, rack, value, check_undercut=False) if kw == "neutral_radius" else fs
             runs[f"{label}{'+' if sign > 0 else '-'}0.1%"] = (tooth, motion_of(design, **{kw: value}))
     branches = envelopes_of(list(runs.values()), accuracy, sources=GAP_SOURCES, phi_range=phi_range)
-    jobs = [job for br in branches for job in _gap_jobs(candidates(br), corner_sides=(1,))]
+    jobs = [job for br in branches for job in gap_jobs(candidates(br), corner_sides=(1,))]
     return list(runs), zone_samples(jobs, d.cs_tip_radius, d.cs_pitch_radius, accuracy.gap_count)
 
 
@@ -334,11 +236,11 @@ def evaluate(design: Design, accuracy: Accuracy = Accuracy(), sensitivity: bool 
         wall = assemble_wall(cands, d.cs_tip_radius, math.pi / d.circular_spline_teeth, accuracy.wall_theta_count)
         tip_theta = _cs_tip_theta(wall, d, design.wave_generator.deformation_key)
     composition = wall_composition(wall, tip_theta)
-    samples = zone_samples(_gap_jobs([] if imported else cands), d.cs_tip_radius, d.cs_pitch_radius,
+    samples = zone_samples(gap_jobs([] if imported else cands), d.cs_tip_radius, d.cs_pitch_radius,
                            accuracy.gap_count)
     labels = []
     if sensitivity and not imported:
-        window = _gap_window(branches, samples[1], d.cs_pitch_radius)
+        window = gap_window(branches, samples[1], d.cs_pitch_radius)
         # Half the grids: the gap figures stay within about 1 nm of the 4x-refined run, far inside the
         # 0.3-0.5 um a 0.1 % change of r or w_0 moves them by on the example.
         labels, more = _sensitivity_samples(design, accuracy.refined(0.5), window, rack, fs)
