@@ -101,21 +101,26 @@ def test_a_contact_the_offset_brings_forward_closes_the_flank_with_its_own_lever
     grad = np.zeros((1, 3, 2, 2))
     grad[0, 0, 1] = -0.2
     grad[0, 1, 1] = -1.0
-    contacts = Contacts(np.array([[0.0, 1e-5, np.nan]]), np.array([[40.0, 44.0, np.nan]]), grad)
+
+    def unbounded(delta, lever):
+        # Contacts whose regime has no bound (no FS tip corner near the CS tip circle).
+        return Contacts(delta, lever, grad, np.full(delta.shape, np.inf), np.zeros(delta.shape + (2,)))
+
+    contacts = unbounded(np.array([[0.0, 1e-5, np.nan]]), np.array([[40.0, 44.0, np.nan]]))
     d = np.array([[0.0, 1e-3]])
     delta, lever = offset_closings(contacts, np.zeros(1), d, False)
     assert delta[0] == pytest.approx(1e-5 - 1e-3 / 44, rel=1e-12) and lever[0] == 44.0
     # Without the offset the first contact closes first.
     delta, lever = offset_closings(contacts, np.zeros(1), np.zeros((1, 2)), False)
     assert delta[0] == 0.0 and lever[0] == 40.0
-    mirrored = Contacts(-contacts.delta, contacts.lever, grad)
+    mirrored = unbounded(-contacts.delta, contacts.lever)
     delta, lever = offset_closings(mirrored, np.zeros(1), d, True)
     assert delta[0] == pytest.approx(-(1e-5 - 1e-3 / 44), rel=1e-12) and lever[0] == 44.0
     # The offset turned with the tooth (turn = pi / 2): d along y of this tooth is -x of the table's,
     # where the gradients are 0: both contacts stay where they close without it.
     delta, lever = offset_closings(contacts, np.full(1, math.pi / 2), d, False)
     assert delta[0] == pytest.approx(0.0, abs=1e-15) and lever[0] == 40.0
-    none = Contacts(np.full((1, 3), np.nan), np.full((1, 3), np.nan), grad)
+    none = unbounded(np.full((1, 3), np.nan), np.full((1, 3), np.nan))
     assert np.isnan(offset_closings(none, np.zeros(1), d, False)[0][0])
 
 

@@ -64,15 +64,13 @@ class Contacts:
     delta: np.ndarray       #: (n, k) closing angle of each contact alone (rad; the left flank's <= 0)
     lever: np.ndarray       #: (n, k) mm/rad, at its closing
     gradient: np.ndarray    #: (n, k, 2, 2) d(clearance)/d(offset), per axis and side (levers.contact_rates)
-    margin: np.ndarray | None = None            #: (n, k) mm: how far the contact lies within its
-                                                #: regime (levers.contact_rates' reach; inf: unbounded)
-    margin_gradient: np.ndarray | None = None   #: (n, k, 2) its offset gradient
+    margin: np.ndarray      #: (n, k) mm: how far the contact lies within its regime (levers.contact_rates'
+                            #: reach; inf: unbounded)
+    margin_gradient: np.ndarray     #: (n, k, 2) its offset gradient
 
     def __getitem__(self, index) -> Contacts:
-        def part(a):
-            return None if a is None else a[index]
-        return Contacts(part(self.delta), part(self.lever), part(self.gradient), part(self.margin),
-                        part(self.margin_gradient))
+        return Contacts(self.delta[index], self.lever[index], self.gradient[index], self.margin[index],
+                        self.margin_gradient[index])
 
 
 def offset_size(errors) -> float:
@@ -162,9 +160,8 @@ def offset_closings(contacts: Contacts, turn, d, mirror: bool):
     shift = (gx * dx + gy * dy) / contacts.lever
     # The left flank's gradient is taken with the offset applied before the mirror image.
     each = contacts.delta - shift if mirror else contacts.delta + shift
-    if contacts.margin is not None:
-        m = contacts.margin_gradient
-        each = np.where(contacts.margin + m[..., 0] * dx + m[..., 1] * dy >= 0, each, np.nan)
+    m = contacts.margin_gradient
+    each = np.where(contacts.margin + m[..., 0] * dx + m[..., 1] * dy >= 0, each, np.nan)
     # The first to close; a flank none of whose contacts closes stays open (NaN).
     key = np.where(np.isfinite(each), -each if mirror else each, np.inf)
     first = np.argmin(key, axis=-1)[..., None]
