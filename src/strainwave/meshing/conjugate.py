@@ -306,13 +306,18 @@ def corner_wall_distance(cands, wall, r_low: float, r_high: float) -> tuple[floa
                 inside = (r >= r_low) & (r <= r_high)
                 return np.where(inside, wall.curve(x) - r, np.inf)
 
+            def minus_gap(x, h=h):
+                # -gap at one point (the golden-section search's, on floats): the same arithmetic.
+                r = h(x)
+                return -(wall.curve(x) - r) if r_low <= r <= r_high else -math.inf
+
             g = gap(t)
             if not np.any(np.isfinite(g)):
                 continue
             k = int(np.argmin(g))
-            x, v = maximise_bracketed(lambda z: -gap(z), np.array([t[max(k - 1, 0)]]),
-                                      np.array([t[min(k + 1, t.size - 1)]]), xtol=1e-13)
-            d, at = (-float(v[0]), float(x[0])) if -v[0] < g[k] else (float(g[k]), float(t[k]))
+            x, v = maximise_bracketed(minus_gap, float(t[max(k - 1, 0)]), float(t[min(k + 1, t.size - 1)]),
+                                      xtol=1e-13)
+            d, at = (-v, x) if -v < g[k] else (float(g[k]), float(t[k]))
             if d < best:
                 best, best_r = max(d, 0.0), float(h(at))
     return best, best_r

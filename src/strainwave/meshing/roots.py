@@ -168,6 +168,10 @@ def maximise_zoom(func, lo, hi, points: int = 17, rounds: int = 3,
     return best_x, best_f
 
 
+def _pick(condition, x, y):
+    return x if condition else y
+
+
 def maximise_bracketed(func, lo, hi, xtol: float = 1e-12, iterations: int | None = None):
     """Golden-section search for the largest ``func`` on every bracket [lo, hi] at once: (x, f(x)).
 
@@ -175,29 +179,42 @@ def maximise_bracketed(func, lo, hi, xtol: float = 1e-12, iterations: int | None
     Converges when each bracket is no wider than ``xtol * (1 + |x|)``; the budget is fixed by the
     golden ratio, so it cannot fail to converge. The best of the bracket ends and the last interior
     points is returned, so a maximum at an end is found too.
+
+    Scalar ``lo`` and ``hi`` give one search on Python floats (``func`` then takes and returns a
+    scalar) and return floats: the same iterates as a one-element array's, without NumPy's cost per
+    call on each of the few dozen steps.
     """
-    a = np.array(lo, dtype=float, copy=True)
-    b = np.array(hi, dtype=float, copy=True)
+    scalar = np.ndim(lo) == 0 and np.ndim(hi) == 0
+    where, every = (_pick, bool) if scalar else (np.where, np.all)
+    value = float if scalar else (lambda v: np.asarray(v, dtype=float))
+    if scalar:
+        a, b = float(lo), float(hi)
+    else:
+        a, b = np.array(lo, dtype=float, copy=True), np.array(hi, dtype=float, copy=True)
     if iterations is None:
-        w = float(np.max(np.abs(b - a))) if a.size else 0.0
+        w = float(np.max(abs(b - a))) if np.size(a) else 0.0
         iterations = max(1, int(math.ceil(math.log(max(w, xtol) / xtol) / -math.log(_GOLDEN)))) + 2
     x1 = b - _GOLDEN * (b - a)
     x2 = a + _GOLDEN * (b - a)
-    f1, f2 = np.asarray(func(x1), dtype=float), np.asarray(func(x2), dtype=float)
+    f1, f2 = value(func(x1)), value(func(x2))
     for _ in range(iterations):
-        if np.all(np.abs(b - a) <= xtol * (1.0 + np.abs(a))):
+        if every(abs(b - a) <= xtol * (1.0 + abs(a))):
             break
         left = f1 >= f2                     # the maximum lies in [a, x2]: x1 becomes the new x2
-        a = np.where(left, a, x1)
-        b = np.where(left, x2, b)
-        x_new = np.where(left, b - _GOLDEN * (b - a), a + _GOLDEN * (b - a))
-        f_new = np.asarray(func(x_new), dtype=float)
-        x1, x2, f1, f2 = (np.where(left, x_new, x2), np.where(left, x1, x_new),
-                          np.where(left, f_new, f2), np.where(left, f1, f_new))
+        a = where(left, a, x1)
+        b = where(left, x2, b)
+        x_new = where(left, b - _GOLDEN * (b - a), a + _GOLDEN * (b - a))
+        f_new = value(func(x_new))
+        x1, x2, f1, f2 = (where(left, x_new, x2), where(left, x1, x_new),
+                          where(left, f_new, f2), where(left, f1, f_new))
+    if scalar:
+        # The first of the largest, a NaN counted as -inf (as np.argmax below).
+        xs = (float(lo), float(hi), x1, x2)
+        fs = (value(func(xs[0])), value(func(xs[1])), f1, f2)
+        k = max(range(4), key=lambda i: -math.inf if math.isnan(fs[i]) else fs[i])
+        return xs[k], fs[k]
     xs = np.stack([np.asarray(lo, float), np.asarray(hi, float), x1, x2])
     fs = np.stack([np.asarray(func(xs[0]), float), np.asarray(func(xs[1]), float), f1, f2])
     k = np.argmax(np.where(np.isnan(fs), -np.inf, fs), axis=0)
-    cols = np.arange(xs.shape[1]) if xs.ndim > 1 else None
-    if cols is None:
-        return float(xs[k]), float(fs[k])
+    cols = np.arange(xs.shape[1])
     return xs[k, cols], fs[k, cols]
