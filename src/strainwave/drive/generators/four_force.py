@@ -64,8 +64,17 @@ class FourForceRing(SmallDisplacementGenerator):
         A = sb + (math.pi / 2 - b) * cb
         return sb, cb, A, cb + b * sb, self.max_radial_deformation / (A - 4 / math.pi)
 
+    @cached_property
+    def _signs(self):
+        """The factors of (w, v, dw, d2w) of Eq. 2-3 beyond the brackets: k, -k, k, k."""
+        k = self._factors[4]
+        return np.array([k, -k, k, k])
+
     def deformation(self, phi) -> Deformation:
         phi = np.asarray(phi, dtype=float)
+        scalar = not phi.ndim
+        if scalar:
+            phi = phi.reshape(1)         # the rows of the terms below are then arrays
         b = self.beta
         sb, cb, A, B, k = self._factors
         # Fold phi into [0, pi/2] by the ring's symmetries and remember the signs (x is never -0.0:
@@ -75,26 +84,39 @@ class FourForceRing(SmallDisplacementGenerator):
         x = np.abs(x)
         s, c = np.sin(x), np.cos(x)
         first = x <= b
+        # The brackets of w, v, dw and d2w as the rows of one array, so that the choice of range, the
+        # factor k and the signs are one operation each on all four (the solvers call this with small
+        # arrays many times: each NumPy call costs more than its arithmetic).
 
-        def near():            # 0 <= phi <= beta
+        def near(out):         # 0 <= phi <= beta
             As, Ac, xc = A * s, A * c, x * c
-            return (Ac + x * sb * s - 4 / math.pi, As + sb * (s - xc) - 4 / math.pi * x,
-                    sb * (s + xc) - As, sb * (2 * c - x * s) - Ac)
+            np.subtract(Ac + x * sb * s, 4 / math.pi, out=out[0])
+            np.subtract(As + sb * (s - xc), 4 / math.pi * x, out=out[1])
+            np.subtract(sb * (s + xc), As, out=out[2])
+            np.subtract(sb * (2 * c - x * s), Ac, out=out[3])
+            return out
 
-        def far():             # beta <= phi <= pi/2
+        def far(out):          # beta <= phi <= pi/2
             qcb = (math.pi / 2 - x) * cb
             Bs, Bc, cbc, qs, qc = B * s, B * c, cb * c, qcb * s, qcb * c
-            return (Bs + qc - 4 / math.pi, qs - Bc - cbc - 4 / math.pi * x + 2.0,
-                    Bc - cbc - qs, 2 * cb * s - Bs - qc)
+            np.subtract(Bs + qc, 4 / math.pi, out=out[0])
+            np.add(qs - Bc - cbc - 4 / math.pi * x, 2.0, out=out[1])
+            np.subtract(Bc - cbc, qs, out=out[2])
+            np.subtract(2 * cb * s - Bs, qc, out=out[3])
+            return out
 
         # Only the range that holds every phi is evaluated when one does (the root solves' small calls).
-        if first.all():
-            w, v, dw, d2w = near()
-        elif not first.any():
-            w, v, dw, d2w = far()
+        near_count = np.count_nonzero(first)
+        terms = np.empty((4,) + x.shape)
+        if near_count == x.size:
+            near(terms)
+        elif not near_count:
+            far(terms)
         else:
-            w, v, dw, d2w = (np.where(first, n, f) for n, f in zip(near(), far()))
-        return Deformation(k * w, -k * v * s_odd, k * dw * s_odd, k * d2w)
+            np.copyto(far(terms), near(np.empty_like(terms)), where=first)
+        terms *= self._signs.reshape((4,) + (1,) * x.ndim)
+        terms[1:3] *= s_odd
+        return Deformation(*(t[0] for t in terms)) if scalar else Deformation(*terms)
 
 
 def loaded_ring_coefficients(beta: float, w0: float, terms: int) -> dict:
