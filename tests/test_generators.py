@@ -176,3 +176,25 @@ def test_four_force_ring_matches_the_references_table(beta_deg, minor, curvature
     assert g["max_curvature_change_r2_per_w0"] == pytest.approx(curvature, abs=1e-4)
     folded = g["max_curvature_change_phi_deg"] % 180        # the ring's symmetry: phi, 180 - phi, ...
     assert min(folded, 180 - folded) == pytest.approx(where_deg, abs=1e-3)
+
+
+def test_joint_state_equals_each_motions_own_state():
+    # The sensitivity runs' motions (r and w_0 changed) are evaluated jointly in the envelope solve:
+    # every point must get exactly its own motion's state, in either range of the ring and on the fold.
+    from strainwave.drive.kinematics import joint_state
+    beta = math.radians(25)
+    motions = [HarmonicMotion(FourForceRing(w0, beta, r), r, 200, 202) for r, w0 in
+               ((40.0, 0.5), (40.04, 0.5), (40.0, 0.5005), (39.96, 0.4995))]
+    rng = np.random.default_rng(5)
+    phi = np.concatenate([rng.uniform(-math.pi, math.pi, 200), [0.0, beta, -beta, math.pi / 2]])
+    member = rng.integers(0, len(motions), phi.size)
+    state = joint_state(motions, phi, member)
+    for m, motion in enumerate(motions):
+        own = motion.state(phi[member == m])
+        for field in ("turn", "turn_rate", "origin", "origin_rate"):
+            np.testing.assert_array_equal(getattr(state, field)[member == m], getattr(own, field))
+    # Rings of different beta, or another reading, share no evaluation.
+    other = HarmonicMotion(FourForceRing(0.5, math.radians(30), 40.0), 40.0, 200, 202)
+    assert joint_state(motions + [other], phi, member) is None
+    exact = HarmonicMotion(FourForceRing(0.5, beta, 40.0), 40.0, 200, 202, kinematics="exact")
+    assert joint_state(motions + [exact], phi, member) is None

@@ -128,8 +128,10 @@ class HarmonicMotion:
         phi = np.asarray(phi, dtype=float)
         if self.kinematics == "exact":
             return self._exact_state(phi)
-        r = self.neutral_radius
-        d = self.wave_generator.deformation(phi)
+        return self._paper_state(phi, self.wave_generator.deformation(phi), self.neutral_radius)
+
+    def _paper_state(self, phi, d: Deformation, r) -> MotionState:
+        """Eq. 4 at phi from the deformation there, r the neutral radius (a float, or one for each phi)."""
         ratio = self.flexspline_teeth / self.circular_spline_teeth
         gamma = phi * (1.0 - ratio) + d.v / r
         dgamma = (1.0 - ratio) - d.w / r          # dv/dphi = -w (inextensible)
@@ -158,6 +160,27 @@ class HarmonicMotion:
         state = self.state(np.asarray(phi, dtype=float))
         o = state.origin
         return np.hypot(o[..., 0], o[..., 1]), np.arctan2(o[..., 0], o[..., 1])
+
+
+def joint_state(motions, phi, member) -> MotionState | None:
+    """The state of ``motions[member[i]]`` at each ``phi[i]`` (1-D arrays) in one evaluation, the values
+    each motion's own :meth:`~HarmonicMotion.state` gives; None where the motions cannot share one.
+
+    They can when they are harmonic motions in the paper's reading that differ only in r and in their
+    wave generators' parameters, and the generators evaluate jointly
+    (:meth:`~strainwave.drive.generators.base.WaveGenerator.joint_deformation`): the sensitivity runs'
+    motions, whose envelopes are solved together, then cost one evaluation per solver step, not four.
+    """
+    first = motions[0]
+    if not all(type(m) is HarmonicMotion for m in motions):
+        return None
+    kind = (first.flexspline_teeth, first.circular_spline_teeth, first.exact_normal, "paper")
+    if not all((m.flexspline_teeth, m.circular_spline_teeth, m.exact_normal, m.kinematics) == kind for m in motions):
+        return None
+    d = type(first.wave_generator).joint_deformation([m.wave_generator for m in motions], phi, member)
+    if d is None:
+        return None
+    return first._paper_state(phi, d, np.array([m.neutral_radius for m in motions]).take(member))
 
 
 @dataclass(frozen=True)

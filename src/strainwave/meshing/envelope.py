@@ -40,7 +40,7 @@ from dataclasses import dataclass
 import numpy as np
 import contourpy
 
-from strainwave.drive.kinematics import MotionState, to_cs, vectors_to_cs
+from strainwave.drive.kinematics import MotionState, joint_state, to_cs, vectors_to_cs
 from strainwave.errors import ConvergenceError
 from strainwave.geometry.segment_set import SegmentSet
 from strainwave.meshing.roots import shifted_grid, solve_bracketed
@@ -172,7 +172,8 @@ def envelope_batch(jobs, phi_grid=None, u_shift: float = 0.0, grid_states=None) 
 
     Each job is traced on its own grid, then the vertices of every job are moved onto f = 0 by one
     bracketed solve in all (in phi at fixed u and in u at fixed phi) instead of two per job, and
-    each distinct motion (by identity) is evaluated once per solver step and once on each grid. Every
+    each distinct motion (by identity) is evaluated once per solver step (all of them in one
+    evaluation where they allow it, :func:`~strainwave.drive.kinematics.joint_state`) and once on each grid. Every
     vertex gets the same arithmetic as when it is solved alone, so the branches equal :func:`envelope`'s.
     ``grid_states`` ({(id(motion), id(grid)): state}) may give the motions' states on the grids
     already evaluated; the ones evaluated here are added to it.
@@ -258,8 +259,9 @@ def envelope_batch(jobs, phi_grid=None, u_shift: float = 0.0, grid_states=None) 
     s_idx, kj, aj, bj, *u_brackets = joined(u_rows)
 
     def f_phi(z, k):
-        if len(motions) == 1:
-            kk, aa, bb = _condition_terms(motions[0].state(z))
+        state = motions[0].state(z) if len(motions) == 1 else joint_state(motions, z, m_idx[k])
+        if state is not None:
+            kk, aa, bb = _condition_terms(state)
         else:
             kk, aa, bb = _grouped(z, m_idx, k, lambda m, zz: np.stack(_condition_terms(motions[m].state(zz))))
         return ci[k] * kk + xi[k] * aa + yi[k] * bb

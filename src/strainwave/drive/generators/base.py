@@ -66,6 +66,13 @@ class WaveGenerator:
     def deformation(self, phi) -> Deformation:
         raise NotImplementedError
 
+    @staticmethod
+    def joint_deformation(generators, phi, member) -> Deformation | None:
+        """The deformation of ``generators[member[i]]`` at each ``phi[i]`` (1-D arrays) in one evaluation,
+        the values each one's own :meth:`deformation` gives, or None where they cannot share one (the
+        default: a generator type that can says so by overriding this)."""
+        return None
+
     def curve(self, t):
         raise NotImplementedError
 

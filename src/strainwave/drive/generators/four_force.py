@@ -71,6 +71,19 @@ class FourForceRing(SmallDisplacementGenerator):
         return np.array([k, -k, k, k])
 
     def deformation(self, phi) -> Deformation:
+        return self._deformation(phi, self._signs)
+
+    @staticmethod
+    def joint_deformation(generators, phi, member) -> Deformation | None:
+        """Rings of one beta share the brackets of Eq. 2-3; only the factor k (w_0) differs, per point."""
+        first = generators[0]
+        if not all(type(g) is FourForceRing and g.beta == first.beta for g in generators):
+            return None
+        return first._deformation(phi, np.stack([g._signs for g in generators], axis=1).take(member, axis=1))
+
+    def _deformation(self, phi, factors) -> Deformation:
+        """w, v, dw, d2w at phi: the brackets of Eq. 2-3 (beta's) times ``factors`` (:attr:`_signs`, or those
+        of each phi: (4, phi.size)) and the signs of the fold."""
         phi = np.asarray(phi, dtype=float)
         scalar = not phi.ndim
         if scalar:
@@ -114,7 +127,7 @@ class FourForceRing(SmallDisplacementGenerator):
             far(terms)
         else:
             np.copyto(far(terms), near(np.empty_like(terms)), where=first)
-        terms *= self._signs.reshape((4,) + (1,) * x.ndim)
+        terms *= factors if factors.ndim > 1 else factors.reshape((4,) + (1,) * x.ndim)
         terms[1:3] *= s_odd
         return Deformation(*(t[0] for t in terms)) if scalar else Deformation(*terms)
 
