@@ -89,6 +89,14 @@ class MotionState:
         """(cos Phi, sin Phi), computed once for every frame change made with this state."""
         return np.cos(self.turn), np.sin(self.turn)
 
+    def part(self, index) -> "MotionState":
+        """The states at ``index`` (a slice: views) of a 1-D phi array, the rotation too where computed."""
+        out = MotionState(self.turn[index], self.turn_rate[index], self.origin[index], self.origin_rate[index])
+        if "rotation" in self.__dict__:
+            c, s = self.rotation
+            out.__dict__["rotation"] = (c[index], s[index])
+        return out
+
     def per_point(self) -> "MotionState":
         """The states of a 1-D phi array with an axis added, to map (phi, point) grids at once."""
         out = MotionState(self.turn[:, None], self.turn_rate[:, None], self.origin[:, None, :],

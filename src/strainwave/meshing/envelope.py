@@ -166,6 +166,35 @@ def _grouped(values, groups: np.ndarray, keys: np.ndarray, evaluate):
     return out
 
 
+def _grid_terms(jobs, motions, motion_of, grids, grid_of, grid_states) -> dict:
+    """Each (motion, grid) pair's condition terms on its grid, once: {(motion, grid) index: terms}. The
+    states not in ``grid_states`` are added to it, evaluated in one call where the motions allow
+    (:func:`~strainwave.drive.kinematics.joint_state`: the sensitivity runs', two grids each)."""
+    todo = {}           # the pairs whose states are not given: {(motion, grid) index: their key}
+    for job, (_seg, mot, _n, given) in enumerate(jobs):
+        if (id(mot), id(given)) not in grid_states:
+            todo.setdefault((motion_of[job], grid_of[job]), (id(mot), id(given)))
+    terms = {}
+    if len(todo) > 1:
+        joint = joint_state(motions, np.concatenate([grids[g] for _m, g in todo]),
+                            np.concatenate([np.full(grids[g].size, m) for m, g in todo]))
+        if joint is not None:
+            joint_terms = _condition_terms(joint)
+            at = 0
+            for (m, g), key in todo.items():
+                part = slice(at, at + grids[g].size)
+                at = part.stop
+                grid_states[key] = joint.part(part)
+                terms[m, g] = tuple(t[part] for t in joint_terms)
+    for job, (_seg, mot, _n, given) in enumerate(jobs):
+        pair = (motion_of[job], grid_of[job])
+        if pair not in terms:
+            if (id(mot), id(given)) not in grid_states:
+                grid_states[id(mot), id(given)] = mot.state(grids[grid_of[job]])
+            terms[pair] = _condition_terms(grid_states[id(mot), id(given)])
+    return terms
+
+
 def envelope_batch(jobs, phi_grid=None, u_shift: float = 0.0, grid_states=None) -> list[list[Branch]]:
     """:func:`envelope` of several (segment, motion, u_count) ``jobs`` over one ``phi_grid`` at once, or
     of (segment, motion, u_count, phi_grid) jobs each over its own grid.
@@ -198,14 +227,7 @@ def envelope_batch(jobs, phi_grid=None, u_shift: float = 0.0, grid_states=None) 
     grids, grid_of = distinct([job[3] for job in jobs])
     grids = [np.asarray(g, dtype=float) for g in grids]
     grid_states = {} if grid_states is None else grid_states
-    # Each (motion, grid) pair's condition terms on its grid, once.
-    grid_terms = {}
-    for job, (_seg, mot, _n, given) in enumerate(jobs):
-        key = (motion_of[job], grid_of[job])
-        if key not in grid_terms:
-            if (id(mot), id(given)) not in grid_states:
-                grid_states[id(mot), id(given)] = mot.state(grids[grid_of[job]])
-            grid_terms[key] = _condition_terms(grid_states[id(mot), id(given)])
+    grid_terms = _grid_terms(jobs, motions, motion_of, grids, grid_of, grid_states)
     profiles = SegmentSet(segments)
     # Every job's u rows, and the profile terms on all of them at once.
     rows = [shifted_grid(segment.u_start, segment.u_end, u_count, u_shift) for segment, _mot, u_count, _g in jobs]
@@ -302,15 +324,11 @@ def envelope_batch(jobs, phi_grid=None, u_shift: float = 0.0, grid_states=None) 
         u_out[~on_row], phi_out[~on_row] = u_roots[u_at:u_at + n_off], phi_off
         p_at, u_at = p_at + n_on, u_at + n_off
         solved.append((u_out, phi_out, sizes))
-    # One state, profile and frame evaluation per motion for all its jobs' points.
     out = [[] for _ in jobs]
-    for m in range(len(motions)):
-        mine = [job for job, s in enumerate(solved) if s is not None and motion_of[job] == m]
-        if not mine:
-            continue
+
+    def place(mine, phi_all, state):
+        """The branches of the jobs ``mine``: one profile and frame evaluation for all their points."""
         u_all = np.concatenate([solved[job][0] for job in mine])
-        phi_all = np.concatenate([solved[job][1] for job in mine])
-        state = motions[m].state(phi_all)
         p_out, n_out = profiles.point_normal(u_all, np.concatenate([np.full(solved[job][0].size, segment_of[job])
                                                                      for job in mine]))
         point = to_cs(p_out, state)
@@ -323,6 +341,21 @@ def envelope_batch(jobs, phi_grid=None, u_shift: float = 0.0, grid_states=None) 
                 sl = slice(start, start + size)
                 start += size
                 out[job].append(Branch(jobs[job][0].name, u_all[sl], phi_all[sl], point[sl], tangent[sl], normal[sl]))
+
+    # One state evaluation for every job's points where the motions share one, else one per motion.
+    done = [job for job, s in enumerate(solved) if s is not None]
+    if len(motions) > 1 and done:
+        phi_all = np.concatenate([solved[job][1] for job in done])
+        joint = joint_state(motions, phi_all, np.concatenate([np.full(solved[job][1].size, motion_of[job])
+                                                              for job in done]))
+        if joint is not None:
+            place(done, phi_all, joint)
+            return out
+    for m in range(len(motions)):
+        mine = [job for job in done if motion_of[job] == m]
+        if mine:
+            phi_all = np.concatenate([solved[job][1] for job in mine])
+            place(mine, phi_all, motions[m].state(phi_all))
     return out
 
 
