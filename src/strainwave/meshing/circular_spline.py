@@ -218,11 +218,9 @@ def assemble_wall(cands: list[Candidate], tip_radius: float, theta_limit: float 
     pieces = []
     jump = 0.0
     start = 0.0
-    for j in range(len(grid) - 1):
-        a, b = winner[j], winner[j + 1]
-        if a == b:
-            continue
-        ca, cb = cands[a], cands[b]
+    # Only the grid steps where the winner changes (a handful of the thousand) need a look.
+    for j in np.flatnonzero(winner[1:] != winner[:-1]).tolist():
+        ca, cb = cands[winner[j]], cands[winner[j + 1]]
         lo, hi = grid[j], grid[j + 1]
         lo2, hi2 = max(lo, ca.theta_min, cb.theta_min), min(hi, ca.theta_max, cb.theta_max)
         cross = None
