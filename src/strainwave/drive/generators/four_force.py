@@ -89,7 +89,7 @@ class FourForceRing(SmallDisplacementGenerator):
         if scalar:
             phi = phi.reshape(1)         # the rows of the terms below are then arrays
         b = self.beta
-        sb, cb, A, B, k = self._factors
+        sb, cb, A, B, _k = self._factors
         # Fold phi into [0, pi/2] by the ring's symmetries and remember the signs (x is never -0.0:
         # it is a difference of unequal numbers or +0.0, so its sign is that of x < 0).
         x = np.mod(phi + math.pi / 2, math.pi) - math.pi / 2     # even/odd about 0 with period pi
