@@ -4,7 +4,11 @@ The cubic on each knot interval is the standard Hermite form through the end val
 slopes dy_k, dy_k+1 (de Boor, *A Practical Guide to Splines*, ch. IV; the same interpolant as SciPy's
 ``CubicHermiteSpline``). Here with less overhead per call, because the CS wall and the conjugate-contact
 candidates are evaluated piece by piece many times per design; a test checks the set against its
-members bit for bit.
+members bit for bit. Each interval's left knot and coefficients are one column of a (5, intervals)
+table, so an evaluation gathers all five for every point with one take along the columns instead of
+five (a take's fixed cost is about that of gathering a hundred points, and most calls have a few
+hundred), and each gathered row is contiguous for the arithmetic (gathering (intervals, 4) rows
+instead costs fewer instructions in the take but as many more in arithmetic on strided columns).
 """
 
 from __future__ import annotations
@@ -21,7 +25,7 @@ class Hermite:
     the end cubics.
     """
 
-    __slots__ = ("_x", "_c", "_inner", "_rows", "_lists")
+    __slots__ = ("_x", "_c", "_inner", "_table", "_lists")
 
     def __init__(self, x, y, dy):
         x = np.asarray(x, dtype=float)
@@ -38,12 +42,12 @@ class Hermite:
 
     def _reset(self, name, value):
         object.__setattr__(self, name, value)
-        self._inner = self._rows = self._lists = None
+        self._inner = self._table = self._lists = None
 
     def _prepare(self):
         # Interior knots: searchsorted on them gives the interval index already clipped to [0, n - 2].
         self._inner = np.ascontiguousarray(self._x[1:-1])
-        self._rows = tuple(np.ascontiguousarray(r) for r in self._c)
+        self._table = _table(self._x[:-1], self._c)
 
     @classmethod
     def joined(cls, parts) -> "Hermite":
@@ -70,9 +74,9 @@ class Hermite:
     def _scalar(self, t: float, derivative: int):
         # The same arithmetic as the array path, on Python floats: a scalar call costs a bisection.
         if self._lists is None:
-            if self._rows is None:
+            if self._table is None:
                 self._prepare()
-            self._lists = (self._inner.tolist(), self.x.tolist(), *(r.tolist() for r in self._rows))
+            self._lists = (self._inner.tolist(), self._x.tolist(), *self._c.tolist())
         inner, x, c0, c1, c2, c3 = self._lists
         k = bisect_right(inner, t)
         dt = t - x[k]
@@ -85,51 +89,52 @@ class Hermite:
     def __call__(self, t, derivative: int = 0):
         if isinstance(t, float) and t == t:
             return self._scalar(t, derivative)
-        # Inlined (not _locate): the pipeline calls this a few thousand times an evaluation.
         t = np.asarray(t, dtype=float)
-        if self._rows is None:
-            self._prepare()
-        k = self._inner.searchsorted(t, side="right")
-        return _cubic(self._rows, k, t - self.x.take(k), derivative)
+        return _cubic(self._gather(t), t, derivative)
 
-    def _locate(self, p) -> tuple[np.ndarray, np.ndarray]:
-        """Each p's piece and its offset into it (one search)."""
-        p = np.asarray(p, dtype=float)
-        if self._rows is None:
+    def _gather(self, t: np.ndarray) -> np.ndarray:
+        """(5, ...) left knot and c0..c3 of each t's piece: one search, one take."""
+        if self._table is None:
             self._prepare()
-        k = self._inner.searchsorted(p, side="right")
-        return k, p - self.x.take(k)
+        return self._table.take(self._inner.searchsorted(t, side="right"), axis=1)
 
     def taylor(self, p) -> np.ndarray:
         """(4, n) coefficients of the cubic about each p: y, y', y''/2 there and the piece's c3 (the
         piece starting at or after p), one search for all four (the values of ``h(p)``, ``h(p, 1)``...)."""
-        k, dt = self._locate(p)
-        return _taylor(self._rows, k, dt)
+        p = np.asarray(p, dtype=float)
+        return _taylor(self._gather(p), p)
 
     def value_slope(self, p) -> tuple[np.ndarray, np.ndarray]:
         """(y, y') at each p, one search for both: :meth:`taylor`'s first two rows, bit for bit."""
-        k, dt = self._locate(p)
-        return _value_slope(self._rows, k, dt)
+        p = np.asarray(p, dtype=float)
+        x0, c0, c1, c2, c3 = self._gather(p)
+        dt = p - x0
+        # Rows 0 and 1 of _taylor (the same arithmetic), without the other two.
+        return c0 + dt * (c1 + dt * (c2 + dt * c3)), c1 + dt * (2 * c2 + 3 * dt * c3)
 
 
-def _value_slope(rows, k, dt) -> tuple[np.ndarray, np.ndarray]:
-    """Rows 0 and 1 of :func:`_taylor` (the same arithmetic), without the other two."""
-    c0, c1, c2, c3 = (r.take(k) for r in rows)
-    return c0 + dt * (c1 + dt * (c2 + dt * c3)), c1 + dt * (2 * c2 + 3 * dt * c3)
+def _table(left, c) -> np.ndarray:
+    """(5, intervals): each interval's left knot over its coefficients c0..c3, a column per interval."""
+    table = np.empty((5, left.size))
+    table[0] = left
+    table[1:] = c
+    return table
 
 
-def _cubic(rows, k, dt, derivative: int) -> np.ndarray:
-    """The cubics of intervals ``k`` (coefficient rows c0..c3) at offsets ``dt``, or their derivative."""
-    c0, c1, c2, c3 = rows
+def _cubic(piece, t, derivative: int) -> np.ndarray:
+    """The cubics of the gathered ``piece`` rows (left knot, c0..c3) at ``t``, or their derivative."""
+    x0, c0, c1, c2, c3 = piece
+    dt = t - x0
     if derivative == 0:
-        return c0.take(k) + dt * (c1.take(k) + dt * (c2.take(k) + dt * c3.take(k)))
+        return c0 + dt * (c1 + dt * (c2 + dt * c3))
     if derivative == 1:
-        return c1.take(k) + dt * (2 * c2.take(k) + 3 * dt * c3.take(k))
-    return 2 * c2.take(k) + 6 * dt * c3.take(k)
+        return c1 + dt * (2 * c2 + 3 * dt * c3)
+    return 2 * c2 + 6 * dt * c3
 
 
-def _taylor(rows, k, dt) -> np.ndarray:
-    c0, c1, c2, c3 = (r.take(k) for r in rows)
+def _taylor(piece, t) -> np.ndarray:
+    x0, c0, c1, c2, c3 = piece
+    dt = t - x0
     out = np.empty((4,) + dt.shape)
     out[0] = c0 + dt * (c1 + dt * (c2 + dt * c3))
     out[1] = c1 + dt * (2 * c2 + 3 * dt * c3)
@@ -163,8 +168,9 @@ class HermiteSet:
         interval += np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(np.intp)[:, None]
         self._interval = interval.ravel()
         self._stride = knots.size + 1
-        self._left = np.concatenate([h.x[:-1] for h in members])
-        self._rows = tuple(np.concatenate([h.c[i] for h in members]) for i in range(4))
+        # The members' tables side by side (each row concatenated once: a table per member costs more).
+        self._table = _table(np.concatenate([h.x[:-1] for h in members]),
+                             np.concatenate([h.c for h in members], axis=1))
 
     def __call__(self, t, member, derivative: int = 0):
         t = np.asarray(t, dtype=float)
@@ -176,10 +182,10 @@ class HermiteSet:
 
     def evaluate(self, k, t, derivative: int = 0):
         """The cubics of intervals ``k`` at ``t`` (broadcast: a column of k serves a row of t)."""
-        return _cubic(self._rows, k, t - self._left.take(k), derivative)
+        return _cubic(self._table.take(k, axis=1), t, derivative)
 
     def taylor(self, t, member) -> np.ndarray:
         """:meth:`Hermite.taylor` of each t's member."""
         t = np.asarray(t, dtype=float)
         k = self.interval(t, member)
-        return _taylor(self._rows, k, t - self._left.take(k))
+        return _taylor(self._table.take(k, axis=1), t)
