@@ -49,9 +49,12 @@ def sweep(out: Path, side_a: int, side_e: int, workers: int, batch: int) -> dict
         raise SystemExit(130)
     if done.returncode:
         raise SystemExit(f"strainwave sweep failed (exit {done.returncode}): {done.stdout.strip()}")
-    m = re.search(r"(\d+) designs \((\d+) from an earlier run, (\d+) evaluated now in ([\d.]+) s on (\d+) workers, "
+    m = re.search(r"(\d+) designs \((\d+) from an earlier run, (\d+) evaluated now in ([\d.]+) s on (\d+) workers?, "
                   r"([\d.]+) designs/s\)", done.stdout)
     print(done.stdout.strip())
+    if m is None:
+        raise SystemExit("bench_sweep: the sweep's summary line (designs, seconds, workers, designs/s) is not in its "
+                         "output above: has its wording changed?")
     return {"designs": int(m[1]), "resumed": int(m[2]), "evaluated": int(m[3]), "seconds": float(m[4]),
             "workers": int(m[5]), "designs_per_s": float(m[6]), "wall_s_with_cluster_start": round(wall, 1)}
 
