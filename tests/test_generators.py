@@ -178,23 +178,44 @@ def test_four_force_ring_matches_the_references_table(beta_deg, minor, curvature
     assert min(folded, 180 - folded) == pytest.approx(where_deg, abs=1e-3)
 
 
-def test_joint_state_equals_each_motions_own_state():
+@pytest.mark.parametrize("make", [
+    lambda w0, r: FourForceRing(w0, math.radians(25), r),
+    lambda w0, r: TwoRoller(w0, 0.0, r),
+    lambda w0, r: CosineCam(w0, r),
+    lambda w0, r: FourierDeformation((1.0, 0.12, -0.03), w0, r),
+], ids=["four-force", "two-roller", "cosine", "fourier"])
+def test_joint_state_equals_each_motions_own_state(make):
     # The sensitivity runs' motions (r and w_0 changed) are evaluated jointly in the envelope solve:
-    # every point must get exactly its own motion's state, in either range of the ring and on the fold.
+    # every point must get exactly its own motion's state (for the ring in either range and on the fold).
     from strainwave.drive.kinematics import joint_state
     beta = math.radians(25)
-    motions = [HarmonicMotion(FourForceRing(w0, beta, r), r, 200, 202) for r, w0 in
+    motions = [HarmonicMotion(make(w0, r), r, 200, 202) for r, w0 in
                ((40.0, 0.5), (40.04, 0.5), (40.0, 0.5005), (39.96, 0.4995))]
     rng = np.random.default_rng(5)
     phi = np.concatenate([rng.uniform(-math.pi, math.pi, 200), [0.0, beta, -beta, math.pi / 2]])
     member = rng.integers(0, len(motions), phi.size)
     state = joint_state(motions, phi, member)
+    assert state is not None
     for m, motion in enumerate(motions):
         own = motion.state(phi[member == m])
         for field in ("turn", "turn_rate", "origin", "origin_rate"):
             np.testing.assert_array_equal(getattr(state, field)[member == m], getattr(own, field))
+
+
+def test_motions_of_different_generators_or_readings_share_no_state():
+    from strainwave.drive.kinematics import joint_state
+    beta = math.radians(25)
+    motions = [HarmonicMotion(FourForceRing(w0, beta, r), r, 200, 202) for r, w0 in ((40.0, 0.5), (40.04, 0.5))]
+    phi = np.linspace(-1.0, 1.0, 11)
+    member = np.arange(11) % 2
+    assert joint_state(motions, phi, member) is not None
     # Rings of different beta, or another reading, share no evaluation.
     other = HarmonicMotion(FourForceRing(0.5, math.radians(30), 40.0), 40.0, 200, 202)
     assert joint_state(motions + [other], phi, member) is None
     exact = HarmonicMotion(FourForceRing(0.5, beta, 40.0), 40.0, 200, 202, kinematics="exact")
     assert joint_state(motions + [exact], phi, member) is None
+    # A two-roller beside a ring, a cosine cam beside a ring, Fourier series of other orders.
+    assert joint_state(motions + [HarmonicMotion(TwoRoller(0.5, 0.0, 40.0), 40.0, 200, 202)], phi, member) is None
+    assert joint_state([HarmonicMotion(CosineCam(0.5, 40.0), 40.0, 200, 202)] + motions, phi, member) is None
+    series = [HarmonicMotion(FourierDeformation(c, 0.5, 40.0), 40.0, 200, 202) for c in ((1.0, 0.1), (1.0, 0.0))]
+    assert joint_state(series, phi, member) is None

@@ -37,10 +37,21 @@ class CosineCam(SmallDisplacementGenerator):
         return "cosine cam, w = w0 cos 2φ"
 
     def deformation(self, phi) -> Deformation:
-        phi = np.asarray(phi, dtype=float)
-        w0 = self.max_radial_deformation
-        c2, s2 = np.cos(2 * phi), np.sin(2 * phi)
-        return Deformation(w0 * c2, -0.5 * w0 * s2, -2 * w0 * s2, -4 * w0 * c2)
+        return _cosine(phi, self.max_radial_deformation)
+
+    @staticmethod
+    def joint_deformation(generators, phi, member) -> Deformation | None:
+        """Cosine cams differ only in w_0: one evaluation with w_0 per point."""
+        if not all(type(g) is CosineCam for g in generators):
+            return None
+        return _cosine(phi, np.array([g.max_radial_deformation for g in generators]).take(member))
+
+
+def _cosine(phi, w0) -> Deformation:
+    """w = w_0 cos 2phi, v = -w_0 sin(2phi) / 2 and the derivatives of w (``w0`` a float or one per phi)."""
+    phi = np.asarray(phi, dtype=float)
+    c2, s2 = np.cos(2 * phi), np.sin(2 * phi)
+    return Deformation(w0 * c2, -0.5 * w0 * s2, -2 * w0 * s2, -4 * w0 * c2)
 
 
 @dataclass(frozen=True)

@@ -75,9 +75,10 @@ class FourForceRing(SmallDisplacementGenerator):
 
     @staticmethod
     def joint_deformation(generators, phi, member) -> Deformation | None:
-        """Rings of one beta share the brackets of Eq. 2-3; only the factor k (w_0) differs, per point."""
+        """Rings of one beta (a two-roller's, 0, too) share the brackets of Eq. 2-3; only the factor k
+        (w_0) differs, per point."""
         first = generators[0]
-        if not all(type(g) is FourForceRing and g.beta == first.beta for g in generators):
+        if not all(type(g) is type(first) and g.beta == first.beta for g in generators):
             return None
         return first._deformation(phi, np.stack([g._signs for g in generators], axis=1).take(member, axis=1))
 
