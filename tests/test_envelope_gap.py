@@ -110,16 +110,22 @@ def test_grouped_reach_is_reach_bit_for_bit():
         np.testing.assert_array_equal(sorted_reach(cands, line), reach(cands, line)[0])
 
 
+def _ea_over_ed():
+    """The example's E_A points on 200 rays near the gap's extreme, the E_A / E_D groups and the
+    first-order distances: (radius, theta, groups, first_order), nearest_distance's inputs."""
+    from strainwave.meshing.candidate_reach import CandidateGroups
+    ea = [c for c in CANDS if c.source in SMOOTH_ADDENDUM_SOURCES]
+    ed = [c for c in CANDS if c.source in DEDENDUM_SOURCES]
+    theta = np.linspace(0.0066, 0.0080, 200)
+    radius = reach(ea, theta)[0]
+    return radius, theta, CandidateGroups([ea, ed]), np.abs(radius - reach(ed, theta)[0])
+
+
 def test_nearest_distance_with_enough_is_exact_above_it():
     """The second zoom stage only needs the points that can beat the first stage's best: a point stops
     zooming once its distance is at or below ``enough``; above it the distance must be the full one."""
-    from strainwave.meshing.candidate_reach import CandidateGroups, nearest_distance
-    ea = [c for c in CANDS if c.source in SMOOTH_ADDENDUM_SOURCES]
-    ed = [c for c in CANDS if c.source in DEDENDUM_SOURCES]
-    groups = CandidateGroups([ea, ed])
-    theta = np.linspace(0.0066, 0.0080, 200)
-    radius = reach(ea, theta)[0]
-    first_order = np.abs(radius - reach(ed, theta)[0])
+    from strainwave.meshing.candidate_reach import nearest_distance
+    radius, theta, groups, first_order = _ea_over_ed()
     full = nearest_distance(radius, theta, groups, np.ones(theta.size, int), first_order)
     enough = np.quantile(full, 0.6) + np.zeros(theta.size)
     cut = nearest_distance(radius, theta, groups, np.ones(theta.size, int), first_order, enough)
@@ -134,15 +140,10 @@ def test_nearest_distance_by_the_chord_series_is_the_sines(monkeypatch):
     by the sine (its other branch, for wide windows) to rounding, and the series to 1e-16 relative of
     the sine's over the widest angle it is used for."""
     from strainwave.meshing import candidate_reach
-    from strainwave.meshing.candidate_reach import CandidateGroups, nearest_distance, squared_chord
+    from strainwave.meshing.candidate_reach import nearest_distance, squared_chord
     angle = np.linspace(-0.045, 0.045, 2001)
     np.testing.assert_allclose(squared_chord(angle, True), squared_chord(angle, False), rtol=1e-15, atol=0)
-    ea = [c for c in CANDS if c.source in SMOOTH_ADDENDUM_SOURCES]
-    ed = [c for c in CANDS if c.source in DEDENDUM_SOURCES]
-    groups = CandidateGroups([ea, ed])
-    theta = np.linspace(0.0066, 0.0080, 200)
-    radius = reach(ea, theta)[0]
-    first_order = np.abs(radius - reach(ed, theta)[0])
+    radius, theta, groups, first_order = _ea_over_ed()
     series = nearest_distance(radius, theta, groups, np.ones(theta.size, int), first_order)
     monkeypatch.setattr(candidate_reach, "SERIES_SPREAD", -1.0)
     sine = nearest_distance(radius, theta, groups, np.ones(theta.size, int), first_order)
