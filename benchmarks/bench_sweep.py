@@ -49,14 +49,26 @@ def sweep(out: Path, side_a: int, side_e: int, workers: int, batch: int) -> dict
         raise SystemExit(130)
     if done.returncode:
         raise SystemExit(f"strainwave sweep failed (exit {done.returncode}): {done.stdout.strip()}")
-    m = re.search(r"(\d+) designs \((\d+) from an earlier run, (\d+) evaluated now in ([\d.]+) s on (\d+) workers?, "
-                  r"([\d.]+) designs/s\)", done.stdout)
     print(done.stdout.strip())
-    if m is None:
+    figures = read_summary(done.stdout)
+    if figures is None:
         raise SystemExit("bench_sweep: the sweep's summary line (designs, seconds, workers, designs/s) is not in its "
                          "output above: has its wording changed?")
+    return {**figures, "wall_s_with_cluster_start": round(wall, 1)}
+
+
+#: The summary line of `strainwave sweep` (cli/sweep.py summary_line), with or without its note on busy workers.
+SUMMARY = re.compile(r"(\d+) designs? \((\d+) from an earlier run, (\d+) evaluated now in ([\d.]+) s on (\d+) "
+                     r"workers?(?: \([^)]*\))?, ([\d.]+) designs/s\)")
+
+
+def read_summary(text: str) -> dict | None:
+    """The figures of the sweep's summary line in ``text``, None where there is none."""
+    m = SUMMARY.search(text)
+    if m is None:
+        return None
     return {"designs": int(m[1]), "resumed": int(m[2]), "evaluated": int(m[3]), "seconds": float(m[4]),
-            "workers": int(m[5]), "designs_per_s": float(m[6]), "wall_s_with_cluster_start": round(wall, 1)}
+            "workers": int(m[5]), "designs_per_s": float(m[6])}
 
 
 def main() -> None:

@@ -272,6 +272,25 @@ def test_header_and_summary_lines(base):
     assert done == "s: 1 design (1 from an earlier run; nothing evaluated now: every batch was already finished)"
 
 
+def test_the_sweep_benchmark_reads_every_summary_line():
+    """benchmarks/bench_sweep.py reads its figures from the sweep's summary line: one worker, several,
+    and several with the note on busy workers (it once wanted "workers" and died on "1 worker")."""
+    import importlib.util
+    from pathlib import Path
+    from strainwave.cli.sweep import summary_line
+    path = Path(__file__).resolve().parents[1] / "benchmarks" / "bench_sweep.py"
+    spec = importlib.util.spec_from_file_location("bench_sweep", path)
+    bench = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(bench)
+    for run, workers in ((SweepRun(400, 0, 12.3, 1, 34), 1), (SweepRun(400, 100, 12.3, 2, 34), 2),
+                         (SweepRun(400, 0, 12.3, 2, 1), 2)):
+        got = bench.read_summary("header\n" + summary_line("/tmp/s.parquet", 500, run) + "\n  144 pass every check")
+        assert got == {"designs": 500, "resumed": run.skipped, "evaluated": 400, "seconds": 12.3, "workers": workers,
+                       "designs_per_s": pytest.approx(400 / 12.3, abs=0.05)}
+    assert bench.read_summary("s: 1 design (1 from an earlier run; nothing evaluated now: every batch was "
+                              "already finished)") is None
+
+
 def test_pareto_front_keeps_exactly_the_non_dominated_points():
     from strainwave.outputs.sweep_plots import pareto_front
     x = np.array([1.0, 2.0, 3.0, 2.0, 1.5, 3.0])
