@@ -81,15 +81,14 @@ def test_the_figures_at_half_the_steps_are_a_run_at_half_the_steps(example):
     assert "convergence in the step count is not checked: half of 1 step per CS pitch" in summary(runs[1])
 
 
-def test_the_report_gives_the_load_peak_at_half_the_steps():
+def test_the_report_gives_the_load_peak_at_half_the_steps(example):
     """The HTML report's load rows: the peak is named the largest over the sampled steps, and the
     half-step row gives the same sharing's every other step (at 4 steps the peak is the 2-step turn's,
     513.42 N both, so no not-converged remark)."""
     import html
     import re
     from strainwave.outputs.asbuilt_report import asbuilt_section
-    d = load_design(EXAMPLE)
-    text = html.unescape(re.sub(r"<svg.*?</svg>", "", asbuilt_section(evaluate(d, sensitivity=False)), flags=re.S))
+    text = html.unescape(re.sub(r"<svg.*?</svg>", "", asbuilt_section(example[1]), flags=re.S))
     assert "peak tooth load at 50 N m, the largest over the 4 sampled generator steps per CS pitch" in text
     row = re.search(r"the same at half the steps</t[dh]><td[^>]*>([^<]*)<", text)
     assert row and row.group(1).startswith("513.42 N, root stress 210.1 MPa") and "not converged" not in row.group(1)

@@ -193,7 +193,7 @@ def test_tooth_96_closes_smoothly_to_its_branch_end_as_the_exact_solve():
     to that corner (x gradient -0.91 beside -0.75): the first-order closing ran -27.4 .. -45.9 arcsec
     over phi 62.704 .. 62.712 beside -37.7 before it, where the exact solve reads -37.62 smoothly.
     levers.contact_rates now takes such a gradient again on a finer step: within 0.01 arcsec a
-    0.001 deg of phi, and 0.1 arcsec of the exact solve (offset_check.exact_closings)."""
+    0.001 deg of phi, and within 0.12 arcsec of the exact solve (offset_check.exact_closings; 0.097 measured)."""
     from strainwave.asbuilt.offset_check import exact_closings
     from strainwave.asbuilt.offsets import offset_closings, offset_size
     from strainwave.asbuilt.pose import cs_offset, ideal_output

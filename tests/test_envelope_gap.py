@@ -144,6 +144,8 @@ def test_nearest_distance_by_the_chord_series_is_the_sines(monkeypatch):
     angle = np.linspace(-0.045, 0.045, 2001)
     np.testing.assert_allclose(squared_chord(angle, True), squared_chord(angle, False), rtol=1e-15, atol=0)
     radius, theta, groups, first_order = _ea_over_ed()
+    # The series branch is the one taken: the first windows are within SERIES_SPREAD.
+    assert (2 * np.maximum(first_order, 1e-9) / radius + 1e-12).max() <= candidate_reach.SERIES_SPREAD
     series = nearest_distance(radius, theta, groups, np.ones(theta.size, int), first_order)
     monkeypatch.setattr(candidate_reach, "SERIES_SPREAD", -1.0)
     sine = nearest_distance(radius, theta, groups, np.ones(theta.size, int), first_order)

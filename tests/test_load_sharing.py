@@ -103,7 +103,7 @@ def test_lever_arms_agree_with_the_moment_of_the_contact_normal(s_tooth, cam_um)
     rel = np.abs(t.lever_plus[entries] * ratio / _moment_arms(design, result, entries) - 1)
     order = np.argsort(t.phi[entries])
     phi, closing, rel = t.phi[entries][order], t.plus[entries][order], rel[order]
-    step = 2 * math.pi / (design.drive.flexspline_teeth * 4)
+    step = 2 * math.pi / (design.drive.flexspline_teeth * result.figures["wg_steps_per_cs_pitch"])
     one_step = np.abs(np.diff(phi) - step) < 1e-9
     both = np.r_[False, one_step] & np.r_[one_step, False]
     slope = np.abs(np.gradient(closing, phi))

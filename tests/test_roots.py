@@ -113,3 +113,27 @@ def test_zoom_stops_where_flat_and_zooms_on_elsewhere():
         xs, fs = maximise_zoom(lambda z, rows: peaks[i](z[0]), lo[i], hi[i])
         assert (x[i], f[i]) == (xs[0], fs[0])
     assert x[2] == 2.5
+
+
+def test_maximise_bracketed_on_floats_takes_a_one_element_arrays_iterates():
+    """Scalar brackets run the golden-section search on Python floats (corner_wall_distance's): the
+    same x and f, bit for bit, as the same bracket given as a one-element array, a NaN value included."""
+    rng = np.random.default_rng(3)
+    for _ in range(200):
+        centre, width = rng.uniform(-2, 2), rng.uniform(1e-6, 1.0)
+
+        def f(x, centre=centre):
+            # The same arithmetic on a float and on an array (a float's ** 2 is pow, an array's x * x).
+            d = x - centre
+            return -d * d + 0.1 * np.cos(7 * x)
+
+        a, b = centre - rng.uniform(0, width), centre + rng.uniform(0, width)
+        x, v = maximise_bracketed(f, a, b, xtol=1e-13)
+        xs, vs = maximise_bracketed(f, np.array([a]), np.array([b]), xtol=1e-13)
+        assert isinstance(x, float) and (x, v) == (float(xs[0]), float(vs[0]))
+
+    def with_nan(x):
+        return math.nan if x > 0.5 else -(x - 0.3) * (x - 0.3)
+
+    assert maximise_bracketed(with_nan, 0.0, 1.0) == tuple(
+        float(r[0]) for r in maximise_bracketed(np.vectorize(with_nan), np.array([0.0]), np.array([1.0])))

@@ -341,7 +341,7 @@ def _bracketed(f, a, fa, slope, sel, bisect: bool = False):
         c[todo] = np.clip(a[todo] + step[todo], -SEARCH_LIMIT, SEARCH_LIMIT)
         fc[todo] = f(c[todo], sel[todo])
         todo = todo[(np.signbit(fa[todo]) == np.signbit(fc[todo])) & (np.abs(c[todo]) < SEARCH_LIMIT)]
-    ok = np.nonzero((np.signbit(fa) != np.signbit(fc)) & (np.abs(c) <= SEARCH_LIMIT))[0]
+    ok = np.nonzero(np.signbit(fa) != np.signbit(fc))[0]        # c is within SEARCH_LIMIT (clipped)
     if ok.size:
         lo, hi = np.minimum(a[ok], c[ok]), np.maximum(a[ok], c[ok])
         flo = np.where(a[ok] < c[ok], fa[ok], fc[ok])

@@ -32,7 +32,7 @@ import numpy as np
 
 from strainwave.asbuilt.carrying import carrying_points
 from strainwave.asbuilt.levers import contact_rates, lever_arm, lever_estimate
-from strainwave.asbuilt.offsets import LEVER_RATIO, Contacts, flank_contacts, offset_closings
+from strainwave.asbuilt.offsets import CANDIDATE_REACH, LEVER_RATIO, Contacts, flank_contacts, offset_closings
 from strainwave.asbuilt.pose import Gear, cs_offset, ideal_output, tooth_state
 from strainwave.asbuilt.solver import (CONVERGED_MM, SEARCH_LIMIT, closing_angles, flank_clearance, polish_closing,
                                        sample_clearances)
@@ -210,7 +210,7 @@ def _screened(c0, screen: float, size: float = 0.0) -> np.ndarray:
     such position. A CS thinned by about the screen or more leaves every flank open by more: then
     which pair closes first is not known in advance (on a few positions only, a generator step that
     sees none of them has no first pair), and every position is solved."""
-    within = np.nonzero(c0 <= screen + (1 + LEVER_RATIO) * size)[0]
+    within = np.nonzero(c0 <= screen + CANDIDATE_REACH * size)[0]
     if within.size and np.min(c0[within]) <= screen / LEVER_RATIO:
         return within
     return np.nonzero(np.isfinite(c0))[0]

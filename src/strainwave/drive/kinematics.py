@@ -90,7 +90,8 @@ class MotionState:
         return np.cos(self.turn), np.sin(self.turn)
 
     def part(self, index) -> "MotionState":
-        """The states at ``index`` (a slice: views) of a 1-D phi array, the rotation too where computed."""
+        """The states at ``index`` (a basic index, e.g. a slice: views) of a 1-D phi array, the rotation
+        too where computed."""
         out = MotionState(self.turn[index], self.turn_rate[index], self.origin[index], self.origin_rate[index])
         if "rotation" in self.__dict__:
             c, s = self.rotation
@@ -99,12 +100,7 @@ class MotionState:
 
     def per_point(self) -> "MotionState":
         """The states of a 1-D phi array with an axis added, to map (phi, point) grids at once."""
-        out = MotionState(self.turn[:, None], self.turn_rate[:, None], self.origin[:, None, :],
-                          self.origin_rate[:, None, :])
-        if "rotation" in self.__dict__:
-            c, s = self.rotation
-            out.__dict__["rotation"] = (c[:, None], s[:, None])
-        return out
+        return self.part(np.s_[:, None])
 
 
 def _polar_state(rho, drho, gamma, dgamma, mu, dmu) -> MotionState:

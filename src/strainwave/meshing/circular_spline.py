@@ -113,7 +113,9 @@ class CSWall:
     pieces: tuple
     tip_radius: float          #: r_aG (mm)
     overhang: bool             #: True if some stretch of the wall is not a graph over theta
-    largest_jump: float        #: largest radial step (mm) where a winning candidate ends abruptly
+    largest_jump: float        #: largest radial step (mm) where a winning candidate ends abruptly; of an
+                               #: imported wall, how far its points leave it unresolved where two segments
+                               #: meet (meshing.imported_cs)
     curve: Hermite = field(init=False, repr=False, compare=False)   #: the pieces as one piecewise cubic
 
     def __post_init__(self):

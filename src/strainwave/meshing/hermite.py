@@ -107,10 +107,8 @@ class Hermite:
     def value_slope(self, p) -> tuple[np.ndarray, np.ndarray]:
         """(y, y') at each p, one search for both: :meth:`taylor`'s first two rows, bit for bit."""
         p = np.asarray(p, dtype=float)
-        x0, c0, c1, c2, c3 = self._gather(p)
-        dt = p - x0
-        # Rows 0 and 1 of _taylor (the same arithmetic), without the other two.
-        return c0 + dt * (c1 + dt * (c2 + dt * c3)), c1 + dt * (2 * c2 + 3 * dt * c3)
+        piece = self._gather(p)
+        return _cubic(piece, p, 0), _cubic(piece, p, 1)
 
 
 def _table(left, c) -> np.ndarray:

@@ -65,13 +65,13 @@ class FourForceRing(SmallDisplacementGenerator):
         return sb, cb, A, cb + b * sb, self.max_radial_deformation / (A - 4 / math.pi)
 
     @cached_property
-    def _signs(self):
+    def _scales(self):
         """The factors of (w, v, dw, d2w) of Eq. 2-3 beyond the brackets: k, -k, k, k."""
         k = self._factors[4]
         return np.array([k, -k, k, k])
 
     def deformation(self, phi) -> Deformation:
-        return self._deformation(phi, self._signs)
+        return self._deformation(phi, self._scales)
 
     @staticmethod
     def joint_deformation(generators, phi, member) -> Deformation | None:
@@ -80,10 +80,10 @@ class FourForceRing(SmallDisplacementGenerator):
         first = generators[0]
         if not all(type(g) is type(first) and g.beta == first.beta for g in generators):
             return None
-        return first._deformation(phi, np.stack([g._signs for g in generators], axis=1).take(member, axis=1))
+        return first._deformation(phi, np.stack([g._scales for g in generators], axis=1).take(member, axis=1))
 
     def _deformation(self, phi, factors) -> Deformation:
-        """w, v, dw, d2w at phi: the brackets of Eq. 2-3 (beta's) times ``factors`` (:attr:`_signs`, or those
+        """w, v, dw, d2w at phi: the brackets of Eq. 2-3 (beta's) times ``factors`` (:attr:`_scales`, or those
         of each phi: (4, phi.size)) and the signs of the fold."""
         phi = np.asarray(phi, dtype=float)
         scalar = not phi.ndim
