@@ -199,3 +199,59 @@ def test_the_table_screen_widens_by_three_offset_sizes():
     assert _screened(c0, 0.03).tolist() == [0]
     # The nearest beyond half the screen: which closes first is not known, every position is solved.
     assert _screened(c0 + 0.006, 0.03, 0.005).tolist() == [0, 1, 2]
+
+
+
+
+def test_the_offset_gradients_finest_step_is_above_the_walls_noise(example, monkeypatch):
+    """levers.MIN_OFFSET_STEP rests on WALL_NOISE, the CS wall's interpolation noise in a clearance.
+    Measured here where it matters: at the second contacts of the load sharing whose gradient the
+    example's table refines down to the finest step (near a crease or a corner of the wall), as the residual of straight lines
+    fitted over 1e-6 mm of ring offset (11 points), each contact's median window (one across the
+    feature is a kink, not noise). All stay within WALL_NOISE (1.6e-9 mm the largest, 1.7e-10 the
+    median over the 171 such contacts of the whole analysis), so at the finest step noise alone moves
+    the two steps' gradients apart by at most half of GRADIENT_AGREEMENT. (The bound first stated,
+    3e-8 mm, would have read 4.8 %, and let noise pick the step.)"""
+    import inspect
+
+    from strainwave.asbuilt import levers
+    from strainwave.asbuilt.contacts import table_contacts
+    from strainwave.asbuilt.levers import GRADIENT_AGREEMENT, MIN_OFFSET_STEP, OFFSET_STEP_SHRINK, WALL_NOISE
+
+    d, pair, w0, gear = example
+    finest = inspect.signature(levers.contact_rates).parameters["h_offset"].default
+    while finest / OFFSET_STEP_SHRINK >= MIN_OFFSET_STEP:
+        finest /= OFFSET_STEP_SHRINK
+    assert finest == pytest.approx(1e-4 / OFFSET_STEP_SHRINK ** 3)
+    # A one-sided difference of two noisy clearances is off by at most 2 WALL_NOISE / step.
+    assert 2 * WALL_NOISE / finest + 2 * WALL_NOISE / (finest * OFFSET_STEP_SHRINK) <= GRADIENT_AGREEMENT / 2
+
+    seen, clearance = [], levers.local_clearance
+
+    def spy(gear_, body, psi, offset, mirror, delta, points):
+        seen.append((body, psi, offset, mirror, delta, points))
+        return clearance(gear_, body, psi, offset, mirror, delta, points)
+
+    monkeypatch.setattr(levers, "local_clearance", spy)
+    table = run_turn(d, pair, w0, 4).table
+    seen.clear()
+    table_contacts(pair, gear, table, np.nonzero(np.isfinite(table.plus))[0])
+    monkeypatch.undo()
+    # The finest step's calls: their offsets lie that far from a base call's (the ring offset of the
+    # table is zero), along one axis.
+    finest_calls = [c for c in seen if c[2].size and np.allclose(np.abs(c[2]).sum(axis=1), finest, rtol=1e-9)]
+    assert finest_calls, "the turn refined no gradient to the finest step"
+    t = np.linspace(0.0, 1e-5, 101)
+    windows = np.lib.stride_tricks.sliding_window_view(np.arange(t.size), 11)[::5]
+    medians = []
+    for body, psi, offset, mirror, delta, points in finest_calls:
+        for i in range(body.size):
+            shift = np.outer(t, np.sign(offset[i]))
+            n = np.ones(t.size)
+            c = clearance(gear, body[i] * n, psi[i] * n, shift, mirror, delta[i] * n,
+                          np.broadcast_to(points[i], (t.size,) + points[i].shape))
+            line = [np.polynomial.polynomial.polyfit(t[w], c[w], 1) for w in windows]
+            medians.append(np.median([np.max(np.abs(c[w] - np.polynomial.polynomial.polyval(t[w], f)))
+                                      for w, f in zip(windows, line)]))
+    assert len(medians) >= 5
+    assert max(medians) <= WALL_NOISE

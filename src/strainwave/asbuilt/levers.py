@@ -26,11 +26,16 @@ from strainwave.asbuilt.solver import contact_neighbourhood, flank_clearance, lo
 from strainwave.drive.kinematics import to_cs, vectors_to_cs
 
 #: An offset gradient (contact_rates) that moves by more than GRADIENT_AGREEMENT (of mm per mm) when its
-#: step shrinks OFFSET_STEP_SHRINK-fold is taken again finer, down to MIN_OFFSET_STEP (mm): the CS wall's
-#: interpolation noise, 3e-8 mm, read 3 % of a gradient at 1e-6 mm (0.02 % of a 5 um offset's shift).
+#: step shrinks OFFSET_STEP_SHRINK-fold is taken again finer, down to MIN_OFFSET_STEP (mm): the finest
+#: step at which the CS wall's interpolation noise in a clearance, WALL_NOISE (mm; at the 171 contacts
+#: the as-built example's analysis refines to that step 1.7e-10 typical, 1.6e-9 the largest:
+#: tests/test_asbuilt_offsets.py measures the load sharing's 132 of them), moves the two
+#: steps' one-sided differences apart by at most half of GRADIENT_AGREEMENT (2 WALL_NOISE / step on the
+#: finer, a quarter of that on the coarser), so that noise alone takes no finer step: 1e-4 .. 1.6e-6 mm.
 GRADIENT_AGREEMENT = 0.01
 OFFSET_STEP_SHRINK = 4.0
-MIN_OFFSET_STEP = 1e-6
+WALL_NOISE = 3e-9
+MIN_OFFSET_STEP = 2 * WALL_NOISE * (1 + 1 / OFFSET_STEP_SHRINK) / (GRADIENT_AGREEMENT / 2)
 
 
 def lever_arm(gear: Gear, body, psi, offset, mirror: bool, delta, h: float = 1e-7, carrying=None):
@@ -86,7 +91,7 @@ def contact_rates(gear: Gear, body, psi, offset, mirror: bool, delta, window, ca
     of two distances and has a kink in the offset: a central difference averages the two sides,
     which fits neither (y of (-0.331, -0.344) alternating between neighbouring positions on the
     as-built example near phi 2 deg, 0.3 arcsec of TE); h_offset (0.1 um) is far above the wall's
-    interpolation noise (3e-8 mm, which read 3 % at 1e-6 mm) and far below the offsets modelled.
+    interpolation noise (WALL_NOISE) and far below the offsets modelled.
 
     reach = (margin (n,) mm, its offset gradient (n, 2)): where the FS tip corner presses the CS flank
     beyond the CS tip circle, how far beyond (:func:`tip_margin`): under an offset that takes it
