@@ -7,14 +7,13 @@ the first-order offset model, the TE extremes refined between the samples (asbui
 the whole of ``strainwave analyse`` with its default options (asbuilt.analysis.analyse: the turn, its
 refined TE, the sections, the load sharing; the design's evaluation and the imports left out); the
 median of several runs each, and the CPU time beside the wall time of analyse (the machine is
-shared). The last line is one JSON object.
+shared). The last line is one JSON object. ``--smoke``: one run at 1 step per CS pitch (benchmarks/smoke.py).
 
-    .venv/bin/python benchmarks/bench_asbuilt.py [--runs N] [--steps N]
+    .venv/bin/python benchmarks/bench_asbuilt.py [--runs N] [--steps N] [--smoke]
 """
 
 from __future__ import annotations
 
-import argparse
 import json
 import statistics
 import time
@@ -27,14 +26,16 @@ from strainwave.asbuilt.turn_figures import te_figures
 from strainwave.design.files import load_design
 from strainwave.design.pipeline import evaluate
 
+import smoke
+
 EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "paper-90-as-built.toml"
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = smoke.parser(__doc__)
     parser.add_argument("--runs", type=int, default=3)
     parser.add_argument("--steps", type=int, default=4)
-    args = parser.parse_args()
+    args = smoke.parse_args(parser, {"runs": 1, "steps": 1})
     design = load_design(EXAMPLE)
     ev = evaluate(design, sensitivity=False)
     w0 = design.drive.max_radial_deformation + design.errors.cam_amplitude

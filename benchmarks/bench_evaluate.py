@@ -13,9 +13,10 @@ the web server and Dask's workers run it.
 processes, one per source tree, run one evaluation each in turn, so both see the same load, and the
 ratio of their medians is printed. ``--compare-allocator`` does the same with two processes of this
 tree, one with glibc's default allocator settings and one keeping freed memory, each evaluating
-without the sensitivity runs in a worker thread.
+without the sensitivity runs in a worker thread. ``--smoke``: ``--runs 1`` (the
+4x-refined evaluation keeps its 3; benchmarks/smoke.py).
 
-    .venv/bin/python benchmarks/bench_evaluate.py [--runs N] [--compare-src /path/to/other/src] [--compare-allocator]
+    .venv/bin/python benchmarks/bench_evaluate.py [--runs N] [--compare-src /path/to/other/src] [--compare-allocator] [--smoke]
 """
 
 from __future__ import annotations
@@ -28,6 +29,8 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+
+import smoke
 
 KEY_MM = ["fs_tip_thickness_mm", "gap_addendum_outside_mm", "gap_dedendum_outside_mm", "min_clearance_mm",
           "max_clearance_in_meshing_zone_mm", "cs_root_radius_mm"]
@@ -96,13 +99,13 @@ def compare(sources: dict, runs: int) -> dict:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = smoke.parser(__doc__)
     parser.add_argument("--runs", type=int, default=15)
     parser.add_argument("--compare-src", metavar="DIR", help="another checkout's src directory to time alongside")
     parser.add_argument("--compare-allocator", action="store_true",
                         help="glibc's default allocator against keeping freed memory, in turn")
     parser.add_argument("--worker", help=argparse.SUPPRESS)
-    args = parser.parse_args()
+    args = smoke.parse_args(parser, {"runs": 1})
     if args.worker:
         worker(args.worker)
         return

@@ -4,19 +4,21 @@ Each command runs in a fresh interpreter, interleaved with the others, several t
 are printed with their ratio to the NumPy import (the floor any strainwave command pays). With
 ``--compare-src DIR`` the same commands also run on another checkout's ``src`` (e.g. main before a
 change), so a before/after pair comes from the same machine load. The last line is one JSON object.
+``--smoke``: each command once (benchmarks/smoke.py).
 
-    .venv/bin/python benchmarks/bench_startup.py [--runs N] [--compare-src /path/to/src]
+    .venv/bin/python benchmarks/bench_startup.py [--runs N] [--compare-src /path/to/src] [--smoke]
 """
 
 from __future__ import annotations
 
-import argparse
 import json
 import os
 import statistics
 import subprocess
 import sys
 import time
+
+import smoke
 
 COMMANDS = {
     "import numpy": ["-c", "import numpy"],
@@ -40,10 +42,10 @@ def run_once(args: list[str], src: str | None) -> float:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = smoke.parser(__doc__)
     parser.add_argument("--runs", type=int, default=7)
     parser.add_argument("--compare-src", help="another checkout's src folder to time the same commands on")
-    args = parser.parse_args()
+    args = smoke.parse_args(parser, {"runs": 1})
     variants = {"": None} | ({" [compare]": args.compare_src} if args.compare_src else {})
     times: dict[str, list[float]] = {}
     for _ in range(args.runs):

@@ -9,17 +9,17 @@
 
 Designs per second come from the command's own summary line (evaluation time, not the cluster's start).
 The base design is benchmarks/data/paper-drive-band-base.toml. The last line is one JSON object.
+``--smoke``: 4 designs in each sweep, the full one on 1 worker and in a temporary folder unless
+``--out`` is given (benchmarks/smoke.py).
 
-    nice .venv/bin/python benchmarks/bench_sweep.py [--designs N] [--speedup-designs N] [--out DIR]
+    nice .venv/bin/python benchmarks/bench_sweep.py [--designs N] [--speedup-designs N] [--out DIR] [--smoke]
 """
 
 from __future__ import annotations
 
-import argparse
 import json
 import math
 import re
-import shutil
 import subprocess
 import sys
 import tempfile
@@ -72,37 +72,41 @@ def read_summary(text: str) -> dict | None:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    import smoke                # here, not above: tests/test_sweep.py loads this file without its folder on the path
+    parser = smoke.parser(__doc__)
     parser.add_argument("--designs", type=int, default=10_000, help="the full sweep's size (0: skip it)")
     parser.add_argument("--speedup-designs", type=int, default=100)
     parser.add_argument("--workers", type=int, default=2)
-    parser.add_argument("--out", type=Path, default=Path("bench-sweep.parquet"))
+    parser.add_argument("--out", type=Path, help="the full sweep's store, kept so that a stopped sweep resumes "
+                        "(default bench-sweep.parquet; with --smoke a temporary one)")
     parser.add_argument("--skip-speedup", action="store_true")
-    args = parser.parse_args()
+    args = smoke.parse_args(parser, {"designs": 4, "speedup_designs": 4, "workers": 1})
+    with tempfile.TemporaryDirectory(prefix="strainwave-bench-") as tmp:
+        tmp = Path(tmp)
+        out = args.out or (tmp / "full.parquet" if args.smoke else Path("bench-sweep.parquet"))
+        print(json.dumps(run(args, out, tmp)))
+
+
+def run(args, out: Path, tmp: Path) -> dict:
+    """The benchmark's figures: the speed-up's sweeps in ``tmp``, the full sweep's in ``out``."""
     result = {}
     if not args.skip_speedup:
         side = max(2, round(math.sqrt(args.speedup_designs)))
-        tmp = Path(tempfile.mkdtemp(prefix="strainwave-bench-"))
-        try:
-            one = sweep(tmp / "w1.parquet", side, side, 1, max(1, side * side // 8))
-            two = sweep(tmp / "w2.parquet", side, side, 2, max(1, side * side // 8))
-        finally:
-            shutil.rmtree(tmp)
+        one = sweep(tmp / "w1.parquet", side, side, 1, max(1, side * side // 8))
+        two = sweep(tmp / "w2.parquet", side, side, 2, max(1, side * side // 8))
         result["speedup_1_to_2_workers"] = round(two["designs_per_s"] / one["designs_per_s"], 2)
         result["one_worker"], result["two_workers"] = one, two
         print(f"1 worker {one['designs_per_s']:.2f} designs/s, 2 workers {two['designs_per_s']:.2f} designs/s: "
               f"speed-up {result['speedup_1_to_2_workers']:.2f}")
     if args.designs == 0:                           # --designs 0: the speed-up only
-        print(json.dumps(result))
-        return
+        return result
     side = round(math.sqrt(args.designs))
-    full = sweep(args.out, side, side, args.workers, 200)
-    result["full"] = full
-    plots = args.out.with_name(args.out.stem + "-plots")
-    subprocess.run([sys.executable, "-m", "strainwave", "sweep-plot", str(args.out), "-o", str(plots), "--force"],
+    result["full"] = sweep(out, side, side, args.workers, 200)
+    plots = out.with_name(out.stem + "-plots")
+    subprocess.run([sys.executable, "-m", "strainwave", "sweep-plot", str(out), "-o", str(plots), "--force"],
                    check=True, stdout=subprocess.DEVNULL)
     result["plots"] = str(plots)
-    print(json.dumps(result))
+    return result
 
 
 if __name__ == "__main__":

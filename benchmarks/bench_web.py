@@ -21,14 +21,13 @@ out (asked for once edits pause: a user who looks at the plots for a moment and 
 ``--compare-src DIR`` serves another checkout's ``src`` too (e.g. main before a change) and changes
 a_0 on both pages in turn, so that both see the same load; the medians and their ratio are printed.
 The machine is shared: quote the load average printed with the figures. The last line is one JSON
-object.
+object. ``--smoke``: one measured change after the warm-up's (benchmarks/smoke.py).
 
-    .venv/bin/python benchmarks/bench_web.py [--runs N] [--during-sensitivity] [--compare-src /path/to/other/src]
+    .venv/bin/python benchmarks/bench_web.py [--runs N] [--during-sensitivity] [--compare-src /path/to/other/src] [--smoke]
 """
 
 from __future__ import annotations
 
-import argparse
 import json
 import os
 import re
@@ -38,6 +37,8 @@ import subprocess
 import sys
 import tempfile
 from pathlib import Path
+
+import smoke
 
 PARTS = ("total", "request", "handler", "server", "evaluate", "json", "tables", "plots", "paint")
 
@@ -108,12 +109,12 @@ def _run(page, i: int, during_sensitivity: bool) -> tuple[float, dict | None]:
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = smoke.parser(__doc__)
     parser.add_argument("--runs", type=int, default=9)
     parser.add_argument("--compare-src", help="another checkout's src folder, served and measured in turn")
     parser.add_argument("--during-sensitivity", action="store_true",
                         help="change a_0 while the gap sensitivity of the design before is being worked out")
-    args = parser.parse_args(argv)
+    args = smoke.parse_args(parser, {"runs": 1}, argv)
     try:
         from playwright.sync_api import sync_playwright
     except ImportError:
