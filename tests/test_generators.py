@@ -219,3 +219,7 @@ def test_motions_of_different_generators_or_readings_share_no_state():
     assert joint_state([HarmonicMotion(CosineCam(0.5, 40.0), 40.0, 200, 202)] + motions, phi, member) is None
     series = [HarmonicMotion(FourierDeformation(c, 0.5, 40.0), 40.0, 200, 202) for c in ((1.0, 0.1), (1.0, 0.0))]
     assert joint_state(series, phi, member) is None
+    # A generator type without a joint evaluation (the base's default: an exact-curve cam) shares none,
+    # even with its own kind.
+    cams = [HarmonicMotion(EllipticalCam(w0, 0.0, 40.0), 40.0, 200, 202) for w0 in (0.5, 0.5005)]
+    assert joint_state(cams, phi, member) is None

@@ -69,9 +69,30 @@ class WaveGenerator:
     @staticmethod
     def joint_deformation(generators, phi, member) -> Deformation | None:
         """The deformation of ``generators[member[i]]`` at each ``phi[i]`` (1-D arrays) in one evaluation,
-        the values each one's own :meth:`deformation` gives, or None where they cannot share one (the
-        default: a generator type that can says so by overriding this)."""
+        the values each one's own :meth:`deformation` gives, or None where they cannot share one.
+
+        They can where they are of one type that evaluates jointly and agree in its :meth:`_joint_key`:
+        each one's :meth:`_joint_parameters` are gathered per point (along their last axis) and
+        :meth:`_joint_evaluation` evaluates them all at once."""
+        first = generators[0]
+        key = first._joint_key()
+        if key is None or not all(type(g) is type(first) and g._joint_key() == key for g in generators):
+            return None
+        per_point = np.stack([g._joint_parameters() for g in generators], axis=-1).take(member, axis=-1)
+        return first._joint_evaluation(phi, per_point)
+
+    def _joint_key(self):
+        """What generators of this type must have in common (compared with ==) to share one evaluation,
+        or None where they share none (the default)."""
         return None
+
+    def _joint_parameters(self):
+        """The parameters in which generators of one :meth:`_joint_key` differ (a float or an array)."""
+        raise NotImplementedError
+
+    def _joint_evaluation(self, phi, per_point) -> Deformation:
+        """The deformation at ``phi`` with :meth:`_joint_parameters` ``per_point`` (their last axis along phi)."""
+        raise NotImplementedError
 
     def curve(self, t):
         raise NotImplementedError

@@ -39,12 +39,15 @@ class CosineCam(SmallDisplacementGenerator):
     def deformation(self, phi) -> Deformation:
         return _cosine(phi, self.max_radial_deformation)
 
-    @staticmethod
-    def joint_deformation(generators, phi, member) -> Deformation | None:
-        """Cosine cams differ only in w_0: one evaluation with w_0 per point."""
-        if not all(type(g) is CosineCam for g in generators):
-            return None
-        return _cosine(phi, np.array([g.max_radial_deformation for g in generators]).take(member))
+    def _joint_key(self):
+        """Cosine cams differ only in w_0: any share one evaluation, with w_0 per point."""
+        return ()
+
+    def _joint_parameters(self):
+        return self.max_radial_deformation
+
+    def _joint_evaluation(self, phi, per_point) -> Deformation:
+        return _cosine(phi, per_point)
 
 
 def _cosine(phi, w0) -> Deformation:

@@ -73,14 +73,16 @@ class FourForceRing(SmallDisplacementGenerator):
     def deformation(self, phi) -> Deformation:
         return self._deformation(phi, self._scales)
 
-    @staticmethod
-    def joint_deformation(generators, phi, member) -> Deformation | None:
+    def _joint_key(self):
         """Rings of one beta (a two-roller's, 0, too) share the brackets of Eq. 2-3; only the factor k
-        (w_0) differs, per point."""
-        first = generators[0]
-        if not all(type(g) is type(first) and g.beta == first.beta for g in generators):
-            return None
-        return first._deformation(phi, np.stack([g._scales for g in generators], axis=1).take(member, axis=1))
+        (w_0) differs (:attr:`_scales`)."""
+        return self.beta
+
+    def _joint_parameters(self):
+        return self._scales
+
+    def _joint_evaluation(self, phi, per_point) -> Deformation:
+        return self._deformation(phi, per_point)
 
     def _deformation(self, phi, factors) -> Deformation:
         """w, v, dw, d2w at phi: the brackets of Eq. 2-3 (beta's) times ``factors`` (:attr:`_scales`, or those

@@ -47,16 +47,16 @@ class FourierDeformation(SmallDisplacementGenerator):
     def deformation(self, phi) -> Deformation:
         return modal_deformation(phi, self.terms)
 
-    @staticmethod
-    def joint_deformation(generators, phi, member) -> Deformation | None:
-        """Series of the same orders (the coefficients scaled to each w_0): one evaluation with each
-        a_k per point (modal_deformation's arithmetic is elementwise in a_k)."""
-        if not all(type(g) is FourierDeformation for g in generators):
-            return None
-        terms = [g.terms for g in generators]
-        if any(t.keys() != terms[0].keys() for t in terms):
-            return None
-        return modal_deformation(phi, {k: np.array([t[k] for t in terms]).take(member) for k in terms[0]})
+    def _joint_key(self):
+        """Series of the same orders (the coefficients scaled to each w_0) share one evaluation, with
+        each a_k per point (modal_deformation's arithmetic is elementwise in a_k)."""
+        return tuple(self.terms)
+
+    def _joint_parameters(self):
+        return np.array(list(self.terms.values()))
+
+    def _joint_evaluation(self, phi, per_point) -> Deformation:
+        return modal_deformation(phi, dict(zip(self._joint_key(), per_point)))
 
 
 @dataclass(frozen=True)
