@@ -77,6 +77,21 @@ def test_impossible_racks_name_the_parameter(change, key):
     assert err.value.key == key
 
 
+@pytest.mark.parametrize("typed, rule", [
+    (0.288, "must lie between 1 and 45 deg, got 0.288; angles are given in degrees (0.288 rad would be 16.5 deg)"),
+    # Read as radians 0.9 is 51.6 deg, no pressure angle either: no slip is suggested.
+    (0.9, "must lie between 1 and 45 deg, got 0.9"),
+    (60.0, "must lie between 1 and 45 deg, got 60"),
+    (0.0, "must lie between 1 and 45 deg, got 0"),
+])
+def test_a_pressure_angle_that_looks_typed_in_radians_is_said_to(typed, rule):
+    """The rack and the four-force ring share the wording of an angle typed in radians (radians_slip):
+    said only below 1 deg, above 0, and where the value in radians would lie in the key's range."""
+    with pytest.raises(DesignError) as err:
+        build_rack(DoubleArcRackParams(**{**PAPER, "pressure_angle": math.radians(typed)}))
+    assert err.value.rule == rule
+
+
 def test_straight_rack_rounds_are_tangent():
     rack = build_rack(StraightRackParams(1.0, math.radians(20), 1.0, 1.25, 0.2, 0.3))
     for a, b in zip(rack.segments, rack.segments[1:]):

@@ -158,8 +158,17 @@ def build_rack(params) -> Rack:
 
 
 #: The smallest pressure angle (deg) taken: no gear rack has one below, and a value typed in radians
-#: (0.288 for 16.5 deg) is said to be one.
+#: (0.288 for 16.5 deg) is said to be one (:func:`radians_slip`).
 RADIANS_LIKE_DEG = 1.0
+
+
+def radians_slip(typed_deg: float, largest_deg: float) -> str:
+    """What to say of an angle key's value ``typed_deg`` that looks typed in radians: below
+    RADIANS_LIKE_DEG, positive, and read as radians within the key's range (below ``largest_deg``);
+    empty for any other value."""
+    if not (0 < typed_deg < RADIANS_LIKE_DEG and math.degrees(typed_deg) < largest_deg):
+        return ""
+    return f"angles are given in degrees ({typed_deg:.4g} rad would be {math.degrees(typed_deg):.4g} deg)"
 
 
 def check_rack_values(p) -> None:
@@ -171,10 +180,9 @@ def check_rack_values(p) -> None:
     if not RADIANS_LIKE_DEG <= typed < 45:
         # A value in radians read as degrees fails much later, in another key's rule (an arc that
         # cannot share the flank's tangent): said here, where the slip is.
-        slip = (f"; angles are given in degrees ({typed:.4g} rad would be {math.degrees(typed):.4g} deg)"
-                if 0 < typed and math.degrees(typed) < 45 else "")
-        raise DesignError("rack.pressure_angle_deg",
-                          f"must lie between {RADIANS_LIKE_DEG:g} and 45 deg, got {typed:.4g}{slip}")
+        slip = radians_slip(typed, 45)
+        raise DesignError("rack.pressure_angle_deg", f"must lie between {RADIANS_LIKE_DEG:g} and 45 deg, "
+                          f"got {typed:.4g}" + (f"; {slip}" if slip else ""))
     _check_positive(p.addendum, "rack.addendum")
     _check_positive(p.dedendum, "rack.dedendum")
     for key, value in (("rack.tip_fillet_radius", p.tip_fillet_radius),

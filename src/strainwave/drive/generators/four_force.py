@@ -30,7 +30,7 @@ import numpy as np
 from strainwave.drive.generators.base import GeneratorSpec, Deformation, SmallDisplacementGenerator
 from strainwave.errors import DesignError
 from strainwave.geometry.families.base import degrees
-from strainwave.geometry.rack import RADIANS_LIKE_DEG
+from strainwave.geometry.rack import radians_slip
 
 TYPE = "four-force"
 KEYS = {"beta_deg": float}
@@ -182,10 +182,11 @@ class FourForceSpec(GeneratorSpec):
         # A beta near 0 is a ring all but held at its major axis (the two-roller generator's limit), so it
         # is built; but below a degree it is most likely a value in radians.
         beta_deg = math.degrees(self.beta)
-        if beta_deg >= RADIANS_LIKE_DEG:
+        slip = radians_slip(beta_deg, 90)       # the range spec_from_table takes
+        if not slip:
             return ()
         return (f"wave_generator.beta_deg: beta = {beta_deg:.4g} deg puts the four forces all but on the major axis; "
-                f"angles are given in degrees ({beta_deg:.4g} rad would be {math.degrees(beta_deg):.4g} deg)",)
+                f"{slip}",)
 
 
 def spec_from_table(values: dict, base_dir) -> FourForceSpec:
