@@ -7,7 +7,7 @@ Each run of points with one ``segment`` name becomes one wall piece (so the wall
 FS part forming it changes, stay knots): a cubic Hermite R(theta) through the points with the slopes
 dR/dtheta their normals give, or, without normals, the interpolating cubic spline (not-a-knot) through
 them; a piece whose first point lies a step past the last of the piece before (a CMM list samples each
-segment apart) starts at that joint (:func:`_fit`). Clearance, contact and interference are then computed against this wall exactly as against a
+segment apart) starts at that joint (:func:`_fit_from_joint`). Clearance, contact and interference are then computed against this wall exactly as against a
 generated one (:mod:`strainwave.meshing.contact`); there is no envelope, so no double-envelope check.
 
 The fit error reported is an estimate of the interpolation error: each piece is refitted through
@@ -33,25 +33,8 @@ TIP_TOLERANCE = 1e-6
 TIP_LAND_SEGMENTS = ("CS tip land", "DS tip land")
 
 
-def _fit(theta, radius, normals, points, joint=None):
-    """Hermite R(theta) through the points, slopes from the normals (or from a cubic spline).
-
-    ``joint`` (theta, R): the last point of the piece before, where this one starts when its own first
-    point lies a step further on (a CMM list samples each segment apart and gives the joint to the
-    piece before; design --out repeats it). It becomes this piece's first knot, with the slope of the
-    piece's own points carried to it (without normals, one more point of the interpolating spline), so that the wall is not carried past the points over the step
-    (that read the example's CMM list at 0.01 mm 1.1 um too deep beside the CS root); a segment shorter
-    than the step, one point of its own, is then a piece too (there the FS tip corner's)."""
-    if joint is not None:
-        theta_j, radius_j = joint
-    if normals is None:
-        if joint is not None:
-            theta, radius = np.concatenate([[theta_j], theta]), np.concatenate([[radius_j], radius])
-        if theta.size < 4:
-            return Hermite(theta, radius, np.gradient(radius, theta))
-        from scipy.interpolate import CubicSpline    # only for an imported CS: not on every command's start-up
-        spline = CubicSpline(theta, radius)
-        return Hermite(theta, radius, spline(theta, 1))
+def _slopes(theta, radius, normals, points):
+    """dR/dtheta at the points from their normals (DesignError where the wall runs radially)."""
     x, y = points[:, 0], points[:, 1]
     tx, ty = -normals[:, 1], normals[:, 0]
     dth = (y * tx - x * ty) / radius**2
@@ -60,11 +43,36 @@ def _fit(theta, radius, normals, points, joint=None):
         slope = dR / dth
     if not np.all(np.isfinite(slope)):
         raise DesignError(KEY, "the imported CS wall has a radial stretch: it is not a graph R(theta)")
-    if joint is None:
+    return slope
+
+
+def _fit(theta, radius, slope):
+    """Hermite R(theta) through the points with the slopes ``slope`` (from the normals), or, where that
+    is None, those of the interpolating cubic spline (not-a-knot; np.gradient's below four points)."""
+    if slope is not None:
         return Hermite(theta, radius, slope)
-    own = Hermite(theta, radius, slope)(np.array([theta_j]), 1) if theta.size >= 2 else slope[:1]
-    return Hermite(np.concatenate([[theta_j], theta]), np.concatenate([[radius_j], radius]),
-                   np.concatenate([own, slope]))
+    if theta.size < 4:
+        return Hermite(theta, radius, np.gradient(radius, theta))
+    from scipy.interpolate import CubicSpline    # only for an imported CS: not on every command's start-up
+    spline = CubicSpline(theta, radius)
+    return Hermite(theta, radius, spline(theta, 1))
+
+
+def _fit_from_joint(joint, theta, radius, slope, own):
+    """The piece's fit when it starts at ``joint`` (theta, R), the last point of the piece before, its own
+    first point lying a step further on (a CMM list samples each segment apart and gives the joint to the
+    piece before; design --out repeats it). The joint becomes the piece's first knot, with the slope of
+    ``own``, the fit of the piece's own points (:func:`_fit`; None for one point: its own ``slope``),
+    carried to it (without normals, ``slope`` None, one more point of the interpolating spline), so that
+    the wall is not carried past the points over the step (that read the example's CMM list at 0.01 mm
+    1.1 um too deep beside the CS root); a segment shorter than the step, one point of its own, is then a
+    piece too (there the FS tip corner's)."""
+    theta_j, radius_j = joint
+    theta, radius = np.concatenate([[theta_j], theta]), np.concatenate([[radius_j], radius])
+    if slope is None:
+        return _fit(theta, radius, None)
+    carried = own(np.array([theta_j]), 1) if own is not None else slope[:1]
+    return Hermite(theta, radius, np.concatenate([carried, slope]))
 
 
 def imported_wall(profile, tip_radius: float, teeth: int) -> tuple[CSWall, float, float]:
@@ -99,11 +107,12 @@ def imported_wall(profile, tip_radius: float, teeth: int) -> tuple[CSWall, float
             joint = (prev_end, float(pieces[-1].radius(prev_end)))
         if sel.size + (joint is not None) < 2:
             continue
-        fit = _fit(theta[sel], R[sel], None if normals is None else normals[sel], points[sel], joint)
+        slope = None if normals is None else _slopes(theta[sel], R[sel], normals[sel], points[sel])
+        own = _fit(theta[sel], R[sel], slope) if sel.size >= 2 else None
+        fit = own if joint is None else _fit_from_joint(joint, theta[sel], R[sel], slope, own)
         t = fit.x
         if sel.size >= 5:
-            half = sel[::2]
-            coarse = _fit(theta[half], R[half], None if normals is None else normals[half], points[half])
+            coarse = _fit(theta[sel[::2]], R[sel[::2]], None if slope is None else slope[::2])
             errors.append(float(np.max(np.abs(coarse(theta[sel[1::2]]) - R[sel[1::2]]))))
         start = 0.0 if prev_end is None else prev_end
         if joint is not None:
@@ -112,8 +121,7 @@ def imported_wall(profile, tip_radius: float, teeth: int) -> tuple[CSWall, float
             # or one point's tangent), the wall's uncertainty there.
             g = np.linspace(t[0], t[1], 9)
             first = np.array([t[1]])
-            carried = (_fit(theta[sel], R[sel], None if normals is None else normals[sel], points[sel])(g)
-                       if sel.size >= 2 else fit(first) + fit(first, 1) * (g - t[1]))
+            carried = own(g) if own is not None else fit(first) + fit(first, 1) * (g - t[1])
             jump = max(jump, float(np.max(np.abs(fit(g) - carried))))
         elif prev_end is not None:
             jump = max(jump, abs(float(fit(start)) - float(pieces[-1].radius(start))))
