@@ -14,14 +14,14 @@ import numpy as np
 from strainwave.asbuilt.coning import relief_per_face, section_positions
 from strainwave.asbuilt.contacts import table_contacts
 from strainwave.asbuilt import ARCSEC, OFFSET_MODES
-from strainwave.asbuilt.exact import exact_turn, offset_figures, sampled_te_figures
+from strainwave.asbuilt.exact import exact_turn, offset_figures
 from strainwave.asbuilt.load import compliance_matrix, dolan_broghamer_applies, hertz, share_steps
 from strainwave.asbuilt.load_steps import peak_tooth, step_figures, tooth_root_stress
 from strainwave.asbuilt.modify import Pair, major_axis_clearances, modified_pair
 from strainwave.asbuilt.offsets import offset_size
 from strainwave.asbuilt.pose import Gear
 from strainwave.asbuilt.turn import RADIAL_LEVER_FRACTION, Turn, harmonics, solve_table, solve_turn, table_index
-from strainwave.asbuilt.turn_figures import te_figures, tooth_backlash_figures, turn_figures
+from strainwave.asbuilt.turn_figures import sampled_te_figures, te_figures, tooth_backlash_figures, turn_figures
 from strainwave.design.pipeline import evaluate, motion_of
 from strainwave.geometry.tooth_measures import pitch_pressure_angle, root_corner_angle, root_round_radius
 from strainwave.meshing.quarter_wave import meshing

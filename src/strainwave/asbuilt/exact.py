@@ -17,13 +17,11 @@ differ from the table's polished closings by up to 4.2e-7 rad (0.087 arcsec) on 
 
 from __future__ import annotations
 
-import math
 
 import numpy as np
 
 from strainwave.asbuilt import ARCSEC
 from strainwave.asbuilt.levers import contact_rates
-from strainwave.asbuilt.extremes import JUMP_RAD
 from strainwave.asbuilt.pose import cs_offset
 from strainwave.asbuilt.offset_check import check_offsets, exact_closings
 from strainwave.asbuilt.turn import POLISH_WINDOW, Turn, turn_of
@@ -69,19 +67,6 @@ def exact_turn(gear, drive, errors, turn: Turn, chunk: int = 16) -> tuple[Turn, 
     exact = turn_of(turn.psi, plus, minus, lever_p, lever_m, turn.engaged_clearance, turn.table,
                     "in the exact solves with the ring offsets")
     return exact, jammed
-
-
-def sampled_te_figures(turn: Turn) -> dict:
-    """TE p-p of both sides from the samples alone, each extreme with its generator angle (not refined:
-    the exact turn has no model to refine between its samples)."""
-    out = {"transmission_error_jump_tolerance_arcsec": JUMP_RAD * ARCSEC}
-    for side, curve in (("", turn.drive), ("_reverse", turn.reverse)):
-        out[f"transmission_error{side}_pp_arcsec"] = float(np.ptp(curve)) * ARCSEC
-        out[f"transmission_error{side}_extremes"] = [
-            {"extreme": name, "arcsec": float(curve[k]) * ARCSEC, "wg_deg": math.degrees(float(turn.psi[k])),
-             "refined": False, "jump_wg_deg": None}
-            for name, k in (("largest", int(np.argmax(curve))), ("smallest", int(np.argmin(curve))))]
-    return out
 
 
 def _arcsec(rad):

@@ -1,8 +1,9 @@
 """The figures of a solved turn (:class:`strainwave.asbuilt.turn.Turn`) as ``strainwave analyse`` reports
 them: dead band, interference, engaged teeth and the sampled TE (:func:`turn_figures`), the TE p-p from
-its extremes refined between the samples (:func:`te_figures`, :mod:`strainwave.asbuilt.extremes`), and
-the smallest tooth backlash (:func:`tooth_backlash_figures`). Angles at the output in arcseconds; the
-equations are :mod:`strainwave.asbuilt.turn`'s.
+its extremes refined between the samples (:func:`te_figures`, :mod:`strainwave.asbuilt.extremes`) or,
+for the exact turn, from the samples (:func:`sampled_te_figures`), and the smallest tooth backlash
+(:func:`tooth_backlash_figures`). Angles at the output in arcseconds; the equations are
+:mod:`strainwave.asbuilt.turn`'s.
 """
 
 from __future__ import annotations
@@ -46,14 +47,29 @@ def turn_figures(turn: Turn, cs_pitch_radius: float, interference_tolerance: flo
 def te_figures(gear, drive, errors, pressure_angle: float, turn: Turn) -> dict:
     """TE p-p of both sides from their extremes refined between the samples (asbuilt.extremes), each
     extreme with its generator angle and whether it was refined (not where the TE jumps)."""
+    return _te_extreme_figures(
+        [(e.value, e.psi, e.refined, e.jump_psi) for e in extremes(gear, drive, errors, pressure_angle, turn, mirror)]
+        for mirror in (False, True))
+
+
+def sampled_te_figures(turn: Turn) -> dict:
+    """TE p-p of both sides from the samples alone, each extreme with its generator angle (not refined:
+    the exact turn, ``--offsets exact``, has no model to refine between its samples)."""
+    return _te_extreme_figures(
+        [(float(curve[k]), float(turn.psi[k]), False, None) for k in (int(np.argmax(curve)), int(np.argmin(curve)))]
+        for curve in (turn.drive, turn.reverse))
+
+
+def _te_extreme_figures(sides) -> dict:
+    """The TE figures of the drive and the reverse side from each one's (largest, smallest) extreme, each
+    (TE (rad), generator angle (rad), refined, where the TE jumps (rad) or None): the p-p between them."""
     out = {"transmission_error_jump_tolerance_arcsec": JUMP_RAD * ARCSEC}
-    for side, mirror in (("", False), ("_reverse", True)):
-        top, bottom = extremes(gear, drive, errors, pressure_angle, turn, mirror)
-        out[f"transmission_error{side}_pp_arcsec"] = (top.value - bottom.value) * ARCSEC
+    for side, (top, bottom) in zip(("", "_reverse"), sides):
+        out[f"transmission_error{side}_pp_arcsec"] = (top[0] - bottom[0]) * ARCSEC
         out[f"transmission_error{side}_extremes"] = [
-            {"extreme": name, "arcsec": e.value * ARCSEC, "wg_deg": math.degrees(e.psi), "refined": e.refined,
-             "jump_wg_deg": None if e.refined else math.degrees(e.jump_psi)}
-            for name, e in (("largest", top), ("smallest", bottom))]
+            {"extreme": name, "arcsec": value * ARCSEC, "wg_deg": math.degrees(psi), "refined": refined,
+             "jump_wg_deg": None if jump is None else math.degrees(jump)}
+            for name, (value, psi, refined, jump) in (("largest", top), ("smallest", bottom))]
     return out
 
 
