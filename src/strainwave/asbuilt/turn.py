@@ -61,10 +61,6 @@ class Table:
     """Closing angles of one FS pitch of tooth positions phi (ideal kinematics, no offsets)."""
 
     phi: np.ndarray             #: tooth position from the major axis (rad), [-pi/2, pi/2)
-    plus: np.ndarray            #: delta+ (rad), NaN where the right flank stays open
-    minus: np.ndarray           #: delta- (rad, <= 0 normally)
-    lever_plus: np.ndarray      #: mm/rad
-    lever_minus: np.ndarray
     closest_plus: np.ndarray    #: index of the FS sample closing first
     closest_minus: np.ndarray
     clearance_plus: np.ndarray  #: flank clearance at the ideal position (mm), of the carrying samples
@@ -76,6 +72,12 @@ class Table:
     carrying_plus: np.ndarray   #: (n, samples) bool: the FS samples the solve looked at (not radial)
     carrying_minus: np.ndarray
     unpolished: int = 0         #: closures left at the search's solve (a clearance jump: :func:`polish`)
+
+    # Each flank's closing and lever at it are its first contact's: column 0 of its candidate contacts.
+    plus = property(lambda self: self.contacts_plus.delta[:, 0], doc="delta+ (rad), NaN where the right flank stays open")
+    minus = property(lambda self: self.contacts_minus.delta[:, 0], doc="delta- (rad, <= 0 normally)")
+    lever_plus = property(lambda self: self.contacts_plus.lever[:, 0], doc="lever arm at the closing (mm/rad)")
+    lever_minus = property(lambda self: self.contacts_minus.lever[:, 0], doc="the same for the left flank")
 
 
 @dataclass(frozen=True)
@@ -229,9 +231,10 @@ def solve_table(gear: Gear, drive, pressure_angle: float, steps: int, screen: fl
     to ``size`` (mm; :func:`strainwave.asbuilt.offsets.flank_contacts`; the first alone at 0).
     """
     phi = table_phi(drive.flexspline_teeth, steps)
-    (p, lp, kp, cp, gp, sp, up), (m, lm, km, cm, gm, sm, um) = (
+    # The closings and levers are the contacts' column 0 (Table.plus ...).
+    (_p, _lp, kp, cp, gp, sp, up), (_m, _lm, km, cm, gm, sm, um) = (
         solve_positions(gear, drive, pressure_angle, phi, mirror, screen, size) for mirror in (False, True))
-    return Table(phi, p, m, lp, lm, kp, km, cp, cm, gp, gm, table_body(drive, phi), sp, sm, up + um)
+    return Table(phi, kp, km, cp, cm, gp, gm, table_body(drive, phi), sp, sm, up + um)
 
 
 def table_body(drive, phi):
