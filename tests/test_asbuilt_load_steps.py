@@ -47,14 +47,19 @@ def test_the_turn_at_half_the_steps_is_every_other_step_of_the_turn_bit_for_bit(
             assert _same(getattr(four, f.name)[::2], getattr(two, f.name)), f.name
 
 
-def test_the_figures_at_half_the_steps_are_a_run_at_half_the_steps(example):
+@pytest.fixture(scope="module")
+def runs(example):
+    """The as-built example analysed at 1, 2 and 4 steps per CS pitch (no sections)."""
+    design, ev = example
+    return {n: analyse(design, sections=0, steps=n, ev=ev) for n in (1, 2, 4)}
+
+
+def test_the_figures_at_half_the_steps_are_a_run_at_half_the_steps(runs):
     """At 2 steps the peak tooth load is 513.42 N; every other step of that turn, the turn at 1 step,
     peaks at 496.95 N (3.2 % lower, root stress 214.0 against 210.1 MPa): beyond the tolerance, the
     summary says the peak is not converged. The half-step figures are the 1-step run's (to 1e-9; they
     come out bit for bit). At 4 steps the peak is at a step the 2-step turn shares: the two agree, and
     nothing is said beyond the sampling."""
-    design, ev = example
-    runs = {n: analyse(design, sections=0, steps=n, ev=ev) for n in (1, 2, 4)}
     one, two, four = (runs[n].load for n in (1, 2, 4))
     assert two["peak_tooth_load_n"] == pytest.approx(513.42, abs=0.01)
     assert two["peak_tooth_load_at_half_steps_n"] == pytest.approx(one["peak_tooth_load_n"], rel=1e-9)
@@ -92,3 +97,27 @@ def test_the_report_gives_the_load_peak_at_half_the_steps(example):
     assert "peak tooth load at 50 N m, the largest over the 4 sampled generator steps per CS pitch" in text
     row = re.search(r"the same at half the steps</t[dh]><td[^>]*>([^<]*)<", text)
     assert row and row.group(1).startswith("513.42 N, root stress 210.1 MPa") and "not converged" not in row.group(1)
+
+
+@pytest.mark.parametrize("steps, said", [
+    (2, "the load peak is not converged in the step count: at half the steps (1 per CS pitch) the peak tooth "
+        "load reads 496.95 N and its root stress 214.0 MPa, 3.21 % from these, beyond the tolerance 0.5 %: "
+        "raise --steps"),
+    (1, "the load peak's convergence in the step count is not checked: half of 1 step per CS pitch is no whole "
+        "step count (an even --steps gives the check)"),
+])
+def test_the_report_says_what_the_summary_says_of_the_half_steps(runs, example, monkeypatch, steps, said):
+    """The report's half-step row and the summary's note are one text (half_steps_note): at 2 steps the
+    peak is not converged, at 1 the check is not made (the report had its own shorter wording of each)."""
+    import html
+    import re
+    import strainwave.asbuilt.analysis
+    import strainwave.outputs.asbuilt_plots
+    from strainwave.outputs.asbuilt_report import asbuilt_section
+    # The report analyses at the default steps: here it is handed the run at ``steps``, without its plots.
+    monkeypatch.setattr(strainwave.asbuilt.analysis, "analyse", lambda design, ev: runs[steps])
+    monkeypatch.setattr(strainwave.outputs.asbuilt_plots, "figures", lambda result: [])
+    text = html.unescape(asbuilt_section(example[1]))
+    row = re.search(r"the same at half the steps</t[dh]><td[^>]*>([^<]*)<", text)
+    assert row and row.group(1) == said
+    assert f"  note: {said}" in summary(runs[steps])

@@ -10,7 +10,7 @@ from strainwave.cli.common import (UsageError, check_folder_writable, check_writ
                                    json_to_stdout, load_with_source, write_json)
 from strainwave.asbuilt import OFFSET_MODES
 from strainwave.design import limits
-from strainwave.outputs.asbuilt_report import lost_motion_note
+from strainwave.outputs.asbuilt_report import half_steps_note, lost_motion_note
 from strainwave.text import fixed
 
 #: Face-width sections when --sections is left out.
@@ -254,16 +254,8 @@ def load_lines(result, torque_option: float | None) -> list[str]:
 
 def step_lines(ld) -> list[str]:
     """Whether the load peak moves with the step count (asbuilt.load_steps), where it was checked."""
-    if ld["load_peak_moves_at_half_steps"] is None:
-        return [f"  note: the load peak's convergence in the step count is {ld['load_step_convergence_note']}"]
-    if not ld["load_peak_moves_at_half_steps"]:
-        return []
-    return [f"  note: the load peak is not converged in the step count: at half the steps "
-            f"({ld['load_sampled_steps_per_cs_pitch'] // 2} per CS pitch) the peak tooth load reads "
-            f"{ld['peak_tooth_load_at_half_steps_n']:.2f} N and its root stress {ld['root_stress_at_half_steps_mpa']:.1f} "
-            f"MPa, {100 * ld['load_change_from_half_steps']:.2f} % from these, beyond the tolerance "
-            f"{100 * ld['load_step_convergence_tolerance']:g} %: "
-            "raise --steps"]
+    note = half_steps_note(ld)
+    return [f"  note: {note}"] if note else []
 
 
 def summary(result, torque_option: float | None = None, sections_option: int | None = None) -> str:

@@ -22,6 +22,21 @@ def lost_motion_note(lost_motion_arcsec: float) -> str:
     return ""
 
 
+def half_steps_note(ld) -> str:
+    """What the load figures at half the steps say (asbuilt.load_steps), in the summary's notes and the
+    report's row alike: why they were not checked, or that the load peak is not converged in the step
+    count; empty where they agree with those at every step."""
+    if ld["load_peak_moves_at_half_steps"] is None:
+        return f"the load peak's convergence in the step count is {ld['load_step_convergence_note']}"
+    if not ld["load_peak_moves_at_half_steps"]:
+        return ""
+    return (f"the load peak is not converged in the step count: at half the steps "
+            f"({ld['load_sampled_steps_per_cs_pitch'] // 2} per CS pitch) the peak tooth load reads "
+            f"{ld['peak_tooth_load_at_half_steps_n']:.2f} N and its root stress {ld['root_stress_at_half_steps_mpa']:.1f} "
+            f"MPa, {100 * ld['load_change_from_half_steps']:.2f} % from these, beyond the tolerance "
+            f"{100 * ld['load_step_convergence_tolerance']:g} %: raise --steps")
+
+
 def has_asbuilt(design) -> bool:
     e = design.errors
     return bool(design.modification.any or e.offsets or e.cam_amplitude or e.fs_thickness or e.cs_thickness
@@ -56,12 +71,8 @@ def asbuilt_section(ev) -> str:
                   f"{ld['load_sampled_steps_per_cs_pitch']} sampled generator steps per CS pitch",
                   f"{ld['peak_tooth_load_n']:.2f} N "
                   f"normal (uniform estimate {ld['uniform_estimate_normal_n']:.2f} N), {ld['loaded_teeth_min']} .. {ld['loaded_teeth_max']} teeth"),
-                 ("the same at half the steps", "not checked (an odd step count)"
-                  if ld["peak_tooth_load_at_half_steps_n"] is None else
-                  f"{ld['peak_tooth_load_at_half_steps_n']:.2f} N, root stress {ld['root_stress_at_half_steps_mpa']:.1f} MPa"
-                  + (f": the load peak is not converged in the step count (beyond "
-                     f"{100 * ld['load_step_convergence_tolerance']:g} %), raise --steps"
-                     if ld["load_peak_moves_at_half_steps"] else "")),
+                 ("the same at half the steps", half_steps_note(ld) or
+                  f"{ld['peak_tooth_load_at_half_steps_n']:.2f} N, root stress {ld['root_stress_at_half_steps_mpa']:.1f} MPa"),
                  ("mesh torsional stiffness", f"{ld['mesh_stiffness_n_m_per_arcmin']:.1f} N m/arcmin ({ld['stiffness_note']})"
                   + (f"; {ld['third_contact_note']}" if "third_contact_note" in ld else "")),
                  ("root stress at the peak-loaded tooth", f"{ld['root_stress_mpa']:.1f} MPa"
