@@ -72,13 +72,13 @@ class WaveGenerator:
         the values each one's own :meth:`deformation` gives, or None where they cannot share one.
 
         They can where they are of one type that evaluates jointly and agree in its :meth:`_joint_key`:
-        each one's :meth:`_joint_parameters` are gathered per point (along their last axis) and
+        each one's :meth:`_joint_parameters` are gathered per point (along the last axis) and
         :meth:`_joint_evaluation` evaluates them all at once."""
         first = generators[0]
         key = first._joint_key()
         if key is None or not all(type(g) is type(first) and g._joint_key() == key for g in generators):
             return None
-        per_point = np.stack([g._joint_parameters() for g in generators], axis=-1).take(member, axis=-1)
+        per_point = np.array([g._joint_parameters() for g in generators]).T.take(member, axis=-1)
         return first._joint_evaluation(phi, per_point)
 
     def _joint_key(self):
@@ -87,7 +87,7 @@ class WaveGenerator:
         return None
 
     def _joint_parameters(self):
-        """The parameters in which generators of one :meth:`_joint_key` differ (a float or an array)."""
+        """The parameters in which generators of one :meth:`_joint_key` differ (a float or a 1-D sequence)."""
         raise NotImplementedError
 
     def _joint_evaluation(self, phi, per_point) -> Deformation:

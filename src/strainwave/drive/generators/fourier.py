@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 from typing import ClassVar
 
 import numpy as np
@@ -35,7 +36,7 @@ class FourierDeformation(SmallDisplacementGenerator):
 
     name: ClassVar[str] = "fourier"
 
-    @property
+    @cached_property
     def terms(self) -> dict:
         scale = self.max_radial_deformation / sum(self.coefficients)
         return {2 * (i + 1): a * scale for i, a in enumerate(self.coefficients) if a != 0.0}
@@ -53,7 +54,7 @@ class FourierDeformation(SmallDisplacementGenerator):
         return tuple(self.terms)
 
     def _joint_parameters(self):
-        return np.array(list(self.terms.values()))
+        return tuple(self.terms.values())
 
     def _joint_evaluation(self, phi, per_point) -> Deformation:
         return modal_deformation(phi, dict(zip(self._joint_key(), per_point)))
