@@ -30,7 +30,7 @@ import numpy as np
 from strainwave.drive.generators.base import GeneratorSpec, Deformation, SmallDisplacementGenerator
 from strainwave.errors import DesignError
 from strainwave.geometry.families.base import degrees
-from strainwave.geometry.rack import RADIANS_LIKE_DEG
+from strainwave.geometry.rack import radians_slip
 
 TYPE = "four-force"
 KEYS = {"beta_deg": float}
@@ -73,14 +73,16 @@ class FourForceRing(SmallDisplacementGenerator):
     def deformation(self, phi) -> Deformation:
         return self._deformation(phi, self._scales)
 
-    @staticmethod
-    def joint_deformation(generators, phi, member) -> Deformation | None:
+    def _joint_key(self):
         """Rings of one beta (a two-roller's, 0, too) share the brackets of Eq. 2-3; only the factor k
-        (w_0) differs, per point."""
-        first = generators[0]
-        if not all(type(g) is type(first) and g.beta == first.beta for g in generators):
-            return None
-        return first._deformation(phi, np.stack([g._scales for g in generators], axis=1).take(member, axis=1))
+        (w_0) differs (:attr:`_scales`)."""
+        return self.beta
+
+    def _joint_parameters(self):
+        return self._scales
+
+    def _joint_evaluation(self, phi, per_point) -> Deformation:
+        return self._deformation(phi, per_point)
 
     def _deformation(self, phi, factors) -> Deformation:
         """w, v, dw, d2w at phi: the brackets of Eq. 2-3 (beta's) times ``factors`` (:attr:`_scales`, or those
@@ -180,10 +182,11 @@ class FourForceSpec(GeneratorSpec):
         # A beta near 0 is a ring all but held at its major axis (the two-roller generator's limit), so it
         # is built; but below a degree it is most likely a value in radians.
         beta_deg = math.degrees(self.beta)
-        if beta_deg >= RADIANS_LIKE_DEG:
+        slip = radians_slip(beta_deg, 90)       # the range spec_from_table takes
+        if not slip:
             return ()
         return (f"wave_generator.beta_deg: beta = {beta_deg:.4g} deg puts the four forces all but on the major axis; "
-                f"angles are given in degrees ({beta_deg:.4g} rad would be {math.degrees(beta_deg):.4g} deg)",)
+                f"{slip}",)
 
 
 def spec_from_table(values: dict, base_dir) -> FourForceSpec:
