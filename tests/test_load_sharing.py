@@ -24,32 +24,15 @@ from strainwave.design.files import load_design
 from strainwave.drive.kinematics import to_cs, vectors_to_cs
 from strainwave.meshing.contact import solid_clearance
 
-S_TOOTH_AS_BUILT = """
-[modification]
-root_clearance = 0.010
-
-[errors]
-cam_amplitude = -0.002
-
-[load]
-torque_nm = 50.0
-engaged_clearance = 0.002
-
-[material]
-youngs_modulus = 206000.0
-"""
+from s_tooth import s_tooth_as_built
 
 
 @pytest.fixture(scope="module")
 def s_tooth(tmp_path_factory):
     """The S-tooth example with the load, without and with a 2 um short cam (cam_um: design, analysis)."""
-    text = open("examples/paper-90-s-tooth.toml").read().replace(
-        "working_depth = 0.576", "working_depth = 0.576\nface_width = 10.0\ncup_length = 40.0")
     out = {}
     for cam_um in (0.0, -2.0):
-        path = tmp_path_factory.mktemp("s") / "s-tooth-as-built.toml"
-        path.write_text(text + S_TOOTH_AS_BUILT.replace("cam_amplitude = -0.002", f"cam_amplitude = {cam_um * 1e-3}"))
-        design = load_design(path)
+        design = s_tooth_as_built(tmp_path_factory.mktemp("s"), cam_um)
         out[cam_um] = design, analyse(design, sections=1, steps=4)
     return out
 

@@ -1,0 +1,312 @@
+"""The as-built closing table against a brute-force solve on the exact FS outline, section by section.
+
+The table (asbuilt.turn.solve_table: secant steps and the bracketed search of asbuilt.solver on the
+sampled, parabola-sharpened clearance, then the polish on the exact outline) is checked position by
+position against a route that shares none of that search. A flank's clearance is the smallest of
+meshing.contact.solid_clearance over the exact FS outline: its segments, points 1 um apart between
+every two adjacent torque-carrying samples (Table.carrying_plus, the solver's radial rule, taken as
+given), the two best local minima refined by golden-section search to ~4e-12 mm. Its closing is the
+first sign change ahead of the ideal position (every flank here is open there), stepped by clearance
+/ LIP (no outline point reaches the CS before the output turns that far: LIP bounds how fast the
+clearance falls, below) and bisected to XTOL. The closings do not move with the outline's spacing,
+the minima kept or LIP: 0.25 um, five minima and 4 LIP gave the same within 9.4e-14 rad on both
+sections.
+
+On the S-tooth as a cup with a 2 um short cam (tests/s_tooth.py) every screened position closes with a
+torque-carrying lever (40-45.6 mm/rad): 162 on the rear section (z = 40 mm, w_0 8/9 of the main's,
+141 of them where the CS tip corner meets the FS flank) and 171 on the main section (56 there). The
+right flank is solved; the left, by the drive's symmetry, is checked as its mirror image.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from strainwave.asbuilt.analysis import SCREEN_MM, _gear, solved_turn
+from strainwave.asbuilt.coning import section_positions
+from strainwave.asbuilt.modify import modified_pair
+from strainwave.asbuilt.pose import tooth_state
+from strainwave.asbuilt.turn import RADIAL_LEVER_FRACTION, _screened, table_index
+from strainwave.design.pipeline import evaluate
+from strainwave.drive.kinematics import to_cs
+from strainwave.meshing.contact import solid_clearance
+
+from s_tooth import s_tooth_as_built
+
+#: rad: the search limit (docs/asbuilt.md: a flank that closes within it is never read open), the brute
+#: force's own: a solver searching less far reads closings open that this finds.
+LIMIT = 0.01
+#: mm: spacing of the exact outline's points between adjacent samples (the samples are 4 um apart).
+DENSE_MM = 1e-3
+#: mm/rad: bound on the clearance's fall per radian of output turn: an FS point moves at about r_aG per
+#: radian (the wave's own terms add ~1 %) and the first-order clearance falls about as fast as the point
+#: approaches the CS; twice r_G. The fastest fall between two steps of the scans is 60.9 mm/rad, the
+#: largest lever at a closing 45.6.
+LIP = 94.0
+#: rad: the scan's smallest step (a flank that closes and opens again within it, by under 5 pm, is not
+#: seen), and the bisection's bracket (the closing found to it).
+SMALLEST, XTOL = 1e-10, 1e-13
+#: Local minima of the points' clearance refined (each on the outline either side of it), and the
+#: golden-section steps refining them: 1 um * GOLD**40, 4e-12 mm (a V-shaped minimum's error).
+MINIMA, GOLDEN_STEPS = 2, 40
+GOLD = (math.sqrt(5.0) - 1.0) / 2.0
+
+
+class ExactFlank:
+    """The right flank's clearance over the exact FS outline at table positions ``rows``.
+
+    The outline between samples k and k+1 (on one segment, or the end of k's segment where k+1 starts
+    the next) is split into points about DENSE_MM apart; a point counts where both samples carry
+    (a sample on its own where it carries), as the polish zooms only between carrying neighbours."""
+
+    def __init__(self, gear, table, rows):
+        s = gear.pair.samples
+        self.gear, self.body = gear, table.body[rows]
+        self.psi = self.body - table.phi[rows]
+        seg, u, u_next, interval = [], [], [], []
+        for k in range(len(s.points) - 1):
+            part, a, b = s.part[k], s.u[k], s.u[k + 1]
+            if s.part[k + 1] != part:
+                curve = s.segments[part]
+                if np.hypot(*(curve.point(curve.u_end) - s.points[k + 1])) < 1e-12:
+                    b = curve.u_end                         # k+1 starts the next flank segment
+                else:                                       # k is the tip corner, k+1 on the tip land
+                    part, a = s.part[k + 1], s.segments[s.part[k + 1]].u_start
+            fine = s.segments[part].point(np.linspace(a, b, 65))
+            count = max(2, math.ceil(np.sum(np.hypot(*np.diff(fine, axis=0).T)) / DENSE_MM))
+            t = np.linspace(a, b, count + 1)
+            seg += [part] * count
+            u += list(t[:-1])
+            u_next += list(t[1:])
+            interval += [k] * count
+        last = len(s.points) - 1
+        self.seg = np.array(seg + [s.part[last]])
+        self.u, self.u_next = np.array(u + [s.u[last]]), np.array(u_next + [np.nan])
+        interval = np.array(interval + [last])
+        self.points = self._points(self.seg, self.u)
+        carry = table.carrying_plus[rows]
+        both = carry[:, interval] & carry[:, np.minimum(interval + 1, last)]
+        at_sample = np.r_[True, interval[1:] != interval[:-1]]
+        self.counts = np.where(at_sample, carry[:, interval], both)
+        self.bracket = both[:, :-1]                 # the outline between point i and i+1 counts
+
+    def _points(self, seg, u):
+        out = np.empty((u.size, 2))
+        for part in np.unique(seg):
+            out[seg == part] = self.gear.pair.samples.segments[part].point(u[seg == part])
+        return out
+
+    def _state(self, rows, delta):
+        return tooth_state(self.gear, self.body[rows] + delta, self.psi[rows], np.zeros((rows.size, 2)), False)
+
+    def _clearance(self, points, state):
+        p = self.gear.pair
+        return solid_clearance(p.wall, p.tip_theta, p.half_pitch, to_cs(points, state))
+
+    def __call__(self, rows, delta, contact=False):
+        """Smallest clearance (mm) of each of ``rows`` at output turns ``delta``; with ``contact`` also the
+        CS-frame point that has it."""
+        g = np.where(self.counts[rows], self._clearance(self.points[None], self._state(rows, delta).per_point()),
+                     np.inf)
+        pad = np.pad(g, ((0, 0), (1, 1)), constant_values=np.inf)
+        local = np.where((g <= pad[:, :-2]) & (g <= pad[:, 2:]), g, np.inf)
+        pick, lo = [], []
+        for i in np.argsort(local, axis=1)[:, :MINIMA].T:
+            for j in (i - 1, i):            # the outline either side of each best minimum
+                ok = np.isfinite(local[np.arange(rows.size), i]) & (j >= 0) & (j < g.shape[1] - 1)
+                ok[ok] &= self.bracket[rows[ok], j[ok]]
+                pick.append(np.nonzero(ok)[0])
+                lo.append(j[ok])
+        pick, lo = np.concatenate(pick), np.concatenate(lo)
+        seg, a, b = self.seg[lo], self.u[lo], self.u_next[lo]
+        state = self._state(rows[pick], delta[pick])
+
+        def f(u):
+            return self._clearance(self._points(seg, u), state)
+
+        c, d = b - GOLD * (b - a), a + GOLD * (b - a)
+        fc, fd = f(c), f(d)
+        for _ in range(GOLDEN_STEPS):
+            left = fc < fd
+            a, b = np.where(left, a, c), np.where(left, d, b)
+            x = np.where(left, b - GOLD * (b - a), a + GOLD * (b - a))
+            fx = f(x)
+            c, fc, d, fd = (np.where(left, x, d), np.where(left, fx, fd), np.where(left, c, x),
+                            np.where(left, fc, fx))
+        best = np.min(g, axis=1)
+        found = np.minimum(fc, fd)
+        np.minimum.at(best, pick, found)
+        if not contact:
+            return best
+        # The contact: the refined point of the smallest clearance (written last where a row has several).
+        order = np.argsort(-found)
+        where = np.full((rows.size, 2), np.nan)
+        where[pick[order]] = to_cs(self._points(seg, np.where(fc < fd, c, d)), state)[order]
+        return best, where
+
+
+def first_closings(flank, n):
+    """(closing (rad, NaN: open up to LIMIT), scan steps, fastest fall of the clearance (mm/rad) between
+    two open steps) of ``n`` positions open at delta = 0: the first sign change ahead, stepped by
+    clearance / LIP and bisected to XTOL."""
+    rows = np.arange(n)
+    x = np.zeros(n)
+    f = flank(rows, x)
+    assert np.all(f > 0)
+    before, after = np.full(n, np.nan), np.full(n, np.nan)
+    live, steps, slope = rows, 0, 0.0
+    while live.size:
+        steps += 1
+        xn = np.minimum(x[live] + np.maximum(f[live] / LIP, SMALLEST), LIMIT)
+        fn = flank(live, xn)
+        shut = fn <= 0
+        if not np.all(shut):
+            slope = max(slope, float(np.max((f[live] - fn)[~shut] / (xn - x[live])[~shut])))
+        before[live[shut]], after[live[shut]] = x[live[shut]], xn[shut]
+        x[live], f[live] = xn, fn
+        live = live[~shut & (xn < LIMIT)]
+    out = np.full(n, np.nan)
+    todo = np.nonzero(np.isfinite(after))[0]
+    a, b = before[todo], after[todo]
+    while np.any(b - a > XTOL):
+        mid = 0.5 * (a + b)
+        shut = flank(todo, mid) <= 0
+        a, b = np.where(shut, a, mid), np.where(shut, mid, b)
+    out[todo] = b
+    return out, steps, slope
+
+
+def corner_distance(pair, points):
+    """Distance (mm) of CS-frame ``points`` from the nearest CS tip corner."""
+    theta = np.arctan2(points[:, 0], points[:, 1])
+    pitch = 2 * pair.half_pitch
+    theta = np.abs(theta - np.round(theta / pitch) * pitch)
+    radius, r = np.hypot(points[:, 0], points[:, 1]), pair.wall.tip_radius
+    return np.hypot(radius * np.sin(theta) - r * np.sin(pair.tip_theta),
+                    radius * np.cos(theta) - r * np.cos(pair.tip_theta))
+
+
+@pytest.fixture(scope="module")
+def sections(tmp_path_factory):
+    """{z: (turn, positions solved, brute-force closings, their levers, contact at the CS tip corner,
+    scan steps, largest slope)} of the rear and main sections (the right flank)."""
+    design = s_tooth_as_built(tmp_path_factory.mktemp("s"), -2.0)
+    pair = modified_pair(evaluate(design, sensitivity=False))
+    z_all, z_main = section_positions(design.face, 3)
+    w0 = design.drive.max_radial_deformation + design.errors.cam_amplitude
+    out = {"design": design}
+    for z in (z_all[0], z_main):
+        wz = w0 * z / z_main            # asbuilt.analysis._sections: the section's turn as analyse solves it
+        turn = solved_turn(design, pair, wz, 4, "first-order")[0]
+        t = turn.table
+        near = _screened(t.clearance_plus, SCREEN_MM)
+        flank = ExactFlank(_gear(design, pair, wz), t, near)
+        closing, steps, slope = first_closings(flank, near.size)
+        rows, at = np.arange(near.size), np.nan_to_num(closing)
+        # The lever of each closing: the clearance's fall over the last 1e-8 rad before it (the open side).
+        lever = (flank(rows, at - 1e-8) - flank(rows, at)) / 1e-8
+        corner = corner_distance(pair, flank(rows, at - 1e-12, contact=True)[1]) < 1e-6
+        out[float(z)] = turn, near, closing, lever, corner, steps, slope
+    return out
+
+
+@pytest.mark.parametrize("z", [40.0, 45.0])
+def test_the_brute_force_scan_steps_within_its_bound(sections, z):
+    """The scan's premise: between any two of its steps the clearance fell by less than LIP per radian
+    (60.9 mm/rad at most), and every closing's lever is below it with the margin LIP was given (twice)."""
+    _, _, _, lever, _, _, fall = sections[z]
+    assert fall < LIP
+    assert np.nanmax(lever) < LIP / 2
+
+
+#: The closing search re-solves a pair that its window misread from a start 2 g / slope past its closing,
+#: the slope the lever estimate of asbuilt.levers (0.47 mm/rad for the S-tooth, whose flank runs nearly
+#: circumferentially at the pitch circle, for ~44): the start lies beyond SEARCH_LIMIT and the pair reads
+#: open (rear 79 of 162 positions, main 60 of 171).
+RESTART = pytest.mark.xfail(strict=True, reason="the closing search restarts beyond its limit")
+
+
+@pytest.mark.parametrize("z", [pytest.param(40.0, marks=RESTART), pytest.param(45.0, marks=RESTART)])
+def test_every_position_closes_where_the_exact_outline_closes(sections, z):
+    """A table position closes on its right flank (within the search limit, with a torque-carrying
+    lever) where the brute force closes it, and only there."""
+    design, (turn, near, closing, lever, *_) = sections["design"], sections[z]
+    carries = np.isfinite(closing) & (lever >= RADIAL_LEVER_FRACTION * design.drive.cs_pitch_radius)
+    table = np.isfinite(turn.table.plus[near])
+    assert np.count_nonzero(carries) == closing.size            # every screened position closes here
+    assert np.array_equal(table, carries), (f"missed {np.count_nonzero(carries & ~table)}, "
+                                            f"spurious {np.count_nonzero(table & ~carries)} of {near.size}")
+
+
+@pytest.mark.parametrize("z", [40.0, 45.0])
+def test_a_closing_on_a_smooth_contact_is_the_exact_outlines(sections, z):
+    """Where the contact is not the CS tip corner (the FS outline touching the CS wall or tip land), the
+    table's closing is the brute force's within 1e-12 rad: ten times the bisection's bracket, the polish
+    solving to 1e-14 rad on points ~0.3 nm apart (a smooth minimum over them is exact to ~1e-16 mm)."""
+    turn, near, closing, _, corner, *_ = sections[z]
+    table = turn.table.plus[near]
+    both = np.isfinite(table) & np.isfinite(closing) & ~corner
+    assert np.count_nonzero(both) > 20
+    assert np.max(np.abs(table - closing)[both]) < 1e-12
+
+
+#: Where the CS tip corner meets the FS flank the polish stands, or lands, off the corner's closing: its
+#: 33 points were taken about the search's contact, ~1e-5 rad off, and the contact has slid from them
+#: (measured before: rear 61 of 62 such closings off by 4.8e-10 to 1.07e-5 rad, 51 late, 10 early; main
+#: 4, 1.7e-6 to 1.55e-5 rad).
+CORNER_POLISH = pytest.mark.xfail(strict=True,
+                                  reason="the polish misplaces closings of the CS tip corner on the FS flank")
+
+
+@pytest.mark.parametrize("z", [pytest.param(40.0, marks=CORNER_POLISH), pytest.param(45.0, marks=CORNER_POLISH)])
+def test_a_closing_of_the_cs_tip_corner_on_the_fs_flank_is_the_exact_outlines(sections, z):
+    """Where the CS tip corner meets the FS flank (the clearance along the flank V-shaped, its tip
+    between samples), the table's closing is the brute force's within 1e-11 rad: the polish's points lie
+    0.5 nm apart (its five 9-point zooms of two sample spacings), so a V's tip falls up to 0.25 nm
+    between two of them: 6e-12 rad on a lever of 40 mm/rad."""
+    turn, near, closing, _, corner, *_ = sections[z]
+    table = turn.table.plus[near]
+    both = np.isfinite(table) & np.isfinite(closing) & corner
+    assert np.count_nonzero(both) > 3
+    assert np.max(np.abs(table - closing)[both]) < 1e-11
+
+
+def _over_the_turn(sections, z, closings):
+    """(TE+ (K,), engaged teeth (K, Z_R) bool) of the turn with right-flank table ``closings`` at the
+    section's screened positions (the others open): (delta+_j - TE+) L+_j <= engaged clearance, L the
+    brute force's levers (asbuilt.turn's definition, its own levers: asbuilt.levers)."""
+    design = sections["design"]
+    turn, near, _, lever, *_ = sections[z]
+    full, arm = np.full(turn.table.phi.size, np.nan), np.full(turn.table.phi.size, np.nan)
+    full[near], arm[near] = closings, lever
+    index = table_index(design.drive, 4)
+    plus = full[index]
+    te = np.nanmin(plus, axis=1)
+    return te, (plus - te[:, None]) * arm[index] <= design.load.engaged_clearance
+
+
+@pytest.mark.parametrize("z", [pytest.param(40.0, marks=CORNER_POLISH), 45.0])
+def test_the_first_pair_and_the_engaged_teeth_are_the_exact_outlines(sections, z):
+    """At each generator step the first closing (TE+) from the table and from the brute force agree
+    within 1e-12 rad (as their closings do), and the teeth engaged within [load] engaged_clearance, with
+    the brute force's levers both, are the same teeth, as many as the turn reports. Before, on the rear
+    section, TE+ differed by up to 0.53 arcsec (its sampled p-p 0.995 arcsec for 0.076) and another tooth
+    was engaged at 524 of the 1048 steps (as many teeth: 18-20)."""
+    turn, near, closing, *_ = sections[z]
+    te_table, table = _over_the_turn(sections, z, turn.table.plus[near])
+    te_brute, brute = _over_the_turn(sections, z, closing)
+    assert np.array_equal(te_table, turn.drive) and np.array_equal(table.sum(axis=1), turn.engaged_plus)
+    assert np.max(np.abs(te_table - te_brute)) < 1e-12
+    assert np.array_equal(table, brute)
+
+
+def test_the_left_flank_is_the_mirror_image_of_the_right(sections):
+    """The drive is symmetric (no ring offsets, a cam error of the amplitude): the left flank at phi
+    closes as the right at -phi, so the brute force of the right flank covers the left's closings too."""
+    for z in (40.0, 45.0):
+        t = sections[z][0].table
+        mirrored = np.mod(-np.arange(t.phi.size), t.phi.size)       # table_phi: phi_m = m pi / N mod pi
+        assert np.allclose(np.mod(t.phi[mirrored] + t.phi + math.pi / 2, math.pi), math.pi / 2, rtol=0, atol=1e-12)
+        assert np.array_equal(np.isfinite(t.minus), np.isfinite(t.plus[mirrored]))
+        assert np.nanmax(np.abs(t.minus + t.plus[mirrored])) < 1e-12
