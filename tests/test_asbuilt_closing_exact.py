@@ -6,15 +6,17 @@ position against a route that shares none of that search. A flank's clearance is
 meshing.contact.solid_clearance over the exact FS outline: its segments, points 1 um apart between
 every two adjacent torque-carrying samples (Table.carrying_plus, the solver's radial rule, taken as
 given), the two best local minima refined by golden-section search to ~4e-12 mm. Its closing is the
-first sign change ahead of the ideal position (every flank here is open there), stepped by clearance
-/ LIP (no outline point reaches the CS before the output turns that far: LIP bounds how fast the
-clearance falls, below) and bisected to XTOL. The closings do not move with the outline's spacing,
-the minima kept or LIP: 0.25 um, five minima and 4 LIP gave the same within 9.4e-14 rad on both
-sections.
+sign change nearest the ideal position on the side the flank closes (ahead where it is open there,
+behind where it overlaps), stepped by |clearance| / LIP (no outline point reaches the CS, nor the
+deepest leaves it, before the output turns that far: LIP bounds how fast the clearance falls, below)
+and bisected to XTOL. The closings do not move with the outline's spacing, the minima kept or LIP:
+0.25 um, five minima and 4 LIP gave the same within 9.4e-14 rad on every section, the same closings
+open, radial and at the CS tip corner.
 
-On the S-tooth as a cup with a 2 um short cam (tests/s_tooth.py) every screened position closes with a
-torque-carrying lever (40-45.6 mm/rad): 162 on the rear section (z = 40 mm, w_0 8/9 of the main's,
-141 of them where the CS tip corner meets the FS flank) and 171 on the main section (56 there). The
+On the S-tooth as a cup with a 2 um short cam (tests/s_tooth.py) every screened position of the rear
+section (z = 40 mm, w_0 8/9 of the main's: 162) and of the main section (171) closes with a
+torque-carrying lever (40-45.6 mm/rad), 141 and 56 of them where the CS tip corner meets the FS flank;
+on the front section (z = 50 mm, the teeth deeper) 104 of 180, some behind the ideal position. The
 right flank is solved; the left, by the drive's symmetry, is checked as its mirror image.
 """
 
@@ -39,10 +41,13 @@ from s_tooth import s_tooth_as_built
 LIMIT = 0.01
 #: mm: spacing of the exact outline's points between adjacent samples (the samples are 4 um apart).
 DENSE_MM = 1e-3
-#: mm/rad: bound on the clearance's fall per radian of output turn: an FS point moves at about r_aG per
-#: radian (the wave's own terms add ~1 %) and the first-order clearance falls about as fast as the point
-#: approaches the CS; twice r_G. The fastest fall between two steps of the scans is 60.9 mm/rad, the
-#: largest lever at a closing 45.6.
+#: mm/rad: the clearance's fall per radian of output turn that the scan's steps assume at most: an FS
+#: point moves at about r_aG per radian (the wave's own terms add ~1 %) and the first-order clearance
+#: falls about as fast as the point approaches the CS; twice r_G. It is no strict bound: the first-order
+#: clearance (meshing.contact.solid_clearance) jumps where a point crosses the CS tip circle beside the
+#: tip corner (the corner's distance below, the wall's normal gap above), and the scans at 4 LIP saw
+#: falls of up to 200 mm/rad over their shorter steps; hence the check by 4 LIP (module doc). The
+#: fastest fall between two steps of these scans is 60.9 mm/rad, the largest lever at a closing 45.6.
 LIP = 94.0
 #: rad: the scan's smallest step (a flank that closes and opens again within it, by under 5 pm, is not
 #: seen), and the bisection's bracket (the closing found to it).
@@ -147,34 +152,40 @@ class ExactFlank:
 
 
 def first_closings(flank, n):
-    """(closing (rad, NaN: open up to LIMIT), scan steps, fastest fall of the clearance (mm/rad) between
-    two open steps) of ``n`` positions open at delta = 0: the first sign change ahead, stepped by
-    clearance / LIP and bisected to XTOL."""
+    """(closing (rad, NaN: none within LIMIT), scan steps, fastest fall of the clearance (mm/rad) between
+    two steps on one side of it) of ``n`` positions: from delta = 0, where a flank open there closes
+    ahead and one inside the CS opens behind (asbuilt.solver: the closing is the sign change nearest the
+    start on that side), stepped by |clearance| / LIP (the deepest point of an overlap needs as long to
+    come out) and bisected to XTOL. The closed end of the bracket is returned."""
     rows = np.arange(n)
     x = np.zeros(n)
     f = flank(rows, x)
-    assert np.all(f > 0)
-    before, after = np.full(n, np.nan), np.full(n, np.nan)
-    live, steps, slope = rows, 0, 0.0
+    ahead = np.where(f > 0, 1.0, -1.0)
+    was_open = f > 0
+    shut_end, open_end = np.full(n, np.nan), np.full(n, np.nan)
+    live, steps, fall = rows, 0, 0.0
     while live.size:
         steps += 1
-        xn = np.minimum(x[live] + np.maximum(f[live] / LIP, SMALLEST), LIMIT)
+        xn = np.clip(x[live] + ahead[live] * np.maximum(np.abs(f[live]) / LIP, SMALLEST), -LIMIT, LIMIT)
         fn = flank(live, xn)
-        shut = fn <= 0
-        if not np.all(shut):
-            slope = max(slope, float(np.max((f[live] - fn)[~shut] / (xn - x[live])[~shut])))
-        before[live[shut]], after[live[shut]] = x[live[shut]], xn[shut]
+        crossed = (fn > 0) != was_open[live]
+        if not np.all(crossed):
+            # The fall over [min, max] of the two turns, whichever way the scan went.
+            fall = max(fall, float(np.max((f[live] - fn)[~crossed] / (xn - x[live])[~crossed])))
+        done = live[crossed]
+        shut_end[done] = np.where(was_open[done], xn[crossed], x[done])
+        open_end[done] = np.where(was_open[done], x[done], xn[crossed])
         x[live], f[live] = xn, fn
-        live = live[~shut & (xn < LIMIT)]
+        live = live[~crossed & (np.abs(xn) < LIMIT)]
     out = np.full(n, np.nan)
-    todo = np.nonzero(np.isfinite(after))[0]
-    a, b = before[todo], after[todo]
-    while np.any(b - a > XTOL):
+    todo = np.nonzero(np.isfinite(shut_end))[0]
+    a, b = open_end[todo], shut_end[todo]
+    while np.any(np.abs(b - a) > XTOL):
         mid = 0.5 * (a + b)
         shut = flank(todo, mid) <= 0
         a, b = np.where(shut, a, mid), np.where(shut, mid, b)
     out[todo] = b
-    return out, steps, slope
+    return out, steps, fall
 
 
 def corner_distance(pair, points):
@@ -190,92 +201,124 @@ def corner_distance(pair, points):
 @pytest.fixture(scope="module")
 def sections(tmp_path_factory):
     """{z: (turn, positions solved, brute-force closings, their levers, contact at the CS tip corner,
-    scan steps, largest slope)} of the rear and main sections (the right flank)."""
+    scan steps, fastest fall)} of the rear, main and front sections (the right flank), and the design."""
     design = s_tooth_as_built(tmp_path_factory.mktemp("s"), -2.0)
     pair = modified_pair(evaluate(design, sensitivity=False))
     z_all, z_main = section_positions(design.face, 3)
     w0 = design.drive.max_radial_deformation + design.errors.cam_amplitude
     out = {"design": design}
-    for z in (z_all[0], z_main):
+    for z in z_all:
         wz = w0 * z / z_main            # asbuilt.analysis._sections: the section's turn as analyse solves it
         turn = solved_turn(design, pair, wz, 4, "first-order")[0]
         t = turn.table
         near = _screened(t.clearance_plus, SCREEN_MM)
         flank = ExactFlank(_gear(design, pair, wz), t, near)
-        closing, steps, slope = first_closings(flank, near.size)
-        rows, at = np.arange(near.size), np.nan_to_num(closing)
+        closing, steps, fall = first_closings(flank, near.size)
+        shut = np.isfinite(closing)
+        rows, at = np.arange(near.size)[shut], closing[shut]
+        lever, corner = np.full(near.size, np.nan), np.zeros(near.size, dtype=bool)
         # The lever of each closing: the clearance's fall over the last 1e-8 rad before it (the open side).
-        lever = (flank(rows, at - 1e-8) - flank(rows, at)) / 1e-8
-        corner = corner_distance(pair, flank(rows, at - 1e-12, contact=True)[1]) < 1e-6
-        out[float(z)] = turn, near, closing, lever, corner, steps, slope
+        lever[shut] = (flank(rows, at - 1e-8) - flank(rows, at)) / 1e-8
+        corner[shut] = corner_distance(pair, flank(rows, at - 1e-12, contact=True)[1]) < 1e-6
+        out[float(z)] = turn, near, closing, lever, corner, steps, fall
     return out
 
 
-@pytest.mark.parametrize("z", [40.0, 45.0])
+@pytest.mark.parametrize("z", [40.0, 45.0, 50.0])
 def test_the_brute_force_scan_steps_within_its_bound(sections, z):
-    """The scan's premise: between any two of its steps the clearance fell by less than LIP per radian
-    (60.9 mm/rad at most), and every closing's lever is below it with the margin LIP was given (twice)."""
+    """The scan's premise, over the steps it took: between any two the clearance fell by less than LIP
+    per radian (60.9 mm/rad at most), and every closing's lever is below it with the margin LIP was given
+    (twice)."""
     _, _, _, lever, _, _, fall = sections[z]
     assert fall < LIP
     assert np.nanmax(lever) < LIP / 2
 
 
-#: The closing search re-solves a pair that its window misread from a start 2 g / slope past its closing,
-#: the slope the lever estimate of asbuilt.levers (0.47 mm/rad for the S-tooth, whose flank runs nearly
-#: circumferentially at the pitch circle, for ~44): the start lies beyond SEARCH_LIMIT and the pair reads
-#: open (rear 79 of 162 positions, main 60 of 171).
-RESTART = pytest.mark.xfail(strict=True, reason="the closing search restarts beyond its limit")
+#: The closing search sizes its steps by the slope estimate of asbuilt.levers, r_G cos(alpha) at the FS
+#: pitch circle: 0.47 mm/rad on the S-tooth (its flank there nearly circumferential, alpha 89.4 deg) for
+#: levers of 40-45, and misses closings within its limit three ways. (1) A pair its window misread is
+#: solved again from its closing moved by 2 g / slope (asbuilt.solver.closing_angles): past SEARCH_LIMIT,
+#: so it reads open (rear, phi 0: g -13 um, the start 0.056 rad; it closes at 2.384e-4): rear 79, main
+#: 60, front 33, most where the CS tip corner meets the FS flank. Re-solved from the pair's own start
+#: instead, the front still misses 10: (2) 8 flanks overlapping at the ideal position, whose first step
+#: behind passes over the opening into a turn where they overlap again (phi 12.8-15.2 deg, opening 8.8e-6
+#: to 2.9e-4 rad behind; TE+ -60.05 arcsec at phi 12.81, lever 10.0), and (3) 2 whose bracket is sought
+#: from the secant steps' last turn, overlapping, not from the sign change their last two held, and
+#: steps past it (phi -13.85 deg: 2.2e-5 rad). That re-solve is no fix on its own: the same start in the
+#: jump branch below it raises GeometryError on the S-tooth with the as-built example's errors, and the
+#: closings it adds carry the polish's errors at the CS tip corner (CORNER_POLISH).
+MISSED = {40.0: 79, 45.0: 60, 50.0: 43}
 
 
-@pytest.mark.parametrize("z", [pytest.param(40.0, marks=RESTART), pytest.param(45.0, marks=RESTART)])
-def test_every_position_closes_where_the_exact_outline_closes(sections, z):
+@pytest.mark.parametrize("z, closes", [(40.0, 162), (45.0, 171), (50.0, 104)])
+def test_every_position_the_table_closes_closes_on_the_exact_outline(sections, z, closes):
     """A table position closes on its right flank (within the search limit, with a torque-carrying
-    lever) where the brute force closes it, and only there."""
+    lever) only where the brute force closes it; of those the brute force closes, the table misses
+    MISSED (the search's steps, sized by a slope estimate a hundred times too small, above): a count
+    that a search fixed makes 0, and a search broken moves. Before the search's last end was
+    SEARCH_LIMIT itself (c2598d1) it missed 146, 104 and 84 (rear, main, front); with SEARCH_LIMIT
+    1e-3 rad, 57, 47 and 30 (it brackets from other turns, and the closings past 1e-3 read open)."""
     design, (turn, near, closing, lever, *_) = sections["design"], sections[z]
     carries = np.isfinite(closing) & (lever >= RADIAL_LEVER_FRACTION * design.drive.cs_pitch_radius)
     table = np.isfinite(turn.table.plus[near])
-    assert np.count_nonzero(carries) == closing.size            # every screened position closes here
-    assert np.array_equal(table, carries), (f"missed {np.count_nonzero(carries & ~table)}, "
-                                            f"spurious {np.count_nonzero(table & ~carries)} of {near.size}")
+    assert np.count_nonzero(carries) == closes
+    assert np.count_nonzero(table & ~carries) == 0
+    assert np.count_nonzero(carries & ~table) == MISSED[z]
 
 
-@pytest.mark.parametrize("z", [40.0, 45.0])
-def test_a_closing_on_a_smooth_contact_is_the_exact_outlines(sections, z):
-    """Where the contact is not the CS tip corner (the FS outline touching the CS wall or tip land), the
-    table's closing is the brute force's within 1e-12 rad: ten times the bisection's bracket, the polish
-    solving to 1e-14 rad on points ~0.3 nm apart (a smooth minimum over them is exact to ~1e-16 mm)."""
+#: rad: how far a polished closing may lie from the exact outline's. The polish solves to 1e-14 rad on
+#: 33 points of the outline 0.5 nm apart (five 9-point zooms of two sample spacings), so a kink of the
+#: clearance along the flank (the CS tip corner on it, a crease of the CS wall) can fall between two of
+#: them and read up to 0.25 nm high: 6e-12 rad on a lever of 40 mm/rad. A smooth contact reads ~1e-16 mm
+#: high: those agree within 1e-13 rad (the bisection's bracket).
+POLISHED = 1e-11
+
+
+@pytest.mark.parametrize("z", [40.0, 45.0, 50.0])
+def test_a_closing_away_from_the_cs_tip_corner_is_the_exact_outlines(sections, z):
+    """Where the contact is not the CS tip corner (the FS outline on the CS wall or tip land), the
+    table's closing is the brute force's within POLISHED: 9.8e-14 rad at most (a closing the search
+    misses, main section phi -7.27 deg, the FS dedendum on a crease of the CS wall 1.3 um from its tip
+    corner, reads 1.3e-12 once found). Without the polish, 5.8e-10 on the main section, 3.9e-7 on the
+    front."""
     turn, near, closing, _, corner, *_ = sections[z]
     table = turn.table.plus[near]
     both = np.isfinite(table) & np.isfinite(closing) & ~corner
     assert np.count_nonzero(both) > 20
-    assert np.max(np.abs(table - closing)[both]) < 1e-12
+    assert np.max(np.abs(table - closing)[both]) < POLISHED
 
 
-#: Where the CS tip corner meets the FS flank the polish stands, or lands, off the corner's closing: its
-#: 33 points were taken about the search's contact, ~1e-5 rad off, and the contact has slid from them
-#: (measured before: rear 61 of 62 such closings off by 4.8e-10 to 1.07e-5 rad, 51 late, 10 early; main
-#: 4, 1.7e-6 to 1.55e-5 rad).
+#: Where the CS tip corner meets the FS flank, its V-shaped clearance along the flank has its tip between
+#: samples. Late: the samples miss the dip (0.45 um where the outline is 0.58 um inside), the search
+#: closes on another contact, and the polish of the flank's next minimum takes its points about the
+#: deepest point at that late angle, which the corner has slid from (rear, phi 20.77 deg: search 2.0076e-4,
+#: polished 1.9282e-4, exact 1.8209e-4 rad); these are the closings whose sampled clearance is not nil.
+#: Early: the parabola through three samples reads below the V's tip, the sampled clearance is nil where
+#: the outline is 0.1-0.28 um open, the polish finds no sign change near its points and the search's
+#: closing stands (closures_not_polished: these, both flanks). Measured (right flank): rear 62 such
+#: closings, all off by more than POLISHED, 52 late by up to 1.07e-5 rad, 10 early by up to 5.7e-6; main
+#: 4 (3 late, up to 1.55e-5; 1 early, 4.2e-6); front 8 (1 late, 1.03e-5; 7 early, up to 4.1e-6).
 CORNER_POLISH = pytest.mark.xfail(strict=True,
                                   reason="the polish misplaces closings of the CS tip corner on the FS flank")
+#: The front section's first pairs are flanks overlapping at the ideal position, which the search misses.
+OVERLAPS = pytest.mark.xfail(strict=True, reason="the search misses flanks that overlap at the ideal position")
 
 
-@pytest.mark.parametrize("z", [pytest.param(40.0, marks=CORNER_POLISH), pytest.param(45.0, marks=CORNER_POLISH)])
+@pytest.mark.parametrize("z", [pytest.param(z, marks=CORNER_POLISH) for z in (40.0, 45.0, 50.0)])
 def test_a_closing_of_the_cs_tip_corner_on_the_fs_flank_is_the_exact_outlines(sections, z):
     """Where the CS tip corner meets the FS flank (the clearance along the flank V-shaped, its tip
-    between samples), the table's closing is the brute force's within 1e-11 rad: the polish's points lie
-    0.5 nm apart (its five 9-point zooms of two sample spacings), so a V's tip falls up to 0.25 nm
-    between two of them: 6e-12 rad on a lever of 40 mm/rad."""
+    between samples), the table's closing is the brute force's within POLISHED."""
     turn, near, closing, _, corner, *_ = sections[z]
     table = turn.table.plus[near]
     both = np.isfinite(table) & np.isfinite(closing) & corner
     assert np.count_nonzero(both) > 3
-    assert np.max(np.abs(table - closing)[both]) < 1e-11
+    assert np.max(np.abs(table - closing)[both]) < POLISHED
 
 
 def _over_the_turn(sections, z, closings):
     """(TE+ (K,), engaged teeth (K, Z_R) bool) of the turn with right-flank table ``closings`` at the
-    section's screened positions (the others open): (delta+_j - TE+) L+_j <= engaged clearance, L the
-    brute force's levers (asbuilt.turn's definition, its own levers: asbuilt.levers)."""
+    section's screened positions (the others open): (delta+_j - TE+) L+_j <= engaged clearance (the
+    definition of asbuilt.turn), L the brute force's levers (the turn's are asbuilt.levers')."""
     design = sections["design"]
     turn, near, _, lever, *_ = sections[z]
     full, arm = np.full(turn.table.phi.size, np.nan), np.full(turn.table.phi.size, np.nan)
@@ -286,13 +329,14 @@ def _over_the_turn(sections, z, closings):
     return te, (plus - te[:, None]) * arm[index] <= design.load.engaged_clearance
 
 
-@pytest.mark.parametrize("z", [pytest.param(40.0, marks=CORNER_POLISH), 45.0])
+@pytest.mark.parametrize("z", [pytest.param(40.0, marks=CORNER_POLISH), 45.0, pytest.param(50.0, marks=OVERLAPS)])
 def test_the_first_pair_and_the_engaged_teeth_are_the_exact_outlines(sections, z):
     """At each generator step the first closing (TE+) from the table and from the brute force agree
     within 1e-12 rad (as their closings do), and the teeth engaged within [load] engaged_clearance, with
-    the brute force's levers both, are the same teeth, as many as the turn reports. Before, on the rear
-    section, TE+ differed by up to 0.53 arcsec (its sampled p-p 0.995 arcsec for 0.076) and another tooth
-    was engaged at 524 of the 1048 steps (as many teeth: 18-20)."""
+    the brute force's levers both, are the same teeth, as many as the turn reports. Measured: rear TE+
+    0.53 arcsec off (its sampled p-p 0.995 arcsec for 0.076), other teeth engaged at 524 of the 1048
+    steps (as many: 18-20); front TE+ 59.6 arcsec off (p-p 3.96 for 51.48), 4-6 teeth engaged for 2-4;
+    main 8e-14 rad, the same teeth."""
     turn, near, closing, *_ = sections[z]
     te_table, table = _over_the_turn(sections, z, turn.table.plus[near])
     te_brute, brute = _over_the_turn(sections, z, closing)
@@ -304,7 +348,7 @@ def test_the_first_pair_and_the_engaged_teeth_are_the_exact_outlines(sections, z
 def test_the_left_flank_is_the_mirror_image_of_the_right(sections):
     """The drive is symmetric (no ring offsets, a cam error of the amplitude): the left flank at phi
     closes as the right at -phi, so the brute force of the right flank covers the left's closings too."""
-    for z in (40.0, 45.0):
+    for z in (40.0, 45.0, 50.0):
         t = sections[z][0].table
         mirrored = np.mod(-np.arange(t.phi.size), t.phi.size)       # table_phi: phi_m = m pi / N mod pi
         assert np.allclose(np.mod(t.phi[mirrored] + t.phi + math.pi / 2, math.pi), math.pi / 2, rtol=0, atol=1e-12)
