@@ -433,21 +433,30 @@ def test_analyse_json_records_where_it_came_from_and_the_designs_warnings(tmp_pa
 
 def test_the_te_line_says_how_many_extremes_were_refined():
     """The TE p-p line said "extremes refined between the samples" with every extreme not refined on
-    the next line: it counts them (all refined, some, none)."""
+    the next line: it counts them (all refined, some, none), and says which lie at a jump of the TE
+    (refined: the TE's limit there)."""
     import copy
     from strainwave.cli.analyse import turn_lines
     d = load_design("examples/paper-90-as-built.toml")
     f = analyse(d, torque_nm=0.0, sections=1, steps=1).figures
 
-    def line(jumps):
+    def lines(unzoomed, jumps=(None,) * 4):
         g = copy.deepcopy(f)
-        for e, jump in zip(g["transmission_error_extremes"] + g["transmission_error_reverse_extremes"], jumps):
-            e["jump_wg_deg"] = jump
-        return next(t for t in turn_lines(g, d) if "transmission error p-p" in t)
+        for e, left, jump in zip(g["transmission_error_extremes"] + g["transmission_error_reverse_extremes"],
+                                 unzoomed, jumps):
+            e["refined"], e["unzoomed_bracket_wg_deg"], e["jump_wg_deg"] = left is None, left, jump
+        return turn_lines(g, d)
+
+    def line(unzoomed):
+        return next(t for t in lines(unzoomed) if "transmission error p-p" in t)
 
     assert "extremes refined between the samples (sampled" in line([None] * 4)
-    assert "3 of the 4 extremes refined between the samples, the others with a jump" in line([None, 12.0, None, None])
-    assert "no extreme refined for sure: each has a jump of the TE within reach (below)" in line([1.0, 2.0, 3.0, 4.0])
+    assert "3 of the 4 extremes refined between the samples (below)" in line([None, 12.0, None, None])
+    assert "no extreme refined for sure (below)" in line([1.0, 2.0, 3.0, 4.0])
+    assert any(t.startswith("    not refined (smallest drive, at WG 12.00 deg)") for t in lines([None, 12.0, None, None]))
+    at_jump = lines([None] * 4, (None, 69.675, None, None))
+    assert any(t.startswith("    at a jump of the TE (smallest drive at WG 69.67 deg): the TE's limit") for t in at_jump)
+    assert not any("not refined" in t for t in at_jump)
 
 
 def test_a_flat_te_has_no_harmonics_listed():

@@ -69,21 +69,23 @@ def test_refined_te_peak_is_the_peak_of_a_dense_scan(wg_runout):
     assert (top.value - scan.max()) * ARCSEC < 0.003
 
 
-def test_an_extreme_on_a_jump_of_the_te_is_said_not_to_be_refined(monkeypatch):
-    """On the as-built example the smallest TE+ lies where a tooth's closing jumps, so the sampled
-    extreme stands, and says where it could not be refined. The jump is the one of a tooth entering
-    the mesh: the right flank closes by its FS tip corner on the CS flank beside the CS tip corner
-    (lever 34.7 mm/rad) while the corner lies radially beyond the CS tip circle, and not at all once
-    it passes under it (the FS tip clears the CS tip: a radial touch at most). The smallest TE+ (WG
-    69.73 deg, tooth 96 at phi 62.654 deg) lies next to that end of its branch.
+def test_an_extreme_at_a_jump_of_the_te_is_the_tes_limit_there(monkeypatch):
+    """On the as-built example the smallest TE+ lies where a tooth's closing jumps. The jump is the one of
+    a tooth entering the mesh: the right flank closes by its FS tip corner on the CS flank beside the
+    CS tip corner (lever 34.7 mm/rad) while the corner lies radially beyond the CS tip circle, and not
+    at all once it passes under it (the FS tip clears the CS tip: a radial touch at most). The
+    smallest TE+ is the limit of the curve at that end of tooth 96's branch, -37.7236 arcsec at WG
+    69.675 deg, at 1, 2, 4 and 8 steps alike; the sampled extreme stood there before (-37.3568 at 1 and
+    2 steps, -37.6696 at 4 and 8: the p-p 24.9153 / 24.9154 / 25.2282 / 25.2282, now 25.2821 / 25.2822 /
+    25.2822 / 25.2822). Brute force: a scan of 2001 generator angles over +-1e-5 rad comes within
+    1e-4 arcsec of it, never more than that below it, and steps by more than 1 arcsec across the jump.
 
-    The largest is refined (it was not before the corner's margin beyond the CS tip circle bounded
-    the contact, offsets.offset_closings): there the runout pulls the corner inside the circle, and
-    tooth 38's branch ends at WG 168.89 deg (phi 62.43 deg), where the exact solve ends it (open at
-    168.875, -12.856 arcsec at 168.90), not at the ideal pose's phi 62.71 deg (WG 168.61, where the
-    model read -12.89 arcsec and the exact solve no closing). So tooth 124 still closes first at WG
-    168.66 deg, and the largest, -12.441 arcsec at WG 168.80 deg, lies on its smooth rise. Both
-    searches take one zoom: a solve a round and the jump test."""
+    The largest is refined on a smooth rise (it was not before the corner's margin beyond the CS tip
+    circle bounded the contact, offsets.offset_closings): there the runout pulls the corner inside the
+    circle, and tooth 38's branch ends at WG 168.89 deg (phi 62.43 deg), where the exact solve ends it
+    (open at 168.875, -12.856 arcsec at 168.90), not at the ideal pose's phi 62.71 deg (WG 168.61, where
+    the model read -12.89 arcsec and the exact solve no closing). So tooth 124 still closes first at
+    WG 168.66 deg, and the largest, -12.441 arcsec at WG 168.80 deg, lies on its smooth rise."""
     from strainwave.asbuilt import extremes as ex
 
     d = load_design(EXAMPLE)
@@ -95,8 +97,9 @@ def test_an_extreme_on_a_jump_of_the_te_is_said_not_to_be_refined(monkeypatch):
     solve = ex.solve_positions
     monkeypatch.setattr(ex, "solve_positions", lambda *a: calls.append(a[3].size) or solve(*a))
     top, bottom = extremes(gear, d.drive, d.errors, _pressure_angle(d, pair), turn, False)
-    assert len(calls) == ex.ZOOM_ROUNDS + 1
-    assert top.refined and not bottom.refined
+    # Each zoom is its rounds' solves and the jump test.
+    assert len(calls) % (ex.ZOOM_ROUNDS + 1) == 0
+    assert top.refined and top.jump_psi is None
     assert top.value * ARCSEC == pytest.approx(-12.441, abs=0.005)
     assert math.degrees(top.psi) == pytest.approx(168.80, abs=0.01)
     after = int(np.argmin(np.abs(turn.psi - math.radians(168.66))))
@@ -105,13 +108,16 @@ def test_an_extreme_on_a_jump_of_the_te_is_said_not_to_be_refined(monkeypatch):
     ends = _curve(gear, d.drive, d.errors, _pressure_angle(d, pair), False, np.radians([[168.88, 168.90]]),
                   np.array([[38]]))[0]
     assert np.isnan(ends[0]) and ends[1] * ARCSEC == pytest.approx(-12.93, abs=0.02)
-    assert bottom.value == turn.drive.min()
-    k = int(np.argmin(np.abs(turn.psi - bottom.jump_psi)))
-    h = 2 * math.pi / turn.psi.size
+    assert bottom.refined and bottom.jump_psi == bottom.psi
+    assert bottom.value * ARCSEC == pytest.approx(-37.7236, abs=1e-4)
+    assert math.degrees(bottom.psi) == pytest.approx(69.675, abs=1e-3)
+    assert (turn.drive.min() - bottom.value) * ARCSEC > 0.05        # below every sample
+    k = int(np.argmin(np.abs(turn.psi - bottom.psi)))
     teeth = np.nonzero(((turn.plus[k - 1:k + 2] - turn.drive[k - 1:k + 2, None]) <= 5e-6).any(axis=0))[0]
-    psi = np.linspace(turn.psi[k] - h, turn.psi[k] + h, 41)
+    psi = np.linspace(bottom.psi - 1e-5, bottom.psi + 1e-5, 2001)
     scan = _curve(gear, d.drive, d.errors, _pressure_angle(d, pair), False, psi[None, :], teeth[None, :])[0]
-    assert np.max(np.abs(np.diff(scan))) * ARCSEC > 1.0       # a jump, not a slope (0.03 arcsec a step)
+    assert abs(np.nanmin(scan) - bottom.value) * ARCSEC < 1e-4
+    assert np.nanmax(np.abs(np.diff(scan))) * ARCSEC > 1.0       # a jump, not a slope
 
 
 def test_brackets_zoomed_together_are_the_zooms_one_by_one(wg_runout, monkeypatch):
@@ -159,8 +165,8 @@ def test_a_search_asks_for_every_batch_that_may_reach_past_its_extreme_at_once()
     """A refined first extreme with 36 other candidates, 20 of which may reach past it (the S-tooth with
     the as-built errors had 32 such before the offsets followed the contacts): after the first zoom the
     search asks for all their batches at once (3 batches of 8: 24 brackets), and for nothing new as it
-    takes them in turn; the best smooth one of them is the extreme, a rough one that may pass it says
-    where it is not refined."""
+    takes them in turn; the best of them is the extreme, at a jump too (its limit there: it is
+    refined, and says where the TE jumps)."""
     from strainwave.asbuilt import extremes as ex
 
     psi = np.linspace(0.0, 1.0, 100, endpoint=False)
@@ -172,7 +178,8 @@ def test_a_search_asks_for_every_batch_that_may_reach_past_its_extreme_at_once()
     first = next(search)
     assert first == [(1.0, 0)]                     # 36 > BATCH: the others are not asked for with it
     zoomed = {(1.0, 0): (0.6, 0.001, True)}
-    zoomed.update({(1.0, int(kk)): (0.55 + 0.001 * kk, float(psi[kk]), kk != 5) for kk in range(1, 37)})
+    zoomed.update({(1.0, int(kk)): (0.55 + 0.001 * kk + 0.1 * (kk == 5), float(psi[kk]) + 0.001, kk != 5)
+                   for kk in range(1, 37)})
     ahead = search.send(zoomed)
     assert len(ahead) == 3 * ex.BATCH and {kk for _, kk in ahead} == set(range(1, 25))
     asked = []
@@ -182,9 +189,31 @@ def test_a_search_asks_for_every_batch_that_may_reach_past_its_extreme_at_once()
     except StopIteration as done:
         top = done.value
     assert set(asked) <= set(ahead)
-    # Of the 20 that may reach past 0.6 (1-20), the largest smooth is 20 (0.57 < 0.6: none passes it);
-    # 5 is rough and may pass: the extreme is said not to be refined there.
-    assert top.value == pytest.approx(0.6) and top.jump_psi == pytest.approx(psi[5])
+    # Of the 20 that may reach past 0.6 (1-20), 5 rises to 0.655 at a jump: the extreme, refined.
+    assert top.value == pytest.approx(0.655) and top.refined
+    assert top.psi == top.jump_psi == pytest.approx(psi[5] + 0.001)
+
+
+def test_a_search_with_more_brackets_within_reach_than_it_zooms_says_so():
+    """MAX_BRACKETS + 6 candidates may reach past the first extreme: the search zooms MAX_BRACKETS of
+    them, the most reaching first, and says which bracket it left (the extreme is not refined)."""
+    from strainwave.asbuilt import extremes as ex
+
+    n = ex.MAX_BRACKETS + 7
+    psi = np.linspace(0.0, 1.0, n, endpoint=False)
+    curve = np.zeros(n)
+    k = np.arange(n)
+    reach = np.concatenate([[0.5], 0.9 - 0.001 * np.arange(n - 1)])
+    search = ex._search(curve, psi, 1.0, k, reach)
+    zoomed = {(1.0, int(kk)): (0.55 - 0.0001 * kk, float(psi[kk]), True) for kk in range(n)}
+    next(search)
+    try:
+        while True:
+            search.send(zoomed)
+    except StopIteration as done:
+        top = done.value
+    assert top.value == pytest.approx(0.55) and not top.refined
+    assert top.open_psi == pytest.approx(psi[ex.MAX_BRACKETS + 1])
 
 
 def test_tooth_96_closes_smoothly_to_its_branch_end_as_the_exact_solve():

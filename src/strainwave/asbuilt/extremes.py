@@ -11,10 +11,14 @@ value is found by :func:`strainwave.meshing.roots.maximise_zoom`, which brackets
 well as a smooth one: TE+ is the lower envelope of the teeth's closings, its peaks kinks where one
 tooth hands the first contact on to the next.
 
-Where the curve jumps inside a bracket (a contact jumping over the CS tip corner: a 0.1 mm CS allowance
-on the as-built example read 29.7 arcsec p-p at 2 steps and 110.7 at 4 and 8) there is no extreme to
-refine: after the zoom, the best point's neighbours still differ from it by more than JUMP_RAD. That
-extreme is then the sampled one, and is reported as not refined, with its generator angle.
+Where the curve jumps inside a bracket (a tooth's closing jumping between features, e.g. its branch
+ending where its FS tip corner passes under the CS tip circle) the extreme may be the limit of one
+side at the jump: the curve comes arbitrarily close to it, and the zoom, which keeps the best
+sample's two cells, closes on the jump from that side. After the zoom, the best point's neighbours
+still differ from it by more than JUMP_RAD: the extreme is that limit, reported with the jump's
+generator angle. (Before, the sampled extreme stood there, and the p-p moved with where the samples
+fell: 24.9153 / 24.9154 / 25.2282 / 25.2282 arcsec at 1 / 2 / 4 / 8 steps on the as-built example,
+now 25.2821 / 25.2822 / 25.2822 / 25.2822.)
 
 Which samples are refined: a sampled local extreme k of f (TE, or -TE for a smallest value) can be
 passed in [psi_{k-1}, psi_{k+1}] by at most a quarter of its drop to a neighbour where f is smooth (a
@@ -49,10 +53,11 @@ RISE_FACTOR = 2.0
 ZOOM_POINTS = 9
 ZOOM_ROUNDS = 6
 #: Brackets refined per extreme at the most, BATCH at a time in order of how far they may reach. A
-#: curve that leaves more within reach of its extreme steps by far more than it varies between
-#: samples (it jumps): its extreme is then not refined.
+#: jump makes the drop to a neighbour, and so the reach, large: the as-built example's smallest TE+
+#: has 52-58 candidates within reach (each tooth's branch end as it enters the mesh, the CS runout
+#: setting them apart). A curve that leaves more within reach of its extreme: not refined.
 BATCH = 8
-MAX_BRACKETS = 32
+MAX_BRACKETS = 64
 
 
 @dataclass(frozen=True)
@@ -61,12 +66,14 @@ class Extreme:
 
     value: float        #: rad
     psi: float          #: generator angle (rad) where it lies
-    jump_psi: float | None = None   #: where the curve jumps in a bracket it may pass the value in
-                                    #: (there the sampled value stands): the extreme is not refined
+    jump_psi: float | None = None   #: where the curve jumps beside it: the value is the limit of the
+                                    #: curve there (None: the curve reaches it, smooth or at a kink)
+    open_psi: float | None = None   #: the bracket of most reach that MAX_BRACKETS left unzoomed, where
+                                    #: the curve may pass the value (None: every such bracket zoomed)
 
     @property
     def refined(self) -> bool:
-        return self.jump_psi is None
+        return self.open_psi is None
 
 
 def _candidates(f, period: int | None) -> tuple[np.ndarray, np.ndarray]:
@@ -150,8 +157,8 @@ def _search(curve, psi, sense: float, k, reach):
     least those); it returns the :class:`Extreme`.
 
     With the first bracket it asks for the others too where they make one batch and the first of them
-    may reach past the sampled extreme (the search wants that batch unless the extreme is a jump, or
-    rises above them when refined): one zoom then serves the whole search. Else, once the first is
+    may reach past the sampled extreme (the search wants that batch unless the first rises above
+    them): one zoom then serves the whole search. Else, once the first is
     refined, it asks for every batch that may reach past it in one zoom.
     """
     order = np.argsort(-reach[1:])
@@ -160,11 +167,8 @@ def _search(curve, psi, sense: float, k, reach):
     if 0 < more.size <= BATCH and reach_more[0] >= sense * curve[k[0]]:
         first += [(sense, int(kk)) for kk in more]
     zoomed = yield first
-    fx, x, smooth = zoomed[sense, int(k[0])]
-    if not smooth:
-        # The sampled extreme lies at a jump of the curve: it stands, and is not refined.
-        return Extreme(float(curve[k[0]]), float(psi[k[0]]), float(psi[k[0]]))
-    top, where, jump = fx, x, None
+    top, where, smooth = zoomed[sense, int(k[0])]
+    jump, left = (None if smooth else where), None
     # The batches below that may reach past this extreme, asked for at once (the extreme only rises
     # as they are taken in turn, so no later batch is wanted).
     ahead = int(np.count_nonzero(reach_more[:MAX_BRACKETS] >= top))
@@ -173,20 +177,16 @@ def _search(curve, psi, sense: float, k, reach):
     done = 0
     while done < more.size and reach_more[done] >= top:
         if done >= MAX_BRACKETS:
-            jump = float(psi[more[done]])
+            left = float(psi[more[done]])
             break
         batch = slice(done, min(done + BATCH, more.size))
         zoomed = yield [(sense, int(kk)) for kk in more[batch]]
         fm, xm, sm = (np.array(v) for v in zip(*(zoomed[sense, int(kk)] for kk in more[batch])))
-        i = int(np.argmax(np.where(sm, fm, -np.inf)))
-        if sm[i] and fm[i] > top:
-            top, where = float(fm[i]), float(xm[i])
-        # A jump where the curve may pass the extreme found: that extreme is not a refined one.
-        rough = np.nonzero(~sm & (reach_more[batch] >= top))[0]
-        if rough.size and jump is None:
-            jump = float(psi[more[batch][rough[0]]])
+        i = int(np.argmax(fm))
+        if fm[i] > top:
+            top, where, jump = float(fm[i]), float(xm[i]), (None if sm[i] else float(xm[i]))
         done = batch.stop
-    return Extreme(sense * top, where, jump)
+    return Extreme(sense * top, where, jump, left)
 
 
 def extremes(gear, drive, errors, pressure_angle: float, turn: Turn, mirror: bool) -> tuple[Extreme, Extreme]:

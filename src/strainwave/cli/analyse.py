@@ -119,23 +119,24 @@ def turn_lines(f: dict, d) -> list[str]:
                                                              ("reverse", "transmission_error_reverse_extremes"))
                                  for e in f[key]]
     jumps = [f"{e['extreme']} {side} at WG {e['jump_wg_deg']:.2f} deg" for side, e in extremes if e["jump_wg_deg"] is not None]
-    refined = len(extremes) - len(jumps)
-    # An extreme with a jump within its reach may still have risen between samples (a bracket that
-    # is smooth), so "not refined" is not "the sample's": the line says the extremes are not known.
-    how = ("extremes refined between the samples" if not jumps else
-           "no extreme refined for sure: each has a jump of the TE within reach (below)" if not refined else
-           f"{refined} of the {len(extremes)} extremes refined between the samples, the others with a jump of "
-           "the TE within reach (below)")
+    unzoomed = [f"{e['extreme']} {side}, at WG {e['unzoomed_bracket_wg_deg']:.2f} deg" for side, e in extremes
+                if not e["refined"]]
+    refined = len(extremes) - len(unzoomed)
+    how = ("extremes refined between the samples" if not unzoomed else
+           "no extreme refined for sure (below)" if not refined else
+           f"{refined} of the {len(extremes)} extremes refined between the samples (below)")
     lines.append(f"  transmission error p-p      {fixed(f['transmission_error_pp_arcsec'], 4)} (drive), "
                  f"{fixed(f['transmission_error_reverse_pp_arcsec'], 4)} (reverse): "
                  + ("at the samples (exact offsets)" if exact else
                     f"{how} (sampled: {fixed(f['transmission_error_pp_sampled_arcsec'], 4)}, "
                     f"{fixed(f['transmission_error_reverse_pp_sampled_arcsec'], 4)})"))
     if jumps:
-        lines.append(f"    not refined ({'; '.join(jumps)}): the TE jumps there by more than "
-                     f"{f['transmission_error_jump_tolerance_arcsec']:g} arcsec (a tooth's closing jumps between features, "
-                     f"e.g. over the {spline} tip corner), where the curve may pass the extreme found (the best of the "
-                     "samples and of the smooth brackets), so the p-p may move with --steps")
+        lines.append(f"    at a jump of the TE ({'; '.join(jumps)}): the TE's limit beside the jump, where a tooth's "
+                     f"closing jumps between features (e.g. its branch ending as its FS tip corner passes under the "
+                     f"{spline} tip circle): the TE approaches it there without reaching it")
+    if unzoomed:
+        lines.append(f"    not refined ({'; '.join(unzoomed)}): more brackets of the samples may pass it than are zoomed "
+                     "(a TE that jumps often), so the p-p may move with --steps")
     top = sorted(f["transmission_error_harmonics"], key=lambda h: -h["amplitude_arcsec"])[:4]
     if top and top[0]["amplitude_arcsec"] < FLAT_TE_ARCSEC:
         # Every amplitude prints as 0.0000: the TE is flat (an ideal pair, or errors that move no tooth).
