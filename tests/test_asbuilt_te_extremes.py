@@ -248,3 +248,23 @@ def test_tooth_96_closes_smoothly_to_its_branch_end_as_the_exact_solve():
     full[:, 96], levers[:, 96] = model, lever
     exact = exact_closings(gear, d.drive, psi, offset, False, full, levers)[0][:, 96]
     assert np.max(np.abs(model - exact)) * ARCSEC < 0.12
+
+
+def test_the_examples_te_pp_does_not_move_with_the_step_count():
+    """The as-built example (2 um short cam, 5 um CS runout) at 1, 2 and 4 steps: its smallest TE+ lies at
+    a jump (tooth 96's branch end, above), its largest on a smooth rise; refined, the p-p is 25.2821 /
+    25.2822 / 25.2822 arcsec (8 steps: 25.2822), where the samples' moves by 0.56 (24.5229 / 24.5528 /
+    25.0855) and the sampled extreme at the jump read 24.9153 / 24.9154 / 25.2282."""
+    d = load_design(EXAMPLE)
+    pair = modified_pair(evaluate(d, sensitivity=False))
+    w0 = d.drive.max_radial_deformation + d.errors.cam_amplitude
+    gear = _gear(d, pair, w0)
+    pp, sampled = {}, {}
+    for steps in (1, 2, 4):
+        turn = run_turn(d, pair, w0, steps)
+        top, bottom = extremes(gear, d.drive, d.errors, _pressure_angle(d, pair), turn, False)
+        assert top.refined and bottom.refined and bottom.jump_psi is not None
+        pp[steps], sampled[steps] = (top.value - bottom.value) * ARCSEC, float(np.ptp(turn.drive)) * ARCSEC
+    assert max(pp.values()) - min(pp.values()) < 1e-3
+    assert pp[4] == pytest.approx(25.2822, abs=1e-3)
+    assert max(sampled.values()) - min(sampled.values()) > 0.5          # what the samples alone read
