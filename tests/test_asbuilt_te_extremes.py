@@ -175,17 +175,18 @@ def test_a_search_asks_for_every_batch_that_may_reach_past_its_extreme_at_once()
     k = np.arange(37)
     reach = np.concatenate([[0.5], np.where(np.arange(36) < 20, 0.9, 0.1)])
     search = ex._search(curve, psi, 1.0, k, reach)
-    first = next(search)
-    assert first == [(1.0, 0)]                     # 36 > BATCH: the others are not asked for with it
+    first, floor = next(search)
+    assert first == [(1.0, 0)] and floor == -math.inf  # 36 > BATCH: the others are not asked for with it
     zoomed = {(1.0, 0): (0.6, 0.001, True)}
     zoomed.update({(1.0, int(kk)): (0.55 + 0.001 * kk + 0.1 * (kk == 5), float(psi[kk]) + 0.001, kk != 5)
                    for kk in range(1, 37)})
-    ahead = search.send(zoomed)
+    ahead, floor = search.send(zoomed)
+    assert floor == 0.6                            # they need not be zoomed to the end below it
     assert len(ahead) == 3 * ex.BATCH and {kk for _, kk in ahead} == set(range(1, 25))
     asked = []
     try:
         while True:
-            asked += search.send(zoomed)
+            asked += search.send(zoomed)[0]
     except StopIteration as done:
         top = done.value
     assert set(asked) <= set(ahead)

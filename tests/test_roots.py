@@ -115,6 +115,35 @@ def test_zoom_stops_where_flat_and_zooms_on_elsewhere():
     assert x[2] == 2.5
 
 
+
+def test_maximise_zoom_stops_a_bracket_that_cannot_reach_its_floor():
+    """With floors, a bracket whose best sample plus RISE times its drop to a neighbour lies below its
+    floor stops after that round and returns its best sample; a bracket that can reach its floor zooms
+    on exactly as without floors, and a NaN neighbour (the curve unknown there) stops nothing."""
+    peaks = [lambda z: -(z - 0.2) ** 2,                 # peak 0 at 0.2: below a floor of 0.01
+             lambda z: 0.02 - (z - 1.3137) ** 2,        # peak 0.02: above it
+             lambda z: np.where(z < 2.3, np.nan, -(z - 2.31) ** 2)]     # below it, NaN beside its first best
+    lo, hi = np.array([0.0, 1.0, 2.0]), np.array([0.5, 1.5, 2.5])
+    calls = []
+
+    def together(z, rows):
+        calls.append(tuple(int(r) for r in rows))
+        return np.stack([peaks[i](row) for i, row in zip(rows, z)])
+
+    x, f = maximise_zoom(together, lo, hi, floor=np.full(3, 0.01), rise=2.0)
+    # Bracket 0 after round 1: best -1.6e-4 (0.1875), drop 1.76e-3 to 0.15625: reach 3.4e-3 < 0.01. Bracket
+    # 2: its best's neighbour 2.28125 is NaN in round 1, none is in round 2.
+    assert calls == [(0, 1, 2), (1, 2), (1,)]
+    assert f[0] == peaks[0](np.linspace(0.0, 0.5, 17)).max() < 0.01
+    xs, fs = maximise_zoom(lambda z, rows: peaks[1](z[0]), lo[1], hi[1])
+    assert (x[1], f[1]) == (xs[0], fs[0])
+    xs, fs = maximise_zoom(lambda z, rows: peaks[2](z[0]), lo[2], hi[2], rounds=2)
+    assert (x[2], f[2]) == (xs[0], fs[0]) and f[2] < 0.01
+    # A floor of -inf stops nothing.
+    assert maximise_zoom(together, lo, hi, floor=np.full(3, -np.inf))[1].tolist() == \
+        maximise_zoom(together, lo, hi)[1].tolist()
+
+
 def test_maximise_bracketed_on_floats_takes_a_one_element_arrays_iterates():
     """Scalar brackets run the golden-section search on Python floats (corner_wall_distance's): the
     same x and f, bit for bit, as the same bracket given as a one-element array, a NaN value included."""

@@ -111,9 +111,12 @@ def _curve(gear, drive, errors, pressure_angle, mirror: bool, psi, teeth):
     return np.where(shut.any(axis=-1), first(np.where(shut, delta, open_tooth), axis=-1), np.nan)
 
 
-def _zoom(gear, drive, errors, pressure_angle, turn: Turn, closings, mirror: bool, brackets) -> dict:
+def _zoom(gear, drive, errors, pressure_angle, turn: Turn, closings, mirror: bool, brackets, floors=None) -> dict:
     """The zoom on the brackets of samples ``brackets`` ((sense, k) pairs, any mix of senses), all in
-    one :func:`maximise_zoom`: {(sense, k): (extreme (rad, times sense), its psi, smooth)}.
+    one :func:`maximise_zoom`: {(sense, k): (extreme (rad, times sense), its psi, smooth)}. ``floors``
+    (one per bracket, times sense): a bracket that cannot reach its floor stops zooming once a round
+    shows it (maximise_zoom's floor, by the RISE_FACTOR bound of :func:`_candidates`): its best sample,
+    below the floor, is its value.
 
     Each bracket's curve is solved on its own teeth (a solve is per tooth position, so a bracket's
     values do not depend on the others zoomed with it), and a generator angle that a round shares
@@ -143,7 +146,8 @@ def _zoom(gear, drive, errors, pressure_angle, turn: Turn, closings, mirror: boo
                 known[row][float(psi)] = float(v)
         return np.array([[known[row][float(p)] for p in xs] for row, xs in zip(sel, x)])
 
-    x, fx = maximise_zoom(value, turn.psi[k] - h, turn.psi[k] + h, points=ZOOM_POINTS, rounds=ZOOM_ROUNDS)
+    x, fx = maximise_zoom(value, turn.psi[k] - h, turn.psi[k] + h, points=ZOOM_POINTS, rounds=ZOOM_ROUNDS,
+                          floor=floors, rise=RISE_FACTOR)
     probe = 2 * h / ((ZOOM_POINTS - 1) / 2) ** ZOOM_ROUNDS
     side = value(np.stack([x - probe, x + probe], axis=1), np.arange(k.size))
     smooth = np.max(fx[:, None] - side, axis=1) <= JUMP_RAD
@@ -153,8 +157,9 @@ def _zoom(gear, drive, errors, pressure_angle, turn: Turn, closings, mirror: boo
 def _search(curve, psi, sense: float, k, reach):
     """The search for one extreme (``sense`` 1: the largest of ``curve``, -1: the smallest), from the
     candidates ``k`` and their ``reach`` (:func:`_candidates`): a generator that yields the brackets
-    ((sense, k) pairs) it wants zoomed next and is sent the zooms (:func:`_zoom`'s dict, holding at
-    least those); it returns the :class:`Extreme`.
+    ((sense, k) pairs) it wants zoomed next with the extreme found so far (times sense; -inf at first:
+    a bracket that cannot pass it need not be zoomed to the end, :func:`_zoom`'s floors) and is sent
+    the zooms (:func:`_zoom`'s dict, holding at least those); it returns the :class:`Extreme`.
 
     With the first bracket it asks for the others too where they make one batch and the first of them
     may reach past the sampled extreme (the search wants that batch unless the first rises above
@@ -166,21 +171,21 @@ def _search(curve, psi, sense: float, k, reach):
     first = [(sense, int(k[0]))]
     if 0 < more.size <= BATCH and reach_more[0] >= sense * curve[k[0]]:
         first += [(sense, int(kk)) for kk in more]
-    zoomed = yield first
+    zoomed = yield first, -math.inf
     top, where, smooth = zoomed[sense, int(k[0])]
     jump, left = (None if smooth else where), None
     # The batches below that may reach past this extreme, asked for at once (the extreme only rises
     # as they are taken in turn, so no later batch is wanted).
     ahead = int(np.count_nonzero(reach_more[:MAX_BRACKETS] >= top))
     if ahead:
-        zoomed = yield [(sense, int(kk)) for kk in more[:-(-ahead // BATCH) * BATCH]]
+        zoomed = yield [(sense, int(kk)) for kk in more[:-(-ahead // BATCH) * BATCH]], top
     done = 0
     while done < more.size and reach_more[done] >= top:
         if done >= MAX_BRACKETS:
             left = float(psi[more[done]])
             break
         batch = slice(done, min(done + BATCH, more.size))
-        zoomed = yield [(sense, int(kk)) for kk in more[batch]]
+        zoomed = yield [(sense, int(kk)) for kk in more[batch]], top
         fm, xm, sm = (np.array(v) for v in zip(*(zoomed[sense, int(kk)] for kk in more[batch])))
         i = int(np.argmax(fm))
         if fm[i] > top:
@@ -204,9 +209,11 @@ def extremes(gear, drive, errors, pressure_angle: float, turn: Turn, mirror: boo
     wanted = {sense: next(search) for sense, search in searches.items()}
     found, zoomed = {}, {}
     while wanted:
-        todo = list(dict.fromkeys(b for brackets in wanted.values() for b in brackets if b not in zoomed))
+        floors = {b: floor for brackets, floor in wanted.values() for b in brackets}
+        todo = [b for b in floors if b not in zoomed]
         if todo:
-            zoomed.update(_zoom(gear, drive, errors, pressure_angle, turn, closings, mirror, todo))
+            zoomed.update(_zoom(gear, drive, errors, pressure_angle, turn, closings, mirror, todo,
+                                [floors[b] for b in todo]))
         for sense in list(wanted):
             try:
                 wanted[sense] = searches[sense].send(zoomed)

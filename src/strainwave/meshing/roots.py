@@ -132,8 +132,8 @@ def solve_bracketed(func, lo, hi, f_lo, f_hi, xtol: float = 1e-13, iterations: i
     return out.reshape(shape)
 
 
-def maximise_zoom(func, lo, hi, points: int = 17, rounds: int = 3,
-                  ftol: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+def maximise_zoom(func, lo, hi, points: int = 17, rounds: int = 3, ftol: float | None = None,
+                  floor=None, rise: float = 2.0) -> tuple[np.ndarray, np.ndarray]:
     """Largest ``func`` on each bracket [lo[i], hi[i]] by ``rounds`` of ``points`` samples, each round
     zooming in on the two cells around the bracket's best sample (a kinked or flat maximum is bracketed
     as well as a smooth one): (x, f(x)), one per bracket. ``func(x, rows)`` maps the samples of the
@@ -145,6 +145,14 @@ def maximise_zoom(func, lo, hi, points: int = 17, rounds: int = 3,
     below it after a round is flat there and stops (its best sample is the answer: every x of those two cells reaches the
     maximum to within about ``ftol``, which is all the zoom could still resolve); the others zoom on
     exactly as without ``ftol``.
+
+    ``floor`` (one per bracket): a bracket whose maximum cannot reach its floor stops after the round
+    that shows it, and returns its best sample (below the floor): for a caller that wants only the
+    maxima above it (the largest of several brackets, the floor the best found so far). Cannot reach:
+    a curve smooth or kinked between samples passes its best sample by at most ``rise`` times the
+    larger drop to a neighbour sample (a parabola by a quarter of it, a kink by half), and that reach
+    lies below the floor. A NaN neighbour (the curve unknown there) reaches anything. The others zoom
+    on exactly as without ``floor``.
     """
     lo, hi = np.atleast_1d(np.asarray(lo, dtype=float)), np.atleast_1d(np.asarray(hi, dtype=float))
     best_x, best_f = lo.copy(), np.full(lo.size, -math.inf)
@@ -159,10 +167,15 @@ def maximise_zoom(func, lo, hi, points: int = 17, rounds: int = 3,
         best_f[rows] = np.where(better, f[at, k], best_f[rows])
         before, after = np.maximum(k - 1, 0), np.minimum(k + 1, points - 1)
         lo, hi = x[at, before], x[at, after]
+        stop = np.zeros(rows.size, dtype=bool)
         if ftol is not None:
             # The neighbours (one at a bracket end) within ftol; a NaN one compares False: not flat.
-            flat = f[at, k] - np.minimum(f[at, before], f[at, after]) <= ftol
-            rows, lo, hi = rows[~flat], lo[~flat], hi[~flat]
+            stop |= f[at, k] - np.minimum(f[at, before], f[at, after]) <= ftol
+        if floor is not None:
+            drop = np.maximum(f[at, k] - f[at, before], f[at, k] - f[at, after])
+            stop |= f[at, k] + rise * drop < np.asarray(floor, dtype=float)[rows]
+        if stop.any():
+            rows, lo, hi = rows[~stop], lo[~stop], hi[~stop]
             if not rows.size:
                 break
     return best_x, best_f
