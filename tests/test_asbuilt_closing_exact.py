@@ -234,85 +234,70 @@ def test_the_brute_force_scan_steps_within_its_bound(sections, z):
     assert np.nanmax(lever) < LIP / 2
 
 
-#: The closing search sizes its steps by the slope estimate of asbuilt.levers, r_G cos(alpha) at the FS
-#: pitch circle: 0.47 mm/rad on the S-tooth (its flank there nearly circumferential, alpha 89.4 deg) for
-#: levers of 40-45, and misses closings within its limit three ways. (1) A pair its window misread is
-#: solved again from its closing moved by 2 g / slope (asbuilt.solver.closing_angles): past SEARCH_LIMIT,
-#: so it reads open (rear, phi 0: g -13 um, the start 0.056 rad; it closes at 2.384e-4): rear 79, main
-#: 60, front 33, most where the CS tip corner meets the FS flank. Re-solved from the pair's own start
-#: instead, the front still misses 10: (2) 8 flanks overlapping at the ideal position, whose first step
-#: behind passes over the opening into a turn where they overlap again (phi 12.8-15.2 deg, opening 8.8e-6
-#: to 2.9e-4 rad behind; TE+ -60.05 arcsec at phi 12.81, lever 10.0), and (3) 2 whose bracket is sought
-#: from the secant steps' last turn, overlapping, not from the sign change their last two held, and
-#: steps past it (phi -13.85 deg: 2.2e-5 rad). That re-solve is no fix on its own: the same start in the
-#: jump branch below it raises GeometryError on the S-tooth with the as-built example's errors, and the
-#: closings it adds carry the polish's errors at the CS tip corner (CORNER_POLISH).
-MISSED = {40.0: 79, 45.0: 60, 50.0: 43}
+def _carrying(sections, z):
+    """The brute force's closings that carry torque (a lever of at least RADIAL_LEVER_FRACTION r_G, the
+    table's rule; NaN elsewhere)."""
+    design, (_, _, closing, lever, *_) = sections["design"], sections[z]
+    return np.where(lever >= RADIAL_LEVER_FRACTION * design.drive.cs_pitch_radius, closing, np.nan)
 
 
 @pytest.mark.parametrize("z, closes", [(40.0, 162), (45.0, 171), (50.0, 104)])
-def test_every_position_the_table_closes_closes_on_the_exact_outline(sections, z, closes):
+def test_every_position_the_exact_outline_closes_the_table_closes(sections, z, closes):
     """A table position closes on its right flank (within the search limit, with a torque-carrying
-    lever) only where the brute force closes it; of those the brute force closes, the table misses
-    MISSED (the search's steps, sized by a slope estimate a hundred times too small, above): a count
-    that a search fixed makes 0, and a search broken moves. Before the search's last end was
-    SEARCH_LIMIT itself (c2598d1) it missed 146, 104 and 84 (rear, main, front); with SEARCH_LIMIT
-    1e-3 rad, 57, 47 and 30 (it brackets from other turns, and the closings past 1e-3 read open)."""
-    design, (turn, near, closing, lever, *_) = sections["design"], sections[z]
-    carries = np.isfinite(closing) & (lever >= RADIAL_LEVER_FRACTION * design.drive.cs_pitch_radius)
+    lever) where the brute force closes it, and only there. Before the search sized its steps by the
+    lever measured at its start (asbuilt.levers.search_slope), bracketed from the sign changes its
+    secant steps had seen and solved a pair again from its own start, it took r_G cos(alpha) at the FS
+    pitch circle, 0.47 mm/rad on the S-tooth (alpha 89.4 deg), for levers of 40-45, and missed 79, 60
+    and 43 (rear, main, front): a pair its window misread was solved again from 2 g / slope past its
+    closing, past SEARCH_LIMIT (rear phi 0: 0.056 rad, closing at 2.384e-4); the first step behind a
+    front flank overlapping at the ideal position passed over its opening (phi 12.8-15.2 deg); a
+    bracket was sought from an overlapping secant step (phi -13.85 deg). Before c2598d1 (the search's
+    last end not SEARCH_LIMIT itself) 146, 104 and 84 were missed. The front still misses MISSED: the
+    torque-carrying test reads them radial by levers that are not the clearance's fall on the exact
+    outline (phi -30.12 deg: the CS tip corner on the FS flank, the sampled clearance's slope 7.66
+    mm/rad for 40.09; phi 12.81: n . dP/d delta 7.41 at an end of the carrying samples, where the
+    clearance opens at 10.01)."""
+    turn, near, *_ = sections[z]
+    carries = np.isfinite(_carrying(sections, z))
     table = np.isfinite(turn.table.plus[near])
     assert np.count_nonzero(carries) == closes
     assert np.count_nonzero(table & ~carries) == 0
     assert np.count_nonzero(carries & ~table) == MISSED[z]
 
 
+#: Closings the table misses (test_every_position_the_exact_outline_closes_the_table_closes).
+MISSED = {40.0: 0, 45.0: 0, 50.0: 2}
+
+
 #: rad: how far a polished closing may lie from the exact outline's. The polish solves to 1e-14 rad on
-#: 33 points of the outline 0.5 nm apart (five 9-point zooms of two sample spacings), so a kink of the
-#: clearance along the flank (the CS tip corner on it, a crease of the CS wall) can fall between two of
-#: them and read up to 0.25 nm high: 6e-12 rad on a lever of 40 mm/rad. A smooth contact reads ~1e-16 mm
-#: high: those agree within 1e-13 rad (the bisection's bracket).
-POLISHED = 1e-11
+#: points of the outline about the contact; where the contact slides (the CS tip corner on the FS flank)
+#: it takes them again at every turn, 0.03 pm apart (asbuilt.polish.FOLLOW_ROUNDS), and a V's tip between
+#: two of them reads at most 0.015 pm high, 4e-13 rad on a lever of 40 mm/rad; elsewhere a closing stands
+#: where those points find the clearance nil within 1e-12 rad of lever (POLISH_SETTLED). A smooth contact
+#: reads ~1e-16 mm high: those agree within 1e-13 rad (the bisection's bracket).
+POLISHED = 1e-12
 
 
 @pytest.mark.parametrize("z", [40.0, 45.0, 50.0])
-def test_a_closing_away_from_the_cs_tip_corner_is_the_exact_outlines(sections, z):
-    """Where the contact is not the CS tip corner (the FS outline on the CS wall or tip land), the
-    table's closing is the brute force's within POLISHED: 9.8e-14 rad at most (a closing the search
-    misses, main section phi -7.27 deg, the FS dedendum on a crease of the CS wall 1.3 um from its tip
-    corner, reads 1.3e-12 once found). Without the polish, 5.8e-10 on the main section, 3.9e-7 on the
-    front."""
+@pytest.mark.parametrize("at_corner", [False, True])
+def test_a_closing_is_the_exact_outlines(sections, z, at_corner):
+    """The table's closing is the brute force's within POLISHED, where the contact is the CS tip corner
+    on the FS flank (its clearance along the flank V-shaped, the tip between samples and sliding along
+    the flank as the output turns) and elsewhere (the FS outline on the CS wall or tip land). Measured:
+    1.9e-13 rad at the corner, 9.8e-14 elsewhere. Before the polish followed the sliding contact, the
+    corner's closings were off by up to 1.55e-5 rad: late where the samples miss the V's dip (rear phi
+    -23.9 deg: samples 1.0 and 1.2 um open, the outline between them 1.8 um inside at the search's
+    closing) and the polish took its points about the search's contact, early where the parabola
+    through three samples read below the V's tip and the polish found no sign change near its points
+    (the closures not polished, both flanks: 20, 2 and 14; 68, 46 and 36 once the search found every
+    closing). Without the polish, 5.8e-10 away from the
+    corner on the main section, 3.9e-7 on the front."""
     turn, near, closing, _, corner, *_ = sections[z]
     table = turn.table.plus[near]
-    both = np.isfinite(table) & np.isfinite(closing) & ~corner
+    both = np.isfinite(table) & np.isfinite(closing) & (corner == at_corner)
     assert np.count_nonzero(both) > 20
     assert np.max(np.abs(table - closing)[both]) < POLISHED
-
-
-#: Where the CS tip corner meets the FS flank, its V-shaped clearance along the flank has its tip between
-#: samples. Late: the samples miss the dip (0.45 um where the outline is 0.58 um inside), the search
-#: closes on another contact, and the polish of the flank's next minimum takes its points about the
-#: deepest point at that late angle, which the corner has slid from (rear, phi 20.77 deg: search 2.0076e-4,
-#: polished 1.9282e-4, exact 1.8209e-4 rad); these are the closings whose sampled clearance is not nil.
-#: Early: the parabola through three samples reads below the V's tip, the sampled clearance is nil where
-#: the outline is 0.1-0.28 um open, the polish finds no sign change near its points and the search's
-#: closing stands (closures_not_polished: these, both flanks). Measured (right flank): rear 62 such
-#: closings, all off by more than POLISHED, 52 late by up to 1.07e-5 rad, 10 early by up to 5.7e-6; main
-#: 4 (3 late, up to 1.55e-5; 1 early, 4.2e-6); front 8 (1 late, 1.03e-5; 7 early, up to 4.1e-6).
-CORNER_POLISH = pytest.mark.xfail(strict=True,
-                                  reason="the polish misplaces closings of the CS tip corner on the FS flank")
-#: The front section's first pairs are flanks overlapping at the ideal position, which the search misses.
-OVERLAPS = pytest.mark.xfail(strict=True, reason="the search misses flanks that overlap at the ideal position")
-
-
-@pytest.mark.parametrize("z", [pytest.param(z, marks=CORNER_POLISH) for z in (40.0, 45.0, 50.0)])
-def test_a_closing_of_the_cs_tip_corner_on_the_fs_flank_is_the_exact_outlines(sections, z):
-    """Where the CS tip corner meets the FS flank (the clearance along the flank V-shaped, its tip
-    between samples), the table's closing is the brute force's within POLISHED."""
-    turn, near, closing, _, corner, *_ = sections[z]
-    table = turn.table.plus[near]
-    both = np.isfinite(table) & np.isfinite(closing) & corner
-    assert np.count_nonzero(both) > 3
-    assert np.max(np.abs(table - closing)[both]) < POLISHED
+    assert turn.table.unpolished == 0
 
 
 def _over_the_turn(sections, z, closings):
@@ -329,17 +314,19 @@ def _over_the_turn(sections, z, closings):
     return te, (plus - te[:, None]) * arm[index] <= design.load.engaged_clearance
 
 
-@pytest.mark.parametrize("z", [pytest.param(40.0, marks=CORNER_POLISH), 45.0, pytest.param(50.0, marks=OVERLAPS)])
+@pytest.mark.parametrize("z", [40.0, 45.0, pytest.param(50.0, marks=pytest.mark.xfail(
+    strict=True, reason="the front misses a flank overlapping at the ideal position (MISSED)"))])
 def test_the_first_pair_and_the_engaged_teeth_are_the_exact_outlines(sections, z):
-    """At each generator step the first closing (TE+) from the table and from the brute force agree
-    within 1e-12 rad (as their closings do), and the teeth engaged within [load] engaged_clearance, with
-    the brute force's levers both, are the same teeth, as many as the turn reports. Measured: rear TE+
-    0.53 arcsec off (its sampled p-p 0.995 arcsec for 0.076), other teeth engaged at 524 of the 1048
-    steps (as many: 18-20); front TE+ 59.6 arcsec off (p-p 3.96 for 51.48), 4-6 teeth engaged for 2-4;
-    main 8e-14 rad, the same teeth."""
-    turn, near, closing, *_ = sections[z]
+    """At each generator step the first closing (TE+) from the table and from the brute force's
+    torque-carrying closings agree within 1e-12 rad (as their closings do), and the teeth engaged within
+    [load] engaged_clearance, with the brute force's levers both, are the same teeth, as many as the
+    turn reports. Measured: 8.2e-14 rad at most, the same teeth. Before the search and the polish were
+    fixed (test_every_position..., test_a_closing_...): rear TE+ 0.53 arcsec off (its sampled p-p 0.995
+    arcsec for 0.076), other teeth engaged at 524 of the 1048 steps; front TE+ 59.6 arcsec off (p-p
+    3.96 for 51.48), 4-6 teeth engaged for 2-4."""
+    turn, near, *_ = sections[z]
     te_table, table = _over_the_turn(sections, z, turn.table.plus[near])
-    te_brute, brute = _over_the_turn(sections, z, closing)
+    te_brute, brute = _over_the_turn(sections, z, _carrying(sections, z))
     assert np.array_equal(te_table, turn.drive) and np.array_equal(table.sum(axis=1), turn.engaged_plus)
     assert np.max(np.abs(te_table - te_brute)) < 1e-12
     assert np.array_equal(table, brute)

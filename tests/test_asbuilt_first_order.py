@@ -25,7 +25,8 @@ from strainwave.asbuilt.analysis import SCREEN_MM, _gear, run_turn
 from strainwave.asbuilt.modify import modified_pair
 from strainwave.asbuilt.pose import cs_offset, tooth_state
 from strainwave.asbuilt.solver import closing_angles
-from strainwave.asbuilt.turn import polish, solve_table
+from strainwave.asbuilt.polish import polish
+from strainwave.asbuilt.turn import solve_table
 from strainwave.design.files import paper_example
 from strainwave.design.pipeline import evaluate
 from strainwave.drive.kinematics import to_cs, vectors_to_cs

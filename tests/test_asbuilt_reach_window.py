@@ -6,8 +6,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from strainwave.asbuilt.analysis import _gear, _pressure_angle
-from strainwave.asbuilt.levers import lever_estimate
+from strainwave.asbuilt.analysis import _gear
+from strainwave.asbuilt.levers import search_slope
 from strainwave.asbuilt.modify import modified_pair
 from strainwave.asbuilt.carrying import carrying_points
 from strainwave.asbuilt.solver import closing_angles, reach_window
@@ -27,12 +27,12 @@ def positions():
     phi = table_phi(d.drive.flexspline_teeth, 2)
     body = table_body(d.drive, phi)
     zero = np.zeros(phi.size)
-    slope = np.full(phi.size, lever_estimate(d.drive, _pressure_angle(d, pair)))
+    min_lever = RADIAL_LEVER_FRACTION * d.drive.cs_pitch_radius
     out = {}
     for mirror in (False, True):
         at = (gear, body, body - phi, np.zeros((phi.size, 2)), mirror, zero)
-        carrying = carrying_points(*at, RADIAL_LEVER_FRACTION * d.drive.cs_pitch_radius)
-        out[mirror] = (at, slope, carrying)
+        carrying = carrying_points(*at, min_lever)
+        out[mirror] = (at, search_slope(*at, min_lever, carrying), carrying)
     return out
 
 

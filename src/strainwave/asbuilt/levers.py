@@ -12,12 +12,11 @@ offset gradient over L (both from :func:`contact_rates`). Symbols and frames as 
   teeth and the first-order offset model use them (tests/test_load_sharing.py checks the lever
   against the moment of the contact normal about the CS axis, (P x n)_z = L (Z_G / Z_R)(1 + d delta+
   / d phi), and the tooth loads against the fixed CS's reaction);
-* :func:`lever_estimate`: r_G cos(alpha), the first guess.
+* :func:`search_slope`: the closing search's slope, :func:`lever_arm` at its start, at least a
+  torque-carrying lever.
 """
 
 from __future__ import annotations
-
-import math
 
 import numpy as np
 
@@ -168,6 +167,13 @@ def tip_margin(gear: Gear, body, psi, offset, mirror: bool, delta, point):
     return np.hypot(at[:, 0], at[:, 1]) - gear.pair.wall.tip_radius
 
 
-def lever_estimate(drive, pressure_angle: float) -> float:
-    """r_G cos(alpha): a first guess of the lever arm of a flank contact (mm/rad)."""
-    return drive.cs_pitch_radius * math.cos(pressure_angle)
+def search_slope(gear: Gear, body, psi, offset, mirror: bool, delta, min_lever: float, carrying=None):
+    """The slope (mm/rad) the closing search (:func:`strainwave.asbuilt.solver.closing_angles`) sizes its
+    steps by, from ``delta``: :func:`lever_arm` there (of the ``carrying`` samples), at least
+    ``min_lever`` (a closing with less carries no torque; a clearance flat at the start, or a pair with
+    no carrying sample, reads less or NaN). Not r_G cos(alpha) at the FS pitch circle: the S-tooth's
+    flank is nearly circumferential there (alpha 89.4 deg, 0.47 mm/rad) and it closes with levers of
+    40-45, so the search's steps overshot a hundredfold (tests/test_asbuilt_closing_exact.py)."""
+    some = np.ones(len(body), dtype=bool) if carrying is None else carrying.any(axis=1)
+    return np.fmax(lever_arm(gear, body, psi, offset, mirror, np.where(some, delta, np.nan), carrying=carrying),
+                   min_lever)

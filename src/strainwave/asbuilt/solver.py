@@ -32,8 +32,6 @@ CONVERGED_MM = 1e-11
 SECANT_STEPS = 6
 #: Pairs are evaluated in chunks of about this many FS points at a time (memory).
 CHUNK_POINTS = 1_500_000
-#: Doublings of the polish's bracket (:func:`polish_closing`) before a closing is left unpolished.
-POLISH_WIDENINGS = 40
 #: Smallest first step (rad) of the search (:func:`_bracketed`): a clearance already nil, or tiny against
 #: its slope estimate, still moves the search off its start.
 SEARCH_FIRST_STEP = 1e-12
@@ -145,45 +143,6 @@ def local_clearance(gear: Gear, body, psi, offset, mirror: bool, delta, points):
     return np.min(solid_clearance(p.wall, p.tip_theta, p.half_pitch, to_cs(points, state)), axis=1)
 
 
-def polish_closing(gear: Gear, body, psi, offset, mirror: bool, delta, lever, window, reach: float = 1e-6,
-                   carrying=None):
-    """Closing angles ``delta`` (finite, rad) solved again on the exact outline to 1e-14 rad.
-
-    The clearance is the smallest over :func:`contact_neighbourhood`'s points, found at ``delta`` (the
-    contact point hardly moves over the nanoradians the polish moves a closing angle by). The bracket
-    [delta - h, delta + h], h from the clearance at ``delta`` over the lever arm, is widened until the
-    clearance changes sign; a closing angle without a sign change within ``reach`` rad of the
-    search's is NaN (not polished: the caller keeps the search's, and counts it; a second contact of
-    the same flank that does not close near ``delta``). ``carrying``: as in :func:`flank_clearance`.
-    """
-    points = contact_neighbourhood(gear, body, psi, offset, mirror, delta, window, carrying=carrying)[0]
-
-    def f(x, sel=slice(None)):
-        return local_clearance(gear, body[sel], psi[sel], offset[sel], mirror, x, points[sel])
-
-    f0 = f(delta)
-    h = 2 * np.abs(f0) / np.maximum(lever, 1.0) + 1e-12
-    lo, hi = delta - h, delta + h
-    flo, fhi = f(lo), f(hi)
-    for _ in range(POLISH_WIDENINGS - 1):        # the first bracket is evaluated above
-        bad = ~((flo >= 0) & (fhi <= 0))
-        # Only a pair still within reach widens (and is evaluated again): one that went on doubling
-        # while others were still widening found a "closing" tens of radians away (an FS thickness
-        # error of 0.5 um on the involute read 2.4 m of overlap).
-        widen = np.nonzero(bad & (h <= reach))[0]
-        if not widen.size:
-            break
-        h[widen] *= 2
-        lo[widen], hi[widen] = delta[widen] - h[widen], delta[widen] + h[widen]
-        flo[widen], fhi[widen] = f(lo[widen], widen), f(hi[widen], widen)
-    bad = ~((flo >= 0) & (fhi <= 0))
-    out = np.full(delta.size, np.nan)
-    good = np.nonzero(~bad)[0]
-    out[good] = solve_bracketed(lambda x, i: f(x, good[i]), lo[good], hi[good], flo[good], fhi[good], xtol=1e-14,
-                                indexed=True)
-    return out
-
-
 def pair_chunks(n_pairs: int, n_points: int):
     """Slices of ``n_pairs`` tooth positions, each evaluating about CHUNK_POINTS FS points at once."""
     step = max(1, CHUNK_POINTS // max(n_points, 1))
@@ -195,15 +154,15 @@ def closing_angles(gear: Gear, body, psi, offset, mirror: bool, start, slope, wi
                    within=None):
     """Closing angle (rad, > 0 on the flank's closing side) of every pair, NaN where it stays open.
 
-    ``start`` is a first guess and ``slope`` an estimate of -d(clearance)/d(delta) (mm/rad, the
-    lever arm of the contact normal). Secant steps from the guess settle most pairs to
-    CONVERGED_MM; the rest are bracketed (the step widened until the clearance changes sign, up to
-    SEARCH_LIMIT) and closed by the bracketed solve. ``window`` (sample indices per pair) speeds the
-    search; the result is then checked on every sample, and pairs whose closest sample lies outside
-    the window, or that stay open in it, are solved again on all of them. ``carrying``
-    (:func:`strainwave.asbuilt.carrying.carrying_points`) leaves the radial samples out; a pair with
-    none never closes (NaN). ``within`` (no ``window``; :func:`reach_window`) holds every carrying
-    sample: the solve evaluates only those and finds what it finds on all of them.
+    ``start`` is a first guess (within SEARCH_LIMIT) and ``slope`` an estimate of -d(clearance)/d(delta)
+    (mm/rad, the lever arm of the contact normal: :func:`strainwave.asbuilt.levers.search_slope`). The
+    closing is the sign change of the clearance nearest the guess on the side the flank closes (ahead
+    where it is open there, behind where it overlaps: :func:`_closings`). ``window`` (sample indices per
+    pair) speeds the search; the result is then checked on every sample, and pairs whose closest sample
+    lies outside the window, or that stay open in it, are solved again from their guess on all of them.
+    ``carrying`` (:func:`strainwave.asbuilt.carrying.carrying_points`) leaves the radial samples out; a
+    pair with none never closes (NaN). ``within`` (no ``window``; :func:`reach_window`) holds every
+    carrying sample: the solve evaluates only those and finds what it finds on all of them.
     Returns (delta, index of the closest sample).
     """
     n = len(body)
@@ -220,82 +179,106 @@ def closing_angles(gear: Gear, body, psi, offset, mirror: bool, start, slope, wi
             return flank_clearance(gear, b[sel], p[sel], o[sel], mirror, x, None if w is None else w[sel],
                                    None if c is None else c[sel])[0]
 
-        x0 = start[sl].copy()
-        f0 = f(x0)
-        # A pair with no carrying sample has no clearance to close: it stays open (NaN).
-        f0 = np.where(np.isfinite(f0), f0, np.nan)
-        first = (x0.copy(), f0.copy())
-        x1 = x0 + f0 / slope[sl]
-        f1 = f0.copy()
-        some = np.nonzero(np.isfinite(f0))[0]
-        f1[some] = f(x1[some], some)
-        # The flank closes where its clearance falls as the output turns on: ahead of the guess if it is
-        # open there, behind it if it overlaps. A secant step to the other side has left the closing
-        # (on a clearance flat at the guess: a radial touch before a contact climbs a root round).
-        def astray(x):
-            return ~np.isfinite(x) | (np.abs(x) > SEARCH_LIMIT) | ((x - first[0]) * first[1] < 0)
-
-        for _ in range(SECANT_STEPS):
-            live = np.nonzero((np.abs(f1) > CONVERGED_MM) & (f1 != f0) & ~astray(x1))[0]
-            if not live.size:
-                break
-            x2 = x1[live] - f1[live] * (x1[live] - x0[live]) / (f1[live] - f0[live])
-            x0[live], f0[live] = x1[live], f1[live]
-            x1[live] = x2
-            f1[live] = f(x2, live)
-        lost = astray(x1)
-        done = (np.abs(f1) <= CONVERGED_MM) & ~lost
-        sel_out = np.arange(n)[sl]
-        out[sel_out[done]] = x1[done]
-        rest = np.nonzero(~done & np.isfinite(first[1]))[0]
-        if rest.size:
-            # Bracketed from the last secant step, or from the guess where the steps went astray.
-            a = np.where(lost[rest], first[0][rest], x1[rest])
-            fa = np.where(lost[rest], first[1][rest], f1[rest])
-            out[sel_out[rest]] = _bracketed(f, a, fa, slope[sl][rest], rest)
+        out[sl] = _closings(f, start[sl], slope[sl])
+    ok = np.nonzero(np.isfinite(out))[0]
+    g = np.full(n, np.nan)
+    for sl in pair_chunks(ok.size, len(gear.pair.samples.points)):
+        sel = ok[sl]
+        g[sel], closest[sel] = flank_clearance(gear, body[sel], psi[sel], offset[sel], mirror, out[sel],
+                                               carrying=None if carrying is None else carrying[sel])
     if window is not None:
         # A pair left open in its window may close on a sample outside it: the sample nearest at the
         # guess need not be the one that closes (a cup's rear section, 4 um open at phi 13.85 deg,
-        # closes 24+ samples away at 1.03e-4 rad). Those pairs are solved as on every sample, over
+        # closes 24+ samples away at 1.03e-4 rad); and one closed in it may overlap on a sample outside
+        # it, closing earlier. Those pairs are solved again from their guess as on every sample, over
         # the run of their carrying samples (most stay open: 708 of 752 on the as-built example).
         has_samples = np.ones(n, dtype=bool) if carrying is None else carrying.any(axis=1)
-        missed = np.nonzero(~np.isfinite(out) & has_samples)[0]
-        if missed.size:
-            sub = None if carrying is None else carrying[missed]
-            out[missed] = closing_angles(gear, body[missed], psi[missed], offset[missed], mirror, start[missed],
-                                         slope[missed], carrying=sub, within=reach_window(gear, sub))[0]
-    ok = np.nonzero(np.isfinite(out))[0]
-    for sl in pair_chunks(ok.size, len(gear.pair.samples.points)):
-        sel = ok[sl]
-        sub = None if carrying is None else carrying[sel]
-        g, k = flank_clearance(gear, body[sel], psi[sel], offset[sel], mirror, out[sel], carrying=sub)
-        closest[sel] = k
-        bad = np.abs(g) > 1e-9
-        if not np.any(bad):
-            continue
-        redo = sel[bad]
-        if window is not None:
-            out[redo], closest[redo] = closing_angles(gear, body[redo], psi[redo], offset[redo], mirror,
-                                                      out[redo] - 2 * g[bad] / slope[redo], slope[redo],
-                                                      carrying=None if sub is None else sub[bad])
-            continue
+        redo = np.nonzero((~np.isfinite(out) & has_samples) | (np.abs(g) > 1e-9))[0]
+        if redo.size:
+            sub = None if carrying is None else carrying[redo]
+            out[redo], closest[redo] = closing_angles(gear, body[redo], psi[redo], offset[redo], mirror, start[redo],
+                                                      slope[redo], carrying=sub, within=reach_window(gear, sub))
+        return out, closest
+    redo = np.nonzero(np.abs(g) > 1e-9)[0]
+    if redo.size:
         # The clearance jumps at the root (a kink of the CS at its tip corner, the closest FS point
-        # changing): bisect to the sign change itself.
-
-        keep = None if sub is None else sub[bad]
+        # changing): the solve converged on the jump; bisect to the sign change itself, from there.
+        keep = None if carrying is None else carrying[redo]
 
         def f_all(x, i):
             return flank_clearance(gear, body[redo][i], psi[redo][i], offset[redo][i], mirror, x,
                                    carrying=None if keep is None else keep[i])[0]
 
-        out[redo] = _bracketed(f_all, out[redo] - 2 * g[bad] / slope[redo], None, slope[redo],
-                               np.arange(redo.size), bisect=True)
+        out[redo] = _bracketed(f_all, out[redo], g[redo], slope[redo], np.arange(redo.size), bisect=True)
         closest[redo] = flank_clearance(gear, body[redo], psi[redo], offset[redo], mirror, out[redo],
                                         carrying=keep)[1]
         if np.any(~np.isfinite(out[redo])):
             raise GeometryError("the closing-angle solve found no sign change of the clearance within "
                                 f"{SEARCH_LIMIT} rad where a root had been found")
     return out, closest
+
+
+def _closings(f, start, slope):
+    """The closing nearest ``start`` of each pair on the side it closes, of the clearance ``f(x, sel)``.
+
+    Secant steps from the guess (the first by the clearance over ``slope``) settle most pairs to
+    CONVERGED_MM. Every turn they visit is kept: the closing taken is the first sign change from the
+    guess among them, on the flank's closing side and within SEARCH_LIMIT (a secant step may cross an
+    opening and settle on a later closing, and the last two turns need not be the bracket: a front
+    section's flank at phi -13.85 deg, overlapping at its last turn, was sought on from there and read
+    open). A converged turn stands where no visited turn before it holds the sign change; a sign change
+    seen is solved in its bracket; the rest are bracketed by :func:`_bracketed` from the farthest turn
+    short of the closing.
+    """
+    x0 = start.copy()
+    f0 = f(x0)
+    # A pair with no carrying sample has no clearance to close: it stays open (NaN).
+    f0 = np.where(np.isfinite(f0), f0, np.nan)
+    first = (x0.copy(), f0.copy())
+    x1 = x0 + f0 / slope
+    f1 = f0.copy()
+    some = np.nonzero(np.isfinite(f0))[0]
+    f1[some] = f(x1[some], some)
+    seen_x, seen_f = [x0.copy(), x1.copy()], [f0.copy(), f1.copy()]
+    # The flank closes where its clearance falls as the output turns on: ahead of the guess if it is
+    # open there, behind it if it overlaps. A secant step to the other side has left the closing
+    # (on a clearance flat at the guess: a radial touch before a contact climbs a root round).
+    def astray(x):
+        return ~np.isfinite(x) | (np.abs(x) > SEARCH_LIMIT) | ((x - first[0]) * first[1] < 0)
+
+    for _ in range(SECANT_STEPS):
+        live = np.nonzero((np.abs(f1) > CONVERGED_MM) & (f1 != f0) & ~astray(x1))[0]
+        if not live.size:
+            break
+        x2 = x1[live] - f1[live] * (x1[live] - x0[live]) / (f1[live] - f0[live])
+        x0[live], f0[live] = x1[live], f1[live]
+        x1[live] = x2
+        f1[live] = f(x2, live)
+        seen_x.append(x1.copy())
+        seen_f.append(f1.copy())
+    # The visited turns (steps, pairs), those astray dropped, ordered by how far each lies from the guess.
+    xs, fs = np.array(seen_x), np.array(seen_f)
+    gone = astray(xs) | ~np.isfinite(fs)
+    gone[0] = ~np.isfinite(first[1])
+    ahead = np.where(gone, np.inf, np.abs(xs - first[0]))
+    crossed = ~gone & (np.signbit(fs) != np.signbit(first[1]))
+    cross_at = np.min(np.where(crossed, ahead, np.inf), axis=0)
+    short = ~gone & ~crossed & (ahead < cross_at)
+    i_open = np.argmax(np.where(short, ahead, -1.0), axis=0)
+    i_shut = np.argmin(np.where(crossed, ahead, np.inf), axis=0)
+    cols = np.arange(start.size)
+    out = np.full(start.size, np.nan)
+    converged = (np.abs(f1) <= CONVERGED_MM) & ~astray(x1) & (np.abs(x1 - first[0]) <= cross_at)
+    out[converged] = x1[converged]
+    live = np.isfinite(first[1]) & ~converged
+    seen = np.nonzero(live & np.isfinite(cross_at))[0]
+    if seen.size:
+        out[seen] = _solve(f, xs[i_open[seen], seen], fs[i_open[seen], seen], xs[i_shut[seen], seen],
+                           fs[i_shut[seen], seen], seen)
+    rest = np.nonzero(live & ~np.isfinite(cross_at))[0]
+    if rest.size:
+        out[rest] = _bracketed(f, xs[i_open[rest], rest], fs[i_open[rest], rest], slope[rest], rest)
+    return out
 
 
 def reach_window(gear: Gear, carrying=None) -> np.ndarray | None:
@@ -343,22 +326,26 @@ def _bracketed(f, a, fa, slope, sel, bisect: bool = False):
         todo = todo[(np.signbit(fa[todo]) == np.signbit(fc[todo])) & (np.abs(c[todo]) < SEARCH_LIMIT)]
     ok = np.nonzero(np.signbit(fa) != np.signbit(fc))[0]        # c is within SEARCH_LIMIT (clipped)
     if ok.size:
-        lo, hi = np.minimum(a[ok], c[ok]), np.maximum(a[ok], c[ok])
-        flo = np.where(a[ok] < c[ok], fa[ok], fc[ok])
-        fhi = np.where(a[ok] < c[ok], fc[ok], fa[ok])
-        if not bisect:
-            # Only the brackets still open are evaluated (indexed): a pair whose clearance jumps at
-            # its root takes 50+ steps to close while its neighbours closed in a few.
-            out[ok] = solve_bracketed(lambda x, i: f(x, sel[ok[i]]), lo, hi, flo, fhi, iterations=100, xtol=1e-14,
-                                      indexed=True)
-            return out
-        for _ in range(200):
-            if np.all(hi - lo <= 1e-13):
-                break
-            mid = 0.5 * (lo + hi)
-            fm = f(mid, sel[ok])
-            left = np.signbit(fm) == np.signbit(flo)
-            lo, flo = np.where(left, mid, lo), np.where(left, fm, flo)
-            hi = np.where(left, hi, mid)
-        out[ok] = np.where(flo > 0, hi, lo)      # the closed end of the bracket
+        out[ok] = _solve(f, a[ok], fa[ok], c[ok], fc[ok], sel[ok], bisect)
     return out
+
+
+def _solve(f, a, fa, c, fc, sel, bisect: bool = False):
+    """The root of ``f(x, sel)`` between a and c (either order), whose clearances fa and fc differ in
+    sign: to 1e-14 rad, or with ``bisect`` by bisection to 1e-13 rad, its closed end (a jump at it)."""
+    lo, hi = np.minimum(a, c), np.maximum(a, c)
+    flo, fhi = np.where(a < c, fa, fc), np.where(a < c, fc, fa)
+    if not bisect:
+        # Only the brackets still open are evaluated (indexed): a pair whose clearance jumps at its root
+        # takes 50+ steps to close while its neighbours closed in a few.
+        return solve_bracketed(lambda x, i: f(x, sel[i]), lo, hi, flo, fhi, iterations=100, xtol=1e-14,
+                               indexed=True)
+    for _ in range(200):
+        if np.all(hi - lo <= 1e-13):
+            break
+        mid = 0.5 * (lo + hi)
+        fm = f(mid, sel)
+        left = np.signbit(fm) == np.signbit(flo)
+        lo, flo = np.where(left, mid, lo), np.where(left, fm, flo)
+        hi = np.where(left, hi, mid)
+    return np.where(flo > 0, hi, lo)      # the closed end of the bracket

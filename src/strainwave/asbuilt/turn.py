@@ -31,14 +31,12 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from strainwave.asbuilt.carrying import carrying_points
-from strainwave.asbuilt.levers import contact_rates, lever_arm, lever_estimate
+from strainwave.asbuilt.levers import contact_rates, lever_arm, search_slope
 from strainwave.asbuilt.offsets import CANDIDATE_REACH, LEVER_RATIO, Contacts, flank_contacts, offset_closings
-from strainwave.asbuilt.pose import Gear, cs_offset, ideal_output, tooth_state
-from strainwave.asbuilt.solver import (CONVERGED_MM, SEARCH_LIMIT, closing_angles, flank_clearance, polish_closing,
-                                       sample_clearances)
-from strainwave.drive.kinematics import to_cs
+from strainwave.asbuilt.pose import Gear, cs_offset, ideal_output
+from strainwave.asbuilt.polish import POLISH_WINDOW, polish
+from strainwave.asbuilt.solver import CONVERGED_MM, SEARCH_LIMIT, closing_angles, flank_clearance, sample_clearances
 from strainwave.errors import GeometryError
-from strainwave.meshing.contact import solid_clearance
 
 #: A contact whose normal's lever arm about the axis is below this fraction of r_G (the normal within
 #: about 11.5 deg of the radius: the FS tip on the CS root) carries no torque and closes nothing: FS
@@ -47,10 +45,6 @@ from strainwave.meshing.contact import solid_clearance
 RADIAL_LEVER_FRACTION = 0.2
 #: Samples each side of the table's closest sample at the ideal position searched (twice this).
 WINDOW = 12
-#: Samples each side of the search's closest sample that the polish (:func:`polish`) looks at.
-POLISH_WINDOW = 3
-#: A flank's other local minimum of the sampled clearance within this (mm) is polished as a second contact.
-SECOND_CONTACT_MM = 0.005
 #: Output angles, evenly from the guess (left out) to the first closing, at which samples may join the
 #: torque-carrying ones (:func:`torque_closing_angles`).
 SPAN_SAMPLES = 7
@@ -110,50 +104,6 @@ class Turn:
 def table_phi(flexspline_teeth: int, steps: int) -> np.ndarray:
     m = np.arange(steps * flexspline_teeth // 2)
     return np.mod(m * 2 * math.pi / (steps * flexspline_teeth) + math.pi / 2, math.pi) - math.pi / 2
-
-
-def polish(gear: Gear, body, psi, offset, mirror: bool, delta, closest, lever, carrying=None):
-    """The closing angles ``delta`` solved again on the exact FS outline (:func:`polish_closing`).
-
-    The search sharpens the clearance between samples by a parabola through the closest three; near
-    a contact of strongly curved flanks, or on a crease of the CS wall, the gap is far from a parabola
-    over one sample spacing and the closing angle was off by up to about 7e-9 rad. The polish
-    minimises over the exact outline within a window of samples around the search's closest one, and
-    around the flank's best other local minimum of the sampled clearance within SECOND_CONTACT_MM (a
-    flank that touches at two points, where E_A and E_D cross): the first of them to close. Radial
-    samples (not ``carrying``, (n, samples) bool; all count when None) are left out, as in the search.
-    """
-    ok = np.nonzero(np.isfinite(delta))[0]
-    out = delta.copy()
-    if not ok.size:
-        return out, 0
-    s = gear.pair.samples
-    last = len(s.points) - 1
-    span = np.arange(-POLISH_WINDOW, POLISH_WINDOW + 1)[None, :]
-    carrying = np.ones((ok.size, len(s.points)), dtype=bool) if carrying is None else carrying[ok]
-    args = (gear, body[ok], psi[ok], offset[ok], mirror, delta[ok], lever[ok])
-    # Where the clearance jumps at the closure (the contact leaving over the CS tip corner: the search
-    # bisected to the jump itself), the exact clearance near it has no sign change: the search's
-    # closing angle stands, and is counted (Table.unpolished).
-    first = polish_closing(*args, np.clip(closest[ok, None] + span, 0, last), carrying=carrying)
-    out[ok] = np.where(np.isfinite(first), first, delta[ok])
-    # The other contacts: local minima of the sampled clearance outside the first window.
-    sign = -1.0 if mirror else 1.0
-    state = tooth_state(gear, body[ok] + sign * delta[ok], psi[ok], offset[ok], mirror).per_point()
-    p = gear.pair
-    g = solid_clearance(p.wall, p.tip_theta, p.half_pitch, to_cs(s.points[None, :, :], state))
-    g = np.where(carrying, g, np.inf)
-    local = (g <= np.roll(g, 1, axis=1)) & (g <= np.roll(g, -1, axis=1)) & (g < SECOND_CONTACT_MM)
-    local &= np.abs(np.arange(len(s.points))[None, :] - closest[ok, None]) > 2 * POLISH_WINDOW
-    g = np.where(local, g, np.inf)
-    other = np.argmin(g, axis=1)
-    has = np.nonzero(np.isfinite(g[np.arange(ok.size), other]))[0]
-    if has.size:
-        sub = tuple(a[has] if isinstance(a, np.ndarray) else a for a in args)
-        second = polish_closing(*sub, np.clip(other[has, None] + span, 0, last),
-                                reach=SECOND_CONTACT_MM / np.min(lever[ok][has]), carrying=carrying[has])
-        out[ok[has]] = np.fmin(out[ok[has]], second)
-    return out, int(np.count_nonzero(~np.isfinite(first)))
 
 
 def torque_closing_angles(gear: Gear, body, psi, offset, mirror: bool, start, slope, min_lever: float,
@@ -248,7 +198,9 @@ def solve_positions(gear: Gear, drive, pressure_angle: float, phi, mirror: bool,
     """One flank's closings at tooth positions ``phi`` (ideal kinematics, no offsets): (delta (rad, the
     left flank's <= 0), lever arm, closest sample, clearance at delta = 0, candidate contacts for the
     ring offsets up to ``size`` (mm; :func:`strainwave.asbuilt.offsets.flank_contacts`),
-    carrying samples, closures left unpolished), as :class:`Table` holds them."""
+    carrying samples, closures left unpolished), as :class:`Table` holds them. ``pressure_angle`` is no
+    longer used (the search's slope is measured: :func:`strainwave.asbuilt.levers.search_slope`); it
+    stays until its callers (asbuilt.extremes, solve_table's) drop it."""
     body = table_body(drive, phi)
     psi = body - phi
     offset = np.zeros((phi.size, 2))
@@ -267,9 +219,9 @@ def solve_positions(gear: Gear, drive, pressure_angle: float, phi, mirror: bool,
     unpolished = 0
     at = closest.copy()                 # the sample of each closing's contact (the polish may move it)
     if near.size:
-        guess = np.full(near.size, lever_estimate(drive, pressure_angle))
+        slope = search_slope(gear, body[near], psi[near], offset[near], mirror, zero[near], min_lever, carrying[near])
         d, k, c, lever[near] = torque_closing_angles(gear, body[near], psi[near], offset[near], mirror, zero[near],
-                                                     guess, min_lever, window, carrying[near])
+                                                     slope, min_lever, window, carrying[near])
         carrying[near] = c
         closest[near] = k
         delta[near], unpolished = polish(gear, body[near], psi[near], offset[near], mirror, d, k, lever[near], c)
