@@ -251,22 +251,30 @@ def test_every_position_the_exact_outline_closes_the_table_closes(sections, z, c
     and 43 (rear, main, front): a pair its window misread was solved again from 2 g / slope past its
     closing, past SEARCH_LIMIT (rear phi 0: 0.056 rad, closing at 2.384e-4); the first step behind a
     front flank overlapping at the ideal position passed over its opening (phi 12.8-15.2 deg); a
-    bracket was sought from an overlapping secant step (phi -13.85 deg). Before c2598d1 (the search's
-    last end not SEARCH_LIMIT itself) 146, 104 and 84 were missed. The front still misses MISSED: the
-    torque-carrying test reads them radial by levers that are not the clearance's fall on the exact
-    outline (phi -30.12 deg: the CS tip corner on the FS flank, the sampled clearance's slope 7.66
-    mm/rad for 40.09; phi 12.81: n . dP/d delta 7.41 at an end of the carrying samples, where the
-    clearance opens at 10.01)."""
+    bracket was sought from an overlapping secant step (phi -13.85 deg). Before the torque-carrying
+    test took the lever at the contact on the exact outline (asbuilt.levers.contact_lever), the front
+    missed one more (phi -30.12 deg: the CS tip corner on the FS flank, the sampled clearance's slope
+    7.66 mm/rad for 40.09). Before c2598d1 (the search's last end not SEARCH_LIMIT itself) 146, 104
+    and 84 were missed. The front's two left (DISAGREE) are not the search's."""
     turn, near, *_ = sections[z]
     carries = np.isfinite(_carrying(sections, z))
     table = np.isfinite(turn.table.plus[near])
     assert np.count_nonzero(carries) == closes
-    assert np.count_nonzero(table & ~carries) == 0
-    assert np.count_nonzero(carries & ~table) == MISSED[z]
+    assert np.count_nonzero(table & ~carries) == DISAGREE[z]
+    assert np.count_nonzero(carries & ~table) == DISAGREE[z]
 
 
-#: Closings the table misses (test_every_position_the_exact_outline_closes_the_table_closes).
-MISSED = {40.0: 0, 45.0: 0, 50.0: 2}
+#: Positions the table and the brute force close differently, one each way, both on the front section
+#: at an end of the run of carrying samples (the sample beside it radial, inside the CS: the flank
+#: overlaps at the ideal position and opens behind it), where the FS point meets the CS wall at an
+#: angle: there the table's lever, n . dP/d delta with n the FS outline's normal (asbuilt.levers), and
+#: the brute force's, the clearance's own fall, lie either side of 0.2 r_G = 9.43 mm/rad: phi 12.81 deg
+#: 7.41 against 10.01 (the brute force closes it, at -2.911e-4 rad: the front's TE+ reads up to 24.5
+#: arcsec high), phi -13.5 deg 10.74 against 8.42 (the table closes it, at the brute
+#: force's angle within 1e-13 rad). Taking the clearance's fall at such an end for the table's lever
+#: makes them agree, but takes the as-built example's front section further from its exact offset
+#: solves (--offsets exact: TE p-p 0.24 -> 1.09 arcsec off, backlash_min 0.24 -> 2.32): not done.
+DISAGREE = {40.0: 0, 45.0: 0, 50.0: 1}
 
 
 #: rad: how far a polished closing may lie from the exact outline's. The polish solves to 1e-14 rad on
@@ -315,12 +323,12 @@ def _over_the_turn(sections, z, closings):
 
 
 @pytest.mark.parametrize("z", [40.0, 45.0, pytest.param(50.0, marks=pytest.mark.xfail(
-    strict=True, reason="the front misses a flank overlapping at the ideal position (MISSED)"))])
+    strict=True, reason="the front's flank at phi 12.81 deg closes in the brute force only (DISAGREE)"))])
 def test_the_first_pair_and_the_engaged_teeth_are_the_exact_outlines(sections, z):
     """At each generator step the first closing (TE+) from the table and from the brute force's
     torque-carrying closings agree within 1e-12 rad (as their closings do), and the teeth engaged within
     [load] engaged_clearance, with the brute force's levers both, are the same teeth, as many as the
-    turn reports. Measured: 8.2e-14 rad at most, the same teeth. Before the search and the polish were
+    turn reports. Measured: 8.2e-14 rad at most, the same teeth (rear, main). Before the search and the polish were
     fixed (test_every_position..., test_a_closing_...): rear TE+ 0.53 arcsec off (its sampled p-p 0.995
     arcsec for 0.076), other teeth engaged at 524 of the 1048 steps; front TE+ 59.6 arcsec off (p-p
     3.96 for 51.48), 4-6 teeth engaged for 2-4."""

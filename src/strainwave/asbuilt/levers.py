@@ -12,6 +12,7 @@ offset gradient over L (both from :func:`contact_rates`). Symbols and frames as 
   teeth and the first-order offset model use them (tests/test_load_sharing.py checks the lever
   against the moment of the contact normal about the CS axis, (P x n)_z = L (Z_G / Z_R)(1 + d delta+
   / d phi), and the tooth loads against the fixed CS's reaction);
+* :func:`contact_lever`: that lever alone, the torque-carrying test of a closing;
 * :func:`search_slope`: the closing search's slope, :func:`lever_arm` at its start, at least a
   torque-carrying lever.
 """
@@ -119,15 +120,10 @@ def contact_rates(gear: Gear, body, psi, offset, mirror: bool, delta, window, ca
     b, p, o, d = body[ok], psi[ok], offset[ok], delta[ok]
     point, normal, corner = contact_point(gear, b, p, o, mirror, d, window[ok],
                                           None if carrying is None else carrying[ok])
-    sign = -1.0 if mirror else 1.0
-    n = vectors_to_cs(normal, tooth_state(gear, b + sign * d, p, o, mirror))
-    ahead, behind = (to_cs(point, tooth_state(gear, b + sign * (d + s), p, o, mirror)) for s in (h, -h))
-    rate = np.einsum("ij,ij->i", n, ahead - behind) / (2 * h)
+    rate = _normal_rate(gear, b, p, o, mirror, d, point, normal, corner, h)
     at = point[:, None, :]
     if corner.any():
         c = np.nonzero(corner)[0]
-        sub = (b[c], p[c], o[c], mirror)
-        rate[c] = (local_clearance(gear, *sub, d[c] - h, at[c]) - local_clearance(gear, *sub, d[c], at[c])) / h
         # The FS tip corner presses the CS flank only while it lies beyond the CS tip circle: its margin
         # there bounds the contact under an offset (offsets.offset_closings).
         m = tip_margin(gear, b[c], p[c], o[c], mirror, d[c], point[c])
@@ -157,6 +153,34 @@ def contact_rates(gear: Gear, body, psi, offset, mirror: bool, delta, window, ca
                 rows = rows[moved]
             grad[ok, axis, side] = g
     return lever, grad, (margin, margin_gradient)
+
+
+def contact_lever(gear: Gear, body, psi, offset, mirror: bool, delta, window, carrying=None, h: float = 1e-7):
+    """The lever (n,) mm/rad of :func:`contact_rates` alone (NaN where ``delta`` is): the torque-carrying
+    test of a closing (:func:`strainwave.asbuilt.turn.torque_closing_angles`)."""
+    lever = np.full(len(body), np.nan)
+    ok = np.nonzero(np.isfinite(delta))[0]
+    if ok.size:
+        b, p, o, d = body[ok], psi[ok], offset[ok], delta[ok]
+        point, normal, corner = contact_point(gear, b, p, o, mirror, d, window[ok],
+                                              None if carrying is None else carrying[ok])
+        lever[ok] = _normal_rate(gear, b, p, o, mirror, d, point, normal, corner, h)
+    return lever
+
+
+def _normal_rate(gear: Gear, body, psi, offset, mirror: bool, delta, point, normal, corner, h: float):
+    """n . dP/d(delta) (mm/rad) at the contact ``point`` with the FS outline's ``normal`` (tooth frame),
+    central differences over +-h; at the FS tip ``corner`` its own clearance falling over the last h."""
+    sign = -1.0 if mirror else 1.0
+    n = vectors_to_cs(normal, tooth_state(gear, body + sign * delta, psi, offset, mirror))
+    ahead, behind = (to_cs(point, tooth_state(gear, body + sign * (delta + s), psi, offset, mirror)) for s in (h, -h))
+    rate = np.einsum("ij,ij->i", n, ahead - behind) / (2 * h)
+    if corner.any():
+        c = np.nonzero(corner)[0]
+        sub = (gear, body[c], psi[c], offset[c], mirror)
+        at = point[c, None, :]
+        rate[c] = (local_clearance(*sub, delta[c] - h, at) - local_clearance(*sub, delta[c], at)) / h
+    return rate
 
 
 def tip_margin(gear: Gear, body, psi, offset, mirror: bool, delta, point):

@@ -31,7 +31,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from strainwave.asbuilt.carrying import carrying_points
-from strainwave.asbuilt.levers import contact_rates, lever_arm, search_slope
+from strainwave.asbuilt.levers import contact_lever, contact_rates, search_slope
 from strainwave.asbuilt.offsets import CANDIDATE_REACH, LEVER_RATIO, Contacts, flank_contacts, offset_closings
 from strainwave.asbuilt.pose import Gear, cs_offset, ideal_output
 from strainwave.asbuilt.polish import POLISH_WINDOW, polish
@@ -119,8 +119,9 @@ def torque_closing_angles(gear: Gear, body, psi, offset, mirror: bool, start, sl
     the closing of every sample that carries somewhere between ``start`` and that first closing lies
     in between: a sample that carries at one of SPAN_SAMPLES angles there and is inside the CS at
     the first closing joins, and the pair is solved once more with them. A closing whose lever arm
-    is still below ``min_lever`` (a sample with a lever only at a kink of its clearance, radial on
-    either side) carries no torque: NaN, no closing. ``carrying`` may give :func:`carrying_points` at
+    (at the contact on the exact outline: :func:`strainwave.asbuilt.levers.contact_lever`) is still
+    below ``min_lever`` (a sample with a lever only at a kink of its clearance, radial on either side)
+    carries no torque: NaN, no closing. ``carrying`` may give :func:`carrying_points` at
     ``start`` already (it is updated in place).
     """
     if carrying is None:
@@ -143,7 +144,13 @@ def torque_closing_angles(gear: Gear, body, psi, offset, mirror: bool, start, sl
         carrying[redo] |= joins[rows]
         delta[redo], closest[redo] = closing_angles(gear, body[redo], psi[redo], offset[redo], mirror, start[redo],
                                                     slope[redo], carrying=carrying[redo])
-    lever = lever_arm(gear, body, psi, offset, mirror, delta, carrying=carrying)
+    # The lever at the contact on the exact outline, as the table keeps it: the sampled clearance's own
+    # slope misreads the CS tip corner on the FS flank (7.66 mm/rad for 40.09 at the S-tooth's front
+    # section, phi -30.1 deg, read radial).
+    last = len(gear.pair.samples.points) - 1
+    lever = contact_lever(gear, body, psi, offset, mirror, delta,
+                          np.clip(closest[:, None] + np.arange(-POLISH_WINDOW, POLISH_WINDOW + 1), 0, last),
+                          carrying=carrying)
     radial = ~(lever >= min_lever)
     delta[radial], lever[radial] = np.nan, np.nan
     return delta, closest, carrying, lever
