@@ -7,9 +7,10 @@ the gap is far from a parabola over one sample spacing and the closing angle was
 contact (:func:`strainwave.asbuilt.solver.contact_neighbourhood`: 33 points 0.5 nm apart) and solves
 its closing to 1e-14 rad. Where the CS tip corner meets the FS flank the clearance along the flank is
 V-shaped, its tip between samples, and the tip slides along the flank as the output turns: points
-taken about the search's closing miss it at the true one. There the points are taken again at every
-turn the clearance is evaluated at (:func:`polish_closing`). No equations of the drive here: the clearance is
-:func:`strainwave.meshing.contact.solid_clearance` in the pose of :mod:`strainwave.asbuilt.pose`.
+taken about the search's closing miss it at the true one. There the points are taken again, finer,
+at every turn the clearance is evaluated at (:func:`polish_closing`). No equations of the drive here:
+the clearance is :func:`strainwave.meshing.contact.solid_clearance` in the pose of
+:mod:`strainwave.asbuilt.pose`.
 """
 
 from __future__ import annotations
@@ -28,10 +29,9 @@ POLISH_WINDOW = 3
 SECOND_CONTACT_MM = 0.005
 #: Doublings of the polish's bracket (:func:`polish_closing`) before a closing is left unpolished.
 POLISH_WIDENINGS = 40
-#: rad: a closing stands where the clearance of the points taken again about it is within this times
-#: the lever of nil (the move a further solve would make), below the 1e-11 rad at which a kink between
-#: two of the points reads (tests/test_asbuilt_closing_exact.py): a contact that does not slide keeps
-#: the first solve's closing.
+#: rad: a closing stands where the clearance of the finer points taken again about it is within this
+#: times the lever of nil (the move a further solve would make; tests/test_asbuilt_closing_exact.py
+#: allows 1e-12 rad): a smooth contact that does not slide keeps the first solve's closing.
 POLISH_SETTLED = 1e-12
 #: mm: how far from nil the exact clearance at the first solve's closing (or at the search's, where
 #: that found none) may be for the polish to follow the sliding contact (:func:`polish_closing`): the
@@ -40,10 +40,10 @@ POLISH_SETTLED = 1e-12
 #: closing), and a V whose sides lie at most 45 deg to the outline dips below its two samples by at
 #: most half their spacing (4 um).
 POLISH_GAP_MM = 2e-3
-#: Zoom rounds of the points the followed clearance takes (:func:`polish_closing`; 5 elsewhere: 33 points
-#: 0.5 nm apart, which read the V's tip up to 0.25 nm high, 6e-9 rad on a lever of 40 mm/rad): each
-#: narrows them fourfold, 12 to 0.03 pm apart.
-FOLLOW_ROUNDS = 12
+#: Zoom rounds and points of the finer points the polish takes again (:func:`polish_closing`; 5 rounds
+#: of 9 elsewhere: 33 points 0.5 nm apart, which read the V's tip up to 0.25 nm high, 6e-9 rad on a
+#: lever of 40 mm/rad): 33 points a round narrow them 16-fold, 6 rounds to 0.03 pm apart.
+FOLLOW_ROUNDS, FOLLOW_ZOOM = 6, 33
 
 
 def polish_closing(gear: Gear, body, psi, offset, mirror: bool, delta, lever, window, reach: float = 1e-6,
@@ -53,23 +53,26 @@ def polish_closing(gear: Gear, body, psi, offset, mirror: bool, delta, lever, wi
     First the clearance is the smallest over :func:`contact_neighbourhood`'s points taken at ``delta``;
     the bracket [delta - h, delta + h], h from the clearance at ``delta`` over the lever arm, is widened
     until it changes sign, up to ``reach`` rad, and the closing solved in it. That closing stands where
-    the points taken again about it find the clearance there nil (POLISH_SETTLED: the contact has not
-    slid). Elsewhere, and where the first points found no sign change, the clearance is the smallest
-    over points taken about each turn it is evaluated at (the V of the CS tip corner on the FS flank
-    followed as it slides), within POLISH_GAP_MM of nil at the turn it starts from, and its closing is
-    bracketed and solved likewise, out to POLISH_GAP_MM over the lever. A closing angle with no sign
-    change either way is NaN (not polished: the caller keeps the search's, and counts it; a second
+    finer points taken again about it (FOLLOW_ROUNDS of FOLLOW_ZOOM) find the clearance there nil
+    (POLISH_SETTLED). Elsewhere (and where the first points found no sign change) it is solved again,
+    likewise, on those finer points (a crease of the CS wall between two of the first points, a
+    contact that hardly slides), and where finer points taken again about that closing still do not
+    find it nil, on a clearance whose finer points are taken again at every turn it is evaluated at
+    (the V of the CS tip corner on the FS flank followed as it slides), within POLISH_GAP_MM of nil at
+    the turn it starts from and out to POLISH_GAP_MM over the lever. A closing angle with no sign
+    change at all is NaN (not polished: the caller keeps the search's, and counts it; a second
     contact of the same flank that does not close near ``delta``). ``carrying``: as in
     :func:`flank_clearance`. ``first``: closings the flank has already (another contact's), where
-    given: a contact whose clearance cannot bring its closing before them is not followed.
+    given: a contact whose clearance cannot bring its closing before them is not solved again.
     """
     slope = np.maximum(lever, 1.0)
     pick = (lambda rows: None) if carrying is None else (lambda rows: carrying[rows])
 
-    def about(t, rows, rounds=5):
-        """The points about each row's contact at its turn ``t``, ``rounds`` zooms fine."""
+    def about(t, rows, fine=False):
+        """The points about each row's contact at its turn ``t`` (``fine``: FOLLOW_ROUNDS of FOLLOW_ZOOM)."""
+        zoom = dict(rounds=FOLLOW_ROUNDS, zoom=FOLLOW_ZOOM) if fine else {}
         return contact_neighbourhood(gear, body[rows], psi[rows], offset[rows], mirror, t, window[rows],
-                                     rounds=rounds, carrying=pick(rows))[0]
+                                     carrying=pick(rows), **zoom)[0]
 
     def clearance(t, rows, points):
         return local_clearance(gear, body[rows], psi[rows], offset[rows], mirror, t, points)
@@ -79,18 +82,32 @@ def polish_closing(gear: Gear, body, psi, offset, mirror: bool, delta, lever, wi
     out = _root_near(lambda t, sel=everyone: clearance(t, everyone[sel], points[sel]), delta,
                      clearance(delta, everyone, points), slope, reach)
     at = np.where(np.isfinite(out), out, delta)
-    gap = clearance(at, everyone, about(at, everyone, FOLLOW_ROUNDS))
-    follow = ~(np.isfinite(out) & (np.abs(gap) <= slope * POLISH_SETTLED)) & (np.abs(gap) <= POLISH_GAP_MM)
-    if first is not None:
-        # Following moves the closing by about the clearance over the lever: one that stays after the
-        # flank's first closing (a second contact closing later) does not move the flank's.
-        follow &= at - 2 * np.abs(gap) / slope < first
-    rows = np.nonzero(follow)[0]
-    if rows.size:
-        follow = _root_near(lambda t, sel=slice(None): clearance(t, rows[sel], about(t, rows[sel], FOLLOW_ROUNDS)), at[rows],
-                            gap[rows], slope[rows], np.maximum(reach, POLISH_GAP_MM / slope[rows]))
-        # Where the followed clearance finds no sign change, the first solve's closing (if any) stands.
-        out[rows] = np.where(np.isfinite(follow), follow, out[rows])
+    # The points taken again, finer, about the closing: first solved on as they are (a contact that
+    # hardly slides, a crease of the CS wall between two of the first points), then followed.
+    rows = everyone
+    for follow in (False, True):
+        fine = about(at[rows], rows, True)
+        gap = clearance(at[rows], rows, fine)
+        settled = np.isfinite(out[rows]) & (np.abs(gap) <= slope[rows] * POLISH_SETTLED)
+        todo = ~settled & (np.abs(gap) <= POLISH_GAP_MM)
+        if first is not None:
+            # Following moves the closing by about the clearance over the lever: one that stays after the
+            # flank's first closing (a second contact closing later) does not move the flank's.
+            todo &= at[rows] - 2 * np.abs(gap) / slope[rows] < first[rows]
+        rows, fine, gap = rows[todo], fine[todo], gap[todo]
+        if not rows.size:
+            break
+        if follow:
+            def f(t, sel=slice(None), rows=rows):
+                return clearance(t, rows[sel], about(t, rows[sel], True))
+        else:
+            def f(t, sel=slice(None), rows=rows, fine=fine):
+                return clearance(t, rows[sel], fine[sel])
+        far = np.maximum(reach, POLISH_GAP_MM / slope[rows]) if follow else reach
+        found = _root_near(f, at[rows], gap, slope[rows], far)
+        # Where no sign change is found, the closing found before (if any) stands.
+        out[rows] = np.where(np.isfinite(found), found, out[rows])
+        at[rows] = np.where(np.isfinite(found), found, at[rows])
     return out
 
 

@@ -87,13 +87,14 @@ def flank_clearance(gear: Gear, body, psi, offset, mirror: bool, delta, window=N
 
 
 def contact_neighbourhood(gear: Gear, body, psi, offset, mirror: bool, delta, window, rounds: int = 5,
-                          count: int = 33, carrying=None):
+                          count: int = 33, carrying=None, zoom: int = 9):
     """Tooth-frame points (n, count, 2) of the exact FS outline around each flank's closest point, with
     that point's FS part (index into fs.flank + (fs.tip_land,)) and parameter.
 
     Between the closest sample's neighbours (on its own FS part, ``window`` as in
     :func:`flank_clearance`) the outline is evaluated exactly (``gear.pair.fs``) by ``rounds`` of
-    9-point zooms, each narrowing the bracket fourfold, to about 1 nm; the points returned span
+    ``zoom``-point zooms, each narrowing the bracket (zoom - 1) / 2-fold (9: fourfold, 5 rounds to
+    about 1 nm); the points returned span
     twice the last bracket around the best one, so that the clearance near ``delta`` is their
     smallest: smooth and kinked minima alike (the FS touching a crease of the CS wall, where two
     envelopes cross) come out to the curve's own accuracy, not a parabola's. ``carrying`` (as in
@@ -122,10 +123,10 @@ def contact_neighbourhood(gear: Gear, body, psi, offset, mirror: bool, delta, wi
         a, b = lo[sel], hi[sel]
         st = tooth_state(gear, body[sel] + sign * delta[sel], psi[sel], offset[sel], mirror).per_point()
         for _ in range(rounds):
-            u = a[:, None] + (b - a)[:, None] * np.linspace(0.0, 1.0, 9)[None, :]
+            u = a[:, None] + (b - a)[:, None] * np.linspace(0.0, 1.0, zoom)[None, :]
             g = solid_clearance(p.wall, p.tip_theta, p.half_pitch, to_cs(seg.point(u), st))
             centre = u[np.arange(sel.size), np.argmin(g, axis=1)]
-            step = (b - a) / 8
+            step = (b - a) / (zoom - 1)
             a, b = np.maximum(centre - step, lo[sel]), np.minimum(centre + step, hi[sel])
         half = b - a
         u = np.clip(centre[:, None] + half[:, None] * np.linspace(-1.0, 1.0, count)[None, :],
