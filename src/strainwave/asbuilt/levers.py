@@ -12,12 +12,12 @@ offset gradient over L (both from :func:`contact_rates`). Symbols and frames as 
   teeth and the first-order offset model use them (tests/test_load_sharing.py checks the lever
   against the moment of the contact normal about the CS axis, (P x n)_z = L (Z_G / Z_R)(1 + d delta+
   / d phi), and the tooth loads against the fixed CS's reaction);
-* :func:`lever_estimate`: r_G cos(alpha), the first guess.
+* :func:`contact_lever`: that lever alone, the torque-carrying test of a closing;
+* :func:`search_slope`: the closing search's slope, :func:`lever_arm` at its start, at least a
+  torque-carrying lever.
 """
 
 from __future__ import annotations
-
-import math
 
 import numpy as np
 
@@ -120,15 +120,10 @@ def contact_rates(gear: Gear, body, psi, offset, mirror: bool, delta, window, ca
     b, p, o, d = body[ok], psi[ok], offset[ok], delta[ok]
     point, normal, corner = contact_point(gear, b, p, o, mirror, d, window[ok],
                                           None if carrying is None else carrying[ok])
-    sign = -1.0 if mirror else 1.0
-    n = vectors_to_cs(normal, tooth_state(gear, b + sign * d, p, o, mirror))
-    ahead, behind = (to_cs(point, tooth_state(gear, b + sign * (d + s), p, o, mirror)) for s in (h, -h))
-    rate = np.einsum("ij,ij->i", n, ahead - behind) / (2 * h)
+    rate = _normal_rate(gear, b, p, o, mirror, d, point, normal, corner, h)
     at = point[:, None, :]
     if corner.any():
         c = np.nonzero(corner)[0]
-        sub = (b[c], p[c], o[c], mirror)
-        rate[c] = (local_clearance(gear, *sub, d[c] - h, at[c]) - local_clearance(gear, *sub, d[c], at[c])) / h
         # The FS tip corner presses the CS flank only while it lies beyond the CS tip circle: its margin
         # there bounds the contact under an offset (offsets.offset_closings).
         m = tip_margin(gear, b[c], p[c], o[c], mirror, d[c], point[c])
@@ -160,6 +155,34 @@ def contact_rates(gear: Gear, body, psi, offset, mirror: bool, delta, window, ca
     return lever, grad, (margin, margin_gradient)
 
 
+def contact_lever(gear: Gear, body, psi, offset, mirror: bool, delta, window, carrying=None, h: float = 1e-7):
+    """The lever (n,) mm/rad of :func:`contact_rates` alone (NaN where ``delta`` is): the torque-carrying
+    test of a closing (:func:`strainwave.asbuilt.turn.torque_closing_angles`)."""
+    lever = np.full(len(body), np.nan)
+    ok = np.nonzero(np.isfinite(delta))[0]
+    if ok.size:
+        b, p, o, d = body[ok], psi[ok], offset[ok], delta[ok]
+        point, normal, corner = contact_point(gear, b, p, o, mirror, d, window[ok],
+                                              None if carrying is None else carrying[ok])
+        lever[ok] = _normal_rate(gear, b, p, o, mirror, d, point, normal, corner, h)
+    return lever
+
+
+def _normal_rate(gear: Gear, body, psi, offset, mirror: bool, delta, point, normal, corner, h: float):
+    """n . dP/d(delta) (mm/rad) at the contact ``point`` with the FS outline's ``normal`` (tooth frame),
+    central differences over +-h; at the FS tip ``corner`` its own clearance falling over the last h."""
+    sign = -1.0 if mirror else 1.0
+    n = vectors_to_cs(normal, tooth_state(gear, body + sign * delta, psi, offset, mirror))
+    ahead, behind = (to_cs(point, tooth_state(gear, body + sign * (delta + s), psi, offset, mirror)) for s in (h, -h))
+    rate = np.einsum("ij,ij->i", n, ahead - behind) / (2 * h)
+    if corner.any():
+        c = np.nonzero(corner)[0]
+        sub = (gear, body[c], psi[c], offset[c], mirror)
+        at = point[c, None, :]
+        rate[c] = (local_clearance(*sub, delta[c] - h, at) - local_clearance(*sub, delta[c], at)) / h
+    return rate
+
+
 def tip_margin(gear: Gear, body, psi, offset, mirror: bool, delta, point):
     """How far (mm) the tooth-frame ``point`` (n, 2) of each flank lies beyond the CS tip circle (its
     radius about the CS axis less r_aG) at the output turn ``delta``."""
@@ -168,6 +191,13 @@ def tip_margin(gear: Gear, body, psi, offset, mirror: bool, delta, point):
     return np.hypot(at[:, 0], at[:, 1]) - gear.pair.wall.tip_radius
 
 
-def lever_estimate(drive, pressure_angle: float) -> float:
-    """r_G cos(alpha): a first guess of the lever arm of a flank contact (mm/rad)."""
-    return drive.cs_pitch_radius * math.cos(pressure_angle)
+def search_slope(gear: Gear, body, psi, offset, mirror: bool, delta, min_lever: float, carrying=None):
+    """The slope (mm/rad) the closing search (:func:`strainwave.asbuilt.solver.closing_angles`) sizes its
+    steps by, from ``delta``: :func:`lever_arm` there (of the ``carrying`` samples), at least
+    ``min_lever`` (a closing with less carries no torque; a clearance flat at the start, or a pair with
+    no carrying sample, reads less or NaN). Not r_G cos(alpha) at the FS pitch circle: the S-tooth's
+    flank is nearly circumferential there (alpha 89.4 deg, 0.47 mm/rad) and it closes with levers of
+    40-45, so the search's steps overshot a hundredfold (tests/test_asbuilt_closing_exact.py)."""
+    some = np.ones(len(body), dtype=bool) if carrying is None else carrying.any(axis=1)
+    return np.fmax(lever_arm(gear, body, psi, offset, mirror, np.where(some, delta, np.nan), carrying=carrying),
+                   min_lever)
