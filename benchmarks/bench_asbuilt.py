@@ -19,7 +19,7 @@ import statistics
 import time
 from pathlib import Path
 
-from strainwave.asbuilt.analysis import _gear, _pressure_angle, analyse, run_turn
+from strainwave.asbuilt.analysis import _gear, analyse, run_turn
 from strainwave.asbuilt.modify import modified_pair
 from strainwave.asbuilt.offset_check import check_offsets
 from strainwave.asbuilt.turn_figures import te_figures
@@ -49,7 +49,7 @@ def main() -> None:
         check_offsets(_gear(design, pair, w0), design.drive, design.errors, turn)
         check_s.append(time.perf_counter() - t)
         t = time.perf_counter()
-        te_figures(_gear(design, pair, w0), design.drive, design.errors, _pressure_angle(design, pair), turn)
+        te_figures(_gear(design, pair, w0), design.drive, design.errors, turn)
         te_s.append(time.perf_counter() - t)
         t, cpu = time.perf_counter(), time.process_time()
         analyse(design, steps=args.steps, ev=ev)

@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from strainwave.asbuilt.analysis import SCREEN_MM, _gear, _pressure_angle
+from strainwave.asbuilt.analysis import SCREEN_MM, _gear
 from strainwave.asbuilt.carrying import carrying_points, entry_levers
 from strainwave.asbuilt.modify import modified_pair
 from strainwave.asbuilt.turn import RADIAL_LEVER_FRACTION, solve_positions, table_body
@@ -36,7 +36,7 @@ def test_the_closing_is_continuous_where_the_tip_corner_passes_the_cs_tip_corner
     +9.23 arcsec on the search's sampled lever) on the other: a jump of 17 arcsec or more."""
     d, pair, gear = example
     phi = CORNER_PHI + np.linspace(-2e-6, 2e-6, 9)
-    delta, lever = solve_positions(gear, d.drive, _pressure_angle(d, pair), phi, False, SCREEN_MM)[:2]
+    delta, lever = solve_positions(gear, d.drive, phi, False, SCREEN_MM)[:2]
     assert np.all(np.isfinite(delta))
     assert np.ptp(delta) * ARCSEC < 1e-3             # 4e-6 rad of phi moves it by 2e-5 arcsec
     assert delta.mean() * ARCSEC == pytest.approx(-7.899, abs=0.01)

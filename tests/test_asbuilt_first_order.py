@@ -40,7 +40,7 @@ def drive():
     ev = evaluate(d, sensitivity=False)
     pair = modified_pair(ev)
     gear = _gear(d, pair, d.drive.max_radial_deformation)
-    table = solve_table(gear, d.drive, math.radians(16.5), 1, SCREEN_MM)
+    table = solve_table(gear, d.drive, 1, SCREEN_MM)
     return d, ev, pair, gear, table
 
 
@@ -118,7 +118,7 @@ def test_cam_error_moves_the_closures_by_the_first_order_formula(drive):
                              + (wave.v[0] / r + wave.mu[0]) * np.array([rel[1], -rel[0]]))
 
     predicted = _predicted(_contacts(gear, table, sel), table, sel, dp)
-    exact = solve_table(_gear(d, pair, w0 + cam), d.drive, math.radians(16.5), 1, SCREEN_MM).plus[sel]
+    exact = solve_table(_gear(d, pair, w0 + cam), d.drive, 1, SCREEN_MM).plus[sel]
     scale = np.max(np.abs(predicted))
     assert scale > 1e-8                                   # 2 nm of cam error: 0.05 urad at the output
     assert np.max(np.abs(exact - predicted)) < 0.01 * scale

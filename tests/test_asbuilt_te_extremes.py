@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from strainwave.asbuilt.analysis import _gear, _pressure_angle, run_turn
+from strainwave.asbuilt.analysis import _gear, run_turn
 from strainwave.asbuilt.extremes import _curve, extremes
 from strainwave.asbuilt.modify import modified_pair
 from strainwave.design.files import load_design
@@ -33,7 +33,7 @@ def wg_runout():
     out = {}
     for steps in (2, 4, 8):
         turn = run_turn(d, pair, w0, steps)
-        out[steps] = (turn, extremes(gear, d.drive, d.errors, _pressure_angle(d, pair), turn, False))
+        out[steps] = (turn, extremes(gear, d.drive, d.errors, turn, False))
     return d, pair, gear, out
 
 
@@ -63,7 +63,7 @@ def test_refined_te_peak_is_the_peak_of_a_dense_scan(wg_runout):
     near = (turn.plus[rows] - turn.drive[rows, None]) * turn.lever_plus[rows] <= 0.002
     teeth = np.nonzero(near.any(axis=0))[0]
     psi = np.linspace(top.psi - h, top.psi + h, 201)
-    scan = _curve(gear, d.drive, d.errors, _pressure_angle(d, pair), False, psi[None, :], teeth[None, :])[0]
+    scan = _curve(gear, d.drive, d.errors, False, psi[None, :], teeth[None, :])[0]
     assert teeth.size > 6
     assert scan.max() <= top.value + 1e-12
     assert (top.value - scan.max()) * ARCSEC < 0.003
@@ -95,8 +95,8 @@ def test_an_extreme_at_a_jump_of_the_te_is_the_tes_limit_there(monkeypatch):
     turn = run_turn(d, pair, w0, 4)
     calls = []
     solve = ex.solve_positions
-    monkeypatch.setattr(ex, "solve_positions", lambda *a: calls.append(a[3].size) or solve(*a))
-    top, bottom = extremes(gear, d.drive, d.errors, _pressure_angle(d, pair), turn, False)
+    monkeypatch.setattr(ex, "solve_positions", lambda *a: calls.append(a[2].size) or solve(*a))
+    top, bottom = extremes(gear, d.drive, d.errors, turn, False)
     # Each zoom is its rounds' solves and the jump test.
     assert len(calls) % (ex.ZOOM_ROUNDS + 1) == 0
     assert top.refined and top.jump_psi is None
@@ -105,7 +105,7 @@ def test_an_extreme_at_a_jump_of_the_te_is_the_tes_limit_there(monkeypatch):
     after = int(np.argmin(np.abs(turn.psi - math.radians(168.66))))
     assert np.isnan(turn.plus[after, 38]) and int(np.nanargmin(turn.plus[after])) == 124
     # Tooth 38's branch ends between WG 168.88 and 168.90 deg, as the exact solve's does.
-    ends = _curve(gear, d.drive, d.errors, _pressure_angle(d, pair), False, np.radians([[168.88, 168.90]]),
+    ends = _curve(gear, d.drive, d.errors, False, np.radians([[168.88, 168.90]]),
                   np.array([[38]]))[0]
     assert np.isnan(ends[0]) and ends[1] * ARCSEC == pytest.approx(-12.93, abs=0.02)
     assert bottom.refined and bottom.jump_psi == bottom.psi
@@ -115,7 +115,7 @@ def test_an_extreme_at_a_jump_of_the_te_is_the_tes_limit_there(monkeypatch):
     k = int(np.argmin(np.abs(turn.psi - bottom.psi)))
     teeth = np.nonzero(((turn.plus[k - 1:k + 2] - turn.drive[k - 1:k + 2, None]) <= 5e-6).any(axis=0))[0]
     psi = np.linspace(bottom.psi - 1e-5, bottom.psi + 1e-5, 2001)
-    scan = _curve(gear, d.drive, d.errors, _pressure_angle(d, pair), False, psi[None, :], teeth[None, :])[0]
+    scan = _curve(gear, d.drive, d.errors, False, psi[None, :], teeth[None, :])[0]
     assert abs(np.nanmin(scan) - bottom.value) * ARCSEC < 1e-4
     assert np.nanmax(np.abs(np.diff(scan))) * ARCSEC > 1.0       # a jump, not a slope
 
@@ -132,13 +132,12 @@ def test_brackets_zoomed_together_are_the_zooms_one_by_one(wg_runout, monkeypatc
 
     d, pair, gear, out = wg_runout
     turn = out[4][0]
-    angle = _pressure_angle(d, pair)
     k_top, k_low = int(np.argmax(turn.drive)), int(np.argmin(turn.drive))
     brackets = [(1.0, k_top), (-1.0, k_low), (1.0, (k_top + 7) % turn.psi.size)]
     sizes = []
     solve = ex.solve_positions
-    monkeypatch.setattr(ex, "solve_positions", lambda *a: sizes.append(a[3].size) or solve(*a))
-    together = ex._zoom(gear, d.drive, d.errors, angle, turn, turn.plus, False, brackets)
+    monkeypatch.setattr(ex, "solve_positions", lambda *a: sizes.append(a[2].size) or solve(*a))
+    together = ex._zoom(gear, d.drive, d.errors, turn, turn.plus, False, brackets)
     monkeypatch.setattr(ex, "solve_positions", solve)
     h = 2 * math.pi / turn.psi.size
     own = 0
@@ -149,7 +148,7 @@ def test_brackets_zoomed_together_are_the_zooms_one_by_one(wg_runout, monkeypatc
         own += teeth.size
 
         def value(x, sel):
-            return sense * _curve(gear, d.drive, d.errors, angle, False, x, teeth)
+            return sense * _curve(gear, d.drive, d.errors, False, x, teeth)
 
         x, fx = maximise_zoom(value, turn.psi[k] - h, turn.psi[k] + h, points=ex.ZOOM_POINTS, rounds=ex.ZOOM_ROUNDS)
         probe = 2 * h / ((ex.ZOOM_POINTS - 1) / 2) ** ex.ZOOM_ROUNDS
@@ -238,7 +237,7 @@ def test_tooth_96_closes_smoothly_to_its_branch_end_as_the_exact_solve():
     body = 2 * math.pi * 96 / zr + ideal_output(psi, d.drive)
     phi = body - psi
     assert math.degrees(phi[0]) == pytest.approx(62.712, abs=1e-3)
-    contacts = solve_positions(gear, d.drive, _pressure_angle(d, pair), phi, False, math.inf,
+    contacts = solve_positions(gear, d.drive, phi, False, math.inf,
                                offset_size(d.errors))[4]
     offset = cs_offset(d.errors, psi)
     model, lever = offset_closings(contacts, body - table_body(d.drive, phi), offset, False)
@@ -263,7 +262,7 @@ def test_the_examples_te_pp_does_not_move_with_the_step_count():
     pp, sampled = {}, {}
     for steps in (1, 2, 4):
         turn = run_turn(d, pair, w0, steps)
-        top, bottom = extremes(gear, d.drive, d.errors, _pressure_angle(d, pair), turn, False)
+        top, bottom = extremes(gear, d.drive, d.errors, turn, False)
         assert top.refined and bottom.refined and bottom.jump_psi is not None
         pp[steps], sampled[steps] = (top.value - bottom.value) * ARCSEC, float(np.ptp(turn.drive)) * ARCSEC
     assert max(pp.values()) - min(pp.values()) < 1e-3

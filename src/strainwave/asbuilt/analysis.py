@@ -54,7 +54,7 @@ def _pressure_angle(design, pair) -> float:
 def run_turn(design, pair, w0, steps) -> Turn:
     """The turn at ``steps`` generator steps per CS pitch, the ring offsets to first order."""
     gear = _gear(design, pair, w0)
-    table = solve_table(gear, design.drive, _pressure_angle(design, pair), steps, SCREEN_MM,
+    table = solve_table(gear, design.drive, steps, SCREEN_MM,
                         offset_size(design.errors))
     return solve_turn(gear, design.drive, design.errors, table, steps, design.load.engaged_clearance)
 
@@ -317,7 +317,7 @@ def analyse(design, torque_nm: float | None = None, sections: int = 3, steps: in
     figures = {k.replace("_mm", "_um"): v for k, v in figures.items()}
     figures.update(turn_figures(turn, design.drive.cs_pitch_radius, design.analysis.interference_tolerance))
     figures.update(sampled_te_figures(turn) if exact else
-                   te_figures(_gear(design, pair, w0), design.drive, design.errors, _pressure_angle(design, pair), turn))
+                   te_figures(_gear(design, pair, w0), design.drive, design.errors, turn))
     figures["engaged_clearance_um"] = design.load.engaged_clearance * 1e3
     figures["closures_not_polished"] = turn.table.unpolished
     figures["wg_steps_per_cs_pitch"] = steps

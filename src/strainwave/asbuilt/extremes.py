@@ -88,7 +88,7 @@ def _candidates(f, period: int | None) -> tuple[np.ndarray, np.ndarray]:
     return k, reach[k]
 
 
-def _curve(gear, drive, errors, pressure_angle, mirror: bool, psi, teeth):
+def _curve(gear, drive, errors, mirror: bool, psi, teeth):
     """TE at generator angles ``psi`` (n, m), solved over each row's ``teeth`` (n, t): (n, m)."""
     zr = drive.flexspline_teeth
     at = np.broadcast_to(psi[:, :, None], psi.shape + (teeth.shape[1],))
@@ -97,7 +97,7 @@ def _curve(gear, drive, errors, pressure_angle, mirror: bool, psi, teeth):
     phi = np.mod(body - at + math.pi / 2, math.pi) - math.pi / 2     # the wave repeats every half turn
     # Each position solved once (a row's teeth are padded with repeats; the solve is per position).
     unique, back = np.unique(phi.ravel(), return_inverse=True)
-    delta, _, _, _, contacts, _, _ = solve_positions(gear, drive, pressure_angle, unique, mirror, math.inf,
+    delta, _, _, _, contacts, _, _ = solve_positions(gear, drive, unique, mirror, math.inf,
                                                      offset_size(errors))
     delta, contacts = delta[back], contacts[back]
     if errors.offsets:
@@ -111,7 +111,7 @@ def _curve(gear, drive, errors, pressure_angle, mirror: bool, psi, teeth):
     return np.where(shut.any(axis=-1), first(np.where(shut, delta, open_tooth), axis=-1), np.nan)
 
 
-def _zoom(gear, drive, errors, pressure_angle, turn: Turn, closings, mirror: bool, brackets, floors=None) -> dict:
+def _zoom(gear, drive, errors, turn: Turn, closings, mirror: bool, brackets, floors=None) -> dict:
     """The zoom on the brackets of samples ``brackets`` ((sense, k) pairs, any mix of senses), all in
     one :func:`maximise_zoom`: {(sense, k): (extreme (rad, times sense), its psi, smooth)}. ``floors``
     (one per bracket, times sense): a bracket that cannot reach its floor stops zooming once a round
@@ -141,7 +141,7 @@ def _zoom(gear, drive, errors, pressure_angle, turn: Turn, closings, mirror: boo
         if new:
             i, j = np.array(new).T
             at = sel[i]
-            f = sense[at] * _curve(gear, drive, errors, pressure_angle, mirror, x[i, j][:, None], teeth[at])[:, 0]
+            f = sense[at] * _curve(gear, drive, errors, mirror, x[i, j][:, None], teeth[at])[:, 0]
             for row, psi, v in zip(at, x[i, j], f):
                 known[row][float(psi)] = float(v)
         return np.array([[known[row][float(p)] for p in xs] for row, xs in zip(sel, x)])
@@ -194,7 +194,7 @@ def _search(curve, psi, sense: float, k, reach):
     return Extreme(sense * top, where, jump, left)
 
 
-def extremes(gear, drive, errors, pressure_angle: float, turn: Turn, mirror: bool) -> tuple[Extreme, Extreme]:
+def extremes(gear, drive, errors, turn: Turn, mirror: bool) -> tuple[Extreme, Extreme]:
     """(largest, smallest) of TE+ (TE- if ``mirror``) over the turn, refined between samples.
 
     The two searches (:func:`_search`) go on side by side, each step's brackets of both zoomed
@@ -212,7 +212,7 @@ def extremes(gear, drive, errors, pressure_angle: float, turn: Turn, mirror: boo
         floors = {b: floor for brackets, floor in wanted.values() for b in brackets}
         todo = [b for b in floors if b not in zoomed]
         if todo:
-            zoomed.update(_zoom(gear, drive, errors, pressure_angle, turn, closings, mirror, todo,
+            zoomed.update(_zoom(gear, drive, errors, turn, closings, mirror, todo,
                                 [floors[b] for b in todo]))
         for sense in list(wanted):
             try:

@@ -175,7 +175,7 @@ def _screened(c0, screen: float, size: float = 0.0) -> np.ndarray:
     return np.nonzero(np.isfinite(c0))[0]
 
 
-def solve_table(gear: Gear, drive, pressure_angle: float, steps: int, screen: float, size: float = 0.0) -> Table:
+def solve_table(gear: Gear, drive, steps: int, screen: float, size: float = 0.0) -> Table:
     """Closing angles of every tooth position of the ``steps``-per-pitch grid (ideal kinematics).
 
     Positions whose flank clearance at the ideal position exceeds ``screen`` + 3 ``size`` (mm) are left
@@ -190,7 +190,7 @@ def solve_table(gear: Gear, drive, pressure_angle: float, steps: int, screen: fl
     phi = table_phi(drive.flexspline_teeth, steps)
     # The closings and levers are the contacts' column 0 (Table.plus ...).
     (_p, _lp, kp, cp, gp, sp, up), (_m, _lm, km, cm, gm, sm, um) = (
-        solve_positions(gear, drive, pressure_angle, phi, mirror, screen, size) for mirror in (False, True))
+        solve_positions(gear, drive, phi, mirror, screen, size) for mirror in (False, True))
     return Table(phi, kp, km, cp, cm, gp, gm, table_body(drive, phi), sp, sm, up + um)
 
 
@@ -200,14 +200,12 @@ def table_body(drive, phi):
     return phi - phi * (drive.flexspline_teeth / drive.circular_spline_teeth)
 
 
-def solve_positions(gear: Gear, drive, pressure_angle: float, phi, mirror: bool, screen: float,
+def solve_positions(gear: Gear, drive, phi, mirror: bool, screen: float,
                     size: float = 0.0) -> tuple:
     """One flank's closings at tooth positions ``phi`` (ideal kinematics, no offsets): (delta (rad, the
     left flank's <= 0), lever arm, closest sample, clearance at delta = 0, candidate contacts for the
     ring offsets up to ``size`` (mm; :func:`strainwave.asbuilt.offsets.flank_contacts`),
-    carrying samples, closures left unpolished), as :class:`Table` holds them. ``pressure_angle`` is no
-    longer used (the search's slope is measured: :func:`strainwave.asbuilt.levers.search_slope`); it
-    stays until its callers (asbuilt.extremes, solve_table's) drop it."""
+    carrying samples, closures left unpolished), as :class:`Table` holds them."""
     body = table_body(drive, phi)
     psi = body - phi
     offset = np.zeros((phi.size, 2))

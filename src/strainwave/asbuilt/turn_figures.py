@@ -44,13 +44,13 @@ def turn_figures(turn: Turn, cs_pitch_radius: float, interference_tolerance: flo
     }
 
 
-def te_figures(gear, drive, errors, pressure_angle: float, turn: Turn) -> dict:
+def te_figures(gear, drive, errors, turn: Turn) -> dict:
     """TE p-p of both sides from their extremes refined between the samples (asbuilt.extremes), each
     extreme with its generator angle, whether it was refined, where the TE jumps beside it (it is the
     TE's limit there) and where a bracket that may pass it was left unzoomed."""
     return _te_extreme_figures(
         [(e.value, e.psi, e.refined, e.jump_psi, e.open_psi)
-         for e in extremes(gear, drive, errors, pressure_angle, turn, mirror)]
+         for e in extremes(gear, drive, errors, turn, mirror)]
         for mirror in (False, True))
 
 
