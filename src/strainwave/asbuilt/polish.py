@@ -21,7 +21,7 @@ from strainwave.asbuilt.pose import Gear, tooth_state
 from strainwave.asbuilt.solver import contact_neighbourhood, local_clearance
 from strainwave.drive.kinematics import to_cs
 from strainwave.meshing.contact import solid_clearance
-from strainwave.meshing.envelope import solve_bracketed
+from strainwave.meshing.roots import solve_bracketed
 
 #: Samples each side of the search's closest sample that the polish (:func:`polish`) looks at.
 POLISH_WINDOW = 3

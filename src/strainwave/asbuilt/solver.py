@@ -23,7 +23,7 @@ from strainwave.asbuilt.pose import Gear, tooth_state
 from strainwave.drive.kinematics import to_cs
 from strainwave.errors import GeometryError
 from strainwave.meshing.contact import solid_clearance
-from strainwave.meshing.envelope import solve_bracketed
+from strainwave.meshing.roots import solve_bracketed
 
 #: Largest output turn (rad) searched for a flank to close; beyond it the tooth is "open".
 SEARCH_LIMIT = 0.01
