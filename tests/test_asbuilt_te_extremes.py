@@ -97,9 +97,10 @@ def test_an_extreme_at_a_jump_of_the_te_is_the_tes_limit_there(monkeypatch):
     solve = ex.solve_positions
     monkeypatch.setattr(ex, "solve_positions", lambda *a: calls.append(a[2].size) or solve(*a))
     top, bottom = extremes(gear, d.drive, d.errors, turn, False)
-    # Each zoom is its rounds' solves and the jump test.
-    assert len(calls) % (ex.ZOOM_ROUNDS + 1) == 0
-    assert top.refined and top.jump_psi is None
+    # Two zooms (the sampled extremes, then every bracket within reach), each its rounds' solves and
+    # the jump test.
+    assert len(calls) == 2 * (ex.ZOOM_ROUNDS + 1)
+    assert top.refined and not top.at_jump
     assert top.value * ARCSEC == pytest.approx(-12.441, abs=0.005)
     assert math.degrees(top.psi) == pytest.approx(168.80, abs=0.01)
     after = int(np.argmin(np.abs(turn.psi - math.radians(168.66))))
@@ -108,7 +109,7 @@ def test_an_extreme_at_a_jump_of_the_te_is_the_tes_limit_there(monkeypatch):
     ends = _curve(gear, d.drive, d.errors, False, np.radians([[168.88, 168.90]]),
                   np.array([[38]]))[0]
     assert np.isnan(ends[0]) and ends[1] * ARCSEC == pytest.approx(-12.93, abs=0.02)
-    assert bottom.refined and bottom.jump_psi == bottom.psi
+    assert bottom.refined and bottom.at_jump
     assert bottom.value * ARCSEC == pytest.approx(-37.7236, abs=1e-4)
     assert math.degrees(bottom.psi) == pytest.approx(69.675, abs=1e-3)
     assert (turn.drive.min() - bottom.value) * ARCSEC > 0.05        # below every sample
@@ -191,7 +192,7 @@ def test_a_search_asks_for_every_batch_that_may_reach_past_its_extreme_at_once()
     assert set(asked) <= set(ahead)
     # Of the 20 that may reach past 0.6 (1-20), 5 rises to 0.655 at a jump: the extreme, refined.
     assert top.value == pytest.approx(0.655) and top.refined
-    assert top.psi == top.jump_psi == pytest.approx(psi[5] + 0.001)
+    assert top.at_jump and top.psi == pytest.approx(psi[5] + 0.001)
 
 
 def test_a_search_with_more_brackets_within_reach_than_it_zooms_says_so():
@@ -263,7 +264,7 @@ def test_the_examples_te_pp_does_not_move_with_the_step_count():
     for steps in (1, 2, 4):
         turn = run_turn(d, pair, w0, steps)
         top, bottom = extremes(gear, d.drive, d.errors, turn, False)
-        assert top.refined and bottom.refined and bottom.jump_psi is not None
+        assert top.refined and bottom.refined and bottom.at_jump
         pp[steps], sampled[steps] = (top.value - bottom.value) * ARCSEC, float(np.ptp(turn.drive)) * ARCSEC
     assert max(pp.values()) - min(pp.values()) < 1e-3
     assert pp[4] == pytest.approx(25.2822, abs=1e-3)

@@ -120,24 +120,31 @@ def finished(request, tmp_path_factory) -> dict:
     names = [item.callspec.params["name"] for item in request.session.items
              if item.originalname == "test_benchmark_runs_small_and_ends_on_its_json"]
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [SRC, os.environ.get("PYTHONPATH")])))
-    started = {}
-    for name in filter(lambda n: missing(n) is None, names):
-        tmp = tmp_path_factory.mktemp(name)
-        with open(tmp / "stdout", "w") as out, open(tmp / "stderr", "w") as err:
-            # In a session of its own, so that one that hangs is stopped with its Dask workers or browser.
-            started[name] = tmp, subprocess.Popen(
-                [sys.executable, str(ROOT / "benchmarks" / f"{name}.py"), "--smoke", *flags(name, tmp)],
-                cwd=tmp, env=env, stdout=out, stderr=err, start_new_session=True)
-    deadline = time.monotonic() + 300
-    done = {}
-    for name, (tmp, proc) in started.items():
-        try:
-            rc = proc.wait(timeout=max(0.0, deadline - time.monotonic()))
-        except subprocess.TimeoutExpired:
-            os.killpg(proc.pid, signal.SIGKILL)
+    started, done = {}, {}
+    try:
+        for name in filter(lambda n: missing(n) is None, names):
+            tmp = tmp_path_factory.mktemp(name)
+            with open(tmp / "stdout", "w") as out, open(tmp / "stderr", "w") as err:
+                # In a session of its own, so that its Dask workers or browser are stopped with it.
+                started[name] = tmp, subprocess.Popen(
+                    [sys.executable, str(ROOT / "benchmarks" / f"{name}.py"), "--smoke", *flags(name, tmp)],
+                    cwd=tmp, env=env, stdout=out, stderr=err, start_new_session=True)
+        deadline = time.monotonic() + 300
+        for name, (tmp, proc) in started.items():
+            try:
+                rc = proc.wait(timeout=max(0.0, deadline - time.monotonic()))
+            except subprocess.TimeoutExpired:
+                rc = None
+            done[name] = rc, (tmp / "stdout").read_text(), (tmp / "stderr").read_text()
+    finally:
+        # Whatever ended the wait (a timeout, an interrupt, an error): no process group is left behind,
+        # nor the children of one that finished.
+        for _, proc in started.values():
+            try:
+                os.killpg(proc.pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
             proc.wait()
-            rc = None
-        done[name] = rc, (tmp / "stdout").read_text(), (tmp / "stderr").read_text()
     return done
 
 

@@ -7,7 +7,7 @@ wave generator together by eps turns the output past its ideal position by eps Z
     (P x n)_z = L (Z_G / Z_R) (1 + d delta+ / d phi)
 
 for every tooth; summed with the tooth loads, sum f (P x n)_z = T Z_G / Z_R, the fixed CS's reaction
-(output torque plus input torque). d delta+ / d phi stays below 2e-3 on these drives.
+(output torque plus input torque). d delta+ / d phi reaches 7.8e-3 on these drives (the lever test).
 """
 
 import math
@@ -79,17 +79,17 @@ def test_lever_arms_agree_with_the_moment_of_the_contact_normal(s_tooth, cam_um)
     # phi 1.04 deg, and 557.7 at 7.27 deg (the central difference across a jump of the clearance); with
     # the short cam, where the CS tip corner touches the FS dedendum (phi 6.6-9.7 deg), 51.6 against 45.4.
     # The moment arm neglects d delta+ / d phi (the FS material slides through the wave as the output
-    # turns), so the two differ by |d delta+ / d phi| itself, measured here from the table: within 1e-3
+    # turns), so L ratio / M - 1 is -d delta+ / d phi itself, measured here from the table: within 1e-3
     # of it where both neighbours are one step away (it reaches 7.1e-3 on the teeth closing 0.9 mrad
     # late, near phi 32 deg), within 3.5e-3 of the chord to a farther neighbour elsewhere (at phi -23.5
     # deg, the nearest closing 11 deg away: 7.8e-3 against a chord of 4.8e-3).
-    rel = np.abs(t.lever_plus[entries] * ratio / _moment_arms(design, result, entries) - 1)
+    rel = t.lever_plus[entries] * ratio / _moment_arms(design, result, entries) - 1
     order = np.argsort(t.phi[entries])
     phi, closing, rel = t.phi[entries][order], t.plus[entries][order], rel[order]
     step = 2 * math.pi / (design.drive.flexspline_teeth * result.figures["wg_steps_per_cs_pitch"])
     one_step = np.abs(np.diff(phi) - step) < 1e-9
     both = np.r_[False, one_step] & np.r_[one_step, False]
-    slope = np.abs(np.gradient(closing, phi))
+    slope = -np.gradient(closing, phi)         # L (Z_G / Z_R)(1 + d delta+ / d phi) = (P x n)_z, signed
     assert both.sum() > 0.9 * entries.size
     assert np.max(np.abs(rel[both] - slope[both])) < 1e-3
     assert np.max(np.abs(rel[~both] - slope[~both])) < 3.5e-3

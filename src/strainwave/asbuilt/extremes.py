@@ -43,7 +43,7 @@ from strainwave.asbuilt.turn import Turn, solve_positions, table_body
 from strainwave.meshing.roots import maximise_zoom
 
 #: A refined extreme whose neighbours in the zoom's last bracket still differ from it by more than
-#: this (rad, 0.01 arcsec) lies on a jump of the curve: not refined.
+#: this (rad, 0.01 arcsec) lies at a jump of the curve: its value is the curve's limit there (module doc).
 JUMP_RAD = math.radians(0.01 / 3600)
 #: A sampled local extreme is refined where it lies within this many times its drop to a neighbour of
 #: the sampled extreme (a safe bound on how far the curve passes it between samples: see module doc).
@@ -54,10 +54,11 @@ ZOOM_POINTS = 9
 ZOOM_ROUNDS = 6
 #: Brackets refined per extreme at the most, BATCH at a time in order of how far they may reach. A
 #: jump makes the drop to a neighbour, and so the reach, large: the as-built example's smallest TE+
-#: has 52-58 candidates within reach (each tooth's branch end as it enters the mesh, the CS runout
-#: setting them apart). A curve that leaves more within reach of its extreme: not refined.
+#: has 51 / 57 / 61 / 64 / 65 / 65 other candidates within reach at 2 / 4 / 8 / 16 / 32 / 64 steps
+#: (each a tooth's branch end as it enters the mesh, the CS runout setting them apart: their number
+#: stops growing with the steps). A curve that leaves more within reach of its extreme: not refined.
 BATCH = 8
-MAX_BRACKETS = 64
+MAX_BRACKETS = 128
 
 
 @dataclass(frozen=True)
@@ -66,8 +67,8 @@ class Extreme:
 
     value: float        #: rad
     psi: float          #: generator angle (rad) where it lies
-    jump_psi: float | None = None   #: where the curve jumps beside it: the value is the limit of the
-                                    #: curve there (None: the curve reaches it, smooth or at a kink)
+    at_jump: bool = False           #: the curve jumps beside it (at psi): the value is the curve's limit
+                                    #: there, to within the zoom's last cell (else smooth or a kink)
     open_psi: float | None = None   #: the bracket of most reach that MAX_BRACKETS left unzoomed, where
                                     #: the curve may pass the value (None: every such bracket zoomed)
 
@@ -173,7 +174,7 @@ def _search(curve, psi, sense: float, k, reach):
         first += [(sense, int(kk)) for kk in more]
     zoomed = yield first, -math.inf
     top, where, smooth = zoomed[sense, int(k[0])]
-    jump, left = (None if smooth else where), None
+    jump, left = not smooth, None
     # The batches below that may reach past this extreme, asked for at once (the extreme only rises
     # as they are taken in turn, so no later batch is wanted).
     ahead = int(np.count_nonzero(reach_more[:MAX_BRACKETS] >= top))
@@ -189,9 +190,9 @@ def _search(curve, psi, sense: float, k, reach):
         fm, xm, sm = (np.array(v) for v in zip(*(zoomed[sense, int(kk)] for kk in more[batch])))
         i = int(np.argmax(fm))
         if fm[i] > top:
-            top, where, jump = float(fm[i]), float(xm[i]), (None if sm[i] else float(xm[i]))
+            top, where, jump = float(fm[i]), float(xm[i]), not sm[i]
         done = batch.stop
-    return Extreme(sense * top, where, jump, left)
+    return Extreme(sense * top, where, bool(jump), left)
 
 
 def extremes(gear, drive, errors, turn: Turn, mirror: bool) -> tuple[Extreme, Extreme]:

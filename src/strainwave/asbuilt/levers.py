@@ -5,8 +5,8 @@ A flank closing at delta with lever L carries a normal load f where the output t
 offset gradient over L (both from :func:`contact_rates`). Symbols and frames as in :mod:`strainwave.asbuilt.pose`:
 
 * :func:`lever_arm`: -d(clearance)/d(delta) of the sampled flank clearance, by central differences;
-  used while solving (the search's slope, the radial test), where the sampled clearance is what the
-  solve sees;
+  the closing search's slope (:func:`search_slope`), where the sampled clearance is what the search
+  sees;
 * :func:`contact_rates`: n . dP/d(delta) and d(clearance)/d(FS ring offset) at the contact located
   on the exact FS outline, the lever and gradient the table keeps: the load sharing, the engaged
   teeth and the first-order offset model use them (tests/test_load_sharing.py checks the lever

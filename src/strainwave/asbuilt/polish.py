@@ -17,10 +17,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from strainwave.asbuilt.pose import Gear, tooth_state
-from strainwave.asbuilt.solver import contact_neighbourhood, local_clearance
-from strainwave.drive.kinematics import to_cs
-from strainwave.meshing.contact import solid_clearance
+from strainwave.asbuilt.pose import Gear
+from strainwave.asbuilt.solver import contact_neighbourhood, local_clearance, sample_clearances
 from strainwave.meshing.roots import solve_bracketed
 
 #: Samples each side of the search's closest sample that the polish (:func:`polish`) looks at.
@@ -64,8 +62,11 @@ def polish_closing(gear: Gear, body, psi, offset, mirror: bool, delta, lever, wi
     contact of the same flank that does not close near ``delta``). ``carrying``: as in
     :func:`flank_clearance`. ``first``: closings the flank has already (another contact's), where
     given: a contact whose clearance cannot bring its closing before them is not solved again.
+    Returns (closings, unsettled): unsettled where a closing stands whose finer points do not find
+    the clearance nil (too far from nil to follow, or the followed clearance has no sign change).
     """
     slope = np.maximum(lever, 1.0)
+    reach = np.broadcast_to(reach, delta.shape)        # per row: a row's solve does not depend on the others
     pick = (lambda rows: None) if carrying is None else (lambda rows: carrying[rows])
 
     def about(t, rows, fine=False):
@@ -85,10 +86,12 @@ def polish_closing(gear: Gear, body, psi, offset, mirror: bool, delta, lever, wi
     # The points taken again, finer, about the closing: first solved on as they are (a contact that
     # hardly slides, a crease of the CS wall between two of the first points), then followed.
     rows = everyone
+    unsettled = np.zeros(delta.size, dtype=bool)
     for follow in (False, True):
         fine = about(at[rows], rows, True)
         gap = clearance(at[rows], rows, fine)
         settled = np.isfinite(out[rows]) & (np.abs(gap) <= slope[rows] * POLISH_SETTLED)
+        unsettled[rows[~settled & (np.abs(gap) > POLISH_GAP_MM)]] = True
         todo = ~settled & (np.abs(gap) <= POLISH_GAP_MM)
         if first is not None:
             # Following moves the closing by about the clearance over the lever: one that stays after the
@@ -103,12 +106,14 @@ def polish_closing(gear: Gear, body, psi, offset, mirror: bool, delta, lever, wi
         else:
             def f(t, sel=slice(None), rows=rows, fine=fine):
                 return clearance(t, rows[sel], fine[sel])
-        far = np.maximum(reach, POLISH_GAP_MM / slope[rows]) if follow else reach
+        far = np.maximum(reach[rows], POLISH_GAP_MM / slope[rows]) if follow else reach[rows]
         found = _root_near(f, at[rows], gap, slope[rows], far)
+        if follow:
+            unsettled[rows[~np.isfinite(found)]] = True
         # Where no sign change is found, the closing found before (if any) stands.
         out[rows] = np.where(np.isfinite(found), found, out[rows])
         at[rows] = np.where(np.isfinite(found), found, at[rows])
-    return out
+    return out, unsettled & np.isfinite(out)
 
 
 def _root_near(f, x, f0, slope, reach):
@@ -145,7 +150,8 @@ def polish(gear: Gear, body, psi, offset, mirror: bool, delta, closest, lever, c
     miss the V of the CS tip corner on the FS flank, the search closes late on another contact, and
     the corner is this one): the first of them to close. Radial samples (not ``carrying``, (n,
     samples) bool; all count when None) are left out, as in the search. Returns (closings, how many
-    closings of the first contact were not polished).
+    of them were not polished: the search's standing, or a polished one not settled, of the contact
+    that closes first).
     """
     ok = np.nonzero(np.isfinite(delta))[0]
     out = delta.copy()
@@ -159,14 +165,11 @@ def polish(gear: Gear, body, psi, offset, mirror: bool, delta, closest, lever, c
     # Where the clearance jumps at the closure (the contact leaving over the CS tip corner: the search
     # bisected to the jump itself), the exact clearance near it has no sign change: the search's
     # closing angle stands, and is counted (Table.unpolished).
-    first = polish_closing(*args, np.clip(closest[ok, None] + span, 0, last), carrying=carrying)
+    first, rough = polish_closing(*args, np.clip(closest[ok, None] + span, 0, last), carrying=carrying)
     out[ok] = np.where(np.isfinite(first), first, delta[ok])
+    rough |= ~np.isfinite(first)
     # The other contacts: local minima of the sampled clearance outside the first window.
-    sign = -1.0 if mirror else 1.0
-    state = tooth_state(gear, body[ok] + sign * delta[ok], psi[ok], offset[ok], mirror).per_point()
-    p = gear.pair
-    g = solid_clearance(p.wall, p.tip_theta, p.half_pitch, to_cs(s.points[None, :, :], state))
-    g = np.where(carrying, g, np.inf)
+    g = np.where(carrying, sample_clearances(gear, body[ok], psi[ok], offset[ok], mirror, delta[ok])[0], np.inf)
     local = (g <= np.roll(g, 1, axis=1)) & (g <= np.roll(g, -1, axis=1)) & (g < SECOND_CONTACT_MM)
     local &= np.abs(np.arange(len(s.points))[None, :] - closest[ok, None]) > 2 * POLISH_WINDOW
     g = np.where(local, g, np.inf)
@@ -174,8 +177,10 @@ def polish(gear: Gear, body, psi, offset, mirror: bool, delta, closest, lever, c
     has = np.nonzero(np.isfinite(g[np.arange(ok.size), other]))[0]
     if has.size:
         sub = tuple(a[has] if isinstance(a, np.ndarray) else a for a in args)
-        second = polish_closing(*sub, np.clip(other[has, None] + span, 0, last),
-                                reach=SECOND_CONTACT_MM / np.min(lever[ok][has]), carrying=carrying[has],
-                                first=out[ok[has]])
+        second, rough_second = polish_closing(*sub, np.clip(other[has, None] + span, 0, last),
+                                              reach=SECOND_CONTACT_MM / lever[ok][has], carrying=carrying[has],
+                                              first=out[ok[has]])
+        earlier = second < out[ok[has]]
+        rough[has[earlier]] = rough_second[earlier]
         out[ok[has]] = np.fmin(out[ok[has]], second)
-    return out, int(np.count_nonzero(~np.isfinite(first)))
+    return out, int(np.count_nonzero(rough))

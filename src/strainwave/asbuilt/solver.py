@@ -21,7 +21,7 @@ import numpy as np
 
 from strainwave.asbuilt.pose import Gear, tooth_state
 from strainwave.drive.kinematics import to_cs
-from strainwave.errors import GeometryError
+from strainwave.errors import ConvergenceError, GeometryError
 from strainwave.meshing.contact import solid_clearance
 from strainwave.meshing.roots import solve_bracketed
 
@@ -267,7 +267,6 @@ def _closings(f, start, slope):
     short = ~gone & ~crossed & (ahead < cross_at)
     i_open = np.argmax(np.where(short, ahead, -1.0), axis=0)
     i_shut = np.argmin(np.where(crossed, ahead, np.inf), axis=0)
-    cols = np.arange(start.size)
     out = np.full(start.size, np.nan)
     converged = (np.abs(f1) <= CONVERGED_MM) & ~astray(x1) & (np.abs(x1 - first[0]) <= cross_at)
     out[converged] = x1[converged]
@@ -325,6 +324,11 @@ def _bracketed(f, a, fa, slope, sel, bisect: bool = False):
         c[todo] = np.clip(a[todo] + step[todo], -SEARCH_LIMIT, SEARCH_LIMIT)
         fc[todo] = f(c[todo], sel[todo])
         todo = todo[(np.signbit(fa[todo]) == np.signbit(fc[todo])) & (np.abs(c[todo]) < SEARCH_LIMIT)]
+    if todo.size:
+        # SEARCH_DOUBLINGS reach SEARCH_LIMIT from SEARCH_FIRST_STEP: this cannot happen, and an open
+        # pair must not read as "open".
+        raise ConvergenceError(f"closing search: {todo.size} pairs neither bracketed nor at the search limit "
+                               f"after {SEARCH_DOUBLINGS} doublings")
     ok = np.nonzero(np.signbit(fa) != np.signbit(fc))[0]        # c is within SEARCH_LIMIT (clipped)
     if ok.size:
         out[ok] = _solve(f, a[ok], fa[ok], c[ok], fc[ok], sel[ok], bisect)
@@ -341,7 +345,7 @@ def _solve(f, a, fa, c, fc, sel, bisect: bool = False):
         # takes 50+ steps to close while its neighbours closed in a few.
         return solve_bracketed(lambda x, i: f(x, sel[i]), lo, hi, flo, fhi, iterations=100, xtol=1e-14,
                                indexed=True)
-    for _ in range(200):
+    for _ in range(200):        # 40 halvings take the search limit's 0.01 rad to 1e-13
         if np.all(hi - lo <= 1e-13):
             break
         mid = 0.5 * (lo + hi)
@@ -349,4 +353,7 @@ def _solve(f, a, fa, c, fc, sel, bisect: bool = False):
         left = np.signbit(fm) == np.signbit(flo)
         lo, flo = np.where(left, mid, lo), np.where(left, fm, flo)
         hi = np.where(left, hi, mid)
+    else:
+        raise ConvergenceError(f"closing search: bisection left {int(np.sum(hi - lo > 1e-13))} brackets "
+                               "wider than 1e-13 rad")
     return np.where(flo > 0, hi, lo)      # the closed end of the bracket

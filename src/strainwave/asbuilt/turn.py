@@ -65,7 +65,8 @@ class Table:
     body: np.ndarray            #: body angle of the table's tooth (rad)
     carrying_plus: np.ndarray   #: (n, samples) bool: the FS samples the solve looked at (not radial)
     carrying_minus: np.ndarray
-    unpolished: int = 0         #: closures left at the search's solve (a clearance jump: :func:`polish`)
+    unpolished: int = 0         #: closures not polished: left at the search's solve (a clearance jump),
+                                #: or not settled on the exact outline (:func:`polish`)
 
     # Each flank's closing and lever at it are its first contact's: column 0 of its candidate contacts.
     plus = property(lambda self: self.contacts_plus.delta[:, 0], doc="delta+ (rad), NaN where the right flank stays open")

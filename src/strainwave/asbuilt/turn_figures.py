@@ -46,10 +46,10 @@ def turn_figures(turn: Turn, cs_pitch_radius: float, interference_tolerance: flo
 
 def te_figures(gear, drive, errors, turn: Turn) -> dict:
     """TE p-p of both sides from their extremes refined between the samples (asbuilt.extremes), each
-    extreme with its generator angle, whether it was refined, where the TE jumps beside it (it is the
+    extreme with its generator angle, whether it was refined, whether the TE jumps beside it (it is the
     TE's limit there) and where a bracket that may pass it was left unzoomed."""
     return _te_extreme_figures(
-        [(e.value, e.psi, e.refined, e.jump_psi, e.open_psi)
+        [(e.value, e.psi, e.refined, e.at_jump, e.open_psi)
          for e in extremes(gear, drive, errors, turn, mirror)]
         for mirror in (False, True))
 
@@ -58,20 +58,21 @@ def sampled_te_figures(turn: Turn) -> dict:
     """TE p-p of both sides from the samples alone, each extreme with its generator angle (not refined:
     the exact turn, ``--offsets exact``, has no model to refine between its samples)."""
     return _te_extreme_figures(
-        [(float(curve[k]), float(turn.psi[k]), False, None, None) for k in (int(np.argmax(curve)), int(np.argmin(curve)))]
+        [(float(curve[k]), float(turn.psi[k]), False, False, None) for k in (int(np.argmax(curve)), int(np.argmin(curve)))]
         for curve in (turn.drive, turn.reverse))
 
 
 def _te_extreme_figures(sides) -> dict:
     """The TE figures of the drive and the reverse side from each one's (largest, smallest) extreme, each
-    (TE (rad), generator angle (rad), refined, where the TE jumps beside it and where a bracket that may
-    pass it was left unzoomed (rad, or None)): the p-p between them."""
+    (TE (rad), generator angle (rad), refined, whether it lies at a jump of the TE (its limit there; JSON:
+    the jump's angle, which is the extreme's) and where a bracket that may pass it was left unzoomed (rad,
+    or None)): the p-p between them."""
     out = {"transmission_error_jump_tolerance_arcsec": JUMP_RAD * ARCSEC}
     for side, (top, bottom) in zip(("", "_reverse"), sides):
         out[f"transmission_error{side}_pp_arcsec"] = (top[0] - bottom[0]) * ARCSEC
         out[f"transmission_error{side}_extremes"] = [
             {"extreme": name, "arcsec": value * ARCSEC, "wg_deg": math.degrees(psi), "refined": refined,
-             "jump_wg_deg": _degrees(jump), "unzoomed_bracket_wg_deg": _degrees(left)}
+             "jump_wg_deg": math.degrees(psi) if jump else None, "unzoomed_bracket_wg_deg": _degrees(left)}
             for name, (value, psi, refined, jump, left) in (("largest", top), ("smallest", bottom))]
     return out
 

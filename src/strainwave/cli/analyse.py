@@ -112,15 +112,16 @@ def turn_lines(f: dict, d) -> list[str]:
                      f"contacts with a lever under {f['radial_lever_limit_mm_per_rad']:.2f} mm/rad = "
                      f"{RADIAL_LEVER_FRACTION:g} r_G are radial and close no flank)")
     if f["closures_not_polished"]:
-        lines.append(f"  {f['closures_not_polished']} closing angles stand at the sampled solve (the clearance jumps "
-                     "there: a contact leaving over the CS tip corner), not polished on the exact outline")
+        lines.append(f"  {f['closures_not_polished']} closing angles are not polished on the exact outline: the sampled "
+                     "solve stands (the clearance jumps there: a contact leaving over the CS tip corner), or the "
+                     "exact outline's clearance at the closing is not nil (a sliding contact not settled)")
     exact = f["offsets_mode"] == "exact"
     extremes = [] if exact else [(side, e) for side, key in (("drive", "transmission_error_extremes"),
                                                              ("reverse", "transmission_error_reverse_extremes"))
                                  for e in f[key]]
     jumps = [f"{e['extreme']} {side} at WG {e['jump_wg_deg']:.2f} deg" for side, e in extremes if e["jump_wg_deg"] is not None]
-    unzoomed = [f"{e['extreme']} {side}, at WG {e['unzoomed_bracket_wg_deg']:.2f} deg" for side, e in extremes
-                if not e["refined"]]
+    unzoomed = [f"{e['extreme']} {side}, its first bracket left unzoomed at WG {e['unzoomed_bracket_wg_deg']:.2f} deg"
+                for side, e in extremes if not e["refined"]]
     refined = len(extremes) - len(unzoomed)
     how = ("extremes refined between the samples" if not unzoomed else
            "no extreme refined for sure (below)" if not refined else
@@ -133,7 +134,7 @@ def turn_lines(f: dict, d) -> list[str]:
     if jumps:
         lines.append(f"    at a jump of the TE ({'; '.join(jumps)}): the TE's limit beside the jump, where a tooth's "
                      f"closing jumps between features (e.g. its branch ending as its FS tip corner passes under the "
-                     f"{spline} tip circle): the TE approaches it there without reaching it")
+                     f"{spline} tip circle), to within the zoom's last cell of the jump")
     if unzoomed:
         lines.append(f"    not refined ({'; '.join(unzoomed)}): more brackets of the samples may pass it than are zoomed "
                      "(a TE that jumps often), so the p-p may move with --steps")
